@@ -1,0 +1,64 @@
+"""One exception tree for afsmc: every error a user can cause derives from AfsmcError."""
+
+from __future__ import annotations
+
+from typing import Any
+
+
+class AfsmcError(Exception):
+    """Base class of every afsmc error."""
+
+
+class InvalidParameterError(AfsmcError, ValueError):
+    """A parameter has the wrong value, shape or type.
+
+    Attributes:
+        field: Name of the offending parameter.
+        value: The value that was given.
+    """
+
+    def __init__(self, field: str, value: Any, expected: str) -> None:
+        self.field = field
+        self.value = value
+        self.expected = expected
+        super().__init__(f"{field} must be {expected}; got {value!r}")
+
+
+class UnknownNameError(AfsmcError, KeyError):
+    """A name (scenario, controller, joint, term...) is not one of the known ones."""
+
+    def __init__(self, field: str, value: str, known: list[str] | tuple[str, ...]) -> None:
+        self.field = field
+        self.value = value
+        self.known = tuple(known)
+        super().__init__(f"unknown {field} {value!r}; known: {', '.join(self.known)}")
+
+    def __str__(self) -> str:  # KeyError would quote the message
+        return str(self.args[0])
+
+
+class ModelLoadError(AfsmcError):
+    """A robot description could not be found or parsed."""
+
+    def __init__(self, path: str, reason: str) -> None:
+        self.path = path
+        self.reason = reason
+        super().__init__(f"cannot load robot model {path!r}: {reason}")
+
+
+class SimulationDivergedError(AfsmcError):
+    """The closed loop left the admissible state region (non-finite or beyond a bound)."""
+
+    def __init__(self, time: float, reason: str) -> None:
+        self.time = time
+        self.reason = reason
+        super().__init__(f"simulation diverged at t = {time:.4f} s: {reason}")
+
+
+class ResultFileError(AfsmcError):
+    """A file is not a saved afsmc simulation result."""
+
+    def __init__(self, path: str, reason: str) -> None:
+        self.path = path
+        self.reason = reason
+        super().__init__(f"{path!r} is not an afsmc result: {reason}")

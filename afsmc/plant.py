@@ -1,0 +1,68 @@
+"""The simulated plant of eq. 1: rigid-body dynamics (possibly mismatched), friction, disturbance."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from afsmc.robot import ModelMismatch, RobotModel, describe_mismatch
+from afsmc.uncertainty import Friction, PaperDisturbance
+
+Vector = NDArray[np.float64]
+
+
+class Plant:
+    """B(q)q̈ + C(q,q̇)q̇ + F_d q̇ + F_s(q̇) + τ_d(t) + g(q) = τ, solved for q̈ by ABA.
+
+    Args:
+        robot: The nominal model; the plant uses ``robot.perturbed(mismatch)``.
+        friction: Joint friction; ``None`` for none.
+        disturbance: Torque disturbance τ_d; ``None`` for none.
+        mismatch: Parameter mismatch between plant and controller model (eq. 4).
+    """
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        friction: Friction | None = Friction(),
+        disturbance: PaperDisturbance | None = PaperDisturbance(),
+        mismatch: ModelMismatch = ModelMismatch(),
+    ) -> None:
+        self.robot = robot if mismatch.is_nominal else robot.perturbed(mismatch)
+        self.friction = friction
+        self.disturbance = disturbance
+        self.mismatch = mismatch
+
+    @property
+    def nv(self) -> int:
+        """Number of degrees of freedom."""
+        return self.robot.nv
+
+    def external_torque(self, t: float, dq: Vector) -> Vector:
+        """Friction plus disturbance, the torques that oppose τ at time t [N·m]."""
+        total = np.zeros(self.robot.nv)
+        if self.friction is not None:
+            total += self.friction.torque(dq)
+        if self.disturbance is not None:
+            total += self.disturbance.value(t)
+        return total
+
+    def acceleration(self, t: float, q: Vector, dq: Vector, tau: Vector) -> Vector:
+        """Joint accelerations q̈ under the applied torque τ [rad/s^2]."""
+        return self.robot.forward_dynamics(q, dq, tau - self.external_torque(t, dq))
+
+    def describe(self) -> str:
+        """One-line description for reports."""
+        parts = [describe_mismatch(self.mismatch)]
+        parts.append(
+            "no friction"
+            if self.friction is None or self.friction.scale == 0.0
+            else f"friction {self.friction.viscous * self.friction.scale:g} q̇ + "
+            f"{self.friction.coulomb * self.friction.scale:g} sign(q̇) N·m"
+        )
+        parts.append(
+            "no disturbance"
+            if self.disturbance is None or self.disturbance.scale == 0.0
+            else f"paper disturbance x{self.disturbance.scale:g}"
+        )
+        return ", ".join(parts)

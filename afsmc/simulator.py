@@ -1,0 +1,138 @@
+"""Closed-loop simulation: fixed-step integration with a sample-and-hold controller."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from afsmc._validation import per_joint, positive_float, steps_per_period
+from afsmc.controllers.controller import Controller
+from afsmc.exceptions import InvalidParameterError, SimulationDivergedError, UnknownNameError
+from afsmc.plant import Plant
+from afsmc.result import SimulationResult
+from afsmc.trajectories import sample
+
+Vector = NDArray[np.float64]
+Integrator = Literal["euler", "rk4"]
+OnDivergence = Literal["raise", "return"]
+INTEGRATORS = ("euler", "rk4")
+
+
+def simulate(
+    controller: Controller,
+    plant: Plant,
+    q0: ArrayLike,
+    duration: float,
+    dt: float = 1e-4,
+    control_dt: float | None = None,
+    dq0: ArrayLike | None = None,
+    integrator: Integrator = "euler",
+    max_speed: float = 1e3,
+    on_divergence: OnDivergence = "raise",
+    info: dict[str, object] | None = None,
+) -> SimulationResult:
+    """Run the controller against the plant from (q0, q̇0) for ``duration`` seconds.
+
+    The plant advances with step ``dt``; the controller is called every ``control_dt``
+    (a whole multiple of ``dt``) and its torque is held in between (zero-order hold).
+
+    Args:
+        controller: Any :class:`Controller`; it is reset first.
+        plant: The simulated plant.
+        q0: Initial joint positions [rad].
+        duration: Simulated time [s].
+        dt: Physics step [s].
+        control_dt: Control period [s]; ``None`` means every physics step.
+        dq0: Initial joint velocities [rad/s]; zero by default.
+        integrator: ``"euler"`` (semi-implicit: velocity first, then position with the new
+            velocity) or ``"rk4"`` (classical Runge-Kutta with the torque held over the step).
+        max_speed: A joint speed beyond this [rad/s], or a non-finite state, is divergence.
+        on_divergence: ``"raise"`` raises :class:`SimulationDivergedError`; ``"return"``
+            returns the result up to the failure with ``status="diverged"``.
+        info: Extra metadata stored in the result.
+
+    Raises:
+        InvalidParameterError: Bad step sizes, duration or initial state.
+        SimulationDivergedError: The run diverged and ``on_divergence == "raise"``.
+    """
+    n = plant.nv
+    duration = positive_float("duration", duration)
+    dt = positive_float("dt", dt)
+    control_dt = dt if control_dt is None else positive_float("control_dt", control_dt)
+    hold = steps_per_period(control_dt, dt)
+    max_speed = positive_float("max_speed", max_speed)
+    if integrator not in INTEGRATORS:
+        raise UnknownNameError("integrator", integrator, INTEGRATORS)
+    if on_divergence not in ("raise", "return"):
+        raise UnknownNameError("on_divergence", on_divergence, ("raise", "return"))
+    if controller.robot.nv != n:
+        raise InvalidParameterError("controller", controller.robot.nv, f"a controller for {n} joints")
+    q = per_joint("q0", q0, n, positive=False).copy()
+    dq = np.zeros(n) if dq0 is None else per_joint("dq0", dq0, n, positive=False).copy()
+
+    steps = round(duration / dt)
+    t: Vector = np.arange(steps + 1, dtype=float) * dt
+    qs, dqs, ss, taus, gains = (np.full((steps + 1, n), np.nan) for _ in range(5))
+    controller.reset()
+    accel = plant.acceleration
+    status, message, last = "ok", "", steps
+    for k in range(steps + 1):
+        tk = float(t[k])
+        if k % hold == 0:
+            tau, s, gain = controller.step(tk, q, dq)
+        qs[k], dqs[k], ss[k], taus[k], gains[k] = q, dq, s, tau, gain
+        if k == steps:
+            break
+        if integrator == "euler":
+            dq = dq + dt * accel(tk, q, dq, tau)
+            q = q + dt * dq
+        else:
+            q, dq = _rk4_step(plant, tk, q, dq, tau, dt)
+        if not (np.all(np.isfinite(q)) and np.all(np.abs(dq) <= max_speed)):
+            status = "diverged"
+            message = f"joint speed beyond {max_speed:g} rad/s or non-finite state"
+            last = k
+            break
+    if status != "ok" and on_divergence == "raise":
+        raise SimulationDivergedError(float(t[last + 1]), message)
+    keep = slice(0, last + 1)
+    q_d, dq_d, _ = sample(controller.trajectory, t[keep])
+    return SimulationResult(
+        t=t[keep],
+        q=qs[keep],
+        dq=dqs[keep],
+        q_d=q_d,
+        dq_d=dq_d,
+        e=q_d - qs[keep],
+        s=ss[keep],
+        tau=taus[keep],
+        gain=gains[keep],
+        info={
+            "controller": controller.name,
+            "dt": dt,
+            "control_dt": control_dt,
+            "integrator": integrator,
+            "duration": duration,
+            "robot": controller.robot.source,
+            "plant": plant.describe(),
+            **(info or {}),
+        },
+        status=status,
+        message=message,
+    )
+
+
+def _rk4_step(plant: Plant, t: float, q: Vector, dq: Vector, tau: Vector, h: float) -> tuple[Vector, Vector]:
+    """One classical Runge-Kutta step of (q, q̇) with τ held constant."""
+    a1 = plant.acceleration(t, q, dq, tau)
+    v2 = dq + 0.5 * h * a1
+    a2 = plant.acceleration(t + 0.5 * h, q + 0.5 * h * dq, v2, tau)
+    v3 = dq + 0.5 * h * a2
+    a3 = plant.acceleration(t + 0.5 * h, q + 0.5 * h * v2, v3, tau)
+    v4 = dq + h * a3
+    a4 = plant.acceleration(t + h, q + h * v3, v4, tau)
+    q_next = q + (h / 6.0) * (dq + 2.0 * v2 + 2.0 * v3 + v4)
+    dq_next = dq + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+    return q_next, dq_next
