@@ -39,7 +39,7 @@ class FuzzyReachingLaw:
 
     def __call__(self, s: Vector, s_rate: Vector) -> Vector:
         """Normalized reaching action u_f for each joint."""
-        return self.system.evaluate(s * self._inv_s, s_rate * self._inv_rate)
+        return self.system.evaluate_each(s * self._inv_s, s_rate * self._inv_rate)
 
 
 def normalization_from_inertia(

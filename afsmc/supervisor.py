@@ -28,4 +28,4 @@ class GainSupervisor:
 
     def __call__(self, e: Vector, de: Vector) -> Vector:
         """Gain K_f for each joint [N·m]; inputs beyond the universe are clamped."""
-        return self.system.evaluate(e, de)
+        return self.system.evaluate_each(e, de)

@@ -41,6 +41,8 @@ class FuzzySystem:
     output: TriangularPartition
     rules: RuleTable
     _cell_centers: Vector = field(init=False, repr=False, compare=False)
+    _cells: tuple[tuple[float, float, float, float], ...] = field(init=False, repr=False, compare=False)
+    _grid: tuple[float, float, float, float, int, int] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         centers = self.output.centers[self.rules.output_indices(self.x, self.y, self.output)]
@@ -48,6 +50,10 @@ class FuzzySystem:
         # (z[j, i], z[j, i + 1], z[j + 1, i], z[j + 1, i + 1]).
         corners = np.stack([centers[:-1, :-1], centers[:-1, 1:], centers[1:, :-1], centers[1:, 1:]], axis=-1)
         object.__setattr__(self, "_cell_centers", corners.reshape(-1, 4))
+        # Plain-float copies for the scalar path: numpy calls cost more than the arithmetic.
+        object.__setattr__(self, "_cells", tuple(tuple(row) for row in corners.reshape(-1, 4).tolist()))
+        grid = (self.x.low, 1.0 / self.x.width, self.y.low, 1.0 / self.y.width, self.x.size, self.y.size)
+        object.__setattr__(self, "_grid", grid)
 
     def rule_centers(self) -> Vector:
         """Centre of each rule's consequent, shape (y.size, x.size)."""
@@ -59,8 +65,33 @@ class FuzzySystem:
         y_arr = np.asarray(y, dtype=float)
         return self.evaluate(x_arr, y_arr)
 
+    def evaluate_scalar(self, x: float, y: float) -> float:
+        """Crisp output for one pair of floats: the controllers' hot path, in plain Python."""
+        x_low, x_inv, y_low, y_inv, nx, ny = self._grid
+        u = (x - x_low) * x_inv
+        u = 0.0 if u < 0.0 else (nx - 1.0 if u > nx - 1.0 else u)
+        w = (y - y_low) * y_inv
+        w = 0.0 if w < 0.0 else (ny - 1.0 if w > ny - 1.0 else w)
+        i = min(int(u), nx - 2)
+        j = min(int(w), ny - 2)
+        f = u - i
+        g = w - j
+        f1 = 1.0 - f
+        g1 = 1.0 - g
+        z00, z01, z10, z11 = self._cells[j * (nx - 1) + i]
+        w00 = f1 if f1 < g1 else g1
+        w01 = f if f < g1 else g1
+        w10 = f1 if f1 < g else g
+        w11 = f if f < g else g
+        return (w00 * z00 + w01 * z01 + w10 * z10 + w11 * z11) / (w00 + w01 + w10 + w11)
+
+    def evaluate_each(self, x: Vector, y: Vector) -> Vector:
+        """Crisp output for two short vectors (one entry per joint), element by element."""
+        scalar = self.evaluate_scalar
+        return np.array([scalar(a, b) for a, b in zip(x.tolist(), y.tolist(), strict=True)])
+
     def evaluate(self, x: Vector, y: Vector) -> Vector:
-        """Crisp output for float arrays of the same shape; the controllers' hot path."""
+        """Crisp output for float arrays of the same shape, vectorized (surfaces, batches)."""
         nx = self.x.size - 1
         u = np.clip((x - self.x.low) * (1.0 / self.x.width), 0.0, nx)
         w = np.clip((y - self.y.low) * (1.0 / self.y.width), 0.0, self.y.size - 1)
