@@ -69,9 +69,11 @@ class SimulationResult:
     def save(self, path: str | Path) -> Path:
         """Write the result as a compressed .npz file and return its path."""
         path = Path(path)
+        if path.suffix != ".npz":
+            path = path.with_name(path.name + ".npz")  # what np.savez would write
         meta = {"info": self.info, "status": self.status, "message": self.message}
         arrays = {name: getattr(self, name) for name in ARRAYS}
-        np.savez_compressed(path, meta=np.array(json.dumps(meta)), **arrays)  # type: ignore[arg-type]
+        np.savez_compressed(path, meta=np.array(json.dumps(meta, default=_plain)), **arrays)  # type: ignore[arg-type]
         return path
 
     @classmethod
@@ -85,7 +87,10 @@ class SimulationResult:
         if not path.is_file():
             raise ResultFileError(str(path), "no such file")
         try:
-            with np.load(path, allow_pickle=False) as npz:
+            npz = np.load(path, allow_pickle=False)
+            if not isinstance(npz, np.lib.npyio.NpzFile):
+                raise ResultFileError(str(path), "a single array, not an .npz archive")
+            with npz:
                 missing = [name for name in (*ARRAYS, "meta") if name not in npz.files]
                 if missing:
                     raise ResultFileError(str(path), f"missing arrays {', '.join(missing)}")
@@ -94,3 +99,8 @@ class SimulationResult:
         except (OSError, ValueError, zipfile.BadZipFile, json.JSONDecodeError) as exc:
             raise ResultFileError(str(path), "not a readable .npz file") from exc
         return cls(**arrays, info=meta["info"], status=meta["status"], message=meta["message"])
+
+
+def _plain(value: Any) -> Any:
+    """JSON form of numpy scalars and arrays found in ``info``."""
+    return value.tolist() if isinstance(value, np.generic | np.ndarray) else str(value)

@@ -127,6 +127,8 @@ class CallableTrajectory:
         if not (isinstance(out, tuple) and len(out) == 3):
             raise InvalidParameterError("trajectory", out, "a function returning (q_d, dq_d, ddq_d)")
         for name, value in zip(("q_d", "dq_d", "ddq_d"), out, strict=True):
+            if np.shape(value) != (n,):
+                raise InvalidParameterError(f"trajectory {name}", value, f"an array of {n} values")
             per_joint(f"trajectory {name}", value, n, positive=False)
         self.function = function
 
