@@ -40,12 +40,10 @@ class Plant:
 
     def external_torque(self, t: float, dq: Vector) -> Vector:
         """Friction plus disturbance, the torques that oppose τ at time t [N·m]."""
-        total = np.zeros(self.robot.nv)
-        if self.friction is not None:
-            total += self.friction.torque(dq)
-        if self.disturbance is not None:
-            total += self.disturbance.value(t)
-        return total
+        disturbance = 0.0 if self.disturbance is None else self.disturbance.value(t)
+        if self.friction is None:
+            return np.full(self.robot.nv, disturbance)
+        return self.friction.torque(dq) + disturbance
 
     def acceleration(self, t: float, q: Vector, dq: Vector, tau: Vector) -> Vector:
         """Joint accelerations q̈ under the applied torque τ [rad/s^2]."""

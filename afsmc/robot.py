@@ -183,12 +183,12 @@ class RobotModel:
         return np.array(pin.computeGeneralizedGravity(self.model, self.data, q))
 
     def inverse_dynamics(self, q: Vector, v: Vector, a: Vector) -> Vector:
-        """Torques B(q)a + C(q, q̇)q̇ + g(q) by RNEA [N·m]."""
-        return np.array(pin.rnea(self.model, self.data, q, v, a))
+        """Torques B(q)a + C(q, q̇)q̇ + g(q) by RNEA [N·m] (a new array, as Pinocchio returns)."""
+        return pin.rnea(self.model, self.data, q, v, a)
 
     def forward_dynamics(self, q: Vector, v: Vector, tau: Vector) -> Vector:
-        """Accelerations q̈ = B⁻¹(τ − C q̇ − g) by ABA [rad/s^2]."""
-        return np.array(pin.aba(self.model, self.data, q, v, tau))
+        """Accelerations q̈ = B⁻¹(τ − C q̇ − g) by ABA [rad/s^2] (a new array)."""
+        return pin.aba(self.model, self.data, q, v, tau)
 
     def integrate(self, q: Vector, v: Vector) -> Vector:
         """Configuration reached from q after moving with velocity v for unit time."""

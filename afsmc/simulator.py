@@ -48,7 +48,8 @@ def simulate(
         dq0: Initial joint velocities [rad/s]; zero by default.
         integrator: ``"euler"`` (semi-implicit: velocity first, then position with the new
             velocity) or ``"rk4"`` (classical Runge-Kutta with the torque held over the step).
-        max_speed: A joint speed beyond this [rad/s], or a non-finite state, is divergence.
+        max_speed: A joint-speed vector whose norm exceeds this [rad/s], or a non-finite
+            state, is divergence.
         on_divergence: ``"raise"`` raises :class:`SimulationDivergedError`; ``"return"``
             returns the result up to the failure with ``status="diverged"``.
         info: Extra metadata stored in the result.
@@ -77,6 +78,7 @@ def simulate(
     qs, dqs, ss, taus, gains = (np.full((steps + 1, n), np.nan) for _ in range(5))
     controller.reset()
     accel = plant.acceleration
+    speed_squared = max_speed * max_speed
     status, message, last = "ok", "", steps
     for k in range(steps + 1):
         tk = float(t[k])
@@ -90,9 +92,9 @@ def simulate(
             q = q + dt * dq
         else:
             q, dq = _rk4_step(plant, tk, q, dq, tau, dt)
-        if not (np.all(np.isfinite(q)) and np.all(np.abs(dq) <= max_speed)):
+        if not dq @ dq <= speed_squared:  # also catches NaN
             status = "diverged"
-            message = f"joint speed beyond {max_speed:g} rad/s or non-finite state"
+            message = f"joint speed norm beyond {max_speed:g} rad/s or non-finite state"
             last = k
             break
     if status != "ok" and on_divergence == "raise":

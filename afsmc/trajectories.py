@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
@@ -23,54 +22,56 @@ class Trajectory(Protocol):
     def __call__(self, t: float) -> Reference: ...
 
 
-@dataclass(frozen=True)
 class CosineTrajectory:
     """q_d = offset + amplitude · cos(ω t) per joint: the paper's tracking task (ω = π rad/s).
 
-    Attributes:
-        offset: Centre of the motion [rad], scalar or per joint.
+    Args:
+        n: Number of joints.
         amplitude: Amplitude [rad], scalar or per joint.
         omega: Angular frequency ω [rad/s].
-        n: Number of joints.
+        offset: Centre of the motion [rad], scalar or per joint.
     """
 
-    n: int
-    amplitude: ArrayLike = 1.0
-    omega: float = math.pi
-    offset: ArrayLike = 0.0
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "amplitude", per_joint("amplitude", self.amplitude, self.n, positive=False))
-        object.__setattr__(self, "offset", per_joint("offset", self.offset, self.n, positive=False))
-        object.__setattr__(self, "omega", positive_float("omega", self.omega))
+    def __init__(
+        self, n: int, amplitude: ArrayLike = 1.0, omega: float = math.pi, offset: ArrayLike = 0.0
+    ) -> None:
+        self.amplitude = per_joint("amplitude", amplitude, n, positive=False)
+        self.offset = per_joint("offset", offset, n, positive=False)
+        self.omega = positive_float("omega", omega)
 
     def __call__(self, t: float) -> Reference:
-        c = math.cos(self.omega * t)
-        s = math.sin(self.omega * t)
-        a = np.asarray(self.amplitude)
         w = self.omega
-        return np.asarray(self.offset) + a * c, -a * (w * s), -a * (w * w * c)
+        c = math.cos(w * t)
+        a = self.amplitude
+        return self.offset + a * c, a * (-w * math.sin(w * t)), a * (-w * w * c)
 
 
-@dataclass(frozen=True)
 class TanhPickPlace:
     """q_d = offset + amplitude · tanh(k cos(ω t)): the paper's pick-and-place task.
 
     The paper's q_d = 2 + (-1 + tanh(10 cos(0.25 t))) is offset 1, amplitude 1, k = 10,
     ω = 0.25 rad/s: dwell near 2 rad, a fast move to about 0 rad around t = 2π, dwell, return.
+
+    Args:
+        n: Number of joints.
+        amplitude: Amplitude [rad], scalar or per joint.
+        offset: Centre of the motion [rad], scalar or per joint.
+        sharpness: k, how abrupt the move is [-].
+        omega: Angular frequency ω [rad/s].
     """
 
-    n: int
-    amplitude: ArrayLike = 1.0
-    offset: ArrayLike = 1.0
-    sharpness: float = 10.0
-    omega: float = 0.25
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "amplitude", per_joint("amplitude", self.amplitude, self.n, positive=False))
-        object.__setattr__(self, "offset", per_joint("offset", self.offset, self.n, positive=False))
-        object.__setattr__(self, "sharpness", positive_float("sharpness", self.sharpness))
-        object.__setattr__(self, "omega", positive_float("omega", self.omega))
+    def __init__(
+        self,
+        n: int,
+        amplitude: ArrayLike = 1.0,
+        offset: ArrayLike = 1.0,
+        sharpness: float = 10.0,
+        omega: float = 0.25,
+    ) -> None:
+        self.amplitude = per_joint("amplitude", amplitude, n, positive=False)
+        self.offset = per_joint("offset", offset, n, positive=False)
+        self.sharpness = positive_float("sharpness", sharpness)
+        self.omega = positive_float("omega", omega)
 
     def __call__(self, t: float) -> Reference:
         k, w = self.sharpness, self.omega
@@ -79,35 +80,30 @@ class TanhPickPlace:
         sech2 = 1.0 - th * th
         x_dot = -k * w * s  # d/dt of k cos(w t)
         x_ddot = -k * w * w * c
-        a = np.asarray(self.amplitude)
+        a = self.amplitude
         return (
-            np.asarray(self.offset) + a * th,
+            self.offset + a * th,
             a * (sech2 * x_dot),
             a * (sech2 * x_ddot - 2.0 * th * sech2 * x_dot * x_dot),
         )
 
 
-@dataclass(frozen=True)
 class QuinticTrajectory:
     """Rest-to-rest quintic from ``start`` to ``goal`` over ``duration``, then holds the goal.
 
-    Attributes:
+    Args:
         start: Initial configuration [rad].
         goal: Final configuration [rad].
         duration: Time of the move [s].
         t0: Start time of the move [s]; before it the start is held.
     """
 
-    start: ArrayLike
-    goal: ArrayLike
-    duration: float
-    t0: float = 0.0
-
-    def __post_init__(self) -> None:
-        start = np.asarray(self.start, dtype=float)
-        object.__setattr__(self, "start", per_joint("start", start, start.size, positive=False))
-        object.__setattr__(self, "goal", per_joint("goal", self.goal, start.size, positive=False))
-        object.__setattr__(self, "duration", positive_float("duration", self.duration))
+    def __init__(self, start: ArrayLike, goal: ArrayLike, duration: float, t0: float = 0.0) -> None:
+        n = np.asarray(start).size
+        self.start = per_joint("start", start, n, positive=False)
+        self.goal = per_joint("goal", goal, n, positive=False)
+        self.duration = positive_float("duration", duration)
+        self.t0 = float(t0)
 
     def __call__(self, t: float) -> Reference:
         T = self.duration
@@ -115,8 +111,8 @@ class QuinticTrajectory:
         p = r**3 * (10.0 - 15.0 * r + 6.0 * r * r)
         dp = 30.0 * r * r * (1.0 - r) ** 2 / T
         ddp = 60.0 * r * (1.0 - r) * (1.0 - 2.0 * r) / (T * T)
-        delta = np.asarray(self.goal) - np.asarray(self.start)
-        return np.asarray(self.start) + delta * p, delta * dp, delta * ddp
+        delta = self.goal - self.start
+        return self.start + delta * p, delta * dp, delta * ddp
 
 
 class CallableTrajectory:
