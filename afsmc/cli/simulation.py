@@ -1,4 +1,4 @@
-"""The ``afsmc`` command line: run one simulation, compare controllers, reproduce the paper."""
+"""Subcommands ``run``, ``compare`` and ``reproduce``: simulate, compare controllers, reproduce the paper."""
 
 from __future__ import annotations
 
@@ -6,21 +6,11 @@ import argparse
 import json
 import sys
 import time
-from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn
 
-from afsmc.exceptions import AfsmcError
 from afsmc.result import SimulationResult
 from afsmc.robot import RobotModel
 from afsmc.scenarios import CONTROLLERS, SCENARIOS, get_scenario, run_scenario
-
-
-class _Parser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line on stderr and exit code 2."""
-
-    def error(self, message: str) -> NoReturn:
-        self.exit(2, f"{self.prog}: error: {message}\n")
 
 
 def _progress(name: str, result: SimulationResult) -> None:
@@ -29,7 +19,7 @@ def _progress(name: str, result: SimulationResult) -> None:
 
 
 def _robot(path: str | None) -> RobotModel:
-    """The bundled arm, or a user URDF (with the planar arm's in-plane gravity if asked)."""
+    """The bundled planar arm, or a user URDF with Pinocchio's default gravity (-z)."""
     return RobotModel.planar_arm() if path is None else RobotModel.from_urdf(path)
 
 
@@ -98,10 +88,8 @@ def _add_timing(p: argparse.ArgumentParser) -> None:
     p.add_argument("--control-dt", type=float, default=None, help="control period [s] (default: dt)")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``afsmc`` command."""
-    parser = _Parser(prog="afsmc", description="Adaptive fuzzy sliding mode control of robot manipulators.")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add ``run``, ``compare`` and ``reproduce`` to the ``afsmc`` parser."""
 
     run = sub.add_parser("run", help="simulate one controller on one scenario")
     run.add_argument("--scenario", choices=list(SCENARIOS), default="tracking")
@@ -125,21 +113,3 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--out", default="afsmc-report", help="output folder (default afsmc-report)")
     _add_timing(rep)
     rep.set_defaults(handler=_cmd_reproduce)
-    return parser
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit code (2 for a user's mistake, with a one-line message)."""
-    args = build_parser().parse_args(argv)
-    try:
-        return int(args.handler(args))
-    except AfsmcError as exc:
-        print(f"afsmc: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("afsmc: interrupted", file=sys.stderr)
-        return 130
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -1,0 +1,47 @@
+"""The ``afsmc`` command line. Each module of this package adds one group of subcommands."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from typing import NoReturn
+
+from afsmc.cli import simulation
+from afsmc.exceptions import AfsmcError
+
+#: Modules that register subcommands, in the order of ``afsmc --help``.
+COMMAND_GROUPS = (simulation,)
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line on stderr and exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``afsmc`` command."""
+    parser = _Parser(prog="afsmc", description="Adaptive fuzzy sliding mode control of robot manipulators.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for group in COMMAND_GROUPS:
+        group.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit code (2 for a user's mistake, with a one-line message)."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.handler(args))
+    except AfsmcError as exc:
+        print(f"afsmc: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("afsmc: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
