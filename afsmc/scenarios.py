@@ -6,7 +6,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from afsmc._validation import positive_float, steps_per_period
 from afsmc.controllers import (
@@ -203,8 +203,21 @@ def run_scenario(
     duration: float | None = None,
     integrator: Integrator = "euler",
     on_divergence: OnDivergence = "return",
+    q0: ArrayLike | None = None,
 ) -> SimulationResult:
-    """Simulate one controller on one scenario; the planar arm unless ``robot`` is given."""
+    """Simulate one controller on one scenario; the planar arm unless ``robot`` is given.
+
+    Args:
+        scenario: A :class:`Scenario` or the name of a paper scenario.
+        controller: ``ctc``, ``smc``, ``fsmc`` or ``afsmc``.
+        robot: The nominal model (the controller's); the plant perturbs it per the scenario.
+        dt: Physics step [s].
+        control_dt: Control period [s]; ``None`` means every physics step.
+        duration: Simulated time [s]; ``None`` keeps the scenario's.
+        integrator: ``"euler"`` or ``"rk4"``.
+        on_divergence: ``"return"`` (default here) or ``"raise"``.
+        q0: Initial configuration [rad]; ``None`` applies the scenario's start rule.
+    """
     scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
     if duration is not None:
         scenario = scenario.with_changes(duration=duration)
@@ -218,7 +231,7 @@ def run_scenario(
     return simulate(
         ctrl,
         build_plant(scenario, robot),
-        initial_state(scenario, robot, trajectory),
+        initial_state(scenario, robot, trajectory) if q0 is None else q0,
         scenario.duration,
         dt=dt,
         control_dt=control_dt,
