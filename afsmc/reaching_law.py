@@ -19,7 +19,7 @@ class FuzzyReachingLaw:
 
     Args:
         surface_scale: S, the value of s mapped to the edge of the fuzzy universe.
-        rate_scale: Ṡ, the value of ṡ mapped to the edge of the fuzzy universe [1/s].
+        rate_scale: Ṡ, the value of ṡ mapped to the edge of the fuzzy universe [units of s per s].
         system: Two-input fuzzy system on [-1, 1]^2; defaults to the paper's Table 1.
         n: Number of joints (scales may be scalars or one value per joint).
     """

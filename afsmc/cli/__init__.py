@@ -38,6 +38,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except AfsmcError as exc:
         print(f"afsmc: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # an output folder or file the user named cannot be written
+        print(f"afsmc: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
+        return 2
+    except ImportError as exc:  # an optional dependency; our messages carry the install hint
+        print(f"afsmc: error: {exc}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("afsmc: interrupted", file=sys.stderr)
         return 130

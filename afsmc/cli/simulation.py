@@ -72,7 +72,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     if args.json:
         Path(args.json).write_text(json.dumps(comparison.to_json(), indent=2))
         print(f"wrote {args.json}")
-    return 0
+    return 0 if all(r.success for r in comparison.results.values()) else 1
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
