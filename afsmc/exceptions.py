@@ -62,3 +62,14 @@ class ResultFileError(AfsmcError):
         self.path = path
         self.reason = reason
         super().__init__(f"{path!r} is not an afsmc result: {reason}")
+
+
+class MeshNotFoundError(ModelLoadError):
+    """A mesh named by a URDF is in none of the searched folders."""
+
+    def __init__(self, uri: str, searched: list[str]) -> None:
+        self.uri = uri
+        self.searched = tuple(searched)
+        Exception.__init__(self, f"mesh {uri!r} not found; searched: {', '.join(searched) or 'nothing'}")
+        self.path = uri
+        self.reason = "mesh not found"

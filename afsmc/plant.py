@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from afsmc.exceptions import InvalidParameterError
 from afsmc.robot import ModelMismatch, RobotModel, describe_mismatch
 from afsmc.uncertainty import Friction, PaperDisturbance
 
@@ -19,6 +20,9 @@ class Plant:
         friction: Joint friction; ``None`` for none.
         disturbance: Torque disturbance τ_d; ``None`` for none.
         mismatch: Parameter mismatch between plant and controller model (eq. 4).
+        torque_limits: Saturate the applied torque at the URDF's effort limits.
+        model: The plant's own model (e.g. loaded from a perturbed URDF written by
+            :func:`afsmc.urdf_io.write_perturbed_urdf`); overrides ``mismatch``'s in-memory copy.
     """
 
     def __init__(
@@ -27,8 +31,16 @@ class Plant:
         friction: Friction | None = Friction(),
         disturbance: PaperDisturbance | None = PaperDisturbance(),
         mismatch: ModelMismatch = ModelMismatch(),
+        torque_limits: bool = False,
+        model: RobotModel | None = None,
     ) -> None:
-        self.robot = robot if mismatch.is_nominal else robot.perturbed(mismatch)
+        if model is not None and model.nv != robot.nv:
+            raise InvalidParameterError(
+                "model", model.nv, f"a plant model with {robot.nv} degrees of freedom"
+            )
+        self.robot = model or (robot if mismatch.is_nominal else robot.perturbed(mismatch))
+        #: Torque bounds applied to every command [N·m], from the URDF's effort limits.
+        self.torque_limit = robot.effort_limit if torque_limits else None
         self.friction = friction
         self.disturbance = disturbance
         self.mismatch = mismatch
@@ -45,6 +57,12 @@ class Plant:
             return np.full(self.robot.nv, disturbance)
         return self.friction.torque(dq) + disturbance
 
+    def saturate(self, tau: Vector) -> Vector:
+        """The torque the actuators can apply for a command τ [N·m]."""
+        if self.torque_limit is None:
+            return tau
+        return np.clip(tau, -self.torque_limit, self.torque_limit)
+
     def acceleration(self, t: float, q: Vector, dq: Vector, tau: Vector) -> Vector:
         """Joint accelerations q̈ under the applied torque τ [rad/s^2]."""
         return self.robot.forward_dynamics(q, dq, tau - self.external_torque(t, dq))
@@ -58,6 +76,8 @@ class Plant:
             else f"friction {self.friction.viscous * self.friction.scale:g} q̇ + "
             f"{self.friction.coulomb * self.friction.scale:g} sign(q̇) N·m"
         )
+        if self.torque_limit is not None:
+            parts.append("torque saturation at the effort limits")
         parts.append(
             "no disturbance"
             if self.disturbance is None or self.disturbance.scale == 0.0

@@ -25,11 +25,11 @@ class SimulationResult:
 
     Attributes:
         t: Time [s], shape (steps,).
-        q: Joint positions [rad].
+        q: Configuration [rad, m] (nq columns; nq > nv with continuous joints).
         dq: Joint velocities [rad/s].
         q_d: Desired positions [rad].
         dq_d: Desired velocities [rad/s].
-        e: Tracking error q_d - q [rad].
+        e: Tracking error q_d ⊖ q [rad] (q_d - q, or Pinocchio's difference).
         s: Sliding variable (held between control updates).
         tau: Applied torque [N·m] (held between control updates).
         gain: Reaching gain in effect (K_r, K_f) [N·m].
@@ -58,8 +58,8 @@ class SimulationResult:
 
     @property
     def joint_count(self) -> int:
-        """Number of joints."""
-        return int(self.q.shape[1])
+        """Number of degrees of freedom (columns of e, q̇, τ; q has nq columns)."""
+        return int(self.e.shape[1])
 
     @property
     def duration(self) -> float:

@@ -8,6 +8,7 @@ the manipulator equation (eq. 1 of the paper) in the project's notation:
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from xml.etree import ElementTree
@@ -68,12 +69,24 @@ class RobotModel:
         source: Where the model came from (shown in messages and reports).
     """
 
-    def __init__(self, model: pin.Model, source: str = "<pinocchio model>") -> None:
+    def __init__(self, model: pin.Model, source: str = "<pinocchio model>", urdf: Path | None = None) -> None:
         if model.nv == 0:
             raise ModelLoadError(source, "the model has no movable joints")
         self.model = model
         self.data = model.createData()
         self.source = source
+        #: URDF the model was built from, if any.
+        self.urdf = urdf
+        #: Folders searched for ``package://`` meshes.
+        self.package_dirs: tuple[Path, ...] = ()
+        #: Home configuration [rad, m]; the neutral one unless a loader sets it.
+        self.home = np.array(pin.neutral(model), dtype=float)
+        #: Frame that carries a payload by default; ``None`` means the last frame.
+        self.end_effector: str | None = None
+        #: Joints kept and the full configuration the others are locked at, if reduced.
+        self.reduction: tuple[tuple[str, ...], Vector] | None = None
+        #: Visual geometry for viewers, loaded on demand by :meth:`load_visuals`.
+        self.visual_model: pin.GeometryModel | None = None
 
     @classmethod
     def from_urdf(cls, path: str | Path, gravity: ArrayLike | None = None) -> RobotModel:
@@ -101,7 +114,7 @@ class RobotModel:
         except (RuntimeError, ValueError) as exc:
             reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
             raise ModelLoadError(str(path), f"URDF does not parse ({reason})") from exc
-        robot = cls(model, str(path))
+        robot = cls(model, str(path), urdf=path)
         if gravity is not None:
             robot.set_gravity(gravity)
         return robot
@@ -206,6 +219,56 @@ class RobotModel:
             raise UnknownNameError("frame", frame, self.frame_names)
         return int(self.model.getFrameId(frame))
 
+    def difference(self, q: Vector, q_target: Vector) -> Vector:
+        """Tangent vector from q to q_target (q_target - q for revolute and prismatic joints)."""
+        return pin.difference(self.model, q, q_target)
+
+    def reference_configurations(self, srdf: Path) -> dict[str, Vector]:
+        """Named postures of an SRDF file, as configurations of this model."""
+        pin.loadReferenceConfigurations(self.model, str(srdf), False)
+        refs = self.model.referenceConfigurations
+        return {str(entry.key()): np.array(entry.data(), dtype=float) for entry in refs}
+
+    def load_visuals(self) -> pin.GeometryModel:
+        """Load (once) and return the visual geometry of the URDF, for viewers."""
+        if self.visual_model is None:
+            if self.urdf is None:
+                raise ModelLoadError(self.source, "no URDF to load visual geometry from")
+            dirs = [str(d) for d in self.package_dirs]
+            self.visual_model = pin.buildGeomFromUrdf(
+                self.model, str(self.urdf), pin.VISUAL, package_dirs=dirs
+            )
+        return self.visual_model
+
+    def reduced(self, joints: Sequence[str], locked_configuration: ArrayLike) -> RobotModel:
+        """This robot with only ``joints`` movable, the others locked at a full configuration.
+
+        Raises:
+            UnknownNameError: A joint is not a movable joint of the model (the real ones are listed).
+        """
+        names = self.joint_names
+        for name in joints:
+            if name not in names:
+                raise UnknownNameError("joint", name, names)
+        q_locked = self.check_configuration("locked_configuration", locked_configuration)
+        lock = [self.model.getJointId(n) for n in names if n not in joints]
+        visuals = self.visual_model
+        if visuals is not None:
+            model, visuals = pin.buildReducedModel(self.model, visuals, lock, q_locked)
+        else:
+            model = pin.buildReducedModel(self.model, lock, q_locked)
+        robot = RobotModel(model, f"{self.source} [{', '.join(joints)}]", urdf=self.urdf)
+        robot.visual_model = visuals
+        robot.package_dirs = self.package_dirs
+        robot.end_effector = self.end_effector
+        robot.reduction = (tuple(joints), q_locked)
+        robot.home = np.concatenate([self._joint_slice(self.home, n) for n in robot.joint_names])
+        return robot
+
+    def _joint_slice(self, q: Vector, joint: str) -> Vector:
+        joint_model = self.model.joints[self.model.getJointId(joint)]
+        return q[joint_model.idx_q : joint_model.idx_q + joint_model.nq]
+
     # -- uncertainty -----------------------------------------------------------------
 
     def perturbed(self, mismatch: ModelMismatch) -> RobotModel:
@@ -219,12 +282,14 @@ class RobotModel:
                 inertia.inertia * mismatch.mass_scale,
             )
         if mismatch.payload > 0.0:
-            name = mismatch.payload_frame or self.frame_names[-1]
+            name = mismatch.payload_frame or self.end_effector or self.frame_names[-1]
             frame = model.frames[self.frame_id(name)]
             joint = frame.parentJoint
             point = pin.Inertia(mismatch.payload, frame.placement.translation, np.zeros((3, 3)))
             model.inertias[joint] = model.inertias[joint] + point
-        return RobotModel(model, f"{self.source} ({describe_mismatch(mismatch)})")
+        robot = RobotModel(model, f"{self.source} ({describe_mismatch(mismatch)})", urdf=None)
+        robot.home, robot.end_effector, robot.reduction = self.home, self.end_effector, self.reduction
+        return robot
 
     def check_configuration(self, field: str, q: ArrayLike) -> Vector:
         """Return q as a vector of length nq, raising if it has the wrong size."""

@@ -18,6 +18,7 @@ from afsmc.controllers import (
 )
 from afsmc.exceptions import UnknownNameError
 from afsmc.fuzzy import supervisor
+from afsmc.motion import cosine_around_home, pick_place_around_home
 from afsmc.plant import Plant
 from afsmc.reaching_law import FuzzyReachingLaw, normalization_from_inertia
 from afsmc.result import SimulationResult
@@ -25,7 +26,7 @@ from afsmc.robot import ModelMismatch, RobotModel
 from afsmc.simulator import Integrator, OnDivergence, simulate
 from afsmc.sliding_surface import SurfaceGains
 from afsmc.supervisor import GainSupervisor
-from afsmc.trajectories import CosineTrajectory, TanhPickPlace, Trajectory, sample
+from afsmc.trajectories import Trajectory, sample
 from afsmc.uncertainty import Friction, PaperDisturbance
 
 Vector = NDArray[np.float64]
@@ -51,14 +52,14 @@ class Scenario:
     Attributes:
         name: Scenario name.
         duration: Simulated time [s].
-        trajectory: Factory ``n -> Trajectory`` for an n-joint robot.
+        trajectory: Factory ``robot -> Trajectory``: the motion around the robot's home.
         kp, ki, kd: PID sliding-surface gains.
         k_r: SMC switching gain [N·m].
         k_f: FSMC output gain [N·m].
         kf_range: AFSMC supervisor output range [N·m].
         error_range: Half-width of the supervisor's input universes [rad, rad/s].
-        start: ``"on-trajectory"`` starts at q_d(0) at rest; ``"home"`` at the neutral
-            configuration (q = 0) at rest.
+        start: ``"on-trajectory"`` starts at q_d(0) at rest; ``"home"`` at the robot's home
+            configuration at rest (q = 0 for the planar arm).
         loop_gain, rate_loop_gain: Targets of :func:`normalization_from_inertia`.
         rate_filter_time: Time constant of the ṡ estimate [s].
         paper: The paper's table for this scenario.
@@ -66,7 +67,7 @@ class Scenario:
 
     name: str
     duration: float
-    trajectory: Callable[[int], Trajectory]
+    trajectory: Callable[[RobotModel], Trajectory]
     kp: float
     ki: float
     kd: float
@@ -92,7 +93,7 @@ SCENARIOS: dict[str, Scenario] = {
     "tracking": Scenario(
         name="tracking",
         duration=4.0,
-        trajectory=lambda n: CosineTrajectory(n),
+        trajectory=cosine_around_home,
         kp=300.0,
         ki=250.0,
         kd=20.0,
@@ -107,7 +108,7 @@ SCENARIOS: dict[str, Scenario] = {
     "pick-place": Scenario(
         name="pick-place",
         duration=12.0,
-        trajectory=lambda n: TanhPickPlace(n),
+        trajectory=pick_place_around_home,
         kp=20.0,
         ki=15.0,
         kd=5.0,
@@ -141,7 +142,7 @@ def get_scenario(name: str) -> Scenario:
 def initial_state(scenario: Scenario, robot: RobotModel, trajectory: Trajectory) -> Vector:
     """q(0) for the scenario's start rule (the robot starts at rest)."""
     if scenario.start == "home":
-        return robot.neutral()
+        return np.array(robot.home, dtype=float)
     if scenario.start == "on-trajectory":
         return np.array(trajectory(0.0)[0], dtype=float)
     raise UnknownNameError("start", scenario.start, ("on-trajectory", "home"))
@@ -157,7 +158,7 @@ def build_controller(
     if name not in CONTROLLERS:
         raise UnknownNameError("controller", name, CONTROLLERS)
     n = robot.nv
-    trajectory = trajectory or scenario.trajectory(n)
+    trajectory = trajectory or scenario.trajectory(robot)
     gains = SurfaceGains.create(scenario.kp, scenario.ki, scenario.kd, n)
     common = {"rate_filter_time": scenario.rate_filter_time}
     if name == "ctc":
@@ -226,7 +227,7 @@ def run_scenario(
     control_dt = dt if control_dt is None else positive_float("control_dt", control_dt)
     steps_per_period(control_dt, dt)
     positive_float("duration", scenario.duration)
-    trajectory = scenario.trajectory(robot.nv)
+    trajectory = scenario.trajectory(robot)
     ctrl = build_controller(controller, scenario, robot, control_dt, trajectory)
     return simulate(
         ctrl,

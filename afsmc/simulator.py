@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Literal
 
 import numpy as np
@@ -12,6 +13,7 @@ from afsmc.controllers.controller import Controller
 from afsmc.exceptions import InvalidParameterError, SimulationDivergedError, UnknownNameError
 from afsmc.plant import Plant
 from afsmc.result import SimulationResult
+from afsmc.robot import RobotModel
 from afsmc.trajectories import sample
 
 Vector = NDArray[np.float64]
@@ -41,7 +43,7 @@ def simulate(
     Args:
         controller: Any :class:`Controller`; it is reset first.
         plant: The simulated plant.
-        q0: Initial joint positions [rad].
+        q0: Initial configuration (size nq) [rad, m].
         duration: Simulated time [s].
         dt: Physics step [s].
         control_dt: Control period [s]; ``None`` means every physics step.
@@ -70,28 +72,32 @@ def simulate(
         raise UnknownNameError("on_divergence", on_divergence, ("raise", "return"))
     if controller.robot.nv != n:
         raise InvalidParameterError("controller", controller.robot.nv, f"a controller for {n} joints")
-    q = per_joint("q0", q0, n, positive=False).copy()
+    q = plant.robot.check_configuration("q0", q0).copy()
     dq = np.zeros(n) if dq0 is None else per_joint("dq0", dq0, n, positive=False).copy()
+    advance = _configuration_step(plant.robot)
 
     steps = round(duration / dt)
     t: Vector = np.arange(steps + 1, dtype=float) * dt
-    qs, dqs, ss, taus, gains = (np.full((steps + 1, n), np.nan) for _ in range(5))
+    qs = np.full((steps + 1, q.size), np.nan)
+    dqs, ss, taus, gains = (np.full((steps + 1, n), np.nan) for _ in range(4))
     controller.reset()
     accel = plant.acceleration
+    saturate = plant.saturate
     speed_squared = max_speed * max_speed
     status, message, last = "ok", "", steps
     for k in range(steps + 1):
         tk = float(t[k])
         if k % hold == 0:
-            tau, s, gain = controller.step(tk, q, dq)
+            command, s, gain = controller.step(tk, q, dq)
+            tau = saturate(command)
         qs[k], dqs[k], ss[k], taus[k], gains[k] = q, dq, s, tau, gain
         if k == steps:
             break
         if integrator == "euler":
             dq = dq + dt * accel(tk, q, dq, tau)
-            q = q + dt * dq
+            q = advance(q, dt * dq)
         else:
-            q, dq = _rk4_step(plant, tk, q, dq, tau, dt)
+            q, dq = _rk4_step(plant, advance, tk, q, dq, tau, dt)
         if not dq @ dq <= speed_squared:  # also catches NaN
             status = "diverged"
             message = f"joint speed norm beyond {max_speed:g} rad/s or non-finite state"
@@ -107,7 +113,7 @@ def simulate(
         dq=dqs[keep],
         q_d=q_d,
         dq_d=dq_d,
-        e=q_d - qs[keep],
+        e=_tracking_error(plant.robot, qs[keep], q_d),
         s=ss[keep],
         tau=taus[keep],
         gain=gains[keep],
@@ -126,15 +132,37 @@ def simulate(
     )
 
 
-def _rk4_step(plant: Plant, t: float, q: Vector, dq: Vector, tau: Vector, h: float) -> tuple[Vector, Vector]:
-    """One classical Runge-Kutta step of (q, q̇) with τ held constant."""
+def _configuration_step(robot: RobotModel) -> Callable[[Vector, Vector], Vector]:
+    """q ⊕ δ: plain addition when every joint is revolute or prismatic, else Pinocchio's integrate."""
+    if robot.nq == robot.nv:
+        return np.add
+    return robot.integrate
+
+
+def _tracking_error(robot: RobotModel, q: Vector, q_d: Vector) -> Vector:
+    """e = q_d ⊖ q per step: the difference, or Pinocchio's for continuous joints."""
+    if robot.nq == robot.nv:
+        return q_d - q
+    return np.array([robot.difference(a, b) for a, b in zip(q, q_d, strict=True)])
+
+
+def _rk4_step(
+    plant: Plant,
+    advance: Callable[[Vector, Vector], Vector],
+    t: float,
+    q: Vector,
+    dq: Vector,
+    tau: Vector,
+    h: float,
+) -> tuple[Vector, Vector]:
+    """One classical Runge-Kutta step of (q, q̇) with τ held constant (q moved by ``advance``)."""
     a1 = plant.acceleration(t, q, dq, tau)
     v2 = dq + 0.5 * h * a1
-    a2 = plant.acceleration(t + 0.5 * h, q + 0.5 * h * dq, v2, tau)
+    a2 = plant.acceleration(t + 0.5 * h, advance(q, 0.5 * h * dq), v2, tau)
     v3 = dq + 0.5 * h * a2
-    a3 = plant.acceleration(t + 0.5 * h, q + 0.5 * h * v2, v3, tau)
+    a3 = plant.acceleration(t + 0.5 * h, advance(q, 0.5 * h * v2), v3, tau)
     v4 = dq + h * a3
-    a4 = plant.acceleration(t + h, q + h * v3, v4, tau)
-    q_next = q + (h / 6.0) * (dq + 2.0 * v2 + 2.0 * v3 + v4)
+    a4 = plant.acceleration(t + h, advance(q, h * v3), v4, tau)
+    q_next = advance(q, (h / 6.0) * (dq + 2.0 * v2 + 2.0 * v3 + v4))
     dq_next = dq + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
     return q_next, dq_next

@@ -60,6 +60,7 @@ class Controller(ABC):
         self.trajectory = trajectory
         self.gains = gains
         self.surface = PIDSlidingSurface(gains, rate_filter_time)
+        self._flat = robot.nq == robot.nv  # else q_d - q is Pinocchio's difference
 
     def reset(self) -> None:
         """Return to the initial internal state (surface integral, filters, adaptation)."""
@@ -68,7 +69,7 @@ class Controller(ABC):
     def step(self, t: float, q: Vector, dq: Vector) -> ControlOutput:
         """Torque for time ``t`` [s] at joint positions q [rad] and velocities q̇ [rad/s]."""
         q_d, dq_d, ddq_d = self.trajectory(t)
-        e = q_d - q
+        e = q_d - q if self._flat else self.robot.difference(q, q_d)
         de = dq_d - dq
         s, s_rate = self.surface.update(t, e, de)
         u_eq = self.robot.inverse_dynamics(q, dq, reference_acceleration(self.gains, ddq_d, e, de))
