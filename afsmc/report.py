@@ -69,6 +69,7 @@ def compare(
     control_dt: float | None = None,
     sample_time: float = 1e-3,
     progress: Progress | None = None,
+    plant_model: RobotModel | None = None,
 ) -> Comparison:
     """Run each controller on the same scenario and plant and measure them."""
     robot = robot or RobotModel.planar_arm()
@@ -76,7 +77,7 @@ def compare(
     results: dict[str, SimulationResult] = {}
     metrics: dict[str, Metrics] = {}
     for name in controllers:
-        result = run_scenario(scenario, name, robot, dt=dt, control_dt=control_dt)
+        result = run_scenario(scenario, name, robot, dt=dt, control_dt=control_dt, plant_model=plant_model)
         results[name] = result
         metrics[name] = compute_metrics(result, sample_time=sample_time)
         if progress is not None:
@@ -96,7 +97,7 @@ def format_table(comparison: Comparison, markdown: bool = False) -> str:
         t_ms = comparison.sample_time * 1e3
         rows.append([name.upper(), f"IAE Σ@{t_ms:g}ms", *[f"{x:.4g}" for x in m.iae_paper]])
         rows.append([name.upper(), f"ITAE Σ@{t_ms:g}ms", *[f"{x:.4g}" for x in m.itae_paper]])
-        if paper is not None and name in paper.iae:
+        if paper is not None and name in paper.iae and len(paper.iae[name]) == n:
             rows.append([name.upper(), "IAE (paper)", *[f"{x:g}" for x in paper.iae[name]]])
             rows.append([name.upper(), "ITAE (paper)", *[f"{x:g}" for x in paper.itae[name]]])
         rows.append([name.upper(), "chattering [N·m/s]", *[f"{x:.3g}" for x in m.chattering]])

@@ -53,26 +53,30 @@ class Scenario:
         name: Scenario name.
         duration: Simulated time [s].
         trajectory: Factory ``robot -> Trajectory``: the motion around the robot's home.
-        kp, ki, kd: PID sliding-surface gains.
-        k_r: SMC switching gain [N·m].
-        k_f: FSMC output gain [N·m].
+        kp, ki, kd: PID sliding-surface gains, scalar or one per joint.
+        k_r: SMC switching gain [N·m], scalar or one per joint.
+        k_f: FSMC output gain [N·m], scalar or one per joint.
         kf_range: AFSMC supervisor output range [N·m].
         error_range: Half-width of the supervisor's input universes [rad, rad/s].
         start: ``"on-trajectory"`` starts at q_d(0) at rest; ``"home"`` at the robot's home
             configuration at rest (q = 0 for the planar arm).
         loop_gain, rate_loop_gain: Targets of :func:`normalization_from_inertia`.
         rate_filter_time: Time constant of the ṡ estimate [s].
+        friction: Joint friction of the plant; ``None`` for none.
+        disturbance: Torque disturbance of the plant; ``None`` for none.
+        mismatch: Plant parameters relative to the controller's model (eq. 4).
+        torque_limits: Saturate the plant's torque at the URDF's effort limits.
         paper: The paper's table for this scenario.
     """
 
     name: str
     duration: float
     trajectory: Callable[[RobotModel], Trajectory]
-    kp: float
-    ki: float
-    kd: float
-    k_r: float
-    k_f: float
+    kp: float | tuple[float, ...]
+    ki: float | tuple[float, ...]
+    kd: float | tuple[float, ...]
+    k_r: float | tuple[float, ...]
+    k_f: float | tuple[float, ...]
     kf_range: tuple[float, float] = (4000.0, 7500.0)
     error_range: float = 0.01
     start: str = "on-trajectory"
@@ -82,6 +86,7 @@ class Scenario:
     friction: Friction | None = Friction()
     disturbance: PaperDisturbance | None = PaperDisturbance()
     mismatch: ModelMismatch = ModelMismatch()
+    torque_limits: bool = False
     paper: PaperTable | None = field(default=None, compare=False)
 
     def with_changes(self, **changes: object) -> Scenario:
@@ -182,7 +187,7 @@ def fuzzy_reaching_law(
         robot,
         configurations,
         scenario.kd,
-        max(scenario.k_f, scenario.kf_range[1]),
+        max(float(np.max(scenario.k_f)), scenario.kf_range[1]),
         control_dt,
         scenario.loop_gain,
         scenario.rate_loop_gain,
@@ -190,9 +195,11 @@ def fuzzy_reaching_law(
     return FuzzyReachingLaw(surface_scale, rate_scale, robot.nv)
 
 
-def build_plant(scenario: Scenario, robot: RobotModel) -> Plant:
-    """The scenario's uncertain plant around the nominal model."""
-    return Plant(robot, scenario.friction, scenario.disturbance, scenario.mismatch)
+def build_plant(scenario: Scenario, robot: RobotModel, plant_model: RobotModel | None = None) -> Plant:
+    """The scenario's uncertain plant around the nominal model (or on ``plant_model``)."""
+    return Plant(
+        robot, scenario.friction, scenario.disturbance, scenario.mismatch, scenario.torque_limits, plant_model
+    )
 
 
 def run_scenario(
@@ -205,6 +212,7 @@ def run_scenario(
     integrator: Integrator = "euler",
     on_divergence: OnDivergence = "return",
     q0: ArrayLike | None = None,
+    plant_model: RobotModel | None = None,
 ) -> SimulationResult:
     """Simulate one controller on one scenario; the planar arm unless ``robot`` is given.
 
@@ -218,6 +226,8 @@ def run_scenario(
         integrator: ``"euler"`` or ``"rk4"``.
         on_divergence: ``"return"`` (default here) or ``"raise"``.
         q0: Initial configuration [rad]; ``None`` applies the scenario's start rule.
+        plant_model: The plant's own model, e.g. from a perturbed URDF file; ``None``
+            perturbs ``robot`` in memory by the scenario's mismatch.
     """
     scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
     if duration is not None:
@@ -231,7 +241,7 @@ def run_scenario(
     ctrl = build_controller(controller, scenario, robot, control_dt, trajectory)
     return simulate(
         ctrl,
-        build_plant(scenario, robot),
+        build_plant(scenario, robot, plant_model),
         initial_state(scenario, robot, trajectory) if q0 is None else q0,
         scenario.duration,
         dt=dt,

@@ -7,11 +7,11 @@ import sys
 from collections.abc import Sequence
 from typing import NoReturn
 
-from afsmc.cli import simulation
+from afsmc.cli import robots, simulation
 from afsmc.exceptions import AfsmcError
 
 #: Modules that register subcommands, in the order of ``afsmc --help``.
-COMMAND_GROUPS = (simulation,)
+COMMAND_GROUPS = (simulation, robots)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -8,9 +8,11 @@ import sys
 import time
 from pathlib import Path
 
+from afsmc.exceptions import InvalidParameterError
 from afsmc.result import SimulationResult
-from afsmc.robot import RobotModel
-from afsmc.scenarios import CONTROLLERS, SCENARIOS, get_scenario, run_scenario
+from afsmc.robot import ModelMismatch, RobotModel
+from afsmc.robots import load_robot
+from afsmc.scenarios import CONTROLLERS, SCENARIOS, Scenario, get_scenario, run_scenario
 
 
 def _progress(name: str, result: SimulationResult) -> None:
@@ -18,28 +20,63 @@ def _progress(name: str, result: SimulationResult) -> None:
     print(f"  {result.info.get('scenario')}: {name} done{status}", file=sys.stderr, flush=True)
 
 
-def _robot(path: str | None) -> RobotModel:
-    """The bundled planar arm, or a user URDF with Pinocchio's default gravity (-z)."""
-    return RobotModel.planar_arm() if path is None else RobotModel.from_urdf(path)
+def _gains(field: str, text: str) -> float | tuple[float, ...]:
+    """A gain given as one number or a comma-separated list (one per controlled joint)."""
+    try:
+        values = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        raise InvalidParameterError(field, text, "a number or comma-separated numbers") from None
+    return values[0] if len(values) == 1 else values
+
+
+def _setup(args: argparse.Namespace) -> tuple[RobotModel, Scenario]:
+    """The nominal robot and the scenario with the command line's changes."""
+    joints = None if args.joints is None else [j.strip() for j in args.joints.split(",") if j.strip()]
+    robot = load_robot(args.robot, joints=joints)
+    scenario = get_scenario(args.scenario)
+    changes: dict[str, object] = {}
+    for field in ("kp", "ki", "kd", "k_r", "k_f"):
+        text = getattr(args, field)
+        if text is not None:
+            changes[field] = _gains(field, text)
+    if args.duration is not None:
+        changes["duration"] = args.duration
+    if args.payload or args.mass_scale != 1.0:
+        changes["mismatch"] = ModelMismatch(args.mass_scale, args.payload, args.payload_frame)
+    if args.torque_limits:
+        changes["torque_limits"] = True
+    return robot, scenario.with_changes(**changes)
+
+
+def _plant_model(robot: RobotModel, scenario: Scenario, out: Path) -> RobotModel | None:
+    """Write the perturbed plant as ``out/plant.urdf`` and load it; ``None`` if nominal."""
+    if scenario.mismatch.is_nominal or robot.urdf is None:
+        return None
+    from afsmc.urdf_io import perturbed_model_file
+
+    plant = perturbed_model_file(robot, scenario.mismatch, out / "plant.urdf")
+    print(f"plant: {out / 'plant.urdf'} ({plant.source})", file=sys.stderr)
+    return plant
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from afsmc.metrics import compute_metrics
 
-    robot = _robot(args.robot)
+    robot, scenario = _setup(args)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    plant_model = _plant_model(robot, scenario, out)
     start = time.perf_counter()
     result = run_scenario(
-        args.scenario,
+        scenario,
         args.controller,
         robot,
         dt=args.dt,
         control_dt=args.control_dt,
-        duration=args.duration,
         integrator=args.integrator,
+        plant_model=plant_model,
     )
     elapsed = time.perf_counter() - start
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     stem = f"{args.scenario}_{args.controller}"
     result.save(out / f"{stem}.npz")
     metrics = compute_metrics(result)
@@ -61,11 +98,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
 def _cmd_compare(args: argparse.Namespace) -> int:
     from afsmc.report import compare, format_orderings, format_table
 
-    scenario = get_scenario(args.scenario)
-    if args.duration is not None:
-        scenario = scenario.with_changes(duration=args.duration)
+    robot, scenario = _setup(args)
+    plant_model = _plant_model(robot, scenario, Path(args.json).parent if args.json else Path("."))
     comparison = compare(
-        scenario, robot=_robot(args.robot), dt=args.dt, control_dt=args.control_dt, progress=_progress
+        scenario,
+        robot=robot,
+        dt=args.dt,
+        control_dt=args.control_dt,
+        progress=_progress,
+        plant_model=plant_model,
     )
     print(format_table(comparison))
     print(format_orderings(comparison))
@@ -88,24 +129,35 @@ def _add_timing(p: argparse.ArgumentParser) -> None:
     p.add_argument("--control-dt", type=float, default=None, help="control period [s] (default: dt)")
 
 
+def _add_robot(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--scenario", choices=list(SCENARIOS), default="tracking")
+    p.add_argument("--robot", default="planar_3dof", help="robot name (see `afsmc robots`) or URDF file")
+    p.add_argument("--joints", help="comma-separated joints to control; the others are locked at home")
+    p.add_argument("--duration", type=float, help="simulated time [s] (default: the scenario's)")
+    p.add_argument("--payload", type=float, default=0.0, help="plant payload at the end effector [kg]")
+    p.add_argument("--payload-frame", help="link carrying the payload (default: the end effector)")
+    p.add_argument("--mass-scale", type=float, default=1.0, help="plant link masses x this factor")
+    p.add_argument("--torque-limits", action="store_true", help="saturate torques at the effort limits")
+    for field in ("kp", "ki", "kd", "k_r", "k_f"):
+        p.add_argument(
+            f"--{field.replace('_', '-')}", dest=field, help=f"{field}: a number or one per joint (a,b,...)"
+        )
+
+
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``run``, ``compare`` and ``reproduce`` to the ``afsmc`` parser."""
 
     run = sub.add_parser("run", help="simulate one controller on one scenario")
-    run.add_argument("--scenario", choices=list(SCENARIOS), default="tracking")
     run.add_argument("--controller", choices=list(CONTROLLERS), default="afsmc")
-    run.add_argument("--robot", help="URDF file (default: the bundled planar arm)")
-    run.add_argument("--duration", type=float, help="simulated time [s] (default: the scenario's)")
+    _add_robot(run)
     run.add_argument("--integrator", choices=["euler", "rk4"], default="euler")
     run.add_argument("--out", default="afsmc-out", help="output folder (default afsmc-out)")
     _add_timing(run)
     run.set_defaults(handler=_cmd_run)
 
     cmp_ = sub.add_parser("compare", help="SMC, FSMC and AFSMC on the same plant, beside the paper")
-    cmp_.add_argument("--scenario", choices=list(SCENARIOS), default="tracking")
-    cmp_.add_argument("--robot", help="URDF file (default: the bundled planar arm)")
-    cmp_.add_argument("--duration", type=float, help="simulated time [s] (default: the scenario's)")
-    cmp_.add_argument("--json", help="write the metrics as JSON to this file")
+    _add_robot(cmp_)
+    cmp_.add_argument("--json", help="write the metrics as JSON (and a perturbed plant.urdf) here")
     _add_timing(cmp_)
     cmp_.set_defaults(handler=_cmd_compare)
 

@@ -1,0 +1,29 @@
+"""Subcommand ``robots``: the robots afsmc can load by name, with their degrees of freedom."""
+
+from __future__ import annotations
+
+import argparse
+
+from afsmc.exceptions import AfsmcError
+from afsmc.robot import RobotModel
+from afsmc.robots import describe_robot, robot_names
+
+
+def _cmd_robots(args: argparse.Namespace) -> int:
+    print(f"{'name':28s} {'DOF':>4s} {'controlled':>10s}  end effector")
+    for name in robot_names():
+        try:
+            desc = describe_robot(name)
+            dof = RobotModel.from_urdf(desc.urdf).nv
+        except AfsmcError as exc:
+            print(f"{name:28s} unavailable: {exc}")
+            continue
+        controlled = len(desc.preset.joints) if desc.preset.joints else dof
+        print(f"{name:28s} {dof:>4d} {controlled:>10d}  {desc.preset.end_effector or '-'}")
+    return 0
+
+
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add ``robots`` to the ``afsmc`` parser."""
+    robots = sub.add_parser("robots", help="list the robots that --robot accepts by name")
+    robots.set_defaults(handler=_cmd_robots)
