@@ -36,7 +36,12 @@ class AroundHome:
 
 
 def room_to_limits(robot: RobotModel, home: Vector) -> tuple[Vector, Vector]:
-    """Distance from home to the lower and upper limit of each degree of freedom (inf if none)."""
+    """Distance from home to the lower and upper limit of each degree of freedom (inf if none).
+
+    Raises:
+        InvalidParameterError: Home is outside a joint's limits (the joint is named).
+    """
+    check_configuration_within_limits("home", robot, home)
     low, high = robot.position_limits
     below, above = np.full(robot.nv, np.inf), np.full(robot.nv, np.inf)
     for joint in robot.model.joints[1:]:
@@ -66,6 +71,19 @@ def pick_place_around_home(robot: RobotModel, amplitude: ArrayLike = 1.0) -> Aro
     sign = np.where(above >= below, 1.0, -1.0)
     fitted = sign * np.minimum(wanted, LIMIT_MARGIN * np.maximum(below, above) / 2.0)
     return AroundHome(robot, TanhPickPlace(robot.nv, fitted, fitted))
+
+
+def check_configuration_within_limits(field: str, robot: RobotModel, q: Vector) -> None:
+    """Raise unless configuration q lies inside the robot's position limits, naming the joint."""
+    low, high = robot.position_limits
+    outside = np.nonzero((q < low - 1e-9) | (q > high + 1e-9))[0]
+    if outside.size:
+        i = int(outside[0])
+        raise InvalidParameterError(
+            f"{field} of joint {_joint_of_coordinate(robot, i)}",
+            round(float(q[i]), 4),
+            f"within its limits [{low[i]:.4g}, {high[i]:.4g}]",
+        )
 
 
 def check_within_limits(

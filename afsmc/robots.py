@@ -53,7 +53,8 @@ PRESETS: dict[str, RobotPreset] = {
     "ur10": RobotPreset(home=_UR_HOME, end_effector="tool0"),
     "ur10_limited": RobotPreset(home=_UR_HOME, end_effector="tool0"),
     "panda": RobotPreset(joints=_PANDA_ARM, end_effector="panda_hand_tcp"),
-    "kinova": RobotPreset(),
+    # The SRDF's "arm_up" puts joint 3 at -π/2, outside its URDF range [0.33, 5.95]: same angle + 2π.
+    "kinova": RobotPreset(home=(0.0, 1.0, 2.62, 4.7124, -1.0, 0.0, 2.62, 1.0, 0.0)),
     "xarm7": RobotPreset(),
     "z1": RobotPreset(),
     "so100": RobotPreset(),
@@ -108,14 +109,14 @@ def describe_robot(spec: str | Path, package_dirs: Sequence[str | Path] = ()) ->
     extra = tuple(Path(p) for p in package_dirs)
     if str(spec) == BUNDLED:
         return RobotDescription(BUNDLED, bundled_urdf(), extra, gravity=PLANAR_GRAVITY)
+    if str(spec) in PRESETS:
+        return _erd_description(str(spec), extra)
     path = Path(spec)
-    if path.suffix.lower() == ".urdf" or path.exists() or "/" in str(spec):
+    if path.suffix.lower() == ".urdf" or path.is_file() or "/" in str(spec):
         if not path.is_file():
             raise ModelLoadError(str(path), "no such file")
         return RobotDescription(path.stem, path, (*extra, path.parent, *_erd_package_dirs()))
-    if str(spec) not in PRESETS:
-        raise UnknownNameError("robot", str(spec), robot_names())
-    return _erd_description(str(spec), extra)
+    raise UnknownNameError("robot", str(spec), robot_names())
 
 
 def load_robot(

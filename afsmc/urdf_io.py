@@ -81,9 +81,11 @@ def write_perturbed_urdf(
     fd, tmp = tempfile.mkstemp(dir=out.parent, suffix=".urdf.tmp")
     os.close(fd)
     try:
-        yourdfpy.URDF(
-            robot=robot, build_scene_graph=False, load_meshes=False, filename_handler=handler
-        ).write_xml_file(tmp)
+        keep_uris = yourdfpy.filename_handler_null  # write mesh URIs as in the source
+        writer = yourdfpy.URDF(
+            robot=robot, build_scene_graph=False, load_meshes=False, filename_handler=keep_uris
+        )
+        writer.write_xml_file(tmp)
         os.replace(tmp, out)
     finally:
         if os.path.exists(tmp):

@@ -181,7 +181,7 @@ def measure_calls(settings: Settings) -> list[CallCost]:
     """Per-call cost of RNEA, of each controller's update and of a plant step, interleaved."""
     robot = afsmc.RobotModel.planar_arm()
     scenario = afsmc.get_scenario(SCENARIO)
-    trajectory = scenario.trajectory(robot.nv)
+    trajectory = scenario.trajectory(robot)
     q, dq, ddq_d = benchmark_state(trajectory)
     workloads: dict[str, Block] = {"pinocchio.rnea": rnea_block(robot, q, dq, ddq_d)}
     for name in CONTROLLERS:
