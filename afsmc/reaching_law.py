@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from afsmc._validation import per_joint, positive_float
-from afsmc.fuzzy import FuzzySystem, reaching_law
+from afsmc.fuzzy import TwoInputSystem, reaching_law
 from afsmc.robot import RobotModel
 
 Vector = NDArray[np.float64]
@@ -20,7 +20,8 @@ class FuzzyReachingLaw:
     Args:
         surface_scale: S, the value of s mapped to the edge of the fuzzy universe.
         rate_scale: Ṡ, the value of ṡ mapped to the edge of the fuzzy universe [units of s per s].
-        system: Two-input fuzzy system on [-1, 1]^2; defaults to the paper's Table 1.
+        system: Two-input fuzzy system on [-1, 1]^2 (any engine system with ``evaluate_each``,
+            e.g. a MamdaniSystem with centroid defuzzification); defaults to the paper's Table 1.
         n: Number of joints (scales may be scalars or one value per joint).
     """
 
@@ -29,7 +30,7 @@ class FuzzyReachingLaw:
         surface_scale: ArrayLike,
         rate_scale: ArrayLike,
         n: int,
-        system: FuzzySystem | None = None,
+        system: TwoInputSystem | None = None,
     ) -> None:
         self.surface_scale = per_joint("surface_scale", surface_scale, n)
         self.rate_scale = per_joint("rate_scale", rate_scale, n)

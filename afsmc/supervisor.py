@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from afsmc.fuzzy import FuzzySystem, supervisor
+from afsmc.fuzzy import TwoInputSystem, supervisor
 
 Vector = NDArray[np.float64]
 
@@ -18,13 +18,13 @@ class GainSupervisor:
             paper's Table 2 on [-0.01, 0.01]^2 with K_f in [4000, 7500].
     """
 
-    def __init__(self, system: FuzzySystem | None = None) -> None:
+    def __init__(self, system: TwoInputSystem | None = None) -> None:
         self.system = system if system is not None else supervisor()
 
     @property
     def gain_range(self) -> tuple[float, float]:
         """Smallest and largest gain the supervisor can output [N·m]."""
-        return float(self.system.output.low), float(self.system.output.high)
+        return self.system.output_range
 
     def __call__(self, e: Vector, de: Vector) -> Vector:
         """Gain K_f for each joint [N·m]; inputs beyond the universe are clamped."""

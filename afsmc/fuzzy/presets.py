@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
+from afsmc.exceptions import UnknownNameError
 from afsmc.fuzzy.partition import TriangularPartition
 from afsmc.fuzzy.rule_table import RuleTable
 from afsmc.fuzzy.system import FuzzySystem
@@ -67,4 +70,16 @@ def supervisor(error_range: float = 0.01, gain_low: float = 4000.0, gain_high: f
 
 
 #: Preset fuzzy systems by name.
-PRESETS = {"reaching": reaching_law, "supervisor": supervisor}
+PRESETS: dict[str, Callable[[], FuzzySystem]] = {"reaching": reaching_law, "supervisor": supervisor}
+
+
+def preset(name: str) -> FuzzySystem:
+    """One of the paper's systems by name (``"reaching"`` or ``"supervisor"``), with its defaults.
+
+    Raises:
+        UnknownNameError: Not a preset name.
+    """
+    try:
+        return PRESETS[name]()
+    except KeyError:
+        raise UnknownNameError("fuzzy system", name, tuple(PRESETS)) from None

@@ -9,6 +9,7 @@ from numpy.typing import NDArray
 
 from afsmc.exceptions import InvalidParameterError
 from afsmc.fuzzy.partition import TriangularPartition
+from afsmc.fuzzy.rules import Rule
 
 
 @dataclass(frozen=True)
@@ -51,3 +52,25 @@ class RuleTable:
                 "rule table", self.shape, f"{y.size} rows ({y.name}) x {x.size} columns ({x.name})"
             )
         return np.array([[z.index(label) for label in row] for row in self.labels], dtype=np.intp)
+
+    def to_rules(
+        self, x: str, y: str, output: str, x_terms: tuple[str, ...], y_terms: tuple[str, ...]
+    ) -> list[Rule]:
+        """The table as a list of rules, row by row: ``IF x is X_j AND y is Y_i THEN output is labels[i][j]``.
+
+        Args:
+            x: Name of the first input (columns).
+            y: Name of the second input (rows).
+            output: Name of the output.
+            x_terms: Terms of ``x``, one per column.
+            y_terms: Terms of ``y``, one per row.
+        """
+        if any(len(row) != len(x_terms) for row in self.labels) or len(self.labels) != len(y_terms):
+            raise InvalidParameterError(
+                "rule table", self.shape, f"{len(y_terms)} rows ({y}) x {len(x_terms)} columns ({x})"
+            )
+        return [
+            Rule({x: x_terms[j], y: y_terms[i]}, {output: label})
+            for i, row in enumerate(self.labels)
+            for j, label in enumerate(row)
+        ]

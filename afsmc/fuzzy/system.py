@@ -1,8 +1,15 @@
-"""Two-input Mamdani fuzzy systems with min inference and center-average defuzzification."""
+"""The paper's kind of system, compiled: two uniform triangular inputs, a full rule table,
+min inference and center-average defuzzification, evaluated on its grid of cells.
+
+This is the controllers' hot path (under a microsecond per call in plain Python). The
+general engine (:class:`~afsmc.fuzzy.mamdani.MamdaniSystem`) evaluates the same system,
+and any other; :meth:`FuzzySystem.to_mamdani` gives the equivalent general system.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -10,7 +17,29 @@ from numpy.typing import ArrayLike, NDArray
 from afsmc.fuzzy.partition import TriangularPartition
 from afsmc.fuzzy.rule_table import RuleTable
 
+if TYPE_CHECKING:
+    from afsmc.fuzzy.defuzzify import MamdaniDefuzzification
+    from afsmc.fuzzy.mamdani import MamdaniSystem
+    from afsmc.fuzzy.sugeno import SugenoSystem
+
 Vector = NDArray[np.float64]
+
+
+class TwoInputSystem(Protocol):
+    """What the reaching law and the supervisor need from a fuzzy system.
+
+    :class:`FuzzySystem`, and :class:`~afsmc.fuzzy.mamdani.MamdaniSystem` or
+    :class:`~afsmc.fuzzy.sugeno.SugenoSystem` with two inputs, all qualify.
+    """
+
+    @property
+    def output_range(self) -> tuple[float, float]:
+        """Universe of the (first) output."""
+        ...
+
+    def evaluate_each(self, x: Vector, y: Vector) -> Vector:
+        """Output for each pair ``(x[k], y[k])`` of two short vectors."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -54,6 +83,29 @@ class FuzzySystem:
         object.__setattr__(self, "_cells", tuple(tuple(row) for row in corners.reshape(-1, 4).tolist()))
         grid = (self.x.low, 1.0 / self.x.width, self.y.low, 1.0 / self.y.width, self.x.size, self.y.size)
         object.__setattr__(self, "_grid", grid)
+
+    @property
+    def output_range(self) -> tuple[float, float]:
+        """Smallest and largest output: the centers of the outermost output terms."""
+        return float(self.output.low), float(self.output.high)
+
+    def to_mamdani(self, defuzzification: MamdaniDefuzzification = "center-average") -> MamdaniSystem:
+        """The same system for the general engine; with center-average it gives the same outputs.
+
+        The outer sets become half triangles (``[low, low, low + w]``), which inside the
+        universe is what the clamped shoulders of :class:`TriangularPartition` are.
+        """
+        from afsmc.fuzzy.mamdani import MamdaniSystem
+
+        rules = self.rules.to_rules(self.x.name, self.y.name, self.output.name, self.x.terms, self.y.terms)
+        inputs = [self.x.to_variable(), self.y.to_variable()]
+        return MamdaniSystem(
+            self.name, inputs, [self.output.to_variable()], rules, defuzzification=defuzzification
+        )
+
+    def to_sugeno(self) -> SugenoSystem:
+        """The equivalent zero-order Sugeno system (constant outputs at the centers, wtaver, min)."""
+        return self.to_mamdani().to_sugeno()
 
     def rule_centers(self) -> Vector:
         """Centre of each rule's consequent, shape (y.size, x.size)."""

@@ -1,0 +1,112 @@
+"""Tests of afsmc.fuzzy.plotting: figures returned (never shown), sets, surfaces, overlays, files."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+
+from afsmc import InvalidParameterError
+from afsmc.fuzzy import Linear, SugenoOutput, reaching_law, supervisor
+from afsmc.fuzzy.plotting import (
+    plot_control_surface,
+    plot_surface,
+    plot_variable,
+    plot_variables,
+    save_paper_surfaces,
+    save_system_figures,
+    surface_grid,
+)
+
+matplotlib.use("Agg")
+
+
+def _no_pyplot_figures() -> bool:
+    import matplotlib.pyplot as plt
+
+    return not plt.get_fignums()
+
+
+def test_variable_plot_draws_one_curve_per_term() -> None:
+    """plot_variable returns a Figure with one labelled line per term over the universe (Figs. 3, 4, 7-9)."""
+    var = supervisor().to_mamdani().inputs[0]
+    fig = plot_variable(var)
+    assert isinstance(fig, Figure) and _no_pyplot_figures()
+    ax = fig.axes[0]
+    assert len(ax.lines) == 7 and ax.get_xlim() == (-0.01, 0.01)
+    assert [t.get_text() for t in ax.texts] == list(var.terms)
+
+
+def test_all_variables_of_a_system_get_a_panel() -> None:
+    """plot_variables draws every input and output of a system, one panel each."""
+    fig = plot_variables(reaching_law())
+    assert len(fig.axes) == 3 and [ax.get_xlabel() for ax in fig.axes] == ["s", "s_dot", "u_f"]
+
+
+def test_sugeno_constants_are_drawn_as_singletons() -> None:
+    """A zero-order Sugeno output is drawn as its constants; a linear term cannot be drawn."""
+    out = reaching_law().to_sugeno().outputs[0]
+    assert len(plot_variable(out).axes[0].collections) == 7
+    with pytest.raises(InvalidParameterError, match=r"^z\.l must be a constant to be drawn"):
+        plot_variable(SugenoOutput("z", (0.0, 1.0), {"l": Linear((1.0,), 0.0)}))
+
+
+def test_surface_grid_evaluates_the_system() -> None:
+    """surface_grid's Z is the system evaluated on the meshgrid of both universes."""
+    X, Y, Z = surface_grid(reaching_law(), resolution=11)
+    assert X.shape == Y.shape == Z.shape == (11, 11)
+    np.testing.assert_allclose(Z, reaching_law()(X, Y), atol=1e-12)
+
+
+@pytest.mark.parametrize("kind", ["3d", "heatmap"])
+def test_surface_with_operating_points(kind: str) -> None:
+    """A surface (3-D or heat map) draws the operating points given, clamped to the universe."""
+    rng = np.random.default_rng(0)
+    points = (rng.normal(0.0, 0.02, 50), rng.normal(0.0, 0.005, 50))
+    fig = plot_surface(supervisor(), kind, points=points, resolution=21)  # type: ignore[arg-type]
+    ax = fig.axes[0]
+    offsets = ax.collections[-1].get_offsets()
+    assert len(offsets) == 50 and np.abs(np.asarray(offsets)).max() <= 0.01 + 1e-12
+    assert _no_pyplot_figures()
+
+
+def test_control_surface_has_both_views() -> None:
+    """plot_control_surface puts the 3-D surface beside the heat map (and its colour bar)."""
+    fig = plot_control_surface(reaching_law().to_mamdani("centroid"), resolution=15)
+    assert fig.axes[0].name == "3d" and fig.axes[1].name == "rectilinear" and len(fig.axes) == 3
+
+
+def test_bad_surface_arguments_raise() -> None:
+    """An unknown kind or input index raises InvalidParameterError."""
+    with pytest.raises(InvalidParameterError, match=r"^kind must be '3d' or 'heatmap'"):
+        plot_surface(reaching_law(), "contour")  # type: ignore[arg-type]
+    with pytest.raises(InvalidParameterError, match=r"^inputs must be two different input indices below 2"):
+        surface_grid(reaching_law(), inputs=(0, 0))
+
+
+def test_system_figures_are_written(tmp_path: Path) -> None:
+    """save_system_figures writes a PNG per variable and one surface, and no temporary files."""
+    paths = save_system_figures(reaching_law(), tmp_path, "law")
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(p.name for p in paths)
+    assert len(paths) == 4 and all(p.read_bytes().startswith(b"\x89PNG") for p in paths)
+
+
+def test_paper_surfaces_for_the_report(tmp_path: Path) -> None:
+    """save_paper_surfaces writes Figs. 5 and 10, the supervisor's with a run's operating points."""
+    rng = np.random.default_rng(1)
+    paths = save_paper_surfaces(tmp_path, (rng.normal(0.0, 0.003, 30), rng.normal(0.0, 0.003, 30)))
+    assert [p.name for p in paths] == ["fuzzy_reaching_surface.png", "fuzzy_supervisor_surface.png"]
+    assert all(p.is_file() for p in paths)
+
+
+def test_reproduce_report_includes_the_control_surfaces(tmp_path: Path) -> None:
+    """`afsmc reproduce` writes both control surfaces and links them from report.md."""
+    from afsmc.reproduce import write_report
+
+    report = write_report(tmp_path, dt=1e-3, duration_scale=0.005)
+    text = report.read_text()
+    for name in ("fuzzy_reaching_surface", "fuzzy_supervisor_surface"):
+        assert f"![{name}]({name}.png)" in text and (tmp_path / f"{name}.png").is_file()
