@@ -1,0 +1,68 @@
+"""Subcommand ``validate-plant``: the MuJoCo plant against the Pinocchio plant, for any robot."""
+
+from __future__ import annotations
+
+import argparse
+
+from afsmc.robots import load_robot
+from afsmc.scenarios import CONTROLLERS, SCENARIOS
+
+#: Acceptance thresholds: relative difference of B(q) and the bias forces [-], RMS Δq [rad].
+DYNAMICS_TOLERANCE = 1e-8
+TRAJECTORY_TOLERANCE = 1e-3
+
+
+def _cmd_validate_plant(args: argparse.Namespace) -> int:
+    from afsmc.plants.validation import (
+        compare_dynamics,
+        compare_free_motion,
+        compare_trajectories,
+        format_validation,
+    )
+
+    joints = None if args.joints is None else [j.strip() for j in args.joints.split(",") if j.strip()]
+    robot = load_robot(args.robot, joints=joints)
+    dynamics = compare_dynamics(robot, states=args.states, seed=args.seed)
+    runs = [compare_free_motion(robot, dt=args.dt, seed=args.seed)]
+    if not args.skip_closed_loop:
+        for integrator in ("euler", "native") if args.native else ("euler",):
+            runs.append(
+                compare_trajectories(
+                    robot,
+                    args.controller,
+                    args.scenario,
+                    dt=args.dt,
+                    duration=args.duration,
+                    integrator=integrator,
+                )
+            )
+    print(format_validation(robot, dynamics, runs))
+    agree = max(dynamics.mass_matrix, dynamics.bias) < DYNAMICS_TOLERANCE and all(
+        r.rms < TRAJECTORY_TOLERANCE and r.status == ("ok", "ok") for r in runs
+    )
+    verdict = "agree" if agree else "DISAGREE"
+    print(
+        f"plants {verdict} (thresholds: relative difference < {DYNAMICS_TOLERANCE:g}, "
+        f"RMS Δq < {TRAJECTORY_TOLERANCE:g} rad)"
+    )
+    return 0 if agree else 1
+
+
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add ``validate-plant`` to the ``afsmc`` parser."""
+    p = sub.add_parser(
+        "validate-plant", help="compare the MuJoCo plant with the Pinocchio plant (needs mujoco)"
+    )
+    p.add_argument("--robot", default="planar_3dof", help="robot name (see `afsmc robots`) or URDF file")
+    p.add_argument("--joints", help="comma-separated joints to keep; the others are locked at home")
+    p.add_argument("--states", type=int, default=20, help="random states for B(q) and the bias (default 20)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the random states (default 0)")
+    p.add_argument("--controller", choices=list(CONTROLLERS), default="afsmc")
+    p.add_argument("--scenario", choices=list(SCENARIOS), default="tracking")
+    p.add_argument("--duration", type=float, help="simulated time [s] (default: the scenario's)")
+    p.add_argument(
+        "--dt", type=float, default=1e-4, help="physics step and control period [s] (default 1e-4)"
+    )
+    p.add_argument("--native", action="store_true", help="also run MuJoCo's own mj_step")
+    p.add_argument("--skip-closed-loop", action="store_true", help="dynamics and free motion only")
+    p.set_defaults(handler=_cmd_validate_plant)

@@ -1,0 +1,122 @@
+"""Cost of one plant step: the Pinocchio plant beside the MuJoCo plant, in one process.
+
+Run with ``python benchmarks/plants.py`` (needs mujoco); ``--quick`` is a smoke test.
+
+For each robot, three workloads advance the plant by one physics step under a held
+torque, with the paper's friction and disturbance on:
+
+- ``pinocchio``: ``Plant.acceleration`` (ABA) and afsmc's semi-implicit Euler step;
+- ``mujoco``: ``MujocoPlant.acceleration`` (``mj_forward``) and the same Euler step;
+- ``mujoco native``: ``MujocoPlant.native_step`` (one ``mj_step``).
+
+Blocks of calls are timed with :func:`time.perf_counter_ns`, the workloads alternating
+block by block (order rotated each round, GC off); figures are medians over the rounds,
+and the ratio is the median of the per-round ratios to the Pinocchio block.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import platform
+import statistics
+import time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+import afsmc
+from afsmc.plants import MujocoPlant
+from afsmc.robots import load_robot
+
+Block = Callable[[int], int]
+DT = 1e-4
+ROBOTS = ("planar_3dof", "ur5", "panda")
+
+
+def euler_block(plant: afsmc.Plant, q0: np.ndarray, tau: np.ndarray) -> Block:
+    """Semi-implicit Euler steps of the plant from q0 at rest, as in the simulator."""
+    accel = plant.acceleration
+
+    def run(n: int) -> int:
+        q, dq, t = q0, np.zeros_like(q0), 0.0
+        start = time.perf_counter_ns()
+        for _ in range(n):
+            dq = dq + DT * accel(t, q, dq, tau)
+            q = q + DT * dq
+            t += DT
+        return time.perf_counter_ns() - start
+
+    return run
+
+
+def native_block(plant: MujocoPlant, q0: np.ndarray, tau: np.ndarray) -> Block:
+    """``mj_step`` calls through :meth:`MujocoPlant.native_step`."""
+    step = plant.native_step
+
+    def run(n: int) -> int:
+        q, dq, t = q0, np.zeros_like(q0), 0.0
+        start = time.perf_counter_ns()
+        for _ in range(n):
+            q, dq = step(t, q, dq, tau, DT)
+            t += DT
+        return time.perf_counter_ns() - start
+
+    return run
+
+
+def measure(name: str, blocks: int, calls: int) -> dict[str, tuple[float, float]]:
+    """µs per step and ratio to the Pinocchio step, per workload, for one robot."""
+    robot = load_robot(name)
+    q0 = robot.home.copy()
+    tau = robot.gravity_torque(q0)  # hold the arm roughly in place
+    workloads: dict[str, Block] = {
+        "pinocchio": euler_block(afsmc.Plant(robot), q0, tau),
+        "mujoco": euler_block(MujocoPlant(robot), q0, tau),
+        "mujoco native": native_block(MujocoPlant(robot), q0, tau),
+    }
+    labels = list(workloads)
+    times: dict[str, list[int]] = {label: [] for label in labels}
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        for block in workloads.values():
+            block(max(calls // 10, 1))
+        for round_ in range(blocks):
+            shift = round_ % len(labels)
+            for label in labels[shift:] + labels[:shift]:
+                times[label].append(workloads[label](calls))
+    finally:
+        if enabled:
+            gc.enable()
+    reference = times["pinocchio"]
+    return {
+        label: (
+            statistics.median(elapsed) / calls / 1e3,
+            statistics.median(a / b for a, b in zip(elapsed, reference, strict=True)),
+        )
+        for label, elapsed in times.items()
+    }
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    """Measure every robot and print one table."""
+    parser = argparse.ArgumentParser(description="Plant step cost: Pinocchio vs MuJoCo.")
+    parser.add_argument("--quick", action="store_true", help="few repetitions (smoke test)")
+    quick = parser.parse_args(argv).quick
+    blocks, calls = (3, 500) if quick else (7, 5000)
+    import mujoco
+
+    print(
+        f"afsmc {afsmc.__version__}, mujoco {mujoco.__version__}, numpy {np.__version__}, "
+        f"Python {platform.python_version()} on {platform.machine()}"
+    )
+    print(f"Plant step at dt = {DT:g} s, friction and disturbance on (median of {blocks} blocks of {calls})")
+    print(f"   {'robot':<12} {'plant':<14} {'µs/step':>8} {'x pinocchio':>12}")
+    for name in ROBOTS:
+        for label, (us, ratio) in measure(name, blocks, calls).items():
+            print(f"   {name:<12} {label:<14} {us:>8.2f} {ratio:>12.2f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,135 @@
+"""The digital control loop: noise, encoder quantization, delay and velocity estimation."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from afsmc import InvalidParameterError, Plant, RobotModel
+from afsmc.cli import main
+from afsmc.digital_loop import ESTIMATED_VELOCITY, TYPICAL, DigitalLoop, Sensor
+from afsmc.report import compare
+from afsmc.reproduce import DIGITAL_LOOPS, digital_loop_section
+from afsmc.robots import load_robot
+from afsmc.scenarios import build_controller, get_scenario, run_scenario
+from afsmc.simulator import simulate
+
+
+@pytest.mark.parametrize("field", ["noise_q", "noise_dq", "quantization", "velocity_filter_time"])
+def test_negative_levels_are_refused_with_the_field_named(field: str) -> None:
+    """A negative noise level, quantization step or filter time raises naming the field and value."""
+    with pytest.raises(InvalidParameterError, match=f"^{field} must be a non-negative number; got -0.1$"):
+        DigitalLoop(**{field: -0.1})  # type: ignore[arg-type]
+
+
+def test_velocity_noise_without_a_velocity_reading_is_refused() -> None:
+    """noise_dq with an estimated velocity is refused, since there is no velocity reading to corrupt."""
+    with pytest.raises(InvalidParameterError, match="noise_dq must be 0 when the velocity is estimated"):
+        DigitalLoop(noise_dq=1e-3, estimate_velocity=True)
+
+
+def test_a_negative_seed_is_refused() -> None:
+    """The noise seed must be a non-negative integer."""
+    with pytest.raises(InvalidParameterError, match="seed must be a non-negative integer; got -1"):
+        DigitalLoop(seed=-1)
+
+
+def test_the_default_loop_is_ideal_and_changes_nothing(arm: RobotModel) -> None:
+    """simulate with DigitalLoop() gives exactly the run of the ideal path."""
+    assert DigitalLoop().is_ideal
+    a = run_scenario("tracking", "afsmc", arm, duration=0.05)
+    b = run_scenario("tracking", "afsmc", arm, duration=0.05, digital_loop=DigitalLoop())
+    np.testing.assert_array_equal(a.q, b.q)
+    np.testing.assert_array_equal(a.tau, b.tau)
+
+
+def test_quantized_positions_are_multiples_of_the_step() -> None:
+    """With an encoder step and no noise, every measured position is a whole number of steps."""
+    step = 2.0 * math.pi / 2**12
+    sensor = Sensor(DigitalLoop(quantization=step), 3, 1e-3)
+    q = np.array([0.1234567, -1.0, 2.5])
+    sensor.reset(q, np.zeros(3))
+    q_m, _ = sensor.measure(q, np.zeros(3))
+    np.testing.assert_allclose(q_m / step, np.round(q_m / step), atol=1e-9)
+    assert np.max(np.abs(q_m - q)) <= step / 2
+
+
+def test_noise_is_seeded_and_has_the_requested_spread() -> None:
+    """The same seed repeats the noise; its standard deviation is the requested one within 3 %."""
+    loop = DigitalLoop(noise_q=1e-3, noise_dq=2e-2, seed=7)
+    first, second = Sensor(loop, 2, 1e-3), Sensor(loop, 2, 1e-3)
+    q, dq = np.zeros(2), np.zeros(2)
+    first.reset(q, dq)
+    second.reset(q, dq)
+    samples = np.array([np.concatenate(first.measure(q, dq)) for _ in range(5000)])
+    again = np.array([np.concatenate(second.measure(q, dq)) for _ in range(5000)])
+    np.testing.assert_array_equal(samples, again)
+    np.testing.assert_allclose(samples.std(axis=0), [1e-3, 1e-3, 2e-2, 2e-2], rtol=0.03)
+
+
+def test_the_delay_applies_each_command_one_sample_late() -> None:
+    """With a one-sample delay the torque applied at sample k is the one computed at k-1."""
+    sensor = Sensor(DigitalLoop(delay=True), 1, 1e-3)
+    sensor.reset(np.zeros(1), np.zeros(1))
+    commands = [np.array([float(k)]) for k in range(4)]
+    applied = [float(sensor.output(c)[0]) for c in commands]
+    assert applied == [0.0, 0.0, 1.0, 2.0]
+
+
+def test_the_velocity_estimate_follows_a_ramp() -> None:
+    """The filtered difference of quantized positions of q = v·t converges to v."""
+    period, v = 1e-3, 0.8
+    sensor = Sensor(DigitalLoop(quantization=1e-5, estimate_velocity=True), 1, period)
+    sensor.reset(np.zeros(1), np.zeros(1))
+    for k in range(1, 200):
+        _, dq_m = sensor.measure(np.array([v * k * period]), np.zeros(1))
+    assert abs(float(dq_m[0]) - v) < 0.02
+
+
+def test_the_first_command_is_held_two_periods_under_delay(arm: RobotModel) -> None:
+    """In a delayed 1 kHz loop the first torque is applied for the first two control periods."""
+    result = run_scenario(
+        "tracking", "afsmc", arm, duration=0.01, control_dt=1e-3, digital_loop=DigitalLoop(delay=True)
+    )
+    hold = 10  # physics steps per control period
+    np.testing.assert_array_equal(result.tau[0], result.tau[2 * hold - 1])
+    assert result.info["digital_loop"] == "one-sample delay, seed 0"
+
+
+def test_a_robot_with_continuous_joints_is_refused() -> None:
+    """Noise and quantization act on joint angles, so a (cos, sin) configuration is refused."""
+    robot = load_robot("double_pendulum_continuous")
+    assert robot.nq != robot.nv
+    scenario = get_scenario("tracking")
+    controller = build_controller("ctc", scenario, robot, 1e-4)
+    with pytest.raises(InvalidParameterError, match=r"^digital_loop must be used on a robot whose q"):
+        simulate(controller, Plant(robot), robot.home, 0.01, digital_loop=TYPICAL)
+
+
+def test_the_typical_loop_degrades_tracking_but_stays_stable(arm: RobotModel) -> None:
+    """At 1 kHz with noise, encoder and delay AFSMC still tracks, with a larger error than ideal."""
+    ideal = run_scenario("tracking", "afsmc", arm, duration=0.3, control_dt=1e-3)
+    digital = run_scenario("tracking", "afsmc", arm, duration=0.3, control_dt=1e-3, digital_loop=TYPICAL)
+    assert digital.success
+    assert np.abs(digital.e).max() > np.abs(ideal.e).max()
+    assert np.abs(digital.e).max() < 0.05
+
+
+def test_cli_refuses_a_negative_quantization(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """`afsmc run --quantization -1` exits with 2 and names the field."""
+    assert main(["run", "--quantization", "-1", "--duration", "0.01", "--out", str(tmp_path)]) == 2
+    assert "quantization must be a non-negative number; got -1.0" in capsys.readouterr().err
+
+
+def test_the_report_section_has_a_row_per_controller_and_loop(arm: RobotModel) -> None:
+    """The reproduce report's digital section lists every controller under the ideal and each digital loop."""
+    scenario = get_scenario("tracking").with_changes(duration=0.05)
+    ideal = {"tracking": compare(scenario, robot=arm)}
+    lines = digital_loop_section(ideal, arm, 1e-4)
+    table = [line for line in "\n".join(lines).splitlines() if line.startswith("| ")]
+    assert len(table) == 1 + 3 * (1 + len(DIGITAL_LOOPS))
+    assert any(line.startswith("| AFSMC | 1 kHz, noise + encoder + delay |") for line in table)
+    assert ESTIMATED_VELOCITY.estimate_velocity and TYPICAL.delay

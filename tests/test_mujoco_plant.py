@@ -1,0 +1,192 @@
+"""The MuJoCo plant: the same URDF as Pinocchio's plant, cross-validated term by term and in closed loop."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from afsmc import InvalidParameterError, ModelLoadError, ModelMismatch, Plant, RobotModel, UnknownNameError
+from afsmc.cli import main
+from afsmc.plants import MujocoPlant, make_plant
+from afsmc.robots import load_robot
+from afsmc.scenarios import build_controller, get_scenario
+from afsmc.simulator import simulate
+from afsmc.uncertainty import Friction, PaperDisturbance
+
+needs_mujoco = pytest.mark.skipif(
+    importlib.util.find_spec("mujoco") is None,
+    reason="mujoco is not installed (pip install 'afsmc[mujoco]'); CI installs it",
+)
+
+ROBOTS = ("planar_3dof", "ur5")
+
+
+def _plant(robot: RobotModel, **kwargs: object) -> MujocoPlant:
+    return MujocoPlant(robot, **kwargs)  # type: ignore[arg-type]
+
+
+@needs_mujoco
+@pytest.mark.parametrize("name", ROBOTS)
+def test_mass_matrix_and_bias_forces_agree(name: str) -> None:
+    """At seeded random states MuJoCo's B(q) and C(q,q̇)q̇ + g(q) equal Pinocchio's to 1e-8."""
+    from afsmc.plants.validation import compare_dynamics
+
+    agreement = compare_dynamics(load_robot(name), states=20, seed=1)
+    assert agreement.mass_matrix < 1e-8
+    assert agreement.bias < 1e-8
+
+
+@needs_mujoco
+@pytest.mark.parametrize("name", ROBOTS)
+def test_tracking_trajectories_agree_at_the_same_step(name: str) -> None:
+    """AFSMC on the tracking scenario without friction or disturbance moves both plants alike (RMS < 1e-3)."""
+    from afsmc.plants.validation import compare_trajectories
+
+    agreement = compare_trajectories(load_robot(name), "afsmc", "tracking", dt=1e-4)
+    assert agreement.status == ("ok", "ok")
+    assert agreement.duration == pytest.approx(get_scenario("tracking").duration)
+    assert agreement.rms < 1e-3
+
+
+@needs_mujoco
+def test_free_motion_agrees_without_a_controller() -> None:
+    """With τ = 0 from a random state nothing corrects a model error, and the plants still agree."""
+    from afsmc.plants.validation import compare_free_motion
+
+    assert compare_free_motion(RobotModel.planar_arm(), duration=0.5).max < 1e-9
+
+
+@needs_mujoco
+def test_friction_and_disturbance_enter_as_generalized_forces(arm: RobotModel) -> None:
+    """With friction and disturbance on, MuJoCo's q̈ equals the Pinocchio plant's at random states."""
+    friction, disturbance = Friction(), PaperDisturbance()
+    mujoco_plant = _plant(arm, friction=friction, disturbance=disturbance)
+    pinocchio_plant = Plant(arm, friction, disturbance)
+    rng = np.random.default_rng(2)
+    for t in (0.1, 0.7, 1.3):
+        q, dq, tau = rng.uniform(-2, 2, 3), rng.uniform(-2, 2, 3), rng.uniform(-500, 500, 3)
+        expected = pinocchio_plant.acceleration(t, q, dq, tau)
+        np.testing.assert_allclose(mujoco_plant.acceleration(t, q, dq, tau), expected, rtol=1e-8, atol=1e-10)
+
+
+@needs_mujoco
+def test_mismatch_is_applied_to_the_mujoco_bodies(arm: RobotModel) -> None:
+    """A mass scale and a payload change MuJoCo's B(q) exactly as RobotModel.perturbed changes Pinocchio's."""
+    mismatch = ModelMismatch(mass_scale=1.3, payload=2.0)
+    plant = _plant(arm, mismatch=mismatch)
+    q = np.array([0.3, -0.8, 1.1])
+    np.testing.assert_allclose(plant.mass_matrix(q), arm.perturbed(mismatch).mass_matrix(q), rtol=1e-10)
+
+
+@needs_mujoco
+def test_locked_joints_of_a_reduced_robot_are_removed() -> None:
+    """The Panda arm with its fingers locked has the same B(q) and bias in MuJoCo as in Pinocchio."""
+    from afsmc.plants.validation import compare_dynamics
+
+    robot = load_robot("panda")
+    assert robot.reduction is not None
+    agreement = compare_dynamics(robot, states=5, seed=3)
+    assert max(agreement.mass_matrix, agreement.bias) < 1e-8
+
+
+@needs_mujoco
+def test_native_step_is_semi_implicit_euler(arm: RobotModel) -> None:
+    """MuJoCo's own mj_step follows afsmc's semi-implicit Euler step of the Pinocchio plant."""
+    scenario = get_scenario("tracking")
+    controller = build_controller("afsmc", scenario, arm, 1e-4)
+    q0 = scenario.trajectory(arm)(0.0)[0]
+    mj = simulate(controller, _plant(arm), q0, 0.2, integrator="native")
+    pin_ = simulate(controller, Plant(arm), q0, 0.2, integrator="euler")
+    assert mj.info["plant_backend"] == "mujoco"
+    assert np.max(np.abs(mj.q - pin_.q)) < 1e-9
+
+
+def test_native_integrator_needs_a_plant_with_an_engine(arm: RobotModel) -> None:
+    """integrator="native" on the Pinocchio plant names the field and the value."""
+    controller = build_controller("ctc", get_scenario("tracking"), arm, 1e-4)
+    with pytest.raises(InvalidParameterError, match="integrator must be 'euler' or 'rk4' for the pinocchio"):
+        simulate(controller, Plant(arm), np.zeros(3), 0.01, integrator="native")
+
+
+def test_unknown_backend_lists_the_known_ones(arm: RobotModel) -> None:
+    """An unknown plant backend is refused with the known names."""
+    with pytest.raises(UnknownNameError, match="unknown plant 'bullet'; known: pinocchio, mujoco"):
+        make_plant("bullet", arm)
+
+
+@needs_mujoco
+def test_a_model_without_urdf_is_refused(arm: RobotModel) -> None:
+    """MuJoCo compiles URDF files, so an in-memory model is refused with the field named."""
+    with pytest.raises(InvalidParameterError, match="robot must be a robot loaded from a URDF file"):
+        _plant(arm.perturbed(ModelMismatch(payload=1.0)))
+
+
+@needs_mujoco
+def test_uncompilable_urdf_carries_mujocos_message(tmp_path: Path) -> None:
+    """A URDF Pinocchio accepts but MuJoCo rejects fails with MuJoCo's own message."""
+    text = (Path(__file__).parents[1] / "urdf" / "planar_3dof.urdf").read_text()
+    bad = tmp_path / "bad.urdf"
+    bad.write_text(text.replace('iyy="1.7167" iyz="0" izz="1.7167"', 'iyy="0.1" iyz="0" izz="5.0"'))
+    robot = RobotModel.from_urdf(bad)
+    with pytest.raises(
+        ModelLoadError, match=r"MuJoCo cannot compile it: Error: inertia must satisfy A \+ B >= C"
+    ):
+        _plant(robot)
+
+
+def test_missing_mujoco_gives_the_install_hint() -> None:
+    """Without mujoco importable, building a MuJoCo plant raises ImportError with the pip command."""
+    code = (
+        "import sys; sys.modules['mujoco'] = None\n"
+        "from afsmc import RobotModel\n"
+        "from afsmc.plants import make_plant\n"
+        "try:\n"
+        "    make_plant('mujoco', RobotModel.planar_arm())\n"
+        "except ImportError as exc:\n"
+        "    print(exc)\n"
+        "from afsmc.cli import main\n"
+        "print('exit', main(['validate-plant', '--skip-closed-loop']))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert "pip install 'afsmc[mujoco]'" in done.stdout
+    assert "exit 2" in done.stdout
+    assert "afsmc: error: the MuJoCo plant needs mujoco: pip install" in done.stderr
+
+
+@needs_mujoco
+def test_validate_plant_prints_the_comparison(capsys: pytest.CaptureFixture[str]) -> None:
+    """`afsmc validate-plant` prints both relative differences and its verdict, exit code 0."""
+    assert main(["validate-plant", "--states", "5", "--duration", "0.2"]) == 0
+    out = capsys.readouterr().out
+    assert "mass matrix B(q)" in out
+    assert "RMS Δq" in out
+    assert "plants agree" in out
+
+
+@needs_mujoco
+def test_run_on_the_mujoco_plant_records_the_backend(tmp_path: Path) -> None:
+    """`afsmc run --plant mujoco` simulates on MuJoCo and says so in the JSON it writes."""
+    code = main(["run", "--plant", "mujoco", "--duration", "0.05", "--out", str(tmp_path)])
+    assert code == 0
+    info = json.loads((tmp_path / "tracking_afsmc.json").read_text())
+    assert info["plant_backend"] == "mujoco"
+    assert info["plant"].startswith("MuJoCo ")
+
+
+@needs_mujoco
+def test_continuous_joints_are_mapped_from_cos_sin_to_angles() -> None:
+    """With continuous joints ((cos, sin) in q) both plants give the same q̈; mj_step keeps unit pairs."""
+    robot = load_robot("double_pendulum_continuous")
+    angles = np.array([0.4, -1.2])
+    q = np.array([np.cos(angles[0]), np.sin(angles[0]), np.cos(angles[1]), np.sin(angles[1])])
+    dq, tau = np.array([0.3, -0.5]), np.array([1.0, -2.0])
+    expected = Plant(robot).acceleration(0.2, q, dq, tau)
+    np.testing.assert_allclose(_plant(robot).acceleration(0.2, q, dq, tau), expected, rtol=1e-10)
+    q_next, _ = _plant(robot).native_step(0.2, q, dq, tau, 1e-3)
+    np.testing.assert_allclose(np.hypot(q_next[0::2], q_next[1::2]), 1.0)
