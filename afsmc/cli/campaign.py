@@ -1,0 +1,126 @@
+"""Subcommands ``sweep`` and ``tune``: Monte Carlo campaigns and gain tuning on Dask."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def _cluster_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("config", help="campaign file (TOML); see docs/campaigns.md")
+    p.add_argument("--scheduler", help="address of a running Dask scheduler (default: a LocalCluster)")
+    p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
+    p.add_argument(
+        "--timeout", type=float, help="seconds to wait for the scheduler (default: the config's, 10)"
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _check_positive(name: str, value: float | None) -> None:
+    from afsmc.exceptions import InvalidParameterError
+
+    if value is not None and value <= 0:
+        kind = "a positive number [s]" if isinstance(value, float) else "a positive whole number"
+        raise InvalidParameterError(name, value, kind)
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from afsmc.campaign import format_summary, load_config, run_campaign, summarize
+    from afsmc.campaign.summary import summary_json, worst_runs
+
+    config = load_config(args.config)
+    for name in ("workers", "batch_size", "timeout"):
+        _check_positive(f"--{name.replace('_', '-')}", getattr(args, name))
+    changes = {k: getattr(args, k) for k in ("samples", "seed") if getattr(args, k) is not None}
+    if changes:
+        config = config.with_changes(**changes)
+    path = Path(args.out or config.output_path)
+    try:
+        outcome = run_campaign(
+            config,
+            output=path,
+            resume=args.resume,
+            scheduler=args.scheduler,
+            workers=args.workers,
+            batch=args.batch_size,
+            timeout=args.timeout,
+            progress=None if args.quiet else sys.stderr,
+        )
+    except KeyboardInterrupt:
+        print(f"afsmc: rows so far are in {path}; continue with --resume", file=sys.stderr)
+        raise
+    table = outcome.table
+    summaries = summarize(table, controllers=config.controllers)
+    print(
+        f"{config.name}: {len(table)} runs in {path} ({outcome.ran} run now, {outcome.skipped} already there)"
+    )
+    print(format_summary(summaries))
+    for controller, run in worst_runs(summaries).items():
+        print(f"worst IAE of {controller.upper()}: afsmc run --from-sweep {path} --row {run}")
+    if config.plot and not args.no_plot:
+        from afsmc.campaign.plots import save_summary_plot
+
+        plot = save_summary_plot(
+            table, args.plot or path.with_name(path.stem + "_summary.png"), args.plot_kind, config.name
+        )
+        print(f"wrote {plot}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(summary_json(summaries), indent=2))
+        print(f"wrote {args.json}")
+    return 1 if any(s.errors for s in summaries) else 0
+
+
+def _cmd_tune(args: argparse.Namespace) -> int:
+    from afsmc.campaign import load_config, tune
+
+    config = load_config(args.config)
+    _check_positive("--trials", args.trials)
+    _check_positive("--workers", args.workers)
+    _check_positive("--timeout", args.timeout)
+    outcome = tune(
+        config,
+        trials=args.trials,
+        preset=args.out,
+        scheduler=args.scheduler,
+        workers=args.workers,
+        timeout=args.timeout,
+        progress=None if args.quiet else sys.stderr,
+    )
+    print(
+        f"best objective {outcome.best_objective:.6g} "
+        f"(the config's own fields: {outcome.baseline_objective:.6g})"
+    )
+    for name, value in outcome.best_params.items():
+        print(f"  {name} = {value:.6g}")
+    print(f"wrote {outcome.preset} and {outcome.trials_file}")
+    controller = config.tuning.controller if config.tuning else "afsmc"
+    print(f"try it: afsmc run --preset {outcome.preset} --controller {controller}")
+    return 0
+
+
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add ``sweep`` and ``tune`` to the ``afsmc`` parser."""
+    sweep = sub.add_parser("sweep", help="Monte Carlo robustness campaign on Dask (resumable)")
+    _cluster_options(sweep)
+    sweep.add_argument("--out", help="results: a .parquet folder or a .csv file (default: the config's)")
+    sweep.add_argument(
+        "--resume", action="store_true", help="continue an interrupted campaign: run what is missing"
+    )
+    sweep.add_argument("--samples", type=int, help="number of samples N (default: the config's)")
+    sweep.add_argument("--seed", type=int, help="sample seed (default: the config's)")
+    sweep.add_argument(
+        "--batch-size", type=int, help="runs per Dask task (default: chosen from the run count)"
+    )
+    sweep.add_argument("--plot", help="summary figure (default: <results>_summary.png)")
+    sweep.add_argument("--plot-kind", choices=["box", "violin"], default="box")
+    sweep.add_argument("--no-plot", action="store_true", help="do not draw the summary figure")
+    sweep.add_argument("--json", help="write the summary statistics as JSON to this file")
+    sweep.set_defaults(handler=_cmd_sweep)
+
+    tune = sub.add_parser("tune", help="tune gains with Optuna on Dask; writes a preset for `run --preset`")
+    _cluster_options(tune)
+    tune.add_argument("--trials", type=int, help="number of trials (default: the config's [tuning].trials)")
+    tune.add_argument("--out", help="preset file to write (default: the config's [tuning].preset)")
+    tune.set_defaults(handler=_cmd_tune)

@@ -1,0 +1,189 @@
+"""`afsmc sweep`, `afsmc tune`, and `afsmc run --from-sweep/--preset`, end to end on a LocalCluster."""
+
+from __future__ import annotations
+
+import json
+import logging
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from afsmc.campaign import open_store, preset_run, read_preset
+from afsmc.cli import main
+
+CONFIG = """
+[campaign]
+controllers = ["smc", "afsmc"]
+samples = 4
+seed = 5
+
+[scenario]
+base = "tracking"
+duration = 0.15
+
+[simulation]
+dt = 5e-4
+
+[uncertain.payload]
+distribution = "uniform"
+low = 0.0
+high = 2.0
+
+[uncertain.q0_offset]
+distribution = "normal"
+mean = 0.0
+std = 0.01
+
+[tuning]
+controller = "afsmc"
+trials = 4
+parallel = 2
+worst_case_samples = 2
+
+[tuning.space.kp]
+low = 150.0
+high = 600.0
+log = true
+
+[tuning.space.kf_max]
+low = 5000.0
+high = 9000.0
+"""
+
+
+@pytest.fixture(scope="module")
+def scheduler() -> Iterator[str]:
+    """Address of a LocalCluster with two single-threaded worker processes."""
+    import distributed
+
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.ERROR
+    ) as cluster:
+        yield cluster.scheduler_address
+
+
+@pytest.fixture
+def config(tmp_path: Path) -> Path:
+    """A small campaign file."""
+    path = tmp_path / "camp.toml"
+    path.write_text(CONFIG)
+    return path
+
+
+def _one_line_error(capsys: pytest.CaptureFixture[str]) -> str:
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    return err[0]
+
+
+def test_sweep_prints_the_summary_and_a_row_replays_exactly(
+    scheduler: str, config: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`sweep` prints the table, worst runs and plot; `run --from-sweep` reproduces a row's metrics."""
+    out = tmp_path / "res.parquet"
+    argv = ["sweep", str(config), "--scheduler", scheduler, "--out", str(out), "--quiet"]
+    assert main([*argv, "--json", str(tmp_path / "s.json")]) == 0
+    text = capsys.readouterr().out
+    assert "AFSMC" in text and "IAE [rad·s]" in text and "p95" in text
+    assert f"afsmc run --from-sweep {out} --row" in text
+    assert (tmp_path / "res_summary.png").is_file()
+    assert json.loads((tmp_path / "s.json").read_text())["smc"]["runs"] == 4
+
+    row = open_store(out).read().row_of_run(5)
+    assert row is not None and row["controller"] == "afsmc"
+    assert main(["run", "--from-sweep", str(out), "--row", "5", "--out", str(tmp_path / "replay")]) == 0
+    replay = json.loads((tmp_path / "replay" / "camp-run5_afsmc.json").read_text())
+    assert replay["iae"] == [row["iae_1"], row["iae_2"], row["iae_3"]]
+
+
+def test_sweep_resume_after_completion_runs_nothing(
+    scheduler: str, config: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A second `sweep --resume` of a finished campaign runs no run and prints the same table."""
+    argv = ["sweep", str(config), "--scheduler", scheduler, "--out", str(tmp_path / "r.csv"), "--quiet"]
+    assert main([*argv, "--no-plot"]) == 0
+    first = capsys.readouterr().out
+    assert main([*argv, "--no-plot", "--resume"]) == 0
+    second = capsys.readouterr().out
+    assert "(0 run now, 8 already there)" in second
+    assert first.splitlines()[1:] == second.splitlines()[1:]
+
+
+@pytest.mark.parametrize(
+    "extra, words",
+    [
+        (["--samples", "0"], "campaign.samples: must be a positive whole number"),
+        (["--scheduler", "tcp://127.0.0.1:9", "--timeout", "1"], "did not answer within 1 s"),
+        (["--workers", "0"], "--workers must be a positive whole number"),
+        (["--timeout", "0"], "--timeout must be a positive number"),
+    ],
+)
+def test_sweep_bad_input_is_one_line_and_exit_2(
+    config: Path, tmp_path: Path, extra: list[str], words: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A user's mistake in `sweep` prints one line saying what is wrong and exits with 2."""
+    assert main(["sweep", str(config), "--out", str(tmp_path / "x.parquet"), "--quiet", *extra]) == 2
+    assert words in _one_line_error(capsys)
+
+
+def test_unknown_config_key_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """An unknown key in the file is named, with the allowed keys, on one line."""
+    path = tmp_path / "c.toml"
+    path.write_text(CONFIG.replace("seed = 5", "seeed = 5"))
+    assert main(["sweep", str(path)]) == 2
+    line = _one_line_error(capsys)
+    assert "unknown key 'seeed' in [campaign]; allowed: controllers, name, samples, seed" in line
+
+
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["run", "--row", "3"], "--from-sweep"),
+        (["run", "--from-sweep", "nowhere.parquet"], "--row"),
+        (["run", "--from-sweep", "nowhere.parquet", "--row", "1"], "not an afsmc campaign"),
+        (["run", "--preset", "missing.toml"], "missing.toml: no such file"),
+    ],
+)
+def test_run_replay_options_fail_in_one_line(
+    argv: list[str], words: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Inconsistent or missing --from-sweep, --row and --preset are one-line errors with exit 2."""
+    assert main([*argv, "--out", str(tmp_path / "out")]) == 2
+    assert words in _one_line_error(capsys)
+
+
+def test_tune_writes_a_preset_that_run_accepts(
+    scheduler: str, config: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`tune` writes a preset with the best fields; `run --preset` runs it."""
+    preset = tmp_path / "best.toml"
+    assert main(["tune", str(config), "--scheduler", scheduler, "--out", str(preset), "--quiet"]) == 0
+    text = capsys.readouterr().out
+    assert "best objective" in text and f"afsmc run --preset {preset}" in text
+    loaded = read_preset(preset)
+    assert loaded.controller == "afsmc" and loaded.info["trials"] == 4
+    assert 150.0 <= float(loaded.scenario.kp) <= 600.0 and 5000.0 <= loaded.scenario.kf_range[1] <= 9000.0
+    trials = (tmp_path / "best.trials.csv").read_text().splitlines()
+    assert len(trials) == 5 and trials[1].startswith("0,complete")  # the config's own fields first
+    assert preset_run(preset, "afsmc").scenario.kp == loaded.scenario.kp
+    out = tmp_path / "run"
+    assert main(["run", "--preset", str(preset), "--duration", "0.05", "--out", str(out)]) == 0
+    assert (out / "best_afsmc.json").is_file()
+
+
+def test_tuning_with_one_trial_at_a_time_is_reproducible(
+    scheduler: str, config: Path, tmp_path: Path
+) -> None:
+    """With parallel = 1, the same seed proposes the same trials and finds the same best fields."""
+    from dataclasses import replace
+
+    from afsmc.campaign import load_config, tune
+
+    loaded = load_config(config)
+    assert loaded.tuning is not None
+    serial = loaded.with_changes(tuning=replace(loaded.tuning, parallel=1, trials=3))
+    a = tune(serial, preset=tmp_path / "a.toml", scheduler=scheduler, progress=None)
+    b = tune(serial, preset=tmp_path / "b.toml", scheduler=scheduler, progress=None)
+    assert a.best_params == b.best_params and a.best_objective == b.best_objective
+    assert [t["objective"] for t in a.trials] == [t["objective"] for t in b.trials]

@@ -1,0 +1,87 @@
+"""Campaign statistics, figures and the progress bar."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import numpy as np
+
+from afsmc.campaign.plots import save_summary_plot
+from afsmc.campaign.progress import ProgressBar, format_duration
+from afsmc.campaign.storage import ResultTable
+from afsmc.campaign.summary import format_summary, summarize, worst_runs
+
+
+def _table() -> ResultTable:
+    rng = np.random.default_rng(0)
+    n = 40
+    controllers = np.array(["smc", "afsmc"] * (n // 2), dtype=object)
+    status = np.array(["ok"] * n, dtype=object)
+    status[[0, 6]] = "diverged"  # two SMC runs
+    status[3] = "error"  # one AFSMC run
+    return ResultTable(
+        {
+            "run": np.arange(n),
+            "controller": controllers,
+            "status": status,
+            "iae": rng.uniform(0.0, 1.0, n),
+            "itae": rng.uniform(0.0, 1.0, n),
+            "chattering": rng.uniform(1.0, 1e4, n),
+        }
+    )
+
+
+def test_statistics_match_an_independent_computation() -> None:
+    """Mean, median, p95 and worst equal numpy's over the ok runs of each controller."""
+    table = _table()
+    summaries = summarize(table)
+    for s in summaries:
+        mask = (table["controller"] == s.controller) & (table["status"] == "ok")
+        values = table["iae"][mask]
+        st = s.stats["iae"]
+        assert st.mean == np.mean(values) and st.median == np.median(values)
+        assert st.p95 == np.percentile(values, 95) and st.worst == values.max()
+        assert table["iae"][st.worst_run] == values.max()
+
+
+def test_divergence_rate_and_counts() -> None:
+    """Diverged and failed runs are counted, and the divergence rate is diverged over runs."""
+    smc, afsmc = summarize(_table())
+    assert (smc.runs, smc.ok, smc.diverged, smc.errors) == (20, 18, 2, 0)
+    assert smc.divergence_rate == 0.1 and smc.diverged_runs == (0, 6)
+    assert (afsmc.ok, afsmc.errors, afsmc.divergence_rate) == (19, 1, 0.0)
+
+
+def test_table_lists_each_controller_and_index() -> None:
+    """The text table has a line per controller and index, and Markdown has a header rule."""
+    summaries = summarize(_table())
+    text = format_summary(summaries)
+    assert "SMC" in text and "AFSMC" in text and "10.0 %" in text
+    assert text.count("IAE [rad·s]") == 2 and text.count("chattering [N·m/s]") == 2
+    assert format_summary(summaries, markdown=True).splitlines()[1].startswith("|---")
+    assert set(worst_runs(summaries)) == {"smc", "afsmc"}
+
+
+def test_summary_plot_is_written(tmp_path: Path) -> None:
+    """The box and violin figures are written as PNG files."""
+    for kind in ("box", "violin"):
+        path = save_summary_plot(_table(), tmp_path / f"s_{kind}.png", kind=kind, title="t")
+        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_progress_shows_done_failed_and_time_left() -> None:
+    """The bar counts runs and failures and estimates the time left once runs finish."""
+    stream = io.StringIO()
+    bar = ProgressBar(10, done=2, failed=1, stream=stream)
+    bar.update(3, 1)
+    line = bar.line()
+    assert "5/10 runs" in line and "2 failed" in line and "left" in line
+    bar.update(5, 0)
+    assert bar.line().endswith("done") and stream.getvalue()
+
+
+def test_durations_read_naturally() -> None:
+    """Durations are shown in s, min:s or h:min."""
+    assert (format_duration(42), format_duration(187), format_duration(7500)) == ("42s", "3m07s", "2h05m")
+    assert format_duration(float("inf")) == "?"
