@@ -73,3 +73,42 @@ class MeshNotFoundError(ModelLoadError):
         Exception.__init__(self, f"mesh {uri!r} not found; searched: {', '.join(searched) or 'nothing'}")
         self.path = uri
         self.reason = "mesh not found"
+
+
+class InputRangeError(AfsmcError, ValueError):
+    """An input of a fuzzy system lies outside its universe and the policy is ``"raise"``.
+
+    Attributes:
+        variable: Name of the input variable.
+        value: The offending value.
+        low: Lower edge of the universe.
+        high: Upper edge of the universe.
+    """
+
+    def __init__(self, variable: str, value: float, low: float, high: float) -> None:
+        self.variable = variable
+        self.value = value
+        self.low = low
+        self.high = high
+        super().__init__(f"input {variable} = {value!r} is outside its universe [{low:g}, {high:g}]")
+
+
+class FisFormatError(AfsmcError):
+    """A MATLAB .fis file is malformed: a missing section or field, a wrong count, a bad line.
+
+    Attributes:
+        path: The file (or ``"<string>"``).
+        line: 1-based line number of the offending line, 0 when it concerns the whole file.
+        reason: What is wrong.
+    """
+
+    def __init__(self, path: str, line: int, reason: str) -> None:
+        self.path = path
+        self.line = line
+        self.reason = reason
+        where = f"{path}:{line}" if line > 0 else path
+        super().__init__(f"{where}: {reason}")
+
+
+class ViewerError(AfsmcError):
+    """The Meshcat viewer could not start or show a result (the message says why)."""

@@ -11,6 +11,9 @@ from afsmc.uncertainty import Friction, PaperDisturbance
 
 Vector = NDArray[np.float64]
 
+#: Physics engines a plant can be simulated with (see :func:`afsmc.plants.make_plant`).
+PLANT_BACKENDS = ("pinocchio", "mujoco")
+
 
 class Plant:
     """B(q)q̈ + C(q,q̇)q̇ + F_d q̇ + F_s(q̇) + τ_d(t) + g(q) = τ, solved for q̈ by ABA.
@@ -23,7 +26,15 @@ class Plant:
         torque_limits: Saturate the applied torque at the URDF's effort limits.
         model: The plant's own model (e.g. loaded from a perturbed URDF written by
             :func:`afsmc.urdf_io.write_perturbed_urdf`); overrides ``mismatch``'s in-memory copy.
+
+    This is the Pinocchio backend; :class:`afsmc.plants.MujocoPlant` is the same plant on
+    MuJoCo. The simulator uses only :attr:`nv`, :attr:`robot` (the configuration space),
+    :meth:`acceleration`, :meth:`saturate`, :meth:`describe` and, for
+    ``integrator="native"``, a ``native_step`` method, which this backend does not have.
     """
+
+    #: Name of the physics engine, one of :data:`PLANT_BACKENDS`.
+    backend = "pinocchio"
 
     def __init__(
         self,

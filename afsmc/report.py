@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from afsmc.digital_loop import DigitalLoop
 from afsmc.metrics import Metrics, compute_metrics
 from afsmc.result import SimulationResult
 from afsmc.robot import RobotModel
@@ -70,14 +71,29 @@ def compare(
     sample_time: float = 1e-3,
     progress: Progress | None = None,
     plant_model: RobotModel | None = None,
+    plant_backend: str = "pinocchio",
+    digital_loop: DigitalLoop | None = None,
 ) -> Comparison:
-    """Run each controller on the same scenario and plant and measure them."""
+    """Run each controller on the same scenario and plant and measure them.
+
+    ``plant_backend`` (``"pinocchio"`` or ``"mujoco"``) and ``digital_loop`` are passed to
+    :func:`afsmc.run_scenario`.
+    """
     robot = robot or RobotModel.planar_arm()
     control_dt = dt if control_dt is None else control_dt
     results: dict[str, SimulationResult] = {}
     metrics: dict[str, Metrics] = {}
     for name in controllers:
-        result = run_scenario(scenario, name, robot, dt=dt, control_dt=control_dt, plant_model=plant_model)
+        result = run_scenario(
+            scenario,
+            name,
+            robot,
+            dt=dt,
+            control_dt=control_dt,
+            plant_model=plant_model,
+            plant_backend=plant_backend,
+            digital_loop=digital_loop,
+        )
         results[name] = result
         metrics[name] = compute_metrics(result, sample_time=sample_time)
         if progress is not None:

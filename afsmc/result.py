@@ -96,7 +96,7 @@ class SimulationResult:
                     raise ResultFileError(str(path), f"missing arrays {', '.join(missing)}")
                 meta = json.loads(str(npz["meta"]))
                 arrays = {name: np.array(npz[name]) for name in ARRAYS}
-        except (OSError, ValueError, zipfile.BadZipFile, json.JSONDecodeError) as exc:
+        except (OSError, EOFError, ValueError, zipfile.BadZipFile, json.JSONDecodeError) as exc:
             raise ResultFileError(str(path), "not a readable .npz file") from exc
         return cls(**arrays, info=meta["info"], status=meta["status"], message=meta["message"])
 

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from afsmc._validation import positive_float, steps_per_period
+from afsmc._validation import per_joint, positive_float, steps_per_period
 from afsmc.controllers import (
     AdaptiveFuzzySlidingModeControl,
     ComputedTorque,
@@ -16,10 +16,13 @@ from afsmc.controllers import (
     FuzzySlidingModeControl,
     SlidingModeControl,
 )
+from afsmc.digital_loop import DigitalLoop
 from afsmc.exceptions import UnknownNameError
 from afsmc.fuzzy import supervisor
-from afsmc.motion import cosine_around_home, pick_place_around_home
+from afsmc.motion import check_within_limits, cosine_around_home, pick_place_around_home
 from afsmc.plant import Plant
+from afsmc.plants import make_plant
+from afsmc.provenance import INFO_KEY, robot_record
 from afsmc.reaching_law import FuzzyReachingLaw, normalization_from_inertia
 from afsmc.result import SimulationResult
 from afsmc.robot import ModelMismatch, RobotModel
@@ -165,6 +168,8 @@ def build_controller(
     n = robot.nv
     trajectory = trajectory or scenario.trajectory(robot)
     gains = SurfaceGains.create(scenario.kp, scenario.ki, scenario.kd, n)
+    per_joint("k_r", scenario.k_r, n)  # checked for every controller: a wrong length is a mistake
+    per_joint("k_f", scenario.k_f, n)
     common = {"rate_filter_time": scenario.rate_filter_time}
     if name == "ctc":
         return ComputedTorque(robot, trajectory, gains, **common)
@@ -195,10 +200,21 @@ def fuzzy_reaching_law(
     return FuzzyReachingLaw(surface_scale, rate_scale, robot.nv)
 
 
-def build_plant(scenario: Scenario, robot: RobotModel, plant_model: RobotModel | None = None) -> Plant:
-    """The scenario's uncertain plant around the nominal model (or on ``plant_model``)."""
-    return Plant(
-        robot, scenario.friction, scenario.disturbance, scenario.mismatch, scenario.torque_limits, plant_model
+def build_plant(
+    scenario: Scenario, robot: RobotModel, plant_model: RobotModel | None = None, backend: str = "pinocchio"
+) -> Plant:
+    """The scenario's uncertain plant around the nominal model (or on ``plant_model``).
+
+    ``backend`` is the physics engine: ``"pinocchio"`` or ``"mujoco"`` (see :mod:`afsmc.plants`).
+    """
+    return make_plant(
+        backend,
+        robot,
+        scenario.friction,
+        scenario.disturbance,
+        scenario.mismatch,
+        scenario.torque_limits,
+        plant_model,
     )
 
 
@@ -213,6 +229,8 @@ def run_scenario(
     on_divergence: OnDivergence = "return",
     q0: ArrayLike | None = None,
     plant_model: RobotModel | None = None,
+    plant_backend: str = "pinocchio",
+    digital_loop: DigitalLoop | None = None,
 ) -> SimulationResult:
     """Simulate one controller on one scenario; the planar arm unless ``robot`` is given.
 
@@ -223,11 +241,14 @@ def run_scenario(
         dt: Physics step [s].
         control_dt: Control period [s]; ``None`` means every physics step.
         duration: Simulated time [s]; ``None`` keeps the scenario's.
-        integrator: ``"euler"`` or ``"rk4"``.
+        integrator: ``"euler"``, ``"rk4"`` or ``"native"`` (the MuJoCo plant's own step).
         on_divergence: ``"return"`` (default here) or ``"raise"``.
         q0: Initial configuration [rad]; ``None`` applies the scenario's start rule.
         plant_model: The plant's own model, e.g. from a perturbed URDF file; ``None``
             perturbs ``robot`` in memory by the scenario's mismatch.
+        plant_backend: Physics engine of the plant: ``"pinocchio"`` or ``"mujoco"``.
+        digital_loop: Noise, quantization, delay and velocity estimation between plant and
+            controller; ``None`` is the ideal loop.
     """
     scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
     if duration is not None:
@@ -238,15 +259,17 @@ def run_scenario(
     steps_per_period(control_dt, dt)
     positive_float("duration", scenario.duration)
     trajectory = scenario.trajectory(robot)
+    check_within_limits(trajectory, robot, scenario.duration)
     ctrl = build_controller(controller, scenario, robot, control_dt, trajectory)
     return simulate(
         ctrl,
-        build_plant(scenario, robot, plant_model),
+        build_plant(scenario, robot, plant_model, plant_backend),
         initial_state(scenario, robot, trajectory) if q0 is None else q0,
         scenario.duration,
         dt=dt,
         control_dt=control_dt,
         integrator=integrator,
         on_divergence=on_divergence,
-        info={"scenario": scenario.name},
+        info={"scenario": scenario.name, INFO_KEY: robot_record(robot)},
+        digital_loop=digital_loop,
     )

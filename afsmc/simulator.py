@@ -10,6 +10,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from afsmc._validation import per_joint, positive_float, steps_per_period
 from afsmc.controllers.controller import Controller
+from afsmc.digital_loop import DigitalLoop, Sensor
 from afsmc.exceptions import InvalidParameterError, SimulationDivergedError, UnknownNameError
 from afsmc.plant import Plant
 from afsmc.result import SimulationResult
@@ -17,9 +18,9 @@ from afsmc.robot import RobotModel
 from afsmc.trajectories import sample
 
 Vector = NDArray[np.float64]
-Integrator = Literal["euler", "rk4"]
+Integrator = Literal["euler", "rk4", "native"]
 OnDivergence = Literal["raise", "return"]
-INTEGRATORS = ("euler", "rk4")
+INTEGRATORS = ("euler", "rk4", "native")
 
 
 def simulate(
@@ -34,6 +35,7 @@ def simulate(
     max_speed: float = 1e3,
     on_divergence: OnDivergence = "raise",
     info: dict[str, object] | None = None,
+    digital_loop: DigitalLoop | None = None,
 ) -> SimulationResult:
     """Run the controller against the plant from (q0, q̇0) for ``duration`` seconds.
 
@@ -49,12 +51,16 @@ def simulate(
         control_dt: Control period [s]; ``None`` means every physics step.
         dq0: Initial joint velocities [rad/s]; zero by default.
         integrator: ``"euler"`` (semi-implicit: velocity first, then position with the new
-            velocity) or ``"rk4"`` (classical Runge-Kutta with the torque held over the step).
+            velocity), ``"rk4"`` (classical Runge-Kutta with the torque held over the step) or
+            ``"native"`` (the plant's own engine, e.g. MuJoCo's ``mj_step``).
         max_speed: A joint-speed vector whose norm exceeds this [rad/s], or a non-finite
             state, is divergence.
         on_divergence: ``"raise"`` raises :class:`SimulationDivergedError`; ``"return"``
             returns the result up to the failure with ``status="diverged"``.
         info: Extra metadata stored in the result.
+        digital_loop: Measurement noise, encoder quantization, computation delay and
+            velocity estimation between plant and controller; ``None`` is the ideal loop
+            (exact state, torque applied at once). The result records the true state.
 
     Raises:
         InvalidParameterError: Bad step sizes, duration or initial state.
@@ -75,6 +81,20 @@ def simulate(
     q = plant.robot.check_configuration("q0", q0).copy()
     dq = np.zeros(n) if dq0 is None else per_joint("dq0", dq0, n, positive=False).copy()
     advance = _configuration_step(plant.robot)
+    native = getattr(plant, "native_step", None) if integrator == "native" else None
+    if integrator == "native" and native is None:
+        raise InvalidParameterError(
+            "integrator", integrator, f"'euler' or 'rk4' for the {plant.backend} plant (no engine of its own)"
+        )
+    if digital_loop is not None and not isinstance(digital_loop, DigitalLoop):
+        raise InvalidParameterError("digital_loop", digital_loop, "a DigitalLoop or None")
+    sensor = None if digital_loop is None or digital_loop.is_ideal else Sensor(digital_loop, n, control_dt)
+    if sensor is not None:
+        if plant.robot.nq != n:
+            raise InvalidParameterError(
+                "digital_loop", digital_loop, "used on a robot whose q are its joint angles (nq == nv)"
+            )
+        sensor.reset(q, dq)
 
     steps = round(duration / dt)
     t: Vector = np.arange(steps + 1, dtype=float) * dt
@@ -88,16 +108,22 @@ def simulate(
     for k in range(steps + 1):
         tk = float(t[k])
         if k % hold == 0:
-            command, s, gain = controller.step(tk, q, dq)
-            tau = saturate(command)
+            if sensor is None:
+                command, s, gain = controller.step(tk, q, dq)
+                tau = saturate(command)
+            else:
+                command, s, gain = controller.step(tk, *sensor.measure(q, dq))
+                tau = sensor.output(saturate(command))
         qs[k], dqs[k], ss[k], taus[k], gains[k] = q, dq, s, tau, gain
         if k == steps:
             break
         if integrator == "euler":
             dq = dq + dt * accel(tk, q, dq, tau)
             q = advance(q, dt * dq)
-        else:
+        elif native is None:
             q, dq = _rk4_step(plant, advance, tk, q, dq, tau, dt)
+        else:
+            q, dq = native(tk, q, dq, tau, dt)
         if not dq @ dq <= speed_squared:  # also catches NaN
             status = "diverged"
             message = f"joint speed norm beyond {max_speed:g} rad/s or non-finite state"
@@ -125,6 +151,8 @@ def simulate(
             "duration": duration,
             "robot": controller.robot.source,
             "plant": plant.describe(),
+            "plant_backend": plant.backend,
+            "digital_loop": "ideal" if digital_loop is None else digital_loop.describe(),
             **(info or {}),
         },
         status=status,

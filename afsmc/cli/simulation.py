@@ -8,9 +8,12 @@ import sys
 import time
 from pathlib import Path
 
+from afsmc._validation import positive_float
+from afsmc.cli.plant_options import add_plant_options, digital_loop
+from afsmc.cli.viewer import add_viewer_options, show_live, start_live
 from afsmc.exceptions import InvalidParameterError
 from afsmc.result import SimulationResult
-from afsmc.robot import ModelMismatch, RobotModel
+from afsmc.robot import ModelMismatch, RobotModel, describe_mismatch
 from afsmc.robots import load_robot
 from afsmc.scenarios import CONTROLLERS, SCENARIOS, Scenario, get_scenario, run_scenario
 
@@ -34,6 +37,8 @@ def _setup(args: argparse.Namespace) -> tuple[RobotModel, Scenario]:
     joints = None if args.joints is None else [j.strip() for j in args.joints.split(",") if j.strip()]
     robot = load_robot(args.robot, joints=joints)
     scenario = get_scenario(args.scenario)
+    if args.duration is not None:
+        positive_float("duration", args.duration)
     changes: dict[str, object] = {}
     for field in ("kp", "ki", "kd", "k_r", "k_f"):
         text = getattr(args, field)
@@ -55,7 +60,7 @@ def _plant_model(robot: RobotModel, scenario: Scenario, out: Path) -> RobotModel
     from afsmc.urdf_io import perturbed_model_file
 
     plant = perturbed_model_file(robot, scenario.mismatch, out / "plant.urdf")
-    print(f"plant: {out / 'plant.urdf'} ({plant.source})", file=sys.stderr)
+    print(f"plant: {out / 'plant.urdf'} ({describe_mismatch(scenario.mismatch)})", file=sys.stderr)
     return plant
 
 
@@ -66,6 +71,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     plant_model = _plant_model(robot, scenario, out)
+    replay: dict[str, object] = {}
+    if args.from_sweep is not None or args.row is not None or args.preset is not None:
+        from afsmc.campaign.replay import resolve_run  # a campaign's run, or a tuned preset
+
+        robot, scenario, plant_model, replay = resolve_run(args, robot, plant_model)
+    live = start_live(robot, args.meshcat) if args.meshcat else None
     start = time.perf_counter()
     result = run_scenario(
         scenario,
@@ -75,6 +86,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
         control_dt=args.control_dt,
         integrator=args.integrator,
         plant_model=plant_model,
+        plant_backend=args.plant,
+        digital_loop=digital_loop(args),
+        **replay,  # type: ignore[arg-type]
     )
     elapsed = time.perf_counter() - start
     stem = f"{args.scenario}_{args.controller}"
@@ -87,11 +101,16 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     fig = plot_overview(result)
     fig.savefig(out / f"{stem}.png", dpi=110)
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)  # main() may run in a long-lived process (tests, notebooks)
     summary = f"{result.duration:g} s simulated in {elapsed:.2f} s"
     print(f"{args.controller} on {args.scenario}: {result.status}, {summary}")
     print("IAE  [rad·s] " + " ".join(f"{x:.4g}" for x in metrics.iae))
     print("ITAE [rad·s²] " + " ".join(f"{x:.4g}" for x in metrics.itae))
     print(f"wrote {out / stem}.npz, .json, .png")
+    if live is not None:
+        show_live(live, result, args.speed)
     return 0 if result.success else 1
 
 
@@ -99,6 +118,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     from afsmc.report import compare, format_orderings, format_table
 
     robot, scenario = _setup(args)
+    if args.json and not Path(args.json).resolve().parent.is_dir():
+        raise InvalidParameterError("--json", args.json, "a file in an existing folder")
     plant_model = _plant_model(robot, scenario, Path(args.json).parent if args.json else Path("."))
     comparison = compare(
         scenario,
@@ -107,6 +128,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
         control_dt=args.control_dt,
         progress=_progress,
         plant_model=plant_model,
+        plant_backend=args.plant,
+        digital_loop=digital_loop(args),
     )
     print(format_table(comparison))
     print(format_orderings(comparison))
@@ -150,15 +173,21 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     run = sub.add_parser("run", help="simulate one controller on one scenario")
     run.add_argument("--controller", choices=list(CONTROLLERS), default="afsmc")
     _add_robot(run)
-    run.add_argument("--integrator", choices=["euler", "rk4"], default="euler")
+    run.add_argument("--integrator", choices=["euler", "rk4", "native"], default="euler")
     run.add_argument("--out", default="afsmc-out", help="output folder (default afsmc-out)")
+    run.add_argument("--from-sweep", metavar="FILE", help="replay a run of a sweep's results (with --row)")
+    run.add_argument("--row", type=int, metavar="N", help="the run to replay (the summary's `worst run`)")
+    run.add_argument("--preset", metavar="FILE", help="scenario fields of a preset (`afsmc tune` output)")
+    add_viewer_options(run)
     _add_timing(run)
+    add_plant_options(run)
     run.set_defaults(handler=_cmd_run)
 
     cmp_ = sub.add_parser("compare", help="SMC, FSMC and AFSMC on the same plant, beside the paper")
     _add_robot(cmp_)
     cmp_.add_argument("--json", help="write the metrics as JSON (and a perturbed plant.urdf) here")
     _add_timing(cmp_)
+    add_plant_options(cmp_)
     cmp_.set_defaults(handler=_cmd_compare)
 
     rep = sub.add_parser("reproduce", help="both scenarios; writes report.md and figures")

@@ -1,0 +1,117 @@
+"""Subcommand ``animate``, and the ``--meshcat`` option of ``run``: show runs in Meshcat."""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from afsmc.exceptions import AfsmcError
+from afsmc.result import SimulationResult
+from afsmc.robot import RobotModel
+
+
+def add_viewer_options(p: argparse.ArgumentParser) -> None:
+    """Add ``--meshcat [ZMQ_URL]`` and ``--speed`` to a subcommand that makes a result."""
+    p.add_argument(
+        "--meshcat",
+        nargs="?",
+        const="auto",
+        metavar="ZMQ_URL",
+        help="animate the run in a Meshcat server on 127.0.0.1 (optionally bound at ZMQ_URL)",
+    )
+    p.add_argument("--speed", type=float, default=1.0, help="playback speed, 1 = real time (default 1)")
+
+
+def _hold(seconds: float | None) -> None:
+    """Keep the server up: ``seconds``, or until Enter when interactive, else not at all."""
+    if seconds is not None:
+        time.sleep(max(0.0, seconds))
+    elif sys.stdin is not None and sys.stdin.isatty():
+        with contextlib.suppress(EOFError):
+            input("press Enter to stop the viewer\n")
+
+
+def start_live(robot: RobotModel, zmq_url: str | None) -> Any:
+    """A :class:`~afsmc.visualization.LiveViewer` with its URL printed, or ``None`` with a warning.
+
+    A viewer that cannot start (meshcat missing, port in use) must not stop a run: this
+    prints one line on stderr and returns ``None``.
+    """
+    try:
+        from afsmc.visualization import LiveViewer
+
+        live = LiveViewer(robot, None if zmq_url in (None, "auto") else zmq_url)
+    except (ImportError, AfsmcError, OSError, RuntimeError) as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        print(f"afsmc: warning: no Meshcat viewer ({first}); the run goes on without it", file=sys.stderr)
+        return None
+    print(f"meshcat: {live.url}", flush=True)
+    return live
+
+
+def show_live(live: Any, result: SimulationResult, speed: float, hold: float | None = None) -> None:
+    """Play ``result`` in a live viewer, keep it up (see ``_hold``), then stop the server.
+
+    A viewer failure is a one-line warning: the run has been saved already.
+    """
+    try:
+        live.play(result, speed=speed)
+        _hold(hold)
+    except (AfsmcError, OSError, RuntimeError) as exc:
+        print(f"afsmc: warning: the Meshcat viewer stopped ({exc})", file=sys.stderr)
+    finally:
+        live.close()
+
+
+def _robot(args: argparse.Namespace, result: SimulationResult) -> RobotModel:
+    if args.robot is None:
+        from afsmc.visualization import result_robot
+
+        return result_robot(result)
+    from afsmc.robots import load_robot
+
+    joints = None if args.joints is None else [j.strip() for j in args.joints.split(",") if j.strip()]
+    return load_robot(args.robot, joints=joints, visuals=True)
+
+
+def _cmd_animate(args: argparse.Namespace) -> int:
+    from afsmc.visualization import frame_samples
+
+    result = SimulationResult.load(args.result)
+    frame_samples(result.t, speed=args.speed)  # validates --speed before any server starts
+    robot = _robot(args, result)
+    if args.html:
+        from afsmc.visualization import write_html
+
+        path = write_html(result, Path(args.html), robot=robot, speed=args.speed, ghost=not args.no_ghost)
+        print(f"wrote {path}")
+        return 0
+    from afsmc.visualization import LiveViewer
+
+    with LiveViewer(robot, None if args.meshcat in (None, "auto") else args.meshcat) as live:
+        print(f"meshcat: {live.url}", flush=True)
+        live.play(result, speed=args.speed)
+        _hold(args.hold)
+    return 0
+
+
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add ``animate`` to the ``afsmc`` parser."""
+    anim = sub.add_parser("animate", help="replay a saved result in Meshcat, or write it as one HTML file")
+    anim.add_argument("result", help="a result .npz written by `afsmc run`")
+    anim.add_argument("--html", metavar="FILE", help="write a self-contained HTML file that plays the run")
+    anim.add_argument("--speed", type=float, default=1.0, help="playback speed, 1 = real time (default 1)")
+    anim.add_argument("--robot", help="robot name or URDF (default: the one recorded in the result)")
+    anim.add_argument("--joints", help="with --robot: comma-separated joints that were controlled")
+    anim.add_argument("--no-ghost", action="store_true", help="hide the translucent arm on q_d")
+    anim.add_argument("--meshcat", metavar="ZMQ_URL", help="bind the live server's ZeroMQ socket here")
+    anim.add_argument(
+        "--hold",
+        type=float,
+        help="keep the live server up this long [s] (default: to Enter if interactive)",
+    )
+    anim.set_defaults(handler=_cmd_animate)

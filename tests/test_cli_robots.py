@@ -1,0 +1,181 @@
+"""The command line on other robots: `afsmc robots`, --robot/--joints/--payload, and their bad inputs."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pinocchio as pin
+import pytest
+
+from afsmc.cli import main
+from afsmc.robots import load_robot, robot_names
+from afsmc.urdf_io import PAYLOAD_LINK
+
+UR5_JOINTS = (
+    "shoulder_pan_joint, shoulder_lift_joint, elbow_joint, wrist_1_joint, wrist_2_joint, wrist_3_joint"
+)
+UR5_LINKS = (
+    "base_link, shoulder_link, upper_arm_link, forearm_link, wrist_1_link, wrist_2_link, "
+    "wrist_3_link, ee_link, base, tool0, world"
+)
+Json = dict[str, Any]
+COMPARE_UR5 = ["compare", "--robot", "ur5", "--scenario", "tracking", "--duration", "0.2"]
+
+
+def robots_table(capsys: pytest.CaptureFixture[str]) -> dict[str, list[str]]:
+    """`afsmc robots` parsed into {name: [DOF, controlled, end effector]}."""
+    assert main(["robots"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert lines[0].split() == ["name", "DOF", "controlled", "end", "effector"]
+    return {line.split()[0]: line.split()[1:] for line in lines[1:]}
+
+
+def test_robots_lists_ur5_with_six_dof(capsys: pytest.CaptureFixture[str]) -> None:
+    """`afsmc robots` lists ur5 with 6 DOF, all 6 controlled, end effector tool0."""
+    assert robots_table(capsys)["ur5"] == ["6", "6", "tool0"]
+
+
+def test_robots_lists_panda_with_nine_and_seven(capsys: pytest.CaptureFixture[str]) -> None:
+    """`afsmc robots` lists panda with 9 DOF of which 7 (the arm) are controlled by default."""
+    assert robots_table(capsys)["panda"] == ["9", "7", "panda_hand_tcp"]
+
+
+def test_robots_lists_every_registry_name(capsys: pytest.CaptureFixture[str]) -> None:
+    """`afsmc robots` has one row per name that --robot accepts, in the registry's order."""
+    assert list(robots_table(capsys)) == robot_names()
+
+
+def fixed_urdf(folder: Path) -> Path:
+    """A URDF with two links and only a fixed joint."""
+    path = folder / "fixed.urdf"
+    path.write_text(
+        '<robot name="fixed"><link name="a"/><link name="b"/>'
+        '<joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint></robot>'
+    )
+    return path
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (
+            ["--robot", "ur6"],
+            f"unknown robot 'ur6'; known: {', '.join(robot_names())}",
+        ),
+        (
+            ["--robot", "{tmp}/fixed.urdf"],
+            "cannot load robot model '{tmp}/fixed.urdf': the model has no movable joints",
+        ),
+        (
+            ["--robot", "ur5", "--joints", "shoulder_pan_joint,elbow"],
+            f"unknown joint 'elbow'; known: {UR5_JOINTS}",
+        ),
+        (
+            ["--robot", "ur5", "--joints", "shoulder_pan_joint,elbow_joint", "--kp", "1,2,3"],
+            "kp must be a scalar or 2 values (one per joint); got (1.0, 2.0, 3.0)",
+        ),
+        (
+            ["--robot", "ur5", "--kd", "1,2"],
+            "kd must be a scalar or 6 values (one per joint); got (1.0, 2.0)",
+        ),
+        (
+            ["--robot", "ur5", "--payload", "1", "--payload-frame", "hand"],
+            f"unknown payload link 'hand'; known: {UR5_LINKS}",
+        ),
+    ],
+    ids=["unknown-robot", "no-movable-joints", "unknown-joint", "kp-length", "kd-length", "payload-frame"],
+)
+@pytest.mark.parametrize("command", ["run", "compare"])
+def test_bad_robot_input_is_one_line_and_exit_2(
+    command: str, extra: list[str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Each bad input of issue 4 prints exactly one line, `afsmc: error: <message>`, and exits 2."""
+    fixed_urdf(tmp_path)
+    out = ["--out", str(tmp_path / "out")] if command == "run" else ["--json", str(tmp_path / "c.json")]
+    argv = [command, *[a.replace("{tmp}", str(tmp_path)) for a in extra], "--duration", "0.1", *out]
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    assert captured.err.splitlines() == [f"afsmc: error: {message.replace('{tmp}', str(tmp_path))}"]
+    assert captured.out == ""
+
+
+def test_unused_gain_of_the_wrong_length_is_rejected(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`run --controller afsmc --k-r 1,2` on ur5 (6 joints) is a wrong-length gain: one line, exit 2."""
+    argv = ["run", "--robot", "ur5", "--controller", "afsmc", "--k-r", "1,2", "--duration", "0.1"]
+    assert main([*argv, "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.splitlines() == [
+        "afsmc: error: k_r must be a scalar or 6 values (one per joint); got (1.0, 2.0)"
+    ]
+
+
+@pytest.fixture(scope="module")
+def compare_json(tmp_path_factory: pytest.TempPathFactory) -> tuple[Json, Json]:
+    """`compare --json` on ur5 and on the planar arm, 0.2 s of tracking each."""
+    folder = tmp_path_factory.mktemp("compare")
+    assert main([*COMPARE_UR5, "--json", str(folder / "ur5.json")]) == 0
+    assert (
+        main(["compare", "--scenario", "tracking", "--duration", "0.2", "--json", str(folder / "p.json")])
+        == 0
+    )
+    return json.loads((folder / "ur5.json").read_text()), json.loads((folder / "p.json").read_text())
+
+
+def test_compare_ur5_json_has_six_values_per_index(compare_json: tuple[Json, Json]) -> None:
+    """`compare --robot ur5 --json` holds one value per ur5 joint (6) for each controller and index."""
+    ur5, _ = compare_json
+    assert set(ur5["controllers"]) == {"smc", "fsmc", "afsmc"}
+    for entry in ur5["controllers"].values():
+        assert entry["status"] == "ok"
+        for key, value in entry.items():
+            if isinstance(value, list):
+                assert len(value) == 6, key
+
+
+def test_compare_ur5_json_has_the_planar_arm_shape(compare_json: tuple[Json, Json]) -> None:
+    """The ur5 JSON has the same keys, at every level, as the planar arm's; only list lengths differ."""
+    ur5, planar = compare_json
+    assert ur5.keys() == planar.keys()
+    assert {k: v for k, v in ur5.items() if k != "controllers"} == {
+        k: v for k, v in planar.items() if k != "controllers"
+    }
+    assert ur5["controllers"].keys() == planar["controllers"].keys()
+    for name, entry in ur5["controllers"].items():
+        assert entry.keys() == planar["controllers"][name].keys()
+        for key, value in entry.items():
+            assert type(value) is type(planar["controllers"][name][key]), key
+            if isinstance(value, list):
+                assert len(planar["controllers"][name][key]) == 3, key
+
+
+def test_compare_with_payload_writes_the_plant_beside_the_json(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """With --payload, compare writes plant.urdf beside the JSON: ur5 with the payload on tool0."""
+    out = tmp_path / "ur5.json"
+    assert main([*COMPARE_UR5, "--payload", "2.5", "--json", str(out)]) == 0
+    plant = tmp_path / "plant.urdf"
+    assert out.is_file() and plant.is_file()
+    assert f"plant: {plant}" in capsys.readouterr().err
+    nominal, written = load_robot("ur5").model, pin.buildModelFromUrdf(str(plant))
+    assert written.existFrame(PAYLOAD_LINK)
+    assert written.frames[written.getFrameId(PAYLOAD_LINK)].parentJoint == written.getJointId("wrist_3_joint")
+    mass = sum(inertia.mass for inertia in written.inertias)
+    assert mass == pytest.approx(sum(inertia.mass for inertia in nominal.inertias) + 2.5, rel=1e-12)
+
+
+def test_compare_without_payload_writes_no_plant(tmp_path: Path) -> None:
+    """Without a mismatch, compare writes only the JSON (the plant is the nominal URDF)."""
+    assert main([*COMPARE_UR5, "--duration", "0.1", "--json", str(tmp_path / "c.json")]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.json"]
+
+
+def test_run_panda_with_a_joint_subset_writes_one_value_per_chosen_joint(tmp_path: Path) -> None:
+    """`run --robot panda --joints a,b` controls those two joints: the metrics hold 2 values."""
+    argv = ["run", "--robot", "panda", "--joints", "panda_joint2,panda_joint4", "--duration", "0.1"]
+    assert main([*argv, "--out", str(tmp_path)]) == 0
+    metrics = json.loads((tmp_path / "tracking_afsmc.json").read_text())
+    assert metrics["status"] == "ok" and len(metrics["iae"]) == 2

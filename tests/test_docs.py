@@ -1,0 +1,46 @@
+"""The documentation site builds with MkDocs in strict mode (every warning is an error)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_docs_build_strictly(tmp_path: Path) -> None:
+    """``mkdocs build --strict`` succeeds and renders the pages, the tutorials and the API reference."""
+    env = {**os.environ, "AFSMC_DOCS_EXECUTE": "false", "NO_MKDOCS_2_WARNING": "1"}
+    proc = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    site = tmp_path / "site"
+    for page in ("index.html", "theory/index.html", "cli/index.html", "viewer/index.html", "api/index.html"):
+        assert (site / page).is_file(), page
+    assert len(list((site / "tutorials").glob("*/index.html"))) == 5
+    api = (site / "api" / "index.html").read_text(encoding="utf-8")
+    assert "run_scenario" in api and "LiveViewer" in api
+
+
+def test_docs_nav_lists_every_page_once() -> None:
+    """The nav hook puts each Markdown page and notebook in the nav exactly once."""
+    sys.path.insert(0, str(ROOT))
+    try:
+        from mkdocs_hooks import on_config
+    finally:
+        sys.path.remove(str(ROOT))
+    nav = on_config({"docs_dir": str(ROOT / "docs")})["nav"]
+    entries = [v for item in nav for v in item.values()]
+    flat = [e for entry in entries for e in (entry if isinstance(entry, list) else [entry])]
+    expected = {p.name for p in (ROOT / "docs").glob("*.md")}
+    expected |= {f"tutorials/{p.name}" for p in (ROOT / "notebooks").glob("*.ipynb")}
+    assert sorted(flat) == sorted(expected)
+    assert flat[0] == "index.md"
