@@ -179,3 +179,22 @@ def test_run_panda_with_a_joint_subset_writes_one_value_per_chosen_joint(tmp_pat
     assert main([*argv, "--out", str(tmp_path)]) == 0
     metrics = json.loads((tmp_path / "tracking_afsmc.json").read_text())
     assert metrics["status"] == "ok" and len(metrics["iae"]) == 2
+
+
+def test_package_dir_finds_the_meshes_of_a_user_package(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A URDF whose meshes are in a user package fails in one line, then runs with --package-dir."""
+    from afsmc.robots import describe_robot
+
+    ur5 = describe_robot("ur5")
+    (tmp_path / "workspace").mkdir()
+    (tmp_path / "workspace" / "my_arm").symlink_to(ur5.package_dirs[-1] / "example-robot-data")
+    text = ur5.urdf.read_text().replace("package://example-robot-data/", "package://my_arm/")
+    urdf = tmp_path / "my_ur5.urdf"
+    urdf.write_text(text)
+    run = ["run", "--robot", str(urdf), "--duration", "0.01", "--out", str(tmp_path / "out")]
+    assert main(run) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "package://my_arm/" in err[0] and "searched" in err[0]
+    assert main([*run, "--package-dir", str(tmp_path / "workspace")]) == 0

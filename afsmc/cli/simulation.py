@@ -10,11 +10,11 @@ from pathlib import Path
 
 from afsmc._validation import positive_float
 from afsmc.cli.plant_options import add_plant_options, digital_loop
+from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.cli.viewer import add_viewer_options, show_live, start_live
 from afsmc.exceptions import InvalidParameterError
 from afsmc.result import SimulationResult
 from afsmc.robot import ModelMismatch, RobotModel, describe_mismatch
-from afsmc.robots import load_robot
 from afsmc.scenarios import CONTROLLERS, SCENARIOS, Scenario, get_scenario, run_scenario
 
 
@@ -34,8 +34,7 @@ def _gains(field: str, text: str) -> float | tuple[float, ...]:
 
 def _setup(args: argparse.Namespace) -> tuple[RobotModel, Scenario]:
     """The nominal robot and the scenario with the command line's changes."""
-    joints = None if args.joints is None else [j.strip() for j in args.joints.split(",") if j.strip()]
-    robot = load_robot(args.robot, joints=joints)
+    robot = robot_from_arguments(args)
     scenario = get_scenario(args.scenario)
     if args.duration is not None:
         positive_float("duration", args.duration)
@@ -154,8 +153,7 @@ def _add_timing(p: argparse.ArgumentParser) -> None:
 
 def _add_robot(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scenario", choices=list(SCENARIOS), default="tracking")
-    p.add_argument("--robot", default="planar_3dof", help="robot name (see `afsmc robots`) or URDF file")
-    p.add_argument("--joints", help="comma-separated joints to control; the others are locked at home")
+    add_robot_arguments(p)
     p.add_argument("--duration", type=float, help="simulated time [s] (default: the scenario's)")
     p.add_argument("--payload", type=float, default=0.0, help="plant payload at the end effector [kg]")
     p.add_argument("--payload-frame", help="link carrying the payload (default: the end effector)")

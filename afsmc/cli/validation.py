@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from afsmc.robots import load_robot
+from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.scenarios import CONTROLLERS, SCENARIOS
 
 #: Acceptance thresholds: relative difference of B(q) and the bias forces [-], RMS Δq [rad].
@@ -20,8 +20,7 @@ def _cmd_validate_plant(args: argparse.Namespace) -> int:
         format_validation,
     )
 
-    joints = None if args.joints is None else [j.strip() for j in args.joints.split(",") if j.strip()]
-    robot = load_robot(args.robot, joints=joints)
+    robot = robot_from_arguments(args)
     dynamics = compare_dynamics(robot, states=args.states, seed=args.seed)
     runs = [compare_free_motion(robot, dt=args.dt, seed=args.seed)]
     if not args.skip_closed_loop:
@@ -53,8 +52,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "validate-plant", help="compare the MuJoCo plant with the Pinocchio plant (needs mujoco)"
     )
-    p.add_argument("--robot", default="planar_3dof", help="robot name (see `afsmc robots`) or URDF file")
-    p.add_argument("--joints", help="comma-separated joints to keep; the others are locked at home")
+    add_robot_arguments(p)
     p.add_argument("--states", type=int, default=20, help="random states for B(q) and the bias (default 20)")
     p.add_argument("--seed", type=int, default=0, help="seed of the random states (default 0)")
     p.add_argument("--controller", choices=list(CONTROLLERS), default="afsmc")

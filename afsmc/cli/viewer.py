@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.exceptions import AfsmcError
 from afsmc.result import SimulationResult
 from afsmc.robot import RobotModel
@@ -72,10 +73,7 @@ def _robot(args: argparse.Namespace, result: SimulationResult) -> RobotModel:
         from afsmc.visualization import result_robot
 
         return result_robot(result)
-    from afsmc.robots import load_robot
-
-    joints = None if args.joints is None else [j.strip() for j in args.joints.split(",") if j.strip()]
-    return load_robot(args.robot, joints=joints, visuals=True)
+    return robot_from_arguments(args, visuals=True)
 
 
 def _cmd_animate(args: argparse.Namespace) -> int:
@@ -105,8 +103,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     anim.add_argument("result", help="a result .npz written by `afsmc run`")
     anim.add_argument("--html", metavar="FILE", help="write a self-contained HTML file that plays the run")
     anim.add_argument("--speed", type=float, default=1.0, help="playback speed, 1 = real time (default 1)")
-    anim.add_argument("--robot", help="robot name or URDF (default: the one recorded in the result)")
-    anim.add_argument("--joints", help="with --robot: comma-separated joints that were controlled")
+    add_robot_arguments(anim, default=None)
     anim.add_argument("--no-ghost", action="store_true", help="hide the translucent arm on q_d")
     anim.add_argument("--meshcat", metavar="ZMQ_URL", help="bind the live server's ZeroMQ socket here")
     anim.add_argument(
