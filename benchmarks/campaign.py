@@ -19,13 +19,12 @@ is the best of ``--repeat`` interleaved rounds. Targets: 2 workers >= 1.7x one w
 from __future__ import annotations
 
 import argparse
-import logging
 import os
 import time
 from typing import Any
 
 from afsmc.campaign import parse_config
-from afsmc.campaign.execution import execute
+from afsmc.campaign.execution import execute, local_cluster
 from afsmc.campaign.runs import RunSetup, RunSpec, load_robot, run_batch
 from afsmc.campaign.sweep import plan_campaign
 
@@ -68,13 +67,7 @@ def _cluster(workers: int, robot: str) -> tuple[Any, Any, float]:
     import distributed
 
     start = time.perf_counter()
-    cluster = distributed.LocalCluster(
-        n_workers=workers,
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=":0",
-        silence_logs=logging.ERROR,
-    )
+    cluster = local_cluster(workers)
     client = distributed.Client(cluster, set_as_default=False)
     client.run(_warm, robot)
     return cluster, client, time.perf_counter() - start

@@ -17,37 +17,20 @@ and the ratio is the median of the per-round ratios to the Pinocchio block.
 from __future__ import annotations
 
 import argparse
-import gc
 import platform
 import statistics
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
+from run import Block, median_ratio, plant_block, time_interleaved
 
 import afsmc
 from afsmc.plants import MujocoPlant
 from afsmc.robots import load_robot
 
-Block = Callable[[int], int]
 DT = 1e-4
 ROBOTS = ("planar_3dof", "ur5", "panda")
-
-
-def euler_block(plant: afsmc.Plant, q0: np.ndarray, tau: np.ndarray) -> Block:
-    """Semi-implicit Euler steps of the plant from q0 at rest, as in the simulator."""
-    accel = plant.acceleration
-
-    def run(n: int) -> int:
-        q, dq, t = q0, np.zeros_like(q0), 0.0
-        start = time.perf_counter_ns()
-        for _ in range(n):
-            dq = dq + DT * accel(t, q, dq, tau)
-            q = q + DT * dq
-            t += DT
-        return time.perf_counter_ns() - start
-
-    return run
 
 
 def native_block(plant: MujocoPlant, q0: np.ndarray, tau: np.ndarray) -> Block:
@@ -71,30 +54,14 @@ def measure(name: str, blocks: int, calls: int) -> dict[str, tuple[float, float]
     q0 = robot.home.copy()
     tau = robot.gravity_torque(q0)  # hold the arm roughly in place
     workloads: dict[str, Block] = {
-        "pinocchio": euler_block(afsmc.Plant(robot), q0, tau),
-        "mujoco": euler_block(MujocoPlant(robot), q0, tau),
+        "pinocchio": plant_block(afsmc.Plant(robot), q0, np.zeros(robot.nv), tau, DT),
+        "mujoco": plant_block(MujocoPlant(robot), q0, np.zeros(robot.nv), tau, DT),
         "mujoco native": native_block(MujocoPlant(robot), q0, tau),
     }
-    labels = list(workloads)
-    times: dict[str, list[int]] = {label: [] for label in labels}
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        for block in workloads.values():
-            block(max(calls // 10, 1))
-        for round_ in range(blocks):
-            shift = round_ % len(labels)
-            for label in labels[shift:] + labels[:shift]:
-                times[label].append(workloads[label](calls))
-    finally:
-        if enabled:
-            gc.enable()
+    times = time_interleaved(workloads, blocks, calls)
     reference = times["pinocchio"]
     return {
-        label: (
-            statistics.median(elapsed) / calls / 1e3,
-            statistics.median(a / b for a, b in zip(elapsed, reference, strict=True)),
-        )
+        label: (statistics.median(elapsed) / calls / 1e3, median_ratio(elapsed, reference))
         for label, elapsed in times.items()
     }
 

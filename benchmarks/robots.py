@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
-from run import Block, ControllerBlock, Settings, benchmark_state, gc_paused, rnea_block
+from run import Block, ControllerBlock, Settings, benchmark_state, median_ratio, rnea_block, time_interleaved
 
 import afsmc
 from afsmc.robots import load_robot
@@ -102,15 +102,7 @@ def measure_updates(robots: dict[str, afsmc.RobotModel], settings: Settings) -> 
         workloads[name, "rnea"] = rnea_block(robot, q, dq, ddq_d)
         workloads[name, "update"] = ControllerBlock(controller, q, dq, DT)
 
-    keys = list(workloads)
-    times: dict[tuple[str, str], list[int]] = {key: [] for key in keys}
-    with gc_paused():
-        for block in workloads.values():
-            block(max(settings.calls // 10, 1))  # warm-up
-        for round_ in range(settings.blocks):
-            shift = round_ % len(keys)
-            for key in keys[shift:] + keys[:shift]:
-                times[key].append(workloads[key](settings.calls))
+    times = time_interleaved(workloads, settings.blocks, settings.calls)
     per_call = settings.calls * 1e3  # ns per block -> µs per call
     return [
         UpdateCost(
@@ -118,7 +110,7 @@ def measure_updates(robots: dict[str, afsmc.RobotModel], settings: Settings) -> 
             robot.nv,
             statistics.median(times[name, "rnea"]) / per_call,
             statistics.median(times[name, "update"]) / per_call,
-            statistics.median(u / r for u, r in zip(times[name, "update"], times[name, "rnea"], strict=True)),
+            median_ratio(times[name, "update"], times[name, "rnea"]),
         )
         for name, robot in robots.items()
     ]

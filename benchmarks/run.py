@@ -15,9 +15,10 @@ import gc
 import platform
 import statistics
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Hashable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 import pinocchio as pin
@@ -29,6 +30,7 @@ from afsmc.trajectories import Trajectory
 Vector = NDArray[np.float64]
 #: A workload: runs its operation ``n`` times and returns the elapsed time [ns].
 Block = Callable[[int], int]
+K = TypeVar("K", bound=Hashable)
 
 SCENARIO = "tracking"
 DT = 1e-4
@@ -114,6 +116,29 @@ def gc_paused() -> Iterator[None]:
             gc.enable()
 
 
+def time_interleaved(workloads: Mapping[K, Block], blocks: int, calls: int) -> dict[K, list[int]]:
+    """Block times [ns] of each workload: a warm-up, then ``blocks`` rounds in rotating order.
+
+    Every round runs one block of ``calls`` calls of each workload, so all of them see the
+    same machine state; the garbage collector is paused throughout.
+    """
+    keys = list(workloads)
+    times: dict[K, list[int]] = {key: [] for key in keys}
+    with gc_paused():
+        for block in workloads.values():
+            block(max(calls // 10, 1))  # warm-up
+        for round_ in range(blocks):
+            shift = round_ % len(keys)
+            for key in keys[shift:] + keys[:shift]:
+                times[key].append(workloads[key](calls))
+    return times
+
+
+def median_ratio(times: Sequence[int], reference: Sequence[int]) -> float:
+    """Median over the rounds of (block time / reference block time in the same round)."""
+    return statistics.median(a / b for a, b in zip(times, reference, strict=True))
+
+
 def rnea_block(robot: afsmc.RobotModel, q: Vector, v: Vector, a: Vector) -> Block:
     """Bare ``pinocchio.rnea`` calls on the robot's model and data."""
     rnea, model, data = pin.rnea, robot.model, robot.data
@@ -190,22 +215,10 @@ def measure_calls(settings: Settings) -> list[CallCost]:
     tau = robot.inverse_dynamics(q, dq, ddq_d)
     workloads["plant step"] = plant_block(afsmc.build_plant(scenario, robot), q, dq, tau, DT)
 
-    labels = list(workloads)
-    times: dict[str, list[int]] = {label: [] for label in labels}
-    with gc_paused():
-        for block in workloads.values():
-            block(max(settings.calls // 10, 1))  # warm-up
-        for round_ in range(settings.blocks):
-            shift = round_ % len(labels)
-            for label in labels[shift:] + labels[:shift]:
-                times[label].append(workloads[label](settings.calls))
-    reference = times[labels[0]]
+    times = time_interleaved(workloads, settings.blocks, settings.calls)
+    reference = times["pinocchio.rnea"]
     return [
-        CallCost(
-            label,
-            statistics.median(elapsed) / settings.calls / 1e3,
-            statistics.median(a / b for a, b in zip(elapsed, reference, strict=True)),
-        )
+        CallCost(label, statistics.median(elapsed) / settings.calls / 1e3, median_ratio(elapsed, reference))
         for label, elapsed in times.items()
     ]
 

@@ -64,6 +64,21 @@ def check_scheduler(address: str, timeout: float) -> dict[str, Any]:
     return info
 
 
+def local_cluster(workers: int | None = None) -> Any:
+    """A LocalCluster of single-threaded worker processes (runs are pure Python and hold the GIL).
+
+    Args:
+        workers: Worker processes; ``None`` means one per core.
+    """
+    return distributed_module().LocalCluster(
+        n_workers=workers or os.cpu_count() or 1,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=":0",
+        silence_logs=logging.ERROR,
+    )
+
+
 @contextmanager
 def dask_client(
     scheduler: str | None = None, workers: int | None = None, timeout: float = 10.0
@@ -81,14 +96,7 @@ def dask_client(
     """
     distributed = distributed_module()
     if scheduler is None:
-        n = workers or os.cpu_count() or 1
-        cluster = distributed.LocalCluster(
-            n_workers=n,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=":0",
-            silence_logs=logging.ERROR,
-        )
+        cluster = local_cluster(workers)
         try:
             client = distributed.Client(cluster, timeout=timeout, set_as_default=False)
             try:

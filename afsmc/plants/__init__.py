@@ -7,32 +7,30 @@ same URDF with MuJoCo (an optional dependency, imported when a MuJoCo plant is b
 
 from __future__ import annotations
 
+from typing import Any
+
 from afsmc.exceptions import UnknownNameError
 from afsmc.plant import PLANT_BACKENDS, Plant
 from afsmc.plants.mujoco_plant import MujocoPlant
-from afsmc.robot import ModelMismatch, RobotModel
-from afsmc.uncertainty import Friction, PaperDisturbance
+from afsmc.robot import RobotModel
 
 __all__ = ["PLANT_BACKENDS", "MujocoPlant", "Plant", "make_plant"]
 
 
-def make_plant(
-    backend: str,
-    robot: RobotModel,
-    friction: Friction | None = Friction(),
-    disturbance: PaperDisturbance | None = PaperDisturbance(),
-    mismatch: ModelMismatch = ModelMismatch(),
-    torque_limits: bool = False,
-    model: RobotModel | None = None,
-) -> Plant:
+#: The plant class of each physics engine.
+BACKEND_CLASSES: dict[str, type[Plant]] = {"pinocchio": Plant, "mujoco": MujocoPlant}
+
+
+def make_plant(backend: str, robot: RobotModel, *args: Any, **kwargs: Any) -> Plant:
     """The plant on the named physics engine (``"pinocchio"`` or ``"mujoco"``).
+
+    The other arguments are those of :class:`~afsmc.plant.Plant` (friction, disturbance,
+    mismatch, torque_limits, model).
 
     Raises:
         UnknownNameError: An unknown backend (the known ones are listed).
         ImportError: ``"mujoco"`` without mujoco installed (with the install hint).
     """
-    if backend == "pinocchio":
-        return Plant(robot, friction, disturbance, mismatch, torque_limits, model)
-    if backend == "mujoco":
-        return MujocoPlant(robot, friction, disturbance, mismatch, torque_limits, model)
-    raise UnknownNameError("plant", backend, PLANT_BACKENDS)
+    if backend not in BACKEND_CLASSES:
+        raise UnknownNameError("plant", backend, PLANT_BACKENDS)
+    return BACKEND_CLASSES[backend](robot, *args, **kwargs)
