@@ -1,10 +1,11 @@
 """afsmc: adaptive fuzzy sliding mode control of robot manipulators on Pinocchio.
 
 The public API: load a robot, pick a scenario or build a controller, simulate, measure.
-Plotting and visualization live in :mod:`afsmc.plotting` and are imported on demand.
+Plotting and visualization live in :mod:`afsmc.analysis.plotting` and are imported on demand.
 """
 
-from afsmc.controllers import (
+from afsmc.analysis.metrics import Metrics, compute_metrics
+from afsmc.control.controllers import (
     AdaptiveFuzzySlidingModeControl,
     ComputedTorque,
     Controller,
@@ -12,9 +13,11 @@ from afsmc.controllers import (
     FuzzySlidingModeControl,
     SlidingModeControl,
 )
-from afsmc.digital_loop import DigitalLoop
-from afsmc.equivalent_control import equivalent_control, reference_acceleration
-from afsmc.exceptions import (
+from afsmc.control.equivalent_control import equivalent_control, reference_acceleration
+from afsmc.control.reaching_law import FuzzyReachingLaw, normalization_from_inertia
+from afsmc.control.sliding_surface import PIDSlidingSurface, SurfaceGains
+from afsmc.control.supervisor import GainSupervisor
+from afsmc.core.exceptions import (
     AfsmcError,
     InvalidParameterError,
     ModelLoadError,
@@ -22,20 +25,30 @@ from afsmc.exceptions import (
     SimulationDivergedError,
     UnknownNameError,
 )
-from afsmc.metrics import Metrics, compute_metrics
-from afsmc.motion import AroundHome, check_within_limits, cosine_around_home, pick_place_around_home
-from afsmc.plant import Plant
-from afsmc.reaching_law import FuzzyReachingLaw, normalization_from_inertia
-from afsmc.result import SimulationResult
-from afsmc.robot import PLANAR_GRAVITY, ModelMismatch, RobotModel, bundled_urdf
-from afsmc.robots import load_robot, robot_names
-from afsmc.scenarios import SCENARIOS, Scenario, build_controller, build_plant, get_scenario, run_scenario
-from afsmc.simulator import simulate
-from afsmc.sliding_surface import PIDSlidingSurface, SurfaceGains
-from afsmc.supervisor import GainSupervisor
-from afsmc.trajectories import CallableTrajectory, CosineTrajectory, QuinticTrajectory, TanhPickPlace
-from afsmc.uncertainty import Friction, PaperDisturbance
-from afsmc.urdf_io import perturbed_model_file, write_perturbed_urdf
+from afsmc.experiments.scenarios import (
+    SCENARIOS,
+    Scenario,
+    build_controller,
+    build_plant,
+    get_scenario,
+    run_scenario,
+)
+from afsmc.model.fitted_motion import (
+    AroundHome,
+    check_within_limits,
+    cosine_around_home,
+    pick_place_around_home,
+)
+from afsmc.model.mismatch import ModelMismatch
+from afsmc.model.perturbed_urdf import perturbed_model_file, write_perturbed_urdf
+from afsmc.model.registry import load_robot, robot_names
+from afsmc.model.robot import PLANAR_GRAVITY, RobotModel, bundled_urdf
+from afsmc.model.trajectories import CallableTrajectory, CosineTrajectory, QuinticTrajectory, TanhPickPlace
+from afsmc.model.uncertainty import Friction, PaperDisturbance
+from afsmc.simulation.digital_loop import DigitalLoop
+from afsmc.simulation.plants import PinocchioPlant, Plant, make_plant
+from afsmc.simulation.result import SimulationResult
+from afsmc.simulation.simulator import simulate
 
 __version__ = "0.1.0"
 
@@ -61,6 +74,7 @@ __all__ = [
     "ModelMismatch",
     "PIDSlidingSurface",
     "PaperDisturbance",
+    "PinocchioPlant",
     "Plant",
     "QuinticTrajectory",
     "ResultFileError",
@@ -81,6 +95,7 @@ __all__ = [
     "equivalent_control",
     "get_scenario",
     "load_robot",
+    "make_plant",
     "normalization_from_inertia",
     "perturbed_model_file",
     "pick_place_around_home",

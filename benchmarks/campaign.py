@@ -3,8 +3,9 @@
 The same runs (AFSMC on the tracking scenario with sampled payload, friction and initial
 offsets; 0.5 s simulated at 10 kHz each) are timed three ways in one invocation:
 
-1. a plain loop in this process (``afsmc.campaign.runs.run_batch``), no Dask;
-2. a LocalCluster of 1 single-threaded worker process, through ``afsmc.campaign.execution.execute``;
+1. a plain loop in this process (``afsmc.experiments.campaign.runs.run_batch``), no Dask;
+2. a LocalCluster of 1 single-threaded worker process, through
+   ``afsmc.experiments.campaign.execution.execute``;
 3. a LocalCluster of 2 such workers.
 
 Cluster start-up and the first import of afsmc on each worker are timed apart and
@@ -23,10 +24,10 @@ import os
 import time
 from typing import Any
 
-from afsmc.campaign import parse_config
-from afsmc.campaign.execution import execute, local_cluster
-from afsmc.campaign.runs import RunSetup, RunSpec, load_robot, run_batch
-from afsmc.campaign.sweep import plan_campaign
+from afsmc.experiments.campaign import parse_config
+from afsmc.experiments.campaign.execution import execute, local_cluster
+from afsmc.experiments.campaign.runs import RunSetup, RunSpec, load_robot, run_batch
+from afsmc.experiments.campaign.sweep import plan_campaign
 
 
 def _plan(runs: int, duration: float) -> tuple[RunSetup, list[RunSpec]]:

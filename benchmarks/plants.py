@@ -26,8 +26,8 @@ import numpy as np
 from run import Block, median_ratio, plant_block, time_interleaved
 
 import afsmc
-from afsmc.plants import MujocoPlant
-from afsmc.robots import load_robot
+from afsmc.model.registry import load_robot
+from afsmc.simulation.plants import MujocoPlant
 
 DT = 1e-4
 ROBOTS = ("planar_3dof", "ur5", "panda")
@@ -54,7 +54,7 @@ def measure(name: str, blocks: int, calls: int) -> dict[str, tuple[float, float]
     q0 = robot.home.copy()
     tau = robot.gravity_torque(q0)  # hold the arm roughly in place
     workloads: dict[str, Block] = {
-        "pinocchio": plant_block(afsmc.Plant(robot), q0, np.zeros(robot.nv), tau, DT),
+        "pinocchio": plant_block(afsmc.PinocchioPlant(robot), q0, np.zeros(robot.nv), tau, DT),
         "mujoco": plant_block(MujocoPlant(robot), q0, np.zeros(robot.nv), tau, DT),
         "mujoco native": native_block(MujocoPlant(robot), q0, tau),
     }

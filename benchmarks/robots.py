@@ -24,7 +24,7 @@ import pinocchio as pin
 from run import Block, ControllerBlock, Settings, benchmark_state, median_ratio, rnea_block, time_interleaved
 
 import afsmc
-from afsmc.robots import load_robot
+from afsmc.model.registry import load_robot
 
 SCENARIO = "tracking"
 CONTROLLER = "afsmc"

@@ -25,7 +25,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 import afsmc
-from afsmc.trajectories import Trajectory
+from afsmc.model.trajectories import Trajectory
 
 Vector = NDArray[np.float64]
 #: A workload: runs its operation ``n`` times and returns the elapsed time [ns].

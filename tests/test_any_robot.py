@@ -5,10 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from afsmc.robot import ModelMismatch, RobotModel
-from afsmc.robots import load_robot
-from afsmc.scenarios import Scenario, fuzzy_reaching_law, get_scenario, run_scenario
-from afsmc.trajectories import sample
+from afsmc.experiments.scenarios import Scenario, fuzzy_reaching_law, get_scenario, run_scenario
+from afsmc.model.mismatch import ModelMismatch
+from afsmc.model.registry import load_robot
+from afsmc.model.robot import RobotModel
+from afsmc.model.trajectories import sample
 
 #: Peak of the paper's disturbance τ_d: 20 + 2 + 30 + 20 + 20 [N·m].
 PAPER_DISTURBANCE_PEAK = 92.0

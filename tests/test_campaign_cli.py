@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from afsmc.campaign import open_store, preset_run, read_preset
 from afsmc.cli import main
+from afsmc.experiments.campaign import open_store, preset_run, read_preset
 
 CONFIG = """
 [campaign]
@@ -178,7 +178,7 @@ def test_tuning_with_one_trial_at_a_time_is_reproducible(
     """With parallel = 1, the same seed proposes the same trials and finds the same best fields."""
     from dataclasses import replace
 
-    from afsmc.campaign import load_config, tune
+    from afsmc.experiments.campaign import load_config, tune
 
     loaded = load_config(config)
     assert loaded.tuning is not None

@@ -7,8 +7,15 @@ from typing import Any
 
 import pytest
 
-from afsmc.campaign import ConfigError, UnknownKeyError, load_config, parse_config, read_preset, write_preset
-from afsmc.campaign.presets import scenario_from_table
+from afsmc.experiments.campaign import (
+    ConfigError,
+    UnknownKeyError,
+    load_config,
+    parse_config,
+    read_preset,
+    write_preset,
+)
+from afsmc.experiments.campaign.presets import scenario_from_table
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "campaign_tracking.toml"
 

@@ -9,8 +9,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from afsmc.campaign import ResultStoreError, open_store
-from afsmc.campaign.storage import ParquetStore
+from afsmc.experiments.campaign import ResultStoreError, open_store
+from afsmc.experiments.campaign.storage import ParquetStore
 
 SCHEMA = [["run", "int"], ["controller", "str"], ["status", "str"], ["message", "str"], ["iae", "float"]]
 

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from afsmc.campaign.plots import save_summary_plot
-from afsmc.campaign.progress import ProgressBar, format_duration
-from afsmc.campaign.storage import ResultTable
-from afsmc.campaign.summary import format_summary, summarize, worst_runs
+from afsmc.experiments.campaign.plots import save_summary_plot
+from afsmc.experiments.campaign.progress import ProgressBar, format_duration
+from afsmc.experiments.campaign.storage import ResultTable
+from afsmc.experiments.campaign.summary import format_summary, summarize, worst_runs
 
 
 def _table() -> ResultTable:

@@ -14,11 +14,11 @@ from typing import Any
 import numpy as np
 import pytest
 
-from afsmc.campaign import SchedulerUnavailableError, open_store, parse_config, run_campaign
-from afsmc.campaign.config import CampaignConfig
-from afsmc.campaign.runs import RunSpec, run_one
-from afsmc.campaign.summary import summarize
-from afsmc.campaign.sweep import plan_campaign
+from afsmc.experiments.campaign import SchedulerUnavailableError, open_store, parse_config, run_campaign
+from afsmc.experiments.campaign.config import CampaignConfig
+from afsmc.experiments.campaign.runs import RunSpec, run_one
+from afsmc.experiments.campaign.summary import summarize
+from afsmc.experiments.campaign.sweep import plan_campaign
 
 
 @pytest.fixture(scope="module")

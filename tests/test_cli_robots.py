@@ -10,8 +10,8 @@ import pinocchio as pin
 import pytest
 
 from afsmc.cli import main
-from afsmc.robots import load_robot, robot_names
-from afsmc.urdf_io import PAYLOAD_LINK
+from afsmc.model.perturbed_urdf import PAYLOAD_LINK
+from afsmc.model.registry import load_robot, robot_names
 
 UR5_JOINTS = (
     "shoulder_pan_joint, shoulder_lift_joint, elbow_joint, wrist_1_joint, wrist_2_joint, wrist_3_joint"
@@ -185,7 +185,7 @@ def test_package_dir_finds_the_meshes_of_a_user_package(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """A URDF whose meshes are in a user package fails in one line, then runs with --package-dir."""
-    from afsmc.robots import describe_robot
+    from afsmc.model.registry import describe_robot
 
     ur5 = describe_robot("ur5")
     (tmp_path / "workspace").mkdir()

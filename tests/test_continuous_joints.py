@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from afsmc import SimulationResult, build_controller, build_plant, get_scenario, run_scenario, simulate
-from afsmc.robot import RobotModel
-from afsmc.robots import load_robot
+from afsmc.model.registry import load_robot
+from afsmc.model.robot import RobotModel
 
 DURATION = 0.5  # [s]
 #: The tracking scenario on an exact plant: no friction, no disturbance, no mismatch.

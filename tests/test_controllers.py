@@ -1,4 +1,4 @@
-"""Tests of afsmc.controllers: the shared interface and each reaching law."""
+"""Tests of afsmc.control.controllers: the shared interface and each reaching law."""
 
 from __future__ import annotations
 

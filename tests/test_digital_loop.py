@@ -8,14 +8,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from afsmc import InvalidParameterError, Plant, RobotModel
+from afsmc import InvalidParameterError, PinocchioPlant, RobotModel
 from afsmc.cli import main
-from afsmc.digital_loop import ESTIMATED_VELOCITY, TYPICAL, DigitalLoop, Sensor
-from afsmc.report import compare
-from afsmc.reproduce import DIGITAL_LOOPS, digital_loop_section
-from afsmc.robots import load_robot
-from afsmc.scenarios import build_controller, get_scenario, run_scenario
-from afsmc.simulator import simulate
+from afsmc.experiments.comparison import compare
+from afsmc.experiments.reproduction import DIGITAL_LOOPS, digital_loop_section
+from afsmc.experiments.scenarios import build_controller, get_scenario, run_scenario
+from afsmc.model.registry import load_robot
+from afsmc.simulation.digital_loop import ESTIMATED_VELOCITY, TYPICAL, DigitalLoop, Sensor
+from afsmc.simulation.simulator import simulate
 
 
 @pytest.mark.parametrize("field", ["noise_q", "noise_dq", "quantization", "velocity_filter_time"])
@@ -106,7 +106,7 @@ def test_a_robot_with_continuous_joints_is_refused() -> None:
     scenario = get_scenario("tracking")
     controller = build_controller("ctc", scenario, robot, 1e-4)
     with pytest.raises(InvalidParameterError, match=r"^digital_loop must be used on a robot whose q"):
-        simulate(controller, Plant(robot), robot.home, 0.01, digital_loop=TYPICAL)
+        simulate(controller, PinocchioPlant(robot), robot.home, 0.01, digital_loop=TYPICAL)
 
 
 def test_the_typical_loop_degrades_tracking_but_stays_stable(arm: RobotModel) -> None:

@@ -1,4 +1,4 @@
-"""Tests of afsmc.equivalent_control: eq. 7 as one inverse-dynamics call."""
+"""Tests of afsmc.control.equivalent_control: eq. 7 as one inverse-dynamics call."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 
 from afsmc import RobotModel, SurfaceGains, bundled_urdf, equivalent_control, reference_acceleration
-from afsmc.robot import PLANAR_GRAVITY
+from afsmc.model.robot import PLANAR_GRAVITY
 
 GAINS = SurfaceGains.create([300.0, 20.0, 7.0], [250.0, 15.0, 3.0], [20.0, 5.0, 2.0], 3)
 

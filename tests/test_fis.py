@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from afsmc import InvalidParameterError
-from afsmc.exceptions import FisFormatError
+from afsmc.core.exceptions import FisFormatError
 from afsmc.fuzzy import (
     Gaussian,
     GeneralizedBell,

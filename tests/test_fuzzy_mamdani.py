@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from afsmc import FuzzyReachingLaw, GainSupervisor, InvalidParameterError
-from afsmc.exceptions import InputRangeError
+from afsmc.core.exceptions import InputRangeError
 from afsmc.fuzzy import (
     Gaussian,
     MamdaniSystem,

@@ -104,7 +104,7 @@ def test_paper_surfaces_for_the_report(tmp_path: Path) -> None:
 
 def test_reproduce_report_includes_the_control_surfaces(tmp_path: Path) -> None:
     """`afsmc reproduce` writes both control surfaces and links them from report.md."""
-    from afsmc.reproduce import write_report
+    from afsmc.experiments.reproduction import write_report
 
     report = write_report(tmp_path, dt=1e-3, duration_scale=0.005)
     text = report.read_text()

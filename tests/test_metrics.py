@@ -1,4 +1,4 @@
-"""Tests of afsmc.metrics on hand-built results with known closed forms."""
+"""Tests of afsmc.analysis.metrics on hand-built results with known closed forms."""
 
 from __future__ import annotations
 
@@ -6,7 +6,14 @@ import numpy as np
 import pytest
 
 from afsmc import InvalidParameterError, SimulationResult, compute_metrics
-from afsmc.metrics import high_frequency_fraction, iae, ise, itae, per_sample_sums, total_variation_rate
+from afsmc.analysis.metrics import (
+    high_frequency_fraction,
+    iae,
+    ise,
+    itae,
+    per_sample_sums,
+    total_variation_rate,
+)
 
 
 def make_result(t: np.ndarray, e: np.ndarray, tau: np.ndarray | None = None) -> SimulationResult:

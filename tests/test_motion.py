@@ -1,4 +1,4 @@
-"""Tests of afsmc.motion: the paper's motions around a robot's home, fitted to its joint limits."""
+"""Tests of afsmc.model.fitted_motion: the paper's motions around a robot's home, fitted to its limits."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from afsmc import CosineTrajectory, InvalidParameterError, RobotModel, get_scenario
-from afsmc.motion import (
+from afsmc.model.fitted_motion import (
     LIMIT_MARGIN,
     AroundHome,
     check_within_limits,
@@ -14,8 +14,8 @@ from afsmc.motion import (
     pick_place_around_home,
     room_to_limits,
 )
-from afsmc.robots import load_robot
-from afsmc.trajectories import sample
+from afsmc.model.registry import load_robot
+from afsmc.model.trajectories import sample
 
 TRACKING_DURATION = get_scenario("tracking").duration  # 4 s
 PICK_PLACE_DURATION = get_scenario("pick-place").duration  # 12 s

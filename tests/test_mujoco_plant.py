@@ -11,13 +11,20 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from afsmc import InvalidParameterError, ModelLoadError, ModelMismatch, Plant, RobotModel, UnknownNameError
+from afsmc import (
+    InvalidParameterError,
+    ModelLoadError,
+    ModelMismatch,
+    PinocchioPlant,
+    RobotModel,
+    UnknownNameError,
+)
 from afsmc.cli import main
-from afsmc.plants import MujocoPlant, make_plant
-from afsmc.robots import load_robot
-from afsmc.scenarios import build_controller, get_scenario
-from afsmc.simulator import simulate
-from afsmc.uncertainty import Friction, PaperDisturbance
+from afsmc.experiments.scenarios import build_controller, get_scenario
+from afsmc.model.registry import load_robot
+from afsmc.model.uncertainty import Friction, PaperDisturbance
+from afsmc.simulation.plants import MujocoPlant, make_plant
+from afsmc.simulation.simulator import simulate
 
 needs_mujoco = pytest.mark.skipif(
     importlib.util.find_spec("mujoco") is None,
@@ -35,7 +42,7 @@ def _plant(robot: RobotModel, **kwargs: object) -> MujocoPlant:
 @pytest.mark.parametrize("name", ROBOTS)
 def test_mass_matrix_and_bias_forces_agree(name: str) -> None:
     """At seeded random states MuJoCo's B(q) and C(q,q̇)q̇ + g(q) equal Pinocchio's to 1e-8."""
-    from afsmc.plants.validation import compare_dynamics
+    from afsmc.experiments.plant_agreement import compare_dynamics
 
     agreement = compare_dynamics(load_robot(name), states=20, seed=1)
     assert agreement.mass_matrix < 1e-8
@@ -46,7 +53,7 @@ def test_mass_matrix_and_bias_forces_agree(name: str) -> None:
 @pytest.mark.parametrize("name", ROBOTS)
 def test_tracking_trajectories_agree_at_the_same_step(name: str) -> None:
     """AFSMC on the tracking scenario without friction or disturbance moves both plants alike (RMS < 1e-3)."""
-    from afsmc.plants.validation import compare_trajectories
+    from afsmc.experiments.plant_agreement import compare_trajectories
 
     agreement = compare_trajectories(load_robot(name), "afsmc", "tracking", dt=1e-4)
     assert agreement.status == ("ok", "ok")
@@ -57,7 +64,7 @@ def test_tracking_trajectories_agree_at_the_same_step(name: str) -> None:
 @needs_mujoco
 def test_free_motion_agrees_without_a_controller() -> None:
     """With τ = 0 from a random state nothing corrects a model error, and the plants still agree."""
-    from afsmc.plants.validation import compare_free_motion
+    from afsmc.experiments.plant_agreement import compare_free_motion
 
     assert compare_free_motion(RobotModel.planar_arm(), duration=0.5).max < 1e-9
 
@@ -67,7 +74,7 @@ def test_friction_and_disturbance_enter_as_generalized_forces(arm: RobotModel) -
     """With friction and disturbance on, MuJoCo's q̈ equals the Pinocchio plant's at random states."""
     friction, disturbance = Friction(), PaperDisturbance()
     mujoco_plant = _plant(arm, friction=friction, disturbance=disturbance)
-    pinocchio_plant = Plant(arm, friction, disturbance)
+    pinocchio_plant = PinocchioPlant(arm, friction=friction, disturbance=disturbance)
     rng = np.random.default_rng(2)
     for t in (0.1, 0.7, 1.3):
         q, dq, tau = rng.uniform(-2, 2, 3), rng.uniform(-2, 2, 3), rng.uniform(-500, 500, 3)
@@ -87,7 +94,7 @@ def test_mismatch_is_applied_to_the_mujoco_bodies(arm: RobotModel) -> None:
 @needs_mujoco
 def test_locked_joints_of_a_reduced_robot_are_removed() -> None:
     """The Panda arm with its fingers locked has the same B(q) and bias in MuJoCo as in Pinocchio."""
-    from afsmc.plants.validation import compare_dynamics
+    from afsmc.experiments.plant_agreement import compare_dynamics
 
     robot = load_robot("panda")
     assert robot.reduction is not None
@@ -102,7 +109,7 @@ def test_native_step_is_semi_implicit_euler(arm: RobotModel) -> None:
     controller = build_controller("afsmc", scenario, arm, 1e-4)
     q0 = scenario.trajectory(arm)(0.0)[0]
     mj = simulate(controller, _plant(arm), q0, 0.2, integrator="native")
-    pin_ = simulate(controller, Plant(arm), q0, 0.2, integrator="euler")
+    pin_ = simulate(controller, PinocchioPlant(arm), q0, 0.2, integrator="euler")
     assert mj.info["plant_backend"] == "mujoco"
     assert np.max(np.abs(mj.q - pin_.q)) < 1e-9
 
@@ -111,7 +118,7 @@ def test_native_integrator_needs_a_plant_with_an_engine(arm: RobotModel) -> None
     """integrator="native" on the Pinocchio plant names the field and the value."""
     controller = build_controller("ctc", get_scenario("tracking"), arm, 1e-4)
     with pytest.raises(InvalidParameterError, match="integrator must be 'euler' or 'rk4' for the pinocchio"):
-        simulate(controller, Plant(arm), np.zeros(3), 0.01, integrator="native")
+        simulate(controller, PinocchioPlant(arm), np.zeros(3), 0.01, integrator="native")
 
 
 def test_unknown_backend_lists_the_known_ones(arm: RobotModel) -> None:
@@ -145,7 +152,7 @@ def test_missing_mujoco_gives_the_install_hint() -> None:
     code = (
         "import sys; sys.modules['mujoco'] = None\n"
         "from afsmc import RobotModel\n"
-        "from afsmc.plants import make_plant\n"
+        "from afsmc.simulation.plants import make_plant\n"
         "try:\n"
         "    make_plant('mujoco', RobotModel.planar_arm())\n"
         "except ImportError as exc:\n"
@@ -186,7 +193,7 @@ def test_continuous_joints_are_mapped_from_cos_sin_to_angles() -> None:
     angles = np.array([0.4, -1.2])
     q = np.array([np.cos(angles[0]), np.sin(angles[0]), np.cos(angles[1]), np.sin(angles[1])])
     dq, tau = np.array([0.3, -0.5]), np.array([1.0, -2.0])
-    expected = Plant(robot).acceleration(0.2, q, dq, tau)
+    expected = PinocchioPlant(robot).acceleration(0.2, q, dq, tau)
     np.testing.assert_allclose(_plant(robot).acceleration(0.2, q, dq, tau), expected, rtol=1e-10)
     q_next, _ = _plant(robot).native_step(0.2, q, dq, tau, 1e-3)
     np.testing.assert_allclose(np.hypot(q_next[0::2], q_next[1::2]), 1.0)

@@ -1,15 +1,15 @@
-"""Tests of afsmc.plant: eq. 1 with friction and disturbance opposing τ."""
+"""Tests of afsmc.simulation.plants.plant: eq. 1 with friction and disturbance opposing τ."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from afsmc import Friction, ModelMismatch, PaperDisturbance, Plant, RobotModel
+from afsmc import Friction, ModelMismatch, PaperDisturbance, PinocchioPlant, RobotModel
 
 
 def test_external_torque_is_friction_plus_disturbance(arm: RobotModel) -> None:
     """The external torque is F_d q̇ + F_s sign(q̇) + τ_d(t) on each joint."""
-    plant = Plant(arm)
+    plant = PinocchioPlant(arm)
     dq = np.array([1.0, -2.0, 0.0])
     expected = Friction().torque(dq) + PaperDisturbance().value(0.8)
     np.testing.assert_allclose(plant.external_torque(0.8, dq), expected, rtol=1e-15)
@@ -17,7 +17,7 @@ def test_external_torque_is_friction_plus_disturbance(arm: RobotModel) -> None:
 
 def test_acceleration_solves_equation_one(arm: RobotModel) -> None:
     """q̈ satisfies B q̈ + C q̇ + g + friction + τ_d = τ."""
-    plant = Plant(arm)
+    plant = PinocchioPlant(arm)
     rng = np.random.default_rng(8)
     q, dq, tau = rng.uniform(-2, 2, 3), rng.uniform(-2, 2, 3), rng.uniform(-500, 500, 3)
     ddq = plant.acceleration(1.2, q, dq, tau)
@@ -27,7 +27,7 @@ def test_acceleration_solves_equation_one(arm: RobotModel) -> None:
 
 def test_no_friction_no_disturbance_is_rigid_body(arm: RobotModel) -> None:
     """Without friction and disturbance the plant is the nominal forward dynamics."""
-    plant = Plant(arm, friction=None, disturbance=None)
+    plant = PinocchioPlant(arm, friction=None, disturbance=None)
     q, dq, tau = np.array([0.1, 0.2, 0.3]), np.array([1.0, 0.0, -1.0]), np.array([100.0, 50.0, 10.0])
     np.testing.assert_array_equal(plant.acceleration(0.0, q, dq, tau), arm.forward_dynamics(q, dq, tau))
     assert plant.robot is arm
@@ -35,7 +35,7 @@ def test_no_friction_no_disturbance_is_rigid_body(arm: RobotModel) -> None:
 
 def test_mismatch_makes_plant_heavier(arm: RobotModel) -> None:
     """With a mismatch the plant's model is the perturbed one, the controller's model untouched."""
-    plant = Plant(arm, mismatch=ModelMismatch(mass_scale=1.5))
+    plant = PinocchioPlant(arm, mismatch=ModelMismatch(mass_scale=1.5))
     q = np.array([0.3, -0.2, 0.5])
     np.testing.assert_allclose(plant.robot.mass_matrix(q), 1.5 * arm.mass_matrix(q), rtol=1e-12)
     assert "mass x1.5" in plant.describe()

@@ -1,4 +1,4 @@
-"""Tests of afsmc.robot: the URDF, the dynamics terms and the model mismatch."""
+"""Tests of afsmc.model.robot: the URDF, the dynamics terms and the model mismatch."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Tests of afsmc.robots: robots by name or URDF, joint subsets, meshes, home postures and limits."""
+"""Tests of afsmc.model.registry: robots by name or URDF, joint subsets, meshes, home postures and limits."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from afsmc import PLANAR_GRAVITY, ModelLoadError, RobotModel, UnknownNameError
-from afsmc.exceptions import MeshNotFoundError
-from afsmc.robots import PRESETS, describe_robot, load_robot, resolve_mesh, robot_names
+from afsmc.core.exceptions import MeshNotFoundError
+from afsmc.model.registry import PRESETS, describe_robot, load_robot, resolve_mesh, robot_names
 
 SEED = 20240601
 UR5_JOINTS = [

@@ -1,4 +1,4 @@
-"""Tests of afsmc.simulator and afsmc.result: integration, sample-and-hold, failure policy, files."""
+"""Tests of afsmc.simulation: integration, sample-and-hold, failure policy, result files."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ from afsmc import (
     ComputedTorque,
     CosineTrajectory,
     InvalidParameterError,
+    PinocchioPlant,
     Plant,
     QuinticTrajectory,
     ResultFileError,
@@ -22,7 +23,7 @@ from afsmc import (
     UnknownNameError,
     simulate,
 )
-from afsmc.result import ARRAYS
+from afsmc.simulation.result import ARRAYS
 
 GAINS = SurfaceGains.create(300.0, 250.0, 20.0, 3)
 TRAJ = CosineTrajectory(3)
@@ -30,7 +31,7 @@ TRAJ = CosineTrajectory(3)
 
 def ideal_plant(robot: RobotModel) -> Plant:
     """The nominal model with friction and disturbance switched off."""
-    return Plant(robot, friction=None, disturbance=None)
+    return PinocchioPlant(robot, friction=None, disturbance=None)
 
 
 def ctc_run(robot: RobotModel, dt: float = 1e-4, integrator: str = "euler", duration: float = 0.2):  # type: ignore[no-untyped-def]
@@ -162,7 +163,7 @@ def test_absurd_initial_speed_diverges(arm: RobotModel) -> None:
 def test_sample_and_hold(arm: RobotModel) -> None:
     """With control_dt = 10 dt the recorded torque, s and gain are constant over each block of 10 steps."""
     controller = SlidingModeControl(arm, TRAJ, GAINS, k_r=100.0, boundary_layer=1.0)
-    result = simulate(controller, Plant(arm), TRAJ(0.0)[0], 0.02, dt=1e-4, control_dt=1e-3)
+    result = simulate(controller, PinocchioPlant(arm), TRAJ(0.0)[0], 0.02, dt=1e-4, control_dt=1e-3)
     assert result.t.size == 201
     blocks = result.tau[:200].reshape(20, 10, 3)
     np.testing.assert_array_equal(blocks, np.repeat(blocks[:, :1], 10, axis=1))

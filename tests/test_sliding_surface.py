@@ -1,4 +1,4 @@
-"""Tests of afsmc.sliding_surface: the PID surface, its integral state and its filtered rate."""
+"""Tests of afsmc.control.sliding_surface: the PID surface, its integral state and its filtered rate."""
 
 from __future__ import annotations
 

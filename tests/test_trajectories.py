@@ -1,4 +1,4 @@
-"""Tests of afsmc.trajectories: analytic derivatives and the paper's two reference motions."""
+"""Tests of afsmc.model.trajectories: analytic derivatives and the paper's two reference motions."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from afsmc import (
     QuinticTrajectory,
     TanhPickPlace,
 )
-from afsmc.trajectories import Trajectory, sample
+from afsmc.model.trajectories import Trajectory, sample
 
 H = 1e-5
 TRAJECTORIES = {

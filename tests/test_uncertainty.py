@@ -1,4 +1,4 @@
-"""Tests of afsmc.uncertainty: the paper's friction and torque disturbance."""
+"""Tests of afsmc.model.uncertainty: the paper's friction and torque disturbance."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Tests of afsmc.urdf_io: the plant's mismatch written as a real URDF file with yourdfpy."""
+"""Tests of afsmc.model.perturbed_urdf: the plant's mismatch written as a real URDF file with yourdfpy."""
 
 from __future__ import annotations
 
@@ -11,8 +11,8 @@ import pytest
 import yourdfpy
 
 from afsmc import ModelMismatch, RobotModel, UnknownNameError
-from afsmc.robots import load_robot
-from afsmc.urdf_io import PAYLOAD_LINK, perturbed_model_file, write_perturbed_urdf
+from afsmc.model.perturbed_urdf import PAYLOAD_LINK, perturbed_model_file, write_perturbed_urdf
+from afsmc.model.registry import load_robot
 
 SEED = 20240602
 MISMATCH = ModelMismatch(mass_scale=1.2, payload=1.5)

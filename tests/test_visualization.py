@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 
 from afsmc import InvalidParameterError, SimulationResult, run_scenario
-from afsmc.exceptions import ViewerError
-from afsmc.provenance import INFO_KEY, robot_from_record, robot_record, with_visuals
-from afsmc.robot import RobotModel
-from afsmc.robots import load_robot
+from afsmc.core.exceptions import ViewerError
+from afsmc.model.provenance import INFO_KEY, robot_from_record, robot_record, with_visuals
+from afsmc.model.registry import load_robot
+from afsmc.model.robot import RobotModel
 from afsmc.visualization import (
     ArmScene,
     MeshcatServer,

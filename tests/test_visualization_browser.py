@@ -22,8 +22,8 @@ from browser_support import (
 )
 
 from afsmc import SimulationResult, run_scenario
-from afsmc.robot import RobotModel
-from afsmc.robots import load_robot
+from afsmc.model.registry import load_robot
+from afsmc.model.robot import RobotModel
 from afsmc.visualization import FPS, LiveViewer, camera_position, frame_samples, write_html
 
 #: meshcat's server module imports a deprecated pyzmq name when the viewer is imported.

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 from typing import NoReturn
 
 from afsmc.cli import campaign, fis, robots, simulation, validation, viewer
-from afsmc.exceptions import AfsmcError
+from afsmc.core.exceptions import AfsmcError
 
 #: Modules that register subcommands, in the order of ``afsmc --help``.
 COMMAND_GROUPS = (simulation, robots, viewer, validation, fis, campaign)

@@ -19,7 +19,7 @@ def _cluster_options(p: argparse.ArgumentParser) -> None:
 
 
 def _check_positive(name: str, value: float | None) -> None:
-    from afsmc.exceptions import InvalidParameterError
+    from afsmc.core.exceptions import InvalidParameterError
 
     if value is not None and value <= 0:
         kind = "a positive number [s]" if isinstance(value, float) else "a positive whole number"
@@ -27,8 +27,8 @@ def _check_positive(name: str, value: float | None) -> None:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from afsmc.campaign import format_summary, load_config, run_campaign, summarize
-    from afsmc.campaign.summary import summary_json, worst_runs
+    from afsmc.experiments.campaign import format_summary, load_config, run_campaign, summarize
+    from afsmc.experiments.campaign.summary import summary_json, worst_runs
 
     config = load_config(args.config)
     for name in ("workers", "batch_size", "timeout"):
@@ -60,7 +60,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     for controller, run in worst_runs(summaries).items():
         print(f"worst IAE of {controller.upper()}: afsmc run --from-sweep {path} --row {run}")
     if config.plot and not args.no_plot:
-        from afsmc.campaign.plots import save_summary_plot
+        from afsmc.experiments.campaign.plots import save_summary_plot
 
         plot = save_summary_plot(
             table, args.plot or path.with_name(path.stem + "_summary.png"), args.plot_kind, config.name
@@ -73,7 +73,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_tune(args: argparse.Namespace) -> int:
-    from afsmc.campaign import load_config, tune
+    from afsmc.experiments.campaign import load_config, tune
 
     config = load_config(args.config)
     _check_positive("--trials", args.trials)

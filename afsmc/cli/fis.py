@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from afsmc.exceptions import InvalidParameterError
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.fuzzy import (
     PRESETS,
     MamdaniSystem,

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from afsmc.digital_loop import DigitalLoop
-from afsmc.plant import PLANT_BACKENDS
+from afsmc.simulation.digital_loop import DigitalLoop
+from afsmc.simulation.plants import PLANT_BACKENDS
 
 
 def add_plant_options(p: argparse.ArgumentParser) -> None:

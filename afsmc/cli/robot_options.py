@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from afsmc.robot import RobotModel
-from afsmc.robots import load_robot
+from afsmc.model.registry import load_robot
+from afsmc.model.robot import RobotModel
 
 
 def add_robot_arguments(p: argparse.ArgumentParser, default: str | None = "planar_3dof") -> None:

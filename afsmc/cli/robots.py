@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import argparse
 
-from afsmc.exceptions import AfsmcError
-from afsmc.robot import RobotModel
-from afsmc.robots import describe_robot, robot_names
+from afsmc.core.exceptions import AfsmcError
+from afsmc.model.registry import describe_robot, robot_names
+from afsmc.model.robot import RobotModel
 
 
 def _cmd_robots(args: argparse.Namespace) -> int:

@@ -8,14 +8,15 @@ import sys
 import time
 from pathlib import Path
 
-from afsmc._validation import positive_float
 from afsmc.cli.plant_options import add_plant_options, digital_loop
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.cli.viewer import add_viewer_options, show_live, start_live
-from afsmc.exceptions import InvalidParameterError
-from afsmc.result import SimulationResult
-from afsmc.robot import ModelMismatch, RobotModel, describe_mismatch
-from afsmc.scenarios import CONTROLLERS, SCENARIOS, Scenario, get_scenario, run_scenario
+from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.validation import positive_float
+from afsmc.experiments.scenarios import CONTROLLERS, SCENARIOS, Scenario, get_scenario, run_scenario
+from afsmc.model.mismatch import ModelMismatch
+from afsmc.model.robot import RobotModel
+from afsmc.simulation.result import SimulationResult
 
 
 def _progress(name: str, result: SimulationResult) -> None:
@@ -56,15 +57,15 @@ def _plant_model(robot: RobotModel, scenario: Scenario, out: Path) -> RobotModel
     """Write the perturbed plant as ``out/plant.urdf`` and load it; ``None`` if nominal."""
     if scenario.mismatch.is_nominal or robot.urdf is None:
         return None
-    from afsmc.urdf_io import perturbed_model_file
+    from afsmc.model.perturbed_urdf import perturbed_model_file
 
     plant = perturbed_model_file(robot, scenario.mismatch, out / "plant.urdf")
-    print(f"plant: {out / 'plant.urdf'} ({describe_mismatch(scenario.mismatch)})", file=sys.stderr)
+    print(f"plant: {out / 'plant.urdf'} ({scenario.mismatch.describe()})", file=sys.stderr)
     return plant
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from afsmc.metrics import compute_metrics
+    from afsmc.analysis.metrics import compute_metrics
 
     robot, scenario = _setup(args)
     out = Path(args.out)
@@ -72,7 +73,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     plant_model = _plant_model(robot, scenario, out)
     replay: dict[str, object] = {}
     if args.from_sweep is not None or args.row is not None or args.preset is not None:
-        from afsmc.campaign.replay import resolve_run  # a campaign's run, or a tuned preset
+        from afsmc.experiments.campaign.replay import resolve_run  # a campaign's run, or a tuned preset
 
         robot, scenario, plant_model, replay = resolve_run(args, robot, plant_model)
     live = start_live(robot, args.meshcat) if args.meshcat else None
@@ -96,7 +97,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     (out / f"{stem}.json").write_text(
         json.dumps({**result.info, "status": result.status, **metrics.to_dict()}, indent=2)
     )
-    from afsmc.plotting import plot_overview
+    from afsmc.analysis.plotting import plot_overview
 
     fig = plot_overview(result)
     fig.savefig(out / f"{stem}.png", dpi=110)
@@ -114,7 +115,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
-    from afsmc.report import compare, format_orderings, format_table
+    from afsmc.experiments.comparison import compare, format_orderings, format_table
 
     robot, scenario = _setup(args)
     if args.json and not Path(args.json).resolve().parent.is_dir():
@@ -139,7 +140,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from afsmc.reproduce import write_report
+    from afsmc.experiments.reproduction import write_report
 
     path = write_report(Path(args.out), dt=args.dt, control_dt=args.control_dt, progress=_progress)
     print(f"wrote {path}")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
-from afsmc.scenarios import CONTROLLERS, SCENARIOS
+from afsmc.experiments.scenarios import CONTROLLERS, SCENARIOS
 
 #: Acceptance thresholds: relative difference of B(q) and the bias forces [-], RMS Δq [rad].
 DYNAMICS_TOLERANCE = 1e-8
@@ -13,7 +13,7 @@ TRAJECTORY_TOLERANCE = 1e-3
 
 
 def _cmd_validate_plant(args: argparse.Namespace) -> int:
-    from afsmc.plants.validation import (
+    from afsmc.experiments.plant_agreement import (
         compare_dynamics,
         compare_free_motion,
         compare_trajectories,

@@ -10,9 +10,9 @@ from pathlib import Path
 from typing import Any
 
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
-from afsmc.exceptions import AfsmcError
-from afsmc.result import SimulationResult
-from afsmc.robot import RobotModel
+from afsmc.core.exceptions import AfsmcError
+from afsmc.model.robot import RobotModel
+from afsmc.simulation.result import SimulationResult
 
 
 def add_viewer_options(p: argparse.ArgumentParser) -> None:

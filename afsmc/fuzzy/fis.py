@@ -28,7 +28,7 @@ The format, as MATLAB's ``writefis`` produces it::
 A rule line lists the term index of each input (0: not used, negative: NOT), then of
 each output, the weight in parentheses, and the connective (1: AND, 2: OR). The reader
 checks every section, count and line, and reports the first problem as a
-:class:`~afsmc.exceptions.FisFormatError` with its line number. Unknown keys of a section
+:class:`~afsmc.core.exceptions.FisFormatError` with its line number. Unknown keys of a section
 are ignored, for files from newer MATLAB releases. ``out_of_range``, ``default`` and
 ``resolution`` are not part of the format: a file read back has the defaults.
 """
@@ -40,7 +40,7 @@ import re
 from collections.abc import Sequence
 from pathlib import Path
 
-from afsmc.exceptions import AfsmcError, FisFormatError, InvalidParameterError, UnknownNameError
+from afsmc.core.exceptions import AfsmcError, FisFormatError, InvalidParameterError, UnknownNameError
 from afsmc.fuzzy.mamdani import MamdaniSystem
 from afsmc.fuzzy.membership import MEMBERSHIP_TYPES, membership_function
 from afsmc.fuzzy.operators import Operators

@@ -11,7 +11,7 @@ import os
 import tempfile
 from pathlib import Path
 
-from afsmc.exceptions import InvalidParameterError
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.fuzzy.mamdani import MamdaniSystem
 from afsmc.fuzzy.membership import MembershipFunction
 from afsmc.fuzzy.rules import Rule

@@ -2,7 +2,7 @@
 
 Libraries disagree on inputs beyond the universe: MATLAB and scikit-fuzzy clamp them to
 the nearest edge, simpful returns 0, others NaN. afsmc clamps by default
-(``out_of_range="clamp"``) and can raise :class:`~afsmc.exceptions.InputRangeError`
+(``out_of_range="clamp"``) and can raise :class:`~afsmc.core.exceptions.InputRangeError`
 instead (``"raise"``). NaN inputs give NaN outputs under ``"clamp"`` and raise under
 ``"raise"``.
 """
@@ -15,7 +15,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from afsmc.exceptions import InputRangeError, InvalidParameterError
+from afsmc.core.exceptions import InputRangeError, InvalidParameterError
 from afsmc.fuzzy.variable import Variable
 
 OutOfRange = Literal["clamp", "raise"]

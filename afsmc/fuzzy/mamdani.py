@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from afsmc.exceptions import InvalidParameterError
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.fuzzy.aggregate import (
     finite_traps,
     has_inner_jump,

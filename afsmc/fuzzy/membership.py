@@ -16,7 +16,7 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from afsmc.exceptions import InvalidParameterError, UnknownNameError
+from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
 
 Vector = NDArray[np.float64]
 

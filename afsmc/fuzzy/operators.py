@@ -8,7 +8,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from afsmc.exceptions import InvalidParameterError
+from afsmc.core.exceptions import InvalidParameterError
 
 AndMethod = Literal["min", "prod"]
 OrMethod = Literal["max", "probor"]

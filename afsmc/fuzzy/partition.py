@@ -16,7 +16,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from afsmc.exceptions import InvalidParameterError, UnknownNameError
+from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
 from afsmc.fuzzy.membership import Gaussian, MembershipFunction, Triangular
 from afsmc.fuzzy.variable import Variable, check_universe
 

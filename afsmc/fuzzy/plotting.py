@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from afsmc.exceptions import InvalidParameterError
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.fuzzy.mamdani import MamdaniSystem
 from afsmc.fuzzy.presets import reaching_law, supervisor
 from afsmc.fuzzy.sugeno import Linear, SugenoOutput, SugenoSystem

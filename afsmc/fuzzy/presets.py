@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from afsmc.exceptions import UnknownNameError
+from afsmc.core.exceptions import UnknownNameError
 from afsmc.fuzzy.partition import TriangularPartition
 from afsmc.fuzzy.rule_table import RuleTable
 from afsmc.fuzzy.system import FuzzySystem

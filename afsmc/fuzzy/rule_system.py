@@ -9,7 +9,7 @@ from typing import Any, TypeVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from afsmc.exceptions import InvalidParameterError
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.fuzzy.fuzzification import Fuzzifier, OutOfRange
 from afsmc.fuzzy.operators import Operators
 from afsmc.fuzzy.rules import Rule, RuleBase

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from afsmc.exceptions import InvalidParameterError
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.fuzzy.partition import TriangularPartition
 from afsmc.fuzzy.rules import Rule
 

@@ -15,7 +15,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from afsmc.exceptions import InvalidParameterError, UnknownNameError
+from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
 from afsmc.fuzzy.operators import (
     Operators,
     conjunction,

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from afsmc.exceptions import InvalidParameterError
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.fuzzy.defuzzify import SUGENO_METHODS, SugenoDefuzzification
 from afsmc.fuzzy.fuzzification import Fuzzifier, OutOfRange
 from afsmc.fuzzy.operators import Operators

@@ -8,7 +8,7 @@ from collections.abc import Iterator, Mapping
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from afsmc.exceptions import InvalidParameterError, UnknownNameError
+from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
 from afsmc.fuzzy.membership import MembershipFunction
 
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 from types import TracebackType
 from typing import Any
 
-from afsmc.result import SimulationResult
-from afsmc.robot import RobotModel
+from afsmc.model.robot import RobotModel
+from afsmc.simulation.result import SimulationResult
 from afsmc.visualization.playback import FPS, build_scene, play, record_animation
 from afsmc.visualization.scene import ArmScene
 from afsmc.visualization.server import MeshcatServer

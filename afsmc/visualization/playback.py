@@ -1,4 +1,4 @@
-"""Replay a :class:`~afsmc.result.SimulationResult` in Meshcat: live, or as one HTML file.
+"""Replay a :class:`~afsmc.simulation.result.SimulationResult` in Meshcat: live, or as one HTML file.
 
 Playback runs at ``speed`` times real time (1 is real time, 0.25 four times slower): frame
 ``k`` of a ``fps`` animation shows the sample nearest to ``t[0] + k * speed / fps``.
@@ -14,11 +14,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from afsmc._validation import positive_float
-from afsmc.exceptions import ViewerError
-from afsmc.provenance import INFO_KEY, robot_from_record
-from afsmc.result import SimulationResult
-from afsmc.robot import RobotModel
+from afsmc.core.exceptions import ViewerError
+from afsmc.core.validation import positive_float
+from afsmc.model.provenance import INFO_KEY, robot_from_record
+from afsmc.model.robot import RobotModel
+from afsmc.simulation.result import SimulationResult
 from afsmc.visualization.scene import ArmScene, end_effector_path
 from afsmc.visualization.server import MeshcatServer
 

@@ -11,13 +11,12 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from afsmc.provenance import with_visuals
-from afsmc.robot import RobotModel
+from afsmc.core.types import Vector
+from afsmc.model.provenance import with_visuals
+from afsmc.model.robot import RobotModel
 from afsmc.visualization.meshes import viewer_geometry
-
-Vector = NDArray[np.float64]
 
 #: Vertical field of view of Meshcat's default camera [deg].
 CAMERA_FOV = 75.0
@@ -105,7 +104,7 @@ class ArmScene:
 
     Args:
         robot: The robot; its visual geometry is loaded if it is not yet (see
-            :func:`~afsmc.provenance.with_visuals`; :attr:`robot` is the one shown).
+            :func:`~afsmc.model.provenance.with_visuals`; :attr:`robot` is the one shown).
         viewer: A ``meshcat.Visualizer`` (e.g. from :meth:`MeshcatServer.visualizer`).
         ghost: Also show a translucent arm at the desired configuration.
         background: Uniform background colour (RGB in [0, 1]).

@@ -20,7 +20,7 @@ from pathlib import Path
 from types import TracebackType
 from typing import Any
 
-from afsmc.exceptions import ViewerError
+from afsmc.core.exceptions import ViewerError
 from afsmc.visualization.loopback_server import PARENT_ENV
 
 INSTALL_HINT = "the Meshcat viewer needs meshcat: pip install meshcat"

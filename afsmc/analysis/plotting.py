@@ -1,0 +1,92 @@
+"""Figures of a run, like the paper's Figs. 12-16; functions return figures and never show them."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from afsmc.simulation.result import SimulationResult
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+#: Signals that :func:`plot_signal` can draw, with their axis labels.
+SIGNALS = {
+    "q": "q [rad]",
+    "e": "e = q_d - q [rad]",
+    "tau": "τ [N·m]",
+    "s": "s",
+    "gain": "reaching gain [N·m]",
+}
+
+
+def _pyplot() -> Any:
+    """matplotlib.pyplot, imported on first use with an install hint."""
+    try:
+        import matplotlib.pyplot as plt
+    except ImportError as exc:  # pragma: no cover - depends on the environment
+        raise ImportError("plotting needs matplotlib: pip install 'afsmc[plot]'") from exc
+    return plt
+
+
+def plot_signal(results: Sequence[SimulationResult], signal: str, title: str = "") -> Figure:
+    """One panel per joint with the signal of each result (and q_d for ``"q"``)."""
+    plt = _pyplot()
+    n = results[0].joint_count
+    fig, axes = plt.subplots(n, 1, sharex=True, figsize=(8, 2.2 * n), squeeze=False)
+    for j, ax in enumerate(axes[:, 0]):
+        if signal == "q":
+            ax.plot(results[0].t, results[0].q_d[:, j], "k--", lw=1.2, label="q_d")
+        for r in results:
+            ax.plot(r.t, getattr(r, signal)[:, j], lw=0.9, label=str(r.info.get("controller", "")))
+        ax.set_ylabel(f"joint {j + 1}\n{SIGNALS[signal]}")
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(loc="upper right", fontsize=8, ncol=len(results) + 1)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(title or SIGNALS[signal])
+    fig.tight_layout()
+    return fig
+
+
+def plot_overview(result: SimulationResult) -> Figure:
+    """Position, error, torque, s and gain of one run, one column per joint."""
+    plt = _pyplot()
+    n = result.joint_count
+    names = ["q", "e", "tau", "s", "gain"]
+    fig, axes = plt.subplots(len(names), n, sharex=True, figsize=(3.6 * n, 9), squeeze=False)
+    for row, name in enumerate(names):
+        for j in range(n):
+            ax = axes[row, j]
+            if name == "q":
+                ax.plot(result.t, result.q_d[:, j], "k--", lw=1.0)
+            ax.plot(result.t, getattr(result, name)[:, j], lw=0.9)
+            ax.grid(True, alpha=0.3)
+            if j == 0:
+                ax.set_ylabel(SIGNALS[name])
+            if row == 0:
+                ax.set_title(f"joint {j + 1}")
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    fig.suptitle(f"{result.info.get('controller', '')} on {result.info.get('scenario', '')}")
+    fig.tight_layout()
+    return fig
+
+
+def plot_error_log(results: Sequence[SimulationResult]) -> Figure:
+    """|e| on a log scale per joint, where controllers that differ by decades can be told apart."""
+    plt = _pyplot()
+    n = results[0].joint_count
+    fig, axes = plt.subplots(n, 1, sharex=True, figsize=(8, 2.2 * n), squeeze=False)
+    for j, ax in enumerate(axes[:, 0]):
+        for r in results:
+            ax.semilogy(
+                r.t, np.maximum(np.abs(r.e[:, j]), 1e-12), lw=0.8, label=str(r.info.get("controller"))
+            )
+        ax.set_ylabel(f"joint {j + 1}\n|e| [rad]")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0, 0].legend(loc="upper right", fontsize=8)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.tight_layout()
+    return fig

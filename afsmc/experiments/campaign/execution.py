@@ -1,0 +1,192 @@
+"""Running batches of runs on Dask distributed: a LocalCluster by default, or an existing scheduler.
+
+Runs are grouped into tasks (:func:`batch_size`) so that Dask's per-task cost (a few
+milliseconds) stays small against the runs themselves. At most a few tasks per worker
+are in flight, so memory stays flat however many runs a campaign has. When a worker dies
+its tasks are re-run elsewhere by the scheduler; each task's rows reach the caller once.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+import os
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from typing import Any
+
+from afsmc.experiments.campaign.errors import CampaignError, MissingDependencyError, SchedulerUnavailableError
+from afsmc.experiments.campaign.runs import RunSetup, RunSpec, error_row, run_batch
+
+#: Called with the rows of each finished task, in completion order.
+OnRows = Callable[[list[dict[str, Any]]], None]
+
+
+def distributed_module() -> Any:
+    """``distributed``, or :class:`MissingDependencyError` with the install hint."""
+    try:
+        import distributed
+    except ImportError as exc:
+        raise MissingDependencyError("dask[distributed]", "running campaigns on Dask") from exc
+    return distributed
+
+
+def check_scheduler(address: str, timeout: float) -> dict[str, Any]:
+    """Ask a scheduler who it is, giving up after ``timeout`` seconds.
+
+    ``distributed.Client(address, timeout=...)`` can wait forever on a socket that
+    accepts connections but never answers; this probe cannot.
+
+    Raises:
+        SchedulerUnavailableError: No answer in time, or the address is not a scheduler.
+    """
+    rpc = distributed_module().core.rpc
+
+    async def identity() -> dict[str, Any]:
+        remote = rpc(address, timeout=timeout)
+        try:
+            return dict(await remote.identity())
+        finally:
+            await remote.close_rpc()
+
+    try:
+        info = asyncio.run(asyncio.wait_for(identity(), timeout))
+    except (OSError, asyncio.TimeoutError) as exc:
+        raise SchedulerUnavailableError(address, timeout, "did not answer") from exc
+    except (ValueError, TypeError) as exc:
+        raise SchedulerUnavailableError(
+            address, timeout, f"is not a usable address ({exc}) and did not answer"
+        ) from exc
+    if info.get("type") != "Scheduler":
+        raise SchedulerUnavailableError(
+            address, timeout, f"answered as a {info.get('type', 'non-Dask')} server, not as a scheduler,"
+        )
+    return info
+
+
+def local_cluster(workers: int | None = None) -> Any:
+    """A LocalCluster of single-threaded worker processes (runs are pure Python and hold the GIL).
+
+    Args:
+        workers: Worker processes; ``None`` means one per core.
+    """
+    return distributed_module().LocalCluster(
+        n_workers=workers or os.cpu_count() or 1,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=":0",
+        silence_logs=logging.ERROR,
+    )
+
+
+@contextmanager
+def dask_client(
+    scheduler: str | None = None, workers: int | None = None, timeout: float = 10.0
+) -> Iterator[Any]:
+    """A Dask client: on a new LocalCluster, or on the scheduler at ``scheduler``.
+
+    Args:
+        scheduler: Address such as ``tcp://scheduler-host:8786``; ``None`` starts a LocalCluster
+            of single-threaded worker processes (runs are pure Python and hold the GIL).
+        workers: Worker processes of the LocalCluster; ``None`` means one per core.
+        timeout: Seconds to wait for the scheduler and for a first worker.
+
+    Raises:
+        SchedulerUnavailableError: The scheduler did not answer or has no workers in time.
+    """
+    distributed = distributed_module()
+    if scheduler is None:
+        cluster = local_cluster(workers)
+        try:
+            client = distributed.Client(cluster, timeout=timeout, set_as_default=False)
+            try:
+                yield client
+            finally:
+                client.close()
+        finally:
+            cluster.close()
+        return
+    check_scheduler(scheduler, timeout)
+    try:
+        client = distributed.Client(scheduler, timeout=timeout, set_as_default=False)
+    except OSError as exc:
+        raise SchedulerUnavailableError(scheduler, timeout, "did not accept a client") from exc
+    try:
+        try:
+            client.wait_for_workers(1, timeout=timeout)
+        except (TimeoutError, asyncio.TimeoutError) as exc:
+            raise SchedulerUnavailableError(scheduler, timeout, "has no workers") from exc
+        yield client
+    finally:
+        client.close()
+
+
+def worker_count(client: Any) -> int:
+    """Threads available on the cluster (one per worker process on a LocalCluster)."""
+    return max(1, sum(client.nthreads().values()))
+
+
+def batch_size(runs: int, workers: int, largest: int = 8) -> int:
+    """Runs per task: at least four tasks per worker, at most ``largest`` runs per task."""
+    return max(1, min(largest, runs // max(1, 4 * workers)))
+
+
+def execute(
+    client: Any,
+    setup: RunSetup,
+    specs: Sequence[RunSpec],
+    on_rows: OnRows,
+    size: int | None = None,
+    in_flight: int | None = None,
+) -> None:
+    """Run every spec on the cluster, handing each task's rows to ``on_rows`` as it finishes.
+
+    Args:
+        client: A Dask client.
+        setup: What the runs share.
+        specs: The runs.
+        on_rows: Called with the rows of each finished task.
+        size: Runs per task; ``None`` uses :func:`batch_size`.
+        in_flight: Tasks submitted at once; ``None`` means twice the worker count.
+
+    Raises:
+        CampaignError: A task failed for a reason other than a run (afsmc missing on a
+            worker, say). Rows already handed to ``on_rows`` are kept.
+    """
+    distributed = distributed_module()
+    workers = worker_count(client)
+    size = size or batch_size(len(specs), workers)
+    batches = iter([list(specs[i : i + size]) for i in range(0, len(specs), size)])
+    pending: dict[Any, list[RunSpec]] = {}
+    completed = distributed.as_completed(loop=client.loop)
+
+    def submit_next() -> None:
+        batch = next(batches, None)
+        if batch is not None:
+            future = client.submit(run_batch, setup, batch, pure=False)
+            pending[future] = batch
+            completed.add(future)
+
+    for _ in range(in_flight or 2 * workers):
+        submit_next()
+    try:
+        for future in completed:
+            batch = pending.pop(future)
+            try:
+                rows = future.result()
+            except distributed.KilledWorker as exc:
+                rows = [
+                    error_row(setup, spec, f"worker died each time it ran this batch ({exc})")
+                    for spec in batch
+                ]
+            except Exception as exc:
+                raise CampaignError(
+                    f"a task failed on the cluster: {type(exc).__name__}: {exc} "
+                    "(is the same afsmc installed on every worker?)"
+                ) from exc
+            future.release()
+            on_rows(rows)
+            submit_next()
+    finally:
+        if pending:
+            client.cancel(list(pending))

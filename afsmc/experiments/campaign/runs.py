@@ -1,0 +1,175 @@
+"""What a worker does: one campaign run, from plain data to one row of results.
+
+Everything sent to a worker is plain data (a :class:`RunSetup` per campaign, a
+:class:`RunSpec` per run), so a task pickles small and any machine with afsmc installed
+can run it. A run never raises: a failure becomes a row with ``status = "error"``.
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from afsmc.analysis.metrics import compute_metrics
+from afsmc.experiments.campaign.parameters import apply_sample
+from afsmc.experiments.campaign.presets import scenario_from_table
+from afsmc.experiments.scenarios import Scenario, initial_state, run_scenario
+from afsmc.model.robot import RobotModel
+
+#: Statuses of a row: the run reached its final time, left the admissible region, or failed.
+STATUSES = ("ok", "diverged", "error")
+#: Per-run indices; each is also stored per joint (``iae_1``, ...) except where noted.
+METRICS = {
+    "iae": "Σ over joints of ∫|e| dt [rad·s]",
+    "itae": "Σ over joints of ∫t|e| dt [rad·s²]",
+    "ise": "Σ over joints of ∫e² dt [rad²·s]",
+    "chattering": "Σ over joints of Σ|Δτ| / duration [N·m/s]",
+    "max_abs_error": "max over joints and time of |e| [rad]",
+}
+PER_JOINT = ("iae", "itae", "chattering")
+
+
+@dataclass(frozen=True)
+class RunSetup:
+    """What every run of a campaign shares.
+
+    Attributes:
+        scenario_table: The ``[scenario]`` table of the config.
+        robot: Robot name (see ``afsmc robots``) or URDF path.
+        robot_joints: Joints to control (the others locked at home); ``None`` for the preset's.
+        dt: Physics step [s].
+        control_dt: Control period [s], ``None`` for every step.
+        integrator: ``"euler"`` or ``"rk4"``.
+        joints: Degrees of freedom of the robot.
+        parameters: Names of the sample columns, in order.
+        seed: Campaign seed (seeds the measurement noise of each sample).
+    """
+
+    scenario_table: dict[str, Any]
+    robot: str
+    robot_joints: tuple[str, ...] | None
+    dt: float
+    control_dt: float | None
+    integrator: str
+    joints: int
+    parameters: tuple[str, ...]
+    seed: int = 0
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run: a sample of the uncertain parameters and a controller.
+
+    Attributes:
+        run: Run index, ``sample * len(controllers) + controller index``.
+        sample: Sample index in [0, N).
+        controller: Controller name.
+        values: (column, value) of the sample's parameters.
+    """
+
+    run: int
+    sample: int
+    controller: str
+    values: tuple[tuple[str, float], ...]
+
+
+def columns(setup: RunSetup) -> list[tuple[str, str]]:
+    """(name, type) of every column of a row; types are ``"int"``, ``"float"`` or ``"str"``."""
+    cols = [("run", "int"), ("sample", "int"), ("controller", "str"), ("status", "str"), ("message", "str")]
+    cols += [("t_end", "float"), ("wall_time", "float")]
+    cols += [(name, "float") for name in setup.parameters]
+    cols += [(name, "float") for name in metric_columns(setup.joints)]
+    return cols
+
+
+def metric_columns(joints: int) -> list[str]:
+    """Names of the metric columns: the totals, then each per-joint index."""
+    return [*METRICS, *(f"{m}_{j + 1}" for m in PER_JOINT for j in range(joints))]
+
+
+_local = threading.local()
+_scenarios: dict[str, Scenario] = {}
+
+
+def load_robot(spec: str, joints: tuple[str, ...] | None = None) -> RobotModel:
+    """The robot of a campaign, loaded once per worker thread (Pinocchio data is not shared)."""
+    from afsmc.model.registry import load_robot as load
+
+    cache: dict[tuple[str, tuple[str, ...] | None], RobotModel] = _local.__dict__.setdefault("robots", {})
+    key = (spec, joints)
+    if key not in cache:
+        cache[key] = load(spec, joints=None if joints is None else list(joints))
+    return cache[key]
+
+
+def noise_seed(seed: int, sample: int) -> int:
+    """Seed of a sample's measurement noise: the same for every controller on that sample."""
+    return int(np.random.SeedSequence([seed, sample]).generate_state(1)[0])
+
+
+def base_scenario(table: dict[str, Any]) -> Scenario:
+    """The scenario of a table, built once per worker (scenarios are immutable)."""
+    key = json.dumps(table, sort_keys=True, default=str)
+    if key not in _scenarios:
+        _scenarios[key] = scenario_from_table(table)
+    return _scenarios[key]
+
+
+def build_run(setup: RunSetup, spec: RunSpec) -> tuple[Scenario, RobotModel, dict[str, Any]]:
+    """The scenario, robot and :func:`~afsmc.run_scenario` options of one run."""
+    robot = load_robot(setup.robot, setup.robot_joints)
+    inputs = apply_sample(base_scenario(setup.scenario_table), dict(spec.values), robot.nv)
+    scenario = inputs.scenario
+    options: dict[str, Any] = {"dt": setup.dt, "control_dt": setup.control_dt, "integrator": setup.integrator}
+    if any(inputs.q0_offset):
+        start = initial_state(scenario, robot, scenario.trajectory(robot))
+        options["q0"] = robot.integrate(start, np.array(inputs.q0_offset))
+    if inputs.noise_q > 0.0 or inputs.noise_dq > 0.0:
+        from afsmc.simulation.digital_loop import DigitalLoop
+
+        seed = noise_seed(setup.seed, spec.sample)
+        options["digital_loop"] = DigitalLoop(noise_q=inputs.noise_q, noise_dq=inputs.noise_dq, seed=seed)
+    return scenario, robot, options
+
+
+def run_one(setup: RunSetup, spec: RunSpec) -> dict[str, Any]:
+    """Simulate one run and return its row; failures are rows with status ``"error"``."""
+    start = time.perf_counter()
+    row: dict[str, Any] = {"run": spec.run, "sample": spec.sample, "controller": spec.controller}
+    row.update(dict(spec.values))
+    try:
+        scenario, robot, options = build_run(setup, spec)
+        result = run_scenario(scenario, spec.controller, robot, on_divergence="return", **options)
+        metrics = compute_metrics(result)
+    except Exception as exc:  # a row must come back whatever happened
+        row = error_row(setup, spec, f"{type(exc).__name__}: {exc}")
+    else:
+        row.update(status=result.status, message=result.message, t_end=float(result.t[-1]))
+        for name in ("iae", "itae", "ise", "chattering"):
+            per_joint = getattr(metrics, name)
+            row[name] = float(np.sum(per_joint))
+            if name in PER_JOINT:
+                row.update({f"{name}_{j + 1}": float(x) for j, x in enumerate(per_joint)})
+        row["max_abs_error"] = float(np.max(metrics.max_abs_error))
+    row["wall_time"] = time.perf_counter() - start
+    return row
+
+
+def error_row(setup: RunSetup, spec: RunSpec, message: str) -> dict[str, Any]:
+    """The row of a run that could not be simulated (its worker died, say)."""
+    row: dict[str, Any] = {"run": spec.run, "sample": spec.sample, "controller": spec.controller}
+    row.update(dict(spec.values))
+    row.update(status="error", message=message, t_end=float("nan"), wall_time=float("nan"))
+    row.update(dict.fromkeys(metric_columns(setup.joints), float("nan")))
+    return row
+
+
+def run_batch(setup: RunSetup, specs: Sequence[RunSpec]) -> list[dict[str, Any]]:
+    """Rows of several runs, in order: the body of one Dask task."""
+    return [run_one(setup, spec) for spec in specs]

@@ -1,0 +1,212 @@
+"""A Monte Carlo campaign end to end: plan the runs, skip those recorded, run the rest, store rows.
+
+:func:`plan_campaign` is the inspectable intermediate (the samples and every run, before
+anything executes); :func:`run_campaign` executes a plan on Dask and writes each row as
+it arrives.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any, TextIO
+
+from afsmc.experiments.campaign.config import CampaignConfig
+from afsmc.experiments.campaign.errors import ResultStoreError
+from afsmc.experiments.campaign.execution import dask_client, execute
+from afsmc.experiments.campaign.parameters import PARAMETERS, apply_sample
+from afsmc.experiments.campaign.progress import ProgressBar
+from afsmc.experiments.campaign.runs import RunSetup, RunSpec, base_scenario, columns, load_robot
+from afsmc.experiments.campaign.sampling import SampleTable, draw_samples
+from afsmc.experiments.campaign.storage import ResultStore, ResultTable, open_store
+from afsmc.experiments.scenarios import build_controller, build_plant
+
+
+@dataclass(frozen=True)
+class CampaignPlan:
+    """Every run of a campaign, before any executes.
+
+    Attributes:
+        config: The campaign.
+        setup: What the runs share (sent to the workers).
+        samples: The N samples of the uncertain parameters.
+        specs: One run per (sample, controller), in run order.
+    """
+
+    config: CampaignConfig
+    setup: RunSetup
+    samples: SampleTable
+    specs: list[RunSpec]
+
+    @property
+    def runs(self) -> int:
+        """Number of runs: N samples times the controllers."""
+        return len(self.specs)
+
+
+def plan_campaign(config: CampaignConfig) -> CampaignPlan:
+    """Draw the samples and list the runs; builds each controller and plant once to validate them.
+
+    Raises:
+        AfsmcError: The robot does not load, or a controller or plant cannot be built.
+    """
+    robot = load_robot(config.simulation.robot, config.simulation.joints)
+    joints = robot.nv
+    widths = {name: joints if PARAMETERS[name].per_joint else 1 for name in config.uncertain}
+    samples = draw_samples(config.uncertain, widths, config.samples, config.seed)
+    sim = config.simulation
+    setup = RunSetup(
+        config.scenario_table,
+        sim.robot,
+        sim.joints,
+        sim.dt,
+        sim.control_dt,
+        sim.integrator,
+        joints,
+        tuple(samples.columns),
+        config.seed,
+    )
+    scenario = apply_sample(base_scenario(config.scenario_table), samples.row(0), joints).scenario
+    build_plant(scenario, robot)
+    for name in config.controllers:
+        build_controller(name, scenario, robot, sim.control_dt or sim.dt)
+    count = len(config.controllers)
+    specs = [
+        RunSpec(i * count + c, i, name, tuple(samples.row(i).items()))
+        for i in range(config.samples)
+        for c, name in enumerate(config.controllers)
+    ]
+    return CampaignPlan(config, setup, samples, specs)
+
+
+def campaign_meta(plan: CampaignPlan) -> dict[str, Any]:
+    """The metadata stored beside the rows: enough to check a resume and to replay any run."""
+    from afsmc import __version__
+
+    config = plan.config
+    return {
+        "name": config.name,
+        "fingerprint": config.fingerprint(),
+        "source": config.source,
+        "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+        "afsmc": __version__,
+        "controllers": list(config.controllers),
+        "samples": config.samples,
+        "inputs": config.result_inputs(),
+        "setup": asdict(plan.setup),
+        "columns": [list(c) for c in columns(plan.setup)],
+    }
+
+
+def prepare_store(plan: CampaignPlan, path: str | Path, resume: bool) -> ResultStore:
+    """A store for the plan: new, or (with ``resume``) the same campaign's existing one.
+
+    Raises:
+        ResultStoreError: The path exists without ``resume``, or holds another campaign.
+    """
+    store = open_store(path)
+    if not store.exists():
+        store.create(campaign_meta(plan))
+        return store
+    if not resume:
+        raise ResultStoreError(
+            str(path), "already exists; pass --resume to continue it or choose another output"
+        )
+    recorded = store.read_meta().get("fingerprint")
+    expected = plan.config.fingerprint()
+    if recorded != expected:
+        raise ResultStoreError(
+            str(path),
+            f"holds another campaign (fingerprint {recorded}, this config gives {expected}): "
+            "the config changed since it was started; choose another output",
+        )
+    return store
+
+
+@dataclass(frozen=True)
+class CampaignOutcome:
+    """What :func:`run_campaign` did.
+
+    Attributes:
+        path: The results file or folder.
+        table: Every recorded row, in run order.
+        ran: Runs executed in this call.
+        skipped: Runs already recorded before it (resume).
+        elapsed: Wall time of the call [s].
+    """
+
+    path: Path
+    table: ResultTable
+    ran: int
+    skipped: int
+    elapsed: float
+
+
+def run_campaign(
+    config: CampaignConfig,
+    *,
+    output: str | Path | None = None,
+    resume: bool = False,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    batch: int | None = None,
+    timeout: float | None = None,
+    progress: TextIO | None = sys.stderr,
+    on_rows: Callable[[list[dict[str, Any]]], None] | None = None,
+) -> CampaignOutcome:
+    """Run a campaign on Dask, writing each row as it arrives.
+
+    Arguments left ``None`` take the config's ``[execution]`` and ``[output]`` values.
+
+    Args:
+        config: The campaign.
+        output: Results path (``.csv`` for CSV, else a Parquet folder).
+        resume: Continue an existing results path: run only what is missing.
+        scheduler: Dask scheduler address; ``None`` starts a LocalCluster.
+        workers: LocalCluster worker processes.
+        batch: Runs per Dask task.
+        timeout: Seconds to wait for the scheduler [s].
+        progress: Stream for the progress bar; ``None`` for none.
+        on_rows: Called with each batch of new rows after it is stored.
+
+    Raises:
+        ResultStoreError: See :func:`prepare_store`.
+        SchedulerUnavailableError: The scheduler did not answer in time.
+        CampaignError: The cluster failed; the rows stored so far are kept.
+    """
+    start = time.perf_counter()
+    ex = config.execution
+    plan = plan_campaign(config)
+    path = Path(output or config.output_path)
+    store = prepare_store(plan, path, resume)
+    recorded = store.read()
+    done = {int(r) for r in recorded["run"]}
+    todo = [spec for spec in plan.specs if spec.run not in done]
+    bar = ProgressBar(plan.runs, len(done), int((recorded["status"] != "ok").sum()), stream=progress)
+
+    def record(rows: list[dict[str, Any]]) -> None:
+        fresh = [row for row in rows if row["run"] not in done]  # each run exactly once
+        if fresh:
+            store.append(fresh)
+            done.update(row["run"] for row in fresh)
+        bar.update(len(fresh), sum(row["status"] != "ok" for row in fresh))
+        if on_rows is not None:
+            on_rows(fresh)
+
+    if todo:
+        bar.start()
+        try:
+            with dask_client(
+                scheduler or ex.scheduler, workers or ex.workers, timeout or ex.timeout
+            ) as client:
+                execute(client, plan.setup, todo, record, size=batch or ex.batch_size)
+        finally:
+            bar.close()
+    if len(done) == plan.runs:
+        store.finish()
+    table = store.read().sorted()
+    return CampaignOutcome(path, table, len(todo), plan.runs - len(todo), time.perf_counter() - start)

@@ -1,0 +1,182 @@
+"""Comparisons of controllers on a scenario, laid out beside the paper's Tables 3 and 4."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from afsmc.analysis.metrics import Metrics, compute_metrics
+from afsmc.experiments.scenarios import COMPARED, Scenario, run_scenario
+from afsmc.model.robot import RobotModel
+from afsmc.simulation.digital_loop import DigitalLoop
+from afsmc.simulation.result import SimulationResult
+
+#: Called after each run with (controller, result).
+Progress = Callable[[str, SimulationResult], None]
+
+
+@dataclass
+class Comparison:
+    """The runs and metrics of several controllers on the same scenario and plant."""
+
+    scenario: Scenario
+    dt: float
+    control_dt: float
+    results: dict[str, SimulationResult]
+    metrics: dict[str, Metrics]
+    sample_time: float
+
+    def to_json(self) -> dict[str, Any]:
+        """The shape written by ``afsmc compare --json``; lists hold one value per joint."""
+        controllers = {}
+        for name, m in self.metrics.items():
+            entry: dict[str, Any] = m.to_dict()
+            entry["status"] = self.results[name].status
+            controllers[name] = entry
+        return {
+            "scenario": self.scenario.name,
+            "duration": self.scenario.duration,
+            "dt": self.dt,
+            "control_dt": self.control_dt,
+            "paper_sample_time": self.sample_time,
+            "controllers": controllers,
+        }
+
+    def orderings(self) -> list[tuple[str, int, bool]]:
+        """For each index (IAE, ITAE) and joint: does AFSMC < FSMC < SMC hold?"""
+        checks: list[tuple[str, int, bool]] = []
+        if not all(name in self.metrics for name in COMPARED):
+            return checks
+        for index in ("iae", "itae"):
+            values = {name: getattr(self.metrics[name], index) for name in COMPARED}
+            for j in range(len(values["smc"])):
+                holds = values["afsmc"][j] < values["fsmc"][j] < values["smc"][j]
+                checks.append((index, j, bool(holds)))
+        return checks
+
+    def chattering_ratios(self) -> dict[str, list[float]]:
+        """Chattering index of each controller relative to SMC's, per joint."""
+        ref = self.metrics["smc"].chattering
+        return {name: [float(x) for x in m.chattering / ref] for name, m in self.metrics.items()}
+
+
+def compare(
+    scenario: Scenario,
+    controllers: Sequence[str] = COMPARED,
+    robot: RobotModel | None = None,
+    dt: float = 1e-4,
+    control_dt: float | None = None,
+    sample_time: float = 1e-3,
+    progress: Progress | None = None,
+    plant_model: RobotModel | None = None,
+    plant_backend: str = "pinocchio",
+    digital_loop: DigitalLoop | None = None,
+) -> Comparison:
+    """Run each controller on the same scenario and plant and measure them.
+
+    ``plant_backend`` (``"pinocchio"`` or ``"mujoco"``) and ``digital_loop`` are passed to
+    :func:`afsmc.run_scenario`.
+    """
+    robot = robot or RobotModel.planar_arm()
+    control_dt = dt if control_dt is None else control_dt
+    results: dict[str, SimulationResult] = {}
+    metrics: dict[str, Metrics] = {}
+    for name in controllers:
+        result = run_scenario(
+            scenario,
+            name,
+            robot,
+            dt=dt,
+            control_dt=control_dt,
+            plant_model=plant_model,
+            plant_backend=plant_backend,
+            digital_loop=digital_loop,
+        )
+        results[name] = result
+        metrics[name] = compute_metrics(result, sample_time=sample_time)
+        if progress is not None:
+            progress(name, result)
+    return Comparison(scenario, dt, control_dt, results, metrics, sample_time)
+
+
+def format_table(comparison: Comparison, markdown: bool = False) -> str:
+    """IAE and ITAE per joint, ours beside the paper's, laid out like Table 3 or 4."""
+    paper = comparison.scenario.paper
+    n = next(iter(comparison.metrics.values())).iae.size
+    head = ["controller", "index", *[f"joint {j + 1}" for j in range(n)]]
+    rows = []
+    for name, m in comparison.metrics.items():
+        for index, label in (("iae", "IAE [rad·s]"), ("itae", "ITAE [rad·s²]")):
+            rows.append([name.upper(), label, *[f"{x:.4g}" for x in getattr(m, index)]])
+        t_ms = comparison.sample_time * 1e3
+        rows.append([name.upper(), f"IAE Σ@{t_ms:g}ms", *[f"{x:.4g}" for x in m.iae_paper]])
+        rows.append([name.upper(), f"ITAE Σ@{t_ms:g}ms", *[f"{x:.4g}" for x in m.itae_paper]])
+        if paper is not None and name in paper.iae and len(paper.iae[name]) == n:
+            rows.append([name.upper(), "IAE (paper)", *[f"{x:g}" for x in paper.iae[name]]])
+            rows.append([name.upper(), "ITAE (paper)", *[f"{x:g}" for x in paper.itae[name]]])
+        rows.append([name.upper(), "chattering [N·m/s]", *[f"{x:.3g}" for x in m.chattering]])
+        if comparison.results[name].status != "ok":
+            rows.append([name.upper(), "status", comparison.results[name].status, *[""] * (n - 1)])
+    return _render(head, rows, markdown)
+
+
+def _render(head: list[str], rows: list[list[str]], markdown: bool) -> str:
+    if markdown:
+        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        lines += ["| " + " | ".join(r) + " |" for r in rows]
+        return "\n".join(lines)
+    widths = [max(len(str(r[i])) for r in [head, *rows]) for i in range(len(head))]
+    fmt = "  ".join(f"{{:<{w}}}" if i < 2 else f"{{:>{w}}}" for i, w in enumerate(widths))
+    return "\n".join(
+        [fmt.format(*head), "-" * (sum(widths) + 2 * (len(widths) - 1))] + [fmt.format(*r) for r in rows]
+    )
+
+
+def format_orderings(comparison: Comparison) -> str:
+    """One line per index and joint: whether the paper's ordering AFSMC < FSMC < SMC holds."""
+    lines = []
+    for index, j, holds in comparison.orderings():
+        values = [getattr(comparison.metrics[c], index)[j] for c in ("afsmc", "fsmc", "smc")]
+        verdict = "holds" if holds else "does NOT hold"
+        lines.append(
+            f"- {index.upper()} joint {j + 1}: AFSMC {values[0]:.4g} < FSMC {values[1]:.4g} "
+            f"< SMC {values[2]:.4g}: {verdict}"
+        )
+    ratios = comparison.chattering_ratios()
+    for name in ("fsmc", "afsmc"):
+        if name in ratios:
+            pct = ", ".join(f"{100 * r:.3g} %" for r in ratios[name])
+            verdict = "at most 5 %" if max(ratios[name]) <= 0.05 else "MORE than 5 %"
+            lines.append(f"- chattering of {name.upper()} relative to SMC: {pct} ({verdict})")
+    return "\n".join(lines)
+
+
+def save_figures(comparison: Comparison, out: Path, prefix: str) -> list[Path]:
+    """Figures like the paper's Figs. 12-16 for a comparison; returns the files written."""
+    import matplotlib.pyplot as plt
+
+    from afsmc.analysis.plotting import plot_error_log, plot_signal
+
+    results = list(comparison.results.values())
+    title = f"{comparison.scenario.name}: "
+    figures = {
+        "tracking": plot_signal(results, "q", title + "joint positions (Figs. 12-14, 16)"),
+        "error": plot_signal(results, "e", title + "tracking error (Fig. 15)"),
+        "error_log": plot_error_log(results),
+        "torque": plot_signal(results, "tau", title + "control torque"),
+        "surface": plot_signal(results, "s", title + "sliding variable s(t)"),
+        "gain": plot_signal(
+            [comparison.results[c] for c in ("fsmc", "afsmc") if c in comparison.results],
+            "gain",
+            title + "reaching gain K_f(t)",
+        ),
+    }
+    paths = []
+    for name, fig in figures.items():
+        path = out / f"{prefix}_{name}.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+    return paths

@@ -1,0 +1,117 @@
+"""The paper's motions around a robot's home posture, fitted into and checked against joint limits."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.types import Vector
+from afsmc.core.validation import per_joint, positive_float
+from afsmc.model.robot import RobotModel
+from afsmc.model.trajectories import CosineTrajectory, Reference, TanhPickPlace, Trajectory, sample
+
+#: Fraction of the room between home and a joint limit that a fitted motion may use.
+LIMIT_MARGIN = 0.9
+
+
+class AroundHome:
+    """A motion given as joint offsets δ(t) from a home configuration: q_d = home ⊕ δ(t).
+
+    ⊕ is Pinocchio's ``integrate``, so continuous joints (whose configuration is a unit
+    complex number) are handled; for revolute and prismatic joints it is home + δ.
+    """
+
+    def __init__(self, robot: RobotModel, offsets: Trajectory, home: ArrayLike | None = None) -> None:
+        self.robot = robot
+        self.offsets = offsets
+        self.home = robot.home if home is None else robot.check_configuration("home", home)
+        self._flat = robot.nq == robot.nv
+
+    def __call__(self, t: float) -> Reference:
+        delta, d_delta, dd_delta = self.offsets(t)
+        q = self.home + delta if self._flat else self.robot.integrate(self.home, delta)
+        return q, d_delta, dd_delta
+
+
+def room_to_limits(robot: RobotModel, home: Vector) -> tuple[Vector, Vector]:
+    """Distance from home to the lower and upper limit of each degree of freedom (inf if none).
+
+    Raises:
+        InvalidParameterError: Home is outside a joint's limits (the joint is named).
+    """
+    check_configuration_within_limits("home", robot, home)
+    low, high = robot.position_limits
+    below, above = np.full(robot.nv, np.inf), np.full(robot.nv, np.inf)
+    for joint in robot.model.joints[1:]:
+        if joint.nq == joint.nv:  # continuous joints (nq = 2, nv = 1) have no angle limit
+            span = slice(joint.idx_q, joint.idx_q + joint.nq)
+            below[joint.idx_v : joint.idx_v + joint.nv] = home[span] - low[span]
+            above[joint.idx_v : joint.idx_v + joint.nv] = high[span] - home[span]
+    return below, above
+
+
+def cosine_around_home(robot: RobotModel, amplitude: ArrayLike = 1.0, omega: float = np.pi) -> AroundHome:
+    """q_d = home ⊕ A cos(ω t): the paper's tracking shape, A shrunk to fit each joint's limits."""
+    below, above = room_to_limits(robot, robot.home)
+    wanted = per_joint("amplitude", amplitude, robot.nv)
+    fitted = np.minimum(wanted, LIMIT_MARGIN * np.minimum(below, above))
+    return AroundHome(robot, CosineTrajectory(robot.nv, fitted, omega))
+
+
+def pick_place_around_home(robot: RobotModel, amplitude: ArrayLike = 1.0) -> AroundHome:
+    """q_d = home ⊕ A (1 + tanh(10 cos(0.25 t))): the paper's pick-and-place, toward the roomier side.
+
+    Each joint moves between home and home + 2A; A is shrunk to fit the limits and points
+    toward the side of home with more room.
+    """
+    below, above = room_to_limits(robot, robot.home)
+    wanted = per_joint("amplitude", amplitude, robot.nv)
+    sign = np.where(above >= below, 1.0, -1.0)
+    fitted = sign * np.minimum(wanted, LIMIT_MARGIN * np.maximum(below, above) / 2.0)
+    return AroundHome(robot, TanhPickPlace(robot.nv, fitted, fitted))
+
+
+def check_configuration_within_limits(field: str, robot: RobotModel, q: Vector) -> None:
+    """Raise unless configuration q lies inside the robot's position limits, naming the joint."""
+    low, high = robot.position_limits
+    outside = np.nonzero((q < low - 1e-9) | (q > high + 1e-9))[0]
+    if outside.size:
+        i = int(outside[0])
+        raise InvalidParameterError(
+            f"{field} of joint {_joint_of_coordinate(robot, i)}",
+            round(float(q[i]), 4),
+            f"within its limits [{low[i]:.4g}, {high[i]:.4g}]",
+        )
+
+
+def check_within_limits(
+    trajectory: Trajectory, robot: RobotModel, duration: float, samples: int = 400
+) -> None:
+    """Raise unless the trajectory stays inside the robot's position limits over [0, duration].
+
+    Raises:
+        InvalidParameterError: Names the first joint that leaves its range, when, and the range.
+    """
+    duration = positive_float("duration", duration)
+    times = np.linspace(0.0, duration, samples)
+    q = sample(trajectory, times)[0]
+    low, high = robot.position_limits
+    if q.shape[1] != robot.nq:
+        raise InvalidParameterError("trajectory", q.shape[1], f"configurations of size nq = {robot.nq}")
+    outside = (q < low - 1e-9) | (q > high + 1e-9)
+    if outside.any():
+        k, i = (int(x[0]) for x in np.nonzero(outside))
+        joint = _joint_of_coordinate(robot, i)
+        raise InvalidParameterError(
+            f"trajectory of joint {joint}",
+            round(float(q[k, i]), 4),
+            f"within its limits [{low[i]:.4g}, {high[i]:.4g}] (left them at t = {times[k]:.3g} s)",
+        )
+
+
+def _joint_of_coordinate(robot: RobotModel, index: int) -> str:
+    for name, joint in zip(robot.joint_names, robot.model.joints[1:], strict=True):
+        if joint.idx_q <= index < joint.idx_q + joint.nq:
+            return name
+    return str(index)

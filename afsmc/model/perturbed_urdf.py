@@ -1,0 +1,117 @@
+"""Plant mismatch as a real file: a perturbed copy of a URDF written with yourdfpy.
+
+The simulated plant of a run with a payload or scaled masses can then be opened, checked
+and reused like any other robot description.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from afsmc.core.exceptions import ModelLoadError, UnknownNameError
+from afsmc.model.mismatch import ModelMismatch
+from afsmc.model.registry import resolve_mesh
+from afsmc.model.robot import RobotModel
+
+#: Name of the link that carries the payload in a perturbed URDF.
+PAYLOAD_LINK = "afsmc_payload"
+
+
+def write_perturbed_urdf(
+    source: str | Path,
+    mismatch: ModelMismatch,
+    out: str | Path,
+    payload_link: str,
+    package_dirs: Sequence[Path] = (),
+) -> Path:
+    """Write ``source`` with every link's mass and inertia scaled and a payload link added.
+
+    The payload is a point mass on a new link fixed to ``payload_link`` at its origin, so
+    Pinocchio merges it into that link's body exactly like :meth:`RobotModel.perturbed`.
+    The file is written to a temporary name and renamed, so it is never left half-done.
+
+    Args:
+        source: The nominal URDF.
+        mismatch: Mass scale and payload [kg].
+        out: File to write.
+        payload_link: URDF link that carries the payload.
+        package_dirs: Folders for ``package://`` URIs (mesh names are written unchanged).
+
+    Raises:
+        UnknownNameError: ``payload_link`` is not a link of the URDF (the links are listed).
+    """
+    import yourdfpy
+
+    def handler(fname: str) -> str:
+        return str(resolve_mesh(fname, Path(source), package_dirs) or fname)
+
+    try:
+        urdf = yourdfpy.URDF.load(
+            str(source), build_scene_graph=False, load_meshes=False, filename_handler=handler
+        )
+    except Exception as exc:  # yourdfpy raises lxml, ValueError or its own errors
+        raise ModelLoadError(str(source), f"yourdfpy cannot read it ({exc})") from exc
+    robot = urdf.robot
+    links = [link.name for link in robot.links]
+    if mismatch.payload > 0.0 and payload_link not in links:
+        raise UnknownNameError("payload link", payload_link, links)
+    for link in robot.links:
+        if link.inertial is not None and link.inertial.mass is not None:
+            link.inertial.mass = link.inertial.mass * mismatch.mass_scale
+            if link.inertial.inertia is not None:
+                link.inertial.inertia = np.asarray(link.inertial.inertia) * mismatch.mass_scale
+    if mismatch.payload > 0.0:
+        inertial = yourdfpy.Inertial(origin=np.eye(4), mass=mismatch.payload, inertia=np.zeros((3, 3)))
+        robot.links.append(yourdfpy.Link(name=PAYLOAD_LINK, inertial=inertial))
+        robot.joints.append(
+            yourdfpy.Joint(
+                name=f"{PAYLOAD_LINK}_joint",
+                type="fixed",
+                parent=payload_link,
+                child=PAYLOAD_LINK,
+                origin=np.eye(4),
+            )
+        )
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=out.parent, suffix=".urdf.tmp")
+    os.close(fd)
+    try:
+        keep_uris = yourdfpy.filename_handler_null  # write mesh URIs as in the source
+        writer = yourdfpy.URDF(
+            robot=robot, build_scene_graph=False, load_meshes=False, filename_handler=keep_uris
+        )
+        writer.write_xml_file(tmp)
+        os.replace(tmp, out)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return out
+
+
+def perturbed_model_file(robot: RobotModel, mismatch: ModelMismatch, out: str | Path) -> RobotModel:
+    """Write the perturbed URDF of ``robot`` to ``out`` and load it as the plant's model.
+
+    The plant gets the robot's gravity, package folders and joint reduction, so it differs
+    from the controller's model only by the mismatch.
+
+    Raises:
+        ModelLoadError: The robot was not loaded from a URDF.
+        UnknownNameError: The payload frame is not a link of the URDF.
+    """
+    if robot.urdf is None:
+        raise ModelLoadError(robot.source, "no URDF to perturb")
+    frame = mismatch.payload_frame or robot.end_effector or robot.frame_names[-1]
+    path = write_perturbed_urdf(robot.urdf, mismatch, out, frame, robot.package_dirs)
+    plant = RobotModel.from_urdf(path, gravity=robot.gravity)
+    plant.package_dirs, plant.end_effector = robot.package_dirs, robot.end_effector
+    if robot.reduction is not None:
+        joints, locked = robot.reduction
+        plant = plant.reduced(joints, locked)
+    plant.home = robot.home
+    return plant

@@ -1,0 +1,235 @@
+"""Robots by name: the bundled planar arm and the manipulators of example-robot-data.
+
+A robot is named by a URDF path or a registry name. :func:`load_robot` resolves either,
+checks that every ``package://`` mesh exists, optionally keeps only some joints (locking the
+others), and returns a :class:`~afsmc.model.robot.RobotModel`. Per-robot defaults (home posture,
+controlled joints, end-effector frame) are data in :data:`PRESETS`.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from afsmc.core.exceptions import MeshNotFoundError, ModelLoadError, UnknownNameError
+from afsmc.model.robot import PLANAR_GRAVITY, RobotModel, bundled_urdf
+
+BUNDLED = "planar_3dof"
+
+
+@dataclass(frozen=True)
+class RobotPreset:
+    """Defaults for one robot.
+
+    Attributes:
+        joints: Joints controlled by default; ``None`` means every movable joint.
+        home: Home configuration of the full model [rad, m]; ``None`` takes the SRDF's
+            reference posture, or the neutral configuration when there is none.
+        end_effector: Frame carrying a payload; ``None`` means the model's last frame.
+    """
+
+    joints: tuple[str, ...] | None = None
+    home: tuple[float, ...] | None = None
+    end_effector: str | None = None
+
+
+_UR_HOME = (0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0)
+_PANDA_ARM = tuple(f"panda_joint{i}" for i in range(1, 8))
+
+#: Fixed-base manipulators of example-robot-data that afsmc lists, with their defaults.
+PRESETS: dict[str, RobotPreset] = {
+    BUNDLED: RobotPreset(end_effector="tool"),
+    "ur3": RobotPreset(home=_UR_HOME, end_effector="tool0"),
+    "ur3_limited": RobotPreset(home=_UR_HOME, end_effector="tool0"),
+    "ur5": RobotPreset(home=_UR_HOME, end_effector="tool0"),
+    "ur5_limited": RobotPreset(home=_UR_HOME, end_effector="tool0"),
+    "ur10": RobotPreset(home=_UR_HOME, end_effector="tool0"),
+    "ur10_limited": RobotPreset(home=_UR_HOME, end_effector="tool0"),
+    "panda": RobotPreset(joints=_PANDA_ARM, end_effector="panda_hand_tcp"),
+    # The SRDF's "arm_up" puts joint 3 at -π/2, outside its URDF range [0.33, 5.95]: same angle + 2π.
+    "kinova": RobotPreset(home=(0.0, 1.0, 2.62, 4.7124, -1.0, 0.0, 2.62, 1.0, 0.0)),
+    "xarm7": RobotPreset(),
+    "z1": RobotPreset(),
+    "so100": RobotPreset(),
+    "so101": RobotPreset(),
+    "talos_arm": RobotPreset(),
+    "bravo7_no_ee": RobotPreset(),
+    "finger_edu": RobotPreset(),
+    "asr_twodof": RobotPreset(),
+    "double_pendulum": RobotPreset(),
+    "double_pendulum_continuous": RobotPreset(),
+    "double_pendulum_simple": RobotPreset(),
+}
+
+
+@dataclass(frozen=True)
+class RobotDescription:
+    """Where a robot's files are.
+
+    Attributes:
+        name: Registry name, or the URDF's file name for a path.
+        urdf: URDF file.
+        package_dirs: Folders searched for ``package://`` URIs.
+        srdf: SRDF with reference postures, if any.
+        posture: Name of the SRDF posture used as home.
+        gravity: Gravity to use [m/s^2]; ``None`` keeps Pinocchio's (0, 0, -9.81).
+    """
+
+    name: str
+    urdf: Path
+    package_dirs: tuple[Path, ...]
+    srdf: Path | None = None
+    posture: str | None = None
+    gravity: tuple[float, float, float] | None = None
+
+    @property
+    def preset(self) -> RobotPreset:
+        """The robot's defaults (empty for a URDF that is not in the registry)."""
+        return PRESETS.get(self.name, RobotPreset())
+
+
+def robot_names() -> list[str]:
+    """Names :func:`load_robot` accepts besides URDF paths."""
+    return list(PRESETS)
+
+
+def describe_robot(spec: str | Path, package_dirs: Sequence[str | Path] = ()) -> RobotDescription:
+    """Locate the files of a robot given by registry name or URDF path.
+
+    Raises:
+        UnknownNameError: ``spec`` is neither an existing file nor a known name.
+    """
+    extra = tuple(Path(p) for p in package_dirs)
+    if str(spec) == BUNDLED:
+        return RobotDescription(BUNDLED, bundled_urdf(), extra, gravity=PLANAR_GRAVITY)
+    if str(spec) in PRESETS:
+        return _erd_description(str(spec), extra)
+    path = Path(spec)
+    if path.suffix.lower() == ".urdf" or path.is_file() or "/" in str(spec):
+        if not path.is_file():
+            raise ModelLoadError(str(path), "no such file")
+        return RobotDescription(path.stem, path, (*extra, path.parent, *_erd_package_dirs()))
+    raise UnknownNameError("robot", str(spec), robot_names())
+
+
+def load_robot(
+    spec: str | Path,
+    joints: Sequence[str] | None = None,
+    package_dirs: Sequence[str | Path] = (),
+    locked_configuration: ArrayLike | None = None,
+    gravity: ArrayLike | None = None,
+    visuals: bool = False,
+) -> RobotModel:
+    """Load a robot by name or URDF path, optionally keeping only some of its joints.
+
+    Args:
+        spec: A registry name (see :func:`robot_names`) or a URDF file.
+        joints: Joints to control; the others are locked at ``locked_configuration``.
+            ``None`` uses the robot's preset (every movable joint if it has none).
+        package_dirs: Extra folders to search for ``package://`` meshes (searched first).
+        locked_configuration: Full-model configuration where locked joints are held;
+            ``None`` uses the home posture.
+        gravity: Gravity vector [m/s^2]; ``None`` uses the robot's (in-plane for the
+            bundled arm, -z otherwise).
+        visuals: Also load the visual geometry (for Meshcat); checks the meshes.
+
+    Raises:
+        UnknownNameError: An unknown robot name or joint name (the known ones are listed).
+        ModelLoadError: The URDF is missing, does not parse, or has no movable joints.
+        MeshNotFoundError: A mesh of the URDF cannot be found in any package directory.
+    """
+    desc = describe_robot(spec, package_dirs)
+    check_meshes(desc.urdf, desc.package_dirs)
+    robot = RobotModel.from_urdf(desc.urdf, desc.gravity if gravity is None else gravity)
+    robot.package_dirs = desc.package_dirs
+    if visuals:
+        robot.load_visuals()
+    home = home_configuration(robot, desc)
+    robot.home = home
+    chosen = joints if joints is not None else desc.preset.joints
+    if chosen is not None and list(chosen) != robot.joint_names:
+        held = (
+            home
+            if locked_configuration is None
+            else robot.check_configuration("locked_configuration", locked_configuration)
+        )
+        robot = robot.reduced(chosen, held)
+    if desc.preset.end_effector is not None and robot.model.existFrame(desc.preset.end_effector):
+        robot.end_effector = desc.preset.end_effector
+    return robot
+
+
+def home_configuration(robot: RobotModel, desc: RobotDescription) -> np.ndarray:
+    """Home posture of the full model: the preset's, else the SRDF's, else neutral."""
+    if desc.preset.home is not None:
+        return robot.check_configuration("home", desc.preset.home)
+    if desc.srdf is not None and desc.posture is not None:
+        postures = robot.reference_configurations(desc.srdf)
+        if desc.posture in postures:
+            return postures[desc.posture]
+    return robot.neutral()
+
+
+_MESH = re.compile(r"""<mesh\s[^>]*filename\s*=\s*["']([^"']+)["']""")
+
+
+def check_meshes(urdf: Path, package_dirs: Sequence[Path]) -> None:
+    """Raise :class:`MeshNotFoundError` for the first mesh that no package directory holds."""
+    for uri in dict.fromkeys(_MESH.findall(urdf.read_text(encoding="utf-8", errors="replace"))):
+        if resolve_mesh(uri, urdf, package_dirs) is None:
+            tried = [str(d) for d in package_dirs] if uri.startswith("package://") else [str(urdf.parent)]
+            raise MeshNotFoundError(uri, tried)
+
+
+def resolve_mesh(uri: str, urdf: Path, package_dirs: Sequence[Path]) -> Path | None:
+    """File of a mesh URI (``package://pkg/rel``, ``file://``, or relative to the URDF)."""
+    if uri.startswith("package://"):
+        for base in package_dirs:
+            candidate = base / uri[len("package://") :]
+            if candidate.is_file():
+                return candidate
+        return None
+    path = Path(uri[len("file://") :] if uri.startswith("file://") else uri)
+    path = path if path.is_absolute() else urdf.parent / path
+    return path if path.is_file() else None
+
+
+@cache
+def _erd_loaders() -> dict[str, Any]:
+    try:
+        from example_robot_data import robots_loader
+    except ImportError as exc:  # pragma: no cover - a runtime dependency
+        raise ImportError(
+            "robots by name need example-robot-data: pip install example-robot-data-loaders"
+        ) from exc
+    return dict(robots_loader.ROBOTS)
+
+
+def _erd_package_dirs() -> tuple[Path, ...]:
+    """The folder that holds example-robot-data's packages (its ``package://`` root)."""
+    from example_robot_data import robots_loader
+
+    return (Path(robots_loader.getModelPath("ur_description")).resolve().parent.parent,)
+
+
+def _erd_description(name: str, extra: tuple[Path, ...]) -> RobotDescription:
+    from example_robot_data import robots_loader
+
+    loader = _erd_loaders()[name]
+    relative = Path(loader.path) / loader.urdf_subpath / loader.urdf_filename
+    root = Path(robots_loader.getModelPath(str(relative)))
+    srdf = root / loader.path / loader.srdf_subpath / loader.srdf_filename if loader.srdf_filename else None
+    return RobotDescription(
+        name=name,
+        urdf=root / relative,
+        package_dirs=(*extra, root.resolve().parent.parent),
+        srdf=srdf,
+        posture=loader.ref_posture,
+    )

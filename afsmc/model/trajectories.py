@@ -1,0 +1,139 @@
+"""Desired joint trajectories: each returns (q_d, q̇_d, q̈_d) with analytic derivatives."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.types import Vector
+from afsmc.core.validation import per_joint, positive_float
+
+Reference = tuple[Vector, Vector, Vector]
+
+
+class Trajectory(Protocol):
+    """Anything that maps a time [s] to desired position, velocity and acceleration."""
+
+    def __call__(self, t: float) -> Reference: ...
+
+
+class CosineTrajectory:
+    """q_d = offset + amplitude · cos(ω t) per joint: the paper's tracking task (ω = π rad/s).
+
+    Args:
+        n: Number of joints.
+        amplitude: Amplitude [rad], scalar or per joint.
+        omega: Angular frequency ω [rad/s].
+        offset: Centre of the motion [rad], scalar or per joint.
+    """
+
+    def __init__(
+        self, n: int, amplitude: ArrayLike = 1.0, omega: float = math.pi, offset: ArrayLike = 0.0
+    ) -> None:
+        self.amplitude = per_joint("amplitude", amplitude, n, positive=False)
+        self.offset = per_joint("offset", offset, n, positive=False)
+        self.omega = positive_float("omega", omega)
+
+    def __call__(self, t: float) -> Reference:
+        w = self.omega
+        c = math.cos(w * t)
+        a = self.amplitude
+        return self.offset + a * c, a * (-w * math.sin(w * t)), a * (-w * w * c)
+
+
+class TanhPickPlace:
+    """q_d = offset + amplitude · tanh(k cos(ω t)): the paper's pick-and-place task.
+
+    The paper's q_d = 2 + (-1 + tanh(10 cos(0.25 t))) is offset 1, amplitude 1, k = 10,
+    ω = 0.25 rad/s: dwell near 2 rad, a fast move to about 0 rad around t = 2π, dwell, return.
+
+    Args:
+        n: Number of joints.
+        amplitude: Amplitude [rad], scalar or per joint.
+        offset: Centre of the motion [rad], scalar or per joint.
+        sharpness: k, how abrupt the move is [-].
+        omega: Angular frequency ω [rad/s].
+    """
+
+    def __init__(
+        self,
+        n: int,
+        amplitude: ArrayLike = 1.0,
+        offset: ArrayLike = 1.0,
+        sharpness: float = 10.0,
+        omega: float = 0.25,
+    ) -> None:
+        self.amplitude = per_joint("amplitude", amplitude, n, positive=False)
+        self.offset = per_joint("offset", offset, n, positive=False)
+        self.sharpness = positive_float("sharpness", sharpness)
+        self.omega = positive_float("omega", omega)
+
+    def __call__(self, t: float) -> Reference:
+        k, w = self.sharpness, self.omega
+        c, s = math.cos(w * t), math.sin(w * t)
+        th = math.tanh(k * c)
+        sech2 = 1.0 - th * th
+        x_dot = -k * w * s  # d/dt of k cos(w t)
+        x_ddot = -k * w * w * c
+        a = self.amplitude
+        return (
+            self.offset + a * th,
+            a * (sech2 * x_dot),
+            a * (sech2 * x_ddot - 2.0 * th * sech2 * x_dot * x_dot),
+        )
+
+
+class QuinticTrajectory:
+    """Rest-to-rest quintic from ``start`` to ``goal`` over ``duration``, then holds the goal.
+
+    Args:
+        start: Initial configuration [rad].
+        goal: Final configuration [rad].
+        duration: Time of the move [s].
+        t0: Start time of the move [s]; before it the start is held.
+    """
+
+    def __init__(self, start: ArrayLike, goal: ArrayLike, duration: float, t0: float = 0.0) -> None:
+        n = np.asarray(start).size
+        self.start = per_joint("start", start, n, positive=False)
+        self.goal = per_joint("goal", goal, n, positive=False)
+        self.duration = positive_float("duration", duration)
+        self.t0 = float(t0)
+
+    def __call__(self, t: float) -> Reference:
+        T = self.duration
+        r = min(max((t - self.t0) / T, 0.0), 1.0)
+        p = r**3 * (10.0 - 15.0 * r + 6.0 * r * r)
+        dp = 30.0 * r * r * (1.0 - r) ** 2 / T
+        ddp = 60.0 * r * (1.0 - r) * (1.0 - 2.0 * r) / (T * T)
+        delta = self.goal - self.start
+        return self.start + delta * p, delta * dp, delta * ddp
+
+
+class CallableTrajectory:
+    """Wrap a user function ``t -> (q_d, q̇_d, q̈_d)``, checked once at t = 0 for shape."""
+
+    def __init__(self, function: Callable[[float], tuple[ArrayLike, ArrayLike, ArrayLike]], n: int) -> None:
+        out = function(0.0)
+        if not (isinstance(out, tuple) and len(out) == 3):
+            raise InvalidParameterError("trajectory", out, "a function returning (q_d, dq_d, ddq_d)")
+        for name, value in zip(("q_d", "dq_d", "ddq_d"), out, strict=True):
+            if np.shape(value) != (n,):
+                raise InvalidParameterError(f"trajectory {name}", value, f"an array of {n} values")
+            per_joint(f"trajectory {name}", value, n, positive=False)
+        self.function = function
+
+    def __call__(self, t: float) -> Reference:
+        q, dq, ddq = self.function(t)
+        return np.asarray(q, dtype=float), np.asarray(dq, dtype=float), np.asarray(ddq, dtype=float)
+
+
+def sample(trajectory: Trajectory, times: ArrayLike) -> Reference:
+    """Evaluate a trajectory at many times; arrays indexed [time, joint]."""
+    rows = [trajectory(float(t)) for t in np.asarray(times, dtype=float)]
+    return tuple(np.array([row[k] for row in rows]) for k in range(3))  # type: ignore[return-value]

@@ -1,0 +1,116 @@
+"""The simulated plant of eq. 1, engine-independent: mismatch, friction, disturbance, actuators.
+
+.. math:: B(q)\\ddot q + C(q,\\dot q)\\dot q + F_d \\dot q + F_s(\\dot q) + \\tau_d(t) + g(q) = \\tau
+
+A :class:`Plant` holds what every physics engine shares (the plant's model, the unmodelled
+torques, the actuator saturation) and leaves :meth:`Plant.acceleration` to the engine:
+:class:`~afsmc.simulation.plants.pinocchio_plant.PinocchioPlant` (ABA) or
+:class:`~afsmc.simulation.plants.mujoco_plant.MujocoPlant`.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.types import Vector
+from afsmc.model.mismatch import ModelMismatch
+from afsmc.model.robot import RobotModel
+from afsmc.model.uncertainty import Friction, PaperDisturbance
+
+
+class Plant(ABC):
+    """The uncertain plant a controller runs against; subclasses supply the engine.
+
+    Args:
+        robot: The nominal model; the plant uses ``robot.perturbed(mismatch)``.
+        friction: Joint friction; ``None`` for none.
+        disturbance: Torque disturbance τ_d; ``None`` for none.
+        mismatch: Parameter mismatch between plant and controller model (eq. 4).
+        torque_limits: Saturate the applied torque at the URDF's effort limits.
+        model: The plant's own model (e.g. loaded from a perturbed URDF written by
+            :func:`afsmc.model.perturbed_urdf.write_perturbed_urdf`); overrides ``mismatch``'s
+            in-memory copy.
+    """
+
+    #: Name of the physics engine (see :data:`afsmc.simulation.plants.PLANT_BACKENDS`).
+    backend = "abstract"
+    #: True when the engine has its own integrator (:meth:`native_step`).
+    has_native_step = False
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        *,
+        friction: Friction | None = Friction(),
+        disturbance: PaperDisturbance | None = PaperDisturbance(),
+        mismatch: ModelMismatch = ModelMismatch(),
+        torque_limits: bool = False,
+        model: RobotModel | None = None,
+    ) -> None:
+        if model is not None and model.nv != robot.nv:
+            raise InvalidParameterError(
+                "model", model.nv, f"a plant model with {robot.nv} degrees of freedom"
+            )
+        self.robot = model or (robot if mismatch.is_nominal else robot.perturbed(mismatch))
+        #: Torque bounds applied to every command [N·m], from the URDF's effort limits.
+        self.torque_limit = robot.effort_limit if torque_limits else None
+        self.friction = friction
+        self.disturbance = disturbance
+        self.mismatch = mismatch
+        self._prepare(robot, model)
+
+    def _prepare(self, robot: RobotModel, model: RobotModel | None) -> None:  # noqa: B027 - optional hook
+        """Set up the engine once the shared parts are in place (nothing for most engines)."""
+
+    @property
+    def nv(self) -> int:
+        """Number of degrees of freedom."""
+        return self.robot.nv
+
+    def external_torque(self, t: float, dq: Vector) -> Vector:
+        """Friction plus disturbance, the torques that oppose τ at time t [N·m]."""
+        disturbance = 0.0 if self.disturbance is None else self.disturbance.value(t)
+        if self.friction is None:
+            return np.full(self.robot.nv, disturbance)
+        return self.friction.torque(dq) + disturbance
+
+    def saturate(self, tau: Vector) -> Vector:
+        """The torque the actuators can apply for a command τ [N·m]."""
+        if self.torque_limit is None:
+            return tau
+        return np.clip(tau, -self.torque_limit, self.torque_limit)
+
+    @abstractmethod
+    def acceleration(self, t: float, q: Vector, dq: Vector, tau: Vector) -> Vector:
+        """Joint accelerations q̈ under the applied torque τ [rad/s^2]."""
+
+    def native_step(self, t: float, q: Vector, dq: Vector, tau: Vector, dt: float) -> tuple[Vector, Vector]:
+        """One step of ``dt`` seconds with the engine's own integrator (when it has one).
+
+        Raises:
+            InvalidParameterError: The engine has no integrator of its own.
+        """
+        raise InvalidParameterError(
+            "integrator", "native", f"'euler' or 'rk4' for the {self.backend} plant (no engine of its own)"
+        )
+
+    def describe(self) -> str:
+        """One-line description for reports."""
+        parts = [self.mismatch.describe()]
+        parts.append(
+            "no friction"
+            if self.friction is None or self.friction.scale == 0.0
+            else f"friction {self.friction.viscous * self.friction.scale:g} q̇ + "
+            f"{self.friction.coulomb * self.friction.scale:g} sign(q̇) N·m"
+        )
+        if self.torque_limit is not None:
+            parts.append("torque saturation at the effort limits")
+        parts.append(
+            "no disturbance"
+            if self.disturbance is None or self.disturbance.scale == 0.0
+            else f"paper disturbance x{self.disturbance.scale:g}"
+        )
+        return ", ".join(parts)
