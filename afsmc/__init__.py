@@ -14,25 +14,22 @@ from afsmc.control.controllers import (
     SlidingModeControl,
 )
 from afsmc.control.equivalent_control import equivalent_control, reference_acceleration
-from afsmc.control.reaching_law import FuzzyReachingLaw, normalization_from_inertia
+from afsmc.control.reaching_law import FuzzyReachingLaw
 from afsmc.control.sliding_surface import PIDSlidingSurface, SurfaceGains
 from afsmc.control.supervisor import GainSupervisor
 from afsmc.core.exceptions import (
     AfsmcError,
     InvalidParameterError,
+    MissingDependencyError,
     ModelLoadError,
     ResultFileError,
     SimulationDivergedError,
     UnknownNameError,
 )
-from afsmc.experiments.scenarios import (
-    SCENARIOS,
-    Scenario,
-    build_controller,
-    build_plant,
-    get_scenario,
-    run_scenario,
-)
+from afsmc.design.normalization import normalization_from_inertia
+from afsmc.design.paper import SCENARIOS, get_scenario
+from afsmc.design.scenario import Scenario
+from afsmc.experiments.runner import build_controller, build_plant, run_scenario
 from afsmc.model.fitted_motion import (
     AroundHome,
     check_within_limits,
@@ -70,6 +67,7 @@ __all__ = [
     "GainSupervisor",
     "InvalidParameterError",
     "Metrics",
+    "MissingDependencyError",
     "ModelLoadError",
     "ModelMismatch",
     "PIDSlidingSurface",

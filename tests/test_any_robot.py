@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from afsmc.experiments.scenarios import Scenario, fuzzy_reaching_law, get_scenario, run_scenario
+from afsmc.design.paper import get_scenario
+from afsmc.design.scenario import Scenario
+from afsmc.experiments.runner import fuzzy_reaching_law, run_scenario
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel

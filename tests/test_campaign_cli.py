@@ -9,8 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from afsmc.cli import main
-from afsmc.experiments.campaign import open_store, preset_run, read_preset
+from afsmc.cli import build_parser, main
+from afsmc.cli.run_options import request_from_arguments
+from afsmc.experiments.campaign import open_store, read_preset
 
 CONFIG = """
 [campaign]
@@ -166,7 +167,8 @@ def test_tune_writes_a_preset_that_run_accepts(
     assert 150.0 <= float(loaded.scenario.kp) <= 600.0 and 5000.0 <= loaded.scenario.kf_range[1] <= 9000.0
     trials = (tmp_path / "best.trials.csv").read_text().splitlines()
     assert len(trials) == 5 and trials[1].startswith("0,complete")  # the config's own fields first
-    assert preset_run(preset, "afsmc").scenario.kp == loaded.scenario.kp
+    request = request_from_arguments(build_parser().parse_args(["run", "--preset", str(preset)]))
+    assert request.scenario.kp == loaded.scenario.kp and request.controller == loaded.controller
     out = tmp_path / "run"
     assert main(["run", "--preset", str(preset), "--duration", "0.05", "--out", str(out)]) == 0
     assert (out / "best_afsmc.json").is_file()

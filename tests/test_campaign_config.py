@@ -15,7 +15,7 @@ from afsmc.experiments.campaign import (
     read_preset,
     write_preset,
 )
-from afsmc.experiments.campaign.presets import scenario_from_table
+from afsmc.experiments.campaign.scenario_table import scenario_from_table
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "campaign_tracking.toml"
 
@@ -154,7 +154,7 @@ def test_scenario_table_overrides_fields_and_refuses_unknown_ones() -> None:
     assert scenario.friction is None and scenario.mismatch.payload == 1.5
     with pytest.raises(UnknownKeyError, match="'kq'"):
         scenario_from_table({"kq": 1.0})
-    with pytest.raises(ConfigError, match=r"kf_range: needs low < high"):
+    with pytest.raises(ConfigError, match=r"kf_range: must be \[low, high\] with low < high"):
         scenario_from_table({"kf_range": [5.0, 1.0]})
 
 

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from afsmc.core.exceptions import InvalidParameterError
+from afsmc.design.paper import get_scenario
 from afsmc.experiments.campaign.parameters import apply_sample
 from afsmc.experiments.campaign.sampling import Constant, LogUniform, Normal, Uniform, draw_samples
-from afsmc.experiments.scenarios import get_scenario
 
 DISTS = {"payload": Uniform(0.0, 2.0), "mass_scale": Normal(1.0, 0.1, 0.7, 1.3)}
 

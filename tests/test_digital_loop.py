@@ -10,9 +10,10 @@ import pytest
 
 from afsmc import InvalidParameterError, PinocchioPlant, RobotModel
 from afsmc.cli import main
+from afsmc.design.paper import get_scenario
 from afsmc.experiments.comparison import compare
 from afsmc.experiments.reproduction import DIGITAL_LOOPS, digital_loop_section
-from afsmc.experiments.scenarios import build_controller, get_scenario, run_scenario
+from afsmc.experiments.runner import build_controller, run_scenario
 from afsmc.model.registry import load_robot
 from afsmc.simulation.digital_loop import ESTIMATED_VELOCITY, TYPICAL, DigitalLoop, Sensor
 from afsmc.simulation.simulator import simulate

@@ -20,7 +20,8 @@ from afsmc import (
     UnknownNameError,
 )
 from afsmc.cli import main
-from afsmc.experiments.scenarios import build_controller, get_scenario
+from afsmc.design.paper import get_scenario
+from afsmc.experiments.runner import build_controller
 from afsmc.model.registry import load_robot
 from afsmc.model.uncertainty import Friction, PaperDisturbance
 from afsmc.simulation.plants import MujocoPlant, make_plant

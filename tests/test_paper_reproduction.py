@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from afsmc.design.paper import get_scenario
 from afsmc.experiments.comparison import Comparison, compare
-from afsmc.experiments.scenarios import get_scenario
 
 
 @pytest.fixture(scope="module")

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from afsmc.core.dependencies import optional_import
 from afsmc.simulation.result import SimulationResult
 
 if TYPE_CHECKING:
@@ -22,18 +23,14 @@ SIGNALS = {
 }
 
 
-def _pyplot() -> Any:
+def pyplot() -> Any:
     """matplotlib.pyplot, imported on first use with an install hint."""
-    try:
-        import matplotlib.pyplot as plt
-    except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise ImportError("plotting needs matplotlib: pip install 'afsmc[plot]'") from exc
-    return plt
+    return optional_import("matplotlib.pyplot", "plotting", "'afsmc[plot]'")
 
 
 def plot_signal(results: Sequence[SimulationResult], signal: str, title: str = "") -> Figure:
     """One panel per joint with the signal of each result (and q_d for ``"q"``)."""
-    plt = _pyplot()
+    plt = pyplot()
     n = results[0].joint_count
     fig, axes = plt.subplots(n, 1, sharex=True, figsize=(8, 2.2 * n), squeeze=False)
     for j, ax in enumerate(axes[:, 0]):
@@ -52,7 +49,7 @@ def plot_signal(results: Sequence[SimulationResult], signal: str, title: str = "
 
 def plot_overview(result: SimulationResult) -> Figure:
     """Position, error, torque, s and gain of one run, one column per joint."""
-    plt = _pyplot()
+    plt = pyplot()
     n = result.joint_count
     names = ["q", "e", "tau", "s", "gain"]
     fig, axes = plt.subplots(len(names), n, sharex=True, figsize=(3.6 * n, 9), squeeze=False)
@@ -76,7 +73,7 @@ def plot_overview(result: SimulationResult) -> Figure:
 
 def plot_error_log(results: Sequence[SimulationResult]) -> Figure:
     """|e| on a log scale per joint, where controllers that differ by decades can be told apart."""
-    plt = _pyplot()
+    plt = pyplot()
     n = results[0].joint_count
     fig, axes = plt.subplots(n, 1, sharex=True, figsize=(8, 2.2 * n), squeeze=False)
     for j, ax in enumerate(axes[:, 0]):

@@ -3,28 +3,36 @@
 from __future__ import annotations
 
 import argparse
+from dataclasses import fields
+from typing import Any
 
 from afsmc.simulation.digital_loop import DigitalLoop
 from afsmc.simulation.plants import PLANT_BACKENDS
+
+#: Digital-loop options, named like the fields of :class:`~afsmc.simulation.digital_loop.DigitalLoop`.
+LOOP_OPTIONS = tuple(f.name for f in fields(DigitalLoop))
 
 
 def add_plant_options(p: argparse.ArgumentParser) -> None:
     """Add ``--plant`` and the digital-loop options (all off by default: the ideal loop)."""
     p.add_argument(
-        "--plant", choices=list(PLANT_BACKENDS), default="pinocchio", help="physics engine of the plant"
+        "--plant", choices=list(PLANT_BACKENDS), help="physics engine of the plant (default pinocchio)"
     )
     loop = p.add_argument_group("digital loop (default: ideal; see docs/simulation.md)")
-    loop.add_argument("--noise-q", type=float, default=0.0, help="σ of the position noise [rad]")
-    loop.add_argument("--noise-dq", type=float, default=0.0, help="σ of the velocity noise [rad/s]")
-    loop.add_argument("--quantization", type=float, default=0.0, help="encoder step [rad]")
-    loop.add_argument("--delay", action="store_true", help="one-sample computation delay")
+    loop.add_argument("--noise-q", type=float, help="σ of the position noise [rad] (default 0)")
+    loop.add_argument("--noise-dq", type=float, help="σ of the velocity noise [rad/s] (default 0)")
+    loop.add_argument("--quantization", type=float, help="encoder step [rad] (default 0)")
+    loop.add_argument("--delay", action="store_true", default=None, help="one-sample computation delay")
     loop.add_argument(
-        "--estimate-velocity", action="store_true", help="q̇ by a filtered difference of measured q"
+        "--estimate-velocity",
+        action="store_true",
+        default=None,
+        help="q̇ by a filtered difference of measured q",
     )
     loop.add_argument(
-        "--velocity-filter-time", type=float, default=1e-3, help="low-pass of that difference [s]"
+        "--velocity-filter-time", type=float, help="low-pass of that difference [s] (default 1e-3)"
     )
-    loop.add_argument("--seed", type=int, default=0, help="seed of the measurement noise")
+    loop.add_argument("--seed", type=int, help="seed of the measurement noise (default 0)")
 
 
 def digital_loop(args: argparse.Namespace) -> DigitalLoop | None:
@@ -33,13 +41,6 @@ def digital_loop(args: argparse.Namespace) -> DigitalLoop | None:
     Raises:
         InvalidParameterError: A negative noise level, quantization step or filter time.
     """
-    loop = DigitalLoop(
-        noise_q=args.noise_q,
-        noise_dq=args.noise_dq,
-        quantization=args.quantization,
-        delay=args.delay,
-        estimate_velocity=args.estimate_velocity,
-        velocity_filter_time=args.velocity_filter_time,
-        seed=args.seed,
-    )
+    given: dict[str, Any] = {k: getattr(args, k) for k in LOOP_OPTIONS if getattr(args, k, None) is not None}
+    loop = DigitalLoop(**given)
     return None if loop.is_ideal else loop

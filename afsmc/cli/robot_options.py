@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from afsmc.model.registry import load_robot
+from afsmc.model.registry import BUNDLED, load_robot
 from afsmc.model.robot import RobotModel
 
 
@@ -24,6 +24,6 @@ def add_robot_arguments(p: argparse.ArgumentParser, default: str | None = "plana
 
 
 def robot_from_arguments(args: argparse.Namespace, visuals: bool = False) -> RobotModel:
-    """The robot the options name (``args.robot`` must not be ``None``)."""
-    joints = None if args.joints is None else [j.strip() for j in args.joints.split(",") if j.strip()]
-    return load_robot(args.robot, joints=joints, package_dirs=args.package_dirs, visuals=visuals)
+    """The robot the options name (the bundled arm when ``args.robot`` is ``None``)."""
+    joints = None if args.joints is None else [j.strip() for j in args.joints.split(",")]
+    return load_robot(args.robot or BUNDLED, joints=joints, package_dirs=args.package_dirs, visuals=visuals)

@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
-from afsmc.experiments.scenarios import CONTROLLERS, SCENARIOS
+from afsmc.design.paper import SCENARIOS
+from afsmc.experiments.runner import CONTROLLERS
 
 #: Acceptance thresholds: relative difference of B(q) and the bias forces [-], RMS Δq [rad].
 DYNAMICS_TOLERANCE = 1e-8

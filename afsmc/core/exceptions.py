@@ -110,5 +110,17 @@ class FisFormatError(AfsmcError):
         super().__init__(f"{where}: {reason}")
 
 
+class MissingDependencyError(AfsmcError, ImportError):
+    """An optional dependency is not installed; the message says what to install.
+
+    Attributes:
+        package: The missing distribution (e.g. ``"mujoco"``).
+    """
+
+    def __init__(self, package: str, feature: str, install: str) -> None:
+        self.package = package
+        super().__init__(f"{feature} needs {package}: pip install {install}")
+
+
 class ViewerError(AfsmcError):
     """The Meshcat viewer could not start or show a result (the message says why)."""

@@ -1,23 +1,111 @@
-"""Checks run once at construction, so that the per-step code needs none."""
+"""The one place where values from users are checked: run once at construction, never per step.
+
+Every check raises :class:`~afsmc.core.exceptions.InvalidParameterError` naming the field
+and the value, so that a file reader (TOML, .fis) or the command line can turn it into its
+own message in one place.
+"""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
+from afsmc.core.types import Vector
+
+#: Largest number of time steps one run may take (about 8 GB of logged signals for 7 joints).
+MAX_STEPS = 50_000_000
 
 
-def per_joint(field: str, value: ArrayLike, n: int, *, positive: bool = True) -> NDArray[np.float64]:
+def number(
+    field: str,
+    value: Any,
+    *,
+    positive: bool = False,
+    minimum: float | None = None,
+    maximum: float | None = None,
+) -> float:
+    """``value`` as a finite float (booleans and strings refused), optionally bounded.
+
+    Args:
+        field: Name of the parameter, for the message.
+        value: The value given.
+        positive: Require ``value > 0``.
+        minimum: Require ``value >= minimum``.
+        maximum: Require ``value <= maximum``.
+    """
+    if positive:
+        expected = "a positive number"
+    elif minimum == 0.0 and maximum is None:
+        expected = "a non-negative number"
+    else:
+        bounds = [f">= {minimum:g}"] if minimum is not None else []
+        bounds += [f"<= {maximum:g}"] if maximum is not None else []
+        expected = " ".join(["a finite number", " and ".join(bounds)]).strip()
+    if isinstance(value, bool | str | bytes) or not isinstance(value, int | float | np.integer | np.floating):
+        raise InvalidParameterError(field, value, expected)
+    x = float(value)
+    if (
+        not math.isfinite(x)
+        or (positive and x <= 0.0)
+        or (minimum is not None and x < minimum)
+        or (maximum is not None and x > maximum)
+    ):
+        raise InvalidParameterError(field, value, expected)
+    return x
+
+
+def positive_float(field: str, value: Any) -> float:
+    """``value`` as a float, raising unless it is finite and > 0."""
+    return number(field, value, positive=True)
+
+
+def non_negative_float(field: str, value: Any) -> float:
+    """``value`` as a float, raising unless it is finite and >= 0."""
+    return number(field, value, minimum=0.0)
+
+
+def integer(field: str, value: Any, *, minimum: int | None = None, maximum: int | None = None) -> int:
+    """``value`` as an int (a whole number, not a boolean), optionally bounded."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise InvalidParameterError(field, value, "a whole number")
+    if minimum is not None and value < minimum:
+        expected = {0: "a non-negative integer", 1: "a positive whole number"}.get(minimum)
+        raise InvalidParameterError(field, value, expected or f"a whole number >= {minimum}")
+    if maximum is not None and value > maximum:
+        raise InvalidParameterError(field, value, f"a whole number <= {maximum}")
+    return int(value)
+
+
+def flag(field: str, value: Any) -> bool:
+    """``value`` if it is a boolean."""
+    if not isinstance(value, bool | np.bool_):
+        raise InvalidParameterError(field, value, "true or false")
+    return bool(value)
+
+
+def choice(field: str, value: Any, known: Sequence[str]) -> str:
+    """``value`` if it is one of ``known``."""
+    if not isinstance(value, str) or value not in known:
+        raise UnknownNameError(field, str(value), tuple(known))
+    return value
+
+
+def per_joint(field: str, value: ArrayLike, n: int, *, positive: bool = True) -> Vector:
     """Return ``value`` as a float vector of length ``n`` (a scalar is broadcast).
 
     Raises:
         InvalidParameterError: Wrong length, non-finite entries, or (when ``positive``)
             entries that are not strictly positive.
     """
-    arr = np.asarray(value, dtype=float)
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(field, value, f"a number or {n} numbers (one per joint)") from None
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
     if arr.shape != (n,):
@@ -29,15 +117,9 @@ def per_joint(field: str, value: ArrayLike, n: int, *, positive: bool = True) ->
     return arr
 
 
-def positive_float(field: str, value: float) -> float:
-    """Return ``value`` as a float, raising unless it is finite and > 0."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(field, value, "a positive number") from None
-    if not math.isfinite(x) or x <= 0.0:
-        raise InvalidParameterError(field, value, "a positive number")
-    return x
+def count(field: str, value: Any) -> int:
+    """A size (joints, terms, samples): a whole number >= 1."""
+    return integer(field, value, minimum=1)
 
 
 def steps_per_period(period: float, dt: float) -> int:
@@ -45,5 +127,24 @@ def steps_per_period(period: float, dt: float) -> int:
     ratio = period / dt
     k = round(ratio)
     if k < 1 or abs(ratio - k) > 1e-9 * max(1.0, ratio):
-        raise InvalidParameterError("control_dt", period, f"a whole multiple of dt = {dt} s")
+        raise InvalidParameterError("control_dt", period, f"a whole multiple of dt = {dt:g} s")
     return k
+
+
+def step_count(duration: float, dt: float, *, minimum: int = 10) -> int:
+    """Number of steps of ``dt`` in ``duration``, between ``minimum`` and :data:`MAX_STEPS`.
+
+    Raises:
+        InvalidParameterError: The run would be degenerate (too few steps to measure
+            anything) or too long to log in memory; the message gives the numbers.
+    """
+    steps = round(duration / dt)
+    if steps < minimum:
+        raise InvalidParameterError(
+            "duration", duration, f"at least {minimum} steps of dt = {dt:g} s (that is {steps})"
+        )
+    if steps > MAX_STEPS:
+        raise InvalidParameterError(
+            "duration", duration, f"at most {MAX_STEPS:.3g} steps of dt = {dt:g} s (that is {steps:.3g})"
+        )
+    return steps

@@ -8,7 +8,8 @@ from pathlib import Path
 from typing import Any
 
 from afsmc.analysis.metrics import Metrics, compute_metrics
-from afsmc.experiments.scenarios import COMPARED, Scenario, run_scenario
+from afsmc.design.scenario import Scenario
+from afsmc.experiments.runner import COMPARED, run_scenario
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.digital_loop import DigitalLoop
 from afsmc.simulation.result import SimulationResult

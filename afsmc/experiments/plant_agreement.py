@@ -21,7 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.experiments.scenarios import get_scenario, run_scenario
+from afsmc.design.paper import get_scenario
+from afsmc.experiments.runner import run_scenario
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.plants import MujocoPlant, PinocchioPlant
 from afsmc.simulation.result import SimulationResult

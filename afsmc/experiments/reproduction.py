@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from afsmc.design.paper import SCENARIOS
 from afsmc.experiments.comparison import (
     Comparison,
     Progress,
@@ -12,7 +13,6 @@ from afsmc.experiments.comparison import (
     format_table,
     save_figures,
 )
-from afsmc.experiments.scenarios import SCENARIOS
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.digital_loop import ESTIMATED_VELOCITY, TYPICAL, DigitalLoop
 

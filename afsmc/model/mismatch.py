@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.validation import number, positive_float
 
 
 @dataclass(frozen=True)
@@ -24,10 +24,11 @@ class ModelMismatch:
     payload_frame: str | None = None
 
     def __post_init__(self) -> None:
-        if not math.isfinite(self.mass_scale) or self.mass_scale <= 0.0:
-            raise InvalidParameterError("mass_scale", self.mass_scale, "a positive number")
-        if not math.isfinite(self.payload) or self.payload < 0.0:
-            raise InvalidParameterError("payload", self.payload, "a non-negative mass in kg")
+        object.__setattr__(self, "mass_scale", positive_float("mass_scale", self.mass_scale))
+        object.__setattr__(self, "payload", number("payload", self.payload, minimum=0.0))
+        frame = self.payload_frame
+        if frame is not None and (not isinstance(frame, str) or not frame):
+            raise InvalidParameterError("payload_frame", self.payload_frame, "a frame name")
 
     @property
     def is_nominal(self) -> bool:

@@ -1,7 +1,7 @@
 """What a saved result needs to rebuild its robot: the URDF (or registry name) and its joints.
 
 :func:`robot_record` is stored in ``SimulationResult.info["robot_model"]`` by
-:func:`~afsmc.experiments.scenarios.run_scenario`; :func:`robot_from_record` rebuilds the robot, e.g. to
+:func:`~afsmc.experiments.runner.run_scenario`; :func:`robot_from_record` rebuilds the robot, e.g. to
 replay the run in Meshcat.
 """
 

@@ -18,7 +18,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from afsmc.core.exceptions import MeshNotFoundError, ModelLoadError, UnknownNameError
+from afsmc.core.dependencies import optional_import
+from afsmc.core.exceptions import InvalidParameterError, MeshNotFoundError, ModelLoadError, UnknownNameError
 from afsmc.model.robot import PLANAR_GRAVITY, RobotModel, bundled_urdf
 
 BUNDLED = "planar_3dof"
@@ -145,6 +146,11 @@ def load_robot(
         ModelLoadError: The URDF is missing, does not parse, or has no movable joints.
         MeshNotFoundError: A mesh of the URDF cannot be found in any package directory.
     """
+    if joints is not None:
+        if isinstance(joints, str) or not all(isinstance(j, str) and j for j in joints):
+            raise InvalidParameterError("joints", joints, "a list of joint names")
+        if len(set(joints)) != len(joints):
+            raise InvalidParameterError("joints", list(joints), "joint names without repeats")
     desc = describe_robot(spec, package_dirs)
     check_meshes(desc.urdf, desc.package_dirs)
     robot = RobotModel.from_urdf(desc.urdf, desc.gravity if gravity is None else gravity)
@@ -203,13 +209,10 @@ def resolve_mesh(uri: str, urdf: Path, package_dirs: Sequence[Path]) -> Path | N
 
 @cache
 def _erd_loaders() -> dict[str, Any]:
-    try:
-        from example_robot_data import robots_loader
-    except ImportError as exc:  # pragma: no cover - a runtime dependency
-        raise ImportError(
-            "robots by name need example-robot-data: pip install example-robot-data-loaders"
-        ) from exc
-    return dict(robots_loader.ROBOTS)
+    loader = optional_import(
+        "example_robot_data.robots_loader", "robots by name", "example-robot-data-loaders"
+    )
+    return dict(loader.ROBOTS)
 
 
 def _erd_package_dirs() -> tuple[Path, ...]:

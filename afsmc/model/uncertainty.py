@@ -7,14 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
-
-
-def _non_negative(field: str, value: float) -> float:
-    if not math.isfinite(value) or value < 0.0:
-        raise InvalidParameterError(field, value, "a non-negative number")
-    return float(value)
+from afsmc.core.validation import non_negative_float
 
 
 @dataclass(frozen=True)
@@ -33,7 +27,7 @@ class Friction:
 
     def __post_init__(self) -> None:
         for name in ("viscous", "coulomb", "scale"):
-            _non_negative(f"friction.{name}", getattr(self, name))
+            non_negative_float(f"friction.{name}", getattr(self, name))
 
     def torque(self, dq: Vector) -> Vector:
         """Friction torque opposing the motion, to be subtracted from τ [N·m]."""
@@ -53,7 +47,7 @@ class PaperDisturbance:
     scale: float = 1.0
 
     def __post_init__(self) -> None:
-        _non_negative("disturbance.scale", self.scale)
+        non_negative_float("disturbance.scale", self.scale)
 
     def value(self, t: float) -> float:
         """τ_d(t) of one joint [N·m]."""

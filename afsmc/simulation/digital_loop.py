@@ -27,16 +27,7 @@ import numpy as np
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
-
-
-def _non_negative(field: str, value: float) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(field, value, "a non-negative number") from None
-    if not math.isfinite(x) or x < 0.0:
-        raise InvalidParameterError(field, value, "a non-negative number")
-    return x
+from afsmc.core.validation import flag, integer, non_negative_float
 
 
 @dataclass(frozen=True)
@@ -69,13 +60,14 @@ class DigitalLoop:
 
     def __post_init__(self) -> None:
         for name in ("noise_q", "noise_dq", "quantization", "velocity_filter_time"):
-            object.__setattr__(self, name, _non_negative(name, getattr(self, name)))
+            object.__setattr__(self, name, non_negative_float(name, getattr(self, name)))
         if self.estimate_velocity and self.noise_dq > 0.0:
             raise InvalidParameterError(
                 "noise_dq", self.noise_dq, "0 when the velocity is estimated (there is no velocity reading)"
             )
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int | np.integer) or self.seed < 0:
-            raise InvalidParameterError("seed", self.seed, "a non-negative integer")
+        integer("seed", self.seed, minimum=0)
+        flag("delay", self.delay)
+        flag("estimate_velocity", self.estimate_velocity)
 
     @property
     def is_ideal(self) -> bool:

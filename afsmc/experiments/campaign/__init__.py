@@ -7,7 +7,8 @@ searches scenario fields with Optuna on the same cluster and writes a preset fil
 
 Modules, in the order data flows through them:
 
-- ``config``: the TOML file, validated (unknown keys are named).
+- ``toml_files``, ``scenario_table``, ``settings`` and ``config``: the TOML file, validated
+  (unknown keys are named).
 - ``sampling``: seeded distributions and the sample table.
 - ``parameters``: what each uncertain parameter changes in a scenario.
 - ``runs``: one run on a worker, from plain data to one row.
@@ -15,7 +16,8 @@ Modules, in the order data flows through them:
 - ``storage``: Parquet or CSV, appended as rows arrive.
 - ``sweep``: plan and run a campaign; resume.
 - ``summary`` and ``plots``: statistics and figures.
-- ``tuning`` and ``presets``: Optuna, preset files.
+- ``tuning_space`` and ``tuning``: what is searched, and Optuna.
+- ``preset_files``: the tuned ``[scenario]`` that ``afsmc run --preset`` takes.
 - ``replay``: one run of a sweep or a preset, for ``afsmc run``.
 
 Dask, pyarrow and Optuna are optional (``pip install 'afsmc[campaign]'``) and imported
@@ -26,13 +28,13 @@ from afsmc.experiments.campaign.config import CampaignConfig, load_config, parse
 from afsmc.experiments.campaign.errors import (
     CampaignError,
     ConfigError,
-    MissingDependencyError,
     ResultStoreError,
     SchedulerUnavailableError,
     UnknownKeyError,
 )
-from afsmc.experiments.campaign.presets import Preset, read_preset, scenario_from_table, write_preset
-from afsmc.experiments.campaign.replay import preset_run, sweep_run
+from afsmc.experiments.campaign.preset_files import Preset, read_preset, write_preset
+from afsmc.experiments.campaign.replay import sweep_run
+from afsmc.experiments.campaign.scenario_table import scenario_from_table
 from afsmc.experiments.campaign.storage import ResultTable, open_store
 from afsmc.experiments.campaign.summary import format_summary, summarize
 from afsmc.experiments.campaign.sweep import CampaignOutcome, CampaignPlan, plan_campaign, run_campaign
@@ -44,7 +46,6 @@ __all__ = [
     "CampaignOutcome",
     "CampaignPlan",
     "ConfigError",
-    "MissingDependencyError",
     "Preset",
     "ResultStoreError",
     "ResultTable",
@@ -56,7 +57,6 @@ __all__ = [
     "open_store",
     "parse_config",
     "plan_campaign",
-    "preset_run",
     "read_preset",
     "run_campaign",
     "scenario_from_table",

@@ -3,7 +3,7 @@
 Tables and their keys (see ``docs/campaigns.md`` and ``examples/campaign_tracking.toml``)::
 
     [campaign]     name, controllers, samples, seed
-    [scenario]     base and scenario fields (afsmc.experiments.campaign.presets)
+    [scenario]     base and scenario fields (afsmc.experiments.campaign.scenario_table)
     [simulation]   robot, joints, dt, control_dt, integrator
     [uncertain.P]  distribution and its parameters, for each uncertain parameter P
     [execution]    scheduler, workers, batch_size, timeout
@@ -12,7 +12,8 @@ Tables and their keys (see ``docs/campaigns.md`` and ``examples/campaign_trackin
                    seed, preset; [tuning.space.F] low, high, log for each tuned field F
 
 Every unknown key is an error that names it and the allowed ones. Relative paths in the
-file are relative to the file's folder.
+file are relative to the file's folder. The values are checked by the types they build
+(settings, distributions, the scenario); this module maps keys to fields.
 """
 
 from __future__ import annotations
@@ -24,12 +25,16 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.validation import integer
+from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.parameters import PARAMETERS
-from afsmc.experiments.campaign.presets import check_keys, number, read_toml, scenario_from_table
-from afsmc.experiments.campaign.sampling import DISTRIBUTIONS, PARAMETERS_OF, Distribution
-from afsmc.experiments.scenarios import COMPARED, CONTROLLERS, Scenario
+from afsmc.experiments.campaign.sampling import DISTRIBUTIONS, MAX_SAMPLES, PARAMETERS_OF, Distribution
+from afsmc.experiments.campaign.scenario_table import scenario_from_table
+from afsmc.experiments.campaign.settings import ExecutionSettings, SimulationSettings
+from afsmc.experiments.campaign.toml_files import check_keys, read_toml, reading, table
+from afsmc.experiments.campaign.tuning_space import TUNABLE, SearchRange, TuningSettings, default_space
+from afsmc.experiments.runner import COMPARED, CONTROLLERS
 
 TABLES = ("campaign", "scenario", "simulation", "uncertain", "execution", "output", "tuning")
 CAMPAIGN_KEYS = ("name", "controllers", "samples", "seed")
@@ -46,86 +51,6 @@ TUNING_KEYS = (
     "preset",
     "space",
 )
-#: Scenario fields that ``afsmc tune`` can search; kf_min and kf_max are the ends of kf_range.
-TUNABLE = ("kp", "ki", "kd", "k_r", "k_f", "loop_gain", "rate_loop_gain", "kf_min", "kf_max", "error_range")
-#: Fields searched by default, per controller (each over [value/2, 2·value], log scale).
-DEFAULT_SPACE = {
-    "ctc": ("kp", "ki", "kd"),
-    "smc": ("kp", "ki", "kd", "k_r"),
-    "fsmc": ("kp", "ki", "kd", "loop_gain", "rate_loop_gain", "k_f"),
-    "afsmc": ("kp", "ki", "kd", "loop_gain", "rate_loop_gain", "kf_min", "kf_max"),
-}
-
-
-@dataclass(frozen=True)
-class SimulationSettings:
-    """How each run is simulated.
-
-    Attributes:
-        robot: Robot name (see ``afsmc robots``) or URDF path.
-        joints: Joints to control, the others locked at home; ``None`` for the robot's preset.
-        dt: Physics step [s].
-        control_dt: Control period [s]; ``None`` means every physics step.
-        integrator: ``"euler"`` or ``"rk4"``.
-    """
-
-    robot: str = "planar_3dof"
-    joints: tuple[str, ...] | None = None
-    dt: float = 1e-4
-    control_dt: float | None = None
-    integrator: str = "euler"
-
-
-@dataclass(frozen=True)
-class ExecutionSettings:
-    """Where and how runs execute.
-
-    Attributes:
-        scheduler: Address of an existing Dask scheduler; ``None`` starts a LocalCluster.
-        workers: Worker processes of the LocalCluster; ``None`` means one per core.
-        batch_size: Runs per Dask task; ``None`` chooses it from the run and worker counts.
-        timeout: How long to wait for a scheduler and its workers [s].
-    """
-
-    scheduler: str | None = None
-    workers: int | None = None
-    batch_size: int | None = None
-    timeout: float = 10.0
-
-
-@dataclass(frozen=True)
-class SearchRange:
-    """The interval a tuned field is searched over (log scale when ``log``)."""
-
-    low: float
-    high: float
-    log: bool = False
-
-
-@dataclass(frozen=True)
-class TuningSettings:
-    """What ``afsmc tune`` optimizes.
-
-    Attributes:
-        controller: The controller whose fields are tuned.
-        trials: Number of Optuna trials.
-        parallel: Trials evaluated at once; ``None`` means one per worker.
-        chattering_weight: w in the objective ΣIAE + w·Σchattering [rad·s per N·m/s].
-        worst_case_samples: 0 evaluates the base scenario; M > 0 the worst of the
-            campaign's first M Monte Carlo samples.
-        seed: Seed of the Optuna sampler.
-        preset: Path of the preset file written with the best fields.
-        space: Tuned field → search range.
-    """
-
-    controller: str
-    trials: int
-    parallel: int | None
-    chattering_weight: float
-    worst_case_samples: int
-    seed: int
-    preset: str
-    space: dict[str, SearchRange]
 
 
 @dataclass(frozen=True)
@@ -161,6 +86,11 @@ class CampaignConfig:
     plot: bool = True
     tuning: TuningSettings | None = field(default=None)
 
+    def __post_init__(self) -> None:
+        with reading(self.source, "campaign"):
+            integer("samples", self.samples, minimum=1, maximum=MAX_SAMPLES)
+            integer("seed", self.seed, minimum=0)
+
     def result_inputs(self) -> dict[str, Any]:
         """Everything the results depend on, as plain data (the campaign's identity)."""
         return {
@@ -185,29 +115,7 @@ class CampaignConfig:
 
     def with_changes(self, **changes: Any) -> CampaignConfig:
         """A copy with some fields replaced (``samples``, ``seed``, ``execution``, ...), revalidated."""
-        config = replace(self, **changes)
-        _positive_int(config.source, "campaign.samples", config.samples)
-        _integer(config.source, "campaign.seed", config.seed)
-        return config
-
-
-def _integer(source: str, field_name: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise ConfigError(source, field_name, f"must be a whole number; got {value!r}")
-    return value
-
-
-def _positive_int(source: str, field_name: str, value: Any) -> int:
-    if _integer(source, field_name, value) <= 0:
-        raise ConfigError(source, field_name, f"must be a positive whole number; got {value!r}")
-    return int(value)
-
-
-def _table(source: str, data: Mapping[str, Any], key: str) -> dict[str, Any]:
-    value = data.get(key, {})
-    if not isinstance(value, Mapping):
-        raise ConfigError(source, key, f"must be a table; got {value!r}")
-    return dict(value)
+        return replace(self, **changes)
 
 
 def _path(base_dir: Path, value: Any, source: str, field_name: str) -> str:
@@ -233,28 +141,11 @@ def parse_config(
     """Validate a parsed campaign file (see the module docstring for its tables)."""
     base_dir = base_dir or Path.cwd()
     check_keys(source, "", data, TABLES)
-    camp = _table(source, data, "campaign")
+    camp = table(source, data, "campaign")
     check_keys(source, "campaign", camp, CAMPAIGN_KEYS)
-    controllers = camp.get("controllers", list(COMPARED))
-    if not isinstance(controllers, list) or not controllers or len(set(controllers)) != len(controllers):
-        raise ConfigError(
-            source, "campaign.controllers", f"must be a non-empty list without repeats; got {controllers!r}"
-        )
-    for c in controllers:
-        if c not in CONTROLLERS:
-            raise ConfigError(
-                source, "campaign.controllers", f"unknown controller {c!r}; known: {', '.join(CONTROLLERS)}"
-            )
     if "samples" not in camp:
         raise ConfigError(source, "campaign.samples", "is required (the number of Monte Carlo samples N)")
-    samples = _positive_int(source, "campaign.samples", camp["samples"])
-    seed = _integer(source, "campaign.seed", camp.get("seed", 0))
-    scenario_table = _table(source, data, "scenario")
-    scenario = scenario_from_table(scenario_table, source)
-    uncertain, uncertain_tables = _uncertain(source, _table(source, data, "uncertain"))
-    simulation = _simulation(source, _table(source, data, "simulation"), base_dir)
-    execution = _execution(source, _table(source, data, "execution"))
-    out = _table(source, data, "output")
+    out = table(source, data, "output")
     check_keys(source, "output", out, OUTPUT_KEYS)
     campaign_name = camp.get("name", name)
     if not isinstance(campaign_name, str) or not campaign_name:
@@ -265,34 +156,47 @@ def parse_config(
     plot = out.get("plot", True)
     if not isinstance(plot, bool):
         raise ConfigError(source, "output.plot", f"must be true or false; got {plot!r}")
+    scenario_table = table(source, data, "scenario")
+    uncertain, uncertain_tables = _uncertain(source, table(source, data, "uncertain"))
     config = CampaignConfig(
         source=source,
         name=campaign_name,
         scenario_table=scenario_table,
-        scenario=scenario,
-        controllers=tuple(controllers),
-        samples=samples,
-        seed=seed,
+        scenario=scenario_from_table(scenario_table, source),
+        controllers=_controllers(source, camp.get("controllers", list(COMPARED))),
+        samples=camp["samples"],
+        seed=camp.get("seed", 0),
         uncertain=uncertain,
         uncertain_tables=uncertain_tables,
-        simulation=simulation,
-        execution=execution,
+        simulation=_simulation(source, table(source, data, "simulation"), base_dir),
+        execution=_execution(source, table(source, data, "execution")),
         output_path=output_path,
         plot=plot,
     )
     if "tuning" in data:
-        tuning = _tuning(source, _table(source, data, "tuning"), config, base_dir)
-        config = replace(config, tuning=tuning)
+        config = replace(config, tuning=_tuning(source, table(source, data, "tuning"), config, base_dir))
     return config
 
 
+def _controllers(source: str, controllers: Any) -> tuple[str, ...]:
+    if not isinstance(controllers, list) or not controllers or len(set(controllers)) != len(controllers):
+        raise ConfigError(
+            source, "campaign.controllers", f"must be a non-empty list without repeats; got {controllers!r}"
+        )
+    for c in controllers:
+        if c not in CONTROLLERS:
+            raise ConfigError(
+                source, "campaign.controllers", f"unknown controller {c!r}; known: {', '.join(CONTROLLERS)}"
+            )
+    return tuple(controllers)
+
+
 def _uncertain(
-    source: str, table: dict[str, Any]
+    source: str, tables: dict[str, Any]
 ) -> tuple[dict[str, Distribution], dict[str, dict[str, Any]]]:
     distributions: dict[str, Distribution] = {}
-    tables: dict[str, dict[str, Any]] = {}
-    check_keys(source, "uncertain", table, tuple(PARAMETERS))
-    for name, spec in table.items():
+    check_keys(source, "uncertain", tables, tuple(PARAMETERS))
+    for name, spec in tables.items():
         where = f"uncertain.{name}"
         if not isinstance(spec, Mapping):
             raise ConfigError(source, where, f"must be a table with a distribution; got {spec!r}")
@@ -308,84 +212,65 @@ def _uncertain(
             raise ConfigError(
                 source, where, f"{kind} needs {', '.join(required)}; missing {', '.join(missing)}"
             )
-        kwargs = {k: v for k, v in spec.items() if k != "distribution"}
-        try:
-            distribution = DISTRIBUTIONS[kind](**kwargs)
+        with reading(source, where):
+            distribution = DISTRIBUTIONS[kind](**{k: v for k, v in spec.items() if k != "distribution"})
             PARAMETERS[name].check_support(distribution)
-        except InvalidParameterError as exc:
-            field_name = where if exc.field == name else f"{where}.{exc.field}"
-            raise ConfigError(source, field_name, f"must be {exc.expected}; got {exc.value!r}") from exc
         distributions[name] = distribution
-        tables[name] = dict(spec)
-    return distributions, tables
+    return distributions, {name: dict(spec) for name, spec in tables.items()}
 
 
-def _simulation(source: str, table: dict[str, Any], base_dir: Path) -> SimulationSettings:
-    check_keys(source, "simulation", table, SIMULATION_KEYS)
-    robot = table.get("robot", "planar_3dof")
-    if not isinstance(robot, str) or not robot:
-        raise ConfigError(source, "simulation.robot", f"must be a robot name or a URDF path; got {robot!r}")
-    if robot.lower().endswith(".urdf") or "/" in robot:
+def _simulation(source: str, values: dict[str, Any], base_dir: Path) -> SimulationSettings:
+    check_keys(source, "simulation", values, SIMULATION_KEYS)
+    robot = values.get("robot", "planar_3dof")
+    if isinstance(robot, str) and (robot.lower().endswith(".urdf") or "/" in robot):
         robot = _path(base_dir, robot, source, "simulation.robot")
         if not Path(robot).is_file():
             raise ConfigError(source, "simulation.robot", f"no such URDF file {robot!r}")
-    joints = table.get("joints")
-    if joints is not None:
-        if not isinstance(joints, list) or not joints or not all(isinstance(j, str) and j for j in joints):
-            raise ConfigError(source, "simulation.joints", f"must be a list of joint names; got {joints!r}")
-        joints = tuple(joints)
-    dt = number(source, "simulation.dt", table.get("dt", 1e-4), positive=True)
-    control_dt = None
-    if "control_dt" in table:
-        control_dt = number(source, "simulation.control_dt", table["control_dt"], positive=True)
-        ratio = control_dt / dt
-        if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio):
-            raise ConfigError(source, "simulation.control_dt", f"must be a whole multiple of dt = {dt:g} s")
-    integrator = table.get("integrator", "euler")
-    if integrator not in ("euler", "rk4"):
-        raise ConfigError(source, "simulation.integrator", f"must be 'euler' or 'rk4'; got {integrator!r}")
-    return SimulationSettings(robot, joints, dt, control_dt, integrator)
-
-
-def _execution(source: str, table: dict[str, Any]) -> ExecutionSettings:
-    check_keys(source, "execution", table, EXECUTION_KEYS)
-    scheduler = table.get("scheduler")
-    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler):
-        raise ConfigError(
-            source, "execution.scheduler", f"must be an address like 'tcp://host:8786'; got {scheduler!r}"
+    joints = values.get("joints")
+    if joints is not None and not isinstance(joints, list):
+        raise ConfigError(source, "simulation.joints", f"must be a list of joint names; got {joints!r}")
+    with reading(source, "simulation"):
+        return SimulationSettings(
+            robot=robot,
+            joints=None if joints is None else tuple(joints),
+            dt=values.get("dt", 1e-4),
+            control_dt=values.get("control_dt"),
+            integrator=values.get("integrator", "euler"),
         )
-    workers = _positive_int(source, "execution.workers", table["workers"]) if "workers" in table else None
-    batch = (
-        _positive_int(source, "execution.batch_size", table["batch_size"]) if "batch_size" in table else None
-    )
-    timeout = number(source, "execution.timeout", table.get("timeout", 10.0), positive=True)
-    return ExecutionSettings(scheduler, workers, batch, timeout)
 
 
-def _tuning(source: str, table: dict[str, Any], config: CampaignConfig, base_dir: Path) -> TuningSettings:
-    check_keys(source, "tuning", table, TUNING_KEYS)
-    controller = table.get("controller", "afsmc")
+def _execution(source: str, values: dict[str, Any]) -> ExecutionSettings:
+    check_keys(source, "execution", values, EXECUTION_KEYS)
+    with reading(source, "execution"):
+        return ExecutionSettings(
+            scheduler=values.get("scheduler"),
+            workers=values.get("workers"),
+            batch_size=values.get("batch_size"),
+            timeout=values.get("timeout", 10.0),
+        )
+
+
+def _tuning(source: str, values: dict[str, Any], config: CampaignConfig, base_dir: Path) -> TuningSettings:
+    check_keys(source, "tuning", values, TUNING_KEYS)
+    controller = values.get("controller", "afsmc")
     if controller not in CONTROLLERS:
         raise ConfigError(
             source, "tuning.controller", f"unknown controller {controller!r}; known: {', '.join(CONTROLLERS)}"
         )
-    trials = _positive_int(source, "tuning.trials", table.get("trials", 30))
-    parallel = _positive_int(source, "tuning.parallel", table["parallel"]) if "parallel" in table else None
-    weight = number(source, "tuning.chattering_weight", table.get("chattering_weight", 1e-7), minimum=0.0)
-    worst = _integer(source, "tuning.worst_case_samples", table.get("worst_case_samples", 0))
-    if not 0 <= worst <= config.samples:
-        raise ConfigError(
-            source,
-            "tuning.worst_case_samples",
-            f"must be between 0 and campaign.samples = {config.samples}; got {worst}",
-        )
-    seed = _integer(source, "tuning.seed", table.get("seed", config.seed))
+    worst = values.get("worst_case_samples", 0)
+    with reading(source, "tuning"):
+        if integer("worst_case_samples", worst, minimum=0) > config.samples:
+            raise ConfigError(
+                source,
+                "tuning.worst_case_samples",
+                f"must be between 0 and campaign.samples = {config.samples}; got {worst}",
+            )
     preset = (
-        _path(base_dir, table["preset"], source, "tuning.preset")
-        if "preset" in table
+        _path(base_dir, values["preset"], source, "tuning.preset")
+        if "preset" in values
         else f"{config.name}-{controller}-preset.toml"
     )
-    space_table = table.get("space")
+    space_table = values.get("space")
     if space_table is None:
         space = default_space(config.scenario, controller)
     else:
@@ -393,7 +278,17 @@ def _tuning(source: str, table: dict[str, Any], config: CampaignConfig, base_dir
             raise ConfigError(source, "tuning.space", "must be a table of search ranges")
         check_keys(source, "tuning.space", space_table, TUNABLE)
         space = {k: _search_range(source, f"tuning.space.{k}", v) for k, v in space_table.items()}
-    return TuningSettings(controller, trials, parallel, weight, worst, seed, preset, space)
+    with reading(source, "tuning"):
+        return TuningSettings(
+            controller=controller,
+            trials=values.get("trials", 30),
+            parallel=values.get("parallel"),
+            chattering_weight=values.get("chattering_weight", 1e-7),
+            worst_case_samples=worst,
+            seed=values.get("seed", config.seed),
+            preset=preset,
+            space=space,
+        )
 
 
 def _search_range(source: str, where: str, value: Any) -> SearchRange:
@@ -402,25 +297,5 @@ def _search_range(source: str, where: str, value: Any) -> SearchRange:
     check_keys(source, where, value, ("low", "high", "log"))
     if "low" not in value or "high" not in value:
         raise ConfigError(source, where, "needs low and high")
-    low = number(source, f"{where}.low", value["low"], positive=True)
-    high = number(source, f"{where}.high", value["high"], positive=True)
-    if high <= low:
-        raise ConfigError(source, f"{where}.high", f"must be greater than low = {low:g}; got {high:g}")
-    log = value.get("log", False)
-    if not isinstance(log, bool):
-        raise ConfigError(source, f"{where}.log", f"must be true or false; got {log!r}")
-    return SearchRange(low, high, log)
-
-
-def scalar_value(value: float | tuple[float, ...]) -> float:
-    """A scenario gain as one number: itself, or the mean of its per-joint values."""
-    return float(value) if isinstance(value, int | float) else float(sum(value) / len(value))
-
-
-def default_space(scenario: Scenario, controller: str) -> dict[str, SearchRange]:
-    """[value/2, 2·value] on a log scale for each field the controller uses (gains shared by all joints)."""
-    fields = ("kp", "ki", "kd", "k_r", "k_f", "loop_gain", "rate_loop_gain")
-    current = {k: scalar_value(getattr(scenario, k)) for k in fields}
-    current["kf_min"] = max(float(scenario.kf_range[0]), 1.0)
-    current["kf_max"] = float(scenario.kf_range[1])
-    return {k: SearchRange(current[k] / 2.0, current[k] * 2.0, True) for k in DEFAULT_SPACE[controller]}
+    with reading(source, where):
+        return SearchRange(value["low"], value["high"], value.get("log", False))

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Iterable
-from types import ModuleType
 
 from afsmc.core.exceptions import AfsmcError
 
@@ -73,21 +72,3 @@ class ResultStoreError(AfsmcError):
 
 class CampaignError(AfsmcError):
     """A campaign stopped for a reason other than the runs themselves (the cluster failed)."""
-
-
-class MissingDependencyError(AfsmcError, ImportError):
-    """An optional dependency is not installed; the message says what to install."""
-
-    def __init__(self, package: str, feature: str, extra: str = "campaign") -> None:
-        self.package = package
-        super().__init__(f"{feature} needs {package}: pip install 'afsmc[{extra}]'")
-
-
-def optional_import(module: str, feature: str, extra: str = "campaign") -> ModuleType:
-    """Import an optional dependency, or raise :class:`MissingDependencyError` with an install hint."""
-    import importlib
-
-    try:
-        return importlib.import_module(module)
-    except ImportError as exc:
-        raise MissingDependencyError(module.split(".")[0], feature, extra) from exc

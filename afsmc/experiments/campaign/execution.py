@@ -15,7 +15,8 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any
 
-from afsmc.experiments.campaign.errors import CampaignError, MissingDependencyError, SchedulerUnavailableError
+from afsmc.core.dependencies import optional_import
+from afsmc.experiments.campaign.errors import CampaignError, SchedulerUnavailableError
 from afsmc.experiments.campaign.runs import RunSetup, RunSpec, error_row, run_batch
 
 #: Called with the rows of each finished task, in completion order.
@@ -24,11 +25,7 @@ OnRows = Callable[[list[dict[str, Any]]], None]
 
 def distributed_module() -> Any:
     """``distributed``, or :class:`MissingDependencyError` with the install hint."""
-    try:
-        import distributed
-    except ImportError as exc:
-        raise MissingDependencyError("dask[distributed]", "running campaigns on Dask") from exc
-    return distributed
+    return optional_import("distributed", "running campaigns on Dask", "'afsmc[campaign]'")
 
 
 def check_scheduler(address: str, timeout: float) -> dict[str, Any]:

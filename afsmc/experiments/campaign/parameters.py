@@ -14,8 +14,8 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 
 from afsmc.core.exceptions import InvalidParameterError
+from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.sampling import Distribution
-from afsmc.experiments.scenarios import Scenario
 from afsmc.model.uncertainty import Friction, PaperDisturbance
 
 

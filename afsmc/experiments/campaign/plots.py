@@ -6,10 +6,11 @@ Functions return figures and never show them; ``save_summary_plot`` writes a PNG
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from afsmc.analysis.plotting import pyplot
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.experiments.campaign.storage import ResultTable
 from afsmc.experiments.campaign.summary import SUMMARY_METRICS
@@ -18,16 +19,6 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 KINDS = ("box", "violin")
-
-
-def _pyplot() -> Any:
-    try:
-        import matplotlib.pyplot as plt
-    except ImportError as exc:  # pragma: no cover - depends on the environment
-        from afsmc.experiments.campaign.errors import MissingDependencyError
-
-        raise MissingDependencyError("matplotlib", "campaign plots", "plot") from exc
-    return plt
 
 
 def plot_summary(
@@ -44,7 +35,7 @@ def plot_summary(
     """
     if kind not in KINDS:
         raise InvalidParameterError("kind", kind, f"one of {', '.join(KINDS)}")
-    plt = _pyplot()
+    plt = pyplot()
     names = table["controller"]
     controllers = controllers or tuple(dict.fromkeys(str(n) for n in names))
     fig, axes = plt.subplots(1, len(metrics), figsize=(4.2 * len(metrics), 4.0), squeeze=False)
@@ -78,7 +69,7 @@ def plot_summary(
 
 def save_summary_plot(table: ResultTable, path: str | Path, kind: str = "box", title: str = "") -> Path:
     """Write :func:`plot_summary` as a PNG and return its path."""
-    plt = _pyplot()
+    plt = pyplot()
     path = Path(path)
     fig = plot_summary(table, kind=kind, title=title)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -17,9 +17,10 @@ from typing import Any
 import numpy as np
 
 from afsmc.analysis.metrics import compute_metrics
+from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.parameters import apply_sample
-from afsmc.experiments.campaign.presets import scenario_from_table
-from afsmc.experiments.scenarios import Scenario, initial_state, run_scenario
+from afsmc.experiments.campaign.scenario_table import scenario_from_table
+from afsmc.experiments.runner import initial_state, run_scenario
 from afsmc.model.robot import RobotModel
 
 #: Statuses of a row: the run reached its final time, left the admissible region, or failed.

@@ -17,12 +17,7 @@ import numpy as np
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
-
-
-def _finite(field: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise InvalidParameterError(field, value, "a finite number")
-    return float(value)
+from afsmc.core.validation import integer, number
 
 
 @dataclass(frozen=True)
@@ -45,7 +40,7 @@ class Constant(Distribution):
     value: float
 
     def __post_init__(self) -> None:
-        _finite("value", self.value)
+        number("value", self.value)
 
     def support(self) -> tuple[float, float]:
         """The single value, twice."""
@@ -64,8 +59,8 @@ class Uniform(Distribution):
     high: float
 
     def __post_init__(self) -> None:
-        _finite("low", self.low)
-        if _finite("high", self.high) <= self.low:
+        number("low", self.low)
+        if number("high", self.high) <= self.low:
             raise InvalidParameterError("high", self.high, f"greater than low = {self.low:g}")
 
     def support(self) -> tuple[float, float]:
@@ -85,9 +80,9 @@ class LogUniform(Distribution):
     high: float
 
     def __post_init__(self) -> None:
-        if _finite("low", self.low) <= 0.0:
+        if number("low", self.low) <= 0.0:
             raise InvalidParameterError("low", self.low, "a positive number (log-uniform)")
-        if _finite("high", self.high) <= self.low:
+        if number("high", self.high) <= self.low:
             raise InvalidParameterError("high", self.high, f"greater than low = {self.low:g}")
 
     def support(self) -> tuple[float, float]:
@@ -113,13 +108,12 @@ class Normal(Distribution):
     high: float = math.inf
 
     def __post_init__(self) -> None:
-        _finite("mean", self.mean)
-        if _finite("std", self.std) <= 0.0:
-            raise InvalidParameterError("std", self.std, "a positive number")
+        number("mean", self.mean)
+        number("std", self.std, positive=True)
         for name in ("low", "high"):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int | float) or math.isnan(value):
-                raise InvalidParameterError(name, value, "a number")
+            if not (isinstance(value, float) and math.isinf(value)):
+                number(name, value)
         if self.high <= self.low:
             raise InvalidParameterError("high", self.high, f"greater than low = {self.low:g}")
         if self._mass() < 1e-12:
@@ -150,6 +144,8 @@ class Normal(Distribution):
         return np.clip(x, self.low, self.high)
 
 
+#: Largest number of Monte Carlo samples of one campaign.
+MAX_SAMPLES = 1_000_000
 #: Distribution kinds by their name in a config file, with their parameters.
 DISTRIBUTIONS: dict[str, type[Distribution]] = {
     "constant": Constant,
@@ -203,8 +199,7 @@ def draw_samples(
         samples: N, the number of samples.
         seed: Campaign seed.
     """
-    if isinstance(samples, bool) or not isinstance(samples, int) or samples <= 0:
-        raise InvalidParameterError("samples", samples, "a positive whole number")
+    integer("samples", samples, minimum=1, maximum=MAX_SAMPLES)
     columns: dict[str, Vector] = {}
     for name in sorted(distributions):
         width = widths.get(name, 1)

@@ -27,7 +27,10 @@ from typing import Any
 
 import numpy as np
 
-from afsmc.experiments.campaign.errors import ResultStoreError, optional_import
+from afsmc.core.dependencies import optional_import
+from afsmc.experiments.campaign.errors import ResultStoreError
+
+CAMPAIGN = "'afsmc[campaign]'"
 
 #: Version of the metadata layout.
 FORMAT = "afsmc-campaign/1"
@@ -210,11 +213,11 @@ class ParquetStore(ResultStore):
         return self.path / "_campaign.json"
 
     def _create_files(self, meta: dict[str, Any]) -> None:
-        optional_import("pyarrow.parquet", "Parquet results")
+        optional_import("pyarrow.parquet", "Parquet results", CAMPAIGN)
         self.path.mkdir(parents=True)
 
     def _schema(self) -> Any:
-        pa = optional_import("pyarrow", "Parquet results")
+        pa = optional_import("pyarrow", "Parquet results", CAMPAIGN)
         types = {"int": pa.int64(), "float": pa.float64(), "str": pa.string()}
         return pa.schema([(name, types[kind]) for name, kind in self.schema()])
 
@@ -223,7 +226,7 @@ class ParquetStore(ResultStore):
 
     def _live_parts(self) -> list[Path]:
         """Parts not replaced by a merged part."""
-        pq = optional_import("pyarrow.parquet", "Parquet results")
+        pq = optional_import("pyarrow.parquet", "Parquet results", CAMPAIGN)
         parts = self._parts()
         replaced: set[str] = set()
         for part in parts:
@@ -232,7 +235,7 @@ class ParquetStore(ResultStore):
         return [p for p in parts if p.name not in replaced]
 
     def _write_part(self, table: Any, replaces: Sequence[str] = ()) -> Path:
-        pq = optional_import("pyarrow.parquet", "Parquet results")
+        pq = optional_import("pyarrow.parquet", "Parquet results", CAMPAIGN)
         index = max((int(p.stem.split("-")[1]) for p in self._parts()), default=-1) + 1
         path = self.path / f"part-{index:06d}.parquet"
         if replaces:
@@ -246,14 +249,14 @@ class ParquetStore(ResultStore):
 
     def append(self, rows: Sequence[dict[str, Any]]) -> None:
         """Write the rows as one new part file."""
-        pa = optional_import("pyarrow", "Parquet results")
+        pa = optional_import("pyarrow", "Parquet results", CAMPAIGN)
         names = [name for name, _ in self.schema()]
         records = [{n: _one_line(row.get(n)) for n in names} for row in rows]
         self._write_part(pa.Table.from_pylist(records, schema=self._schema()))
 
     def _read_arrow(self) -> Any:
-        pa = optional_import("pyarrow", "Parquet results")
-        pq = optional_import("pyarrow.parquet", "Parquet results")
+        pa = optional_import("pyarrow", "Parquet results", CAMPAIGN)
+        pq = optional_import("pyarrow.parquet", "Parquet results", CAMPAIGN)
         schema = self._schema()
         tables = [pq.read_table(p, schema=schema).replace_schema_metadata(None) for p in self._live_parts()]
         return pa.concat_tables(tables) if tables else schema.empty_table()

@@ -23,7 +23,7 @@ from afsmc.experiments.campaign.progress import ProgressBar
 from afsmc.experiments.campaign.runs import RunSetup, RunSpec, base_scenario, columns, load_robot
 from afsmc.experiments.campaign.sampling import SampleTable, draw_samples
 from afsmc.experiments.campaign.storage import ResultStore, ResultTable, open_store
-from afsmc.experiments.scenarios import build_controller, build_plant
+from afsmc.experiments.runner import build_controller, build_plant
 
 
 @dataclass(frozen=True)

@@ -20,13 +20,16 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, TextIO
 
-from afsmc.experiments.campaign.config import CampaignConfig, SearchRange, TuningSettings
-from afsmc.experiments.campaign.errors import ConfigError, MissingDependencyError
+from afsmc.core.dependencies import optional_import
+from afsmc.experiments.campaign.config import CampaignConfig
+from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.execution import dask_client, distributed_module, worker_count
-from afsmc.experiments.campaign.presets import scenario_from_table, write_preset
+from afsmc.experiments.campaign.preset_files import write_preset
 from afsmc.experiments.campaign.progress import ProgressBar
 from afsmc.experiments.campaign.runs import RunSetup, RunSpec, run_one
+from afsmc.experiments.campaign.scenario_table import scenario_from_table
 from afsmc.experiments.campaign.sweep import plan_campaign
+from afsmc.experiments.campaign.tuning_space import SearchRange, TuningSettings
 
 #: Objective of a trial whose run diverged or failed.
 PENALTY = 1e12
@@ -92,10 +95,7 @@ class TuningOutcome:
 
 
 def _optuna() -> Any:
-    try:
-        import optuna
-    except ImportError as exc:
-        raise MissingDependencyError("optuna", "afsmc tune") from exc
+    optuna = optional_import("optuna", "afsmc tune", "'afsmc[campaign]'")
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     return optuna
 

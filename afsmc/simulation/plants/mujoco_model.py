@@ -31,6 +31,7 @@ from xml.etree import ElementTree
 
 import numpy as np
 
+from afsmc.core.dependencies import optional_import
 from afsmc.core.exceptions import InvalidParameterError, ModelLoadError
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
@@ -38,16 +39,10 @@ from afsmc.model.robot import RobotModel
 if TYPE_CHECKING:
     import mujoco
 
-INSTALL_HINT = "the MuJoCo plant needs mujoco: pip install 'afsmc[mujoco]' (or pip install mujoco)"
-
 
 def import_mujoco() -> Any:
-    """The ``mujoco`` module, or an ImportError with the install hint."""
-    try:
-        import mujoco
-    except ImportError as exc:
-        raise ImportError(INSTALL_HINT) from exc
-    return mujoco
+    """The ``mujoco`` module, or :class:`MissingDependencyError` with the install hint."""
+    return optional_import("mujoco", "the MuJoCo plant", "'afsmc[mujoco]'")
 
 
 def mujoco_model(robot: RobotModel, mismatch: ModelMismatch = ModelMismatch()) -> mujoco.MjModel:
@@ -58,7 +53,7 @@ def mujoco_model(robot: RobotModel, mismatch: ModelMismatch = ModelMismatch()) -
         mismatch: Mass scale and payload applied to the MuJoCo bodies.
 
     Raises:
-        ImportError: mujoco is not installed (the message has the install hint).
+        MissingDependencyError: mujoco is not installed (the message has the install hint).
         InvalidParameterError: The robot was not loaded from a URDF file.
         ModelLoadError: MuJoCo cannot compile the URDF (MuJoCo's message is included).
     """

@@ -1,9 +1,6 @@
-"""The paper's two test cases as data, and the builders that turn a scenario into a run."""
+"""Turn a scenario into a run: the controller by name, the uncertain plant, the initial state."""
 
 from __future__ import annotations
-
-from collections.abc import Callable
-from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -15,19 +12,20 @@ from afsmc.control.controllers import (
     FuzzySlidingModeControl,
     SlidingModeControl,
 )
-from afsmc.control.reaching_law import FuzzyReachingLaw, normalization_from_inertia
+from afsmc.control.reaching_law import FuzzyReachingLaw
 from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.control.supervisor import GainSupervisor
 from afsmc.core.exceptions import UnknownNameError
 from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint, positive_float, steps_per_period
+from afsmc.design.normalization import normalization_from_inertia
+from afsmc.design.paper import get_scenario
+from afsmc.design.scenario import START_RULES, Scenario
 from afsmc.fuzzy import supervisor
-from afsmc.model.fitted_motion import check_within_limits, cosine_around_home, pick_place_around_home
-from afsmc.model.mismatch import ModelMismatch
+from afsmc.model.fitted_motion import check_within_limits
 from afsmc.model.provenance import INFO_KEY, robot_record
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory, sample
-from afsmc.model.uncertainty import Friction, PaperDisturbance
 from afsmc.simulation.digital_loop import DigitalLoop
 from afsmc.simulation.plants import make_plant
 from afsmc.simulation.plants.plant import Plant
@@ -40,120 +38,13 @@ CONTROLLERS = ("ctc", "smc", "fsmc", "afsmc")
 COMPARED = ("smc", "fsmc", "afsmc")
 
 
-@dataclass(frozen=True)
-class PaperTable:
-    """A results table of the paper: IAE and ITAE per joint for each controller."""
-
-    iae: dict[str, tuple[float, ...]]
-    itae: dict[str, tuple[float, ...]]
-
-
-@dataclass(frozen=True)
-class Scenario:
-    """Everything that defines one of the paper's test cases.
-
-    Attributes:
-        name: Scenario name.
-        duration: Simulated time [s].
-        trajectory: Factory ``robot -> Trajectory``: the motion around the robot's home.
-        kp, ki, kd: PID sliding-surface gains, scalar or one per joint.
-        k_r: SMC switching gain [N·m], scalar or one per joint.
-        k_f: FSMC output gain [N·m], scalar or one per joint.
-        kf_range: AFSMC supervisor output range [N·m].
-        error_range: Half-width of the supervisor's input universes [rad, rad/s].
-        start: ``"on-trajectory"`` starts at q_d(0) at rest; ``"home"`` at the robot's home
-            configuration at rest (q = 0 for the planar arm).
-        loop_gain, rate_loop_gain: Targets of :func:`normalization_from_inertia`.
-        rate_filter_time: Time constant of the ṡ estimate [s].
-        friction: Joint friction of the plant; ``None`` for none.
-        disturbance: Torque disturbance of the plant; ``None`` for none.
-        mismatch: Plant parameters relative to the controller's model (eq. 4).
-        torque_limits: Saturate the plant's torque at the URDF's effort limits.
-        paper: The paper's table for this scenario.
-    """
-
-    name: str
-    duration: float
-    trajectory: Callable[[RobotModel], Trajectory]
-    kp: float | tuple[float, ...]
-    ki: float | tuple[float, ...]
-    kd: float | tuple[float, ...]
-    k_r: float | tuple[float, ...]
-    k_f: float | tuple[float, ...]
-    kf_range: tuple[float, float] = (4000.0, 7500.0)
-    error_range: float = 0.01
-    start: str = "on-trajectory"
-    loop_gain: float = 1.0
-    rate_loop_gain: float = 0.25
-    rate_filter_time: float = 2e-3
-    friction: Friction | None = Friction()
-    disturbance: PaperDisturbance | None = PaperDisturbance()
-    mismatch: ModelMismatch = ModelMismatch()
-    torque_limits: bool = False
-    paper: PaperTable | None = field(default=None, compare=False)
-
-    def with_changes(self, **changes: object) -> Scenario:
-        """A copy with some fields replaced."""
-        return replace(self, **changes)  # type: ignore[arg-type]
-
-
-SCENARIOS: dict[str, Scenario] = {
-    "tracking": Scenario(
-        name="tracking",
-        duration=4.0,
-        trajectory=cosine_around_home,
-        kp=300.0,
-        ki=250.0,
-        kd=20.0,
-        k_r=15000.0,
-        k_f=5000.0,
-        start="on-trajectory",
-        paper=PaperTable(
-            iae={"smc": (3.92, 3.62, 5.01), "fsmc": (0.54, 0.54, 0.54), "afsmc": (0.17, 0.16, 0.17)},
-            itae={"smc": (16.81, 11.41, 17.4), "fsmc": (2.51, 2.52, 2.52), "afsmc": (0.76, 0.74, 0.75)},
-        ),
-    ),
-    "pick-place": Scenario(
-        name="pick-place",
-        duration=12.0,
-        trajectory=pick_place_around_home,
-        kp=20.0,
-        ki=15.0,
-        kd=5.0,
-        k_r=20000.0,
-        k_f=5500.0,
-        start="home",
-        paper=PaperTable(
-            iae={
-                "smc": (1395.7, 1194.0, 1336.7),
-                "fsmc": (723.8, 725.8, 728.6),
-                "afsmc": (446.6, 452.3, 461.4),
-            },
-            itae={
-                "smc": (3235.9, 1829.9, 2293.0),
-                "fsmc": (508.8, 531.9, 552.2),
-                "afsmc": (298.7, 360.3, 420.8),
-            },
-        ),
-    ),
-}
-
-
-def get_scenario(name: str) -> Scenario:
-    """A paper scenario by name."""
-    try:
-        return SCENARIOS[name]
-    except KeyError:
-        raise UnknownNameError("scenario", name, list(SCENARIOS)) from None
-
-
 def initial_state(scenario: Scenario, robot: RobotModel, trajectory: Trajectory) -> Vector:
     """q(0) for the scenario's start rule (the robot starts at rest)."""
     if scenario.start == "home":
         return np.array(robot.home, dtype=float)
     if scenario.start == "on-trajectory":
         return np.array(trajectory(0.0)[0], dtype=float)
-    raise UnknownNameError("start", scenario.start, ("on-trajectory", "home"))
+    raise UnknownNameError("start", scenario.start, START_RULES)
 
 
 def build_controller(

@@ -1,0 +1,162 @@
+"""The options that describe a run (``run``, ``compare``), merged into one request by one rule.
+
+Every option defaults to ``None`` ("not given"), so that a flag the user typed can be told
+from a default. The rule:
+
+- plain flags change the named paper scenario (``--scenario``, default ``tracking``);
+- with ``--preset FILE`` the preset's scenario is the base and every flag given on the
+  command line wins over the preset's value (``--scenario`` is refused: the preset names
+  its own base);
+- with ``--from-sweep FILE --row N`` the row is replayed exactly: a flag that would change
+  what is simulated is refused, naming the flag.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from afsmc.cli.plant_options import LOOP_OPTIONS, add_plant_options, digital_loop
+from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
+from afsmc.core.exceptions import InvalidParameterError
+from afsmc.design.paper import SCENARIOS, get_scenario
+from afsmc.design.scenario import GAIN_FIELDS, Scenario
+from afsmc.experiments.run_request import RunRequest
+from afsmc.experiments.runner import CONTROLLERS
+from afsmc.model.mismatch import ModelMismatch
+
+#: Options that change the scenario, by their argparse destination.
+SCENARIO_OPTIONS = (
+    "scenario",
+    "duration",
+    "payload",
+    "payload_frame",
+    "mass_scale",
+    "torque_limits",
+    *GAIN_FIELDS,
+)
+#: Options a replayed sweep row fixes (a row is replayed exactly).
+REPLAYED_OPTIONS: tuple[str, ...] = (
+    *SCENARIO_OPTIONS,
+    *("controller", "robot", "joints", "dt", "control_dt", "integrator", "plant", "preset"),
+    *LOOP_OPTIONS,
+)
+
+
+def add_run_options(p: argparse.ArgumentParser, *, replay: bool) -> None:
+    """Add the scenario, robot, timing and plant options (and ``--preset``/``--from-sweep``)."""
+    p.add_argument("--scenario", choices=list(SCENARIOS), help="paper scenario (default tracking)")
+    add_robot_arguments(p)
+    p.set_defaults(robot=None)  # "not given": the bundled arm, or what a replayed row names
+    p.add_argument("--duration", type=float, help="simulated time [s] (default: the scenario's)")
+    p.add_argument("--payload", type=float, help="plant payload at the end effector [kg] (default 0)")
+    p.add_argument("--payload-frame", help="link carrying the payload (default: the end effector)")
+    p.add_argument("--mass-scale", type=float, help="plant link masses x this factor (default 1)")
+    p.add_argument(
+        "--torque-limits", action="store_true", default=None, help="saturate torques at the effort limits"
+    )
+    for name in GAIN_FIELDS:
+        p.add_argument(
+            f"--{name.replace('_', '-')}", dest=name, help=f"{name}: a number or one per joint (a,b,...)"
+        )
+    p.add_argument("--dt", type=float, help="physics step [s] (default 1e-4)")
+    p.add_argument("--control-dt", type=float, help="control period [s] (default: dt)")
+    add_plant_options(p)
+    if replay:
+        p.add_argument("--from-sweep", metavar="FILE", help="replay a run of a sweep's results (with --row)")
+        p.add_argument("--row", type=int, metavar="N", help="the run to replay (the summary's `worst run`)")
+        p.add_argument("--preset", metavar="FILE", help="scenario fields of a preset (`afsmc tune` output)")
+
+
+def _flag(dest: str) -> str:
+    return "--" + dest.replace("_", "-")
+
+
+def _gains(field: str, text: str) -> float | tuple[float, ...]:
+    """A gain given as one number or a comma-separated list (one per controlled joint)."""
+    try:
+        values = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        raise InvalidParameterError(_flag(field), text, "a number or comma-separated numbers") from None
+    return values[0] if len(values) == 1 else values
+
+
+def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = None) -> Scenario:
+    """``base`` (or the ``--scenario`` paper scenario) with the scenario flags that were given."""
+    scenario = base or get_scenario(args.scenario or "tracking")
+    changes: dict[str, Any] = {
+        f: _gains(f, getattr(args, f)) for f in GAIN_FIELDS if getattr(args, f) is not None
+    }
+    if args.duration is not None:
+        changes["duration"] = args.duration
+    if args.torque_limits is not None:
+        changes["torque_limits"] = args.torque_limits
+    mismatch = scenario.mismatch
+    if args.payload_frame is not None and args.payload is None and mismatch.payload == 0.0:
+        raise InvalidParameterError("--payload-frame", args.payload_frame, "given with --payload")
+    if any(getattr(args, f) is not None for f in ("payload", "payload_frame", "mass_scale")):
+        changes["mismatch"] = ModelMismatch(
+            mismatch.mass_scale if args.mass_scale is None else args.mass_scale,
+            mismatch.payload if args.payload is None else args.payload,
+            mismatch.payload_frame if args.payload_frame is None else args.payload_frame,
+        )
+    return scenario.with_changes(**changes)
+
+
+def request_from_arguments(args: argparse.Namespace) -> RunRequest:
+    """The run the options describe, by the rule of this module's docstring.
+
+    Raises:
+        InvalidParameterError: Inconsistent replay options, a flag that conflicts with
+            ``--from-sweep`` or ``--preset``, or any invalid value.
+    """
+    from_sweep, row, preset = (getattr(args, k, None) for k in ("from_sweep", "row", "preset"))
+    if row is not None and from_sweep is None:
+        raise InvalidParameterError(
+            "--from-sweep", from_sweep, "given with --row (the campaign's results file)"
+        )
+    if from_sweep is not None:
+        if row is None:
+            raise InvalidParameterError(
+                "--row", row, "given with --from-sweep (the run to replay, as in the summary)"
+            )
+        given = [k for k in REPLAYED_OPTIONS if getattr(args, k, None) not in (None, [])]
+        if given:
+            flag = _flag(given[0])
+            raise InvalidParameterError(
+                flag, getattr(args, given[0]), "left out with --from-sweep (a row is replayed exactly)"
+            )
+        from afsmc.experiments.campaign.replay import sweep_run
+
+        return sweep_run(from_sweep, row)
+    robot = robot_from_arguments(args)
+    base, label, controller = None, None, "afsmc"
+    if preset is not None:
+        if args.scenario is not None:
+            raise InvalidParameterError(
+                "--scenario", args.scenario, "left out with --preset (the preset names its base)"
+            )
+        from pathlib import Path
+
+        from afsmc.experiments.campaign.preset_files import read_preset
+
+        loaded = read_preset(preset)
+        base, label, controller = loaded.scenario, Path(preset).stem, loaded.controller
+    return RunRequest(
+        scenario_from_arguments(args, base),
+        args.controller or controller,
+        robot,
+        dt=1e-4 if args.dt is None else args.dt,
+        control_dt=args.control_dt,
+        integrator=args.integrator or "euler",
+        plant_backend=args.plant or "pinocchio",
+        digital_loop=digital_loop(args),
+        label=label or "",
+    )
+
+
+def add_controller_option(p: argparse.ArgumentParser) -> None:
+    """``--controller NAME`` (default: afsmc, or the preset's)."""
+    p.add_argument(
+        "--controller", choices=list(CONTROLLERS), help="controller (default afsmc, or the preset's)"
+    )

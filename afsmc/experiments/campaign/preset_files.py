@@ -1,0 +1,91 @@
+"""Preset files: a tuned ``[scenario]`` table and the controller it was tuned for.
+
+``afsmc tune`` writes one; ``afsmc run --preset FILE`` and :func:`read_preset` read it::
+
+    [preset]
+    controller = "afsmc"
+    objective = 0.123
+
+    [scenario]
+    base = "tracking"
+    kp = 412.5
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from afsmc.design.scenario import Scenario
+from afsmc.experiments.campaign.errors import ConfigError
+from afsmc.experiments.campaign.scenario_table import scenario_from_table
+from afsmc.experiments.campaign.toml_files import check_keys, read_toml, toml_literal
+from afsmc.experiments.runner import CONTROLLERS
+
+#: Keys of the ``[preset]`` table.
+PRESET_KEYS = ("controller", "objective", "trials", "seed", "config", "created", "note")
+
+
+@dataclass(frozen=True)
+class Preset:
+    """A preset file: scenario fields and the controller they were tuned for.
+
+    Attributes:
+        table: The ``[scenario]`` table.
+        scenario: The scenario it describes.
+        controller: Controller the fields were tuned for.
+        info: The rest of the ``[preset]`` table (objective, trials, ...).
+    """
+
+    table: dict[str, Any]
+    scenario: Scenario
+    controller: str
+    info: dict[str, Any]
+
+
+def read_preset(path: str | Path) -> Preset:
+    """Read a preset file written by :func:`write_preset` (or by hand).
+
+    Raises:
+        ConfigError: Missing file, bad TOML, unknown keys or invalid values.
+    """
+    source = str(path)
+    data = read_toml(path)
+    check_keys(source, "", data, ("preset", "scenario"))
+    info = dict(data.get("preset", {}))
+    check_keys(source, "preset", info, PRESET_KEYS)
+    controller = info.pop("controller", "afsmc")
+    if controller not in CONTROLLERS:
+        raise ConfigError(
+            source, "preset.controller", f"unknown controller {controller!r}; known: {', '.join(CONTROLLERS)}"
+        )
+    table = dict(data.get("scenario", {}))
+    return Preset(table, scenario_from_table(table, source), controller, info)
+
+
+def format_preset(table: Mapping[str, Any], controller: str, info: Mapping[str, Any]) -> str:
+    """The text of a preset file; ``info`` goes to ``[preset]`` beside the controller.
+
+    Raises:
+        ConfigError: The table would not read back (it is checked first).
+    """
+    scenario_from_table(table, "<preset>")  # refuse to write what could not be read back
+    lines = ["# afsmc preset: scenario fields for `afsmc run --preset FILE` (written by `afsmc tune`).", ""]
+    lines += ["[preset]", f"controller = {toml_literal(controller)}"]
+    lines += [f"{k} = {toml_literal(v)}" for k, v in info.items() if k in PRESET_KEYS and k != "controller"]
+    lines += ["", "[scenario]"]
+    lines += [f"{k} = {toml_literal(v)}" for k, v in table.items()]
+    return "\n".join(lines) + "\n"
+
+
+def write_preset(
+    path: str | Path, table: Mapping[str, Any], controller: str, info: Mapping[str, Any]
+) -> Path:
+    """Write a preset file (see :func:`format_preset`) and return its path."""
+    path = Path(path)
+    text = format_preset(table, controller, info)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text, encoding="utf-8")
+    return path

@@ -1,0 +1,81 @@
+"""One run, fully specified and validated before anything is simulated or written."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+from afsmc.core.validation import choice, positive_float, step_count, steps_per_period
+from afsmc.design.scenario import Scenario
+from afsmc.experiments.runner import CONTROLLERS, run_scenario
+from afsmc.model.robot import RobotModel
+from afsmc.simulation.digital_loop import DigitalLoop
+from afsmc.simulation.plants import PLANT_BACKENDS
+from afsmc.simulation.result import SimulationResult
+from afsmc.simulation.simulator import INTEGRATORS, OnDivergence
+
+
+@dataclass(frozen=True)
+class RunRequest:
+    """What one ``afsmc run`` simulates: a scenario, a controller, a robot and the loop's timing.
+
+    It is built once (by the command line from its flags, a preset file or a sweep's row)
+    and validated here, so that a mistake is reported before any file is written.
+
+    Attributes:
+        scenario: The scenario, with every change applied.
+        controller: Controller name.
+        robot: The nominal robot (the controller's model).
+        dt: Physics step [s].
+        control_dt: Control period [s]; ``None`` means every physics step.
+        integrator: ``"euler"``, ``"rk4"`` or ``"native"``.
+        plant_backend: Physics engine of the plant.
+        digital_loop: Sensor and delay between plant and controller; ``None`` is ideal.
+        q0: Initial configuration [rad]; ``None`` applies the scenario's start rule.
+        label: Stem of the output files.
+    """
+
+    scenario: Scenario
+    controller: str
+    robot: RobotModel = field(compare=False)
+    dt: float = 1e-4
+    control_dt: float | None = None
+    integrator: str = "euler"
+    plant_backend: str = "pinocchio"
+    digital_loop: DigitalLoop | None = None
+    q0: tuple[float, ...] | None = None
+    label: str = ""
+
+    def __post_init__(self) -> None:
+        choice("controller", self.controller, CONTROLLERS)
+        choice("integrator", self.integrator, INTEGRATORS)
+        choice("plant", self.plant_backend, PLANT_BACKENDS)
+        dt = positive_float("dt", self.dt)
+        if self.control_dt is not None:
+            steps_per_period(positive_float("control_dt", self.control_dt), dt)
+        step_count(self.scenario.duration, dt)
+        if self.q0 is not None:
+            self.robot.check_configuration("q0", self.q0)
+        if not self.label:
+            object.__setattr__(self, "label", self.scenario.name)
+
+    def with_changes(self, **changes: object) -> RunRequest:
+        """A copy with some fields replaced, validated again."""
+        return replace(self, **changes)  # type: ignore[arg-type]
+
+    def run(
+        self, plant_model: RobotModel | None = None, on_divergence: OnDivergence = "return"
+    ) -> SimulationResult:
+        """Simulate the request (on ``plant_model``, e.g. a perturbed URDF, when given)."""
+        return run_scenario(
+            self.scenario,
+            self.controller,
+            self.robot,
+            dt=self.dt,
+            control_dt=self.control_dt,
+            integrator=self.integrator,  # type: ignore[arg-type]
+            on_divergence=on_divergence,
+            q0=None if self.q0 is None else list(self.q0),
+            plant_model=plant_model,
+            plant_backend=self.plant_backend,
+            digital_loop=self.digital_loop,
+        )
