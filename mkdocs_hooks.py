@@ -22,6 +22,7 @@ ORDER = {
     "campaigns.md": "Campaigns",
     "viewer.md": "Meshcat viewer",
     "cli.md": "Command line",
+    "architecture.md": "Architecture",
 }
 LAST = ("api.md",)
 

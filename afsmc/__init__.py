@@ -43,7 +43,7 @@ from afsmc.model.robot import PLANAR_GRAVITY, RobotModel, bundled_urdf
 from afsmc.model.trajectories import CallableTrajectory, CosineTrajectory, QuinticTrajectory, TanhPickPlace
 from afsmc.model.uncertainty import Friction, PaperDisturbance
 from afsmc.simulation.digital_loop import DigitalLoop
-from afsmc.simulation.plants import PinocchioPlant, Plant, make_plant
+from afsmc.simulation.plants import PinocchioPlant, Plant, plant_class
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import simulate
 
@@ -93,10 +93,10 @@ __all__ = [
     "equivalent_control",
     "get_scenario",
     "load_robot",
-    "make_plant",
     "normalization_from_inertia",
     "perturbed_model_file",
     "pick_place_around_home",
+    "plant_class",
     "reference_acceleration",
     "robot_names",
     "run_scenario",

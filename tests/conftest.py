@@ -1,6 +1,9 @@
-"""Shared fixtures: the bundled arm, loaded once per test session."""
+"""Shared fixtures: the bundled arm and a Dask cluster, each made once per test session."""
 
 from __future__ import annotations
+
+import logging
+from collections.abc import Iterator
 
 import pytest
 
@@ -11,3 +14,14 @@ from afsmc import RobotModel
 def arm() -> RobotModel:
     """The bundled 3-DOF planar arm with in-plane gravity."""
     return RobotModel.planar_arm()
+
+
+@pytest.fixture(scope="session")
+def scheduler() -> Iterator[str]:
+    """Address of a Dask LocalCluster with two single-threaded worker processes."""
+    import distributed
+
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.ERROR
+    ) as cluster:
+        yield cluster.scheduler_address

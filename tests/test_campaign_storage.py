@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from afsmc.experiments.campaign import ResultStoreError, open_store
-from afsmc.experiments.campaign.storage import ParquetStore
+from afsmc.experiments.campaign.parquet_store import ParquetStore
 
 SCHEMA = [["run", "int"], ["controller", "str"], ["status", "str"], ["message", "str"], ["iae", "float"]]
 

@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import logging
 import os
 import signal
 import socket
 import time
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -19,17 +17,6 @@ from afsmc.experiments.campaign.config import CampaignConfig
 from afsmc.experiments.campaign.runs import RunSpec, run_one
 from afsmc.experiments.campaign.summary import summarize
 from afsmc.experiments.campaign.sweep import plan_campaign
-
-
-@pytest.fixture(scope="module")
-def scheduler() -> Iterator[str]:
-    """Address of a LocalCluster with two single-threaded worker processes."""
-    import distributed
-
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.ERROR
-    ) as cluster:
-        yield cluster.scheduler_address
 
 
 def _config(samples: int = 6, duration: float = 0.2, dt: float = 5e-4, **uncertain: Any) -> CampaignConfig:

@@ -24,7 +24,7 @@ from afsmc.design.paper import get_scenario
 from afsmc.experiments.runner import build_controller
 from afsmc.model.registry import load_robot
 from afsmc.model.uncertainty import Friction, PaperDisturbance
-from afsmc.simulation.plants import MujocoPlant, make_plant
+from afsmc.simulation.plants import MujocoPlant, plant_class
 from afsmc.simulation.simulator import simulate
 
 needs_mujoco = pytest.mark.skipif(
@@ -125,7 +125,7 @@ def test_native_integrator_needs_a_plant_with_an_engine(arm: RobotModel) -> None
 def test_unknown_backend_lists_the_known_ones(arm: RobotModel) -> None:
     """An unknown plant backend is refused with the known names."""
     with pytest.raises(UnknownNameError, match="unknown plant 'bullet'; known: pinocchio, mujoco"):
-        make_plant("bullet", arm)
+        plant_class("bullet")
 
 
 @needs_mujoco
@@ -153,9 +153,9 @@ def test_missing_mujoco_gives_the_install_hint() -> None:
     code = (
         "import sys; sys.modules['mujoco'] = None\n"
         "from afsmc import RobotModel\n"
-        "from afsmc.simulation.plants import make_plant\n"
+        "from afsmc.simulation.plants import plant_class\n"
         "try:\n"
-        "    make_plant('mujoco', RobotModel.planar_arm())\n"
+        "    plant_class('mujoco')(RobotModel.planar_arm())\n"
         "except ImportError as exc:\n"
         "    print(exc)\n"
         "from afsmc.cli import main\n"

@@ -11,7 +11,7 @@ import pytest
 
 from afsmc import PLANAR_GRAVITY, ModelLoadError, RobotModel, UnknownNameError
 from afsmc.core.exceptions import MeshNotFoundError
-from afsmc.model.registry import PRESETS, describe_robot, load_robot, resolve_mesh, robot_names
+from afsmc.model.registry import ROBOT_DEFAULTS, describe_robot, load_robot, resolve_mesh, robot_names
 
 SEED = 20240601
 UR5_JOINTS = [
@@ -80,7 +80,7 @@ def test_urdf_path_loads_the_same_dynamics_without_a_preset() -> None:
     assert by_path.joint_names == UR5_JOINTS
     np.testing.assert_array_equal(by_path.home, np.zeros(6))
     assert by_path.end_effector is None
-    q = np.array(PRESETS["ur5"].home)
+    q = np.array(ROBOT_DEFAULTS["ur5"].home)
     np.testing.assert_allclose(by_path.mass_matrix(q), by_name.mass_matrix(q), atol=1e-12)
 
 
@@ -122,7 +122,7 @@ def test_joint_subset_keeps_only_those_joints() -> None:
     robot = load_robot("ur5", joints=chosen)
     assert (robot.nq, robot.nv) == (3, 3)
     assert robot.joint_names == chosen
-    np.testing.assert_array_equal(robot.home, np.array(PRESETS["ur5"].home)[:3])
+    np.testing.assert_array_equal(robot.home, np.array(ROBOT_DEFAULTS["ur5"].home)[:3])
     assert robot.end_effector == "tool0"
 
 

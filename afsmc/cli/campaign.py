@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 
 def _cluster_options(p: argparse.ArgumentParser) -> None:
@@ -18,21 +19,31 @@ def _cluster_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-def _check_positive(name: str, value: float | None) -> None:
-    from afsmc.core.exceptions import InvalidParameterError
+def _cluster(args: argparse.Namespace) -> dict[str, Any]:
+    """The cluster options shared by ``sweep`` and ``tune``, checked."""
+    from afsmc.core.validation import count, positive_float
 
-    if value is not None and value <= 0:
-        kind = "a positive number [s]" if isinstance(value, float) else "a positive whole number"
-        raise InvalidParameterError(name, value, kind)
+    if args.workers is not None:
+        count("--workers", args.workers)
+    if args.timeout is not None:
+        positive_float("--timeout", args.timeout)
+    return {
+        "scheduler": args.scheduler,
+        "workers": args.workers,
+        "timeout": args.timeout,
+        "progress": None if args.quiet else sys.stderr,
+    }
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
+    from afsmc.core.validation import count
     from afsmc.experiments.campaign import format_summary, load_config, run_campaign, summarize
     from afsmc.experiments.campaign.summary import summary_json, worst_runs
 
     config = load_config(args.config)
-    for name in ("workers", "batch_size", "timeout"):
-        _check_positive(f"--{name.replace('_', '-')}", getattr(args, name))
+    cluster = _cluster(args)
+    if args.batch_size is not None:
+        count("--batch-size", args.batch_size)
     changes = {k: getattr(args, k) for k in ("samples", "seed") if getattr(args, k) is not None}
     if changes:
         config = config.with_changes(**changes)
@@ -42,11 +53,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             config,
             output=path,
             resume=args.resume,
-            scheduler=args.scheduler,
-            workers=args.workers,
             batch=args.batch_size,
-            timeout=args.timeout,
-            progress=None if args.quiet else sys.stderr,
+            **cluster,
         )
     except KeyboardInterrupt:
         print(f"afsmc: rows so far are in {path}; continue with --resume", file=sys.stderr)
@@ -73,21 +81,14 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_tune(args: argparse.Namespace) -> int:
+    from afsmc.core.validation import count
     from afsmc.experiments.campaign import load_config, tune
 
     config = load_config(args.config)
-    _check_positive("--trials", args.trials)
-    _check_positive("--workers", args.workers)
-    _check_positive("--timeout", args.timeout)
-    outcome = tune(
-        config,
-        trials=args.trials,
-        preset=args.out,
-        scheduler=args.scheduler,
-        workers=args.workers,
-        timeout=args.timeout,
-        progress=None if args.quiet else sys.stderr,
-    )
+    cluster = _cluster(args)
+    if args.trials is not None:
+        count("--trials", args.trials)
+    outcome = tune(config, trials=args.trials, preset=args.out, **cluster)
     print(
         f"best objective {outcome.best_objective:.6g} "
         f"(the config's own fields: {outcome.baseline_objective:.6g})"

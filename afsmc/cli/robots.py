@@ -18,8 +18,8 @@ def _cmd_robots(args: argparse.Namespace) -> int:
         except AfsmcError as exc:
             print(f"{name:28s} unavailable: {exc}")
             continue
-        controlled = len(desc.preset.joints) if desc.preset.joints else dof
-        print(f"{name:28s} {dof:>4d} {controlled:>10d}  {desc.preset.end_effector or '-'}")
+        controlled = len(desc.defaults.joints) if desc.defaults.joints else dof
+        print(f"{name:28s} {dof:>4d} {controlled:>10d}  {desc.defaults.end_effector or '-'}")
     return 0
 
 

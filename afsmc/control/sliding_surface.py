@@ -78,4 +78,4 @@ class PIDSlidingSurface:
                 self.rate += (h / (self.rate_filter_time + h)) * ((s - self._last_s) / h - self.rate)
         self._last_t = t
         self._last_s = s
-        return s, self.rate
+        return s, self.rate.copy()

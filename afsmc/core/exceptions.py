@@ -37,13 +37,33 @@ class UnknownNameError(AfsmcError, KeyError):
         return str(self.args[0])
 
 
-class ModelLoadError(AfsmcError):
-    """A robot description could not be found or parsed."""
+class FileContentError(AfsmcError):
+    """A file or folder the user named is missing or is not what afsmc needs.
+
+    Attributes:
+        path: The file or folder.
+        reason: What is wrong, with the way out when there is one.
+    """
+
+    #: How the message reads; subclasses say what the file should have been.
+    template = "{path}: {reason}"
 
     def __init__(self, path: str, reason: str) -> None:
         self.path = path
         self.reason = reason
-        super().__init__(f"cannot load robot model {path!r}: {reason}")
+        super().__init__(self.template.format(path=path, quoted=repr(path), reason=reason))
+
+
+class ModelLoadError(FileContentError):
+    """A robot description could not be found or parsed."""
+
+    template = "cannot load robot model {quoted}: {reason}"
+
+
+class ResultFileError(FileContentError):
+    """A file is not a saved afsmc simulation result."""
+
+    template = "{quoted} is not an afsmc result: {reason}"
 
 
 class SimulationDivergedError(AfsmcError):
@@ -53,15 +73,6 @@ class SimulationDivergedError(AfsmcError):
         self.time = time
         self.reason = reason
         super().__init__(f"simulation diverged at t = {time:.4f} s: {reason}")
-
-
-class ResultFileError(AfsmcError):
-    """A file is not a saved afsmc simulation result."""
-
-    def __init__(self, path: str, reason: str) -> None:
-        self.path = path
-        self.reason = reason
-        super().__init__(f"{path!r} is not an afsmc result: {reason}")
 
 
 class MeshNotFoundError(ModelLoadError):

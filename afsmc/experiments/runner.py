@@ -27,7 +27,7 @@ from afsmc.model.provenance import INFO_KEY, robot_record
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory, sample
 from afsmc.simulation.digital_loop import DigitalLoop
-from afsmc.simulation.plants import make_plant
+from afsmc.simulation.plants import plant_class
 from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import Integrator, OnDivergence, simulate
@@ -98,8 +98,7 @@ def build_plant(
 
     ``backend`` is the physics engine: ``"pinocchio"`` or ``"mujoco"`` (see :mod:`afsmc.simulation.plants`).
     """
-    return make_plant(
-        backend,
+    return plant_class(backend)(
         robot,
         friction=scenario.friction,
         disturbance=scenario.disturbance,

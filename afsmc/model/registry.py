@@ -3,7 +3,7 @@
 A robot is named by a URDF path or a registry name. :func:`load_robot` resolves either,
 checks that every ``package://`` mesh exists, optionally keeps only some joints (locking the
 others), and returns a :class:`~afsmc.model.robot.RobotModel`. Per-robot defaults (home posture,
-controlled joints, end-effector frame) are data in :data:`PRESETS`.
+controlled joints, end-effector frame) are data in :data:`ROBOT_DEFAULTS`.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ BUNDLED = "planar_3dof"
 
 
 @dataclass(frozen=True)
-class RobotPreset:
+class RobotDefaults:
     """Defaults for one robot.
 
     Attributes:
@@ -45,28 +45,28 @@ _UR_HOME = (0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0)
 _PANDA_ARM = tuple(f"panda_joint{i}" for i in range(1, 8))
 
 #: Fixed-base manipulators of example-robot-data that afsmc lists, with their defaults.
-PRESETS: dict[str, RobotPreset] = {
-    BUNDLED: RobotPreset(end_effector="tool"),
-    "ur3": RobotPreset(home=_UR_HOME, end_effector="tool0"),
-    "ur3_limited": RobotPreset(home=_UR_HOME, end_effector="tool0"),
-    "ur5": RobotPreset(home=_UR_HOME, end_effector="tool0"),
-    "ur5_limited": RobotPreset(home=_UR_HOME, end_effector="tool0"),
-    "ur10": RobotPreset(home=_UR_HOME, end_effector="tool0"),
-    "ur10_limited": RobotPreset(home=_UR_HOME, end_effector="tool0"),
-    "panda": RobotPreset(joints=_PANDA_ARM, end_effector="panda_hand_tcp"),
+ROBOT_DEFAULTS: dict[str, RobotDefaults] = {
+    BUNDLED: RobotDefaults(end_effector="tool"),
+    "ur3": RobotDefaults(home=_UR_HOME, end_effector="tool0"),
+    "ur3_limited": RobotDefaults(home=_UR_HOME, end_effector="tool0"),
+    "ur5": RobotDefaults(home=_UR_HOME, end_effector="tool0"),
+    "ur5_limited": RobotDefaults(home=_UR_HOME, end_effector="tool0"),
+    "ur10": RobotDefaults(home=_UR_HOME, end_effector="tool0"),
+    "ur10_limited": RobotDefaults(home=_UR_HOME, end_effector="tool0"),
+    "panda": RobotDefaults(joints=_PANDA_ARM, end_effector="panda_hand_tcp"),
     # The SRDF's "arm_up" puts joint 3 at -π/2, outside its URDF range [0.33, 5.95]: same angle + 2π.
-    "kinova": RobotPreset(home=(0.0, 1.0, 2.62, 4.7124, -1.0, 0.0, 2.62, 1.0, 0.0)),
-    "xarm7": RobotPreset(),
-    "z1": RobotPreset(),
-    "so100": RobotPreset(),
-    "so101": RobotPreset(),
-    "talos_arm": RobotPreset(),
-    "bravo7_no_ee": RobotPreset(),
-    "finger_edu": RobotPreset(),
-    "asr_twodof": RobotPreset(),
-    "double_pendulum": RobotPreset(),
-    "double_pendulum_continuous": RobotPreset(),
-    "double_pendulum_simple": RobotPreset(),
+    "kinova": RobotDefaults(home=(0.0, 1.0, 2.62, 4.7124, -1.0, 0.0, 2.62, 1.0, 0.0)),
+    "xarm7": RobotDefaults(),
+    "z1": RobotDefaults(),
+    "so100": RobotDefaults(),
+    "so101": RobotDefaults(),
+    "talos_arm": RobotDefaults(),
+    "bravo7_no_ee": RobotDefaults(),
+    "finger_edu": RobotDefaults(),
+    "asr_twodof": RobotDefaults(),
+    "double_pendulum": RobotDefaults(),
+    "double_pendulum_continuous": RobotDefaults(),
+    "double_pendulum_simple": RobotDefaults(),
 }
 
 
@@ -91,14 +91,14 @@ class RobotDescription:
     gravity: tuple[float, float, float] | None = None
 
     @property
-    def preset(self) -> RobotPreset:
+    def defaults(self) -> RobotDefaults:
         """The robot's defaults (empty for a URDF that is not in the registry)."""
-        return PRESETS.get(self.name, RobotPreset())
+        return ROBOT_DEFAULTS.get(self.name, RobotDefaults())
 
 
 def robot_names() -> list[str]:
     """Names :func:`load_robot` accepts besides URDF paths."""
-    return list(PRESETS)
+    return list(ROBOT_DEFAULTS)
 
 
 def describe_robot(spec: str | Path, package_dirs: Sequence[str | Path] = ()) -> RobotDescription:
@@ -110,7 +110,7 @@ def describe_robot(spec: str | Path, package_dirs: Sequence[str | Path] = ()) ->
     extra = tuple(Path(p) for p in package_dirs)
     if str(spec) == BUNDLED:
         return RobotDescription(BUNDLED, bundled_urdf(), extra, gravity=PLANAR_GRAVITY)
-    if str(spec) in PRESETS:
+    if str(spec) in ROBOT_DEFAULTS:
         return _erd_description(str(spec), extra)
     path = Path(spec)
     if path.suffix.lower() == ".urdf" or path.is_file() or "/" in str(spec):
@@ -133,7 +133,7 @@ def load_robot(
     Args:
         spec: A registry name (see :func:`robot_names`) or a URDF file.
         joints: Joints to control; the others are locked at ``locked_configuration``.
-            ``None`` uses the robot's preset (every movable joint if it has none).
+            ``None`` uses the robot's defaults (every movable joint if it has none).
         package_dirs: Extra folders to search for ``package://`` meshes (searched first).
         locked_configuration: Full-model configuration where locked joints are held;
             ``None`` uses the home posture.
@@ -159,7 +159,7 @@ def load_robot(
         robot.load_visuals()
     home = home_configuration(robot, desc)
     robot.home = home
-    chosen = joints if joints is not None else desc.preset.joints
+    chosen = joints if joints is not None else desc.defaults.joints
     if chosen is not None and list(chosen) != robot.joint_names:
         held = (
             home
@@ -167,15 +167,15 @@ def load_robot(
             else robot.check_configuration("locked_configuration", locked_configuration)
         )
         robot = robot.reduced(chosen, held)
-    if desc.preset.end_effector is not None and robot.model.existFrame(desc.preset.end_effector):
-        robot.end_effector = desc.preset.end_effector
+    if desc.defaults.end_effector is not None and robot.model.existFrame(desc.defaults.end_effector):
+        robot.end_effector = desc.defaults.end_effector
     return robot
 
 
 def home_configuration(robot: RobotModel, desc: RobotDescription) -> np.ndarray:
-    """Home posture of the full model: the preset's, else the SRDF's, else neutral."""
-    if desc.preset.home is not None:
-        return robot.check_configuration("home", desc.preset.home)
+    """Home posture of the full model: the registry's, else the SRDF's, else neutral."""
+    if desc.defaults.home is not None:
+        return robot.check_configuration("home", desc.defaults.home)
     if desc.srdf is not None and desc.posture is not None:
         postures = robot.reference_configurations(desc.srdf)
         if desc.posture in postures:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from typing import NamedTuple
 
-from afsmc.control.equivalent_control import reference_acceleration
+from afsmc.control.equivalent_control import equivalent_control
 from afsmc.control.sliding_surface import PIDSlidingSurface, SurfaceGains
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
@@ -68,7 +68,7 @@ class Controller(ABC):
         e = q_d - q if self._flat else self.robot.difference(q, q_d)
         de = dq_d - dq
         s, s_rate = self.surface.update(t, e, de)
-        u_eq = self.robot.inverse_dynamics(q, dq, reference_acceleration(self.gains, ddq_d, e, de))
+        u_eq = equivalent_control(self.robot, self.gains, q, dq, ddq_d, e, de)
         u_r, gain = self.reaching(s, s_rate, e, de)
         return ControlOutput(u_eq + u_r, s, gain)
 

@@ -41,4 +41,4 @@ class FuzzySlidingModeControl(Controller):
         self.k_f = per_joint("k_f", k_f, robot.nv)
 
     def reaching(self, s: Vector, s_rate: Vector, e: Vector, de: Vector) -> tuple[Vector, Vector]:
-        return self.k_f * self.reaching_law(s, s_rate), self.k_f
+        return self.k_f * self.reaching_law(s, s_rate), self.k_f.copy()

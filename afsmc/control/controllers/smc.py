@@ -44,4 +44,4 @@ class SlidingModeControl(Controller):
 
     def reaching(self, s: Vector, s_rate: Vector, e: Vector, de: Vector) -> tuple[Vector, Vector]:
         switch = np.sign(s) if self.boundary_layer is None else np.clip(s / self.boundary_layer, -1.0, 1.0)
-        return self.k_r * switch, self.k_r
+        return self.k_r * switch, self.k_r.copy()

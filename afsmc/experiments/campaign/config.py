@@ -41,16 +41,8 @@ CAMPAIGN_KEYS = ("name", "controllers", "samples", "seed")
 SIMULATION_KEYS = ("robot", "joints", "dt", "control_dt", "integrator")
 EXECUTION_KEYS = ("scheduler", "workers", "batch_size", "timeout")
 OUTPUT_KEYS = ("path", "plot")
-TUNING_KEYS = (
-    "controller",
-    "trials",
-    "parallel",
-    "chattering_weight",
-    "worst_case_samples",
-    "seed",
-    "preset",
-    "space",
-)
+TUNING_KEYS: tuple[str, ...] = ("controller", "trials", "parallel", "chattering_weight")
+TUNING_KEYS += ("worst_case_samples", "seed", "preset", "space")
 
 
 @dataclass(frozen=True)

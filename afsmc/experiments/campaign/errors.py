@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from afsmc.core.exceptions import AfsmcError
+from afsmc.core.exceptions import AfsmcError, FileContentError
 
 
 class ConfigError(AfsmcError, ValueError):
@@ -56,18 +56,8 @@ class SchedulerUnavailableError(AfsmcError, ConnectionError):
         super().__init__(f"Dask scheduler {address!r} {reason} within {timeout:g} s")
 
 
-class ResultStoreError(AfsmcError):
-    """A results file cannot be created, continued or read.
-
-    Attributes:
-        path: The results file or folder.
-        reason: What is wrong, with the way out when there is one.
-    """
-
-    def __init__(self, path: str, reason: str) -> None:
-        self.path = path
-        self.reason = reason
-        super().__init__(f"{path}: {reason}")
+class ResultStoreError(FileContentError):
+    """A campaign's results file cannot be created, continued or read."""
 
 
 class CampaignError(AfsmcError):

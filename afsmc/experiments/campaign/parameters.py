@@ -160,17 +160,6 @@ PARAMETERS: dict[str, UncertainParameter] = {
 }
 
 
-def column_names(names: list[str] | tuple[str, ...], joints: int) -> list[str]:
-    """Result columns of the given parameters, in the order of the sample table."""
-    columns: list[str] = []
-    for name in sorted(names):
-        if PARAMETERS[name].per_joint:
-            columns += [f"{name}_{j + 1}" for j in range(joints)]
-        else:
-            columns.append(name)
-    return columns
-
-
 def apply_sample(scenario: Scenario, values: Mapping[str, float], joints: int) -> RunInputs:
     """The inputs of a run of ``scenario`` with one sample's values.
 

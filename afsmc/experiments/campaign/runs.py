@@ -21,10 +21,9 @@ from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.parameters import apply_sample
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
 from afsmc.experiments.runner import initial_state, run_scenario
+from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
 
-#: Statuses of a row: the run reached its final time, left the admissible region, or failed.
-STATUSES = ("ok", "diverged", "error")
 #: Per-run indices; each is also stored per joint (``iae_1``, ...) except where noted.
 METRICS = {
     "iae": "Σ over joints of ∫|e| dt [rad·s]",
@@ -98,14 +97,12 @@ _local = threading.local()
 _scenarios: dict[str, Scenario] = {}
 
 
-def load_robot(spec: str, joints: tuple[str, ...] | None = None) -> RobotModel:
+def cached_robot(spec: str, joints: tuple[str, ...] | None = None) -> RobotModel:
     """The robot of a campaign, loaded once per worker thread (Pinocchio data is not shared)."""
-    from afsmc.model.registry import load_robot as load
-
     cache: dict[tuple[str, tuple[str, ...] | None], RobotModel] = _local.__dict__.setdefault("robots", {})
     key = (spec, joints)
     if key not in cache:
-        cache[key] = load(spec, joints=None if joints is None else list(joints))
+        cache[key] = load_robot(spec, joints=None if joints is None else list(joints))
     return cache[key]
 
 
@@ -124,7 +121,7 @@ def base_scenario(table: dict[str, Any]) -> Scenario:
 
 def build_run(setup: RunSetup, spec: RunSpec) -> tuple[Scenario, RobotModel, dict[str, Any]]:
     """The scenario, robot and :func:`~afsmc.run_scenario` options of one run."""
-    robot = load_robot(setup.robot, setup.robot_joints)
+    robot = cached_robot(setup.robot, setup.robot_joints)
     inputs = apply_sample(base_scenario(setup.scenario_table), dict(spec.values), robot.nv)
     scenario = inputs.scenario
     options: dict[str, Any] = {"dt": setup.dt, "control_dt": setup.control_dt, "integrator": setup.integrator}

@@ -20,7 +20,7 @@ from afsmc.experiments.campaign.errors import ResultStoreError
 from afsmc.experiments.campaign.execution import dask_client, execute
 from afsmc.experiments.campaign.parameters import PARAMETERS, apply_sample
 from afsmc.experiments.campaign.progress import ProgressBar
-from afsmc.experiments.campaign.runs import RunSetup, RunSpec, base_scenario, columns, load_robot
+from afsmc.experiments.campaign.runs import RunSetup, RunSpec, base_scenario, cached_robot, columns
 from afsmc.experiments.campaign.sampling import SampleTable, draw_samples
 from afsmc.experiments.campaign.storage import ResultStore, ResultTable, open_store
 from afsmc.experiments.runner import build_controller, build_plant
@@ -54,7 +54,7 @@ def plan_campaign(config: CampaignConfig) -> CampaignPlan:
     Raises:
         AfsmcError: The robot does not load, or a controller or plant cannot be built.
     """
-    robot = load_robot(config.simulation.robot, config.simulation.joints)
+    robot = cached_robot(config.simulation.robot, config.simulation.joints)
     joints = robot.nv
     widths = {name: joints if PARAMETERS[name].per_joint else 1 for name in config.uncertain}
     samples = draw_samples(config.uncertain, widths, config.samples, config.seed)

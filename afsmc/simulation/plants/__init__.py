@@ -2,20 +2,17 @@
 
 :class:`Plant` is the engine-independent part; :class:`PinocchioPlant` and
 :class:`MujocoPlant` (an optional dependency, imported when a MuJoCo plant is built) are
-the engines. :func:`make_plant` picks one by name; the controller code does not change.
+the engines. :func:`plant_class` picks one by name; the controller code does not change.
 """
 
 from __future__ import annotations
 
 from afsmc.core.exceptions import UnknownNameError
-from afsmc.model.mismatch import ModelMismatch
-from afsmc.model.robot import RobotModel
-from afsmc.model.uncertainty import Friction, PaperDisturbance
 from afsmc.simulation.plants.mujoco_plant import MujocoPlant
 from afsmc.simulation.plants.pinocchio_plant import PinocchioPlant
 from afsmc.simulation.plants.plant import Plant
 
-__all__ = ["BACKEND_CLASSES", "PLANT_BACKENDS", "MujocoPlant", "PinocchioPlant", "Plant", "make_plant"]
+__all__ = ["BACKEND_CLASSES", "PLANT_BACKENDS", "MujocoPlant", "PinocchioPlant", "Plant", "plant_class"]
 
 #: The plant class of each physics engine.
 BACKEND_CLASSES: dict[str, type[Plant]] = {"pinocchio": PinocchioPlant, "mujoco": MujocoPlant}
@@ -23,31 +20,12 @@ BACKEND_CLASSES: dict[str, type[Plant]] = {"pinocchio": PinocchioPlant, "mujoco"
 PLANT_BACKENDS = tuple(BACKEND_CLASSES)
 
 
-def make_plant(
-    backend: str,
-    robot: RobotModel,
-    *,
-    friction: Friction | None = Friction(),
-    disturbance: PaperDisturbance | None = PaperDisturbance(),
-    mismatch: ModelMismatch = ModelMismatch(),
-    torque_limits: bool = False,
-    model: RobotModel | None = None,
-) -> Plant:
-    """The plant on the named physics engine (``"pinocchio"`` or ``"mujoco"``).
-
-    The keyword arguments are those of :class:`~afsmc.simulation.plants.plant.Plant`.
+def plant_class(backend: str) -> type[Plant]:
+    """The plant class of the named physics engine (``"pinocchio"`` or ``"mujoco"``).
 
     Raises:
         UnknownNameError: An unknown backend (the known ones are listed).
-        MissingDependencyError: ``"mujoco"`` without mujoco installed (with the install hint).
     """
     if backend not in BACKEND_CLASSES:
         raise UnknownNameError("plant", backend, PLANT_BACKENDS)
-    return BACKEND_CLASSES[backend](
-        robot,
-        friction=friction,
-        disturbance=disturbance,
-        mismatch=mismatch,
-        torque_limits=torque_limits,
-        model=model,
-    )
+    return BACKEND_CLASSES[backend]
