@@ -30,6 +30,7 @@ from afsmc.design.normalization import normalization_from_inertia
 from afsmc.design.paper import SCENARIOS, get_scenario
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import build_controller, build_plant, run_scenario
+from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.fitted_motion import (
     AroundHome,
     check_within_limits,
@@ -42,7 +43,6 @@ from afsmc.model.registry import load_robot, robot_names
 from afsmc.model.robot import PLANAR_GRAVITY, RobotModel, bundled_urdf
 from afsmc.model.trajectories import CallableTrajectory, CosineTrajectory, QuinticTrajectory, TanhPickPlace
 from afsmc.model.uncertainty import Friction, PaperDisturbance
-from afsmc.simulation.digital_loop import DigitalLoop
 from afsmc.simulation.plants import PinocchioPlant, Plant, plant_class
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import simulate

@@ -14,8 +14,9 @@ from afsmc.design.paper import get_scenario
 from afsmc.experiments.comparison import compare
 from afsmc.experiments.reproduction import DIGITAL_LOOPS, digital_loop_section
 from afsmc.experiments.runner import build_controller, run_scenario
+from afsmc.model.digital_loop import ESTIMATED_VELOCITY, TYPICAL, DigitalLoop
 from afsmc.model.registry import load_robot
-from afsmc.simulation.digital_loop import ESTIMATED_VELOCITY, TYPICAL, DigitalLoop, Sensor
+from afsmc.simulation.sensor import Sensor
 from afsmc.simulation.simulator import simulate
 
 

@@ -6,10 +6,10 @@ import argparse
 from dataclasses import fields
 from typing import Any
 
-from afsmc.simulation.digital_loop import DigitalLoop
+from afsmc.model.digital_loop import DigitalLoop
 from afsmc.simulation.plants import PLANT_BACKENDS
 
-#: Digital-loop options, named like the fields of :class:`~afsmc.simulation.digital_loop.DigitalLoop`.
+#: Digital-loop options, named like the fields of :class:`~afsmc.model.digital_loop.DigitalLoop`.
 LOOP_OPTIONS = tuple(f.name for f in fields(DigitalLoop))
 
 
@@ -22,7 +22,14 @@ def add_plant_options(p: argparse.ArgumentParser) -> None:
     loop.add_argument("--noise-q", type=float, help="σ of the position noise [rad] (default 0)")
     loop.add_argument("--noise-dq", type=float, help="σ of the velocity noise [rad/s] (default 0)")
     loop.add_argument("--quantization", type=float, help="encoder step [rad] (default 0)")
-    loop.add_argument("--delay", action="store_true", default=None, help="one-sample computation delay")
+    loop.add_argument(
+        "--delay",
+        type=int,
+        nargs="?",
+        const=1,
+        metavar="N",
+        help="computation delay of N control periods (--delay alone: 1; default 0)",
+    )
     loop.add_argument(
         "--estimate-velocity",
         action="store_true",

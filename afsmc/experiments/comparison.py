@@ -10,8 +10,8 @@ from typing import Any
 from afsmc.analysis.metrics import Metrics, compute_metrics
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import COMPARED, run_scenario
+from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
-from afsmc.simulation.digital_loop import DigitalLoop
 from afsmc.simulation.result import SimulationResult
 
 #: Called after each run with (controller, result).

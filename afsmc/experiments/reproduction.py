@@ -13,8 +13,8 @@ from afsmc.experiments.comparison import (
     format_table,
     save_figures,
 )
+from afsmc.model.digital_loop import ESTIMATED_VELOCITY, TYPICAL, DigitalLoop
 from afsmc.model.robot import RobotModel
-from afsmc.simulation.digital_loop import ESTIMATED_VELOCITY, TYPICAL, DigitalLoop
 
 
 def write_report(

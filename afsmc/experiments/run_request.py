@@ -7,8 +7,8 @@ from dataclasses import dataclass, field, replace
 from afsmc.core.validation import choice, positive_float, step_count, steps_per_period
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import CONTROLLERS, run_scenario
+from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
-from afsmc.simulation.digital_loop import DigitalLoop
 from afsmc.simulation.plants import PLANT_BACKENDS
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import INTEGRATORS, OnDivergence

@@ -22,11 +22,11 @@ from afsmc.design.normalization import normalization_from_inertia
 from afsmc.design.paper import get_scenario
 from afsmc.design.scenario import START_RULES, Scenario
 from afsmc.fuzzy import supervisor
+from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.fitted_motion import check_within_limits
 from afsmc.model.provenance import INFO_KEY, robot_record
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory, sample
-from afsmc.simulation.digital_loop import DigitalLoop
 from afsmc.simulation.plants import plant_class
 from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult

@@ -1,57 +1,151 @@
-"""Unmodelled effects of the paper's plant (section VI): joint friction and the torque disturbance."""
+"""Unmodelled effects of the paper's plant (section VI): joint friction and the torque disturbance.
+
+Both take one value per joint or one for all. A value left at ``None`` is the paper's (5 N·m
+friction terms, a 92 N·m peak disturbance), unless a design sizes it from the robot's effort
+limits (:func:`afsmc.design.sizing.design`).
+"""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.core.validation import non_negative_float
+
+#: The paper's viscous and Coulomb friction coefficients [N·m·s/rad, N·m].
+PAPER_FRICTION = 5.0
+#: Peak of the paper's disturbance, 20 + 2 + 30 + 20 + 20 [N·m].
+PAPER_PEAK = 92.0
+
+Amount = float | tuple[float, ...] | None
+
+
+def _amount(field_name: str, value: Amount) -> Amount:
+    """None, a non-negative number, or a tuple of them (one per joint)."""
+    if value is None:
+        return None
+    if isinstance(value, list | tuple | np.ndarray):
+        if len(value) == 0:
+            raise InvalidParameterError(field_name, value, "a non-negative number or one per joint")
+        return tuple(non_negative_float(field_name, v) for v in value)
+    return non_negative_float(field_name, value)
+
+
+def _joints(*amounts: Amount) -> int | None:
+    """The per-joint length of the amounts (they must agree), ``None`` if all are scalars."""
+    sizes = {len(a) for a in amounts if isinstance(a, tuple)}
+    if len(sizes) > 1:
+        raise InvalidParameterError("friction", amounts, "per-joint values of one length")
+    return sizes.pop() if sizes else None
 
 
 @dataclass(frozen=True)
 class Friction:
-    """F_d q̇ + F_s sign(q̇), the same on every joint (paper: f_d = 5 N·m·s/rad, f_s = 5 N·m).
+    """F_d q̇ + F_s sign(q̇) per joint (paper: f_d = 5 N·m·s/rad, f_s = 5 N·m on every joint).
 
     Attributes:
-        viscous: Viscous coefficient f_d [N·m·s/rad].
-        coulomb: Coulomb (static) level f_s [N·m].
+        viscous: Viscous coefficient f_d [N·m·s/rad], one or one per joint; ``None`` is the
+            paper's (or the design's).
+        coulomb: Coulomb (static) level f_s [N·m], one or one per joint; ``None`` likewise.
         scale: Factor on both terms; 0 switches friction off.
     """
 
-    viscous: float = 5.0
-    coulomb: float = 5.0
+    viscous: Amount = None
+    coulomb: Amount = None
     scale: float = 1.0
+    _terms: tuple[Vector, Vector] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        for name in ("viscous", "coulomb", "scale"):
-            non_negative_float(f"friction.{name}", getattr(self, name))
+        for name in ("viscous", "coulomb"):
+            object.__setattr__(self, name, _amount(f"friction.{name}", getattr(self, name)))
+        object.__setattr__(self, "scale", non_negative_float("friction.scale", self.scale))
+        _joints(self.viscous, self.coulomb)
+        viscous = PAPER_FRICTION if self.viscous is None else self.viscous
+        coulomb = PAPER_FRICTION if self.coulomb is None else self.coulomb
+        terms = (self.scale * np.asarray(viscous, dtype=float), self.scale * np.asarray(coulomb, dtype=float))
+        object.__setattr__(self, "_terms", terms)
+
+    @property
+    def joints(self) -> int | None:
+        """Number of per-joint values, ``None`` when one value is for every joint."""
+        return _joints(self.viscous, self.coulomb)
 
     def torque(self, dq: Vector) -> Vector:
         """Friction torque opposing the motion, to be subtracted from τ [N·m]."""
-        return (self.scale * self.viscous) * dq + (self.scale * self.coulomb) * np.sign(dq)
+        viscous, coulomb = self._terms
+        return viscous * dq + coulomb * np.sign(dq)
+
+    def bound(self, speed: Vector) -> Vector:
+        """Largest friction torque at joint speeds up to ``speed`` [N·m], per joint."""
+        viscous, coulomb = self._terms
+        return np.asarray(viscous * np.abs(speed) + coulomb, dtype=float)
+
+    def describe(self) -> str:
+        """One line for reports."""
+        viscous, coulomb = self._terms
+        if not (np.any(viscous) or np.any(coulomb)):
+            return "no friction"
+        return f"friction {_text(viscous)} q̇ + {_text(coulomb)} sign(q̇) N·m"
+
+
+def paper_disturbance_shape(t: float) -> float:
+    """20 + 2 sin(20(t−1)) + 30 sin(10(t−0.5)) + 20 u(t−0.5) + 20 u(t−1) [N·m]."""
+    steps = (20.0 if t >= 0.5 else 0.0) + (20.0 if t >= 1.0 else 0.0)
+    return 20.0 + 2.0 * math.sin(20.0 * (t - 1.0)) + 30.0 * math.sin(10.0 * (t - 0.5)) + steps
 
 
 @dataclass(frozen=True)
 class PaperDisturbance:
-    """τ_d(t) = 20 + 2 sin(20(t−1)) + 30 sin(10(t−0.5)) + 20 u(t−0.5) + 20 u(t−1) on every joint [N·m].
+    """The paper's τ_d(t) on every joint, scaled so that its peak is ``peak`` [N·m].
+
+    .. math:: \\tau_d(t) = \\frac{\\text{peak}}{92}\\,\\big(20 + 2\\sin 20(t-1) + 30\\sin 10(t-0.5)
+              + 20\\,u(t-0.5) + 20\\,u(t-1)\\big)
 
     The disturbance enters eq. 1 on the left-hand side, so it opposes τ.
 
     Attributes:
         scale: Factor on the whole signal; 0 switches it off.
+        peak: Peak of the signal per joint [N·m], one or one per joint; ``None`` is the
+            paper's 92 N·m (or the design's).
     """
 
     scale: float = 1.0
+    peak: Amount = None
+    _weight: float | Vector = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        non_negative_float("disturbance.scale", self.scale)
+        object.__setattr__(self, "scale", non_negative_float("disturbance.scale", self.scale))
+        object.__setattr__(self, "peak", _amount("disturbance.peak", self.peak))
+        peak = PAPER_PEAK if self.peak is None else np.asarray(self.peak, dtype=float)
+        weight = self.scale * peak / PAPER_PEAK
+        object.__setattr__(self, "_weight", float(weight) if np.ndim(weight) == 0 else weight)
 
-    def value(self, t: float) -> float:
-        """τ_d(t) of one joint [N·m]."""
-        steps = (20.0 if t >= 0.5 else 0.0) + (20.0 if t >= 1.0 else 0.0)
-        return self.scale * (
-            20.0 + 2.0 * math.sin(20.0 * (t - 1.0)) + 30.0 * math.sin(10.0 * (t - 0.5)) + steps
-        )
+    @property
+    def joints(self) -> int | None:
+        """Number of per-joint values, ``None`` when one value is for every joint."""
+        return _joints(self.peak)
+
+    def value(self, t: float) -> float | Vector:
+        """τ_d(t) [N·m]: one value for all joints, or one per joint when ``peak`` is per joint."""
+        return self._weight * paper_disturbance_shape(t)
+
+    def bound(self) -> float | Vector:
+        """Largest |τ_d| over time [N·m] (its peak times its scale)."""
+        return self._weight * PAPER_PEAK
+
+    def describe(self) -> str:
+        """One line for reports."""
+        peak = self.bound()
+        return "no disturbance" if not np.any(peak) else f"paper disturbance, peak {_text(peak)} N·m"
+
+
+def _text(value: float | Vector) -> str:
+    """A number, or per-joint numbers in brackets, for one-line descriptions."""
+    values = np.atleast_1d(np.asarray(value, dtype=float))
+    if values.size == 1 or np.all(values == values[0]):
+        return f"{values[0]:.3g}"
+    return "[" + ", ".join(f"{v:.3g}" for v in values) + "]"

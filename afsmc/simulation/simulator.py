@@ -12,11 +12,12 @@ from afsmc.control.controllers.controller import Controller
 from afsmc.core.exceptions import InvalidParameterError, SimulationDivergedError, UnknownNameError
 from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint, positive_float, steps_per_period
+from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
-from afsmc.simulation.digital_loop import DigitalLoop, Sensor
 from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult
+from afsmc.simulation.sensor import Sensor
 
 Integrator = Literal["euler", "rk4", "native"]
 OnDivergence = Literal["raise", "return"]

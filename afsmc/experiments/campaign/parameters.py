@@ -3,7 +3,7 @@
 Adding a source of uncertainty is one entry in :data:`PARAMETERS`: a name, its unit, the
 values it admits and a function that applies a value to the :class:`RunInputs` of a run
 (the scenario, the initial-state offset and the digital loop). Measurement noise enters
-through :class:`afsmc.simulation.digital_loop.DigitalLoop` (``noise_q``, ``noise_dq``), seeded per
+through :class:`afsmc.model.digital_loop.DigitalLoop` (``noise_q``, ``noise_dq``), seeded per
 sample so that every controller sees the same noise on the same sample.
 """
 

@@ -129,7 +129,7 @@ def build_run(setup: RunSetup, spec: RunSpec) -> tuple[Scenario, RobotModel, dic
         start = initial_state(scenario, robot, scenario.trajectory(robot))
         options["q0"] = robot.integrate(start, np.array(inputs.q0_offset))
     if inputs.noise_q > 0.0 or inputs.noise_dq > 0.0:
-        from afsmc.simulation.digital_loop import DigitalLoop
+        from afsmc.model.digital_loop import DigitalLoop
 
         seed = noise_seed(setup.seed, spec.sample)
         options["digital_loop"] = DigitalLoop(noise_q=inputs.noise_q, noise_dq=inputs.noise_dq, seed=seed)

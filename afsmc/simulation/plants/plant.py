@@ -60,6 +60,12 @@ class Plant(ABC):
         self.friction = friction
         self.disturbance = disturbance
         self.mismatch = mismatch
+        self._no_torque = np.zeros(robot.nv)
+        for name, value in (("friction", friction), ("disturbance", disturbance)):
+            if value is not None and value.joints not in (None, robot.nv):
+                raise InvalidParameterError(
+                    name, value, f"one value for all joints, or one per joint ({robot.nv})"
+                )
         self._prepare(robot, model)
 
     def _prepare(self, robot: RobotModel, model: RobotModel | None) -> None:  # noqa: B027 - optional hook
@@ -72,10 +78,8 @@ class Plant(ABC):
 
     def external_torque(self, t: float, dq: Vector) -> Vector:
         """Friction plus disturbance, the torques that oppose τ at time t [N·m]."""
-        disturbance = 0.0 if self.disturbance is None else self.disturbance.value(t)
-        if self.friction is None:
-            return np.full(self.robot.nv, disturbance)
-        return self.friction.torque(dq) + disturbance
+        torque = self._no_torque if self.friction is None else self.friction.torque(dq)
+        return torque if self.disturbance is None else torque + self.disturbance.value(t)
 
     def saturate(self, tau: Vector) -> Vector:
         """The torque the actuators can apply for a command τ [N·m]."""
@@ -100,17 +104,8 @@ class Plant(ABC):
     def describe(self) -> str:
         """One-line description for reports."""
         parts = [self.mismatch.describe()]
-        parts.append(
-            "no friction"
-            if self.friction is None or self.friction.scale == 0.0
-            else f"friction {self.friction.viscous * self.friction.scale:g} q̇ + "
-            f"{self.friction.coulomb * self.friction.scale:g} sign(q̇) N·m"
-        )
+        parts.append("no friction" if self.friction is None else self.friction.describe())
         if self.torque_limit is not None:
             parts.append("torque saturation at the effort limits")
-        parts.append(
-            "no disturbance"
-            if self.disturbance is None or self.disturbance.scale == 0.0
-            else f"paper disturbance x{self.disturbance.scale:g}"
-        )
+        parts.append("no disturbance" if self.disturbance is None else self.disturbance.describe())
         return ", ".join(parts)
