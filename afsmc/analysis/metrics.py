@@ -47,20 +47,26 @@ def per_sample_sums(result: SimulationResult, sample_time: float = 1e-3) -> tupl
     return err.sum(axis=0), (t[:, None] * err).sum(axis=0)
 
 
-def total_variation_rate(result: SimulationResult) -> Vector:
-    """Chattering index: Σ|τ_{k+1} - τ_k| divided by the duration [N·m/s]."""
+def total_variation_rate(result: SimulationResult, signal: str = "tau") -> Vector:
+    """Chattering index: Σ|x_{k+1} − x_k| / duration of τ (or of u_r with ``signal="u_r"``) [N·m/s].
+
+    Of τ it includes the smooth variation of u_eq along the motion; of u_r, the reaching
+    torque alone, it is the switching the robust term adds.
+    """
     if result.t.size < 2:
         return np.zeros(result.joint_count)
-    return np.abs(np.diff(result.tau, axis=0)).sum(axis=0) / result.duration
+    values = getattr(result, signal)
+    return np.abs(np.diff(values, axis=0)).sum(axis=0) / result.duration
 
 
-def high_frequency_fraction(result: SimulationResult, cutoff: float = 50.0) -> Vector:
-    """Fraction of the torque's power (mean removed) above ``cutoff`` [Hz], in [0, 1]."""
+def high_frequency_fraction(result: SimulationResult, cutoff: float = 50.0, signal: str = "tau") -> Vector:
+    """Fraction of the power (mean removed) of τ (or u_r) above ``cutoff`` [Hz], in [0, 1]."""
     cutoff = positive_float("cutoff", cutoff)
     if result.t.size < 4:
         return np.zeros(result.joint_count)
     dt = float(result.t[1] - result.t[0])
-    tau = result.tau - result.tau.mean(axis=0)
+    values = getattr(result, signal)
+    tau = values - values.mean(axis=0)
     power = np.abs(np.fft.rfft(tau, axis=0)) ** 2
     freq = np.fft.rfftfreq(tau.shape[0], dt)
     total = power.sum(axis=0)
@@ -70,7 +76,10 @@ def high_frequency_fraction(result: SimulationResult, cutoff: float = 50.0) -> V
 
 @dataclass(frozen=True)
 class Metrics:
-    """All indices of one run, one value per joint (see the functions of this module)."""
+    """All indices of one run, one value per joint (see the functions of this module).
+
+    ``energy`` is ∫τ² dt [N²·m²·s]; the ``reaching_`` indices are those of u_r alone.
+    """
 
     iae: Vector
     itae: Vector
@@ -81,6 +90,9 @@ class Metrics:
     rms_torque: Vector
     chattering: Vector
     high_frequency_fraction: Vector
+    reaching_chattering: Vector
+    reaching_high_frequency_fraction: Vector
+    energy: Vector
 
     def to_dict(self) -> dict[str, list[float]]:
         """Plain lists, for JSON."""
@@ -106,4 +118,7 @@ def compute_metrics(result: SimulationResult, sample_time: float = 1e-3, cutoff:
         rms_torque=np.sqrt((result.tau**2).mean(axis=0)),
         chattering=total_variation_rate(result),
         high_frequency_fraction=high_frequency_fraction(result, cutoff),
+        reaching_chattering=total_variation_rate(result, "u_r"),
+        reaching_high_frequency_fraction=high_frequency_fraction(result, cutoff, "u_r"),
+        energy=_integral(result.tau**2, result.t),
     )

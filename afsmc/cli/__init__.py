@@ -7,11 +7,11 @@ import sys
 from collections.abc import Sequence
 from typing import NoReturn
 
-from afsmc.cli import campaign, fis, robots, simulation, validation, viewer
+from afsmc.cli import campaign, design, fis, robots, simulation, validation, viewer
 from afsmc.core.exceptions import AfsmcError
 
 #: Modules that register subcommands, in the order of ``afsmc --help``.
-COMMAND_GROUPS = (simulation, robots, viewer, validation, fis, campaign)
+COMMAND_GROUPS = (simulation, design, robots, viewer, validation, fis, campaign)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -18,6 +18,11 @@ def add_plant_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--plant", choices=list(PLANT_BACKENDS), help="physics engine of the plant (default pinocchio)"
     )
+    add_loop_options(p)
+
+
+def add_loop_options(p: argparse.ArgumentParser) -> None:
+    """The digital-loop options (all off by default: the ideal loop)."""
     loop = p.add_argument_group("digital loop (default: ideal; see docs/simulation.md)")
     loop.add_argument("--noise-q", type=float, help="σ of the position noise [rad] (default 0)")
     loop.add_argument("--noise-dq", type=float, help="σ of the velocity noise [rad/s] (default 0)")

@@ -14,25 +14,22 @@ from a default. The rule:
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 from typing import Any
 
 from afsmc.cli.plant_options import LOOP_OPTIONS, add_plant_options, digital_loop
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.design.paper import SCENARIOS, get_scenario
-from afsmc.design.scenario import GAIN_FIELDS, Scenario
+from afsmc.design.scenario import DESIGN_MODES, GAIN_FIELDS, SUPERVISOR_SCALES, Scenario
 from afsmc.experiments.run_request import RunRequest
 from afsmc.experiments.runner import CONTROLLERS
 from afsmc.model.mismatch import ModelMismatch
 
 #: Options that change the scenario, by their argparse destination.
-SCENARIO_OPTIONS = (
-    "scenario",
-    "duration",
-    "payload",
-    "payload_frame",
-    "mass_scale",
-    "torque_limits",
+SCENARIO_OPTIONS: tuple[str, ...] = (
+    *("scenario", "duration", "design", "bandwidth", "supervisor_scale"),
+    *("payload", "payload_frame", "mass_scale", "torque_limits"),
     *GAIN_FIELDS,
 )
 #: Options a replayed sweep row fixes (a row is replayed exactly).
@@ -43,24 +40,46 @@ REPLAYED_OPTIONS: tuple[str, ...] = (
 )
 
 
-def add_run_options(p: argparse.ArgumentParser, *, replay: bool) -> None:
-    """Add the scenario, robot, timing and plant options (and ``--preset``/``--from-sweep``)."""
+def add_scenario_options(p: argparse.ArgumentParser) -> None:
+    """``--scenario``, the robot, the duration, the design choices and any fixed gains."""
     p.add_argument("--scenario", choices=list(SCENARIOS), help="paper scenario (default tracking)")
     add_robot_arguments(p)
     p.set_defaults(robot=None)  # "not given": the bundled arm, or what a replayed row names
     p.add_argument("--duration", type=float, help="simulated time [s] (default: the scenario's)")
+    p.add_argument(
+        "--design",
+        choices=list(DESIGN_MODES),
+        help="gains from the paper or derived from the robot (default auto: the paper's on the paper's arm)",
+    )
+    p.add_argument("--bandwidth", type=float, help="surface bandwidth λ to design for [rad/s] (default 20)")
+    p.add_argument(
+        "--supervisor-scale",
+        choices=list(SUPERVISOR_SCALES),
+        help="supervisor input scales: from the error bound, or the paper's ±0.01 (default derived)",
+    )
+    for name in GAIN_FIELDS:
+        flag, what = f"--{name.replace('_', '-')}", f"{name}: a number or one per joint (a,b,...)"
+        p.add_argument(flag, dest=name, help=f"{what} (default: the design's)")
+
+
+def add_timing_options(p: argparse.ArgumentParser) -> None:
+    """``--dt`` and ``--control-dt``."""
+    p.add_argument("--dt", type=float, help="physics step [s] (default 1e-4)")
+    p.add_argument("--control-dt", type=float, help="control period [s] (default: dt)")
+
+
+def add_run_options(p: argparse.ArgumentParser, *, replay: bool) -> None:
+    """Add the scenario, robot, plant, timing and loop options (and ``--preset``/``--from-sweep``)."""
+    add_scenario_options(p)
     p.add_argument("--payload", type=float, help="plant payload at the end effector [kg] (default 0)")
     p.add_argument("--payload-frame", help="link carrying the payload (default: the end effector)")
     p.add_argument("--mass-scale", type=float, help="plant link masses x this factor (default 1)")
     p.add_argument(
-        "--torque-limits", action="store_true", default=None, help="saturate torques at the effort limits"
+        "--torque-limits",
+        action=argparse.BooleanOptionalAction,
+        help="saturate torques at the URDF's effort limits (default: where the URDF gives them)",
     )
-    for name in GAIN_FIELDS:
-        p.add_argument(
-            f"--{name.replace('_', '-')}", dest=name, help=f"{name}: a number or one per joint (a,b,...)"
-        )
-    p.add_argument("--dt", type=float, help="physics step [s] (default 1e-4)")
-    p.add_argument("--control-dt", type=float, help="control period [s] (default: dt)")
+    add_timing_options(p)
     add_plant_options(p)
     if replay:
         p.add_argument("--from-sweep", metavar="FILE", help="replay a run of a sweep's results (with --row)")
@@ -87,11 +106,16 @@ def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = No
     changes: dict[str, Any] = {
         f: _gains(f, getattr(args, f)) for f in GAIN_FIELDS if getattr(args, f) is not None
     }
-    if args.duration is not None:
-        changes["duration"] = args.duration
-    if args.torque_limits is not None:
+    for name in ("duration", "design", "supervisor_scale"):
+        if getattr(args, name, None) is not None:
+            changes[name] = getattr(args, name)
+    if getattr(args, "bandwidth", None) is not None:
+        changes["targets"] = replace(scenario.targets, bandwidth=args.bandwidth)
+    if getattr(args, "torque_limits", None) is not None:
         changes["torque_limits"] = args.torque_limits
     mismatch = scenario.mismatch
+    if not hasattr(args, "payload"):  # design: no plant options
+        return scenario.with_changes(**changes)
     if args.payload_frame is not None and args.payload is None and mismatch.payload == 0.0:
         raise InvalidParameterError("--payload-frame", args.payload_frame, "given with --payload")
     if any(getattr(args, f) is not None for f in ("payload", "payload_frame", "mass_scale")):

@@ -2,26 +2,74 @@
 
 from __future__ import annotations
 
+import numpy as np
+from numpy.typing import ArrayLike
+
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
+from afsmc.core.validation import non_negative_float, per_joint
 from afsmc.fuzzy import TwoInputSystem, supervisor
 
 
 class GainSupervisor:
-    """K_f,j = SUP(e_j, ė_j): large errors raise the gain, large error rates lower it.
+    """K_f,j = K_low,j + (K_high,j − K_low,j) · SUP(e_j / E_j, ė_j / Ė_j), low-pass filtered.
+
+    Large errors raise the gain, large error rates lower it (Table 2). The fuzzy system
+    works on normalized inputs in [-1, 1]² and gives a normalized gain in [0, 1], so each
+    joint has its own input scales E, Ė and its own gain range. The gain then passes a
+    first-order low-pass of time constant ``filter_time``, so that the supervisor cannot
+    close a fast loop through ė (ė responds within one sample to the torque it sets).
 
     Args:
-        system: Fuzzy system from (e [rad], ė [rad/s]) to K_f [N·m]; defaults to the
-            paper's Table 2 on [-0.01, 0.01]^2 with K_f in [4000, 7500].
+        error_scale: E, the error mapped to the edge of the e universe [rad], one or per joint.
+        error_rate_scale: Ė, likewise for ė [rad/s].
+        gain_range: (K_low, K_high) [N·m], each one or one per joint.
+        n: Number of joints.
+        filter_time: Time constant of the gain's low-pass [s]; 0 switches it off.
+        system: Normalized fuzzy system, inputs on [-1, 1]², output on [0, 1]; defaults to
+            the paper's Table 2.
     """
 
-    def __init__(self, system: TwoInputSystem | None = None) -> None:
-        self.system = system if system is not None else supervisor()
+    def __init__(
+        self,
+        error_scale: ArrayLike,
+        error_rate_scale: ArrayLike,
+        gain_range: tuple[ArrayLike, ArrayLike],
+        n: int,
+        filter_time: float = 0.0,
+        system: TwoInputSystem | None = None,
+    ) -> None:
+        self.error_scale = per_joint("error_scale", error_scale, n)
+        self.error_rate_scale = per_joint("error_rate_scale", error_rate_scale, n)
+        low = per_joint("gain_range low", gain_range[0], n, positive=False)
+        high = per_joint("gain_range high", gain_range[1], n)
+        if np.any(low < 0.0) or np.any(high <= low):
+            raise InvalidParameterError("gain_range", gain_range, "(low, high) with 0 <= low < high")
+        self.gain_low, self.gain_high = low, high
+        self.filter_time = non_negative_float("filter_time", filter_time)
+        self.system = system if system is not None else supervisor(1.0, 0.0, 1.0)
+        self._inv_e = 1.0 / self.error_scale
+        self._inv_de = 1.0 / self.error_rate_scale
+        self._span = high - low
+        self._gain: Vector | None = None
+        self._last_t = 0.0
 
     @property
-    def gain_range(self) -> tuple[float, float]:
-        """Smallest and largest gain the supervisor can output [N·m]."""
-        return self.system.output_range
+    def gain_range(self) -> tuple[Vector, Vector]:
+        """Smallest and largest gain the supervisor can output, per joint [N·m]."""
+        return self.gain_low.copy(), self.gain_high.copy()
 
-    def __call__(self, e: Vector, de: Vector) -> Vector:
-        """Gain K_f for each joint [N·m]; inputs beyond the universe are clamped."""
-        return self.system.evaluate_each(e, de)
+    def reset(self) -> None:
+        """Forget the filtered gain (the next call starts from the supervisor's output)."""
+        self._gain = None
+
+    def __call__(self, t: float, e: Vector, de: Vector) -> Vector:
+        """Gain K_f for each joint at time ``t`` [N·m]; inputs beyond the universe are clamped."""
+        target = self.gain_low + self._span * self.system.evaluate_each(e * self._inv_e, de * self._inv_de)
+        if self._gain is None or self.filter_time == 0.0:
+            self._gain = target
+        else:
+            h = t - self._last_t
+            self._gain = self._gain + (h / (self.filter_time + h)) * (target - self._gain)
+        self._last_t = t
+        return self._gain.copy()

@@ -7,3 +7,5 @@ from numpy.typing import NDArray
 
 #: A float vector (one value per joint) or an array indexed [step, joint].
 Vector = NDArray[np.float64]
+#: A boolean vector (one flag per joint).
+Mask = NDArray[np.bool_]

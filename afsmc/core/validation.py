@@ -38,14 +38,11 @@ def number(
         minimum: Require ``value >= minimum``.
         maximum: Require ``value <= maximum``.
     """
-    if positive:
-        expected = "a positive number"
-    elif minimum == 0.0 and maximum is None:
-        expected = "a non-negative number"
-    else:
-        bounds = [f">= {minimum:g}"] if minimum is not None else []
-        bounds += [f"<= {maximum:g}"] if maximum is not None else []
-        expected = " ".join(["a finite number", " and ".join(bounds)]).strip()
+    bounds = ["> 0"] if positive else [f">= {minimum:g}"] if minimum is not None else []
+    bounds += [f"<= {maximum:g}"] if maximum is not None else []
+    expected = {"> 0": "a positive number", ">= 0": "a non-negative number", "": "a finite number"}.get(
+        " and ".join(bounds), "a number " + " and ".join(bounds)
+    )
     if isinstance(value, bool | str | bytes) or not isinstance(value, int | float | np.integer | np.floating):
         raise InvalidParameterError(field, value, expected)
     x = float(value)

@@ -1,9 +1,13 @@
-"""The paper's two test cases (section VI) with its gains and its results (Tables 3 and 4)."""
+"""The paper's two test cases (section VI) with its gains and its results (Tables 3 and 4).
+
+The gains are the ``paper`` design: they apply on the paper's arm (the bundled
+``planar_3dof``) by default, and on any robot with ``design="paper"``.
+"""
 
 from __future__ import annotations
 
 from afsmc.core.exceptions import UnknownNameError
-from afsmc.design.scenario import PaperTable, Scenario
+from afsmc.design.scenario import PaperValues, Scenario
 from afsmc.model.fitted_motion import cosine_around_home, pick_place_around_home
 
 SCENARIOS: dict[str, Scenario] = {
@@ -11,13 +15,14 @@ SCENARIOS: dict[str, Scenario] = {
         name="tracking",
         duration=4.0,
         trajectory=cosine_around_home,
-        kp=300.0,
-        ki=250.0,
-        kd=20.0,
-        k_r=15000.0,
-        k_f=5000.0,
         start="on-trajectory",
-        paper=PaperTable(
+        paper=PaperValues(
+            kp=300.0,
+            ki=250.0,
+            kd=20.0,
+            k_r=15000.0,
+            k_f=5000.0,
+            kf_range=(4000.0, 7500.0),
             iae={"smc": (3.92, 3.62, 5.01), "fsmc": (0.54, 0.54, 0.54), "afsmc": (0.17, 0.16, 0.17)},
             itae={"smc": (16.81, 11.41, 17.4), "fsmc": (2.51, 2.52, 2.52), "afsmc": (0.76, 0.74, 0.75)},
         ),
@@ -26,13 +31,14 @@ SCENARIOS: dict[str, Scenario] = {
         name="pick-place",
         duration=12.0,
         trajectory=pick_place_around_home,
-        kp=20.0,
-        ki=15.0,
-        kd=5.0,
-        k_r=20000.0,
-        k_f=5500.0,
         start="home",
-        paper=PaperTable(
+        paper=PaperValues(
+            kp=20.0,
+            ki=15.0,
+            kd=5.0,
+            k_r=20000.0,
+            k_f=5500.0,
+            kf_range=(4000.0, 7500.0),
             iae={
                 "smc": (1395.7, 1194.0, 1336.7),
                 "fsmc": (723.8, 725.8, 728.6),

@@ -1,7 +1,10 @@
-"""A scenario: the task (motion, duration, start) and the conditions it is run under, as one value.
+"""A scenario: the task (motion, duration, start), the conditions it runs under, and any gains the
+user fixes, as one value.
 
-Scenarios are data: the paper's two are in :mod:`afsmc.design.paper`; any field can be
-changed with :meth:`Scenario.with_changes`, which validates like the constructor.
+Gains left at ``None`` come from the design step (:func:`afsmc.design.sizing.design`):
+the paper's numbers on the paper's arm, values derived from the robot elsewhere. Scenarios
+are data: the paper's two are in :mod:`afsmc.design.paper`; :meth:`Scenario.with_changes`
+validates like the constructor.
 """
 
 from __future__ import annotations
@@ -12,7 +15,9 @@ from dataclasses import dataclass, field, fields, replace
 import numpy as np
 
 from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
+from afsmc.core.types import Vector
 from afsmc.core.validation import choice, flag, number, positive_float
+from afsmc.design.targets import DesignTargets
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory
@@ -20,77 +25,126 @@ from afsmc.model.uncertainty import Friction, PaperDisturbance
 
 #: How a run starts: at rest at q_d(0), or at rest at the robot's home configuration.
 START_RULES = ("on-trajectory", "home")
+#: Where the gains come from: the paper's on the paper's arm and derived elsewhere ("auto"),
+#: always the paper's, or always derived from the robot.
+DESIGN_MODES = ("auto", "paper", "derived")
+#: Scales of the supervisor's inputs: derived from the error bound, or the paper's ±0.01.
+SUPERVISOR_SCALES = ("derived", "paper")
 #: Gains that are one positive number or one per joint.
 GAIN_FIELDS = ("kp", "ki", "kd", "k_r", "k_f")
+#: Optional positive numbers (``None``: from the design).
+DESIGN_FIELDS = ("loop_gain", "rate_loop_gain", "rate_filter_time")
+
+Gain = float | tuple[float, ...]
 
 
 @dataclass(frozen=True)
-class PaperTable:
-    """A results table of the paper: IAE and ITAE per joint for each controller."""
+class PaperValues:
+    """The paper's numbers for one scenario: its gains and its results (Tables 3 and 4).
 
+    Attributes:
+        kp, ki, kd: PID sliding-surface gains.
+        k_r: SMC switching gain [N·m].
+        k_f: FSMC output gain [N·m].
+        kf_range: AFSMC supervisor output range [N·m].
+        iae, itae: The paper's table: controller → one value per joint.
+    """
+
+    kp: float
+    ki: float
+    kd: float
+    k_r: float
+    k_f: float
+    kf_range: tuple[float, float]
     iae: dict[str, tuple[float, ...]]
     itae: dict[str, tuple[float, ...]]
 
 
 @dataclass(frozen=True)
 class Scenario:
-    """Everything that defines one of the paper's test cases.
+    """Everything that defines a test case; a field left at ``None`` is the design's.
 
     Attributes:
         name: Scenario name.
         duration: Simulated time [s].
         trajectory: Factory ``robot -> Trajectory``: the motion around the robot's home.
-        kp, ki, kd: PID sliding-surface gains, scalar or one per joint.
-        k_r: SMC switching gain [N·m], scalar or one per joint.
-        k_f: FSMC output gain [N·m], scalar or one per joint.
-        kf_range: AFSMC supervisor output range [N·m].
-        error_range: Half-width of the supervisor's input universes [rad, rad/s].
         start: ``"on-trajectory"`` starts at q_d(0) at rest; ``"home"`` at the robot's home
             configuration at rest (q = 0 for the planar arm).
-        loop_gain, rate_loop_gain: Targets of :func:`normalization_from_inertia`.
+        design: ``"auto"`` (the paper's gains on the paper's arm, derived elsewhere),
+            ``"paper"`` or ``"derived"``.
+        kp, ki, kd: PID sliding-surface gains, one or one per joint.
+        k_r: SMC switching gain [N·m], one or one per joint.
+        k_f: FSMC output gain [N·m], one or one per joint.
+        kf_range: AFSMC supervisor output range (low, high) [N·m], for every joint.
+        error_scale: Half-width E of the supervisor's e universe [rad], one or per joint.
+        error_rate_scale: Half-width Ė of its ė universe [rad/s], one or per joint.
+        supervisor_scale: Where E and Ė come from when not given: ``"derived"`` (the
+            error bound of the design) or ``"paper"`` (±0.01).
+        loop_gain: ρ, the per-period loop gain of the reaching law's s channel at the
+            largest gain; ``None``: the design's rule (it depends on the delay).
+        rate_loop_gain: ρ_ṡ, the static loop gain of its ṡ channel.
         rate_filter_time: Time constant of the ṡ estimate [s].
         friction: Joint friction of the plant; ``None`` for none.
         disturbance: Torque disturbance of the plant; ``None`` for none.
         mismatch: Plant parameters relative to the controller's model (eq. 4).
-        torque_limits: Saturate the plant's torque at the URDF's effort limits.
-        paper: The paper's table for this scenario.
+        torque_limits: Saturate the plant's torque at the URDF's effort limits; ``None``:
+            wherever the URDF gives one.
+        targets: Bounds and requirements the design sizes against.
+        paper: The paper's gains and table for this scenario.
     """
 
     name: str
     duration: float
     trajectory: Callable[[RobotModel], Trajectory]
-    kp: float | tuple[float, ...]
-    ki: float | tuple[float, ...]
-    kd: float | tuple[float, ...]
-    k_r: float | tuple[float, ...]
-    k_f: float | tuple[float, ...]
-    kf_range: tuple[float, float] = (4000.0, 7500.0)
-    error_range: float = 0.01
     start: str = "on-trajectory"
-    loop_gain: float = 1.0
-    rate_loop_gain: float = 0.25
-    rate_filter_time: float = 2e-3
+    design: str = "auto"
+    kp: Gain | None = None
+    ki: Gain | None = None
+    kd: Gain | None = None
+    k_r: Gain | None = None
+    k_f: Gain | None = None
+    kf_range: tuple[float, float] | None = None
+    error_scale: Gain | None = None
+    error_rate_scale: Gain | None = None
+    supervisor_scale: str = "derived"
+    loop_gain: float | None = None
+    rate_loop_gain: float | None = None
+    rate_filter_time: float | None = None
     friction: Friction | None = Friction()
     disturbance: PaperDisturbance | None = PaperDisturbance()
     mismatch: ModelMismatch = ModelMismatch()
-    torque_limits: bool = False
-    paper: PaperTable | None = field(default=None, compare=False)
+    torque_limits: bool | None = None
+    targets: DesignTargets = DesignTargets()
+    paper: PaperValues | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
             raise InvalidParameterError("name", self.name, "a non-empty string")
         if not callable(self.trajectory):
             raise InvalidParameterError("trajectory", self.trajectory, "a function robot -> Trajectory")
-        for name in ("duration", "error_range", "loop_gain", "rate_loop_gain", "rate_filter_time"):
-            object.__setattr__(self, name, positive_float(name, getattr(self, name)))
-        for name in GAIN_FIELDS:
+        object.__setattr__(self, "duration", positive_float("duration", self.duration))
+        for name in (*GAIN_FIELDS, "error_scale", "error_rate_scale"):
             object.__setattr__(self, name, _gain(name, getattr(self, name)))
-        object.__setattr__(self, "kf_range", _gain_range("kf_range", self.kf_range))
+        for name in DESIGN_FIELDS:
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, positive_float(name, getattr(self, name)))
+        if self.kf_range is not None:
+            object.__setattr__(self, "kf_range", _gain_range("kf_range", self.kf_range))
         choice("start", self.start, START_RULES)
-        flag("torque_limits", self.torque_limits)
+        choice("design", self.design, DESIGN_MODES)
+        choice("supervisor_scale", self.supervisor_scale, SUPERVISOR_SCALES)
+        if self.torque_limits is not None:
+            flag("torque_limits", self.torque_limits)
         _instance("friction", self.friction, Friction, optional=True)
         _instance("disturbance", self.disturbance, PaperDisturbance, optional=True)
         _instance("mismatch", self.mismatch, ModelMismatch)
+        _instance("targets", self.targets, DesignTargets)
+
+    def initial_state(self, robot: RobotModel, trajectory: Trajectory) -> Vector:
+        """q(0) of the start rule (the robot starts at rest) [rad]."""
+        if self.start == "home":
+            return np.array(robot.home, dtype=float)
+        return np.array(trajectory(0.0)[0], dtype=float)
 
     def with_changes(self, **changes: object) -> Scenario:
         """A copy with some fields replaced, validated like a new scenario."""
@@ -100,26 +154,28 @@ class Scenario:
         return replace(self, **changes)  # type: ignore[arg-type]
 
 
-def _gain(field: str, value: object) -> float | tuple[float, ...]:
-    """A positive gain, or a non-empty tuple of them (one per joint)."""
+def _gain(field_name: str, value: object) -> Gain | None:
+    """None, a positive number, or a non-empty tuple of them (one per joint)."""
+    if value is None:
+        return None
     if isinstance(value, list | tuple | np.ndarray):
         if len(value) == 0:
-            raise InvalidParameterError(field, value, "a positive number or one per joint")
-        return tuple(positive_float(field, v) for v in value)
-    return positive_float(field, value)
+            raise InvalidParameterError(field_name, value, "a positive number or one per joint")
+        return tuple(positive_float(field_name, v) for v in value)
+    return positive_float(field_name, value)
 
 
-def _gain_range(field: str, value: object) -> tuple[float, float]:
+def _gain_range(field_name: str, value: object) -> tuple[float, float]:
     """(low, high) with 0 <= low < high [N·m]."""
     if not isinstance(value, list | tuple) or len(value) != 2:
-        raise InvalidParameterError(field, value, "[low, high] in N·m")
-    low, high = (number(field, v, minimum=0.0) for v in value)
+        raise InvalidParameterError(field_name, value, "[low, high] in N·m")
+    low, high = (number(field_name, v, minimum=0.0) for v in value)
     if high <= low:
-        raise InvalidParameterError(field, value, "[low, high] with low < high")
+        raise InvalidParameterError(field_name, value, "[low, high] with low < high")
     return low, high
 
 
-def _instance(field: str, value: object, kind: type, *, optional: bool = False) -> None:
+def _instance(field_name: str, value: object, kind: type, *, optional: bool = False) -> None:
     if not (isinstance(value, kind) or (optional and value is None)):
         expected = f"a {kind.__name__}" + (" or None" if optional else "")
-        raise InvalidParameterError(field, value, expected)
+        raise InvalidParameterError(field_name, value, expected)

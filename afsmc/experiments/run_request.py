@@ -31,6 +31,7 @@ class RunRequest:
         plant_backend: Physics engine of the plant.
         digital_loop: Sensor and delay between plant and controller; ``None`` is ideal.
         q0: Initial configuration [rad]; ``None`` applies the scenario's start rule.
+        q0_offset: Offset of q(0) from the start rule [rad] (a campaign sample's).
         label: Stem of the output files.
     """
 
@@ -43,6 +44,7 @@ class RunRequest:
     plant_backend: str = "pinocchio"
     digital_loop: DigitalLoop | None = None
     q0: tuple[float, ...] | None = None
+    q0_offset: tuple[float, ...] | None = None
     label: str = ""
 
     def __post_init__(self) -> None:
@@ -75,6 +77,7 @@ class RunRequest:
             integrator=self.integrator,  # type: ignore[arg-type]
             on_divergence=on_divergence,
             q0=None if self.q0 is None else list(self.q0),
+            q0_offset=None if self.q0_offset is None else list(self.q0_offset),
             plant_model=plant_model,
             plant_backend=self.plant_backend,
             digital_loop=self.digital_loop,

@@ -1,111 +1,88 @@
-"""Turn a scenario into a run: the controller by name, the uncertain plant, the initial state."""
+"""Turn a scenario into a run: design it, build the controller by name and the plant, simulate.
+
+Controllers are reached by name through :data:`CONTROLLER_BUILDERS`, a table from name to
+a function of the :class:`~afsmc.design.sizing.Design`; adding a controller is one class in
+``afsmc/control/controllers/`` and one entry here.
+"""
 
 from __future__ import annotations
 
-import numpy as np
+from collections.abc import Callable
+
 from numpy.typing import ArrayLike
 
 from afsmc.control.controllers import (
     AdaptiveFuzzySlidingModeControl,
+    BoundaryLayerSlidingModeControl,
     ComputedTorque,
     Controller,
     FuzzySlidingModeControl,
     SlidingModeControl,
 )
-from afsmc.control.reaching_law import FuzzyReachingLaw
-from afsmc.control.sliding_surface import SurfaceGains
-from afsmc.control.supervisor import GainSupervisor
 from afsmc.core.exceptions import UnknownNameError
-from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint, positive_float, steps_per_period
-from afsmc.design.normalization import normalization_from_inertia
 from afsmc.design.paper import get_scenario
-from afsmc.design.scenario import START_RULES, Scenario
-from afsmc.fuzzy import supervisor
+from afsmc.design.scenario import Scenario
+from afsmc.design.sizing import Design, design
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.fitted_motion import check_within_limits
 from afsmc.model.provenance import INFO_KEY, robot_record
 from afsmc.model.robot import RobotModel
-from afsmc.model.trajectories import Trajectory, sample
 from afsmc.simulation.plants import plant_class
 from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import Integrator, OnDivergence, simulate
 
-#: Controllers the scenarios can build, in the paper's order.
-CONTROLLERS = ("ctc", "smc", "fsmc", "afsmc")
+#: Every controller by name: how it is built from a design.
+CONTROLLER_BUILDERS: dict[str, Callable[[Design], Controller]] = {
+    "ctc": lambda d: ComputedTorque(d.tracking()),
+    "smc": lambda d: SlidingModeControl(d.tracking(), d.k_r),
+    "smc-bl": lambda d: BoundaryLayerSlidingModeControl(d.tracking(), d.k_r, d.boundary_layer),
+    "fsmc": lambda d: FuzzySlidingModeControl(d.tracking(), d.reaching_law(), d.k_f),
+    "afsmc": lambda d: AdaptiveFuzzySlidingModeControl(d.tracking(), d.reaching_law(), d.supervisor()),
+}
+#: Controllers the scenarios can build.
+CONTROLLERS = tuple(CONTROLLER_BUILDERS)
 #: The three controllers the paper compares.
 COMPARED = ("smc", "fsmc", "afsmc")
 
 
-def initial_state(scenario: Scenario, robot: RobotModel, trajectory: Trajectory) -> Vector:
-    """q(0) for the scenario's start rule (the robot starts at rest)."""
-    if scenario.start == "home":
-        return np.array(robot.home, dtype=float)
-    if scenario.start == "on-trajectory":
-        return np.array(trajectory(0.0)[0], dtype=float)
-    raise UnknownNameError("start", scenario.start, START_RULES)
-
-
-def build_controller(
-    name: str, scenario: Scenario, robot: RobotModel, control_dt: float, trajectory: Trajectory | None = None
-) -> Controller:
-    """A controller of the scenario, by name (ctc, smc, fsmc, afsmc), on the nominal model.
-
-    FSMC and AFSMC get the same surface, reaching law and normalization; only K_f differs.
-    """
-    if name not in CONTROLLERS:
+def build_controller(name: str, plan: Design) -> Controller:
+    """The controller ``name`` of a design (see :data:`CONTROLLERS`), on the nominal model."""
+    if name not in CONTROLLER_BUILDERS:
         raise UnknownNameError("controller", name, CONTROLLERS)
-    n = robot.nv
-    trajectory = trajectory or scenario.trajectory(robot)
-    gains = SurfaceGains.create(scenario.kp, scenario.ki, scenario.kd, n)
-    per_joint("k_r", scenario.k_r, n)  # checked for every controller: a wrong length is a mistake
-    per_joint("k_f", scenario.k_f, n)
-    common = {"rate_filter_time": scenario.rate_filter_time}
-    if name == "ctc":
-        return ComputedTorque(robot, trajectory, gains, **common)
-    if name == "smc":
-        return SlidingModeControl(robot, trajectory, gains, scenario.k_r, **common)
-    reaching = fuzzy_reaching_law(scenario, robot, control_dt, trajectory)
-    if name == "fsmc":
-        return FuzzySlidingModeControl(robot, trajectory, gains, reaching, scenario.k_f, **common)
-    gain_supervisor = GainSupervisor(supervisor(scenario.error_range, *scenario.kf_range))
-    return AdaptiveFuzzySlidingModeControl(robot, trajectory, gains, reaching, gain_supervisor, **common)
-
-
-def fuzzy_reaching_law(
-    scenario: Scenario, robot: RobotModel, control_dt: float, trajectory: Trajectory
-) -> FuzzyReachingLaw:
-    """The reaching law shared by FSMC and AFSMC, normalized for the largest gain of either."""
-    times = np.linspace(0.0, scenario.duration, 201)
-    configurations = [*list(sample(trajectory, times)[0]), initial_state(scenario, robot, trajectory)]
-    surface_scale, rate_scale = normalization_from_inertia(
-        robot,
-        configurations,
-        scenario.kd,
-        max(float(np.max(scenario.k_f)), scenario.kf_range[1]),
-        control_dt,
-        scenario.loop_gain,
-        scenario.rate_loop_gain,
-    )
-    return FuzzyReachingLaw(surface_scale, rate_scale, robot.nv)
+    return CONTROLLER_BUILDERS[name](plan)
 
 
 def build_plant(
-    scenario: Scenario, robot: RobotModel, plant_model: RobotModel | None = None, backend: str = "pinocchio"
+    scenario: Scenario, plan: Design, plant_model: RobotModel | None = None, backend: str = "pinocchio"
 ) -> Plant:
-    """The scenario's uncertain plant around the nominal model (or on ``plant_model``).
+    """The uncertain plant of a design: its friction, disturbance and saturation, the scenario's mismatch.
 
-    ``backend`` is the physics engine: ``"pinocchio"`` or ``"mujoco"`` (see :mod:`afsmc.simulation.plants`).
+    ``plant_model`` is the plant's own model (e.g. a perturbed URDF file); ``None`` perturbs
+    the nominal model in memory by the scenario's mismatch. ``backend`` is the physics
+    engine: ``"pinocchio"`` or ``"mujoco"`` (see :mod:`afsmc.simulation.plants`).
     """
     return plant_class(backend)(
-        robot,
-        friction=scenario.friction,
-        disturbance=scenario.disturbance,
+        plan.robot,
+        friction=plan.friction,
+        disturbance=plan.disturbance,
         mismatch=scenario.mismatch,
-        torque_limits=scenario.torque_limits,
+        torque_limits=plan.torque_limits,
         model=plant_model,
     )
+
+
+def design_record(plan: Design) -> dict[str, object]:
+    """What a result records of its design: the mode and the scales that set the controllers."""
+    return {
+        "design": plan.mode,
+        "supervisor_scale": plan.supervisor_scale,
+        "bandwidth": plan.bandwidth,
+        "loop_gain": plan.loop_gain,
+        "torque_limits": plan.torque_limits,
+        "effort_limit": plan.effort.tolist(),
+    }
 
 
 def run_scenario(
@@ -118,15 +95,16 @@ def run_scenario(
     integrator: Integrator = "euler",
     on_divergence: OnDivergence = "return",
     q0: ArrayLike | None = None,
+    q0_offset: ArrayLike | None = None,
     plant_model: RobotModel | None = None,
     plant_backend: str = "pinocchio",
     digital_loop: DigitalLoop | None = None,
 ) -> SimulationResult:
-    """Simulate one controller on one scenario; the planar arm unless ``robot`` is given.
+    """Design and simulate one controller on one scenario; the planar arm unless ``robot`` is given.
 
     Args:
         scenario: A :class:`Scenario` or the name of a paper scenario.
-        controller: ``ctc``, ``smc``, ``fsmc`` or ``afsmc``.
+        controller: One of :data:`CONTROLLERS`.
         robot: The nominal model (the controller's); the plant perturbs it per the scenario.
         dt: Physics step [s].
         control_dt: Control period [s]; ``None`` means every physics step.
@@ -134,11 +112,13 @@ def run_scenario(
         integrator: ``"euler"``, ``"rk4"`` or ``"native"`` (the MuJoCo plant's own step).
         on_divergence: ``"return"`` (default here) or ``"raise"``.
         q0: Initial configuration [rad]; ``None`` applies the scenario's start rule.
+        q0_offset: Offset of q(0) from the start rule, per degree of freedom [rad]
+            (ignored when ``q0`` is given).
         plant_model: The plant's own model, e.g. from a perturbed URDF file; ``None``
             perturbs ``robot`` in memory by the scenario's mismatch.
         plant_backend: Physics engine of the plant: ``"pinocchio"`` or ``"mujoco"``.
         digital_loop: Noise, quantization, delay and velocity estimation between plant and
-            controller; ``None`` is the ideal loop.
+            controller; ``None`` is the ideal loop. The design is sized for it.
     """
     scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
     if duration is not None:
@@ -147,19 +127,24 @@ def run_scenario(
     dt = positive_float("dt", dt)
     control_dt = dt if control_dt is None else positive_float("control_dt", control_dt)
     steps_per_period(control_dt, dt)
-    positive_float("duration", scenario.duration)
-    trajectory = scenario.trajectory(robot)
-    check_within_limits(trajectory, robot, scenario.duration)
-    ctrl = build_controller(controller, scenario, robot, control_dt, trajectory)
+    if controller not in CONTROLLER_BUILDERS:
+        raise UnknownNameError("controller", controller, CONTROLLERS)
+    plan = design(robot, scenario, control_dt, digital_loop)
+    check_within_limits(plan.trajectory, robot, scenario.duration)
+    start = (
+        plan.start
+        if q0_offset is None
+        else robot.integrate(plan.start, per_joint("q0_offset", q0_offset, robot.nv, positive=False))
+    )
     return simulate(
-        ctrl,
-        build_plant(scenario, robot, plant_model, plant_backend),
-        initial_state(scenario, robot, trajectory) if q0 is None else q0,
+        build_controller(controller, plan),
+        build_plant(scenario, plan, plant_model, plant_backend),
+        start if q0 is None else q0,
         scenario.duration,
         dt=dt,
         control_dt=control_dt,
         integrator=integrator,
         on_divergence=on_divergence,
-        info={"scenario": scenario.name, INFO_KEY: robot_record(robot)},
+        info={"scenario": scenario.name, INFO_KEY: robot_record(robot), **design_record(plan)},
         digital_loop=digital_loop,
     )

@@ -13,6 +13,8 @@ from afsmc.model.trajectories import CosineTrajectory, Reference, TanhPickPlace,
 
 #: Fraction of the room between home and a joint limit that a fitted motion may use.
 LIMIT_MARGIN = 0.9
+#: Smallest factor on the paper's amplitude that an actuator fit may choose [-].
+MIN_AMPLITUDE = 0.05
 
 
 class AroundHome:
@@ -32,6 +34,17 @@ class AroundHome:
         delta, d_delta, dd_delta = self.offsets(t)
         q = self.home + delta if self._flat else self.robot.integrate(self.home, delta)
         return q, d_delta, dd_delta
+
+    def scaled(self, factor: ArrayLike) -> AroundHome:
+        """The same motion with each joint's offsets (and their derivatives) times ``factor``."""
+        gain = per_joint("factor", factor, self.robot.nv, positive=False)
+        offsets = self.offsets
+
+        def shrunk(t: float) -> Reference:
+            delta, d_delta, dd_delta = offsets(t)
+            return gain * delta, gain * d_delta, gain * dd_delta
+
+        return AroundHome(self.robot, shrunk, self.home)
 
 
 def room_to_limits(robot: RobotModel, home: Vector) -> tuple[Vector, Vector]:
@@ -115,3 +128,52 @@ def _joint_of_coordinate(robot: RobotModel, index: int) -> str:
         if joint.idx_q <= index < joint.idx_q + joint.nq:
             return name
     return str(index)
+
+
+def peak_torque(robot: RobotModel, trajectory: Trajectory, times: Vector) -> Vector:
+    """max over ``times`` of |B(q_d)q̈_d + C(q_d, q̇_d)q̇_d + g(q_d)| per joint [N·m]."""
+    q, dq, ddq = sample(trajectory, times)
+    return np.max(np.abs([robot.inverse_dynamics(*state) for state in zip(q, dq, ddq, strict=True)]), axis=0)
+
+
+def fit_to_actuators(
+    robot: RobotModel,
+    motion: AroundHome,
+    duration: float,
+    effort: Vector,
+    torque_fraction: float,
+    speed_fraction: float,
+    samples: int = 201,
+) -> tuple[AroundHome, Vector]:
+    """``motion`` shrunk so that its torque and speed stay within fractions of the limits.
+
+    Each joint's amplitude is first capped so that max |q̇_d| is at most ``speed_fraction``
+    of its velocity limit; then one factor α ∈ [α_min, 1] for all joints is found by
+    bisection so that max |u(q_d, q̇_d, q̈_d)| ≤ ``torque_fraction`` · effort on every joint
+    (gravity does not shrink with the amplitude, so the torque is not linear in α).
+    Joints with no effort or velocity limit (0 or infinite) constrain nothing.
+
+    Returns:
+        The fitted motion and the factor of each joint's amplitude [-].
+    """
+    times = np.linspace(0.0, duration, samples)
+    speed = np.max(np.abs(sample(motion, times)[1]), axis=0)
+    limit = robot.velocity_limit
+    bounded = (limit > 0.0) & np.isfinite(limit) & (speed > 0.0)
+    cap = np.ones(robot.nv)
+    cap[bounded] = np.minimum(1.0, speed_fraction * limit[bounded] / speed[bounded])
+    limited = (effort > 0.0) & np.isfinite(effort)
+
+    def fits(alpha: float) -> bool:
+        torque = peak_torque(robot, motion.scaled(alpha * cap), times)
+        return bool(np.all(torque[limited] <= torque_fraction * effort[limited]))
+
+    low, high = MIN_AMPLITUDE, 1.0
+    if fits(high):
+        low = high
+    elif fits(low):
+        for _ in range(12):
+            middle = 0.5 * (low + high)
+            low, high = (middle, high) if fits(middle) else (low, middle)
+    factor = low * cap
+    return motion.scaled(factor), factor

@@ -34,11 +34,14 @@ class RobotDefaults:
         home: Home configuration of the full model [rad, m]; ``None`` takes the SRDF's
             reference posture, or the neutral configuration when there is none.
         end_effector: Frame carrying a payload; ``None`` means the model's last frame.
+        urdf: File name of the URDF in the loader's folder, where example-robot-data's own
+            table loads another robot's (its ``ur3`` loads the UR5's ``ur5_robot.urdf``).
     """
 
     joints: tuple[str, ...] | None = None
     home: tuple[float, ...] | None = None
     end_effector: str | None = None
+    urdf: str | None = None
 
 
 _UR_HOME = (0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0)
@@ -47,7 +50,7 @@ _PANDA_ARM = tuple(f"panda_joint{i}" for i in range(1, 8))
 #: Fixed-base manipulators of example-robot-data that afsmc lists, with their defaults.
 ROBOT_DEFAULTS: dict[str, RobotDefaults] = {
     BUNDLED: RobotDefaults(end_effector="tool"),
-    "ur3": RobotDefaults(home=_UR_HOME, end_effector="tool0"),
+    "ur3": RobotDefaults(home=_UR_HOME, end_effector="tool0", urdf="ur3_robot.urdf"),
     "ur3_limited": RobotDefaults(home=_UR_HOME, end_effector="tool0"),
     "ur5": RobotDefaults(home=_UR_HOME, end_effector="tool0"),
     "ur5_limited": RobotDefaults(home=_UR_HOME, end_effector="tool0"),
@@ -154,6 +157,7 @@ def load_robot(
     desc = describe_robot(spec, package_dirs)
     check_meshes(desc.urdf, desc.package_dirs)
     robot = RobotModel.from_urdf(desc.urdf, desc.gravity if gravity is None else gravity)
+    robot.name = desc.name
     robot.package_dirs = desc.package_dirs
     if visuals:
         robot.load_visuals()
@@ -226,7 +230,8 @@ def _erd_description(name: str, extra: tuple[Path, ...]) -> RobotDescription:
     from example_robot_data import robots_loader
 
     loader = _erd_loaders()[name]
-    relative = Path(loader.path) / loader.urdf_subpath / loader.urdf_filename
+    filename = ROBOT_DEFAULTS[name].urdf or loader.urdf_filename
+    relative = Path(loader.path) / loader.urdf_subpath / filename
     root = Path(robots_loader.getModelPath(str(relative)))
     srdf = root / loader.path / loader.srdf_subpath / loader.srdf_filename if loader.srdf_filename else None
     return RobotDescription(

@@ -47,6 +47,8 @@ class RobotModel:
         self.model = model
         self.data = model.createData()
         self.source = source
+        #: Short name for tables: the registry name, or the URDF's file name without suffix.
+        self.name = urdf.stem if urdf is not None else source
         #: URDF the model was built from, if any.
         self.urdf = urdf
         #: Folders searched for ``package://`` meshes.
@@ -231,6 +233,7 @@ class RobotModel:
             model = pin.buildReducedModel(self.model, lock, q_locked)
         robot = RobotModel(model, f"{self.source} [{', '.join(joints)}]", urdf=self.urdf)
         robot.visual_model = visuals
+        robot.name = self.name
         robot.package_dirs = self.package_dirs
         robot.end_effector = self.end_effector
         robot.reduction = (tuple(joints), q_locked)
@@ -261,6 +264,7 @@ class RobotModel:
             model.inertias[joint] = model.inertias[joint] + point
         robot = RobotModel(model, f"{self.source} ({mismatch.describe()})", urdf=None)
         robot.home, robot.end_effector, robot.reduction = self.home, self.end_effector, self.reduction
+        robot.name = self.name
         return robot
 
     def check_configuration(self, field: str, q: ArrayLike) -> Vector:

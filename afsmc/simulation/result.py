@@ -14,7 +14,7 @@ from afsmc.core.exceptions import ResultFileError
 from afsmc.core.types import Vector
 
 #: Array fields, each indexed [step, joint] except ``t`` which is [step].
-ARRAYS = ("t", "q", "dq", "q_d", "dq_d", "e", "s", "tau", "gain")
+ARRAYS = ("t", "q", "dq", "q_d", "dq_d", "e", "s", "tau", "gain", "u_r")
 
 
 @dataclass
@@ -31,6 +31,7 @@ class SimulationResult:
         s: Sliding variable (held between control updates).
         tau: Applied torque [N·m] (held between control updates).
         gain: Reaching gain in effect (K_r, K_f) [N·m].
+        u_r: Reaching torque, the controller's command minus u_eq (before saturation) [N·m].
         info: Run metadata: controller, scenario, dt, control_dt, integrator, robot, plant.
         status: ``"ok"`` or ``"diverged"``.
         message: Why the run stopped early, empty when it did not.
@@ -45,6 +46,7 @@ class SimulationResult:
     s: Vector
     tau: Vector
     gain: Vector
+    u_r: Vector
     info: dict[str, Any] = field(default_factory=dict)
     status: str = "ok"
     message: str = ""

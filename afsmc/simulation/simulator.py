@@ -15,6 +15,7 @@ from afsmc.core.validation import per_joint, positive_float, steps_per_period
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
+from afsmc.simulation.outcome import TrackingCheck, assess
 from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.sensor import Sensor
@@ -37,6 +38,7 @@ def simulate(
     on_divergence: OnDivergence = "raise",
     info: dict[str, object] | None = None,
     digital_loop: DigitalLoop | None = None,
+    check: TrackingCheck = TrackingCheck(),
 ) -> SimulationResult:
     """Run the controller against the plant from (q0, q̇0) for ``duration`` seconds.
 
@@ -62,6 +64,8 @@ def simulate(
         digital_loop: Measurement noise, encoder quantization, computation delay and
             velocity estimation between plant and controller; ``None`` is the ideal loop
             (exact state, torque applied at once). The result records the true state.
+        check: What an ``ok`` run must also satisfy (tracking, joint and torque limits);
+            a run that reaches its final time without it ends with another status.
 
     Raises:
         InvalidParameterError: Bad step sizes, duration or initial state.
@@ -99,7 +103,7 @@ def simulate(
     steps = round(duration / dt)
     t: Vector = np.arange(steps + 1, dtype=float) * dt
     qs = np.full((steps + 1, q.size), np.nan)
-    dqs, ss, taus, gains = (np.full((steps + 1, n), np.nan) for _ in range(4))
+    dqs, ss, taus, gains, reaching = (np.full((steps + 1, n), np.nan) for _ in range(5))
     controller.reset()
     accel = plant.acceleration
     saturate = plant.saturate
@@ -109,12 +113,12 @@ def simulate(
         tk = float(t[k])
         if k % hold == 0:
             if sensor is None:
-                command, s, gain = controller.step(tk, q, dq)
+                command, s, gain, u_r = controller.step(tk, q, dq)
                 tau = saturate(command)
             else:
-                command, s, gain = controller.step(tk, *sensor.measure(q, dq))
+                command, s, gain, u_r = controller.step(tk, *sensor.measure(q, dq))
                 tau = sensor.output(saturate(command))
-        qs[k], dqs[k], ss[k], taus[k], gains[k] = q, dq, s, tau, gain
+        qs[k], dqs[k], ss[k], taus[k], gains[k], reaching[k] = q, dq, s, tau, gain, u_r
         if k == steps:
             break
         if integrator == "euler":
@@ -133,16 +137,27 @@ def simulate(
         raise SimulationDivergedError(float(t[last + 1]), message)
     keep = slice(0, last + 1)
     q_d, dq_d, _ = sample(controller.trajectory, t[keep])
+    e = _tracking_error(plant.robot, qs[keep], q_d)
+    if status == "ok":
+        outcome = assess(plant.robot, t[keep], qs[keep], e, taus[keep], plant.torque_limit, check)
+        status, message = outcome.status, outcome.message
+        verdict = {
+            "saturation_share": outcome.saturation_share.tolist(),
+            "peak_torque_ratio": outcome.peak_torque_ratio.tolist(),
+        }
+    else:
+        verdict = {}
     return SimulationResult(
         t=t[keep],
         q=qs[keep],
         dq=dqs[keep],
         q_d=q_d,
         dq_d=dq_d,
-        e=_tracking_error(plant.robot, qs[keep], q_d),
+        e=e,
         s=ss[keep],
         tau=taus[keep],
         gain=gains[keep],
+        u_r=reaching[keep],
         info={
             "controller": controller.name,
             "dt": dt,
@@ -153,6 +168,7 @@ def simulate(
             "plant": plant.describe(),
             "plant_backend": plant.backend,
             "digital_loop": "ideal" if digital_loop is None else digital_loop.describe(),
+            **verdict,
             **(info or {}),
         },
         status=status,

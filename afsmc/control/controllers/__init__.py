@@ -1,16 +1,19 @@
-"""Controllers: computed torque, SMC, FSMC and AFSMC behind one interface."""
+"""Controllers on one interface: computed torque, SMC (relay and boundary layer), FSMC, AFSMC."""
 
 from afsmc.control.controllers.afsmc import AdaptiveFuzzySlidingModeControl
+from afsmc.control.controllers.boundary_layer_smc import BoundaryLayerSlidingModeControl
 from afsmc.control.controllers.computed_torque import ComputedTorque
-from afsmc.control.controllers.controller import Controller, ControlOutput
+from afsmc.control.controllers.controller import Controller, ControlOutput, Tracking
 from afsmc.control.controllers.fsmc import FuzzySlidingModeControl
 from afsmc.control.controllers.smc import SlidingModeControl
 
 __all__ = [
     "AdaptiveFuzzySlidingModeControl",
+    "BoundaryLayerSlidingModeControl",
     "ComputedTorque",
     "ControlOutput",
     "Controller",
     "FuzzySlidingModeControl",
     "SlidingModeControl",
+    "Tracking",
 ]

@@ -2,42 +2,35 @@
 
 from __future__ import annotations
 
-from afsmc.control.controllers.controller import Controller
+from afsmc.control.controllers.controller import Controller, Tracking
 from afsmc.control.reaching_law import FuzzyReachingLaw
-from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.control.supervisor import GainSupervisor
 from afsmc.core.types import Vector
-from afsmc.model.robot import RobotModel
-from afsmc.model.trajectories import Trajectory
 
 
 class AdaptiveFuzzySlidingModeControl(Controller):
     """τ = u_eq + K_f(e, ė) u_f(s, ṡ): Table 1's reaching law, Table 2's gain per joint.
 
     Args:
-        robot: The controller's nominal model.
-        trajectory: Desired motion.
-        gains: PID sliding-surface gains.
+        tracking: The model, motion and sliding surface.
         reaching_law: Fuzzy reaching law with its normalization S, Ṡ (shared with FSMC).
-        supervisor: Fuzzy gain supervisor; defaults to the paper's, K_f in [4000, 7500] N·m.
-        rate_filter_time: Time constant of the ṡ estimate [s].
+        supervisor: Fuzzy gain supervisor with its input scales, gain range and filter.
     """
 
     name = "afsmc"
 
     def __init__(
-        self,
-        robot: RobotModel,
-        trajectory: Trajectory,
-        gains: SurfaceGains,
-        reaching_law: FuzzyReachingLaw,
-        supervisor: GainSupervisor | None = None,
-        rate_filter_time: float = 2e-3,
+        self, tracking: Tracking, reaching_law: FuzzyReachingLaw, supervisor: GainSupervisor
     ) -> None:
-        super().__init__(robot, trajectory, gains, rate_filter_time)
+        super().__init__(tracking)
         self.reaching_law = reaching_law
-        self.supervisor = supervisor if supervisor is not None else GainSupervisor()
+        self.supervisor = supervisor
 
-    def reaching(self, s: Vector, s_rate: Vector, e: Vector, de: Vector) -> tuple[Vector, Vector]:
-        k_f = self.supervisor(e, de)
+    def reset(self) -> None:
+        """Forget the surface's state and the supervisor's filtered gain."""
+        super().reset()
+        self.supervisor.reset()
+
+    def reaching(self, t: float, s: Vector, s_rate: Vector, e: Vector, de: Vector) -> tuple[Vector, Vector]:
+        k_f = self.supervisor(t, e, de)
         return k_f * self.reaching_law(s, s_rate), k_f

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from dataclasses import dataclass
 from typing import NamedTuple
 
 from afsmc.control.equivalent_control import equivalent_control
 from afsmc.control.sliding_surface import PIDSlidingSurface, SurfaceGains
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
+from afsmc.core.validation import positive_float
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory
 
@@ -20,11 +22,35 @@ class ControlOutput(NamedTuple):
         tau: Joint torques τ = u_eq + u_r [N·m].
         s: Sliding variable of each joint.
         gain: Reaching gain in effect (K_r for SMC, K_f for FSMC/AFSMC, 0 for CTC) [N·m].
+        u_r: The reaching torque alone [N·m].
     """
 
     tau: Vector
     s: Vector
     gain: Vector
+    u_r: Vector
+
+
+@dataclass(frozen=True)
+class Tracking:
+    """What every controller is built on: the model, the motion and the sliding surface.
+
+    Attributes:
+        robot: The controller's nominal model.
+        trajectory: Desired motion, ``t -> (q_d, q̇_d, q̈_d)``.
+        gains: PID sliding-surface gains.
+        rate_filter_time: Time constant of the ṡ estimate [s].
+    """
+
+    robot: RobotModel
+    trajectory: Trajectory
+    gains: SurfaceGains
+    rate_filter_time: float = 2e-3
+
+    def __post_init__(self) -> None:
+        if self.gains.n != self.robot.nv:
+            raise InvalidParameterError("gains", self.gains.n, f"sized for {self.robot.nv} joints")
+        positive_float("rate_filter_time", self.rate_filter_time)
 
 
 class Controller(ABC):
@@ -34,29 +60,19 @@ class Controller(ABC):
     and the tracking error are computed here once for all of them.
 
     Args:
-        robot: The controller's nominal model.
-        trajectory: Desired motion, ``t -> (q_d, q̇_d, q̈_d)``.
-        gains: PID sliding-surface gains.
-        rate_filter_time: Time constant of the ṡ estimate [s].
+        tracking: The model, motion and sliding surface.
     """
 
     #: Short name used by the CLI and in results.
     name = "controller"
 
-    def __init__(
-        self,
-        robot: RobotModel,
-        trajectory: Trajectory,
-        gains: SurfaceGains,
-        rate_filter_time: float = 2e-3,
-    ) -> None:
-        if gains.n != robot.nv:
-            raise InvalidParameterError("gains", gains.n, f"sized for {robot.nv} joints")
-        self.robot = robot
-        self.trajectory = trajectory
-        self.gains = gains
-        self.surface = PIDSlidingSurface(gains, rate_filter_time)
-        self._flat = robot.nq == robot.nv  # else q_d - q is Pinocchio's difference
+    def __init__(self, tracking: Tracking) -> None:
+        self.tracking = tracking
+        self.robot = tracking.robot
+        self.trajectory = tracking.trajectory
+        self.gains = tracking.gains
+        self.surface = PIDSlidingSurface(tracking.gains, tracking.rate_filter_time)
+        self._flat = self.robot.nq == self.robot.nv  # else q_d - q is Pinocchio's difference
 
     def reset(self) -> None:
         """Return to the initial internal state (surface integral, filters, adaptation)."""
@@ -69,9 +85,9 @@ class Controller(ABC):
         de = dq_d - dq
         s, s_rate = self.surface.update(t, e, de)
         u_eq = equivalent_control(self.robot, self.gains, q, dq, ddq_d, e, de)
-        u_r, gain = self.reaching(s, s_rate, e, de)
-        return ControlOutput(u_eq + u_r, s, gain)
+        u_r, gain = self.reaching(t, s, s_rate, e, de)
+        return ControlOutput(u_eq + u_r, s, gain, u_r)
 
     @abstractmethod
-    def reaching(self, s: Vector, s_rate: Vector, e: Vector, de: Vector) -> tuple[Vector, Vector]:
+    def reaching(self, t: float, s: Vector, s_rate: Vector, e: Vector, de: Vector) -> tuple[Vector, Vector]:
         """Reaching torque u_r [N·m] and the gain in effect, from the surface and the error."""

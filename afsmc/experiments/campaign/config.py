@@ -33,7 +33,7 @@ from afsmc.experiments.campaign.sampling import DISTRIBUTIONS, MAX_SAMPLES, PARA
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
 from afsmc.experiments.campaign.settings import ExecutionSettings, SimulationSettings
 from afsmc.experiments.campaign.toml_files import check_keys, read_toml, reading, table
-from afsmc.experiments.campaign.tuning_space import TUNABLE, SearchRange, TuningSettings, default_space
+from afsmc.experiments.campaign.tuning_space import TUNABLE, SearchRange, TuningSettings
 from afsmc.experiments.runner import COMPARED, CONTROLLERS
 
 TABLES = ("campaign", "scenario", "simulation", "uncertain", "execution", "output", "tuning")
@@ -264,7 +264,7 @@ def _tuning(source: str, values: dict[str, Any], config: CampaignConfig, base_di
     )
     space_table = values.get("space")
     if space_table is None:
-        space = default_space(config.scenario, controller)
+        space = {}  # the design's values decide the default space when tuning starts
     else:
         if not isinstance(space_table, Mapping) or not space_table:
             raise ConfigError(source, "tuning.space", "must be a table of search ranges")

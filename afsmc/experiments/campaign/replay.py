@@ -37,7 +37,7 @@ def sweep_run(path: str | Path, run: int) -> RunRequest:
         run, int(row["sample"]), str(row["controller"]), tuple((c, float(row[c])) for c in setup.parameters)
     )
     scenario, robot, options = build_run(setup, spec)
-    q0 = options.get("q0")
+    offset = options.get("q0_offset")
     return RunRequest(
         scenario,
         spec.controller,
@@ -46,6 +46,6 @@ def sweep_run(path: str | Path, run: int) -> RunRequest:
         control_dt=options["control_dt"],
         integrator=options["integrator"],
         digital_loop=options.get("digital_loop"),
-        q0=None if q0 is None else tuple(float(x) for x in np.asarray(q0)),
+        q0_offset=None if offset is None else tuple(float(x) for x in np.asarray(offset)),
         label=f"{meta['name']}-run{run}",
     )

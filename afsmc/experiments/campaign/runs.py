@@ -20,7 +20,7 @@ from afsmc.analysis.metrics import compute_metrics
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.parameters import apply_sample
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
-from afsmc.experiments.runner import initial_state, run_scenario
+from afsmc.experiments.runner import run_scenario
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
 
@@ -126,8 +126,7 @@ def build_run(setup: RunSetup, spec: RunSpec) -> tuple[Scenario, RobotModel, dic
     scenario = inputs.scenario
     options: dict[str, Any] = {"dt": setup.dt, "control_dt": setup.control_dt, "integrator": setup.integrator}
     if any(inputs.q0_offset):
-        start = initial_state(scenario, robot, scenario.trajectory(robot))
-        options["q0"] = robot.integrate(start, np.array(inputs.q0_offset))
+        options["q0_offset"] = np.array(inputs.q0_offset)
     if inputs.noise_q > 0.0 or inputs.noise_dq > 0.0:
         from afsmc.model.digital_loop import DigitalLoop
 

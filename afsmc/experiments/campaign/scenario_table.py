@@ -10,6 +10,7 @@
     kd = [20.0, 20.0, 15.0] # gains: one number, or one per joint
     mismatch = { mass_scale = 1.0, payload = 0.5 }   # payload [kg]
     friction = false        # no friction
+    targets = { disturbance_fraction = 0.1 }   # what the design sizes against
 
 The same table is the ``[scenario]`` of a campaign config and of a preset file. The table
 is mapped to :class:`~afsmc.design.scenario.Scenario` fields here; the scenario validates
@@ -19,10 +20,12 @@ them, and :func:`~afsmc.experiments.campaign.toml_files.reading` names the key i
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import fields
 from typing import Any
 
 from afsmc.design.paper import SCENARIOS
 from afsmc.design.scenario import Scenario
+from afsmc.design.targets import DesignTargets
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.toml_files import check_keys, reading
 from afsmc.model.mismatch import ModelMismatch
@@ -31,23 +34,27 @@ from afsmc.model.uncertainty import Friction, PaperDisturbance
 #: Sub-tables: the type each builds and its keys; ``false`` switches friction or disturbance off.
 SUBTABLES: dict[str, tuple[type, tuple[str, ...]]] = {
     "friction": (Friction, ("viscous", "coulomb", "scale")),
-    "disturbance": (PaperDisturbance, ("scale",)),
+    "disturbance": (PaperDisturbance, ("scale", "peak")),
     "mismatch": (ModelMismatch, ("mass_scale", "payload", "payload_frame")),
+    "targets": (DesignTargets, tuple(f.name for f in fields(DesignTargets))),
 }
 #: Scenario fields a table may set directly (lists become per-joint tuples).
 FIELDS = (
     "duration",
-    "error_range",
-    "loop_gain",
-    "rate_loop_gain",
-    "rate_filter_time",
+    "start",
+    "design",
     "kp",
     "ki",
     "kd",
     "k_r",
     "k_f",
     "kf_range",
-    "start",
+    "error_scale",
+    "error_rate_scale",
+    "supervisor_scale",
+    "loop_gain",
+    "rate_loop_gain",
+    "rate_filter_time",
     "torque_limits",
 )
 #: Every key a scenario table accepts.
@@ -77,11 +84,11 @@ def scenario_from_table(
 
 
 def _subtable(source: str, where: str, value: Any, kind: type, keys: tuple[str, ...]) -> Any:
-    if value is False and kind is not ModelMismatch:
+    if value is False and kind in (Friction, PaperDisturbance):
         return None
     if not isinstance(value, Mapping):
-        hint = "a table" if kind is ModelMismatch else "a table or false"
+        hint = "a table or false" if kind in (Friction, PaperDisturbance) else "a table"
         raise ConfigError(source, where, f"must be {hint}; got {value!r}")
     check_keys(source, where, value, keys)
     with reading(source, where):
-        return kind(**value)
+        return kind(**{k: tuple(v) if isinstance(v, list) else v for k, v in value.items()})

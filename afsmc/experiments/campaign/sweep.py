@@ -15,6 +15,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, TextIO
 
+from afsmc.design.sizing import design
 from afsmc.experiments.campaign.config import CampaignConfig
 from afsmc.experiments.campaign.errors import ResultStoreError
 from afsmc.experiments.campaign.execution import dask_client, execute
@@ -71,9 +72,10 @@ def plan_campaign(config: CampaignConfig) -> CampaignPlan:
         config.seed,
     )
     scenario = apply_sample(base_scenario(config.scenario_table), samples.row(0), joints).scenario
-    build_plant(scenario, robot)
+    plan = design(robot, scenario, sim.control_dt or sim.dt)
+    build_plant(scenario, plan)
     for name in config.controllers:
-        build_controller(name, scenario, robot, sim.control_dt or sim.dt)
+        build_controller(name, plan)
     count = len(config.controllers)
     specs = [
         RunSpec(i * count + c, i, name, tuple(samples.row(i).items()))

@@ -21,27 +21,32 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from afsmc.core.dependencies import optional_import
+from afsmc.design.sizing import design
 from afsmc.experiments.campaign.config import CampaignConfig
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.execution import dask_client, distributed_module, worker_count
 from afsmc.experiments.campaign.preset_files import write_preset
 from afsmc.experiments.campaign.progress import ProgressBar
-from afsmc.experiments.campaign.runs import RunSetup, RunSpec, run_one
-from afsmc.experiments.campaign.scenario_table import scenario_from_table
+from afsmc.experiments.campaign.runs import RunSetup, RunSpec, cached_robot, run_one
 from afsmc.experiments.campaign.sweep import plan_campaign
-from afsmc.experiments.campaign.tuning_space import SearchRange, TuningSettings
+from afsmc.experiments.campaign.tuning_space import SearchRange, TuningSettings, default_space, design_values
 
 #: Objective of a trial whose run diverged or failed.
 PENALTY = 1e12
 
 
-def tuned_table(base: Mapping[str, Any], params: Mapping[str, float]) -> dict[str, Any]:
-    """The scenario table with a trial's fields (``kf_min``/``kf_max`` set the ends of ``kf_range``)."""
+def tuned_table(
+    base: Mapping[str, Any], params: Mapping[str, float], values: Mapping[str, float]
+) -> dict[str, Any]:
+    """The scenario table with a trial's fields (``kf_min``/``kf_max`` set the ends of ``kf_range``).
+
+    ``values`` are the design's, for the end of ``kf_range`` a trial does not set.
+    """
     table = dict(base)
     table.update({k: float(v) for k, v in params.items() if k not in ("kf_min", "kf_max")})
     if "kf_min" in params or "kf_max" in params:
-        low, high = scenario_from_table(base).kf_range
-        table["kf_range"] = [float(params.get("kf_min", low)), float(params.get("kf_max", high))]
+        low = float(params.get("kf_min", values["kf_min"]))
+        table["kf_range"] = [low, float(params.get("kf_max", values["kf_max"]))]
     return table
 
 
@@ -100,16 +105,9 @@ def _optuna() -> Any:
     return optuna
 
 
-def _baseline(config: CampaignConfig, space: Mapping[str, SearchRange]) -> dict[str, float] | None:
-    scenario = config.scenario
-    fields = [name for name in space if name not in ("kf_min", "kf_max")]
-    if any(not isinstance(getattr(scenario, name), int | float) for name in fields):
-        return None  # per-joint gains: the search space is one value for all joints
-    current = {name: float(getattr(scenario, name)) for name in fields}
-    if "kf_min" in space:
-        current["kf_min"] = float(scenario.kf_range[0])
-    if "kf_max" in space:
-        current["kf_max"] = float(scenario.kf_range[1])
+def _baseline(values: Mapping[str, float], space: Mapping[str, SearchRange]) -> dict[str, float] | None:
+    """The design's own fields as the first trial, when they lie in the search space."""
+    current = {name: values[name] for name in space}
     inside = all(space[k].low <= v <= space[k].high for k, v in current.items())
     return current if inside else None
 
@@ -146,12 +144,17 @@ def tune(
         )
     optuna = _optuna()
     plan = plan_campaign(replace(config, controllers=(settings.controller,)))
+    sim = config.simulation
+    values = design_values(
+        design(cached_robot(sim.robot, sim.joints), config.scenario, sim.control_dt or sim.dt)
+    )
+    space = settings.space or default_space(values, settings.controller)
     samples = [plan.specs[i].values for i in range(settings.worst_case_samples)] or [()]
     distributions = {
-        k: optuna.distributions.FloatDistribution(r.low, r.high, log=r.log) for k, r in settings.space.items()
+        k: optuna.distributions.FloatDistribution(r.low, r.high, log=r.log) for k, r in space.items()
     }
     study = optuna.create_study(direction="minimize", sampler=optuna.samplers.TPESampler(seed=settings.seed))
-    baseline = _baseline(config, settings.space)
+    baseline = _baseline(values, space)
     if baseline is not None:
         study.enqueue_trial(baseline)
     records: list[dict[str, Any]] = []
@@ -170,7 +173,7 @@ def tune(
             while asked < settings.trials:
                 asked += 1
                 trial = study.ask(distributions)
-                table = tuned_table(config.scenario_table, trial.params)
+                table = tuned_table(config.scenario_table, trial.params, values)
                 kf_range = table.get("kf_range")
                 if kf_range is not None and kf_range[0] >= kf_range[1]:
                     study.tell(trial, state=optuna.trial.TrialState.PRUNED)
@@ -205,7 +208,7 @@ def tune(
             config.source, "tuning.space", "no trial could be evaluated (every kf_min >= kf_max)"
         )
     best = study.best_trial
-    table = tuned_table(config.scenario_table, best.params)
+    table = tuned_table(config.scenario_table, best.params, values)
     note = f"objective = sum IAE + {settings.chattering_weight:g} * sum chattering"
     note += (
         f", worst of {settings.worst_case_samples} samples"

@@ -2,20 +2,24 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import choice, count, flag, integer, number, positive_float
-from afsmc.design.scenario import Scenario
+from afsmc.design.sizing import Design
 from afsmc.experiments.runner import CONTROLLERS
 
 #: Scenario fields that ``afsmc tune`` can search; kf_min and kf_max are the ends of kf_range.
-TUNABLE = ("kp", "ki", "kd", "k_r", "k_f", "loop_gain", "rate_loop_gain", "kf_min", "kf_max", "error_range")
+TUNABLE = ("kp", "ki", "kd", "k_r", "k_f", "loop_gain", "rate_loop_gain", "kf_min", "kf_max", "error_scale")
 #: Fields searched by default, per controller (each over [value/2, 2·value], log scale).
 DEFAULT_SPACE = {
     "ctc": ("kp", "ki", "kd"),
     "smc": ("kp", "ki", "kd", "k_r"),
+    "smc-bl": ("kp", "ki", "kd", "k_r", "loop_gain"),
     "fsmc": ("kp", "ki", "kd", "loop_gain", "rate_loop_gain", "k_f"),
     "afsmc": ("kp", "ki", "kd", "loop_gain", "rate_loop_gain", "kf_min", "kf_max"),
 }
@@ -49,7 +53,7 @@ class TuningSettings:
             campaign's first M Monte Carlo samples.
         seed: Seed of the Optuna sampler.
         preset: Path of the preset file written with the best fields.
-        space: Tuned field → search range.
+        space: Tuned field → search range; empty: :func:`default_space` of the design.
     """
 
     controller: str
@@ -69,21 +73,26 @@ class TuningSettings:
         number("chattering_weight", self.chattering_weight, minimum=0.0)
         integer("worst_case_samples", self.worst_case_samples, minimum=0)
         integer("seed", self.seed)
-        if not self.space:
-            raise InvalidParameterError("space", self.space, "a table of search ranges")
         for name in self.space:
             choice("space field", name, TUNABLE)
 
 
-def scalar_value(value: float | tuple[float, ...]) -> float:
-    """A scenario gain as one number: itself, or the mean of its per-joint values."""
-    return float(value) if isinstance(value, int | float) else float(sum(value) / len(value))
+def design_values(plan: Design) -> dict[str, float]:
+    """The tunable fields as the design sets them, one number each (the mean over joints)."""
+    return {
+        "kp": float(np.mean(plan.gains.kp)),
+        "ki": float(np.mean(plan.gains.ki)),
+        "kd": float(np.mean(plan.gains.kd)),
+        "k_r": float(np.mean(plan.k_r)),
+        "k_f": float(np.mean(plan.k_f)),
+        "kf_min": max(float(np.mean(plan.kf_low)), 1e-9),
+        "kf_max": float(np.mean(plan.kf_high)),
+        "loop_gain": plan.loop_gain_limit,
+        "rate_loop_gain": plan.rate_loop_gain,
+        "error_scale": float(np.mean(plan.error_scale)),
+    }
 
 
-def default_space(scenario: Scenario, controller: str) -> dict[str, SearchRange]:
-    """[value/2, 2·value] on a log scale for each field the controller uses (gains shared by all joints)."""
-    fields = ("kp", "ki", "kd", "k_r", "k_f", "loop_gain", "rate_loop_gain")
-    current = {k: scalar_value(getattr(scenario, k)) for k in fields}
-    current["kf_min"] = max(float(scenario.kf_range[0]), 1.0)
-    current["kf_max"] = float(scenario.kf_range[1])
-    return {k: SearchRange(current[k] / 2.0, current[k] * 2.0, True) for k in DEFAULT_SPACE[controller]}
+def default_space(values: Mapping[str, float], controller: str) -> dict[str, SearchRange]:
+    """[value/2, 2·value] on a log scale for each field the controller uses (one value for all joints)."""
+    return {k: SearchRange(values[k] / 2.0, values[k] * 2.0, True) for k in DEFAULT_SPACE[controller]}

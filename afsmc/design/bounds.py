@@ -1,0 +1,116 @@
+"""Bounds the design and its certificate rest on: the uncertainty torque along the motion, and
+how far a bounded sliding variable (or a bounded acceleration) lets the tracking error go.
+
+The surface s = K_p e + K_i ∫e + K_d ė is a filter from e to s; inverted, e is s through
+
+.. math:: G(p) = \\frac{p}{K_d p^2 + K_p p + K_i}
+
+so |e(t)| ≤ ‖g‖₁ sup|s| exactly, with g the impulse response of G (its L1 norm is the
+peak-to-peak gain). Likewise a computed-torque loop turns an acceleration error a into
+e = −K_d a / (K_d p² + K_p p + K_i).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+
+from afsmc.core.types import Vector
+from afsmc.model.robot import RobotModel
+from afsmc.model.trajectories import Trajectory, sample
+from afsmc.model.uncertainty import Friction, PaperDisturbance
+
+
+@dataclass(frozen=True)
+class UncertaintyBound:
+    """The torque u_eq cannot cancel, per joint [N·m], by source.
+
+    Attributes:
+        disturbance: Peak of the disturbance.
+        friction: Friction at the motion's largest speed.
+        model: Torque error of the nominal model: the stated relative inertia error times
+            the motion's torque.
+    """
+
+    disturbance: Vector
+    friction: Vector
+    model: Vector
+
+    @property
+    def total(self) -> Vector:
+        """Δ̄ = disturbance + friction + model [N·m]."""
+        return self.disturbance + self.friction + self.model
+
+
+def uncertainty_bound(
+    robot: RobotModel,
+    trajectory: Trajectory,
+    times: Vector,
+    friction: Friction | None,
+    disturbance: PaperDisturbance | None,
+    inertia_uncertainty: float,
+    motion_torque: Vector,
+) -> UncertaintyBound:
+    """Bound the unmodelled torque of each joint along the motion.
+
+    Args:
+        robot: The nominal model.
+        trajectory: The desired motion, sampled at ``times`` [s].
+        friction: The friction to bound (``None``: none).
+        disturbance: The disturbance to bound (``None``: none).
+        inertia_uncertainty: δ, the relative error of the model's masses and inertias.
+        motion_torque: max |u_eq| along the motion [N·m].
+    """
+    n = robot.nv
+    speed = np.max(np.abs(sample(trajectory, times)[1]), axis=0)
+    friction_bound = np.zeros(n) if friction is None else friction.bound(1.2 * speed + 1e-3)
+    disturbance_bound = np.zeros(n) if disturbance is None else np.broadcast_to(disturbance.bound(), (n,))
+    model = inertia_uncertainty * motion_torque
+    return UncertaintyBound(np.array(disturbance_bound, dtype=float), np.asarray(friction_bound), model)
+
+
+def _impulse_l1(numerator_order: int, kp: float, ki: float, kd: float) -> float:
+    """L1 norm of the impulse response of p^k / (K_d p² + K_p p + K_i), k ∈ {0, 1}."""
+    r1, r2 = np.roots([kd, kp, ki]).astype(complex)
+    slowest = min(-r1.real, -r2.real)
+    t = np.linspace(0.0, 40.0 / slowest, 40001)
+    if abs(r1 - r2) < 1e-9 * max(abs(r1), 1.0):
+        r = 0.5 * (r1 + r2)
+        g = (1.0 + r * t) * np.exp(r * t) if numerator_order else t * np.exp(r * t)
+    elif numerator_order:
+        g = (r1 * np.exp(r1 * t) - r2 * np.exp(r2 * t)) / (r1 - r2)
+    else:
+        g = (np.exp(r1 * t) - np.exp(r2 * t)) / (r1 - r2)
+    return float(np.trapezoid(np.abs(g.real), t) / kd)
+
+
+def surface_to_error_gain(kp: Vector, ki: Vector, kd: Vector) -> Vector:
+    """‖g‖₁ of G(p) = p/(K_d p² + K_p p + K_i) per joint: |e| ≤ this · sup|s| [rad per unit of s]."""
+    return np.array([_impulse_l1(1, a, b, c) for a, b, c in zip(kp, ki, kd, strict=True)])
+
+
+def acceleration_to_error_gain(kp: Vector, ki: Vector, kd: Vector) -> Vector:
+    """‖·‖₁ of K_d/(K_d p² + K_p p + K_i) per joint: |e| ≤ this · sup|a| under computed torque [s²]."""
+    return np.array([kd_ * _impulse_l1(0, a, b, kd_) for a, b, kd_ in zip(kp, ki, kd, strict=True)])
+
+
+def inverse_inertia_bound(robot: RobotModel, configurations: Iterable[Vector]) -> Vector:
+    """max over the configurations of |(B⁻¹)_jk|, element by element [1/(kg·m²)].
+
+    Row j times a vector of torque bounds bounds joint j's acceleration when every joint
+    carries a torque of either sign up to its bound.
+    """
+    bound = np.zeros((robot.nv, robot.nv))
+    for q in configurations:
+        bound = np.maximum(bound, np.abs(np.linalg.inv(robot.mass_matrix(q))))
+    return bound
+
+
+def sliding_error_bound(error_gain: Vector, layer: Vector, uncertainty: Vector, gain: Vector) -> Vector:
+    """‖g‖₁ · S Δ̄/K [rad]: inside the layer |s| ≤ S (slope K/S), s settles within S Δ̄/K of zero.
+
+    Infinite where Δ̄ ≥ K: the reaching gain cannot hold s inside the layer.
+    """
+    return np.where(uncertainty < gain, error_gain * layer * uncertainty / gain, np.inf)

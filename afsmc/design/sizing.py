@@ -1,0 +1,263 @@
+"""The design step: every gain, scale and filter of the controllers, and the plant's conditions,
+from the robot, the control loop and the stated bounds (``docs/decisions.md`` derives each).
+
+``design="paper"`` takes the paper's gains, friction and disturbance; ``"derived"`` sizes
+them from the URDF's effort and velocity limits; either way the reaching law's
+normalization, the supervisor's scales and the filters are derived, since the paper does
+not give them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from afsmc.control.controllers.controller import Tracking
+from afsmc.control.reaching_law import FuzzyReachingLaw
+from afsmc.control.sliding_surface import SurfaceGains
+from afsmc.control.supervisor import GainSupervisor
+from afsmc.core.types import Mask, Vector
+from afsmc.core.validation import per_joint, positive_float
+from afsmc.design.bounds import (
+    UncertaintyBound,
+    sliding_error_bound,
+    surface_to_error_gain,
+    uncertainty_bound,
+)
+from afsmc.design.conditions import derived_conditions, paper_conditions, start_torque
+from afsmc.design.gains import derived_gains, loop_gain_rule, paper_gains
+from afsmc.design.normalization import coupling_factor, spectral_loop_gain
+from afsmc.design.scenario import Scenario
+from afsmc.model.digital_loop import DigitalLoop
+from afsmc.model.fitted_motion import peak_torque
+from afsmc.model.robot import RobotModel, bundled_urdf
+from afsmc.model.trajectories import Trajectory, sample
+from afsmc.model.uncertainty import Friction, PaperDisturbance
+
+#: Samples of the motion the design takes its worst cases over.
+MOTION_SAMPLES = 201
+#: The paper's half-width of the supervisor's input universes [rad, rad/s].
+PAPER_SUPERVISOR_SCALE = 0.01
+#: Static loop gain of the reaching law's ṡ channel (ρ_ṡ) when the scenario gives none.
+RATE_LOOP_GAIN = 0.25
+#: Samples the ṡ estimate averages over when the scenario gives no filter time.
+RATE_FILTER_SAMPLES = 20
+
+
+@dataclass(frozen=True)
+class Design:
+    """Everything the controllers and the plant of a run are built from, per joint.
+
+    Attributes:
+        mode: ``"paper"`` or ``"derived"``.
+        scenario: The scenario it was designed for.
+        robot: The controller's nominal model.
+        trajectory: The desired motion (fitted to the actuators in derived mode).
+        start: Initial configuration [rad].
+        control_dt: Control period T [s].
+        delay: Computation delay [control periods].
+        gains: PID sliding-surface gains.
+        bandwidth: λ of the surface [rad/s] (for the paper's gains, K_p/(2 K_d)).
+        rate_filter_time: Time constant of the ṡ estimate [s].
+        k_r: SMC switching gain [N·m].
+        k_f: FSMC output gain [N·m].
+        kf_low, kf_high: AFSMC supervisor range [N·m].
+        surface_scale, rate_scale: S and Ṡ of the fuzzy reaching law.
+        error_scale, error_rate_scale: E [rad] and Ė [rad/s] of the supervisor's inputs.
+        supervisor_scale: ``"derived"`` or ``"paper"``: where E and Ė came from.
+        gain_filter_time: Time constant of the supervisor's gain filter [s].
+        boundary_layer: Φ of boundary-layer SMC (units of s).
+        friction, disturbance: The plant's unmodelled torques.
+        torque_limits: Whether the plant saturates at ``effort``.
+        effort: τ̄, the effort limit [N·m] (assumed where the URDF gives none).
+        effort_stated: True where the URDF gives the effort limit.
+        motion_torque: max |u_eq| over the motion and the start [N·m].
+        uncertainty: The bound on the torque u_eq cannot cancel.
+        loop_gain_limit: ρ, the largest allowed per-period loop gain.
+        loop_gain: The loop gain reached at kf_high (≤ ρ by construction) [-].
+        rate_loop_gain: ρ_ṡ, the static loop gain of the ṡ channel [-].
+        amplitude: Factor on each joint's amplitude of the scenario's motion [-].
+        warnings: One line per thing the user should know (assumed limits, ...).
+    """
+
+    mode: str
+    scenario: Scenario = field(repr=False, compare=False)
+    robot: RobotModel = field(repr=False, compare=False)
+    trajectory: Trajectory = field(repr=False, compare=False)
+    start: Vector
+    control_dt: float
+    delay: int
+    gains: SurfaceGains
+    bandwidth: float
+    rate_filter_time: float
+    k_r: Vector
+    k_f: Vector
+    kf_low: Vector
+    kf_high: Vector
+    surface_scale: Vector
+    rate_scale: Vector
+    error_scale: Vector
+    error_rate_scale: Vector
+    supervisor_scale: str
+    gain_filter_time: float
+    boundary_layer: Vector
+    friction: Friction | None
+    disturbance: PaperDisturbance | None
+    torque_limits: bool
+    effort: Vector
+    effort_stated: Mask
+    motion_torque: Vector
+    uncertainty: UncertaintyBound
+    loop_gain_limit: float
+    loop_gain: float
+    rate_loop_gain: float
+    amplitude: Vector
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def budget(self) -> Vector:
+        """Torque left for the reaching law after u_eq: τ̄ − max |u_eq| [N·m]."""
+        return self.effort - self.motion_torque
+
+    def tracking(self) -> Tracking:
+        """The model, motion and surface every controller of this design shares."""
+        return Tracking(self.robot, self.trajectory, self.gains, self.rate_filter_time)
+
+    def reaching_law(self) -> FuzzyReachingLaw:
+        """The fuzzy reaching law with this design's S and Ṡ (shared by FSMC and AFSMC)."""
+        return FuzzyReachingLaw(self.surface_scale, self.rate_scale, self.robot.nv)
+
+    def supervisor(self) -> GainSupervisor:
+        """The gain supervisor with this design's scales, range and filter."""
+        return GainSupervisor(
+            self.error_scale,
+            self.error_rate_scale,
+            (self.kf_low, self.kf_high),
+            self.robot.nv,
+            self.gain_filter_time,
+        )
+
+
+def is_paper_arm(robot: RobotModel) -> bool:
+    """True for the bundled planar arm with all its joints (the paper's robot)."""
+    return (
+        robot.urdf is not None
+        and robot.reduction is None
+        and robot.urdf.resolve() == bundled_urdf().resolve()
+    )
+
+
+def design_mode(scenario: Scenario, robot: RobotModel) -> str:
+    """``"paper"`` or ``"derived"``: the scenario's mode, with ``"auto"`` resolved for the robot."""
+    if scenario.design != "auto":
+        return scenario.design
+    return "paper" if scenario.paper is not None and is_paper_arm(robot) else "derived"
+
+
+def design(
+    robot: RobotModel, scenario: Scenario, control_dt: float = 1e-4, loop: DigitalLoop | None = None
+) -> Design:
+    """Design the controllers and the plant conditions of ``scenario`` on ``robot``.
+
+    Args:
+        robot: The controller's nominal model.
+        scenario: The task, its conditions, and any gains the user fixes.
+        control_dt: Control period T [s].
+        loop: The controller board (delay, sensor); ``None`` is the ideal loop.
+
+    Raises:
+        InvalidParameterError: A requested bandwidth the control rate or the actuators
+            cannot give, or effort limits that cannot hold the arm at its start.
+    """
+    control_dt = positive_float("control_dt", control_dt)
+    mode = design_mode(scenario, robot)
+    loop = loop or DigitalLoop()
+    targets = scenario.targets
+    delay = loop.delay
+    limit = scenario.loop_gain or loop_gain_rule(delay, targets.inertia_uncertainty)
+    if mode == "paper":
+        conditions = paper_conditions(robot, scenario)
+    else:
+        conditions = derived_conditions(robot, scenario, control_dt, limit)
+    times = np.linspace(0.0, scenario.duration, MOTION_SAMPLES)
+    trajectory, start = conditions.trajectory, conditions.start
+    configurations = [*sample(trajectory, times)[0], start]
+    radius, mobility = coupling_factor(robot, configurations)
+    gains = conditions.gains
+    n = robot.nv
+    motion_torque = np.maximum(
+        peak_torque(robot, trajectory, times), start_torque(robot, trajectory, start, gains)
+    )
+    uncertainty = uncertainty_bound(
+        robot,
+        trajectory,
+        times,
+        conditions.nominal_friction,
+        conditions.nominal_disturbance,
+        targets.inertia_uncertainty,
+        motion_torque,
+    )
+    if mode == "paper":
+        k_r, k_f, kf_low, kf_high = paper_gains(scenario, n)
+    else:
+        k_r, k_f, kf_low, kf_high = derived_gains(scenario, conditions.effort - motion_torque, uncertainty, n)
+    normalized_gain = np.maximum(kf_high, k_f)  # S must hold for every gain the law is used with
+    base = gains.kd * normalized_gain * mobility * radius
+    surface_scale = base * control_dt / limit
+    rate_loop_gain = scenario.rate_loop_gain or RATE_LOOP_GAIN
+    rate_scale = base / rate_loop_gain
+    reached = spectral_loop_gain(robot, configurations, gains.kd, normalized_gain, surface_scale, control_dt)
+    error_gain = surface_to_error_gain(gains.kp, gains.ki, gains.kd)
+    if scenario.error_scale is not None:
+        error_scale = per_joint("error_scale", scenario.error_scale, n)
+    elif scenario.supervisor_scale == "paper":
+        error_scale = np.full(n, PAPER_SUPERVISOR_SCALE)
+    else:
+        error_scale = sliding_error_bound(error_gain, surface_scale, uncertainty.total, kf_low)
+        error_scale = np.where(np.isfinite(error_scale), error_scale, 1.0)  # no bound: the certificate fails
+    if scenario.error_rate_scale is not None:
+        error_rate_scale = per_joint("error_rate_scale", scenario.error_rate_scale, n)
+    elif scenario.supervisor_scale == "paper" and scenario.error_scale is None:
+        error_rate_scale = np.full(n, PAPER_SUPERVISOR_SCALE)
+    else:
+        error_rate_scale = error_scale * gains.kp / gains.kd
+    rate_filter_time = scenario.rate_filter_time or RATE_FILTER_SAMPLES * control_dt
+    torque_limits = (
+        bool(np.any(conditions.effort_stated)) if scenario.torque_limits is None else scenario.torque_limits
+    )
+    return Design(
+        mode=mode,
+        scenario=scenario,
+        robot=robot,
+        trajectory=trajectory,
+        start=start,
+        control_dt=control_dt,
+        delay=delay,
+        gains=gains,
+        bandwidth=float(np.min(gains.kp / (2.0 * gains.kd))),
+        rate_filter_time=rate_filter_time,
+        k_r=k_r,
+        k_f=k_f,
+        kf_low=kf_low,
+        kf_high=kf_high,
+        surface_scale=surface_scale,
+        rate_scale=rate_scale,
+        error_scale=error_scale,
+        error_rate_scale=error_rate_scale,
+        supervisor_scale="given" if scenario.error_scale is not None else scenario.supervisor_scale,
+        gain_filter_time=float(np.max(gains.kd / gains.kp)),
+        boundary_layer=surface_scale,
+        friction=conditions.friction,
+        disturbance=conditions.disturbance,
+        torque_limits=torque_limits,
+        effort=conditions.effort,
+        effort_stated=conditions.effort_stated,
+        motion_torque=motion_torque,
+        uncertainty=uncertainty,
+        loop_gain_limit=limit,
+        loop_gain=reached,
+        rate_loop_gain=rate_loop_gain,
+        amplitude=conditions.amplitude,
+        warnings=conditions.warnings,
+    )
