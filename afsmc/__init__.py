@@ -7,11 +7,13 @@ Plotting and visualization live in :mod:`afsmc.analysis.plotting` and are import
 from afsmc.analysis.metrics import Metrics, compute_metrics
 from afsmc.control.controllers import (
     AdaptiveFuzzySlidingModeControl,
+    BoundaryLayerSlidingModeControl,
     ComputedTorque,
     Controller,
     ControlOutput,
     FuzzySlidingModeControl,
     SlidingModeControl,
+    Tracking,
 )
 from afsmc.control.equivalent_control import equivalent_control, reference_acceleration
 from afsmc.control.reaching_law import FuzzyReachingLaw
@@ -26,10 +28,13 @@ from afsmc.core.exceptions import (
     SimulationDivergedError,
     UnknownNameError,
 )
+from afsmc.design.certificate import Certificate, certify
 from afsmc.design.normalization import normalization_from_inertia
 from afsmc.design.paper import SCENARIOS, get_scenario
 from afsmc.design.scenario import Scenario
-from afsmc.experiments.runner import build_controller, build_plant, run_scenario
+from afsmc.design.sizing import Design, design
+from afsmc.design.targets import DesignTargets
+from afsmc.experiments.runner import CONTROLLERS, build_controller, build_plant, run_scenario
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.fitted_motion import (
     AroundHome,
@@ -43,6 +48,7 @@ from afsmc.model.registry import load_robot, robot_names
 from afsmc.model.robot import PLANAR_GRAVITY, RobotModel, bundled_urdf
 from afsmc.model.trajectories import CallableTrajectory, CosineTrajectory, QuinticTrajectory, TanhPickPlace
 from afsmc.model.uncertainty import Friction, PaperDisturbance
+from afsmc.simulation.outcome import TrackingCheck
 from afsmc.simulation.plants import PinocchioPlant, Plant, plant_class
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import simulate
@@ -50,16 +56,21 @@ from afsmc.simulation.simulator import simulate
 __version__ = "0.1.0"
 
 __all__ = [
+    "CONTROLLERS",
     "PLANAR_GRAVITY",
     "SCENARIOS",
     "AdaptiveFuzzySlidingModeControl",
     "AfsmcError",
     "AroundHome",
+    "BoundaryLayerSlidingModeControl",
     "CallableTrajectory",
+    "Certificate",
     "ComputedTorque",
     "ControlOutput",
     "Controller",
     "CosineTrajectory",
+    "Design",
+    "DesignTargets",
     "DigitalLoop",
     "Friction",
     "FuzzyReachingLaw",
@@ -83,13 +94,17 @@ __all__ = [
     "SlidingModeControl",
     "SurfaceGains",
     "TanhPickPlace",
+    "Tracking",
+    "TrackingCheck",
     "UnknownNameError",
     "build_controller",
     "build_plant",
     "bundled_urdf",
+    "certify",
     "check_within_limits",
     "compute_metrics",
     "cosine_around_home",
+    "design",
     "equivalent_control",
     "get_scenario",
     "load_robot",

@@ -5,7 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from afsmc import SimulationResult, build_controller, build_plant, get_scenario, run_scenario, simulate
+from afsmc import (
+    SimulationResult,
+    build_controller,
+    build_plant,
+    design,
+    get_scenario,
+    run_scenario,
+    simulate,
+)
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
 
@@ -23,9 +31,9 @@ def continuous_pairs(robot: RobotModel) -> list[int]:
 def ctc_run(request: pytest.FixtureRequest) -> tuple[RobotModel, SimulationResult]:
     """Computed torque on the exact tracking plant for 0.5 s, built by build_controller and simulate."""
     robot = load_robot(request.param)
-    trajectory = EXACT.trajectory(robot)
-    controller = build_controller("ctc", EXACT, robot, 1e-4, trajectory)
-    result = simulate(controller, build_plant(EXACT, robot), trajectory(0.0)[0], DURATION, dt=1e-4)
+    plan = design(robot, EXACT)
+    controller = build_controller("ctc", plan)
+    result = simulate(controller, build_plant(EXACT, plan), plan.trajectory(0.0)[0], DURATION, dt=1e-4)
     return robot, result
 
 
@@ -82,7 +90,7 @@ def test_run_scenario_handles_continuous_joints() -> None:
 def test_torque_saturation_respects_the_effort_limits() -> None:
     """With torque_limits, SMC on ur5 (K_r = 15000 N·m) applies at most, and reaches, 150/28 N·m."""
     robot = load_robot("ur5")
-    scenario = get_scenario("tracking").with_changes(duration=0.2, torque_limits=True)
+    scenario = get_scenario("tracking").with_changes(duration=0.2, k_r=15000.0, torque_limits=True)
     result = run_scenario(scenario, "smc", robot)
     applied = np.abs(result.tau).max(axis=0)
     assert np.all(applied <= robot.effort_limit)
@@ -93,5 +101,6 @@ def test_torque_saturation_respects_the_effort_limits() -> None:
 def test_without_torque_limits_the_command_is_applied_whole() -> None:
     """Without torque_limits the same SMC run applies torques far above ur5's effort limits."""
     robot = load_robot("ur5")
-    result = run_scenario(get_scenario("tracking").with_changes(duration=0.2), "smc", robot)
+    scenario = get_scenario("tracking").with_changes(duration=0.2, k_r=15000.0, torque_limits=False)
+    result = run_scenario(scenario, "smc", robot)
     assert np.all(np.abs(result.tau).max(axis=0) > 10.0 * robot.effort_limit)

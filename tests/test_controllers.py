@@ -7,6 +7,7 @@ import pytest
 
 from afsmc import (
     AdaptiveFuzzySlidingModeControl,
+    BoundaryLayerSlidingModeControl,
     ComputedTorque,
     Controller,
     ControlOutput,
@@ -18,6 +19,7 @@ from afsmc import (
     RobotModel,
     SlidingModeControl,
     SurfaceGains,
+    Tracking,
     equivalent_control,
 )
 
@@ -26,18 +28,26 @@ TRAJ = CosineTrajectory(3, amplitude=[1.0, 0.8, 0.6])
 LAW = FuzzyReachingLaw(surface_scale=[5.0, 8.0, 10.0], rate_scale=[200.0, 300.0, 400.0], n=3)
 
 
-def build(kind: str, robot: RobotModel, **kwargs) -> Controller:  # type: ignore[no-untyped-def]
+def paper_supervisor(filter_time: float = 0.0) -> GainSupervisor:
+    """The paper's supervisor: universes ±0.01 rad and rad/s, gains in [4000, 7500] N·m."""
+    return GainSupervisor(0.01, 0.01, (4000.0, 7500.0), 3, filter_time)
+
+
+def build(kind: str, robot: RobotModel, rate_filter_time: float = 2e-3, **kwargs) -> Controller:  # type: ignore[no-untyped-def]
     """One controller of each kind on the same surface and trajectory."""
+    tracking = Tracking(robot, TRAJ, GAINS, rate_filter_time)
     if kind == "ctc":
-        return ComputedTorque(robot, TRAJ, GAINS, **kwargs)
+        return ComputedTorque(tracking)
     if kind == "smc":
-        return SlidingModeControl(robot, TRAJ, GAINS, **{"k_r": 15000.0, **kwargs})
+        return SlidingModeControl(tracking, **{"k_r": 15000.0, **kwargs})
+    if kind == "smc-bl":
+        return BoundaryLayerSlidingModeControl(tracking, **{"k_r": 15000.0, "boundary_layer": 0.5, **kwargs})
     if kind == "fsmc":
-        return FuzzySlidingModeControl(robot, TRAJ, GAINS, LAW, **{"k_f": 5000.0, **kwargs})
-    return AdaptiveFuzzySlidingModeControl(robot, TRAJ, GAINS, LAW, **kwargs)
+        return FuzzySlidingModeControl(tracking, LAW, **{"k_f": 5000.0, **kwargs})
+    return AdaptiveFuzzySlidingModeControl(tracking, LAW, kwargs.get("supervisor", paper_supervisor()))
 
 
-KINDS = ["ctc", "smc", "fsmc", "afsmc"]
+KINDS = ["ctc", "smc", "smc-bl", "fsmc", "afsmc"]
 
 
 def random_states(count: int, seed: int = 21) -> list[tuple[float, np.ndarray, np.ndarray]]:
@@ -66,13 +76,13 @@ def first_output(controller: Controller, t: float, q: np.ndarray, dq: np.ndarray
 
 @pytest.mark.parametrize("kind", KINDS)
 def test_interface(kind: str, arm: RobotModel) -> None:
-    """Every controller has reset() and step(t, q, q̇) -> ControlOutput(tau, s, gain), each of length 3."""
+    """Every controller has reset() and step(t, q, q̇) -> ControlOutput(tau, s, gain, u_r) of length 3."""
     controller = build(kind, arm)
     assert isinstance(controller, Controller)
     controller.reset()
     out = controller.step(0.0, np.zeros(3), np.zeros(3))
     assert isinstance(out, ControlOutput)
-    for field in ("tau", "s", "gain"):
+    for field in ("tau", "s", "gain", "u_r"):
         value = getattr(out, field)
         assert value.shape == (3,)
         assert np.all(np.isfinite(value))
@@ -112,13 +122,14 @@ def test_smc_switching_term(arm: RobotModel) -> None:
 def test_smc_boundary_layer(arm: RobotModel) -> None:
     """With a boundary layer φ, SMC's torque minus u_eq is K_r clip(s/φ, −1, 1)."""
     phi = 0.5
-    controller = build("smc", arm, k_r=15000.0, boundary_layer=phi)
+    controller = build("smc-bl", arm, k_r=15000.0, boundary_layer=phi)
     saw_inside = saw_outside = False
     for t, q, dq in random_states(30):
         ddq_d, e, de = errors(t, q, dq)
         out = controller.step(t, q, dq)
         u_eq = equivalent_control(arm, GAINS, q, dq, ddq_d, e, de)
         np.testing.assert_allclose(out.tau - u_eq, 15000.0 * np.clip(out.s / phi, -1.0, 1.0), atol=1e-8)
+        np.testing.assert_allclose(out.u_r, out.tau - u_eq, atol=1e-8)
         saw_inside |= bool(np.any(np.abs(out.s) < phi))
         saw_outside |= bool(np.any(np.abs(out.s) > phi))
     assert saw_inside and saw_outside
@@ -138,14 +149,16 @@ def test_fsmc_reaching_term(arm: RobotModel) -> None:
 
 
 def test_afsmc_gain_is_supervisor_output(arm: RobotModel) -> None:
-    """AFSMC's gain equals GainSupervisor(e, ė) and lies in [4000, 7500] N·m."""
-    supervisor = GainSupervisor()
+    """Without a gain filter AFSMC's gain is the supervisor's output, and it takes values across its range."""
+    supervisor = paper_supervisor()
     controller = build("afsmc", arm)
+    gains = []
     for t, q, dq in random_states(30):
         _, e, de = errors(t, q, dq)
         out = controller.step(t, q, dq)
-        np.testing.assert_allclose(out.gain, supervisor(e, de), rtol=1e-14)
-        assert np.all((out.gain >= 4000.0) & (out.gain <= 7500.0))
+        np.testing.assert_allclose(out.gain, supervisor(t, e, de), rtol=1e-14)
+        gains.append(out.gain)
+    assert np.min(gains) < 4500.0 and np.max(gains) > 6500.0
 
 
 def test_afsmc_torque_is_gain_times_fuzzy_law(arm: RobotModel) -> None:
@@ -155,7 +168,7 @@ def test_afsmc_torque_is_gain_times_fuzzy_law(arm: RobotModel) -> None:
         ddq_d, e, de = errors(t, q, dq)
         out = first_output(controller, t, q, dq)
         u_eq = equivalent_control(arm, GAINS, q, dq, ddq_d, e, de)
-        expected = GainSupervisor()(e, de) * LAW(out.s, np.zeros(3))
+        expected = paper_supervisor()(t, e, de) * LAW(out.s, np.zeros(3))
         np.testing.assert_allclose(out.tau - u_eq, expected, atol=1e-8)
 
 
@@ -176,7 +189,7 @@ def test_afsmc_equals_fsmc_at_the_same_gain(arm: RobotModel) -> None:
         ("smc", "k_r", [15000.0, -1.0, 15000.0]),
         ("fsmc", "k_f", [5000.0] * 4),
         ("fsmc", "k_f", -5000.0),
-        ("smc", "boundary_layer", 0.0),
+        ("smc-bl", "boundary_layer", 0.0),
         ("ctc", "rate_filter_time", -1e-3),
     ],
 )
@@ -190,7 +203,7 @@ def test_bad_gains_raise(kind: str, field: str, bad: object, arm: RobotModel) ->
 def test_gains_sized_for_another_robot_raise(arm: RobotModel) -> None:
     """Surface gains for a different number of joints raise InvalidParameterError naming gains."""
     with pytest.raises(InvalidParameterError, match=r"^gains must be sized for 3 joints"):
-        ComputedTorque(arm, TRAJ, SurfaceGains.create(1.0, 1.0, 1.0, 2))
+        Tracking(arm, TRAJ, SurfaceGains.create(1.0, 1.0, 1.0, 2))
 
 
 def test_reaching_law_bad_scale_raises() -> None:
@@ -213,5 +226,38 @@ def test_reset_repeats_run(kind: str, arm: RobotModel) -> None:
 
     first, second = run(), run()
     for a, b in zip(first, second, strict=True):
-        for field in ("tau", "s", "gain"):
+        for field in ("tau", "s", "gain", "u_r"):
             np.testing.assert_array_equal(getattr(a, field), getattr(b, field))
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_outputs_do_not_alias_the_controller_state(kind: str, arm: RobotModel) -> None:
+    """Arrays a step returns are the caller's: changing them, or stepping again, leaves them as they were."""
+    controller = build(kind, arm)
+    controller.reset()
+    first = controller.step(0.0, np.zeros(3), np.zeros(3))
+    kept = [np.copy(x) for x in first]
+    for x in first:
+        x += 1.0
+    second = controller.step(1e-3, np.full(3, 0.01), np.zeros(3))
+    third = controller.step(2e-3, np.full(3, 0.02), np.zeros(3))
+    for a, b in zip(second, third, strict=True):
+        assert not np.shares_memory(a, b)
+    controller.reset()
+    again = controller.step(0.0, np.zeros(3), np.zeros(3))
+    for a, b in zip(again, kept, strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_supervisor_gain_filter_is_first_order() -> None:
+    """With a filter time τ the gain moves toward the supervisor's output by h/(τ + h) per call."""
+    fast = paper_supervisor()
+    slow = paper_supervisor(filter_time=0.01)
+    e0, e1, zero = np.zeros(3), np.full(3, 0.01), np.zeros(3)
+    start = slow(0.0, e0, zero)
+    np.testing.assert_array_equal(start, fast(0.0, e0, zero))
+    target = fast(1e-3, e1, zero)
+    moved = slow(1e-3, e1, zero)
+    np.testing.assert_allclose(moved, start + (1e-3 / 0.011) * (target - start), rtol=1e-12)
+    slow.reset()
+    np.testing.assert_array_equal(slow(1e-3, e1, zero), target)

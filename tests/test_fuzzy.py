@@ -91,7 +91,7 @@ def test_supervisor_output_within_gain_range() -> None:
     rng = np.random.default_rng(SEED)
     e = np.concatenate([rng.uniform(-0.02, 0.02, 1000), rng.normal(0.0, 1e3, 200), [1e12, -1e12]])
     de = np.concatenate([rng.uniform(-0.02, 0.02, 1000), rng.normal(0.0, 1e3, 200), [-1e12, 0.0]])
-    gains = GainSupervisor()(e, de)
+    gains = GainSupervisor(0.01, 0.01, (4000.0, 7500.0), e.size)(0.0, e, de)
     assert np.all(gains >= 4000.0 - 1e-9)
     assert np.all(gains <= 7500.0 + 1e-9)
 

@@ -170,9 +170,10 @@ def test_controllers_accept_a_general_system() -> None:
     grid_law = FuzzyReachingLaw(0.5, 2.0, 3)
     general_law = FuzzyReachingLaw(0.5, 2.0, 3, system=reaching_law().to_mamdani())
     np.testing.assert_allclose(general_law(s, rate), grid_law(s, rate), atol=1e-12)
-    exact = GainSupervisor(supervisor().to_mamdani("centroid"))
-    assert exact.gain_range == (4000.0, 7500.0) == GainSupervisor().gain_range
-    gains = exact(*rng.uniform(-0.02, 0.02, (2, 3)))
+    normalized = supervisor(1.0, 0.0, 1.0).to_mamdani("centroid")
+    exact = GainSupervisor(0.01, 0.01, (4000.0, 7500.0), 3, system=normalized)
+    np.testing.assert_array_equal(exact.gain_range, ([4000.0] * 3, [7500.0] * 3))
+    gains = exact(0.0, *rng.uniform(-0.02, 0.02, (2, 3)))
     assert gains.shape == (3,) and np.all((gains > 4000.0) & (gains < 7500.0))
 
 

@@ -22,7 +22,7 @@ def make_result(t: np.ndarray, e: np.ndarray, tau: np.ndarray | None = None) -> 
     zeros = np.zeros((t.size, n))
     return SimulationResult(
         t=t, q=zeros, dq=zeros, q_d=e.copy(), dq_d=zeros, e=e, s=zeros,
-        tau=zeros if tau is None else tau, gain=zeros,
+        tau=zeros if tau is None else tau, gain=zeros, u_r=zeros if tau is None else tau,
     )  # fmt: skip
 
 

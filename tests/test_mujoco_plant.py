@@ -21,6 +21,7 @@ from afsmc import (
 )
 from afsmc.cli import main
 from afsmc.design.paper import get_scenario
+from afsmc.design.sizing import design
 from afsmc.experiments.runner import build_controller
 from afsmc.model.registry import load_robot
 from afsmc.model.uncertainty import Friction, PaperDisturbance
@@ -107,7 +108,7 @@ def test_locked_joints_of_a_reduced_robot_are_removed() -> None:
 def test_native_step_is_semi_implicit_euler(arm: RobotModel) -> None:
     """MuJoCo's own mj_step follows afsmc's semi-implicit Euler step of the Pinocchio plant."""
     scenario = get_scenario("tracking")
-    controller = build_controller("afsmc", scenario, arm, 1e-4)
+    controller = build_controller("afsmc", design(arm, scenario))
     q0 = scenario.trajectory(arm)(0.0)[0]
     mj = simulate(controller, _plant(arm), q0, 0.2, integrator="native")
     pin_ = simulate(controller, PinocchioPlant(arm), q0, 0.2, integrator="euler")
@@ -117,7 +118,7 @@ def test_native_step_is_semi_implicit_euler(arm: RobotModel) -> None:
 
 def test_native_integrator_needs_a_plant_with_an_engine(arm: RobotModel) -> None:
     """integrator="native" on the Pinocchio plant names the field and the value."""
-    controller = build_controller("ctc", get_scenario("tracking"), arm, 1e-4)
+    controller = build_controller("ctc", design(arm, get_scenario("tracking")))
     with pytest.raises(InvalidParameterError, match="integrator must be 'euler' or 'rk4' for the pinocchio"):
         simulate(controller, PinocchioPlant(arm), np.zeros(3), 0.01, integrator="native")
 

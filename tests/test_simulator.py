@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from afsmc import (
+    BoundaryLayerSlidingModeControl,
     ComputedTorque,
     CosineTrajectory,
     InvalidParameterError,
@@ -20,6 +21,7 @@ from afsmc import (
     SimulationResult,
     SlidingModeControl,
     SurfaceGains,
+    Tracking,
     UnknownNameError,
     simulate,
 )
@@ -38,7 +40,7 @@ def ctc_run(robot: RobotModel, dt: float = 1e-4, integrator: str = "euler", dura
     """Computed torque on the ideal plant, starting on the cosine trajectory."""
     q0, dq0, _ = TRAJ(0.0)
     return simulate(
-        ComputedTorque(robot, TRAJ, GAINS), ideal_plant(robot), q0, duration, dt=dt, dq0=dq0,
+        ComputedTorque(Tracking(robot, TRAJ, GAINS)), ideal_plant(robot), q0, duration, dt=dt, dq0=dq0,
         integrator=integrator,  # type: ignore[arg-type]
     )  # fmt: skip
 
@@ -49,7 +51,7 @@ def test_ctc_holds_a_setpoint_exactly(arm: RobotModel) -> None:
     hold = QuinticTrajectory(start=q0, goal=q0, duration=1.0)
     for integrator in ("euler", "rk4"):
         result = simulate(
-            ComputedTorque(arm, hold, GAINS),
+            ComputedTorque(Tracking(arm, hold, GAINS)),
             ideal_plant(arm),
             q0,
             0.2,
@@ -115,19 +117,25 @@ def test_bad_settings_raise(kwargs: dict, field: str, arm: RobotModel) -> None: 
     """Bad step sizes, duration or initial state raise InvalidParameterError naming the field."""
     args = {"q0": np.zeros(3), "duration": 0.01, "dt": 1e-4, **kwargs}
     with pytest.raises(InvalidParameterError, match=rf"^{field} must be") as info:
-        simulate(ComputedTorque(arm, TRAJ, GAINS), ideal_plant(arm), **args)
+        simulate(ComputedTorque(Tracking(arm, TRAJ, GAINS)), ideal_plant(arm), **args)
     assert info.value.field == field
 
 
 def test_unknown_integrator_raises(arm: RobotModel) -> None:
     """An unknown integrator name raises UnknownNameError listing the known ones."""
     with pytest.raises(UnknownNameError, match="unknown integrator 'leapfrog'; known: euler, rk4"):
-        simulate(ComputedTorque(arm, TRAJ, GAINS), ideal_plant(arm), np.zeros(3), 0.01, integrator="leapfrog")  # type: ignore[arg-type]
+        simulate(
+            ComputedTorque(Tracking(arm, TRAJ, GAINS)),
+            ideal_plant(arm),
+            np.zeros(3),
+            0.01,
+            integrator="leapfrog",
+        )  # type: ignore[arg-type]
 
 
 def diverging(robot: RobotModel, on_divergence: str) -> SimulationResult:
     """A huge-gain SMC started off the trajectory, which throws the arm beyond the speed bound."""
-    controller = SlidingModeControl(robot, TRAJ, GAINS, k_r=1e9)
+    controller = SlidingModeControl(Tracking(robot, TRAJ, GAINS), k_r=1e9)
     return simulate(
         controller, ideal_plant(robot), np.array([0.5, -0.5, 0.5]), 0.05, dt=1e-4,
         on_divergence=on_divergence,  # type: ignore[arg-type]
@@ -153,7 +161,7 @@ def test_divergence_raises(arm: RobotModel) -> None:
 def test_absurd_initial_speed_diverges(arm: RobotModel) -> None:
     """An initial speed beyond max_speed is reported as divergence after the first step."""
     result = simulate(
-        ComputedTorque(arm, TRAJ, GAINS), ideal_plant(arm), np.zeros(3), 0.01,
+        ComputedTorque(Tracking(arm, TRAJ, GAINS)), ideal_plant(arm), np.zeros(3), 0.01,
         dq0=[5e3, 0.0, 0.0], on_divergence="return",
     )  # fmt: skip
     assert result.status == "diverged"
@@ -162,7 +170,7 @@ def test_absurd_initial_speed_diverges(arm: RobotModel) -> None:
 
 def test_sample_and_hold(arm: RobotModel) -> None:
     """With control_dt = 10 dt the recorded torque, s and gain are constant over each block of 10 steps."""
-    controller = SlidingModeControl(arm, TRAJ, GAINS, k_r=100.0, boundary_layer=1.0)
+    controller = BoundaryLayerSlidingModeControl(Tracking(arm, TRAJ, GAINS), k_r=100.0, boundary_layer=1.0)
     result = simulate(controller, PinocchioPlant(arm), TRAJ(0.0)[0], 0.02, dt=1e-4, control_dt=1e-3)
     assert result.t.size == 201
     blocks = result.tau[:200].reshape(20, 10, 3)

@@ -104,7 +104,7 @@ def test_a_reduced_robot_is_rebuilt_with_reduced_visuals() -> None:
 def test_a_result_without_a_robot_record_names_the_fix(short_run: SimulationResult) -> None:
     """Replaying a result that does not record its robot says to pass one."""
     bare = SimulationResult(
-        **{k: getattr(short_run, k) for k in ("t", "q", "dq", "q_d", "dq_d", "e", "s", "tau", "gain")}
+        **{k: getattr(short_run, k) for k in ("t", "q", "dq", "q_d", "dq_d", "e", "s", "tau", "gain", "u_r")}
     )
     with pytest.raises(ViewerError, match="pass the robot"):
         result_robot(bare)

@@ -16,6 +16,7 @@ import numpy as np
 from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Mask, Vector
+from afsmc.core.validation import per_joint
 from afsmc.design.scenario import Scenario
 from afsmc.design.targets import DEFAULT_BANDWIDTH
 from afsmc.model.fitted_motion import AroundHome, fit_to_actuators, peak_torque
@@ -136,10 +137,10 @@ def derived_conditions(
     start = scenario.initial_state(robot, motion)
     _check_gravity(robot, start, effort, stated)
     lam = _bandwidth(robot, scenario, motion, start, effort, loop_gain / control_dt)
-    kd = 1.0 if scenario.kd is None else scenario.kd
+    kd = per_joint("kd", 1.0 if scenario.kd is None else scenario.kd, robot.nv)
     gains = SurfaceGains.create(
-        2.0 * lam * np.asarray(kd) if scenario.kp is None else scenario.kp,
-        lam * lam * np.asarray(kd) if scenario.ki is None else scenario.ki,
+        2.0 * lam * kd if scenario.kp is None else scenario.kp,
+        lam * lam * kd if scenario.ki is None else scenario.ki,
         kd,
         robot.nv,
     )

@@ -4,7 +4,7 @@ In ``derived`` mode the gains are shares of the torque budget b = τ̄ − max|u
 the equivalent control over the motion: the supervisor's range is [K_low, b] with
 K_low = max((1 + μ) Δ̄, b/2) (the sliding condition with margin μ against the uncertainty
 bound Δ̄, and at least half the budget), FSMC's fixed gain is the middle of that range, and
-SMC's relay uses the whole budget.
+SMC's relay, whose chattering grows with its gain, takes the smallest of them, K_low.
 """
 
 from __future__ import annotations
@@ -52,5 +52,5 @@ def derived_gains(
     if scenario.kf_range is not None:
         low, high = np.full(n, scenario.kf_range[0]), np.full(n, scenario.kf_range[1])
     k_f = 0.5 * (low + high) if scenario.k_f is None else per_joint("k_f", scenario.k_f, n)
-    k_r = high.copy() if scenario.k_r is None else per_joint("k_r", scenario.k_r, n)
+    k_r = low.copy() if scenario.k_r is None else per_joint("k_r", scenario.k_r, n)
     return k_r, k_f, low, high

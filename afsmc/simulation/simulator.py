@@ -10,6 +10,7 @@ from numpy.typing import ArrayLike
 
 from afsmc.control.controllers.controller import Controller
 from afsmc.core.exceptions import InvalidParameterError, SimulationDivergedError, UnknownNameError
+from afsmc.core.files import finite_json
 from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint, positive_float, steps_per_period
 from afsmc.model.digital_loop import DigitalLoop
@@ -141,10 +142,9 @@ def simulate(
     if status == "ok":
         outcome = assess(plant.robot, t[keep], qs[keep], e, taus[keep], plant.torque_limit, check)
         status, message = outcome.status, outcome.message
-        verdict = {
-            "saturation_share": outcome.saturation_share.tolist(),
-            "peak_torque_ratio": outcome.peak_torque_ratio.tolist(),
-        }
+        verdict = finite_json(
+            {"saturation_share": outcome.saturation_share, "peak_torque_ratio": outcome.peak_torque_ratio}
+        )
     else:
         verdict = {}
     return SimulationResult(
