@@ -1,8 +1,9 @@
-"""Shared fixtures: the bundled arm and a Dask cluster, each made once per test session."""
+"""Shared fixtures: the bundled arm, a Dask cluster (each made once per session), a busy loopback port."""
 
 from __future__ import annotations
 
 import logging
+import socket
 from collections.abc import Iterator
 
 import pytest
@@ -25,3 +26,13 @@ def scheduler() -> Iterator[str]:
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.ERROR
     ) as cluster:
         yield cluster.scheduler_address
+
+
+@pytest.fixture
+def busy_port() -> Iterator[int]:
+    """A TCP port on 127.0.0.1 that a socket is listening on (for servers that must fail to bind)."""
+    sock = socket.socket()
+    sock.bind(("127.0.0.1", 0))
+    sock.listen()
+    yield int(sock.getsockname()[1])
+    sock.close()

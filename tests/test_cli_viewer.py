@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import re
-import socket
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from afsmc.cli import main
@@ -25,15 +25,6 @@ def _close_figures() -> Iterator[None]:
     import matplotlib.pyplot as plt
 
     plt.close("all")
-
-
-@pytest.fixture
-def busy_port() -> Iterator[int]:
-    sock = socket.socket()
-    sock.bind(("127.0.0.1", 0))
-    sock.listen()
-    yield int(sock.getsockname()[1])
-    sock.close()
 
 
 @pytest.fixture(scope="module")
@@ -71,12 +62,6 @@ def test_animate_on_a_file_that_is_not_a_result_is_one_line_and_exit_2(
     assert err.count("\n") == 1 and "bogus.npz" in err and "not an afsmc result" in err
 
 
-def test_animate_refuses_a_non_positive_speed(saved: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """``--speed 0`` is one error line and exit 2, before any server starts."""
-    assert main(["animate", str(saved), "--speed", "0", "--html", "x.html"]) == 2
-    assert capsys.readouterr().err.count("\n") == 1
-
-
 def test_run_with_meshcat_plays_and_still_saves(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """``run --meshcat`` prints the viewer's loopback URL, plays the run and writes its files."""
     assert main([*RUN, "--meshcat", "--speed", "2", "--out", str(tmp_path)]) == 0
@@ -103,3 +88,68 @@ def test_run_with_meshcat_missing_warns_in_one_line_and_completes(
     err = capsys.readouterr().err
     assert err.count("afsmc: warning:") == 1 and "pip install meshcat" in err
     assert (tmp_path / "tracking_afsmc.npz").is_file()
+
+
+def exit_code(argv: list[str]) -> int | str | None:
+    """``main(argv)``'s exit code, also when argparse exits with SystemExit."""
+    try:
+        return main(argv)
+    except SystemExit as exc:
+        return exc.code
+
+
+def _set(name: str, row: int, value: float) -> Callable[[dict[str, np.ndarray]], None]:
+    def change(arrays: dict[str, np.ndarray]) -> None:
+        arrays[name][row] = value
+
+    return change
+
+
+def _drop_rows(arrays: dict[str, np.ndarray]) -> None:
+    arrays["q"] = arrays["q"][:150]
+
+
+#: Bad inputs to ``animate``: how the saved result is spoiled (or None), extra arguments, and the
+#: field and value the one error line must name.
+BAD_ANIMATE = {
+    "q is NaN": (_set("q", 4, np.nan), [], "q", "nan"),
+    "q_d is infinite": (_set("q_d", 9, np.inf), [], "q_d", "inf"),
+    "t is NaN": (_set("t", 2, np.nan), [], "t", "nan"),
+    "t goes back": (_set("t", 5, -1.0), [], "t", "-1.0"),
+    "q is shorter than t": (_drop_rows, [], "q has shape (150, 3)", "(201,)"),
+    "speed 1e-300": (None, ["--speed", "1e-300"], "speed", "1e-300"),
+    "speed 1e-7 (15 M frames)": (None, ["--speed", "1e-7"], "speed", "1e-07"),
+    "speed 0": (None, ["--speed", "0"], "--speed", "'0'"),
+    "speed -1": (None, ["--speed", "-1"], "--speed", "'-1'"),
+    "speed nan": (None, ["--speed", "nan"], "--speed", "'nan'"),
+    "speed inf": (None, ["--speed", "inf"], "--speed", "'inf'"),
+    "speed not a number": (None, ["--speed", "fast"], "--speed", "'fast'"),
+    "hold -5": (None, ["--hold", "-5"], "--hold", "'-5'"),
+    "hold nan": (None, ["--hold", "nan"], "--hold", "'nan'"),
+    "hold 1e308": (None, ["--hold", "1e308"], "--hold", "'1e308'"),
+    "q columns of another robot": (None, ["--robot", "ur5"], "q has 3 columns", "6"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD_ANIMATE), ids=list(BAD_ANIMATE))
+def test_animate_refuses_bad_input_in_one_line_and_writes_nothing(
+    case: str, saved: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A bad result or option: exit 2, one stderr line naming field and value, files left as they were."""
+    spoil, extra, field, value = BAD_ANIMATE[case]
+    result = saved
+    if spoil is not None:
+        with np.load(saved) as npz:
+            arrays = {name: np.array(npz[name]) for name in npz.files}
+        spoil(arrays)
+        result = tmp_path / "spoiled.npz"
+        np.savez(result, **arrays)
+    page = tmp_path / "run.html"
+    page.write_text("an earlier page")
+    before = sorted(tmp_path.iterdir())
+    assert exit_code(["animate", str(result), "--html", str(page), *extra]) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.splitlines()
+    assert len(lines) == 1 and "Traceback" not in captured.err and captured.out == ""
+    assert field in lines[0] and value in lines[0], lines[0]
+    assert sorted(tmp_path.iterdir()) == before and page.read_text() == "an earlier page"

@@ -6,7 +6,6 @@ import os
 import re
 import socket
 import sys
-from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -17,15 +16,8 @@ from afsmc.core.exceptions import ViewerError
 from afsmc.model.provenance import INFO_KEY, robot_from_record, robot_record, with_visuals
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
-from afsmc.visualization import (
-    ArmScene,
-    MeshcatServer,
-    camera_position,
-    frame_samples,
-    plane_normal,
-    result_robot,
-    static_html,
-)
+from afsmc.simulation.result import ARRAYS
+from afsmc.visualization import ArmScene, MeshcatServer, frame_samples, result_robot, static_html
 
 #: meshcat's server module imports a deprecated pyzmq name when the viewer is imported.
 pytestmark = pytest.mark.filterwarnings("ignore:zmq.eventloop.ioloop is deprecated:DeprecationWarning")
@@ -34,15 +26,6 @@ pytestmark = pytest.mark.filterwarnings("ignore:zmq.eventloop.ioloop is deprecat
 @pytest.fixture(scope="module")
 def short_run() -> SimulationResult:
     return run_scenario("tracking", "afsmc", dt=1e-3, duration=0.5)
-
-
-@pytest.fixture
-def busy_port() -> Iterator[int]:
-    sock = socket.socket()
-    sock.bind(("127.0.0.1", 0))
-    sock.listen()
-    yield int(sock.getsockname()[1])
-    sock.close()
 
 
 def pid_alive(pid: int) -> bool:
@@ -68,18 +51,46 @@ def test_playback_speed_must_be_positive() -> None:
         frame_samples(np.arange(10) * 0.1, speed=0.0)
 
 
-def test_planar_arm_is_seen_face_on_with_gravity_down(arm: RobotModel) -> None:
-    """The bundled arm's joints share the z axis, so the camera sits on it, tilted toward -y."""
-    np.testing.assert_allclose(np.abs(plane_normal(arm)), [0.0, 0.0, 1.0], atol=1e-12)
-    camera = camera_position(arm)
-    assert camera[2] > 2.4 and abs(camera[0]) < 1e-12 and -0.01 * camera[2] < camera[1] < 0.0
+def test_playback_is_limited_to_max_frames() -> None:
+    """A 4 s run fits MAX_FRAMES frames at the slowest speed the message names, not below it."""
+    from afsmc.visualization import MAX_FRAMES
+
+    t = np.arange(4001) * 1e-3
+    with pytest.raises(InvalidParameterError, match=r"speed must be at least 0\.00667 .*; got 1e-07"):
+        frame_samples(t, speed=1e-7)
+    assert frame_samples(t, speed=4.0 * 30 / (MAX_FRAMES - 1)).size == MAX_FRAMES
 
 
-def test_ur5_is_not_planar() -> None:
-    """A UR5's joint axes are not parallel, so it gets a three-quarter view."""
-    ur5 = load_robot("ur5")
-    assert plane_normal(ur5) is None
-    assert np.all(camera_position(ur5) > 0.0)
+@pytest.mark.parametrize(
+    ("field", "row", "message"),
+    [("q", 3, "q must be finite"), ("q_d", 0, "q_d must be finite"), ("t", 7, "t must be finite")],
+)
+def test_a_result_with_a_non_finite_sample_cannot_be_shown(
+    arm: RobotModel, short_run: SimulationResult, field: str, row: int, message: str
+) -> None:
+    """A NaN in t, q or q_d is refused with the field, the value and the sample named."""
+    from afsmc.visualization import check_result
+
+    bad = SimulationResult(**{k: np.array(getattr(short_run, k)) for k in ARRAYS})
+    getattr(bad, field)[row] = np.nan
+    expected = rf"^{message} at every sample \(sample {row} is not\); got nan$"
+    with pytest.raises(InvalidParameterError, match=expected):
+        check_result(arm, bad)
+
+
+def test_a_failed_export_leaves_the_existing_file_alone(
+    arm: RobotModel, short_run: SimulationResult, tmp_path: Path
+) -> None:
+    """write_html on a result that cannot be shown raises and leaves the old page and no temporary file."""
+    from afsmc.visualization import write_html
+
+    page = tmp_path / "run.html"
+    page.write_text("old page")
+    bad = SimulationResult(**{k: np.array(getattr(short_run, k)) for k in ARRAYS})
+    bad.q[5] = np.inf
+    with pytest.raises(InvalidParameterError):
+        write_html(bad, page, robot=arm)
+    assert page.read_text() == "old page" and [p.name for p in tmp_path.iterdir()] == ["run.html"]
 
 
 def test_results_record_the_robot_they_were_computed_with(
@@ -223,7 +234,8 @@ def test_recorded_animation_has_one_key_per_frame(arm: RobotModel, short_run: Si
     frames = frame_samples(short_run.t, speed=0.5)
     clips = {clip_path.lower(): clip for clip_path, clip in animation.clips.items()}
     link3 = clips["/meshcat/afsmc/robot/visuals/link3_0"].tracks["position"]
-    assert len(clips) == 10 and len(link3.frames) == frames.size == 31
+    arm_clips = [name for name in clips if name.startswith("/meshcat/afsmc/")]
+    assert len(arm_clips) == 10 and len(link3.frames) == frames.size == 31
     expected = arm.frame_position(short_run.q[frames[-1]], "link3")
     tool = arm.frame_position(short_run.q[frames[-1]], "tool")
     np.testing.assert_allclose(link3.values[-1], (expected + tool) / 2.0, atol=1e-9)

@@ -12,11 +12,13 @@ from browser_support import (
     LINKS,
     colour_masks,
     link_midpoints,
+    page_camera,
     pixels_near,
-    project,
     screenshot,
     settle,
     start_browser,
+    stop_browser,
+    to_scene,
     wait_for,
     wait_for_visuals,
 )
@@ -24,7 +26,7 @@ from browser_support import (
 from afsmc import SimulationResult, run_scenario
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
-from afsmc.visualization import FPS, LiveViewer, camera_position, frame_samples, write_html
+from afsmc.visualization import FPS, LiveViewer, frame_samples, write_html
 
 #: meshcat's server module imports a deprecated pyzmq name when the viewer is imported.
 pytestmark = pytest.mark.filterwarnings("ignore:zmq.eventloop.ioloop is deprecated:DeprecationWarning")
@@ -39,7 +41,7 @@ MIN_PIXELS = 20
 def browser() -> Iterator[Any]:
     driver = start_browser()
     yield driver
-    driver.quit()
+    stop_browser(driver)
 
 
 @pytest.fixture(scope="module")
@@ -53,14 +55,18 @@ def exported(planar: RobotModel, tmp_path_factory: pytest.TempPathFactory) -> tu
     return result, write_html(result, tmp_path_factory.mktemp("html") / "run.html", robot=planar)
 
 
-def link_pixels(image: np.ndarray, robot: RobotModel, q: np.ndarray) -> dict[str, int]:
+def link_centres(browser: Any, robot: RobotModel, q: np.ndarray) -> np.ndarray:
+    """Pixel (column, row) of each link's midpoint at ``q``, through the page's own camera."""
+    midpoints = np.array(list(link_midpoints(robot, q).values()))
+    return page_camera(browser).pixels(to_scene(browser, midpoints))
+
+
+def link_pixels(browser: Any, image: np.ndarray, robot: RobotModel, q: np.ndarray) -> dict[str, int]:
     """Pixels of each link's colour around where its midpoint projects."""
-    height, width = image.shape[:2]
     masks = colour_masks(image)
-    camera = camera_position(robot)
     return {
-        name: pixels_near(masks[colour], *project(point, camera, width, height))
-        for (name, colour), point in zip(LINKS.items(), link_midpoints(robot, q).values(), strict=True)
+        name: pixels_near(masks[colour], *centre)
+        for (name, colour), centre in zip(LINKS.items(), link_centres(browser, robot, q), strict=True)
     }
 
 
@@ -74,7 +80,7 @@ def test_live_server_draws_each_link_near_its_projected_midpoint(browser: Any, p
         live.scene.display(POSE, POSE)
         browser.get(live.url)
         wait_for_visuals(browser)
-        counts = link_pixels(screenshot(browser), planar, POSE)
+        counts = link_pixels(browser, screenshot(browser), planar, POSE)
     assert all(n >= MIN_PIXELS for n in counts.values()), counts
 
 
@@ -103,22 +109,20 @@ def test_exported_html_shows_the_run_at_a_known_frame(
     for k in (0, frames.size // 2):
         browser.execute_script(f"viewer.animator.pause(); viewer.animator.seek({k / FPS});")
         settle(browser)
-        counts = link_pixels(screenshot(browser), planar, result.q[frames[k]])
+        counts = link_pixels(browser, screenshot(browser), planar, result.q[frames[k]])
         assert all(n >= MIN_PIXELS for n in counts.values()), (k, counts)
 
 
 def test_exported_frames_differ_enough_for_the_frame_check_to_matter(
-    planar: RobotModel, exported: tuple[SimulationResult, Path]
+    browser: Any, planar: RobotModel, exported: tuple[SimulationResult, Path]
 ) -> None:
     """Between the first and middle frames the third link's midpoint moves more than 60 px on screen."""
-    result, _ = exported
+    result, path = exported
+    browser.get(path.as_uri())
+    wait_for_visuals(browser)
     frames = frame_samples(result.t)
-    camera = camera_position(planar)
-    first, last = (
-        np.array(project(link_midpoints(planar, result.q[frames[k]])["link3_0"], camera, 900, 600))
-        for k in (0, frames.size // 2)
-    )
-    assert np.linalg.norm(last - first) > 60.0
+    first, middle = (link_centres(browser, planar, result.q[frames[k]])[2] for k in (0, frames.size // 2))
+    assert np.linalg.norm(middle - first) > 60.0
 
 
 def test_exported_html_with_robot_hidden_has_no_link_pixels(

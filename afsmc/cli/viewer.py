@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import math
 import sys
 import time
 from pathlib import Path
@@ -13,6 +14,32 @@ from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.core.exceptions import AfsmcError
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.result import SimulationResult
+
+#: Longest ``--hold`` [s] (one day).
+MAX_HOLD = 86_400.0
+
+
+def _number(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number; got {text!r}") from None
+
+
+def speed_option(text: str) -> float:
+    """``--speed``: a finite number > 0 (how slow a run may be is checked against its length)."""
+    value = _number(text)
+    if not (math.isfinite(value) and value > 0.0):
+        raise argparse.ArgumentTypeError(f"must be a positive number; got {text!r}")
+    return value
+
+
+def hold_option(text: str) -> float:
+    """``--hold``: seconds from 0 to :data:`MAX_HOLD` [s]."""
+    value = _number(text)
+    if not 0.0 <= value <= MAX_HOLD:
+        raise argparse.ArgumentTypeError(f"must be between 0 and {MAX_HOLD:g} s; got {text!r}")
+    return value
 
 
 def add_viewer_options(p: argparse.ArgumentParser) -> None:
@@ -24,13 +51,19 @@ def add_viewer_options(p: argparse.ArgumentParser) -> None:
         metavar="ZMQ_URL",
         help="animate the run in a Meshcat server on 127.0.0.1 (optionally bound at ZMQ_URL)",
     )
-    p.add_argument("--speed", type=float, default=1.0, help="playback speed, 1 = real time (default 1)")
+    _add_speed(p)
+
+
+def _add_speed(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--speed", type=speed_option, default=1.0, help="playback speed, 1 = real time (default: 1)"
+    )
 
 
 def _hold(seconds: float | None) -> None:
     """Keep the server up: ``seconds``, or until Enter when interactive, else not at all."""
     if seconds is not None:
-        time.sleep(max(0.0, seconds))
+        time.sleep(seconds)
     elif sys.stdin is not None and sys.stdin.isatty():
         with contextlib.suppress(EOFError):
             input("press Enter to stop the viewer\n")
@@ -77,11 +110,12 @@ def _robot(args: argparse.Namespace, result: SimulationResult) -> RobotModel:
 
 
 def _cmd_animate(args: argparse.Namespace) -> int:
-    from afsmc.visualization import frame_samples
+    from afsmc.visualization import check_result, frame_samples
 
     result = SimulationResult.load(args.result)
-    frame_samples(result.t, speed=args.speed)  # validates --speed before any server starts
+    frame_samples(result.t, speed=args.speed)  # --speed against the run's length (frame limit)
     robot = _robot(args, result)
+    check_result(robot, result)  # all before any server starts or any file is written
     if args.html:
         from afsmc.visualization import write_html
 
@@ -102,13 +136,13 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     anim = sub.add_parser("animate", help="replay a saved result in Meshcat, or write it as one HTML file")
     anim.add_argument("result", help="a result .npz written by `afsmc run`")
     anim.add_argument("--html", metavar="FILE", help="write a self-contained HTML file that plays the run")
-    anim.add_argument("--speed", type=float, default=1.0, help="playback speed, 1 = real time (default 1)")
+    _add_speed(anim)
     add_robot_arguments(anim, default=None)
     anim.add_argument("--no-ghost", action="store_true", help="hide the translucent arm on q_d")
     anim.add_argument("--meshcat", metavar="ZMQ_URL", help="bind the live server's ZeroMQ socket here")
     anim.add_argument(
         "--hold",
-        type=float,
-        help="keep the live server up this long [s] (default: to Enter if interactive)",
+        type=hold_option,
+        help=f"keep the live server up this long [s], up to {MAX_HOLD:g} (default: to Enter if interactive)",
     )
     anim.set_defaults(handler=_cmd_animate)

@@ -98,6 +98,10 @@ class SimulationResult:
                 arrays = {name: np.array(npz[name]) for name in ARRAYS}
         except (OSError, EOFError, ValueError, zipfile.BadZipFile, json.JSONDecodeError) as exc:
             raise ResultFileError(str(path), "not a readable .npz file") from exc
+        t = arrays["t"]
+        for name, array in arrays.items():
+            if array.ndim != (1 if name == "t" else 2) or array.shape[0] != t.shape[0]:
+                raise ResultFileError(str(path), f"{name} has shape {array.shape}; t has shape {t.shape}")
         return cls(**arrays, info=meta["info"], status=meta["status"], message=meta["message"])
 
 

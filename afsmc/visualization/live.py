@@ -7,7 +7,7 @@ from typing import Any
 
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.result import SimulationResult
-from afsmc.visualization.playback import FPS, build_scene, play, record_animation
+from afsmc.visualization.playback import FPS, play, record_animation, show_result
 from afsmc.visualization.scene import ArmScene
 from afsmc.visualization.server import MeshcatServer
 
@@ -46,14 +46,14 @@ class LiveViewer:
 
         A browser that connects after playback can replay it from the Animations panel.
         """
-        self.scene = build_scene(self.viewer, result, self.robot, ghost=self.ghost)
+        show_result(self.scene, result)
         shown = play(self.scene, result, speed, fps)
         record_animation(self.scene, result, speed, fps, loop=False)
         return shown
 
     def load(self, result: SimulationResult, speed: float = 1.0, fps: float = FPS) -> None:
         """Show ``result`` as an animation that connected browsers play (returns at once)."""
-        self.scene = build_scene(self.viewer, result, self.robot, ghost=self.ghost)
+        show_result(self.scene, result)
         record_animation(self.scene, result, speed, fps)
 
     def static_html(self) -> str:

@@ -1,7 +1,8 @@
 """Replay a :class:`~afsmc.simulation.result.SimulationResult` in Meshcat: live, or as one HTML file.
 
 Playback runs at ``speed`` times real time (1 is real time, 0.25 four times slower): frame
-``k`` of a ``fps`` animation shows the sample nearest to ``t[0] + k * speed / fps``.
+``k`` of a ``fps`` animation shows the sample nearest to ``t[0] + k * speed / fps``. A run is
+shown in at most :data:`MAX_FRAMES` frames.
 """
 
 from __future__ import annotations
@@ -14,30 +15,40 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from afsmc.core.exceptions import ViewerError
+from afsmc.core.exceptions import InvalidParameterError, ViewerError
+from afsmc.core.files import check_output_path, write_text
 from afsmc.core.validation import positive_float
 from afsmc.model.provenance import INFO_KEY, robot_from_record
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.result import SimulationResult
+from afsmc.visualization.readout import time_labels
 from afsmc.visualization.scene import ArmScene, end_effector_path
 from afsmc.visualization.server import MeshcatServer
 
 #: Frames per second of live playback and of recorded animations.
 FPS = 30
+#: Most frames a run is shown in (10 minutes at 30 frames per second).
+MAX_FRAMES = 18_000
 
 
 def frame_samples(t: NDArray[np.float64], fps: float = FPS, speed: float = 1.0) -> NDArray[np.intp]:
     """Index of the sample shown at each frame, for playback at ``speed`` x real time.
 
     Raises:
-        InvalidParameterError: ``fps`` or ``speed`` is not a positive number.
+        InvalidParameterError: ``fps`` or ``speed`` is not a positive number, or the run would
+            take more than :data:`MAX_FRAMES` frames (the message gives the slowest speed).
     """
     fps = positive_float("fps", fps)
     speed = positive_float("speed", speed)
     if t.size == 0:
         return np.zeros(0, dtype=np.intp)
     span = float(t[-1] - t[0])
-    times = t[0] + np.arange(int(np.floor(span * fps / speed + 1e-9)) + 1) * speed / fps
+    count = span * fps / speed
+    if not count < MAX_FRAMES:
+        slowest = f"{span * fps / (MAX_FRAMES - 1):.3g}"
+        expected = f"at least {slowest} for this {span:g} s run (at most {MAX_FRAMES} frames at {fps:g} fps)"
+        raise InvalidParameterError("speed", speed, expected)
+    times = t[0] + np.arange(int(np.floor(count + 1e-9)) + 1) * speed / fps
     index = np.clip(np.searchsorted(t, times), 0, t.size - 1)
     left = np.clip(index - 1, 0, t.size - 1)
     return np.where(np.abs(t[left] - times) <= np.abs(t[index] - times), left, index)
@@ -55,21 +66,56 @@ def result_robot(result: SimulationResult) -> RobotModel:
     return robot_from_record(record)
 
 
-def check_robot(robot: RobotModel, result: SimulationResult) -> None:
-    """Raise :class:`ViewerError` when ``result.q`` does not have the robot's nq columns."""
-    if result.q.ndim != 2 or result.q.shape[1] != robot.nq:
-        columns = result.q.shape[-1]
-        raise ViewerError(f"the result has {columns} configuration columns; {robot.source} has {robot.nq}")
+def check_result(robot: RobotModel, result: SimulationResult) -> None:
+    """Raise unless ``result`` can be shown on ``robot``: samples, nq columns, finite t, q, q_d.
+
+    Raises:
+        ViewerError: No samples, or ``q``/``q_d`` without one row per sample and nq columns.
+        InvalidParameterError: A non-finite or decreasing ``t``, or a non-finite ``q``/``q_d``
+            (the field, the first bad value and its sample in the message).
+    """
+    if result.t.ndim != 1 or result.t.size == 0:
+        raise ViewerError("the result has no samples to show")
+    for name in ("q", "q_d"):
+        values = getattr(result, name)
+        if values.ndim != 2 or values.shape[0] != result.t.size:
+            raise ViewerError(f"the result's {name} has {values.shape[0]} rows; t has {result.t.size}")
+        if values.shape[1] != robot.nq:
+            columns = values.shape[1]
+            raise ViewerError(f"the result's {name} has {columns} columns; {robot.source} has {robot.nq}")
+    for name in ("t", "q", "q_d"):
+        values = getattr(result, name)
+        bad = np.flatnonzero(~np.isfinite(values).reshape(result.t.size, -1).all(axis=1))
+        if bad.size:
+            row = np.atleast_1d(values[bad[0]])
+            value = float(row[~np.isfinite(row)][0])
+            raise InvalidParameterError(name, value, f"finite at every sample (sample {bad[0]} is not)")
+    steps = np.flatnonzero(np.diff(result.t) < 0.0)
+    if steps.size:
+        value = float(result.t[steps[0] + 1])
+        raise InvalidParameterError("t", value, f"non-decreasing (sample {steps[0] + 1} goes back)")
+
+
+def show_result(scene: ArmScene, result: SimulationResult) -> ArmScene:
+    """Frame ``scene`` on ``result``'s whole motion, show its first sample and its desired path.
+
+    The scene keeps its geometry, so a live viewer shows one run after another without
+    sending the meshes again.
+    """
+    check_result(scene.robot, result)
+    desired = end_effector_path(scene.robot, result.q_d)
+    shown = result.q if scene.ghost is None else np.concatenate([result.q, result.q_d])
+    scene.frame(shown, paths=(desired, end_effector_path(scene.robot, result.q)))
+    scene.display(result.q[0], result.q_d[0])
+    scene.set_path(desired, desired=True)
+    scene.set_path(result.q[:1])  # clears the traced path of an earlier run
+    return scene
 
 
 def build_scene(viewer: Any, result: SimulationResult, robot: RobotModel, ghost: bool = True) -> ArmScene:
-    """A scene showing ``result``'s first sample, with the desired end-effector path drawn."""
-    check_robot(robot, result)
-    scene = ArmScene(robot, viewer, ghost=ghost)
-    if result.t.size:
-        scene.display(result.q[0], result.q_d[0] if ghost else None)
-        scene.set_path(end_effector_path(robot, result.q_d), desired=True)
-    return scene
+    """A new scene of ``robot`` in ``viewer`` showing ``result`` (see :func:`show_result`)."""
+    check_result(robot, result)  # before any geometry is sent
+    return show_result(ArmScene(robot, viewer, ghost=ghost), result)
 
 
 def record_animation(
@@ -82,10 +128,12 @@ def record_animation(
     from meshcat.animation import Animation
 
     frames = frame_samples(result.t, fps, speed)
+    readout = scene.set_readout(time_labels(result.t[frames], speed / fps))
     animation = Animation(default_framerate=fps)
     for k, i in enumerate(frames):
         with animation.at_frame(scene.viewer, k) as frame:
             scene.display(result.q[i], result.q_d[i], target=frame)
+            readout.show(k, target=frame)
     scene.set_path(end_effector_path(scene.robot, result.q))
     scene.viewer.set_animation(animation, play=True, repetitions=10**6 if loop else 1)
     return animation
@@ -101,9 +149,11 @@ def play(
     """Move the live scene through the run at ``speed`` x real time, tracing the path; frames shown."""
     frames = frame_samples(result.t, fps, speed)
     path = end_effector_path(scene.robot, result.q[frames])
+    readout = scene.set_readout(time_labels(result.t[frames], speed / fps))
     start = time.monotonic()
     for k, i in enumerate(frames):
         scene.display(result.q[i], result.q_d[i])
+        readout.show(k)
         if k % max(1, round(fps / 10)) == 0 or k == frames.size - 1:
             scene.set_path(path[: k + 1])
         delay = start + (k + 1) / fps - time.monotonic()
@@ -157,7 +207,13 @@ def write_html(
     fps: float = FPS,
     ghost: bool = True,
 ) -> Path:
-    """Write :func:`static_html` to ``path`` and return it."""
-    path = Path(path)
-    path.write_text(static_html(result, robot, speed, fps, ghost), encoding="utf-8")
-    return path
+    """Write :func:`static_html` to ``path`` and return it.
+
+    Written by :func:`~afsmc.core.files.write_text` (a temporary file beside ``path``, renamed
+    into place), so a failed export leaves an existing ``path`` as it was.
+
+    Raises:
+        InvalidParameterError: ``path`` is empty or an existing folder (checked before the export).
+    """
+    path = check_output_path(path)
+    return write_text(path, static_html(result, robot, speed, fps, ghost))

@@ -16,15 +16,25 @@ from numpy.typing import ArrayLike
 from afsmc.core.types import Vector
 from afsmc.model.provenance import with_visuals
 from afsmc.model.robot import RobotModel
+from afsmc.visualization.framing import (
+    View,
+    fit_view,
+    floor_lines,
+    frame_view,
+    motion_points,
+    plane_normal,
+    view_axes,
+)
 from afsmc.visualization.meshes import viewer_geometry
+from afsmc.visualization.readout import TimeReadout
 
-#: Vertical field of view of Meshcat's default camera [deg].
-CAMERA_FOV = 75.0
 #: Colour of the ghost arm that follows q_d (RGBA, translucent).
 GHOST_COLOR = (0.6, 0.6, 0.65, 0.3)
 #: Colours of the traced end-effector paths (0xRRGGBB): actual and desired.
 PATH_COLOR = 0xF29900
 DESIRED_PATH_COLOR = 0x888888
+#: Colour of the floor grid (0xRRGGBB).
+FLOOR_COLOR = 0xCCCCCC
 ROOT = "afsmc"
 
 
@@ -34,69 +44,23 @@ def world_to_camera_node(point: ArrayLike) -> list[float]:
     return [x, z, -y]
 
 
-def plane_normal(robot: RobotModel, q: ArrayLike | None = None) -> Vector | None:
-    """Common axis of every joint when all are revolute about parallel axes, else ``None``.
+def view_center(robot: RobotModel, q: ArrayLike | None = None, paths: Sequence[ArrayLike] = ()) -> Vector:
+    """Point the camera looks at (world frame [m]): the middle of the motion's box (home by default).
 
-    That is a planar arm: it moves in the plane through the base normal to the axis.
+    The scene is shifted so that it is the origin. See :func:`~afsmc.visualization.framing.frame_view`.
     """
-    import pinocchio as pin
-
-    q = robot.home if q is None else np.asarray(q, dtype=float)
-    data = robot.model.createData()
-    jacobian = pin.computeJointJacobians(robot.model, data, q)
-    axes = np.asarray(jacobian[3:, :], dtype=float).T
-    norms = np.linalg.norm(axes, axis=1)
-    if axes.shape[0] == 0 or np.any(norms < 1e-9):
-        return None
-    axes = axes / norms[:, None]
-    if np.all(np.abs(axes @ axes[0]) > 1.0 - 1e-9):
-        return np.array(axes[0], dtype=float)
-    return None
+    return frame_view(robot, q, paths).center
 
 
-def frame_positions(robot: RobotModel, q: ArrayLike | None = None) -> Vector:
-    """World positions of every frame at ``q`` (home by default), shape (frames, 3) [m]."""
-    import pinocchio as pin
-
-    q = robot.home if q is None else np.asarray(q, dtype=float)
-    data = robot.model.createData()
-    pin.framesForwardKinematics(robot.model, data, q)
-    return np.array([placement.translation for placement in data.oMf], dtype=float)
-
-
-def view_center(robot: RobotModel) -> Vector:
-    """Point the camera looks at (world frame [m]): the base of a planar arm, else the middle
-    of the box around the frames at home. The scene is shifted so that it is the origin.
-    """
-    if plane_normal(robot) is not None:
-        return np.zeros(3)
-    points = frame_positions(robot)
-    return np.asarray(0.5 * (points.min(axis=0) + points.max(axis=0)), dtype=float)
-
-
-def camera_position(robot: RobotModel, margin: float | None = None) -> Vector:
+def camera_position(robot: RobotModel, q: ArrayLike | None = None, paths: Sequence[ArrayLike] = ()) -> Vector:
     """Where the camera sits, relative to :func:`view_center` [m]; it looks at that point.
 
-    A planar arm is seen face on, from across its plane, with gravity pointing down on the
-    screen; any other robot from a three-quarter view. The distance fits a sphere around the
-    view centre through the farthest frame at home (times ``margin``: by default 1.2 for a
-    planar arm, whose links are thin, and 2 for other robots, whose meshes reach past their
-    frames) in the field of view.
+    A planar arm is seen face on with gravity pointing down the screen, any other robot from a
+    three-quarter view, +x to the right; from just far enough that the robot over
+    configurations ``q`` (home by default) and the ``paths`` lie within the middle 80 % of the
+    frame (:data:`~afsmc.visualization.framing.FILL`).
     """
-    normal = plane_normal(robot)
-    margin = (1.2 if normal is not None else 2.0) if margin is None else margin
-    radius = float(np.max(np.linalg.norm(frame_positions(robot) - view_center(robot), axis=1)))
-    distance = margin * max(radius, 0.3) / np.tan(np.radians(CAMERA_FOV) / 2.0)
-    gravity = robot.gravity
-    if normal is None:
-        return distance * np.array([1.0, 0.8, 0.6]) / np.linalg.norm([1.0, 0.8, 0.6])
-    if normal[2] < 0.0:
-        normal = -normal
-    down = gravity - (gravity @ normal) * normal
-    # A camera exactly on three.js's up axis has no defined roll: tilt it a hair so that
-    # the in-plane "up" (against gravity, else +y) is up on the screen.
-    up = -down / np.linalg.norm(down) if np.linalg.norm(down) > 1e-9 else np.array([0.0, 1.0, 0.0])
-    return distance * normal - 1e-3 * distance * up
+    return frame_view(robot, q, paths).position
 
 
 class ArmScene:
@@ -108,7 +72,8 @@ class ArmScene:
         viewer: A ``meshcat.Visualizer`` (e.g. from :meth:`MeshcatServer.visualizer`).
         ghost: Also show a translucent arm at the desired configuration.
         background: Uniform background colour (RGB in [0, 1]).
-        grid: Show Meshcat's floor grid and axes.
+        grid: Show Meshcat's own grid and axes (at the world origin, 0.5 m cells).
+        floor: Show afsmc's grid at the robot's base, sized to the motion (see :meth:`frame`).
     """
 
     def __init__(
@@ -118,6 +83,7 @@ class ArmScene:
         ghost: bool = True,
         background: Sequence[float] = (1.0, 1.0, 1.0),
         grid: bool = False,
+        floor: bool = True,
     ) -> None:
         from pinocchio.visualize import MeshcatVisualizer
 
@@ -141,11 +107,36 @@ class ArmScene:
         viewer["/Background"].set_property("bottom_color", list(background))
         viewer["/Grid"].set_property("visible", grid)
         viewer["/Axes"].set_property("visible", grid)
-        self.center = view_center(robot)
-        viewer[ROOT].set_transform(_translation(-self.center))
-        self.camera = camera_position(robot)
-        self.set_camera(self.camera)
+        self.floor = floor
+        self.readout: TimeReadout | None = None
+        self.frame()
         self.display(robot.home, robot.home)
+
+    def frame(self, q: ArrayLike | None = None, paths: Sequence[ArrayLike] = ()) -> View:
+        """Aim the camera at the robot over configurations ``q`` (rows; home if ``None``) and
+        world ``paths`` [m] (see :func:`~afsmc.visualization.framing.frame_view`), and lay the
+        floor under them. Returns the view (also in :attr:`view`).
+        """
+        import meshcat.geometry as mg
+
+        points = motion_points(self.robot, q, paths)
+        self.view = fit_view(points, *view_axes(self.robot))
+        self.center = self.view.center
+        self.viewer[ROOT].set_transform(_translation(-self.center))
+        self.set_camera(self.view.position)
+        if self.floor:
+            lines = floor_lines(points, self.view, self.robot.gravity, plane_normal(self.robot) is not None)
+            geometry = mg.PointsGeometry(lines.T.astype(np.float32))
+            self.viewer[f"{ROOT}/floor"].set_object(
+                mg.LineSegments(geometry, mg.LineBasicMaterial(color=FLOOR_COLOR))
+            )
+        return self.view
+
+    def set_readout(self, labels: Sequence[str]) -> TimeReadout:
+        """The time readout that shows ``labels[k]`` at frame ``k`` (the current one if it does)."""
+        if self.readout is None or self.readout.labels != list(labels):
+            self.readout = TimeReadout(self.viewer, labels)
+        return self.readout
 
     def set_camera(self, position: ArrayLike) -> None:
         """Put the camera at a position relative to :attr:`center` [m], looking at it."""
@@ -184,8 +175,9 @@ class ArmScene:
         line = mg.Line(mg.PointsGeometry(xyz.T), mg.LineBasicMaterial(color=color, linewidth=2))
         self.viewer[f"{ROOT}/{name}"].set_object(line)
 
-    def show(self, robot: bool = True, ghost: bool = True, paths: bool = True) -> None:
-        """Show or hide the arm, the ghost and the paths."""
+    def show(self, robot: bool = True, ghost: bool = True, paths: bool = True, floor: bool = True) -> None:
+        """Show or hide the arm, the ghost, the paths and the floor."""
+        self.viewer[f"{ROOT}/floor"].set_property("visible", floor)
         self.viewer[f"{ROOT}/robot"].set_property("visible", robot)
         self.viewer[f"{ROOT}/ghost"].set_property("visible", ghost and self.ghost is not None)
         self.viewer[f"{ROOT}/path"].set_property("visible", paths)
