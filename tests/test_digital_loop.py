@@ -31,7 +31,7 @@ def test_negative_levels_are_refused_with_the_field_named(field: str) -> None:
 def test_velocity_noise_without_a_velocity_reading_is_refused() -> None:
     """noise_dq with an estimated velocity is refused, since there is no velocity reading to corrupt."""
     with pytest.raises(InvalidParameterError, match="noise_dq must be 0 when the velocity is estimated"):
-        DigitalLoop(noise_dq=1e-3, estimate_velocity=True)
+        DigitalLoop(noise_dq=1e-3, velocity="difference")
 
 
 def test_a_negative_seed_is_refused() -> None:
@@ -52,7 +52,7 @@ def test_the_default_loop_is_ideal_and_changes_nothing(arm: RobotModel) -> None:
 def test_quantized_positions_are_multiples_of_the_step() -> None:
     """With an encoder step and no noise, every measured position is a whole number of steps."""
     step = 2.0 * math.pi / 2**12
-    sensor = Sensor(DigitalLoop(quantization=step), 3, 1e-3)
+    sensor = Sensor(DigitalLoop(quantization=step), RobotModel.planar_arm(), 1e-3)
     q = np.array([0.1234567, -1.0, 2.5])
     sensor.reset(q, np.zeros(3))
     q_m, _ = sensor.measure(q, np.zeros(3))
@@ -63,7 +63,8 @@ def test_quantized_positions_are_multiples_of_the_step() -> None:
 def test_noise_is_seeded_and_has_the_requested_spread() -> None:
     """The same seed repeats the noise; its standard deviation is the requested one within 3 %."""
     loop = DigitalLoop(noise_q=1e-3, noise_dq=2e-2, seed=7)
-    first, second = Sensor(loop, 2, 1e-3), Sensor(loop, 2, 1e-3)
+    robot = load_robot("double_pendulum")
+    first, second = Sensor(loop, robot, 1e-3), Sensor(loop, robot, 1e-3)
     q, dq = np.zeros(2), np.zeros(2)
     first.reset(q, dq)
     second.reset(q, dq)
@@ -75,20 +76,29 @@ def test_noise_is_seeded_and_has_the_requested_spread() -> None:
 
 def test_the_delay_applies_each_command_one_sample_late() -> None:
     """With a one-sample delay the torque applied at sample k is the one computed at k-1."""
-    sensor = Sensor(DigitalLoop(delay=True), 1, 1e-3)
-    sensor.reset(np.zeros(1), np.zeros(1))
-    commands = [np.array([float(k)]) for k in range(4)]
+    sensor = Sensor(DigitalLoop(delay=True), RobotModel.planar_arm(), 1e-3)
+    sensor.reset(np.zeros(3), np.zeros(3))
+    commands = [np.full(3, float(k)) for k in range(4)]
     applied = [float(sensor.output(c)[0]) for c in commands]
     assert applied == [0.0, 0.0, 1.0, 2.0]
+
+
+def test_a_delay_of_three_samples_applies_each_command_three_samples_late() -> None:
+    """With d = 3 the command of sample k lands at k + 3; before that the first one is held."""
+    sensor = Sensor(DigitalLoop(delay=3), RobotModel.planar_arm(), 1e-3)
+    sensor.reset(np.zeros(3), np.zeros(3))
+    applied = [float(sensor.output(np.full(3, float(k)))[0]) for k in range(7)]
+    assert applied == [0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 3.0]
 
 
 def test_the_velocity_estimate_follows_a_ramp() -> None:
     """The filtered difference of quantized positions of q = v·t converges to v."""
     period, v = 1e-3, 0.8
-    sensor = Sensor(DigitalLoop(quantization=1e-5, estimate_velocity=True), 1, period)
-    sensor.reset(np.zeros(1), np.zeros(1))
+    loop = DigitalLoop(quantization=1e-5, velocity="difference", velocity_filter_time=1e-3)
+    sensor = Sensor(loop, RobotModel.planar_arm(), period)
+    sensor.reset(np.zeros(3), np.zeros(3))
     for k in range(1, 200):
-        _, dq_m = sensor.measure(np.array([v * k * period]), np.zeros(1))
+        _, dq_m = sensor.measure(np.full(3, v * k * period), np.zeros(3))
     assert abs(float(dq_m[0]) - v) < 0.02
 
 
@@ -137,4 +147,4 @@ def test_the_report_section_has_a_row_per_controller_and_loop(arm: RobotModel) -
     table = [line for line in "\n".join(lines).splitlines() if line.startswith("| ")]
     assert len(table) == 1 + 3 * (1 + len(DIGITAL_LOOPS))
     assert any(line.startswith("| AFSMC | 1 kHz, noise + encoder + delay |") for line in table)
-    assert ESTIMATED_VELOCITY.estimate_velocity and TYPICAL.delay
+    assert ESTIMATED_VELOCITY.estimate_velocity and TYPICAL.delay == 1

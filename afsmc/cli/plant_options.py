@@ -6,7 +6,7 @@ import argparse
 from dataclasses import fields
 from typing import Any
 
-from afsmc.model.digital_loop import DigitalLoop
+from afsmc.model.digital_loop import VELOCITY_SOURCES, DigitalLoop
 from afsmc.simulation.plants import PLANT_BACKENDS
 
 #: Digital-loop options, named like the fields of :class:`~afsmc.model.digital_loop.DigitalLoop`.
@@ -36,13 +36,16 @@ def add_loop_options(p: argparse.ArgumentParser) -> None:
         help="computation delay of N control periods (--delay alone: 1; default 0)",
     )
     loop.add_argument(
-        "--estimate-velocity",
-        action="store_true",
-        default=None,
-        help="q̇ by a filtered difference of measured q",
+        "--velocity",
+        choices=list(VELOCITY_SOURCES),
+        help="q̇ read (with --noise-dq), by a filtered difference of q, or by a model observer "
+        "that also predicts the delay away (default measured)",
     )
     loop.add_argument(
-        "--velocity-filter-time", type=float, help="low-pass of that difference [s] (default 1e-3)"
+        "--velocity-filter-time", type=float, help="low-pass of the difference [s] (default: designed)"
+    )
+    loop.add_argument(
+        "--observer-bandwidth", type=float, help="bandwidth of the observer [rad/s] (default: designed)"
     )
     loop.add_argument("--seed", type=int, help="seed of the measurement noise (default 0)")
 

@@ -71,6 +71,20 @@ def uncertainty_bound(
     return UncertaintyBound(np.array(disturbance_bound, dtype=float), np.asarray(friction_bound), model)
 
 
+def task_variation(
+    robot: RobotModel, trajectory: Trajectory, disturbance: PaperDisturbance, duration: float
+) -> Vector:
+    """Torque variation the task needs even with exact state: that of u_eq along the motion plus
+    that of the disturbance, as a total variation per second [N·m/s], per joint."""
+    times = np.linspace(0.0, duration, 2001)
+    q, dq, ddq = sample(trajectory, times)
+    torque = np.array([robot.inverse_dynamics(*x) for x in zip(q, dq, ddq, strict=True)])
+    shape = np.array([disturbance.value(float(t)) for t in times]).reshape(times.size, -1)
+    motion = np.abs(np.diff(torque, axis=0)).sum(axis=0)
+    disturbance_part = np.abs(np.diff(shape, axis=0)).sum(axis=0)
+    return np.asarray((motion + disturbance_part) / duration, dtype=float)
+
+
 def _impulse_l1(numerator_order: int, kp: float, ki: float, kd: float) -> float:
     """L1 norm of the impulse response of p^k / (K_d p² + K_p p + K_i), k ∈ {0, 1}."""
     r1, r2 = np.roots([kd, kp, ki]).astype(complex)

@@ -7,11 +7,17 @@ Conditions (``docs/decisions.md`` derives them):
 - **torque budget**: max |u_eq| over the motion plus the largest reaching gain is within
   the effort limit, so the designed torque is never clipped;
 - **loop gain**: the spectral radius of T K_d B⁻¹ diag(K/S) is at most ρ over the motion;
+- **noise**: the predicted RMS of the noise-induced reaching torque is within ν b, and its
+  sample-to-sample change within the chattering allowance;
+- **delay margin**: the loop s_{k+1} = s_k − ρ' s_{k−d} with the reached loop gain ρ' and
+  the delay d the design did not predict away is stable (ρ' < 2 sin(π/(2(2d+1)))), and
+  how many more samples of delay it stays stable with;
 - **error bound**: the predicted steady tracking-error bound of each controller [rad].
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -45,6 +51,8 @@ class JointCertificate:
         uncertainty: Δ̄ [N·m].
         sliding_margin: K_low/Δ̄ − 1 [-] (must be at least μ).
         loop_gain: Spectral radius of the loop over the motion [-] (the same for every joint).
+        noise_torque: Predicted RMS of the noise-induced reaching torque [N·m].
+        noise_limit: The amplitude it must stay within, ν b [N·m].
         error_bound: Predicted steady tracking-error bound of AFSMC [rad].
         error_bounds: The same for each controller of :data:`BOUNDED` [rad].
     """
@@ -59,6 +67,8 @@ class JointCertificate:
     uncertainty: float
     sliding_margin: float
     loop_gain: float
+    noise_torque: float
+    noise_limit: float
     error_bound: float
     error_bounds: dict[str, float] = field(default_factory=dict)
 
@@ -73,6 +83,8 @@ class Certificate:
         mode: ``"paper"`` or ``"derived"``.
         required_margin: μ, the sliding margin the design asks for [-].
         loop_gain_limit: ρ [-].
+        delay: Samples of delay left uncompensated [-].
+        delay_margin: Further samples of delay the loop stays stable with (-1: unstable) [-].
         joints: One row per joint.
         warnings: What the design assumed.
     """
@@ -82,6 +94,8 @@ class Certificate:
     mode: str
     required_margin: float
     loop_gain_limit: float
+    delay: int
+    delay_margin: int
     joints: tuple[JointCertificate, ...]
     warnings: tuple[str, ...] = ()
 
@@ -108,6 +122,16 @@ class Certificate:
                     f"joint {j.name}: loop gain {j.loop_gain:.4g} > {self.loop_gain_limit:.4g} "
                     f"(over by {j.loop_gain - self.loop_gain_limit:.4g})"
                 )
+            if j.noise_torque > j.noise_limit * (1.0 + 1e-6):
+                lines.append(
+                    f"joint {j.name}: noise-induced torque {j.noise_torque:.3g} N·m RMS "
+                    f"> {j.noise_limit:.3g} N·m allowed"
+                )
+        if self.delay_margin < 0:
+            lines.append(
+                f"delay: {self.delay} uncompensated sample(s) make the loop unstable at loop gain "
+                f"{self.joints[0].loop_gain:.3g} (limit {stability_limit(self.delay):.3g})"
+            )
         return lines
 
     @property
@@ -126,6 +150,8 @@ class Certificate:
             "warnings": list(self.warnings),
             "required_margin": self.required_margin,
             "loop_gain_limit": self.loop_gain_limit,
+            "delay": self.delay,
+            "delay_margin": self.delay_margin,
             "joints": [
                 {
                     "name": j.name,
@@ -136,6 +162,8 @@ class Certificate:
                     "uncertainty": j.uncertainty,
                     "sliding_margin": j.sliding_margin,
                     "loop_gain": j.loop_gain,
+                    "noise_torque": j.noise_torque,
+                    "noise_limit": j.noise_limit,
                     "error_bound": j.error_bound,
                     "error_bounds": j.error_bounds,
                 }
@@ -147,12 +175,13 @@ class Certificate:
         """The certificate as a table with ✓/✗ per condition, then the failures."""
         mark = {True: "✓", False: "✗"}
         head = f"{'joint':<16} {'effort':>9} {'budget':>9} {'K_low':>9} {'Δ̄':>9} {'margin':>8}  "
-        head += f"{'loop':>6}  {'e bound [rad]':>13}"
+        head += f"{'loop':>6}  {'noise':>8}  {'e bound [rad]':>13}"
         lines = [f"design of {self.scenario} on {self.robot} ({self.mode})", head]
         for j in self.joints:
             sliding = j.smallest_gain >= (1.0 + self.required_margin) * j.uncertainty
             budget = not j.effort_stated or j.motion_torque + j.reaching_gain <= j.effort_limit * (1 + 1e-9)
             loop = j.loop_gain <= self.loop_gain_limit * (1.0 + 1e-6)
+            quiet = j.noise_torque <= j.noise_limit * (1.0 + 1e-6)
             effort = (
                 f"{j.effort_limit:9.4g}"
                 if j.effort_stated
@@ -161,12 +190,14 @@ class Certificate:
             lines.append(
                 f"{j.name:<16} {effort} {j.torque_budget:9.4g}{mark[budget]}{j.smallest_gain:9.4g} "
                 f"{j.uncertainty:9.4g} {j.sliding_margin:7.2f}{mark[sliding]} {j.loop_gain:6.3f}{mark[loop]} "
-                f"{j.error_bound:13.3g}"
+                f"{j.noise_torque:8.2g}{mark[quiet]} {j.error_bound:13.3g}"
             )
         lines.append(
             f"loop gain limit ρ = {self.loop_gain_limit:.3g}; "
             f"sliding margin needed μ = {self.required_margin:g}"
         )
+        margin = "unstable" if self.delay_margin < 0 else f"stable with {self.delay_margin} more sample(s)"
+        lines.append(f"delay: {self.delay} sample(s) not predicted away; {margin}")
         lines += [f"warning: {w}" for w in self.warnings]
         failures = self.failures()
         lines.append("certificate: ok" if not failures else f"certificate: {len(failures)} condition(s) fail")
@@ -190,9 +221,23 @@ def error_bounds(plan: Design) -> dict[str, Vector]:
     }
 
 
+def stability_limit(delay: int) -> float:
+    """2 sin(π/(2(2d+1))): the largest ρ for which s_{k+1} = s_k − ρ s_{k−d} is stable."""
+    return 2.0 * math.sin(math.pi / (2.0 * (2 * delay + 1)))
+
+
+def delay_margin(loop_gain: float, delay: int) -> int:
+    """How many more samples of delay the loop stays stable with (-1 if it is not stable now)."""
+    margin = -1
+    while loop_gain < stability_limit(delay + margin + 1) and margin < 1000:
+        margin += 1
+    return margin
+
+
 def certify(plan: Design) -> Certificate:
     """The certificate of a design (see the module docstring)."""
     bounds = error_bounds(plan)
+    uncompensated = 0 if plan.compensated else plan.delay
     delta = plan.uncertainty.total
     rows = tuple(
         JointCertificate(
@@ -206,6 +251,8 @@ def certify(plan: Design) -> Certificate:
             uncertainty=float(delta[j]),
             sliding_margin=float(plan.kf_low[j] / delta[j] - 1.0) if delta[j] > 0 else float("inf"),
             loop_gain=plan.loop_gain,
+            noise_torque=float(plan.noise_torque[j]),
+            noise_limit=float(plan.scenario.targets.noise_fraction * max(plan.budget[j], 0.0)),
             error_bound=float(bounds["afsmc"][j]),
             error_bounds={c: float(b[j]) for c, b in bounds.items()},
         )
@@ -217,6 +264,8 @@ def certify(plan: Design) -> Certificate:
         mode=plan.mode,
         required_margin=plan.scenario.targets.sliding_margin,
         loop_gain_limit=plan.loop_gain_limit,
+        delay=uncompensated,
+        delay_margin=delay_margin(plan.loop_gain, uncompensated),
         joints=rows,
         warnings=plan.warnings,
     )

@@ -102,9 +102,7 @@ def paper_conditions(robot: RobotModel, scenario: Scenario) -> Conditions:
     )
 
 
-def derived_conditions(
-    robot: RobotModel, scenario: Scenario, control_dt: float, loop_gain: float
-) -> Conditions:
+def derived_conditions(robot: RobotModel, scenario: Scenario, loop_rate: float) -> Conditions:
     """The motion, surface, effort and unmodelled torques sized from the robot (see module docstring).
 
     Raises:
@@ -136,7 +134,7 @@ def derived_conditions(
         )
     start = scenario.initial_state(robot, motion)
     _check_gravity(robot, start, effort, stated)
-    lam = _bandwidth(robot, scenario, motion, start, effort, loop_gain / control_dt)
+    lam = _bandwidth(robot, scenario, motion, start, effort, loop_rate)
     kd = per_joint("kd", 1.0 if scenario.kd is None else scenario.kd, robot.nv)
     gains = SurfaceGains.create(
         2.0 * lam * kd if scenario.kp is None else scenario.kp,
@@ -174,6 +172,30 @@ def derived_conditions(
         amplitude,
         tuple(warnings),
     )
+
+
+def capped_surface(scenario: Scenario, gains: SurfaceGains, loop_bandwidth: Vector) -> SurfaceGains:
+    """Each joint's surface slowed to a tenth of its loop's bandwidth, where it is faster.
+
+    Only the gains the design chose change; a bandwidth the user asked for that the loop
+    cannot give is an error.
+
+    Raises:
+        InvalidParameterError: The requested bandwidth is above the cap.
+    """
+    cap = TIME_SCALE_SEPARATION * loop_bandwidth
+    lam = gains.kp / (2.0 * gains.kd)
+    if np.all(lam <= cap * (1 + 1e-9)):
+        return gains
+    requested = scenario.targets.bandwidth
+    if requested is not None:
+        raise InvalidParameterError(
+            "bandwidth", requested, f"at most {np.min(cap):.4g} rad/s with this control rate and sensor"
+        )
+    lam = np.minimum(lam, cap)
+    kp = 2.0 * lam * gains.kd if scenario.kp is None else gains.kp
+    ki = lam * lam * gains.kd if scenario.ki is None else gains.ki
+    return SurfaceGains.create(kp, ki, gains.kd, gains.n)
 
 
 def _check_gravity(robot: RobotModel, start: Vector, effort: Vector, stated: Mask) -> None:

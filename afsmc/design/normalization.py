@@ -14,13 +14,18 @@ planar arm the spectral radius of B⁻¹ diag(1/max_q (B⁻¹)_jj) reaches 2.36 
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+import math
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint, positive_float
+from afsmc.design.noise import sensing_options, surface_noise
+from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
 
 
@@ -96,3 +101,114 @@ def normalization_from_inertia(
     radius, mobility = coupling_factor(robot, configurations)
     base = kd_vec * gain * mobility * radius
     return base * control_dt / rho, base / rho_rate
+
+
+#: An estimator must be this many times faster than the surface it feeds [-].
+ESTIMATOR_SEPARATION = 5.0
+
+
+@dataclass(frozen=True)
+class ReachingScales:
+    """S and Ṡ of a design with what they were sized for.
+
+    Attributes:
+        surface_scale, rate_scale: S and Ṡ per joint.
+        bandwidth: ω_j = K_d K m r / S_j, the s loop's worst-mode bandwidth per joint [rad/s].
+        loop: The digital loop with its estimator's setting chosen.
+        noise_torque: Predicted RMS of the reaching torque caused by sensor noise [N·m].
+        noise_change: Predicted RMS of its sample-to-sample change [N·m].
+        loop_gain_limit: ρ for the delay left after compensation [-].
+        compensated: True when the observer predicts the delay away.
+    """
+
+    surface_scale: Vector
+    rate_scale: Vector
+    bandwidth: Vector
+    loop: DigitalLoop
+    noise_torque: Vector
+    noise_change: Vector
+    loop_gain_limit: float
+    compensated: bool
+
+
+def size_reaching_law(
+    base: Vector,
+    gains: SurfaceGains,
+    gain: Vector,
+    allowance: tuple[Vector, Vector],
+    loop: DigitalLoop,
+    control_dt: float,
+    loop_gain_limit: Callable[[int], float],
+    rate_loop_gain: float,
+    rate_filter_time: float,
+    tracking_bandwidth: float,
+) -> ReachingScales:
+    """S and Ṡ that keep the loop monotone, within its estimator's lag and its noise budget.
+
+    For each setting of the loop's velocity source (:func:`afsmc.design.noise.sensing_options`)
+
+    .. math:: S_j = \\max\\Big(\\frac{K_{d,j} K_j m_j r}{\\min(\\rho/T,\\ \\omega_{lag})},\\
+              \\sqrt 2\\,K_j \\frac{\\sigma_{s,j}}{\\sigma_{max,j}},\\
+              \\sqrt 2\\,K_j \\frac{\\sigma_{\\Delta s,j}}{\\sigma_{\\Delta,max,j}}\\Big)
+
+    and Ṡ likewise with the static loop gain ρ_ṡ and the noise of ṡ: with u_f ≈ s/S + ṡ/Ṡ in
+    the linear zone, the noise-induced reaching torque then stays within σ_max and its
+    sample-to-sample change within σ_Δ,max (``allowance``,
+    :func:`afsmc.design.noise.noise_allowance`). The ṡ channel takes what it needs at its
+    static loop gain, at most half of each budget's square; the s channel the rest.
+
+    Of the estimator's settings fast enough to follow the tracking error (an observer
+    bandwidth, or the inverse of a filter time, at least five times the surface's
+    bandwidth λ), the one whose slowest joint gets the fastest loop is chosen; when none is
+    fast enough, the fastest.
+
+    Args:
+        base: K_d K m r per joint (the s loop's gain per unit of 1/S).
+        gains: Surface gains.
+        gain: The largest reaching gain K the law is used with [N·m].
+        allowance: (σ_max, σ_Δ,max) per joint [N·m].
+        loop: The digital loop (its estimator setting may be left to the design).
+        control_dt: Control period T [s].
+        loop_gain_limit: ρ for a given number of uncompensated delay samples.
+        rate_loop_gain: ρ_ṡ.
+        rate_filter_time: Time constant of the ṡ estimate [s].
+        tracking_bandwidth: λ, the fastest surface bandwidth of the design [rad/s].
+    """
+    candidates = []
+    for option in sensing_options(loop, control_dt):
+        limit = loop_gain_limit(0 if option.compensated else loop.delay)
+        cap = min(limit / control_dt, option.lag_limit)
+        noise = [
+            surface_noise(option, a, b, control_dt, rate_filter_time)
+            for a, b in zip(gains.kp, gains.kd, strict=True)
+        ]
+        s_noise = np.array([(x.level, x.change) for x in noise]).T
+        r_noise = np.array([(x.rate_level, x.rate_change) for x in noise]).T
+        rate, r_used = _sized(base / rate_loop_gain, gain, r_noise, np.asarray(allowance) / math.sqrt(2.0))
+        left = np.sqrt(np.maximum(np.square(allowance) - np.square(r_used), 0.0))
+        surface, s_used = _sized(base / cap, gain, s_noise, left)
+        scales = ReachingScales(
+            surface_scale=surface,
+            rate_scale=rate,
+            bandwidth=base / surface,
+            loop=option.loop,
+            noise_torque=np.hypot(s_used[0], r_used[0]),
+            noise_change=np.hypot(s_used[1], r_used[1]),
+            loop_gain_limit=limit,
+            compensated=option.compensated,
+        )
+        fast_enough = option.lag <= 1.0 / (ESTIMATOR_SEPARATION * tracking_bandwidth)
+        candidates.append((fast_enough, -option.lag, float(np.min(scales.bandwidth)), scales))
+    if any(c[0] for c in candidates):
+        return max((c for c in candidates if c[0]), key=lambda c: c[2])[3]
+    return max(candidates, key=lambda c: c[1])[3]
+
+
+def _sized(smallest: Vector, gain: Vector, noise: Vector, allowance: Vector) -> tuple[Vector, Vector]:
+    """A scale at least ``smallest`` whose noise torques K σ/scale stay within ``allowance``.
+
+    ``noise`` and ``allowance`` hold (level, change) rows; returns the scale and the noise
+    torque (level, change) it lets through [N·m].
+    """
+    scale = np.maximum.reduce([smallest, gain * noise[0] / allowance[0], gain * noise[1] / allowance[1]])
+    return scale, gain * noise / scale

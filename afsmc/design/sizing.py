@@ -23,11 +23,13 @@ from afsmc.design.bounds import (
     UncertaintyBound,
     sliding_error_bound,
     surface_to_error_gain,
+    task_variation,
     uncertainty_bound,
 )
-from afsmc.design.conditions import derived_conditions, paper_conditions, start_torque
+from afsmc.design.conditions import capped_surface, derived_conditions, paper_conditions, start_torque
 from afsmc.design.gains import derived_gains, loop_gain_rule, paper_gains
-from afsmc.design.normalization import coupling_factor, spectral_loop_gain
+from afsmc.design.noise import noise_allowance, sensing_options
+from afsmc.design.normalization import coupling_factor, size_reaching_law, spectral_loop_gain
 from afsmc.design.scenario import Scenario
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.fitted_motion import peak_torque
@@ -58,7 +60,7 @@ class Design:
         control_dt: Control period T [s].
         delay: Computation delay [control periods].
         gains: PID sliding-surface gains.
-        bandwidth: λ of the surface [rad/s] (for the paper's gains, K_p/(2 K_d)).
+        bandwidth: λ of each joint's surface [rad/s] (for the paper's gains, K_p/(2 K_d)).
         rate_filter_time: Time constant of the ṡ estimate [s].
         k_r: SMC switching gain [N·m].
         k_f: FSMC output gain [N·m].
@@ -76,6 +78,11 @@ class Design:
         uncertainty: The bound on the torque u_eq cannot cancel.
         loop_gain_limit: ρ, the largest allowed per-period loop gain.
         loop_gain: The loop gain reached at kf_high (≤ ρ by construction) [-].
+        loop: The digital loop with the estimator setting the design chose.
+        loop_bandwidth: Worst-mode bandwidth of each joint's s loop [rad/s].
+        noise_torque: Predicted RMS reaching torque from sensor noise [N·m].
+        noise_change: Predicted RMS of its sample-to-sample change [N·m].
+        compensated: True when the observer predicts the delay away.
         rate_loop_gain: ρ_ṡ, the static loop gain of the ṡ channel [-].
         amplitude: Factor on each joint's amplitude of the scenario's motion [-].
         warnings: One line per thing the user should know (assumed limits, ...).
@@ -89,7 +96,7 @@ class Design:
     control_dt: float
     delay: int
     gains: SurfaceGains
-    bandwidth: float
+    bandwidth: Vector
     rate_filter_time: float
     k_r: Vector
     k_f: Vector
@@ -111,6 +118,11 @@ class Design:
     uncertainty: UncertaintyBound
     loop_gain_limit: float
     loop_gain: float
+    loop: DigitalLoop
+    loop_bandwidth: Vector
+    noise_torque: Vector
+    noise_change: Vector
+    compensated: bool
     rate_loop_gain: float
     amplitude: Vector
     warnings: tuple[str, ...] = ()
@@ -174,12 +186,20 @@ def design(
     mode = design_mode(scenario, robot)
     loop = loop or DigitalLoop()
     targets = scenario.targets
-    delay = loop.delay
-    limit = scenario.loop_gain or loop_gain_rule(delay, targets.inertia_uncertainty)
+
+    def limit_for(delay: int) -> float:
+        return scenario.loop_gain or loop_gain_rule(delay, targets.inertia_uncertainty)
+
+    rate_loop_gain = scenario.rate_loop_gain or RATE_LOOP_GAIN
+    rate_filter_time = scenario.rate_filter_time or RATE_FILTER_SAMPLES * control_dt
     if mode == "paper":
         conditions = paper_conditions(robot, scenario)
     else:
-        conditions = derived_conditions(robot, scenario, control_dt, limit)
+        fastest = max(
+            min(limit_for(0 if o.compensated else loop.delay) / control_dt, o.lag_limit)
+            for o in sensing_options(loop, control_dt)
+        )
+        conditions = derived_conditions(robot, scenario, fastest)
     times = np.linspace(0.0, scenario.duration, MOTION_SAMPLES)
     trajectory, start = conditions.trajectory, conditions.start
     configurations = [*sample(trajectory, times)[0], start]
@@ -198,15 +218,33 @@ def design(
         targets.inertia_uncertainty,
         motion_torque,
     )
+    budget = conditions.effort - motion_torque
     if mode == "paper":
         k_r, k_f, kf_low, kf_high = paper_gains(scenario, n)
     else:
-        k_r, k_f, kf_low, kf_high = derived_gains(scenario, conditions.effort - motion_torque, uncertainty, n)
+        k_r, k_f, kf_low, kf_high = derived_gains(scenario, budget, uncertainty, n)
     normalized_gain = np.maximum(kf_high, k_f)  # S must hold for every gain the law is used with
-    base = gains.kd * normalized_gain * mobility * radius
-    surface_scale = base * control_dt / limit
-    rate_loop_gain = scenario.rate_loop_gain or RATE_LOOP_GAIN
-    rate_scale = base / rate_loop_gain
+    scales = size_reaching_law(
+        gains.kd * normalized_gain * mobility * radius,
+        gains,
+        normalized_gain,
+        noise_allowance(
+            np.maximum(budget, 1e-9 * conditions.effort),
+            task_variation(robot, trajectory, conditions.nominal_disturbance, scenario.duration),
+            control_dt,
+            targets.noise_fraction,
+            targets.noise_variation_fraction,
+        ),
+        loop,
+        control_dt,
+        limit_for,
+        rate_loop_gain,
+        rate_filter_time,
+        float(np.max(gains.kp / (2.0 * gains.kd))),
+    )
+    if mode == "derived":
+        gains = capped_surface(scenario, gains, scales.bandwidth)
+    surface_scale = scales.surface_scale
     reached = spectral_loop_gain(robot, configurations, gains.kd, normalized_gain, surface_scale, control_dt)
     error_gain = surface_to_error_gain(gains.kp, gains.ki, gains.kd)
     if scenario.error_scale is not None:
@@ -222,7 +260,6 @@ def design(
         error_rate_scale = np.full(n, PAPER_SUPERVISOR_SCALE)
     else:
         error_rate_scale = error_scale * gains.kp / gains.kd
-    rate_filter_time = scenario.rate_filter_time or RATE_FILTER_SAMPLES * control_dt
     torque_limits = (
         bool(np.any(conditions.effort_stated)) if scenario.torque_limits is None else scenario.torque_limits
     )
@@ -233,16 +270,16 @@ def design(
         trajectory=trajectory,
         start=start,
         control_dt=control_dt,
-        delay=delay,
+        delay=loop.delay,
         gains=gains,
-        bandwidth=float(np.min(gains.kp / (2.0 * gains.kd))),
+        bandwidth=gains.kp / (2.0 * gains.kd),
         rate_filter_time=rate_filter_time,
         k_r=k_r,
         k_f=k_f,
         kf_low=kf_low,
         kf_high=kf_high,
         surface_scale=surface_scale,
-        rate_scale=rate_scale,
+        rate_scale=scales.rate_scale,
         error_scale=error_scale,
         error_rate_scale=error_rate_scale,
         supervisor_scale="given" if scenario.error_scale is not None else scenario.supervisor_scale,
@@ -255,8 +292,13 @@ def design(
         effort_stated=conditions.effort_stated,
         motion_torque=motion_torque,
         uncertainty=uncertainty,
-        loop_gain_limit=limit,
+        loop_gain_limit=scales.loop_gain_limit,
         loop_gain=reached,
+        loop=scales.loop,
+        loop_bandwidth=scales.bandwidth,
+        noise_torque=scales.noise_torque,
+        noise_change=scales.noise_change,
+        compensated=scales.compensated,
         rate_loop_gain=rate_loop_gain,
         amplitude=conditions.amplitude,
         warnings=conditions.warnings,

@@ -36,7 +36,11 @@ class DesignTargets:
         sliding_margin: The smallest reaching gain exceeds the uncertainty bound by this
             factor minus one (0.25: 25 % above it) [-].
         noise_fraction: Largest RMS of the noise-induced reaching torque, as a share of the
-            reaching gain available [-].
+            torque budget [-].
+        noise_variation_fraction: Largest torque variation the noise may add, as a share of
+            the variation the task needs anyway (the motion's u_eq and the disturbance): 3
+            keeps the chattering index of a noisy loop within 4 times the exact-state
+            loop's [-].
     """
 
     bandwidth: float | None = None
@@ -47,10 +51,12 @@ class DesignTargets:
     motion_speed_fraction: float = 0.5
     sliding_margin: float = 0.25
     noise_fraction: float = 0.05
+    noise_variation_fraction: float = 3.0
 
     def __post_init__(self) -> None:
         if self.bandwidth is not None:
             positive_float("targets.bandwidth", self.bandwidth)
+        positive_float("targets.noise_variation_fraction", self.noise_variation_fraction)
         for name in ("disturbance_fraction", "friction_fraction", "sliding_margin"):
             number(f"targets.{name}", getattr(self, name), minimum=0.0, maximum=1.0)
         number("targets.inertia_uncertainty", self.inertia_uncertainty, minimum=0.0, maximum=0.5)

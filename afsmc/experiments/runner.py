@@ -78,8 +78,9 @@ def design_record(plan: Design) -> dict[str, object]:
     return {
         "design": plan.mode,
         "supervisor_scale": plan.supervisor_scale,
-        "bandwidth": plan.bandwidth,
+        "bandwidth": plan.bandwidth.tolist(),
         "loop_gain": plan.loop_gain,
+        "loop_bandwidth": plan.loop_bandwidth.tolist(),
         "torque_limits": plan.torque_limits,
         "effort_limit": plan.effort.tolist(),
     }
@@ -146,5 +147,5 @@ def run_scenario(
         integrator=integrator,
         on_divergence=on_divergence,
         info={"scenario": scenario.name, INFO_KEY: robot_record(robot), **design_record(plan)},
-        digital_loop=digital_loop,
+        digital_loop=None if digital_loop is None else plan.loop,
     )

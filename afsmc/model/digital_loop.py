@@ -11,8 +11,9 @@ switchable on its own:
 - **computation delay**: the torque computed from sample k is applied at sample k+d
   (``delay`` = d samples); until then the first command is applied;
 - **torque saturation**: at the URDF's effort limits (``Plant(torque_limits=True)``);
-- **velocity estimation**: q̇ from a filtered difference of the measured (noisy,
-  quantized) positions instead of read exactly (``estimate_velocity``).
+- **velocity**: read with noise (``velocity="measured"``), estimated by a filtered difference
+  of the measured positions (``"difference"``), or by an observer on the nominal model that
+  also predicts the state at the time the delayed torque lands (``"observer"``).
 
 :class:`afsmc.simulation.sensor.Sensor` is the stateful part that measures the state at
 each control sample and holds the delayed torques; :func:`afsmc.simulate` builds one per run.
@@ -24,10 +25,14 @@ import math
 from dataclasses import dataclass
 
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.validation import flag, integer, non_negative_float
+from afsmc.core.validation import choice, integer, non_negative_float, number, positive_float
 
 #: Largest computation delay [control periods].
 MAX_DELAY = 100
+
+
+#: Where the controller's q̇ comes from.
+VELOCITY_SOURCES = ("measured", "difference", "observer")
 
 
 @dataclass(frozen=True)
@@ -43,10 +48,15 @@ class DigitalLoop:
             it [rad] (e.g. 2π/2^16 for a 16-bit encoder); 0 off.
         delay: Computation delay in control periods: each torque is applied ``delay``
             samples after the sample it was computed from (0: at once; ``True`` means 1).
-        estimate_velocity: Estimate q̇ by a filtered difference of the measured positions
-            instead of reading it.
-        velocity_filter_time: Time constant of the first-order low-pass on the position
-            difference [s]; 0 uses the raw difference.
+        velocity: ``"measured"``, ``"difference"`` (filtered difference of the measured
+            positions) or ``"observer"`` (a state observer on the nominal model, which also
+            predicts the state ``delay`` periods ahead with the torques already sent).
+        velocity_filter_time: Time constant of the low-pass on the position difference
+            [s], one or one per joint; 0 uses the raw difference; ``None``: the design's
+            (1 ms without one).
+        observer_bandwidth: Bandwidth of the observer's error dynamics [rad/s] (its three
+            poles at e^{-ωT}), one or one per joint; ``None``: the design's (a fifth of 1/T
+            without one).
         seed: Seed of the measurement noise.
     """
 
@@ -54,21 +64,33 @@ class DigitalLoop:
     noise_dq: float = 0.0
     quantization: float = 0.0
     delay: int = 0
-    estimate_velocity: bool = False
-    velocity_filter_time: float = 1e-3
+    velocity: str = "measured"
+    velocity_filter_time: float | tuple[float, ...] | None = None
+    observer_bandwidth: float | tuple[float, ...] | None = None
     seed: int = 0
 
     def __post_init__(self) -> None:
-        for name in ("noise_q", "noise_dq", "quantization", "velocity_filter_time"):
+        for name in ("noise_q", "noise_dq", "quantization"):
             object.__setattr__(self, name, non_negative_float(name, getattr(self, name)))
-        if self.estimate_velocity and self.noise_dq > 0.0:
+        choice("velocity", self.velocity, VELOCITY_SOURCES)
+        if self.velocity != "measured" and self.noise_dq > 0.0:
             raise InvalidParameterError(
                 "noise_dq", self.noise_dq, "0 when the velocity is estimated (there is no velocity reading)"
             )
+        object.__setattr__(
+            self, "velocity_filter_time", _setting("velocity_filter_time", self.velocity_filter_time, 0.0)
+        )
+        object.__setattr__(
+            self, "observer_bandwidth", _setting("observer_bandwidth", self.observer_bandwidth, None)
+        )
         integer("seed", self.seed, minimum=0)
         delay = int(self.delay) if isinstance(self.delay, bool) else self.delay
         object.__setattr__(self, "delay", integer("delay", delay, minimum=0, maximum=MAX_DELAY))
-        flag("estimate_velocity", self.estimate_velocity)
+
+    @property
+    def estimate_velocity(self) -> bool:
+        """True when q̇ is estimated from the measured positions, not read."""
+        return self.velocity != "measured"
 
     @property
     def is_ideal(self) -> bool:
@@ -78,7 +100,7 @@ class DigitalLoop:
             and self.noise_dq == 0.0
             and self.quantization == 0.0
             and self.delay == 0
-            and not self.estimate_velocity
+            and self.velocity == "measured"
         )
 
     def describe(self) -> str:
@@ -92,18 +114,47 @@ class DigitalLoop:
             parts.append(f"noise on q̇ σ={self.noise_dq:g} rad/s")
         if self.quantization > 0.0:
             parts.append(f"encoder step {self.quantization:.3g} rad")
-        if self.estimate_velocity:
-            parts.append(f"q̇ by filtered difference (τ={self.velocity_filter_time:g} s)")
+        if self.velocity == "difference":
+            when = (
+                "designed" if self.velocity_filter_time is None else f"{_text(self.velocity_filter_time)} s"
+            )
+            parts.append(f"q̇ by filtered difference (τ {when})")
+        if self.velocity == "observer":
+            when = (
+                "designed" if self.observer_bandwidth is None else f"{_text(self.observer_bandwidth)} rad/s"
+            )
+            parts.append(f"q̇ by model observer ({when}), delay compensated")
         if self.delay:
             parts.append("one-sample delay" if self.delay == 1 else f"{self.delay}-sample delay")
         parts.append(f"seed {self.seed}")
         return ", ".join(parts)
 
 
+def _setting(name: str, value: object, minimum: float | None) -> float | tuple[float, ...] | None:
+    """None, a number (> 0, or >= ``minimum``), or a non-empty tuple of them (one per joint)."""
+    if value is None:
+        return None
+    values = value if isinstance(value, list | tuple) else (value,)
+    if not values:
+        raise InvalidParameterError(name, value, "a number or one per joint")
+    checked = tuple(
+        positive_float(name, v) if minimum is None else number(name, v, minimum=minimum) for v in values
+    )
+    return checked if isinstance(value, list | tuple) else checked[0]
+
+
+def _text(value: float | tuple[float, ...]) -> str:
+    return f"{value:.3g}" if isinstance(value, float) else "[" + ", ".join(f"{v:.3g}" for v in value) + "]"
+
+
 #: The loop of the report's digital section (run at 1 kHz control): position noise σ = 1e-5 rad,
 #: velocity noise σ = 1e-3 rad/s, a 16-bit encoder (2π/2^16 rad) and a one-sample delay.
 TYPICAL = DigitalLoop(noise_q=1e-5, noise_dq=1e-3, quantization=2.0 * math.pi / 2**16, delay=1)
-#: :data:`TYPICAL` with q̇ estimated from the encoder by a filtered difference (τ = 1 ms).
+#: :data:`TYPICAL` with q̇ estimated from the encoder by a filtered difference.
 ESTIMATED_VELOCITY = DigitalLoop(
-    noise_q=1e-5, quantization=2.0 * math.pi / 2**16, delay=1, estimate_velocity=True
+    noise_q=1e-5, quantization=2.0 * math.pi / 2**16, delay=1, velocity="difference"
+)
+#: :data:`ESTIMATED_VELOCITY` with the model observer instead of the difference.
+OBSERVED_VELOCITY = DigitalLoop(
+    noise_q=1e-5, quantization=2.0 * math.pi / 2**16, delay=1, velocity="observer"
 )

@@ -93,7 +93,11 @@ def simulate(
         )
     if digital_loop is not None and not isinstance(digital_loop, DigitalLoop):
         raise InvalidParameterError("digital_loop", digital_loop, "a DigitalLoop or None")
-    sensor = None if digital_loop is None or digital_loop.is_ideal else Sensor(digital_loop, n, control_dt)
+    sensor = (
+        None
+        if digital_loop is None or digital_loop.is_ideal
+        else Sensor(digital_loop, controller.robot, control_dt)
+    )
     if sensor is not None:
         if plant.robot.nq != n:
             raise InvalidParameterError(
