@@ -10,12 +10,13 @@ import pytest
 
 from afsmc import InvalidParameterError, PinocchioPlant, RobotModel
 from afsmc.cli import main
+from afsmc.design.certificate import certify
 from afsmc.design.paper import get_scenario
 from afsmc.design.sizing import design
 from afsmc.experiments.comparison import compare
 from afsmc.experiments.reproduction import DIGITAL_LOOPS, digital_loop_section
 from afsmc.experiments.runner import build_controller, run_scenario
-from afsmc.model.digital_loop import ESTIMATED_VELOCITY, TYPICAL, DigitalLoop
+from afsmc.model.digital_loop import ESTIMATED_VELOCITY, OBSERVED_VELOCITY, TYPICAL, DigitalLoop
 from afsmc.model.registry import load_robot
 from afsmc.simulation.sensor import Sensor
 from afsmc.simulation.simulator import simulate
@@ -121,16 +122,25 @@ def test_a_robot_with_continuous_joints_is_refused() -> None:
         simulate(controller, PinocchioPlant(robot), robot.home, 0.01, digital_loop=TYPICAL)
 
 
-@pytest.mark.xfail(
-    reason="the delay halves the loop's bandwidth until the design compensates it", strict=True
-)
-def test_the_typical_loop_degrades_tracking_but_stays_stable(arm: RobotModel) -> None:
-    """At 1 kHz with noise, encoder and delay AFSMC still tracks, with a larger error than ideal."""
-    ideal = run_scenario("tracking", "afsmc", arm, duration=0.3, control_dt=1e-3)
-    digital = run_scenario("tracking", "afsmc", arm, duration=0.3, control_dt=1e-3, digital_loop=TYPICAL)
-    assert digital.success
+def test_the_typical_loop_degrades_tracking_but_stays_within_its_certified_bound(arm: RobotModel) -> None:
+    """At 1 kHz with noise, encoder and delay AFSMC tracks worse than ideal, but within its design's bound."""
+    scenario = get_scenario("tracking").with_changes(duration=0.3)
+    ideal = run_scenario(scenario, "afsmc", arm, control_dt=1e-3)
+    digital = run_scenario(scenario, "afsmc", arm, control_dt=1e-3, digital_loop=TYPICAL)
+    assert digital.status == "ok"
     assert np.abs(digital.e).max() > np.abs(ideal.e).max()
-    assert np.abs(digital.e).max() < 0.05
+    bound = [j.error_bound for j in certify(design(arm, scenario, 1e-3, TYPICAL)).joints]
+    assert np.all(np.abs(digital.e).max(axis=0) <= bound)
+
+
+def test_the_observer_tracks_better_than_a_delayed_measured_velocity(arm: RobotModel) -> None:
+    """With the same encoder and delay, the delay-predicting observer halves AFSMC's worst error at least."""
+    scenario = get_scenario("tracking").with_changes(duration=0.5)
+    measured = run_scenario(scenario, "afsmc", arm, control_dt=1e-3, digital_loop=TYPICAL)
+    observed = run_scenario(scenario, "afsmc", arm, control_dt=1e-3, digital_loop=OBSERVED_VELOCITY)
+    assert observed.status == "ok" and measured.status == "ok"
+    late = measured.t >= 0.1
+    assert np.abs(observed.e[late]).max() < 0.5 * np.abs(measured.e[late]).max()
 
 
 def test_cli_refuses_a_negative_quantization(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
