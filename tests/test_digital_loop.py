@@ -13,8 +13,7 @@ from afsmc.cli import main
 from afsmc.design.certificate import certify
 from afsmc.design.paper import get_scenario
 from afsmc.design.sizing import design
-from afsmc.experiments.comparison import compare
-from afsmc.experiments.reproduction import DIGITAL_LOOPS, digital_loop_section
+from afsmc.experiments import realistic
 from afsmc.experiments.runner import build_controller, run_scenario
 from afsmc.model.digital_loop import ESTIMATED_VELOCITY, OBSERVED_VELOCITY, TYPICAL, DigitalLoop
 from afsmc.model.registry import load_robot
@@ -150,11 +149,14 @@ def test_cli_refuses_a_negative_quantization(capsys: pytest.CaptureFixture[str],
 
 
 def test_the_report_section_has_a_row_per_controller_and_loop(arm: RobotModel) -> None:
-    """The reproduce report's digital section lists every controller under the ideal and each digital loop."""
+    """The realistic section lists every controller on each loop, with ratios to the exact state."""
     scenario = get_scenario("tracking").with_changes(duration=0.05)
-    ideal = {"tracking": compare(scenario, robot=arm)}
-    lines = digital_loop_section(ideal, arm, 1e-4)
-    table = [line for line in "\n".join(lines).splitlines() if line.startswith("| ")]
-    assert len(table) == 1 + 3 * (1 + len(DIGITAL_LOOPS))
-    assert any(line.startswith("| AFSMC | 1 kHz, noise + encoder + delay |") for line in table)
+    comparison = realistic.compare_loops("planar_3dof, tracking", scenario, arm)
+    table = [
+        line
+        for line in "\n".join(realistic.section([comparison], 1e-4)).splitlines()
+        if line.startswith("| ")
+    ]
+    assert len(table) == 1 + len(realistic.CONTROLLERS) * len(realistic.LOOPS)  # header, then one row each
+    assert any(line.startswith("| AFSMC | q̇ by observer, delay predicted | ok |") for line in table)
     assert ESTIMATED_VELOCITY.estimate_velocity and TYPICAL.delay == 1

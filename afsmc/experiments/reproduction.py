@@ -1,20 +1,31 @@
-"""`afsmc reproduce`: both scenarios, the three controllers, a Markdown report with figures."""
+"""`afsmc reproduce`: the paper's comparison, the ablation, the fuzzy systems and realistic loops.
+
+Sections of ``report.md``:
+
+1. each paper scenario on the planar arm with the paper's gains, our IAE and ITAE beside
+   Tables 3 and 4, whether its orderings hold, and figures like Figs. 12-16;
+2. the ablation of each scenario (FSMC at fixed gains beside AFSMC) with a Pareto plot;
+3. the fuzzy systems' control surfaces (Figs. 5 and 10);
+4. the controllers on realistic 1 kHz loops, on the planar arm, ur5 and panda.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 from afsmc.design.paper import SCENARIOS
-from afsmc.experiments.comparison import (
-    Comparison,
-    Progress,
-    compare,
-    format_orderings,
-    format_table,
-    save_figures,
-)
-from afsmc.model.digital_loop import ESTIMATED_VELOCITY, TYPICAL, DigitalLoop
+from afsmc.experiments import realistic
+from afsmc.experiments.ablation import Ablation, findings, format_ablation, pareto_points, run_ablation
+from afsmc.experiments.comparison import Comparison, compare, format_orderings, format_table, save_figures
+from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
+from afsmc.simulation.result import SimulationResult
+
+#: Robots of the realistic section besides the planar arm (tracking only).
+OTHER_ROBOTS = ("ur5", "panda")
+
+Progress = Callable[[str, SimulationResult], None]
 
 
 def write_report(
@@ -23,115 +34,127 @@ def write_report(
     control_dt: float | None = None,
     duration_scale: float = 1.0,
     progress: Progress | None = None,
+    realistic_loops: bool = True,
 ) -> Path:
-    """Run both paper scenarios, write ``report.md`` and the figures into ``out``; return its path."""
+    """Run the report's sections (see the module docstring), write ``report.md`` and the figures.
+
+    Args:
+        out: Output folder (created).
+        dt: Physics step [s].
+        control_dt: Control period of the paper's sections [s]; ``None`` means every step.
+        duration_scale: Factor on the scenarios' durations (1: the paper's).
+        progress: Called after each run with a label and the result.
+        realistic_loops: Include the section on realistic loops.
+    """
     out.mkdir(parents=True, exist_ok=True)
     robot = RobotModel.planar_arm()
     sections = [
         "# afsmc: reproduction of the paper's Tables 3 and 4",
         "",
-        f"Robot: `{Path(robot.source).name}` (3-DOF planar arm, vertical plane). "
+        f"Robot: `{robot.name}` (3-DOF planar arm, vertical plane) with the paper's gains. "
         f"Physics step {dt:g} s, control period {control_dt or dt:g} s, semi-implicit Euler.",
         "IAE/ITAE are integrals over time; the `Σ@1ms` rows are the paper's per-sample sums "
         "(no dt) at a 1 ms sample time. The paper's robot parameters are unknown, so its absolute "
-        "numbers cannot be matched: compare orderings and ratios.",
+        "numbers cannot be matched: compare orderings and ratios. Chattering is the total "
+        "variation of τ per second (it includes the smooth variation of u_eq); the ablation also "
+        "gives that of the reaching torque u_r alone.",
         "",
     ]
-    afsmc_runs = []
-    ideal: dict[str, Comparison] = {}
-    for name, base in SCENARIOS.items():
-        scenario = base.with_changes(duration=base.duration * duration_scale)
-        comparison = compare(scenario, robot=robot, dt=dt, control_dt=control_dt, progress=progress)
-        figures = save_figures(comparison, out, name.replace("-", "_"))
-        afsmc_runs.append(comparison.results.get("afsmc"))
-        ideal[name] = comparison
-        sections += [
-            f"## {name} ({scenario.duration:g} s, start: {scenario.start})",
-            "",
-            f"Plant: {next(iter(comparison.results.values())).info['plant']}.",
-            "",
-            format_table(comparison, markdown=True),
-            "",
-            "Does the paper's ordering hold?",
-            "",
-            format_orderings(comparison),
-            "",
-            *[f"![{p.stem}]({p.name})" for p in figures],
-            "",
+    tracking: Comparison | None = None
+    ablations: list[Ablation] = []
+    scenarios = {name: s.with_changes(duration=s.duration * duration_scale) for name, s in SCENARIOS.items()}
+    for name, scenario in scenarios.items():
+        comparison = compare(
+            scenario, robot=robot, dt=dt, control_dt=control_dt, progress=_labelled(progress, name)
+        )
+        tracking = tracking or comparison
+        sections += paper_section(comparison, out)
+        ablations.append(
+            run_ablation(scenario, robot, dt, control_dt, progress=_labelled(progress, f"{name} ablation"))
+        )
+    sections += ablation_section(ablations, out)
+    sections += surfaces_section(tracking, out)
+    if realistic_loops:
+        comparisons = [
+            realistic.compare_loops(f"planar_3dof, {name}", scenario, robot, dt, progress=progress)
+            for name, scenario in scenarios.items()
         ]
-    from afsmc.fuzzy.plotting import save_paper_surfaces
-
-    run = afsmc_runs[0]  # tracking: its (e, ė) on the supervisor's surface
-    points = None if run is None else (run.e[::20].ravel(), (run.dq_d - run.dq)[::20].ravel())
-    surfaces = save_paper_surfaces(out, points)
-    sections += [
-        "## The fuzzy systems (Figs. 5 and 10)",
-        "",
-        *[f"![{p.stem}]({p.name})" for p in surfaces],
-        "",
-    ]
-    sections += digital_loop_section(ideal, robot, dt, progress)
+        for other in OTHER_ROBOTS:
+            comparisons.append(
+                realistic.compare_loops(
+                    f"{other}, tracking", scenarios["tracking"], load_robot(other), dt, progress=progress
+                )
+            )
+        sections += realistic.section(comparisons, dt)
     path = out / "report.md"
     path.write_text("\n".join(sections), encoding="utf-8")
     return path
 
 
-#: Control period of the report's digital-loop runs [s] (1 kHz).
-DIGITAL_CONTROL_DT = 1e-3
-#: The loops of the digital section beside the ideal one, by label.
-DIGITAL_LOOPS: dict[str, DigitalLoop | None] = {
-    "1 kHz, exact state": None,
-    "1 kHz, noise + encoder + delay": TYPICAL,
-    "1 kHz, + q̇ estimated": ESTIMATED_VELOCITY,
-}
+def _labelled(progress: Progress | None, prefix: str) -> Progress | None:
+    """``progress`` with each run's label prefixed by the section it belongs to."""
+    if progress is None:
+        return None
+    return lambda label, result: progress(f"{prefix}: {label}", result)
 
 
-def digital_loop_section(
-    ideal: dict[str, Comparison], robot: RobotModel, dt: float, progress: Progress | None = None
-) -> list[str]:
-    """The report's section on IAE and chattering under a digital loop, beside the ideal loop."""
-    lines = [
-        "## The controllers on a digital control loop",
+def paper_section(comparison: Comparison, out: Path) -> list[str]:
+    """One scenario beside the paper's table: the table, its orderings and the figures."""
+    scenario = comparison.scenario
+    figures = save_figures(comparison, out, scenario.name.replace("-", "_"))
+    return [
+        f"## {scenario.name} ({scenario.duration:g} s, start: {scenario.start})",
         "",
-        f"The same runs with the controller sampled at {1 / DIGITAL_CONTROL_DT:g} Hz "
-        f"(sample and hold, physics step still {dt:g} s): first with the exact state, then with "
-        f"{TYPICAL.describe()}, then also with q̇ estimated from the encoder "
-        f"({ESTIMATED_VELOCITY.describe()}). `/ ideal` is the sum over joints relative to the "
-        "ideal loop of the tables above. See docs/simulation.md.",
+        f"Plant: {next(iter(comparison.results.values())).info['plant']}.",
+        "",
+        format_table(comparison, markdown=True),
+        "",
+        "Does the paper's ordering hold?",
+        "",
+        format_orderings(comparison),
+        "",
+        *[f"![{p.stem}]({p.name})" for p in figures],
         "",
     ]
-    ratio = DIGITAL_CONTROL_DT / dt
-    if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
-        return [*lines, f"(skipped: {DIGITAL_CONTROL_DT:g} s is not a whole multiple of dt = {dt:g} s)", ""]
-    for name, reference in ideal.items():
-        runs = {"ideal": reference}
-        for label, loop in DIGITAL_LOOPS.items():
-            runs[label] = compare(
-                reference.scenario,
-                controllers=list(reference.metrics),
-                robot=robot,
-                dt=dt,
-                control_dt=DIGITAL_CONTROL_DT,
-                progress=progress,
-                digital_loop=loop,
-            )
-        lines += [f"### {name}", "", _digital_table(reference, runs), ""]
+
+
+def ablation_section(ablations: list[Ablation], out: Path) -> list[str]:
+    """Each scenario's ablation table, what it says, and its Pareto plot."""
+    from afsmc.analysis.plotting import plot_pareto, pyplot
+
+    lines = [
+        "## Where AFSMC's advantage comes from",
+        "",
+        "FSMC at fixed gains across the supervisor's range beside AFSMC, all with the same "
+        "normalization S, Ṡ (sized so that the loop is stable at the largest gain): the ends "
+        "of the range, its middle and the paper's K_f. AFSMC runs with its input scales derived "
+        "from the error bound (the default) and with the paper's ±0.01.",
+        "",
+    ]
+    for ablation in ablations:
+        name = ablation.scenario.name
+        figure = plot_pareto(pareto_points(ablation), f"{name}: IAE against chattering of u_r")
+        path = out / f"{name.replace('-', '_')}_pareto.png"
+        figure.savefig(path, dpi=110)
+        pyplot().close(figure)
+        lines += [
+            f"### {name}",
+            "",
+            format_ablation(ablation),
+            "",
+            *findings(ablation),
+            "",
+            f"![pareto]({path.name})",
+            "",
+        ]
     return lines
 
 
-def _digital_table(reference: Comparison, runs: dict[str, Comparison]) -> str:
-    n = next(iter(reference.metrics.values())).iae.size
-    joints = [f"j{j + 1}" for j in range(n)]
-    head = ["controller", "loop", *[f"IAE {j} [rad·s]" for j in joints], "IAE / ideal"]
-    head += [*[f"chattering {j} [N·m/s]" for j in joints], "chattering / ideal"]
-    rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for controller, base in reference.metrics.items():
-        for label, comparison in runs.items():
-            m = comparison.metrics[controller]
-            status = comparison.results[controller].status
-            cells = [controller.upper(), label if status == "ok" else f"{label} ({status})"]
-            cells += [f"{x:.3g}" for x in m.iae] + [f"{m.iae.sum() / base.iae.sum():.3g}"]
-            cells += [f"{x:.3g}" for x in m.chattering]
-            cells += [f"{m.chattering.sum() / base.chattering.sum():.3g}"]
-            rows.append("| " + " | ".join(cells) + " |")
-    return "\n".join(rows)
+def surfaces_section(tracking: Comparison | None, out: Path) -> list[str]:
+    """The control surfaces of the two fuzzy systems, with the tracking run's (e, ė) on Fig. 10."""
+    from afsmc.fuzzy.plotting import save_paper_surfaces
+
+    run = None if tracking is None else tracking.results.get("afsmc")
+    points = None if run is None else (run.e[::20].ravel(), (run.dq_d - run.dq)[::20].ravel())
+    surfaces = save_paper_surfaces(out, points)
+    return ["## The fuzzy systems (Figs. 5 and 10)", "", *[f"![{p.stem}]({p.name})" for p in surfaces], ""]

@@ -1,0 +1,153 @@
+"""Where AFSMC's advantage comes from: FSMC at fixed gains across the supervisor's range, beside AFSMC.
+
+Every FSMC run uses the same design, hence the same normalization S, Ṡ, as AFSMC: only
+K_f differs. The fixed gains are the ends of AFSMC's range, its middle and the design's
+K_f; AFSMC runs with its input scales derived from the error bound and with the paper's
+±0.01. The strongest simple baseline is FSMC at the top of the range, which the coupled
+normalization keeps stable.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from afsmc.analysis.metrics import Metrics, compute_metrics
+from afsmc.design.scenario import Scenario
+from afsmc.design.sizing import design
+from afsmc.experiments.runner import run_scenario
+from afsmc.model.digital_loop import DigitalLoop
+from afsmc.model.robot import RobotModel
+from afsmc.simulation.result import SimulationResult
+
+
+@dataclass(frozen=True)
+class AblationRow:
+    """One variant: its metrics, its mean gain per joint, and how its run ended.
+
+    Attributes:
+        label: What ran, e.g. ``"FSMC K_f = mid"``.
+        controller: Controller name.
+        metrics: Its indices.
+        mean_gain: Mean K_f over the run, per joint [N·m].
+        status: The run's status.
+    """
+
+    label: str
+    controller: str
+    metrics: Metrics
+    mean_gain: np.ndarray
+    status: str
+
+
+@dataclass(frozen=True)
+class Ablation:
+    """The variants of one scenario, in the order they ran."""
+
+    scenario: Scenario
+    rows: tuple[AblationRow, ...]
+
+    def row(self, label: str) -> AblationRow:
+        """The variant with this label."""
+        return next(r for r in self.rows if r.label == label)
+
+
+def variants(
+    scenario: Scenario, robot: RobotModel, control_dt: float, loop: DigitalLoop | None
+) -> list[tuple[str, str, Scenario]]:
+    """(label, controller, scenario) of each variant, FSMC's gains from the design of ``scenario``."""
+    plan = design(robot, scenario, control_dt, loop)
+    low, high = plan.kf_low, plan.kf_high
+    fixed = [("K_low", low), ("design K_f", plan.k_f), ("mid", 0.5 * (low + high)), ("K_high", high)]
+    rows = [(f"FSMC K_f = {name}", "fsmc", scenario.with_changes(k_f=tuple(gain))) for name, gain in fixed]
+    rows.append(("AFSMC, derived scales", "afsmc", scenario.with_changes(supervisor_scale="derived")))
+    rows.append(("AFSMC, paper's ±0.01", "afsmc", scenario.with_changes(supervisor_scale="paper")))
+    return rows
+
+
+def run_ablation(
+    scenario: Scenario,
+    robot: RobotModel,
+    dt: float = 1e-4,
+    control_dt: float | None = None,
+    loop: DigitalLoop | None = None,
+    progress: Callable[[str, SimulationResult], None] | None = None,
+) -> Ablation:
+    """Run every variant of :func:`variants` on the same plant and measure them."""
+    control_dt = dt if control_dt is None else control_dt
+    rows = []
+    for label, controller, changed in variants(scenario, robot, control_dt, loop):
+        result = run_scenario(changed, controller, robot, dt=dt, control_dt=control_dt, digital_loop=loop)
+        if progress is not None:
+            progress(label, result)
+        metrics = compute_metrics(result)
+        rows.append(AblationRow(label, controller, metrics, result.gain.mean(axis=0), result.status))
+    return Ablation(scenario, tuple(rows))
+
+
+def format_ablation(ablation: Ablation) -> str:
+    """A Markdown table: IAE, ITAE, chattering of τ and of u_r, high-frequency share, mean K_f."""
+    n = ablation.rows[0].metrics.iae.size
+    head = ["variant", "status", "IAE [rad·s]", "ITAE [rad·s²]", "chattering τ [N·m/s]"]
+    head += ["chattering u_r [N·m/s]", "HF share of u_r", "mean K_f [N·m]"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+
+    def cells(values: np.ndarray, spec: str = ".3g") -> str:
+        return ", ".join(format(float(v), spec) for v in values[:n])
+
+    for r in ablation.rows:
+        m = r.metrics
+        lines.append(
+            f"| {r.label} | {r.status} | {cells(m.iae)} | {cells(m.itae)} | {cells(m.chattering)} | "
+            f"{cells(m.reaching_chattering)} | {cells(m.reaching_high_frequency_fraction, '.2f')} | "
+            f"{cells(r.mean_gain, '.4g')} |"
+        )
+    return "\n".join(lines)
+
+
+def findings(ablation: Ablation) -> list[str]:
+    """What the table says, in sentences computed from it (ratios per joint)."""
+    adaptive = ablation.row("AFSMC, derived scales")
+    afsmc, mid = adaptive.metrics, ablation.row("FSMC K_f = mid").metrics
+    top, fixed = ablation.row("FSMC K_f = K_high").metrics, ablation.row("FSMC K_f = design K_f").metrics
+
+    def ratio(a: np.ndarray, b: np.ndarray) -> str:
+        return ", ".join(f"{x:.3g}" for x in a / b)
+
+    lines = [
+        f"- AFSMC / FSMC at the middle of the range: IAE {ratio(afsmc.iae, mid.iae)}; "
+        f"ITAE {ratio(afsmc.itae, mid.itae)}; chattering of τ {ratio(afsmc.chattering, mid.chattering)}.",
+        f"- AFSMC / FSMC at the top of the range (the strongest fixed gain): IAE "
+        f"{ratio(afsmc.iae, top.iae)}; chattering of u_r "
+        f"{ratio(afsmc.reaching_chattering, top.reaching_chattering)}.",
+        f"- FSMC at the top / at the design's K_f: chattering of τ "
+        f"{ratio(top.chattering, fixed.chattering)}.",
+        f"- AFSMC's mean gain / the middle of the range: "
+        f"{ratio(adaptive.mean_gain, ablation.row('FSMC K_f = mid').mean_gain)}.",
+    ]
+    beats_mid = bool(np.all(afsmc.iae < mid.iae) and np.all(afsmc.itae < mid.itae))
+    beats_top = bool(np.all(afsmc.iae < top.iae) and np.all(afsmc.itae < top.itae))
+    if beats_top:
+        lines.append(
+            "- Reading: AFSMC's IAE and ITAE are below even the strongest fixed gain's on every joint."
+        )
+    else:
+        lines.append(
+            "- Reading: AFSMC's IAE and ITAE are "
+            + ("below" if beats_mid else "not below")
+            + " those of FSMC at the middle of its range on every joint, and not below those of FSMC "
+            "at the top of it. Near s = 0 both laws are linear with slope K_f/S, so a larger gain "
+            "is a faster loop: what AFSMC gains over the middle is the average gain it adds, and "
+            "the strongest fixed gain, which the normalization keeps stable, does better still."
+        )
+    return lines
+
+
+def pareto_points(ablation: Ablation) -> dict[str, tuple[float, float]]:
+    """Label → (Σ IAE, Σ chattering of u_r) over joints: one point per variant."""
+    return {
+        r.label: (float(np.sum(r.metrics.iae)), float(np.sum(r.metrics.reaching_chattering)))
+        for r in ablation.rows
+    }

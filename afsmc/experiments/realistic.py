@@ -1,0 +1,112 @@
+"""The report's section on realistic control loops: a 1 kHz board with an encoder, noise and a delay.
+
+Each loop runs beside the exact-state loop at the same rate, on the planar arm (both paper
+scenarios) and on ur5 and panda (tracking, designed gains, effort limits on), so that the
+ratios say what the sensor and the delay cost and nothing else.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from afsmc.analysis.metrics import Metrics, compute_metrics
+from afsmc.design.scenario import Scenario
+from afsmc.experiments.runner import run_scenario
+from afsmc.model.digital_loop import ESTIMATED_VELOCITY, OBSERVED_VELOCITY, TYPICAL, DigitalLoop
+from afsmc.model.robot import RobotModel
+from afsmc.simulation.result import SimulationResult
+
+#: Control period of the realistic runs [s] (1 kHz).
+CONTROL_DT = 1e-3
+#: The loops compared with the exact state at the same rate, by label.
+LOOPS: dict[str, DigitalLoop] = {
+    "q̇ measured (σ 1e-3 rad/s)": TYPICAL,
+    "q̇ by filtered difference": ESTIMATED_VELOCITY,
+    "q̇ by observer, delay predicted": OBSERVED_VELOCITY,
+}
+#: Controllers of the realistic tables.
+CONTROLLERS = ("smc", "fsmc", "afsmc")
+
+
+@dataclass(frozen=True)
+class LoopComparison:
+    """One robot and scenario: each controller's metrics on the exact loop and on each loop.
+
+    Attributes:
+        label: What ran, e.g. ``"planar_3dof, tracking"``.
+        exact: Controller → metrics with the exact state at 1 kHz.
+        loops: Loop label → controller → (metrics, status).
+    """
+
+    label: str
+    exact: dict[str, Metrics]
+    loops: dict[str, dict[str, tuple[Metrics, str]]]
+
+
+def compare_loops(
+    label: str,
+    scenario: Scenario,
+    robot: RobotModel,
+    dt: float = 1e-4,
+    loops: dict[str, DigitalLoop] | None = None,
+    controllers: Sequence[str] = CONTROLLERS,
+    progress: Callable[[str, SimulationResult], None] | None = None,
+) -> LoopComparison:
+    """Run each controller with the exact state and on each loop, all at 1 kHz."""
+    loops = LOOPS if loops is None else loops
+
+    def run(name: str, loop: DigitalLoop | None, what: str) -> SimulationResult:
+        result = run_scenario(scenario, name, robot, dt=dt, control_dt=CONTROL_DT, digital_loop=loop)
+        if progress is not None:
+            progress(f"{label}, {what}: {name}", result)
+        return result
+
+    exact = {c: compute_metrics(run(c, None, "exact state")) for c in controllers}
+    measured: dict[str, dict[str, tuple[Metrics, str]]] = {}
+    for loop_label, loop in loops.items():
+        measured[loop_label] = {}
+        for c in controllers:
+            result = run(c, loop, loop_label)
+            measured[loop_label][c] = (compute_metrics(result), result.status)
+    return LoopComparison(label, exact, measured)
+
+
+def format_loops(comparison: LoopComparison) -> str:
+    """A Markdown table of IAE and chattering per joint relative to the exact state, and the status."""
+    head = ["controller", "loop", "status", "IAE / exact, per joint", "chattering / exact, per joint"]
+    head.append("max IAE ratio, max chattering ratio")
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for c, base in comparison.exact.items():
+        for loop_label, runs in comparison.loops.items():
+            m, status = runs[c]
+            iae, chat = m.iae / base.iae, m.chattering / base.chattering
+            lines.append(
+                f"| {c.upper()} | {loop_label} | {status} | {_join(iae)} | {_join(chat)} | "
+                f"{np.max(iae):.3g}, {np.max(chat):.3g} |"
+            )
+    return "\n".join(lines)
+
+
+def _join(values: np.ndarray) -> str:
+    return ", ".join(f"{v:.3g}" for v in values)
+
+
+def section(comparisons: Sequence[LoopComparison], dt: float) -> list[str]:
+    """The report's Markdown section on the realistic loops."""
+    lines = [
+        "## The controllers on realistic control loops",
+        "",
+        f"Each run is sampled at {1 / CONTROL_DT:g} Hz (sample and hold, physics step {dt:g} s) and "
+        f"compared with the same 1 kHz loop given the exact state. The loops: {TYPICAL.describe()}; "
+        f"{ESTIMATED_VELOCITY.describe()}; {OBSERVED_VELOCITY.describe()}. The design knows the "
+        "loop: it sizes S, Ṡ and the estimator for its delay and noise (docs/decisions.md). Ratios "
+        "are per joint; the project's requirement for FSMC and AFSMC is IAE at most 3 times and "
+        "chattering at most 5 times the exact-state loop's.",
+        "",
+    ]
+    for comparison in comparisons:
+        lines += [f"### {comparison.label}", "", format_loops(comparison), ""]
+    return lines
