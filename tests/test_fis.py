@@ -1,4 +1,4 @@
-"""Tests of afsmc.fuzzy.fis and fis_writer: MATLAB's .fis files read, written, round-tripped, refused."""
+"""Tests of afsmc.fuzzy.fis: MATLAB's .fis files read, written, round-tripped, refused."""
 
 from __future__ import annotations
 
@@ -153,7 +153,7 @@ def test_failed_write_leaves_the_old_file_and_no_temporary(
     def broken(*args: object) -> None:
         raise OSError("disk full")
 
-    monkeypatch.setattr("afsmc.fuzzy.fis_writer.os.replace", broken)
+    monkeypatch.setattr("afsmc.fuzzy.fis.writer.os.replace", broken)
     with pytest.raises(OSError, match="disk full"):
         write_fis(reaching_law().to_sugeno(), target)
     assert target.read_text() == "old" and [p.name for p in tmp_path.iterdir()] == ["out.fis"]
@@ -215,9 +215,9 @@ MALFORMED = {
         r"NumRules=50 but \[Rules\] has 49",
     ),
     "mf-type": (
-        lambda t: t.replace("MF4='Z':'trimf'", "MF4='Z':'zmf'", 1),
+        lambda t: t.replace("MF4='Z':'trimf'", "MF4='Z':'rampmf'", 1),
         "MF4='Z'",
-        r"unknown membership function type 'zmf' \(known: trimf, trapmf",
+        r"unknown membership function type 'rampmf' \(known: trimf, trapmf",
     ),
     "mf-order": (
         lambda t: t.replace("[-0.00333333333333333 0 0.00333333333333333]", "[0.1 0 0.2]", 1),
@@ -269,11 +269,15 @@ MALFORMED = {
         "Type=",
         r"Type must be 'mamdani' or 'sugeno'",
     ),
-    "defuzz": (lambda t: t.replace("'centroid'", "'cog'"), "DefuzzMethod", r"defuzzification must be one of"),
+    "defuzz": (
+        lambda t: t.replace("'centroid'", "'cog'"),
+        "DefuzzMethod",
+        r"DefuzzMethod 'cog' is not one of MATLAB's built-in methods \(centroid, bisector, mom, som, lom\)",
+    ),
     "aggregation": (
-        lambda t: t.replace("AggMethod='max'", "AggMethod='probor'"),
+        lambda t: t.replace("AggMethod='max'", "AggMethod='myagg'"),
         "AggMethod",
-        r"unsupported method",
+        r"AggMethod 'myagg' is not one of MATLAB's built-in methods \(max, sum, probor\); a custom method",
     ),
     "section": (lambda t: t.replace("[Rules]", "[Rulez]"), "[Rulez]", r"unknown section \[Rulez\]"),
     "preamble": (lambda t: "Name='x'\n" + t, 1, r"expected a section header such as \[System\]"),

@@ -97,9 +97,9 @@ def test_bad_input_is_one_line_and_exit_2(
 def test_malformed_file_error_names_file_and_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A malformed .fis file is reported in one line as FILE:LINE: reason."""
     bad = tmp_path / "bad.fis"
-    bad.write_text(MATLAB_SUPERVISOR.read_text().replace("MF4='Z':'trimf'", "MF4='Z':'zmf'", 1))
+    bad.write_text(MATLAB_SUPERVISOR.read_text().replace("MF4='Z':'trimf'", "MF4='Z':'rampmf'", 1))
     assert main(["fis", "eval", str(bad), "--input", "0", "0"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(
-        f"afsmc: error: {bad}:21: unknown membership function type 'zmf'"
+        f"afsmc: error: {bad}:21: unknown membership function type 'rampmf'"
     )

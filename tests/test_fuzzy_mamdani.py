@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -10,6 +12,7 @@ from afsmc.core.exceptions import InputRangeError
 from afsmc.fuzzy import (
     Gaussian,
     MamdaniSystem,
+    NoRuleFiredWarning,
     Rule,
     Triangular,
     Variable,
@@ -97,16 +100,22 @@ def test_clamp_policy_uses_the_nearest_edge() -> None:
 
 @pytest.mark.parametrize("method", MAMDANI_METHODS)
 def test_output_is_the_default_where_no_rule_fires(method: str) -> None:
-    """Where no rule fires the output is the middle of the output universe, or the given default."""
+    """Where no rule fires the output is the universe's middle, or the given default, with one warning."""
     rules = [Rule({"x": "lo", "y": "small"}, {"z": "a"})]
     out = Variable("z", (-4.0, 6.0), {"a": Triangular(-4.0, -2.0, 0.0)})
     x = uniform_partition("x", 0.0, 1.0, ("lo", "hi"))
     y = uniform_partition("y", 0.0, 1.0, ("small", "large"))
     system = MamdaniSystem("partial", [x, y], [out], rules, defuzzification=method)  # type: ignore[arg-type]
-    assert system.evaluate_scalar(1.0, 1.0) == 1.0
-    assert system(1.0, 1.0) == 1.0
+    with pytest.warns(
+        NoRuleFiredWarning, match=r"^partial: no rule fired for output z, which takes its default 1 "
+    ):
+        assert system.evaluate_scalar(1.0, 1.0) == 1.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # once per system
+        assert system(1.0, 1.0) == 1.0
     custom = system.replace(default=(2.5,))
-    assert custom.evaluate_scalar(1.0, 1.0) == 2.5 and custom(np.array([1.0]), 1.0)[0] == 2.5
+    with pytest.warns(NoRuleFiredWarning, match="default 2.5"):
+        assert custom.evaluate_scalar(1.0, 1.0) == 2.5 and custom(np.array([1.0]), 1.0)[0] == 2.5
 
 
 def test_nan_inputs_give_nan_outputs() -> None:

@@ -103,9 +103,9 @@ def test_bad_parameters_raise_naming_the_type(kind: str, params: tuple[float, ..
 def test_unknown_type_lists_the_known_ones() -> None:
     """An unknown MATLAB type raises UnknownNameError listing the supported types."""
     with pytest.raises(
-        UnknownNameError, match="unknown membership function type 'zmf'; known: trimf"
+        UnknownNameError, match="unknown membership function type 'rampmf'; known: trimf"
     ) as info:
-        membership_function("zmf", (0.0, 1.0))
+        membership_function("rampmf", (0.0, 1.0))
     assert info.value.known == tuple(MEMBERSHIP_TYPES)
 
 
@@ -176,10 +176,11 @@ def test_bad_universe_raises(universe: tuple[float, float], expected: str) -> No
         Variable("x", universe, {"a": Triangular(0.0, 0.5, 1.0)})
 
 
-def test_variable_without_terms_raises() -> None:
-    """A variable needs at least one term."""
-    with pytest.raises(InvalidParameterError, match=r"^x\.terms must be at least one term"):
-        Variable("x", (0.0, 1.0), {})
+def test_variable_without_terms_has_no_memberships() -> None:
+    """A variable may have no sets (MATLAB's NumMFs = 0): its memberships have no columns."""
+    var = Variable("x", (0.0, 1.0), {})
+    assert len(var) == 0 and var.membership(np.zeros((4, 3))).shape == (4, 3, 0)
+    assert var.uncovered_point() == 0.0
 
 
 def test_unknown_term_lists_the_terms() -> None:

@@ -1,10 +1,12 @@
-"""Tests of afsmc.fuzzy.plotting: figures returned (never shown), sets, surfaces, overlays, files."""
+"""Tests of afsmc.fuzzy.plotting: pyplot figures returned (never shown), sets, surfaces, decisions, files."""
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from pathlib import Path
 
 import matplotlib
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
@@ -24,17 +26,30 @@ from afsmc.fuzzy.plotting import (
 matplotlib.use("Agg")
 
 
-def _no_pyplot_figures() -> bool:
-    import matplotlib.pyplot as plt
+@pytest.fixture(autouse=True)
+def _close_figures() -> Iterator[None]:
+    """Each test starts and ends without open pyplot figures."""
+    plt.close("all")
+    yield
+    plt.close("all")
 
-    return not plt.get_fignums()
+
+def test_figures_are_pyplot_figures_not_queued_for_display() -> None:
+    """A plot is registered with pyplot (plt.show() shows it) while interactive mode stays as it was."""
+    plt.ion()
+    try:
+        fig = plot_variables(reaching_law())
+        assert fig.number in plt.get_fignums() and plt.isinteractive()
+    finally:
+        plt.ioff()
+    assert not plt.isinteractive()
 
 
 def test_variable_plot_draws_one_curve_per_term() -> None:
     """plot_variable returns a Figure with one labelled line per term over the universe (Figs. 3, 4, 7-9)."""
     var = supervisor().to_mamdani().inputs[0]
     fig = plot_variable(var)
-    assert isinstance(fig, Figure) and _no_pyplot_figures()
+    assert isinstance(fig, Figure)
     ax = fig.axes[0]
     assert len(ax.lines) == 7 and ax.get_xlim() == (-0.01, 0.01)
     assert [t.get_text() for t in ax.texts] == list(var.terms)
@@ -70,7 +85,6 @@ def test_surface_with_operating_points(kind: str) -> None:
     ax = fig.axes[0]
     offsets = ax.collections[-1].get_offsets()
     assert len(offsets) == 50 and np.abs(np.asarray(offsets)).max() <= 0.01 + 1e-12
-    assert _no_pyplot_figures()
 
 
 def test_control_surface_has_both_views() -> None:
@@ -92,6 +106,7 @@ def test_system_figures_are_written(tmp_path: Path) -> None:
     paths = save_system_figures(reaching_law(), tmp_path, "law")
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(p.name for p in paths)
     assert len(paths) == 4 and all(p.read_bytes().startswith(b"\x89PNG") for p in paths)
+    assert not plt.get_fignums()  # each figure closed once saved
 
 
 def test_paper_surfaces_for_the_report(tmp_path: Path) -> None:

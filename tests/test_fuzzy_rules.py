@@ -116,7 +116,7 @@ def test_uncovered_input_universe_raises() -> None:
         ("and_method", "avg", r"^and_method must be 'min' or 'prod'"),
         ("or_method", "sum", r"^or_method must be 'max' or 'probor'"),
         ("implication", "max", r"^implication must be 'min' or 'prod'"),
-        ("aggregation", "probor", r"^aggregation must be 'max' or 'sum'"),
+        ("aggregation", "bounded_sum", r"^aggregation must be 'max' or 'sum' or 'probor'"),
     ],
 )
 def test_unknown_operator_raises(field: str, value: str, message: str) -> None:

@@ -1,29 +1,47 @@
-"""Subcommands ``fis export``, ``fis eval`` and ``fis plot``: the paper's fuzzy systems and .fis files."""
+"""Subcommands ``fis export``, ``eval``, ``explain`` and ``plot``: the paper's fuzzy systems, .fis files."""
 
 from __future__ import annotations
 
 import argparse
+import math
+import re
+import sys
+import warnings
+from collections.abc import Callable
 from pathlib import Path
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.fuzzy import (
-    PRESETS,
+    PAPER_SYSTEMS,
     MamdaniSystem,
     SugenoOutput,
     SugenoSystem,
     Variable,
-    preset,
+    paper_system,
     read_fis,
     write_fis,
 )
 from afsmc.fuzzy.defuzzify import MAMDANI_METHODS, SUGENO_METHODS
 
 DEFUZZ_CHOICES = (*MAMDANI_METHODS, *SUGENO_METHODS)
+#: What argparse must read as a (negative) number rather than an option: -2e-3, -.5, -inf.
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-inf(inity)?$", re.IGNORECASE)
+
+
+def _finite(text: str) -> float:
+    """An ``--input`` value: a finite number (argparse prints the message and exits 2 otherwise)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return value
 
 
 def _system(source: str, defuzz: str | None) -> MamdaniSystem | SugenoSystem:
-    """A preset by name (as a general system) or a .fis file, with an optional defuzzifier."""
-    system = preset(source).to_mamdani() if source in PRESETS else read_fis(source)
+    """A paper system by name (on the general engine) or a .fis file, optionally re-defuzzified."""
+    system = paper_system(source).to_mamdani() if source in PAPER_SYSTEMS else read_fis(source)
     if defuzz is None:
         return system
     if isinstance(system, MamdaniSystem) and defuzz in SUGENO_METHODS:
@@ -33,10 +51,24 @@ def _system(source: str, defuzz: str | None) -> MamdaniSystem | SugenoSystem:
     return system.replace(defuzzification=defuzz)
 
 
+def _reporting_warnings(handler: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
+    """Run a command, then print each warning it raised as one ``afsmc: warning:`` line on stderr."""
+
+    def run(args: argparse.Namespace) -> int:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            code = handler(args)
+        for w in caught:
+            print(f"afsmc: warning: {w.message}", file=sys.stderr)
+        return code
+
+    return run
+
+
 def _cmd_export(args: argparse.Namespace) -> int:
     if args.defuzz in SUGENO_METHODS:
         raise InvalidParameterError("--defuzz", args.defuzz, f"one of {', '.join(MAMDANI_METHODS)}")
-    system = preset(args.system).to_mamdani(args.defuzz)
+    system = paper_system(args.system).to_mamdani(args.defuzz)
     if args.defuzz == "center-average":
         path = write_fis(system.to_sugeno(), args.file)
         note = "zero-order Sugeno, wtaver: the exact equivalent of center-average"
@@ -55,31 +87,52 @@ def _cmd_eval(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_explain(args: argparse.Namespace) -> int:
+    print(_system(args.file, args.defuzz).explain(args.input))
+    return 0
+
+
 def _output_names(system: MamdaniSystem | SugenoSystem) -> list[str]:
     outputs: tuple[Variable | SugenoOutput, ...] = system.outputs
     return [v.name for v in outputs]
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
-    from afsmc.fuzzy.plotting import save_system_figures
+    from afsmc.fuzzy.plotting import plot_explanation, save_figure, save_system_figures
 
     system = _system(args.system, args.defuzz)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    stem = args.system if args.system in PRESETS else Path(args.system).stem
-    for path in save_system_figures(system, out, stem):
+    stem = args.system if args.system in PAPER_SYSTEMS else Path(args.system).stem
+    if args.input is None:
+        paths = save_system_figures(system, out, stem)
+    else:
+        explanation = system.explain(args.input)
+        paths = [
+            save_figure(plot_explanation(explanation, o), out / f"{stem}_decision_{name}.png")
+            for o, name in enumerate(_output_names(system))
+        ]
+    for path in paths:
         print(f"wrote {path}")
     return 0
 
 
+def _add_input(parser: argparse.ArgumentParser, required: bool, what: str) -> None:
+    parser.add_argument(
+        "--input", type=_finite, nargs="+", required=required, metavar="X", help=f"one value per input{what}"
+    )
+    # argparse takes "-2e-3" for an option unless it looks like a number to it; widen what does.
+    parser._negative_number_matcher = _NEGATIVE_NUMBER  # type: ignore[attr-defined]
+
+
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
-    """Add ``fis export``, ``fis eval`` and ``fis plot`` to the ``afsmc`` parser."""
-    fis = sub.add_parser("fis", help="the fuzzy systems: export, evaluate and plot (MATLAB .fis files)")
+    """Add ``fis export``, ``fis eval``, ``fis explain`` and ``fis plot`` to the ``afsmc`` parser."""
+    fis = sub.add_parser("fis", help="the fuzzy systems: export, evaluate, explain and plot (.fis files)")
     commands = fis.add_subparsers(dest="fis_command", required=True, parser_class=type(fis))
-    presets = list(PRESETS)
+    names = list(PAPER_SYSTEMS)
 
     export = commands.add_parser("export", help="write the paper's reaching law or supervisor as a .fis file")
-    export.add_argument("system", choices=presets)
+    export.add_argument("system", choices=names)
     export.add_argument("file", help="output .fis file")
     export.add_argument(
         "--defuzz",
@@ -89,16 +142,21 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     export.set_defaults(handler=_cmd_export)
 
-    evaluate = commands.add_parser("eval", help="evaluate a .fis file (or a preset) at one point")
-    evaluate.add_argument("file", help=f".fis file, or a preset: {', '.join(presets)}")
-    evaluate.add_argument(
-        "--input", type=float, nargs="+", required=True, metavar="X", help="one value per input"
-    )
-    evaluate.add_argument("--defuzz", choices=DEFUZZ_CHOICES, help="override the file's defuzzification")
-    evaluate.set_defaults(handler=_cmd_eval)
+    for name, handler, text in (
+        ("eval", _cmd_eval, "evaluate a .fis file (or one of the paper's systems) at one point"),
+        ("explain", _cmd_explain, "print which rules fire at one point, how strongly, and the value"),
+    ):
+        command = commands.add_parser(name, help=text)
+        command.add_argument("file", help=f".fis file, or one of the paper's systems: {', '.join(names)}")
+        _add_input(command, True, "")
+        command.add_argument("--defuzz", choices=DEFUZZ_CHOICES, help="override the file's defuzzification")
+        command.set_defaults(handler=_reporting_warnings(handler))
 
-    plot = commands.add_parser("plot", help="write the membership functions and the control surface as PNGs")
-    plot.add_argument("system", help=f"a preset ({', '.join(presets)}) or a .fis file")
+    plot = commands.add_parser(
+        "plot", help="write the sets and the control surface, or (--input) a decision, as PNGs"
+    )
+    plot.add_argument("system", help=f"one of the paper's systems ({', '.join(names)}) or a .fis file")
     plot.add_argument("--out", default="afsmc-fis", help="output folder (default afsmc-fis)")
     plot.add_argument("--defuzz", choices=DEFUZZ_CHOICES, help="defuzzification of the surface")
-    plot.set_defaults(handler=_cmd_plot)
+    _add_input(plot, False, ": draw the aggregated output set there, its value marked")
+    plot.set_defaults(handler=_reporting_warnings(_cmd_plot))

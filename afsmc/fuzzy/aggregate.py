@@ -21,7 +21,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from afsmc.fuzzy.membership import trapezoid_values
+from afsmc.fuzzy.membership.base import trapezoid_limit, trapezoid_values
 
 Array = NDArray[np.float64]
 
@@ -155,28 +155,26 @@ def piecewise_linear_aggregate(
 
 
 def sampled_aggregate(
-    levels: Array, sampled: Array, grid: Array, clip: bool, use_max: bool
+    levels: Array, sampled: Array, grid: Array, clip: bool, aggregation: str
 ) -> PiecewiseLinear:
     """The aggregated output set on a fixed grid, for sets that are not piecewise linear.
 
     Args:
         levels: Strength of each set, shape (points, K).
-        sampled: Membership of each set on the grid, shape (K, nodes).
+        sampled: Membership of each set on the grid, shape (K, nodes) or (points, K, nodes).
         grid: The grid, measured from the universe's lower edge, shape (nodes,).
+        clip: True for ``min`` implication, False for ``prod``.
+        aggregation: ``"max"``, ``"sum"`` or ``"probor"``.
     """
     lv = levels[:, :, None]
-    shaped = np.minimum(sampled[None], lv) if clip else sampled[None] * lv
-    y = shaped.max(axis=1) if use_max else shaped.sum(axis=1)
+    shaped = np.minimum(sampled, lv) if clip else sampled * lv
+    if aggregation == "max":
+        y = shaped.max(axis=1)
+    elif aggregation == "sum":
+        y = shaped.sum(axis=1)
+    else:
+        y = 1.0 - np.prod(1.0 - shaped, axis=1)
     return PiecewiseLinear(np.broadcast_to(grid, y.shape), y, y)
-
-
-def _trap_side(x: float, a: float, b: float, c: float, d: float, side: int) -> float:
-    """Plain-Python trapezoid with the same edge conventions as :func:`trapezoid_values`."""
-    up = x >= b if side >= 0 else x > b
-    down = x <= c if side <= 0 else x < c
-    rise = 1.0 if up else ((x - a) / (b - a) if x > a else 0.0)
-    fall = 1.0 if down else ((d - x) / (d - c) if x < d else 0.0)
-    return rise if rise < fall else fall
 
 
 def _pieces(
@@ -241,7 +239,12 @@ def piecewise_linear_aggregate_scalar(
 def _aggregate_at(
     x: float, sets: list[tuple[float, float, float, float, float]], clip: bool, use_max: bool
 ) -> float:
-    """The aggregate at ``x`` for continuous sets (the common, fast case)."""
+    """The aggregate at ``x`` for continuous sets (the common, fast case).
+
+    The trapezoid is :func:`~afsmc.fuzzy.membership.base.trapezoid_scalar` written inline
+    (for continuous sets, one of its two edges suffices): calling it instead makes an exact
+    scalar centroid of the paper's systems about 5 % slower.
+    """
     total = 0.0
     for level, a, b, c, d in sets:
         if x < b:
@@ -269,7 +272,7 @@ def _aggregate_side(
     """The aggregate's left (``side = -1``) or right (``+1``) limit at ``x``."""
     total = 0.0
     for level, a, b, c, d in sets:
-        mu = _trap_side(x, a, b, c, d, side)
+        mu = trapezoid_limit(x, a, b, c, d, side)
         v = (mu if mu < level else level) if clip else mu * level
         if use_max:
             if v > total:

@@ -19,6 +19,7 @@ from afsmc.core.exceptions import InputRangeError, InvalidParameterError
 from afsmc.fuzzy.variable import Variable
 
 OutOfRange = Literal["clamp", "raise"]
+Uncovered = Literal["raise", "allow"]
 
 
 class Fuzzifier:
@@ -27,13 +28,19 @@ class Fuzzifier:
     Args:
         inputs: Input variables, in the order values are given.
         out_of_range: ``"clamp"`` (default) or ``"raise"``.
+        uncovered: Inputs whose sets leave part of their universe uncovered: ``"raise"``
+            (default) refuses them; ``"allow"`` accepts them, as MATLAB does (where no rule
+            fires, a system's output is its default, with a warning). Inputs without sets
+            are never refused: no rule can test them.
 
     Raises:
-        InvalidParameterError: No inputs, repeated names, a bad policy, or an input whose
-            sets leave part of its universe uncovered (field ``<name>.terms``).
+        InvalidParameterError: No inputs, repeated names, a bad policy, or (under
+            ``"raise"``) an input whose sets leave a gap (field ``<name>.terms``).
     """
 
-    def __init__(self, inputs: Sequence[Variable], out_of_range: OutOfRange = "clamp") -> None:
+    def __init__(
+        self, inputs: Sequence[Variable], out_of_range: OutOfRange = "clamp", uncovered: Uncovered = "raise"
+    ) -> None:
         self.inputs = tuple(inputs)
         if not self.inputs:
             raise InvalidParameterError("inputs", (), "at least one input variable")
@@ -45,8 +52,10 @@ class Fuzzifier:
             raise InvalidParameterError("inputs", names, "distinct names")
         if out_of_range not in ("clamp", "raise"):
             raise InvalidParameterError("out_of_range", out_of_range, "'clamp' or 'raise'")
-        for var in self.inputs:
-            gap = var.uncovered_point()
+        if uncovered not in ("raise", "allow"):
+            raise InvalidParameterError("uncovered", uncovered, "'raise' or 'allow'")
+        for var in self.inputs if uncovered == "raise" else ():
+            gap = var.uncovered_point() if var.terms else None
             if gap is not None:
                 raise InvalidParameterError(
                     f"{var.name}.terms",
@@ -54,6 +63,7 @@ class Fuzzifier:
                     f"sets covering the universe [{var.low:g}, {var.high:g}] (all are 0 at {gap:g})",
                 )
         self.out_of_range: OutOfRange = out_of_range
+        self.uncovered: Uncovered = uncovered
         self._bounds = tuple((v.name, v.low, v.high) for v in self.inputs)
 
     @property

@@ -4,25 +4,29 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.fuzzy.aggregate import (
-    finite_traps,
-    has_inner_jump,
     piecewise_linear_aggregate,
     piecewise_linear_aggregate_scalar,
     sampled_aggregate,
 )
-from afsmc.fuzzy.defuzzify import MAMDANI_METHODS, MamdaniDefuzzification, defuzzify, defuzzify_scalar
-from afsmc.fuzzy.fuzzification import Fuzzifier, OutOfRange
+from afsmc.fuzzy.defuzzify import (
+    MAMDANI_METHODS,
+    MamdaniDefuzzification,
+    center_average,
+    defuzzify,
+    defuzzify_scalar,
+)
+from afsmc.fuzzy.fuzzification import OutOfRange, Uncovered
 from afsmc.fuzzy.operators import Operators
-from afsmc.fuzzy.rule_system import RuleSystem, output_defaults
-from afsmc.fuzzy.rules import Rule, RuleBase
+from afsmc.fuzzy.output_sets import CompiledOutput, compile_output
+from afsmc.fuzzy.rule_system import RuleSystem
+from afsmc.fuzzy.rules import Rule
 from afsmc.fuzzy.variable import Variable
 
 if TYPE_CHECKING:
@@ -31,29 +35,8 @@ if TYPE_CHECKING:
 Array = NDArray[np.float64]
 #: Points evaluated together by the exact defuzzifiers (bounds their temporary arrays).
 CHUNK = 2048
-
-
-@dataclass(frozen=True)
-class _Output:
-    """What one output needs at evaluation time, compiled once (arrays, and lists for the scalar path)."""
-
-    low: float
-    span: float
-    default: float
-    rules: NDArray[np.intp]  # rules acting on this output
-    terms: NDArray[np.intp]  # their consequent terms
-    centers: Array  # center of each rule's consequent
-    onehot: NDArray[np.bool_]  # (rules, terms)
-    by_term: NDArray[np.intp]  # this output's rules (positions in ``rules``) sorted by term
-    starts: NDArray[np.intp]  # where each used term's run starts in ``by_term``
-    used_terms: NDArray[np.intp]  # the terms some rule names
-    traps: Array | None  # shifted finite trapezoids (terms, 4), None if not piecewise linear
-    jumps: bool
-    grid: Array | None  # sampling grid for sets that are not piecewise linear
-    sampled: Array | None  # (terms, grid)
-    term_of_rule: tuple[int, ...]  # consequent term of every rule of the base, -1 if none
-    center_of_rule: tuple[float, ...]  # its center (0 if none)
-    trap_list: tuple[tuple[float, float, float, float], ...]
+#: Largest (points x sets x samples) array of the sampled path.
+SAMPLED_BLOCK = 4_000_000
 
 
 class MamdaniSystem(RuleSystem):
@@ -63,21 +46,32 @@ class MamdaniSystem(RuleSystem):
         name: Name of the system.
         inputs: Input variables, in the order values are given.
         outputs: Output variables.
-        rules: The rules (see :class:`~afsmc.fuzzy.rules.Rule`).
+        rules: The rules (see :class:`~afsmc.fuzzy.rules.Rule`); a rule may negate its
+            consequent (it then shapes the complement of the set).
         operators: AND, OR, implication and aggregation methods (default min, max, min, max).
         defuzzification: ``"centroid"`` (default), ``"bisector"``, ``"mom"``, ``"som"``,
             ``"lom"`` or ``"center-average"`` (see :mod:`afsmc.fuzzy.defuzzify`).
         out_of_range: Inputs beyond their universe: ``"clamp"`` (default) or ``"raise"``.
         default: Output where no rule fires, one per output; default: the universe's middle
-            (as MATLAB).
-        resolution: Samples of the output universe for sets that are not piecewise linear
-            (Gaussian, bell, sigmoid); triangles and trapezoids are handled exactly.
+            (as MATLAB). The first time no rule fires, a
+            :class:`~afsmc.fuzzy.rule_system.NoRuleFiredWarning` is issued.
+        resolution: Samples of the output universe where the aggregate is not piecewise
+            linear (Gaussian, bell, sigmoid, S, Z or Pi sets, or ``probor`` aggregation);
+            triangles and trapezoids under ``max`` or ``sum`` are handled exactly.
+        uncovered: Inputs whose sets leave gaps: ``"raise"`` (default) or ``"allow"`` (see
+            :class:`~afsmc.fuzzy.fuzzification.Fuzzifier`).
 
     Raises:
         InvalidParameterError: A bad method, policy, resolution or default, no outputs,
-            repeated variable names, an uncovered input universe, a duplicate rule.
+            repeated variable names, an uncovered input universe, a duplicate rule,
+            center-average with a negated consequent.
         UnknownNameError: A rule names an unknown variable or term.
     """
+
+    KIND: ClassVar[str] = "mamdani"
+    OUTPUT_TYPE: ClassVar[type] = Variable
+    METHODS: ClassVar[tuple[str, ...]] = MAMDANI_METHODS
+    DEFAULT_OPERATORS: ClassVar[Operators] = Operators()
 
     def __init__(
         self,
@@ -90,70 +84,34 @@ class MamdaniSystem(RuleSystem):
         out_of_range: OutOfRange = "clamp",
         default: Sequence[float] | None = None,
         resolution: int = 1001,
+        *,
+        uncovered: Uncovered = "raise",
     ) -> None:
-        self.name = str(name)
-        self.fuzzifier = Fuzzifier(inputs, out_of_range)
-        self.outputs = tuple(outputs)
-        self.operators = operators if operators is not None else Operators()
-        if not isinstance(self.operators, Operators):
-            raise InvalidParameterError("operators", operators, "an Operators")
-        if not self.outputs or not all(isinstance(v, Variable) for v in self.outputs):
-            raise InvalidParameterError("outputs", outputs, "at least one output Variable")
-        names = [*self.fuzzifier.names, *(v.name for v in self.outputs)]
-        if len(set(names)) != len(names):
-            raise InvalidParameterError("variables", names, "distinct names")
-        if defuzzification not in MAMDANI_METHODS:
-            raise InvalidParameterError(
-                "defuzzification", defuzzification, f"one of {', '.join(MAMDANI_METHODS)}"
-            )
+        super().__init__(
+            name, inputs, outputs, rules, operators, defuzzification, out_of_range, default, uncovered
+        )
         self.defuzzification: MamdaniDefuzzification = defuzzification
         if not isinstance(resolution, int) or resolution < 3:
             raise InvalidParameterError("resolution", resolution, "an integer >= 3")
         self.resolution = resolution
-        self.default = output_defaults(self.outputs, default)
-        self.rule_base = RuleBase(
-            self.fuzzifier.inputs, [(v.name, v.terms) for v in self.outputs], rules, self.operators
-        )
-        self._compiled = tuple(self._compile(o) for o in range(len(self.outputs)))
-
-    def _compile(self, o: int) -> _Output:
-        var = self.outputs[o]
-        column = self.rule_base.consequents[:, o]
-        rules = np.flatnonzero(column >= 0)
-        terms = column[rules]
-        onehot = terms[:, None] == np.arange(len(var))[None, :]
-        shapes = [mf.trapezoid() for mf in var.functions]
-        span = var.high - var.low
-        grid = sampled = traps = None
-        jumps = False
-        if all(t is not None for t in shapes):
-            raw = np.array(shapes, dtype=float)
-            traps, jumps = finite_traps(raw, var.low, var.high), has_inner_jump(raw, var.low, var.high)
-        else:
-            grid = np.linspace(0.0, span, self.resolution)
-            sampled = var.membership(grid + var.low).T.copy()
-        centers = var.centers[terms]
-        by_term = np.argsort(terms, kind="stable")
-        used_terms, starts = np.unique(terms[by_term], return_index=True)
-        trap_list = () if traps is None else tuple((t[0], t[1], t[2], t[3]) for t in traps.tolist())
-        return _Output(
-            var.low,
-            span,
-            self.default[o],
-            rules,
-            terms,
-            centers,
-            onehot,
-            by_term,
-            starts,
-            used_terms,
-            traps,
-            jumps,
-            grid,
-            sampled,
-            tuple(column.tolist()),
-            tuple(np.where(column >= 0, var.centers[column], 0.0).tolist()),
-            trap_list,
+        negated = self.rule_base.negated_consequents
+        if defuzzification == "center-average" and negated.any():
+            k = int(np.argwhere(negated)[0][0])
+            raise InvalidParameterError(
+                "defuzzification",
+                defuzzification,
+                f"an area method: rules[{k}] negates its consequent, and a complement has no center",
+            )
+        self._compiled = tuple(
+            compile_output(
+                var,
+                self.rule_base.consequents[:, o],
+                negated[:, o],
+                self.default[o],
+                self.operators,
+                resolution,
+            )
+            for o, var in enumerate(self.outputs)
         )
 
     def arguments(self) -> dict[str, Any]:
@@ -164,6 +122,9 @@ class MamdaniSystem(RuleSystem):
         """The zero-order Sugeno system with each output set replaced by its center.
 
         Its ``wtaver`` output equals this system's center-average output exactly.
+
+        Raises:
+            InvalidParameterError: A rule negates its consequent (a complement has no center).
         """
         from afsmc.fuzzy.sugeno import SugenoOutput, SugenoSystem
 
@@ -180,6 +141,7 @@ class MamdaniSystem(RuleSystem):
             "wtaver",
             self.out_of_range,
             self.default,
+            uncovered=self.uncovered,
         )
 
     # ---------------------------------------------------------------- evaluation
@@ -188,95 +150,97 @@ class MamdaniSystem(RuleSystem):
         flat, shape = self.fuzzifier.points(x)
         strengths = self.rule_base.firing(self.fuzzifier.memberships(flat))
         result = np.empty((flat.shape[0], len(self.outputs)))
+        defined = ~np.isnan(flat).any(axis=1)
         for o, out in enumerate(self._compiled):
             w = strengths[:, out.rules]
             if self.defuzzification == "center-average":
-                total = w.sum(axis=1)
-                with np.errstate(invalid="ignore", divide="ignore"):
-                    z = np.where(total > 0.0, (w @ out.centers) / total, np.nan)
+                z = center_average(w, out.centers)
             else:
-                z = np.concatenate([self._area(out, w[k : k + CHUNK]) for k in range(0, len(w), CHUNK)])
-            result[:, o] = np.where(np.isnan(z) & ~np.isnan(flat).any(axis=1), out.default, z)
+                step = self._block(out, w.shape[1])
+                z = np.concatenate([self._area(out, w[k : k + step]) for k in range(0, len(w), step)])
+            nothing = np.isnan(z) & defined
+            if nothing.any():
+                self._nothing_fired(o)
+            result[:, o] = np.where(nothing, out.default, z)
         return result.reshape((*shape, len(self.outputs)))
 
-    def _area(self, out: _Output, w: Array) -> Array:
-        """An area-based defuzzifier for a block of points, in the output's unit."""
+    def _block(self, out: CompiledOutput, rules: int) -> int:
+        """Points per block of the area defuzzifiers (the sampled path's arrays are larger)."""
+        if out.sampled is None:
+            return CHUNK
+        return max(1, SAMPLED_BLOCK // max(1, min(rules, out.sampled.shape[0]) * out.sampled.shape[1]))
+
+    def _area(self, out: CompiledOutput, w: Array) -> Array:
+        """An area-based defuzzifier for a block of points, in the output's unit (NaN: nothing fired)."""
         ops = self.operators
-        clip, use_max = ops.implication == "min", ops.aggregation == "max"
-        if clip and not use_max:  # sum of clipped sets: each rule shapes its own copy
-            levels, sets = w, out.terms
-        else:  # one set per term, at the max (or sum) of its rules' strengths
-            levels = np.zeros((w.shape[0], out.onehot.shape[1]))
-            if out.rules.size:
-                reduce = np.maximum.reduceat if use_max else np.add.reduceat
-                levels[:, out.used_terms] = reduce(w[:, out.by_term], out.starts, axis=1)
-            sets = np.arange(out.onehot.shape[1])
+        clip = ops.implication == "min"
+        levels = out.levels(w, ops.aggregation == "max")
+        if out.columns is not None:
+            levels = levels[:, out.columns]
+        if levels.shape[1] == 0:  # no set: nothing can fire
+            return np.full(len(w), np.nan)
         if out.traps is None:
             assert out.sampled is not None and out.grid is not None
-            curve = sampled_aggregate(levels, out.sampled[sets], out.grid, clip, use_max)
+            active = max(int((levels > 0.0).sum(axis=1).max(initial=0)), 1)
+            order = np.argsort(-levels, axis=1, kind="stable")[:, :active]
+            curve = sampled_aggregate(
+                np.take_along_axis(levels, order, axis=1), out.sampled[order], out.grid, clip, ops.aggregation
+            )
         else:
-            traps = out.traps[sets]
             active = max(int((levels > 0.0).sum(axis=1).max(initial=0)), 1)
             order = np.argsort(-levels, axis=1, kind="stable")[:, :active]
             curve = piecewise_linear_aggregate(
-                np.take_along_axis(levels, order, axis=1), traps[order], out.span, clip, use_max, out.jumps
+                np.take_along_axis(levels, order, axis=1),
+                out.traps[order],
+                out.span,
+                clip,
+                ops.aggregation == "max",
+                out.jumps,
             )
         return out.low + defuzzify(curve, self.defuzzification)
 
-    def evaluate_point(self, values: Sequence[float]) -> list[float]:
-        """Crisp outputs for one point, in plain Python (no numpy on the piecewise-linear path)."""
-        x = self.fuzzifier.point(values)
-        if any(v != v for v in x):  # NaN
-            return [math.nan] * len(self.outputs)
-        strengths = self.rule_base.firing_scalar(self.fuzzifier.memberships_scalar(x))
-        return [self._output_scalar(out, strengths) for out in self._compiled]
-
-    def evaluate_scalar(self, *values: float) -> float:
-        """The first output for one point given as floats, in plain Python."""
-        x = self.fuzzifier.point(values)
-        if any(v != v for v in x):  # NaN
-            return math.nan
-        strengths = self.rule_base.firing_scalar(self.fuzzifier.memberships_scalar(x))
-        return self._output_scalar(self._compiled[0], strengths)
-
-    def evaluate_each(self, x: Array, y: Array) -> Array:
-        """First output for pairs of two short vectors, element by element (the controllers' call)."""
-        scalar = self.evaluate_scalar
-        return np.array([scalar(a, b) for a, b in zip(x.tolist(), y.tolist(), strict=True)])
-
-    def _output_scalar(self, out: _Output, fired: list[tuple[int, float]]) -> float:
-        term_of = out.term_of_rule
+    def _output_scalar(self, o: int, x: list[float], fired: list[tuple[int, float]]) -> float:
+        out = self._compiled[o]
+        set_of = out.set_of_rule
         if self.defuzzification == "center-average":
             num = total = 0.0
             center_of = out.center_of_rule
             for r, w in fired:
-                if term_of[r] >= 0:
+                if set_of[r] >= 0:
                     num += w * center_of[r]
                     total += w
-            return num / total if total > 0.0 else out.default
+            return num / total if total > 0.0 else self._nothing_fired(o)
         if out.traps is None:
-            dense = np.zeros((1, len(term_of)))
+            dense = np.zeros((1, len(set_of)))
             for r, w in fired:
                 dense[0, r] = w
-            return float(self._area(out, dense[:, out.rules])[0])
+            z = float(self._area(out, dense[:, out.rules])[0])
+            return self._nothing_fired(o) if math.isnan(z) else z
         ops = self.operators
         clip, use_max = ops.implication == "min", ops.aggregation == "max"
-        traps = out.trap_list
-        if clip and not use_max:
-            sets = [(w, *traps[term_of[r]]) for r, w in fired if term_of[r] >= 0]
-        else:
-            level = [0.0] * len(traps)
+        pieces = out.pieces
+        sets: list[tuple[float, float, float, float, float]] = []
+        if out.per_rule:
             for r, w in fired:
-                t = term_of[r]
+                if set_of[r] >= 0:
+                    for a, b, c, d in pieces[set_of[r]]:
+                        sets.append((w, a, b, c, d))
+        else:
+            level = [0.0] * out.count
+            for r, w in fired:
+                t = set_of[r]
                 if t < 0:
                     continue
                 if not use_max:
                     level[t] += w
                 elif w > level[t]:
                     level[t] = w
-            sets = [(lv, *traps[t]) for t, lv in enumerate(level) if lv > 0.0]
+            for t, lv in enumerate(level):
+                if lv > 0.0:
+                    for a, b, c, d in pieces[t]:
+                        sets.append((lv, a, b, c, d))
         if not sets:
-            return out.default
+            return self._nothing_fired(o)
         xs, left, right = piecewise_linear_aggregate_scalar(sets, out.span, clip, use_max, out.jumps)
         z = defuzzify_scalar(xs, left, right, self.defuzzification)
-        return out.default if math.isnan(z) else out.low + z
+        return self._nothing_fired(o) if math.isnan(z) else out.low + z

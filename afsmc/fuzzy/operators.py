@@ -13,13 +13,13 @@ from afsmc.core.exceptions import InvalidParameterError
 AndMethod = Literal["min", "prod"]
 OrMethod = Literal["max", "probor"]
 ImplicationMethod = Literal["min", "prod"]
-AggregationMethod = Literal["max", "sum"]
+AggregationMethod = Literal["max", "sum", "probor"]
 
 _CHOICES = {
     "and_method": ("min", "prod"),
     "or_method": ("max", "probor"),
     "implication": ("min", "prod"),
-    "aggregation": ("max", "sum"),
+    "aggregation": ("max", "sum", "probor"),
 }
 
 
@@ -33,8 +33,8 @@ class Operators:
             ``"probor"`` (``a + b - a b``).
         implication: How a rule's strength shapes its output set (Mamdani only):
             ``"min"`` clips it, ``"prod"`` scales it.
-        aggregation: How the rules' output sets are combined (Mamdani only): ``"max"`` or
-            ``"sum"`` (MATLAB's sum, not clipped at 1).
+        aggregation: How the rules' output sets are combined (Mamdani only): ``"max"``,
+            ``"sum"`` (MATLAB's sum, not clipped at 1) or ``"probor"`` (``a + b - a b``).
     """
 
     and_method: AndMethod = "min"

@@ -15,7 +15,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.fuzzy.operators import (
     Operators,
     conjunction,
@@ -23,7 +23,7 @@ from afsmc.fuzzy.operators import (
     disjunction,
     disjunction_scalar,
 )
-from afsmc.fuzzy.variable import Variable
+from afsmc.fuzzy.variable import Variable, index_of
 
 Connective = Literal["and", "or"]
 
@@ -36,11 +36,13 @@ class Rule:
         consequent: Output variable to term (one entry per output the rule acts on).
         weight: Multiplies the firing strength, in [0, 1] (MATLAB's rule weight).
         connective: ``"and"`` or ``"or"`` between the conditions.
-        negated: Input variables whose condition is negated (``1 - mu``).
+        negated: Variables whose term is negated (``1 - mu``): inputs of the antecedent
+            (``x2 is not B``) and outputs of the consequent (``THEN y is not C``, Mamdani
+            only: the rule shapes the complement of C), MATLAB's negative indices.
 
     Raises:
         InvalidParameterError: No condition or consequent, a bad weight or connective, or a
-            negated variable the antecedent does not name.
+            negated variable that the rule does not name.
     """
 
     __slots__ = ("antecedent", "connective", "consequent", "negated", "weight")
@@ -66,8 +68,10 @@ class Rule:
             raise InvalidParameterError("rule.weight", weight, "a number in [0, 1]")
         if connective not in ("and", "or"):
             raise InvalidParameterError("rule.connective", connective, "'and' or 'or'")
-        if not self.negated <= {name for name, _ in self.antecedent}:
-            raise InvalidParameterError("rule.negated", sorted(self.negated), "variables of the antecedent")
+        if not self.negated <= {name for name, _ in (*self.antecedent, *self.consequent)}:
+            raise InvalidParameterError(
+                "rule.negated", sorted(self.negated), "variables of the antecedent or the consequent"
+            )
 
     def key(self) -> tuple[object, ...]:
         """What makes two rules the same rule (everything but the weight)."""
@@ -87,7 +91,7 @@ class Rule:
     def __str__(self) -> str:
         joiner = f" {self.connective.upper()} "
         conds = joiner.join(f"{v} IS {'NOT ' if v in self.negated else ''}{t}" for v, t in self.antecedent)
-        then = " AND ".join(f"{v} IS {t}" for v, t in self.consequent)
+        then = " AND ".join(f"{v} IS {'NOT ' if v in self.negated else ''}{t}" for v, t in self.consequent)
         return f"IF {conds} THEN {then} ({self.weight:g})"
 
 
@@ -117,24 +121,27 @@ class RuleBase:
         self.operators = operators
         if not self.rules:
             raise InvalidParameterError("rules", (), "at least one rule")
-        in_names = [v.name for v in inputs]
-        out_names = [name for name, _ in outputs]
+        in_names = tuple(v.name for v in inputs)
+        out_names = tuple(name for name, _ in outputs)
         terms = np.zeros((len(self.rules), len(inputs)), dtype=np.intp)
         used = np.zeros(terms.shape, dtype=bool)
         negated = np.zeros(terms.shape, dtype=bool)
         self.consequents = np.full((len(self.rules), len(outputs)), -1, dtype=np.intp)
+        #: Whether each rule negates its term of each output (MATLAB's negative index).
+        self.negated_consequents = np.zeros(self.consequents.shape, dtype=bool)
         seen: dict[tuple[object, ...], int] = {}
         for k, rule in enumerate(self.rules):
             if not isinstance(rule, Rule):
                 raise InvalidParameterError(f"rules[{k}]", rule, "a Rule")
             for var, term in rule.antecedent:
-                i = _position(f"rules[{k}]: input", var, in_names)
-                terms[k, i] = _term(f"rules[{k}]", inputs[i].name, inputs[i].terms, term)
+                i = index_of(f"rules[{k}]: input variable", in_names, var)
+                terms[k, i] = index_of(f"rules[{k}]: term of {inputs[i].name}", inputs[i].terms, term)
                 used[k, i] = True
                 negated[k, i] = var in rule.negated
             for var, term in rule.consequent:
-                o = _position(f"rules[{k}]: output", var, out_names)
-                self.consequents[k, o] = _term(f"rules[{k}]", out_names[o], outputs[o][1], term)
+                o = index_of(f"rules[{k}]: output variable", out_names, var)
+                self.consequents[k, o] = index_of(f"rules[{k}]: term of {out_names[o]}", outputs[o][1], term)
+                self.negated_consequents[k, o] = var in rule.negated
             if rule.key() in seen:
                 raise InvalidParameterError(
                     f"rules[{k}]", str(rule), f"distinct from rules[{seen[rule.key()]}]"
@@ -217,17 +224,3 @@ class RuleBase:
             if w * weight != 0.0:
                 fired.append((k, w * weight))
         return fired
-
-
-def _position(field: str, name: str, names: list[str]) -> int:
-    try:
-        return names.index(name)
-    except ValueError:
-        raise UnknownNameError(f"{field} variable", name, names) from None
-
-
-def _term(field: str, variable: str, terms: tuple[str, ...], term: str) -> int:
-    try:
-        return terms.index(term)
-    except ValueError:
-        raise UnknownNameError(f"{field}: term of {variable}", term, terms) from None

@@ -5,16 +5,17 @@ from __future__ import annotations
 import math
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.fuzzy.defuzzify import SUGENO_METHODS, SugenoDefuzzification
-from afsmc.fuzzy.fuzzification import Fuzzifier, OutOfRange
+from afsmc.fuzzy.fuzzification import OutOfRange, Uncovered
 from afsmc.fuzzy.operators import Operators
-from afsmc.fuzzy.rule_system import RuleSystem, output_defaults
-from afsmc.fuzzy.rules import Rule, RuleBase
+from afsmc.fuzzy.rule_system import RuleSystem
+from afsmc.fuzzy.rules import Rule
 from afsmc.fuzzy.variable import Variable, check_universe
 
 Array = NDArray[np.float64]
@@ -48,7 +49,8 @@ class SugenoOutput:
 
     Args:
         name: Variable name.
-        universe: ``(low, high)``, used for the default output and for plots.
+        universe: ``(low, high)``, used for the default output and for plots; ``low ==
+            high`` is allowed (MATLAB's anfis writes ``[0 0]``).
         terms: Term name to a constant or a :class:`Linear` function.
     """
 
@@ -56,7 +58,7 @@ class SugenoOutput:
 
     def __init__(self, name: str, universe: tuple[float, float], terms: Mapping[str, OutputFunction]) -> None:
         self.name = str(name)
-        self.low, self.high = check_universe(self.name, *universe)
+        self.low, self.high = check_universe(self.name, *universe, point=True)
         if not terms:
             raise InvalidParameterError(f"{self.name}.terms", dict(terms), "at least one term")
         functions: list[OutputFunction] = []
@@ -108,18 +110,25 @@ class SugenoSystem(RuleSystem):
         name: Name of the system.
         inputs: Input variables.
         outputs: Output variables with their terms' functions.
-        rules: The rules (their consequents name the output terms).
+        rules: The rules (their consequents name the output terms, never negated).
         operators: AND and OR methods (MATLAB's Sugeno defaults are prod and probor;
             implication and aggregation do not apply).
         defuzzification: ``"wtaver"`` (weighted average, default) or ``"wtsum"``.
         out_of_range: Inputs beyond their universe: ``"clamp"`` or ``"raise"``.
         default: Output where no rule fires (wtaver), one per output; default: mid-range.
+        uncovered: Inputs whose sets leave gaps: ``"raise"`` (default) or ``"allow"``.
 
     Raises:
         InvalidParameterError: A bad method, default or variable, an uncovered input, a
-            duplicate rule, a linear term with the wrong number of coefficients.
+            duplicate rule, a negated consequent, a linear term with the wrong number of
+            coefficients.
         UnknownNameError: A rule names an unknown variable or term.
     """
+
+    KIND: ClassVar[str] = "sugeno"
+    OUTPUT_TYPE: ClassVar[type] = SugenoOutput
+    METHODS: ClassVar[tuple[str, ...]] = SUGENO_METHODS
+    DEFAULT_OPERATORS: ClassVar[Operators] = Operators(and_method="prod", or_method="probor")
 
     def __init__(
         self,
@@ -131,27 +140,22 @@ class SugenoSystem(RuleSystem):
         defuzzification: SugenoDefuzzification = "wtaver",
         out_of_range: OutOfRange = "clamp",
         default: Sequence[float] | None = None,
+        *,
+        uncovered: Uncovered = "raise",
     ) -> None:
-        self.name = str(name)
-        self.fuzzifier = Fuzzifier(inputs, out_of_range)
-        self.outputs = tuple(outputs)
-        self.operators = (
-            operators if operators is not None else Operators(and_method="prod", or_method="probor")
+        super().__init__(
+            name, inputs, outputs, rules, operators, defuzzification, out_of_range, default, uncovered
         )
-        if not self.outputs or not all(isinstance(v, SugenoOutput) for v in self.outputs):
-            raise InvalidParameterError("outputs", outputs, "at least one SugenoOutput")
-        if defuzzification not in SUGENO_METHODS:
-            raise InvalidParameterError("defuzzification", defuzzification, "'wtaver' or 'wtsum'")
         self.defuzzification: SugenoDefuzzification = defuzzification
-        n = len(self.fuzzifier.inputs)
+        negated = self.rule_base.negated_consequents
+        if negated.any():
+            k = int(np.argwhere(negated)[0][0])
+            raise InvalidParameterError(f"rules[{k}]", str(self.rules[k]), "a consequent that is not negated")
+        n = len(self.inputs)
         for v in self.outputs:
             for term, f in v:
                 if isinstance(f, Linear) and len(f.coefficients) != n:
                     raise InvalidParameterError(f"{v.name}.{term}", f.coefficients, f"{n} coefficients")
-        self.default = output_defaults(self.outputs, default)
-        self.rule_base = RuleBase(
-            self.fuzzifier.inputs, [(v.name, v.terms) for v in self.outputs], rules, self.operators
-        )
         self._tables = []
         self._scalar_tables = []
         for o, v in enumerate(self.outputs):
@@ -164,6 +168,10 @@ class SugenoSystem(RuleSystem):
             by_rule = [tuple(coef[t].tolist()) if t >= 0 else None for t in column.tolist()]
             self._scalar_tables.append(tuple(by_rule))
 
+    def rule_outputs(self, x: Sequence[float], o: int = 0) -> list[float | None]:
+        """Each rule's output value ``z_l`` at the point ``x`` (None for rules not acting on output ``o``)."""
+        return [None if row is None else _linear(row, x) for row in self._scalar_tables[o]]
+
     def evaluate(self, x: ArrayLike) -> Array:
         """Crisp outputs, vectorized: ``x`` has a last axis of inputs, the result one of outputs."""
         flat, shape = self.fuzzifier.points(x)
@@ -174,43 +182,35 @@ class SugenoSystem(RuleSystem):
             w = strengths[:, rules_o]
             z = augmented @ coef.T  # (points, rules)
             num = (w * z).sum(axis=1)
+            total = w.sum(axis=1)
+            nothing = total == 0.0
+            if nothing.any():
+                self._nothing_fired(o)
             if self.defuzzification == "wtsum":
                 result[:, o] = num
                 continue
-            total = w.sum(axis=1)
             with np.errstate(invalid="ignore", divide="ignore"):
-                result[:, o] = np.where(total > 0.0, num / total, self.default[o])
+                result[:, o] = np.where(nothing, self.default[o], num / total)
             result[np.isnan(total), o] = np.nan
         return result.reshape((*shape, len(self.outputs)))
 
-    def evaluate_point(self, values: Sequence[float]) -> list[float]:
-        """Crisp outputs for one point, in plain Python."""
-        x = self.fuzzifier.point(values)
-        if any(v != v for v in x):
-            return [math.nan] * len(self.outputs)
-        fired = self.rule_base.firing_scalar(self.fuzzifier.memberships_scalar(x))
-        out = []
-        for o, by_rule in enumerate(self._scalar_tables):
-            num = total = 0.0
-            for r, w in fired:
-                row = by_rule[r]
-                if row is not None:
-                    z = row[-1]
-                    for p, xi in zip(row, x, strict=False):
-                        z += p * xi
-                    num += w * z
-                    total += w
-            if self.defuzzification == "wtsum":
-                out.append(num)
-            else:
-                out.append(num / total if total > 0.0 else self.default[o])
-        return out
+    def _output_scalar(self, o: int, x: list[float], fired: list[tuple[int, float]]) -> float:
+        by_rule = self._scalar_tables[o]
+        num = total = 0.0
+        for r, w in fired:
+            row = by_rule[r]
+            if row is not None:
+                num += w * _linear(row, x)
+                total += w
+        if not total > 0.0:
+            default = self._nothing_fired(o)
+            return num if self.defuzzification == "wtsum" else default
+        return num if self.defuzzification == "wtsum" else num / total
 
-    def evaluate_scalar(self, *values: float) -> float:
-        """The first output for one point given as floats, in plain Python."""
-        return self.evaluate_point(values)[0]
 
-    def evaluate_each(self, x: Array, y: Array) -> Array:
-        """First output for pairs of two short vectors, element by element."""
-        scalar = self.evaluate_scalar
-        return np.array([scalar(a, b) for a, b in zip(x.tolist(), y.tolist(), strict=True)])
+def _linear(row: tuple[float, ...], x: Sequence[float]) -> float:
+    """``p_1 x_1 + ... + p_n x_n + c`` for ``row = (p_1, ..., p_n, c)``."""
+    z = row[-1]
+    for p, xi in zip(row, x, strict=False):
+        z += p * xi
+    return z

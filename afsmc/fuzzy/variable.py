@@ -12,15 +12,37 @@ from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
 from afsmc.fuzzy.membership import MembershipFunction
 
 
-def check_universe(name: str, low: float, high: float) -> tuple[float, float]:
-    """``(low, high)`` as floats, or InvalidParameterError naming ``name.universe``."""
+def check_universe(name: str, low: float, high: float, point: bool = False) -> tuple[float, float]:
+    """``(low, high)`` as floats, or InvalidParameterError naming ``name.universe``.
+
+    Args:
+        name: Variable name, for the message.
+        low: Lower edge.
+        high: Upper edge.
+        point: Accept ``low == high`` (a Sugeno output's range, which only sets its default).
+    """
     try:
         lo, hi = float(low), float(high)
     except (TypeError, ValueError):
         raise InvalidParameterError(f"{name}.universe", (low, high), "two numbers low < high") from None
-    if not (math.isfinite(lo) and math.isfinite(hi)) or hi <= lo:
-        raise InvalidParameterError(f"{name}.universe", (low, high), "an interval with low < high")
+    if not (math.isfinite(lo) and math.isfinite(hi)) or hi < lo or (hi == lo and not point):
+        relation = "low <= high" if point else "low < high"
+        raise InvalidParameterError(f"{name}.universe", (low, high), f"an interval with {relation}")
     return lo, hi
+
+
+def index_of(field: str, names: tuple[str, ...], name: str) -> int:
+    """Position of ``name`` in ``names``, or UnknownNameError for ``field`` listing the names.
+
+    Args:
+        field: What is looked up, for the message (``"term of e"``, ``"input variable"``).
+        names: The known names (terms of a variable, names of variables).
+        name: The name to find.
+    """
+    try:
+        return names.index(name)
+    except ValueError:
+        raise UnknownNameError(field, name, names) from None
 
 
 class Variable:
@@ -29,10 +51,11 @@ class Variable:
     Args:
         name: Variable name (e.g. ``"e"``).
         universe: ``(low, high)``, the range of the variable, in its own unit.
-        terms: Term name to membership function, in display order (NB ... PB).
+        terms: Term name to membership function, in display order (NB ... PB); may be empty
+            (MATLAB's ``NumMFs = 0``: an input that no rule tests).
 
     Raises:
-        InvalidParameterError: Empty or reversed universe, no terms, an empty term name.
+        InvalidParameterError: Empty or reversed universe, an empty term name.
     """
 
     __slots__ = ("_centers", "functions", "high", "low", "name", "terms")
@@ -42,8 +65,6 @@ class Variable:
     ) -> None:
         self.name = str(name)
         self.low, self.high = check_universe(self.name, *universe)
-        if not terms:
-            raise InvalidParameterError(f"{self.name}.terms", dict(terms), "at least one term")
         if any(not str(t).strip() for t in terms):
             raise InvalidParameterError(f"{self.name}.terms", tuple(terms), "non-empty names")
         for term, mf in terms.items():
@@ -93,10 +114,7 @@ class Variable:
         Raises:
             UnknownNameError: Not a term of this variable; the message lists the terms.
         """
-        try:
-            return self.terms.index(term)
-        except ValueError:
-            raise UnknownNameError(f"term of {self.name}", term, self.terms) from None
+        return index_of(f"term of {self.name}", self.terms, term)
 
     def clip(self, x: ArrayLike) -> NDArray[np.float64]:
         """``x`` clamped to the universe."""
@@ -105,6 +123,8 @@ class Variable:
     def membership(self, x: ArrayLike) -> NDArray[np.float64]:
         """Membership of every term at ``x`` (not clamped), shape ``x.shape + (terms,)``."""
         arr = np.asarray(x, dtype=float)
+        if not self.functions:
+            return np.zeros((*arr.shape, 0))
         return np.stack([mf(arr) for mf in self.functions], axis=-1)
 
     def membership_scalar(self, x: float) -> list[float]:
@@ -114,16 +134,19 @@ class Variable:
     def uncovered_point(self) -> float | None:
         """A point of the universe where every term is 0, or None if the terms cover it.
 
-        Exact for piecewise-linear sets: between consecutive breakpoints each set is linear
-        and non-negative, so it vanishes inside a piece only if it vanishes at its middle.
-        Gaussian, bell and sigmoid sets are positive everywhere.
+        Exact: between consecutive breakpoints (:meth:`MembershipFunction.breakpoints`) each
+        set is 0 throughout or positive throughout, so it vanishes inside a piece only if it
+        vanishes at its middle. Gaussian, bell and sigmoid sets are positive everywhere. A
+        variable without terms covers nothing (its low edge is returned).
         """
         points = {self.low, self.high}
         for mf in self.functions:
-            trap = mf.trapezoid()
-            if trap is None:
+            breaks = mf.breakpoints()
+            if breaks is None:
                 return None
-            points.update(p for p in trap if self.low < p < self.high)
+            points.update(p for p in breaks if self.low < p < self.high)
+        if not self.functions:
+            return self.low
         nodes = np.array(sorted(points))
         probes = np.concatenate([nodes, 0.5 * (nodes[:-1] + nodes[1:])])
         covered = self.membership(probes).max(axis=-1) > 0.0

@@ -1,4 +1,4 @@
-"""Writing MATLAB .fis files, in the layout of MATLAB's ``writefis`` (see :mod:`afsmc.fuzzy.fis`).
+"""Writing MATLAB .fis files, in the layout of MATLAB's ``writefis`` (see :mod:`afsmc.fuzzy.fis.reader`).
 
 Numbers are written with the fewest digits that read back to the same double, so a
 system written and read back evaluates identically. The file appears complete or not at
@@ -49,7 +49,10 @@ def _rule_line(
     for name, terms in zip(inputs, in_terms, strict=True):
         k = terms.index(ante[name]) + 1 if name in ante else 0
         idx.append(str(-k if name in rule.negated else k))
-    outs = [str(terms.index(cons[name]) + 1 if name in cons else 0) for name, terms in outputs]
+    outs = []
+    for name, terms in outputs:
+        k = terms.index(cons[name]) + 1 if name in cons else 0
+        outs.append(str(-k if name in rule.negated else k))
     connective = "1" if rule.connective == "and" else "2"
     return f"{' '.join(idx)}, {' '.join(outs)} ({_number(rule.weight)}) : {connective}"
 

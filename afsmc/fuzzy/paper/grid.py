@@ -4,21 +4,25 @@ min inference and center-average defuzzification, evaluated on its grid of cells
 This is the controllers' hot path (under a microsecond per call in plain Python). The
 general engine (:class:`~afsmc.fuzzy.mamdani.MamdaniSystem`) evaluates the same system,
 and any other; :meth:`FuzzySystem.to_mamdani` gives the equivalent general system.
+:class:`TwoInputSystem` is what the controllers need of either.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from afsmc.fuzzy.partition import TriangularPartition
-from afsmc.fuzzy.rule_table import RuleTable
+from afsmc.fuzzy.paper.partition import TriangularPartition
+from afsmc.fuzzy.paper.rule_table import RuleTable
+from afsmc.fuzzy.rule_system import PairwiseEvaluation
 
 if TYPE_CHECKING:
     from afsmc.fuzzy.defuzzify import MamdaniDefuzzification
+    from afsmc.fuzzy.explain import Explanation
     from afsmc.fuzzy.mamdani import MamdaniSystem
     from afsmc.fuzzy.sugeno import SugenoSystem
 
@@ -43,7 +47,7 @@ class TwoInputSystem(Protocol):
 
 
 @dataclass(frozen=True)
-class FuzzySystem:
+class FuzzySystem(PairwiseEvaluation):
     """A complete rule base over two uniformly partitioned inputs.
 
     Each rule fires with strength ``min(mu_x, mu_y)``; the crisp output is the mean of the
@@ -107,6 +111,12 @@ class FuzzySystem:
         """The equivalent zero-order Sugeno system (constant outputs at the centers, wtaver, min)."""
         return self.to_mamdani().to_sugeno()
 
+    def explain(self, values: Sequence[float]) -> Explanation:
+        """Why the system decides what it does at ``values = (x, y)``: the rules that fire, with
+        what strength, the output sets' heights and the center-average value (of
+        :meth:`to_mamdani`, equal to this grid's to rounding)."""
+        return self.to_mamdani().explain(values)
+
     def rule_centers(self) -> Vector:
         """Centre of each rule's consequent, shape (y.size, x.size)."""
         return self.output.centers[self.rules.output_indices(self.x, self.y, self.output)]
@@ -136,11 +146,6 @@ class FuzzySystem:
         w10 = f1 if f1 < g else g
         w11 = f if f < g else g
         return (w00 * z00 + w01 * z01 + w10 * z10 + w11 * z11) / (w00 + w01 + w10 + w11)
-
-    def evaluate_each(self, x: Vector, y: Vector) -> Vector:
-        """Crisp output for two short vectors (one entry per joint), element by element."""
-        scalar = self.evaluate_scalar
-        return np.array([scalar(a, b) for a, b in zip(x.tolist(), y.tolist(), strict=True)])
 
     def evaluate(self, x: Vector, y: Vector) -> Vector:
         """Crisp output for float arrays of the same shape, vectorized (surfaces, batches)."""

@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.fuzzy.partition import TriangularPartition
+from afsmc.fuzzy.paper.partition import TriangularPartition
 from afsmc.fuzzy.rules import Rule
 
 

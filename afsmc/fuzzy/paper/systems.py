@@ -5,9 +5,9 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from afsmc.core.exceptions import UnknownNameError
-from afsmc.fuzzy.partition import TriangularPartition
-from afsmc.fuzzy.rule_table import RuleTable
-from afsmc.fuzzy.system import FuzzySystem
+from afsmc.fuzzy.paper.grid import FuzzySystem
+from afsmc.fuzzy.paper.partition import TriangularPartition
+from afsmc.fuzzy.paper.rule_table import RuleTable
 
 #: Input and output terms of the reaching law and the supervisor's inputs.
 SIGNED_TERMS = ("NB", "NM", "NS", "Z", "PS", "PM", "PB")
@@ -52,34 +52,47 @@ def reaching_law() -> FuzzySystem:
     )
 
 
-def supervisor(error_range: float = 0.01, gain_low: float = 4000.0, gain_high: float = 7500.0) -> FuzzySystem:
+def supervisor(
+    error_range: float = 0.01,
+    gain_low: float = 4000.0,
+    gain_high: float = 7500.0,
+    *,
+    rate_range: float | None = None,
+) -> FuzzySystem:
     """The supervisory system of section V: (e [rad], ė [rad/s]) to K_f [N·m].
 
     Args:
-        error_range: Half-width of both input universes, [-r, r] (paper: 0.01).
+        error_range: Half-width of the e universe, [-r, r] [rad] (paper: 0.01).
         gain_low: Smallest gain, centre of VVS [N·m] (paper: 4000).
         gain_high: Largest gain, centre of VVB [N·m] (paper: 7500).
+        rate_range: Half-width of the ė universe [rad/s]; None: the same number as
+            ``error_range`` (the paper's choice).
+
+    Raises:
+        InvalidParameterError: A range that is not positive and finite (field
+            ``e.universe`` or ``e_dot.universe``), or ``gain_high <= gain_low``.
     """
+    rate = error_range if rate_range is None else rate_range
     return FuzzySystem(
         name="supervisor",
         x=TriangularPartition("e", -error_range, error_range, SIGNED_TERMS),
-        y=TriangularPartition("e_dot", -error_range, error_range, SIGNED_TERMS),
+        y=TriangularPartition("e_dot", -rate, rate, SIGNED_TERMS),
         output=TriangularPartition("K_f", gain_low, gain_high, GAIN_TERMS),
         rules=SUPERVISOR_TABLE,
     )
 
 
-#: Preset fuzzy systems by name.
-PRESETS: dict[str, Callable[[], FuzzySystem]] = {"reaching": reaching_law, "supervisor": supervisor}
+#: The paper's two systems by name, each built with the paper's parameters.
+PAPER_SYSTEMS: dict[str, Callable[[], FuzzySystem]] = {"reaching": reaching_law, "supervisor": supervisor}
 
 
-def preset(name: str) -> FuzzySystem:
-    """One of the paper's systems by name (``"reaching"`` or ``"supervisor"``), with its defaults.
+def paper_system(name: str) -> FuzzySystem:
+    """One of the paper's systems by name (``"reaching"`` or ``"supervisor"``), with its parameters.
 
     Raises:
-        UnknownNameError: Not a preset name.
+        UnknownNameError: Not one of :data:`PAPER_SYSTEMS`.
     """
     try:
-        return PRESETS[name]()
+        return PAPER_SYSTEMS[name]()
     except KeyError:
-        raise UnknownNameError("fuzzy system", name, tuple(PRESETS)) from None
+        raise UnknownNameError("paper's fuzzy system", name, tuple(PAPER_SYSTEMS)) from None

@@ -1,0 +1,67 @@
+"""Creating and saving the figures: pyplot figures that Jupyter shows once, files written whole.
+
+matplotlib is imported when a figure is made (``pip install 'afsmc[plot]'``).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from afsmc.fuzzy.mamdani import MamdaniSystem
+from afsmc.fuzzy.paper.grid import FuzzySystem
+from afsmc.fuzzy.sugeno import SugenoSystem
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+AnySystem = FuzzySystem | MamdaniSystem | SugenoSystem
+
+
+def new_figure(**kwargs: Any) -> Figure:
+    """A pyplot figure that is not queued for automatic display; ImportError with an install hint.
+
+    Being a pyplot figure, it shows in a script's ``plt.show()`` and is closed by
+    ``plt.close(fig)``. Not being queued, a Jupyter cell shows it once, as the cell's value
+    (a figure queued by pyplot's interactive mode would show a second time).
+    """
+    try:
+        import matplotlib.pyplot as plt
+    except ImportError as exc:  # pragma: no cover - depends on the environment
+        raise ImportError("fuzzy plots need matplotlib: pip install 'afsmc[plot]'") from exc
+    plt.draw_if_interactive()  # type: ignore[no-untyped-call]  # loads the backend first: in IPython that switches interactive mode on
+    with plt.ioff():
+        return plt.figure(**kwargs)
+
+
+def general(system: AnySystem) -> MamdaniSystem | SugenoSystem:
+    """The system on the general engine (the compiled grid as its center-average Mamdani system)."""
+    return system.to_mamdani() if isinstance(system, FuzzySystem) else system
+
+
+def save_figure(fig: Figure, path: str | os.PathLike[str], dpi: int = 110, close: bool = True) -> Path:
+    """Save a figure as a complete file or not at all (temporary file, then rename).
+
+    Args:
+        fig: The figure.
+        path: The file; its suffix gives the format (PNG by default).
+        dpi: Resolution [dots per inch].
+        close: Close the figure afterwards (pyplot keeps every open figure).
+    """
+    target = Path(path)
+    handle, temp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=target.parent)
+    os.close(handle)
+    try:
+        fig.savefig(temp, dpi=dpi, format=target.suffix.lstrip(".") or "png")
+        os.replace(temp, target)
+    except BaseException:
+        Path(temp).unlink(missing_ok=True)
+        raise
+    finally:
+        if close:
+            import matplotlib.pyplot as plt
+
+            plt.close(fig)
+    return target
