@@ -289,13 +289,55 @@ MALFORMED = {
 }
 
 
-@pytest.mark.parametrize("case", list(MALFORMED))
-def test_malformed_file_names_the_line(case: str) -> None:
+OLDER = (Path(__file__).parent / "data" / "layouts" / "old_matlab_pendulum.fis").read_text()
+#: The same, for a file in the layout of older MATLAB releases.
+OLDER_MALFORMED = {
+    "extra-parameter": (
+        lambda t: t.replace("[-10 -6 -2 0]", "[-10 -6 -2 5]"),
+        "MF1='push_left'",
+        r"MF1 'push_left': trimf takes 3 parameters; the extra values 5 must be 0",
+    ),
+    "short-vector": (
+        lambda t: t.replace("[-4 0 4 0]", "[-4 0]"),
+        "MF2='hold'",
+        r"MF2 'hold': trimf takes 3 parameters, got 2",
+    ),
+    "fractional-index": (
+        lambda t: t.replace("2 1, 1 (1) : 1", "1.5 1, 1 (1) : 1"),
+        "1.5 1",
+        r"rule index of input angle must be a whole number, got '1.5'",
+    ),
+    "expression": (lambda t: t.replace("[-pi/2 pi/2]", "[-pi/2 sqrt(2)]"), "Range", r"Range must be numbers"),
+    "custom-method": (
+        lambda t: t.replace("AndMethod = 'min'", "AndMethod = 'my_and'"),
+        "AndMethod",
+        r"AndMethod 'my_and' is not one of MATLAB's built-in methods \(min, prod\); a custom method cannot",
+    ),
+    "type-2": (
+        lambda t: t.replace("Type = 'mamdani'", "Type = 'mamdanitype2'"),
+        "Type",
+        r"Type must be 'mamdani' or 'sugeno' \(a type-1 system\), got 'mamdanitype2'",
+    ),
+    "connective": (
+        lambda t: t.replace("1 2, 2 (0.7) : 2", "1 2, 2 (0.7) : 2.5"),
+        "1 2, 2 (0.7)",
+        r"rule connective must be a whole number, got '2.5'",
+    ),
+}
+
+
+CASES = [(FIXTURE, MALFORMED, case) for case in MALFORMED] + [
+    (OLDER, OLDER_MALFORMED, c) for c in OLDER_MALFORMED
+]
+
+
+@pytest.mark.parametrize(("fixture", "table", "case"), CASES, ids=[c for _, _, c in CASES])
+def test_malformed_file_names_the_line(fixture: str, table: dict[str, tuple[object, ...]], case: str) -> None:
     """Each kind of malformed file raises FisFormatError naming the offending line (0: the whole file)."""
-    breaker, where, message = MALFORMED[case]
-    text = breaker(FIXTURE)  # type: ignore[operator]
+    breaker, where, message = table[case]
+    text = breaker(fixture)  # type: ignore[operator]
     line = where if isinstance(where, int) else _line_of(text, where)
-    with pytest.raises(FisFormatError, match=message) as info:
+    with pytest.raises(FisFormatError, match=message) as info:  # type: ignore[arg-type]
         parse_fis(text, "bad.fis")
     assert info.value.line == line
     assert str(info.value).startswith(f"bad.fis:{line}: " if line else "bad.fis: ")

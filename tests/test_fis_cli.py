@@ -1,4 +1,4 @@
-"""The ``afsmc fis`` commands: export, eval and plot, and their one-line errors with exit code 2."""
+"""The ``afsmc fis`` commands: export, eval, explain and plot, and their one-line errors with exit code 2."""
 
 from __future__ import annotations
 
@@ -103,3 +103,60 @@ def test_malformed_file_error_names_file_and_line(tmp_path: Path, capsys: pytest
     assert len(err) == 1 and err[0].startswith(
         f"afsmc: error: {bad}:21: unknown membership function type 'rampmf'"
     )
+
+
+GAP = Path(__file__).parent / "data" / "layouts" / "gap_service.fis"
+
+
+def test_eval_reads_negative_numbers_in_any_layout(capsys: pytest.CaptureFixture[str]) -> None:
+    """`--input 0.004 -2e-3` is two values, not an option: K_f is the paper's supervisor there."""
+    assert main(["fis", "eval", "supervisor", "--input", "0.004", "-2e-3"]) == 0
+    assert _printed(capsys)["K_f"] == pytest.approx(supervisor()(0.004, -0.002), rel=1e-12)
+    assert main(["fis", "eval", "reaching", "--input", "-.5", "-1E-1"]) == 0
+    assert _printed(capsys)["u_f"] == pytest.approx(reaching_law()(-0.5, -0.1), rel=1e-12)
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-inf", "abc"])
+def test_input_that_is_not_a_finite_number_is_refused(value: str, capsys: pytest.CaptureFixture[str]) -> None:
+    """`--input nan nan` (or inf, or a word) is refused in one line, exit code 2: no `K_f = nan`."""
+    with pytest.raises(SystemExit) as exc:
+        main(["fis", "eval", "supervisor", "--input", value, value])
+    captured = capsys.readouterr()
+    err = captured.err.strip().splitlines()
+    assert exc.value.code == 2 and captured.out == ""
+    assert len(err) == 1 and "argument --input" in err[0] and repr(value) in err[0]
+
+
+def test_explain_prints_the_decision_of_a_paper_system(capsys: pytest.CaptureFixture[str]) -> None:
+    """`fis explain supervisor --input 0.004 -0.002` prints the four rules that fire and K_f = 6166.67."""
+    assert main(["fis", "explain", "supervisor", "--input", "0.004", "-0.002"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("supervisor (mamdani) at e = 0.004, e_dot = -0.002\n")
+    assert out.count(" THEN K_f IS ") == 4 and out.rstrip().endswith("K_f = 6166.67 (center-average)")
+
+
+def test_explain_in_a_gap_warns_in_one_line(capsys: pytest.CaptureFixture[str]) -> None:
+    """In a file's gap, explain says no rule fired and stderr carries one `afsmc: warning:` line."""
+    assert main(["fis", "explain", str(GAP), "--input", "5", "2"]) == 0
+    captured = capsys.readouterr()
+    assert "no rule fired" in captured.out and "tip = 10 (centroid)" in captured.out
+    err = captured.err.strip().splitlines()
+    assert err == [
+        "afsmc: warning: gap: no rule fired for output tip, which takes its default 10"
+        " (warned once per system)"
+    ]
+
+
+def test_plot_with_input_draws_the_decision(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`fis plot FILE --input X Y` writes the aggregated output set of that decision as a PNG."""
+    assert main(["fis", "plot", str(GAP), "--input", "1", "2", "--out", str(tmp_path)]) == 0
+    assert [p.name for p in tmp_path.iterdir()] == ["gap_service_decision_tip.png"]
+    assert (tmp_path / "gap_service_decision_tip.png").read_bytes().startswith(b"\x89PNG")
+    assert capsys.readouterr().out.startswith("wrote ")
+
+
+def test_explain_needs_one_value_per_input(capsys: pytest.CaptureFixture[str]) -> None:
+    """Too few values for explain is one error line naming the inputs, exit code 2."""
+    assert main(["fis", "explain", "supervisor", "--input", "0.1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "2 values (e, e_dot)" in err[0]

@@ -10,12 +10,14 @@ import pytest
 from afsmc import GainSupervisor, InvalidParameterError, UnknownNameError
 from afsmc.fuzzy import (
     GAIN_TERMS,
+    PAPER_SYSTEMS,
     REACHING_LAW_TABLE,
     SIGNED_TERMS,
     SUPERVISOR_TABLE,
     FuzzySystem,
     RuleTable,
     TriangularPartition,
+    paper_system,
     reaching_law,
     supervisor,
 )
@@ -233,3 +235,25 @@ def test_rule_table_of_wrong_shape_raises(labels: tuple[tuple[str, ...], ...]) -
         InvalidParameterError, match=r"^rule table must be 7 rows \(s_dot\) x 7 columns \(s\)"
     ):
         _system_with(RuleTable(labels))
+
+
+def test_paper_systems_by_name() -> None:
+    """paper_system(name) builds the reaching law or the supervisor; another name lists the two."""
+    assert list(PAPER_SYSTEMS) == ["reaching", "supervisor"]
+    assert paper_system("reaching") == reaching_law() and paper_system("supervisor") == supervisor()
+    with pytest.raises(
+        UnknownNameError, match=r"unknown paper's fuzzy system 'tipper'; known: reaching, supervisor"
+    ):
+        paper_system("tipper")
+
+
+def test_supervisor_rate_range_scales_only_the_rate_axis() -> None:
+    """With rate_range r, K_f(e, ė) equals the paper's K_f(e, ė · 0.01 / r): only the ė universe changes."""
+    wide = supervisor(rate_range=0.5)
+    assert (wide.x.low, wide.x.high) == (-0.01, 0.01) and (wide.y.low, wide.y.high) == (-0.5, 0.5)
+    rng = np.random.default_rng(3)
+    e, rate = rng.uniform(-0.012, 0.012, 200), rng.uniform(-0.6, 0.6, 200)
+    np.testing.assert_allclose(wide(e, rate), supervisor()(e, rate * 0.01 / 0.5), rtol=1e-12)
+    assert supervisor(0.02, 4000.0, 7500.0) == supervisor(0.02, rate_range=0.02)  # positional arguments kept
+    with pytest.raises(InvalidParameterError, match=r"^e_dot\.universe must be an interval with low < high"):
+        supervisor(rate_range=0.0)

@@ -206,3 +206,19 @@ def test_variable_names_must_be_distinct() -> None:
     """An output named like an input raises InvalidParameterError."""
     with pytest.raises(InvalidParameterError, match=r"^variables must be distinct names"):
         MamdaniSystem("dup", [X], [uniform_partition("x", 0.0, 1.0, 2)], [Rule({"x": "lo"}, {"x": "mf1"})])
+
+
+def test_negated_consequent_needs_an_area_method() -> None:
+    """A rule negating its consequent has no center: center-average and to_sugeno refuse it, naming it."""
+    out = Variable("z", (0.0, 1.0), {"a": Triangular(0.0, 0.3, 0.6), "b": Triangular(0.4, 0.7, 1.0)})
+    rules = [Rule({"x": "lo"}, {"z": "a"}), Rule({"x": "hi"}, {"z": "b"}, negated=["z"])]
+    system = MamdaniSystem("not", [X], [out], rules)
+    assert str(system.rules[1]) == "IF x IS hi THEN z IS NOT b (1)"
+    with pytest.raises(
+        InvalidParameterError, match=r"^defuzzification must be an area method: rules\[1\] negates"
+    ):
+        system.replace(defuzzification="center-average")
+    with pytest.raises(InvalidParameterError, match=r"^rules\[1\] must be a consequent that is not negated"):
+        system.to_sugeno()
+    # x = hi only: the aggregate is 1 - b; by hand its centroid on [0, 1] is (1/2 - 0.7 * 0.3) / (1 - 0.3).
+    assert system.evaluate_scalar(1.0) == pytest.approx((0.5 - 0.7 * 0.3) / 0.7, rel=1e-12)

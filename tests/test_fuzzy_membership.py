@@ -11,14 +11,22 @@ import skfuzzy as fuzz
 from afsmc import InvalidParameterError, UnknownNameError
 from afsmc.fuzzy import (
     MEMBERSHIP_TYPES,
+    DifferenceSigmoid,
     Gaussian,
+    Gaussian2,
     GeneralizedBell,
+    LinearS,
+    LinearZ,
     MembershipFunction,
+    PiCurve,
+    ProductSigmoid,
+    SCurve,
     Sigmoid,
     Trapezoidal,
     Triangular,
     TriangularPartition,
     Variable,
+    ZCurve,
     automf,
     membership_function,
     uniform_partition,
@@ -37,6 +45,16 @@ SHAPES: list[tuple[MembershipFunction, object]] = [
     (GeneralizedBell(0.8, 2.5, -0.4), lambda x: fuzz.gbellmf(x, 0.8, 2.5, -0.4)),
     (Sigmoid(3.0, 0.5), lambda x: fuzz.sigmf(x, 0.5, 3.0)),
     (Sigmoid(-2.0, -1.0), lambda x: fuzz.sigmf(x, -1.0, -2.0)),
+    # scikit-fuzzy's sigmoids take (center, slope), MATLAB's (slope, center).
+    (ProductSigmoid(4.0, -1.0, -3.0, 1.5), lambda x: fuzz.psigmf(x, -1.0, 4.0, 1.5, -3.0)),
+    # scikit-fuzzy's dsigmf has no absolute value: equal slopes, c1 < c2 keep it positive.
+    (DifferenceSigmoid(3.0, -1.0, 3.0, 1.0), lambda x: fuzz.dsigmf(x, -1.0, 3.0, 1.0, 3.0)),
+    (Gaussian2(0.5, -1.0, 1.2, 0.5), lambda x: fuzz.gauss2mf(x, -1.0, 0.5, 0.5, 1.2)),
+    (SCurve(-1.0, 2.0), lambda x: fuzz.smf(x, -1.0, 2.0)),
+    (ZCurve(-2.0, 0.5), lambda x: fuzz.zmf(x, -2.0, 0.5)),
+    (PiCurve(-2.5, -1.0, 0.5, 2.5), lambda x: fuzz.pimf(x, -2.5, -1.0, 0.5, 2.5)),
+    (LinearZ(-1.0, 1.0), lambda x: fuzz.trapmf(x, [-9.0, -9.0, -1.0, 1.0])),
+    (LinearS(-0.5, 2.0), lambda x: fuzz.trapmf(x, [-0.5, 2.0, 9.0, 9.0])),
 ]
 IDS = [f"{mf.matlab_name}{mf.params}" for mf, _ in SHAPES]
 
@@ -69,6 +87,37 @@ def test_shoulders_stay_at_one_beyond_the_core() -> None:
     assert left.scalar(-1e300) == 1.0 and right.scalar(1e300) == 1.0
 
 
+def test_new_shapes_take_hand_derived_values() -> None:
+    """smf is 1/8, 1/2, 7/8 at 1/4, 1/2, 3/4; gauss2mf with c1 > c2 peaks below 1; dsigmf is |.|."""
+    s, z = SCurve(0.0, 4.0), ZCurve(0.0, 4.0)
+    np.testing.assert_allclose(s(np.array([0.0, 1.0, 2.0, 3.0, 4.0])), [0.0, 0.125, 0.5, 0.875, 1.0])
+    np.testing.assert_allclose(z(np.array([0.0, 1.0, 2.0, 3.0, 4.0])), [1.0, 0.875, 0.5, 0.125, 0.0])
+    np.testing.assert_allclose(PiCurve(0.0, 4.0, 5.0, 9.0)(np.array([1.0, 4.5, 8.0])), [0.125, 1.0, 0.125])
+    low = Gaussian2(1.0, 2.0, 1.0, 0.0)  # the product of exp(-(x-2)^2/2) and exp(-x^2/2), peak at 1
+    assert low.scalar(1.0) == pytest.approx(math.exp(-1.0)) and low.center(-5.0, 5.0) == pytest.approx(1.0)
+    # |1 / (1 + e^2) - 1 / (1 + e^-2)| = tanh(1): the absolute value of a negative difference.
+    assert DifferenceSigmoid(2.0, 1.0, 2.0, -1.0).scalar(0.0) == pytest.approx(math.tanh(1.0))
+    assert LinearZ(1.0, 3.0).scalar(2.5) == 0.25 and LinearS(1.0, 3.0).scalar(2.5) == 0.75
+
+
+def test_new_shapes_centers_are_the_middle_of_their_highest_part() -> None:
+    """center() of smf, zmf, pimf, linzmf, linsmf and gauss2mf is the middle of the part where they are 1."""
+    assert SCurve(2.0, 6.0).center(0.0, 10.0) == 8.0 and ZCurve(2.0, 6.0).center(0.0, 10.0) == 1.0
+    assert PiCurve(1.0, 3.0, 5.0, 9.0).center(0.0, 10.0) == 4.0
+    assert LinearS(2.0, 6.0).center(0.0, 10.0) == 8.0 and LinearZ(2.0, 6.0).center(0.0, 10.0) == 1.0
+    assert Gaussian2(1.0, 3.0, 1.0, 7.0).center(0.0, 10.0) == 5.0
+    assert ProductSigmoid(5.0, 2.0, -5.0, 6.0).center(0.0, 8.0) == pytest.approx(4.0, abs=0.01)
+
+
+def test_s_and_z_sets_can_leave_a_gap() -> None:
+    """zmf [1 2] and smf [3 4] are 0 together on (2, 3): the coverage check finds the gap."""
+    gap = Variable("x", (0.0, 5.0), {"near": ZCurve(1.0, 2.0), "far": SCurve(3.0, 4.0)})
+    point = gap.uncovered_point()
+    assert point is not None and 2.0 <= point <= 3.0
+    closed = Variable("x", (0.0, 5.0), {"near": ZCurve(1.0, 3.5), "far": SCurve(3.0, 4.0)})
+    assert closed.uncovered_point() is None
+
+
 def test_smooth_functions_do_not_overflow() -> None:
     """Gaussian, bell and sigmoid stay in [0, 1] without warnings far from their centres."""
     x = np.array([-1e308, -1e6, 0.0, 1e6, 1e308])
@@ -91,6 +140,13 @@ def test_smooth_functions_do_not_overflow() -> None:
         ("gbellmf", (1.0, -2.0, 0.0), r"^gbellmf must be finite with a > 0 and b > 0"),
         ("sigmf", (0.0, 1.0), r"^sigmf must be finite with a != 0"),
         ("trimf", (0.0, 1.0), r"^trimf must be 3 parameters; got \(0.0, 1.0\)"),
+        ("smf", (2.0, 2.0), r"^smf must be finite with a < b; got \(2.0, 2.0\)"),
+        ("zmf", (3.0, 1.0), r"^zmf must be finite with a < b"),
+        ("pimf", (0.0, 1.0, 3.0, 3.0), r"^pimf must be finite with a < b and c < d"),
+        ("gauss2mf", (1.0, 0.0, 0.0, 1.0), r"^gauss2mf must be finite with sigmas > 0"),
+        ("linzmf", (1.0, 0.0), r"^linzmf must be finite with a <= b"),
+        ("dsigmf", (1.0, 0.0, math.inf, 1.0), r"^dsigmf must be finite"),
+        ("psigmf", (math.nan, 0.0, 1.0, 1.0), r"^psigmf must be finite"),
     ],
 )
 def test_bad_parameters_raise_naming_the_type(kind: str, params: tuple[float, ...], message: str) -> None:

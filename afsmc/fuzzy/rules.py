@@ -183,6 +183,9 @@ class RuleBase:
         n = memberships[0].shape[0]
         grades = np.empty((n, len(self.rules), len(memberships)))
         for i, mu in enumerate(memberships):
+            if not mu.shape[1]:  # an input without sets: no rule tests it
+                grades[:, :, i] = 0.0
+                continue
             g = mu[:, self._terms[:, i]]
             grades[:, :, i] = np.where(self._negated[:, i], 1.0 - g, g)
         strength = conjunction(np.where(self._used, grades, 1.0), ops.and_method)
