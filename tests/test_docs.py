@@ -28,6 +28,9 @@ def test_docs_build_strictly(tmp_path: Path) -> None:
     assert len(list((site / "tutorials").glob("*/index.html"))) == 5
     api = (site / "api" / "index.html").read_text(encoding="utf-8")
     assert "run_scenario" in api and "LiveViewer" in api
+    fuzzy = (site / "fuzzy" / "index.html").read_text(encoding="utf-8")
+    embedded = (ROOT / "docs" / "fuzzy.md").read_text(encoding="utf-8").count("](img/")
+    assert embedded >= 3 and fuzzy.count("<img") == embedded  # the fuzzy page shows its figures
 
 
 def test_docs_nav_lists_every_page_once() -> None:

@@ -1,4 +1,4 @@
-"""Tests of afsmc.fuzzy.plotting: pyplot figures returned (never shown), sets, surfaces, decisions, files."""
+"""Tests of afsmc.fuzzy.plotting: figures returned (never shown), sets, surfaces, files."""
 
 from __future__ import annotations
 
@@ -34,15 +34,19 @@ def _close_figures() -> Iterator[None]:
     plt.close("all")
 
 
-def test_figures_are_pyplot_figures_not_queued_for_display() -> None:
-    """A plot is registered with pyplot (plt.show() shows it) while interactive mode stays as it was."""
-    plt.ion()
-    try:
-        fig = plot_variables(reaching_law())
-        assert fig.number in plt.get_fignums() and plt.isinteractive()
-    finally:
-        plt.ioff()
-    assert not plt.isinteractive()
+def test_figures_are_pyplot_figures_outside_jupyter() -> None:
+    """In a script (here on Agg) a plot is a pyplot figure: plt.show() shows it, plt.close frees it."""
+    fig = plot_variables(reaching_law())
+    assert plt.get_fignums() == [fig.number]
+    plt.close(fig)
+    assert not plt.get_fignums()
+
+
+def test_figures_are_not_pyplot_figures_under_the_inline_backend(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Under Jupyter's inline backend a plot is not registered with pyplot, so pyplot never shows it again."""
+    monkeypatch.setattr(matplotlib, "get_backend", lambda: "module://matplotlib_inline.backend_inline")
+    fig = plot_control_surface(reaching_law(), resolution=5)
+    assert isinstance(fig, Figure) and not plt.get_fignums() and len(fig.axes) == 3
 
 
 def test_variable_plot_draws_one_curve_per_term() -> None:

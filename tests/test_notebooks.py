@@ -1,8 +1,10 @@
-"""The notebooks in notebooks/: committed without outputs, and every cell runs headless."""
+"""The notebooks in notebooks/: committed without outputs, every cell runs headless, figures show."""
 
 from __future__ import annotations
 
+import re
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import nbformat
@@ -11,6 +13,33 @@ from nbclient import NotebookClient
 
 NOTEBOOKS = sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("*.ipynb"))
 NAMES = [path.stem for path in NOTEBOOKS]
+#: A cell that calls a plotting function (afsmc.plotting's, afsmc.fuzzy.plotting's, pyplot's).
+PLOTTING = re.compile(r"\bplot_\w+\(|\bplt\.")
+#: A cell whose value (its last line) is a figure made by a plotting function.
+FIGURE_VALUE = re.compile(r"^plot_\w+\(.*\)$")
+
+
+@pytest.fixture(scope="module")
+def executed(tmp_path_factory: pytest.TempPathFactory) -> Callable[[Path], nbformat.NotebookNode]:
+    """Each notebook executed once in a fresh kernel of this interpreter, for all the tests below."""
+    cache: dict[Path, nbformat.NotebookNode] = {}
+
+    def run(path: Path) -> nbformat.NotebookNode:
+        if path not in cache:
+            book = nbformat.read(path, as_version=4)
+            folder = tmp_path_factory.mktemp(path.stem)
+            client = NotebookClient(
+                book, timeout=120, kernel_name="python3", resources={"metadata": {"path": str(folder)}}
+            )
+            client.execute()
+            cache[path] = book
+        return cache[path]
+
+    return run
+
+
+def _images(cell: nbformat.NotebookNode) -> int:
+    return sum("image/png" in out.get("data", {}) for out in cell.get("outputs", []))
 
 
 def test_the_five_tutorial_notebooks_exist() -> None:
@@ -35,15 +64,22 @@ def test_notebooks_run_on_this_interpreter() -> None:
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=NAMES)
-def test_notebook_runs_without_error(path: Path, tmp_path: Path) -> None:
+def test_notebook_runs_without_error(path: Path, executed: Callable[[Path], nbformat.NotebookNode]) -> None:
     """Every cell executes in a fresh kernel of this interpreter; a failing cell fails the test."""
-    book = nbformat.read(path, as_version=4)
-    client = NotebookClient(
-        book,
-        timeout=120,
-        kernel_name="python3",
-        resources={"metadata": {"path": str(tmp_path)}},
-    )
-    client.execute()
+    book = executed(path)
     errors = [out for cell in book.cells for out in cell.get("outputs", []) if out.output_type == "error"]
     assert not errors
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=NAMES)
+def test_notebook_figures_show_as_images(
+    path: Path, executed: Callable[[Path], nbformat.NotebookNode]
+) -> None:
+    """A notebook that plots has image/png outputs, and a cell whose value is a figure shows it once."""
+    book = executed(path)
+    code = [cell for cell in book.cells if cell.cell_type == "code"]
+    if any(PLOTTING.search(cell.source) for cell in code):
+        assert sum(_images(cell) for cell in code) > 0
+    for cell in code:
+        if FIGURE_VALUE.match(cell.source.strip().splitlines()[-1]):
+            assert _images(cell) == 1, cell.source

@@ -62,7 +62,7 @@ def supervisor(
     """The supervisory system of section V: (e [rad], ė [rad/s]) to K_f [N·m].
 
     Args:
-        error_range: Half-width of the e universe, [-r, r] [rad] (paper: 0.01).
+        error_range: Half-width r of the e universe, from -r to r [rad] (paper: 0.01).
         gain_low: Smallest gain, centre of VVS [N·m] (paper: 4000).
         gain_high: Largest gain, centre of VVB [N·m] (paper: 7500).
         rate_range: Half-width of the ė universe [rad/s]; None: the same number as

@@ -1,9 +1,9 @@
 """Figures of fuzzy systems: sets, control surfaces and decisions (the paper's Figs. 3-5, 7-10).
 
-Every function returns a :class:`matplotlib.figure.Figure` made with pyplot but not queued
-for automatic display (:func:`~afsmc.fuzzy.plotting.figures.new_figure`): a Jupyter cell
-shows it once, as the cell's value, and a script shows it with ``plt.show()``. Nothing
-here calls ``show()``. matplotlib is imported when a function is called
+Every function returns a :class:`matplotlib.figure.Figure` (see
+:func:`~afsmc.fuzzy.plotting.figures.new_figure`): a Jupyter cell shows it once, as the
+cell's value; in a script it is a pyplot figure, which ``plt.show()`` shows. Nothing here
+calls ``show()``. matplotlib is imported when a function is called
 (``pip install 'afsmc[plot]'``).
 
 * :mod:`~afsmc.fuzzy.plotting.sets`: :func:`plot_variable`, :func:`plot_variables`.

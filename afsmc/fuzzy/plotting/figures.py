@@ -1,4 +1,4 @@
-"""Creating and saving the figures: pyplot figures that Jupyter shows once, files written whole.
+"""Creating and saving the figures: figures that Jupyter shows once, files written whole.
 
 matplotlib is imported when a figure is made (``pip install 'afsmc[plot]'``).
 """
@@ -21,19 +21,24 @@ AnySystem = FuzzySystem | MamdaniSystem | SugenoSystem
 
 
 def new_figure(**kwargs: Any) -> Figure:
-    """A pyplot figure that is not queued for automatic display; ImportError with an install hint.
+    """A new figure that shows once in Jupyter and with ``plt.show()`` in a script; ImportError with a hint.
 
-    Being a pyplot figure, it shows in a script's ``plt.show()`` and is closed by
-    ``plt.close(fig)``. Not being queued, a Jupyter cell shows it once, as the cell's value
-    (a figure queued by pyplot's interactive mode would show a second time).
+    Under Jupyter's inline backend (notebooks, nbconvert, the docs site) the figure is not
+    registered with pyplot: it shows once, as the value of the cell that makes it, and a
+    later pyplot figure does not show it again. Elsewhere it is a pyplot figure, which
+    ``plt.show()`` shows and ``plt.close(fig)`` frees.
     """
     try:
+        import matplotlib
         import matplotlib.pyplot as plt
     except ImportError as exc:  # pragma: no cover - depends on the environment
         raise ImportError("fuzzy plots need matplotlib: pip install 'afsmc[plot]'") from exc
-    plt.draw_if_interactive()  # type: ignore[no-untyped-call]  # loads the backend first: in IPython that switches interactive mode on
-    with plt.ioff():
-        return plt.figure(**kwargs)
+    plt.draw_if_interactive()  # type: ignore[no-untyped-call]  # loads the backend: Jupyter's display hook
+    if "inline" in matplotlib.get_backend():
+        from matplotlib.figure import Figure
+
+        return Figure(**kwargs)
+    return plt.figure(**kwargs)
 
 
 def general(system: AnySystem) -> MamdaniSystem | SugenoSystem:
