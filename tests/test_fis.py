@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -153,16 +154,25 @@ def test_failed_write_leaves_the_old_file_and_no_temporary(
     def broken(*args: object) -> None:
         raise OSError("disk full")
 
-    monkeypatch.setattr("afsmc.fuzzy.fis.writer.os.replace", broken)
+    monkeypatch.setattr("afsmc.core.files.os.replace", broken)
     with pytest.raises(OSError, match="disk full"):
         write_fis(reaching_law().to_sugeno(), target)
     assert target.read_text() == "old" and [p.name for p in tmp_path.iterdir()] == ["out.fis"]
 
 
-def test_writing_into_a_missing_folder_raises_a_clear_error(tmp_path: Path) -> None:
-    """A target in a folder that does not exist raises InvalidParameterError naming the path."""
-    with pytest.raises(InvalidParameterError, match=r"^path must be a file in an existing, writable folder"):
-        write_fis(reaching_law().to_sugeno(), tmp_path / "nope" / "x.fis")
+def test_missing_folders_are_created_and_a_file_in_the_way_is_refused(tmp_path: Path) -> None:
+    """write_fis creates missing folders (with the umask's permissions); a file where a folder goes raises."""
+    target = write_fis(reaching_law().to_sugeno(), tmp_path / "new" / "x.fis")
+    assert target.is_file() and (target.stat().st_mode & 0o777) == 0o666 & ~_umask()
+    (tmp_path / "blocker").write_text("")
+    with pytest.raises(InvalidParameterError, match=r"^output must be a folder \(.*blocker is a file\)"):
+        write_fis(reaching_law().to_sugeno(), tmp_path / "blocker" / "x.fis")
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def test_reader_is_lenient_where_matlab_is() -> None:

@@ -78,7 +78,7 @@ def test_plot_accepts_a_fis_file(tmp_path: Path) -> None:
         (["fis", "eval", str(MATLAB_SUPERVISOR), "--input", "0.1"], "2 values (e, e_dot)"),
         (["fis", "eval", "missing.fis", "--input", "0", "0"], "missing.fis: cannot read"),
         (["fis", "eval", str(MATLAB_SUPERVISOR), "--input", "0", "0", "--defuzz", "wtsum"], "--defuzz"),
-        (["fis", "export", "reaching", "/nonexistent/dir/x.fis"], "/nonexistent/dir/x.fis"),
+        (["fis", "export", "reaching", str(MATLAB_SUPERVISOR / "x.fis")], f"{MATLAB_SUPERVISOR} is a file"),
         (["fis", "export", "bogus", "x.fis"], "bogus"),
         (["fis", "plot", "bogus.fis"], "bogus.fis"),
     ],

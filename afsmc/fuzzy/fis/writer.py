@@ -2,16 +2,16 @@
 
 Numbers are written with the fewest digits that read back to the same double, so a
 system written and read back evaluates identically. The file appears complete or not at
-all: it is written to a temporary file beside the target, then renamed over it.
+all (afsmc's one output writer, :mod:`afsmc.core.files`).
 """
 
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.files import write_text
 from afsmc.fuzzy.mamdani import MamdaniSystem
 from afsmc.fuzzy.membership import MembershipFunction
 from afsmc.fuzzy.rules import Rule
@@ -131,23 +131,12 @@ def _variable_lines(var: Variable) -> list[str]:
 def write_fis(system: MamdaniSystem | SugenoSystem, path: str | os.PathLike[str]) -> Path:
     """Write a system as a MATLAB .fis file (complete or not at all); returns the path.
 
+    Missing folders are created; the file is written through
+    :func:`afsmc.core.files.write_text` (temporary file, rename, the umask's permissions).
+
     Raises:
         InvalidParameterError: The system cannot be expressed in the format (see
-            :func:`format_fis`); nothing is written then.
+            :func:`format_fis`), or the path is empty, a folder, or below a file; nothing
+            is written then.
     """
-    text = format_fis(system)
-    target = Path(path)
-    try:
-        handle, temp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    except OSError as exc:
-        raise InvalidParameterError(
-            "path", str(path), f"a file in an existing, writable folder ({exc.strerror})"
-        ) from exc
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        os.replace(temp, target)
-    except BaseException:
-        Path(temp).unlink(missing_ok=True)
-        raise
-    return target
+    return write_text(Path(path), format_fis(system))

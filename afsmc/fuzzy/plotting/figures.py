@@ -6,10 +6,10 @@ matplotlib is imported when a figure is made (``pip install 'afsmc[plot]'``).
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from afsmc.core.files import atomic_file
 from afsmc.fuzzy.mamdani import MamdaniSystem
 from afsmc.fuzzy.paper.grid import FuzzySystem
 from afsmc.fuzzy.sugeno import SugenoSystem
@@ -47,23 +47,19 @@ def general(system: AnySystem) -> MamdaniSystem | SugenoSystem:
 
 
 def save_figure(fig: Figure, path: str | os.PathLike[str], dpi: int = 110, close: bool = True) -> Path:
-    """Save a figure as a complete file or not at all (temporary file, then rename).
+    """Save a figure as a complete file or not at all (afsmc's one writer, :mod:`afsmc.core.files`).
 
     Args:
         fig: The figure.
-        path: The file; its suffix gives the format (PNG by default).
+        path: The file; its suffix gives the format (PNG by default). Missing folders are
+            created.
         dpi: Resolution [dots per inch].
         close: Close the figure afterwards (pyplot keeps every open figure).
     """
     target = Path(path)
-    handle, temp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=target.parent)
-    os.close(handle)
     try:
-        fig.savefig(temp, dpi=dpi, format=target.suffix.lstrip(".") or "png")
-        os.replace(temp, target)
-    except BaseException:
-        Path(temp).unlink(missing_ok=True)
-        raise
+        with atomic_file(target, binary=True) as f:
+            fig.savefig(f, dpi=dpi, format=target.suffix.lstrip(".") or "png")
     finally:
         if close:
             import matplotlib.pyplot as plt
