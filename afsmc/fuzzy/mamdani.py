@@ -219,12 +219,9 @@ class MamdaniSystem(RuleSystem):
         ops = self.operators
         clip, use_max = ops.implication == "min", ops.aggregation == "max"
         pieces = out.pieces
-        sets: list[tuple[float, float, float, float, float]] = []
+        sets: list[tuple[float, float, float, float, float]]
         if out.per_rule:
-            for r, w in fired:
-                if set_of[r] >= 0:
-                    for a, b, c, d in pieces[set_of[r]]:
-                        sets.append((w, a, b, c, d))
+            sets = [(w, *p) for r, w in fired if set_of[r] >= 0 for p in pieces[set_of[r]]]
         else:
             level = [0.0] * out.count
             for r, w in fired:
@@ -235,10 +232,7 @@ class MamdaniSystem(RuleSystem):
                     level[t] += w
                 elif w > level[t]:
                     level[t] = w
-            for t, lv in enumerate(level):
-                if lv > 0.0:
-                    for a, b, c, d in pieces[t]:
-                        sets.append((lv, a, b, c, d))
+            sets = [(lv, *p) for t, lv in enumerate(level) if lv > 0.0 for p in pieces[t]]
         if not sets:
             return self._nothing_fired(o)
         xs, left, right = piecewise_linear_aggregate_scalar(sets, out.span, clip, use_max, out.jumps)
