@@ -1,8 +1,9 @@
-"""Tests of afsmc.fuzzy.fis and fis_writer: MATLAB's .fis files read, written, round-tripped, refused."""
+"""Tests of afsmc.fuzzy.fis: MATLAB's .fis files read, written, round-tripped, refused."""
 
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -153,16 +154,25 @@ def test_failed_write_leaves_the_old_file_and_no_temporary(
     def broken(*args: object) -> None:
         raise OSError("disk full")
 
-    monkeypatch.setattr("afsmc.fuzzy.fis_writer.os.replace", broken)
+    monkeypatch.setattr("afsmc.core.files.os.replace", broken)
     with pytest.raises(OSError, match="disk full"):
         write_fis(reaching_law().to_sugeno(), target)
     assert target.read_text() == "old" and [p.name for p in tmp_path.iterdir()] == ["out.fis"]
 
 
-def test_writing_into_a_missing_folder_raises_a_clear_error(tmp_path: Path) -> None:
-    """A target in a folder that does not exist raises InvalidParameterError naming the path."""
-    with pytest.raises(InvalidParameterError, match=r"^path must be a file in an existing, writable folder"):
-        write_fis(reaching_law().to_sugeno(), tmp_path / "nope" / "x.fis")
+def test_missing_folders_are_created_and_a_file_in_the_way_is_refused(tmp_path: Path) -> None:
+    """write_fis creates missing folders (with the umask's permissions); a file where a folder goes raises."""
+    target = write_fis(reaching_law().to_sugeno(), tmp_path / "new" / "x.fis")
+    assert target.is_file() and (target.stat().st_mode & 0o777) == 0o666 & ~_umask()
+    (tmp_path / "blocker").write_text("")
+    with pytest.raises(InvalidParameterError, match=r"^output must be a folder \(.*blocker is a file\)"):
+        write_fis(reaching_law().to_sugeno(), tmp_path / "blocker" / "x.fis")
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def test_reader_is_lenient_where_matlab_is() -> None:
@@ -215,9 +225,9 @@ MALFORMED = {
         r"NumRules=50 but \[Rules\] has 49",
     ),
     "mf-type": (
-        lambda t: t.replace("MF4='Z':'trimf'", "MF4='Z':'zmf'", 1),
+        lambda t: t.replace("MF4='Z':'trimf'", "MF4='Z':'rampmf'", 1),
         "MF4='Z'",
-        r"unknown membership function type 'zmf' \(known: trimf, trapmf",
+        r"unknown membership function type 'rampmf' \(known: trimf, trapmf",
     ),
     "mf-order": (
         lambda t: t.replace("[-0.00333333333333333 0 0.00333333333333333]", "[0.1 0 0.2]", 1),
@@ -269,11 +279,15 @@ MALFORMED = {
         "Type=",
         r"Type must be 'mamdani' or 'sugeno'",
     ),
-    "defuzz": (lambda t: t.replace("'centroid'", "'cog'"), "DefuzzMethod", r"defuzzification must be one of"),
+    "defuzz": (
+        lambda t: t.replace("'centroid'", "'cog'"),
+        "DefuzzMethod",
+        r"DefuzzMethod 'cog' is not one of MATLAB's built-in methods \(centroid, bisector, mom, som, lom\)",
+    ),
     "aggregation": (
-        lambda t: t.replace("AggMethod='max'", "AggMethod='probor'"),
+        lambda t: t.replace("AggMethod='max'", "AggMethod='myagg'"),
         "AggMethod",
-        r"unsupported method",
+        r"AggMethod 'myagg' is not one of MATLAB's built-in methods \(max, sum, probor\); a custom method",
     ),
     "section": (lambda t: t.replace("[Rules]", "[Rulez]"), "[Rulez]", r"unknown section \[Rulez\]"),
     "preamble": (lambda t: "Name='x'\n" + t, 1, r"expected a section header such as \[System\]"),
@@ -285,13 +299,55 @@ MALFORMED = {
 }
 
 
-@pytest.mark.parametrize("case", list(MALFORMED))
-def test_malformed_file_names_the_line(case: str) -> None:
+OLDER = (Path(__file__).parent / "data" / "layouts" / "old_matlab_pendulum.fis").read_text()
+#: The same, for a file in the layout of older MATLAB releases.
+OLDER_MALFORMED = {
+    "extra-parameter": (
+        lambda t: t.replace("[-10 -6 -2 0]", "[-10 -6 -2 5]"),
+        "MF1='push_left'",
+        r"MF1 'push_left': trimf takes 3 parameters; the extra values 5 must be 0",
+    ),
+    "short-vector": (
+        lambda t: t.replace("[-4 0 4 0]", "[-4 0]"),
+        "MF2='hold'",
+        r"MF2 'hold': trimf takes 3 parameters, got 2",
+    ),
+    "fractional-index": (
+        lambda t: t.replace("2 1, 1 (1) : 1", "1.5 1, 1 (1) : 1"),
+        "1.5 1",
+        r"rule index of input angle must be a whole number, got '1.5'",
+    ),
+    "expression": (lambda t: t.replace("[-pi/2 pi/2]", "[-pi/2 sqrt(2)]"), "Range", r"Range must be numbers"),
+    "custom-method": (
+        lambda t: t.replace("AndMethod = 'min'", "AndMethod = 'my_and'"),
+        "AndMethod",
+        r"AndMethod 'my_and' is not one of MATLAB's built-in methods \(min, prod\); a custom method cannot",
+    ),
+    "type-2": (
+        lambda t: t.replace("Type = 'mamdani'", "Type = 'mamdanitype2'"),
+        "Type",
+        r"Type must be 'mamdani' or 'sugeno' \(a type-1 system\), got 'mamdanitype2'",
+    ),
+    "connective": (
+        lambda t: t.replace("1 2, 2 (0.7) : 2", "1 2, 2 (0.7) : 2.5"),
+        "1 2, 2 (0.7)",
+        r"rule connective must be a whole number, got '2.5'",
+    ),
+}
+
+
+CASES = [(FIXTURE, MALFORMED, case) for case in MALFORMED] + [
+    (OLDER, OLDER_MALFORMED, c) for c in OLDER_MALFORMED
+]
+
+
+@pytest.mark.parametrize(("fixture", "table", "case"), CASES, ids=[c for _, _, c in CASES])
+def test_malformed_file_names_the_line(fixture: str, table: dict[str, tuple[object, ...]], case: str) -> None:
     """Each kind of malformed file raises FisFormatError naming the offending line (0: the whole file)."""
-    breaker, where, message = MALFORMED[case]
-    text = breaker(FIXTURE)  # type: ignore[operator]
+    breaker, where, message = table[case]
+    text = breaker(fixture)  # type: ignore[operator]
     line = where if isinstance(where, int) else _line_of(text, where)
-    with pytest.raises(FisFormatError, match=message) as info:
+    with pytest.raises(FisFormatError, match=message) as info:  # type: ignore[arg-type]
         parse_fis(text, "bad.fis")
     assert info.value.line == line
     assert str(info.value).startswith(f"bad.fis:{line}: " if line else "bad.fis: ")
