@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from afsmc import Friction, ModelMismatch, PaperDisturbance, PinocchioPlant, RobotModel
+from afsmc.model.actuators import Actuators
 
 
 def test_external_torque_is_friction_plus_disturbance(arm: RobotModel) -> None:
@@ -39,3 +40,27 @@ def test_mismatch_makes_plant_heavier(arm: RobotModel) -> None:
     q = np.array([0.3, -0.2, 0.5])
     np.testing.assert_allclose(plant.robot.mass_matrix(q), 1.5 * arm.mass_matrix(q), rtol=1e-12)
     assert "mass x1.5" in plant.describe()
+
+
+def test_an_actuator_lag_is_a_first_order_response(arm: RobotModel) -> None:
+    """With a lag τ the applied torque moves toward a step command by dt/(τ + dt) per step."""
+    plant = PinocchioPlant(arm, actuators=Actuators(lag=0.01))
+    plant.reset_actuators()
+    first = plant.actuate(np.zeros(3), 1e-3)
+    step = plant.actuate(np.full(3, 11.0), 1e-3)
+    np.testing.assert_array_equal(first, np.zeros(3))
+    np.testing.assert_allclose(step, np.full(3, 11.0 * 1e-3 / 0.011), rtol=1e-12)
+
+
+def test_torque_noise_is_seeded_and_saturated(arm: RobotModel) -> None:
+    """Torque noise repeats with its seed, has the requested spread, and never exceeds the effort limit."""
+    plant = PinocchioPlant(arm, torque_limits=True, actuators=Actuators(noise=(10.0, 20.0, 30.0), seed=3))
+    samples = []
+    for _ in range(2):
+        plant.reset_actuators()
+        samples.append(np.array([plant.actuate(np.zeros(3), 1e-4) for _ in range(4000)]))
+    np.testing.assert_array_equal(samples[0], samples[1])
+    np.testing.assert_allclose(samples[0].std(axis=0), [10.0, 20.0, 30.0], rtol=0.05)
+    plant.reset_actuators()
+    near_limit = np.array([plant.actuate(np.full(3, 25000.0), 1e-4) for _ in range(100)])
+    assert np.all(near_limit <= 25000.0)

@@ -18,6 +18,7 @@ from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
 from afsmc.core.types import Vector
 from afsmc.core.validation import choice, flag, number, positive_float
 from afsmc.design.targets import DesignTargets
+from afsmc.model.actuators import Actuators
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory
@@ -89,6 +90,7 @@ class Scenario:
         mismatch: Plant parameters relative to the controller's model (eq. 4).
         torque_limits: Saturate the plant's torque at the URDF's effort limits; ``None``:
             wherever the URDF gives one.
+        actuators: Lag and torque noise of the plant's actuators (unknown to the design).
         targets: Bounds and requirements the design sizes against.
         paper: The paper's gains and table for this scenario.
     """
@@ -114,6 +116,7 @@ class Scenario:
     disturbance: PaperDisturbance | None = PaperDisturbance()
     mismatch: ModelMismatch = ModelMismatch()
     torque_limits: bool | None = None
+    actuators: Actuators = Actuators()
     targets: DesignTargets = DesignTargets()
     paper: PaperValues | None = field(default=None, compare=False)
 
@@ -138,6 +141,7 @@ class Scenario:
         _instance("friction", self.friction, Friction, optional=True)
         _instance("disturbance", self.disturbance, PaperDisturbance, optional=True)
         _instance("mismatch", self.mismatch, ModelMismatch)
+        _instance("actuators", self.actuators, Actuators)
         _instance("targets", self.targets, DesignTargets)
 
     def initial_state(self, robot: RobotModel, trajectory: Trajectory) -> Vector:

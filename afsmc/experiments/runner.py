@@ -69,6 +69,7 @@ def build_plant(
         disturbance=plan.disturbance,
         mismatch=scenario.mismatch,
         torque_limits=plan.torque_limits,
+        actuators=scenario.actuators,
         model=plant_model,
     )
 

@@ -110,8 +110,9 @@ def simulate(
     qs = np.full((steps + 1, q.size), np.nan)
     dqs, ss, taus, gains, reaching = (np.full((steps + 1, n), np.nan) for _ in range(5))
     controller.reset()
+    plant.reset_actuators()
+    dynamic = not plant.actuators.is_ideal
     accel = plant.acceleration
-    saturate = plant.saturate
     speed_squared = max_speed * max_speed
     status, message, last = "ok", "", steps
     for k in range(steps + 1):
@@ -119,10 +120,12 @@ def simulate(
         if k % hold == 0:
             if sensor is None:
                 command, s, gain, u_r = controller.step(tk, q, dq)
-                tau = saturate(command)
             else:
                 command, s, gain, u_r = controller.step(tk, *sensor.measure(q, dq))
-                tau = sensor.output(saturate(command))
+                command = sensor.output(plant.saturate(command))
+            tau = plant.actuate(command, dt)
+        elif dynamic:
+            tau = plant.actuate(command, dt)
         qs[k], dqs[k], ss[k], taus[k], gains[k], reaching[k] = q, dq, s, tau, gain, u_r
         if k == steps:
             break

@@ -28,6 +28,7 @@ from afsmc.design.scenario import Scenario
 from afsmc.design.targets import DesignTargets
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.toml_files import check_keys, reading
+from afsmc.model.actuators import Actuators
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.uncertainty import Friction, PaperDisturbance
 
@@ -37,6 +38,7 @@ SUBTABLES: dict[str, tuple[type, tuple[str, ...]]] = {
     "disturbance": (PaperDisturbance, ("scale", "peak")),
     "mismatch": (ModelMismatch, ("mass_scale", "payload", "payload_frame")),
     "targets": (DesignTargets, tuple(f.name for f in fields(DesignTargets))),
+    "actuators": (Actuators, ("lag", "noise", "seed")),
 }
 #: Scenario fields a table may set directly (lists become per-joint tuples).
 FIELDS = (

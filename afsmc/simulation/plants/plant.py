@@ -16,6 +16,7 @@ import numpy as np
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
+from afsmc.model.actuators import Actuators
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
 from afsmc.model.uncertainty import Friction, PaperDisturbance
@@ -30,6 +31,7 @@ class Plant(ABC):
         disturbance: Torque disturbance τ_d; ``None`` for none.
         mismatch: Parameter mismatch between plant and controller model (eq. 4).
         torque_limits: Saturate the applied torque at the URDF's effort limits.
+        actuators: Lag and torque noise of the actuators (after saturation).
         model: The plant's own model (e.g. loaded from a perturbed URDF written by
             :func:`afsmc.model.perturbed_urdf.write_perturbed_urdf`); overrides ``mismatch``'s
             in-memory copy.
@@ -48,6 +50,7 @@ class Plant(ABC):
         disturbance: PaperDisturbance | None = PaperDisturbance(),
         mismatch: ModelMismatch = ModelMismatch(),
         torque_limits: bool = False,
+        actuators: Actuators = Actuators(),
         model: RobotModel | None = None,
     ) -> None:
         if model is not None and model.nv != robot.nv:
@@ -61,6 +64,14 @@ class Plant(ABC):
         self.disturbance = disturbance
         self.mismatch = mismatch
         self._no_torque = np.zeros(robot.nv)
+        if actuators.joints not in (None, robot.nv):
+            raise InvalidParameterError(
+                "actuators.noise", actuators.noise, f"one value, or one per joint ({robot.nv})"
+            )
+        self.actuators = actuators
+        self._noise = np.broadcast_to(np.asarray(actuators.noise, dtype=float), (robot.nv,))
+        self._rng = np.random.default_rng(actuators.seed)
+        self._applied: Vector | None = None
         for name, value in (("friction", friction), ("disturbance", disturbance)):
             if value is not None and value.joints not in (None, robot.nv):
                 raise InvalidParameterError(
@@ -87,6 +98,27 @@ class Plant(ABC):
             return tau
         return np.clip(tau, -self.torque_limit, self.torque_limit)
 
+    def reset_actuators(self) -> None:
+        """Restart the actuators' lag and noise (at the start of a run)."""
+        self._rng = np.random.default_rng(self.actuators.seed)
+        self._applied = None
+
+    def actuate(self, command: Vector, dt: float) -> Vector:
+        """The torque applied over the next physics step of ``dt`` for a (held) command [N·m].
+
+        The saturated command passes a first-order lag (starting at the first command) and
+        gets the actuators' noise; the result is saturated again.
+        """
+        target = self.saturate(command)
+        lag = self.actuators.lag
+        if self._applied is None or lag == 0.0:
+            self._applied = target
+        else:
+            self._applied = self._applied + (dt / (lag + dt)) * (target - self._applied)
+        if not np.any(self._noise):
+            return self._applied
+        return self.saturate(self._applied + self._rng.normal(0.0, 1.0, self.nv) * self._noise)
+
     @abstractmethod
     def acceleration(self, t: float, q: Vector, dq: Vector, tau: Vector) -> Vector:
         """Joint accelerations q̈ under the applied torque τ [rad/s^2]."""
@@ -107,5 +139,7 @@ class Plant(ABC):
         parts.append("no friction" if self.friction is None else self.friction.describe())
         if self.torque_limit is not None:
             parts.append("torque saturation at the effort limits")
+        if not self.actuators.is_ideal:
+            parts.append(self.actuators.describe())
         parts.append("no disturbance" if self.disturbance is None else self.disturbance.describe())
         return ", ".join(parts)
