@@ -4,7 +4,9 @@ In ``paper`` mode these are the paper's (its amplitude, gains, 5 N·m friction t
 92 N·m disturbance peak). In ``derived`` mode they come from the robot: the motion is
 shrunk to a share of the effort and velocity limits, the surface bandwidth is the one asked
 for within what the loop and the actuators allow, and friction and disturbance are stated
-shares of each joint's effort limit.
+shares of each joint's effort limit, each capped at the torque that would accelerate the
+joint's lightest inertia over the motion by a stated acceleration (URDFs often give wrists
+a rated torque thousands of times their link inertia, and no rotor inertia).
 """
 
 from __future__ import annotations
@@ -146,9 +148,13 @@ def derived_conditions(robot: RobotModel, scenario: Scenario, loop_rate: float) 
     speed = np.max(np.abs(sample(motion, times)[1]), axis=0)
     known_speed = (speed_limit > 0.0) & np.isfinite(speed_limit)
     speed_scale = np.where(known_speed, speed_limit, np.maximum(speed / targets.motion_speed_fraction, 1.0))
-    share = targets.friction_fraction * effort
+    inertia = np.min([np.diag(robot.mass_matrix(q)) for q in sample(motion, times)[0][::10]], axis=0)
+    ceiling = targets.disturbance_acceleration * inertia
+    share = np.minimum(targets.friction_fraction * effort, ceiling)
     nominal_friction = Friction(viscous=tuple(share / speed_scale), coulomb=tuple(share))
-    nominal_disturbance = PaperDisturbance(peak=tuple(targets.disturbance_fraction * effort))
+    nominal_disturbance = PaperDisturbance(
+        peak=tuple(np.minimum(targets.disturbance_fraction * effort, ceiling))
+    )
     friction = scenario.friction
     if friction is not None:
         friction = Friction(

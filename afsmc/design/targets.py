@@ -28,6 +28,10 @@ class DesignTargets:
             that they cannot give is an error.
         disturbance_fraction: Peak of the paper's disturbance shape on each joint [-].
         friction_fraction: Coulomb friction, and viscous friction at the velocity limit [-].
+        disturbance_acceleration: Largest acceleration the disturbance, or the friction,
+            may cause on a joint by itself: each is capped at this times the joint's
+            smallest B_jj over the motion [rad/s²] (the paper's own disturbance gives its
+            arm at most 77 rad/s², on joint 3).
         inertia_uncertainty: Relative error of the model's masses and inertias the design
             must tolerate, ±δ [-].
         motion_torque_fraction: Largest share of τ̄ the motion's own torque may take; the
@@ -46,6 +50,7 @@ class DesignTargets:
     bandwidth: float | None = None
     disturbance_fraction: float = 0.2
     friction_fraction: float = 0.02
+    disturbance_acceleration: float = 100.0
     inertia_uncertainty: float = 0.1
     motion_torque_fraction: float = 0.5
     motion_speed_fraction: float = 0.5
@@ -57,6 +62,7 @@ class DesignTargets:
         if self.bandwidth is not None:
             positive_float("targets.bandwidth", self.bandwidth)
         positive_float("targets.noise_variation_fraction", self.noise_variation_fraction)
+        positive_float("targets.disturbance_acceleration", self.disturbance_acceleration)
         for name in ("disturbance_fraction", "friction_fraction", "sliding_margin"):
             number(f"targets.{name}", getattr(self, name), minimum=0.0, maximum=1.0)
         number("targets.inertia_uncertainty", self.inertia_uncertainty, minimum=0.0, maximum=0.5)

@@ -176,15 +176,28 @@ def load_robot(
     return robot
 
 
+#: Share of a joint's range a home taken from the SRDF or the neutral posture keeps from its limits.
+HOME_MARGIN = 0.05
+
+
 def home_configuration(robot: RobotModel, desc: RobotDescription) -> np.ndarray:
-    """Home posture of the full model: the registry's, else the SRDF's, else neutral."""
+    """Home posture of the full model: the registry's, else the SRDF's, else neutral.
+
+    A home not set by the registry is moved off any limit it sits on, to
+    :data:`HOME_MARGIN` of the joint's range inside it, so that a motion around it has room.
+    """
     if desc.defaults.home is not None:
         return robot.check_configuration("home", desc.defaults.home)
+    home = robot.neutral()
     if desc.srdf is not None and desc.posture is not None:
         postures = robot.reference_configurations(desc.srdf)
-        if desc.posture in postures:
-            return postures[desc.posture]
-    return robot.neutral()
+        home = postures.get(desc.posture, home)
+    if robot.nq != robot.nv:
+        return home
+    low, high = robot.position_limits
+    bounded = np.isfinite(low) & np.isfinite(high) & (high > low)
+    margin = HOME_MARGIN * np.where(bounded, high - low, 0.0)
+    return np.where(bounded, np.clip(home, low + margin, high - margin), home)
 
 
 _MESH = re.compile(r"""<mesh\s[^>]*filename\s*=\s*["']([^"']+)["']""")

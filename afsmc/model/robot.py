@@ -45,6 +45,9 @@ class RobotModel:
         if model.nv == 0:
             raise ModelLoadError(source, "the model has no movable joints")
         self.model = model
+        #: What loading found and worked around, one line each (e.g. limits not given).
+        self.warnings: list[str] = []
+        self._open_empty_ranges()
         self.data = model.createData()
         self.source = source
         #: Short name for tables: the registry name, or the URDF's file name without suffix.
@@ -61,6 +64,26 @@ class RobotModel:
         self.reduction: tuple[tuple[str, ...], Vector] | None = None
         #: Visual geometry for viewers, loaded on demand by :meth:`load_visuals`.
         self.visual_model: pin.GeometryModel | None = None
+
+    def _open_empty_ranges(self) -> None:
+        """Treat a position range of zero width (``lower = upper``, often meant as none) as no limit."""
+        low, high = self.model.lowerPositionLimit.copy(), self.model.upperPositionLimit.copy()
+        empty = [
+            (name, joint)
+            for name, joint in zip(self.model.names[1:], self.model.joints[1:], strict=True)
+            if joint.nq == joint.nv
+            and joint.nq > 0
+            and np.all(
+                low[joint.idx_q : joint.idx_q + joint.nq] >= high[joint.idx_q : joint.idx_q + joint.nq]
+            )
+        ]
+        for _, joint in empty:
+            span = slice(joint.idx_q, joint.idx_q + joint.nq)
+            low[span], high[span] = -np.inf, np.inf
+        if empty:
+            self.model.lowerPositionLimit, self.model.upperPositionLimit = low, high
+            names = ", ".join(str(name) for name, _ in empty)
+            self.warnings.append(f"joints {names} give an empty position range: taken as unlimited")
 
     @classmethod
     def from_urdf(cls, path: str | Path, gravity: ArrayLike | None = None) -> RobotModel:
