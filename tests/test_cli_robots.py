@@ -62,7 +62,7 @@ def fixed_urdf(folder: Path) -> Path:
     [
         (
             ["--robot", "ur6"],
-            f"unknown robot 'ur6'; known: {', '.join(robot_names())}",
+            f"unknown robot 'ur6'; known: {', '.join(robot_names())}; did you mean 'ur5'?",
         ),
         (
             ["--robot", "{tmp}/fixed.urdf"],

@@ -90,7 +90,7 @@ def test_unknown_robot_name_lists_the_known_names() -> None:
         load_robot("ur6")
     assert exc.value.field == "robot" and exc.value.value == "ur6"
     assert exc.value.known == tuple(robot_names()) and {"ur5", "panda", "planar_3dof"} <= set(exc.value.known)
-    assert str(exc.value) == f"unknown robot 'ur6'; known: {', '.join(robot_names())}"
+    assert str(exc.value) == f"unknown robot 'ur6'; known: {', '.join(robot_names())}; did you mean 'ur5'?"
 
 
 def test_missing_urdf_file_is_a_model_load_error(tmp_path: Path) -> None:

@@ -10,7 +10,7 @@ import pinocchio as pin
 import pytest
 import yourdfpy
 
-from afsmc import ModelMismatch, RobotModel, UnknownNameError
+from afsmc import InvalidParameterError, ModelMismatch, RobotModel, UnknownNameError
 from afsmc.model.perturbed_urdf import PAYLOAD_LINK, perturbed_model_file, write_perturbed_urdf
 from afsmc.model.registry import load_robot
 
@@ -144,7 +144,7 @@ def test_failure_to_rename_removes_the_temporary_file(tmp_path: Path) -> None:
     assert robot.urdf is not None
     target = tmp_path / "plant.urdf"
     target.mkdir()
-    with pytest.raises(IsADirectoryError):
+    with pytest.raises(InvalidParameterError, match="not an existing folder"):
         write_perturbed_urdf(robot.urdf, MISMATCH, target, "tool0", robot.package_dirs)
-    assert target.is_dir() and list(target.iterdir()) == []
+    assert target.is_dir() and list(target.iterdir()) == []  # the folder is refused, not replaced
     assert leftovers(tmp_path) == []

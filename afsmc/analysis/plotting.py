@@ -23,42 +23,68 @@ SIGNALS = {
 }
 
 
+#: Joints drawn at most (a figure of 300 joints would take minutes and show nothing legible).
+MAX_JOINT_PANELS = 8
+#: Values beyond this magnitude (a diverged run) are left out of a figure, as non-finite ones are.
+PLOT_LIMIT = 1e100
+
+
+def plottable(values: np.ndarray) -> np.ndarray:
+    """``values`` with non-finite and huge entries (beyond :data:`PLOT_LIMIT`) as NaN (not drawn)."""
+    values = np.asarray(values, dtype=float)
+    with np.errstate(invalid="ignore"):
+        return np.where(np.isfinite(values) & (np.abs(values) <= PLOT_LIMIT), values, np.nan)
+
+
+def shown_joints(result: SimulationResult) -> tuple[int, str]:
+    """How many joints a figure draws, and a note for its title when that is not all of them."""
+    n = result.joint_count
+    if n <= MAX_JOINT_PANELS:
+        return n, ""
+    return MAX_JOINT_PANELS, f" (joints 1-{MAX_JOINT_PANELS} of {n})"
+
+
+def _status_note(result: SimulationResult) -> str:
+    return "" if result.success else f" [{result.status} at t = {result.t[-1]:.3g} s]"
+
+
 def pyplot() -> Any:
     """matplotlib.pyplot, imported on first use with an install hint."""
     return optional_import("matplotlib.pyplot", "plotting", "'afsmc[plot]'")
 
 
 def plot_signal(results: Sequence[SimulationResult], signal: str, title: str = "") -> Figure:
-    """One panel per joint with the signal of each result (and q_d for ``"q"``)."""
+    """One panel per joint (at most :data:`MAX_JOINT_PANELS`): the signal of each result (and q_d for q)."""
     plt = pyplot()
-    n = results[0].joint_count
+    n, note = shown_joints(results[0])
     fig, axes = plt.subplots(n, 1, sharex=True, figsize=(8, 2.2 * n), squeeze=False)
     for j, ax in enumerate(axes[:, 0]):
         if signal == "q":
-            ax.plot(results[0].t, results[0].q_d[:, j], "k--", lw=1.2, label="q_d")
+            ax.plot(results[0].t, plottable(results[0].q_d[:, j]), "k--", lw=1.2, label="q_d")
         for r in results:
-            ax.plot(r.t, getattr(r, signal)[:, j], lw=0.9, label=str(r.info.get("controller", "")))
+            label = str(r.info.get("controller", "")) + _status_note(r)
+            ax.plot(r.t, plottable(getattr(r, signal)[:, j]), lw=0.9, label=label)
         ax.set_ylabel(f"joint {j + 1}\n{SIGNALS[signal]}")
         ax.grid(True, alpha=0.3)
     axes[0, 0].legend(loc="upper right", fontsize=8, ncol=len(results) + 1)
     axes[-1, 0].set_xlabel("t [s]")
-    fig.suptitle(title or SIGNALS[signal])
+    fig.suptitle((title or SIGNALS[signal]) + note)
     fig.tight_layout()
     return fig
 
 
 def plot_overview(result: SimulationResult) -> Figure:
-    """Position, error, torque, s and gain of one run, one column per joint."""
+    """Position, error, torque, s and gain of one run, one column per joint (at most the first eight)."""
     plt = pyplot()
-    n = result.joint_count
+    n, note = shown_joints(result)
     names = ["q", "e", "tau", "s", "gain"]
     fig, axes = plt.subplots(len(names), n, sharex=True, figsize=(3.6 * n, 9), squeeze=False)
     for row, name in enumerate(names):
         for j in range(n):
             ax = axes[row, j]
             if name == "q":
-                ax.plot(result.t, result.q_d[:, j], "k--", lw=1.0)
-            ax.plot(result.t, getattr(result, name)[:, j], lw=0.9)
+                ax.plot(result.t, plottable(result.q_d[:, j]), "k--", lw=1.0)
+            ax.plot(result.t, plottable(getattr(result, name)[:, j]), lw=0.9)
             ax.grid(True, alpha=0.3)
             if j == 0:
                 ax.set_ylabel(SIGNALS[name])
@@ -66,7 +92,8 @@ def plot_overview(result: SimulationResult) -> Figure:
                 ax.set_title(f"joint {j + 1}")
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
-    fig.suptitle(f"{result.info.get('controller', '')} on {result.info.get('scenario', '')}")
+    what = f"{result.info.get('controller', '')} on {result.info.get('scenario', '')}"
+    fig.suptitle(what + _status_note(result) + note)
     fig.tight_layout()
     return fig
 
@@ -74,17 +101,18 @@ def plot_overview(result: SimulationResult) -> Figure:
 def plot_error_log(results: Sequence[SimulationResult]) -> Figure:
     """|e| on a log scale per joint, where controllers that differ by decades can be told apart."""
     plt = pyplot()
-    n = results[0].joint_count
+    n, note = shown_joints(results[0])
     fig, axes = plt.subplots(n, 1, sharex=True, figsize=(8, 2.2 * n), squeeze=False)
     for j, ax in enumerate(axes[:, 0]):
         for r in results:
-            ax.semilogy(
-                r.t, np.maximum(np.abs(r.e[:, j]), 1e-12), lw=0.8, label=str(r.info.get("controller"))
-            )
+            label = str(r.info.get("controller")) + _status_note(r)
+            ax.semilogy(r.t, np.maximum(np.abs(plottable(r.e[:, j])), 1e-12), lw=0.8, label=label)
         ax.set_ylabel(f"joint {j + 1}\n|e| [rad]")
         ax.grid(True, which="both", alpha=0.3)
     axes[0, 0].legend(loc="upper right", fontsize=8)
     axes[-1, 0].set_xlabel("t [s]")
+    if note:
+        fig.suptitle("|e|" + note)
     fig.tight_layout()
     return fig
 

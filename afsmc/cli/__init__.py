@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from collections.abc import Sequence
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from afsmc.cli import campaign, design, fis, robots, simulation, validation, viewer
 from afsmc.core.exceptions import AfsmcError
@@ -14,8 +15,17 @@ from afsmc.core.exceptions import AfsmcError
 COMMAND_GROUPS = (simulation, design, robots, viewer, validation, fis, campaign)
 
 
+#: What argparse should take for a negative number, not an option: ``-2``, ``-.5``, ``-2e-3``,
+#: ``-inf`` (its own pattern misses exponents, so ``--dt -1e-4`` said "expected one argument").
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
+
+
 class _Parser(argparse.ArgumentParser):
     """An argument parser whose errors are one line on stderr and exit code 2."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message}\n")

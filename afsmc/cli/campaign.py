@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import Any
+
+from afsmc.core.files import check_output_path, write_json
 
 
 def _cluster_options(p: argparse.ArgumentParser) -> None:
@@ -36,7 +37,7 @@ def _cluster(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from afsmc.core.validation import count
+    from afsmc.core.validation import count, text
     from afsmc.experiments.campaign import format_summary, load_config, run_campaign, summarize
     from afsmc.experiments.campaign.summary import summary_json, worst_runs
 
@@ -47,7 +48,11 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     changes = {k: getattr(args, k) for k in ("samples", "seed") if getattr(args, k) is not None}
     if changes:
         config = config.with_changes(**changes)
-    path = Path(args.out or config.output_path)
+    path = Path(config.output_path if args.out is None else text("--out", args.out))  # a CSV or a folder
+    plot_path = None
+    if config.plot and not args.no_plot:
+        plot_path = check_output_path(args.plot or path.with_name(path.stem + "_summary.png"), "--plot")
+    json_path = None if args.json is None else check_output_path(args.json, "--json")
     try:
         outcome = run_campaign(
             config,
@@ -67,16 +72,12 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     print(format_summary(summaries))
     for controller, run in worst_runs(summaries).items():
         print(f"worst IAE of {controller.upper()}: afsmc run --from-sweep {path} --row {run}")
-    if config.plot and not args.no_plot:
+    if plot_path is not None:
         from afsmc.experiments.campaign.plots import save_summary_plot
 
-        plot = save_summary_plot(
-            table, args.plot or path.with_name(path.stem + "_summary.png"), args.plot_kind, config.name
-        )
-        print(f"wrote {plot}")
-    if args.json:
-        Path(args.json).write_text(json.dumps(summary_json(summaries), indent=2))
-        print(f"wrote {args.json}")
+        print(f"wrote {save_summary_plot(table, plot_path, args.plot_kind, config.name)}")
+    if json_path is not None:
+        print(f"wrote {write_json(json_path, summary_json(summaries))}")
     return 1 if any(s.errors for s in summaries) else 0
 
 
@@ -88,7 +89,8 @@ def _cmd_tune(args: argparse.Namespace) -> int:
     cluster = _cluster(args)
     if args.trials is not None:
         count("--trials", args.trials)
-    outcome = tune(config, trials=args.trials, preset=args.out, **cluster)
+    preset = None if args.out is None else check_output_path(args.out, "--out")
+    outcome = tune(config, trials=args.trials, preset=preset, **cluster)
     print(
         f"best objective {outcome.best_objective:.6g} "
         f"(the config's own fields: {outcome.baseline_objective:.6g})"

@@ -6,11 +6,17 @@ import argparse
 from dataclasses import fields
 from typing import Any
 
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.model.digital_loop import VELOCITY_SOURCES, DigitalLoop
 from afsmc.simulation.plants import PLANT_BACKENDS
 
 #: Digital-loop options, named like the fields of :class:`~afsmc.model.digital_loop.DigitalLoop`.
 LOOP_OPTIONS = tuple(f.name for f in fields(DigitalLoop))
+#: Options that change nothing unless another option has one of some values: refused, not ignored.
+IGNORED_WITHOUT: dict[str, tuple[str, tuple[str, ...]]] = {
+    "velocity_filter_time": ("velocity", ("difference",)),
+    "observer_bandwidth": ("velocity", ("observer",)),
+}
 
 
 def add_plant_options(p: argparse.ArgumentParser) -> None:
@@ -57,5 +63,15 @@ def digital_loop(args: argparse.Namespace) -> DigitalLoop | None:
         InvalidParameterError: A negative noise level, quantization step or filter time.
     """
     given: dict[str, Any] = {k: getattr(args, k) for k in LOOP_OPTIONS if getattr(args, k, None) is not None}
+    for option, (other, values) in IGNORED_WITHOUT.items():
+        if option in given and given.get(other) not in values:
+            needed = " or ".join(f"--{other} {v}" for v in values)
+            raise InvalidParameterError(_flag(option), given[option], f"given with {needed}")
+    if "seed" in given and not (given.get("noise_q") or given.get("noise_dq")):
+        raise InvalidParameterError("--seed", given["seed"], "given with --noise-q or --noise-dq")
     loop = DigitalLoop(**given)
     return None if loop.is_ideal else loop
+
+
+def _flag(dest: str) -> str:
+    return "--" + dest.replace("_", "-")

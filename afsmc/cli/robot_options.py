@@ -26,4 +26,5 @@ def add_robot_arguments(p: argparse.ArgumentParser, default: str | None = "plana
 def robot_from_arguments(args: argparse.Namespace, visuals: bool = False) -> RobotModel:
     """The robot the options name (the bundled arm when ``args.robot`` is ``None``)."""
     joints = None if args.joints is None else [j.strip() for j in args.joints.split(",")]
-    return load_robot(args.robot or BUNDLED, joints=joints, package_dirs=args.package_dirs, visuals=visuals)
+    spec = BUNDLED if args.robot is None else args.robot  # an empty --robot '' is refused, not defaulted
+    return load_robot(spec, joints=joints, package_dirs=args.package_dirs, visuals=visuals)

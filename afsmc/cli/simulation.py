@@ -1,62 +1,83 @@
-"""Subcommands ``run``, ``compare`` and ``reproduce``: simulate, compare controllers, reproduce the paper."""
+"""Subcommands ``run``, ``compare`` and ``reproduce``: simulate, compare controllers, reproduce the paper.
+
+Each command checks every input and every output path first, then writes through the one
+output writer (:mod:`afsmc.core.files`): a mistake leaves the files already on disk as
+they were, and a failed command removes the folders it created.
+"""
 
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
+from contextlib import AbstractContextManager, nullcontext
 from pathlib import Path
+from typing import TextIO
 
+import numpy as np
+
+from afsmc.cli.progress import RunProgress
 from afsmc.cli.run_options import add_controller_option, add_run_options, request_from_arguments
 from afsmc.cli.viewer import add_viewer_options, show_live, start_live
-from afsmc.core.exceptions import InvalidParameterError
-from afsmc.design.scenario import Scenario
+from afsmc.core.files import check_folder, check_output_path, output_folder, write_figure, write_json
+from afsmc.experiments.run_request import RunRequest
 from afsmc.model.robot import RobotModel
-from afsmc.simulation.result import SimulationResult
 
 
-def _progress(name: str, result: SimulationResult) -> None:
-    status = "" if result.success else f" ({result.status}: {result.message})"
-    print(f"  {result.info.get('scenario')}: {name} done{status}", file=sys.stderr, flush=True)
+def _stream(args: argparse.Namespace) -> TextIO | None:
+    return None if args.quiet else sys.stderr
 
 
-def _plant_model(robot: RobotModel, scenario: Scenario, out: Path) -> RobotModel | None:
-    """Write the perturbed plant as ``out/plant.urdf`` and load it; ``None`` if nominal."""
-    if scenario.mismatch.is_nominal or robot.urdf is None:
-        return None
+def _writes_plant(request: RunRequest) -> bool:
+    """True when the run's perturbed plant is written as ``plant.urdf`` (a URDF robot with a mismatch)."""
+    return not request.scenario.mismatch.is_nominal and request.robot.urdf is not None
+
+
+def _plant_model(request: RunRequest, path: Path) -> RobotModel:
+    """Write the perturbed plant to ``path`` and load it."""
     from afsmc.model.perturbed_urdf import perturbed_model_file
 
-    plant = perturbed_model_file(robot, scenario.mismatch, out / "plant.urdf")
-    print(f"plant: {out / 'plant.urdf'} ({scenario.mismatch.describe()})", file=sys.stderr)
+    plant = perturbed_model_file(request.robot, request.scenario.mismatch, path)
+    print(f"plant: {path} ({request.scenario.mismatch.describe()})", file=sys.stderr)
     return plant
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from afsmc.analysis.metrics import compute_metrics
-
-    request = request_from_arguments(args)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    replayed = args.from_sweep is not None  # campaigns perturb the robot in memory, as they ran
-    plant_model = None if replayed else _plant_model(request.robot, request.scenario, out)
-    live = start_live(request.robot, args.meshcat) if args.meshcat else None
-    start = time.perf_counter()
-    result = request.run(plant_model)
-    elapsed = time.perf_counter() - start
-    stem = f"{request.label}_{request.controller}"
-    result.save(out / f"{stem}.npz")
-    metrics = compute_metrics(result)
-    (out / f"{stem}.json").write_text(
-        json.dumps({**result.info, "status": result.status, **metrics.to_dict()}, indent=2)
-    )
     from afsmc.analysis.plotting import plot_overview, pyplot
 
-    fig = plot_overview(result)
-    fig.savefig(out / f"{stem}.png", dpi=110)
-    pyplot().close(fig)  # main() may run in a long-lived process (tests, notebooks)
+    request = request_from_arguments(args)
+    out = check_folder(args.out, "--out")
+    stem = f"{request.label}_{request.controller}"
+    paths = {kind: check_output_path(out / f"{stem}.{kind}", "--out") for kind in ("npz", "json", "png")}
+    replayed = args.from_sweep is not None  # campaigns perturb the robot in memory, as they ran
+    plant_file = (
+        None if replayed or not _writes_plant(request) else check_output_path(out / "plant.urdf", "--out")
+    )
+    with output_folder(out, "--out"):
+        plant_model = None if plant_file is None else _plant_model(request, plant_file)
+        live = start_live(request.robot, args.meshcat) if args.meshcat else None
+        progress = RunProgress("run", 1, _stream(args), every_run=False)
+        start = time.perf_counter()
+        with progress.running():
+            result = request.run(plant_model)
+        elapsed = time.perf_counter() - start
+        progress.finished(request.controller, result)
+        result.save(paths["npz"])
+        with np.errstate(all="ignore"):  # a diverged run: its non-finite metrics are written as null
+            metrics = compute_metrics(result)
+        write_json(
+            paths["json"],
+            {**result.info, "status": result.status, "message": result.message, **metrics.to_dict()},
+        )
+        fig = plot_overview(result)
+        try:
+            write_figure(paths["png"], fig)
+        finally:
+            pyplot().close(fig)  # main() may run in a long-lived process (tests, notebooks)
     summary = f"{result.duration:g} s simulated in {elapsed:.2f} s"
-    print(f"{request.controller} on {request.label}: {result.status}, {summary}")
+    status = result.status if result.success else f"{result.status} ({result.message})"
+    print(f"{request.controller} on {request.label}: {status}, {summary}")
     print("IAE  [rad·s] " + " ".join(f"{x:.4g}" for x in metrics.iae))
     print("ITAE [rad·s²] " + " ".join(f"{x:.4g}" for x in metrics.itae))
     print(f"wrote {out / stem}.npz, .json, .png")
@@ -67,37 +88,55 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 def _cmd_compare(args: argparse.Namespace) -> int:
     from afsmc.experiments.comparison import compare, format_orderings, format_table
+    from afsmc.experiments.runner import COMPARED
 
     request = request_from_arguments(args)
-    if args.json and not Path(args.json).resolve().parent.is_dir():
-        raise InvalidParameterError("--json", args.json, "a file in an existing folder")
-    plant_model = _plant_model(
-        request.robot, request.scenario, Path(args.json).parent if args.json else Path(".")
+    json_path = None if args.json is None else check_output_path(args.json, "--json")
+    # The perturbed plant is written beside --json; without --json nothing is written and
+    # the plant is perturbed in memory (the same model: see afsmc.model.perturbed_urdf).
+    plant_file = None
+    if json_path is not None and _writes_plant(request):
+        plant_file = check_output_path(json_path.parent / "plant.urdf", "--json")
+    folder: AbstractContextManager[object] = (
+        nullcontext() if json_path is None else output_folder(json_path.parent, "--json")
     )
-    comparison = compare(
-        request.scenario,
-        robot=request.robot,
-        dt=request.dt,
-        control_dt=request.control_dt,
-        progress=_progress,
-        plant_model=plant_model,
-        plant_backend=request.plant_backend,
-        digital_loop=request.digital_loop,
-    )
+    with folder:
+        plant_model = None if plant_file is None else _plant_model(request, plant_file)
+        progress = RunProgress("compare", len(COMPARED), _stream(args))
+        with progress.running(), np.errstate(all="ignore"):
+            comparison = compare(
+                request.scenario,
+                robot=request.robot,
+                dt=request.dt,
+                control_dt=request.control_dt,
+                progress=progress.finished,
+                plant_model=plant_model,
+                plant_backend=request.plant_backend,
+                digital_loop=request.digital_loop,
+            )
+        if json_path is not None:
+            write_json(json_path, comparison.to_json())
     print(format_table(comparison))
     print(format_orderings(comparison))
-    if args.json:
-        Path(args.json).write_text(json.dumps(comparison.to_json(), indent=2))
-        print(f"wrote {args.json}")
+    if json_path is not None:
+        print(f"wrote {json_path}")
     return 0 if all(r.success for r in comparison.results.values()) else 1
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from afsmc.experiments.reproduction import write_report
+    from afsmc.experiments.reproduction import check_report_inputs, write_report
 
-    path = write_report(Path(args.out), dt=args.dt, control_dt=args.control_dt, progress=_progress)
+    check_report_inputs(args.dt, args.control_dt)
+    out = check_folder(args.out, "--out")
+    progress = RunProgress("reproduce", None, _stream(args), scenario=False)
+    with output_folder(out, "--out"), progress.running(), np.errstate(all="ignore"):
+        path = write_report(out, dt=args.dt, control_dt=args.control_dt, progress=progress.finished)
     print(f"wrote {path}")
     return 0
+
+
+def _quiet_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -108,6 +147,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     add_run_options(run, replay=True)
     run.add_argument("--integrator", choices=["euler", "rk4", "native"], help="integrator (default euler)")
     run.add_argument("--out", default="afsmc-out", help="output folder (default afsmc-out)")
+    _quiet_option(run)
     add_viewer_options(run)
     run.set_defaults(handler=_cmd_run)
 
@@ -115,10 +155,12 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     add_run_options(cmp_, replay=False)
     cmp_.set_defaults(controller=None, integrator=None)
     cmp_.add_argument("--json", help="write the metrics as JSON (and a perturbed plant.urdf) here")
+    _quiet_option(cmp_)
     cmp_.set_defaults(handler=_cmd_compare)
 
     rep = sub.add_parser("reproduce", help="both scenarios; writes report.md and figures")
     rep.add_argument("--out", default="afsmc-report", help="output folder (default afsmc-report)")
     rep.add_argument("--dt", type=float, default=1e-4, help="physics step [s] (default 1e-4)")
     rep.add_argument("--control-dt", type=float, default=None, help="control period [s] (default: dt)")
+    _quiet_option(rep)
     rep.set_defaults(handler=_cmd_reproduce)

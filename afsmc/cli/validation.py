@@ -15,12 +15,14 @@ TRAJECTORY_TOLERANCE = 1e-3
 
 def _cmd_validate_plant(args: argparse.Namespace) -> int:
     from afsmc.experiments.plant_agreement import (
+        check_agreement_inputs,
         compare_dynamics,
         compare_free_motion,
         compare_trajectories,
         format_validation,
     )
 
+    check_agreement_inputs(args.states, args.seed, args.dt, args.duration, args.scenario)
     robot = robot_from_arguments(args)
     dynamics = compare_dynamics(robot, states=args.states, seed=args.seed)
     runs = [compare_free_motion(robot, dt=args.dt, seed=args.seed)]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import difflib
 from typing import Any
 
 
@@ -27,11 +28,15 @@ class InvalidParameterError(AfsmcError, ValueError):
 class UnknownNameError(AfsmcError, KeyError):
     """A name (scenario, controller, joint, term...) is not one of the known ones."""
 
-    def __init__(self, field: str, value: str, known: list[str] | tuple[str, ...]) -> None:
+    def __init__(
+        self, field: str, value: str, known: list[str] | tuple[str, ...], suggest: bool = False
+    ) -> None:
         self.field = field
         self.value = value
         self.known = tuple(known)
-        super().__init__(f"unknown {field} {value!r}; known: {', '.join(self.known)}")
+        close = difflib.get_close_matches(str(value).lower(), self.known, n=1) if suggest else []
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        super().__init__(f"unknown {field} {value!r}; known: {', '.join(self.known)}{hint}")
 
     def __str__(self) -> str:  # KeyError would quote the message
         return str(self.args[0])

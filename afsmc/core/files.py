@@ -30,35 +30,60 @@ def _umask() -> int:
     return mask
 
 
-def check_output_path(path: str | Path) -> Path:
-    """``path`` as a file that may be (re)written: not empty, not a directory.
+def check_output_path(path: str | Path, field: str = "output") -> Path:
+    """``path`` as a file that may be (re)written: not empty, not a directory, no file in its way.
+
+    Nothing is created, so a command can check all its outputs before writing any.
 
     Raises:
-        InvalidParameterError: The path is empty or names an existing directory.
+        InvalidParameterError: The path is empty, names an existing directory, or one of
+            its parent folders is a file.
     """
-    if str(path) == "":
-        raise InvalidParameterError("output", str(path), "a file or folder name (not empty)")
+    if str(path).strip() == "":
+        raise InvalidParameterError(field, str(path), "a file name (not empty)")
     path = Path(path)
     if path.is_dir():
-        raise InvalidParameterError("output", str(path), "a file name, not an existing folder")
+        raise InvalidParameterError(field, str(path), "a file name, not an existing folder")
+    check_folder(path.parent, field)
     return path
 
 
-def make_folder(folder: str | Path) -> list[Path]:
+def check_folder(folder: str | Path, field: str = "output") -> Path:
+    """``folder`` as a folder that exists or can be created (no file in its way), without creating it.
+
+    Raises:
+        InvalidParameterError: The name is empty, or it or one of its parents is a file.
+    """
+    if str(folder).strip() == "":
+        raise InvalidParameterError(field, str(folder), "a folder name (not empty)")
+    folder = Path(folder)
+    for p in [folder, *folder.parents]:
+        if p.exists() and not p.is_dir():
+            raise InvalidParameterError(field, str(folder), f"a folder ({p} is a file)")
+    return folder
+
+
+def make_folder(folder: str | Path, field: str = "output") -> list[Path]:
     """Create ``folder`` and its missing parents; return the folders created (outermost first).
 
     Raises:
         InvalidParameterError: The name is empty, or a file is in the way.
     """
-    if str(folder) == "":
-        raise InvalidParameterError("output", str(folder), "a folder name (not empty)")
-    folder = Path(folder)
+    folder = check_folder(folder, field)
     missing = [p for p in [folder, *folder.parents] if not p.exists()][::-1]
-    for p in [folder, *folder.parents]:
-        if p.exists() and not p.is_dir():
-            raise InvalidParameterError("output", str(folder), f"a folder ({p} is a file)")
     folder.mkdir(parents=True, exist_ok=True)
     return missing
+
+
+@contextmanager
+def output_folder(folder: str | Path, field: str = "output") -> Iterator[Path]:
+    """Create ``folder`` for a command's outputs; if the body fails, remove what it created if still empty."""
+    created = make_folder(folder, field)
+    try:
+        yield Path(folder)
+    except BaseException:
+        remove_empty(created)
+        raise
 
 
 def remove_empty(folders: list[Path]) -> None:
@@ -99,6 +124,14 @@ def write_text(path: str | Path, text: str) -> Path:
     with atomic_file(path) as f:
         f.write(text)
     return Path(path)
+
+
+def write_figure(path: str | Path, figure: Any, dpi: float = 110) -> Path:
+    """Save a matplotlib figure atomically, in the format of the path's suffix (PNG without one)."""
+    path = Path(path)
+    with atomic_file(path, binary=True) as f:
+        figure.savefig(f, format=path.suffix[1:].lower() or "png", dpi=dpi)
+    return path
 
 
 def finite_json(value: Any) -> Any:

@@ -99,6 +99,7 @@ def per_joint(field: str, value: ArrayLike, n: int, *, positive: bool = True) ->
         InvalidParameterError: Wrong length, non-finite entries, or (when ``positive``)
             entries that are not strictly positive.
     """
+    count("n", n)  # the joint count: numpy would say "negative dimensions" or return nothing
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -122,6 +123,10 @@ def count(field: str, value: Any) -> int:
 def steps_per_period(period: float, dt: float) -> int:
     """Number of physics steps in a control period, which must be a whole multiple of ``dt``."""
     ratio = period / dt
+    if not math.isfinite(ratio) or ratio > MAX_STEPS:
+        raise InvalidParameterError(
+            "control_dt", period, f"a whole multiple of dt = {dt:g} s, at most {MAX_STEPS:.3g} of them"
+        )
     k = round(ratio)
     if k < 1 or abs(ratio - k) > 1e-9 * max(1.0, ratio):
         raise InvalidParameterError("control_dt", period, f"a whole multiple of dt = {dt:g} s")
@@ -135,13 +140,22 @@ def step_count(duration: float, dt: float, *, minimum: int = 10) -> int:
         InvalidParameterError: The run would be degenerate (too few steps to measure
             anything) or too long to log in memory; the message gives the numbers.
     """
-    steps = round(duration / dt)
+    duration, dt = positive_float("duration", duration), positive_float("dt", dt)
+    ratio = duration / dt
+    if not math.isfinite(ratio) or ratio > MAX_STEPS + 0.5:
+        raise InvalidParameterError(
+            "duration", duration, f"at most {MAX_STEPS:.3g} steps of dt = {dt:g} s (that is {ratio:.3g})"
+        )
+    steps = round(ratio)
     if steps < minimum:
         raise InvalidParameterError(
             "duration", duration, f"at least {minimum} steps of dt = {dt:g} s (that is {steps})"
         )
-    if steps > MAX_STEPS:
-        raise InvalidParameterError(
-            "duration", duration, f"at most {MAX_STEPS:.3g} steps of dt = {dt:g} s (that is {steps:.3g})"
-        )
     return steps
+
+
+def text(field: str, value: Any) -> str:
+    """``value`` if it is a non-empty string (a name or a path)."""
+    if not isinstance(value, str) or not value.strip():
+        raise InvalidParameterError(field, value, "a non-empty name")
+    return value

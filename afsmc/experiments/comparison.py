@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from afsmc.analysis.metrics import Metrics, compute_metrics
+from afsmc.core.files import write_figure
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import COMPARED, run_scenario
 from afsmc.model.digital_loop import DigitalLoop
@@ -16,6 +20,11 @@ from afsmc.simulation.result import SimulationResult
 
 #: Called after each run with (controller, result).
 Progress = Callable[[str, SimulationResult], None]
+
+
+def number_text(value: float, spec: str = ".4g") -> str:
+    """``value`` formatted, or ``n/a`` when it is not finite (a diverged run): tables never say nan or inf."""
+    return format(value, spec) if math.isfinite(value) else "n/a"
 
 
 @dataclass
@@ -33,8 +42,9 @@ class Comparison:
         """The shape written by ``afsmc compare --json``; lists hold one value per joint."""
         controllers = {}
         for name, m in self.metrics.items():
-            entry: dict[str, Any] = m.to_dict()
+            entry: dict[str, Any] = m.to_dict()  # non-finite values are written as null
             entry["status"] = self.results[name].status
+            entry["message"] = self.results[name].message
             controllers[name] = entry
         return {
             "scenario": self.scenario.name,
@@ -58,9 +68,11 @@ class Comparison:
         return checks
 
     def chattering_ratios(self) -> dict[str, list[float]]:
-        """Chattering index of each controller relative to SMC's, per joint."""
+        """Chattering index of each controller relative to SMC's, per joint (NaN where undefined)."""
         ref = self.metrics["smc"].chattering
-        return {name: [float(x) for x in m.chattering / ref] for name, m in self.metrics.items()}
+        with np.errstate(all="ignore"):
+            ratios = {name: m.chattering / ref for name, m in self.metrics.items()}
+        return {name: [float(x) if np.isfinite(x) else math.nan for x in r] for name, r in ratios.items()}
 
 
 def compare(
@@ -110,14 +122,14 @@ def format_table(comparison: Comparison, markdown: bool = False) -> str:
     rows = []
     for name, m in comparison.metrics.items():
         for index, label in (("iae", "IAE [rad·s]"), ("itae", "ITAE [rad·s²]")):
-            rows.append([name.upper(), label, *[f"{x:.4g}" for x in getattr(m, index)]])
+            rows.append([name.upper(), label, *[number_text(x) for x in getattr(m, index)]])
         t_ms = comparison.sample_time * 1e3
-        rows.append([name.upper(), f"IAE Σ@{t_ms:g}ms", *[f"{x:.4g}" for x in m.iae_paper]])
-        rows.append([name.upper(), f"ITAE Σ@{t_ms:g}ms", *[f"{x:.4g}" for x in m.itae_paper]])
+        rows.append([name.upper(), f"IAE Σ@{t_ms:g}ms", *[number_text(x) for x in m.iae_paper]])
+        rows.append([name.upper(), f"ITAE Σ@{t_ms:g}ms", *[number_text(x) for x in m.itae_paper]])
         if paper is not None and name in paper.iae and len(paper.iae[name]) == n:
             rows.append([name.upper(), "IAE (paper)", *[f"{x:g}" for x in paper.iae[name]]])
             rows.append([name.upper(), "ITAE (paper)", *[f"{x:g}" for x in paper.itae[name]]])
-        rows.append([name.upper(), "chattering [N·m/s]", *[f"{x:.3g}" for x in m.chattering]])
+        rows.append([name.upper(), "chattering [N·m/s]", *[number_text(x, ".3g") for x in m.chattering]])
         if comparison.results[name].status != "ok":
             rows.append([name.upper(), "status", comparison.results[name].status, *[""] * (n - 1)])
     return _render(head, rows, markdown)
@@ -139,26 +151,29 @@ def format_orderings(comparison: Comparison) -> str:
     """One line per index and joint: whether the paper's ordering AFSMC < FSMC < SMC holds."""
     lines = []
     for index, j, holds in comparison.orderings():
-        values = [getattr(comparison.metrics[c], index)[j] for c in ("afsmc", "fsmc", "smc")]
+        values = [float(getattr(comparison.metrics[c], index)[j]) for c in ("afsmc", "fsmc", "smc")]
         verdict = "holds" if holds else "does NOT hold"
-        lines.append(
-            f"- {index.upper()} joint {j + 1}: AFSMC {values[0]:.4g} < FSMC {values[1]:.4g} "
-            f"< SMC {values[2]:.4g}: {verdict}"
-        )
+        if not all(math.isfinite(v) for v in values):
+            verdict = "cannot tell (a run did not finish)"
+        a, f, s = (number_text(v) for v in values)
+        lines.append(f"- {index.upper()} joint {j + 1}: AFSMC {a} < FSMC {f} < SMC {s}: {verdict}")
     ratios = comparison.chattering_ratios()
     for name in ("fsmc", "afsmc"):
         if name in ratios:
-            pct = ", ".join(f"{100 * r:.3g} %" for r in ratios[name])
-            verdict = "at most 5 %" if max(ratios[name]) <= 0.05 else "MORE than 5 %"
+            pct = ", ".join(f"{number_text(100 * r, '.3g')} %" for r in ratios[name])
+            if not all(math.isfinite(r) for r in ratios[name]):
+                verdict = f"cannot tell: {name.upper()} or SMC did not finish"
+            else:
+                verdict = "at most 5 %" if max(ratios[name]) <= 0.05 else "MORE than 5 %"
             lines.append(f"- chattering of {name.upper()} relative to SMC: {pct} ({verdict})")
     return "\n".join(lines)
 
 
 def save_figures(comparison: Comparison, out: Path, prefix: str) -> list[Path]:
     """Figures like the paper's Figs. 12-16 for a comparison; returns the files written."""
-    import matplotlib.pyplot as plt
+    from afsmc.analysis.plotting import plot_error_log, plot_signal, pyplot
 
-    from afsmc.analysis.plotting import plot_error_log, plot_signal
+    plt = pyplot()
 
     results = list(comparison.results.values())
     title = f"{comparison.scenario.name}: "
@@ -176,8 +191,8 @@ def save_figures(comparison: Comparison, out: Path, prefix: str) -> list[Path]:
     }
     paths = []
     for name, fig in figures.items():
-        path = out / f"{prefix}_{name}.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        paths.append(path)
+        try:
+            paths.append(write_figure(out / f"{prefix}_{name}.png", fig))
+        finally:
+            plt.close(fig)
     return paths

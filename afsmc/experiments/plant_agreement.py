@@ -21,12 +21,32 @@ from dataclasses import dataclass
 import numpy as np
 
 from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.validation import integer, step_count
 from afsmc.design.paper import get_scenario
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.plants import MujocoPlant, PinocchioPlant
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import Integrator
+
+#: Most random states one comparison of the dynamics terms takes.
+MAX_STATES = 100_000
+#: Simulated time of the free-motion comparison [s].
+FREE_MOTION_DURATION = 1.0
+
+
+def check_agreement_inputs(
+    states: int, seed: int, dt: float, duration: float | None = None, scenario: str = "tracking"
+) -> None:
+    """Refuse inputs that would compare nothing (zero states, fewer than 10 steps) or too much.
+
+    Raises:
+        InvalidParameterError: Naming ``states``, ``seed``, ``dt`` or ``duration``.
+    """
+    integer("states", states, minimum=1, maximum=MAX_STATES)
+    integer("seed", seed, minimum=0)
+    step_count(FREE_MOTION_DURATION, dt)
+    step_count(get_scenario(scenario).duration if duration is None else duration, dt)
 
 
 @dataclass(frozen=True)
@@ -90,8 +110,11 @@ def compare_dynamics(robot: RobotModel, states: int = 20, seed: int = 0) -> Dyna
     """B(q) and C(q,q̇)q̇ + g(q) of the MuJoCo plant against Pinocchio's at random states.
 
     Raises:
+        InvalidParameterError: ``states`` is not in [1, MAX_STATES] or ``seed`` is negative.
         ImportError: mujoco is not installed.
     """
+    integer("states", states, minimum=1, maximum=MAX_STATES)
+    integer("seed", seed, minimum=0)
     plant = MujocoPlant(robot, friction=None, disturbance=None)
     worst_b, worst_bias = 0.0, 0.0
     for q, dq in random_states(robot, states, seed):
@@ -122,6 +145,7 @@ def compare_trajectories(
             ``"euler"`` on Pinocchio.
     """
     base = get_scenario(scenario).with_changes(friction=None, disturbance=None)
+    step_count(base.duration if duration is None else duration, dt)
     runs: dict[str, SimulationResult] = {}
     for backend in ("pinocchio", "mujoco"):
         step: Integrator = "euler" if backend == "pinocchio" and integrator == "native" else integrator
@@ -144,15 +168,15 @@ def compare_trajectories(
 
 
 def compare_free_motion(
-    robot: RobotModel, duration: float = 1.0, dt: float = 1e-4, seed: int = 0
+    robot: RobotModel, duration: float = FREE_MOTION_DURATION, dt: float = 1e-4, seed: int = 0
 ) -> TrajectoryAgreement:
     """Both plants falling freely (τ = 0, no friction) from one random state, semi-implicit Euler."""
-    q0, dq0 = random_states(robot, 1, seed)[0]
+    steps = step_count(duration, dt)
+    q0, dq0 = random_states(robot, 1, integer("seed", seed, minimum=0))[0]
     plants = {
         "pinocchio": PinocchioPlant(robot, friction=None, disturbance=None),
         "mujoco": MujocoPlant(robot, friction=None, disturbance=None),
     }
-    steps = round(duration / dt)
     tau = np.zeros(robot.nv)
     paths = {}
     for name, plant in plants.items():

@@ -14,6 +14,9 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
+from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.files import output_folder, write_figure, write_text
+from afsmc.core.validation import positive_float, step_count, steps_per_period
 from afsmc.design.paper import SCENARIOS
 from afsmc.experiments import realistic
 from afsmc.experiments.ablation import Ablation, findings, format_ablation, pareto_points, run_ablation
@@ -45,8 +48,48 @@ def write_report(
         duration_scale: Factor on the scenarios' durations (1: the paper's).
         progress: Called after each run with a label and the result.
         realistic_loops: Include the section on realistic loops.
+
+    Raises:
+        InvalidParameterError: See :func:`check_report_inputs` (checked before anything is
+            written; a failure later removes the folders it created).
     """
-    out.mkdir(parents=True, exist_ok=True)
+    check_report_inputs(dt, control_dt, duration_scale, realistic_loops)
+    with output_folder(out):
+        return _write_report(out, dt, control_dt, duration_scale, progress, realistic_loops)
+
+
+def check_report_inputs(
+    dt: float, control_dt: float | None = None, duration_scale: float = 1.0, realistic_loops: bool = True
+) -> None:
+    """Refuse step sizes that would make a run of the report degenerate, too long, or fail halfway.
+
+    Raises:
+        InvalidParameterError: Naming ``dt``, ``control_dt``, ``duration`` or ``duration_scale``.
+    """
+    dt = positive_float("dt", dt)
+    period = dt if control_dt is None else positive_float("control_dt", control_dt)
+    steps_per_period(period, dt)
+    scale = positive_float("duration_scale", duration_scale)
+    for scenario in SCENARIOS.values():
+        step_count(scenario.duration * scale, period)
+    if realistic_loops:
+        ratio = realistic.CONTROL_DT / dt
+        if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * ratio:
+            raise InvalidParameterError(
+                "dt", dt, f"a divisor of the realistic loops' control period {realistic.CONTROL_DT:g} s"
+            )
+        for scenario in SCENARIOS.values():
+            step_count(scenario.duration * scale, realistic.CONTROL_DT)
+
+
+def _write_report(
+    out: Path,
+    dt: float,
+    control_dt: float | None,
+    duration_scale: float,
+    progress: Progress | None,
+    realistic_loops: bool,
+) -> Path:
     robot = RobotModel.planar_arm()
     sections = [
         "# afsmc: reproduction of the paper's Tables 3 and 4",
@@ -86,9 +129,7 @@ def write_report(
                 )
             )
         sections += realistic.section(comparisons, dt)
-    path = out / "report.md"
-    path.write_text("\n".join(sections), encoding="utf-8")
-    return path
+    return write_text(out / "report.md", "\n".join(sections))
 
 
 def _labelled(progress: Progress | None, prefix: str) -> Progress | None:
@@ -134,9 +175,10 @@ def ablation_section(ablations: list[Ablation], out: Path) -> list[str]:
     for ablation in ablations:
         name = ablation.scenario.name
         figure = plot_pareto(pareto_points(ablation), f"{name}: IAE against chattering of u_r")
-        path = out / f"{name.replace('-', '_')}_pareto.png"
-        figure.savefig(path, dpi=110)
-        pyplot().close(figure)
+        try:
+            path = write_figure(out / f"{name.replace('-', '_')}_pareto.png", figure)
+        finally:
+            pyplot().close(figure)
         lines += [
             f"### {name}",
             "",

@@ -8,6 +8,7 @@ from afsmc.core.validation import choice, positive_float, step_count, steps_per_
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import CONTROLLERS, run_scenario
 from afsmc.model.digital_loop import DigitalLoop
+from afsmc.model.perturbed_urdf import check_mismatch
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.plants import PLANT_BACKENDS
 from afsmc.simulation.result import SimulationResult
@@ -55,6 +56,8 @@ class RunRequest:
         if self.control_dt is not None:
             steps_per_period(positive_float("control_dt", self.control_dt), dt)
         step_count(self.scenario.duration, dt)
+        if not self.scenario.mismatch.is_nominal:
+            check_mismatch(self.robot, self.scenario.mismatch)
         if self.q0 is not None:
             self.robot.check_configuration("q0", self.q0)
         if not self.label:

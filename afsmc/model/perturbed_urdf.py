@@ -6,17 +6,17 @@ and reused like any other robot description.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 
 from afsmc.core.exceptions import ModelLoadError, UnknownNameError
+from afsmc.core.files import atomic_file
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.registry import resolve_mesh
-from afsmc.model.robot import RobotModel
+from afsmc.model.robot import RobotModel, check_scaled_mass
 
 #: Name of the link that carries the payload in a perturbed URDF.
 PAYLOAD_LINK = "afsmc_payload"
@@ -33,7 +33,8 @@ def write_perturbed_urdf(
 
     The payload is a point mass on a new link fixed to ``payload_link`` at its origin, so
     Pinocchio merges it into that link's body exactly like :meth:`RobotModel.perturbed`.
-    The file is written to a temporary name and renamed, so it is never left half-done.
+    The file is written through :func:`~afsmc.core.files.atomic_file`, so it is never left
+    half-done and gets the permissions of the umask.
 
     Args:
         source: The nominal URDF.
@@ -62,7 +63,7 @@ def write_perturbed_urdf(
         raise UnknownNameError("payload link", payload_link, links)
     for link in robot.links:
         if link.inertial is not None and link.inertial.mass is not None:
-            link.inertial.mass = link.inertial.mass * mismatch.mass_scale
+            link.inertial.mass = check_scaled_mass(link.name, link.inertial.mass, mismatch)
             if link.inertial.inertia is not None:
                 link.inertial.inertia = np.asarray(link.inertial.inertia) * mismatch.mass_scale
     if mismatch.payload > 0.0:
@@ -77,21 +78,29 @@ def write_perturbed_urdf(
                 origin=np.eye(4),
             )
         )
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=out.parent, suffix=".urdf.tmp")
-    os.close(fd)
-    try:
-        keep_uris = yourdfpy.filename_handler_null  # write mesh URIs as in the source
-        writer = yourdfpy.URDF(
-            robot=robot, build_scene_graph=False, load_meshes=False, filename_handler=keep_uris
-        )
-        writer.write_xml_file(tmp)
-        os.replace(tmp, out)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return out
+    keep_uris = yourdfpy.filename_handler_null  # write mesh URIs as in the source
+    writer = yourdfpy.URDF(
+        robot=robot, build_scene_graph=False, load_meshes=False, filename_handler=keep_uris
+    )
+    with atomic_file(out, binary=True) as f:
+        writer.write_xml().write(f, xml_declaration=True, pretty_print=True)
+    return Path(out)
+
+
+def check_mismatch(robot: RobotModel, mismatch: ModelMismatch) -> None:
+    """Refuse a mismatch that cannot be built on ``robot``, before anything is written.
+
+    Raises:
+        UnknownNameError: The payload frame is not a link of the robot's URDF (or a frame of
+            its model, for a robot without a URDF); the known ones are listed.
+        InvalidParameterError: The mass scale makes a link's mass infinite.
+    """
+    if mismatch.payload > 0.0 and robot.urdf is not None:
+        frame = mismatch.payload_frame or robot.end_effector or robot.frame_names[-1]
+        links = [str(link.get("name")) for link in ElementTree.parse(robot.urdf).getroot().findall("link")]
+        if frame not in links:
+            raise UnknownNameError("payload link", frame, links)
+    robot.perturbed(mismatch)
 
 
 def perturbed_model_file(robot: RobotModel, mismatch: ModelMismatch, out: str | Path) -> RobotModel:

@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike
 
 from afsmc.core.dependencies import optional_import
 from afsmc.core.exceptions import InvalidParameterError, MeshNotFoundError, ModelLoadError, UnknownNameError
+from afsmc.core.validation import text
 from afsmc.model.robot import PLANAR_GRAVITY, RobotModel, bundled_urdf
 
 BUNDLED = "planar_3dof"
@@ -105,22 +106,37 @@ def robot_names() -> list[str]:
 
 
 def describe_robot(spec: str | Path, package_dirs: Sequence[str | Path] = ()) -> RobotDescription:
-    """Locate the files of a robot given by registry name or URDF path.
+    """Locate the files of a robot given by registry name (in any case: ``UR5`` is ``ur5``) or URDF path.
 
     Raises:
-        UnknownNameError: ``spec`` is neither an existing file nor a known name.
+        InvalidParameterError: ``spec`` is empty.
+        UnknownNameError: ``spec`` is neither an existing file nor a known name (the
+            closest name is suggested).
     """
     extra = tuple(Path(p) for p in package_dirs)
-    if str(spec) == BUNDLED:
+    text("robot", str(spec))
+    name = _registry_name(str(spec))
+    if name == BUNDLED:
         return RobotDescription(BUNDLED, bundled_urdf(), extra, gravity=PLANAR_GRAVITY)
-    if str(spec) in ROBOT_DEFAULTS:
-        return _erd_description(str(spec), extra)
+    if name is not None:
+        return _erd_description(name, extra)
     path = Path(spec)
-    if path.suffix.lower() == ".urdf" or path.is_file() or "/" in str(spec):
+    if path.suffix.lower() in (".urdf", ".xacro") or path.is_file() or "/" in str(spec):
         if not path.is_file():
-            raise ModelLoadError(str(path), "no such file")
+            raise ModelLoadError(
+                str(path), "no such file" if not path.is_dir() else "a folder, not a URDF file"
+            )
         return RobotDescription(path.stem, path, (*extra, path.parent, *_erd_package_dirs()))
-    raise UnknownNameError("robot", str(spec), robot_names())
+    raise UnknownNameError("robot", str(spec), robot_names(), suggest=True)
+
+
+def _registry_name(spec: str) -> str | None:
+    """The registry name ``spec`` is, compared without case; ``None`` for a file or an unknown name."""
+    if spec in ROBOT_DEFAULTS:
+        return spec
+    if Path(spec).is_file():
+        return None
+    return next((name for name in ROBOT_DEFAULTS if name.lower() == spec.lower()), None)
 
 
 def load_robot(

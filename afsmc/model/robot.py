@@ -20,6 +20,7 @@ from afsmc.core.exceptions import InvalidParameterError, ModelLoadError, Unknown
 from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint
 from afsmc.model.mismatch import ModelMismatch
+from afsmc.model.urdf_checks import check_model, check_xml, native_stderr, parser_reason, xml_hint
 
 #: Gravity of the bundled planar arm: its joints turn about z, so "down" is -y [m/s^2].
 PLANAR_GRAVITY = (0.0, -9.81, 0.0)
@@ -78,16 +79,27 @@ class RobotModel:
         if not path.is_file():
             raise ModelLoadError(str(path), "no such file")
         try:
-            root = ElementTree.parse(path).getroot()
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError as exc:
+            raise ModelLoadError(str(path), f"not UTF-8 text (byte {exc.start})") from exc
+        try:
+            root = ElementTree.fromstring(text)
         except ElementTree.ParseError as exc:
-            raise ModelLoadError(str(path), f"not valid XML ({exc})") from exc
+            raise ModelLoadError(str(path), f"not valid XML ({exc}){xml_hint(text)}") from exc
         if root.tag != "robot":
             raise ModelLoadError(str(path), f"root element is <{root.tag}>, not <robot>")
-        try:
-            model = pin.buildModelFromUrdf(str(path))
-        except (RuntimeError, ValueError) as exc:
-            reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-            raise ModelLoadError(str(path), f"URDF does not parse ({reason})") from exc
+        check_xml(path, root)
+        with native_stderr() as parser_output:  # urdfdom prints to fd 2: keep it out of our one line
+            try:
+                model = pin.buildModelFromUrdf(str(path))
+            except (RuntimeError, ValueError) as exc:
+                failure: Exception | None = exc
+            else:
+                failure = None
+        if failure is not None:
+            reason = parser_reason(failure, parser_output)
+            raise ModelLoadError(str(path), f"URDF does not parse ({reason})") from failure
+        check_model(str(path), model, pin.neutral(model))
         robot = cls(model, str(path), urdf=path)
         if gravity is not None:
             robot.set_gravity(gravity)
@@ -252,7 +264,7 @@ class RobotModel:
         for i in range(1, model.njoints):
             inertia = model.inertias[i]
             model.inertias[i] = pin.Inertia(
-                inertia.mass * mismatch.mass_scale,
+                check_scaled_mass(str(model.names[i]), inertia.mass, mismatch),
                 inertia.lever,
                 inertia.inertia * mismatch.mass_scale,
             )
@@ -270,3 +282,13 @@ class RobotModel:
     def check_configuration(self, field: str, q: ArrayLike) -> Vector:
         """Return q as a vector of length nq, raising if it has the wrong size."""
         return per_joint(field, q, self.nq, positive=False)
+
+
+def check_scaled_mass(link: str, mass: float, mismatch: ModelMismatch) -> float:
+    """``mass`` x the mismatch's scale [kg], refusing a scale that makes it infinite."""
+    scaled = float(mass) * mismatch.mass_scale
+    if not np.isfinite(scaled):
+        raise InvalidParameterError(
+            "mass_scale", mismatch.mass_scale, f"small enough that {link}'s {mass:g} kg stays finite"
+        )
+    return scaled

@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from afsmc.core.exceptions import ResultFileError
+from afsmc.core.files import atomic_file, json_text
 from afsmc.core.types import Vector
 
 #: Array fields, each indexed [step, joint] except ``t`` which is [step].
@@ -67,13 +68,14 @@ class SimulationResult:
         return float(self.t[-1] - self.t[0]) if self.t.size else 0.0
 
     def save(self, path: str | Path) -> Path:
-        """Write the result as a compressed .npz file and return its path."""
+        """Write the result as a compressed .npz file (atomically) and return its path."""
         path = Path(path)
         if path.suffix != ".npz":
             path = path.with_name(path.name + ".npz")  # what np.savez would write
         meta = {"info": self.info, "status": self.status, "message": self.message}
         arrays = {name: getattr(self, name) for name in ARRAYS}
-        np.savez_compressed(path, meta=np.array(json.dumps(meta, default=_plain)), **arrays)  # type: ignore[arg-type]
+        with atomic_file(path, binary=True) as f:
+            np.savez_compressed(f, meta=np.array(json_text(meta)), **arrays)  # type: ignore[arg-type]
         return path
 
     @classmethod
@@ -81,7 +83,8 @@ class SimulationResult:
         """Read a result written by :meth:`save`.
 
         Raises:
-            ResultFileError: The file is missing or is not an afsmc result.
+            ResultFileError: The file is missing, is not an afsmc result, or its arrays
+                disagree in length or in joint count.
         """
         path = Path(path)
         if not path.is_file():
@@ -98,13 +101,31 @@ class SimulationResult:
                 arrays = {name: np.array(npz[name]) for name in ARRAYS}
         except (OSError, EOFError, ValueError, zipfile.BadZipFile, json.JSONDecodeError) as exc:
             raise ResultFileError(str(path), "not a readable .npz file") from exc
-        t = arrays["t"]
-        for name, array in arrays.items():
-            if array.ndim != (1 if name == "t" else 2) or array.shape[0] != t.shape[0]:
-                raise ResultFileError(str(path), f"{name} has shape {array.shape}; t has shape {t.shape}")
-        return cls(**arrays, info=meta["info"], status=meta["status"], message=meta["message"])
+        _check_shapes(str(path), arrays)
+        if not isinstance(meta, dict) or not all(k in meta for k in ("info", "status", "message")):
+            raise ResultFileError(str(path), "its meta entry lacks info, status or message")
+        if not isinstance(meta["info"], dict) or not isinstance(meta["status"], str):
+            raise ResultFileError(str(path), "its meta entry is not the one afsmc writes")
+        return cls(**arrays, info=meta["info"], status=meta["status"], message=str(meta["message"]))
 
 
-def _plain(value: Any) -> Any:
-    """JSON form of numpy scalars and arrays found in ``info``."""
-    return value.tolist() if isinstance(value, np.generic | np.ndarray) else str(value)
+def _check_shapes(path: str, arrays: dict[str, np.ndarray]) -> None:
+    """Raise unless ``t`` is (steps,) and every signal is (steps, columns) with consistent columns."""
+    t = arrays["t"]
+    if t.ndim != 1 or t.size == 0 or not np.issubdtype(t.dtype, np.number):
+        raise ResultFileError(path, f"t must be a non-empty 1-D array of times; its shape is {t.shape}")
+    for name in ARRAYS[1:]:
+        a = arrays[name]
+        if a.ndim != 2 or a.shape[0] != t.size or not np.issubdtype(a.dtype, np.number):
+            raise ResultFileError(
+                path, f"{name} has shape {a.shape}, expected ({t.size}, joints) like t's {t.size} steps"
+            )
+    joints = arrays["e"].shape[1]
+    for name in ("dq", "dq_d", "s", "tau", "gain"):
+        if arrays[name].shape[1] != joints:
+            raise ResultFileError(path, f"{name} has {arrays[name].shape[1]} columns, e has {joints}")
+    if arrays["q"].shape[1] < joints or arrays["q_d"].shape[1] != arrays["q"].shape[1]:
+        raise ResultFileError(
+            path,
+            f"q and q_d have {arrays['q'].shape[1]} and {arrays['q_d'].shape[1]} columns for {joints} joints",
+        )

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from afsmc.core.validation import integer
+from afsmc.core.validation import integer, step_count
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.parameters import PARAMETERS
@@ -82,6 +82,9 @@ class CampaignConfig:
         with reading(self.source, "campaign"):
             integer("samples", self.samples, minimum=1, maximum=MAX_SAMPLES)
             integer("seed", self.seed, minimum=0)
+        with reading(self.source, "scenario"):  # every run: at least 10 steps, at most MAX_STEPS
+            step_count(self.scenario.duration, self.simulation.control_dt or self.simulation.dt)
+            step_count(self.scenario.duration, self.simulation.dt)
 
     def result_inputs(self) -> dict[str, Any]:
         """Everything the results depend on, as plain data (the campaign's identity)."""

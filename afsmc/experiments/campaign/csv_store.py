@@ -103,8 +103,9 @@ class CsvStore(ResultStore):
 
 
 def _csv_value(value: Any) -> str:
+    value = one_line(value)
     if value is None:
-        return ""
+        return ""  # read back as NaN
     if isinstance(value, float):
         return repr(value)  # round-trips exactly
     return str(one_line(str(value)))

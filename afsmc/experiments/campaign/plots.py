@@ -12,6 +12,7 @@ import numpy as np
 
 from afsmc.analysis.plotting import pyplot
 from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.files import write_figure
 from afsmc.experiments.campaign.storage import ResultTable
 from afsmc.experiments.campaign.summary import SUMMARY_METRICS
 
@@ -69,10 +70,8 @@ def plot_summary(
 
 def save_summary_plot(table: ResultTable, path: str | Path, kind: str = "box", title: str = "") -> Path:
     """Write :func:`plot_summary` as a PNG and return its path."""
-    plt = pyplot()
-    path = Path(path)
     fig = plot_summary(table, kind=kind, title=title)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    try:
+        return write_figure(path, fig)
+    finally:
+        pyplot().close(fig)

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from afsmc.core.files import write_text
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
@@ -84,8 +85,4 @@ def write_preset(
     path: str | Path, table: Mapping[str, Any], controller: str, info: Mapping[str, Any]
 ) -> Path:
     """Write a preset file (see :func:`format_preset`) and return its path."""
-    path = Path(path)
-    text = format_preset(table, controller, info)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(text, encoding="utf-8")
-    return path
+    return write_text(path, format_preset(table, controller, info))

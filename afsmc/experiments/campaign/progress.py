@@ -75,10 +75,15 @@ class ProgressBar:
         filled = round(self.width * fraction)
         bar = "#" * filled + "-" * (self.width - filled)
         left = "done" if self.done >= self.total else f"{format_duration(self.eta())} left"
+        elapsed = format_duration(self.elapsed())
         return (
             f"{self.label} [{bar}] {self.done}/{self.total} {self.unit}, {self.failed} failed, "
-            f"{self.rate():.2f} {self.unit}/s, {left}"
+            f"{self.rate():.2f} {self.unit}/s, {elapsed} elapsed, {left}"
         )
+
+    def elapsed(self) -> float:
+        """Seconds since the bar was made [s]."""
+        return time.perf_counter() - self._start
 
     def update(self, runs: int, failed: int) -> None:
         """Count ``runs`` more finished runs, ``failed`` of which did not finish ``ok``."""

@@ -8,6 +8,7 @@ Backends: :class:`~afsmc.experiments.campaign.csv_store.CsvStore` and
 from __future__ import annotations
 
 import json
+import math
 from abc import ABC, abstractmethod
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -132,5 +133,13 @@ def _plain(value: Any) -> Any:
 
 
 def one_line(value: Any) -> Any:
-    """Strings on one line (both formats store one row per line of text)."""
-    return " ".join(value.splitlines()) if isinstance(value, str) else value
+    """A value as stored: strings on one line, NaN and infinities as missing (``None``).
+
+    Both formats store one row per line of text, and neither holds NaN or Infinity: the
+    metrics of a run that did not finish are missing, and its status says why.
+    """
+    if isinstance(value, str):
+        return " ".join(value.splitlines())
+    if isinstance(value, float | np.floating) and not math.isfinite(value):
+        return None
+    return value

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -132,7 +133,12 @@ def format_summary(summaries: list[ControllerSummary], markdown: bool = False) -
     for s in summaries:
         first = True
         for metric, st in s.stats.items():
-            counts = [s.controller.upper(), str(s.runs), f"{100 * s.divergence_rate:.1f} %", str(s.errors)]
+            counts = [
+                s.controller.upper(),
+                str(s.runs),
+                f"{_num(100 * s.divergence_rate, '.1f')} %",
+                str(s.errors),
+            ]
             rows.append(
                 (counts if first else [""] * 4)
                 + [SUMMARY_METRICS.get(metric, metric)]
@@ -150,8 +156,8 @@ def format_summary(summaries: list[ControllerSummary], markdown: bool = False) -
     return "\n".join([fmt.format(*head), rule, *(fmt.format(*r) for r in rows)])
 
 
-def _num(value: float) -> str:
-    return "-" if value != value else f"{value:.4g}"
+def _num(value: float, spec: str = ".4g") -> str:
+    return format(value, spec) if math.isfinite(value) else "-"
 
 
 def worst_runs(summaries: list[ControllerSummary], metric: str = "iae") -> dict[str, int]:

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from afsmc.core.dependencies import optional_import
+from afsmc.core.files import atomic_file, check_output_path
 from afsmc.design.sizing import design
 from afsmc.experiments.campaign.config import CampaignConfig
 from afsmc.experiments.campaign.errors import ConfigError
@@ -142,6 +143,8 @@ def tune(
             "tuning.worst_case_samples",
             f"must be at most campaign.samples = {config.samples}; got {settings.worst_case_samples}",
         )
+    preset_path = check_output_path(preset or settings.preset, "preset")  # before any trial runs
+    check_output_path(preset_path.with_suffix(".trials.csv"), "preset")
     optuna = _optuna()
     plan = plan_campaign(replace(config, controllers=(settings.controller,)))
     sim = config.simulation
@@ -216,7 +219,7 @@ def tune(
         else ", base scenario"
     )
     preset_path = write_preset(
-        preset or settings.preset,
+        preset_path,
         table,
         settings.controller,
         {
@@ -246,8 +249,8 @@ def _write_trials(path: Path, records: list[dict[str, Any]]) -> Path:
     names: list[str] = []
     for record in records:
         names += [k for k in record if k not in names]
-    with path.open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=names)
+    with atomic_file(path) as f:
+        writer = csv.DictWriter(f, fieldnames=names, lineterminator="\n")
         writer.writeheader()
         for record in sorted(records, key=lambda r: int(r["number"])):
             writer.writerow(record)

@@ -1,0 +1,106 @@
+"""Progress of the simulations of ``run``, ``compare`` and ``reproduce`` on stderr, like ``sweep``'s bar.
+
+Each finished run of ``compare`` and ``reproduce`` is one line naming it (scenario, loop
+variant, controller) with the count, the rate and the time left. While a simulation takes
+longer than :data:`QUIET_START` seconds a heartbeat line repeats every :data:`HEARTBEAT`
+seconds (redrawn in place on a terminal), so a long ``run`` is not silent. ``--quiet``
+turns all of it off.
+"""
+
+from __future__ import annotations
+
+import sys
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import TextIO
+
+from afsmc.experiments.campaign.progress import ProgressBar, format_duration
+from afsmc.simulation.result import SimulationResult
+
+#: Seconds a simulation runs before the first heartbeat line [s].
+QUIET_START = 2.0
+#: Seconds between heartbeat lines [s].
+HEARTBEAT = 10.0
+
+
+class RunProgress:
+    """Counts the runs of one command and shows them on ``stream`` (nothing when it is ``None``).
+
+    Args:
+        command: The subcommand, in front of each line.
+        total: Runs the command will make; ``None`` when not known ahead (``reproduce``): the
+            lines then count runs without a bar or an estimate of the time left.
+        stream: Where to write; ``None`` for ``--quiet``.
+        every_run: Write a line for each finished run (``compare``, ``reproduce``); otherwise
+            only when a heartbeat was shown (a long ``run``).
+        scenario: Put the result's scenario before the name of each finished run (the names
+            of ``reproduce``'s runs already say which section, scenario and loop they are).
+    """
+
+    def __init__(
+        self,
+        command: str,
+        total: int | None,
+        stream: TextIO | None = sys.stderr,
+        every_run: bool = True,
+        scenario: bool = True,
+    ) -> None:
+        self.command = command
+        self.total = total
+        self.bar = ProgressBar(max(1, total or 1), label=command, stream=None)
+        self.stream = stream
+        self.every_run = every_run
+        self.scenario = scenario
+        self.beats = 0
+        self._tty = bool(stream is not None and hasattr(stream, "isatty") and stream.isatty())
+        self._lock = threading.Lock()
+
+    def _write(self, text: str, final: bool) -> None:
+        if self.stream is None:
+            return
+        with self._lock:
+            if self._tty:
+                self.stream.write("\r\x1b[K" + text + ("\n" if final else ""))
+            else:
+                self.stream.write(text + "\n")
+            self.stream.flush()
+
+    def finished(self, name: str, result: SimulationResult) -> None:
+        """Count one finished run and name it: ``<scenario>: <name> <status>``."""
+        self.bar.update(1, 0 if result.success else 1)
+        if self.every_run or self.beats:
+            status = result.status if result.success else f"{result.status} ({result.message})"
+            what = f"{result.info.get('scenario')}: {name}" if self.scenario else name
+            self._write(f"{self.line()} | {what} {status}", final=True)
+
+    def line(self) -> str:
+        """The counts: sweep's bar when the total is known, else runs done and the time taken."""
+        if self.total is not None:
+            return self.bar.line()
+        bar = self.bar
+        elapsed = format_duration(bar.elapsed())
+        rate = f"{bar.rate():.2f} runs/s"
+        return f"{self.command}: {bar.done} runs, {bar.failed} failed, {rate}, {elapsed} elapsed"
+
+    @contextmanager
+    def running(self, start: float = QUIET_START, every: float = HEARTBEAT) -> Iterator[None]:
+        """While the body runs longer than ``start`` seconds, write the bar every ``every`` seconds."""
+        stop = threading.Event()
+
+        def beat() -> None:
+            wait = start
+            while not stop.wait(wait):
+                self.beats += 1
+                self._write(f"{self.line()} | simulating", final=False)
+                wait = every
+
+        thread = threading.Thread(target=beat, name="afsmc-progress", daemon=True)
+        if self.stream is not None:
+            thread.start()
+        try:
+            yield
+        finally:
+            stop.set()
+            if thread.is_alive():
+                thread.join()
