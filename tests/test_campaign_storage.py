@@ -103,3 +103,33 @@ def test_reading_a_non_campaign_path_is_a_clear_error(tmp_path: Path) -> None:
     (tmp_path / "x.parquet").mkdir()
     with pytest.raises(ResultStoreError, match="not an afsmc campaign"):
         open_store(tmp_path / "x.parquet").read()
+
+
+@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
+def test_non_finite_metrics_are_stored_as_missing(value: float, store_path: Path) -> None:
+    """A diverged run's NaN or infinite metric is stored as a missing value (Parquet null, empty CSV cell)."""
+    store = open_store(store_path)
+    store.create({"columns": SCHEMA})
+    store.append([{**_rows(0, 1)[0], "status": "diverged", "iae": value}])
+    store.finish()
+    if store_path.suffix == ".csv":
+        text = store_path.read_text().lower()
+        assert "nan" not in text and "inf" not in text
+    else:
+        import pyarrow.parquet as pq
+
+        column = pq.read_table(store_path, schema=ParquetStore(store_path)._schema())["iae"]
+        assert column.null_count == 1
+    assert math.isnan(open_store(store_path).read()["iae"][0])
+
+
+def test_binary_junk_after_the_last_row_is_not_taken_for_a_torn_line(tmp_path: Path) -> None:
+    """Bytes that cannot start a row (not UTF-8 text) at the end of a CSV are an error naming the line."""
+    path = tmp_path / "r.csv"
+    store = open_store(path)
+    store.create({"columns": SCHEMA})
+    store.append(_rows(0, 2))
+    with path.open("ab") as f:
+        f.write(b"\x00\xff\xfe junk")
+    with pytest.raises(ResultStoreError, match="line 4 is not a row"):
+        open_store(path).read()

@@ -59,7 +59,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         live = start_live(request.robot, args.meshcat) if args.meshcat else None
         progress = RunProgress("run", 1, _stream(args), every_run=False)
         start = time.perf_counter()
-        with progress.running():
+        with progress.running(), np.errstate(all="ignore"):  # divergence is the result's status
             result = request.run(plant_model)
         elapsed = time.perf_counter() - start
         progress.finished(request.controller, result)

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import choice, positive_float, step_count, steps_per_period
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import CONTROLLERS, run_scenario
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.perturbed_urdf import check_mismatch
 from afsmc.model.robot import RobotModel
-from afsmc.simulation.plants import PLANT_BACKENDS
+from afsmc.simulation.plants import PLANT_BACKENDS, plant_class
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import INTEGRATORS, OnDivergence
 
@@ -52,6 +53,10 @@ class RunRequest:
         choice("controller", self.controller, CONTROLLERS)
         choice("integrator", self.integrator, INTEGRATORS)
         choice("plant", self.plant_backend, PLANT_BACKENDS)
+        if self.integrator == "native" and not plant_class(self.plant_backend).has_native_step:
+            raise InvalidParameterError(
+                "integrator", self.integrator, f"'euler' or 'rk4' for the {self.plant_backend} plant"
+            )
         dt = positive_float("dt", self.dt)
         if self.control_dt is not None:
             steps_per_period(positive_float("control_dt", self.control_dt), dt)

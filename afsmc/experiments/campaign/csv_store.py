@@ -6,6 +6,7 @@ line that is not a row of the campaign (e.g. junk appended by hand) is an error 
 
 from __future__ import annotations
 
+import codecs
 import csv
 import io
 import os
@@ -69,7 +70,15 @@ class CsvStore(ResultStore):
             raise ResultStoreError(str(self.path), "results file is missing (only its metadata exists)")
         data_bytes = self.path.read_bytes()
         if data_bytes and not data_bytes.endswith(b"\n"):
-            data_bytes = data_bytes[: data_bytes.rfind(b"\n") + 1]
+            cut = data_bytes.rfind(b"\n") + 1
+            if not _could_be_cut_row(data_bytes[cut:]):
+                last = data_bytes.count(b"\n") + 1
+                raise ResultStoreError(
+                    str(self.path),
+                    f"line {last} is not a row of this campaign (binary data, not a row cut short "
+                    "by a crash); remove it or choose another output",
+                )
+            data_bytes = data_bytes[:cut]
         header = [name for name, _ in schema]
         data: dict[str, list[Any]] = {name: [] for name in header}
         casts = {"int": int, "float": float, "str": str}
@@ -100,6 +109,15 @@ class CsvStore(ResultStore):
 
     def finish(self) -> None:
         """Nothing to tidy: the file is complete after every append."""
+
+
+def _could_be_cut_row(tail: bytes) -> bool:
+    """True when ``tail`` may be the start of a row (UTF-8 text, possibly cut mid-character)."""
+    try:
+        text = codecs.getincrementaldecoder("utf-8")().decode(tail, final=False)
+    except UnicodeDecodeError:
+        return False
+    return text.isprintable()
 
 
 def _csv_value(value: Any) -> str:

@@ -1,0 +1,228 @@
+"""Bad inputs across every command: exit code 2, one stderr line naming the field and the value, no
+traceback, and nothing on disk created, changed or removed (issue 15)."""
+
+from __future__ import annotations
+
+import shlex
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from bad_input_files import make_inputs, snapshot
+
+from afsmc.cli import main
+
+# (argv with {fx} for the inputs folder, words the one error line must contain: field and value)
+RUN = [
+    ("run --duration 1e308", "duration", "1e+308"),
+    ("run --duration 1e6 --dt 1e-9", "duration", "1000000.0"),
+    ("run --duration 1e-9", "duration", "1e-09"),
+    ("run --dt 0.5 --duration 0.3", "duration", "0.3"),
+    ("run --duration nan", "duration", "nan"),
+    ("run --duration -1", "duration", "-1.0"),
+    ("run --duration inf", "duration", "inf"),
+    ("run --dt 0", "dt", "0.0"),
+    ("run --dt nan", "dt", "nan"),
+    ("run --dt -1e-4", "dt", "-0.0001"),
+    ("run --dt inf", "dt", "inf"),
+    ("run --dt 1e308", "dt = 1e+308", "4.0"),
+    ("run --control-dt 1.5e-4", "control_dt", "0.00015"),
+    ("run --control-dt nan", "control_dt", "nan"),
+    ("run --control-dt 0", "control_dt", "0.0"),
+    ("run --control-dt 1e308", "control_dt", "1e+308"),
+    ("run --control-dt -1e-3", "control_dt", "-0.001"),
+    ("run --payload -1", "payload", "-1.0"),
+    ("run --payload nan", "payload", "nan"),
+    ("run --payload inf", "payload", "inf"),
+    ("run --mass-scale 0", "mass_scale", "0.0"),
+    ("run --mass-scale nan", "mass_scale", "nan"),
+    ("run --mass-scale -2", "mass_scale", "-2.0"),
+    ("run --mass-scale 1e308", "mass_scale", "1e+308"),
+    ("run --payload-frame nope", "--payload-frame", "nope"),
+    ("run --payload 1 --payload-frame nope", "payload link", "nope"),
+    ("run --kp nan", "kp", "nan"),
+    ("run --kp 1,2", "kp", "(1.0, 2.0)"),
+    ("run --kp abc", "--kp", "abc"),
+    ("run --kp -5", "kp", "-5.0"),
+    ("run --ki inf", "ki", "inf"),
+    ("run --kd 0", "kd", "0.0"),
+    ("run --k-f nan", "k_f", "nan"),
+    ("run --k-r 1,2,3,4", "k_r", "(1.0, 2.0, 3.0, 4.0)"),
+    ("run --noise-q -1", "noise_q", "-1.0"),
+    ("run --noise-q nan", "noise_q", "nan"),
+    ("run --noise-dq inf", "noise_dq", "inf"),
+    ("run --quantization -1", "quantization", "-1.0"),
+    ("run --estimate-velocity --velocity-filter-time nan", "velocity_filter_time", "nan"),
+    ("run --velocity-filter-time 0.01", "--velocity-filter-time", "0.01"),
+    ("run --seed 3", "--seed", "3"),
+    ("run --noise-q 0.01 --seed -1", "seed", "-1"),
+    ("run --estimate-velocity --noise-dq 0.1", "noise_dq", "0.1"),
+    ("run --integrator native", "integrator", "native"),
+    ("run --integrator leapfrog", "--integrator", "leapfrog"),
+    ("run --plant bullet", "--plant", "bullet"),
+    ("run --scenario bogus", "--scenario", "bogus"),
+    ("run --controller pid", "--controller", "pid"),
+    ("run --joints joint1,joint1", "joints", "'joint1', 'joint1'"),
+    ("run --joints ''", "joints", "''"),
+    ("run --joints nope", "joint", "nope"),
+    ("run --joints joint1,", "joints", "'joint1', ''"),
+    ("run --out ''", "--out", "''"),
+    ("run --out {fx}/afile/sub", "--out", "afile"),
+    ("run --out {fx}/old --duration 0.05", "--out", "tracking_afsmc.png"),
+    ("run --out {fx}/plantdir --payload 1 --duration 0.05", "--out", "plant.urdf"),
+    ("run --out {fx}/old --payload 1 --control-dt 1.5e-4", "control_dt", "0.00015"),
+]
+ROBOTS = [
+    ("run --robot missing.urdf", "missing.urdf", "no such file"),
+    ("run --robot nope", "robot", "nope"),
+    ("run --robot ur55", "robot", "did you mean 'ur5'"),
+    ("run --robot ''", "robot", "''"),
+    ("run --robot {fx}", "robot", "fx"),
+    ("run --robot {fx}/axis0.urdf", "joint1", "0 0 0"),
+    ("run --robot {fx}/axisnan.urdf", "joint1", "1 nan 0"),
+    ("run --robot {fx}/xacro.urdf", "xacro.urdf", "xacro"),
+    ("run --robot {fx}/xacro_element.urdf", "xacro_element.urdf", "xacro"),
+    ("run --robot {fx}/lastzero.urdf", "joint3", "moves no mass"),
+    ("run --robot {fx}/negmass.urdf", "link2", "-15"),
+    ("run --robot {fx}/nanmass.urdf", "link2", "'nan'"),
+    ("run --robot {fx}/neginertia.urdf", "link2", "iyy=-0.83"),
+    ("run --robot {fx}/indefinite.urdf", "link2", "ixy=5"),
+    ("run --robot {fx}/triangle.urdf", "link2", "ixx=2"),
+    ("run --robot {fx}/textinertia.urdf", "link2", "'big'"),
+    ("run --robot {fx}/loop.urdf", "link1", "loopj"),
+    ("run --robot {fx}/nochild.urdf", "joint3", "link9"),
+    ("run --robot {fx}/notxml.urdf", "notxml.urdf", "not valid XML"),
+    ("run --robot {fx}/latin1.urdf", "latin1.urdf", "not UTF-8"),
+    ("run --robot {fx}/notrobot.urdf", "notrobot.urdf", "<model>"),
+    ("compare --robot {fx}/negmass.urdf", "link2", "-15"),
+    ("validate-plant --robot {fx}/lastzero.urdf", "joint3", "moves no mass"),
+]
+REPLAY = [
+    ("run --preset missing.toml", "missing.toml", "no such file"),
+    ("run --preset {fx}/preset_latin1.toml", "preset_latin1.toml", "not UTF-8"),
+    ("run --preset {fx}/preset_key.toml", "preset_key.toml", "speed"),
+    ("run --preset {fx}/preset_pid.toml", "preset.controller", "pid"),
+    ("run --preset {fx}/preset_kp.toml", "scenario.kp", "-1.0"),
+    ("run --preset {fx}/preset_syntax.toml", "preset_syntax.toml", "not valid TOML"),
+    ("run --preset {fx}/preset.toml --scenario tracking", "--scenario", "tracking"),
+    ("run --preset {fx}/preset.toml --kp nan", "kp", "nan"),
+    ("run --preset {fx}/campaign.toml", "campaign.toml", "campaign"),
+    ("run --row 3", "--from-sweep", "None"),
+    ("run --from-sweep {fx}/sweep.csv", "--row", "None"),
+    ("run --from-sweep {fx}/sweep.csv --row 99", "--row", "99"),
+    ("run --from-sweep {fx}/sweep.csv --row 0 --payload 1", "--payload", "1.0"),
+    ("run --from-sweep {fx}/sweep.csv --row 0 --kp 500", "--kp", "500"),
+    ("run --from-sweep {fx}/missing.csv --row 0", "missing.csv", "campaign"),
+    ("run --from-sweep {fx}/junk.csv --row 0", "junk.csv", "line 2"),
+]
+COMPARE = [
+    ("compare --json ''", "--json", "''"),
+    ("compare --json {fx}/emptydir", "--json", "emptydir"),
+    ("compare --json {fx}/afile/c.json", "--json", "afile"),
+    ("compare --json {fx}/plantdir/c.json --payload 1", "--json", "plant.urdf"),
+    ("compare --json {fx}/old/c.json --payload 1 --control-dt 1.5e-4", "control_dt", "0.00015"),
+    ("compare --kp nan", "kp", "nan"),
+    ("compare --dt nan", "dt", "nan"),
+    ("compare --duration 1e308", "duration", "1e+308"),
+    ("compare --robot nope", "robot", "nope"),
+    ("compare --scenario nope", "--scenario", "nope"),
+    ("compare --payload 1 --payload-frame nope --json {fx}/old/c.json", "payload link", "nope"),
+]
+REPRODUCE = [
+    ("reproduce --dt nan", "dt", "nan"),
+    ("reproduce --dt 0", "dt", "0.0"),
+    ("reproduce --dt 1e308", "dt = 1e+308", "4.0"),
+    ("reproduce --dt 1e-9", "duration", "4.0"),
+    ("reproduce --control-dt 1.5e-4", "control_dt", "0.00015"),
+    ("reproduce --control-dt nan", "control_dt", "nan"),
+    ("reproduce --out ''", "--out", "''"),
+    ("reproduce --out {fx}/afile", "--out", "afile"),
+]
+VALIDATE = [
+    ("validate-plant --states 0", "states", "0"),
+    ("validate-plant --states -1", "states", "-1"),
+    ("validate-plant --states 10000000", "states", "10000000"),
+    ("validate-plant --states 1.5", "--states", "1.5"),
+    ("validate-plant --seed -1", "seed", "-1"),
+    ("validate-plant --dt nan", "dt", "nan"),
+    ("validate-plant --dt 0", "dt", "0.0"),
+    ("validate-plant --dt 1e308", "dt = 1e+308", "1.0"),
+    ("validate-plant --duration 1e-9", "duration", "1e-09"),
+    ("validate-plant --duration 1e308", "duration", "1e+308"),
+    ("validate-plant --duration nan", "duration", "nan"),
+    ("validate-plant --robot nope", "robot", "nope"),
+]
+CAMPAIGNS = [
+    ("sweep {fx}/missing.toml", "missing.toml", "no such file"),
+    ("sweep {fx}/latin1.toml", "latin1.toml", "not UTF-8"),
+    ("sweep {fx}/syntax.toml", "syntax.toml", "not valid TOML"),
+    ("sweep {fx}/seedneg.toml", "campaign.seed", "-1"),
+    ("sweep {fx}/huge.toml", "campaign.samples", "1000000000000"),
+    ("sweep {fx}/zero.toml", "campaign.samples", "0"),
+    ("sweep {fx}/longrun.toml --quiet", "scenario.duration", "1000000000.0"),
+    ("sweep {fx}/bigdt.toml", "scenario.duration", "dt = 1 s"),
+    ("sweep {fx}/nandt.toml", "simulation.dt", "nan"),
+    ("sweep {fx}/badcdt.toml", "simulation.control_dt", "0.00015"),
+    ("sweep {fx}/unknownkey.toml", "unknownkey.toml", "samplez"),
+    ("sweep {fx}/pid.toml", "campaign.controllers", "pid"),
+    ("sweep {fx}/lowhigh.toml", "uncertain.payload", "-1.0"),
+    ("sweep {fx}/norobot.toml", "simulation.robot", "nope.urdf"),
+    ("sweep {fx}/campaign.toml --timeout nan", "--timeout", "nan"),
+    ("sweep {fx}/campaign.toml --timeout inf", "--timeout", "inf"),
+    ("sweep {fx}/campaign.toml --timeout -1", "--timeout", "-1.0"),
+    ("sweep {fx}/campaign.toml --workers 0", "--workers", "0"),
+    ("sweep {fx}/campaign.toml --batch-size 0", "--batch-size", "0"),
+    ("sweep {fx}/campaign.toml --samples -3", "campaign.samples", "-3"),
+    ("sweep {fx}/campaign.toml --seed -3", "campaign.seed", "-3"),
+    ("sweep {fx}/campaign.toml --out ''", "--out", "''"),
+    ("sweep {fx}/campaign.toml --out {fx}/r.csv --json ''", "--json", "''"),
+    ("sweep {fx}/campaign.toml --out {fx}/r.csv --json {fx}/emptydir", "--json", "emptydir"),
+    ("sweep {fx}/campaign.toml --out {fx}/r.csv --plot {fx}/emptydir", "--plot", "emptydir"),
+    ("sweep {fx}/campaign.toml --out {fx}/sweep.csv", "sweep.csv", "--resume"),
+    ("sweep {fx}/campaign.toml --out {fx}/junk.csv --resume", "junk.csv", "line 2"),
+    ("sweep {fx}/seedneg.toml --out {fx}/sweep.csv --resume", "campaign.seed", "-1"),
+    ("tune {fx}/campaign.toml --trials 0", "--trials", "0"),
+    ("tune {fx}/notuning.toml", "tuning", "[tuning]"),
+    ("tune {fx}/campaign.toml --timeout nan", "--timeout", "nan"),
+    ("tune {fx}/huge.toml", "campaign.samples", "1000000000000"),
+]
+CASES = RUN + ROBOTS + REPLAY + COMPARE + REPRODUCE + VALIDATE + CAMPAIGNS
+
+
+@pytest.fixture(scope="module")
+def fx(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The folder of inputs and earlier results (shared: no test may change it)."""
+    return make_inputs(tmp_path_factory.mktemp("fx"))
+
+
+@pytest.fixture
+def workdir(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Path]:
+    """An empty current folder, where default outputs (afsmc-out, ...) would appear."""
+    monkeypatch.chdir(tmp_path)
+    yield tmp_path
+
+
+def test_the_table_covers_at_least_100_inputs_of_every_command() -> None:
+    """The table holds at least 100 distinct bad inputs, for every command that takes input."""
+    commands = {argv.split()[0] for argv, *_ in CASES}
+    assert len({argv for argv, *_ in CASES}) == len(CASES) >= 100
+    assert commands >= {"run", "compare", "reproduce", "validate-plant", "sweep", "tune"}
+
+
+@pytest.mark.parametrize(("argv", "field", "value"), CASES, ids=[c[0] for c in CASES])
+def test_bad_input_is_one_line_exit_2_and_touches_no_file(
+    argv: str, field: str, value: str, fx: Path, workdir: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A bad input exits 2 with one stderr line naming the field and the value, and writes nothing."""
+    before = (snapshot(fx), snapshot(workdir))
+    try:
+        code = main(shlex.split(argv.replace("{fx}", str(fx))))
+    except SystemExit as exc:  # argparse's own errors
+        code = exc.code
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert code == 2, err
+    assert len(lines) == 1 and "Traceback" not in err, err
+    assert lines[0].startswith("afsmc"), lines[0]
+    assert field in lines[0] and value in lines[0], lines[0]
+    assert (snapshot(fx), snapshot(workdir)) == before

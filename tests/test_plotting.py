@@ -1,0 +1,38 @@
+"""Figures of a run: any run gives a figure, a diverged one and one of 300 joints included."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+from test_result import synthetic
+
+from afsmc.analysis.plotting import MAX_JOINT_PANELS, plot_error_log, plot_overview, plot_signal, pyplot
+from afsmc.core.files import write_figure
+
+
+def test_a_diverged_run_with_huge_values_still_gives_a_figure(tmp_path: Path) -> None:
+    """Values up to 1e308, infinities and NaN are left out of the axes instead of overflowing matplotlib."""
+    result = synthetic()
+    result.tau[-5:] = 1e308
+    result.s[-3:] = np.inf
+    result.e[-2:] = np.nan
+    result.status, result.message = "diverged", "joint speed beyond 1000 rad/s"
+    for fig in (plot_overview(result), plot_signal([result], "tau"), plot_error_log([result])):
+        path = write_figure(tmp_path / "f.png", fig)
+        pyplot().close(fig)
+        assert path.stat().st_size > 0
+
+
+def test_a_robot_of_300_joints_is_drawn_quickly_with_a_few_panels() -> None:
+    """A 300-joint run is drawn in seconds, showing the first joints and saying how many there are."""
+    result = synthetic(steps=200, joints=300)
+    start = time.perf_counter()
+    fig = plot_overview(result)
+    fig.canvas.draw()
+    elapsed = time.perf_counter() - start
+    title = fig._suptitle.get_text()  # type: ignore[union-attr]
+    pyplot().close(fig)
+    assert len(fig.axes) == 5 * MAX_JOINT_PANELS
+    assert "of 300" in title and elapsed < 20.0
