@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from afsmc import (
@@ -138,11 +139,13 @@ def test_a_model_without_urdf_is_refused(arm: RobotModel) -> None:
 
 @needs_mujoco
 def test_uncompilable_urdf_carries_mujocos_message(tmp_path: Path) -> None:
-    """A URDF Pinocchio accepts but MuJoCo rejects fails with MuJoCo's own message."""
+    """A URDF MuJoCo rejects fails with MuJoCo's own message (from_urdf refuses it first, naming the link)."""
     text = (Path(__file__).parents[1] / "urdf" / "planar_3dof.urdf").read_text()
     bad = tmp_path / "bad.urdf"
     bad.write_text(text.replace('iyy="1.7167" iyz="0" izz="1.7167"', 'iyy="0.1" iyz="0" izz="5.0"'))
-    robot = RobotModel.from_urdf(bad)
+    with pytest.raises(ModelLoadError, match="link 'link1': inertia violates the triangle inequality"):
+        RobotModel.from_urdf(bad)
+    robot = RobotModel(pin.buildModelFromUrdf(str(bad)), str(bad), urdf=bad)  # past afsmc's own checks
     with pytest.raises(
         ModelLoadError, match=r"MuJoCo cannot compile it: Error: inertia must satisfy A \+ B >= C"
     ):

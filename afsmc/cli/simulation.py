@@ -78,12 +78,20 @@ def _cmd_run(args: argparse.Namespace) -> int:
     summary = f"{result.duration:g} s simulated in {elapsed:.2f} s"
     status = result.status if result.success else f"{result.status} ({result.message})"
     print(f"{request.controller} on {request.label}: {status}, {summary}")
-    print("IAE  [rad·s] " + " ".join(f"{x:.4g}" for x in metrics.iae))
-    print("ITAE [rad·s²] " + " ".join(f"{x:.4g}" for x in metrics.itae))
+    print("IAE  [rad·s] " + _per_joint(metrics.iae))
+    print("ITAE [rad·s²] " + _per_joint(metrics.itae))
     print(f"wrote {out / stem}.npz, .json, .png")
     if live is not None:
         show_live(live, result, args.speed)
     return 0 if result.success else 1
+
+
+def _per_joint(values: np.ndarray, shown: int = 8) -> str:
+    """Per-joint values on one line; for many joints the first ``shown`` (all are in the .json)."""
+    from afsmc.experiments.comparison import number_text
+
+    text = " ".join(number_text(float(x)) for x in values[:shown])
+    return text if values.size <= shown else f"{text} ... ({values.size} joints, all in the .json)"
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:

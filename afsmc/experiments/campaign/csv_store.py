@@ -14,6 +14,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from afsmc.core.files import atomic_file
 from afsmc.experiments.campaign.errors import ResultStoreError
 from afsmc.experiments.campaign.result_store import ResultStore, ResultTable, make_table, one_line
 
@@ -27,10 +28,10 @@ class CsvStore(ResultStore):
         return self.path.with_name(self.path.name + ".campaign.json")
 
     def _create_files(self, meta: dict[str, Any]) -> None:
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        with self.path.open("w", newline="") as f:
-            csv.writer(f).writerow([name for name, _ in meta["columns"]])
-            _sync(f)
+        header = io.StringIO()
+        csv.writer(header).writerow([name for name, _ in meta["columns"]])
+        with atomic_file(self.path) as f:  # rows are appended to it in place afterwards
+            f.write(header.getvalue())
 
     def append(self, rows: Sequence[dict[str, Any]]) -> None:
         """Append rows and fsync; trims a line cut short by an earlier crash first."""
