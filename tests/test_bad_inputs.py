@@ -186,7 +186,17 @@ CAMPAIGNS = [
     ("tune {fx}/campaign.toml --timeout nan", "--timeout", "nan"),
     ("tune {fx}/huge.toml", "campaign.samples", "1000000000000"),
 ]
-CASES = RUN + ROBOTS + REPLAY + COMPARE + REPRODUCE + VALIDATE + CAMPAIGNS
+DESIGN = [
+    ("design --dt 0", "dt", "0.0"),
+    ("design --dt nan", "dt", "nan"),
+    ("design --dt 1e308", "dt = 1e+308", "4.0"),
+    ("design --control-dt 1e308", "control_dt", "1e+308"),
+    ("design --duration 1e-9", "duration", "1e-09"),
+    ("design --json ''", "--json", "''"),
+    ("design --json {fx}/emptydir", "--json", "emptydir"),
+    ("design --robot {fx}/triangle.urdf", "link2", "ixx=2"),
+]
+CASES = RUN + ROBOTS + REPLAY + COMPARE + REPRODUCE + VALIDATE + CAMPAIGNS + DESIGN
 
 
 @pytest.fixture(scope="module")
@@ -206,7 +216,7 @@ def test_the_table_covers_at_least_100_inputs_of_every_command() -> None:
     """The table holds at least 100 distinct bad inputs, for every command that takes input."""
     commands = {argv.split()[0] for argv, *_ in CASES}
     assert len({argv for argv, *_ in CASES}) == len(CASES) >= 100
-    assert commands >= {"run", "compare", "reproduce", "validate-plant", "sweep", "tune"}
+    assert commands >= {"run", "compare", "reproduce", "validate-plant", "sweep", "tune", "design"}
 
 
 @pytest.mark.parametrize(("argv", "field", "value"), CASES, ids=[c[0] for c in CASES])

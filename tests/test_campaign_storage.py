@@ -22,6 +22,15 @@ def _rows(start: int, count: int) -> list[dict[str, Any]]:
     ]
 
 
+def _csv_with_two_rows(folder: Path) -> Path:
+    """``folder/r.csv``: a CSV store holding runs 0 and 1."""
+    path = folder / "r.csv"
+    store = open_store(path)
+    store.create({"columns": SCHEMA})
+    store.append(_rows(0, 2))
+    return path
+
+
 @pytest.fixture(params=["results.parquet", "results.csv"])
 def store_path(request: pytest.FixtureRequest, tmp_path: Path) -> Path:
     """A fresh results path of each format."""
@@ -53,14 +62,11 @@ def test_an_existing_path_is_never_overwritten(store_path: Path) -> None:
 
 def test_a_torn_csv_line_is_dropped_then_trimmed(tmp_path: Path) -> None:
     """A last CSV line cut by a crash is not read, and the next append starts a clean line."""
-    path = tmp_path / "r.csv"
-    store = open_store(path)
-    store.create({"columns": SCHEMA})
-    store.append(_rows(0, 2))
+    path = _csv_with_two_rows(tmp_path)
     with path.open("a") as f:
         f.write("2,smc,ok,,0.12")  # no newline: the process died mid-write
     assert list(open_store(path).read()["run"]) == [0, 1]
-    store.append(_rows(2, 1))
+    open_store(path).append(_rows(2, 1))
     assert list(open_store(path).read()["run"]) == [0, 1, 2]
 
 
@@ -125,10 +131,7 @@ def test_non_finite_metrics_are_stored_as_missing(value: float, store_path: Path
 
 def test_binary_junk_after_the_last_row_is_not_taken_for_a_torn_line(tmp_path: Path) -> None:
     """Bytes that cannot start a row (not UTF-8 text) at the end of a CSV are an error naming the line."""
-    path = tmp_path / "r.csv"
-    store = open_store(path)
-    store.create({"columns": SCHEMA})
-    store.append(_rows(0, 2))
+    path = _csv_with_two_rows(tmp_path)
     with path.open("ab") as f:
         f.write(b"\x00\xff\xfe junk")
     with pytest.raises(ResultStoreError, match="line 4 is not a row"):

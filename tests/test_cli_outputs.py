@@ -30,8 +30,8 @@ def _strict_json(path: Path) -> dict:  # type: ignore[type-arg]
 
 
 def test_a_diverged_run_exits_1_with_null_metrics_and_a_figure(tmp_path: Path) -> None:
-    """A run that blows up writes strict JSON (null metrics, its status and why) and still a figure."""
-    argv = ["run", "--controller", "smc", "--k-r", "1e308", *SHORT, "--out", str(tmp_path)]
+    """A run that blows up writes strict JSON (no NaN or Infinity, its status and why) and still a figure."""
+    argv = ["run", "--controller", "smc", "--kp", "1e308", *SHORT, "--out", str(tmp_path)]
     assert main(argv) == 1
     data = _strict_json(tmp_path / "tracking_smc.json")
     assert data["status"] == "diverged" and "rad/s" in data["message"]

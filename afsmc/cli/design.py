@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from afsmc.cli.plant_options import add_loop_options, digital_loop
 from afsmc.cli.robot_options import robot_from_arguments
@@ -11,19 +10,23 @@ from afsmc.cli.run_options import add_scenario_options, add_timing_options, scen
 
 
 def _cmd_design(args: argparse.Namespace) -> int:
-    from afsmc.core.files import write_json
+    from afsmc.core.files import check_output_path, write_json
+    from afsmc.core.validation import positive_float, step_count, steps_per_period
     from afsmc.design.certificate import certify
     from afsmc.design.sizing import design
 
+    json_path = None if args.json is None else check_output_path(args.json, "--json")
     robot = robot_from_arguments(args)
     scenario = scenario_from_arguments(args)
-    control_dt = args.control_dt or args.dt or 1e-4
+    dt = positive_float("dt", 1e-4 if args.dt is None else args.dt)
+    control_dt = dt if args.control_dt is None else positive_float("control_dt", args.control_dt)
+    step_count(scenario.duration, steps_per_period(control_dt, dt) * dt)  # the runs it designs for
     certificate = certify(design(robot, scenario, control_dt, digital_loop(args)))
-    if args.json:
-        write_json(Path(args.json), certificate.to_json())
+    if json_path is not None:
+        write_json(json_path, certificate.to_json())
     print(certificate.format())
-    if args.json:
-        print(f"wrote {args.json}")
+    if json_path is not None:
+        print(f"wrote {json_path}")
     return 0 if certificate.ok else 1
 
 
