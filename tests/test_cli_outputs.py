@@ -9,9 +9,11 @@ import stat
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from test_result import synthetic
 
+from afsmc import SimulationResult
 from afsmc.cli import main
 from afsmc.cli.progress import RunProgress
 from afsmc.core.exceptions import AfsmcError
@@ -29,12 +31,24 @@ def _strict_json(path: Path) -> dict:  # type: ignore[type-arg]
     return data
 
 
-def test_a_diverged_run_exits_1_with_null_metrics_and_a_figure(tmp_path: Path) -> None:
-    """A run that blows up writes strict JSON (no NaN or Infinity, its status and why) and still a figure."""
-    argv = ["run", "--controller", "smc", "--kp", "1e308", *SHORT, "--out", str(tmp_path)]
-    assert main(argv) == 1
+def test_a_diverged_run_exits_1_with_null_metrics_and_a_figure(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A run that blows up (values up to 1e308 and inf) writes strict JSON with null metrics, and a figure."""
+    from afsmc.experiments.run_request import RunRequest
+
+    def blow_up(self: RunRequest, *args: object, **kwargs: object) -> SimulationResult:
+        result = synthetic()
+        result.e[-10:], result.tau[-10:], result.q[-1] = 1e308, np.inf, np.nan
+        result.status, result.message = "diverged", "joint speed norm beyond 1000 rad/s"
+        result.info.update(scenario="tracking", controller="smc")
+        return result
+
+    monkeypatch.setattr(RunRequest, "run", blow_up)
+    assert main(["run", "--controller", "smc", *SHORT, "--out", str(tmp_path), "--quiet"]) == 1
     data = _strict_json(tmp_path / "tracking_smc.json")
     assert data["status"] == "diverged" and "rad/s" in data["message"]
+    assert None in data["iae"] or None in data["rms_torque"]
     assert (tmp_path / "tracking_smc.png").stat().st_size > 0
 
 
