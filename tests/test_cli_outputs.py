@@ -16,7 +16,7 @@ from test_result import synthetic
 from afsmc import SimulationResult
 from afsmc.cli import main
 from afsmc.cli.progress import RunProgress
-from afsmc.core.exceptions import AfsmcError
+from afsmc.core.exceptions import AfsmcError, InvalidParameterError
 from afsmc.experiments.reproduction import write_report
 
 SHORT = ["--duration", "0.05"]
@@ -127,11 +127,20 @@ def test_a_long_run_shows_a_heartbeat_and_its_end() -> None:
     assert lines[-1].endswith("| None: afsmc ok") and "1/1 runs" in lines[-1]
 
 
-def test_reproduce_names_the_loop_variant_of_each_run_and_writes_no_nan(tmp_path: Path) -> None:
-    """Each progress name says which loop variant finished, and report.md holds no nan or inf."""
+def test_reproduce_names_the_section_of_each_run_and_writes_no_nan(tmp_path: Path) -> None:
+    """Each progress name says which scenario and section finished, once; report.md has no nan or inf."""
     names: list[str] = []
-    path = write_report(tmp_path, duration_scale=0.01, progress=lambda name, result: names.append(name))
-    assert len(names) == 24 and len(set(names)) == 12  # two scenarios x four loops x three controllers
-    assert "10 kHz, ideal loop: smc" in names and "1 kHz, + q̇ estimated: afsmc" in names
+    path = write_report(
+        tmp_path, duration_scale=0.01, progress=lambda name, _: names.append(name), realistic_loops=False
+    )
+    assert len(names) == len(set(names)) and "tracking: smc" in names and "pick-place: smc" in names
+    assert any(name.startswith("tracking ablation: ") for name in names)
     text = path.read_text().lower()
-    assert "nan" not in text.replace("nanometre", "") and " inf" not in text
+    assert " nan" not in text and " inf" not in text and "nan %" not in text
+
+
+def test_reproduce_refuses_a_dt_that_its_1_khz_section_cannot_use(tmp_path: Path) -> None:
+    """A --dt that does not divide the realistic loops' 1 ms period is refused before any run or file."""
+    with pytest.raises(InvalidParameterError, match="dt must be a divisor of the realistic loops"):
+        write_report(tmp_path / "r", dt=3e-4)
+    assert list(tmp_path.iterdir()) == []

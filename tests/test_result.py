@@ -31,7 +31,7 @@ def test_a_saved_result_loads_back_equal(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("name", "shape", "message"),
     [
-        ("q", (49, 3), r"q has shape \(49, 3\), expected \(50, joints\)"),
+        ("q", (49, 3), r"q has shape \(49, 3\); t has shape \(50,\)"),
         ("tau", (50, 2), "tau has 2 columns, e has 3"),
         ("t", (50, 1), "t must be a non-empty 1-D array"),
         ("q_d", (50, 4), "q and q_d have 3 and 4 columns"),

@@ -117,9 +117,7 @@ def _check_shapes(path: str, arrays: dict[str, np.ndarray]) -> None:
     for name in ARRAYS[1:]:
         a = arrays[name]
         if a.ndim != 2 or a.shape[0] != t.size or not np.issubdtype(a.dtype, np.number):
-            raise ResultFileError(
-                path, f"{name} has shape {a.shape}, expected ({t.size}, joints) like t's {t.size} steps"
-            )
+            raise ResultFileError(path, f"{name} has shape {a.shape}; t has shape {t.shape}")
     joints = arrays["e"].shape[1]
     for name in ("dq", "dq_d", "s", "tau", "gain"):
         if arrays[name].shape[1] != joints:
