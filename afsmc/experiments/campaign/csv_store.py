@@ -6,6 +6,7 @@ line that is not a row of the campaign (e.g. junk appended by hand) is an error 
 
 from __future__ import annotations
 
+import codecs
 import csv
 import io
 import os
@@ -13,6 +14,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from afsmc.core.files import atomic_file
 from afsmc.experiments.campaign.errors import ResultStoreError
 from afsmc.experiments.campaign.result_store import ResultStore, ResultTable, make_table, one_line
 
@@ -26,10 +28,10 @@ class CsvStore(ResultStore):
         return self.path.with_name(self.path.name + ".campaign.json")
 
     def _create_files(self, meta: dict[str, Any]) -> None:
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        with self.path.open("w", newline="") as f:
-            csv.writer(f).writerow([name for name, _ in meta["columns"]])
-            _sync(f)
+        header = io.StringIO()
+        csv.writer(header).writerow([name for name, _ in meta["columns"]])
+        with atomic_file(self.path) as f:  # rows are appended to it in place afterwards
+            f.write(header.getvalue())
 
     def append(self, rows: Sequence[dict[str, Any]]) -> None:
         """Append rows and fsync; trims a line cut short by an earlier crash first."""
@@ -69,7 +71,15 @@ class CsvStore(ResultStore):
             raise ResultStoreError(str(self.path), "results file is missing (only its metadata exists)")
         data_bytes = self.path.read_bytes()
         if data_bytes and not data_bytes.endswith(b"\n"):
-            data_bytes = data_bytes[: data_bytes.rfind(b"\n") + 1]
+            cut = data_bytes.rfind(b"\n") + 1
+            if not _could_be_cut_row(data_bytes[cut:]):
+                last = data_bytes.count(b"\n") + 1
+                raise ResultStoreError(
+                    str(self.path),
+                    f"line {last} is not a row of this campaign (binary data, not a row cut short "
+                    "by a crash); remove it or choose another output",
+                )
+            data_bytes = data_bytes[:cut]
         header = [name for name, _ in schema]
         data: dict[str, list[Any]] = {name: [] for name in header}
         casts = {"int": int, "float": float, "str": str}
@@ -102,9 +112,19 @@ class CsvStore(ResultStore):
         """Nothing to tidy: the file is complete after every append."""
 
 
+def _could_be_cut_row(tail: bytes) -> bool:
+    """True when ``tail`` may be the start of a row (UTF-8 text, possibly cut mid-character)."""
+    try:
+        text = codecs.getincrementaldecoder("utf-8")().decode(tail, final=False)
+    except UnicodeDecodeError:
+        return False
+    return text.isprintable()
+
+
 def _csv_value(value: Any) -> str:
+    value = one_line(value)
     if value is None:
-        return ""
+        return ""  # read back as NaN
     if isinstance(value, float):
         return repr(value)  # round-trips exactly
     return str(one_line(str(value)))
