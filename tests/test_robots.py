@@ -11,7 +11,14 @@ import pytest
 
 from afsmc import PLANAR_GRAVITY, ModelLoadError, RobotModel, UnknownNameError
 from afsmc.core.exceptions import MeshNotFoundError
-from afsmc.model.registry import ROBOT_DEFAULTS, describe_robot, load_robot, resolve_mesh, robot_names
+from afsmc.model.registry import (
+    HOME_MARGIN,
+    ROBOT_DEFAULTS,
+    describe_robot,
+    load_robot,
+    resolve_mesh,
+    robot_names,
+)
 
 SEED = 20240601
 UR5_JOINTS = [
@@ -242,7 +249,7 @@ def test_visuals_are_not_loaded_by_default() -> None:
 
 
 def test_home_comes_from_the_srdf_default_posture() -> None:
-    """panda's home is the 'default' group state of its SRDF (read independently), fingers included."""
+    """panda's home is its SRDF's 'default' state (read independently), moved off any limit it sits on."""
     desc = describe_robot("panda")
     assert desc.srdf is not None and desc.posture == "default"
     state = next(
@@ -250,8 +257,11 @@ def test_home_comes_from_the_srdf_default_posture() -> None:
     )
     values = {str(j.get("name")): float(str(j.get("value"))) for j in state.iter("joint")}
     full = load_robot("panda", joints=[*PANDA_ARM, "panda_finger_joint1", "panda_finger_joint2"])
-    expected = [values.get(name, 0.0) for name in full.joint_names]
+    low, high = full.position_limits
+    margin = HOME_MARGIN * (high - low)
+    expected = np.clip([values.get(name, 0.0) for name in full.joint_names], low + margin, high - margin)
     np.testing.assert_array_equal(full.home, expected)
+    assert np.any(expected != [values.get(name, 0.0) for name in full.joint_names])  # the fingers sit at 0
     np.testing.assert_array_equal(load_robot("panda").home, [values[name] for name in PANDA_ARM])
 
 

@@ -132,7 +132,8 @@ def format_matrix(rows: Sequence[MatrixRow]) -> str:
     for r in rows:
         ratio = "no limits" if np.isnan(r.torque_ratio) else f"{r.torque_ratio:.2f}"
         lines.append(
-            f"| {r.robot} | {r.controller} | {r.status} | {np.max(r.late_error):.3g} | {r.iae:.3g} | {ratio} | "
+            f"| {r.robot} | {r.controller} | {r.status} | {np.max(r.late_error):.3g} | {r.iae:.3g} | "
+            f"{ratio} | "
             f"{r.chattering:.3g} | {'✓' if r.certified else '✗'} | {'✓' if r.within_bound else '✗'} | "
             f"{'✓' if r.tracks else '✗'} |"
         )
