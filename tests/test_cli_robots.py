@@ -198,3 +198,31 @@ def test_package_dir_finds_the_meshes_of_a_user_package(
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "package://my_arm/" in err[0] and "searched" in err[0]
     assert main([*run, "--package-dir", str(tmp_path / "workspace")]) == 0
+
+
+def test_matrix_writes_a_row_per_robot_and_controller(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`afsmc matrix` runs each controller on each robot with the defaults and writes the Markdown table."""
+    out = tmp_path / "matrix.md"
+    argv = [
+        "matrix",
+        "--robots",
+        "ur5,UR3",
+        "--controllers",
+        "ctc,afsmc",
+        "--duration",
+        "0.6",
+        "--markdown",
+        str(out),
+    ]
+    assert main([*argv, "--quiet"]) == 0
+    rows = [line for line in out.read_text().splitlines() if line.startswith("| ur")]
+    assert [r.split(" | ")[:2] for r in rows] == [
+        ["| ur5", "ctc"],
+        ["| ur5", "afsmc"],
+        ["| ur3", "ctc"],
+        ["| ur3", "afsmc"],
+    ]
+    assert all(r.endswith("| ✓ | ✓ | ✓ |") for r in rows if "afsmc" in r)
+    assert capsys.readouterr().out.startswith("| robot | controller | status |")

@@ -303,3 +303,14 @@ def test_a_folder_named_like_a_robot_does_not_hide_it(
     (tmp_path / "ur5").mkdir()  # e.g. left by `afsmc compare --robot ur5 --json ur5/compare.json`
     monkeypatch.chdir(tmp_path)
     assert load_robot("ur5").joint_names == UR5_JOINTS
+
+
+def test_every_name_loads_a_urdf_that_bears_its_name() -> None:
+    """Each registry name loads a URDF whose file name contains a word of it (ur3 loads ur3_robot.urdf)."""
+    for name in robot_names():
+        words = [w for w in name.lower().split("_") if len(w) >= 2 and w not in ("no", "ee")]
+        file_name = describe_robot(name).urdf.name.lower()
+        assert any(w in file_name for w in words), (name, file_name)
+    assert describe_robot("ur3").urdf.name == "ur3_robot.urdf"
+    ur3, ur5 = load_robot("ur3"), load_robot("ur5")
+    assert sum(i.mass for i in ur3.model.inertias) < 0.6 * sum(i.mass for i in ur5.model.inertias)

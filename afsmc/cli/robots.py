@@ -1,4 +1,4 @@
-"""Subcommand ``robots``: the robots afsmc can load by name, with their degrees of freedom."""
+"""Subcommands ``robots`` and ``matrix``: robots loadable by name, and how each controller does on them."""
 
 from __future__ import annotations
 
@@ -23,7 +23,55 @@ def _cmd_robots(args: argparse.Namespace) -> int:
     return 0
 
 
+def _names(field: str, text: str | None, known: tuple[str, ...] | list[str]) -> list[str] | None:
+    """A comma-separated list of names, each one of ``known``."""
+    from afsmc.core.validation import choice
+
+    if text is None:
+        return None
+    return [choice(field, name.strip(), known) for name in text.split(",")]
+
+
+def _cmd_matrix(args: argparse.Namespace) -> int:
+    import sys
+
+    from afsmc.core.files import write_text
+    from afsmc.core.validation import positive_float
+    from afsmc.experiments import robot_matrix
+
+    robots = (
+        robot_names()
+        if args.robots is None
+        else [describe_robot(n.strip()).name for n in args.robots.split(",")]
+    )
+    controllers = _names("controller", args.controllers, robot_matrix.CONTROLLERS) or robot_matrix.CONTROLLERS
+    duration = positive_float("--duration", args.duration)
+
+    def progress(row: robot_matrix.MatrixRow) -> None:
+        if not args.quiet:
+            print(f"  {row.robot}: {row.controller} {row.status}", file=sys.stderr, flush=True)
+
+    rows = robot_matrix.robot_matrix(robots, controllers, duration, progress)
+    table = robot_matrix.format_matrix(rows)
+    print(table)
+    if args.markdown:
+        write_text(args.markdown, table + "\n")
+        print(f"wrote {args.markdown}")
+    return 0 if all(r.tracks for r in rows if r.controller == "afsmc") else 1
+
+
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
-    """Add ``robots`` to the ``afsmc`` parser."""
+    """Add ``robots`` and ``matrix`` to the ``afsmc`` parser."""
     robots = sub.add_parser("robots", help="list the robots that --robot accepts by name")
     robots.set_defaults(handler=_cmd_robots)
+    matrix = sub.add_parser(
+        "matrix", help="run each controller on every robot with the defaults; exit 1 if AFSMC fails one"
+    )
+    matrix.add_argument("--robots", help="comma-separated robot names (default: all of `afsmc robots`)")
+    matrix.add_argument("--controllers", help="comma-separated controllers (default ctc,smc,fsmc,afsmc)")
+    matrix.add_argument(
+        "--duration", type=float, default=1.5, help="simulated time of each run [s] (default 1.5)"
+    )
+    matrix.add_argument("--markdown", metavar="FILE", help="also write the table here")
+    matrix.add_argument("--quiet", action="store_true", help="no progress lines")
+    matrix.set_defaults(handler=_cmd_matrix)

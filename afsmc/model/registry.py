@@ -65,7 +65,8 @@ ROBOT_DEFAULTS: dict[str, RobotDefaults] = {
     "so100": RobotDefaults(),
     "so101": RobotDefaults(),
     "talos_arm": RobotDefaults(),
-    "bravo7_no_ee": RobotDefaults(),
+    # The SRDF's home needs 9.7 N·m of joint2's 9 N·m rating; folded, 37 % of it.
+    "bravo7_no_ee": RobotDefaults(home=(1.0, 0.0, 3.0, 2.4, 0.0048, 1.0, 1.57, 0.0388, 0.9992)),
     "finger_edu": RobotDefaults(),
     "asr_twodof": RobotDefaults(),
     "double_pendulum": RobotDefaults(),
