@@ -39,7 +39,7 @@ def test_unknown_top_level_key_is_named_with_the_allowed_ones() -> None:
     with pytest.raises(UnknownKeyError) as exc:
         parse_config({**_config(), "campain": {}}, "c.toml")
     message = str(exc.value)
-    assert "'campain'" in message and "campaign, execution, output" in message
+    assert "'campain'" in message and "campaign, execution, loop, output" in message
     assert exc.value.key == "campain" and "uncertain" in exc.value.allowed
 
 

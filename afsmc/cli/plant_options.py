@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import argparse
-from dataclasses import fields
+from dataclasses import asdict, fields
 from typing import Any
 
 from afsmc.core.exceptions import InvalidParameterError
@@ -27,9 +27,11 @@ def add_plant_options(p: argparse.ArgumentParser) -> None:
     add_loop_options(p)
 
 
-def add_loop_options(p: argparse.ArgumentParser) -> None:
+def add_loop_options(
+    p: argparse.ArgumentParser, title: str = "digital loop (default: ideal; see docs/simulation.md)"
+) -> None:
     """The digital-loop options (all off by default: the ideal loop)."""
-    loop = p.add_argument_group("digital loop (default: ideal; see docs/simulation.md)")
+    loop = p.add_argument_group(title)
     loop.add_argument("--noise-q", type=float, help="σ of the position noise [rad] (default 0)")
     loop.add_argument("--noise-dq", type=float, help="σ of the velocity noise [rad/s] (default 0)")
     loop.add_argument("--quantization", type=float, help="encoder step [rad] (default 0)")
@@ -56,20 +58,25 @@ def add_loop_options(p: argparse.ArgumentParser) -> None:
     loop.add_argument("--seed", type=int, help="seed of the measurement noise (default 0)")
 
 
-def digital_loop(args: argparse.Namespace) -> DigitalLoop | None:
-    """The digital loop the options describe; ``None`` for the ideal loop.
+def digital_loop(args: argparse.Namespace, base: DigitalLoop | None = None) -> DigitalLoop | None:
+    """The digital loop the options describe, over ``base`` (a preset's); ``None`` for the ideal loop.
 
     Raises:
-        InvalidParameterError: A negative noise level, quantization step or filter time.
+        InvalidParameterError: A negative noise level, quantization step or filter time, or
+            an option that needs another one.
     """
     given: dict[str, Any] = {k: getattr(args, k) for k in LOOP_OPTIONS if getattr(args, k, None) is not None}
+    merged = {} if base is None else asdict(base)
+    if "velocity" in given:  # another velocity source: the preset's settings of its own do not apply
+        merged = {k: v for k, v in merged.items() if k not in IGNORED_WITHOUT}
+    merged.update(given)
     for option, (other, values) in IGNORED_WITHOUT.items():
-        if option in given and given.get(other) not in values:
+        if option in given and merged.get(other) not in values:
             needed = " or ".join(f"--{other} {v}" for v in values)
             raise InvalidParameterError(_flag(option), given[option], f"given with {needed}")
-    if "seed" in given and not (given.get("noise_q") or given.get("noise_dq")):
+    if "seed" in given and not (merged.get("noise_q") or merged.get("noise_dq")):
         raise InvalidParameterError("--seed", given["seed"], "given with --noise-q or --noise-dq")
-    loop = DigitalLoop(**given)
+    loop = DigitalLoop(**merged)
     return None if loop.is_ideal else loop
 
 

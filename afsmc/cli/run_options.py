@@ -154,7 +154,7 @@ def request_from_arguments(args: argparse.Namespace) -> RunRequest:
 
         return sweep_run(from_sweep, row)
     robot = robot_from_arguments(args)
-    base, label, controller = None, None, "afsmc"
+    base, label, controller, loop = None, None, "afsmc", None
     if preset is not None:
         if args.scenario is not None:
             raise InvalidParameterError(
@@ -165,7 +165,7 @@ def request_from_arguments(args: argparse.Namespace) -> RunRequest:
         from afsmc.experiments.campaign.preset_files import read_preset
 
         loaded = read_preset(preset)
-        base, label, controller = loaded.scenario, Path(preset).stem, loaded.controller
+        base, label, controller, loop = loaded.scenario, Path(preset).stem, loaded.controller, loaded.loop
     return RunRequest(
         scenario_from_arguments(args, base),
         args.controller or controller,
@@ -174,7 +174,7 @@ def request_from_arguments(args: argparse.Namespace) -> RunRequest:
         control_dt=args.control_dt,
         integrator=args.integrator or "euler",
         plant_backend=args.plant or "pinocchio",
-        digital_loop=digital_loop(args),
+        digital_loop=digital_loop(args, loop),
         label=label or "",
     )
 

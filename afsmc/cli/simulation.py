@@ -16,6 +16,7 @@ from typing import TextIO
 
 import numpy as np
 
+from afsmc.cli.plant_options import add_loop_options, digital_loop
 from afsmc.cli.progress import RunProgress
 from afsmc.cli.run_options import add_controller_option, add_run_options, request_from_arguments
 from afsmc.cli.viewer import add_viewer_options, show_live, start_live
@@ -80,6 +81,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     print(f"{request.controller} on {request.label}: {status}, {summary}")
     print("IAE  [rad·s] " + _per_joint(metrics.iae))
     print("ITAE [rad·s²] " + _per_joint(metrics.itae))
+    print(_actuator_line(result.info))
+    _warn(result.info)
     print(f"wrote {out / stem}.npz, .json, .png")
     if live is not None:
         show_live(live, result, args.speed)
@@ -92,6 +95,23 @@ def _per_joint(values: np.ndarray, shown: int = 8) -> str:
 
     text = " ".join(number_text(float(x)) for x in values[:shown])
     return text if values.size <= shown else f"{text} ... ({values.size} joints, all in the .json)"
+
+
+def _actuator_line(info: dict[str, object]) -> str:
+    """How much of each actuator the run used, and how long it was saturated."""
+    ratio = np.asarray(info.get("peak_torque_ratio", []), dtype=float)
+    if not np.any(np.isfinite(ratio)):
+        return "peak |τ|/effort: the URDF gives no effort limits"
+    share = float(np.max(np.asarray(info.get("saturation_share", [0.0]), dtype=float)))
+    line = "peak |τ|/effort " + _per_joint(ratio)
+    return line + (f"; saturated {100 * share:.3g} % of the time (worst joint)" if share > 0 else "")
+
+
+def _warn(info: dict[str, object]) -> None:
+    """The design's warnings (assumed limits, ...) on standard error."""
+    warnings = info.get("warnings", [])
+    for warning in warnings if isinstance(warnings, list) else []:
+        print(f"afsmc: warning: {warning}", file=sys.stderr)
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
@@ -126,6 +146,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
             write_json(json_path, comparison.to_json())
     print(format_table(comparison))
     print(format_orderings(comparison))
+    _warn(next(iter(comparison.results.values())).info)
     if json_path is not None:
         print(f"wrote {json_path}")
     return 0 if all(r.success for r in comparison.results.values()) else 1
@@ -135,10 +156,13 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     from afsmc.experiments.reproduction import check_report_inputs, write_report
 
     check_report_inputs(args.dt, args.control_dt)
+    loop = digital_loop(args)
     out = check_folder(args.out, "--out")
     progress = RunProgress("reproduce", None, _stream(args), scenario=False)
     with output_folder(out, "--out"), progress.running(), np.errstate(all="ignore"):
-        path = write_report(out, dt=args.dt, control_dt=args.control_dt, progress=progress.finished)
+        path = write_report(
+            out, dt=args.dt, control_dt=args.control_dt, progress=progress.finished, loop=loop
+        )
     print(f"wrote {path}")
     return 0
 
@@ -170,5 +194,6 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     rep.add_argument("--out", default="afsmc-report", help="output folder (default afsmc-report)")
     rep.add_argument("--dt", type=float, default=1e-4, help="physics step [s] (default 1e-4)")
     rep.add_argument("--control-dt", type=float, default=None, help="control period [s] (default: dt)")
+    add_loop_options(rep, "realistic section's loop (default: the three of docs/results.md, at 1 kHz)")
     _quiet_option(rep)
     rep.set_defaults(handler=_cmd_reproduce)

@@ -174,7 +174,8 @@ class Certificate:
     def format(self) -> str:
         """The certificate as a table with ✓/✗ per condition, then the failures."""
         mark = {True: "✓", False: "✗"}
-        head = f"{'joint':<16} {'effort':>9} {'budget':>9} {'K_low':>9} {'Δ̄':>9} {'margin':>8}  "
+        width = max(16, *(len(j.name) for j in self.joints))
+        head = f"{'joint':<{width}} {'effort':>9} {'budget':>9} {'K_low':>9} {'Δ̄':>9} {'margin':>8}  "
         head += f"{'loop':>6}  {'noise':>8}  {'e bound [rad]':>13}"
         lines = [f"design of {self.scenario} on {self.robot} ({self.mode})", head]
         for j in self.joints:
@@ -188,7 +189,7 @@ class Certificate:
                 else f"{'(' + format(j.effort_limit, '.3g') + ')':>9}"
             )
             lines.append(
-                f"{j.name:<16} {effort} {j.torque_budget:9.4g}{mark[budget]}{j.smallest_gain:9.4g} "
+                f"{j.name:<{width}} {effort} {j.torque_budget:9.4g}{mark[budget]}{j.smallest_gain:9.4g} "
                 f"{j.uncertainty:9.4g} {j.sliding_margin:7.2f}{mark[sliding]} {j.loop_gain:6.3f}{mark[loop]} "
                 f"{j.noise_torque:8.2g}{mark[quiet]} {j.error_bound:13.3g}"
             )

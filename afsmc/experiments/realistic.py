@@ -94,17 +94,19 @@ def _join(values: np.ndarray) -> str:
     return ", ".join(f"{v:.3g}" for v in values)
 
 
-def section(comparisons: Sequence[LoopComparison], dt: float) -> list[str]:
-    """The report's Markdown section on the realistic loops."""
+def section(
+    comparisons: Sequence[LoopComparison], dt: float, loops: dict[str, DigitalLoop] | None = None
+) -> list[str]:
+    """The report's Markdown section on the realistic loops (``loops``: those of :data:`LOOPS`)."""
+    described = "; ".join(f"{label}: {loop.describe()}" for label, loop in (loops or LOOPS).items())
     lines = [
         "## The controllers on realistic control loops",
         "",
         f"Each run is sampled at {1 / CONTROL_DT:g} Hz (sample and hold, physics step {dt:g} s) and "
-        f"compared with the same 1 kHz loop given the exact state. The loops: {TYPICAL.describe()}; "
-        f"{ESTIMATED_VELOCITY.describe()}; {OBSERVED_VELOCITY.describe()}. The design knows the "
-        "loop: it sizes S, Ṡ and the estimator for its delay and noise (docs/decisions.md). Ratios "
-        "are per joint; the project's requirement for FSMC and AFSMC is IAE at most 3 times and "
-        "chattering at most 5 times the exact-state loop's.",
+        f"compared with the same 1 kHz loop given the exact state. The loops: {described}. "
+        "The design knows the loop: it sizes S, Ṡ and the estimator for its delay and noise "
+        "(docs/decisions.md). Ratios are per joint; the project's requirement for FSMC and AFSMC "
+        "is IAE at most 3 times and chattering at most 5 times the exact-state loop's.",
         "",
     ]
     for comparison in comparisons:

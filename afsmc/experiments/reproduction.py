@@ -21,6 +21,7 @@ from afsmc.design.paper import SCENARIOS
 from afsmc.experiments import realistic
 from afsmc.experiments.ablation import Ablation, findings, format_ablation, pareto_points, run_ablation
 from afsmc.experiments.comparison import Comparison, compare, format_orderings, format_table, save_figures
+from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.result import SimulationResult
@@ -38,6 +39,7 @@ def write_report(
     duration_scale: float = 1.0,
     progress: Progress | None = None,
     realistic_loops: bool = True,
+    loop: DigitalLoop | None = None,
 ) -> Path:
     """Run the report's sections (see the module docstring), write ``report.md`` and the figures.
 
@@ -48,6 +50,8 @@ def write_report(
         duration_scale: Factor on the scenarios' durations (1: the paper's).
         progress: Called after each run with a label and the result.
         realistic_loops: Include the section on realistic loops.
+        loop: The realistic section's one loop; ``None`` compares the three of
+            :data:`afsmc.experiments.realistic.LOOPS`.
 
     Raises:
         InvalidParameterError: See :func:`check_report_inputs` (checked before anything is
@@ -55,7 +59,7 @@ def write_report(
     """
     check_report_inputs(dt, control_dt, duration_scale, realistic_loops)
     with output_folder(out):
-        return _write_report(out, dt, control_dt, duration_scale, progress, realistic_loops)
+        return _write_report(out, dt, control_dt, duration_scale, progress, realistic_loops, loop)
 
 
 def check_report_inputs(
@@ -89,6 +93,7 @@ def _write_report(
     duration_scale: float,
     progress: Progress | None,
     realistic_loops: bool,
+    loop: DigitalLoop | None,
 ) -> Path:
     robot = RobotModel.planar_arm()
     sections = [
@@ -118,17 +123,13 @@ def _write_report(
     sections += ablation_section(ablations, out)
     sections += surfaces_section(tracking, out)
     if realistic_loops:
+        loops = None if loop is None else {"given loop": loop}
+        runs = [(f"planar_3dof, {name}", s, robot) for name, s in scenarios.items()]
+        runs += [(f"{other}, tracking", scenarios["tracking"], load_robot(other)) for other in OTHER_ROBOTS]
         comparisons = [
-            realistic.compare_loops(f"planar_3dof, {name}", scenario, robot, dt, progress=progress)
-            for name, scenario in scenarios.items()
+            realistic.compare_loops(label, s, r, dt, loops=loops, progress=progress) for label, s, r in runs
         ]
-        for other in OTHER_ROBOTS:
-            comparisons.append(
-                realistic.compare_loops(
-                    f"{other}, tracking", scenarios["tracking"], load_robot(other), dt, progress=progress
-                )
-            )
-        sections += realistic.section(comparisons, dt)
+        sections += realistic.section(comparisons, dt, loops)
     return write_text(out / "report.md", "\n".join(sections))
 
 

@@ -84,6 +84,7 @@ def design_record(plan: Design) -> dict[str, object]:
         "loop_bandwidth": plan.loop_bandwidth.tolist(),
         "torque_limits": plan.torque_limits,
         "effort_limit": plan.effort.tolist(),
+        "warnings": list(plan.warnings),
     }
 
 

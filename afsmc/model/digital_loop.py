@@ -83,6 +83,9 @@ class DigitalLoop:
         object.__setattr__(
             self, "observer_bandwidth", _setting("observer_bandwidth", self.observer_bandwidth, None)
         )
+        for name, source in (("velocity_filter_time", "difference"), ("observer_bandwidth", "observer")):
+            if getattr(self, name) is not None and self.velocity != source:
+                raise InvalidParameterError(name, getattr(self, name), f"given with velocity {source!r}")
         integer("seed", self.seed, minimum=0)
         delay = int(self.delay) if isinstance(self.delay, bool) else self.delay
         object.__setattr__(self, "delay", integer("delay", delay, minimum=0, maximum=MAX_DELAY))

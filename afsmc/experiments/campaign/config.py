@@ -5,6 +5,7 @@ Tables and their keys (see ``docs/campaigns.md`` and ``examples/campaign_trackin
     [campaign]     name, controllers, samples, seed
     [scenario]     base and scenario fields (afsmc.experiments.campaign.scenario_table)
     [simulation]   robot, joints, dt, control_dt, integrator
+    [loop]         the digital loop: noise_q, noise_dq, quantization, delay, velocity, ...
     [uncertain.P]  distribution and its parameters, for each uncertain parameter P
     [execution]    scheduler, workers, batch_size, timeout
     [output]       path, plot
@@ -28,6 +29,7 @@ from typing import Any
 from afsmc.core.validation import integer, step_count
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.errors import ConfigError
+from afsmc.experiments.campaign.loop_table import loop_from_table
 from afsmc.experiments.campaign.parameters import PARAMETERS
 from afsmc.experiments.campaign.sampling import DISTRIBUTIONS, MAX_SAMPLES, PARAMETERS_OF, Distribution
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
@@ -36,7 +38,7 @@ from afsmc.experiments.campaign.toml_files import check_keys, read_toml, reading
 from afsmc.experiments.campaign.tuning_space import TUNABLE, SearchRange, TuningSettings
 from afsmc.experiments.runner import COMPARED, CONTROLLERS
 
-TABLES = ("campaign", "scenario", "simulation", "uncertain", "execution", "output", "tuning")
+TABLES = ("campaign", "scenario", "simulation", "loop", "uncertain", "execution", "output", "tuning")
 CAMPAIGN_KEYS = ("name", "controllers", "samples", "seed")
 SIMULATION_KEYS = ("robot", "joints", "dt", "control_dt", "integrator")
 EXECUTION_KEYS = ("scheduler", "workers", "batch_size", "timeout")
@@ -100,6 +102,7 @@ class CampaignConfig:
                 "dt": self.simulation.dt,
                 "control_dt": self.simulation.control_dt,
                 "integrator": self.simulation.integrator,
+                **({"loop": self.simulation.loop} if self.simulation.loop else {}),
             },
         }
 
@@ -163,7 +166,9 @@ def parse_config(
         seed=camp.get("seed", 0),
         uncertain=uncertain,
         uncertain_tables=uncertain_tables,
-        simulation=_simulation(source, table(source, data, "simulation"), base_dir),
+        simulation=_simulation(
+            source, table(source, data, "simulation"), table(source, data, "loop"), base_dir
+        ),
         execution=_execution(source, table(source, data, "execution")),
         output_path=output_path,
         plot=plot,
@@ -214,7 +219,9 @@ def _uncertain(
     return distributions, {name: dict(spec) for name, spec in tables.items()}
 
 
-def _simulation(source: str, values: dict[str, Any], base_dir: Path) -> SimulationSettings:
+def _simulation(
+    source: str, values: dict[str, Any], loop: dict[str, Any], base_dir: Path
+) -> SimulationSettings:
     check_keys(source, "simulation", values, SIMULATION_KEYS)
     robot = values.get("robot", "planar_3dof")
     if isinstance(robot, str) and (robot.lower().endswith(".urdf") or "/" in robot):
@@ -231,6 +238,7 @@ def _simulation(source: str, values: dict[str, Any], base_dir: Path) -> Simulati
             dt=values.get("dt", 1e-4),
             control_dt=values.get("control_dt"),
             integrator=values.get("integrator", "euler"),
+            loop=loop if loop_from_table(loop, source) is not None else {},
         )
 
 

@@ -26,14 +26,15 @@ class RunInputs:
     Attributes:
         scenario: The scenario, with the sample's plant parameters.
         q0_offset: Offset of q(0) from the scenario's start rule, per degree of freedom [rad].
-        noise_q: Standard deviation of the noise on measured positions [rad].
-        noise_dq: Standard deviation of the noise on measured velocities [rad/s].
+        noise_q: Standard deviation of the noise on measured positions [rad]; ``None``
+            when not sampled (the ``[loop]`` table's, or 0).
+        noise_dq: Standard deviation of the noise on measured velocities [rad/s]; likewise.
     """
 
     scenario: Scenario
     q0_offset: tuple[float, ...]
-    noise_q: float = 0.0
-    noise_dq: float = 0.0
+    noise_q: float | None = None
+    noise_dq: float | None = None
 
 
 @dataclass(frozen=True)

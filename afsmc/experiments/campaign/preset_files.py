@@ -1,4 +1,4 @@
-"""Preset files: a tuned ``[scenario]`` table and the controller it was tuned for.
+"""Preset files: a tuned ``[scenario]`` table, the controller it was tuned for, and its loop.
 
 ``afsmc tune`` writes one; ``afsmc run --preset FILE`` and :func:`read_preset` read it::
 
@@ -9,6 +9,10 @@
     [scenario]
     base = "tracking"
     kp = 412.5
+
+    [loop]                 # optional: the controller board it was tuned on
+    noise_q = 1e-5
+    delay = 1
 """
 
 from __future__ import annotations
@@ -21,9 +25,11 @@ from typing import Any
 from afsmc.core.files import write_text
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.errors import ConfigError
+from afsmc.experiments.campaign.loop_table import loop_from_table
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
 from afsmc.experiments.campaign.toml_files import check_keys, read_toml, toml_literal
 from afsmc.experiments.runner import CONTROLLERS
+from afsmc.model.digital_loop import DigitalLoop
 
 #: Keys of the ``[preset]`` table.
 PRESET_KEYS = ("controller", "objective", "trials", "seed", "config", "created", "note")
@@ -38,12 +44,14 @@ class Preset:
         scenario: The scenario it describes.
         controller: Controller the fields were tuned for.
         info: The rest of the ``[preset]`` table (objective, trials, ...).
+        loop: The ``[loop]`` table's digital loop; ``None`` for the ideal loop.
     """
 
     table: dict[str, Any]
     scenario: Scenario
     controller: str
     info: dict[str, Any]
+    loop: DigitalLoop | None = None
 
 
 def read_preset(path: str | Path) -> Preset:
@@ -54,7 +62,7 @@ def read_preset(path: str | Path) -> Preset:
     """
     source = str(path)
     data = read_toml(path)
-    check_keys(source, "", data, ("preset", "scenario"))
+    check_keys(source, "", data, ("preset", "scenario", "loop"))
     info = dict(data.get("preset", {}))
     check_keys(source, "preset", info, PRESET_KEYS)
     controller = info.pop("controller", "afsmc")
@@ -63,26 +71,40 @@ def read_preset(path: str | Path) -> Preset:
             source, "preset.controller", f"unknown controller {controller!r}; known: {', '.join(CONTROLLERS)}"
         )
     table = dict(data.get("scenario", {}))
-    return Preset(table, scenario_from_table(table, source), controller, info)
+    loop = loop_from_table(dict(data.get("loop", {})), source)
+    return Preset(table, scenario_from_table(table, source), controller, info, loop)
 
 
-def format_preset(table: Mapping[str, Any], controller: str, info: Mapping[str, Any]) -> str:
-    """The text of a preset file; ``info`` goes to ``[preset]`` beside the controller.
+def format_preset(
+    table: Mapping[str, Any],
+    controller: str,
+    info: Mapping[str, Any],
+    loop: Mapping[str, Any] | None = None,
+) -> str:
+    """The text of a preset file; ``info`` goes to ``[preset]`` beside the controller, ``loop``
+    to ``[loop]``.
 
     Raises:
         ConfigError: The table would not read back (it is checked first).
     """
     scenario_from_table(table, "<preset>")  # refuse to write what could not be read back
+    loop_from_table(loop or {}, "<preset>")
     lines = ["# afsmc preset: scenario fields for `afsmc run --preset FILE` (written by `afsmc tune`).", ""]
     lines += ["[preset]", f"controller = {toml_literal(controller)}"]
     lines += [f"{k} = {toml_literal(v)}" for k, v in info.items() if k in PRESET_KEYS and k != "controller"]
     lines += ["", "[scenario]"]
     lines += [f"{k} = {toml_literal(v)}" for k, v in table.items()]
+    if loop:
+        lines += ["", "[loop]", *(f"{k} = {toml_literal(v)}" for k, v in loop.items())]
     return "\n".join(lines) + "\n"
 
 
 def write_preset(
-    path: str | Path, table: Mapping[str, Any], controller: str, info: Mapping[str, Any]
+    path: str | Path,
+    table: Mapping[str, Any],
+    controller: str,
+    info: Mapping[str, Any],
+    loop: Mapping[str, Any] | None = None,
 ) -> Path:
     """Write a preset file (see :func:`format_preset`) and return its path."""
-    return write_text(path, format_preset(table, controller, info))
+    return write_text(path, format_preset(table, controller, info, loop))

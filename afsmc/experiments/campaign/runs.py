@@ -11,16 +11,18 @@ import json
 import threading
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
 from afsmc.analysis.metrics import compute_metrics
 from afsmc.design.scenario import Scenario
-from afsmc.experiments.campaign.parameters import apply_sample
+from afsmc.experiments.campaign.loop_table import loop_from_table
+from afsmc.experiments.campaign.parameters import RunInputs, apply_sample
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
 from afsmc.experiments.runner import run_scenario
+from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
 
@@ -49,6 +51,7 @@ class RunSetup:
         joints: Degrees of freedom of the robot.
         parameters: Names of the sample columns, in order.
         seed: Campaign seed (seeds the measurement noise of each sample).
+        loop: The ``[loop]`` table (the controller board); ``None`` for the ideal loop.
     """
 
     scenario_table: dict[str, Any]
@@ -60,6 +63,7 @@ class RunSetup:
     joints: int
     parameters: tuple[str, ...]
     seed: int = 0
+    loop: dict[str, Any] | None = None
 
 
 @dataclass(frozen=True)
@@ -127,12 +131,18 @@ def build_run(setup: RunSetup, spec: RunSpec) -> tuple[Scenario, RobotModel, dic
     options: dict[str, Any] = {"dt": setup.dt, "control_dt": setup.control_dt, "integrator": setup.integrator}
     if any(inputs.q0_offset):
         options["q0_offset"] = np.array(inputs.q0_offset)
-    if inputs.noise_q > 0.0 or inputs.noise_dq > 0.0:
-        from afsmc.model.digital_loop import DigitalLoop
-
-        seed = noise_seed(setup.seed, spec.sample)
-        options["digital_loop"] = DigitalLoop(noise_q=inputs.noise_q, noise_dq=inputs.noise_dq, seed=seed)
+    loop = campaign_loop(setup, inputs)
+    if loop is not None:
+        options["digital_loop"] = replace(loop, seed=noise_seed(setup.seed, spec.sample))
     return scenario, robot, options
+
+
+def campaign_loop(setup: RunSetup, inputs: RunInputs) -> DigitalLoop | None:
+    """The ``[loop]`` table's digital loop with the sample's noise levels; ``None`` when ideal."""
+    loop = loop_from_table(setup.loop or {}, "campaign") or DigitalLoop()
+    sampled = {k: v for k in ("noise_q", "noise_dq") if (v := getattr(inputs, k)) is not None}
+    loop = replace(loop, **sampled)
+    return None if loop.is_ideal else loop
 
 
 def run_one(setup: RunSetup, spec: RunSpec) -> dict[str, Any]:

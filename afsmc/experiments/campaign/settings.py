@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import choice, count, positive_float, steps_per_period
@@ -21,6 +22,8 @@ class SimulationSettings:
         dt: Physics step [s].
         control_dt: Control period [s]; ``None`` means every physics step.
         integrator: ``"euler"`` or ``"rk4"``.
+        loop: The ``[loop]`` table: the controller board every run is designed for and
+            measured through (``{}``: the ideal loop).
     """
 
     robot: str = "planar_3dof"
@@ -28,6 +31,7 @@ class SimulationSettings:
     dt: float = 1e-4
     control_dt: float | None = None
     integrator: str = "euler"
+    loop: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if not isinstance(self.robot, str) or not self.robot:

@@ -21,7 +21,14 @@ from afsmc.experiments.campaign.errors import ResultStoreError
 from afsmc.experiments.campaign.execution import dask_client, execute
 from afsmc.experiments.campaign.parameters import PARAMETERS, apply_sample
 from afsmc.experiments.campaign.progress import ProgressBar
-from afsmc.experiments.campaign.runs import RunSetup, RunSpec, base_scenario, cached_robot, columns
+from afsmc.experiments.campaign.runs import (
+    RunSetup,
+    RunSpec,
+    base_scenario,
+    cached_robot,
+    campaign_loop,
+    columns,
+)
 from afsmc.experiments.campaign.sampling import SampleTable, draw_samples
 from afsmc.experiments.campaign.storage import ResultStore, ResultTable, open_store
 from afsmc.experiments.runner import build_controller, build_plant
@@ -70,10 +77,11 @@ def plan_campaign(config: CampaignConfig) -> CampaignPlan:
         joints,
         tuple(samples.columns),
         config.seed,
+        sim.loop or None,
     )
-    scenario = apply_sample(base_scenario(config.scenario_table), samples.row(0), joints).scenario
-    plan = design(robot, scenario, sim.control_dt or sim.dt)
-    build_plant(scenario, plan)
+    inputs = apply_sample(base_scenario(config.scenario_table), samples.row(0), joints)
+    plan = design(robot, inputs.scenario, sim.control_dt or sim.dt, campaign_loop(setup, inputs))
+    build_plant(inputs.scenario, plan)
     for name in config.controllers:
         build_controller(name, plan)
     count = len(config.controllers)

@@ -26,6 +26,7 @@ from afsmc.design.sizing import design
 from afsmc.experiments.campaign.config import CampaignConfig
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.execution import dask_client, distributed_module, worker_count
+from afsmc.experiments.campaign.loop_table import loop_from_table
 from afsmc.experiments.campaign.preset_files import write_preset
 from afsmc.experiments.campaign.progress import ProgressBar
 from afsmc.experiments.campaign.runs import RunSetup, RunSpec, cached_robot, run_one
@@ -149,7 +150,12 @@ def tune(
     plan = plan_campaign(replace(config, controllers=(settings.controller,)))
     sim = config.simulation
     values = design_values(
-        design(cached_robot(sim.robot, sim.joints), config.scenario, sim.control_dt or sim.dt)
+        design(
+            cached_robot(sim.robot, sim.joints),
+            config.scenario,
+            sim.control_dt or sim.dt,
+            loop_from_table(sim.loop, config.source),
+        )
     )
     space = settings.space or default_space(values, settings.controller)
     samples = [plan.specs[i].values for i in range(settings.worst_case_samples)] or [()]
@@ -230,6 +236,7 @@ def tune(
             "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
             "note": note,
         },
+        sim.loop,
     )
     trials_file = _write_trials(preset_path.with_suffix(".trials.csv"), records)
     baseline_value = (
