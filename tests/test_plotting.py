@@ -36,3 +36,21 @@ def test_a_robot_of_300_joints_is_drawn_quickly_with_a_few_panels() -> None:
     pyplot().close(fig)
     assert len(fig.axes) == 5 * MAX_JOINT_PANELS
     assert "of 300" in title and elapsed < 20.0
+
+
+def test_a_relay_gets_a_column_of_its_own_and_keeps_its_colour() -> None:
+    """With apart=("smc",) SMC is drawn alone on the left, the others on the right, each its own colour."""
+    runs = []
+    for name, size in (("smc", 1e4), ("fsmc", 1.0), ("afsmc", 2.0)):
+        result = synthetic(joints=2)
+        result.tau[:] = size * np.sign(np.sin(np.arange(result.t.size)))[:, None]
+        result.info["controller"] = name
+        runs.append(result)
+    fig = plot_signal(runs, "tau", apart=("smc",))
+    left, right = fig.axes[0], fig.axes[1]
+    labels = [[line.get_label() for line in ax.get_lines()] for ax in (left, right)]
+    colours = {line.get_label(): line.get_color() for ax in fig.axes for line in ax.get_lines()}
+    pyplot().close(fig)
+    assert len(fig.axes) == 4 and labels == [["smc"], ["fsmc", "afsmc"]]
+    assert right.get_ylim()[1] < 10.0 < left.get_ylim()[1]  # the relay does not flatten the others
+    assert len(set(colours.values())) == 3

@@ -44,6 +44,10 @@ def shown_joints(result: SimulationResult) -> tuple[int, str]:
     return MAX_JOINT_PANELS, f" (joints 1-{MAX_JOINT_PANELS} of {n})"
 
 
+def _controller(result: SimulationResult) -> str:
+    return str(result.info.get("controller", ""))
+
+
 def _status_note(result: SimulationResult) -> str:
     return "" if result.success else f" [{result.status} at t = {result.t[-1]:.3g} s]"
 
@@ -53,21 +57,35 @@ def pyplot() -> Any:
     return optional_import("matplotlib.pyplot", "plotting", "'afsmc[plot]'")
 
 
-def plot_signal(results: Sequence[SimulationResult], signal: str, title: str = "") -> Figure:
-    """One panel per joint (at most :data:`MAX_JOINT_PANELS`): the signal of each result (and q_d for q)."""
+def plot_signal(
+    results: Sequence[SimulationResult], signal: str, title: str = "", apart: Sequence[str] = ()
+) -> Figure:
+    """One row per joint (at most :data:`MAX_JOINT_PANELS`): the signal of each result (and q_d for q).
+
+    The controllers named in ``apart`` (e.g. the relay SMC, whose torque band would flatten
+    the others) get a column of their own with its own scale, on the left.
+    """
     plt = pyplot()
     n, note = shown_joints(results[0])
-    fig, axes = plt.subplots(n, 1, sharex=True, figsize=(8, 2.2 * n), squeeze=False)
-    for j, ax in enumerate(axes[:, 0]):
-        if signal == "q":
-            ax.plot(results[0].t, plottable(results[0].q_d[:, j]), "k--", lw=1.2, label="q_d")
-        for r in results:
-            label = str(r.info.get("controller", "")) + _status_note(r)
-            ax.plot(r.t, plottable(getattr(r, signal)[:, j]), lw=0.9, label=label)
-        ax.set_ylabel(f"joint {j + 1}\n{SIGNALS[signal]}")
-        ax.grid(True, alpha=0.3)
-    axes[0, 0].legend(loc="upper right", fontsize=8, ncol=len(results) + 1)
-    axes[-1, 0].set_xlabel("t [s]")
+    alone = [r for r in results if _controller(r) in apart]
+    together = [r for r in results if _controller(r) not in apart]
+    groups = [g for g in (alone, together) if g]
+    fig, axes = plt.subplots(
+        n, len(groups), sharex=True, figsize=(8 if len(groups) == 1 else 12, 2.2 * n), squeeze=False
+    )
+    for col, group in enumerate(groups):
+        for j, ax in enumerate(axes[:, col]):
+            if signal == "q":
+                ax.plot(results[0].t, plottable(results[0].q_d[:, j]), "k--", lw=1.2, label="q_d")
+            for r in group:  # one colour per controller across the columns
+                color = f"C{next(i for i, x in enumerate(results) if x is r)}"
+                values = plottable(getattr(r, signal)[:, j])
+                ax.plot(r.t, values, lw=0.9, color=color, label=_controller(r) + _status_note(r))
+            if col == 0:
+                ax.set_ylabel(f"joint {j + 1}\n{SIGNALS[signal]}")
+            ax.grid(True, alpha=0.3)
+        axes[0, col].legend(loc="upper right", fontsize=8, ncol=len(group) + 1)
+        axes[-1, col].set_xlabel("t [s]")
     fig.suptitle((title or SIGNALS[signal]) + note)
     fig.tight_layout()
     return fig

@@ -172,6 +172,10 @@ def format_orderings(comparison: Comparison) -> str:
     return "\n".join(lines)
 
 
+#: Controllers drawn in a column of their own: a relay's band would flatten the smooth laws.
+RELAYS = ("smc",)
+
+
 def save_figures(comparison: Comparison, out: Path, prefix: str) -> list[Path]:
     """Figures like the paper's Figs. 12-16 for a comparison; returns the files written."""
     from afsmc.analysis.plotting import plot_error_log, plot_signal, pyplot
@@ -182,10 +186,10 @@ def save_figures(comparison: Comparison, out: Path, prefix: str) -> list[Path]:
     title = f"{comparison.scenario.name}: "
     figures = {
         "tracking": plot_signal(results, "q", title + "joint positions (Figs. 12-14, 16)"),
-        "error": plot_signal(results, "e", title + "tracking error (Fig. 15)"),
+        "error": plot_signal(results, "e", title + "tracking error (Fig. 15)", apart=RELAYS),
         "error_log": plot_error_log(results),
-        "torque": plot_signal(results, "tau", title + "control torque"),
-        "surface": plot_signal(results, "s", title + "sliding variable s(t)"),
+        "torque": plot_signal(results, "tau", title + "control torque", apart=RELAYS),
+        "surface": plot_signal(results, "s", title + "sliding variable s(t)", apart=RELAYS),
         "gain": plot_signal(
             [comparison.results[c] for c in ("fsmc", "afsmc") if c in comparison.results],
             "gain",
