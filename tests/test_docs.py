@@ -1,4 +1,4 @@
-"""The documentation site builds with MkDocs in strict mode (every warning is an error)."""
+"""The documentation: the MkDocs site builds strictly, and the README's examples run as written."""
 
 from __future__ import annotations
 
@@ -6,6 +6,9 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
+
+import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -47,3 +50,21 @@ def test_docs_nav_lists_every_page_once() -> None:
     expected |= {f"tutorials/{p.name}" for p in (ROOT / "notebooks").glob("*.ipynb")}
     assert sorted(flat) == sorted(expected)
     assert flat[0] == "index.md"
+
+
+def test_readme_python_examples_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The README's Python blocks run as written (durations shortened) and their runs track."""
+    import re
+
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert len(blocks) >= 3
+    code = "\n".join(blocks).replace("duration=2.0", "duration=0.2")
+    code = code.replace(
+        'afsmc.run_scenario("tracking", "afsmc")', 'afsmc.run_scenario("tracking", "afsmc", duration=0.2)'
+    )
+    monkeypatch.chdir(tmp_path)
+    namespace: dict[str, Any] = {}
+    exec(compile(code, "README.md", "exec"), namespace)
+    assert namespace["result"].status == "ok"
+    assert namespace["plan"].loop.delay == 1
