@@ -31,7 +31,9 @@ def executed(tmp_path_factory: pytest.TempPathFactory) -> Callable[[Path], nbfor
             client = NotebookClient(
                 book, timeout=120, kernel_name="python3", resources={"metadata": {"path": str(folder)}}
             )
-            client.execute()
+            with pytest.MonkeyPatch.context() as env:  # the kernel inherits it: short runs
+                env.setenv("AFSMC_NOTEBOOK_QUICK", "1")
+                client.execute()
             cache[path] = book
         return cache[path]
 
@@ -48,12 +50,18 @@ def test_the_five_tutorial_notebooks_exist() -> None:
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=NAMES)
-def test_notebook_is_committed_without_outputs(path: Path) -> None:
-    """No code cell carries outputs or an execution count, and a duration parameter comes first."""
+def test_notebook_is_committed_without_outputs(path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """No code cell carries outputs or an execution count, and the first sets the duration: full
+    length for a person, short only when the tests ask for it (AFSMC_NOTEBOOK_QUICK=1)."""
     book = nbformat.read(path, as_version=4)
     code = [cell for cell in book.cells if cell.cell_type == "code"]
     assert all(not cell.outputs and cell.execution_count is None for cell in code)
-    assert "DURATION" in code[0].source
+    assert "DURATION" in code[0].source and "AFSMC_NOTEBOOK_QUICK" in code[0].source
+    monkeypatch.delenv("AFSMC_NOTEBOOK_QUICK", raising=False)
+    values: dict[str, object] = {}
+    exec(code[0].source, values)  # the parameter cell as a person runs it, without the variable
+    duration = values.get("DURATION", values.get("DURATION_SCALE"))
+    assert isinstance(duration, float) and duration >= 1.0
 
 
 def test_notebooks_run_on_this_interpreter() -> None:
