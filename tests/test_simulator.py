@@ -230,3 +230,14 @@ def test_load_npy_file_raises(tmp_path: Path) -> None:
     np.save(path, np.zeros(3))
     with pytest.raises(ResultFileError, match=r"array\.npy"):
         SimulationResult.load(path)
+
+
+def test_simulate_refuses_a_run_too_long_to_log() -> None:
+    """A duration of more than MAX_STEPS physics steps is refused before any array is allocated."""
+    import afsmc
+    from afsmc.core.validation import MAX_STEPS
+
+    plan = afsmc.design(afsmc.RobotModel.planar_arm(), afsmc.get_scenario("tracking"))
+    controller, plant = afsmc.build_controller("fsmc", plan), afsmc.build_plant(plan.scenario, plan)
+    with pytest.raises(afsmc.InvalidParameterError, match="duration"):
+        afsmc.simulate(controller, plant, plan.start, duration=2 * MAX_STEPS * 1e-4, dt=1e-4)

@@ -4,18 +4,23 @@ In ``derived`` mode the gains are shares of the torque budget b = τ̄ − max|u
 the equivalent control over the motion: the supervisor's range is [K_low, b] with
 K_low = max((1 + μ) Δ̄, b/2) (the sliding condition with margin μ against the uncertainty
 bound Δ̄, and at least half the budget), FSMC's fixed gain is the middle of that range, and
-SMC's relay, whose chattering grows with its gain, takes the smallest of them, K_low.
+SMC's relay, whose chattering grows with its gain, takes the smallest of them, K_low. The
+supervisor's inputs are normalized by the error the design predicts, E, and Ė = E K_p/K_d.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint
 from afsmc.design.bounds import UncertaintyBound
 from afsmc.design.scenario import Scenario
+
+#: The paper's half-width of the supervisor's input universes [rad, rad/s].
+PAPER_SUPERVISOR_SCALE = 0.01
 
 
 def loop_gain_rule(delay: int, inertia_uncertainty: float) -> float:
@@ -54,3 +59,24 @@ def derived_gains(
     k_f = 0.5 * (low + high) if scenario.k_f is None else per_joint("k_f", scenario.k_f, n)
     k_r = low.copy() if scenario.k_r is None else per_joint("k_r", scenario.k_r, n)
     return k_r, k_f, low, high
+
+
+def supervisor_scales(scenario: Scenario, gains: SurfaceGains, error_bound: Vector) -> tuple[Vector, Vector]:
+    """(E, Ė): the supervisor's input scales [rad, rad/s].
+
+    The scenario's values when given; the paper's ±0.01 with ``supervisor_scale="paper"``;
+    otherwise E is the predicted error bound (1 where there is none: the certificate then
+    fails) and Ė = E K_p/K_d, the rate of an error of that size at the surface's time scale.
+    """
+    n = gains.n
+    if scenario.error_scale is not None:
+        error = per_joint("error_scale", scenario.error_scale, n)
+    elif scenario.supervisor_scale == "paper":
+        error = np.full(n, PAPER_SUPERVISOR_SCALE)
+    else:
+        error = np.where(np.isfinite(error_bound), error_bound, 1.0)
+    if scenario.error_rate_scale is not None:
+        return error, per_joint("error_rate_scale", scenario.error_rate_scale, n)
+    if scenario.supervisor_scale == "paper" and scenario.error_scale is None:
+        return error, np.full(n, PAPER_SUPERVISOR_SCALE)
+    return error, error * gains.kp / gains.kd

@@ -40,9 +40,14 @@ def coupling_factor(robot: RobotModel, configurations: Iterable[ArrayLike]) -> t
         for q in configurations
     ]
     mobility = np.max([np.diag(b) for b in inverses], axis=0)
-    scale = np.diag(1.0 / mobility)
-    radius = max(float(np.max(np.abs(np.linalg.eigvals(b @ scale)))) for b in inverses)
-    return radius, mobility
+    return max(_radius(b, 1.0 / mobility) for b in inverses), mobility
+
+
+def _radius(inverse: np.ndarray, weights: Vector) -> float:
+    """Spectral radius of B⁻¹ diag(w), w > 0: the largest eigenvalue of the symmetric
+    diag(√w) B⁻¹ diag(√w), which is similar to it."""
+    root = np.sqrt(weights)
+    return float(np.linalg.eigvalsh(root[:, None] * inverse * root[None, :])[-1])
 
 
 def spectral_loop_gain(
@@ -58,10 +63,10 @@ def spectral_loop_gain(
     weights = (
         per_joint("kd", kd, n) * per_joint("gain", gain, n) / per_joint("surface_scale", surface_scale, n)
     )
-    radii = []
-    for q in configurations:
-        inverse = np.linalg.inv(robot.mass_matrix(robot.check_configuration("configuration", q)))
-        radii.append(float(np.max(np.abs(np.linalg.eigvals(inverse * weights[None, :])))))
+    radii = [
+        _radius(np.linalg.inv(robot.mass_matrix(robot.check_configuration("configuration", q))), weights)
+        for q in configurations
+    ]
     return positive_float("control_dt", control_dt) * max(radii)
 
 

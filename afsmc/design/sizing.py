@@ -18,7 +18,7 @@ from afsmc.control.reaching_law import FuzzyReachingLaw
 from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.control.supervisor import GainSupervisor
 from afsmc.core.types import Mask, Vector
-from afsmc.core.validation import per_joint, positive_float
+from afsmc.core.validation import positive_float
 from afsmc.design.bounds import (
     UncertaintyBound,
     sliding_error_bound,
@@ -27,7 +27,7 @@ from afsmc.design.bounds import (
     uncertainty_bound,
 )
 from afsmc.design.conditions import capped_surface, derived_conditions, paper_conditions, start_torque
-from afsmc.design.gains import derived_gains, loop_gain_rule, paper_gains
+from afsmc.design.gains import derived_gains, loop_gain_rule, paper_gains, supervisor_scales
 from afsmc.design.noise import noise_allowance, sensing_options
 from afsmc.design.normalization import coupling_factor, size_reaching_law, spectral_loop_gain
 from afsmc.design.scenario import Scenario
@@ -39,8 +39,6 @@ from afsmc.model.uncertainty import Friction, PaperDisturbance
 
 #: Samples of the motion the design takes its worst cases over.
 MOTION_SAMPLES = 201
-#: The paper's half-width of the supervisor's input universes [rad, rad/s].
-PAPER_SUPERVISOR_SCALE = 0.01
 #: Static loop gain of the reaching law's ṡ channel (ρ_ṡ) when the scenario gives none.
 RATE_LOOP_GAIN = 0.25
 #: Samples the ṡ estimate averages over when the scenario gives no filter time.
@@ -246,20 +244,13 @@ def design(
         gains = capped_surface(scenario, gains, scales.bandwidth)
     surface_scale = scales.surface_scale
     reached = spectral_loop_gain(robot, configurations, gains.kd, normalized_gain, surface_scale, control_dt)
-    error_gain = surface_to_error_gain(gains.kp, gains.ki, gains.kd)
-    if scenario.error_scale is not None:
-        error_scale = per_joint("error_scale", scenario.error_scale, n)
-    elif scenario.supervisor_scale == "paper":
-        error_scale = np.full(n, PAPER_SUPERVISOR_SCALE)
-    else:
-        error_scale = sliding_error_bound(error_gain, surface_scale, uncertainty.total, kf_low)
-        error_scale = np.where(np.isfinite(error_scale), error_scale, 1.0)  # no bound: the certificate fails
-    if scenario.error_rate_scale is not None:
-        error_rate_scale = per_joint("error_rate_scale", scenario.error_rate_scale, n)
-    elif scenario.supervisor_scale == "paper" and scenario.error_scale is None:
-        error_rate_scale = np.full(n, PAPER_SUPERVISOR_SCALE)
-    else:
-        error_rate_scale = error_scale * gains.kp / gains.kd
+    error_scale, error_rate_scale = supervisor_scales(
+        scenario,
+        gains,
+        sliding_error_bound(
+            surface_to_error_gain(gains.kp, gains.ki, gains.kd), surface_scale, uncertainty.total, kf_low
+        ),
+    )
     torque_limits = (
         bool(np.any(conditions.effort_stated)) if scenario.torque_limits is None else scenario.torque_limits
     )

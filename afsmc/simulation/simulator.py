@@ -12,7 +12,7 @@ from afsmc.control.controllers.controller import Controller
 from afsmc.core.exceptions import InvalidParameterError, SimulationDivergedError, UnknownNameError
 from afsmc.core.files import finite_json
 from afsmc.core.types import Vector
-from afsmc.core.validation import per_joint, positive_float, steps_per_period
+from afsmc.core.validation import per_joint, positive_float, step_count, steps_per_period
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
@@ -105,7 +105,7 @@ def simulate(
             )
         sensor.reset(q, dq)
 
-    steps = round(duration / dt)
+    steps = step_count(duration, dt, minimum=1)  # at most MAX_STEPS: the log must fit in memory
     t: Vector = np.arange(steps + 1, dtype=float) * dt
     qs = np.full((steps + 1, q.size), np.nan)
     dqs, ss, taus, gains, reaching = (np.full((steps + 1, n), np.nan) for _ in range(5))
