@@ -17,6 +17,7 @@ import numpy as np
 from afsmc.analysis.metrics import Metrics, compute_metrics
 from afsmc.design.scenario import Scenario
 from afsmc.design.sizing import design
+from afsmc.experiments.comparison import number_text
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
@@ -114,7 +115,7 @@ def findings(ablation: Ablation) -> list[str]:
     top, fixed = ablation.row("FSMC K_f = K_high").metrics, ablation.row("FSMC K_f = design K_f").metrics
 
     def ratio(a: np.ndarray, b: np.ndarray) -> str:
-        return ", ".join(f"{x:.3g}" for x in a / b)
+        return ", ".join(number_text(float(x), ".3g") for x in a / b)
 
     lines = [
         f"- AFSMC / FSMC at the middle of the range: IAE {ratio(afsmc.iae, mid.iae)}; "
