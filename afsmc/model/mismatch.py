@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import number, positive_float
 
@@ -41,3 +43,12 @@ class ModelMismatch:
         if self.payload > 0.0:
             parts.append(f"payload {self.payload:g} kg at {self.payload_frame or 'end effector'}")
         return ", ".join(parts)
+
+    def scaled_mass(self, link: str, mass: float) -> float:
+        """``mass`` x :attr:`mass_scale` [kg], refusing a scale that makes it infinite."""
+        scaled = float(mass) * self.mass_scale
+        if not np.isfinite(scaled):
+            raise InvalidParameterError(
+                "mass_scale", self.mass_scale, f"small enough that {link}'s {mass:g} kg stays finite"
+            )
+        return scaled

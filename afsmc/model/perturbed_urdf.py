@@ -16,7 +16,7 @@ from afsmc.core.exceptions import ModelLoadError, UnknownNameError
 from afsmc.core.files import atomic_file
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.registry import resolve_mesh
-from afsmc.model.robot import RobotModel, check_scaled_mass
+from afsmc.model.robot import RobotModel
 
 #: Name of the link that carries the payload in a perturbed URDF.
 PAYLOAD_LINK = "afsmc_payload"
@@ -63,7 +63,7 @@ def write_perturbed_urdf(
         raise UnknownNameError("payload link", payload_link, links)
     for link in robot.links:
         if link.inertial is not None and link.inertial.mass is not None:
-            link.inertial.mass = check_scaled_mass(link.name, link.inertial.mass, mismatch)
+            link.inertial.mass = mismatch.scaled_mass(link.name, link.inertial.mass)
             if link.inertial.inertia is not None:
                 link.inertial.inertia = np.asarray(link.inertial.inertia) * mismatch.mass_scale
     if mismatch.payload > 0.0:

@@ -20,7 +20,14 @@ from afsmc.core.exceptions import InvalidParameterError, ModelLoadError, Unknown
 from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint
 from afsmc.model.mismatch import ModelMismatch
-from afsmc.model.urdf_checks import check_model, check_xml, native_stderr, parser_reason, xml_hint
+from afsmc.model.urdf_checks import (
+    check_model,
+    check_xml,
+    native_stderr,
+    open_empty_ranges,
+    parser_reason,
+    xml_hint,
+)
 
 #: Gravity of the bundled planar arm: its joints turn about z, so "down" is -y [m/s^2].
 PLANAR_GRAVITY = (0.0, -9.81, 0.0)
@@ -47,8 +54,7 @@ class RobotModel:
             raise ModelLoadError(source, "the model has no movable joints")
         self.model = model
         #: What loading found and worked around, one line each (e.g. limits not given).
-        self.warnings: list[str] = []
-        self._open_empty_ranges()
+        self.warnings: list[str] = open_empty_ranges(model)
         self.data = model.createData()
         self.source = source
         #: Short name for tables: the registry name, or the URDF's file name without suffix.
@@ -65,26 +71,6 @@ class RobotModel:
         self.reduction: tuple[tuple[str, ...], Vector] | None = None
         #: Visual geometry for viewers, loaded on demand by :meth:`load_visuals`.
         self.visual_model: pin.GeometryModel | None = None
-
-    def _open_empty_ranges(self) -> None:
-        """Treat a position range of zero width (``lower = upper``, often meant as none) as no limit."""
-        low, high = self.model.lowerPositionLimit.copy(), self.model.upperPositionLimit.copy()
-        empty = [
-            (name, joint)
-            for name, joint in zip(self.model.names[1:], self.model.joints[1:], strict=True)
-            if joint.nq == joint.nv
-            and joint.nq > 0
-            and np.all(
-                low[joint.idx_q : joint.idx_q + joint.nq] >= high[joint.idx_q : joint.idx_q + joint.nq]
-            )
-        ]
-        for _, joint in empty:
-            span = slice(joint.idx_q, joint.idx_q + joint.nq)
-            low[span], high[span] = -np.inf, np.inf
-        if empty:
-            self.model.lowerPositionLimit, self.model.upperPositionLimit = low, high
-            names = ", ".join(str(name) for name, _ in empty)
-            self.warnings.append(f"joints {names} give an empty position range: taken as unlimited")
 
     @classmethod
     def from_urdf(cls, path: str | Path, gravity: ArrayLike | None = None) -> RobotModel:
@@ -287,7 +273,7 @@ class RobotModel:
         for i in range(1, model.njoints):
             inertia = model.inertias[i]
             model.inertias[i] = pin.Inertia(
-                check_scaled_mass(str(model.names[i]), inertia.mass, mismatch),
+                mismatch.scaled_mass(str(model.names[i]), inertia.mass),
                 inertia.lever,
                 inertia.inertia * mismatch.mass_scale,
             )
@@ -305,13 +291,3 @@ class RobotModel:
     def check_configuration(self, field: str, q: ArrayLike) -> Vector:
         """Return q as a vector of length nq, raising if it has the wrong size."""
         return per_joint(field, q, self.nq, positive=False)
-
-
-def check_scaled_mass(link: str, mass: float, mismatch: ModelMismatch) -> float:
-    """``mass`` x the mismatch's scale [kg], refusing a scale that makes it infinite."""
-    scaled = float(mass) * mismatch.mass_scale
-    if not np.isfinite(scaled):
-        raise InvalidParameterError(
-            "mass_scale", mismatch.mass_scale, f"small enough that {link}'s {mass:g} kg stays finite"
-        )
-    return scaled

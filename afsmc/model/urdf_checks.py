@@ -236,3 +236,26 @@ def parser_reason(exc: Exception, lines: list[str]) -> str:
         detail = errors[0].split(":", 1)[-1].strip()
         return f"{message}: {detail}" if detail and detail not in message else message
     return message
+
+
+def open_empty_ranges(model: pin.Model) -> list[str]:
+    """Treat a position range of zero width (``lower = upper``, often meant as none) as no limit.
+
+    Changes ``model`` in place; returns the warning to show, if any.
+    """
+    low, high = model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
+    empty = [
+        (name, joint)
+        for name, joint in zip(model.names[1:], model.joints[1:], strict=True)
+        if joint.nq == joint.nv
+        and joint.nq > 0
+        and np.all(low[joint.idx_q : joint.idx_q + joint.nq] >= high[joint.idx_q : joint.idx_q + joint.nq])
+    ]
+    if not empty:
+        return []
+    for _, joint in empty:
+        span = slice(joint.idx_q, joint.idx_q + joint.nq)
+        low[span], high[span] = -np.inf, np.inf
+    model.lowerPositionLimit, model.upperPositionLimit = low, high
+    names = ", ".join(str(name) for name, _ in empty)
+    return [f"joints {names} give an empty position range: taken as unlimited"]

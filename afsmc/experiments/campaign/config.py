@@ -30,12 +30,12 @@ from afsmc.core.validation import integer, step_count
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.loop_table import loop_from_table
-from afsmc.experiments.campaign.parameters import PARAMETERS
-from afsmc.experiments.campaign.sampling import DISTRIBUTIONS, MAX_SAMPLES, PARAMETERS_OF, Distribution
+from afsmc.experiments.campaign.sampling import MAX_SAMPLES, Distribution
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
 from afsmc.experiments.campaign.settings import ExecutionSettings, SimulationSettings
 from afsmc.experiments.campaign.toml_files import check_keys, read_toml, reading, table
 from afsmc.experiments.campaign.tuning_space import TUNABLE, SearchRange, TuningSettings
+from afsmc.experiments.campaign.uncertain_tables import uncertain_from_tables
 from afsmc.experiments.runner import COMPARED, CONTROLLERS
 
 TABLES = ("campaign", "scenario", "simulation", "loop", "uncertain", "execution", "output", "tuning")
@@ -155,7 +155,7 @@ def parse_config(
     if not isinstance(plot, bool):
         raise ConfigError(source, "output.plot", f"must be true or false; got {plot!r}")
     scenario_table = table(source, data, "scenario")
-    uncertain, uncertain_tables = _uncertain(source, table(source, data, "uncertain"))
+    uncertain, uncertain_tables = uncertain_from_tables(source, table(source, data, "uncertain"))
     config = CampaignConfig(
         source=source,
         name=campaign_name,
@@ -189,34 +189,6 @@ def _controllers(source: str, controllers: Any) -> tuple[str, ...]:
                 source, "campaign.controllers", f"unknown controller {c!r}; known: {', '.join(CONTROLLERS)}"
             )
     return tuple(controllers)
-
-
-def _uncertain(
-    source: str, tables: dict[str, Any]
-) -> tuple[dict[str, Distribution], dict[str, dict[str, Any]]]:
-    distributions: dict[str, Distribution] = {}
-    check_keys(source, "uncertain", tables, tuple(PARAMETERS))
-    for name, spec in tables.items():
-        where = f"uncertain.{name}"
-        if not isinstance(spec, Mapping):
-            raise ConfigError(source, where, f"must be a table with a distribution; got {spec!r}")
-        kind = spec.get("distribution")
-        if kind not in DISTRIBUTIONS:
-            raise ConfigError(
-                source, f"{where}.distribution", f"must be one of {', '.join(DISTRIBUTIONS)}; got {kind!r}"
-            )
-        required, optional = PARAMETERS_OF[kind]
-        check_keys(source, where, spec, ("distribution", *required, *optional))
-        missing = [k for k in required if k not in spec]
-        if missing:
-            raise ConfigError(
-                source, where, f"{kind} needs {', '.join(required)}; missing {', '.join(missing)}"
-            )
-        with reading(source, where):
-            distribution = DISTRIBUTIONS[kind](**{k: v for k, v in spec.items() if k != "distribution"})
-            PARAMETERS[name].check_support(distribution)
-        distributions[name] = distribution
-    return distributions, {name: dict(spec) for name, spec in tables.items()}
 
 
 def _simulation(
