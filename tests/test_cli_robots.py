@@ -226,3 +226,21 @@ def test_matrix_writes_a_row_per_robot_and_controller(
     ]
     assert all(r.endswith("| ✓ | ✓ | ✓ |") for r in rows if "afsmc" in r)
     assert capsys.readouterr().out.startswith("| robot | controller | status |")
+
+
+def test_output_piped_into_a_reader_that_leaves_is_not_an_error() -> None:
+    """`afsmc robots | head -1`: the closed pipe ends afsmc quietly, exit 0 and nothing on stderr."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(sys.executable).parent / "afsmc"  # the installed command
+    proc = subprocess.run(
+        f"'{script}' robots | head -1",
+        shell=True,
+        capture_output=True,
+        text=True,
+        executable="/bin/bash",
+        timeout=120,
+    )
+    assert proc.stdout.startswith("name") and proc.stderr == ""
