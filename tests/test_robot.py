@@ -16,7 +16,9 @@ from afsmc import (
     RobotModel,
     UnknownNameError,
     bundled_urdf,
+    load_robot,
 )
+from afsmc.model.batch_dynamics import BatchInverseDynamics
 
 SEED = 20240531
 
@@ -184,3 +186,24 @@ def test_limits_are_read(arm: RobotModel) -> None:
     np.testing.assert_array_equal(upper, [3.14159] * 3)
     np.testing.assert_array_equal(arm.velocity_limit, [10.0] * 3)
     np.testing.assert_array_equal(arm.effort_limit, [25000.0] * 3)
+
+
+def test_the_dynamics_buffers_follow_each_call(arm: RobotModel) -> None:
+    """The torque and acceleration buffers, taken once, hold the result of each later call."""
+    tau_view, ddq_view = arm.torque_buffer.reshape(1, 3), arm.acceleration_buffer.reshape(1, 3)
+    for k in range(3):
+        q, v, a = np.full(3, 0.1 * k), np.full(3, 0.2), np.full(3, k - 1.0)
+        np.testing.assert_array_equal(tau_view[0], arm.inverse_dynamics(q, v, a))
+        np.testing.assert_array_equal(ddq_view[0], arm.forward_dynamics(q, v, a))
+
+
+@pytest.mark.parametrize("name", ["planar_3dof", "panda"])
+def test_batch_inverse_dynamics_gives_the_bits_of_one_call_per_state(name: str) -> None:
+    """RNEA of 16 random states in one batched call equals 16 inverse_dynamics calls bit for bit."""
+    robot = RobotModel.planar_arm() if name == "planar_3dof" else load_robot(name)
+    rng = np.random.default_rng(3)
+    q, v, a = (rng.uniform(-1.0, 1.0, (16, robot.nv)) for _ in range(3))
+    tau = np.zeros((16, robot.nv))
+    BatchInverseDynamics(robot)(q, v, a, tau)
+    for r in range(16):
+        np.testing.assert_array_equal(tau[r], robot.inverse_dynamics(q[r], v[r], a[r]))

@@ -38,13 +38,28 @@ class AroundHome:
     def scaled(self, factor: ArrayLike) -> AroundHome:
         """The same motion with each joint's offsets (and their derivatives) times ``factor``."""
         gain = per_joint("factor", factor, self.robot.nv, positive=False)
-        offsets = self.offsets
+        return AroundHome(self.robot, ScaledOffsets(self.offsets, gain), self.home)
 
-        def shrunk(t: float) -> Reference:
-            delta, d_delta, dd_delta = offsets(t)
-            return gain * delta, gain * d_delta, gain * dd_delta
 
-        return AroundHome(self.robot, shrunk, self.home)
+class ScaledOffsets:
+    """Offsets δ(t) of another trajectory times a factor per joint (with their derivatives).
+
+    A class rather than a closure so that the compiled control step can read ``offsets``
+    and ``factor`` (:mod:`afsmc.control.kernels`).
+
+    Args:
+        offsets: The offsets to scale.
+        factor: Factor on each joint [-].
+    """
+
+    def __init__(self, offsets: Trajectory, factor: Vector) -> None:
+        self.offsets = offsets
+        self.factor = factor
+
+    def __call__(self, t: float) -> Reference:
+        delta, d_delta, dd_delta = self.offsets(t)
+        gain = self.factor
+        return gain * delta, gain * d_delta, gain * dd_delta
 
 
 def room_to_limits(robot: RobotModel, home: Vector) -> tuple[Vector, Vector]:

@@ -1,4 +1,4 @@
-"""The robot model: the only module of afsmc that talks to Pinocchio.
+"""The robot model: with `batch_dynamics`, the only module of afsmc that talks to Pinocchio.
 
 A :class:`RobotModel` wraps a Pinocchio model built from a URDF and exposes the terms of
 the manipulator equation (eq. 1 of the paper) in the project's notation:
@@ -197,6 +197,16 @@ class RobotModel:
     def forward_dynamics(self, q: Vector, v: Vector, tau: Vector) -> Vector:
         """Accelerations q̈ = B⁻¹(τ − C q̇ − g) by ABA [rad/s^2] (a new array)."""
         return pin.aba(self.model, self.data, q, v, tau)
+
+    @property
+    def torque_buffer(self) -> Vector:
+        """Where :meth:`inverse_dynamics` leaves its torques: a view that each call updates [N·m]."""
+        return self.data.tau
+
+    @property
+    def acceleration_buffer(self) -> Vector:
+        """Where :meth:`forward_dynamics` leaves its accelerations: a view that each call updates."""
+        return self.data.ddq
 
     def integrate(self, q: Vector, v: Vector) -> Vector:
         """Configuration reached from q after moving with velocity v for unit time."""

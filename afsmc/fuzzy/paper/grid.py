@@ -117,6 +117,12 @@ class FuzzySystem(PairwiseEvaluation):
         :meth:`to_mamdani`, equal to this grid's to rounding)."""
         return self.to_mamdani().explain(values)
 
+    @property
+    def compiled(self) -> tuple[tuple[float, float, float, float, int, int], Vector]:
+        """What :meth:`evaluate_scalar` reads: (x low, 1/x width, y low, 1/y width, x terms, y terms)
+        and the outputs at the four corners of each cell, shape (cells, 4) (for compiled kernels)."""
+        return self._grid, self._cell_centers
+
     def rule_centers(self) -> Vector:
         """Centre of each rule's consequent, shape (y.size, x.size)."""
         return self.output.centers[self.rules.output_indices(self.x, self.y, self.output)]
