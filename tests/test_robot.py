@@ -18,7 +18,7 @@ from afsmc import (
     bundled_urdf,
     load_robot,
 )
-from afsmc.model.batch_dynamics import BatchInverseDynamics
+from afsmc.model.loop_dynamics import BatchInverseDynamics
 
 SEED = 20240531
 

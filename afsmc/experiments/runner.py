@@ -8,6 +8,7 @@ a function of the :class:`~afsmc.design.sizing.Design`; adding a controller is o
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import NamedTuple
 
 from numpy.typing import ArrayLike
 
@@ -31,7 +32,7 @@ from afsmc.model.robot import RobotModel
 from afsmc.simulation.plants import plant_class
 from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult
-from afsmc.simulation.simulator import Integrator, OnDivergence, simulate
+from afsmc.simulation.simulator import Engine, Integrator, OnDivergence, simulate
 
 #: Every controller by name: how it is built from a design.
 CONTROLLER_BUILDERS: dict[str, Callable[[Design], Controller]] = {
@@ -102,6 +103,7 @@ def run_scenario(
     plant_model: RobotModel | None = None,
     plant_backend: str = "pinocchio",
     digital_loop: DigitalLoop | None = None,
+    engine: Engine = "fast",
 ) -> SimulationResult:
     """Design and simulate one controller on one scenario; the planar arm unless ``robot`` is given.
 
@@ -122,7 +124,73 @@ def run_scenario(
         plant_backend: Physics engine of the plant: ``"pinocchio"`` or ``"mujoco"``.
         digital_loop: Noise, quantization, delay and velocity estimation between plant and
             controller; ``None`` is the ideal loop. The design is sized for it.
+        engine: ``"fast"`` (compiled, falling back to the reference for what it does not
+            cover) or ``"reference"``: the same numbers (see :func:`afsmc.simulate`).
     """
+    run = prepare_run(
+        scenario,
+        controller,
+        robot,
+        dt,
+        control_dt,
+        duration,
+        q0,
+        q0_offset,
+        plant_model,
+        plant_backend,
+        digital_loop,
+    )
+    return simulate(
+        run.controller,
+        run.plant,
+        run.q0,
+        run.duration,
+        dt=dt,
+        control_dt=run.control_dt,
+        integrator=integrator,
+        on_divergence=on_divergence,
+        info=run.info,
+        digital_loop=run.digital_loop,
+        engine=engine,
+    )
+
+
+class PreparedRun(NamedTuple):
+    """A designed run, ready for :func:`afsmc.simulate` (what :func:`run_scenario` simulates).
+
+    Attributes:
+        controller: The controller, on the nominal model.
+        plant: The uncertain plant.
+        q0: Initial configuration [rad].
+        duration: Simulated time [s].
+        control_dt: Control period [s].
+        info: The result's metadata: scenario, robot record, design record.
+        digital_loop: The design's digital loop, ``None`` for the ideal one.
+    """
+
+    controller: Controller
+    plant: Plant
+    q0: ArrayLike
+    duration: float
+    control_dt: float
+    info: dict[str, object]
+    digital_loop: DigitalLoop | None
+
+
+def prepare_run(
+    scenario: Scenario | str,
+    controller: str,
+    robot: RobotModel | None = None,
+    dt: float = 1e-4,
+    control_dt: float | None = None,
+    duration: float | None = None,
+    q0: ArrayLike | None = None,
+    q0_offset: ArrayLike | None = None,
+    plant_model: RobotModel | None = None,
+    plant_backend: str = "pinocchio",
+    digital_loop: DigitalLoop | None = None,
+) -> PreparedRun:
+    """Design one run of :func:`run_scenario` (same arguments) without simulating it."""
     scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
     if duration is not None:
         scenario = scenario.with_changes(duration=duration)
@@ -139,15 +207,12 @@ def run_scenario(
         if q0_offset is None
         else robot.integrate(plan.start, per_joint("q0_offset", q0_offset, robot.nv, positive=False))
     )
-    return simulate(
+    return PreparedRun(
         build_controller(controller, plan),
         build_plant(scenario, plan, plant_model, plant_backend),
         start if q0 is None else q0,
         scenario.duration,
-        dt=dt,
-        control_dt=control_dt,
-        integrator=integrator,
-        on_divergence=on_divergence,
-        info={"scenario": scenario.name, INFO_KEY: robot_record(robot), **design_record(plan)},
-        digital_loop=None if digital_loop is None else plan.loop,
+        control_dt,
+        {"scenario": scenario.name, INFO_KEY: robot_record(robot), **design_record(plan)},
+        None if digital_loop is None else plan.loop,
     )

@@ -1,4 +1,4 @@
-"""The robot model: with `batch_dynamics`, the only module of afsmc that talks to Pinocchio.
+"""The robot model: with `loop_dynamics`, the only module of afsmc that talks to Pinocchio.
 
 A :class:`RobotModel` wraps a Pinocchio model built from a URDF and exposes the terms of
 the manipulator equation (eq. 1 of the paper) in the project's notation:

@@ -74,6 +74,11 @@ class Friction:
         """Number of per-joint values, ``None`` when one value is for every joint."""
         return _joints(self.viscous, self.coulomb)
 
+    @property
+    def coefficients(self) -> tuple[Vector, Vector]:
+        """(f_d, f_s) with the scale applied, each one value or one per joint [N·m·s/rad, N·m]."""
+        return self._terms
+
     def torque(self, dq: Vector) -> Vector:
         """Friction torque opposing the motion, to be subtracted from τ [N·m]."""
         viscous, coulomb = self._terms
@@ -128,6 +133,11 @@ class PaperDisturbance:
     def joints(self) -> int | None:
         """Number of per-joint values, ``None`` when one value is for every joint."""
         return _joints(self.peak)
+
+    @property
+    def weight(self) -> float | Vector:
+        """The factor on the paper's signal: scale · peak / 92, one or one per joint [-]."""
+        return self._weight
 
     def value(self, t: float) -> float | Vector:
         """τ_d(t) [N·m]: one value for all joints, or one per joint when ``peak`` is per joint."""

@@ -56,14 +56,14 @@ class Sensor:
     def reset(self, q0: Vector, dq0: Vector) -> None:
         """Restart the noise and the estimators from the known initial state (as after homing)."""
         self._rng = np.random.default_rng(self.loop.seed)
-        self._previous_q = self._encoder(np.asarray(q0, dtype=float))
+        self._previous_q = self.encoder(np.asarray(q0, dtype=float))
         self._velocity = np.array(dq0, dtype=float)
         self._estimate = np.vstack([q0, dq0, np.zeros(self.n)]).astype(float)
         self._applied = np.zeros(self.n)
         self._started = False
         self._pending.clear()
 
-    def _encoder(self, q: Vector) -> Vector:
+    def encoder(self, q: Vector) -> Vector:
         """Exact positions through the encoder: quantized, without noise."""
         step = self.loop.quantization
         return q if step == 0.0 else step * np.round(q / step)
@@ -72,7 +72,7 @@ class Sensor:
         """The controller's positions [rad] and velocities [rad/s] at a control sample."""
         loop = self.loop
         q_m = q + self._rng.normal(0.0, loop.noise_q, self.n) if loop.noise_q > 0.0 else q
-        q_m = self._encoder(q_m)
+        q_m = self.encoder(q_m)
         if loop.velocity == "observer":
             return self._observe(q_m)
         if loop.velocity == "difference":

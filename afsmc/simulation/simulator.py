@@ -1,29 +1,37 @@
-"""Closed-loop simulation: fixed-step integration with a sample-and-hold controller."""
+"""Closed-loop simulation: fixed-step integration with a sample-and-hold controller.
+
+Two engines run the same loop: ``"reference"``, the numpy code below, and ``"fast"``
+(:mod:`afsmc.simulation.fast`: compiled kernels around the same Pinocchio calls, bit for bit
+the same numbers). ``"fast"`` is the default; what it does not cover runs on the reference
+engine, and the result's ``info["engine_fallback"]`` says why.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from afsmc.control.controllers.controller import Controller
-from afsmc.core.exceptions import InvalidParameterError, SimulationDivergedError, UnknownNameError
-from afsmc.core.files import finite_json
+from afsmc.core.exceptions import UnknownNameError
 from afsmc.core.types import Vector
-from afsmc.core.validation import per_joint, positive_float, step_count, steps_per_period
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
-from afsmc.simulation.outcome import TrackingCheck, assess
+from afsmc.simulation.loop_settings import INTEGRATORS, Integrator, LoopSettings, OnDivergence, loop_settings
+from afsmc.simulation.outcome import TrackingCheck
 from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.sensor import Sensor
+from afsmc.simulation.trace import Trace, check_divergence, finish
 
-Integrator = Literal["euler", "rk4", "native"]
-OnDivergence = Literal["raise", "return"]
-INTEGRATORS = ("euler", "rk4", "native")
+__all__ = ["ENGINES", "INTEGRATORS", "Engine", "Integrator", "OnDivergence", "simulate"]
+
+Engine = Literal["fast", "reference"]
+#: The simulator's engines: compiled kernels (with a fallback), or the numpy reference.
+ENGINES = ("fast", "reference")
 
 
 def simulate(
@@ -40,6 +48,7 @@ def simulate(
     info: dict[str, object] | None = None,
     digital_loop: DigitalLoop | None = None,
     check: TrackingCheck = TrackingCheck(),
+    engine: Engine = "fast",
 ) -> SimulationResult:
     """Run the controller against the plant from (q0, q̇0) for ``duration`` seconds.
 
@@ -67,54 +76,62 @@ def simulate(
             (exact state, torque applied at once). The result records the true state.
         check: What an ``ok`` run must also satisfy (tracking, joint and torque limits);
             a run that reaches its final time without it ends with another status.
+        engine: ``"fast"`` (compiled kernels; the reference engine, saying why in
+            ``info["engine_fallback"]``, for what they do not cover) or ``"reference"``.
+            Both give the same numbers; ``info["engine"]`` says which ran.
 
     Raises:
         InvalidParameterError: Bad step sizes, duration or initial state.
+        UnknownNameError: An unknown integrator, divergence policy or engine.
         SimulationDivergedError: The run diverged and ``on_divergence == "raise"``.
     """
-    n = plant.nv
-    duration = positive_float("duration", duration)
-    dt = positive_float("dt", dt)
-    control_dt = dt if control_dt is None else positive_float("control_dt", control_dt)
-    hold = steps_per_period(control_dt, dt)
-    max_speed = positive_float("max_speed", max_speed)
-    if integrator not in INTEGRATORS:
-        raise UnknownNameError("integrator", integrator, INTEGRATORS)
-    if on_divergence not in ("raise", "return"):
-        raise UnknownNameError("on_divergence", on_divergence, ("raise", "return"))
-    if controller.robot.nv != n:
-        raise InvalidParameterError("controller", controller.robot.nv, f"a controller for {n} joints")
-    q = plant.robot.check_configuration("q0", q0).copy()
-    dq = np.zeros(n) if dq0 is None else per_joint("dq0", dq0, n, positive=False).copy()
-    advance = _configuration_step(plant.robot)
-    if integrator == "native" and not plant.has_native_step:
-        raise InvalidParameterError(
-            "integrator", integrator, f"'euler' or 'rk4' for the {plant.backend} plant (no engine of its own)"
-        )
-    if digital_loop is not None and not isinstance(digital_loop, DigitalLoop):
-        raise InvalidParameterError("digital_loop", digital_loop, "a DigitalLoop or None")
-    sensor = (
-        None
-        if digital_loop is None or digital_loop.is_ideal
-        else Sensor(digital_loop, controller.robot, control_dt)
+    if engine not in ENGINES:
+        raise UnknownNameError("engine", engine, ENGINES)
+    settings = loop_settings(
+        controller,
+        plant,
+        q0,
+        duration,
+        dt,
+        control_dt,
+        dq0,
+        integrator,
+        max_speed,
+        on_divergence,
+        digital_loop,
     )
-    if sensor is not None:
-        if plant.robot.nq != n:
-            raise InvalidParameterError(
-                "digital_loop", digital_loop, "used on a robot whose q are its joint angles (nq == nv)"
-            )
-        sensor.reset(q, dq)
+    extra: dict[str, Any] = {"engine": "reference"}
+    if engine == "fast":
+        from afsmc.simulation.fast import simulate_fast, unavailable
 
-    steps = step_count(duration, dt, minimum=1)  # at most MAX_STEPS: the log must fit in memory
-    t: Vector = np.arange(steps + 1, dtype=float) * dt
+        reason = unavailable(controller, plant, settings)
+        if reason is None:
+            return simulate_fast(controller, plant, settings, check, dict(info or {}))
+        extra["engine_fallback"] = reason
+    return _reference(controller, plant, settings, check, {**extra, **(info or {})})
+
+
+def _reference(
+    controller: Controller, plant: Plant, settings: LoopSettings, check: TrackingCheck, info: dict[str, Any]
+) -> SimulationResult:
+    """The numpy loop: the controller's and the plant's own methods at every step."""
+    n = plant.nv
+    dt, hold, steps, integrator = settings.dt, settings.hold, settings.steps, settings.integrator
+    q, dq = settings.q0, settings.dq0
+    advance = _configuration_step(plant.robot)
+    loop = settings.sensed
+    sensor = None if loop is None else Sensor(loop, controller.robot, settings.control_dt)
+    if sensor is not None:
+        sensor.reset(q, dq)
+    t = settings.times
     qs = np.full((steps + 1, q.size), np.nan)
     dqs, ss, taus, gains, reaching = (np.full((steps + 1, n), np.nan) for _ in range(5))
     controller.reset()
     plant.reset_actuators()
     dynamic = not plant.actuators.is_ideal
     accel = plant.acceleration
-    speed_squared = max_speed * max_speed
-    status, message, last = "ok", "", steps
+    speed_squared = settings.max_speed * settings.max_speed
+    status, last = "ok", steps
     for k in range(steps + 1):
         tk = float(t[k])
         if k % hold == 0:
@@ -137,50 +154,13 @@ def simulate(
         else:
             q, dq = plant.native_step(tk, q, dq, tau, dt)
         if not dq @ dq <= speed_squared:  # also catches NaN
-            status = "diverged"
-            message = f"joint speed norm beyond {max_speed:g} rad/s or non-finite state"
-            last = k
+            status, last = "diverged", k
             break
-    if status != "ok" and on_divergence == "raise":
-        raise SimulationDivergedError(float(t[last + 1]), message)
+    check_divergence(settings, status, last)
     keep = slice(0, last + 1)
     q_d, dq_d, _ = sample(controller.trajectory, t[keep])
-    e = _tracking_error(plant.robot, qs[keep], q_d)
-    if status == "ok":
-        outcome = assess(plant.robot, t[keep], qs[keep], e, taus[keep], plant.torque_limit, check)
-        status, message = outcome.status, outcome.message
-        verdict = finite_json(
-            {"saturation_share": outcome.saturation_share, "peak_torque_ratio": outcome.peak_torque_ratio}
-        )
-    else:
-        verdict = {}
-    return SimulationResult(
-        t=t[keep],
-        q=qs[keep],
-        dq=dqs[keep],
-        q_d=q_d,
-        dq_d=dq_d,
-        e=e,
-        s=ss[keep],
-        tau=taus[keep],
-        gain=gains[keep],
-        u_r=reaching[keep],
-        info={
-            "controller": controller.name,
-            "dt": dt,
-            "control_dt": control_dt,
-            "integrator": integrator,
-            "duration": duration,
-            "robot": controller.robot.source,
-            "plant": plant.describe(),
-            "plant_backend": plant.backend,
-            "digital_loop": "ideal" if digital_loop is None else digital_loop.describe(),
-            **verdict,
-            **(info or {}),
-        },
-        status=status,
-        message=message,
-    )
+    trace = Trace(t[keep], qs[keep], dqs[keep], q_d, dq_d, ss[keep], taus[keep], gains[keep], reaching[keep])
+    return finish(controller, plant, settings, trace, status, check, info)
 
 
 def _configuration_step(robot: RobotModel) -> Callable[[Vector, Vector], Vector]:
@@ -188,13 +168,6 @@ def _configuration_step(robot: RobotModel) -> Callable[[Vector, Vector], Vector]
     if robot.nq == robot.nv:
         return np.add
     return robot.integrate
-
-
-def _tracking_error(robot: RobotModel, q: Vector, q_d: Vector) -> Vector:
-    """e = q_d ⊖ q per step: the difference, or Pinocchio's for continuous joints."""
-    if robot.nq == robot.nv:
-        return q_d - q
-    return np.array([robot.difference(a, b) for a, b in zip(q, q_d, strict=True)])
 
 
 def _rk4_step(

@@ -18,6 +18,7 @@ from afsmc.control.kernels import law
 from afsmc.control.kernels.pack import cell_count, pack, unsupported
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
+from afsmc.model.loop_dynamics import bound_inverse_dynamics
 
 
 class ControlKernel:
@@ -65,8 +66,9 @@ class ControlKernel:
         for r, controller in enumerate(controllers):
             pack(controller, r, self.joint, self.run, self.cells)
         self.reset()
-        robot = controllers[0].robot
+        robot, x = controllers[0].robot, self.signals
         self._u_eq = robot.torque_buffer.reshape(1, n)
+        self._rnea = bound_inverse_dynamics(robot, x[law.X_Q, 0], x[law.X_DQ, 0], x[law.X_AREF, 0])
 
     @property
     def runs(self) -> int:
@@ -92,11 +94,9 @@ class ControlKernel:
 
     def update(self, t: float) -> None:
         """One control update of a one-run kernel at time ``t`` [s] from the (q, q̇) in ``signals``."""
-        signals = self.signals
-        robot = self.controllers[0].robot
-        law.prepare(t, self.joint, self.run, signals)
-        robot.inverse_dynamics(signals[law.X_Q, 0], signals[law.X_DQ, 0], signals[law.X_AREF, 0])
-        law.react(t, self.joint, self.run, self.cells, self._u_eq, signals)
+        law.prepare(t, self.joint, self.run, self.signals)
+        self._rnea()
+        law.react(t, self.joint, self.run, self.cells, self._u_eq, self.signals)
 
     def step(self, t: float, q: Vector, dq: Vector) -> ControlOutput:
         """What :meth:`Controller.step` returns, computed by the kernel (one-run kernels only).

@@ -1,4 +1,8 @@
-"""Inverse dynamics of many states of one robot in one call: Pinocchio's ``rneaInParallel``.
+"""Dynamics for compiled loops: Pinocchio's calls bound to arrays, and the RNEA of a batch of states.
+
+A loop that updates its arrays in place calls :func:`bound_inverse_dynamics` and
+:func:`bound_forward_dynamics` with no arguments and reads the results where Pinocchio
+leaves them (:attr:`RobotModel.torque_buffer`, :attr:`RobotModel.acceleration_buffer`).
 
 Lockstep batches (:func:`afsmc.simulation.fast.simulate_lockstep`) advance many runs on
 the same nominal model; their equivalent controls are one call here instead of one
@@ -10,10 +14,23 @@ the last bits, so plants keep one ``forward_dynamics`` call per run (docs/perfor
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from functools import partial
+
 import pinocchio as pin
 
 from afsmc.core.types import Vector
 from afsmc.model.robot import RobotModel
+
+
+def bound_inverse_dynamics(robot: RobotModel, q: Vector, v: Vector, a: Vector) -> Callable[[], Vector]:
+    """A call that computes ``robot.inverse_dynamics`` at the current values of q, v and a."""
+    return partial(pin.rnea, robot.model, robot.data, q, v, a)
+
+
+def bound_forward_dynamics(robot: RobotModel, q: Vector, v: Vector, tau: Vector) -> Callable[[], Vector]:
+    """A call that computes ``robot.forward_dynamics`` at the current values of q, v and τ."""
+    return partial(pin.aba, robot.model, robot.data, q, v, tau)
 
 
 class BatchInverseDynamics:

@@ -1,0 +1,210 @@
+"""Tests of afsmc.simulation.fast: the fast engine gives the reference results, or says why it did not run."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from afsmc import (
+    ComputedTorque,
+    DigitalLoop,
+    ModelMismatch,
+    PinocchioPlant,
+    RobotModel,
+    SimulationDivergedError,
+    SimulationResult,
+    SlidingModeControl,
+    Tracking,
+    UnknownNameError,
+    build_plant,
+    compute_metrics,
+    design,
+    get_scenario,
+    load_robot,
+    simulate,
+)
+from afsmc.control.kernels import law
+from afsmc.design.sizing import Design
+from afsmc.experiments.runner import CONTROLLER_BUILDERS, build_controller
+from afsmc.model.actuators import Actuators
+from afsmc.simulation.fast import LockstepRun, simulate_lockstep, step
+from afsmc.simulation.result import ARRAYS
+
+ROBOTS = ("planar_3dof", "ur5", "panda")
+DURATION = 0.3  # [s]
+
+
+def assert_same(fast: SimulationResult, reference: SimulationResult) -> None:
+    """Every array, the status and the metrics of the two results are equal (bit for bit)."""
+    assert (fast.info["engine"], reference.info["engine"]) == ("fast", "reference")
+    assert (fast.status, fast.message) == (reference.status, reference.message)
+    for name in ARRAYS:
+        np.testing.assert_array_equal(getattr(fast, name), getattr(reference, name), err_msg=name)
+    for name, value in compute_metrics(fast).to_dict().items():
+        np.testing.assert_array_equal(value, getattr(compute_metrics(reference), name), err_msg=name)
+
+
+def both(plan: Design, controller: str, **options: object) -> tuple[SimulationResult, SimulationResult]:
+    """The same run of a design on each engine (controller and plant built afresh for each)."""
+    fast, reference = (
+        simulate(
+            build_controller(controller, plan), build_plant(plan.scenario, plan), plan.start, DURATION,
+            engine=engine, **options,  # type: ignore[arg-type]
+        )
+        for engine in ("fast", "reference")
+    )  # fmt: skip
+    return fast, reference
+
+
+@pytest.fixture(scope="module")
+def robots() -> dict[str, RobotModel]:
+    """The planar arm, ur5 and panda."""
+    return {name: RobotModel.planar_arm() if name == "planar_3dof" else load_robot(name) for name in ROBOTS}
+
+
+@pytest.mark.parametrize("scenario", ["tracking", "pick-place"])
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_every_controller_gives_the_reference_results(
+    robots: dict[str, RobotModel], robot: str, scenario: str
+) -> None:
+    """Each controller's fast run equals the reference run: trajectories, torques and metrics, bit for bit."""
+    plan = design(robots[robot], get_scenario(scenario).with_changes(duration=DURATION))
+    for controller in CONTROLLER_BUILDERS:
+        assert_same(*both(plan, controller))
+
+
+def test_a_realistic_board_and_actuators_give_the_reference_results(robots: dict[str, RobotModel]) -> None:
+    """Noise, encoder steps, a 2-sample delay, a filtered-difference velocity, 1 kHz control, lagging noisy
+    saturated actuators: the fast run equals the reference run."""
+    loop = DigitalLoop(noise_q=1e-5, quantization=2 * math.pi / 2**16, delay=2, velocity="difference", seed=3)
+    actuators = Actuators(lag=2e-3, noise=(0.5, 1.0, 0.2, 0.1, 0.1, 0.1), seed=4)
+    scenario = get_scenario("tracking").with_changes(
+        duration=DURATION, actuators=actuators, torque_limits=True
+    )
+    plan = design(robots["ur5"], scenario, 1e-3, loop)
+    for controller in ("smc", "afsmc"):
+        assert_same(*both(plan, controller, control_dt=1e-3, digital_loop=plan.loop))
+    measured = DigitalLoop(noise_q=1e-5, noise_dq=1e-3, delay=1, seed=5)
+    plan = design(
+        robots["planar_3dof"], get_scenario("pick-place").with_changes(duration=DURATION), 1e-4, measured
+    )
+    assert_same(*both(plan, "fsmc", digital_loop=plan.loop))
+
+
+def test_divergence_is_found_at_the_same_step(robots: dict[str, RobotModel]) -> None:
+    """A run thrown beyond the speed bound stops at the reference's step, or raises at its time."""
+    arm = robots["planar_3dof"]
+    plan = design(arm, get_scenario("tracking"))
+    controller = SlidingModeControl(plan.tracking(), k_r=1e9)
+    runs = [
+        simulate(
+            controller, PinocchioPlant(arm), plan.start + 0.5, 0.05, on_divergence="return", engine=engine
+        )  # type: ignore[arg-type]
+        for engine in ("fast", "reference")
+    ]
+    assert runs[0].status == "diverged" and runs[0].t.size < 501
+    assert_same(*runs)
+    times = []
+    for engine in ("fast", "reference"):
+        with pytest.raises(SimulationDivergedError) as info:
+            simulate(controller, PinocchioPlant(arm), plan.start + 0.5, 0.05, engine=engine)  # type: ignore[arg-type]
+        times.append(info.value.time)
+    assert times[0] == times[1]
+
+
+def test_what_the_fast_loop_does_not_cover_runs_on_the_reference_and_says_why(arm: RobotModel) -> None:
+    """RK4, a subclassed controller, a model observer and an unknown engine: each handled and named."""
+    plan = design(arm, get_scenario("tracking").with_changes(duration=0.01))
+
+    class Tweaked(ComputedTorque):
+        name = "tweaked"
+
+    cases = {
+        "the rk4 integrator": {"integrator": "rk4"},
+        "no kernel for controller 'tweaked' (Tweaked)": {"controller": Tweaked(plan.tracking())},
+        "a velocity observer in the digital loop": {
+            "digital_loop": DigitalLoop(noise_q=1e-6, velocity="observer")
+        },
+    }
+    for reason, options in cases.items():
+        controller = options.pop("controller", build_controller("afsmc", plan))
+        result = simulate(controller, build_plant(plan.scenario, plan), plan.start, 0.01, **options)  # type: ignore[arg-type]
+        assert (result.info["engine"], result.info["engine_fallback"]) == ("reference", reason)
+    reference = simulate(build_controller("afsmc", plan), build_plant(plan.scenario, plan), plan.start, 0.01,
+                         engine="reference")  # fmt: skip
+    assert "engine_fallback" not in reference.info
+    with pytest.raises(UnknownNameError, match="unknown engine 'turbo'; known: fast, reference"):
+        simulate(
+            build_controller("afsmc", plan),
+            build_plant(plan.scenario, plan),
+            plan.start,
+            0.01,
+            engine="turbo",
+        )  # type: ignore[arg-type]
+
+
+def test_continuous_joints_run_on_the_reference() -> None:
+    """A robot with continuous joints (nq > nv) falls back to the reference engine, which says so."""
+    robot = load_robot("double_pendulum_continuous")
+    plan = design(
+        robot, get_scenario("tracking").with_changes(duration=0.01, friction=None, disturbance=None)
+    )
+    result = simulate(
+        build_controller("ctc", plan), build_plant(plan.scenario, plan), plan.trajectory(0.0)[0], 0.01
+    )
+    assert result.info["engine"] == "reference"
+    assert "continuous joints" in result.info["engine_fallback"]
+
+
+def test_a_lockstep_batch_gives_each_runs_own_result(robots: dict[str, RobotModel]) -> None:
+    """Runs of every controller on plants of different payloads and masses, one of them diverging,
+    advanced together: each result equals its own reference run; the diverged one stops alone."""
+    arm = robots["planar_3dof"]
+    scenario = get_scenario("tracking").with_changes(duration=DURATION)
+    runs, references = [], []
+    for i, name in enumerate([*CONTROLLER_BUILDERS, "smc"]):
+        mismatch = ModelMismatch(mass_scale=1.0 + 0.1 * i, payload=0.5 * i)
+        plan = design(arm, scenario.with_changes(mismatch=mismatch))
+        diverging = i == len(CONTROLLER_BUILDERS)
+        controller = SlidingModeControl(plan.tracking(), 1e9) if diverging else build_controller(name, plan)
+        q0 = plan.start + (0.5 if diverging else 0.0)
+
+        def plant() -> PinocchioPlant:
+            return PinocchioPlant(arm, mismatch=mismatch) if diverging else build_plant(plan.scenario, plan)  # noqa: B023
+
+        runs.append(LockstepRun(controller, plant(), q0, info={"run": i}))
+        reference = simulate(controller, plant(), q0, DURATION, on_divergence="return", info={"run": i},
+                             engine="reference")  # fmt: skip
+        references.append(reference)
+    results = simulate_lockstep(runs, DURATION)
+    assert [r.status for r in results][-2:] == ["ok", "diverged"]
+    for result, reference in zip(results, references, strict=True):
+        assert result.info["lockstep"] == len(runs) and result.info["run"] == reference.info["run"]
+        assert_same(result, reference)
+
+
+def test_the_loop_reads_the_control_kernels_signals_where_they_are() -> None:
+    """The signal rows the plant kernels use are the control kernel's."""
+    positions = (
+        step.SIGNAL_Q,
+        step.SIGNAL_DQ,
+        step.SIGNAL_COMMAND,
+        step.SIGNAL_S,
+        step.SIGNAL_GAIN,
+        step.SIGNAL_UR,
+    )
+    assert positions == tuple(law.SIGNALS.index(name) for name in ("q", "dq", "command", "s", "gain", "u_r"))
+    assert positions == (law.X_Q, law.X_DQ, law.X_COMMAND, law.X_S, law.X_GAIN, law.X_UR)
+
+
+def test_a_quintic_motion_runs_on_the_reference(arm: RobotModel) -> None:
+    """A controller on a quintic motion runs on the reference engine, which names the trajectory."""
+    from afsmc import QuinticTrajectory, SurfaceGains
+
+    motion = QuinticTrajectory(np.zeros(3), np.full(3, 0.2), 0.05)
+    controller = ComputedTorque(Tracking(arm, motion, SurfaceGains.create(300.0, 250.0, 20.0, 3)))
+    result = simulate(controller, PinocchioPlant(arm, friction=None, disturbance=None), np.zeros(3), 0.1)
+    assert result.info["engine"] == "reference"
+    assert "QuinticTrajectory" in result.info["engine_fallback"]
