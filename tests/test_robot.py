@@ -18,7 +18,7 @@ from afsmc import (
     bundled_urdf,
     load_robot,
 )
-from afsmc.model.loop_dynamics import BatchInverseDynamics
+from afsmc.model.loop_dynamics import BatchInverseDynamics, acceleration_buffer, torque_buffer
 
 SEED = 20240531
 
@@ -190,7 +190,7 @@ def test_limits_are_read(arm: RobotModel) -> None:
 
 def test_the_dynamics_buffers_follow_each_call(arm: RobotModel) -> None:
     """The torque and acceleration buffers, taken once, hold the result of each later call."""
-    tau_view, ddq_view = arm.torque_buffer.reshape(1, 3), arm.acceleration_buffer.reshape(1, 3)
+    tau_view, ddq_view = torque_buffer(arm).reshape(1, 3), acceleration_buffer(arm).reshape(1, 3)
     for k in range(3):
         q, v, a = np.full(3, 0.1 * k), np.full(3, 0.2), np.full(3, k - 1.0)
         np.testing.assert_array_equal(tau_view[0], arm.inverse_dynamics(q, v, a))

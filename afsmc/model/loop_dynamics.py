@@ -2,7 +2,7 @@
 
 A loop that updates its arrays in place calls :func:`bound_inverse_dynamics` and
 :func:`bound_forward_dynamics` with no arguments and reads the results where Pinocchio
-leaves them (:attr:`RobotModel.torque_buffer`, :attr:`RobotModel.acceleration_buffer`).
+leaves them (:func:`torque_buffer`, :func:`acceleration_buffer`).
 
 Lockstep batches (:func:`afsmc.simulation.fast.simulate_lockstep`) advance many runs on
 the same nominal model; their equivalent controls are one call here instead of one
@@ -21,6 +21,16 @@ import pinocchio as pin
 
 from afsmc.core.types import Vector
 from afsmc.model.robot import RobotModel
+
+
+def torque_buffer(robot: RobotModel) -> Vector:
+    """Where ``robot.inverse_dynamics`` leaves its torques: a view that each call updates [N·m]."""
+    return robot.data.tau
+
+
+def acceleration_buffer(robot: RobotModel) -> Vector:
+    """Where ``robot.forward_dynamics`` leaves its accelerations: a view that each call updates."""
+    return robot.data.ddq
 
 
 def bound_inverse_dynamics(robot: RobotModel, q: Vector, v: Vector, a: Vector) -> Callable[[], Vector]:

@@ -198,16 +198,6 @@ class RobotModel:
         """Accelerations q̈ = B⁻¹(τ − C q̇ − g) by ABA [rad/s^2] (a new array)."""
         return pin.aba(self.model, self.data, q, v, tau)
 
-    @property
-    def torque_buffer(self) -> Vector:
-        """Where :meth:`inverse_dynamics` leaves its torques: a view that each call updates [N·m]."""
-        return self.data.tau
-
-    @property
-    def acceleration_buffer(self) -> Vector:
-        """Where :meth:`forward_dynamics` leaves its accelerations: a view that each call updates."""
-        return self.data.ddq
-
     def integrate(self, q: Vector, v: Vector) -> Vector:
         """Configuration reached from q after moving with velocity v for unit time."""
         return np.array(pin.integrate(self.model, q, v))

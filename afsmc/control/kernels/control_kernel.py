@@ -18,7 +18,7 @@ from afsmc.control.kernels import law
 from afsmc.control.kernels.pack import cell_count, pack, unsupported
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
-from afsmc.model.loop_dynamics import bound_inverse_dynamics
+from afsmc.model.loop_dynamics import bound_inverse_dynamics, torque_buffer
 
 
 class ControlKernel:
@@ -67,7 +67,7 @@ class ControlKernel:
             pack(controller, r, self.joint, self.run, self.cells)
         self.reset()
         robot, x = controllers[0].robot, self.signals
-        self._u_eq = robot.torque_buffer.reshape(1, n)
+        self._u_eq = torque_buffer(robot).reshape(1, n)
         self._rnea = bound_inverse_dynamics(robot, x[law.X_Q, 0], x[law.X_DQ, 0], x[law.X_AREF, 0])
 
     @property

@@ -4,8 +4,8 @@ Each physics step is at most four kernel calls and two Pinocchio calls: at a con
 sample :func:`~afsmc.control.kernels.law.prepare`, the RNEA at a_ref and
 :func:`~afsmc.control.kernels.law.react`; then :func:`~afsmc.simulation.fast.step.act`,
 the plant's ABA and :func:`~afsmc.simulation.fast.step.advance`. Pinocchio's results are
-read where it leaves them (:attr:`RobotModel.torque_buffer
-<afsmc.model.robot.RobotModel.torque_buffer>`), the log is allocated before the loop, and
+read where it leaves them (:func:`~afsmc.model.loop_dynamics.torque_buffer`), the log is
+allocated before the loop, and
 the loop allocates nothing of its own.
 
 A lockstep batch advances runs that share the controller's nominal model together: one
@@ -25,7 +25,13 @@ import numpy as np
 from afsmc.control.controllers.controller import Controller
 from afsmc.control.kernels import ControlKernel, law
 from afsmc.core.types import Vector
-from afsmc.model.loop_dynamics import BatchInverseDynamics, bound_forward_dynamics, bound_inverse_dynamics
+from afsmc.model.loop_dynamics import (
+    BatchInverseDynamics,
+    acceleration_buffer,
+    bound_forward_dynamics,
+    bound_inverse_dynamics,
+    torque_buffer,
+)
 from afsmc.simulation.fast import step
 from afsmc.simulation.fast.arrays import LoopArrays, loop_arrays
 from afsmc.simulation.loop_settings import LoopSettings
@@ -43,8 +49,8 @@ def simulate_fast(
     n, x, joint = plant.nv, kernel.signals, arrays.joint
     inverse = bound_inverse_dynamics(controller.robot, x[law.X_Q, 0], x[law.X_DQ, 0], x[law.X_AREF, 0])
     forward = bound_forward_dynamics(plant.robot, joint[0, step.Q], joint[0, step.DQ], joint[0, step.LOAD])
-    u_eq = controller.robot.torque_buffer.reshape(1, n)
-    ddq = plant.robot.acceleration_buffer.reshape(1, n)
+    u_eq = torque_buffer(controller.robot).reshape(1, n)
+    ddq = acceleration_buffer(plant.robot).reshape(1, n)
     _loop(kernel, arrays, settings, (inverse, u_eq), (forward, ddq), lambda: True)
     return _results(kernel, arrays, [plant], [settings], [check], [{"engine": "fast", **info}])[0]
 
