@@ -12,6 +12,7 @@ Modules, in the order data flows through them:
 - ``sampling``: seeded distributions and the sample table.
 - ``parameters``: what each uncertain parameter changes in a scenario.
 - ``runs``: one run on a worker, from plain data to one row.
+- ``lockstep``: the runs of one task simulated together, with the same rows.
 - ``execution``: Dask clusters, batching, faults.
 - ``storage``: Parquet or CSV, appended as rows arrive.
 - ``sweep``: plan and run a campaign; resume.

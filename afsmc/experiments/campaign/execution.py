@@ -1,7 +1,8 @@
 """Running batches of runs on Dask distributed: a LocalCluster by default, or an existing scheduler.
 
 Runs are grouped into tasks (:func:`batch_size`) so that Dask's per-task cost (a few
-milliseconds) stays small against the runs themselves. At most a few tasks per worker
+milliseconds) stays small against the runs themselves; a task simulates its runs in
+lockstep (:func:`~afsmc.experiments.campaign.lockstep.run_lockstep`). At most a few tasks per worker
 are in flight, so memory stays flat however many runs a campaign has. When a worker dies
 its tasks are re-run elsewhere by the scheduler; each task's rows reach the caller once.
 """
@@ -17,7 +18,8 @@ from typing import Any
 
 from afsmc.core.dependencies import optional_import
 from afsmc.experiments.campaign.errors import CampaignError, SchedulerUnavailableError
-from afsmc.experiments.campaign.runs import RunSetup, RunSpec, error_row, run_batch
+from afsmc.experiments.campaign.lockstep import run_lockstep
+from afsmc.experiments.campaign.runs import RunSetup, RunSpec, error_row
 
 #: Called with the rows of each finished task, in completion order.
 OnRows = Callable[[list[dict[str, Any]]], None]
@@ -160,7 +162,7 @@ def execute(
     def submit_next() -> None:
         batch = next(batches, None)
         if batch is not None:
-            future = client.submit(run_batch, setup, batch, pure=False)
+            future = client.submit(run_lockstep, setup, batch, pure=False)
             pending[future] = batch
             completed.add(future)
 

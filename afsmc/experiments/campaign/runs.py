@@ -25,6 +25,8 @@ from afsmc.experiments.runner import run_scenario
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
+from afsmc.simulation.result import SimulationResult
+from afsmc.simulation.simulator import Engine
 
 #: Per-run indices; each is also stored per joint (``iae_1``, ...) except where noted.
 METRICS = {
@@ -145,26 +147,36 @@ def campaign_loop(setup: RunSetup, inputs: RunInputs) -> DigitalLoop | None:
     return None if loop.is_ideal else loop
 
 
-def run_one(setup: RunSetup, spec: RunSpec) -> dict[str, Any]:
-    """Simulate one run and return its row; failures are rows with status ``"error"``."""
+def run_one(setup: RunSetup, spec: RunSpec, engine: Engine = "fast") -> dict[str, Any]:
+    """Simulate one run and return its row; failures are rows with status ``"error"``.
+
+    ``engine`` is the simulator's (:func:`afsmc.simulate`): both give the same row.
+    """
     start = time.perf_counter()
-    row: dict[str, Any] = {"run": spec.run, "sample": spec.sample, "controller": spec.controller}
-    row.update(dict(spec.values))
     try:
         scenario, robot, options = build_run(setup, spec)
-        result = run_scenario(scenario, spec.controller, robot, on_divergence="return", **options)
-        metrics = compute_metrics(result)
+        result = run_scenario(
+            scenario, spec.controller, robot, on_divergence="return", engine=engine, **options
+        )
+        row = result_row(spec, result)
     except Exception as exc:  # a row must come back whatever happened
         row = error_row(setup, spec, f"{type(exc).__name__}: {exc}")
-    else:
-        row.update(status=result.status, message=result.message, t_end=float(result.t[-1]))
-        for name in ("iae", "itae", "ise", "chattering"):
-            per_joint = getattr(metrics, name)
-            row[name] = float(np.sum(per_joint))
-            if name in PER_JOINT:
-                row.update({f"{name}_{j + 1}": float(x) for j, x in enumerate(per_joint)})
-        row["max_abs_error"] = float(np.max(metrics.max_abs_error))
     row["wall_time"] = time.perf_counter() - start
+    return row
+
+
+def result_row(spec: RunSpec, result: SimulationResult) -> dict[str, Any]:
+    """The row of a simulated run (its wall time left out): status, end time and metrics."""
+    metrics = compute_metrics(result)
+    row: dict[str, Any] = {"run": spec.run, "sample": spec.sample, "controller": spec.controller}
+    row.update(dict(spec.values))
+    row.update(status=result.status, message=result.message, t_end=float(result.t[-1]))
+    for name in ("iae", "itae", "ise", "chattering"):
+        per_joint = getattr(metrics, name)
+        row[name] = float(np.sum(per_joint))
+        if name in PER_JOINT:
+            row.update({f"{name}_{j + 1}": float(x) for j, x in enumerate(per_joint)})
+    row["max_abs_error"] = float(np.max(metrics.max_abs_error))
     return row
 
 
@@ -177,6 +189,10 @@ def error_row(setup: RunSetup, spec: RunSpec, message: str) -> dict[str, Any]:
     return row
 
 
-def run_batch(setup: RunSetup, specs: Sequence[RunSpec]) -> list[dict[str, Any]]:
-    """Rows of several runs, in order: the body of one Dask task."""
-    return [run_one(setup, spec) for spec in specs]
+def run_batch(setup: RunSetup, specs: Sequence[RunSpec], engine: Engine = "fast") -> list[dict[str, Any]]:
+    """Rows of several runs simulated one after the other, in order (the unbatched path).
+
+    Campaigns run their tasks in lockstep instead
+    (:func:`~afsmc.experiments.campaign.lockstep.run_lockstep`), with the same rows.
+    """
+    return [run_one(setup, spec, engine) for spec in specs]

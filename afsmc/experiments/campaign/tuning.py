@@ -26,10 +26,11 @@ from afsmc.design.sizing import design
 from afsmc.experiments.campaign.config import CampaignConfig
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.execution import dask_client, distributed_module, worker_count
+from afsmc.experiments.campaign.lockstep import run_lockstep
 from afsmc.experiments.campaign.loop_table import loop_from_table
 from afsmc.experiments.campaign.preset_files import write_preset
 from afsmc.experiments.campaign.progress import ProgressBar
-from afsmc.experiments.campaign.runs import RunSetup, RunSpec, cached_robot, run_one
+from afsmc.experiments.campaign.runs import RunSetup, RunSpec, cached_robot
 from afsmc.experiments.campaign.sweep import plan_campaign
 from afsmc.experiments.campaign.tuning_space import SearchRange, TuningSettings, default_space, design_values
 
@@ -55,10 +56,14 @@ def tuned_table(
 def evaluate(
     setup: RunSetup, controller: str, samples: Sequence[tuple[tuple[str, float], ...]], weight: float
 ) -> dict[str, Any]:
-    """The objective of one trial (runs on a worker): the worst sample's ΣIAE + w·Σchattering."""
+    """The objective of one trial (runs on a worker): the worst sample's ΣIAE + w·Σchattering.
+
+    The samples run in lockstep; a trial with a failed sample gets :data:`PENALTY` and the
+    first failed sample's row, as when the samples ran one by one and stopped there.
+    """
     worst: dict[str, Any] = {"objective": -1.0, "status": "ok", "iae": 0.0, "chattering": 0.0, "sample": -1}
-    for i, values in enumerate(samples):
-        row = run_one(setup, RunSpec(i, i, controller, values))
+    rows = run_lockstep(setup, [RunSpec(i, i, controller, values) for i, values in enumerate(samples)])
+    for i, row in enumerate(rows):
         if row["status"] != "ok":
             return {
                 "objective": PENALTY,

@@ -1,0 +1,48 @@
+"""A campaign task in lockstep: its runs designed one by one, then simulated together.
+
+The runs of a task share the campaign's robot, so their controllers share a nominal model
+and advance together on the fast loop (:func:`afsmc.simulation.fast.simulate_lockstep`):
+one batched RNEA for all controllers, one ABA per plant (each sample's plant differs).
+Each row is the one :func:`~afsmc.experiments.campaign.runs.run_one` gives, but for its
+wall time, which is the task's shared equally among its runs. A run that cannot be built
+is an ``"error"`` row; a run that diverges stops alone with its ``"diverged"`` row.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from typing import Any
+
+from afsmc.experiments.campaign.runs import RunSetup, RunSpec, build_run, error_row, result_row, run_one
+from afsmc.experiments.runner import PreparedRun, prepare_run
+from afsmc.simulation.fast import LockstepRun, simulate_lockstep
+
+
+def run_lockstep(setup: RunSetup, specs: Sequence[RunSpec]) -> list[dict[str, Any]]:
+    """Rows of the runs, in order, those of equal length and period simulated together: one Dask task."""
+    start = time.perf_counter()
+    rows: dict[int, dict[str, Any]] = {}
+    groups: dict[tuple[float, float], list[tuple[int, PreparedRun]]] = {}
+    for i, spec in enumerate(specs):
+        try:
+            scenario, robot, options = build_run(setup, spec)
+            options.pop("integrator")
+            run = prepare_run(scenario, spec.controller, robot, **options)
+        except Exception as exc:  # a row must come back whatever happened
+            rows[i] = error_row(setup, spec, f"{type(exc).__name__}: {exc}")
+        else:
+            groups.setdefault((run.duration, run.control_dt), []).append((i, run))
+    for (duration, control_dt), members in groups.items():
+        runs = [LockstepRun(r.controller, r.plant, r.q0, r.digital_loop, r.info) for _, r in members]
+        try:
+            results = simulate_lockstep(runs, duration, setup.dt, control_dt, setup.integrator)  # type: ignore[arg-type]
+            rows.update(
+                (i, result_row(specs[i], result)) for (i, _), result in zip(members, results, strict=True)
+            )
+        except Exception:  # then each run alone, which turns its own failure into its row
+            rows.update((i, run_one(setup, specs[i])) for i, _ in members)
+    share = (time.perf_counter() - start) / max(1, len(specs))
+    for row in rows.values():
+        row["wall_time"] = share
+    return [rows[i] for i in range(len(specs))]
