@@ -3,16 +3,20 @@
 from __future__ import annotations
 
 import math
+from dataclasses import fields, is_dataclass, replace
 from typing import Any
 
 import numpy as np
 
+from afsmc import DigitalLoop, ModelMismatch, RobotModel, design, get_scenario
 from afsmc.experiments.campaign import parse_config
 from afsmc.experiments.campaign.lockstep import run_lockstep
-from afsmc.experiments.campaign.runs import RunSpec, run_batch
+from afsmc.experiments.campaign.runs import RunSpec, cached_design, run_batch
 from afsmc.experiments.campaign.sweep import CampaignPlan, plan_campaign
 from afsmc.experiments.campaign.tuning import evaluate
 from afsmc.experiments.runner import CONTROLLERS
+from afsmc.model.actuators import Actuators
+from afsmc.model.trajectories import sample
 
 
 def _plan(samples: int, dt: float = 1e-4, **uncertain: Any) -> CampaignPlan:
@@ -43,6 +47,15 @@ def assert_same_rows(got: list[dict[str, Any]], expected: list[dict[str, Any]]) 
                 isinstance(value, float) and math.isnan(value) and math.isnan(a[name])
             )
             assert same, f"{name} of run {b['run']}: {a[name]!r} != {value!r}"
+
+
+def assert_same_values(a: object, b: object, name: str) -> None:
+    """Equal numbers, arrays, or dataclasses of them, field by field."""
+    if is_dataclass(a) and is_dataclass(b):
+        for field in fields(a):
+            assert_same_values(getattr(a, field.name), getattr(b, field.name), f"{name}.{field.name}")
+    else:
+        np.testing.assert_array_equal(a, b, err_msg=name)  # type: ignore[arg-type]
 
 
 def test_rows_in_lockstep_are_the_reference_rows() -> None:
@@ -79,3 +92,30 @@ def test_a_tuning_trial_is_the_worst_of_its_samples() -> None:
     objectives = [row["iae"] + 1e-4 * row["chattering"] for row in rows]
     assert trial["status"] == "ok" and trial["sample"] == int(np.argmax(objectives))
     assert trial["objective"] == max(objectives)
+
+
+def test_a_design_reads_neither_the_plants_mismatch_nor_its_actuators_nor_the_noise_seed(
+    arm: RobotModel,
+) -> None:
+    """Designs differing in mismatch, actuators and loop seed are equal but for those (as the cache needs)."""
+    scenario = get_scenario("tracking")
+    loop = DigitalLoop(noise_q=1e-5, noise_dq=1e-3, seed=1)
+    other = scenario.with_changes(mismatch=ModelMismatch(2.0, 1.5), actuators=Actuators(1e-3, 0.5, 3))
+    a, b = design(arm, scenario, 1e-4, loop), design(arm, other, 1e-4, replace(loop, seed=9))
+    for field in fields(a):
+        if field.name not in ("scenario", "robot", "trajectory", "loop"):
+            assert_same_values(getattr(a, field.name), getattr(b, field.name), field.name)
+    assert replace(a.loop, seed=0) == replace(b.loop, seed=0)
+    times = np.linspace(0.0, 4.0, 41)
+    np.testing.assert_array_equal(sample(a.trajectory, times)[0], sample(b.trajectory, times)[0])
+
+
+def test_samples_that_share_a_design_get_their_own_scenario_and_seed(arm: RobotModel) -> None:
+    """The remembered design comes back with the asking run's scenario and loop seed."""
+    scenario = get_scenario("tracking").with_changes(duration=0.2)
+    loop = DigitalLoop(noise_q=1e-5, seed=1)
+    first = cached_design(arm, scenario, 1e-4, loop)
+    heavy = scenario.with_changes(mismatch=ModelMismatch(payload=1.0))
+    second = cached_design(arm, heavy, 1e-4, replace(loop, seed=2))
+    assert first.scenario is scenario and second.scenario is heavy
+    assert (first.loop.seed, second.loop.seed) == (1, 2) and second.gains is first.gains

@@ -155,6 +155,24 @@ def run_scenario(
     )
 
 
+#: Designs a run and checks its motion: (robot, scenario, control period [s], loop) -> design.
+Designer = Callable[[RobotModel, Scenario, float, DigitalLoop | None], Design]
+
+
+def checked_design(
+    robot: RobotModel, scenario: Scenario, control_dt: float, digital_loop: DigitalLoop | None
+) -> Design:
+    """The scenario's design on the robot, its motion checked against the joint limits.
+
+    Raises:
+        InvalidParameterError: See :func:`~afsmc.design.sizing.design` and
+            :func:`~afsmc.model.fitted_motion.check_within_limits`.
+    """
+    plan = design(robot, scenario, control_dt, digital_loop)
+    check_within_limits(plan.trajectory, robot, scenario.duration)
+    return plan
+
+
 class PreparedRun(NamedTuple):
     """A designed run, ready for :func:`afsmc.simulate` (what :func:`run_scenario` simulates).
 
@@ -189,8 +207,13 @@ def prepare_run(
     plant_model: RobotModel | None = None,
     plant_backend: str = "pinocchio",
     digital_loop: DigitalLoop | None = None,
+    designer: Designer | None = None,
 ) -> PreparedRun:
-    """Design one run of :func:`run_scenario` (same arguments) without simulating it."""
+    """Design one run of :func:`run_scenario` (same arguments) without simulating it.
+
+    ``designer`` designs and checks the motion (:func:`checked_design` by default); a
+    campaign passes one that remembers the designs of its worker.
+    """
     scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
     if duration is not None:
         scenario = scenario.with_changes(duration=duration)
@@ -200,8 +223,7 @@ def prepare_run(
     steps_per_period(control_dt, dt)
     if controller not in CONTROLLER_BUILDERS:
         raise UnknownNameError("controller", controller, CONTROLLERS)
-    plan = design(robot, scenario, control_dt, digital_loop)
-    check_within_limits(plan.trajectory, robot, scenario.duration)
+    plan = (designer or checked_design)(robot, scenario, control_dt, digital_loop)
     start = (
         plan.start
         if q0_offset is None

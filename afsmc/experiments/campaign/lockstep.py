@@ -3,8 +3,10 @@
 The runs of a task share the campaign's robot, so their controllers share a nominal model
 and advance together on the fast loop (:func:`afsmc.simulation.fast.simulate_lockstep`):
 one batched RNEA for all controllers, one ABA per plant (each sample's plant differs).
-Each row is the one :func:`~afsmc.experiments.campaign.runs.run_one` gives, but for its
-wall time, which is the task's shared equally among its runs. A run that cannot be built
+Samples that differ only in what the design does not read share their design
+(:func:`~afsmc.experiments.campaign.runs.cached_design`). Each row is the one
+:func:`~afsmc.experiments.campaign.runs.run_one` gives, but for its wall time, which is the
+task's shared equally among its runs. A run that cannot be built
 is an ``"error"`` row; a run that diverges stops alone with its ``"diverged"`` row.
 """
 
@@ -14,7 +16,15 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
-from afsmc.experiments.campaign.runs import RunSetup, RunSpec, build_run, error_row, result_row, run_one
+from afsmc.experiments.campaign.runs import (
+    RunSetup,
+    RunSpec,
+    build_run,
+    cached_design,
+    error_row,
+    result_row,
+    run_one,
+)
 from afsmc.experiments.runner import PreparedRun, prepare_run
 from afsmc.simulation.fast import LockstepRun, simulate_lockstep
 
@@ -28,7 +38,7 @@ def run_lockstep(setup: RunSetup, specs: Sequence[RunSpec]) -> list[dict[str, An
         try:
             scenario, robot, options = build_run(setup, spec)
             options.pop("integrator")
-            run = prepare_run(scenario, spec.controller, robot, **options)
+            run = prepare_run(scenario, spec.controller, robot, **options, designer=cached_design)
         except Exception as exc:  # a row must come back whatever happened
             rows[i] = error_row(setup, spec, f"{type(exc).__name__}: {exc}")
         else:

@@ -18,11 +18,14 @@ import numpy as np
 
 from afsmc.analysis.metrics import compute_metrics
 from afsmc.design.scenario import Scenario
+from afsmc.design.sizing import Design
 from afsmc.experiments.campaign.loop_table import loop_from_table
 from afsmc.experiments.campaign.parameters import RunInputs, apply_sample
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
-from afsmc.experiments.runner import run_scenario
+from afsmc.experiments.runner import checked_design, run_scenario
+from afsmc.model.actuators import Actuators
 from afsmc.model.digital_loop import DigitalLoop
+from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.result import SimulationResult
@@ -100,6 +103,8 @@ def metric_columns(joints: int) -> list[str]:
 
 
 _local = threading.local()
+#: Designs each worker thread remembers (:func:`cached_design`).
+DESIGNS_KEPT = 64
 _scenarios: dict[str, Scenario] = {}
 
 
@@ -110,6 +115,28 @@ def cached_robot(spec: str, joints: tuple[str, ...] | None = None) -> RobotModel
     if key not in cache:
         cache[key] = load_robot(spec, joints=None if joints is None else list(joints))
     return cache[key]
+
+
+def cached_design(
+    robot: RobotModel, scenario: Scenario, control_dt: float, loop: DigitalLoop | None
+) -> Design:
+    """The checked design of a run (:func:`~afsmc.experiments.runner.checked_design`), kept per thread.
+
+    The design reads neither the plant's mismatch and actuators nor the seed of the loop's
+    noise, so samples that differ only in those share one design, given back with their
+    own scenario and loop.
+    """
+    cache: dict[tuple[Any, ...], Design] = _local.__dict__.setdefault("designs", {})
+    shared = replace(scenario, mismatch=ModelMismatch(), actuators=Actuators())
+    key = (id(robot), shared, control_dt, None if loop is None else replace(loop, seed=0))
+    if key not in cache:
+        if len(cache) >= DESIGNS_KEPT:
+            cache.clear()
+        cache[key] = checked_design(robot, shared, control_dt, loop)
+    plan = cache[key]
+    return replace(
+        plan, scenario=scenario, loop=plan.loop if loop is None else replace(plan.loop, seed=loop.seed)
+    )
 
 
 def noise_seed(seed: int, sample: int) -> int:
