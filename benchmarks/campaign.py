@@ -1,39 +1,51 @@
-"""Campaign throughput on Dask: runs per second on 1 and 2 workers, and Dask's overhead per run.
+"""Campaign throughput: simulated seconds per core-second, unbatched reference beside lockstep batches.
 
-The same runs (AFSMC on the tracking scenario with sampled payload, friction and initial
-offsets; 0.5 s simulated at 10 kHz each) are timed three ways in one invocation:
+The same campaign runs (AFSMC on the tracking scenario, sampled payload, friction and
+initial offset, dt = 1e-4 s) are timed in one invocation, in rounds that interleave:
 
-1. a plain loop in this process (``afsmc.experiments.campaign.runs.run_batch``), no Dask;
-2. a LocalCluster of 1 single-threaded worker process, through
-   ``afsmc.experiments.campaign.execution.execute``;
-3. a LocalCluster of 2 such workers.
+1. unbatched, reference engine: ``run_batch(..., engine="reference")``, today's path
+   (the first ``--reference-runs`` runs only: it is the slow one);
+2. unbatched, fast engine: ``run_batch(...)``, one run after the other;
+3. lockstep: ``run_lockstep`` on tasks of ``--batch`` runs, as a campaign's Dask task does;
+4. lockstep on LocalClusters of 1 and 2 single-threaded worker processes
+   (``afsmc.experiments.campaign.execution.execute``), core-seconds = workers × wall time.
 
-Cluster start-up and the first import of afsmc on each worker are timed apart and
-excluded from the throughput (they are paid once per campaign, not per run). Each timing
-is the best of ``--repeat`` interleaved rounds. Targets: 2 workers >= 1.7x one worker; Dask overhead
-< 10 % of a run. On a shared machine the ratios move with the load of other processes.
+In-process paths count CPU time (``time.process_time``). Every round draws new samples
+(the campaign seed changes), so no path reuses another's designs. Each round checks that
+the lockstep rows equal the reference rows (every metric, relative difference 0 expected,
+1e-9 allowed). Cluster start-up and the first import on each worker are excluded.
 
-    python benchmarks/campaign.py            # 32 runs of 0.5 s, best of 3
+    python benchmarks/campaign.py            # 16 runs of 4 s, 3 rounds
+    python benchmarks/campaign.py --duration 0.5 --runs 32
     python benchmarks/campaign.py --quick    # smoke test of the script, not a measurement
 """
 
 from __future__ import annotations
 
 import argparse
+import logging
+import math
 import os
+import statistics
 import time
+from collections.abc import Callable
 from typing import Any
 
 from afsmc.experiments.campaign import parse_config
 from afsmc.experiments.campaign.execution import execute, local_cluster
-from afsmc.experiments.campaign.runs import RunSetup, RunSpec, load_robot, run_batch
+from afsmc.experiments.campaign.lockstep import run_lockstep
+from afsmc.experiments.campaign.runs import METRICS, RunSetup, RunSpec, load_robot, run_batch
 from afsmc.experiments.campaign.sweep import plan_campaign
 
+#: Target of issue 13: simulated seconds per core-second of the lockstep path on the planar arm.
+TARGET = 25.0
 
-def _plan(runs: int, duration: float) -> tuple[RunSetup, list[RunSpec]]:
+
+def plan(runs: int, duration: float, seed: int) -> tuple[RunSetup, list[RunSpec]]:
+    """A campaign of ``runs`` AFSMC runs of ``duration`` seconds on seeded samples."""
     config = parse_config(
         {
-            "campaign": {"controllers": ["afsmc"], "samples": runs, "seed": 1},
+            "campaign": {"controllers": ["afsmc"], "samples": runs, "seed": seed},
             "scenario": {"base": "tracking", "duration": duration},
             "simulation": {"dt": 1e-4},
             "uncertain": {
@@ -44,100 +56,113 @@ def _plan(runs: int, duration: float) -> tuple[RunSetup, list[RunSpec]]:
         },
         "benchmark",
     )
-    plan = plan_campaign(config)
-    return plan.setup, plan.specs
+    campaign = plan_campaign(config)
+    return campaign.setup, campaign.specs
 
 
-def _warm(robot: str) -> int:
-    """Import afsmc and load the robot on a worker (paid once per worker)."""
+def cpu_seconds(work: Callable[[], list[dict[str, Any]]]) -> tuple[float, list[dict[str, Any]]]:
+    """CPU time of ``work()`` in this process [s], and its rows (which must all be ``ok``)."""
+    start = time.process_time()
+    rows = work()
+    elapsed = time.process_time() - start
+    if any(row["status"] != "ok" for row in rows):
+        raise RuntimeError("benchmark runs must end ok")
+    return elapsed, rows
+
+
+def largest_difference(rows: list[dict[str, Any]], reference: list[dict[str, Any]]) -> float:
+    """Largest relative difference of any metric between two lists of rows of the same runs."""
+    worst = 0.0
+    for a, b in zip(rows, reference, strict=True):
+        for name in (*METRICS, *(k for k in b if k.split("_")[-1].isdigit())):
+            x, y = float(a[name]), float(b[name])
+            if x != y:
+                worst = max(worst, abs(x - y) / max(abs(y), 1e-300) if math.isfinite(y) else math.inf)
+    return worst
+
+
+def warm(robot: str) -> int:
+    """Import afsmc, load the robot and numba's cache on a worker (paid once per worker)."""
+    setup, specs = plan(1, 0.01, 0)
     load_robot(robot)
+    run_lockstep(setup, specs)
     return os.getpid()
-
-
-def _loop(setup: RunSetup, specs: list[RunSpec]) -> float:
-    start = time.perf_counter()
-    rows = run_batch(setup, specs)
-    elapsed = time.perf_counter() - start
-    if not all(r["status"] == "ok" for r in rows):
-        raise RuntimeError("benchmark runs must not fail")
-    return elapsed
-
-
-def _cluster(workers: int, robot: str) -> tuple[Any, Any, float]:
-    """A LocalCluster as afsmc starts one, warmed up; and its start-up time [s]."""
-    import distributed
-
-    start = time.perf_counter()
-    cluster = local_cluster(workers)
-    client = distributed.Client(cluster, set_as_default=False)
-    client.run(_warm, robot)
-    return cluster, client, time.perf_counter() - start
-
-
-def _dask(client: Any, setup: RunSetup, specs: list[RunSpec], batch: int | None) -> float:
-    rows: list[dict[str, Any]] = []
-    start = time.perf_counter()
-    execute(client, setup, specs, rows.extend, size=batch)
-    elapsed = time.perf_counter() - start
-    if len(rows) != len(specs) or not all(r["status"] == "ok" for r in rows):
-        raise RuntimeError("every benchmark run must come back ok")
-    return elapsed
 
 
 def main() -> None:
     """Run the benchmark and print its table."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=32, help="runs per timing (default 32)")
+    parser.add_argument("--runs", type=int, default=16, help="runs per round (default 16)")
+    parser.add_argument("--duration", type=float, default=4.0, help="simulated time per run [s] (default 4)")
+    parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds; medians count (default 3)")
+    parser.add_argument("--batch", type=int, default=16, help="runs per lockstep task (default 16)")
     parser.add_argument(
-        "--duration", type=float, default=0.5, help="simulated time per run [s] (default 0.5)"
+        "--reference-runs", type=int, default=4, help="runs of the reference path (default 4)"
     )
-    parser.add_argument(
-        "--repeat", type=int, default=3, help="rounds per timing; the best counts (default 3)"
-    )
-    parser.add_argument("--batch", type=int, help="runs per Dask task (default: afsmc's choice)")
-    parser.add_argument("--quick", action="store_true", help="8 runs of 0.1 s, 1 round: a smoke test")
+    parser.add_argument("--quick", action="store_true", help="4 runs of 0.1 s, 1 round: a smoke test")
     args = parser.parse_args()
     if args.quick:
-        args.runs, args.duration, args.repeat = 8, 0.1, 1
-    setup, specs = _plan(args.runs, args.duration)
+        args.runs, args.duration, args.rounds, args.reference_runs = 4, 0.1, 1, 2
     print(
-        f"{args.runs} runs of AFSMC, {args.duration:g} s simulated each at dt = 1e-4 s; "
-        f"cores: {os.cpu_count()}; best of {args.repeat} interleaved rounds; "
-        f"load average before: {os.getloadavg()[0]:.2f}"
+        f"{args.runs} AFSMC runs of {args.duration:g} s at dt = 1e-4 s per round, {args.rounds} rounds, "
+        f"lockstep tasks of {args.batch}; cores: {os.cpu_count()}; load average: {os.getloadavg()[0]:.2f}"
     )
-    run_batch(setup, specs[:1])  # load the robot here too, as on a warm worker
-    cluster1, client1, startup1 = _cluster(1, setup.robot)
-    cluster2, client2, startup2 = _cluster(2, setup.robot)
-    times: dict[str, list[float]] = {"loop": [], "one": [], "two": []}
+    import distributed
+
+    logging.getLogger("distributed").setLevel(logging.ERROR)
+    warm("planar_3dof")
+    clusters = {}
+    for workers in (1, 2):
+        cluster = local_cluster(workers)
+        client = distributed.Client(cluster, set_as_default=False)
+        client.run(warm, "planar_3dof")
+        clusters[workers] = (cluster, client)
+    core: dict[str, list[float]] = {}
+    differences = []
     try:
-        for _ in range(args.repeat):  # interleaved, so a burst of load hits all three alike
-            times["loop"].append(_loop(setup, specs))
-            times["one"].append(_dask(client1, setup, specs, args.batch))
-            times["two"].append(_dask(client2, setup, specs, args.batch))
+        for round_ in range(args.rounds):
+            setup, specs = plan(args.runs, args.duration, seed=100 + round_)
+            few = specs[: args.reference_runs]
+            tasks = [specs[i : i + args.batch] for i in range(0, len(specs), args.batch)]
+            t, reference = cpu_seconds(lambda: run_batch(setup, few, engine="reference"))  # noqa: B023
+            core.setdefault("unbatched, reference", []).append(t)
+            t, _ = cpu_seconds(lambda: run_batch(setup, specs))  # noqa: B023
+            core.setdefault("unbatched, fast", []).append(t)
+            t, rows = cpu_seconds(lambda: [row for task in tasks for row in run_lockstep(setup, task)])  # noqa: B023
+            core.setdefault("lockstep, this process", []).append(t)
+            differences.append(largest_difference(rows[: len(few)], reference))
+            for workers, (_, client) in clusters.items():
+                dask_rows: list[dict[str, Any]] = []
+                start = time.perf_counter()
+                execute(client, setup, specs, dask_rows.extend, size=args.batch)
+                core.setdefault(f"lockstep, Dask {workers} worker{'s' * (workers > 1)}", []).append(
+                    workers * (time.perf_counter() - start)
+                )
     finally:
-        for client, cluster in ((client1, cluster1), (client2, cluster2)):
+        for cluster, client in clusters.values():
             client.close()
             cluster.close()
-    loop, one, two = (min(times[k]) for k in ("loop", "one", "two"))
-    one_d = {"time": one, "startup": startup1}
-    two_d = {"time": two, "startup": startup2}
-    n = args.runs
-    rows = [
-        ("plain loop, this process", loop, "-"),
-        ("Dask, 1 worker", one, f"{one_d['startup']:.2f}"),
-        ("Dask, 2 workers", two, f"{two_d['startup']:.2f}"),
-    ]
-    print(f"{'execution':<26} {'time [s]':>9} {'runs/s':>8} {'start-up [s]':>13}")
-    for name, t, startup in rows:
-        print(f"{name:<26} {t:>9.2f} {n / t:>8.2f} {startup:>13}")
-    speedup = one / two
-    overhead = (one - loop) / n
-    print(f"speed-up 2 workers / 1 worker: {speedup:.2f}x (target >= 1.7x)")
-    print(f"load average after: {os.getloadavg()[0]:.2f} (other processes compete for the same cores)")
+    total = args.runs * args.duration
+    rates = {
+        name: (args.reference_runs if "reference" in name else args.runs)
+        * args.duration
+        / statistics.median(t)
+        for name, t in core.items()
+    }
+    reference_rate = rates["unbatched, reference"]
+    print(f"\n{'path':<26} {'sim s / core s':>15} {'vs reference':>13}")
+    for name, rate in rates.items():
+        print(f"{name:<26} {rate:>15.1f} {rate / reference_rate:>12.1f}x")
+    print(f"({total:g} simulated seconds per round; reference on {args.reference_runs} of the runs)")
+    print(f"largest relative difference of a metric, lockstep vs reference rows: {max(differences):.3g}")
+    lockstep = rates["lockstep, this process"]
     print(
-        f"Dask overhead per run (1 worker vs plain loop): {1e3 * overhead:.1f} ms, "
-        f"{100 * overhead / (loop / n):.1f} % of a run (target < 10 %)"
+        f"lockstep: {lockstep:.1f} sim s per core s "
+        f"(target >= {TARGET:g}: {'met' if lockstep >= TARGET else 'NOT met'})"
     )
+    print(f"load average after: {os.getloadavg()[0]:.2f} (other processes compete for the same cores)")
+    if max(differences) > 1e-9:
+        raise SystemExit("the lockstep rows differ from the reference rows")
 
 
 if __name__ == "__main__":

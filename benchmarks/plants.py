@@ -23,7 +23,7 @@ import time
 from collections.abc import Sequence
 
 import numpy as np
-from run import Block, median_ratio, plant_block, time_interleaved
+from timing import Block, median_ratio, plant_block, time_interleaved
 
 import afsmc
 from afsmc.model.registry import load_robot

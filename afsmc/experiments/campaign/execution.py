@@ -125,8 +125,12 @@ def worker_count(client: Any) -> int:
     return max(1, sum(client.nthreads().values()))
 
 
-def batch_size(runs: int, workers: int, largest: int = 8) -> int:
-    """Runs per task: at least four tasks per worker, at most ``largest`` runs per task."""
+def batch_size(runs: int, workers: int, largest: int = 16) -> int:
+    """Runs per task: at least four tasks per worker, at most ``largest`` runs per task.
+
+    A task's runs advance in lockstep, whose cost per run falls with the batch (about 15 %
+    from 8 runs to 16 on the planar arm, docs/performance.md).
+    """
     return max(1, min(largest, runs // max(1, 4 * workers)))
 
 

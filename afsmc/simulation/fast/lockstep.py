@@ -16,7 +16,7 @@ from afsmc.control.controllers.controller import Controller
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.simulation.fast.coverage import unavailable
-from afsmc.simulation.fast.loop import simulate_batch
+from afsmc.simulation.fast.loop import simulate_batch, simulate_fast
 from afsmc.simulation.loop_settings import Integrator, LoopSettings, loop_settings
 from afsmc.simulation.outcome import TrackingCheck
 from afsmc.simulation.plants.plant import Plant
@@ -91,6 +91,12 @@ def simulate_lockstep(
             results[i] = _reference(run, s, check)
     for members in groups.values():
         for chunk in _chunks(members, settings[members[0]], runs[members[0]].plant.nv):
+            if len(chunk) == 1:  # the one-run loop is the cheaper
+                (i,) = chunk
+                results[i] = simulate_fast(
+                    runs[i].controller, runs[i].plant, settings[i], check, dict(runs[i].info or {})
+                )
+                continue
             batch = simulate_batch(
                 [runs[i].controller for i in chunk],
                 [runs[i].plant for i in chunk],
