@@ -20,6 +20,7 @@ ORDER = {
     "fuzzy.md": "Fuzzy systems",
     "results.md": "Results",
     "campaigns.md": "Campaigns",
+    "performance.md": "Performance",
     "viewer.md": "Meshcat viewer",
     "cli.md": "Command line",
     "architecture.md": "Architecture",
