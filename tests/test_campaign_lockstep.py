@@ -8,10 +8,10 @@ from typing import Any
 
 import numpy as np
 
-from afsmc import DigitalLoop, ModelMismatch, RobotModel, design, get_scenario
+from afsmc import DigitalLoop, ModelMismatch, RobotModel, compute_metrics, design, get_scenario, run_scenario
 from afsmc.experiments.campaign import parse_config
 from afsmc.experiments.campaign.lockstep import run_lockstep
-from afsmc.experiments.campaign.runs import RunSpec, cached_design, run_batch
+from afsmc.experiments.campaign.runs import RunSpec, build_run, cached_design, result_row, run_batch
 from afsmc.experiments.campaign.sweep import CampaignPlan, plan_campaign
 from afsmc.experiments.campaign.tuning import evaluate
 from afsmc.experiments.runner import CONTROLLERS
@@ -119,3 +119,16 @@ def test_samples_that_share_a_design_get_their_own_scenario_and_seed(arm: RobotM
     second = cached_design(arm, heavy, 1e-4, replace(loop, seed=2))
     assert first.scenario is scenario and second.scenario is heavy
     assert (first.loop.seed, second.loop.seed) == (1, 2) and second.gains is first.gains
+
+
+def test_a_rows_metrics_are_those_of_compute_metrics() -> None:
+    """The row of a run holds compute_metrics' IAE, ITAE, ISE, chattering and max |e|, summed over joints."""
+    plan = _plan(1)
+    spec = plan.specs[-1]
+    scenario, robot, options = build_run(plan.setup, spec)
+    result = run_scenario(scenario, spec.controller, robot, **options)
+    row, metrics = result_row(spec, result), compute_metrics(result)
+    for name in ("iae", "itae", "ise", "chattering"):
+        assert row[name] == float(np.sum(getattr(metrics, name)))
+    assert row["chattering_2"] == float(metrics.chattering[1]) and row["iae_3"] == float(metrics.iae[2])
+    assert row["max_abs_error"] == float(np.max(metrics.max_abs_error))

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from afsmc.analysis.metrics import compute_metrics
+from afsmc.analysis.metrics import iae, ise, itae, total_variation_rate
 from afsmc.design.scenario import Scenario
 from afsmc.design.sizing import Design
 from afsmc.experiments.campaign.loop_table import loop_from_table
@@ -193,17 +193,21 @@ def run_one(setup: RunSetup, spec: RunSpec, engine: Engine = "fast") -> dict[str
 
 
 def result_row(spec: RunSpec, result: SimulationResult) -> dict[str, Any]:
-    """The row of a simulated run (its wall time left out): status, end time and metrics."""
-    metrics = compute_metrics(result)
+    """The row of a simulated run (its wall time left out): status, end time and metrics.
+
+    The metrics are those of :func:`~afsmc.analysis.metrics.compute_metrics`, by its own
+    functions; the indices the row does not keep (the spectra) are not computed.
+    """
     row: dict[str, Any] = {"run": spec.run, "sample": spec.sample, "controller": spec.controller}
     row.update(dict(spec.values))
     row.update(status=result.status, message=result.message, t_end=float(result.t[-1]))
-    for name in ("iae", "itae", "ise", "chattering"):
-        per_joint = getattr(metrics, name)
+    indices = {"iae": iae, "itae": itae, "ise": ise, "chattering": total_variation_rate}
+    for name, index in indices.items():
+        per_joint = index(result)
         row[name] = float(np.sum(per_joint))
         if name in PER_JOINT:
             row.update({f"{name}_{j + 1}": float(x) for j, x in enumerate(per_joint)})
-    row["max_abs_error"] = float(np.max(metrics.max_abs_error))
+    row["max_abs_error"] = float(np.max(np.abs(result.e)))
     return row
 
 
