@@ -7,15 +7,17 @@ initial offset, dt = 1e-4 s) are timed in one invocation, in rounds that interle
    (the first ``--reference-runs`` runs only: it is the slow one);
 2. unbatched, fast engine: ``run_batch(...)``, one run after the other;
 3. lockstep: ``run_lockstep`` on tasks of ``--batch`` runs, as a campaign's Dask task does;
-4. lockstep on LocalClusters of 1 and 2 single-threaded worker processes
-   (``afsmc.experiments.campaign.execution.execute``), core-seconds = workers × wall time.
+4. a campaign on LocalClusters of 1 and 2 single-threaded worker processes
+   (``afsmc.experiments.campaign.execution.execute`` with the campaign's own task sizes,
+   each task in lockstep), core-seconds = workers × wall time.
 
-In-process paths count CPU time (``time.process_time``). Every round draws new samples
+In-process paths count the CPU time of this thread (``time.thread_time``: the LocalClusters'
+schedulers run in this process, in threads of their own). Every round draws new samples
 (the campaign seed changes), so no path reuses another's designs. Each round checks that
 the lockstep rows equal the reference rows (every metric, relative difference 0 expected,
 1e-9 allowed). Cluster start-up and the first import on each worker are excluded.
 
-    python benchmarks/campaign.py            # 16 runs of 4 s, 3 rounds
+    python benchmarks/campaign.py            # 32 runs of 4 s, 3 rounds
     python benchmarks/campaign.py --duration 0.5 --runs 32
     python benchmarks/campaign.py --quick    # smoke test of the script, not a measurement
 """
@@ -32,7 +34,7 @@ from collections.abc import Callable
 from typing import Any
 
 from afsmc.experiments.campaign import parse_config
-from afsmc.experiments.campaign.execution import execute, local_cluster
+from afsmc.experiments.campaign.execution import batch_size, execute, local_cluster
 from afsmc.experiments.campaign.lockstep import run_lockstep
 from afsmc.experiments.campaign.runs import METRICS, RunSetup, RunSpec, load_robot, run_batch
 from afsmc.experiments.campaign.sweep import plan_campaign
@@ -61,10 +63,10 @@ def plan(runs: int, duration: float, seed: int) -> tuple[RunSetup, list[RunSpec]
 
 
 def cpu_seconds(work: Callable[[], list[dict[str, Any]]]) -> tuple[float, list[dict[str, Any]]]:
-    """CPU time of ``work()`` in this process [s], and its rows (which must all be ``ok``)."""
-    start = time.process_time()
+    """CPU time of ``work()`` in this thread [s], and its rows (which must all be ``ok``)."""
+    start = time.thread_time()
     rows = work()
-    elapsed = time.process_time() - start
+    elapsed = time.thread_time() - start
     if any(row["status"] != "ok" for row in rows):
         raise RuntimeError("benchmark runs must end ok")
     return elapsed, rows
@@ -92,7 +94,7 @@ def warm(robot: str) -> int:
 def main() -> None:
     """Run the benchmark and print its table."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=16, help="runs per round (default 16)")
+    parser.add_argument("--runs", type=int, default=32, help="runs per round (default 32)")
     parser.add_argument("--duration", type=float, default=4.0, help="simulated time per run [s] (default 4)")
     parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds; medians count (default 3)")
     parser.add_argument("--batch", type=int, default=16, help="runs per lockstep task (default 16)")
@@ -134,8 +136,8 @@ def main() -> None:
             for workers, (_, client) in clusters.items():
                 dask_rows: list[dict[str, Any]] = []
                 start = time.perf_counter()
-                execute(client, setup, specs, dask_rows.extend, size=args.batch)
-                core.setdefault(f"lockstep, Dask {workers} worker{'s' * (workers > 1)}", []).append(
+                execute(client, setup, specs, dask_rows.extend)
+                core.setdefault(f"Dask, {workers} worker{'s' * (workers > 1)}", []).append(
                     workers * (time.perf_counter() - start)
                 )
     finally:
@@ -153,13 +155,15 @@ def main() -> None:
     print(f"\n{'path':<26} {'sim s / core s':>15} {'vs reference':>13}")
     for name, rate in rates.items():
         print(f"{name:<26} {rate:>15.1f} {rate / reference_rate:>12.1f}x")
-    print(f"({total:g} simulated seconds per round; reference on {args.reference_runs} of the runs)")
-    print(f"largest relative difference of a metric, lockstep vs reference rows: {max(differences):.3g}")
-    lockstep = rates["lockstep, this process"]
     print(
-        f"lockstep: {lockstep:.1f} sim s per core s "
-        f"(target >= {TARGET:g}: {'met' if lockstep >= TARGET else 'NOT met'})"
+        f"({total:g} simulated seconds per round; reference on {args.reference_runs} of the runs; "
+        f"Dask tasks of {batch_size(args.runs, 1)} runs on 1 worker, {batch_size(args.runs, 2)} on 2)"
     )
+    print(f"largest relative difference of a metric, lockstep vs reference rows: {max(differences):.3g}")
+    for name in ("lockstep, this process", "Dask, 1 worker"):
+        rate = rates[name]
+        verdict = "met" if rate >= TARGET else "NOT met"
+        print(f"{name}: {rate:.1f} sim s per core s (target >= {TARGET:g}: {verdict})")
     print(f"load average after: {os.getloadavg()[0]:.2f} (other processes compete for the same cores)")
     if max(differences) > 1e-9:
         raise SystemExit("the lockstep rows differ from the reference rows")

@@ -12,7 +12,10 @@ from afsmc import (
     CosineTrajectory,
     InvalidParameterError,
     QuinticTrajectory,
+    RobotModel,
     TanhPickPlace,
+    cosine_around_home,
+    pick_place_around_home,
 )
 from afsmc.model.trajectories import Trajectory, sample
 
@@ -156,3 +159,20 @@ def test_callable_trajectory_outputs_have_joint_shape() -> None:
         return
     for value in traj(0.1):
         assert value.shape == (3,)
+
+
+def test_sampling_gives_the_bits_of_one_call_per_time() -> None:
+    """sample() of each analytic motion, around home and scaled, equals a call per time bit for bit."""
+    robot = RobotModel.planar_arm()
+    times = np.linspace(0.0, 13.0, 2601)
+    motions = [
+        CosineTrajectory(3, [0.3, -0.2, 1.0], 2.5, [0.1, 0.0, -0.4]),
+        TanhPickPlace(3, [1.0, 0.5, -0.7], [0.2, 1.0, 0.0], 7.0, 0.4),
+        cosine_around_home(robot).scaled([0.5, 1.0, 0.25]),
+        pick_place_around_home(robot),
+    ]
+    for motion in motions:
+        got = sample(motion, times)
+        rows = [motion(float(t)) for t in times]
+        for k in range(3):
+            np.testing.assert_array_equal(got[k], np.array([row[k] for row in rows]))

@@ -12,6 +12,7 @@ e = −K_d a / (K_d p² + K_p p + K_i).
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable
 from dataclasses import dataclass
 
@@ -85,6 +86,7 @@ def task_variation(
     return np.asarray((motion + disturbance_part) / duration, dtype=float)
 
 
+@functools.lru_cache(maxsize=256)  # a pure function of four numbers, asked again by every design
 def _impulse_l1(numerator_order: int, kp: float, ki: float, kd: float) -> float:
     """L1 norm of the impulse response of p^k / (K_d p² + K_p p + K_i), k ∈ {0, 1}."""
     r1, r2 = np.roots([kd, kp, ki]).astype(complex)

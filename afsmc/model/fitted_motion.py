@@ -35,6 +35,13 @@ class AroundHome:
         q = self.home + delta if self._flat else self.robot.integrate(self.home, delta)
         return q, d_delta, dd_delta
 
+    def sample(self, times: Vector) -> Reference:
+        """What ``__call__`` gives at each time, arrays [time, joint], bit for bit."""
+        delta, d_delta, dd_delta = sample(self.offsets, times)
+        if self._flat:
+            return self.home + delta, d_delta, dd_delta
+        return np.array([self.robot.integrate(self.home, row) for row in delta]), d_delta, dd_delta
+
     def scaled(self, factor: ArrayLike) -> AroundHome:
         """The same motion with each joint's offsets (and their derivatives) times ``factor``."""
         gain = per_joint("factor", factor, self.robot.nv, positive=False)
@@ -58,6 +65,12 @@ class ScaledOffsets:
 
     def __call__(self, t: float) -> Reference:
         delta, d_delta, dd_delta = self.offsets(t)
+        gain = self.factor
+        return gain * delta, gain * d_delta, gain * dd_delta
+
+    def sample(self, times: Vector) -> Reference:
+        """What ``__call__`` gives at each time, arrays [time, joint], bit for bit."""
+        delta, d_delta, dd_delta = sample(self.offsets, times)
         gain = self.factor
         return gain * delta, gain * d_delta, gain * dd_delta
 

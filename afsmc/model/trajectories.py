@@ -45,6 +45,13 @@ class CosineTrajectory:
         a = self.amplitude
         return self.offset + a * c, a * (-w * math.sin(w * t)), a * (-w * w * c)
 
+    def sample(self, times: Vector) -> Reference:
+        """What ``__call__`` gives at each time, arrays [time, joint], bit for bit."""
+        w = self.omega
+        c = np.array([math.cos(w * t) for t in times.tolist()])
+        rate = np.array([-w * math.sin(w * t) for t in times.tolist()])
+        return _outer(self.offset, self.amplitude, c, rate, -w * w * c)
+
 
 class TanhPickPlace:
     """q_d = offset + amplitude · tanh(k cos(ω t)): the paper's pick-and-place task.
@@ -86,6 +93,20 @@ class TanhPickPlace:
             a * (sech2 * x_dot),
             a * (sech2 * x_ddot - 2.0 * th * sech2 * x_dot * x_dot),
         )
+
+    def sample(self, times: Vector) -> Reference:
+        """What ``__call__`` gives at each time, arrays [time, joint], bit for bit."""
+        k, w = self.sharpness, self.omega
+        m = []
+        for t in times.tolist():
+            c, s = math.cos(w * t), math.sin(w * t)
+            th = math.tanh(k * c)
+            sech2 = 1.0 - th * th
+            x_dot = -k * w * s
+            x_ddot = -k * w * w * c
+            m.append((th, sech2 * x_dot, sech2 * x_ddot - 2.0 * th * sech2 * x_dot * x_dot))
+        th_, dq_, ddq_ = np.array(m).T
+        return _outer(self.offset, self.amplitude, th_, dq_, ddq_)
 
 
 class QuinticTrajectory:
@@ -133,7 +154,21 @@ class CallableTrajectory:
         return np.asarray(q, dtype=float), np.asarray(dq, dtype=float), np.asarray(ddq, dtype=float)
 
 
+def _outer(offset: Vector, amplitude: Vector, m: Vector, dm: Vector, ddm: Vector) -> Reference:
+    """offset + amplitude · m(t), amplitude · ṁ(t), amplitude · m̈(t) at every time, [time, joint]."""
+    return offset + amplitude * m[:, None], amplitude * dm[:, None], amplitude * ddm[:, None]
+
+
 def sample(trajectory: Trajectory, times: ArrayLike) -> Reference:
-    """Evaluate a trajectory at many times; arrays indexed [time, joint]."""
-    rows = [trajectory(float(t)) for t in np.asarray(times, dtype=float)]
+    """Evaluate a trajectory at many times; arrays indexed [time, joint].
+
+    A trajectory with a ``sample(times)`` method of its own (the analytic ones here and
+    :class:`~afsmc.model.fitted_motion.AroundHome`) gives the same numbers, bit for bit,
+    without a Python call per time.
+    """
+    times = np.asarray(times, dtype=float)
+    own = getattr(trajectory, "sample", None)
+    if own is not None and times.ndim == 1 and times.size:
+        return own(times)  # type: ignore[no-any-return]
+    rows = [trajectory(float(t)) for t in times]
     return tuple(np.array([row[k] for row in rows]) for k in range(3))  # type: ignore[return-value]
