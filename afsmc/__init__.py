@@ -12,7 +12,9 @@ from afsmc.control.controllers import (
     Controller,
     ControlOutput,
     FuzzySlidingModeControl,
+    ObserverSlidingModeControl,
     SlidingModeControl,
+    SuperTwistingControl,
     Tracking,
 )
 from afsmc.control.equivalent_control import equivalent_control, reference_acceleration
@@ -81,6 +83,7 @@ __all__ = [
     "MissingDependencyError",
     "ModelLoadError",
     "ModelMismatch",
+    "ObserverSlidingModeControl",
     "PIDSlidingSurface",
     "PaperDisturbance",
     "PinocchioPlant",
@@ -92,6 +95,7 @@ __all__ = [
     "SimulationDivergedError",
     "SimulationResult",
     "SlidingModeControl",
+    "SuperTwistingControl",
     "SurfaceGains",
     "TanhPickPlace",
     "Tracking",

@@ -121,7 +121,8 @@ def test_with_changes_revalidates_the_sample_count() -> None:
 
 def test_unknown_controller_lists_the_known_ones() -> None:
     """An unknown controller is named with the known controllers."""
-    with pytest.raises(ConfigError, match="unknown controller 'pid'; known: ctc, smc, smc-bl, fsmc, afsmc"):
+    known = "ctc, smc, smc-bl, fsmc, afsmc, smc-sta, smc-dob"
+    with pytest.raises(ConfigError, match=f"unknown controller 'pid'; known: {known}"):
         parse_config(_config(campaign={"controllers": ["smc", "pid"]}))
 
 

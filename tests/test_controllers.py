@@ -16,8 +16,10 @@ from afsmc import (
     FuzzySlidingModeControl,
     GainSupervisor,
     InvalidParameterError,
+    ObserverSlidingModeControl,
     RobotModel,
     SlidingModeControl,
+    SuperTwistingControl,
     SurfaceGains,
     Tracking,
     equivalent_control,
@@ -44,10 +46,15 @@ def build(kind: str, robot: RobotModel, rate_filter_time: float = 2e-3, **kwargs
         return BoundaryLayerSlidingModeControl(tracking, **{"k_r": 15000.0, "boundary_layer": 0.5, **kwargs})
     if kind == "fsmc":
         return FuzzySlidingModeControl(tracking, LAW, **{"k_f": 5000.0, **kwargs})
+    if kind == "smc-sta":
+        return SuperTwistingControl(tracking, **{"root_gain": 200.0, "integral_gain": 5e4, **kwargs})
+    if kind == "smc-dob":
+        settings = {"k_r": 15000.0, "boundary_layer": 0.5, "coefficient": 1.0, "observer_bandwidth": 100.0}
+        return ObserverSlidingModeControl(tracking, **{**settings, **kwargs})
     return AdaptiveFuzzySlidingModeControl(tracking, LAW, kwargs.get("supervisor", paper_supervisor()))
 
 
-KINDS = ["ctc", "smc", "smc-bl", "fsmc", "afsmc"]
+KINDS = ["ctc", "smc", "smc-bl", "fsmc", "afsmc", "smc-sta", "smc-dob"]
 
 
 def random_states(count: int, seed: int = 21) -> list[tuple[float, np.ndarray, np.ndarray]]:
@@ -135,6 +142,31 @@ def test_smc_boundary_layer(arm: RobotModel) -> None:
     assert saw_inside and saw_outside
 
 
+def test_super_twisting_term(arm: RobotModel) -> None:
+    """Super-twisting's torque minus u_eq is α|s|^½ sign(s) + v, v the sum of h β sign(s) since the reset."""
+    alpha, beta = np.array([200.0, 150.0, 100.0]), np.array([5e4, 4e4, 3e4])
+    controller = build("smc-sta", arm, root_gain=alpha, integral_gain=beta)
+    v = np.zeros(3)
+    for k, (_, q, dq) in enumerate(random_states(10)):
+        t = 1e-3 * k
+        q_d, dq_d, ddq_d = TRAJ(t)
+        out = controller.step(t, q, dq)
+        if k:
+            v += 1e-3 * beta * np.sign(out.s)
+        u_eq = equivalent_control(arm, GAINS, q, dq, ddq_d, q_d - q, dq_d - dq)
+        np.testing.assert_allclose(
+            out.tau - u_eq, alpha * np.sqrt(np.abs(out.s)) * np.sign(out.s) + v, atol=1e-7
+        )
+        np.testing.assert_allclose(out.gain, np.abs(v), atol=1e-9)
+
+
+def test_observer_smc_starts_as_boundary_layer_smc(arm: RobotModel) -> None:
+    """On its first step the observer's estimate is zero: the torque is boundary-layer SMC's."""
+    for t, q, dq in random_states(10):
+        out = first_output(build("smc-dob", arm), t, q, dq)
+        np.testing.assert_allclose(out.tau, first_output(build("smc-bl", arm), t, q, dq).tau, atol=1e-9)
+
+
 def test_fsmc_reaching_term(arm: RobotModel) -> None:
     """FSMC's torque minus u_eq is K_f FSMC(s/S, ṡ/Ṡ), with ṡ = 0 on the first step."""
     k_f = np.array([5000.0, 5500.0, 6000.0])
@@ -190,6 +222,8 @@ def test_afsmc_equals_fsmc_at_the_same_gain(arm: RobotModel) -> None:
         ("fsmc", "k_f", [5000.0] * 4),
         ("fsmc", "k_f", -5000.0),
         ("smc-bl", "boundary_layer", 0.0),
+        ("smc-sta", "integral_gain", -1.0),
+        ("smc-dob", "observer_bandwidth", [1.0, 2.0]),
         ("ctc", "rate_filter_time", -1e-3),
     ],
 )

@@ -12,7 +12,9 @@ Conditions (``docs/decisions.md`` derives them):
 - **delay margin**: the loop s_{k+1} = s_k − ρ' s_{k−d} with the reached loop gain ρ' and
   the delay d the design did not predict away is stable (ρ' < 2 sin(π/(2(2d+1)))), and
   how many more samples of delay it stays stable with;
-- **error bound**: the predicted steady tracking-error bound of each controller [rad].
+- **error bound**: the predicted steady tracking-error bound of each controller [rad]; for
+  super-twisting, the continuous-time bound on |s| after the largest jump of Δ
+  (:mod:`afsmc.design.super_twisting`), through the surface's ‖g‖₁.
 """
 
 from __future__ import annotations
@@ -30,10 +32,11 @@ from afsmc.design.bounds import (
     surface_to_error_gain,
 )
 from afsmc.design.sizing import MOTION_SAMPLES, Design
+from afsmc.design.super_twisting import super_twisting_gains
 from afsmc.model.trajectories import sample
 
 #: Controllers whose error the certificate bounds, in the order of the table.
-BOUNDED = ("ctc", "smc", "smc-bl", "fsmc", "afsmc")
+BOUNDED = ("ctc", "smc", "smc-bl", "fsmc", "afsmc", "smc-sta")
 
 
 @dataclass(frozen=True)
@@ -219,6 +222,7 @@ def error_bounds(plan: Design) -> dict[str, Vector]:
         "smc-bl": sliding_error_bound(surface, plan.boundary_layer, delta, plan.k_r),
         "fsmc": sliding_error_bound(surface, plan.surface_scale, delta, plan.k_f),
         "afsmc": sliding_error_bound(surface, plan.surface_scale, delta, plan.kf_low),
+        "smc-sta": surface * super_twisting_gains(plan).peak_surface,
     }
 
 

@@ -17,13 +17,17 @@ from afsmc.control.controllers import (
     ComputedTorque,
     Controller,
     FuzzySlidingModeControl,
+    ObserverSlidingModeControl,
     SlidingModeControl,
+    SuperTwistingControl,
 )
 from afsmc.core.exceptions import UnknownNameError
 from afsmc.core.validation import per_joint, positive_float, steps_per_period
+from afsmc.design.disturbance_observer import observer_design
 from afsmc.design.paper import get_scenario
 from afsmc.design.scenario import Scenario
 from afsmc.design.sizing import Design, design
+from afsmc.design.super_twisting import super_twisting_gains
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.fitted_motion import check_within_limits
 from afsmc.model.provenance import INFO_KEY, robot_record
@@ -33,6 +37,19 @@ from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import Integrator, OnDivergence, simulate
 
+
+def _super_twisting(plan: Design) -> Controller:
+    gains = super_twisting_gains(plan)
+    return SuperTwistingControl(plan.tracking(), gains.root_gain, gains.integral_gain)
+
+
+def _observer_smc(plan: Design) -> Controller:
+    o = observer_design(plan)
+    return ObserverSlidingModeControl(
+        plan.tracking(), plan.k_r, plan.boundary_layer, o.coefficient, o.bandwidth
+    )
+
+
 #: Every controller by name: how it is built from a design.
 CONTROLLER_BUILDERS: dict[str, Callable[[Design], Controller]] = {
     "ctc": lambda d: ComputedTorque(d.tracking()),
@@ -40,6 +57,8 @@ CONTROLLER_BUILDERS: dict[str, Callable[[Design], Controller]] = {
     "smc-bl": lambda d: BoundaryLayerSlidingModeControl(d.tracking(), d.k_r, d.boundary_layer),
     "fsmc": lambda d: FuzzySlidingModeControl(d.tracking(), d.reaching_law(), d.k_f),
     "afsmc": lambda d: AdaptiveFuzzySlidingModeControl(d.tracking(), d.reaching_law(), d.supervisor()),
+    "smc-sta": _super_twisting,
+    "smc-dob": _observer_smc,
 }
 #: Controllers the scenarios can build.
 CONTROLLERS = tuple(CONTROLLER_BUILDERS)

@@ -22,6 +22,8 @@ DEFAULT_SPACE = {
     "smc-bl": ("kp", "ki", "kd", "k_r", "loop_gain"),
     "fsmc": ("kp", "ki", "kd", "loop_gain", "rate_loop_gain", "k_f"),
     "afsmc": ("kp", "ki", "kd", "loop_gain", "rate_loop_gain", "kf_min", "kf_max"),
+    "smc-sta": ("kp", "ki", "kd"),
+    "smc-dob": ("kp", "ki", "kd", "k_r", "loop_gain"),
 }
 
 

@@ -1,0 +1,107 @@
+"""The sliding variable's own dynamics, per joint, as the second-order laws are designed on them.
+
+With the equivalent control on the nominal model, each joint's sliding variable obeys
+
+.. math:: \\dot s_j = -b_j(q)\\,\\big(u_{r,j} + \\Delta_j(t)\\big), \\qquad
+          b_j = K_{d,j}\\,[B^{-1}(q)]_{jj}
+
+when the coupling through the off-diagonal terms of B⁻¹ is neglected. Super-twisting needs
+the range of the control coefficient b and a bound on the rate of the perturbation b Δ;
+the disturbance observer needs a nominal b. All of it comes from a :class:`Design`: its
+surface gains, the nominal model along the motion, the stated inertia error δ and the
+uncertainty bound Δ̄ by source.
+
+The rate bound D̄ [N·m/s] counts what varies smoothly: the sinusoids of the paper's
+disturbance shape, viscous friction along the motion's accelerations, the model error δ
+times the rate of u_eq, and Δ̄ times the relative rate of b. The steps of the disturbance and
+the switch of Coulomb friction at a velocity reversal are jumps; no rate bounds them, and
+:attr:`SlidingDynamics.jump` bounds their size: twice the friction bound (a reversal) plus one
+step of the disturbance (the paper's shape steps by 20/92 of its peak at t = 0.5 s and
+t = 1 s, the second at a reversal of the cosine motion).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from afsmc.core.types import Vector
+from afsmc.design.sizing import MOTION_SAMPLES, Design
+from afsmc.model.trajectories import sample
+
+#: Largest rate of the smooth part 2 sin 20(t−1) + 30 sin 10(t−0.5) of the paper's disturbance
+#: shape, per unit of its 92 N·m peak: (2·20 + 30·10)/92 [1/s].
+DISTURBANCE_RATE_PER_PEAK = 340.0 / 92.0
+#: Each step of the paper's disturbance shape, per unit of its peak: 20/92 [-].
+DISTURBANCE_STEP_PER_PEAK = 20.0 / 92.0
+#: Speed margin of the friction bound (``uncertainty_bound`` takes friction at 1.2 times the speed).
+FRICTION_SPEED_MARGIN = 1.2
+
+
+@dataclass(frozen=True)
+class SlidingDynamics:
+    """ṡ = −b (u_r + Δ) per joint: what the design knows of b and of Δ.
+
+    Attributes:
+        coefficient_low: b_min, the smallest control coefficient on the plant (the model's
+            smallest K_d (B⁻¹)_jj over the motion, divided by 1 + δ) [units of s per N·m·s].
+        coefficient_high: b_max, the largest (the model's largest, divided by 1 − δ).
+        coefficient_nominal: b̂, the geometric mean of the model's range [units of s per N·m·s].
+        uncertainty: Δ̄, the bound on |Δ| [N·m].
+        uncertainty_rate: D̄, the bound on the rate of the smooth part of b Δ, in torque
+            units (divided by b) [N·m/s].
+        jump: The largest jump of Δ: a reversal of Coulomb friction with a disturbance step [N·m].
+    """
+
+    coefficient_low: Vector
+    coefficient_high: Vector
+    coefficient_nominal: Vector
+    uncertainty: Vector
+    uncertainty_rate: Vector
+    jump: Vector
+
+
+def _rate(values: Vector, times: Vector) -> Vector:
+    """Largest |d/dt| of samples indexed [time, joint], by finite differences."""
+    return np.asarray(np.max(np.abs(np.diff(values, axis=0)) / np.diff(times)[:, None], axis=0))
+
+
+def sliding_dynamics(plan: Design, samples: int = MOTION_SAMPLES) -> SlidingDynamics:
+    """The control coefficient range and the perturbation's bounds of a design, per joint.
+
+    Args:
+        plan: The design.
+        samples: Samples of the motion the worst cases are taken over.
+    """
+    robot, gains, bound = plan.robot, plan.gains, plan.uncertainty
+    delta = plan.scenario.targets.inertia_uncertainty
+    times = np.linspace(0.0, plan.scenario.duration, samples)
+    q, dq, ddq = sample(plan.trajectory, times)
+    diagonal = np.array([np.diag(np.linalg.inv(robot.mass_matrix(x))) for x in q])
+    start = np.diag(np.linalg.inv(robot.mass_matrix(plan.start)))
+    low = np.minimum(diagonal.min(axis=0), start)
+    high = np.maximum(diagonal.max(axis=0), start)
+    torque = np.array([robot.inverse_dynamics(*x) for x in zip(q, dq, ddq, strict=True)])
+    speed = np.max(np.abs(dq), axis=0)
+    viscous_share = np.divide(
+        np.max(np.abs(ddq), axis=0),
+        FRICTION_SPEED_MARGIN * speed,
+        out=np.zeros_like(speed),
+        where=speed > 0.0,
+    )
+    total = bound.total
+    rate = (
+        DISTURBANCE_RATE_PER_PEAK * bound.disturbance
+        + viscous_share * bound.friction
+        + delta * _rate(torque, times)
+        + _rate(np.log(diagonal), times) * total
+    )
+    return SlidingDynamics(
+        coefficient_low=gains.kd * low / (1.0 + delta),
+        coefficient_high=gains.kd * high / (1.0 - delta),
+        coefficient_nominal=gains.kd * np.sqrt(low * high),
+        uncertainty=total,
+        uncertainty_rate=np.asarray(rate, dtype=float),
+        jump=2.0 * bound.friction + DISTURBANCE_STEP_PER_PEAK * bound.disturbance,
+    )
