@@ -33,7 +33,7 @@ from afsmc.experiments.campaign.loop_table import loop_from_table
 from afsmc.experiments.campaign.sampling import MAX_SAMPLES, Distribution
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
 from afsmc.experiments.campaign.settings import ExecutionSettings, SimulationSettings
-from afsmc.experiments.campaign.toml_files import check_keys, read_toml, reading, table
+from afsmc.experiments.campaign.toml_files import check_keys, load_file, reading, table
 from afsmc.experiments.campaign.tuning_space import TUNABLE, SearchRange, TuningSettings
 from afsmc.experiments.campaign.uncertain_tables import uncertain_from_tables
 from afsmc.experiments.runner import COMPARED, CONTROLLERS
@@ -129,8 +129,7 @@ def load_config(path: str | Path) -> CampaignConfig:
     Raises:
         ConfigError: Missing file, bad TOML, unknown keys or invalid values.
     """
-    path = Path(path)
-    return parse_config(read_toml(path), str(path), path.resolve().parent, path.stem)
+    return load_file(path, parse_config)
 
 
 def parse_config(
@@ -169,7 +168,7 @@ def parse_config(
         simulation=_simulation(
             source, table(source, data, "simulation"), table(source, data, "loop"), base_dir
         ),
-        execution=_execution(source, table(source, data, "execution")),
+        execution=execution_settings(source, table(source, data, "execution")),
         output_path=output_path,
         plot=plot,
     )
@@ -214,7 +213,8 @@ def _simulation(
         )
 
 
-def _execution(source: str, values: dict[str, Any]) -> ExecutionSettings:
+def execution_settings(source: str, values: dict[str, Any]) -> ExecutionSettings:
+    """The ``[execution]`` table of a campaign or a leaderboard file."""
     check_keys(source, "execution", values, EXECUTION_KEYS)
     with reading(source, "execution"):
         return ExecutionSettings(

@@ -17,10 +17,14 @@ from typing import Any
 
 from afsmc.core.dependencies import optional_import
 from afsmc.experiments.campaign.errors import CampaignError, SchedulerUnavailableError
-from afsmc.experiments.campaign.runs import RunSetup, RunSpec, error_row, run_batch
+from afsmc.experiments.campaign.runs import error_row, run_batch
 
 #: Called with the rows of each finished task, in completion order.
 OnRows = Callable[[list[dict[str, Any]]], None]
+#: The body of one task: the shared setup and a batch of specs to their rows.
+Task = Callable[[Any, Sequence[Any]], list[dict[str, Any]]]
+#: The row of a spec whose task could not run: ``(setup, spec, message) -> row``.
+FailedRow = Callable[[Any, Any, str], dict[str, Any]]
 
 
 def distributed_module() -> Any:
@@ -130,11 +134,13 @@ def batch_size(runs: int, workers: int, largest: int = 8) -> int:
 
 def execute(
     client: Any,
-    setup: RunSetup,
-    specs: Sequence[RunSpec],
+    setup: Any,
+    specs: Sequence[Any],
     on_rows: OnRows,
     size: int | None = None,
     in_flight: int | None = None,
+    task: Task = run_batch,
+    failed_row: FailedRow = error_row,
 ) -> None:
     """Run every spec on the cluster, handing each task's rows to ``on_rows`` as it finishes.
 
@@ -145,6 +151,9 @@ def execute(
         on_rows: Called with the rows of each finished task.
         size: Runs per task; ``None`` uses :func:`batch_size`.
         in_flight: Tasks submitted at once; ``None`` means twice the worker count.
+        task: The body of a task (a campaign's :func:`run_batch` by default; the leaderboard
+            brings its own, with its own setup and specs).
+        failed_row: The row of a spec whose worker died each time it ran it.
 
     Raises:
         CampaignError: A task failed for a reason other than a run (afsmc missing on a
@@ -154,13 +163,13 @@ def execute(
     workers = worker_count(client)
     size = size or batch_size(len(specs), workers)
     batches = iter([list(specs[i : i + size]) for i in range(0, len(specs), size)])
-    pending: dict[Any, list[RunSpec]] = {}
+    pending: dict[Any, list[Any]] = {}
     completed = distributed.as_completed(loop=client.loop)
 
     def submit_next() -> None:
         batch = next(batches, None)
         if batch is not None:
-            future = client.submit(run_batch, setup, batch, pure=False)
+            future = client.submit(task, setup, batch, pure=False)
             pending[future] = batch
             completed.add(future)
 
@@ -173,7 +182,7 @@ def execute(
                 rows = future.result()
             except distributed.KilledWorker as exc:
                 rows = [
-                    error_row(setup, spec, f"worker died each time it ran this batch ({exc})")
+                    failed_row(setup, spec, f"worker died each time it ran this batch ({exc})")
                     for spec in batch
                 ]
             except Exception as exc:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 from datetime import datetime, timezone
 from pathlib import Path
@@ -18,7 +18,7 @@ from typing import Any, TextIO
 from afsmc.design.sizing import design
 from afsmc.experiments.campaign.config import CampaignConfig
 from afsmc.experiments.campaign.errors import ResultStoreError
-from afsmc.experiments.campaign.execution import dask_client, execute
+from afsmc.experiments.campaign.execution import FailedRow, Task, dask_client, execute
 from afsmc.experiments.campaign.parameters import PARAMETERS, apply_sample
 from afsmc.experiments.campaign.progress import ProgressBar
 from afsmc.experiments.campaign.runs import (
@@ -28,8 +28,11 @@ from afsmc.experiments.campaign.runs import (
     cached_robot,
     campaign_loop,
     columns,
+    error_row,
+    run_batch,
 )
 from afsmc.experiments.campaign.sampling import SampleTable, draw_samples
+from afsmc.experiments.campaign.settings import ExecutionSettings
 from afsmc.experiments.campaign.storage import ResultStore, ResultTable, open_store
 from afsmc.experiments.runner import build_controller, build_plant
 
@@ -112,22 +115,25 @@ def campaign_meta(plan: CampaignPlan) -> dict[str, Any]:
     }
 
 
-def prepare_store(plan: CampaignPlan, path: str | Path, resume: bool) -> ResultStore:
-    """A store for the plan: new, or (with ``resume``) the same campaign's existing one.
+def open_results(path: str | Path, meta: dict[str, Any], resume: bool) -> ResultStore:
+    """A store for the results ``meta`` describes: new, or (with ``resume``) the same results' one.
+
+    ``meta`` is written beside the rows and must hold ``fingerprint`` (equal fingerprints mean
+    the same runs) and ``columns``.
 
     Raises:
-        ResultStoreError: The path exists without ``resume``, or holds another campaign.
+        ResultStoreError: The path exists without ``resume``, or holds other results.
     """
     store = open_store(path)
     if not store.exists():
-        store.create(campaign_meta(plan))
+        store.create(meta)
         return store
     if not resume:
         raise ResultStoreError(
             str(path), "already exists; pass --resume to continue it or choose another output"
         )
     recorded = store.read_meta().get("fingerprint")
-    expected = plan.config.fingerprint()
+    expected = meta["fingerprint"]
     if recorded != expected:
         raise ResultStoreError(
             str(path),
@@ -135,6 +141,73 @@ def prepare_store(plan: CampaignPlan, path: str | Path, resume: bool) -> ResultS
             "the config changed since it was started; choose another output",
         )
     return store
+
+
+def prepare_store(plan: CampaignPlan, path: str | Path, resume: bool) -> ResultStore:
+    """A store for the plan: new, or (with ``resume``) the same campaign's existing one.
+
+    Raises:
+        ResultStoreError: The path exists without ``resume``, or holds another campaign.
+    """
+    return open_results(path, campaign_meta(plan), resume)
+
+
+def record_runs(
+    store: ResultStore,
+    setup: Any,
+    specs: Sequence[Any],
+    execution: ExecutionSettings,
+    *,
+    label: str = "sweep",
+    progress: TextIO | None = sys.stderr,
+    task: Task = run_batch,
+    failed_row: FailedRow = error_row,
+    on_rows: Callable[[list[dict[str, Any]]], None] | None = None,
+) -> int:
+    """Run on Dask the specs whose ``run`` the store does not hold yet, appending each row as it arrives.
+
+    Args:
+        store: Where the rows go (it may hold some already: a resume).
+        setup: What the runs share, sent to the workers with each task.
+        specs: Every run, each with a ``run`` index.
+        execution: The cluster: scheduler (``None`` starts a LocalCluster), workers, runs
+            per task, timeout.
+        label: Word in front of the progress bar.
+        progress: Stream for the progress bar; ``None`` for none.
+        task: The body of a task (see :func:`~afsmc.experiments.campaign.execution.execute`).
+        failed_row: The row of a spec whose worker died.
+        on_rows: Called with each batch of new rows after it is stored.
+
+    Returns:
+        The number of runs executed.
+    """
+    recorded = store.read()
+    done = {int(r) for r in recorded["run"]}
+    todo = [spec for spec in specs if spec.run not in done]
+    failed = int((recorded["status"] != "ok").sum())
+    bar = ProgressBar(len(specs), len(done), failed, label=label, stream=progress)
+
+    def record(rows: list[dict[str, Any]]) -> None:
+        fresh = [row for row in rows if row["run"] not in done]  # each run exactly once
+        if fresh:
+            store.append(fresh)
+            done.update(row["run"] for row in fresh)
+        bar.update(len(fresh), sum(row["status"] != "ok" for row in fresh))
+        if on_rows is not None:
+            on_rows(fresh)
+
+    if todo:
+        bar.start()
+        try:
+            with dask_client(execution.scheduler, execution.workers, execution.timeout) as client:
+                execute(
+                    client, setup, todo, record, size=execution.batch_size, task=task, failed_row=failed_row
+                )
+        finally:
+            bar.close()
+    if len(done) == len(specs):
+        store.finish()
+    return len(todo)
 
 
 @dataclass(frozen=True)
@@ -193,30 +266,9 @@ def run_campaign(
     plan = plan_campaign(config)
     path = Path(output or config.output_path)
     store = prepare_store(plan, path, resume)
-    recorded = store.read()
-    done = {int(r) for r in recorded["run"]}
-    todo = [spec for spec in plan.specs if spec.run not in done]
-    bar = ProgressBar(plan.runs, len(done), int((recorded["status"] != "ok").sum()), stream=progress)
-
-    def record(rows: list[dict[str, Any]]) -> None:
-        fresh = [row for row in rows if row["run"] not in done]  # each run exactly once
-        if fresh:
-            store.append(fresh)
-            done.update(row["run"] for row in fresh)
-        bar.update(len(fresh), sum(row["status"] != "ok" for row in fresh))
-        if on_rows is not None:
-            on_rows(fresh)
-
-    if todo:
-        bar.start()
-        try:
-            with dask_client(
-                scheduler or ex.scheduler, workers or ex.workers, timeout or ex.timeout
-            ) as client:
-                execute(client, plan.setup, todo, record, size=batch or ex.batch_size)
-        finally:
-            bar.close()
-    if len(done) == plan.runs:
-        store.finish()
+    cluster = ExecutionSettings(
+        scheduler or ex.scheduler, workers or ex.workers, batch or ex.batch_size, timeout or ex.timeout
+    )
+    ran = record_runs(store, plan.setup, plan.specs, cluster, progress=progress, on_rows=on_rows)
     table = store.read().sorted()
-    return CampaignOutcome(path, table, len(todo), plan.runs - len(todo), time.perf_counter() - start)
+    return CampaignOutcome(path, table, ran, plan.runs - ran, time.perf_counter() - start)

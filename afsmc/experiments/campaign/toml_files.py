@@ -12,13 +12,15 @@ from __future__ import annotations
 import json
 import math
 import sys
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
 from afsmc.experiments.campaign.errors import ConfigError, UnknownKeyError
+
+T = TypeVar("T")
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -42,6 +44,17 @@ def read_toml(path: str | Path) -> dict[str, Any]:
         raise ConfigError(str(path), "", f"not UTF-8 text (byte {exc.start})") from exc
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(str(path), "", f"not valid TOML ({exc})") from exc
+
+
+def load_file(path: str | Path, parse: Callable[[dict[str, Any], str, Path, str], T]) -> T:
+    """``parse(data, source, folder, stem)`` of a TOML file: relative paths in it are relative to its folder.
+
+    Raises:
+        ConfigError: The file is missing, is not UTF-8 text, or is not valid TOML (and what
+            ``parse`` raises).
+    """
+    path = Path(path)
+    return parse(read_toml(path), str(path), path.resolve().parent, path.stem)
 
 
 def check_keys(source: str, table: str, data: Mapping[str, Any], allowed: tuple[str, ...]) -> None:

@@ -1,0 +1,125 @@
+"""Subcommand ``leaderboard``: the robustness protocol for every controller and robot, on Dask."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+
+def _shown(folder: str) -> str:
+    """The folder as a command should name it: relative to here when it is below here."""
+    path = Path(folder).resolve()
+    try:
+        return str(path.relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
+def _config(args: argparse.Namespace) -> Any:
+    """The leaderboard of the arguments: the file (or the defaults), quickened, with their cluster."""
+    from afsmc.core.validation import count, positive_float
+    from afsmc.experiments.campaign.settings import ExecutionSettings
+    from afsmc.experiments.leaderboard import load_config
+
+    for flag, value in (("--workers", args.workers), ("--batch-size", args.batch_size)):
+        if value is not None:
+            count(flag, value)
+    if args.timeout is not None:
+        positive_float("--timeout", args.timeout)
+    config = load_config(args.config)
+    if args.quick:
+        config = config.quickened()
+    if args.out is not None:
+        if not args.out:
+            from afsmc.core.exceptions import InvalidParameterError
+
+            raise InvalidParameterError("--out", args.out, "a folder name")
+        config = replace(config, folder=str(Path(args.out).resolve()))
+    ex = config.execution
+    execution = ExecutionSettings(
+        args.scheduler or ex.scheduler,
+        args.workers or ex.workers,
+        args.batch_size or ex.batch_size,
+        args.timeout or ex.timeout,
+    )
+    return replace(config, execution=execution)
+
+
+def _replay(args: argparse.Namespace, folder: str) -> int:
+    from afsmc.analysis.metrics import compute_metrics
+    from afsmc.analysis.plotting import plot_overview
+    from afsmc.core.files import write_json
+    from afsmc.core.validation import integer
+    from afsmc.experiments.leaderboard import replay_run
+    from afsmc.fuzzy.plotting.figures import save_figure
+
+    run = integer("--replay", args.replay, minimum=0)
+    result, spec = replay_run(folder, run)
+    out = Path(folder) / "replay"
+    stem = f"run{run}_{Path(spec.robot).stem}_{spec.perturbation}_{spec.controller}"
+    metrics = compute_metrics(result)
+    result.save(out / f"{stem}.npz")
+    write_json(out / f"{stem}.json", {**result.info, "status": result.status, **metrics.to_dict()})
+    save_figure(plot_overview(result), out / f"{stem}.png")
+    print(
+        f"run {run}: {spec.controller} on {spec.robot}, {spec.perturbation} = {spec.value:g}: "
+        f"{result.status}{': ' + result.message if result.message else ''}"
+    )
+    print(f"max |e| {float(metrics.max_abs_error.max()):.4g} rad, IAE {float(metrics.iae.sum()):.4g} rad·s")
+    print(f"wrote {out / stem}.npz, .json, .png")
+    return 0 if result.success else 1
+
+
+def _cmd_leaderboard(args: argparse.Namespace) -> int:
+    from afsmc.experiments.leaderboard import run_leaderboard, score_cells, standings, write_board
+    from afsmc.experiments.leaderboard.board import RESULTS
+    from afsmc.experiments.leaderboard.report import replay_command
+
+    config = _config(args)
+    shown = _shown(config.folder)
+    if args.replay is not None:
+        return _replay(args, config.folder)
+    try:
+        outcome = run_leaderboard(config, resume=args.resume, progress=None if args.quiet else sys.stderr)
+    except KeyboardInterrupt:
+        print(f"afsmc: rows so far are in {Path(shown) / RESULTS}; continue with --resume", file=sys.stderr)
+        raise
+    table = outcome.table
+    print(
+        f"{config.name}: {len(table)} runs in {outcome.path} ({outcome.ran} run now, "
+        f"{outcome.skipped} already there, {outcome.elapsed:.0f} s)"
+    )
+    cells = score_cells(table, config.tolerance, config.robots, config.perturbations, config.controllers)
+    for place in standings(cells):
+        print(f"  {place.robot:<14} {place.rank:>2}. {place.controller:<8} {100 * place.score:5.1f} %")
+    for path in write_board(table, config, shown, plots=not args.no_plot):
+        print(f"wrote {path}")
+    worst = max(cells, key=lambda c: c.points - c.passed)  # the first cell with the most failures
+    print(f"replay a run, e.g. the worst of {worst.controller} on {worst.robot}, {worst.perturbation}:")
+    print(f"  {replay_command(shown, worst.worst_run)}")
+    return 1 if bool((table["status"] == "error").any()) else 0
+
+
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add ``leaderboard`` to the ``afsmc`` parser."""
+    p = sub.add_parser(
+        "leaderboard",
+        help="robustness leaderboard of the controllers on Dask (resumable); docs/leaderboard.md",
+    )
+    p.add_argument("config", nargs="?", help="leaderboard file (TOML; default: every controller on 3 robots)")
+    p.add_argument("--out", help="folder of the results, tables and figures (default: the config's)")
+    p.add_argument(
+        "--quick", action="store_true", help="2 points per range and 0.6 s runs (into <folder>-quick)"
+    )
+    p.add_argument("--resume", action="store_true", help="continue an interrupted leaderboard")
+    p.add_argument("--replay", type=int, metavar="RUN", help="simulate run RUN of the folder's results again")
+    p.add_argument("--scheduler", help="address of a running Dask scheduler (default: a LocalCluster)")
+    p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
+    p.add_argument("--batch-size", type=int, help="runs per Dask task (default: chosen from the run count)")
+    p.add_argument("--timeout", type=float, help="seconds to wait for the scheduler (default 10)")
+    p.add_argument("--no-plot", action="store_true", help="do not draw the figures")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(handler=_cmd_leaderboard)

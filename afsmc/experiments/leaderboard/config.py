@@ -1,0 +1,208 @@
+"""Leaderboard configuration: a TOML file (or the defaults), validated once, into a frozen value.
+
+Tables and their keys (see ``docs/leaderboard.md`` and ``examples/leaderboard.toml``)::
+
+    [leaderboard]   name, controllers, robots, perturbations, points, seed, tolerance
+    [ranges.P]      low, high: the range of perturbation P (default: the protocol's)
+    [scenario]      the nominal scenario (afsmc.experiments.campaign.scenario_table)
+    [simulation]    dt, control_dt, integrator
+    [execution]     scheduler, workers, batch_size, timeout
+    [output]        folder
+
+Every key is optional: an empty file is the default leaderboard (every controller on the
+planar arm, ur5 and panda, every perturbation over its range). Unknown keys and bad values
+are errors that name the key.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from afsmc.core.validation import count, integer, positive_float
+from afsmc.experiments.campaign.config import execution_settings
+from afsmc.experiments.campaign.errors import ConfigError
+from afsmc.experiments.campaign.scenario_table import scenario_from_table
+from afsmc.experiments.campaign.settings import ExecutionSettings, SimulationSettings
+from afsmc.experiments.campaign.toml_files import check_keys, load_file, reading, table
+from afsmc.experiments.leaderboard.protocol import PERTURBATIONS, TOLERANCE
+from afsmc.experiments.runner import CONTROLLERS
+
+TABLES = ("leaderboard", "ranges", "scenario", "simulation", "execution", "output")
+BOARD_KEYS = ("name", "controllers", "robots", "perturbations", "points", "seed", "tolerance")
+SIMULATION_KEYS = ("dt", "control_dt", "integrator")
+#: The default robots.
+ROBOTS = ("planar_3dof", "ur5", "panda")
+#: The default nominal scenario: the paper's tracking task, 2 s (both steps of τ_d).
+SCENARIO = {"base": "tracking", "duration": 2.0}
+#: Points per range by default, and the physics step and nominal control period [s].
+POINTS, DT, CONTROL_DT = 5, 1e-4, 1e-3
+#: What ``--quick`` changes: two points per range, 0.6 s runs (the first step of τ_d).
+QUICK_POINTS, QUICK_DURATION = 2, 0.6
+
+
+@dataclass(frozen=True)
+class LeaderboardConfig:
+    """A validated leaderboard.
+
+    Attributes:
+        source: The file it was read from (``"<defaults>"`` without one).
+        name: Its name.
+        controllers, robots, perturbations: What is run, in the order of the tables.
+        points: Points per range (the delay's range is whole samples: at most its length).
+        ranges: Perturbation → (low, high).
+        seed: Seed of the noise.
+        tolerance: Largest |e| over the second half of a run for it to pass [rad].
+        scenario_table: The nominal ``[scenario]`` table.
+        simulation: Physics step, nominal control period, integrator.
+        execution: The cluster.
+        folder: Where the results, the tables and the figures go.
+    """
+
+    source: str
+    name: str
+    controllers: tuple[str, ...]
+    robots: tuple[str, ...]
+    perturbations: tuple[str, ...]
+    points: int
+    ranges: dict[str, tuple[float, float]]
+    seed: int
+    tolerance: float
+    scenario_table: dict[str, Any]
+    simulation: SimulationSettings
+    execution: ExecutionSettings = ExecutionSettings()
+    folder: str = "leaderboard"
+    quick: bool = field(default=False, compare=False)
+
+    def result_inputs(self) -> dict[str, Any]:
+        """Everything the rows depend on, as plain data (the tolerance only changes the scores)."""
+        sim = self.simulation
+        return {
+            "scenario": self.scenario_table,
+            "controllers": list(self.controllers),
+            "robots": list(self.robots),
+            "perturbations": list(self.perturbations),
+            "points": self.points,
+            "ranges": {k: list(v) for k, v in self.ranges.items()},
+            "seed": self.seed,
+            "simulation": {"dt": sim.dt, "control_dt": sim.control_dt, "integrator": sim.integrator},
+        }
+
+    def fingerprint(self) -> str:
+        """Hash of :meth:`result_inputs`: equal fingerprints mean the same runs."""
+        text = json.dumps(self.result_inputs(), sort_keys=True, default=str)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    def quickened(self) -> LeaderboardConfig:
+        """The same leaderboard with :data:`QUICK_POINTS` points and :data:`QUICK_DURATION` s runs."""
+        return replace(
+            self,
+            points=min(self.points, QUICK_POINTS),
+            scenario_table={**self.scenario_table, "duration": QUICK_DURATION},
+            folder=f"{self.folder}-quick",
+            quick=True,
+        )
+
+
+def load_config(path: str | Path | None = None) -> LeaderboardConfig:
+    """Read and validate a leaderboard file; ``None`` gives the default leaderboard.
+
+    Raises:
+        ConfigError: Missing file, bad TOML, unknown keys or invalid values.
+    """
+    if path is None:
+        return parse_config({}, "<defaults>", Path.cwd(), "leaderboard")
+    return load_file(path, parse_config)
+
+
+def parse_config(
+    data: Mapping[str, Any], source: str = "<dict>", base_dir: Path | None = None, name: str = "leaderboard"
+) -> LeaderboardConfig:
+    """Validate a parsed leaderboard file (see the module docstring for its tables)."""
+    check_keys(source, "", data, TABLES)
+    board = table(source, data, "leaderboard")
+    check_keys(source, "leaderboard", board, BOARD_KEYS)
+    board_name = _text(source, "leaderboard.name", board.get("name", name))
+    controllers = _names(source, "controllers", board.get("controllers", list(CONTROLLERS)), CONTROLLERS)
+    perturbations = _names(
+        source, "perturbations", board.get("perturbations", list(PERTURBATIONS)), tuple(PERTURBATIONS)
+    )
+    robots = _names(source, "robots", board.get("robots", list(ROBOTS)), None)
+    with reading(source, "leaderboard"):
+        points = count("points", board.get("points", POINTS))
+        seed = integer("seed", board.get("seed", 0), minimum=0)
+        tolerance = positive_float("tolerance", board.get("tolerance", TOLERANCE))
+    scenario_table = {**SCENARIO, **table(source, data, "scenario")}
+    scenario_from_table(scenario_table, source)
+    return LeaderboardConfig(
+        source=source,
+        name=board_name,
+        controllers=controllers,
+        robots=robots,
+        perturbations=perturbations,
+        points=points,
+        ranges=_ranges(source, table(source, data, "ranges"), perturbations),
+        seed=seed,
+        tolerance=tolerance,
+        scenario_table=scenario_table,
+        simulation=_simulation(source, table(source, data, "simulation")),
+        execution=execution_settings(source, table(source, data, "execution")),
+        folder=_folder(source, table(source, data, "output"), base_dir or Path.cwd(), board_name),
+    )
+
+
+def _text(source: str, where: str, value: Any) -> str:
+    if not isinstance(value, str) or not value:
+        raise ConfigError(source, where, f"must be a non-empty string; got {value!r}")
+    return value
+
+
+def _names(source: str, key: str, value: Any, known: tuple[str, ...] | None) -> tuple[str, ...]:
+    where = f"leaderboard.{key}"
+    if not isinstance(value, list) or not value or len(set(map(str, value))) != len(value):
+        raise ConfigError(source, where, f"must be a non-empty list without repeats; got {value!r}")
+    for v in value:
+        if not isinstance(v, str) or not v or (known is not None and v not in known):
+            hint = "" if known is None else f"; known: {', '.join(known)}"
+            raise ConfigError(source, where, f"unknown {key[:-1]} {v!r}{hint}")
+    return tuple(value)
+
+
+def _ranges(source: str, tables: dict[str, Any], used: tuple[str, ...]) -> dict[str, tuple[float, float]]:
+    check_keys(source, "ranges", tables, tuple(PERTURBATIONS))
+    ranges = {}
+    for name in used:
+        p = PERTURBATIONS[name]
+        spec = tables.get(name, {})
+        where = f"ranges.{name}"
+        if not isinstance(spec, Mapping):
+            raise ConfigError(source, where, f"must be a table {{ low, high }}; got {spec!r}")
+        check_keys(source, where, spec, ("low", "high"))
+        low, high = spec.get("low", p.low), spec.get("high", p.high)
+        for key, value in (("low", low), ("high", high)):
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise ConfigError(source, f"{where}.{key}", f"must be a number; got {value!r}")
+        with reading(source, where):
+            p.check_range(float(low), float(high))
+        ranges[name] = (float(low), float(high))
+    return ranges
+
+
+def _simulation(source: str, values: dict[str, Any]) -> SimulationSettings:
+    check_keys(source, "simulation", values, SIMULATION_KEYS)
+    with reading(source, "simulation"):
+        return SimulationSettings(
+            dt=values.get("dt", DT),
+            control_dt=values.get("control_dt", CONTROL_DT),
+            integrator=values.get("integrator", "euler"),
+        )
+
+
+def _folder(source: str, values: dict[str, Any], base_dir: Path, name: str) -> str:
+    check_keys(source, "output", values, ("folder",))
+    path = Path(_text(source, "output.folder", values.get("folder", name))).expanduser()
+    return str(path if path.is_absolute() else (base_dir / path).resolve())
