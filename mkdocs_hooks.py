@@ -20,6 +20,7 @@ ORDER = {
     "fuzzy.md": "Fuzzy systems",
     "results.md": "Results",
     "campaigns.md": "Campaigns",
+    "leaderboard.md": "Robustness leaderboard",
     "viewer.md": "Meshcat viewer",
     "cli.md": "Command line",
     "architecture.md": "Architecture",

@@ -120,7 +120,7 @@ class SuperTwistingGains:
         integral_gain: β, the rate of the integral term [N·m/s].
         dynamics: The sliding dynamics they were derived from.
         recovery_time: Time to reach s = ṡ = 0 again after the largest jump of Δ from the
-            origin, the longest over :data:`COEFFICIENT_SAMPLES` values of b in [b_min, b_max] [s].
+            origin, the longest over :data:`COEFFICIENT_SAMPLES` values of b from b_min to b_max [s].
         peak_surface: The largest |s| after that jump (at b_max, where it is largest) [units of s].
         sampling_band: (T b_max α)², the order of the |s| the sampled loop moves within
             (the O(T²) accuracy of a sampled super-twisting loop: an estimate, not a bound).

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from afsmc.analysis.plotting import pyplot
+from afsmc.core.dependencies import optional_import
 from afsmc.experiments.campaign.storage import ResultTable
 from afsmc.experiments.leaderboard.config import LeaderboardConfig
 from afsmc.experiments.leaderboard.protocol import PERTURBATIONS
@@ -46,8 +47,8 @@ def plot_scores(cells: list[CellScore], robot: str, config: LeaderboardConfig) -
 def plot_errors(table: ResultTable, robot: str, config: LeaderboardConfig) -> Figure:
     """One panel per perturbation: max |e| over the second half against the value, per controller.
 
-    Runs that did not end ``ok`` are drawn as crosses at the top of the panel; the dashed
-    line is the tolerance.
+    Runs that did not end ``ok`` are drawn as crosses at the top of the panel, one row per
+    controller; the dashed line is the tolerance.
     """
     plt = pyplot()
     names = config.perturbations
@@ -55,21 +56,26 @@ def plot_errors(table: ResultTable, robot: str, config: LeaderboardConfig) -> Fi
     rows = -(-len(names) // columns)
     fig, axes = plt.subplots(rows, columns, figsize=(3.2 * columns, 2.8 * rows), squeeze=False)
     mine = table.select(table["robot"] == robot)
-    finite = mine["settled_error"][np.isfinite(mine["settled_error"].astype(float))].astype(float)
-    top = 10 * max(float(np.max(finite)) if finite.size else 1.0, config.tolerance)
+    errors = mine["settled_error"].astype(float)
+    finite = errors[np.isfinite(errors) & (mine["status"] == "ok")]
+    top = 3 * max(float(np.max(finite)) if finite.size else 1.0, config.tolerance)
     bottom = max(float(np.min(finite[finite > 0])) / 2 if np.any(finite > 0) else 1e-4, 1e-8)
+    ticker = optional_import("matplotlib.ticker", "plotting", "'afsmc[plot]'")
     for ax, name in zip(axes.flat, names, strict=False):
         rows_p = mine.select(mine["perturbation"] == name)
-        for controller in config.controllers:
+        for k, controller in enumerate(config.controllers):
             r = rows_p.select(rows_p["controller"] == controller)
             order = np.argsort(r["value"])
             value, error = r["value"][order], r["settled_error"][order].astype(float)
             ok = r["status"][order] == "ok"
             (line,) = ax.plot(value[ok], error[ok], marker="o", ms=3, lw=1, label=controller.upper())
-            ax.plot(value[~ok], np.full(int((~ok).sum()), top), "x", color=line.get_color(), ms=6)
+            failed = np.full(int((~ok).sum()), top * 1.4**k)
+            ax.plot(value[~ok], failed, "x", color=line.get_color(), ms=5)
         ax.axhline(config.tolerance, color="k", ls="--", lw=0.8)
         ax.set_yscale("log")
-        ax.set_ylim(bottom, top * 1.5)
+        ax.set_ylim(bottom, top * 1.4 ** len(config.controllers))
+        ax.xaxis.set_major_locator(ticker.MaxNLocator(4))
+        ax.ticklabel_format(axis="x", style="sci", scilimits=(-2, 3))
         p = PERTURBATIONS[name]
         ax.set_title(p.label, fontsize=9)
         ax.set_xlabel(p.unit, fontsize=8)

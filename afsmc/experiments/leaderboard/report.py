@@ -59,7 +59,7 @@ def standings_lines(cells: list[CellScore], config: LeaderboardConfig) -> list[s
     """Mean score over the perturbations of each controller on each robot, with its rank."""
     places = {(s.robot, s.controller): s for s in standings(cells)}
     rows = [
-        [c.upper(), *(f"{100 * places[(r, c)].score:.0f} % ({places[(r, c)].rank})" for r in config.robots)]
+        [c.upper(), *(f"{100 * places[(r, c)].score:.1f} % ({places[(r, c)].rank})" for r in config.robots)]
         for c in config.controllers
     ]
     return _table(["controller", *config.robots], rows)
