@@ -59,6 +59,7 @@ def test_example_file_spells_out_the_defaults() -> None:
         ({"ranges": {"lag": {}}}, "unknown key 'lag' in [ranges]"),
         ({"simulation": {"control_dt": 1.5e-4}}, "simulation.control_dt"),
         ({"scenario": {"duration": -1.0}}, "scenario.duration: must be"),
+        ({"leaderboard": {"robots": ["arms/none.urdf"]}}, "leaderboard.robots: no such URDF file"),
     ],
 )
 def test_bad_config_names_the_field(data: dict[str, object], message: str) -> None:

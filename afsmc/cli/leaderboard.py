@@ -6,7 +6,10 @@ import argparse
 import sys
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from afsmc.experiments.leaderboard import LeaderboardConfig
 
 
 def _shown(folder: str) -> str:
@@ -18,7 +21,7 @@ def _shown(folder: str) -> str:
         return str(path)
 
 
-def _config(args: argparse.Namespace) -> Any:
+def _config(args: argparse.Namespace) -> LeaderboardConfig:
     """The leaderboard of the arguments: the file (or the defaults), quickened, with their cluster."""
     from afsmc.core.validation import count, positive_float
     from afsmc.experiments.campaign.settings import ExecutionSettings

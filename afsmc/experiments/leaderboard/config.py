@@ -131,7 +131,10 @@ def parse_config(
     perturbations = _names(
         source, "perturbations", board.get("perturbations", list(PERTURBATIONS)), tuple(PERTURBATIONS)
     )
-    robots = _names(source, "robots", board.get("robots", list(ROBOTS)), None)
+    base_dir = base_dir or Path.cwd()
+    robots = tuple(
+        _robot(source, base_dir, r) for r in _names(source, "robots", board.get("robots", list(ROBOTS)), None)
+    )
     with reading(source, "leaderboard"):
         points = count("points", board.get("points", POINTS))
         seed = integer("seed", board.get("seed", 0), minimum=0)
@@ -151,7 +154,7 @@ def parse_config(
         scenario_table=scenario_table,
         simulation=_simulation(source, table(source, data, "simulation")),
         execution=execution_settings(source, table(source, data, "execution")),
-        folder=_folder(source, table(source, data, "output"), base_dir or Path.cwd(), board_name),
+        folder=_folder(source, table(source, data, "output"), base_dir, board_name),
     )
 
 
@@ -170,6 +173,17 @@ def _names(source: str, key: str, value: Any, known: tuple[str, ...] | None) -> 
             hint = "" if known is None else f"; known: {', '.join(known)}"
             raise ConfigError(source, where, f"unknown {key[:-1]} {v!r}{hint}")
     return tuple(value)
+
+
+def _robot(source: str, base_dir: Path, robot: str) -> str:
+    """A robot name as it is, a URDF path made absolute (relative to the file's folder) and checked."""
+    if not (robot.lower().endswith(".urdf") or "/" in robot):
+        return robot
+    path = Path(robot).expanduser()
+    path = path if path.is_absolute() else (base_dir / path).resolve()
+    if not path.is_file():
+        raise ConfigError(source, "leaderboard.robots", f"no such URDF file {str(path)!r}")
+    return str(path)
 
 
 def _ranges(source: str, tables: dict[str, Any], used: tuple[str, ...]) -> dict[str, tuple[float, float]]:
