@@ -5,7 +5,9 @@ sample it predicts (q, q̇, d) over the last period from the torque that was app
 the unmodelled acceleration, held constant), corrects the prediction with the measured
 position through the gain of :func:`afsmc.model.observer.observer_gain`, and hands the
 controller the state predicted ``delay`` periods ahead with the torques already sent, so
-that the torque it computes fits the state at the time it lands.
+that the torque it computes fits the state at the time it lands. That state is the one at
+``lead`` seconds after the sample, and the controller takes its reference at that time too:
+pairing it with the reference at the sample would make the arm trail the motion by the delay.
 """
 
 from __future__ import annotations
@@ -52,6 +54,8 @@ class Sensor:
         self._applied = np.zeros(self.n)
         self._started = False
         self._pending: deque[Vector] = deque()
+        #: Time after the sample of the state the last :meth:`measure` returned [s].
+        self.lead = 0.0
 
     def reset(self, q0: Vector, dq0: Vector) -> None:
         """Restart the noise and the estimators from the known initial state (as after homing)."""
@@ -62,6 +66,7 @@ class Sensor:
         self._applied = np.zeros(self.n)
         self._started = False
         self._pending.clear()
+        self.lead = 0.0
 
     def _encoder(self, q: Vector) -> Vector:
         """Exact positions through the encoder: quantized, without noise."""
@@ -101,6 +106,7 @@ class Sensor:
         self._estimate = np.vstack([q, v, d])
         for tau in self._pending:
             q, v = self._step(q, v, d, tau)
+        self.lead = len(self._pending) * self.period
         return q, v
 
     def output(self, tau: Vector) -> Vector:

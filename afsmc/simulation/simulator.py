@@ -121,7 +121,8 @@ def simulate(
             if sensor is None:
                 command, s, gain, u_r = controller.step(tk, q, dq)
             else:
-                command, s, gain, u_r = controller.step(tk, *sensor.measure(q, dq))
+                measured = sensor.measure(q, dq)  # the observer's is the state `lead` s ahead
+                command, s, gain, u_r = controller.step(tk + sensor.lead, *measured)
                 command = sensor.output(plant.saturate(command))
             tau = plant.actuate(command, dt)
         elif dynamic:
