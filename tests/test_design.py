@@ -3,18 +3,26 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from afsmc import Design, InvalidParameterError, RobotModel, design, get_scenario
+from afsmc.analysis.metrics import compute_metrics
+from afsmc.design.bounds import task_variation
 from afsmc.design.certificate import certify, delay_margin, stability_limit
-from afsmc.design.normalization import coupling_factor, spectral_loop_gain
-from afsmc.model.digital_loop import DigitalLoop
+from afsmc.design.conditions import derived_conditions
+from afsmc.design.estimation import ErrorPrediction
+from afsmc.design.noise import observer_bandwidths, sensing_options
+from afsmc.design.normalization import ESTIMATOR_SEPARATION, coupling_factor, spectral_loop_gain
+from afsmc.experiments.runner import build_controller, build_plant, run_scenario
+from afsmc.model.digital_loop import OBSERVED_VELOCITY, DigitalLoop
 from afsmc.model.fitted_motion import peak_torque
 from afsmc.model.registry import load_robot
 from afsmc.model.trajectories import sample
+from afsmc.simulation.simulator import simulate
 
 TRACKING = get_scenario("tracking").with_changes(duration=1.0)
 ENCODER = 2.0 * math.pi / 2**16
@@ -197,3 +205,50 @@ def test_the_measured_noise_torque_stays_within_the_predicted_bound(arm: RobotMo
     rms = np.sqrt(np.mean(noise**2, axis=0))
     assert np.all(rms <= 2.0 * plan.noise_torque), (rms, plan.noise_torque)
     assert np.all(rms >= 0.1 * plan.noise_torque)  # the prediction is of the right size, not a loose bound
+
+
+def _error_prediction(robot: RobotModel, plan: Design) -> ErrorPrediction:
+    """The design's IAE prediction for ``plan`` (derived mode, observer predicting one sample)."""
+    conditions = derived_conditions(robot, TRACKING, 0.9 / plan.control_dt)
+    return ErrorPrediction(robot, conditions, plan.k_f, plan.control_dt, TRACKING.duration, 1)
+
+
+def test_each_joint_gets_the_observer_bandwidth_of_least_predicted_error() -> None:
+    """Per joint, of the bandwidths from 5λ to 1/(2T), the one whose S and lag predict the least IAE."""
+    robot = load_robot("ur5")
+    plan = design(robot, TRACKING, 1e-3, OBSERVED_VELOCITY)
+    chosen = np.asarray(plan.loop.observer_bandwidth)
+    floor = ESTIMATOR_SEPARATION * float(np.max(plan.bandwidth))
+    assert chosen.shape == (robot.nv,) and np.unique(chosen).size > 1  # one per joint, not one for all
+    assert np.all(chosen >= floor * (1 - 1e-9))
+    predict = _error_prediction(robot, plan)
+    own = [sensing_options(replace(OBSERVED_VELOCITY, observer_bandwidth=float(w)), 1e-3)[0] for w in chosen]
+    best = np.array([predict(option, plan.surface_scale)[j] for j, option in enumerate(own)])
+    for bandwidth in observer_bandwidths(1e-3, floor):
+        fixed = design(robot, TRACKING, 1e-3, replace(OBSERVED_VELOCITY, observer_bandwidth=bandwidth))
+        other = predict(sensing_options(fixed.loop, 1e-3)[0], fixed.surface_scale)
+        assert np.all(best <= other * (1 + 1e-9)), (bandwidth, best, other)
+
+
+def test_the_predicted_error_of_the_observer_is_the_size_of_the_simulated_one() -> None:
+    """Without noise the layer and the observer's lag are all the error: the prediction is 0.55-1.2x it.
+
+    At this slow observer the lag is most of the error on the panda (the layer alone is 0.17x
+    on joint 2), and with the lag's sign reversed joint 6 would read 1.5x.
+    """
+    robot = load_robot("panda")
+    loop = DigitalLoop(delay=1, velocity="observer", observer_bandwidth=62.5)
+    plan = design(robot, TRACKING, 1e-3, loop)
+    controller, plant = build_controller("fsmc", plan), build_plant(TRACKING, plan)
+    result = simulate(controller, plant, plan.start, 1.0, 1e-4, 1e-3, digital_loop=loop)
+    predicted = _error_prediction(robot, plan)(sensing_options(loop, 1e-3)[0], plan.surface_scale)
+    ratio = predicted / compute_metrics(result).iae
+    assert np.all((ratio >= 0.55) & (ratio <= 1.2)), ratio
+
+
+def test_the_task_variation_is_the_exact_loops_chattering(arm: RobotModel) -> None:
+    """The variation the noise allowance is a share of is the exact 1 kHz loop's, within 15 %."""
+    plan = design(arm, TRACKING, 1e-3)
+    exact = compute_metrics(run_scenario(TRACKING, "fsmc", arm, control_dt=1e-3)).chattering
+    variation = task_variation(arm, plan.trajectory, plan.friction, plan.disturbance, TRACKING.duration)
+    assert np.all(np.abs(variation / exact - 1.0) <= 0.15), variation / exact

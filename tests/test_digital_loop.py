@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from afsmc import InvalidParameterError, PinocchioPlant, RobotModel
+from afsmc.analysis.metrics import compute_metrics
 from afsmc.cli import main
 from afsmc.design.certificate import certify
 from afsmc.design.paper import get_scenario
@@ -89,6 +90,40 @@ def test_a_delay_of_three_samples_applies_each_command_three_samples_late() -> N
     sensor.reset(np.zeros(3), np.zeros(3))
     applied = [float(sensor.output(np.full(3, float(k)))[0]) for k in range(7)]
     assert applied == [0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 3.0]
+
+
+def test_the_observer_hands_over_the_state_at_the_time_the_torque_lands() -> None:
+    """With the observer and d samples of delay the state handed over is d periods ahead (its lead)."""
+    arm = RobotModel.planar_arm()
+    sensor = Sensor(DigitalLoop(delay=2, velocity="observer"), arm, 1e-3)
+    sensor.reset(np.zeros(3), np.zeros(3))
+    leads = []
+    for _ in range(4):
+        sensor.measure(np.zeros(3), np.zeros(3))
+        leads.append(sensor.lead)
+        sensor.output(np.zeros(3))
+    assert leads == pytest.approx([0.0, 1e-3, 2e-3, 2e-3])
+    measured = Sensor(DigitalLoop(delay=2), arm, 1e-3)
+    measured.reset(np.zeros(3), np.zeros(3))
+    measured.measure(np.zeros(3), np.zeros(3))
+    measured.output(np.zeros(3))
+    measured.measure(np.zeros(3), np.zeros(3))
+    assert measured.lead == 0.0  # nothing predicted: the state is the sample's
+
+
+def test_a_noise_free_observer_with_delay_tracks_like_the_exact_state(arm: RobotModel) -> None:
+    """The delay predicted away and the reference taken at the same time: IAE within 15 % of exact.
+
+    Paired with the reference at the sample instead, the arm trailed the motion by the delay
+    (3.8x the exact loop's IAE on joint 1).
+    """
+    scenario = get_scenario("tracking").with_changes(duration=1.0)
+    exact = run_scenario(scenario, "fsmc", arm, control_dt=1e-3)
+    observed = run_scenario(
+        scenario, "fsmc", arm, control_dt=1e-3, digital_loop=DigitalLoop(delay=1, velocity="observer")
+    )
+    ratio = compute_metrics(observed).iae / compute_metrics(exact).iae
+    assert observed.status == "ok" and np.all(np.abs(ratio - 1.0) <= 0.15), ratio
 
 
 def test_the_velocity_estimate_follows_a_ramp() -> None:

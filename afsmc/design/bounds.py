@@ -72,24 +72,28 @@ def uncertainty_bound(
 
 
 def task_variation(
-    robot: RobotModel, trajectory: Trajectory, disturbance: PaperDisturbance, duration: float
+    robot: RobotModel,
+    trajectory: Trajectory,
+    friction: Friction | None,
+    disturbance: PaperDisturbance | None,
+    duration: float,
 ) -> Vector:
-    """Torque variation the task needs even with exact state: that of u_eq along the motion plus
-    that of the disturbance, as a total variation per second [N·m/s], per joint."""
+    """Torque variation the task needs even with exact state, as a total variation per second
+    [N·m/s] per joint: that of u_eq + u_r = ID(q_d, q̇_d, q̈_d) + τ_d + F(q̇_d) along the motion
+    (the reaching torque cancels the friction and the disturbance)."""
     times = np.linspace(0.0, duration, 2001)
     q, dq, ddq = sample(trajectory, times)
     torque = np.array([robot.inverse_dynamics(*x) for x in zip(q, dq, ddq, strict=True)])
-    shape = np.array([disturbance.value(float(t)) for t in times]).reshape(times.size, -1)
-    motion = np.abs(np.diff(torque, axis=0)).sum(axis=0)
-    disturbance_part = np.abs(np.diff(shape, axis=0)).sum(axis=0)
-    return np.asarray((motion + disturbance_part) / duration, dtype=float)
+    if disturbance is not None:
+        torque += np.array([np.broadcast_to(disturbance.value(float(t)), (robot.nv,)) for t in times])
+    if friction is not None:
+        torque += friction.torque(dq)
+    return np.asarray(np.abs(np.diff(torque, axis=0)).sum(axis=0) / duration, dtype=float)
 
 
-def _impulse_l1(numerator_order: int, kp: float, ki: float, kd: float) -> float:
-    """L1 norm of the impulse response of p^k / (K_d p² + K_p p + K_i), k ∈ {0, 1}."""
+def impulse_response(numerator_order: int, kp: float, ki: float, kd: float, t: Vector) -> Vector:
+    """K_d times the impulse response of p^k / (K_d p² + K_p p + K_i), k ∈ {0, 1}, at the times ``t``."""
     r1, r2 = np.roots([kd, kp, ki]).astype(complex)
-    slowest = min(-r1.real, -r2.real)
-    t = np.linspace(0.0, 40.0 / slowest, 40001)
     if abs(r1 - r2) < 1e-9 * max(abs(r1), 1.0):
         r = 0.5 * (r1 + r2)
         g = (1.0 + r * t) * np.exp(r * t) if numerator_order else t * np.exp(r * t)
@@ -97,7 +101,14 @@ def _impulse_l1(numerator_order: int, kp: float, ki: float, kd: float) -> float:
         g = (r1 * np.exp(r1 * t) - r2 * np.exp(r2 * t)) / (r1 - r2)
     else:
         g = (np.exp(r1 * t) - np.exp(r2 * t)) / (r1 - r2)
-    return float(np.trapezoid(np.abs(g.real), t) / kd)
+    return np.asarray(g.real, dtype=float)
+
+
+def _impulse_l1(numerator_order: int, kp: float, ki: float, kd: float) -> float:
+    """L1 norm of the impulse response of p^k / (K_d p² + K_p p + K_i), k ∈ {0, 1}."""
+    r1, r2 = np.roots([kd, kp, ki]).astype(complex)
+    t = np.linspace(0.0, 40.0 / min(-r1.real, -r2.real), 40001)
+    return float(np.trapezoid(np.abs(impulse_response(numerator_order, kp, ki, kd, t)), t) / kd)
 
 
 def surface_to_error_gain(kp: Vector, ki: Vector, kd: Vector) -> Vector:

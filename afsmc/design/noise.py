@@ -30,6 +30,8 @@ from afsmc.model.observer import observer_gain, observer_matrices
 FILTER_PERIODS = (0.0, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0, 256.0)
 #: Observer bandwidths tried for ``observer``, as fractions of 1/T.
 OBSERVER_FRACTIONS = (0.5, 0.25, 0.125, 1 / 16, 1 / 32, 1 / 64, 1 / 128, 1 / 256)
+#: Ratio of neighbouring observer bandwidths tried above a floor [-].
+OBSERVER_STEP = 2.0**0.25
 #: Longest impulse response kept [samples].
 RESPONSE_LENGTH = 20_000
 
@@ -131,8 +133,23 @@ def _tried(fixed: float | tuple[float, ...] | None, defaults: list[float]) -> li
     return sorted(set(fixed)) if isinstance(fixed, tuple) else [fixed]
 
 
-def sensing_options(loop: DigitalLoop, period: float) -> list[Sensing]:
-    """Every setting of the loop's velocity source the design may choose from (the fixed ones if set)."""
+def observer_bandwidths(period: float, floor: float | None) -> list[float]:
+    """The observer bandwidths tried: 1/(2T) down to ``floor`` in steps of 2^(1/4), and the floor
+    itself; without a floor (or one above 1/(2T)), 1/(2T) … 1/(256T) in octaves [rad/s]."""
+    fastest = 0.5 / period
+    if floor is None or floor >= fastest:
+        return [f / period for f in OBSERVER_FRACTIONS]
+    count = int(np.floor(np.log(fastest / floor) / np.log(OBSERVER_STEP) + 1e-9))
+    tried = [fastest / OBSERVER_STEP**k for k in range(count + 1)]
+    return tried if tried[-1] <= floor * (1.0 + 1e-9) else [*tried, floor]
+
+
+def sensing_options(loop: DigitalLoop, period: float, observer_floor: float | None = None) -> list[Sensing]:
+    """Every setting of the loop's velocity source the design may choose from (the fixed ones if set).
+
+    ``observer_floor``: the slowest observer bandwidth worth trying [rad/s] (see
+    :func:`observer_bandwidths`).
+    """
     sigma = encoder_noise(loop)
     unit = np.array([1.0])
     if loop.velocity == "measured":
@@ -146,7 +163,7 @@ def sensing_options(loop: DigitalLoop, period: float) -> list[Sensing]:
             chosen = replace(loop, velocity_filter_time=tau)
             options.append(Sensing(chosen, tau, (source,), limit, False, tau))
         return options
-    for bandwidth in _tried(loop.observer_bandwidth, [f / period for f in OBSERVER_FRACTIONS]):
+    for bandwidth in _tried(loop.observer_bandwidth, observer_bandwidths(period, observer_floor)):
         source = NoiseSource(sigma, *observer_responses(period, bandwidth))
         chosen = replace(loop, observer_bandwidth=bandwidth)
         options.append(Sensing(chosen, bandwidth, (source,), math.inf, True, 1.0 / bandwidth))

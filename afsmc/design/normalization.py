@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike
 from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint, positive_float
-from afsmc.design.noise import sensing_options, surface_noise
+from afsmc.design.noise import Sensing, sensing_options, surface_noise
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
 
@@ -147,6 +147,7 @@ def size_reaching_law(
     rate_loop_gain: float,
     rate_filter_time: float,
     tracking_bandwidth: float,
+    predicted_error: Callable[[Sensing, Vector], Vector] | None = None,
 ) -> ReachingScales:
     """S and Ṡ that keep the loop monotone, within its estimator's lag and its noise budget.
 
@@ -162,10 +163,13 @@ def size_reaching_law(
     :func:`afsmc.design.noise.noise_allowance`). The ṡ channel takes what it needs at its
     static loop gain, at most half of each budget's square; the s channel the rest.
 
-    Of the estimator's settings fast enough to follow the tracking error (an observer
-    bandwidth, or the inverse of a filter time, at least five times the surface's
-    bandwidth λ), the one whose slowest joint gets the fastest loop is chosen; when none is
-    fast enough, the fastest.
+    Only estimator settings fast enough to follow the tracking error (an observer bandwidth,
+    or the inverse of a filter time, at least five times the surface's bandwidth λ) are
+    chosen from, unless none is: then the fastest. Of the observer's, each joint takes the
+    one of least ``predicted_error`` (:class:`afsmc.design.estimation.ErrorPrediction`: the
+    sliding layer's error, which grows with S, plus the observer's lag); otherwise, and
+    without a prediction, one setting for all joints, the one whose slowest joint gets the
+    fastest loop.
 
     Args:
         base: K_d K m r per joint (the s loop's gain per unit of 1/S).
@@ -178,9 +182,11 @@ def size_reaching_law(
         rate_loop_gain: ρ_ṡ.
         rate_filter_time: Time constant of the ṡ estimate [s].
         tracking_bandwidth: λ, the fastest surface bandwidth of the design [rad/s].
+        predicted_error: Per-joint error of an observer setting with given S.
     """
+    slowest_lag = 1.0 / (ESTIMATOR_SEPARATION * tracking_bandwidth)
     candidates = []
-    for option in sensing_options(loop, control_dt):
+    for option in sensing_options(loop, control_dt, 1.0 / slowest_lag):
         limit = loop_gain_limit(0 if option.compensated else loop.delay)
         cap = min(limit / control_dt, option.lag_limit)
         noise = [
@@ -202,11 +208,41 @@ def size_reaching_law(
             loop_gain_limit=limit,
             compensated=option.compensated,
         )
-        fast_enough = option.lag <= 1.0 / (ESTIMATOR_SEPARATION * tracking_bandwidth)
-        candidates.append((fast_enough, -option.lag, float(np.min(scales.bandwidth)), scales))
-    if any(c[0] for c in candidates):
-        return max((c for c in candidates if c[0]), key=lambda c: c[2])[3]
-    return max(candidates, key=lambda c: c[1])[3]
+        candidates.append((option, scales))
+    fast = [c for c in candidates if c[0].lag <= slowest_lag * (1.0 + 1e-9)]
+    if not fast:
+        return max(candidates, key=lambda c: -c[0].lag)[1]
+    if predicted_error is None or loop.velocity != "observer":
+        return max(fast, key=lambda c: float(np.min(c[1].bandwidth)))[1]
+    return _per_joint(fast, predicted_error)
+
+
+def _per_joint(
+    candidates: list[tuple[Sensing, ReachingScales]], predicted_error: Callable[[Sensing, Vector], Vector]
+) -> ReachingScales:
+    """Each joint's scales from the observer setting of least predicted error (ties: smaller S,
+    then the faster observer)."""
+    errors = np.array([predicted_error(o, s.surface_scale) for o, s in candidates])
+    surfaces = np.array([s.surface_scale for _, s in candidates])
+    lags = np.array([o.lag for o, _ in candidates])
+    best = np.array([np.lexsort((lags, surfaces[:, j], errors[:, j]))[0] for j in range(surfaces.shape[1])])
+
+    def pick(field: str) -> Vector:
+        return np.array([getattr(candidates[k][1], field)[j] for j, k in enumerate(best)])
+
+    settings = tuple(float(candidates[k][0].setting) for k in best)
+    first = candidates[int(best[0])][1]
+    chosen = settings[0] if len(set(settings)) == 1 else settings
+    return ReachingScales(
+        surface_scale=pick("surface_scale"),
+        rate_scale=pick("rate_scale"),
+        bandwidth=pick("bandwidth"),
+        loop=replace(first.loop, observer_bandwidth=chosen),
+        noise_torque=pick("noise_torque"),
+        noise_change=pick("noise_change"),
+        loop_gain_limit=first.loop_gain_limit,
+        compensated=first.compensated,
+    )
 
 
 def _sized(smallest: Vector, gain: Vector, noise: Vector, allowance: Vector) -> tuple[Vector, Vector]:

@@ -27,6 +27,7 @@ from afsmc.design.bounds import (
     uncertainty_bound,
 )
 from afsmc.design.conditions import capped_surface, derived_conditions, paper_conditions, start_torque
+from afsmc.design.estimation import ErrorPrediction
 from afsmc.design.gains import derived_gains, loop_gain_rule, paper_gains, supervisor_scales
 from afsmc.design.noise import noise_allowance, sensing_options
 from afsmc.design.normalization import coupling_factor, size_reaching_law, spectral_loop_gain
@@ -207,14 +208,9 @@ def design(
     motion_torque = np.maximum(
         peak_torque(robot, trajectory, times), start_torque(robot, trajectory, start, gains)
     )
+    friction, disturbance = conditions.nominal_friction, conditions.nominal_disturbance
     uncertainty = uncertainty_bound(
-        robot,
-        trajectory,
-        times,
-        conditions.nominal_friction,
-        conditions.nominal_disturbance,
-        targets.inertia_uncertainty,
-        motion_torque,
+        robot, trajectory, times, friction, disturbance, targets.inertia_uncertainty, motion_torque
     )
     budget = conditions.effort - motion_torque
     if mode == "paper":
@@ -222,13 +218,17 @@ def design(
     else:
         k_r, k_f, kf_low, kf_high = derived_gains(scenario, budget, uncertainty, n)
     normalized_gain = np.maximum(kf_high, k_f)  # S must hold for every gain the law is used with
+    lam = float(np.max(gains.kp / (2.0 * gains.kd)))
+    predicted = None
+    if loop.velocity == "observer":  # each joint's observer bandwidth by the error it lets through
+        predicted = ErrorPrediction(robot, conditions, k_f, control_dt, scenario.duration, loop.delay)
     scales = size_reaching_law(
         gains.kd * normalized_gain * mobility * radius,
         gains,
         normalized_gain,
         noise_allowance(
             np.maximum(budget, 1e-9 * conditions.effort),
-            task_variation(robot, trajectory, conditions.nominal_disturbance, scenario.duration),
+            task_variation(robot, trajectory, friction, disturbance, scenario.duration),
             control_dt,
             targets.noise_fraction,
             targets.noise_variation_fraction,
@@ -238,7 +238,8 @@ def design(
         limit_for,
         rate_loop_gain,
         rate_filter_time,
-        float(np.max(gains.kp / (2.0 * gains.kd))),
+        lam,
+        predicted,
     )
     if mode == "derived":
         gains = capped_surface(scenario, gains, scales.bandwidth)
