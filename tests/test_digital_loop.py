@@ -195,3 +195,22 @@ def test_the_report_section_has_a_row_per_controller_and_loop(arm: RobotModel) -
     assert len(table) == 1 + len(realistic.CONTROLLERS) * len(realistic.LOOPS)  # header, then one row each
     assert any(line.startswith("| AFSMC | q̇ by observer, delay predicted | ok |") for line in table)
     assert ESTIMATED_VELOCITY.estimate_velocity and TYPICAL.delay == 1
+
+
+def test_a_setting_per_joint_is_kept_joint_by_joint_by_the_design() -> None:
+    """An observer bandwidth (or filter time) given per joint is each joint's own in the design's
+    loop, in that order; a tuple of the wrong length is refused naming the field."""
+    import afsmc
+
+    arm = afsmc.RobotModel.planar_arm()
+    scenario = afsmc.get_scenario("tracking")
+    given = (400.0, 150.0, 250.0)
+    loop = afsmc.DigitalLoop(noise_q=1e-5, delay=1, velocity="observer", observer_bandwidth=given)
+    assert afsmc.design(arm, scenario, 1e-3, loop).loop.observer_bandwidth == given
+    times = (4e-3, 0.0, 1e-3)
+    loop = afsmc.DigitalLoop(noise_q=1e-5, velocity="difference", velocity_filter_time=times)
+    assert afsmc.design(arm, scenario, 1e-3, loop).loop.velocity_filter_time == times
+    with pytest.raises(afsmc.InvalidParameterError, match="observer_bandwidth"):
+        afsmc.design(
+            arm, scenario, 1e-3, afsmc.DigitalLoop(velocity="observer", observer_bandwidth=(1.0, 2.0))
+        )

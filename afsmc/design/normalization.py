@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from afsmc.control.sliding_surface import SurfaceGains
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint, positive_float
 from afsmc.design.noise import Sensing, sensing_options, surface_noise
@@ -209,19 +210,28 @@ def size_reaching_law(
             compensated=option.compensated,
         )
         candidates.append((option, scales))
+    field = {"difference": "velocity_filter_time", "observer": "observer_bandwidth"}.get(loop.velocity, "")
+    fixed = getattr(loop, field) if field else None
+    if isinstance(fixed, tuple):  # one setting per joint, given: each joint takes its own
+        if len(fixed) != gains.n:
+            raise InvalidParameterError(field, fixed, f"one value or {gains.n} (one per joint)")
+        given = np.array(fixed)
+        return _per_joint(candidates, lambda o, s: np.where(given == o.setting, 0.0, np.inf), field)
     fast = [c for c in candidates if c[0].lag <= slowest_lag * (1.0 + 1e-9)]
     if not fast:
         return max(candidates, key=lambda c: -c[0].lag)[1]
     if predicted_error is None or loop.velocity != "observer":
         return max(fast, key=lambda c: float(np.min(c[1].bandwidth)))[1]
-    return _per_joint(fast, predicted_error)
+    return _per_joint(fast, predicted_error, "observer_bandwidth")
 
 
 def _per_joint(
-    candidates: list[tuple[Sensing, ReachingScales]], predicted_error: Callable[[Sensing, Vector], Vector]
+    candidates: list[tuple[Sensing, ReachingScales]],
+    predicted_error: Callable[[Sensing, Vector], Vector],
+    field: str,
 ) -> ReachingScales:
-    """Each joint's scales from the observer setting of least predicted error (ties: smaller S,
-    then the faster observer)."""
+    """Each joint's scales from the estimator setting (the loop's ``field``) of least predicted
+    error (ties: smaller S, then the faster estimator)."""
     errors = np.array([predicted_error(o, s.surface_scale) for o, s in candidates])
     surfaces = np.array([s.surface_scale for _, s in candidates])
     lags = np.array([o.lag for o, _ in candidates])
@@ -237,7 +247,11 @@ def _per_joint(
         surface_scale=pick("surface_scale"),
         rate_scale=pick("rate_scale"),
         bandwidth=pick("bandwidth"),
-        loop=replace(first.loop, observer_bandwidth=chosen),
+        loop=(
+            replace(first.loop, observer_bandwidth=chosen)
+            if field == "observer_bandwidth"
+            else replace(first.loop, velocity_filter_time=chosen)
+        ),
         noise_torque=pick("noise_torque"),
         noise_change=pick("noise_change"),
         loop_gain_limit=first.loop_gain_limit,
