@@ -66,6 +66,24 @@ def non_negative_float(field: str, value: Any) -> float:
     return number(field, value, minimum=0.0)
 
 
+def one_or_per_joint(
+    field: str, value: Any, *, minimum: float | None = None
+) -> float | tuple[float, ...] | None:
+    """``None``, a number, or a non-empty sequence of them (one per joint, returned as a tuple).
+
+    Each number must be finite and > 0, or >= ``minimum`` when it is given.
+    """
+    if value is None:
+        return None
+    many = isinstance(value, list | tuple | np.ndarray)
+    values = tuple(value) if many else (value,)
+    if not values:
+        kind = "a positive number" if minimum is None else f"a number of at least {minimum:g}"
+        raise InvalidParameterError(field, value, f"{kind} or one per joint")
+    checked = tuple(number(field, v, positive=minimum is None, minimum=minimum) for v in values)
+    return checked if many else checked[0]
+
+
 def integer(field: str, value: Any, *, minimum: int | None = None, maximum: int | None = None) -> int:
     """``value`` as an int (a whole number, not a boolean), optionally bounded."""
     if isinstance(value, bool) or not isinstance(value, int | np.integer):

@@ -16,7 +16,7 @@ import numpy as np
 
 from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
 from afsmc.core.types import Vector
-from afsmc.core.validation import choice, flag, number, positive_float
+from afsmc.core.validation import choice, flag, number, one_or_per_joint, positive_float
 from afsmc.design.targets import DesignTargets
 from afsmc.model.actuators import Actuators
 from afsmc.model.mismatch import ModelMismatch
@@ -127,7 +127,7 @@ class Scenario:
             raise InvalidParameterError("trajectory", self.trajectory, "a function robot -> Trajectory")
         object.__setattr__(self, "duration", positive_float("duration", self.duration))
         for name in (*GAIN_FIELDS, "error_scale", "error_rate_scale"):
-            object.__setattr__(self, name, _gain(name, getattr(self, name)))
+            object.__setattr__(self, name, one_or_per_joint(name, getattr(self, name)))
         for name in DESIGN_FIELDS:
             if getattr(self, name) is not None:
                 object.__setattr__(self, name, positive_float(name, getattr(self, name)))
@@ -156,17 +156,6 @@ class Scenario:
         if unknown:
             raise UnknownNameError("scenario field", unknown[0], [f.name for f in fields(self)])
         return replace(self, **changes)  # type: ignore[arg-type]
-
-
-def _gain(field_name: str, value: object) -> Gain | None:
-    """None, a positive number, or a non-empty tuple of them (one per joint)."""
-    if value is None:
-        return None
-    if isinstance(value, list | tuple | np.ndarray):
-        if len(value) == 0:
-            raise InvalidParameterError(field_name, value, "a positive number or one per joint")
-        return tuple(positive_float(field_name, v) for v in value)
-    return positive_float(field_name, value)
 
 
 def _gain_range(field_name: str, value: object) -> tuple[float, float]:

@@ -12,8 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.validation import integer, non_negative_float
+from afsmc.core.validation import integer, non_negative_float, one_or_per_joint
 
 
 @dataclass(frozen=True)
@@ -33,14 +32,7 @@ class Actuators:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "lag", non_negative_float("actuators.lag", self.lag))
-        if isinstance(self.noise, list | tuple):
-            if not self.noise:
-                raise InvalidParameterError("actuators.noise", self.noise, "a number or one per joint")
-            object.__setattr__(
-                self, "noise", tuple(non_negative_float("actuators.noise", v) for v in self.noise)
-            )
-        else:
-            object.__setattr__(self, "noise", non_negative_float("actuators.noise", self.noise))
+        object.__setattr__(self, "noise", one_or_per_joint("actuators.noise", self.noise, minimum=0.0))
         integer("actuators.seed", self.seed, minimum=0)
 
     @property

@@ -25,7 +25,7 @@ import math
 from dataclasses import dataclass
 
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.validation import choice, integer, non_negative_float, number, positive_float
+from afsmc.core.validation import choice, integer, non_negative_float, one_or_per_joint
 
 #: Largest computation delay [control periods].
 MAX_DELAY = 100
@@ -78,10 +78,12 @@ class DigitalLoop:
                 "noise_dq", self.noise_dq, "0 when the velocity is estimated (there is no velocity reading)"
             )
         object.__setattr__(
-            self, "velocity_filter_time", _setting("velocity_filter_time", self.velocity_filter_time, 0.0)
+            self,
+            "velocity_filter_time",
+            one_or_per_joint("velocity_filter_time", self.velocity_filter_time, minimum=0.0),
         )
         object.__setattr__(
-            self, "observer_bandwidth", _setting("observer_bandwidth", self.observer_bandwidth, None)
+            self, "observer_bandwidth", one_or_per_joint("observer_bandwidth", self.observer_bandwidth)
         )
         for name, source in (("velocity_filter_time", "difference"), ("observer_bandwidth", "observer")):
             if getattr(self, name) is not None and self.velocity != source:
@@ -131,19 +133,6 @@ class DigitalLoop:
             parts.append("one-sample delay" if self.delay == 1 else f"{self.delay}-sample delay")
         parts.append(f"seed {self.seed}")
         return ", ".join(parts)
-
-
-def _setting(name: str, value: object, minimum: float | None) -> float | tuple[float, ...] | None:
-    """None, a number (> 0, or >= ``minimum``), or a non-empty tuple of them (one per joint)."""
-    if value is None:
-        return None
-    values = value if isinstance(value, list | tuple) else (value,)
-    if not values:
-        raise InvalidParameterError(name, value, "a number or one per joint")
-    checked = tuple(
-        positive_float(name, v) if minimum is None else number(name, v, minimum=minimum) for v in values
-    )
-    return checked if isinstance(value, list | tuple) else checked[0]
 
 
 def _text(value: float | tuple[float, ...]) -> str:

@@ -14,7 +14,7 @@ import numpy as np
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
-from afsmc.core.validation import non_negative_float
+from afsmc.core.validation import non_negative_float, one_or_per_joint
 
 #: The paper's viscous and Coulomb friction coefficients [N·m·s/rad, N·m].
 PAPER_FRICTION = 5.0
@@ -22,17 +22,6 @@ PAPER_FRICTION = 5.0
 PAPER_PEAK = 92.0
 
 Amount = float | tuple[float, ...] | None
-
-
-def _amount(field_name: str, value: Amount) -> Amount:
-    """None, a non-negative number, or a tuple of them (one per joint)."""
-    if value is None:
-        return None
-    if isinstance(value, list | tuple | np.ndarray):
-        if len(value) == 0:
-            raise InvalidParameterError(field_name, value, "a non-negative number or one per joint")
-        return tuple(non_negative_float(field_name, v) for v in value)
-    return non_negative_float(field_name, value)
 
 
 def _joints(*amounts: Amount) -> int | None:
@@ -61,7 +50,9 @@ class Friction:
 
     def __post_init__(self) -> None:
         for name in ("viscous", "coulomb"):
-            object.__setattr__(self, name, _amount(f"friction.{name}", getattr(self, name)))
+            object.__setattr__(
+                self, name, one_or_per_joint(f"friction.{name}", getattr(self, name), minimum=0.0)
+            )
         object.__setattr__(self, "scale", non_negative_float("friction.scale", self.scale))
         _joints(self.viscous, self.coulomb)
         viscous = PAPER_FRICTION if self.viscous is None else self.viscous
@@ -119,7 +110,7 @@ class PaperDisturbance:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "scale", non_negative_float("disturbance.scale", self.scale))
-        object.__setattr__(self, "peak", _amount("disturbance.peak", self.peak))
+        object.__setattr__(self, "peak", one_or_per_joint("disturbance.peak", self.peak, minimum=0.0))
         peak = PAPER_PEAK if self.peak is None else np.asarray(self.peak, dtype=float)
         weight = self.scale * peak / PAPER_PEAK
         object.__setattr__(self, "_weight", float(weight) if np.ndim(weight) == 0 else weight)
