@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -39,3 +41,41 @@ def test_afsmc_still_tracks_a_payload_it_was_not_designed_for(name: str) -> None
     result = run_scenario(scenario, "afsmc", robot)
     assert result.status == "ok", result.message
     assert np.abs(result.e[result.t >= 0.5]).max() <= 0.01
+
+
+def _link(name: str, mass: float, length: float) -> str:
+    inertia = mass * length**2 / 12.0
+    return f"""
+  <link name="{name}">
+    <inertial>
+      <origin xyz="{length / 2} 0 0"/>
+      <mass value="{mass}"/>
+      <inertia ixx="1e-4" iyy="{inertia}" izz="{inertia}" ixy="0" ixz="0" iyz="0"/>
+    </inertial>
+  </link>"""
+
+
+def _joint(name: str, parent: str, child: str, x: float, effort: float) -> str:
+    return f"""
+  <joint name="{name}" type="revolute">
+    <parent link="{parent}"/><child link="{child}"/>
+    <origin xyz="{x} 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-2.5" upper="2.5" velocity="3" effort="{effort}"/>
+  </joint>"""
+
+
+def test_a_users_own_urdf_tracks_with_the_defaults(tmp_path: Path) -> None:
+    """A 2-link arm written here (vertical plane, 40 and 15 N·m actuators) tracks with the derived
+    design: certificate ok, status ok, |e| after 0.5 s within 0.01 rad and its bound, |τ| ≤ τ̄."""
+    links = _link("base", 1.0, 0.1) + _link("upper", 2.0, 0.4) + _link("fore", 1.0, 0.3)
+    joints = _joint("shoulder", "base", "upper", 0.0, 40.0) + _joint("elbow", "upper", "fore", 0.4, 15.0)
+    urdf = tmp_path / "two_link.urdf"
+    urdf.write_text(f'<robot name="two_link">{links}{joints}\n</robot>\n')
+    robot = load_robot(str(urdf))
+    certificate = certify(design(robot, SCENARIO))
+    assert certificate.ok, certificate.failures()
+    result = run_scenario(SCENARIO, "afsmc", robot)
+    assert result.status == "ok", result.message
+    late = np.abs(result.e[result.t >= 0.5]).max(axis=0)
+    assert np.all(late <= 0.01) and np.all(late <= [j.error_bound for j in certificate.joints])
+    assert np.all(np.abs(result.tau) <= robot.effort_limit * (1 + 1e-12))
