@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from afsmc import InvalidParameterError, PinocchioPlant, RobotModel
+from afsmc.analysis.metrics import compute_metrics
 from afsmc.cli import main
 from afsmc.design.certificate import certify
 from afsmc.design.paper import get_scenario
@@ -91,6 +92,40 @@ def test_a_delay_of_three_samples_applies_each_command_three_samples_late() -> N
     assert applied == [0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 3.0]
 
 
+def test_the_observer_hands_over_the_state_at_the_time_the_torque_lands() -> None:
+    """With the observer and d samples of delay the state handed over is d periods ahead (its lead)."""
+    arm = RobotModel.planar_arm()
+    sensor = Sensor(DigitalLoop(delay=2, velocity="observer"), arm, 1e-3)
+    sensor.reset(np.zeros(3), np.zeros(3))
+    leads = []
+    for _ in range(4):
+        sensor.measure(np.zeros(3), np.zeros(3))
+        leads.append(sensor.lead)
+        sensor.output(np.zeros(3))
+    assert leads == pytest.approx([0.0, 1e-3, 2e-3, 2e-3])
+    measured = Sensor(DigitalLoop(delay=2), arm, 1e-3)
+    measured.reset(np.zeros(3), np.zeros(3))
+    measured.measure(np.zeros(3), np.zeros(3))
+    measured.output(np.zeros(3))
+    measured.measure(np.zeros(3), np.zeros(3))
+    assert measured.lead == 0.0  # nothing predicted: the state is the sample's
+
+
+def test_a_noise_free_observer_with_delay_tracks_like_the_exact_state(arm: RobotModel) -> None:
+    """The delay predicted away and the reference taken at the same time: IAE within 15 % of exact.
+
+    Paired with the reference at the sample instead, the arm trailed the motion by the delay
+    (3.8x the exact loop's IAE on joint 1).
+    """
+    scenario = get_scenario("tracking").with_changes(duration=1.0)
+    exact = run_scenario(scenario, "fsmc", arm, control_dt=1e-3)
+    observed = run_scenario(
+        scenario, "fsmc", arm, control_dt=1e-3, digital_loop=DigitalLoop(delay=1, velocity="observer")
+    )
+    ratio = compute_metrics(observed).iae / compute_metrics(exact).iae
+    assert observed.status == "ok" and np.all(np.abs(ratio - 1.0) <= 0.15), ratio
+
+
 def test_the_velocity_estimate_follows_a_ramp() -> None:
     """The filtered difference of quantized positions of q = v·t converges to v."""
     period, v = 1e-3, 0.8
@@ -160,3 +195,22 @@ def test_the_report_section_has_a_row_per_controller_and_loop(arm: RobotModel) -
     assert len(table) == 1 + len(realistic.CONTROLLERS) * len(realistic.LOOPS)  # header, then one row each
     assert any(line.startswith("| AFSMC | q̇ by observer, delay predicted | ok |") for line in table)
     assert ESTIMATED_VELOCITY.estimate_velocity and TYPICAL.delay == 1
+
+
+def test_a_setting_per_joint_is_kept_joint_by_joint_by_the_design() -> None:
+    """An observer bandwidth (or filter time) given per joint is each joint's own in the design's
+    loop, in that order; a tuple of the wrong length is refused naming the field."""
+    import afsmc
+
+    arm = afsmc.RobotModel.planar_arm()
+    scenario = afsmc.get_scenario("tracking")
+    given = (400.0, 150.0, 250.0)
+    loop = afsmc.DigitalLoop(noise_q=1e-5, delay=1, velocity="observer", observer_bandwidth=given)
+    assert afsmc.design(arm, scenario, 1e-3, loop).loop.observer_bandwidth == given
+    times = (4e-3, 0.0, 1e-3)
+    loop = afsmc.DigitalLoop(noise_q=1e-5, velocity="difference", velocity_filter_time=times)
+    assert afsmc.design(arm, scenario, 1e-3, loop).loop.velocity_filter_time == times
+    with pytest.raises(afsmc.InvalidParameterError, match="observer_bandwidth"):
+        afsmc.design(
+            arm, scenario, 1e-3, afsmc.DigitalLoop(velocity="observer", observer_bandwidth=(1.0, 2.0))
+        )
