@@ -19,6 +19,7 @@ from afsmc.design.sizing import design
 from afsmc.experiments.campaign.config import CampaignConfig
 from afsmc.experiments.campaign.errors import ResultStoreError
 from afsmc.experiments.campaign.execution import FailedRow, Task, dask_client, execute
+from afsmc.experiments.campaign.lockstep import run_lockstep
 from afsmc.experiments.campaign.parameters import PARAMETERS, apply_sample
 from afsmc.experiments.campaign.progress import ProgressBar
 from afsmc.experiments.campaign.runs import (
@@ -30,7 +31,6 @@ from afsmc.experiments.campaign.runs import (
     columns,
     error_row,
 )
-from afsmc.experiments.campaign.lockstep import run_lockstep
 from afsmc.experiments.campaign.sampling import SampleTable, draw_samples
 from afsmc.experiments.campaign.settings import ExecutionSettings
 from afsmc.experiments.campaign.storage import ResultStore, ResultTable, open_store
