@@ -38,7 +38,7 @@ from afsmc.experiments.runner import build_controller
 
 SCENARIO = "tracking"
 DT = 1e-4
-CONTROLLERS = ("afsmc", "fsmc", "smc", "smc-bl", "ctc")
+CONTROLLERS = ("afsmc", "fsmc", "smc", "smc-bl", "smc-sta", "smc-dob", "ctc")
 #: Control periods of the real-time runs [s]: every physics step (the target), then 1 kHz.
 CONTROL_PERIODS = (DT, 1e-3)
 #: Targets of issue 13: AFSMC update in RNEA calls (stretch), planar real-time factor (stretch).

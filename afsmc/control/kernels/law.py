@@ -28,21 +28,24 @@ from afsmc.core.types import Vector
 SIGNALS = ("q", "dq", "a_ref", "command", "s", "gain", "u_r")
 X_Q, X_DQ, X_AREF, X_COMMAND, X_S, X_GAIN, X_UR = range(len(SIGNALS))
 
-#: Controller kinds (``run[:, KIND]``).
-CTC, SMC, SMC_BL, FSMC, AFSMC = range(5)
+#: Controller kinds (``run[:, KIND]``): ... the super-twisting algorithm, SMC with a disturbance observer.
+CTC, SMC, SMC_BL, FSMC, AFSMC, STA, DOB = range(7)
 #: Trajectory kinds (``run[:, TRAJECTORY]``): offset + amplitude · m(t) for each.
 COSINE, TANH = range(2)
 
-# Per-joint fields: parameters, then state.
+# Per-joint fields: parameters, then state. GAIN is K_r, K_f, α (STA) or K_r (DOB);
+# INTEGRAL_GAIN is β (STA); BANDWIDTH ℓ and INJECTION ℓ/b̂ are the observer's (DOB).
 KP, KI, KD, GAIN, INV_LAYER, INV_S, INV_RATE, INV_E, INV_DE, LOW, SPAN = range(11)
-HOME, FACTOR, AMPLITUDE, OFFSET = range(11, 15)
-INTEGRAL, RATE, LAST_S, FILTERED, E, DE = range(15, 21)
-JOINT_FIELDS = 21
+HOME, FACTOR, AMPLITUDE, OFFSET, INTEGRAL_GAIN, BANDWIDTH, INJECTION = range(11, 18)
+# LAW_STATE is the STA's integral v or the observer's z; ESTIMATE is Δ̂, LAST_U the previous u_r.
+INTEGRAL, RATE, LAST_S, FILTERED, E, DE, LAW_STATE, ESTIMATE, LAST_U = range(18, 27)
+JOINT_FIELDS = 27
 
 # Per-run fields: parameters, the two fuzzy grids (6 numbers each), then state.
 KIND, TRAJECTORY, HOMED, RATE_FILTER, GAIN_FILTER, OMEGA, SHARPNESS = range(7)
 REACHING_GRID, SUPERVISOR_GRID = 7, 13
-ACTIVE, STARTED, LAST_T, SUPERVISED, SUPERVISOR_T = range(19, 24)
+# LAW_T, LAW_STARTED: the reaching law's own clock (the supervisor's, the STA's, the observer's).
+ACTIVE, STARTED, LAST_T, LAW_STARTED, LAW_T = range(19, 24)
 RUN_FIELDS = 24
 #: Systems of ``cells``: the reaching law and the supervisor.
 REACHING, SUPERVISOR = 0, 1
@@ -169,16 +172,36 @@ def react(t: float, joint: Vector, run: Vector, cells: Vector, u_eq: Vector, sig
         if run[r, ACTIVE] == 0.0:
             continue
         kind = run[r, KIND]
-        if kind == AFSMC:
-            h = t - run[r, SUPERVISOR_T]
-            filtered = run[r, SUPERVISED] != 0.0 and run[r, GAIN_FILTER] != 0.0
+        if kind == AFSMC or kind == STA or kind == DOB:
+            h = t - run[r, LAW_T]
+            stepped = run[r, LAW_STARTED] != 0.0
+            filtered = stepped and run[r, GAIN_FILTER] != 0.0
             coefficient = h / (run[r, GAIN_FILTER] + h)
-            run[r, SUPERVISOR_T] = t
-            run[r, SUPERVISED] = 1.0
+            run[r, LAW_T] = t
+            run[r, LAW_STARTED] = 1.0
         for j in range(joint.shape[2]):
             s = signals[X_S, r, j]
             if kind == CTC:
                 gain, u_r = 0.0, 0.0
+            elif kind == STA:
+                sign = _sign(s)
+                if stepped:
+                    joint[r, LAW_STATE, j] += h * joint[r, INTEGRAL_GAIN, j] * sign
+                v = joint[r, LAW_STATE, j]
+                u_r = joint[r, GAIN, j] * math.sqrt(abs(s)) * sign + v
+                gain = abs(v)
+            elif kind == DOB:
+                if not stepped:
+                    joint[r, LAW_STATE, j] = joint[r, INJECTION, j] * s
+                else:
+                    pushed = joint[r, LAST_U, j] + joint[r, ESTIMATE, j]
+                    joint[r, LAW_STATE, j] -= h * joint[r, BANDWIDTH, j] * pushed
+                estimate = joint[r, LAW_STATE, j] - joint[r, INJECTION, j] * s
+                layer = min(max(s * joint[r, INV_LAYER, j], -1.0), 1.0)
+                u_r = joint[r, GAIN, j] * layer - estimate
+                joint[r, ESTIMATE, j] = estimate
+                joint[r, LAST_U, j] = u_r
+                gain = abs(estimate) + joint[r, GAIN, j]
             elif kind == SMC:
                 gain = joint[r, GAIN, j]
                 u_r = gain * _sign(s)

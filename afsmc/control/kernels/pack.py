@@ -3,7 +3,7 @@
 :func:`unsupported` says why a controller has no kernel (``None`` when it has one);
 :func:`pack` writes one supported controller into row ``r`` of the kernel's arrays
 (:mod:`afsmc.control.kernels.law` names the fields). A controller is supported when it is
-exactly one of the five classes of :data:`KINDS` (a subclass may change the law), its fuzzy
+exactly one of the seven classes of :data:`KINDS` (a subclass may change the law), its fuzzy
 systems are the compiled grid, its robot has no continuous joints and its trajectory is one
 of the analytic motions of :mod:`afsmc.model.trajectories`, possibly around home and scaled.
 """
@@ -20,7 +20,9 @@ from afsmc.control.controllers import (
     ComputedTorque,
     Controller,
     FuzzySlidingModeControl,
+    ObserverSlidingModeControl,
     SlidingModeControl,
+    SuperTwistingControl,
 )
 from afsmc.control.kernels import law
 from afsmc.core.exceptions import InvalidParameterError
@@ -36,6 +38,8 @@ KINDS: dict[type[Controller], int] = {
     BoundaryLayerSlidingModeControl: law.SMC_BL,
     FuzzySlidingModeControl: law.FSMC,
     AdaptiveFuzzySlidingModeControl: law.AFSMC,
+    SuperTwistingControl: law.STA,
+    ObserverSlidingModeControl: law.DOB,
 }
 
 
@@ -128,8 +132,15 @@ def pack(controller: Controller, r: int, joint: Vector, run: Vector, cells: Vect
     run[r, law.RATE_FILTER] = controller.surface.rate_filter_time
     if isinstance(controller, SlidingModeControl | BoundaryLayerSlidingModeControl):
         joint[r, law.GAIN] = controller.k_r
-    if isinstance(controller, BoundaryLayerSlidingModeControl):
+    if isinstance(controller, BoundaryLayerSlidingModeControl | ObserverSlidingModeControl):
         joint[r, law.INV_LAYER] = 1.0 / controller.boundary_layer
+    if isinstance(controller, ObserverSlidingModeControl):
+        joint[r, law.GAIN] = controller.k_r
+        joint[r, law.BANDWIDTH] = controller.observer_bandwidth
+        joint[r, law.INJECTION] = controller.observer_bandwidth / controller.coefficient
+    if isinstance(controller, SuperTwistingControl):
+        joint[r, law.GAIN] = controller.root_gain
+        joint[r, law.INTEGRAL_GAIN] = controller.integral_gain
     if isinstance(controller, FuzzySlidingModeControl):
         joint[r, law.GAIN] = controller.k_f
     if isinstance(controller, FuzzySlidingModeControl | AdaptiveFuzzySlidingModeControl):
