@@ -28,7 +28,7 @@ from afsmc.core.types import Vector
 SIGNALS = ("q", "dq", "a_ref", "command", "s", "gain", "u_r")
 X_Q, X_DQ, X_AREF, X_COMMAND, X_S, X_GAIN, X_UR = range(len(SIGNALS))
 
-#: Controller kinds (``run[:, KIND]``): ... the super-twisting algorithm, SMC with a disturbance observer.
+#: Controller kinds (``run[:, KIND]``); those from AFSMC on keep a clock of their own.
 CTC, SMC, SMC_BL, FSMC, AFSMC, STA, DOB = range(7)
 #: Trajectory kinds (``run[:, TRAJECTORY]``): offset + amplitude · m(t) for each.
 COSINE, TANH = range(2)
@@ -172,7 +172,7 @@ def react(t: float, joint: Vector, run: Vector, cells: Vector, u_eq: Vector, sig
         if run[r, ACTIVE] == 0.0:
             continue
         kind = run[r, KIND]
-        if kind == AFSMC or kind == STA or kind == DOB:
+        if kind >= AFSMC:  # AFSMC, STA and DOB keep the reaching law's own clock
             h = t - run[r, LAW_T]
             stepped = run[r, LAW_STARTED] != 0.0
             filtered = stepped and run[r, GAIN_FILTER] != 0.0
