@@ -21,6 +21,7 @@ ORDER = {
     "results.md": "Results",
     "campaigns.md": "Campaigns",
     "leaderboard.md": "Robustness leaderboard",
+    "performance.md": "Performance",
     "viewer.md": "Meshcat viewer",
     "cli.md": "Command line",
     "architecture.md": "Architecture",

@@ -12,6 +12,7 @@ e = −K_d a / (K_d p² + K_p p + K_i).
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable
 from dataclasses import dataclass
 
@@ -104,6 +105,7 @@ def impulse_response(numerator_order: int, kp: float, ki: float, kd: float, t: V
     return np.asarray(g.real, dtype=float)
 
 
+@functools.lru_cache(maxsize=256)  # a pure function of four numbers, asked again by every design
 def _impulse_l1(numerator_order: int, kp: float, ki: float, kd: float) -> float:
     """L1 norm of the impulse response of p^k / (K_d p² + K_p p + K_i), k ∈ {0, 1}."""
     r1, r2 = np.roots([kd, kp, ki]).astype(complex)

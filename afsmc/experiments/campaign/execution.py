@@ -1,7 +1,8 @@
 """Running batches of runs on Dask distributed: a LocalCluster by default, or an existing scheduler.
 
 Runs are grouped into tasks (:func:`batch_size`) so that Dask's per-task cost (a few
-milliseconds) stays small against the runs themselves. At most a few tasks per worker
+milliseconds) stays small against the runs themselves; a task simulates its runs in
+lockstep (:func:`~afsmc.experiments.campaign.lockstep.run_lockstep`). At most a few tasks per worker
 are in flight, so memory stays flat however many runs a campaign has. When a worker dies
 its tasks are re-run elsewhere by the scheduler; each task's rows reach the caller once.
 """
@@ -17,7 +18,8 @@ from typing import Any
 
 from afsmc.core.dependencies import optional_import
 from afsmc.experiments.campaign.errors import CampaignError, SchedulerUnavailableError
-from afsmc.experiments.campaign.runs import error_row, run_batch
+from afsmc.experiments.campaign.lockstep import run_lockstep
+from afsmc.experiments.campaign.runs import error_row
 
 #: Called with the rows of each finished task, in completion order.
 OnRows = Callable[[list[dict[str, Any]]], None]
@@ -127,8 +129,12 @@ def worker_count(client: Any) -> int:
     return max(1, sum(client.nthreads().values()))
 
 
-def batch_size(runs: int, workers: int, largest: int = 8) -> int:
-    """Runs per task: at least four tasks per worker, at most ``largest`` runs per task."""
+def batch_size(runs: int, workers: int, largest: int = 16) -> int:
+    """Runs per task: at least four tasks per worker, at most ``largest`` runs per task.
+
+    A task's runs advance in lockstep, whose cost per run falls with the batch (about 15 %
+    from 8 runs to 16 on the planar arm, docs/performance.md).
+    """
     return max(1, min(largest, runs // max(1, 4 * workers)))
 
 
@@ -139,7 +145,7 @@ def execute(
     on_rows: OnRows,
     size: int | None = None,
     in_flight: int | None = None,
-    task: Task = run_batch,
+    task: Task = run_lockstep,
     failed_row: FailedRow = error_row,
 ) -> None:
     """Run every spec on the cluster, handing each task's rows to ``on_rows`` as it finishes.
@@ -151,7 +157,7 @@ def execute(
         on_rows: Called with the rows of each finished task.
         size: Runs per task; ``None`` uses :func:`batch_size`.
         in_flight: Tasks submitted at once; ``None`` means twice the worker count.
-        task: The body of a task (a campaign's :func:`run_batch` by default; the leaderboard
+        task: The body of a task (a campaign's lockstep batch by default; the leaderboard
             brings its own, with its own setup and specs).
         failed_row: The row of a spec whose worker died each time it ran it.
 

@@ -16,15 +16,20 @@ from typing import Any
 
 import numpy as np
 
-from afsmc.analysis.metrics import compute_metrics
+from afsmc.analysis.metrics import iae, ise, itae, total_variation_rate
 from afsmc.design.scenario import Scenario
+from afsmc.design.sizing import Design
 from afsmc.experiments.campaign.loop_table import loop_from_table
 from afsmc.experiments.campaign.parameters import RunInputs, apply_sample
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
-from afsmc.experiments.runner import run_scenario
+from afsmc.experiments.runner import checked_design, run_scenario
+from afsmc.model.actuators import Actuators
 from afsmc.model.digital_loop import DigitalLoop
+from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
+from afsmc.simulation.result import SimulationResult
+from afsmc.simulation.simulator import Engine
 
 #: Per-run indices; each is also stored per joint (``iae_1``, ...) except where noted.
 METRICS = {
@@ -98,6 +103,8 @@ def metric_columns(joints: int) -> list[str]:
 
 
 _local = threading.local()
+#: Designs each worker thread remembers (:func:`cached_design`).
+DESIGNS_KEPT = 64
 _scenarios: dict[str, Scenario] = {}
 
 
@@ -108,6 +115,28 @@ def cached_robot(spec: str, joints: tuple[str, ...] | None = None) -> RobotModel
     if key not in cache:
         cache[key] = load_robot(spec, joints=None if joints is None else list(joints))
     return cache[key]
+
+
+def cached_design(
+    robot: RobotModel, scenario: Scenario, control_dt: float, loop: DigitalLoop | None
+) -> Design:
+    """The checked design of a run (:func:`~afsmc.experiments.runner.checked_design`), kept per thread.
+
+    The design reads neither the plant's mismatch and actuators nor the seed of the loop's
+    noise, so samples that differ only in those share one design, given back with their
+    own scenario and loop.
+    """
+    cache: dict[tuple[Any, ...], Design] = _local.__dict__.setdefault("designs", {})
+    shared = replace(scenario, mismatch=ModelMismatch(), actuators=Actuators())
+    key = (id(robot), shared, control_dt, None if loop is None else replace(loop, seed=0))
+    if key not in cache:
+        if len(cache) >= DESIGNS_KEPT:
+            cache.clear()
+        cache[key] = checked_design(robot, shared, control_dt, loop)
+    plan = cache[key]
+    return replace(
+        plan, scenario=scenario, loop=plan.loop if loop is None else replace(plan.loop, seed=loop.seed)
+    )
 
 
 def noise_seed(seed: int, sample: int) -> int:
@@ -145,26 +174,40 @@ def campaign_loop(setup: RunSetup, inputs: RunInputs) -> DigitalLoop | None:
     return None if loop.is_ideal else loop
 
 
-def run_one(setup: RunSetup, spec: RunSpec) -> dict[str, Any]:
-    """Simulate one run and return its row; failures are rows with status ``"error"``."""
+def run_one(setup: RunSetup, spec: RunSpec, engine: Engine = "fast") -> dict[str, Any]:
+    """Simulate one run and return its row; failures are rows with status ``"error"``.
+
+    ``engine`` is the simulator's (:func:`afsmc.simulate`): both give the same row.
+    """
     start = time.perf_counter()
-    row: dict[str, Any] = {"run": spec.run, "sample": spec.sample, "controller": spec.controller}
-    row.update(dict(spec.values))
     try:
         scenario, robot, options = build_run(setup, spec)
-        result = run_scenario(scenario, spec.controller, robot, on_divergence="return", **options)
-        metrics = compute_metrics(result)
+        result = run_scenario(
+            scenario, spec.controller, robot, on_divergence="return", engine=engine, **options
+        )
+        row = result_row(spec, result)
     except Exception as exc:  # a row must come back whatever happened
         row = error_row(setup, spec, f"{type(exc).__name__}: {exc}")
-    else:
-        row.update(status=result.status, message=result.message, t_end=float(result.t[-1]))
-        for name in ("iae", "itae", "ise", "chattering"):
-            per_joint = getattr(metrics, name)
-            row[name] = float(np.sum(per_joint))
-            if name in PER_JOINT:
-                row.update({f"{name}_{j + 1}": float(x) for j, x in enumerate(per_joint)})
-        row["max_abs_error"] = float(np.max(metrics.max_abs_error))
     row["wall_time"] = time.perf_counter() - start
+    return row
+
+
+def result_row(spec: RunSpec, result: SimulationResult) -> dict[str, Any]:
+    """The row of a simulated run (its wall time left out): status, end time and metrics.
+
+    The metrics are those of :func:`~afsmc.analysis.metrics.compute_metrics`, by its own
+    functions; the indices the row does not keep (the spectra) are not computed.
+    """
+    row: dict[str, Any] = {"run": spec.run, "sample": spec.sample, "controller": spec.controller}
+    row.update(dict(spec.values))
+    row.update(status=result.status, message=result.message, t_end=float(result.t[-1]))
+    indices = {"iae": iae, "itae": itae, "ise": ise, "chattering": total_variation_rate}
+    for name, index in indices.items():
+        per_joint = index(result)
+        row[name] = float(np.sum(per_joint))
+        if name in PER_JOINT:
+            row.update({f"{name}_{j + 1}": float(x) for j, x in enumerate(per_joint)})
+    row["max_abs_error"] = float(np.max(np.abs(result.e)))
     return row
 
 
@@ -177,6 +220,10 @@ def error_row(setup: RunSetup, spec: RunSpec, message: str) -> dict[str, Any]:
     return row
 
 
-def run_batch(setup: RunSetup, specs: Sequence[RunSpec]) -> list[dict[str, Any]]:
-    """Rows of several runs, in order: the body of one Dask task."""
-    return [run_one(setup, spec) for spec in specs]
+def run_batch(setup: RunSetup, specs: Sequence[RunSpec], engine: Engine = "fast") -> list[dict[str, Any]]:
+    """Rows of several runs simulated one after the other, in order (the unbatched path).
+
+    Campaigns run their tasks in lockstep instead
+    (:func:`~afsmc.experiments.campaign.lockstep.run_lockstep`), with the same rows.
+    """
+    return [run_one(setup, spec, engine) for spec in specs]

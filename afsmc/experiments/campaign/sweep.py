@@ -19,6 +19,7 @@ from afsmc.design.sizing import design
 from afsmc.experiments.campaign.config import CampaignConfig
 from afsmc.experiments.campaign.errors import ResultStoreError
 from afsmc.experiments.campaign.execution import FailedRow, Task, dask_client, execute
+from afsmc.experiments.campaign.lockstep import run_lockstep
 from afsmc.experiments.campaign.parameters import PARAMETERS, apply_sample
 from afsmc.experiments.campaign.progress import ProgressBar
 from afsmc.experiments.campaign.runs import (
@@ -29,7 +30,6 @@ from afsmc.experiments.campaign.runs import (
     campaign_loop,
     columns,
     error_row,
-    run_batch,
 )
 from afsmc.experiments.campaign.sampling import SampleTable, draw_samples
 from afsmc.experiments.campaign.settings import ExecutionSettings
@@ -160,7 +160,7 @@ def record_runs(
     *,
     label: str = "sweep",
     progress: TextIO | None = sys.stderr,
-    task: Task = run_batch,
+    task: Task = run_lockstep,
     failed_row: FailedRow = error_row,
     on_rows: Callable[[list[dict[str, Any]]], None] | None = None,
 ) -> int:
