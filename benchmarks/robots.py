@@ -16,13 +16,15 @@ import os
 import platform
 import statistics
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 from timing import (
     ENGINES,
+    FULL,
+    QUICK,
     Block,
+    Settings,
     benchmark_state,
     marginal_interleaved,
     median_ratio,
@@ -42,21 +44,6 @@ DT = 1e-4  # physics and control step [s]
 ROBOTS = ("planar_3dof", "ur5", "panda")
 #: Real-time targets of issue 13 (fast engine, 10 kHz control).
 RTF_TARGETS = {"planar_3dof": 15.0, "ur5": 8.0, "panda": 8.0}
-
-
-@dataclass(frozen=True)
-class Settings:
-    """How much to measure: rounds of blocks, calls per block, real-time rounds and durations [s]."""
-
-    blocks: int
-    calls: int
-    rounds: int
-    short: float
-    long: dict[str, float]
-
-
-FULL = Settings(blocks=7, calls=20_000, rounds=3, short=0.5, long={"reference": 4.5, "fast": 20.5})
-QUICK = Settings(blocks=3, calls=2_000, rounds=1, short=0.1, long={"reference": 0.3, "fast": 0.5})
 
 
 def label(robot: afsmc.RobotModel, name: str) -> str:

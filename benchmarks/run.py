@@ -17,13 +17,15 @@ import os
 import platform
 import statistics
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 from timing import (
     ENGINES,
+    FULL,
+    QUICK,
     Block,
+    Settings,
     benchmark_state,
     marginal_interleaved,
     median_ratio,
@@ -43,21 +45,6 @@ CONTROLLERS = ("afsmc", "fsmc", "smc", "smc-bl", "smc-sta", "smc-dob", "ctc")
 CONTROL_PERIODS = (DT, 1e-3)
 #: Targets of issue 13: AFSMC update in RNEA calls (stretch), planar real-time factor (stretch).
 UPDATE_TARGET, UPDATE_STRETCH, RTF_TARGET, RTF_STRETCH = 10.0, 4.0, 15.0, 50.0
-
-
-@dataclass(frozen=True)
-class Settings:
-    """How much to measure: rounds of blocks, calls per block, real-time rounds and durations [s]."""
-
-    blocks: int
-    calls: int
-    rounds: int
-    short: float
-    long: dict[str, float]
-
-
-FULL = Settings(blocks=7, calls=20_000, rounds=3, short=0.5, long={"reference": 4.5, "fast": 20.5})
-QUICK = Settings(blocks=3, calls=2_000, rounds=1, short=0.1, long={"reference": 0.3, "fast": 0.5})
 
 
 def measure_calls(settings: Settings) -> dict[str, float]:

@@ -15,6 +15,7 @@ import statistics
 import time
 from collections.abc import Callable, Hashable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
+from dataclasses import dataclass
 from typing import TypeVar
 
 import numpy as np
@@ -24,6 +25,21 @@ from numpy.typing import NDArray
 import afsmc
 from afsmc.control.kernels import ControlKernel, law
 from afsmc.model.trajectories import Trajectory
+
+
+@dataclass(frozen=True)
+class Settings:
+    """How much to measure: rounds of blocks, calls per block, real-time rounds and durations [s]."""
+
+    blocks: int
+    calls: int
+    rounds: int
+    short: float
+    long: dict[str, float]
+
+
+FULL = Settings(blocks=7, calls=20_000, rounds=3, short=0.5, long={"reference": 4.5, "fast": 20.5})
+QUICK = Settings(blocks=3, calls=2_000, rounds=1, short=0.1, long={"reference": 0.3, "fast": 0.5})
 
 Vector = NDArray[np.float64]
 #: A workload: runs its operation ``n`` times and returns the elapsed time [ns].
