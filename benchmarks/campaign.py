@@ -36,8 +36,9 @@ from typing import Any
 from afsmc.experiments.campaign import parse_config
 from afsmc.experiments.campaign.execution import batch_size, execute, local_cluster
 from afsmc.experiments.campaign.lockstep import run_lockstep
-from afsmc.experiments.campaign.runs import METRICS, RunSetup, RunSpec, load_robot, run_batch
+from afsmc.experiments.campaign.runs import METRICS, RunSetup, RunSpec, run_batch
 from afsmc.experiments.campaign.sweep import plan_campaign
+from afsmc.model.registry import load_robot
 
 #: Target of issue 13: simulated seconds per core-second of the lockstep path on the planar arm.
 TARGET = 25.0
@@ -163,6 +164,7 @@ def main() -> None:
     for name in ("lockstep, this process", "Dask, 1 worker"):
         rate = rates[name]
         verdict = "met" if rate >= TARGET else "NOT met"
+        verdict = "a --quick smoke test, no verdict" if args.quick else verdict
         print(f"{name}: {rate:.1f} sim s per core s (target >= {TARGET:g}: {verdict})")
     print(f"load average after: {os.getloadavg()[0]:.2f} (other processes compete for the same cores)")
     if max(differences) > 1e-9:
