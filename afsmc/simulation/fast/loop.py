@@ -113,7 +113,7 @@ def _loop(
     cj, cr, cells, x = kernel.joint, kernel.run, kernel.cells, kernel.signals
     pj, pr, series, log = arrays.joint, arrays.run, arrays.series, arrays.log
     dt, hold, steps = settings.dt, settings.hold, settings.steps
-    step.measure(0, pj, pr, series, x)
+    step.measure(pj, pr, series, x)
     for k in range(steps + 1):
         if k % hold == 0:
             t = k * dt

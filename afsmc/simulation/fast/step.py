@@ -58,8 +58,8 @@ def _saturate(joint: Vector, run: Vector, r: int, j: int, tau: float) -> float:
 
 
 @_jit
-def measure(k: int, joint: Vector, run: Vector, series: Vector, signals: Vector) -> None:
-    """What each active run's controller gets at control sample k: (q, q̇), or the sensor's."""
+def measure(joint: Vector, run: Vector, series: Vector, signals: Vector) -> None:
+    """What each active run's controller gets at its next control sample: (q, q̇), or the sensor's."""
     for r in range(joint.shape[0]):
         if run[r, STATUS] != RUNNING:
             continue
@@ -182,5 +182,5 @@ def advance(k: int, joint: Vector, run: Vector, series: Vector, signals: Vector,
             run[r, STATUS], run[r, LAST] = DIVERGED, k
             stopped += 1
     if (k + 1) % int(run[0, HOLD]) == 0:
-        measure(k + 1, joint, run, series, signals)
+        measure(joint, run, series, signals)
     return stopped
