@@ -64,16 +64,15 @@ def _rows(plant: Plant, settings: LoopSettings, controls: int) -> tuple[int, int
     loop = settings.sensed
     if loop is None:
         return actuator, 0, 0
-    return actuator, controls * len(_channels(settings)), loop.delay + 1
+    return actuator, controls * _channels(settings), loop.delay + 1
 
 
-def _channels(settings: LoopSettings) -> list[float]:
-    """Standard deviations of the sensor's draws at each sample, in the reference's order."""
+def _channels(settings: LoopSettings) -> int:
+    """How many vectors the sensor draws at each sample (positions, then velocities, when noisy)."""
     loop = settings.sensed
     if loop is None:
-        return []
-    measured_dq = loop.velocity == "measured" and loop.noise_dq > 0.0
-    return [x for x, drawn in ((loop.noise_q, loop.noise_q > 0.0), (loop.noise_dq, measured_dq)) if drawn]
+        return 0
+    return int(loop.noise_q > 0.0) + int(loop.velocity == "measured" and loop.noise_dq > 0.0)
 
 
 def _plant(plant: Plant, r: int, joint: Vector, run: Vector, series: Vector) -> None:
@@ -118,7 +117,7 @@ def _sensor(
     joint[r, step.ALPHA] = sensor.alpha
     joint[r, step.PREVIOUS] = sensor.encoder(np.asarray(settings.q0, dtype=float))
     joint[r, step.VELOCITY] = settings.dq0
-    channels = len(_channels(settings))
+    channels = _channels(settings)
     run[r, step.CHANNELS] = channels
     if channels:
         draws = np.random.default_rng(loop.seed).standard_normal((controls, channels, controller.robot.nv))
