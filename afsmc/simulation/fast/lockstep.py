@@ -15,6 +15,7 @@ from numpy.typing import ArrayLike
 from afsmc.control.controllers.controller import Controller
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.model.digital_loop import DigitalLoop
+from afsmc.simulation.fast import step
 from afsmc.simulation.fast.coverage import unavailable
 from afsmc.simulation.fast.loop import simulate_batch, simulate_fast
 from afsmc.simulation.loop_settings import Integrator, LoopSettings, loop_settings
@@ -22,7 +23,7 @@ from afsmc.simulation.outcome import TrackingCheck
 from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult
 
-#: Largest log of one lockstep batch [bytes]; bigger groups are split (8 signals per step and joint).
+#: Largest log of one lockstep batch [bytes]; bigger groups are split.
 LOG_BUDGET = 256 * 2**20
 
 
@@ -110,7 +111,7 @@ def simulate_lockstep(
 
 def _chunks(members: list[int], settings: LoopSettings, n: int) -> list[list[int]]:
     """The group split so that each batch's log stays within :data:`LOG_BUDGET`."""
-    per_run = 8 * 8 * (settings.steps + 1) * n
+    per_run = step.LOG_FIELDS * 8 * (settings.steps + 1) * n  # 8 bytes a float
     size = max(1, LOG_BUDGET // per_run)
     return [members[i : i + size] for i in range(0, len(members), size)]
 
