@@ -73,16 +73,8 @@ def finish(
         )
     loop = settings.digital_loop
     return SimulationResult(
-        t=trace.t,
-        q=trace.q,
-        dq=trace.dq,
-        q_d=trace.q_d,
-        dq_d=trace.dq_d,
+        **trace._asdict(),
         e=e,
-        s=trace.s,
-        tau=trace.tau,
-        gain=trace.gain,
-        u_r=trace.u_r,
         info={
             "controller": controller.name,
             "dt": settings.dt,
