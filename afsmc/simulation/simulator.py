@@ -100,6 +100,18 @@ def simulate(
         on_divergence,
         digital_loop,
     )
+    return simulate_settings(controller, plant, settings, check, info, engine)
+
+
+def simulate_settings(
+    controller: Controller,
+    plant: Plant,
+    settings: LoopSettings,
+    check: TrackingCheck,
+    info: dict[str, object] | None,
+    engine: Engine,
+) -> SimulationResult:
+    """:func:`simulate` once its arguments are validated into ``settings``."""
     extra: dict[str, Any] = {"engine": "reference"}
     if engine == "fast":
         from afsmc.simulation.fast import simulate_fast, unavailable

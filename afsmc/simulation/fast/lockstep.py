@@ -117,22 +117,7 @@ def _chunks(members: list[int], settings: LoopSettings, n: int) -> list[list[int
 
 
 def _reference(run: LockstepRun, settings: LoopSettings, check: TrackingCheck) -> SimulationResult:
-    """One run that the fast loop does not cover, through :func:`afsmc.simulate` (which records why)."""
-    from afsmc.simulation.simulator import simulate
+    """One run that the fast loop does not cover, as :func:`afsmc.simulate` runs it (saying why)."""
+    from afsmc.simulation.simulator import simulate_settings
 
-    s = settings
-    return simulate(
-        run.controller,
-        run.plant,
-        run.q0,
-        s.duration,
-        s.dt,
-        s.control_dt,
-        run.dq0,
-        s.integrator,  # type: ignore[arg-type]
-        s.max_speed,
-        "return",
-        run.info,
-        run.digital_loop,
-        check,
-    )
+    return simulate_settings(run.controller, run.plant, settings, check, run.info, "fast")
