@@ -18,7 +18,6 @@ from typing import Any, TextIO
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.files import write_json, write_text
 from afsmc.experiments.campaign.errors import ResultStoreError
-from afsmc.experiments.campaign.runs import cached_robot
 from afsmc.experiments.campaign.settings import ExecutionSettings
 from afsmc.experiments.campaign.storage import ResultTable, open_store
 from afsmc.experiments.campaign.sweep import CampaignOutcome, open_results, record_runs
@@ -67,7 +66,6 @@ def plan_leaderboard(config: LeaderboardConfig) -> BoardPlan:
     setup = BoardSetup(config.scenario_table, sim.dt, sim.control_dt or sim.dt, sim.integrator, config.seed)
     specs: list[PointSpec] = []
     for robot in config.robots:
-        cached_robot(robot)
         plan = nominal_design(setup, robot)
         for name in config.controllers:
             build_controller(name, plan)
