@@ -108,12 +108,17 @@ class CampaignConfig:
 
     def fingerprint(self) -> str:
         """Hash of :meth:`result_inputs`: equal fingerprints mean the same runs."""
-        text = json.dumps(self.result_inputs(), sort_keys=True, default=str)
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
+        return inputs_fingerprint(self.result_inputs())
 
     def with_changes(self, **changes: Any) -> CampaignConfig:
         """A copy with some fields replaced (``samples``, ``seed``, ``execution``, ...), revalidated."""
         return replace(self, **changes)
+
+
+def inputs_fingerprint(inputs: Mapping[str, Any]) -> str:
+    """Hash of a campaign's or a leaderboard's result inputs, which a resume must match."""
+    text = json.dumps(inputs, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def _path(base_dir: Path, value: Any, source: str, field_name: str) -> str:

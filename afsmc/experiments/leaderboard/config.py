@@ -16,15 +16,13 @@ are errors that name the key.
 
 from __future__ import annotations
 
-import hashlib
-import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 from afsmc.core.validation import count, integer, positive_float
-from afsmc.experiments.campaign.config import execution_settings
+from afsmc.experiments.campaign.config import execution_settings, inputs_fingerprint
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
 from afsmc.experiments.campaign.settings import ExecutionSettings, SimulationSettings
@@ -94,8 +92,7 @@ class LeaderboardConfig:
 
     def fingerprint(self) -> str:
         """Hash of :meth:`result_inputs`: equal fingerprints mean the same runs."""
-        text = json.dumps(self.result_inputs(), sort_keys=True, default=str)
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
+        return inputs_fingerprint(self.result_inputs())
 
     def quickened(self) -> LeaderboardConfig:
         """The same leaderboard with :data:`QUICK_POINTS` points and :data:`QUICK_DURATION` s runs."""
