@@ -121,7 +121,8 @@ def inputs_fingerprint(inputs: Mapping[str, Any]) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def _path(base_dir: Path, value: Any, source: str, field_name: str) -> str:
+def config_path(base_dir: Path, value: Any, source: str, field_name: str) -> str:
+    """A path of a config file, made absolute: a relative one is relative to ``base_dir``."""
     if not isinstance(value, str) or not value:
         raise ConfigError(source, field_name, f"must be a path; got {value!r}")
     path = Path(value).expanduser()
@@ -153,7 +154,9 @@ def parse_config(
     if not isinstance(campaign_name, str) or not campaign_name:
         raise ConfigError(source, "campaign.name", f"must be a non-empty string; got {campaign_name!r}")
     output_path = (
-        _path(base_dir, out["path"], source, "output.path") if "path" in out else f"{campaign_name}.parquet"
+        config_path(base_dir, out["path"], source, "output.path")
+        if "path" in out
+        else f"{campaign_name}.parquet"
     )
     plot = out.get("plot", True)
     if not isinstance(plot, bool):
@@ -199,11 +202,7 @@ def _simulation(
     source: str, values: dict[str, Any], loop: dict[str, Any], base_dir: Path
 ) -> SimulationSettings:
     check_keys(source, "simulation", values, SIMULATION_KEYS)
-    robot = values.get("robot", "planar_3dof")
-    if isinstance(robot, str) and (robot.lower().endswith(".urdf") or "/" in robot):
-        robot = _path(base_dir, robot, source, "simulation.robot")
-        if not Path(robot).is_file():
-            raise ConfigError(source, "simulation.robot", f"no such URDF file {robot!r}")
+    robot = robot_spec(source, "simulation.robot", values.get("robot", "planar_3dof"), base_dir)
     joints = values.get("joints")
     if joints is not None and not isinstance(joints, list):
         raise ConfigError(source, "simulation.joints", f"must be a list of joint names; got {joints!r}")
@@ -216,6 +215,16 @@ def _simulation(
             integrator=values.get("integrator", "euler"),
             loop=loop if loop_from_table(loop, source) is not None else {},
         )
+
+
+def robot_spec(source: str, where: str, robot: Any, base_dir: Path) -> Any:
+    """A robot name as it is; a URDF path made absolute (see :func:`config_path`) and checked."""
+    if not isinstance(robot, str) or not (robot.lower().endswith(".urdf") or "/" in robot):
+        return robot
+    path = config_path(base_dir, robot, source, where)
+    if not Path(path).is_file():
+        raise ConfigError(source, where, f"no such URDF file {path!r}")
+    return path
 
 
 def execution_settings(source: str, values: dict[str, Any]) -> ExecutionSettings:
@@ -246,7 +255,7 @@ def _tuning(source: str, values: dict[str, Any], config: CampaignConfig, base_di
                 f"must be between 0 and campaign.samples = {config.samples}; got {worst}",
             )
     preset = (
-        _path(base_dir, values["preset"], source, "tuning.preset")
+        config_path(base_dir, values["preset"], source, "tuning.preset")
         if "preset" in values
         else f"{config.name}-{controller}-preset.toml"
     )

@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from afsmc.core.validation import count, integer, positive_float
-from afsmc.experiments.campaign.config import execution_settings, inputs_fingerprint
+from afsmc.experiments.campaign.config import config_path, execution_settings, inputs_fingerprint, robot_spec
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
 from afsmc.experiments.campaign.settings import ExecutionSettings, SimulationSettings
@@ -130,7 +130,8 @@ def parse_config(
     )
     base_dir = base_dir or Path.cwd()
     robots = tuple(
-        _robot(source, base_dir, r) for r in _names(source, "robots", board.get("robots", list(ROBOTS)), None)
+        robot_spec(source, "leaderboard.robots", r, base_dir)
+        for r in _names(source, "robots", board.get("robots", list(ROBOTS)), None)
     )
     with reading(source, "leaderboard"):
         points = count("points", board.get("points", POINTS))
@@ -172,17 +173,6 @@ def _names(source: str, key: str, value: Any, known: tuple[str, ...] | None) -> 
     return tuple(value)
 
 
-def _robot(source: str, base_dir: Path, robot: str) -> str:
-    """A robot name as it is, a URDF path made absolute (relative to the file's folder) and checked."""
-    if not (robot.lower().endswith(".urdf") or "/" in robot):
-        return robot
-    path = Path(robot).expanduser()
-    path = path if path.is_absolute() else (base_dir / path).resolve()
-    if not path.is_file():
-        raise ConfigError(source, "leaderboard.robots", f"no such URDF file {str(path)!r}")
-    return str(path)
-
-
 def _ranges(source: str, tables: dict[str, Any], used: tuple[str, ...]) -> dict[str, tuple[float, float]]:
     check_keys(source, "ranges", tables, tuple(PERTURBATIONS))
     ranges = {}
@@ -215,5 +205,6 @@ def _simulation(source: str, values: dict[str, Any]) -> SimulationSettings:
 
 def _folder(source: str, values: dict[str, Any], base_dir: Path, name: str) -> str:
     check_keys(source, "output", values, ("folder",))
-    path = Path(_text(source, "output.folder", values.get("folder", name))).expanduser()
-    return str(path if path.is_absolute() else (base_dir / path).resolve())
+    return config_path(
+        base_dir, _text(source, "output.folder", values.get("folder", name)), source, "output.folder"
+    )
