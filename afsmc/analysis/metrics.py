@@ -33,6 +33,11 @@ def ise(result: SimulationResult) -> Vector:
     return _integral(result.e**2, result.t)
 
 
+def energy(result: SimulationResult) -> Vector:
+    """Integral of τ² dt [N²·m²·s]."""
+    return _integral(result.tau**2, result.t)
+
+
 def per_sample_sums(result: SimulationResult, sample_time: float = 1e-3) -> tuple[Vector, Vector]:
     """The paper's reading of IAE and ITAE: Σ|e(t_k)| and Σ t_k |e(t_k)| with no dt.
 
@@ -120,5 +125,5 @@ def compute_metrics(result: SimulationResult, sample_time: float = 1e-3, cutoff:
         high_frequency_fraction=high_frequency_fraction(result, cutoff),
         reaching_chattering=total_variation_rate(result, "u_r"),
         reaching_high_frequency_fraction=high_frequency_fraction(result, cutoff, "u_r"),
-        energy=_integral(result.tau**2, result.t),
+        energy=energy(result),
     )

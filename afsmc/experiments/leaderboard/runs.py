@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from afsmc.analysis.metrics import compute_metrics
+from afsmc.analysis.metrics import energy, iae, total_variation_rate
 from afsmc.analysis.reaching import reaching_time, settled_error
 from afsmc.design.sizing import Design, design
 from afsmc.experiments.campaign.runs import base_scenario, cached_robot
@@ -133,21 +133,29 @@ def simulate_point(setup: BoardSetup, spec: PointSpec) -> tuple[SimulationResult
 
 
 def run_point(setup: BoardSetup, spec: PointSpec) -> dict[str, Any]:
-    """Simulate one run and return its row; failures are rows with status ``"error"``."""
+    """Simulate one run and return its row; failures are rows with status ``"error"``.
+
+    The indices are those of :func:`~afsmc.analysis.metrics.compute_metrics`, by its own
+    functions; the ones the row does not keep (the spectra) are not computed.
+    """
     start = time.perf_counter()
     try:
         result, plan = simulate_point(setup, spec)
-        metrics = compute_metrics(result)
+        per_joint = {
+            "iae": iae(result),
+            "chattering": total_variation_rate(result, "u_r"),
+            "energy": energy(result),
+        }
     except Exception as exc:  # a row must come back whatever happened
         return failed_point(setup, spec, f"{type(exc).__name__}: {exc}")
     row = _identity(spec)
     row.update(status=result.status, message=result.message, t_end=float(result.t[-1]))
     row.update(
-        max_error=float(np.max(metrics.max_abs_error)),
+        max_error=float(np.max(np.abs(result.e))),
         settled_error=settled_error(result, SETTLE_FRACTION),
-        iae=float(np.sum(metrics.iae)),
-        chattering=float(np.sum(metrics.reaching_chattering)),
-        energy=float(np.sum(metrics.energy)),
+        iae=float(np.sum(per_joint["iae"])),
+        chattering=float(np.sum(per_joint["chattering"])),
+        energy=float(np.sum(per_joint["energy"])),
         reaching_time=reaching_time(result, plan.boundary_layer),
         wall_time=time.perf_counter() - start,
     )
