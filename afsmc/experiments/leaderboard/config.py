@@ -17,7 +17,7 @@ are errors that name the key.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -74,7 +74,6 @@ class LeaderboardConfig:
     simulation: SimulationSettings
     execution: ExecutionSettings = ExecutionSettings()
     folder: str = "leaderboard"
-    quick: bool = field(default=False, compare=False)
 
     def result_inputs(self) -> dict[str, Any]:
         """Everything the rows depend on, as plain data (the tolerance only changes the scores)."""
@@ -101,7 +100,6 @@ class LeaderboardConfig:
             points=min(self.points, QUICK_POINTS),
             scenario_table={**self.scenario_table, "duration": QUICK_DURATION},
             folder=f"{self.folder}-quick",
-            quick=True,
         )
 
 
