@@ -88,9 +88,10 @@ def plan_campaign(config: CampaignConfig) -> CampaignPlan:
     for name in config.controllers:
         build_controller(name, plan)
     count = len(config.controllers)
+    rows = [tuple(samples.row(i).items()) for i in range(config.samples)]  # once per sample
     specs = [
-        RunSpec(i * count + c, i, name, tuple(samples.row(i).items()))
-        for i in range(config.samples)
+        RunSpec(i * count + c, i, name, values)
+        for i, values in enumerate(rows)
         for c, name in enumerate(config.controllers)
     ]
     return CampaignPlan(config, setup, samples, specs)
