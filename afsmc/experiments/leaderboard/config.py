@@ -16,15 +16,13 @@ are errors that name the key.
 
 from __future__ import annotations
 
-import hashlib
-import json
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 from afsmc.core.validation import count, integer, positive_float
-from afsmc.experiments.campaign.config import execution_settings
+from afsmc.experiments.campaign.config import config_path, execution_settings, inputs_fingerprint, robot_spec
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
 from afsmc.experiments.campaign.settings import ExecutionSettings, SimulationSettings
@@ -76,7 +74,6 @@ class LeaderboardConfig:
     simulation: SimulationSettings
     execution: ExecutionSettings = ExecutionSettings()
     folder: str = "leaderboard"
-    quick: bool = field(default=False, compare=False)
 
     def result_inputs(self) -> dict[str, Any]:
         """Everything the rows depend on, as plain data (the tolerance only changes the scores)."""
@@ -94,8 +91,7 @@ class LeaderboardConfig:
 
     def fingerprint(self) -> str:
         """Hash of :meth:`result_inputs`: equal fingerprints mean the same runs."""
-        text = json.dumps(self.result_inputs(), sort_keys=True, default=str)
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
+        return inputs_fingerprint(self.result_inputs())
 
     def quickened(self) -> LeaderboardConfig:
         """The same leaderboard with :data:`QUICK_POINTS` points and :data:`QUICK_DURATION` s runs."""
@@ -104,7 +100,6 @@ class LeaderboardConfig:
             points=min(self.points, QUICK_POINTS),
             scenario_table={**self.scenario_table, "duration": QUICK_DURATION},
             folder=f"{self.folder}-quick",
-            quick=True,
         )
 
 
@@ -133,7 +128,8 @@ def parse_config(
     )
     base_dir = base_dir or Path.cwd()
     robots = tuple(
-        _robot(source, base_dir, r) for r in _names(source, "robots", board.get("robots", list(ROBOTS)), None)
+        robot_spec(source, "leaderboard.robots", r, base_dir)
+        for r in _names(source, "robots", board.get("robots", list(ROBOTS)), None)
     )
     with reading(source, "leaderboard"):
         points = count("points", board.get("points", POINTS))
@@ -175,17 +171,6 @@ def _names(source: str, key: str, value: Any, known: tuple[str, ...] | None) -> 
     return tuple(value)
 
 
-def _robot(source: str, base_dir: Path, robot: str) -> str:
-    """A robot name as it is, a URDF path made absolute (relative to the file's folder) and checked."""
-    if not (robot.lower().endswith(".urdf") or "/" in robot):
-        return robot
-    path = Path(robot).expanduser()
-    path = path if path.is_absolute() else (base_dir / path).resolve()
-    if not path.is_file():
-        raise ConfigError(source, "leaderboard.robots", f"no such URDF file {str(path)!r}")
-    return str(path)
-
-
 def _ranges(source: str, tables: dict[str, Any], used: tuple[str, ...]) -> dict[str, tuple[float, float]]:
     check_keys(source, "ranges", tables, tuple(PERTURBATIONS))
     ranges = {}
@@ -218,5 +203,6 @@ def _simulation(source: str, values: dict[str, Any]) -> SimulationSettings:
 
 def _folder(source: str, values: dict[str, Any], base_dir: Path, name: str) -> str:
     check_keys(source, "output", values, ("folder",))
-    path = Path(_text(source, "output.folder", values.get("folder", name))).expanduser()
-    return str(path if path.is_absolute() else (base_dir / path).resolve())
+    return config_path(
+        base_dir, _text(source, "output.folder", values.get("folder", name)), source, "output.folder"
+    )
