@@ -45,7 +45,7 @@ def _plant_model(request: RunRequest, path: Path) -> RobotModel:
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from afsmc.analysis.metrics import compute_metrics
-    from afsmc.analysis.plotting import plot_overview, pyplot
+    from afsmc.analysis.plotting import plot_overview
 
     request = request_from_arguments(args)
     out = check_folder(args.out, "--out")
@@ -71,11 +71,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
             paths["json"],
             {**result.info, "status": result.status, "message": result.message, **metrics.to_dict()},
         )
-        fig = plot_overview(result)
-        try:
-            write_figure(paths["png"], fig)
-        finally:
-            pyplot().close(fig)  # main() may run in a long-lived process (tests, notebooks)
+        # closed once written: main() may run in a long-lived process (tests, notebooks)
+        write_figure(paths["png"], plot_overview(result), close=True)
     summary = f"{result.duration:g} s simulated in {elapsed:.2f} s"
     status = result.status if result.success else f"{result.status} ({result.message})"
     print(f"{request.controller} on {request.label}: {status}, {summary}")

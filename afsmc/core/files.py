@@ -126,11 +126,20 @@ def write_text(path: str | Path, text: str) -> Path:
     return Path(path)
 
 
-def write_figure(path: str | Path, figure: Any, dpi: float = 110) -> Path:
-    """Save a matplotlib figure atomically, in the format of the path's suffix (PNG without one)."""
+def write_figure(path: str | Path, figure: Any, dpi: float = 110, *, close: bool = False) -> Path:
+    """Save a matplotlib figure atomically, in the format of the path's suffix (PNG without one).
+
+    ``close`` closes the figure afterwards, written or not (pyplot keeps every open figure).
+    """
     path = Path(path)
-    with atomic_file(path, binary=True) as f:
-        figure.savefig(f, format=path.suffix[1:].lower() or "png", dpi=dpi)
+    try:
+        with atomic_file(path, binary=True) as f:
+            figure.savefig(f, format=path.suffix[1:].lower() or "png", dpi=dpi)
+    finally:
+        if close:
+            import matplotlib.pyplot as plt
+
+            plt.close(figure)
     return path
 
 

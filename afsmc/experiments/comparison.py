@@ -178,9 +178,7 @@ RELAYS = ("smc",)
 
 def save_figures(comparison: Comparison, out: Path, prefix: str) -> list[Path]:
     """Figures like the paper's Figs. 12-16 for a comparison; returns the files written."""
-    from afsmc.analysis.plotting import plot_error_log, plot_signal, pyplot
-
-    plt = pyplot()
+    from afsmc.analysis.plotting import plot_error_log, plot_signal
 
     results = list(comparison.results.values())
     title = f"{comparison.scenario.name}: "
@@ -196,10 +194,4 @@ def save_figures(comparison: Comparison, out: Path, prefix: str) -> list[Path]:
             title + "reaching gain K_f(t)",
         ),
     }
-    paths = []
-    for name, fig in figures.items():
-        try:
-            paths.append(write_figure(out / f"{prefix}_{name}.png", fig))
-        finally:
-            plt.close(fig)
-    return paths
+    return [write_figure(out / f"{prefix}_{name}.png", fig, close=True) for name, fig in figures.items()]

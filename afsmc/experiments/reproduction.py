@@ -162,7 +162,7 @@ def paper_section(comparison: Comparison, out: Path) -> list[str]:
 
 def ablation_section(ablations: list[Ablation], out: Path) -> list[str]:
     """Each scenario's ablation table, what it says, and its Pareto plot."""
-    from afsmc.analysis.plotting import plot_pareto, pyplot
+    from afsmc.analysis.plotting import plot_pareto
 
     lines = [
         "## Where AFSMC's advantage comes from",
@@ -176,10 +176,7 @@ def ablation_section(ablations: list[Ablation], out: Path) -> list[str]:
     for ablation in ablations:
         name = ablation.scenario.name
         figure = plot_pareto(pareto_points(ablation), f"{name}: IAE against chattering of u_r")
-        try:
-            path = write_figure(out / f"{name.replace('-', '_')}_pareto.png", figure)
-        finally:
-            pyplot().close(figure)
+        path = write_figure(out / f"{name.replace('-', '_')}_pareto.png", figure, close=True)
         lines += [
             f"### {name}",
             "",
