@@ -17,7 +17,7 @@ import argparse
 from dataclasses import replace
 from typing import Any
 
-from afsmc.cli.plant_options import LOOP_OPTIONS, add_plant_options, digital_loop
+from afsmc.cli.plant_options import LOOP_OPTIONS, _flag, add_plant_options, digital_loop
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.design.paper import SCENARIOS, get_scenario
@@ -58,7 +58,7 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
         help="supervisor input scales: from the error bound, or the paper's ±0.01 (default derived)",
     )
     for name in GAIN_FIELDS:
-        flag, what = f"--{name.replace('_', '-')}", f"{name}: a number or one per joint (a,b,...)"
+        flag, what = _flag(name), f"{name}: a number or one per joint (a,b,...)"
         p.add_argument(flag, dest=name, help=f"{what} (default: the design's)")
 
 
@@ -85,10 +85,6 @@ def add_run_options(p: argparse.ArgumentParser, *, replay: bool) -> None:
         p.add_argument("--from-sweep", metavar="FILE", help="replay a run of a sweep's results (with --row)")
         p.add_argument("--row", type=int, metavar="N", help="the run to replay (the summary's `worst run`)")
         p.add_argument("--preset", metavar="FILE", help="scenario fields of a preset (`afsmc tune` output)")
-
-
-def _flag(dest: str) -> str:
-    return "--" + dest.replace("_", "-")
 
 
 def _gains(field: str, text: str) -> float | tuple[float, ...]:
