@@ -15,7 +15,6 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import TextIO
 
-from afsmc.experiments.campaign.progress import ProgressBar, format_duration
 from afsmc.simulation.result import SimulationResult
 
 #: Seconds a simulation runs before the first heartbeat line [s].
@@ -46,6 +45,9 @@ class RunProgress:
         every_run: bool = True,
         scenario: bool = True,
     ) -> None:
+        # here, not at the top: the campaign package would load the compiled engine at start-up
+        from afsmc.experiments.campaign.progress import ProgressBar
+
         self.command = command
         self.total = total
         self.bar = ProgressBar(max(1, total or 1), label=command, stream=None)
@@ -76,6 +78,8 @@ class RunProgress:
 
     def line(self) -> str:
         """The counts: sweep's bar when the total is known, else runs done and the time taken."""
+        from afsmc.experiments.campaign.progress import format_duration
+
         if self.total is not None:
             return self.bar.line()
         bar = self.bar
