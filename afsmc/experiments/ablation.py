@@ -9,7 +9,6 @@ normalization keeps stable.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,11 +16,10 @@ import numpy as np
 from afsmc.analysis.metrics import Metrics, compute_metrics
 from afsmc.design.scenario import Scenario
 from afsmc.design.sizing import design
-from afsmc.experiments.comparison import number_text
+from afsmc.experiments.comparison import Progress, number_text
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
-from afsmc.simulation.result import SimulationResult
 
 
 @dataclass(frozen=True)
@@ -74,7 +72,7 @@ def run_ablation(
     dt: float = 1e-4,
     control_dt: float | None = None,
     loop: DigitalLoop | None = None,
-    progress: Callable[[str, SimulationResult], None] | None = None,
+    progress: Progress | None = None,
 ) -> Ablation:
     """Run every variant of :func:`variants` on the same plant and measure them."""
     control_dt = dt if control_dt is None else control_dt

@@ -7,14 +7,14 @@ ratios say what the sensor and the delay cost and nothing else.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from afsmc.analysis.metrics import Metrics, compute_metrics
 from afsmc.design.scenario import Scenario
-from afsmc.experiments.comparison import number_text
+from afsmc.experiments.comparison import Progress, number_text
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.digital_loop import ESTIMATED_VELOCITY, OBSERVED_VELOCITY, TYPICAL, DigitalLoop
 from afsmc.model.robot import RobotModel
@@ -54,7 +54,7 @@ def compare_loops(
     dt: float = 1e-4,
     loops: dict[str, DigitalLoop] | None = None,
     controllers: Sequence[str] = CONTROLLERS,
-    progress: Callable[[str, SimulationResult], None] | None = None,
+    progress: Progress | None = None,
 ) -> LoopComparison:
     """Run each controller with the exact state and on each loop, all at 1 kHz."""
     loops = LOOPS if loops is None else loops

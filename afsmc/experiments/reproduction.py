@@ -11,7 +11,6 @@ Sections of ``report.md``:
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from pathlib import Path
 
 from afsmc.core.exceptions import InvalidParameterError
@@ -20,16 +19,20 @@ from afsmc.core.validation import positive_float, step_count, steps_per_period
 from afsmc.design.paper import SCENARIOS
 from afsmc.experiments import realistic
 from afsmc.experiments.ablation import Ablation, findings, format_ablation, pareto_points, run_ablation
-from afsmc.experiments.comparison import Comparison, compare, format_orderings, format_table, save_figures
+from afsmc.experiments.comparison import (
+    Comparison,
+    Progress,
+    compare,
+    format_orderings,
+    format_table,
+    save_figures,
+)
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
-from afsmc.simulation.result import SimulationResult
 
 #: Robots of the realistic section besides the planar arm (tracking only).
 OTHER_ROBOTS = ("ur5", "panda")
-
-Progress = Callable[[str, SimulationResult], None]
 
 
 def write_report(
