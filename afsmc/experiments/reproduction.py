@@ -11,7 +11,6 @@ Sections of ``report.md``:
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from pathlib import Path
 
 from afsmc.core.exceptions import InvalidParameterError
@@ -20,16 +19,20 @@ from afsmc.core.validation import positive_float, step_count, steps_per_period
 from afsmc.design.paper import SCENARIOS
 from afsmc.experiments import realistic
 from afsmc.experiments.ablation import Ablation, findings, format_ablation, pareto_points, run_ablation
-from afsmc.experiments.comparison import Comparison, compare, format_orderings, format_table, save_figures
+from afsmc.experiments.comparison import (
+    Comparison,
+    Progress,
+    compare,
+    format_orderings,
+    format_table,
+    save_figures,
+)
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
-from afsmc.simulation.result import SimulationResult
 
 #: Robots of the realistic section besides the planar arm (tracking only).
 OTHER_ROBOTS = ("ur5", "panda")
-
-Progress = Callable[[str, SimulationResult], None]
 
 
 def write_report(
@@ -162,7 +165,7 @@ def paper_section(comparison: Comparison, out: Path) -> list[str]:
 
 def ablation_section(ablations: list[Ablation], out: Path) -> list[str]:
     """Each scenario's ablation table, what it says, and its Pareto plot."""
-    from afsmc.analysis.plotting import plot_pareto, pyplot
+    from afsmc.analysis.plotting import plot_pareto
 
     lines = [
         "## Where AFSMC's advantage comes from",
@@ -176,10 +179,7 @@ def ablation_section(ablations: list[Ablation], out: Path) -> list[str]:
     for ablation in ablations:
         name = ablation.scenario.name
         figure = plot_pareto(pareto_points(ablation), f"{name}: IAE against chattering of u_r")
-        try:
-            path = write_figure(out / f"{name.replace('-', '_')}_pareto.png", figure)
-        finally:
-            pyplot().close(figure)
+        path = write_figure(out / f"{name.replace('-', '_')}_pareto.png", figure, close=True)
         lines += [
             f"### {name}",
             "",
