@@ -187,11 +187,6 @@ class RuleSystem(PairwiseEvaluation):
             )
         return self.default[o]
 
-    def _check_fired(self, totals: Vector, o: int) -> None:
-        """Warn (once) if some point of a batch fired no rule for output ``o``."""
-        if not self._warned and bool(np.any(totals == 0.0)):
-            self._nothing_fired(o)
-
     def explain(self, values: Sequence[float]) -> Explanation:
         """Why the system decides what it does at one point: see :mod:`afsmc.fuzzy.explain`."""
         from afsmc.fuzzy.explain import explain
