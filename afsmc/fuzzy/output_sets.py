@@ -51,7 +51,6 @@ class CompiledOutput:
         span: Width of the universe.
         default: Output where no rule fires.
         rules: Positions in the rule base of the rules acting on this output.
-        sets: Their shaped set: ``k`` for term ``k``, ``terms + k`` for its complement.
         centers: Centers of their terms (for center-average).
         count: Number of shaped sets.
         per_rule: Whether each rule shapes its own copy (else one copy per set).
@@ -72,7 +71,6 @@ class CompiledOutput:
     span: float
     default: float
     rules: NDArray[np.intp]
-    sets: NDArray[np.intp]
     centers: Array
     count: int
     per_rule: bool
@@ -155,7 +153,6 @@ def compile_output(
         span=span,
         default=default,
         rules=rules,
-        sets=sets,
         centers=all_centers[terms[rules]],
         count=count,
         per_rule=per_rule,
