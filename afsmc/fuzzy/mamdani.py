@@ -179,18 +179,15 @@ class MamdaniSystem(RuleSystem):
             levels = levels[:, out.columns]
         if levels.shape[1] == 0:  # no set: nothing can fire
             return np.full(len(w), np.nan)
+        active = max(int((levels > 0.0).sum(axis=1).max(initial=0)), 1)
+        order = np.argsort(-levels, axis=1, kind="stable")[:, :active]
+        top = np.take_along_axis(levels, order, axis=1)
         if out.traps is None:
             assert out.sampled is not None and out.grid is not None
-            active = max(int((levels > 0.0).sum(axis=1).max(initial=0)), 1)
-            order = np.argsort(-levels, axis=1, kind="stable")[:, :active]
-            curve = sampled_aggregate(
-                np.take_along_axis(levels, order, axis=1), out.sampled[order], out.grid, clip, ops.aggregation
-            )
+            curve = sampled_aggregate(top, out.sampled[order], out.grid, clip, ops.aggregation)
         else:
-            active = max(int((levels > 0.0).sum(axis=1).max(initial=0)), 1)
-            order = np.argsort(-levels, axis=1, kind="stable")[:, :active]
             curve = piecewise_linear_aggregate(
-                np.take_along_axis(levels, order, axis=1),
+                top,
                 out.traps[order],
                 out.span,
                 clip,
