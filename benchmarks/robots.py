@@ -82,8 +82,6 @@ def measure_real_time(
         for name, robot in robots.items()
         for engine in ENGINES
     }
-    for run, short, _ in runs.values():
-        run(short)  # warm-up
     return marginal_interleaved(runs, settings.rounds)
 
 

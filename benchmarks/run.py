@@ -78,8 +78,6 @@ def measure_real_time(settings: Settings) -> dict[tuple[float, str], list[float]
         for control_dt in CONTROL_PERIODS
         for engine in ENGINES
     }
-    for run, short, _ in runs.values():
-        run(short)  # warm-up: numba's cache, the design's first calls
     return marginal_interleaved(runs, settings.rounds)
 
 

@@ -158,10 +158,13 @@ RealTimeRun = tuple[Callable[[float], afsmc.SimulationResult], float, float]
 def marginal_interleaved(runs: Mapping[K, RealTimeRun], rounds: int) -> dict[K, list[float]]:
     """Wall time per simulated second of each workload, per round [s/s].
 
-    In each round every workload runs its short then its long duration, workloads in
-    rotating order; the figure is (long wall − short wall) / (long − short). Every run
-    must end ``ok``.
+    Each workload first runs its short duration once as a warm-up (numba's cache, the
+    design's first calls). Then in each round every workload runs its short then its long
+    duration, workloads in rotating order; the figure is (long wall − short wall) /
+    (long − short). Every run must end ``ok``.
     """
+    for run, short, _ in runs.values():
+        run(short)  # warm-up
     keys = list(runs)
     costs: dict[K, list[float]] = {key: [] for key in keys}
     for round_ in range(rounds):
