@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from afsmc.core.exceptions import InvalidParameterError
+from afsmc.fuzzy.aggregate import sampled_aggregate
 from afsmc.fuzzy.mamdani import MamdaniSystem
 from afsmc.fuzzy.rules import Rule
 from afsmc.fuzzy.sugeno import SugenoSystem
@@ -191,16 +192,12 @@ def _mamdani_output(
     )
     z = np.linspace(var.low, var.high, DISPLAY_SAMPLES)
     mu = var.membership(z)
-    shaped = []
+    rows, levels = [], []  # one copy of its set per fired rule
     for (t, neg), group in groups.items():
-        base = 1.0 - mu[:, t] if neg else mu[:, t]
-        shaped += [np.minimum(base, w) if ops.implication == "min" else base * w for _, w in group]
-    if not shaped:
-        curve = np.zeros_like(z)
-    elif ops.aggregation == "max":
-        curve = np.max(shaped, axis=0)
-    elif ops.aggregation == "sum":
-        curve = np.sum(shaped, axis=0)
-    else:
-        curve = 1.0 - np.prod(1.0 - np.array(shaped), axis=0)
+        rows += [1.0 - mu[:, t] if neg else mu[:, t]] * len(group)
+        levels += [w for _, w in group]
+    curve = np.zeros_like(z)
+    if levels:
+        clip = ops.implication == "min"
+        curve = sampled_aggregate(np.array([levels]), np.array(rows), z, clip, ops.aggregation).left[0]
     return OutputDecision(var.name, var.universe, system.defuzzification, value, bool(groups), sets, z, curve)
