@@ -8,6 +8,7 @@ all (afsmc's one output writer, :mod:`afsmc.core.files`).
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable
 from pathlib import Path
 
 from afsmc.core.exceptions import InvalidParameterError
@@ -43,18 +44,19 @@ def _rule_line(
     in_terms: list[tuple[str, ...]],
     outputs: list[tuple[str, tuple[str, ...]]],
 ) -> str:
-    ante = dict(rule.antecedent)
-    cons = dict(rule.consequent)
-    idx = []
-    for name, terms in zip(inputs, in_terms, strict=True):
-        k = terms.index(ante[name]) + 1 if name in ante else 0
-        idx.append(str(-k if name in rule.negated else k))
-    outs = []
-    for name, terms in outputs:
-        k = terms.index(cons[name]) + 1 if name in cons else 0
-        outs.append(str(-k if name in rule.negated else k))
+    idx = _indices(rule, dict(rule.antecedent), zip(inputs, in_terms, strict=True))
+    outs = _indices(rule, dict(rule.consequent), outputs)
     connective = "1" if rule.connective == "and" else "2"
-    return f"{' '.join(idx)}, {' '.join(outs)} ({_number(rule.weight)}) : {connective}"
+    return f"{idx}, {outs} ({_number(rule.weight)}) : {connective}"
+
+
+def _indices(rule: Rule, named: dict[str, str], variables: Iterable[tuple[str, tuple[str, ...]]]) -> str:
+    """The rule's index of each variable's term: 0 if it names none, negative for NOT."""
+    indices = []
+    for name, terms in variables:
+        k = terms.index(named[name]) + 1 if name in named else 0
+        indices.append(str(-k if name in rule.negated else k))
+    return " ".join(indices)
 
 
 def format_fis(system: MamdaniSystem | SugenoSystem) -> str:
