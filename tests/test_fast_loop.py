@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -208,3 +210,29 @@ def test_a_quintic_motion_runs_on_the_reference(arm: RobotModel) -> None:
     result = simulate(controller, PinocchioPlant(arm, friction=None, disturbance=None), np.zeros(3), 0.1)
     assert result.info["engine"] == "reference"
     assert "QuinticTrajectory" in result.info["engine_fallback"]
+
+
+NUMBA_BLOCKED = """
+import sys
+
+
+class Block:
+    def find_spec(self, name, path=None, target=None):
+        if name == "numba" or name.startswith("numba."):
+            raise ImportError("numba blocked")
+
+
+sys.meta_path.insert(0, Block())
+import afsmc
+
+result = afsmc.run_scenario("tracking", "afsmc", duration=0.02)
+print(result.info["engine"], result.info["engine_fallback"], sep="|")
+"""
+
+
+def test_without_numba_the_run_falls_back_to_the_reference_and_says_why() -> None:
+    """A broken install without numba still simulates, on the reference engine, naming the cause."""
+    done = subprocess.run([sys.executable, "-c", NUMBA_BLOCKED], capture_output=True, text=True, check=True)
+    engine, reason = done.stdout.strip().split("|")
+    assert engine == "reference"
+    assert reason.startswith("the compiled kernels cannot be imported") and "numba blocked" in reason

@@ -114,11 +114,14 @@ def simulate_settings(
     """:func:`simulate` once its arguments are validated into ``settings``."""
     extra: dict[str, Any] = {"engine": "reference"}
     if engine == "fast":
-        from afsmc.simulation.fast import simulate_fast, unavailable
-
-        reason = unavailable(controller, plant, settings)
-        if reason is None:
-            return simulate_fast(controller, plant, settings, check, dict(info or {}))
+        try:
+            from afsmc.simulation.fast import simulate_fast, unavailable
+        except ImportError as exc:  # numba is a dependency; a broken install falls back
+            reason: str | None = f"the compiled kernels cannot be imported ({exc})"
+        else:
+            reason = unavailable(controller, plant, settings)
+            if reason is None:
+                return simulate_fast(controller, plant, settings, check, dict(info or {}))
         extra["engine_fallback"] = reason
     return _reference(controller, plant, settings, check, {**extra, **(info or {})})
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from afsmc.control.controllers.controller import Controller
+from afsmc.control.kernels import unsupported
 from afsmc.model.actuators import Actuators
 from afsmc.model.uncertainty import Friction, PaperDisturbance
 from afsmc.simulation.loop_settings import LoopSettings
@@ -18,10 +19,6 @@ def unavailable(controller: Controller, plant: Plant, settings: LoopSettings) ->
     and actuators) of revolute and prismatic joints, integrated by semi-implicit Euler,
     through an ideal loop or one whose velocity is measured or a filtered difference.
     """
-    try:
-        from afsmc.control.kernels import unsupported
-    except ImportError as exc:  # numba is a dependency; a broken install falls back
-        return f"the compiled kernels cannot be imported ({exc})"
     reasons = [
         unsupported(controller),
         None if type(plant) is PinocchioPlant else f"the {plant.backend} plant ({type(plant).__name__})",
