@@ -126,6 +126,12 @@ def test_unknown_controller_lists_the_known_ones() -> None:
         parse_config(_config(campaign={"controllers": ["smc", "pid"]}))
 
 
+def test_a_controller_that_is_not_a_name_is_a_config_error() -> None:
+    """A table in the controller list is refused by name, not by a TypeError."""
+    with pytest.raises(ConfigError, match=r"campaign.controllers: unknown controller \{'a': 1\}"):
+        parse_config(_config(campaign={"controllers": [{"a": 1}]}))
+
+
 def test_control_period_must_be_a_multiple_of_dt() -> None:
     """A control period that is not a whole multiple of dt is refused at load time."""
     with pytest.raises(ConfigError, match="whole multiple"):

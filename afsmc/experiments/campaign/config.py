@@ -33,7 +33,7 @@ from afsmc.experiments.campaign.loop_table import loop_from_table
 from afsmc.experiments.campaign.sampling import MAX_SAMPLES, Distribution
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
 from afsmc.experiments.campaign.settings import ExecutionSettings, SimulationSettings
-from afsmc.experiments.campaign.toml_files import check_keys, load_file, reading, table
+from afsmc.experiments.campaign.toml_files import check_keys, load_file, name_list, reading, table
 from afsmc.experiments.campaign.tuning_space import TUNABLE, SearchRange, TuningSettings
 from afsmc.experiments.campaign.uncertain_tables import uncertain_from_tables
 from afsmc.experiments.runner import COMPARED, CONTROLLERS
@@ -186,16 +186,7 @@ def parse_config(
 
 
 def _controllers(source: str, controllers: Any) -> tuple[str, ...]:
-    if not isinstance(controllers, list) or not controllers or len(set(controllers)) != len(controllers):
-        raise ConfigError(
-            source, "campaign.controllers", f"must be a non-empty list without repeats; got {controllers!r}"
-        )
-    for c in controllers:
-        if c not in CONTROLLERS:
-            raise ConfigError(
-                source, "campaign.controllers", f"unknown controller {c!r}; known: {', '.join(CONTROLLERS)}"
-            )
-    return tuple(controllers)
+    return name_list(source, "campaign.controllers", "controller", controllers, CONTROLLERS)
 
 
 def _simulation(

@@ -72,6 +72,24 @@ def table(source: str, data: Mapping[str, Any], key: str) -> dict[str, Any]:
     return dict(value)
 
 
+def name_list(
+    source: str, where: str, what: str, value: Any, known: tuple[str, ...] | None
+) -> tuple[str, ...]:
+    """A non-empty list of distinct names (each one of ``known`` when given) as a tuple.
+
+    Raises:
+        ConfigError: Naming ``where``: not a list, empty, a repeat, or a name that is not a
+            non-empty string of ``known``.
+    """
+    if not isinstance(value, list) or not value or len(set(map(str, value))) != len(value):
+        raise ConfigError(source, where, f"must be a non-empty list without repeats; got {value!r}")
+    for v in value:
+        if not isinstance(v, str) or not v or (known is not None and v not in known):
+            hint = "" if known is None else f"; known: {', '.join(known)}"
+            raise ConfigError(source, where, f"unknown {what} {v!r}{hint}")
+    return tuple(value)
+
+
 @contextmanager
 def reading(source: str, prefix: str) -> Iterator[None]:
     """Turn a field error raised inside into a :class:`ConfigError` naming ``prefix.field``."""

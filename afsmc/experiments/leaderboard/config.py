@@ -26,7 +26,7 @@ from afsmc.experiments.campaign.config import config_path, execution_settings, i
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
 from afsmc.experiments.campaign.settings import ExecutionSettings, SimulationSettings
-from afsmc.experiments.campaign.toml_files import check_keys, load_file, reading, table
+from afsmc.experiments.campaign.toml_files import check_keys, load_file, name_list, reading, table
 from afsmc.experiments.leaderboard.protocol import PERTURBATIONS, TOLERANCE
 from afsmc.experiments.runner import CONTROLLERS
 
@@ -161,14 +161,7 @@ def _text(source: str, where: str, value: Any) -> str:
 
 
 def _names(source: str, key: str, value: Any, known: tuple[str, ...] | None) -> tuple[str, ...]:
-    where = f"leaderboard.{key}"
-    if not isinstance(value, list) or not value or len(set(map(str, value))) != len(value):
-        raise ConfigError(source, where, f"must be a non-empty list without repeats; got {value!r}")
-    for v in value:
-        if not isinstance(v, str) or not v or (known is not None and v not in known):
-            hint = "" if known is None else f"; known: {', '.join(known)}"
-            raise ConfigError(source, where, f"unknown {key[:-1]} {v!r}{hint}")
-    return tuple(value)
+    return name_list(source, f"leaderboard.{key}", key[:-1], value, known)
 
 
 def _ranges(source: str, tables: dict[str, Any], used: tuple[str, ...]) -> dict[str, tuple[float, float]]:
