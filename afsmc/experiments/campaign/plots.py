@@ -71,7 +71,4 @@ def plot_summary(
 def save_summary_plot(table: ResultTable, path: str | Path, kind: str = "box", title: str = "") -> Path:
     """Write :func:`plot_summary` as a PNG and return its path."""
     fig = plot_summary(table, kind=kind, title=title)
-    try:
-        return write_figure(path, fig)
-    finally:
-        pyplot().close(fig)
+    return write_figure(path, fig, close=True)

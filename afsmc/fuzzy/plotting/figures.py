@@ -9,7 +9,7 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from afsmc.core.files import atomic_file
+from afsmc.core.files import write_figure
 from afsmc.fuzzy.mamdani import MamdaniSystem
 from afsmc.fuzzy.paper.grid import FuzzySystem
 from afsmc.fuzzy.sugeno import SugenoSystem
@@ -56,13 +56,4 @@ def save_figure(fig: Figure, path: str | os.PathLike[str], dpi: int = 110, close
         dpi: Resolution [dots per inch].
         close: Close the figure afterwards (pyplot keeps every open figure).
     """
-    target = Path(path)
-    try:
-        with atomic_file(target, binary=True) as f:
-            fig.savefig(f, dpi=dpi, format=target.suffix.lstrip(".") or "png")
-    finally:
-        if close:
-            import matplotlib.pyplot as plt
-
-            plt.close(fig)
-    return target
+    return write_figure(Path(path), fig, dpi, close=close)
