@@ -86,7 +86,7 @@ def task_variation(
     q, dq, ddq = sample(trajectory, times)
     torque = np.array([robot.inverse_dynamics(*x) for x in zip(q, dq, ddq, strict=True)])
     if disturbance is not None:
-        torque += np.array([np.broadcast_to(disturbance.value(float(t)), (robot.nv,)) for t in times])
+        torque += disturbance.sample(times, robot.nv)
     if friction is not None:
         torque += friction.torque(dq)
     return np.asarray(np.abs(np.diff(torque, axis=0)).sum(axis=0) / duration, dtype=float)

@@ -53,7 +53,7 @@ def unmodelled_torque(
         speed = np.column_stack([np.interp(times, knots, dq[:, j]) for j in range(n)])
         torque += friction.torque(speed)
     if disturbance is not None:
-        torque += np.array([np.broadcast_to(disturbance.value(float(t)), (n,)) for t in times])
+        torque += disturbance.sample(times, n)
     held = np.linspace(0, knots.size - 1, min(knots.size, INERTIA_KNOTS)).round().astype(int)
     inverse = np.array([np.linalg.inv(robot.mass_matrix(q[k])) for k in held])
     nearest = np.minimum(np.round(times / duration * (held.size - 1)).astype(int), held.size - 1)

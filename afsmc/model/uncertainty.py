@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
@@ -133,6 +134,11 @@ class PaperDisturbance:
     def value(self, t: float) -> float | Vector:
         """τ_d(t) [N·m]: one value for all joints, or one per joint when ``peak`` is per joint."""
         return self._weight * paper_disturbance_shape(t)
+
+    def sample(self, times: ArrayLike, n: int) -> Vector:
+        """What :meth:`value` gives at each time, on ``n`` joints: [time, joint], bit for bit [N·m]."""
+        shape = np.array([paper_disturbance_shape(t) for t in np.asarray(times, dtype=float).tolist()])
+        return np.broadcast_to(shape[:, None] * self._weight, (shape.size, n))
 
     def bound(self) -> float | Vector:
         """Largest |τ_d| over time [N·m] (its peak times its scale)."""
