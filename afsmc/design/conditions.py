@@ -19,7 +19,7 @@ from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Mask, Vector
 from afsmc.core.validation import per_joint
-from afsmc.design.scenario import Scenario
+from afsmc.design.scenario import Scenario, paper_values
 from afsmc.design.targets import DEFAULT_BANDWIDTH
 from afsmc.model.fitted_motion import AroundHome, fit_to_actuators, peak_torque
 from afsmc.model.robot import RobotModel
@@ -77,11 +77,7 @@ def start_torque(robot: RobotModel, trajectory: Trajectory, start: Vector, gains
 
 def paper_conditions(robot: RobotModel, scenario: Scenario) -> Conditions:
     """The paper's motion, surface gains, friction and disturbance (with the scenario's overrides)."""
-    paper = scenario.paper
-    if paper is None:
-        raise InvalidParameterError(
-            "design", "paper", f"'derived' for scenario {scenario.name!r} (no paper gains)"
-        )
+    paper = paper_values(scenario)
     trajectory = scenario.trajectory(robot)
     gains = SurfaceGains.create(
         paper.kp if scenario.kp is None else scenario.kp,

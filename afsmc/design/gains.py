@@ -13,11 +13,10 @@ from __future__ import annotations
 import numpy as np
 
 from afsmc.control.sliding_surface import SurfaceGains
-from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint
 from afsmc.design.bounds import UncertaintyBound
-from afsmc.design.scenario import Scenario
+from afsmc.design.scenario import Scenario, paper_values
 
 #: The paper's half-width of the supervisor's input universes [rad, rad/s].
 PAPER_SUPERVISOR_SCALE = 0.01
@@ -36,11 +35,7 @@ def loop_gain_rule(delay: int, inertia_uncertainty: float) -> float:
 
 def paper_gains(scenario: Scenario, n: int) -> tuple[Vector, Vector, Vector, Vector]:
     """(K_r, K_f, K_low, K_high) of the paper, with the scenario's overrides [N·m]."""
-    paper = scenario.paper
-    if paper is None:
-        raise InvalidParameterError(
-            "design", "paper", f"'derived' for scenario {scenario.name!r} (no paper gains)"
-        )
+    paper = paper_values(scenario)
     k_r = per_joint("k_r", paper.k_r if scenario.k_r is None else scenario.k_r, n)
     k_f = per_joint("k_f", paper.k_f if scenario.k_f is None else scenario.k_f, n)
     low, high = paper.kf_range if scenario.kf_range is None else scenario.kf_range

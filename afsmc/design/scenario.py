@@ -158,6 +158,15 @@ class Scenario:
         return replace(self, **changes)  # type: ignore[arg-type]
 
 
+def paper_values(scenario: Scenario) -> PaperValues:
+    """The scenario's paper gains; refused for a scenario without them (design it ``"derived"``)."""
+    if scenario.paper is None:
+        raise InvalidParameterError(
+            "design", "paper", f"'derived' for scenario {scenario.name!r} (no paper gains)"
+        )
+    return scenario.paper
+
+
 def _gain_range(field_name: str, value: object) -> tuple[float, float]:
     """(low, high) with 0 <= low < high [N·m]."""
     if not isinstance(value, list | tuple) or len(value) != 2:
