@@ -81,32 +81,26 @@ class TanhPickPlace:
         self.omega = positive_float("omega", omega)
 
     def __call__(self, t: float) -> Reference:
-        k, w = self.sharpness, self.omega
-        c, s = math.cos(w * t), math.sin(w * t)
-        th = math.tanh(k * c)
-        sech2 = 1.0 - th * th
-        x_dot = -k * w * s  # d/dt of k cos(w t)
-        x_ddot = -k * w * w * c
+        th, rate, acceleration = _tanh_cosine(self.sharpness, self.omega, t)
         a = self.amplitude
-        return (
-            self.offset + a * th,
-            a * (sech2 * x_dot),
-            a * (sech2 * x_ddot - 2.0 * th * sech2 * x_dot * x_dot),
-        )
+        return self.offset + a * th, a * rate, a * acceleration
 
     def sample(self, times: Vector) -> Reference:
         """What ``__call__`` gives at each time, arrays [time, joint], bit for bit."""
-        k, w = self.sharpness, self.omega
-        m = []
-        for t in times.tolist():
-            c, s = math.cos(w * t), math.sin(w * t)
-            th = math.tanh(k * c)
-            sech2 = 1.0 - th * th
-            x_dot = -k * w * s
-            x_ddot = -k * w * w * c
-            m.append((th, sech2 * x_dot, sech2 * x_ddot - 2.0 * th * sech2 * x_dot * x_dot))
-        th_, dq_, ddq_ = np.array(m).T
-        return _outer(self.offset, self.amplitude, th_, dq_, ddq_)
+        th, rate, acceleration = np.array(
+            [_tanh_cosine(self.sharpness, self.omega, t) for t in times.tolist()]
+        ).T
+        return _outer(self.offset, self.amplitude, th, rate, acceleration)
+
+
+def _tanh_cosine(k: float, w: float, t: float) -> tuple[float, float, float]:
+    """tanh(k cos(ω t)) and its first two time derivatives."""
+    c, s = math.cos(w * t), math.sin(w * t)
+    th = math.tanh(k * c)
+    sech2 = 1.0 - th * th
+    x_dot = -k * w * s  # d/dt of k cos(w t)
+    x_ddot = -k * w * w * c
+    return th, sech2 * x_dot, sech2 * x_ddot - 2.0 * th * sech2 * x_dot * x_dot
 
 
 class QuinticTrajectory:
