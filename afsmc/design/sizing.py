@@ -68,7 +68,6 @@ class Design:
         error_scale, error_rate_scale: E [rad] and Ė [rad/s] of the supervisor's inputs.
         supervisor_scale: ``"derived"`` or ``"paper"``: where E and Ė came from.
         gain_filter_time: Time constant of the supervisor's gain filter [s].
-        boundary_layer: Φ of boundary-layer SMC (units of s).
         friction, disturbance: The plant's unmodelled torques.
         torque_limits: Whether the plant saturates at ``effort``.
         effort: τ̄, the effort limit [N·m] (assumed where the URDF gives none).
@@ -107,7 +106,6 @@ class Design:
     error_rate_scale: Vector
     supervisor_scale: str
     gain_filter_time: float
-    boundary_layer: Vector
     friction: Friction | None
     disturbance: PaperDisturbance | None
     torque_limits: bool
@@ -125,6 +123,11 @@ class Design:
     rate_loop_gain: float
     amplitude: Vector
     warnings: tuple[str, ...] = ()
+
+    @property
+    def boundary_layer(self) -> Vector:
+        """Φ of boundary-layer SMC (units of s): the fuzzy reaching law's S."""
+        return self.surface_scale
 
     @property
     def budget(self) -> Vector:
@@ -276,7 +279,6 @@ def design(
         error_rate_scale=error_rate_scale,
         supervisor_scale="given" if scenario.error_scale is not None else scenario.supervisor_scale,
         gain_filter_time=float(np.max(gains.kd / gains.kp)),
-        boundary_layer=surface_scale,
         friction=conditions.friction,
         disturbance=conditions.disturbance,
         torque_limits=torque_limits,
