@@ -96,7 +96,7 @@ def check_mismatch(robot: RobotModel, mismatch: ModelMismatch) -> None:
         InvalidParameterError: The mass scale makes a link's mass infinite.
     """
     if mismatch.payload > 0.0 and robot.urdf is not None:
-        frame = mismatch.payload_frame or robot.end_effector or robot.frame_names[-1]
+        frame = robot.payload_carrier(mismatch.payload_frame)
         links = [str(link.get("name")) for link in ElementTree.parse(robot.urdf).getroot().findall("link")]
         if frame not in links:
             raise UnknownNameError("payload link", frame, links)
@@ -115,7 +115,7 @@ def perturbed_model_file(robot: RobotModel, mismatch: ModelMismatch, out: str | 
     """
     if robot.urdf is None:
         raise ModelLoadError(robot.source, "no URDF to perturb")
-    frame = mismatch.payload_frame or robot.end_effector or robot.frame_names[-1]
+    frame = robot.payload_carrier(mismatch.payload_frame)
     path = write_perturbed_urdf(robot.urdf, mismatch, out, frame, robot.package_dirs)
     plant = RobotModel.from_urdf(path, gravity=robot.gravity)
     plant.package_dirs, plant.end_effector = robot.package_dirs, robot.end_effector

@@ -278,8 +278,7 @@ class RobotModel:
                 inertia.inertia * mismatch.mass_scale,
             )
         if mismatch.payload > 0.0:
-            name = mismatch.payload_frame or self.end_effector or self.frame_names[-1]
-            frame = model.frames[self.frame_id(name)]
+            frame = model.frames[self.frame_id(self.payload_carrier(mismatch.payload_frame))]
             joint = frame.parentJoint
             point = pin.Inertia(mismatch.payload, frame.placement.translation, np.zeros((3, 3)))
             model.inertias[joint] = model.inertias[joint] + point
@@ -287,6 +286,10 @@ class RobotModel:
         robot.home, robot.end_effector, robot.reduction = self.home, self.end_effector, self.reduction
         robot.name = self.name
         return robot
+
+    def payload_carrier(self, frame: str | None = None) -> str:
+        """The frame a payload goes on: ``frame`` if given, else :attr:`end_effector`, else the last."""
+        return frame or self.end_effector or self.frame_names[-1]
 
     def check_configuration(self, field: str, q: ArrayLike) -> Vector:
         """Return q as a vector of length nq, raising if it has the wrong size."""
