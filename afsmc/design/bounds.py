@@ -23,6 +23,9 @@ from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory, sample
 from afsmc.model.uncertainty import Friction, PaperDisturbance
 
+#: The friction bound is taken at this factor on the motion's largest speed [-].
+FRICTION_SPEED_MARGIN = 1.2
+
 
 @dataclass(frozen=True)
 class UncertaintyBound:
@@ -66,7 +69,7 @@ def uncertainty_bound(
     """
     n = robot.nv
     speed = np.max(np.abs(sample(trajectory, times)[1]), axis=0)
-    friction_bound = np.zeros(n) if friction is None else friction.bound(1.2 * speed + 1e-3)
+    friction_bound = np.zeros(n) if friction is None else friction.bound(FRICTION_SPEED_MARGIN * speed + 1e-3)
     disturbance_bound = np.zeros(n) if disturbance is None else np.broadcast_to(disturbance.bound(), (n,))
     model = inertia_uncertainty * motion_torque
     return UncertaintyBound(np.array(disturbance_bound, dtype=float), np.asarray(friction_bound), model)

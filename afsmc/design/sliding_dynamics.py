@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from afsmc.core.types import Vector
+from afsmc.design.bounds import FRICTION_SPEED_MARGIN
 from afsmc.design.sizing import MOTION_SAMPLES, Design
 from afsmc.model.trajectories import sample
 
@@ -35,8 +36,6 @@ from afsmc.model.trajectories import sample
 DISTURBANCE_RATE_PER_PEAK = 340.0 / 92.0
 #: Each step of the paper's disturbance shape, per unit of its peak: 20/92 [-].
 DISTURBANCE_STEP_PER_PEAK = 20.0 / 92.0
-#: Speed margin of the friction bound (``uncertainty_bound`` takes friction at 1.2 times the speed).
-FRICTION_SPEED_MARGIN = 1.2
 
 
 @dataclass(frozen=True)
