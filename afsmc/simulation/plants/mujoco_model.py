@@ -172,7 +172,7 @@ def _apply_mismatch(spec: Any, robot: RobotModel, mismatch: ModelMismatch) -> No
             if not np.any(np.isnan(body.fullinertia)):
                 body.fullinertia = np.asarray(body.fullinertia) * mismatch.mass_scale
     if mismatch.payload > 0.0:
-        name = mismatch.payload_frame or robot.end_effector or robot.frame_names[-1]
+        name = robot.payload_carrier(mismatch.payload_frame)
         carrier = spec.body(name)
         if carrier is None:
             joint = spec.joint(name)
