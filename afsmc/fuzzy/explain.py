@@ -158,7 +158,6 @@ def explain(system: MamdaniSystem | SugenoSystem, values: Sequence[float]) -> Ex
     )
     consequents = system.rule_base.consequents
     outputs = []
-    rows = []
     if isinstance(system, SugenoSystem):
         per_output = [system.rule_outputs(x, o) for o in range(len(system.outputs))]
         rows = [FiredRule(k, system.rules[k], w, tuple(z[k] for z in per_output)) for k, w in fired]

@@ -26,7 +26,6 @@ class LiveViewer:
     """
 
     def __init__(self, robot: RobotModel, zmq_url: str | None = None, ghost: bool = True) -> None:
-        self.ghost = ghost
         self.server = MeshcatServer(zmq_url)
         try:
             self.viewer: Any = self.server.visualizer()
