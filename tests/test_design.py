@@ -16,7 +16,8 @@ from afsmc.design.certificate import certify, delay_margin, stability_limit
 from afsmc.design.conditions import derived_conditions
 from afsmc.design.estimation import ErrorPrediction
 from afsmc.design.noise import observer_bandwidths, sensing_options
-from afsmc.design.normalization import ESTIMATOR_SEPARATION, coupling_factor, spectral_loop_gain
+from afsmc.design.normalization import OBSERVER_SEPARATION, coupling_factor, spectral_loop_gain
+from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import build_controller, build_plant, run_scenario
 from afsmc.model.digital_loop import OBSERVED_VELOCITY, DigitalLoop
 from afsmc.model.fitted_motion import peak_torque
@@ -169,10 +170,11 @@ def test_a_delay_beyond_the_margin_is_reported_by_the_certificate(arm: RobotMode
 
 
 def test_sensor_noise_enlarges_s_and_the_design_predicts_the_noise_torque() -> None:
-    """On a noisy 1 kHz loop S grows where the noise needs it; the predicted noise torque is in budget."""
+    """On a noisy 1 kHz loop (a 12-bit encoder) S grows where the noise needs it; the predicted noise
+    torque is in budget. (With the 16-bit encoder the observer's noise needs at most 1.2 times S.)"""
     robot = load_robot("ur5")
     exact = design(robot, TRACKING, 1e-3)
-    loop = DigitalLoop(noise_q=1e-5, quantization=ENCODER, delay=1, velocity="observer")
+    loop = DigitalLoop(noise_q=1e-5, quantization=2.0 * math.pi / 2**12, delay=1, velocity="observer")
     noisy = design(robot, TRACKING, 1e-3, loop)
     assert np.all(noisy.surface_scale >= exact.surface_scale * (1 - 1e-12))
     assert np.any(noisy.surface_scale > 1.5 * exact.surface_scale)
@@ -181,7 +183,11 @@ def test_sensor_noise_enlarges_s_and_the_design_predicts_the_noise_torque() -> N
 
 
 def test_the_measured_noise_torque_stays_within_the_predicted_bound(arm: RobotModel) -> None:
-    """The reaching torque's noise (noisy minus exact run, one design) has an RMS within 2x the prediction."""
+    """The reaching torque's noise (noisy minus exact run, one design) has an RMS within 2x the prediction.
+
+    The prediction counts what each joint spends rejecting the others' noise torques; without
+    that, joint 3 (its own noise small behind a slow observer) read 2.6x its own share.
+    """
     from afsmc.experiments.runner import build_controller, build_plant
     from afsmc.simulation.simulator import simulate
 
@@ -207,18 +213,18 @@ def test_the_measured_noise_torque_stays_within_the_predicted_bound(arm: RobotMo
     assert np.all(rms >= 0.1 * plan.noise_torque)  # the prediction is of the right size, not a loose bound
 
 
-def _error_prediction(robot: RobotModel, plan: Design) -> ErrorPrediction:
+def _error_prediction(robot: RobotModel, plan: Design, scenario: Scenario = TRACKING) -> ErrorPrediction:
     """The design's IAE prediction for ``plan`` (derived mode, observer predicting one sample)."""
-    conditions = derived_conditions(robot, TRACKING, 0.9 / plan.control_dt)
-    return ErrorPrediction(robot, conditions, plan.k_f, plan.control_dt, TRACKING.duration, 1)
+    conditions = derived_conditions(robot, scenario, 0.9 / plan.control_dt)
+    return ErrorPrediction(robot, conditions, plan.k_f, plan.control_dt, scenario.duration, 1)
 
 
 def test_each_joint_gets_the_observer_bandwidth_of_least_predicted_error() -> None:
-    """Per joint, of the bandwidths from 5λ to 1/(2T), the one whose S and lag predict the least IAE."""
+    """Per joint, of the bandwidths from λ to 1/(2T), the one whose S and lag predict the least IAE."""
     robot = load_robot("ur5")
     plan = design(robot, TRACKING, 1e-3, OBSERVED_VELOCITY)
     chosen = np.asarray(plan.loop.observer_bandwidth)
-    floor = ESTIMATOR_SEPARATION * float(np.max(plan.bandwidth))
+    floor = OBSERVER_SEPARATION * float(np.max(plan.bandwidth))
     assert chosen.shape == (robot.nv,) and np.unique(chosen).size > 1  # one per joint, not one for all
     assert np.all(chosen >= floor * (1 - 1e-9))
     predict = _error_prediction(robot, plan)
@@ -231,19 +237,20 @@ def test_each_joint_gets_the_observer_bandwidth_of_least_predicted_error() -> No
 
 
 def test_the_predicted_error_of_the_observer_is_the_size_of_the_simulated_one() -> None:
-    """Without noise the layer and the observer's lag are all the error: the prediction is 0.55-1.2x it.
+    """Without noise the layer and the observer's lag are all the error: over the whole motion the
+    prediction is 0.6-1.25x it.
 
-    At this slow observer the lag is most of the error on the panda (the layer alone is 0.17x
-    on joint 2), and with the lag's sign reversed joint 6 would read 1.5x.
+    On the panda at this observer the lag takes 28 % off the layer's error on joint 2; with its
+    sign reversed joints 2 and 4 would read 1.8x and 1.9x, and the layer alone 1.4x on joint 4.
     """
-    robot = load_robot("panda")
+    robot, scenario = load_robot("panda"), get_scenario("tracking")
     loop = DigitalLoop(delay=1, velocity="observer", observer_bandwidth=62.5)
-    plan = design(robot, TRACKING, 1e-3, loop)
-    controller, plant = build_controller("fsmc", plan), build_plant(TRACKING, plan)
-    result = simulate(controller, plant, plan.start, 1.0, 1e-4, 1e-3, digital_loop=loop)
-    predicted = _error_prediction(robot, plan)(sensing_options(loop, 1e-3)[0], plan.surface_scale)
+    plan = design(robot, scenario, 1e-3, loop)
+    controller, plant = build_controller("fsmc", plan), build_plant(scenario, plan)
+    result = simulate(controller, plant, plan.start, scenario.duration, 1e-4, 1e-3, digital_loop=loop)
+    predicted = _error_prediction(robot, plan, scenario)(sensing_options(loop, 1e-3)[0], plan.surface_scale)
     ratio = predicted / compute_metrics(result).iae
-    assert np.all((ratio >= 0.55) & (ratio <= 1.2)), ratio
+    assert np.all((ratio >= 0.6) & (ratio <= 1.25)), ratio
 
 
 def test_the_task_variation_is_the_exact_loops_chattering(arm: RobotModel) -> None:

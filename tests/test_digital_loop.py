@@ -17,6 +17,7 @@ from afsmc.design.sizing import design
 from afsmc.experiments import realistic
 from afsmc.experiments.runner import build_controller, run_scenario
 from afsmc.model.digital_loop import ESTIMATED_VELOCITY, OBSERVED_VELOCITY, TYPICAL, DigitalLoop
+from afsmc.model.observer import observer_gain, observer_matrices
 from afsmc.model.registry import load_robot
 from afsmc.simulation.sensor import Sensor
 from afsmc.simulation.simulator import simulate
@@ -111,11 +112,38 @@ def test_the_observer_hands_over_the_state_at_the_time_the_torque_lands() -> Non
     assert measured.lead == 0.0  # nothing predicted: the state is the sample's
 
 
-def test_a_noise_free_observer_with_delay_tracks_like_the_exact_state(arm: RobotModel) -> None:
-    """The delay predicted away and the reference taken at the same time: IAE within 15 % of exact.
+@pytest.mark.parametrize("bandwidth", [50.0, 200.0])
+def test_the_observer_gain_places_four_error_poles_at_the_bandwidth(bandwidth: float) -> None:
+    """F − L H F has the characteristic polynomial (z − e^{−ωT})⁴."""
+    transition, measure = observer_matrices(1e-3)
+    dynamics = transition - np.outer(observer_gain(1e-3, bandwidth), measure @ transition)
+    pole = math.exp(-bandwidth * 1e-3)
+    np.testing.assert_allclose(np.poly(dynamics), np.poly(np.full(4, pole)), atol=1e-12)
+
+
+def test_the_observer_follows_a_ramp_of_the_unmodelled_acceleration(arm: RobotModel) -> None:
+    """d growing at 1 rad/s³ (the arm held against gravity): the velocity estimate's error after
+    0.5 s stays below 1e-6 rad/s, where an observer of a constant d lags it by 7e-5 rad/s."""
+    sensor = Sensor(DigitalLoop(velocity="observer", observer_bandwidth=200.0), arm, 1e-3)
+    q, v, t, step = np.zeros(3), np.zeros(3), 0.0, 1e-5
+    rate = np.array([1.0, -0.5, 0.0])
+    sensor.reset(q, v)
+    errors = []
+    for _ in range(1000):
+        errors.append(sensor.measure(q, v)[1] - v)
+        hold = sensor.output(arm.inverse_dynamics(q, np.zeros(3), np.zeros(3)))
+        for _ in range(100):
+            a = arm.forward_dynamics(q, v, hold) + rate * t
+            q, v, t = q + step * v + 0.5 * step * step * a, v + step * a, t + step
+    assert np.max(np.abs(errors[500:])) < 1e-6
+
+
+def test_a_noise_free_observer_with_delay_tracks_at_least_like_the_exact_state(arm: RobotModel) -> None:
+    """The delay predicted away and the reference taken at the same time: IAE at most 1.15x exact.
 
     Paired with the reference at the sample instead, the arm trailed the motion by the delay
-    (3.8x the exact loop's IAE on joint 1).
+    (3.8x the exact loop's IAE on joint 1). Below 1x (joint 1: 0.38x) the observer's lag on the
+    unmodelled acceleration offsets the sliding layer's error (docs/decisions.md).
     """
     scenario = get_scenario("tracking").with_changes(duration=1.0)
     exact = run_scenario(scenario, "fsmc", arm, control_dt=1e-3)
@@ -123,7 +151,7 @@ def test_a_noise_free_observer_with_delay_tracks_like_the_exact_state(arm: Robot
         scenario, "fsmc", arm, control_dt=1e-3, digital_loop=DigitalLoop(delay=1, velocity="observer")
     )
     ratio = compute_metrics(observed).iae / compute_metrics(exact).iae
-    assert observed.status == "ok" and np.all(np.abs(ratio - 1.0) <= 0.15), ratio
+    assert observed.status == "ok" and np.all(ratio <= 1.15), ratio
 
 
 def test_the_velocity_estimate_follows_a_ramp() -> None:

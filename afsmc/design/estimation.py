@@ -7,9 +7,10 @@ design states). Both errors follow from the design's own τ_u along the motion, 
 (the s loop is much faster than either):
 
 - the reaching torque cancels τ_u, so in the law's linear zone the controller's ŝ = S τ_u / K;
-- the observer's error ε = x − x̂ obeys ε_k = A ε_{k−1} + e_3 Δd_k (A = F − L H F, Δd_k the
-  change of d over a period), whatever the control, whose effect the model predicts; the
-  state handed to the controller is predicted ``delay`` periods on, with error F^delay ε;
+- the observer's error ε = x − x̂ obeys ε_k = A ε_{k−1} + b (Δd_k − Δd_{k−1}) with
+  b = (0, 0, 1, 1/T), A = F − L H F and Δd_k the change of d over a period (d is a ramp to
+  the observer), whatever the control, whose effect the model predicts; the state handed
+  to the controller is predicted ``delay`` periods on, with error F^delay ε;
 - the true surface is s = ŝ − s̃, s̃ = K_p ε_q + K_d ε_v, and the error e = G s with
   G(p) = p/(K_d p² + K_p p + K_i).
 
@@ -61,15 +62,22 @@ def unmodelled_torque(
 
 
 def estimation_response(period: float, bandwidth: float, delay: int, steps: int) -> np.ndarray:
-    """(ε_q, ε_v) of the handed-over state per unit step of d at sample 0, indexed [sample, 2]."""
+    """(ε_q, ε_v) of the handed-over state per unit step of d at sample 0, indexed [sample, 2].
+
+    A step Δd of d over period 0 is, for the ramp model, a change Δd/T of ḋ at sample 0 and
+    its opposite at sample 1: the state error takes b = Δd (0, 0, 1, 1/T) at sample 0 and −b
+    at sample 1 (H b = 0, so the correction leaves b as it is).
+    """
     transition, measure = observer_matrices(period)
     dynamics = transition - np.outer(observer_gain(period, bandwidth), measure @ transition)
-    response = np.array([[0.0, 0.0, 1.0]])
+    response = np.array([[0.0, 0.0, 1.0, 1.0 / period]])
     power = dynamics
-    while response.shape[0] < steps:  # doubling: rows k..2k−1 are A^k times rows 0..k−1
+    while response.shape[0] <= steps:  # doubling: rows k..2k−1 are A^k times rows 0..k−1
         response = np.vstack([response, response @ power.T])
         power = power @ power
-    handed = response[:steps] @ np.linalg.matrix_power(transition, delay).T
+    step = response[: steps + 1].copy()
+    step[1:] -= response[:steps]
+    handed = step[:steps] @ np.linalg.matrix_power(transition, delay).T
     return handed[:, :2]
 
 

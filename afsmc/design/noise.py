@@ -10,8 +10,8 @@ from them, x = Σ h ∗ n, then has σ_x = σ_m ‖h_x‖₂ and a sample-to-sam
 - ``measured``: q has the encoder's noise, q̇ the reading's own (white, σ_q̇); no lag.
 - ``difference``: a first-order low-pass (time constant τ) of (y_k − y_{k−1})/T; its lag
   keeps the loop monotone only up to 1/(4τ) rad/s.
-- ``observer``: an observer on the nominal model with states (q, q̇, d), d the unmodelled
-  acceleration, and its three error poles at e^{−ω_o T}; the torque's effect is predicted
+- ``observer``: an observer on the nominal model with states (q, q̇, d, ḋ), d the unmodelled
+  acceleration, and its four error poles at e^{−ω_o T}; the torque's effect is predicted
   by the model, so it adds no lag to the loop, and the delay is predicted away.
 """
 
@@ -118,7 +118,7 @@ def observer_responses(period: float, bandwidth: float) -> tuple[Vector, Vector]
     gain = observer_gain(period, bandwidth)
     error_dynamics = transition - np.outer(gain, measure @ transition)
     steps = int(min(RESPONSE_LENGTH, 40.0 / (bandwidth * period) + 10))
-    response = np.empty((steps, 3))
+    response = np.empty((steps, gain.size))
     error = gain.copy()
     for k in range(steps):
         response[k] = error
@@ -218,6 +218,17 @@ def surface_noise(
         levels += (source.sigma * np.array(parts)) ** 2
     level, change, rate_level, rate_change, velocity = np.sqrt(levels)
     return SurfaceNoise(float(level), float(change), float(rate_level), float(rate_change), float(velocity))
+
+
+def with_coupling(own: Vector, coupling: np.ndarray) -> Vector:
+    """A joint's noise torque with what it spends rejecting the other joints' [N·m]:
+    sqrt(σ_j² + Σ_i (c_ji σ_i)²), c from :func:`afsmc.design.normalization.cross_coupling`.
+
+    Joint i's noise torque σ_i accelerates joint j like c_ji σ_i at joint j, which j's loop
+    answers within its bandwidth; counting all of it (and c at its largest over the motion)
+    makes this a bound. The joints' noises are independent, so they add in variance.
+    """
+    return np.asarray(np.sqrt(own**2 + np.square(coupling) @ own**2), dtype=float)
 
 
 def noise_allowance(

@@ -36,12 +36,26 @@ def coupling_factor(robot: RobotModel, configurations: Iterable[ArrayLike]) -> t
     r ≥ 1, with equality when B is diagonal; it measures how much the joints' coupling
     adds to the loop gain of the worst joint alone.
     """
-    inverses = [
+    inverses = _inverses(robot, configurations)
+    mobility = np.max([np.diag(b) for b in inverses], axis=0)
+    return max(_radius(b, 1.0 / mobility) for b in inverses), mobility
+
+
+def cross_coupling(robot: RobotModel, configurations: Iterable[ArrayLike]) -> np.ndarray:
+    """c_ji = max_q |(B⁻¹)_ji / (B⁻¹)_jj| for i ≠ j, 0 on the diagonal [-].
+
+    A torque τ_i accelerates joint j as much as c_ji τ_i applied at joint j would.
+    """
+    ratios = np.max([np.abs(b / np.diag(b)[:, None]) for b in _inverses(robot, configurations)], axis=0)
+    np.fill_diagonal(ratios, 0.0)
+    return np.asarray(ratios, dtype=float)
+
+
+def _inverses(robot: RobotModel, configurations: Iterable[ArrayLike]) -> list[np.ndarray]:
+    return [
         np.linalg.inv(robot.mass_matrix(robot.check_configuration("configuration", q)))
         for q in configurations
     ]
-    mobility = np.max([np.diag(b) for b in inverses], axis=0)
-    return max(_radius(b, 1.0 / mobility) for b in inverses), mobility
 
 
 def _radius(inverse: np.ndarray, weights: Vector) -> float:
@@ -109,8 +123,10 @@ def normalization_from_inertia(
     return base * control_dt / rho, base / rho_rate
 
 
-#: An estimator must be this many times faster than the surface it feeds [-].
+#: A filter must be this many times faster than the surface it feeds [-].
 ESTIMATOR_SEPARATION = 5.0
+#: The slowest observer tried, in units of the surface bandwidth λ (its lag is predicted) [-].
+OBSERVER_SEPARATION = 1.0
 
 
 @dataclass(frozen=True)
@@ -164,9 +180,10 @@ def size_reaching_law(
     :func:`afsmc.design.noise.noise_allowance`). The ṡ channel takes what it needs at its
     static loop gain, at most half of each budget's square; the s channel the rest.
 
-    Only estimator settings fast enough to follow the tracking error (an observer bandwidth,
-    or the inverse of a filter time, at least five times the surface's bandwidth λ) are
-    chosen from, unless none is: then the fastest. Of the observer's, each joint takes the
+    Only estimator settings fast enough to follow the tracking error (the inverse of a filter
+    time at least five times the surface's bandwidth λ, an observer bandwidth at least λ:
+    the observer's lag is in its predicted error, a filter's is not) are chosen from, unless
+    none is: then the fastest. Of the observer's, each joint takes the
     one of least ``predicted_error`` (:class:`afsmc.design.estimation.ErrorPrediction`: the
     sliding layer's error, which grows with S, plus the observer's lag); otherwise, and
     without a prediction, one setting for all joints, the one whose slowest joint gets the
@@ -185,7 +202,8 @@ def size_reaching_law(
         tracking_bandwidth: λ, the fastest surface bandwidth of the design [rad/s].
         predicted_error: Per-joint error of an observer setting with given S.
     """
-    slowest_lag = 1.0 / (ESTIMATOR_SEPARATION * tracking_bandwidth)
+    separation = OBSERVER_SEPARATION if loop.velocity == "observer" else ESTIMATOR_SEPARATION
+    slowest_lag = 1.0 / (separation * tracking_bandwidth)
     candidates = []
     for option in sensing_options(loop, control_dt, 1.0 / slowest_lag):
         limit = loop_gain_limit(0 if option.compensated else loop.delay)

@@ -29,8 +29,8 @@ from afsmc.design.bounds import (
 from afsmc.design.conditions import capped_surface, derived_conditions, paper_conditions, start_torque
 from afsmc.design.estimation import ErrorPrediction
 from afsmc.design.gains import derived_gains, loop_gain_rule, paper_gains, supervisor_scales
-from afsmc.design.noise import noise_allowance, sensing_options
-from afsmc.design.normalization import coupling_factor, size_reaching_law, spectral_loop_gain
+from afsmc.design.noise import noise_allowance, sensing_options, with_coupling
+from afsmc.design.normalization import coupling_factor, cross_coupling, size_reaching_law, spectral_loop_gain
 from afsmc.design.scenario import Scenario
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.fitted_motion import peak_torque
@@ -78,8 +78,9 @@ class Design:
         loop_gain: The loop gain reached at kf_high (≤ ρ by construction) [-].
         loop: The digital loop with the estimator setting the design chose.
         loop_bandwidth: Worst-mode bandwidth of each joint's s loop [rad/s].
-        noise_torque: Predicted RMS reaching torque from sensor noise [N·m].
-        noise_change: Predicted RMS of its sample-to-sample change [N·m].
+        noise_torque: Predicted RMS reaching torque from sensor noise, its own and what it
+            takes to reject the others' (a bound) [N·m].
+        noise_change: Predicted RMS of its sample-to-sample change, likewise [N·m].
         compensated: True when the observer predicts the delay away.
         rate_loop_gain: ρ_ṡ, the static loop gain of the ṡ channel [-].
         amplitude: Factor on each joint's amplitude of the scenario's motion [-].
@@ -155,11 +156,8 @@ class Design:
 
 def is_paper_arm(robot: RobotModel) -> bool:
     """True for the bundled planar arm with all its joints (the paper's robot)."""
-    return (
-        robot.urdf is not None
-        and robot.reduction is None
-        and robot.urdf.resolve() == bundled_urdf().resolve()
-    )
+    urdf = robot.urdf
+    return urdf is not None and robot.reduction is None and urdf.resolve() == bundled_urdf().resolve()
 
 
 def design_mode(scenario: Scenario, robot: RobotModel) -> str:
@@ -247,6 +245,7 @@ def design(
     if mode == "derived":
         gains = capped_surface(scenario, gains, scales.bandwidth)
     surface_scale = scales.surface_scale
+    coupling = cross_coupling(robot, configurations)
     reached = spectral_loop_gain(robot, configurations, gains.kd, normalized_gain, surface_scale, control_dt)
     error_scale, error_rate_scale = supervisor_scales(
         scenario,
@@ -290,8 +289,8 @@ def design(
         loop_gain=reached,
         loop=scales.loop,
         loop_bandwidth=scales.bandwidth,
-        noise_torque=scales.noise_torque,
-        noise_change=scales.noise_change,
+        noise_torque=with_coupling(scales.noise_torque, coupling),
+        noise_change=with_coupling(scales.noise_change, coupling),
         compensated=scales.compensated,
         rate_loop_gain=rate_loop_gain,
         amplitude=conditions.amplitude,

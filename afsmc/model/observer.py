@@ -1,8 +1,10 @@
-"""The state observer of a controller board, per joint: (q, q̇, d) from measured positions.
+"""The state observer of a controller board, per joint: (q, q̇, d, ḋ) from measured positions.
 
 d is the acceleration the nominal model does not explain (disturbance, friction, model
-error), modelled as constant over a period. The gain places the three poles of the
-estimation error at e^{−ωT} (bandwidth ω); :class:`afsmc.simulation.sensor.Sensor` runs it.
+error), modelled as a ramp over a period (its rate ḋ constant): a friction or disturbance
+torque that drifts along the motion is then followed without a lag, where a constant-d model
+lags it by a period per pole. The gain places the four poles of the estimation error at
+e^{−ωT} (bandwidth ω); :class:`afsmc.simulation.sensor.Sensor` runs it.
 """
 
 from __future__ import annotations
@@ -15,25 +17,36 @@ from afsmc.core.types import Vector
 
 #: Observer bandwidth without a design, as a fraction of 1/T.
 DEFAULT_OBSERVER_FRACTION = 0.2
+#: States of one joint's observer: q, q̇, d and ḋ.
+OBSERVER_STATES = 4
 
 
 def observer_matrices(period: float) -> tuple[Vector, Vector]:
-    """(F, H) of one joint's (q, q̇, d) with q measured, d a constant unmodelled acceleration."""
+    """(F, H) of one joint's (q, q̇, d, ḋ) with q measured and d a ramp over the period."""
     t = period
-    transition = np.array([[1.0, t, 0.5 * t * t], [0.0, 1.0, t], [0.0, 0.0, 1.0]])
-    return transition, np.array([[1.0, 0.0, 0.0]])
+    transition = np.array(
+        [
+            [1.0, t, 0.5 * t * t, t * t * t / 6.0],
+            [0.0, 1.0, t, 0.5 * t * t],
+            [0.0, 0.0, 1.0, t],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    )
+    return transition, np.array([[1.0, 0.0, 0.0, 0.0]])
 
 
 def observer_gain(period: float, bandwidth: float) -> Vector:
-    """Gain L of the current-estimate observer whose three error poles are at e^{−ω T}.
+    """Gain L of the current-estimate observer whose four error poles are at e^{−ω T}.
 
     The error evolves as e_k = (F − L H F) e_{k−1}; L follows from Ackermann's formula for
-    the pair (F, H F) and the characteristic polynomial (z − p)³.
+    the pair (F, H F) and the characteristic polynomial (z − p)⁴.
     """
     transition, measure = observer_matrices(period)
     p = math.exp(-bandwidth * period)
     output = measure @ transition
-    observability = np.vstack([output, output @ transition, output @ transition @ transition])
-    eye = np.eye(3)
-    desired = (transition - p * eye) @ (transition - p * eye) @ (transition - p * eye)
-    return np.asarray(desired @ np.linalg.solve(observability, np.array([0.0, 0.0, 1.0])), dtype=float)
+    observability = np.vstack(
+        [output @ np.linalg.matrix_power(transition, k) for k in range(OBSERVER_STATES)]
+    )
+    desired = np.linalg.matrix_power(transition - p * np.eye(OBSERVER_STATES), OBSERVER_STATES)
+    last = np.eye(OBSERVER_STATES)[-1]
+    return np.asarray(desired @ np.linalg.solve(observability, last), dtype=float)

@@ -1,8 +1,8 @@
 """The stateful part of a digital loop: measurements at each control sample, delayed torques.
 
 With ``velocity="observer"`` the sensor runs a state observer on the nominal model: at each
-sample it predicts (q, q̇, d) over the last period from the torque that was applied (d is
-the unmodelled acceleration, held constant), corrects the prediction with the measured
+sample it predicts (q, q̇, d, ḋ) over the last period from the torque that was applied (d
+is the unmodelled acceleration, a ramp over the period), corrects the prediction with the measured
 position through the gain of :func:`afsmc.model.observer.observer_gain`, and hands the
 controller the state predicted ``delay`` periods ahead with the torques already sent, so
 that the torque it computes fits the state at the time it lands. That state is the one at
@@ -18,7 +18,7 @@ import numpy as np
 
 from afsmc.core.types import Vector
 from afsmc.model.digital_loop import DigitalLoop
-from afsmc.model.observer import DEFAULT_OBSERVER_FRACTION, observer_gain
+from afsmc.model.observer import DEFAULT_OBSERVER_FRACTION, OBSERVER_STATES, observer_gain
 from afsmc.model.robot import RobotModel
 
 #: Velocity filter time without a design [s].
@@ -45,12 +45,12 @@ class Sensor:
         #: Weight of a new difference in the velocity low-pass, per joint [-].
         self.alpha = period / (tau + period)
         bandwidth = loop.observer_bandwidth or DEFAULT_OBSERVER_FRACTION / period
-        #: Observer gain on (q, q̇, d) per unit of position innovation, one column per joint.
+        #: Observer gain on (q, q̇, d, ḋ) per unit of position innovation, one column per joint.
         self.gain = np.column_stack([observer_gain(period, w) for w in np.broadcast_to(bandwidth, (self.n,))])
         self._rng = np.random.default_rng(loop.seed)
         self._previous_q = np.zeros(self.n)
         self._velocity = np.zeros(self.n)
-        self._estimate = np.zeros((3, self.n))
+        self._estimate = np.zeros((OBSERVER_STATES, self.n))
         self._applied = np.zeros(self.n)
         self._started = False
         self._pending: deque[Vector] = deque()
@@ -62,7 +62,7 @@ class Sensor:
         self._rng = np.random.default_rng(self.loop.seed)
         self._previous_q = self.encoder(np.asarray(q0, dtype=float))
         self._velocity = np.array(dq0, dtype=float)
-        self._estimate = np.vstack([q0, dq0, np.zeros(self.n)]).astype(float)
+        self._estimate = np.vstack([q0, dq0, np.zeros((OBSERVER_STATES - 2, self.n))]).astype(float)
         self._applied = np.zeros(self.n)
         self._started = False
         self._pending.clear()
@@ -89,23 +89,29 @@ class Sensor:
             return q_m, dq + self._rng.normal(0.0, loop.noise_dq, self.n)
         return q_m, dq
 
-    def _step(self, q: Vector, v: Vector, d: Vector, tau: Vector) -> tuple[Vector, Vector]:
-        """One period of the nominal model under τ plus the estimated unmodelled acceleration."""
+    def _step(
+        self, q: Vector, v: Vector, d: Vector, rate: Vector, tau: Vector
+    ) -> tuple[Vector, Vector, Vector]:
+        """One period of the nominal model under τ plus the estimated unmodelled acceleration ramp."""
         a = self.robot.forward_dynamics(q, v, tau) + d
         h = self.period
-        return q + h * v + (0.5 * h * h) * a, v + h * a
+        return (
+            q + h * v + (0.5 * h * h) * a + (h * h * h / 6.0) * rate,
+            v + h * a + (0.5 * h * h) * rate,
+            d + h * rate,
+        )
 
     def _observe(self, q_m: Vector) -> tuple[Vector, Vector]:
         """Predict over the last period, correct with q_m, then predict over the delay."""
-        q, v, d = self._estimate
+        q, v, d, rate = self._estimate
         if self._started:
-            q, v = self._step(q, v, d, self._applied)
+            q, v, d = self._step(q, v, d, rate, self._applied)
         self._started = True
         innovation = q_m - q
-        q, v, d = q + self.gain[0] * innovation, v + self.gain[1] * innovation, d + self.gain[2] * innovation
-        self._estimate = np.vstack([q, v, d])
+        self._estimate = np.vstack([q, v, d, rate]) + self.gain * innovation
+        q, v, d, rate = self._estimate
         for tau in self._pending:
-            q, v = self._step(q, v, d, tau)
+            q, v, d = self._step(q, v, d, rate, tau)
         self.lead = len(self._pending) * self.period
         return q, v
 
