@@ -16,7 +16,12 @@ from afsmc.design.certificate import certify, delay_margin, stability_limit
 from afsmc.design.conditions import derived_conditions
 from afsmc.design.estimation import ErrorPrediction
 from afsmc.design.noise import observer_bandwidths, sensing_options
-from afsmc.design.normalization import OBSERVER_SEPARATION, coupling_factor, spectral_loop_gain
+from afsmc.design.normalization import (
+    OBSERVER_SEPARATION,
+    coupling_factor,
+    inverse_inertias,
+    spectral_loop_gain,
+)
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import build_controller, build_plant, run_scenario
 from afsmc.model.digital_loop import OBSERVED_VELOCITY, DigitalLoop
@@ -40,19 +45,17 @@ def test_the_loop_gain_stays_within_rho_at_random_configurations_of_the_motion(n
     """At random configurations of the motion the radius of T K_d B⁻¹ diag(K_max/S) is at most ρ."""
     plan = design(load_robot(name), TRACKING)
     gain = np.maximum(plan.kf_high, plan.k_f)
-    radius = spectral_loop_gain(
-        plan.robot, motion_configurations(plan, 60), plan.gains.kd, gain, plan.surface_scale, plan.control_dt
-    )
+    inverses = inverse_inertias(plan.robot, motion_configurations(plan, 60))
+    radius = spectral_loop_gain(inverses, plan.gains.kd, gain, plan.surface_scale, plan.control_dt)
     assert 0.5 * plan.loop_gain_limit < radius <= plan.loop_gain_limit * (1 + 1e-9)
 
 
 def test_the_diagonal_of_the_inverse_inertia_alone_would_exceed_the_stability_limit(arm: RobotModel) -> None:
     """Sizing S from diag(B⁻¹) alone puts the planar arm's loop gain at q = 0 past 2, the stability limit."""
-    radius, mobility = coupling_factor(arm, [np.zeros(3)])
+    at_zero = inverse_inertias(arm, [np.zeros(3)])
+    radius, mobility = coupling_factor(at_zero)
     assert radius > 2.0  # 2.36: the coupling more than doubles the loop gain of the worst joint alone
-    diagonal_only = spectral_loop_gain(
-        arm, [np.zeros(3)], 20.0, 7500.0, 20.0 * 7500.0 * 1e-4 * mobility, 1e-4
-    )
+    diagonal_only = spectral_loop_gain(at_zero, 20.0, 7500.0, 20.0 * 7500.0 * 1e-4 * mobility, 1e-4)
     assert diagonal_only == pytest.approx(radius)
 
 

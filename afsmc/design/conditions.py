@@ -22,7 +22,7 @@ from afsmc.core.validation import per_joint
 from afsmc.design.scenario import Scenario, paper_values
 from afsmc.design.targets import DEFAULT_BANDWIDTH
 from afsmc.model.fitted_motion import AroundHome, fit_to_actuators, peak_torque
-from afsmc.model.robot import RobotModel
+from afsmc.model.robot import RobotModel, bundled_urdf
 from afsmc.model.trajectories import Trajectory, sample
 from afsmc.model.uncertainty import Friction, PaperDisturbance
 
@@ -73,6 +73,19 @@ def start_torque(robot: RobotModel, trajectory: Trajectory, start: Vector, gains
     e = q_d - start if robot.nq == robot.nv else robot.difference(start, q_d)
     a_ref = ddq_d + (gains.kp * dq_d + gains.ki * e) / gains.kd
     return np.abs(robot.inverse_dynamics(start, np.zeros(robot.nv), a_ref))
+
+
+def is_paper_arm(robot: RobotModel) -> bool:
+    """True for the bundled planar arm with all its joints (the paper's robot)."""
+    urdf = robot.urdf
+    return urdf is not None and robot.reduction is None and urdf.resolve() == bundled_urdf().resolve()
+
+
+def design_mode(scenario: Scenario, robot: RobotModel) -> str:
+    """``"paper"`` or ``"derived"``: the scenario's mode, with ``"auto"`` resolved for the robot."""
+    if scenario.design != "auto":
+        return scenario.design
+    return "paper" if scenario.paper is not None and is_paper_arm(robot) else "derived"
 
 
 def paper_conditions(robot: RobotModel, scenario: Scenario) -> Conditions:

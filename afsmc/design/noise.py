@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -58,8 +59,8 @@ class Sensing:
 
     Attributes:
         loop: The loop with its estimator's setting filled in.
+        period: Control period T [s].
         setting: That setting: the filter time [s], the observer bandwidth [rad/s], or 0.
-        sources: The independent noises and their impulse responses.
         lag_limit: Largest loop bandwidth the estimator's lag allows [rad/s] (inf: none).
         compensated: True when the delay is predicted away (the observer).
         lag: The estimator's time scale: the filter's time constant for ``difference``,
@@ -67,11 +68,21 @@ class Sensing:
     """
 
     loop: DigitalLoop
+    period: float
     setting: float
-    sources: tuple[NoiseSource, ...]
     lag_limit: float
     compensated: bool
     lag: float
+
+    @cached_property
+    def sources(self) -> tuple[NoiseSource, ...]:
+        """The independent noises and their impulse responses (built when first asked for)."""
+        sigma, unit = encoder_noise(self.loop), np.array([1.0])
+        if self.loop.velocity == "measured":
+            return NoiseSource(sigma, unit, np.zeros(1)), NoiseSource(self.loop.noise_dq, np.zeros(1), unit)
+        if self.loop.velocity == "difference":
+            return (NoiseSource(sigma, unit, difference_response(self.period, self.setting)),)
+        return (NoiseSource(sigma, *observer_responses(self.period, self.setting)),)
 
 
 def encoder_noise(loop: DigitalLoop) -> float:
@@ -144,30 +155,28 @@ def observer_bandwidths(period: float, floor: float | None) -> list[float]:
     return tried if tried[-1] <= floor * (1.0 + 1e-9) else [*tried, floor]
 
 
+def _lag_limit(filter_time: float) -> float:
+    """1/(4τ): the fastest loop a filtered difference keeps monotone [rad/s] (none without a filter)."""
+    return math.inf if filter_time == 0.0 else 0.25 / filter_time
+
+
 def sensing_options(loop: DigitalLoop, period: float, observer_floor: float | None = None) -> list[Sensing]:
     """Every setting of the loop's velocity source the design may choose from (the fixed ones if set).
 
     ``observer_floor``: the slowest observer bandwidth worth trying [rad/s] (see
     :func:`observer_bandwidths`).
     """
-    sigma = encoder_noise(loop)
-    unit = np.array([1.0])
     if loop.velocity == "measured":
-        sources = (NoiseSource(sigma, unit, np.zeros(1)), NoiseSource(loop.noise_dq, np.zeros(1), unit))
-        return [Sensing(loop, 0.0, sources, math.inf, False, 0.0)]
-    options = []
+        return [Sensing(loop, period, 0.0, math.inf, False, 0.0)]
     if loop.velocity == "difference":
-        for tau in _tried(loop.velocity_filter_time, [k * period for k in FILTER_PERIODS]):
-            limit = math.inf if tau == 0.0 else 0.25 / tau
-            source = NoiseSource(sigma, unit, difference_response(period, tau))
-            chosen = replace(loop, velocity_filter_time=tau)
-            options.append(Sensing(chosen, tau, (source,), limit, False, tau))
-        return options
-    for bandwidth in _tried(loop.observer_bandwidth, observer_bandwidths(period, observer_floor)):
-        source = NoiseSource(sigma, *observer_responses(period, bandwidth))
-        chosen = replace(loop, observer_bandwidth=bandwidth)
-        options.append(Sensing(chosen, bandwidth, (source,), math.inf, True, 1.0 / bandwidth))
-    return options
+        return [
+            Sensing(replace(loop, velocity_filter_time=tau), period, tau, _lag_limit(tau), False, tau)
+            for tau in _tried(loop.velocity_filter_time, [k * period for k in FILTER_PERIODS])
+        ]
+    return [
+        Sensing(replace(loop, observer_bandwidth=w), period, w, math.inf, True, 1.0 / w)
+        for w in _tried(loop.observer_bandwidth, observer_bandwidths(period, observer_floor))
+    ]
 
 
 @dataclass(frozen=True)

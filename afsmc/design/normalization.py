@@ -30,32 +30,31 @@ from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
 
 
-def coupling_factor(robot: RobotModel, configurations: Iterable[ArrayLike]) -> tuple[float, Vector]:
+def inverse_inertias(robot: RobotModel, configurations: Iterable[ArrayLike]) -> np.ndarray:
+    """B⁻¹(q) at each configuration, indexed [configuration, i, j]: the worst cases below are
+    taken over them, so a design inverts each mass matrix once."""
+    checked = (robot.check_configuration("configuration", q) for q in configurations)
+    return np.array([np.linalg.inv(robot.mass_matrix(q)) for q in checked])
+
+
+def coupling_factor(inverses: np.ndarray) -> tuple[float, Vector]:
     """(r, m): m_j = max_q (B⁻¹)_jj and r = max_q spectral radius of B⁻¹(q) diag(1/m) [-].
 
     r ≥ 1, with equality when B is diagonal; it measures how much the joints' coupling
-    adds to the loop gain of the worst joint alone.
+    adds to the loop gain of the worst joint alone. ``inverses``: from :func:`inverse_inertias`.
     """
-    inverses = _inverses(robot, configurations)
     mobility = np.max([np.diag(b) for b in inverses], axis=0)
     return max(_radius(b, 1.0 / mobility) for b in inverses), mobility
 
 
-def cross_coupling(robot: RobotModel, configurations: Iterable[ArrayLike]) -> np.ndarray:
+def cross_coupling(inverses: np.ndarray) -> np.ndarray:
     """c_ji = max_q |(B⁻¹)_ji / (B⁻¹)_jj| for i ≠ j, 0 on the diagonal [-].
 
     A torque τ_i accelerates joint j as much as c_ji τ_i applied at joint j would.
     """
-    ratios = np.max([np.abs(b / np.diag(b)[:, None]) for b in _inverses(robot, configurations)], axis=0)
+    ratios = np.max([np.abs(b / np.diag(b)[:, None]) for b in inverses], axis=0)
     np.fill_diagonal(ratios, 0.0)
     return np.asarray(ratios, dtype=float)
-
-
-def _inverses(robot: RobotModel, configurations: Iterable[ArrayLike]) -> list[np.ndarray]:
-    return [
-        np.linalg.inv(robot.mass_matrix(robot.check_configuration("configuration", q)))
-        for q in configurations
-    ]
 
 
 def _radius(inverse: np.ndarray, weights: Vector) -> float:
@@ -66,23 +65,15 @@ def _radius(inverse: np.ndarray, weights: Vector) -> float:
 
 
 def spectral_loop_gain(
-    robot: RobotModel,
-    configurations: Iterable[ArrayLike],
-    kd: ArrayLike,
-    gain: ArrayLike,
-    surface_scale: ArrayLike,
-    control_dt: float,
+    inverses: np.ndarray, kd: ArrayLike, gain: ArrayLike, surface_scale: ArrayLike, control_dt: float
 ) -> float:
-    """max over the configurations of the spectral radius of T K_d B⁻¹ diag(K_f/S) [-]."""
-    n = robot.nv
+    """max over the configurations of the spectral radius of T K_d B⁻¹ diag(K_f/S) [-]
+    (``inverses``: B⁻¹ at each, from :func:`inverse_inertias`)."""
+    n = inverses.shape[-1]
     weights = (
         per_joint("kd", kd, n) * per_joint("gain", gain, n) / per_joint("surface_scale", surface_scale, n)
     )
-    radii = [
-        _radius(np.linalg.inv(robot.mass_matrix(robot.check_configuration("configuration", q))), weights)
-        for q in configurations
-    ]
-    return positive_float("control_dt", control_dt) * max(radii)
+    return positive_float("control_dt", control_dt) * max(_radius(b, weights) for b in inverses)
 
 
 def normalization_from_inertia(
@@ -118,7 +109,7 @@ def normalization_from_inertia(
     control_dt = positive_float("control_dt", control_dt)
     rho = positive_float("loop_gain", loop_gain)
     rho_rate = positive_float("rate_loop_gain", rate_loop_gain)
-    radius, mobility = coupling_factor(robot, configurations)
+    radius, mobility = coupling_factor(inverse_inertias(robot, configurations))
     base = kd_vec * gain * mobility * radius
     return base * control_dt / rho, base / rho_rate
 
@@ -204,8 +195,17 @@ def size_reaching_law(
     """
     separation = OBSERVER_SEPARATION if loop.velocity == "observer" else ESTIMATOR_SEPARATION
     slowest_lag = 1.0 / (separation * tracking_bandwidth)
+    field = {"difference": "velocity_filter_time", "observer": "observer_bandwidth"}.get(loop.velocity, "")
+    fixed = getattr(loop, field) if field else None
+    per_joint_given = isinstance(fixed, tuple)
+    if isinstance(fixed, tuple) and len(fixed) != gains.n:
+        raise InvalidParameterError(field, fixed, f"one value or {gains.n} (one per joint)")
+    options = sensing_options(loop, control_dt, 1.0 / slowest_lag)
+    fast = [o for o in options if o.lag <= slowest_lag * (1.0 + 1e-9)]
+    if not per_joint_given:  # only these can be chosen: the fast ones, or else the fastest
+        options = fast or [min(options, key=lambda o: o.lag)]
     candidates = []
-    for option in sensing_options(loop, control_dt, 1.0 / slowest_lag):
+    for option in options:
         limit = loop_gain_limit(0 if option.compensated else loop.delay)
         cap = min(limit / control_dt, option.lag_limit)
         noise = [
@@ -228,19 +228,14 @@ def size_reaching_law(
             compensated=option.compensated,
         )
         candidates.append((option, scales))
-    field = {"difference": "velocity_filter_time", "observer": "observer_bandwidth"}.get(loop.velocity, "")
-    fixed = getattr(loop, field) if field else None
-    if isinstance(fixed, tuple):  # one setting per joint, given: each joint takes its own
-        if len(fixed) != gains.n:
-            raise InvalidParameterError(field, fixed, f"one value or {gains.n} (one per joint)")
+    if per_joint_given:  # one setting per joint, given: each joint takes its own
         given = np.array(fixed)
         return _per_joint(candidates, lambda o, s: np.where(given == o.setting, 0.0, np.inf), field)
-    fast = [c for c in candidates if c[0].lag <= slowest_lag * (1.0 + 1e-9)]
-    if not fast:
-        return max(candidates, key=lambda c: -c[0].lag)[1]
+    if not fast:  # the fastest estimator, alone
+        return candidates[0][1]
     if predicted_error is None or loop.velocity != "observer":
-        return max(fast, key=lambda c: float(np.min(c[1].bandwidth)))[1]
-    return _per_joint(fast, predicted_error, "observer_bandwidth")
+        return max(candidates, key=lambda c: float(np.min(c[1].bandwidth)))[1]
+    return _per_joint(candidates, predicted_error, "observer_bandwidth")
 
 
 def _per_joint(

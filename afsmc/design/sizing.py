@@ -26,15 +26,27 @@ from afsmc.design.bounds import (
     task_variation,
     uncertainty_bound,
 )
-from afsmc.design.conditions import capped_surface, derived_conditions, paper_conditions, start_torque
+from afsmc.design.conditions import (
+    capped_surface,
+    derived_conditions,
+    design_mode,
+    paper_conditions,
+    start_torque,
+)
 from afsmc.design.estimation import ErrorPrediction
 from afsmc.design.gains import derived_gains, loop_gain_rule, paper_gains, supervisor_scales
 from afsmc.design.noise import noise_allowance, sensing_options, with_coupling
-from afsmc.design.normalization import coupling_factor, cross_coupling, size_reaching_law, spectral_loop_gain
+from afsmc.design.normalization import (
+    coupling_factor,
+    cross_coupling,
+    inverse_inertias,
+    size_reaching_law,
+    spectral_loop_gain,
+)
 from afsmc.design.scenario import Scenario
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.fitted_motion import peak_torque
-from afsmc.model.robot import RobotModel, bundled_urdf
+from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory, sample
 from afsmc.model.uncertainty import Friction, PaperDisturbance
 
@@ -154,19 +166,6 @@ class Design:
         )
 
 
-def is_paper_arm(robot: RobotModel) -> bool:
-    """True for the bundled planar arm with all its joints (the paper's robot)."""
-    urdf = robot.urdf
-    return urdf is not None and robot.reduction is None and urdf.resolve() == bundled_urdf().resolve()
-
-
-def design_mode(scenario: Scenario, robot: RobotModel) -> str:
-    """``"paper"`` or ``"derived"``: the scenario's mode, with ``"auto"`` resolved for the robot."""
-    if scenario.design != "auto":
-        return scenario.design
-    return "paper" if scenario.paper is not None and is_paper_arm(robot) else "derived"
-
-
 def design(
     robot: RobotModel, scenario: Scenario, control_dt: float = 1e-4, loop: DigitalLoop | None = None
 ) -> Design:
@@ -203,7 +202,8 @@ def design(
     times = np.linspace(0.0, scenario.duration, MOTION_SAMPLES)
     trajectory, start = conditions.trajectory, conditions.start
     configurations = [*sample(trajectory, times)[0], start]
-    radius, mobility = coupling_factor(robot, configurations)
+    inverses = inverse_inertias(robot, configurations)
+    radius, mobility = coupling_factor(inverses)
     gains = conditions.gains
     n = robot.nv
     motion_torque = np.maximum(
@@ -245,8 +245,8 @@ def design(
     if mode == "derived":
         gains = capped_surface(scenario, gains, scales.bandwidth)
     surface_scale = scales.surface_scale
-    coupling = cross_coupling(robot, configurations)
-    reached = spectral_loop_gain(robot, configurations, gains.kd, normalized_gain, surface_scale, control_dt)
+    coupling = cross_coupling(inverses)
+    reached = spectral_loop_gain(inverses, gains.kd, normalized_gain, surface_scale, control_dt)
     error_scale, error_rate_scale = supervisor_scales(
         scenario,
         gains,
