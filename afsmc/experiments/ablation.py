@@ -16,7 +16,7 @@ import numpy as np
 from afsmc.analysis.metrics import Metrics, compute_metrics
 from afsmc.design.scenario import Scenario
 from afsmc.design.sizing import design
-from afsmc.experiments.comparison import Progress, number_text
+from afsmc.experiments.comparison import Progress, markdown_table, number_text
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
@@ -91,7 +91,7 @@ def format_ablation(ablation: Ablation) -> str:
     n = ablation.rows[0].metrics.iae.size
     head = ["variant", "status", "IAE [rad·s]", "ITAE [rad·s²]", "chattering τ [N·m/s]"]
     head += ["chattering u_r [N·m/s]", "HF share of u_r", "mean K_f [N·m]"]
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines = markdown_table(head)
 
     def cells(values: np.ndarray, spec: str = ".3g") -> str:
         return ", ".join(format(float(v), spec) for v in values[:n])

@@ -27,6 +27,15 @@ def number_text(value: float, spec: str = ".4g") -> str:
     return format(value, spec) if math.isfinite(value) else "n/a"
 
 
+def markdown_table(head: Sequence[str], rows: Sequence[Sequence[str]] = ()) -> list[str]:
+    """The lines of a Markdown table: the header ``head``, its rule, then one line per row of cells."""
+    return [
+        "| " + " | ".join(head) + " |",
+        "|" + "---|" * len(head),
+        *("| " + " | ".join(r) + " |" for r in rows),
+    ]
+
+
 @dataclass
 class Comparison:
     """The runs and metrics of several controllers on the same scenario and plant."""
@@ -140,9 +149,7 @@ def format_table(comparison: Comparison, markdown: bool = False) -> str:
 
 def _render(head: list[str], rows: list[list[str]], markdown: bool) -> str:
     if markdown:
-        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        lines += ["| " + " | ".join(r) + " |" for r in rows]
-        return "\n".join(lines)
+        return "\n".join(markdown_table(head, rows))
     widths = [max(len(str(r[i])) for r in [head, *rows]) for i in range(len(head))]
     fmt = "  ".join(f"{{:<{w}}}" if i < 2 else f"{{:>{w}}}" for i, w in enumerate(widths))
     return "\n".join(

@@ -14,7 +14,7 @@ import numpy as np
 
 from afsmc.analysis.metrics import Metrics, compute_metrics
 from afsmc.design.scenario import Scenario
-from afsmc.experiments.comparison import Progress, number_text
+from afsmc.experiments.comparison import Progress, markdown_table, number_text
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.digital_loop import ESTIMATED_VELOCITY, OBSERVED_VELOCITY, TYPICAL, DigitalLoop
 from afsmc.model.robot import RobotModel
@@ -79,7 +79,7 @@ def format_loops(comparison: LoopComparison) -> str:
     """A Markdown table of IAE and chattering per joint relative to the exact state, and the status."""
     head = ["controller", "loop", "status", "IAE / exact, per joint", "chattering / exact, per joint"]
     head.append("max IAE ratio, max chattering ratio")
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines = markdown_table(head)
     for c, base in comparison.exact.items():
         for loop_label, runs in comparison.loops.items():
             m, status = runs[c]

@@ -18,6 +18,7 @@ from afsmc.core.exceptions import AfsmcError
 from afsmc.design.certificate import certify
 from afsmc.design.paper import get_scenario
 from afsmc.design.sizing import design
+from afsmc.experiments.comparison import markdown_table
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.registry import load_robot, robot_names
 
@@ -128,7 +129,7 @@ def format_matrix(rows: Sequence[MatrixRow]) -> str:
         "|e| ≤ bound",
         f"tracks (≤ {TOLERANCE:g})",
     ]
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines = markdown_table(head)
     for r in rows:
         ratio = "no limits" if np.isnan(r.torque_ratio) else f"{r.torque_ratio:.2f}"
         lines.append(

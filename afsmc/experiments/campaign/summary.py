@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from afsmc.experiments.campaign.storage import ResultTable
+from afsmc.experiments.comparison import markdown_table
 
 #: Indices summarized by default, with their labels (totals over the joints).
 SUMMARY_METRICS = {"iae": "IAE [rad·s]", "itae": "ITAE [rad·s²]", "chattering": "chattering [N·m/s]"}
@@ -147,8 +148,7 @@ def format_summary(summaries: list[ControllerSummary], markdown: bool = False) -
             )
             first = False
     if markdown:
-        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        return "\n".join(lines + ["| " + " | ".join(r) + " |" for r in rows])
+        return "\n".join(markdown_table(head, rows))
     widths = [max(len(r[i]) for r in [head, *rows]) for i in range(len(head))]
     left = {0, 4}
     fmt = "  ".join(f"{{:<{w}}}" if i in left else f"{{:>{w}}}" for i, w in enumerate(widths))

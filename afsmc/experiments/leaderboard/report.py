@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from afsmc.experiments.comparison import markdown_table
 from afsmc.experiments.leaderboard.config import LeaderboardConfig
 from afsmc.experiments.leaderboard.protocol import PERTURBATIONS, SETTLE_FRACTION
 from afsmc.experiments.leaderboard.scores import CellScore, standings
@@ -27,14 +28,6 @@ def _number(value: float) -> str:
     return "–" if not math.isfinite(value) else f"{value:.3g}"
 
 
-def _table(head: list[str], rows: list[list[str]]) -> list[str]:
-    return [
-        "| " + " | ".join(head) + " |",
-        "|" + "---|" * len(head),
-        *("| " + " | ".join(r) + " |" for r in rows),
-    ]
-
-
 def protocol_lines(config: LeaderboardConfig) -> list[str]:
     """What was run: the nominal conditions, the ranges and the pass rule."""
     sim = config.simulation
@@ -52,7 +45,7 @@ def protocol_lines(config: LeaderboardConfig) -> list[str]:
         p = PERTURBATIONS[name]
         values = p.values(config.points, *config.ranges[name])
         rows.append([p.label, p.unit, ", ".join(f"{v:.3g}" for v in values)])
-    return lines + _table(["perturbation", "unit", "points"], rows)
+    return lines + markdown_table(["perturbation", "unit", "points"], rows)
 
 
 def standings_lines(cells: list[CellScore], config: LeaderboardConfig) -> list[str]:
@@ -62,7 +55,7 @@ def standings_lines(cells: list[CellScore], config: LeaderboardConfig) -> list[s
         [c.upper(), *(f"{100 * places[(r, c)].score:.1f} % ({places[(r, c)].rank})" for r in config.robots)]
         for c in config.controllers
     ]
-    return _table(["controller", *config.robots], rows)
+    return markdown_table(["controller", *config.robots], rows)
 
 
 def scores_lines(cells: list[CellScore], robot: str, config: LeaderboardConfig) -> list[str]:
@@ -73,7 +66,7 @@ def scores_lines(cells: list[CellScore], robot: str, config: LeaderboardConfig) 
         [c.upper(), *(f"{score[(p, c)].passed}/{score[(p, c)].points}" for p in config.perturbations)]
         for c in config.controllers
     ]
-    return _table(["controller", *labels], rows)
+    return markdown_table(["controller", *labels], rows)
 
 
 def indices_lines(cells: list[CellScore], robot: str, folder: str) -> list[str]:
@@ -90,7 +83,7 @@ def indices_lines(cells: list[CellScore], robot: str, folder: str) -> list[str]:
         for c in cells
         if c.robot == robot
     ]
-    return _table(head, rows)
+    return markdown_table(head, rows)
 
 
 def format_report(cells: list[CellScore], config: LeaderboardConfig, folder: str) -> str:
