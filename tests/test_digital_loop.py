@@ -17,7 +17,7 @@ from afsmc.design.sizing import design
 from afsmc.experiments import realistic
 from afsmc.experiments.runner import build_controller, run_scenario
 from afsmc.model.digital_loop import ESTIMATED_VELOCITY, OBSERVED_VELOCITY, TYPICAL, DigitalLoop
-from afsmc.model.observer import observer_gain, observer_matrices
+from afsmc.model.observer import error_dynamics
 from afsmc.model.registry import load_robot
 from afsmc.simulation.sensor import Sensor
 from afsmc.simulation.simulator import simulate
@@ -115,10 +115,8 @@ def test_the_observer_hands_over_the_state_at_the_time_the_torque_lands() -> Non
 @pytest.mark.parametrize("bandwidth", [50.0, 200.0])
 def test_the_observer_gain_places_four_error_poles_at_the_bandwidth(bandwidth: float) -> None:
     """F − L H F has the characteristic polynomial (z − e^{−ωT})⁴."""
-    transition, measure = observer_matrices(1e-3)
-    dynamics = transition - np.outer(observer_gain(1e-3, bandwidth), measure @ transition)
-    pole = math.exp(-bandwidth * 1e-3)
-    np.testing.assert_allclose(np.poly(dynamics), np.poly(np.full(4, pole)), atol=1e-12)
+    poles = np.full(4, math.exp(-bandwidth * 1e-3))
+    np.testing.assert_allclose(np.poly(error_dynamics(1e-3, bandwidth)), np.poly(poles), atol=1e-12)
 
 
 def test_the_observer_follows_a_ramp_of_the_unmodelled_acceleration(arm: RobotModel) -> None:

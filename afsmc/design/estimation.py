@@ -27,7 +27,7 @@ from afsmc.core.types import Vector
 from afsmc.design.bounds import impulse_response
 from afsmc.design.conditions import Conditions
 from afsmc.design.noise import Sensing
-from afsmc.model.observer import observer_gain, observer_matrices
+from afsmc.model.observer import error_dynamics, error_response, observer_matrices
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory, sample
 from afsmc.model.uncertainty import Friction, PaperDisturbance
@@ -68,16 +68,12 @@ def estimation_response(period: float, bandwidth: float, delay: int, steps: int)
     its opposite at sample 1: the state error takes b = Δd (0, 0, 1, 1/T) at sample 0 and −b
     at sample 1 (H b = 0, so the correction leaves b as it is).
     """
-    transition, measure = observer_matrices(period)
-    dynamics = transition - np.outer(observer_gain(period, bandwidth), measure @ transition)
-    response = np.array([[0.0, 0.0, 1.0, 1.0 / period]])
-    power = dynamics
-    while response.shape[0] <= steps:  # doubling: rows k..2k−1 are A^k times rows 0..k−1
-        response = np.vstack([response, response @ power.T])
-        power = power @ power
-    step = response[: steps + 1].copy()
-    step[1:] -= response[:steps]
-    handed = step[:steps] @ np.linalg.matrix_power(transition, delay).T
+    transition, _ = observer_matrices(period)
+    kick = np.array([0.0, 0.0, 1.0, 1.0 / period])
+    response = error_response(error_dynamics(period, bandwidth), kick, steps)
+    step = response.copy()
+    step[1:] -= response[:-1]
+    handed = step @ np.linalg.matrix_power(transition, delay).T
     return handed[:, :2]
 
 

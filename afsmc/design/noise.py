@@ -25,7 +25,7 @@ import numpy as np
 
 from afsmc.core.types import Vector
 from afsmc.model.digital_loop import DigitalLoop
-from afsmc.model.observer import observer_gain, observer_matrices
+from afsmc.model.observer import error_dynamics, error_response, observer_gain
 
 #: Filter times tried for ``difference``, in control periods.
 FILTER_PERIODS = (0.0, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0, 256.0)
@@ -125,15 +125,8 @@ def observer_responses(period: float, bandwidth: float) -> tuple[Vector, Vector]
     A noise sample n enters as e_0 = −L n and decays as e_k = A^k e_0 with the error
     dynamics A = F − L H F.
     """
-    transition, measure = observer_matrices(period)
-    gain = observer_gain(period, bandwidth)
-    error_dynamics = transition - np.outer(gain, measure @ transition)
     steps = int(min(RESPONSE_LENGTH, 40.0 / (bandwidth * period) + 10))
-    response = np.empty((steps, gain.size))
-    error = gain.copy()
-    for k in range(steps):
-        response[k] = error
-        error = error_dynamics @ error
+    response = error_response(error_dynamics(period, bandwidth), observer_gain(period, bandwidth), steps)
     return response[:, 0], response[:, 1]
 
 

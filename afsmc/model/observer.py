@@ -50,3 +50,19 @@ def observer_gain(period: float, bandwidth: float) -> Vector:
     desired = np.linalg.matrix_power(transition - p * np.eye(OBSERVER_STATES), OBSERVER_STATES)
     last = np.eye(OBSERVER_STATES)[-1]
     return np.asarray(desired @ np.linalg.solve(observability, last), dtype=float)
+
+
+def error_dynamics(period: float, bandwidth: float) -> Vector:
+    """A = F − L H F: the estimation error's one-period map, e_k = A e_{k−1}."""
+    transition, measure = observer_matrices(period)
+    return transition - np.outer(observer_gain(period, bandwidth), measure @ transition)
+
+
+def error_response(dynamics: Vector, start: Vector, steps: int) -> Vector:
+    """A^k e_0 for k = 0 … steps − 1, indexed [k, state], by doubling (rows k … 2k−1 are A^k
+    times rows 0 … k−1)."""
+    response, power = np.atleast_2d(start), dynamics
+    while response.shape[0] < steps:
+        response = np.vstack([response, response @ power.T])
+        power = power @ power
+    return response[:steps]
