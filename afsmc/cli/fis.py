@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import re
 import sys
 import warnings
 from collections.abc import Callable
@@ -24,8 +23,6 @@ from afsmc.fuzzy import (
 from afsmc.fuzzy.defuzzify import MAMDANI_METHODS, SUGENO_METHODS
 
 DEFUZZ_CHOICES = (*MAMDANI_METHODS, *SUGENO_METHODS)
-#: What argparse must read as a (negative) number rather than an option: -2e-3, -.5, -inf.
-_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-inf(inity)?$", re.IGNORECASE)
 
 
 def _finite(text: str) -> float:
@@ -121,13 +118,12 @@ def _add_input(parser: argparse.ArgumentParser, required: bool, what: str) -> No
     parser.add_argument(
         "--input", type=_finite, nargs="+", required=required, metavar="X", help=f"one value per input{what}"
     )
-    # argparse takes "-2e-3" for an option unless it looks like a number to it; widen what does.
-    parser._negative_number_matcher = _NEGATIVE_NUMBER  # type: ignore[attr-defined]
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``fis export``, ``fis eval``, ``fis explain`` and ``fis plot`` to the ``afsmc`` parser."""
     fis = sub.add_parser("fis", help="the fuzzy systems: export, evaluate, explain and plot (.fis files)")
+    # type(fis) is the afsmc parser class: one-line errors, and "--input -2e-3" read as a number.
     commands = fis.add_subparsers(dest="fis_command", required=True, parser_class=type(fis))
     names = list(PAPER_SYSTEMS)
 
