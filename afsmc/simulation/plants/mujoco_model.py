@@ -24,7 +24,7 @@ is applied to the MuJoCo bodies directly, independently of :meth:`RobotModel.per
 
 from __future__ import annotations
 
-import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 from xml.etree import ElementTree
@@ -33,6 +33,7 @@ import numpy as np
 
 from afsmc.core.dependencies import optional_import
 from afsmc.core.exceptions import InvalidParameterError, ModelLoadError
+from afsmc.core.types import Vector
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
 
@@ -143,16 +144,26 @@ def _full_joint_values(urdf: Path, q_full: np.ndarray) -> dict[str, float]:
     """Angle or offset of each joint of the full URDF model in a full configuration."""
     full = RobotModel.from_urdf(urdf)
     kinds = urdf_joint_types(urdf)
-    values: dict[str, float] = {}
+    angles = joint_angles(q_full, [kinds.get(name) == "continuous" for name in full.joint_names])
+    return {name: float(angle) for name, angle in zip(full.joint_names, angles, strict=True)}
+
+
+def joint_angles(q: Vector, continuous: Sequence[bool]) -> Vector:
+    """One angle (or offset) per joint of a Pinocchio configuration, as MuJoCo's qpos has them.
+
+    ``continuous[j]`` says whether joint j is a URDF ``continuous`` joint, which Pinocchio
+    stores as (cos, sin) (nq = 2, nv = 1) and MuJoCo as one angle; other joints are copied.
+    """
+    out = np.empty(len(continuous))
     cursor = 0
-    for name in full.joint_names:
-        if kinds.get(name) == "continuous":
-            values[name] = math.atan2(float(q_full[cursor + 1]), float(q_full[cursor]))
+    for j, two in enumerate(continuous):
+        if two:
+            out[j] = np.arctan2(q[cursor + 1], q[cursor])
             cursor += 2
         else:
-            values[name] = float(q_full[cursor])
+            out[j] = q[cursor]
             cursor += 1
-    return values
+    return out
 
 
 def _body_rotation(mj: Any, body: Any) -> np.ndarray:

@@ -22,7 +22,7 @@ from afsmc.core.exceptions import ModelLoadError
 from afsmc.core.types import Vector
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
-from afsmc.simulation.plants.mujoco_model import import_mujoco, mujoco_model, urdf_joint_types
+from afsmc.simulation.plants.mujoco_model import import_mujoco, joint_angles, mujoco_model, urdf_joint_types
 from afsmc.simulation.plants.plant import Plant
 
 
@@ -57,7 +57,7 @@ class MujocoPlant(Plant):
         if self._flat:
             data.qpos[self._qpos] = q
         else:
-            data.qpos[self._qpos] = _angles(q, self._continuous)
+            data.qpos[self._qpos] = joint_angles(q, self._continuous)
         data.qvel[self._dof] = dq
         return data
 
@@ -135,17 +135,3 @@ def _joint_map(model: Any, robot: RobotModel) -> tuple[Any, Any, list[bool]]:
     kinds = urdf_joint_types(Path(str(robot.urdf)))
     continuous = [robot.nq != robot.nv and kinds.get(name) == "continuous" for name in robot.joint_names]
     return qpos, dof, continuous
-
-
-def _angles(q: Vector, continuous: list[bool]) -> Vector:
-    """Joint angles of a Pinocchio configuration with (cos, sin) continuous joints."""
-    out = np.empty(len(continuous))
-    cursor = 0
-    for j, two in enumerate(continuous):
-        if two:
-            out[j] = np.arctan2(q[cursor + 1], q[cursor])
-            cursor += 2
-        else:
-            out[j] = q[cursor]
-            cursor += 1
-    return out
