@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+import threading
 from pathlib import Path
 
 import pytest
@@ -68,3 +70,32 @@ def test_an_unknown_robot_name_suggests_the_closest() -> None:
     """A near miss of a registry name is answered with the name meant."""
     with pytest.raises(Exception, match="did you mean 'panda'"):
         load_robot("pandaa")
+
+
+@pytest.mark.parametrize("first", ["A", "B"])
+def test_a_closed_loop_is_refused_whether_or_not_it_passes_through_the_first_link(
+    tmp_path: Path, first: str
+) -> None:
+    """B and C are each other's parent; A hangs below the loop. Walking up from A once never ended."""
+    joints = {"j1": ("B", "A"), "j2": ("C", "B"), "j3": ("B", "C")}
+    order = ["j1", "j2", "j3"] if first == "A" else ["j2", "j3", "j1"]
+    body = "".join(
+        f'<joint name="{j}" type="revolute"><parent link="{joints[j][0]}"/><child link="{joints[j][1]}"/>'
+        '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        for j in order
+    )
+    path = tmp_path / "loop.urdf"
+    path.write_text(f'<robot name="loop"><link name="A"/><link name="B"/><link name="C"/>{body}</robot>')
+    outcome: list[BaseException] = []
+    worker = threading.Thread(target=lambda: _record(outcome, path), daemon=True)
+    worker.start()
+    worker.join(timeout=30.0)
+    assert outcome and isinstance(outcome[0], ModelLoadError), outcome
+    assert re.search(r"joints j[23] -> j[23] form a closed loop", str(outcome[0])), outcome[0]
+
+
+def _record(outcome: list[BaseException], path: Path) -> None:
+    try:
+        RobotModel.from_urdf(path)
+    except BaseException as error:  # handed to the test's thread
+        outcome.append(error)

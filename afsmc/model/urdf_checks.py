@@ -96,8 +96,8 @@ def _check_tree(path: Path, root: ElementTree.Element) -> None:
         seen, link = [start], start
         while link in parent_of:
             link = parent_of[link]
-            if link == start:
-                loop = " -> ".join(joint_of[x] for x in seen)
+            if link in seen:  # a loop, through ``start`` or above it
+                loop = " -> ".join(joint_of[x] for x in seen[seen.index(link) :])
                 raise ModelLoadError(str(path), f"joints {loop} form a closed loop: a URDF must be a tree")
             seen.append(link)
 
