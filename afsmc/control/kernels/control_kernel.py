@@ -67,8 +67,9 @@ class ControlKernel:
             pack(controller, r, self.joint, self.run, self.cells)
         self.reset()
         robot, x = controllers[0].robot, self.signals
-        self._u_eq = torque_buffer(robot).reshape(1, n)
-        self._rnea = bound_inverse_dynamics(robot, x[law.X_Q, 0], x[law.X_DQ, 0], x[law.X_AREF, 0])
+        #: u_eq of the first run, and the RNEA call that fills it from its (q, q̇, a_ref) signals.
+        self.u_eq = torque_buffer(robot).reshape(1, n)
+        self.inverse_dynamics = bound_inverse_dynamics(robot, x[law.X_Q, 0], x[law.X_DQ, 0], x[law.X_AREF, 0])
 
     @property
     def runs(self) -> int:
@@ -95,8 +96,8 @@ class ControlKernel:
     def update(self, t: float) -> None:
         """One control update of a one-run kernel at time ``t`` [s] from the (q, q̇) in ``signals``."""
         law.prepare(t, self.joint, self.run, self.signals)
-        self._rnea()
-        law.react(t, self.joint, self.run, self.cells, self._u_eq, self.signals)
+        self.inverse_dynamics()
+        law.react(t, self.joint, self.run, self.cells, self.u_eq, self.signals)
 
     def step(self, t: float, q: Vector, dq: Vector) -> ControlOutput:
         """What :meth:`Controller.step` returns, computed by the kernel (one-run kernels only).

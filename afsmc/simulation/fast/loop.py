@@ -29,8 +29,6 @@ from afsmc.model.loop_dynamics import (
     BatchInverseDynamics,
     acceleration_buffer,
     bound_forward_dynamics,
-    bound_inverse_dynamics,
-    torque_buffer,
 )
 from afsmc.simulation.fast import step
 from afsmc.simulation.fast.arrays import LoopArrays, loop_arrays
@@ -46,12 +44,10 @@ def simulate_fast(
 ) -> SimulationResult:
     """One run on the fast loop (``simulate(..., engine="fast")`` once the run is covered)."""
     kernel, arrays = _start([controller], [plant], [settings])
-    n, x, joint = plant.nv, kernel.signals, arrays.joint
-    inverse = bound_inverse_dynamics(controller.robot, x[law.X_Q, 0], x[law.X_DQ, 0], x[law.X_AREF, 0])
+    joint = arrays.joint
     forward = bound_forward_dynamics(plant.robot, joint[0, step.Q], joint[0, step.DQ], joint[0, step.LOAD])
-    u_eq = torque_buffer(controller.robot).reshape(1, n)
-    ddq = acceleration_buffer(plant.robot).reshape(1, n)
-    _loop(kernel, arrays, settings, (inverse, u_eq), (forward, ddq), lambda: True)
+    ddq = acceleration_buffer(plant.robot).reshape(1, plant.nv)
+    _loop(kernel, arrays, settings, (kernel.inverse_dynamics, kernel.u_eq), (forward, ddq), lambda: True)
     return _results(kernel, arrays, [plant], [settings], [check], [{"engine": "fast", **info}])[0]
 
 
