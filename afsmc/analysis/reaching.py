@@ -6,6 +6,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from afsmc.core.validation import number, per_joint
+from afsmc.simulation.outcome import settle_window
 from afsmc.simulation.result import SimulationResult
 
 
@@ -30,7 +31,5 @@ def reaching_time(result: SimulationResult, layer: ArrayLike) -> float:
 def settled_error(result: SimulationResult, settle_fraction: float = 0.5) -> float:
     """max over joints of |e| from ``settle_fraction`` of the run on [rad] (NaN if not finite)."""
     fraction = number("settle_fraction", settle_fraction, minimum=0.0, maximum=0.99)
-    t = result.t
-    late = t >= t[0] + fraction * (t[-1] - t[0])
-    worst = float(np.max(np.abs(result.e[late])))
+    worst = float(np.max(np.abs(result.e[settle_window(result.t, fraction)])))
     return worst if np.isfinite(worst) else float("nan")

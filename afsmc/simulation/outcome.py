@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from afsmc.core.types import Vector
+from afsmc.core.types import Mask, Vector
 from afsmc.core.validation import number, positive_float
 from afsmc.model.robot import RobotModel
 
@@ -58,6 +58,11 @@ class Outcome:
     peak_torque_ratio: Vector
 
 
+def settle_window(t: Vector, settle_fraction: float) -> Mask:
+    """The samples from ``settle_fraction`` of the run on: where its error is held to account."""
+    return np.asarray(t >= t[0] + settle_fraction * (t[-1] - t[0]))
+
+
 def assess(
     robot: RobotModel,
     t: Vector,
@@ -83,7 +88,7 @@ def assess(
             f"joint {robot.joint_names[j]} left its limits [{low[j]:.4g}, {high[j]:.4g}] at t = {t[k]:.4g} s"
         )
         return Outcome("joint limits", message, share, ratio)
-    late = t >= t[0] + check.settle_fraction * (t[-1] - t[0])
+    late = settle_window(t, check.settle_fraction)
     worst = np.max(np.abs(e[late]), axis=0)
     if np.any(worst > check.tolerance):
         j = int(np.argmax(worst))
