@@ -70,6 +70,7 @@ class Plant(ABC):
             )
         self.actuators = actuators
         self._noise = np.broadcast_to(np.asarray(actuators.noise, dtype=float), (robot.nv,))
+        self._noisy = bool(np.any(self._noise))  # asked once, not at every physics step
         self._rng = np.random.default_rng(actuators.seed)
         self._applied: Vector | None = None
         for name, value in (("friction", friction), ("disturbance", disturbance)):
@@ -115,7 +116,7 @@ class Plant(ABC):
             self._applied = target
         else:
             self._applied = self._applied + (dt / (lag + dt)) * (target - self._applied)
-        if not np.any(self._noise):
+        if not self._noisy:
             return self._applied
         return self.saturate(self._applied + self._rng.normal(0.0, 1.0, self.nv) * self._noise)
 
