@@ -57,13 +57,15 @@ class PIDSlidingSurface:
         self.rate = np.zeros(gains.n)
         self._last_s = np.zeros(gains.n)
         self._last_t: float | None = None
+        #: Time since the previous update [s]; ``None`` at the first (what the reaching laws integrate over).
+        self.last_step: float | None = None
 
     def reset(self) -> None:
         """Forget the integral, the rate estimate and the time of the last update."""
         self.integral[:] = 0.0
         self.rate[:] = 0.0
         self._last_s[:] = 0.0
-        self._last_t = None
+        self._last_t = self.last_step = None
 
     def update(self, t: float, e: Vector, de: Vector) -> tuple[Vector, Vector]:
         """Advance to time ``t`` with error e [rad] and its rate ė [rad/s]; return (s, ṡ)."""
@@ -71,7 +73,7 @@ class PIDSlidingSurface:
         if self._last_t is None:
             s = g.kp * e + g.kd * de
         else:
-            h = t - self._last_t
+            h = self.last_step = t - self._last_t
             self.integral += e * h
             s = g.kp * e + g.ki * self.integral + g.kd * de
             if h > 0.0:

@@ -48,7 +48,6 @@ class ObserverSlidingModeControl(Controller):
         self.estimate = np.zeros(n)
         self._state = np.zeros(n)
         self._last_u = np.zeros(n)
-        self._last_t: float | None = None
 
     def reset(self) -> None:
         """Forget the surface's state and the observer's estimate."""
@@ -56,15 +55,14 @@ class ObserverSlidingModeControl(Controller):
         self.estimate[:] = 0.0
         self._state[:] = 0.0
         self._last_u[:] = 0.0
-        self._last_t = None
 
     def reaching(self, t: float, s: Vector, s_rate: Vector, e: Vector, de: Vector) -> tuple[Vector, Vector]:
         """u_r and, as the gain in effect, |Δ̂| + K_r [N·m]."""
-        if self._last_t is None:
+        step = self.surface.last_step
+        if step is None:
             self._state = self._injection * s  # Δ̂ = 0 at the first sample
         else:
-            self._state -= (t - self._last_t) * self.observer_bandwidth * (self._last_u + self.estimate)
-        self._last_t = t
+            self._state -= step * self.observer_bandwidth * (self._last_u + self.estimate)
         self.estimate = self._state - self._injection * s
         u = self.k_r * np.clip(s * self._inv_layer, -1.0, 1.0) - self.estimate
         self._last_u = u

@@ -31,18 +31,15 @@ class SuperTwistingControl(Controller):
         self.root_gain = per_joint("root_gain", root_gain, self.robot.nv)
         self.integral_gain = per_joint("integral_gain", integral_gain, self.robot.nv)
         self.integral = np.zeros(self.robot.nv)
-        self._last_t: float | None = None
 
     def reset(self) -> None:
         """Forget the surface's state and empty the integral term."""
         super().reset()
         self.integral[:] = 0.0
-        self._last_t = None
 
     def reaching(self, t: float, s: Vector, s_rate: Vector, e: Vector, de: Vector) -> tuple[Vector, Vector]:
         """u_r and, as the gain in effect, |v|: the torque the integral holds against Δ [N·m]."""
         sign = np.sign(s)
-        if self._last_t is not None:
-            self.integral += (t - self._last_t) * self.integral_gain * sign
-        self._last_t = t
+        if self.surface.last_step is not None:
+            self.integral += self.surface.last_step * self.integral_gain * sign
         return self.root_gain * np.sqrt(np.abs(s)) * sign + self.integral, np.abs(self.integral)
