@@ -16,7 +16,7 @@ import numpy as np
 from afsmc.analysis.metrics import Metrics, compute_metrics
 from afsmc.design.scenario import Scenario
 from afsmc.design.sizing import design
-from afsmc.experiments.comparison import Progress, markdown_table, number_text
+from afsmc.experiments.comparison import Progress, markdown_table, numbers_text
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
@@ -112,19 +112,17 @@ def findings(ablation: Ablation) -> list[str]:
     afsmc, mid = adaptive.metrics, ablation.row("FSMC K_f = mid").metrics
     top, fixed = ablation.row("FSMC K_f = K_high").metrics, ablation.row("FSMC K_f = design K_f").metrics
 
-    def ratio(a: np.ndarray, b: np.ndarray) -> str:
-        return ", ".join(number_text(float(x), ".3g") for x in a / b)
-
     lines = [
-        f"- AFSMC / FSMC at the middle of the range: IAE {ratio(afsmc.iae, mid.iae)}; "
-        f"ITAE {ratio(afsmc.itae, mid.itae)}; chattering of τ {ratio(afsmc.chattering, mid.chattering)}.",
+        f"- AFSMC / FSMC at the middle of the range: IAE {numbers_text(afsmc.iae / mid.iae)}; "
+        f"ITAE {numbers_text(afsmc.itae / mid.itae)}; "
+        f"chattering of τ {numbers_text(afsmc.chattering / mid.chattering)}.",
         f"- AFSMC / FSMC at the top of the range (the strongest fixed gain): IAE "
-        f"{ratio(afsmc.iae, top.iae)}; chattering of u_r "
-        f"{ratio(afsmc.reaching_chattering, top.reaching_chattering)}.",
+        f"{numbers_text(afsmc.iae / top.iae)}; chattering of u_r "
+        f"{numbers_text(afsmc.reaching_chattering / top.reaching_chattering)}.",
         f"- FSMC at the top / at the design's K_f: chattering of τ "
-        f"{ratio(top.chattering, fixed.chattering)}.",
+        f"{numbers_text(top.chattering / fixed.chattering)}.",
         f"- AFSMC's mean gain / the middle of the range: "
-        f"{ratio(adaptive.mean_gain, ablation.row('FSMC K_f = mid').mean_gain)}.",
+        f"{numbers_text(adaptive.mean_gain / ablation.row('FSMC K_f = mid').mean_gain)}.",
     ]
     beats_mid = bool(np.all(afsmc.iae < mid.iae) and np.all(afsmc.itae < mid.itae))
     beats_top = bool(np.all(afsmc.iae < top.iae) and np.all(afsmc.itae < top.itae))

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -22,9 +22,15 @@ from afsmc.simulation.result import SimulationResult
 Progress = Callable[[str, SimulationResult], None]
 
 
-def number_text(value: float, spec: str = ".4g") -> str:
-    """``value`` formatted, or ``n/a`` when it is not finite (a diverged run): tables never say nan or inf."""
-    return format(value, spec) if math.isfinite(value) else "n/a"
+def number_text(value: float, spec: str = ".4g", missing: str = "n/a") -> str:
+    """``value`` formatted, or ``missing`` when it is not finite (a diverged run): tables never say
+    nan or inf."""
+    return format(value, spec) if math.isfinite(value) else missing
+
+
+def numbers_text(values: Iterable[float], spec: str = ".3g") -> str:
+    """Per-joint values as ``a, b, c`` (each by :func:`number_text`)."""
+    return ", ".join(number_text(float(v), spec) for v in values)
 
 
 def markdown_table(head: Sequence[str], rows: Sequence[Sequence[str]] = ()) -> list[str]:

@@ -14,7 +14,7 @@ import numpy as np
 
 from afsmc.analysis.metrics import Metrics, compute_metrics
 from afsmc.design.scenario import Scenario
-from afsmc.experiments.comparison import Progress, markdown_table, number_text
+from afsmc.experiments.comparison import Progress, markdown_table, number_text, numbers_text
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.digital_loop import ESTIMATED_VELOCITY, OBSERVED_VELOCITY, TYPICAL, DigitalLoop
 from afsmc.model.robot import RobotModel
@@ -85,14 +85,10 @@ def format_loops(comparison: LoopComparison) -> str:
             m, status = runs[c]
             iae, chat = m.iae / base.iae, m.chattering / base.chattering
             lines.append(
-                f"| {c.upper()} | {loop_label} | {status} | {_join(iae)} | {_join(chat)} | "
+                f"| {c.upper()} | {loop_label} | {status} | {numbers_text(iae)} | {numbers_text(chat)} | "
                 f"{number_text(float(np.max(iae)), '.3g')}, {number_text(float(np.max(chat)), '.3g')} |"
             )
     return "\n".join(lines)
-
-
-def _join(values: np.ndarray) -> str:
-    return ", ".join(number_text(float(v), ".3g") for v in values)
 
 
 def section(

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
 
 from afsmc.experiments.campaign.storage import ResultTable
-from afsmc.experiments.comparison import markdown_table
+from afsmc.experiments.comparison import markdown_table, number_text
 
 #: Indices summarized by default, with their labels (totals over the joints).
 SUMMARY_METRICS = {"iae": "IAE [rad·s]", "itae": "ITAE [rad·s²]", "chattering": "chattering [N·m/s]"}
@@ -137,13 +136,13 @@ def format_summary(summaries: list[ControllerSummary], markdown: bool = False) -
             counts = [
                 s.controller.upper(),
                 str(s.runs),
-                f"{_num(100 * s.divergence_rate, '.1f')} %",
+                f"{number_text(100 * s.divergence_rate, '.1f', '-')} %",
                 str(s.errors),
             ]
             rows.append(
                 (counts if first else [""] * 4)
                 + [SUMMARY_METRICS.get(metric, metric)]
-                + [_num(v) for v in (st.mean, st.median, st.p95, st.worst)]
+                + [number_text(v, missing="-") for v in (st.mean, st.median, st.p95, st.worst)]
                 + [str(st.worst_run) if st.worst_run >= 0 else "-"]
             )
             first = False
@@ -154,10 +153,6 @@ def format_summary(summaries: list[ControllerSummary], markdown: bool = False) -
     fmt = "  ".join(f"{{:<{w}}}" if i in left else f"{{:>{w}}}" for i, w in enumerate(widths))
     rule = "-" * (sum(widths) + 2 * (len(widths) - 1))
     return "\n".join([fmt.format(*head), rule, *(fmt.format(*r) for r in rows)])
-
-
-def _num(value: float, spec: str = ".4g") -> str:
-    return format(value, spec) if math.isfinite(value) else "-"
 
 
 def worst_runs(summaries: list[ControllerSummary], metric: str = "iae") -> dict[str, int]:

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
-from afsmc.experiments.comparison import markdown_table
+from afsmc.experiments.comparison import markdown_table, number_text
 from afsmc.experiments.leaderboard.config import LeaderboardConfig
 from afsmc.experiments.leaderboard.protocol import PERTURBATIONS, SETTLE_FRACTION
 from afsmc.experiments.leaderboard.scores import CellScore, standings
@@ -22,10 +21,6 @@ INDEX_HEADERS = {
 def replay_command(folder: str, run: int) -> str:
     """The command that simulates run ``run`` of the results in ``folder`` again."""
     return f"afsmc leaderboard --out {folder} --replay {run}"
-
-
-def _number(value: float) -> str:
-    return "–" if not math.isfinite(value) else f"{value:.3g}"
 
 
 def protocol_lines(config: LeaderboardConfig) -> list[str]:
@@ -77,7 +72,7 @@ def indices_lines(cells: list[CellScore], robot: str, folder: str) -> list[str]:
             PERTURBATIONS[c.perturbation].label,
             c.controller.upper(),
             f"{c.passed}/{c.points}",
-            *(_number(c.means[m]) for m in INDEX_HEADERS),
+            *(number_text(c.means[m], ".3g", "–") for m in INDEX_HEADERS),
             f"`{replay_command(folder, c.worst_run)}`" if c.worst_run >= 0 else "–",
         ]
         for c in cells
