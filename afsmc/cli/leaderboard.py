@@ -54,10 +54,9 @@ def _config(args: argparse.Namespace) -> LeaderboardConfig:
 def _replay(args: argparse.Namespace, folder: str) -> int:
     from afsmc.analysis.metrics import compute_metrics
     from afsmc.analysis.plotting import plot_overview
-    from afsmc.core.files import write_json
+    from afsmc.core.files import write_figure, write_json
     from afsmc.core.validation import integer
     from afsmc.experiments.leaderboard import replay_run
-    from afsmc.fuzzy.plotting.figures import save_figure
 
     run = integer("--replay", args.replay, minimum=0)
     result, spec = replay_run(folder, run)
@@ -66,7 +65,7 @@ def _replay(args: argparse.Namespace, folder: str) -> int:
     metrics = compute_metrics(result)
     result.save(out / f"{stem}.npz")
     write_json(out / f"{stem}.json", {**result.info, "status": result.status, **metrics.to_dict()})
-    save_figure(plot_overview(result), out / f"{stem}.png")
+    write_figure(out / f"{stem}.png", plot_overview(result), close=True)
     print(
         f"run {run}: {spec.controller} on {spec.robot}, {spec.perturbation} = {spec.value:g}: "
         f"{result.status}{': ' + result.message if result.message else ''}"

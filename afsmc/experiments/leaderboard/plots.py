@@ -13,11 +13,11 @@ import numpy as np
 
 from afsmc.analysis.plotting import pyplot
 from afsmc.core.dependencies import optional_import
+from afsmc.core.files import write_figure
 from afsmc.experiments.campaign.storage import ResultTable
 from afsmc.experiments.leaderboard.config import LeaderboardConfig
 from afsmc.experiments.leaderboard.protocol import PERTURBATIONS
 from afsmc.experiments.leaderboard.scores import CellScore
-from afsmc.fuzzy.plotting.figures import save_figure
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -97,6 +97,8 @@ def save_plots(
     paths = []
     for robot in config.robots:
         name = Path(robot).stem
-        paths.append(save_figure(plot_scores(cells, robot, config), folder / f"{name}_scores.png"))
-        paths.append(save_figure(plot_errors(table, robot, config), folder / f"{name}_errors.png"))
+        scores = plot_scores(cells, robot, config)
+        paths.append(write_figure(folder / f"{name}_scores.png", scores, close=True))
+        errors = plot_errors(table, robot, config)
+        paths.append(write_figure(folder / f"{name}_errors.png", errors, close=True))
     return paths
