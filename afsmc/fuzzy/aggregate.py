@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from afsmc.fuzzy.membership.base import trapezoid_limit, trapezoid_values
+from afsmc.fuzzy.operators import AggregationMethod, disjunction
 
 Array = NDArray[np.float64]
 
@@ -155,7 +156,7 @@ def piecewise_linear_aggregate(
 
 
 def sampled_aggregate(
-    levels: Array, sampled: Array, grid: Array, clip: bool, aggregation: str
+    levels: Array, sampled: Array, grid: Array, clip: bool, aggregation: AggregationMethod
 ) -> PiecewiseLinear:
     """The aggregated output set on a fixed grid, for sets that are not piecewise linear.
 
@@ -168,12 +169,7 @@ def sampled_aggregate(
     """
     lv = levels[:, :, None]
     shaped = np.minimum(sampled, lv) if clip else sampled * lv
-    if aggregation == "max":
-        y = shaped.max(axis=1)
-    elif aggregation == "sum":
-        y = shaped.sum(axis=1)
-    else:
-        y = 1.0 - np.prod(1.0 - shaped, axis=1)
+    y = shaped.sum(axis=1) if aggregation == "sum" else disjunction(shaped, aggregation, axis=1)
     return PiecewiseLinear(np.broadcast_to(grid, y.shape), y, y)
 
 

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.fuzzy.aggregate import sampled_aggregate
 from afsmc.fuzzy.mamdani import MamdaniSystem
+from afsmc.fuzzy.operators import AggregationMethod, disjunction
 from afsmc.fuzzy.rules import Rule
 from afsmc.fuzzy.sugeno import SugenoSystem
 
@@ -131,12 +132,8 @@ class Explanation:
         return "\n".join(lines)
 
 
-def _aggregate(values: Sequence[float], method: str) -> float:
-    if method == "max":
-        return max(values)
-    if method == "sum":
-        return sum(values)
-    return 1.0 - float(np.prod([1.0 - v for v in values]))
+def _aggregate(values: Sequence[float], method: AggregationMethod) -> float:
+    return sum(values) if method == "sum" else float(disjunction(np.asarray(values), method))
 
 
 def explain(system: MamdaniSystem | SugenoSystem, values: Sequence[float]) -> Explanation:
