@@ -9,6 +9,7 @@ normalization keeps stable.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,6 +21,7 @@ from afsmc.experiments.comparison import Progress, markdown_table, numbers_text
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
+from afsmc.simulation.result import SimulationResult
 
 
 @dataclass(frozen=True)
@@ -56,12 +58,22 @@ class Ablation:
 def variants(
     scenario: Scenario, robot: RobotModel, control_dt: float, loop: DigitalLoop | None
 ) -> list[tuple[str, str, Scenario]]:
-    """(label, controller, scenario) of each variant, FSMC's gains from the design of ``scenario``."""
+    """(label, controller, scenario) of each variant, FSMC's gains from the design of ``scenario``.
+
+    A variant that is a run of ``scenario`` itself is ``scenario`` (the same object): FSMC at
+    the design's K_f, and AFSMC with derived scales when the scenario derives them.
+    """
     plan = design(robot, scenario, control_dt, loop)
     low, high = plan.kf_low, plan.kf_high
-    fixed = [("K_low", low), ("design K_f", plan.k_f), ("mid", 0.5 * (low + high)), ("K_high", high)]
+    fixed = [("K_low", low), ("mid", 0.5 * (low + high)), ("K_high", high)]
     rows = [(f"FSMC K_f = {name}", "fsmc", scenario.with_changes(k_f=tuple(gain))) for name, gain in fixed]
-    rows.append(("AFSMC, derived scales", "afsmc", scenario.with_changes(supervisor_scale="derived")))
+    rows.insert(1, ("FSMC K_f = design K_f", "fsmc", scenario))
+    derived = (
+        scenario
+        if scenario.supervisor_scale == "derived"
+        else scenario.with_changes(supervisor_scale="derived")
+    )
+    rows.append(("AFSMC, derived scales", "afsmc", derived))
     rows.append(("AFSMC, paper's ±0.01", "afsmc", scenario.with_changes(supervisor_scale="paper")))
     return rows
 
@@ -73,14 +85,24 @@ def run_ablation(
     control_dt: float | None = None,
     loop: DigitalLoop | None = None,
     progress: Progress | None = None,
+    known: Mapping[str, SimulationResult] | None = None,
 ) -> Ablation:
-    """Run every variant of :func:`variants` on the same plant and measure them."""
+    """Run every variant of :func:`variants` on the same plant and measure them.
+
+    ``known``: results of ``scenario`` itself by controller, on the same robot, steps and loop
+    (a :func:`~afsmc.experiments.comparison.compare`'s); a variant that is such a run takes
+    its result instead of simulating it again (and is not passed to ``progress``).
+    """
     control_dt = dt if control_dt is None else control_dt
+    known = known or {}
     rows = []
     for label, controller, changed in variants(scenario, robot, control_dt, loop):
-        result = run_scenario(changed, controller, robot, dt=dt, control_dt=control_dt, digital_loop=loop)
-        if progress is not None:
-            progress(label, result)
+        if changed is scenario and controller in known:
+            result = known[controller]
+        else:
+            result = run_scenario(changed, controller, robot, dt=dt, control_dt=control_dt, digital_loop=loop)
+            if progress is not None:
+                progress(label, result)
         metrics = compute_metrics(result)
         rows.append(AblationRow(label, controller, metrics, result.gain.mean(axis=0), result.status))
     return Ablation(scenario, tuple(rows))

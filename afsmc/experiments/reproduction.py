@@ -120,8 +120,11 @@ def _write_report(
         )
         tracking = tracking or comparison
         sections += paper_section(comparison, out)
+        ablation_progress = _labelled(progress, f"{name} ablation")
         ablations.append(
-            run_ablation(scenario, robot, dt, control_dt, progress=_labelled(progress, f"{name} ablation"))
+            run_ablation(
+                scenario, robot, dt, control_dt, progress=ablation_progress, known=comparison.results
+            )
         )
     sections += ablation_section(ablations, out)
     sections += surfaces_section(tracking, out)
