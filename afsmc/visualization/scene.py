@@ -121,8 +121,7 @@ class ArmScene:
 
         points = motion_points(self.robot, q, paths)
         self.view = fit_view(points, *view_axes(self.robot))
-        self.center = self.view.center
-        self.viewer[ROOT].set_transform(_translation(-self.center))
+        self.viewer[ROOT].set_transform(_translation(-self.view.center))
         self.set_camera(self.view.position)
         if self.floor:
             lines = floor_lines(points, self.view, self.robot.gravity, plane_normal(self.robot) is not None)
@@ -131,6 +130,11 @@ class ArmScene:
                 mg.LineSegments(geometry, mg.LineBasicMaterial(color=FLOOR_COLOR))
             )
         return self.view
+
+    @property
+    def center(self) -> Vector:
+        """The point the camera looks at, the scene's origin (world frame) [m]: :attr:`view`'s."""
+        return self.view.center
 
     def set_readout(self, labels: Sequence[str]) -> TimeReadout:
         """The time readout that shows ``labels[k]`` at frame ``k`` (the current one if it does)."""
