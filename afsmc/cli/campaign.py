@@ -7,27 +7,18 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
 from afsmc.core.files import check_output_path, write_json
 
 
 def _cluster_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("config", help="campaign file (TOML); see docs/campaigns.md")
-    p.add_argument("--scheduler", help="address of a running Dask scheduler (default: a LocalCluster)")
-    p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
-    p.add_argument(
-        "--timeout", type=float, help="seconds to wait for the scheduler (default: the config's, 10)"
-    )
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_cluster_options(p, "--scheduler", "--workers", "--timeout", "--quiet")
 
 
 def _cluster(args: argparse.Namespace) -> dict[str, Any]:
     """The cluster options shared by ``sweep`` and ``tune``, checked."""
-    from afsmc.core.validation import count, positive_float
-
-    if args.workers is not None:
-        count("--workers", args.workers)
-    if args.timeout is not None:
-        positive_float("--timeout", args.timeout)
+    check_cluster_options(args, "--workers", "--timeout")
     return {
         "scheduler": args.scheduler,
         "workers": args.workers,
@@ -37,14 +28,13 @@ def _cluster(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from afsmc.core.validation import count, text
+    from afsmc.core.validation import text
     from afsmc.experiments.campaign import format_summary, load_config, run_campaign, summarize
     from afsmc.experiments.campaign.summary import summary_json, worst_runs
 
     config = load_config(args.config)
     cluster = _cluster(args)
-    if args.batch_size is not None:
-        count("--batch-size", args.batch_size)
+    check_cluster_options(args, "--batch-size")
     changes = {k: getattr(args, k) for k in ("samples", "seed") if getattr(args, k) is not None}
     if changes:
         config = config.with_changes(**changes)
@@ -113,9 +103,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     sweep.add_argument("--samples", type=int, help="number of samples N (default: the config's)")
     sweep.add_argument("--seed", type=int, help="sample seed (default: the config's)")
-    sweep.add_argument(
-        "--batch-size", type=int, help="runs per Dask task (default: chosen from the run count)"
-    )
+    add_cluster_options(sweep, "--batch-size")
     sweep.add_argument("--plot", help="summary figure (default: <results>_summary.png)")
     sweep.add_argument("--plot-kind", choices=["box", "violin"], default="box")
     sweep.add_argument("--no-plot", action="store_true", help="do not draw the summary figure")

@@ -8,6 +8,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
+
 if TYPE_CHECKING:
     from afsmc.experiments.leaderboard import LeaderboardConfig
 
@@ -23,15 +25,9 @@ def _shown(folder: str) -> str:
 
 def _config(args: argparse.Namespace) -> LeaderboardConfig:
     """The leaderboard of the arguments: the file (or the defaults), quickened, with their cluster."""
-    from afsmc.core.validation import count, positive_float
-    from afsmc.experiments.campaign.settings import ExecutionSettings
     from afsmc.experiments.leaderboard import load_config
 
-    for flag, value in (("--workers", args.workers), ("--batch-size", args.batch_size)):
-        if value is not None:
-            count(flag, value)
-    if args.timeout is not None:
-        positive_float("--timeout", args.timeout)
+    check_cluster_options(args, "--workers", "--batch-size", "--timeout")
     config = load_config(args.config)
     if args.quick:
         config = config.quickened()
@@ -41,13 +37,7 @@ def _config(args: argparse.Namespace) -> LeaderboardConfig:
 
             raise InvalidParameterError("--out", args.out, "a folder name")
         config = replace(config, folder=str(Path(args.out).resolve()))
-    ex = config.execution
-    execution = ExecutionSettings(
-        args.scheduler or ex.scheduler,
-        args.workers or ex.workers,
-        args.batch_size or ex.batch_size,
-        args.timeout or ex.timeout,
-    )
+    execution = config.execution.overridden(args.scheduler, args.workers, args.batch_size, args.timeout)
     return replace(config, execution=execution)
 
 
@@ -118,10 +108,14 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     p.add_argument("--resume", action="store_true", help="continue an interrupted leaderboard")
     p.add_argument("--replay", type=int, metavar="RUN", help="simulate run RUN of the folder's results again")
-    p.add_argument("--scheduler", help="address of a running Dask scheduler (default: a LocalCluster)")
-    p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
-    p.add_argument("--batch-size", type=int, help="runs per Dask task (default: chosen from the run count)")
-    p.add_argument("--timeout", type=float, help="seconds to wait for the scheduler (default 10)")
+    add_cluster_options(
+        p,
+        "--scheduler",
+        "--workers",
+        "--batch-size",
+        "--timeout",
+        timeout_help="seconds to wait for the scheduler (default 10)",
+    )
     p.add_argument("--no-plot", action="store_true", help="do not draw the figures")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_cluster_options(p, "--quiet")
     p.set_defaults(handler=_cmd_leaderboard)

@@ -71,3 +71,18 @@ class ExecutionSettings:
             if getattr(self, name) is not None:
                 count(name, getattr(self, name))
         positive_float("timeout", self.timeout)
+
+    def overridden(
+        self,
+        scheduler: str | None = None,
+        workers: int | None = None,
+        batch_size: int | None = None,
+        timeout: float | None = None,
+    ) -> ExecutionSettings:
+        """These settings with each value given in place of the own; a falsy one (``None``) keeps the own."""
+        return ExecutionSettings(
+            scheduler or self.scheduler,
+            workers or self.workers,
+            batch_size or self.batch_size,
+            timeout or self.timeout,
+        )

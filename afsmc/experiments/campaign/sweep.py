@@ -263,13 +263,10 @@ def run_campaign(
         CampaignError: The cluster failed; the rows stored so far are kept.
     """
     start = time.perf_counter()
-    ex = config.execution
     plan = plan_campaign(config)
     path = Path(output or config.output_path)
     store = prepare_store(plan, path, resume)
-    cluster = ExecutionSettings(
-        scheduler or ex.scheduler, workers or ex.workers, batch or ex.batch_size, timeout or ex.timeout
-    )
+    cluster = config.execution.overridden(scheduler, workers, batch, timeout)
     ran = record_runs(store, plan.setup, plan.specs, cluster, progress=progress, on_rows=on_rows)
     table = store.read().sorted()
     return CampaignOutcome(path, table, ran, plan.runs - ran, time.perf_counter() - start)

@@ -173,9 +173,9 @@ def tune(
         study.enqueue_trial(baseline)
     records: list[dict[str, Any]] = []
     bar = ProgressBar(settings.trials, label="tune", unit="trials", stream=progress)
-    ex = config.execution
+    cluster = config.execution.overridden(scheduler, workers, timeout=timeout)
     bar.start()
-    with dask_client(scheduler or ex.scheduler, workers or ex.workers, timeout or ex.timeout) as client:
+    with dask_client(cluster.scheduler, cluster.workers, cluster.timeout) as client:
         distributed = distributed_module()
         parallel = settings.parallel or worker_count(client)
         completed = distributed.as_completed(loop=client.loop)
