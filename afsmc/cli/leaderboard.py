@@ -25,6 +25,7 @@ def _shown(folder: str) -> str:
 
 def _config(args: argparse.Namespace) -> LeaderboardConfig:
     """The leaderboard of the arguments: the file (or the defaults), quickened, with their cluster."""
+    from afsmc.core.files import check_folder
     from afsmc.experiments.leaderboard import load_config
 
     check_cluster_options(args, "--workers", "--batch-size", "--timeout")
@@ -32,11 +33,7 @@ def _config(args: argparse.Namespace) -> LeaderboardConfig:
     if args.quick:
         config = config.quickened()
     if args.out is not None:
-        if not args.out:
-            from afsmc.core.exceptions import InvalidParameterError
-
-            raise InvalidParameterError("--out", args.out, "a folder name")
-        config = replace(config, folder=str(Path(args.out).resolve()))
+        config = replace(config, folder=str(check_folder(args.out, "--out").resolve()))
     execution = config.execution.overridden(args.scheduler, args.workers, args.batch_size, args.timeout)
     return replace(config, execution=execution)
 
