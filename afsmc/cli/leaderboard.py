@@ -84,7 +84,7 @@ def _cmd_leaderboard(args: argparse.Namespace) -> int:
     cells = score_cells(table, config.tolerance, config.robots, config.perturbations, config.controllers)
     for place in standings(cells):
         print(f"  {place.robot:<14} {place.rank:>2}. {place.controller:<8} {100 * place.score:5.1f} %")
-    for path in write_board(table, config, shown, plots=not args.no_plot):
+    for path in write_board(table, config, shown, plots=not args.no_plot, cells=cells):
         print(f"wrote {path}")
     worst = max(cells, key=lambda c: c.points - c.passed)  # the first cell with the most failures
     print(f"replay a run, e.g. the worst of {worst.controller} on {worst.robot}, {worst.perturbation}:")

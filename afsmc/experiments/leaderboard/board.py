@@ -33,7 +33,7 @@ from afsmc.experiments.leaderboard.runs import (
     run_points,
     simulate_point,
 )
-from afsmc.experiments.leaderboard.scores import score_cells, scores_json
+from afsmc.experiments.leaderboard.scores import CellScore, score_cells, scores_json
 from afsmc.experiments.runner import build_controller
 from afsmc.simulation.result import SimulationResult
 
@@ -163,7 +163,14 @@ def replay_run(folder: str | Path, run: int) -> tuple[SimulationResult, PointSpe
     return result, spec
 
 
-def write_board(table: ResultTable, config: LeaderboardConfig, shown: str, plots: bool = True) -> list[Path]:
+def write_board(
+    table: ResultTable,
+    config: LeaderboardConfig,
+    shown: str,
+    plots: bool = True,
+    *,
+    cells: list[CellScore] | None = None,
+) -> list[Path]:
     """Write ``leaderboard.md``, ``scores.json`` and (with ``plots``) the figures into the config's folder.
 
     Args:
@@ -171,8 +178,10 @@ def write_board(table: ResultTable, config: LeaderboardConfig, shown: str, plots
         config: The leaderboard.
         shown: The folder as the replay commands of the page name it.
         plots: Draw the figures (needs matplotlib).
+        cells: The table's scores, when the caller has them already; ``None`` scores the table.
     """
-    cells = score_cells(table, config.tolerance, config.robots, config.perturbations, config.controllers)
+    if cells is None:
+        cells = score_cells(table, config.tolerance, config.robots, config.perturbations, config.controllers)
     folder = Path(config.folder)
     paths = [
         write_text(folder / "leaderboard.md", format_report(cells, config, shown) + "\n"),
