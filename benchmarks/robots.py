@@ -11,24 +11,18 @@ at 10 kHz control and physics, robots and engines alternating.
 
 from __future__ import annotations
 
-import argparse
-import os
-import platform
 import statistics
 from collections.abc import Sequence
 
-import numpy as np
-import pinocchio as pin
 from timing import (
     ENGINES,
-    FULL,
-    QUICK,
     Block,
     Settings,
     benchmark_state,
     marginal_interleaved,
     median_ratio,
     rnea_block,
+    settings_from_command_line,
     time_interleaved,
     update_block,
 )
@@ -87,14 +81,10 @@ def measure_real_time(
 
 def main(argv: Sequence[str] | None = None) -> None:
     """Parse the options, measure every robot and print the tables."""
-    parser = argparse.ArgumentParser(
-        description="AFSMC on the planar arm, ur5 and panda (benchmarks/README.md)."
-    )
-    parser.add_argument("--quick", action="store_true", help="few repetitions, short runs (smoke test)")
-    settings = QUICK if parser.parse_args(argv).quick else FULL
-    print(
-        f"afsmc {afsmc.__version__}, pinocchio {pin.__version__}, numpy {np.__version__}, "
-        f"Python {platform.python_version()} on {platform.machine()}; load average {os.getloadavg()[0]:.2f}"
+    settings = settings_from_command_line(
+        "AFSMC on the planar arm, ur5 and panda (benchmarks/README.md).",
+        "few repetitions, short runs (smoke test)",
+        argv,
     )
     robots = {name: load_robot(name) for name in ROBOTS}
     names = {name: label(robot, name) for name, robot in robots.items()}

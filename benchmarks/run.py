@@ -12,18 +12,11 @@ left out). The machine's other load moves the absolute figures; the ratios move 
 
 from __future__ import annotations
 
-import argparse
-import os
-import platform
 import statistics
 from collections.abc import Sequence
 
-import numpy as np
-import pinocchio as pin
 from timing import (
     ENGINES,
-    FULL,
-    QUICK,
     Block,
     Settings,
     benchmark_state,
@@ -31,6 +24,7 @@ from timing import (
     median_ratio,
     plant_block,
     rnea_block,
+    settings_from_command_line,
     time_interleaved,
     update_block,
 )
@@ -145,12 +139,8 @@ def print_summary(costs: dict[str, float], factors: dict[float, float]) -> None:
 
 def main(argv: Sequence[str] | None = None) -> None:
     """Parse the options, measure everything and print the tables."""
-    parser = argparse.ArgumentParser(description="Benchmarks of afsmc (see benchmarks/README.md).")
-    parser.add_argument("--quick", action="store_true", help="few repetitions and short runs (smoke test)")
-    settings = QUICK if parser.parse_args(argv).quick else FULL
-    print(
-        f"afsmc {afsmc.__version__}, pinocchio {pin.__version__}, numpy {np.__version__}, "
-        f"Python {platform.python_version()} on {platform.machine()}; load average {os.getloadavg()[0]:.2f}"
+    settings = settings_from_command_line(
+        "Benchmarks of afsmc (see benchmarks/README.md).", "few repetitions and short runs (smoke test)", argv
     )
     costs = measure_calls(settings)
     print_calls(costs, settings)

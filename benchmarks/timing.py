@@ -10,7 +10,10 @@ between them, so that setup (design, robot, numba's cache) does not count.
 
 from __future__ import annotations
 
+import argparse
 import gc
+import os
+import platform
 import statistics
 import time
 from collections.abc import Callable, Hashable, Iterator, Mapping, Sequence
@@ -52,6 +55,20 @@ STATE_TIME = 0.5
 STATE_ERROR = (2e-3, 1e-2)
 #: The two engines of the simulator, the reference first.
 ENGINES = ("reference", "fast")
+
+
+def settings_from_command_line(
+    description: str, quick_help: str, argv: Sequence[str] | None = None
+) -> Settings:
+    """Parse ``--quick`` (:data:`QUICK`, else :data:`FULL`) and print the line naming the environment."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--quick", action="store_true", help=quick_help)
+    settings = QUICK if parser.parse_args(argv).quick else FULL
+    print(
+        f"afsmc {afsmc.__version__}, pinocchio {pin.__version__}, numpy {np.__version__}, "
+        f"Python {platform.python_version()} on {platform.machine()}; load average {os.getloadavg()[0]:.2f}"
+    )
+    return settings
 
 
 @contextmanager
