@@ -9,6 +9,7 @@ from pathlib import Path
 
 import nbformat
 import pytest
+from markdown_tables import broken_tables
 from nbclient import NotebookClient
 
 NOTEBOOKS = sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("*.ipynb"))
@@ -91,3 +92,18 @@ def test_notebook_figures_show_as_images(
     for cell in code:
         if FIGURE_VALUE.match(cell.source.strip().splitlines()[-1]):
             assert _images(cell) == 1, cell.source
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=NAMES)
+def test_notebook_markdown_tables_render_whole(
+    path: Path, executed: Callable[[Path], nbformat.NotebookNode]
+) -> None:
+    """The Markdown cells and every Markdown output (notebook 02's tables) render with every table whole."""
+    book = executed(path)
+    texts = [cell.source for cell in book.cells if cell.cell_type == "markdown"]
+    for cell in book.cells:
+        for out in cell.get("outputs", []):
+            texts.append(out.get("data", {}).get("text/markdown", ""))
+    assert not [problem for text in texts for problem in broken_tables(text)]
+    if path.stem.startswith("02_"):
+        assert sum("peak \\|τ\\|/effort" in text for text in texts) == 2  # both scenarios' tables

@@ -15,9 +15,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from afsmc.analysis.metrics import Metrics, compute_metrics
+from afsmc.core.markdown import markdown_table
 from afsmc.design.scenario import Scenario
 from afsmc.design.sizing import design
-from afsmc.experiments.comparison import Progress, markdown_table, numbers_text
+from afsmc.experiments.comparison import Progress, numbers_text
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
@@ -113,19 +114,19 @@ def format_ablation(ablation: Ablation) -> str:
     n = ablation.rows[0].metrics.iae.size
     head = ["variant", "status", "IAE [rad·s]", "ITAE [rad·s²]", "chattering τ [N·m/s]"]
     head += ["chattering u_r [N·m/s]", "HF share of u_r", "mean K_f [N·m]"]
-    lines = markdown_table(head)
 
     def cells(values: np.ndarray, spec: str = ".3g") -> str:
         return ", ".join(format(float(v), spec) for v in values[:n])
 
-    for r in ablation.rows:
-        m = r.metrics
-        lines.append(
-            f"| {r.label} | {r.status} | {cells(m.iae)} | {cells(m.itae)} | {cells(m.chattering)} | "
-            f"{cells(m.reaching_chattering)} | {cells(m.reaching_high_frequency_fraction, '.2f')} | "
-            f"{cells(r.mean_gain, '.4g')} |"
-        )
-    return "\n".join(lines)
+    rows = [
+        [
+            *(r.label, r.status, cells(r.metrics.iae), cells(r.metrics.itae), cells(r.metrics.chattering)),
+            *(cells(r.metrics.reaching_chattering), cells(r.metrics.reaching_high_frequency_fraction, ".2f")),
+            cells(r.mean_gain, ".4g"),
+        ]
+        for r in ablation.rows
+    ]
+    return "\n".join(markdown_table(head, rows))
 
 
 def findings(ablation: Ablation) -> list[str]:

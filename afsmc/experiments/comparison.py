@@ -12,6 +12,7 @@ import numpy as np
 
 from afsmc.analysis.metrics import Metrics, compute_metrics
 from afsmc.core.files import write_figure
+from afsmc.core.markdown import markdown_table
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import COMPARED, run_scenario
 from afsmc.model.digital_loop import DigitalLoop
@@ -31,15 +32,6 @@ def number_text(value: float, spec: str = ".4g", missing: str = "n/a") -> str:
 def numbers_text(values: Iterable[float], spec: str = ".3g") -> str:
     """Per-joint values as ``a, b, c`` (each by :func:`number_text`)."""
     return ", ".join(number_text(float(v), spec) for v in values)
-
-
-def markdown_table(head: Sequence[str], rows: Sequence[Sequence[str]] = ()) -> list[str]:
-    """The lines of a Markdown table: the header ``head``, its rule, then one line per row of cells."""
-    return [
-        "| " + " | ".join(head) + " |",
-        "|" + "---|" * len(head),
-        *("| " + " | ".join(r) + " |" for r in rows),
-    ]
 
 
 @dataclass

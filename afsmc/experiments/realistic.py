@@ -13,8 +13,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from afsmc.analysis.metrics import Metrics, compute_metrics
+from afsmc.core.markdown import markdown_table
 from afsmc.design.scenario import Scenario
-from afsmc.experiments.comparison import Progress, markdown_table, number_text, numbers_text
+from afsmc.experiments.comparison import Progress, number_text, numbers_text
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.digital_loop import ESTIMATED_VELOCITY, OBSERVED_VELOCITY, TYPICAL, DigitalLoop
 from afsmc.model.robot import RobotModel
@@ -79,16 +80,14 @@ def format_loops(comparison: LoopComparison) -> str:
     """A Markdown table of IAE and chattering per joint relative to the exact state, and the status."""
     head = ["controller", "loop", "status", "IAE / exact, per joint", "chattering / exact, per joint"]
     head.append("max IAE ratio, max chattering ratio")
-    lines = markdown_table(head)
+    rows = []
     for c, base in comparison.exact.items():
         for loop_label, runs in comparison.loops.items():
             m, status = runs[c]
             iae, chat = m.iae / base.iae, m.chattering / base.chattering
-            lines.append(
-                f"| {c.upper()} | {loop_label} | {status} | {numbers_text(iae)} | {numbers_text(chat)} | "
-                f"{number_text(float(np.max(iae)), '.3g')}, {number_text(float(np.max(chat)), '.3g')} |"
-            )
-    return "\n".join(lines)
+            largest = f"{number_text(float(np.max(iae)), '.3g')}, {number_text(float(np.max(chat)), '.3g')}"
+            rows.append([c.upper(), loop_label, status, numbers_text(iae), numbers_text(chat), largest])
+    return "\n".join(markdown_table(head, rows))
 
 
 def section(

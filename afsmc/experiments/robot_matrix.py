@@ -15,10 +15,10 @@ import numpy as np
 
 from afsmc.analysis.metrics import compute_metrics
 from afsmc.core.exceptions import AfsmcError
+from afsmc.core.markdown import markdown_table
 from afsmc.design.certificate import certify
 from afsmc.design.paper import get_scenario
 from afsmc.design.sizing import design
-from afsmc.experiments.comparison import markdown_table
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.registry import load_robot, robot_names
 
@@ -129,13 +129,10 @@ def format_matrix(rows: Sequence[MatrixRow]) -> str:
         "|e| ≤ bound",
         f"tracks (≤ {TOLERANCE:g})",
     ]
-    lines = markdown_table(head)
-    for r in rows:
-        ratio = "no limits" if np.isnan(r.torque_ratio) else f"{r.torque_ratio:.2f}"
-        lines.append(
-            f"| {r.robot} | {r.controller} | {r.status} | {np.max(r.late_error):.3g} | {r.iae:.3g} | "
-            f"{ratio} | "
-            f"{r.chattering:.3g} | {'✓' if r.certified else '✗'} | {'✓' if r.within_bound else '✗'} | "
-            f"{'✓' if r.tracks else '✗'} |"
-        )
-    return "\n".join(lines)
+    cells = [
+        [r.robot, r.controller, r.status, f"{np.max(r.late_error):.3g}", f"{r.iae:.3g}"]
+        + ["no limits" if np.isnan(r.torque_ratio) else f"{r.torque_ratio:.2f}", f"{r.chattering:.3g}"]
+        + ["✓" if held else "✗" for held in (r.certified, r.within_bound, r.tracks)]
+        for r in rows
+    ]
+    return "\n".join(markdown_table(head, cells))

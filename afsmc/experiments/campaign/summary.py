@@ -7,8 +7,9 @@ from typing import Any
 
 import numpy as np
 
+from afsmc.core.markdown import markdown_table
 from afsmc.experiments.campaign.storage import ResultTable
-from afsmc.experiments.comparison import markdown_table, number_text
+from afsmc.experiments.comparison import number_text
 
 #: Indices summarized by default, with their labels (totals over the joints).
 SUMMARY_METRICS = {"iae": "IAE [rad·s]", "itae": "ITAE [rad·s²]", "chattering": "chattering [N·m/s]"}

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from afsmc.experiments.comparison import markdown_table, number_text
+from afsmc.core.markdown import markdown_table
+from afsmc.experiments.comparison import number_text
 from afsmc.experiments.leaderboard.config import LeaderboardConfig
 from afsmc.experiments.leaderboard.protocol import PERTURBATIONS, SETTLE_FRACTION
 from afsmc.experiments.leaderboard.scores import CellScore, standings
