@@ -1,21 +1,29 @@
 # afsmc: `make demo` reproduces the paper, `make test` runs every check.
 # Both create or update .venv first; a second call with nothing changed installs nothing.
+# `make demo` installs what running afsmc needs (the core and matplotlib: `.[plot]`);
+# `make test`, `make docs` and the others install the development extra (`.[dev]`) too.
 
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
+DEMO_STAMP := $(VENV)/.demo-stamp
 OUT ?= afsmc-report
 
 .PHONY: demo test lint typecheck unit bench docs docs-serve notebooks clean
+
+$(DEMO_STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet -e ".[plot]"
+	touch $(DEMO_STAMP)
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
-	touch $(STAMP)
+	touch $(STAMP) $(DEMO_STAMP)
 
-demo: $(STAMP)
+demo: $(DEMO_STAMP)
 	$(BIN)/afsmc reproduce --out $(OUT)
 
 test: lint typecheck unit

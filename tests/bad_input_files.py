@@ -104,9 +104,9 @@ def make_inputs(folder: Path) -> Path:
     (folder / "afile").write_text("a file where a folder is expected\n", encoding="utf-8")
     old = folder / "old"  # earlier results of `run --out old`, one output name taken by a folder
     old.mkdir()
-    (old / "tracking_afsmc.npz").write_bytes(b"earlier result")
-    (old / "tracking_afsmc.json").write_text('{"earlier": true}\n', encoding="utf-8")
-    (old / "tracking_afsmc.png").mkdir()
+    (old / "planar_3dof_tracking_afsmc.npz").write_bytes(b"earlier result")
+    (old / "planar_3dof_tracking_afsmc.json").write_text('{"earlier": true}\n', encoding="utf-8")
+    (old / "planar_3dof_tracking_afsmc.png").mkdir()
     (old / "plant.urdf").write_text("<robot/>\n", encoding="utf-8")
     (folder / "plantdir" / "plant.urdf").mkdir(parents=True)
     (folder / "emptydir").mkdir()

@@ -73,7 +73,7 @@ RUN = [
     ("run --joints joint1,", "joints", "'joint1', ''"),
     ("run --out ''", "--out", "''"),
     ("run --out {fx}/afile/sub", "--out", "afile"),
-    ("run --out {fx}/old --duration 0.05", "--out", "tracking_afsmc.png"),
+    ("run --out {fx}/old --duration 0.05", "--out", "planar_3dof_tracking_afsmc.png"),
     ("run --out {fx}/plantdir --payload 1 --duration 0.05", "--out", "plant.urdf"),
     ("run --out {fx}/old --payload 1 --control-dt 1.5e-4", "control_dt", "0.00015"),
 ]

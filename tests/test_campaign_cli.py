@@ -81,7 +81,7 @@ def test_sweep_prints_the_summary_and_a_row_replays_exactly(
     row = open_store(out).read().row_of_run(5)
     assert row is not None and row["controller"] == "afsmc"
     assert main(["run", "--from-sweep", str(out), "--row", "5", "--out", str(tmp_path / "replay")]) == 0
-    replay = json.loads((tmp_path / "replay" / "camp-run5_afsmc.json").read_text())
+    replay = json.loads((tmp_path / "replay" / "planar_3dof_camp-run5_afsmc.json").read_text())
     assert replay["iae"] == [row["iae_1"], row["iae_2"], row["iae_3"]]
 
 
@@ -158,7 +158,7 @@ def test_tune_writes_a_preset_that_run_accepts(
     assert request.scenario.kp == loaded.scenario.kp and request.controller == loaded.controller
     out = tmp_path / "run"
     assert main(["run", "--preset", str(preset), "--duration", "0.05", "--out", str(out)]) == 0
-    assert (out / "best_afsmc.json").is_file()
+    assert (out / "planar_3dof_best_afsmc.json").is_file()
 
 
 def test_tuning_with_one_trial_at_a_time_is_reproducible(

@@ -81,6 +81,13 @@ def test_progress_shows_done_failed_and_time_left() -> None:
     assert bar.line().endswith("done") and stream.getvalue()
 
 
+def test_progress_names_what_is_not_a_failure() -> None:
+    """A leaderboard's bar calls its runs that lost tracking 'did not track', not 'failed'."""
+    bar = ProgressBar(4, label="leaderboard", stream=None, failure="did not track")
+    bar.update(2, 1)
+    assert "2/4 runs, 1 did not track," in bar.line() and "failed" not in bar.line()
+
+
 def test_durations_read_naturally() -> None:
     """Durations are shown in s, min:s or h:min."""
     assert (format_duration(42), format_duration(187), format_duration(7500)) == ("42s", "3m07s", "2h05m")

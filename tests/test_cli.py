@@ -50,7 +50,7 @@ def test_run_writes_result_metrics_and_plot(tmp_path: Path) -> None:
         ["run", "--scenario", "tracking", "--controller", "fsmc", "--duration", "0.2", "--out", str(tmp_path)]
     )
     assert code == 0
-    stem = tmp_path / "tracking_fsmc"
+    stem = tmp_path / "planar_3dof_tracking_fsmc"
     assert stem.with_suffix(".npz").is_file() and stem.with_suffix(".png").is_file()
     metrics = json.loads(stem.with_suffix(".json").read_text())
     assert len(metrics["iae"]) == 3 and metrics["status"] == "ok"

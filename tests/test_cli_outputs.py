@@ -17,7 +17,7 @@ from afsmc import SimulationResult
 from afsmc.cli import main
 from afsmc.cli.progress import RunProgress
 from afsmc.core.exceptions import AfsmcError, InvalidParameterError
-from afsmc.experiments.reproduction import write_report
+from afsmc.experiments.reproduction import planned_runs, write_report
 
 SHORT = ["--duration", "0.05"]
 
@@ -46,10 +46,10 @@ def test_a_diverged_run_exits_1_with_null_metrics_and_a_figure(
 
     monkeypatch.setattr(RunRequest, "run", blow_up)
     assert main(["run", "--controller", "smc", *SHORT, "--out", str(tmp_path), "--quiet"]) == 1
-    data = _strict_json(tmp_path / "tracking_smc.json")
+    data = _strict_json(tmp_path / "planar_3dof_tracking_smc.json")
     assert data["status"] == "diverged" and "rad/s" in data["message"]
     assert None in data["iae"] or None in data["rms_torque"]
-    assert (tmp_path / "tracking_smc.png").stat().st_size > 0
+    assert (tmp_path / "planar_3dof_tracking_smc.png").stat().st_size > 0
 
 
 def test_preset_flags_and_payload_are_honoured(tmp_path: Path) -> None:
@@ -59,7 +59,7 @@ def test_preset_flags_and_payload_are_honoured(tmp_path: Path) -> None:
     assert main(["run", "--preset", str(preset), "--out", str(tmp_path / "a"), "--quiet"]) == 0
     flags = ["--payload", "50", "--kp", "500"]
     assert main(["run", "--preset", str(preset), *flags, "--out", str(tmp_path / "b"), "--quiet"]) == 0
-    plain, changed = (_strict_json(tmp_path / d / "p_smc.json") for d in ("a", "b"))
+    plain, changed = (_strict_json(tmp_path / d / "planar_3dof_p_smc.json") for d in ("a", "b"))
     assert "payload 50 kg" in changed["plant"] and "payload" not in plain["plant"].replace("payload 0", "")
     assert changed["iae"] != plain["iae"]
     assert (tmp_path / "b" / "plant.urdf").is_file()
@@ -101,7 +101,7 @@ def test_written_files_honour_the_umask(tmp_path: Path) -> None:
     finally:
         os.umask(old)
     files = sorted(tmp_path.iterdir())
-    assert [p.suffix for p in files] == [".urdf", ".json", ".npz", ".png"]
+    assert sorted(p.suffix for p in files) == [".json", ".npz", ".png", ".urdf"]
     assert all(stat.S_IMODE(p.stat().st_mode) == 0o644 for p in files)
 
 
@@ -128,14 +128,18 @@ def test_a_long_run_shows_a_heartbeat_and_its_end() -> None:
 
 
 def test_reproduce_names_the_section_of_each_run_and_writes_no_nan(tmp_path: Path) -> None:
-    """Each progress name says which scenario and section finished, once; report.md has no nan or inf."""
+    """Each progress name says which scenario and section finished, once, as many as planned; report.md
+    has no nan or inf and opens with the summary of the paper's claims."""
     names: list[str] = []
-    path = write_report(
+    report = write_report(
         tmp_path, duration_scale=0.01, progress=lambda name, _: names.append(name), realistic_loops=False
     )
     assert len(names) == len(set(names)) and "tracking: smc" in names and "pick-place: smc" in names
+    assert len(names) == planned_runs(realistic_loops=False)
     assert any(name.startswith("tracking ablation: ") for name in names)
-    text = path.read_text().lower()
+    text = report.path.read_text().lower()
+    assert len(report.summary) == 2 and "afsmc < fsmc < smc holds for" in report.summary[0].lower()
+    assert text.index("## summary") < text.index("## tracking")
     assert " nan" not in text and " inf" not in text and "nan %" not in text
 
 
@@ -144,3 +148,92 @@ def test_reproduce_refuses_a_dt_that_its_1_khz_section_cannot_use(tmp_path: Path
     with pytest.raises(InvalidParameterError, match="dt must be a divisor of the realistic loops"):
         write_report(tmp_path / "r", dt=3e-4)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_runs_of_two_robots_keep_both_results_and_a_rerun_says_it_replaces(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The default stem is <robot>_<scenario>_<controller>: ur5 then planar_3dof both stay; the same
+    robot, scenario and controller again replaces its files with a notice on stderr."""
+    for robot in ("ur5", "planar_3dof", "ur5"):
+        assert main(["run", "--robot", robot, *SHORT, "--out", str(tmp_path), "--quiet"]) == 0
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert names == [
+        f"{r}_tracking_afsmc.{k}" for r in ("planar_3dof", "ur5") for k in ("json", "npz", "png")
+    ]
+    err = capsys.readouterr().err
+    assert err.count("afsmc: replacing") == 1 and "ur5_tracking_afsmc.npz, .json, .png" in err
+
+
+def test_names_of_choices_are_case_insensitive(tmp_path: Path) -> None:
+    """--controller AFSMC and --scenario TRACKING are accepted, as --robot UR5 is."""
+    argv = [
+        "run",
+        "--controller",
+        "AFSMC",
+        "--scenario",
+        "TRACKING",
+        *SHORT,
+        "--out",
+        str(tmp_path),
+        "--quiet",
+    ]
+    assert main(argv) == 0 and (tmp_path / "planar_3dof_tracking_afsmc.json").is_file()
+
+
+def test_run_prints_its_engine_and_the_command_time(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """The summary names the engine (with the reason for a fallback) and the wall time of the command."""
+    argv = ["run", *SHORT, "--control-dt", "1e-3", "--noise-q", "1e-5", "--velocity", "observer"]
+    assert main([*argv, "--out", str(tmp_path), "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "on the reference engine (the fast engine does not cover a velocity observer" in out
+    simulated = float(out.split(" simulated in ")[1].split(" s")[0])
+    command = float(out.split("the command took ")[1].split(" s")[0])
+    assert command >= simulated  # imports, design and the figure are counted
+
+
+def test_a_watched_run_says_where_it_is_and_on_which_engine() -> None:
+    """The heartbeat of a single run gives the simulated time out of its length, the rate and the engine."""
+    from afsmc.design.paper import get_scenario
+    from afsmc.experiments.runner import run_scenario
+    from afsmc.simulation.watch import RunWatch
+
+    watch = RunWatch()
+    stream = io.StringIO()
+    progress = RunProgress("run", 1, stream, every_run=False, watch=watch)
+    assert progress.line().startswith("run: designing the run")
+    result = run_scenario(
+        get_scenario("tracking").with_changes(duration=0.1), "smc", engine="reference", watch=watch
+    )
+    assert (watch.engine, watch.fallback, watch.duration) == ("reference", None, pytest.approx(0.1))
+    assert watch.time == pytest.approx(result.t[-1]) and watch.rate() > 0
+    line = progress.line()
+    assert line.startswith("run: 0.1 of 0.1 s simulated (100 %)") and line.endswith("reference engine")
+    run_scenario(get_scenario("tracking").with_changes(duration=0.1), "smc", watch=watch)
+    assert watch.engine == "fast"
+
+
+def test_expected_losses_are_counted_apart_from_failures() -> None:
+    """A run whose info says it may lose is 'lost tracking (as expected: why)', not a failure."""
+    stream = io.StringIO()
+    progress = RunProgress("reproduce", 2, stream, scenario=False)
+    lost = synthetic()
+    lost.status, lost.message = "lost tracking", "|e| of joint 3 reached 1 rad"
+    lost.info["expected_loss"] = "a relay needs a faster loop than 1 kHz"
+    progress.finished("planar, exact state: smc", lost)
+    progress.finished("planar, exact state: fsmc", synthetic())
+    first, second = stream.getvalue().splitlines()
+    assert first.endswith("smc lost tracking (as expected: a relay needs a faster loop than 1 kHz)")
+    assert "0 failed, 1 lost as expected" in second and "2/2 runs" in second
+
+
+def test_compare_out_writes_the_figures(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """compare --out DIR writes the six figures of a comparison, named by robot and scenario."""
+    assert main(["compare", *SHORT, "--out", str(tmp_path), "--quiet"]) == 0
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert len(names) == 6 and all(
+        n.startswith("planar_3dof_tracking_") and n.endswith(".png") for n in names
+    )
+    assert "wrote 6 figures" in capsys.readouterr().out

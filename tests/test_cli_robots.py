@@ -177,7 +177,7 @@ def test_run_panda_with_a_joint_subset_writes_one_value_per_chosen_joint(tmp_pat
     """`run --robot panda --joints a,b` controls those two joints: the metrics hold 2 values."""
     argv = ["run", "--robot", "panda", "--joints", "panda_joint2,panda_joint4", "--duration", "0.1"]
     assert main([*argv, "--out", str(tmp_path)]) == 0
-    metrics = json.loads((tmp_path / "tracking_afsmc.json").read_text())
+    metrics = json.loads((tmp_path / "panda_tracking_afsmc.json").read_text())
     assert metrics["status"] == "ok" and len(metrics["iae"]) == 2
 
 

@@ -31,7 +31,7 @@ def _close_figures() -> Iterator[None]:
 def saved(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("run")
     assert main([*RUN, "--out", str(out)]) == 0
-    return out / "tracking_afsmc.npz"
+    return out / "planar_3dof_tracking_afsmc.npz"
 
 
 def test_animate_writes_a_self_contained_html_file(
@@ -66,7 +66,7 @@ def test_run_with_meshcat_plays_and_still_saves(tmp_path: Path, capsys: pytest.C
     """``run --meshcat`` prints the viewer's loopback URL, plays the run and writes its files."""
     assert main([*RUN, "--meshcat", "--speed", "2", "--out", str(tmp_path)]) == 0
     assert re.search(r"^meshcat: http://127\.0\.0\.1:\d+/static/$", capsys.readouterr().out, re.MULTILINE)
-    assert (tmp_path / "tracking_afsmc.npz").is_file()
+    assert (tmp_path / "planar_3dof_tracking_afsmc.npz").is_file()
 
 
 def test_run_with_meshcat_on_a_busy_port_warns_in_one_line_and_completes(
@@ -76,7 +76,7 @@ def test_run_with_meshcat_on_a_busy_port_warns_in_one_line_and_completes(
     assert main([*RUN, "--meshcat", f"tcp://127.0.0.1:{busy_port}", "--out", str(tmp_path)]) == 0
     warnings = [line for line in capsys.readouterr().err.splitlines() if "meshcat" in line.lower()]
     assert len(warnings) == 1 and warnings[0].startswith("afsmc: warning:")
-    assert (tmp_path / "tracking_afsmc.npz").is_file()
+    assert (tmp_path / "planar_3dof_tracking_afsmc.npz").is_file()
 
 
 def test_run_with_meshcat_missing_warns_in_one_line_and_completes(
@@ -87,7 +87,7 @@ def test_run_with_meshcat_missing_warns_in_one_line_and_completes(
     assert main([*RUN, "--meshcat", "--out", str(tmp_path)]) == 0
     err = capsys.readouterr().err
     assert err.count("afsmc: warning:") == 1 and "pip install meshcat" in err
-    assert (tmp_path / "tracking_afsmc.npz").is_file()
+    assert (tmp_path / "planar_3dof_tracking_afsmc.npz").is_file()
 
 
 def exit_code(argv: list[str]) -> int | str | None:

@@ -126,6 +126,6 @@ def test_reproduce_report_includes_the_control_surfaces(tmp_path: Path) -> None:
     from afsmc.experiments.reproduction import write_report
 
     report = write_report(tmp_path, dt=1e-3, duration_scale=0.005)
-    text = report.read_text()
+    text = report.path.read_text()
     for name in ("fuzzy_reaching_surface", "fuzzy_supervisor_surface"):
         assert f"![{name}]({name}.png)" in text and (tmp_path / f"{name}.png").is_file()

@@ -82,6 +82,16 @@ def test_leaderboard_end_to_end(
     assert len(err) == 1 and "--replay must be a run recorded in" in err[0] and "99" in err[0]
 
 
+def test_replay_in_a_folder_without_results_says_so(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--replay with an --out that holds no leaderboard (or is missing) names the folder, not a campaign."""
+    assert main(["leaderboard", "--replay", "5", "--out", str(tmp_path / "nowhere")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "--out must be a folder holding a leaderboard's results.parquet" in err and "nowhere" in err
+    assert not (tmp_path / "nowhere").exists()
+
+
 def test_resume_runs_only_what_is_missing(config: Path, tmp_path: Path, scheduler: str) -> None:
     """A results folder with some rows is completed, and the rows equal those of an uninterrupted run."""
     cluster = ExecutionSettings(scheduler=scheduler)

@@ -92,7 +92,7 @@ def test_run_records_the_loop_the_design_chose(tmp_path: Path) -> None:
     argv = ["run", "--duration", "0.05", "--control-dt", "1e-3", "--noise-q", "1e-5"]
     argv += ["--velocity", "observer", "--delay", "--out", str(tmp_path), "--quiet"]
     assert main(argv) == 0
-    record = json.loads((tmp_path / "tracking_afsmc.json").read_text())["digital_loop"]
+    record = json.loads((tmp_path / "planar_3dof_tracking_afsmc.json").read_text())["digital_loop"]
     assert "one-sample delay" in record and "observer" in record and "designed" not in record
 
 

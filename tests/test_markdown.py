@@ -66,7 +66,7 @@ def test_comparison_matrix_and_summary_tables_render_whole() -> None:
 def test_report_tables_render_whole(tmp_path: Path) -> None:
     """report.md, the first file a user opens: every table renders whole in both renderers."""
     report = write_report(tmp_path, dt=1e-3, duration_scale=0.005)
-    text = report.read_text(encoding="utf-8")
+    text = report.path.read_text(encoding="utf-8")
     assert text.count("peak \\|τ\\|/effort") >= 2
     tables = rendered_tables(site_html(text))
     assert len(tables) >= 8 and broken_tables(text) == []

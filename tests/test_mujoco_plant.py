@@ -186,7 +186,7 @@ def test_run_on_the_mujoco_plant_records_the_backend(tmp_path: Path) -> None:
     """`afsmc run --plant mujoco` simulates on MuJoCo and says so in the JSON it writes."""
     code = main(["run", "--plant", "mujoco", "--duration", "0.05", "--out", str(tmp_path)])
     assert code == 0
-    info = json.loads((tmp_path / "tracking_afsmc.json").read_text())
+    info = json.loads((tmp_path / "planar_3dof_tracking_afsmc.json").read_text())
     assert info["plant_backend"] == "mujoco"
     assert info["plant"].startswith("MuJoCo ")
 

@@ -6,10 +6,12 @@ import argparse
 import os
 import re
 import sys
+import time
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
 from afsmc.cli import campaign, design, fis, leaderboard, robots, simulation, validation, viewer
+from afsmc.cli.progress import process_started
 from afsmc.core.exceptions import AfsmcError
 
 #: Modules that register subcommands, in the order of ``afsmc --help``.
@@ -28,6 +30,18 @@ class _Parser(argparse.ArgumentParser):
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = NEGATIVE_NUMBER
 
+    def add_argument(self, *args: Any, **kwargs: Any) -> argparse.Action:
+        """As argparse's; a choice of lower-case names is case-insensitive (``--controller AFSMC``), as
+        ``--robot UR5`` is."""
+        names = kwargs.get("choices")
+        if (
+            names is not None
+            and "type" not in kwargs
+            and all(isinstance(c, str) and c == c.lower() for c in names)
+        ):
+            kwargs["type"] = str.lower
+        return super().add_argument(*args, **kwargs)
+
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message}\n")
 
@@ -43,7 +57,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code (2 for a user's mistake, with a one-line message)."""
+    # the command's wall time starts with the process when it is the command, else here
+    started = process_started() if argv is None else time.perf_counter()
     args = build_parser().parse_args(argv)
+    args.started = started
     try:
         return int(args.handler(args))
     except AfsmcError as exc:

@@ -41,11 +41,18 @@ def _config(args: argparse.Namespace) -> LeaderboardConfig:
 def _replay(args: argparse.Namespace, folder: str) -> int:
     from afsmc.analysis.metrics import compute_metrics
     from afsmc.analysis.plotting import plot_overview
+    from afsmc.core.exceptions import InvalidParameterError
     from afsmc.core.files import write_figure, write_json
     from afsmc.core.validation import integer
     from afsmc.experiments.leaderboard import replay_run
+    from afsmc.experiments.leaderboard.board import RESULTS
 
     run = integer("--replay", args.replay, minimum=0)
+    if not (Path(folder) / RESULTS).exists():  # no folder, or one no leaderboard ran in
+        shown = _shown(folder)
+        raise InvalidParameterError(
+            "--out", shown, f"a folder holding a leaderboard's {RESULTS} (none there; run one first)"
+        )
     result, spec = replay_run(folder, run)
     out = Path(folder) / "replay"
     stem = f"run{run}_{Path(spec.robot).stem}_{spec.perturbation}_{spec.controller}"

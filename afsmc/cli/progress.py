@@ -1,26 +1,60 @@
-"""Progress of the simulations of ``run``, ``compare`` and ``reproduce`` on stderr, like ``sweep``'s bar.
+"""Progress of ``run``, ``compare`` and ``reproduce`` on stderr, and the wall time of a command.
 
-Each finished run of ``compare`` and ``reproduce`` is one line naming it (scenario, loop
-variant, controller) with the count, the rate and the time left. While a simulation takes
-longer than :data:`QUIET_START` seconds a heartbeat line repeats every :data:`HEARTBEAT`
-seconds (redrawn in place on a terminal), so a long ``run`` is not silent. ``--quiet``
-turns all of it off.
+``compare`` and ``reproduce`` write one line per finished run naming it (scenario, section,
+loop variant, controller), with sweep's bar: the count out of the total, the rate and the
+time left. A run that the command expects to lose (``reproduce``'s comparison runs) is
+counted apart from failures and named ``lost tracking (as expected: why)``
+(``info["expected_loss"]``). While a
+simulation takes longer than :data:`QUIET_START` seconds a heartbeat repeats (redrawn in
+place every second on a terminal, a line every :data:`HEARTBEAT` seconds elsewhere): for a
+single ``run`` it says where the run is (simulated time out of its length, the rate and the
+time left) and on which engine, with the reason for a fallback. ``--quiet`` turns all of it off.
 """
 
 from __future__ import annotations
 
 import sys
 import threading
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
+from pathlib import Path
 from typing import TextIO
 
 from afsmc.simulation.result import SimulationResult
+from afsmc.simulation.watch import RunWatch
 
 #: Seconds a simulation runs before the first heartbeat line [s].
 QUIET_START = 2.0
-#: Seconds between heartbeat lines [s].
-HEARTBEAT = 10.0
+#: Seconds between heartbeat lines in a log; a terminal is redrawn every :data:`REDRAW` [s].
+HEARTBEAT, REDRAW = 10.0, 1.0
+
+
+def process_started() -> float:
+    """``time.perf_counter()`` at the start of this process, where the system says (Linux), else now."""
+    try:
+        ticks = float(Path("/proc/self/stat").read_text().rsplit(")", 1)[1].split()[19])
+        uptime = float(Path("/proc/uptime").read_text().split()[0])
+        import os
+
+        age = uptime - ticks / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError, AttributeError):
+        age = 0.0
+    return time.perf_counter() - max(0.0, age)
+
+
+def engine_text(engine: str, fallback: object) -> str:
+    """``fast engine``, or ``reference engine (the fast engine does not cover <why>)``."""
+    if engine != "reference" or not fallback:
+        return f"{engine} engine"
+    return f"reference engine (the fast engine does not cover {fallback})"
+
+
+def status_text(result: SimulationResult, expected: str = "") -> str:
+    """``ok``, ``<status> (<why>)``, or ``<status> (as expected: <why>)`` for a loss the command expects."""
+    if result.success:
+        return result.status
+    return f"{result.status} (as expected: {expected})" if expected else f"{result.status} ({result.message})"
 
 
 class RunProgress:
@@ -28,32 +62,33 @@ class RunProgress:
 
     Args:
         command: The subcommand, in front of each line.
-        total: Runs the command will make; ``None`` when not known ahead (``reproduce``): the
-            lines then count runs without a bar or an estimate of the time left.
+        total: Runs the command will make.
         stream: Where to write; ``None`` for ``--quiet``.
         every_run: Write a line for each finished run (``compare``, ``reproduce``); otherwise
             only when a heartbeat was shown (a long ``run``).
         scenario: Put the result's scenario before the name of each finished run (the names
             of ``reproduce``'s runs already say which section, scenario and loop they are).
+        watch: The single run's :class:`RunWatch`, whose heartbeat then says where it is.
     """
 
     def __init__(
         self,
         command: str,
-        total: int | None,
+        total: int,
         stream: TextIO | None = sys.stderr,
         every_run: bool = True,
         scenario: bool = True,
+        watch: RunWatch | None = None,
     ) -> None:
         # here, not at the top: the campaign package would load the compiled engine at start-up
         from afsmc.experiments.campaign.progress import ProgressBar
 
         self.command = command
-        self.total = total
-        self.bar = ProgressBar(max(1, total or 1), label=command, stream=None)
+        self.bar = ProgressBar(max(1, total), label=command, stream=None)
         self.stream = stream
         self.every_run = every_run
         self.scenario = scenario
+        self.watch = watch
         self.beats = 0
         self._tty = bool(stream is not None and hasattr(stream, "isatty") and stream.isatty())
         self._lock = threading.Lock()
@@ -69,35 +104,54 @@ class RunProgress:
             self.stream.flush()
 
     def finished(self, name: str, result: SimulationResult) -> None:
-        """Count one finished run and name it: ``<scenario>: <name> <status>``."""
-        self.bar.update(1, 0 if result.success else 1)
-        if self.every_run or self.beats:
-            status = result.status if result.success else f"{result.status} ({result.message})"
+        """Count one finished run and name it: ``<scenario>: <name> <status>``.
+
+        A run whose ``info["expected_loss"]`` says why it may lose tracking (``reproduce``'s
+        comparison runs) is counted as lost as expected when it does, not as a failure. A
+        watched single run ends its heartbeat line instead (its command prints the rest).
+        """
+        expected = str(result.info.get("expected_loss", ""))
+        lost = not result.success
+        self.bar.update(1, int(lost and not expected), int(lost and bool(expected)))
+        if self.watch is not None:
+            if self.beats:
+                self._write(self.line(), final=True)
+        elif self.every_run or self.beats:
             what = f"{result.info.get('scenario')}: {name}" if self.scenario else name
-            self._write(f"{self.line()} | {what} {status}", final=True)
+            fallback = result.info.get("engine_fallback")
+            engine = f" [{engine_text('reference', fallback)}]" if fallback else ""
+            self._write(f"{self.line()} | {what} {status_text(result, expected)}{engine}", final=True)
 
     def line(self) -> str:
-        """The counts: sweep's bar when the total is known, else runs done and the time taken."""
+        """The bar of runs; for a single run being watched, where that run is."""
+        watch = self.watch
+        if watch is None:
+            return self.bar.line()
         from afsmc.experiments.campaign.progress import format_duration
 
-        if self.total is not None:
-            return self.bar.line()
-        bar = self.bar
-        elapsed = format_duration(bar.elapsed())
-        rate = f"{bar.rate():.2f} runs/s"
-        return f"{self.command}: {bar.done} runs, {bar.failed} failed, {rate}, {elapsed} elapsed"
+        if not watch.engine:
+            return f"{self.command}: designing the run, {format_duration(self.bar.elapsed())} elapsed"
+        share = 100.0 * watch.time / watch.duration if watch.duration > 0 else 0.0
+        left = "done" if self.bar.done else f"{format_duration(watch.left())} left"
+        return (
+            f"{self.command}: {watch.time:.3g} of {watch.duration:g} s simulated ({share:.0f} %), "
+            f"{watch.rate():.3g} s/s, {left}, {engine_text(watch.engine, watch.fallback)}"
+        )
 
     @contextmanager
-    def running(self, start: float = QUIET_START, every: float = HEARTBEAT) -> Iterator[None]:
-        """While the body runs longer than ``start`` seconds, write the bar every ``every`` seconds."""
+    def running(self, start: float = QUIET_START, every: float | None = None) -> Iterator[None]:
+        """While the body runs longer than ``start`` seconds, write the progress every ``every`` seconds
+        (default: :data:`REDRAW` on a terminal, :data:`HEARTBEAT` elsewhere)."""
         stop = threading.Event()
+        period = every if every is not None else (REDRAW if self._tty else HEARTBEAT)
 
         def beat() -> None:
             wait = start
             while not stop.wait(wait):
                 self.beats += 1
-                self._write(f"{self.line()} | simulating", final=False)
-                wait = every
+                doing = "writing the outputs" if self.bar.done >= self.bar.total else "simulating"
+                self._write(self.line() if self.watch else f"{self.line()} | {doing}", final=False)
+                wait = period
 
         thread = threading.Thread(target=beat, name="afsmc-progress", daemon=True)
         if self.stream is not None:

@@ -29,7 +29,7 @@ def _names(field: str, text: str | None, known: tuple[str, ...] | list[str]) -> 
 
     if text is None:
         return None
-    return [choice(field, name.strip(), known) for name in text.split(",")]
+    return [choice(field, name.strip().lower(), known) for name in text.split(",")]
 
 
 def _cmd_matrix(args: argparse.Namespace) -> int:

@@ -8,16 +8,17 @@ they were, and a failed command removes the folders it created.
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 import time
-from contextlib import AbstractContextManager, nullcontext
+from contextlib import ExitStack
 from pathlib import Path
 from typing import TextIO
 
 import numpy as np
 
 from afsmc.cli.plant_options import add_loop_options, digital_loop
-from afsmc.cli.progress import RunProgress
+from afsmc.cli.progress import RunProgress, engine_text, status_text
 from afsmc.cli.run_options import add_controller_option, add_run_options, request_from_arguments
 from afsmc.cli.viewer import add_viewer_options, show_live, start_live
 from afsmc.core.files import check_folder, check_output_path, output_folder, write_figure, write_json
@@ -43,25 +44,46 @@ def _plant_model(request: RunRequest, path: Path) -> RobotModel:
     return plant
 
 
+def output_stem(request: RunRequest) -> str:
+    """The stem of ``run``'s files: ``<robot>_<scenario or preset>_<controller>``, safe as a file name."""
+    stem = f"{request.robot.name}_{request.label}_{request.controller}"
+    return re.sub(r"[^A-Za-z0-9_.+-]+", "_", stem)
+
+
+def _replacing_notice(paths: dict[str, Path]) -> None:
+    """Say on stderr that an earlier result of the same stem is replaced (the rule: same stem, replaced)."""
+    earlier = [path for path in paths.values() if path.exists()]
+    if earlier:
+        names = ", ".join(p.suffix for p in earlier)
+        print(
+            f"afsmc: replacing {earlier[0].with_suffix('')}{names} of an earlier run of the same robot, "
+            "scenario and controller (another --out keeps both)",
+            file=sys.stderr,
+        )
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from afsmc.analysis.metrics import compute_metrics
     from afsmc.analysis.plotting import plot_overview
+    from afsmc.simulation.watch import RunWatch
 
     request = request_from_arguments(args)
     out = check_folder(args.out, "--out")
-    stem = f"{request.label}_{request.controller}"
+    stem = output_stem(request)
     paths = {kind: check_output_path(out / f"{stem}.{kind}", "--out") for kind in ("npz", "json", "png")}
     replayed = args.from_sweep is not None  # campaigns perturb the robot in memory, as they ran
     plant_file = (
         None if replayed or not _writes_plant(request) else check_output_path(out / "plant.urdf", "--out")
     )
+    _replacing_notice(paths)
     with output_folder(out, "--out"):
         plant_model = None if plant_file is None else _plant_model(request, plant_file)
         live = start_live(request.robot, args.meshcat) if args.meshcat else None
-        progress = RunProgress("run", 1, _stream(args), every_run=False)
+        watch = RunWatch()
+        progress = RunProgress("run", 1, _stream(args), every_run=False, watch=watch)
         start = time.perf_counter()
         with progress.running(), np.errstate(all="ignore"):  # divergence is the result's status
-            result = request.run(plant_model)
+            result = request.run(plant_model, watch=watch)
         elapsed = time.perf_counter() - start
         progress.finished(request.controller, result)
         result.save(paths["npz"])
@@ -73,17 +95,31 @@ def _cmd_run(args: argparse.Namespace) -> int:
         )
         # closed once written: main() may run in a long-lived process (tests, notebooks)
         write_figure(paths["png"], plot_overview(result), close=True)
+    engine = result.info.get("engine")
     summary = f"{result.duration:g} s simulated in {elapsed:.2f} s"
-    status = result.status if result.success else f"{result.status} ({result.message})"
-    print(f"{request.controller} on {request.label}: {status}, {summary}")
+    if engine:
+        summary += f" on the {engine_text(str(engine), result.info.get('engine_fallback'))}"
+    print(f"{request.controller} on {request.robot.name}, {request.label}: {status_text(result)}, {summary}")
     print("IAE  [rad·s] " + _per_joint(metrics.iae))
     print("ITAE [rad·s²] " + _per_joint(metrics.itae))
     print(_actuator_line(result.info))
     _warn(result.info)
-    print(f"wrote {out / stem}.npz, .json, .png")
+    print(f"wrote {out / stem}.npz, .json, .png ({_command_time(args)})")
     if live is not None:
         show_live(live, result, args.speed)
     return 0 if result.success else 1
+
+
+def _command_time(args: argparse.Namespace) -> str:
+    """``the command took N s``: its wall time, imports, design and figures included."""
+    from afsmc.experiments.campaign.progress import format_duration
+
+    seconds = time.perf_counter() - args.started
+    return (
+        f"the command took {seconds:.1f} s"
+        if seconds < 60
+        else f"the command took {format_duration(seconds)}"
+    )
 
 
 def _per_joint(values: np.ndarray, shown: int = 8) -> str:
@@ -112,20 +148,24 @@ def _warn(info: dict[str, object]) -> None:
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
-    from afsmc.experiments.comparison import compare, format_orderings, format_table
+    from afsmc.experiments.comparison import FIGURES, compare, format_orderings, format_table, save_figures
     from afsmc.experiments.runner import COMPARED
 
     request = request_from_arguments(args)
     json_path = None if args.json is None else check_output_path(args.json, "--json")
-    # The perturbed plant is written beside --json; without --json nothing is written and
-    # the plant is perturbed in memory (the same model: see afsmc.model.perturbed_urdf).
+    out = None if args.out is None else check_folder(args.out, "--out")
+    prefix = re.sub(r"[^A-Za-z0-9_.+-]+", "_", f"{request.robot.name}_{request.label}")
+    figures = [] if out is None else [check_output_path(out / f"{prefix}_{f}.png", "--out") for f in FIGURES]
+    # The perturbed plant is written beside --json (or in --out); with neither nothing is
+    # written and the plant is perturbed in memory (the same model: see afsmc.model.perturbed_urdf).
+    folder_path = json_path.parent if json_path is not None else out
     plant_file = None
-    if json_path is not None and _writes_plant(request):
-        plant_file = check_output_path(json_path.parent / "plant.urdf", "--json")
-    folder: AbstractContextManager[object] = (
-        nullcontext() if json_path is None else output_folder(json_path.parent, "--json")
-    )
-    with folder:
+    if folder_path is not None and _writes_plant(request):
+        plant_file = check_output_path(folder_path / "plant.urdf", "--json" if json_path else "--out")
+    with ExitStack() as folders:
+        for folder, flag in ((None if json_path is None else json_path.parent, "--json"), (out, "--out")):
+            if folder is not None:
+                folders.enter_context(output_folder(folder, flag))
         plant_model = None if plant_file is None else _plant_model(request, plant_file)
         progress = RunProgress("compare", len(COMPARED), _stream(args))
         with progress.running(), np.errstate(all="ignore"):
@@ -141,26 +181,37 @@ def _cmd_compare(args: argparse.Namespace) -> int:
             )
         if json_path is not None:
             write_json(json_path, comparison.to_json())
+        if out is not None:
+            figures = save_figures(comparison, out, prefix)
     print(format_table(comparison))
     print(format_orderings(comparison))
     _warn(next(iter(comparison.results.values())).info)
     if json_path is not None:
         print(f"wrote {json_path}")
+    if out is not None:
+        print(f"wrote {len(figures)} figures: {out / prefix}_{{{','.join(FIGURES)}}}.png")
     return 0 if all(r.success for r in comparison.results.values()) else 1
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from afsmc.experiments.reproduction import check_report_inputs, write_report
+    from afsmc.experiments.reproduction import check_report_inputs, planned_runs, write_report
 
     check_report_inputs(args.dt, args.control_dt)
     loop = digital_loop(args)
     out = check_folder(args.out, "--out")
-    progress = RunProgress("reproduce", None, _stream(args), scenario=False)
+    total = planned_runs(args.dt, args.control_dt, loop=loop)
+    progress = RunProgress("reproduce", total, _stream(args), scenario=False)
     with output_folder(out, "--out"), progress.running(), np.errstate(all="ignore"):
-        path = write_report(
+        report = write_report(
             out, dt=args.dt, control_dt=args.control_dt, progress=progress.finished, loop=loop
         )
-    print(f"wrote {path}")
+    bar = progress.bar
+    ok = bar.done - bar.failed - bar.expected
+    expected = f", {bar.expected} lost tracking as expected (comparison runs)" if bar.expected else ""
+    print(f"reproduce: {bar.done} runs, {ok} ok{expected}, {bar.failed} failed; {_command_time(args)}")
+    for line in report.summary:
+        print(f"- {line}")
+    print(f"report: {report.path} ({report.figures} figures beside it)")
     return 0
 
 
@@ -184,6 +235,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     add_run_options(cmp_, replay=False)
     cmp_.set_defaults(controller=None, integrator=None)
     cmp_.add_argument("--json", help="write the metrics as JSON (and a perturbed plant.urdf) here")
+    cmp_.add_argument(
+        "--out",
+        help="write the figures here (<robot>_<scenario>_tracking.png, _error.png, ...; default: none)",
+    )
     _quiet_option(cmp_)
     cmp_.set_defaults(handler=_cmd_compare)
 

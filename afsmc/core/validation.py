@@ -162,12 +162,18 @@ def step_count(duration: float, dt: float, *, minimum: int = 10) -> int:
     ratio = duration / dt
     if not math.isfinite(ratio) or ratio > MAX_STEPS + 0.5:
         raise InvalidParameterError(
-            "duration", duration, f"at most {MAX_STEPS:.3g} steps of dt = {dt:g} s (that is {ratio:.3g})"
+            "duration",
+            duration,
+            f"at most {MAX_STEPS:.3g} steps of dt = {dt:g} s, that is {MAX_STEPS * dt:.3g} s "
+            f"({duration:g} s makes {ratio:.3g} steps)",
         )
     steps = round(ratio)
     if steps < minimum:
         raise InvalidParameterError(
-            "duration", duration, f"at least {minimum} steps of dt = {dt:g} s (that is {steps})"
+            "duration",
+            duration,
+            f"at least {minimum} steps of dt = {dt:g} s, that is {minimum * dt:.3g} s "
+            f"({duration:g} s makes {steps} step{'' if steps == 1 else 's'})",
         )
     return steps
 

@@ -179,6 +179,8 @@ def format_orderings(comparison: Comparison) -> str:
 
 #: Controllers drawn in a column of their own: a relay's band would flatten the smooth laws.
 RELAYS = ("smc",)
+#: The figures of :func:`save_figures`, each written as ``<prefix>_<name>.png``.
+FIGURES = ("tracking", "error", "error_log", "torque", "surface", "gain")
 
 
 def save_figures(comparison: Comparison, out: Path, prefix: str) -> list[Path]:
@@ -199,4 +201,4 @@ def save_figures(comparison: Comparison, out: Path, prefix: str) -> list[Path]:
             title + "reaching gain K_f(t)",
         ),
     }
-    return [write_figure(out / f"{prefix}_{name}.png", fig, close=True) for name, fig in figures.items()]
+    return [write_figure(out / f"{prefix}_{name}.png", figures[name], close=True) for name in FIGURES]

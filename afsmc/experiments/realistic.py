@@ -31,6 +31,22 @@ LOOPS: dict[str, DigitalLoop] = {
 }
 #: Controllers of the realistic tables.
 CONTROLLERS = ("smc", "fsmc", "afsmc")
+#: The project's requirement for FSMC and AFSMC on the observer loop: IAE and chattering at most
+#: these multiples of the exact-state loop's, on every joint.
+IAE_LIMIT, CHATTERING_LIMIT = 3.0, 5.0
+#: The loop the requirement is stated for (the best estimator).
+REQUIRED_LOOP = "q̇ by observer, delay predicted"
+#: Why a run of this section is shown although it may lose tracking: SMC's relay at 1 kHz,
+#: and the estimator that the observer improves on.
+RELAY_AT_1_KHZ = "a relay needs a faster loop than 1 kHz"
+MAY_LOSE = {"q̇ by filtered difference": "a filtered difference lags; the observer is the remedy"}
+
+
+def expected_loss(controller: str, loop_label: str | None) -> str:
+    """Why ``controller`` on the loop ``loop_label`` (``None``: exact state) may lose tracking, or ``""``."""
+    if controller == "smc":
+        return RELAY_AT_1_KHZ
+    return MAY_LOSE.get(loop_label or "", "")
 
 
 @dataclass(frozen=True)
@@ -60,18 +76,21 @@ def compare_loops(
     """Run each controller with the exact state and on each loop, all at 1 kHz."""
     loops = LOOPS if loops is None else loops
 
-    def run(name: str, loop: DigitalLoop | None, what: str) -> SimulationResult:
+    def run(name: str, loop_label: str | None) -> SimulationResult:
+        loop = None if loop_label is None else loops[loop_label]
         result = run_scenario(scenario, name, robot, dt=dt, control_dt=CONTROL_DT, digital_loop=loop)
+        if expected_loss(name, loop_label):
+            result.info["expected_loss"] = expected_loss(name, loop_label)
         if progress is not None:
-            progress(f"{label}, {what}: {name}", result)
+            progress(f"{label}, {loop_label or 'exact state'}: {name}", result)
         return result
 
-    exact = {c: compute_metrics(run(c, None, "exact state")) for c in controllers}
+    exact = {c: compute_metrics(run(c, None)) for c in controllers}
     measured: dict[str, dict[str, tuple[Metrics, str]]] = {}
-    for loop_label, loop in loops.items():
+    for loop_label in loops:
         measured[loop_label] = {}
         for c in controllers:
-            result = run(c, loop, loop_label)
+            result = run(c, loop_label)
             measured[loop_label][c] = (compute_metrics(result), result.status)
     return LoopComparison(label, exact, measured)
 
@@ -101,10 +120,24 @@ def section(
         f"Each run is sampled at {1 / CONTROL_DT:g} Hz (sample and hold, physics step {dt:g} s) and "
         f"compared with the same 1 kHz loop given the exact state. The loops: {described}. "
         "The design knows the loop: it sizes S, Ṡ and the estimator for its delay and noise "
-        "(docs/decisions.md). Ratios are per joint; the project's requirement for FSMC and AFSMC "
-        "is IAE at most 3 times and chattering at most 5 times the exact-state loop's.",
+        f"(docs/decisions.md). Ratios are per joint; the project's requirement for FSMC and AFSMC "
+        f"on the observer loop is IAE at most {IAE_LIMIT:g} times and chattering at most "
+        f"{CHATTERING_LIMIT:g} times the exact-state loop's. SMC's relay and the filtered "
+        "difference are shown for comparison: they may lose tracking at 1 kHz.",
         "",
     ]
     for comparison in comparisons:
         lines += [f"### {comparison.label}", "", format_loops(comparison), ""]
     return lines
+
+
+def requirement_holds(comparison: LoopComparison, controller: str) -> bool | None:
+    """Whether ``controller`` meets the requirement on :data:`REQUIRED_LOOP` (``None``: it did not run)."""
+    runs = comparison.loops.get(REQUIRED_LOOP)
+    if runs is None or controller not in runs:
+        return None
+    metrics, status = runs[controller]
+    base = comparison.exact[controller]
+    with np.errstate(all="ignore"):
+        iae, chattering = metrics.iae / base.iae, metrics.chattering / base.chattering
+    return bool(status == "ok" and np.all(iae <= IAE_LIMIT) and np.all(chattering <= CHATTERING_LIMIT))

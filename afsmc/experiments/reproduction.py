@@ -11,6 +11,7 @@ Sections of ``report.md``:
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 from afsmc.core.exceptions import InvalidParameterError
@@ -18,7 +19,14 @@ from afsmc.core.files import output_folder, write_figure, write_text
 from afsmc.core.validation import positive_float, step_count, steps_per_period
 from afsmc.design.paper import SCENARIOS
 from afsmc.experiments import realistic
-from afsmc.experiments.ablation import Ablation, findings, format_ablation, pareto_points, run_ablation
+from afsmc.experiments.ablation import (
+    Ablation,
+    findings,
+    format_ablation,
+    pareto_points,
+    run_ablation,
+    variants,
+)
 from afsmc.experiments.comparison import (
     Comparison,
     Progress,
@@ -27,12 +35,48 @@ from afsmc.experiments.comparison import (
     format_table,
     save_figures,
 )
+from afsmc.experiments.runner import COMPARED
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
 
 #: Robots of the realistic section besides the planar arm (tracking only).
 OTHER_ROBOTS = ("ur5", "panda")
+
+
+@dataclass(frozen=True)
+class ReportOutcome:
+    """What :func:`write_report` wrote, and what it found.
+
+    Attributes:
+        path: ``report.md``.
+        summary: Sentences on the paper's claims: which orderings held, the chattering, the
+            realistic loops' requirement (also at the top of the report).
+        figures: The figures written beside it.
+    """
+
+    path: Path
+    summary: tuple[str, ...]
+    figures: int
+
+
+def planned_runs(
+    dt: float = 1e-4,
+    control_dt: float | None = None,
+    realistic_loops: bool = True,
+    loop: DigitalLoop | None = None,
+) -> int:
+    """How many runs :func:`write_report` simulates with these arguments (for a progress total)."""
+    robot = RobotModel.planar_arm()
+    count = 0
+    for scenario in SCENARIOS.values():
+        count += len(COMPARED)
+        for _, controller, changed in variants(scenario, robot, control_dt or dt, None):
+            count += not (changed is scenario and controller in COMPARED)  # reused, as run_ablation does
+    if realistic_loops:
+        cases = len(SCENARIOS) + len(OTHER_ROBOTS)
+        count += cases * (1 + (len(realistic.LOOPS) if loop is None else 1)) * len(realistic.CONTROLLERS)
+    return count
 
 
 def write_report(
@@ -43,7 +87,7 @@ def write_report(
     progress: Progress | None = None,
     realistic_loops: bool = True,
     loop: DigitalLoop | None = None,
-) -> Path:
+) -> ReportOutcome:
     """Run the report's sections (see the module docstring), write ``report.md`` and the figures.
 
     Args:
@@ -97,7 +141,7 @@ def _write_report(
     progress: Progress | None,
     realistic_loops: bool,
     loop: DigitalLoop | None,
-) -> Path:
+) -> ReportOutcome:
     robot = RobotModel.planar_arm()
     sections = [
         "# afsmc: reproduction of the paper's Tables 3 and 4",
@@ -112,6 +156,7 @@ def _write_report(
         "",
     ]
     tracking: Comparison | None = None
+    paper: list[Comparison] = []
     ablations: list[Ablation] = []
     scenarios = {name: s.with_changes(duration=s.duration * duration_scale) for name, s in SCENARIOS.items()}
     for name, scenario in scenarios.items():
@@ -119,6 +164,7 @@ def _write_report(
             scenario, robot=robot, dt=dt, control_dt=control_dt, progress=_labelled(progress, name)
         )
         tracking = tracking or comparison
+        paper.append(comparison)
         sections += paper_section(comparison, out)
         ablation_progress = _labelled(progress, f"{name} ablation")
         ablations.append(
@@ -128,6 +174,7 @@ def _write_report(
         )
     sections += ablation_section(ablations, out)
     sections += surfaces_section(tracking, out)
+    comparisons: list[realistic.LoopComparison] = []
     if realistic_loops:
         loops = None if loop is None else {"given loop": loop}
         runs = [(f"planar_3dof, {name}", s, robot) for name, s in scenarios.items()]
@@ -136,7 +183,35 @@ def _write_report(
             realistic.compare_loops(label, s, r, dt, loops=loops, progress=progress) for label, s, r in runs
         ]
         sections += realistic.section(comparisons, dt, loops)
-    return write_text(out / "report.md", "\n".join(sections))
+    summary = summary_lines(paper, comparisons)
+    head = [*sections[:1], "", "## Summary", "", *(f"- {line}" for line in summary)]
+    path = write_text(out / "report.md", "\n".join([*head, *sections[1:]]))
+    return ReportOutcome(path, tuple(summary), len(list(out.glob("*.png"))))
+
+
+def summary_lines(paper: list[Comparison], loops: list[realistic.LoopComparison]) -> list[str]:
+    """Which of the paper's claims held: its orderings and chattering, and the realistic requirement."""
+    lines = []
+    for comparison in paper:
+        checks = comparison.orderings()
+        missed = [f"{index.upper()} joint {j + 1}" for index, j, holds in checks if not holds]
+        held = len(checks) - len(missed)
+        but = f" (not: {', '.join(missed)})" if missed else ""
+        ratios = comparison.chattering_ratios()
+        smooth = all(max(ratios[c]) <= 0.05 for c in ("fsmc", "afsmc") if c in ratios)
+        lines.append(
+            f"{comparison.scenario.name}: the paper's ordering AFSMC < FSMC < SMC holds for {held} of "
+            f"{len(checks)} (IAE and ITAE, per joint){but}; FSMC's and AFSMC's chattering is "
+            f"{'at most' if smooth else 'MORE than'} 5 % of SMC's."
+        )
+    verdicts = [realistic.requirement_holds(c, name) for c in loops for name in ("fsmc", "afsmc")]
+    if verdicts and None not in verdicts:
+        lines.append(
+            f"realistic 1 kHz loops with the observer: FSMC and AFSMC keep IAE within "
+            f"{realistic.IAE_LIMIT:g}x and chattering within {realistic.CHATTERING_LIMIT:g}x of the "
+            f"exact state in {sum(map(bool, verdicts))} of {len(verdicts)} runs."
+        )
+    return lines
 
 
 def _labelled(progress: Progress | None, prefix: str) -> Progress | None:

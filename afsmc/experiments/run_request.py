@@ -14,6 +14,7 @@ from afsmc.model.robot import RobotModel
 from afsmc.simulation.plants import PLANT_BACKENDS, plant_class
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import INTEGRATORS, OnDivergence
+from afsmc.simulation.watch import RunWatch
 
 
 @dataclass(frozen=True)
@@ -73,9 +74,13 @@ class RunRequest:
         return replace(self, **changes)  # type: ignore[arg-type]
 
     def run(
-        self, plant_model: RobotModel | None = None, on_divergence: OnDivergence = "return"
+        self,
+        plant_model: RobotModel | None = None,
+        on_divergence: OnDivergence = "return",
+        watch: RunWatch | None = None,
     ) -> SimulationResult:
-        """Simulate the request (on ``plant_model``, e.g. a perturbed URDF, when given)."""
+        """Simulate the request (on ``plant_model``, e.g. a perturbed URDF, when given; ``watch``: see
+        :class:`~afsmc.simulation.watch.RunWatch`)."""
         return run_scenario(
             self.scenario,
             self.controller,
@@ -89,4 +94,5 @@ class RunRequest:
             plant_model=plant_model,
             plant_backend=self.plant_backend,
             digital_loop=self.digital_loop,
+            watch=watch,
         )

@@ -37,6 +37,7 @@ from afsmc.simulation.plants import plant_class
 from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import Engine, Integrator, OnDivergence, simulate
+from afsmc.simulation.watch import RunWatch
 
 
 def _super_twisting(plan: Design) -> Controller:
@@ -123,6 +124,7 @@ def run_scenario(
     plant_backend: str = "pinocchio",
     digital_loop: DigitalLoop | None = None,
     engine: Engine = "fast",
+    watch: RunWatch | None = None,
 ) -> SimulationResult:
     """Design and simulate one controller on one scenario; the planar arm unless ``robot`` is given.
 
@@ -145,6 +147,7 @@ def run_scenario(
             controller; ``None`` is the ideal loop. The design is sized for it.
         engine: ``"fast"`` (compiled, falling back to the reference for what it does not
             cover) or ``"reference"``: the same numbers (see :func:`afsmc.simulate`).
+        watch: Filled in as the run goes, for a progress display (see :class:`RunWatch`).
     """
     run = prepare_run(
         scenario,
@@ -171,6 +174,7 @@ def run_scenario(
         info=run.info,
         digital_loop=run.digital_loop,
         engine=engine,
+        watch=watch,
     )
 
 

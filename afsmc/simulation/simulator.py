@@ -26,6 +26,7 @@ from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.sensor import Sensor
 from afsmc.simulation.trace import Trace, check_divergence, finish
+from afsmc.simulation.watch import EVERY, RunWatch
 
 __all__ = ["ENGINES", "INTEGRATORS", "Engine", "Integrator", "OnDivergence", "simulate"]
 
@@ -49,6 +50,7 @@ def simulate(
     digital_loop: DigitalLoop | None = None,
     check: TrackingCheck = TrackingCheck(),
     engine: Engine = "fast",
+    watch: RunWatch | None = None,
 ) -> SimulationResult:
     """Run the controller against the plant from (q0, q̇0) for ``duration`` seconds.
 
@@ -79,6 +81,8 @@ def simulate(
         engine: ``"fast"`` (compiled kernels; the reference engine, saying why in
             ``info["engine_fallback"]``, for what they do not cover) or ``"reference"``.
             Both give the same numbers; ``info["engine"]`` says which ran.
+        watch: Filled in as the run goes (engine, fallback, simulated time reached), for a
+            progress display in another thread.
 
     Raises:
         InvalidParameterError: Bad step sizes, duration or initial state.
@@ -100,7 +104,7 @@ def simulate(
         on_divergence,
         digital_loop,
     )
-    return simulate_settings(controller, plant, settings, check, info, engine)
+    return simulate_settings(controller, plant, settings, check, info, engine, watch)
 
 
 def simulate_settings(
@@ -110,6 +114,7 @@ def simulate_settings(
     check: TrackingCheck,
     info: dict[str, object] | None,
     engine: Engine,
+    watch: RunWatch | None = None,
 ) -> SimulationResult:
     """:func:`simulate` once its arguments are validated into ``settings``."""
     extra: dict[str, Any] = {"engine": "reference"}
@@ -121,13 +126,22 @@ def simulate_settings(
         else:
             reason = unavailable(controller, plant, settings)
             if reason is None:
-                return simulate_fast(controller, plant, settings, check, dict(info or {}))
+                if watch is not None:
+                    watch.start(settings.steps * settings.dt, "fast", None)
+                return simulate_fast(controller, plant, settings, check, dict(info or {}), watch)
         extra["engine_fallback"] = reason
-    return _reference(controller, plant, settings, check, {**extra, **(info or {})})
+    if watch is not None:
+        watch.start(settings.steps * settings.dt, "reference", extra.get("engine_fallback"))
+    return _reference(controller, plant, settings, check, {**extra, **(info or {})}, watch)
 
 
 def _reference(
-    controller: Controller, plant: Plant, settings: LoopSettings, check: TrackingCheck, info: dict[str, Any]
+    controller: Controller,
+    plant: Plant,
+    settings: LoopSettings,
+    check: TrackingCheck,
+    info: dict[str, Any],
+    watch: RunWatch | None = None,
 ) -> SimulationResult:
     """The numpy loop: the controller's and the plant's own methods at every step."""
     n = plant.nv
@@ -160,6 +174,8 @@ def _reference(
         elif dynamic:
             tau = plant.actuate(command, dt)
         qs[k], dqs[k], ss[k], taus[k], gains[k], reaching[k] = q, dq, s, tau, gain, u_r
+        if watch is not None and (not k % EVERY or k == steps):
+            watch.time = tk
         if k == steps:
             break
         if integrator == "euler":

@@ -34,6 +34,8 @@ class ProgressBar:
         unit: What is counted (``runs``, ``trials``).
         stream: Where to draw; ``None`` draws nothing.
         width: Characters of the bar itself.
+        failure: What the count of runs not ``ok`` is called (``failed``; a leaderboard's runs
+            that lose tracking are results: ``did not track``).
     """
 
     def __init__(
@@ -45,10 +47,14 @@ class ProgressBar:
         unit: str = "runs",
         stream: TextIO | None = sys.stderr,
         width: int = 28,
+        failure: str = "failed",
     ) -> None:
         self.total = total
         self.done = done
         self.failed = failed
+        self.failure = failure
+        #: Runs that lost as the command expected (``reproduce``'s comparison runs), not failures.
+        self.expected = 0
         self.label = label
         self.unit = unit
         self.stream = stream
@@ -67,28 +73,30 @@ class ProgressBar:
     def eta(self) -> float:
         """Estimated seconds left (inf before the first run of this session)."""
         rate = self.rate()
-        return (self.total - self.done) / rate if rate > 0 else float("inf")
+        return max(0, self.total - self.done) / rate if rate > 0 else float("inf")
 
     def line(self) -> str:
         """The text of the bar."""
-        fraction = self.done / self.total if self.total else 1.0
+        fraction = min(1.0, self.done / self.total) if self.total else 1.0
         filled = round(self.width * fraction)
         bar = "#" * filled + "-" * (self.width - filled)
         left = "done" if self.done >= self.total else f"{format_duration(self.eta())} left"
         elapsed = format_duration(self.elapsed())
+        expected = f", {self.expected} lost as expected" if self.expected else ""
         return (
-            f"{self.label} [{bar}] {self.done}/{self.total} {self.unit}, {self.failed} failed, "
-            f"{self.rate():.2f} {self.unit}/s, {elapsed} elapsed, {left}"
+            f"{self.label} [{bar}] {self.done}/{self.total} {self.unit}, {self.failed} {self.failure}"
+            f"{expected}, {self.rate():.2f} {self.unit}/s, {elapsed} elapsed, {left}"
         )
 
     def elapsed(self) -> float:
         """Seconds since the bar was made [s]."""
         return time.perf_counter() - self._start
 
-    def update(self, runs: int, failed: int) -> None:
-        """Count ``runs`` more finished runs, ``failed`` of which did not finish ``ok``."""
+    def update(self, runs: int, failed: int, expected: int = 0) -> None:
+        """Count ``runs`` more finished runs: ``failed`` did not end ``ok``, ``expected`` lost as expected."""
         self.done += runs
         self.failed += failed
+        self.expected += expected
         self._draw()
 
     def _draw(self, force: bool = False) -> None:

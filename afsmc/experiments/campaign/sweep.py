@@ -164,6 +164,7 @@ def record_runs(
     task: Task = run_lockstep,
     failed_row: FailedRow = error_row,
     on_rows: Callable[[list[dict[str, Any]]], None] | None = None,
+    failure: str = "failed",
 ) -> int:
     """Run on Dask the specs whose ``run`` the store does not hold yet, appending each row as it arrives.
 
@@ -178,6 +179,7 @@ def record_runs(
         task: The body of a task (see :func:`~afsmc.experiments.campaign.execution.execute`).
         failed_row: The row of a spec whose worker died.
         on_rows: Called with each batch of new rows after it is stored.
+        failure: What the progress bar calls the runs that did not end ``ok``.
 
     Returns:
         The number of runs executed.
@@ -186,7 +188,7 @@ def record_runs(
     done = {int(r) for r in recorded["run"]}
     todo = [spec for spec in specs if spec.run not in done]
     failed = int((recorded["status"] != "ok").sum())
-    bar = ProgressBar(len(specs), len(done), failed, label=label, stream=progress)
+    bar = ProgressBar(len(specs), len(done), failed, label=label, stream=progress, failure=failure)
 
     def record(rows: list[dict[str, Any]]) -> None:
         fresh = [row for row in rows if row["run"] not in done]  # each run exactly once

@@ -129,6 +129,7 @@ def run_leaderboard(
         progress=progress,
         task=run_points,
         failed_row=failed_point,
+        failure="did not track",  # a point lost is a result of the protocol, not a failure
     )
     table = store.read().sorted()
     return CampaignOutcome(path, table, ran, len(plan.specs) - ran, time.perf_counter() - start)

@@ -37,17 +37,24 @@ from afsmc.simulation.outcome import TrackingCheck
 from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.trace import Trace, check_divergence, finish
+from afsmc.simulation.watch import EVERY, RunWatch
 
 
 def simulate_fast(
-    controller: Controller, plant: Plant, settings: LoopSettings, check: TrackingCheck, info: dict[str, Any]
+    controller: Controller,
+    plant: Plant,
+    settings: LoopSettings,
+    check: TrackingCheck,
+    info: dict[str, Any],
+    watch: RunWatch | None = None,
 ) -> SimulationResult:
     """One run on the fast loop (``simulate(..., engine="fast")`` once the run is covered)."""
     kernel, arrays = _start([controller], [plant], [settings])
     joint = arrays.joint
     forward = bound_forward_dynamics(plant.robot, joint[0, step.Q], joint[0, step.DQ], joint[0, step.LOAD])
     ddq = acceleration_buffer(plant.robot).reshape(1, plant.nv)
-    _loop(kernel, arrays, settings, (kernel.inverse_dynamics, kernel.u_eq), (forward, ddq), lambda: True)
+    calls = ((kernel.inverse_dynamics, kernel.u_eq), (forward, ddq))
+    _loop(kernel, arrays, settings, *calls, lambda: True, watch)
     return _results(kernel, arrays, [plant], [settings], [check], [{"engine": "fast", **info}])[0]
 
 
@@ -102,6 +109,7 @@ def _loop(
     inverse: tuple[Callable[[], object], Vector],
     forward: tuple[Callable[[], object], Vector],
     stopped: Callable[[], bool],
+    watch: RunWatch | None = None,
 ) -> None:
     """Every step of the runs: (RNEA call, where u_eq lands), (ABA call, where q̈ lands)."""
     prepare, react, act, advance = law.prepare, law.react, step.act, step.advance
@@ -117,6 +125,8 @@ def _loop(
             rnea()
             react(t, cj, cr, cells, u_eq, x)
         act(k, pj, pr, series, x, log)
+        if watch is not None and (not k % EVERY or k == steps):
+            watch.time = k * dt
         if k == steps:
             break
         aba()

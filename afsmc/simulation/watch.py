@@ -1,0 +1,43 @@
+"""Where a running simulation is, for a progress display in another thread: engine, time reached, rate."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+#: Physics steps between two updates of :attr:`RunWatch.time` (a power of two: a mask test per step).
+EVERY = 256
+
+
+@dataclass
+class RunWatch:
+    """Filled in by :func:`afsmc.simulate` while it runs; read by whoever shows progress.
+
+    Attributes:
+        duration: Simulated time the run will cover [s] (set when it starts).
+        time: Simulated time reached [s], updated every :data:`EVERY` physics steps.
+        engine: ``"fast"`` or ``"reference"`` once the run has started; empty before.
+        fallback: Why the fast engine could not take the run, when it was asked for and could not.
+        started: ``time.perf_counter()`` when the loop started [s] (NaN before).
+    """
+
+    duration: float = 0.0
+    time: float = 0.0
+    engine: str = ""
+    fallback: str | None = None
+    started: float = field(default=float("nan"))
+
+    def start(self, duration: float, engine: str, fallback: str | None) -> None:
+        """Record the run's length and engine as its loop begins."""
+        self.duration, self.time, self.engine, self.fallback = duration, 0.0, engine, fallback
+        self.started = time.perf_counter()
+
+    def rate(self) -> float:
+        """Simulated seconds per wall-clock second so far (0 before any progress)."""
+        elapsed = time.perf_counter() - self.started
+        return self.time / elapsed if elapsed > 0 and self.time > 0 else 0.0
+
+    def left(self) -> float:
+        """Estimated wall-clock seconds to the end [s] (inf before any progress)."""
+        rate = self.rate()
+        return (self.duration - self.time) / rate if rate > 0 else float("inf")
