@@ -92,3 +92,24 @@ def test_durations_read_naturally() -> None:
     """Durations are shown in s, min:s or h:min."""
     assert (format_duration(42), format_duration(187), format_duration(7500)) == ("42s", "3m07s", "2h05m")
     assert format_duration(float("inf")) == "?"
+
+
+def test_summary_plot_uses_a_log_scale_beyond_a_decade() -> None:
+    """SMC's IAE 15 times the fuzzy laws' puts the IAE panel on a log scale, so theirs are not squashed."""
+    from afsmc.analysis.plotting import pyplot
+    from afsmc.experiments.campaign.plots import plot_summary
+
+    runs = np.arange(6)
+    table = ResultTable(
+        {
+            "run": runs,
+            "controller": np.array(["smc", "fsmc", "afsmc"] * 2),
+            "status": np.array(["ok"] * 6),
+            "iae": np.array([0.09, 0.006, 0.0058, 0.095, 0.0062, 0.006]),
+            "itae": np.array([0.05, 0.04, 0.04, 0.05, 0.04, 0.04]),
+            "chattering": np.array([9e8, 1e4, 1.8e4, 9e8, 1.1e4, 1.9e4]),
+        }
+    )
+    fig = plot_summary(table)
+    assert [ax.get_yscale() for ax in fig.axes] == ["log", "linear", "log"]
+    pyplot().close(fig)

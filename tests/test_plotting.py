@@ -54,3 +54,20 @@ def test_a_relay_gets_a_column_of_its_own_and_keeps_its_colour() -> None:
     assert len(fig.axes) == 4 and labels == [["smc"], ["fsmc", "afsmc"]]
     assert right.get_ylim()[1] < 10.0 < left.get_ylim()[1]  # the relay does not flatten the others
     assert len(set(colours.values())) == 3
+
+
+def test_pareto_plots_are_readable_across_less_than_a_decade_and_close_points() -> None:
+    """The Pareto plot of variants spanning less than a decade, two of them on the same spot, has a
+    few tick labels per axis and no text drawn over another (names go to the legend)."""
+    from figure_checks import overlapping_texts, tick_labels
+
+    from afsmc.analysis.plotting import plot_pareto
+
+    points = {f"FSMC K_f = {k}": (0.30 + 0.01 * k, 700.0 + 40.0 * k) for k in range(4)}
+    points |= {"AFSMC, derived scales": (0.331, 821.0), "AFSMC, paper's ±0.01": (0.33, 820.0)}
+    fig = plot_pareto(points, "pick-place: IAE against chattering of u_r")
+    axes = fig.axes[0]
+    assert 1 <= len(tick_labels(axes.xaxis)) <= 6 and 1 <= len(tick_labels(axes.yaxis)) <= 6
+    assert overlapping_texts(fig) == []
+    assert [t.get_text() for t in axes.get_legend().get_texts()] == list(points)
+    pyplot().close(fig)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -136,15 +136,38 @@ def plot_error_log(results: Sequence[SimulationResult]) -> Figure:
 
 
 def plot_pareto(points: Mapping[str, tuple[float, float]], title: str = "") -> Figure:
-    """IAE against chattering, one labelled point per controller and gain (log-log)."""
+    """IAE against chattering, one point per controller and gain, named in the legend.
+
+    A legend rather than labels beside the points: variants that land on the same spot (the
+    strongest fixed gain and AFSMC, say) would write their names over each other. An axis is
+    logarithmic when its values span more than a decade, else linear, with a few ticks either
+    way (log ticks across less than a decade pile up into an unreadable string).
+    """
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    for label, (error, chattering) in points.items():
-        ax.loglog(chattering, error, "o")
-        ax.annotate(label, (chattering, error), textcoords="offset points", xytext=(5, 4), fontsize=8)
+    markers = "osD^vP*Xh"
+    for k, (label, (error, chattering)) in enumerate(points.items()):
+        ax.plot(chattering, error, markers[k % len(markers)], ms=7, alpha=0.8, label=label)
+    values = np.array(list(points.values()), dtype=float).reshape(-1, 2)
+    _scale(ax.yaxis, values[:, 0], ax.set_yscale)
+    _scale(ax.xaxis, values[:, 1], ax.set_xscale)
     ax.set_xlabel("Σ chattering of u_r over joints [N·m/s]")
     ax.set_ylabel("Σ IAE over joints [rad·s]")
     ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
     ax.set_title(title or "IAE against chattering")
     fig.tight_layout()
     return fig
+
+
+def _scale(axis: Any, values: np.ndarray, set_scale: Callable[[str], None]) -> None:
+    """Log scale (a few labelled decades) when ``values`` span more than a decade, else linear."""
+    from matplotlib.ticker import LogLocator, MaxNLocator, NullFormatter
+
+    positive = values[np.isfinite(values) & (values > 0)]
+    if positive.size and positive.max() / positive.min() > 10.0:
+        set_scale("log")
+        axis.set_major_locator(LogLocator(base=10.0, numticks=6))
+        axis.set_minor_formatter(NullFormatter())
+    else:
+        axis.set_major_locator(MaxNLocator(5))

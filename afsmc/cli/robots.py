@@ -52,7 +52,11 @@ def _cmd_matrix(args: argparse.Namespace) -> int:
             print(f"  {row.robot}: {row.controller} {row.status}", file=sys.stderr, flush=True)
 
     rows = robot_matrix.robot_matrix(robots, controllers, duration, progress)
-    table = robot_matrix.format_matrix(rows)
+    table = (
+        robot_matrix.format_matrix(rows)
+        + "\n\n"
+        + "\n".join(f"- {line}" for line in robot_matrix.findings(rows))
+    )
     print(table)
     if args.markdown:
         write_text(args.markdown, table + "\n")
@@ -72,6 +76,6 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     matrix.add_argument(
         "--duration", type=float, default=1.5, help="simulated time of each run [s] (default 1.5)"
     )
-    matrix.add_argument("--markdown", metavar="FILE", help="also write the table here")
+    matrix.add_argument("--markdown", metavar="FILE", help="also write the table and its findings here")
     matrix.add_argument("--quiet", action="store_true", help="no progress lines")
     matrix.set_defaults(handler=_cmd_matrix)

@@ -18,6 +18,7 @@ from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.files import output_folder, write_figure, write_text
 from afsmc.core.validation import positive_float, step_count, steps_per_period
 from afsmc.design.paper import SCENARIOS
+from afsmc.design.sizing import design
 from afsmc.experiments import realistic
 from afsmc.experiments.ablation import (
     Ablation,
@@ -276,6 +277,10 @@ def surfaces_section(tracking: Comparison | None, out: Path) -> list[str]:
     from afsmc.fuzzy.plotting import save_paper_surfaces
 
     run = None if tracking is None else tracking.results.get("afsmc")
-    points = None if run is None else (run.e[::20].ravel(), (run.dq_d - run.dq)[::20].ravel())
+    points = None
+    if tracking is not None and run is not None:  # normalized by the scales the run's supervisor used
+        plan = design(RobotModel.planar_arm(), tracking.scenario, tracking.control_dt, None)
+        e, rate = run.e / plan.error_scale, (run.dq_d - run.dq) / plan.error_rate_scale
+        points = (e[::20].ravel(), rate[::20].ravel())
     surfaces = save_paper_surfaces(out, points)
     return ["## The fuzzy systems (Figs. 5 and 10)", "", *[f"![{p.stem}]({p.name})" for p in surfaces], ""]

@@ -136,3 +136,87 @@ def format_matrix(rows: Sequence[MatrixRow]) -> str:
         for r in rows
     ]
     return "\n".join(markdown_table(head, cells))
+
+
+def _span(values: Sequence[float], spec: str = ".2g") -> str:
+    """``a–b`` for the smallest and largest of ``values`` (``a`` when they are equal)."""
+    low, high = format(min(values), spec), format(max(values), spec)
+    return low if low == high else f"{low}–{high}"
+
+
+def _count(n: int, of: int, what: str) -> str:
+    """``all 20 robots``, ``none of the 20 robots`` or ``9 of 20 robots``."""
+    if n == of:
+        return f"all {of} {what}"
+    return f"none of the {of} {what}" if n == 0 else f"{n} of {of} {what}"
+
+
+def findings(rows: Sequence[MatrixRow]) -> list[str]:
+    """What the matrix says, in sentences computed from its columns (``afsmc matrix`` prints them)."""
+    by = {(r.robot, r.controller): r for r in rows}
+    robots = list(dict.fromkeys(r.robot for r in rows if r.controller != "-"))
+    lines = []
+    fuzzy = [by[(name, c)] for name in robots for c in ("fsmc", "afsmc") if (name, c) in by]
+    if fuzzy:
+        tracked = {r.robot for r in fuzzy if r.tracks}
+        both = [
+            name
+            for name in robots
+            if all(by.get((name, c)) and by[(name, c)].tracks for c in ("fsmc", "afsmc"))
+        ]
+        errors = {
+            name: max(float(np.max(by[(name, c)].late_error)) for c in ("fsmc", "afsmc")) for name in both
+        }
+        ratios = [r.torque_ratio for r in fuzzy if np.isfinite(r.torque_ratio)]
+        line = f"FSMC and AFSMC both track on {_count(len(both), len(robots), 'robots')}"
+        if errors:
+            best, worst = min(errors, key=errors.__getitem__), max(errors, key=errors.__getitem__)
+            line += (
+                f" (largest error after {SETTLE:g} s from {1e3 * errors[best]:.2g} mrad on {best} to "
+                f"{1e3 * errors[worst]:.2g} mrad on {worst})"
+            )
+        bounded = sum(r.within_bound for r in fuzzy)
+        line += f"; {bounded} of their {len(fuzzy)} runs stay within the certificate's bound"
+        if ratios:
+            line += f", using at most {100 * max(ratios):.0f} % of any actuator"
+        lines.append(line + ".")
+        if len(tracked) < len(robots):
+            lines.append(f"They do not track on {', '.join(n for n in robots if n not in tracked)}.")
+        gains = [
+            1 - float(np.max(by[(n, "afsmc")].late_error)) / float(np.max(by[(n, "fsmc")].late_error))
+            for n in robots
+            if (n, "afsmc") in by and (n, "fsmc") in by
+        ]
+        if gains:
+            below = sum(g > 0 for g in gains)
+            lines.append(
+                f"AFSMC's largest error is below FSMC's on {_count(below, len(gains), 'robots')}, "
+                f"by {_span([100 * g for g in gains])} %."
+            )
+    ctc = [by[(n, "ctc")] for n in robots if (n, "ctc") in by]
+    if ctc:
+        lost = [r.robot for r in ctc if r.status != "ok"]
+        tracking = sum(r.tracks for r in ctc)
+        lines.append(
+            f"CTC, the model-only baseline without a robust term, tracks to {TOLERANCE:g} rad on "
+            f"{_count(tracking, len(ctc), 'robots')}: the stated disturbance moves it by "
+            f"{_span([float(np.max(r.late_error)) for r in ctc])} rad"
+            + (f", and on {len(lost)} robots it loses tracking or leaves the joint limits." if lost else ".")
+        )
+    smc = [(by[(n, "smc")], by.get((n, "fsmc"))) for n in robots if (n, "smc") in by]
+    if smc:
+        tracking = sum(r.tracks for r, _ in smc)
+        ratios = [r.chattering / f.chattering for r, f in smc if f is not None and f.chattering > 0]
+        lost = [r.robot for r, _ in smc if r.status != "ok"]
+        line = f"SMC's relay tracks to {TOLERANCE:g} rad on {_count(tracking, len(smc), 'robots')}"
+        if ratios:
+            decades = [float(np.log10(x)) for x in ratios if x > 0]
+            above = sum(x >= 1e4 for x in ratios)
+            line += (
+                f"; its reaching torque chatters 10^{min(decades):.1f}–10^{max(decades):.1f} times as much "
+                f"as FSMC's (more than 10^4 times on {_count(above, len(ratios), 'robots')})"
+            )
+        if lost:
+            line += f"; on {', '.join(lost)} it loses tracking or leaves the joint limits"
+        lines.append(line + ".")
+    return lines

@@ -31,8 +31,9 @@ def plot_summary(
 ) -> Figure:
     """One panel per index with one box (or violin) per controller, over its ``ok`` runs.
 
-    A panel uses a log scale when its values span more than two decades. Each tick label
-    gives the controller's divergence rate.
+    A panel uses a log scale when its values span more than a decade (SMC's IAE beside the
+    fuzzy laws' would squash theirs to zero on a linear one). Each tick label gives the
+    controller's divergence rate.
     """
     if kind not in KINDS:
         raise InvalidParameterError("kind", kind, f"one of {', '.join(KINDS)}")
@@ -57,7 +58,7 @@ def plot_summary(
                 ax.violinplot(present, positions=positions, showmedians=True)
             values = np.concatenate(present)
             positive = values[values > 0]
-            if positive.size and positive.max() / positive.min() > 100.0:
+            if positive.size and positive.max() / positive.min() > 10.0:
                 ax.set_yscale("log")
         ax.set_xticks(range(1, len(controllers) + 1), labels)
         ax.set_title(SUMMARY_METRICS.get(metric, metric))

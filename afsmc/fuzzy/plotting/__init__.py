@@ -56,18 +56,25 @@ def save_paper_surfaces(
 ) -> list[Path]:
     """The control surfaces of the paper's reaching law (Fig. 5) and supervisor (Fig. 10) as PNGs.
 
+    The supervisor is drawn on the inputs it evaluates, e/E and ė/Ė in [-1, 1] (the paper's
+    Fig. 10 is that surface with E = Ė = 0.01), so that the operating points of a run whose
+    scales were derived sit where its supervisor saw them.
+
     Args:
         out: Existing folder.
-        supervisor_points: ``(e [rad], ė [rad/s])`` a run passed through, drawn on Fig. 10.
+        supervisor_points: ``(e/E, ė/Ė)`` a run passed through [-], normalized by its own
+            scales, drawn on Fig. 10.
 
     Returns:
         ``fuzzy_reaching_surface.png`` and ``fuzzy_supervisor_surface.png`` in ``out``.
     """
     folder = Path(out)
+    normalized = supervisor(1.0)
     return [
         save_figure(plot_control_surface(reaching_law()), folder / "fuzzy_reaching_surface.png"),
         save_figure(
-            plot_control_surface(supervisor(), supervisor_points), folder / "fuzzy_supervisor_surface.png"
+            plot_control_surface(normalized, supervisor_points, labels=("e / E", "ė / Ė")),
+            folder / "fuzzy_supervisor_surface.png",
         ),
     ]
 

@@ -59,6 +59,7 @@ def plot_surface(
     output: int = 0,
     fixed: Sequence[float] | None = None,
     ax: Axes | None = None,
+    labels: tuple[str, str] | None = None,
 ) -> Figure:
     """The control surface as a 3-D surface or a heat map, optionally with operating points.
 
@@ -72,6 +73,7 @@ def plot_surface(
         output: Which output to draw.
         fixed: Values of the other inputs (see :func:`surface_grid`).
         ax: Axes to draw into (3-D axes for ``"3d"``); a new figure when None.
+        labels: Axis labels of the two inputs; default their variables' names.
     """
     engine = general(system)
     X, Y, Z = surface_grid(engine, resolution, inputs, output, fixed)
@@ -79,6 +81,8 @@ def plot_surface(
     out_name = engine.outputs[output].name
     if kind not in ("3d", "heatmap"):
         raise InvalidParameterError("kind", kind, "'3d' or 'heatmap'")
+    from matplotlib.ticker import MaxNLocator
+
     fig: Any = new_figure(figsize=(6.4, 5.0), layout="constrained") if ax is None else ax.get_figure()
     axes: Any = ax
     if axes is None:
@@ -99,7 +103,8 @@ def plot_surface(
         axes.plot_surface(X, Y, Z, cmap="viridis", linewidth=0.0, antialiased=True, alpha=0.9)
         if px is not None:
             axes.scatter(px, py, pz, color="crimson", s=4, depthshade=False, label="operating points")
-        axes.set_zlabel(out_name)
+        axes.zaxis.set_major_locator(MaxNLocator(5))
+        axes.set_zlabel(out_name, labelpad=12)  # clear of the tick labels
     else:
         mesh = axes.pcolormesh(X, Y, Z, shading="auto", cmap="viridis")
         axes.contour(X, Y, Z, levels=9, colors="white", linewidths=0.5, alpha=0.6)
@@ -108,21 +113,25 @@ def plot_surface(
             axes.scatter(px, py, color="crimson", s=4, label="operating points")
     if px is not None:
         axes.legend(loc="upper left", fontsize=8, markerscale=3)
-    from matplotlib.ticker import MaxNLocator
-
     for axis in (axes.xaxis, axes.yaxis):
         axis.set_major_locator(MaxNLocator(5))
-    axes.set_xlabel(vx.name)
-    axes.set_ylabel(vy.name)
-    axes.set_title(f"{engine.name}: {out_name}({vx.name}, {vy.name})")
+    x_label, y_label = labels or (vx.name, vy.name)
+    pad = 16 if kind == "3d" else None  # a 3-D axis's label sits on its tick labels otherwise
+    axes.set_xlabel(x_label, labelpad=pad)
+    axes.set_ylabel(y_label, labelpad=pad)
+    axes.set_title(f"{engine.name}: {out_name}({x_label}, {y_label})")
     return fig  # type: ignore[no-any-return]
 
 
 def plot_control_surface(
-    system: AnySystem, points: tuple[ArrayLike, ArrayLike] | None = None, resolution: int = 61
+    system: AnySystem,
+    points: tuple[ArrayLike, ArrayLike] | None = None,
+    resolution: int = 61,
+    labels: tuple[str, str] | None = None,
 ) -> Figure:
     """The control surface as a 3-D surface beside its heat map (the paper's Figs. 5 and 10)."""
     fig = new_figure(figsize=(12.0, 5.0), layout="constrained")
-    plot_surface(system, "3d", points, resolution, ax=fig.add_subplot(1, 2, 1, projection="3d"))
-    plot_surface(system, "heatmap", points, resolution, ax=fig.add_subplot(1, 2, 2))
+    axes = fig.add_subplot(1, 2, 1, projection="3d")
+    plot_surface(system, "3d", points, resolution, ax=axes, labels=labels)
+    plot_surface(system, "heatmap", points, resolution, ax=fig.add_subplot(1, 2, 2), labels=labels)
     return fig
