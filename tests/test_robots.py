@@ -10,13 +10,12 @@ import numpy as np
 import pytest
 
 from afsmc import PLANAR_GRAVITY, ModelLoadError, RobotModel, UnknownNameError
-from afsmc.core.exceptions import MeshNotFoundError
 from afsmc.model.registry import (
     HOME_MARGIN,
     ROBOT_DEFAULTS,
     describe_robot,
+    home_configuration,
     load_robot,
-    resolve_mesh,
     robot_names,
 )
 
@@ -176,54 +175,6 @@ def test_reduced_limits_are_those_of_the_kept_joints() -> None:
 # -- meshes and visuals ----------------------------------------------------------------
 
 
-def test_resolve_mesh_finds_every_ur5_mesh() -> None:
-    """Every package:// mesh of ur5 resolves to an existing file under example-robot-data's folder."""
-    desc = describe_robot("ur5")
-    uris = mesh_uris(desc.urdf)
-    assert uris and all(uri.startswith("package://") for uri in uris)
-    for uri in uris:
-        path = resolve_mesh(uri, desc.urdf, desc.package_dirs)
-        assert path is not None and path.is_file()
-        assert path == desc.package_dirs[-1] / uri[len("package://") :]
-
-
-def test_bogus_package_mesh_lists_the_searched_folders(tmp_path: Path) -> None:
-    """A package:// mesh found nowhere raises MeshNotFoundError listing the folders searched, in order."""
-    path = ur5_copy(tmp_path, {UR5_BASE_MESH: "package://nowhere/base.dae"})
-    extra = tmp_path / "extra"
-    erd = describe_robot("ur5").package_dirs[-1]
-    with pytest.raises(MeshNotFoundError) as exc:
-        load_robot(path, package_dirs=[extra])
-    assert exc.value.uri == "package://nowhere/base.dae"
-    assert exc.value.searched == (str(extra), str(tmp_path), str(erd))
-    assert str(exc.value) == (
-        f"mesh 'package://nowhere/base.dae' not found; searched: {extra}, {tmp_path}, {erd}"
-    )
-    assert isinstance(exc.value, ModelLoadError)
-
-
-def test_relative_mesh_resolves_against_the_urdf_folder(tmp_path: Path) -> None:
-    """A relative mesh path is found next to the URDF, and the visual model loads that file."""
-    desc = describe_robot("ur5")
-    source = resolve_mesh(UR5_BASE_MESH, desc.urdf, desc.package_dirs)
-    assert source is not None
-    (tmp_path / "meshes").mkdir()
-    shutil.copy(source, tmp_path / "meshes" / "base.dae")
-    path = ur5_copy(tmp_path, {UR5_BASE_MESH: "meshes/base.dae"})
-    assert resolve_mesh("meshes/base.dae", path, ()) == tmp_path / "meshes" / "base.dae"
-    robot = load_robot(path, visuals=True)
-    assert robot.visual_model is not None
-    assert robot.visual_model.geometryObjects[0].meshPath == str(tmp_path / "meshes" / "base.dae")
-
-
-def test_missing_relative_mesh_lists_the_urdf_folder(tmp_path: Path) -> None:
-    """A relative mesh that is not beside the URDF raises MeshNotFoundError naming the URDF's folder."""
-    path = ur5_copy(tmp_path, {UR5_BASE_MESH: "meshes/missing.dae"})
-    with pytest.raises(MeshNotFoundError) as exc:
-        load_robot(path)
-    assert str(exc.value) == f"mesh 'meshes/missing.dae' not found; searched: {tmp_path}"
-
-
 def test_visuals_load_one_geometry_per_visual_mesh() -> None:
     """ur5 with visuals=True has a visual model with one existing mesh file per <visual> of the URDF."""
     robot = load_robot("ur5", visuals=True)
@@ -256,11 +207,11 @@ def test_home_comes_from_the_srdf_default_posture() -> None:
         s for s in ElementTree.parse(desc.srdf).getroot().iter("group_state") if s.get("name") == "default"
     )
     values = {str(j.get("name")): float(str(j.get("value"))) for j in state.iter("joint")}
-    full = load_robot("panda", joints=[*PANDA_ARM, "panda_finger_joint1", "panda_finger_joint2"])
+    full = RobotModel.from_urdf(desc.urdf)  # the fingers too (load_robot refuses to control the mimic one)
     low, high = full.position_limits
     margin = HOME_MARGIN * (high - low)
     expected = np.clip([values.get(name, 0.0) for name in full.joint_names], low + margin, high - margin)
-    np.testing.assert_array_equal(full.home, expected)
+    np.testing.assert_array_equal(home_configuration(full, desc), expected)
     assert np.any(expected != [values.get(name, 0.0) for name in full.joint_names])  # the fingers sit at 0
     np.testing.assert_array_equal(load_robot("panda").home, [values[name] for name in PANDA_ARM])
 

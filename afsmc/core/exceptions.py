@@ -80,17 +80,6 @@ class SimulationDivergedError(AfsmcError):
         super().__init__(f"simulation diverged at t = {time:.4f} s: {reason}")
 
 
-class MeshNotFoundError(ModelLoadError):
-    """A mesh named by a URDF is in none of the searched folders."""
-
-    def __init__(self, uri: str, searched: list[str]) -> None:
-        self.uri = uri
-        self.searched = tuple(searched)
-        Exception.__init__(self, f"mesh {uri!r} not found; searched: {', '.join(searched) or 'nothing'}")
-        self.path = uri
-        self.reason = "mesh not found"
-
-
 class InputRangeError(AfsmcError, ValueError):
     """An input of a fuzzy system lies outside its universe and the policy is ``"raise"``.
 

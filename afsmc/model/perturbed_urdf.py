@@ -6,6 +6,7 @@ and reused like any other robot description.
 
 from __future__ import annotations
 
+import io
 from collections.abc import Sequence
 from pathlib import Path
 from xml.etree import ElementTree
@@ -14,8 +15,8 @@ import numpy as np
 
 from afsmc.core.exceptions import ModelLoadError, UnknownNameError
 from afsmc.core.files import atomic_file
+from afsmc.model.meshes import find_mesh
 from afsmc.model.mismatch import ModelMismatch
-from afsmc.model.registry import resolve_mesh
 from afsmc.model.robot import RobotModel
 
 #: Name of the link that carries the payload in a perturbed URDF.
@@ -28,6 +29,7 @@ def write_perturbed_urdf(
     out: str | Path,
     payload_link: str,
     package_dirs: Sequence[Path] = (),
+    text: str | None = None,
 ) -> Path:
     """Write ``source`` with every link's mass and inertia scaled and a payload link added.
 
@@ -42,6 +44,8 @@ def write_perturbed_urdf(
         out: File to write.
         payload_link: URDF link that carries the payload.
         package_dirs: Folders for ``package://`` URIs (mesh names are written unchanged).
+        text: The URDF's text as loaded (``RobotModel.urdf_text``: tool extensions removed,
+            inertias balanced); ``None`` reads ``source``.
 
     Raises:
         UnknownNameError: ``payload_link`` is not a link of the URDF (the links are listed).
@@ -49,11 +53,14 @@ def write_perturbed_urdf(
     import yourdfpy
 
     def handler(fname: str) -> str:
-        return str(resolve_mesh(fname, Path(source), package_dirs) or fname)
+        return str(find_mesh(fname, Path(source), package_dirs).path or fname)
 
     try:
         urdf = yourdfpy.URDF.load(
-            str(source), build_scene_graph=False, load_meshes=False, filename_handler=handler
+            str(source) if text is None else io.BytesIO(text.encode("utf-8")),
+            build_scene_graph=False,
+            load_meshes=False,
+            filename_handler=handler,
         )
     except Exception as exc:  # yourdfpy raises lxml, ValueError or its own errors
         raise ModelLoadError(str(source), f"yourdfpy cannot read it ({exc})") from exc
@@ -97,7 +104,12 @@ def check_mismatch(robot: RobotModel, mismatch: ModelMismatch) -> None:
     """
     if mismatch.payload > 0.0 and robot.urdf is not None:
         frame = robot.payload_carrier(mismatch.payload_frame)
-        links = [str(link.get("name")) for link in ElementTree.parse(robot.urdf).getroot().findall("link")]
+        root = (
+            ElementTree.fromstring(robot.urdf_text)
+            if robot.urdf_text
+            else ElementTree.parse(robot.urdf).getroot()
+        )
+        links = [str(link.get("name")) for link in root.findall("link")]
         if frame not in links:
             raise UnknownNameError("payload link", frame, links)
     robot.perturbed(mismatch)
@@ -116,7 +128,7 @@ def perturbed_model_file(robot: RobotModel, mismatch: ModelMismatch, out: str | 
     if robot.urdf is None:
         raise ModelLoadError(robot.source, "no URDF to perturb")
     frame = robot.payload_carrier(mismatch.payload_frame)
-    path = write_perturbed_urdf(robot.urdf, mismatch, out, frame, robot.package_dirs)
+    path = write_perturbed_urdf(robot.urdf, mismatch, out, frame, robot.package_dirs, robot.urdf_text)
     plant = RobotModel.from_urdf(path, gravity=robot.gravity)
     plant.package_dirs, plant.end_effector = robot.package_dirs, robot.end_effector
     if robot.reduction is not None:

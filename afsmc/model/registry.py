@@ -1,26 +1,30 @@
 """Robots by name: the bundled planar arm and the manipulators of example-robot-data.
 
 A robot is named by a URDF path or a registry name. :func:`load_robot` resolves either,
-checks that every ``package://`` mesh exists, optionally keeps only some joints (locking the
-others), and returns a :class:`~afsmc.model.robot.RobotModel`. Per-robot defaults (home posture,
-controlled joints, end-effector frame) are data in :data:`ROBOT_DEFAULTS`.
+loads it (meshes are looked up but only the viewer needs them: a missing one is a warning),
+optionally keeps only some joints (locking the others), and returns a
+:class:`~afsmc.model.robot.RobotModel`. A registry name gets its defaults (home posture,
+controlled joints, end-effector frame) from :data:`ROBOT_DEFAULTS`; a URDF file, whatever it is
+called, gets them from its contents (:mod:`afsmc.model.joint_roles`: the gripper locked, the
+end effector the link it hangs from).
 """
 
 from __future__ import annotations
 
-import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 from typing import Any
+from xml.etree import ElementTree
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from afsmc.core.dependencies import optional_import
-from afsmc.core.exceptions import InvalidParameterError, MeshNotFoundError, ModelLoadError, UnknownNameError
+from afsmc.core.exceptions import InvalidParameterError, ModelLoadError, UnknownNameError
 from afsmc.core.validation import text
+from afsmc.model.meshes import find_mesh, mesh_uris, mesh_warnings
 from afsmc.model.robot import PLANAR_GRAVITY, RobotModel, bundled_urdf
 
 BUNDLED = "planar_3dof"
@@ -86,6 +90,7 @@ class RobotDescription:
         srdf: SRDF with reference postures, if any.
         posture: Name of the SRDF posture used as home.
         gravity: Gravity to use [m/s^2]; ``None`` keeps Pinocchio's (0, 0, -9.81).
+        registered: Named by a registry name (a URDF path never is, whatever its file name).
     """
 
     name: str
@@ -94,11 +99,12 @@ class RobotDescription:
     srdf: Path | None = None
     posture: str | None = None
     gravity: tuple[float, float, float] | None = None
+    registered: bool = True
 
     @property
     def defaults(self) -> RobotDefaults:
-        """The robot's defaults (empty for a URDF that is not in the registry)."""
-        return ROBOT_DEFAULTS.get(self.name, RobotDefaults())
+        """The registry's defaults for a registry name; none for a URDF path (its contents decide)."""
+        return ROBOT_DEFAULTS[self.name] if self.registered else RobotDefaults()
 
 
 def robot_names() -> list[str]:
@@ -127,7 +133,9 @@ def describe_robot(spec: str | Path, package_dirs: Sequence[str | Path] = ()) ->
             raise ModelLoadError(
                 str(path), "no such file" if not path.is_dir() else "a folder, not a URDF file"
             )
-        return RobotDescription(path.stem, path, (*extra, path.parent, *_erd_package_dirs()))
+        return RobotDescription(
+            path.stem, path, (*extra, path.parent, *_erd_package_dirs()), registered=False
+        )
     raise UnknownNameError("robot", str(spec), robot_names(), suggest=True)
 
 
@@ -147,24 +155,29 @@ def load_robot(
     locked_configuration: ArrayLike | None = None,
     gravity: ArrayLike | None = None,
     visuals: bool = False,
+    balance_inertia: bool = False,
 ) -> RobotModel:
     """Load a robot by name or URDF path, optionally keeping only some of its joints.
 
     Args:
         spec: A registry name (see :func:`robot_names`) or a URDF file.
         joints: Joints to control; the others are locked at ``locked_configuration``.
-            ``None`` uses the robot's defaults (every movable joint if it has none).
-        package_dirs: Extra folders to search for ``package://`` meshes (searched first).
+            ``None`` uses the registry's defaults for a registry name, and for a URDF file every
+            movable joint but the gripper's and those that cannot move (each locking is a
+            line of ``robot.warnings``).
+        package_dirs: Extra folders to search for meshes (searched first).
         locked_configuration: Full-model configuration where locked joints are held;
             ``None`` uses the home posture.
         gravity: Gravity vector [m/s^2]; ``None`` uses the robot's (in-plane for the
             bundled arm, -z otherwise).
-        visuals: Also load the visual geometry (for Meshcat); checks the meshes.
+        visuals: Also load the visual geometry (for Meshcat), with stand-ins for missing meshes.
+        balance_inertia: Repair inertias that violate the triangle inequality instead of
+            refusing them (see :mod:`afsmc.model.inertial_checks`).
 
     Raises:
         UnknownNameError: An unknown robot name or joint name (the known ones are listed).
-        ModelLoadError: The URDF is missing, does not parse, or has no movable joints.
-        MeshNotFoundError: A mesh of the URDF cannot be found in any package directory.
+        ModelLoadError: The URDF is missing, does not parse, is not physical, has no movable
+            joints, or a joint to control cannot be controlled (planar, mimic, immobile).
     """
     if joints is not None:
         if isinstance(joints, str) or not all(isinstance(j, str) and j for j in joints):
@@ -172,25 +185,43 @@ def load_robot(
         if len(set(joints)) != len(joints):
             raise InvalidParameterError("joints", list(joints), "joint names without repeats")
     desc = describe_robot(spec, package_dirs)
-    check_meshes(desc.urdf, desc.package_dirs)
-    robot = RobotModel.from_urdf(desc.urdf, desc.gravity if gravity is None else gravity)
+    robot = RobotModel.from_urdf(desc.urdf, desc.gravity if gravity is None else gravity, balance_inertia)
     robot.name = desc.name
     robot.package_dirs = desc.package_dirs
     if visuals:
         robot.load_visuals()
+    else:
+        lookups = [find_mesh(uri, desc.urdf, desc.package_dirs) for uri in mesh_uris(_root(robot))]
+        robot.warnings += mesh_warnings(lookups, [desc.urdf.parent, *desc.package_dirs])
     home = home_configuration(robot, desc)
     robot.home = home
-    chosen = joints if joints is not None else desc.defaults.joints
-    if chosen is not None and list(chosen) != robot.joint_names:
+    chosen = list(joints) if joints is not None else _default_joints(robot, desc)
+    robot.roles.check_controlled(str(desc.urdf), chosen)
+    if chosen != robot.joint_names:
         held = (
             home
             if locked_configuration is None
             else robot.check_configuration("locked_configuration", locked_configuration)
         )
         robot = robot.reduced(chosen, held)
-    if desc.defaults.end_effector is not None and robot.model.existFrame(desc.defaults.end_effector):
-        robot.end_effector = desc.defaults.end_effector
+    robot.check_one_dof()
+    end_effector = desc.defaults.end_effector if desc.registered else robot.roles.hand
+    if end_effector is not None and robot.model.existFrame(end_effector):
+        robot.end_effector = end_effector
     return robot
+
+
+def _root(robot: RobotModel) -> ElementTree.Element:
+    return ElementTree.fromstring(robot.urdf_text or "<robot/>")
+
+
+def _default_joints(robot: RobotModel, desc: RobotDescription) -> list[str]:
+    """The registry's joints for a registry name; for a file, those its contents leave (with notices)."""
+    if desc.registered:
+        return list(desc.defaults.joints or robot.joint_names)
+    kept, notices = robot.roles.default_joints(robot.joint_names)
+    robot.warnings += notices
+    return kept
 
 
 #: Share of a joint's range a home taken from the SRDF or the neutral posture keeps from its limits.
@@ -201,7 +232,8 @@ def home_configuration(robot: RobotModel, desc: RobotDescription) -> np.ndarray:
     """Home posture of the full model: the registry's, else the SRDF's, else neutral.
 
     A home not set by the registry is moved off any limit it sits on, to
-    :data:`HOME_MARGIN` of the joint's range inside it, so that a motion around it has room.
+    :data:`HOME_MARGIN` of the joint's range inside it, so that a motion around it has room
+    (every joint with a range: revolute and prismatic; continuous joints have none).
     """
     if desc.defaults.home is not None:
         return robot.check_configuration("home", desc.defaults.home)
@@ -209,36 +241,14 @@ def home_configuration(robot: RobotModel, desc: RobotDescription) -> np.ndarray:
     if desc.srdf is not None and desc.posture is not None:
         postures = robot.reference_configurations(desc.srdf)
         home = postures.get(desc.posture, home)
-    if robot.nq != robot.nv:
-        return home
     low, high = robot.position_limits
-    bounded = np.isfinite(low) & np.isfinite(high) & (high > low)
+    ranged = np.zeros(robot.nq, dtype=bool)
+    for joint in robot.model.joints[1:]:
+        if joint.nq == joint.nv:  # q is the joint's coordinates (not cos, sin)
+            ranged[joint.idx_q : joint.idx_q + joint.nq] = True
+    bounded = ranged & np.isfinite(low) & np.isfinite(high) & (high >= low)
     margin = HOME_MARGIN * np.where(bounded, high - low, 0.0)
     return np.where(bounded, np.clip(home, low + margin, high - margin), home)
-
-
-_MESH = re.compile(r"""<mesh\s[^>]*filename\s*=\s*["']([^"']+)["']""")
-
-
-def check_meshes(urdf: Path, package_dirs: Sequence[Path]) -> None:
-    """Raise :class:`MeshNotFoundError` for the first mesh that no package directory holds."""
-    for uri in dict.fromkeys(_MESH.findall(urdf.read_text(encoding="utf-8", errors="replace"))):
-        if resolve_mesh(uri, urdf, package_dirs) is None:
-            tried = [str(d) for d in package_dirs] if uri.startswith("package://") else [str(urdf.parent)]
-            raise MeshNotFoundError(uri, tried)
-
-
-def resolve_mesh(uri: str, urdf: Path, package_dirs: Sequence[Path]) -> Path | None:
-    """File of a mesh URI (``package://pkg/rel``, ``file://``, or relative to the URDF)."""
-    if uri.startswith("package://"):
-        for base in package_dirs:
-            candidate = base / uri[len("package://") :]
-            if candidate.is_file():
-                return candidate
-        return None
-    path = Path(uri[len("file://") :] if uri.startswith("file://") else uri)
-    path = path if path.is_absolute() else urdf.parent / path
-    return path if path.is_file() else None
 
 
 @cache

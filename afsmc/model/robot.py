@@ -19,16 +19,14 @@ from numpy.typing import ArrayLike
 from afsmc.core.exceptions import InvalidParameterError, ModelLoadError, UnknownNameError
 from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint
+from afsmc.model.inertial_checks import check_inertials
+from afsmc.model.joint_roles import JointRoles, joint_roles
+from afsmc.model.meshes import visual_urdf
 from afsmc.model.mismatch import ModelMismatch
-from afsmc.model.urdf_checks import (
-    check_model,
-    check_xml,
-    native_stderr,
-    open_empty_ranges,
-    parser_reason,
-    xml_hint,
-)
+from afsmc.model.urdf_checks import check_model, check_structure, native_stderr, parser_reason
+from afsmc.model.urdf_text import read_urdf
 
+LOCK_HINT = "lock it by naming the others in --joints"
 #: Gravity of the bundled planar arm: its joints turn about z, so "down" is -y [m/s^2].
 PLANAR_GRAVITY = (0.0, -9.81, 0.0)
 
@@ -39,6 +37,23 @@ def bundled_urdf(name: str = "planar_3dof") -> Path:
     if not path.is_file():
         raise ModelLoadError(str(path), "no such bundled URDF")
     return path
+
+
+def _open_placeholder_limits(model: pin.Model, roles: JointRoles) -> list[str]:
+    """Read the joints whose ``<limit>`` is all zeros as unlimited (in ``model``); the warning, if any."""
+    joints = [name for name in roles.placeholder if model.existJointName(name)]
+    if not joints:
+        return []
+    low, high = model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
+    for name in joints:
+        joint = model.joints[model.getJointId(name)]
+        low[joint.idx_q : joint.idx_q + joint.nq] = -np.inf
+        high[joint.idx_q : joint.idx_q + joint.nq] = np.inf
+    model.lowerPositionLimit, model.upperPositionLimit = low, high
+    return [
+        f"joints {', '.join(joints)} give lower = upper = effort = velocity = 0 (no limit set, as CAD "
+        "exporters write): read as no position, velocity or effort limit"
+    ]
 
 
 class RobotModel:
@@ -53,8 +68,14 @@ class RobotModel:
         if model.nv == 0:
             raise ModelLoadError(source, "the model has no movable joints")
         self.model = model
-        #: What loading found and worked around, one line each (e.g. limits not given).
-        self.warnings: list[str] = open_empty_ranges(model)
+        #: What loading found and worked around, one line each (e.g. tool extensions ignored).
+        self.warnings: list[str] = []
+        #: The roles of the URDF's joints (grippers, mimic, immobile); empty without a URDF.
+        self.roles = JointRoles()
+        #: The URDF's text as Pinocchio loaded it (tool extensions removed, inertias balanced).
+        self.urdf_text: str | None = None
+        #: Inertias that violate the triangle inequality were balanced (``--balance-inertia``).
+        self.balance_inertia = False
         self.data = model.createData()
         self.source = source
         #: Short name for tables: the registry name, or the URDF's file name without suffix.
@@ -73,34 +94,34 @@ class RobotModel:
         self.visual_model: pin.GeometryModel | None = None
 
     @classmethod
-    def from_urdf(cls, path: str | Path, gravity: ArrayLike | None = None) -> RobotModel:
-        """Load a URDF.
+    def from_urdf(
+        cls, path: str | Path, gravity: ArrayLike | None = None, balance_inertia: bool = False
+    ) -> RobotModel:
+        """Load a URDF, checking it in the order that names the real problem.
+
+        The file, its XML and xacro (:func:`~afsmc.model.urdf_text.read_urdf`), its structure
+        (:func:`~afsmc.model.urdf_checks.check_structure`), its dynamics
+        (:func:`~afsmc.model.inertial_checks.check_inertials`, then the mass matrix). Meshes are
+        not read: only a viewer needs them (:meth:`load_visuals`).
 
         Args:
             path: URDF file.
             gravity: Gravity vector in the world frame [m/s^2]; ``None`` keeps Pinocchio's
                 default (0, 0, -9.81).
+            balance_inertia: Repair inertias that violate the triangle inequality (MuJoCo's
+                ``balanceinertia``) instead of refusing them; each is named in :attr:`warnings`.
 
         Raises:
-            ModelLoadError: The file does not exist or does not parse.
+            ModelLoadError: The file does not exist, does not parse, or is not physical.
         """
         path = Path(path)
-        if not path.is_file():
-            raise ModelLoadError(str(path), "no such file")
-        try:
-            text = path.read_text(encoding="utf-8")
-        except UnicodeDecodeError as exc:
-            raise ModelLoadError(str(path), f"not UTF-8 text (byte {exc.start})") from exc
-        try:
-            root = ElementTree.fromstring(text)
-        except ElementTree.ParseError as exc:
-            raise ModelLoadError(str(path), f"not valid XML ({exc}){xml_hint(text)}") from exc
-        if root.tag != "robot":
-            raise ModelLoadError(str(path), f"root element is <{root.tag}>, not <robot>")
-        check_xml(path, root)
+        urdf = read_urdf(path)
+        check_structure(path, urdf.root)
+        balanced = check_inertials(path, urdf.root, balance_inertia)
+        text = ElementTree.tostring(urdf.root, encoding="unicode") if balanced else urdf.text
         with native_stderr() as parser_output:  # urdfdom prints to fd 2: keep it out of our one line
             try:
-                model = pin.buildModelFromUrdf(str(path))
+                model = pin.buildModelFromXML(text)
             except (RuntimeError, ValueError) as exc:
                 failure: Exception | None = exc
             else:
@@ -108,8 +129,12 @@ class RobotModel:
         if failure is not None:
             reason = parser_reason(failure, parser_output)
             raise ModelLoadError(str(path), f"URDF does not parse ({reason})") from failure
+        roles = joint_roles(urdf.root)
+        warnings = [*urdf.warnings, *balanced, *_open_placeholder_limits(model, roles)]
         check_model(str(path), model, pin.neutral(model))
         robot = cls(model, str(path), urdf=path)
+        robot.warnings, robot.roles, robot.urdf_text = warnings, roles, text
+        robot.balance_inertia = balance_inertia
         if gravity is not None:
             robot.set_gravity(gravity)
         return robot
@@ -135,6 +160,29 @@ class RobotModel:
     def joint_names(self) -> list[str]:
         """Names of the movable joints, in the order of q."""
         return [str(name) for name in list(self.model.names)[1:]]
+
+    @property
+    def joint_units(self) -> list[str]:
+        """Unit of each degree of freedom's position: ``"m"`` for prismatic joints, ``"rad"`` otherwise."""
+        units = []
+        for joint in self.model.joints[1:]:
+            prismatic = joint.shortname().startswith("JointModelP") and "Planar" not in joint.shortname()
+            units += ["m" if prismatic else "rad"] * joint.nv
+        return units
+
+    def check_one_dof(self) -> None:
+        """Refuse a model with a joint of several degrees of freedom (planar, floating): one line naming it.
+
+        Raises:
+            ModelLoadError: Naming the joint and the way out (lock it with ``--joints``).
+        """
+        for name, joint in zip(self.joint_names, self.model.joints[1:], strict=True):
+            if joint.nv != 1:
+                raise ModelLoadError(
+                    self.source,
+                    f"joint {name!r} has {joint.nv} degrees of freedom ({joint.shortname()}): afsmc "
+                    f"controls one-DOF joints (revolute, continuous, prismatic); {LOCK_HINT}",
+                )
 
     @property
     def frame_names(self) -> list[str]:
@@ -225,14 +273,26 @@ class RobotModel:
         return {str(entry.key()): np.array(entry.data(), dtype=float) for entry in refs}
 
     def load_visuals(self) -> pin.GeometryModel:
-        """Load (once) and return the visual geometry of the URDF, for viewers."""
+        """Load (once) and return the visual geometry of the URDF, for viewers.
+
+        A mesh that is missing or cannot be read is drawn from the link's collision geometry
+        or as its inertia box (:func:`~afsmc.model.meshes.visual_urdf`), with a line in
+        :attr:`warnings`.
+
+        Raises:
+            ModelLoadError: The robot has no URDF, or Pinocchio cannot build its geometry.
+        """
         if self.visual_model is None:
-            if self.urdf is None:
+            if self.urdf is None or self.urdf_text is None:
                 raise ModelLoadError(self.source, "no URDF to load visual geometry from")
-            dirs = [str(d) for d in self.package_dirs]
-            self.visual_model = pin.buildGeomFromUrdf(
-                self.model, str(self.urdf), pin.VISUAL, package_dirs=dirs
-            )
+            text, warnings = visual_urdf(ElementTree.fromstring(self.urdf_text), self.urdf, self.package_dirs)
+            with native_stderr() as parser_output:
+                try:
+                    self.visual_model = pin.buildGeomFromUrdfString(self.model, text, pin.VISUAL)
+                except (RuntimeError, ValueError) as exc:
+                    reason = parser_reason(exc, parser_output)
+                    raise ModelLoadError(self.source, f"cannot build its visual geometry ({reason})") from exc
+            self.warnings += [w for w in warnings if w not in self.warnings]
         return self.visual_model
 
     def reduced(self, joints: Sequence[str], locked_configuration: ArrayLike) -> RobotModel:
@@ -253,10 +313,9 @@ class RobotModel:
         else:
             model = pin.buildReducedModel(self.model, lock, q_locked)
         robot = RobotModel(model, f"{self.source} [{', '.join(joints)}]", urdf=self.urdf)
+        self._hand_down(robot)
         robot.visual_model = visuals
-        robot.name = self.name
         robot.package_dirs = self.package_dirs
-        robot.end_effector = self.end_effector
         robot.reduction = (tuple(joints), q_locked)
         robot.home = np.concatenate([self._joint_slice(self.home, n) for n in robot.joint_names])
         return robot
@@ -283,9 +342,15 @@ class RobotModel:
             point = pin.Inertia(mismatch.payload, frame.placement.translation, np.zeros((3, 3)))
             model.inertias[joint] = model.inertias[joint] + point
         robot = RobotModel(model, f"{self.source} ({mismatch.describe()})", urdf=None)
-        robot.home, robot.end_effector, robot.reduction = self.home, self.end_effector, self.reduction
-        robot.name = self.name
+        self._hand_down(robot)
+        robot.home, robot.reduction = self.home, self.reduction
         return robot
+
+    def _hand_down(self, robot: RobotModel) -> None:
+        """Give a model made from this one (reduced, perturbed) what loading found about the file."""
+        robot.name, robot.end_effector = self.name, self.end_effector
+        robot.warnings, robot.roles = list(self.warnings), self.roles
+        robot.urdf_text, robot.balance_inertia = self.urdf_text, self.balance_inertia
 
     def payload_carrier(self, frame: str | None = None) -> str:
         """The frame a payload goes on: ``frame`` if given, else :attr:`end_effector`, else the last."""

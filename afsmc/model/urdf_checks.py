@@ -1,17 +1,20 @@
-"""Checks of a URDF that Pinocchio does not make: what it would load wrong, or fail on obscurely.
+"""Checks of a URDF's structure that Pinocchio does not make: what it would load wrong, or fail on obscurely.
 
-Run by :meth:`~afsmc.model.robot.RobotModel.from_urdf` before and after Pinocchio builds
-the model, so that a bad file is one message naming the link or joint and the value:
+Run by :meth:`~afsmc.model.robot.RobotModel.from_urdf` on the tree that
+:func:`~afsmc.model.urdf_text.read_urdf` read, before and after Pinocchio builds the model,
+so that a bad file is one message naming the link or joint and the value:
 
-- the file is URDF, not an unexpanded xacro (``${...}``, ``<xacro:...>``);
 - the links and joints form a tree: every joint names defined links, no link has two
   parent joints, no loop;
-- every moving joint has a finite, non-zero axis;
-- every ``<mass>`` is a finite number >= 0 (urdfdom turns ``nan`` into a massless link);
-- every ``<inertia>`` is finite, positive semi-definite and satisfies the triangle
-  inequality of its principal moments (I₁ + I₂ >= I₃);
+- every number Pinocchio or the viewer reads (origins, axes, limits, masses, inertias,
+  dynamics, mimic, geometry sizes, colours) is a finite number: urdfdom turns ``nan`` into
+  a value silently;
+- every moving joint has a non-zero axis, and limits with lower <= upper and effort and
+  velocity >= 0;
 - after loading, every movable joint moves some mass and the mass matrix B(q) is
   positive definite at the home posture (a zero-mass last link makes it singular).
+
+The masses and inertias are checked by :mod:`afsmc.model.inertial_checks`.
 """
 
 from __future__ import annotations
@@ -30,43 +33,45 @@ import pinocchio as pin
 
 from afsmc.core.exceptions import ModelLoadError
 
-#: Elements whose attributes Pinocchio reads (others, e.g. ``<safety_controller>``, may keep ``${...}``).
-READ_ELEMENTS = ("robot", "link", "joint", "parent", "child", "origin", "axis", "limit", "mass", "inertia")
-#: Relative tolerance of the inertia checks (URDF values are often rounded to a few digits).
-INERTIA_TOLERANCE = 1e-6
-INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 MOVING_JOINTS = ("revolute", "continuous", "prismatic")
-XACRO_HINT = "run `xacro FILE > robot.urdf` first"
+#: Numeric attributes of URDF elements, with the count of numbers each takes (0: any count).
+NUMBERS: dict[str, dict[str, int]] = {
+    "origin": {"xyz": 3, "rpy": 3},
+    "axis": {"xyz": 3},
+    "limit": {"lower": 1, "upper": 1, "effort": 1, "velocity": 1},
+    "mass": {"value": 1},
+    "inertia": {key: 1 for key in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")},
+    "dynamics": {"damping": 1, "friction": 1},
+    "mimic": {"multiplier": 1, "offset": 1},
+    "safety_controller": {"soft_lower_limit": 1, "soft_upper_limit": 1, "k_position": 1, "k_velocity": 1},
+    "calibration": {"rising": 1, "falling": 1},
+    "box": {"size": 3},
+    "cylinder": {"radius": 1, "length": 1},
+    "sphere": {"radius": 1},
+    "mesh": {"scale": 0},
+    "color": {"rgba": 4},
+}
 
 
-def check_xml(path: Path, root: ElementTree.Element) -> None:
-    """Refuse an unexpanded xacro, a joint graph that is not a tree, zero axes and unphysical inertia.
+def numbers(text: str | None) -> list[float] | None:
+    """The numbers of an attribute (space-separated), or ``None`` if one is not a number."""
+    try:
+        return [float(x) for x in (text or "").split()]
+    except ValueError:
+        return None
+
+
+def check_structure(path: Path, root: ElementTree.Element) -> None:
+    """Refuse a joint graph that is not a tree, a non-finite number, a zero axis and inverted limits.
 
     Raises:
         ModelLoadError: Naming the link or joint and the offending value.
     """
-    if any(_unexpanded(e) for e in root.iter()):
-        raise ModelLoadError(
-            str(path), f"it is an unexpanded xacro file (${{...}} or <xacro:...>); {XACRO_HINT}"
-        )
     _check_tree(path, root)
+    for element in [*root.findall("link"), *root.findall("joint"), *root.findall("material")]:
+        _check_numbers(path, element)
     for joint in root.findall("joint"):
         _check_joint(path, joint)
-    for link in root.findall("link"):
-        _check_inertial(path, link)
-
-
-def _unexpanded(element: ElementTree.Element) -> bool:
-    """A xacro element (``<xacro:macro>``), or ``${...}`` in an attribute that Pinocchio reads."""
-    tag = str(element.tag)
-    if tag.startswith("{") and "xacro" in tag.split("}")[0]:
-        return True
-    return tag in READ_ELEMENTS and any("${" in value or "$(" in value for value in element.attrib.values())
-
-
-def xml_hint(text: str) -> str:
-    """Why a file that is not valid XML may not be: an unexpanded xacro, say."""
-    return f" (it looks like an unexpanded xacro file: {XACRO_HINT})" if "xacro" in text else ""
 
 
 def _check_tree(path: Path, root: ElementTree.Element) -> None:
@@ -102,11 +107,31 @@ def _check_tree(path: Path, root: ElementTree.Element) -> None:
             seen.append(link)
 
 
-def _floats(text: str | None) -> list[float] | None:
-    try:
-        return [float(x) for x in (text or "").split()]
-    except ValueError:
-        return None
+def _check_numbers(path: Path, owner: ElementTree.Element) -> None:
+    """Every numeric attribute under a ``<link>``, ``<joint>`` or ``<material>`` is finite."""
+    kind, name = owner.tag, owner.get("name")
+
+    def walk(element: ElementTree.Element, where: str) -> None:
+        for child in element:
+            inside = f"{where}<{child.tag}>"
+            for attribute, count in NUMBERS.get(str(child.tag), {}).items():
+                raw = child.get(attribute)
+                if raw is None:
+                    continue
+                values = numbers(raw)
+                if (
+                    values is None
+                    or not values
+                    or not all(math.isfinite(v) for v in values)
+                    or (count and len(values) != count)
+                ):
+                    expected = "a finite number" if count == 1 else f"{count or 'one or more'} finite numbers"
+                    raise ModelLoadError(
+                        str(path), f"{kind} {name!r}: {inside} {attribute} must be {expected}; got {raw!r}"
+                    )
+            walk(child, inside)
+
+    walk(owner, "")
 
 
 def _check_joint(path: Path, joint: ElementTree.Element) -> None:
@@ -114,60 +139,26 @@ def _check_joint(path: Path, joint: ElementTree.Element) -> None:
     if joint.get("type") not in MOVING_JOINTS:
         return
     axis = joint.find("axis")
-    if axis is None:
-        return  # URDF's default axis is (1, 0, 0)
-    xyz = axis.get("xyz")
-    values = _floats(xyz)
-    if values is None or len(values) != 3 or not all(math.isfinite(v) for v in values):
-        raise ModelLoadError(str(path), f"joint {name!r}: axis xyz must be three finite numbers; got {xyz!r}")
-    if not any(values):
-        raise ModelLoadError(str(path), f"joint {name!r}: axis xyz must be a non-zero vector; got {xyz!r}")
-
-
-def _check_inertial(path: Path, link: ElementTree.Element) -> None:
-    name = link.get("name")
-    inertial = link.find("inertial")
-    if inertial is None:
+    if axis is not None and not any(numbers(axis.get("xyz")) or [1.0]):  # URDF's default axis is (1, 0, 0)
+        raise ModelLoadError(
+            str(path), f"joint {name!r}: axis xyz must be a non-zero vector; got {axis.get('xyz')!r}"
+        )
+    limit = joint.find("limit")
+    if limit is None:
         return
-    mass_element = inertial.find("mass")
-    if mass_element is not None:
-        raw = mass_element.get("value")
-        mass = _floats(raw)
-        if mass is None or len(mass) != 1 or not math.isfinite(mass[0]) or mass[0] < 0.0:
-            raise ModelLoadError(
-                str(path), f"link {name!r}: mass must be a finite number >= 0 [kg]; got {raw!r}"
-            )
-    element = inertial.find("inertia")
-    if element is None:
-        return
-    values = {}
-    for key in INERTIA_KEYS:
-        raw = element.get(key, "0")
-        number = _floats(raw)
-        if number is None or len(number) != 1 or not math.isfinite(number[0]):
-            raise ModelLoadError(
-                str(path), f"link {name!r}: inertia {key} must be a finite number; got {raw!r}"
-            )
-        values[key] = number[0]
-    v = values
-    tensor = np.array(
-        [[v["ixx"], v["ixy"], v["ixz"]], [v["ixy"], v["iyy"], v["iyz"]], [v["ixz"], v["iyz"], v["izz"]]]
-    )
-    moments = np.linalg.eigvalsh(tensor)
-    tolerance = INERTIA_TOLERANCE * max(float(np.max(np.abs(moments))), 1e-300)
-    shown = ", ".join(f"{key}={v[key]:g}" for key in INERTIA_KEYS)
-    if moments[0] < -tolerance:
+    value = {key: (numbers(limit.get(key)) or [0.0])[0] for key in ("lower", "upper", "effort", "velocity")}
+    unit = "m" if joint.get("type") == "prismatic" else "rad"
+    if joint.get("type") != "continuous" and value["lower"] > value["upper"]:
         raise ModelLoadError(
             str(path),
-            f"link {name!r}: inertia must be positive semi-definite (principal moments "
-            f"{', '.join(f'{m:.4g}' for m in moments)} kg·m²); got {shown}",
+            f"joint {name!r}: limit lower {value['lower']:g} > upper {value['upper']:g} [{unit}]: "
+            "swap them (lower must be <= upper)",
         )
-    if moments[0] + moments[1] < moments[2] - tolerance:
-        raise ModelLoadError(
-            str(path),
-            f"link {name!r}: inertia violates the triangle inequality I1 + I2 >= I3 (principal moments "
-            f"{', '.join(f'{m:.4g}' for m in moments)} kg·m²); got {shown}",
-        )
+    for key, rate in (("effort", "N·m or N"), ("velocity", f"{unit}/s")):
+        if value[key] < 0.0:
+            raise ModelLoadError(
+                str(path), f"joint {name!r}: limit {key} must be >= 0 [{rate}]; got {limit.get(key)!r}"
+            )
 
 
 def check_model(source: str, model: pin.Model, q: np.ndarray) -> None:
@@ -236,26 +227,3 @@ def parser_reason(exc: Exception, lines: list[str]) -> str:
         detail = errors[0].split(":", 1)[-1].strip()
         return f"{message}: {detail}" if detail and detail not in message else message
     return message
-
-
-def open_empty_ranges(model: pin.Model) -> list[str]:
-    """Treat a position range of zero width (``lower = upper``, often meant as none) as no limit.
-
-    Changes ``model`` in place; returns the warning to show, if any.
-    """
-    low, high = model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
-    empty = [
-        (name, joint)
-        for name, joint in zip(model.names[1:], model.joints[1:], strict=True)
-        if joint.nq == joint.nv
-        and joint.nq > 0
-        and np.all(low[joint.idx_q : joint.idx_q + joint.nq] >= high[joint.idx_q : joint.idx_q + joint.nq])
-    ]
-    if not empty:
-        return []
-    for _, joint in empty:
-        span = slice(joint.idx_q, joint.idx_q + joint.nq)
-        low[span], high[span] = -np.inf, np.inf
-    model.lowerPositionLimit, model.upperPositionLimit = low, high
-    names = ", ".join(str(name) for name, _ in empty)
-    return [f"joints {names} give an empty position range: taken as unlimited"]
