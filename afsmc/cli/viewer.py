@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
+from afsmc.cli.robot_options import add_robot_arguments, print_warnings, robot_from_arguments
 from afsmc.core.exceptions import AfsmcError
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.result import SimulationResult
@@ -105,7 +105,9 @@ def _robot(args: argparse.Namespace, result: SimulationResult) -> RobotModel:
     if args.robot is None:
         from afsmc.visualization import result_robot
 
-        return result_robot(result)
+        robot = result_robot(result)
+        print_warnings(robot)
+        return robot
     return robot_from_arguments(args, visuals=True)
 
 

@@ -180,7 +180,9 @@ def design(
     Raises:
         InvalidParameterError: A requested bandwidth the control rate or the actuators
             cannot give, or effort limits that cannot hold the arm at its start.
+        ModelLoadError: A joint has several degrees of freedom (planar, floating).
     """
+    robot.check_one_dof()
     control_dt = positive_float("control_dt", control_dt)
     mode = design_mode(scenario, robot)
     loop = loop or DigitalLoop()

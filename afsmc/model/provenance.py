@@ -24,7 +24,8 @@ def robot_record(robot: RobotModel) -> dict[str, Any] | None:
 
     The bundled arm is recorded by name (so a result replays on any machine), other robots
     by their URDF path and package folders, with the joints kept and, for a reduced model,
-    the full configuration the other joints are locked at [rad, m].
+    the full configuration the other joints are locked at [rad, m]; whether inertias were
+    balanced, and what loading warned about (tool extensions, meshes, joints locked, inertias).
     """
     if robot.urdf is None:
         return None
@@ -34,6 +35,8 @@ def robot_record(robot: RobotModel) -> dict[str, Any] | None:
         "package_dirs": [str(d) for d in robot.package_dirs],
         "joints": robot.joint_names,
         "locked": None,
+        "balance_inertia": robot.balance_inertia,
+        "warnings": list(robot.warnings),
     }
     if robot.reduction is not None:
         record["locked"] = [float(x) for x in robot.reduction[1]]
@@ -53,6 +56,7 @@ def robot_from_record(record: dict[str, Any], visuals: bool = True) -> RobotMode
         joints = record.get("joints")
         locked = record.get("locked")
         dirs = [str(d) for d in record.get("package_dirs") or ()]
+        balance = bool(record.get("balance_inertia", False))
     except (KeyError, TypeError, AttributeError) as exc:
         raise ModelLoadError(str(record), "not a robot record (needs 'spec')") from exc
     return load_robot(
@@ -61,6 +65,7 @@ def robot_from_record(record: dict[str, Any], visuals: bool = True) -> RobotMode
         package_dirs=dirs,
         locked_configuration=None if locked is None else np.asarray(locked, dtype=float),
         visuals=visuals,
+        balance_inertia=balance,
     )
 
 

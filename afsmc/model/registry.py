@@ -242,10 +242,7 @@ def home_configuration(robot: RobotModel, desc: RobotDescription) -> np.ndarray:
         postures = robot.reference_configurations(desc.srdf)
         home = postures.get(desc.posture, home)
     low, high = robot.position_limits
-    ranged = np.zeros(robot.nq, dtype=bool)
-    for joint in robot.model.joints[1:]:
-        if joint.nq == joint.nv:  # q is the joint's coordinates (not cos, sin)
-            ranged[joint.idx_q : joint.idx_q + joint.nq] = True
+    ranged = np.array([name is not None for name in robot.coordinate_joints()])
     bounded = ranged & np.isfinite(low) & np.isfinite(high) & (high >= low)
     margin = HOME_MARGIN * np.where(bounded, high - low, 0.0)
     return np.where(bounded, np.clip(home, low + margin, high - margin), home)

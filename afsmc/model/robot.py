@@ -170,6 +170,14 @@ class RobotModel:
             units += ["m" if prismatic else "rad"] * joint.nv
         return units
 
+    def coordinate_joints(self) -> list[str | None]:
+        """For each entry of q, the joint whose position it is; ``None`` for a (cos, sin) pair or a
+        multi-DOF joint's entries, which are not positions with a range."""
+        names: list[str | None] = []
+        for name, joint in zip(self.joint_names, self.model.joints[1:], strict=True):
+            names += [name if joint.nq == joint.nv == 1 else None] * joint.nq
+        return names
+
     def check_one_dof(self) -> None:
         """Refuse a model with a joint of several degrees of freedom (planar, floating): one line naming it.
 

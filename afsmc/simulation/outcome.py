@@ -26,7 +26,7 @@ class TrackingCheck:
     """What ``ok`` requires of a run that reached its final time.
 
     Attributes:
-        tolerance: Largest |e| allowed after the settling time [rad].
+        tolerance: Largest |e| allowed after the settling time [rad, or m for prismatic joints].
         settle_fraction: Share of the run, from its start, not held to the tolerance [-].
         saturation_share: Largest share of the time any actuator may be saturated [-].
     """
@@ -80,23 +80,21 @@ def assess(
     ratio = np.where(bounded, peak / np.where(bounded, limit, 1.0), np.nan)
     at_limit = np.abs(tau) >= limit * (1.0 - 1e-9)
     share = np.where(bounded, at_limit.mean(axis=0), 0.0)
-    low, high = robot.position_limits
-    outside = (q < low - 1e-6) | (q > high + 1e-6)
-    if robot.nq == robot.nv and outside.any():
-        k, j = (int(x[0]) for x in np.nonzero(outside))
-        message = (
-            f"joint {robot.joint_names[j]} left its limits [{low[j]:.4g}, {high[j]:.4g}] at t = {t[k]:.4g} s"
-        )
-        return Outcome("joint limits", message, share, ratio)
     late = settle_window(t, check.settle_fraction)
     worst = np.max(np.abs(e[late]), axis=0)
+    units = robot.joint_units
+    lost = ""
     if np.any(worst > check.tolerance):
         j = int(np.argmax(worst))
-        message = (
-            f"|e| of joint {robot.joint_names[j]} reached {worst[j]:.3g} rad after t = "
-            f"{t[late][0]:.3g} s (tolerance {check.tolerance:g} rad)"
+        lost = (
+            f"|e| of joint {robot.joint_names[j]} reached {worst[j]:.3g} {units[j]} after t = "
+            f"{t[late][0]:.3g} s (tolerance {check.tolerance:g} {units[j]})"
         )
-        return Outcome("lost tracking", message, share, ratio)
+    left = _left_limits(robot, t, q)
+    if left:
+        return Outcome("joint limits", f"{left}; {lost}" if lost else left, share, ratio)
+    if lost:
+        return Outcome("lost tracking", lost, share, ratio)
     if np.any(share > check.saturation_share):
         j = int(np.argmax(share))
         message = (
@@ -105,3 +103,21 @@ def assess(
         )
         return Outcome("saturated", message, share, ratio)
     return Outcome("ok", "", share, ratio)
+
+
+def _left_limits(robot: RobotModel, t: Vector, q: Vector) -> str:
+    """Which joint first left its position range, when and by how much (empty if none did)."""
+    low, high = robot.position_limits
+    coordinates = robot.coordinate_joints()
+    ranged = np.array([name is not None for name in coordinates])
+    outside = ranged & ((q < low - 1e-6) | (q > high + 1e-6))
+    if not outside.any():
+        return ""
+    k, i = (int(x[0]) for x in np.nonzero(outside))
+    name = str(coordinates[i])
+    unit = robot.joint_units[robot.joint_names.index(name)]
+    beyond = max(low[i] - q[k, i], q[k, i] - high[i])
+    return (
+        f"joint {name} left its limits [{low[i]:.4g}, {high[i]:.4g}] {unit} by {beyond:.3g} {unit} "
+        f"at t = {t[k]:.4g} s"
+    )
