@@ -69,3 +69,58 @@ def test_without_effort_limits_nothing_is_saturated(arm: RobotModel) -> None:
     outcome = assess(arm, t, q, e, tau, None, TrackingCheck())
     assert outcome.status == "ok" and np.all(outcome.saturation_share == 0.0)
     assert np.all(np.isnan(outcome.peak_torque_ratio))
+
+
+def _slider_arm(tmp_path: Path) -> RobotModel:
+    """The planar arm with its last joint made prismatic along x, stroke [-0.5, 0.5] m."""
+    from bad_input_files import ARM
+
+    text = ARM.replace('<joint name="joint3" type="revolute">', '<joint name="joint3" type="prismatic">')
+    text = text.replace(
+        '<limit lower="-3.14159" upper="3.14159" velocity="10" effort="25000"/>\n  </joint>\n\n  <link name="link3">',
+        '<limit lower="-0.5" upper="0.5" velocity="1" effort="25000"/>\n  </joint>\n\n  <link name="link3">',
+    )
+    assert 'type="prismatic"' in text and 'lower="-0.5"' in text
+    path = tmp_path / "slider.urdf"
+    path.write_text(text)
+    return RobotModel.from_urdf(path)
+
+
+def test_a_prismatic_joint_is_reported_in_metres(tmp_path: Path) -> None:
+    """A late error on a prismatic joint is stated in m (its tolerance too), not rad."""
+    robot = _slider_arm(tmp_path)
+    assert robot.joint_units == ["rad", "rad", "m"]
+    t, q, e, tau = _run()
+    e[80, 2] = 0.7
+    outcome = assess(robot, t, q, e, tau, None, TrackingCheck())
+    assert outcome.status == "lost tracking"
+    assert "|e| of joint joint3 reached 0.7 m" in outcome.message and "tolerance 0.5 m" in outcome.message
+
+
+def test_a_joint_pushed_off_its_limits_is_named_with_the_joint_that_lost_tracking(tmp_path: Path) -> None:
+    """The slider leaves its range by 2.5 mm while joint2 lost 0.8 rad: the status is joint limits, and the
+    message names both, each in its unit."""
+    robot = _slider_arm(tmp_path)
+    t, q, e, tau = _run()
+    q[60, 2] = 0.5025
+    e[70:, 1] = 0.8
+    outcome = assess(robot, t, q, e, tau, None, TrackingCheck())
+    assert outcome.status == "joint limits"
+    assert "joint joint3 left its limits [-0.5, 0.5] m by 0.0025 m at t = 0.6 s" in outcome.message
+    assert "|e| of joint joint2 reached 0.8 rad" in outcome.message
+
+
+def test_limits_are_checked_beside_continuous_joints(tmp_path: Path) -> None:
+    """With a continuous joint (q holds its cos, sin), the ranged joints are still held to their limits."""
+    from bad_input_files import ARM
+
+    text = ARM.replace('<joint name="joint1" type="revolute">', '<joint name="joint1" type="continuous">')
+    path = tmp_path / "continuous.urdf"
+    path.write_text(text)
+    robot = RobotModel.from_urdf(path)
+    assert robot.nq == 4
+    t = np.linspace(0.0, 1.0, 101)
+    q = np.tile([1.0, 0.0, 0.0, 0.0], (101, 1))
+    q[50, 2] = 3.5  # joint2 beyond 3.14159
+    outcome = assess(robot, t, q, np.zeros((101, 3)), np.zeros((101, 3)), None, TrackingCheck())
+    assert outcome.status == "joint limits" and "joint joint2" in outcome.message

@@ -29,27 +29,6 @@ UR5_JOINTS = [
     "wrist_3_joint",
 ]
 PANDA_ARM = [f"panda_joint{i}" for i in range(1, 8)]
-#: The first mesh of ur5's URDF (the base's visual).
-UR5_BASE_MESH = "package://example-robot-data/robots/ur_description/meshes/ur5/visual/base.dae"
-
-
-def mesh_uris(urdf: Path) -> list[str]:
-    """Every mesh file name of a URDF, read with ElementTree (independently of afsmc)."""
-    root = ElementTree.parse(urdf).getroot()
-    return [str(mesh.get("filename")) for mesh in root.iter("mesh")]
-
-
-def ur5_copy(tmp_path: Path, replace: dict[str, str]) -> Path:
-    """ur5's URDF copied into ``tmp_path`` with some mesh URIs replaced."""
-    text = describe_robot("ur5").urdf.read_text(encoding="utf-8")
-    for old, new in replace.items():
-        assert old in text
-        text = text.replace(old, new)
-    path = tmp_path / "ur5_copy.urdf"
-    path.write_text(text, encoding="utf-8")
-    return path
-
-
 # -- by name and by path ---------------------------------------------------------------
 
 
