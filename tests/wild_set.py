@@ -131,8 +131,8 @@ def markdown(rows: list[Row]) -> str:
     """The table of docs/byo_robot.md."""
     lines = [
         f"| robot | source | loads? | DOF | tracks (≤ {TOLERANCE:g} rad)? | max \\|e\\| after {SETTLE:g} s "
-        "| peak \\|τ\\|/effort | verdict / reason |",
-        "|---|---|---|---|---|---|---|---|",
+        "| \\|e\\| ≤ bound | peak \\|τ\\|/effort | verdict / reason |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for row in rows:
         e = row.entry
@@ -144,7 +144,8 @@ def markdown(rows: list[Row]) -> str:
         )
         lines.append(
             f"| {Path(e.file).name} | {e.package} {e.version} | {'yes' + flag if row.loaded else 'no'} | "
-            f"{row.dof or '-'} | {'✓' if row.tracks else '✗'} | {shown[0]} | {shown[1]} | "
+            f"{row.dof or '-'} | {'✓' if row.tracks else '✗'} | {shown[0]} | "
+            f"{('✓' if row.within_bound else '✗') if row.loaded else '-'} | {shown[1]} | "
             f"{verdict(row).replace('|', '/')} |"
         )
     return "\n".join(lines)
