@@ -63,7 +63,7 @@ def test_a_missing_mesh_is_one_warning_and_loading_goes_on(tmp_path: Path) -> No
 
 
 def test_package_dirs_resolve_relative_paths_and_another_case(tmp_path: Path) -> None:
-    """A relative mesh found in a --package-dir folder, and a .DAE named .dae, are used (the second with a note)."""
+    """A relative mesh in a --package-dir folder, and a .DAE named .dae, are used (the second with a note)."""
     (tmp_path / "pkg" / "meshes").mkdir(parents=True)
     shutil.copy(_erd_file(UR5_BASE_MESH), tmp_path / "pkg" / "meshes" / "base.dae")
     shutil.copy(_erd_file(UR5_SHOULDER), tmp_path / "pkg" / "meshes" / "SHOULDER.DAE")

@@ -76,10 +76,10 @@ def _slider_arm(tmp_path: Path) -> RobotModel:
     from bad_input_files import ARM
 
     text = ARM.replace('<joint name="joint3" type="revolute">', '<joint name="joint3" type="prismatic">')
-    text = text.replace(
-        '<limit lower="-3.14159" upper="3.14159" velocity="10" effort="25000"/>\n  </joint>\n\n  <link name="link3">',
-        '<limit lower="-0.5" upper="0.5" velocity="1" effort="25000"/>\n  </joint>\n\n  <link name="link3">',
-    )
+    limit = '<limit lower="-3.14159" upper="3.14159" velocity="10" effort="25000"/>'
+    slider = '<limit lower="-0.5" upper="0.5" velocity="1" effort="25000"/>'
+    anchor = '\n  </joint>\n\n  <link name="link3">'
+    text = text.replace(limit + anchor, slider + anchor)
     assert 'type="prismatic"' in text and 'lower="-0.5"' in text
     path = tmp_path / "slider.urdf"
     path.write_text(text)

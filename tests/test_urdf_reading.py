@@ -129,7 +129,7 @@ def test_a_joint_that_cannot_move_is_locked_where_it_is_or_refused(
 
 
 def test_all_zero_limits_are_read_as_none_with_a_warning() -> None:
-    """double_pendulum's `lower = upper = effort = velocity = 0` (a CAD exporter's unset limit): unlimited, said."""
+    """double_pendulum's `lower = upper = effort = velocity = 0` (a CAD exporter's unset): no limit, said."""
     robot = load_robot("double_pendulum")
     assert np.all(np.isinf(robot.position_limits[0])) and robot.nv == 2
     assert any("joint1, joint2" in w and "no limit set" in w for w in robot.warnings)
@@ -164,8 +164,8 @@ def test_a_planar_joint_is_refused_in_one_line_by_run_and_design(
     assert robot.nv == 2
 
 
-def test_mimic_joints_are_locked_by_default_and_refused_when_controlled(tmp_path: Path) -> None:
-    """A <mimic> joint and the joint it follows are locked with a notice; controlling either alone is refused."""
+def test_mimic_joints_are_refused_when_controlled_and_load_locked(tmp_path: Path) -> None:
+    """A <mimic> joint is refused when controlled, as is the one it follows without it; locked, both load."""
     path = _arm(tmp_path, ('<child link="link3"/>', '<child link="link3"/><mimic joint="joint2"/>'))
     message = _refusal(path)  # joint1 alone would be left: no arm, nothing is locked, the mimic is refused
     assert "joint 'joint3' mimics 'joint2'" in message

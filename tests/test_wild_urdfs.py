@@ -72,7 +72,7 @@ def test_a_seven_joint_arm_saved_as_ur5_urdf_is_not_given_ur5s_home(tmp_path: Pa
 def test_a_wild_arm_without_meshes_runs_from_the_command_line(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """`afsmc run --robot FILE`: exit 0, the undeclared drake: prefix and the missing meshes one warning each."""
+    """`afsmc run --robot FILE`: exit 0; the undeclared drake: prefix and the missing meshes: a line each."""
     urdf = WILD / "airo_models" / "ur5e.urdf"
     argv = ["run", "--robot", str(urdf), "--duration", "0.6", "--out", str(tmp_path), "--quiet"]
     assert main(argv) == 0
