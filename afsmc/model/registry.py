@@ -16,7 +16,6 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 from typing import Any
-from xml.etree import ElementTree
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -191,7 +190,7 @@ def load_robot(
     if visuals:
         robot.load_visuals()
     else:
-        lookups = [find_mesh(uri, desc.urdf, desc.package_dirs) for uri in mesh_uris(_root(robot))]
+        lookups = [find_mesh(uri, desc.urdf, desc.package_dirs) for uri in mesh_uris(robot.urdf_root())]
         robot.warnings += mesh_warnings(lookups, [desc.urdf.parent, *desc.package_dirs])
     home = home_configuration(robot, desc)
     robot.home = home
@@ -209,10 +208,6 @@ def load_robot(
     if end_effector is not None and robot.model.existFrame(end_effector):
         robot.end_effector = end_effector
     return robot
-
-
-def _root(robot: RobotModel) -> ElementTree.Element:
-    return ElementTree.fromstring(robot.urdf_text or "<robot/>")
 
 
 def _default_joints(robot: RobotModel, desc: RobotDescription) -> list[str]:

@@ -280,6 +280,16 @@ class RobotModel:
         refs = self.model.referenceConfigurations
         return {str(entry.key()): np.array(entry.data(), dtype=float) for entry in refs}
 
+    def urdf_root(self) -> ElementTree.Element:
+        """The ``<robot>`` element of the URDF as loaded (tool extensions removed, inertias balanced).
+
+        Raises:
+            ModelLoadError: The robot was not loaded from a URDF.
+        """
+        if self.urdf_text is None:
+            raise ModelLoadError(self.source, "no URDF to read")
+        return ElementTree.fromstring(self.urdf_text)
+
     def load_visuals(self) -> pin.GeometryModel:
         """Load (once) and return the visual geometry of the URDF, for viewers.
 
@@ -293,7 +303,7 @@ class RobotModel:
         if self.visual_model is None:
             if self.urdf is None or self.urdf_text is None:
                 raise ModelLoadError(self.source, "no URDF to load visual geometry from")
-            text, warnings = visual_urdf(ElementTree.fromstring(self.urdf_text), self.urdf, self.package_dirs)
+            text, warnings = visual_urdf(self.urdf_root(), self.urdf, self.package_dirs)
             with native_stderr() as parser_output:
                 try:
                     self.visual_model = pin.buildGeomFromUrdfString(self.model, text, pin.VISUAL)

@@ -63,7 +63,7 @@ def mujoco_model(robot: RobotModel, mismatch: ModelMismatch = ModelMismatch()) -
         raise InvalidParameterError("robot", robot.source, "a robot loaded from a URDF file")
     path = Path(robot.urdf)
     try:
-        spec = mj.MjSpec.from_string(_geometry_free_urdf(path))
+        spec = mj.MjSpec.from_string(_geometry_free_urdf(robot))
         _lock_joints(mj, spec, robot)
         _set_physics(mj, spec, robot)
         _apply_mismatch(spec, robot, mismatch)
@@ -73,12 +73,9 @@ def mujoco_model(robot: RobotModel, mismatch: ModelMismatch = ModelMismatch()) -
         raise ModelLoadError(str(path), f"MuJoCo cannot compile it: {message}") from exc
 
 
-def _geometry_free_urdf(path: Path) -> str:
-    """The URDF's text without visual and collision elements, with afsmc's compiler options."""
-    try:
-        root = ElementTree.parse(path).getroot()
-    except ElementTree.ParseError as exc:
-        raise ModelLoadError(str(path), f"not valid XML ({exc})") from exc
+def _geometry_free_urdf(robot: RobotModel) -> str:
+    """The URDF's text as loaded, without visual and collision elements, with afsmc's compiler options."""
+    root = robot.urdf_root()
     for link in root.iter("link"):
         for tag in ("visual", "collision"):
             for element in link.findall(tag):
@@ -114,7 +111,7 @@ def _lock_joints(mj: Any, spec: Any, robot: RobotModel) -> None:
     kept, q_full = robot.reduction
     for equality in list(spec.equalities):  # mimic joints: disabled anyway, and may name a locked joint
         spec.delete(equality)
-    values = _full_joint_values(Path(str(robot.urdf)), q_full)
+    values = _full_joint_values(robot, q_full)
     for joint in list(spec.joints):
         if joint.name in kept:
             continue
@@ -140,10 +137,10 @@ def _lock_joints(mj: Any, spec: Any, robot: RobotModel) -> None:
         spec.delete(joint)
 
 
-def _full_joint_values(urdf: Path, q_full: np.ndarray) -> dict[str, float]:
-    """Angle or offset of each joint of the full URDF model in a full configuration."""
-    full = RobotModel.from_urdf(urdf)
-    kinds = urdf_joint_types(urdf)
+def _full_joint_values(robot: RobotModel, q_full: np.ndarray) -> dict[str, float]:
+    """Angle or offset of each joint of ``robot``'s full URDF model in a full configuration."""
+    full = RobotModel.from_urdf(Path(str(robot.urdf)), balance_inertia=robot.balance_inertia)
+    kinds = urdf_joint_types(robot)
     angles = joint_angles(q_full, [kinds.get(name) == "continuous" for name in full.joint_names])
     return {name: float(angle) for name, angle in zip(full.joint_names, angles, strict=True)}
 
@@ -196,7 +193,7 @@ def _apply_mismatch(spec: Any, robot: RobotModel, mismatch: ModelMismatch) -> No
         payload.explicitinertial = True
 
 
-def urdf_joint_types(urdf: Path) -> dict[str, str]:
-    """Type of each joint of a URDF (``revolute``, ``continuous``, ``prismatic``, ``fixed``...)."""
-    root = ElementTree.parse(urdf).getroot()
+def urdf_joint_types(robot: RobotModel) -> dict[str, str]:
+    """Type of each joint of a robot's URDF (``revolute``, ``continuous``, ``prismatic``, ``fixed``...)."""
+    root = robot.urdf_root()
     return {str(j.get("name")): str(j.get("type")) for j in root.iter("joint")}

@@ -13,7 +13,6 @@ only: sizes, joint names and the configuration step of joints with nq != nv.
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -132,6 +131,6 @@ def _joint_map(model: Any, robot: RobotModel) -> tuple[Any, Any, list[bool]]:
     ids = [names.index(name) for name in robot.joint_names]
     qpos = np.array([model.jnt_qposadr[i] for i in ids], dtype=np.intp)
     dof = np.array([model.jnt_dofadr[i] for i in ids], dtype=np.intp)
-    kinds = urdf_joint_types(Path(str(robot.urdf)))
+    kinds = urdf_joint_types(robot)
     continuous = [robot.nq != robot.nv and kinds.get(name) == "continuous" for name in robot.joint_names]
     return qpos, dof, continuous
