@@ -43,7 +43,8 @@ def _refusal(path: Path, **options: object) -> str:
 
 
 def test_an_undeclared_drake_prefix_is_ignored_with_one_warning(tmp_path: Path) -> None:
-    """`drake:` attributes and elements without xmlns:drake (as Drake's files have) load, named once."""
+    """`drake:` attributes and elements without xmlns:drake (as Drake's files have) load, named once;
+    ROS's `<gazebo>` is removed without a word."""
     path = _arm(
         tmp_path,
         (JOINT1_LIMIT, JOINT1_LIMIT.replace("/>", ' drake:acceleration="8.5"/>')),
@@ -53,7 +54,8 @@ def test_an_undeclared_drake_prefix_is_ignored_with_one_warning(tmp_path: Path) 
     assert robot.nv == 3
     (line,) = [w for w in robot.warnings if "not URDF" in w]
     assert "drake:acceleration" in line and "<drake:collision_filter_group>" in line
-    assert "<gazebo>" in line and "<mujoco>" in line
+    assert "<mujoco>" in line and "<gazebo>" not in line  # ROS's own extension: removed silently
+    assert "gazebo" not in (robot.urdf_text or "")
 
 
 def test_invalid_xml_names_the_line_the_column_and_what_is_wrong(tmp_path: Path) -> None:

@@ -6,8 +6,9 @@
 - the XML: well formed, or one message with the line, the column and what is wrong there;
   prefixes that tools use without declaring them (Drake's ``drake:``) are declared first;
 - xacro: an unexpanded file (``${...}``, ``<xacro:...>``) is refused with the command to run;
-- tool extensions: what is not URDF (``<gazebo>``, ``<mujoco>``, ``drake:*`` elements and
-  attributes, Drake's ``<frame>``) is removed, named in one warning line; Pinocchio ignores it too;
+- tool extensions: what is not URDF (``<mujoco>``, ``drake:*`` elements and attributes, Drake's
+  ``<frame>``) is removed, named in one warning line (ROS's ``<gazebo>`` silently); Pinocchio
+  ignores it too;
 - Drake's implicit ``world`` link is added when a joint names it and the file does not.
 
 The structure and the dynamics are checked next (:mod:`afsmc.model.urdf_checks`), the meshes last.
@@ -25,6 +26,9 @@ from afsmc.core.exceptions import ModelLoadError
 
 #: The elements URDF puts under ``<robot>``; any other is a tool's extension.
 URDF_ELEMENTS = ("link", "joint", "material", "transmission")
+#: Extensions that ROS's URDF documentation itself defines (settings of the Gazebo simulator, not
+#: of the robot): removed without a warning, since nearly every ROS URDF has them.
+ROS_EXTENSIONS = ("<gazebo>",)
 #: Elements whose attributes Pinocchio reads (others, e.g. ``<safety_controller>``, may keep ``${...}``).
 READ_ELEMENTS = ("robot", "link", "joint", "parent", "child", "origin", "axis", "limit", "mass", "inertia")
 XACRO_HINT = "run `xacro FILE > robot.urdf` first"
@@ -80,13 +84,16 @@ def read_urdf(path: Path) -> UrdfText:
             str(path), f"it is an unexpanded xacro file (${{...}} or <xacro:...>); {XACRO_HINT}"
         )
     ignored = _strip_extensions(root, prefixes)
+    changed = bool(ignored)
+    for name in ROS_EXTENSIONS:
+        ignored.pop(name, None)
     warnings = []
     if ignored:
         shown = ", ".join(f"{name} ×{count}" if count > 1 else name for name, count in ignored.items())
         warnings.append(f"ignored what is not URDF (tool extensions; Pinocchio ignores them too): {shown}")
     if _add_world_link(root):
         warnings.append("added the link 'world' that a joint names as its parent (Drake's implicit world)")
-    changed = bool(ignored) or len(warnings) > 0
+    changed = changed or len(warnings) > 0
     return UrdfText(
         root, ElementTree.tostring(root, encoding="unicode") if changed else text, tuple(warnings)
     )
