@@ -184,7 +184,8 @@ def test_run_panda_with_a_joint_subset_writes_one_value_per_chosen_joint(tmp_pat
 def test_package_dir_finds_the_meshes_of_a_user_package(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """A URDF whose meshes are in a user package fails in one line, then runs with --package-dir."""
+    """A URDF whose meshes are in a user package runs with one warning line naming the first missing
+    mesh and where it looked (meshes are for the viewer only); with --package-dir, no warning."""
     from afsmc.model.registry import describe_robot
 
     ur5 = describe_robot("ur5")
@@ -194,10 +195,15 @@ def test_package_dir_finds_the_meshes_of_a_user_package(
     urdf = tmp_path / "my_ur5.urdf"
     urdf.write_text(text)
     run = ["run", "--robot", str(urdf), "--duration", "0.01", "--out", str(tmp_path / "out")]
-    assert main(run) == 2
+    assert main(run) == 0
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "package://my_arm/" in err[0] and "searched" in err[0]
+    assert (
+        len(err) == 1
+        and err[0].startswith("afsmc: warning: mesh 'package://my_arm/")
+        and "searched" in err[0]
+    )
     assert main([*run, "--package-dir", str(tmp_path / "workspace")]) == 0
+    assert "mesh" not in capsys.readouterr().err
 
 
 def test_matrix_writes_a_row_per_robot_and_controller(
