@@ -140,20 +140,34 @@ def _gripper(root: ElementTree.Element, mimic: dict[str, str]) -> tuple[tuple[st
     for joint in root.findall("joint"):
         below.setdefault(_end(joint, "parent"), []).append(joint)
 
+    def moves(joint: ElementTree.Element) -> bool:
+        return joint.get("type") in (*MOVING_JOINTS, *MULTI_DOF)
+
     def moving(joint: ElementTree.Element) -> list[ElementTree.Element]:
         """The moving joints of a branch: ``joint`` and those below its child link."""
-        found = [joint] if joint.get("type") in (*MOVING_JOINTS, *MULTI_DOF) else []
-        return found + [m for child in below.get(_end(joint, "child"), []) for m in moving(child)]
+        found, stack = [], [joint]
+        while stack:  # no recursion: a chain may be thousands of joints long
+            branch = stack.pop()
+            found += [branch] if moves(branch) else []
+            stack += reversed(below.get(_end(branch, "child"), []))
+        return found
 
     children = {_end(joint, "child") for joint in root.findall("joint")}
     link = next((str(k.get("name")) for k in root.findall("link") if k.get("name") not in children), "")
+    order, queue = [], [link]  # the links from the root down; then, bottom up, the moving joints below each
+    while queue:
+        order.append(queue.pop())
+        queue += [_end(j, "child") for j in below.get(order[-1], [])]
+    count: dict[str, int] = {}
+    for name in reversed(order):
+        count[name] = sum(moves(j) + count[_end(j, "child")] for j in below.get(name, []))
     arm: list[ElementTree.Element] = []  # the moving joints of the chain from the root to the first fork
-    branches = [m for m in (moving(j) for j in below.get(link, [])) if m]
-    while len(branches) == 1:
-        joint = next(j for j in below[link] if moving(j))
-        arm += [joint] if moving(joint)[0] is joint else []
-        link = _end(joint, "child")
-        branches = [m for m in (moving(j) for j in below.get(link, [])) if m]
+    live = [j for j in below.get(link, []) if moves(j) or count[_end(j, "child")]]
+    while len(live) == 1:
+        arm += [live[0]] if moves(live[0]) else []
+        link = _end(live[0], "child")
+        live = [j for j in below.get(link, []) if moves(j) or count[_end(j, "child")]]
+    branches = [moving(j) for j in live]
     fingers: list[ElementTree.Element] = []
     hand = None
     if len(branches) > 1 and len(arm) >= ARM_JOINTS and all(len(b) <= FINGER_JOINTS for b in branches):

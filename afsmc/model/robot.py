@@ -281,14 +281,17 @@ class RobotModel:
         return {str(entry.key()): np.array(entry.data(), dtype=float) for entry in refs}
 
     def urdf_root(self) -> ElementTree.Element:
-        """The ``<robot>`` element of the URDF as loaded (tool extensions removed, inertias balanced).
+        """The ``<robot>`` element of the URDF as loaded (tool extensions removed, inertias balanced);
+        for a model built from a Pinocchio model beside its file, the file as read.
 
         Raises:
-            ModelLoadError: The robot was not loaded from a URDF.
+            ModelLoadError: The robot has no URDF, or its file cannot be read.
         """
-        if self.urdf_text is None:
+        if self.urdf_text is not None:
+            return ElementTree.fromstring(self.urdf_text)
+        if self.urdf is None:
             raise ModelLoadError(self.source, "no URDF to read")
-        return ElementTree.fromstring(self.urdf_text)
+        return read_urdf(self.urdf).root
 
     def load_visuals(self) -> pin.GeometryModel:
         """Load (once) and return the visual geometry of the URDF, for viewers.
