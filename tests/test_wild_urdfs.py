@@ -80,3 +80,20 @@ def test_a_wild_arm_without_meshes_runs_from_the_command_line(
     assert [line for line in err if "drake:acceleration ×6" in line]
     (missing,) = [line for line in err if "mesh " in line]
     assert "mesh 'visual/base_cable_labels.obj' not found (and 12 more of 13)" in missing
+
+
+def test_the_docs_table_lists_every_file_with_the_verdict_its_entry_expects() -> None:
+    """docs/byo_robot.md's generated wild block has one row per file, whose loads? and tracks? columns
+    are what SOURCES.toml expects (and the tests above check), and counts that agree with them."""
+    page = (WILD.parents[2] / "docs" / "byo_robot.md").read_text(encoding="utf-8")
+    block = page.split("<!-- generated: wild -->")[1].split("<!-- end generated: wild -->")[0]
+    rows = {
+        cells[0]: cells for cells in ([c.strip() for c in line.split(" | ")] for line in block.splitlines())
+    }
+    for entry in ENTRIES:
+        cells = rows[f"| {Path(entry.file).name}"]
+        assert cells[2].startswith("no") == (entry.expect == "refused"), entry.file
+        assert (cells[4] == "✓") == (entry.expect == "tracks"), entry.file
+    tracks = sum(e.expect == "tracks" for e in ENTRIES)
+    assert f"{sum(e.expect != 'refused' for e in ENTRIES)} of {len(ENTRIES)} files" in block
+    assert f"; {tracks} track within {TOLERANCE:g} rad" in block

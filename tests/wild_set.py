@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from afsmc.core.exceptions import AfsmcError
+from afsmc.core.markdown import markdown_table
 from afsmc.design.certificate import certify
 from afsmc.design.paper import get_scenario
 from afsmc.design.sizing import design
@@ -128,27 +129,49 @@ def verdict(row: Row) -> str:
 
 
 def markdown(rows: list[Row]) -> str:
-    """The table of docs/byo_robot.md."""
-    lines = [
-        f"| robot | source | loads? | DOF | tracks (≤ {TOLERANCE:g} rad)? | max \\|e\\| after {SETTLE:g} s "
-        "| \\|e\\| ≤ bound | peak \\|τ\\|/effort | verdict / reason |",
-        "|---|---|---|---|---|---|---|---|---|",
-    ]
+    """The table of docs/byo_robot.md, and what it says (counted from the rows)."""
+    head = ["robot", "source", "loads?", "DOF", f"tracks (≤ {TOLERANCE:g} rad)?"]
+    head += [f"max |e| after {SETTLE:g} s", "|e| ≤ bound", "peak |τ|/effort", "verdict / reason"]
+    cells = []
     for row in rows:
         e = row.entry
-        flag = " (`--balance-inertia`)" if e.balance else ""
         ratio = "no limits" if np.isnan(row.torque_ratio) else f"{row.torque_ratio:.2f}"
-        shown = (
-            f"{row.late_error:.3g}" if row.loaded else "-",
-            ratio if row.loaded else "-",
+        loaded = ("yes (`--balance-inertia`)" if e.balance else "yes") if row.loaded else "no"
+        cells.append(
+            [
+                Path(e.file).name,
+                f"{e.package} {e.version}",
+                loaded,
+                row.dof or "-",
+                "✓" if row.tracks else "✗",
+                f"{row.late_error:.3g}" if row.loaded else "-",
+                ("✓" if row.within_bound else "✗") if row.loaded else "-",
+                ratio if row.loaded else "-",
+                verdict(row),
+            ]
         )
-        lines.append(
-            f"| {Path(e.file).name} | {e.package} {e.version} | {'yes' + flag if row.loaded else 'no'} | "
-            f"{row.dof or '-'} | {'✓' if row.tracks else '✗'} | {shown[0]} | "
-            f"{('✓' if row.within_bound else '✗') if row.loaded else '-'} | {shown[1]} | "
-            f"{verdict(row).replace('|', '/')} |"
+    loaded = [r for r in rows if r.loaded]
+    tracking = [r for r in loaded if r.tracks]
+    ratios = [r.torque_ratio for r in tracking if not np.isnan(r.torque_ratio)]
+    packages = len({r.entry.package for r in rows})
+    bounded = [r for r in loaded if not r.tracks]
+    findings = [
+        f"- {len(loaded)} of {len(rows)} files from {packages} packages load without their meshes; "
+        f"{len(tracking)} track within {TOLERANCE:g} rad after {SETTLE:g} s "
+        f"({sum(r.entry.balance for r in tracking)} with `--balance-inertia`), "
+        f"{sum(r.within_bound for r in tracking)} of them within their certificate's bound, using at most "
+        f"{100 * max(ratios):.0f} % of any effort limit.",
+        f"- `ok` and within the certificate's bound, not within {TOLERANCE:g} rad: "
+        + (
+            ", ".join(Path(r.entry.file).name for r in bounded if r.within_bound and r.status == "ok")
+            or "none"
         )
-    return "\n".join(lines)
+        + ".",
+        "- Refused, in one line each: "
+        + (", ".join(Path(r.entry.file).name for r in rows if not r.loaded) or "none")
+        + ".",
+    ]
+    return "\n".join([*markdown_table(head, cells), "", *findings])
 
 
 if __name__ == "__main__":

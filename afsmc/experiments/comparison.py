@@ -12,6 +12,7 @@ import numpy as np
 
 from afsmc.analysis.metrics import Metrics, compute_metrics
 from afsmc.core.files import write_figure
+from afsmc.core.markdown import markdown_table
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import COMPARED, run_scenario
 from afsmc.model.digital_loop import DigitalLoop
@@ -31,15 +32,6 @@ def number_text(value: float, spec: str = ".4g", missing: str = "n/a") -> str:
 def numbers_text(values: Iterable[float], spec: str = ".3g") -> str:
     """Per-joint values as ``a, b, c`` (each by :func:`number_text`)."""
     return ", ".join(number_text(float(v), spec) for v in values)
-
-
-def markdown_table(head: Sequence[str], rows: Sequence[Sequence[str]] = ()) -> list[str]:
-    """The lines of a Markdown table: the header ``head``, its rule, then one line per row of cells."""
-    return [
-        "| " + " | ".join(head) + " |",
-        "|" + "---|" * len(head),
-        *("| " + " | ".join(r) + " |" for r in rows),
-    ]
 
 
 @dataclass
@@ -187,6 +179,8 @@ def format_orderings(comparison: Comparison) -> str:
 
 #: Controllers drawn in a column of their own: a relay's band would flatten the smooth laws.
 RELAYS = ("smc",)
+#: The figures of :func:`save_figures`, each written as ``<prefix>_<name>.png``.
+FIGURES = ("tracking", "error", "error_log", "torque", "surface", "gain")
 
 
 def save_figures(comparison: Comparison, out: Path, prefix: str) -> list[Path]:
@@ -207,4 +201,4 @@ def save_figures(comparison: Comparison, out: Path, prefix: str) -> list[Path]:
             title + "reaching gain K_f(t)",
         ),
     }
-    return [write_figure(out / f"{prefix}_{name}.png", fig, close=True) for name, fig in figures.items()]
+    return [write_figure(out / f"{prefix}_{name}.png", figures[name], close=True) for name in FIGURES]
