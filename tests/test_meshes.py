@@ -135,7 +135,7 @@ def test_a_corrupt_mesh_is_a_warning_and_animate_writes_its_page(
     out = tmp_path / "out"
     assert main(["run", "--robot", str(urdf), "--duration", "0.05", "--out", str(out), "--quiet"]) == 0
     html = tmp_path / "run.html"
-    assert main(["animate", str(out / "tracking_afsmc.npz"), "--html", str(html)]) == 0
+    assert main(["animate", str(out / "ur5_copy_tracking_afsmc.npz"), "--html", str(html)]) == 0
     err = capsys.readouterr().err
     assert "mesh 'broken.stl' cannot be read" in err and "Traceback" not in err
     assert html.is_file() and html.stat().st_size > 0

@@ -29,7 +29,7 @@ def test_the_cli_exits_1_on_a_run_that_did_not_track(
     argv = ["run", "--controller", "ctc", "--duration", "1.5", "--out", str(tmp_path), "--quiet"]
     assert main(argv) == 1
     assert "lost tracking (|e| of joint" in capsys.readouterr().out
-    assert (tmp_path / "tracking_ctc.json").is_file()
+    assert (tmp_path / "planar_3dof_tracking_ctc.json").is_file()
 
 
 @pytest.fixture

@@ -208,7 +208,7 @@ def test_the_run_json_records_balanced_inertias(tmp_path: Path, capsys: pytest.C
     ]
     main(argv)
     assert "afsmc: warning: link 'link2': inertia violated" in capsys.readouterr().err
-    record = json.loads((out / "tracking_afsmc.json").read_text())["robot_model"]
+    record = json.loads((out / "arm_tracking_afsmc.json").read_text())["robot_model"]
     assert record["balance_inertia"] is True and any("link2" in w for w in record["warnings"])
 
 
