@@ -279,6 +279,19 @@ def campaign() -> str:
     return campaign_text(recorded)
 
 
+def wild() -> str:
+    """The wild-URDF set (tests/data/wild), each file run as `afsmc run --robot FILE` runs it (4 s)."""
+    sys.path.insert(0, str(ROOT / "tests"))
+    try:
+        import wild_set
+    finally:
+        sys.path.remove(str(ROOT / "tests"))
+    from afsmc.design.paper import get_scenario
+
+    duration = get_scenario("tracking").duration
+    return wild_set.markdown([wild_set.evaluate(entry, duration) for entry in wild_set.entries()])
+
+
 BLOCKS: dict[str, Block] = {
     "run-ur5": Block("cli.md", run_ur5),
     "compare-json": Block("cli.md", compare_json),
@@ -289,6 +302,7 @@ BLOCKS: dict[str, Block] = {
     "python-panda": Block("byo_robot.md", python_panda),
     "matrix": Block("byo_robot.md", matrix),
     "campaign": Block("campaigns.md", campaign, slow=True),
+    "wild": Block("byo_robot.md", wild, slow=True),
 }
 
 # ------------------------------------------------------------------------------------ the pages
