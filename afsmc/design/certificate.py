@@ -26,7 +26,6 @@ import numpy as np
 
 from afsmc.core.types import Vector
 from afsmc.design.bounds import (
-    acceleration_to_error_gain,
     inverse_inertia_bound,
     sliding_error_bound,
     surface_to_error_gain,
@@ -217,7 +216,7 @@ def error_bounds(plan: Design) -> dict[str, Vector]:
     coupling = inverse_inertia_bound(plan.robot, [*sample(plan.trajectory, times)[0], plan.start])
     relay_band = plan.control_dt * gains.kd * (coupling @ (plan.k_r + delta)) * (1 + plan.delay)
     return {
-        "ctc": acceleration_to_error_gain(gains.kp, gains.ki, gains.kd) * (coupling @ delta),
+        "ctc": surface * gains.kd * (coupling @ delta) / plan.ctc.rate,
         "smc": surface * relay_band,
         "smc-bl": sliding_error_bound(surface, plan.boundary_layer, delta, plan.k_r),
         "fsmc": sliding_error_bound(surface, plan.surface_scale, delta, plan.k_f),

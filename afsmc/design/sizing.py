@@ -26,6 +26,7 @@ from afsmc.design.bounds import (
     task_variation,
     uncertainty_bound,
 )
+from afsmc.design.computed_torque import ComputedTorqueGains, computed_torque_gains
 from afsmc.design.conditions import (
     capped_surface,
     derived_conditions,
@@ -96,6 +97,8 @@ class Design:
         compensated: True when the observer predicts the delay away.
         rate_loop_gain: ρ_ṡ, the static loop gain of the ṡ channel [-].
         amplitude: Factor on each joint's amplitude of the scenario's motion [-].
+        ctc: The computed-torque baseline's law: the surface and the rate ω its s decays at
+            (:mod:`afsmc.design.computed_torque`).
         warnings: One line per thing the user should know (assumed limits, ...).
     """
 
@@ -135,6 +138,7 @@ class Design:
     compensated: bool
     rate_loop_gain: float
     amplitude: Vector
+    ctc: ComputedTorqueGains
     warnings: tuple[str, ...] = ()
 
     @property
@@ -294,5 +298,6 @@ def design(
         compensated=scales.compensated,
         rate_loop_gain=rate_loop_gain,
         amplitude=conditions.amplitude,
+        ctc=computed_torque_gains(gains, scales.bandwidth),
         warnings=conditions.warnings,
     )

@@ -53,7 +53,7 @@ def _observer_smc(plan: Design) -> Controller:
 
 #: Every controller by name: how it is built from a design.
 CONTROLLER_BUILDERS: dict[str, Callable[[Design], Controller]] = {
-    "ctc": lambda d: ComputedTorque(d.tracking()),
+    "ctc": lambda d: ComputedTorque(d.tracking(), d.ctc.rate),
     "smc": lambda d: SlidingModeControl(d.tracking(), d.k_r),
     "smc-bl": lambda d: BoundaryLayerSlidingModeControl(d.tracking(), d.k_r, d.boundary_layer),
     "fsmc": lambda d: FuzzySlidingModeControl(d.tracking(), d.reaching_law(), d.k_f),

@@ -6,7 +6,7 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from afsmc.control.equivalent_control import equivalent_control
+from afsmc.control.equivalent_control import reference_acceleration
 from afsmc.control.sliding_surface import PIDSlidingSurface, SurfaceGains
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
@@ -84,9 +84,13 @@ class Controller(ABC):
         e = q_d - q if self._flat else self.robot.difference(q, q_d)
         de = dq_d - dq
         s, s_rate = self.surface.update(t, e, de)
-        u_eq = equivalent_control(self.robot, self.gains, q, dq, ddq_d, e, de)
+        u_eq = self.robot.inverse_dynamics(q, dq, self.acceleration(ddq_d, e, de, s))
         u_r, gain = self.reaching(t, s, s_rate, e, de)
         return ControlOutput(u_eq + u_r, s, gain, u_r)
+
+    def acceleration(self, ddq_d: Vector, e: Vector, de: Vector, s: Vector) -> Vector:
+        """The acceleration u_eq is the inverse dynamics at: a_ref of eq. 7 [rad/s²]."""
+        return reference_acceleration(self.gains, ddq_d, e, de)
 
     @abstractmethod
     def reaching(self, t: float, s: Vector, s_rate: Vector, e: Vector, de: Vector) -> tuple[Vector, Vector]:

@@ -33,7 +33,7 @@ CTC, SMC, SMC_BL, FSMC, AFSMC, STA, DOB = range(7)
 #: Trajectory kinds (``run[:, TRAJECTORY]``): offset + amplitude · m(t) for each.
 COSINE, TANH = range(2)
 
-# Per-joint fields: parameters, then state. GAIN is K_r, K_f, α (STA) or K_r (DOB);
+# Per-joint fields: parameters, then state. GAIN is K_r, K_f, α (STA), K_r (DOB) or ω/K_d (CTC);
 # INTEGRAL_GAIN is β (STA); BANDWIDTH ℓ and INJECTION ℓ/b̂ are the observer's (DOB).
 KP, KI, KD, GAIN, INV_LAYER, INV_S, INV_RATE, INV_E, INV_DE, LOW, SPAN = range(11)
 HOME, FACTOR, AMPLITUDE, OFFSET, INTEGRAL_GAIN, BANDWIDTH, INJECTION = range(11, 18)
@@ -95,13 +95,14 @@ def sample_reference(joint: Vector, run: Vector, r: int, dt: float, q_d: Vector,
 def prepare(t: float, joint: Vector, run: Vector, signals: Vector) -> None:
     """Error, surface and a_ref of every active run from the measured (q, q̇) in ``signals``.
 
-    Leaves s in ``signals[X_S]`` and a_ref = q̈_d + K_d⁻¹(K_p ė + K_i e) in ``signals[X_AREF]``,
-    the acceleration the caller's RNEA turns into u_eq.
+    Leaves s in ``signals[X_S]`` and a_ref = q̈_d + K_d⁻¹(K_p ė + K_i e) in ``signals[X_AREF]``
+    (plus (ω/K_d) s for computed torque), the acceleration the caller's RNEA turns into u_eq.
     """
     for r in range(joint.shape[0]):
         if run[r, ACTIVE] == 0.0:
             continue
         m = _motion(run, r, t)
+        computed = run[r, KIND] == CTC
         started = run[r, STARTED] != 0.0
         h = t - run[r, LAST_T]
         coefficient = h / (run[r, RATE_FILTER] + h)
@@ -122,7 +123,8 @@ def prepare(t: float, joint: Vector, run: Vector, signals: Vector) -> None:
             joint[r, E, j] = e
             joint[r, DE, j] = de
             signals[X_S, r, j] = s
-            signals[X_AREF, r, j] = ddq_d + (kp * de + ki * e) / kd
+            a_ref = ddq_d + (kp * de + ki * e) / kd
+            signals[X_AREF, r, j] = a_ref + joint[r, GAIN, j] * s if computed else a_ref
         run[r, LAST_T] = t
         run[r, STARTED] = 1.0
 

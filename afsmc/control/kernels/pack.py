@@ -130,6 +130,8 @@ def pack(controller: Controller, r: int, joint: Vector, run: Vector, cells: Vect
     run[r, law.HOMED] = found.home is not None
     run[r, law.OMEGA], run[r, law.SHARPNESS] = found.scalars
     run[r, law.RATE_FILTER] = controller.surface.rate_filter_time
+    if isinstance(controller, ComputedTorque):
+        joint[r, law.GAIN] = controller.feedback
     if isinstance(controller, SlidingModeControl | BoundaryLayerSlidingModeControl):
         joint[r, law.GAIN] = controller.k_r
     if isinstance(controller, BoundaryLayerSlidingModeControl | ObserverSlidingModeControl):
