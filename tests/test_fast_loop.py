@@ -95,6 +95,23 @@ def test_a_realistic_board_and_actuators_give_the_reference_results(robots: dict
     assert_same(*both(plan, "fsmc", digital_loop=plan.loop))
 
 
+def test_a_late_disturbance_gives_the_reference_results(robots: dict[str, RobotModel]) -> None:
+    """A disturbance delayed by 0.13 s (its steps inside the run): the fast run equals the reference run."""
+    from dataclasses import replace
+
+    from afsmc.model.uncertainty import PaperDisturbance
+
+    plan = design(robots["ur5"], get_scenario("tracking").with_changes(duration=DURATION), 1e-3)
+    late = replace(
+        plan,
+        disturbance=PaperDisturbance(peak=plan.disturbance.peak if plan.disturbance else None, delay=0.13),
+    )
+    fast, reference = both(late, "afsmc", control_dt=1e-3)
+    assert_same(fast, reference)
+    on_time, _ = both(plan, "afsmc", control_dt=1e-3)
+    assert not np.array_equal(fast.q, on_time.q)
+
+
 def test_divergence_is_found_at_the_same_step(robots: dict[str, RobotModel]) -> None:
     """A run thrown beyond the speed bound stops at the reference's step, or raises at its time."""
     arm = robots["planar_3dof"]

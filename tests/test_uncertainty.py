@@ -72,9 +72,20 @@ def test_disturbance_scale() -> None:
         assert PaperDisturbance(scale=0.0).value(t) == 0.0
 
 
+def test_a_late_disturbance_is_the_same_signal_shifted() -> None:
+    """delay d gives τ_d(t − d): its steps move to 0.5 + d and 1 + d, sample() agrees with value()."""
+    late = PaperDisturbance(scale=2.0, delay=0.25)
+    for t in (0.1, 0.6, 0.8, 1.3, 1.9):
+        assert late.value(t) == 2.0 * PaperDisturbance().value(t - 0.25)
+    assert late.value(0.75) - late.value(0.75 - 1e-9) == pytest.approx(2 * 20.0, abs=1e-5)
+    np.testing.assert_array_equal(late.sample([0.1, 0.8], 2)[:, 0], [late.value(0.1), late.value(0.8)])
+    assert "0.25 s late" in late.describe()
+
+
 @pytest.mark.parametrize(
     ("build", "field"),
     [
+        (lambda: PaperDisturbance(delay=-0.1), "disturbance.delay"),
         (lambda: Friction(viscous=-1.0), "friction.viscous"),
         (lambda: Friction(coulomb=-0.1), "friction.coulomb"),
         (lambda: Friction(scale=-2.0), "friction.scale"),

@@ -48,11 +48,14 @@ class ObserverDesign:
     estimate_error: Vector
 
 
-def observer_design(plan: Design) -> ObserverDesign:
-    """b̂ and ℓ of each joint, and the error bound of the estimate (see the module docstring)."""
+def observer_design(plan: Design, factor: float = OBSERVER_BANDWIDTH_FACTOR) -> ObserverDesign:
+    """b̂ and ℓ of each joint, and the error bound of the estimate (see the module docstring).
+
+    Args:
+        plan: The design.
+        factor: ℓ as a multiple of λ before the cap [-].
+    """
     dyn = sliding_dynamics(plan)
     spread = dyn.coefficient_high / dyn.coefficient_nominal
-    bandwidth = np.minimum(
-        OBSERVER_BANDWIDTH_FACTOR * plan.bandwidth, 0.5 * plan.loop_gain_limit / (plan.control_dt * spread)
-    )
+    bandwidth = np.minimum(factor * plan.bandwidth, 0.5 * plan.loop_gain_limit / (plan.control_dt * spread))
     return ObserverDesign(dyn.coefficient_nominal, bandwidth, dyn.uncertainty_rate / bandwidth)

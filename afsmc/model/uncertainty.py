@@ -108,14 +108,18 @@ class PaperDisturbance:
         scale: Factor on the whole signal; 0 switches it off.
         peak: Peak of the signal per joint [N·m], one or one per joint; ``None`` is the
             paper's 92 N·m (or the design's).
+        delay: The signal runs this much later, τ_d(t − delay) [s]: its steps and the phases
+            of its sines move together.
     """
 
     scale: float = 1.0
     peak: Amount = None
+    delay: float = 0.0
     _weight: float | Vector = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "scale", non_negative_float("disturbance.scale", self.scale))
+        object.__setattr__(self, "delay", non_negative_float("disturbance.delay", self.delay))
         object.__setattr__(self, "peak", one_or_per_joint("disturbance.peak", self.peak, minimum=0.0))
         peak = PAPER_PEAK if self.peak is None else np.asarray(self.peak, dtype=float)
         weight = self.scale * peak / PAPER_PEAK
@@ -133,11 +137,12 @@ class PaperDisturbance:
 
     def value(self, t: float) -> float | Vector:
         """τ_d(t) [N·m]: one value for all joints, or one per joint when ``peak`` is per joint."""
-        return self._weight * paper_disturbance_shape(t)
+        return self._weight * paper_disturbance_shape(t - self.delay)
 
     def sample(self, times: ArrayLike, n: int) -> Vector:
         """What :meth:`value` gives at each time, on ``n`` joints: [time, joint], bit for bit [N·m]."""
-        shape = np.array([paper_disturbance_shape(t) for t in np.asarray(times, dtype=float).tolist()])
+        times = np.asarray(times, dtype=float) - self.delay
+        shape = np.array([paper_disturbance_shape(t) for t in times.tolist()])
         return np.broadcast_to(shape[:, None] * self._weight, (shape.size, n))
 
     def bound(self) -> float | Vector:
@@ -147,7 +152,10 @@ class PaperDisturbance:
     def describe(self) -> str:
         """One line for reports."""
         peak = self.bound()
-        return "no disturbance" if not np.any(peak) else f"paper disturbance, peak {_text(peak)} N·m"
+        if not np.any(peak):
+            return "no disturbance"
+        late = f", {self.delay:g} s late" if self.delay else ""
+        return f"paper disturbance, peak {_text(peak)} N·m{late}"
 
 
 def _text(value: float | Vector) -> str:

@@ -81,7 +81,7 @@ def _plant(plant: Plant, r: int, joint: Vector, run: Vector, series: Vector) -> 
         run[r, step.FRICTION] = 1.0
         joint[r, step.VISCOUS], joint[r, step.COULOMB] = plant.friction.coefficients
     if plant.disturbance is not None:
-        run[r, step.DISTURBANCE] = 1.0
+        run[r, step.DISTURBANCE], run[r, step.DISTURBANCE_DELAY] = 1.0, plant.disturbance.delay
         joint[r, step.WEIGHT] = plant.disturbance.weight
     if plant.torque_limit is not None:
         run[r, step.LIMITED] = 1.0
