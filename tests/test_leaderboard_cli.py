@@ -14,7 +14,7 @@ from afsmc.experiments.campaign.settings import ExecutionSettings
 from afsmc.experiments.campaign.storage import open_store
 from afsmc.experiments.campaign.sweep import open_results
 from afsmc.experiments.leaderboard import load_config, plan_leaderboard, run_leaderboard
-from afsmc.experiments.leaderboard.board import RESULTS, board_meta
+from afsmc.experiments.leaderboard.board import RESULTS, TRIALS, board_meta
 
 CONFIG = """
 [leaderboard]
@@ -23,6 +23,8 @@ controllers = ["smc-bl", "smc-sta"]
 robots = ["planar_3dof"]
 perturbations = ["disturbance_scale", "noise"]
 points = 2
+seeds = 1
+trials = 2
 seed = 2
 
 [scenario]
@@ -36,7 +38,7 @@ control_dt = 1e-3
 
 @pytest.fixture
 def config(tmp_path: Path) -> Path:
-    """A leaderboard of 8 short runs."""
+    """A leaderboard of 2 × 8 short runs (both tracks) after 4 trials."""
     path = tmp_path / "tiny.toml"
     path.write_text(CONFIG)
     return path
@@ -50,33 +52,39 @@ def _rows(folder: Path) -> dict[int, dict[str, object]]:
 def test_leaderboard_end_to_end(
     config: Path, tmp_path: Path, scheduler: str, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """It writes the results, the page, the scores and two figures; a rerun needs --resume; a run replays."""
+    """It writes the results, the trials, the page, the scores and two figures; a rerun needs --resume;
+    a run of each track replays."""
     out = tmp_path / "board"
     args = ["leaderboard", str(config), "--out", str(out), "--scheduler", scheduler, "--quiet"]
     assert main(args) == 0
     printed = capsys.readouterr().out
-    assert "tiny: 8 runs" in printed and "--replay" in printed
+    assert "tiny: 16 runs" in printed and "--replay" in printed
     page = (out / "leaderboard.md").read_text()
     assert "| SMC-STA |" in page and "planar_3dof_scores.png" in page
+    for section in ("## Gains", "### Tuned track", "## Tolerance sweep", "## Tuning"):
+        assert section in page
+    assert len(open_store(out / "tuning.parquet").read()) == 4
     for name in ("planar_3dof_scores.png", "planar_3dof_errors.png"):
         assert (out / name).stat().st_size > 1000
     scores = json.loads((out / "scores.json").read_text())
-    assert len(scores["cells"]) == 4 and scores["tolerance"] == 0.1
+    assert len(scores["cells"]) == 8 and scores["tolerance"] == 0.1
+    assert {s["track"] for s in scores["standings"]} == {"designed", "tuned"}
 
     assert main(args) == 2
     assert "already exists; pass --resume" in capsys.readouterr().err
     assert main([*args, "--resume", "--no-plot"]) == 0
-    assert "(0 run now, 8 already there" in capsys.readouterr().out
+    assert "(0 run now, 20 already there" in capsys.readouterr().out
 
-    code = main(["leaderboard", "--out", str(out), "--replay", "5"])
-    assert code in (0, 1)
-    replayed = capsys.readouterr().out
-    assert replayed.startswith("run 5: ")
-    (npz,) = (out / "replay").glob("run5_*.npz")
-    assert npz.with_suffix(".json").is_file() and npz.with_suffix(".png").is_file()
-    row = _rows(out)[5]
-    metrics = json.loads(npz.with_suffix(".json").read_text())
-    assert np.sum(metrics["iae"]) == pytest.approx(row["iae"], rel=1e-12)  # the same run, again
+    for run in (5, 13):  # one of each track
+        code = main(["leaderboard", "--out", str(out), "--replay", str(run)])
+        assert code in (0, 1)
+        replayed = capsys.readouterr().out
+        assert replayed.startswith(f"run {run}: ")
+        (npz,) = (out / "replay").glob(f"run{run}_*.npz")
+        assert npz.with_suffix(".json").is_file() and npz.with_suffix(".png").is_file()
+        row = _rows(out)[run]
+        metrics = json.loads(npz.with_suffix(".json").read_text())
+        assert np.sum(metrics["iae"]) == pytest.approx(row["iae"], rel=1e-12)  # the same run, again
     assert main(["leaderboard", "--out", str(out), "--replay", "99"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--replay must be a run recorded in" in err[0] and "99" in err[0]
@@ -88,10 +96,18 @@ def test_resume_runs_only_what_is_missing(config: Path, tmp_path: Path, schedule
     whole = replace(load_config(config), folder=str(tmp_path / "whole"))
     first = run_leaderboard(whole, execution=cluster, progress=None)
     part = replace(whole, folder=str(tmp_path / "part"))
-    store = open_results(Path(part.folder) / RESULTS, board_meta(plan_leaderboard(part)), resume=False)
+    trials = open_store(tmp_path / "whole" / TRIALS)
+    kept = open_results(Path(part.folder) / TRIALS, trials.read_meta(), resume=False)
+    kept.append(
+        [r for r in first.trials.rows() if r["trial"] == 0]
+    )  # the tuner stopped after its first trials
+    store = open_results(
+        Path(part.folder) / RESULTS, board_meta(plan_leaderboard(part), first.tuned), resume=False
+    )
     store.append([r for r in first.table.rows() if r["run"] < 3])
     outcome = run_leaderboard(part, resume=True, execution=cluster, progress=None)
-    assert (outcome.ran, outcome.skipped) == (5, 3)
+    assert (outcome.ran, outcome.skipped) == (2 + 13, 2 + 3)
+    assert outcome.tuned == first.tuned
     assert _rows(tmp_path / "part") == _rows(tmp_path / "whole")
 
 

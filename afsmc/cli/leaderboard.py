@@ -63,7 +63,7 @@ def _replay(args: argparse.Namespace, folder: str) -> int:
 
 
 def _cmd_leaderboard(args: argparse.Namespace) -> int:
-    from afsmc.experiments.leaderboard import run_leaderboard, score_cells, standings, write_board
+    from afsmc.experiments.leaderboard import run_leaderboard, summarize, write_board
     from afsmc.experiments.leaderboard.board import RESULTS
     from afsmc.experiments.leaderboard.report import replay_command
 
@@ -81,12 +81,20 @@ def _cmd_leaderboard(args: argparse.Namespace) -> int:
         f"{config.name}: {len(table)} runs in {outcome.path} ({outcome.ran} run now, "
         f"{outcome.skipped} already there, {outcome.elapsed:.0f} s)"
     )
-    cells = score_cells(table, config.tolerance, config.robots, config.perturbations, config.controllers)
-    for place in standings(cells):
-        print(f"  {place.robot:<14} {place.rank:>2}. {place.controller:<8} {100 * place.score:5.1f} %")
-    for path in write_board(table, config, shown, plots=not args.no_plot, cells=cells):
+    summary = summarize(outcome, config)
+    for track in config.tracks:
+        for robot in config.robots:
+            ranking = summary.ranking(track, robot)
+            for controller in sorted(ranking.controllers, key=ranking.rank):
+                low, high = ranking.interval(controller)
+                score = 100 * ranking.score[ranking.controllers.index(controller)]
+                print(
+                    f"  {track:<8} {robot:<14} {ranking.place(controller):>3} {controller:<8} "
+                    f"{score:5.1f} % [{100 * low:.0f}, {100 * high:.0f}]"
+                )
+    for path in write_board(outcome, config, shown, plots=not args.no_plot, summary=summary):
         print(f"wrote {path}")
-    worst = max(cells, key=lambda c: c.points - c.passed)  # the first cell with the most failures
+    worst = max(summary.cells, key=lambda c: c.points - c.passed)  # the first cell with the most failures
     print(f"replay a run, e.g. the worst of {worst.controller} on {worst.robot}, {worst.perturbation}:")
     print(f"  {replay_command(shown, worst.worst_run)}")
     return 1 if bool((table["status"] == "error").any()) else 0

@@ -26,7 +26,7 @@ import numpy as np
 
 from afsmc.core.types import Vector
 from afsmc.design.sizing import Design
-from afsmc.design.sliding_dynamics import sliding_dynamics
+from afsmc.design.sliding_dynamics import SlidingDynamics, sliding_dynamics
 
 #: ℓ as a multiple of the surface bandwidth λ [-].
 OBSERVER_BANDWIDTH_FACTOR = 10.0
@@ -48,14 +48,17 @@ class ObserverDesign:
     estimate_error: Vector
 
 
-def observer_design(plan: Design, factor: float = OBSERVER_BANDWIDTH_FACTOR) -> ObserverDesign:
+def observer_design(
+    plan: Design, factor: float = OBSERVER_BANDWIDTH_FACTOR, dynamics: SlidingDynamics | None = None
+) -> ObserverDesign:
     """b̂ and ℓ of each joint, and the error bound of the estimate (see the module docstring).
 
     Args:
         plan: The design.
         factor: ℓ as a multiple of λ before the cap [-].
+        dynamics: The design's sliding dynamics, when the caller has them already.
     """
-    dyn = sliding_dynamics(plan)
+    dyn = dynamics or sliding_dynamics(plan)
     spread = dyn.coefficient_high / dyn.coefficient_nominal
     bandwidth = np.minimum(factor * plan.bandwidth, 0.5 * plan.loop_gain_limit / (plan.control_dt * spread))
     return ObserverDesign(dyn.coefficient_nominal, bandwidth, dyn.uncertainty_rate / bandwidth)

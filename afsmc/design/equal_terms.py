@@ -36,7 +36,8 @@ from afsmc.design.bounds import sliding_error_bound, surface_to_error_gain
 from afsmc.design.disturbance_observer import OBSERVER_BANDWIDTH_FACTOR, ObserverDesign, observer_design
 from afsmc.design.gains import supervisor_scales
 from afsmc.design.sizing import Design
-from afsmc.design.super_twisting import super_twisting_gains
+from afsmc.design.sliding_dynamics import SlidingDynamics, sliding_dynamics
+from afsmc.design.super_twisting import twisting_gains
 
 
 @dataclass(frozen=True)
@@ -45,22 +46,20 @@ class Shares:
 
     Attributes:
         gain: K/K̄, the share of the torque budget the law reaches at its layer's edge (0, 1].
-        low: AFSMC's K_low as a share of its K (0, 1); ``None`` keeps the design's K_low.
+        low: AFSMC's K_low as a multiple of the design's, at most K [-].
         integral: STA's β as a multiple of the design's [-].
-        observer: The observer's bandwidth ℓ as a multiple of λ, before the design's cap [-].
+        observer: The observer's bandwidth ℓ as a multiple of the design's, before its cap [-].
     """
 
     gain: float = 1.0
-    low: float | None = None
+    low: float = 1.0
     integral: float = 1.0
-    observer: float = OBSERVER_BANDWIDTH_FACTOR
+    observer: float = 1.0
 
     def __post_init__(self) -> None:
         number("shares.gain", self.gain, positive=True, maximum=1.0)
-        if self.low is not None:
-            number("shares.low", self.low, positive=True, maximum=1.0)
-        positive_float("shares.integral", self.integral)
-        positive_float("shares.observer", self.observer)
+        for name in ("low", "integral", "observer"):
+            positive_float(f"shares.{name}", getattr(self, name))
 
 
 @dataclass(frozen=True)
@@ -76,6 +75,7 @@ class ComparedGains:
         observer: The observer of ``smc-dob``.
         observer_gain: ``smc-dob``'s K_r [N·m].
         observer_layer: ``smc-dob``'s Φ (units of s).
+        dynamics: The design's sliding dynamics (:mod:`afsmc.design.sliding_dynamics`).
     """
 
     plan: Design
@@ -85,6 +85,7 @@ class ComparedGains:
     observer: ObserverDesign
     observer_gain: Vector
     observer_layer: Vector
+    dynamics: SlidingDynamics
 
     @property
     def budget(self) -> Vector:
@@ -100,7 +101,7 @@ class ComparedGains:
         """
         plan = self.plan
         linear = plan.loop_gain
-        b_max = super_twisting_gains(plan).dynamics.coefficient_high
+        b_max = self.dynamics.coefficient_high
         spread = b_max / self.observer.coefficient
         return {
             "ctc": plan.ctc.loop_gain(plan.control_dt),
@@ -116,7 +117,7 @@ class ComparedGains:
 def equal_terms(plan: Design, shares: Shares = Shares()) -> ComparedGains:
     """The rule of the module docstring applied to a design, with the given shares."""
     top = shares.gain * plan.kf_high
-    low = np.minimum(plan.kf_low, top) if shares.low is None else shares.low * top
+    low = np.minimum(shares.low * plan.kf_low, top)
     scenario = plan.scenario
     layer = shares.gain * plan.surface_scale
     gains = plan.gains
@@ -136,13 +137,15 @@ def equal_terms(plan: Design, shares: Shares = Shares()) -> ComparedGains:
         error_rate_scale=error_rate_scale,
     )
     learned = np.maximum(top - plan.uncertainty.total, 1e-9 * top)  # room left beside a learned Δ
-    twisting = super_twisting_gains(plan)
+    dyn = sliding_dynamics(plan)
+    root, integral = twisting_gains(plan, dyn)
     return ComparedGains(
         ruled,
         shares,
-        np.maximum(twisting.root_gain, learned / np.sqrt(layer)),
-        shares.integral * twisting.integral_gain,
-        observer_design(plan, shares.observer),
+        np.maximum(root, learned / np.sqrt(layer)),
+        shares.integral * integral,
+        observer_design(plan, shares.observer * OBSERVER_BANDWIDTH_FACTOR, dyn),
         learned,
         layer * learned / top,
+        dyn,
     )

@@ -134,11 +134,17 @@ class SuperTwistingGains:
     sampling_band: Vector
 
 
+def twisting_gains(plan: Design, dyn: SlidingDynamics) -> tuple[Vector, Vector]:
+    """(α, β) of each joint from the design's sliding dynamics (:func:`root_and_integral_gains`)."""
+    rate = np.maximum(dyn.uncertainty_rate, 1e-9 * np.maximum(plan.effort, 1.0))
+    return root_and_integral_gains(rate, dyn.coefficient_low, plan.scenario.targets.sliding_margin)
+
+
 def super_twisting_gains(plan: Design) -> SuperTwistingGains:
     """α and β of each joint from the design's Δ̄, its rate, the inertia bounds and the period."""
     dyn = sliding_dynamics(plan)
     rate = np.maximum(dyn.uncertainty_rate, 1e-9 * np.maximum(plan.effort, 1.0))
-    alpha, beta = root_and_integral_gains(rate, dyn.coefficient_low, plan.scenario.targets.sliding_margin)
+    alpha, beta = twisting_gains(plan, dyn)
     recovery = [
         max(
             convergence_time(b * alpha[j], b * beta[j], b * rate[j], 0.0, b * dyn.jump[j])

@@ -1,9 +1,11 @@
-"""A leaderboard end to end: list the runs, skip those recorded, run the rest on Dask, replay one.
+"""A leaderboard end to end: tune, list the runs, skip those recorded, run the rest on Dask, replay one.
 
-:func:`plan_leaderboard` is the inspectable intermediate (every run, before anything
-executes); :func:`run_leaderboard` runs it on Dask, writing each row as it arrives through
-the campaigns' result store, so an interrupted leaderboard resumes where it stopped;
-:func:`replay_run` simulates one recorded run again from the results alone.
+:func:`plan_leaderboard` is the inspectable intermediate (the designed track's runs and the
+tuner's studies, before anything executes); :func:`run_leaderboard` tunes (the tuned track's
+knobs, :mod:`~afsmc.experiments.leaderboard.tuning`), then runs both tracks on Dask, writing
+each row as it arrives through the campaigns' result store, so an interrupted leaderboard
+resumes where it stopped; :func:`replay_run` simulates one recorded run again from the
+results alone.
 """
 
 from __future__ import annotations
@@ -17,47 +19,67 @@ from typing import Any, TextIO
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.files import write_json, write_text
+from afsmc.experiments.campaign.config import inputs_fingerprint
 from afsmc.experiments.campaign.errors import ResultStoreError
 from afsmc.experiments.campaign.settings import ExecutionSettings
 from afsmc.experiments.campaign.storage import ResultTable, open_store
-from afsmc.experiments.campaign.sweep import CampaignOutcome, open_results, record_runs
+from afsmc.experiments.campaign.sweep import open_results, record_runs
 from afsmc.experiments.leaderboard.config import LeaderboardConfig
+from afsmc.experiments.leaderboard.contenders import build_contender
 from afsmc.experiments.leaderboard.protocol import PERTURBATIONS
-from afsmc.experiments.leaderboard.report import format_report
 from afsmc.experiments.leaderboard.runs import (
     COLUMNS,
     BoardSetup,
+    Knobs,
     PointSpec,
     failed_point,
     nominal_design,
+    run_gains,
     run_points,
     simulate_point,
 )
-from afsmc.experiments.leaderboard.scores import CellScore, score_cells, scores_json
-from afsmc.experiments.runner import build_controller
+from afsmc.experiments.leaderboard.summary import BoardSummary, summarize
+from afsmc.experiments.leaderboard.tuning import TRIAL_COLUMNS, Study, Tuner, knob_table, tune_board
 from afsmc.simulation.result import SimulationResult
 
-#: The results inside a leaderboard's folder.
-RESULTS = "results.parquet"
+#: The results and the trials inside a leaderboard's folder.
+RESULTS, TRIALS = "results.parquet", "tuning.parquet"
+#: Tuned knobs: robot → controller → knobs.
+TunedKnobs = dict[str, dict[str, Knobs]]
 
 
 @dataclass(frozen=True)
 class BoardPlan:
-    """Every run of a leaderboard, before any executes.
+    """What a leaderboard will run, before anything executes.
 
     Attributes:
         config: The leaderboard.
         setup: What the runs share (sent to the workers).
-        specs: One run per (robot, perturbation, point, controller), in run order.
+        designed: The designed track's runs, in run order.
+        studies: The tuner's studies (none without trials).
     """
 
     config: LeaderboardConfig
     setup: BoardSetup
-    specs: list[PointSpec]
+    designed: list[PointSpec]
+    studies: list[Study]
+
+    def specs(self, tuned: TunedKnobs) -> list[PointSpec]:
+        """Every run: the designed track's, then the tuned track's at the tuned knobs."""
+        if not self.studies:
+            return list(self.designed)
+        offset = len(self.designed)
+        return self.designed + [
+            PointSpec(
+                offset + s.run, "tuned", s.robot, s.perturbation, s.point, s.seed, s.value, s.controller,
+                tuned[s.robot][s.controller],
+            )
+            for s in self.designed
+        ]  # fmt: skip
 
 
 def plan_leaderboard(config: LeaderboardConfig) -> BoardPlan:
-    """List the runs; loads each robot and builds each controller of its design once to validate them.
+    """List the runs; designs each robot and builds each controller of the rule once to validate them.
 
     Raises:
         AfsmcError: A robot does not load, or a design or a controller cannot be built.
@@ -66,34 +88,69 @@ def plan_leaderboard(config: LeaderboardConfig) -> BoardPlan:
     setup = BoardSetup(config.scenario_table, sim.dt, sim.control_dt or sim.dt, sim.integrator, config.seed)
     specs: list[PointSpec] = []
     for robot in config.robots:
-        plan = nominal_design(setup, robot)
+        nominal_design(setup, robot)
         for name in config.controllers:
-            build_controller(name, plan)
+            build_contender(name, run_gains(setup, robot, ()))
         for perturbation in config.perturbations:
             values = PERTURBATIONS[perturbation].values(config.points, *config.ranges[perturbation])
             for point, value in enumerate(values):
-                for controller in config.controllers:
-                    specs.append(PointSpec(len(specs), robot, perturbation, point, float(value), controller))
-    return BoardPlan(config, setup, specs)
+                for seed in range(config.seeds):
+                    for c in config.controllers:
+                        specs.append(
+                            PointSpec(
+                                len(specs), "designed", robot, perturbation, point, seed, float(value), c
+                            )
+                        )
+    studies = [
+        Study(robot, c, k)
+        for k, (robot, c) in enumerate((r, c) for r in config.robots for c in config.controllers)
+    ]
+    return BoardPlan(config, setup, specs, studies if config.trials else [])
 
 
-def board_meta(plan: BoardPlan) -> dict[str, Any]:
-    """The metadata stored beside the rows: enough to check a resume and to replay any run."""
+def _meta(config: LeaderboardConfig, kind: str, inputs: dict[str, Any], columns: Any) -> dict[str, Any]:
     from afsmc import __version__
 
-    config = plan.config
     return {
         "name": config.name,
-        "kind": "leaderboard",
-        "fingerprint": config.fingerprint(),
+        "kind": kind,
+        "fingerprint": inputs_fingerprint(inputs),
         "source": config.source,
         "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "afsmc": __version__,
-        "inputs": config.result_inputs(),
-        "setup": asdict(plan.setup),
-        "runs": len(plan.specs),
-        "columns": [list(c) for c in COLUMNS],
+        "inputs": inputs,
+        "columns": [list(c) for c in columns],
     }
+
+
+def board_meta(plan: BoardPlan, tuned: TunedKnobs) -> dict[str, Any]:
+    """The metadata stored beside the rows: enough to check a resume and to replay any run."""
+    inputs = {**plan.config.result_inputs(), "tuned": knob_table(tuned)}
+    meta = _meta(plan.config, "leaderboard", inputs, COLUMNS)
+    return {**meta, "setup": asdict(plan.setup), "runs": len(plan.specs(tuned))}
+
+
+@dataclass(frozen=True)
+class BoardOutcome:
+    """What :func:`run_leaderboard` did.
+
+    Attributes:
+        path: The results folder.
+        table: Every recorded run, in run order.
+        trials: Every recorded trial of the tuner (empty without a tuned track).
+        tuned: The tuned knobs.
+        ran: Runs executed in this call (trials included).
+        skipped: Runs already recorded before it (resume).
+        elapsed: Wall time of the call [s].
+    """
+
+    path: Path
+    table: ResultTable
+    trials: ResultTable
+    tuned: TunedKnobs
+    ran: int
+    skipped: int
+    elapsed: float
 
 
 def run_leaderboard(
@@ -102,14 +159,16 @@ def run_leaderboard(
     resume: bool = False,
     execution: ExecutionSettings | None = None,
     progress: TextIO | None = sys.stderr,
-) -> CampaignOutcome:
-    """Run a leaderboard on Dask (a LocalCluster unless the execution names a scheduler).
+) -> BoardOutcome:
+    """Tune, then run both tracks of a leaderboard on Dask (a LocalCluster unless ``execution`` names
+    a scheduler).
 
     Args:
-        config: The leaderboard; its results go to ``<folder>/results.parquet``.
+        config: The leaderboard; its rows go to ``<folder>/results.parquet``, its trials to
+            ``<folder>/tuning.parquet``.
         resume: Continue existing results: run only what is missing.
         execution: The cluster; ``None`` takes the config's.
-        progress: Stream for the progress bar; ``None`` for none.
+        progress: Stream for the progress bars; ``None`` for none.
 
     Raises:
         ResultStoreError: The results exist without ``resume``, or belong to another leaderboard.
@@ -118,24 +177,44 @@ def run_leaderboard(
     """
     start = time.perf_counter()
     plan = plan_leaderboard(config)
-    path = Path(config.folder) / RESULTS
-    store = open_results(path, board_meta(plan), resume)
+    cluster = execution or config.execution
+    folder = Path(config.folder)
+    tuned: TunedKnobs = {}
+    trials, tried = ResultTable({name: _empty(kind) for name, kind in TRIAL_COLUMNS}), 0
+    if plan.studies:
+        meta = _meta(config, "leaderboard-tuning", config.tuning_inputs(), TRIAL_COLUMNS)
+        store = open_results(folder / TRIALS, meta, resume)
+        tuner = Tuner(plan.studies, config.trials, config.seed)
+        tried = tune_board(tuner, store, plan.setup, cluster, progress)
+        tuned, trials = tuner.best(), store.read().sorted()
+    specs = plan.specs(tuned)
+    results = open_results(folder / RESULTS, board_meta(plan, tuned), resume)
     ran = record_runs(
-        store,
+        results,
         plan.setup,
-        plan.specs,
-        execution or config.execution,
+        specs,
+        cluster,
         label="leaderboard",
         progress=progress,
         task=run_points,
         failed_row=failed_point,
     )
-    table = store.read().sorted()
-    return CampaignOutcome(path, table, ran, len(plan.specs) - ran, time.perf_counter() - start)
+    table = results.read().sorted()
+    done = ran + tried
+    total = len(specs) + len(plan.studies) * config.trials
+    return BoardOutcome(
+        folder / RESULTS, table, trials, tuned, done, total - done, time.perf_counter() - start
+    )
+
+
+def _empty(kind: str) -> Any:
+    import numpy as np
+
+    return np.array([], dtype={"int": np.int64, "float": np.float64}.get(kind, object))
 
 
 def replay_run(folder: str | Path, run: int) -> tuple[SimulationResult, PointSpec]:
-    """Simulate again the run ``run`` of a leaderboard's results (its setup comes from them).
+    """Simulate again the run ``run`` of a leaderboard's results (its setup and knobs come from them).
 
     Raises:
         ResultStoreError: The folder holds no leaderboard results.
@@ -150,45 +229,43 @@ def replay_run(folder: str | Path, run: int) -> tuple[SimulationResult, PointSpe
         raise InvalidParameterError(
             "--replay", run, f"a run recorded in {store.path} (0 to {meta['runs'] - 1})"
         )
-    setup = BoardSetup(**meta["setup"])
+    robot, controller, track = str(row["robot"]), str(row["controller"]), str(row["track"])
+    tuned = meta["inputs"].get("tuned", {})
+    knobs = tuple(tuned[robot][controller].items()) if track == "tuned" else ()
     spec = PointSpec(
-        run,
-        str(row["robot"]),
-        str(row["perturbation"]),
-        int(row["point"]),
-        float(row["value"]),
-        str(row["controller"]),
-    )
-    result, _ = simulate_point(setup, spec)
-    return result, spec
+        run, track, robot, str(row["perturbation"]), int(row["point"]), int(row["seed"]),
+        float(row["value"]), controller, knobs,
+    )  # fmt: skip
+    return simulate_point(BoardSetup(**meta["setup"]), spec), spec
 
 
 def write_board(
-    table: ResultTable,
+    outcome: BoardOutcome,
     config: LeaderboardConfig,
     shown: str,
     plots: bool = True,
     *,
-    cells: list[CellScore] | None = None,
+    summary: BoardSummary | None = None,
 ) -> list[Path]:
     """Write ``leaderboard.md``, ``scores.json`` and (with ``plots``) the figures into the config's folder.
 
     Args:
-        table: The results.
+        outcome: The results.
         config: The leaderboard.
         shown: The folder as the replay commands of the page name it.
         plots: Draw the figures (needs matplotlib).
-        cells: The table's scores, when the caller has them already; ``None`` scores the table.
+        summary: The results' scores, when the caller has them already; ``None`` scores them.
     """
-    if cells is None:
-        cells = score_cells(table, config.tolerance, config.robots, config.perturbations, config.controllers)
+    from afsmc.experiments.leaderboard.report import format_report
+
+    summary = summary or summarize(outcome, config)
     folder = Path(config.folder)
     paths = [
-        write_text(folder / "leaderboard.md", format_report(cells, config, shown) + "\n"),
-        write_json(folder / "scores.json", scores_json(cells, config.tolerance)),
+        write_text(folder / "leaderboard.md", format_report(summary, config, shown) + "\n"),
+        write_json(folder / "scores.json", summary.to_json()),
     ]
     if plots:
         from afsmc.experiments.leaderboard.plots import save_plots
 
-        paths += save_plots(table, cells, config, folder)
+        paths += save_plots(outcome.table, summary, config, folder)
     return paths

@@ -2,7 +2,7 @@
 
 Tables and their keys (see ``docs/leaderboard.md`` and ``examples/leaderboard.toml``)::
 
-    [leaderboard]   name, controllers, robots, perturbations, points, seed, tolerance
+    [leaderboard]   name, controllers, robots, perturbations, points, seeds, trials, seed, tolerance
     [ranges.P]      low, high: the range of perturbation P (default: the protocol's)
     [scenario]      the nominal scenario (afsmc.experiments.campaign.scenario_table)
     [simulation]    dt, control_dt, integrator
@@ -31,16 +31,31 @@ from afsmc.experiments.leaderboard.protocol import PERTURBATIONS, TOLERANCE
 from afsmc.experiments.runner import CONTROLLERS
 
 TABLES = ("leaderboard", "ranges", "scenario", "simulation", "execution", "output")
-BOARD_KEYS = ("name", "controllers", "robots", "perturbations", "points", "seed", "tolerance")
+BOARD_KEYS = (
+    "name",
+    "controllers",
+    "robots",
+    "perturbations",
+    "points",
+    "seeds",
+    "trials",
+    "seed",
+    "tolerance",
+)
 SIMULATION_KEYS = ("dt", "control_dt", "integrator")
 #: The default robots.
 ROBOTS = ("planar_3dof", "ur5", "panda")
 #: The default nominal scenario: the paper's tracking task, 2 s (both steps of τ_d).
 SCENARIO = {"base": "tracking", "duration": 2.0}
-#: Points per range by default, and the physics step and nominal control period [s].
-POINTS, DT, CONTROL_DT = 5, 1e-4, 1e-3
-#: What ``--quick`` changes: two points per range, 0.6 s runs (the first step of τ_d).
-QUICK_POINTS, QUICK_DURATION = 2, 0.6
+#: Points per range by default, and the physics step and nominal control period [s]: four
+#: physics steps per control period (the smooth laws' settled errors are those of 0.1 ms
+#: steps within 1 %, docs/leaderboard.md).
+POINTS, DT, CONTROL_DT = 5, 2.5e-4, 1e-3
+#: Seeds per point, and Optuna trials per controller and robot for the tuned track (0: none).
+SEEDS, TRIALS = 3, 60
+#: What ``--quick`` changes: two points per range and two seeds, 0.6 s runs (the first step of
+#: τ_d), six trials.
+QUICK_POINTS, QUICK_SEEDS, QUICK_TRIALS, QUICK_DURATION = 2, 2, 6, 0.6
 
 
 @dataclass(frozen=True)
@@ -53,8 +68,11 @@ class LeaderboardConfig:
         controllers, robots, perturbations: What is run, in the order of the tables.
         points: Points per range (the delay's range is whole samples: at most its length).
         ranges: Perturbation → (low, high).
-        seed: Seed of the noise.
-        tolerance: Largest |e| over the second half of a run for it to pass [rad].
+        seeds: Runs per point, each with its own draw (protocol.draw).
+        trials: Optuna trials per controller and robot of the tuned track (0: no tuned track).
+        seed: Seed of the noise, the draws and the tuner.
+        tolerance: Largest |e| of a joint over the second half of a run for it to pass, as a
+            share of that joint's amplitude [-].
         scenario_table: The nominal ``[scenario]`` table.
         simulation: Physics step, nominal control period, integrator.
         execution: The cluster.
@@ -68,6 +86,8 @@ class LeaderboardConfig:
     perturbations: tuple[str, ...]
     points: int
     ranges: dict[str, tuple[float, float]]
+    seeds: int
+    trials: int
     seed: int
     tolerance: float
     scenario_table: dict[str, Any]
@@ -85,6 +105,8 @@ class LeaderboardConfig:
             "perturbations": list(self.perturbations),
             "points": self.points,
             "ranges": {k: list(v) for k, v in self.ranges.items()},
+            "seeds": self.seeds,
+            "trials": self.trials,
             "seed": self.seed,
             "simulation": {"dt": sim.dt, "control_dt": sim.control_dt, "integrator": sim.integrator},
         }
@@ -93,11 +115,23 @@ class LeaderboardConfig:
         """Hash of :meth:`result_inputs`: equal fingerprints mean the same runs."""
         return inputs_fingerprint(self.result_inputs())
 
+    def tuning_inputs(self) -> dict[str, Any]:
+        """Everything the tuned track's trials depend on, as plain data."""
+        inputs = self.result_inputs()
+        return {k: inputs[k] for k in ("scenario", "controllers", "robots", "trials", "seed", "simulation")}
+
+    @property
+    def tracks(self) -> tuple[str, ...]:
+        """``("designed", "tuned")``, or the designed track alone without trials."""
+        return ("designed", "tuned") if self.trials else ("designed",)
+
     def quickened(self) -> LeaderboardConfig:
-        """The same leaderboard with :data:`QUICK_POINTS` points and :data:`QUICK_DURATION` s runs."""
+        """The same leaderboard with the ``QUICK_*`` points, seeds, trials and run length."""
         return replace(
             self,
             points=min(self.points, QUICK_POINTS),
+            seeds=min(self.seeds, QUICK_SEEDS),
+            trials=min(self.trials, QUICK_TRIALS),
             scenario_table={**self.scenario_table, "duration": QUICK_DURATION},
             folder=f"{self.folder}-quick",
         )
@@ -133,6 +167,8 @@ def parse_config(
     )
     with reading(source, "leaderboard"):
         points = count("points", board.get("points", POINTS))
+        seeds = count("seeds", board.get("seeds", SEEDS))
+        trials = integer("trials", board.get("trials", TRIALS), minimum=0)
         seed = integer("seed", board.get("seed", 0), minimum=0)
         tolerance = positive_float("tolerance", board.get("tolerance", TOLERANCE))
     scenario_table = {**SCENARIO, **table(source, data, "scenario")}
@@ -145,6 +181,8 @@ def parse_config(
         perturbations=perturbations,
         points=points,
         ranges=_ranges(source, table(source, data, "ranges"), perturbations),
+        seeds=seeds,
+        trials=trials,
         seed=seed,
         tolerance=tolerance,
         scenario_table=scenario_table,

@@ -19,8 +19,22 @@ perturbation              what changes                                          
 ``control_period``        the controller's sample time, times the designed one    1 – 5
 ========================  =====================================================  ===============
 
-A run passes when it ends ``ok`` (:mod:`afsmc.simulation.outcome`) and its largest |e| over
-the second half of the run is within the tolerance.
+A run is judged against the motion and the budget, not in radians or N·m: it passes when it
+reaches its end (neither diverging, leaving the joint limits nor losing tracking,
+:mod:`afsmc.simulation.outcome`), each joint's largest |e| over the second half of the run is
+within :data:`TOLERANCE` of that joint's amplitude, and its torque stays below the ceiling
+max |u_eq| + K̄ (the motion's torque plus the budget every law is given,
+:mod:`afsmc.design.equal_terms`) but for at most :data:`SATURATION_SHARE` of the time. The
+board repeats the judgement with both limits times each of :data:`TOLERANCE_FACTORS`.
+
+Each point runs with several seeds (:func:`draw`): seed 0 is the protocol's own run (the
+disturbance on time, every joint starting on the same side of the motion); the others run
+the disturbance late by up to :data:`LATENESS` of the run, start each joint on a random side,
+and draw the noise anew.
+
+To add a perturbation, write its ``apply`` function ``(conditions, value, design, seed) ->
+conditions`` and add a :class:`Perturbation` to :data:`PERTURBATIONS`; the config, the runs,
+the scores and the page take it from there.
 """
 
 from __future__ import annotations
@@ -40,10 +54,26 @@ from afsmc.model.uncertainty import Friction, PaperDisturbance
 
 #: σ of the velocity reading per unit of σ of the position [1/s] (the report's typical loop).
 VELOCITY_NOISE_RATIO = 100.0
-#: Largest |e| over the second half of a run for it to pass [rad]: about 6°, a fifth of the
-#: ``lost tracking`` tolerance; the score measures how far a perturbation can go before a
-#: controller that tracks stops tracking, and the IAE column measures how well it tracks.
+#: Largest |e| of a joint over the second half of a run for it to pass, as a share of that
+#: joint's amplitude (half the range it moves over the run) [-]; the score measures how far a
+#: perturbation can go before a controller that tracks stops tracking, the IAE how well it tracks.
 TOLERANCE = 0.1
+#: Largest share of the time the torque may spend at or above its ceiling max |u_eq| + K̄ [-].
+SATURATION_SHARE = 0.1
+#: Factors the board applies to both limits to show what hangs on them.
+TOLERANCE_FACTORS = (0.5, 1.0, 2.0)
+#: Statuses of a run that reached its end (``saturated`` is judged again against the ceiling).
+FINISHED = ("ok", "saturated")
+#: The disturbance of a seed k > 0 runs late by up to this share of the run [-].
+LATENESS = 0.25
+#: The point every controller is designed for and the tuned track is tuned on: no perturbation.
+NOMINAL = "nominal"
+#: w of the tuned track's objective, the same for every controller and robot (dimensionless):
+#: J = mean over joints of ∫|e_j| dt/(A_j D) + w · mean of Σ|Δτ_j| T/(2 K̄_j D). The first term
+#: is the mean error as a share of the amplitude A_j; the second is 1 for a torque switching
+#: the whole budget K̄_j every control period T, so w = 0.01 prices that like a mean error of
+#: 1 % of the amplitude.
+CHATTERING_WEIGHT = 0.01
 #: The run starts this many boundary layers off the surface on each joint: e(0) = n Φ/K_p ...
 START_LAYERS = 2.0
 #: ... but never more than this [rad].
@@ -200,3 +230,26 @@ PERTURBATIONS: dict[str, Perturbation] = {
 def start_offset(plan: Design) -> Vector:
     """e(0) of each joint: :data:`START_LAYERS` boundary layers, at most :data:`START_OFFSET_LIMIT` [rad]."""
     return np.minimum(START_LAYERS * plan.boundary_layer / plan.gains.kp, START_OFFSET_LIMIT)
+
+
+@dataclass(frozen=True)
+class Draw:
+    """What a seed changes at a point: the noise, the disturbance's timing and the start.
+
+    Attributes:
+        seed: Seed of the point's noise.
+        lateness: How late the disturbance runs [s].
+        sides: +1 where a joint starts ahead of the motion (e(0) < 0), −1 behind it.
+    """
+
+    seed: int
+    lateness: float
+    sides: Vector
+
+
+def draw(seed: int, index: int, duration: float, joints: int) -> Draw:
+    """The draw of seed ``index`` of a point whose noise seed is ``seed`` (index 0: the protocol's run)."""
+    if index == 0:
+        return Draw(seed, 0.0, -np.ones(joints))
+    rng = np.random.default_rng(seed)
+    return Draw(seed, float(rng.uniform(0.0, LATENESS * duration)), rng.choice([-1.0, 1.0], joints))
