@@ -61,7 +61,13 @@ def test_leaderboard_end_to_end(
     assert "tiny: 16 runs" in printed and "--replay" in printed
     page = (out / "leaderboard.md").read_text()
     assert "| SMC-STA |" in page and "planar_3dof_scores.png" in page
-    for section in ("## Gains", "### Tuned track", "## Tolerance sweep", "## Tuning"):
+    for section in (
+        "## Gains",
+        "## At the nominal point",
+        "### Tuned track",
+        "## Tolerance sweep",
+        "## Tuning",
+    ):
         assert section in page
     assert len(open_store(out / "tuning.parquet").read()) == 4
     for name in ("planar_3dof_scores.png", "planar_3dof_errors.png"):

@@ -14,7 +14,7 @@ from afsmc.experiments.leaderboard.protocol import (
     SATURATION_SHARE,
     SETTLE_FRACTION,
 )
-from afsmc.experiments.leaderboard.scores import CellScore, Ranking
+from afsmc.experiments.leaderboard.scores import CellScore, Ranking, passes
 from afsmc.experiments.leaderboard.summary import BoardSummary
 
 #: Columns of the indices table, with their headers.
@@ -165,6 +165,23 @@ def trials_lines(summary: BoardSummary, config: LeaderboardConfig) -> list[str]:
     return markdown_table(["robot", "controller", "objective of the rule", "best objective", "trials"], rows)
 
 
+def nominal_lines(summary: BoardSummary, config: LeaderboardConfig) -> list[str]:
+    """At the nominal point (the tuner's runs, seed 0): each controller's settled error over the
+    amplitude, its time over the ceiling and its status, with the rule's gains and tuned."""
+
+    def text(run: tuple[float, float, str]) -> str:
+        ratio, over, status = run
+        mark = "✓" if passes(status, ratio, over, config.tolerance) else "✗"
+        return f"{number_text(100 * ratio, '.3g', '–')} %, {100 * over:.3g} %, {status} {mark}"
+
+    head = ["controller", *(f"{robot}, {t}" for robot in config.robots for t in ("rule", "tuned"))]
+    rows = [
+        [c.upper(), *(text(summary.nominal[robot][c][k]) for robot in config.robots for k in (0, 1))]
+        for c in config.controllers
+    ]
+    return markdown_table(head, rows)
+
+
 def scores_lines(cells: list[CellScore], track: str, robot: str, config: LeaderboardConfig) -> list[str]:
     """Passing runs over recorded runs, controller by perturbation, on one robot and track."""
     score = {(c.perturbation, c.controller): c for c in cells if c.robot == robot and c.track == track}
@@ -199,6 +216,16 @@ def format_report(summary: BoardSummary, config: LeaderboardConfig, folder: str)
     lines += ["## Gains", "", "What each controller got from the board's rule (and from its tuner).", ""]
     for robot in config.robots:
         lines += [f"### {robot}", "", *gains_lines(summary, robot, config), ""]
+    if summary.nominal:
+        lines += ["## At the nominal point", ""]
+        lines += [
+            "Each cell: max |e| over the second half over the amplitude (worst joint), the share of the "
+            "time at the torque ceiling, the status, and whether the run passes (the tuner's first "
+            "trial, the rule's gains, and its best).",
+            "",
+            *nominal_lines(summary, config),
+            "",
+        ]
     lines += ["## Standings", ""]
     lines += [
         "Mean over the perturbations of the share of runs that pass, its 95 % bootstrap interval over "

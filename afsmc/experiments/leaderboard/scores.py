@@ -17,6 +17,7 @@ one plus the number of controllers ahead of it, so that controllers none is ahea
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -144,19 +145,30 @@ class Ranking:
         values = self.samples[:, self._index(controller)]
         return float(np.quantile(values, TAIL)), float(np.quantile(values, 1.0 - TAIL))
 
+    @cached_property
+    def _differences(self) -> np.ndarray:
+        """The 95 % interval of every paired difference, [tail, a, b]."""
+        d = self.samples[:, :, None] - self.samples[:, None, :]
+        return np.asarray(np.quantile(d, [TAIL, 1.0 - TAIL], axis=0))
+
+    @cached_property
+    def _ranks(self) -> dict[str, int]:
+        ahead = self._differences[0] > 0.0
+        return {c: 1 + int(np.sum(ahead[:, k])) for k, c in enumerate(self.controllers)}
+
     def difference(self, a: str, b: str) -> tuple[float, float, float]:
         """Score of ``a`` minus that of ``b``, with the 95 % interval of the paired bootstrap."""
-        d = self.samples[:, self._index(a)] - self.samples[:, self._index(b)]
-        point = float(self.score[self._index(a)] - self.score[self._index(b)])
-        return point, float(np.quantile(d, TAIL)), float(np.quantile(d, 1.0 - TAIL))
+        i, j = self._index(a), self._index(b)
+        low, high = self._differences[:, i, j]
+        return float(self.score[i] - self.score[j]), float(low), float(high)
 
     def ahead(self, a: str, b: str) -> bool:
         """True when ``a`` scores above ``b`` beyond the bootstrap's doubt."""
-        return self.difference(a, b)[1] > 0.0
+        return bool(self._differences[0, self._index(a), self._index(b)] > 0.0)
 
     def rank(self, controller: str) -> int:
         """One plus the number of controllers ahead of it."""
-        return 1 + sum(self.ahead(other, controller) for other in self.controllers if other != controller)
+        return self._ranks[controller]
 
     def tied(self, controller: str) -> bool:
         """True when another controller has the same rank."""

@@ -84,6 +84,9 @@ class BoardSummary:
         gains: Each controller's gains on each robot and track.
         tuned: The tuned knobs (robot → controller → knobs).
         trials: Robot → controller → (objective of the rule's own trial, best objective, trials).
+        nominal: Robot → controller → the tuner's runs at the nominal point, the rule's own trial
+            and the best: each (settled error over the amplitude, share of the time over the
+            ceiling, status).
         tolerance: The tolerance [share of the amplitude].
         tracks: The tracks run.
     """
@@ -93,6 +96,7 @@ class BoardSummary:
     gains: list[GainsRow]
     tuned: dict[str, dict[str, Knobs]]
     trials: dict[str, dict[str, tuple[float, float, int]]]
+    nominal: dict[str, dict[str, tuple[Nominal, Nominal]]]
     tolerance: float
     tracks: tuple[str, ...]
 
@@ -132,14 +136,31 @@ class BoardSummary:
         return data
 
 
-def _trials(table: ResultTable) -> dict[str, dict[str, tuple[float, float, int]]]:
+#: A run at the nominal point: (settled error over the amplitude, share of the time over the ceiling, status).
+Nominal = tuple[float, float, str]
+
+
+def _trials(
+    table: ResultTable,
+) -> tuple[dict[str, dict[str, tuple[float, float, int]]], dict[str, dict[str, tuple[Nominal, Nominal]]]]:
+    """Per robot and controller: the rule's and the best objective and the trial count; the two runs."""
     found: dict[str, dict[str, tuple[float, float, int]]] = {}
+    nominal: dict[str, dict[str, tuple[Nominal, Nominal]]] = {}
     for robot in sorted(set(table["robot"].tolist())):
         for controller in sorted(set(table["controller"][table["robot"] == robot].tolist())):
             mine = table.select((table["robot"] == robot) & (table["controller"] == controller))
-            first = mine["score"][np.argmin(mine["trial"])]
-            found.setdefault(robot, {})[controller] = (float(first), float(np.min(mine["score"])), len(mine))
-    return found
+            first, best = int(np.argmin(mine["trial"])), int(np.lexsort((mine["trial"], mine["score"]))[0])
+            found.setdefault(robot, {})[controller] = (
+                float(mine["score"][first]),
+                float(mine["score"][best]),
+                len(mine),
+            )
+            runs = tuple(
+                (float(mine["settled_ratio"][k]), float(mine["over_budget"][k]), str(mine["status"][k]))
+                for k in (first, best)
+            )
+            nominal.setdefault(robot, {})[controller] = (runs[0], runs[1])
+    return found, nominal
 
 
 def summarize(outcome: BoardOutcome, config: LeaderboardConfig) -> BoardSummary:
@@ -158,5 +179,5 @@ def summarize(outcome: BoardOutcome, config: LeaderboardConfig) -> BoardSummary:
             for controller in config.controllers:
                 knobs = outcome.tuned[robot][controller] if track == "tuned" else ()
                 gains.append(gains_row(track, robot, controller, run_gains(setup, robot, knobs), knobs))
-    trials = _trials(outcome.trials) if len(outcome.trials) else {}
-    return BoardSummary(cells, ranked, gains, outcome.tuned, trials, config.tolerance, tracks)
+    trials, nominal = _trials(outcome.trials) if len(outcome.trials) else ({}, {})
+    return BoardSummary(cells, ranked, gains, outcome.tuned, trials, nominal, config.tolerance, tracks)
