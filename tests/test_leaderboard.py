@@ -235,3 +235,24 @@ def test_at_the_nominal_point_every_controller_but_the_relay_tracks() -> None:
             assert (
                 row["settled_ratio"] > TOLERANCE if spec.robot == "planar_3dof" else row["over_budget"] > 0.5
             )
+
+
+def test_the_boards_physics_step_gives_the_settled_errors_of_a_tenth_of_a_millisecond() -> None:
+    """At the nominal point the smooth laws' settled errors with 0.25 ms physics steps are those of
+    0.1 ms steps within 2 %."""
+    from afsmc.experiments.leaderboard.config import CONTROL_DT, DT, SCENARIO
+
+    smooth = ("ctc", "smc-bl", "fsmc", "afsmc", "smc-dob")
+    specs = [
+        PointSpec(k, "designed", robot, NOMINAL, 0, 0, 0.0, c)
+        for k, (robot, c) in enumerate((r, c) for r in ("planar_3dof", "ur5") for c in smooth)
+    ]
+    board, fine = (
+        run_points(BoardSetup(dict(SCENARIO), dt, CONTROL_DT, "euler"), specs) for dt in (DT, 1e-4)
+    )
+    assert DT == 2.5e-4
+    for a, b in zip(board, fine, strict=True):
+        assert a["settled_error"] == pytest.approx(b["settled_error"], rel=0.02), (
+            a["robot"],
+            a["controller"],
+        )

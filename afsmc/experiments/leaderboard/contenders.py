@@ -37,6 +37,8 @@ SPACE: dict[str, tuple[float, float]] = {
     "integral": (0.25, 4.0),
     "observer": (0.25, 4.0),
 }
+#: The knobs of a controller the table below does not name (a law of K and Φ, like SMC-BL's).
+DEFAULT_KNOBS = ("bandwidth", "loop", "gain")
 #: The knobs each controller's tuner searches (those its law reads).
 KNOBS: dict[str, tuple[str, ...]] = {
     "ctc": ("bandwidth", "loop"),
@@ -47,6 +49,11 @@ KNOBS: dict[str, tuple[str, ...]] = {
     "smc-sta": ("bandwidth", "loop", "gain", "integral"),
     "smc-dob": ("bandwidth", "loop", "gain", "observer"),
 }
+
+
+def knobs_of(controller: str) -> tuple[str, ...]:
+    """The knobs a controller's tuner searches: :data:`KNOBS`, else :data:`DEFAULT_KNOBS`."""
+    return KNOBS.get(controller, DEFAULT_KNOBS)
 
 
 def contender_gains(plan: Design, knobs: Mapping[str, float] | None = None) -> ComparedGains:

@@ -1,7 +1,7 @@
 """The tuned track: every controller tuned on the nominal point with the same Optuna budget.
 
 One study per robot and controller searches the controller's knobs
-(:data:`~afsmc.experiments.leaderboard.contenders.KNOBS`, log scale over
+(:func:`~afsmc.experiments.leaderboard.contenders.knobs_of`, log scale over
 :data:`~afsmc.experiments.leaderboard.contenders.SPACE`, so inside the board's torque budget
 and loop-gain limit) with Optuna's TPE sampler, the same number of trials each, the first
 being the rule's own gains. A trial is one run at the nominal point (seed 0); its objective is
@@ -33,7 +33,7 @@ from afsmc.experiments.campaign.execution import dask_client, distributed_module
 from afsmc.experiments.campaign.progress import ProgressBar
 from afsmc.experiments.campaign.settings import ExecutionSettings
 from afsmc.experiments.campaign.storage import ResultStore
-from afsmc.experiments.leaderboard.contenders import KNOBS, SPACE
+from afsmc.experiments.leaderboard.contenders import SPACE, knobs_of
 from afsmc.experiments.leaderboard.protocol import NOMINAL
 from afsmc.experiments.leaderboard.runs import COLUMNS, BoardSetup, Knobs, PointSpec, failed_point, run_points
 from afsmc.experiments.leaderboard.scores import passes
@@ -98,7 +98,7 @@ class Tuner:
     def distributions(self, study: Study) -> dict[str, Any]:
         """The knobs of a study's controller, each log-uniform over its range."""
         dist = self.optuna.distributions.FloatDistribution
-        return {k: dist(*SPACE[k], log=True) for k in KNOBS[study.controller]}
+        return {k: dist(*SPACE[k], log=True) for k in knobs_of(study.controller)}
 
     def record(self, study: Study, row: dict[str, Any]) -> dict[str, Any]:
         """Give a study its next finished trial; returns the row with its trial number and score."""
@@ -107,7 +107,7 @@ class Tuner:
         if asked is not None:
             self.optuna_studies[study].tell(asked, score)
         else:  # the rule's own trial, or one recorded before a resume
-            params = {k: float(row[k]) for k in KNOBS[study.controller]}
+            params = {k: float(row[k]) for k in knobs_of(study.controller)}
             done = self.optuna.trial.create_trial(
                 params=params, distributions=self.distributions(study), value=score
             )
@@ -122,7 +122,7 @@ class Tuner:
         if number >= self.trials:
             return None
         if number == 0:
-            knobs = dict.fromkeys(KNOBS[study.controller], 1.0)  # the rule's own gains first
+            knobs = dict.fromkeys(knobs_of(study.controller), 1.0)  # the rule's own gains first
         else:
             optuna_study = self.optuna_studies[study]
             name = zlib.crc32(f"{study.robot}/{study.controller}".encode())
@@ -138,14 +138,14 @@ class Tuner:
         for study, rows in self.rows.items():
             top = min(rows, key=lambda r: (r["score"], r["trial"]))
             found.setdefault(study.robot, {})[study.controller] = tuple(
-                (k, float(top[k])) for k in KNOBS[study.controller]
+                (k, float(top[k])) for k in knobs_of(study.controller)
             )
         return found
 
 
 def trial_spec(study: Study, number: int, trials: int, knobs: Mapping[str, float]) -> PointSpec:
     """The run of trial ``number`` of a study: its controller at the nominal point with those knobs."""
-    ordered = tuple((k, float(knobs[k])) for k in KNOBS[study.controller])
+    ordered = tuple((k, float(knobs[k])) for k in knobs_of(study.controller))
     run = study.index * trials + number
     return PointSpec(run, "trial", study.robot, NOMINAL, 0, 0, 0.0, study.controller, ordered)
 
