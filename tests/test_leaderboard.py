@@ -19,6 +19,7 @@ from afsmc.experiments.leaderboard.protocol import (
     nominal_conditions,
 )
 from afsmc.experiments.leaderboard.runs import BoardSetup, PointSpec, run_point, run_points
+from afsmc.experiments.leaderboard.scores import Axes
 
 #: A short nominal run on the planar arm.
 SETUP = BoardSetup({"base": "tracking", "duration": 0.2}, 2.5e-4, 1e-3, "euler", seed=3)
@@ -186,11 +187,11 @@ def test_score_is_the_share_that_passes() -> None:
         _row(4, "b", "saturated", 0.09, over=0.5 * SATURATION_SHARE),
         _row(5, "b", "ok", 0.09, over=2 * SATURATION_SHARE),
     ]
-    a, b = score_cells(_table(rows), 0.1, ("r",), ("p",), ("a", "b"), ("designed",))
+    a, b = score_cells(_table(rows), 0.1, Axes(("r",), ("p",), ("a", "b"), ("designed",)))
     assert (a.passed, a.points, b.passed, b.points) == (1, 3, 2, 3)
     assert a.means["iae"] == 1.0 and b.means["iae"] == 4.5
     assert a.worst_run == 2  # the diverged run
-    loose = score_cells(_table(rows), 0.1, ("r",), ("p",), ("a", "b"), ("designed",), factor=2.0)
+    loose = score_cells(_table(rows), 0.1, Axes(("r",), ("p",), ("a", "b"), ("designed",)), factor=2.0)
     assert (loose[0].passed, loose[1].passed) == (2, 3)
 
 
@@ -205,13 +206,13 @@ def _grid_rows(passes: dict[str, list[bool]]) -> list[dict[str, object]]:
 def test_ranks_rest_on_the_bootstrap() -> None:
     """Clearly different scores rank apart; one run of difference is a tie; the interval holds the score."""
     table = _table(_grid_rows({"a": [True] * 30, "b": [True] * 29 + [False], "c": [True, False] * 15}))
-    (r,) = rankings(table, 0.1, ("r",), ("p",), ("a", "b", "c"), ("designed",), resamples=500)
+    (r,) = rankings(table, 0.1, Axes(("r",), ("p",), ("a", "b", "c"), ("designed",)), resamples=500)
     assert r.score.tolist() == pytest.approx([1.0, 29 / 30, 0.5])
     assert (r.place("a"), r.place("b"), r.rank("c")) == ("1=", "1=", 3)
     assert r.ahead("a", "c") and not r.ahead("a", "b")
     low, high = r.interval("c")
     assert 0.0 < low < 0.5 < high < 1.0
-    again = rankings(table, 0.1, ("r",), ("p",), ("a", "b", "c"), ("designed",), resamples=500)[0]
+    again = rankings(table, 0.1, Axes(("r",), ("p",), ("a", "b", "c"), ("designed",)), resamples=500)[0]
     np.testing.assert_array_equal(again.samples, r.samples)
 
 

@@ -13,7 +13,7 @@ is an ``"error"`` row; a run that diverges stops alone with its ``"diverged"`` r
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from afsmc.experiments.campaign.runs import (
@@ -27,6 +27,7 @@ from afsmc.experiments.campaign.runs import (
 )
 from afsmc.experiments.runner import PreparedRun, prepare_run
 from afsmc.simulation.fast import LockstepRun, simulate_lockstep
+from afsmc.simulation.result import SimulationResult
 
 
 def run_lockstep(setup: RunSetup, specs: Sequence[RunSpec]) -> list[dict[str, Any]]:
@@ -44,15 +45,45 @@ def run_lockstep(setup: RunSetup, specs: Sequence[RunSpec]) -> list[dict[str, An
         else:
             groups.setdefault((run.duration, run.control_dt), []).append((i, run))
     for (duration, control_dt), members in groups.items():
-        runs = [LockstepRun(r.controller, r.plant, r.q0, r.digital_loop, r.info) for _, r in members]
-        try:
-            results = simulate_lockstep(runs, duration, setup.dt, control_dt, setup.integrator)  # type: ignore[arg-type]
-            rows.update(
-                (i, result_row(specs[i], result)) for (i, _), result in zip(members, results, strict=True)
+        runs = [(i, LockstepRun(r.controller, r.plant, r.q0, r.digital_loop, r.info)) for i, r in members]
+        loop = (duration, setup.dt, control_dt, setup.integrator)
+        rows.update(
+            in_lockstep(
+                runs, loop, lambda i, result: result_row(specs[i], result), lambda i: run_one(setup, specs[i])
             )
-        except Exception:  # then each run alone, which turns its own failure into its row
-            rows.update((i, run_one(setup, specs[i])) for i, _ in members)
-    share = (time.perf_counter() - start) / max(1, len(specs))
+        )
+    return shared_wall_time(rows, start)
+
+
+Row = dict[str, Any]
+
+
+def in_lockstep(
+    members: Sequence[tuple[int, LockstepRun]],
+    loop: tuple[float, float, float, str],
+    row_of: Callable[[int, SimulationResult], Row],
+    alone: Callable[[int], Row],
+) -> dict[int, Row]:
+    """The rows of runs simulated together (index → row); if the batch fails, each run alone,
+    which turns its own failure into its row.
+
+    Args:
+        members: (index, run) of each run.
+        loop: Duration [s], physics step [s], control period [s] and integrator they share.
+        row_of: The row of a run's result.
+        alone: The row of a run simulated on its own.
+    """
+    duration, dt, control_dt, integrator = loop
+    try:
+        results = simulate_lockstep([run for _, run in members], duration, dt, control_dt, integrator)  # type: ignore[arg-type]
+        return {i: row_of(i, result) for (i, _), result in zip(members, results, strict=True)}
+    except Exception:  # then each run alone
+        return {i: alone(i) for i, _ in members}
+
+
+def shared_wall_time(rows: dict[int, Row], start: float) -> list[Row]:
+    """The rows in index order, each with the task's wall time since ``start`` shared equally."""
+    share = (time.perf_counter() - start) / max(1, len(rows))
     for row in rows.values():
         row["wall_time"] = share
-    return [rows[i] for i in range(len(specs))]
+    return [rows[i] for i in range(len(rows))]

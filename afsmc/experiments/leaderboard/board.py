@@ -23,7 +23,7 @@ from afsmc.experiments.campaign.config import inputs_fingerprint
 from afsmc.experiments.campaign.errors import ResultStoreError
 from afsmc.experiments.campaign.settings import ExecutionSettings
 from afsmc.experiments.campaign.storage import ResultTable, open_store
-from afsmc.experiments.campaign.sweep import open_results, record_runs
+from afsmc.experiments.campaign.sweep import CampaignOutcome, open_results, record_runs
 from afsmc.experiments.leaderboard.config import LeaderboardConfig
 from afsmc.experiments.leaderboard.contenders import build_contender
 from afsmc.experiments.leaderboard.protocol import PERTURBATIONS
@@ -131,26 +131,16 @@ def board_meta(plan: BoardPlan, tuned: TunedKnobs) -> dict[str, Any]:
 
 
 @dataclass(frozen=True)
-class BoardOutcome:
-    """What :func:`run_leaderboard` did.
+class BoardOutcome(CampaignOutcome):
+    """What :func:`run_leaderboard` did: a campaign's outcome (its runs counting the trials), and
 
     Attributes:
-        path: The results folder.
-        table: Every recorded run, in run order.
         trials: Every recorded trial of the tuner (empty without a tuned track).
         tuned: The tuned knobs.
-        ran: Runs executed in this call (trials included).
-        skipped: Runs already recorded before it (resume).
-        elapsed: Wall time of the call [s].
     """
 
-    path: Path
-    table: ResultTable
     trials: ResultTable
     tuned: TunedKnobs
-    ran: int
-    skipped: int
-    elapsed: float
 
 
 def run_leaderboard(
@@ -203,7 +193,7 @@ def run_leaderboard(
     done = ran + tried
     total = len(specs) + len(plan.studies) * config.trials
     return BoardOutcome(
-        folder / RESULTS, table, trials, tuned, done, total - done, time.perf_counter() - start
+        folder / RESULTS, table, done, total - done, time.perf_counter() - start, trials, tuned
     )
 
 

@@ -25,6 +25,7 @@ from afsmc.analysis.metrics import energy, iae, total_variation_rate
 from afsmc.analysis.reaching import reaching_time
 from afsmc.design.equal_terms import ComparedGains
 from afsmc.design.sizing import Design, design
+from afsmc.experiments.campaign.lockstep import in_lockstep, shared_wall_time
 from afsmc.experiments.campaign.runs import base_scenario, cached_robot
 from afsmc.experiments.leaderboard.contenders import build_contender, contender_gains
 from afsmc.experiments.leaderboard.protocol import (
@@ -38,7 +39,7 @@ from afsmc.experiments.leaderboard.protocol import (
     start_offset,
 )
 from afsmc.experiments.runner import build_plant
-from afsmc.simulation.fast import LockstepRun, simulate_lockstep
+from afsmc.simulation.fast import LockstepRun
 from afsmc.simulation.outcome import settle_window
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import simulate
@@ -282,20 +283,13 @@ def run_points(setup: BoardSetup, specs: Sequence[PointSpec]) -> list[dict[str, 
         else:
             groups.setdefault((spec.robot, period), []).append((i, run))
     for (robot, period), members in groups.items():
-        duration = nominal_design(setup, robot).scenario.duration
-        try:
-            results = simulate_lockstep(
-                [run for _, run in members],
-                duration,
-                setup.dt,
-                period,
-                setup.integrator,  # type: ignore[arg-type]
+        loop = (nominal_design(setup, robot).scenario.duration, setup.dt, period, setup.integrator)
+        rows.update(
+            in_lockstep(
+                members,
+                loop,
+                lambda i, r: point_row(setup, specs[i], r, 0.0),
+                lambda i: run_point(setup, specs[i]),
             )
-            for (i, _), result in zip(members, results, strict=True):
-                rows[i] = point_row(setup, specs[i], result, 0.0)
-        except Exception:  # then each run alone, which turns its own failure into its row
-            rows.update((i, run_point(setup, specs[i])) for i, _ in members)
-    share = (time.perf_counter() - start) / max(1, len(specs))
-    for row in rows.values():
-        row["wall_time"] = share
-    return [rows[i] for i in range(len(specs))]
+        )
+    return shared_wall_time(rows, start)

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -82,16 +82,18 @@ def _mask(table: ResultTable, **values: str) -> np.ndarray:
     return mask
 
 
-def score_cells(
-    table: ResultTable,
-    tolerance: float,
-    robots: tuple[str, ...],
-    perturbations: tuple[str, ...],
-    controllers: tuple[str, ...],
-    tracks: tuple[str, ...],
-    factor: float = 1.0,
-) -> list[CellScore]:
+class Axes(NamedTuple):
+    """What a leaderboard's cells run over, each in the order of the tables."""
+
+    robots: tuple[str, ...]
+    perturbations: tuple[str, ...]
+    controllers: tuple[str, ...]
+    tracks: tuple[str, ...]
+
+
+def score_cells(table: ResultTable, tolerance: float, axes: Axes, factor: float = 1.0) -> list[CellScore]:
     """Every cell, track by track, robot by robot, perturbation by perturbation, in the controllers' order."""
+    robots, perturbations, controllers, tracks = axes
     ok = passing(table, tolerance, factor)
     finished = np.isin(table["status"].astype(object), FINISHED)
     badness = np.where(finished, table["settled_ratio"].astype(float), np.inf)
@@ -198,15 +200,13 @@ def _grid(table: ResultTable, ok: np.ndarray, controllers: tuple[str, ...]) -> n
 def rankings(
     table: ResultTable,
     tolerance: float,
-    robots: tuple[str, ...],
-    perturbations: tuple[str, ...],
-    controllers: tuple[str, ...],
-    tracks: tuple[str, ...],
+    axes: Axes,
     factor: float = 1.0,
     seed: int = 0,
     resamples: int = RESAMPLES,
 ) -> list[Ranking]:
     """Each track and robot's controllers with their paired bootstrap (see the module docstring)."""
+    robots, perturbations, controllers, tracks = axes
     ok = passing(table, tolerance, factor)
     result: list[Ranking] = []
     for track in tracks:

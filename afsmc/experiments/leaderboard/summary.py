@@ -17,7 +17,7 @@ from afsmc.experiments.campaign.storage import ResultTable
 from afsmc.experiments.leaderboard.config import LeaderboardConfig
 from afsmc.experiments.leaderboard.protocol import TOLERANCE_FACTORS
 from afsmc.experiments.leaderboard.runs import BoardSetup, Knobs, run_gains
-from afsmc.experiments.leaderboard.scores import CellScore, Ranking, rankings, score_cells, scores_json
+from afsmc.experiments.leaderboard.scores import Axes, CellScore, Ranking, rankings, score_cells, scores_json
 
 if TYPE_CHECKING:
     from afsmc.experiments.leaderboard.board import BoardOutcome
@@ -166,10 +166,10 @@ def _trials(
 def summarize(outcome: BoardOutcome, config: LeaderboardConfig) -> BoardSummary:
     """Score the outcome's runs (at every factor of the sweep) and describe each controller's gains."""
     table, tracks = outcome.table, config.tracks
-    args = (config.robots, config.perturbations, config.controllers, tracks)
-    cells = score_cells(table, config.tolerance, *args)
+    axes = Axes(config.robots, config.perturbations, config.controllers, tracks)
+    cells = score_cells(table, config.tolerance, axes)
     ranked = {
-        f: rankings(table, config.tolerance, *args, factor=f, seed=config.seed) for f in TOLERANCE_FACTORS
+        f: rankings(table, config.tolerance, axes, factor=f, seed=config.seed) for f in TOLERANCE_FACTORS
     }
     sim = config.simulation
     setup = BoardSetup(config.scenario_table, sim.dt, sim.control_dt or sim.dt, sim.integrator, config.seed)
