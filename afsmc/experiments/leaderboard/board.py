@@ -17,6 +17,8 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, TextIO
 
+import numpy as np
+
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.files import write_json, write_text
 from afsmc.experiments.campaign.config import inputs_fingerprint
@@ -197,9 +199,7 @@ def run_leaderboard(
     )
 
 
-def _empty(kind: str) -> Any:
-    import numpy as np
-
+def _empty(kind: str) -> np.ndarray:
     return np.array([], dtype={"int": np.int64, "float": np.float64}.get(kind, object))
 
 
