@@ -190,6 +190,7 @@ def run_leaderboard(
         progress=progress,
         task=run_points,
         failed_row=failed_point,
+        failure="did not track",  # a point lost is a result of the protocol, not a failure
     )
     table = results.read().sorted()
     done = ran + tried

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from afsmc.experiments.comparison import markdown_table, number_text
+from afsmc.core.markdown import markdown_table
+from afsmc.experiments.comparison import number_text
 from afsmc.experiments.leaderboard.config import LeaderboardConfig
 from afsmc.experiments.leaderboard.contenders import SPACE
 from afsmc.experiments.leaderboard.protocol import (
@@ -21,7 +22,7 @@ from afsmc.experiments.leaderboard.summary import BoardSummary
 INDEX_HEADERS = {
     "iae": "IAE [rad·s]",
     "chattering": "chattering of u_r [N·m/s]",
-    "torque_variation": "Σ\\|Δτ\\|/D [N·m/s]",
+    "torque_variation": "Σ|Δτ|/D [N·m/s]",
     "energy": "∫τ² dt [N²·m²·s]",
     "reaching_time": "reaching time [s]",
 }

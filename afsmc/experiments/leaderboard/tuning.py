@@ -176,7 +176,9 @@ def tune_board(
         tuner.record(by_key[(str(row["robot"]), str(row["controller"]))], row)
     total = len(tuner.studies) * tuner.trials
     todo = total - len(recorded)
-    bar = ProgressBar(total, len(recorded), label="tune", unit="trials", stream=progress)
+    bar = ProgressBar(
+        total, len(recorded), label="tune", unit="trials", stream=progress, failure="out of budget"
+    )
     if todo <= 0:
         return 0
     bar.start()
