@@ -15,10 +15,10 @@ from afsmc.simulation.outcome import TrackingCheck, assess
 
 
 def test_a_run_with_a_radian_level_error_is_lost_tracking_not_ok() -> None:
-    """Computed torque on the paper's arm, disturbance on: |e| beyond 1 rad ends 'lost tracking'."""
-    result = run_scenario(get_scenario("tracking").with_changes(duration=1.5), "ctc")
+    """The paper's relay SMC sampled at 1 kHz on its arm: a band beyond 0.5 rad ends 'lost tracking'."""
+    result = run_scenario(get_scenario("tracking").with_changes(duration=1.5), "smc", control_dt=1e-3)
     late = np.abs(result.e[result.t >= 0.75]).max()
-    assert late > 1.0 and result.status == "lost tracking" and not result.success
+    assert late > 0.5 and result.status == "lost tracking" and not result.success
     assert "tolerance 0.5 rad" in result.message
 
 
@@ -26,10 +26,11 @@ def test_the_cli_exits_1_on_a_run_that_did_not_track(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
     """`afsmc run` writes the files of a failed run, says why, and exits 1."""
-    argv = ["run", "--controller", "ctc", "--duration", "1.5", "--out", str(tmp_path), "--quiet"]
+    argv = ["run", "--controller", "smc", "--control-dt", "1e-3", "--duration", "1.5"]
+    argv += ["--out", str(tmp_path), "--quiet"]
     assert main(argv) == 1
     assert "lost tracking (|e| of joint" in capsys.readouterr().out
-    assert (tmp_path / "planar_3dof_tracking_ctc.json").is_file()
+    assert (tmp_path / "planar_3dof_tracking_smc.json").is_file()
 
 
 @pytest.fixture
