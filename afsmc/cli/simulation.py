@@ -20,7 +20,14 @@ from afsmc.cli.plant_options import add_loop_options, digital_loop
 from afsmc.cli.progress import RunProgress
 from afsmc.cli.run_options import add_controller_option, add_run_options, request_from_arguments
 from afsmc.cli.viewer import add_viewer_options, show_live, start_live
-from afsmc.core.files import check_folder, check_output_path, output_folder, write_figure, write_json
+from afsmc.core.files import (
+    check_folder,
+    check_output_path,
+    output_folder,
+    replaced_together,
+    write_figure,
+    write_json,
+)
 from afsmc.experiments.run_request import RunRequest
 from afsmc.model.robot import RobotModel
 
@@ -55,7 +62,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     plant_file = (
         None if replayed or not _writes_plant(request) else check_output_path(out / "plant.urdf", "--out")
     )
-    with output_folder(out, "--out"):
+    # the plant file and the result replace the earlier ones together, once all are written
+    with output_folder(out, "--out"), replaced_together():
         plant_model = None if plant_file is None else _plant_model(request, plant_file)
         live = start_live(request.robot, args.meshcat) if args.meshcat else None
         progress = RunProgress("run", 1, _stream(args), every_run=False)

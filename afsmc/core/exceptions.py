@@ -59,6 +59,23 @@ class FileContentError(AfsmcError):
         super().__init__(self.template.format(path=path, quoted=repr(path), reason=reason))
 
 
+class OutputFileError(AfsmcError, OSError):
+    """A file afsmc writes cannot be written: a full disk, no permission, a folder that takes no files.
+
+    Attributes:
+        path: The file afsmc was writing (never its temporary).
+        reason: The system's reason (``No space left on device``).
+    """
+
+    def __init__(self, path: str, reason: str) -> None:
+        self.path = path
+        self.reason = reason
+        super().__init__(f"cannot write {path}: {reason}")
+
+    def __str__(self) -> str:  # OSError would format its own (errno, strerror) pair
+        return str(self.args[0])
+
+
 class ModelLoadError(FileContentError):
     """A robot description could not be found or parsed."""
 

@@ -13,7 +13,7 @@ from xml.etree import ElementTree
 import numpy as np
 
 from afsmc.core.exceptions import ModelLoadError, UnknownNameError
-from afsmc.core.files import atomic_file
+from afsmc.core.files import atomic_file, written_path
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.registry import resolve_mesh
 from afsmc.model.robot import RobotModel
@@ -117,7 +117,7 @@ def perturbed_model_file(robot: RobotModel, mismatch: ModelMismatch, out: str | 
         raise ModelLoadError(robot.source, "no URDF to perturb")
     frame = robot.payload_carrier(mismatch.payload_frame)
     path = write_perturbed_urdf(robot.urdf, mismatch, out, frame, robot.package_dirs)
-    plant = RobotModel.from_urdf(path, gravity=robot.gravity)
+    plant = RobotModel.from_urdf(written_path(path), gravity=robot.gravity)  # before the set is replaced
     plant.package_dirs, plant.end_effector = robot.package_dirs, robot.end_effector
     if robot.reduction is not None:
         joints, locked = robot.reduction
