@@ -6,9 +6,11 @@ changes any of them.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 from pathlib import Path
 
+from afsmc.experiments.campaign.storage import ResultStore
 from afsmc.model.robot import bundled_urdf
 
 ARM = bundled_urdf().read_text(encoding="utf-8")
@@ -71,6 +73,13 @@ CAMPAIGNS = {
     "lowhigh": ("high = 1.0", "high = -1.0"),
     "norobot": ('robot = "planar_3dof"', 'robot = "nope.urdf"'),
     "syntax": ("seed = 1", "seed = = 1"),
+    "campaign_kf": ("duration = 0.05", "duration = 0.05\nk_f = 100.0"),
+}
+TUNING = '\n[tuning]\ncontroller = "afsmc"\ntrials = 2\n'
+#: Campaign files with a [tuning] table, by stem: the table's extra lines.
+TUNINGS = {
+    "tuning": "",
+    "tuning_kf": "[tuning.space.k_f]\nlow = 1.0\nhigh = 2.0\n",
 }
 PRESET = '[preset]\ncontroller = "smc"\n\n[scenario]\nbase = "tracking"\nduration = 0.05\n'
 PRESETS = {
@@ -78,6 +87,24 @@ PRESETS = {
     "preset_pid": ('controller = "smc"', 'controller = "pid"'),
     "preset_kp": ("duration = 0.05", "duration = 0.05\nkp = -1.0"),
     "preset_syntax": ("[scenario]", "[scenario"),
+    "preset_kf": ("duration = 0.05", "duration = 0.05\nk_f = 100.0"),
+}
+BOARD = """\
+[leaderboard]
+controllers = ["smc"]
+robots = ["planar_3dof"]
+perturbations = ["mass_scale"]
+points = 2
+
+[scenario]
+duration = 0.05
+"""
+#: Broken leaderboard files, by stem: (text replaced, replacement).
+BOARDS = {
+    "board_short": ("duration = 0.05", "duration = 0.0005"),
+    "board_points": ("points = 2", "points = 1000000000"),
+    "board_long": ("duration = 0.05", "duration = 1e9"),
+    "board_kf": ("duration = 0.05", "duration = 0.05\nk_f = 100.0"),
 }
 
 
@@ -101,6 +128,11 @@ def make_inputs(folder: Path) -> Path:
     for name, (old, new) in PRESETS.items():
         (folder / f"{name}.toml").write_text(_variant(PRESET, old, new), encoding="utf-8")
     (folder / "preset_latin1.toml").write_bytes((PRESET + "# caf\xe9\n").encode("latin-1"))
+    for name, extra in TUNINGS.items():
+        (folder / f"{name}.toml").write_text(CAMPAIGN + TUNING + extra, encoding="utf-8")
+    (folder / "board.toml").write_text(BOARD, encoding="utf-8")
+    for name, (old_text, new_text) in BOARDS.items():
+        (folder / f"{name}.toml").write_text(_variant(BOARD, old_text, new_text), encoding="utf-8")
     (folder / "afile").write_text("a file where a folder is expected\n", encoding="utf-8")
     old = folder / "old"  # earlier results of `run --out old`, one output name taken by a folder
     old.mkdir()
@@ -111,6 +143,8 @@ def make_inputs(folder: Path) -> Path:
     (folder / "plantdir" / "plant.urdf").mkdir(parents=True)
     (folder / "emptydir").mkdir()
     _campaign_store(folder)
+    _truncated_stores(folder)
+    _result(folder / "result.npz")
     return folder
 
 
@@ -124,6 +158,36 @@ def _campaign_store(folder: Path) -> None:
     prepare_store(plan, folder / "junk.csv", resume=False)
     with (folder / "junk.csv").open("ab") as f:
         f.write(b"\x00\xff\xfe junk")
+
+
+def _truncated(store: ResultStore) -> None:
+    """One row appended to ``store``, then its Parquet part cut in half (a damaged disk or copy)."""
+    store.append([{"run": 0, "status": "ok"}])
+    part = next(store.path.glob("part-*.parquet"))
+    part.write_bytes(part.read_bytes()[: part.stat().st_size // 2])
+
+
+def _truncated_stores(folder: Path) -> None:
+    """``trunc.parquet`` (a sweep of ``campaign.toml``) and ``trunc_board`` (a leaderboard of
+    ``board.toml``), each with a truncated Parquet part."""
+    from afsmc.experiments.campaign import load_config
+    from afsmc.experiments.campaign.sweep import open_results, plan_campaign, prepare_store
+    from afsmc.experiments.leaderboard import load_config as load_board
+    from afsmc.experiments.leaderboard.board import RESULTS, board_meta, plan_leaderboard
+
+    _truncated(
+        prepare_store(plan_campaign(load_config(folder / "campaign.toml")), folder / "trunc.parquet", False)
+    )
+    board = dataclasses.replace(load_board(folder / "board.toml"), folder=str(folder / "trunc_board"))
+    plan = plan_leaderboard(board)
+    _truncated(open_results(folder / "trunc_board" / RESULTS, board_meta(plan), False))
+
+
+def _result(path: Path) -> None:
+    """A real result of a 2 ms run of the bundled arm, for ``animate``."""
+    from afsmc.experiments.runner import run_scenario
+
+    run_scenario("tracking", "afsmc", duration=0.002).save(path)
 
 
 def snapshot(folder: Path) -> dict[str, str]:

@@ -47,7 +47,7 @@ RUN = [
     ("run --ki inf", "ki", "inf"),
     ("run --kd 0", "kd", "0.0"),
     ("run --k-f nan", "k_f", "nan"),
-    ("run --k-r 1,2,3,4", "k_r", "(1.0, 2.0, 3.0, 4.0)"),
+    ("run --controller smc --k-r 1,2,3,4", "k_r", "(1.0, 2.0, 3.0, 4.0)"),
     ("run --noise-q -1", "noise_q", "-1.0"),
     ("run --noise-q nan", "noise_q", "nan"),
     ("run --noise-dq inf", "noise_dq", "inf"),
@@ -201,7 +201,85 @@ DESIGN = [
     ("design --json {fx}/emptydir", "--json", "emptydir"),
     ("design --robot {fx}/triangle.urdf", "link2", "ixx=2"),
 ]
-CASES = RUN + ROBOTS + REPLAY + COMPARE + REPRODUCE + VALIDATE + CAMPAIGNS + DESIGN
+# Issue 29. An option that does not apply is refused, naming it and why; gains given directly
+# meet the limits derived ones meet.
+OPTIONS = [
+    ("run --controller smc --k-f 1", "--k-f", "fsmc"),
+    ("run --controller ctc --k-r 5", "--k-r", "5.0"),
+    ("run --controller fsmc --k-r 5", "--k-r", "smc-bl"),
+    ("run --controller smc --supervisor-scale paper", "--supervisor-scale", "paper"),
+    ("run --preset {fx}/preset_kf.toml", "preset_kf.toml: scenario.k_f", "100.0"),
+    ("run --bandwidth 50", "--bandwidth", "paper design"),
+    ("compare --bandwidth 50", "--bandwidth", "50.0"),
+    ("design --bandwidth 1e9", "--bandwidth", "1000000000.0"),
+    ("run --design derived --bandwidth 50 --kp 300", "--bandwidth", "--kp"),
+    ("design --seed 3 --noise-q 1e-5", "--seed", "design"),
+    ("animate {fx}/result.npz --joints joint1", "--joints", "--robot"),
+    ("animate {fx}/result.npz --package-dir {fx}", "--package-dir", "--robot"),
+    ("design --design derived --kp 1e6", "kp", "at most 1800"),
+    ("run --design derived --kp 1e6", "kp", "1000000.0"),
+    ("design --ki 1e12", "ki", "1000000000000.0"),
+    ("run --kd 1e-9", "kd", "1e-09"),
+    ("run --controller smc --k-r 1e9", "k_r", "torque budget"),
+    ("sweep {fx}/campaign_kf.toml", "scenario.k_f", "100.0"),
+    ("tune {fx}/tuning_kf.toml", "tuning.space.k_f", "afsmc"),
+    ("leaderboard {fx}/board_kf.toml", "scenario.k_f", "100.0"),
+]
+# Numbers whose squares, products or quotients the code cannot take: refused with the option.
+OVERFLOW = [
+    ("run --quantization 1e308", "quantization", "1e+308"),
+    ("run --noise-q 1e308", "noise_q", "1e+308"),
+    ("run --noise-dq 1e308", "noise_dq", "1e+308"),
+    ("compare --noise-q 1e308", "noise_q", "1e+308"),
+    ("design --quantization 1e308", "quantization", "1e+308"),
+    ("reproduce --quantization 1e308", "quantization", "1e+308"),
+    ("run --quantization 5e-324", "quantization", "5e-324"),
+    ("run --kp 1e308", "kp", "1e+308"),
+    ("run --kd 1e308", "kd", "1e+308"),
+    ("run --design derived --kd 1e154", "kd", "1e+154"),
+    ("run --controller fsmc --k-f 1e308", "k_f", "1e+308"),
+    ("run --velocity difference --velocity-filter-time 1e99", "velocity_filter_time", "1e+99"),
+    ("run --velocity observer --observer-bandwidth 5e-324", "observer_bandwidth", "5e-324"),
+    ("run --payload 1e20", "payload", "1e+20"),
+    ("run --mass-scale 1e-300", "mass_scale", "1e-300"),
+]
+# Every command on the contract: outputs that cannot be written are found before anything runs
+# and named as given; the leaderboard, matrix and stores hold what run holds.
+CONTRACT = [
+    ("run --out /proc/x", "--out", "/proc/x"),
+    ("compare --json /proc/x.json", "--json", "/proc/x.json"),
+    ("design --json /proc/x.json", "--json", "/proc/x.json"),
+    ("reproduce --out /proc/x", "--out", "/proc/x"),
+    ("animate {fx}/result.npz --html /proc/x.html", "--html", "/proc/x.html"),
+    ("sweep {fx}/campaign.toml --out /proc/x.csv", "--out", "/proc/x.csv"),
+    ("sweep {fx}/campaign.toml --out {fx}/r.csv --json /proc/x.json", "--json", "/proc/x.json"),
+    ("tune {fx}/tuning.toml --out /proc/x.toml", "--out", "/proc/x.toml"),
+    ("leaderboard {fx}/board.toml --out /proc/x", "--out", "/proc/x"),
+    ("matrix --robots planar_3dof --markdown /proc/x.md", "--markdown", "/proc/x.md"),
+    ("sweep {fx}/campaign.toml --out {fx}/trunc.parquet --resume", "trunc.parquet", "part-000000.parquet"),
+    ("leaderboard {fx}/board.toml --out {fx}/trunc_board --resume", "results.parquet", "part-000000.parquet"),
+    ("leaderboard {fx}/board_short.toml", "scenario.duration", "0.0005"),
+    ("leaderboard {fx}/board_points.toml", "leaderboard.points", "1000000000"),
+    ("leaderboard {fx}/board_long.toml --quiet", "scenario.duration", "1000000000.0"),
+    ("matrix --duration 0.2", "--duration", "0.2"),
+    ("matrix --duration 1e308", "--duration", "1e+308"),
+    ("matrix --robots nope", "robot", "nope"),
+    ("matrix --robots {fx}/negmass.urdf", "link2", "-15"),
+    ("matrix --controllers pid", "controller", "pid"),
+]
+CASES = (
+    RUN
+    + ROBOTS
+    + REPLAY
+    + COMPARE
+    + REPRODUCE
+    + VALIDATE
+    + CAMPAIGNS
+    + DESIGN
+    + OPTIONS
+    + OVERFLOW
+    + CONTRACT
+)
 
 
 @pytest.fixture(scope="module")
@@ -222,6 +300,7 @@ def test_the_table_covers_at_least_100_inputs_of_every_command() -> None:
     commands = {argv.split()[0] for argv, *_ in CASES}
     assert len({argv for argv, *_ in CASES}) == len(CASES) >= 100
     assert commands >= {"run", "compare", "reproduce", "validate-plant", "sweep", "tune", "design"}
+    assert commands >= {"leaderboard", "matrix", "animate"}
 
 
 @pytest.mark.parametrize(("argv", "field", "value"), CASES, ids=[c[0] for c in CASES])

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
-from afsmc.core.files import check_output_path, write_json
+from afsmc.core.files import check_folder, check_output_path, write_json
 
 
 def _cluster_options(p: argparse.ArgumentParser) -> None:
@@ -39,6 +39,11 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if changes:
         config = config.with_changes(**changes)
     path = Path(config.output_path if args.out is None else text("--out", args.out))  # a CSV or a folder
+    where = "--out" if args.out is not None else "output.path"
+    if path.suffix.lower() == ".csv":
+        check_output_path(path, where)
+    else:
+        check_folder(path, where)
     plot_path = None
     if config.plot and not args.no_plot:
         plot_path = check_output_path(args.plot or path.with_name(path.stem + "_summary.png"), "--plot")

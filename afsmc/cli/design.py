@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from afsmc.cli.option_table import check_command, check_scenario, field_namer, given_options
 from afsmc.cli.plant_options import add_loop_options, digital_loop
 from afsmc.cli.robot_options import robot_from_arguments
 from afsmc.cli.run_options import add_scenario_options, add_timing_options, scenario_from_arguments
@@ -14,10 +15,13 @@ def _cmd_design(args: argparse.Namespace) -> int:
     from afsmc.core.validation import positive_float, step_count, steps_per_period
     from afsmc.design.certificate import certify
     from afsmc.design.sizing import design
+    from afsmc.experiments.runner import CONTROLLERS
 
+    check_command("design", given_options(args))
     json_path = None if args.json is None else check_output_path(args.json, "--json")
     robot = robot_from_arguments(args)
     scenario = scenario_from_arguments(args)
+    check_scenario(scenario, CONTROLLERS, robot, field_namer(args, None))  # it designs every one
     dt = positive_float("dt", 1e-4 if args.dt is None else args.dt)
     control_dt = dt if args.control_dt is None else positive_float("control_dt", args.control_dt)
     step_count(scenario.duration, steps_per_period(control_dt, dt) * dt)  # the runs it designs for

@@ -34,6 +34,8 @@ def _config(args: argparse.Namespace) -> LeaderboardConfig:
         config = config.quickened()
     if args.out is not None:
         config = replace(config, folder=str(check_folder(args.out, "--out").resolve()))
+    else:
+        check_folder(config.folder, "output.folder")  # written to before the first run ends
     execution = config.execution.overridden(args.scheduler, args.workers, args.batch_size, args.timeout)
     return replace(config, execution=execution)
 
@@ -41,7 +43,7 @@ def _config(args: argparse.Namespace) -> LeaderboardConfig:
 def _replay(args: argparse.Namespace, folder: str) -> int:
     from afsmc.analysis.metrics import compute_metrics
     from afsmc.analysis.plotting import plot_overview
-    from afsmc.core.files import write_figure, write_json
+    from afsmc.core.files import replaced_together, write_figure, write_json
     from afsmc.core.validation import integer
     from afsmc.experiments.leaderboard import replay_run
 
@@ -50,9 +52,10 @@ def _replay(args: argparse.Namespace, folder: str) -> int:
     out = Path(folder) / "replay"
     stem = f"run{run}_{Path(spec.robot).stem}_{spec.perturbation}_{spec.controller}"
     metrics = compute_metrics(result)
-    result.save(out / f"{stem}.npz")
-    write_json(out / f"{stem}.json", {**result.info, "status": result.status, **metrics.to_dict()})
-    write_figure(out / f"{stem}.png", plot_overview(result), close=True)
+    with replaced_together():  # the three files of the replay replace an earlier replay whole
+        result.save(out / f"{stem}.npz")
+        write_json(out / f"{stem}.json", {**result.info, "status": result.status, **metrics.to_dict()})
+        write_figure(out / f"{stem}.png", plot_overview(result), close=True)
     print(
         f"run {run}: {spec.controller} on {spec.robot}, {spec.perturbation} = {spec.value:g}: "
         f"{result.status}{': ' + result.message if result.message else ''}"

@@ -6,17 +6,14 @@ import argparse
 from dataclasses import asdict, fields
 from typing import Any
 
-from afsmc.core.exceptions import InvalidParameterError
+from afsmc.cli.option_table import NEEDS, check_needs
 from afsmc.model.digital_loop import VELOCITY_SOURCES, DigitalLoop
 from afsmc.simulation.plants import PLANT_BACKENDS
 
 #: Digital-loop options, named like the fields of :class:`~afsmc.model.digital_loop.DigitalLoop`.
 LOOP_OPTIONS = tuple(f.name for f in fields(DigitalLoop))
-#: Options that change nothing unless another option has one of some values: refused, not ignored.
-IGNORED_WITHOUT: dict[str, tuple[str, tuple[str, ...]]] = {
-    "velocity_filter_time": ("velocity", ("difference",)),
-    "observer_bandwidth": ("velocity", ("observer",)),
-}
+#: The settings of one velocity source (see :data:`afsmc.cli.option_table.NEEDS`).
+SOURCE_SETTINGS = tuple(k for k in LOOP_OPTIONS if k in NEEDS and NEEDS[k].options == ("velocity",))
 
 
 def add_plant_options(p: argparse.ArgumentParser) -> None:
@@ -63,22 +60,13 @@ def digital_loop(args: argparse.Namespace, base: DigitalLoop | None = None) -> D
 
     Raises:
         InvalidParameterError: A negative noise level, quantization step or filter time, or
-            an option that needs another one.
+            an option that needs another one (:data:`afsmc.cli.option_table.NEEDS`).
     """
     given: dict[str, Any] = {k: getattr(args, k) for k in LOOP_OPTIONS if getattr(args, k, None) is not None}
     merged = {} if base is None else asdict(base)
     if "velocity" in given:  # another velocity source: the preset's settings of its own do not apply
-        merged = {k: v for k, v in merged.items() if k not in IGNORED_WITHOUT}
+        merged = {k: v for k, v in merged.items() if k not in SOURCE_SETTINGS}
     merged.update(given)
-    for option, (other, values) in IGNORED_WITHOUT.items():
-        if option in given and merged.get(other) not in values:
-            needed = " or ".join(f"--{other} {v}" for v in values)
-            raise InvalidParameterError(_flag(option), given[option], f"given with {needed}")
-    if "seed" in given and not (merged.get("noise_q") or merged.get("noise_dq")):
-        raise InvalidParameterError("--seed", given["seed"], "given with --noise-q or --noise-dq")
+    check_needs(getattr(args, "command", ""), given, {"velocity": "measured", **merged})
     loop = DigitalLoop(**merged)
     return None if loop.is_ideal else loop
-
-
-def _flag(dest: str) -> str:
-    return "--" + dest.replace("_", "-")

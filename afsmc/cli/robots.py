@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 from afsmc.core.exceptions import AfsmcError
 from afsmc.model.registry import describe_robot, robot_names
@@ -32,20 +34,42 @@ def _names(field: str, text: str | None, known: tuple[str, ...] | list[str]) -> 
     return [choice(field, name.strip(), known) for name in text.split(",")]
 
 
+@contextmanager
+def _option(flag: str) -> Iterator[None]:
+    """Name a check's field by the option it came from (``duration`` is ``--duration``)."""
+    from afsmc.core.exceptions import InvalidParameterError
+
+    try:
+        yield
+    except InvalidParameterError as exc:
+        raise InvalidParameterError(flag, exc.value, exc.expected) from None
+
+
 def _cmd_matrix(args: argparse.Namespace) -> int:
     import sys
 
-    from afsmc.core.files import write_text
-    from afsmc.core.validation import positive_float
+    from afsmc.core.exceptions import InvalidParameterError
+    from afsmc.core.files import check_output_path, write_text
+    from afsmc.core.validation import step_count
     from afsmc.experiments import robot_matrix
+    from afsmc.model.registry import load_robot
 
-    robots = (
-        robot_names()
-        if args.robots is None
-        else [describe_robot(n.strip()).name for n in args.robots.split(",")]
-    )
     controllers = _names("controller", args.controllers, robot_matrix.CONTROLLERS) or robot_matrix.CONTROLLERS
-    duration = positive_float("--duration", args.duration)
+    with _option("--duration"):
+        step_count(args.duration, robot_matrix.DT)  # as run: at least 10 steps, at most MAX_STEPS
+    if not args.duration > robot_matrix.SETTLE:
+        raise InvalidParameterError(
+            "--duration",
+            args.duration,
+            f"more than {robot_matrix.SETTLE:g} s (the error is measured after it)",
+        )
+    markdown = None if args.markdown is None else check_output_path(args.markdown, "--markdown")
+    robots = robot_names()
+    if args.robots is not None:  # names or URDF files, each loaded now: a bad one is refused before any run
+        robots = [n.strip() for n in args.robots.split(",")]
+        for robot in robots:
+            load_robot(robot)
+    duration = float(args.duration)
 
     def progress(row: robot_matrix.MatrixRow) -> None:
         if not args.quiet:
@@ -54,9 +78,9 @@ def _cmd_matrix(args: argparse.Namespace) -> int:
     rows = robot_matrix.robot_matrix(robots, controllers, duration, progress)
     table = robot_matrix.format_matrix(rows)
     print(table)
-    if args.markdown:
-        write_text(args.markdown, table + "\n")
-        print(f"wrote {args.markdown}")
+    if markdown is not None:
+        write_text(markdown, table + "\n")
+        print(f"wrote {markdown}")
     return 0 if all(r.tracks for r in rows if r.controller == "afsmc") else 1
 
 
@@ -67,7 +91,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     matrix = sub.add_parser(
         "matrix", help="run each controller on every robot with the defaults; exit 1 if AFSMC fails one"
     )
-    matrix.add_argument("--robots", help="comma-separated robot names (default: all of `afsmc robots`)")
+    matrix.add_argument(
+        "--robots", help="comma-separated robot names or URDF files (default: all of `afsmc robots`)"
+    )
     matrix.add_argument("--controllers", help="comma-separated controllers (default ctc,smc,fsmc,afsmc)")
     matrix.add_argument(
         "--duration", type=float, default=1.5, help="simulated time of each run [s] (default 1.5)"

@@ -17,13 +17,14 @@ import argparse
 from dataclasses import replace
 from typing import Any
 
-from afsmc.cli.plant_options import LOOP_OPTIONS, _flag, add_plant_options, digital_loop
+from afsmc.cli.option_table import check_needs, check_scenario, field_namer, flag
+from afsmc.cli.plant_options import LOOP_OPTIONS, add_plant_options, digital_loop
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.design.paper import SCENARIOS, get_scenario
 from afsmc.design.scenario import DESIGN_MODES, GAIN_FIELDS, SUPERVISOR_SCALES, Scenario
 from afsmc.experiments.run_request import RunRequest
-from afsmc.experiments.runner import CONTROLLERS
+from afsmc.experiments.runner import COMPARED, CONTROLLERS
 from afsmc.model.mismatch import ModelMismatch
 
 #: Options that change the scenario, by their argparse destination.
@@ -58,8 +59,8 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
         help="supervisor input scales: from the error bound, or the paper's ±0.01 (default derived)",
     )
     for name in GAIN_FIELDS:
-        flag, what = _flag(name), f"{name}: a number or one per joint (a,b,...)"
-        p.add_argument(flag, dest=name, help=f"{what} (default: the design's)")
+        what = f"{name}: a number or one per joint (a,b,...)"
+        p.add_argument(flag(name), dest=name, help=f"{what} (default: the design's)")
 
 
 def add_timing_options(p: argparse.ArgumentParser) -> None:
@@ -92,7 +93,7 @@ def _gains(field: str, text: str) -> float | tuple[float, ...]:
     try:
         values = tuple(float(x) for x in text.split(","))
     except ValueError:
-        raise InvalidParameterError(_flag(field), text, "a number or comma-separated numbers") from None
+        raise InvalidParameterError(flag(field), text, "a number or comma-separated numbers") from None
     return values[0] if len(values) == 1 else values
 
 
@@ -112,8 +113,10 @@ def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = No
     mismatch = scenario.mismatch
     if not hasattr(args, "payload"):  # design: no plant options
         return scenario.with_changes(**changes)
-    if args.payload_frame is not None and args.payload is None and mismatch.payload == 0.0:
-        raise InvalidParameterError("--payload-frame", args.payload_frame, "given with --payload")
+    if args.payload_frame is not None:
+        check_needs(
+            args.command, {"payload_frame": args.payload_frame}, {"payload": args.payload or mismatch.payload}
+        )
     if any(getattr(args, f) is not None for f in ("payload", "payload_frame", "mass_scale")):
         changes["mismatch"] = ModelMismatch(
             mismatch.mass_scale if args.mass_scale is None else args.mass_scale,
@@ -142,9 +145,10 @@ def request_from_arguments(args: argparse.Namespace) -> RunRequest:
             )
         given = [k for k in REPLAYED_OPTIONS if getattr(args, k, None) not in (None, [])]
         if given:
-            flag = _flag(given[0])
             raise InvalidParameterError(
-                flag, getattr(args, given[0]), "left out with --from-sweep (a row is replayed exactly)"
+                flag(given[0]),
+                getattr(args, given[0]),
+                "left out with --from-sweep (a row is replayed exactly)",
             )
         from afsmc.experiments.campaign.replay import sweep_run
 
@@ -162,9 +166,13 @@ def request_from_arguments(args: argparse.Namespace) -> RunRequest:
 
         loaded = read_preset(preset)
         base, label, controller, loop = loaded.scenario, Path(preset).stem, loaded.controller, loaded.loop
+    scenario = scenario_from_arguments(args, base)
+    controller = args.controller or controller
+    controllers = COMPARED if args.command == "compare" else (controller,)
+    check_scenario(scenario, controllers, robot, field_namer(args, preset))
     return RunRequest(
-        scenario_from_arguments(args, base),
-        args.controller or controller,
+        scenario,
+        controller,
         robot,
         dt=1e-4 if args.dt is None else args.dt,
         control_dt=args.control_dt,

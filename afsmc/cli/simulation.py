@@ -164,7 +164,8 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     loop = digital_loop(args)
     out = check_folder(args.out, "--out")
     progress = RunProgress("reproduce", None, _stream(args), scenario=False)
-    with output_folder(out, "--out"), progress.running(), np.errstate(all="ignore"):
+    # the report and its figures replace an earlier report together, once all are written
+    with output_folder(out, "--out"), replaced_together(), progress.running(), np.errstate(all="ignore"):
         path = write_report(
             out, dt=args.dt, control_dt=args.control_dt, progress=progress.finished, loop=loop
         )

@@ -7,11 +7,12 @@ import contextlib
 import math
 import sys
 import time
-from pathlib import Path
 from typing import Any
 
+from afsmc.cli.option_table import check_needs, given_options
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.core.exceptions import AfsmcError
+from afsmc.core.files import check_output_path
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.result import SimulationResult
 
@@ -112,14 +113,16 @@ def _robot(args: argparse.Namespace, result: SimulationResult) -> RobotModel:
 def _cmd_animate(args: argparse.Namespace) -> int:
     from afsmc.visualization import check_result, frame_samples
 
+    check_needs("animate", given_options(args), given_options(args))
+    html = None if args.html is None else check_output_path(args.html, "--html")
     result = SimulationResult.load(args.result)
     frame_samples(result.t, speed=args.speed)  # --speed against the run's length (frame limit)
     robot = _robot(args, result)
     check_result(robot, result)  # all before any server starts or any file is written
-    if args.html:
+    if html is not None:
         from afsmc.visualization import write_html
 
-        path = write_html(result, Path(args.html), robot=robot, speed=args.speed, ghost=not args.no_ghost)
+        path = write_html(result, html, robot=robot, speed=args.speed, ghost=not args.no_ghost)
         print(f"wrote {path}")
         return 0
     from afsmc.visualization import LiveViewer

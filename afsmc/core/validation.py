@@ -19,6 +19,11 @@ from afsmc.core.types import Vector
 
 #: Largest number of time steps one run may take (about 8 GB of logged signals for 7 joints).
 MAX_STEPS = 50_000_000
+#: Largest number of runs one campaign or leaderboard may plan (each is a row held in memory).
+MAX_RUNS = 1_000_000
+#: Largest gain, scale, torque or time a user may give: far beyond any physical one, and small
+#: enough that the products the design squares (gain times noise times 1/T) stay finite.
+MAX_MAGNITUDE = 1e100
 
 
 def number(
@@ -71,7 +76,8 @@ def one_or_per_joint(
 ) -> float | tuple[float, ...] | None:
     """``None``, a number, or a non-empty sequence of them (one per joint, returned as a tuple).
 
-    Each number must be finite and > 0, or >= ``minimum`` when it is given.
+    Each number must be finite and > 0, or >= ``minimum`` when it is given, and at most
+    :data:`MAX_MAGNITUDE`.
     """
     if value is None:
         return None
@@ -80,8 +86,21 @@ def one_or_per_joint(
     if not values:
         kind = "a positive number" if minimum is None else f"a number of at least {minimum:g}"
         raise InvalidParameterError(field, value, f"{kind} or one per joint")
-    checked = tuple(number(field, v, positive=minimum is None, minimum=minimum) for v in values)
+    checked = tuple(
+        bounded(field, number(field, v, positive=minimum is None, minimum=minimum), value) for v in values
+    )
     return checked if many else checked[0]
+
+
+def bounded(field: str, x: float, given: Any = None) -> float:
+    """``x`` if its magnitude is at most :data:`MAX_MAGNITUDE` (``given``: the value to name)."""
+    if abs(x) > MAX_MAGNITUDE:
+        raise InvalidParameterError(
+            field,
+            x if given is None else given,
+            f"at most {MAX_MAGNITUDE:g} in magnitude (no physical value is)",
+        )
+    return x
 
 
 def integer(field: str, value: Any, *, minimum: int | None = None, maximum: int | None = None) -> int:

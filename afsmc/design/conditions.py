@@ -28,6 +28,8 @@ from afsmc.model.uncertainty import Friction, PaperDisturbance
 
 #: The surface may be at most this fraction as fast as the reaching law's loop [-].
 TIME_SCALE_SEPARATION = 0.1
+#: The slowest surface bandwidth a design takes [rad/s].
+SLOWEST_BANDWIDTH = 1e-3
 
 
 @dataclass(frozen=True)
@@ -258,4 +260,4 @@ def _bandwidth(
     for _ in range(30):
         middle = 0.5 * (low + high)
         low, high = (middle, high) if fits(middle) else (low, middle)
-    return max(low, 1e-3)
+    return max(low, SLOWEST_BANDWIDTH)

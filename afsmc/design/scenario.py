@@ -16,7 +16,7 @@ import numpy as np
 
 from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
 from afsmc.core.types import Vector
-from afsmc.core.validation import choice, flag, number, one_or_per_joint, positive_float
+from afsmc.core.validation import bounded, choice, flag, number, one_or_per_joint, positive_float
 from afsmc.design.targets import DesignTargets
 from afsmc.model.actuators import Actuators
 from afsmc.model.mismatch import ModelMismatch
@@ -130,7 +130,8 @@ class Scenario:
             object.__setattr__(self, name, one_or_per_joint(name, getattr(self, name)))
         for name in DESIGN_FIELDS:
             if getattr(self, name) is not None:
-                object.__setattr__(self, name, positive_float(name, getattr(self, name)))
+                value = getattr(self, name)
+                object.__setattr__(self, name, bounded(name, positive_float(name, value), value))
         if self.kf_range is not None:
             object.__setattr__(self, "kf_range", _gain_range("kf_range", self.kf_range))
         choice("start", self.start, START_RULES)
@@ -171,7 +172,7 @@ def _gain_range(field_name: str, value: object) -> tuple[float, float]:
     """(low, high) with 0 <= low < high [N·m]."""
     if not isinstance(value, list | tuple) or len(value) != 2:
         raise InvalidParameterError(field_name, value, "[low, high] in N·m")
-    low, high = (number(field_name, v, minimum=0.0) for v in value)
+    low, high = (bounded(field_name, number(field_name, v, minimum=0.0), value) for v in value)
     if high <= low:
         raise InvalidParameterError(field_name, value, "[low, high] with low < high")
     return low, high

@@ -19,6 +19,7 @@ from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.control.supervisor import GainSupervisor
 from afsmc.core.types import Mask, Vector
 from afsmc.core.validation import positive_float
+from afsmc.design.applicability import check_design
 from afsmc.design.bounds import (
     UncertaintyBound,
     sliding_error_bound,
@@ -27,6 +28,7 @@ from afsmc.design.bounds import (
     uncertainty_bound,
 )
 from afsmc.design.conditions import (
+    TIME_SCALE_SEPARATION,
     capped_surface,
     derived_conditions,
     design_mode,
@@ -35,6 +37,7 @@ from afsmc.design.conditions import (
 )
 from afsmc.design.estimation import ErrorPrediction
 from afsmc.design.gains import derived_gains, loop_gain_rule, paper_gains, supervisor_scales
+from afsmc.design.given_gains import check_loop, check_reaching, check_surface, surface_bandwidth
 from afsmc.design.noise import noise_allowance, sensing_options, with_coupling
 from afsmc.design.normalization import (
     coupling_factor,
@@ -191,14 +194,17 @@ def design(
 
     rate_loop_gain = scenario.rate_loop_gain or RATE_LOOP_GAIN
     rate_filter_time = scenario.rate_filter_time or RATE_FILTER_SAMPLES * control_dt
+    check_design(scenario, mode)
+    check_loop(loop)
+    fastest = max(
+        min(limit_for(0 if o.compensated else loop.delay) / control_dt, o.lag_limit)
+        for o in sensing_options(loop, control_dt)
+    )
     if mode == "paper":
         conditions = paper_conditions(robot, scenario)
     else:
-        fastest = max(
-            min(limit_for(0 if o.compensated else loop.delay) / control_dt, o.lag_limit)
-            for o in sensing_options(loop, control_dt)
-        )
         conditions = derived_conditions(robot, scenario, fastest)
+    check_surface(scenario, conditions.gains, TIME_SCALE_SEPARATION * fastest, robot)
     times = np.linspace(0.0, scenario.duration, MOTION_SAMPLES)
     trajectory, start = conditions.trajectory, conditions.start
     configurations = [*sample(trajectory, times)[0], start]
@@ -218,8 +224,9 @@ def design(
         k_r, k_f, kf_low, kf_high = paper_gains(scenario, n)
     else:
         k_r, k_f, kf_low, kf_high = derived_gains(scenario, budget, uncertainty, n)
+    check_reaching(scenario, budget, conditions.effort_stated, kf_high, robot)
     normalized_gain = np.maximum(kf_high, k_f)  # S must hold for every gain the law is used with
-    lam = float(np.max(gains.kp / (2.0 * gains.kd)))
+    lam = float(np.max(surface_bandwidth(gains)))
     predicted = None
     if loop.velocity == "observer":  # each joint's observer bandwidth by the error it lets through
         predicted = ErrorPrediction(robot, conditions, k_f, control_dt, scenario.duration, loop.delay)
@@ -244,6 +251,7 @@ def design(
     )
     if mode == "derived":
         gains = capped_surface(scenario, gains, scales.bandwidth)
+    check_surface(scenario, gains, TIME_SCALE_SEPARATION * scales.bandwidth, robot)
     surface_scale = scales.surface_scale
     coupling = cross_coupling(inverses)
     reached = spectral_loop_gain(inverses, gains.kd, normalized_gain, surface_scale, control_dt)

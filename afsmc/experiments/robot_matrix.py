@@ -26,6 +26,8 @@ from afsmc.model.registry import load_robot, robot_names
 CONTROLLERS = ("ctc", "smc", "fsmc", "afsmc")
 #: Simulated time of each run [s], and the time after which the error is measured [s].
 DURATION, SETTLE = 1.5, 0.5
+#: Physics step and control period of each run [s].
+DT = 1e-4
 #: The tracking requirement of the matrix [rad].
 TOLERANCE = 0.01
 
@@ -69,7 +71,7 @@ def robot_rows(
     scenario = get_scenario("tracking").with_changes(duration=duration)
     try:
         robot = load_robot(name)
-        certificate = certify(design(robot, scenario))
+        certificate = certify(design(robot, scenario, DT))
     except AfsmcError as exc:
         return [
             MatrixRow(
@@ -78,7 +80,7 @@ def robot_rows(
         ]
     rows = []
     for controller in controllers:
-        result = run_scenario(scenario, controller, robot)
+        result = run_scenario(scenario, controller, robot, dt=DT)
         metrics = compute_metrics(result)
         late = (
             np.abs(result.e[result.t >= SETTLE]).max(axis=0)

@@ -29,6 +29,13 @@ from afsmc.core.validation import choice, integer, non_negative_float, one_or_pe
 
 #: Largest computation delay [control periods].
 MAX_DELAY = 100
+#: Largest position noise σ and encoder step [rad]: half a turn (an encoder that cannot tell
+#: half a turn apart measures nothing).
+MAX_POSITION_ERROR = math.pi
+#: Largest velocity noise σ [rad/s]: the speed beyond which the simulator calls a run diverged.
+MAX_VELOCITY_ERROR = 1e3
+#: Finest encoder step [rad]: 2π/2^52, where a double no longer resolves a position within a turn.
+FINEST_STEP = 2.0 * math.pi / 2**52
 
 
 #: Where the controller's q̇ comes from.
@@ -41,11 +48,13 @@ class DigitalLoop:
 
     Attributes:
         noise_q: Standard deviation of the Gaussian noise on measured positions [rad];
-            0 switches it off.
-        noise_dq: Standard deviation of the noise on measured velocities [rad/s]; 0 off.
+            0 switches it off; at most :data:`MAX_POSITION_ERROR`.
+        noise_dq: Standard deviation of the noise on measured velocities [rad/s]; 0 off; at
+            most :data:`MAX_VELOCITY_ERROR`.
             Must be 0 when the velocity is estimated (there is no velocity reading then).
         quantization: Encoder resolution: measured positions are rounded to a multiple of
-            it [rad] (e.g. 2π/2^16 for a 16-bit encoder); 0 off.
+            it [rad] (e.g. 2π/2^16 for a 16-bit encoder); 0 off; between :data:`FINEST_STEP`
+            and :data:`MAX_POSITION_ERROR`.
         delay: Computation delay in control periods: each torque is applied ``delay``
             samples after the sample it was computed from (0: at once; ``True`` means 1).
         velocity: ``"measured"``, ``"difference"`` (filtered difference of the measured
@@ -70,8 +79,19 @@ class DigitalLoop:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        for name in ("noise_q", "noise_dq", "quantization"):
-            object.__setattr__(self, name, non_negative_float(name, getattr(self, name)))
+        for name, largest, unit in (
+            ("noise_q", MAX_POSITION_ERROR, "rad"),
+            ("noise_dq", MAX_VELOCITY_ERROR, "rad/s"),
+            ("quantization", MAX_POSITION_ERROR, "rad"),
+        ):
+            value = non_negative_float(name, getattr(self, name))
+            if value > largest:
+                raise InvalidParameterError(name, getattr(self, name), f"at most {largest:.4g} {unit}")
+            object.__setattr__(self, name, value)
+        if 0.0 < self.quantization < FINEST_STEP:
+            raise InvalidParameterError(
+                "quantization", self.quantization, f"0 (off) or at least {FINEST_STEP:.3g} rad (2π/2^52)"
+            )
         choice("velocity", self.velocity, VELOCITY_SOURCES)
         if self.velocity != "measured" and self.noise_dq > 0.0:
             raise InvalidParameterError(

@@ -12,11 +12,12 @@ from xml.etree import ElementTree
 
 import numpy as np
 
-from afsmc.core.exceptions import ModelLoadError, UnknownNameError
+from afsmc.core.exceptions import InvalidParameterError, ModelLoadError, UnknownNameError
 from afsmc.core.files import atomic_file, written_path
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.registry import resolve_mesh
 from afsmc.model.robot import RobotModel
+from afsmc.model.urdf_checks import check_model
 
 #: Name of the link that carries the payload in a perturbed URDF.
 PAYLOAD_LINK = "afsmc_payload"
@@ -100,7 +101,16 @@ def check_mismatch(robot: RobotModel, mismatch: ModelMismatch) -> None:
         links = [str(link.get("name")) for link in ElementTree.parse(robot.urdf).getroot().findall("link")]
         if frame not in links:
             raise UnknownNameError("payload link", frame, links)
-    robot.perturbed(mismatch)
+    plant = robot.perturbed(mismatch)
+    try:  # the plant's mass matrix, as the plant file will be checked when it is loaded
+        check_model(plant.source, plant.model, np.asarray(robot.home, dtype=float))
+    except ModelLoadError as exc:
+        field, value = (
+            ("payload", mismatch.payload) if mismatch.payload > 0.0 else ("mass_scale", mismatch.mass_scale)
+        )
+        raise InvalidParameterError(
+            field, value, f"a value that leaves the plant physical ({exc.reason})"
+        ) from None
 
 
 def perturbed_model_file(robot: RobotModel, mismatch: ModelMismatch, out: str | Path) -> RobotModel:
@@ -117,7 +127,10 @@ def perturbed_model_file(robot: RobotModel, mismatch: ModelMismatch, out: str | 
         raise ModelLoadError(robot.source, "no URDF to perturb")
     frame = robot.payload_carrier(mismatch.payload_frame)
     path = write_perturbed_urdf(robot.urdf, mismatch, out, frame, robot.package_dirs)
-    plant = RobotModel.from_urdf(written_path(path), gravity=robot.gravity)  # before the set is replaced
+    try:  # read back before it replaces the earlier file (see afsmc.core.files.replaced_together)
+        plant = RobotModel.from_urdf(written_path(path), gravity=robot.gravity)
+    except ModelLoadError as exc:
+        raise ModelLoadError(str(path), exc.reason) from None
     plant.package_dirs, plant.end_effector = robot.package_dirs, robot.end_effector
     if robot.reduction is not None:
         joints, locked = robot.reduction

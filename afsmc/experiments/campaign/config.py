@@ -21,12 +21,13 @@ from __future__ import annotations
 
 import hashlib
 import json
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 from afsmc.core.validation import integer, step_count
+from afsmc.design.applicability import check_controllers, check_fields
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.loop_table import loop_from_table
@@ -180,6 +181,8 @@ def parse_config(
         output_path=output_path,
         plot=plot,
     )
+    with reading(source, "scenario"):  # a field no controller of the campaign reads changes nothing
+        check_controllers(config.scenario, config.controllers, lambda f: f"scenario.{f}")
     if "tuning" in data:
         config = replace(config, tuning=_tuning(source, table(source, data, "tuning"), config, base_dir))
     return config
@@ -258,7 +261,14 @@ def _tuning(source: str, values: dict[str, Any], config: CampaignConfig, base_di
             raise ConfigError(source, "tuning.space", "must be a table of search ranges")
         check_keys(source, "tuning.space", space_table, TUNABLE)
         space = {k: _search_range(source, f"tuning.space.{k}", v) for k, v in space_table.items()}
+    with reading(source, "scenario"):  # the tuned controller reads every field given and searched
+        check_controllers(config.scenario, (controller,), lambda f: f"scenario.{f}")
     with reading(source, "tuning"):
+        for name, searched in space.items():
+            field = "kf_range" if name in ("kf_min", "kf_max") else name
+            check_fields(
+                {field: {"low": searched.low, "high": searched.high}}, (controller,), _space_key(name)
+            )
         return TuningSettings(
             controller=controller,
             trials=values.get("trials", 30),
@@ -269,6 +279,10 @@ def _tuning(source: str, values: dict[str, Any], config: CampaignConfig, base_di
             preset=preset,
             space=space,
         )
+
+
+def _space_key(name: str) -> Callable[[str], str]:
+    return lambda _: f"tuning.space.{name}"
 
 
 def _search_range(source: str, where: str, value: Any) -> SearchRange:

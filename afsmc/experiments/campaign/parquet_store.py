@@ -10,7 +10,8 @@ replaces, so a crash during the merge never counts a row twice.
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -48,9 +49,24 @@ class ParquetStore(ResultStore):
         parts = self._parts()
         replaced: set[str] = set()
         for part in parts:
-            metadata = pq.read_schema(part).metadata or {}
-            replaced.update(json.loads(metadata.get(b"afsmc_replaces", b"[]")))
+            with self._reading(part):
+                metadata = pq.read_schema(part).metadata or {}
+                replaced.update(json.loads(metadata.get(b"afsmc_replaces", b"[]")))
         return [p for p in parts if p.name not in replaced]
+
+    @contextmanager
+    def _reading(self, part: Path) -> Iterator[None]:
+        """Turn what pyarrow raises for a damaged part into one line naming it."""
+        pa = optional_import("pyarrow", "Parquet results", CAMPAIGN)
+        try:
+            yield
+        except (pa.ArrowException, OSError, ValueError) as exc:
+            reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+            raise ResultStoreError(
+                str(self.path),
+                f"{part.name} is not a whole Parquet file ({reason}); move it out of the folder and "
+                "--resume runs its rows again",
+            ) from None
 
     def _write_part(self, table: Any, replaces: Sequence[str] = ()) -> Path:
         pq = optional_import("pyarrow.parquet", "Parquet results", CAMPAIGN)
@@ -73,7 +89,10 @@ class ParquetStore(ResultStore):
         pa = optional_import("pyarrow", "Parquet results", CAMPAIGN)
         pq = optional_import("pyarrow.parquet", "Parquet results", CAMPAIGN)
         schema = self._schema()
-        tables = [pq.read_table(p, schema=schema).replace_schema_metadata(None) for p in self._live_parts()]
+        tables = []
+        for part in self._live_parts():
+            with self._reading(part):
+                tables.append(pq.read_table(part, schema=schema).replace_schema_metadata(None))
         return pa.concat_tables(tables) if tables else schema.empty_table()
 
     def read(self) -> ResultTable:

@@ -21,7 +21,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from afsmc.core.validation import count, integer, positive_float
+from afsmc.core.validation import MAX_RUNS, integer, positive_float, step_count
+from afsmc.design.applicability import check_controllers
 from afsmc.experiments.campaign.config import config_path, execution_settings, inputs_fingerprint, robot_spec
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.scenario_table import scenario_from_table
@@ -132,11 +133,24 @@ def parse_config(
         for r in _names(source, "robots", board.get("robots", list(ROBOTS)), None)
     )
     with reading(source, "leaderboard"):
-        points = count("points", board.get("points", POINTS))
+        points = integer("points", board.get("points", POINTS), minimum=1, maximum=MAX_RUNS)
         seed = integer("seed", board.get("seed", 0), minimum=0)
         tolerance = positive_float("tolerance", board.get("tolerance", TOLERANCE))
+    runs = len(robots) * len(perturbations) * points * len(controllers)
+    if runs > MAX_RUNS:  # before a single range is laid out
+        raise ConfigError(
+            source,
+            "leaderboard.points",
+            f"must keep robots × perturbations × points × controllers at most {MAX_RUNS}; got {points} "
+            f"({runs} runs)",
+        )
     scenario_table = {**SCENARIO, **table(source, data, "scenario")}
-    scenario_from_table(scenario_table, source)
+    scenario = scenario_from_table(scenario_table, source)
+    with reading(source, "scenario"):  # a field no controller of the board reads changes nothing
+        check_controllers(scenario, controllers, lambda f: f"scenario.{f}")
+    ranges = _ranges(source, table(source, data, "ranges"), perturbations)
+    simulation = _simulation(source, table(source, data, "simulation"))
+    _check_steps(source, scenario.duration, simulation, ranges)
     return LeaderboardConfig(
         source=source,
         name=board_name,
@@ -144,14 +158,26 @@ def parse_config(
         robots=robots,
         perturbations=perturbations,
         points=points,
-        ranges=_ranges(source, table(source, data, "ranges"), perturbations),
+        ranges=ranges,
         seed=seed,
         tolerance=tolerance,
         scenario_table=scenario_table,
-        simulation=_simulation(source, table(source, data, "simulation")),
+        simulation=simulation,
         execution=execution_settings(source, table(source, data, "execution")),
         folder=_folder(source, table(source, data, "output"), base_dir, board_name),
     )
+
+
+def _check_steps(
+    source: str, duration: float, simulation: SimulationSettings, ranges: dict[str, tuple[float, float]]
+) -> None:
+    """Every run takes at least 10 and at most MAX_STEPS steps of dt and of its control period, as
+    ``afsmc run`` requires (the longest period is the ``control_period`` range's top)."""
+    period = simulation.control_dt or simulation.dt
+    longest = period * ranges.get("control_period", (1.0, 1.0))[1]
+    with reading(source, "scenario"):
+        for step in (simulation.dt, period, longest):
+            step_count(duration, step)
 
 
 def _text(source: str, where: str, value: Any) -> str:

@@ -1,0 +1,168 @@
+"""The options table: which option applies to which command, controller and design, checked in one place.
+
+Declarative data, checked where the options become a request:
+
+- :data:`NEEDS`: an option that changes nothing unless another one is given (with one of
+  some values), checked by :func:`check_needs`;
+- :data:`NOT_ON`: an option a command takes with its group but does not use, checked by
+  :func:`check_command`;
+- :data:`afsmc.design.applicability.FIELD_USE`: the controllers and design modes a scenario
+  field reaches (``--k-f`` only FSMC's, ``--bandwidth`` only the derived design), checked by
+  :func:`check_scenario` for the command line and by the library for every file.
+
+An option that does not apply is refused, exit 2, naming it and why. ``docs/cli.md`` shows
+the tables as :func:`markdown` writes them (``tests/test_option_table.py`` keeps it current).
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+
+from afsmc.core.exceptions import InvalidParameterError
+from afsmc.design.applicability import CONTROLLERS, FIELD_USE, check_controllers, check_design
+from afsmc.design.conditions import design_mode
+from afsmc.design.scenario import Scenario
+from afsmc.model.robot import RobotModel
+
+
+@dataclass(frozen=True)
+class Needs:
+    """What makes an option count.
+
+    Attributes:
+        options: Destinations of the options it needs: any one of them given counts.
+        values: The values of that option that count (empty: any value).
+        commands: The commands where the need holds (empty: every command).
+        why: What the option sets.
+    """
+
+    options: tuple[str, ...]
+    values: tuple[str, ...] = ()
+    commands: tuple[str, ...] = ()
+    why: str = ""
+
+
+#: Options (by argparse destination) that change nothing unless another one is given.
+NEEDS: dict[str, Needs] = {
+    "payload_frame": Needs(("payload",), why="the link that carries the payload"),
+    "velocity_filter_time": Needs(("velocity",), ("difference",), why="the filter of the difference of q"),
+    "observer_bandwidth": Needs(("velocity",), ("observer",), why="the bandwidth of the model observer"),
+    "seed": Needs(("noise_q", "noise_dq"), why="the seed of the measurement noise"),
+    "joints": Needs(("robot",), commands=("animate",), why="without --robot the result's own robot is shown"),
+    "package_dirs": Needs(
+        ("robot",), commands=("animate",), why="the mesh folders of the robot --robot names"
+    ),
+}
+#: Options a command takes with their group but does not use: (command, destination) → why.
+NOT_ON: dict[tuple[str, str], str] = {
+    ("design", "seed"): "the design sizes for the noise's level and draws no noise",
+}
+
+
+def flag(dest: str) -> str:
+    """The option of an argparse destination (``package_dirs`` is ``--package-dir``)."""
+    return {"package_dirs": "--package-dir"}.get(dest, "--" + dest.replace("_", "-"))
+
+
+def given_options(args: argparse.Namespace) -> dict[str, object]:
+    """The options the user typed: every destination whose value is not ``None`` or empty."""
+    return {k: v for k, v in vars(args).items() if v is not None and v != [] and v is not False}
+
+
+def check_needs(command: str, given: Mapping[str, object], effective: Mapping[str, object]) -> None:
+    """Refuse an option of ``given`` whose need :data:`NEEDS` says ``effective`` does not meet.
+
+    Args:
+        command: The subcommand.
+        given: Options the user typed (destination → value) whose needs ``effective`` can tell.
+        effective: The values the run will have, typed or from a preset (destination →
+            value); a zero or empty value does not count.
+
+    Raises:
+        InvalidParameterError: Naming the option, the ones it needs, and what it sets.
+    """
+    for dest, need in NEEDS.items():
+        if dest not in given or (need.commands and command not in need.commands):
+            continue
+        met = any(
+            effective.get(o) and (not need.values or effective.get(o) in need.values) for o in need.options
+        )
+        if not met:
+            alternatives = " or ".join(
+                " or ".join(f"{flag(o)} {v}" for v in need.values) if need.values else flag(o)
+                for o in need.options
+            )
+            raise InvalidParameterError(flag(dest), given[dest], f"given with {alternatives} ({need.why})")
+
+
+def check_command(command: str, given: Mapping[str, object]) -> None:
+    """Refuse an option :data:`NOT_ON` says ``command`` does not use.
+
+    Raises:
+        InvalidParameterError: Naming the option and why.
+    """
+    for (on, dest), why in NOT_ON.items():
+        if on == command and dest in given:
+            raise InvalidParameterError(flag(dest), given[dest], f"left out with {command} ({why})")
+
+
+def field_namer(args: argparse.Namespace, preset: str | None) -> Callable[[str], str]:
+    """How messages name a scenario field: the option the user typed, else the preset's key."""
+
+    def name(field: str) -> str:
+        dest = field.removeprefix("targets.")
+        if getattr(args, dest, None) is not None:
+            return flag(dest)
+        return f"{preset}: scenario.{field}" if preset else f"scenario.{field}"
+
+    return name
+
+
+def check_scenario(
+    scenario: Scenario, controllers: Sequence[str], robot: RobotModel, name: Callable[[str], str]
+) -> None:
+    """Refuse a scenario field that none of ``controllers``, or the design mode on ``robot``, reads.
+
+    Raises:
+        InvalidParameterError: Naming the field as the user gave it (see :func:`field_namer`).
+    """
+    check_controllers(scenario, controllers, name)
+    check_design(scenario, design_mode(scenario, robot), name)
+
+
+def markdown(parser: argparse.ArgumentParser) -> str:
+    """The options table of ``docs/cli.md``: each option's commands and needs, then each scenario
+    field's controllers and designs (both from the tables above and the parser itself)."""
+    commands = _commands(parser)
+    rows = ["| option | commands | applies only | because it sets |", "|---|---|---|---|"]
+    for dest, need in NEEDS.items():
+        where = ", ".join(c for c in commands.get(dest, []) if (c, dest) not in NOT_ON)
+        needed = " or ".join(
+            " or ".join(f"`{flag(o)} {v}`" for v in need.values) if need.values else f"`{flag(o)}`"
+            for o in need.options
+        )
+        scope = f" (on {', '.join(need.commands)})" if need.commands else ""
+        rows.append(f"| `{flag(dest)}` | {where} | with {needed}{scope} | {need.why} |")
+    for (command, dest), why in NOT_ON.items():
+        rows.append(f"| `{flag(dest)}` | not {command} | – | {why} |")
+    rows += ["", "| scenario field | option | controllers | design | sets |", "|---|---|---|---|---|"]
+    for field, use in FIELD_USE.items():
+        dest = field.removeprefix("targets.")
+        option = f"`{flag(dest)}`" if dest in commands else "–"
+        shown = "all" if use.controllers == CONTROLLERS else ", ".join(use.controllers)
+        rows.append(f"| `{field}` | {option} | {shown} | {', '.join(use.designs)} | {use.sets} |")
+    return "\n".join(rows)
+
+
+def _commands(parser: argparse.ArgumentParser) -> dict[str, list[str]]:
+    """Destination → the subcommands that take that option, in the order of ``afsmc --help``."""
+    found: dict[str, list[str]] = {}
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for command, sub in action.choices.items():
+                for option in sub._actions:
+                    if option.option_strings:
+                        found.setdefault(option.dest, []).append(command)
+    return found
