@@ -351,3 +351,21 @@ def test_malformed_file_names_the_line(fixture: str, table: dict[str, tuple[obje
         parse_fis(text, "bad.fis")
     assert info.value.line == line
     assert str(info.value).startswith(f"bad.fis:{line}: " if line else "bad.fis: ")
+
+
+def test_a_repeated_rule_stops_the_reading_at_its_line() -> None:
+    """700 000 copies of a rule are refused at the first copy: a broken line after it is never read."""
+    head, rules = FIXTURE.split("[Rules]\n")
+    first = rules.splitlines()[0]
+    text = head.replace("NumRules=49", "NumRules=700050") + "[Rules]\n" + rules
+    text += "\n".join([first] * 700_000) + "\nnot a rule at all\n"
+    with pytest.raises(FisFormatError, match=r"rules\[49\] must be distinct from rules\[0\]") as info:
+        parse_fis(text, "big.fis")
+    assert info.value.line == _line_of(text, "[Rules]") + 50
+
+
+def test_a_wrong_rule_count_is_refused_before_any_rule_is_read() -> None:
+    """NumRules that disagrees with the rule lines is the error, even when a rule line is broken."""
+    text = FIXTURE.replace("1 4, 7 (1) : 1", "1 4 7 broken").replace("NumRules=49", "NumRules=50")
+    with pytest.raises(FisFormatError, match=r"NumRules=50 but \[Rules\] has 49 rule lines"):
+        parse_fis(text, "bad.fis")

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from afsmc.cli.option_table import check_command, check_scenario, field_namer, given_options
 from afsmc.cli.plant_options import add_loop_options, digital_loop
+from afsmc.cli.progress import stages
 from afsmc.cli.robot_options import robot_from_arguments
 from afsmc.cli.run_options import add_scenario_options, add_timing_options, scenario_from_arguments
 
@@ -19,13 +21,18 @@ def _cmd_design(args: argparse.Namespace) -> int:
 
     check_command("design", given_options(args))
     json_path = None if args.json is None else check_output_path(args.json, "--json")
-    robot = robot_from_arguments(args)
     scenario = scenario_from_arguments(args)
-    check_scenario(scenario, CONTROLLERS, robot, field_namer(args, None))  # it designs every one
     dt = positive_float("dt", 1e-4 if args.dt is None else args.dt)
     control_dt = dt if args.control_dt is None else positive_float("control_dt", args.control_dt)
     step_count(scenario.duration, steps_per_period(control_dt, dt) * dt)  # the runs it designs for
-    certificate = certify(design(robot, scenario, control_dt, digital_loop(args)))
+    loop = digital_loop(args)
+    with stages("design", None if args.quiet else sys.stderr) as stage:  # many joints take a while
+        stage("loading the robot")
+        robot = robot_from_arguments(args)
+        check_scenario(scenario, CONTROLLERS, robot, field_namer(args, None))  # it designs every one
+        plan = design(robot, scenario, control_dt, loop, progress=stage)
+        stage("the certificate and the error bounds")
+        certificate = certify(plan)
     if json_path is not None:
         write_json(json_path, certificate.to_json())
     print(certificate.format())
@@ -44,4 +51,5 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     add_timing_options(p)
     add_loop_options(p)
     p.add_argument("--json", help="write the certificate as JSON here")
+    p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(handler=_cmd_design)

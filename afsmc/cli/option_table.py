@@ -21,7 +21,14 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.design.applicability import CONTROLLERS, FIELD_USE, check_controllers, check_design
+from afsmc.design.applicability import (
+    CONFLICTS,
+    CONTROLLERS,
+    DESIGNS,
+    FIELD_USE,
+    check_controllers,
+    check_design,
+)
 from afsmc.design.conditions import design_mode
 from afsmc.design.scenario import Scenario
 from afsmc.model.robot import RobotModel
@@ -49,7 +56,7 @@ NEEDS: dict[str, Needs] = {
     "payload_frame": Needs(("payload",), why="the link that carries the payload"),
     "velocity_filter_time": Needs(("velocity",), ("difference",), why="the filter of the difference of q"),
     "observer_bandwidth": Needs(("velocity",), ("observer",), why="the bandwidth of the model observer"),
-    "seed": Needs(("noise_q", "noise_dq"), why="the seed of the measurement noise"),
+    "seed": Needs(("noise_q", "noise_dq"), commands=("run", "compare", "reproduce"), why="the noise's seed"),
     "joints": Needs(("robot",), commands=("animate",), why="without --robot the result's own robot is shown"),
     "package_dirs": Needs(
         ("robot",), commands=("animate",), why="the mesh folders of the robot --robot names"
@@ -133,27 +140,39 @@ def check_scenario(
 
 
 def markdown(parser: argparse.ArgumentParser) -> str:
-    """The options table of ``docs/cli.md``: each option's commands and needs, then each scenario
-    field's controllers and designs (both from the tables above and the parser itself)."""
+    """The options table of ``docs/cli.md``, from the tables above and the parser itself: each
+    option's needs, the fields refused together, and each scenario field's controllers and designs."""
     commands = _commands(parser)
-    rows = ["| option | commands | applies only | because it sets |", "|---|---|---|---|"]
-    for dest, need in NEEDS.items():
-        where = ", ".join(c for c in commands.get(dest, []) if (c, dest) not in NOT_ON)
-        needed = " or ".join(
+
+    def needed(need: Needs) -> str:
+        return " or ".join(
             " or ".join(f"`{flag(o)} {v}`" for v in need.values) if need.values else f"`{flag(o)}`"
             for o in need.options
         )
-        scope = f" (on {', '.join(need.commands)})" if need.commands else ""
-        rows.append(f"| `{flag(dest)}` | {where} | with {needed}{scope} | {need.why} |")
+
+    rows = ["| option | on | counts only with | it sets |", "|---|---|---|---|"]
+    for dest, need in NEEDS.items():
+        on = need.commands or tuple(c for c in commands.get(dest, []) if (c, dest) not in NOT_ON)
+        rows.append(f"| `{flag(dest)}` | {', '.join(on)} | {needed(need)} | {need.why} |")
     for (command, dest), why in NOT_ON.items():
-        rows.append(f"| `{flag(dest)}` | not {command} | – | {why} |")
-    rows += ["", "| scenario field | option | controllers | design | sets |", "|---|---|---|---|---|"]
+        rows.append(f"| `{flag(dest)}` | {command} | refused: {why} | – |")
+    rows += ["", "| given | refused with | because |", "|---|---|---|"]
+    for field, other, why in CONFLICTS:
+        rows.append(f"| {_shown(field, commands)} | {_shown(other, commands)} | {why} |")
+    rows += ["", "| scenario field (option) | controllers | design | it sets |", "|---|---|---|---|"]
     for field, use in FIELD_USE.items():
-        dest = field.removeprefix("targets.")
-        option = f"`{flag(dest)}`" if dest in commands else "–"
         shown = "all" if use.controllers == CONTROLLERS else ", ".join(use.controllers)
-        rows.append(f"| `{field}` | {option} | {shown} | {', '.join(use.designs)} | {use.sets} |")
+        designs = "both" if use.designs == DESIGNS else ", ".join(use.designs)
+        rows.append(
+            f"| {_shown(field, commands)} | {shown} | {designs} | {use.sets} |".replace(" | ", " | ", 1)
+        )
     return "\n".join(rows)
+
+
+def _shown(field: str, commands: dict[str, list[str]]) -> str:
+    """A scenario field and its option, when it has one: ``targets.bandwidth`` (``--bandwidth``)."""
+    dest = field.removeprefix("targets.")
+    return f"`{field}` (`{flag(dest)}`)" if dest in commands else f"`{field}`"
 
 
 def _commands(parser: argparse.ArgumentParser) -> dict[str, list[str]]:

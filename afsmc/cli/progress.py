@@ -1,4 +1,5 @@
-"""Progress of the simulations of ``run``, ``compare`` and ``reproduce`` on stderr, like ``sweep``'s bar.
+"""Progress of the simulations of ``run``, ``compare`` and ``reproduce`` on stderr, like ``sweep``'s bar,
+and of the long steps of ``design`` (:func:`stages`).
 
 Each finished run of ``compare`` and ``reproduce`` is one line naming it (scenario, loop
 variant, controller) with the count, the rate and the time left. While a simulation takes
@@ -11,7 +12,8 @@ from __future__ import annotations
 
 import sys
 import threading
-from collections.abc import Iterator
+import time
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import TextIO
 
@@ -90,21 +92,52 @@ class RunProgress:
     @contextmanager
     def running(self, start: float = QUIET_START, every: float = HEARTBEAT) -> Iterator[None]:
         """While the body runs longer than ``start`` seconds, write the bar every ``every`` seconds."""
-        stop = threading.Event()
 
         def beat() -> None:
-            wait = start
-            while not stop.wait(wait):
-                self.beats += 1
-                self._write(f"{self.line()} | simulating", final=False)
-                wait = every
+            self.beats += 1
+            self._write(f"{self.line()} | simulating", final=False)
 
-        thread = threading.Thread(target=beat, name="afsmc-progress", daemon=True)
-        if self.stream is not None:
-            thread.start()
-        try:
+        with beating(beat, self.stream is not None, start, every):
             yield
-        finally:
-            stop.set()
-            if thread.is_alive():
-                thread.join()
+
+
+@contextmanager
+def beating(beat: Callable[[], None], on: bool, start: float, every: float) -> Iterator[None]:
+    """Call ``beat`` after ``start`` seconds and then every ``every`` seconds while the body runs."""
+    stop = threading.Event()
+
+    def loop() -> None:
+        wait = start
+        while not stop.wait(wait):
+            beat()
+            wait = every
+
+    thread = threading.Thread(target=loop, name="afsmc-progress", daemon=True)
+    if on:
+        thread.start()
+    try:
+        yield
+    finally:
+        stop.set()
+        if thread.is_alive():
+            thread.join()
+
+
+@contextmanager
+def stages(
+    command: str, stream: TextIO | None, start: float = QUIET_START, every: float = HEARTBEAT
+) -> Iterator[Callable[[str], None]]:
+    """A long step without a count (``design``): while it runs longer than ``start`` seconds, one
+    line every ``every`` seconds naming what it is doing and the time taken. Yields the function
+    the step calls with each stage's name."""
+    from afsmc.experiments.campaign.progress import format_duration
+
+    began, doing = time.perf_counter(), ["starting"]
+
+    def beat() -> None:
+        if stream is not None:
+            stream.write(f"{command}: {doing[0]}, {format_duration(time.perf_counter() - began)} elapsed\n")
+            stream.flush()
+
+    with beating(beat, stream is not None, start, every):
+        yield lambda stage: doing.__setitem__(0, stage)

@@ -13,7 +13,6 @@ e = −K_d a / (K_d p² + K_p p + K_i).
 from __future__ import annotations
 
 import functools
-from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -126,15 +125,16 @@ def acceleration_to_error_gain(kp: Vector, ki: Vector, kd: Vector) -> Vector:
     return np.array([kd_ * _impulse_l1(0, a, b, kd_) for a, b, kd_ in zip(kp, ki, kd, strict=True)])
 
 
-def inverse_inertia_bound(robot: RobotModel, configurations: Iterable[Vector]) -> Vector:
+def inverse_inertia_bound(inverses: np.ndarray) -> np.ndarray:
     """max over the configurations of |(B⁻¹)_jk|, element by element [1/(kg·m²)].
 
     Row j times a vector of torque bounds bounds joint j's acceleration when every joint
-    carries a torque of either sign up to its bound.
+    carries a torque of either sign up to its bound. ``inverses``: B⁻¹ at each
+    configuration, indexed [configuration, j, k] (the design's, inverted once).
     """
-    bound = np.zeros((robot.nv, robot.nv))
-    for q in configurations:
-        bound = np.maximum(bound, np.abs(np.linalg.inv(robot.mass_matrix(q))))
+    bound = np.zeros(inverses.shape[1:])
+    for b in inverses:  # a running maximum: no copy of the stack
+        np.maximum(bound, np.abs(b), out=bound)
     return bound
 
 

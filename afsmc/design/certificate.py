@@ -22,18 +22,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import numpy as np
-
 from afsmc.core.types import Vector
 from afsmc.design.bounds import (
     acceleration_to_error_gain,
-    inverse_inertia_bound,
     sliding_error_bound,
     surface_to_error_gain,
 )
-from afsmc.design.sizing import MOTION_SAMPLES, Design
+from afsmc.design.sizing import Design
 from afsmc.design.super_twisting import super_twisting_gains
-from afsmc.model.trajectories import sample
 
 #: Controllers whose error the certificate bounds, in the order of the table.
 BOUNDED = ("ctc", "smc", "smc-bl", "fsmc", "afsmc", "smc-sta")
@@ -213,8 +209,7 @@ def error_bounds(plan: Design) -> dict[str, Vector]:
     """Predicted steady tracking-error bound of each controller of :data:`BOUNDED` [rad]."""
     gains, delta = plan.gains, plan.uncertainty.total
     surface = surface_to_error_gain(gains.kp, gains.ki, gains.kd)
-    times = np.linspace(0.0, plan.scenario.duration, MOTION_SAMPLES)
-    coupling = inverse_inertia_bound(plan.robot, [*sample(plan.trajectory, times)[0], plan.start])
+    coupling = plan.inverse_bound
     relay_band = plan.control_dt * gains.kd * (coupling @ (plan.k_r + delta)) * (1 + plan.delay)
     return {
         "ctc": acceleration_to_error_gain(gains.kp, gains.ki, gains.kd) * (coupling @ delta),

@@ -33,8 +33,11 @@ from afsmc.model.robot import RobotModel
 def inverse_inertias(robot: RobotModel, configurations: Iterable[ArrayLike]) -> np.ndarray:
     """B⁻¹(q) at each configuration, indexed [configuration, i, j]: the worst cases below are
     taken over them, so a design inverts each mass matrix once."""
-    checked = (robot.check_configuration("configuration", q) for q in configurations)
-    return np.array([np.linalg.inv(robot.mass_matrix(q)) for q in checked])
+    checked = [robot.check_configuration("configuration", q) for q in configurations]
+    inverses = np.empty((len(checked), robot.nv, robot.nv))  # filled in place: one copy in memory
+    for k, q in enumerate(checked):
+        inverses[k] = np.linalg.inv(robot.mass_matrix(q))
+    return inverses
 
 
 def coupling_factor(inverses: np.ndarray) -> tuple[float, Vector]:
@@ -52,9 +55,11 @@ def cross_coupling(inverses: np.ndarray) -> np.ndarray:
 
     A torque τ_i accelerates joint j as much as c_ji τ_i applied at joint j would.
     """
-    ratios = np.max([np.abs(b / np.diag(b)[:, None]) for b in inverses], axis=0)
+    ratios = np.zeros(inverses.shape[1:])
+    for b in inverses:  # a running maximum: no second stack of matrices
+        np.maximum(ratios, np.abs(b / np.diag(b)[:, None]), out=ratios)
     np.fill_diagonal(ratios, 0.0)
-    return np.asarray(ratios, dtype=float)
+    return ratios
 
 
 def _radius(inverse: np.ndarray, weights: Vector) -> float:

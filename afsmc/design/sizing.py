@@ -9,6 +9,7 @@ not give them.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,6 +23,7 @@ from afsmc.core.validation import positive_float
 from afsmc.design.applicability import check_design
 from afsmc.design.bounds import (
     UncertaintyBound,
+    inverse_inertia_bound,
     sliding_error_bound,
     surface_to_error_gain,
     task_variation,
@@ -99,6 +101,9 @@ class Design:
         compensated: True when the observer predicts the delay away.
         rate_loop_gain: ρ_ṡ, the static loop gain of the ṡ channel [-].
         amplitude: Factor on each joint's amplitude of the scenario's motion [-].
+        inverse_diagonal: diag B⁻¹(q) at the :data:`MOTION_SAMPLES` samples of the motion,
+            then at the start, indexed [posture, joint] [1/(kg·m²)].
+        inverse_bound: max |(B⁻¹)_jk| over those postures, element by element [1/(kg·m²)].
         warnings: One line per thing the user should know (assumed limits, ...).
     """
 
@@ -138,6 +143,8 @@ class Design:
     compensated: bool
     rate_loop_gain: float
     amplitude: Vector
+    inverse_diagonal: np.ndarray = field(repr=False, compare=False)
+    inverse_bound: np.ndarray = field(repr=False, compare=False)
     warnings: tuple[str, ...] = ()
 
     @property
@@ -170,7 +177,11 @@ class Design:
 
 
 def design(
-    robot: RobotModel, scenario: Scenario, control_dt: float = 1e-4, loop: DigitalLoop | None = None
+    robot: RobotModel,
+    scenario: Scenario,
+    control_dt: float = 1e-4,
+    loop: DigitalLoop | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> Design:
     """Design the controllers and the plant conditions of ``scenario`` on ``robot``.
 
@@ -179,12 +190,16 @@ def design(
         scenario: The task, its conditions, and any gains the user fixes.
         control_dt: Control period T [s].
         loop: The controller board (delay, sensor); ``None`` is the ideal loop.
+        progress: Called with the name of each stage as it starts (a long design of a
+            robot with many joints says what it is doing).
 
     Raises:
         InvalidParameterError: A requested bandwidth the control rate or the actuators
             cannot give, or effort limits that cannot hold the arm at its start.
     """
     control_dt = positive_float("control_dt", control_dt)
+    stage = progress or (lambda _: None)
+    stage("the motion and the surface")
     mode = design_mode(scenario, robot)
     loop = loop or DigitalLoop()
     targets = scenario.targets
@@ -208,6 +223,7 @@ def design(
     times = np.linspace(0.0, scenario.duration, MOTION_SAMPLES)
     trajectory, start = conditions.trajectory, conditions.start
     configurations = [*sample(trajectory, times)[0], start]
+    stage(f"B(q) and its inverse at {len(configurations)} postures")
     inverses = inverse_inertias(robot, configurations)
     radius, mobility = coupling_factor(inverses)
     gains = conditions.gains
@@ -220,6 +236,7 @@ def design(
         robot, trajectory, times, friction, disturbance, targets.inertia_uncertainty, motion_torque
     )
     budget = conditions.effort - motion_torque
+    stage(f"the reaching gains and the noise and normalization of {n} joints")
     if mode == "paper":
         k_r, k_f, kf_low, kf_high = paper_gains(scenario, n)
     else:
@@ -302,5 +319,7 @@ def design(
         compensated=scales.compensated,
         rate_loop_gain=rate_loop_gain,
         amplitude=conditions.amplitude,
+        inverse_diagonal=np.diagonal(inverses, axis1=1, axis2=2).copy(),
+        inverse_bound=inverse_inertia_bound(inverses),
         warnings=conditions.warnings,
     )

@@ -66,19 +66,14 @@ def _rate(values: Vector, times: Vector) -> Vector:
     return np.asarray(np.max(np.abs(np.diff(values, axis=0)) / np.diff(times)[:, None], axis=0))
 
 
-def sliding_dynamics(plan: Design, samples: int = MOTION_SAMPLES) -> SlidingDynamics:
-    """The control coefficient range and the perturbation's bounds of a design, per joint.
-
-    Args:
-        plan: The design.
-        samples: Samples of the motion the worst cases are taken over.
-    """
+def sliding_dynamics(plan: Design) -> SlidingDynamics:
+    """The control coefficient range and the perturbation's bounds of a design, per joint, over the
+    design's :data:`MOTION_SAMPLES` samples of the motion (where it inverted B(q) once)."""
     robot, gains, bound = plan.robot, plan.gains, plan.uncertainty
     delta = plan.scenario.targets.inertia_uncertainty
-    times = np.linspace(0.0, plan.scenario.duration, samples)
+    times = np.linspace(0.0, plan.scenario.duration, MOTION_SAMPLES)
     q, dq, ddq = sample(plan.trajectory, times)
-    diagonal = np.array([np.diag(np.linalg.inv(robot.mass_matrix(x))) for x in q])
-    start = np.diag(np.linalg.inv(robot.mass_matrix(plan.start)))
+    diagonal, start = plan.inverse_diagonal[:-1], plan.inverse_diagonal[-1]
     low = np.minimum(diagonal.min(axis=0), start)
     high = np.maximum(diagonal.max(axis=0), start)
     torque = np.array([robot.inverse_dynamics(*x) for x in zip(q, dq, ddq, strict=True)])

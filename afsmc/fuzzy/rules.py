@@ -95,6 +95,11 @@ class Rule:
         return f"IF {conds} THEN {then} ({self.weight:g})"
 
 
+def repeated_rule(k: int, rule: Rule, first: int) -> InvalidParameterError:
+    """The error for rule ``k`` repeating rule ``first`` (same conditions and consequents)."""
+    return InvalidParameterError(f"rules[{k}]", str(rule), f"distinct from rules[{first}]")
+
+
 class RuleBase:
     """Rules checked against the system's variables, compiled for evaluation.
 
@@ -143,9 +148,7 @@ class RuleBase:
                 self.consequents[k, o] = index_of(f"rules[{k}]: term of {out_names[o]}", outputs[o][1], term)
                 self.negated_consequents[k, o] = var in rule.negated
             if rule.key() in seen:
-                raise InvalidParameterError(
-                    f"rules[{k}]", str(rule), f"distinct from rules[{seen[rule.key()]}]"
-                )
+                raise repeated_rule(k, rule, seen[rule.key()])
             seen[rule.key()] = k
         self._terms, self._used, self._negated = terms, used, negated
         self._is_and = np.array([r.connective == "and" for r in self.rules])

@@ -45,7 +45,7 @@ from afsmc.fuzzy.fis.syntax import FisText, Section, number
 from afsmc.fuzzy.mamdani import MamdaniSystem
 from afsmc.fuzzy.membership import MEMBERSHIP_TYPES, MembershipFunction, membership_function, parameter_count
 from afsmc.fuzzy.operators import Operators
-from afsmc.fuzzy.rules import Rule
+from afsmc.fuzzy.rules import Rule, repeated_rule
 from afsmc.fuzzy.sugeno import Linear, OutputFunction, SugenoOutput, SugenoSystem
 from afsmc.fuzzy.variable import Variable
 
@@ -211,6 +211,22 @@ def _rule(
         raise p.error(line, str(exc)) from None
 
 
+def _rules(
+    p: FisText, section: Section, inputs: Sequence[Variable], outputs: Sequence[Variable | SugenoOutput]
+) -> list[Rule]:
+    """The rule lines in order; a rule that repeats an earlier one is refused at its line, before the
+    lines after it are read (so a file of repeated rules costs no more than its distinct ones)."""
+    rules: list[Rule] = []
+    seen: dict[tuple[object, ...], int] = {}
+    for k, (line, text) in enumerate(section.rows):
+        rule = _rule(p, line, text, inputs, outputs)
+        first = seen.setdefault(rule.key(), k)
+        if first != k:
+            raise p.error(line, str(repeated_rule(k, rule, first)))
+        rules.append(rule)
+    return rules
+
+
 def parse_fis(text: str, source: str = "<string>") -> FuzzyInferenceSystem:
     """A Mamdani or Sugeno system from the text of a .fis file.
 
@@ -241,12 +257,13 @@ def parse_fis(text: str, source: str = "<string>") -> FuzzyInferenceSystem:
     sugeno = n_in if kind == "sugeno" else 0
     outputs = [_variable(p, p.section(f"Output{k}"), sugeno) for k in range(1, n_out + 1)]
     rules_section = p.section("Rules")
-    rules = [_rule(p, line, text, inputs, outputs) for line, text in rules_section.rows]  # type: ignore[arg-type]
     declared = p.integer(system, "NumRules")
-    if declared is not None and declared != len(rules):
+    if declared is not None and declared != len(rules_section.rows):  # before any rule is read
         raise p.error(
-            system.items["NumRules"][0], f"NumRules={declared} but [Rules] has {len(rules)} rule lines"
+            system.items["NumRules"][0],
+            f"NumRules={declared} but [Rules] has {len(rules_section.rows)} rule lines",
         )
+    rules = _rules(p, rules_section, inputs, outputs)  # type: ignore[arg-type]
     and_m, or_m, defuzz = (_method(p, system, key, kind) for key in ("AndMethod", "OrMethod", "DefuzzMethod"))
     if kind == "sugeno":  # implication and aggregation do not apply to Sugeno systems
         operators = Operators(and_m, or_m)  # type: ignore[arg-type]
