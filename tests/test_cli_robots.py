@@ -104,9 +104,15 @@ def test_bad_robot_input_is_one_line_and_exit_2(
 def test_unused_gain_of_the_wrong_length_is_rejected(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """`run --controller afsmc --k-r 1,2` on ur5 (6 joints) is a wrong-length gain: one line, exit 2."""
-    argv = ["run", "--robot", "ur5", "--controller", "afsmc", "--k-r", "1,2", "--duration", "0.1"]
-    assert main([*argv, "--out", str(tmp_path)]) == 2
+    """`run --controller afsmc --k-r 1,2` on ur5 (6 joints): a gain afsmc does not use is refused as
+    such (issue 29); for smc, which uses it, its length is: one line, exit 2 each."""
+    argv = ["run", "--robot", "ur5", "--k-r", "1,2", "--duration", "0.1", "--out", str(tmp_path)]
+    assert main([*argv, "--controller", "afsmc"]) == 2
+    assert capsys.readouterr().err.splitlines() == [
+        "afsmc: error: --k-r must be left out with controller afsmc: it sets the switching gain K_r, "
+        "which only smc, smc-bl, smc-dob use; got (1.0, 2.0)"
+    ]
+    assert main([*argv, "--controller", "smc"]) == 2
     assert capsys.readouterr().err.splitlines() == [
         "afsmc: error: k_r must be a scalar or 6 values (one per joint); got (1.0, 2.0)"
     ]

@@ -34,6 +34,11 @@ def _names(field: str, text: str | None, known: tuple[str, ...] | list[str]) -> 
     return [choice(field, name.strip(), known) for name in text.split(",")]
 
 
+def _robot_spec(text: str) -> str:
+    """A registry name as the registry spells it (``UR3`` is ``ur3``), or a URDF file as given."""
+    return text if text.lower().endswith(".urdf") or "/" in text else describe_robot(text).name
+
+
 @contextmanager
 def _option(flag: str) -> Iterator[None]:
     """Name a check's field by the option it came from (``duration`` is ``--duration``)."""
@@ -66,7 +71,7 @@ def _cmd_matrix(args: argparse.Namespace) -> int:
     markdown = None if args.markdown is None else check_output_path(args.markdown, "--markdown")
     robots = robot_names()
     if args.robots is not None:  # names or URDF files, each loaded now: a bad one is refused before any run
-        robots = [n.strip() for n in args.robots.split(",")]
+        robots = [_robot_spec(n.strip()) for n in args.robots.split(",")]
         for robot in robots:
             load_robot(robot)
     duration = float(args.duration)
