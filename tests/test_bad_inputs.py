@@ -266,6 +266,10 @@ CONTRACT = [
     ("matrix --robots nope", "robot", "nope"),
     ("matrix --robots {fx}/negmass.urdf", "link2", "-15"),
     ("matrix --controllers pid", "controller", "pid"),
+    ("sweep {fx}/campaign.toml --timeout 1e308", "--timeout", "1e+308"),
+    ("sweep {fx}/campaign.toml --workers 100000000", "--workers", "100000000"),
+    ("tune {fx}/tuning.toml --trials 1000000000000", "--trials", "1000000000000"),
+    ("leaderboard {fx}/board.toml --timeout 1e9", "--timeout", "1000000000.0"),
 ]
 CASES = (
     RUN

@@ -77,13 +77,13 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_tune(args: argparse.Namespace) -> int:
-    from afsmc.core.validation import count
+    from afsmc.core.validation import MAX_RUNS, integer
     from afsmc.experiments.campaign import load_config, tune
 
     config = load_config(args.config)
     cluster = _cluster(args)
     if args.trials is not None:
-        count("--trials", args.trials)
+        integer("--trials", args.trials, minimum=1, maximum=MAX_RUNS)
     preset = None if args.out is None else check_output_path(args.out, "--out")
     outcome = tune(config, trials=args.trials, preset=preset, **cluster)
     print(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from typing import Any
 
 #: Each cluster option's ``add_argument`` keywords.
@@ -25,15 +26,21 @@ def add_cluster_options(p: argparse.ArgumentParser, *flags: str, timeout_help: s
 
 
 def check_cluster_options(args: argparse.Namespace, *flags: str) -> None:
-    """Refuse, in the order ``flags`` names them, a ``--workers`` or ``--batch-size`` below 1 and a
-    ``--timeout`` that is not positive; an option not given is not checked.
+    """Refuse, in the order ``flags`` names them, a ``--workers`` or ``--batch-size`` below 1 or
+    above its bound and a ``--timeout`` that is not positive or longer than a day; an option not
+    given is not checked.
 
     Raises:
         InvalidParameterError: The first bad value, named by its flag.
     """
-    from afsmc.core.validation import count, positive_float
+    from afsmc.core.validation import MAX_RUNS, integer
+    from afsmc.experiments.campaign.settings import MAX_WORKERS, timeout
 
-    checks = {"--workers": count, "--batch-size": count, "--timeout": positive_float}
+    checks: dict[str, Callable[[str, Any], object]] = {
+        "--workers": lambda f, v: integer(f, v, minimum=1, maximum=MAX_WORKERS),
+        "--batch-size": lambda f, v: integer(f, v, minimum=1, maximum=MAX_RUNS),
+        "--timeout": timeout,
+    }
     for flag in flags:
         value = getattr(args, flag[2:].replace("-", "_"))
         if value is not None:

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.validation import choice, count, positive_float, steps_per_period
+from afsmc.core.validation import MAX_RUNS, choice, integer, positive_float, steps_per_period
 
 #: Integrators a campaign run may use (MuJoCo's own is not offered: campaigns use Pinocchio).
 INTEGRATORS = ("euler", "rk4")
@@ -48,6 +48,20 @@ class SimulationSettings:
         choice("integrator", self.integrator, INTEGRATORS)
 
 
+#: Most worker processes of a LocalCluster (the processes of one machine).
+MAX_WORKERS = 1024
+#: Longest wait for a scheduler and its workers [s]: a day.
+MAX_TIMEOUT = 86_400.0
+
+
+def timeout(field: str, value: object) -> float:
+    """A wait in seconds: > 0 and at most :data:`MAX_TIMEOUT` (longer is a hang)."""
+    seconds = positive_float(field, value)
+    if seconds > MAX_TIMEOUT:
+        raise InvalidParameterError(field, value, f"at most {MAX_TIMEOUT:g} s (a day)")
+    return seconds
+
+
 @dataclass(frozen=True)
 class ExecutionSettings:
     """Where and how runs execute.
@@ -67,10 +81,10 @@ class ExecutionSettings:
     def __post_init__(self) -> None:
         if self.scheduler is not None and (not isinstance(self.scheduler, str) or not self.scheduler):
             raise InvalidParameterError("scheduler", self.scheduler, "an address like 'tcp://host:8786'")
-        for name in ("workers", "batch_size"):
+        for name, largest in (("workers", MAX_WORKERS), ("batch_size", MAX_RUNS)):
             if getattr(self, name) is not None:
-                count(name, getattr(self, name))
-        positive_float("timeout", self.timeout)
+                integer(name, getattr(self, name), minimum=1, maximum=largest)
+        timeout("timeout", self.timeout)
 
     def overridden(
         self,

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.validation import choice, count, flag, integer, number, positive_float
+from afsmc.core.validation import MAX_RUNS, choice, count, flag, integer, number, positive_float
 from afsmc.design.sizing import Design
 from afsmc.experiments.runner import CONTROLLERS
 
@@ -69,7 +69,7 @@ class TuningSettings:
 
     def __post_init__(self) -> None:
         choice("controller", self.controller, CONTROLLERS)
-        count("trials", self.trials)
+        integer("trials", self.trials, minimum=1, maximum=MAX_RUNS)
         if self.parallel is not None:
             count("parallel", self.parallel)
         number("chattering_weight", self.chattering_weight, minimum=0.0)
