@@ -7,6 +7,7 @@ import pytest
 
 from afsmc import (
     SimulationResult,
+    SlidingModeControl,
     build_controller,
     build_plant,
     design,
@@ -88,10 +89,15 @@ def test_run_scenario_handles_continuous_joints() -> None:
 
 
 def test_torque_saturation_respects_the_effort_limits() -> None:
-    """With torque_limits, SMC on ur5 (K_r = 15000 N·m) applies at most, and reaches, 150/28 N·m."""
+    """With torque_limits, SMC on ur5 (K_r = 15000 N·m) applies at most, and reaches, 150/28 N·m.
+
+    The design refuses a K_r beyond the torque budget of a saturating plant (issue 29), so the
+    controller is built with it directly, below the design."""
     robot = load_robot("ur5")
-    scenario = get_scenario("tracking").with_changes(duration=0.2, k_r=15000.0, torque_limits=True)
-    result = run_scenario(scenario, "smc", robot)
+    scenario = get_scenario("tracking").with_changes(duration=0.2, torque_limits=True)
+    plan = design(robot, scenario)
+    controller = SlidingModeControl(plan.tracking(), np.full(robot.nv, 15000.0))
+    result = simulate(controller, build_plant(scenario, plan), plan.start, scenario.duration)
     applied = np.abs(result.tau).max(axis=0)
     assert np.all(applied <= robot.effort_limit)
     np.testing.assert_array_equal(applied, robot.effort_limit)  # saturated, so the check is not vacuous

@@ -5,10 +5,13 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
 from afsmc.core.files import check_folder, check_output_path, write_json
+
+if TYPE_CHECKING:
+    from afsmc.experiments.campaign.storage import ResultTable
 
 
 def _cluster_options(p: argparse.ArgumentParser) -> None:
@@ -25,6 +28,20 @@ def _cluster(args: argparse.Namespace) -> dict[str, Any]:
         "timeout": args.timeout,
         "progress": None if args.quiet else sys.stderr,
     }
+
+
+def report_errors(table: ResultTable) -> bool:
+    """One line on stderr when runs raised (status ``error``, even under ``--quiet``): how many and
+    the first one's message; True when there were any."""
+    errors = [i for i, status in enumerate(table["status"]) if status == "error"]
+    if errors:
+        first = errors[0]
+        print(
+            f"afsmc: error: {len(errors)} of {len(table)} runs raised (run {table['run'][first]}: "
+            f"{table['message'][first]}); their rows are kept",
+            file=sys.stderr,
+        )
+    return bool(errors)
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
@@ -73,7 +90,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         print(f"wrote {save_summary_plot(table, plot_path, args.plot_kind, config.name)}")
     if json_path is not None:
         print(f"wrote {write_json(json_path, summary_json(summaries))}")
-    return 1 if any(s.errors for s in summaries) else 0
+    return 1 if report_errors(table) else 0
 
 
 def _cmd_tune(args: argparse.Namespace) -> int:

@@ -8,6 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from afsmc.cli.campaign import report_errors
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
 
 if TYPE_CHECKING:
@@ -92,7 +93,7 @@ def _cmd_leaderboard(args: argparse.Namespace) -> int:
     worst = max(cells, key=lambda c: c.points - c.passed)  # the first cell with the most failures
     print(f"replay a run, e.g. the worst of {worst.controller} on {worst.robot}, {worst.perturbation}:")
     print(f"  {replay_command(shown, worst.worst_run)}")
-    return 1 if bool((table["status"] == "error").any()) else 0
+    return 1 if report_errors(table) else 0
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:

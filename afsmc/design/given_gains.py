@@ -6,8 +6,8 @@ with the limit.
   floor, :data:`~afsmc.design.conditions.SLOWEST_BANDWIDTH`, and a tenth of the reaching
   loop's bandwidth (the time-scale separation of :mod:`afsmc.design.conditions`).
 - **The reaching gains.** K_r, K_f and the supervisor's K_high are at most the torque budget
-  b = τ̄ − max|u_eq| where the URDF states τ̄ (the derived K_high is b itself): a larger gain
-  only saturates the actuator.
+  b = τ̄ − max|u_eq| where the URDF states τ̄ and the plant saturates at it (the derived
+  K_high is b itself): a larger gain only saturates the actuator.
 
 - **The velocity estimator.** A filtered difference's lag limits the loop to 1/(4τ) rad/s and
   the surface to a tenth of that, which must reach the floor; an observer is at least as
@@ -90,7 +90,7 @@ def check_surface(scenario: Scenario, gains: SurfaceGains, cap: Vector | float, 
 def check_reaching(
     scenario: Scenario, budget: Vector, stated: Mask, kf_high: Vector, robot: RobotModel
 ) -> None:
-    """Refuse a given K_r, K_f or K_high above the torque budget of a joint whose effort is stated.
+    """Refuse a given K_r, K_f or K_high above the torque budget of a joint that saturates (``stated``).
 
     Raises:
         InvalidParameterError: Naming the gain, the joint and its budget [N·m].

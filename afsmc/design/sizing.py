@@ -241,7 +241,10 @@ def design(
         k_r, k_f, kf_low, kf_high = paper_gains(scenario, n)
     else:
         k_r, k_f, kf_low, kf_high = derived_gains(scenario, budget, uncertainty, n)
-    check_reaching(scenario, budget, conditions.effort_stated, kf_high, robot)
+    torque_limits = (
+        bool(np.any(conditions.effort_stated)) if scenario.torque_limits is None else scenario.torque_limits
+    )
+    check_reaching(scenario, budget, conditions.effort_stated & torque_limits, kf_high, robot)
     normalized_gain = np.maximum(kf_high, k_f)  # S must hold for every gain the law is used with
     lam = float(np.max(surface_bandwidth(gains)))
     predicted = None
@@ -278,9 +281,6 @@ def design(
         sliding_error_bound(
             surface_to_error_gain(gains.kp, gains.ki, gains.kd), surface_scale, uncertainty.total, kf_low
         ),
-    )
-    torque_limits = (
-        bool(np.any(conditions.effort_stated)) if scenario.torque_limits is None else scenario.torque_limits
     )
     return Design(
         mode=mode,
