@@ -102,7 +102,7 @@ class Design:
         rate_loop_gain: ρ_ṡ, the static loop gain of the ṡ channel [-].
         amplitude: Factor on each joint's amplitude of the scenario's motion [-].
         inverse_diagonal: diag B⁻¹(q) at the :data:`MOTION_SAMPLES` samples of the motion,
-            then at the start, indexed [posture, joint] [1/(kg·m²)].
+            then at the start, by posture and joint [1/(kg·m²)].
         inverse_bound: max |(B⁻¹)_jk| over those postures, element by element [1/(kg·m²)].
         warnings: One line per thing the user should know (assumed limits, ...).
     """
