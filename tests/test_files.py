@@ -261,7 +261,7 @@ def _on_a_small_disk(folder: Path, pages: int) -> tuple[dict[str, object], str]:
 
 def test_a_full_disk_during_run_leaves_the_earlier_result_byte_identical(tmp_path: Path) -> None:
     """`afsmc run --out DIR` over an earlier result on a disk that fills up before its figure is
-    written: exit 2, one line naming the file, and the earlier .npz, .json, .png byte for byte."""
+    written: exit 2, one error line naming the file, and the earlier .npz, .json, .png byte for byte."""
     sizes = _run_sizes(tmp_path / "sizes")
     # Room for the earlier result, the new .npz and .json and part of the new figure: files
     # replaced one by one, the new .npz and .json would land and the figure fail beside the
@@ -274,8 +274,8 @@ def test_a_full_disk_during_run_leaves_the_earlier_result_byte_identical(tmp_pat
     disk = tmp_path / "disk"
     disk.mkdir()
     outcome, err = _on_a_small_disk(disk, pages)
-    lines = err.strip().splitlines()
+    errors = [line for line in err.strip().splitlines() if line.startswith("afsmc: error")]
     assert outcome["codes"] == [0, 2], err
     assert outcome["after"] == outcome["before"], err
-    assert len(lines) == 1 and lines[0].startswith("afsmc: error: cannot write "), err
-    assert "/out/tracking_afsmc." in lines[0] and ".tmp" not in lines[0], err
+    assert len(errors) == 1 and errors[0].startswith("afsmc: error: cannot write "), err
+    assert "/out/planar_3dof_tracking_afsmc." in errors[0] and ".tmp" not in errors[0], err

@@ -11,7 +11,7 @@ Declarative data, checked where the options become a request:
   :func:`check_scenario` for the command line and by the library for every file.
 
 An option that does not apply is refused, exit 2, naming it and why. ``docs/cli.md`` shows
-the tables as :func:`markdown` writes them (``tests/test_option_table.py`` keeps it current).
+the tables as :func:`markdown` writes them (a generated block of ``docs_blocks.py``).
 """
 
 from __future__ import annotations
@@ -142,6 +142,8 @@ def check_scenario(
 def markdown(parser: argparse.ArgumentParser) -> str:
     """The options table of ``docs/cli.md``, from the tables above and the parser itself: each
     option's needs, the fields refused together, and each scenario field's controllers and designs."""
+    from afsmc.core.markdown import markdown_table
+
     commands = _commands(parser)
 
     def needed(need: Needs) -> str:
@@ -150,23 +152,35 @@ def markdown(parser: argparse.ArgumentParser) -> str:
             for o in need.options
         )
 
-    rows = ["| option | on | counts only with | it sets |", "|---|---|---|---|"]
-    for dest, need in NEEDS.items():
-        on = need.commands or tuple(c for c in commands.get(dest, []) if (c, dest) not in NOT_ON)
-        rows.append(f"| `{flag(dest)}` | {', '.join(on)} | {needed(need)} | {need.why} |")
-    for (command, dest), why in NOT_ON.items():
-        rows.append(f"| `{flag(dest)}` | {command} | refused: {why} | – |")
-    rows += ["", "| given | refused with | because |", "|---|---|---|"]
-    for field, other, why in CONFLICTS:
-        rows.append(f"| {_shown(field, commands)} | {_shown(other, commands)} | {why} |")
-    rows += ["", "| scenario field (option) | controllers | design | it sets |", "|---|---|---|---|"]
-    for field, use in FIELD_USE.items():
-        shown = "all" if use.controllers == CONTROLLERS else ", ".join(use.controllers)
-        designs = "both" if use.designs == DESIGNS else ", ".join(use.designs)
-        rows.append(
-            f"| {_shown(field, commands)} | {shown} | {designs} | {use.sets} |".replace(" | ", " | ", 1)
-        )
-    return "\n".join(rows)
+    needs = [
+        [f"`{flag(dest)}`", ", ".join(need.commands or _taking(commands, dest)), needed(need), need.why]
+        for dest, need in NEEDS.items()
+    ]
+    needs += [[f"`{flag(dest)}`", command, f"refused: {why}", "–"] for (command, dest), why in NOT_ON.items()]
+    conflicts = [[_shown(field, commands), _shown(other, commands), why] for field, other, why in CONFLICTS]
+    fields = [
+        [
+            _shown(field, commands),
+            "all" if use.controllers == CONTROLLERS else ", ".join(use.controllers),
+            "both" if use.designs == DESIGNS else ", ".join(use.designs),
+            use.sets,
+        ]
+        for field, use in FIELD_USE.items()
+    ]
+    return "\n".join(
+        [
+            *markdown_table(["option", "on", "counts only with", "it sets"], needs),
+            "",
+            *markdown_table(["given", "refused with", "because"], conflicts),
+            "",
+            *markdown_table(["scenario field (option)", "controllers", "design", "it sets"], fields),
+        ]
+    )
+
+
+def _taking(commands: dict[str, list[str]], dest: str) -> list[str]:
+    """The commands that take option ``dest`` and use it."""
+    return [c for c in commands.get(dest, []) if (c, dest) not in NOT_ON]
 
 
 def _shown(field: str, commands: dict[str, list[str]]) -> str:
