@@ -292,7 +292,16 @@ def wild() -> str:
     return wild_set.markdown([wild_set.evaluate(entry, duration) for entry in wild_set.entries()])
 
 
+def options_table() -> str:
+    """The options table: which option applies to which command, controller and design."""
+    from afsmc.cli import build_parser
+    from afsmc.cli.option_table import markdown
+
+    return markdown(build_parser())
+
+
 BLOCKS: dict[str, Block] = {
+    "options-table": Block("cli.md", options_table),
     "run-ur5": Block("cli.md", run_ur5),
     "compare-json": Block("cli.md", compare_json),
     "design-ur5": Block("cli.md", design("ur5", 3)),

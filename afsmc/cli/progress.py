@@ -1,4 +1,5 @@
-"""Progress of ``run``, ``compare`` and ``reproduce`` on stderr, and the wall time of a command.
+"""Progress of ``run``, ``compare`` and ``reproduce`` on stderr, the wall time of a command, and the
+stages of a long ``design`` (:func:`stages`).
 
 ``compare`` and ``reproduce`` write one line per finished run naming it (scenario, section,
 loop variant, controller), with sweep's bar: the count out of the total, the rate and the
@@ -16,7 +17,7 @@ from __future__ import annotations
 import sys
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import TextIO
@@ -142,23 +143,54 @@ class RunProgress:
     def running(self, start: float = QUIET_START, every: float | None = None) -> Iterator[None]:
         """While the body runs longer than ``start`` seconds, write the progress every ``every`` seconds
         (default: :data:`REDRAW` on a terminal, :data:`HEARTBEAT` elsewhere)."""
-        stop = threading.Event()
         period = every if every is not None else (REDRAW if self._tty else HEARTBEAT)
 
         def beat() -> None:
-            wait = start
-            while not stop.wait(wait):
-                self.beats += 1
-                doing = "writing the outputs" if self.bar.done >= self.bar.total else "simulating"
-                self._write(self.line() if self.watch else f"{self.line()} | {doing}", final=False)
-                wait = period
+            self.beats += 1
+            doing = "writing the outputs" if self.bar.done >= self.bar.total else "simulating"
+            self._write(self.line() if self.watch else f"{self.line()} | {doing}", final=False)
 
-        thread = threading.Thread(target=beat, name="afsmc-progress", daemon=True)
-        if self.stream is not None:
-            thread.start()
-        try:
+        with beating(beat, self.stream is not None, start, period):
             yield
-        finally:
-            stop.set()
-            if thread.is_alive():
-                thread.join()
+
+
+@contextmanager
+def beating(beat: Callable[[], None], on: bool, start: float, every: float) -> Iterator[None]:
+    """Call ``beat`` after ``start`` seconds and then every ``every`` seconds while the body runs."""
+    stop = threading.Event()
+
+    def loop() -> None:
+        wait = start
+        while not stop.wait(wait):
+            beat()
+            wait = every
+
+    thread = threading.Thread(target=loop, name="afsmc-progress", daemon=True)
+    if on:
+        thread.start()
+    try:
+        yield
+    finally:
+        stop.set()
+        if thread.is_alive():
+            thread.join()
+
+
+@contextmanager
+def stages(
+    command: str, stream: TextIO | None, start: float = QUIET_START, every: float = HEARTBEAT
+) -> Iterator[Callable[[str], None]]:
+    """A long step without a count (``design``): while it runs longer than ``start`` seconds, one
+    line every ``every`` seconds naming what it is doing and the time taken. Yields the function
+    the step calls with each stage's name."""
+    from afsmc.experiments.campaign.progress import format_duration
+
+    began, doing = time.perf_counter(), ["starting"]
+
+    def beat() -> None:
+        if stream is not None:
+            stream.write(f"{command}: {doing[0]}, {format_duration(time.perf_counter() - began)} elapsed\n")
+            stream.flush()
+
+    with beating(beat, stream is not None, start, every):
+        yield lambda stage: doing.__setitem__(0, stage)

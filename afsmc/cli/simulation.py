@@ -21,7 +21,14 @@ from afsmc.cli.plant_options import add_loop_options, digital_loop
 from afsmc.cli.progress import RunProgress, engine_text, status_text
 from afsmc.cli.run_options import add_controller_option, add_run_options, request_from_arguments
 from afsmc.cli.viewer import add_viewer_options, show_live, start_live
-from afsmc.core.files import check_folder, check_output_path, output_folder, write_figure, write_json
+from afsmc.core.files import (
+    check_folder,
+    check_output_path,
+    output_folder,
+    replaced_together,
+    write_figure,
+    write_json,
+)
 from afsmc.experiments.run_request import RunRequest
 from afsmc.model.robot import RobotModel
 
@@ -76,7 +83,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         None if replayed or not _writes_plant(request) else check_output_path(out / "plant.urdf", "--out")
     )
     _replacing_notice(paths)
-    with output_folder(out, "--out"):
+    # the plant file and the result replace the earlier ones together, once all are written
+    with output_folder(out, "--out"), replaced_together():
         plant_model = None if plant_file is None else _plant_model(request, plant_file)
         live = start_live(request.robot, args.meshcat) if args.meshcat else None
         watch = RunWatch()
@@ -201,7 +209,8 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     out = check_folder(args.out, "--out")
     total = planned_runs(args.dt, args.control_dt, loop=loop)
     progress = RunProgress("reproduce", total, _stream(args), scenario=False)
-    with output_folder(out, "--out"), progress.running(), np.errstate(all="ignore"):
+    # the report and its figures replace an earlier report together, once all are written
+    with output_folder(out, "--out"), replaced_together(), progress.running(), np.errstate(all="ignore"):
         report = write_report(
             out, dt=args.dt, control_dt=args.control_dt, progress=progress.finished, loop=loop
         )
