@@ -4,7 +4,7 @@ The public API: load a robot, pick a scenario or build a controller, simulate, m
 Plotting and visualization live in :mod:`afsmc.analysis.plotting` and are imported on demand.
 """
 
-from afsmc.analysis.metrics import Metrics, compute_metrics
+from afsmc.analysis.metrics import Metrics, at_log_rate, compute_metrics
 from afsmc.control.controllers import (
     AdaptiveFuzzySlidingModeControl,
     BoundaryLayerSlidingModeControl,
@@ -101,6 +101,7 @@ __all__ = [
     "Tracking",
     "TrackingCheck",
     "UnknownNameError",
+    "at_log_rate",
     "build_controller",
     "build_plant",
     "bundled_urdf",

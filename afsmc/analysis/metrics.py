@@ -1,14 +1,55 @@
-"""Performance indices of a run, one value per joint: tracking accuracy and chattering."""
+"""Performance indices of a run, one value per joint: tracking accuracy and chattering.
+
+They are computed from the signals at every physics step. A result logged at a lower rate
+(:func:`at_log_rate`) keeps the indices of its full-rate signals, and every function here
+returns those (a setting other than the kept one is refused: it would need the full log).
+"""
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+import math
+from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.core.validation import positive_float
-from afsmc.simulation.result import SimulationResult
+from afsmc.simulation.result import KeptMetrics, SimulationResult
+
+#: Default sample time of the paper-style per-sample sums [s].
+SAMPLE_TIME = 1e-3
+#: Default frequency above which torque power counts as chattering [Hz].
+CUTOFF = 50.0
+
+
+#: The kept indices of each signal a thinned result answers for: (chattering, high-frequency fraction).
+_SIGNAL_INDEX = {
+    "tau": ("chattering", "high_frequency_fraction"),
+    "u_r": ("reaching_chattering", "reaching_high_frequency_fraction"),
+}
+
+
+def _kept(result: SimulationResult, name: str, **settings: float) -> Vector | None:
+    """The full-rate value of index ``name`` that a thinned result kept; ``None`` at full rate.
+
+    Raises:
+        InvalidParameterError: A setting (``sample_time``, ``cutoff``) differs from the kept one.
+    """
+    kept = result.kept
+    if kept is None:
+        return None
+    for field, value in settings.items():
+        if value != getattr(kept, field):
+            raise InvalidParameterError(
+                field,
+                value,
+                f"{getattr(kept, field):g}, the setting of the full-rate metrics kept by this result "
+                f"(logged at {result.log_rate:g} Hz; log every step for other settings)",
+            )
+    if name not in kept.values:
+        raise InvalidParameterError("metric", name, "one this thinned result kept (log every step for more)")
+    return kept.values[name]
 
 
 def _integral(values: Vector, t: Vector) -> Vector:
@@ -20,31 +61,38 @@ def _integral(values: Vector, t: Vector) -> Vector:
 
 def iae(result: SimulationResult) -> Vector:
     """Integral of |e| dt [rad·s]."""
-    return _integral(np.abs(result.e), result.t)
+    kept = _kept(result, "iae")
+    return _integral(np.abs(result.e), result.t) if kept is None else kept
 
 
 def itae(result: SimulationResult) -> Vector:
     """Integral of t |e| dt [rad·s^2]."""
-    return _integral(result.t[:, None] * np.abs(result.e), result.t)
+    kept = _kept(result, "itae")
+    return _integral(result.t[:, None] * np.abs(result.e), result.t) if kept is None else kept
 
 
 def ise(result: SimulationResult) -> Vector:
     """Integral of e^2 dt [rad^2·s]."""
-    return _integral(result.e**2, result.t)
+    kept = _kept(result, "ise")
+    return _integral(result.e**2, result.t) if kept is None else kept
 
 
 def energy(result: SimulationResult) -> Vector:
     """Integral of τ² dt [N²·m²·s]."""
-    return _integral(result.tau**2, result.t)
+    kept = _kept(result, "energy")
+    return _integral(result.tau**2, result.t) if kept is None else kept
 
 
-def per_sample_sums(result: SimulationResult, sample_time: float = 1e-3) -> tuple[Vector, Vector]:
+def per_sample_sums(result: SimulationResult, sample_time: float = SAMPLE_TIME) -> tuple[Vector, Vector]:
     """The paper's reading of IAE and ITAE: Σ|e(t_k)| and Σ t_k |e(t_k)| with no dt.
 
     Samples are taken every ``sample_time`` seconds (t_k = 0, T, 2T, ...), which is how
     Table 4's magnitudes (about 1400 over 12 s) can arise. Units: rad and rad·s.
     """
     sample_time = positive_float("sample_time", sample_time)
+    kept = _kept(result, "iae_paper", sample_time=sample_time)
+    if kept is not None:
+        return kept, _kept(result, "itae_paper")  # type: ignore[return-value]
     dt = float(result.t[1] - result.t[0]) if result.t.size > 1 else sample_time
     stride = max(1, round(sample_time / dt))
     t = result.t[::stride]
@@ -58,15 +106,22 @@ def total_variation_rate(result: SimulationResult, signal: str = "tau") -> Vecto
     Of τ it includes the smooth variation of u_eq along the motion; of u_r, the reaching
     torque alone, it is the switching the robust term adds.
     """
+    kept = _kept(result, _SIGNAL_INDEX.get(signal, (f"chattering of {signal}",))[0])
+    if kept is not None:
+        return kept
     if result.t.size < 2:
         return np.zeros(result.joint_count)
     values = getattr(result, signal)
     return np.abs(np.diff(values, axis=0)).sum(axis=0) / result.duration
 
 
-def high_frequency_fraction(result: SimulationResult, cutoff: float = 50.0, signal: str = "tau") -> Vector:
+def high_frequency_fraction(result: SimulationResult, cutoff: float = CUTOFF, signal: str = "tau") -> Vector:
     """Fraction of the power (mean removed) of τ (or u_r) above ``cutoff`` [Hz], in [0, 1]."""
     cutoff = positive_float("cutoff", cutoff)
+    name = _SIGNAL_INDEX.get(signal, ("", f"high-frequency fraction of {signal}"))[1]
+    kept = _kept(result, name, cutoff=cutoff)
+    if kept is not None:
+        return kept
     if result.t.size < 4:
         return np.zeros(result.joint_count)
     dt = float(result.t[1] - result.t[0])
@@ -104,14 +159,23 @@ class Metrics:
         return {key: [float(x) for x in value] for key, value in asdict(self).items()}
 
 
-def compute_metrics(result: SimulationResult, sample_time: float = 1e-3, cutoff: float = 50.0) -> Metrics:
-    """Every index of a run.
+def compute_metrics(
+    result: SimulationResult, sample_time: float = SAMPLE_TIME, cutoff: float = CUTOFF
+) -> Metrics:
+    """Every index of a run (those of its full-rate signals, for a thinned result).
 
     Args:
         result: A simulation result.
         sample_time: Sample time of the paper-style per-sample sums [s].
         cutoff: Frequency above which torque power counts as chattering [Hz].
+
+    Raises:
+        InvalidParameterError: A thinned result, and settings other than the kept metrics'.
     """
+    if result.kept is not None:
+        _kept(result, "iae_paper", sample_time=positive_float("sample_time", sample_time))
+        _kept(result, "high_frequency_fraction", cutoff=positive_float("cutoff", cutoff))
+        return Metrics(**{f.name: _kept(result, f.name) for f in fields(Metrics)})  # type: ignore[arg-type]
     iae_paper, itae_paper = per_sample_sums(result, sample_time)
     return Metrics(
         iae=iae(result),
@@ -127,3 +191,41 @@ def compute_metrics(result: SimulationResult, sample_time: float = 1e-3, cutoff:
         reaching_high_frequency_fraction=high_frequency_fraction(result, cutoff, "u_r"),
         energy=energy(result),
     )
+
+
+def at_log_rate(
+    result: SimulationResult,
+    log_rate: float | None,
+    sample_time: float = SAMPLE_TIME,
+    cutoff: float = CUTOFF,
+) -> SimulationResult:
+    """The result logged at ``log_rate`` or a little above, keeping the metrics of its full-rate signals.
+
+    Samples are kept every whole number of physics steps (the most that gives at least
+    ``log_rate``), and the last one. A result already logged at that rate or below, or
+    ``log_rate=None``, is returned as it is.
+
+    Args:
+        result: A result of :func:`afsmc.simulate` (its ``info`` gives the physics step, else
+            its first time step does).
+        log_rate: Logged samples per second [Hz]; ``None`` for every physics step.
+        sample_time: Sample time of the kept per-sample sums [s].
+        cutoff: Cutoff of the kept high-frequency fractions [Hz].
+
+    Raises:
+        InvalidParameterError: A rate that is not positive, or a result of one sample without ``info["dt"]``.
+    """
+    if log_rate is None:
+        return result
+    log_rate = positive_float("log_rate", log_rate)
+    if not math.isfinite(result.log_rate):
+        raise InvalidParameterError("result", result.t.size, "a result whose info or times give its dt")
+    every = math.floor(result.log_rate / log_rate * (1.0 + 1e-9))
+    if every <= 1:
+        return result
+    if result.kept is None:
+        metrics = compute_metrics(result, sample_time, cutoff)
+        kept = KeptMetrics(asdict(metrics), sample_time, cutoff)
+    else:
+        kept = result.kept
+    return result.thinned(every, kept)

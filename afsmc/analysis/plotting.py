@@ -1,4 +1,9 @@
-"""Figures of a run, like the paper's Figs. 12-16; functions return figures and never show them."""
+"""Figures of a run, like the paper's Figs. 12-16; functions return figures and never show them.
+
+A curve of more samples than its axes have pixel columns is drawn as its envelope: the
+smallest and the largest value in each column (:func:`envelope`), so that a figure of a
+long run costs little and a chattering torque still shows its full band.
+"""
 
 from __future__ import annotations
 
@@ -27,6 +32,31 @@ SIGNALS = {
 MAX_JOINT_PANELS = 8
 #: Values beyond this magnitude (a diverged run) are left out of a figure, as non-finite ones are.
 PLOT_LIMIT = 1e100
+
+
+#: Envelope columns per pixel column of the axes (2: still one per pixel when saved at up to 2x the dpi).
+COLUMNS_PER_PIXEL = 2
+
+
+def envelope(t: np.ndarray, values: np.ndarray, columns: int) -> tuple[np.ndarray, np.ndarray]:
+    """(t, values) reduced to the minimum and maximum of each of ``columns`` runs of samples.
+
+    Each run gives two points at its first time, its minimum then its maximum (NaN are
+    ignored; a run of NaN only gives NaN, a gap). A curve of at most ``2 * columns``
+    samples is returned as it is.
+    """
+    if values.size <= 2 * columns:
+        return t, values
+    starts = np.unique(np.linspace(0, values.size, columns, endpoint=False).astype(int))
+    with np.errstate(invalid="ignore"):
+        low, high = np.fmin.reduceat(values, starts), np.fmax.reduceat(values, starts)
+    return np.repeat(t[starts], 2), np.column_stack([low, high]).ravel()
+
+
+def _curve(ax: Any, t: np.ndarray, values: np.ndarray, *style: str, **options: Any) -> None:
+    """Draw ``values`` against ``t`` on ``ax``, as its envelope per pixel column when it is longer."""
+    columns = max(1, int(COLUMNS_PER_PIXEL * ax.bbox.width))
+    ax.plot(*envelope(t, plottable(values), columns), *style, **options)
 
 
 def plottable(values: np.ndarray) -> np.ndarray:
@@ -76,11 +106,11 @@ def plot_signal(
     for col, group in enumerate(groups):
         for j, ax in enumerate(axes[:, col]):
             if signal == "q":
-                ax.plot(results[0].t, plottable(results[0].q_d[:, j]), "k--", lw=1.2, label="q_d")
+                _curve(ax, results[0].t, results[0].q_d[:, j], "k--", lw=1.2, label="q_d")
             for r in group:  # one colour per controller across the columns
                 color = f"C{next(i for i, x in enumerate(results) if x is r)}"
-                values = plottable(getattr(r, signal)[:, j])
-                ax.plot(r.t, values, lw=0.9, color=color, label=_controller(r) + _status_note(r))
+                label = _controller(r) + _status_note(r)
+                _curve(ax, r.t, getattr(r, signal)[:, j], lw=0.9, color=color, label=label)
             if col == 0:
                 ax.set_ylabel(f"joint {j + 1}\n{SIGNALS[signal]}")
             ax.grid(True, alpha=0.3)
@@ -101,8 +131,8 @@ def plot_overview(result: SimulationResult) -> Figure:
         for j in range(n):
             ax = axes[row, j]
             if name == "q":
-                ax.plot(result.t, plottable(result.q_d[:, j]), "k--", lw=1.0)
-            ax.plot(result.t, plottable(getattr(result, name)[:, j]), lw=0.9)
+                _curve(ax, result.t, result.q_d[:, j], "k--", lw=1.0)
+            _curve(ax, result.t, getattr(result, name)[:, j], lw=0.9)
             ax.grid(True, alpha=0.3)
             if j == 0:
                 ax.set_ylabel(SIGNALS[name])
@@ -124,7 +154,8 @@ def plot_error_log(results: Sequence[SimulationResult]) -> Figure:
     for j, ax in enumerate(axes[:, 0]):
         for r in results:
             label = str(r.info.get("controller")) + _status_note(r)
-            ax.semilogy(r.t, np.maximum(np.abs(plottable(r.e[:, j])), 1e-12), lw=0.8, label=label)
+            _curve(ax, r.t, np.maximum(np.abs(plottable(r.e[:, j])), 1e-12), lw=0.8, label=label)
+        ax.set_yscale("log")
         ax.set_ylabel(f"joint {j + 1}\n|e| [rad]")
         ax.grid(True, which="both", alpha=0.3)
     axes[0, 0].legend(loc="upper right", fontsize=8)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from collections.abc import Iterable
 from contextlib import AbstractContextManager, nullcontext
 from pathlib import Path
 from typing import TextIO
@@ -20,9 +21,12 @@ from afsmc.cli.plant_options import add_loop_options, digital_loop
 from afsmc.cli.progress import RunProgress
 from afsmc.cli.run_options import add_controller_option, add_run_options, request_from_arguments
 from afsmc.cli.viewer import add_viewer_options, show_live, start_live
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.files import check_folder, check_output_path, output_folder, write_figure, write_json
+from afsmc.core.validation import positive_float
 from afsmc.experiments.run_request import RunRequest
 from afsmc.model.robot import RobotModel
+from afsmc.simulation.result import SimulationResult
 
 
 def _stream(args: argparse.Namespace) -> TextIO | None:
@@ -43,14 +47,26 @@ def _plant_model(request: RunRequest, path: Path) -> RobotModel:
     return plant
 
 
-def _cmd_run(args: argparse.Namespace) -> int:
-    from afsmc.analysis.metrics import compute_metrics
-    from afsmc.analysis.plotting import plot_overview
+def _log_rate(text: str) -> float | None:
+    """``--log-rate``: a rate [Hz], or ``None`` for ``full`` (every physics step)."""
+    if text.strip().lower() == "full":
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        raise InvalidParameterError("--log-rate", text, "a rate in Hz or 'full'") from None
+    return positive_float("--log-rate", value)
 
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from afsmc.analysis.metrics import at_log_rate, compute_metrics
+
+    log_rate = _log_rate(args.log_rate)
     request = request_from_arguments(args)
     out = check_folder(args.out, "--out")
     stem = f"{request.label}_{request.controller}"
-    paths = {kind: check_output_path(out / f"{stem}.{kind}", "--out") for kind in ("npz", "json", "png")}
+    kinds = ("npz", "json") if args.no_plot else ("npz", "json", "png")
+    paths = {kind: check_output_path(out / f"{stem}.{kind}", "--out") for kind in kinds}
     replayed = args.from_sweep is not None  # campaigns perturb the robot in memory, as they ran
     plant_file = (
         None if replayed or not _writes_plant(request) else check_output_path(out / "plant.urdf", "--out")
@@ -64,15 +80,25 @@ def _cmd_run(args: argparse.Namespace) -> int:
             result = request.run(plant_model)
         elapsed = time.perf_counter() - start
         progress.finished(request.controller, result)
-        result.save(paths["npz"])
         with np.errstate(all="ignore"):  # a diverged run: its non-finite metrics are written as null
+            result = at_log_rate(result, log_rate)  # the metrics of every step are kept
             metrics = compute_metrics(result)
+        result.save(paths["npz"])
         write_json(
             paths["json"],
-            {**result.info, "status": result.status, "message": result.message, **metrics.to_dict()},
+            {
+                **result.info,
+                "status": result.status,
+                "message": result.message,
+                "log_rate": result.log_rate,
+                **metrics.to_dict(),
+            },
         )
-        # closed once written: main() may run in a long-lived process (tests, notebooks)
-        write_figure(paths["png"], plot_overview(result), close=True)
+        if "png" in paths:
+            from afsmc.analysis.plotting import plot_overview
+
+            # closed once written: main() may run in a long-lived process (tests, notebooks)
+            write_figure(paths["png"], plot_overview(result), close=True)
     summary = f"{result.duration:g} s simulated in {elapsed:.2f} s"
     status = result.status if result.success else f"{result.status} ({result.message})"
     print(f"{request.controller} on {request.label}: {status}, {summary}")
@@ -80,7 +106,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     print("ITAE [rad·s²] " + _per_joint(metrics.itae))
     print(_actuator_line(result.info))
     _warn(result.info)
-    print(f"wrote {out / stem}.npz, .json, .png")
+    _engine_note([result])
+    print(f"wrote {out / stem}." + ", .".join(paths))
     if live is not None:
         show_live(live, result, args.speed)
     return 0 if result.success else 1
@@ -109,6 +136,14 @@ def _warn(info: dict[str, object]) -> None:
     warnings = info.get("warnings", [])
     for warning in warnings if isinstance(warnings, list) else []:
         print(f"afsmc: warning: {warning}", file=sys.stderr)
+
+
+def _engine_note(results: Iterable[SimulationResult]) -> None:
+    """One line on standard error for each reason the fast engine did not run a result."""
+    reasons = dict.fromkeys(str(r.info["engine_fallback"]) for r in results if "engine_fallback" in r.info)
+    for reason in reasons:
+        note = f"ran on the reference engine (the fast one does not cover {reason})"
+        print(f"afsmc: note: {note}", file=sys.stderr)
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
@@ -144,6 +179,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     print(format_table(comparison))
     print(format_orderings(comparison))
     _warn(next(iter(comparison.results.values())).info)
+    _engine_note(comparison.results.values())
     if json_path is not None:
         print(f"wrote {json_path}")
     return 0 if all(r.success for r in comparison.results.values()) else 1
@@ -176,6 +212,14 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     add_run_options(run, replay=True)
     run.add_argument("--integrator", choices=["euler", "rk4", "native"], help="integrator (default euler)")
     run.add_argument("--out", default="afsmc-out", help="output folder (default afsmc-out)")
+    run.add_argument(
+        "--log-rate",
+        default="1000",
+        metavar="HZ",
+        help="samples per second in the .npz and the figure, or 'full' for every physics step "
+        "(default 1000; the metrics are always those of every step)",
+    )
+    run.add_argument("--no-plot", action="store_true", help="write no figure (.png)")
     _quiet_option(run)
     add_viewer_options(run)
     run.set_defaults(handler=_cmd_run)
