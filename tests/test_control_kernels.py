@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from afsmc import (
+    AroundHome,
     CallableTrajectory,
     ComputedTorque,
     CosineTrajectory,
@@ -25,6 +27,7 @@ from afsmc.control.kernels import ControlKernel, unsupported
 from afsmc.control.reaching_law import FuzzyReachingLaw
 from afsmc.design.sizing import Design
 from afsmc.experiments.runner import CONTROLLER_BUILDERS, build_controller
+from afsmc.model.fitted_motion import ScaledOffsets
 from afsmc.model.trajectories import sample
 
 ROBOTS = ("planar_3dof", "ur5", "panda")
@@ -92,25 +95,54 @@ def test_a_stopped_run_is_left_as_it_was(plans: dict[tuple[str, str], Design]) -
     np.testing.assert_array_equal(kernel.signals[3:], signals[3:])
 
 
-@pytest.mark.parametrize(
-    "trajectory",
-    [
-        CosineTrajectory(3, [0.3, -0.2, 1.0], 2.5, [0.1, 0.0, -0.4]),
-        TanhPickPlace(3, [1.0, 0.5, -0.7], [0.2, 1.0, 0.0], 7.0, 0.4),
-    ],
-    ids=["cosine", "pick-place"],
-)
-def test_the_kernels_reference_is_the_trajectorys_own(arm: RobotModel, trajectory: object) -> None:
-    """q_d and q̇_d sampled by the kernel over 3 s equal the trajectory's, bit for bit."""
-    controller = ComputedTorque(Tracking(arm, trajectory, design(arm, get_scenario("tracking")).gains))  # type: ignore[arg-type]
+def _user_motion(t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A user's motion: q_d = 0.3 sin(2t) (0.2, 1, -0.5), with its derivatives."""
+    shape = np.array([0.2, 1.0, -0.5])
+    return 0.3 * math.sin(2 * t) * shape, 0.6 * math.cos(2 * t) * shape, -1.2 * math.sin(2 * t) * shape
+
+
+MOTIONS = {
+    "cosine": CosineTrajectory(3, [0.3, -0.2, 1.0], 2.5, [0.1, 0.0, -0.4]),
+    "pick-place": TanhPickPlace(3, [1.0, 0.5, -0.7], [0.2, 1.0, 0.0], 7.0, 0.4),
+    "quintic": QuinticTrajectory([0.1, -0.3, 0.5], [0.9, 0.2, -0.4], duration=1.7, t0=0.6),
+    "user": CallableTrajectory(_user_motion, 3),
+}
+
+
+@pytest.mark.parametrize("motion", list(MOTIONS))
+def test_the_kernels_reference_is_the_trajectorys_own(arm: RobotModel, motion: str) -> None:
+    """q_d and q̇_d sampled by the kernel over 3 s (the quintic's rests too) are the trajectory's bits."""
+    controller = ComputedTorque(Tracking(arm, MOTIONS[motion], design(arm, get_scenario("tracking")).gains))
     q_d, dq_d = ControlKernel([controller]).reference(0, 1e-3, 3001)
     expected = sample(controller.trajectory, np.arange(3001) * 1e-3)
     np.testing.assert_array_equal(q_d, expected[0])
     np.testing.assert_array_equal(dq_d, expected[1])
 
 
+@pytest.mark.parametrize("motion", ["quintic", "user"])
+def test_a_quintic_or_user_motion_gives_the_bits_of_each_controller_step(
+    arm: RobotModel, motion: str
+) -> None:
+    """On a quintic (around home, scaled) or a user's motion, each kernel update is Controller.step's bits."""
+    plan = design(arm, get_scenario("tracking"))
+    trajectory = MOTIONS[motion]
+    if motion == "quintic":
+        trajectory = AroundHome(arm, ScaledOffsets(trajectory, np.array([1.0, 0.5, 2.0])), arm.home + 0.1)
+    moved = replace(plan, trajectory=trajectory)
+    rng = np.random.default_rng(3)
+    for name in CONTROLLER_BUILDERS:
+        controller, kernel = build_controller(name, moved), ControlKernel([build_controller(name, moved)])
+        controller.reset()
+        for k in range(300):
+            t = 1e-2 * k  # across the quintic's start (0.6 s) and end (2.3 s)
+            q_d, dq_d, _ = trajectory(t)
+            q, dq = q_d + rng.normal(0.0, 0.02, 3), dq_d + rng.normal(0.0, 0.2, 3)
+            for expected, got in zip(controller.step(t, q, dq), kernel.step(t, q, dq), strict=True):
+                np.testing.assert_array_equal(got, expected, err_msg=f"{name} at step {k}")
+
+
 def test_what_has_no_kernel_says_why(arm: RobotModel) -> None:
-    """A controller subclass, a general fuzzy engine, a user or quintic motion have no kernel, and say why."""
+    """A controller subclass or a general fuzzy engine has no kernel, and says why."""
     plan = design(arm, get_scenario("tracking"))
 
     class Tweaked(ComputedTorque):
@@ -119,11 +151,7 @@ def test_what_has_no_kernel_says_why(arm: RobotModel) -> None:
     assert unsupported(build_controller("afsmc", plan)) is None
     assert "no kernel for controller 'tweaked' (Tweaked)" in str(unsupported(Tweaked(plan.tracking())))
     mamdani = FuzzyReachingLaw(1.0, 1.0, 3, plan.reaching_law().system.to_mamdani())  # type: ignore[attr-defined]
-    assert "MamdaniSystem" in str(unsupported(FuzzySlidingModeControl(plan.tracking(), mamdani, 100.0)))
-    users = CallableTrajectory(lambda t: (np.full(3, math.sin(t)), np.zeros(3), np.zeros(3)), 3)
-    tracking = Tracking(arm, users, plan.gains)
-    assert "CallableTrajectory" in str(unsupported(ComputedTorque(tracking)))
-    quintic = Tracking(arm, QuinticTrajectory(np.zeros(3), np.ones(3), 1.0), plan.gains)
-    assert "QuinticTrajectory" in str(unsupported(ComputedTorque(quintic)))
-    with pytest.raises(InvalidParameterError, match="CallableTrajectory"):
-        ControlKernel([ComputedTorque(tracking)])
+    law_ = FuzzySlidingModeControl(plan.tracking(), mamdani, 100.0)
+    assert "MamdaniSystem" in str(unsupported(law_))
+    with pytest.raises(InvalidParameterError, match="MamdaniSystem"):
+        ControlKernel([law_])

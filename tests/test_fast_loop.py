@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import subprocess
 import sys
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -18,7 +19,6 @@ from afsmc import (
     SimulationDivergedError,
     SimulationResult,
     SlidingModeControl,
-    Tracking,
     UnknownNameError,
     build_plant,
     compute_metrics,
@@ -116,23 +116,82 @@ def test_divergence_is_found_at_the_same_step(robots: dict[str, RobotModel]) -> 
     assert times[0] == times[1]
 
 
+def test_the_realistic_loop_stays_on_the_fast_engine(robots: dict[str, RobotModel]) -> None:
+    """1 kHz control, a noisy 16-bit encoder, a one-sample delay and the velocity observer: every
+    controller's fast run equals the reference run, on the planar arm and ur5."""
+    loop = DigitalLoop(noise_q=1e-5, quantization=2 * math.pi / 2**16, delay=1, velocity="observer", seed=2)
+    for robot in ("planar_3dof", "ur5"):
+        plan = design(robots[robot], get_scenario("tracking").with_changes(duration=DURATION), 1e-3, loop)
+        for controller in CONTROLLER_BUILDERS:
+            fast, reference = both(plan, controller, control_dt=1e-3, digital_loop=plan.loop)
+            assert "engine_fallback" not in fast.info
+            assert_same(fast, reference)
+
+
+def test_rk4_gives_the_reference_results(robots: dict[str, RobotModel]) -> None:
+    """RK4 with an observer two samples late and lagging noisy saturated actuators, and RK4 on the ideal
+    loop: the fast runs equal the reference runs."""
+    actuators = Actuators(lag=2e-3, noise=0.5, seed=4)
+    scenario = get_scenario("pick-place").with_changes(
+        duration=DURATION, actuators=actuators, torque_limits=True
+    )
+    loop = DigitalLoop(noise_q=1e-5, delay=2, velocity="observer", seed=6)
+    plan = design(robots["panda"], scenario, 1e-3, loop)
+    assert_same(*both(plan, "afsmc", control_dt=1e-3, digital_loop=plan.loop, integrator="rk4"))
+    plan = design(robots["planar_3dof"], get_scenario("tracking").with_changes(duration=DURATION))
+    for controller in ("smc", "ctc"):
+        assert_same(*both(plan, controller, integrator="rk4"))
+
+
+def _user_motion(t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A user's motion on three joints: 0.2 sin(3t) (1, -1, 0.5), with its derivatives."""
+    shape = np.array([1.0, -1.0, 0.5])
+    return 0.2 * math.sin(3 * t) * shape, 0.6 * math.cos(3 * t) * shape, -1.8 * math.sin(3 * t) * shape
+
+
+@pytest.mark.parametrize("motion", ["quintic", "user"])
+def test_a_quintic_or_user_motion_gives_the_reference_results(arm: RobotModel, motion: str) -> None:
+    """A quintic (started at 0.05 s, over 0.15 s) or a user's function: fast runs equal the reference runs."""
+    from afsmc import CallableTrajectory, QuinticTrajectory
+
+    trajectory = (
+        QuinticTrajectory(np.zeros(3), np.full(3, 0.2), 0.15, t0=0.05)
+        if motion == "quintic"
+        else CallableTrajectory(_user_motion, 3)
+    )
+    plan = replace(design(arm, get_scenario("tracking").with_changes(duration=0.2)), trajectory=trajectory)
+    loop = DigitalLoop(noise_q=1e-5, delay=1, velocity="observer")
+    for controller in ("afsmc", "smc-dob"):
+        for options in ({}, {"control_dt": 1e-3, "digital_loop": loop}):
+            runs = [
+                simulate(
+                    build_controller(controller, plan), build_plant(plan.scenario, plan), np.zeros(3), 0.2,
+                    engine=engine, **options,  # type: ignore[arg-type]
+                )
+                for engine in ("fast", "reference")
+            ]  # fmt: skip
+            assert_same(*runs)
+
+
 def test_what_the_fast_loop_does_not_cover_runs_on_the_reference_and_says_why(arm: RobotModel) -> None:
-    """RK4, a subclassed controller, a model observer and an unknown engine: each handled and named."""
+    """A subclassed controller, a subclassed plant and an unknown engine: each handled and named."""
     plan = design(arm, get_scenario("tracking").with_changes(duration=0.01))
 
     class Tweaked(ComputedTorque):
         name = "tweaked"
 
+    class Custom(PinocchioPlant):
+        pass
+
     cases = {
-        "the rk4 integrator": {"integrator": "rk4"},
-        "no kernel for controller 'tweaked' (Tweaked)": {"controller": Tweaked(plan.tracking())},
-        "a velocity observer in the digital loop": {
-            "digital_loop": DigitalLoop(noise_q=1e-6, velocity="observer")
-        },
+        "no kernel for controller 'tweaked' (Tweaked)": (
+            Tweaked(plan.tracking()),
+            build_plant(plan.scenario, plan),
+        ),
+        "the pinocchio plant (Custom)": (build_controller("afsmc", plan), Custom(arm)),
     }
-    for reason, options in cases.items():
-        controller = options.pop("controller", build_controller("afsmc", plan))
-        result = simulate(controller, build_plant(plan.scenario, plan), plan.start, 0.01, **options)  # type: ignore[arg-type]
+    for reason, (controller, plant) in cases.items():
+        result = simulate(controller, plant, plan.start, 0.01)
         assert (result.info["engine"], result.info["engine_fallback"]) == ("reference", reason)
     reference = simulate(build_controller("afsmc", plan), build_plant(plan.scenario, plan), plan.start, 0.01,
                          engine="reference")  # fmt: skip
@@ -187,6 +246,30 @@ def test_a_lockstep_batch_gives_each_runs_own_result(robots: dict[str, RobotMode
         assert_same(result, reference)
 
 
+def test_observers_of_different_delays_advance_in_separate_batches(robots: dict[str, RobotModel]) -> None:
+    """Runs with observers one and two samples late and runs with a measured velocity, in one call:
+    each result equals its own reference run, in batches of the same lead."""
+    arm, duration = robots["planar_3dof"], 0.1
+    scenario = get_scenario("tracking").with_changes(duration=duration)
+    late = [(1, "observer"), (2, "observer"), (1, "measured"), (1, "observer"), (0, "observer")]
+    runs, references = [], []
+    for seed, (delay, velocity) in enumerate(late):
+        plan = design(
+            arm, scenario, 1e-3, DigitalLoop(noise_q=1e-5, delay=delay, velocity=velocity, seed=seed)
+        )
+        controller, plant = build_controller("afsmc", plan), build_plant(plan.scenario, plan)
+        runs.append(LockstepRun(controller, plant, plan.start, plan.loop))
+        options = {"control_dt": 1e-3, "digital_loop": plan.loop, "on_divergence": "return"}
+        references.append(
+            simulate(build_controller("afsmc", plan), build_plant(plan.scenario, plan), plan.start, duration,
+                     engine="reference", **options)  # type: ignore[arg-type]
+        )  # fmt: skip
+    results = simulate_lockstep(runs, duration, control_dt=1e-3)
+    assert [r.info.get("lockstep", 1) for r in results] == [2, 1, 2, 2, 2]
+    for result, reference in zip(results, references, strict=True):
+        assert_same(result, reference)
+
+
 def test_the_loop_reads_the_control_kernels_signals_where_they_are() -> None:
     """The signal rows the plant kernels use are the control kernel's."""
     positions = (
@@ -199,17 +282,6 @@ def test_the_loop_reads_the_control_kernels_signals_where_they_are() -> None:
     )
     assert positions == tuple(law.SIGNALS.index(name) for name in ("q", "dq", "command", "s", "gain", "u_r"))
     assert positions == (law.X_Q, law.X_DQ, law.X_COMMAND, law.X_S, law.X_GAIN, law.X_UR)
-
-
-def test_a_quintic_motion_runs_on_the_reference(arm: RobotModel) -> None:
-    """A controller on a quintic motion runs on the reference engine, which names the trajectory."""
-    from afsmc import QuinticTrajectory, SurfaceGains
-
-    motion = QuinticTrajectory(np.zeros(3), np.full(3, 0.2), 0.05)
-    controller = ComputedTorque(Tracking(arm, motion, SurfaceGains.create(300.0, 250.0, 20.0, 3)))
-    result = simulate(controller, PinocchioPlant(arm, friction=None, disturbance=None), np.zeros(3), 0.1)
-    assert result.info["engine"] == "reference"
-    assert "QuinticTrajectory" in result.info["engine_fallback"]
 
 
 NUMBA_BLOCKED = """

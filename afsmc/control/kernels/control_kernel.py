@@ -2,9 +2,10 @@
 
 A :class:`ControlKernel` holds, for each run, the numbers :mod:`~afsmc.control.kernels.law`
 reads (parameters and state) and the signals it exchanges with its caller. A control
-update is :func:`~afsmc.control.kernels.law.prepare`, the RNEA at a_ref, then
-:func:`~afsmc.control.kernels.law.react`; :meth:`ControlKernel.update` does the three for
-one run, as the fast simulation loop does for many.
+update is :meth:`ControlKernel.desire` (the trajectories that are not analytic, evaluated
+in Python), :func:`~afsmc.control.kernels.law.prepare`, the RNEA at a_ref, then
+:func:`~afsmc.control.kernels.law.react`; :meth:`ControlKernel.update` does them for one
+run, as the fast simulation loop does for many.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from afsmc.control.kernels.pack import cell_count, pack, unsupported
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.model.loop_dynamics import bound_inverse_dynamics, torque_buffer
+from afsmc.model.trajectories import sample
 
 
 class ControlKernel:
@@ -65,6 +67,10 @@ class ControlKernel:
         self.signals = np.zeros((len(law.SIGNALS), runs, n))
         for r, controller in enumerate(controllers):
             pack(controller, r, self.joint, self.run, self.cells)
+        #: The runs whose trajectory the kernel does not compute, with that trajectory.
+        self.given = [
+            (r, c.trajectory) for r, c in enumerate(controllers) if self.run[r, law.TRAJECTORY] == law.GIVEN
+        ]
         self.reset()
         robot, x = controllers[0].robot, self.signals
         #: u_eq of the first run, and the RNEA call that fills it from its (q, q̇, a_ref) signals.
@@ -90,11 +96,26 @@ class ControlKernel:
         """q_d and q̇_d of run ``r`` at t = 0, dt, ..., (steps − 1)·dt, arrays [step, joint]."""
         n = self.joint.shape[2]
         q_d, dq_d = np.empty((steps, n)), np.empty((steps, n))
-        law.sample_reference(self.joint, self.run, r, dt, q_d, dq_d)
+        self.sample_reference(r, dt, q_d, dq_d)
         return q_d, dq_d
+
+    def sample_reference(self, r: int, dt: float, q_d: Vector, dq_d: Vector) -> None:
+        """Fill q_d and q̇_d [step, joint] of run ``r`` at t = k·dt, as ``trajectories.sample`` gives them."""
+        if self.run[r, law.TRAJECTORY] != law.GIVEN:
+            law.sample_reference(self.joint, self.run, r, dt, q_d, dq_d)
+            return
+        times = np.arange(q_d.shape[0], dtype=float) * dt
+        q_d[:], dq_d[:], _ = sample(self.controllers[r].trajectory, times)
+
+    def desire(self, t: float) -> None:
+        """(q_d, q̇_d, q̈_d) at time ``t`` [s] into the signals of the runs whose trajectory is given."""
+        x = self.signals
+        for r, trajectory in self.given:
+            x[law.X_QD, r], x[law.X_DQD, r], x[law.X_DDQD, r] = trajectory(t)
 
     def update(self, t: float) -> None:
         """One control update of a one-run kernel at time ``t`` [s] from the (q, q̇) in ``signals``."""
+        self.desire(t)
         law.prepare(t, self.joint, self.run, self.signals)
         self.inverse_dynamics()
         law.react(t, self.joint, self.run, self.cells, self.u_eq, self.signals)

@@ -9,7 +9,9 @@ results are bit for bit those of :meth:`Controller.step <afsmc.control.controlle
 
 The equivalent control's RNEA is not here: Pinocchio cannot be called from numba, so the
 caller runs it between :func:`prepare` (which leaves a_ref in the signals) and
-:func:`react` (which takes u_eq).
+:func:`react` (which takes u_eq). Nor is a trajectory that is not one of the analytic
+motions: for a ``GIVEN`` one the caller writes (q_d, q̇_d, q̈_d) into the signals before
+:func:`prepare` (:meth:`~afsmc.control.kernels.control_kernel.ControlKernel.desire`).
 
 Every numba function of this module calls only functions of this module, and the
 constants are defined here: numba's cache is invalidated by changes to a function's own
@@ -25,13 +27,14 @@ from numba import njit
 from afsmc.core.types import Vector
 
 #: Rows of the signals array ``[signal, run, joint]`` that the caller and the kernels exchange.
-SIGNALS = ("q", "dq", "a_ref", "command", "s", "gain", "u_r")
-X_Q, X_DQ, X_AREF, X_COMMAND, X_S, X_GAIN, X_UR = range(len(SIGNALS))
+SIGNALS = ("q", "dq", "a_ref", "command", "s", "gain", "u_r", "q_d", "dq_d", "ddq_d")
+X_Q, X_DQ, X_AREF, X_COMMAND, X_S, X_GAIN, X_UR, X_QD, X_DQD, X_DDQD = range(len(SIGNALS))
 
 #: Controller kinds (``run[:, KIND]``); those from AFSMC on keep a clock of their own.
 CTC, SMC, SMC_BL, FSMC, AFSMC, STA, DOB = range(7)
-#: Trajectory kinds (``run[:, TRAJECTORY]``): offset + amplitude · m(t) for each.
-COSINE, TANH = range(2)
+#: Trajectory kinds (``run[:, TRAJECTORY]``): offset + amplitude · m(t) for the first three;
+#: a ``GIVEN`` one is evaluated by the caller (its values are in the signals).
+COSINE, TANH, QUINTIC, GIVEN = range(4)
 
 # Per-joint fields: parameters, then state. GAIN is K_r, K_f, α (STA) or K_r (DOB);
 # INTEGRAL_GAIN is β (STA); BANDWIDTH ℓ and INJECTION ℓ/b̂ are the observer's (DOB).
@@ -41,8 +44,9 @@ HOME, FACTOR, AMPLITUDE, OFFSET, INTEGRAL_GAIN, BANDWIDTH, INJECTION = range(11,
 INTEGRAL, RATE, LAST_S, FILTERED, E, DE, LAW_STATE, ESTIMATE, LAST_U = range(18, 27)
 JOINT_FIELDS = 27
 
-# Per-run fields: parameters, the two fuzzy grids (6 numbers each), then state.
-KIND, TRAJECTORY, HOMED, RATE_FILTER, GAIN_FILTER, OMEGA, SHARPNESS = range(7)
+# Per-run fields: parameters, the two fuzzy grids (6 numbers each), then state. The motion's
+# two numbers are (ω [rad/s], k) of the cosine and pick-and-place, (duration, t0) [s] of the quintic.
+KIND, TRAJECTORY, HOMED, RATE_FILTER, GAIN_FILTER, MOTION_A, MOTION_B = range(7)
 REACHING_GRID, SUPERVISOR_GRID = 7, 13
 # LAW_T, LAW_STARTED: the reaching law's own clock (the supervisor's, the STA's, the observer's).
 ACTIVE, STARTED, LAST_T, LAW_STARTED, LAW_T = range(19, 24)
@@ -58,10 +62,17 @@ def _motion(run: Vector, r: int, t: float) -> tuple[float, float, float]:
     """(m, ṁ, m̈) of the run's trajectory at t: its offsets are offset + amplitude · m."""
     kind = run[r, TRAJECTORY]
     if kind == COSINE:
-        w = run[r, OMEGA]
+        w = run[r, MOTION_A]
         c = math.cos(w * t)
         return c, -w * math.sin(w * t), -w * w * c
-    k, w = run[r, SHARPNESS], run[r, OMEGA]
+    if kind == QUINTIC:  # the rest-to-rest polynomial of QuinticTrajectory, its operations in order
+        duration, t0 = run[r, MOTION_A], run[r, MOTION_B]
+        x = min(max((t - t0) / duration, 0.0), 1.0)
+        p = math.pow(x, 3.0) * (10.0 - 15.0 * x + 6.0 * x * x)  # libm's pow, as Python's x**3
+        dp = 30.0 * x * x * math.pow(1.0 - x, 2.0) / duration
+        ddp = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / (duration * duration)
+        return p, dp, ddp
+    k, w = run[r, MOTION_B], run[r, MOTION_A]
     c, s = math.cos(w * t), math.sin(w * t)
     th = math.tanh(k * c)
     sech2 = 1.0 - th * th
@@ -84,7 +95,10 @@ def _desired(
 
 @_jit
 def sample_reference(joint: Vector, run: Vector, r: int, dt: float, q_d: Vector, dq_d: Vector) -> None:
-    """q_d and q̇_d of run r at t = k·dt for every row k of ``q_d`` and ``dq_d`` (the result's columns)."""
+    """q_d and q̇_d of run r at t = k·dt for every row k of ``q_d`` and ``dq_d`` (the result's columns).
+
+    Analytic motions only: the caller samples a ``GIVEN`` trajectory itself.
+    """
     for k in range(q_d.shape[0]):
         m = _motion(run, r, k * dt)
         for j in range(q_d.shape[1]):
@@ -101,12 +115,16 @@ def prepare(t: float, joint: Vector, run: Vector, signals: Vector) -> None:
     for r in range(joint.shape[0]):
         if run[r, ACTIVE] == 0.0:
             continue
-        m = _motion(run, r, t)
+        given = run[r, TRAJECTORY] == GIVEN
+        m = (0.0, 0.0, 0.0) if given else _motion(run, r, t)
         started = run[r, STARTED] != 0.0
         h = t - run[r, LAST_T]
         coefficient = h / (run[r, RATE_FILTER] + h)
         for j in range(joint.shape[2]):
-            q_d, dq_d, ddq_d = _desired(joint, run, r, j, m)
+            if given:
+                q_d, dq_d, ddq_d = signals[X_QD, r, j], signals[X_DQD, r, j], signals[X_DDQD, r, j]
+            else:
+                q_d, dq_d, ddq_d = _desired(joint, run, r, j, m)
             e = q_d - signals[X_Q, r, j]
             de = dq_d - signals[X_DQ, r, j]
             kp, ki, kd = joint[r, KP, j], joint[r, KI, j], joint[r, KD, j]

@@ -4,8 +4,10 @@
 :func:`pack` writes one supported controller into row ``r`` of the kernel's arrays
 (:mod:`afsmc.control.kernels.law` names the fields). A controller is supported when it is
 exactly one of the seven classes of :data:`KINDS` (a subclass may change the law), its fuzzy
-systems are the compiled grid, its robot has no continuous joints and its trajectory is one
-of the analytic motions of :mod:`afsmc.model.trajectories`, possibly around home and scaled.
+systems are the compiled grid and its robot has no continuous joints. Its trajectory is
+computed in the kernel when it is one of the analytic motions of
+:mod:`afsmc.model.trajectories` (cosine, pick-and-place, quintic), possibly around home and
+scaled; any other is ``GIVEN``: evaluated by the caller, as the reference controller does.
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.fuzzy import FuzzySystem
 from afsmc.model.fitted_motion import AroundHome, ScaledOffsets
-from afsmc.model.trajectories import CosineTrajectory, TanhPickPlace, Trajectory
+from afsmc.model.trajectories import CosineTrajectory, QuinticTrajectory, TanhPickPlace, Trajectory
 
 #: The controller classes the kernel runs, by kind.
 KINDS: dict[type[Controller], int] = {
@@ -45,15 +47,16 @@ KINDS: dict[type[Controller], int] = {
 
 @dataclass(frozen=True)
 class Motion:
-    """An analytic trajectory as numbers: q_d = home + factor · (offset + amplitude · m(t)).
+    """A trajectory as numbers: q_d = home + factor · (offset + amplitude · m(t)), or given.
 
     Attributes:
-        kind: :data:`~afsmc.control.kernels.law.COSINE` or ``TANH``.
+        kind: :data:`~afsmc.control.kernels.law.COSINE`, ``TANH``, ``QUINTIC`` or ``GIVEN``
+            (not analytic: the caller evaluates it, and the other fields are unused).
         home: Home configuration, ``None`` when the motion is not around home [rad].
         factor: Factor on each joint's offsets [-] (1 when not scaled).
-        amplitude: Amplitude [rad].
-        offset: Offset [rad].
-        scalars: (ω [rad/s], k [-]); the cosine has no k.
+        amplitude: Amplitude [rad] (goal − start for the quintic).
+        offset: Offset [rad] (the start for the quintic).
+        scalars: (ω [rad/s], k [-]), the cosine's k unused; (duration, t0) [s] of the quintic.
     """
 
     kind: int
@@ -64,23 +67,22 @@ class Motion:
     scalars: tuple[float, float]
 
 
-def motion(trajectory: Trajectory, n: int) -> Motion | str:
-    """The trajectory as a :class:`Motion`, or why it cannot be one."""
-    home = None
-    factor = np.ones(n)
-    if type(trajectory) is AroundHome:
-        if trajectory.robot.nq != trajectory.robot.nv:
-            return "a motion around home on continuous joints"
-        home, trajectory = trajectory.home, trajectory.offsets
-    if type(trajectory) is ScaledOffsets:
-        factor, trajectory = trajectory.factor, trajectory.offsets
-    if type(trajectory) is CosineTrajectory:
-        shape = (trajectory.amplitude, trajectory.offset, (trajectory.omega, 0.0))
-        return Motion(law.COSINE, home, factor, *shape)
-    if type(trajectory) is TanhPickPlace:
-        shape = (trajectory.amplitude, trajectory.offset, (trajectory.omega, trajectory.sharpness))
+def motion(trajectory: Trajectory, n: int) -> Motion:
+    """The trajectory as a :class:`Motion`: analytic when the kernel knows it, else ``GIVEN``."""
+    home, factor, inner = None, np.ones(n), trajectory
+    if type(inner) is AroundHome and inner.robot.nq == inner.robot.nv:
+        home, inner = inner.home, inner.offsets
+    if type(inner) is ScaledOffsets:
+        factor, inner = inner.factor, inner.offsets
+    if type(inner) is CosineTrajectory:
+        return Motion(law.COSINE, home, factor, inner.amplitude, inner.offset, (inner.omega, 0.0))
+    if type(inner) is TanhPickPlace:
+        shape = (inner.amplitude, inner.offset, (inner.omega, inner.sharpness))
         return Motion(law.TANH, home, factor, *shape)
-    return f"its trajectory {type(trajectory).__name__} (kernels know the cosine and the pick-and-place)"
+    if type(inner) is QuinticTrajectory and inner.start.size == n:
+        shape = (inner.goal - inner.start, inner.start, (inner.duration, inner.t0))
+        return Motion(law.QUINTIC, home, factor, *shape)
+    return Motion(law.GIVEN, None, np.ones(n), np.zeros(n), np.zeros(n), (0.0, 0.0))
 
 
 def _systems(controller: Controller) -> tuple[object, ...]:
@@ -103,8 +105,7 @@ def unsupported(controller: Controller) -> str | None:
         if type(system) is not FuzzySystem:
             kind = type(system).__name__
             return f"controller {controller.name!r} with a {kind} (kernels run FuzzySystem grids)"
-    found = motion(controller.trajectory, controller.robot.nv)
-    return f"controller {controller.name!r} with {found}" if isinstance(found, str) else None
+    return None
 
 
 def cell_count(controller: Controller) -> int:
@@ -116,9 +117,9 @@ def cell_count(controller: Controller) -> int:
 def pack(controller: Controller, r: int, joint: Vector, run: Vector, cells: Vector) -> None:
     """Write a supported controller's parameters into row ``r`` of the kernel's arrays."""
     reason = unsupported(controller)
-    found = motion(controller.trajectory, controller.robot.nv)
-    if reason is not None or isinstance(found, str):
+    if reason is not None:
         raise InvalidParameterError("controller", controller.name, f"one with a kernel, not {reason}")
+    found = motion(controller.trajectory, controller.robot.nv)
     gains = controller.gains
     joint[r, law.KP], joint[r, law.KI], joint[r, law.KD] = gains.kp, gains.ki, gains.kd
     joint[r, law.FACTOR], joint[r, law.AMPLITUDE] = found.factor, found.amplitude
@@ -128,7 +129,7 @@ def pack(controller: Controller, r: int, joint: Vector, run: Vector, cells: Vect
     run[r, law.KIND] = KINDS[type(controller)]
     run[r, law.TRAJECTORY] = found.kind
     run[r, law.HOMED] = found.home is not None
-    run[r, law.OMEGA], run[r, law.SHARPNESS] = found.scalars
+    run[r, law.MOTION_A], run[r, law.MOTION_B] = found.scalars
     run[r, law.RATE_FILTER] = controller.surface.rate_filter_time
     if isinstance(controller, SlidingModeControl | BoundaryLayerSlidingModeControl):
         joint[r, law.GAIN] = controller.k_r

@@ -114,9 +114,12 @@ def _sensor(
     run[r, step.NOISE_Q], run[r, step.NOISE_DQ] = loop.noise_q, loop.noise_dq
     run[r, step.QUANTIZATION], run[r, step.DELAY] = loop.quantization, loop.delay
     run[r, step.DIFFERENCE] = loop.velocity == "difference"
+    run[r, step.OBSERVER] = loop.velocity == "observer"
     joint[r, step.ALPHA] = sensor.alpha
     joint[r, step.PREVIOUS] = sensor.encoder(np.asarray(settings.q0, dtype=float))
     joint[r, step.VELOCITY] = settings.dq0
+    joint[r, step.GAIN_Q : step.GAIN_RATE + 1] = sensor.gain
+    joint[r, step.EST_Q], joint[r, step.EST_V] = settings.q0, settings.dq0  # as Sensor.reset
     channels = _channels(settings)
     run[r, step.CHANNELS] = channels
     if channels:

@@ -16,20 +16,27 @@ def unavailable(controller: Controller, plant: Plant, settings: LoopSettings) ->
 
     It runs a controller that has a kernel (:func:`afsmc.control.kernels.unsupported`) on a
     :class:`PinocchioPlant` (exactly that class, with the library's friction, disturbance
-    and actuators) of revolute and prismatic joints, integrated by semi-implicit Euler,
-    through an ideal loop or one whose velocity is measured or a filtered difference.
+    and actuators) of revolute and prismatic joints, integrated by semi-implicit Euler or
+    rk4, through any digital loop (measured velocity, filtered difference or observer).
     """
     reasons = [
         unsupported(controller),
         None if type(plant) is PinocchioPlant else f"the {plant.backend} plant ({type(plant).__name__})",
-        None if settings.integrator == "euler" else f"the {settings.integrator} integrator",
+        None if settings.integrator in ("euler", "rk4") else f"the {settings.integrator} integrator",
         None if plant.robot.nq == plant.robot.nv else "continuous joints (nq > nv)",
         _parts(plant),
     ]
-    loop = settings.sensed
-    if loop is not None and loop.velocity == "observer":
-        reasons.append("a velocity observer in the digital loop")
     return next((reason for reason in reasons if reason is not None), None)
+
+
+def observer_delay(settings: LoopSettings) -> int:
+    """Samples the run's observer predicts ahead (its loop's delay); 0 without an observer.
+
+    The controller of such a run takes its reference ``min(sample, delay)`` periods after
+    each sample; runs advance in lockstep only with runs of the same.
+    """
+    loop = settings.sensed
+    return loop.delay if loop is not None and loop.velocity == "observer" else 0
 
 
 def _parts(plant: Plant) -> str | None:

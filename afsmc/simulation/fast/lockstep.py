@@ -1,6 +1,7 @@
 """Many runs at once: those that share a nominal model advance in lockstep on the fast loop.
 
-:func:`simulate_lockstep` is what campaigns and tuning call with the runs of one task. Runs
+:func:`simulate_lockstep` is what campaigns and tuning call with the runs of one task (runs
+whose observers predict different numbers of samples ahead go in different batches). Runs
 the fast loop does not cover run one by one on the reference engine, each result saying
 why in ``info["engine_fallback"]``; the results come back in the order of the runs.
 """
@@ -16,7 +17,7 @@ from afsmc.control.controllers.controller import Controller
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.simulation.fast import step
-from afsmc.simulation.fast.coverage import unavailable
+from afsmc.simulation.fast.coverage import observer_delay, unavailable
 from afsmc.simulation.fast.loop import simulate_batch, simulate_fast
 from afsmc.simulation.loop_settings import Integrator, LoopSettings, loop_settings
 from afsmc.simulation.outcome import TrackingCheck
@@ -84,10 +85,10 @@ def simulate_lockstep(
         for run in runs
     ]
     results: dict[int, SimulationResult] = {}
-    groups: dict[int, list[int]] = {}
+    groups: dict[tuple[int, int], list[int]] = {}
     for i, (run, s) in enumerate(zip(runs, settings, strict=True)):
         if unavailable(run.controller, run.plant, s) is None:
-            groups.setdefault(id(run.controller.robot), []).append(i)
+            groups.setdefault((id(run.controller.robot), observer_delay(s)), []).append(i)
         else:
             results[i] = _reference(run, s, check)
     for members in groups.values():

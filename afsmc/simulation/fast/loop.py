@@ -3,22 +3,29 @@
 Each physics step is at most four kernel calls and two Pinocchio calls: at a control
 sample :func:`~afsmc.control.kernels.law.prepare`, the RNEA at a_ref and
 :func:`~afsmc.control.kernels.law.react`; then :func:`~afsmc.simulation.fast.step.act`,
-the plant's ABA and :func:`~afsmc.simulation.fast.step.advance`. Pinocchio's results are
-read where it leaves them (:func:`~afsmc.model.loop_dynamics.torque_buffer`), the log is
-allocated before the loop, and
-the loop allocates nothing of its own.
+the plant's ABA and :func:`~afsmc.simulation.fast.step.advance`. The rk4 integrator makes
+that four ABA calls and :func:`~afsmc.simulation.fast.step.rk4` stages; a velocity
+observer adds, at each sample, its stages (:func:`~afsmc.simulation.fast.step.observe`)
+and one ABA on the nominal model per prediction; a trajectory the kernels do not compute
+is called in Python at each sample (:meth:`~afsmc.control.kernels.ControlKernel.desire`),
+as the reference controller calls it. Pinocchio's results are read where it leaves them
+(:func:`~afsmc.model.loop_dynamics.torque_buffer`), the log is allocated before the loop,
+and the loop allocates nothing of its own.
 
-A lockstep batch advances runs that share the controller's nominal model together: one
-batched RNEA (:class:`~afsmc.model.loop_dynamics.BatchInverseDynamics`) for all their
-controllers, one ABA per run on its own plant model. A run that diverges stops there;
-the others go on.
+The dynamics are reached only through the calls of :class:`Dynamics` (Pinocchio's, bound
+to the loop's arrays): compiled dynamics would replace those calls and nothing else.
+
+A lockstep batch advances runs that share the controller's nominal model (and the
+observer's lead) together: one batched RNEA
+(:class:`~afsmc.model.loop_dynamics.BatchInverseDynamics`) for all their controllers, one
+ABA per run on its own plant model. A run that diverges stops there; the others go on.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from functools import partial
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -32,11 +39,32 @@ from afsmc.model.loop_dynamics import (
 )
 from afsmc.simulation.fast import step
 from afsmc.simulation.fast.arrays import LoopArrays, loop_arrays
+from afsmc.simulation.fast.coverage import observer_delay
 from afsmc.simulation.loop_settings import LoopSettings
 from afsmc.simulation.outcome import TrackingCheck
 from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.trace import Trace, check_divergence, finish
+
+
+class Dynamics(NamedTuple):
+    """The loop's dynamics: each call computes at the current values of its arrays and leaves its result.
+
+    Attributes:
+        rnea: The controllers' RNEA at (q, q̇, a_ref) of the signals.
+        u_eq: Where it leaves u_eq [run, joint] [N·m].
+        aba: The plants' ABA at ``joint[:, Q]``, ``DQ`` and ``LOAD``.
+        ddq: Where it leaves q̈ [run, joint] [rad/s²].
+        observer: The nominal model's ABA at the observers' predictions, ``None`` without one.
+        predicted: Where it leaves q̈ [run, joint] [rad/s²].
+    """
+
+    rnea: Callable[[], object]
+    u_eq: Vector
+    aba: Callable[[], object]
+    ddq: Vector
+    observer: Callable[[], object] | None
+    predicted: Vector
 
 
 def simulate_fast(
@@ -47,7 +75,9 @@ def simulate_fast(
     joint = arrays.joint
     forward = bound_forward_dynamics(plant.robot, joint[0, step.Q], joint[0, step.DQ], joint[0, step.LOAD])
     ddq = acceleration_buffer(plant.robot).reshape(1, plant.nv)
-    _loop(kernel, arrays, settings, (kernel.inverse_dynamics, kernel.u_eq), (forward, ddq), lambda: True)
+    observer, predicted = _observers(kernel, arrays, [0])
+    dynamics = Dynamics(kernel.inverse_dynamics, kernel.u_eq, forward, ddq, observer, predicted)
+    _loop(kernel, arrays, settings, dynamics, lambda: True)
     return _results(kernel, arrays, [plant], [settings], [check], [{"engine": "fast", **info}])[0]
 
 
@@ -58,7 +88,7 @@ def simulate_batch(
     checks: Sequence[TrackingCheck],
     infos: Sequence[dict[str, Any]],
 ) -> list[SimulationResult]:
-    """Covered runs on one nominal model with the same step, period and length, in lockstep."""
+    """Covered runs on one nominal model with the same step, period, length and observer lead, in lockstep."""
     kernel, arrays = _start(controllers, plants, settings)
     x, joint = kernel.signals, arrays.joint
     u_eq, ddq = np.zeros_like(x[law.X_Q]), np.zeros_like(x[law.X_Q])
@@ -80,7 +110,8 @@ def simulate_batch(
             kernel.stop(r)
         return not running
 
-    _loop(kernel, arrays, settings[0], (inverse, u_eq), (forward, ddq), stopped)
+    observer, predicted = _observers(kernel, arrays, running)
+    _loop(kernel, arrays, settings[0], Dynamics(inverse, u_eq, forward, ddq, observer, predicted), stopped)
     batch = {"engine": "fast", "lockstep": len(plants)}
     return _results(kernel, arrays, plants, settings, checks, [{**batch, **info} for info in infos])
 
@@ -95,24 +126,64 @@ def _start(
     return ControlKernel(controllers), loop_arrays(controllers, plants, settings)
 
 
+def _observers(
+    kernel: ControlKernel, arrays: LoopArrays, running: list[int]
+) -> tuple[Callable[[], None] | None, Vector]:
+    """The nominal model's ABA at the prediction of each run that has an observer (and is running)."""
+    joint = arrays.joint
+    predicted = np.zeros((kernel.runs, joint.shape[2]))
+    observed = [r for r in range(kernel.runs) if arrays.run[r, step.OBSERVER] != 0.0]
+    if not observed:
+        return None, predicted
+    robot = kernel.controllers[0].robot
+    calls = {
+        r: bound_forward_dynamics(
+            robot, joint[r, step.PRED_Q], joint[r, step.PRED_V], joint[r, step.PRED_TAU]
+        )
+        for r in observed
+    }
+
+    def observer() -> None:
+        for r in observed:
+            if r in running:
+                predicted[r] = calls[r]()
+
+    return observer, predicted
+
+
 def _loop(
     kernel: ControlKernel,
     arrays: LoopArrays,
     settings: LoopSettings,
-    inverse: tuple[Callable[[], object], Vector],
-    forward: tuple[Callable[[], object], Vector],
+    dynamics: Dynamics,
     stopped: Callable[[], bool],
 ) -> None:
-    """Every step of the runs: (RNEA call, where u_eq lands), (ABA call, where q̈ lands)."""
-    prepare, react, act, advance = law.prepare, law.react, step.act, step.advance
-    (rnea, u_eq), (aba, ddq) = inverse, forward
+    """Every step of the runs, the dynamics called where the kernels leave their arguments."""
+    prepare, react, act, advance, rk4, observe = (
+        law.prepare,
+        law.react,
+        step.act,
+        step.advance,
+        step.rk4,
+        step.observe,
+    )
+    rnea, u_eq, aba, ddq, observer, predicted = dynamics
     cj, cr, cells, x = kernel.joint, kernel.run, kernel.cells, kernel.signals
     pj, pr, series, log = arrays.joint, arrays.run, arrays.series, arrays.log
-    dt, hold, steps = settings.dt, settings.hold, settings.steps
+    dt, hold, steps, period = settings.dt, settings.hold, settings.steps, settings.control_dt
+    euler, delay, given = settings.integrator == "euler", observer_delay(settings), bool(kernel.given)
     step.measure(pj, pr, series, x)
     for k in range(steps + 1):
         if k % hold == 0:
             t = k * dt
+            if observer is not None:
+                stage = 0
+                while observe(stage, pj, pr, series, x, predicted):
+                    observer()
+                    stage += 1
+                t = t + min(k // hold, delay) * period  # the state predicted is this much ahead
+            if given:
+                kernel.desire(t)
             prepare(t, cj, cr, x)
             rnea()
             react(t, cj, cr, cells, u_eq, x)
@@ -120,7 +191,14 @@ def _loop(
         if k == steps:
             break
         aba()
-        if advance(k, pj, pr, series, x, ddq) and stopped():
+        if euler:
+            ended = advance(k, pj, pr, series, x, ddq)
+        else:
+            for stage in (1, 2, 3):
+                rk4(stage, k, pj, pr, series, x, ddq)
+                aba()
+            ended = rk4(4, k, pj, pr, series, x, ddq)
+        if ended and stopped():
             break
 
 
@@ -140,7 +218,7 @@ def _results(
         check_divergence(s, status, last)
         keep = last + 1
         q_d, dq_d = log[step.L_QD, r, :keep], log[step.L_DQD, r, :keep]
-        law.sample_reference(kernel.joint, kernel.run, r, s.dt, q_d, dq_d)
+        kernel.sample_reference(r, s.dt, q_d, dq_d)
         signals = (log[field, r, :keep] for field in (step.L_S, step.L_TAU, step.L_GAIN, step.L_UR))
         trace = Trace(s.times[:keep], log[step.L_Q, r, :keep], log[step.L_DQ, r, :keep], q_d, dq_d, *signals)
         results.append(finish(controller, plant, s, trace, status, checks[r], infos[r]))
