@@ -52,35 +52,64 @@ def _kept(result: SimulationResult, name: str, **settings: float) -> Vector | No
     return kept.values[name]
 
 
-def _integral(values: Vector, t: Vector) -> Vector:
-    """Trapezoidal integral over time of an array indexed [step, joint]."""
+def _rows(values: Vector) -> Vector:
+    """A signal [step, joint] as contiguous rows [joint, step]: each sum below runs along a row."""
+    return np.ascontiguousarray(np.asarray(values, dtype=float).T)
+
+
+def _integral(rows: Vector, t: Vector) -> Vector:
+    """Trapezoidal integral over time of each row of ``rows`` [joint, step]: Σ_k w_k y_k."""
     if t.size < 2:
-        return np.zeros(values.shape[1])
-    return np.asarray(np.trapezoid(values, t, axis=0))
+        return np.zeros(rows.shape[0])
+    half = 0.5 * np.diff(t)
+    weights = np.zeros(t.size)
+    weights[:-1] += half
+    weights[1:] += half
+    return np.asarray((rows * weights).sum(axis=1))
+
+
+def _variation(rows: Vector, duration: float) -> Vector:
+    """Σ_k |x_{k+1} − x_k| / duration of each row [joint, step] (0 for a single sample)."""
+    if rows.shape[1] < 2:
+        return np.zeros(rows.shape[0])
+    return np.asarray(np.abs(np.diff(rows, axis=1)).sum(axis=1) / duration)
+
+
+def _high_fraction(rows: Vector, t: Vector, cutoff: float) -> Vector:
+    """Share of each row's power (mean removed) above ``cutoff`` [Hz]; 0 below four samples."""
+    if t.size < 4:
+        return np.zeros(rows.shape[0])
+    spectrum = np.fft.rfft(rows - rows.mean(axis=1, keepdims=True), axis=1)
+    power = spectrum.real * spectrum.real + spectrum.imag * spectrum.imag
+    above = np.searchsorted(np.fft.rfftfreq(t.size, float(t[1] - t[0])), cutoff, side="right")
+    total, high = power.sum(axis=1), power[:, above:].sum(axis=1)
+    return np.divide(high, total, out=np.zeros_like(total), where=total > 0)
 
 
 def iae(result: SimulationResult) -> Vector:
     """Integral of |e| dt [rad·s]."""
     kept = _kept(result, "iae")
-    return _integral(np.abs(result.e), result.t) if kept is None else kept
+    return _integral(np.abs(_rows(result.e)), result.t) if kept is None else kept
 
 
 def itae(result: SimulationResult) -> Vector:
     """Integral of t |e| dt [rad·s^2]."""
     kept = _kept(result, "itae")
-    return _integral(result.t[:, None] * np.abs(result.e), result.t) if kept is None else kept
+    return _integral(np.abs(_rows(result.e)) * result.t, result.t) if kept is None else kept
 
 
 def ise(result: SimulationResult) -> Vector:
     """Integral of e^2 dt [rad^2·s]."""
     kept = _kept(result, "ise")
-    return _integral(result.e**2, result.t) if kept is None else kept
+    error = _rows(result.e)
+    return _integral(error * error, result.t) if kept is None else kept
 
 
 def energy(result: SimulationResult) -> Vector:
     """Integral of τ² dt [N²·m²·s]."""
     kept = _kept(result, "energy")
-    return _integral(result.tau**2, result.t) if kept is None else kept
+    torque = _rows(result.tau)
+    return _integral(torque * torque, result.t) if kept is None else kept
 
 
 def per_sample_sums(result: SimulationResult, sample_time: float = SAMPLE_TIME) -> tuple[Vector, Vector]:
@@ -107,12 +136,7 @@ def total_variation_rate(result: SimulationResult, signal: str = "tau") -> Vecto
     torque alone, it is the switching the robust term adds.
     """
     kept = _kept(result, _SIGNAL_INDEX.get(signal, (f"chattering of {signal}",))[0])
-    if kept is not None:
-        return kept
-    if result.t.size < 2:
-        return np.zeros(result.joint_count)
-    values = getattr(result, signal)
-    return np.abs(np.diff(values, axis=0)).sum(axis=0) / result.duration
+    return _variation(_rows(getattr(result, signal)), result.duration) if kept is None else kept
 
 
 def high_frequency_fraction(result: SimulationResult, cutoff: float = CUTOFF, signal: str = "tau") -> Vector:
@@ -120,18 +144,7 @@ def high_frequency_fraction(result: SimulationResult, cutoff: float = CUTOFF, si
     cutoff = positive_float("cutoff", cutoff)
     name = _SIGNAL_INDEX.get(signal, ("", f"high-frequency fraction of {signal}"))[1]
     kept = _kept(result, name, cutoff=cutoff)
-    if kept is not None:
-        return kept
-    if result.t.size < 4:
-        return np.zeros(result.joint_count)
-    dt = float(result.t[1] - result.t[0])
-    values = getattr(result, signal)
-    tau = values - values.mean(axis=0)
-    power = np.abs(np.fft.rfft(tau, axis=0)) ** 2
-    freq = np.fft.rfftfreq(tau.shape[0], dt)
-    total = power.sum(axis=0)
-    high = power[freq > cutoff].sum(axis=0)
-    return np.divide(high, total, out=np.zeros_like(total), where=total > 0)
+    return _high_fraction(_rows(getattr(result, signal)), result.t, cutoff) if kept is None else kept
 
 
 @dataclass(frozen=True)
@@ -176,20 +189,23 @@ def compute_metrics(
         _kept(result, "iae_paper", sample_time=positive_float("sample_time", sample_time))
         _kept(result, "high_frequency_fraction", cutoff=positive_float("cutoff", cutoff))
         return Metrics(**{f.name: _kept(result, f.name) for f in fields(Metrics)})  # type: ignore[arg-type]
+    cutoff = positive_float("cutoff", cutoff)
     iae_paper, itae_paper = per_sample_sums(result, sample_time)
+    t, error, torque, reaching = result.t, _rows(result.e), _rows(result.tau), _rows(result.u_r)
+    magnitude, squared = np.abs(error), torque * torque  # each computed once, as the functions above do
     return Metrics(
-        iae=iae(result),
-        itae=itae(result),
+        iae=_integral(magnitude, t),
+        itae=_integral(magnitude * t, t),
         iae_paper=iae_paper,
         itae_paper=itae_paper,
-        ise=ise(result),
-        max_abs_error=np.abs(result.e).max(axis=0),
-        rms_torque=np.sqrt((result.tau**2).mean(axis=0)),
-        chattering=total_variation_rate(result),
-        high_frequency_fraction=high_frequency_fraction(result, cutoff),
-        reaching_chattering=total_variation_rate(result, "u_r"),
-        reaching_high_frequency_fraction=high_frequency_fraction(result, cutoff, "u_r"),
-        energy=energy(result),
+        ise=_integral(error * error, t),
+        max_abs_error=magnitude.max(axis=1),
+        rms_torque=np.sqrt(squared.mean(axis=1)),
+        chattering=_variation(torque, result.duration),
+        high_frequency_fraction=_high_fraction(torque, t, cutoff),
+        reaching_chattering=_variation(reaching, result.duration),
+        reaching_high_frequency_fraction=_high_fraction(reaching, t, cutoff),
+        energy=_integral(squared, t),
     )
 
 

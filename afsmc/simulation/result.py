@@ -8,9 +8,11 @@ the log rate was recorded load as full-rate results.
 
 from __future__ import annotations
 
+import io
 import json
 import math
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -24,9 +26,12 @@ from afsmc.core.validation import integer
 
 #: Array fields, each indexed [step, joint] except ``t`` which is [step].
 ARRAYS = ("t", "q", "dq", "q_d", "dq_d", "e", "s", "tau", "gain", "u_r")
-#: zlib level of saved results: the signals are floats that hardly compress, and level 1
-#: writes them about 1.5 times faster than numpy's default for 1 % more bytes.
+#: zlib level of saved results: level 1 writes about 1.5 times faster than numpy's default
+#: for 1 % more bytes.
 COMPRESSION_LEVEL = 1
+#: An array is deflated when a sample of its bytes (:data:`SAMPLE_BYTES`) shrinks below this
+#: share; a noisy float signal hardly shrinks, and is stored as it is (faster, 1-10 % larger).
+DEFLATED_SHARE, SAMPLE_BYTES = 0.9, 2**16
 #: What ``meta["e"]`` says when ``e`` was left out of the file, being q_d - q exactly.
 DERIVED_ERROR = "q_d - q"
 #: Name prefix, in the .npz, of the full-rate metrics a thinned result keeps.
@@ -131,7 +136,7 @@ class SimulationResult:
         )
 
     def save(self, path: str | Path) -> Path:
-        """Write the result as a compressed .npz file (atomically) and return its path.
+        """Write the result as an .npz file (atomically, arrays that shrink deflated) and return its path.
 
         The metadata (``meta``: info, status, message, the log rate and the settings of the
         kept metrics) is strict JSON; the signals and kept metrics are arrays. ``e`` is left
@@ -155,13 +160,15 @@ class SimulationResult:
             meta["kept_metrics"] = {"sample_time": self.kept.sample_time, "cutoff": self.kept.cutoff}
             arrays.update({METRIC_PREFIX + name: value for name, value in self.kept.values.items()})
         arrays["meta"] = np.array(json_text(meta))
-        with (
-            atomic_file(path, binary=True) as f,
-            zipfile.ZipFile(f, "w", zipfile.ZIP_DEFLATED, compresslevel=COMPRESSION_LEVEL) as archive,
-        ):
+        with atomic_file(path, binary=True) as f, zipfile.ZipFile(f, "w", allowZip64=True) as archive:
             for name, value in arrays.items():
-                with archive.open(f"{name}.npy", "w", force_zip64=True) as member:
-                    np.lib.format.write_array(member, np.asanyarray(value), allow_pickle=False)
+                buffer = io.BytesIO()
+                np.lib.format.write_array(buffer, np.asanyarray(value), allow_pickle=False)
+                data = buffer.getvalue()
+                sample = data[:SAMPLE_BYTES]
+                deflate = len(zlib.compress(sample, COMPRESSION_LEVEL)) < DEFLATED_SHARE * len(sample)
+                kind = zipfile.ZIP_DEFLATED if deflate else zipfile.ZIP_STORED
+                archive.writestr(f"{name}.npy", data, compress_type=kind, compresslevel=COMPRESSION_LEVEL)
         return path
 
     @classmethod
