@@ -47,6 +47,8 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/robots.py
 	$(BIN)/python benchmarks/campaign.py
+	$(BIN)/python benchmarks/cli.py
+	$(BIN)/python benchmarks/rivals.py
 
 clean:
 	rm -rf $(VENV) $(OUT) .pytest_cache .mypy_cache .ruff_cache site

@@ -15,7 +15,9 @@ In-process paths count the CPU time of this thread (``time.thread_time``: the Lo
 schedulers run in this process, in threads of their own). Every round draws new samples
 (the campaign seed changes), so no path reuses another's designs. Each round checks that
 the lockstep rows equal the reference rows (every metric, relative difference 0 expected,
-1e-9 allowed). Cluster start-up and the first import on each worker are excluded.
+1e-9 allowed). Cluster start-up and the first import on each worker are excluded. Each rate
+is also given normalized to a machine where ``pinocchio.rnea`` on the planar arm takes
+0.59 µs (issue 28's reference): rate × (that call's µs, timed in this run) / 0.59.
 
     python benchmarks/campaign.py            # 32 runs of 4 s, 3 rounds
     python benchmarks/campaign.py --duration 0.5 --runs 32
@@ -42,6 +44,26 @@ from afsmc.model.registry import load_robot
 
 #: Target of issue 13: simulated seconds per core-second of the lockstep path on the planar arm.
 TARGET = 25.0
+#: Issue 28's target (normalized to 0.59 µs per planar rnea), for once the dynamics are compiled.
+COMPILED_TARGET = 100.0
+
+
+def rnea_microseconds(calls: int = 20_000, blocks: int = 5) -> float:
+    """µs of one ``pinocchio.rnea`` call on the planar arm, now (median of blocks of calls)."""
+    import numpy as np
+    import pinocchio as pin
+
+    from afsmc import RobotModel
+
+    arm = RobotModel.planar_arm()
+    q, v = arm.home + 0.1, np.ones(arm.nv)
+    times = []
+    for _ in range(blocks):
+        start = time.perf_counter_ns()
+        for _ in range(calls):
+            pin.rnea(arm.model, arm.data, q, v, v)
+        times.append(time.perf_counter_ns() - start)
+    return statistics.median(times) / calls / 1e3
 
 
 def plan(runs: int, duration: float, seed: int) -> tuple[RunSetup, list[RunSpec]]:
@@ -153,9 +175,11 @@ def main() -> None:
         for name, t in core.items()
     }
     reference_rate = rates["unbatched, reference"]
-    print(f"\n{'path':<26} {'sim s / core s':>15} {'vs reference':>13}")
+    rnea = rnea_microseconds()
+    print(f"\n{'path':<26} {'sim s / core s':>15} {'vs reference':>13} {'@0.59 µs rnea':>14}")
     for name, rate in rates.items():
-        print(f"{name:<26} {rate:>15.1f} {rate / reference_rate:>12.1f}x")
+        print(f"{name:<26} {rate:>15.1f} {rate / reference_rate:>12.1f}x {rate * rnea / 0.59:>14.1f}")
+    print(f"(pinocchio.rnea on the planar arm: {rnea:.2f} µs in this run)")
     print(
         f"({total:g} simulated seconds per round; reference on {args.reference_runs} of the runs; "
         f"Dask tasks of {batch_size(args.runs, 1)} runs on 1 worker, {batch_size(args.runs, 2)} on 2)"
@@ -165,7 +189,12 @@ def main() -> None:
         rate = rates[name]
         verdict = "met" if rate >= TARGET else "NOT met"
         verdict = "a --quick smoke test, no verdict" if args.quick else verdict
-        print(f"{name}: {rate:.1f} sim s per core s (target >= {TARGET:g}: {verdict})")
+        normalized = rate * rnea / 0.59
+        later = "met" if normalized >= COMPILED_TARGET else "not yet"
+        print(
+            f"{name}: {rate:.1f} sim s per core s (target >= {TARGET:g}: {verdict}); {normalized:.1f} at "
+            f"0.59 µs per rnea (compiled-dynamics target >= {COMPILED_TARGET:g}: {later})"
+        )
     print(f"load average after: {os.getloadavg()[0]:.2f} (other processes compete for the same cores)")
     if max(differences) > 1e-9:
         raise SystemExit("the lockstep rows differ from the reference rows")

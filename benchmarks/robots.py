@@ -6,7 +6,9 @@ Everything is measured in this one process, the reference path beside the fast o
 the helpers of ``benchmarks/timing.py``: all robots' and both engines' update blocks
 interleaved (ratios against the RNEA block of the *same* robot, medians of per-round
 ratios), and marginal real-time factors of ``run_scenario("tracking", "afsmc", robot)``
-at 10 kHz control and physics, robots and engines alternating.
+at 10 kHz control and physics, robots and engines alternating. Each factor is also given
+normalized to a machine where ``pinocchio.rnea`` on the planar arm takes 0.59 µs (issue
+28's reference; machines here differ by 3x): RTF × (that call's µs in this run) / 0.59.
 """
 
 from __future__ import annotations
@@ -36,8 +38,12 @@ CONTROLLER = "afsmc"
 DT = 1e-4  # physics and control step [s]
 #: Robots compared, by registry name: the paper's arm, ur5 (6 DOF), panda (7 arm joints).
 ROBOTS = ("planar_3dof", "ur5", "panda")
-#: Real-time targets of issue 13 (fast engine, 10 kHz control).
+#: Real-time targets of issue 13 (fast engine, 10 kHz control), met by the Pinocchio-called loop.
 RTF_TARGETS = {"planar_3dof": 15.0, "ur5": 8.0, "panda": 8.0}
+#: Issue 28's targets, normalized to 0.59 µs per planar rnea, for once the dynamics are compiled.
+COMPILED_TARGETS = {"planar_3dof": 60.0, "ur5": 30.0, "panda": 30.0}
+#: The planar arm's rnea time the normalized figures refer to [µs].
+REFERENCE_RNEA = 0.59
 
 
 def label(robot: afsmc.RobotModel, name: str) -> str:
@@ -98,6 +104,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         f"{'fast µs':>8} {'fast rnea':>10}"
     )
     per_call = settings.calls * 1e3
+    rnea = statistics.median(times["planar_3dof", "rnea"]) / per_call
     for name, robot in robots.items():
         us = {key: statistics.median(times[name, key]) / per_call for key in ("rnea", *ENGINES)}
         ratios = {e: median_ratio(times[name, e], times[name, "rnea"]) for e in ENGINES}
@@ -111,15 +118,25 @@ def main(argv: Sequence[str] | None = None) -> None:
         f"{settings.long['reference'] - settings.short:g} s (reference) and "
         f"{settings.long['fast'] - settings.short:g} s (fast) simulated; median of {settings.rounds} rounds)"
     )
-    print(f"   {'robot':<18} {'reference':>10} {'fast':>8} {'speed-up':>9} {'target':>8}")
+    print(
+        f"   {'robot':<18} {'reference':>10} {'fast':>8} {'speed-up':>9} {'target':>8}      "
+        f"{'fast@0.59':>10} {'compiled target':>16}"
+    )
     for name in robots:
         ref, fast = (1.0 / statistics.median(walls[name, e]) for e in ENGINES)
         speedup = median_ratio(walls[name, "reference"], walls[name, "fast"])
         met = "met" if fast >= RTF_TARGETS[name] else "NOT met"
+        normalized = fast * rnea / REFERENCE_RNEA
+        later = "met" if normalized >= COMPILED_TARGETS[name] else "not yet"
         print(
             f"   {names[name]:<18} {ref:>9.1f}x {fast:>7.1f}x {speedup:>8.1f}x "
-            f"{'>= ' + format(RTF_TARGETS[name], 'g'):>8}  {met}"
+            f"{'>= ' + format(RTF_TARGETS[name], 'g'):>8}  {met:<7} {normalized:>6.1f}x "
+            f"{'>= ' + format(COMPILED_TARGETS[name], 'g'):>9}  {later}"
         )
+    print(
+        f"   (fast@0.59: the fast RTF x {rnea:.2f} / {REFERENCE_RNEA} µs, this run's planar rnea; "
+        "the compiled targets are issue 28's, for the generated dynamics)"
+    )
 
 
 if __name__ == "__main__":

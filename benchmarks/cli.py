@@ -1,0 +1,143 @@
+"""The command line beside the library: `afsmc run` (a subprocess) against `run_scenario`; what run writes.
+
+Run with ``python benchmarks/cli.py``; ``--quick`` is a smoke test.
+
+The same run (AFSMC on the tracking scenario, dt = 1e-4 s, the robot's defaults) goes
+three ways, alternating in each round (order rotated):
+
+- ``API``: ``afsmc.run_scenario(...)`` in this process (imported, numba's cache loaded);
+- ``CLI``: ``afsmc run --robot R --duration D --out DIR --quiet`` in a subprocess, the real
+  command with its defaults (1 kHz log, compressed .npz, .json, the figure);
+- ``API, new process``: ``python -c "import afsmc; afsmc.run_scenario(...)"`` in a subprocess.
+
+Each at a short and a long duration. The marginal real-time factor, (long − short) /
+(wall time of the long run − that of the short one), is the one the other benchmarks
+report: what each simulated second costs, setup left out. The whole-run factor of the long
+run (long / its wall time) includes the start of Python, the imports and the design. The
+verdicts are the issue's: the CLI reaches at least 0.8 of the API's real-time factor, and
+a 12 s ur5 run writes at most 5 MB by default.
+"""
+
+from __future__ import annotations
+
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from timing import QUICK, median_ratio, settings_from_command_line
+
+import afsmc
+from afsmc.model.registry import load_robot
+
+ROBOTS = ("planar_3dof", "ur5")
+#: The short and long durations [s]; 12 s is the paper's pick-and-place length and the issue's ur5 run.
+DURATIONS, QUICK_DURATIONS = (1.0, 12.0), (0.1, 0.5)
+PATHS = ("API", "CLI", "API, new process")
+#: Targets: CLI real-time factor over the API's, and bytes a default 12 s ur5 run writes.
+RATIO_TARGET, BYTES_TARGET = 0.8, 5e6
+#: The library call of the ``API, new process`` path.
+SCRIPT = "import afsmc\nfrom afsmc.model.registry import load_robot\n" + (
+    "afsmc.run_scenario('tracking', 'afsmc', load_robot({robot!r}), duration={duration!r})"
+)
+
+
+def command_line() -> list[str]:
+    """The ``afsmc`` command of this interpreter's environment."""
+    script = Path(sys.executable).with_name("afsmc")
+    if not script.exists():
+        raise SystemExit(f"no afsmc command beside {sys.executable}: install afsmc (pip install -e .)")
+    return [str(script)]
+
+
+def runner(path: str, robot: str, out: Path) -> Callable[[float], float]:
+    """A function that runs ``path`` for a duration [s] and returns its wall time [s]."""
+    model = load_robot(robot)
+
+    def api(duration: float) -> float:
+        start = time.perf_counter()
+        result = afsmc.run_scenario("tracking", "afsmc", model, duration=duration)
+        wall = time.perf_counter() - start
+        if result.status != "ok" or result.info["engine"] != "fast":
+            raise RuntimeError(f"the API run ended {result.status} on the {result.info['engine']} engine")
+        return wall
+
+    def process(argv: list[str]) -> float:
+        start = time.perf_counter()
+        subprocess.run(argv, check=True, stdout=subprocess.DEVNULL)
+        return time.perf_counter() - start
+
+    if path == "API":
+        return api
+    if path == "CLI":
+        base = [*command_line(), "run", "--robot", robot, "--out", str(out), "--quiet"]
+        return lambda duration: process([*base, "--duration", repr(duration)])
+    return lambda duration: process([sys.executable, "-c", SCRIPT.format(robot=robot, duration=duration)])
+
+
+def written(folder: Path) -> int:
+    """Bytes of the files in ``folder``."""
+    return sum(f.stat().st_size for f in folder.iterdir() if f.is_file())
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Measure every robot and path, print the tables and the verdicts."""
+    settings = settings_from_command_line(
+        "afsmc run (a subprocess) beside run_scenario (benchmarks/README.md).", "short runs, one round", argv
+    )
+    short, long = QUICK_DURATIONS if settings is QUICK else DURATIONS
+    out = Path(tempfile.mkdtemp(prefix="afsmc-bench-cli-"))
+    try:
+        walls: dict[tuple[str, str, float], list[float]] = {}
+        runs = {(robot, path): runner(path, robot, out / robot) for robot in ROBOTS for path in PATHS}
+        for run in runs.values():
+            run(short)  # warm-up: numba's cache, the design's first calls
+        keys = list(runs)
+        for round_ in range(settings.rounds):
+            shift = round_ % len(keys)
+            for key in keys[shift:] + keys[:shift]:
+                for duration in (short, long):
+                    walls.setdefault((*key, duration), []).append(runs[key](duration))
+        print(
+            f"\nAFSMC tracking, dt = 1e-4 s, {short:g} s and {long:g} s runs, median of {settings.rounds} "
+            "rounds (wall time)"
+        )
+        header = f"{'marginal RTF':>13} {'vs API':>7} {'whole-run RTF':>14} {'vs API':>7}"
+        print(f"   {'robot':<12} {'path':<18} {header}")
+        ratios = {}
+        for robot in ROBOTS:
+            marginal, whole = {}, {}
+            for path in PATHS:
+                pairs = zip(walls[robot, path, short], walls[robot, path, long], strict=True)
+                marginal[path] = [(b - a) / (long - short) for a, b in pairs]
+                whole[path] = [w / long for w in walls[robot, path, long]]
+            for path in PATHS:
+                ratios[robot, path] = median_ratio(marginal["API"], marginal[path])
+                rtf, whole_rtf = (1.0 / statistics.median(x[path]) for x in (marginal, whole))
+                whole_ratio = median_ratio(whole["API"], whole[path])
+                print(
+                    f"   {robot:<12} {path:<18} {rtf:>12.1f}x {ratios[robot, path]:>6.2f}x "
+                    f"{whole_rtf:>13.1f}x {whole_ratio:>6.2f}x"
+                )
+        size = written(out / "ur5")
+        print(f"\nFiles of `afsmc run --robot ur5 --duration {long:g}` (defaults): {size / 1e6:.2f} MB")
+        for f in sorted((out / "ur5").iterdir()):
+            print(f"   {f.name:<28} {f.stat().st_size / 1e6:>6.2f} MB")
+        print("\nVerdicts" + (" (a --quick smoke test: none)" if settings is QUICK else ""))
+        if settings is not QUICK:
+            for robot in ROBOTS:
+                ratio = ratios[robot, "CLI"]
+                met = "met" if ratio >= RATIO_TARGET else "NOT met"
+                print(f"   {robot:<12} CLI marginal RTF / API's: {ratio:.2f} (>= {RATIO_TARGET:g}): {met}")
+            met = "met" if size <= BYTES_TARGET else "NOT met"
+            print(f"   12 s ur5 run writes {size / 1e6:.2f} MB (target <= {BYTES_TARGET / 1e6:g} MB): {met}")
+    finally:
+        shutil.rmtree(out, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
