@@ -10,16 +10,21 @@ three ways, alternating in each round (order rotated):
   command with its defaults (1 kHz log, compressed .npz, .json, the figure);
 - ``API, new process``: ``python -c "import afsmc; afsmc.run_scenario(...)"`` in a subprocess.
 
-Each at a short and a long duration. The marginal real-time factor, (long − short) /
-(wall time of the long run − that of the short one), is the one the other benchmarks
-report: what each simulated second costs, setup left out. The whole-run factor of the long
-run (long / its wall time) includes the start of Python, the imports and the design. The
-verdicts are the issue's: the CLI reaches at least 0.8 of the API's real-time factor, and
-a 12 s ur5 run writes at most 5 MB by default.
+Each at a short and a long duration (2 s and 32 s, five rounds), then one default 12 s ur5
+run through the CLI whose files are weighed. Times are CPU seconds (of this process for the API,
+of the child for a subprocess: ``resource.getrusage``), which the machine's other load moves
+far less than wall time (on a loaded 2-core machine the subprocesses' wall times scatter by
+seconds). The marginal real-time factor, (long − short) / (CPU time of the long run − that
+of the short one), is the one the other benchmarks report: what each simulated second
+costs, setup left out. The whole-run factor of the long run (long / its CPU time) includes
+the start of Python, the imports and the design. The verdicts are the issue's: the CLI
+reaches at least 0.8 of the API's real-time factor, and a 12 s ur5 run writes at most 5 MB
+by default.
 """
 
 from __future__ import annotations
 
+import resource
 import shutil
 import statistics
 import subprocess
@@ -35,8 +40,11 @@ import afsmc
 from afsmc.model.registry import load_robot
 
 ROBOTS = ("planar_3dof", "ur5")
-#: The short and long durations [s]; 12 s is the paper's pick-and-place length and the issue's ur5 run.
-DURATIONS, QUICK_DURATIONS = (1.0, 12.0), (0.1, 0.5)
+#: The short and long durations [s] of the timed runs (30 s apart: the per-second cost
+#: outweighs the jitter of a process's start and of the figure), and rounds.
+DURATIONS, QUICK_DURATIONS, ROUNDS = (2.0, 32.0), (0.1, 0.5), 5
+#: The run whose files are weighed: the issue's 12 s ur5 run, with run's defaults [s].
+WEIGHED = 12.0
 PATHS = ("API", "CLI", "API, new process")
 #: Targets: CLI real-time factor over the API's, and bytes a default 12 s ur5 run writes.
 RATIO_TARGET, BYTES_TARGET = 0.8, 5e6
@@ -55,21 +63,22 @@ def command_line() -> list[str]:
 
 
 def runner(path: str, robot: str, out: Path) -> Callable[[float], float]:
-    """A function that runs ``path`` for a duration [s] and returns its wall time [s]."""
+    """A function that runs ``path`` for a duration [s] and returns its CPU time [s]."""
     model = load_robot(robot)
 
     def api(duration: float) -> float:
-        start = time.perf_counter()
+        start = time.process_time()
         result = afsmc.run_scenario("tracking", "afsmc", model, duration=duration)
-        wall = time.perf_counter() - start
+        cpu = time.process_time() - start
         if result.status != "ok" or result.info["engine"] != "fast":
             raise RuntimeError(f"the API run ended {result.status} on the {result.info['engine']} engine")
-        return wall
+        return cpu
 
     def process(argv: list[str]) -> float:
-        start = time.perf_counter()
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         subprocess.run(argv, check=True, stdout=subprocess.DEVNULL)
-        return time.perf_counter() - start
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
     if path == "API":
         return api
@@ -97,14 +106,15 @@ def main(argv: list[str] | None = None) -> None:
         for run in runs.values():
             run(short)  # warm-up: numba's cache, the design's first calls
         keys = list(runs)
-        for round_ in range(settings.rounds):
+        rounds = 1 if settings is QUICK else ROUNDS
+        for round_ in range(rounds):
             shift = round_ % len(keys)
             for key in keys[shift:] + keys[:shift]:
                 for duration in (short, long):
                     walls.setdefault((*key, duration), []).append(runs[key](duration))
         print(
-            f"\nAFSMC tracking, dt = 1e-4 s, {short:g} s and {long:g} s runs, median of {settings.rounds} "
-            "rounds (wall time)"
+            f"\nAFSMC tracking, dt = 1e-4 s, {short:g} s and {long:g} s runs, median of {rounds} "
+            "rounds (CPU time)"
         )
         header = f"{'marginal RTF':>13} {'vs API':>7} {'whole-run RTF':>14} {'vs API':>7}"
         print(f"   {'robot':<12} {'path':<18} {header}")
@@ -123,9 +133,13 @@ def main(argv: list[str] | None = None) -> None:
                     f"   {robot:<12} {path:<18} {rtf:>12.1f}x {ratios[robot, path]:>6.2f}x "
                     f"{whole_rtf:>13.1f}x {whole_ratio:>6.2f}x"
                 )
-        size = written(out / "ur5")
-        print(f"\nFiles of `afsmc run --robot ur5 --duration {long:g}` (defaults): {size / 1e6:.2f} MB")
-        for f in sorted((out / "ur5").iterdir()):
+        weighed = out / "weighed"
+        duration = short if settings is QUICK else WEIGHED
+        base = [*command_line(), "run", "--robot", "ur5", "--out", str(weighed), "--quiet"]
+        subprocess.run([*base, "--duration", repr(duration)], check=True, stdout=subprocess.DEVNULL)
+        size = written(weighed)
+        print(f"\nFiles of `afsmc run --robot ur5 --duration {duration:g}` (defaults): {size / 1e6:.2f} MB")
+        for f in sorted(weighed.iterdir()):
             print(f"   {f.name:<28} {f.stat().st_size / 1e6:>6.2f} MB")
         print("\nVerdicts" + (" (a --quick smoke test: none)" if settings is QUICK else ""))
         if settings is not QUICK:
@@ -134,7 +148,7 @@ def main(argv: list[str] | None = None) -> None:
                 met = "met" if ratio >= RATIO_TARGET else "NOT met"
                 print(f"   {robot:<12} CLI marginal RTF / API's: {ratio:.2f} (>= {RATIO_TARGET:g}): {met}")
             met = "met" if size <= BYTES_TARGET else "NOT met"
-            print(f"   12 s ur5 run writes {size / 1e6:.2f} MB (target <= {BYTES_TARGET / 1e6:g} MB): {met}")
+            print(f"   a {WEIGHED:g} s ur5 run writes {size / 1e6:.2f} MB (<= {BYTES_TARGET / 1e6:g}): {met}")
     finally:
         shutil.rmtree(out, ignore_errors=True)
 
