@@ -1,50 +1,127 @@
-"""Performance indices of a run, one value per joint: tracking accuracy and chattering."""
+"""Performance indices of a run, one value per joint: tracking accuracy and chattering.
+
+They are computed from the signals at every physics step. A result logged at a lower rate
+(:func:`at_log_rate`) keeps the indices of its full-rate signals, and every function here
+returns those (a setting other than the kept one is refused: it would need the full log).
+"""
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+import math
+from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.core.validation import positive_float
-from afsmc.simulation.result import SimulationResult
+from afsmc.simulation.result import KeptMetrics, SimulationResult
+
+#: Default sample time of the paper-style per-sample sums [s].
+SAMPLE_TIME = 1e-3
+#: Default frequency above which torque power counts as chattering [Hz].
+CUTOFF = 50.0
 
 
-def _integral(values: Vector, t: Vector) -> Vector:
-    """Trapezoidal integral over time of an array indexed [step, joint]."""
+#: The kept indices of each signal a thinned result answers for: (chattering, high-frequency fraction).
+_SIGNAL_INDEX = {
+    "tau": ("chattering", "high_frequency_fraction"),
+    "u_r": ("reaching_chattering", "reaching_high_frequency_fraction"),
+}
+
+
+def _kept(result: SimulationResult, name: str, **settings: float) -> Vector | None:
+    """The full-rate value of index ``name`` that a thinned result kept; ``None`` at full rate.
+
+    Raises:
+        InvalidParameterError: A setting (``sample_time``, ``cutoff``) differs from the kept one.
+    """
+    kept = result.kept
+    if kept is None:
+        return None
+    for field, value in settings.items():
+        if value != getattr(kept, field):
+            raise InvalidParameterError(
+                field,
+                value,
+                f"{getattr(kept, field):g}, the setting of the full-rate metrics kept by this result "
+                f"(logged at {result.log_rate:g} Hz; log every step for other settings)",
+            )
+    if name not in kept.values:
+        raise InvalidParameterError("metric", name, "one this thinned result kept (log every step for more)")
+    return kept.values[name]
+
+
+def _rows(values: Vector) -> Vector:
+    """A signal [step, joint] as contiguous rows [joint, step]: each sum below runs along a row."""
+    return np.ascontiguousarray(np.asarray(values, dtype=float).T)
+
+
+def _integral(rows: Vector, t: Vector) -> Vector:
+    """Trapezoidal integral over time of each row of ``rows`` [joint, step]: Σ_k w_k y_k."""
     if t.size < 2:
-        return np.zeros(values.shape[1])
-    return np.asarray(np.trapezoid(values, t, axis=0))
+        return np.zeros(rows.shape[0])
+    half = 0.5 * np.diff(t)
+    weights = np.zeros(t.size)
+    weights[:-1] += half
+    weights[1:] += half
+    return np.asarray((rows * weights).sum(axis=1))
+
+
+def _variation(rows: Vector, duration: float) -> Vector:
+    """Σ_k |x_{k+1} − x_k| / duration of each row [joint, step] (0 for a single sample)."""
+    if rows.shape[1] < 2:
+        return np.zeros(rows.shape[0])
+    return np.asarray(np.abs(np.diff(rows, axis=1)).sum(axis=1) / duration)
+
+
+def _high_fraction(rows: Vector, t: Vector, cutoff: float) -> Vector:
+    """Share of each row's power (mean removed) above ``cutoff`` [Hz]; 0 below four samples."""
+    if t.size < 4:
+        return np.zeros(rows.shape[0])
+    spectrum = np.fft.rfft(rows - rows.mean(axis=1, keepdims=True), axis=1)
+    power = spectrum.real * spectrum.real + spectrum.imag * spectrum.imag
+    above = np.searchsorted(np.fft.rfftfreq(t.size, float(t[1] - t[0])), cutoff, side="right")
+    total, high = power.sum(axis=1), power[:, above:].sum(axis=1)
+    return np.divide(high, total, out=np.zeros_like(total), where=total > 0)
 
 
 def iae(result: SimulationResult) -> Vector:
     """Integral of |e| dt [rad·s]."""
-    return _integral(np.abs(result.e), result.t)
+    kept = _kept(result, "iae")
+    return _integral(np.abs(_rows(result.e)), result.t) if kept is None else kept
 
 
 def itae(result: SimulationResult) -> Vector:
     """Integral of t |e| dt [rad·s^2]."""
-    return _integral(result.t[:, None] * np.abs(result.e), result.t)
+    kept = _kept(result, "itae")
+    return _integral(np.abs(_rows(result.e)) * result.t, result.t) if kept is None else kept
 
 
 def ise(result: SimulationResult) -> Vector:
     """Integral of e^2 dt [rad^2·s]."""
-    return _integral(result.e**2, result.t)
+    kept = _kept(result, "ise")
+    error = _rows(result.e)
+    return _integral(error * error, result.t) if kept is None else kept
 
 
 def energy(result: SimulationResult) -> Vector:
     """Integral of τ² dt [N²·m²·s]."""
-    return _integral(result.tau**2, result.t)
+    kept = _kept(result, "energy")
+    torque = _rows(result.tau)
+    return _integral(torque * torque, result.t) if kept is None else kept
 
 
-def per_sample_sums(result: SimulationResult, sample_time: float = 1e-3) -> tuple[Vector, Vector]:
+def per_sample_sums(result: SimulationResult, sample_time: float = SAMPLE_TIME) -> tuple[Vector, Vector]:
     """The paper's reading of IAE and ITAE: Σ|e(t_k)| and Σ t_k |e(t_k)| with no dt.
 
     Samples are taken every ``sample_time`` seconds (t_k = 0, T, 2T, ...), which is how
     Table 4's magnitudes (about 1400 over 12 s) can arise. Units: rad and rad·s.
     """
     sample_time = positive_float("sample_time", sample_time)
+    kept = _kept(result, "iae_paper", sample_time=sample_time)
+    if kept is not None:
+        return kept, _kept(result, "itae_paper")  # type: ignore[return-value]
     dt = float(result.t[1] - result.t[0]) if result.t.size > 1 else sample_time
     stride = max(1, round(sample_time / dt))
     t = result.t[::stride]
@@ -58,25 +135,16 @@ def total_variation_rate(result: SimulationResult, signal: str = "tau") -> Vecto
     Of τ it includes the smooth variation of u_eq along the motion; of u_r, the reaching
     torque alone, it is the switching the robust term adds.
     """
-    if result.t.size < 2:
-        return np.zeros(result.joint_count)
-    values = getattr(result, signal)
-    return np.abs(np.diff(values, axis=0)).sum(axis=0) / result.duration
+    kept = _kept(result, _SIGNAL_INDEX.get(signal, (f"chattering of {signal}",))[0])
+    return _variation(_rows(getattr(result, signal)), result.duration) if kept is None else kept
 
 
-def high_frequency_fraction(result: SimulationResult, cutoff: float = 50.0, signal: str = "tau") -> Vector:
+def high_frequency_fraction(result: SimulationResult, cutoff: float = CUTOFF, signal: str = "tau") -> Vector:
     """Fraction of the power (mean removed) of τ (or u_r) above ``cutoff`` [Hz], in [0, 1]."""
     cutoff = positive_float("cutoff", cutoff)
-    if result.t.size < 4:
-        return np.zeros(result.joint_count)
-    dt = float(result.t[1] - result.t[0])
-    values = getattr(result, signal)
-    tau = values - values.mean(axis=0)
-    power = np.abs(np.fft.rfft(tau, axis=0)) ** 2
-    freq = np.fft.rfftfreq(tau.shape[0], dt)
-    total = power.sum(axis=0)
-    high = power[freq > cutoff].sum(axis=0)
-    return np.divide(high, total, out=np.zeros_like(total), where=total > 0)
+    name = _SIGNAL_INDEX.get(signal, ("", f"high-frequency fraction of {signal}"))[1]
+    kept = _kept(result, name, cutoff=cutoff)
+    return _high_fraction(_rows(getattr(result, signal)), result.t, cutoff) if kept is None else kept
 
 
 @dataclass(frozen=True)
@@ -104,26 +172,76 @@ class Metrics:
         return {key: [float(x) for x in value] for key, value in asdict(self).items()}
 
 
-def compute_metrics(result: SimulationResult, sample_time: float = 1e-3, cutoff: float = 50.0) -> Metrics:
-    """Every index of a run.
+def compute_metrics(
+    result: SimulationResult, sample_time: float = SAMPLE_TIME, cutoff: float = CUTOFF
+) -> Metrics:
+    """Every index of a run (those of its full-rate signals, for a thinned result).
 
     Args:
         result: A simulation result.
         sample_time: Sample time of the paper-style per-sample sums [s].
         cutoff: Frequency above which torque power counts as chattering [Hz].
+
+    Raises:
+        InvalidParameterError: A thinned result, and settings other than the kept metrics'.
     """
+    if result.kept is not None:
+        _kept(result, "iae_paper", sample_time=positive_float("sample_time", sample_time))
+        _kept(result, "high_frequency_fraction", cutoff=positive_float("cutoff", cutoff))
+        return Metrics(**{f.name: _kept(result, f.name) for f in fields(Metrics)})  # type: ignore[arg-type]
+    cutoff = positive_float("cutoff", cutoff)
     iae_paper, itae_paper = per_sample_sums(result, sample_time)
+    t, error, torque, reaching = result.t, _rows(result.e), _rows(result.tau), _rows(result.u_r)
+    magnitude, squared = np.abs(error), torque * torque  # each computed once, as the functions above do
     return Metrics(
-        iae=iae(result),
-        itae=itae(result),
+        iae=_integral(magnitude, t),
+        itae=_integral(magnitude * t, t),
         iae_paper=iae_paper,
         itae_paper=itae_paper,
-        ise=ise(result),
-        max_abs_error=np.abs(result.e).max(axis=0),
-        rms_torque=np.sqrt((result.tau**2).mean(axis=0)),
-        chattering=total_variation_rate(result),
-        high_frequency_fraction=high_frequency_fraction(result, cutoff),
-        reaching_chattering=total_variation_rate(result, "u_r"),
-        reaching_high_frequency_fraction=high_frequency_fraction(result, cutoff, "u_r"),
-        energy=energy(result),
+        ise=_integral(error * error, t),
+        max_abs_error=magnitude.max(axis=1),
+        rms_torque=np.sqrt(squared.mean(axis=1)),
+        chattering=_variation(torque, result.duration),
+        high_frequency_fraction=_high_fraction(torque, t, cutoff),
+        reaching_chattering=_variation(reaching, result.duration),
+        reaching_high_frequency_fraction=_high_fraction(reaching, t, cutoff),
+        energy=_integral(squared, t),
     )
+
+
+def at_log_rate(
+    result: SimulationResult,
+    log_rate: float | None,
+    sample_time: float = SAMPLE_TIME,
+    cutoff: float = CUTOFF,
+) -> SimulationResult:
+    """The result logged at ``log_rate`` or a little above, keeping the metrics of its full-rate signals.
+
+    Samples are kept every whole number of physics steps (the most that gives at least
+    ``log_rate``), and the last one. A result already logged at that rate or below, or
+    ``log_rate=None``, is returned as it is.
+
+    Args:
+        result: A result of :func:`afsmc.simulate` (its ``info`` gives the physics step, else
+            its first time step does).
+        log_rate: Logged samples per second [Hz]; ``None`` for every physics step.
+        sample_time: Sample time of the kept per-sample sums [s].
+        cutoff: Cutoff of the kept high-frequency fractions [Hz].
+
+    Raises:
+        InvalidParameterError: A rate that is not positive, or a result of one sample without ``info["dt"]``.
+    """
+    if log_rate is None:
+        return result
+    log_rate = positive_float("log_rate", log_rate)
+    if not math.isfinite(result.log_rate):
+        raise InvalidParameterError("result", result.t.size, "a result whose info or times give its dt")
+    every = math.floor(result.log_rate / log_rate * (1.0 + 1e-9))
+    if every <= 1:
+        return result
+    if result.kept is None:
+        metrics = compute_metrics(result, sample_time, cutoff)
+        kept = KeptMetrics(asdict(metrics), sample_time, cutoff)
+    else:
+        kept = result.kept
+    return result.thinned(every, kept)
