@@ -184,11 +184,11 @@ def test_names_of_choices_are_case_insensitive(tmp_path: Path) -> None:
 def test_run_prints_its_engine_and_the_command_time(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
-    """The summary names the engine (with the reason for a fallback) and the wall time of the command."""
-    argv = ["run", *SHORT, "--control-dt", "1e-3", "--noise-q", "1e-5", "--velocity", "observer"]
-    assert main([*argv, "--out", str(tmp_path), "--quiet"]) == 0
+    """The summary names the engine (and once why it fell back) and the wall time of the command."""
+    assert main(["run", *SHORT, "--plant", "mujoco", "--out", str(tmp_path), "--quiet"]) == 0
     out = capsys.readouterr().out
-    assert "on the reference engine (the fast engine does not cover a velocity observer" in out
+    notes = [line for line in out.splitlines() if "reference engine" in line]
+    assert len(notes) == 1 and "on the reference engine (the fast engine does not cover the mujoco plant" in out
     simulated = float(out.split(" simulated in ")[1].split(" s")[0])
     command = float(out.split("the command took ")[1].split(" s")[0])
     assert command >= simulated  # imports, design and the figure are counted

@@ -115,18 +115,9 @@ def test_the_command_line_logs_at_1_khz_and_writes_the_full_rate_metrics(tmp_pat
     base = ["run", "--controller", "smc", "--duration", "0.1", "--quiet"]
     assert main([*base, "--out", str(tmp_path / "a"), "--no-plot"]) == 0
     assert main([*base, "--out", str(tmp_path / "b"), "--log-rate", "full"]) == 0
-    a, b = (SimulationResult.load(tmp_path / x / "tracking_smc.npz") for x in "ab")
+    a, b = (SimulationResult.load(tmp_path / x / "planar_3dof_tracking_smc.npz") for x in "ab")
     assert (a.t.size, a.log_rate, b.t.size, b.log_every) == (101, pytest.approx(1000.0), 1001, 1)
-    assert not (tmp_path / "a" / "tracking_smc.png").exists()
-    assert (tmp_path / "b" / "tracking_smc.png").exists()
-    ja, jb = (json.loads((tmp_path / x / "tracking_smc.json").read_text()) for x in "ab")
+    assert not (tmp_path / "a" / "planar_3dof_tracking_smc.png").exists()
+    assert (tmp_path / "b" / "planar_3dof_tracking_smc.png").exists()
+    ja, jb = (json.loads((tmp_path / x / "planar_3dof_tracking_smc.json").read_text()) for x in "ab")
     assert ja["iae"] == jb["iae"] and ja["chattering"] == jb["chattering"] and ja["log_rate"] == 1000.0
-
-
-def test_a_run_off_the_fast_engine_says_so_in_one_line(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    """A run on the MuJoCo plant falls back to the reference engine, and standard error says why once."""
-    assert main(["run", "--plant", "mujoco", "--duration", "0.02", "--out", str(tmp_path), "--quiet"]) == 0
-    notes = [line for line in capsys.readouterr().err.splitlines() if "reference engine" in line]
-    assert len(notes) == 1 and "mujoco plant" in notes[0]
