@@ -44,6 +44,7 @@ from afsmc.model.fitted_motion import (
     cosine_around_home,
     pick_place_around_home,
 )
+from afsmc.model.grasp import Grasp
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.perturbed_urdf import perturbed_model_file, write_perturbed_urdf
 from afsmc.model.registry import load_robot, robot_names
@@ -78,6 +79,7 @@ __all__ = [
     "FuzzyReachingLaw",
     "FuzzySlidingModeControl",
     "GainSupervisor",
+    "Grasp",
     "InvalidParameterError",
     "Metrics",
     "MissingDependencyError",

@@ -239,3 +239,27 @@ def test_recorded_animation_has_one_key_per_frame(arm: RobotModel, short_run: Si
     expected = arm.frame_position(short_run.q[frames[-1]], "link3")
     tool = arm.frame_position(short_run.q[frames[-1]], "tool")
     np.testing.assert_allclose(link3.values[-1], (expected + tool) / 2.0, atol=1e-9)
+
+
+def test_the_payload_of_a_grasp_waits_is_carried_and_stays_put(arm: RobotModel) -> None:
+    """The cube sits at the pick pose before the pick, moves with the tool, and stays where it was placed."""
+    from afsmc import get_scenario
+    from afsmc.model.grasp import Grasp
+    from afsmc.visualization import build_scene, record_animation
+
+    scenario = get_scenario("pick-place-grasp").with_changes(grasp=Grasp(pick=0.2, place=0.6))
+    result = run_scenario(scenario, "afsmc", dt=1e-3, duration=1.0)
+    with MeshcatServer() as server:
+        scene = build_scene(server.visualizer(), result, arm)
+        animation = record_animation(scene, result)
+    clips = {clip_path.lower(): clip for clip_path, clip in animation.clips.items()}
+    cube = np.array(clips["/meshcat/afsmc/payload"].tracks["position"].values)
+    frames = frame_samples(result.t)
+    tool = np.array([arm.frame_position(result.q[i], "tool") for i in frames])
+    t = result.t[frames]
+    carried = (t >= 0.2) & (t < 0.6)
+    np.testing.assert_allclose(cube[carried], tool[carried], atol=1e-12)
+    pick, place = (arm.frame_position(result.q[np.searchsorted(result.t, x)], "tool") for x in (0.2, 0.6))
+    np.testing.assert_allclose(cube[t < 0.2], np.broadcast_to(pick, cube[t < 0.2].shape), atol=1e-12)
+    np.testing.assert_allclose(cube[t >= 0.6], np.broadcast_to(place, cube[t >= 0.6].shape), atol=1e-12)
+    assert not np.allclose(tool[t >= 0.6], place, atol=1e-4)  # the tool moves on without it

@@ -20,16 +20,18 @@ from typing import Any
 from afsmc.cli.plant_options import LOOP_OPTIONS, _flag, add_plant_options, digital_loop
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.validation import number
 from afsmc.design.paper import SCENARIOS, get_scenario
 from afsmc.design.scenario import DESIGN_MODES, GAIN_FIELDS, SUPERVISOR_SCALES, Scenario
 from afsmc.experiments.run_request import RunRequest
 from afsmc.experiments.runner import CONTROLLERS
+from afsmc.model.grasp import Grasp
 from afsmc.model.mismatch import ModelMismatch
 
 #: Options that change the scenario, by their argparse destination.
 SCENARIO_OPTIONS: tuple[str, ...] = (
     *("scenario", "duration", "design", "bandwidth", "supervisor_scale"),
-    *("payload", "payload_frame", "mass_scale", "torque_limits"),
+    *("payload", "payload_frame", "mass_scale", "grasp", "torque_limits"),
     *GAIN_FIELDS,
 )
 #: Options a replayed sweep row fixes (a row is replayed exactly).
@@ -75,6 +77,13 @@ def add_run_options(p: argparse.ArgumentParser, *, replay: bool) -> None:
     p.add_argument("--payload-frame", help="link carrying the payload (default: the end effector)")
     p.add_argument("--mass-scale", type=float, help="plant link masses x this factor (default 1)")
     p.add_argument(
+        "--grasp",
+        type=float,
+        metavar="SHARE",
+        help="the plant picks up a payload of SHARE x the arm's mass at 3 s and puts it down at 9 s "
+        "(default: the scenario's, 0.15 for pick-place-grasp; 0: none)",
+    )
+    p.add_argument(
         "--torque-limits",
         action=argparse.BooleanOptionalAction,
         help="saturate torques at the URDF's effort limits (default: where the URDF gives them)",
@@ -114,6 +123,11 @@ def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = No
         return scenario.with_changes(**changes)
     if args.payload_frame is not None and args.payload is None and mismatch.payload == 0.0:
         raise InvalidParameterError("--payload-frame", args.payload_frame, "given with --payload")
+    if args.grasp is not None:
+        share = number("--grasp", args.grasp, minimum=0.0)
+        changes["grasp"] = (
+            None if share == 0.0 else replace(scenario.grasp or Grasp(), share=share, mass=None)
+        )
     if any(getattr(args, f) is not None for f in ("payload", "payload_frame", "mass_scale")):
         changes["mismatch"] = ModelMismatch(
             mismatch.mass_scale if args.mass_scale is None else args.mass_scale,

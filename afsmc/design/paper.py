@@ -1,14 +1,21 @@
-"""The paper's two test cases (section VI) with its gains and its results (Tables 3 and 4).
+"""The paper's two test cases (section VI) with its gains and its results (Tables 3 and 4), and
+a pick-and-place that picks.
 
 The gains are the ``paper`` design: they apply on the paper's arm (the bundled
-``planar_3dof``) by default, and on any robot with ``design="paper"``.
+``planar_3dof``) by default, and on any robot with ``design="paper"``. The paper's
+pick-and-place carries nothing; ``pick-place-grasp`` is the same task with a payload picked
+up at 3 s and put down at 9 s (:class:`~afsmc.model.grasp.Grasp`), with the paper's
+pick-and-place gains and no table of the paper's to compare with.
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from afsmc.core.exceptions import UnknownNameError
-from afsmc.design.scenario import PaperValues, Scenario
+from afsmc.design.scenario import PaperValues, Scenario, paper_values
 from afsmc.model.fitted_motion import cosine_around_home, pick_place_around_home
+from afsmc.model.grasp import Grasp
 
 SCENARIOS: dict[str, Scenario] = {
     "tracking": Scenario(
@@ -52,6 +59,15 @@ SCENARIOS: dict[str, Scenario] = {
         ),
     ),
 }
+SCENARIOS["pick-place-grasp"] = replace(
+    SCENARIOS["pick-place"],
+    name="pick-place-grasp",
+    start="on-trajectory",
+    grasp=Grasp(),
+    paper=replace(paper_values(SCENARIOS["pick-place"]), iae={}, itae={}),
+)
+#: The scenarios the paper reports (Tables 3 and 4).
+PAPER_SCENARIOS = ("tracking", "pick-place")
 
 
 def get_scenario(name: str) -> Scenario:

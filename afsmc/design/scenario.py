@@ -19,6 +19,7 @@ from afsmc.core.types import Vector
 from afsmc.core.validation import choice, flag, number, one_or_per_joint, positive_float
 from afsmc.design.targets import DesignTargets
 from afsmc.model.actuators import Actuators
+from afsmc.model.grasp import Grasp
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory
@@ -88,6 +89,8 @@ class Scenario:
         friction: Joint friction of the plant; ``None`` for none.
         disturbance: Torque disturbance of the plant; ``None`` for none.
         mismatch: Plant parameters relative to the controller's model (eq. 4).
+        grasp: A payload the plant picks up and puts down during the run (unknown to the
+            controller and to the design); ``None`` for none.
         torque_limits: Saturate the plant's torque at the URDF's effort limits; ``None``:
             wherever the URDF gives one.
         actuators: Lag and torque noise of the plant's actuators (unknown to the design).
@@ -115,6 +118,7 @@ class Scenario:
     friction: Friction | None = Friction()
     disturbance: PaperDisturbance | None = PaperDisturbance()
     mismatch: ModelMismatch = ModelMismatch()
+    grasp: Grasp | None = None
     torque_limits: bool | None = None
     actuators: Actuators = Actuators()
     targets: DesignTargets = DesignTargets()
@@ -141,6 +145,7 @@ class Scenario:
         _instance("friction", self.friction, Friction, optional=True)
         _instance("disturbance", self.disturbance, PaperDisturbance, optional=True)
         _instance("mismatch", self.mismatch, ModelMismatch)
+        _instance("grasp", self.grasp, Grasp, optional=True)
         _instance("actuators", self.actuators, Actuators)
         _instance("targets", self.targets, DesignTargets)
 

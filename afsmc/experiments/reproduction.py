@@ -16,7 +16,7 @@ from pathlib import Path
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.files import output_folder, write_figure, write_text
 from afsmc.core.validation import positive_float, step_count, steps_per_period
-from afsmc.design.paper import SCENARIOS
+from afsmc.design.paper import PAPER_SCENARIOS, SCENARIOS
 from afsmc.experiments import realistic
 from afsmc.experiments.ablation import Ablation, findings, format_ablation, pareto_points, run_ablation
 from afsmc.experiments.comparison import (
@@ -113,7 +113,10 @@ def _write_report(
     ]
     tracking: Comparison | None = None
     ablations: list[Ablation] = []
-    scenarios = {name: s.with_changes(duration=s.duration * duration_scale) for name, s in SCENARIOS.items()}
+    scenarios = {
+        name: SCENARIOS[name].with_changes(duration=SCENARIOS[name].duration * duration_scale)
+        for name in PAPER_SCENARIOS
+    }
     for name, scenario in scenarios.items():
         comparison = compare(
             scenario, robot=robot, dt=dt, control_dt=control_dt, progress=_labelled(progress, name)

@@ -77,7 +77,8 @@ def build_controller(name: str, plan: Design) -> Controller:
 def build_plant(
     scenario: Scenario, plan: Design, plant_model: RobotModel | None = None, backend: str = "pinocchio"
 ) -> Plant:
-    """The uncertain plant of a design: its friction, disturbance and saturation, the scenario's mismatch.
+    """The uncertain plant of a design: its friction, disturbance and saturation, the scenario's mismatch
+    and grasp.
 
     ``plant_model`` is the plant's own model (e.g. a perturbed URDF file); ``None`` perturbs
     the nominal model in memory by the scenario's mismatch. ``backend`` is the physics
@@ -91,6 +92,7 @@ def build_plant(
         torque_limits=plan.torque_limits,
         actuators=scenario.actuators,
         model=plant_model,
+        grasp=scenario.grasp,
     )
 
 

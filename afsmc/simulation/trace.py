@@ -86,6 +86,7 @@ def finish(
             "plant_backend": plant.backend,
             "digital_loop": "ideal" if loop is None else loop.describe(),
             **verdict,
+            **({} if plant.grasp is None else {"grasp": plant.grasp.record(plant.robot)}),
             **info,
         },
         status=status,

@@ -21,8 +21,9 @@ from afsmc.core.validation import positive_float
 from afsmc.model.provenance import INFO_KEY, robot_from_record
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.result import SimulationResult
+from afsmc.visualization.payload import payload_view
 from afsmc.visualization.readout import time_labels
-from afsmc.visualization.scene import ArmScene, end_effector_path
+from afsmc.visualization.scene import ROOT, ArmScene, end_effector_path
 from afsmc.visualization.server import MeshcatServer
 
 #: Frames per second of live playback and of recorded animations.
@@ -97,7 +98,8 @@ def check_result(robot: RobotModel, result: SimulationResult) -> None:
 
 
 def show_result(scene: ArmScene, result: SimulationResult) -> ArmScene:
-    """Frame ``scene`` on ``result``'s whole motion, show its first sample and its desired path.
+    """Frame ``scene`` on ``result``'s whole motion, show its first sample and its desired path
+    (and the payload of its grasp, if it has one).
 
     The scene keeps its geometry, so a live viewer shows one run after another without
     sending the meshes again.
@@ -107,6 +109,9 @@ def show_result(scene: ArmScene, result: SimulationResult) -> ArmScene:
     shown = result.q if scene.ghost is None else np.concatenate([result.q, result.q_d])
     scene.frame(shown, paths=(desired, end_effector_path(scene.robot, result.q)))
     scene.display(result.q[0], result.q_d[0])
+    scene.payload = payload_view(scene.viewer, ROOT, scene.robot, result)
+    if scene.payload is not None:
+        scene.payload.show(0)
     scene.set_path(desired, desired=True)
     scene.set_path(result.q[:1])  # clears the traced path of an earlier run
     return scene
@@ -133,6 +138,8 @@ def record_animation(
     for k, i in enumerate(frames):
         with animation.at_frame(scene.viewer, k) as frame:
             scene.display(result.q[i], result.q_d[i], target=frame)
+            if scene.payload is not None:
+                scene.payload.show(int(i), target=frame)
             readout.show(k, target=frame)
     scene.set_path(end_effector_path(scene.robot, result.q))
     scene.viewer.set_animation(animation, play=True, repetitions=10**6 if loop else 1)
@@ -153,6 +160,8 @@ def play(
     start = time.monotonic()
     for k, i in enumerate(frames):
         scene.display(result.q[i], result.q_d[i])
+        if scene.payload is not None:
+            scene.payload.show(int(i))
         readout.show(k)
         if k % max(1, round(fps / 10)) == 0 or k == frames.size - 1:
             scene.set_path(path[: k + 1])

@@ -26,6 +26,7 @@ from afsmc.visualization.framing import (
     view_axes,
 )
 from afsmc.visualization.meshes import viewer_geometry
+from afsmc.visualization.payload import PayloadView
 from afsmc.visualization.readout import TimeReadout
 
 #: Colour of the ghost arm that follows q_d (RGBA, translucent).
@@ -109,6 +110,8 @@ class ArmScene:
         viewer["/Axes"].set_property("visible", grid)
         self.floor = floor
         self.readout: TimeReadout | None = None
+        #: The payload of the run shown, when it has a grasp (set by ``show_result``).
+        self.payload: PayloadView | None = None
         self.frame()
         self.display(robot.home, robot.home)
 

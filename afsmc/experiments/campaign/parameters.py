@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.sampling import Distribution
+from afsmc.model.grasp import Grasp
 from afsmc.model.uncertainty import Friction, PaperDisturbance
 
 
@@ -88,6 +89,10 @@ def _set_payload(s: Scenario, v: float) -> Scenario:
     return s.with_changes(mismatch=replace(s.mismatch, payload=v))
 
 
+def _set_grasp(s: Scenario, v: float) -> Scenario:
+    return s.with_changes(grasp=replace(s.grasp or Grasp(), mass=v))
+
+
 def _set_mass_scale(s: Scenario, v: float) -> Scenario:
     return s.with_changes(mismatch=replace(s.mismatch, mass_scale=v))
 
@@ -118,6 +123,13 @@ PARAMETERS: dict[str, UncertainParameter] = {
     for p in (
         UncertainParameter(
             "payload", "kg", "point mass at the end effector", 0.0, apply=_scenario(_set_payload)
+        ),
+        UncertainParameter(
+            "grasp_mass",
+            "kg",
+            "mass of the payload the plant picks up and puts down (the scenario's grasp, or at 3 s and 9 s)",
+            0.0,
+            apply=_scenario(_set_grasp),
         ),
         UncertainParameter(
             "mass_scale",

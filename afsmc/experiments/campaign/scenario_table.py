@@ -9,6 +9,7 @@
     kf_range = [4000.0, 7500.0]   # [N·m]
     kd = [20.0, 20.0, 15.0] # gains: one number, or one per joint
     mismatch = { mass_scale = 1.0, payload = 0.5 }   # payload [kg]
+    grasp = { share = 0.15, pick = 3.0, place = 9.0 } # a payload picked up and put down [s]
     friction = false        # no friction
     targets = { disturbance_fraction = 0.1 }   # what the design sizes against
 
@@ -29,14 +30,17 @@ from afsmc.design.targets import DesignTargets
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.toml_files import check_keys, reading
 from afsmc.model.actuators import Actuators
+from afsmc.model.grasp import Grasp
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.uncertainty import Friction, PaperDisturbance
 
-#: Sub-tables: the type each builds and its keys; ``false`` switches friction or disturbance off.
+#: Sub-tables: the type each builds and its keys; ``false`` switches friction, disturbance or a
+#: grasp off.
 SUBTABLES: dict[str, tuple[type, tuple[str, ...]]] = {
     "friction": (Friction, ("viscous", "coulomb", "scale")),
     "disturbance": (PaperDisturbance, ("scale", "peak")),
     "mismatch": (ModelMismatch, ("mass_scale", "payload", "payload_frame")),
+    "grasp": (Grasp, ("share", "mass", "pick", "place", "frame", "density")),
     "targets": (DesignTargets, tuple(f.name for f in fields(DesignTargets))),
     "actuators": (Actuators, ("lag", "noise", "seed")),
 }
@@ -86,10 +90,10 @@ def scenario_from_table(
 
 
 def _subtable(source: str, where: str, value: Any, kind: type, keys: tuple[str, ...]) -> Any:
-    if value is False and kind in (Friction, PaperDisturbance):
+    if value is False and kind in (Friction, PaperDisturbance, Grasp):
         return None
     if not isinstance(value, Mapping):
-        hint = "a table or false" if kind in (Friction, PaperDisturbance) else "a table"
+        hint = "a table or false" if kind in (Friction, PaperDisturbance, Grasp) else "a table"
         raise ConfigError(source, where, f"must be {hint}; got {value!r}")
     check_keys(source, where, value, keys)
     with reading(source, where):

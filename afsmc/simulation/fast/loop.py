@@ -45,8 +45,15 @@ def simulate_fast(
     """One run on the fast loop (``simulate(..., engine="fast")`` once the run is covered)."""
     kernel, arrays = _start([controller], [plant], [settings])
     joint = arrays.joint
-    forward = bound_forward_dynamics(plant.robot, joint[0, step.Q], joint[0, step.DQ], joint[0, step.LOAD])
+    dynamics = plant_dynamics(plant, settings, joint[0, step.Q], joint[0, step.DQ], joint[0, step.LOAD])
+    forward: Callable[[], object] = dynamics
     ddq = acceleration_buffer(plant.robot).reshape(1, plant.nv)
+    if plant.carrying is not None:  # q̈ comes from two models' buffers: copied into one
+        ddq = np.zeros((1, plant.nv))
+
+        def forward() -> None:
+            ddq[0] = dynamics()
+
     _loop(kernel, arrays, settings, (kernel.inverse_dynamics, kernel.u_eq), (forward, ddq), lambda: True)
     return _results(kernel, arrays, [plant], [settings], [check], [{"engine": "fast", **info}])[0]
 
@@ -66,7 +73,7 @@ def simulate_batch(
     inverse = partial(batch_rnea, x[law.X_Q], x[law.X_DQ], x[law.X_AREF], u_eq)
     running = list(range(len(plants)))
     calls = [
-        bound_forward_dynamics(plant.robot, joint[r, step.Q], joint[r, step.DQ], joint[r, step.LOAD])
+        plant_dynamics(plant, settings[r], joint[r, step.Q], joint[r, step.DQ], joint[r, step.LOAD])
         for r, plant in enumerate(plants)
     ]
 
@@ -83,6 +90,22 @@ def simulate_batch(
     _loop(kernel, arrays, settings[0], (inverse, u_eq), (forward, ddq), stopped)
     batch = {"engine": "fast", "lockstep": len(plants)}
     return _results(kernel, arrays, plants, settings, checks, [{**batch, **info} for info in infos])
+
+
+def plant_dynamics(
+    plant: Plant, settings: LoopSettings, q: Vector, v: Vector, tau: Vector
+) -> Callable[[], Vector]:
+    """The run's ABA, called once per physics step in order, at the current q, q̇ and τ.
+
+    Without a grasp it is Pinocchio's call on the plant's model; with one, the k-th call
+    runs on the model of step k (:meth:`~afsmc.simulation.plants.plant.Plant.model_at`).
+    """
+    free = bound_forward_dynamics(plant.robot, q, v, tau)
+    if plant.carrying is None:
+        return free
+    carrying = bound_forward_dynamics(plant.carrying, q, v, tau)
+    calls = iter([carrying if plant.model_at(float(t)) is plant.carrying else free for t in settings.times])
+    return lambda: next(calls)()
 
 
 def _start(

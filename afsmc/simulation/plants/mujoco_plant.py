@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from afsmc.core.exceptions import ModelLoadError
+from afsmc.core.exceptions import InvalidParameterError, ModelLoadError
 from afsmc.core.types import Vector
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
@@ -36,12 +36,17 @@ class MujocoPlant(Plant):
     Raises:
         MissingDependencyError: mujoco is not installed (the message has the install hint).
         ModelLoadError: MuJoCo cannot compile the URDF, or its joints differ from the robot's.
+        InvalidParameterError: A grasp (only the Pinocchio plant picks payloads up).
     """
 
     backend = "mujoco"
     has_native_step = True
 
     def _prepare(self, robot: RobotModel, model: RobotModel | None) -> None:
+        if self.grasp is not None:
+            raise InvalidParameterError(
+                "grasp", self.grasp, "no grasp on the mujoco plant (the pinocchio one has it)"
+            )
         self._mj = import_mujoco()
         source = model or robot
         self.mj_model = mujoco_model(source, ModelMismatch() if model is not None else self.mismatch)

@@ -17,6 +17,7 @@ import numpy as np
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.model.actuators import Actuators
+from afsmc.model.grasp import Grasp
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
 from afsmc.model.uncertainty import Friction, PaperDisturbance
@@ -35,6 +36,7 @@ class Plant(ABC):
         model: The plant's own model (e.g. loaded from a perturbed URDF written by
             :func:`afsmc.model.perturbed_urdf.write_perturbed_urdf`); overrides ``mismatch``'s
             in-memory copy.
+        grasp: A payload picked up and put down during the run; ``None`` for none.
     """
 
     #: Name of the physics engine (see :data:`afsmc.simulation.plants.PLANT_BACKENDS`).
@@ -52,6 +54,7 @@ class Plant(ABC):
         torque_limits: bool = False,
         actuators: Actuators = Actuators(),
         model: RobotModel | None = None,
+        grasp: Grasp | None = None,
     ) -> None:
         if model is not None and model.nv != robot.nv:
             raise InvalidParameterError(
@@ -63,6 +66,10 @@ class Plant(ABC):
         self.friction = friction
         self.disturbance = disturbance
         self.mismatch = mismatch
+        #: The grasp with its mass and frame on this robot (``None`` without one).
+        self.grasp = None if grasp is None else grasp.on(robot)
+        #: The plant's model while it carries the grasp's payload (``None`` without a grasp).
+        self.carrying = None if self.grasp is None else self.grasp.carrying(robot, self.robot)
         self._no_torque = np.zeros(robot.nv)
         if actuators.joints not in (None, robot.nv):
             raise InvalidParameterError(
@@ -82,6 +89,12 @@ class Plant(ABC):
 
     def _prepare(self, robot: RobotModel, model: RobotModel | None) -> None:  # noqa: B027 - optional hook
         """Set up the engine once the shared parts are in place (nothing for most engines)."""
+
+    def model_at(self, t: float) -> RobotModel:
+        """The plant's model at time ``t`` [s]: :attr:`carrying` while the grasp holds its payload."""
+        if self.carrying is not None and self.grasp is not None and self.grasp.carried(t):
+            return self.carrying
+        return self.robot
 
     @property
     def nv(self) -> int:
@@ -137,6 +150,8 @@ class Plant(ABC):
     def describe(self) -> str:
         """One-line description for reports."""
         parts = [self.mismatch.describe()]
+        if self.grasp is not None:
+            parts.append(f"grasp of a {self.grasp.describe(self.robot)}")
         parts.append("no friction" if self.friction is None else self.friction.describe())
         if self.torque_limit is not None:
             parts.append("torque saturation at the effort limits")
