@@ -22,7 +22,7 @@ from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import number
 from afsmc.design.paper import SCENARIOS, get_scenario
-from afsmc.design.scenario import DESIGN_MODES, GAIN_FIELDS, SUPERVISOR_SCALES, Scenario
+from afsmc.design.scenario import DESIGN_MODES, GAIN_FIELDS, SUPERVISOR_SCALES, SUPERVISORS, Scenario
 from afsmc.experiments.run_request import RunRequest
 from afsmc.experiments.runner import CONTROLLERS
 from afsmc.model.grasp import Grasp
@@ -30,7 +30,7 @@ from afsmc.model.mismatch import ModelMismatch
 
 #: Options that change the scenario, by their argparse destination.
 SCENARIO_OPTIONS: tuple[str, ...] = (
-    *("scenario", "duration", "design", "bandwidth", "supervisor_scale"),
+    *("scenario", "duration", "design", "bandwidth", "supervisor_scale", "supervisor"),
     *("payload", "payload_frame", "mass_scale", "grasp", "torque_limits"),
     *GAIN_FIELDS,
 )
@@ -58,6 +58,12 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
         "--supervisor-scale",
         choices=list(SUPERVISOR_SCALES),
         help="supervisor input scales: from the error bound, or the paper's ±0.01 (default derived)",
+    )
+    p.add_argument(
+        "--supervisor",
+        choices=list(SUPERVISORS),
+        help="AFSMC's supervisor: the gain from e and the reaching torque's chattering, or the paper's "
+        "Table 2 from e and ė (default frontier)",
     )
     for name in GAIN_FIELDS:
         flag, what = _flag(name), f"{name}: a number or one per joint (a,b,...)"
@@ -111,7 +117,7 @@ def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = No
     changes: dict[str, Any] = {
         f: _gains(f, getattr(args, f)) for f in GAIN_FIELDS if getattr(args, f) is not None
     }
-    for name in ("duration", "design", "supervisor_scale"):
+    for name in ("duration", "design", "supervisor_scale", "supervisor"):
         if getattr(args, name, None) is not None:
             changes[name] = getattr(args, name)
     if getattr(args, "bandwidth", None) is not None:

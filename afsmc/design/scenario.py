@@ -32,6 +32,9 @@ START_RULES = ("on-trajectory", "home")
 DESIGN_MODES = ("auto", "paper", "derived")
 #: Scales of the supervisor's inputs: derived from the error bound, or the paper's ±0.01.
 SUPERVISOR_SCALES = ("derived", "paper")
+#: The supervisor's rules: the gain from e and the reaching torque's chattering (designed for
+#: the fixed-gain frontier), or from e and ė (the paper's Table 2).
+SUPERVISORS = ("frontier", "paper")
 #: Gains that are one positive number or one per joint.
 GAIN_FIELDS = ("kp", "ki", "kd", "k_r", "k_f")
 #: Optional positive numbers (``None``: from the design).
@@ -82,6 +85,8 @@ class Scenario:
         error_rate_scale: Half-width Ė of its ė universe [rad/s], one or per joint.
         supervisor_scale: Where E and Ė come from when not given: ``"derived"`` (the
             error bound of the design) or ``"paper"`` (±0.01).
+        supervisor: AFSMC's supervisor: ``"frontier"`` (K_f from e and the chattering of
+            the reaching torque) or ``"paper"`` (Table 2, from e and ė).
         loop_gain: ρ, the per-period loop gain of the reaching law's s channel at the
             largest gain; ``None``: the design's rule (it depends on the delay).
         rate_loop_gain: ρ_ṡ, the static loop gain of its ṡ channel.
@@ -112,6 +117,7 @@ class Scenario:
     error_scale: Gain | None = None
     error_rate_scale: Gain | None = None
     supervisor_scale: str = "derived"
+    supervisor: str = "frontier"
     loop_gain: float | None = None
     rate_loop_gain: float | None = None
     rate_filter_time: float | None = None
@@ -140,6 +146,7 @@ class Scenario:
         choice("start", self.start, START_RULES)
         choice("design", self.design, DESIGN_MODES)
         choice("supervisor_scale", self.supervisor_scale, SUPERVISOR_SCALES)
+        choice("supervisor", self.supervisor, SUPERVISORS)
         if self.torque_limits is not None:
             flag("torque_limits", self.torque_limits)
         _instance("friction", self.friction, Friction, optional=True)

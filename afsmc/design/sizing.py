@@ -44,6 +44,7 @@ from afsmc.design.normalization import (
     spectral_loop_gain,
 )
 from afsmc.design.scenario import Scenario
+from afsmc.fuzzy import frontier_supervisor
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.fitted_motion import peak_torque
 from afsmc.model.robot import RobotModel
@@ -79,7 +80,12 @@ class Design:
         surface_scale, rate_scale: S and Ṡ of the fuzzy reaching law.
         error_scale, error_rate_scale: E [rad] and Ė [rad/s] of the supervisor's inputs.
         supervisor_scale: ``"derived"`` or ``"paper"``: where E and Ė came from.
-        gain_filter_time: Time constant of the supervisor's gain filter [s].
+        supervisor_rules: ``"frontier"`` (gain from e and the reaching torque's chattering)
+            or ``"paper"`` (Table 2, from e and ė).
+        chattering_scale: C, the chattering allowance of the frontier supervisor: ν_c times
+            the torque variation the task needs [N·m/s].
+        gain_filter_time: Time constant of the supervisor's gain filter (and of its
+            chattering's) [s].
         friction, disturbance: The plant's unmodelled torques.
         torque_limits: Whether the plant saturates at ``effort``.
         effort: τ̄, the effort limit [N·m] (assumed where the URDF gives none).
@@ -118,6 +124,8 @@ class Design:
     error_scale: Vector
     error_rate_scale: Vector
     supervisor_scale: str
+    supervisor_rules: str
+    chattering_scale: Vector
     gain_filter_time: float
     friction: Friction | None
     disturbance: PaperDisturbance | None
@@ -156,13 +164,16 @@ class Design:
         return FuzzyReachingLaw(self.surface_scale, self.rate_scale, self.robot.nv)
 
     def supervisor(self) -> GainSupervisor:
-        """The gain supervisor with this design's scales, range and filter."""
+        """The gain supervisor with this design's rules, scales, range and filters."""
+        scales = (self.error_scale, self.error_rate_scale, (self.kf_low, self.kf_high), self.robot.nv)
+        if self.supervisor_rules == "paper":
+            return GainSupervisor(*scales, self.gain_filter_time)
         return GainSupervisor(
-            self.error_scale,
-            self.error_rate_scale,
-            (self.kf_low, self.kf_high),
-            self.robot.nv,
+            *scales,
             self.gain_filter_time,
+            frontier_supervisor(),
+            chattering_scale=self.chattering_scale,
+            chattering_filter_time=self.gain_filter_time,
         )
 
 
@@ -223,13 +234,14 @@ def design(
     predicted = None
     if loop.velocity == "observer":  # each joint's observer bandwidth by the error it lets through
         predicted = ErrorPrediction(robot, conditions, k_f, control_dt, scenario.duration, loop.delay)
+    variation = task_variation(robot, trajectory, friction, disturbance, scenario.duration)
     scales = size_reaching_law(
         gains.kd * normalized_gain * mobility * radius,
         gains,
         normalized_gain,
         noise_allowance(
             np.maximum(budget, 1e-9 * conditions.effort),
-            task_variation(robot, trajectory, friction, disturbance, scenario.duration),
+            variation,
             control_dt,
             targets.noise_fraction,
             targets.noise_variation_fraction,
@@ -277,6 +289,8 @@ def design(
         error_scale=error_scale,
         error_rate_scale=error_rate_scale,
         supervisor_scale="given" if scenario.error_scale is not None else scenario.supervisor_scale,
+        supervisor_rules=scenario.supervisor,
+        chattering_scale=targets.noise_variation_fraction * np.maximum(variation, 1e-9 * conditions.effort),
         gain_filter_time=float(np.max(gains.kd / gains.kp)),
         friction=conditions.friction,
         disturbance=conditions.disturbance,

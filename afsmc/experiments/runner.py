@@ -101,6 +101,7 @@ def design_record(plan: Design) -> dict[str, object]:
     return {
         "design": plan.mode,
         "supervisor_scale": plan.supervisor_scale,
+        "supervisor": plan.supervisor_rules,
         "bandwidth": plan.bandwidth.tolist(),
         "loop_gain": plan.loop_gain,
         "loop_bandwidth": plan.loop_bandwidth.tolist(),

@@ -16,11 +16,13 @@ The general engine, one concept per module:
 
 The paper's two systems, compiled for the controllers' hot path, in :mod:`afsmc.fuzzy.paper`:
 :class:`FuzzySystem` (:class:`TriangularPartition` inputs, a :class:`RuleTable`),
-:func:`reaching_law`, :func:`supervisor`, :data:`PAPER_SYSTEMS`.
+:func:`reaching_law`, :func:`supervisor`, :data:`PAPER_SYSTEMS`; and the supervisor designed
+for the fixed-gain frontier, :func:`frontier_supervisor` (:mod:`~afsmc.fuzzy.frontier_supervisor`).
 """
 
 from afsmc.fuzzy.explain import Explanation
 from afsmc.fuzzy.fis import FisWarning, format_fis, parse_fis, read_fis, write_fis
+from afsmc.fuzzy.frontier_supervisor import CHATTERING_TERMS, FRONTIER_SUPERVISOR_TABLE, frontier_supervisor
 from afsmc.fuzzy.fuzzification import Fuzzifier
 from afsmc.fuzzy.mamdani import MamdaniSystem
 from afsmc.fuzzy.membership import (
@@ -63,6 +65,8 @@ from afsmc.fuzzy.sugeno import Linear, SugenoOutput, SugenoSystem
 from afsmc.fuzzy.variable import Variable
 
 __all__ = [
+    "CHATTERING_TERMS",
+    "FRONTIER_SUPERVISOR_TABLE",
     "GAIN_TERMS",
     "MEMBERSHIP_TYPES",
     "PAPER_SYSTEMS",
@@ -101,6 +105,7 @@ __all__ = [
     "ZCurve",
     "automf",
     "format_fis",
+    "frontier_supervisor",
     "membership_function",
     "paper_system",
     "parse_fis",

@@ -9,7 +9,7 @@ from afsmc.core.types import Vector
 
 
 class AdaptiveFuzzySlidingModeControl(Controller):
-    """τ = u_eq + K_f(e, ė) u_f(s, ṡ): Table 1's reaching law, Table 2's gain per joint.
+    """τ = u_eq + K_f u_f(s, ṡ): Table 1's reaching law, the supervisor's gain per joint.
 
     Args:
         tracking: The model, motion and sliding surface.
@@ -33,4 +33,6 @@ class AdaptiveFuzzySlidingModeControl(Controller):
 
     def reaching(self, t: float, s: Vector, s_rate: Vector, e: Vector, de: Vector) -> tuple[Vector, Vector]:
         k_f = self.supervisor(t, e, de)
-        return k_f * self.reaching_law(s, s_rate), k_f
+        u_r = k_f * self.reaching_law(s, s_rate)
+        self.supervisor.observe(u_r)
+        return u_r, k_f

@@ -34,19 +34,22 @@ CTC, SMC, SMC_BL, FSMC, AFSMC, STA, DOB = range(7)
 COSINE, TANH = range(2)
 
 # Per-joint fields: parameters, then state. GAIN is K_r, K_f, α (STA) or K_r (DOB);
-# INTEGRAL_GAIN is β (STA); BANDWIDTH ℓ and INJECTION ℓ/b̂ are the observer's (DOB).
+# INTEGRAL_GAIN is β (STA); BANDWIDTH ℓ and INJECTION ℓ/b̂ are the observer's (DOB); INV_C is
+# 1/C of a supervisor whose second input is the chattering.
 KP, KI, KD, GAIN, INV_LAYER, INV_S, INV_RATE, INV_E, INV_DE, LOW, SPAN = range(11)
-HOME, FACTOR, AMPLITUDE, OFFSET, INTEGRAL_GAIN, BANDWIDTH, INJECTION = range(11, 18)
-# LAW_STATE is the STA's integral v or the observer's z; ESTIMATE is Δ̂, LAST_U the previous u_r.
-INTEGRAL, RATE, LAST_S, FILTERED, E, DE, LAW_STATE, ESTIMATE, LAST_U = range(18, 27)
-JOINT_FIELDS = 27
+HOME, FACTOR, AMPLITUDE, OFFSET, INTEGRAL_GAIN, BANDWIDTH, INJECTION, INV_C = range(11, 19)
+# LAW_STATE is the STA's integral v or the observer's z; ESTIMATE is Δ̂, LAST_U the previous u_r;
+# CHATTER is the supervisor's low-passed |Δu_r|/h.
+INTEGRAL, RATE, LAST_S, FILTERED, E, DE, LAW_STATE, ESTIMATE, LAST_U, CHATTER = range(19, 29)
+JOINT_FIELDS = 29
 
 # Per-run fields: parameters, the two fuzzy grids (6 numbers each), then state.
+# CHATTER_FILTER is the time constant of the supervisor's chattering (0: its second input is ė).
 KIND, TRAJECTORY, HOMED, RATE_FILTER, GAIN_FILTER, OMEGA, SHARPNESS = range(7)
-REACHING_GRID, SUPERVISOR_GRID = 7, 13
+REACHING_GRID, SUPERVISOR_GRID, CHATTER_FILTER = 7, 13, 19
 # LAW_T, LAW_STARTED: the reaching law's own clock (the supervisor's, the STA's, the observer's).
-ACTIVE, STARTED, LAST_T, LAW_STARTED, LAW_T = range(19, 24)
-RUN_FIELDS = 24
+ACTIVE, STARTED, LAST_T, LAW_STARTED, LAW_T = range(20, 25)
+RUN_FIELDS = 25
 #: Systems of ``cells``: the reaching law and the supervisor.
 REACHING, SUPERVISOR = 0, 1
 
@@ -177,6 +180,8 @@ def react(t: float, joint: Vector, run: Vector, cells: Vector, u_eq: Vector, sig
             stepped = run[r, LAW_STARTED] != 0.0
             filtered = stepped and run[r, GAIN_FILTER] != 0.0
             coefficient = h / (run[r, GAIN_FILTER] + h)
+            chattering = run[r, CHATTER_FILTER] != 0.0
+            chatter_coefficient = h / (run[r, CHATTER_FILTER] + h)
             run[r, LAW_T] = t
             run[r, LAW_STARTED] = 1.0
         for j in range(joint.shape[2]):
@@ -214,8 +219,12 @@ def react(t: float, joint: Vector, run: Vector, cells: Vector, u_eq: Vector, sig
                 if kind == FSMC:
                     gain = joint[r, GAIN, j]
                 else:
-                    e, de = joint[r, E, j] * joint[r, INV_E, j], joint[r, DE, j] * joint[r, INV_DE, j]
-                    sup = _grid(run, cells, r, SUPERVISOR, e, de)
+                    e = joint[r, E, j] * joint[r, INV_E, j]
+                    if chattering:
+                        second = joint[r, CHATTER, j] * joint[r, INV_C, j]
+                    else:
+                        second = joint[r, DE, j] * joint[r, INV_DE, j]
+                    sup = _grid(run, cells, r, SUPERVISOR, e, second)
                     target = joint[r, LOW, j] + joint[r, SPAN, j] * sup
                     if filtered:
                         previous = joint[r, FILTERED, j]
@@ -223,6 +232,12 @@ def react(t: float, joint: Vector, run: Vector, cells: Vector, u_eq: Vector, sig
                     joint[r, FILTERED, j] = target
                     gain = target
                 u_r = gain * _grid(run, cells, r, REACHING, x, y)
+                if kind == AFSMC and chattering:
+                    if stepped and h > 0.0:
+                        rate = abs(u_r - joint[r, LAST_U, j]) / h
+                        c = joint[r, CHATTER, j]
+                        joint[r, CHATTER, j] = c + chatter_coefficient * (rate - c)
+                    joint[r, LAST_U, j] = u_r
             signals[X_GAIN, r, j] = gain
             signals[X_UR, r, j] = u_r
             signals[X_COMMAND, r, j] = u_eq[r, j] + u_r

@@ -150,6 +150,9 @@ def pack(controller: Controller, r: int, joint: Vector, run: Vector, cells: Vect
         supervisor = controller.supervisor
         joint[r, law.INV_E] = 1.0 / supervisor.error_scale
         joint[r, law.INV_DE] = 1.0 / supervisor.error_rate_scale
+        if supervisor.chattering_scale is not None:
+            joint[r, law.INV_C] = 1.0 / supervisor.chattering_scale
+            run[r, law.CHATTER_FILTER] = supervisor.chattering_filter_time
         joint[r, law.LOW] = supervisor.gain_low
         joint[r, law.SPAN] = supervisor.gain_high - supervisor.gain_low
         run[r, law.GAIN_FILTER] = supervisor.filter_time

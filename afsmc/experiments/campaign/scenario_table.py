@@ -58,6 +58,7 @@ FIELDS = (
     "error_scale",
     "error_rate_scale",
     "supervisor_scale",
+    "supervisor",
     "loop_gain",
     "rate_loop_gain",
     "rate_filter_time",
