@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -131,20 +131,5 @@ def plot_error_log(results: Sequence[SimulationResult]) -> Figure:
     axes[-1, 0].set_xlabel("t [s]")
     if note:
         fig.suptitle("|e|" + note)
-    fig.tight_layout()
-    return fig
-
-
-def plot_pareto(points: Mapping[str, tuple[float, float]], title: str = "") -> Figure:
-    """IAE against chattering, one labelled point per controller and gain (log-log)."""
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    for label, (error, chattering) in points.items():
-        ax.loglog(chattering, error, "o")
-        ax.annotate(label, (chattering, error), textcoords="offset points", xytext=(5, 4), fontsize=8)
-    ax.set_xlabel("Σ chattering of u_r over joints [N·m/s]")
-    ax.set_ylabel("Σ IAE over joints [rad·s]")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.set_title(title or "IAE against chattering")
     fig.tight_layout()
     return fig

@@ -1,10 +1,13 @@
-"""`afsmc reproduce`: the paper's comparison, the ablation, the fuzzy systems and realistic loops.
+"""`afsmc reproduce`: the paper's comparison, the fixed-gain frontier, the fuzzy systems and realistic loops.
 
 Sections of ``report.md``:
 
-1. each paper scenario on the planar arm with the paper's gains, our IAE and ITAE beside
-   Tables 3 and 4, whether its orderings hold, and figures like Figs. 12-16;
-2. the ablation of each scenario (FSMC at fixed gains beside AFSMC) with a Pareto plot;
+1. each paper scenario on the planar arm with the paper's gains and the paper's supervisor
+   (Table 2), our IAE and ITAE beside Tables 3 and 4, whether its orderings hold, and figures
+   like Figs. 12-16;
+2. the fixed-gain frontier of each setting (tracking, pick-and-place, the grasp, the grasp and
+   tracking on a realistic loop): FSMC at fixed gains beside AFSMC with either supervisor and
+   FSMC at its mean gain, with a figure per setting;
 3. the fuzzy systems' control surfaces (Figs. 5 and 10);
 4. the controllers on realistic 1 kHz loops, on the planar arm, ur5 and panda.
 """
@@ -14,11 +17,11 @@ from __future__ import annotations
 from pathlib import Path
 
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.files import output_folder, write_figure, write_text
+from afsmc.core.files import output_folder, write_text
 from afsmc.core.validation import positive_float, step_count, steps_per_period
 from afsmc.design.paper import PAPER_SCENARIOS, SCENARIOS
+from afsmc.design.scenario import Scenario
 from afsmc.experiments import realistic
-from afsmc.experiments.ablation import Ablation, findings, format_ablation, pareto_points, run_ablation
 from afsmc.experiments.comparison import (
     Comparison,
     Progress,
@@ -27,6 +30,8 @@ from afsmc.experiments.comparison import (
     format_table,
     save_figures,
 )
+from afsmc.experiments.frontier import SETTINGS as FRONTIER_SETTINGS
+from afsmc.experiments.frontier import frontier_section, run_frontier
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
@@ -107,29 +112,31 @@ def _write_report(
         "IAE/ITAE are integrals over time; the `Σ@1ms` rows are the paper's per-sample sums "
         "(no dt) at a 1 ms sample time. The paper's robot parameters are unknown, so its absolute "
         "numbers cannot be matched: compare orderings and ratios. Chattering is the total "
-        "variation of τ per second (it includes the smooth variation of u_eq); the ablation also "
-        "gives that of the reaching torque u_r alone.",
+        "variation of τ per second (it includes the smooth variation of u_eq); the frontier "
+        "uses that of the reaching torque u_r alone. AFSMC in the paper's tables is the paper's, "
+        "with Table 2's supervisor.",
         "",
     ]
     tracking: Comparison | None = None
-    ablations: list[Ablation] = []
-    scenarios = {
-        name: SCENARIOS[name].with_changes(duration=SCENARIOS[name].duration * duration_scale)
-        for name in PAPER_SCENARIOS
-    }
+    scenarios = {name: _scaled(SCENARIOS[name], duration_scale) for name in PAPER_SCENARIOS}
     for name, scenario in scenarios.items():
         comparison = compare(
-            scenario, robot=robot, dt=dt, control_dt=control_dt, progress=_labelled(progress, name)
+            scenario.with_changes(supervisor="paper"),
+            robot=robot,
+            dt=dt,
+            control_dt=control_dt,
+            progress=_labelled(progress, name),
         )
         tracking = tracking or comparison
         sections += paper_section(comparison, out)
-        ablation_progress = _labelled(progress, f"{name} ablation")
-        ablations.append(
-            run_ablation(
-                scenario, robot, dt, control_dt, progress=ablation_progress, known=comparison.results
-            )
+    frontier_progress = _labelled(progress, "frontier")
+    frontiers = [
+        run_frontier(
+            s, robot, dt, scenario=_scaled(SCENARIOS[s.scenario], duration_scale), progress=frontier_progress
         )
-    sections += ablation_section(ablations, out)
+        for s in FRONTIER_SETTINGS
+    ]
+    sections += frontier_section(frontiers, out)
     sections += surfaces_section(tracking, out)
     if realistic_loops:
         loops = None if loop is None else {"given loop": loop}
@@ -140,6 +147,11 @@ def _write_report(
         ]
         sections += realistic.section(comparisons, dt, loops)
     return write_text(out / "report.md", "\n".join(sections))
+
+
+def _scaled(scenario: Scenario, duration_scale: float) -> Scenario:
+    """``scenario`` with its duration times ``duration_scale``."""
+    return scenario.with_changes(duration=scenario.duration * duration_scale)
 
 
 def _labelled(progress: Progress | None, prefix: str) -> Progress | None:
@@ -167,36 +179,6 @@ def paper_section(comparison: Comparison, out: Path) -> list[str]:
         *[f"![{p.stem}]({p.name})" for p in figures],
         "",
     ]
-
-
-def ablation_section(ablations: list[Ablation], out: Path) -> list[str]:
-    """Each scenario's ablation table, what it says, and its Pareto plot."""
-    from afsmc.analysis.plotting import plot_pareto
-
-    lines = [
-        "## Where AFSMC's advantage comes from",
-        "",
-        "FSMC at fixed gains across the supervisor's range beside AFSMC, all with the same "
-        "normalization S, Ṡ (sized so that the loop is stable at the largest gain): the ends "
-        "of the range, its middle and the paper's K_f. AFSMC runs with its input scales derived "
-        "from the error bound (the default) and with the paper's ±0.01.",
-        "",
-    ]
-    for ablation in ablations:
-        name = ablation.scenario.name
-        figure = plot_pareto(pareto_points(ablation), f"{name}: IAE against chattering of u_r")
-        path = write_figure(out / f"{name.replace('-', '_')}_pareto.png", figure, close=True)
-        lines += [
-            f"### {name}",
-            "",
-            format_ablation(ablation),
-            "",
-            *findings(ablation),
-            "",
-            f"![pareto]({path.name})",
-            "",
-        ]
-    return lines
 
 
 def surfaces_section(tracking: Comparison | None, out: Path) -> list[str]:
