@@ -134,7 +134,7 @@ def test_reproduce_names_the_section_of_each_run_and_writes_no_nan(tmp_path: Pat
         tmp_path, duration_scale=0.01, progress=lambda name, _: names.append(name), realistic_loops=False
     )
     assert len(names) == len(set(names)) and "tracking: smc" in names and "pick-place: smc" in names
-    assert any(name.startswith("tracking ablation: ") for name in names)
+    assert any(name.startswith("frontier: pick-and-place with the grasp: FSMC K_f = ") for name in names)
     text = path.read_text().lower()
     assert " nan" not in text and " inf" not in text and "nan %" not in text
 

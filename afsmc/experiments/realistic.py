@@ -103,7 +103,9 @@ def section(
         f"compared with the same 1 kHz loop given the exact state. The loops: {described}. "
         "The design knows the loop: it sizes S, Ṡ and the estimator for its delay and noise "
         "(docs/decisions.md). Ratios are per joint; the project's requirement for FSMC and AFSMC "
-        "is IAE at most 3 times and chattering at most 5 times the exact-state loop's.",
+        "is IAE at most 3 times and chattering at most 5 times the exact-state loop's. AFSMC runs the "
+        "scenario's supervisor (Table 2 in the report; the frontier section has the frontier supervisor "
+        "on this loop).",
         "",
     ]
     for comparison in comparisons:

@@ -4,7 +4,7 @@ Sections of ``report.md``:
 
 1. each paper scenario on the planar arm with the paper's gains and the paper's supervisor
    (Table 2), our IAE and ITAE beside Tables 3 and 4, whether its orderings hold, and figures
-   like Figs. 12-16;
+   like Figs. 12-16 (the realistic section, 4., runs the same AFSMC);
 2. the fixed-gain frontier of each setting (tracking, pick-and-place, the grasp, the grasp and
    tracking on a realistic loop): FSMC at fixed gains beside AFSMC with either supervisor and
    FSMC at its mean gain, with a figure per setting;
@@ -118,10 +118,13 @@ def _write_report(
         "",
     ]
     tracking: Comparison | None = None
-    scenarios = {name: _scaled(SCENARIOS[name], duration_scale) for name in PAPER_SCENARIOS}
+    scenarios = {
+        name: _scaled(SCENARIOS[name], duration_scale).with_changes(supervisor="paper")
+        for name in PAPER_SCENARIOS
+    }
     for name, scenario in scenarios.items():
         comparison = compare(
-            scenario.with_changes(supervisor="paper"),
+            scenario,
             robot=robot,
             dt=dt,
             control_dt=control_dt,

@@ -136,12 +136,15 @@ def plot_frontier(frontier: Frontier) -> Figure:
     columns = fixed_iae.shape[1]
     fig, axes = plt.subplots(1, columns, figsize=(3.2 * columns, 3.4), squeeze=False)
     for j, ax in enumerate(axes[0]):
-        ax.loglog(fixed_chattering[:, j], fixed_iae[:, j], "o-", color="0.4", ms=3, label="FSMC, fixed K_f")
-        for marker, (point, at_mean) in zip("s^", frontier.adaptive.values(), strict=False):
+        sweep = len(frontier.fixed)
+        label = "FSMC, fixed K_f" if j == 0 else None
+        ax.loglog(fixed_chattering[:sweep, j], fixed_iae[:sweep, j], "o-", color="0.4", ms=3, label=label)
+        for k, (point, at_mean) in enumerate(frontier.adaptive.values()):
             for p, fill in ((point, None), (at_mean, "none")):
                 iae = p.iae.sum() if j == columns - 1 else p.iae[j]
                 chattering = p.chattering.sum() if j == columns - 1 else p.chattering[j]
-                ax.loglog(chattering, iae, marker, mfc=fill, ms=7, label=p.label if j == 0 else None)
+                style = {"color": f"C{k}", "mfc": fill, "ms": 7, "label": p.label if j == 0 else None}
+                ax.loglog(chattering, iae, "s^v"[k % 3], **style)
         ax.set_title("Σ over joints" if j == columns - 1 else f"joint {j + 1}", fontsize=9)
         ax.set_xlabel("chattering of u_r [N·m/s]", fontsize=8)
         ax.grid(True, which="both", alpha=0.3)
