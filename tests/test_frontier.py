@@ -99,3 +99,11 @@ def test_against_its_own_mean_gain_it_chatters_less(claimed: dict[str, Frontier]
     point, at_mean = claimed[label].adaptive["frontier"]
     v = verdict(claimed[label], "frontier")
     assert np.all(v.chattering_ratio < 1.0) and point.iae.sum() < at_mean.iae.sum(), v
+
+
+def test_in_tracking_with_the_exact_state_no_supervisor_beats_the_top_gain() -> None:
+    """Tracking's chattering hardly depends on K: neither supervisor is outside, K_high has the least IAE."""
+    frontier = run_frontier(SETTINGS[0], points=CLAIM_POINTS)
+    assert not any(verdict(frontier, name).outside[-1] for name in frontier.adaptive)
+    top = frontier.fixed[-1].iae.sum()
+    assert all(point.iae.sum() > top for point, _ in frontier.adaptive.values())

@@ -137,3 +137,14 @@ def test_the_grasp_option_changes_the_share_or_removes_it() -> None:
         parser.parse_args(["run", "--scenario", "pick-place-grasp", "--grasp", "0"])
     )
     assert none.grasp is None
+
+
+def test_a_leaderboard_point_on_the_grasp_scenario_carries_the_cube() -> None:
+    """With ``base = "pick-place-grasp"`` a leaderboard point picks the cube up, its perturbation aside."""
+    from afsmc.experiments.leaderboard.runs import BoardSetup, PointSpec, simulate_point
+
+    table = {"base": "pick-place-grasp", "duration": 0.3, "grasp": {"pick": 0.1, "place": 0.2}}
+    setup = BoardSetup(table, 1e-4, 1e-3, "euler", seed=3)
+    result, _ = simulate_point(setup, PointSpec(0, "planar_3dof", "mass_scale", 0, 1.2, "afsmc"))
+    assert result.status == "ok" and result.info["grasp"]["pick"] == 0.1
+    assert "grasp of a 6.75 kg cube" in result.info["plant"] and "mass x1.2" in result.info["plant"]
