@@ -23,11 +23,12 @@ from afsmc import Friction, Grasp, ModelMismatch, PaperDisturbance, RobotModel, 
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.frontier import SETTINGS, FrontierSetting, run_frontier, verdict
 
-#: Plant → (robot, mass scale [-], friction scale [-], disturbance scale [-], grasp share [-]).
+#: Plant → (robot, mass scale [-], friction scale [-], disturbance scale [-], grasp share [-]);
+#: the first three are the training plants.
 PLANTS = {
-    "nominal (training)": ("planar_3dof", 1.0, 1.0, 1.0, 0.15),
-    "heavy (training)": ("planar_3dof", 1.2, 0.5, 1.5, 0.25),
-    "light (training)": ("planar_3dof", 0.85, 2.0, 0.5, 0.1),
+    "nominal": ("planar_3dof", 1.0, 1.0, 1.0, 0.15),
+    "heavy": ("planar_3dof", 1.2, 0.5, 1.5, 0.25),
+    "light": ("planar_3dof", 0.85, 2.0, 0.5, 0.1),
     "h1": ("planar_3dof", 1.1, 1.5, 0.75, 0.2),
     "h2": ("planar_3dof", 0.9, 0.75, 1.25, 0.3),
     "ur5": ("ur5", 1.0, 1.0, 1.0, 0.15),
