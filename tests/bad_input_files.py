@@ -95,6 +95,7 @@ controllers = ["smc"]
 robots = ["planar_3dof"]
 perturbations = ["mass_scale"]
 points = 2
+trials = 0
 
 [scenario]
 duration = 0.05
@@ -180,7 +181,7 @@ def _truncated_stores(folder: Path) -> None:
     )
     board = dataclasses.replace(load_board(folder / "board.toml"), folder=str(folder / "trunc_board"))
     plan = plan_leaderboard(board)
-    _truncated(open_results(folder / "trunc_board" / RESULTS, board_meta(plan), False))
+    _truncated(open_results(folder / "trunc_board" / RESULTS, board_meta(plan, {}), False))
 
 
 def _result(path: Path) -> None:

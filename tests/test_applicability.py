@@ -10,7 +10,15 @@ import pytest
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.design import sizing
-from afsmc.design.applicability import CONTROLLERS, DESIGNS, FIELD_USE, check_controllers, check_design, given
+from afsmc.design.applicability import (
+    CONTROLLERS,
+    DESIGNS,
+    FIELD_USE,
+    REQUIRES,
+    check_controllers,
+    check_design,
+    given,
+)
 from afsmc.design.paper import get_scenario
 from afsmc.design.scenario import Scenario
 from afsmc.design.sizing import Design, design
@@ -52,9 +60,12 @@ def changed() -> dict[str, dict[str, set[str]]]:
     found: dict[str, dict[str, set[str]]] = {}
     for mode in DESIGNS:
         base = get_scenario("tracking").with_changes(duration=DURATION, design=mode)
-        reference = _torques(base)
+        nominal = _torques(base)
         for field, value in _changes(design(load_robot("planar_3dof"), base)).items():
-            torques = _torques(base.with_changes(**{field: value}))
+            needs = {other: needed for f, other, needed, _ in REQUIRES if f == field}
+            start = base.with_changes(**needs)
+            reference = _torques(start) if needs else nominal
+            torques = _torques(start.with_changes(**{field: value}))
             found.setdefault(field, {})[mode] = {
                 c for c in RUNNABLE if not np.array_equal(torques[c], reference[c])
             }
@@ -135,3 +146,12 @@ def test_refusals_name_the_field_the_controllers_and_the_design() -> None:
         InvalidParameterError, match=r"^targets.bandwidth must be left out with kp \(K_p sets"
     ):
         check_design(derived.with_changes(kp=300.0), "derived")
+
+
+def test_a_field_read_only_at_another_value_is_refused_elsewhere() -> None:
+    """Ė with the frontier supervisor (which reads no ė) is refused naming both; with Table 2 it designs."""
+    robot = load_robot("planar_3dof")
+    scenario = get_scenario("tracking").with_changes(error_rate_scale=0.5)
+    with pytest.raises(InvalidParameterError, match=r"error_rate_scale.*supervisor is 'paper'"):
+        design(robot, scenario)
+    design(robot, scenario.with_changes(supervisor="paper"))

@@ -136,7 +136,7 @@ def test_reproduce_names_the_section_of_each_run_and_writes_no_nan(tmp_path: Pat
     )
     assert len(names) == len(set(names)) and "tracking: smc" in names and "pick-place: smc" in names
     assert len(names) == planned_runs(realistic_loops=False)
-    assert any(name.startswith("tracking ablation: ") for name in names)
+    assert any(name.startswith("frontier: pick-and-place with the grasp: FSMC K_f = ") for name in names)
     text = report.path.read_text().lower()
     assert len(report.summary) == 2 and "afsmc < fsmc < smc holds for" in report.summary[0].lower()
     assert text.index("## summary") < text.index("## tracking")
@@ -188,7 +188,8 @@ def test_run_prints_its_engine_and_the_command_time(
     assert main(["run", *SHORT, "--plant", "mujoco", "--out", str(tmp_path), "--quiet"]) == 0
     out = capsys.readouterr().out
     notes = [line for line in out.splitlines() if "reference engine" in line]
-    assert len(notes) == 1 and "on the reference engine (the fast engine does not cover the mujoco plant" in out
+    assert len(notes) == 1
+    assert "on the reference engine (the fast engine does not cover the mujoco plant" in out
     simulated = float(out.split(" simulated in ")[1].split(" s")[0])
     command = float(out.split("the command took ")[1].split(" s")[0])
     assert command >= simulated  # imports, design and the figure are counted

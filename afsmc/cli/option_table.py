@@ -26,6 +26,7 @@ from afsmc.design.applicability import (
     CONTROLLERS,
     DESIGNS,
     FIELD_USE,
+    REQUIRES,
     check_controllers,
     check_design,
 )
@@ -158,6 +159,10 @@ def markdown(parser: argparse.ArgumentParser) -> str:
     ]
     needs += [[f"`{flag(dest)}`", command, f"refused: {why}", "–"] for (command, dest), why in NOT_ON.items()]
     conflicts = [[_shown(field, commands), _shown(other, commands), why] for field, other, why in CONFLICTS]
+    conflicts += [
+        [_shown(field, commands), f"{_shown(other, commands)} other than `{needed}`", why]
+        for field, other, needed, why in REQUIRES
+    ]
     fields = [
         [
             _shown(field, commands),

@@ -21,16 +21,18 @@ from afsmc.cli.option_table import check_needs, check_scenario, field_namer, fla
 from afsmc.cli.plant_options import LOOP_OPTIONS, add_plant_options, digital_loop
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.validation import number
 from afsmc.design.paper import SCENARIOS, get_scenario
-from afsmc.design.scenario import DESIGN_MODES, GAIN_FIELDS, SUPERVISOR_SCALES, Scenario
+from afsmc.design.scenario import DESIGN_MODES, GAIN_FIELDS, SUPERVISOR_SCALES, SUPERVISORS, Scenario
 from afsmc.experiments.run_request import RunRequest
 from afsmc.experiments.runner import COMPARED, CONTROLLERS
+from afsmc.model.grasp import Grasp
 from afsmc.model.mismatch import ModelMismatch
 
 #: Options that change the scenario, by their argparse destination.
 SCENARIO_OPTIONS: tuple[str, ...] = (
-    *("scenario", "duration", "design", "bandwidth", "supervisor_scale"),
-    *("payload", "payload_frame", "mass_scale", "torque_limits"),
+    *("scenario", "duration", "design", "bandwidth", "supervisor_scale", "supervisor"),
+    *("payload", "payload_frame", "mass_scale", "grasp", "torque_limits"),
     *GAIN_FIELDS,
 )
 #: Options a replayed sweep row fixes (a row is replayed exactly).
@@ -58,6 +60,12 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
         choices=list(SUPERVISOR_SCALES),
         help="supervisor input scales: from the error bound, or the paper's ±0.01 (default derived)",
     )
+    p.add_argument(
+        "--supervisor",
+        choices=list(SUPERVISORS),
+        help="AFSMC's supervisor: the gain from e and the reaching torque's chattering, or the paper's "
+        "Table 2 from e and ė (default frontier)",
+    )
     for name in GAIN_FIELDS:
         what = f"{name}: a number or one per joint (a,b,...)"
         p.add_argument(flag(name), dest=name, help=f"{what} (default: the design's)")
@@ -75,6 +83,13 @@ def add_run_options(p: argparse.ArgumentParser, *, replay: bool) -> None:
     p.add_argument("--payload", type=float, help="plant payload at the end effector [kg] (default 0)")
     p.add_argument("--payload-frame", help="link carrying the payload (default: the end effector)")
     p.add_argument("--mass-scale", type=float, help="plant link masses x this factor (default 1)")
+    p.add_argument(
+        "--grasp",
+        type=float,
+        metavar="SHARE",
+        help="the plant picks up a payload of SHARE x the arm's mass at 3 s and puts it down at 9 s "
+        "(default: the scenario's, 0.15 for pick-place-grasp; 0: none)",
+    )
     p.add_argument(
         "--torque-limits",
         action=argparse.BooleanOptionalAction,
@@ -103,7 +118,7 @@ def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = No
     changes: dict[str, Any] = {
         f: _gains(f, getattr(args, f)) for f in GAIN_FIELDS if getattr(args, f) is not None
     }
-    for name in ("duration", "design", "supervisor_scale"):
+    for name in ("duration", "design", "supervisor_scale", "supervisor"):
         if getattr(args, name, None) is not None:
             changes[name] = getattr(args, name)
     if getattr(args, "bandwidth", None) is not None:
@@ -116,6 +131,11 @@ def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = No
     if args.payload_frame is not None:
         check_needs(
             args.command, {"payload_frame": args.payload_frame}, {"payload": args.payload or mismatch.payload}
+        )
+    if args.grasp is not None:
+        share = number("--grasp", args.grasp, minimum=0.0)
+        changes["grasp"] = (
+            None if share == 0.0 else replace(scenario.grasp or Grasp(), share=share, mass=None)
         )
     if any(getattr(args, f) is not None for f in ("payload", "payload_frame", "mass_scale")):
         changes["mismatch"] = ModelMismatch(

@@ -242,7 +242,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     check_report_inputs(args.dt, args.control_dt)
     loop = digital_loop(args)
     out = check_folder(args.out, "--out")
-    total = planned_runs(args.dt, args.control_dt, loop=loop)
+    total = planned_runs(loop=loop)
     progress = RunProgress("reproduce", total, _stream(args), scenario=False)
     # the report and its figures replace an earlier report together, once all are written
     with output_folder(out, "--out"), replaced_together(), progress.running(), np.errstate(all="ignore"):

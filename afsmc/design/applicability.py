@@ -52,7 +52,9 @@ FIELD_USE: dict[str, Use] = {
     "error_scale": Use("the supervisor's input scale E", ("afsmc",)),
     "error_rate_scale": Use("the supervisor's input scale Ė", ("afsmc",)),
     "supervisor_scale": Use("where the supervisor's input scales come from", ("afsmc",)),
-    "loop_gain": Use("the reaching loop's gain ρ, hence the layer S", LAYERED),
+    "loop_gain": Use(
+        "the per-period loop gain ρ: the layer S, and computed torque's rate ω = ρ/T", ("ctc", *LAYERED)
+    ),
     "rate_loop_gain": Use("the gain ρ_ṡ of the fuzzy laws' ṡ input", ("fsmc", "afsmc")),
     "rate_filter_time": Use("the filter of the fuzzy laws' ṡ input", ("fsmc", "afsmc")),
     "targets.bandwidth": Use("the surface bandwidth λ the derived design sizes for", designs=("derived",)),
@@ -69,6 +71,16 @@ FIELD_USE: dict[str, Use] = {
 CONFLICTS: tuple[tuple[str, str, str], ...] = (
     ("targets.bandwidth", "kp", "K_p sets the bandwidth λ = K_p/(2 K_d)"),
     ("supervisor_scale", "error_scale", "a given E replaces the scales it chooses"),
+)
+
+#: Fields read only at one value of another: (field, the other, its value, why).
+REQUIRES: tuple[tuple[str, str, str, str], ...] = (
+    (
+        "error_rate_scale",
+        "supervisor",
+        "paper",
+        "only Table 2 reads ė; the frontier supervisor reads e and the chattering of u_r",
+    ),
 )
 
 Name = Callable[[str], str]
@@ -125,7 +137,8 @@ def check_fields(values: Mapping[str, object], controllers: Sequence[str], name:
 
 
 def check_design(scenario: Scenario, mode: str, name: Name = str) -> None:
-    """Refuse a field the ``mode`` design does not read, and two fields that set the same quantity.
+    """Refuse a field the ``mode`` design does not read, two fields that set the same quantity, and a
+    field read only at another's value it does not have.
 
     Raises:
         InvalidParameterError: Naming the first such field and why.
@@ -143,6 +156,11 @@ def check_design(scenario: Scenario, mode: str, name: Name = str) -> None:
     for field, other, why in CONFLICTS:
         if field in values and other in values:
             raise InvalidParameterError(name(field), values[field], f"left out with {name(other)} ({why})")
+    for field, other, needed, why in REQUIRES:
+        if field in values and getattr(scenario, other) != needed:
+            raise InvalidParameterError(
+                name(field), values[field], f"left out unless {name(other)} is {needed!r} ({why})"
+            )
 
 
 def _controllers(controllers: Sequence[str]) -> str:

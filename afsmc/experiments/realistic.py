@@ -123,7 +123,9 @@ def section(
         f"(docs/decisions.md). Ratios are per joint; the project's requirement for FSMC and AFSMC "
         f"on the observer loop is IAE at most {IAE_LIMIT:g} times and chattering at most "
         f"{CHATTERING_LIMIT:g} times the exact-state loop's. SMC's relay and the filtered "
-        "difference are shown for comparison: they may lose tracking at 1 kHz.",
+        "difference are shown for comparison: they may lose tracking at 1 kHz. AFSMC runs the "
+        "scenario's supervisor (Table 2 in the report; the frontier section has the frontier "
+        "supervisor on this loop).",
         "",
     ]
     for comparison in comparisons:

@@ -78,7 +78,8 @@ def build_controller(name: str, plan: Design) -> Controller:
 def build_plant(
     scenario: Scenario, plan: Design, plant_model: RobotModel | None = None, backend: str = "pinocchio"
 ) -> Plant:
-    """The uncertain plant of a design: its friction, disturbance and saturation, the scenario's mismatch.
+    """The uncertain plant of a design: its friction, disturbance and saturation, the scenario's mismatch
+    and grasp.
 
     ``plant_model`` is the plant's own model (e.g. a perturbed URDF file); ``None`` perturbs
     the nominal model in memory by the scenario's mismatch. ``backend`` is the physics
@@ -92,6 +93,7 @@ def build_plant(
         torque_limits=plan.torque_limits,
         actuators=scenario.actuators,
         model=plant_model,
+        grasp=scenario.grasp,
     )
 
 
@@ -100,6 +102,7 @@ def design_record(plan: Design) -> dict[str, object]:
     return {
         "design": plan.mode,
         "supervisor_scale": plan.supervisor_scale,
+        "supervisor": plan.supervisor_rules,
         "bandwidth": plan.bandwidth.tolist(),
         "loop_gain": plan.loop_gain,
         "loop_bandwidth": plan.loop_bandwidth.tolist(),
