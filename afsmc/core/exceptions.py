@@ -140,3 +140,20 @@ class MissingDependencyError(AfsmcError, ImportError):
 
 class ViewerError(AfsmcError):
     """The Meshcat viewer could not start or show a result (the message says why)."""
+
+
+class CompilerError(AfsmcError):
+    """Generated C could not be compiled: no C compiler, or the compiler refused the code.
+
+    Attributes:
+        command: The command that was run (empty when no compiler was found).
+        output: What the compiler printed, or why there is none.
+    """
+
+    def __init__(self, command: list[str], output: str) -> None:
+        self.command = tuple(command)
+        self.output = output
+        if not command:
+            super().__init__(f"no C compiler: {output}")
+        else:
+            super().__init__(f"C compilation failed ({' '.join(command)}):\n{output.strip()}")
