@@ -48,8 +48,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from afsmc.analysis.plotting import plot_overview
 
     request = request_from_arguments(args)
+    if args.controller_library is not None:
+        request = _with_library(request, args)
     out = check_folder(args.out, "--out")
-    stem = f"{request.label}_{request.controller}"
+    stem = f"{request.label}_{request.controller}" + ("_library" if request.controller_library else "")
     paths = {kind: check_output_path(out / f"{stem}.{kind}", "--out") for kind in ("npz", "json", "png")}
     replayed = args.from_sweep is not None  # campaigns perturb the robot in memory, as they ran
     plant_file = (
@@ -84,6 +86,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if live is not None:
         show_live(live, result, args.speed)
     return 0 if result.success else 1
+
+
+def _with_library(request: RunRequest, args: argparse.Namespace) -> RunRequest:
+    """The request with the exported library as its controller (the library's unless --controller)."""
+    from pathlib import Path
+
+    from afsmc.export.binding import read_manifest
+
+    manifest = read_manifest(Path(args.controller_library))
+    controller = args.controller or manifest["controller"]
+    return request.with_changes(controller=controller, controller_library=args.controller_library)
 
 
 def _per_joint(values: np.ndarray, shown: int = 8) -> str:
@@ -176,6 +189,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     add_run_options(run, replay=True)
     run.add_argument("--integrator", choices=["euler", "rk4", "native"], help="integrator (default euler)")
     run.add_argument("--out", default="afsmc-out", help="output folder (default afsmc-out)")
+    run.add_argument(
+        "--controller-library",
+        metavar="DIR",
+        help="run the C library `afsmc export` wrote for this run's design as the controller",
+    )
     _quiet_option(run)
     add_viewer_options(run)
     run.set_defaults(handler=_cmd_run)

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import choice, positive_float, step_count, steps_per_period
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import CONTROLLERS, run_scenario
+from afsmc.export.binding import read_manifest
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.perturbed_urdf import check_mismatch
 from afsmc.model.robot import RobotModel
@@ -35,6 +37,8 @@ class RunRequest:
         q0: Initial configuration [rad]; ``None`` applies the scenario's start rule.
         q0_offset: Offset of q(0) from the start rule [rad] (a campaign sample's).
         label: Stem of the output files.
+        controller_library: A folder written by ``afsmc export`` whose library is the
+            controller (``None``: the Python controller).
     """
 
     scenario: Scenario
@@ -48,6 +52,7 @@ class RunRequest:
     q0: tuple[float, ...] | None = None
     q0_offset: tuple[float, ...] | None = None
     label: str = ""
+    controller_library: str | None = None
 
     def __post_init__(self) -> None:
         choice("controller", self.controller, CONTROLLERS)
@@ -67,6 +72,8 @@ class RunRequest:
             self.robot.check_configuration("q0", self.q0)
         if not self.label:
             object.__setattr__(self, "label", self.scenario.name)
+        if self.controller_library is not None:
+            read_manifest(Path(self.controller_library))
 
     def with_changes(self, **changes: object) -> RunRequest:
         """A copy with some fields replaced, validated again."""
@@ -89,4 +96,5 @@ class RunRequest:
             plant_model=plant_model,
             plant_backend=self.plant_backend,
             digital_loop=self.digital_loop,
+            controller_library=self.controller_library,
         )

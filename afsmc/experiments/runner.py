@@ -8,6 +8,7 @@ a function of the :class:`~afsmc.design.sizing.Design`; adding a controller is o
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 from typing import NamedTuple
 
 from numpy.typing import ArrayLike
@@ -29,6 +30,7 @@ from afsmc.design.paper import get_scenario
 from afsmc.design.scenario import Scenario
 from afsmc.design.sizing import Design, design
 from afsmc.design.super_twisting import super_twisting_gains
+from afsmc.export import library_controller
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.fitted_motion import check_within_limits
 from afsmc.model.provenance import INFO_KEY, robot_record
@@ -123,6 +125,7 @@ def run_scenario(
     plant_backend: str = "pinocchio",
     digital_loop: DigitalLoop | None = None,
     engine: Engine = "fast",
+    controller_library: str | Path | None = None,
 ) -> SimulationResult:
     """Design and simulate one controller on one scenario; the planar arm unless ``robot`` is given.
 
@@ -145,6 +148,9 @@ def run_scenario(
             controller; ``None`` is the ideal loop. The design is sized for it.
         engine: ``"fast"`` (compiled, falling back to the reference for what it does not
             cover) or ``"reference"``: the same numbers (see :func:`afsmc.simulate`).
+        controller_library: A folder written by ``afsmc export`` for this run's design: its
+            C library is the controller (:func:`afsmc.export.library_controller`; it runs on
+            the reference engine).
     """
     run = prepare_run(
         scenario,
@@ -159,8 +165,14 @@ def run_scenario(
         plant_backend,
         digital_loop,
     )
+    chosen, loop, info = run.controller, run.digital_loop, run.info
+    if controller_library is not None:
+        chosen, loop = library_controller(
+            controller_library, chosen, run.q0, loop, run.control_dt, run.plant.torque_limit
+        )
+        info = {**info, "controller_library": str(controller_library)}
     return simulate(
-        run.controller,
+        chosen,
         run.plant,
         run.q0,
         run.duration,
@@ -168,8 +180,8 @@ def run_scenario(
         control_dt=run.control_dt,
         integrator=integrator,
         on_divergence=on_divergence,
-        info=run.info,
-        digital_loop=run.digital_loop,
+        info=info,
+        digital_loop=loop,
         engine=engine,
     )
 

@@ -1,0 +1,370 @@
+"""The exported C controller against the Python one: its step, its closed loop, its build files.
+
+Each (robot, controller, loop) is exported and compiled once per session (a cache folder of
+this module); a missing compiler skips the module, saying so.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import re
+import subprocess
+from collections.abc import Callable, Iterator, Mapping
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import numpy as np
+import pytest
+from numpy.typing import ArrayLike
+
+from afsmc import InvalidParameterError, RobotModel, load_robot, run_scenario
+from afsmc.analysis.metrics import compute_metrics
+from afsmc.cli import main
+from afsmc.codegen import compiled_dynamics, find_compiler
+from afsmc.core.exceptions import CompilerError
+from afsmc.core.files import write_json, write_text
+from afsmc.design.sizing import Design
+from afsmc.experiments.runner import CONTROLLERS, PreparedRun, checked_design, prepare_run
+from afsmc.export import MANIFEST, ControllerLibrary, export_controller, library_controller
+from afsmc.model.digital_loop import DigitalLoop
+from afsmc.model.trajectories import sample
+from afsmc.simulation.simulator import simulate
+
+ROBOTS = ("planar_3dof", "ur5", "panda")
+DT, CONTROL_DT = 1e-4, 1e-3
+#: Random states of the step agreement.
+STATES = 10_000
+TOLERANCE = 1e-12
+#: The loops of the estimator tests: the model observer with a delay, and the filtered difference.
+LOOPS = {
+    "ideal": None,
+    "observer": DigitalLoop(noise_q=1e-5, quantization=2 * np.pi / 2**16, delay=1, velocity="observer"),
+    "difference": DigitalLoop(noise_q=1e-5, quantization=2 * np.pi / 2**16, delay=1, velocity="difference"),
+}
+
+
+@pytest.fixture(scope="module", autouse=True)
+def cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
+    """This module's compiled libraries in a fresh cache folder (no compiler: the module is skipped)."""
+    try:
+        find_compiler()
+    except CompilerError as exc:
+        pytest.skip(f"no C compiler to test the exported code: {exc}")
+    folder = tmp_path_factory.mktemp("export-cache")
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("AFSMC_CACHE_DIR", str(folder))
+        yield folder
+
+
+class Export(NamedTuple):
+    """A designed run, its design and the folder its controller was exported to."""
+
+    run: PreparedRun
+    plan: Design
+    folder: Path
+
+
+Exporter = Callable[..., Export]
+
+
+@functools.cache
+def _robot(name: str) -> RobotModel:
+    return load_robot(name)
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory: pytest.TempPathFactory, cache: Path) -> Exporter:
+    """``exported(robot, controller, loop="ideal", scenario="tracking")``: a run and its exported folder."""
+    root = tmp_path_factory.mktemp("exports")
+    made: dict[tuple[str, ...], Export] = {}
+
+    def export(robot: str, controller: str, loop: str = "ideal", scenario: str = "tracking") -> Export:
+        key = (robot, controller, loop, scenario)
+        if key not in made:
+            plans: list[Design] = []
+
+            def designer(*arguments: Any) -> Design:
+                plans.append(checked_design(*arguments))
+                return plans[-1]
+
+            run = prepare_run(
+                scenario,
+                controller,
+                _robot(robot),
+                DT,
+                CONTROL_DT,
+                1.0,
+                digital_loop=LOOPS[loop],
+                designer=designer,
+            )
+            library = export_controller(
+                run.controller, plans[0], run.digital_loop, np.asarray(run.q0, dtype=float)
+            )
+            folder = root / "-".join(key)
+            for name, text in library.files.items():
+                write_text(folder / name, text)
+            write_json(folder / MANIFEST, library.manifest)
+            made[key] = Export(run, plans[0], folder)
+        return made[key]
+
+    return export
+
+
+def worst_difference(expected: ArrayLike, found: ArrayLike) -> float:
+    """Largest relative difference of step outputs [.., output, joint], each output against its own scale."""
+    expected, found = np.asarray(expected), np.asarray(found)
+    if expected.ndim == 2:  # one step's outputs
+        expected, found = expected[None], found[None]
+    scale = np.max(np.abs(expected), axis=(0, 2))
+    difference = np.max(np.abs(expected - found), axis=(0, 2))
+    return float(np.max(difference / np.where(scale > 0, scale, 1.0)))
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_step_agrees_with_the_python_step(exported: Exporter, robot: str, controller: str) -> None:
+    """afsmc_control gives Controller.step's outputs within 1e-12 relative over 10 000 random states."""
+    case = exported(robot, controller)
+    python, library = case.run.controller, ControllerLibrary(case.folder)
+    python.reset()
+    rng = np.random.default_rng(3)
+    steps = rng.uniform(0.0, 2.0 * CONTROL_DT, STATES)
+    steps[::97] = 0.0  # a repeated time now and then
+    times = np.cumsum(steps)
+    q_d, dq_d, _ = sample(python.trajectory, times)
+    q = q_d + rng.normal(0.0, 0.05, q_d.shape)
+    dq = dq_d + rng.normal(0.0, 0.5, q_d.shape)
+    expected, found = [], []
+    for k, t in enumerate(times.tolist()):
+        expected.append(python.step(t, q[k], dq[k]))
+        found.append(library.control(t, q[k], dq[k]))
+    assert worst_difference(np.array(expected), np.array(found)) <= TOLERANCE
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_pick_and_place_motion_agrees(exported: Exporter, robot: str) -> None:
+    """The tanh motion of pick-and-place is the Python reference's, and so is the step on it."""
+    case = exported(robot, "afsmc", scenario="pick-place")
+    python, library = case.run.controller, ControllerLibrary(case.folder)
+    python.reset()
+    rng = np.random.default_rng(5)
+    worst = 0.0
+    for k in range(1000):
+        t = 12.0 * k / 1000
+        expected = python.trajectory(t)
+        worst = max(worst, worst_difference(expected, library.reference(t)))
+        q, dq = expected[0] + rng.normal(0.0, 0.05, expected[0].size), expected[1]
+        worst = max(worst, worst_difference(python.step(t, q, dq), library.control(t, q, dq)))
+    assert worst <= TOLERANCE
+
+
+def test_caller_reference_variants_match_the_scenario_steps(exported: Exporter) -> None:
+    """The caller-reference variants given the scenario's reference are the scenario steps (law and loop)."""
+    case = exported("ur5", "afsmc", "observer")
+    scenario, caller = ControllerLibrary(case.folder), ControllerLibrary(case.folder)
+    scenario.reset()
+    caller.reset()
+    rng = np.random.default_rng(11)
+    worst = 0.0
+    for k in range(500):
+        t = k * CONTROL_DT
+        q_d, dq_d, _ = case.run.controller.trajectory(t)
+        q = q_d + rng.normal(0.0, 0.01, q_d.size)
+        lead = caller.lead()
+        found = caller.step_reference(t, q, dq_d, *scenario.reference(t + lead))
+        worst = max(worst, worst_difference(scenario.step(t, q, dq_d), found))
+        found = caller.control_reference(t, q, dq_d, *scenario.reference(t))
+        worst = max(worst, worst_difference(scenario.control(t, q, dq_d), found))
+    assert worst <= TOLERANCE
+    assert caller.lead() == CONTROL_DT  # the observer predicts the one-sample delay away
+
+
+def _metrics_difference(expected: Mapping[str, Any], found: Mapping[str, Any]) -> float:
+    worst = 0.0
+    for key, value in expected.items():
+        a, b = np.asarray(value, dtype=float), np.asarray(found[key], dtype=float)
+        scale = np.abs(a)
+        worst = max(worst, float(np.max(np.abs(a - b) / np.where(scale > 0, scale, 1.0), initial=0.0)))
+    return worst
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_closed_loop_through_the_library_reproduces_the_python_run(
+    exported: Exporter, robot: str, controller: str
+) -> None:
+    """run_scenario(controller_library=...) reproduces the Python run's metrics within 1e-9 relative."""
+    case = exported(robot, controller)
+    arguments: dict[str, Any] = {"robot": _robot(robot), "dt": DT, "control_dt": CONTROL_DT, "duration": 1.0}
+    python = run_scenario("tracking", controller, **arguments)
+    library = run_scenario("tracking", controller, **arguments, controller_library=case.folder)
+    assert library.status == python.status
+    assert library.info["controller_library"] == str(case.folder)
+    expected, found = compute_metrics(python).to_dict(), compute_metrics(library).to_dict()
+    assert _metrics_difference(expected, found) <= 1e-9
+
+
+@pytest.mark.parametrize(
+    ("robot", "controller", "loop"), [("panda", "smc-dob", "observer"), ("ur5", "afsmc", "difference")]
+)
+def test_estimators_and_delay_are_the_simulator_sensor(
+    exported: Exporter, robot: str, controller: str, loop: str
+) -> None:
+    """With the generated dynamics on both sides, the library's closed loop (its velocity estimate,
+    its delay prediction, its saturation) is the Python run's, bit for bit, under noise and quantization."""
+    case = exported(robot, controller, loop)
+    run = case.run
+    nominal = run.controller.robot
+    dynamics = compiled_dynamics(nominal)
+    saved = nominal.forward_dynamics, nominal.inverse_dynamics
+    nominal.forward_dynamics, nominal.inverse_dynamics = dynamics.aba, dynamics.rnea  # type: ignore[method-assign]
+    try:
+        settings: dict[str, Any] = {"dt": DT, "control_dt": CONTROL_DT, "on_divergence": "return"}
+        python = simulate(
+            run.controller,
+            run.plant,
+            run.q0,
+            0.5,
+            digital_loop=run.digital_loop,
+            engine="reference",
+            **settings,
+        )
+        controller_, loop_ = library_controller(
+            case.folder, run.controller, run.q0, run.digital_loop, CONTROL_DT, run.plant.torque_limit
+        )
+        library = simulate(controller_, run.plant, run.q0, 0.5, digital_loop=loop_, **settings)
+    finally:
+        nominal.forward_dynamics, nominal.inverse_dynamics = saved  # type: ignore[method-assign]
+    assert python.status == "ok"
+    np.testing.assert_array_equal(library.q, python.q)
+    np.testing.assert_array_equal(library.tau, python.tau)
+
+
+def test_library_of_another_design_is_refused(exported: Exporter) -> None:
+    """A library exported for other gains is not run as this run's controller."""
+    case = exported("planar_3dof", "smc")
+    with pytest.raises(InvalidParameterError, match=r"afsmc_design\.h differs"):
+        run_scenario(
+            "tracking", "smc", dt=DT, control_dt=2 * CONTROL_DT, duration=0.1, controller_library=case.folder
+        )
+    with pytest.raises(InvalidParameterError, match="exported for this run, not smc on planar_3dof"):
+        run_scenario(
+            "tracking", "fsmc", dt=DT, control_dt=CONTROL_DT, duration=0.1, controller_library=case.folder
+        )
+
+
+def test_step_is_real_time_safe(exported: Exporter) -> None:
+    """The library's C calls no allocator, no I/O, no lock, and keeps no state outside the caller's struct."""
+    case = exported("ur5", "afsmc")
+    for name in ("afsmc.c", "afsmc_dynamics.c"):
+        text = (case.folder / name).read_text()
+        code = re.sub(r"/\*.*?\*/", "", text, flags=re.DOTALL)
+        for forbidden in (
+            "malloc",
+            "calloc",
+            "realloc",
+            "free(",
+            "printf",
+            "fopen",
+            "pthread",
+            "mutex",
+            "<stdio.h>",
+        ):
+            assert forbidden not in code, f"{name} uses {forbidden}"
+        mutable = re.findall(r"^static (?!const )[^(]*?[=;\[]", code, flags=re.MULTILINE)
+        assert not mutable, f"{name} keeps state of its own: {mutable}"
+
+
+def test_header_carries_design_certificate_and_version(exported: Exporter) -> None:
+    """afsmc.h names the afsmc version, the state layout, the design's gains and its certificate."""
+    case = exported("panda", "afsmc")
+    header = (case.folder / "afsmc.h").read_text()
+    assert '#define AFSMC_VERSION "' in header and "#define AFSMC_STATE_VERSION 1u" in header
+    assert "K_p 40" in header and "certificate: ok" in header and "#define AFSMC_CERTIFIED 1" in header
+    manifest = json.loads((case.folder / MANIFEST).read_text())
+    assert manifest["certificate"]["ok"] is True and manifest["nv"] == 7
+
+
+def test_make_and_cmake_build_static_and_shared_libraries_and_the_loop(
+    exported: Exporter, tmp_path: Path
+) -> None:
+    """The generated Makefile and CMakeLists.txt build both libraries and the loop with -Werror."""
+    case = exported("planar_3dof", "afsmc")
+    folder = tmp_path / "lib"
+    subprocess.run(["cp", "-r", str(case.folder), str(folder)], check=True)
+    subprocess.run(["make", "-s", "-C", str(folder)], check=True, capture_output=True)
+    for name in ("libafsmc.a", "libafsmc.so", "afsmc_loop"):
+        assert (folder / name).is_file()
+    bench = subprocess.run(
+        [str(folder / "afsmc_loop"), "--bench", "1000"], check=True, capture_output=True, text=True
+    )
+    assert json.loads(bench.stdout)["bench_steps"] == 1000
+    cmake = subprocess.run(["which", "cmake"], capture_output=True, text=True).stdout.strip()
+    if cmake:
+        build = tmp_path / "build"
+        subprocess.run([cmake, "-S", str(folder), "-B", str(build)], check=True, capture_output=True)
+        subprocess.run([cmake, "--build", str(build)], check=True, capture_output=True)
+        assert {p.name for p in build.iterdir()} >= {"libafsmc.a", "libafsmc.so", "afsmc_loop"}
+
+
+def test_prefix_renames_symbols_and_files(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """--prefix left_arm gives left_arm.h and left_arm_step, and no afsmc_ symbol."""
+    out = tmp_path / "left"
+    assert (
+        main(
+            [
+                "export",
+                "--robot",
+                "planar_3dof",
+                "--control-dt",
+                "1e-3",
+                "--prefix",
+                "left_arm",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    assert "compiles warning-free" in capsys.readouterr().out
+    assert {"left_arm.h", "left_arm.c", "left_arm_design.h", "left_arm_dynamics.c"} <= {
+        p.name for p in out.iterdir()
+    }
+    library = ControllerLibrary(out)
+    symbols = subprocess.run(
+        ["nm", "-D", "--defined-only", str(library.path)], capture_output=True, text=True
+    ).stdout
+    assert "left_arm_step" in symbols and "afsmc" not in symbols
+
+
+def test_export_refuses_plant_options_and_controllers_without_kernel(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A plant-only option, or a robot the kernels cannot run, is one line and exit 2, nothing written."""
+    out = tmp_path / "none"
+    assert main(["export", "--payload", "1", "--out", str(out)]) == 2
+    assert "--payload must be left out of export" in capsys.readouterr().err
+    assert main(["export", "--robot", "double_pendulum_continuous", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "continuous joints" in err
+    assert not out.exists()
+
+
+def test_run_with_controller_library_writes_the_libraries_run(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """run --controller-library DIR simulates the library and writes its result beside the Python run's."""
+    out = tmp_path / "lib"
+    flags = ["--robot", "planar_3dof", "--controller", "smc-bl", "--control-dt", "1e-3", "--duration", "0.5"]
+    assert main(["export", *flags, "--out", str(out)]) == 0
+    runs = tmp_path / "runs"
+    assert main(["run", *flags, "--out", str(runs), "--quiet"]) == 0
+    assert main(["run", *flags, "--controller-library", str(out), "--out", str(runs), "--quiet"]) == 0
+    python = json.loads((runs / "tracking_smc-bl.json").read_text())
+    library = json.loads((runs / "tracking_smc-bl_library.json").read_text())
+    assert library["controller_library"] == str(out)
+    assert library["iae"] == pytest.approx(python["iae"], rel=1e-9)
+    capsys.readouterr()
+    assert main(["run", "--controller-library", str(tmp_path), "--out", str(runs)]) == 2
+    assert f"no {MANIFEST}" in capsys.readouterr().err
