@@ -1,0 +1,90 @@
+"""The simulated robot of `afsmc serve-robot`, alone and in a loopback run of the exported fixed-rate loop."""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from afsmc import get_scenario, load_robot
+from afsmc.cli import main
+from afsmc.codegen import find_compiler
+from afsmc.core.exceptions import CompilerError
+from afsmc.design.certificate import certify
+from afsmc.experiments.runner import checked_design, prepare_run
+from afsmc.export.robot_server import SimulatedRobot
+from afsmc.model.digital_loop import TYPICAL, DigitalLoop
+from afsmc.simulation.simulator import simulate
+
+DT, CONTROL_DT = 1e-4, 1e-3
+
+
+@pytest.mark.parametrize("loop", [None, TYPICAL], ids=["ideal", "noise-quantization-delay"])
+def test_robot_steps_as_the_simulator(loop: DigitalLoop | None) -> None:
+    """Driven by the Python controller, the robot's states are simulate()'s at the samples, bit for bit."""
+    run = prepare_run("tracking", "afsmc", load_robot("ur5"), DT, CONTROL_DT, 0.3, digital_loop=loop)
+    result = simulate(
+        run.controller, run.plant, run.q0, run.duration, DT, CONTROL_DT, digital_loop=run.digital_loop
+    )
+    robot = SimulatedRobot(run.plant, run.q0, DT, CONTROL_DT, run.digital_loop, run.controller.trajectory)
+    controller = run.controller
+    controller.reset()
+    t, q, dq = robot.start()
+    states = [robot.q]
+    for _ in range(round(run.duration / CONTROL_DT)):
+        state = robot.advance(controller.step(t, q, dq).tau)
+        assert state is not None
+        t, q, dq = state
+        states.append(robot.q)
+    np.testing.assert_array_equal(np.array(states), result.q[:: round(CONTROL_DT / DT)])
+
+
+def test_loopback_run_of_the_fixed_rate_loop(tmp_path: Path) -> None:
+    """The exported ur5 loop runs 1 s at 1 kHz against serve-robot on loopback and tracks within the bound."""
+    try:
+        find_compiler()
+    except CompilerError as exc:
+        pytest.skip(f"no C compiler to build the loop: {exc}")
+    flags = ["--robot", "ur5", "--control-dt", str(CONTROL_DT)]
+    out = tmp_path / "ur5"
+    assert main(["export", *flags, "--out", str(out)]) == 0
+    subprocess.run(["make", "-s", "-C", str(out)], check=True, capture_output=True)
+    server = subprocess.Popen(
+        [str(Path(sys.executable).parent / "afsmc"), "serve-robot", *flags, "--port", "0"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert server.stdout is not None
+        banner = server.stdout.readline()
+        found = re.search(r"udp 127\.0\.0\.1:(\d+)", banner)
+        assert found, banner + (server.stderr.read() if server.stderr else "")
+        loop = subprocess.run(
+            [str(out / "afsmc_loop"), "--port", found.group(1), "--duration", "1"],
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+        assert loop.returncode == 0, loop.stderr
+        session = server.stdout.readline()
+        assert server.wait(timeout=30) == 0
+    finally:
+        server.kill()
+    report = json.loads(loop.stdout.splitlines()[-1])
+    assert report["cycles"] == 1000 and report["period_ns"] == 1_000_000
+    for name in ("wake_ns", "wait_ns", "step_ns", "cycle_ns"):
+        times = report[name]
+        assert 0 <= times["p50"] <= times["p99"] <= times["max"]
+    assert "p50" in loop.stderr and "deadline misses" in loop.stderr
+    assert session.startswith("session: 1000 commands, 0 ignored"), session
+    errors = re.search(r"\[rad\]: ([^(]*)\(", session)
+    assert errors, session
+    plan = checked_design(load_robot("ur5"), get_scenario("tracking"), CONTROL_DT, None)
+    bound = np.array([j.error_bounds["afsmc"] for j in certify(plan).joints])
+    assert np.all(np.array([float(x) for x in errors.group(1).split()]) <= bound), session
