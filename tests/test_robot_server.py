@@ -88,3 +88,13 @@ def test_loopback_run_of_the_fixed_rate_loop(tmp_path: Path) -> None:
     plan = checked_design(load_robot("ur5"), get_scenario("tracking"), CONTROL_DT, None)
     bound = np.array([j.error_bounds["afsmc"] for j in certify(plan).joints])
     assert np.all(np.array([float(x) for x in errors.group(1).split()]) <= bound), session
+
+
+@pytest.mark.parametrize(
+    ("option", "value"), [("--port", "70000"), ("--sessions", "-1"), ("--priority", "100")]
+)
+def test_serve_robot_refuses_bad_options(option: str, value: str, capsys: pytest.CaptureFixture[str]) -> None:
+    """A port, session count or priority out of range is one line naming it, exit 2, before anything runs."""
+    assert main(["serve-robot", option, value]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and option in err and value in err

@@ -97,14 +97,16 @@ def _cmd_serve_robot(args: argparse.Namespace) -> int:
     from afsmc.export.robot_server import RobotServer, Session, SimulatedRobot, real_time
 
     sessions = integer("--sessions", args.sessions, minimum=0)
+    port = integer("--port", args.port, minimum=0, maximum=65535)
+    priority = integer("--priority", args.priority, minimum=0, maximum=99)
     request = request_from_arguments(args)
     run, plan = _prepared(request)
     bound = np.array([j.error_bounds.get(request.controller, np.nan) for j in certify(plan).joints])
     robot = SimulatedRobot(
         run.plant, run.q0, request.dt, run.control_dt, run.digital_loop, run.controller.trajectory
     )
-    server = RobotServer(robot, args.port, args.host)
-    scheduler = real_time(integer("--priority", args.priority, minimum=0, maximum=99))
+    server = RobotServer(robot, port, args.host)
+    scheduler = real_time(priority)
     print(
         f"robot {plan.robot.name} on udp {args.host}:{server.port} ({scheduler}): control period "
         f"{run.control_dt:g} s, physics step {request.dt:g} s, {run.plant.describe()}",
