@@ -9,7 +9,6 @@ from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import choice, positive_float, step_count, steps_per_period
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import CONTROLLERS, run_scenario
-from afsmc.export.binding import read_manifest
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.perturbed_urdf import check_mismatch
 from afsmc.model.robot import RobotModel
@@ -73,6 +72,8 @@ class RunRequest:
         if not self.label:
             object.__setattr__(self, "label", self.scenario.name)
         if self.controller_library is not None:
+            from afsmc.export.binding import read_manifest  # numba (the kernels) only when asked
+
             read_manifest(Path(self.controller_library))
 
     def with_changes(self, **changes: object) -> RunRequest:

@@ -30,7 +30,6 @@ from afsmc.design.paper import get_scenario
 from afsmc.design.scenario import Scenario
 from afsmc.design.sizing import Design, design
 from afsmc.design.super_twisting import super_twisting_gains
-from afsmc.export import library_controller
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.fitted_motion import check_within_limits
 from afsmc.model.provenance import INFO_KEY, robot_record
@@ -167,6 +166,8 @@ def run_scenario(
     )
     chosen, loop, info = run.controller, run.digital_loop, run.info
     if controller_library is not None:
+        from afsmc.export import library_controller  # numba (the kernels' numbers) only when asked
+
         chosen, loop = library_controller(
             controller_library, chosen, run.q0, loop, run.control_dt, run.plant.torque_limit
         )
