@@ -104,9 +104,15 @@ def test_bad_robot_input_is_one_line_and_exit_2(
 def test_unused_gain_of_the_wrong_length_is_rejected(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """`run --controller afsmc --k-r 1,2` on ur5 (6 joints) is a wrong-length gain: one line, exit 2."""
-    argv = ["run", "--robot", "ur5", "--controller", "afsmc", "--k-r", "1,2", "--duration", "0.1"]
-    assert main([*argv, "--out", str(tmp_path)]) == 2
+    """`run --controller afsmc --k-r 1,2` on ur5 (6 joints): a gain afsmc does not use is refused as
+    such (issue 29); for smc, which uses it, its length is: one line, exit 2 each."""
+    argv = ["run", "--robot", "ur5", "--k-r", "1,2", "--duration", "0.1", "--out", str(tmp_path)]
+    assert main([*argv, "--controller", "afsmc"]) == 2
+    assert capsys.readouterr().err.splitlines() == [
+        "afsmc: error: --k-r must be left out with controller afsmc: it sets the switching gain K_r, "
+        "which only smc, smc-bl, smc-dob use; got (1.0, 2.0)"
+    ]
+    assert main([*argv, "--controller", "smc"]) == 2
     assert capsys.readouterr().err.splitlines() == [
         "afsmc: error: k_r must be a scalar or 6 values (one per joint); got (1.0, 2.0)"
     ]
@@ -177,14 +183,15 @@ def test_run_panda_with_a_joint_subset_writes_one_value_per_chosen_joint(tmp_pat
     """`run --robot panda --joints a,b` controls those two joints: the metrics hold 2 values."""
     argv = ["run", "--robot", "panda", "--joints", "panda_joint2,panda_joint4", "--duration", "0.1"]
     assert main([*argv, "--out", str(tmp_path)]) == 0
-    metrics = json.loads((tmp_path / "tracking_afsmc.json").read_text())
+    metrics = json.loads((tmp_path / "panda_tracking_afsmc.json").read_text())
     assert metrics["status"] == "ok" and len(metrics["iae"]) == 2
 
 
 def test_package_dir_finds_the_meshes_of_a_user_package(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """A URDF whose meshes are in a user package fails in one line, then runs with --package-dir."""
+    """A URDF whose meshes are in a user package runs with one warning line naming the first missing
+    mesh and where it looked (meshes are for the viewer only); with --package-dir, no warning."""
     from afsmc.model.registry import describe_robot
 
     ur5 = describe_robot("ur5")
@@ -194,10 +201,15 @@ def test_package_dir_finds_the_meshes_of_a_user_package(
     urdf = tmp_path / "my_ur5.urdf"
     urdf.write_text(text)
     run = ["run", "--robot", str(urdf), "--duration", "0.01", "--out", str(tmp_path / "out")]
-    assert main(run) == 2
+    assert main(run) == 0
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "package://my_arm/" in err[0] and "searched" in err[0]
+    assert (
+        len(err) == 1
+        and err[0].startswith("afsmc: warning: mesh 'package://my_arm/")
+        and "searched" in err[0]
+    )
     assert main([*run, "--package-dir", str(tmp_path / "workspace")]) == 0
+    assert "mesh" not in capsys.readouterr().err
 
 
 def test_matrix_writes_a_row_per_robot_and_controller(

@@ -346,8 +346,8 @@ def test_export_refuses_plant_options_and_controllers_without_kernel(
     assert main(["export", "--payload", "1", "--out", str(out)]) == 2
     assert "--payload must be left out of export" in capsys.readouterr().err
     assert main(["export", "--robot", "double_pendulum_continuous", "--out", str(out)]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "continuous joints" in err
+    errors = [line for line in capsys.readouterr().err.splitlines() if line.startswith("afsmc: error:")]
+    assert len(errors) == 1 and "continuous joints" in errors[0]  # after the robot's loading warnings
     assert not out.exists()
 
 
@@ -361,8 +361,8 @@ def test_run_with_controller_library_writes_the_libraries_run(
     runs = tmp_path / "runs"
     assert main(["run", *flags, "--out", str(runs), "--quiet"]) == 0
     assert main(["run", *flags, "--controller-library", str(out), "--out", str(runs), "--quiet"]) == 0
-    python = json.loads((runs / "tracking_smc-bl.json").read_text())
-    library = json.loads((runs / "tracking_smc-bl_library.json").read_text())
+    python = json.loads((runs / "planar_3dof_tracking_smc-bl.json").read_text())
+    library = json.loads((runs / "planar_3dof_tracking_smc-bl_library.json").read_text())
     assert library["controller_library"] == str(out)
     assert library["iae"] == pytest.approx(python["iae"], rel=1e-9)
     capsys.readouterr()

@@ -8,6 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from afsmc.cli.campaign import report_errors
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
 
 if TYPE_CHECKING:
@@ -34,6 +35,8 @@ def _config(args: argparse.Namespace) -> LeaderboardConfig:
         config = config.quickened()
     if args.out is not None:
         config = replace(config, folder=str(check_folder(args.out, "--out").resolve()))
+    else:
+        check_folder(config.folder, "output.folder")  # written to before the first run ends
     execution = config.execution.overridden(args.scheduler, args.workers, args.batch_size, args.timeout)
     return replace(config, execution=execution)
 
@@ -41,18 +44,26 @@ def _config(args: argparse.Namespace) -> LeaderboardConfig:
 def _replay(args: argparse.Namespace, folder: str) -> int:
     from afsmc.analysis.metrics import compute_metrics
     from afsmc.analysis.plotting import plot_overview
-    from afsmc.core.files import write_figure, write_json
+    from afsmc.core.exceptions import InvalidParameterError
+    from afsmc.core.files import replaced_together, write_figure, write_json
     from afsmc.core.validation import integer
     from afsmc.experiments.leaderboard import replay_run
+    from afsmc.experiments.leaderboard.board import RESULTS
 
     run = integer("--replay", args.replay, minimum=0)
+    if not (Path(folder) / RESULTS).exists():  # no folder, or one no leaderboard ran in
+        shown = _shown(folder)
+        raise InvalidParameterError(
+            "--out", shown, f"a folder holding a leaderboard's {RESULTS} (none there; run one first)"
+        )
     result, spec = replay_run(folder, run)
     out = Path(folder) / "replay"
     stem = f"run{run}_{Path(spec.robot).stem}_{spec.perturbation}_{spec.controller}"
     metrics = compute_metrics(result)
-    result.save(out / f"{stem}.npz")
-    write_json(out / f"{stem}.json", {**result.info, "status": result.status, **metrics.to_dict()})
-    write_figure(out / f"{stem}.png", plot_overview(result), close=True)
+    with replaced_together():  # the three files of the replay replace an earlier replay whole
+        result.save(out / f"{stem}.npz")
+        write_json(out / f"{stem}.json", {**result.info, "status": result.status, **metrics.to_dict()})
+        write_figure(out / f"{stem}.png", plot_overview(result), close=True)
     print(
         f"run {run}: {spec.controller} on {spec.robot}, {spec.perturbation} = {spec.value:g}: "
         f"{result.status}{': ' + result.message if result.message else ''}"
@@ -63,7 +74,7 @@ def _replay(args: argparse.Namespace, folder: str) -> int:
 
 
 def _cmd_leaderboard(args: argparse.Namespace) -> int:
-    from afsmc.experiments.leaderboard import run_leaderboard, score_cells, standings, write_board
+    from afsmc.experiments.leaderboard import run_leaderboard, summarize, write_board
     from afsmc.experiments.leaderboard.board import RESULTS
     from afsmc.experiments.leaderboard.report import replay_command
 
@@ -81,15 +92,23 @@ def _cmd_leaderboard(args: argparse.Namespace) -> int:
         f"{config.name}: {len(table)} runs in {outcome.path} ({outcome.ran} run now, "
         f"{outcome.skipped} already there, {outcome.elapsed:.0f} s)"
     )
-    cells = score_cells(table, config.tolerance, config.robots, config.perturbations, config.controllers)
-    for place in standings(cells):
-        print(f"  {place.robot:<14} {place.rank:>2}. {place.controller:<8} {100 * place.score:5.1f} %")
-    for path in write_board(table, config, shown, plots=not args.no_plot, cells=cells):
+    summary = summarize(outcome, config)
+    for track in config.tracks:
+        for robot in config.robots:
+            ranking = summary.ranking(track, robot)
+            for controller in sorted(ranking.controllers, key=ranking.rank):
+                low, high = ranking.interval(controller)
+                score = 100 * ranking.score[ranking.controllers.index(controller)]
+                print(
+                    f"  {track:<8} {robot:<14} {ranking.place(controller):>3} {controller:<8} "
+                    f"{score:5.1f} % [{100 * low:.0f}, {100 * high:.0f}]"
+                )
+    for path in write_board(outcome, config, shown, plots=not args.no_plot, summary=summary):
         print(f"wrote {path}")
-    worst = max(cells, key=lambda c: c.points - c.passed)  # the first cell with the most failures
+    worst = max(summary.cells, key=lambda c: c.points - c.passed)  # the first cell with the most failures
     print(f"replay a run, e.g. the worst of {worst.controller} on {worst.robot}, {worst.perturbation}:")
     print(f"  {replay_command(shown, worst.worst_run)}")
-    return 1 if bool((table["status"] == "error").any()) else 0
+    return 1 if report_errors(table) else 0
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:

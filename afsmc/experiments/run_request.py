@@ -15,6 +15,7 @@ from afsmc.model.robot import RobotModel
 from afsmc.simulation.plants import PLANT_BACKENDS, plant_class
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import INTEGRATORS, OnDivergence
+from afsmc.simulation.watch import RunWatch
 
 
 @dataclass(frozen=True)
@@ -81,9 +82,13 @@ class RunRequest:
         return replace(self, **changes)  # type: ignore[arg-type]
 
     def run(
-        self, plant_model: RobotModel | None = None, on_divergence: OnDivergence = "return"
+        self,
+        plant_model: RobotModel | None = None,
+        on_divergence: OnDivergence = "return",
+        watch: RunWatch | None = None,
     ) -> SimulationResult:
-        """Simulate the request (on ``plant_model``, e.g. a perturbed URDF, when given)."""
+        """Simulate the request (on ``plant_model``, e.g. a perturbed URDF, when given; ``watch``: see
+        :class:`~afsmc.simulation.watch.RunWatch`)."""
         return run_scenario(
             self.scenario,
             self.controller,
@@ -97,5 +102,6 @@ class RunRequest:
             plant_model=plant_model,
             plant_backend=self.plant_backend,
             digital_loop=self.digital_loop,
+            watch=watch,
             controller_library=self.controller_library,
         )

@@ -38,6 +38,7 @@ from afsmc.simulation.plants import plant_class
 from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import Engine, Integrator, OnDivergence, simulate
+from afsmc.simulation.watch import RunWatch
 
 
 def _super_twisting(plan: Design) -> Controller:
@@ -54,7 +55,7 @@ def _observer_smc(plan: Design) -> Controller:
 
 #: Every controller by name: how it is built from a design.
 CONTROLLER_BUILDERS: dict[str, Callable[[Design], Controller]] = {
-    "ctc": lambda d: ComputedTorque(d.tracking()),
+    "ctc": lambda d: ComputedTorque(d.tracking(), d.ctc.rate),
     "smc": lambda d: SlidingModeControl(d.tracking(), d.k_r),
     "smc-bl": lambda d: BoundaryLayerSlidingModeControl(d.tracking(), d.k_r, d.boundary_layer),
     "fsmc": lambda d: FuzzySlidingModeControl(d.tracking(), d.reaching_law(), d.k_f),
@@ -124,6 +125,7 @@ def run_scenario(
     plant_backend: str = "pinocchio",
     digital_loop: DigitalLoop | None = None,
     engine: Engine = "fast",
+    watch: RunWatch | None = None,
     controller_library: str | Path | None = None,
 ) -> SimulationResult:
     """Design and simulate one controller on one scenario; the planar arm unless ``robot`` is given.
@@ -147,6 +149,7 @@ def run_scenario(
             controller; ``None`` is the ideal loop. The design is sized for it.
         engine: ``"fast"`` (compiled, falling back to the reference for what it does not
             cover) or ``"reference"``: the same numbers (see :func:`afsmc.simulate`).
+        watch: Filled in as the run goes, for a progress display (see :class:`RunWatch`).
         controller_library: A folder written by ``afsmc export`` for this run's design: its
             C library is the controller (:func:`afsmc.export.library_controller`; it runs on
             the reference engine).
@@ -184,6 +187,7 @@ def run_scenario(
         info=info,
         digital_loop=loop,
         engine=engine,
+        watch=watch,
     )
 
 

@@ -133,6 +133,9 @@ static void control(afsmc_state *state, double t, const double *q, const double 
         state->de[j] = de;
         out->s[j] = s;
         a_ref[j] = ddq_d[j] + (kp * de + ki * e) / kd;
+        if (KIND == KIND_CTC) { /* computed torque: its feedback (omega / K_d) s rides in the acceleration */
+            a_ref[j] = a_ref[j] + GAIN[j] * s;
+        }
     }
     state->last_t = t;
     state->started = 1;
