@@ -57,6 +57,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/campaign.py
 	$(BIN)/python benchmarks/cli.py
 	$(BIN)/python benchmarks/rivals.py
+	$(BIN)/python benchmarks/export.py
 
 clean:
 	rm -rf $(VENV) $(OUT) .pytest_cache .mypy_cache .ruff_cache site

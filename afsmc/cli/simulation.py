@@ -56,8 +56,10 @@ def _plant_model(request: RunRequest, path: Path) -> RobotModel:
 
 
 def output_stem(request: RunRequest) -> str:
-    """The stem of ``run``'s files: ``<robot>_<scenario or preset>_<controller>``, safe as a file name."""
+    """The stem of ``run``'s files: ``<robot>_<scenario or preset>_<controller>`` (then ``_library`` for
+    an exported controller library), safe as a file name."""
     stem = f"{request.robot.name}_{request.label}_{request.controller}"
+    stem += "_library" if request.controller_library else ""
     return re.sub(r"[^A-Za-z0-9_.+-]+", "_", stem)
 
 
@@ -90,6 +92,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     log_rate = _log_rate(args.log_rate)
     request = request_from_arguments(args)
+    if args.controller_library is not None:
+        request = _with_library(request, args)
     out = check_folder(args.out, "--out")
     stem = output_stem(request)
     kinds = ("npz", "json") if args.no_plot else ("npz", "json", "png")
@@ -142,6 +146,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if live is not None:
         show_live(live, result, args.speed)
     return 0 if result.success else 1
+
+
+def _with_library(request: RunRequest, args: argparse.Namespace) -> RunRequest:
+    """The request with the exported library as its controller (the library's unless --controller)."""
+    from pathlib import Path
+
+    from afsmc.export.binding import read_manifest
+
+    manifest = read_manifest(Path(args.controller_library))
+    controller = args.controller or manifest["controller"]
+    return request.with_changes(controller=controller, controller_library=args.controller_library)
 
 
 def _command_time(args: argparse.Namespace) -> str:
@@ -279,6 +294,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "(default 1000; the metrics are always those of every step)",
     )
     run.add_argument("--no-plot", action="store_true", help="write no figure (.png)")
+    run.add_argument(
+        "--controller-library",
+        metavar="DIR",
+        help="run the C library `afsmc export` wrote for this run's design as the controller",
+    )
     _quiet_option(run)
     add_viewer_options(run)
     run.set_defaults(handler=_cmd_run)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import choice, positive_float, step_count, steps_per_period
@@ -36,6 +37,8 @@ class RunRequest:
         q0: Initial configuration [rad]; ``None`` applies the scenario's start rule.
         q0_offset: Offset of q(0) from the start rule [rad] (a campaign sample's).
         label: Stem of the output files.
+        controller_library: A folder written by ``afsmc export`` whose library is the
+            controller (``None``: the Python controller).
     """
 
     scenario: Scenario
@@ -49,6 +52,7 @@ class RunRequest:
     q0: tuple[float, ...] | None = None
     q0_offset: tuple[float, ...] | None = None
     label: str = ""
+    controller_library: str | None = None
 
     def __post_init__(self) -> None:
         choice("controller", self.controller, CONTROLLERS)
@@ -68,6 +72,10 @@ class RunRequest:
             self.robot.check_configuration("q0", self.q0)
         if not self.label:
             object.__setattr__(self, "label", self.scenario.name)
+        if self.controller_library is not None:
+            from afsmc.export.binding import read_manifest  # numba (the kernels) only when asked
+
+            read_manifest(Path(self.controller_library))
 
     def with_changes(self, **changes: object) -> RunRequest:
         """A copy with some fields replaced, validated again."""
@@ -95,4 +103,5 @@ class RunRequest:
             plant_backend=self.plant_backend,
             digital_loop=self.digital_loop,
             watch=watch,
+            controller_library=self.controller_library,
         )

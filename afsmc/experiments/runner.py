@@ -8,6 +8,7 @@ a function of the :class:`~afsmc.design.sizing.Design`; adding a controller is o
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 from typing import NamedTuple
 
 from numpy.typing import ArrayLike
@@ -128,6 +129,7 @@ def run_scenario(
     digital_loop: DigitalLoop | None = None,
     engine: Engine = "fast",
     watch: RunWatch | None = None,
+    controller_library: str | Path | None = None,
 ) -> SimulationResult:
     """Design and simulate one controller on one scenario; the planar arm unless ``robot`` is given.
 
@@ -151,6 +153,9 @@ def run_scenario(
         engine: ``"fast"`` (compiled, falling back to the reference for what it does not
             cover) or ``"reference"``: the same numbers (see :func:`afsmc.simulate`).
         watch: Filled in as the run goes, for a progress display (see :class:`RunWatch`).
+        controller_library: A folder written by ``afsmc export`` for this run's design: its
+            C library is the controller (:func:`afsmc.export.library_controller`; it runs on
+            the reference engine).
     """
     run = prepare_run(
         scenario,
@@ -165,8 +170,16 @@ def run_scenario(
         plant_backend,
         digital_loop,
     )
+    chosen, loop, info = run.controller, run.digital_loop, run.info
+    if controller_library is not None:
+        from afsmc.export import library_controller  # numba (the kernels' numbers) only when asked
+
+        chosen, loop = library_controller(
+            controller_library, chosen, run.q0, loop, run.control_dt, run.plant.torque_limit
+        )
+        info = {**info, "controller_library": str(controller_library)}
     return simulate(
-        run.controller,
+        chosen,
         run.plant,
         run.q0,
         run.duration,
@@ -174,8 +187,8 @@ def run_scenario(
         control_dt=run.control_dt,
         integrator=integrator,
         on_divergence=on_divergence,
-        info=run.info,
-        digital_loop=run.digital_loop,
+        info=info,
+        digital_loop=loop,
         engine=engine,
         watch=watch,
     )
