@@ -18,17 +18,21 @@ import numpy as np
 import pytest
 from numpy.typing import ArrayLike
 
-from afsmc import InvalidParameterError, RobotModel, load_robot, run_scenario
+from afsmc import InvalidParameterError, RobotModel, get_scenario, load_robot, run_scenario
 from afsmc.analysis.metrics import compute_metrics
 from afsmc.cli import main
 from afsmc.codegen import compiled_dynamics, find_compiler
 from afsmc.core.exceptions import CompilerError
 from afsmc.core.files import write_json, write_text
+from afsmc.core.types import Vector
+from afsmc.design import paper
+from afsmc.design.scenario import Scenario
 from afsmc.design.sizing import Design
 from afsmc.experiments.runner import CONTROLLERS, PreparedRun, checked_design, prepare_run
 from afsmc.export import MANIFEST, ControllerLibrary, export_controller, library_controller
 from afsmc.model.digital_loop import DigitalLoop
-from afsmc.model.trajectories import sample
+from afsmc.model.fitted_motion import AroundHome
+from afsmc.model.trajectories import CallableTrajectory, QuinticTrajectory, Trajectory, sample
 from afsmc.simulation.simulator import simulate
 
 ROBOTS = ("planar_3dof", "ur5", "panda")
@@ -41,6 +45,39 @@ LOOPS = {
     "ideal": None,
     "observer": DigitalLoop(noise_q=1e-5, quantization=2 * np.pi / 2**16, delay=1, velocity="observer"),
     "difference": DigitalLoop(noise_q=1e-5, quantization=2 * np.pi / 2**16, delay=1, velocity="difference"),
+}
+
+
+def _quintic_around_home(robot: RobotModel) -> Trajectory:
+    """0.3 rad on every joint from home, 0.5 s to 2.5 s (the design fits it to the actuators)."""
+    n = robot.nv
+    return AroundHome(robot, QuinticTrajectory(np.zeros(n), np.full(n, 0.3), duration=2.0, t0=0.5))
+
+
+def _quintic(robot: RobotModel) -> Trajectory:
+    """The same move as absolute configurations, not around home: the kernel's unscaled quintic."""
+    return QuinticTrajectory(robot.home, robot.home + 0.3, duration=2.0, t0=0.5)
+
+
+def _given(robot: RobotModel) -> Trajectory:
+    """A user's function of time: neither the kernel nor the C step computes it."""
+    home = np.asarray(robot.home, dtype=float)
+    return CallableTrajectory(
+        lambda t: (home + 0.1 * np.sin(t), 0.1 * np.cos(t) + 0 * home, 0 * home), robot.nv
+    )
+
+
+_TRACKING = get_scenario("tracking")
+#: The scenarios exported here, by the name the tests give.
+SCENARIOS: dict[str, Scenario] = {
+    "tracking": _TRACKING,
+    "pick-place": get_scenario("pick-place"),
+    "table-2": _TRACKING.with_changes(supervisor="paper"),
+    "quintic-around-home": _TRACKING.with_changes(
+        name="quintic-around-home", trajectory=_quintic_around_home
+    ),
+    "quintic": _TRACKING.with_changes(name="quintic", trajectory=_quintic),
+    "given": _TRACKING.with_changes(name="given", trajectory=_given),
 }
 
 
@@ -89,7 +126,7 @@ def exported(tmp_path_factory: pytest.TempPathFactory, cache: Path) -> Exporter:
                 return plans[-1]
 
             run = prepare_run(
-                scenario,
+                SCENARIOS[scenario],
                 controller,
                 _robot(robot),
                 DT,
@@ -121,25 +158,94 @@ def worst_difference(expected: ArrayLike, found: ArrayLike) -> float:
     return float(np.max(difference / np.where(scale > 0, scale, 1.0)))
 
 
+#: Spread of the random states about the motion [rad] (ten times it in rad/s), in blocks of
+#: 500 steps: the reaching law and the supervisor see their inputs saturated, inside their
+#: universes, and the chattering c decaying through its whole range after each noisy block.
+SPREADS = (5e-2, 1e-3, 1e-4, 1e-5, 1e-6)
+
+
+def step_difference(case: Export, seed: int, chattering: list[Vector] | None = None) -> float:
+    """Worst relative difference of afsmc_control to Controller.step over STATES random states
+    about the scenario's motion, at random, sometimes repeated, times; ``chattering`` collects
+    the Python supervisor's c/C after each step."""
+    python, library = case.run.controller, ControllerLibrary(case.folder)
+    python.reset()
+    rng = np.random.default_rng(seed)
+    steps = rng.uniform(0.0, 2.0 * CONTROL_DT, STATES)
+    steps[::97] = 0.0  # a repeated time now and then
+    times = np.cumsum(steps)
+    q_d, dq_d, _ = sample(python.trajectory, times)
+    spread = np.resize(np.repeat(SPREADS, 500), STATES)[:, None]
+    q = q_d + spread * rng.normal(0.0, 1.0, q_d.shape)
+    dq = dq_d + 10.0 * spread * rng.normal(0.0, 1.0, q_d.shape)
+    expected, found = [], []
+    for k, t in enumerate(times.tolist()):
+        expected.append(python.step(t, q[k], dq[k]))
+        found.append(library.control(t, q[k], dq[k]))
+        if chattering is not None:
+            supervisor = python.supervisor  # type: ignore[attr-defined]
+            chattering.append(supervisor.chattering / supervisor.chattering_scale)
+    return worst_difference(np.array(expected), np.array(found))
+
+
 @pytest.mark.parametrize("controller", CONTROLLERS)
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_step_agrees_with_the_python_step(exported: Exporter, robot: str, controller: str) -> None:
     """afsmc_control gives Controller.step's outputs within 1e-12 relative over 10 000 random states."""
     case = exported(robot, controller)
-    python, library = case.run.controller, ControllerLibrary(case.folder)
-    python.reset()
-    rng = np.random.default_rng(3)
-    steps = rng.uniform(0.0, 2.0 * CONTROL_DT, STATES)
-    steps[::97] = 0.0  # a repeated time now and then
-    times = np.cumsum(steps)
-    q_d, dq_d, _ = sample(python.trajectory, times)
-    q = q_d + rng.normal(0.0, 0.05, q_d.shape)
-    dq = dq_d + rng.normal(0.0, 0.5, q_d.shape)
-    expected, found = [], []
-    for k, t in enumerate(times.tolist()):
-        expected.append(python.step(t, q[k], dq[k]))
-        found.append(library.control(t, q[k], dq[k]))
-    assert worst_difference(np.array(expected), np.array(found)) <= TOLERANCE
+    chattering: list[Vector] | None = [] if controller == "afsmc" else None
+    assert step_difference(case, 3, chattering) <= TOLERANCE
+    if chattering is not None:  # the default supervisor's: c/C went through (0, 1) on every joint
+        assert "#define CHATTERING 1" in (case.folder / "afsmc_design.h").read_text()
+        inside = (np.array(chattering) > 0.05) & (np.array(chattering) < 0.95)
+        assert np.all(inside.mean(axis=0) > 0.05)
+
+
+@pytest.mark.parametrize(
+    ("robot", "controller", "scenario"),
+    [
+        *((robot, "afsmc", "table-2") for robot in ROBOTS),
+        *((robot, controller, "quintic-around-home") for robot in ROBOTS for controller in ("afsmc", "ctc")),
+        ("ur5", "smc-sta", "quintic"),
+        ("panda", "afsmc", "quintic"),
+    ],
+)
+def test_step_agrees_on_table_2_and_the_quintic(
+    exported: Exporter, robot: str, controller: str, scenario: str
+) -> None:
+    """Table 2's supervisor (from e and ė) and the quintic move, around home or not, agree within 1e-12."""
+    case = exported(robot, controller, scenario=scenario)
+    design = (case.folder / "afsmc_design.h").read_text()
+    assert f"#define CHATTERING {int(scenario != 'table-2' and controller == 'afsmc')}" in design
+    assert f"#define HOMED {int(scenario != 'quintic')}" in design
+    assert step_difference(case, 7) <= TOLERANCE
+
+
+def test_quintic_reference_is_the_python_one(exported: Exporter) -> None:
+    """afsmc_reference gives the quintic's (q_d, q̇_d, q̈_d) before, during and after the move within 1e-12."""
+    case = exported("panda", "afsmc", scenario="quintic-around-home")
+    library = ControllerLibrary(case.folder)
+    trajectory = case.run.controller.trajectory
+    times = np.linspace(0.0, 3.0, 301)
+    worst = max(worst_difference(np.array(trajectory(t)), np.array(library.reference(t))) for t in times)
+    assert worst <= TOLERANCE
+    assert np.ptp(np.array([library.reference(t)[0] for t in times]), axis=0).min() > 0.01  # it moves
+
+
+def test_a_given_trajectory_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A user's trajectory function is refused naming the field and its type; the CLI says so in one line, exit 2."""
+    run = prepare_run(SCENARIOS["given"], "afsmc", _robot("planar_3dof"), DT, CONTROL_DT, 0.1)
+    plan = checked_design(run.controller.robot, SCENARIOS["given"], CONTROL_DT, None)
+    with pytest.raises(InvalidParameterError, match="afsmc_step_reference") as refused:
+        export_controller(run.controller, plan, None, np.asarray(run.q0, dtype=float))
+    assert (refused.value.field, refused.value.value) == ("trajectory", "CallableTrajectory")
+    out = tmp_path / "given"
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setitem(paper.SCENARIOS, "given", SCENARIOS["given"])
+        assert main(["export", "--scenario", "given", "--control-dt", "1e-3", "--out", str(out)]) == 2
+    errors = capsys.readouterr().err.strip().splitlines()
+    assert len(errors) == 1 and errors[0].startswith("afsmc: error: trajectory must be a motion the C step")
+    assert not out.exists()
 
 
 @pytest.mark.parametrize("robot", ROBOTS)
@@ -280,7 +386,7 @@ def test_header_carries_design_certificate_and_version(exported: Exporter) -> No
     """afsmc.h names the afsmc version, the state layout, the design's gains and its certificate."""
     case = exported("panda", "afsmc")
     header = (case.folder / "afsmc.h").read_text()
-    assert '#define AFSMC_VERSION "' in header and "#define AFSMC_STATE_VERSION 1u" in header
+    assert '#define AFSMC_VERSION "' in header and "#define AFSMC_STATE_VERSION 2u" in header
     assert "K_p 40" in header and "certificate: ok" in header and "#define AFSMC_CERTIFIED 1" in header
     manifest = json.loads((case.folder / MANIFEST).read_text())
     assert manifest["certificate"]["ok"] is True and manifest["nv"] == 7

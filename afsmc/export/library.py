@@ -29,7 +29,7 @@ from afsmc.model.digital_loop import DigitalLoop
 
 TEMPLATES = Path(__file__).parent / "c"
 #: Layout of ``afsmc_state``: raised whenever its fields change.
-STATE_VERSION = 1
+STATE_VERSION = 2
 #: The library's own sources (the loop program has a ``main`` and is not part of it).
 LIBRARY_SOURCES = ("afsmc.c", "afsmc_dynamics.c")
 #: The manifest's file name.

@@ -13,20 +13,47 @@
 
 #define NV AFSMC_NV
 
+/* ---- numpy's sign and clip ---------------------------------------------------------------- */
+
+static double sign_of(double v)
+{
+    if (v > 0.0) {
+        return 1.0;
+    }
+    if (v < 0.0) {
+        return -1.0;
+    }
+    return v == 0.0 ? 0.0 : v; /* numpy's sign: NaN stays NaN */
+}
+
+/* min(max(x, low), high) as Python and numpy compute it: NaN stays NaN. */
+static double clip(double x, double low, double high)
+{
+    return x < low ? low : (x > high ? high : x);
+}
+
 /* ---- the reference: home + factor * (offset + amplitude * m(t)) -------------------------- */
 
 static void motion(double t, double m[3])
 {
     if (TRAJECTORY == TRAJECTORY_COSINE) {
-        const double w = OMEGA;
+        const double w = MOTION_A;
         const double c = cos(w * t);
         m[0] = c;
         m[1] = -w * sin(w * t);
         m[2] = -w * w * c;
         return;
     }
+    if (TRAJECTORY == TRAJECTORY_QUINTIC) { /* rest to rest over MOTION_A [s] from MOTION_B [s] */
+        const double duration = MOTION_A, t0 = MOTION_B;
+        const double x = clip((t - t0) / duration, 0.0, 1.0);
+        m[0] = pow(x, 3.0) * (10.0 - 15.0 * x + 6.0 * x * x);
+        m[1] = 30.0 * x * x * pow(1.0 - x, 2.0) / duration;
+        m[2] = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / (duration * duration);
+        return;
+    }
     {
-        const double k = SHARPNESS, w = OMEGA;
+        const double k = MOTION_B, w = MOTION_A;
         const double c = cos(w * t), s = sin(w * t);
         const double th = tanh(k * c);
         const double sech2 = 1.0 - th * th;
@@ -56,23 +83,6 @@ void afsmc_reference(double t, double *q_d, double *dq_d, double *ddq_d)
 }
 
 /* ---- the reaching law ---------------------------------------------------------------------- */
-
-static double sign_of(double v)
-{
-    if (v > 0.0) {
-        return 1.0;
-    }
-    if (v < 0.0) {
-        return -1.0;
-    }
-    return v == 0.0 ? 0.0 : v; /* numpy's sign: NaN stays NaN */
-}
-
-/* min(max(x, low), high) as Python and numpy compute it: NaN stays NaN. */
-static double clip(double x, double low, double high)
-{
-    return x < low ? low : (x > high ? high : x);
-}
 
 /* The compiled two-input fuzzy grid: bilinear-in-min interpolation of the corner outputs. */
 static double grid(const double shape[6], const double (*cells)[4], double x, double y)
@@ -111,7 +121,7 @@ static void control(afsmc_state *state, double t, const double *q, const double 
     const int started = state->started;
     const double h = t - state->last_t;
     const double coefficient = h / (RATE_FILTER + h);
-    double law_h = 0.0, law_coefficient = 0.0;
+    double law_h = 0.0, law_coefficient = 0.0, chatter_coefficient = 0.0;
     int stepped = 0, filtered = 0, j;
     for (j = 0; j < NV; ++j) {
         const double e = q_d[j] - q[j];
@@ -145,6 +155,7 @@ static void control(afsmc_state *state, double t, const double *q, const double 
         stepped = state->law_started;
         filtered = stepped && GAIN_FILTER != 0.0;
         law_coefficient = law_h / (GAIN_FILTER + law_h);
+        chatter_coefficient = law_h / (CHATTER_FILTER + law_h);
         state->law_t = t;
         state->law_started = 1;
     }
@@ -188,8 +199,10 @@ static void control(afsmc_state *state, double t, const double *q, const double 
             if (KIND == KIND_FSMC) {
                 gain = GAIN[j];
             } else {
-                const double e = state->e[j] * INV_E[j], de = state->de[j] * INV_DE[j];
-                const double sup = grid(SUPERVISOR_GRID, SUPERVISOR_CELLS, e, de);
+                const double e = state->e[j] * INV_E[j];
+                /* the frontier supervisor's second input is the chattering c, Table 2's the error rate */
+                const double second = CHATTERING ? state->chatter[j] * INV_C[j] : state->de[j] * INV_DE[j];
+                const double sup = grid(SUPERVISOR_GRID, SUPERVISOR_CELLS, e, second);
                 double target = LOW[j] + SPAN[j] * sup;
                 if (filtered) {
                     const double previous = state->filtered[j];
@@ -199,6 +212,14 @@ static void control(afsmc_state *state, double t, const double *q, const double 
                 gain = target;
             }
             u_r = gain * grid(REACHING_GRID, REACHING_CELLS, x, y);
+            if (KIND == KIND_AFSMC && CHATTERING) { /* c low-passes |u_r - its last value| / h */
+                if (stepped && law_h > 0.0) {
+                    const double rate = fabs(u_r - state->last_u[j]) / law_h;
+                    const double c = state->chatter[j];
+                    state->chatter[j] = c + chatter_coefficient * (rate - c);
+                }
+                state->last_u[j] = u_r;
+            }
         }
         out->gain[j] = gain;
         out->u_r[j] = u_r;
@@ -351,6 +372,7 @@ void afsmc_reset(afsmc_state *state, const double *q0, const double *dq0)
         state->integral[j] = state->rate[j] = state->last_s[j] = 0.0;
         state->e[j] = state->de[j] = 0.0;
         state->filtered[j] = state->law_state[j] = state->estimate[j] = state->last_u[j] = 0.0;
+        state->chatter[j] = 0.0;
         state->previous_q[j] = q;
         state->velocity[j] = v;
         state->observed[0][j] = q;

@@ -49,7 +49,8 @@ typedef struct afsmc_state {
     double filtered[AFSMC_NV];         /* AFSMC: the supervisor's filtered gain [N m] */
     double law_state[AFSMC_NV];        /* STA: its integral; DOB: the observer's state */
     double estimate[AFSMC_NV];         /* DOB: the disturbance estimate [N m] */
-    double last_u[AFSMC_NV];           /* DOB: the last reaching torque [N m] */
+    double last_u[AFSMC_NV];           /* DOB, frontier supervisor: the last reaching torque [N m] */
+    double chatter[AFSMC_NV];          /* frontier supervisor: the chattering c of u_r [N m/s] */
     int sensed;                        /* velocity observer: a measurement has been taken */
     double previous_q[AFSMC_NV];       /* filtered difference: the last position [rad] */
     double velocity[AFSMC_NV];         /* filtered difference: its velocity [rad/s] */
