@@ -295,16 +295,23 @@ def _metrics_difference(expected: Mapping[str, Any], found: Mapping[str, Any]) -
     return worst
 
 
-@pytest.mark.parametrize("controller", CONTROLLERS)
-@pytest.mark.parametrize("robot", ROBOTS)
+@pytest.mark.parametrize(
+    ("robot", "controller", "scenario"),
+    [
+        *((robot, controller, "tracking") for robot in ROBOTS for controller in CONTROLLERS),
+        ("ur5", "afsmc", "table-2"),
+        ("panda", "afsmc", "quintic-around-home"),
+        ("ur5", "smc-sta", "quintic"),
+    ],
+)
 def test_closed_loop_through_the_library_reproduces_the_python_run(
-    exported: Exporter, robot: str, controller: str
+    exported: Exporter, robot: str, controller: str, scenario: str
 ) -> None:
     """run_scenario(controller_library=...) reproduces the Python run's metrics within 1e-9 relative."""
-    case = exported(robot, controller)
+    case = exported(robot, controller, scenario=scenario)
     arguments: dict[str, Any] = {"robot": _robot(robot), "dt": DT, "control_dt": CONTROL_DT, "duration": 1.0}
-    python = run_scenario("tracking", controller, **arguments)
-    library = run_scenario("tracking", controller, **arguments, controller_library=case.folder)
+    python = run_scenario(SCENARIOS[scenario], controller, **arguments)
+    library = run_scenario(SCENARIOS[scenario], controller, **arguments, controller_library=case.folder)
     assert library.status == python.status
     assert library.info["controller_library"] == str(case.folder)
     expected, found = compute_metrics(python).to_dict(), compute_metrics(library).to_dict()
