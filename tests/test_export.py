@@ -233,7 +233,7 @@ def test_quintic_reference_is_the_python_one(exported: Exporter) -> None:
 
 
 def test_a_given_trajectory_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """A user's trajectory function is refused naming the field and its type; the CLI says so in one line, exit 2."""
+    """A user's trajectory function is refused, naming the field and its type; CLI: one line, exit 2."""
     run = prepare_run(SCENARIOS["given"], "afsmc", _robot("planar_3dof"), DT, CONTROL_DT, 0.1)
     plan = checked_design(run.controller.robot, SCENARIOS["given"], CONTROL_DT, None)
     with pytest.raises(InvalidParameterError, match="afsmc_step_reference") as refused:
