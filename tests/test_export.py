@@ -112,12 +112,14 @@ def _robot(name: str) -> RobotModel:
 
 @pytest.fixture(scope="module")
 def exported(tmp_path_factory: pytest.TempPathFactory, cache: Path) -> Exporter:
-    """``exported(robot, controller, loop="ideal", scenario="tracking")``: a run and its exported folder."""
+    """``exported(robot, controller, loop="ideal", scenario="tracking", duration=1.0)``: a run, its folder."""
     root = tmp_path_factory.mktemp("exports")
     made: dict[tuple[str, ...], Export] = {}
 
-    def export(robot: str, controller: str, loop: str = "ideal", scenario: str = "tracking") -> Export:
-        key = (robot, controller, loop, scenario)
+    def export(
+        robot: str, controller: str, loop: str = "ideal", scenario: str = "tracking", duration: float = 1.0
+    ) -> Export:
+        key = (robot, controller, loop, scenario, f"{duration:g}s")
         if key not in made:
             plans: list[Design] = []
 
@@ -131,7 +133,7 @@ def exported(tmp_path_factory: pytest.TempPathFactory, cache: Path) -> Exporter:
                 _robot(robot),
                 DT,
                 CONTROL_DT,
-                1.0,
+                duration,
                 digital_loop=LOOPS[loop],
                 designer=designer,
             )
@@ -316,6 +318,33 @@ def test_closed_loop_through_the_library_reproduces_the_python_run(
     assert library.info["controller_library"] == str(case.folder)
     expected, found = compute_metrics(python).to_dict(), compute_metrics(library).to_dict()
     assert _metrics_difference(expected, found) <= 1e-9
+
+
+def test_a_whole_run_departs_no_further_than_a_last_bit_change_in_python(exported: Exporter) -> None:
+    """Over the whole 4 s of planar smc at 1 kHz (a relay that loses tracking), the library's metrics are
+    no further from Python's than Python's own are when u_eq changes by one ulp, which is beyond 1e-9."""
+    case = exported("planar_3dof", "smc", duration=4.0)
+    run = case.run
+    settings: dict[str, Any] = {"dt": DT, "control_dt": CONTROL_DT, "on_divergence": "return"}
+
+    def simulated(controller: Any) -> Any:
+        return simulate(controller, run.plant, run.q0, 4.0, engine="reference", **settings)
+
+    nominal = run.controller.robot
+    exact = nominal.inverse_dynamics
+    python = simulated(run.controller)
+    nominal.inverse_dynamics = lambda q, v, a: np.nextafter(exact(q, v, a), np.inf)  # type: ignore[method-assign]
+    try:
+        bumped = simulated(run.controller)
+    finally:
+        nominal.inverse_dynamics = exact  # type: ignore[method-assign]
+    library, _ = library_controller(
+        case.folder, run.controller, run.q0, None, CONTROL_DT, run.plant.torque_limit
+    )
+    expected, by_a_bit, by_c = (compute_metrics(r).to_dict() for r in (python, bumped, simulated(library)))
+    last_bit = _metrics_difference(expected, by_a_bit)
+    assert last_bit > 1e-9, "this run no longer amplifies a last bit past 1e-9: test it at 1e-9 directly"
+    assert _metrics_difference(expected, by_c) <= 10.0 * last_bit
 
 
 @pytest.mark.parametrize(
