@@ -22,6 +22,7 @@ from afsmc import InvalidParameterError, RobotModel, get_scenario, load_robot, r
 from afsmc.analysis.metrics import compute_metrics
 from afsmc.cli import main
 from afsmc.codegen import compiled_dynamics, find_compiler
+from afsmc.control.kernels import ControlKernel
 from afsmc.core.exceptions import CompilerError
 from afsmc.core.files import write_json, write_text
 from afsmc.core.types import Vector
@@ -166,12 +167,14 @@ def worst_difference(expected: ArrayLike, found: ArrayLike) -> float:
 SPREADS = (5e-2, 1e-3, 1e-4, 1e-5, 1e-6)
 
 
-def step_difference(case: Export, seed: int, chattering: list[Vector] | None = None) -> float:
-    """Worst relative difference of afsmc_control to Controller.step over STATES random states
-    about the scenario's motion, at random, sometimes repeated, times; ``chattering`` collects
-    the Python supervisor's c/C after each step."""
+def step_difference(case: Export, seed: int, chattering: list[Vector] | None = None) -> tuple[float, bool]:
+    """afsmc_control against Controller.step and the numba kernel over STATES random states about
+    the scenario's motion, at random, sometimes repeated, times: the worst relative difference to
+    Controller.step, and whether s, gain and u_r are the kernel's bit for bit (τ differs from the
+    kernel's by its RNEA only). ``chattering`` collects the Python supervisor's c/C at each step."""
     python, library = case.run.controller, ControllerLibrary(case.folder)
     python.reset()
+    kernel = ControlKernel([python])
     rng = np.random.default_rng(seed)
     steps = rng.uniform(0.0, 2.0 * CONTROL_DT, STATES)
     steps[::97] = 0.0  # a repeated time now and then
@@ -180,23 +183,28 @@ def step_difference(case: Export, seed: int, chattering: list[Vector] | None = N
     spread = np.resize(np.repeat(SPREADS, 500), STATES)[:, None]
     q = q_d + spread * rng.normal(0.0, 1.0, q_d.shape)
     dq = dq_d + 10.0 * spread * rng.normal(0.0, 1.0, q_d.shape)
-    expected, found = [], []
+    expected, compiled, found = [], [], []
     for k, t in enumerate(times.tolist()):
         expected.append(python.step(t, q[k], dq[k]))
+        compiled.append(kernel.step(t, q[k], dq[k]))
         found.append(library.control(t, q[k], dq[k]))
         if chattering is not None:
             supervisor = python.supervisor  # type: ignore[attr-defined]
             chattering.append(supervisor.chattering / supervisor.chattering_scale)
-    return worst_difference(np.array(expected), np.array(found))
+    found_ = np.array(found)
+    return worst_difference(np.array(expected), found_), np.array_equal(
+        np.array(compiled)[:, 1:], found_[:, 1:]
+    )
 
 
 @pytest.mark.parametrize("controller", CONTROLLERS)
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_step_agrees_with_the_python_step(exported: Exporter, robot: str, controller: str) -> None:
-    """afsmc_control gives Controller.step's outputs within 1e-12 relative over 10 000 random states."""
+    """afsmc_control is Controller.step within 1e-12 on 10 000 states, the kernel's s, gain, u_r exactly."""
     case = exported(robot, controller)
     chattering: list[Vector] | None = [] if controller == "afsmc" else None
-    assert step_difference(case, 3, chattering) <= TOLERANCE
+    difference, exact = step_difference(case, 3, chattering)
+    assert difference <= TOLERANCE and exact
     if chattering is not None:  # the default supervisor's: c/C went through (0, 1) on every joint
         assert "#define CHATTERING 1" in (case.folder / "afsmc_design.h").read_text()
         inside = (np.array(chattering) > 0.05) & (np.array(chattering) < 0.95)
@@ -215,12 +223,13 @@ def test_step_agrees_with_the_python_step(exported: Exporter, robot: str, contro
 def test_step_agrees_on_table_2_and_the_quintic(
     exported: Exporter, robot: str, controller: str, scenario: str
 ) -> None:
-    """Table 2's supervisor (from e and ė) and the quintic move, around home or not, agree within 1e-12."""
+    """Table 2's supervisor, the quintic (around home or not): 1e-12, the kernel's s, gain, u_r exactly."""
     case = exported(robot, controller, scenario=scenario)
     design = (case.folder / "afsmc_design.h").read_text()
     assert f"#define CHATTERING {int(scenario != 'table-2' and controller == 'afsmc')}" in design
     assert f"#define HOMED {int(scenario != 'quintic')}" in design
-    assert step_difference(case, 7) <= TOLERANCE
+    difference, exact = step_difference(case, 7)
+    assert difference <= TOLERANCE and exact
 
 
 def test_quintic_reference_is_the_python_one(exported: Exporter) -> None:
