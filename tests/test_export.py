@@ -18,17 +18,22 @@ import numpy as np
 import pytest
 from numpy.typing import ArrayLike
 
-from afsmc import InvalidParameterError, RobotModel, load_robot, run_scenario
+from afsmc import InvalidParameterError, RobotModel, get_scenario, load_robot, run_scenario
 from afsmc.analysis.metrics import compute_metrics
 from afsmc.cli import main
 from afsmc.codegen import compiled_dynamics, find_compiler
+from afsmc.control.kernels import ControlKernel
 from afsmc.core.exceptions import CompilerError
 from afsmc.core.files import write_json, write_text
+from afsmc.core.types import Vector
+from afsmc.design import paper
+from afsmc.design.scenario import Scenario
 from afsmc.design.sizing import Design
 from afsmc.experiments.runner import CONTROLLERS, PreparedRun, checked_design, prepare_run
 from afsmc.export import MANIFEST, ControllerLibrary, export_controller, library_controller
 from afsmc.model.digital_loop import DigitalLoop
-from afsmc.model.trajectories import sample
+from afsmc.model.fitted_motion import AroundHome
+from afsmc.model.trajectories import CallableTrajectory, QuinticTrajectory, Trajectory, sample
 from afsmc.simulation.simulator import simulate
 
 ROBOTS = ("planar_3dof", "ur5", "panda")
@@ -41,6 +46,39 @@ LOOPS = {
     "ideal": None,
     "observer": DigitalLoop(noise_q=1e-5, quantization=2 * np.pi / 2**16, delay=1, velocity="observer"),
     "difference": DigitalLoop(noise_q=1e-5, quantization=2 * np.pi / 2**16, delay=1, velocity="difference"),
+}
+
+
+def _quintic_around_home(robot: RobotModel) -> Trajectory:
+    """0.3 rad on every joint from home, 0.5 s to 2.5 s (the design fits it to the actuators)."""
+    n = robot.nv
+    return AroundHome(robot, QuinticTrajectory(np.zeros(n), np.full(n, 0.3), duration=2.0, t0=0.5))
+
+
+def _quintic(robot: RobotModel) -> Trajectory:
+    """The same move as absolute configurations, not around home: the kernel's unscaled quintic."""
+    return QuinticTrajectory(robot.home, robot.home + 0.3, duration=2.0, t0=0.5)
+
+
+def _given(robot: RobotModel) -> Trajectory:
+    """A user's function of time: neither the kernel nor the C step computes it."""
+    home = np.asarray(robot.home, dtype=float)
+    return CallableTrajectory(
+        lambda t: (home + 0.1 * np.sin(t), 0.1 * np.cos(t) + 0 * home, 0 * home), robot.nv
+    )
+
+
+_TRACKING = get_scenario("tracking")
+#: The scenarios exported here, by the name the tests give.
+SCENARIOS: dict[str, Scenario] = {
+    "tracking": _TRACKING,
+    "pick-place": get_scenario("pick-place"),
+    "table-2": _TRACKING.with_changes(supervisor="paper"),
+    "quintic-around-home": _TRACKING.with_changes(
+        name="quintic-around-home", trajectory=_quintic_around_home
+    ),
+    "quintic": _TRACKING.with_changes(name="quintic", trajectory=_quintic),
+    "given": _TRACKING.with_changes(name="given", trajectory=_given),
 }
 
 
@@ -75,12 +113,14 @@ def _robot(name: str) -> RobotModel:
 
 @pytest.fixture(scope="module")
 def exported(tmp_path_factory: pytest.TempPathFactory, cache: Path) -> Exporter:
-    """``exported(robot, controller, loop="ideal", scenario="tracking")``: a run and its exported folder."""
+    """``exported(robot, controller, loop="ideal", scenario="tracking", duration=1.0)``: a run, its folder."""
     root = tmp_path_factory.mktemp("exports")
     made: dict[tuple[str, ...], Export] = {}
 
-    def export(robot: str, controller: str, loop: str = "ideal", scenario: str = "tracking") -> Export:
-        key = (robot, controller, loop, scenario)
+    def export(
+        robot: str, controller: str, loop: str = "ideal", scenario: str = "tracking", duration: float = 1.0
+    ) -> Export:
+        key = (robot, controller, loop, scenario, f"{duration:g}s")
         if key not in made:
             plans: list[Design] = []
 
@@ -89,12 +129,12 @@ def exported(tmp_path_factory: pytest.TempPathFactory, cache: Path) -> Exporter:
                 return plans[-1]
 
             run = prepare_run(
-                scenario,
+                SCENARIOS[scenario],
                 controller,
                 _robot(robot),
                 DT,
                 CONTROL_DT,
-                1.0,
+                duration,
                 digital_loop=LOOPS[loop],
                 designer=designer,
             )
@@ -121,25 +161,102 @@ def worst_difference(expected: ArrayLike, found: ArrayLike) -> float:
     return float(np.max(difference / np.where(scale > 0, scale, 1.0)))
 
 
-@pytest.mark.parametrize("controller", CONTROLLERS)
-@pytest.mark.parametrize("robot", ROBOTS)
-def test_step_agrees_with_the_python_step(exported: Exporter, robot: str, controller: str) -> None:
-    """afsmc_control gives Controller.step's outputs within 1e-12 relative over 10 000 random states."""
-    case = exported(robot, controller)
+#: Spread of the random states about the motion [rad] (ten times it in rad/s), in blocks of
+#: 500 steps: the reaching law and the supervisor see their inputs saturated, inside their
+#: universes, and the chattering c decaying through its whole range after each noisy block.
+SPREADS = (5e-2, 1e-3, 1e-4, 1e-5, 1e-6)
+
+
+def step_difference(case: Export, seed: int, chattering: list[Vector] | None = None) -> tuple[float, bool]:
+    """afsmc_control against Controller.step and the numba kernel over STATES random states about
+    the scenario's motion, at random, sometimes repeated, times: the worst relative difference to
+    Controller.step, and whether s, gain and u_r are the kernel's bit for bit (τ differs from the
+    kernel's by its RNEA only). ``chattering`` collects the Python supervisor's c/C at each step."""
     python, library = case.run.controller, ControllerLibrary(case.folder)
     python.reset()
-    rng = np.random.default_rng(3)
+    kernel = ControlKernel([python])
+    rng = np.random.default_rng(seed)
     steps = rng.uniform(0.0, 2.0 * CONTROL_DT, STATES)
     steps[::97] = 0.0  # a repeated time now and then
     times = np.cumsum(steps)
     q_d, dq_d, _ = sample(python.trajectory, times)
-    q = q_d + rng.normal(0.0, 0.05, q_d.shape)
-    dq = dq_d + rng.normal(0.0, 0.5, q_d.shape)
-    expected, found = [], []
+    spread = np.resize(np.repeat(SPREADS, 500), STATES)[:, None]
+    q = q_d + spread * rng.normal(0.0, 1.0, q_d.shape)
+    dq = dq_d + 10.0 * spread * rng.normal(0.0, 1.0, q_d.shape)
+    expected, compiled, found = [], [], []
     for k, t in enumerate(times.tolist()):
         expected.append(python.step(t, q[k], dq[k]))
+        compiled.append(kernel.step(t, q[k], dq[k]))
         found.append(library.control(t, q[k], dq[k]))
-    assert worst_difference(np.array(expected), np.array(found)) <= TOLERANCE
+        if chattering is not None:
+            supervisor = python.supervisor  # type: ignore[attr-defined]
+            chattering.append(supervisor.chattering / supervisor.chattering_scale)
+    found_ = np.array(found)
+    return worst_difference(np.array(expected), found_), np.array_equal(
+        np.array(compiled)[:, 1:], found_[:, 1:]
+    )
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_step_agrees_with_the_python_step(exported: Exporter, robot: str, controller: str) -> None:
+    """afsmc_control is Controller.step within 1e-12 on 10 000 states, the kernel's s, gain, u_r exactly."""
+    case = exported(robot, controller)
+    chattering: list[Vector] | None = [] if controller == "afsmc" else None
+    difference, exact = step_difference(case, 3, chattering)
+    assert difference <= TOLERANCE and exact
+    if chattering is not None:  # the default supervisor's: c/C went through (0, 1) on every joint
+        assert "#define CHATTERING 1" in (case.folder / "afsmc_design.h").read_text()
+        inside = (np.array(chattering) > 0.05) & (np.array(chattering) < 0.95)
+        assert np.all(inside.mean(axis=0) > 0.05)
+
+
+@pytest.mark.parametrize(
+    ("robot", "controller", "scenario"),
+    [
+        *((robot, "afsmc", "table-2") for robot in ROBOTS),
+        *((robot, controller, "quintic-around-home") for robot in ROBOTS for controller in ("afsmc", "ctc")),
+        ("ur5", "smc-sta", "quintic"),
+        ("panda", "afsmc", "quintic"),
+    ],
+)
+def test_step_agrees_on_table_2_and_the_quintic(
+    exported: Exporter, robot: str, controller: str, scenario: str
+) -> None:
+    """Table 2's supervisor, the quintic (around home or not): 1e-12, the kernel's s, gain, u_r exactly."""
+    case = exported(robot, controller, scenario=scenario)
+    design = (case.folder / "afsmc_design.h").read_text()
+    assert f"#define CHATTERING {int(scenario != 'table-2' and controller == 'afsmc')}" in design
+    assert f"#define HOMED {int(scenario != 'quintic')}" in design
+    difference, exact = step_difference(case, 7)
+    assert difference <= TOLERANCE and exact
+
+
+def test_quintic_reference_is_the_python_one(exported: Exporter) -> None:
+    """afsmc_reference gives the quintic's (q_d, q̇_d, q̈_d) before, during and after the move within 1e-12."""
+    case = exported("panda", "afsmc", scenario="quintic-around-home")
+    library = ControllerLibrary(case.folder)
+    trajectory = case.run.controller.trajectory
+    times = np.linspace(0.0, 3.0, 301)
+    worst = max(worst_difference(np.array(trajectory(t)), np.array(library.reference(t))) for t in times)
+    assert worst <= TOLERANCE
+    assert np.ptp(np.array([library.reference(t)[0] for t in times]), axis=0).min() > 0.01  # it moves
+
+
+def test_a_given_trajectory_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A user's trajectory function is refused, naming the field and its type; CLI: one line, exit 2."""
+    run = prepare_run(SCENARIOS["given"], "afsmc", _robot("planar_3dof"), DT, CONTROL_DT, 0.1)
+    plan = checked_design(run.controller.robot, SCENARIOS["given"], CONTROL_DT, None)
+    with pytest.raises(InvalidParameterError, match="afsmc_step_reference") as refused:
+        export_controller(run.controller, plan, None, np.asarray(run.q0, dtype=float))
+    assert (refused.value.field, refused.value.value) == ("trajectory", "CallableTrajectory")
+    out = tmp_path / "given"
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setitem(paper.SCENARIOS, "given", SCENARIOS["given"])
+        assert main(["export", "--scenario", "given", "--control-dt", "1e-3", "--out", str(out)]) == 2
+    errors = capsys.readouterr().err.strip().splitlines()
+    assert len(errors) == 1 and errors[0].startswith("afsmc: error: trajectory must be a motion the C step")
+    assert not out.exists()
 
 
 @pytest.mark.parametrize("robot", ROBOTS)
@@ -189,20 +306,54 @@ def _metrics_difference(expected: Mapping[str, Any], found: Mapping[str, Any]) -
     return worst
 
 
-@pytest.mark.parametrize("controller", CONTROLLERS)
-@pytest.mark.parametrize("robot", ROBOTS)
+@pytest.mark.parametrize(
+    ("robot", "controller", "scenario"),
+    [
+        *((robot, controller, "tracking") for robot in ROBOTS for controller in CONTROLLERS),
+        ("ur5", "afsmc", "table-2"),
+        ("panda", "afsmc", "quintic-around-home"),
+        ("ur5", "smc-sta", "quintic"),
+    ],
+)
 def test_closed_loop_through_the_library_reproduces_the_python_run(
-    exported: Exporter, robot: str, controller: str
+    exported: Exporter, robot: str, controller: str, scenario: str
 ) -> None:
     """run_scenario(controller_library=...) reproduces the Python run's metrics within 1e-9 relative."""
-    case = exported(robot, controller)
+    case = exported(robot, controller, scenario=scenario)
     arguments: dict[str, Any] = {"robot": _robot(robot), "dt": DT, "control_dt": CONTROL_DT, "duration": 1.0}
-    python = run_scenario("tracking", controller, **arguments)
-    library = run_scenario("tracking", controller, **arguments, controller_library=case.folder)
+    python = run_scenario(SCENARIOS[scenario], controller, **arguments)
+    library = run_scenario(SCENARIOS[scenario], controller, **arguments, controller_library=case.folder)
     assert library.status == python.status
     assert library.info["controller_library"] == str(case.folder)
     expected, found = compute_metrics(python).to_dict(), compute_metrics(library).to_dict()
     assert _metrics_difference(expected, found) <= 1e-9
+
+
+def test_a_whole_run_departs_no_further_than_a_last_bit_change_in_python(exported: Exporter) -> None:
+    """Over the whole 4 s of planar smc at 1 kHz (a relay that loses tracking), the library's metrics are
+    no further from Python's than Python's own are when u_eq changes by one ulp, which is beyond 1e-9."""
+    case = exported("planar_3dof", "smc", duration=4.0)
+    run = case.run
+    settings: dict[str, Any] = {"dt": DT, "control_dt": CONTROL_DT, "on_divergence": "return"}
+
+    def simulated(controller: Any) -> Any:
+        return simulate(controller, run.plant, run.q0, 4.0, engine="reference", **settings)
+
+    nominal = run.controller.robot
+    exact = nominal.inverse_dynamics
+    python = simulated(run.controller)
+    nominal.inverse_dynamics = lambda q, v, a: np.nextafter(exact(q, v, a), np.inf)  # type: ignore[method-assign]
+    try:
+        bumped = simulated(run.controller)
+    finally:
+        nominal.inverse_dynamics = exact  # type: ignore[method-assign]
+    library, _ = library_controller(
+        case.folder, run.controller, run.q0, None, CONTROL_DT, run.plant.torque_limit
+    )
+    expected, by_a_bit, by_c = (compute_metrics(r).to_dict() for r in (python, bumped, simulated(library)))
+    last_bit = _metrics_difference(expected, by_a_bit)
+    assert last_bit > 1e-9, "this run no longer amplifies a last bit past 1e-9: test it at 1e-9 directly"
+    assert _metrics_difference(expected, by_c) <= 10.0 * last_bit
 
 
 @pytest.mark.parametrize(
@@ -280,7 +431,7 @@ def test_header_carries_design_certificate_and_version(exported: Exporter) -> No
     """afsmc.h names the afsmc version, the state layout, the design's gains and its certificate."""
     case = exported("panda", "afsmc")
     header = (case.folder / "afsmc.h").read_text()
-    assert '#define AFSMC_VERSION "' in header and "#define AFSMC_STATE_VERSION 1u" in header
+    assert '#define AFSMC_VERSION "' in header and "#define AFSMC_STATE_VERSION 2u" in header
     assert "K_p 40" in header and "certificate: ok" in header and "#define AFSMC_CERTIFIED 1" in header
     manifest = json.loads((case.folder / MANIFEST).read_text())
     assert manifest["certificate"]["ok"] is True and manifest["nv"] == 7
