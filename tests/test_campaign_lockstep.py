@@ -7,6 +7,7 @@ from dataclasses import fields, is_dataclass, replace
 from typing import Any
 
 import numpy as np
+import pytest
 
 from afsmc import DigitalLoop, ModelMismatch, RobotModel, compute_metrics, design, get_scenario, run_scenario
 from afsmc.experiments.campaign import parse_config
@@ -37,14 +38,17 @@ def _plan(samples: int, dt: float = 1e-4, **uncertain: Any) -> CampaignPlan:
 
 
 def assert_same_rows(got: list[dict[str, Any]], expected: list[dict[str, Any]]) -> None:
-    """Equal rows, every column but the wall time (NaN equal to NaN)."""
+    """Equal rows, every column but the wall time (NaN equal to NaN; numbers within 1e-9 relative, as
+    the fast loop on the generated dynamics gives them)."""
     assert [row.keys() for row in got] == [row.keys() for row in expected]
     for a, b in zip(got, expected, strict=True):
         for name, value in b.items():
             if name == "wall_time":
                 continue
-            same = value == a[name] or (
-                isinstance(value, float) and math.isnan(value) and math.isnan(a[name])
+            same = (
+                value == a[name]
+                or (isinstance(value, float) and math.isnan(value) and math.isnan(a[name]))
+                or (isinstance(value, float) and math.isclose(value, a[name], rel_tol=1e-9, abs_tol=0.0))
             )
             assert same, f"{name} of run {b['run']}: {a[name]!r} != {value!r}"
 
@@ -67,9 +71,11 @@ def test_rows_in_lockstep_are_the_reference_rows() -> None:
     assert_same_rows(rows, run_batch(plan.setup, plan.specs, engine="reference"))
 
 
-def test_diverged_and_failed_runs_keep_their_rows() -> None:
+def test_diverged_and_failed_runs_keep_their_rows(monkeypatch: pytest.MonkeyPatch) -> None:
     """In one task, runs that diverge stop with their 'diverged' rows, a run that cannot be built is an
-    'error' row, and the others still reach the end with the reference rows."""
+    'error' row, and the others still reach the end with the reference rows (bit for bit: on Pinocchio's
+    dynamics, since runs that lose track magnify any rounding difference)."""
+    monkeypatch.setenv("AFSMC_DYNAMICS", "pinocchio")
     plan = _plan(6, 5e-4, mass_scale={"distribution": "uniform", "low": 0.01, "high": 0.3})
     specs = [*plan.specs, RunSpec(len(plan.specs), 0, "pid", plan.specs[0].values)]
     rows = run_lockstep(plan.setup, specs)
@@ -91,7 +97,7 @@ def test_a_tuning_trial_is_the_worst_of_its_samples() -> None:
     rows = run_batch(plan.setup, specs, engine="reference")
     objectives = [row["iae"] + 1e-4 * row["chattering"] for row in rows]
     assert trial["status"] == "ok" and trial["sample"] == int(np.argmax(objectives))
-    assert trial["objective"] == max(objectives)
+    assert math.isclose(trial["objective"], max(objectives), rel_tol=1e-9, abs_tol=0.0)
 
 
 def test_a_design_reads_neither_the_plants_mismatch_nor_its_actuators_nor_the_noise_seed(

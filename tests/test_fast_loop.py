@@ -1,4 +1,8 @@
-"""Tests of afsmc.simulation.fast: the fast engine gives the reference results, or says why it did not run."""
+"""Tests of afsmc.simulation.fast: the fast engine gives the reference results, or says why it did not run.
+
+The kernels are checked bit for bit, so these runs call Pinocchio's dynamics as the reference
+engine does; the loop on the generated C dynamics is checked in ``tests/test_native_loop.py``.
+"""
 
 from __future__ import annotations
 
@@ -36,6 +40,12 @@ from afsmc.simulation.result import ARRAYS
 
 ROBOTS = ("planar_3dof", "ur5", "panda")
 DURATION = 0.3  # [s]
+
+
+@pytest.fixture(autouse=True)
+def pinocchio_dynamics(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The fast loop calls Pinocchio's RNEA and ABA (those of the reference engine)."""
+    monkeypatch.setenv("AFSMC_DYNAMICS", "pinocchio")
 
 
 def assert_same(fast: SimulationResult, reference: SimulationResult) -> None:

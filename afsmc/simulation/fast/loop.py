@@ -13,7 +13,11 @@ as the reference controller calls it. Pinocchio's results are read where it leav
 and the loop allocates nothing of its own.
 
 The dynamics are reached only through the calls of :class:`Dynamics` (Pinocchio's, bound
-to the loop's arrays): compiled dynamics would replace those calls and nothing else.
+to the loop's arrays). When the robot's generated C is available
+(:func:`~afsmc.simulation.fast.generated.addresses`), the whole loop runs instead in one
+compiled function that calls it (:func:`~afsmc.simulation.fast.native.run_steps`), in chunks
+of :data:`~afsmc.simulation.watch.EVERY` steps; ``info["dynamics"]`` says which dynamics
+ran, and ``info["dynamics_fallback"]`` why Pinocchio's did.
 
 A lockstep batch advances runs that share the controller's nominal model (and the
 observer's lead) together: one batched RNEA
@@ -37,9 +41,10 @@ from afsmc.model.loop_dynamics import (
     acceleration_buffer,
     bound_forward_dynamics,
 )
-from afsmc.simulation.fast import step
+from afsmc.simulation.fast import native, step
 from afsmc.simulation.fast.arrays import LoopArrays, loop_arrays
 from afsmc.simulation.fast.coverage import observer_delay
+from afsmc.simulation.fast.generated import Addresses, addresses
 from afsmc.simulation.loop_settings import LoopSettings
 from afsmc.simulation.outcome import TrackingCheck
 from afsmc.simulation.plants.plant import Plant
@@ -78,6 +83,10 @@ def simulate_fast(
 ) -> SimulationResult:
     """One run on the fast loop (``simulate(..., engine="fast")`` once the run is covered)."""
     kernel, arrays = _start([controller], [plant], [settings])
+    found = addresses(controller.robot, [plant], bool(kernel.given))
+    if isinstance(found, Addresses):
+        _native(kernel, arrays, settings, found, watch)
+        return _results(kernel, arrays, [plant], [settings], [check], [{**_engine(found), **info}])[0]
     joint = arrays.joint
     plant_aba = plant_dynamics(plant, settings, joint[0, step.Q], joint[0, step.DQ], joint[0, step.LOAD])
     forward: Callable[[], object] = plant_aba
@@ -91,7 +100,7 @@ def simulate_fast(
     observer, predicted = _observers(kernel, arrays, [0])
     dynamics = Dynamics(kernel.inverse_dynamics, kernel.u_eq, forward, ddq, observer, predicted)
     _loop(kernel, arrays, settings, dynamics, lambda: True, watch)
-    return _results(kernel, arrays, [plant], [settings], [check], [{"engine": "fast", **info}])[0]
+    return _results(kernel, arrays, [plant], [settings], [check], [{**_engine(found), **info}])[0]
 
 
 def simulate_batch(
@@ -103,6 +112,13 @@ def simulate_batch(
 ) -> list[SimulationResult]:
     """Covered runs on one nominal model with the same step, period, length and observer lead, in lockstep."""
     kernel, arrays = _start(controllers, plants, settings)
+    batch = {"lockstep": len(plants)}
+    found = addresses(controllers[0].robot, plants, bool(kernel.given))
+    if isinstance(found, Addresses):
+        _native(kernel, arrays, settings[0], found)
+        return _results(
+            kernel, arrays, plants, settings, checks, [{**_engine(found), **batch, **i} for i in infos]
+        )
     x, joint = kernel.signals, arrays.joint
     u_eq, ddq = np.zeros_like(x[law.X_Q]), np.zeros_like(x[law.X_Q])
     batch_rnea = BatchInverseDynamics(controllers[0].robot)
@@ -125,8 +141,42 @@ def simulate_batch(
 
     observer, predicted = _observers(kernel, arrays, running)
     _loop(kernel, arrays, settings[0], Dynamics(inverse, u_eq, forward, ddq, observer, predicted), stopped)
-    batch = {"engine": "fast", "lockstep": len(plants)}
-    return _results(kernel, arrays, plants, settings, checks, [{**batch, **info} for info in infos])
+    return _results(
+        kernel, arrays, plants, settings, checks, [{**_engine(found), **batch, **i} for i in infos]
+    )
+
+
+def _engine(found: Addresses | str) -> dict[str, str]:
+    """What ``info`` says of the engine: the fast one, with the generated C or Pinocchio (and why)."""
+    if isinstance(found, Addresses):
+        return {"engine": "fast", "dynamics": "generated C"}
+    return {"engine": "fast", "dynamics": "Pinocchio", "dynamics_fallback": found}
+
+
+def _native(
+    kernel: ControlKernel,
+    arrays: LoopArrays,
+    settings: LoopSettings,
+    found: Addresses,
+    watch: RunWatch | None = None,
+) -> None:
+    """Every step of the runs in the compiled loop, which calls the generated dynamics."""
+    x, (runs, _, n) = kernel.signals, arrays.joint.shape
+    u_eq, ddq, predicted = np.zeros((runs, n)), np.zeros((runs, n)), np.zeros((runs, n))
+    observer = found.observer if np.any(arrays.run[:, step.OBSERVER]) else 0
+    end = settings.steps + 1
+    chunk = end if watch is None else EVERY
+    step.measure(arrays.joint, arrays.run, arrays.series, x)
+    k = 0
+    while k >= 0:
+        last = min(k + chunk, end)
+        k = native.run_steps(
+            k, last, kernel.joint, kernel.run, kernel.cells, x, arrays.joint, arrays.run, arrays.series,
+            arrays.log, u_eq, ddq, predicted, found.rnea, found.aba, observer, observer_delay(settings),
+            settings.control_dt, settings.integrator == "euler",
+        )  # fmt: skip
+        if watch is not None:
+            watch.time = (last - 1) * settings.dt
 
 
 def plant_dynamics(
