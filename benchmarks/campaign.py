@@ -59,10 +59,10 @@ def rnea_microseconds(calls: int = 20_000, blocks: int = 5) -> float:
     q, v = arm.home + 0.1, np.ones(arm.nv)
     times = []
     for _ in range(blocks):
-        start = time.perf_counter_ns()
+        start = time.thread_time_ns()
         for _ in range(calls):
             pin.rnea(arm.model, arm.data, q, v, v)
-        times.append(time.perf_counter_ns() - start)
+        times.append(time.thread_time_ns() - start)
     return statistics.median(times) / calls / 1e3
 
 

@@ -6,13 +6,16 @@ Everything is measured in this one process, the reference path beside the fast o
 the helpers of ``benchmarks/timing.py``: all robots' and both engines' update blocks
 interleaved (ratios against the RNEA block of the *same* robot, medians of per-round
 ratios), and marginal real-time factors of ``run_scenario("tracking", "afsmc", robot)``
-at 10 kHz control and physics, robots and engines alternating. Each factor is also given
+at 10 kHz control and physics, robots and paths alternating: the reference engine, the
+fast engine calling Pinocchio (``AFSMC_DYNAMICS=pinocchio``) and the fast engine as it runs
+by default, one compiled loop calling the robot's generated C dynamics. Each factor is also given
 normalized to a machine where ``pinocchio.rnea`` on the planar arm takes 0.59 µs (issue
 28's reference; machines here differ by 3x): RTF × (that call's µs in this run) / 0.59.
 """
 
 from __future__ import annotations
 
+import os
 import statistics
 from collections.abc import Sequence
 
@@ -36,6 +39,10 @@ from afsmc.model.registry import load_robot
 SCENARIO = "tracking"
 CONTROLLER = "afsmc"
 DT = 1e-4  # physics and control step [s]
+#: The fast engine on Pinocchio's dynamics (the loop of issue 13, with a Python call per dynamics call).
+PINOCCHIO = "fast, Pinocchio"
+#: The paths timed for the real-time factor.
+PATHS = ("reference", "fast", PINOCCHIO)
 #: Robots compared, by registry name: the paper's arm, ur5 (6 DOF), panda (7 arm joints).
 ROBOTS = ("planar_3dof", "ur5", "panda")
 #: Real-time targets of issue 13 (fast engine, 10 kHz control), met by the Pinocchio-called loop.
@@ -70,19 +77,32 @@ def measure_updates(
 def measure_real_time(
     robots: dict[str, afsmc.RobotModel], settings: Settings
 ) -> dict[tuple[str, str], list[float]]:
-    """Marginal wall seconds per simulated second, per (robot, engine)."""
+    """Marginal CPU seconds per simulated second, per (robot, path): the reference engine, the fast
+    one on the generated C dynamics, and the fast one on Pinocchio's (``AFSMC_DYNAMICS=pinocchio``)."""
+
+    def run(robot: afsmc.RobotModel, path: str, duration: float) -> afsmc.SimulationResult:
+        os.environ["AFSMC_DYNAMICS"] = "pinocchio" if path == PINOCCHIO else "generated"
+        engine = "reference" if path == "reference" else "fast"
+        result = afsmc.run_scenario(SCENARIO, CONTROLLER, robot, dt=DT, duration=duration, engine=engine)
+        wanted = {"reference": None, "fast": "generated C", PINOCCHIO: "Pinocchio"}[path]
+        if result.info.get("dynamics") != wanted:
+            reason = result.info.get("dynamics_fallback")
+            raise RuntimeError(f"{path} ran on {result.info.get('dynamics')}: {reason}")
+        return result
+
     runs = {
-        (name, engine): (
-            lambda d, r=robot, e=engine: afsmc.run_scenario(
-                SCENARIO, CONTROLLER, r, dt=DT, duration=d, engine=e
-            ),
+        (name, path): (
+            lambda d, r=robot, p=path: run(r, p, d),
             settings.short,
-            settings.long[engine],
+            settings.long["reference" if path == "reference" else "fast"],
         )
         for name, robot in robots.items()
-        for engine in ENGINES
+        for path in PATHS
     }
-    return marginal_interleaved(runs, settings.rounds)
+    try:
+        return marginal_interleaved(runs, settings.rounds)
+    finally:
+        os.environ.pop("AFSMC_DYNAMICS", None)
 
 
 def main(argv: Sequence[str] | None = None) -> None:
@@ -112,30 +132,32 @@ def main(argv: Sequence[str] | None = None) -> None:
             f"   {names[name]:<18} {robot.nv:>3} {us['rnea']:>8.2f} {us['reference']:>7.2f} "
             f"{ratios['reference']:>9.1f} {us['fast']:>8.2f} {ratios['fast']:>10.1f}"
         )
-    walls = measure_real_time(robots, settings)
+    costs = measure_real_time(robots, settings)
     print(
         f"\n2. Real-time factor ({SCENARIO}, AFSMC, 10 kHz control and physics; marginal cost of "
         f"{settings.long['reference'] - settings.short:g} s (reference) and "
         f"{settings.long['fast'] - settings.short:g} s (fast) simulated; median of {settings.rounds} rounds)"
     )
     print(
-        f"   {'robot':<18} {'reference':>10} {'fast':>8} {'speed-up':>9} {'target':>8}      "
-        f"{'fast@0.59':>10} {'compiled target':>16}"
+        f"   {'robot':<18} {'reference':>10} {'Pinocchio':>10} {'fast':>8} {'vs Pin.':>8} {'target':>8}      "
+        f"{'fast@0.59':>10} {'issue 28':>9}"
     )
     for name in robots:
-        ref, fast = (1.0 / statistics.median(walls[name, e]) for e in ENGINES)
-        speedup = median_ratio(walls[name, "reference"], walls[name, "fast"])
+        ref, pinocchio, fast = (1.0 / statistics.median(costs[name, p]) for p in PATHS)
+        gain = median_ratio(costs[name, PINOCCHIO], costs[name, "fast"])
         met = "met" if fast >= RTF_TARGETS[name] else "NOT met"
         normalized = fast * rnea / REFERENCE_RNEA
-        later = "met" if normalized >= COMPILED_TARGETS[name] else "not yet"
+        later = "met" if normalized >= COMPILED_TARGETS[name] else "NOT met"
         print(
-            f"   {names[name]:<18} {ref:>9.1f}x {fast:>7.1f}x {speedup:>8.1f}x "
+            f"   {names[name]:<18} {ref:>9.1f}x {pinocchio:>9.1f}x {fast:>7.1f}x {gain:>7.2f}x "
             f"{'>= ' + format(RTF_TARGETS[name], 'g'):>8}  {met:<7} {normalized:>6.1f}x "
-            f"{'>= ' + format(COMPILED_TARGETS[name], 'g'):>9}  {later}"
+            f"{'>= ' + format(COMPILED_TARGETS[name], 'g'):>6}  {later}"
         )
     print(
-        f"   (fast@0.59: the fast RTF x {rnea:.2f} / {REFERENCE_RNEA} µs, this run's planar rnea; "
-        "the compiled targets are issue 28's, for the generated dynamics)"
+        "   (reference: numpy engine; Pinocchio: fast engine calling Pinocchio (AFSMC_DYNAMICS=pinocchio);\n"
+        "    fast: one compiled loop calling the generated C dynamics, the default; vs Pin.: fast over\n"
+        f"    Pinocchio, median of per-round ratios; fast@0.59: fast RTF x {rnea:.2f} / {REFERENCE_RNEA}\n"
+        "    µs, this run's planar rnea; issue 28: its targets on that normalized figure; CPU time)"
     )
 
 

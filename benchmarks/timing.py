@@ -1,10 +1,11 @@
 """What the benchmarks share: interleaved blocks of calls, the workloads they time, marginal real time.
 
-Per-call costs are timed in blocks of many calls with :func:`time.perf_counter_ns`, the
+Per-call costs are timed in blocks of many calls with :func:`time.thread_time_ns` (the CPU
+time of this thread: on a shared machine wall time counts other processes' turns), the
 workloads alternating block by block (their order rotating each round, the garbage
 collector off), so that they all see the same machine state; a cost is the median over
 the rounds and a ratio the median of the per-round ratios. Real-time factors are
-marginal: the wall time of a long run minus that of a short one, over the simulated time
+marginal: the CPU time of a long run minus that of a short one, over the simulated time
 between them, so that setup (design, robot, numba's cache) does not count.
 """
 
@@ -113,10 +114,10 @@ def rnea_block(robot: afsmc.RobotModel, q: Vector, v: Vector, a: Vector) -> Bloc
     rnea, model, data = pin.rnea, robot.model, robot.data
 
     def run(n: int) -> int:
-        start = time.perf_counter_ns()
+        start = time.thread_time_ns()
         for _ in range(n):
             rnea(model, data, q, v, a)
-        return time.perf_counter_ns() - start
+        return time.thread_time_ns() - start
 
     return run
 
@@ -133,21 +134,21 @@ def update_block(controller: afsmc.Controller, q: Vector, dq: Vector, dt: float,
 
     def reference(n: int) -> int:
         step, t = controller.step, clock[0]
-        start = time.perf_counter_ns()
+        start = time.thread_time_ns()
         for _ in range(n):
             step(t, q, dq)
             t += dt
         clock[0] = t
-        return time.perf_counter_ns() - start
+        return time.thread_time_ns() - start
 
     def fast(n: int) -> int:
         update, t = kernel.update, clock[0]
-        start = time.perf_counter_ns()
+        start = time.thread_time_ns()
         for _ in range(n):
             update(t)
             t += dt
         clock[0] = t
-        return time.perf_counter_ns() - start
+        return time.thread_time_ns() - start
 
     return reference if engine == "reference" else fast
 
@@ -158,12 +159,12 @@ def plant_block(plant: afsmc.Plant, q0: Vector, dq0: Vector, tau: Vector, dt: fl
 
     def run(n: int) -> int:
         q, dq, t = q0, dq0, 0.0
-        start = time.perf_counter_ns()
+        start = time.thread_time_ns()
         for _ in range(n):
             dq = dq + dt * accel(t, q, dq, tau)
             q = q + dt * dq
             t += dt
-        return time.perf_counter_ns() - start
+        return time.thread_time_ns() - start
 
     return run
 
@@ -173,11 +174,11 @@ RealTimeRun = tuple[Callable[[float], afsmc.SimulationResult], float, float]
 
 
 def marginal_interleaved(runs: Mapping[K, RealTimeRun], rounds: int) -> dict[K, list[float]]:
-    """Wall time per simulated second of each workload, per round [s/s].
+    """CPU time per simulated second of each workload, per round [s/s].
 
     Each workload first runs its short duration once as a warm-up (numba's cache, the
     design's first calls). Then in each round every workload runs its short then its long
-    duration, workloads in rotating order; the figure is (long wall − short wall) /
+    duration, workloads in rotating order; the figure is (long CPU − short CPU) /
     (long − short). Every run must end ``ok``.
     """
     for run, short, _ in runs.values():
@@ -188,12 +189,12 @@ def marginal_interleaved(runs: Mapping[K, RealTimeRun], rounds: int) -> dict[K, 
         shift = round_ % len(keys)
         for key in keys[shift:] + keys[:shift]:
             run, short, long = runs[key]
-            walls = []
+            spent = []
             for duration in (short, long):
-                start = time.perf_counter()
+                start = time.thread_time()
                 result = run(duration)
-                walls.append(time.perf_counter() - start)
+                spent.append(time.thread_time() - start)
                 if result.status != "ok":
                     raise RuntimeError(f"benchmark run {key} ended {result.status}: {result.message}")
-            costs[key].append((walls[1] - walls[0]) / (long - short))
+            costs[key].append((spent[1] - spent[0]) / (long - short))
     return costs

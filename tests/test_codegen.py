@@ -157,3 +157,35 @@ def test_code_folds_numbers() -> None:
     code.assign("out[0]", name)
     code.let("unused_value")
     assert code.used_lines() == code.lines[:2]
+
+
+def test_given_inertias_give_the_folded_codes_results(cache: Path) -> None:
+    """With the inertias as parameters, ur5's library gives the folded code's bits on its own model,
+    and on a model with scaled masses and a payload (its parameters, the same library) Pinocchio's
+    results to 1e-12; parameters of the wrong size or missing are refused."""
+    from afsmc import ModelMismatch
+    from afsmc.codegen import inertial_parameters
+
+    robot = _robot("ur5")
+    given = CompiledDynamics(generate(robot, inertias_given=True), cache)
+    folded = CompiledDynamics(generate(robot), cache)
+    p = np.array(inertial_parameters(robot))
+    assert given.generated.parameters == p.size == 10 * robot.nv
+    for q, v, a in random_states(robot.model, 200):
+        np.testing.assert_array_equal(given.rnea(q, v, a, p), folded.rnea(q, v, a))
+        np.testing.assert_array_equal(given.aba(q, v, a, p), folded.aba(q, v, a))
+    heavier = robot.perturbed(ModelMismatch(mass_scale=1.4, payload=2.0))
+    p = np.array(inertial_parameters(heavier))
+    model, data = heavier.model, heavier.data
+    for q, v, a in random_states(model, 200, seed=1):
+        tau = pin.rnea(model, data, q, v, a).copy()
+        assert np.max(np.abs(given.rnea(q, v, a, p) - tau)) < TOLERANCE * np.max(np.abs(tau))
+        inertia = heavier.mass_matrix(q)
+        error = inertia @ (given.aba(q, v, tau, p) - pin.aba(model, data, q, v, tau))
+        assert np.max(np.abs(error)) < TOLERANCE * np.max(np.abs(tau))
+    with pytest.raises(InvalidParameterError, match="parameters"):
+        given.rnea(q, v, a)
+    with pytest.raises(InvalidParameterError, match="parameters"):
+        given.rnea(q, v, a, p[:-1])
+    with pytest.raises(InvalidParameterError, match="parameters"):
+        folded.rnea(q, v, a, p)

@@ -139,27 +139,23 @@ def test_a_perturbed_plant_gets_its_own_generated_model(robots: dict[str, RobotM
 def test_a_lockstep_batch_on_the_generated_model_agrees_with_the_reference(
     robots: dict[str, RobotModel],
 ) -> None:
-    """Four controllers on the nominal plant in one batch: each result agrees with its own reference run;
-    a batch whose every plant has its own masses calls Pinocchio and says why."""
+    """Four controllers on plants of sampled payloads in one batch: the batch runs on the generated C
+    (one library, each plant its own inertias) and each result agrees with its own reference run."""
     plan = design(robots["planar_3dof"], get_scenario("tracking").with_changes(duration=DURATION))
     names = ("afsmc", "smc", "fsmc", "ctc")
-    runs = [
-        LockstepRun(build_controller(n, plan), build_plant(plan.scenario, plan), plan.start) for n in names
+    plans = [
+        design(
+            robots["planar_3dof"], plan.scenario.with_changes(mismatch=ModelMismatch(payload=0.3 * i + 0.1))
+        )
+        for i in range(len(names))
     ]
-    for name, result in zip(names, simulate_lockstep(runs, DURATION), strict=True):
+    runs = [
+        LockstepRun(build_controller(n, p), build_plant(p.scenario, p), p.start)
+        for n, p in zip(names, plans, strict=True)
+    ]
+    for name, mine, result in zip(names, plans, simulate_lockstep(runs, DURATION), strict=True):
         assert result.info["lockstep"] == len(names)
-        assert_close(result, both(plan, name)[1])
-    sampled = []
-    for i in range(3):
-        mine = design(
-            robots["planar_3dof"], plan.scenario.with_changes(mismatch=ModelMismatch(payload=0.1 * i + 0.05))
-        )
-        sampled.append(
-            LockstepRun(build_controller("afsmc", plan), build_plant(mine.scenario, mine), plan.start)
-        )
-    results = simulate_lockstep(sampled, 0.01)
-    assert {r.info["dynamics"] for r in results} == {"Pinocchio"}
-    assert results[0].info["dynamics_fallback"].startswith("one model per run (3 plants")
+        assert_close(result, both(mine, name)[1])
 
 
 def _user_motion(t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

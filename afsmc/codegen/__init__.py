@@ -23,11 +23,16 @@ compiled caller (numba, C) takes their addresses from :attr:`CompiledDynamics.rn
 and :attr:`CompiledDynamics.aba_function` (``ctypes.cast(f, ctypes.c_void_p).value``). The
 results agree with Pinocchio's ``rnea`` and ``aba`` on the same model to rounding
 (``tests/test_codegen.py``): a joint's armature is included as Pinocchio includes it.
+
+With ``inertias_given`` the bodies' inertias are not folded in: both functions take first
+``const double *p``, ten inertial parameters per body (:func:`inertial_parameters`), so that
+one library serves every model of the same joints (the fast simulation loop's plants, whose
+masses and payloads a campaign samples).
 """
 
 from afsmc.codegen.build import FLAGS, cache_folder, find_compiler, load_library, shared_library
 from afsmc.codegen.compiled import CompiledDynamics, compiled_dynamics
-from afsmc.codegen.source import GeneratedDynamics, c_name, generate
+from afsmc.codegen.source import GeneratedDynamics, c_name, generate, inertial_parameters
 
 __all__ = [
     "FLAGS",
@@ -38,6 +43,7 @@ __all__ = [
     "compiled_dynamics",
     "find_compiler",
     "generate",
+    "inertial_parameters",
     "load_library",
     "shared_library",
 ]

@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 
 import pinocchio as pin
 
 from afsmc.codegen.algorithms import aba, rnea
 from afsmc.codegen.expressions import Code
-from afsmc.codegen.joints import gravity, model_joints
+from afsmc.codegen.joints import Joint, gravity, model_joints
+from afsmc.codegen.spatial import BODY_PARAMETERS, body_parameters, parametric_inertia
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.model.robot import RobotModel
 
@@ -26,6 +28,8 @@ class GeneratedDynamics:
         nv: Size of v, a, τ and q̈.
         source: Text of ``<name>_dynamics.c``.
         header: Text of ``<name>_dynamics.h``.
+        parameters: Size of the inertial parameters the functions take first (``p``); 0 when
+            the model's inertias are folded into the code.
     """
 
     name: str
@@ -33,6 +37,7 @@ class GeneratedDynamics:
     nv: int
     source: str
     header: str
+    parameters: int = 0
 
     @property
     def files(self) -> dict[str, str]:
@@ -51,8 +56,27 @@ def _function(signature: str, code: Code) -> str:
     return f"{signature}\n{{\n{body}\n}}\n"
 
 
+def inertial_parameters(robot: RobotModel | pin.Model) -> list[float]:
+    """The numbers ``p`` of the code generated with ``inertias_given``: each body's
+    :data:`~afsmc.codegen.spatial.BODY_PARAMETERS`, in joint order."""
+    model = robot.model if isinstance(robot, RobotModel) else robot
+    return [x for joint in model_joints(model) for x in body_parameters(joint.inertia)]
+
+
+def _given(code: Code, joints: Sequence[Joint]) -> list[Joint]:
+    """The joints with their inertias read from ``p`` at run time."""
+    return [
+        replace(joint, inertia=parametric_inertia(code, "p", BODY_PARAMETERS * i))
+        for i, joint in enumerate(joints)
+    ]
+
+
 def generate(
-    robot: RobotModel | pin.Model, name: str | None = None, origin: str | None = None
+    robot: RobotModel | pin.Model,
+    name: str | None = None,
+    origin: str | None = None,
+    *,
+    inertias_given: bool = False,
 ) -> GeneratedDynamics:
     """The RNEA and ABA of a model as C99 with libm only.
 
@@ -60,6 +84,10 @@ def generate(
         robot: The model (a :class:`RobotModel` or a Pinocchio model).
         name: Prefix of the C functions; ``None``: the robot's name made an identifier.
         origin: What the header says the model came from; ``None``: the robot's source.
+        inertias_given: The bodies' inertias are not folded in but read from a first argument
+            ``const double *p`` (:func:`inertial_parameters`), so that one library serves
+            every model of the same joints, placements, armatures and gravity (sampled masses
+            and payloads). Same results as the folded code for the same model.
 
     Raises:
         InvalidParameterError: A joint type the generators do not handle, or a name that
@@ -74,8 +102,11 @@ def generate(
     joints = model_joints(model)
     g = gravity(model)
     inverse, forward = Code(), Code()
-    rnea(inverse, joints, g)
-    aba(forward, joints, g)
+    rnea(inverse, _given(inverse, joints) if inertias_given else joints, g)
+    aba(forward, _given(forward, joints) if inertias_given else joints, g)
+    first = "const double *restrict p, " if inertias_given else ""
+    count = BODY_PARAMETERS * len(joints) if inertias_given else 0
+    given = f"p [{count}] (10 inertial parameters a body: m, m c, I about the joint), " if count else ""
     guard = f"{name.upper()}_DYNAMICS_H"
     about = (
         f"/* Rigid-body dynamics of {origin}: {len(joints)} joints, nq = {model.nq}, nv = {model.nv}.\n"
@@ -83,23 +114,23 @@ def generate(
         " * joint frames as Pinocchio computes them); C99 and libm only. Do not edit. */\n"
     )
     rnea_signature = (
-        f"void {name}_rnea(const double *restrict q, const double *restrict v, "
+        f"void {name}_rnea({first}const double *restrict q, const double *restrict v, "
         "const double *restrict a, double *restrict tau)"
     )
     aba_signature = (
-        f"void {name}_aba(const double *restrict q, const double *restrict v, "
+        f"void {name}_aba({first}const double *restrict q, const double *restrict v, "
         "const double *restrict tau, double *restrict ddq)"
     )
     header = (
         f"{about}#ifndef {guard}\n#define {guard}\n\n"
         f"#define {name.upper()}_NQ {model.nq}\n#define {name.upper()}_NV {model.nv}\n\n"
-        "/* tau = B(q) a + C(q, v) v + g(q) [N m]: q [nq], v and a [nv], tau [nv]. */\n"
+        f"/* tau = B(q) a + C(q, v) v + g(q) [N m]: {given}q [nq], v and a [nv], tau [nv]. */\n"
         f"{rnea_signature};\n\n"
-        "/* ddq = B(q)^-1 (tau - C(q, v) v - g(q)) [rad/s^2]: q [nq], v and tau [nv], ddq [nv]. */\n"
+        f"/* ddq = B(q)^-1 (tau - C(q, v) v - g(q)) [rad/s^2]: {given}q [nq], v and tau [nv], ddq [nv]. */\n"
         f"{aba_signature};\n\n#endif\n"
     )
     source = (
         f'{about}#include <math.h>\n\n#include "{name}_dynamics.h"\n\n'
         f"{_function(rnea_signature, inverse)}\n{_function(aba_signature, forward)}"
     )
-    return GeneratedDynamics(name, int(model.nq), int(model.nv), source, header)
+    return GeneratedDynamics(name, int(model.nq), int(model.nv), source, header, count)

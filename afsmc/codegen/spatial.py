@@ -107,6 +107,40 @@ def inertia_matrix(mass: float, lever: Sequence[float], inertia: Sequence[Sequen
     return rows
 
 
+#: Inertial parameters of one body, in this order: m, m·c (x, y, z), and the entries xx, xy, xz,
+#: yy, yz, zz of its inertia about the joint frame's origin, I_c − m[c]×[c]× (see :func:`inertia_matrix`).
+BODY_PARAMETERS = 10
+_ROTATIONAL = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+
+
+def body_parameters(matrix: Matrix6) -> list[float]:
+    """The :data:`BODY_PARAMETERS` numbers of a spatial inertia made by :func:`inertia_matrix`."""
+    mass_moments = [float(matrix[5][1]), float(matrix[3][2]), float(matrix[4][0])]  # m[c]×'s entries
+    rotational = [float(matrix[3 + i][3 + j]) for i, j in _ROTATIONAL]
+    return [float(matrix[0][0]), *mass_moments, *rotational]
+
+
+def parametric_inertia(code: Code, p: str, offset: int) -> Matrix6:
+    """The spatial inertia whose parameters are ``p[offset]`` to ``p[offset + 9]`` (run-time values).
+
+    The same matrix as :func:`inertia_matrix` for the same numbers, entry for entry (negated
+    entries as temporaries); only its structural zeros stay numbers.
+    """
+    name = [f"{p}[{offset + k}]" for k in range(BODY_PARAMETERS)]
+    c = [name[1], name[2], name[3]]
+    minus = [code.dot([(-1.0, x, 1.0)]) for x in c]
+    skew: Mat3 = [[0.0, minus[2], c[1]], [c[2], 0.0, minus[0]], [minus[1], c[0], 0.0]]  # m[c]×
+    rows: Matrix6 = [[0.0] * 6 for _ in range(6)]
+    for i in range(3):
+        rows[i][i] = name[0]
+        for j in range(3):
+            rows[3 + i][j] = skew[i][j]
+            rows[i][3 + j] = skew[j][i]  # −m[c]× = (m[c]×)ᵀ
+    for k, (i, j) in enumerate(_ROTATIONAL):
+        rows[3 + i][3 + j] = rows[3 + j][3 + i] = name[4 + k]
+    return rows
+
+
 def _symmetric(entry: Callable[[int, int], Scalar]) -> Mat3:
     """A symmetric 3x3 matrix from ``entry(i, j)`` evaluated for i ≤ j only."""
     rows: Mat3 = [[0.0] * 3 for _ in range(3)]

@@ -1,18 +1,17 @@
 """Which dynamics the fast loop calls: the robot's generated C, or Pinocchio's, with the reason.
 
 The generated C (:mod:`afsmc.codegen`) lets the whole loop run in one compiled function
-(:mod:`afsmc.simulation.fast.native`). Each model gets its own library, with its inertias
-folded in: a plant whose masses are scaled or that carries a payload is generated for its
-own model (compiled once, then loaded from the cache folder). The loop calls Pinocchio
-instead, saying why, when:
+(:mod:`afsmc.simulation.fast.native`). It is generated with the bodies' inertias as
+parameters (``inertias_given``): one library per robot (joints, placements, armatures,
+gravity), compiled once then loaded from the cache folder, and each model's own inertial
+parameters, so that plants with scaled masses or a payload, as a campaign samples them, run
+on their own dynamics without compiling anything. The loop calls Pinocchio instead, saying
+why, when:
 
 * ``AFSMC_DYNAMICS=pinocchio`` is set (``generated``, the default, asks for the C);
 * there is no C compiler, or the model has a joint the generator does not handle;
 * a run's trajectory is given in Python (called at each sample);
-* a plant grasps its payload during the run (its model changes at the grasp);
-* a lockstep batch would compile a library for every one of its plants: with sampled
-  masses or payloads, building them costs more than the runs (about 0.1 s for the planar
-  arm, 0.6 s for ur5, against the 2-3 ms per simulated second the library saves at 10 kHz).
+* a plant grasps its payload during the run (its model changes at the grasp).
 """
 
 from __future__ import annotations
@@ -20,11 +19,12 @@ from __future__ import annotations
 import ctypes
 import os
 from collections.abc import Sequence
+from dataclasses import replace
 from typing import Any, NamedTuple
 
 import numpy as np
 
-from afsmc.codegen import CompiledDynamics, compiled_dynamics
+from afsmc.codegen import CompiledDynamics, generate, inertial_parameters
 from afsmc.codegen.joints import gravity, model_joints
 from afsmc.core.exceptions import CompilerError, InvalidParameterError
 from afsmc.core.types import Vector
@@ -38,17 +38,21 @@ _LIBRARIES: dict[str, CompiledDynamics] = {}
 
 
 class Addresses(NamedTuple):
-    """The C functions a compiled loop calls (addresses of ``void f(double *, ×4)``).
+    """The C functions a compiled loop calls (addresses of ``void f(double *, ×5)``) and their inertias.
 
     Attributes:
         rnea: The nominal model's RNEA (the controllers').
         observer: The nominal model's ABA (the observers').
         aba: Each plant's ABA, [run] (int64).
+        nominal: The nominal model's inertial parameters.
+        plant: Each plant's, [run, parameter].
     """
 
     rnea: int
     observer: int
     aba: Vector
+    nominal: Vector
+    plant: Vector
 
 
 def requested() -> str:
@@ -64,14 +68,17 @@ def requested() -> str:
 
 
 def _key(robot: RobotModel) -> str:
-    """What the generated code of a model depends on (cheaper to compute than the code)."""
-    return repr((robot.name, model_joints(robot.model), gravity(robot.model)))
+    """What the library of a model depends on: all but its inertias (and its name)."""
+    joints = [replace(joint, inertia=[]) for joint in model_joints(robot.model)]
+    return repr((joints, gravity(robot.model)))
 
 
 def _library(robot: RobotModel) -> CompiledDynamics:
+    """The library of the robot's joints, named so that every model of them has the same source."""
     key = _key(robot)
     if key not in _LIBRARIES:
-        _LIBRARIES[key] = compiled_dynamics(robot)
+        origin = "a model of the fast simulation loop (its inertias given)"
+        _LIBRARIES[key] = CompiledDynamics(generate(robot, "afsmc_loop", origin, inertias_given=True))
     return _LIBRARIES[key]
 
 
@@ -94,21 +101,16 @@ def addresses(nominal: RobotModel, plants: Sequence[Plant], given: bool) -> Addr
     if any(plant.carrying is not None for plant in plants):
         return "a grasp (the plant's model changes during the run)"
     try:
-        models = {_key(nominal): nominal, **{_key(p.robot): p.robot for p in plants}}
+        own = _library(nominal)
+        libraries = [_library(plant.robot) for plant in plants]
     except InvalidParameterError as exc:
         return f"a model the generator does not handle ({exc})"
-    new = [key for key in models if key not in _LIBRARIES]
-    if len(plants) > 1 and len(new) >= len(plants):
-        return (
-            f"one model per run ({len(plants)} plants with their own masses:"
-            " compiling each costs more than it saves)"
-        )
-    try:
-        libraries = {key: _library(robot) for key, robot in models.items()}
     except CompilerError as exc:
         return str(exc).splitlines()[0]
-    own = libraries[_key(nominal)]
-    plant_aba = [_address(libraries[_key(p.robot)].aba_function) for p in plants]
     return Addresses(
-        _address(own.rnea_function), _address(own.aba_function), np.array(plant_aba, dtype=np.int64)
+        _address(own.rnea_function),
+        _address(own.aba_function),
+        np.array([_address(library.aba_function) for library in libraries], dtype=np.int64),
+        np.array(inertial_parameters(nominal)),
+        np.array([inertial_parameters(plant.robot) for plant in plants]),
     )

@@ -172,8 +172,8 @@ def _native(
         last = min(k + chunk, end)
         k = native.run_steps(
             k, last, kernel.joint, kernel.run, kernel.cells, x, arrays.joint, arrays.run, arrays.series,
-            arrays.log, u_eq, ddq, predicted, found.rnea, found.aba, observer, observer_delay(settings),
-            settings.control_dt, settings.integrator == "euler",
+            arrays.log, u_eq, ddq, predicted, found.rnea, found.aba, observer, found.nominal, found.plant,
+            observer_delay(settings), settings.control_dt, settings.integrator == "euler",
         )  # fmt: skip
         if watch is not None:
             watch.time = (last - 1) * settings.dt

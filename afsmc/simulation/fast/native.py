@@ -3,10 +3,12 @@
 :func:`run_steps` is the body of :func:`afsmc.simulation.fast.loop._loop` with the
 Pinocchio calls replaced by calls of the generated ``<name>_rnea`` and ``<name>_aba``
 (:mod:`afsmc.codegen`) through their addresses, so a physics step makes no Python call:
-the controllers' RNEA at a_ref, each plant's ABA (its own model's library, so a plant
-with perturbed masses or a payload has its own), and the observers' ABA on the nominal
-model. The caller runs it in chunks of :data:`~afsmc.simulation.watch.EVERY` steps, to
-report progress between them.
+the controllers' RNEA at a_ref, each plant's ABA (with its own inertias, so a plant with
+perturbed masses or a payload has its own dynamics), and the observers' ABA on the nominal
+model. The generated functions take the inertias as parameters
+(``generate(..., inertias_given=True)``): one library serves every model of a robot. The
+caller runs it in chunks of :data:`~afsmc.simulation.watch.EVERY` steps, to report progress
+between them.
 
 numba keys a cached function on its own file and its closure: :func:`run_steps` inlines
 the kernels of :mod:`afsmc.control.kernels.law` and :mod:`afsmc.simulation.fast.step`, so
@@ -28,12 +30,14 @@ from afsmc.control.kernels import law
 from afsmc.simulation.fast import step
 
 
-def _call_typing(typingctx: Any, address: Any, first: Any, second: Any, third: Any, out: Any) -> Any:
-    """``_call(address, first, second, third, out)``: the C function ``void f(double *, ×4)`` at ``address``.
+def _call_typing(
+    typingctx: Any, address: Any, parameters: Any, first: Any, second: Any, third: Any, out: Any
+) -> Any:
+    """``_call(address, parameters, first, second, third, out)``: ``void f(double *, ×5)`` at ``address``.
 
-    The four arguments are contiguous float64 vectors; the function gets their data pointers.
+    The five arguments are contiguous float64 vectors; the function gets their data pointers.
     """
-    arrays = (first, second, third, out)
+    arrays = (parameters, first, second, third, out)
     if not isinstance(address, types.Integer) or any(
         not isinstance(a, types.Array) or a.ndim != 1 or a.layout != "C" or a.dtype != types.float64
         for a in arrays
@@ -43,7 +47,7 @@ def _call_typing(typingctx: Any, address: Any, first: Any, second: Any, third: A
 
     def codegen(context: Any, builder: Any, sig: Any, args: Any) -> Any:
         pointer = ir.PointerType(ir.DoubleType())
-        function = builder.inttoptr(args[0], ir.FunctionType(ir.VoidType(), [pointer] * 4).as_pointer())
+        function = builder.inttoptr(args[0], ir.FunctionType(ir.VoidType(), [pointer] * 5).as_pointer())
         data = [
             context.make_array(t)(context, builder, v).data
             for t, v in zip(sig.args[1:], args[1:], strict=True)
@@ -54,7 +58,7 @@ def _call_typing(typingctx: Any, address: Any, first: Any, second: Any, third: A
     return signature, codegen
 
 
-#: ``_call(address, first, second, third, out)`` in compiled code (:func:`_call_typing`).
+#: ``_call(address, parameters, first, second, third, out)`` in compiled code (:func:`_call_typing`).
 _call: Any = intrinsic(_call_typing)
 
 
@@ -83,6 +87,8 @@ def _compile(sources: int) -> Callable[..., int]:
         rnea: int,
         aba: Any,
         observer: int,
+        nominal: Any,
+        plant: Any,
         delay: int,
         period: float,
         euler: bool,
@@ -90,8 +96,9 @@ def _compile(sources: int) -> Callable[..., int]:
         """Steps ``first`` to ``last - 1`` (``last`` past the final step ends the runs).
 
         ``rnea`` and ``observer`` are the nominal model's functions (``observer`` 0 without
-        one), ``aba`` [run] each plant's. Returns the next step, or -1 once every run has
-        ended (diverged, or its final step logged).
+        one), ``aba`` [run] each plant's; ``nominal`` and ``plant`` [run] their inertial
+        parameters. Returns the next step, or -1 once every run has ended (diverged, or its
+        final step logged).
         """
         if sources < 0:  # never: binds the cache to the kernels' sources (module docstring)
             return -1
@@ -107,6 +114,7 @@ def _compile(sources: int) -> Callable[..., int]:
                             if pr[r, step.OBSERVER] != 0.0 and pr[r, step.STATUS] == step.RUNNING:
                                 _call(
                                     observer,
+                                    nominal,
                                     pj[r, step.PRED_Q],
                                     pj[r, step.PRED_V],
                                     pj[r, step.PRED_TAU],
@@ -117,14 +125,14 @@ def _compile(sources: int) -> Callable[..., int]:
                 law.prepare(t, cj, cr, x)
                 for r in range(runs):
                     if cr[r, law.ACTIVE] != 0.0:
-                        _call(rnea, x[law.X_Q, r], x[law.X_DQ, r], x[law.X_AREF, r], u_eq[r])
+                        _call(rnea, nominal, x[law.X_Q, r], x[law.X_DQ, r], x[law.X_AREF, r], u_eq[r])
                 law.react(t, cj, cr, cells, u_eq, x)
             step.act(k, pj, pr, series, x, log)
             if k == steps:
                 return -1
             for r in range(runs):
                 if pr[r, step.STATUS] == step.RUNNING:
-                    _call(aba[r], pj[r, step.Q], pj[r, step.DQ], pj[r, step.LOAD], ddq[r])
+                    _call(aba[r], plant[r], pj[r, step.Q], pj[r, step.DQ], pj[r, step.LOAD], ddq[r])
             if euler:
                 ended = step.advance(k, pj, pr, series, x, ddq)
             else:
@@ -132,7 +140,7 @@ def _compile(sources: int) -> Callable[..., int]:
                     step.rk4(stage, k, pj, pr, series, x, ddq)
                     for r in range(runs):
                         if pr[r, step.STATUS] == step.RUNNING:
-                            _call(aba[r], pj[r, step.Q], pj[r, step.DQ], pj[r, step.LOAD], ddq[r])
+                            _call(aba[r], plant[r], pj[r, step.Q], pj[r, step.DQ], pj[r, step.LOAD], ddq[r])
                 ended = step.rk4(4, k, pj, pr, series, x, ddq)
             if ended:
                 active = 0
