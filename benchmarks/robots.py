@@ -143,7 +143,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         f"{'fast@0.59':>10} {'issue 28':>9}"
     )
     for name in robots:
-        ref, pinocchio, fast = (1.0 / statistics.median(costs[name, p]) for p in PATHS)
+        ref, fast, pinocchio = (1.0 / statistics.median(costs[name, p]) for p in PATHS)
         gain = median_ratio(costs[name, PINOCCHIO], costs[name, "fast"])
         met = "met" if fast >= RTF_TARGETS[name] else "NOT met"
         normalized = fast * rnea / REFERENCE_RNEA
