@@ -6,6 +6,8 @@ The same run (AFSMC on the tracking scenario, dt = 1e-4 s, the robot's defaults)
 three ways, alternating in each round (order rotated):
 
 - ``API``: ``afsmc.run_scenario(...)`` in this process (imported, numba's cache loaded);
+- ``API + metrics``: the same, then ``compute_metrics`` of its result: the numbers the CLI
+  prints and writes, so the work of the CLI but for its files;
 - ``CLI``: ``afsmc run --robot R --duration D --out DIR --quiet`` in a subprocess, the real
   command with its defaults (1 kHz log, compressed .npz, .json, the figure);
 - ``API, new process``: ``python -c "import afsmc; afsmc.run_scenario(...)"`` in a subprocess.
@@ -45,7 +47,7 @@ ROBOTS = ("planar_3dof", "ur5")
 DURATIONS, QUICK_DURATIONS, ROUNDS = (2.0, 32.0), (0.1, 0.5), 5
 #: The run whose files are weighed: the issue's 12 s ur5 run, with run's defaults [s].
 WEIGHED = 12.0
-PATHS = ("API", "CLI", "API, new process")
+PATHS = ("API", "API + metrics", "CLI", "API, new process")
 #: Targets: CLI real-time factor over the API's, and bytes a default 12 s ur5 run writes.
 RATIO_TARGET, BYTES_TARGET = 0.8, 5e6
 #: The library call of the ``API, new process`` path.
@@ -69,6 +71,8 @@ def runner(path: str, robot: str, out: Path) -> Callable[[float], float]:
     def api(duration: float) -> float:
         start = time.process_time()
         result = afsmc.run_scenario("tracking", "afsmc", model, duration=duration)
+        if path == "API + metrics":
+            afsmc.compute_metrics(result)
         cpu = time.process_time() - start
         if result.status != "ok" or result.info["engine"] != "fast":
             raise RuntimeError(f"the API run ended {result.status} on the {result.info['engine']} engine")
@@ -80,7 +84,7 @@ def runner(path: str, robot: str, out: Path) -> Callable[[float], float]:
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
-    if path == "API":
+    if path.startswith("API") and "process" not in path:
         return api
     if path == "CLI":
         base = [*command_line(), "run", "--robot", robot, "--out", str(out), "--quiet"]
@@ -147,6 +151,8 @@ def main(argv: list[str] | None = None) -> None:
                 ratio = ratios[robot, "CLI"]
                 met = "met" if ratio >= RATIO_TARGET else "NOT met"
                 print(f"   {robot:<12} CLI marginal RTF / API's: {ratio:.2f} (>= {RATIO_TARGET:g}): {met}")
+                same = ratio / ratios[robot, "API + metrics"]
+                print(f"   {robot:<12} CLI marginal RTF / API + metrics': {same:.2f} (no target: equal work)")
             met = "met" if size <= BYTES_TARGET else "NOT met"
             print(f"   a {WEIGHED:g} s ur5 run writes {size / 1e6:.2f} MB (<= {BYTES_TARGET / 1e6:g}): {met}")
     finally:
