@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from test_fast_loop import DURATION, both  # the same run on each engine
 
 from afsmc import (
     CallableTrajectory,
@@ -24,13 +25,11 @@ from afsmc import (
     load_robot,
     simulate,
 )
-from afsmc.design.sizing import Design
 from afsmc.experiments.runner import CONTROLLER_BUILDERS, build_controller
 from afsmc.model.actuators import Actuators
 from afsmc.simulation.fast import LockstepRun, generated, simulate_lockstep
 from afsmc.simulation.result import ARRAYS
 
-DURATION = 0.2  # [s]
 TOLERANCE = 1e-9  # relative
 
 
@@ -54,25 +53,10 @@ def assert_close(fast: SimulationResult, reference: SimulationResult) -> None:
         np.testing.assert_allclose(value, getattr(expected, name), rtol=TOLERANCE, atol=0, err_msg=name)
 
 
-def both(plan: Design, controller: str, **options: object) -> tuple[SimulationResult, SimulationResult]:
-    """The same run of a design on each engine (controller and plant built afresh for each)."""
-    fast, reference = (
-        simulate(
-            build_controller(controller, plan), build_plant(plan.scenario, plan), plan.start, DURATION,
-            engine=engine, **options,  # type: ignore[arg-type]
-        )
-        for engine in ("fast", "reference")
-    )  # fmt: skip
-    return fast, reference
-
-
 @pytest.fixture(scope="module")
 def robots() -> dict[str, RobotModel]:
-    """The planar arm, ur5 and panda."""
-    return {
-        name: RobotModel.planar_arm() if name == "planar_3dof" else load_robot(name)
-        for name in ("planar_3dof", "ur5", "panda")
-    }
+    """The registry's planar arm, ur5 and panda."""
+    return {name: load_robot(name) for name in ("planar_3dof", "ur5", "panda")}
 
 
 def test_every_controller_agrees_with_the_reference(robots: dict[str, RobotModel]) -> None:
@@ -108,17 +92,18 @@ def test_a_saturated_chattering_run_magnifies_one_rounding_beyond_the_tolerance(
 
 
 def test_the_realistic_loop_agrees_with_the_reference(robots: dict[str, RobotModel]) -> None:
-    """1 kHz, a noisy 16-bit encoder, the observer 1 or 2 samples late, lagging saturated noisy
-    actuators, rk4 on panda: the generated-dynamics runs agree with the reference runs."""
+    """1 kHz, a noisy 16-bit encoder and the observer a sample late on ur5; rk4, a filtered-difference
+    velocity and lagging saturated noisy actuators on panda: the generated-dynamics runs agree with the
+    reference runs."""
     loop = DigitalLoop(noise_q=1e-5, quantization=2 * math.pi / 2**16, delay=1, velocity="observer", seed=2)
     plan = design(robots["ur5"], get_scenario("tracking").with_changes(duration=DURATION), 1e-3, loop)
     for controller in ("afsmc", "smc-dob"):
         assert_close(*both(plan, controller, control_dt=1e-3, digital_loop=plan.loop))
-    actuators = Actuators(lag=2e-3, noise=0.5, seed=4)
-    scenario = get_scenario("pick-place").with_changes(
+    actuators = Actuators(lag=1e-3, noise=0.3, seed=5)
+    scenario = get_scenario("tracking").with_changes(
         duration=DURATION, actuators=actuators, torque_limits=True
     )
-    loop = DigitalLoop(noise_q=1e-5, delay=2, velocity="observer", seed=6)
+    loop = DigitalLoop(noise_q=1e-5, delay=1, velocity="difference", seed=7)
     plan = design(robots["panda"], scenario, 1e-3, loop)
     assert_close(*both(plan, "afsmc", control_dt=1e-3, digital_loop=plan.loop, integrator="rk4"))
 
