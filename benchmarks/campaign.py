@@ -14,10 +14,11 @@ initial offset, dt = 1e-4 s) are timed in one invocation, in rounds that interle
 In-process paths count the CPU time of this thread (``time.thread_time``: the LocalClusters'
 schedulers run in this process, in threads of their own). Every round draws new samples
 (the campaign seed changes), so no path reuses another's designs. Each round checks that
-the lockstep rows equal the reference rows (every metric, relative difference 0 expected,
-1e-9 allowed). Cluster start-up and the first import on each worker are excluded. Each rate
-is also given normalized to a machine where ``pinocchio.rnea`` on the planar arm takes
-0.59 µs (issue 28's reference): rate × (that call's µs, timed in this run) / 0.59.
+the lockstep rows agree with the reference rows (every metric within 1e-9 relative: on the
+generated C dynamics they differ by rounding). Cluster start-up and the first import on each
+worker are excluded. Each rate is also given normalized to a machine where ``pinocchio.rnea``
+on the planar arm takes 0.59 µs (issue 28's reference): rate × (that call's µs, timed in this
+run) / 0.59.
 
     python benchmarks/campaign.py            # 32 runs of 4 s, 3 rounds
     python benchmarks/campaign.py --duration 0.5 --runs 32
