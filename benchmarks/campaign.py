@@ -9,7 +9,9 @@ initial offset, dt = 1e-4 s) are timed in one invocation, in rounds that interle
 3. lockstep: ``run_lockstep`` on tasks of ``--batch`` runs, as a campaign's Dask task does;
 4. a campaign on LocalClusters of 1 and 2 single-threaded worker processes
    (``afsmc.experiments.campaign.execution.execute`` with the campaign's own task sizes,
-   each task in lockstep), core-seconds = workers × wall time.
+   each task in lockstep), core-seconds = workers × wall time, and again as the CPU time of
+   the workers' processes and of this one (scheduler, client), which other load does not
+   inflate.
 
 In-process paths count the CPU time of this thread (``time.thread_time``: the LocalClusters'
 schedulers run in this process, in threads of their own). Every round draws new samples
@@ -107,6 +109,11 @@ def largest_difference(rows: list[dict[str, Any]], reference: list[dict[str, Any
     return worst
 
 
+def process_cpu() -> float:
+    """CPU time of this process, all its threads [s] (run on a worker: the worker's)."""
+    return time.process_time()
+
+
 def warm(robot: str) -> int:
     """Import afsmc, load the robot and numba's cache on a worker (paid once per worker)."""
     setup, specs = plan(1, 0.01, 0)
@@ -159,11 +166,13 @@ def main() -> None:
             differences.append(largest_difference(rows[: len(few)], reference))
             for workers, (_, client) in clusters.items():
                 dask_rows: list[dict[str, Any]] = []
-                start = time.perf_counter()
+                name = f"Dask, {workers} worker{'s' * (workers > 1)}"
+                before, here, start = client.run(process_cpu), time.process_time(), time.perf_counter()
                 execute(client, setup, specs, dask_rows.extend)
-                core.setdefault(f"Dask, {workers} worker{'s' * (workers > 1)}", []).append(
-                    workers * (time.perf_counter() - start)
-                )
+                wall, after = time.perf_counter() - start, client.run(process_cpu)
+                core.setdefault(name, []).append(workers * wall)
+                used = sum(after[w] - before[w] for w in after) + time.process_time() - here
+                core.setdefault(f"{name}, CPU", []).append(used)
     finally:
         for cluster, client in clusters.values():
             client.close()
@@ -186,7 +195,11 @@ def main() -> None:
         f"Dask tasks of {batch_size(args.runs, 1)} runs on 1 worker, {batch_size(args.runs, 2)} on 2)"
     )
     print(f"largest relative difference of a metric, lockstep vs reference rows: {max(differences):.3g}")
-    for name in ("lockstep, this process", "Dask, 1 worker"):
+    print(
+        "(Dask rows: workers x wall time; ', CPU': the CPU time of the workers' processes and of this one,"
+        " scheduler included, the figure a loaded machine does not inflate)"
+    )
+    for name in ("lockstep, this process", "Dask, 1 worker", "Dask, 1 worker, CPU"):
         rate = rates[name]
         verdict = "met" if rate >= TARGET else "NOT met"
         verdict = "a --quick smoke test, no verdict" if args.quick else verdict
