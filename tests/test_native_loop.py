@@ -188,3 +188,21 @@ def test_each_fallback_calls_pinocchio_and_says_why(
     monkeypatch.setenv("AFSMC_DYNAMICS", "turbo")
     with pytest.raises(InvalidParameterError, match="AFSMC_DYNAMICS"):
         run()
+
+
+def test_a_run_that_diverges_in_a_batch_stops_alone(robots: dict[str, RobotModel]) -> None:
+    """A relay SMC thrown 0.5 rad off with k_r = 1e9 on an unlimited plant diverges in a batch on the
+    generated C: it stops there, diverged, and the run beside it still agrees with its reference run."""
+    from afsmc import PinocchioPlant, SlidingModeControl
+
+    plan = design(robots["planar_3dof"], get_scenario("tracking").with_changes(duration=DURATION))
+    runs = [
+        LockstepRun(build_controller("afsmc", plan), build_plant(plan.scenario, plan), plan.start),
+        LockstepRun(
+            SlidingModeControl(plan.tracking(), 1e9), PinocchioPlant(robots["planar_3dof"]), plan.start + 0.5
+        ),
+    ]
+    kept, diverged = simulate_lockstep(runs, DURATION)
+    assert (kept.status, diverged.status) == ("ok", "diverged")
+    assert diverged.info["dynamics"] == "generated C" and diverged.t[-1] < DURATION
+    assert_close(kept, both(plan, "afsmc")[1])
