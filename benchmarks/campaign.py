@@ -9,15 +9,18 @@ initial offset, dt = 1e-4 s) are timed in one invocation, in rounds that interle
 3. lockstep: ``run_lockstep`` on tasks of ``--batch`` runs, as a campaign's Dask task does;
 4. a campaign on LocalClusters of 1 and 2 single-threaded worker processes
    (``afsmc.experiments.campaign.execution.execute`` with the campaign's own task sizes,
-   each task in lockstep), core-seconds = workers × wall time.
+   each task in lockstep), core-seconds = workers × wall time, and again as the CPU time of
+   the workers' processes and of this one (scheduler, client), which other load does not
+   inflate.
 
 In-process paths count the CPU time of this thread (``time.thread_time``: the LocalClusters'
 schedulers run in this process, in threads of their own). Every round draws new samples
 (the campaign seed changes), so no path reuses another's designs. Each round checks that
-the lockstep rows equal the reference rows (every metric, relative difference 0 expected,
-1e-9 allowed). Cluster start-up and the first import on each worker are excluded. Each rate
-is also given normalized to a machine where ``pinocchio.rnea`` on the planar arm takes
-0.59 µs (issue 28's reference): rate × (that call's µs, timed in this run) / 0.59.
+the lockstep rows agree with the reference rows (every metric within 1e-9 relative: on the
+generated C dynamics they differ by rounding). Cluster start-up and the first import on each
+worker are excluded. Each rate is also given normalized to a machine where ``pinocchio.rnea``
+on the planar arm takes 0.59 µs (issue 28's reference): rate × (that call's µs, timed in this
+run) / 0.59.
 
     python benchmarks/campaign.py            # 32 runs of 4 s, 3 rounds
     python benchmarks/campaign.py --duration 0.5 --runs 32
@@ -59,10 +62,10 @@ def rnea_microseconds(calls: int = 20_000, blocks: int = 5) -> float:
     q, v = arm.home + 0.1, np.ones(arm.nv)
     times = []
     for _ in range(blocks):
-        start = time.perf_counter_ns()
+        start = time.thread_time_ns()
         for _ in range(calls):
             pin.rnea(arm.model, arm.data, q, v, v)
-        times.append(time.perf_counter_ns() - start)
+        times.append(time.thread_time_ns() - start)
     return statistics.median(times) / calls / 1e3
 
 
@@ -104,6 +107,11 @@ def largest_difference(rows: list[dict[str, Any]], reference: list[dict[str, Any
             if x != y:
                 worst = max(worst, abs(x - y) / max(abs(y), 1e-300) if math.isfinite(y) else math.inf)
     return worst
+
+
+def process_cpu() -> float:
+    """CPU time of this process, all its threads [s] (run on a worker: the worker's)."""
+    return time.process_time()
 
 
 def warm(robot: str) -> int:
@@ -158,11 +166,13 @@ def main() -> None:
             differences.append(largest_difference(rows[: len(few)], reference))
             for workers, (_, client) in clusters.items():
                 dask_rows: list[dict[str, Any]] = []
-                start = time.perf_counter()
+                name = f"Dask, {workers} worker{'s' * (workers > 1)}"
+                before, here, start = client.run(process_cpu), time.process_time(), time.perf_counter()
                 execute(client, setup, specs, dask_rows.extend)
-                core.setdefault(f"Dask, {workers} worker{'s' * (workers > 1)}", []).append(
-                    workers * (time.perf_counter() - start)
-                )
+                wall, after = time.perf_counter() - start, client.run(process_cpu)
+                core.setdefault(name, []).append(workers * wall)
+                used = sum(after[w] - before[w] for w in after) + time.process_time() - here
+                core.setdefault(f"{name}, CPU", []).append(used)
     finally:
         for cluster, client in clusters.values():
             client.close()
@@ -185,7 +195,11 @@ def main() -> None:
         f"Dask tasks of {batch_size(args.runs, 1)} runs on 1 worker, {batch_size(args.runs, 2)} on 2)"
     )
     print(f"largest relative difference of a metric, lockstep vs reference rows: {max(differences):.3g}")
-    for name in ("lockstep, this process", "Dask, 1 worker"):
+    print(
+        "(Dask rows: workers x wall time; ', CPU': the CPU time of the workers' processes and of this one,"
+        " scheduler included, the figure a loaded machine does not inflate)"
+    )
+    for name in ("lockstep, this process", "Dask, 1 worker", "Dask, 1 worker, CPU"):
         rate = rates[name]
         verdict = "met" if rate >= TARGET else "NOT met"
         verdict = "a --quick smoke test, no verdict" if args.quick else verdict
