@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from browser_playback import played_readouts, slow_load
 from browser_support import (
     XZ_ARM_URDF,
     line_points,
@@ -41,6 +42,9 @@ ROBOTS = ("ur5", "panda", "planar_3dof")
 BODIES = [["meshcat", "afsmc", name] for name in ("robot", "ghost")]
 PATHS = [["meshcat", "afsmc", name] for name in ("path", "desired_path")]
 READOUT = ["Cameras", "default", "rotated", "<object>", "afsmc_time"]
+#: Animation time between two frames drawn during playback [s]: 3 animation frames, so a 2 s run
+#: shows each tenth of a second once per loop, always mid-frame.
+PLAY_STEP = 3.0 / FPS
 #: Hide everything but the arms and paths (the floor and readout reach the edges by design).
 ONLY_ARMS = (
     'viewer.set_property(["meshcat", "afsmc", "floor"], "visible", false);'
@@ -63,6 +67,7 @@ class Page:
     shots: list[np.ndarray]  # arms and paths only, at a few frames
     axes: np.ndarray  # pixels of the base, base + 1 m along x, base + 1 m against gravity
     readouts: list[tuple[str, str]]  # (shown, expected) at a few frames
+    played: list[tuple[float, str, str]]  # (time, shown, expected) at every frame drawn while playing
     text_pixels: tuple[int, int]  # dark pixels in the top band: readout shown, hidden
 
 
@@ -97,6 +102,11 @@ def shown_readout(browser: Any) -> str:
     return "".join(cells.get(i, " ") for i in range(max(cells, default=-1) + 1))
 
 
+def spelled(cells: list[str]) -> str:
+    """A readout's cells as text: a space where no character shows, [..] where several do."""
+    return "".join(c if len(c) == 1 else (" " if not c else f"[{c}]") for c in cells)
+
+
 def dark_top_pixels(image: np.ndarray) -> int:
     """Near-black pixels in the top eighth of the image."""
     return int((image[: image.shape[0] // 8].max(axis=2) < 100).sum())
@@ -107,13 +117,16 @@ def page(request: pytest.FixtureRequest, browser: Any, tmp_path_factory: pytest.
     robot = load_robot(request.param, visuals=True)
     result = run_scenario("tracking", "afsmc", robot=robot, duration=2.0)
     path = write_html(result, tmp_path_factory.mktemp("html") / f"{request.param}.html", robot=robot)
-    browser.get(path.as_uri())
-    wait_for_visuals(browser, count=robot.load_visuals().ngeoms)
-    wait_for(browser, "viewer.animator.duration > 0")
     frames = frame_samples(result.t)
+    labels = time_labels(result.t[frames], 1.0 / FPS)
+    with slow_load(browser, batch=8, step=PLAY_STEP):
+        browser.get(path.as_uri())
+        wait_for_visuals(browser, count=robot.load_visuals().ngeoms)
+        wait_for(browser, "viewer.animator.duration > 0")
+        drawn = played_readouts(browser, frames=round(frames.size / FPS / PLAY_STEP) + 2)
+    played = [(t, spelled(cells), labels[int(t * FPS)]) for t, cells in drawn]
     ndc = frame_ndc(browser, [k / FPS for k in range(frames.size)])
     axes = axis_pixels(browser, robot)
-    labels = time_labels(result.t[frames], 1.0 / FPS)
     some = [0, frames.size // 3, 2 * frames.size // 3, frames.size - 1]
     readouts = []
     for k in some:  # a quarter into the frame: at its exact start, the previous key may still hold
@@ -131,7 +144,7 @@ def page(request: pytest.FixtureRequest, browser: Any, tmp_path_factory: pytest.
     browser.execute_script(f'viewer.set_property({READOUT}, "visible", false);')
     settle(browser)
     no_text = dark_top_pixels(screenshot(browser))
-    return Page(request.param, ndc, shots, axes, readouts, (text, no_text))
+    return Page(request.param, ndc, shots, axes, readouts, played, (text, no_text))
 
 
 def test_the_whole_robot_and_its_path_are_inside_the_frame(page: Page) -> None:
@@ -161,7 +174,10 @@ def test_x_points_right_and_gravity_down(page: Page) -> None:
 
 
 def test_the_exported_readout_shows_each_frame_time(page: Page) -> None:
-    """Sought to a frame, the page's readout spells that frame's time, and it draws dark text at the top."""
+    """Playing (its commands applied over several frames) and sought to a frame, the page's readout
+    spells that frame's time, one character per cell; and it draws dark text at the top."""
+    wrong = [(round(t, 3), shown, expected) for t, shown, expected in page.played if shown != expected]
+    assert len(page.played) >= 20 and not wrong, (page.name, len(page.played), wrong[:5])
     for shown, expected in page.readouts:
         assert shown == expected
     assert page.text_pixels[0] > 150 and page.text_pixels[1] == 0, page.text_pixels

@@ -3,6 +3,12 @@
 Playback runs at ``speed`` times real time (1 is real time, 0.25 four times slower): frame
 ``k`` of a ``fps`` animation shows the sample nearest to ``t[0] + k * speed / fps``. A run is
 shown in at most :data:`MAX_FRAMES` frames.
+
+The animation is stored at a scene node of its own, :data:`ANIMATION_PATH`, which a page gets
+after every object, transform and property of the scene. Meshcat stores it at the scene's root by
+default, so an exported page (and a browser that connects later) played it before the rest of the
+scene arrived; three.js's mixer then writes a property only when its track's value changes, so a
+glyph's visibility applied a few frames late stuck (the readout's overlapping digits).
 """
 
 from __future__ import annotations
@@ -30,6 +36,9 @@ from afsmc.visualization.server import MeshcatServer
 FPS = 30
 #: Most frames a run is shown in (10 minutes at 30 frames per second).
 MAX_FRAMES = 18_000
+#: Scene node that holds the recorded animation: a top-level node made after the scene's own, so
+#: Meshcat's server (which sends its tree depth first, in the order nodes were made) sends it last.
+ANIMATION_PATH = "/afsmc_animation"
 
 
 def frame_samples(t: NDArray[np.float64], fps: float = FPS, speed: float = 1.0) -> NDArray[np.intp]:
@@ -142,8 +151,23 @@ def record_animation(
                 scene.payload.show(int(i), target=frame)
             readout.show(k, target=frame)
     scene.set_path(end_effector_path(scene.robot, result.q))
-    scene.viewer.set_animation(animation, play=True, repetitions=10**6 if loop else 1)
+    send_animation(scene.viewer, animation, repetitions=10**6 if loop else 1)
     return animation
+
+
+def send_animation(viewer: Any, animation: Any, repetitions: int) -> None:
+    """Load ``animation`` into ``viewer``, playing, stored at :data:`ANIMATION_PATH`.
+
+    ``Visualizer.set_animation`` stores it at the root of Meshcat's scene tree, which an exported
+    page and a browser that connects later get first, before the scene it animates.
+    """
+    from meshcat.commands import SetAnimation
+
+    class LastAnimation(SetAnimation):  # type: ignore[misc]  # untyped
+        def lower(self) -> dict[str, Any]:
+            return {**super().lower(), "path": ANIMATION_PATH}
+
+    viewer.window.send(LastAnimation(animation, play=True, repetitions=repetitions))
 
 
 def play(
