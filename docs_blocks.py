@@ -8,8 +8,9 @@
 The tests (tests/test_docs_blocks.py) regenerate the fast blocks and compare them with the pages,
 timings aside. For the slow ones they recompute a sample of the runs and compare it with the page
 (the robot matrix's rows of two robots, three samples of the example campaign against its recorded
-rows), and derive the findings again from the table the page shows, so that neither a change of
-behaviour nor a sentence can leave a stale number.
+rows, a sample of results.md's recorded runs of `afsmc reproduce`: docs_results.py), and derive
+the findings again from the table the page shows, so that neither a change of behaviour nor a
+sentence can leave a stale number.
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import docs_results
 
 ROOT = Path(__file__).resolve().parent
 DOCS = ROOT / "docs"
@@ -300,6 +303,28 @@ def options_table() -> str:
     return markdown(build_parser())
 
 
+def results(text: Callable[[dict[str, Any]], str]) -> Callable[[], str]:
+    """A block of results.md: ``text`` of the recorded runs of `afsmc reproduce` (docs_results.py)."""
+
+    def produce() -> str:
+        return text(docs_results.load())
+
+    return produce
+
+
+def _results_blocks() -> dict[str, Block]:
+    import docs_results_text as text
+
+    return {
+        "table-3": Block("results.md", results(lambda data: text.paper_text(data, "tracking"))),
+        "table-4": Block("results.md", results(lambda data: text.paper_text(data, "pick-place"))),
+        "frontier-setup": Block("results.md", results(text.setup_text)),
+        "frontier": Block("results.md", results(text.frontier_tables)),
+        "frontier-findings": Block("results.md", results(text.frontier_findings)),
+        "realistic": Block("results.md", results(text.realistic_text)),
+    }
+
+
 BLOCKS: dict[str, Block] = {
     "options-table": Block("cli.md", options_table),
     "run-ur5": Block("cli.md", run_ur5),
@@ -312,6 +337,7 @@ BLOCKS: dict[str, Block] = {
     "matrix": Block("byo_robot.md", matrix),
     "campaign": Block("campaigns.md", campaign, slow=True),
     "wild": Block("byo_robot.md", wild, slow=True),
+    **_results_blocks(),
 }
 
 # ------------------------------------------------------------------------------------ the pages

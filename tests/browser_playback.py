@@ -78,7 +78,8 @@ def slow_load(driver: Any, batch: int = 8, step: float = 0.1) -> Iterator[None]:
     try:
         yield
     finally:
-        driver.execute_cdp_cmd("Page.removeScriptToEvaluateOnNewDocument", {"identifier": script["identifier"]})
+        remove = {"identifier": script["identifier"]}
+        driver.execute_cdp_cmd("Page.removeScriptToEvaluateOnNewDocument", remove)
 
 
 def played_readouts(driver: Any, frames: int) -> list[tuple[float, list[str]]]:

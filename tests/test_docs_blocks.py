@@ -63,3 +63,52 @@ def test_the_recorded_campaign_rows_are_what_the_runs_give_now() -> None:
         assert row["status"] == old["status"], row["run"]
         for metric in ("iae", "itae", "chattering"):
             assert row[metric] == pytest.approx(old[metric], rel=1e-9), (row["run"], metric)
+
+
+def _assert_metrics(fresh: dict[str, object], recorded: dict[str, object], where: str) -> None:
+    for key in ("iae", "itae", "chattering", "status"):
+        if key in fresh and key in recorded:
+            assert fresh[key] == (
+                recorded[key] if key == "status" else pytest.approx(recorded[key], rel=1e-9)
+            ), (
+                where,
+                key,
+            )
+
+
+def test_the_recorded_results_are_what_the_runs_give_now() -> None:
+    """A sample of results.md's recorded runs, run again as `afsmc reproduce` runs them, gives the
+    recorded indices: the paper's tracking comparison, the frontier supervisor with the grasp (and
+    FSMC at the lowest gain and at its mean gain), and AFSMC on panda's observer loop."""
+    import docs_results
+    from afsmc.experiments import realistic
+    from afsmc.experiments.comparison import compare
+    from afsmc.experiments.frontier import SETTINGS, run_frontier
+    from afsmc.experiments.reproduction import paper_scenarios, realistic_cases
+
+    data = docs_results.load()
+    scenarios = paper_scenarios()
+    tracking = compare(scenarios["tracking"], dt=docs_results.DT, sample_time=docs_results.SAMPLE_TIME)
+    for name, m in tracking.metrics.items():
+        fresh = {**m.to_dict(), "status": tracking.results[name].status}
+        _assert_metrics(fresh, data["paper"]["tracking"][name], f"tracking {name}")
+
+    setting = next(s for s in SETTINGS if s.label == "pick-and-place with the grasp")
+    frontier = run_frontier(setting, dt=docs_results.DT, points=1, supervisors=("frontier",))
+    recorded = data["frontier"][setting.label]
+    pairs = [(frontier.fixed[0], recorded["fixed"][0])]
+    pairs += list(zip(frontier.adaptive["frontier"], recorded["adaptive"]["frontier"], strict=True))
+    for point, entry in pairs:
+        assert point.label == entry["label"] and point.status == entry["status"]
+        for key in ("gain", "iae", "chattering"):
+            assert getattr(point, key) == pytest.approx(entry[key], rel=1e-9), (point.label, key)
+
+    label, scenario, panda = next(case for case in realistic_cases(scenarios) if case[0] == "panda, tracking")
+    loop = realistic.REQUIRED_LOOP
+    fresh_loops = realistic.compare_loops(
+        label, scenario, panda, docs_results.DT, loops={loop: realistic.LOOPS[loop]}, controllers=("afsmc",)
+    )
+    entry = data["realistic"][label]
+    _assert_metrics(fresh_loops.exact["afsmc"].to_dict(), entry["exact"]["afsmc"], "panda exact")
+    m, status = fresh_loops.loops[loop]["afsmc"]
+    _assert_metrics({**m.to_dict(), "status": status}, entry["loops"][loop]["afsmc"], "panda observer")

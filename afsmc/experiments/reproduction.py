@@ -148,10 +148,7 @@ def _write_report(
     ]
     tracking: Comparison | None = None
     paper: list[Comparison] = []
-    scenarios = {
-        name: _scaled(SCENARIOS[name], duration_scale).with_changes(supervisor="paper")
-        for name in PAPER_SCENARIOS
-    }
+    scenarios = paper_scenarios(duration_scale)
     for name, scenario in scenarios.items():
         comparison = compare(
             scenario,
@@ -175,10 +172,9 @@ def _write_report(
     comparisons: list[realistic.LoopComparison] = []
     if realistic_loops:
         loops = None if loop is None else {"given loop": loop}
-        runs = [(f"planar_3dof, {name}", s, robot) for name, s in scenarios.items()]
-        runs += [(f"{other}, tracking", scenarios["tracking"], load_robot(other)) for other in OTHER_ROBOTS]
         comparisons = [
-            realistic.compare_loops(label, s, r, dt, loops=loops, progress=progress) for label, s, r in runs
+            realistic.compare_loops(label, s, r, dt, loops=loops, progress=progress)
+            for label, s, r in realistic_cases(scenarios)
         ]
         sections += realistic.section(comparisons, dt, loops)
     summary = summary_lines(paper, comparisons)
@@ -210,6 +206,23 @@ def summary_lines(paper: list[Comparison], loops: list[realistic.LoopComparison]
             f"exact state in {sum(map(bool, verdicts))} of {len(verdicts)} runs."
         )
     return lines
+
+
+def paper_scenarios(duration_scale: float = 1.0) -> dict[str, Scenario]:
+    """The paper's scenarios as the report runs them: with Table 2's supervisor, durations scaled."""
+    return {
+        name: _scaled(SCENARIOS[name], duration_scale).with_changes(supervisor="paper")
+        for name in PAPER_SCENARIOS
+    }
+
+
+def realistic_cases(scenarios: dict[str, Scenario]) -> list[tuple[str, Scenario, RobotModel]]:
+    """The realistic section's (label, scenario, robot): the planar arm on each of ``scenarios``,
+    then :data:`OTHER_ROBOTS` on its tracking."""
+    cases = [(f"planar_3dof, {name}", s, RobotModel.planar_arm()) for name, s in scenarios.items()]
+    return cases + [
+        (f"{other}, tracking", scenarios["tracking"], load_robot(other)) for other in OTHER_ROBOTS
+    ]
 
 
 def _scaled(scenario: Scenario, duration_scale: float) -> Scenario:
