@@ -9,11 +9,14 @@
 - mkdocs-jupyter caches each executed notebook by its content; the hook puts that cache in a
   folder named by a digest of the package's code, so a change of afsmc executes them again,
   and removes the folders of older digests.
+- A notebook's embedded Meshcat scene (an iframe holding its whole page, up to 10 MB) is moved
+  into a file beside the page and loaded lazily, so that the page itself stays small.
 """
 
 from __future__ import annotations
 
 import hashlib
+import html
 import re
 import shutil
 from pathlib import Path
@@ -30,6 +33,10 @@ _NOTEBOOK_MATHJAX = re.compile(
     r'(<!-- MathJax configuration -->\s*)?<script type="text/x-mathjax-config">.*?</script>',
     re.S | re.I,
 )
+
+
+#: An output's embedded page: an iframe whose document is its (escaped) ``srcdoc`` attribute.
+_EMBEDDED_PAGE = re.compile(r'<iframe srcdoc="([^"]*)"')
 
 
 def code_digest() -> str:
@@ -115,3 +122,28 @@ def on_files(files: Any, config: Any, **kwargs: Any) -> Any:
 def on_post_page(output: str, page: Any, config: Any, **kwargs: Any) -> str:
     """Take the notebook template's MathJax tag out: the site's own typesets the notebooks too."""
     return _NOTEBOOK_MATHJAX.sub("", output)
+
+
+def on_page_content(content: str, page: Any, **kwargs: Any) -> str:
+    """Move each embedded page of a notebook's outputs into ``<notebook>_scene_<k>.html`` beside the page."""
+    if not page.file.src_uri.endswith(".ipynb"):
+        return content
+    return embedded_pages_to_files(
+        content, Path(page.file.abs_dest_path).parent, Path(page.file.src_uri).stem
+    )
+
+
+def embedded_pages_to_files(content: str, folder: Path, stem: str) -> str:
+    """``content`` with each ``<iframe srcdoc="...">`` replaced by a lazily loaded iframe of a file
+    in ``folder`` that holds the document."""
+    count = 0
+
+    def to_file(match: re.Match[str]) -> str:
+        nonlocal count
+        count += 1
+        name = f"{stem}_scene_{count}.html"
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / name).write_text(html.unescape(match.group(1)), encoding="utf-8")
+        return f'<iframe loading="lazy" src="{name}"'
+
+    return _EMBEDDED_PAGE.sub(to_file, content)

@@ -107,3 +107,23 @@ def test_readme_python_examples_run(tmp_path: Path, monkeypatch: pytest.MonkeyPa
     exec(compile(code, "README.md", "exec"), namespace)
     assert namespace["result"].status == "ok"
     assert namespace["plan"].loop.delay == 1
+
+
+def test_an_embedded_notebook_page_is_moved_to_a_file_beside_it(tmp_path: Path) -> None:
+    """A notebook output's iframe srcdoc (as render_static writes it) becomes a lazily loaded file that
+    holds the same document, byte for byte; the rest of the page is unchanged."""
+    from html import escape
+
+    sys.path.insert(0, str(ROOT))
+    import mkdocs_hooks
+
+    document = '<!DOCTYPE html>\n<html><body><script>var a = "x" && 1 < 2;</script></body></html>'
+    frame = f'<iframe srcdoc="{escape(document, quote=True)}" style="width: 100%"></iframe>'
+    content = f"<p>before</p>{frame}<p>after</p>{frame}"
+    out = mkdocs_hooks.embedded_pages_to_files(content, tmp_path / "page", "01_quickstart")
+    assert out == (
+        '<p>before</p><iframe loading="lazy" src="01_quickstart_scene_1.html" style="width: 100%"></iframe>'
+        '<p>after</p><iframe loading="lazy" src="01_quickstart_scene_2.html" style="width: 100%"></iframe>'
+    )
+    for k in (1, 2):
+        assert (tmp_path / "page" / f"01_quickstart_scene_{k}.html").read_text(encoding="utf-8") == document
