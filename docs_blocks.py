@@ -295,6 +295,34 @@ def wild() -> str:
     return wild_set.markdown([wild_set.evaluate(entry, duration) for entry in wild_set.entries()])
 
 
+def robot_magnitudes() -> str:
+    """robot.md's magnitudes of the planar arm: g(0), the relay's speed step, SMC on a lighter arm."""
+    import numpy as np
+
+    from afsmc import ModelMismatch, run_scenario
+    from afsmc.design.paper import get_scenario
+    from afsmc.model.robot import RobotModel
+
+    robot, home = RobotModel.planar_arm(), np.zeros(3)
+    scenario = get_scenario("tracking")
+    paper, period = scenario.paper, 1e-4
+    step = paper.k_r * np.diag(np.linalg.inv(robot.mass_matrix(home))) * period
+    gravity = robot.gravity_torque(home)
+    lighter = robot.perturbed(ModelMismatch(mass_scale=0.1))
+    short = scenario.with_changes(duration=1.0)
+    error = [float(np.abs(run_scenario(short, "smc", robot=r).e[:, 2]).max()) for r in (robot, lighter)]
+    gains = [k / gravity[0] for k in (*paper.kf_range, paper.k_r)]
+    return (
+        f"Here $g(0) = ({', '.join(f'{x:.0f}' for x in gravity)})$ N·m, and the paper's gains are "
+        f"{_span(gains, '.2g')} times $g_1(0)$. At the {1 / period:g} Hz step SMC's relay ($K_r$ = "
+        f"{paper.k_r:g} N·m) changes the joint speeds by {', '.join(f'{x:.2g}' for x in step)} rad/s per "
+        "period at $q = 0$. Measured on the tracking task (1 s): SMC's largest $|e_3|$ is "
+        f"{error[0]:.2g} rad on this arm and {error[1]:.2g} rad with every link mass and inertia scaled by "
+        "0.1 (`robot.perturbed(afsmc.ModelMismatch(mass_scale=0.1))` passed as `robot=` to "
+        "`run_scenario`)."
+    )
+
+
 def options_table() -> str:
     """The options table: which option applies to which command, controller and design."""
     from afsmc.cli import build_parser
@@ -337,6 +365,7 @@ BLOCKS: dict[str, Block] = {
     "matrix": Block("byo_robot.md", matrix),
     "campaign": Block("campaigns.md", campaign, slow=True),
     "wild": Block("byo_robot.md", wild, slow=True),
+    "robot-magnitudes": Block("robot.md", robot_magnitudes),
     **_results_blocks(),
 }
 
