@@ -17,6 +17,7 @@ from afsmc import SimulationResult
 from afsmc.cli import main
 from afsmc.cli.progress import RunProgress
 from afsmc.core.exceptions import AfsmcError, InvalidParameterError
+from afsmc.core.files import replaced_together
 from afsmc.experiments.reproduction import planned_runs, write_report
 
 SHORT = ["--duration", "0.05"]
@@ -129,11 +130,14 @@ def test_a_long_run_shows_a_heartbeat_and_its_end() -> None:
 
 def test_reproduce_names_the_section_of_each_run_and_writes_no_nan(tmp_path: Path) -> None:
     """Each progress name says which scenario and section finished, once, as many as planned; report.md
-    has no nan or inf and opens with the summary of the paper's claims."""
+    has no nan or inf and opens with the summary of the paper's claims; the figures it counts are the
+    ones on disk and in the report."""
     names: list[str] = []
-    report = write_report(
-        tmp_path, duration_scale=0.01, progress=lambda name, _: names.append(name), realistic_loops=False
-    )
+    with replaced_together():  # as the CLI runs it: the files land when the command succeeds
+        report = write_report(
+            tmp_path, duration_scale=0.01, progress=lambda name, _: names.append(name), realistic_loops=False
+        )
+    assert report.figures == len(list(tmp_path.glob("*.png"))) == report.path.read_text().count("\n![") > 10
     assert len(names) == len(set(names)) and "tracking: smc" in names and "pick-place: smc" in names
     assert len(names) == planned_runs(realistic_loops=False)
     assert any(name.startswith("frontier: pick-and-place with the grasp: FSMC K_f = ") for name in names)

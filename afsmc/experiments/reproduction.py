@@ -51,7 +51,7 @@ class ReportOutcome:
         path: ``report.md``.
         summary: Sentences on the paper's claims: which orderings held, the chattering, the
             realistic loops' requirement (also at the top of the report).
-        figures: The figures written beside it.
+        figures: The figures it shows, written beside it.
     """
 
     path: Path
@@ -180,7 +180,9 @@ def _write_report(
     summary = summary_lines(paper, comparisons)
     head = [*sections[:1], "", "## Summary", "", *(f"- {line}" for line in summary)]
     path = write_text(out / "report.md", "\n".join([*head, *sections[1:]]))
-    return ReportOutcome(path, tuple(summary), len(list(out.glob("*.png"))))
+    figures = sum(line.startswith("![") for line in sections)  # written now or, under
+    # replaced_together (the CLI), when the command succeeds: counted from the report
+    return ReportOutcome(path, tuple(summary), figures)
 
 
 def summary_lines(paper: list[Comparison], loops: list[realistic.LoopComparison]) -> list[str]:
