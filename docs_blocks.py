@@ -8,8 +8,9 @@
 The tests (tests/test_docs_blocks.py) regenerate the fast blocks and compare them with the pages,
 timings aside. For the slow ones they recompute a sample of the runs and compare it with the page
 (the robot matrix's rows of two robots, three samples of the example campaign against its recorded
-rows), and derive the findings again from the table the page shows, so that neither a change of
-behaviour nor a sentence can leave a stale number.
+rows, a sample of results.md's recorded runs of `afsmc reproduce`: docs_results.py), and derive
+the findings again from the table the page shows, so that neither a change of behaviour nor a
+sentence can leave a stale number.
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import docs_results
 
 ROOT = Path(__file__).resolve().parent
 DOCS = ROOT / "docs"
@@ -292,12 +295,62 @@ def wild() -> str:
     return wild_set.markdown([wild_set.evaluate(entry, duration) for entry in wild_set.entries()])
 
 
+def robot_magnitudes() -> str:
+    """robot.md's magnitudes of the planar arm: g(0), the relay's speed step, SMC on a lighter arm."""
+    import numpy as np
+
+    from afsmc import ModelMismatch, run_scenario
+    from afsmc.design.paper import get_scenario
+    from afsmc.model.robot import RobotModel
+
+    robot, home = RobotModel.planar_arm(), np.zeros(3)
+    scenario = get_scenario("tracking")
+    paper, period = scenario.paper, 1e-4
+    step = paper.k_r * np.diag(np.linalg.inv(robot.mass_matrix(home))) * period
+    gravity = robot.gravity_torque(home)
+    lighter = robot.perturbed(ModelMismatch(mass_scale=0.1))
+    short = scenario.with_changes(duration=1.0)
+    error = [float(np.abs(run_scenario(short, "smc", robot=r).e[:, 2]).max()) for r in (robot, lighter)]
+    gains = [k / gravity[0] for k in (*paper.kf_range, paper.k_r)]
+    return (
+        f"Here $g(0) = ({', '.join(f'{x:.0f}' for x in gravity)})$ N·m, and the paper's gains are "
+        f"{_span(gains, '.2g')} times $g_1(0)$. At the {1 / period:g} Hz step SMC's relay ($K_r$ = "
+        f"{paper.k_r:g} N·m) changes the joint speeds by {', '.join(f'{x:.2g}' for x in step)} rad/s per "
+        "period at $q = 0$. Measured on the tracking task (1 s): SMC's largest $|e_3|$ is "
+        f"{error[0]:.2g} rad on this arm and {error[1]:.2g} rad with every link mass and inertia scaled by "
+        "0.1 (`robot.perturbed(afsmc.ModelMismatch(mass_scale=0.1))` passed as `robot=` to "
+        "`run_scenario`)."
+    )
+
+
 def options_table() -> str:
     """The options table: which option applies to which command, controller and design."""
     from afsmc.cli import build_parser
     from afsmc.cli.option_table import markdown
 
     return markdown(build_parser())
+
+
+def results(text: Callable[[dict[str, Any]], str]) -> Callable[[], str]:
+    """A block of results.md: ``text`` of the recorded runs of `afsmc reproduce` (docs_results.py)."""
+
+    def produce() -> str:
+        return text(docs_results.load())
+
+    return produce
+
+
+def _results_blocks() -> dict[str, Block]:
+    import docs_results_text as text
+
+    return {
+        "table-3": Block("results.md", results(lambda data: text.paper_text(data, "tracking"))),
+        "table-4": Block("results.md", results(lambda data: text.paper_text(data, "pick-place"))),
+        "frontier-setup": Block("results.md", results(text.setup_text)),
+        "frontier": Block("results.md", results(text.frontier_tables)),
+        "frontier-findings": Block("results.md", results(text.frontier_findings)),
+        "realistic": Block("results.md", results(text.realistic_text)),
+    }
 
 
 BLOCKS: dict[str, Block] = {
@@ -312,6 +365,8 @@ BLOCKS: dict[str, Block] = {
     "matrix": Block("byo_robot.md", matrix),
     "campaign": Block("campaigns.md", campaign, slow=True),
     "wild": Block("byo_robot.md", wild, slow=True),
+    "robot-magnitudes": Block("robot.md", robot_magnitudes),
+    **_results_blocks(),
 }
 
 # ------------------------------------------------------------------------------------ the pages

@@ -51,7 +51,7 @@ class ReportOutcome:
         path: ``report.md``.
         summary: Sentences on the paper's claims: which orderings held, the chattering, the
             realistic loops' requirement (also at the top of the report).
-        figures: The figures written beside it.
+        figures: The figures it shows, written beside it.
     """
 
     path: Path
@@ -148,10 +148,7 @@ def _write_report(
     ]
     tracking: Comparison | None = None
     paper: list[Comparison] = []
-    scenarios = {
-        name: _scaled(SCENARIOS[name], duration_scale).with_changes(supervisor="paper")
-        for name in PAPER_SCENARIOS
-    }
+    scenarios = paper_scenarios(duration_scale)
     for name, scenario in scenarios.items():
         comparison = compare(
             scenario,
@@ -175,16 +172,17 @@ def _write_report(
     comparisons: list[realistic.LoopComparison] = []
     if realistic_loops:
         loops = None if loop is None else {"given loop": loop}
-        runs = [(f"planar_3dof, {name}", s, robot) for name, s in scenarios.items()]
-        runs += [(f"{other}, tracking", scenarios["tracking"], load_robot(other)) for other in OTHER_ROBOTS]
         comparisons = [
-            realistic.compare_loops(label, s, r, dt, loops=loops, progress=progress) for label, s, r in runs
+            realistic.compare_loops(label, s, r, dt, loops=loops, progress=progress)
+            for label, s, r in realistic_cases(scenarios)
         ]
         sections += realistic.section(comparisons, dt, loops)
     summary = summary_lines(paper, comparisons)
     head = [*sections[:1], "", "## Summary", "", *(f"- {line}" for line in summary)]
     path = write_text(out / "report.md", "\n".join([*head, *sections[1:]]))
-    return ReportOutcome(path, tuple(summary), len(list(out.glob("*.png"))))
+    figures = sum(line.startswith("![") for line in sections)  # written now or, under
+    # replaced_together (the CLI), when the command succeeds: counted from the report
+    return ReportOutcome(path, tuple(summary), figures)
 
 
 def summary_lines(paper: list[Comparison], loops: list[realistic.LoopComparison]) -> list[str]:
@@ -210,6 +208,23 @@ def summary_lines(paper: list[Comparison], loops: list[realistic.LoopComparison]
             f"exact state in {sum(map(bool, verdicts))} of {len(verdicts)} runs."
         )
     return lines
+
+
+def paper_scenarios(duration_scale: float = 1.0) -> dict[str, Scenario]:
+    """The paper's scenarios as the report runs them: with Table 2's supervisor, durations scaled."""
+    return {
+        name: _scaled(SCENARIOS[name], duration_scale).with_changes(supervisor="paper")
+        for name in PAPER_SCENARIOS
+    }
+
+
+def realistic_cases(scenarios: dict[str, Scenario]) -> list[tuple[str, Scenario, RobotModel]]:
+    """The realistic section's (label, scenario, robot): the planar arm on each of ``scenarios``,
+    then :data:`OTHER_ROBOTS` on its tracking."""
+    cases = [(f"planar_3dof, {name}", s, RobotModel.planar_arm()) for name, s in scenarios.items()]
+    return cases + [
+        (f"{other}, tracking", scenarios["tracking"], load_robot(other)) for other in OTHER_ROBOTS
+    ]
 
 
 def _scaled(scenario: Scenario, duration_scale: float) -> Scenario:
