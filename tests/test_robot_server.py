@@ -25,8 +25,10 @@ DT, CONTROL_DT = 1e-4, 1e-3
 
 
 @pytest.mark.parametrize("loop", [None, TYPICAL], ids=["ideal", "noise-quantization-delay"])
-def test_robot_steps_as_the_simulator(loop: DigitalLoop | None) -> None:
-    """Driven by the Python controller, the robot's states are simulate()'s at the samples, bit for bit."""
+def test_robot_steps_as_the_simulator(loop: DigitalLoop | None, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Driven by the Python controller, the robot's states are simulate()'s at the samples, bit for bit
+    (both on Pinocchio's dynamics: the simulator's generated C agrees to 1e-12, not to the bit)."""
+    monkeypatch.setenv("AFSMC_DYNAMICS", "pinocchio")
     run = prepare_run("tracking", "afsmc", load_robot("ur5"), DT, CONTROL_DT, 0.3, digital_loop=loop)
     result = simulate(
         run.controller, run.plant, run.q0, run.duration, DT, CONTROL_DT, digital_loop=run.digital_loop
