@@ -12,9 +12,12 @@ OUT ?= afsmc-report
 
 .PHONY: demo test lint typecheck unit bench docs docs-serve notebooks clean
 
+# The demo installs with uv (parallel downloads: seconds, against minutes for pip on a fresh
+# machine), and with pip where uv cannot be had.
 $(DEMO_STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet -e ".[plot]"
+	($(BIN)/python -m pip install --quiet uv && $(BIN)/uv pip install --quiet --python $(BIN)/python -e ".[plot]") \
+		|| $(BIN)/python -m pip install --quiet -e ".[plot]"
 	touch $(DEMO_STAMP)
 
 $(STAMP): pyproject.toml
