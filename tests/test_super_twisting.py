@@ -9,7 +9,7 @@ import pytest
 from double_integrator import D0, OMEGA, A, B, closed_loop, disturbance, rotor, settled_from, tracking
 
 from afsmc import InvalidParameterError, RobotModel, SuperTwistingControl, design, get_scenario
-from afsmc.design.certificate import error_bounds
+from afsmc.design.tracking_bounds import error_bounds
 from afsmc.design.super_twisting import (
     convergence_time,
     decay_rate,
@@ -93,7 +93,7 @@ def test_design_gains_meet_the_condition_over_the_coefficient_range(robot: str) 
             needed = integral_gain_needed(b * gains.root_gain[j], b * dyn.uncertainty_rate[j])
             assert b * gains.integral_gain[j] > needed
     assert np.all(np.isfinite(gains.recovery_time)) and np.all(gains.recovery_time > 0.0)
-    bound = error_bounds(plan)["smc-sta"]
+    bound = error_bounds(plan)["smc-sta"].total
     assert np.all(np.isfinite(bound)) and np.all(bound > 0.0)
 
 

@@ -20,8 +20,10 @@ def _cmd_design(args: argparse.Namespace) -> int:
     scenario = scenario_from_arguments(args)
     dt = positive_float("dt", 1e-4 if args.dt is None else args.dt)
     control_dt = dt if args.control_dt is None else positive_float("control_dt", args.control_dt)
+    tolerance = None if args.tolerance is None else positive_float("--tolerance", args.tolerance)
     step_count(scenario.duration, steps_per_period(control_dt, dt) * dt)  # the runs it designs for
-    certificate = certify(design(robot, scenario, control_dt, digital_loop(args)))
+    plan = design(robot, scenario, control_dt, digital_loop(args))
+    certificate = certify(plan, args.controller, tolerance)
     if json_path is not None:
         write_json(json_path, certificate.to_json())
     print(certificate.format())
@@ -30,14 +32,32 @@ def _cmd_design(args: argparse.Namespace) -> int:
     return 0 if certificate.ok else 1
 
 
+def add_certificate_options(p: argparse.ArgumentParser) -> None:
+    """``--controller`` (whose verdict ``ok`` is) and ``--tolerance``."""
+    from afsmc.design.certificate import CERTIFIED
+    from afsmc.design.error_bounds import BOUNDED
+
+    p.add_argument(
+        "--controller",
+        choices=list(BOUNDED),
+        default=CERTIFIED,
+        help=f"the controller the verdict is for (default {CERTIFIED}; every bounded one gets its bound)",
+    )
+    p.add_argument(
+        "--tolerance", type=float, help="tracking the verdict promises [rad] (default: targets.tolerance, 0.01)"
+    )
+
+
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``design`` to the ``afsmc`` parser."""
     p = sub.add_parser(
         "design",
-        help="derive every gain from the robot and print the certificate (exit 1 if a condition fails)",
+        help="derive every gain from the robot and certify it over the uncertainty set "
+        "(exit 1 unless it will track within the tolerance)",
     )
     add_scenario_options(p)
     add_timing_options(p)
     add_loop_options(p)
+    add_certificate_options(p)
     p.add_argument("--json", help="write the certificate as JSON here")
     p.set_defaults(handler=_cmd_design)

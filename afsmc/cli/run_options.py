@@ -19,6 +19,7 @@ from typing import Any
 
 from afsmc.cli.plant_options import LOOP_OPTIONS, _flag, add_plant_options, digital_loop
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
+from afsmc.cli.uncertainty_options import add_uncertainty_option, uncertainty_from_options
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.design.paper import SCENARIOS, get_scenario
 from afsmc.design.scenario import DESIGN_MODES, GAIN_FIELDS, SUPERVISOR_SCALES, Scenario
@@ -29,7 +30,7 @@ from afsmc.model.mismatch import ModelMismatch
 #: Options that change the scenario, by their argparse destination.
 SCENARIO_OPTIONS: tuple[str, ...] = (
     *("scenario", "duration", "design", "bandwidth", "supervisor_scale"),
-    *("payload", "payload_frame", "mass_scale", "torque_limits"),
+    *("payload", "payload_frame", "mass_scale", "torque_limits", "uncertainty"),
     *GAIN_FIELDS,
 )
 #: Options a replayed sweep row fixes (a row is replayed exactly).
@@ -60,6 +61,7 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
     for name in GAIN_FIELDS:
         flag, what = _flag(name), f"{name}: a number or one per joint (a,b,...)"
         p.add_argument(flag, dest=name, help=f"{what} (default: the design's)")
+    add_uncertainty_option(p)
 
 
 def add_timing_options(p: argparse.ArgumentParser) -> None:
@@ -109,6 +111,8 @@ def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = No
         changes["targets"] = replace(scenario.targets, bandwidth=args.bandwidth)
     if getattr(args, "torque_limits", None) is not None:
         changes["torque_limits"] = args.torque_limits
+    if getattr(args, "uncertainty", None):
+        changes["uncertainty"] = uncertainty_from_options(args.uncertainty, scenario.uncertainty)
     mismatch = scenario.mismatch
     if not hasattr(args, "payload"):  # design: no plant options
         return scenario.with_changes(**changes)

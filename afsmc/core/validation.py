@@ -177,3 +177,15 @@ def text(field: str, value: Any) -> str:
     if not isinstance(value, str) or not value.strip():
         raise InvalidParameterError(field, value, "a non-empty name")
     return value
+
+
+def number_range(
+    field: str, value: Any, *, minimum: float | None = None, maximum: float | None = None
+) -> tuple[float, float]:
+    """``value`` as ``(low, high)`` with low <= high, each finite and within the bounds."""
+    if isinstance(value, str | bytes) or not isinstance(value, list | tuple | np.ndarray) or len(value) != 2:
+        raise InvalidParameterError(field, value, "[low, high]")
+    low, high = (number(field, v, minimum=minimum, maximum=maximum) for v in value)
+    if high < low:
+        raise InvalidParameterError(field, value, "[low, high] with low <= high")
+    return low, high

@@ -1,5 +1,5 @@
-"""Bounds the design and its certificate rest on: the uncertainty torque along the motion, and
-how far a bounded sliding variable (or a bounded acceleration) lets the tracking error go.
+"""Filters the design and its certificate rest on: how far a bounded sliding variable (or a
+bounded acceleration) lets the tracking error go, and the torque variation a task needs.
 
 The surface s = K_p e + K_i ∫e + K_d ė is a filter from e to s; inverted, e is s through
 
@@ -14,66 +14,12 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Iterable
-from dataclasses import dataclass
-
 import numpy as np
 
 from afsmc.core.types import Vector
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory, sample
 from afsmc.model.uncertainty import Friction, PaperDisturbance
-
-#: The friction bound is taken at this factor on the motion's largest speed [-].
-FRICTION_SPEED_MARGIN = 1.2
-
-
-@dataclass(frozen=True)
-class UncertaintyBound:
-    """The torque u_eq cannot cancel, per joint [N·m], by source.
-
-    Attributes:
-        disturbance: Peak of the disturbance.
-        friction: Friction at the motion's largest speed.
-        model: Torque error of the nominal model: the stated relative inertia error times
-            the motion's torque.
-    """
-
-    disturbance: Vector
-    friction: Vector
-    model: Vector
-
-    @property
-    def total(self) -> Vector:
-        """Δ̄ = disturbance + friction + model [N·m]."""
-        return self.disturbance + self.friction + self.model
-
-
-def uncertainty_bound(
-    robot: RobotModel,
-    trajectory: Trajectory,
-    times: Vector,
-    friction: Friction | None,
-    disturbance: PaperDisturbance | None,
-    inertia_uncertainty: float,
-    motion_torque: Vector,
-) -> UncertaintyBound:
-    """Bound the unmodelled torque of each joint along the motion.
-
-    Args:
-        robot: The nominal model.
-        trajectory: The desired motion, sampled at ``times`` [s].
-        friction: The friction to bound (``None``: none).
-        disturbance: The disturbance to bound (``None``: none).
-        inertia_uncertainty: δ, the relative error of the model's masses and inertias.
-        motion_torque: max |u_eq| along the motion [N·m].
-    """
-    n = robot.nv
-    speed = np.max(np.abs(sample(trajectory, times)[1]), axis=0)
-    friction_bound = np.zeros(n) if friction is None else friction.bound(FRICTION_SPEED_MARGIN * speed + 1e-3)
-    disturbance_bound = np.zeros(n) if disturbance is None else np.broadcast_to(disturbance.bound(), (n,))
-    model = inertia_uncertainty * motion_torque
-    return UncertaintyBound(np.array(disturbance_bound, dtype=float), np.asarray(friction_bound), model)
-
 
 def task_variation(
     robot: RobotModel,

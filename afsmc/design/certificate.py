@@ -1,47 +1,57 @@
-"""The design's certificate: each condition the design rests on, per joint, with its numbers.
+"""The design's certificate: the conditions it rests on, per joint and controller, over the set.
 
-Conditions (``docs/decisions.md`` derives them):
+``ok`` means the controller will track: every condition holds on every joint *and* every
+joint's error bound after the settling time (:mod:`afsmc.design.tracking_bounds`, over the
+design's uncertainty set) is within the tolerance (``targets.tolerance``, 0.01 rad). The
+conditions (``docs/decisions.md`` derives them):
 
-- **sliding**: the smallest reaching gain exceeds (1 + μ) times the uncertainty bound Δ̄
-  (disturbance + friction + model error), so s is driven into the layer and held there;
-- **torque budget**: max |u_eq| over the motion plus the largest reaching gain is within
-  the effort limit, so the designed torque is never clipped;
-- **loop gain**: the spectral radius of T K_d B⁻¹ diag(K/S) is at most ρ over the motion;
-- **noise**: the predicted RMS of the noise-induced reaching torque is within ν b, and its
-  sample-to-sample change within the chattering allowance;
-- **delay margin**: the loop s_{k+1} = s_k − ρ' s_{k−d} with the reached loop gain ρ' and
-  the delay d the design did not predict away is stable (ρ' < 2 sin(π/(2(2d+1)))), and
-  how many more samples of delay it stays stable with;
-- **error bound**: the predicted steady tracking-error bound of each controller [rad]; for
-  super-twisting, the continuous-time bound on |s| after the largest jump of Δ
-  (:mod:`afsmc.design.super_twisting`), through the surface's ‖g‖₁.
+- **sliding**: the smallest gain the controller uses (for AFSMC, the smallest its supervisor
+  reaches while the error stays in the bound) exceeds (1 + μ) times the uncertainty bound Δ̄;
+- **torque budget**: max |u_eq| over the motion plus the largest gain it uses is within the
+  effort limit, so the designed torque is never clipped;
+- **loop**: the sampled loop at the largest gain it uses, on the lightest plant of the set,
+  with the delay not predicted away and the actuator lag, is stable
+  (:mod:`afsmc.design.loop_stability`);
+- **noise**: the predicted RMS of the noise-induced reaching torque is within ν b;
+- **error bound**: every joint's bound exists and is within the tolerance.
+
+A failed line names the joint, the condition, the amount and what would fix it.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from afsmc.core.types import Vector
-from afsmc.design.bounds import (
-    acceleration_to_error_gain,
-    inverse_inertia_bound,
-    sliding_error_bound,
-    surface_to_error_gain,
-)
+from afsmc.design.error_bounds import BOUNDED, ErrorBound
+from afsmc.design.loop_stability import delay_margin, is_stable, lag_fraction
+from afsmc.design.normalization import inverse_inertias, spectral_loop_gain
 from afsmc.design.sizing import MOTION_SAMPLES, Design
-from afsmc.design.super_twisting import super_twisting_gains
+from afsmc.design.tracking_bounds import error_bounds
 from afsmc.model.trajectories import sample
+from afsmc.model.uncertainty_set import StatedSet
 
-#: Controllers whose error the certificate bounds, in the order of the table.
-BOUNDED = ("ctc", "smc", "smc-bl", "fsmc", "afsmc", "smc-sta")
+#: The controller ``ok`` speaks for unless another is named: the paper's.
+CERTIFIED = "afsmc"
+#: Controllers whose gain is a linear layer the sampled loop condition applies to.
+LAYERED = ("smc-bl", "fsmc", "afsmc")
+#: What would fix a bound, by its largest term.
+BOUND_FIXES = {
+    "layer": "narrow the set or give the reaching law more torque (a stronger actuator, a slower motion)",
+    "gain": "narrow the supervisor's range (kf_range)",
+    "sampling": "a faster control rate",
+    "lag": "a faster control rate, a faster actuator, or --velocity observer to predict the delay away",
+    "transient": "start on the trajectory, or a longer run",
+    "model": "a lower bandwidth or a narrower set",
+    "noise": "a quieter encoder, --velocity observer, or a lower bandwidth",
+}
 
 
 @dataclass(frozen=True)
 class JointCertificate:
-    """The conditions of one joint.
+    """The conditions of one joint, for the certified controller.
 
     Attributes:
         name: Joint name.
@@ -49,15 +59,15 @@ class JointCertificate:
         effort_stated: Whether the URDF gives τ̄.
         motion_torque: max |u_eq| over the motion and the start [N·m].
         torque_budget: τ̄ − max |u_eq| [N·m].
-        reaching_gain: The largest reaching gain [N·m].
-        smallest_gain: The smallest reaching gain (AFSMC's K_low) [N·m].
-        uncertainty: Δ̄ [N·m].
-        sliding_margin: K_low/Δ̄ − 1 [-] (must be at least μ).
-        loop_gain: Spectral radius of the loop over the motion [-] (the same for every joint).
+        reaching_gain: The largest reaching gain the controller uses [N·m].
+        smallest_gain: The smallest [N·m].
+        uncertainty: Δ̄ over the set [N·m].
+        sliding_margin: smallest gain/Δ̄ − 1 [-] (must be at least μ).
+        loop_gain: The sampled loop's gain at the largest gain, on the lightest plant [-].
         noise_torque: Predicted RMS of the noise-induced reaching torque [N·m].
         noise_limit: The amplitude it must stay within, ν b [N·m].
-        error_bound: Predicted steady tracking-error bound of AFSMC [rad].
-        error_bounds: The same for each controller of :data:`BOUNDED` [rad].
+        error_bound: The controller's bound after the settling time [rad] (inf: none).
+        error_bounds: Every bounded controller's bound [rad] (controllers without one absent).
     """
 
     name: str
@@ -78,83 +88,81 @@ class JointCertificate:
 
 @dataclass(frozen=True)
 class Certificate:
-    """Every condition of a design, and whether they all hold.
+    """Every condition of a design over its uncertainty set, and whether the controller will track.
 
     Attributes:
         robot: Where the robot came from.
         scenario: Scenario name.
         mode: ``"paper"`` or ``"derived"``.
-        required_margin: μ, the sliding margin the design asks for [-].
-        loop_gain_limit: ρ [-].
-        delay: Samples of delay left uncompensated [-].
-        delay_margin: Further samples of delay the loop stays stable with (-1: unstable) [-].
+        controller: The controller ``ok`` and the joint rows speak for.
+        tolerance: The tracking ``ok`` promises [rad].
+        required_margin: μ [-].
+        loop_gain_limit: ρ, the design's loop-gain rule [-].
+        delay: Samples of delay not predicted away (the set's largest) [-].
+        delay_margin: Further samples of delay the controller's loop stays stable with (-1: unstable).
         joints: One row per joint.
+        uncertainty: The set the certificate covers.
+        bounds: Each bounded controller's error bound.
+        verdicts: Each controller's failed lines (empty: it will track).
         warnings: What the design assumed.
     """
 
     robot: str
     scenario: str
     mode: str
+    controller: str
+    tolerance: float
     required_margin: float
     loop_gain_limit: float
     delay: int
     delay_margin: int
     joints: tuple[JointCertificate, ...]
+    uncertainty: StatedSet
+    bounds: dict[str, ErrorBound]
+    verdicts: dict[str, tuple[str, ...]]
     warnings: tuple[str, ...] = ()
 
-    def failures(self) -> list[str]:
-        """One line per condition that fails, naming the joint and by how much."""
-        lines = []
-        for j in self.joints:
-            needed = (1.0 + self.required_margin) * j.uncertainty
-            if j.smallest_gain < needed:
-                lines.append(
-                    f"joint {j.name}: sliding condition fails: smallest reaching gain "
-                    f"{j.smallest_gain:.4g} N·m "
-                    f"< {1 + self.required_margin:g} x uncertainty {j.uncertainty:.4g} N·m "
-                    f"(short by {needed - j.smallest_gain:.4g} N·m)"
-                )
-            used = j.motion_torque + j.reaching_gain
-            if j.effort_stated and used > j.effort_limit * (1.0 + 1e-9):
-                lines.append(
-                    f"joint {j.name}: torque budget fails: max |u_eq| + K = {used:.4g} N·m "
-                    f"> effort limit {j.effort_limit:.4g} N·m (over by {used - j.effort_limit:.4g} N·m)"
-                )
-            if j.loop_gain > self.loop_gain_limit * (1.0 + 1e-6):
-                lines.append(
-                    f"joint {j.name}: loop gain {j.loop_gain:.4g} > {self.loop_gain_limit:.4g} "
-                    f"(over by {j.loop_gain - self.loop_gain_limit:.4g})"
-                )
-            if j.noise_torque > j.noise_limit * (1.0 + 1e-6):
-                lines.append(
-                    f"joint {j.name}: noise-induced torque {j.noise_torque:.3g} N·m RMS "
-                    f"> {j.noise_limit:.3g} N·m allowed"
-                )
-        if self.delay_margin < 0:
-            lines.append(
-                f"delay: {self.delay} uncompensated sample(s) make the loop unstable at loop gain "
-                f"{self.joints[0].loop_gain:.3g} (limit {stability_limit(self.delay):.3g})"
-            )
-        return lines
+    def failures(self, controller: str | None = None) -> list[str]:
+        """One line per condition that fails for ``controller`` (the certified one by default)."""
+        return list(self.verdicts.get(controller or self.controller, ("no certificate for this controller",)))
 
     @property
     def ok(self) -> bool:
-        """True when every condition holds on every joint."""
+        """True when the certified controller will track: every condition and bound holds."""
         return not self.failures()
 
+    def verdict(self, controller: str) -> bool:
+        """True when ``controller`` will track on every plant of the set."""
+        return controller in self.verdicts and not self.verdicts[controller]
+
     def to_json(self) -> dict[str, object]:
-        """``{"robot", "ok", "joints": [{"name", "effort_limit", "torque_budget", ...}]}``."""
+        """The certificate as plain data: the set with its units, every controller's verdict and bound."""
+        controllers = {}
+        for name, bound in self.bounds.items():
+            entry: dict[str, object] = {"ok": self.verdict(name), "failures": list(self.verdicts[name])}
+            if bound.bounded:
+                entry["bound"] = bound.total.tolist()
+                entry["terms"] = {k: v.tolist() for k, v in bound.terms.items()} | {"noise": bound.noise.tolist()}
+            else:
+                entry["reason"] = bound.reason
+            controllers[name] = entry
         return {
             "robot": self.robot,
             "scenario": self.scenario,
             "design": self.mode,
+            "controller": self.controller,
             "ok": self.ok,
             "failures": self.failures(),
+            "tolerance": self.tolerance,
+            "settle_time": self.bounds[self.controller].settle_time if self.controller in self.bounds else None,
+            "noise_quantile": self.bounds[self.controller].quantile if self.controller in self.bounds else None,
+            "uncertainty": self.uncertainty.record(),
             "warnings": list(self.warnings),
             "required_margin": self.required_margin,
             "loop_gain_limit": self.loop_gain_limit,
             "delay": self.delay,
             "delay_margin": self.delay_margin,
+            "controllers": controllers,
             "joints": [
                 {
                     "name": j.name,
@@ -162,12 +170,12 @@ class Certificate:
                     "torque_budget": j.torque_budget,
                     "motion_torque": j.motion_torque,
                     "reaching_gain": j.reaching_gain,
+                    "smallest_gain": j.smallest_gain,
                     "uncertainty": j.uncertainty,
                     "sliding_margin": j.sliding_margin,
                     "loop_gain": j.loop_gain,
                     "noise_torque": j.noise_torque,
                     "noise_limit": j.noise_limit,
-                    "error_bound": j.error_bound,
                     "error_bounds": j.error_bounds,
                 }
                 for j in self.joints
@@ -175,75 +183,102 @@ class Certificate:
         }
 
     def format(self) -> str:
-        """The certificate as a table with ✓/✗ per condition, then the failures."""
-        mark = {True: "✓", False: "✗"}
-        width = max(16, *(len(j.name) for j in self.joints))
-        head = f"{'joint':<{width}} {'effort':>9} {'budget':>9} {'K_low':>9} {'Δ̄':>9} {'margin':>8}  "
-        head += f"{'loop':>6}  {'noise':>8}  {'e bound [rad]':>13}"
-        lines = [f"design of {self.scenario} on {self.robot} ({self.mode})", head]
-        for j in self.joints:
-            sliding = j.smallest_gain >= (1.0 + self.required_margin) * j.uncertainty
-            budget = not j.effort_stated or j.motion_torque + j.reaching_gain <= j.effort_limit * (1 + 1e-9)
-            loop = j.loop_gain <= self.loop_gain_limit * (1.0 + 1e-6)
-            quiet = j.noise_torque <= j.noise_limit * (1.0 + 1e-6)
-            effort = (
-                f"{j.effort_limit:9.4g}"
-                if j.effort_stated
-                else f"{'(' + format(j.effort_limit, '.3g') + ')':>9}"
-            )
+        """The certificate as a table with ✓/✗ per condition, the bounds of every controller, then
+        the verdict with each failure."""
+        from afsmc.design.certificate_text import format_certificate
+
+        return format_certificate(self)
+
+
+def _loop_gain(plan: Design, inverses: np.ndarray, gain: Vector) -> float:
+    """The sampled loop's gain at ``gain`` on the lightest plant of the set [-]."""
+    reached = spectral_loop_gain(inverses, plan.gains.kd, gain, plan.surface_scale, plan.control_dt)
+    return reached / plan.uncertainty_set.lightest_inertia
+
+
+def _verdict(plan: Design, bound: ErrorBound, low: Vector, high: Vector, loop: float, tolerance: float) -> list[str]:
+    """The failed lines of one controller."""
+    lines, names = [], plan.robot.joint_names
+    name, delta, mu = bound.controller, plan.uncertainty.total, plan.scenario.targets.sliding_margin
+    for j, joint in enumerate(names):
+        needed = (1.0 + mu) * delta[j]
+        if name != "ctc" and low[j] < needed:
             lines.append(
-                f"{j.name:<{width}} {effort} {j.torque_budget:9.4g}{mark[budget]}{j.smallest_gain:9.4g} "
-                f"{j.uncertainty:9.4g} {j.sliding_margin:7.2f}{mark[sliding]} {j.loop_gain:6.3f}{mark[loop]} "
-                f"{j.noise_torque:8.2g}{mark[quiet]} {j.error_bound:13.3g}"
+                f"joint {joint}: sliding fails for {name}: smallest gain {low[j]:.4g} N·m < {1 + mu:g} x "
+                f"uncertainty {delta[j]:.4g} N·m (short by {needed - low[j]:.4g} N·m): raise the smallest "
+                "gain, narrow the set (payload, masses, disturbance) or use a stronger actuator"
             )
+        used = plan.motion_torque[j] + high[j]
+        if plan.effort_stated[j] and used > plan.effort[j] * (1.0 + 1e-9):
+            lines.append(
+                f"joint {joint}: torque budget fails for {name}: max |u_eq| + K = {used:.4g} N·m > effort "
+                f"limit {plan.effort[j]:.4g} N·m (over by {used - plan.effort[j]:.4g} N·m): a stronger "
+                "actuator, a slower or smaller motion, or a smaller gain"
+            )
+        noise_limit = plan.scenario.targets.noise_fraction * max(plan.budget[j], 0.0)
+        if plan.noise_torque[j] > noise_limit * (1.0 + 1e-6):
+            lines.append(
+                f"joint {joint}: noise-induced torque {plan.noise_torque[j]:.3g} N·m RMS > {noise_limit:.3g} "
+                "N·m allowed: a quieter encoder or --velocity observer"
+            )
+    stated = plan.uncertainty_set
+    delay = _uncompensated(plan)
+    alpha = lag_fraction(plan.control_dt, stated.actuator_lag[1])
+    if name in LAYERED and not is_stable(loop, delay, alpha):
         lines.append(
-            f"loop gain limit ρ = {self.loop_gain_limit:.3g}; "
-            f"sliding margin needed μ = {self.required_margin:g}"
+            f"loop unstable for {name}: loop gain {loop:.3g} with {delay} sample(s) of delay not predicted "
+            f"away and an actuator lag of {stated.actuator_lag[1]:g} s: --velocity observer, a lower loop "
+            "gain (loop_gain) or a slower surface (--bandwidth)"
         )
-        margin = "unstable" if self.delay_margin < 0 else f"stable with {self.delay_margin} more sample(s)"
-        lines.append(f"delay: {self.delay} sample(s) not predicted away; {margin}")
-        lines += [f"warning: {w}" for w in self.warnings]
-        failures = self.failures()
-        lines.append("certificate: ok" if not failures else f"certificate: {len(failures)} condition(s) fail")
-        lines += [f"  {f}" for f in failures]
-        return "\n".join(lines)
+    if not bound.bounded:
+        lines.append(f"no error bound for {name}: {bound.reason}")
+        return lines
+    total = bound.total
+    for j, joint in enumerate(names):
+        if total[j] > tolerance:
+            term = bound.largest_term(j)
+            amount = bound.noise[j] if term == "noise" else bound.terms[term][j]
+            lines.append(
+                f"joint {joint}: error bound {total[j]:.3g} rad > tolerance {tolerance:g} rad for {name} "
+                f"(largest term: {term} {amount:.3g} rad): {BOUND_FIXES[term]}"
+            )
+    return lines
 
 
-def error_bounds(plan: Design) -> dict[str, Vector]:
-    """Predicted steady tracking-error bound of each controller of :data:`BOUNDED` [rad]."""
-    gains, delta = plan.gains, plan.uncertainty.total
-    surface = surface_to_error_gain(gains.kp, gains.ki, gains.kd)
-    times = np.linspace(0.0, plan.scenario.duration, MOTION_SAMPLES)
-    coupling = inverse_inertia_bound(plan.robot, [*sample(plan.trajectory, times)[0], plan.start])
-    relay_band = plan.control_dt * gains.kd * (coupling @ (plan.k_r + delta)) * (1 + plan.delay)
-    return {
-        "ctc": acceleration_to_error_gain(gains.kp, gains.ki, gains.kd) * (coupling @ delta),
-        "smc": surface * relay_band,
-        "smc-bl": sliding_error_bound(surface, plan.boundary_layer, delta, plan.k_r),
-        "fsmc": sliding_error_bound(surface, plan.surface_scale, delta, plan.k_f),
-        "afsmc": sliding_error_bound(surface, plan.surface_scale, delta, plan.kf_low),
-        "smc-sta": surface * super_twisting_gains(plan).peak_surface,
-    }
+def _uncompensated(plan: Design) -> int:
+    """Samples of delay the set allows that the design does not predict away."""
+    return plan.uncertainty_set.delay[1] - (plan.delay if plan.compensated else 0)
 
 
-def stability_limit(delay: int) -> float:
-    """2 sin(π/(2(2d+1))): the largest ρ for which s_{k+1} = s_k − ρ s_{k−d} is stable."""
-    return 2.0 * math.sin(math.pi / (2.0 * (2 * delay + 1)))
+def _gains(plan: Design, name: str, bound: ErrorBound) -> tuple[Vector, Vector]:
+    """(smallest, largest) reaching gain a controller uses, per joint [N·m]."""
+    if bound.gain_range is not None:
+        return bound.gain_range
+    zero = np.zeros(plan.robot.nv)
+    fixed = {"ctc": (zero, zero), "fsmc": (plan.k_f, plan.k_f)}
+    return fixed.get(name, (plan.k_r, plan.k_r))
 
 
-def delay_margin(loop_gain: float, delay: int) -> int:
-    """How many more samples of delay the loop stays stable with (-1 if it is not stable now)."""
-    margin = -1
-    while loop_gain < stability_limit(delay + margin + 1) and margin < 1000:
-        margin += 1
-    return margin
+def certify(plan: Design, controller: str = CERTIFIED, tolerance: float | None = None) -> Certificate:
+    """The certificate of a design for ``controller`` (see the module docstring).
 
-
-def certify(plan: Design) -> Certificate:
-    """The certificate of a design (see the module docstring)."""
+    Args:
+        plan: The design.
+        controller: The controller ``ok`` speaks for (every bounded one gets its verdict).
+        tolerance: The tracking ``ok`` promises [rad]; ``None``: the scenario's ``targets.tolerance``.
+    """
+    tolerance = plan.scenario.targets.tolerance if tolerance is None else tolerance
     bounds = error_bounds(plan)
-    uncompensated = 0 if plan.compensated else plan.delay
+    times = np.linspace(0.0, plan.scenario.duration, MOTION_SAMPLES)
+    inverses = inverse_inertias(plan.robot, [*sample(plan.trajectory, times)[0], plan.start])
+    verdicts, ranges, loops = {}, {}, {}
+    for name, bound in bounds.items():
+        ranges[name] = _gains(plan, name, bound)
+        loops[name] = _loop_gain(plan, inverses, ranges[name][1]) if name in LAYERED else 0.0
+        verdicts[name] = tuple(_verdict(plan, bound, *ranges[name], loops[name], tolerance))
+    low, high = ranges.get(controller, (plan.kf_low, plan.kf_high))
     delta = plan.uncertainty.total
+    own = bounds[controller].total if controller in bounds else np.full(plan.robot.nv, np.inf)
     rows = tuple(
         JointCertificate(
             name=name,
@@ -251,26 +286,37 @@ def certify(plan: Design) -> Certificate:
             effort_stated=bool(plan.effort_stated[j]),
             motion_torque=float(plan.motion_torque[j]),
             torque_budget=float(plan.budget[j]),
-            reaching_gain=float(max(plan.kf_high[j], plan.k_f[j], plan.k_r[j])),
-            smallest_gain=float(plan.kf_low[j]),
+            reaching_gain=float(high[j]),
+            smallest_gain=float(low[j]),
             uncertainty=float(delta[j]),
-            sliding_margin=float(plan.kf_low[j] / delta[j] - 1.0) if delta[j] > 0 else float("inf"),
-            loop_gain=plan.loop_gain,
+            sliding_margin=float(low[j] / delta[j] - 1.0) if delta[j] > 0 else float("inf"),
+            loop_gain=loops.get(controller, 0.0),
             noise_torque=float(plan.noise_torque[j]),
             noise_limit=float(plan.scenario.targets.noise_fraction * max(plan.budget[j], 0.0)),
-            error_bound=float(bounds["afsmc"][j]),
-            error_bounds={c: float(b[j]) for c, b in bounds.items()},
+            error_bound=float(own[j]),
+            error_bounds={c: float(b.total[j]) for c, b in bounds.items() if b.bounded},
         )
         for j, name in enumerate(plan.robot.joint_names)
     )
+    stated = plan.uncertainty_set
     return Certificate(
         robot=plan.robot.name,
         scenario=plan.scenario.name,
         mode=plan.mode,
+        controller=controller,
+        tolerance=tolerance,
         required_margin=plan.scenario.targets.sliding_margin,
         loop_gain_limit=plan.loop_gain_limit,
-        delay=uncompensated,
-        delay_margin=delay_margin(plan.loop_gain, uncompensated),
+        delay=_uncompensated(plan),
+        delay_margin=delay_margin(
+            loops.get(controller, 0.0), _uncompensated(plan), lag_fraction(plan.control_dt, stated.actuator_lag[1])
+        ),
         joints=rows,
+        uncertainty=stated,
+        bounds=bounds,
+        verdicts=verdicts,
         warnings=plan.warnings,
     )
+
+
+__all__ = ["BOUNDED", "CERTIFIED", "Certificate", "JointCertificate", "certify"]

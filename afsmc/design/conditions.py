@@ -11,7 +11,7 @@ a rated torque thousands of times their link inertia, and no rotor inertia).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -173,7 +173,7 @@ def derived_conditions(robot: RobotModel, scenario: Scenario, loop_rate: float) 
         )
     disturbance = scenario.disturbance
     if disturbance is not None and disturbance.peak is None:
-        disturbance = PaperDisturbance(disturbance.scale, nominal_disturbance.peak)
+        disturbance = replace(disturbance, peak=nominal_disturbance.peak)
     return Conditions(
         motion,
         start,

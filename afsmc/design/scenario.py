@@ -23,6 +23,7 @@ from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory
 from afsmc.model.uncertainty import Friction, PaperDisturbance
+from afsmc.model.uncertainty_set import UncertaintySet
 
 #: How a run starts: at rest at q_d(0), or at rest at the robot's home configuration.
 START_RULES = ("on-trajectory", "home")
@@ -92,6 +93,7 @@ class Scenario:
             wherever the URDF gives one.
         actuators: Lag and torque noise of the plant's actuators (unknown to the design).
         targets: Bounds and requirements the design sizes against.
+        uncertainty: The set of plants, disturbances and sensors the certificate covers.
         paper: The paper's gains and table for this scenario.
     """
 
@@ -118,6 +120,7 @@ class Scenario:
     torque_limits: bool | None = None
     actuators: Actuators = Actuators()
     targets: DesignTargets = DesignTargets()
+    uncertainty: UncertaintySet = UncertaintySet()
     paper: PaperValues | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
@@ -143,6 +146,7 @@ class Scenario:
         _instance("mismatch", self.mismatch, ModelMismatch)
         _instance("actuators", self.actuators, Actuators)
         _instance("targets", self.targets, DesignTargets)
+        _instance("uncertainty", self.uncertainty, UncertaintySet)
 
     def initial_state(self, robot: RobotModel, trajectory: Trajectory) -> Vector:
         """q(0) of the start rule (the robot starts at rest) [rad]."""

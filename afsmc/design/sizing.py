@@ -19,13 +19,7 @@ from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.control.supervisor import GainSupervisor
 from afsmc.core.types import Mask, Vector
 from afsmc.core.validation import positive_float
-from afsmc.design.bounds import (
-    UncertaintyBound,
-    sliding_error_bound,
-    surface_to_error_gain,
-    task_variation,
-    uncertainty_bound,
-)
+from afsmc.design.bounds import sliding_error_bound, surface_to_error_gain, task_variation
 from afsmc.design.conditions import (
     capped_surface,
     derived_conditions,
@@ -44,11 +38,13 @@ from afsmc.design.normalization import (
     spectral_loop_gain,
 )
 from afsmc.design.scenario import Scenario
+from afsmc.design.torque_set import UncertaintyBound, torque_basis, uncertainty_bound
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.fitted_motion import peak_torque
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory, sample
 from afsmc.model.uncertainty import Friction, PaperDisturbance
+from afsmc.model.uncertainty_set import StatedSet
 
 #: Samples of the motion the design takes its worst cases over.
 MOTION_SAMPLES = 201
@@ -81,6 +77,9 @@ class Design:
         supervisor_scale: ``"derived"`` or ``"paper"``: where E and Ė came from.
         gain_filter_time: Time constant of the supervisor's gain filter [s].
         friction, disturbance: The plant's unmodelled torques.
+        stated_friction, stated_disturbance: What the design states of them (at scale 1): the
+            uncertainty set's scales are factors on these.
+        uncertainty_set: The set the certificate covers, in numbers for this robot and loop.
         torque_limits: Whether the plant saturates at ``effort``.
         effort: τ̄, the effort limit [N·m] (assumed where the URDF gives none).
         effort_stated: True where the URDF gives the effort limit.
@@ -121,6 +120,9 @@ class Design:
     gain_filter_time: float
     friction: Friction | None
     disturbance: PaperDisturbance | None
+    stated_friction: Friction
+    stated_disturbance: PaperDisturbance
+    uncertainty_set: StatedSet
     torque_limits: bool
     effort: Vector
     effort_stated: Mask
@@ -185,9 +187,10 @@ def design(
     mode = design_mode(scenario, robot)
     loop = loop or DigitalLoop()
     targets = scenario.targets
+    stated = scenario.uncertainty.resolve(robot, scenario.duration, loop, scenario.actuators)
 
     def limit_for(delay: int) -> float:
-        return scenario.loop_gain or loop_gain_rule(delay, targets.inertia_uncertainty)
+        return scenario.loop_gain or loop_gain_rule(delay, 1.0 - stated.lightest_inertia)
 
     rate_loop_gain = scenario.rate_loop_gain or RATE_LOOP_GAIN
     rate_filter_time = scenario.rate_filter_time or RATE_FILTER_SAMPLES * control_dt
@@ -210,9 +213,7 @@ def design(
         peak_torque(robot, trajectory, times), start_torque(robot, trajectory, start, gains)
     )
     friction, disturbance = conditions.nominal_friction, conditions.nominal_disturbance
-    uncertainty = uncertainty_bound(
-        robot, trajectory, times, friction, disturbance, targets.inertia_uncertainty, motion_torque
-    )
+    uncertainty = uncertainty_bound(torque_basis(robot, trajectory, times, friction, disturbance), stated)
     budget = conditions.effort - motion_torque
     if mode == "paper":
         k_r, k_f, kf_low, kf_high = paper_gains(scenario, n)
@@ -280,6 +281,9 @@ def design(
         gain_filter_time=float(np.max(gains.kd / gains.kp)),
         friction=conditions.friction,
         disturbance=conditions.disturbance,
+        stated_friction=friction,
+        stated_disturbance=disturbance,
+        uncertainty_set=stated,
         torque_limits=torque_limits,
         effort=conditions.effort,
         effort_stated=conditions.effort_stated,

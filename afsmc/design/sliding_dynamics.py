@@ -8,11 +8,11 @@ With the equivalent control on the nominal model, each joint's sliding variable 
 when the coupling through the off-diagonal terms of B⁻¹ is neglected. Super-twisting needs
 the range of the control coefficient b and a bound on the rate of the perturbation b Δ;
 the disturbance observer needs a nominal b. All of it comes from a :class:`Design`: its
-surface gains, the nominal model along the motion, the stated inertia error δ and the
+surface gains, the nominal model along the motion, the plants of the uncertainty set and the
 uncertainty bound Δ̄ by source.
 
 The rate bound D̄ [N·m/s] counts what varies smoothly: the sinusoids of the paper's
-disturbance shape, viscous friction along the motion's accelerations, the model error δ
+disturbance shape, viscous friction along the motion's accelerations, the largest mass error δ
 times the rate of u_eq, and Δ̄ times the relative rate of b. The steps of the disturbance and
 the switch of Coulomb friction at a velocity reversal are jumps; no rate bounds them, and
 :attr:`SlidingDynamics.jump` bounds their size: twice the friction bound (a reversal) plus one
@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from afsmc.core.types import Vector
-from afsmc.design.bounds import FRICTION_SPEED_MARGIN
+from afsmc.design.torque_set import FRICTION_SPEED_MARGIN
 from afsmc.design.sizing import MOTION_SAMPLES, Design
 from afsmc.model.trajectories import sample
 
@@ -43,9 +43,10 @@ class SlidingDynamics:
     """ṡ = −b (u_r + Δ) per joint: what the design knows of b and of Δ.
 
     Attributes:
-        coefficient_low: b_min, the smallest control coefficient on the plant (the model's
-            smallest K_d (B⁻¹)_jj over the motion, divided by 1 + δ) [units of s per N·m·s].
-        coefficient_high: b_max, the largest (the model's largest, divided by 1 − δ).
+        coefficient_low: b_min, the smallest control coefficient on the plants of the
+            uncertainty set: the smallest K_d (B⁻¹)_jj over the motion and the set's corners
+            [units of s per N·m·s].
+        coefficient_high: b_max, the largest.
         coefficient_nominal: b̂, the geometric mean of the model's range [units of s per N·m·s].
         uncertainty: Δ̄, the bound on |Δ| [N·m].
         uncertainty_rate: D̄, the bound on the rate of the smooth part of b Δ, in torque
@@ -74,13 +75,22 @@ def sliding_dynamics(plan: Design, samples: int = MOTION_SAMPLES) -> SlidingDyna
         samples: Samples of the motion the worst cases are taken over.
     """
     robot, gains, bound = plan.robot, plan.gains, plan.uncertainty
-    delta = plan.scenario.targets.inertia_uncertainty
+    stated = plan.uncertainty_set
+    delta = max(1.0 - stated.mass_scale[0], stated.mass_scale[1] - 1.0)
     times = np.linspace(0.0, plan.scenario.duration, samples)
     q, dq, ddq = sample(plan.trajectory, times)
     diagonal = np.array([np.diag(np.linalg.inv(robot.mass_matrix(x))) for x in q])
     start = np.diag(np.linalg.inv(robot.mass_matrix(plan.start)))
-    low = np.minimum(diagonal.min(axis=0), start)
-    high = np.maximum(diagonal.max(axis=0), start)
+    plants = {c.mismatch for c in stated.corners()}
+    plant_diagonals = [
+        np.diag(np.linalg.inv(model.mass_matrix(x)))
+        for model in (robot.perturbed(m) for m in plants)
+        for x in [*q, plan.start]
+    ]
+    low = np.min(plant_diagonals, axis=0)
+    high = np.max(plant_diagonals, axis=0)
+    nominal_low = np.minimum(diagonal.min(axis=0), start)
+    nominal_high = np.maximum(diagonal.max(axis=0), start)
     torque = np.array([robot.inverse_dynamics(*x) for x in zip(q, dq, ddq, strict=True)])
     speed = np.max(np.abs(dq), axis=0)
     viscous_share = np.divide(
@@ -97,9 +107,9 @@ def sliding_dynamics(plan: Design, samples: int = MOTION_SAMPLES) -> SlidingDyna
         + _rate(np.log(diagonal), times) * total
     )
     return SlidingDynamics(
-        coefficient_low=gains.kd * low / (1.0 + delta),
-        coefficient_high=gains.kd * high / (1.0 - delta),
-        coefficient_nominal=gains.kd * np.sqrt(low * high),
+        coefficient_low=gains.kd * low,
+        coefficient_high=gains.kd * high,
+        coefficient_nominal=gains.kd * np.sqrt(nominal_low * nominal_high),
         uncertainty=total,
         uncertainty_rate=np.asarray(rate, dtype=float),
         jump=2.0 * bound.friction + DISTURBANCE_STEP_PER_PEAK * bound.disturbance,

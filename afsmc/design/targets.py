@@ -32,8 +32,6 @@ class DesignTargets:
             may cause on a joint by itself: each is capped at this times the joint's
             smallest B_jj over the motion [rad/s²] (the paper's own disturbance gives its
             arm at most 77 rad/s², on joint 3).
-        inertia_uncertainty: Relative error of the model's masses and inertias the design
-            must tolerate, ±δ [-].
         motion_torque_fraction: Largest share of τ̄ the motion's own torque may take; the
             paper's motion is shrunk to fit [-].
         motion_speed_fraction: Largest share of the velocity limit the motion may use [-].
@@ -41,6 +39,8 @@ class DesignTargets:
             factor minus one (0.25: 25 % above it) [-].
         noise_fraction: Largest RMS of the noise-induced reaching torque, as a share of the
             torque budget [-].
+        tolerance: The tracking the certificate's ``ok`` promises: every joint's error bound
+            after the settling time at most this [rad].
         noise_variation_fraction: Largest torque variation the noise may add, as a share of
             the variation the task needs anyway (the motion's u_eq and the disturbance): 3
             keeps the chattering index of a noisy loop within 4 times the exact-state
@@ -51,20 +51,20 @@ class DesignTargets:
     disturbance_fraction: float = 0.2
     friction_fraction: float = 0.02
     disturbance_acceleration: float = 100.0
-    inertia_uncertainty: float = 0.1
     motion_torque_fraction: float = 0.5
     motion_speed_fraction: float = 0.5
     sliding_margin: float = 0.25
     noise_fraction: float = 0.05
     noise_variation_fraction: float = 3.0
+    tolerance: float = 0.01
 
     def __post_init__(self) -> None:
         if self.bandwidth is not None:
             positive_float("targets.bandwidth", self.bandwidth)
         positive_float("targets.noise_variation_fraction", self.noise_variation_fraction)
+        positive_float("targets.tolerance", self.tolerance)
         positive_float("targets.disturbance_acceleration", self.disturbance_acceleration)
         for name in ("disturbance_fraction", "friction_fraction", "sliding_margin"):
             number(f"targets.{name}", getattr(self, name), minimum=0.0, maximum=1.0)
-        number("targets.inertia_uncertainty", self.inertia_uncertainty, minimum=0.0, maximum=0.5)
         for name in ("motion_torque_fraction", "motion_speed_fraction", "noise_fraction"):
             number(f"targets.{name}", getattr(self, name), positive=True, maximum=1.0)

@@ -65,7 +65,7 @@ def write_perturbed_urdf(
         if link.inertial is not None and link.inertial.mass is not None:
             link.inertial.mass = mismatch.scaled_mass(link.name, link.inertial.mass)
             if link.inertial.inertia is not None:
-                link.inertial.inertia = np.asarray(link.inertial.inertia) * mismatch.mass_scale
+                link.inertial.inertia = np.asarray(link.inertial.inertia) * mismatch.inertia_factor
     if mismatch.payload > 0.0:
         inertial = yourdfpy.Inertial(origin=np.eye(4), mass=mismatch.payload, inertia=np.zeros((3, 3)))
         robot.links.append(yourdfpy.Link(name=PAYLOAD_LINK, inertial=inertial))

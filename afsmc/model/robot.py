@@ -275,7 +275,7 @@ class RobotModel:
             model.inertias[i] = pin.Inertia(
                 mismatch.scaled_mass(str(model.names[i]), inertia.mass),
                 inertia.lever,
-                inertia.inertia * mismatch.mass_scale,
+                inertia.inertia * mismatch.inertia_factor,
             )
         if mismatch.payload > 0.0:
             frame = model.frames[self.frame_id(self.payload_carrier(mismatch.payload_frame))]

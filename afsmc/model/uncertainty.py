@@ -89,10 +89,22 @@ class Friction:
         return f"friction {_text(viscous)} q̇ + {_text(coulomb)} sign(q̇) N·m"
 
 
+#: The paper's shape by parts: its constant [N·m], its sines (amplitude [N·m], frequency
+#: [rad/s], time of zero phase [s]) and its steps (height [N·m], time [s]).
+SHAPE_CONSTANT = 20.0
+SHAPE_SINES = ((2.0, 20.0, 1.0), (30.0, 10.0, 0.5))
+SHAPE_STEPS = ((20.0, 0.5), (20.0, 1.0))
+
+
 def paper_disturbance_shape(t: float) -> float:
-    """20 + 2 sin(20(t−1)) + 30 sin(10(t−0.5)) + 20 u(t−0.5) + 20 u(t−1) [N·m]."""
-    steps = (20.0 if t >= 0.5 else 0.0) + (20.0 if t >= 1.0 else 0.0)
-    return 20.0 + 2.0 * math.sin(20.0 * (t - 1.0)) + 30.0 * math.sin(10.0 * (t - 0.5)) + steps
+    """20 + 2 sin(20(t−1)) + 30 sin(10(t−0.5)) + 20 u(t−0.5) + 20 u(t−1) [N·m] (the parts above)."""
+    steps = 0.0
+    for height, time in SHAPE_STEPS:
+        steps += height if t >= time else 0.0
+    value = SHAPE_CONSTANT
+    for amplitude, frequency, time in SHAPE_SINES:
+        value += amplitude * math.sin(frequency * (t - time))
+    return value + steps
 
 
 @dataclass(frozen=True)
@@ -102,21 +114,26 @@ class PaperDisturbance:
     .. math:: \\tau_d(t) = \\frac{\\text{peak}}{92}\\,\\big(20 + 2\\sin 20(t-1) + 30\\sin 10(t-0.5)
               + 20\\,u(t-0.5) + 20\\,u(t-1)\\big)
 
-    The disturbance enters eq. 1 on the left-hand side, so it opposes τ.
+    The disturbance enters eq. 1 on the left-hand side, so it opposes τ. A ``shift`` moves the
+    whole signal later in time, τ_d(t − shift): its steps then come at 0.5 s + shift and
+    1 s + shift, its sines with the matching phase.
 
     Attributes:
         scale: Factor on the whole signal; 0 switches it off.
         peak: Peak of the signal per joint [N·m], one or one per joint; ``None`` is the
             paper's 92 N·m (or the design's).
+        shift: Delay of the signal [s].
     """
 
     scale: float = 1.0
     peak: Amount = None
+    shift: float = 0.0
     _weight: float | Vector = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "scale", non_negative_float("disturbance.scale", self.scale))
         object.__setattr__(self, "peak", one_or_per_joint("disturbance.peak", self.peak, minimum=0.0))
+        object.__setattr__(self, "shift", non_negative_float("disturbance.shift", self.shift))
         peak = PAPER_PEAK if self.peak is None else np.asarray(self.peak, dtype=float)
         weight = self.scale * peak / PAPER_PEAK
         object.__setattr__(self, "_weight", float(weight) if np.ndim(weight) == 0 else weight)
@@ -133,11 +150,12 @@ class PaperDisturbance:
 
     def value(self, t: float) -> float | Vector:
         """τ_d(t) [N·m]: one value for all joints, or one per joint when ``peak`` is per joint."""
-        return self._weight * paper_disturbance_shape(t)
+        return self._weight * paper_disturbance_shape(t - self.shift)
 
     def sample(self, times: ArrayLike, n: int) -> Vector:
         """What :meth:`value` gives at each time, on ``n`` joints: [time, joint], bit for bit [N·m]."""
-        shape = np.array([paper_disturbance_shape(t) for t in np.asarray(times, dtype=float).tolist()])
+        shifted = (np.asarray(times, dtype=float) - self.shift).tolist()
+        shape = np.array([paper_disturbance_shape(t) for t in shifted])
         return np.broadcast_to(shape[:, None] * self._weight, (shape.size, n))
 
     def bound(self) -> float | Vector:
@@ -147,7 +165,10 @@ class PaperDisturbance:
     def describe(self) -> str:
         """One line for reports."""
         peak = self.bound()
-        return "no disturbance" if not np.any(peak) else f"paper disturbance, peak {_text(peak)} N·m"
+        if not np.any(peak):
+            return "no disturbance"
+        later = f", {self.shift:g} s later" if self.shift else ""
+        return f"paper disturbance, peak {_text(peak)} N·m{later}"
 
 
 def _text(value: float | Vector) -> str:

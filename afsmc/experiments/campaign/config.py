@@ -4,6 +4,7 @@ Tables and their keys (see ``docs/campaigns.md`` and ``examples/campaign_trackin
 
     [campaign]     name, controllers, samples, seed
     [scenario]     base and scenario fields (afsmc.experiments.campaign.scenario_table)
+    [uncertainty]  the set the certificate covers (afsmc.model.uncertainty_set.UncertaintySet)
     [simulation]   robot, joints, dt, control_dt, integrator
     [loop]         the digital loop: noise_q, noise_dq, quantization, delay, velocity, ...
     [uncertain.P]  distribution and its parameters, for each uncertain parameter P
@@ -31,14 +32,15 @@ from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.loop_table import loop_from_table
 from afsmc.experiments.campaign.sampling import MAX_SAMPLES, Distribution
-from afsmc.experiments.campaign.scenario_table import scenario_from_table
+from afsmc.experiments.campaign.scenario_table import scenario_from_table, with_uncertainty
 from afsmc.experiments.campaign.settings import ExecutionSettings, SimulationSettings
 from afsmc.experiments.campaign.toml_files import check_keys, load_file, name_list, reading, table
 from afsmc.experiments.campaign.tuning_space import TUNABLE, SearchRange, TuningSettings
 from afsmc.experiments.campaign.uncertain_tables import uncertain_from_tables
 from afsmc.experiments.runner import COMPARED, CONTROLLERS
 
-TABLES = ("campaign", "scenario", "simulation", "loop", "uncertain", "execution", "output", "tuning")
+TABLES = ("campaign", "scenario", "uncertainty", "simulation", "loop", "uncertain", "execution", "output")
+TABLES += ("tuning",)
 CAMPAIGN_KEYS = ("name", "controllers", "samples", "seed")
 SIMULATION_KEYS = ("robot", "joints", "dt", "control_dt", "integrator")
 EXECUTION_KEYS = ("scheduler", "workers", "batch_size", "timeout")
@@ -161,7 +163,7 @@ def parse_config(
     plot = out.get("plot", True)
     if not isinstance(plot, bool):
         raise ConfigError(source, "output.plot", f"must be true or false; got {plot!r}")
-    scenario_table = table(source, data, "scenario")
+    scenario_table = with_uncertainty(source, table(source, data, "scenario"), data.get("uncertainty"))
     uncertain, uncertain_tables = uncertain_from_tables(source, table(source, data, "uncertain"))
     config = CampaignConfig(
         source=source,

@@ -10,6 +10,9 @@
     base = "tracking"
     kp = 412.5
 
+    [uncertainty]          # optional: the set its certificate covers
+    payload_share = [0.0, 0.2]
+
     [loop]                 # optional: the controller board it was tuned on
     noise_q = 1e-5
     delay = 1
@@ -26,7 +29,7 @@ from afsmc.core.files import write_text
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.loop_table import loop_from_table
-from afsmc.experiments.campaign.scenario_table import scenario_from_table
+from afsmc.experiments.campaign.scenario_table import scenario_from_table, with_uncertainty
 from afsmc.experiments.campaign.toml_files import check_keys, read_toml, toml_literal
 from afsmc.experiments.runner import CONTROLLERS
 from afsmc.model.digital_loop import DigitalLoop
@@ -62,7 +65,7 @@ def read_preset(path: str | Path) -> Preset:
     """
     source = str(path)
     data = read_toml(path)
-    check_keys(source, "", data, ("preset", "scenario", "loop"))
+    check_keys(source, "", data, ("preset", "scenario", "uncertainty", "loop"))
     info = dict(data.get("preset", {}))
     check_keys(source, "preset", info, PRESET_KEYS)
     controller = info.pop("controller", "afsmc")
@@ -70,7 +73,7 @@ def read_preset(path: str | Path) -> Preset:
         raise ConfigError(
             source, "preset.controller", f"unknown controller {controller!r}; known: {', '.join(CONTROLLERS)}"
         )
-    table = dict(data.get("scenario", {}))
+    table = with_uncertainty(source, data.get("scenario", {}), data.get("uncertainty"))
     loop = loop_from_table(dict(data.get("loop", {})), source)
     return Preset(table, scenario_from_table(table, source), controller, info, loop)
 

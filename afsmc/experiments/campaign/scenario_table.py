@@ -11,6 +11,7 @@
     mismatch = { mass_scale = 1.0, payload = 0.5 }   # payload [kg]
     friction = false        # no friction
     targets = { disturbance_fraction = 0.1 }   # what the design sizes against
+    uncertainty = { payload_share = [0.0, 0.2] }  # the set the certificate covers
 
 The same table is the ``[scenario]`` of a campaign config and of a preset file. The table
 is mapped to :class:`~afsmc.design.scenario.Scenario` fields here; the scenario validates
@@ -31,13 +32,15 @@ from afsmc.experiments.campaign.toml_files import check_keys, reading
 from afsmc.model.actuators import Actuators
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.uncertainty import Friction, PaperDisturbance
+from afsmc.model.uncertainty_set import UncertaintySet
 
 #: Sub-tables: the type each builds and its keys; ``false`` switches friction or disturbance off.
 SUBTABLES: dict[str, tuple[type, tuple[str, ...]]] = {
     "friction": (Friction, ("viscous", "coulomb", "scale")),
-    "disturbance": (PaperDisturbance, ("scale", "peak")),
-    "mismatch": (ModelMismatch, ("mass_scale", "payload", "payload_frame")),
+    "disturbance": (PaperDisturbance, ("scale", "peak", "shift")),
+    "mismatch": (ModelMismatch, ("mass_scale", "payload", "payload_frame", "inertia_scale")),
     "targets": (DesignTargets, tuple(f.name for f in fields(DesignTargets))),
+    "uncertainty": (UncertaintySet, tuple(f.name for f in fields(UncertaintySet))),
     "actuators": (Actuators, ("lag", "noise", "seed")),
 }
 #: Scenario fields a table may set directly (lists become per-joint tuples).
@@ -61,6 +64,21 @@ FIELDS = (
 )
 #: Every key a scenario table accepts.
 SCENARIO_KEYS = ("base", *FIELDS, *SUBTABLES)
+
+
+def with_uncertainty(source: str, scenario: Mapping[str, Any], uncertainty: Any) -> dict[str, Any]:
+    """A file's ``[scenario]`` table with its top-level ``[uncertainty]`` table moved in.
+
+    Raises:
+        ConfigError: Both tables give the set.
+    """
+    table = dict(scenario)
+    if uncertainty is None:
+        return table
+    if "uncertainty" in table:
+        raise ConfigError(source, "uncertainty", "is given twice: as [uncertainty] and as scenario.uncertainty")
+    table["uncertainty"] = uncertainty
+    return table
 
 
 def scenario_from_table(

@@ -176,12 +176,12 @@ def _body_rotation(mj: Any, body: Any) -> np.ndarray:
 
 def _apply_mismatch(spec: Any, robot: RobotModel, mismatch: ModelMismatch) -> None:
     """Scale every body's mass and inertia; add the payload as a point mass at its link."""
-    if mismatch.mass_scale != 1.0:
+    if mismatch.mass_scale != 1.0 or mismatch.inertia_scale != 1.0:
         for body in spec.bodies:
             body.mass = body.mass * mismatch.mass_scale
-            body.inertia = np.asarray(body.inertia) * mismatch.mass_scale
+            body.inertia = np.asarray(body.inertia) * mismatch.inertia_factor
             if not np.any(np.isnan(body.fullinertia)):
-                body.fullinertia = np.asarray(body.fullinertia) * mismatch.mass_scale
+                body.fullinertia = np.asarray(body.fullinertia) * mismatch.inertia_factor
     if mismatch.payload > 0.0:
         name = robot.payload_carrier(mismatch.payload_frame)
         carrier = spec.body(name)

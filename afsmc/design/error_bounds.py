@@ -1,0 +1,241 @@
+"""The bound on each joint's tracking error after the settling time, per controller, over the set.
+
+Each bound is a sum of terms, every one derived in ``docs/decisions.md`` ("Error bounds over
+the uncertainty set"); all but the noise are worst cases over the set:
+
+- ``layer``: the smooth laws' layer error of :mod:`afsmc.design.layer_model` at the set's
+  corners, plus the disturbance at its worst shift and scale (for CTC, the acceleration
+  error through K_d/(K_d p² + K_p p + K_i); for the relay SMC, its sampled band);
+- ``gain``: what AFSMC's supervisor can add by moving its gain within the range it reaches;
+- ``sampling``: the velocity of a sampled plant half a period behind its position;
+- ``lag``: the applied torque behind the needed one by the hold, the uncompensated delay
+  and the actuator's lag;
+- ``transient``: what remains at the settling time of the start's error and the reaching;
+- ``model``: what the layer model leaves out (its own lag through the coupled B_p, the
+  fuzzy law's slope in ṡ, Δ taken at the state instead of the motion, ΔB ë), each through
+  ‖g‖₁ and bounded with the bound itself (a fixed point);
+- ``noise``: k σ_e of :mod:`afsmc.design.noise_error`, statistical (99.7 % over the run).
+
+A controller without a bound (its sliding condition or its reaching fails) gets none, with the
+reason.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from afsmc.core.types import Vector
+from afsmc.design.bounds import impulse_response, surface_to_error_gain
+from afsmc.design.layer_model import SETTLE_FRACTION, LayerModel, convolve
+from afsmc.design.loop_stability import lag_fraction
+from afsmc.design.noise_error import noise_sigma, run_quantile
+from afsmc.design.sizing import Design
+from afsmc.design.super_twisting import super_twisting_gains
+from afsmc.model.robot import RobotModel
+from afsmc.model.trajectories import sample
+from afsmc.model.uncertainty import SHAPE_SINES, SHAPE_STEPS, PaperDisturbance
+
+#: Controllers the certificate bounds, in the order of its table.
+BOUNDED = ("ctc", "smc", "smc-bl", "fsmc", "afsmc", "smc-sta")
+#: Samples of the motion the set's inertias and torque slopes are taken at.
+KNOTS = 41
+#: Passes of the fixed points: CTC's bound, AFSMC's gain range.
+PASSES = 8
+#: Grid of the supervisor's inputs over the box it can be in, per axis.
+SUPERVISOR_GRID = 15
+
+
+@dataclass(frozen=True)
+class ErrorBound:
+    """One controller's bound on |e_j| after the settling time, by term [rad].
+
+    Attributes:
+        controller: Controller name.
+        terms: Each deterministic term per joint [rad].
+        noise: The statistical term, k σ_e per joint [rad].
+        quantile: k [-].
+        settle_time: Time after which the bound holds [s].
+        reason: Why the controller has no bound (``""`` when it has one).
+        gain_range: The reaching gains the controller uses, per joint [N·m] (low, high).
+    """
+
+    controller: str
+    terms: dict[str, Vector] = field(default_factory=dict)
+    noise: Vector = field(default_factory=lambda: np.zeros(0))
+    quantile: float = 0.0
+    settle_time: float = 0.0
+    reason: str = ""
+    gain_range: tuple[Vector, Vector] | None = None
+
+    @property
+    def bounded(self) -> bool:
+        """True when the controller has a bound."""
+        return not self.reason
+
+    @property
+    def total(self) -> Vector:
+        """The bound per joint: every term plus the noise [rad] (inf without a bound)."""
+        if not self.bounded:
+            return np.full(self.noise.size, np.inf)
+        return np.asarray(sum(self.terms.values()) + self.noise, dtype=float)
+
+    def largest_term(self, j: int) -> str:
+        """The name of the term that contributes most to joint j's bound."""
+        parts = {**{k: float(v[j]) for k, v in self.terms.items()}, "noise": float(self.noise[j])}
+        return max(parts, key=parts.__getitem__)
+
+
+class SetDynamics:
+    """What the bounds take of the set's plants along the motion, computed once per design."""
+
+    def __init__(self, plan: Design) -> None:
+        self.plan = plan
+        self.layer = LayerModel(plan)
+        times = np.linspace(0.0, plan.scenario.duration, KNOTS)
+        self.knots = times
+        self.q, self.dq, self.ddq = sample(plan.trajectory, times)
+        self.configurations = [*self.q, plan.start]
+
+    @cached_property
+    def plants(self) -> list[RobotModel]:
+        """The plants of the set's inertial corners (one per distinct mismatch)."""
+        mismatches = dict.fromkeys(c.mismatch for c in self.plan.uncertainty_set.corners())
+        return [self.plan.robot.perturbed(m) for m in mismatches]
+
+    @cached_property
+    def inverse(self) -> np.ndarray:
+        """max over the corners, the motion and the start of |(B_p⁻¹)_jk| [1/(kg·m²)]."""
+        robot = self.plan.robot
+        return np.max(
+            [
+                np.abs(np.linalg.inv(plant.mass_matrix(q)))
+                for plant in self.plants
+                for q in self.configurations
+            ],
+            axis=0,
+        )
+
+    @cached_property
+    def smallest_diagonal(self) -> Vector:
+        """min over the corners and the motion of (B_p⁻¹)_jj."""
+        robot = self.plan.robot
+        return np.min(
+            [
+                np.diag(np.linalg.inv(plant.mass_matrix(q)))
+                for plant in self.plants
+                for q in self.configurations
+            ],
+            axis=0,
+        )
+
+    @cached_property
+    def inertia(self) -> tuple[Vector, Vector]:
+        """(max |B_p|_jk, max |B_p − B|_jk) over the corners and the motion [kg·m²]."""
+        robot = self.plan.robot
+        plant, error = [], []
+        for q in self.q:
+            nominal = robot.mass_matrix(q)
+            for model in self.plants:
+                b = model.mass_matrix(q)
+                plant.append(np.abs(b))
+                error.append(np.abs(b - nominal))
+        return np.max(plant, axis=0), np.max(error, axis=0)
+
+    @cached_property
+    def slopes(self) -> tuple[Vector, Vector]:
+        """(P, V): how fast the inertia error of the set's plants changes with the state, max
+        over the corners and the motion of |∂Δ_j/∂q_k| and |∂Δ_j/∂q̇_k| [N·m/rad, N·m·s/rad]
+        (viscous friction on V's diagonal)."""
+        robot, n, eps = self.plan.robot, self.plan.robot.nv, 1e-6
+        position, velocity = np.zeros((n, n)), np.zeros((n, n))
+        for plant in self.plants:
+
+            def error(q: Vector, v: Vector, a: Vector, plant: object = plant) -> Vector:
+                return plant.inverse_dynamics(q, v, a) - robot.inverse_dynamics(q, v, a)  # type: ignore[attr-defined]
+
+            for q, v, a in zip(self.q, self.dq, self.ddq, strict=True):
+                base = error(q, v, a)
+                dq = np.column_stack([(error(q + eps * e, v, a) - base) / eps for e in np.eye(n)])
+                dv = np.column_stack([(error(q, v + eps * e, a) - base) / eps for e in np.eye(n)])
+                position = np.maximum(position, np.abs(dq))
+                velocity = np.maximum(velocity, np.abs(dv))
+        viscous = self.plan.uncertainty_set.friction_scale[1] * self.layer.basis.viscous
+        return position, velocity + np.diag(viscous)
+
+    @cached_property
+    def noise(self) -> tuple[Vector, float]:
+        """(σ_e per joint [rad], k) of the set's largest sensor noise."""
+        late = self.plan.scenario.duration * (1.0 - SETTLE_FRACTION)
+        return noise_sigma(self.plan), run_quantile(round(late / self.plan.control_dt))
+
+    @cached_property
+    def rates(self) -> tuple[np.ndarray, np.ndarray]:
+        """(needed, uncertain): at each corner [corner, sample, joint], the rate of the torque the
+        plant needs and of its Δ (inverse dynamics and viscous friction; the disturbance's
+        sines add :meth:`disturbance_rate`) [N·m/s]."""
+        basis, h = self.layer.basis, self.layer.step
+        needed, uncertain = [], []
+        for case in self.plan.uncertainty_set.corners():
+            viscous = case.friction_scale * basis.viscous * basis.speed
+            needed.append(np.gradient(basis.plant_torque(case) + viscous, h, axis=0))
+            uncertain.append(np.gradient(basis.inertia_torque(case) + viscous, h, axis=0))
+        return np.array(needed), np.array(uncertain)
+
+    @cached_property
+    def disturbance_rate(self) -> Vector:
+        """The largest rate of the disturbance's sines per joint [N·m/s]."""
+        weight = self.plan.uncertainty_set.disturbance_scale[1] * self.layer.basis.disturbance
+        return np.asarray(weight * sum(a * w for a, w, _ in SHAPE_SINES), dtype=float)
+
+    @cached_property
+    def jump(self) -> Vector:
+        """The largest jump of Δ per joint: a disturbance step and a Coulomb reversal [N·m]."""
+        stated, basis = self.plan.uncertainty_set, self.layer.basis
+        step = max(height for height, _ in SHAPE_STEPS)
+        return stated.disturbance_scale[1] * basis.disturbance * step + 2.0 * stated.friction_scale[1] * basis.coulomb
+
+    @cached_property
+    def needed_rate_error(self) -> Vector:
+        """max over the corners and the late samples of |G * d/dt (what the plant needs)| [rad·N·m]."""
+        needed, _ = self.rates
+        layer = self.layer
+        return np.max([np.max(np.abs(layer.filter(rate))[layer.late], axis=0) for rate in needed], axis=0)
+
+    @cached_property
+    def gain_swing(self) -> Vector:
+        """max over the corners and the late samples of ∫|g(τ)| |Δ(t − τ)| dτ [rad·N·m per unit of s]:
+        what a gain moving anywhere in its range can make of Δ."""
+        layer, basis, stated = self.layer, self.layer.basis, self.plan.uncertainty_set
+        kernel = np.abs(layer.kernel)
+        parts = {
+            "inverse_dynamics": basis.inverse_dynamics,
+            "rotational": basis.rotational,
+            "payload": basis.payload,
+            "friction": np.abs(basis.viscous * basis.speed) + basis.coulomb,
+        }
+        filtered = {k: convolve(kernel, np.abs(v), layer.step)[layer.late] for k, v in parts.items()}
+        worst = np.zeros(self.plan.robot.nv)
+        for c in stated.corners():
+            weights = {
+                "inverse_dynamics": abs(c.mass_scale - 1.0),
+                "rotational": abs(c.mass_scale * (c.inertia_scale - 1.0)),
+                "payload": c.payload,
+                "friction": c.friction_scale,
+            }
+            total = sum(w * filtered[k] for k, w in weights.items())
+            worst = np.maximum(worst, np.max(total, axis=0))  # type: ignore[call-overload]
+        peak = stated.disturbance_scale[1] * basis.disturbance * PaperDisturbance().bound()
+        gains = self.plan.gains
+        return np.asarray(worst + peak * surface_to_error_gain(gains.kp, gains.ki, gains.kd), dtype=float)
+
+    def lag(self) -> float:
+        """The largest time the applied torque can trail the needed one [s]: the hold (half a
+        period), the delay not predicted away and the actuator's time constant."""
+        plan, stated = self.plan, self.plan.uncertainty_set
+        compensated = plan.delay if plan.compensated else 0
+        return plan.control_dt * (0.5 + stated.delay[1] - compensated) + stated.actuator_lag[1]
+
+

@@ -1,0 +1,284 @@
+"""The tracking error a smooth sliding law leaves on a plant of the set, predicted along the motion.
+
+Under u_eq on the model, the plant gives B_p K_d⁻¹ ṡ = Δ − u_r exactly (Δ the uncertainty
+torque of :mod:`afsmc.design.torque_set`). A law that is linear in its layer,
+u_r = K s/S, is then at rest where u_r = Δ: the layer holds s* = (S/K) Δ on every joint at
+once, whatever the coupling of B_p⁻¹ (which only sets how fast s gets there). The error is
+s through the surface's inverse,
+
+.. math:: e = G * s, \\qquad G(p) = \\frac{p}{K_d p^2 + K_p p + K_i},
+
+whose zero DC gain lets a constant Δ through to no steady error: what moves e is how Δ varies
+along the motion. Two estimated quantities bend the controller's s away from the true one:
+an observer lags the unmodelled acceleration d = −B⁻¹Δ (its error s̃ from
+:func:`afsmc.design.estimation.estimation_response`), so s = s* − s̃; and the velocity of a
+sampled plant is up to half a period behind its position (a difference of encoder samples,
+and the simulator's semi-implicit Euler), which biases s by up to K_d (T/2) q̈_d.
+
+Everything is linear in the parts of Δ, so :class:`LayerModel` filters each part once and a
+plant's error is their combination; the disturbance's parts (its constant, its sines, its
+steps, :data:`afsmc.model.uncertainty.SHAPE_STEPS`) are filtered once too and combined for
+any shift.
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+
+from afsmc.core.types import Vector
+from afsmc.design.bounds import impulse_response
+from afsmc.design.estimation import estimation_response
+from afsmc.design.sizing import Design
+from afsmc.design.torque_set import TorqueBasis, torque_basis
+from afsmc.model.trajectories import sample
+from afsmc.model.uncertainty import SHAPE_CONSTANT, SHAPE_SINES, SHAPE_STEPS
+from afsmc.model.uncertainty_set import PlantCase
+
+#: Coarsest step of the prediction's grid [s] (a whole number of control periods, at least one).
+PREDICTION_STEP = 1e-3
+#: Fraction of the run after which the error is bounded (the tracking check's settling time).
+SETTLE_FRACTION = 0.5
+#: Samples of the motion the inverse inertia is taken at (held between them).
+INERTIA_SAMPLES = 201
+
+
+def prediction_step(plan: Design) -> float:
+    """The grid step [s]: the control period where an observer runs, else about 1 ms of periods."""
+    period = plan.control_dt
+    if plan.loop.velocity == "observer":
+        return period
+    return period * max(1, round(PREDICTION_STEP / period))
+
+
+def convolve(kernel: np.ndarray, signal: np.ndarray, step: float) -> np.ndarray:
+    """step Σ kernel[k−i] signal[i] for each column: a causal filter [sample, joint]."""
+    size = 1 << int(np.ceil(np.log2(2 * signal.shape[0])))
+    spectrum = np.fft.rfft(kernel, size, axis=0) * np.fft.rfft(signal, size, axis=0)
+    return np.asarray(step * np.fft.irfft(spectrum, size, axis=0)[: signal.shape[0]], dtype=float)
+
+
+def sliding_extremes(signal: np.ndarray, width: int) -> tuple[np.ndarray, np.ndarray]:
+    """(min, max) of each window signal[p : p + width] along axis 0 (van Herk–Gil-Werman)."""
+    count = signal.shape[0] - width + 1
+    blocks = -(-signal.shape[0] // width)
+    padded = np.full((blocks * width, *signal.shape[1:]), np.nan)
+    padded[: signal.shape[0]] = signal
+    shaped = padded.reshape(blocks, width, *signal.shape[1:])
+    out = []
+    for accumulate, fill in ((np.fmin, np.inf), (np.fmax, -np.inf)):
+        filled = np.where(np.isnan(shaped), fill, shaped)
+        prefix = accumulate.accumulate(filled, axis=1).reshape(padded.shape)
+        suffix = accumulate.accumulate(filled[:, ::-1], axis=1)[:, ::-1].reshape(padded.shape)
+        out.append(accumulate(suffix[:count], prefix[width - 1 : width - 1 + count]))
+    return out[0], out[1]
+
+
+def delayed(signal: np.ndarray, samples: int) -> np.ndarray:
+    """The signal ``samples`` later, zero before [sample, ...]."""
+    out = np.zeros_like(signal)
+    if samples < signal.shape[0]:
+        out[samples:] = signal[: signal.shape[0] - samples]
+    return out
+
+
+class LayerModel:
+    """The parts of the error of a smooth sliding law, filtered once for a design.
+
+    Args:
+        plan: The design.
+
+    Attributes:
+        times: The grid [s]; ``late`` marks the samples after the settling time.
+        basis: The parts of Δ on the grid.
+        kernel: g, the impulse response of G per joint, on the grid.
+    """
+
+    def __init__(self, plan: Design) -> None:
+        self.plan = plan
+        duration = plan.scenario.duration
+        self.step = h = prediction_step(plan)
+        self.times = np.arange(round(duration / h) + 1) * h
+        self.late = self.times >= SETTLE_FRACTION * duration - 1e-12
+        gains = plan.gains
+        self.kernel = np.column_stack(
+            [impulse_response(1, a, b, c, self.times) / c for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)]
+        )
+        self.basis: TorqueBasis = torque_basis(
+            plan.robot, plan.trajectory, self.times, plan.stated_friction, plan.stated_disturbance
+        )
+        self._observer = self._estimation_kernels() if plan.loop.velocity == "observer" else None
+        inertia = self._held_inertia()
+        self._inverse = np.linalg.inv(inertia) if self._observer is not None else None
+        parts = {
+            "inverse_dynamics": self.basis.inverse_dynamics,
+            "rotational": self.basis.rotational,
+            "payload": self.basis.payload,
+            "viscous": self.basis.viscous * self.basis.speed,
+            "coulomb": self.basis.friction - self.basis.viscous * self.basis.speed,
+        }
+        #: G * part, and the observer's G * s̃[part], per part of Δ.
+        self.layer = {k: self.filter(v) for k, v in parts.items()}
+        self.estimation = {k: self.estimate(v) for k, v in parts.items()}
+        #: G * (B_jk ∂part_k/∂t / K_d,k), [sample, j, k]: the layer's lag behind s* (module docstring).
+        self.lag = {k: self._lag(inertia, v) for k, v in parts.items() if k != "coulomb"}
+
+    # -- filters ---------------------------------------------------------------------
+
+    def filter(self, signal: np.ndarray) -> np.ndarray:
+        """G * signal per joint [sample, joint]."""
+        return convolve(self.kernel, signal, self.step)
+
+    def estimate(self, torque: np.ndarray) -> np.ndarray:
+        """G * s̃: the error the observer's lag on d = −B⁻¹ torque adds (0 without an observer)."""
+        if self._observer is None or self._inverse is None:
+            return np.zeros_like(torque)
+        d = -np.einsum("kij,kj->ki", self._inverse, torque)
+        change = np.diff(d, axis=0, prepend=d[:1])
+        lag = np.column_stack(
+            [np.convolve(change[:, j], self._observer[:, j])[: d.shape[0]] for j in range(d.shape[1])]
+        )
+        return self.filter(lag)
+
+    def _estimation_kernels(self) -> np.ndarray:
+        """K_p ε_q + K_d ε_v per unit step of d, per joint (the observer's s̃ kernel)."""
+        plan, gains = self.plan, self.plan.gains
+        bandwidth = np.broadcast_to(np.asarray(plan.loop.observer_bandwidth, dtype=float), (plan.robot.nv,))
+        steps = min(self.times.size, int(40.0 / (float(np.min(bandwidth)) * self.step) + 10))
+        columns = []
+        for j, w in enumerate(bandwidth):
+            response = estimation_response(self.step, float(w), plan.delay, steps)
+            columns.append(gains.kp[j] * response[:, 0] + gains.kd[j] * response[:, 1])
+        return np.column_stack(columns)
+
+    def _held_inertia(self) -> np.ndarray:
+        """B of the model at each grid sample, held between :data:`INERTIA_SAMPLES` samples."""
+        knots = np.linspace(0.0, self.times[-1], min(self.times.size, INERTIA_SAMPLES))
+        q = sample(self.plan.trajectory, knots)[0]
+        inertia = np.array([self.plan.robot.mass_matrix(x) for x in q])
+        nearest = np.minimum(np.round(self.times / self.times[-1] * (knots.size - 1)).astype(int), knots.size - 1)
+        return np.asarray(inertia[nearest])
+
+    def _lag(self, inertia: np.ndarray, part: np.ndarray) -> np.ndarray:
+        """G * (B_jk ∂part_k/∂t / K_d,k) for every j, k [sample, j, k]."""
+        rate = np.gradient(part, self.step, axis=0) / self.plan.gains.kd
+        n = part.shape[1]
+        out = np.empty((part.shape[0], n, n))
+        for k in range(n):
+            out[:, :, k] = self.filter(inertia[:, :, k] * rate[:, k : k + 1])
+        return out
+
+    # -- the error of a plant ------------------------------------------------------------
+
+    def part_errors(self, ratio: Vector, order: int = 0) -> dict[str, np.ndarray]:
+        """The error of each part of Δ per unit of its weight (its ``order``-th derivative), for a
+        layer S/K of ``ratio`` [sample, joint]."""
+        parts = {}
+        for k, layer in self.layer.items():
+            lag = np.einsum("sjk,k->sj", self.lag[k], ratio) if k in self.lag else 0.0
+            parts[k] = self.derivative(ratio * (layer - lag) - self.estimation[k], order)
+        return parts
+
+    @staticmethod
+    def weights(case: PlantCase, jumps: bool = True) -> dict[str, float]:
+        """The weight of each part of Δ in one plant's (without the Coulomb jumps unless ``jumps``)."""
+        a, b = case.mass_scale, case.inertia_scale
+        return {
+            "inverse_dynamics": a - 1.0,
+            "rotational": a * (b - 1.0),
+            "payload": case.payload,
+            "viscous": case.friction_scale,
+            "coulomb": case.friction_scale if jumps else 0.0,
+        }
+
+    def motion_error(self, case: PlantCase, ratio: Vector) -> np.ndarray:
+        """e of one plant without its disturbance, for a layer S/K of ``ratio`` [sample, joint]."""
+        parts = self.part_errors(ratio)
+        return np.asarray(sum(w * parts[k] for k, w in self.weights(case).items()), dtype=float)
+
+    def worst_motion_error(self, ratio: Vector, order: int = 0) -> Vector:
+        """max over the set's corners and the late samples of |e| (or of its ``order``-th time
+        derivative; the second leaves out the friction's brief pulses at reversals) without the
+        disturbance [rad, rad/s, rad/s²]."""
+        parts = {k: v[self.late] for k, v in self.part_errors(ratio, order).items()}
+        worst = np.zeros(self.plan.robot.nv)
+        for case in self.plan.uncertainty_set.corners():
+            error = sum(w * parts[k] for k, w in self.weights(case, order < 2).items())
+            worst = np.maximum(worst, np.max(np.abs(error), axis=0))  # type: ignore[call-overload]
+        return worst
+
+    def derivative(self, signal: np.ndarray, order: int) -> np.ndarray:
+        """The ``order``-th time derivative of a signal on the grid, by central differences."""
+        for _ in range(order):
+            signal = np.gradient(signal, self.step, axis=0)
+        return signal
+
+    def worst_disturbance_error(self, ratio: Vector, order: int = 0) -> Vector:
+        """max over the disturbance's shifts and scales and the late samples of its |e| (or of
+        its ``order``-th derivative; the second leaves out the steps' brief pulse) [rad, ...].
+
+        The response is that of its constant and sines (exact for any shift: a sine shifted by
+        φ is a combination of sin ωt and cos ωt) plus its steps, each the response to a step at
+        the time it comes, taken at every delay the set's shifts allow.
+        """
+        n = self.plan.robot.nv
+        parts = self._disturbance_parts
+        steady = self.derivative(SHAPE_CONSTANT * self._part(parts["step"], ratio), order)
+        swing = np.zeros((self.times.size, n))
+        for i, (amplitude, _, _) in enumerate(SHAPE_SINES):
+            sine = self.derivative(self._part(parts[f"sin{i}"], ratio), order)
+            cosine = self.derivative(self._part(parts[f"cos{i}"], ratio), order)
+            swing += amplitude * np.hypot(sine, cosine)
+        step = self.derivative(self._part(parts["step"], ratio), min(order, 1))
+        jumps = self._step_extremes(step if order < 2 else 0.0 * step)
+        late = self.late
+        high = np.max(np.abs(steady[late] + jumps[1][late]) + swing[late], axis=0)
+        low = np.max(np.abs(steady[late] + jumps[0][late]) + swing[late], axis=0)
+        return np.asarray(np.maximum(high, low), dtype=float)
+
+    @cached_property
+    def _disturbance_parts(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """(G * x, G * s̃[x]) of the disturbance's parts x at the set's largest scale: a unit step
+        from 0 and sin ωt, cos ωt of each sine."""
+        weight = self.basis.disturbance * self.plan.uncertainty_set.disturbance_scale[1]
+        on = np.ones((self.times.size, self.plan.robot.nv))
+        shapes = {"step": on}
+        for i, (_, frequency, _) in enumerate(SHAPE_SINES):
+            shapes[f"sin{i}"] = np.sin(frequency * self.times)[:, None] * on
+            shapes[f"cos{i}"] = np.cos(frequency * self.times)[:, None] * on
+        return {k: (self.filter(v * weight), self.estimate(v * weight)) for k, v in shapes.items()}
+
+    @staticmethod
+    def _part(filtered: tuple[np.ndarray, np.ndarray], ratio: Vector) -> np.ndarray:
+        """The error of a disturbance part for a layer S/K of ``ratio``."""
+        return np.asarray(ratio * filtered[0] - filtered[1], dtype=float)
+
+    def _step_extremes(self, response: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(min, max) at each sample of what the shape's steps add, over the set's shifts.
+
+        A step that came u seconds ago adds its height times ``response`` at u; with a shift φ
+        the first step comes at t₀ + φ, so at time t its age is t − t₀ − φ for φ in the set's
+        range (a negative age is a step not yet come: it adds nothing).
+        """
+        low_shift, high_shift = self.plan.uncertainty_set.disturbance_shift
+        h, count = self.step, self.times.size
+        first = SHAPE_STEPS[0][1]
+        combined = np.zeros_like(response)  # every step's effect, by the age of the first one
+        for height, time in SHAPE_STEPS:
+            combined += height * delayed(response, round((time - first) / h))
+        width = round((high_shift - low_shift) / h)
+        padded = np.vstack([np.zeros((width, response.shape[1])), combined])  # ages below 0: no step
+        lowest, highest = sliding_extremes(padded, width + 1)
+        offset = round((first + low_shift) / h)  # a sample k sees the windows that start at k − offset
+        ages = np.arange(count) - offset
+        valid = ages >= 0
+        index = np.clip(ages, 0, lowest.shape[0] - 1)
+        low = np.where(valid[:, None], lowest[index], 0.0)
+        high = np.where(valid[:, None], highest[index], 0.0)
+        return low, high
+
+    def worst_sampling_error(self) -> Vector:
+        """max over the late samples of |G * K_d (T/2) q̈_d|: the half-period velocity lag [rad]."""
+        bias = self.plan.gains.kd * 0.5 * self.plan.control_dt * self.basis.acceleration
+        return np.asarray(np.max(np.abs(self.filter(bias))[self.late], axis=0), dtype=float)

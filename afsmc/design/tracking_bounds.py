@@ -1,0 +1,311 @@
+"""Each controller's error bound over the set, from the terms of :mod:`afsmc.design.error_bounds`.
+
+:func:`error_bounds` is the entry point; one function per kind of law:
+
+- :func:`smooth_bound`: the laws linear in a layer (FSMC, AFSMC, boundary-layer SMC);
+  AFSMC's gain moves within the range its supervisor reaches while the error stays in the
+  bound, found by a fixed point from the supervisor's whole range;
+- :func:`relay_bound`: the sampled relay SMC, whose s stays in the band one sample moves it;
+- :func:`super_twisting_bound`: the Lyapunov bound on |s| after the largest jump of Δ;
+- :func:`computed_torque_bound`: CTC, the acceleration error through its PID error filter.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from dataclasses import replace
+
+import numpy as np
+
+from afsmc.control.sliding_surface import SurfaceGains
+from afsmc.core.types import Vector
+from afsmc.design.bounds import acceleration_to_error_gain, impulse_response, surface_to_error_gain
+from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
+from afsmc.design.layer_model import SETTLE_FRACTION, convolve
+from afsmc.design.sizing import Design
+from afsmc.design.super_twisting import super_twisting_gains
+from afsmc.model.trajectories import sample
+
+
+#: Factor on the bound the supervisor's range is taken at, so that the fixed point is reached in
+#: a few passes rather than approached [-].
+SUPERVISOR_SLACK = 1.05
+
+
+def computed_torque_gains(plan: Design) -> SurfaceGains:
+    """The PID gains the computed-torque controller is built with (``CONTROLLER_BUILDERS``)."""
+    return plan.tracking().gains
+
+
+def rate_ratio(gains: SurfaceGains) -> Vector:
+    """‖p G‖₁ / ‖G‖₁ per joint [1/s]: how much faster ė can move than e, at worst."""
+    return np.array([_rate_ratio(a, b, c) for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)])
+
+
+@functools.lru_cache(maxsize=256)  # a pure function of three numbers
+def _rate_ratio(kp: float, ki: float, kd: float) -> float:
+    r1, r2 = np.roots([kd, kp, ki]).astype(complex)
+    t = np.linspace(0.0, 40.0 / min(-r1.real, -r2.real), 40001)
+    g = impulse_response(1, kp, ki, kd, t) / kd
+    h0 = impulse_response(0, kp, ki, kd, t) / kd
+    smooth = np.trapezoid(np.abs(kp * g + ki * h0), t) / kd
+    return float((1.0 / kd + smooth) / np.trapezoid(np.abs(g), t))
+
+
+def law_slope(plan: Design) -> float:
+    """κ: the largest |u_f(s, ṡ) − u_f(s, 0)| / |ṡ| of the fuzzy law over its layer (ṡ normalized)."""
+    law = plan.reaching_law().system
+    s = np.repeat(np.linspace(-0.95, 0.95, 39), 6)
+    rate = np.tile([1e-3, -1e-3, 1e-2, -1e-2, 5e-2, -5e-2], 39)
+    return float(np.max(np.abs(law.evaluate_each(s, rate) - law.evaluate_each(s, 0.0 * rate)) / np.abs(rate)))
+
+
+def _transient(dyn: SetDynamics, layer: Vector, low: Vector, high: Vector) -> tuple[Vector, str]:
+    """What the start leaves at the settling time: the error's own decay from e(0), and the
+    reaching of s from s(0) to the layer (bounded by its duration and the surface's memory)."""
+    plan, n = dyn.plan, dyn.plan.robot.nv
+    gains, t = plan.gains, dyn.layer.times
+    q_d, dq_d, _ = plan.trajectory(0.0)
+    e0 = q_d - plan.start if plan.robot.nq == plan.robot.nv else plan.robot.difference(plan.start, q_d)
+    s0 = np.abs(gains.kp * e0 + gains.kd * dq_d)
+    late = dyn.layer.late
+    term, reason = np.zeros(n), ""
+    for j in range(n):
+        g = dyn.layer.kernel[:, j] * gains.kd[j]
+        term[j] = abs(e0[j]) * np.max(np.abs(g[late]))
+        if s0[j] <= layer[j]:
+            continue
+        others = dyn.inverse[j] @ (high + plan.uncertainty.total) - dyn.inverse[j, j] * high[j]
+        speed = gains.kd[j] * (dyn.smallest_diagonal[j] * low[j] - others)
+        if speed <= 0.0:
+            reason = f"reaching from the start is not proven on joint {plan.robot.joint_names[j]}"
+            continue
+        reach = (s0[j] - layer[j]) / speed
+        memory = np.abs(g[t >= SETTLE_FRACTION * plan.scenario.duration - reach]) / gains.kd[j]
+        term[j] += (s0[j] + layer[j]) * reach * (float(np.max(memory)) if memory.size else np.inf)
+    return term, reason
+
+
+def _noise(dyn: SetDynamics) -> tuple[Vector, float]:
+    sigma, k = dyn.noise
+    return k * sigma, k
+
+
+def _model_terms(dyn: SetDynamics, ratio: Vector, bound: Vector, motion: tuple[Vector, Vector], slope: float) -> Vector:
+    """What the layer model leaves out, through ‖g‖₁, with |e| ≤ ``bound`` and |ė|, |ë| within
+    ``motion`` [rad, rad/s, rad/s²] (module docstring of :mod:`afsmc.design.error_bounds`)."""
+    plan, gains = dyn.plan, dyn.plan.gains
+    l1 = surface_to_error_gain(gains.kp, gains.ki, gains.kd)
+    rate, acceleration = motion
+    plant, error = dyn.inertia
+    _, uncertain = dyn.rates
+    swing = np.max(np.abs(uncertain), axis=(0, 1))
+    lag = ratio * l1 * (plant @ (ratio * dyn.disturbance_rate / gains.kd))
+    lag += ratio * (plant @ (ratio * dyn.jump / gains.kd)) / gains.kd
+    position, velocity = dyn.slopes
+    state = l1 * ratio * (position @ bound + velocity @ rate)
+    inertia = l1 * ratio * (error @ acceleration)
+    fuzzy = slope * plan.surface_scale / plan.rate_scale * ratio
+    fuzzy *= l1 * (swing + dyn.disturbance_rate) + dyn.jump / gains.kd
+    return np.asarray(lag + state + inertia + fuzzy, dtype=float)
+
+
+def fixed_point(base: Vector, remainder: Callable[[Vector], Vector]) -> Vector | None:
+    """The least B with B = base + remainder(B) for an affine, non-negative ``remainder``;
+    ``None`` when it grows as fast as B (no finite bound)."""
+    n = base.size
+    offset = remainder(np.zeros(n))
+    slope = np.column_stack([remainder(np.eye(n)[j]) - offset for j in range(n)])
+    if float(np.max(np.abs(np.linalg.eigvals(slope)))) >= 0.9:
+        return None
+    return np.asarray(np.linalg.solve(np.eye(n) - slope, base + offset), dtype=float)
+
+
+def _lag(dyn: SetDynamics, ratio: Vector) -> Vector:
+    """L r (|G * d/dt (what the plant needs)| + the sines' rate through ‖g‖₁): the applied torque
+    late by up to L [rad]."""
+    gains = dyn.plan.gains
+    sines = dyn.disturbance_rate * surface_to_error_gain(gains.kp, gains.ki, gains.kd)
+    return np.asarray(dyn.lag() * ratio * (dyn.needed_rate_error + sines), dtype=float)
+
+
+def _supervisor_range(plan: Design, error: Vector, rate: Vector) -> tuple[Vector, Vector]:
+    """The smallest and largest gain the supervisor gives for |e| ≤ ``error``, |ė| ≤ ``rate``."""
+    supervisor = plan.supervisor()
+    low, high = np.full(plan.robot.nv, np.inf), np.full(plan.robot.nv, -np.inf)
+    for a in np.linspace(-1.0, 1.0, SUPERVISOR_GRID):
+        for b in np.linspace(-1.0, 1.0, SUPERVISOR_GRID):
+            supervisor.reset()
+            gain = supervisor(0.0, a * error, b * rate)
+            low, high = np.minimum(low, gain), np.maximum(high, gain)
+    return low, high
+
+
+def layer_bound(
+    dyn: SetDynamics, name: str, layer: Vector, low: Vector, high: Vector, slope: float, adaptive: bool
+) -> tuple[ErrorBound, Vector]:
+    """The bound of a law linear in a layer of width ``layer`` whose gain stays in [``low``,
+    ``high``] (equal for a fixed gain), and the bound on |ė| that goes with it [rad, rad/s]."""
+    plan = dyn.plan
+    noise, k = _noise(dyn)
+    failed = ErrorBound(name, noise=noise, quantile=k, gain_range=(low, high))
+    if np.any(low <= plan.uncertainty.total):
+        j = int(np.argmax(plan.uncertainty.total - low))
+        joint, delta = plan.robot.joint_names[j], plan.uncertainty.total[j]
+        reason = f"sliding fails on joint {joint}: gain {low[j]:.4g} N·m ≤ Δ̄ {delta:.4g} N·m"
+        return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
+    middle = 0.5 * layer * (1.0 / low + 1.0 / high)
+    transient, reason = _transient(dyn, layer, low, high)
+    if reason:
+        return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
+    model = dyn.layer
+    terms = {
+        "layer": model.worst_motion_error(middle) + model.worst_disturbance_error(middle),
+        "gain": 0.5 * layer * (1.0 / low - 1.0 / high) * dyn.gain_swing if adaptive else 0.0 * low,
+        "sampling": model.worst_sampling_error(),
+        "lag": _lag(dyn, layer / low),
+        "transient": transient,
+    }
+    base = sum(terms.values()) + noise
+    derivatives = [model.worst_motion_error(middle, i) + model.worst_disturbance_error(middle, i) for i in (1, 2)]
+    speed = plan.gains.kp / plan.gains.kd  # the rest of the error moves at the surface's rate
+
+    def motion(bound: Vector) -> tuple[Vector, Vector]:
+        rest = bound - terms["layer"]
+        return derivatives[0] + speed * rest, derivatives[1] + speed * speed * rest
+
+    bound = fixed_point(base, lambda b: _model_terms(dyn, layer / low, b, motion(b), slope))
+    if bound is None:
+        reason = (
+            "the layer is too wide for its linear model (its remainder grows faster than the error: "
+            "S is large, as a noisy sensor makes it)"
+        )
+        return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
+    terms["model"] = bound - base
+    settle = SETTLE_FRACTION * plan.scenario.duration
+    return ErrorBound(name, terms, noise, k, settle, gain_range=(low, high)), motion(bound)[0]
+
+
+def smooth_bound(dyn: SetDynamics, name: str, layer: Vector, gain: Vector, fuzzy: bool) -> ErrorBound:
+    """The bound of a fixed-gain law linear in its layer (FSMC, boundary-layer SMC)."""
+    slope = law_slope(dyn.plan) if fuzzy else 0.0
+    return layer_bound(dyn, name, layer, gain, gain, slope, False)[0]
+
+
+def adaptive_bound(dyn: SetDynamics) -> ErrorBound:
+    """AFSMC's bound: its gain stays within what the supervisor gives for errors within the bound.
+
+    From the gain at zero error (with the sensor's noise), the range grows to what the
+    supervisor gives for errors up to :data:`SUPERVISOR_SLACK` times the bound, until the bound
+    computed with that range stays within the box it came from (then the error stays in the
+    box, so the gain in the range: a fixed point); if that does not happen within
+    :data:`PASSES` steps, the supervisor's whole range.
+    """
+    plan = dyn.plan
+    slope = law_slope(plan)
+    noise, _ = _noise(dyn)
+    low, high = _supervisor_range(plan, noise, noise * plan.gains.kp / plan.gains.kd)
+    for _ in range(PASSES):
+        bound, rate = layer_bound(dyn, "afsmc", plan.surface_scale, low, high, slope, True)
+        if not bound.bounded:
+            break
+        box, box_rate = SUPERVISOR_SLACK * bound.total, SUPERVISOR_SLACK * rate
+        reached = _supervisor_range(plan, box, box_rate)
+        low, high = np.minimum(low, reached[0]), np.maximum(high, reached[1])
+        widened, widened_rate = layer_bound(dyn, "afsmc", plan.surface_scale, low, high, slope, True)
+        if widened.bounded and np.all(widened.total <= box) and np.all(widened_rate <= box_rate):
+            return widened
+    return layer_bound(dyn, "afsmc", plan.surface_scale, plan.kf_low, plan.kf_high, slope, True)[0]
+
+
+def relay_bound(dyn: SetDynamics) -> ErrorBound:
+    """SMC: joint j's s stays within the band one sample moves it, T K_d Σ_k |B_p⁻¹|_jk (K_r + Δ̄)_k
+    (1 + d), once every joint's relay dominates what the others push it with."""
+    plan, gains = dyn.plan, dyn.plan.gains
+    noise, k = _noise(dyn)
+    delta, k_r = plan.uncertainty.total, plan.k_r
+    others = dyn.inverse @ (k_r + delta) - np.diag(dyn.inverse) * k_r
+    dominant = dyn.smallest_diagonal * k_r - others
+    if np.any(dominant <= 0.0):
+        j = int(np.argmin(dominant))
+        reason = f"the relay of joint {plan.robot.joint_names[j]} does not dominate the others' push"
+        return ErrorBound("smc", noise=noise, quantile=k, reason=reason, gain_range=(k_r, k_r))
+    delay = plan.uncertainty_set.delay[1] + 1
+    band = plan.control_dt * gains.kd * (dyn.inverse @ (k_r + delta)) * delay
+    transient, reason = _transient(dyn, band, k_r, k_r)
+    if reason:
+        return ErrorBound("smc", noise=noise, quantile=k, reason=reason, gain_range=(k_r, k_r))
+    terms = {
+        "layer": surface_to_error_gain(gains.kp, gains.ki, gains.kd) * band,
+        "sampling": dyn.layer.worst_sampling_error(),
+        "transient": transient,
+    }
+    return ErrorBound("smc", terms, noise, k, SETTLE_FRACTION * plan.scenario.duration, gain_range=(k_r, k_r))
+
+
+def super_twisting_bound(dyn: SetDynamics) -> ErrorBound:
+    """smc-sta: ‖g‖₁ times the Lyapunov bound on |s| after the largest jump of Δ, and its band."""
+    plan, gains = dyn.plan, dyn.plan.gains
+    noise, k = _noise(dyn)
+    sta = super_twisting_gains(plan)
+    surface = surface_to_error_gain(gains.kp, gains.ki, gains.kd)
+    transient, reason = _transient(dyn, sta.peak_surface, plan.k_r, plan.k_r)
+    terms = {
+        "layer": surface * (sta.peak_surface + sta.sampling_band),
+        "sampling": dyn.layer.worst_sampling_error(),
+        "transient": transient,
+    }
+    return ErrorBound("smc-sta", terms, noise, k, SETTLE_FRACTION * plan.scenario.duration, reason=reason)
+
+
+def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
+    """CTC: e = K_d/(K_d p² + K_p p + K_i) B⁻¹(Δ − ΔB ë) at the set's corners, Δ taken at the state."""
+    plan = dyn.plan
+    gains = computed_torque_gains(plan)
+    noise, k = _noise(dyn)
+    layer, basis = dyn.layer, dyn.layer.basis
+    times = layer.times
+    q = sample(plan.trajectory, times[:: max(1, times.size // 200)])[0]
+    inverse = np.array([np.linalg.inv(plan.robot.mass_matrix(x)) for x in q])
+    held = inverse[np.minimum(np.arange(times.size) // max(1, times.size // 200), inverse.shape[0] - 1)]
+    kernel = np.column_stack(
+        [impulse_response(0, a, b, c, times) for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)]
+    )
+    worst = np.zeros(plan.robot.nv)
+    stated = plan.uncertainty_set
+    peak = stated.disturbance_scale[1] * basis.disturbance * 92.0
+    for case in stated.corners():
+        acceleration = np.einsum("kij,kj->ki", held, basis.model_torque(case))
+        worst = np.maximum(worst, np.max(np.abs(convolve(kernel, acceleration, layer.step))[layer.late], axis=0))
+    l1 = acceleration_to_error_gain(gains.kp, gains.ki, gains.kd)
+    disturbance = l1 * (np.max(np.abs(inverse), axis=0) @ peak)
+    base = worst + disturbance + noise
+    plant, error = dyn.inertia
+    position, velocity = dyn.slopes
+    reach = np.max(np.abs(inverse), axis=0)
+    bound = base
+    for _ in range(PASSES):
+        rate = bound * gains.kd * surface_to_error_gain(gains.kp, gains.ki, gains.kd) / l1
+        state = reach @ (position @ bound + velocity @ rate)
+        acceleration_error = reach @ (plan.uncertainty.total) + (gains.kp * rate + gains.ki * bound) / gains.kd
+        bound = base + l1 * (state + reach @ (error @ acceleration_error))
+    if not np.all(np.isfinite(bound)) or np.any(bound > 1e3):
+        return ErrorBound("ctc", noise=noise, quantile=k, reason="the computed-torque error does not settle")
+    terms = {"layer": worst + disturbance, "model": bound - base}
+    return ErrorBound("ctc", terms, noise, k, SETTLE_FRACTION * plan.scenario.duration)
+
+
+def error_bounds(plan: Design) -> dict[str, ErrorBound]:
+    """The error bound of each controller of :data:`BOUNDED` over the design's uncertainty set."""
+    dyn = SetDynamics(plan)
+    layer = plan.surface_scale
+    bounders: dict[str, Callable[[], ErrorBound]] = {
+        "ctc": lambda: computed_torque_bound(dyn),
+        "smc": lambda: relay_bound(dyn),
+        "smc-bl": lambda: smooth_bound(dyn, "smc-bl", plan.boundary_layer, plan.k_r, False),
+        "fsmc": lambda: smooth_bound(dyn, "fsmc", layer, plan.k_f, True),
+        "afsmc": lambda: adaptive_bound(dyn),
+        "smc-sta": lambda: super_twisting_bound(dyn),
+    }
+    return {name: bounders[name]() for name in BOUNDED}
