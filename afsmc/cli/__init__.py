@@ -9,11 +9,11 @@ import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
-from afsmc.cli import campaign, design, fis, leaderboard, robots, simulation, validation, viewer
+from afsmc.cli import campaign, design, falsify, fis, leaderboard, robots, simulation, validation, viewer
 from afsmc.core.exceptions import AfsmcError
 
 #: Modules that register subcommands, in the order of ``afsmc --help``.
-COMMAND_GROUPS = (simulation, design, robots, viewer, validation, fis, campaign, leaderboard)
+COMMAND_GROUPS = (simulation, design, falsify, robots, viewer, validation, fis, campaign, leaderboard)
 
 
 #: What argparse should take for a negative number, not an option: ``-2``, ``-.5``, ``-2e-3``,

@@ -42,6 +42,17 @@ def uncertainty_from_options(given: Sequence[str] | None, base: UncertaintySet) 
         InvalidParameterError: An option that is not ``KEY=VALUE`` or a value of the wrong form.
         UnknownNameError: A key that is not an entry of the set.
     """
+    changes = uncertainty_entries(given)
+    return base.with_changes(**changes) if changes else base
+
+
+def uncertainty_entries(given: Sequence[str] | None) -> dict[str, Any]:
+    """The entries the ``--uncertainty`` options give, as an ``[uncertainty]`` table would.
+
+    Raises:
+        InvalidParameterError: An option that is not ``KEY=VALUE`` or a value of the wrong form.
+        UnknownNameError: A key that is not an entry of the set.
+    """
     changes: dict[str, Any] = {}
     for option in given or ():
         key, sep, text = option.partition("=")
@@ -51,7 +62,7 @@ def uncertainty_from_options(given: Sequence[str] | None, base: UncertaintySet) 
         if key not in KEYS:
             raise UnknownNameError("--uncertainty key", key, KEYS)
         changes[key] = _value(key, text)
-    return base.with_changes(**changes) if changes else base
+    return changes
 
 
 def _value(key: str, text: str) -> Any:

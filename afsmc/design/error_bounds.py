@@ -132,6 +132,12 @@ class SetDynamics:
         )
 
     @cached_property
+    def inertia_range(self) -> tuple[float, float]:
+        """(smallest, largest) eigenvalue of B_p over the corners, the motion and the start [kg·m²]."""
+        values = [np.linalg.eigvalsh(plant.mass_matrix(q)) for plant in self.plants for q in self.configurations]
+        return float(np.min(values)), float(np.max(values))
+
+    @cached_property
     def inertia(self) -> tuple[Vector, Vector]:
         """(max |B_p|_jk, max |B_p − B|_jk) over the corners and the motion [kg·m²]."""
         robot = self.plan.robot

@@ -23,11 +23,14 @@ from afsmc.core.types import Vector
 from afsmc.design.bounds import acceleration_to_error_gain, impulse_response, surface_to_error_gain
 from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
 from afsmc.design.layer_model import SETTLE_FRACTION, convolve
+from afsmc.design.loop_model import LoopModel
 from afsmc.design.sizing import Design
 from afsmc.design.super_twisting import super_twisting_gains
 from afsmc.model.trajectories import sample
 
 
+#: Longest run [control periods] whose layer error is taken from the sampled loop's model.
+LOOP_STEPS = 20_000
 #: Factor on the bound the supervisor's range is taken at, so that the fixed point is reached in
 #: a few passes rather than approached [-].
 SUPERVISOR_SLACK = 1.05
@@ -63,28 +66,37 @@ def law_slope(plan: Design) -> float:
 
 def _transient(dyn: SetDynamics, layer: Vector, low: Vector, high: Vector) -> tuple[Vector, str]:
     """What the start leaves at the settling time: the error's own decay from e(0), and the
-    reaching of s from s(0) to the layer (bounded by its duration and the surface's memory)."""
+    reaching of s from s(0) to the layer, bounded by its duration and the surface's memory.
+
+    Outside the layer, w = K_d⁻¹ s obeys B_p ẇ = Δ − u_r, so V = ½ wᵀ B_p w falls at least as
+    fast as Σ_j |w_j| (K_j − Δ̄_j) ≥ m ‖w‖ (the inertia's own rate left out, as the classical
+    argument does): √V falls at m/√(2 λ_max(B_p)) or faster, and reaching takes at most
+    t_r = √(2 V₀ λ_max)/m. Meanwhile s_j is taken to fall from s_j(0) without overshooting the
+    layer (|s_j| ≤ |s_j(0)| + S_j), and its difference from the layer's prediction reaches the
+    settled error through the surface's impulse response at least t_s − t_r later.
+    """
     plan, n = dyn.plan, dyn.plan.robot.nv
     gains, t = plan.gains, dyn.layer.times
     q_d, dq_d, _ = plan.trajectory(0.0)
     e0 = q_d - plan.start if plan.robot.nq == plan.robot.nv else plan.robot.difference(plan.start, q_d)
-    s0 = np.abs(gains.kp * e0 + gains.kd * dq_d)
+    s0 = gains.kp * e0 + gains.kd * dq_d
     late = dyn.layer.late
-    term, reason = np.zeros(n), ""
-    for j in range(n):
-        g = dyn.layer.kernel[:, j] * gains.kd[j]
-        term[j] = abs(e0[j]) * np.max(np.abs(g[late]))
-        if s0[j] <= layer[j]:
-            continue
-        others = dyn.inverse[j] @ (high + plan.uncertainty.total) - dyn.inverse[j, j] * high[j]
-        speed = gains.kd[j] * (dyn.smallest_diagonal[j] * low[j] - others)
-        if speed <= 0.0:
-            reason = f"reaching from the start is not proven on joint {plan.robot.joint_names[j]}"
-            continue
-        reach = (s0[j] - layer[j]) / speed
-        memory = np.abs(g[t >= SETTLE_FRACTION * plan.scenario.duration - reach]) / gains.kd[j]
-        term[j] += (s0[j] + layer[j]) * reach * (float(np.max(memory)) if memory.size else np.inf)
-    return term, reason
+    decay = np.array([abs(e0[j]) * np.max(np.abs(dyn.layer.kernel[late, j] * gains.kd[j])) for j in range(n)])
+    outside = np.abs(s0) > layer
+    if not np.any(outside):
+        return decay, ""
+    margin = float(np.min(low - plan.uncertainty.total))
+    if margin <= 0.0:
+        return decay, "reaching from the start is not proven: a gain at or below Δ̄"
+    largest = dyn.inertia_range[1]
+    w0 = np.where(outside, s0, 0.0) / gains.kd
+    energy = 0.5 * largest * float(w0 @ w0)
+    reach = np.sqrt(2.0 * energy * largest) / margin
+    settle = SETTLE_FRACTION * plan.scenario.duration
+    if reach >= settle:
+        return decay, f"reaching from the start may take {reach:.3g} s, past the settling time {settle:g} s"
+    memory = np.max(np.abs(dyn.layer.kernel[t >= settle - reach]), axis=0)
+    return decay + (np.abs(s0) + layer) * reach * memory, ""
 
 
 def _noise(dyn: SetDynamics) -> tuple[Vector, float]:
@@ -92,23 +104,41 @@ def _noise(dyn: SetDynamics) -> tuple[Vector, float]:
     return k * sigma, k
 
 
-def _model_terms(dyn: SetDynamics, ratio: Vector, bound: Vector, motion: tuple[Vector, Vector], slope: float) -> Vector:
-    """What the layer model leaves out, through ‖g‖₁, with |e| ≤ ``bound`` and |ė|, |ë| within
-    ``motion`` [rad, rad/s, rad/s²] (module docstring of :mod:`afsmc.design.error_bounds`)."""
+def _model_terms(
+    dyn: SetDynamics, ratio: Vector, bound: Vector, motion: tuple[Vector, Vector], slope: float, looped: bool
+) -> Vector:
+    """What the layer's model leaves out, through ‖g‖₁, with |e| ≤ ``bound`` and |ė|, |ë| within
+    ``motion`` [rad, rad/s, rad/s²] (module docstring of :mod:`afsmc.design.error_bounds`); the
+    loop's lag and the inertia error's feedback only when the model is not the sampled loop's
+    (``looped``), which has them."""
     plan, gains = dyn.plan, dyn.plan.gains
     l1 = surface_to_error_gain(gains.kp, gains.ki, gains.kd)
     rate, acceleration = motion
     plant, error = dyn.inertia
     _, uncertain = dyn.rates
     swing = np.max(np.abs(uncertain), axis=(0, 1))
-    lag = ratio * l1 * (plant @ (ratio * dyn.disturbance_rate / gains.kd))
-    lag += ratio * (plant @ (ratio * dyn.jump / gains.kd)) / gains.kd
     position, velocity = dyn.slopes
-    state = l1 * ratio * (position @ bound + velocity @ rate)
-    inertia = l1 * ratio * (error @ acceleration)
+    terms = l1 * ratio * (position @ bound + velocity @ rate)
     fuzzy = slope * plan.surface_scale / plan.rate_scale * ratio
-    fuzzy *= l1 * (swing + dyn.disturbance_rate) + dyn.jump / gains.kd
-    return np.asarray(lag + state + inertia + fuzzy, dtype=float)
+    terms += fuzzy * (l1 * (swing + dyn.disturbance_rate) + dyn.jump / gains.kd)
+    if not looped:
+        terms += ratio * l1 * (plant @ (ratio * dyn.disturbance_rate / gains.kd))
+        terms += ratio * (plant @ (ratio * dyn.jump / gains.kd)) / gains.kd
+        terms += l1 * ratio * (error @ acceleration)
+    return np.asarray(terms, dtype=float)
+
+
+def _layer_error(dyn: SetDynamics, middle: Vector) -> tuple[Callable[[int], Vector], bool]:
+    """The worst layer error (or its derivatives) of a layer S/K of ``middle``, and whether it is
+    the sampled loop's model (for runs of at most :data:`LOOP_STEPS` control periods that read
+    their velocity) or the quasi-static one of :class:`~afsmc.design.layer_model.LayerModel`."""
+    plan = dyn.plan
+    short = round(plan.scenario.duration / plan.control_dt) <= LOOP_STEPS
+    if short and plan.loop.velocity == "measured":
+        loop = LoopModel(plan, 1.0 / middle, SETTLE_FRACTION * plan.scenario.duration)
+        return loop.worst_error, True
+    model = dyn.layer
+    return (lambda order: model.worst_motion_error(middle, order) + model.worst_disturbance_error(middle, order)), False
 
 
 def fixed_point(base: Vector, remainder: Callable[[Vector], Vector]) -> Vector | None:
@@ -159,23 +189,24 @@ def layer_bound(
     transient, reason = _transient(dyn, layer, low, high)
     if reason:
         return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
-    model = dyn.layer
+    worst, looped = _layer_error(dyn, middle)
     terms = {
-        "layer": model.worst_motion_error(middle) + model.worst_disturbance_error(middle),
+        "layer": worst(0),
         "gain": 0.5 * layer * (1.0 / low - 1.0 / high) * dyn.gain_swing if adaptive else 0.0 * low,
-        "sampling": model.worst_sampling_error(),
+        "sampling": dyn.layer.worst_sampling_error(),
         "lag": _lag(dyn, layer / low),
         "transient": transient,
     }
     base = sum(terms.values()) + noise
-    derivatives = [model.worst_motion_error(middle, i) + model.worst_disturbance_error(middle, i) for i in (1, 2)]
-    speed = plan.gains.kp / plan.gains.kd  # the rest of the error moves at the surface's rate
+    derivatives = [worst(1), worst(2)]
+    layer_error = np.maximum(terms["layer"], 1e-300)
 
     def motion(bound: Vector) -> tuple[Vector, Vector]:
-        rest = bound - terms["layer"]
-        return derivatives[0] + speed * rest, derivatives[1] + speed * speed * rest
+        """|ė|, |ë| within the bound: the predicted ones, and the rest moving as fast as they do."""
+        rest = np.maximum(bound - terms["layer"] - noise, 0.0) / layer_error
+        return derivatives[0] * (1.0 + rest), derivatives[1] * (1.0 + rest)
 
-    bound = fixed_point(base, lambda b: _model_terms(dyn, layer / low, b, motion(b), slope))
+    bound = fixed_point(base, lambda b: _model_terms(dyn, layer / low, b, motion(b), slope, looped))
     if bound is None:
         reason = (
             "the layer is too wide for its linear model (its remainder grows faster than the error: "

@@ -82,6 +82,7 @@ def _plant(plant: Plant, r: int, joint: Vector, run: Vector, series: Vector) -> 
         joint[r, step.VISCOUS], joint[r, step.COULOMB] = plant.friction.coefficients
     if plant.disturbance is not None:
         run[r, step.DISTURBANCE] = 1.0
+        run[r, step.SHIFT] = plant.disturbance.shift
         joint[r, step.WEIGHT] = plant.disturbance.weight
     if plant.torque_limit is not None:
         run[r, step.LIMITED] = 1.0

@@ -41,6 +41,4 @@ def _parts(plant: Plant) -> str | None:
     ):
         if part is not None and type(part) is not kind:
             return f"a {name} of class {type(part).__name__}"
-    if plant.disturbance is not None and plant.disturbance.shift:
-        return "a disturbance shifted in time"
     return None

@@ -37,7 +37,8 @@ DT, HOLD, STEPS, SPEED_SQUARED, FRICTION, DISTURBANCE, LIMITED, LAG, ACTUATOR_NO
 DYNAMIC, SENSOR, NOISE_Q, NOISE_DQ, QUANTIZATION, DELAY, DIFFERENCE, PERIOD, CHANNELS = range(9, 18)
 SENSOR_ROWS, QUEUE_ROWS = 18, 19
 STATUS, LAST, STARTED, QUEUE_HEAD, QUEUE_LENGTH, SAMPLE = range(20, 26)
-RUN_FIELDS = 26
+SHIFT = 26
+RUN_FIELDS = 27
 #: Values of ``run[:, STATUS]``.
 RUNNING, DIVERGED = 0.0, 1.0
 
@@ -124,10 +125,10 @@ def act(k: int, joint: Vector, run: Vector, series: Vector, signals: Vector, log
     The torque ABA gets, τ − friction(q̇) − τ_d(t), is left in ``joint[:, LOAD]``.
     """
     t = k * run[0, DT]
-    shape = _disturbance_shape(t)
     for r in range(joint.shape[0]):
         if run[r, STATUS] != RUNNING:
             continue
+        shape = _disturbance_shape(t - run[r, SHIFT])
         control = k % int(run[r, HOLD]) == 0
         if control:
             _hold_command(joint, run, series, signals, r)

@@ -1,0 +1,206 @@
+"""The sampled loop of a smooth sliding law, linearized along the motion, driven by the set's torques.
+
+Around the desired motion each plant of the set gives, per control period (matrices B̂ of the
+model and B_p of the plant at q_d(t), Δ the uncertainty torque of
+:mod:`afsmc.design.torque_set`):
+
+.. math:: \\ddot e = B_p^{-1}\\big[\\Delta - u_r - \\hat B K_d^{-1}(K_p \\dot{\\hat e} + K_i \\hat e)\\big],
+          \\qquad u_r = \\mathrm{diag}(K/S)\\,\\hat s
+
+with ê, ê̇ the controller's errors (the true ones, or the observer's: the observer's estimation
+error ε follows the change of the unmodelled acceleration d = −ë − K_d⁻¹(K_p ê̇ + K_i ê) − B̂⁻¹u_r,
+:func:`afsmc.model.observer.error_dynamics`). That keeps, beside the layer's equilibrium
+s* = (S/K) Δ, its own lag through the coupled B_p, the inertia error's feedback, the delay and
+the observer's lag on the torque it predicts with the model's inertia: what matters when the
+layer is soft (a large S, at a slow control rate or with a noisy sensor).
+
+:class:`LoopModel` runs it per inertial corner of the set, explicitly at the control period,
+on the parts Δ is linear in (the inertia error, the friction, and the disturbance's constant,
+sines and steps at a grid of times), so a plant's error is their combination.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from afsmc.core.types import Vector
+from afsmc.design.sizing import Design
+from afsmc.design.torque_set import TorqueBasis, torque_basis
+from afsmc.model.observer import error_dynamics, observer_matrices
+from afsmc.model.robot import RobotModel
+from afsmc.model.trajectories import sample
+from afsmc.design.layer_model import sliding_extremes
+from afsmc.model.uncertainty import SHAPE_CONSTANT, SHAPE_SINES, SHAPE_STEPS
+from afsmc.model.uncertainty_set import PlantCase
+
+#: Samples of the motion the inertias are taken at (interpolated between).
+INERTIA_KNOTS = 201
+#: Spacing of the times the response to a disturbance step is computed at [s].
+STEP_SPACING = 0.25
+
+
+class LoopModel:
+    """The linearized sampled loop of one law (gain per unit of s, ``slope`` = K/S) on the set.
+
+    Args:
+        plan: The design.
+        slope: K/S per joint [N·m per unit of s].
+        settle: Time after which the error is bounded [s].
+    """
+
+    def __init__(self, plan: Design, slope: Vector, settle: float) -> None:
+        self.plan, self.slope = plan, np.asarray(slope, dtype=float)
+        self.period = plan.control_dt
+        count = round(plan.scenario.duration / self.period) + 1
+        self.times = np.arange(count) * self.period
+        self.late = self.times >= settle - 1e-12
+        self.basis: TorqueBasis = torque_basis(
+            plan.robot, plan.trajectory, self.times, plan.stated_friction, plan.stated_disturbance
+        )
+        stated = plan.uncertainty_set
+        low, high = stated.disturbance_shift
+        first = SHAPE_STEPS[0][1]
+        starts = np.arange(first + low, first + high + 1e-12, STEP_SPACING)
+        self.step_times = starts[starts < self.times[-1]]
+        plants = list(dict.fromkeys((c.mass_scale, c.inertia_scale, c.payload) for c in stated.corners()))
+        self.responses = dict(zip(plants, self._run(plants), strict=True))
+
+    def _inputs(self, case: tuple[float, float, float]) -> tuple[np.ndarray, list[str]]:
+        """The torques the loop is driven with, [lane, sample, joint], and their names (per unit
+        of each part: the inertia error, the friction, the disturbance's constant, sines and steps)."""
+        basis = self.basis
+        plant = PlantCase(case[0], case[1], case[2], 0.0, 0.0)
+        weight = basis.disturbance * self.plan.uncertainty_set.disturbance_scale[1]
+        lanes = {"inertia": basis.inertia_torque(plant), "friction": basis.friction}
+        lanes["constant"] = np.ones_like(basis.friction) * weight
+        for i, (_, frequency, _) in enumerate(SHAPE_SINES):
+            lanes[f"sin{i}"] = np.sin(frequency * self.times)[:, None] * weight
+            lanes[f"cos{i}"] = np.cos(frequency * self.times)[:, None] * weight
+        for k, start in enumerate(self.step_times):
+            lanes[f"step{k}"] = (self.times >= start - 1e-12)[:, None] * weight
+        return np.array(list(lanes.values())), list(lanes)
+
+    def _run(self, plants: list[tuple[float, float, float]]) -> list[dict[str, np.ndarray]]:
+        """The loop's error for each input of each inertial corner, [sample, joint] each."""
+        from afsmc.model.mismatch import ModelMismatch
+
+        plan, robot, gains = self.plan, self.plan.robot, self.plan.gains
+        inputs = [self._inputs(case) for case in plants]
+        names = inputs[0][1]
+        torque = np.array([t for t, _ in inputs])  # [corner, lane, sample, joint]
+        model, model_inverse = self._inertias([robot])
+        _, inverse = self._inertias([robot.perturbed(ModelMismatch(a, m, inertia_scale=b)) for a, b, m in plants])
+        corners, lanes, count, n = torque.shape
+        observer = plan.loop.velocity == "observer"
+        delay = 0 if plan.compensated else plan.uncertainty_set.delay[1]
+        widths = np.broadcast_to(np.asarray(plan.loop.observer_bandwidth or 1.0, dtype=float), (n,))
+        transition = np.array([error_dynamics(self.period, float(w)) for w in widths]) if observer else None
+        ahead = np.linalg.matrix_power(observer_matrices(self.period)[0], plan.delay)[:2]
+        kick = np.array([0.0, 0.0, 1.0, 1.0 / self.period])
+        shape = (corners, lanes, n)
+        e, v, integral, last_d, last_change = (np.zeros(shape) for _ in range(5))
+        eps = np.zeros((*shape, 4))
+        queue = [np.zeros(shape) for _ in range(delay)]
+        estimates = [np.zeros((*shape, 2)) for _ in range(plan.delay)]
+        out = np.empty((corners, lanes, count, n))
+        h = self.period
+        for k in range(count):
+            out[:, :, k] = e
+            e_hat, v_hat = e, v
+            if transition is not None:  # the state handed over was predicted from the estimate d periods ago
+                handed = (eps @ ahead.T) if not plan.delay else estimates.pop(0)
+                estimates.append(eps @ ahead.T)
+                e_hat, v_hat = e + handed[..., 0], v + handed[..., 1]
+            integral += h * e_hat
+            u = self.slope * (gains.kp * e_hat + gains.ki * integral + gains.kd * v_hat)
+            if delay:
+                queue.append(u)
+                u = queue.pop(0)
+            feedback = (gains.kp * v_hat + gains.ki * e_hat) / gains.kd
+            force = torque[:, :, k] - u - feedback @ model[0, k].T
+            acceleration = np.einsum("cij,clj->cli", inverse[:, k], force)
+            if transition is not None:
+                d = -acceleration - feedback - u @ model_inverse[0, k].T
+                change = d - last_d if k else np.zeros_like(d)
+                eps = np.einsum("jab,cljb->clja", transition, eps) + (change - last_change)[..., None] * kick
+                last_d, last_change = d, change
+            e, v = e + h * v + 0.5 * h * h * acceleration, v + h * acceleration
+        return [dict(zip(names, out[c], strict=True)) for c in range(corners)]
+
+    def _inertias(self, robots: list[RobotModel]) -> tuple[np.ndarray, np.ndarray]:
+        """B and B⁻¹ of each robot at every sample, [robot, sample, i, j], interpolated between
+        :data:`INERTIA_KNOTS` samples of the motion."""
+        knots = np.linspace(0.0, self.times[-1], min(self.times.size, INERTIA_KNOTS))
+        q = sample(self.plan.trajectory, knots)[0]
+        index = np.interp(self.times, knots, np.arange(knots.size))
+        low = np.floor(index).astype(int)
+        high = np.minimum(low + 1, knots.size - 1)
+        w = (index - low)[:, None, None]
+        inertia, inverse = [], []
+        for robot in robots:
+            b = np.array([robot.mass_matrix(x) for x in q])
+            b_inv = np.linalg.inv(b)
+            inertia.append((1 - w) * b[low] + w * b[high])
+            inverse.append((1 - w) * b_inv[low] + w * b_inv[high])
+        return np.array(inertia), np.array(inverse)
+
+    def worst_error(self, order: int = 0) -> Vector:
+        """max over the set's corners, the disturbance's shifts and the late samples of |e| (or of
+        its ``order``-th derivative, steps left out of the second) [rad, ...]: the motion's part at
+        each corner plus the disturbance's worst, at the set's largest scales."""
+        stated = self.plan.uncertainty_set
+        worst = np.zeros(self.plan.robot.nv)
+        for case in stated.corners():
+            r = self.responses[(case.mass_scale, case.inertia_scale, case.payload)]
+            motion = self._derivative(r["inertia"] + case.friction_scale * r["friction"], order)
+            share = case.disturbance_scale / stated.disturbance_scale[1] if stated.disturbance_scale[1] else 0.0
+            disturbance = self._disturbance(r, order) * share
+            worst = np.maximum(worst, np.max(np.abs(motion[self.late]), axis=0) + disturbance)
+        return worst
+
+    def _derivative(self, signal: np.ndarray, order: int) -> np.ndarray:
+        for _ in range(order):
+            signal = np.gradient(signal, self.period, axis=0)
+        return signal
+
+    def _disturbance(self, r: dict[str, np.ndarray], order: int) -> Vector:
+        """The disturbance's worst |e| over its shifts at one corner (its sines at any phase, its
+        steps at every time the shifts allow, each from the response to the nearest grid step)."""
+        late = self.late
+        steady = self._derivative(SHAPE_CONSTANT * r["constant"], order)[late]
+        swing = np.zeros_like(steady)
+        for i, (amplitude, _, _) in enumerate(SHAPE_SINES):
+            both = np.hypot(self._derivative(r[f"sin{i}"], order), self._derivative(r[f"cos{i}"], order))
+            swing += amplitude * both[late]
+        if order >= 2 or not self.step_times.size:
+            return np.asarray(np.max(np.abs(steady) + swing, axis=0), dtype=float)
+        low, high = self._step_extremes(r, order)
+        above = np.max(np.abs(steady + high[late]) + swing, axis=0)
+        below = np.max(np.abs(steady + low[late]) + swing, axis=0)
+        return np.asarray(np.maximum(above, below), dtype=float)
+
+    def _step_extremes(self, r: dict[str, np.ndarray], order: int) -> tuple[np.ndarray, np.ndarray]:
+        """(min, max) at each sample of what the shape's steps add over the set's shifts.
+
+        The steps of a shift come together (the second ``t₁ − t₀`` after the first); the first
+        one's response at a grid time stands for the shifts within half a grid spacing of it.
+        """
+        h, count, n = self.period, self.times.size, self.plan.robot.nv
+        first = SHAPE_STEPS[0][1]
+        low_shift, high_shift = self.plan.uncertainty_set.disturbance_shift
+        half = 0 if high_shift == low_shift else round(0.5 * STEP_SPACING / h)
+        low, high = np.zeros((count, n)), np.zeros((count, n))
+        for k in range(self.step_times.size):
+            base = self._derivative(r[f"step{k}"], order)
+            pair = sum(height * _delayed(base, round((time - first) / h)) for height, time in SHAPE_STEPS)
+            padded = np.vstack([np.zeros((half, n)), np.asarray(pair), np.zeros((half, n))])
+            window_low, window_high = sliding_extremes(padded, 2 * half + 1)
+            low, high = np.minimum(low, window_low[:count]), np.maximum(high, window_high[:count])
+        return low, high
+
+
+def _delayed(signal: np.ndarray, samples: int) -> np.ndarray:
+    out = np.zeros_like(signal)
+    if samples < signal.shape[0]:
+        out[samples:] = signal[: signal.shape[0] - samples]
+    return out

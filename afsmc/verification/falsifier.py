@@ -1,0 +1,263 @@
+"""The falsifier end to end: search the uncertainty set for a run that breaks the certificate's bound.
+
+:func:`plan_search` lists the corners and random points (the inspectable intermediate);
+:func:`falsify` runs them on Dask, then lets Optuna's TPE propose the rest of the budget in
+batches, each maximizing the worst ratio max_j |e_j| / bound_j after the settling time. Rows are
+stored as they arrive through the campaigns' result store, so an interrupted search resumes
+where it stopped (the optimizer is told every recorded trial again); :func:`replay` simulates
+one recorded run again from the results alone.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any, TextIO
+
+import numpy as np
+
+from afsmc.core.dependencies import optional_import
+from afsmc.core.exceptions import InvalidParameterError
+from afsmc.experiments.campaign.config import inputs_fingerprint
+from afsmc.experiments.campaign.errors import ResultStoreError
+from afsmc.experiments.campaign.execution import dask_client, execute
+from afsmc.experiments.campaign.progress import ProgressBar
+from afsmc.experiments.campaign.result_store import ResultStore, ResultTable
+from afsmc.experiments.campaign.settings import ExecutionSettings
+from afsmc.experiments.campaign.storage import open_store
+from afsmc.experiments.campaign.sweep import open_results
+from afsmc.model.uncertainty_set import StatedSet
+from afsmc.simulation.result import SimulationResult
+from afsmc.verification.runs import FalsifySetup, columns, failed_trial, nominal_design, run_trials, simulate_trial
+from afsmc.verification.trials import (
+    CONTINUOUS,
+    Trial,
+    corner_trials,
+    plan_budget,
+    random_trials,
+    ranges,
+    trial,
+)
+
+#: The results inside a search's folder.
+RESULTS = "results.parquet"
+#: Objective given to the optimizer for a run that did not finish [-].
+DIVERGED_RATIO = 1e6
+
+
+@dataclass(frozen=True)
+class SearchPlan:
+    """A search before it runs.
+
+    Attributes:
+        setup: What the trials share (sent to the workers).
+        stated: The uncertainty set searched.
+        trials: The corners and random points, in run order.
+        searched: Runs the optimizer proposes after them.
+        joints: Joint names.
+    """
+
+    setup: FalsifySetup
+    stated: StatedSet
+    trials: list[Trial]
+    searched: int
+    joints: tuple[str, ...]
+
+    @property
+    def runs(self) -> int:
+        """The whole budget."""
+        return len(self.trials) + self.searched
+
+
+def plan_search(setup: FalsifySetup, runs: int) -> SearchPlan:
+    """Split a budget of ``runs`` into corners, random points and optimizer proposals."""
+    plan = nominal_design(setup)
+    stated = plan.uncertainty_set
+    corners, random, searched = plan_budget(stated, runs)
+    trials = corner_trials(stated, setup.seed, corners)
+    trials += random_trials(stated, setup.seed, len(trials), random)
+    return SearchPlan(setup, stated, trials, searched, tuple(plan.robot.joint_names))
+
+
+def search_meta(plan: SearchPlan) -> dict[str, Any]:
+    """What is stored beside the rows: enough to check a resume and to replay any run."""
+    from afsmc import __version__
+
+    inputs = {"setup": asdict(plan.setup), "runs": plan.runs}
+    return {
+        "kind": "falsify",
+        "fingerprint": inputs_fingerprint(inputs),
+        "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+        "afsmc": __version__,
+        "setup": asdict(plan.setup),
+        "runs": plan.runs,
+        "joints": list(plan.joints),
+        "uncertainty": plan.stated.record(),
+        "columns": [list(c) for c in columns(len(plan.joints))],
+    }
+
+
+@dataclass(frozen=True)
+class SearchOutcome:
+    """What :func:`falsify` did.
+
+    Attributes:
+        path: The results.
+        table: Every recorded row, in run order.
+        ran: Runs executed in this call.
+        elapsed: Wall time of the call [s].
+    """
+
+    path: Path
+    table: ResultTable
+    ran: int
+    elapsed: float
+
+
+def falsify(
+    plan: SearchPlan,
+    folder: str | Path,
+    *,
+    resume: bool = False,
+    execution: ExecutionSettings = ExecutionSettings(),
+    progress: TextIO | None = sys.stderr,
+) -> SearchOutcome:
+    """Run a search on Dask (a LocalCluster unless ``execution`` names a scheduler).
+
+    Raises:
+        ResultStoreError: The results exist without ``resume``, or belong to another search.
+        SchedulerUnavailableError: The scheduler did not answer in time.
+        CampaignError: The cluster failed; the rows stored so far are kept.
+    """
+    start = time.perf_counter()
+    path = Path(folder) / RESULTS
+    store = open_results(path, search_meta(plan), resume)
+    recorded = store.read()
+    done = {int(r) for r in recorded["run"]}
+    bar = ProgressBar(plan.runs, len(done), _broken(recorded), label="falsify", stream=progress)
+    ran = 0
+
+    def record(rows: list[dict[str, Any]]) -> None:
+        nonlocal ran
+        fresh = [row for row in rows if row["run"] not in done]
+        if fresh:
+            store.append(fresh)
+            done.update(row["run"] for row in fresh)
+            ran += len(fresh)
+        bar.update(len(fresh), sum(_breaks(row) for row in fresh))
+
+    todo = [t for t in plan.trials if t.run not in done]
+    if todo or len(done) < plan.runs:
+        bar.start()
+        try:
+            with dask_client(execution.scheduler, execution.workers, execution.timeout) as client:
+                run = _runner(client, plan.setup, record, execution.batch_size)
+                if todo:
+                    run(todo)
+                _search(plan, store, done, run, max(1, _worker_count(client)))
+        finally:
+            bar.close()
+    if len(done) >= plan.runs:
+        store.finish()
+    return SearchOutcome(path, store.read().sorted(), ran, time.perf_counter() - start)
+
+
+def _worker_count(client: Any) -> int:
+    from afsmc.experiments.campaign.execution import worker_count
+
+    return worker_count(client)
+
+
+def _runner(
+    client: Any, setup: FalsifySetup, record: Callable[[list[dict[str, Any]]], None], batch: int | None
+) -> Callable[[list[Trial]], None]:
+    def run(trials: list[Trial]) -> None:
+        execute(client, setup, trials, record, size=batch or 1, task=run_trials, failed_row=failed_trial)
+
+    return run
+
+
+def _search(
+    plan: SearchPlan, store: ResultStore, done: set[int], run: Callable[[list[Trial]], None], width: int
+) -> None:
+    """The optimizer's part of the budget, in batches of ``width``, told every recorded trial first."""
+    optuna = optional_import("optuna", "the falsifier's search", "'afsmc[campaign]'")
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    box = {k: v for k, v in ranges(plan.stated).items() if v[1] > v[0]}
+    distributions = {k: optuna.distributions.FloatDistribution(*v) for k, v in box.items()}
+    low_delay, high_delay = plan.stated.delay
+    if high_delay > low_delay:
+        distributions["delay"] = optuna.distributions.IntDistribution(low_delay, high_delay)
+    sampler = optuna.samplers.TPESampler(seed=plan.setup.seed, n_startup_trials=0, multivariate=True)
+    study = optuna.create_study(direction="maximize", sampler=sampler)
+    for row in store.read().rows():
+        value = _objective(row)
+        if value is not None:
+            params = {k: float(row[k]) if k != "delay" else int(row[k]) for k in distributions}
+            study.add_trial(optuna.trial.create_trial(params=params, distributions=distributions, value=value))
+    rng = np.random.default_rng([plan.setup.seed, 2])
+    fixed = {k: v[0] for k, v in ranges(plan.stated).items() if k not in box}
+    first = len(plan.trials)
+    pending = [r for r in range(first, first + plan.searched) if r not in done]
+    while pending:
+        batch, pending = pending[:width], pending[width:]
+        asked = [study.ask(distributions) for _ in batch]
+        trials = []
+        for r, ask in zip(batch, asked, strict=True):
+            values = {k: ask.params.get(k, fixed.get(k, 0.0)) for k in CONTINUOUS}
+            trials.append(trial(r, "search", values, int(rng.integers(2**31)), int(ask.params.get("delay", low_delay))))
+        run(trials)
+        recorded = {int(row["run"]): row for row in store.read().rows() if int(row["run"]) in set(batch)}
+        for r, ask in zip(batch, asked, strict=True):
+            value = _objective(recorded.get(r, {}))
+            if value is None:
+                study.tell(ask, state=optuna.trial.TrialState.FAIL)
+            else:
+                study.tell(ask, value)
+
+
+def _objective(row: dict[str, Any]) -> float | None:
+    """The worst ratio of a recorded row for the optimizer; ``None`` for a run that errored."""
+    if not row or row.get("status") == "error":
+        return None
+    value = float(row["worst_ratio"])
+    return DIVERGED_RATIO if not math.isfinite(value) else value
+
+
+def _breaks(row: dict[str, Any]) -> bool:
+    """True when a row breaks the bound (or could not be run)."""
+    value = row.get("worst_ratio")
+    return row.get("status") == "error" or not (value is not None and float(value) <= 1.0)
+
+
+def _broken(table: ResultTable) -> int:
+    return sum(_breaks(row) for row in table.rows())
+
+
+def replay(folder: str | Path, run: int) -> tuple[SimulationResult, Trial, FalsifySetup]:
+    """Simulate again the run ``run`` of a search's results (its setup comes from them).
+
+    Raises:
+        ResultStoreError: The folder holds no falsifier results.
+        InvalidParameterError: No such run is recorded.
+    """
+    store = open_store(Path(folder) / RESULTS)
+    meta = store.read_meta()
+    if meta.get("kind") != "falsify":
+        raise ResultStoreError(str(store.path), "holds no falsifier results")
+    row = store.read().row_of_run(run)
+    if row is None:
+        raise InvalidParameterError("--replay", run, f"a run recorded in {store.path} (0 to {meta['runs'] - 1})")
+    raw = dict(meta["setup"])
+    raw["joints"] = None if raw["joints"] is None else tuple(raw["joints"])
+    raw["bound"] = tuple(raw["bound"])
+    setup = FalsifySetup(**raw)
+    names = [f for f in Trial.__dataclass_fields__]
+    kinds = {"run": int, "noise_seed": int, "delay": int, "phase": str}
+    chosen = Trial(**{k: kinds.get(k, float)(row[k]) for k in names})
+    return simulate_trial(setup, chosen), chosen, setup
