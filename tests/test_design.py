@@ -13,9 +13,9 @@ from afsmc import Design, InvalidParameterError, RobotModel, design, get_scenari
 from afsmc.analysis.metrics import compute_metrics
 from afsmc.design.bounds import task_variation
 from afsmc.design.certificate import certify
-from afsmc.design.loop_stability import delay_margin, stability_limit
 from afsmc.design.conditions import derived_conditions
 from afsmc.design.estimation import ErrorPrediction
+from afsmc.design.loop_stability import delay_margin, stability_limit
 from afsmc.design.noise import observer_bandwidths, sensing_options
 from afsmc.design.normalization import (
     OBSERVER_SEPARATION,

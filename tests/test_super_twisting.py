@@ -9,7 +9,6 @@ import pytest
 from double_integrator import D0, OMEGA, A, B, closed_loop, disturbance, rotor, settled_from, tracking
 
 from afsmc import InvalidParameterError, RobotModel, SuperTwistingControl, design, get_scenario
-from afsmc.design.tracking_bounds import error_bounds
 from afsmc.design.super_twisting import (
     convergence_time,
     decay_rate,
@@ -19,6 +18,7 @@ from afsmc.design.super_twisting import (
     root_and_integral_gains,
     super_twisting_gains,
 )
+from afsmc.design.tracking_bounds import error_bounds
 
 
 def test_converges_in_finite_time_within_the_bound(tmp_path: Path) -> None:

@@ -44,7 +44,9 @@ def add_certificate_options(p: argparse.ArgumentParser) -> None:
         help=f"the controller the verdict is for (default {CERTIFIED}; every bounded one gets its bound)",
     )
     p.add_argument(
-        "--tolerance", type=float, help="tracking the verdict promises [rad] (default: targets.tolerance, 0.01)"
+        "--tolerance",
+        type=float,
+        help="tracking the verdict promises [rad] (default: targets.tolerance, 0.01)",
     )
 
 

@@ -26,7 +26,9 @@ def scenario_table(args: argparse.Namespace) -> dict[str, Any]:
         if getattr(args, name) is not None:
             value = _gains(name, getattr(args, name))
             table[name] = list(value) if isinstance(value, tuple) else value
-    targets = {k: v for k, v in (("bandwidth", args.bandwidth), ("tolerance", args.tolerance)) if v is not None}
+    targets = {
+        k: v for k, v in (("bandwidth", args.bandwidth), ("tolerance", args.tolerance)) if v is not None
+    }
     if targets:
         table["targets"] = targets
     entries = uncertainty_entries(args.uncertainty)
@@ -54,15 +56,36 @@ def _setup(args: argparse.Namespace) -> Any:
     robot = BUNDLED if args.robot is None else args.robot
     if robot.lower().endswith(".urdf"):
         robot = str(Path(robot).resolve())
-    draft = FalsifySetup(table, robot, joints, dt, control_dt, "euler", {} if loop is None else asdict(loop), args.controller, (), 0.0, args.search_seed)
+    draft = FalsifySetup(
+        table,
+        robot,
+        joints,
+        dt,
+        control_dt,
+        "euler",
+        {} if loop is None else asdict(loop),
+        args.controller,
+        (),
+        0.0,
+        args.search_seed,
+    )
     certificate = certify(nominal_design(draft), args.controller, args.tolerance)
     bound = certificate.bounds[args.controller]
     if not bound.bounded:
         print(f"afsmc: {args.controller} has no error bound to falsify: {bound.reason}", file=sys.stderr)
         return None, certificate
     setup = FalsifySetup(
-        table, robot, joints, dt, control_dt, "euler", draft.loop, args.controller,
-        tuple(float(x) for x in bound.total), bound.settle_time, args.search_seed,
+        table,
+        robot,
+        joints,
+        dt,
+        control_dt,
+        "euler",
+        draft.loop,
+        args.controller,
+        tuple(float(x) for x in bound.total),
+        bound.settle_time,
+        args.search_seed,
     )
     return setup, certificate
 
@@ -118,15 +141,24 @@ def _cmd_falsify(args: argparse.Namespace) -> int:
     plan = plan_search(setup, args.runs)
     execution = ExecutionSettings(args.scheduler, args.workers, args.batch_size, args.timeout or 10.0)
     with output_folder(folder, "--out"):
-        outcome = falsify(plan, folder, resume=args.resume, execution=execution, progress=None if args.quiet else sys.stderr)
+        outcome = falsify(
+            plan, folder, resume=args.resume, execution=execution, progress=None if args.quiet else sys.stderr
+        )
         rows = findings(outcome.table, plan.joints, setup.bound)
         broken = broken_runs(outcome.table)
-        write_json(folder / "falsify.json", findings_json(rows, len(outcome.table), broken) | {"certificate": certificate.to_json()})
-    print(f"falsify {args.controller} on {certificate.robot} ({certificate.scenario}), set: {plan.stated.describe()}")
+        write_json(
+            folder / "falsify.json",
+            findings_json(rows, len(outcome.table), broken) | {"certificate": certificate.to_json()},
+        )
+    print(f"falsify {args.controller} on {certificate.robot} ({certificate.scenario})")
+    print(f"uncertainty set: {plan.stated.describe()}")
     print(f"{len(outcome.table)} runs in {outcome.path} ({outcome.ran} now, {outcome.elapsed:.0f} s)")
-    shown = folder if not folder.is_absolute() else folder
     worst = max(rows, key=lambda r: r.worst / r.bound if r.bound > 0 else 0.0)
-    print(format_findings(rows, len(outcome.table), broken, f"afsmc falsify --out {shown} --replay {worst.run}"))
+    print(
+        format_findings(
+            rows, len(outcome.table), broken, f"afsmc falsify --out {folder} --replay {worst.run}"
+        )
+    )
     print(f"wrote {folder / 'falsify.json'}")
     return 1 if broken else 0
 

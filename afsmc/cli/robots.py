@@ -47,11 +47,21 @@ def _cmd_matrix(args: argparse.Namespace) -> int:
     controllers = _names("controller", args.controllers, robot_matrix.CONTROLLERS) or robot_matrix.CONTROLLERS
     duration = positive_float("--duration", args.duration)
 
+    from afsmc.cli.uncertainty_options import uncertainty_from_options
+    from afsmc.model.uncertainty_set import UncertaintySet
+
+    uncertainty = uncertainty_from_options(args.uncertainty, UncertaintySet())
+
     def progress(row: robot_matrix.MatrixRow) -> None:
         if not args.quiet:
             print(f"  {row.robot}: {row.controller} {row.status}", file=sys.stderr, flush=True)
+        if row.failure:
+            print(
+                f"afsmc: warning: {row.robot}: certificate of {row.controller} fails: {row.failure}",
+                file=sys.stderr,
+            )
 
-    rows = robot_matrix.robot_matrix(robots, controllers, duration, progress)
+    rows = robot_matrix.robot_matrix(robots, controllers, duration, progress, uncertainty)
     table = robot_matrix.format_matrix(rows)
     print(table)
     if args.markdown:
@@ -73,5 +83,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "--duration", type=float, default=1.5, help="simulated time of each run [s] (default 1.5)"
     )
     matrix.add_argument("--markdown", metavar="FILE", help="also write the table here")
+    from afsmc.cli.uncertainty_options import add_uncertainty_option
+
+    add_uncertainty_option(matrix)
     matrix.add_argument("--quiet", action="store_true", help="no progress lines")
     matrix.set_defaults(handler=_cmd_matrix)

@@ -21,6 +21,9 @@ from afsmc.cli.progress import RunProgress
 from afsmc.cli.run_options import add_controller_option, add_run_options, request_from_arguments
 from afsmc.cli.viewer import add_viewer_options, show_live, start_live
 from afsmc.core.files import check_folder, check_output_path, output_folder, write_figure, write_json
+from afsmc.design.certificate import Certificate
+from afsmc.design.sizing import Design
+from afsmc.experiments.run_certificate import certificate_record
 from afsmc.experiments.run_request import RunRequest
 from afsmc.model.robot import RobotModel
 
@@ -57,6 +60,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     )
     with output_folder(out, "--out"):
         plant_model = None if plant_file is None else _plant_model(request, plant_file)
+        checked = _certificate(request, request.controller)
         live = start_live(request.robot, args.meshcat) if args.meshcat else None
         progress = RunProgress("run", 1, _stream(args), every_run=False)
         start = time.perf_counter()
@@ -67,9 +71,16 @@ def _cmd_run(args: argparse.Namespace) -> int:
         result.save(paths["npz"])
         with np.errstate(all="ignore"):  # a diverged run: its non-finite metrics are written as null
             metrics = compute_metrics(result)
+        record = {} if checked is None else {"certificate": certificate_record(checked[0])}
         write_json(
             paths["json"],
-            {**result.info, "status": result.status, "message": result.message, **metrics.to_dict()},
+            {
+                **result.info,
+                **record,
+                "status": result.status,
+                "message": result.message,
+                **metrics.to_dict(),
+            },
         )
         # closed once written: main() may run in a long-lived process (tests, notebooks)
         write_figure(paths["png"], plot_overview(result), close=True)
@@ -80,6 +91,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     print("ITAE [rad·s²] " + _per_joint(metrics.itae))
     print(_actuator_line(result.info))
     _warn(result.info)
+    _warn_certificate(request, checked)
     print(f"wrote {out / stem}.npz, .json, .png")
     if live is not None:
         show_live(live, result, args.speed)
@@ -111,6 +123,24 @@ def _warn(info: dict[str, object]) -> None:
         print(f"afsmc: warning: {warning}", file=sys.stderr)
 
 
+def _certificate(request: RunRequest, controller: str) -> tuple[Certificate, Design] | None:
+    """The certificate of the request's design for ``controller`` (``None`` if it bounds none)."""
+    from afsmc.experiments.run_certificate import run_certificate
+
+    return run_certificate(
+        request.scenario, controller, request.robot, request.control_dt or request.dt, request.digital_loop
+    )
+
+
+def _warn_certificate(request: RunRequest, checked: tuple[Certificate, Design] | None) -> None:
+    """One line when the certificate fails, one when the run's plant is outside its set."""
+    from afsmc.experiments.run_certificate import certificate_warnings
+
+    if checked is not None:
+        for line in certificate_warnings(*checked, request.scenario):
+            print(f"afsmc: warning: {line}", file=sys.stderr)
+
+
 def _cmd_compare(args: argparse.Namespace) -> int:
     from afsmc.experiments.comparison import compare, format_orderings, format_table
     from afsmc.experiments.runner import COMPARED
@@ -127,6 +157,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     )
     with folder:
         plant_model = None if plant_file is None else _plant_model(request, plant_file)
+        checked = {name: _certificate(request, name) for name in COMPARED}
         progress = RunProgress("compare", len(COMPARED), _stream(args))
         with progress.running(), np.errstate(all="ignore"):
             comparison = compare(
@@ -140,10 +171,13 @@ def _cmd_compare(args: argparse.Namespace) -> int:
                 digital_loop=request.digital_loop,
             )
         if json_path is not None:
-            write_json(json_path, comparison.to_json())
+            certificates = {k: certificate_record(v[0]) for k, v in checked.items() if v is not None}
+            write_json(json_path, {**comparison.to_json(), "certificates": certificates})
     print(format_table(comparison))
     print(format_orderings(comparison))
     _warn(next(iter(comparison.results.values())).info)
+    for name in COMPARED:
+        _warn_certificate(request, checked[name])
     if json_path is not None:
         print(f"wrote {json_path}")
     return 0 if all(r.success for r in comparison.results.values()) else 1

@@ -14,12 +14,14 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Iterable
+
 import numpy as np
 
 from afsmc.core.types import Vector
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory, sample
 from afsmc.model.uncertainty import Friction, PaperDisturbance
+
 
 def task_variation(
     robot: RobotModel,

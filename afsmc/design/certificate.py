@@ -142,7 +142,9 @@ class Certificate:
             entry: dict[str, object] = {"ok": self.verdict(name), "failures": list(self.verdicts[name])}
             if bound.bounded:
                 entry["bound"] = bound.total.tolist()
-                entry["terms"] = {k: v.tolist() for k, v in bound.terms.items()} | {"noise": bound.noise.tolist()}
+                entry["terms"] = {k: v.tolist() for k, v in bound.terms.items()} | {
+                    "noise": bound.noise.tolist()
+                }
             else:
                 entry["reason"] = bound.reason
             controllers[name] = entry
@@ -154,8 +156,12 @@ class Certificate:
             "ok": self.ok,
             "failures": self.failures(),
             "tolerance": self.tolerance,
-            "settle_time": self.bounds[self.controller].settle_time if self.controller in self.bounds else None,
-            "noise_quantile": self.bounds[self.controller].quantile if self.controller in self.bounds else None,
+            "settle_time": self.bounds[self.controller].settle_time
+            if self.controller in self.bounds
+            else None,
+            "noise_quantile": self.bounds[self.controller].quantile
+            if self.controller in self.bounds
+            else None,
             "uncertainty": self.uncertainty.record(),
             "warnings": list(self.warnings),
             "required_margin": self.required_margin,
@@ -196,7 +202,9 @@ def _loop_gain(plan: Design, inverses: np.ndarray, gain: Vector) -> float:
     return reached / plan.uncertainty_set.lightest_inertia
 
 
-def _verdict(plan: Design, bound: ErrorBound, low: Vector, high: Vector, loop: float, tolerance: float) -> list[str]:
+def _verdict(
+    plan: Design, bound: ErrorBound, low: Vector, high: Vector, loop: float, tolerance: float
+) -> list[str]:
     """The failed lines of one controller."""
     lines, names = [], plan.robot.joint_names
     name, delta, mu = bound.controller, plan.uncertainty.total, plan.scenario.targets.sliding_margin
@@ -259,16 +267,19 @@ def _gains(plan: Design, name: str, bound: ErrorBound) -> tuple[Vector, Vector]:
     return fixed.get(name, (plan.k_r, plan.k_r))
 
 
-def certify(plan: Design, controller: str = CERTIFIED, tolerance: float | None = None) -> Certificate:
+def certify(
+    plan: Design, controller: str = CERTIFIED, tolerance: float | None = None, *, only: bool = False
+) -> Certificate:
     """The certificate of a design for ``controller`` (see the module docstring).
 
     Args:
         plan: The design.
-        controller: The controller ``ok`` speaks for (every bounded one gets its verdict).
+        controller: The controller ``ok`` speaks for.
         tolerance: The tracking ``ok`` promises [rad]; ``None``: the scenario's ``targets.tolerance``.
+        only: Bound ``controller`` alone (a run's certificate); else every bounded controller.
     """
     tolerance = plan.scenario.targets.tolerance if tolerance is None else tolerance
-    bounds = error_bounds(plan)
+    bounds = error_bounds(plan, (controller,) if only else BOUNDED)
     times = np.linspace(0.0, plan.scenario.duration, MOTION_SAMPLES)
     inverses = inverse_inertias(plan.robot, [*sample(plan.trajectory, times)[0], plan.start])
     verdicts, ranges, loops = {}, {}, {}
@@ -309,7 +320,9 @@ def certify(plan: Design, controller: str = CERTIFIED, tolerance: float | None =
         loop_gain_limit=plan.loop_gain_limit,
         delay=_uncompensated(plan),
         delay_margin=delay_margin(
-            loops.get(controller, 0.0), _uncompensated(plan), lag_fraction(plan.control_dt, stated.actuator_lag[1])
+            loops.get(controller, 0.0),
+            _uncompensated(plan),
+            lag_fraction(plan.control_dt, stated.actuator_lag[1]),
         ),
         joints=rows,
         uncertainty=stated,

@@ -24,7 +24,9 @@ def format_certificate(c: Certificate) -> str:
         sliding = j.smallest_gain >= (1.0 + c.required_margin) * j.uncertainty
         budget = not j.effort_stated or j.motion_torque + j.reaching_gain <= j.effort_limit * (1 + 1e-9)
         quiet = j.noise_torque <= j.noise_limit * (1.0 + 1e-6)
-        effort = f"{j.effort_limit:9.4g}" if j.effort_stated else f"{'(' + format(j.effort_limit, '.3g') + ')':>9}"
+        effort = (
+            f"{j.effort_limit:9.4g}" if j.effort_stated else f"{'(' + format(j.effort_limit, '.3g') + ')':>9}"
+        )
         bound = "none" if j.error_bound == float("inf") else f"{j.error_bound:.3g}"
         within = j.error_bound <= c.tolerance
         lines.append(
@@ -33,8 +35,8 @@ def format_certificate(c: Certificate) -> str:
             f"{j.noise_torque:8.2g}{MARK[quiet]} {bound:>12}{MARK[within]}"
         )
     lines.append(f"error bound of each controller after {_settle(c)} [rad], noise at 99.7 % over the run:")
-    for name, bound in c.bounds.items():
-        values = "none: " + bound.reason if not bound.bounded else " ".join(f"{x:.3g}" for x in bound.total)
+    for name, each in c.bounds.items():
+        values = "none: " + each.reason if not each.bounded else " ".join(f"{x:.3g}" for x in each.total)
         lines.append(f"  {name:<8} {MARK[c.verdict(name)]} {values}")
     margin = "unstable" if c.delay_margin < 0 else f"stable with {c.delay_margin} more sample(s)"
     loop = c.joints[0].loop_gain if c.joints else 0.0

@@ -28,12 +28,10 @@ from functools import cached_property
 import numpy as np
 
 from afsmc.core.types import Vector
-from afsmc.design.bounds import impulse_response, surface_to_error_gain
+from afsmc.design.bounds import surface_to_error_gain
 from afsmc.design.layer_model import SETTLE_FRACTION, LayerModel, convolve
-from afsmc.design.loop_stability import lag_fraction
 from afsmc.design.noise_error import noise_sigma, run_quantile
 from afsmc.design.sizing import Design
-from afsmc.design.super_twisting import super_twisting_gains
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
 from afsmc.model.uncertainty import SHAPE_SINES, SHAPE_STEPS, PaperDisturbance
@@ -108,7 +106,6 @@ class SetDynamics:
     @cached_property
     def inverse(self) -> np.ndarray:
         """max over the corners, the motion and the start of |(B_p⁻¹)_jk| [1/(kg·m²)]."""
-        robot = self.plan.robot
         return np.max(
             [
                 np.abs(np.linalg.inv(plant.mass_matrix(q)))
@@ -121,7 +118,6 @@ class SetDynamics:
     @cached_property
     def smallest_diagonal(self) -> Vector:
         """min over the corners and the motion of (B_p⁻¹)_jj."""
-        robot = self.plan.robot
         return np.min(
             [
                 np.diag(np.linalg.inv(plant.mass_matrix(q)))
@@ -134,7 +130,9 @@ class SetDynamics:
     @cached_property
     def inertia_range(self) -> tuple[float, float]:
         """(smallest, largest) eigenvalue of B_p over the corners, the motion and the start [kg·m²]."""
-        values = [np.linalg.eigvalsh(plant.mass_matrix(q)) for plant in self.plants for q in self.configurations]
+        values = [
+            np.linalg.eigvalsh(plant.mass_matrix(q)) for plant in self.plants for q in self.configurations
+        ]
         return float(np.min(values)), float(np.max(values))
 
     @cached_property
@@ -201,7 +199,10 @@ class SetDynamics:
         """The largest jump of Δ per joint: a disturbance step and a Coulomb reversal [N·m]."""
         stated, basis = self.plan.uncertainty_set, self.layer.basis
         step = max(height for height, _ in SHAPE_STEPS)
-        return stated.disturbance_scale[1] * basis.disturbance * step + 2.0 * stated.friction_scale[1] * basis.coulomb
+        return (
+            stated.disturbance_scale[1] * basis.disturbance * step
+            + 2.0 * stated.friction_scale[1] * basis.coulomb
+        )
 
     @cached_property
     def needed_rate_error(self) -> Vector:
@@ -243,5 +244,3 @@ class SetDynamics:
         plan, stated = self.plan, self.plan.uncertainty_set
         compensated = plan.delay if plan.compensated else 0
         return plan.control_dt * (0.5 + stated.delay[1] - compensated) + stated.actuator_lag[1]
-
-

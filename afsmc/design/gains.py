@@ -15,8 +15,8 @@ import numpy as np
 from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint
-from afsmc.design.torque_set import UncertaintyBound
 from afsmc.design.scenario import Scenario, paper_values
+from afsmc.design.torque_set import UncertaintyBound
 
 #: The paper's half-width of the supervisor's input universes [rad, rad/s].
 PAPER_SUPERVISOR_SCALE = 0.01

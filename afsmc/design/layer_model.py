@@ -99,11 +99,14 @@ class LayerModel:
         self.plan = plan
         duration = plan.scenario.duration
         self.step = h = prediction_step(plan)
-        self.times = np.arange(round(duration / h) + 1) * h
+        self.times: Vector = np.arange(round(duration / h) + 1, dtype=float) * h
         self.late = self.times >= SETTLE_FRACTION * duration - 1e-12
         gains = plan.gains
         self.kernel = np.column_stack(
-            [impulse_response(1, a, b, c, self.times) / c for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)]
+            [
+                impulse_response(1, a, b, c, self.times) / c
+                for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)
+            ]
         )
         self.basis: TorqueBasis = torque_basis(
             plan.robot, plan.trajectory, self.times, plan.stated_friction, plan.stated_disturbance
@@ -157,7 +160,9 @@ class LayerModel:
         knots = np.linspace(0.0, self.times[-1], min(self.times.size, INERTIA_SAMPLES))
         q = sample(self.plan.trajectory, knots)[0]
         inertia = np.array([self.plan.robot.mass_matrix(x) for x in q])
-        nearest = np.minimum(np.round(self.times / self.times[-1] * (knots.size - 1)).astype(int), knots.size - 1)
+        nearest = np.minimum(
+            np.round(self.times / self.times[-1] * (knots.size - 1)).astype(int), knots.size - 1
+        )
         return np.asarray(inertia[nearest])
 
     def _lag(self, inertia: np.ndarray, part: np.ndarray) -> np.ndarray:

@@ -24,12 +24,12 @@ from __future__ import annotations
 import numpy as np
 
 from afsmc.core.types import Vector
+from afsmc.design.layer_model import sliding_extremes
 from afsmc.design.sizing import Design
 from afsmc.design.torque_set import TorqueBasis, torque_basis
 from afsmc.model.observer import error_dynamics, observer_matrices
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
-from afsmc.design.layer_model import sliding_extremes
 from afsmc.model.uncertainty import SHAPE_CONSTANT, SHAPE_SINES, SHAPE_STEPS
 from afsmc.model.uncertainty_set import PlantCase
 
@@ -52,7 +52,7 @@ class LoopModel:
         self.plan, self.slope = plan, np.asarray(slope, dtype=float)
         self.period = plan.control_dt
         count = round(plan.scenario.duration / self.period) + 1
-        self.times = np.arange(count) * self.period
+        self.times: Vector = np.arange(count, dtype=float) * self.period
         self.late = self.times >= settle - 1e-12
         self.basis: TorqueBasis = torque_basis(
             plan.robot, plan.trajectory, self.times, plan.stated_friction, plan.stated_disturbance
@@ -89,7 +89,9 @@ class LoopModel:
         names = inputs[0][1]
         torque = np.array([t for t, _ in inputs])  # [corner, lane, sample, joint]
         model, model_inverse = self._inertias([robot])
-        _, inverse = self._inertias([robot.perturbed(ModelMismatch(a, m, inertia_scale=b)) for a, b, m in plants])
+        _, inverse = self._inertias(
+            [robot.perturbed(ModelMismatch(a, m, inertia_scale=b)) for a, b, m in plants]
+        )
         corners, lanes, count, n = torque.shape
         observer = plan.loop.velocity == "observer"
         delay = 0 if plan.compensated else plan.uncertainty_set.delay[1]
@@ -153,7 +155,9 @@ class LoopModel:
         for case in stated.corners():
             r = self.responses[(case.mass_scale, case.inertia_scale, case.payload)]
             motion = self._derivative(r["inertia"] + case.friction_scale * r["friction"], order)
-            share = case.disturbance_scale / stated.disturbance_scale[1] if stated.disturbance_scale[1] else 0.0
+            share = (
+                case.disturbance_scale / stated.disturbance_scale[1] if stated.disturbance_scale[1] else 0.0
+            )
             disturbance = self._disturbance(r, order) * share
             worst = np.maximum(worst, np.max(np.abs(motion[self.late]), axis=0) + disturbance)
         return worst

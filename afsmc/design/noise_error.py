@@ -49,7 +49,7 @@ def noise_sigma(plan: Design) -> Vector:
         return np.zeros(n)
     slowest = float(np.min(gains.kp / (2.0 * gains.kd)))
     length = int(min(NOISE_LENGTH, 40.0 / (slowest * period) + 10))
-    times = np.arange(length) * period
+    times: Vector = np.arange(length, dtype=float) * period
     variance = np.zeros(n)
     for j in range(n):
         option = sensing_options(_joint_loop(loop, j), period)[0]
@@ -81,4 +81,6 @@ def _convolve(a: Vector, b: Vector) -> Vector:
     """The full linear convolution of two sequences, by FFT."""
     size = a.size + b.size - 1
     padded = 1 << int(np.ceil(np.log2(size)))
-    return np.asarray(np.fft.irfft(np.fft.rfft(a, padded) * np.fft.rfft(b, padded), padded)[:size], dtype=float)
+    return np.asarray(
+        np.fft.irfft(np.fft.rfft(a, padded) * np.fft.rfft(b, padded), padded)[:size], dtype=float
+    )

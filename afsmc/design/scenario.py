@@ -120,7 +120,7 @@ class Scenario:
     torque_limits: bool | None = None
     actuators: Actuators = Actuators()
     targets: DesignTargets = DesignTargets()
-    uncertainty: UncertaintySet = UncertaintySet()
+    uncertainty: UncertaintySet = field(default_factory=UncertaintySet)
     paper: PaperValues | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:

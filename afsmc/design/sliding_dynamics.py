@@ -27,8 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from afsmc.core.types import Vector
-from afsmc.design.torque_set import FRICTION_SPEED_MARGIN
 from afsmc.design.sizing import MOTION_SAMPLES, Design
+from afsmc.design.torque_set import FRICTION_SPEED_MARGIN
 from afsmc.model.trajectories import sample
 
 #: Largest rate of the smooth part 2 sin 20(t−1) + 30 sin 10(t−0.5) of the paper's disturbance

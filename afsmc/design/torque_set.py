@@ -76,7 +76,9 @@ class TorqueBasis:
     def inertia_torque(self, case: PlantCase) -> Vector:
         """ID_plant − ID_model along the motion for one plant [N·m], [sample, joint]."""
         a, b = case.mass_scale, case.inertia_scale
-        return (a - 1.0) * self.inverse_dynamics + a * (b - 1.0) * self.rotational + case.payload * self.payload
+        return (
+            (a - 1.0) * self.inverse_dynamics + a * (b - 1.0) * self.rotational + case.payload * self.payload
+        )
 
     def plant_torque(self, case: PlantCase) -> Vector:
         """ID_plant along the motion: what the plant needs, friction and disturbance aside [N·m]."""
@@ -109,9 +111,7 @@ def torque_basis(
     _, speed, acceleration = sample(trajectory, times)
     viscous, coulomb = (np.broadcast_to(c, (n,)).astype(float) for c in friction.coefficients)
     weight = np.broadcast_to(np.asarray(disturbance.weight, dtype=float), (n,)).astype(float)
-    return TorqueBasis(
-        times, speed, acceleration, nominal, rotational, payload, viscous, coulomb, weight
-    )
+    return TorqueBasis(times, speed, acceleration, nominal, rotational, payload, viscous, coulomb, weight)
 
 
 @dataclass(frozen=True)

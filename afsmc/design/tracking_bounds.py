@@ -28,7 +28,8 @@ from afsmc.design.sizing import Design
 from afsmc.design.super_twisting import super_twisting_gains
 from afsmc.model.trajectories import sample
 
-
+#: Largest spectral radius of the remainder's slope a bound is taken with [-].
+FIXED_POINT_LIMIT = 0.9
 #: Longest run [control periods] whose layer error is taken from the sampled loop's model.
 LOOP_STEPS = 20_000
 #: Factor on the bound the supervisor's range is taken at, so that the fixed point is reached in
@@ -138,17 +139,19 @@ def _layer_error(dyn: SetDynamics, middle: Vector) -> tuple[Callable[[int], Vect
         loop = LoopModel(plan, 1.0 / middle, SETTLE_FRACTION * plan.scenario.duration)
         return loop.worst_error, True
     model = dyn.layer
-    return (lambda order: model.worst_motion_error(middle, order) + model.worst_disturbance_error(middle, order)), False
+    return (
+        lambda order: model.worst_motion_error(middle, order) + model.worst_disturbance_error(middle, order)
+    ), False
 
 
-def fixed_point(base: Vector, remainder: Callable[[Vector], Vector]) -> Vector | None:
-    """The least B with B = base + remainder(B) for an affine, non-negative ``remainder``;
-    ``None`` when it grows as fast as B (no finite bound)."""
+def fixed_point(base: Vector, remainder: Callable[[Vector], Vector]) -> Vector | int:
+    """The least B with B = base + remainder(B) for an affine, non-negative ``remainder``; when it
+    grows as fast as B (no finite bound), the joint whose row of its slope is the largest."""
     n = base.size
     offset = remainder(np.zeros(n))
     slope = np.column_stack([remainder(np.eye(n)[j]) - offset for j in range(n)])
-    if float(np.max(np.abs(np.linalg.eigvals(slope)))) >= 0.9:
-        return None
+    if float(np.max(np.abs(np.linalg.eigvals(slope)))) >= FIXED_POINT_LIMIT:
+        return int(np.argmax(slope.sum(axis=1)))
     return np.asarray(np.linalg.solve(np.eye(n) - slope, base + offset), dtype=float)
 
 
@@ -207,10 +210,12 @@ def layer_bound(
         return derivatives[0] * (1.0 + rest), derivatives[1] * (1.0 + rest)
 
     bound = fixed_point(base, lambda b: _model_terms(dyn, layer / low, b, motion(b), slope, looped))
-    if bound is None:
+    if isinstance(bound, int):
+        joint = plan.robot.joint_names[bound]
         reason = (
-            "the layer is too wide for its linear model (its remainder grows faster than the error: "
-            "S is large, as a noisy sensor makes it)"
+            f"the layer of joint {joint} is too wide for the bound (S = {layer[bound]:.3g}: the error it "
+            "lets through changes the torque faster than the layer takes it back); a quieter encoder, "
+            "--velocity observer, a faster control rate or a lower bandwidth narrow it"
         )
         return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
     terms["model"] = bound - base
@@ -308,18 +313,22 @@ def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
     peak = stated.disturbance_scale[1] * basis.disturbance * 92.0
     for case in stated.corners():
         acceleration = np.einsum("kij,kj->ki", held, basis.model_torque(case))
-        worst = np.maximum(worst, np.max(np.abs(convolve(kernel, acceleration, layer.step))[layer.late], axis=0))
+        worst = np.maximum(
+            worst, np.max(np.abs(convolve(kernel, acceleration, layer.step))[layer.late], axis=0)
+        )
     l1 = acceleration_to_error_gain(gains.kp, gains.ki, gains.kd)
     disturbance = l1 * (np.max(np.abs(inverse), axis=0) @ peak)
     base = worst + disturbance + noise
-    plant, error = dyn.inertia
+    error = dyn.inertia[1]
     position, velocity = dyn.slopes
     reach = np.max(np.abs(inverse), axis=0)
     bound = base
     for _ in range(PASSES):
         rate = bound * gains.kd * surface_to_error_gain(gains.kp, gains.ki, gains.kd) / l1
         state = reach @ (position @ bound + velocity @ rate)
-        acceleration_error = reach @ (plan.uncertainty.total) + (gains.kp * rate + gains.ki * bound) / gains.kd
+        acceleration_error = (
+            reach @ (plan.uncertainty.total) + (gains.kp * rate + gains.ki * bound) / gains.kd
+        )
         bound = base + l1 * (state + reach @ (error @ acceleration_error))
     if not np.all(np.isfinite(bound)) or np.any(bound > 1e3):
         return ErrorBound("ctc", noise=noise, quantile=k, reason="the computed-torque error does not settle")
@@ -327,8 +336,8 @@ def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
     return ErrorBound("ctc", terms, noise, k, SETTLE_FRACTION * plan.scenario.duration)
 
 
-def error_bounds(plan: Design) -> dict[str, ErrorBound]:
-    """The error bound of each controller of :data:`BOUNDED` over the design's uncertainty set."""
+def error_bounds(plan: Design, controllers: tuple[str, ...] = BOUNDED) -> dict[str, ErrorBound]:
+    """The error bound of each of ``controllers`` (of :data:`BOUNDED`) over the design's set."""
     dyn = SetDynamics(plan)
     layer = plan.surface_scale
     bounders: dict[str, Callable[[], ErrorBound]] = {
@@ -339,4 +348,4 @@ def error_bounds(plan: Design) -> dict[str, ErrorBound]:
         "afsmc": lambda: adaptive_bound(dyn),
         "smc-sta": lambda: super_twisting_bound(dyn),
     }
-    return {name: bounders[name]() for name in BOUNDED}
+    return {name: bounders[name]() for name in BOUNDED if name in controllers}

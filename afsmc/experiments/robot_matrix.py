@@ -1,9 +1,10 @@
 """The robot matrix: every arm of ``afsmc robots``, each controller, the defaults, one table.
 
-For each robot the design and its certificate come first; then each controller runs the
-tracking scenario with the defaults (derived gains, effort limits on where the URDF gives
-them, the ideal 10 kHz loop). A row says whether the run tracked, how far, with how much
-torque, and whether the measured error stayed under the certificate's bound.
+For each robot the design and its certificate over the default uncertainty set come first;
+then each controller runs the tracking scenario with the defaults (derived gains, effort
+limits on where the URDF gives them, the ideal 10 kHz loop, the nominal plant). A row says
+whether the run tracked, how far, with how much torque, the controller's certified bound and
+verdict, and whether the measured error stayed under that bound.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from afsmc.design.sizing import design
 from afsmc.experiments.comparison import markdown_table
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.registry import load_robot, robot_names
+from afsmc.model.uncertainty_set import UncertaintySet
 
 #: Controllers of the matrix.
 CONTROLLERS = ("ctc", "smc", "fsmc", "afsmc")
@@ -42,8 +44,10 @@ class MatrixRow:
         iae: Σ IAE over joints [rad·s].
         torque_ratio: max |τ| / effort limit over joints (NaN without limits) [-].
         chattering: Σ chattering of u_r over joints [N·m/s].
-        certified: The certificate holds.
+        bound: The certificate's largest bound over the joints [rad] (inf: none).
+        certified: The certificate says the controller will track (every condition and bound).
         within_bound: The measured late error is under the certificate's bound on every joint.
+        failure: The certificate's first failed line for the controller ("" when it holds).
     """
 
     robot: str
@@ -53,8 +57,10 @@ class MatrixRow:
     iae: float
     torque_ratio: float
     chattering: float
+    bound: float
     certified: bool
     within_bound: bool
+    failure: str = ""
 
     @property
     def tracks(self) -> bool:
@@ -63,17 +69,31 @@ class MatrixRow:
 
 
 def robot_rows(
-    name: str, controllers: Sequence[str] = CONTROLLERS, duration: float = DURATION
+    name: str,
+    controllers: Sequence[str] = CONTROLLERS,
+    duration: float = DURATION,
+    uncertainty: UncertaintySet | None = None,
 ) -> list[MatrixRow]:
     """The matrix rows of one robot (one row saying why, if it cannot be designed)."""
     scenario = get_scenario("tracking").with_changes(duration=duration)
+    if uncertainty is not None:
+        scenario = scenario.with_changes(uncertainty=uncertainty)
     try:
         robot = load_robot(name)
         certificate = certify(design(robot, scenario))
     except AfsmcError as exc:
         return [
             MatrixRow(
-                name, "-", f"not designed: {exc}", np.full(1, np.nan), np.nan, np.nan, np.nan, False, False
+                name,
+                "-",
+                f"not designed: {exc}",
+                np.full(1, np.nan),
+                np.nan,
+                np.nan,
+                np.nan,
+                np.inf,
+                False,
+                False,
             )
         ]
     rows = []
@@ -85,7 +105,11 @@ def robot_rows(
             if result.t[-1] >= SETTLE
             else np.full(robot.nv, np.inf)
         )
-        bound = np.array([j.error_bounds.get(controller, np.inf) for j in certificate.joints])
+        bound = (
+            certificate.bounds[controller].total
+            if controller in certificate.bounds
+            else np.full(robot.nv, np.inf)
+        )
         ratios = [r for r in result.info.get("peak_torque_ratio", []) if r is not None]
         rows.append(
             MatrixRow(
@@ -96,8 +120,10 @@ def robot_rows(
                 iae=float(np.sum(metrics.iae)),
                 torque_ratio=float(max(ratios)) if ratios else float("nan"),
                 chattering=float(np.sum(metrics.reaching_chattering)),
-                certified=certificate.ok,
+                bound=float(np.max(bound)),
+                certified=certificate.verdict(controller),
                 within_bound=bool(np.all(late <= bound)),
+                failure=next(iter(certificate.failures(controller)), ""),
             )
         )
     return rows
@@ -108,11 +134,12 @@ def robot_matrix(
     controllers: Sequence[str] = CONTROLLERS,
     duration: float = DURATION,
     progress: Callable[[MatrixRow], None] | None = None,
+    uncertainty: UncertaintySet | None = None,
 ) -> list[MatrixRow]:
     """The rows of every robot (all of ``afsmc robots`` by default)."""
     rows = []
     for name in names or robot_names():
-        for row in robot_rows(name, controllers, duration):
+        for row in robot_rows(name, controllers, duration, uncertainty):
             rows.append(row)
             if progress is not None:
                 progress(row)
@@ -125,6 +152,7 @@ def format_matrix(rows: Sequence[MatrixRow]) -> str:
     head += [
         "peak |τ|/effort",
         "Σ chattering u_r [N·m/s]",
+        "bound [rad]",
         "certificate",
         "|e| ≤ bound",
         f"tracks (≤ {TOLERANCE:g})",
@@ -132,10 +160,10 @@ def format_matrix(rows: Sequence[MatrixRow]) -> str:
     lines = markdown_table(head)
     for r in rows:
         ratio = "no limits" if np.isnan(r.torque_ratio) else f"{r.torque_ratio:.2f}"
+        bound = "none" if not np.isfinite(r.bound) else f"{r.bound:.3g}"
         lines.append(
             f"| {r.robot} | {r.controller} | {r.status} | {np.max(r.late_error):.3g} | {r.iae:.3g} | "
-            f"{ratio} | "
-            f"{r.chattering:.3g} | {'✓' if r.certified else '✗'} | {'✓' if r.within_bound else '✗'} | "
-            f"{'✓' if r.tracks else '✗'} |"
+            f"{ratio} | {r.chattering:.3g} | {bound} | {'✓' if r.certified else '✗'} | "
+            f"{'✓' if r.within_bound else '✗'} | {'✓' if r.tracks else '✗'} |"
         )
     return "\n".join(lines)

@@ -94,15 +94,23 @@ class UncertaintySet:
 
     def __post_init__(self) -> None:
         if self.payload is not None:
-            object.__setattr__(self, "payload", number_range("uncertainty.payload", self.payload, minimum=0.0))
-        limits = {"payload_share": (0.0, 1.0), "mass_scale": (0.0, MAX_SCALE), "inertia_scale": (0.0, MAX_SCALE)}
+            object.__setattr__(
+                self, "payload", number_range("uncertainty.payload", self.payload, minimum=0.0)
+            )
+        limits = {
+            "payload_share": (0.0, 1.0),
+            "mass_scale": (0.0, MAX_SCALE),
+            "inertia_scale": (0.0, MAX_SCALE),
+        }
         limits |= {"friction_scale": (0.0, MAX_SCALE), "disturbance_scale": (0.0, MAX_SCALE)}
         for name, (low, high) in limits.items():
             value = number_range(f"uncertainty.{name}", getattr(self, name), minimum=low, maximum=high)
             object.__setattr__(self, name, value)
         for name in ("mass_scale", "inertia_scale"):
             if getattr(self, name)[0] <= 0.0:
-                raise InvalidParameterError(f"uncertainty.{name}", getattr(self, name), "[low, high] with low > 0")
+                raise InvalidParameterError(
+                    f"uncertainty.{name}", getattr(self, name), "[low, high] with low > 0"
+                )
         if self.disturbance_shift is not None:
             shift = number_range("uncertainty.disturbance_shift", self.disturbance_shift, minimum=0.0)
             object.__setattr__(self, "disturbance_shift", shift)

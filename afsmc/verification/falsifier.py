@@ -33,7 +33,14 @@ from afsmc.experiments.campaign.storage import open_store
 from afsmc.experiments.campaign.sweep import open_results
 from afsmc.model.uncertainty_set import StatedSet
 from afsmc.simulation.result import SimulationResult
-from afsmc.verification.runs import FalsifySetup, columns, failed_trial, nominal_design, run_trials, simulate_trial
+from afsmc.verification.runs import (
+    FalsifySetup,
+    columns,
+    failed_trial,
+    nominal_design,
+    run_trials,
+    simulate_trial,
+)
 from afsmc.verification.trials import (
     CONTINUOUS,
     Trial,
@@ -199,7 +206,9 @@ def _search(
         value = _objective(row)
         if value is not None:
             params = {k: float(row[k]) if k != "delay" else int(row[k]) for k in distributions}
-            study.add_trial(optuna.trial.create_trial(params=params, distributions=distributions, value=value))
+            study.add_trial(
+                optuna.trial.create_trial(params=params, distributions=distributions, value=value)
+            )
     rng = np.random.default_rng([plan.setup.seed, 2])
     fixed = {k: v[0] for k, v in ranges(plan.stated).items() if k not in box}
     first = len(plan.trials)
@@ -210,7 +219,9 @@ def _search(
         trials = []
         for r, ask in zip(batch, asked, strict=True):
             values = {k: ask.params.get(k, fixed.get(k, 0.0)) for k in CONTINUOUS}
-            trials.append(trial(r, "search", values, int(rng.integers(2**31)), int(ask.params.get("delay", low_delay))))
+            trials.append(
+                trial(r, "search", values, int(rng.integers(2**31)), int(ask.params.get("delay", low_delay)))
+            )
         run(trials)
         recorded = {int(row["run"]): row for row in store.read().rows() if int(row["run"]) in set(batch)}
         for r, ask in zip(batch, asked, strict=True):
@@ -252,7 +263,9 @@ def replay(folder: str | Path, run: int) -> tuple[SimulationResult, Trial, Falsi
         raise ResultStoreError(str(store.path), "holds no falsifier results")
     row = store.read().row_of_run(run)
     if row is None:
-        raise InvalidParameterError("--replay", run, f"a run recorded in {store.path} (0 to {meta['runs'] - 1})")
+        raise InvalidParameterError(
+            "--replay", run, f"a run recorded in {store.path} (0 to {meta['runs'] - 1})"
+        )
     raw = dict(meta["setup"])
     raw["joints"] = None if raw["joints"] is None else tuple(raw["joints"])
     raw["bound"] = tuple(raw["bound"])

@@ -52,7 +52,9 @@ def findings(table: ResultTable, joints: tuple[str, ...], bound: tuple[float, ..
             out.append(JointFinding(name, bound[j], float("nan"), -1, ""))
             continue
         k = int(np.argmax(errors))
-        out.append(JointFinding(name, bound[j], float(errors[k]), int(table["run"][k]), str(table["phase"][k])))
+        out.append(
+            JointFinding(name, bound[j], float(errors[k]), int(table["run"][k]), str(table["phase"][k]))
+        )
     return out
 
 

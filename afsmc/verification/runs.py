@@ -75,7 +75,9 @@ def nominal_design(setup: FalsifySetup) -> Design:
     """The design every trial runs, made once per worker thread."""
     cache: dict[str, Design] = _local.__dict__.setdefault("designs", {})
     key = json.dumps(
-        [setup.scenario_table, setup.robot, setup.joints, setup.control_dt, setup.loop], sort_keys=True, default=str
+        [setup.scenario_table, setup.robot, setup.joints, setup.control_dt, setup.loop],
+        sort_keys=True,
+        default=str,
     )
     if key not in cache:
         robot = cached_robot(setup.robot, setup.joints)
@@ -107,7 +109,9 @@ def simulate_trial(setup: FalsifySetup, trial: Trial) -> SimulationResult:
     case = trial.plant
     scenario = plan.scenario.with_changes(mismatch=case.mismatch, actuators=Actuators(lag=trial.actuator_lag))
     friction = replace(plan.stated_friction, scale=case.friction_scale)
-    disturbance = replace(plan.stated_disturbance, scale=case.disturbance_scale, shift=trial.disturbance_shift)
+    disturbance = replace(
+        plan.stated_disturbance, scale=case.disturbance_scale, shift=trial.disturbance_shift
+    )
     plant = build_plant(scenario, replace(plan, friction=friction, disturbance=disturbance))
     return simulate(
         build_controller(setup.controller, plan),

@@ -97,14 +97,16 @@ def ranges(stated: StatedSet) -> dict[str, tuple[float, float]]:
 
 def trial(run: int, phase: str, values: dict[str, float], seed: int, delay: int) -> Trial:
     """A trial from its continuous values, noise seed and delay."""
-    return Trial(run, phase, **{k: float(values[k]) for k in CONTINUOUS}, noise_seed=int(seed), delay=int(delay))
+    return Trial(
+        run, phase, **{k: float(values[k]) for k in CONTINUOUS}, noise_seed=int(seed), delay=int(delay)
+    )
 
 
 def corner_trials(stated: StatedSet, seed: int, budget: int) -> list[Trial]:
     """The corners of the plant's box (at most ``budget``), each with a random shift, noise and lag."""
     rng = np.random.default_rng([seed, 0])
     box = ranges(stated)
-    out = []
+    out: list[Trial] = []
     for case in stated.corners()[:budget]:
         values = {name: getattr(case, name) for name in ("mass_scale", "inertia_scale", "payload")}
         values |= {"friction_scale": case.friction_scale, "disturbance_scale": case.disturbance_scale}
@@ -120,7 +122,7 @@ def random_trials(stated: StatedSet, seed: int, start: int, count: int) -> list[
     """``count`` points drawn uniformly over the set, numbered from ``start``."""
     rng = np.random.default_rng([seed, 1])
     box = ranges(stated)
-    out = []
+    out: list[Trial] = []
     for i in range(count):
         values = {name: rng.uniform(*box[name]) for name in CONTINUOUS}
         delay = int(rng.integers(stated.delay[0], stated.delay[1] + 1))

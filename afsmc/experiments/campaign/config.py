@@ -39,8 +39,8 @@ from afsmc.experiments.campaign.tuning_space import TUNABLE, SearchRange, Tuning
 from afsmc.experiments.campaign.uncertain_tables import uncertain_from_tables
 from afsmc.experiments.runner import COMPARED, CONTROLLERS
 
-TABLES = ("campaign", "scenario", "uncertainty", "simulation", "loop", "uncertain", "execution", "output")
-TABLES += ("tuning",)
+TABLES: tuple[str, ...] = ("campaign", "scenario", "uncertainty", "simulation", "loop", "uncertain")
+TABLES += ("execution", "output", "tuning")
 CAMPAIGN_KEYS = ("name", "controllers", "samples", "seed")
 SIMULATION_KEYS = ("robot", "joints", "dt", "control_dt", "integrator")
 EXECUTION_KEYS = ("scheduler", "workers", "batch_size", "timeout")

@@ -76,7 +76,9 @@ def with_uncertainty(source: str, scenario: Mapping[str, Any], uncertainty: Any)
     if uncertainty is None:
         return table
     if "uncertainty" in table:
-        raise ConfigError(source, "uncertainty", "is given twice: as [uncertainty] and as scenario.uncertainty")
+        raise ConfigError(
+            source, "uncertainty", "is given twice: as [uncertainty] and as scenario.uncertainty"
+        )
     table["uncertainty"] = uncertainty
     return table
 
