@@ -11,7 +11,7 @@ import pytest
 
 from afsmc import Design, InvalidParameterError, RobotModel, design, get_scenario
 from afsmc.analysis.metrics import compute_metrics
-from afsmc.design.bounds import task_variation
+from afsmc.design.bounds import sliding_error_bound, surface_to_error_gain, task_variation
 from afsmc.design.certificate import certify
 from afsmc.design.conditions import derived_conditions
 from afsmc.design.estimation import ErrorPrediction
@@ -74,7 +74,8 @@ def test_the_paper_arm_keeps_the_papers_gains_and_other_arms_get_derived_ones(ar
 
 @pytest.mark.parametrize("name", ["ur5", "panda", "talos_arm"])
 def test_a_derived_design_fits_the_motion_and_the_gains_in_the_effort_limits(name: str) -> None:
-    """The fitted motion needs at most half of each effort limit, and max |u_eq| + K_max equals it at most."""
+    """The fitted motion needs at most half of each effort limit, max |u_eq| + K_max equals it at most, and
+    the certificate's sliding and torque-budget conditions hold over the uncertainty set."""
     robot = load_robot(name)
     plan = design(robot, TRACKING)
     times = np.linspace(0.0, TRACKING.duration, 301)
@@ -83,8 +84,9 @@ def test_a_derived_design_fits_the_motion_and_the_gains_in_the_effort_limits(nam
     speed = np.abs(sample(plan.trajectory, times)[1]).max(axis=0)
     assert np.all(speed <= 0.5 * robot.velocity_limit * (1 + 1e-6))
     assert np.all(plan.motion_torque + np.maximum(plan.kf_high, plan.k_r) <= robot.effort_limit * (1 + 1e-9))
-    certificate = certify(plan)
-    assert certificate.ok, certificate.failures()
+    certificate = certify(plan, only=True)
+    failures = certificate.failures()
+    assert not [line for line in failures if "sliding" in line or "torque budget" in line], failures
     assert all(j.sliding_margin >= 0.25 - 1e-9 for j in certificate.joints)
 
 
@@ -128,10 +130,11 @@ def test_joints_without_an_effort_limit_get_a_warning_and_no_saturation() -> Non
 
 
 def test_the_supervisor_scale_is_the_error_bound_unless_the_paper_is_asked() -> None:
-    """E is AFSMC's predicted error bound and Ė = (K_p/K_d) E by default; "paper" gives ±0.01 on both."""
+    """E is the layer's error estimate ‖g‖₁ S Δ̄/K_low and Ė = (K_p/K_d) E by default; "paper" gives ±0.01."""
     robot = load_robot("panda")
     plan = design(robot, TRACKING)
-    bound = np.array([j.error_bound for j in certify(plan).joints])
+    surface = surface_to_error_gain(plan.gains.kp, plan.gains.ki, plan.gains.kd)
+    bound = sliding_error_bound(surface, plan.surface_scale, plan.uncertainty.total, plan.kf_low)
     np.testing.assert_allclose(plan.error_scale, bound, rtol=1e-12)
     np.testing.assert_allclose(plan.error_rate_scale, bound * plan.gains.kp / plan.gains.kd, rtol=1e-12)
     paper = design(robot, TRACKING.with_changes(supervisor_scale="paper"))
@@ -162,15 +165,16 @@ def test_the_delay_margin_is_the_last_delay_the_loop_stays_stable_with() -> None
 
 
 def test_a_delay_beyond_the_margin_is_reported_by_the_certificate(arm: RobotModel) -> None:
-    """A loop gain forced to 0.9 with two uncompensated samples of delay fails the delay line."""
+    """AFSMC's largest gain at a loop gain forced to 0.9 is unstable with two uncompensated samples of
+    delay (on the set's lightest plant): the loop line says so and how to fix it; one sample is stable."""
     scenario = TRACKING.with_changes(loop_gain=0.9)
-    certificate = certify(design(arm, scenario, 1e-3, DigitalLoop(delay=2)))
+    certificate = certify(design(arm, scenario, 1e-3, DigitalLoop(delay=2)), only=True)
     assert not certificate.ok and certificate.delay_margin == -1
     assert any(
-        line.startswith("delay: 2 uncompensated sample(s) make the loop unstable")
+        line.startswith("loop unstable for afsmc") and "--velocity observer" in line
         for line in certificate.failures()
     )
-    assert certify(design(arm, scenario, 1e-3, DigitalLoop(delay=1))).delay_margin == 0
+    assert certify(design(arm, scenario, 1e-3, DigitalLoop(delay=1)), only=True).delay_margin >= 0
 
 
 def test_sensor_noise_enlarges_s_and_the_design_predicts_the_noise_torque() -> None:

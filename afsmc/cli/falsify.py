@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from pathlib import Path
 from typing import Any
 
@@ -74,19 +74,7 @@ def _setup(args: argparse.Namespace) -> Any:
     if not bound.bounded:
         print(f"afsmc: {args.controller} has no error bound to falsify: {bound.reason}", file=sys.stderr)
         return None, certificate
-    setup = FalsifySetup(
-        table,
-        robot,
-        joints,
-        dt,
-        control_dt,
-        "euler",
-        draft.loop,
-        args.controller,
-        tuple(float(x) for x in bound.total),
-        bound.settle_time,
-        args.search_seed,
-    )
+    setup = replace(draft, bound=tuple(float(x) for x in bound.total), settle_time=bound.settle_time)
     return setup, certificate
 
 

@@ -104,36 +104,25 @@ class SetDynamics:
         return [self.plan.robot.perturbed(m) for m in mismatches]
 
     @cached_property
+    def inverses(self) -> np.ndarray:
+        """B_p⁻¹ of every corner at every configuration of the motion and the start, [k, i, j]."""
+        return np.array([np.linalg.inv(p.mass_matrix(q)) for p in self.plants for q in self.configurations])
+
+    @property
     def inverse(self) -> np.ndarray:
         """max over the corners, the motion and the start of |(B_p⁻¹)_jk| [1/(kg·m²)]."""
-        return np.max(
-            [
-                np.abs(np.linalg.inv(plant.mass_matrix(q)))
-                for plant in self.plants
-                for q in self.configurations
-            ],
-            axis=0,
-        )
+        return np.asarray(np.max(np.abs(self.inverses), axis=0))
 
-    @cached_property
+    @property
     def smallest_diagonal(self) -> Vector:
-        """min over the corners and the motion of (B_p⁻¹)_jj."""
-        return np.min(
-            [
-                np.diag(np.linalg.inv(plant.mass_matrix(q)))
-                for plant in self.plants
-                for q in self.configurations
-            ],
-            axis=0,
-        )
+        """min over the corners, the motion and the start of (B_p⁻¹)_jj [1/(kg·m²)]."""
+        return np.asarray(np.min(np.diagonal(self.inverses, axis1=1, axis2=2), axis=0))
 
     @cached_property
-    def inertia_range(self) -> tuple[float, float]:
-        """(smallest, largest) eigenvalue of B_p over the corners, the motion and the start [kg·m²]."""
-        values = [
-            np.linalg.eigvalsh(plant.mass_matrix(q)) for plant in self.plants for q in self.configurations
-        ]
-        return float(np.min(values)), float(np.max(values))
+    def largest_inertia(self) -> float:
+        """The largest eigenvalue of B_p over the corners, the motion and the start [kg·m²]."""
+        values = [np.linalg.eigvalsh(p.mass_matrix(q))[-1] for p in self.plants for q in self.configurations]
+        return float(max(values))
 
     @cached_property
     def inertia(self) -> tuple[Vector, Vector]:

@@ -197,11 +197,6 @@ class LayerModel:
             "coulomb": case.friction_scale if jumps else 0.0,
         }
 
-    def motion_error(self, case: PlantCase, ratio: Vector) -> np.ndarray:
-        """e of one plant without its disturbance, for a layer S/K of ``ratio`` [sample, joint]."""
-        parts = self.part_errors(ratio)
-        return np.asarray(sum(w * parts[k] for k, w in self.weights(case).items()), dtype=float)
-
     def worst_motion_error(self, ratio: Vector, order: int = 0) -> Vector:
         """max over the set's corners and the late samples of |e| (or of its ``order``-th time
         derivative; the second leaves out the friction's brief pulses at reversals) without the

@@ -12,7 +12,6 @@
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable
 from dataclasses import replace
 
@@ -40,21 +39,6 @@ SUPERVISOR_SLACK = 1.05
 def computed_torque_gains(plan: Design) -> SurfaceGains:
     """The PID gains the computed-torque controller is built with (``CONTROLLER_BUILDERS``)."""
     return plan.tracking().gains
-
-
-def rate_ratio(gains: SurfaceGains) -> Vector:
-    """‖p G‖₁ / ‖G‖₁ per joint [1/s]: how much faster ė can move than e, at worst."""
-    return np.array([_rate_ratio(a, b, c) for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)])
-
-
-@functools.lru_cache(maxsize=256)  # a pure function of three numbers
-def _rate_ratio(kp: float, ki: float, kd: float) -> float:
-    r1, r2 = np.roots([kd, kp, ki]).astype(complex)
-    t = np.linspace(0.0, 40.0 / min(-r1.real, -r2.real), 40001)
-    g = impulse_response(1, kp, ki, kd, t) / kd
-    h0 = impulse_response(0, kp, ki, kd, t) / kd
-    smooth = np.trapezoid(np.abs(kp * g + ki * h0), t) / kd
-    return float((1.0 / kd + smooth) / np.trapezoid(np.abs(g), t))
 
 
 def law_slope(plan: Design) -> float:
@@ -89,7 +73,7 @@ def _transient(dyn: SetDynamics, layer: Vector, low: Vector, high: Vector) -> tu
     margin = float(np.min(low - plan.uncertainty.total))
     if margin <= 0.0:
         return decay, "reaching from the start is not proven: a gain at or below Δ̄"
-    largest = dyn.inertia_range[1]
+    largest = dyn.largest_inertia
     w0 = np.where(outside, s0, 0.0) / gains.kd
     energy = 0.5 * largest * float(w0 @ w0)
     reach = np.sqrt(2.0 * energy * largest) / margin

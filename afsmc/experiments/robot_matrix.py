@@ -46,7 +46,8 @@ class MatrixRow:
         chattering: Σ chattering of u_r over joints [N·m/s].
         bound: The certificate's largest bound over the joints [rad] (inf: none).
         certified: The certificate says the controller will track (every condition and bound).
-        within_bound: The measured late error is under the certificate's bound on every joint.
+        within_bound: The measured late error is under the certificate's bound on every joint
+            (``None``: the controller has no bound).
         failure: The certificate's first failed line for the controller ("" when it holds).
     """
 
@@ -59,7 +60,7 @@ class MatrixRow:
     chattering: float
     bound: float
     certified: bool
-    within_bound: bool
+    within_bound: bool | None
     failure: str = ""
 
     @property
@@ -122,7 +123,7 @@ def robot_rows(
                 chattering=float(np.sum(metrics.reaching_chattering)),
                 bound=float(np.max(bound)),
                 certified=certificate.verdict(controller),
-                within_bound=bool(np.all(late <= bound)),
+                within_bound=bool(np.all(late <= bound)) if np.all(np.isfinite(bound)) else None,
                 failure=next(iter(certificate.failures(controller)), ""),
             )
         )
@@ -161,9 +162,10 @@ def format_matrix(rows: Sequence[MatrixRow]) -> str:
     for r in rows:
         ratio = "no limits" if np.isnan(r.torque_ratio) else f"{r.torque_ratio:.2f}"
         bound = "none" if not np.isfinite(r.bound) else f"{r.bound:.3g}"
+        within = "-" if r.within_bound is None else "✓" if r.within_bound else "✗"
         lines.append(
             f"| {r.robot} | {r.controller} | {r.status} | {np.max(r.late_error):.3g} | {r.iae:.3g} | "
             f"{ratio} | {r.chattering:.3g} | {bound} | {'✓' if r.certified else '✗'} | "
-            f"{'✓' if r.within_bound else '✗'} | {'✓' if r.tracks else '✗'} |"
+            f"{within} | {'✓' if r.tracks else '✗'} |"
         )
     return "\n".join(lines)

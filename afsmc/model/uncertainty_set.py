@@ -26,8 +26,6 @@ import itertools
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
-import numpy as np
-
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import integer, non_negative_float, number_range
 from afsmc.model.actuators import Actuators
@@ -230,11 +228,6 @@ class StatedSet:
         """
         return self.mass_scale[0] * min(1.0, self.inertia_scale[0])
 
-    def contains(self, case: PlantCase, shift: float = 0.0) -> bool:
-        """True when a plant (and a disturbance shift [s]) lies in the set."""
-        inside = all(low <= getattr(case, name) <= high for name, (low, high) in self._ranges().items())
-        return inside and self.disturbance_shift[0] <= shift <= self.disturbance_shift[1]
-
     def outside(self, case: PlantCase, shift: float = 0.0) -> list[str]:
         """The entries of a plant (and a disturbance shift) that leave the set, as ``name value``."""
         values = {name: getattr(case, name) for name in CORNER_ENTRIES} | {"disturbance_shift": shift}
@@ -291,8 +284,3 @@ def plant_case(mismatch: ModelMismatch, friction_scale: float, disturbance_scale
     return PlantCase(
         mismatch.mass_scale, mismatch.inertia_scale, mismatch.payload, friction_scale, disturbance_scale
     )
-
-
-def vertices(values: Range) -> np.ndarray:
-    """The distinct ends of a range, as an array."""
-    return np.unique(np.asarray(values, dtype=float))

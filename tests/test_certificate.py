@@ -1,0 +1,104 @@
+"""The certificate's ``ok`` means the arm will track: it is refused where a run of the set fails, and
+given where the old rule refused a design that tracks."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from afsmc.cli import main
+from afsmc.design.certificate import certify
+from afsmc.design.loop_stability import delay_margin
+from afsmc.design.paper import get_scenario
+from afsmc.design.sizing import design
+from afsmc.experiments.runner import run_scenario
+from afsmc.model.digital_loop import DigitalLoop
+from afsmc.model.registry import load_robot
+from afsmc.model.robot import RobotModel
+
+SHORT = get_scenario("tracking").with_changes(duration=1.0)
+#: The noisy loop of the issue: σ_q = 1e-3 rad, σ_q̇ = 0.1 rad/s, one sample of delay.
+NOISY = DigitalLoop(noise_q=1e-3, noise_dq=0.1, delay=1)
+
+
+def _late(result: object, settle: float) -> np.ndarray:
+    e = np.asarray(result.e)  # type: ignore[attr-defined]
+    t = np.asarray(result.t)  # type: ignore[attr-defined]
+    return np.asarray(np.abs(e[t >= settle]).max(axis=0))
+
+
+def test_the_noisy_ur5_is_refused_with_a_reason_and_its_run_does_not_track() -> None:
+    """ur5 with σ_q = 1e-3, σ_q̇ = 0.1 and a one-sample delay: ok is False, the line names a joint and a
+    fix, and the run indeed leaves the 0.01 rad tolerance."""
+    robot = load_robot("ur5")
+    certificate = certify(design(robot, SHORT, 1e-3, NOISY), only=True)
+    assert not certificate.ok
+    line = certificate.failures()[0]
+    assert any(name in line for name in robot.joint_names) and "observer" in line
+    result = run_scenario(SHORT, "afsmc", robot, control_dt=1e-3, digital_loop=NOISY)
+    assert np.max(_late(result, 0.5)) > certificate.tolerance
+
+
+def test_a_supervisor_range_the_old_rule_refused_is_certified_because_it_tracks() -> None:
+    """Planar arm, supervisor range (100, 7500): the old sliding rule took K_low = 100 < 1.25 Δ̄; the
+    supervisor never goes there while the error stays within the bound, so the certificate (to 0.02
+    rad) holds, and the run tracks within the bound."""
+    arm = RobotModel.planar_arm()
+    scenario = SHORT.with_changes(kf_range=(100.0, 7500.0))
+    plan = design(arm, scenario)
+    certificate = certify(plan, tolerance=0.02, only=True)
+    assert plan.kf_low[0] < 1.25 * plan.uncertainty.total[0]
+    assert certificate.ok, certificate.failures()
+    assert np.all(certificate.bounds["afsmc"].gain_range[0] > 1.25 * plan.uncertainty.total)
+    late = _late(run_scenario(scenario, "afsmc", arm), 0.5)
+    assert np.all(late <= certificate.bounds["afsmc"].total)
+
+
+def test_a_loop_gain_the_old_delay_rule_refused_is_certified_because_it_tracks() -> None:
+    """ur5, loop gain 0.7 with two samples of delay: the old rule (at the largest gain, nominal plant)
+    said unstable; FSMC's own gain on the set's lightest plant is stable, and its run tracks."""
+    robot = load_robot("ur5")
+    scenario = SHORT.with_changes(loop_gain=0.7)
+    loop = DigitalLoop(delay=2)
+    plan = design(robot, scenario, 1e-4, loop)
+    assert delay_margin(plan.loop_gain, plan.delay) == -1
+    certificate = certify(plan, "fsmc", only=True)
+    assert certificate.ok, certificate.failures()
+    late = _late(run_scenario(scenario, "fsmc", robot, digital_loop=loop), 0.5)
+    assert np.all(late <= certificate.bounds["fsmc"].total)
+
+
+def test_every_controller_named_has_a_bound_or_a_reason(tmp_path: Path) -> None:
+    """The JSON never puts a controller's ok beside a missing bound: each has a bound, or a reason
+    and ok false; every failure line names a joint or the loop."""
+    out = tmp_path / "cert.json"
+    main(["design", "--robot", "ur5", "--duration", "0.6", "--json", str(out)])
+    data = json.loads(out.read_text())
+    assert data["uncertainty"]["units"]["payload"] == "kg"
+    for name, entry in data["controllers"].items():
+        assert ("bound" in entry) != ("reason" in entry), name
+        if "reason" in entry:
+            assert entry["ok"] is False
+        else:
+            assert all(np.isfinite(entry["bound"]))
+        for line in entry["failures"]:
+            assert line.startswith(("joint ", "loop ", "no error bound")), line
+
+
+def test_a_run_prints_the_failed_certificate_and_records_it(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`afsmc run` on a design that fails its certificate prints one warning line naming the joint and
+    the condition, and the run's JSON carries the verdict, the bound and the set."""
+    argv = ["run", "--duration", "0.3", "--out", str(tmp_path), "--quiet"]
+    argv += ["--uncertainty", "payload_share=0,1"]
+    main(argv)
+    err = capsys.readouterr().err
+    warnings = [line for line in err.splitlines() if "certificate of afsmc fails" in line]
+    assert len(warnings) == 1 and "joint" in warnings[0]
+    record = json.loads((tmp_path / "tracking_afsmc.json").read_text())["certificate"]
+    assert record["ok"] is False and record["uncertainty"]["payload_share"] == [0.0, 1.0]
+    assert record["failures"] and "settle_time" in record

@@ -1,0 +1,95 @@
+"""The falsifier: a small search of the set finds no run past the bound; a plant past the set's edge is."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from afsmc.cli import main
+from afsmc.design.certificate import certify
+from afsmc.experiments.campaign.errors import ResultStoreError
+from afsmc.experiments.campaign.settings import ExecutionSettings
+from afsmc.verification.falsifier import falsify, plan_search, replay
+from afsmc.verification.report import broken_runs, findings
+from afsmc.verification.runs import FalsifySetup, late_error, nominal_design, simulate_trial
+from afsmc.verification.trials import Trial
+
+USER_ARM = str(Path(__file__).parent / "data" / "user_arm.urdf")
+#: A set with 4 corners (payload and disturbance), so a budget of 8 reaches the optimizer.
+SMALL_SET = {"mass_scale": [1.0, 1.0], "friction_scale": [1.0, 1.0]}
+ONE_WORKER = ExecutionSettings(workers=1, batch_size=2)
+
+
+def _setup(
+    robot: str, duration: float, uncertainty: dict[str, object], controller: str = "afsmc"
+) -> FalsifySetup:
+    """The setup of a search with the certificate's bound of ``controller``."""
+    table = {"base": "tracking", "duration": duration, "uncertainty": uncertainty}
+    draft = FalsifySetup(table, robot, None, 1e-4, 1e-4, "euler", {}, controller, (), 0.0)
+    bound = certify(nominal_design(draft), controller, only=True).bounds[controller]
+    assert bound.bounded, bound.reason
+    return FalsifySetup(
+        table, robot, None, 1e-4, 1e-4, "euler", {}, controller, tuple(bound.total), bound.settle_time
+    )
+
+
+@pytest.mark.parametrize("robot", ["planar_3dof", "ur5", USER_ARM])
+def test_no_plant_inside_the_set_breaks_the_bound(robot: str, tmp_path: Path) -> None:
+    """Corners, random points and the optimizer's proposals of the set all stay within AFSMC's bound."""
+    setup = _setup(robot, 0.6, SMALL_SET)
+    plan = plan_search(setup, 8)
+    outcome = falsify(plan, tmp_path, execution=ONE_WORKER, progress=None)
+    table = outcome.table
+    assert len(table) == 8 and set(table["phase"]) == {"corner", "random", "search"}
+    assert broken_runs(table) == [], table["worst_ratio"]
+    worst = findings(table, plan.joints, setup.bound)
+    assert all(0.0 < f.worst <= f.bound for f in worst)
+
+
+def test_a_plant_past_the_edge_of_the_set_breaks_the_bound() -> None:
+    """ur5 certified for a payload up to 2 % of its mass (no disturbance): a plant at that payload stays
+    within the bound, one carrying twice it does not. The bound speaks for the set, not beyond it."""
+    setup = _setup("ur5", 0.6, {**SMALL_SET, "payload_share": [0.0, 0.02], "disturbance_scale": [0.0, 0.0]})
+    edge = nominal_design(setup).uncertainty_set.payload[1]
+
+    def ratio(payload: float) -> float:
+        trial = Trial(0, "edge", 1.0, 1.0, payload, 1.0, 0.0, 0.0, 1.0, 0, 0, 0.0)
+        error = late_error(simulate_trial(setup, trial), setup.settle_time, len(setup.bound))
+        return float(np.max(error / np.asarray(setup.bound)))
+
+    assert ratio(edge) <= 1.0 < ratio(2.0 * edge)
+
+
+def test_a_search_resumes_and_replays(tmp_path: Path) -> None:
+    """A finished search resumed runs nothing more, started again without --resume is refused, and a
+    replayed run gives the error its row recorded."""
+    setup = _setup("planar_3dof", 0.4, SMALL_SET)
+    plan = plan_search(setup, 5)
+    first = falsify(plan, tmp_path, execution=ONE_WORKER, progress=None)
+    again = falsify(plan, tmp_path, resume=True, execution=ONE_WORKER, progress=None)
+    assert first.ran == 5 and again.ran == 0 and len(again.table) == 5
+    with pytest.raises(ResultStoreError, match="--resume"):
+        falsify(plan, tmp_path, execution=ONE_WORKER, progress=None)
+    result, trial, replayed = replay(tmp_path, 3)
+    error = late_error(result, replayed.settle_time, len(replayed.bound))
+    row = again.table.row_of_run(3)
+    assert row is not None and trial.run == 3
+    np.testing.assert_allclose(error, [row[f"error_{j + 1}"] for j in range(3)], rtol=1e-12)
+
+
+def test_the_command_prints_the_worst_run_per_joint_and_a_replay_command(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`afsmc falsify` prints one row per joint with bound, worst and ratio, exits 0 when nothing broke,
+    and its replay command simulates the run again."""
+    out = tmp_path / "search"
+    argv = ["falsify", "--duration", "0.4", "--runs", "3", "--workers", "1", "--out", str(out), "--quiet"]
+    argv += [f"--uncertainty={k}={v[0]},{v[1]}" for k, v in SMALL_SET.items()]
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    assert "bound/worst" in text and "no run of 3 broke a bound" in text
+    assert all(f"joint{j}" in text for j in (1, 2, 3))
+    assert main(["falsify", "--out", str(out), "--replay", "0"]) == 0
+    assert (out / "replay" / "run0_afsmc.npz").exists() and (out / "falsify.json").exists()
