@@ -106,13 +106,14 @@ def test_written_files_honour_the_umask(tmp_path: Path) -> None:
 
 
 def test_compare_prints_one_progress_line_per_run_unless_quiet(capsys: pytest.CaptureFixture[str]) -> None:
-    """compare names each finished run on stderr with the count, like sweep's bar; --quiet prints none."""
+    """compare names each finished run on stderr with the count, like sweep's bar; --quiet prints none
+    (the certificate's warnings aside)."""
     assert main(["compare", *SHORT]) == 0
-    lines = capsys.readouterr().err.splitlines()
+    lines = [line for line in capsys.readouterr().err.splitlines() if not line.startswith("afsmc: warning:")]
     assert [line.split(" | ")[1] for line in lines] == [f"tracking: {c} ok" for c in ("smc", "fsmc", "afsmc")]
     assert lines[-1].startswith("compare [") and "3/3 runs" in lines[-1]
     assert main(["compare", *SHORT, "--quiet"]) == 0
-    assert capsys.readouterr().err == ""
+    assert all(line.startswith("afsmc: warning:") for line in capsys.readouterr().err.splitlines())
 
 
 def test_a_long_run_shows_a_heartbeat_and_its_end() -> None:

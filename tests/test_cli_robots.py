@@ -139,9 +139,10 @@ def test_compare_ur5_json_has_the_planar_arm_shape(compare_json: tuple[Json, Jso
     """The ur5 JSON has the same keys, at every level, as the planar arm's; only list lengths differ."""
     ur5, planar = compare_json
     assert ur5.keys() == planar.keys()
-    assert {k: v for k, v in ur5.items() if k != "controllers"} == {
-        k: v for k, v in planar.items() if k != "controllers"
+    assert {k: v for k, v in ur5.items() if k not in ("controllers", "certificates")} == {
+        k: v for k, v in planar.items() if k not in ("controllers", "certificates")
     }
+    assert ur5["certificates"].keys() == planar["certificates"].keys()
     assert ur5["controllers"].keys() == planar["controllers"].keys()
     for name, entry in ur5["controllers"].items():
         assert entry.keys() == planar["controllers"][name].keys()

@@ -86,7 +86,8 @@ def test_run_with_meshcat_missing_warns_in_one_line_and_completes(
     monkeypatch.setitem(sys.modules, "meshcat", None)
     assert main([*RUN, "--meshcat", "--out", str(tmp_path)]) == 0
     err = capsys.readouterr().err
-    assert err.count("afsmc: warning:") == 1 and "pip install meshcat" in err
+    viewer = [line for line in err.splitlines() if "Meshcat" in line]
+    assert len(viewer) == 1 and viewer[0].startswith("afsmc: warning:") and "pip install meshcat" in err
     assert (tmp_path / "tracking_afsmc.npz").is_file()
 
 

@@ -13,7 +13,6 @@ from afsmc.design.sizing import design
 from afsmc.design.torque_set import torque_basis
 from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.preset_files import read_preset
-from afsmc.model.actuators import Actuators
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
@@ -27,7 +26,7 @@ def arm() -> RobotModel:
 
 def test_the_default_set_is_a_tenth_of_the_arms_mass_and_masses_within_ten_percent(arm: RobotModel) -> None:
     """By default the payload goes up to 10 % of the moving links' mass, the masses ±10 %."""
-    stated = UncertaintySet().resolve(arm, 4.0, None, Actuators())
+    stated = UncertaintySet().resolve(arm, 4.0, None)
     assert arm_mass(arm) == pytest.approx(45.0)
     assert stated.payload == pytest.approx((0.0, 4.5))
     assert stated.mass_scale == (0.9, 1.1)
@@ -38,7 +37,7 @@ def test_the_default_set_is_a_tenth_of_the_arms_mass_and_masses_within_ten_perce
 
 def test_the_corners_are_every_vertex_of_the_plant_box_once(arm: RobotModel) -> None:
     """Mass, payload, friction and disturbance ranges give 2⁴ corners; a fixed entry adds none."""
-    corners = UncertaintySet().resolve(arm, 4.0, None, Actuators()).corners()
+    corners = UncertaintySet().resolve(arm, 4.0, None).corners()
     assert len(corners) == 16
     assert {c.payload for c in corners} == {0.0, 4.5}
     assert {c.inertia_scale for c in corners} == {1.0}
@@ -47,7 +46,7 @@ def test_the_corners_are_every_vertex_of_the_plant_box_once(arm: RobotModel) -> 
 def test_the_record_gives_every_range_with_its_unit(arm: RobotModel) -> None:
     """The certificate's record holds each entry as [low, high] (or a largest value) beside its unit."""
     loop = DigitalLoop(noise_q=1e-5, delay=1)
-    record = UncertaintySet(noise_q=2e-5, delay=2).resolve(arm, 4.0, loop, Actuators()).record()
+    record = UncertaintySet(noise_q=2e-5, delay=2).resolve(arm, 4.0, loop).record()
     assert record["payload"] == pytest.approx([0.0, 4.5]) and record["units"]["payload"] == "kg"
     assert record["noise_q"] == 2e-5 and record["units"]["noise_q"] == "rad"
     assert record["delay"] == [1, 2] and record["units"]["delay"] == "control periods"
@@ -59,7 +58,7 @@ def test_the_inverse_dynamics_of_a_corner_is_the_combination_of_the_basis(arm: R
     plan = design(arm, get_scenario("tracking").with_changes(duration=1.0))
     times = np.linspace(0.0, 1.0, 11)
     basis = torque_basis(arm, plan.trajectory, times, plan.stated_friction, plan.stated_disturbance)
-    case = UncertaintySet(inertia_scale=(0.8, 1.3)).resolve(arm, 1.0, None, Actuators()).corners()[-1]
+    case = UncertaintySet(inertia_scale=(0.8, 1.3)).resolve(arm, 1.0, None).corners()[-1]
     plant = arm.perturbed(case.mismatch)
     q, dq, ddq = sample(plan.trajectory, times)
     direct = np.array(
@@ -81,7 +80,7 @@ def test_bad_ranges_are_refused_naming_the_entry() -> None:
 def test_a_set_cannot_promise_less_delay_than_the_loop_has(arm: RobotModel) -> None:
     """The design predicts the loop's delay; a set whose largest delay is below it is refused."""
     with pytest.raises(InvalidParameterError, match=r"uncertainty\.delay"):
-        UncertaintySet(delay=0).resolve(arm, 1.0, DigitalLoop(delay=2), Actuators())
+        UncertaintySet(delay=0).resolve(arm, 1.0, DigitalLoop(delay=2))
 
 
 def test_the_flags_change_the_entries_they_name() -> None:

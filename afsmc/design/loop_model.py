@@ -21,12 +21,15 @@ sines and steps at a grid of times), so a plant's error is their combination.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from afsmc.core.types import Vector
 from afsmc.design.layer_model import sliding_extremes
 from afsmc.design.sizing import Design
 from afsmc.design.torque_set import TorqueBasis, torque_basis
+from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.observer import error_dynamics, observer_matrices
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
@@ -82,51 +85,21 @@ class LoopModel:
 
     def _run(self, plants: list[tuple[float, float, float]]) -> list[dict[str, np.ndarray]]:
         """The loop's error for each input of each inertial corner, [sample, joint] each."""
-        from afsmc.model.mismatch import ModelMismatch
-
-        plan, robot, gains = self.plan, self.plan.robot, self.plan.gains
+        robot = self.plan.robot
         inputs = [self._inputs(case) for case in plants]
         names = inputs[0][1]
         torque = np.array([t for t, _ in inputs])  # [corner, lane, sample, joint]
         model, model_inverse = self._inertias([robot])
-        _, inverse = self._inertias(
-            [robot.perturbed(ModelMismatch(a, m, inertia_scale=b)) for a, b, m in plants]
-        )
+        _, inverse = self._inertias([robot.perturbed(_mismatch(case)) for case in plants])
         corners, lanes, count, n = torque.shape
-        observer = plan.loop.velocity == "observer"
-        delay = 0 if plan.compensated else plan.uncertainty_set.delay[1]
-        widths = np.broadcast_to(np.asarray(plan.loop.observer_bandwidth or 1.0, dtype=float), (n,))
-        transition = np.array([error_dynamics(self.period, float(w)) for w in widths]) if observer else None
-        ahead = np.linalg.matrix_power(observer_matrices(self.period)[0], plan.delay)[:2]
-        kick = np.array([0.0, 0.0, 1.0, 1.0 / self.period])
-        shape = (corners, lanes, n)
-        e, v, integral, last_d, last_change = (np.zeros(shape) for _ in range(5))
-        eps = np.zeros((*shape, 4))
-        queue = [np.zeros(shape) for _ in range(delay)]
-        estimates = [np.zeros((*shape, 2)) for _ in range(plan.delay)]
+        step = LoopStep(self.plan, self.slope)
+        state = step.zero((corners, lanes, n))
         out = np.empty((corners, lanes, count, n))
-        h = self.period
         for k in range(count):
-            out[:, :, k] = e
-            e_hat, v_hat = e, v
-            if transition is not None:  # the state handed over was predicted from the estimate d periods ago
-                handed = (eps @ ahead.T) if not plan.delay else estimates.pop(0)
-                estimates.append(eps @ ahead.T)
-                e_hat, v_hat = e + handed[..., 0], v + handed[..., 1]
-            integral += h * e_hat
-            u = self.slope * (gains.kp * e_hat + gains.ki * integral + gains.kd * v_hat)
-            if delay:
-                queue.append(u)
-                u = queue.pop(0)
-            feedback = (gains.kp * v_hat + gains.ki * e_hat) / gains.kd
-            force = torque[:, :, k] - u - feedback @ model[0, k].T
-            acceleration = np.einsum("cij,clj->cli", inverse[:, k], force)
-            if transition is not None:
-                d = -acceleration - feedback - u @ model_inverse[0, k].T
-                change = d - last_d if k else np.zeros_like(d)
-                eps = np.einsum("jab,cljb->clja", transition, eps) + (change - last_change)[..., None] * kick
-                last_d, last_change = d, change
-            e, v = e + h * v + 0.5 * h * h * acceleration, v + h * acceleration
+            out[:, :, k] = state.e
+            step.advance(
+                state, torque[:, :, k], model[0, k], model_inverse[0, k], inverse[:, k, None], k == 0
+            )
         return [dict(zip(names, out[c], strict=True)) for c in range(corners)]
 
     def _inertias(self, robots: list[RobotModel]) -> tuple[np.ndarray, np.ndarray]:
@@ -208,3 +181,132 @@ def _delayed(signal: np.ndarray, samples: int) -> np.ndarray:
     if samples < signal.shape[0]:
         out[samples:] = signal[: signal.shape[0] - samples]
     return out
+
+
+def _mismatch(case: tuple[float, float, float]) -> ModelMismatch:
+    """The plant of an inertial corner (mass scale, inertia scale, payload)."""
+    return ModelMismatch(case[0], case[2], inertia_scale=case[1])
+
+
+@dataclass
+class LoopState:
+    """The sampled loop's state: errors, surface integral, observer error, what is delayed."""
+
+    e: np.ndarray
+    v: np.ndarray
+    integral: np.ndarray
+    last_d: np.ndarray
+    last_change: np.ndarray
+    eps: np.ndarray
+    queue: list[np.ndarray]
+    estimates: list[np.ndarray]
+
+    def pack(self) -> np.ndarray:
+        """Every state as one vector per lane, [lane, size]."""
+        parts = [self.e, self.v, self.integral, self.last_d, self.last_change, self.eps, *self.queue]
+        parts += self.estimates
+        lanes = self.e.shape[0]
+        return np.concatenate([p.reshape(lanes, -1) for p in parts], axis=1)
+
+
+class LoopStep:
+    """One control period of the linearized loop (module docstring), for a law of slope K/S."""
+
+    def __init__(self, plan: Design, slope: Vector) -> None:
+        n = plan.robot.nv
+        self.plan, self.slope, self.n = plan, np.asarray(slope, dtype=float), n
+        self.period = plan.control_dt
+        self.delay = 0 if plan.compensated else plan.uncertainty_set.delay[1]
+        self.transition = None
+        if plan.loop.velocity == "observer":
+            widths = np.broadcast_to(np.asarray(plan.loop.observer_bandwidth, dtype=float), (n,))
+            self.transition = np.array([error_dynamics(self.period, float(w)) for w in widths])
+        self.ahead = np.linalg.matrix_power(observer_matrices(self.period)[0], plan.delay)[:2]
+        self.kick = np.array([0.0, 0.0, 1.0, 1.0 / self.period])
+
+    def zero(self, shape: tuple[int, ...]) -> LoopState:
+        """The state at rest on the motion, for lanes of ``shape`` (the last axis the joints)."""
+        z = np.zeros
+        estimates = [z((*shape, 2)) for _ in range(self.plan.delay if self.transition is not None else 0)]
+        return LoopState(
+            z(shape), z(shape), z(shape), z(shape), z(shape), z((*shape, 4)),
+            [z(shape) for _ in range(self.delay)], estimates,
+        )  # fmt: skip
+
+    def size(self) -> int:
+        """Entries of the state of one lane."""
+        return int(self.zero((1, self.n)).pack().shape[1])
+
+    def advance(
+        self,
+        x: LoopState,
+        torque: np.ndarray,
+        model: np.ndarray,
+        model_inverse: np.ndarray,
+        inverse: np.ndarray,
+        first: bool = False,
+    ) -> None:
+        """One period in place: measure (the observer's estimate, predicted over the delay), control,
+        and the plant of inverse inertia ``inverse`` under ``torque``."""
+        gains, h = self.plan.gains, self.period
+        e_hat, v_hat = x.e, x.v
+        if self.transition is not None:  # the state handed over was predicted d periods ago
+            predicted = x.eps @ self.ahead.T
+            handed = x.estimates.pop(0) if x.estimates else predicted
+            if self.plan.delay:
+                x.estimates.append(predicted)
+            e_hat, v_hat = x.e + handed[..., 0], x.v + handed[..., 1]
+        x.integral = x.integral + h * e_hat
+        u = self.slope * (gains.kp * e_hat + gains.ki * x.integral + gains.kd * v_hat)
+        if self.delay:
+            x.queue.append(u)
+            u = x.queue.pop(0)
+        feedback = (gains.kp * v_hat + gains.ki * e_hat) / gains.kd
+        force = torque - u - feedback @ model.T
+        acceleration = np.einsum("...ij,...j->...i", inverse, force)
+        if self.transition is not None:
+            d = -acceleration - feedback - u @ model_inverse.T
+            change = 0.0 * d if first else d - x.last_d
+            x.eps = (
+                np.einsum("jab,...jb->...ja", self.transition, x.eps)
+                + (change - x.last_change)[..., None] * self.kick
+            )
+            x.last_d, x.last_change = d, change
+        x.e, x.v = x.e + h * x.v + 0.5 * h * h * acceleration, x.v + h * acceleration
+
+    def radius(self, model: np.ndarray, inverse: np.ndarray) -> float:
+        """Spectral radius of one period's map at a frozen configuration (model B, plant B_p⁻¹)."""
+        size = self.size()
+        basis = np.eye(size)
+        state = self.zero((size, self.n))
+        offset = 0
+        for name in ("e", "v", "integral", "last_d", "last_change"):
+            setattr(state, name, basis[:, offset : offset + self.n].copy())
+            offset += self.n
+        state.eps = basis[:, offset : offset + 4 * self.n].reshape(size, self.n, 4).copy()
+        offset += 4 * self.n
+        for i in range(len(state.queue)):
+            state.queue[i] = basis[:, offset : offset + self.n].copy()
+            offset += self.n
+        for i in range(len(state.estimates)):
+            state.estimates[i] = basis[:, offset : offset + 2 * self.n].reshape(size, self.n, 2).copy()
+            offset += 2 * self.n
+        self.advance(state, np.zeros((size, self.n)), model, np.linalg.inv(model), inverse)
+        return float(np.max(np.abs(np.linalg.eigvals(state.pack().T))))
+
+
+def loop_radius(plan: Design, slope: Vector, configurations: int = 9) -> tuple[float, ModelMismatch]:
+    """The largest spectral radius of the loop's one-period map over the set's inertial corners and
+    ``configurations`` samples of the motion, and the plant it is reached on."""
+    step = LoopStep(plan, slope)
+    robot, stated = plan.robot, plan.uncertainty_set
+    plants = dict.fromkeys(c.mismatch for c in stated.corners())
+    q = sample(plan.trajectory, np.linspace(0.0, plan.scenario.duration, configurations))[0]
+    worst, where = 0.0, ModelMismatch()
+    for mismatch in plants:
+        plant = robot.perturbed(mismatch)
+        for x in q:
+            radius = step.radius(robot.mass_matrix(x), np.linalg.inv(plant.mass_matrix(x)))
+            if radius > worst:
+                worst, where = radius, mismatch
+    return worst, where

@@ -187,7 +187,7 @@ def design(
     mode = design_mode(scenario, robot)
     loop = loop or DigitalLoop()
     targets = scenario.targets
-    stated = scenario.uncertainty.resolve(robot, scenario.duration, loop, scenario.actuators)
+    stated = scenario.uncertainty.resolve(robot, scenario.duration, loop)
 
     def limit_for(delay: int) -> float:
         return scenario.loop_gain or loop_gain_rule(delay, 1.0 - stated.lightest_inertia)

@@ -22,7 +22,7 @@ from afsmc.core.types import Vector
 from afsmc.design.bounds import acceleration_to_error_gain, impulse_response, surface_to_error_gain
 from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
 from afsmc.design.layer_model import SETTLE_FRACTION, convolve
-from afsmc.design.loop_model import LoopModel
+from afsmc.design.loop_model import LoopModel, loop_radius
 from afsmc.design.sizing import Design
 from afsmc.design.super_twisting import super_twisting_gains
 from afsmc.model.trajectories import sample
@@ -113,19 +113,32 @@ def _model_terms(
     return np.asarray(terms, dtype=float)
 
 
-def _layer_error(dyn: SetDynamics, middle: Vector) -> tuple[Callable[[int], Vector], bool]:
-    """The worst layer error (or its derivatives) of a layer S/K of ``middle``, and whether it is
-    the sampled loop's model (for runs of at most :data:`LOOP_STEPS` control periods that read
-    their velocity) or the quasi-static one of :class:`~afsmc.design.layer_model.LayerModel`."""
+def _layer_error(dyn: SetDynamics, middle: Vector, high: Vector) -> tuple[Callable[[int], Vector], bool, str]:
+    """The worst layer error (or its derivatives) of a layer S/K of ``middle``; whether it is the
+    sampled loop's model (for runs of at most :data:`LOOP_STEPS` control periods that read their
+    velocity or observe it) or the quasi-static one of
+    :class:`~afsmc.design.layer_model.LayerModel`; and why there is none (the sampled loop is
+    unstable on a plant of the set, at the layer's slope or at the largest gain ``high``)."""
     plan = dyn.plan
     short = round(plan.scenario.duration / plan.control_dt) <= LOOP_STEPS
-    if short and plan.loop.velocity == "measured":
+    if short and plan.loop.velocity != "difference":
+        for slope in (1.0 / middle, high / plan.surface_scale):
+            radius, plant = loop_radius(plan, slope)
+            if radius >= 1.0:
+                reason = (
+                    f"the sampled loop is unstable on the plant with {plant.describe()} (spectral radius "
+                    f"{radius:.5g} per period): the observer predicts the torque's effect with the model's "
+                    "inertia; narrow the set's payload and masses, or slow the reaching law"
+                )
+                return (lambda order: np.full(plan.robot.nv, np.inf)), True, reason
         loop = LoopModel(plan, 1.0 / middle, SETTLE_FRACTION * plan.scenario.duration)
-        return loop.worst_error, True
+        return loop.worst_error, True, ""
     model = dyn.layer
-    return (
-        lambda order: model.worst_motion_error(middle, order) + model.worst_disturbance_error(middle, order)
-    ), False
+
+    def worst(order: int) -> Vector:
+        return model.worst_motion_error(middle, order) + model.worst_disturbance_error(middle, order)
+
+    return worst, False, ""
 
 
 def fixed_point(base: Vector, remainder: Callable[[Vector], Vector]) -> Vector | int:
@@ -176,7 +189,9 @@ def layer_bound(
     transient, reason = _transient(dyn, layer, low, high)
     if reason:
         return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
-    worst, looped = _layer_error(dyn, middle)
+    worst, looped, unstable = _layer_error(dyn, middle, high)
+    if unstable:
+        return replace(failed, reason=unstable), np.full(plan.robot.nv, np.inf)
     terms = {
         "layer": worst(0),
         "gain": 0.5 * layer * (1.0 / low - 1.0 / high) * dyn.gain_swing if adaptive else 0.0 * low,

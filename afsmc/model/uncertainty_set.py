@@ -9,8 +9,8 @@ states the set as ranges of what differs between the controller's model and the 
 - the unmodelled torques: a scale on the design's stated friction and on its stated
   disturbance, and the time the disturbance's steps come at (its shift);
 - the sensor and the actuators: the largest encoder noise σ_q, velocity noise σ_q̇ and
-  encoder step, the largest computation delay and actuator lag (by default the loop's and
-  the actuators' own).
+  encoder step, the largest computation delay (by default the loop's own) and actuator lag
+  (by default none).
 
 :class:`UncertaintySet` is the stated input (a ``[uncertainty]`` table, ``--uncertainty``
 flags); :meth:`UncertaintySet.resolve` makes it concrete for one robot, run and loop as a
@@ -28,7 +28,6 @@ from typing import Any
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import integer, non_negative_float, number_range
-from afsmc.model.actuators import Actuators
 from afsmc.model.digital_loop import MAX_DELAY, DigitalLoop
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
@@ -74,7 +73,8 @@ class UncertaintySet:
         quantization: Largest encoder step [rad]; ``None``: the loop's.
         delay: Largest computation delay [control periods], at least the loop's; ``None``:
             the loop's.
-        actuator_lag: Largest actuator time constant [s]; ``None``: the scenario's actuators'.
+        actuator_lag: Largest actuator time constant [s] (0: actuators that apply the command
+            at once).
     """
 
     payload: Range | None = None
@@ -88,7 +88,7 @@ class UncertaintySet:
     noise_dq: float | None = None
     quantization: float | None = None
     delay: int | None = None
-    actuator_lag: float | None = None
+    actuator_lag: float = 0.0
 
     def __post_init__(self) -> None:
         if self.payload is not None:
@@ -112,7 +112,10 @@ class UncertaintySet:
         if self.disturbance_shift is not None:
             shift = number_range("uncertainty.disturbance_shift", self.disturbance_shift, minimum=0.0)
             object.__setattr__(self, "disturbance_shift", shift)
-        for name in ("noise_q", "noise_dq", "quantization", "actuator_lag"):
+        object.__setattr__(
+            self, "actuator_lag", non_negative_float("uncertainty.actuator_lag", self.actuator_lag)
+        )
+        for name in ("noise_q", "noise_dq", "quantization"):
             if getattr(self, name) is not None:
                 object.__setattr__(self, name, non_negative_float(f"uncertainty.{name}", getattr(self, name)))
         if self.delay is not None:
@@ -122,10 +125,8 @@ class UncertaintySet:
         """A copy with some entries replaced, validated again."""
         return replace(self, **changes)
 
-    def resolve(
-        self, robot: RobotModel, duration: float, loop: DigitalLoop | None, actuators: Actuators
-    ) -> StatedSet:
-        """The set in numbers for one robot, run length [s], loop and actuators.
+    def resolve(self, robot: RobotModel, duration: float, loop: DigitalLoop | None) -> StatedSet:
+        """The set in numbers for one robot, run length [s] and loop.
 
         Raises:
             InvalidParameterError: A delay below the loop's (the design compensates the
@@ -150,7 +151,7 @@ class UncertaintySet:
             noise_dq=max(loop.noise_dq, self.noise_dq or 0.0),
             quantization=max(loop.quantization, self.quantization or 0.0),
             delay=(loop.delay, loop.delay if self.delay is None else self.delay),
-            actuator_lag=(actuators.lag, max(actuators.lag, self.actuator_lag or 0.0)),
+            actuator_lag=(0.0, self.actuator_lag),
             arm_mass=arm,
         )
 
