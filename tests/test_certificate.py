@@ -102,3 +102,22 @@ def test_a_run_prints_the_failed_certificate_and_records_it(
     record = json.loads((tmp_path / "tracking_afsmc.json").read_text())["certificate"]
     assert record["ok"] is False and record["uncertainty"]["payload_share"] == [0.0, 1.0]
     assert record["failures"] and "settle_time" in record
+
+
+def test_a_payload_that_destabilises_the_observer_loop_is_refused_and_its_run_loses_tracking() -> None:
+    """User arm, realistic loop (observer, one-sample delay): the default set's payload makes the
+    sampled loop unstable (the observer predicts the torque's effect with the model's inertia); the
+    certificate says so, naming the plant, and that plant's run leaves the tolerance."""
+    from afsmc.experiments.runner import run_scenario as run
+    from afsmc.model.digital_loop import OBSERVED_VELOCITY
+    from afsmc.model.mismatch import ModelMismatch
+
+    robot = load_robot(str(Path(__file__).parent / "data" / "user_arm.urdf"))
+    scenario = SHORT.with_changes(duration=2.0)
+    certificate = certify(design(robot, scenario, 1e-3, OBSERVED_VELOCITY), only=True)
+    assert not certificate.ok
+    line = certificate.failures()[-1]
+    assert "unstable on the plant with" in line and "payload" in line
+    heavy = scenario.with_changes(mismatch=ModelMismatch(0.9, 0.75), disturbance=None)
+    result = run(heavy, "afsmc", robot, dt=1e-3, control_dt=1e-3, digital_loop=OBSERVED_VELOCITY)
+    assert np.max(_late(result, 1.0)) > certificate.tolerance

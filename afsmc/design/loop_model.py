@@ -292,7 +292,10 @@ class LoopStep:
             state.estimates[i] = basis[:, offset : offset + 2 * self.n].reshape(size, self.n, 2).copy()
             offset += 2 * self.n
         self.advance(state, np.zeros((size, self.n)), model, np.linalg.inv(model), inverse)
-        return float(np.max(np.abs(np.linalg.eigvals(state.pack().T))))
+        used = np.ones(size, dtype=bool)
+        if self.transition is None:  # without an observer its states stay as they are: not the loop's
+            used[3 * self.n : 9 * self.n] = False
+        return float(np.max(np.abs(np.linalg.eigvals(state.pack().T[np.ix_(used, used)]))))
 
 
 def loop_radius(plan: Design, slope: Vector, configurations: int = 9) -> tuple[float, ModelMismatch]:
