@@ -115,7 +115,7 @@ def _cmd_falsify(args: argparse.Namespace) -> int:
     from afsmc.core.files import output_folder, write_json
     from afsmc.experiments.campaign.settings import ExecutionSettings
     from afsmc.verification.falsifier import falsify, plan_search
-    from afsmc.verification.report import broken_runs, findings, findings_json, format_findings
+    from afsmc.verification.report import broken_runs, findings, findings_json, format_findings, statuses
 
     check_cluster_options(args, "--workers", "--batch-size", "--timeout")
     folder = _folder(args)
@@ -141,6 +141,9 @@ def _cmd_falsify(args: argparse.Namespace) -> int:
     print(f"falsify {args.controller} on {certificate.robot} ({certificate.scenario})")
     print(f"uncertainty set: {plan.stated.describe()}")
     print(f"{len(outcome.table)} runs in {outcome.path} ({outcome.ran} now, {outcome.elapsed:.0f} s)")
+    ended = statuses(outcome.table)
+    if ended:
+        print("runs that did not end ok: " + ", ".join(f"{n} {k}" for k, n in ended.items()))
     worst = max(rows, key=lambda r: r.worst / r.bound if r.bound > 0 else 0.0)
     print(
         format_findings(

@@ -65,6 +65,12 @@ def broken_runs(table: ResultTable) -> list[int]:
     return [int(r) for r in np.asarray(table["run"])[bad]]
 
 
+def statuses(table: ResultTable) -> dict[str, int]:
+    """How many runs ended with each status that is not ``ok``."""
+    names, counts = np.unique(np.asarray(table["status"]), return_counts=True)
+    return {str(k): int(c) for k, c in zip(names, counts, strict=True) if k != "ok"}
+
+
 def format_findings(rows: list[JointFinding], runs: int, broken: list[int], replay: str) -> str:
     """The table of the worst run per joint, with the replay command."""
     width = max(16, *(len(r.joint) for r in rows))

@@ -128,8 +128,8 @@ def simulate_trial(setup: FalsifySetup, trial: Trial) -> SimulationResult:
 
 
 def late_error(result: SimulationResult, settle_time: float, joints: int) -> np.ndarray:
-    """max |e_j| after the settling time; inf where the run did not get there or did not finish."""
-    if not result.success or result.t[-1] < settle_time:
+    """max |e_j| after the settling time; inf where the run diverged or stopped before it."""
+    if result.status == "diverged" or result.t[-1] < settle_time:
         return np.full(joints, np.inf)
     return np.asarray(np.max(np.abs(result.e[result.t >= settle_time]), axis=0), dtype=float)
 
