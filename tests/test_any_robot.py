@@ -22,7 +22,7 @@ def test_afsmc_tracks_within_its_certificate_and_the_effort_limits(name: str, do
     """With the defaults AFSMC tracks: ok, |e| after 0.5 s under 0.01 rad and its certified bound, |τ| ≤ τ̄."""
     robot = load_robot(name)
     assert robot.nv == dof
-    certificate = certify(design(robot, SCENARIO))
+    certificate = certify(design(robot, SCENARIO), only=True)
     assert certificate.ok, certificate.failures()
     result = run_scenario(SCENARIO, "afsmc", robot)
     assert result.status == "ok", result.message
@@ -72,7 +72,7 @@ def test_a_users_own_urdf_tracks_with_the_defaults(tmp_path: Path) -> None:
     urdf = tmp_path / "two_link.urdf"
     urdf.write_text(f'<robot name="two_link">{links}{joints}\n</robot>\n')
     robot = load_robot(str(urdf))
-    certificate = certify(design(robot, SCENARIO))
+    certificate = certify(design(robot, SCENARIO), only=True)
     assert certificate.ok, certificate.failures()
     result = run_scenario(SCENARIO, "afsmc", robot)
     assert result.status == "ok", result.message
