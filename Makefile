@@ -1,21 +1,29 @@
 # afsmc: `make demo` reproduces the paper, `make test` runs every check.
 # Both create or update .venv first; a second call with nothing changed installs nothing.
+# `make demo` installs what running afsmc needs (the core and matplotlib: `.[plot]`);
+# `make test`, `make docs` and the others install the development extra (`.[dev]`) too.
 
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
+DEMO_STAMP := $(VENV)/.demo-stamp
 OUT ?= afsmc-report
 
 .PHONY: demo test lint typecheck unit bench docs docs-serve notebooks clean
+
+$(DEMO_STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet -e ".[plot]"
+	touch $(DEMO_STAMP)
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
-	touch $(STAMP)
+	touch $(STAMP) $(DEMO_STAMP)
 
-demo: $(STAMP)
+demo: $(DEMO_STAMP)
 	$(BIN)/afsmc reproduce --out $(OUT)
 
 test: lint typecheck unit
@@ -47,6 +55,9 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/robots.py
 	$(BIN)/python benchmarks/campaign.py
+	$(BIN)/python benchmarks/cli.py
+	$(BIN)/python benchmarks/rivals.py
+	$(BIN)/python benchmarks/export.py
 
 clean:
 	rm -rf $(VENV) $(OUT) .pytest_cache .mypy_cache .ruff_cache site

@@ -4,7 +4,7 @@ The public API: load a robot, pick a scenario or build a controller, simulate, m
 Plotting and visualization live in :mod:`afsmc.analysis.plotting` and are imported on demand.
 """
 
-from afsmc.analysis.metrics import Metrics, compute_metrics
+from afsmc.analysis.metrics import Metrics, at_log_rate, compute_metrics
 from afsmc.control.controllers import (
     AdaptiveFuzzySlidingModeControl,
     BoundaryLayerSlidingModeControl,
@@ -44,6 +44,7 @@ from afsmc.model.fitted_motion import (
     cosine_around_home,
     pick_place_around_home,
 )
+from afsmc.model.grasp import Grasp
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.perturbed_urdf import perturbed_model_file, write_perturbed_urdf
 from afsmc.model.registry import load_robot, robot_names
@@ -78,6 +79,7 @@ __all__ = [
     "FuzzyReachingLaw",
     "FuzzySlidingModeControl",
     "GainSupervisor",
+    "Grasp",
     "InvalidParameterError",
     "Metrics",
     "MissingDependencyError",
@@ -101,6 +103,7 @@ __all__ = [
     "Tracking",
     "TrackingCheck",
     "UnknownNameError",
+    "at_log_rate",
     "build_controller",
     "build_plant",
     "bundled_urdf",

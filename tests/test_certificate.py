@@ -99,7 +99,7 @@ def test_a_run_prints_the_failed_certificate_and_records_it(
     err = capsys.readouterr().err
     warnings = [line for line in err.splitlines() if "certificate of afsmc fails" in line]
     assert len(warnings) == 1 and "joint" in warnings[0]
-    record = json.loads((tmp_path / "tracking_afsmc.json").read_text())["certificate"]
+    record = json.loads((tmp_path / "planar_3dof_tracking_afsmc.json").read_text())["certificate"]
     assert record["ok"] is False and record["uncertainty"]["payload_share"] == [0.0, 1.0]
     assert record["failures"] and "settle_time" in record
 

@@ -5,10 +5,13 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
-from afsmc.core.files import check_output_path, write_json
+from afsmc.core.files import check_folder, check_output_path, write_json
+
+if TYPE_CHECKING:
+    from afsmc.experiments.campaign.storage import ResultTable
 
 
 def _cluster_options(p: argparse.ArgumentParser) -> None:
@@ -27,6 +30,20 @@ def _cluster(args: argparse.Namespace) -> dict[str, Any]:
     }
 
 
+def report_errors(table: ResultTable) -> bool:
+    """One line on stderr when runs raised (status ``error``, even under ``--quiet``): how many and
+    the first one's message; True when there were any."""
+    errors = [i for i, status in enumerate(table["status"]) if status == "error"]
+    if errors:
+        first = errors[0]
+        print(
+            f"afsmc: error: {len(errors)} of {len(table)} runs raised (run {table['run'][first]}: "
+            f"{table['message'][first]}); their rows are kept",
+            file=sys.stderr,
+        )
+    return bool(errors)
+
+
 def _cmd_sweep(args: argparse.Namespace) -> int:
     from afsmc.core.validation import text
     from afsmc.experiments.campaign import format_summary, load_config, run_campaign, summarize
@@ -39,6 +56,11 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if changes:
         config = config.with_changes(**changes)
     path = Path(config.output_path if args.out is None else text("--out", args.out))  # a CSV or a folder
+    where = "--out" if args.out is not None else "output.path"
+    if path.suffix.lower() == ".csv":
+        check_output_path(path, where)
+    else:
+        check_folder(path, where)
     plot_path = None
     if config.plot and not args.no_plot:
         plot_path = check_output_path(args.plot or path.with_name(path.stem + "_summary.png"), "--plot")
@@ -68,17 +90,17 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         print(f"wrote {save_summary_plot(table, plot_path, args.plot_kind, config.name)}")
     if json_path is not None:
         print(f"wrote {write_json(json_path, summary_json(summaries))}")
-    return 1 if any(s.errors for s in summaries) else 0
+    return 1 if report_errors(table) else 0
 
 
 def _cmd_tune(args: argparse.Namespace) -> int:
-    from afsmc.core.validation import count
+    from afsmc.core.validation import MAX_RUNS, integer
     from afsmc.experiments.campaign import load_config, tune
 
     config = load_config(args.config)
     cluster = _cluster(args)
     if args.trials is not None:
-        count("--trials", args.trials)
+        integer("--trials", args.trials, minimum=1, maximum=MAX_RUNS)
     preset = None if args.out is None else check_output_path(args.out, "--out")
     outcome = tune(config, trials=args.trials, preset=preset, **cluster)
     print(

@@ -17,20 +17,23 @@ import argparse
 from dataclasses import replace
 from typing import Any
 
-from afsmc.cli.plant_options import LOOP_OPTIONS, _flag, add_plant_options, digital_loop
+from afsmc.cli.option_table import check_needs, check_scenario, field_namer, flag
+from afsmc.cli.plant_options import LOOP_OPTIONS, add_plant_options, digital_loop
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.cli.uncertainty_options import add_uncertainty_option, uncertainty_from_options
 from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.validation import number
 from afsmc.design.paper import SCENARIOS, get_scenario
-from afsmc.design.scenario import DESIGN_MODES, GAIN_FIELDS, SUPERVISOR_SCALES, Scenario
+from afsmc.design.scenario import DESIGN_MODES, GAIN_FIELDS, SUPERVISOR_SCALES, SUPERVISORS, Scenario
 from afsmc.experiments.run_request import RunRequest
-from afsmc.experiments.runner import CONTROLLERS
+from afsmc.experiments.runner import COMPARED, CONTROLLERS
+from afsmc.model.grasp import Grasp
 from afsmc.model.mismatch import ModelMismatch
 
 #: Options that change the scenario, by their argparse destination.
 SCENARIO_OPTIONS: tuple[str, ...] = (
-    *("scenario", "duration", "design", "bandwidth", "supervisor_scale"),
-    *("payload", "payload_frame", "mass_scale", "torque_limits", "uncertainty"),
+    *("scenario", "duration", "design", "bandwidth", "supervisor_scale", "supervisor"),
+    *("payload", "payload_frame", "mass_scale", "grasp", "torque_limits", "uncertainty"),
     *GAIN_FIELDS,
 )
 #: Options a replayed sweep row fixes (a row is replayed exactly).
@@ -58,9 +61,15 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
         choices=list(SUPERVISOR_SCALES),
         help="supervisor input scales: from the error bound, or the paper's ±0.01 (default derived)",
     )
+    p.add_argument(
+        "--supervisor",
+        choices=list(SUPERVISORS),
+        help="AFSMC's supervisor: the gain from e and the reaching torque's chattering, or the paper's "
+        "Table 2 from e and ė (default frontier)",
+    )
     for name in GAIN_FIELDS:
-        flag, what = _flag(name), f"{name}: a number or one per joint (a,b,...)"
-        p.add_argument(flag, dest=name, help=f"{what} (default: the design's)")
+        what = f"{name}: a number or one per joint (a,b,...)"
+        p.add_argument(flag(name), dest=name, help=f"{what} (default: the design's)")
     add_uncertainty_option(p)
 
 
@@ -76,6 +85,13 @@ def add_run_options(p: argparse.ArgumentParser, *, replay: bool) -> None:
     p.add_argument("--payload", type=float, help="plant payload at the end effector [kg] (default 0)")
     p.add_argument("--payload-frame", help="link carrying the payload (default: the end effector)")
     p.add_argument("--mass-scale", type=float, help="plant link masses x this factor (default 1)")
+    p.add_argument(
+        "--grasp",
+        type=float,
+        metavar="SHARE",
+        help="the plant picks up a payload of SHARE x the arm's mass at 3 s and puts it down at 9 s "
+        "(default: the scenario's, 0.15 for pick-place-grasp; 0: none)",
+    )
     p.add_argument(
         "--torque-limits",
         action=argparse.BooleanOptionalAction,
@@ -94,7 +110,7 @@ def _gains(field: str, text: str) -> float | tuple[float, ...]:
     try:
         values = tuple(float(x) for x in text.split(","))
     except ValueError:
-        raise InvalidParameterError(_flag(field), text, "a number or comma-separated numbers") from None
+        raise InvalidParameterError(flag(field), text, "a number or comma-separated numbers") from None
     return values[0] if len(values) == 1 else values
 
 
@@ -104,7 +120,7 @@ def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = No
     changes: dict[str, Any] = {
         f: _gains(f, getattr(args, f)) for f in GAIN_FIELDS if getattr(args, f) is not None
     }
-    for name in ("duration", "design", "supervisor_scale"):
+    for name in ("duration", "design", "supervisor_scale", "supervisor"):
         if getattr(args, name, None) is not None:
             changes[name] = getattr(args, name)
     if getattr(args, "bandwidth", None) is not None:
@@ -116,8 +132,15 @@ def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = No
     mismatch = scenario.mismatch
     if not hasattr(args, "payload"):  # design: no plant options
         return scenario.with_changes(**changes)
-    if args.payload_frame is not None and args.payload is None and mismatch.payload == 0.0:
-        raise InvalidParameterError("--payload-frame", args.payload_frame, "given with --payload")
+    if args.payload_frame is not None:
+        check_needs(
+            args.command, {"payload_frame": args.payload_frame}, {"payload": args.payload or mismatch.payload}
+        )
+    if args.grasp is not None:
+        share = number("--grasp", args.grasp, minimum=0.0)
+        changes["grasp"] = (
+            None if share == 0.0 else replace(scenario.grasp or Grasp(), share=share, mass=None)
+        )
     if any(getattr(args, f) is not None for f in ("payload", "payload_frame", "mass_scale")):
         changes["mismatch"] = ModelMismatch(
             mismatch.mass_scale if args.mass_scale is None else args.mass_scale,
@@ -146,9 +169,10 @@ def request_from_arguments(args: argparse.Namespace) -> RunRequest:
             )
         given = [k for k in REPLAYED_OPTIONS if getattr(args, k, None) not in (None, [])]
         if given:
-            flag = _flag(given[0])
             raise InvalidParameterError(
-                flag, getattr(args, given[0]), "left out with --from-sweep (a row is replayed exactly)"
+                flag(given[0]),
+                getattr(args, given[0]),
+                "left out with --from-sweep (a row is replayed exactly)",
             )
         from afsmc.experiments.campaign.replay import sweep_run
 
@@ -166,9 +190,13 @@ def request_from_arguments(args: argparse.Namespace) -> RunRequest:
 
         loaded = read_preset(preset)
         base, label, controller, loop = loaded.scenario, Path(preset).stem, loaded.controller, loaded.loop
+    scenario = scenario_from_arguments(args, base)
+    controller = args.controller or controller
+    controllers = COMPARED if args.command == "compare" else (controller,)
+    check_scenario(scenario, controllers, robot, field_namer(args, preset))
     return RunRequest(
-        scenario_from_arguments(args, base),
-        args.controller or controller,
+        scenario,
+        controller,
         robot,
         dt=1e-4 if args.dt is None else args.dt,
         control_dt=args.control_dt,

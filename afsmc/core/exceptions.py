@@ -59,6 +59,23 @@ class FileContentError(AfsmcError):
         super().__init__(self.template.format(path=path, quoted=repr(path), reason=reason))
 
 
+class OutputFileError(AfsmcError, OSError):
+    """A file afsmc writes cannot be written: a full disk, no permission, a folder that takes no files.
+
+    Attributes:
+        path: The file afsmc was writing (never its temporary).
+        reason: The system's reason (``No space left on device``).
+    """
+
+    def __init__(self, path: str, reason: str) -> None:
+        self.path = path
+        self.reason = reason
+        super().__init__(f"cannot write {path}: {reason}")
+
+    def __str__(self) -> str:  # OSError would format its own (errno, strerror) pair
+        return str(self.args[0])
+
+
 class ModelLoadError(FileContentError):
     """A robot description could not be found or parsed."""
 
@@ -78,17 +95,6 @@ class SimulationDivergedError(AfsmcError):
         self.time = time
         self.reason = reason
         super().__init__(f"simulation diverged at t = {time:.4f} s: {reason}")
-
-
-class MeshNotFoundError(ModelLoadError):
-    """A mesh named by a URDF is in none of the searched folders."""
-
-    def __init__(self, uri: str, searched: list[str]) -> None:
-        self.uri = uri
-        self.searched = tuple(searched)
-        Exception.__init__(self, f"mesh {uri!r} not found; searched: {', '.join(searched) or 'nothing'}")
-        self.path = uri
-        self.reason = "mesh not found"
 
 
 class InputRangeError(AfsmcError, ValueError):
@@ -140,3 +146,20 @@ class MissingDependencyError(AfsmcError, ImportError):
 
 class ViewerError(AfsmcError):
     """The Meshcat viewer could not start or show a result (the message says why)."""
+
+
+class CompilerError(AfsmcError):
+    """Generated C could not be compiled: no C compiler, or the compiler refused the code.
+
+    Attributes:
+        command: The command that was run (empty when no compiler was found).
+        output: What the compiler printed, or why there is none.
+    """
+
+    def __init__(self, command: list[str], output: str) -> None:
+        self.command = tuple(command)
+        self.output = output
+        if not command:
+            super().__init__(f"no C compiler: {output}")
+        else:
+            super().__init__(f"C compilation failed ({' '.join(command)}):\n{output.strip()}")

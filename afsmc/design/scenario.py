@@ -16,9 +16,10 @@ import numpy as np
 
 from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
 from afsmc.core.types import Vector
-from afsmc.core.validation import choice, flag, number, one_or_per_joint, positive_float
+from afsmc.core.validation import bounded, choice, flag, number, one_or_per_joint, positive_float
 from afsmc.design.targets import DesignTargets
 from afsmc.model.actuators import Actuators
+from afsmc.model.grasp import Grasp
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory
@@ -32,6 +33,9 @@ START_RULES = ("on-trajectory", "home")
 DESIGN_MODES = ("auto", "paper", "derived")
 #: Scales of the supervisor's inputs: derived from the error bound, or the paper's ±0.01.
 SUPERVISOR_SCALES = ("derived", "paper")
+#: The supervisor's rules: the gain from e and the reaching torque's chattering (designed for
+#: the fixed-gain frontier), or from e and ė (the paper's Table 2).
+SUPERVISORS = ("frontier", "paper")
 #: Gains that are one positive number or one per joint.
 GAIN_FIELDS = ("kp", "ki", "kd", "k_r", "k_f")
 #: Optional positive numbers (``None``: from the design).
@@ -82,6 +86,8 @@ class Scenario:
         error_rate_scale: Half-width Ė of its ė universe [rad/s], one or per joint.
         supervisor_scale: Where E and Ė come from when not given: ``"derived"`` (the
             error bound of the design) or ``"paper"`` (±0.01).
+        supervisor: AFSMC's supervisor: ``"frontier"`` (K_f from e and the chattering of
+            the reaching torque) or ``"paper"`` (Table 2, from e and ė).
         loop_gain: ρ, the per-period loop gain of the reaching law's s channel at the
             largest gain; ``None``: the design's rule (it depends on the delay).
         rate_loop_gain: ρ_ṡ, the static loop gain of its ṡ channel.
@@ -89,6 +95,8 @@ class Scenario:
         friction: Joint friction of the plant; ``None`` for none.
         disturbance: Torque disturbance of the plant; ``None`` for none.
         mismatch: Plant parameters relative to the controller's model (eq. 4).
+        grasp: A payload the plant picks up and puts down during the run (unknown to the
+            controller and to the design); ``None`` for none.
         torque_limits: Saturate the plant's torque at the URDF's effort limits; ``None``:
             wherever the URDF gives one.
         actuators: Lag and torque noise of the plant's actuators (unknown to the design).
@@ -111,12 +119,14 @@ class Scenario:
     error_scale: Gain | None = None
     error_rate_scale: Gain | None = None
     supervisor_scale: str = "derived"
+    supervisor: str = "frontier"
     loop_gain: float | None = None
     rate_loop_gain: float | None = None
     rate_filter_time: float | None = None
     friction: Friction | None = Friction()
     disturbance: PaperDisturbance | None = PaperDisturbance()
     mismatch: ModelMismatch = ModelMismatch()
+    grasp: Grasp | None = None
     torque_limits: bool | None = None
     actuators: Actuators = Actuators()
     targets: DesignTargets = DesignTargets()
@@ -133,17 +143,20 @@ class Scenario:
             object.__setattr__(self, name, one_or_per_joint(name, getattr(self, name)))
         for name in DESIGN_FIELDS:
             if getattr(self, name) is not None:
-                object.__setattr__(self, name, positive_float(name, getattr(self, name)))
+                value = getattr(self, name)
+                object.__setattr__(self, name, bounded(name, positive_float(name, value), value))
         if self.kf_range is not None:
             object.__setattr__(self, "kf_range", _gain_range("kf_range", self.kf_range))
         choice("start", self.start, START_RULES)
         choice("design", self.design, DESIGN_MODES)
         choice("supervisor_scale", self.supervisor_scale, SUPERVISOR_SCALES)
+        choice("supervisor", self.supervisor, SUPERVISORS)
         if self.torque_limits is not None:
             flag("torque_limits", self.torque_limits)
         _instance("friction", self.friction, Friction, optional=True)
         _instance("disturbance", self.disturbance, PaperDisturbance, optional=True)
         _instance("mismatch", self.mismatch, ModelMismatch)
+        _instance("grasp", self.grasp, Grasp, optional=True)
         _instance("actuators", self.actuators, Actuators)
         _instance("targets", self.targets, DesignTargets)
         _instance("uncertainty", self.uncertainty, UncertaintySet)
@@ -175,7 +188,7 @@ def _gain_range(field_name: str, value: object) -> tuple[float, float]:
     """(low, high) with 0 <= low < high [N·m]."""
     if not isinstance(value, list | tuple) or len(value) != 2:
         raise InvalidParameterError(field_name, value, "[low, high] in N·m")
-    low, high = (number(field_name, v, minimum=0.0) for v in value)
+    low, high = (bounded(field_name, number(field_name, v, minimum=0.0), value) for v in value)
     if high <= low:
         raise InvalidParameterError(field_name, value, "[low, high] with low < high")
     return low, high

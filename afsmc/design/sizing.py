@@ -9,6 +9,7 @@ not give them.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -19,8 +20,16 @@ from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.control.supervisor import GainSupervisor
 from afsmc.core.types import Mask, Vector
 from afsmc.core.validation import positive_float
-from afsmc.design.bounds import sliding_error_bound, surface_to_error_gain, task_variation
+from afsmc.design.applicability import check_design
+from afsmc.design.bounds import (
+    inverse_inertia_bound,
+    sliding_error_bound,
+    surface_to_error_gain,
+    task_variation,
+)
+from afsmc.design.computed_torque import ComputedTorqueGains, computed_torque_gains
 from afsmc.design.conditions import (
+    TIME_SCALE_SEPARATION,
     capped_surface,
     derived_conditions,
     design_mode,
@@ -29,6 +38,7 @@ from afsmc.design.conditions import (
 )
 from afsmc.design.estimation import ErrorPrediction
 from afsmc.design.gains import derived_gains, loop_gain_rule, paper_gains, supervisor_scales
+from afsmc.design.given_gains import check_loop, check_reaching, check_surface, surface_bandwidth
 from afsmc.design.noise import noise_allowance, sensing_options, with_coupling
 from afsmc.design.normalization import (
     coupling_factor,
@@ -39,6 +49,7 @@ from afsmc.design.normalization import (
 )
 from afsmc.design.scenario import Scenario
 from afsmc.design.torque_set import UncertaintyBound, torque_basis, uncertainty_bound
+from afsmc.fuzzy import frontier_supervisor
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.fitted_motion import peak_torque
 from afsmc.model.robot import RobotModel
@@ -75,7 +86,12 @@ class Design:
         surface_scale, rate_scale: S and Ṡ of the fuzzy reaching law.
         error_scale, error_rate_scale: E [rad] and Ė [rad/s] of the supervisor's inputs.
         supervisor_scale: ``"derived"`` or ``"paper"``: where E and Ė came from.
-        gain_filter_time: Time constant of the supervisor's gain filter [s].
+        supervisor_rules: ``"frontier"`` (gain from e and the reaching torque's chattering)
+            or ``"paper"`` (Table 2, from e and ė).
+        chattering_scale: C, the chattering allowance of the frontier supervisor: ν_c times
+            the torque variation the task needs [N·m/s].
+        gain_filter_time: Time constant of the supervisor's gain filter (and of its
+            chattering's) [s].
         friction, disturbance: The plant's unmodelled torques.
         stated_friction, stated_disturbance: What the design states of them (at scale 1): the
             uncertainty set's scales are factors on these.
@@ -95,6 +111,12 @@ class Design:
         compensated: True when the observer predicts the delay away.
         rate_loop_gain: ρ_ṡ, the static loop gain of the ṡ channel [-].
         amplitude: Factor on each joint's amplitude of the scenario's motion [-].
+        ctc: The computed-torque baseline's law: the surface and the rate ω its s decays at
+            (:mod:`afsmc.design.computed_torque`).
+
+        inverse_diagonal: diag B⁻¹(q) at the :data:`MOTION_SAMPLES` samples of the motion,
+            then at the start, by posture and joint [1/(kg·m²)].
+        inverse_bound: max |(B⁻¹)_jk| over those postures, element by element [1/(kg·m²)].
         warnings: One line per thing the user should know (assumed limits, ...).
     """
 
@@ -117,6 +139,8 @@ class Design:
     error_scale: Vector
     error_rate_scale: Vector
     supervisor_scale: str
+    supervisor_rules: str
+    chattering_scale: Vector
     gain_filter_time: float
     friction: Friction | None
     disturbance: PaperDisturbance | None
@@ -137,6 +161,10 @@ class Design:
     compensated: bool
     rate_loop_gain: float
     amplitude: Vector
+    ctc: ComputedTorqueGains
+
+    inverse_diagonal: np.ndarray = field(repr=False, compare=False)
+    inverse_bound: np.ndarray = field(repr=False, compare=False)
     warnings: tuple[str, ...] = ()
 
     @property
@@ -158,18 +186,25 @@ class Design:
         return FuzzyReachingLaw(self.surface_scale, self.rate_scale, self.robot.nv)
 
     def supervisor(self) -> GainSupervisor:
-        """The gain supervisor with this design's scales, range and filter."""
+        """The gain supervisor with this design's rules, scales, range and filters."""
+        scales = (self.error_scale, self.error_rate_scale, (self.kf_low, self.kf_high), self.robot.nv)
+        if self.supervisor_rules == "paper":
+            return GainSupervisor(*scales, self.gain_filter_time)
         return GainSupervisor(
-            self.error_scale,
-            self.error_rate_scale,
-            (self.kf_low, self.kf_high),
-            self.robot.nv,
+            *scales,
             self.gain_filter_time,
+            frontier_supervisor(),
+            chattering_scale=self.chattering_scale,
+            chattering_filter_time=self.gain_filter_time,
         )
 
 
 def design(
-    robot: RobotModel, scenario: Scenario, control_dt: float = 1e-4, loop: DigitalLoop | None = None
+    robot: RobotModel,
+    scenario: Scenario,
+    control_dt: float = 1e-4,
+    loop: DigitalLoop | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> Design:
     """Design the controllers and the plant conditions of ``scenario`` on ``robot``.
 
@@ -178,12 +213,18 @@ def design(
         scenario: The task, its conditions, and any gains the user fixes.
         control_dt: Control period T [s].
         loop: The controller board (delay, sensor); ``None`` is the ideal loop.
+        progress: Called with the name of each stage as it starts (a long design of a
+            robot with many joints says what it is doing).
 
     Raises:
         InvalidParameterError: A requested bandwidth the control rate or the actuators
             cannot give, or effort limits that cannot hold the arm at its start.
+        ModelLoadError: A joint has several degrees of freedom (planar, floating).
     """
+    robot.check_one_dof()
     control_dt = positive_float("control_dt", control_dt)
+    stage = progress or (lambda _: None)
+    stage("the motion and the surface")
     mode = design_mode(scenario, robot)
     loop = loop or DigitalLoop()
     targets = scenario.targets
@@ -194,17 +235,21 @@ def design(
 
     rate_loop_gain = scenario.rate_loop_gain or RATE_LOOP_GAIN
     rate_filter_time = scenario.rate_filter_time or RATE_FILTER_SAMPLES * control_dt
+    check_design(scenario, mode)
+    check_loop(loop)
+    fastest = max(
+        min(limit_for(0 if o.compensated else loop.delay) / control_dt, o.lag_limit)
+        for o in sensing_options(loop, control_dt)
+    )
     if mode == "paper":
         conditions = paper_conditions(robot, scenario)
     else:
-        fastest = max(
-            min(limit_for(0 if o.compensated else loop.delay) / control_dt, o.lag_limit)
-            for o in sensing_options(loop, control_dt)
-        )
         conditions = derived_conditions(robot, scenario, fastest)
+    check_surface(scenario, conditions.gains, TIME_SCALE_SEPARATION * fastest, robot)
     times = np.linspace(0.0, scenario.duration, MOTION_SAMPLES)
     trajectory, start = conditions.trajectory, conditions.start
     configurations = [*sample(trajectory, times)[0], start]
+    stage(f"B(q) and its inverse at {len(configurations)} postures")
     inverses = inverse_inertias(robot, configurations)
     radius, mobility = coupling_factor(inverses)
     gains = conditions.gains
@@ -215,22 +260,28 @@ def design(
     friction, disturbance = conditions.nominal_friction, conditions.nominal_disturbance
     uncertainty = uncertainty_bound(torque_basis(robot, trajectory, times, friction, disturbance), stated)
     budget = conditions.effort - motion_torque
+    stage(f"the reaching gains and the noise and normalization of {n} joints")
     if mode == "paper":
         k_r, k_f, kf_low, kf_high = paper_gains(scenario, n)
     else:
         k_r, k_f, kf_low, kf_high = derived_gains(scenario, budget, uncertainty, n)
+    torque_limits = (
+        bool(np.any(conditions.effort_stated)) if scenario.torque_limits is None else scenario.torque_limits
+    )
+    check_reaching(scenario, budget, conditions.effort_stated & torque_limits, kf_high, robot)
     normalized_gain = np.maximum(kf_high, k_f)  # S must hold for every gain the law is used with
-    lam = float(np.max(gains.kp / (2.0 * gains.kd)))
+    lam = float(np.max(surface_bandwidth(gains)))
     predicted = None
     if loop.velocity == "observer":  # each joint's observer bandwidth by the error it lets through
         predicted = ErrorPrediction(robot, conditions, k_f, control_dt, scenario.duration, loop.delay)
+    variation = task_variation(robot, trajectory, friction, disturbance, scenario.duration)
     scales = size_reaching_law(
         gains.kd * normalized_gain * mobility * radius,
         gains,
         normalized_gain,
         noise_allowance(
             np.maximum(budget, 1e-9 * conditions.effort),
-            task_variation(robot, trajectory, friction, disturbance, scenario.duration),
+            variation,
             control_dt,
             targets.noise_fraction,
             targets.noise_variation_fraction,
@@ -245,6 +296,7 @@ def design(
     )
     if mode == "derived":
         gains = capped_surface(scenario, gains, scales.bandwidth)
+    check_surface(scenario, gains, TIME_SCALE_SEPARATION * scales.bandwidth, robot)
     surface_scale = scales.surface_scale
     coupling = cross_coupling(inverses)
     reached = spectral_loop_gain(inverses, gains.kd, normalized_gain, surface_scale, control_dt)
@@ -254,9 +306,6 @@ def design(
         sliding_error_bound(
             surface_to_error_gain(gains.kp, gains.ki, gains.kd), surface_scale, uncertainty.total, kf_low
         ),
-    )
-    torque_limits = (
-        bool(np.any(conditions.effort_stated)) if scenario.torque_limits is None else scenario.torque_limits
     )
     return Design(
         mode=mode,
@@ -278,6 +327,8 @@ def design(
         error_scale=error_scale,
         error_rate_scale=error_rate_scale,
         supervisor_scale="given" if scenario.error_scale is not None else scenario.supervisor_scale,
+        supervisor_rules=scenario.supervisor,
+        chattering_scale=targets.noise_variation_fraction * np.maximum(variation, 1e-9 * conditions.effort),
         gain_filter_time=float(np.max(gains.kd / gains.kp)),
         friction=conditions.friction,
         disturbance=conditions.disturbance,
@@ -298,5 +349,8 @@ def design(
         compensated=scales.compensated,
         rate_loop_gain=rate_loop_gain,
         amplitude=conditions.amplitude,
+        ctc=computed_torque_gains(gains, scales.bandwidth),
+        inverse_diagonal=np.diagonal(inverses, axis1=1, axis2=2).copy(),
+        inverse_bound=inverse_inertia_bound(inverses),
         warnings=conditions.warnings,
     )

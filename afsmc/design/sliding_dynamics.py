@@ -67,20 +67,15 @@ def _rate(values: Vector, times: Vector) -> Vector:
     return np.asarray(np.max(np.abs(np.diff(values, axis=0)) / np.diff(times)[:, None], axis=0))
 
 
-def sliding_dynamics(plan: Design, samples: int = MOTION_SAMPLES) -> SlidingDynamics:
-    """The control coefficient range and the perturbation's bounds of a design, per joint.
-
-    Args:
-        plan: The design.
-        samples: Samples of the motion the worst cases are taken over.
-    """
+def sliding_dynamics(plan: Design) -> SlidingDynamics:
+    """The control coefficient range and the perturbation's bounds of a design, per joint, over the
+    design's :data:`MOTION_SAMPLES` samples of the motion and the corners of its uncertainty set."""
     robot, gains, bound = plan.robot, plan.gains, plan.uncertainty
     stated = plan.uncertainty_set
     delta = max(1.0 - stated.mass_scale[0], stated.mass_scale[1] - 1.0)
-    times = np.linspace(0.0, plan.scenario.duration, samples)
+    times = np.linspace(0.0, plan.scenario.duration, MOTION_SAMPLES)
     q, dq, ddq = sample(plan.trajectory, times)
-    diagonal = np.array([np.diag(np.linalg.inv(robot.mass_matrix(x))) for x in q])
-    start = np.diag(np.linalg.inv(robot.mass_matrix(plan.start)))
+    diagonal, start = plan.inverse_diagonal[:-1], plan.inverse_diagonal[-1]
     plants = {c.mismatch for c in stated.corners()}
     plant_diagonals = [
         np.diag(np.linalg.inv(model.mass_matrix(x)))

@@ -1,24 +1,29 @@
-"""`afsmc reproduce`: the paper's comparison, the ablation, the fuzzy systems and realistic loops.
+"""`afsmc reproduce`: the paper's comparison, the fixed-gain frontier, the fuzzy systems and realistic loops.
 
 Sections of ``report.md``:
 
-1. each paper scenario on the planar arm with the paper's gains, our IAE and ITAE beside
-   Tables 3 and 4, whether its orderings hold, and figures like Figs. 12-16;
-2. the ablation of each scenario (FSMC at fixed gains beside AFSMC) with a Pareto plot;
+1. each paper scenario on the planar arm with the paper's gains and the paper's supervisor
+   (Table 2), our IAE and ITAE beside Tables 3 and 4, whether its orderings hold, and figures
+   like Figs. 12-16 (the realistic section, 4., runs the same AFSMC);
+2. the fixed-gain frontier of each setting (tracking, pick-and-place, the grasp, the grasp and
+   tracking on a realistic loop): FSMC at fixed gains beside AFSMC with either supervisor and
+   FSMC at its mean gain, with a figure per setting;
 3. the fuzzy systems' control surfaces (Figs. 5 and 10);
 4. the controllers on realistic 1 kHz loops, on the planar arm, ur5 and panda.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.files import output_folder, write_figure, write_text
+from afsmc.core.files import output_folder, write_text
 from afsmc.core.validation import positive_float, step_count, steps_per_period
-from afsmc.design.paper import SCENARIOS
+from afsmc.design.paper import PAPER_SCENARIOS, SCENARIOS
+from afsmc.design.scenario import SUPERVISORS, Scenario
+from afsmc.design.sizing import design
 from afsmc.experiments import realistic
-from afsmc.experiments.ablation import Ablation, findings, format_ablation, pareto_points, run_ablation
 from afsmc.experiments.comparison import (
     Comparison,
     Progress,
@@ -27,12 +32,41 @@ from afsmc.experiments.comparison import (
     format_table,
     save_figures,
 )
+from afsmc.experiments.frontier import SETTINGS as FRONTIER_SETTINGS
+from afsmc.experiments.frontier import SWEEP_POINTS, frontier_section, run_frontier
+from afsmc.experiments.runner import COMPARED
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
 
 #: Robots of the realistic section besides the planar arm (tracking only).
 OTHER_ROBOTS = ("ur5", "panda")
+
+
+@dataclass(frozen=True)
+class ReportOutcome:
+    """What :func:`write_report` wrote, and what it found.
+
+    Attributes:
+        path: ``report.md``.
+        summary: Sentences on the paper's claims: which orderings held, the chattering, the
+            realistic loops' requirement (also at the top of the report).
+        figures: The figures written beside it.
+    """
+
+    path: Path
+    summary: tuple[str, ...]
+    figures: int
+
+
+def planned_runs(realistic_loops: bool = True, loop: DigitalLoop | None = None) -> int:
+    """How many runs :func:`write_report` simulates with these arguments (for a progress total)."""
+    count = len(PAPER_SCENARIOS) * len(COMPARED)
+    count += len(FRONTIER_SETTINGS) * (SWEEP_POINTS + 2 * len(SUPERVISORS))  # as run_frontier runs them
+    if realistic_loops:
+        cases = len(PAPER_SCENARIOS) + len(OTHER_ROBOTS)
+        count += cases * (1 + (len(realistic.LOOPS) if loop is None else 1)) * len(realistic.CONTROLLERS)
+    return count
 
 
 def write_report(
@@ -43,7 +77,7 @@ def write_report(
     progress: Progress | None = None,
     realistic_loops: bool = True,
     loop: DigitalLoop | None = None,
-) -> Path:
+) -> ReportOutcome:
     """Run the report's sections (see the module docstring), write ``report.md`` and the figures.
 
     Args:
@@ -97,7 +131,7 @@ def _write_report(
     progress: Progress | None,
     realistic_loops: bool,
     loop: DigitalLoop | None,
-) -> Path:
+) -> ReportOutcome:
     robot = RobotModel.planar_arm()
     sections = [
         "# afsmc: reproduction of the paper's Tables 3 and 4",
@@ -107,27 +141,38 @@ def _write_report(
         "IAE/ITAE are integrals over time; the `Σ@1ms` rows are the paper's per-sample sums "
         "(no dt) at a 1 ms sample time. The paper's robot parameters are unknown, so its absolute "
         "numbers cannot be matched: compare orderings and ratios. Chattering is the total "
-        "variation of τ per second (it includes the smooth variation of u_eq); the ablation also "
-        "gives that of the reaching torque u_r alone.",
+        "variation of τ per second (it includes the smooth variation of u_eq); the frontier "
+        "uses that of the reaching torque u_r alone. AFSMC in the paper's tables is the paper's, "
+        "with Table 2's supervisor.",
         "",
     ]
     tracking: Comparison | None = None
-    ablations: list[Ablation] = []
-    scenarios = {name: s.with_changes(duration=s.duration * duration_scale) for name, s in SCENARIOS.items()}
+    paper: list[Comparison] = []
+    scenarios = {
+        name: _scaled(SCENARIOS[name], duration_scale).with_changes(supervisor="paper")
+        for name in PAPER_SCENARIOS
+    }
     for name, scenario in scenarios.items():
         comparison = compare(
-            scenario, robot=robot, dt=dt, control_dt=control_dt, progress=_labelled(progress, name)
+            scenario,
+            robot=robot,
+            dt=dt,
+            control_dt=control_dt,
+            progress=_labelled(progress, name),
         )
         tracking = tracking or comparison
+        paper.append(comparison)
         sections += paper_section(comparison, out)
-        ablation_progress = _labelled(progress, f"{name} ablation")
-        ablations.append(
-            run_ablation(
-                scenario, robot, dt, control_dt, progress=ablation_progress, known=comparison.results
-            )
+    frontier_progress = _labelled(progress, "frontier")
+    frontiers = [
+        run_frontier(
+            s, robot, dt, scenario=_scaled(SCENARIOS[s.scenario], duration_scale), progress=frontier_progress
         )
-    sections += ablation_section(ablations, out)
+        for s in FRONTIER_SETTINGS
+    ]
+    sections += frontier_section(frontiers, out)
     sections += surfaces_section(tracking, out)
+    comparisons: list[realistic.LoopComparison] = []
     if realistic_loops:
         loops = None if loop is None else {"given loop": loop}
         runs = [(f"planar_3dof, {name}", s, robot) for name, s in scenarios.items()]
@@ -136,7 +181,40 @@ def _write_report(
             realistic.compare_loops(label, s, r, dt, loops=loops, progress=progress) for label, s, r in runs
         ]
         sections += realistic.section(comparisons, dt, loops)
-    return write_text(out / "report.md", "\n".join(sections))
+    summary = summary_lines(paper, comparisons)
+    head = [*sections[:1], "", "## Summary", "", *(f"- {line}" for line in summary)]
+    path = write_text(out / "report.md", "\n".join([*head, *sections[1:]]))
+    return ReportOutcome(path, tuple(summary), len(list(out.glob("*.png"))))
+
+
+def summary_lines(paper: list[Comparison], loops: list[realistic.LoopComparison]) -> list[str]:
+    """Which of the paper's claims held: its orderings and chattering, and the realistic requirement."""
+    lines = []
+    for comparison in paper:
+        checks = comparison.orderings()
+        missed = [f"{index.upper()} joint {j + 1}" for index, j, holds in checks if not holds]
+        held = len(checks) - len(missed)
+        but = f" (not: {', '.join(missed)})" if missed else ""
+        ratios = comparison.chattering_ratios()
+        smooth = all(max(ratios[c]) <= 0.05 for c in ("fsmc", "afsmc") if c in ratios)
+        lines.append(
+            f"{comparison.scenario.name}: the paper's ordering AFSMC < FSMC < SMC holds for {held} of "
+            f"{len(checks)} (IAE and ITAE, per joint){but}; FSMC's and AFSMC's chattering is "
+            f"{'at most' if smooth else 'MORE than'} 5 % of SMC's."
+        )
+    verdicts = [realistic.requirement_holds(c, name) for c in loops for name in ("fsmc", "afsmc")]
+    if verdicts and None not in verdicts:
+        lines.append(
+            f"realistic 1 kHz loops with the observer: FSMC and AFSMC keep IAE within "
+            f"{realistic.IAE_LIMIT:g}x and chattering within {realistic.CHATTERING_LIMIT:g}x of the "
+            f"exact state in {sum(map(bool, verdicts))} of {len(verdicts)} runs."
+        )
+    return lines
+
+
+def _scaled(scenario: Scenario, duration_scale: float) -> Scenario:
+    """``scenario`` with its duration times ``duration_scale``."""
+    return scenario.with_changes(duration=scenario.duration * duration_scale)
 
 
 def _labelled(progress: Progress | None, prefix: str) -> Progress | None:
@@ -166,41 +244,15 @@ def paper_section(comparison: Comparison, out: Path) -> list[str]:
     ]
 
 
-def ablation_section(ablations: list[Ablation], out: Path) -> list[str]:
-    """Each scenario's ablation table, what it says, and its Pareto plot."""
-    from afsmc.analysis.plotting import plot_pareto
-
-    lines = [
-        "## Where AFSMC's advantage comes from",
-        "",
-        "FSMC at fixed gains across the supervisor's range beside AFSMC, all with the same "
-        "normalization S, Ṡ (sized so that the loop is stable at the largest gain): the ends "
-        "of the range, its middle and the paper's K_f. AFSMC runs with its input scales derived "
-        "from the error bound (the default) and with the paper's ±0.01.",
-        "",
-    ]
-    for ablation in ablations:
-        name = ablation.scenario.name
-        figure = plot_pareto(pareto_points(ablation), f"{name}: IAE against chattering of u_r")
-        path = write_figure(out / f"{name.replace('-', '_')}_pareto.png", figure, close=True)
-        lines += [
-            f"### {name}",
-            "",
-            format_ablation(ablation),
-            "",
-            *findings(ablation),
-            "",
-            f"![pareto]({path.name})",
-            "",
-        ]
-    return lines
-
-
 def surfaces_section(tracking: Comparison | None, out: Path) -> list[str]:
     """The control surfaces of the two fuzzy systems, with the tracking run's (e, ė) on Fig. 10."""
     from afsmc.fuzzy.plotting import save_paper_surfaces
 
     run = None if tracking is None else tracking.results.get("afsmc")
-    points = None if run is None else (run.e[::20].ravel(), (run.dq_d - run.dq)[::20].ravel())
+    points = None
+    if tracking is not None and run is not None:  # normalized by the scales the run's supervisor used
+        plan = design(RobotModel.planar_arm(), tracking.scenario, tracking.control_dt, None)
+        e, rate = run.e / plan.error_scale, (run.dq_d - run.dq) / plan.error_rate_scale
+        points = (e[::20].ravel(), rate[::20].ravel())
     surfaces = save_paper_surfaces(out, points)
     return ["## The fuzzy systems (Figs. 5 and 10)", "", *[f"![{p.stem}]({p.name})" for p in surfaces], ""]

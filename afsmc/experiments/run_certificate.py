@@ -79,7 +79,7 @@ def outside_set(plan: Design, scenario: Scenario) -> list[str]:
         _scale(plan.friction, plan.stated_friction),
         _scale(plan.disturbance, plan.stated_disturbance),
     )
-    shift = 0.0 if plan.disturbance is None else plan.disturbance.shift
+    shift = 0.0 if plan.disturbance is None else plan.disturbance.delay
     return plan.uncertainty_set.outside(case, shift)
 
 

@@ -8,6 +8,7 @@ a function of the :class:`~afsmc.design.sizing.Design`; adding a controller is o
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 from typing import NamedTuple
 
 from numpy.typing import ArrayLike
@@ -37,6 +38,7 @@ from afsmc.simulation.plants import plant_class
 from afsmc.simulation.plants.plant import Plant
 from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.simulator import Engine, Integrator, OnDivergence, simulate
+from afsmc.simulation.watch import RunWatch
 
 
 def _super_twisting(plan: Design) -> Controller:
@@ -53,7 +55,7 @@ def _observer_smc(plan: Design) -> Controller:
 
 #: Every controller by name: how it is built from a design.
 CONTROLLER_BUILDERS: dict[str, Callable[[Design], Controller]] = {
-    "ctc": lambda d: ComputedTorque(d.tracking()),
+    "ctc": lambda d: ComputedTorque(d.tracking(), d.ctc.rate),
     "smc": lambda d: SlidingModeControl(d.tracking(), d.k_r),
     "smc-bl": lambda d: BoundaryLayerSlidingModeControl(d.tracking(), d.k_r, d.boundary_layer),
     "fsmc": lambda d: FuzzySlidingModeControl(d.tracking(), d.reaching_law(), d.k_f),
@@ -77,7 +79,8 @@ def build_controller(name: str, plan: Design) -> Controller:
 def build_plant(
     scenario: Scenario, plan: Design, plant_model: RobotModel | None = None, backend: str = "pinocchio"
 ) -> Plant:
-    """The uncertain plant of a design: its friction, disturbance and saturation, the scenario's mismatch.
+    """The uncertain plant of a design: its friction, disturbance and saturation, the scenario's mismatch
+    and grasp.
 
     ``plant_model`` is the plant's own model (e.g. a perturbed URDF file); ``None`` perturbs
     the nominal model in memory by the scenario's mismatch. ``backend`` is the physics
@@ -91,6 +94,7 @@ def build_plant(
         torque_limits=plan.torque_limits,
         actuators=scenario.actuators,
         model=plant_model,
+        grasp=scenario.grasp,
     )
 
 
@@ -99,6 +103,7 @@ def design_record(plan: Design) -> dict[str, object]:
     return {
         "design": plan.mode,
         "supervisor_scale": plan.supervisor_scale,
+        "supervisor": plan.supervisor_rules,
         "bandwidth": plan.bandwidth.tolist(),
         "loop_gain": plan.loop_gain,
         "loop_bandwidth": plan.loop_bandwidth.tolist(),
@@ -123,6 +128,8 @@ def run_scenario(
     plant_backend: str = "pinocchio",
     digital_loop: DigitalLoop | None = None,
     engine: Engine = "fast",
+    watch: RunWatch | None = None,
+    controller_library: str | Path | None = None,
 ) -> SimulationResult:
     """Design and simulate one controller on one scenario; the planar arm unless ``robot`` is given.
 
@@ -145,6 +152,10 @@ def run_scenario(
             controller; ``None`` is the ideal loop. The design is sized for it.
         engine: ``"fast"`` (compiled, falling back to the reference for what it does not
             cover) or ``"reference"``: the same numbers (see :func:`afsmc.simulate`).
+        watch: Filled in as the run goes, for a progress display (see :class:`RunWatch`).
+        controller_library: A folder written by ``afsmc export`` for this run's design: its
+            C library is the controller (:func:`afsmc.export.library_controller`; it runs on
+            the reference engine).
     """
     run = prepare_run(
         scenario,
@@ -159,8 +170,16 @@ def run_scenario(
         plant_backend,
         digital_loop,
     )
+    chosen, loop, info = run.controller, run.digital_loop, run.info
+    if controller_library is not None:
+        from afsmc.export import library_controller  # numba (the kernels' numbers) only when asked
+
+        chosen, loop = library_controller(
+            controller_library, chosen, run.q0, loop, run.control_dt, run.plant.torque_limit
+        )
+        info = {**info, "controller_library": str(controller_library)}
     return simulate(
-        run.controller,
+        chosen,
         run.plant,
         run.q0,
         run.duration,
@@ -168,9 +187,10 @@ def run_scenario(
         control_dt=run.control_dt,
         integrator=integrator,
         on_divergence=on_divergence,
-        info=run.info,
-        digital_loop=run.digital_loop,
+        info=info,
+        digital_loop=loop,
         engine=engine,
+        watch=watch,
     )
 
 

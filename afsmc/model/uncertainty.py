@@ -114,26 +114,25 @@ class PaperDisturbance:
     .. math:: \\tau_d(t) = \\frac{\\text{peak}}{92}\\,\\big(20 + 2\\sin 20(t-1) + 30\\sin 10(t-0.5)
               + 20\\,u(t-0.5) + 20\\,u(t-1)\\big)
 
-    The disturbance enters eq. 1 on the left-hand side, so it opposes τ. A ``shift`` moves the
-    whole signal later in time, τ_d(t − shift): its steps then come at 0.5 s + shift and
-    1 s + shift, its sines with the matching phase.
+    The disturbance enters eq. 1 on the left-hand side, so it opposes τ.
 
     Attributes:
         scale: Factor on the whole signal; 0 switches it off.
         peak: Peak of the signal per joint [N·m], one or one per joint; ``None`` is the
             paper's 92 N·m (or the design's).
-        shift: Delay of the signal [s].
+        delay: The signal runs this much later, τ_d(t − delay) [s]: its steps and the phases
+            of its sines move together.
     """
 
     scale: float = 1.0
     peak: Amount = None
-    shift: float = 0.0
+    delay: float = 0.0
     _weight: float | Vector = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "scale", non_negative_float("disturbance.scale", self.scale))
+        object.__setattr__(self, "delay", non_negative_float("disturbance.delay", self.delay))
         object.__setattr__(self, "peak", one_or_per_joint("disturbance.peak", self.peak, minimum=0.0))
-        object.__setattr__(self, "shift", non_negative_float("disturbance.shift", self.shift))
         peak = PAPER_PEAK if self.peak is None else np.asarray(self.peak, dtype=float)
         weight = self.scale * peak / PAPER_PEAK
         object.__setattr__(self, "_weight", float(weight) if np.ndim(weight) == 0 else weight)
@@ -150,12 +149,12 @@ class PaperDisturbance:
 
     def value(self, t: float) -> float | Vector:
         """τ_d(t) [N·m]: one value for all joints, or one per joint when ``peak`` is per joint."""
-        return self._weight * paper_disturbance_shape(t - self.shift)
+        return self._weight * paper_disturbance_shape(t - self.delay)
 
     def sample(self, times: ArrayLike, n: int) -> Vector:
         """What :meth:`value` gives at each time, on ``n`` joints: [time, joint], bit for bit [N·m]."""
-        shifted = (np.asarray(times, dtype=float) - self.shift).tolist()
-        shape = np.array([paper_disturbance_shape(t) for t in shifted])
+        times = np.asarray(times, dtype=float) - self.delay
+        shape = np.array([paper_disturbance_shape(t) for t in times.tolist()])
         return np.broadcast_to(shape[:, None] * self._weight, (shape.size, n))
 
     def bound(self) -> float | Vector:
@@ -167,8 +166,8 @@ class PaperDisturbance:
         peak = self.bound()
         if not np.any(peak):
             return "no disturbance"
-        later = f", {self.shift:g} s later" if self.shift else ""
-        return f"paper disturbance, peak {_text(peak)} N·m{later}"
+        late = f", {self.delay:g} s late" if self.delay else ""
+        return f"paper disturbance, peak {_text(peak)} N·m{late}"
 
 
 def _text(value: float | Vector) -> str:

@@ -110,7 +110,7 @@ def simulate_trial(setup: FalsifySetup, trial: Trial) -> SimulationResult:
     scenario = plan.scenario.with_changes(mismatch=case.mismatch, actuators=Actuators(lag=trial.actuator_lag))
     friction = replace(plan.stated_friction, scale=case.friction_scale)
     disturbance = replace(
-        plan.stated_disturbance, scale=case.disturbance_scale, shift=trial.disturbance_shift
+        plan.stated_disturbance, scale=case.disturbance_scale, delay=trial.disturbance_shift
     )
     plant = build_plant(scenario, replace(plan, friction=friction, disturbance=disturbance))
     return simulate(

@@ -81,8 +81,7 @@ def _plant(plant: Plant, r: int, joint: Vector, run: Vector, series: Vector) -> 
         run[r, step.FRICTION] = 1.0
         joint[r, step.VISCOUS], joint[r, step.COULOMB] = plant.friction.coefficients
     if plant.disturbance is not None:
-        run[r, step.DISTURBANCE] = 1.0
-        run[r, step.SHIFT] = plant.disturbance.shift
+        run[r, step.DISTURBANCE], run[r, step.DISTURBANCE_DELAY] = 1.0, plant.disturbance.delay
         joint[r, step.WEIGHT] = plant.disturbance.weight
     if plant.torque_limit is not None:
         run[r, step.LIMITED] = 1.0
@@ -115,9 +114,12 @@ def _sensor(
     run[r, step.NOISE_Q], run[r, step.NOISE_DQ] = loop.noise_q, loop.noise_dq
     run[r, step.QUANTIZATION], run[r, step.DELAY] = loop.quantization, loop.delay
     run[r, step.DIFFERENCE] = loop.velocity == "difference"
+    run[r, step.OBSERVER] = loop.velocity == "observer"
     joint[r, step.ALPHA] = sensor.alpha
     joint[r, step.PREVIOUS] = sensor.encoder(np.asarray(settings.q0, dtype=float))
     joint[r, step.VELOCITY] = settings.dq0
+    joint[r, step.GAIN_Q : step.GAIN_RATE + 1] = sensor.gain
+    joint[r, step.EST_Q], joint[r, step.EST_V] = settings.q0, settings.dq0  # as Sensor.reset
     channels = _channels(settings)
     run[r, step.CHANNELS] = channels
     if channels:

@@ -13,12 +13,11 @@ only: sizes, joint names and the configuration step of joints with nq != nv.
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from afsmc.core.exceptions import ModelLoadError
+from afsmc.core.exceptions import InvalidParameterError, ModelLoadError
 from afsmc.core.types import Vector
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
@@ -36,12 +35,17 @@ class MujocoPlant(Plant):
     Raises:
         MissingDependencyError: mujoco is not installed (the message has the install hint).
         ModelLoadError: MuJoCo cannot compile the URDF, or its joints differ from the robot's.
+        InvalidParameterError: A grasp (only the Pinocchio plant picks payloads up).
     """
 
     backend = "mujoco"
     has_native_step = True
 
     def _prepare(self, robot: RobotModel, model: RobotModel | None) -> None:
+        if self.grasp is not None:
+            raise InvalidParameterError(
+                "grasp", self.grasp, "no grasp on the mujoco plant (the pinocchio one has it)"
+            )
         self._mj = import_mujoco()
         source = model or robot
         self.mj_model = mujoco_model(source, ModelMismatch() if model is not None else self.mismatch)
@@ -132,6 +136,6 @@ def _joint_map(model: Any, robot: RobotModel) -> tuple[Any, Any, list[bool]]:
     ids = [names.index(name) for name in robot.joint_names]
     qpos = np.array([model.jnt_qposadr[i] for i in ids], dtype=np.intp)
     dof = np.array([model.jnt_dofadr[i] for i in ids], dtype=np.intp)
-    kinds = urdf_joint_types(Path(str(robot.urdf)))
+    kinds = urdf_joint_types(robot)
     continuous = [robot.nq != robot.nv and kinds.get(name) == "continuous" for name in robot.joint_names]
     return qpos, dof, continuous
