@@ -161,13 +161,24 @@ def _lag(dyn: SetDynamics, ratio: Vector) -> Vector:
 
 
 def _supervisor_range(plan: Design, error: Vector, rate: Vector) -> tuple[Vector, Vector]:
-    """The smallest and largest gain the supervisor gives for |e| ≤ ``error``, |ė| ≤ ``rate``."""
+    """The smallest and largest gain the supervisor gives for |e| ≤ ``error`` and |ė| ≤ ``rate``.
+
+    A supervisor that reads the reaching torque's chattering (the frontier one) is taken at every
+    chattering its second universe holds, calm to beyond its allowance: nothing here bounds what
+    the loop's noise and the disturbance's steps make of it.
+    """
     supervisor = plan.supervisor()
+    grid = np.linspace(-1.0, 1.0, SUPERVISOR_GRID)
+    first = np.multiply.outer(grid, error / supervisor.error_scale)
+    if supervisor.chattering_scale is None:
+        second = np.multiply.outer(grid, rate / supervisor.error_rate_scale)
+    else:  # c/C in steps of 1/15 over [-1, 1]: the frontier's nodes 0, 1/3, 2/3, 1 among them
+        second = np.multiply.outer(np.linspace(-1.0, 1.0, 2 * SUPERVISOR_GRID + 1), np.ones(plan.robot.nv))
     low, high = np.full(plan.robot.nv, np.inf), np.full(plan.robot.nv, -np.inf)
-    for a in np.linspace(-1.0, 1.0, SUPERVISOR_GRID):
-        for b in np.linspace(-1.0, 1.0, SUPERVISOR_GRID):
-            supervisor.reset()
-            gain = supervisor(0.0, a * error, b * rate)
+    span = supervisor.gain_high - supervisor.gain_low
+    for x in first:
+        for y in second:
+            gain = supervisor.gain_low + span * supervisor.system.evaluate_each(x, y)
             low, high = np.minimum(low, gain), np.maximum(high, gain)
     return low, high
 
