@@ -43,11 +43,14 @@ def test_the_noisy_ur5_is_refused_with_a_reason_and_its_run_does_not_track() -> 
 
 
 def test_a_supervisor_range_the_old_rule_refused_is_certified_because_it_tracks() -> None:
-    """Planar arm, supervisor range (100, 7500): the old sliding rule took K_low = 100 < 1.25 Δ̄; the
-    supervisor never goes there while the error stays within the bound, so the certificate (to 0.02
-    rad) holds, and the run tracks within the bound."""
+    """Planar arm, Table 2's supervisor, range (100, 7500): the old sliding rule took K_low = 100 <
+    1.25 Δ̄; the supervisor never goes there while the error stays within the bound, so the certificate
+    (to 0.02 rad) holds, and the run tracks within the bound. (The frontier supervisor goes there
+    whenever the torque chatters, so its certificate keeps refusing that range.)"""
     arm = RobotModel.planar_arm()
-    scenario = SHORT.with_changes(kf_range=(100.0, 7500.0))
+    scenario = SHORT.with_changes(kf_range=(100.0, 7500.0), supervisor="paper")
+    frontier = certify(design(arm, SHORT.with_changes(kf_range=(100.0, 7500.0))), tolerance=0.02, only=True)
+    assert not frontier.ok and any("sliding fails" in line for line in frontier.failures())
     plan = design(arm, scenario)
     certificate = certify(plan, tolerance=0.02, only=True)
     assert plan.kf_low[0] < 1.25 * plan.uncertainty.total[0]
@@ -121,3 +124,15 @@ def test_a_payload_that_destabilises_the_observer_loop_is_refused_and_its_run_lo
     heavy = scenario.with_changes(mismatch=ModelMismatch(0.9, 0.75), disturbance=None)
     result = run(heavy, "afsmc", robot, dt=1e-3, control_dt=1e-3, digital_loop=OBSERVED_VELOCITY)
     assert np.max(_late(result, 1.0)) > certificate.tolerance
+
+
+@pytest.mark.parametrize("robot", ["planar_3dof", "ur5"])
+def test_computed_torque_has_a_bound_its_run_stays_within(robot: str) -> None:
+    """CTC with its s-loop (ṡ = −ω s on the model) gets a finite bound over the set, and its run on the
+    nominal plant stays within it."""
+    arm = load_robot(robot)
+    certificate = certify(design(arm, SHORT), "ctc", only=True)
+    bound = certificate.bounds["ctc"]
+    assert bound.bounded, bound.reason
+    late = _late(run_scenario(SHORT, "ctc", arm), bound.settle_time)
+    assert np.all(late <= bound.total)

@@ -165,9 +165,11 @@ def test_the_delay_margin_is_the_last_delay_the_loop_stays_stable_with() -> None
 
 
 def test_a_delay_beyond_the_margin_is_reported_by_the_certificate(arm: RobotModel) -> None:
-    """AFSMC's largest gain at a loop gain forced to 0.9 is unstable with two uncompensated samples of
-    delay (on the set's lightest plant): the loop line says so and how to fix it; one sample is stable."""
-    scenario = TRACKING.with_changes(loop_gain=0.9)
+    """AFSMC (Table 2's supervisor) at a loop gain forced to 0.9 is unstable with two uncompensated
+    samples of delay (its largest gain, on the set's lightest plant): the loop line says so and how to
+    fix it; one sample is stable. (The frontier supervisor may reach K_high, loop gain 1: unstable with
+    one sample already.)"""
+    scenario = TRACKING.with_changes(loop_gain=0.9, supervisor="paper")
     certificate = certify(design(arm, scenario, 1e-3, DigitalLoop(delay=2)), only=True)
     assert not certificate.ok and certificate.delay_margin == -1
     assert any(

@@ -23,10 +23,14 @@ ONE_WORKER = ExecutionSettings(workers=1, batch_size=2)
 
 
 def _setup(
-    robot: str, duration: float, uncertainty: dict[str, object], controller: str = "afsmc"
+    robot: str,
+    duration: float,
+    uncertainty: dict[str, object],
+    controller: str = "afsmc",
+    supervisor: str = "frontier",
 ) -> FalsifySetup:
     """The setup of a search with the certificate's bound of ``controller``."""
-    table = {"base": "tracking", "duration": duration, "uncertainty": uncertainty}
+    table = {"base": "tracking", "duration": duration, "uncertainty": uncertainty, "supervisor": supervisor}
     draft = FalsifySetup(table, robot, None, 1e-4, 1e-4, "euler", {}, controller, (), 0.0)
     bound = certify(nominal_design(draft), controller, only=True).bounds[controller]
     assert bound.bounded, bound.reason
@@ -50,8 +54,11 @@ def test_no_plant_inside_the_set_breaks_the_bound(robot: str, tmp_path: Path) ->
 
 def test_a_plant_past_the_edge_of_the_set_breaks_the_bound() -> None:
     """ur5 certified for a payload up to 2 % of its mass (no disturbance): a plant at that payload stays
-    within the bound, one carrying twice it does not. The bound speaks for the set, not beyond it."""
-    setup = _setup("ur5", 0.6, {**SMALL_SET, "payload_share": [0.0, 0.02], "disturbance_scale": [0.0, 0.0]})
+    within the bound, one carrying twice it does not. The bound speaks for the set, not beyond it.
+    (Table 2's supervisor, whose gain the bound ties to the error; the frontier supervisor's bound takes
+    its gain at any chattering, a margin twice the payload does not use up.)"""
+    uncertainty = {**SMALL_SET, "payload_share": [0.0, 0.02], "disturbance_scale": [0.0, 0.0]}
+    setup = _setup("ur5", 0.6, uncertainty, supervisor="paper")
     edge = nominal_design(setup).uncertainty_set.payload[1]
 
     def ratio(payload: float) -> float:

@@ -6,8 +6,7 @@ The surface s = K_p e + K_i ∫e + K_d ė is a filter from e to s; inverted, e i
 .. math:: G(p) = \\frac{p}{K_d p^2 + K_p p + K_i}
 
 so |e(t)| ≤ ‖g‖₁ sup|s| exactly, with g the impulse response of G (its L1 norm is the
-peak-to-peak gain). Likewise a computed-torque loop turns an acceleration error a into
-e = −K_d a / (K_d p² + K_p p + K_i).
+peak-to-peak gain).
 """
 
 from __future__ import annotations
@@ -66,11 +65,6 @@ def _impulse_l1(numerator_order: int, kp: float, ki: float, kd: float) -> float:
 def surface_to_error_gain(kp: Vector, ki: Vector, kd: Vector) -> Vector:
     """‖g‖₁ of G(p) = p/(K_d p² + K_p p + K_i) per joint: |e| ≤ this · sup|s| [rad per unit of s]."""
     return np.array([_impulse_l1(1, a, b, c) for a, b, c in zip(kp, ki, kd, strict=True)])
-
-
-def acceleration_to_error_gain(kp: Vector, ki: Vector, kd: Vector) -> Vector:
-    """‖·‖₁ of K_d/(K_d p² + K_p p + K_i) per joint: |e| ≤ this · sup|a| under computed torque [s²]."""
-    return np.array([kd_ * _impulse_l1(0, a, b, kd_) for a, b, kd_ in zip(kp, ki, kd, strict=True)])
 
 
 def inverse_inertia_bound(inverses: np.ndarray) -> np.ndarray:

@@ -7,7 +7,7 @@
   bound, found by a fixed point from the supervisor's whole range;
 - :func:`relay_bound`: the sampled relay SMC, whose s stays in the band one sample moves it;
 - :func:`super_twisting_bound`: the Lyapunov bound on |s| after the largest jump of Δ;
-- :func:`computed_torque_bound`: CTC, the acceleration error through its PID error filter.
+- :func:`computed_torque_bound`: CTC, the acceleration error through its surface and its s-loop.
 """
 
 from __future__ import annotations
@@ -16,10 +16,10 @@ from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
+from scipy.linalg import expm
 
-from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.core.types import Vector
-from afsmc.design.bounds import acceleration_to_error_gain, impulse_response, surface_to_error_gain
+from afsmc.design.bounds import surface_to_error_gain
 from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
 from afsmc.design.layer_model import SETTLE_FRACTION, convolve
 from afsmc.design.loop_model import LoopModel, loop_radius
@@ -34,11 +34,6 @@ LOOP_STEPS = 20_000
 #: Factor on the bound the supervisor's range is taken at, so that the fixed point is reached in
 #: a few passes rather than approached [-].
 SUPERVISOR_SLACK = 1.05
-
-
-def computed_torque_gains(plan: Design) -> SurfaceGains:
-    """The PID gains the computed-torque controller is built with (``CONTROLLER_BUILDERS``)."""
-    return plan.tracking().gains
 
 
 def law_slope(plan: Design) -> float:
@@ -125,10 +120,16 @@ def _layer_error(dyn: SetDynamics, middle: Vector, high: Vector) -> tuple[Callab
         for slope in (1.0 / middle, high / plan.surface_scale):
             radius, plant = loop_radius(plan, slope)
             if radius >= 1.0:
+                why = (
+                    "the observer predicts the torque's effect with the model's inertia; narrow the set's "
+                    "payload and masses, or slow the reaching law"
+                    if plan.loop.velocity == "observer"
+                    else "the reaching law's gain with the delay; --velocity observer, a lower loop gain "
+                    "(loop_gain) or a narrower supervisor range"
+                )
                 reason = (
                     f"the sampled loop is unstable on the plant with {plant.describe()} (spectral radius "
-                    f"{radius:.5g} per period): the observer predicts the torque's effect with the model's "
-                    "inertia; narrow the set's payload and masses, or slow the reaching law"
+                    f"{radius:.5g} per period): {why}"
                 )
                 return (lambda order: np.full(plan.robot.nv, np.inf)), True, reason
         loop = LoopModel(plan, 1.0 / middle, SETTLE_FRACTION * plan.scenario.duration)
@@ -305,41 +306,80 @@ def super_twisting_bound(dyn: SetDynamics) -> ErrorBound:
     return ErrorBound("smc-sta", terms, noise, k, SETTLE_FRACTION * plan.scenario.duration, reason=reason)
 
 
+def _ctc_kernels(plan: Design, times: Vector) -> tuple[np.ndarray, Vector, Vector]:
+    """Computed torque's filter from the acceleration error ε to e, and its ‖·‖₁ and its rate's.
+
+    With τ = B̂ (a_ref + (ω/K_d) s) + n̂, ṡ = −ω s − K_d ε, so e = −H ε with
+    H(p) = K_d p / ((K_d p² + K_p p + K_i)(p + ω)). Returns the impulse response of H at ``times``
+    [sample, joint] (exact at the samples: the matrix exponential of its companion form), ‖h‖₁
+    and the ‖·‖₁ of p H (ė from ε) per joint.
+    """
+    ctc, n = plan.ctc, plan.robot.nv
+    kp, ki, kd, rate = ctc.surface.kp, ctc.surface.ki, ctc.surface.kd, ctc.rate
+    kernel, l1, rate_l1 = np.zeros((times.size, n)), np.zeros(n), np.zeros(n)
+    for j in range(n):
+        a2, a1, a0 = kp[j] / kd[j] + rate[j], ki[j] / kd[j] + rate[j] * kp[j] / kd[j], rate[j] * ki[j] / kd[j]
+        matrix = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-a0, -a1, -a2]])
+        output = np.array([0.0, 1.0, 0.0])
+        slowest = float(np.min(-np.linalg.eigvals(matrix).real))
+        fine = np.linspace(0.0, 40.0 / slowest, 40001)
+        for grid, into in ((times, None), (fine, j)):
+            step = expm(matrix * (grid[1] - grid[0]))
+            states = np.empty((grid.size, 3))
+            states[0] = (0.0, 0.0, 1.0)
+            for k in range(1, grid.size):
+                states[k] = step @ states[k - 1]
+            if into is None:
+                kernel[:, j] = states @ output
+            else:
+                l1[j] = np.trapezoid(np.abs(states @ output), grid)
+                rate_l1[j] = np.trapezoid(np.abs(states @ (output @ matrix)), grid)
+    return kernel, l1, rate_l1
+
+
 def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
-    """CTC: e = K_d/(K_d p² + K_p p + K_i) B⁻¹(Δ − ΔB ë) at the set's corners, Δ taken at the state."""
+    """CTC: e = −H ε with ε = B_p⁻¹(Δ − ΔB ë) the acceleration error at the set's corners, Δ taken
+    at the state (:func:`_ctc_kernels`); the state dependence and the inertia error's feedback as a
+    fixed point."""
     plan = dyn.plan
-    gains = computed_torque_gains(plan)
+    gains = plan.ctc.surface
     noise, k = _noise(dyn)
     layer, basis = dyn.layer, dyn.layer.basis
     times = layer.times
-    q = sample(plan.trajectory, times[:: max(1, times.size // 200)])[0]
-    inverse = np.array([np.linalg.inv(plan.robot.mass_matrix(x)) for x in q])
-    held = inverse[np.minimum(np.arange(times.size) // max(1, times.size // 200), inverse.shape[0] - 1)]
-    kernel = np.column_stack(
-        [impulse_response(0, a, b, c, times) for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)]
-    )
+    every = max(1, times.size // 200)
+    q = sample(plan.trajectory, times[::every])[0]
+    index = np.minimum(np.arange(times.size) // every, q.shape[0] - 1)
+    kernel, l1, rate_l1 = _ctc_kernels(plan, times)
     worst = np.zeros(plan.robot.nv)
     stated = plan.uncertainty_set
-    peak = stated.disturbance_scale[1] * basis.disturbance * 92.0
+    plants: dict[object, np.ndarray] = {}
     for case in stated.corners():
-        acceleration = np.einsum("kij,kj->ki", held, basis.model_torque(case))
+        if case.mismatch not in plants:
+            model = plan.robot.perturbed(case.mismatch)
+            plants[case.mismatch] = np.array([np.linalg.inv(model.mass_matrix(x)) for x in q])
+        acceleration = np.einsum("kij,kj->ki", plants[case.mismatch][index], basis.model_torque(case))
         worst = np.maximum(
             worst, np.max(np.abs(convolve(kernel, acceleration, layer.step))[layer.late], axis=0)
         )
-    l1 = acceleration_to_error_gain(gains.kp, gains.ki, gains.kd)
-    disturbance = l1 * (np.max(np.abs(inverse), axis=0) @ peak)
+    reach = dyn.inverse  # max |B_p⁻¹| over the corners, the motion and the start
+    peak = stated.disturbance_scale[1] * basis.disturbance * 92.0
+    disturbance = l1 * (reach @ peak)
     base = worst + disturbance + noise
-    error = dyn.inertia[1]
+    error, omega = dyn.inertia[1], plan.ctc.rate
     position, velocity = dyn.slopes
-    reach = np.max(np.abs(inverse), axis=0)
+    _, uncertain = dyn.rates
+    # ë = −(K_p ė + K_i e)/K_d − p/(p + ω) ε: the high-pass of ε is its rate over ω where it is
+    # smooth, and a jump J decaying at ω, which H turns into at most J max|h|/ω (two steps and a
+    # reversal may overlap: twice)
+    smooth = reach @ (np.max(np.abs(uncertain), axis=(0, 1)) + dyn.disturbance_rate) / omega
+    jumps = 2.0 * np.max(np.abs(kernel), axis=0) / omega * (reach @ (error @ (reach @ dyn.jump)))
+    epsilon = reach @ plan.uncertainty.total
     bound = base
     for _ in range(PASSES):
-        rate = bound * gains.kd * surface_to_error_gain(gains.kp, gains.ki, gains.kd) / l1
+        rate = rate_l1 * (epsilon + np.maximum(bound - base, 0.0) / l1)  # ė = p H ε
         state = reach @ (position @ bound + velocity @ rate)
-        acceleration_error = (
-            reach @ (plan.uncertainty.total) + (gains.kp * rate + gains.ki * bound) / gains.kd
-        )
-        bound = base + l1 * (state + reach @ (error @ acceleration_error))
+        acceleration_error = smooth + (gains.kp * rate + gains.ki * bound) / gains.kd
+        bound = base + jumps + l1 * (state + reach @ (error @ acceleration_error))
     if not np.all(np.isfinite(bound)) or np.any(bound > 1e3):
         return ErrorBound("ctc", noise=noise, quantile=k, reason="the computed-torque error does not settle")
     terms = {"layer": worst + disturbance, "model": bound - base}
