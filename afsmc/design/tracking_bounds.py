@@ -314,27 +314,29 @@ def _ctc_kernels(plan: Design, times: Vector) -> tuple[np.ndarray, Vector, Vecto
     [sample, joint] (exact at the samples: the matrix exponential of its companion form), ‖h‖₁
     and the ‖·‖₁ of p H (ė from ε) per joint.
     """
-    ctc, n = plan.ctc, plan.robot.nv
+    ctc = plan.ctc
     kp, ki, kd, rate = ctc.surface.kp, ctc.surface.ki, ctc.surface.kd, ctc.rate
-    kernel, l1, rate_l1 = np.zeros((times.size, n)), np.zeros(n), np.zeros(n)
-    for j in range(n):
-        a2, a1, a0 = kp[j] / kd[j] + rate[j], ki[j] / kd[j] + rate[j] * kp[j] / kd[j], rate[j] * ki[j] / kd[j]
-        matrix = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-a0, -a1, -a2]])
-        output = np.array([0.0, 1.0, 0.0])
-        slowest = float(np.min(-np.linalg.eigvals(matrix).real))
-        fine = np.linspace(0.0, 40.0 / slowest, 40001)
-        for grid, into in ((times, None), (fine, j)):
-            step = expm(matrix * (grid[1] - grid[0]))
-            states = np.empty((grid.size, 3))
-            states[0] = (0.0, 0.0, 1.0)
-            for k in range(1, grid.size):
-                states[k] = step @ states[k - 1]
-            if into is None:
-                kernel[:, j] = states @ output
-            else:
-                l1[j] = np.trapezoid(np.abs(states @ output), grid)
-                rate_l1[j] = np.trapezoid(np.abs(states @ (output @ matrix)), grid)
-    return kernel, l1, rate_l1
+    a2, a1, a0 = kp / kd + rate, ki / kd + rate * kp / kd, rate * ki / kd
+    matrices = np.zeros((plan.robot.nv, 3, 3))
+    matrices[:, 0, 1] = matrices[:, 1, 2] = 1.0
+    matrices[:, 2] = -np.column_stack([a0, a1, a2])
+    slowest = float(np.min(-np.linalg.eigvals(matrices).real))
+
+    def states(grid: Vector) -> np.ndarray:
+        """x(t) = e^{A t} (0, 0, 1) at the evenly spaced ``grid``, [sample, joint, state]."""
+        step = np.array([expm(m * (grid[1] - grid[0])) for m in matrices])
+        out = np.empty((grid.size, plan.robot.nv, 3))
+        out[0] = (0.0, 0.0, 1.0)
+        for k in range(1, grid.size):
+            out[k] = np.einsum("jab,jb->ja", step, out[k - 1])
+        return out
+
+    fine = np.linspace(0.0, 40.0 / slowest, 40001)
+    response = states(fine)
+    rate_response = np.einsum("jb,kjb->kj", matrices[:, 1], response)  # C A x: the output's rate
+    l1 = np.trapezoid(np.abs(response[:, :, 1]), fine, axis=0)
+    rate_l1 = np.trapezoid(np.abs(rate_response), fine, axis=0)
+    return states(times)[:, :, 1], l1, rate_l1
 
 
 def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
