@@ -102,7 +102,7 @@ def run_ur5() -> str:
 def design(robot: str, tail: int) -> Callable[[], str]:
     def produce() -> str:
         command = f"afsmc design --robot {robot}"
-        return console(command, excerpt(afsmc(*command.split()[1:]), 3, tail))
+        return console(command, excerpt(afsmc(*command.split()[1:]), 4, tail))
 
     return produce
 

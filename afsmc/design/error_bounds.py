@@ -151,7 +151,8 @@ class SetDynamics:
 
             for q, v, a in zip(self.q, self.dq, self.ddq, strict=True):
                 base = error(q, v, a)
-                dq = np.column_stack([(error(q + eps * e, v, a) - base) / eps for e in np.eye(n)])
+                moved = [robot.integrate(q, eps * e) for e in np.eye(n)]
+                dq = np.column_stack([(error(x, v, a) - base) / eps for x in moved])
                 dv = np.column_stack([(error(q, v + eps * e, a) - base) / eps for e in np.eye(n)])
                 position = np.maximum(position, np.abs(dq))
                 velocity = np.maximum(velocity, np.abs(dv))

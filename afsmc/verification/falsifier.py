@@ -22,14 +22,12 @@ from typing import Any, TextIO
 import numpy as np
 
 from afsmc.core.dependencies import optional_import
-from afsmc.core.exceptions import InvalidParameterError
 from afsmc.experiments.campaign.config import inputs_fingerprint
-from afsmc.experiments.campaign.errors import ResultStoreError
 from afsmc.experiments.campaign.execution import dask_client, execute
 from afsmc.experiments.campaign.progress import ProgressBar
 from afsmc.experiments.campaign.result_store import ResultStore, ResultTable
 from afsmc.experiments.campaign.settings import ExecutionSettings
-from afsmc.experiments.campaign.storage import open_store
+from afsmc.experiments.campaign.storage import recorded_run
 from afsmc.experiments.campaign.sweep import open_results
 from afsmc.model.uncertainty_set import StatedSet
 from afsmc.simulation.result import SimulationResult
@@ -257,15 +255,7 @@ def replay(folder: str | Path, run: int) -> tuple[SimulationResult, Trial, Falsi
         ResultStoreError: The folder holds no falsifier results.
         InvalidParameterError: No such run is recorded.
     """
-    store = open_store(Path(folder) / RESULTS)
-    meta = store.read_meta()
-    if meta.get("kind") != "falsify":
-        raise ResultStoreError(str(store.path), "holds no falsifier results")
-    row = store.read().row_of_run(run)
-    if row is None:
-        raise InvalidParameterError(
-            "--replay", run, f"a run recorded in {store.path} (0 to {meta['runs'] - 1})"
-        )
+    meta, row = recorded_run(Path(folder) / RESULTS, "falsify", run)
     raw = dict(meta["setup"])
     raw["joints"] = None if raw["joints"] is None else tuple(raw["joints"])
     raw["bound"] = tuple(raw["bound"])

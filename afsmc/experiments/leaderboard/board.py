@@ -19,12 +19,10 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.files import write_json, write_text
 from afsmc.experiments.campaign.config import inputs_fingerprint
-from afsmc.experiments.campaign.errors import ResultStoreError
 from afsmc.experiments.campaign.settings import ExecutionSettings
-from afsmc.experiments.campaign.storage import ResultTable, open_store
+from afsmc.experiments.campaign.storage import ResultTable, recorded_run
 from afsmc.experiments.campaign.sweep import CampaignOutcome, open_results, record_runs
 from afsmc.experiments.leaderboard.config import LeaderboardConfig
 from afsmc.experiments.leaderboard.contenders import build_contender
@@ -211,15 +209,7 @@ def replay_run(folder: str | Path, run: int) -> tuple[SimulationResult, PointSpe
         ResultStoreError: The folder holds no leaderboard results.
         InvalidParameterError: No such run is recorded.
     """
-    store = open_store(Path(folder) / RESULTS)
-    meta = store.read_meta()
-    if meta.get("kind") != "leaderboard":
-        raise ResultStoreError(str(store.path), "holds no leaderboard results")
-    row = store.read().row_of_run(run)
-    if row is None:
-        raise InvalidParameterError(
-            "--replay", run, f"a run recorded in {store.path} (0 to {meta['runs'] - 1})"
-        )
+    meta, row = recorded_run(Path(folder) / RESULTS, "leaderboard", run)
     robot, controller, track = str(row["robot"]), str(row["controller"]), str(row["track"])
     tuned = meta["inputs"].get("tuned", {})
     knobs = tuple(tuned[robot][controller].items()) if track == "tuned" else ()
