@@ -50,7 +50,7 @@ def test_comparison_matrix_and_summary_tables_render_whole() -> None:
     comparison = compare(get_scenario("tracking").with_changes(duration=0.02), dt=1e-3)
     table = format_table(comparison, markdown=True)
     assert "peak \\|τ\\|/effort" in table and broken_tables(table) == []
-    row = MatrixRow("ur5", "afsmc", "ok", np.array([1e-3, 2e-3]), 0.1, 0.3, 5.0, True, True)
+    row = MatrixRow("ur5", "afsmc", "ok", np.array([1e-3, 2e-3]), 0.1, 0.3, 5.0, 4e-3, True, True)
     assert broken_tables(format_matrix([row, row])) == []
     runs = ResultTable(
         {
