@@ -100,3 +100,14 @@ def test_the_command_prints_the_worst_run_per_joint_and_a_replay_command(
     assert all(f"joint{j}" in text for j in (1, 2, 3))
     assert main(["falsify", "--out", str(out), "--replay", "0"]) == 0
     assert (out / "replay" / "run0_afsmc.npz").exists() and (out / "falsify.json").exists()
+
+
+def test_the_command_reads_every_scenario_option() -> None:
+    """`afsmc falsify --supervisor paper` searches Table 2's AFSMC: the option reaches the scenario (it
+    was dropped silently after the frontier supervisor became the default)."""
+    from afsmc.cli import build_parser
+    from afsmc.cli.falsify import scenario_table
+
+    args = build_parser().parse_args(["falsify", "--supervisor", "paper", "--supervisor-scale", "paper"])
+    table = scenario_table(args)
+    assert table["supervisor"] == "paper" and table["supervisor_scale"] == "paper"

@@ -19,7 +19,7 @@ from afsmc.design.scenario import GAIN_FIELDS
 def scenario_table(args: argparse.Namespace) -> dict[str, Any]:
     """The ``[scenario]`` table the scenario options describe (what the workers build it from)."""
     table: dict[str, Any] = {"base": args.scenario or "tracking"}
-    for name in ("duration", "design", "supervisor_scale"):
+    for name in ("duration", "design", "supervisor_scale", "supervisor"):
         if getattr(args, name) is not None:
             table[name] = getattr(args, name)
     for name in GAIN_FIELDS:
