@@ -20,6 +20,7 @@ from typing import Any
 from afsmc.cli.option_table import check_needs, check_scenario, field_namer, flag
 from afsmc.cli.plant_options import LOOP_OPTIONS, add_plant_options, digital_loop
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
+from afsmc.cli.uncertainty_options import add_uncertainty_option, uncertainty_from_options
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import number
 from afsmc.design.paper import SCENARIOS, get_scenario
@@ -32,7 +33,7 @@ from afsmc.model.mismatch import ModelMismatch
 #: Options that change the scenario, by their argparse destination.
 SCENARIO_OPTIONS: tuple[str, ...] = (
     *("scenario", "duration", "design", "bandwidth", "supervisor_scale", "supervisor"),
-    *("payload", "payload_frame", "mass_scale", "grasp", "torque_limits"),
+    *("payload", "payload_frame", "mass_scale", "grasp", "torque_limits", "uncertainty"),
     *GAIN_FIELDS,
 )
 #: Options a replayed sweep row fixes (a row is replayed exactly).
@@ -69,6 +70,7 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
     for name in GAIN_FIELDS:
         what = f"{name}: a number or one per joint (a,b,...)"
         p.add_argument(flag(name), dest=name, help=f"{what} (default: the design's)")
+    add_uncertainty_option(p)
 
 
 def add_timing_options(p: argparse.ArgumentParser) -> None:
@@ -125,6 +127,8 @@ def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = No
         changes["targets"] = replace(scenario.targets, bandwidth=args.bandwidth)
     if getattr(args, "torque_limits", None) is not None:
         changes["torque_limits"] = args.torque_limits
+    if getattr(args, "uncertainty", None):
+        changes["uncertainty"] = uncertainty_from_options(args.uncertainty, scenario.uncertainty)
     mismatch = scenario.mismatch
     if not hasattr(args, "payload"):  # design: no plant options
         return scenario.with_changes(**changes)

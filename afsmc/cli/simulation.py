@@ -32,6 +32,9 @@ from afsmc.core.files import (
     write_json,
 )
 from afsmc.core.validation import positive_float
+from afsmc.design.certificate import Certificate
+from afsmc.design.sizing import Design
+from afsmc.experiments.run_certificate import certificate_record
 from afsmc.experiments.run_request import RunRequest
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.result import SimulationResult
@@ -106,6 +109,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     # the plant file and the result replace the earlier ones together, once all are written
     with output_folder(out, "--out"), replaced_together():
         plant_model = None if plant_file is None else _plant_model(request, plant_file)
+        checked = _certificate(request, request.controller)
         live = start_live(request.robot, args.meshcat) if args.meshcat else None
         watch = RunWatch()
         progress = RunProgress("run", 1, _stream(args), every_run=False, watch=watch)
@@ -117,11 +121,13 @@ def _cmd_run(args: argparse.Namespace) -> int:
         with np.errstate(all="ignore"):  # a diverged run: its non-finite metrics are written as null
             result = at_log_rate(result, log_rate)  # the metrics of every step are kept
             metrics = compute_metrics(result)
+        record = {} if checked is None else {"certificate": certificate_record(checked[0])}
         result.save(paths["npz"])
         write_json(
             paths["json"],
             {
                 **result.info,
+                **record,
                 "status": result.status,
                 "message": result.message,
                 "log_rate": result.log_rate,
@@ -142,6 +148,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     print("ITAE [rad·s²] " + _per_joint(metrics.itae))
     print(_actuator_line(result.info))
     _warn(result.info)
+    _warn_certificate(request, checked)
     print(f"wrote {out / stem}." + ", .".join(paths) + f" ({_command_time(args)})")
     if live is not None:
         show_live(live, result, args.speed)
@@ -196,6 +203,24 @@ def _warn(info: dict[str, object]) -> None:
         print(f"afsmc: warning: {warning}", file=sys.stderr)
 
 
+def _certificate(request: RunRequest, controller: str) -> tuple[Certificate, Design] | None:
+    """The certificate of the request's design for ``controller`` (``None`` if it bounds none)."""
+    from afsmc.experiments.run_certificate import run_certificate
+
+    return run_certificate(
+        request.scenario, controller, request.robot, request.control_dt or request.dt, request.digital_loop
+    )
+
+
+def _warn_certificate(request: RunRequest, checked: tuple[Certificate, Design] | None) -> None:
+    """One line when the certificate fails, one when the run's plant is outside its set."""
+    from afsmc.experiments.run_certificate import certificate_warnings
+
+    if checked is not None:
+        for line in certificate_warnings(*checked, request.scenario):
+            print(f"afsmc: warning: {line}", file=sys.stderr)
+
+
 def _engine_note(results: Iterable[SimulationResult]) -> None:
     """One line on standard error for each reason the fast engine did not run a result."""
     reasons = dict.fromkeys(str(r.info["engine_fallback"]) for r in results if "engine_fallback" in r.info)
@@ -224,6 +249,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
             if folder is not None:
                 folders.enter_context(output_folder(folder, flag))
         plant_model = None if plant_file is None else _plant_model(request, plant_file)
+        checked = {name: _certificate(request, name) for name in COMPARED}
         progress = RunProgress("compare", len(COMPARED), _stream(args))
         with progress.running(), np.errstate(all="ignore"):
             comparison = compare(
@@ -237,12 +263,15 @@ def _cmd_compare(args: argparse.Namespace) -> int:
                 digital_loop=request.digital_loop,
             )
         if json_path is not None:
-            write_json(json_path, comparison.to_json())
+            certificates = {k: certificate_record(v[0]) for k, v in checked.items() if v is not None}
+            write_json(json_path, {**comparison.to_json(), "certificates": certificates})
         if out is not None:
             figures = save_figures(comparison, out, prefix)
     print(format_table(comparison))
     print(format_orderings(comparison))
     _warn(next(iter(comparison.results.values())).info)
+    for name in COMPARED:
+        _warn_certificate(request, checked[name])
     _engine_note(comparison.results.values())
     if json_path is not None:
         print(f"wrote {json_path}")

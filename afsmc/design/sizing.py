@@ -22,12 +22,10 @@ from afsmc.core.types import Mask, Vector
 from afsmc.core.validation import positive_float
 from afsmc.design.applicability import check_design
 from afsmc.design.bounds import (
-    UncertaintyBound,
     inverse_inertia_bound,
     sliding_error_bound,
     surface_to_error_gain,
     task_variation,
-    uncertainty_bound,
 )
 from afsmc.design.computed_torque import ComputedTorqueGains, computed_torque_gains
 from afsmc.design.conditions import (
@@ -50,12 +48,14 @@ from afsmc.design.normalization import (
     spectral_loop_gain,
 )
 from afsmc.design.scenario import Scenario
+from afsmc.design.torque_set import UncertaintyBound, torque_basis, uncertainty_bound
 from afsmc.fuzzy import frontier_supervisor
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.fitted_motion import peak_torque
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory, sample
 from afsmc.model.uncertainty import Friction, PaperDisturbance
+from afsmc.model.uncertainty_set import StatedSet
 
 #: Samples of the motion the design takes its worst cases over.
 MOTION_SAMPLES = 201
@@ -93,6 +93,9 @@ class Design:
         gain_filter_time: Time constant of the supervisor's gain filter (and of its
             chattering's) [s].
         friction, disturbance: The plant's unmodelled torques.
+        stated_friction, stated_disturbance: What the design states of them (at scale 1): the
+            uncertainty set's scales are factors on these.
+        uncertainty_set: The set the certificate covers, in numbers for this robot and loop.
         torque_limits: Whether the plant saturates at ``effort``.
         effort: τ̄, the effort limit [N·m] (assumed where the URDF gives none).
         effort_stated: True where the URDF gives the effort limit.
@@ -141,6 +144,9 @@ class Design:
     gain_filter_time: float
     friction: Friction | None
     disturbance: PaperDisturbance | None
+    stated_friction: Friction
+    stated_disturbance: PaperDisturbance
+    uncertainty_set: StatedSet
     torque_limits: bool
     effort: Vector
     effort_stated: Mask
@@ -222,9 +228,10 @@ def design(
     mode = design_mode(scenario, robot)
     loop = loop or DigitalLoop()
     targets = scenario.targets
+    stated = scenario.uncertainty.resolve(robot, scenario.duration, loop)
 
     def limit_for(delay: int) -> float:
-        return scenario.loop_gain or loop_gain_rule(delay, targets.inertia_uncertainty)
+        return scenario.loop_gain or loop_gain_rule(delay, 1.0 - stated.lightest_inertia)
 
     rate_loop_gain = scenario.rate_loop_gain or RATE_LOOP_GAIN
     rate_filter_time = scenario.rate_filter_time or RATE_FILTER_SAMPLES * control_dt
@@ -251,9 +258,7 @@ def design(
         peak_torque(robot, trajectory, times), start_torque(robot, trajectory, start, gains)
     )
     friction, disturbance = conditions.nominal_friction, conditions.nominal_disturbance
-    uncertainty = uncertainty_bound(
-        robot, trajectory, times, friction, disturbance, targets.inertia_uncertainty, motion_torque
-    )
+    uncertainty = uncertainty_bound(torque_basis(robot, trajectory, times, friction, disturbance), stated)
     budget = conditions.effort - motion_torque
     stage(f"the reaching gains and the noise and normalization of {n} joints")
     if mode == "paper":
@@ -327,6 +332,9 @@ def design(
         gain_filter_time=float(np.max(gains.kd / gains.kp)),
         friction=conditions.friction,
         disturbance=conditions.disturbance,
+        stated_friction=friction,
+        stated_disturbance=disturbance,
+        uncertainty_set=stated,
         torque_limits=torque_limits,
         effort=conditions.effort,
         effort_stated=conditions.effort_stated,

@@ -1,9 +1,10 @@
 """The robot matrix: every arm of ``afsmc robots``, each controller, the defaults, one table.
 
-For each robot the design and its certificate come first; then each controller runs the
-tracking scenario with the defaults (derived gains, effort limits on where the URDF gives
-them, the ideal 10 kHz loop). A row says whether the run tracked, how far, with how much
-torque, and whether the measured error stayed under the certificate's bound.
+For each robot the design and its certificate over the default uncertainty set come first;
+then each controller runs the tracking scenario with the defaults (derived gains, effort
+limits on where the URDF gives them, the ideal 10 kHz loop, the nominal plant). A row says
+whether the run tracked, how far, with how much torque, the controller's certified bound and
+verdict, and whether the measured error stayed under that bound.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from afsmc.design.paper import get_scenario
 from afsmc.design.sizing import design
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.registry import load_robot, robot_names
+from afsmc.model.uncertainty_set import UncertaintySet
 
 #: Controllers of the matrix.
 CONTROLLERS = ("ctc", "smc", "fsmc", "afsmc")
@@ -44,8 +46,11 @@ class MatrixRow:
         iae: Σ IAE over joints [rad·s].
         torque_ratio: max |τ| / effort limit over joints (NaN without limits) [-].
         chattering: Σ chattering of u_r over joints [N·m/s].
-        certified: The certificate holds.
-        within_bound: The measured late error is under the certificate's bound on every joint.
+        bound: The certificate's largest bound over the joints [rad] (inf: none).
+        certified: The certificate says the controller will track (every condition and bound).
+        within_bound: The measured late error is under the certificate's bound on every joint
+            (``None``: the controller has no bound).
+        failure: The certificate's first failed line for the controller ("" when it holds).
     """
 
     robot: str
@@ -55,8 +60,10 @@ class MatrixRow:
     iae: float
     torque_ratio: float
     chattering: float
+    bound: float
     certified: bool
-    within_bound: bool
+    within_bound: bool | None
+    failure: str = ""
 
     @property
     def tracks(self) -> bool:
@@ -65,17 +72,31 @@ class MatrixRow:
 
 
 def robot_rows(
-    name: str, controllers: Sequence[str] = CONTROLLERS, duration: float = DURATION
+    name: str,
+    controllers: Sequence[str] = CONTROLLERS,
+    duration: float = DURATION,
+    uncertainty: UncertaintySet | None = None,
 ) -> list[MatrixRow]:
     """The matrix rows of one robot (one row saying why, if it cannot be designed)."""
     scenario = get_scenario("tracking").with_changes(duration=duration)
+    if uncertainty is not None:
+        scenario = scenario.with_changes(uncertainty=uncertainty)
     try:
         robot = load_robot(name)
         certificate = certify(design(robot, scenario, DT))
     except AfsmcError as exc:
         return [
             MatrixRow(
-                name, "-", f"not designed: {exc}", np.full(1, np.nan), np.nan, np.nan, np.nan, False, False
+                name,
+                "-",
+                f"not designed: {exc}",
+                np.full(1, np.nan),
+                np.nan,
+                np.nan,
+                np.nan,
+                np.inf,
+                False,
+                False,
             )
         ]
     rows = []
@@ -87,7 +108,11 @@ def robot_rows(
             if result.t[-1] >= SETTLE
             else np.full(robot.nv, np.inf)
         )
-        bound = np.array([j.error_bounds.get(controller, np.inf) for j in certificate.joints])
+        bound = (
+            certificate.bounds[controller].total
+            if controller in certificate.bounds
+            else np.full(robot.nv, np.inf)
+        )
         ratios = [r for r in result.info.get("peak_torque_ratio", []) if r is not None]
         rows.append(
             MatrixRow(
@@ -98,8 +123,10 @@ def robot_rows(
                 iae=float(np.sum(metrics.iae)),
                 torque_ratio=float(max(ratios)) if ratios else float("nan"),
                 chattering=float(np.sum(metrics.reaching_chattering)),
-                certified=certificate.ok,
-                within_bound=bool(np.all(late <= bound)),
+                bound=float(np.max(bound)),
+                certified=certificate.verdict(controller),
+                within_bound=bool(np.all(late <= bound)) if np.all(np.isfinite(bound)) else None,
+                failure=next(iter(certificate.failures(controller)), ""),
             )
         )
     return rows
@@ -110,11 +137,12 @@ def robot_matrix(
     controllers: Sequence[str] = CONTROLLERS,
     duration: float = DURATION,
     progress: Callable[[MatrixRow], None] | None = None,
+    uncertainty: UncertaintySet | None = None,
 ) -> list[MatrixRow]:
     """The rows of every robot (all of ``afsmc robots`` by default)."""
     rows = []
     for name in names or robot_names():
-        for row in robot_rows(name, controllers, duration):
+        for row in robot_rows(name, controllers, duration, uncertainty):
             rows.append(row)
             if progress is not None:
                 progress(row)
@@ -127,17 +155,24 @@ def format_matrix(rows: Sequence[MatrixRow]) -> str:
     head += [
         "peak |τ|/effort",
         "Σ chattering u_r [N·m/s]",
+        "bound [rad]",
         "certificate",
         "|e| ≤ bound",
         f"tracks (≤ {TOLERANCE:g})",
     ]
-    cells = [
-        [r.robot, r.controller, r.status, f"{np.max(r.late_error):.3g}", f"{r.iae:.3g}"]
-        + ["no limits" if np.isnan(r.torque_ratio) else f"{r.torque_ratio:.2f}", f"{r.chattering:.3g}"]
-        + ["✓" if held else "✗" for held in (r.certified, r.within_bound, r.tracks)]
-        for r in rows
-    ]
+    cells = [_cells(r) for r in rows]
     return "\n".join(markdown_table(head, cells))
+
+
+def _cells(r: MatrixRow) -> list[str]:
+    """One row of the table."""
+    ratio = "no limits" if np.isnan(r.torque_ratio) else f"{r.torque_ratio:.2f}"
+    bound = "none" if not np.isfinite(r.bound) else f"{r.bound:.3g}"
+    within = "-" if r.within_bound is None else "✓" if r.within_bound else "✗"
+    return [
+        *(r.robot, r.controller, r.status, f"{np.max(r.late_error):.3g}", f"{r.iae:.3g}", ratio),
+        *(f"{r.chattering:.3g}", bound, "✓" if r.certified else "✗", within, "✓" if r.tracks else "✗"),
+    ]
 
 
 def _span(values: Sequence[float], spec: str = ".2g") -> str:
@@ -177,8 +212,8 @@ def findings(rows: Sequence[MatrixRow]) -> list[str]:
                 f" (largest error after {SETTLE:g} s from {1e3 * errors[best]:.2g} mrad on {best} to "
                 f"{1e3 * errors[worst]:.2g} mrad on {worst})"
             )
-        bounded = sum(r.within_bound for r in fuzzy)
-        line += f"; {bounded} of their {len(fuzzy)} runs stay within the certificate's bound"
+        bounded = [r.within_bound for r in fuzzy if r.within_bound is not None]
+        line += f"; {sum(bounded)} of their {len(bounded)} bounded runs stay within the certificate's bound"
         if ratios:
             line += f", using at most {100 * max(ratios):.0f} % of any actuator"
         lines.append(line + ".")

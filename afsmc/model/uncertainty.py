@@ -89,10 +89,22 @@ class Friction:
         return f"friction {_text(viscous)} q̇ + {_text(coulomb)} sign(q̇) N·m"
 
 
+#: The paper's shape by parts: its constant [N·m], its sines (amplitude [N·m], frequency
+#: [rad/s], time of zero phase [s]) and its steps (height [N·m], time [s]).
+SHAPE_CONSTANT = 20.0
+SHAPE_SINES = ((2.0, 20.0, 1.0), (30.0, 10.0, 0.5))
+SHAPE_STEPS = ((20.0, 0.5), (20.0, 1.0))
+
+
 def paper_disturbance_shape(t: float) -> float:
-    """20 + 2 sin(20(t−1)) + 30 sin(10(t−0.5)) + 20 u(t−0.5) + 20 u(t−1) [N·m]."""
-    steps = (20.0 if t >= 0.5 else 0.0) + (20.0 if t >= 1.0 else 0.0)
-    return 20.0 + 2.0 * math.sin(20.0 * (t - 1.0)) + 30.0 * math.sin(10.0 * (t - 0.5)) + steps
+    """20 + 2 sin(20(t−1)) + 30 sin(10(t−0.5)) + 20 u(t−0.5) + 20 u(t−1) [N·m] (the parts above)."""
+    steps = 0.0
+    for height, time in SHAPE_STEPS:
+        steps += height if t >= time else 0.0
+    value = SHAPE_CONSTANT
+    for amplitude, frequency, time in SHAPE_SINES:
+        value += amplitude * math.sin(frequency * (t - time))
+    return value + steps
 
 
 @dataclass(frozen=True)

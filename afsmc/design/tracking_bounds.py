@@ -1,0 +1,403 @@
+"""Each controller's error bound over the set, from the terms of :mod:`afsmc.design.error_bounds`.
+
+:func:`error_bounds` is the entry point; one function per kind of law:
+
+- :func:`smooth_bound`: the laws linear in a layer (FSMC, AFSMC, boundary-layer SMC);
+  AFSMC's gain moves within the range its supervisor reaches while the error stays in the
+  bound, found by a fixed point from the supervisor's whole range;
+- :func:`relay_bound`: the sampled relay SMC, whose s stays in the band one sample moves it;
+- :func:`super_twisting_bound`: the Lyapunov bound on |s| after the largest jump of Δ;
+- :func:`computed_torque_bound`: CTC, the acceleration error through its surface and its s-loop.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import replace
+
+import numpy as np
+from scipy.linalg import expm
+
+from afsmc.core.types import Vector
+from afsmc.design.bounds import surface_to_error_gain
+from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
+from afsmc.design.layer_model import SETTLE_FRACTION, convolve
+from afsmc.design.loop_model import LoopModel, loop_radius
+from afsmc.design.sizing import Design
+from afsmc.design.super_twisting import super_twisting_gains
+from afsmc.model.trajectories import sample
+
+#: Largest spectral radius of the remainder's slope a bound is taken with [-].
+FIXED_POINT_LIMIT = 0.9
+#: Longest run [control periods] whose layer error is taken from the sampled loop's model.
+LOOP_STEPS = 20_000
+#: Factor on the bound the supervisor's range is taken at, so that the fixed point is reached in
+#: a few passes rather than approached [-].
+SUPERVISOR_SLACK = 1.05
+
+
+def law_slope(plan: Design) -> float:
+    """κ: the largest |u_f(s, ṡ) − u_f(s, 0)| / |ṡ| of the fuzzy law over its layer (ṡ normalized)."""
+    law = plan.reaching_law().system
+    s = np.repeat(np.linspace(-0.95, 0.95, 39), 6)
+    rate = np.tile([1e-3, -1e-3, 1e-2, -1e-2, 5e-2, -5e-2], 39)
+    return float(np.max(np.abs(law.evaluate_each(s, rate) - law.evaluate_each(s, 0.0 * rate)) / np.abs(rate)))
+
+
+def _transient(dyn: SetDynamics, layer: Vector, low: Vector, high: Vector) -> tuple[Vector, str]:
+    """What the start leaves at the settling time: the error's own decay from e(0), and the
+    reaching of s from s(0) to the layer, bounded by its duration and the surface's memory.
+
+    Outside the layer, w = K_d⁻¹ s obeys B_p ẇ = Δ − u_r, so V = ½ wᵀ B_p w falls at least as
+    fast as Σ_j |w_j| (K_j − Δ̄_j) ≥ m ‖w‖ (the inertia's own rate left out, as the classical
+    argument does): √V falls at m/√(2 λ_max(B_p)) or faster, and reaching takes at most
+    t_r = √(2 V₀ λ_max)/m. Meanwhile s_j is taken to fall from s_j(0) without overshooting the
+    layer (|s_j| ≤ |s_j(0)| + S_j), and its difference from the layer's prediction reaches the
+    settled error through the surface's impulse response at least t_s − t_r later.
+    """
+    plan, n = dyn.plan, dyn.plan.robot.nv
+    gains, t = plan.gains, dyn.layer.times
+    q_d, dq_d, _ = plan.trajectory(0.0)
+    e0 = q_d - plan.start if plan.robot.nq == plan.robot.nv else plan.robot.difference(plan.start, q_d)
+    s0 = gains.kp * e0 + gains.kd * dq_d
+    late = dyn.layer.late
+    decay = np.array([abs(e0[j]) * np.max(np.abs(dyn.layer.kernel[late, j] * gains.kd[j])) for j in range(n)])
+    outside = np.abs(s0) > layer
+    if not np.any(outside):
+        return decay, ""
+    margin = float(np.min(low - plan.uncertainty.total))
+    if margin <= 0.0:
+        return decay, "reaching from the start is not proven: a gain at or below Δ̄"
+    largest = dyn.largest_inertia
+    w0 = np.where(outside, s0, 0.0) / gains.kd
+    energy = 0.5 * largest * float(w0 @ w0)
+    reach = np.sqrt(2.0 * energy * largest) / margin
+    settle = SETTLE_FRACTION * plan.scenario.duration
+    if reach >= settle:
+        return decay, f"reaching from the start may take {reach:.3g} s, past the settling time {settle:g} s"
+    memory = np.max(np.abs(dyn.layer.kernel[t >= settle - reach]), axis=0)
+    return decay + (np.abs(s0) + layer) * reach * memory, ""
+
+
+def _noise(dyn: SetDynamics) -> tuple[Vector, float]:
+    sigma, k = dyn.noise
+    return k * sigma, k
+
+
+def _model_terms(
+    dyn: SetDynamics, ratio: Vector, bound: Vector, motion: tuple[Vector, Vector], slope: float, looped: bool
+) -> Vector:
+    """What the layer's model leaves out, through ‖g‖₁, with |e| ≤ ``bound`` and |ė|, |ë| within
+    ``motion`` [rad, rad/s, rad/s²] (module docstring of :mod:`afsmc.design.error_bounds`); the
+    loop's lag and the inertia error's feedback only when the model is not the sampled loop's
+    (``looped``), which has them."""
+    plan, gains = dyn.plan, dyn.plan.gains
+    l1 = surface_to_error_gain(gains.kp, gains.ki, gains.kd)
+    rate, acceleration = motion
+    plant, error = dyn.inertia
+    _, uncertain = dyn.rates
+    swing = np.max(np.abs(uncertain), axis=(0, 1))
+    position, velocity = dyn.slopes
+    terms = l1 * ratio * (position @ bound + velocity @ rate)
+    fuzzy = slope * plan.surface_scale / plan.rate_scale * ratio
+    terms += fuzzy * (l1 * (swing + dyn.disturbance_rate) + dyn.jump / gains.kd)
+    if not looped:
+        terms += ratio * l1 * (plant @ (ratio * dyn.disturbance_rate / gains.kd))
+        terms += ratio * (plant @ (ratio * dyn.jump / gains.kd)) / gains.kd
+        terms += l1 * ratio * (error @ acceleration)
+    return np.asarray(terms, dtype=float)
+
+
+def _layer_error(dyn: SetDynamics, middle: Vector, high: Vector) -> tuple[Callable[[int], Vector], bool, str]:
+    """The worst layer error (or its derivatives) of a layer S/K of ``middle``; whether it is the
+    sampled loop's model (for runs of at most :data:`LOOP_STEPS` control periods that read their
+    velocity or observe it) or the quasi-static one of
+    :class:`~afsmc.design.layer_model.LayerModel`; and why there is none (the sampled loop is
+    unstable on a plant of the set, at the layer's slope or at the largest gain ``high``)."""
+    plan = dyn.plan
+    short = round(plan.scenario.duration / plan.control_dt) <= LOOP_STEPS
+    if short and plan.loop.velocity != "difference":
+        for slope in (1.0 / middle, high / plan.surface_scale):
+            radius, plant = loop_radius(plan, slope)
+            if radius >= 1.0:
+                why = (
+                    "the observer predicts the torque's effect with the model's inertia; narrow the set's "
+                    "payload and masses, or slow the reaching law"
+                    if plan.loop.velocity == "observer"
+                    else "the reaching law's gain with the delay; --velocity observer, a lower loop gain "
+                    "(loop_gain) or a narrower supervisor range"
+                )
+                reason = (
+                    f"the sampled loop is unstable on the plant with {plant.describe()} (spectral radius "
+                    f"{radius:.5g} per period): {why}"
+                )
+                return (lambda order: np.full(plan.robot.nv, np.inf)), True, reason
+        loop = LoopModel(plan, 1.0 / middle, SETTLE_FRACTION * plan.scenario.duration)
+        return loop.worst_error, True, ""
+    model = dyn.layer
+
+    def worst(order: int) -> Vector:
+        return model.worst_motion_error(middle, order) + model.worst_disturbance_error(middle, order)
+
+    return worst, False, ""
+
+
+def fixed_point(base: Vector, remainder: Callable[[Vector], Vector]) -> Vector | int:
+    """The least B with B = base + remainder(B) for an affine, non-negative ``remainder``; when it
+    grows as fast as B (no finite bound), the joint whose row of its slope is the largest."""
+    n = base.size
+    offset = remainder(np.zeros(n))
+    slope = np.column_stack([remainder(np.eye(n)[j]) - offset for j in range(n)])
+    if float(np.max(np.abs(np.linalg.eigvals(slope)))) >= FIXED_POINT_LIMIT:
+        return int(np.argmax(slope.sum(axis=1)))
+    return np.asarray(np.linalg.solve(np.eye(n) - slope, base + offset), dtype=float)
+
+
+def _lag(dyn: SetDynamics, ratio: Vector) -> Vector:
+    """L r (|G * d/dt (what the plant needs)| + the sines' rate through ‖g‖₁): the applied torque
+    late by up to L [rad]."""
+    gains = dyn.plan.gains
+    sines = dyn.disturbance_rate * surface_to_error_gain(gains.kp, gains.ki, gains.kd)
+    return np.asarray(dyn.lag() * ratio * (dyn.needed_rate_error + sines), dtype=float)
+
+
+def _supervisor_range(plan: Design, error: Vector, rate: Vector) -> tuple[Vector, Vector]:
+    """The smallest and largest gain the supervisor gives for |e| ≤ ``error`` and |ė| ≤ ``rate``.
+
+    A supervisor that reads the reaching torque's chattering (the frontier one) is taken at every
+    chattering its second universe holds, calm to beyond its allowance: nothing here bounds what
+    the loop's noise and the disturbance's steps make of it.
+    """
+    supervisor = plan.supervisor()
+    grid = np.linspace(-1.0, 1.0, SUPERVISOR_GRID)
+    first = np.multiply.outer(grid, error / supervisor.error_scale)
+    if supervisor.chattering_scale is None:
+        second = np.multiply.outer(grid, rate / supervisor.error_rate_scale)
+    else:  # c/C in steps of 1/15 over [-1, 1]: the frontier's nodes 0, 1/3, 2/3, 1 among them
+        second = np.multiply.outer(np.linspace(-1.0, 1.0, 2 * SUPERVISOR_GRID + 1), np.ones(plan.robot.nv))
+    low, high = np.full(plan.robot.nv, np.inf), np.full(plan.robot.nv, -np.inf)
+    span = supervisor.gain_high - supervisor.gain_low
+    for x in first:
+        for y in second:
+            gain = supervisor.gain_low + span * supervisor.system.evaluate_each(x, y)
+            low, high = np.minimum(low, gain), np.maximum(high, gain)
+    return low, high
+
+
+def layer_bound(
+    dyn: SetDynamics, name: str, layer: Vector, low: Vector, high: Vector, slope: float, adaptive: bool
+) -> tuple[ErrorBound, Vector]:
+    """The bound of a law linear in a layer of width ``layer`` whose gain stays in [``low``,
+    ``high``] (equal for a fixed gain), and the bound on |ė| that goes with it [rad, rad/s]."""
+    plan = dyn.plan
+    noise, k = _noise(dyn)
+    failed = ErrorBound(name, noise=noise, quantile=k, gain_range=(low, high))
+    if np.any(low <= plan.uncertainty.total):
+        j = int(np.argmax(plan.uncertainty.total - low))
+        joint, delta = plan.robot.joint_names[j], plan.uncertainty.total[j]
+        reason = f"sliding fails on joint {joint}: gain {low[j]:.4g} N·m ≤ Δ̄ {delta:.4g} N·m"
+        return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
+    middle = 0.5 * layer * (1.0 / low + 1.0 / high)
+    transient, reason = _transient(dyn, layer, low, high)
+    if reason:
+        return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
+    worst, looped, unstable = _layer_error(dyn, middle, high)
+    if unstable:
+        return replace(failed, reason=unstable), np.full(plan.robot.nv, np.inf)
+    terms = {
+        "layer": worst(0),
+        "gain": 0.5 * layer * (1.0 / low - 1.0 / high) * dyn.gain_swing if adaptive else 0.0 * low,
+        "sampling": dyn.layer.worst_sampling_error(),
+        "lag": _lag(dyn, layer / low),
+        "transient": transient,
+    }
+    base = sum(terms.values()) + noise
+    derivatives = [worst(1), worst(2)]
+    layer_error = np.maximum(terms["layer"], 1e-300)
+
+    def motion(bound: Vector) -> tuple[Vector, Vector]:
+        """|ė|, |ë| within the bound: the predicted ones, and the rest moving as fast as they do."""
+        rest = np.maximum(bound - terms["layer"] - noise, 0.0) / layer_error
+        return derivatives[0] * (1.0 + rest), derivatives[1] * (1.0 + rest)
+
+    bound = fixed_point(base, lambda b: _model_terms(dyn, layer / low, b, motion(b), slope, looped))
+    if isinstance(bound, int):
+        joint = plan.robot.joint_names[bound]
+        reason = (
+            f"the layer of joint {joint} is too wide for the bound (S = {layer[bound]:.3g}: the error it "
+            "lets through changes the torque faster than the layer takes it back); a quieter encoder, "
+            "--velocity observer, a faster control rate or a lower bandwidth narrow it"
+        )
+        return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
+    terms["model"] = bound - base
+    settle = SETTLE_FRACTION * plan.scenario.duration
+    return ErrorBound(name, terms, noise, k, settle, gain_range=(low, high)), motion(bound)[0]
+
+
+def smooth_bound(dyn: SetDynamics, name: str, layer: Vector, gain: Vector, fuzzy: bool) -> ErrorBound:
+    """The bound of a fixed-gain law linear in its layer (FSMC, boundary-layer SMC)."""
+    slope = law_slope(dyn.plan) if fuzzy else 0.0
+    return layer_bound(dyn, name, layer, gain, gain, slope, False)[0]
+
+
+def adaptive_bound(dyn: SetDynamics) -> ErrorBound:
+    """AFSMC's bound: its gain stays within what the supervisor gives for errors within the bound.
+
+    From the gain at zero error (with the sensor's noise), the range grows to what the
+    supervisor gives for errors up to :data:`SUPERVISOR_SLACK` times the bound, until the bound
+    computed with that range stays within the box it came from (then the error stays in the
+    box, so the gain in the range: a fixed point); if that does not happen within
+    :data:`PASSES` steps, the supervisor's whole range.
+    """
+    plan = dyn.plan
+    slope = law_slope(plan)
+    noise, _ = _noise(dyn)
+    low, high = _supervisor_range(plan, noise, noise * plan.gains.kp / plan.gains.kd)
+    for _ in range(PASSES):
+        bound, rate = layer_bound(dyn, "afsmc", plan.surface_scale, low, high, slope, True)
+        if not bound.bounded:
+            break
+        box, box_rate = SUPERVISOR_SLACK * bound.total, SUPERVISOR_SLACK * rate
+        reached = _supervisor_range(plan, box, box_rate)
+        low, high = np.minimum(low, reached[0]), np.maximum(high, reached[1])
+        widened, widened_rate = layer_bound(dyn, "afsmc", plan.surface_scale, low, high, slope, True)
+        if widened.bounded and np.all(widened.total <= box) and np.all(widened_rate <= box_rate):
+            return widened
+    return layer_bound(dyn, "afsmc", plan.surface_scale, plan.kf_low, plan.kf_high, slope, True)[0]
+
+
+def relay_bound(dyn: SetDynamics) -> ErrorBound:
+    """SMC: joint j's s stays within the band one sample moves it, T K_d Σ_k |B_p⁻¹|_jk (K_r + Δ̄)_k
+    (1 + d), once every joint's relay dominates what the others push it with."""
+    plan, gains = dyn.plan, dyn.plan.gains
+    noise, k = _noise(dyn)
+    delta, k_r = plan.uncertainty.total, plan.k_r
+    others = dyn.inverse @ (k_r + delta) - np.diag(dyn.inverse) * k_r
+    dominant = dyn.smallest_diagonal * k_r - others
+    if np.any(dominant <= 0.0):
+        j = int(np.argmin(dominant))
+        reason = f"the relay of joint {plan.robot.joint_names[j]} does not dominate the others' push"
+        return ErrorBound("smc", noise=noise, quantile=k, reason=reason, gain_range=(k_r, k_r))
+    delay = plan.uncertainty_set.delay[1] + 1
+    band = plan.control_dt * gains.kd * (dyn.inverse @ (k_r + delta)) * delay
+    transient, reason = _transient(dyn, band, k_r, k_r)
+    if reason:
+        return ErrorBound("smc", noise=noise, quantile=k, reason=reason, gain_range=(k_r, k_r))
+    terms = {
+        "layer": surface_to_error_gain(gains.kp, gains.ki, gains.kd) * band,
+        "sampling": dyn.layer.worst_sampling_error(),
+        "transient": transient,
+    }
+    return ErrorBound("smc", terms, noise, k, SETTLE_FRACTION * plan.scenario.duration, gain_range=(k_r, k_r))
+
+
+def super_twisting_bound(dyn: SetDynamics) -> ErrorBound:
+    """smc-sta: ‖g‖₁ times the Lyapunov bound on |s| after the largest jump of Δ, and its band."""
+    plan, gains = dyn.plan, dyn.plan.gains
+    noise, k = _noise(dyn)
+    sta = super_twisting_gains(plan)
+    surface = surface_to_error_gain(gains.kp, gains.ki, gains.kd)
+    transient, reason = _transient(dyn, sta.peak_surface, plan.k_r, plan.k_r)
+    terms = {
+        "layer": surface * (sta.peak_surface + sta.sampling_band),
+        "sampling": dyn.layer.worst_sampling_error(),
+        "transient": transient,
+    }
+    return ErrorBound("smc-sta", terms, noise, k, SETTLE_FRACTION * plan.scenario.duration, reason=reason)
+
+
+def _ctc_kernels(plan: Design, times: Vector) -> tuple[np.ndarray, Vector, Vector]:
+    """Computed torque's filter from the acceleration error ε to e, and its ‖·‖₁ and its rate's.
+
+    With τ = B̂ (a_ref + (ω/K_d) s) + n̂, ṡ = −ω s − K_d ε, so e = −H ε with
+    H(p) = K_d p / ((K_d p² + K_p p + K_i)(p + ω)). Returns the impulse response of H at ``times``
+    [sample, joint] (exact at the samples: the matrix exponential of its companion form), ‖h‖₁
+    and the ‖·‖₁ of p H (ė from ε) per joint.
+    """
+    ctc = plan.ctc
+    kp, ki, kd, rate = ctc.surface.kp, ctc.surface.ki, ctc.surface.kd, ctc.rate
+    a2, a1, a0 = kp / kd + rate, ki / kd + rate * kp / kd, rate * ki / kd
+    matrices = np.zeros((plan.robot.nv, 3, 3))
+    matrices[:, 0, 1] = matrices[:, 1, 2] = 1.0
+    matrices[:, 2] = -np.column_stack([a0, a1, a2])
+    slowest = float(np.min(-np.linalg.eigvals(matrices).real))
+
+    def states(grid: Vector) -> np.ndarray:
+        """x(t) = e^{A t} (0, 0, 1) at the evenly spaced ``grid``, [sample, joint, state]."""
+        step = np.array([expm(m * (grid[1] - grid[0])) for m in matrices])
+        out = np.empty((grid.size, plan.robot.nv, 3))
+        out[0] = (0.0, 0.0, 1.0)
+        for k in range(1, grid.size):
+            out[k] = np.einsum("jab,jb->ja", step, out[k - 1])
+        return out
+
+    fine = np.linspace(0.0, 40.0 / slowest, 40001)
+    response = states(fine)
+    rate_response = np.einsum("jb,kjb->kj", matrices[:, 1], response)  # C A x: the output's rate
+    l1 = np.trapezoid(np.abs(response[:, :, 1]), fine, axis=0)
+    rate_l1 = np.trapezoid(np.abs(rate_response), fine, axis=0)
+    return states(times)[:, :, 1], l1, rate_l1
+
+
+def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
+    """CTC: e = −H ε with ε = B_p⁻¹(Δ − ΔB ë) the acceleration error at the set's corners, Δ taken
+    at the state (:func:`_ctc_kernels`); the state dependence and the inertia error's feedback as a
+    fixed point."""
+    plan = dyn.plan
+    gains = plan.ctc.surface
+    noise, k = _noise(dyn)
+    layer, basis = dyn.layer, dyn.layer.basis
+    times = layer.times
+    every = max(1, times.size // 200)
+    q = sample(plan.trajectory, times[::every])[0]
+    index = np.minimum(np.arange(times.size) // every, q.shape[0] - 1)
+    kernel, l1, rate_l1 = _ctc_kernels(plan, times)
+    worst = np.zeros(plan.robot.nv)
+    stated = plan.uncertainty_set
+    plants: dict[object, np.ndarray] = {}
+    for case in stated.corners():
+        if case.mismatch not in plants:
+            model = plan.robot.perturbed(case.mismatch)
+            plants[case.mismatch] = np.array([np.linalg.inv(model.mass_matrix(x)) for x in q])
+        acceleration = np.einsum("kij,kj->ki", plants[case.mismatch][index], basis.model_torque(case))
+        worst = np.maximum(
+            worst, np.max(np.abs(convolve(kernel, acceleration, layer.step))[layer.late], axis=0)
+        )
+    reach = dyn.inverse  # max |B_p⁻¹| over the corners, the motion and the start
+    peak = stated.disturbance_scale[1] * basis.disturbance * 92.0
+    disturbance = l1 * (reach @ peak)
+    base = worst + disturbance + noise
+    error, omega = dyn.inertia[1], plan.ctc.rate
+    position, velocity = dyn.slopes
+    _, uncertain = dyn.rates
+    # ë = −(K_p ė + K_i e)/K_d − p/(p + ω) ε: the high-pass of ε is its rate over ω where it is
+    # smooth, and a jump J decaying at ω, which H turns into at most J max|h|/ω (two steps and a
+    # reversal may overlap: twice)
+    smooth = reach @ (np.max(np.abs(uncertain), axis=(0, 1)) + dyn.disturbance_rate) / omega
+    jumps = 2.0 * np.max(np.abs(kernel), axis=0) / omega * (reach @ (error @ (reach @ dyn.jump)))
+    epsilon = reach @ plan.uncertainty.total
+    bound = base
+    for _ in range(PASSES):
+        rate = rate_l1 * (epsilon + np.maximum(bound - base, 0.0) / l1)  # ė = p H ε
+        state = reach @ (position @ bound + velocity @ rate)
+        acceleration_error = smooth + (gains.kp * rate + gains.ki * bound) / gains.kd
+        bound = base + jumps + l1 * (state + reach @ (error @ acceleration_error))
+    if not np.all(np.isfinite(bound)) or np.any(bound > 1e3):
+        return ErrorBound("ctc", noise=noise, quantile=k, reason="the computed-torque error does not settle")
+    terms = {"layer": worst + disturbance, "model": bound - base}
+    return ErrorBound("ctc", terms, noise, k, SETTLE_FRACTION * plan.scenario.duration)
+
+
+def error_bounds(plan: Design, controllers: tuple[str, ...] = BOUNDED) -> dict[str, ErrorBound]:
+    """The error bound of each of ``controllers`` (of :data:`BOUNDED`) over the design's set."""
+    dyn = SetDynamics(plan)
+    layer = plan.surface_scale
+    bounders: dict[str, Callable[[], ErrorBound]] = {
+        "ctc": lambda: computed_torque_bound(dyn),
+        "smc": lambda: relay_bound(dyn),
+        "smc-bl": lambda: smooth_bound(dyn, "smc-bl", plan.boundary_layer, plan.k_r, False),
+        "fsmc": lambda: smooth_bound(dyn, "fsmc", layer, plan.k_f, True),
+        "afsmc": lambda: adaptive_bound(dyn),
+        "smc-sta": lambda: super_twisting_bound(dyn),
+    }
+    return {name: bounders[name]() for name in BOUNDED if name in controllers}
