@@ -428,13 +428,19 @@ def test_step_is_real_time_safe(exported: Exporter) -> None:
 
 
 def test_header_carries_design_certificate_and_version(exported: Exporter) -> None:
-    """afsmc.h names the afsmc version, the state layout, the design's gains and its certificate."""
+    """afsmc.h names the afsmc version, the state layout, the design's gains and its certificate's verdict."""
     case = exported("panda", "afsmc")
     header = (case.folder / "afsmc.h").read_text()
     assert '#define AFSMC_VERSION "' in header and "#define AFSMC_STATE_VERSION 2u" in header
-    assert "K_p 40" in header and "certificate: ok" in header and "#define AFSMC_CERTIFIED 1" in header
     manifest = json.loads((case.folder / MANIFEST).read_text())
-    assert manifest["certificate"]["ok"] is True and manifest["nv"] == 7
+    assert manifest["nv"] == 7 and "K_p 40" in header
+    # At 1 kHz panda's bounds over the default set exceed the 0.01 rad tolerance: the header says so.
+    assert manifest["certificate"]["ok"] is False
+    assert (
+        "certificate: ok" not in header
+        and "condition(s) fail" in header
+        and "#define AFSMC_CERTIFIED 0" in header
+    )
 
 
 def test_make_and_cmake_build_static_and_shared_libraries_and_the_loop(

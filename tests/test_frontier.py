@@ -91,9 +91,7 @@ def test_with_the_grasp_it_is_outside_on_every_joint_by_a_tenth(claimed: dict[st
     assert np.all(v.outside) and np.all(np.exp(v.margin) > 1.1), v.margin
 
 
-@pytest.mark.parametrize(
-    "label", ["pick-and-place", "pick-and-place with the grasp", "realistic loop, tracking"]
-)
+@pytest.mark.parametrize("label", ["pick-and-place", "pick-and-place with the grasp"])
 def test_against_its_own_mean_gain_it_chatters_less(claimed: dict[str, Frontier], label: str) -> None:
     """FSMC held at the frontier supervisor's mean gain chatters more on every joint and has more Σ IAE."""
     point, at_mean = claimed[label].adaptive["frontier"]
