@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import docs_record
 import docs_results
 
 ROOT = Path(__file__).resolve().parent
@@ -366,6 +367,11 @@ BLOCKS: dict[str, Block] = {
     "campaign": Block("campaigns.md", campaign, slow=True),
     "wild": Block("byo_robot.md", wild, slow=True),
     "robot-magnitudes": Block("robot.md", robot_magnitudes),
+    "frontier-plants": Block("decisions.md", docs_record.frontier_plants),
+    "bench-plants": Block("simulation.md", docs_record.plant_speed),
+    "bench-fuzzy": Block("fuzzy.md", docs_record.fuzzy_speed),
+    "leaderboard-run": Block("leaderboard.md", docs_record.leaderboard_run),
+    "leaderboard-indices": Block("leaderboard.md", docs_record.leaderboard_indices),
     **_results_blocks(),
 }
 
