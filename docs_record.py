@@ -82,7 +82,7 @@ def header(recording: Recording, seconds: float, cpu: float) -> list[str]:
 def record(name: str) -> Path:
     """Run recording ``name``'s command in a scratch folder and write what it printed (or wrote)."""
     recording = RECORDINGS[name]
-    head, *rest = recording.argv
+    program, *rest = recording.argv
     argv = (
         [str(Path(sys.executable).parent / "afsmc"), *rest]
         if head == "afsmc"
