@@ -85,8 +85,8 @@ def record(name: str) -> Path:
     program, *rest = recording.argv
     argv = (
         [str(Path(sys.executable).parent / "afsmc"), *rest]
-        if head == "afsmc"
-        else [sys.executable, str(ROOT / head), *rest]
+        if program == "afsmc"
+        else [sys.executable, str(ROOT / program), *rest]
     )
     with tempfile.TemporaryDirectory() as scratch:
         start, before = time.monotonic(), os.times()
