@@ -301,8 +301,11 @@ def robot_magnitudes() -> str:
     import numpy as np
 
     from afsmc import ModelMismatch, run_scenario
+    from afsmc.design.normalization import inverse_inertias, spectral_loop_gain
     from afsmc.design.paper import get_scenario
+    from afsmc.design.sizing import design
     from afsmc.model.robot import RobotModel
+    from afsmc.model.trajectories import sample
 
     robot, home = RobotModel.planar_arm(), np.zeros(3)
     scenario = get_scenario("tracking")
@@ -310,6 +313,14 @@ def robot_magnitudes() -> str:
     step = paper.k_r * np.diag(np.linalg.inv(robot.mass_matrix(home))) * period
     gravity = robot.gravity_torque(home)
     lighter = robot.perturbed(ModelMismatch(mass_scale=0.1))
+    plan = design(robot, scenario, control_dt=period)
+    postures = [*sample(plan.trajectory, np.linspace(0.0, scenario.duration, 201))[0], plan.start]
+    loop = [
+        spectral_loop_gain(
+            inverse_inertias(r, postures), plan.gains.kd, paper.k_f, plan.surface_scale, period
+        )
+        for r in (robot, lighter)
+    ]
     short = scenario.with_changes(duration=1.0)
     error = [float(np.abs(run_scenario(short, "smc", robot=r).e[:, 2]).max()) for r in (robot, lighter)]
     gains = [k / gravity[0] for k in (*paper.kf_range, paper.k_r)]
@@ -320,7 +331,10 @@ def robot_magnitudes() -> str:
         "period at $q = 0$. Measured on the tracking task (1 s): SMC's largest $|e_3|$ is "
         f"{error[0]:.2g} rad on this arm and {error[1]:.2g} rad with every link mass and inertia scaled by "
         "0.1 (`robot.perturbed(afsmc.ModelMismatch(mass_scale=0.1))` passed as `robot=` to "
-        "`run_scenario`)."
+        "`run_scenario`). With the tracking design's $S$ (sized for gains up to $K_{high}$ = "
+        f"{max(plan.kf_high):g} N·m), FSMC's sampled loop at $K_f$ = {paper.k_f:g} N·m has the gain "
+        f"{loop[0]:.2g} on this arm and {loop[1]:.2g} on the lighter one (the spectral radius of $M$ "
+        "over the motion: [decisions.md](decisions.md#normalization-of-the-fuzzy-inputs-and-the-loop-gain))."
     )
 
 

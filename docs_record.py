@@ -44,7 +44,7 @@ class Recording:
 
 
 RECORDINGS: dict[str, Recording] = {
-    "frontier-plants": Recording(("examples/frontier_plants.py", "nominal", "h1", "h2", "ur5", "panda")),
+    "frontier-plants": Recording(("examples/frontier_plants.py", "h1", "h2", "ur5", "panda")),
     "bench-plants": Recording(("benchmarks/plants.py",)),
     "bench-fuzzy": Recording(("benchmarks/fuzzy.py",)),
     "leaderboard": Recording(

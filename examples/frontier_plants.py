@@ -21,7 +21,7 @@ import numpy as np
 
 from afsmc import Friction, Grasp, ModelMismatch, PaperDisturbance, RobotModel, get_scenario, load_robot
 from afsmc.design.scenario import Scenario
-from afsmc.experiments.frontier import SETTINGS, FrontierSetting, run_frontier, verdict
+from afsmc.experiments.frontier import SETTINGS, Frontier, FrontierSetting, run_frontier, verdict
 
 #: Plant → (robot, mass scale [-], friction scale [-], disturbance scale [-], grasp share [-]);
 #: the first three are the training plants.
@@ -53,9 +53,20 @@ def perturbed(
     return scenario.with_changes(**changes)
 
 
+#: The table's head, as printed.
+HEAD = "| plant | setting | below the frontier, Σ [%] | worst joint [%] | outside (Σ) |\n|---|---|---|---|---|"
+
+
+def row(plant: str, frontier: Frontier) -> str:
+    """One plant and setting: how far below the frontier AFSMC lies (Σ, worst joint) and whether outside."""
+    v = verdict(frontier, "frontier")
+    below = 100.0 * (np.exp(v.margin) - 1.0)
+    outside = "yes" if v.outside[-1] else "no"
+    return f"| {plant} | {frontier.setting.label} | {below[-1]:.3g} | {np.min(below[:-1]):.3g} | {outside} |"
+
+
 def main(names: list[str]) -> None:
-    print("| plant | setting | below the frontier, Σ [%] | worst joint [%] | outside (Σ) |")
-    print("|---|---|---|---|---|")
+    print(HEAD)
     for name in names or list(PLANTS):
         robot_name, *scales = PLANTS[name]
         robot = RobotModel.planar_arm() if robot_name == "planar_3dof" else load_robot(robot_name)
@@ -65,13 +76,7 @@ def main(names: list[str]) -> None:
             frontier = run_frontier(
                 setting, robot, scenario=perturbed(setting, *scales), supervisors=("frontier",)
             )
-            v = verdict(frontier, "frontier")
-            below = 100.0 * (np.exp(v.margin) - 1.0)
-            outside = "yes" if v.outside[-1] else "no"
-            print(
-                f"| {name} | {setting.label} | {below[-1]:.3g} | {np.min(below[:-1]):.3g} | {outside} |",
-                flush=True,
-            )
+            print(row(name, frontier), flush=True)
 
 
 if __name__ == "__main__":
