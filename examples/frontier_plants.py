@@ -54,7 +54,7 @@ def perturbed(
 
 
 #: The table's head, as printed.
-HEAD = "| plant | setting | below the frontier, Σ [%] | worst joint [%] | outside (Σ) |\n|---|---|---|---|---|"
+HEAD = "| plant | setting | below the frontier, Σ [%] | worst joint [%] | outside (Σ) |\n" + "|---" * 5 + "|"
 
 
 def row(plant: str, frontier: Frontier) -> str:
