@@ -365,6 +365,7 @@ def _results_blocks() -> dict[str, Block]:
         "frontier": Block("results.md", results(text.frontier_tables)),
         "frontier-findings": Block("results.md", results(text.frontier_findings)),
         "realistic": Block("results.md", results(text.realistic_text)),
+        "gain-spread": Block("decisions.md", results(text.gain_spread)),
     }
 
 

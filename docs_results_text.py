@@ -361,3 +361,21 @@ def _ratios(values: Any) -> str:
 def _where(entry: tuple[float, float, str, int, str], index: int) -> str:
     """A ratio of (IAE ratio, chattering ratio, case, joint, controller) and where it is."""
     return f"{entry[index]:.3g} ({entry[2]}, joint {entry[3] + 1}, {entry[4].upper()})"
+
+
+def gain_spread(data: dict[str, Any]) -> str:
+    """decisions.md's sentence on the paper's tracking task: how little the fixed gains' chattering
+    differs, and which gain has the least IAE (the frontier's recorded runs)."""
+    fixed = _setting(frontiers(data), "tracking").fixed
+    total = [float(p.chattering.sum()) for p in fixed]
+    joints = np.array([p.chattering for p in fixed])
+    spread = 100 * (max(total) / min(total) - 1)
+    joint_spread = 100 * float(np.max(joints.max(axis=0) / joints.min(axis=0) - 1))
+    best = min(fixed, key=lambda p: float(p.iae.sum()))
+    top = "the top of the range" if best is fixed[-1] else f"{best.label}, not the top of the range"
+    return (
+        "On the paper's tracking task with the exact state neither happens (the chattering of every gain "
+        f"of the frontier's sweep is within {spread:.2g} % of the others' in the sum over joints, "
+        f"{joint_spread:.2g} % on a joint), so the constant gain of least IAE is {top} and no supervisor "
+        "can do better than match it."
+    )

@@ -112,3 +112,48 @@ def test_the_recorded_results_are_what_the_runs_give_now() -> None:
     _assert_metrics(fresh_loops.exact["afsmc"].to_dict(), entry["exact"]["afsmc"], "panda exact")
     m, status = fresh_loops.loops[loop]["afsmc"]
     _assert_metrics({**m.to_dict(), "status": status}, entry["loops"][loop]["afsmc"], "panda observer")
+
+
+def test_every_recording_says_what_ran_where_and_when() -> None:
+    """Each recorded output in docs/data/recorded/ names its command (the one docs_record runs), its
+    date, commit, machine and time, and is shown by a block."""
+    import docs_record
+
+    shown = {name for name in docs_blocks.BLOCKS if name.startswith(tuple(docs_record.RECORDINGS))}
+    for name, recording in docs_record.RECORDINGS.items():
+        fields, body = docs_record.load(name)
+        assert fields["command"] == recording.command, name
+        assert re.fullmatch(r"\d{4}-\d\d-\d\d \d\d:\d\d UTC", fields["date"]), name
+        assert re.match(r"[0-9a-f]{7}", fields["commit"]) and fields["machine"] and fields["took"], name
+        assert body.strip() and any(n.startswith(name) for n in shown), name
+
+
+def test_the_nominal_plant_of_the_held_out_table_is_the_reports_arm() -> None:
+    """frontier_plants.py's nominal plant runs the report's scenarios on the planar arm, so its rows
+    are the report's recorded frontier (results.json), which decisions.md's table shows."""
+    import docs_record
+    from afsmc.design.paper import get_scenario
+    from afsmc.experiments.frontier import SETTINGS
+
+    plants = docs_record._example("frontier_plants")
+    robot, *scales = plants.PLANTS["nominal"]
+    assert robot == "planar_3dof"
+    for setting in SETTINGS:
+        assert plants.perturbed(setting, *scales) == get_scenario(setting.scenario), setting.label
+    recorded = docs_record.table_rows(docs_record.load("frontier-plants")[1])
+    assert {row[0] for row in recorded} == {"h1", "h2", "ur5", "panda"}
+
+
+def test_the_leaderboard_prose_quotes_the_recorded_scores() -> None:
+    """Every score and score difference with its interval in leaderboard.md's prose on the default
+    run is one the recorded page has."""
+    import docs_record
+
+    page = docs_record.load("leaderboard")[1]
+    text = (ROOT / "docs" / "leaderboard.md").read_text(encoding="utf-8")
+    prose = text[text.index("### Where AFSMC wins") : text.index("## How to add your controller")]
+    prose = re.sub(r"\s+", " ", prose).replace("−", "-")
+    quoted = re.findall(r"([+-]?[0-9]+\.[0-9])( %| pp)? (\[[+-]?[0-9]+, [+-]?[0-9]+\])", prose)
+    assert len(quoted) > 10
+    for value, unit, interval in quoted:
+        assert f"{value}{unit or ' pp'} {interval}" in page, (value, interval)
