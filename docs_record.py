@@ -68,15 +68,21 @@ def _git(*argv: str) -> str:
     return subprocess.run(["git", *argv], cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
 
 
-def header(recording: Recording, seconds: float, cpu: float) -> list[str]:
-    """The recording's first lines: command, date, commit, load, and how long it took."""
+def commit() -> str:
+    """The commit the code runs at, and whether files outside docs/ differ from it."""
     changed = _git("status", "--porcelain", "--untracked-files=no", "--", ".", ":!docs")
-    dirty = " with uncommitted changes outside docs/" if changed else ""
+    return _git("rev-parse", "--short", "HEAD") + (
+        " with uncommitted changes outside docs/" if changed else ""
+    )
+
+
+def header(recording: Recording, at: str, seconds: float, cpu: float) -> list[str]:
+    """The recording's first lines: command, date, commit ``at`` the start, load, and how long it took."""
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     return [
         f"command: {recording.command}",
         f"date: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}",
-        f"commit: {_git('rev-parse', '--short', 'HEAD')}{dirty}",
+        f"commit: {at}",
         f"machine: {os.cpu_count()} cores, load average {load} at the end",
         f"took: {seconds:.0f} s of wall time, {cpu:.0f} s of CPU",
     ]
@@ -91,13 +97,14 @@ def record(name: str) -> Path:
         if program == "afsmc"
         else [sys.executable, str(ROOT / program), *rest]
     )
+    at = commit()
     with tempfile.TemporaryDirectory() as scratch:
         start, before = time.monotonic(), os.times()
         done = subprocess.run(argv, cwd=scratch, stdout=subprocess.PIPE, text=True, check=True)
         after = os.times()
         seconds = time.monotonic() - start
         cpu = after.children_user + after.children_system - before.children_user - before.children_system
-        head = header(recording, seconds, cpu)
+        head = header(recording, at, seconds, cpu)
         if recording.output is None:
             return _write(name, head, done.stdout)
         return _write(name, head, _output(recording, Path(scratch) / recording.output))
