@@ -7,7 +7,8 @@ arm, and ur5 and panda with their derived designs. Each row is one plant and set
 below the frontier AFSMC lies in the sums over joints, on its worst joint, and whether it is
 strictly outside (docs/results.md defines it).
 
-Run (about 20 minutes on 2 cores)::
+Run (a few minutes; `python docs_record.py frontier-plants` records the held-out plants for
+docs/decisions.md)::
 
     python examples/frontier_plants.py            # every plant
     python examples/frontier_plants.py h1 panda   # some of them
