@@ -385,6 +385,7 @@ BLOCKS: dict[str, Block] = {
     "frontier-plants": Block("decisions.md", docs_record.frontier_plants),
     "bench-plants": Block("simulation.md", docs_record.plant_speed),
     "bench-fuzzy": Block("fuzzy.md", docs_record.fuzzy_speed),
+    "bench-export": Block("deploy.md", docs_record.export_speed),
     "leaderboard-run": Block("leaderboard.md", docs_record.leaderboard_run),
     "leaderboard-indices": Block("leaderboard.md", docs_record.leaderboard_indices),
     **_results_blocks(),

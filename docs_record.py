@@ -50,6 +50,7 @@ RECORDINGS: dict[str, Recording] = {
     "frontier-plants": Recording(("examples/frontier_plants.py", "h1", "h2", "ur5", "panda")),
     "bench-plants": Recording(("benchmarks/plants.py",)),
     "bench-fuzzy": Recording(("benchmarks/fuzzy.py",)),
+    "bench-export": Recording(("benchmarks/export.py",)),
     "leaderboard": Recording(
         ("afsmc", "leaderboard", "--out", "leaderboard"),
         output="leaderboard/leaderboard.md",
@@ -291,6 +292,32 @@ def plant_speed() -> str:
         f"{verbatim('bench-plants')}\n\nIn this recording a MuJoCo step (`mj_forward` and afsmc's Euler "
         f"step) costs {_span(ratios['mujoco'])} times a Pinocchio step, and `mj_step` "
         f"{_span(ratios['mujoco native'])} times."
+    )
+
+
+def _find(pattern: str, text: str, name: str) -> tuple[str, ...]:
+    found = re.search(pattern, text)
+    if found is None:
+        raise ValueError(f"{name}: no line matches {pattern!r}")
+    return found.groups()
+
+
+def export_speed() -> str:
+    """deploy.md's measurement: the recorded export benchmark and what its two parts say."""
+    _, text = load("bench-export")
+    ratio, met = _find(
+        r"panda's C step <= 1 pinocchio\.rnea call: ([0-9.]+), (met|NOT met)", text, "bench-export"
+    )
+    cycles, misses, share, late = _find(
+        r"(\d+) cycles, (\d+) deadline misses \(([0-9.]+) %[^)]*\), (\d+) late", text, "bench-export"
+    )
+    (where,) = _find(r"\((within|outside)[^()]*the certificate's bound", text, "bench-export")
+    verdict = "met" if float(share) <= 0.1 else "not met"
+    return (
+        f"{verbatim('bench-export')}\n\nOn that run the C step of panda's AFSMC cost {ratio} "
+        f"`pinocchio.rnea` calls from Python on the same model (target ≤ 1: {met}); the loop missed "
+        f"{misses} of {cycles} deadlines ({share} %, target ≤ 0.1 %: {verdict}), the robot's state came "
+        f"late {late} times, and it tracked {where} the certificate's bound."
     )
 
 
