@@ -9,7 +9,8 @@ torque, with the paper's friction and disturbance on:
 - ``mujoco``: ``MujocoPlant.acceleration`` (``mj_forward``) and the same Euler step;
 - ``mujoco native``: ``MujocoPlant.native_step`` (one ``mj_step``).
 
-Blocks of calls are timed with :func:`time.perf_counter_ns`, the workloads alternating
+Blocks of calls are timed with :func:`time.thread_time_ns` (CPU time, as every block of
+``timing.py``: on a shared machine wall time counts other processes' turns), the workloads alternating
 block by block (order rotated each round, GC off); figures are medians over the rounds,
 and the ratio is the median of the per-round ratios to the Pinocchio block.
 """
@@ -39,11 +40,11 @@ def native_block(plant: MujocoPlant, q0: np.ndarray, tau: np.ndarray) -> Block:
 
     def run(n: int) -> int:
         q, dq, t = q0, np.zeros_like(q0), 0.0
-        start = time.perf_counter_ns()
+        start = time.thread_time_ns()
         for _ in range(n):
             q, dq = step(t, q, dq, tau, DT)
             t += DT
-        return time.perf_counter_ns() - start
+        return time.thread_time_ns() - start
 
     return run
 
