@@ -257,12 +257,9 @@ def fuzzy_speed() -> str:
     _, text = load("bench-fuzzy")
     targets = re.findall(r"^ {3}(.+?) {2,}.*>= ([0-9]+)x (met|NOT met)$", text, re.M)
     missed = [label for label, _, verdict in targets if verdict != "met"]
-    first = re.search(
-        r"^ {3}reaching law, 1 point, center-average.*?([0-9.]+) (\S+) +([0-9.]+) (\S+) ", text, re.M
-    )
-    if first is None:
-        raise ValueError("bench-fuzzy: no row of the reaching law on the compiled grid")
-    ours, theirs = _seconds(*first.group(1, 2)), _seconds(*first.group(3, 4))
+    row = r"(?m)^ {3}reaching law, 1 point, center-average \(compiled grid\)"
+    times = _find(row + r" +([0-9.]+) (\S+) +([0-9.]+) (\S+) ", text, "bench-fuzzy")
+    ours, theirs = _seconds(*times[:2]), _seconds(*times[2:])
     evaluations = 2 * 3 * 10_000  # a reaching law and a supervisor per joint, 3 joints, 10 kHz
     verdict = (
         f"all {len(targets)} of the benchmark's targets are met"
