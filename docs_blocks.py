@@ -10,7 +10,9 @@ timings aside. For the slow ones they recompute a sample of the runs and compare
 (the robot matrix's rows of two robots, three samples of the example campaign against its recorded
 rows, a sample of results.md's recorded runs of `afsmc reproduce`: docs_results.py), and derive
 the findings again from the table the page shows, so that neither a change of behaviour nor a
-sentence can leave a stale number.
+sentence can leave a stale number. What depends on the machine or takes minutes (benchmarks, the
+held-out plants, the leaderboard) is a recording made by its command (docs_record.py); its blocks
+show it with its date, commit and load, and compute every number their sentences quote from it.
 """
 
 from __future__ import annotations
