@@ -249,7 +249,7 @@ def _seconds(value: str, unit: str) -> float:
 def _duration(seconds: float) -> str:
     if seconds >= 120:
         return f"about {seconds / 60:.0f} minutes"
-    return f"{seconds:.2g} s" if seconds >= 1 else f"{seconds * 1e3:.2g} ms"
+    return f"{seconds:.3g} s" if seconds >= 1 else f"{seconds * 1e3:.3g} ms"
 
 
 def fuzzy_speed() -> str:
@@ -257,7 +257,7 @@ def fuzzy_speed() -> str:
     _, text = load("bench-fuzzy")
     targets = re.findall(r"^ {3}(.+?) {2,}.*>= ([0-9]+)x (met|NOT met)$", text, re.M)
     missed = [label for label, _, verdict in targets if verdict != "met"]
-    row = r"(?m)^ {3}reaching law, 1 point, center-average \(compiled grid\)"
+    row = r"(?m)^ {3}reaching, 1 point, center-average \(compiled grid\)"
     times = _find(row + r" +([0-9.]+) (\S+) +([0-9.]+) (\S+) ", text, "bench-fuzzy")
     ours, theirs = _seconds(*times[:2]), _seconds(*times[2:])
     evaluations = 2 * 3 * 10_000  # a reaching law and a supervisor per joint, 3 joints, 10 kHz
