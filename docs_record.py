@@ -310,11 +310,16 @@ def export_speed() -> str:
     )
     (where,) = _find(r"\((within|outside)[^()]*the certificate's bound", text, "bench-export")
     verdict = "met" if float(share) <= 0.1 else "not met"
+    tracked = (
+        "it tracked within the certificate's bound"
+        if where == "within"
+        else "its error left the certificate's bound"
+    )
     return (
         f"{verbatim('bench-export')}\n\nOn that run the C step of panda's AFSMC cost {ratio} "
         f"`pinocchio.rnea` calls from Python on the same model (target ≤ 1: {met}); the loop missed "
         f"{misses} of {cycles} deadlines ({share} %, target ≤ 0.1 %: {verdict}), the robot's state came "
-        f"late {late} times, and it tracked {where} the certificate's bound."
+        f"late {late} times, and {tracked}."
     )
 
 

@@ -157,3 +157,26 @@ def test_the_leaderboard_prose_quotes_the_recorded_scores() -> None:
     assert len(quoted) > 10
     for value, unit, interval in quoted:
         assert f"{value}{unit or ' pp'} {interval}" in page, (value, interval)
+
+
+def test_decisions_design_magnitudes_are_what_the_code_gives() -> None:
+    """decisions.md's coupling example (the spectral radius of B⁻¹(0) diag(1/m) on the planar arm)
+    and the default grasp's masses on the three robots are those the code computes."""
+    from afsmc.design.normalization import inverse_inertias
+    from afsmc.design.paper import get_scenario
+    from afsmc.design.sizing import design
+    from afsmc.model.grasp import Grasp
+    from afsmc.model.registry import load_robot
+    from afsmc.model.robot import RobotModel
+    from afsmc.model.trajectories import sample
+
+    text = re.sub(r"\s+", " ", (ROOT / "docs" / "decisions.md").read_text(encoding="utf-8"))
+    robot, scenario = RobotModel.planar_arm(), get_scenario("tracking")
+    plan = design(robot, scenario)
+    postures = [*sample(plan.trajectory, np.linspace(0.0, scenario.duration, 201))[0], plan.start]
+    mobility = np.max([np.diag(b) for b in inverse_inertias(robot, postures)], axis=0)
+    radius = max(abs(np.linalg.eigvals(np.linalg.inv(robot.mass_matrix(np.zeros(3))) / mobility)))
+    assert f"\\mathrm{{diag}}(1/\\max_q (B^{{-1}})_{{jj}})$ is {radius:.2f}." in text
+    masses = [Grasp().payload(load_robot(name)) for name in ("planar_3dof", "ur5", "panda")]
+    assert "The default share is 0.15: {:.2f} kg on the planar arm, {:.2f} kg on ur5".format(*masses) in text
+    assert f"{masses[2]:.2f} kg on panda" in text
