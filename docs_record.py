@@ -1,4 +1,4 @@
-"""Recorded outputs: what an expensive or machine-dependent command printed, kept in docs/data/recorded/.
+"""Recorded outputs: what an expensive or machine-dependent command printed, in docs/data/recorded/.
 
     python docs_record.py NAME ...    # run these commands again and record what they print
     python docs_record.py             # list the recordings and their commands
@@ -60,9 +60,8 @@ RECORDINGS: dict[str, Recording] = {
 
 
 def path(name: str) -> Path:
-    """Where recording ``name`` is kept."""
-    suffix = ".md" if (RECORDINGS[name].output or "").endswith(".md") else ".txt"
-    return RECORDED / f"{name}{suffix}"
+    """Where recording ``name`` is kept (a text file, also for a page: the site does not build it)."""
+    return RECORDED / f"{name}.txt"
 
 
 def _git(*argv: str) -> str:
