@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
+from afsmc.analysis.spectrum import high_power_share
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.core.validation import positive_float
@@ -79,11 +80,9 @@ def _high_fraction(rows: Vector, t: Vector, cutoff: float) -> Vector:
     """Share of each row's power (mean removed) above ``cutoff`` [Hz]; 0 below four samples."""
     if t.size < 4:
         return np.zeros(rows.shape[0])
-    spectrum = np.fft.rfft(rows - rows.mean(axis=1, keepdims=True), axis=1)
-    power = spectrum.real * spectrum.real + spectrum.imag * spectrum.imag
-    above = np.searchsorted(np.fft.rfftfreq(t.size, float(t[1] - t[0])), cutoff, side="right")
-    total, high = power.sum(axis=1), power[:, above:].sum(axis=1)
-    return np.divide(high, total, out=np.zeros_like(total), where=total > 0)
+    return high_power_share(
+        rows, int(np.searchsorted(np.fft.rfftfreq(t.size, float(t[1] - t[0])), cutoff, side="right"))
+    )
 
 
 def iae(result: SimulationResult) -> Vector:
@@ -193,6 +192,8 @@ def compute_metrics(
     iae_paper, itae_paper = per_sample_sums(result, sample_time)
     t, error, torque, reaching = result.t, _rows(result.e), _rows(result.tau), _rows(result.u_r)
     magnitude, squared = np.abs(error), torque * torque  # each computed once, as the functions above do
+    joints = torque.shape[0]  # both spectra at once: the fast path packs two rows in one transform
+    fractions = _high_fraction(np.concatenate([torque, reaching]), t, cutoff)
     return Metrics(
         iae=_integral(magnitude, t),
         itae=_integral(magnitude * t, t),
@@ -202,9 +203,9 @@ def compute_metrics(
         max_abs_error=magnitude.max(axis=1),
         rms_torque=np.sqrt(squared.mean(axis=1)),
         chattering=_variation(torque, result.duration),
-        high_frequency_fraction=_high_fraction(torque, t, cutoff),
+        high_frequency_fraction=fractions[:joints],
         reaching_chattering=_variation(reaching, result.duration),
-        reaching_high_frequency_fraction=_high_fraction(reaching, t, cutoff),
+        reaching_high_frequency_fraction=fractions[joints:],
         energy=_integral(squared, t),
     )
 

@@ -1,0 +1,63 @@
+"""The high-frequency power share: the chirp-z path on awkward lengths against numpy's rfft."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from afsmc.analysis.spectrum import fast_length, high_power_share
+
+
+def direct_share(rows: np.ndarray, above: int) -> np.ndarray:
+    """The definition: Σ_{k≥above} |X_k|² / Σ_k |X_k|² over numpy's rfft bins, mean removed."""
+    power = np.abs(np.fft.rfft(rows - rows.mean(axis=1, keepdims=True), axis=1)) ** 2
+    return power[:, above:].sum(axis=1) / power.sum(axis=1)
+
+
+def signals(n: int, count: int) -> np.ndarray:
+    """Rows of a run's kinds: slow motion with an offset, white noise, a random walk, a fast tone."""
+    rng = np.random.default_rng(n)
+    t = np.arange(n) * 1e-4
+    kinds = [
+        40.0 + np.sin(2 * np.pi * 3.0 * t) + 1e-3 * rng.standard_normal(n),
+        rng.standard_normal(n),
+        np.cumsum(rng.standard_normal(n)),
+        np.sin(2 * np.pi * 700.0 * t) + 0.1 * np.sin(2 * np.pi * 1.5 * t),
+        np.sign(np.sin(2 * np.pi * 80.0 * t)),
+    ]
+    return np.stack([kinds[i % len(kinds)] for i in range(count)])
+
+
+@pytest.mark.parametrize(
+    ("n", "count"),
+    [(20001, 6), (20014, 3), (12007, 5), (120001, 1)],  # 3·59·113, 2·10007, prime, 3·13·17·181
+)
+def test_awkward_lengths_give_the_rfft_share(n: int, count: int) -> None:
+    """On lengths with a large prime factor the share equals the rfft definition to 1e-12."""
+    rows = signals(n, count)
+    above = int(np.searchsorted(np.fft.rfftfreq(n, 1e-4), 50.0, side="right"))
+    share, expected = high_power_share(rows, above), direct_share(rows, above)
+    np.testing.assert_allclose(share, expected, rtol=1e-9, atol=1e-12)
+
+
+def test_zero_rows_have_no_high_share() -> None:
+    """Rows without power (constant) give 0 on the chirp-z path too, not a ratio of rounding."""
+    rows = np.stack([np.zeros(20001), np.full(20001, 42.0), signals(20001, 1)[0]])
+    share = high_power_share(rows, 101)
+    assert share[0] == 0.0 and share[1] == 0.0
+    np.testing.assert_allclose(share[2], direct_share(rows[2:], 101)[0], rtol=1e-9, atol=1e-12)
+
+
+def test_fast_length_is_the_next_length_of_twos_threes_and_fives() -> None:
+    """fast_length(n) is the smallest 2^a 3^b 5^c at or above n."""
+    smooth = [m for m in range(1, 4100) if _smooth(m)]
+    for n in range(1, 4000):
+        assert fast_length(n) == next(m for m in smooth if m >= n)
+
+
+def _smooth(m: int) -> bool:
+    """True if m has no prime factor above 5."""
+    for prime in (2, 3, 5):
+        while m % prime == 0:
+            m //= prime
+    return m == 1
