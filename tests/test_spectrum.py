@@ -30,7 +30,7 @@ def signals(n: int, count: int) -> np.ndarray:
 
 @pytest.mark.parametrize(
     ("n", "count"),
-    [(20001, 6), (20014, 3), (12007, 5), (120001, 1)],  # 3·59·113, 2·10007, prime, 3·13·17·181
+    [(20001, 6), (20014, 3), (16411, 5), (120001, 1)],  # 3·59·113, 2·10007, prime, 3·13·17·181
 )
 def test_awkward_lengths_give_the_rfft_share(n: int, count: int) -> None:
     """On lengths with a large prime factor the share equals the rfft definition to 1e-12."""

@@ -1,14 +1,15 @@
 """The share of a signal's power above a frequency, by the real DFT of all its samples.
 
 The share is Σ_{k≥K} |X_k|² / Σ_k |X_k|² over the bins k = 0 … ⌊N/2⌋ of ``numpy.fft.rfft``
-of N samples (mean removed). A run's N = T/dt + 1 is often a product with a large prime
+of the N samples (mean removed). A run's N = T/dt + 1 is often a product with a large prime
 (320 001 = 3·11·9697 for 32 s at 10 kHz), on which numpy's FFT falls to Bluestein's
-algorithm on a length above 2N, about 15× slower than on a round length. There the same
-sums come from an identity: Parseval gives the total (N Σ x² spreads over the bins k and
-N − k alike), and the few low bins k < K come from a chirp-z transform on a round length
-just above N + 2K, two rows at a time as the real and imaginary parts of one complex row.
-The high share is then the total less the low bins, equal to the direct sums to rounding
-(an absolute error of about 1e-15 of the total power, the direct FFT's own order).
+algorithm, several times slower than on a round length. There the same sums come from two
+identities: Parseval gives the total (N Σ x² spreads over the bins k and N − k alike), and
+the low band |k| < K is a quadratic form of x, its autocorrelation against a Dirichlet
+kernel, which one zero-padded rfft of a round length ≥ 2N − 1 gives. The high share is the
+total less the band: the direct sums to rounding, an absolute error of a few 1e-15 in the
+share (the direct sums err relatively, so a share of 1e-9 keeps 6 digits here, not 15).
+Short signals, round lengths, and a band over half the bins keep the direct rfft.
 """
 
 from __future__ import annotations
@@ -19,8 +20,8 @@ from afsmc.core.types import Vector
 
 #: The primes numpy's FFT takes directly at full speed (pocketfft's radices).
 _FAST_PRIMES = (2, 3, 5, 7, 11)
-#: The chirp-z path serves a low band of at most this share of the N bins (else rfft is cheaper).
-_LOW_BAND_SHARE = 0.125
+#: Below this many samples the direct rfft costs about a millisecond on any length: it is kept.
+_DIRECT_BELOW = 2**14
 
 
 def _is_fast(n: int) -> bool:
@@ -46,31 +47,27 @@ def fast_length(n: int) -> int:
     return best
 
 
-def _chirp(n: int, size: int) -> np.ndarray:
-    """exp(−iπ m²/n) for m = 0 … size − 1, its phase reduced exactly in integers."""
-    m = np.arange(size, dtype=np.int64)
-    return np.asarray(np.exp(-1j * np.pi * ((m * m) % (2 * n)) / n))
+def _low_band_weights(n: int, bins: int, size: int) -> Vector:
+    """w with Σ_j w_j (Re² + Im²) of rfft(x, size)_j = Σ_{|k|<bins} |X_k|², any x of n samples.
 
-
-def _low_bins(rows: Vector, bins: int) -> Vector:
-    """|X_k|² of each real row for k = 0 … bins − 1, by a chirp-z transform on a fast length."""
-    count, n = rows.shape
-    span = 2 * bins - 1  # the bins −(bins − 1) … bins − 1 of a packed pair
-    size = fast_length(n + span - 1)
-    chirp = _chirp(n, n + bins)
-    kernel = np.fft.fft(np.conj(chirp[np.abs(np.arange(-(n + bins - 2), bins))]), size)
-    outer = chirp[np.abs(np.arange(-(bins - 1), bins))]
-    power = np.empty((count, bins))
-    for first in range(0, count, 2):
-        pair = rows[first] + 1j * rows[first + 1] if first + 1 < count else rows[first] + 0j
-        convolved = np.fft.ifft(np.fft.fft(pair * chirp[:n], size) * kernel)
-        packed = outer * convolved[n - 1 : n - 1 + span]  # Z_k, k = −(bins − 1) … bins − 1
-        ahead, mirrored = packed[bins - 1 :], np.conj(packed[bins - 1 :: -1])
-        real, imaginary = (ahead + mirrored) / 2, (ahead - mirrored) / 2
-        power[first] = real.real**2 + real.imag**2
-        if first + 1 < count:
-            power[first + 1] = imaginary.real**2 + imaginary.imag**2
-    return power
+    The band's power is Σ_d r(d) D(d): the autocorrelation r of x (on ``size`` ≥ 2n − 1 no
+    lag wraps) against the Dirichlet kernel D(d) = Σ_{|k|<bins} e^{2πikd/n}
+    = sin(π(2 bins − 1)d/n) / sin(πd/n), even and n-periodic; by Parseval on ``size`` it is the
+    power spectrum against D's real spectrum. The weights come in (Re, Im) pairs.
+    """
+    half = n // 2
+    d = np.arange(1, half + 1, dtype=np.int64)
+    dirichlet = np.sin(np.pi * (((2 * bins - 1) * d) % (2 * n)) / n) / np.sin(np.pi * d / n)
+    kernel = np.zeros(size)
+    kernel[0] = 2 * bins - 1
+    kernel[1 : half + 1] = dirichlet
+    kernel[half + 1 : n] = dirichlet[: n - 1 - half][::-1]  # D(d) = D(n − d)
+    kernel[size - n + 1 :] = kernel[n - 1 : 0 : -1]  # and D(−d) = D(d)
+    weights = np.fft.rfft(kernel).real * (2.0 / size)
+    weights[0] /= 2
+    if size % 2 == 0:
+        weights[-1] /= 2
+    return np.repeat(weights, 2)
 
 
 def high_power_share(rows: Vector, above: int) -> Vector:
@@ -82,14 +79,17 @@ def high_power_share(rows: Vector, above: int) -> Vector:
     """
     rows = rows - rows.mean(axis=1, keepdims=True)
     n = rows.shape[1]
-    if _is_fast(n) or 2 * above > _LOW_BAND_SHARE * n:
+    if n < _DIRECT_BELOW or _is_fast(n) or 2 * above > n:
         spectrum = np.fft.rfft(rows, axis=1)
         power = spectrum.real * spectrum.real + spectrum.imag * spectrum.imag
         total, high = power.sum(axis=1), power[:, above:].sum(axis=1)
     else:
-        low = _low_bins(rows, above)
-        # Parseval: N Σ x² = Σ_{k<N} |X_k|², where bins k and N − k are equal but 0 (and N/2) are single
-        single = low[:, 0] + (rows[:, ::2].sum(axis=1) - rows[:, 1::2].sum(axis=1)) ** 2 * (n % 2 == 0)
-        total = (n * np.einsum("ij,ij->i", rows, rows) + single) / 2
-        high = np.maximum(total - low.sum(axis=1), 0.0)
+        # Parseval: N Σ x² = Σ_{k<N} |X_k|², the bins k and N − k alike but 0 (and N/2), so the
+        # high bins k ≥ above are half of it less the band |k| < above, and with X_{N/2} once more
+        size = fast_length(2 * n - 1)
+        pairs = np.fft.rfft(rows, size, axis=1).view(float)  # (Re, Im) of each bin
+        low = np.einsum("ij,ij,j->i", pairs, pairs, _low_band_weights(n, above, size))
+        middle = (rows[:, ::2].sum(axis=1) - rows[:, 1::2].sum(axis=1)) ** 2 * (n % 2 == 0)
+        total = (n * np.einsum("ij,ij->i", rows, rows) + rows.sum(axis=1) ** 2 + middle) / 2
+        high = np.maximum((n * np.einsum("ij,ij->i", rows, rows) + middle - low) / 2, 0.0)
     return np.divide(high, total, out=np.zeros_like(total), where=total > 0)
