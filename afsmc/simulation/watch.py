@@ -6,7 +6,9 @@ import time
 from dataclasses import dataclass, field
 
 #: Physics steps between two updates of :attr:`RunWatch.time` (a power of two: a mask test per step).
-EVERY = 256
+#: The compiled loop returns to Python between two (about 6 µs a call): at 256 steps that was
+#: 0.25 ms per simulated second at 10 kHz, 3 % of the planar arm's run; at 4096 it is 0.02 ms.
+EVERY = 2**12
 
 
 @dataclass
