@@ -12,7 +12,7 @@ three ways, alternating in each round (order rotated):
   command with its defaults (1 kHz log, compressed .npz, .json, the figure);
 - ``API, new process``: ``python -c "import afsmc; afsmc.run_scenario(...)"`` in a subprocess.
 
-Each at a short and a long duration (2 s and 32 s, five rounds), then one default 12 s ur5
+Each at a short and a long duration (4 s and 34 s, five rounds), then one default 12 s ur5
 run through the CLI whose files are weighed. Times are CPU seconds (of this process for the API,
 of the child for a subprocess: ``resource.getrusage``), which the machine's other load moves
 far less than wall time (on a loaded 2-core machine the subprocesses' wall times scatter by
@@ -43,8 +43,10 @@ from afsmc.model.registry import load_robot
 
 ROBOTS = ("planar_3dof", "ur5")
 #: The short and long durations [s] of the timed runs (30 s apart: the per-second cost
-#: outweighs the jitter of a process's start and of the figure), and rounds.
-DURATIONS, QUICK_DURATIONS, ROUNDS = (2.0, 32.0), (0.1, 0.5), 5
+#: outweighs the jitter of a process's start and of the figure), and rounds. Not 2 s: there
+#: the run's certificate took 4.7 s of CPU against 0.2 s at 4 s (2026-12-24), which made the
+#: CLI's marginal cost negative.
+DURATIONS, QUICK_DURATIONS, ROUNDS = (4.0, 34.0), (0.1, 0.5), 5
 #: The run whose files are weighed: the issue's 12 s ur5 run, with run's defaults [s].
 WEIGHED = 12.0
 PATHS = ("API", "API + metrics", "CLI", "API, new process")
