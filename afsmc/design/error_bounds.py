@@ -28,13 +28,12 @@ from functools import cached_property
 import numpy as np
 
 from afsmc.core.types import Vector
-from afsmc.design.bounds import surface_to_error_gain
 from afsmc.design.layer_model import SETTLE_FRACTION, LayerModel, convolve
 from afsmc.design.noise_error import noise_sigma, run_quantile
 from afsmc.design.sizing import Design
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
-from afsmc.model.uncertainty import SHAPE_SINES, SHAPE_STEPS, PaperDisturbance
+from afsmc.model.uncertainty import SHAPE_SINES, SHAPE_STEPS, paper_disturbance_shape
 
 #: Controllers the certificate bounds, in the order of its table.
 BOUNDED = ("ctc", "smc", "smc-bl", "fsmc", "afsmc", "smc-sta")
@@ -119,10 +118,15 @@ class SetDynamics:
         return np.asarray(np.min(np.diagonal(self.inverses, axis1=1, axis2=2), axis=0))
 
     @cached_property
-    def largest_inertia(self) -> float:
-        """The largest eigenvalue of B_p over the corners, the motion and the start [kg·m²]."""
-        values = [np.linalg.eigvalsh(p.mass_matrix(q))[-1] for p in self.plants for q in self.configurations]
-        return float(max(values))
+    def largest_diagonal(self) -> float:
+        """β: the largest diagonal entry of B_p over the corners, the motion and the start [kg·m²]
+        (wᵀ B_p w ≤ β ‖w‖₁², B_p being positive definite)."""
+        return float(max(np.max(np.diag(p.mass_matrix(q))) for p in self.plants for q in self.configurations))
+
+    def start_energy(self, w: Vector) -> float:
+        """max over the set's inertial corners of ½ wᵀ B_p(q(0)) w [kg·m²/s²] (B_p is linear in the
+        set's inertial factors, so its largest is at a corner)."""
+        return float(max(0.5 * w @ p.mass_matrix(self.plan.start) @ w for p in self.plants))
 
     @cached_property
     def inertia(self) -> tuple[Vector, Vector]:
@@ -204,29 +208,41 @@ class SetDynamics:
     @cached_property
     def gain_swing(self) -> Vector:
         """max over the corners and the late samples of ∫|g(τ)| |Δ(t − τ)| dτ [rad·N·m per unit of s]:
-        what a gain moving anywhere in its range can make of Δ."""
+        what a gain moving anywhere in its range can make of Δ.
+
+        At each corner, |Δ| ≤ |ID_p − ID + viscous| + Coulomb + |τ_d|: the inertia error and the
+        viscous friction with their signs (multilinear in the set's factors, so the largest of
+        this convex measure over the box is at a corner), the Coulomb friction and the
+        disturbance by their size (:attr:`disturbance_swing`).
+        """
         layer, basis, stated = self.layer, self.layer.basis, self.plan.uncertainty_set
         kernel = np.abs(layer.kernel)
-        parts = {
-            "inverse_dynamics": basis.inverse_dynamics,
-            "rotational": basis.rotational,
-            "payload": basis.payload,
-            "friction": np.abs(basis.viscous * basis.speed) + basis.coulomb,
-        }
-        filtered = {k: convolve(kernel, np.abs(v), layer.step)[layer.late] for k, v in parts.items()}
         worst = np.zeros(self.plan.robot.nv)
         for c in stated.corners():
-            weights = {
-                "inverse_dynamics": abs(c.mass_scale - 1.0),
-                "rotational": abs(c.mass_scale * (c.inertia_scale - 1.0)),
-                "payload": c.payload,
-                "friction": c.friction_scale,
-            }
-            total = sum(w * filtered[k] for k, w in weights.items())
-            worst = np.maximum(worst, np.max(total, axis=0))  # type: ignore[call-overload]
-        peak = stated.disturbance_scale[1] * basis.disturbance * PaperDisturbance().bound()
-        gains = self.plan.gains
-        return np.asarray(worst + peak * surface_to_error_gain(gains.kp, gains.ki, gains.kd), dtype=float)
+            signed = basis.inertia_torque(c) + c.friction_scale * basis.viscous * basis.speed
+            size = np.abs(signed) + c.friction_scale * basis.coulomb
+            worst = np.maximum(worst, np.max(convolve(kernel, size, layer.step)[layer.late], axis=0))
+        return np.asarray(worst + self.disturbance_swing, dtype=float)
+
+    @cached_property
+    def disturbance_swing(self) -> Vector:
+        """max over the set's shifts and the late samples of ∫|g(τ)| |τ_d(t − τ)| dτ at the largest
+        scale [rad·N·m per unit of s]: the disturbance's own shape through |g|, not its peak times ‖g‖₁.
+
+        A late sample t ∈ [t_s, T] with a shift φ sees the shape at t − φ and the run's whole
+        history before it (the shape before its first step included: more than the run has).
+        """
+        layer, stated, duration = self.layer, self.plan.uncertainty_set, self.plan.scenario.duration
+        h, history = layer.step, layer.times.size
+        low_shift, high_shift = stated.disturbance_shift
+        first = SETTLE_FRACTION * duration - high_shift  # the earliest shape time a late sample sees
+        count = history + round((duration - low_shift - first) / h)
+        times = first + h * (np.arange(count) - (history - 1))
+        shape = np.abs([paper_disturbance_shape(t) for t in times.tolist()])
+        columns = np.repeat(shape[:, None], self.plan.robot.nv, axis=1)
+        filtered = convolve(np.abs(layer.kernel), columns, h)[history - 1 :]
+        weight = stated.disturbance_scale[1] * layer.basis.disturbance
+        return np.asarray(weight * np.max(filtered, axis=0), dtype=float)
 
     def lag(self) -> float:
         """The largest time the applied torque can trail the needed one [s]: the hold (half a

@@ -49,11 +49,14 @@ def _transient(dyn: SetDynamics, layer: Vector, low: Vector, high: Vector) -> tu
     reaching of s from s(0) to the layer, bounded by its duration and the surface's memory.
 
     Outside the layer, w = K_d⁻¹ s obeys B_p ẇ = Δ − u_r, so V = ½ wᵀ B_p w falls at least as
-    fast as Σ_j |w_j| (K_j − Δ̄_j) ≥ m ‖w‖ (the inertia's own rate left out, as the classical
-    argument does): √V falls at m/√(2 λ_max(B_p)) or faster, and reaching takes at most
-    t_r = √(2 V₀ λ_max)/m. Meanwhile s_j is taken to fall from s_j(0) without overshooting the
-    layer (|s_j| ≤ |s_j(0)| + S_j), and its difference from the layer's prediction reaches the
-    settled error through the surface's impulse response at least t_s − t_r later.
+    fast as Σ_j |w_j| (K_j − Δ̄_j) ≥ m ‖w‖₁ (the inertia's own rate left out, as the classical
+    argument does), and V ≤ ½ β ‖w‖₁² (β the largest diagonal entry of B_p): √V falls at
+    m/√(2β) or faster, and reaching takes at most t_r = √(2 V₀ β)/m, V₀ at the start's
+    configuration on the set's heaviest corner. Meanwhile s_j is taken to fall from s_j(0)
+    without overshooting the layer (|s_j| ≤ |s_j(0)|), and when every joint starts outside it,
+    |s_j| ≤ K_d,j √(2 V (B_p⁻¹)_jj) too, with √V falling as above: the smaller of the two. Its
+    difference from the layer's prediction, up to that plus S_j until t_r, reaches the settled
+    error through |g|: the largest over the late samples of that convolution.
     """
     plan, n = dyn.plan, dyn.plan.robot.nv
     gains, t = plan.gains, dyn.layer.times
@@ -68,15 +71,20 @@ def _transient(dyn: SetDynamics, layer: Vector, low: Vector, high: Vector) -> tu
     margin = float(np.min(low - plan.uncertainty.total))
     if margin <= 0.0:
         return decay, "reaching from the start is not proven: a gain at or below Δ̄"
-    largest = dyn.largest_inertia
     w0 = np.where(outside, s0, 0.0) / gains.kd
-    energy = 0.5 * largest * float(w0 @ w0)
-    reach = np.sqrt(2.0 * energy * largest) / margin
+    reach = np.sqrt(2.0 * dyn.start_energy(w0) * dyn.largest_diagonal) / margin
     settle = SETTLE_FRACTION * plan.scenario.duration
     if reach >= settle:
         return decay, f"reaching from the start may take {reach:.3g} s, past the settling time {settle:g} s"
-    memory = np.max(np.abs(dyn.layer.kernel[t >= settle - reach]), axis=0)
-    return decay + (np.abs(s0) + layer) * reach * memory, ""
+    size = np.broadcast_to(np.abs(s0), (t.size, n))
+    if np.all(outside):
+        start = np.sqrt(dyn.start_energy(w0))
+        falling = np.maximum(start - margin / np.sqrt(2.0 * dyn.largest_diagonal) * t, 0.0)
+        envelope = np.outer(falling, gains.kd * np.sqrt(2.0 * np.diag(dyn.inverse)))
+        size = np.minimum(size, envelope)
+    deviation = np.where((t <= reach)[:, None], size + layer, 0.0)
+    reaching = convolve(np.abs(dyn.layer.kernel), deviation, dyn.layer.step)[late]
+    return decay + np.max(reaching, axis=0), ""
 
 
 def _noise(dyn: SetDynamics) -> tuple[Vector, float]:
