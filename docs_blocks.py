@@ -380,7 +380,7 @@ BLOCKS: dict[str, Block] = {
     "design-panda": Block("byo_robot.md", design("panda", 1)),
     "compare-ur5": Block("byo_robot.md", compare_ur5),
     "python-panda": Block("byo_robot.md", python_panda),
-    "matrix": Block("byo_robot.md", matrix),
+    "matrix": Block("byo_robot.md", matrix, slow=True),
     "campaign": Block("campaigns.md", campaign, slow=True),
     "wild": Block("byo_robot.md", wild, slow=True),
     "robot-magnitudes": Block("robot.md", robot_magnitudes),

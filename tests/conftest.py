@@ -1,14 +1,19 @@
-"""Shared fixtures: the bundled arm, a Dask cluster (each made once per session), a busy loopback port."""
+"""Shared fixtures: the bundled arm, a Dask cluster, a short report (each made once per session), a busy
+loopback port."""
 
 from __future__ import annotations
 
 import logging
 import socket
 from collections.abc import Iterator
+from typing import TYPE_CHECKING
 
 import pytest
 
 from afsmc import RobotModel
+
+if TYPE_CHECKING:
+    from afsmc.experiments.reproduction import ReportOutcome
 
 
 @pytest.fixture(scope="session")
@@ -26,6 +31,14 @@ def scheduler() -> Iterator[str]:
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.ERROR
     ) as cluster:
         yield cluster.scheduler_address
+
+
+@pytest.fixture(scope="session")
+def short_report(tmp_path_factory: pytest.TempPathFactory) -> ReportOutcome:
+    """`afsmc reproduce`'s report at dt = 1 ms and 0.5 % of the paper's durations, written once."""
+    from afsmc.experiments.reproduction import write_report
+
+    return write_report(tmp_path_factory.mktemp("report"), dt=1e-3, duration_scale=0.005)
 
 
 @pytest.fixture

@@ -12,6 +12,7 @@ import pytest
 from matplotlib.figure import Figure
 
 from afsmc import InvalidParameterError
+from afsmc.experiments.reproduction import ReportOutcome
 from afsmc.fuzzy import Linear, SugenoOutput, reaching_law, supervisor
 from afsmc.fuzzy.plotting import (
     plot_control_surface,
@@ -121,14 +122,11 @@ def test_paper_surfaces_for_the_report(tmp_path: Path) -> None:
     assert all(p.is_file() for p in paths)
 
 
-def test_reproduce_report_includes_the_control_surfaces(tmp_path: Path) -> None:
+def test_reproduce_report_includes_the_control_surfaces(short_report: ReportOutcome) -> None:
     """`afsmc reproduce` writes both control surfaces and links them from report.md."""
-    from afsmc.experiments.reproduction import write_report
-
-    report = write_report(tmp_path, dt=1e-3, duration_scale=0.005)
-    text = report.path.read_text()
+    text = short_report.path.read_text()
     for name in ("fuzzy_reaching_surface", "fuzzy_supervisor_surface"):
-        assert f"![{name}]({name}.png)" in text and (tmp_path / f"{name}.png").is_file()
+        assert f"![{name}]({name}.png)" in text and (short_report.path.parent / f"{name}.png").is_file()
 
 
 def test_supervisor_figure_labels_clear_and_points_inside_the_normalized_universe(tmp_path: Path) -> None:

@@ -14,7 +14,7 @@ from afsmc.design.paper import get_scenario
 from afsmc.experiments.campaign.storage import ResultTable
 from afsmc.experiments.campaign.summary import format_summary, summarize
 from afsmc.experiments.comparison import compare, format_table
-from afsmc.experiments.reproduction import write_report
+from afsmc.experiments.reproduction import ReportOutcome
 from afsmc.experiments.robot_matrix import MatrixRow, format_matrix
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -63,10 +63,9 @@ def test_comparison_matrix_and_summary_tables_render_whole() -> None:
     assert broken_tables(format_summary(summarize(runs), markdown=True)) == []
 
 
-def test_report_tables_render_whole(tmp_path: Path) -> None:
+def test_report_tables_render_whole(short_report: ReportOutcome) -> None:
     """report.md, the first file a user opens: every table renders whole in both renderers."""
-    report = write_report(tmp_path, dt=1e-3, duration_scale=0.005)
-    text = report.path.read_text(encoding="utf-8")
+    text = short_report.path.read_text(encoding="utf-8")
     assert text.count("peak \\|τ\\|/effort") >= 2
     tables = rendered_tables(site_html(text))
     assert len(tables) >= 8 and broken_tables(text) == []

@@ -225,11 +225,11 @@ def findings(rows: Sequence[MatrixRow]) -> list[str]:
             if (n, "afsmc") in by and (n, "fsmc") in by
         ]
         if gains:
-            below = sum(g > 0 for g in gains)
-            lines.append(
-                f"AFSMC's largest error is below FSMC's on {_count(below, len(gains), 'robots')}, "
-                f"by {_span([100 * g for g in gains])} %."
-            )
+            below, above = [100 * g for g in gains if g > 0], [-100 * g for g in gains if g < 0]
+            line = f"AFSMC's largest error is below FSMC's on {_count(len(below), len(gains), 'robots')}"
+            line += f" (by {_span(below)} %)" if below else ""
+            line += f" and above it on {len(above)} (by {_span(above)} %)" if above else ""
+            lines.append(line + ".")
     ctc = [by[(n, "ctc")] for n in robots if (n, "ctc") in by]
     if ctc:
         lost = [r.robot for r in ctc if r.status != "ok"]
