@@ -38,6 +38,7 @@ ROOT = Path(__file__).resolve().parent
 DOCS = ROOT / "docs"
 #: The example campaign's rows (the columns its summary uses), recorded by the `campaign` block.
 CAMPAIGN_ROWS = DOCS / "data" / "campaign_tracking.csv"
+MATRIX_ROWS = DOCS / "data" / "robot_matrix.json"
 CAMPAIGN_FIGURE = DOCS / "img" / "campaign_tracking_summary.png"
 CAMPAIGN_COLUMNS = ("run", "sample", "controller", "status", "iae", "itae", "chattering")
 #: What changes from one machine or one run to the next: masked when blocks are compared.
@@ -199,10 +200,26 @@ def python_panda() -> str:
 
 
 def matrix() -> str:
-    """`afsmc matrix`: every robot, every controller, and its findings."""
-    with _in_scratch() as folder:
-        afsmc("matrix", "--markdown", "m.md", "--quiet")
-        return (folder / "m.md").read_text(encoding="utf-8").rstrip("\n")
+    """`afsmc matrix` (minutes): every robot, every controller, and its findings; its rows recorded."""
+    from dataclasses import asdict
+
+    from afsmc.experiments.robot_matrix import matrix_text, robot_matrix
+    from afsmc.model.uncertainty_set import UncertaintySet
+
+    rows = robot_matrix(uncertainty=UncertaintySet())  # as `afsmc matrix` runs it
+    records = [{**asdict(r), "late_error": [float(x) for x in r.late_error]} for r in rows]
+    MATRIX_ROWS.write_text(json.dumps(records, indent=1) + "\n", encoding="utf-8")
+    return matrix_text(read_matrix_rows())
+
+
+def read_matrix_rows() -> list[Any]:
+    """The recorded rows of the robot matrix (docs/data/robot_matrix.json)."""
+    import numpy as np
+
+    from afsmc.experiments.robot_matrix import MatrixRow
+
+    records = json.loads(MATRIX_ROWS.read_text(encoding="utf-8"))
+    return [MatrixRow(**{**r, "late_error": np.array(r["late_error"], dtype=float)}) for r in records]
 
 
 def campaign_rows(table: Any) -> list[dict[str, Any]]:

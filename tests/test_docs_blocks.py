@@ -5,7 +5,6 @@ from __future__ import annotations
 import re
 import sys
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
@@ -40,57 +39,25 @@ def test_a_block_is_what_its_command_prints(name: str) -> None:
 MATRIX_SAMPLE = ("planar_3dof", "double_pendulum_simple")
 
 
-def _page_matrix_rows() -> list[Any]:
-    """The robot matrix of byo_robot.md read back into rows, with the digits the page shows."""
-    from afsmc.experiments.robot_matrix import MatrixRow
-
-    rows = []
-    for line in docs_blocks.page_block("matrix").splitlines()[2:]:
-        if not line.startswith("|"):
-            break
-        robot, controller, status, late, iae, ratio, chattering, bound, certified, within, _ = (
-            c.strip() for c in re.split(r"(?<!\\)\|", line)[1:-1]
-        )
-        rows.append(
-            MatrixRow(
-                *(robot, controller, status, np.array([float(late)]), float(iae)),
-                torque_ratio=float("nan") if ratio == "no limits" else float(ratio),
-                chattering=float(chattering),
-                bound=float("inf") if bound == "none" else float(bound),
-                certified=certified == "✓",
-                within_bound=None if within == "-" else within == "✓",
-            )
-        )
-    return rows
-
-
 def test_the_matrix_rows_of_two_robots_are_what_they_give_now() -> None:
-    """Two robots of the matrix, run again, give the rows the page shows, to the digit."""
+    """Two robots of the matrix, run again, give its recorded rows (the errors within 1e-9)."""
     from afsmc.experiments.robot_matrix import format_matrix, robot_matrix
+    from afsmc.model.uncertainty_set import UncertaintySet
 
-    fresh = format_matrix(robot_matrix(MATRIX_SAMPLE)).splitlines()[2:]
-    page = docs_blocks.page_block("matrix").splitlines()
-    assert len(fresh) == 4 * len(MATRIX_SAMPLE)
-    assert [row for row in fresh if row not in page] == []
+    fresh = robot_matrix(MATRIX_SAMPLE, uncertainty=UncertaintySet())
+    recorded = [r for r in docs_blocks.read_matrix_rows() if r.robot in MATRIX_SAMPLE]
+    assert len(fresh) == 4 * len(MATRIX_SAMPLE) and format_matrix(fresh) == format_matrix(recorded)
+    for now, then in zip(fresh, recorded, strict=True):
+        assert np.allclose(now.late_error, then.late_error, rtol=1e-9, atol=0)
 
 
-def test_the_matrix_findings_are_those_of_the_table_it_shows() -> None:
-    """The sentences under the robot matrix are what `findings` says of the page's own table: the same
-    words, robots and counts ("9 of 20"); the other numbers within the rounding of the table's digits."""
-    from afsmc.experiments.robot_matrix import findings
+def test_the_matrix_block_is_the_table_and_findings_of_its_recorded_rows() -> None:
+    """byo_robot.md's matrix and its sentences are those of the rows in docs/data/, every robot."""
+    from afsmc.experiments.robot_matrix import matrix_text
 
-    rows = _page_matrix_rows()
-    assert len(rows) >= 4 * 20
-    written = [line[2:] for line in docs_blocks.page_block("matrix").splitlines() if line.startswith("- ")]
-    derived = findings(rows)
-    number = r"-?\d+(?:\.\d+)?(?:e[+-]?\d+)?"
-    assert [re.sub(number, "#", line) for line in written] == [re.sub(number, "#", line) for line in derived]
-    for page_line, table_line in zip(written, derived, strict=True):
-        assert re.findall(rf"({number}) of ({number})", page_line) == re.findall(
-            rf"({number}) of ({number})", table_line
-        )
-        for a, b in zip(re.findall(number, page_line), re.findall(number, table_line), strict=True):
-            assert float(a) == pytest.approx(float(b), rel=0.1, abs=0.15), (page_line, table_line)
+    rows = docs_blocks.read_matrix_rows()
+    assert len(rows) >= 4 * 20 and {r.controller for r in rows} == {"ctc", "smc", "fsmc", "afsmc"}
+    assert matrix_text(rows) == docs_blocks.page_block("matrix")
 
 
 def test_the_campaign_block_is_the_summary_of_its_recorded_rows() -> None:

@@ -91,11 +91,7 @@ def _cmd_matrix(args: argparse.Namespace) -> int:
             )
 
     rows = robot_matrix.robot_matrix(robots, controllers, duration, progress, uncertainty)
-    table = (
-        robot_matrix.format_matrix(rows)
-        + "\n\n"
-        + "\n".join(f"- {line}" for line in robot_matrix.findings(rows))
-    )
+    table = robot_matrix.matrix_text(rows)
     print(table)
     if markdown is not None:
         write_text(markdown, table + "\n")

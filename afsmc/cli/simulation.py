@@ -225,8 +225,7 @@ def _engine_note(results: Iterable[SimulationResult]) -> None:
     """One line on standard error for each reason the fast engine did not run a result."""
     reasons = dict.fromkeys(str(r.info["engine_fallback"]) for r in results if "engine_fallback" in r.info)
     for reason in reasons:
-        note = f"ran on the reference engine (the fast one does not cover {reason})"
-        print(f"afsmc: note: {note}", file=sys.stderr)
+        print(f"afsmc: note: ran on the {engine_text('reference', reason)}", file=sys.stderr)
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:

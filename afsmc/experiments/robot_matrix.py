@@ -164,6 +164,11 @@ def format_matrix(rows: Sequence[MatrixRow]) -> str:
     return "\n".join(markdown_table(head, cells))
 
 
+def matrix_text(rows: Sequence[MatrixRow]) -> str:
+    """The table and, below it, its findings as a Markdown list (what ``afsmc matrix`` prints)."""
+    return format_matrix(rows) + "\n\n" + "\n".join(f"- {line}" for line in findings(rows))
+
+
 def _cells(r: MatrixRow) -> list[str]:
     """One row of the table."""
     ratio = "no limits" if np.isnan(r.torque_ratio) else f"{r.torque_ratio:.2f}"
@@ -225,10 +230,10 @@ def findings(rows: Sequence[MatrixRow]) -> list[str]:
             if (n, "afsmc") in by and (n, "fsmc") in by
         ]
         if gains:
-            below, above = [100 * g for g in gains if g > 0], [-100 * g for g in gains if g < 0]
-            line = f"AFSMC's largest error is below FSMC's on {_count(len(below), len(gains), 'robots')}"
-            line += f" (by {_span(below)} %)" if below else ""
-            line += f" and above it on {len(above)} (by {_span(above)} %)" if above else ""
+            lower, higher = [100 * g for g in gains if g > 0], [-100 * g for g in gains if g < 0]
+            line = f"AFSMC's largest error is below FSMC's on {_count(len(lower), len(gains), 'robots')}"
+            line += f" (by {_span(lower)} %)" if lower else ""
+            line += f" and above it on {len(higher)} (by {_span(higher)} %)" if higher else ""
             lines.append(line + ".")
     ctc = [by[(n, "ctc")] for n in robots if (n, "ctc") in by]
     if ctc:
