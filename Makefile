@@ -39,8 +39,9 @@ lint: $(STAMP)
 typecheck: $(STAMP)
 	$(BIN)/mypy
 
+# One worker per core, each test file on one worker (its module fixtures made once).
 unit: $(STAMP)
-	$(BIN)/pytest
+	$(BIN)/pytest -n auto --dist loadfile
 
 # The site (executing the notebooks) into site/; `make test` builds it strictly too (tests/test_docs.py).
 docs: $(STAMP)

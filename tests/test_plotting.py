@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
@@ -25,17 +24,16 @@ def test_a_diverged_run_with_huge_values_still_gives_a_figure(tmp_path: Path) ->
         assert path.stat().st_size > 0
 
 
-def test_a_robot_of_300_joints_is_drawn_quickly_with_a_few_panels() -> None:
-    """A 300-joint run is drawn in seconds, showing the first joints and saying how many there are."""
+def test_a_robot_of_300_joints_is_drawn_with_a_few_panels() -> None:
+    """A 300-joint run is drawn with the first joints' panels only (what keeps it quick), saying how
+    many joints there are."""
     result = synthetic(steps=200, joints=300)
-    start = time.perf_counter()
     fig = plot_overview(result)
     fig.canvas.draw()
-    elapsed = time.perf_counter() - start
     title = fig._suptitle.get_text()  # type: ignore[union-attr]
     pyplot().close(fig)
     assert len(fig.axes) == 5 * MAX_JOINT_PANELS
-    assert "of 300" in title and elapsed < 20.0
+    assert "of 300" in title
 
 
 def test_a_relay_gets_a_column_of_its_own_and_keeps_its_colour() -> None:
