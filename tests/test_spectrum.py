@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from afsmc.analysis.spectrum import fast_length, high_power_share
+from afsmc.analysis.spectrum import high_power_share
+from afsmc.core.fft import fast_length
 
 
 def direct_share(rows: np.ndarray, above: int) -> np.ndarray:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from afsmc.core.fft import fast_length
 from afsmc.core.types import Vector
 
 #: The primes numpy's FFT takes directly at full speed (pocketfft's radices).
@@ -30,21 +31,6 @@ def _is_fast(n: int) -> bool:
         while n % prime == 0:
             n //= prime
     return n == 1
-
-
-def fast_length(n: int) -> int:
-    """The smallest length ≥ ``n`` with prime factors 2, 3 and 5 only."""
-    best, power5 = 2 * max(n, 1), 1
-    while power5 < best:
-        power35 = power5
-        while power35 < best:
-            length = power35
-            while length < n:
-                length *= 2
-            best = min(best, length)
-            power35 *= 3
-        power5 *= 5
-    return best
 
 
 def _low_band_weights(n: int, bins: int, size: int) -> Vector:

@@ -28,7 +28,7 @@ from functools import cached_property
 import numpy as np
 
 from afsmc.core.types import Vector
-from afsmc.design.layer_model import SETTLE_FRACTION, LayerModel, convolve
+from afsmc.design.layer_model import SETTLE_FRACTION, LayerModel
 from afsmc.design.noise_error import noise_sigma, run_quantile
 from afsmc.design.sizing import Design
 from afsmc.model.robot import RobotModel
@@ -216,12 +216,11 @@ class SetDynamics:
         disturbance by their size (:attr:`disturbance_swing`).
         """
         layer, basis, stated = self.layer, self.layer.basis, self.plan.uncertainty_set
-        kernel = np.abs(layer.kernel)
         worst = np.zeros(self.plan.robot.nv)
         for c in stated.corners():
             signed = basis.inertia_torque(c) + c.friction_scale * basis.viscous * basis.speed
             size = np.abs(signed) + c.friction_scale * basis.coulomb
-            worst = np.maximum(worst, np.max(convolve(kernel, size, layer.step)[layer.late], axis=0))
+            worst = np.maximum(worst, np.max(layer.magnitude_filter(size)[layer.late], axis=0))
         return np.asarray(worst + self.disturbance_swing, dtype=float)
 
     @cached_property
@@ -240,7 +239,7 @@ class SetDynamics:
         times = first + h * (np.arange(count) - (history - 1))
         shape = np.abs([paper_disturbance_shape(t) for t in times.tolist()])
         columns = np.repeat(shape[:, None], self.plan.robot.nv, axis=1)
-        filtered = convolve(np.abs(layer.kernel), columns, h)[history - 1 :]
+        filtered = layer.magnitude_filter(columns)[history - 1 :]
         weight = stated.disturbance_scale[1] * layer.basis.disturbance
         return np.asarray(weight * np.max(filtered, axis=0), dtype=float)
 

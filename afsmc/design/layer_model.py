@@ -27,6 +27,7 @@ from functools import cached_property
 
 import numpy as np
 
+from afsmc.core.fft import fast_length
 from afsmc.core.types import Vector
 from afsmc.design.bounds import impulse_response
 from afsmc.design.estimation import estimation_response
@@ -52,11 +53,32 @@ def prediction_step(plan: Design) -> float:
     return period * max(1, round(PREDICTION_STEP / period))
 
 
+class CausalFilter:
+    """step Σ kernel[k−i] signal[i] for each column: a causal filter [sample, joint], by FFTs of
+    the shortest length of factors 2, 3 and 5 that holds the whole linear convolution (no
+    wrap-around); the kernel's spectrum is computed once per length.
+
+    Args:
+        kernel: The impulse response per joint [sample, joint].
+        step: The grid step [s].
+    """
+
+    def __init__(self, kernel: np.ndarray, step: float) -> None:
+        self.kernel, self.step = kernel, step
+        self._spectra: dict[int, np.ndarray] = {}
+
+    def __call__(self, signal: np.ndarray) -> np.ndarray:
+        """The filtered signal, shaped as ``signal``."""
+        size = fast_length(self.kernel.shape[0] + signal.shape[0] - 1)
+        if size not in self._spectra:
+            self._spectra[size] = np.fft.rfft(self.kernel, size, axis=0)
+        spectrum = self._spectra[size] * np.fft.rfft(signal, size, axis=0)
+        return np.asarray(self.step * np.fft.irfft(spectrum, size, axis=0)[: signal.shape[0]], dtype=float)
+
+
 def convolve(kernel: np.ndarray, signal: np.ndarray, step: float) -> np.ndarray:
     """step Σ kernel[k−i] signal[i] for each column: a causal filter [sample, joint]."""
-    size = 1 << int(np.ceil(np.log2(2 * signal.shape[0])))
-    spectrum = np.fft.rfft(kernel, size, axis=0) * np.fft.rfft(signal, size, axis=0)
-    return np.asarray(step * np.fft.irfft(spectrum, size, axis=0)[: signal.shape[0]], dtype=float)
+    return CausalFilter(kernel, step)(signal)
 
 
 def sliding_extremes(signal: np.ndarray, width: int) -> tuple[np.ndarray, np.ndarray]:
@@ -93,6 +115,7 @@ class LayerModel:
         times: The grid [s]; ``late`` marks the samples after the settling time.
         basis: The parts of Δ on the grid.
         kernel: g, the impulse response of G per joint, on the grid.
+        filter: G * signal per joint [sample, joint].
     """
 
     def __init__(self, plan: Design) -> None:
@@ -108,6 +131,9 @@ class LayerModel:
                 for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)
             ]
         )
+        self.filter = CausalFilter(self.kernel, h)
+        #: |g| * signal per joint [sample, joint]: what bounds a signal known only by its size.
+        self.magnitude_filter = CausalFilter(np.abs(self.kernel), h)
         self.basis: TorqueBasis = torque_basis(
             plan.robot, plan.trajectory, self.times, plan.stated_friction, plan.stated_disturbance
         )
@@ -128,10 +154,6 @@ class LayerModel:
         self.lag = {k: self._lag(inertia, v) for k, v in parts.items() if k != "coulomb"}
 
     # -- filters ---------------------------------------------------------------------
-
-    def filter(self, signal: np.ndarray) -> np.ndarray:
-        """G * signal per joint [sample, joint]."""
-        return convolve(self.kernel, signal, self.step)
 
     def estimate(self, torque: np.ndarray) -> np.ndarray:
         """G * s̃: the error the observer's lag on d = −B⁻¹ torque adds (0 without an observer)."""

@@ -21,7 +21,7 @@ from scipy.linalg import expm
 from afsmc.core.types import Vector
 from afsmc.design.bounds import surface_to_error_gain
 from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
-from afsmc.design.layer_model import SETTLE_FRACTION, convolve
+from afsmc.design.layer_model import SETTLE_FRACTION, CausalFilter
 from afsmc.design.loop_model import LoopModel, loop_radius
 from afsmc.design.sizing import Design
 from afsmc.design.super_twisting import super_twisting_gains
@@ -83,7 +83,7 @@ def _transient(dyn: SetDynamics, layer: Vector, low: Vector, high: Vector) -> tu
         envelope = np.outer(falling, gains.kd * np.sqrt(2.0 * np.diag(dyn.inverse)))
         size = np.minimum(size, envelope)
     deviation = np.where((t <= reach)[:, None], size + layer, 0.0)
-    reaching = convolve(np.abs(dyn.layer.kernel), deviation, dyn.layer.step)[late]
+    reaching = dyn.layer.magnitude_filter(deviation)[late]
     return decay + np.max(reaching, axis=0), ""
 
 
@@ -360,6 +360,7 @@ def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
     q = sample(plan.trajectory, times[::every])[0]
     index = np.minimum(np.arange(times.size) // every, q.shape[0] - 1)
     kernel, l1, rate_l1 = _ctc_kernels(plan, times)
+    response = CausalFilter(kernel, layer.step)
     worst = np.zeros(plan.robot.nv)
     stated = plan.uncertainty_set
     plants: dict[object, np.ndarray] = {}
@@ -369,7 +370,7 @@ def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
             plants[case.mismatch] = np.array([np.linalg.inv(model.mass_matrix(x)) for x in q])
         acceleration = np.einsum("kij,kj->ki", plants[case.mismatch][index], basis.model_torque(case))
         worst = np.maximum(
-            worst, np.max(np.abs(convolve(kernel, acceleration, layer.step))[layer.late], axis=0)
+            worst, np.max(np.abs(response(acceleration))[layer.late], axis=0)
         )
     reach = dyn.inverse  # max |B_p⁻¹| over the corners, the motion and the start
     peak = stated.disturbance_scale[1] * basis.disturbance * 92.0
