@@ -28,12 +28,12 @@ from functools import cached_property
 import numpy as np
 
 from afsmc.core.types import Vector
-from afsmc.design.layer_model import SETTLE_FRACTION, LayerModel
+from afsmc.design.layer_model import SETTLE_FRACTION, LayerModel, torque_corners
 from afsmc.design.noise_error import noise_sigma, run_quantile
 from afsmc.design.sizing import Design
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
-from afsmc.model.uncertainty import SHAPE_SINES, SHAPE_STEPS, paper_disturbance_shape
+from afsmc.model.uncertainty import SHAPE_CONSTANT, SHAPE_SINES, SHAPE_STEPS
 
 #: Controllers the certificate bounds, in the order of its table.
 BOUNDED = ("ctc", "smc", "smc-bl", "fsmc", "afsmc", "smc-sta")
@@ -83,6 +83,18 @@ class ErrorBound:
         """The name of the term that contributes most to joint j's bound."""
         parts = {**{k: float(v[j]) for k, v in self.terms.items()}, "noise": float(self.noise[j])}
         return max(parts, key=parts.__getitem__)
+
+
+def _disturbance_shape(times: Vector) -> Vector:
+    """:func:`afsmc.model.uncertainty.paper_disturbance_shape` at every one of ``times`` [N·m], by
+    the same operations in the same order (so to the same digits)."""
+    steps = np.zeros_like(times)
+    for height, time in SHAPE_STEPS:
+        steps += np.where(times >= time, height, 0.0)
+    value = np.full_like(times, SHAPE_CONSTANT)
+    for amplitude, frequency, time in SHAPE_SINES:
+        value += amplitude * np.sin(frequency * (times - time))
+    return np.asarray(value + steps, dtype=float)
 
 
 class SetDynamics:
@@ -171,16 +183,21 @@ class SetDynamics:
 
     @cached_property
     def rates(self) -> tuple[np.ndarray, np.ndarray]:
-        """(needed, uncertain): at each corner [corner, sample, joint], the rate of the torque the
-        plant needs and of its Δ (inverse dynamics and viscous friction; the disturbance's
-        sines add :meth:`disturbance_rate`) [N·m/s]."""
+        """(needed, uncertain): at each of :func:`torque_corners` [corner, sample, joint], the rate
+        of the torque the plant needs and of its Δ (inverse dynamics and viscous friction; the
+        disturbance's sines add :meth:`disturbance_rate`) [N·m/s]."""
         basis, h = self.layer.basis, self.layer.step
         needed, uncertain = [], []
-        for case in self.plan.uncertainty_set.corners():
+        for case in torque_corners(self.plan.uncertainty_set):
             viscous = case.friction_scale * basis.viscous * basis.speed
             needed.append(np.gradient(basis.plant_torque(case) + viscous, h, axis=0))
             uncertain.append(np.gradient(basis.inertia_torque(case) + viscous, h, axis=0))
         return np.array(needed), np.array(uncertain)
+
+    @cached_property
+    def uncertain_swing(self) -> Vector:
+        """The largest rate of Δ per joint over the corners and the motion (of :attr:`rates`) [N·m/s]."""
+        return np.asarray(np.max(np.abs(self.rates[1]), axis=(0, 1)), dtype=float)
 
     @cached_property
     def disturbance_rate(self) -> Vector:
@@ -217,7 +234,7 @@ class SetDynamics:
         """
         layer, basis, stated = self.layer, self.layer.basis, self.plan.uncertainty_set
         worst = np.zeros(self.plan.robot.nv)
-        for c in stated.corners():
+        for c in torque_corners(stated):
             signed = basis.inertia_torque(c) + c.friction_scale * basis.viscous * basis.speed
             size = np.abs(signed) + c.friction_scale * basis.coulomb
             worst = np.maximum(worst, np.max(layer.magnitude_filter(size)[layer.late], axis=0))
@@ -237,7 +254,7 @@ class SetDynamics:
         first = SETTLE_FRACTION * duration - high_shift  # the earliest shape time a late sample sees
         count = history + round((duration - low_shift - first) / h)
         times = first + h * (np.arange(count) - (history - 1))
-        shape = np.abs([paper_disturbance_shape(t) for t in times.tolist()])
+        shape = np.abs(_disturbance_shape(times))
         columns = np.repeat(shape[:, None], self.plan.robot.nv, axis=1)
         filtered = layer.magnitude_filter(columns)[history - 1 :]
         weight = stated.disturbance_scale[1] * layer.basis.disturbance

@@ -35,7 +35,7 @@ from afsmc.design.sizing import Design
 from afsmc.design.torque_set import TorqueBasis, torque_basis
 from afsmc.model.trajectories import sample
 from afsmc.model.uncertainty import SHAPE_CONSTANT, SHAPE_SINES, SHAPE_STEPS
-from afsmc.model.uncertainty_set import PlantCase
+from afsmc.model.uncertainty_set import PlantCase, UncertaintySet
 
 #: Coarsest step of the prediction's grid [s] (a whole number of control periods, at least one).
 PREDICTION_STEP = 1e-3
@@ -51,6 +51,12 @@ def prediction_step(plan: Design) -> float:
     if plan.loop.velocity == "observer":
         return period
     return period * max(1, round(PREDICTION_STEP / period))
+
+
+def torque_corners(stated: UncertaintySet) -> list[PlantCase]:
+    """The set's corners with the disturbance at its largest scale: every plant the inertia error
+    and the friction differ on, once (the disturbance's scale changes neither)."""
+    return [case for case in stated.corners() if case.disturbance_scale == stated.disturbance_scale[1]]
 
 
 class CausalFilter:
@@ -225,7 +231,7 @@ class LayerModel:
         disturbance [rad, rad/s, rad/s²]."""
         parts = {k: v[self.late] for k, v in self.part_errors(ratio, order).items()}
         worst = np.zeros(self.plan.robot.nv)
-        for case in self.plan.uncertainty_set.corners():
+        for case in torque_corners(self.plan.uncertainty_set):
             error = sum(w * parts[k] for k, w in self.weights(case, order < 2).items())
             worst = np.maximum(worst, np.max(np.abs(error), axis=0))  # type: ignore[call-overload]
         return worst
@@ -302,5 +308,9 @@ class LayerModel:
 
     def worst_sampling_error(self) -> Vector:
         """max over the late samples of |G * K_d (T/2) q̈_d|: the half-period velocity lag [rad]."""
+        return self._sampling_error
+
+    @cached_property
+    def _sampling_error(self) -> Vector:
         bias = self.plan.gains.kd * 0.5 * self.plan.control_dt * self.basis.acceleration
         return np.asarray(np.max(np.abs(self.filter(bias))[self.late], axis=0), dtype=float)

@@ -21,7 +21,7 @@ from scipy.linalg import expm
 from afsmc.core.types import Vector
 from afsmc.design.bounds import surface_to_error_gain
 from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
-from afsmc.design.layer_model import SETTLE_FRACTION, CausalFilter
+from afsmc.design.layer_model import SETTLE_FRACTION, CausalFilter, torque_corners
 from afsmc.design.loop_model import LoopModel, loop_radius
 from afsmc.design.sizing import Design
 from afsmc.design.super_twisting import super_twisting_gains
@@ -103,8 +103,7 @@ def _model_terms(
     l1 = surface_to_error_gain(gains.kp, gains.ki, gains.kd)
     rate, acceleration = motion
     plant, error = dyn.inertia
-    _, uncertain = dyn.rates
-    swing = np.max(np.abs(uncertain), axis=(0, 1))
+    swing = dyn.uncertain_swing
     position, velocity = dyn.slopes
     terms = l1 * ratio * (position @ bound + velocity @ rate)
     fuzzy = slope * plan.surface_scale / plan.rate_scale * ratio
@@ -364,7 +363,7 @@ def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
     worst = np.zeros(plan.robot.nv)
     stated = plan.uncertainty_set
     plants: dict[object, np.ndarray] = {}
-    for case in stated.corners():
+    for case in torque_corners(stated):
         if case.mismatch not in plants:
             model = plan.robot.perturbed(case.mismatch)
             plants[case.mismatch] = np.array([np.linalg.inv(model.mass_matrix(x)) for x in q])
@@ -378,11 +377,10 @@ def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
     base = worst + disturbance + noise
     error, omega = dyn.inertia[1], plan.ctc.rate
     position, velocity = dyn.slopes
-    _, uncertain = dyn.rates
     # ë = −(K_p ė + K_i e)/K_d − p/(p + ω) ε: the high-pass of ε is its rate over ω where it is
     # smooth, and a jump J decaying at ω, which H turns into at most J max|h|/ω (two steps and a
     # reversal may overlap: twice)
-    smooth = reach @ (np.max(np.abs(uncertain), axis=(0, 1)) + dyn.disturbance_rate) / omega
+    smooth = reach @ (dyn.uncertain_swing + dyn.disturbance_rate) / omega
     jumps = 2.0 * np.max(np.abs(kernel), axis=0) / omega * (reach @ (error @ (reach @ dyn.jump)))
     epsilon = reach @ plan.uncertainty.total
     bound = base
