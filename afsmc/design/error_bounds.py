@@ -85,7 +85,7 @@ class ErrorBound:
         return max(parts, key=parts.__getitem__)
 
 
-def _disturbance_shape(times: Vector) -> Vector:
+def _disturbance_shape(times: np.ndarray) -> Vector:
     """:func:`afsmc.model.uncertainty.paper_disturbance_shape` at every one of ``times`` [N·m], by
     the same operations in the same order (so to the same digits)."""
     steps = np.zeros_like(times)

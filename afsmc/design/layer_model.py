@@ -35,7 +35,7 @@ from afsmc.design.sizing import Design
 from afsmc.design.torque_set import TorqueBasis, torque_basis
 from afsmc.model.trajectories import sample
 from afsmc.model.uncertainty import SHAPE_CONSTANT, SHAPE_SINES, SHAPE_STEPS
-from afsmc.model.uncertainty_set import PlantCase, UncertaintySet
+from afsmc.model.uncertainty_set import PlantCase, StatedSet
 
 #: Coarsest step of the prediction's grid [s] (a whole number of control periods, at least one).
 PREDICTION_STEP = 1e-3
@@ -53,7 +53,7 @@ def prediction_step(plan: Design) -> float:
     return period * max(1, round(PREDICTION_STEP / period))
 
 
-def torque_corners(stated: UncertaintySet) -> list[PlantCase]:
+def torque_corners(stated: StatedSet) -> list[PlantCase]:
     """The set's corners with the disturbance at its largest scale: every plant the inertia error
     and the friction differ on, once (the disturbance's scale changes neither)."""
     return [case for case in stated.corners() if case.disturbance_scale == stated.disturbance_scale[1]]

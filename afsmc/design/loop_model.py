@@ -125,20 +125,20 @@ class LoopModel:
         each corner plus the disturbance's worst, at the set's largest scales."""
         stated = self.plan.uncertainty_set
         worst = np.zeros(self.plan.robot.nv)
-        motions: dict[tuple[float, ...], Vector] = {}  # per inertial corner and friction scale
-        disturbances: dict[tuple[float, ...], Vector] = {}  # per inertial corner
+        motions: dict[tuple[tuple[float, float, float], float], Vector] = {}  # per plant and friction
+        disturbances: dict[tuple[float, float, float], Vector] = {}  # per inertial corner
         for case in stated.corners():
             plant = (case.mass_scale, case.inertia_scale, case.payload)
             r = self.responses[plant]
-            if (*plant, case.friction_scale) not in motions:
+            if (plant, case.friction_scale) not in motions:
                 motion = self._derivative(r["inertia"] + case.friction_scale * r["friction"], order)
-                motions[(*plant, case.friction_scale)] = np.max(np.abs(motion[self.late]), axis=0)
+                motions[plant, case.friction_scale] = np.max(np.abs(motion[self.late]), axis=0)
             if plant not in disturbances:
                 disturbances[plant] = self._disturbance(r, order)
             share = (
                 case.disturbance_scale / stated.disturbance_scale[1] if stated.disturbance_scale[1] else 0.0
             )
-            worst = np.maximum(worst, motions[(*plant, case.friction_scale)] + disturbances[plant] * share)
+            worst = np.maximum(worst, motions[plant, case.friction_scale] + disturbances[plant] * share)
         return worst
 
     def _derivative(self, signal: np.ndarray, order: int) -> np.ndarray:

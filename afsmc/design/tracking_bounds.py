@@ -368,9 +368,7 @@ def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
             model = plan.robot.perturbed(case.mismatch)
             plants[case.mismatch] = np.array([np.linalg.inv(model.mass_matrix(x)) for x in q])
         acceleration = np.einsum("kij,kj->ki", plants[case.mismatch][index], basis.model_torque(case))
-        worst = np.maximum(
-            worst, np.max(np.abs(response(acceleration))[layer.late], axis=0)
-        )
+        worst = np.maximum(worst, np.max(np.abs(response(acceleration))[layer.late], axis=0))
     reach = dyn.inverse  # max |B_p⁻¹| over the corners, the motion and the start
     peak = stated.disturbance_scale[1] * basis.disturbance * 92.0
     disturbance = l1 * (reach @ peak)
