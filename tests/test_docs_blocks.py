@@ -205,3 +205,24 @@ def test_decisions_design_magnitudes_are_what_the_code_gives() -> None:
     masses = [Grasp().payload(load_robot(name)) for name in ("planar_3dof", "ur5", "panda")]
     assert "The default share is 0.15: {:.2f} kg on the planar arm, {:.2f} kg on ur5".format(*masses) in text
     assert f"{masses[2]:.2f} kg on panda" in text
+
+
+def test_the_panda_amplitudes_byo_robot_quotes_are_the_fitted_ones() -> None:
+    """byo_robot.md's panda tracking amplitudes, joint 4's home and its room to the lower limit are what
+    `cosine_around_home` and the URDF give, to the digits quoted."""
+    from afsmc.model.fitted_motion import cosine_around_home, room_to_limits
+    from afsmc.model.registry import load_robot
+
+    text = (ROOT / "docs" / "byo_robot.md").read_text(encoding="utf-8")
+    quoted = re.search(
+        r"On panda the tracking amplitudes are\s+\(([^)]*)\) rad: `panda_joint4` starts at\s+"
+        r"(\S+) rad, (\S+) rad above its lower",
+        text,
+    )
+    assert quoted, "byo_robot.md no longer quotes panda's amplitudes"
+    robot = load_robot("panda")
+    amplitudes = cosine_around_home(robot).offsets.amplitude
+    below, _ = room_to_limits(robot, robot.home)
+    assert quoted.group(1).split(", ") == [format(a, ".3g") for a in amplitudes]
+    assert float(quoted.group(2).replace("−", "-")) == round(float(robot.home[3]), 3)
+    assert quoted.group(3) == format(below[3], ".3g")
