@@ -33,6 +33,7 @@ from typing import Any
 
 import docs_record
 import docs_results
+from afsmc.core.markdown import span
 
 ROOT = Path(__file__).resolve().parent
 DOCS = ROOT / "docs"
@@ -141,11 +142,6 @@ def compare_json() -> str:
     return "```json\n" + _compact_json(data) + "\n```"
 
 
-def _span(values: list[float], spec: str) -> str:
-    low, high = format(min(values), spec), format(max(values), spec)
-    return low if low == high else f"{low}–{high}"
-
-
 def compare_ur5() -> str:
     """`compare` on ur5 with a payload, and what its numbers say."""
     command = "afsmc compare --robot ur5 --scenario tracking --payload 2 --json ur5-compare/compare.json"
@@ -165,8 +161,8 @@ def compare_ur5() -> str:
     return (
         console(command, text)
         + "\n\n"
-        + f"AFSMC's IAE is {_span(gain, '.2g')} % below FSMC's on {where}. SMC's relay tracks better "
-        f"than the fuzzy laws on {relay} (FSMC's IAE is {_span(better, '.2g')} times SMC's) and pays "
+        + f"AFSMC's IAE is {span(gain, '.2g')} % below FSMC's on {where}. SMC's relay tracks better "
+        f"than the fuzzy laws on {relay} (FSMC's IAE is {span(better, '.2g')} times SMC's) and pays "
         f"with 10^{min(decades):.1f}–10^{max(decades):.1f} times their chattering."
     )
 
@@ -193,7 +189,7 @@ def python_panda() -> str:
         groups[effort] = f"{low:.2g}–{high:.2g} N·m on the {len(joints)} joints of {effort:g} N·m"
     return (
         "```text\n" + out.getvalue().rstrip("\n") + "\n```\n\n"
-        f"The motion is shrunk to {_span([100 * a for a in plan.amplitude], '.2g')} % of the paper's "
+        f"The motion is shrunk to {span([100 * a for a in plan.amplitude], '.2g')} % of the paper's "
         "amplitude so that it uses at most half of each actuator; the supervisor's range is a share of "
         f"each joint's own budget ({'; '.join(groups.values())})."
     )
@@ -273,8 +269,8 @@ def campaign_text(table: Any) -> str:
         format_summary(list(summaries.values())),
         "```",
         "",
-        f"- SMC's switching term gives {_span(list(smc_chattering), '.3g')} N·m/s of torque variation "
-        f"over the samples; the fuzzy reaching laws take the mean IAE down {_span(fold, '.3g')}-fold.",
+        f"- SMC's switching term gives {span(list(smc_chattering), '.3g')} N·m/s of torque variation "
+        f"over the samples; the fuzzy reaching laws take the mean IAE down {span(fold, '.3g')}-fold.",
         f"- AFSMC's mean IAE is {abs(change):.2g} % {'below' if change < 0 else 'above'} FSMC's, for "
         f"{median['afsmc'] / median['fsmc']:.2g} times its median chattering ({median['afsmc']:.3g} "
         f"against {median['fsmc']:.3g} N·m/s); the most chattering run, {worst[wilder]:.3g} N·m/s, is "
@@ -345,7 +341,7 @@ def robot_magnitudes() -> str:
     gains = [k / gravity[0] for k in (*paper.kf_range, paper.k_r)]
     return (
         f"Here $g(0) = ({', '.join(f'{x:.0f}' for x in gravity)})$ N·m, and the paper's gains are "
-        f"{_span(gains, '.2g')} times $g_1(0)$. At the {1 / period:g} Hz step SMC's relay ($K_r$ = "
+        f"{span(gains, '.2g')} times $g_1(0)$. At the {1 / period:g} Hz step SMC's relay ($K_r$ = "
         f"{paper.k_r:g} N·m) changes the joint speeds by {', '.join(f'{x:.2g}' for x in step)} rad/s per "
         "period at $q = 0$. Measured on the tracking task (1 s): SMC's largest $|e_3|$ is "
         f"{error[0]:.2g} rad on this arm and {error[1]:.2g} rad with every link mass and inertia scaled by "

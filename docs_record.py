@@ -273,21 +273,18 @@ def fuzzy_speed() -> str:
     )
 
 
-def _span(values: list[float]) -> str:
-    low, high = f"{min(values):.2f}", f"{max(values):.2f}"
-    return low if low == high else f"{low}–{high}"
-
-
 def plant_speed() -> str:
     """simulation.md's benchmark: the recorded plant steps and the ratios read from them."""
+    from afsmc.core.markdown import span
+
     _, text = load("bench-plants")
     ratios: dict[str, list[float]] = {"mujoco": [], "mujoco native": []}
     for plant, ratio in re.findall(r"^ {3}\S+ +(mujoco native|mujoco) +[0-9.]+ +([0-9.]+)$", text, re.M):
         ratios[plant].append(float(ratio))
     return (
         f"{verbatim('bench-plants')}\n\nIn this recording a MuJoCo step (`mj_forward` and afsmc's Euler "
-        f"step) costs {_span(ratios['mujoco'])} times a Pinocchio step, and `mj_step` "
-        f"{_span(ratios['mujoco native'])} times."
+        f"step) costs {span(ratios['mujoco'], '.2f')} times a Pinocchio step, and `mj_step` "
+        f"{span(ratios['mujoco native'], '.2f')} times."
     )
 
 

@@ -10,13 +10,8 @@ from typing import Any
 
 import numpy as np
 
+from afsmc.core.markdown import markdown_table, span
 from docs_results import comparison, frontiers, loop_comparisons
-
-
-def _span(values: Any, spec: str) -> str:
-    """``low–high`` of ``values`` formatted (one number when they format alike)."""
-    low, high = format(float(np.min(values)), spec), format(float(np.max(values)), spec)
-    return low if low == high else f"{low}–{high}"
 
 
 def _joints(indices: Any) -> str:
@@ -31,8 +26,6 @@ def _pct(values: Any) -> str:
 
 def paper_text(data: dict[str, Any], name: str) -> str:
     """A paper table (ours, with Table 2's supervisor) and what it says: orderings, chattering, ratios."""
-    from afsmc.core.markdown import markdown_table
-
     comp = comparison(data, name)
     m, paper = comp.metrics, comp.scenario.paper
     n = m["smc"].iae.size
@@ -61,7 +54,7 @@ def paper_text(data: dict[str, Any], name: str) -> str:
         "",
         f"{verdict} (IAE [rad·s], ITAE [rad·s²], {len(checks)} orderings). The chattering index of FSMC "
         f"and AFSMC is at most {worst:.2g} % of SMC's on every joint (the requirement: at most 5 %). "
-        f"AFSMC/FSMC IAE is {_span(ours, '.2f')} here against {_span(theirs, '.2f')} in the paper.",
+        f"AFSMC/FSMC IAE is {span(ours, '.2f')} here against {span(theirs, '.2f')} in the paper.",
     ]
     smc_first = [j for index, j in missed if index == "iae" and m["smc"].iae[j] < m["fsmc"].iae[j]]
     if smc_first:
@@ -107,7 +100,6 @@ def _ratio_cell(values: Any) -> str:
 
 def frontier_tables(data: dict[str, Any]) -> str:
     """Where each AFSMC lies against the fixed gains, and against FSMC at its own mean gain."""
-    from afsmc.core.markdown import markdown_table
     from afsmc.experiments.frontier import verdict
 
     found = frontiers(data)
@@ -185,7 +177,7 @@ def frontier_findings(data: dict[str, Any]) -> str:
         "arm after the release, where more gain buys almost no error; while the arm moves, more gain cuts "
         "the error at no extra chattering. The frontier supervisor sees its own chattering and spends the "
         f"gain accordingly: {below[grasp.setting.label][-1]:.2g} % below the frontier in the sums "
-        f"({_span(below[grasp.setting.label][:-1], '.2g')} % per joint). Table 2 sees only $e$, $\\dot e$; "
+        f"({span(below[grasp.setting.label][:-1], '.2g')} % per joint). Table 2 sees only $e$, $\\dot e$; "
         f"its mean gain sits at {share:.0f} % of the range, {table2[-1]:.2g} % from the frontier in the sums."
     )
     pick = _setting(found, "pick-and-place")
@@ -204,8 +196,8 @@ def frontier_findings(data: dict[str, Any]) -> str:
             f"{_pct(moves)} % over the whole gain range, per joint. The supervisor runs a high gain while "
             f"the error is large and a low one in the holds: on {_joints(gaining)}, within "
             f"{float(np.max(np.abs(to_top))):.2g} % of the IAE of $K_{{\\text{{high}}}}$ at "
-            f"{_span(saved, '.2g')} % less "
-            f"chattering, and {_span(mean_iae, '.2g')} % less IAE at {_span(mean_chat, '.2g')} % less "
+            f"{span(saved, '.2g')} % less "
+            f"chattering, and {span(mean_iae, '.2g')} % less IAE at {span(mean_chat, '.2g')} % less "
             "chattering than FSMC at its own mean gain."
         )
     track = _setting(found, "tracking")
@@ -216,11 +208,11 @@ def frontier_findings(data: dict[str, Any]) -> str:
     point, _ = track.adaptive["frontier"]
     lines.append(
         "* **Tracking with the exact state has little to trade.** Over the whole range the chattering of "
-        f"$u_r$ moves {_span(spread, '.2g')} % per joint while the IAE goes like $K^{{-p}}$, p = "
-        f"{_span(-power, '.2f')}: "
+        f"$u_r$ moves {span(spread, '.2g')} % per joint while the IAE goes like $K^{{-p}}$, p = "
+        f"{span(-power, '.2f')}: "
         "the top of the range is nearly the best constant gain, and a supervisor can at best match it. The "
-        f"frontier supervisor runs at mean gains {_span(point.gain, '.0f')} N·m (the range: "
-        f"{_span(gains[0], '.0f')}–{_span(gains[-1], '.0f')}) and is {below['tracking'][-1]:.2g} % from the "
+        f"frontier supervisor runs at mean gains {span(point.gain, '.0f')} N·m (the range: "
+        f"{span(gains[0], '.0f')}–{span(gains[-1], '.0f')}) and is {below['tracking'][-1]:.2g} % from the "
         "frontier in the sums."
     )
     for label in ("realistic loop, grasp", "realistic loop, tracking"):
@@ -233,7 +225,7 @@ def frontier_findings(data: dict[str, Any]) -> str:
         ]
         lines.append(
             f"* **{label[0].upper()}{label[1:]}**: against FSMC at its own mean gain, IAE ratios "
-            f"{_span(r.iae_ratio, '.3g')} and chattering ratios {_span(r.chattering_ratio, '.3g')}"
+            f"{span(r.iae_ratio, '.3g')} and chattering ratios {span(r.chattering_ratio, '.3g')}"
             + (f" (it trades on {'; '.join(traded)})" if traded else "")
             + f"; {below[label][-1]:.2g} % from the frontier in the sums, "
             f"{_pct(below[label][:-1])} % per joint."
@@ -251,7 +243,7 @@ def frontier_findings(data: dict[str, Any]) -> str:
     )
     lines.append(
         "* **Table 2 is close to the constant gain it averages to**: against FSMC at its own mean gain its "
-        f"IAE ratios span {_span(iae_all, '.3g')} and its chattering ratios {_span(chat_all, '.3g')} over "
+        f"IAE ratios span {span(iae_all, '.3g')} and its chattering ratios {span(chat_all, '.3g')} over "
         f"every setting and joint; the farthest from 1 is joint {worst[1] + 1} of {worst[0]} "
         f"({worst[2]:.3g})."
     )
@@ -286,7 +278,6 @@ def setup_text(data: dict[str, Any]) -> str:
 
 def realistic_text(data: dict[str, Any]) -> str:
     """The observer loop's ratios to the exact state, the requirement, and what the other loops did."""
-    from afsmc.core.markdown import markdown_table
     from afsmc.experiments import realistic
 
     found = loop_comparisons(data)
@@ -341,7 +332,7 @@ def realistic_text(data: dict[str, Any]) -> str:
             f"{sum(map(bool, verdicts))} of {len(verdicts)} runs**: the largest IAE ratio is "
             f"{_where(top_iae, 0)} and the largest chattering ratio {_where(top_chat, 1)}.",
             "",
-            f"With a read velocity ({read}) the IAE ratios are {_span(read_iae, '.2g')}× with chattering "
+            f"With a read velocity ({read}) the IAE ratios are {span(read_iae, '.2g')}× with chattering "
             f"≤ {float(np.max(read_chat)):.2g}×"
             + (f", and {', '.join(read_lost)}" if read_lost else "")
             + f"; the filtered difference gives IAE ratios up to {float(np.nanmax(diff_iae)):.2g}×"

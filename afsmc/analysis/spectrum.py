@@ -16,21 +16,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from afsmc.core.fft import fast_length
+from afsmc.core.fft import fast_length, is_fast
 from afsmc.core.types import Vector
 
-#: The primes numpy's FFT takes directly at full speed (pocketfft's radices).
-_FAST_PRIMES = (2, 3, 5, 7, 11)
 #: Below this many samples the direct rfft costs about a millisecond on any length: it is kept.
 _DIRECT_BELOW = 2**14
-
-
-def _is_fast(n: int) -> bool:
-    """True if ``n`` has no prime factor above 11: numpy's FFT is at full speed on it."""
-    for prime in _FAST_PRIMES:
-        while n % prime == 0:
-            n //= prime
-    return n == 1
 
 
 def _low_band_weights(n: int, bins: int, size: int) -> Vector:
@@ -65,7 +55,7 @@ def high_power_share(rows: Vector, above: int) -> Vector:
     """
     rows = rows - rows.mean(axis=1, keepdims=True)
     n = rows.shape[1]
-    if n < _DIRECT_BELOW or _is_fast(n) or 2 * above > n:
+    if n < _DIRECT_BELOW or is_fast(n) or 2 * above > n:
         spectrum = np.fft.rfft(rows, axis=1)
         power = spectrum.real * spectrum.real + spectrum.imag * spectrum.imag
         total, high = power.sum(axis=1), power[:, above:].sum(axis=1)
@@ -76,6 +66,7 @@ def high_power_share(rows: Vector, above: int) -> Vector:
         pairs = np.fft.rfft(rows, size, axis=1).view(float)  # (Re, Im) of each bin
         low = np.einsum("ij,ij,j->i", pairs, pairs, _low_band_weights(n, above, size))
         middle = (rows[:, ::2].sum(axis=1) - rows[:, 1::2].sum(axis=1)) ** 2 * (n % 2 == 0)
-        total = (n * np.einsum("ij,ij->i", rows, rows) + rows.sum(axis=1) ** 2 + middle) / 2
-        high = np.maximum((n * np.einsum("ij,ij->i", rows, rows) + middle - low) / 2, 0.0)
+        spread = n * np.einsum("ij,ij->i", rows, rows)
+        total = (spread + rows.sum(axis=1) ** 2 + middle) / 2
+        high = np.maximum((spread + middle - low) / 2, 0.0)
     return np.divide(high, total, out=np.zeros_like(total), where=total > 0)

@@ -1,4 +1,5 @@
-"""The one Markdown table writer: every table afsmc writes (reports, summaries, pages) goes through it.
+"""The one Markdown table writer: every table afsmc writes (reports, summaries, pages) goes through it;
+and :func:`span`, the ``low–high`` of the numbers a sentence beside a table quotes.
 
 Cells are escaped so that a table renders the same in Python-Markdown (the docs site), in
 GitHub-flavoured renderers and in Jupyter: a ``|`` in a cell or a header (``peak |τ|/effort``,
@@ -11,7 +12,17 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 
+import numpy as np
+from numpy.typing import ArrayLike
+
 from afsmc.core.exceptions import InvalidParameterError
+
+
+def span(values: ArrayLike, spec: str = ".2g") -> str:
+    """``low–high`` of ``values`` formatted with ``spec`` (one number when both format alike)."""
+    low, high = format(float(np.min(values)), spec), format(float(np.max(values)), spec)
+    return low if low == high else f"{low}–{high}"
+
 
 #: A code span: backticks, anything but a backtick, the same backticks.
 _CODE = re.compile(r"(`+)(.+?)\1")

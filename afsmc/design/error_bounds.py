@@ -33,7 +33,7 @@ from afsmc.design.noise_error import noise_sigma, run_quantile
 from afsmc.design.sizing import Design
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
-from afsmc.model.uncertainty import SHAPE_CONSTANT, SHAPE_SINES, SHAPE_STEPS
+from afsmc.model.uncertainty import SHAPE_SINES, SHAPE_STEPS, paper_disturbance_shapes
 
 #: Controllers the certificate bounds, in the order of its table.
 BOUNDED = ("ctc", "smc", "smc-bl", "fsmc", "afsmc", "smc-sta")
@@ -83,18 +83,6 @@ class ErrorBound:
         """The name of the term that contributes most to joint j's bound."""
         parts = {**{k: float(v[j]) for k, v in self.terms.items()}, "noise": float(self.noise[j])}
         return max(parts, key=parts.__getitem__)
-
-
-def _disturbance_shape(times: np.ndarray) -> Vector:
-    """:func:`afsmc.model.uncertainty.paper_disturbance_shape` at every one of ``times`` [N·m], by
-    the same operations in the same order (so to the same digits)."""
-    steps = np.zeros_like(times)
-    for height, time in SHAPE_STEPS:
-        steps += np.where(times >= time, height, 0.0)
-    value = np.full_like(times, SHAPE_CONSTANT)
-    for amplitude, frequency, time in SHAPE_SINES:
-        value += amplitude * np.sin(frequency * (times - time))
-    return np.asarray(value + steps, dtype=float)
 
 
 class SetDynamics:
@@ -254,7 +242,7 @@ class SetDynamics:
         first = SETTLE_FRACTION * duration - high_shift  # the earliest shape time a late sample sees
         count = history + round((duration - low_shift - first) / h)
         times = first + h * (np.arange(count) - (history - 1))
-        shape = np.abs(_disturbance_shape(times))
+        shape = np.abs(paper_disturbance_shapes(times))
         columns = np.repeat(shape[:, None], self.plan.robot.nv, axis=1)
         filtered = layer.magnitude_filter(columns)[history - 1 :]
         weight = stated.disturbance_scale[1] * layer.basis.disturbance

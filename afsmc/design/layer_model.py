@@ -82,11 +82,6 @@ class CausalFilter:
         return np.asarray(self.step * np.fft.irfft(spectrum, size, axis=0)[: signal.shape[0]], dtype=float)
 
 
-def convolve(kernel: np.ndarray, signal: np.ndarray, step: float) -> np.ndarray:
-    """step Σ kernel[k−i] signal[i] for each column: a causal filter [sample, joint]."""
-    return CausalFilter(kernel, step)(signal)
-
-
 def sliding_extremes(signal: np.ndarray, width: int) -> tuple[np.ndarray, np.ndarray]:
     """(min, max) of each window signal[p : p + width] along axis 0 (van Herk–Gil-Werman)."""
     count = signal.shape[0] - width + 1

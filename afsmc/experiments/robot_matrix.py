@@ -16,7 +16,7 @@ import numpy as np
 
 from afsmc.analysis.metrics import compute_metrics
 from afsmc.core.exceptions import AfsmcError
-from afsmc.core.markdown import markdown_table
+from afsmc.core.markdown import markdown_table, span
 from afsmc.design.certificate import certify
 from afsmc.design.paper import get_scenario
 from afsmc.design.sizing import design
@@ -180,12 +180,6 @@ def _cells(r: MatrixRow) -> list[str]:
     ]
 
 
-def _span(values: Sequence[float], spec: str = ".2g") -> str:
-    """``a–b`` for the smallest and largest of ``values`` (``a`` when they are equal)."""
-    low, high = format(min(values), spec), format(max(values), spec)
-    return low if low == high else f"{low}–{high}"
-
-
 def _count(n: int, of: int, what: str) -> str:
     """``all 20 robots``, ``none of the 20 robots`` or ``9 of 20 robots``."""
     if n == of:
@@ -232,8 +226,8 @@ def findings(rows: Sequence[MatrixRow]) -> list[str]:
         if gains:
             lower, higher = [100 * g for g in gains if g > 0], [-100 * g for g in gains if g < 0]
             line = f"AFSMC's largest error is below FSMC's on {_count(len(lower), len(gains), 'robots')}"
-            line += f" (by {_span(lower)} %)" if lower else ""
-            line += f" and above it on {len(higher)} (by {_span(higher)} %)" if higher else ""
+            line += f" (by {span(lower)} %)" if lower else ""
+            line += f" and above it on {len(higher)} (by {span(higher)} %)" if higher else ""
             lines.append(line + ".")
     ctc = [by[(n, "ctc")] for n in robots if (n, "ctc") in by]
     if ctc:
@@ -242,7 +236,7 @@ def findings(rows: Sequence[MatrixRow]) -> list[str]:
         lines.append(
             f"CTC, the model-only baseline without a robust term, tracks to {TOLERANCE:g} rad on "
             f"{_count(tracking, len(ctc), 'robots')}: the stated disturbance moves it by "
-            f"{_span([float(np.max(r.late_error)) for r in ctc])} rad"
+            f"{span([float(np.max(r.late_error)) for r in ctc])} rad"
             + (f", and on {len(lost)} robots it loses tracking or leaves the joint limits." if lost else ".")
         )
     smc = [(by[(n, "smc")], by.get((n, "fsmc"))) for n in robots if (n, "smc") in by]

@@ -107,6 +107,18 @@ def paper_disturbance_shape(t: float) -> float:
     return value + steps
 
 
+def paper_disturbance_shapes(times: np.ndarray) -> np.ndarray:
+    """:func:`paper_disturbance_shape` at every one of ``times`` [N·m], by the same operations in the
+    same order (so to the same digits)."""
+    steps = np.zeros_like(times)
+    for height, time in SHAPE_STEPS:
+        steps += np.where(times >= time, height, 0.0)
+    value = np.full_like(times, SHAPE_CONSTANT)
+    for amplitude, frequency, time in SHAPE_SINES:
+        value += amplitude * np.sin(frequency * (times - time))
+    return np.asarray(value + steps, dtype=float)
+
+
 @dataclass(frozen=True)
 class PaperDisturbance:
     """The paper's τ_d(t) on every joint, scaled so that its peak is ``peak`` [N·m].
