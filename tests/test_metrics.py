@@ -114,10 +114,11 @@ def test_compute_metrics_bundles_the_indices() -> None:
     e, tau = rng.normal(size=(t.size, 3)), rng.normal(size=(t.size, 3))
     result = make_result(t, e, tau)
     metrics = compute_metrics(result)
-    np.testing.assert_array_equal(metrics.iae, iae(result))
-    np.testing.assert_array_equal(metrics.itae, itae(result))
-    np.testing.assert_array_equal(metrics.ise, ise(result))
-    np.testing.assert_array_equal(metrics.iae_paper, per_sample_sums(result)[0])
+    # one compiled pass sums in step order, the functions pairwise: equal to rounding
+    np.testing.assert_allclose(metrics.iae, iae(result), rtol=1e-13)
+    np.testing.assert_allclose(metrics.itae, itae(result), rtol=1e-13)
+    np.testing.assert_allclose(metrics.ise, ise(result), rtol=1e-13)
+    np.testing.assert_allclose(metrics.iae_paper, per_sample_sums(result)[0], rtol=1e-13)
     np.testing.assert_allclose(metrics.max_abs_error, np.abs(e).max(axis=0))
     np.testing.assert_allclose(metrics.rms_torque, np.sqrt(np.mean(tau**2, axis=0)))
     assert set(metrics.to_dict()) >= {"iae", "itae", "chattering", "high_frequency_fraction"}

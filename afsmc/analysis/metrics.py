@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
+from afsmc.analysis import sums
 from afsmc.analysis.spectrum import high_power_share
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
@@ -85,6 +86,12 @@ def _high_fraction(rows: Vector, t: Vector, cutoff: float) -> Vector:
     )
 
 
+def _stride(result: SimulationResult, sample_time: float) -> int:
+    """Steps between the samples of the per-sample sums: ``sample_time`` [s] over the first time step."""
+    dt = float(result.t[1] - result.t[0]) if result.t.size > 1 else sample_time
+    return max(1, round(positive_float("sample_time", sample_time) / dt))
+
+
 def iae(result: SimulationResult) -> Vector:
     """Integral of |e| dt [rad·s]."""
     kept = _kept(result, "iae")
@@ -121,8 +128,7 @@ def per_sample_sums(result: SimulationResult, sample_time: float = SAMPLE_TIME) 
     kept = _kept(result, "iae_paper", sample_time=sample_time)
     if kept is not None:
         return kept, _kept(result, "itae_paper")  # type: ignore[return-value]
-    dt = float(result.t[1] - result.t[0]) if result.t.size > 1 else sample_time
-    stride = max(1, round(sample_time / dt))
+    stride = _stride(result, sample_time)
     t = result.t[::stride]
     err = np.abs(result.e[::stride])
     return err.sum(axis=0), (t[:, None] * err).sum(axis=0)
@@ -189,24 +195,24 @@ def compute_metrics(
         _kept(result, "high_frequency_fraction", cutoff=positive_float("cutoff", cutoff))
         return Metrics(**{f.name: _kept(result, f.name) for f in fields(Metrics)})  # type: ignore[arg-type]
     cutoff = positive_float("cutoff", cutoff)
-    iae_paper, itae_paper = per_sample_sums(result, sample_time)
-    t, error, torque, reaching = result.t, _rows(result.e), _rows(result.tau), _rows(result.u_r)
-    magnitude, squared = np.abs(error), torque * torque  # each computed once, as the functions above do
-    joints = torque.shape[0]  # both spectra at once: the fast path packs two rows in one transform
-    fractions = _high_fraction(np.concatenate([torque, reaching]), t, cutoff)
+    t = result.t
+    totals = sums.signal_sums(t, result.e, result.tau, result.u_r, _stride(result, sample_time))
+    torque = result.tau.shape[1]  # both spectra at once: one kernel for τ and u_r
+    fractions = _high_fraction(sums.as_rows(result.tau, result.u_r), t, cutoff)
+    duration = result.duration if t.size > 1 else math.inf  # one sample: no variation
     return Metrics(
-        iae=_integral(magnitude, t),
-        itae=_integral(magnitude * t, t),
-        iae_paper=iae_paper,
-        itae_paper=itae_paper,
-        ise=_integral(error * error, t),
-        max_abs_error=magnitude.max(axis=1),
-        rms_torque=np.sqrt(squared.mean(axis=1)),
-        chattering=_variation(torque, result.duration),
-        high_frequency_fraction=fractions[:joints],
-        reaching_chattering=_variation(reaching, result.duration),
-        reaching_high_frequency_fraction=fractions[joints:],
-        energy=_integral(squared, t),
+        iae=totals[sums.IAE],
+        itae=totals[sums.ITAE],
+        iae_paper=totals[sums.IAE_PAPER],
+        itae_paper=totals[sums.ITAE_PAPER],
+        ise=totals[sums.ISE],
+        max_abs_error=totals[sums.MAX_ERROR],
+        rms_torque=np.sqrt(totals[sums.SQUARED_TORQUE] / t.size),
+        chattering=totals[sums.VARIATION] / duration,
+        high_frequency_fraction=fractions[:torque],
+        reaching_chattering=totals[sums.REACHING_VARIATION] / duration,
+        reaching_high_frequency_fraction=fractions[torque:],
+        energy=totals[sums.ENERGY],
     )
 
 

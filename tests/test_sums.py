@@ -1,0 +1,78 @@
+"""compute_metrics' compiled pass (afsmc.analysis.sums) against the numpy reference functions."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from afsmc import SimulationResult, compute_metrics
+from afsmc.analysis.metrics import (
+    energy,
+    high_frequency_fraction,
+    iae,
+    ise,
+    itae,
+    per_sample_sums,
+    total_variation_rate,
+)
+from afsmc.analysis.sums import as_rows
+
+
+def random_result(steps: int, joints: int, seed: int = 0) -> SimulationResult:
+    """A run-like result: slow errors and torques with noise, uneven time steps."""
+    rng = np.random.default_rng(seed)
+    t = np.cumsum(np.r_[0.0, 1e-4 * (1.0 + 0.01 * rng.random(steps - 1))])
+    slow = np.sin(np.outer(t, np.arange(1, joints + 1)))
+    e = 1e-3 * slow + 1e-5 * rng.standard_normal((steps, joints))
+    tau = 20.0 * slow + rng.standard_normal((steps, joints))
+    u_r = rng.standard_normal((steps, joints))
+    zeros = np.zeros((steps, joints))
+    return SimulationResult(t=t, q=zeros, dq=zeros, q_d=e, dq_d=zeros, e=e, s=zeros, tau=tau, gain=zeros, u_r=u_r)
+
+
+def reference(result: SimulationResult) -> dict[str, np.ndarray]:
+    """Each index by the module's own numpy function (max|e| and the RMS torque by numpy)."""
+    paper, paper_t = per_sample_sums(result)
+    return {
+        "iae": iae(result),
+        "itae": itae(result),
+        "ise": ise(result),
+        "energy": energy(result),
+        "iae_paper": paper,
+        "itae_paper": paper_t,
+        "max_abs_error": np.abs(result.e).max(axis=0),
+        "rms_torque": np.sqrt(np.mean(result.tau**2, axis=0)),
+        "chattering": total_variation_rate(result),
+        "reaching_chattering": total_variation_rate(result, "u_r"),
+        "high_frequency_fraction": high_frequency_fraction(result),
+        "reaching_high_frequency_fraction": high_frequency_fraction(result, signal="u_r"),
+    }
+
+
+@pytest.mark.parametrize(("steps", "joints"), [(30001, 3), (4001, 6), (3, 2)])
+def test_compute_metrics_agrees_with_the_reference_functions(steps: int, joints: int) -> None:
+    """Every index of compute_metrics equals the numpy function's within 1e-12 relative."""
+    result = random_result(steps, joints)
+    metrics = compute_metrics(result).to_dict()
+    for name, expected in reference(result).items():
+        np.testing.assert_allclose(metrics[name], expected, rtol=1e-12, atol=0, err_msg=name)
+
+
+def test_one_sample_has_no_variation_and_non_finite_values_propagate() -> None:
+    """A single sample gives zero integrals and variations; a NaN in e makes its joint's indices NaN."""
+    single = compute_metrics(random_result(1, 2))
+    assert np.all(single.iae == 0) and np.all(single.chattering == 0)
+    result = random_result(2001, 2)
+    result.e[700, 1] = np.nan
+    metrics = compute_metrics(result)
+    assert np.isnan(metrics.max_abs_error[1]) and np.isnan(metrics.iae[1])
+    assert np.isfinite(metrics.max_abs_error[0]) and metrics.max_abs_error[0] == np.abs(result.e[:, 0]).max()
+
+
+def test_as_rows_is_the_transposed_concatenation() -> None:
+    """as_rows gives the columns of its signals as contiguous rows, in order."""
+    rng = np.random.default_rng(1)
+    a, b = rng.random((1001, 3)), rng.random((1001, 2))
+    rows = as_rows(a, b)
+    assert rows.flags["C_CONTIGUOUS"]
+    np.testing.assert_array_equal(rows, np.concatenate([a, b], axis=1).T)
