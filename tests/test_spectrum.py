@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from afsmc.analysis.spectrum import high_power_share
+from afsmc.analysis.spectrum import held_by, high_power_share
 from afsmc.core.fft import fast_length
 
 
@@ -39,6 +39,32 @@ def test_awkward_lengths_give_the_rfft_share(n: int, count: int) -> None:
     above = int(np.searchsorted(np.fft.rfftfreq(n, 1e-4), 50.0, side="right"))
     share, expected = high_power_share(rows, above), direct_share(rows, above)
     np.testing.assert_allclose(share, expected, rtol=1e-9, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("n", "hold"),
+    [(20001, 10), (20001, 7), (16411, 2), (24017, 3), (20014, 10), (20011, 4)],  # last block 1 … hold
+)
+def test_held_signals_give_the_rfft_share_from_their_held_values(n: int, hold: int) -> None:
+    """Signals held over runs of ``hold`` samples give the rfft definition's share to 1e-9 from the held values."""
+    held = signals(-(-n // hold), 5)
+    rows = np.repeat(held, hold, axis=1)[:, :n]
+    rows[3] = 0.0  # a held row without power, beside the others
+    above = int(np.searchsorted(np.fft.rfftfreq(n, 1e-4), 50.0, side="right"))
+    assert held_by(rows, hold) and not held_by(rows, 1)
+    share, expected = high_power_share(rows, above, hold), direct_share(rows[[0, 1, 2, 4]], above)
+    np.testing.assert_allclose(share[[0, 1, 2, 4]], expected, rtol=1e-9, atol=1e-12)
+    assert share[3] == 0.0
+
+
+def test_a_signal_that_is_not_held_takes_the_sample_path() -> None:
+    """A hold the signals do not have (one sample changed) is not used: the share is the definition's."""
+    n, hold = 20001, 10
+    rows = np.repeat(signals(2001, 3), hold, axis=1)[:, :n]
+    rows[1, 5] += 1.0
+    assert not held_by(rows, hold)
+    above = int(np.searchsorted(np.fft.rfftfreq(n, 1e-4), 50.0, side="right"))
+    np.testing.assert_allclose(high_power_share(rows, above, hold), direct_share(rows, above), rtol=1e-9)
 
 
 def test_zero_rows_have_no_high_share() -> None:

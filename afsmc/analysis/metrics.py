@@ -77,13 +77,20 @@ def _variation(rows: Vector, duration: float) -> Vector:
     return np.asarray(np.abs(np.diff(rows, axis=1)).sum(axis=1) / duration)
 
 
-def _high_fraction(rows: Vector, t: Vector, cutoff: float) -> Vector:
-    """Share of each row's power (mean removed) above ``cutoff`` [Hz]; 0 below four samples."""
+def _high_fraction(rows: Vector, result: SimulationResult, cutoff: float) -> Vector:
+    """Share of each row's power (mean removed) above ``cutoff`` [Hz]; 0 below four samples.
+
+    The rows are signals of ``result`` that the controller holds between its updates (τ, u_r):
+    when they are held, the spectrum comes from the held values (:func:`high_power_share`).
+    """
+    t = result.t
     if t.size < 4:
         return np.zeros(rows.shape[0])
-    return high_power_share(
-        rows, int(np.searchsorted(np.fft.rfftfreq(t.size, float(t[1] - t[0])), cutoff, side="right"))
-    )
+    dt, period = result.info.get("dt"), result.info.get("control_dt")
+    numbers = all(isinstance(x, int | float) and x > 0 for x in (dt, period))
+    hold = max(1, round(period / dt)) if numbers else 1  # type: ignore[operator]
+    bins = np.fft.rfftfreq(t.size, float(t[1] - t[0]))
+    return high_power_share(rows, int(np.searchsorted(bins, cutoff, side="right")), hold)
 
 
 def _stride(result: SimulationResult, sample_time: float) -> int:
@@ -149,7 +156,7 @@ def high_frequency_fraction(result: SimulationResult, cutoff: float = CUTOFF, si
     cutoff = positive_float("cutoff", cutoff)
     name = _SIGNAL_INDEX.get(signal, ("", f"high-frequency fraction of {signal}"))[1]
     kept = _kept(result, name, cutoff=cutoff)
-    return _high_fraction(_rows(getattr(result, signal)), result.t, cutoff) if kept is None else kept
+    return _high_fraction(_rows(getattr(result, signal)), result, cutoff) if kept is None else kept
 
 
 @dataclass(frozen=True)
@@ -198,7 +205,7 @@ def compute_metrics(
     t = result.t
     totals = sums.signal_sums(t, result.e, result.tau, result.u_r, _stride(result, sample_time))
     torque = result.tau.shape[1]  # both spectra at once: one kernel for τ and u_r
-    fractions = _high_fraction(sums.as_rows(result.tau, result.u_r), t, cutoff)
+    fractions = _high_fraction(sums.as_rows(result.tau, result.u_r), result, cutoff)
     duration = result.duration if t.size > 1 else math.inf  # one sample: no variation
     return Metrics(
         iae=totals[sums.IAE],

@@ -23,22 +23,36 @@ from afsmc.core.types import Vector
 _DIRECT_BELOW = 2**14
 
 
-def _low_band_weights(n: int, bins: int, size: int) -> Vector:
-    """w with Σ_j w_j (Re² + Im²) of rfft(x, size)_j = Σ_{|k|<bins} |X_k|², any x of n samples.
+class _Dirichlet:
+    """D(d) = Σ_{|k|<bins} e^{2πikd/n} = sin(π(2 bins − 1)d/n) / sin(πd/n) at integer lags d (any sign).
 
-    The band's power is Σ_d r(d) D(d): the autocorrelation r of x (on ``size`` ≥ 2n − 1 no
-    lag wraps) against the Dirichlet kernel D(d) = Σ_{|k|<bins} e^{2πikd/n}
-    = sin(π(2 bins − 1)d/n) / sin(πd/n), even and n-periodic; by Parseval on ``size`` it is the
-    power spectrum against D's real spectrum. The weights come in (Re, Im) pairs.
+    D is even and n-periodic: it is computed once at the lags 0 … n/2 (the phase reduced in
+    integers) and read there for every lag.
     """
-    half = n // 2
-    d = np.arange(1, half + 1, dtype=np.int64)
-    dirichlet = np.sin(np.pi * (((2 * bins - 1) * d) % (2 * n)) / n) / np.sin(np.pi * d / n)
+
+    def __init__(self, n: int, bins: int) -> None:
+        d = np.arange(1, n // 2 + 1, dtype=np.int64)
+        self.n = n
+        self.table = np.empty(n // 2 + 1)
+        self.table[0] = 2 * bins - 1
+        self.table[1:] = np.sin(np.pi * (((2 * bins - 1) * d) % (2 * n)) / n) / np.sin(np.pi * d / n)
+
+    def __call__(self, d: Vector) -> Vector:
+        d = np.asarray(d, dtype=np.int64) % self.n
+        return np.asarray(self.table[np.minimum(d, self.n - d)])
+
+
+def _form_weights(lags: Vector, size: int) -> Vector:
+    """w with Σ_j w_j (Re² + Im²) of rfft(y, size)_j = Σ_{a,b} y_a y_b c(a − b), any y of m samples.
+
+    ``lags`` is the even kernel c at lags 0 … m − 1, and ``size`` ≥ 2m − 1, so that no lag wraps:
+    the form is the autocorrelation of y against c, and by Parseval on ``size`` the power
+    spectrum against c's real spectrum. The weights come in (Re, Im) pairs.
+    """
+    m = lags.size
     kernel = np.zeros(size)
-    kernel[0] = 2 * bins - 1
-    kernel[1 : half + 1] = dirichlet
-    kernel[half + 1 : n] = dirichlet[: n - 1 - half][::-1]  # D(d) = D(n − d)
-    kernel[size - n + 1 :] = kernel[n - 1 : 0 : -1]  # and D(−d) = D(d)
+    kernel[:m] = lags
+    kernel[size - m + 1 :] = lags[m - 1 : 0 : -1]  # c(−d) = c(d)
     weights = np.fft.rfft(kernel).real * (2.0 / size)
     weights[0] /= 2
     if size % 2 == 0:
@@ -46,27 +60,78 @@ def _low_band_weights(n: int, bins: int, size: int) -> Vector:
     return np.repeat(weights, 2)
 
 
-def high_power_share(rows: Vector, above: int) -> Vector:
+def _form(rows: Vector, lags: Vector) -> Vector:
+    """Σ_{a,b} y_a y_b c(a − b) of each row y, c the even kernel at lags 0 … m − 1 (:func:`_form_weights`)."""
+    size = fast_length(2 * rows.shape[1] - 1)
+    pairs = np.ascontiguousarray(np.fft.rfft(rows, size, axis=1)).view(float)  # (Re, Im) of each bin
+    return np.asarray(np.einsum("ij,ij,j->i", pairs, pairs, _form_weights(lags, size)))
+
+
+def held_by(rows: Vector, hold: int) -> bool:
+    """True if every row is constant over each run of ``hold`` samples from the first (the last may be shorter)."""
+    if hold < 2:
+        return False
+    n = rows.shape[1]
+    blocks = n // hold
+    runs = rows[:, : blocks * hold].reshape(rows.shape[0], blocks, hold)
+    return bool(np.all(runs == runs[:, :, :1]) and np.all(rows[:, blocks * hold :] == rows[:, -1:]))
+
+
+def _held_low_band(held: Vector, n: int, bins: int, hold: int) -> Vector:
+    """Σ_{|k|<bins} |X_k|² of signals of n samples x_i = y_{⌊i/hold⌋}, from their values y [row, block].
+
+    The form x^T D x over the samples is one over the blocks (docs/decisions.md): the full
+    blocks against E(q) = Σ_{|l|<hold} (hold − |l|) D(q·hold + l), the last block (s samples)
+    against the others by F(p) = Σ_l c_l D(p·hold + l), c_l the pairs (j < s, i < hold) with
+    j − i = l, and against itself by Σ_{|l|<s} (s − |l|) D(l).
+    """
+    full, last, s = held[:, :-1], held[:, -1], n - (held.shape[1] - 1) * hold
+    blocks, dirichlet = full.shape[1], _Dirichlet(n, bins)
+    spread = np.arange(1 - hold, hold)
+    lags = np.arange(blocks)[:, None] * hold + spread
+    low = _form(full, np.einsum("ij,j->i", dirichlet(lags), hold - np.abs(spread))) if blocks else 0.0
+    pairs = np.convolve(np.ones(s), np.ones(hold))  # c_l at l = 1 − hold … s − 1
+    offsets = np.arange(blocks, 0, -1)[:, None] * hold + np.arange(1 - hold, s)  # the last block after b
+    cross = np.einsum("ij,j->i", dirichlet(offsets), pairs)  # (einsum: matmul is slow here)
+    own = np.arange(1 - s, s)
+    itself = dirichlet(own) @ (s - np.abs(own)).astype(float)
+    return np.asarray(low + 2.0 * last * (full @ cross) + last * last * itself)
+
+
+def high_power_share(rows: Vector, above: int, hold: int = 1) -> Vector:
     """Σ_{k≥above} |X_k|² / Σ_k |X_k|² of each row (mean removed) over its rfft bins; 0 without power.
 
     Args:
         rows: Signals [row, sample], at least four samples.
         above: The first bin counted as high (bin k is the frequency k / (N dt)).
+        hold: Samples each value of the signals may be held (a zero-order hold at the control
+            rate); when every row is, the sums come from the held values alone.
     """
-    rows = rows - rows.mean(axis=1, keepdims=True)
     n = rows.shape[1]
     if n < _DIRECT_BELOW or is_fast(n) or 2 * above > n:
+        rows = rows - rows.mean(axis=1, keepdims=True)
         spectrum = np.fft.rfft(rows, axis=1)
         power = spectrum.real * spectrum.real + spectrum.imag * spectrum.imag
         total, high = power.sum(axis=1), power[:, above:].sum(axis=1)
+        return np.divide(high, total, out=np.zeros_like(total), where=total > 0)
+    # Parseval: N Σ x² = Σ_{k<N} |X_k|², the bins k and N − k alike but 0 (and N/2), so the
+    # high bins k ≥ above are half of it less the band |k| < above, and with X_{N/2} once more
+    if held_by(rows, hold):
+        held = rows[:, ::hold]
+        first = hold * np.arange(held.shape[1])
+        sizes = np.minimum(hold, n - first).astype(float)  # samples of each held value
+        held = held - (held @ sizes / n)[:, None]  # the mean removed
+        signs = np.where(sizes % 2 == 1, 1.0 - 2.0 * (first % 2), 0.0)  # Σ (−1)^i over each run
+        low = _held_low_band(held, n, above, hold)
+        sums, alternating, squares = held @ sizes, held @ signs, (held * held) @ sizes
     else:
-        # Parseval: N Σ x² = Σ_{k<N} |X_k|², the bins k and N − k alike but 0 (and N/2), so the
-        # high bins k ≥ above are half of it less the band |k| < above, and with X_{N/2} once more
-        size = fast_length(2 * n - 1)
-        pairs = np.fft.rfft(rows, size, axis=1).view(float)  # (Re, Im) of each bin
-        low = np.einsum("ij,ij,j->i", pairs, pairs, _low_band_weights(n, above, size))
-        middle = (rows[:, ::2].sum(axis=1) - rows[:, 1::2].sum(axis=1)) ** 2 * (n % 2 == 0)
-        spread = n * np.einsum("ij,ij->i", rows, rows)
-        total = (spread + rows.sum(axis=1) ** 2 + middle) / 2
-        high = np.maximum((spread + middle - low) / 2, 0.0)
+        rows = rows - rows.mean(axis=1, keepdims=True)
+        low = _form(rows, _Dirichlet(n, above)(np.arange(n)))
+        sums = rows.sum(axis=1)
+        alternating = rows[:, ::2].sum(axis=1) - rows[:, 1::2].sum(axis=1)
+        squares = np.einsum("ij,ij->i", rows, rows)
+    middle = alternating**2 * (n % 2 == 0)
+    spread = n * squares
+    total = (spread + sums**2 + middle) / 2
+    high = np.maximum((spread + middle - low) / 2, 0.0)
     return np.divide(high, total, out=np.zeros_like(total), where=total > 0)
