@@ -46,7 +46,7 @@ def test_awkward_lengths_give_the_rfft_share(n: int, count: int) -> None:
     [(20001, 10), (20001, 7), (16411, 2), (24017, 3), (20014, 10), (20011, 4)],  # last block 1 … hold
 )
 def test_held_signals_give_the_rfft_share_from_their_held_values(n: int, hold: int) -> None:
-    """Signals held over runs of ``hold`` samples give the rfft definition's share to 1e-9 from the held values."""
+    """Held signals give the rfft definition's share to 1e-9 from their held values."""
     held = signals(-(-n // hold), 5)
     rows = np.repeat(held, hold, axis=1)[:, :n]
     rows[3] = 0.0  # a held row without power, beside the others

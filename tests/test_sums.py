@@ -27,7 +27,9 @@ def random_result(steps: int, joints: int, seed: int = 0) -> SimulationResult:
     tau = 20.0 * slow + rng.standard_normal((steps, joints))
     u_r = rng.standard_normal((steps, joints))
     zeros = np.zeros((steps, joints))
-    return SimulationResult(t=t, q=zeros, dq=zeros, q_d=e, dq_d=zeros, e=e, s=zeros, tau=tau, gain=zeros, u_r=u_r)
+    return SimulationResult(
+        t=t, q=zeros, dq=zeros, q_d=e, dq_d=zeros, e=e, s=zeros, tau=tau, gain=zeros, u_r=u_r
+    )  # fmt: skip
 
 
 def reference(result: SimulationResult) -> dict[str, np.ndarray]:

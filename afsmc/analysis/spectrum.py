@@ -15,9 +15,13 @@ Short signals, round lengths, and a band over half the bins keep the direct rfft
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import NDArray
 
 from afsmc.core.fft import fast_length, is_fast
 from afsmc.core.types import Vector
+
+#: Integer lags [sample].
+Lags = NDArray[np.int64]
 
 #: Below this many samples the direct rfft costs about a millisecond on any length: it is kept.
 _DIRECT_BELOW = 2**14
@@ -37,8 +41,8 @@ class _Dirichlet:
         self.table[0] = 2 * bins - 1
         self.table[1:] = np.sin(np.pi * (((2 * bins - 1) * d) % (2 * n)) / n) / np.sin(np.pi * d / n)
 
-    def __call__(self, d: Vector) -> Vector:
-        d = np.asarray(d, dtype=np.int64) % self.n
+    def __call__(self, lags: Lags) -> Vector:
+        d = np.asarray(lags, dtype=np.int64) % self.n
         return np.asarray(self.table[np.minimum(d, self.n - d)])
 
 
@@ -68,7 +72,10 @@ def _form(rows: Vector, lags: Vector) -> Vector:
 
 
 def held_by(rows: Vector, hold: int) -> bool:
-    """True if every row is constant over each run of ``hold`` samples from the first (the last may be shorter)."""
+    """True if every row is constant over each run of ``hold`` samples from the first (the last may be short).
+
+    Used only where it is true of every row; a value that changes inside a run makes it false.
+    """
     if hold < 2:
         return False
     n = rows.shape[1]
@@ -89,7 +96,8 @@ def _held_low_band(held: Vector, n: int, bins: int, hold: int) -> Vector:
     blocks, dirichlet = full.shape[1], _Dirichlet(n, bins)
     spread = np.arange(1 - hold, hold)
     lags = np.arange(blocks)[:, None] * hold + spread
-    low = _form(full, np.einsum("ij,j->i", dirichlet(lags), hold - np.abs(spread))) if blocks else 0.0
+    triangle = (hold - np.abs(spread)).astype(float)
+    low = _form(full, np.einsum("ij,j->i", dirichlet(lags), triangle)) if blocks else 0.0
     pairs = np.convolve(np.ones(s), np.ones(hold))  # c_l at l = 1 − hold … s − 1
     offsets = np.arange(blocks, 0, -1)[:, None] * hold + np.arange(1 - hold, s)  # the last block after b
     cross = np.einsum("ij,j->i", dirichlet(offsets), pairs)  # (einsum: matmul is slow here)

@@ -22,7 +22,9 @@ ROWS = 10
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
-def _sums(t: Vector, e: Vector, tau: Vector, u_r: Vector, stride: int, out: Vector) -> None:  # pragma: no cover
+def _sums(  # pragma: no cover
+    t: Vector, e: Vector, tau: Vector, u_r: Vector, stride: int, out: Vector
+) -> None:
     """Fill ``out`` [row, joint] with the sums of the signals [step, joint] (see the module)."""
     steps, joints = e.shape
     for k in range(steps):
@@ -87,6 +89,6 @@ def signal_sums(t: Vector, e: Vector, tau: Vector, u_r: Vector, stride: int) -> 
     """
     out = np.zeros((ROWS, e.shape[1]))
     out[MAX_ERROR] = -np.inf
-    arrays = (np.ascontiguousarray(a, dtype=float) for a in (t, e, tau, u_r))
-    _sums(*arrays, stride, out)
+    t, e, tau, u_r = (np.ascontiguousarray(a, dtype=float) for a in (t, e, tau, u_r))
+    _sums(t, e, tau, u_r, stride, out)
     return out
