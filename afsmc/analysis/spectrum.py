@@ -41,6 +41,11 @@ class _Dirichlet:
         self.table[0] = 2 * bins - 1
         self.table[1:] = np.sin(np.pi * (((2 * bins - 1) * d) % (2 * n)) / n) / np.sin(np.pi * d / n)
 
+    def period(self) -> Vector:
+        """D at the lags 0 … n − 1: the table, then its mirror D(d) = D(n − d)."""
+        half = self.table.size - 1
+        return np.concatenate([self.table, self.table[self.n - half - 1 : 0 : -1]])
+
     def __call__(self, lags: Lags) -> Vector:
         d = np.asarray(lags, dtype=np.int64) % self.n
         return np.asarray(self.table[np.minimum(d, self.n - d)])
@@ -134,7 +139,7 @@ def high_power_share(rows: Vector, above: int, hold: int = 1) -> Vector:
         sums, alternating, squares = held @ sizes, held @ signs, (held * held) @ sizes
     else:
         rows = rows - rows.mean(axis=1, keepdims=True)
-        low = _form(rows, _Dirichlet(n, above)(np.arange(n)))
+        low = _form(rows, _Dirichlet(n, above).period())
         sums = rows.sum(axis=1)
         alternating = rows[:, ::2].sum(axis=1) - rows[:, 1::2].sum(axis=1)
         squares = np.einsum("ij,ij->i", rows, rows)
