@@ -51,6 +51,10 @@ RECORDINGS: dict[str, Recording] = {
     "bench-plants": Recording(("benchmarks/plants.py",)),
     "bench-fuzzy": Recording(("benchmarks/fuzzy.py",)),
     "bench-export": Recording(("benchmarks/export.py",)),
+    "bench-robots": Recording(("benchmarks/robots.py",)),
+    "bench-rivals": Recording(("benchmarks/rivals.py",)),
+    "bench-campaign": Recording(("benchmarks/campaign.py",)),
+    "bench-cli": Recording(("benchmarks/cli.py",)),
     "leaderboard": Recording(
         ("afsmc", "leaderboard", "--out", "leaderboard"),
         output="leaderboard/leaderboard.md",
