@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import docs_bench
 import docs_record
 import docs_results
 from afsmc.core.markdown import span
@@ -398,9 +399,13 @@ BLOCKS: dict[str, Block] = {
     "wild": Block("byo_robot.md", wild, slow=True),
     "robot-magnitudes": Block("robot.md", robot_magnitudes),
     "frontier-plants": Block("decisions.md", docs_record.frontier_plants),
-    "bench-plants": Block("simulation.md", docs_record.plant_speed),
-    "bench-fuzzy": Block("fuzzy.md", docs_record.fuzzy_speed),
-    "bench-export": Block("deploy.md", docs_record.export_speed),
+    "bench-plants": Block("simulation.md", docs_bench.plant_speed),
+    "bench-fuzzy": Block("fuzzy.md", docs_bench.fuzzy_speed),
+    "bench-export": Block("deploy.md", docs_bench.export_speed),
+    "bench-robots": Block("performance.md", docs_bench.robots_speed),
+    "bench-rivals": Block("performance.md", docs_bench.rivals_speed),
+    "bench-campaign": Block("performance.md", docs_bench.campaign_speed),
+    "bench-cli": Block("performance.md", docs_bench.cli_speed),
     "leaderboard-run": Block("leaderboard.md", docs_record.leaderboard_run),
     "leaderboard-indices": Block("leaderboard.md", docs_record.leaderboard_indices),
     **_results_blocks(),

@@ -171,7 +171,7 @@ def test_the_nominal_plant_of_the_held_out_table_is_the_reports_arm() -> None:
 
 def test_the_leaderboard_prose_quotes_the_recorded_scores() -> None:
     """Every score and score difference with its interval in leaderboard.md's prose on the default
-    run is one the recorded page has."""
+    run is one the recorded page has, and every other number of its findings is on the page too."""
     import docs_record
 
     page = docs_record.load("leaderboard")[1]
@@ -182,11 +182,20 @@ def test_the_leaderboard_prose_quotes_the_recorded_scores() -> None:
     assert len(quoted) > 10
     for value, unit, interval in quoted:
         assert f"{value}{unit or ' pp'} {interval}" in page, (value, interval)
+    number = re.compile(r"(?<![\w.])[+-]?[0-9]+(?:\.[0-9]+)?(?:e[+-]?[0-9]+)?(?:/[0-9]+)?")
+    on_page = {n.lstrip("+-") for n in number.findall(page.replace("−", "-"))}
+    findings = prose[: prose.index("### What this leaderboard does not say")]
+    relay = re.sub(
+        r"\s+", " ", text[text.index("The consequence for the relay") : text.index("## The tuned track")]
+    )
+    findings += relay
+    assert {n.lstrip("+-") for n in number.findall(findings)} <= on_page
 
 
 def test_decisions_design_magnitudes_are_what_the_code_gives() -> None:
-    """decisions.md's coupling example (the spectral radius of B⁻¹(0) diag(1/m) on the planar arm)
-    and the default grasp's masses on the three robots are those the code computes."""
+    """decisions.md's coupling example (the spectral radius of B⁻¹(0) diag(1/m) on the planar arm, and
+    how much (B⁻¹)_jj differs between its joints) and the default grasp's masses on the three robots
+    are those the code computes."""
     from afsmc.design.normalization import inverse_inertias
     from afsmc.design.paper import get_scenario
     from afsmc.design.sizing import design
@@ -202,6 +211,7 @@ def test_decisions_design_magnitudes_are_what_the_code_gives() -> None:
     mobility = np.max([np.diag(b) for b in inverse_inertias(robot, postures)], axis=0)
     radius = max(abs(np.linalg.eigvals(np.linalg.inv(robot.mass_matrix(np.zeros(3))) / mobility)))
     assert f"\\mathrm{{diag}}(1/\\max_q (B^{{-1}})_{{jj}})$ is {radius:.2f}." in text
+    assert f"differs by a factor {mobility[2] / mobility[0]:.0f} between joints 1 and 3" in text
     masses = [Grasp().payload(load_robot(name)) for name in ("planar_3dof", "ur5", "panda")]
     assert "The default share is 0.15: {:.2f} kg on the planar arm, {:.2f} kg on ur5".format(*masses) in text
     assert f"{masses[2]:.2f} kg on panda" in text

@@ -27,14 +27,17 @@ def test_the_set_has_twenty_arms_from_four_packages_with_their_licences() -> Non
 
 @pytest.mark.parametrize("entry", ENTRIES, ids=[e.file for e in ENTRIES])
 def test_each_wild_urdf_does_what_its_entry_says(entry: Entry) -> None:
-    """tracks: ok, max |e| after 0.5 s ≤ 0.01 rad and under the certificate's bound, |τ| within the effort
-    limits; bound: ok and under the bound, above 0.01 rad; refused: one line with the stated reason."""
+    """tracks: ok, max |e| after 0.5 s ≤ 0.01 rad, |τ| within the effort limits; loose: ok, above 0.01 rad;
+    refused: one line with the stated reason. A run whose certificate gives a bound stays under it, and an
+    `ok` certificate gives one on every joint."""
     row = evaluate(entry)
     if entry.expect == "refused":
         assert not row.loaded and entry.reason in row.reason and "\n" not in row.reason
         return
     assert row.loaded and row.status == "ok", row.reason
-    assert row.within_bound and (np.isnan(row.torque_ratio) or row.torque_ratio <= 1.0)
+    assert row.bounds is None or row.within_bound, (row.late_errors, row.bounds)
+    assert not row.certified or (row.bounds is not None and max(row.bounds) <= TOLERANCE), row.failures
+    assert np.isnan(row.torque_ratio) or row.torque_ratio <= 1.0
     assert row.late_error <= TOLERANCE if entry.expect == "tracks" else row.late_error > TOLERANCE
     meshes = [w for w in row.warnings if w.startswith("mesh ")]
     assert len(meshes) <= 1  # a missing mesh is one line, not an error

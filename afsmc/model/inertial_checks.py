@@ -87,6 +87,7 @@ def _check_link(path: Path, link: ElementTree.Element, balance: bool) -> str | N
     for key in INERTIA_KEYS:
         element.set(key, repr(mean) if key in ("ixx", "iyy", "izz") else "0")
     return (
-        f"link {name!r}: inertia violated the triangle inequality (principal moments {principal} kg·m²): "
+        f"link {name!r}: inertia violated the triangle inequality (principal moments {principal} kg·m², "
+        f"I1 + I2 short of I3 by {100 * (moments[2] - moments[0] - moments[1]) / moments[2]:.2g} %): "
         f"balanced to {mean:.4g} kg·m² about every axis (--balance-inertia)"
     )
