@@ -68,6 +68,22 @@ def test_inverse_dynamics_is_manipulator_equation(arm: RobotModel) -> None:
         np.testing.assert_allclose(arm.inverse_dynamics(q, v, a), expected, atol=1e-9)
 
 
+@pytest.mark.parametrize("name", ["planar_3dof", "ur5", "panda"])
+def test_the_stacked_dynamics_give_the_single_calls_bits(name: str) -> None:
+    """mass_matrices and inverse_dynamics_along (what a design calls at hundreds of postures) give
+    each posture's B(q) and RNEA to the bit, the sign of zeros included."""
+    robot = load_robot(name)
+    rng = np.random.default_rng(3)
+    q = rng.uniform(-2.0, 2.0, (64, robot.nq))
+    v, a = rng.normal(size=(2, 64, robot.nv))
+    upper = [pin.crba(robot.model, robot.data, x) for x in q]
+    single = np.array([np.triu(u) + np.triu(u, 1).T for u in upper])
+    stacked = robot.mass_matrices(q)
+    assert np.array_equal(stacked, single) and np.array_equal(np.signbit(stacked), np.signbit(single))
+    rnea = np.array([pin.rnea(robot.model, robot.data, *x) for x in zip(q, v, a, strict=True)])
+    assert np.array_equal(robot.inverse_dynamics_along(q, v, a), rnea)
+
+
 def test_forward_dynamics_inverts_inverse_dynamics(arm: RobotModel) -> None:
     """ABA applied to RNEA's torque gives back the acceleration."""
     for q, v, a in random_states(10):

@@ -33,7 +33,7 @@ def task_variation(
     (the reaching torque cancels the friction and the disturbance)."""
     times = np.linspace(0.0, duration, 2001)
     q, dq, ddq = sample(trajectory, times)
-    torque = np.array([robot.inverse_dynamics(*x) for x in zip(q, dq, ddq, strict=True)])
+    torque = robot.inverse_dynamics_along(q, dq, ddq)
     if disturbance is not None:
         torque += disturbance.sample(times, robot.nv)
     if friction is not None:

@@ -159,7 +159,9 @@ def derived_conditions(robot: RobotModel, scenario: Scenario, loop_rate: float) 
     speed = np.max(np.abs(sample(motion, times)[1]), axis=0)
     known_speed = (speed_limit > 0.0) & np.isfinite(speed_limit)
     speed_scale = np.where(known_speed, speed_limit, np.maximum(speed / targets.motion_speed_fraction, 1.0))
-    inertia = np.min([np.diag(robot.mass_matrix(q)) for q in sample(motion, times)[0][::10]], axis=0)
+    inertia = np.min(
+        np.diagonal(robot.mass_matrices(sample(motion, times)[0][::10]), axis1=1, axis2=2), axis=0
+    )
     ceiling = targets.disturbance_acceleration * inertia
     share = np.minimum(targets.friction_fraction * effort, ceiling)
     nominal_friction = Friction(viscous=tuple(share / speed_scale), coulomb=tuple(share))

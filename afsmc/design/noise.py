@@ -18,8 +18,10 @@ from them, x = Σ h ∗ n, then has σ_x = σ_m ‖h_x‖₂ and a sample-to-sam
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
-from functools import cached_property
+from functools import cache, cached_property
+from typing import cast
 
 import numpy as np
 
@@ -95,12 +97,31 @@ def low_pass(signal: Vector, period: float, filter_time: float) -> Vector:
     a = period / (filter_time + period)
     if a == 1.0:
         return signal
+    return _first_order()(np.ascontiguousarray(signal, dtype=float), a)
+
+
+def _first_order_loop(signal: Vector, a: float) -> Vector:
+    """y_k = y_{k−1} + a (x_k − y_{k−1}) from y = 0, in this order of operations."""
     out = np.empty_like(signal)
     y = 0.0
-    for k, x in enumerate(signal):
-        y += a * (x - y)
+    for k in range(signal.size):
+        y += a * (signal[k] - y)
         out[k] = y
     return out
+
+
+@cache
+def _first_order() -> Callable[[Vector, float], Vector]:
+    """The loop compiled at first use (no fast-math: the same bits; a design tries hundreds of
+    filters), or as it is where numba cannot be imported."""
+    try:
+        from numba import njit
+    except ImportError:  # pragma: no cover - numba is a core dependency
+        return _first_order_loop
+    return cast(
+        Callable[[Vector, float], Vector],
+        njit(cache=True, error_model="numpy", nogil=True)(_first_order_loop),
+    )
 
 
 def difference(signal: Vector, period: float) -> Vector:

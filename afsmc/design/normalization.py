@@ -33,11 +33,8 @@ from afsmc.model.robot import RobotModel
 def inverse_inertias(robot: RobotModel, configurations: Iterable[ArrayLike]) -> np.ndarray:
     """B⁻¹(q) at each configuration, indexed [configuration, i, j]: the worst cases below are
     taken over them, so a design inverts each mass matrix once."""
-    checked = [robot.check_configuration("configuration", q) for q in configurations]
-    inverses = np.empty((len(checked), robot.nv, robot.nv))  # filled in place: one copy in memory
-    for k, q in enumerate(checked):
-        inverses[k] = np.linalg.inv(robot.mass_matrix(q))
-    return inverses
+    checked = np.array([robot.check_configuration("configuration", q) for q in configurations])
+    return np.asarray(np.linalg.inv(robot.mass_matrices(checked)))
 
 
 def coupling_factor(inverses: np.ndarray) -> tuple[float, Vector]:
@@ -46,8 +43,8 @@ def coupling_factor(inverses: np.ndarray) -> tuple[float, Vector]:
     r ≥ 1, with equality when B is diagonal; it measures how much the joints' coupling
     adds to the loop gain of the worst joint alone. ``inverses``: from :func:`inverse_inertias`.
     """
-    mobility = np.max([np.diag(b) for b in inverses], axis=0)
-    return max(_radius(b, 1.0 / mobility) for b in inverses), mobility
+    mobility = np.max(np.diagonal(inverses, axis1=1, axis2=2), axis=0)
+    return _radius(inverses, 1.0 / mobility), mobility
 
 
 def cross_coupling(inverses: np.ndarray) -> np.ndarray:
@@ -62,11 +59,11 @@ def cross_coupling(inverses: np.ndarray) -> np.ndarray:
     return ratios
 
 
-def _radius(inverse: np.ndarray, weights: Vector) -> float:
-    """Spectral radius of B⁻¹ diag(w), w > 0: the largest eigenvalue of the symmetric
-    diag(√w) B⁻¹ diag(√w), which is similar to it."""
+def _radius(inverses: np.ndarray, weights: Vector) -> float:
+    """max over the stack [configuration, i, j] of the spectral radius of B⁻¹ diag(w), w > 0: the
+    largest eigenvalue of the symmetric diag(√w) B⁻¹ diag(√w), which is similar to it."""
     root = np.sqrt(weights)
-    return float(np.linalg.eigvalsh(root[:, None] * inverse * root[None, :])[-1])
+    return float(np.max(np.linalg.eigvalsh(root[:, None] * inverses * root[None, :])[:, -1]))
 
 
 def spectral_loop_gain(
@@ -78,7 +75,7 @@ def spectral_loop_gain(
     weights = (
         per_joint("kd", kd, n) * per_joint("gain", gain, n) / per_joint("surface_scale", surface_scale, n)
     )
-    return positive_float("control_dt", control_dt) * max(_radius(b, weights) for b in inverses)
+    return positive_float("control_dt", control_dt) * _radius(inverses, weights)
 
 
 def normalization_from_inertia(

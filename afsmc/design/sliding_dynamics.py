@@ -86,7 +86,7 @@ def sliding_dynamics(plan: Design) -> SlidingDynamics:
     high = np.max(plant_diagonals, axis=0)
     nominal_low = np.minimum(diagonal.min(axis=0), start)
     nominal_high = np.maximum(diagonal.max(axis=0), start)
-    torque = np.array([robot.inverse_dynamics(*x) for x in zip(q, dq, ddq, strict=True)])
+    torque = robot.inverse_dynamics_along(q, dq, ddq)
     speed = np.max(np.abs(dq), axis=0)
     viscous_share = np.divide(
         np.max(np.abs(ddq), axis=0),

@@ -102,7 +102,7 @@ def torque_basis(
     q, dq, ddq = sample(trajectory, knots)
 
     def along(model: RobotModel) -> Vector:
-        torque = np.array([model.inverse_dynamics(*x) for x in zip(q, dq, ddq, strict=True)])
+        torque = model.inverse_dynamics_along(q, dq, ddq)
         return np.column_stack([np.interp(times, knots, torque[:, j]) for j in range(n)])
 
     nominal = along(robot)

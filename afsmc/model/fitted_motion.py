@@ -161,7 +161,7 @@ def _joint_of_coordinate(robot: RobotModel, index: int) -> str:
 def peak_torque(robot: RobotModel, trajectory: Trajectory, times: Vector) -> Vector:
     """max over ``times`` of |B(q_d)q̈_d + C(q_d, q̇_d)q̇_d + g(q_d)| per joint [N·m]."""
     q, dq, ddq = sample(trajectory, times)
-    return np.max(np.abs([robot.inverse_dynamics(*state) for state in zip(q, dq, ddq, strict=True)]), axis=0)
+    return np.max(np.abs(robot.inverse_dynamics_along(q, dq, ddq)), axis=0)
 
 
 def fit_to_actuators(

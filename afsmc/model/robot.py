@@ -235,8 +235,17 @@ class RobotModel:
 
     def mass_matrix(self, q: Vector) -> Vector:
         """Joint-space inertia matrix B(q) by CRBA, symmetric [kg·m^2]."""
-        upper = pin.crba(self.model, self.data, q)
-        return np.triu(upper) + np.triu(upper, 1).T
+        return self.mass_matrices(np.asarray(q, dtype=float)[None, :])[0]
+
+    def mass_matrices(self, q: np.ndarray) -> np.ndarray:
+        """B(q) at each configuration of ``q`` [configuration, joint], indexed [configuration, i, j]
+        [kg·m^2]: CRBA fills the upper triangle, mirrored below in one pass over the stack."""
+        upper = np.empty((len(q), self.nv, self.nv))
+        for k, x in enumerate(q):
+            upper[k] = pin.crba(self.model, self.data, x)
+        below = np.tril(np.ones((self.nv, self.nv), dtype=bool), -1)
+        # + 0.0 makes -0 into 0, as the sum triu(U) + triu(U, 1)ᵀ of the single matrix does
+        return np.where(below, upper.swapaxes(1, 2), upper) + 0.0
 
     def nonlinear_effects(self, q: Vector, v: Vector) -> Vector:
         """Coriolis, centrifugal and gravity torques C(q, q̇)q̇ + g(q) [N·m]."""
@@ -249,6 +258,18 @@ class RobotModel:
     def inverse_dynamics(self, q: Vector, v: Vector, a: Vector) -> Vector:
         """Torques B(q)a + C(q, q̇)q̇ + g(q) by RNEA [N·m] (a new array, as Pinocchio returns)."""
         return pin.rnea(self.model, self.data, q, v, a)
+
+    def inverse_dynamics_along(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """:meth:`inverse_dynamics` at each row of (q, v, a) [state, joint], in one call where
+        Pinocchio has ``rneaInParallel`` (its results are ``pin.rnea``'s bits) [N·m]."""
+        q, v, a = (np.ascontiguousarray(x, dtype=float) for x in (q, v, a))
+        tau = np.empty((len(q), self.nv))
+        if not hasattr(pin, "rneaInParallel"):
+            for k in range(len(q)):
+                tau[k] = pin.rnea(self.model, self.data, q[k], v[k], a[k])
+            return tau
+        pin.rneaInParallel(1, pin.ModelPool(self.model, 1), q.T, v.T, a.T, tau.T)
+        return tau
 
     def forward_dynamics(self, q: Vector, v: Vector, tau: Vector) -> Vector:
         """Accelerations q̈ = B⁻¹(τ − C q̇ − g) by ABA [rad/s^2] (a new array)."""

@@ -7,6 +7,7 @@ limits (:func:`afsmc.design.sizing.design`).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -107,6 +108,14 @@ def paper_disturbance_shape(t: float) -> float:
     return value + steps
 
 
+@functools.lru_cache(maxsize=64)  # every design of a campaign samples the same times
+def _shape_at(times: bytes) -> np.ndarray:
+    """:func:`paper_disturbance_shape` at each time of the float64 buffer ``times`` (read-only) [N·m]."""
+    shape = np.array([paper_disturbance_shape(t) for t in np.frombuffer(times).tolist()])
+    shape.flags.writeable = False
+    return shape
+
+
 def paper_disturbance_shapes(times: np.ndarray) -> np.ndarray:
     """:func:`paper_disturbance_shape` at every one of ``times`` [N·m], by the same operations in the
     same order (so to the same digits)."""
@@ -165,8 +174,7 @@ class PaperDisturbance:
 
     def sample(self, times: ArrayLike, n: int) -> Vector:
         """What :meth:`value` gives at each time, on ``n`` joints: [time, joint], bit for bit [N·m]."""
-        times = np.asarray(times, dtype=float) - self.delay
-        shape = np.array([paper_disturbance_shape(t) for t in times.tolist()])
+        shape = _shape_at((np.asarray(times, dtype=float) - self.delay).tobytes())
         return np.broadcast_to(shape[:, None] * self._weight, (shape.size, n))
 
     def bound(self) -> float | Vector:
