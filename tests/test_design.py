@@ -269,3 +269,15 @@ def test_the_task_variation_is_the_exact_loops_chattering(arm: RobotModel) -> No
     exact = compute_metrics(run_scenario(TRACKING, "fsmc", arm, control_dt=1e-3)).chattering
     variation = task_variation(arm, plan.trajectory, plan.friction, plan.disturbance, TRACKING.duration)
     assert np.all(np.abs(variation / exact - 1.0) <= 0.15), variation / exact
+
+
+def test_the_compiled_low_pass_gives_the_python_loops_bits() -> None:
+    """The noise filters' first-order loop, compiled once numba is loaded, gives the Python loop's bits."""
+    import numba  # noqa: F401  (low_pass compiles only once numba is loaded)
+
+    from afsmc.design import noise
+
+    signal = np.random.default_rng(5).normal(size=5000)
+    a = 1e-3 / (7e-3 + 1e-3)
+    assert np.array_equal(noise.low_pass(signal, 1e-3, 7e-3), noise._first_order_loop(signal, a))
+    assert noise._compiled_first_order.cache_info().currsize == 1

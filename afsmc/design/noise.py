@@ -18,6 +18,7 @@ from them, x = Σ h ∗ n, then has σ_x = σ_m ‖h_x‖₂ and a sample-to-sam
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from functools import cache, cached_property
@@ -97,7 +98,8 @@ def low_pass(signal: Vector, period: float, filter_time: float) -> Vector:
     a = period / (filter_time + period)
     if a == 1.0:
         return signal
-    return _first_order()(np.ascontiguousarray(signal, dtype=float), a)
+    loop = _compiled_first_order() if "numba" in sys.modules else _first_order_loop
+    return loop(np.ascontiguousarray(signal, dtype=float), a)
 
 
 def _first_order_loop(signal: Vector, a: float) -> Vector:
@@ -111,13 +113,11 @@ def _first_order_loop(signal: Vector, a: float) -> Vector:
 
 
 @cache
-def _first_order() -> Callable[[Vector, float], Vector]:
-    """The loop compiled at first use (no fast-math: the same bits; a design tries hundreds of
-    filters), or as it is where numba cannot be imported."""
-    try:
-        from numba import njit
-    except ImportError:  # pragma: no cover - numba is a core dependency
-        return _first_order_loop
+def _compiled_first_order() -> Callable[[Vector, float], Vector]:
+    """The loop compiled (no fast-math: the same bits). A design tries hundreds of filters; they are
+    compiled once numba is loaded (by a run or a campaign), so a lone design does not import it."""
+    from numba import njit
+
     return cast(
         Callable[[Vector, float], Vector],
         njit(cache=True, error_model="numpy", nogil=True)(_first_order_loop),
