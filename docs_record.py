@@ -51,6 +51,10 @@ RECORDINGS: dict[str, Recording] = {
     "bench-plants": Recording(("benchmarks/plants.py",)),
     "bench-fuzzy": Recording(("benchmarks/fuzzy.py",)),
     "bench-export": Recording(("benchmarks/export.py",)),
+    "bench-robots": Recording(("benchmarks/robots.py",)),
+    "bench-rivals": Recording(("benchmarks/rivals.py",)),
+    "bench-campaign": Recording(("benchmarks/campaign.py",)),
+    "bench-cli": Recording(("benchmarks/cli.py",)),
     "leaderboard": Recording(
         ("afsmc", "leaderboard", "--out", "leaderboard"),
         output="leaderboard/leaderboard.md",
@@ -234,88 +238,6 @@ def frontier_plants() -> str:
         f"{provenance('frontier-plants')} the rows of h1, h2, ur5 and panda below; the nominal rows are the "
         "report's planar arm, from the record of results.md (docs/data/results.json), for reference:\n\n"
         f"{table}\n\n" + "\n".join(lines)
-    )
-
-
-#: A time as benchmarks/fuzzy.py prints it, in seconds per unit.
-_UNITS = {"s": 1.0, "ms": 1e-3, "µs": 1e-6, "ns": 1e-9}
-
-
-def _seconds(value: str, unit: str) -> float:
-    return float(value) * _UNITS[unit]
-
-
-def _duration(seconds: float) -> str:
-    if seconds >= 120:
-        return f"about {seconds / 60:.0f} minutes"
-    return f"{seconds:.3g} s" if seconds >= 1 else f"{seconds * 1e3:.3g} ms"
-
-
-def fuzzy_speed() -> str:
-    """fuzzy.md's speed section: the recorded benchmark, its targets, and what AFSMC's step costs."""
-    _, text = load("bench-fuzzy")
-    targets = re.findall(r"^ {3}(.+?) {2,}.*>= ([0-9]+)x (met|NOT met)$", text, re.M)
-    missed = [label for label, _, verdict in targets if verdict != "met"]
-    row = r"(?m)^ {3}reaching, 1 point, center-average \(compiled grid\)"
-    times = _find(row + r" +([0-9.]+) (\S+) +([0-9.]+) (\S+) ", text, "bench-fuzzy")
-    ours, theirs = _seconds(*times[:2]), _seconds(*times[2:])
-    evaluations = 2 * 3 * 10_000  # a reaching law and a supervisor per joint, 3 joints, 10 kHz
-    verdict = (
-        f"all {len(targets)} of the benchmark's targets are met"
-        if not missed
-        else f"{len(targets) - len(missed)} of its {len(targets)} targets are met (not: {'; '.join(missed)})"
-    )
-    return (
-        f"{verbatim('bench-fuzzy')}\n\nIn this recording {verdict}. An AFSMC step of a 3-joint arm evaluates "
-        f"six fuzzy systems; at 10 kHz that is {evaluations} evaluations per simulated second: "
-        f"{_duration(evaluations * theirs)} with scikit-fuzzy, {_duration(evaluations * ours)} with the "
-        "compiled grid (the reaching law's one-point times above)."
-    )
-
-
-def plant_speed() -> str:
-    """simulation.md's benchmark: the recorded plant steps and the ratios read from them."""
-    from afsmc.core.markdown import span
-
-    _, text = load("bench-plants")
-    ratios: dict[str, list[float]] = {"mujoco": [], "mujoco native": []}
-    for plant, ratio in re.findall(r"^ {3}\S+ +(mujoco native|mujoco) +[0-9.]+ +([0-9.]+)$", text, re.M):
-        ratios[plant].append(float(ratio))
-    return (
-        f"{verbatim('bench-plants')}\n\nIn this recording a MuJoCo step (`mj_forward` and afsmc's Euler "
-        f"step) costs {span(ratios['mujoco'], '.2f')} times a Pinocchio step, and `mj_step` "
-        f"{span(ratios['mujoco native'], '.2f')} times."
-    )
-
-
-def _find(pattern: str, text: str, name: str) -> tuple[str, ...]:
-    found = re.search(pattern, text)
-    if found is None:
-        raise ValueError(f"{name}: no line matches {pattern!r}")
-    return found.groups()
-
-
-def export_speed() -> str:
-    """deploy.md's measurement: the recorded export benchmark and what its two parts say."""
-    _, text = load("bench-export")
-    ratio, met = _find(
-        r"panda's C step <= 1 pinocchio\.rnea call: ([0-9.]+), (met|NOT met)", text, "bench-export"
-    )
-    cycles, misses, share, late = _find(
-        r"(\d+) cycles, (\d+) deadline misses \(([0-9.]+) %[^)]*\), (\d+) late", text, "bench-export"
-    )
-    (where,) = _find(r"\((within|outside)[^()]*the certificate's bound", text, "bench-export")
-    verdict = "met" if float(share) <= 0.1 else "not met"
-    tracked = (
-        "it tracked within the certificate's bound"
-        if where == "within"
-        else "its error left the certificate's bound"
-    )
-    return (
-        f"{verbatim('bench-export')}\n\nOn that run the C step of panda's AFSMC cost {ratio} "
-        f"`pinocchio.rnea` calls from Python on the same model (target ≤ 1: {met}); the loop missed "
-        f"{misses} of {cycles} deadlines ({share} %, target ≤ 0.1 %: {verdict}), the robot's state came "
-        f"late {late} times, and {tracked}."
     )
 
 
