@@ -6,15 +6,7 @@ import numpy as np
 import pytest
 
 from afsmc import SimulationResult, compute_metrics
-from afsmc.analysis.metrics import (
-    energy,
-    high_frequency_fraction,
-    iae,
-    ise,
-    itae,
-    per_sample_sums,
-    total_variation_rate,
-)
+from afsmc.analysis import metrics
 from afsmc.analysis.sums import as_rows
 
 
@@ -34,20 +26,20 @@ def random_result(steps: int, joints: int, seed: int = 0) -> SimulationResult:
 
 def reference(result: SimulationResult) -> dict[str, np.ndarray]:
     """Each index by the module's own numpy function (max|e| and the RMS torque by numpy)."""
-    paper, paper_t = per_sample_sums(result)
+    paper, paper_t = metrics.per_sample_sums(result)
     return {
-        "iae": iae(result),
-        "itae": itae(result),
-        "ise": ise(result),
-        "energy": energy(result),
+        "iae": metrics.iae(result),
+        "itae": metrics.itae(result),
+        "ise": metrics.ise(result),
+        "energy": metrics.energy(result),
         "iae_paper": paper,
         "itae_paper": paper_t,
         "max_abs_error": np.abs(result.e).max(axis=0),
         "rms_torque": np.sqrt(np.mean(result.tau**2, axis=0)),
-        "chattering": total_variation_rate(result),
-        "reaching_chattering": total_variation_rate(result, "u_r"),
-        "high_frequency_fraction": high_frequency_fraction(result),
-        "reaching_high_frequency_fraction": high_frequency_fraction(result, signal="u_r"),
+        "chattering": metrics.total_variation_rate(result),
+        "reaching_chattering": metrics.total_variation_rate(result, "u_r"),
+        "high_frequency_fraction": metrics.high_frequency_fraction(result),
+        "reaching_high_frequency_fraction": metrics.high_frequency_fraction(result, signal="u_r"),
     }
 
 
@@ -55,9 +47,9 @@ def reference(result: SimulationResult) -> dict[str, np.ndarray]:
 def test_compute_metrics_agrees_with_the_reference_functions(steps: int, joints: int) -> None:
     """Every index of compute_metrics equals the numpy function's within 1e-12 relative."""
     result = random_result(steps, joints)
-    metrics = compute_metrics(result).to_dict()
+    fast = compute_metrics(result).to_dict()
     for name, expected in reference(result).items():
-        np.testing.assert_allclose(metrics[name], expected, rtol=1e-12, atol=0, err_msg=name)
+        np.testing.assert_allclose(fast[name], expected, rtol=1e-12, atol=0, err_msg=name)
 
 
 def test_one_sample_has_no_variation_and_non_finite_values_propagate() -> None:
@@ -66,9 +58,9 @@ def test_one_sample_has_no_variation_and_non_finite_values_propagate() -> None:
     assert np.all(single.iae == 0) and np.all(single.chattering == 0)
     result = random_result(2001, 2)
     result.e[700, 1] = np.nan
-    metrics = compute_metrics(result)
-    assert np.isnan(metrics.max_abs_error[1]) and np.isnan(metrics.iae[1])
-    assert np.isfinite(metrics.max_abs_error[0]) and metrics.max_abs_error[0] == np.abs(result.e[:, 0]).max()
+    indices = compute_metrics(result)
+    assert np.isnan(indices.max_abs_error[1]) and np.isnan(indices.iae[1])
+    assert np.isfinite(indices.max_abs_error[0]) and indices.max_abs_error[0] == np.abs(result.e[:, 0]).max()
 
 
 def test_as_rows_is_the_transposed_concatenation() -> None:
