@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -70,3 +75,33 @@ def test_as_rows_is_the_transposed_concatenation() -> None:
     rows = as_rows(a, b)
     assert rows.flags["C_CONTIGUOUS"]
     np.testing.assert_array_equal(rows, np.concatenate([a, b], axis=1).T)
+
+
+NUMBA_BLOCKED = """
+import json, sys
+
+
+class Block:
+    def find_spec(self, name, path=None, target=None):
+        if name == "numba" or name.startswith("numba."):
+            raise ImportError("numba blocked")
+
+
+sys.meta_path.insert(0, Block())
+sys.path.insert(0, {tests!r})
+from test_sums import random_result
+
+from afsmc import compute_metrics
+
+print(json.dumps(compute_metrics(random_result(20001, 3)).to_dict()))
+"""
+
+
+def test_without_numba_compute_metrics_gives_the_same_indices() -> None:
+    """A broken install without numba computes the indices with numpy: the compiled pass's values to 1e-12."""
+    script = NUMBA_BLOCKED.format(tests=str(Path(__file__).parent))
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
+    fallback, compiled = json.loads(done.stdout), compute_metrics(random_result(20001, 3)).to_dict()
+    assert fallback.keys() == compiled.keys()
+    for name, values in compiled.items():
+        np.testing.assert_allclose(fallback[name], values, rtol=1e-12, atol=0, err_msg=name)

@@ -203,9 +203,16 @@ def compute_metrics(
         return Metrics(**{f.name: _kept(result, f.name) for f in fields(Metrics)})  # type: ignore[arg-type]
     cutoff = positive_float("cutoff", cutoff)
     t = result.t
-    totals = sums.signal_sums(t, result.e, result.tau, result.u_r, _stride(result, sample_time))
+    try:
+        totals = sums.signal_sums(t, result.e, result.tau, result.u_r, _stride(result, sample_time))
+        rows = sums.as_rows(result.tau, result.u_r)
+    except ImportError:  # no numba (a broken install, which the simulator also allows): numpy's sums
+        totals, rows = (
+            _numpy_sums(result, sample_time),
+            np.concatenate([_rows(result.tau), _rows(result.u_r)]),
+        )
     torque = result.tau.shape[1]  # both spectra at once: one kernel for τ and u_r
-    fractions = _high_fraction(sums.as_rows(result.tau, result.u_r), result, cutoff)
+    fractions = _high_fraction(rows, result, cutoff)
     duration = result.duration if t.size > 1 else math.inf  # one sample: no variation
     return Metrics(
         iae=totals[sums.IAE],
@@ -221,6 +228,23 @@ def compute_metrics(
         reaching_high_frequency_fraction=fractions[torque:],
         energy=totals[sums.ENERGY],
     )
+
+
+def _numpy_sums(result: SimulationResult, sample_time: float) -> Vector:
+    """The rows of :func:`afsmc.analysis.sums.signal_sums` by this module's numpy functions."""
+    error, torque = np.abs(result.e), result.tau
+    totals = np.empty((sums.ROWS, result.joint_count))
+    totals[[sums.IAE, sums.ITAE, sums.ISE, sums.ENERGY]] = [
+        iae(result),
+        itae(result),
+        ise(result),
+        energy(result),
+    ]
+    totals[[sums.IAE_PAPER, sums.ITAE_PAPER]] = per_sample_sums(result, sample_time)
+    totals[sums.MAX_ERROR], totals[sums.SQUARED_TORQUE] = error.max(axis=0), (torque * torque).sum(axis=0)
+    variations = [total_variation_rate(result), total_variation_rate(result, "u_r")]
+    totals[[sums.VARIATION, sums.REACHING_VARIATION]] = np.multiply(variations, result.duration)
+    return totals
 
 
 def at_log_rate(

@@ -10,8 +10,11 @@ agree to rounding (about N·1e-16 relative for N steps; ``tests/test_signal_sums
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from functools import cache
+from typing import Any
+
 import numpy as np
-from numba import njit
 
 from afsmc.core.types import Vector
 
@@ -21,8 +24,7 @@ IAE_PAPER, ITAE_PAPER = 8, 9
 ROWS = 10
 
 
-@njit(cache=True, error_model="numpy", nogil=True)
-def _sums(  # pragma: no cover
+def _sums(  # pragma: no cover (compiled)
     t: Vector, e: Vector, tau: Vector, u_r: Vector, stride: int, out: Vector
 ) -> None:
     """Fill ``out`` [row, joint] with the sums of the signals [step, joint] (see the module)."""
@@ -54,12 +56,24 @@ def _sums(  # pragma: no cover
                 out[ITAE_PAPER, j] += t[k] * magnitude
 
 
-@njit(cache=True, nogil=True)
-def _transpose(columns: Vector, rows: Vector, first: int) -> None:  # pragma: no cover
+def _transpose(columns: Vector, rows: Vector, first: int) -> None:  # pragma: no cover (compiled)
     """rows[first + j, k] = columns[k, j]: step by step, so each row is written in order."""
     for k in range(columns.shape[0]):
         for j in range(columns.shape[1]):
             rows[first + j, k] = columns[k, j]
+
+
+@cache
+def _compiled() -> tuple[Callable[..., Any], Callable[..., Any]]:
+    """The two loops compiled, numba imported on first use.
+
+    Raises:
+        ImportError: numba cannot be imported (a broken install: the caller falls back to numpy).
+    """
+    from numba import njit
+
+    jit = njit(cache=True, error_model="numpy", nogil=True)
+    return jit(_sums), jit(_transpose)
 
 
 def as_rows(*signals: Vector) -> Vector:
@@ -67,12 +81,16 @@ def as_rows(*signals: Vector) -> Vector:
 
     The same values as ``np.ascontiguousarray(np.concatenate(signals, axis=1).T)``, several
     times faster on a long log (numpy's strided copy is slow there).
+
+    Raises:
+        ImportError: numba cannot be imported.
     """
     columns = [np.ascontiguousarray(s, dtype=float) for s in signals]
     rows = np.empty((sum(c.shape[1] for c in columns), columns[0].shape[0]))
     first = 0
+    transpose = _compiled()[1]
     for c in columns:
-        _transpose(c, rows, first)
+        transpose(c, rows, first)
         first += c.shape[1]
     return rows
 
@@ -86,9 +104,12 @@ def signal_sums(t: Vector, e: Vector, tau: Vector, u_r: Vector, stride: int) -> 
         tau: Applied torque [N·m], (steps, joints).
         u_r: Reaching torque [N·m], (steps, joints).
         stride: Steps between the samples of the paper's sums (>= 1).
+
+    Raises:
+        ImportError: numba cannot be imported.
     """
     out = np.zeros((ROWS, e.shape[1]))
     out[MAX_ERROR] = -np.inf
     t, e, tau, u_r = (np.ascontiguousarray(a, dtype=float) for a in (t, e, tau, u_r))
-    _sums(t, e, tau, u_r, stride, out)
+    _compiled()[0](t, e, tau, u_r, stride, out)
     return out
