@@ -32,6 +32,7 @@ from pathlib import Path
 from typing import Any
 
 import docs_record
+import docs_reference
 import docs_results
 from afsmc.core.markdown import span
 
@@ -70,14 +71,15 @@ def _in_scratch() -> Iterator[Path]:
             os.chdir(here)
 
 
-def afsmc(*argv: str) -> str:
-    """What ``afsmc ARGV`` prints on standard output (run in this process, progress off)."""
+def afsmc(*argv: str, errors: bool = False) -> str:
+    """What ``afsmc ARGV`` prints on standard output (and after it, with ``errors``, on standard
+    error), run in this process, progress off."""
     from afsmc.cli import main
 
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         main(list(argv))
-    return out.getvalue().rstrip("\n")
+    return (out.getvalue() + (err.getvalue() if errors else "")).rstrip("\n")
 
 
 def console(command: str, text: str, fence: str = "console") -> str:
@@ -111,6 +113,20 @@ def design(robot: str, tail: int) -> Callable[[], str]:
     def produce() -> str:
         command = f"afsmc design --robot {robot}"
         return console(command, excerpt(afsmc(*command.split()[1:]), 4, tail))
+
+    return produce
+
+
+def shown(command: str, errors: bool = False) -> Callable[[], str]:
+    """``$ command`` and what it prints, run in the repository (its paths are the repository's)."""
+
+    def produce() -> str:
+        here = Path.cwd()
+        os.chdir(ROOT)
+        try:
+            return console(command, afsmc(*command.split()[1:], errors=errors), "text")
+        finally:
+            os.chdir(here)
 
     return produce
 
@@ -311,48 +327,6 @@ def wild() -> str:
     return wild_set.markdown([wild_set.evaluate(entry, duration) for entry in wild_set.entries()])
 
 
-def robot_magnitudes() -> str:
-    """robot.md's magnitudes of the planar arm: g(0), the relay's speed step, SMC on a lighter arm."""
-    import numpy as np
-
-    from afsmc import ModelMismatch, run_scenario
-    from afsmc.design.normalization import inverse_inertias, spectral_loop_gain
-    from afsmc.design.paper import get_scenario
-    from afsmc.design.sizing import design
-    from afsmc.model.robot import RobotModel
-    from afsmc.model.trajectories import sample
-
-    robot, home = RobotModel.planar_arm(), np.zeros(3)
-    scenario = get_scenario("tracking")
-    paper, period = scenario.paper, 1e-4
-    step = paper.k_r * np.diag(np.linalg.inv(robot.mass_matrix(home))) * period
-    gravity = robot.gravity_torque(home)
-    lighter = robot.perturbed(ModelMismatch(mass_scale=0.1))
-    plan = design(robot, scenario, control_dt=period)
-    postures = [*sample(plan.trajectory, np.linspace(0.0, scenario.duration, 201))[0], plan.start]
-    loop = [
-        spectral_loop_gain(
-            inverse_inertias(r, postures), plan.gains.kd, paper.k_f, plan.surface_scale, period
-        )
-        for r in (robot, lighter)
-    ]
-    short = scenario.with_changes(duration=1.0)
-    error = [float(np.abs(run_scenario(short, "smc", robot=r).e[:, 2]).max()) for r in (robot, lighter)]
-    gains = [k / gravity[0] for k in (*paper.kf_range, paper.k_r)]
-    return (
-        f"Here $g(0) = ({', '.join(f'{x:.0f}' for x in gravity)})$ N·m, and the paper's gains are "
-        f"{span(gains, '.2g')} times $g_1(0)$. At the {1 / period:g} Hz step SMC's relay ($K_r$ = "
-        f"{paper.k_r:g} N·m) changes the joint speeds by {', '.join(f'{x:.2g}' for x in step)} rad/s per "
-        "period at $q = 0$. Measured on the tracking task (1 s): SMC's largest $|e_3|$ is "
-        f"{error[0]:.2g} rad on this arm and {error[1]:.2g} rad with every link mass and inertia scaled by "
-        "0.1 (`robot.perturbed(afsmc.ModelMismatch(mass_scale=0.1))` passed as `robot=` to "
-        "`run_scenario`). With the tracking design's $S$ (sized for gains up to $K_{high}$ = "
-        f"{max(plan.kf_high):g} N·m), FSMC's sampled loop at $K_f$ = {paper.k_f:g} N·m has the gain "
-        f"{loop[0]:.2g} on this arm and {loop[1]:.2g} on the lighter one (the spectral radius of $M$ "
-        "over the motion: [decisions.md](decisions.md#normalization-of-the-fuzzy-inputs-and-the-loop-gain))."
-    )
-
-
 def options_table() -> str:
     """The options table: which option applies to which command, controller and design."""
     from afsmc.cli import build_parser
@@ -396,7 +370,13 @@ BLOCKS: dict[str, Block] = {
     "matrix": Block("byo_robot.md", matrix, slow=True),
     "campaign": Block("campaigns.md", campaign, slow=True),
     "wild": Block("byo_robot.md", wild, slow=True),
-    "robot-magnitudes": Block("robot.md", robot_magnitudes),
+    "robot-inertia": Block("robot.md", lambda: docs_reference.robot_inertia(_page_code("robot.md", "robot-inertia"))),
+    "robot-magnitudes": Block("robot.md", docs_reference.robot_magnitudes),
+    "defuzzifiers": Block("fuzzy.md", docs_reference.defuzzifiers),
+    "explain-supervisor": Block("fuzzy.md", shown("afsmc fis explain supervisor --input 0.004 -0.002")),
+    "explain-gap": Block(
+        "fuzzy.md", shown("afsmc fis explain tests/data/layouts/gap_service.fis --input 5 2", errors=True)
+    ),
     "frontier-plants": Block("decisions.md", docs_record.frontier_plants),
     "bench-plants": Block("simulation.md", docs_record.plant_speed),
     "bench-fuzzy": Block("fuzzy.md", docs_record.fuzzy_speed),

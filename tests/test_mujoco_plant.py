@@ -44,32 +44,36 @@ def _plant(robot: RobotModel, **kwargs: object) -> MujocoPlant:
 @needs_mujoco
 @pytest.mark.parametrize("name", ROBOTS)
 def test_mass_matrix_and_bias_forces_agree(name: str) -> None:
-    """At seeded random states MuJoCo's B(q) and C(q,q̇)q̇ + g(q) equal Pinocchio's to 1e-8."""
+    """At seeded random states MuJoCo's B(q) and C(q,q̇)q̇ + g(q) equal Pinocchio's within 1e-14, the
+    agreement docs/simulation.md quotes (validate-plant's own threshold is 1e-8)."""
     from afsmc.experiments.plant_agreement import compare_dynamics
 
     agreement = compare_dynamics(load_robot(name), states=20, seed=1)
-    assert agreement.mass_matrix < 1e-8
-    assert agreement.bias < 1e-8
+    assert agreement.mass_matrix < 1e-14
+    assert agreement.bias < 1e-14
 
 
 @needs_mujoco
 @pytest.mark.parametrize("name", ROBOTS)
 def test_tracking_trajectories_agree_at_the_same_step(name: str) -> None:
-    """AFSMC on the tracking scenario without friction or disturbance moves both plants alike (RMS < 1e-3)."""
+    """AFSMC on the tracking scenario without friction or disturbance moves both plants alike: every
+    joint within 1e-15 rad at every step, as docs/simulation.md says (validate-plant's RMS bound is 1e-3)."""
     from afsmc.experiments.plant_agreement import compare_trajectories
 
     agreement = compare_trajectories(load_robot(name), "afsmc", "tracking", dt=1e-4)
     assert agreement.status == ("ok", "ok")
     assert agreement.duration == pytest.approx(get_scenario("tracking").duration)
-    assert agreement.rms < 1e-3
+    assert agreement.max < 1e-15
 
 
 @needs_mujoco
 def test_free_motion_agrees_without_a_controller() -> None:
-    """With τ = 0 from a random state nothing corrects a model error, and the plants still agree."""
+    """With τ = 0 from a random state nothing corrects a model error, and the plants still agree: within
+    1e-12 rad over the default 1 s on the planar arm and ur5, as docs/simulation.md says."""
     from afsmc.experiments.plant_agreement import compare_free_motion
 
-    assert compare_free_motion(RobotModel.planar_arm(), duration=0.5).max < 1e-9
+    for name in ROBOTS:
+        assert compare_free_motion(load_robot(name)).max < 1e-12, name
 
 
 @needs_mujoco
