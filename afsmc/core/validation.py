@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike
 from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
 from afsmc.core.types import Vector
 
-#: Largest number of time steps one run may take (about 8 GB of logged signals for 7 joints).
+#: Largest number of time steps one run may take (26 GB of signals for 7 joints, every step logged).
 MAX_STEPS = 50_000_000
 #: Largest number of runs one campaign or leaderboard may plan (each is a row held in memory).
 MAX_RUNS = 1_000_000

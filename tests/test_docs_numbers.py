@@ -1,0 +1,191 @@
+"""The numbers written by hand in docs/ (outside the generated blocks of docs_blocks.py) are the
+code's: each test reads a page's claim and computes it again, so neither can drift alone."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from afsmc.cli import main
+from afsmc.core.validation import MAX_STEPS
+from afsmc.model.registry import load_robot
+from afsmc.model.robot import RobotModel
+
+ROOT = Path(__file__).resolve().parent.parent
+DOCS = ROOT / "docs"
+
+
+def _page(name: str) -> str:
+    """A page of docs/ with its lines joined (a claim may wrap)."""
+    return re.sub(r"\s+", " ", (DOCS / name).read_text(encoding="utf-8"))
+
+
+def _table_row(page: str, label: str) -> list[str]:
+    """The cells after ``label`` in the Markdown table row that starts with it."""
+    match = re.search(rf"\| {re.escape(label)} \|([^\n]*)\|\n", (DOCS / page).read_text(encoding="utf-8"))
+    assert match, f"{page} has no table row {label!r}"
+    return [cell.strip() for cell in match.group(1).split("|")]
+
+
+def _error(argv: list[str]) -> str:
+    """The one line ``afsmc ARGV`` prints on standard error for a user's mistake (exit 2)."""
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        assert main(argv) == 2, argv
+    return err.getvalue()
+
+
+def test_robot_md_link_table_is_the_urdf() -> None:
+    """robot.md's link table (lengths, masses, centres of mass, inertias about the COM and the joint,
+    the slender-rod comparison, limits) is what Pinocchio reads from the bundled URDF."""
+    robot = RobotModel.planar_arm()
+    model = robot.model
+    inertias = [model.inertias[j] for j in range(1, model.njoints)]
+    tool = model.frames[robot.frame_id("tool")].placement.translation
+    lengths = [*(model.jointPlacements[j].translation[0] for j in range(2, model.njoints)), tool[0]]
+    mass = [i.mass for i in inertias]
+    com = [i.lever[0] for i in inertias]
+    izz = [i.inertia[2, 2] for i in inertias]
+
+    def numbers(label: str) -> list[float]:
+        return [float(cell) for cell in _table_row("robot.md", label)]
+
+    assert numbers("length (joint to next joint / tool) [m]") == pytest.approx(lengths, abs=1e-12)
+    assert numbers("mass [kg]") == pytest.approx(mass, abs=1e-12)
+    assert numbers("centre of mass, along the link from its joint [m]") == pytest.approx(com, abs=1e-12)
+    assert numbers("$i_{zz}$ about the COM (URDF `izz`) [kg·m²]") == pytest.approx(izz, abs=1e-12)
+    about_joint = [z + m * c**2 for z, m, c in zip(izz, mass, com, strict=True)]
+    assert numbers("$i_{zz}$ about the joint axis, $i_{zz} + m c^2$ [kg·m²]") == pytest.approx(about_joint, abs=1e-12)
+    xx_yy = [f"{i.inertia[0, 0]:g}, {i.inertia[1, 1]:g}" for i in inertias]
+    assert _table_row("robot.md", "$i_{xx}$, $i_{yy}$ (URDF) [kg·m²]") == xx_yy
+    rods = [m * length**2 / 12 for m, length in zip(mass, lengths, strict=True)]
+    assert f"$mL^2/12$ ({', '.join(f'{r:.4g}' for r in rods)} kg·m²)" in _page("robot.md")
+    assert numbers("velocity limit [rad/s]") == list(robot.velocity_limit)
+    assert numbers("effort limit [N·m]") == list(robot.effort_limit)
+    low, high = robot.position_limits
+    limits = [f"−{-lo:g} … {hi:g}" for lo, hi in zip(low, high, strict=True)]
+    assert _table_row("robot.md", "position limits [rad]") == limits
+    assert np.allclose(robot.frame_position(np.zeros(3), "tool"), [2.4, 0, 0])
+    assert "at $q = 0$ it is at $(2.4, 0, 0)$ m" in _page("robot.md")
+
+
+def test_inverse_inertia_is_largest_at_the_stretched_arm() -> None:
+    """robot.md: every diagonal entry of B⁻¹(q) of the planar arm takes its largest value at q = 0,
+    on a grid over q₂, q₃ (B does not depend on q₁)."""
+    robot = RobotModel.planar_arm()
+    at_zero = np.diag(np.linalg.inv(robot.mass_matrix(np.zeros(3))))
+    grid = np.linspace(-np.pi, np.pi, 37)
+    largest = np.max(
+        [np.diag(np.linalg.inv(robot.mass_matrix(np.array([0.0, a, b])))) for a in grid for b in grid], axis=0
+    )
+    assert np.allclose(largest, at_zero, rtol=1e-12)
+
+
+def test_peak_torques_of_the_paper_scenarios() -> None:
+    """robot.md's largest torque of the paper's scenarios (SMC in pick-and-place) is the one the runs
+    give, below the 25 000 N·m effort limit, and results.md's smooth laws stay far from that limit."""
+    from afsmc import run_scenario
+    from afsmc.experiments.reproduction import paper_scenarios
+
+    peaks = {
+        (name, controller): float(np.abs(run_scenario(scenario, controller).tau).max())
+        for name, scenario in paper_scenarios().items()
+        for controller in ("smc", "fsmc", "afsmc")
+    }
+    worst = max(peaks, key=peaks.__getitem__)
+    assert worst == ("pick-place", "smc")
+    effort = float(RobotModel.planar_arm().effort_limit.min())
+    assert f"({peaks[worst] / 1e3:.1f}·10³ N·m, SMC in pick-and-place" in _page("robot.md")
+    assert peaks[worst] < effort
+    assert "25 000 N·m (never reached by the smooth laws)" in _page("results.md")
+    assert max(v for (_, c), v in peaks.items() if c != "smc") < effort
+
+
+def test_cli_md_quotes_the_errors_the_cli_prints() -> None:
+    """The error messages cli.md quotes are those the commands it names print (exit 2)."""
+    page = _page("cli.md")
+    cases = {
+        "--k-f must be left out": ["run", "--controller", "smc", "--k-f", "1", "--duration", "0.01"],
+        "kp must be at most": ["design", "--design", "derived", "--kp", "1e6"],
+        "duration must be at least": ["run", "--dt", "0.5", "--duration", "0.3"],
+    }
+    for start, argv in cases.items():
+        quoted = re.search(rf"`({re.escape(start)}[^`]*)`", page)
+        assert quoted, f"cli.md no longer quotes {start!r}"
+        assert quoted.group(1) in _error(argv), argv
+
+
+def test_cli_md_memory_of_the_longest_run() -> None:
+    """cli.md's memory of a run of MAX_STEPS steps, every step logged, on 7 joints is what a run of
+    panda logs per step."""
+    from afsmc import run_scenario
+
+    result = run_scenario("tracking", "afsmc", robot=load_robot("panda"), duration=0.002)
+    per_step = sum(v.nbytes for v in vars(result).values() if isinstance(v, np.ndarray)) / len(result.t)
+    assert result.q.shape[1] == 7
+    quoted = re.search(r"every step logged, 7 joints make ([0-9.]+) GB", _page("cli.md"))
+    assert quoted, "cli.md no longer says what the longest run logs"
+    assert float(quoted.group(1)) == pytest.approx(MAX_STEPS * per_step / 1e9, rel=0.05)
+
+
+def test_theory_md_fuzzy_examples() -> None:
+    """theory.md's examples of the two paper systems: u_f(0.1, 0.05), and K_f at three points of Table 2
+    with the output centres it lists."""
+    from afsmc.fuzzy.paper.systems import reaching_law, supervisor
+
+    page = _page("theory.md")
+    assert f"$u_f(0.1, 0.05) = {reaching_law().evaluate_scalar(0.1, 0.05):.2g}$ instead of $0.15$" in page
+    paper = supervisor()
+    for point, label in (((0, 0), "M"), ((0.01, 0), "VVB"), ((0, 0.01), "VVS")):
+        value = paper.evaluate_scalar(*point)
+        assert f"({point[0]:g}, {point[1]:g}) \\to$ {label} = {value:g} N·m" in page
+    centres = ", ".join(f"{c:.5g}" for c in paper.output.centers)
+    assert f"N·m ({centres})." in page
+
+
+def test_the_supervisor_decision_quoted_in_fuzzy_md_and_notebook_03() -> None:
+    """fuzzy.md's centroid and center-average at e = 0.004, ė = -0.002 and `fis eval`'s printed K_f,
+    and notebook 03's count of the rules that fire there, are the supervisor's."""
+    from afsmc.fuzzy.paper.systems import supervisor
+
+    paper, point = supervisor(), (0.004, -0.002)
+    page = _page("fuzzy.md")
+    centroid = paper.to_mamdani("centroid").evaluate_scalar(*point)
+    average = paper.evaluate_scalar(*point)
+    assert f"whose value, {centroid:.0f}, lies left of the center-average's {average:.0f}" in page
+    assert centroid < average
+    assert f"# prints K_f = {average:.12g}" in page
+    words = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six"}
+    cells = json.loads((ROOT / "notebooks" / "03_fuzzy_design.ipynb").read_text(encoding="utf-8"))["cells"]
+    text = " ".join("".join(c["source"]) for c in cells if c["cell_type"] == "markdown")
+    fired = len(paper.explain(list(point)).fired)
+    assert f"ė = -0.002 rad/s {words[fired]} rules of Table 2 fire" in text
+
+
+def test_the_example_campaign_is_what_campaigns_md_says() -> None:
+    """campaigns.md's example: its samples, simulated time and step are the example file's."""
+    from afsmc.experiments.campaign.toml_files import read_toml
+
+    config = read_toml(ROOT / "examples" / "campaign_tracking.toml")
+    samples, duration = config["campaign"]["samples"], config["scenario"]["duration"]
+    dt = config["simulation"]["dt"]
+    step = f"{dt:.0e}".replace("e-0", "e-")
+    claim = f"with its {samples} samples, {duration:g} s simulated per run at dt = {step} s"
+    assert claim in _page("campaigns.md")
+    assert f"### The example: {samples} samples of three controllers" in _page("campaigns.md")
+
+
+def test_deploy_md_step_cost_claim_follows_the_recording() -> None:
+    """deploy.md's "a step of the panda's AFSMC costs less than one pinocchio.rnea call" holds in the
+    recorded export benchmark the page shows (it must be reworded when a recording says otherwise)."""
+    recorded = (DOCS / "data" / "recorded" / "bench-export.txt").read_text(encoding="utf-8")
+    ratio = re.search(r"panda's C step <= 1 pinocchio\.rnea call: ([0-9.]+)", recorded)
+    assert ratio
+    assert "A step of the panda's AFSMC costs less than one `pinocchio.rnea` call" in _page("deploy.md")
+    assert float(ratio.group(1)) < 1
