@@ -51,6 +51,13 @@ RECORDINGS: dict[str, Recording] = {
     "bench-plants": Recording(("benchmarks/plants.py",)),
     "bench-fuzzy": Recording(("benchmarks/fuzzy.py",)),
     "bench-export": Recording(("benchmarks/export.py",)),
+    "falsify-ur5": Recording(
+        (
+            *("afsmc", "falsify", "--robot", "ur5", "--control-dt", "1e-3", "--dt", "1e-3", "--noise-q", "1e-5"),
+            *("--quantization", "9.587379924285257e-05", "--delay", "1", "--velocity", "observer"),
+            *("--runs", "200", "--out", "falsify-ur5"),
+        )
+    ),
     "leaderboard": Recording(
         ("afsmc", "leaderboard", "--out", "leaderboard"),
         output="leaderboard/leaderboard.md",

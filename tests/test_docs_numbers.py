@@ -189,3 +189,14 @@ def test_deploy_md_step_cost_claim_follows_the_recording() -> None:
     assert ratio
     assert "A step of the panda's AFSMC costs less than one `pinocchio.rnea` call" in _page("deploy.md")
     assert float(ratio.group(1)) < 1
+
+
+def test_deploy_md_counts_the_tested_pairs() -> None:
+    """deploy.md's "seven controllers" and "21 pairs" of the export tests are the runner's controllers
+    on the three robots the export tests use."""
+    from afsmc.experiments.runner import CONTROLLERS
+
+    words = {6: "six", 7: "seven", 8: "eight", 9: "nine"}
+    page = _page("deploy.md")
+    assert f"each of the {words[len(CONTROLLERS)]} controllers on planar_3dof, ur5 and panda" in page
+    assert f"for the {3 * len(CONTROLLERS)} pairs" in page
