@@ -131,6 +131,14 @@ def shown(command: str, errors: bool = False) -> Callable[[], str]:
     return produce
 
 
+def design_failure() -> str:
+    """verification.md's failed certificate: the lines `design` prints from its verdict on."""
+    command = "afsmc design --robot ur5 --control-dt 1e-3 --noise-q 1e-3 --noise-dq 0.1 --delay 1"
+    lines = afsmc(*command.split()[1:]).splitlines()
+    verdict = next(i for i, line in enumerate(lines) if line.startswith("certificate:"))
+    return console(command, "\n".join(["...", *lines[verdict:]]), "text")
+
+
 def robots() -> str:
     return console("afsmc robots", afsmc("robots"))
 
@@ -363,6 +371,7 @@ BLOCKS: dict[str, Block] = {
     "run-ur5": Block("cli.md", run_ur5),
     "compare-json": Block("cli.md", compare_json),
     "design-ur5": Block("cli.md", design("ur5", 3)),
+    "design-failure": Block("verification.md", design_failure),
     "robots": Block("byo_robot.md", robots),
     "design-panda": Block("byo_robot.md", design("panda", 1)),
     "compare-ur5": Block("byo_robot.md", compare_ur5),

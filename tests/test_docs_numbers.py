@@ -37,7 +37,11 @@ def _error(argv: list[str]) -> str:
     """The one line ``afsmc ARGV`` prints on standard error for a user's mistake (exit 2)."""
     err = io.StringIO()
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
-        assert main(argv) == 2, argv
+        try:
+            code = main(argv)
+        except SystemExit as stop:  # argparse's own errors
+            code = stop.code
+    assert code == 2, argv
     return err.getvalue()
 
 
@@ -200,3 +204,27 @@ def test_deploy_md_counts_the_tested_pairs() -> None:
     page = _page("deploy.md")
     assert f"each of the {words[len(CONTROLLERS)]} controllers on planar_3dof, ur5 and panda" in page
     assert f"for the {3 * len(CONTROLLERS)} pairs" in page
+
+
+def test_cli_md_error_lines_are_the_clis() -> None:
+    """The error lines cli.md shows are those the commands that make them print."""
+    page = (DOCS / "cli.md").read_text(encoding="utf-8")
+    shown = page[page.index("Error lines look like:") :].split("```")[1].splitlines()[1:]
+    cases = [
+        ["run", "--control-dt", "0.00015", "--duration", "0.01"],
+        ["run", "--robot", "/nonexist.urdf", "--duration", "0.01"],
+        ["run", "--scenario", "nope"],
+    ]
+    assert len(shown) == len(cases)
+    for line, argv in zip(shown, cases, strict=True):
+        assert line in _error(argv).splitlines(), argv
+
+
+def test_viewer_md_speed_error_is_the_viewers() -> None:
+    """viewer.md's error for a speed too slow for a 4 s run is what frame_samples raises for one."""
+    from afsmc.core.exceptions import InvalidParameterError
+    from afsmc.visualization import frame_samples
+
+    with pytest.raises(InvalidParameterError) as raised:
+        frame_samples(np.arange(4001) * 1e-3, speed=1e-7)
+    assert f"afsmc: error: {raised.value}\n" in (DOCS / "viewer.md").read_text(encoding="utf-8")
