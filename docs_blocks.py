@@ -390,6 +390,7 @@ BLOCKS: dict[str, Block] = {
     "bench-plants": Block("simulation.md", docs_record.plant_speed),
     "bench-fuzzy": Block("fuzzy.md", docs_record.fuzzy_speed),
     "bench-export": Block("deploy.md", docs_record.export_speed),
+    "falsify-ur5": Block("verification.md", lambda: docs_record.verbatim("falsify-ur5")),
     "leaderboard-run": Block("leaderboard.md", docs_record.leaderboard_run),
     "leaderboard-indices": Block("leaderboard.md", docs_record.leaderboard_indices),
     **_results_blocks(),

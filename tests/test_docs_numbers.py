@@ -228,3 +228,19 @@ def test_viewer_md_speed_error_is_the_viewers() -> None:
     with pytest.raises(InvalidParameterError) as raised:
         frame_samples(np.arange(4001) * 1e-3, speed=1e-7)
     assert f"afsmc: error: {raised.value}\n" in (DOCS / "viewer.md").read_text(encoding="utf-8")
+
+
+def test_results_md_ratios_below_one_are_in_its_table() -> None:
+    """results.md's "Ratios below 1 in the table above are real" speaks of IAE ratios its generated
+    realistic-loop table shows."""
+    import sys
+
+    sys.path.insert(0, str(ROOT))
+    try:
+        import docs_blocks
+    finally:
+        sys.path.remove(str(ROOT))
+    assert "Ratios below 1 in the table above are real" in _page("results.md")
+    rows = [line.split(" | ") for line in docs_blocks.page_block("realistic").splitlines() if line.count("|") == 6]
+    ratios = [float(x) for row in rows[2:] for x in row[2].split(", ")]
+    assert len(ratios) > 10 and min(ratios) < 1
