@@ -232,7 +232,7 @@ def test_viewer_md_speed_error_is_the_viewers() -> None:
 
 def test_results_md_ratios_below_one_are_in_its_table() -> None:
     """results.md's "Ratios below 1 in the table above are real" speaks of IAE ratios its generated
-    realistic-loop table shows."""
+    realistic-loop table shows, and "the noise costs chattering more than error" holds on every row."""
     import sys
 
     sys.path.insert(0, str(ROOT))
@@ -242,5 +242,25 @@ def test_results_md_ratios_below_one_are_in_its_table() -> None:
         sys.path.remove(str(ROOT))
     assert "Ratios below 1 in the table above are real" in _page("results.md")
     rows = [line.split(" | ") for line in docs_blocks.page_block("realistic").splitlines() if line.count("|") == 6]
-    ratios = [float(x) for row in rows[2:] for x in row[2].split(", ")]
-    assert len(ratios) > 10 and min(ratios) < 1
+    ratios = [[float(x) for x in row[2].split(", ")] for row in rows[2:]]
+    assert len(ratios) > 4 and min(map(min, ratios)) < 1
+    assert "The noise costs chattering more than error" in _page("results.md")
+    for row, iae in zip(rows[2:], ratios, strict=True):
+        assert max(float(x) for x in row[3].split(", ")) > max(iae), row
+
+
+def test_cross_page_claims_agree() -> None:
+    """What one page says of another's numbers: results.md's payload of byo_robot.md's Python example,
+    index.md's largest centroid and center-average outputs (fuzzy.md's generated table)."""
+    assert "afsmc.ModelMismatch(payload=1.0)" in _page("byo_robot.md")
+    assert "(the Python example of [byo_robot.md](byo_robot.md#9-in-python) adds 1 kg to panda)" in _page(
+        "results.md"
+    )
+    from afsmc.fuzzy.paper.systems import reaching_law
+
+    law, axis = reaching_law(), np.linspace(-1.0, 1.0, 41)
+    grid = np.array([(s, d) for s in axis for d in axis])
+    centroid = float(np.max(law.to_mamdani("centroid").evaluate(grid)))
+    average = float(np.max(law.evaluate(grid[:, 0], grid[:, 1])))
+    assert centroid == pytest.approx(8 / 9) and average == pytest.approx(1.0)
+    assert "(centroid ≤ 8/9 vs center-average 1)" in _page("index.md")
