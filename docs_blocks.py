@@ -335,6 +335,11 @@ def wild() -> str:
     return wild_set.markdown([wild_set.evaluate(entry, duration) for entry in wild_set.entries()])
 
 
+def robot_inertia() -> str:
+    """robot.md's inertia at q = 0: what its Python example prints, and the whole B(0)."""
+    return docs_reference.robot_inertia(_page_code("robot.md", "robot-inertia"))
+
+
 def options_table() -> str:
     """The options table: which option applies to which command, controller and design."""
     from afsmc.cli import build_parser
@@ -379,7 +384,7 @@ BLOCKS: dict[str, Block] = {
     "matrix": Block("byo_robot.md", matrix, slow=True),
     "campaign": Block("campaigns.md", campaign, slow=True),
     "wild": Block("byo_robot.md", wild, slow=True),
-    "robot-inertia": Block("robot.md", lambda: docs_reference.robot_inertia(_page_code("robot.md", "robot-inertia"))),
+    "robot-inertia": Block("robot.md", robot_inertia),
     "robot-magnitudes": Block("robot.md", docs_reference.robot_magnitudes),
     "defuzzifiers": Block("fuzzy.md", docs_reference.defuzzifiers),
     "explain-supervisor": Block("fuzzy.md", shown("afsmc fis explain supervisor --input 0.004 -0.002")),

@@ -53,8 +53,9 @@ RECORDINGS: dict[str, Recording] = {
     "bench-export": Recording(("benchmarks/export.py",)),
     "falsify-ur5": Recording(
         (
-            *("afsmc", "falsify", "--robot", "ur5", "--control-dt", "1e-3", "--dt", "1e-3", "--noise-q", "1e-5"),
-            *("--quantization", "9.587379924285257e-05", "--delay", "1", "--velocity", "observer"),
+            *("afsmc", "falsify", "--robot", "ur5", "--control-dt", "1e-3", "--dt", "1e-3"),
+            *("--noise-q", "1e-5", "--quantization", "9.587379924285257e-05", "--delay", "1"),
+            *("--velocity", "observer"),
             *("--runs", "200", "--out", "falsify-ur5"),
         )
     ),

@@ -95,7 +95,8 @@ def defuzzifiers() -> str:
     shown = [_value(v) for v in largest]
     shown[:2] = [f"**{shown[0]}**", f"**{shown[1]} (8/9)**" if abs(largest[1] - 8 / 9) < 1e-9 else shown[1]]
     rows.append(["largest over $[-1, 1]^2$", *shown])
-    table = "\n".join(markdown_table([r"$s_n = \dot s_n$", "center-average", "centroid", "bisector", "mom"], rows))
+    head = [r"$s_n = \dot s_n$", "center-average", "centroid", "bisector", "mom"]
+    table = "\n".join(markdown_table(head, rows))
     centroid, h = law.to_mamdani("centroid"), 1e-6
     slope = (centroid.evaluate_scalar(h, 0.0) - centroid.evaluate_scalar(-h, 0.0)) / (2 * h)
     paper = supervisor()

@@ -65,7 +65,8 @@ def test_robot_md_link_table_is_the_urdf() -> None:
     assert numbers("centre of mass, along the link from its joint [m]") == pytest.approx(com, abs=1e-12)
     assert numbers("$i_{zz}$ about the COM (URDF `izz`) [kg·m²]") == pytest.approx(izz, abs=1e-12)
     about_joint = [z + m * c**2 for z, m, c in zip(izz, mass, com, strict=True)]
-    assert numbers("$i_{zz}$ about the joint axis, $i_{zz} + m c^2$ [kg·m²]") == pytest.approx(about_joint, abs=1e-12)
+    about = numbers("$i_{zz}$ about the joint axis, $i_{zz} + m c^2$ [kg·m²]")
+    assert about == pytest.approx(about_joint, abs=1e-12)
     xx_yy = [f"{i.inertia[0, 0]:g}, {i.inertia[1, 1]:g}" for i in inertias]
     assert _table_row("robot.md", "$i_{xx}$, $i_{yy}$ (URDF) [kg·m²]") == xx_yy
     rods = [m * length**2 / 12 for m, length in zip(mass, lengths, strict=True)]
@@ -241,7 +242,8 @@ def test_results_md_ratios_below_one_are_in_its_table() -> None:
     finally:
         sys.path.remove(str(ROOT))
     assert "Ratios below 1 in the table above are real" in _page("results.md")
-    rows = [line.split(" | ") for line in docs_blocks.page_block("realistic").splitlines() if line.count("|") == 6]
+    lines = docs_blocks.page_block("realistic").splitlines()
+    rows = [line.split(" | ") for line in lines if line.count("|") == 6]
     ratios = [[float(x) for x in row[2].split(", ")] for row in rows[2:]]
     assert len(ratios) > 4 and min(map(min, ratios)) < 1
     assert "The noise costs chattering more than error" in _page("results.md")
@@ -264,3 +266,37 @@ def test_cross_page_claims_agree() -> None:
     average = float(np.max(law.evaluate(grid[:, 0], grid[:, 1])))
     assert centroid == pytest.approx(8 / 9) and average == pytest.approx(1.0)
     assert "(centroid ≤ 8/9 vs center-average 1)" in _page("index.md")
+
+
+def test_robot_md_visuals_are_the_urdfs() -> None:
+    """robot.md's visual row (cylinders of each link), base box and tool sphere are the bundled URDF's."""
+    import xml.etree.ElementTree as ET
+
+    import afsmc
+
+    root = ET.parse(afsmc.bundled_urdf()).getroot()
+    shapes = [
+        (visual.find("material").get("name"), next(iter(visual.find("geometry"))))  # type: ignore[union-attr]
+        for visual in root.iter("visual")
+    ]
+    cylinders = [
+        f"{colour} cylinder, r = {shape.get('radius')} m, {shape.get('length')} m"
+        for colour, shape in shapes
+        if shape.tag == "cylinder"
+    ]
+    assert _table_row("robot.md", "visual") == cylinders
+    (box,) = [shape.get("size", "").split() for _, shape in shapes if shape.tag == "box"]
+    (sphere,) = [(c, shape.get("radius")) for c, shape in shapes if shape.tag == "sphere"]
+    page = _page("robot.md")
+    assert f"a fixed grey box, {' × '.join(box)} m, below joint 1" in page
+    assert f"the tool is a {sphere[0]} sphere, r = {sphere[1]} m, without mass" in page
+
+
+def test_theory_md_paper_gains_are_the_presets() -> None:
+    """theory.md's K_r and K_f of the paper's two scenarios are the `paper` preset's."""
+    from afsmc.design.paper import get_scenario
+
+    tracking, pick = get_scenario("tracking").paper, get_scenario("pick-place").paper
+    page = _page("theory.md")
+    assert f"$K_r = {tracking.k_r:g}$ N·m (tracking) and ${pick.k_r:g}$ N·m (pick-and-place)" in page
+    assert f"$K_f = {tracking.k_f:g}$ N·m (tracking), ${pick.k_f:g}$ N·m (pick-and-place)" in page
