@@ -300,3 +300,21 @@ def test_theory_md_paper_gains_are_the_presets() -> None:
     page = _page("theory.md")
     assert f"$K_r = {tracking.k_r:g}$ N·m (tracking) and ${pick.k_r:g}$ N·m (pick-and-place)" in page
     assert f"$K_f = {tracking.k_f:g}$ N·m (tracking), ${pick.k_f:g}$ N·m (pick-and-place)" in page
+
+
+def test_campaigns_md_tuning_defaults_are_the_configs(tmp_path: Path) -> None:
+    """campaigns.md's [tuning] defaults and a diverging trial's score are what a config without them
+    gets."""
+    from afsmc.experiments.campaign import load_config
+    from afsmc.experiments.campaign.tuning import PENALTY
+
+    (tmp_path / "t.toml").write_text("[campaign]\nsamples = 2\n\n[tuning]\n", encoding="utf-8")
+    tuning = load_config(tmp_path / "t.toml").tuning
+    assert tuning is not None
+    page = _page("campaigns.md")
+    assert f"the controller tuned (default `{tuning.controller}`)" in page
+    assert f"number of trials (default {tuning.trials}; `--trials`)" in page
+    assert f"$w$ (default {tuning.chattering_weight:.0e})".replace("e-0", "e-") in page
+    assert f"M (default {tuning.worst_case_samples}: the base scenario)" in page
+    assert "`<name>-<controller>-preset.toml`" in page and tuning.preset == "t-afsmc-preset.toml"
+    assert f"A diverging trial scores $10^{{{round(np.log10(PENALTY))}}}$" in page and PENALTY == 1e12
