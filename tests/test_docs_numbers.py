@@ -318,3 +318,17 @@ def test_campaigns_md_tuning_defaults_are_the_configs(tmp_path: Path) -> None:
     assert f"M (default {tuning.worst_case_samples}: the base scenario)" in page
     assert "`<name>-<controller>-preset.toml`" in page and tuning.preset == "t-afsmc-preset.toml"
     assert f"A diverging trial scores $10^{{{round(np.log10(PENALTY))}}}$" in page and PENALTY == 1e12
+
+
+def test_viewer_md_design_rules_are_the_viewers_constants() -> None:
+    """viewer.md's framing and playback limits are the constants the viewer uses."""
+    from afsmc.cli.viewer import MAX_HOLD
+    from afsmc.visualization.framing import FILL, MAX_FRAMED, SPATIAL_VIEW
+    from afsmc.visualization.playback import FPS, MAX_FRAMES
+
+    page = _page("viewer.md")
+    assert f"(up to {MAX_FRAMED} evenly spaced ones," in page
+    assert "({:g}° from −y toward +x, {:g}° up)".format(*SPATIAL_VIEW) in page
+    assert f"lies in the middle {FILL:.0%} of the frame".replace("%", " %") in page
+    assert f"more than {MAX_FRAMES} frames ({MAX_FRAMES / FPS / 60:g} minutes at {FPS} frames per" in page
+    assert f"`--hold` outside 0 to {MAX_HOLD:g} s" in page and f"at most {MAX_HOLD:g} s" in page
