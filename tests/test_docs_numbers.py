@@ -332,3 +332,18 @@ def test_viewer_md_design_rules_are_the_viewers_constants() -> None:
     assert f"lies in the middle {FILL:.0%} of the frame".replace("%", " %") in page
     assert f"more than {MAX_FRAMES} frames ({MAX_FRAMES / FPS / 60:g} minutes at {FPS} frames per" in page
     assert f"`--hold` outside 0 to {MAX_HOLD:g} s" in page and f"at most {MAX_HOLD:g} s" in page
+
+
+def test_verification_md_defaults_are_the_sets_and_the_searchs() -> None:
+    """verification.md's default uncertainty set (payload share, masses) and the falsifier's share of
+    random points are the code's."""
+    from afsmc.model.uncertainty_set import UncertaintySet
+    from afsmc.verification.trials import RANDOM_SHARE
+
+    default = UncertaintySet()
+    low, high = default.mass_scale
+    page = _page("verification.md")
+    assert default.payload_share == (0.0, pytest.approx(0.1)) and low == pytest.approx(2 - high)
+    assert f"a payload up to {default.payload_share[1]:.0%} of the arm's moving mass".replace("%", " %") in page
+    assert f"link masses within ±{high - 1:.0%}".replace("%", " %") in page
+    assert f"then {RANDOM_SHARE:.0%} on random points".replace("%", " %") in page
