@@ -344,6 +344,8 @@ def test_verification_md_defaults_are_the_sets_and_the_searchs() -> None:
     low, high = default.mass_scale
     page = _page("verification.md")
     assert default.payload_share == (0.0, pytest.approx(0.1)) and low == pytest.approx(2 - high)
-    assert f"a payload up to {default.payload_share[1]:.0%} of the arm's moving mass".replace("%", " %") in page
-    assert f"link masses within ±{high - 1:.0%}".replace("%", " %") in page
-    assert f"then {RANDOM_SHARE:.0%} on random points".replace("%", " %") in page
+    share, spread, random = (
+        f"{x:.0%}".replace("%", " %") for x in (default.payload_share[1], high - 1, RANDOM_SHARE)
+    )
+    assert f"a payload up to {share} of the arm's moving mass, link masses within ±{spread}" in page
+    assert f"then {random} on random points" in page
