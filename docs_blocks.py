@@ -13,6 +13,8 @@ the findings again from the table the page shows, so that neither a change of be
 sentence can leave a stale number. What depends on the machine or takes minutes (benchmarks, the
 held-out plants, the leaderboard) is a recording made by its command (docs_record.py); its blocks
 show it with its date, commit and load, and compute every number their sentences quote from it.
+A number a page writes by hand, outside the blocks, is compared with the code by
+tests/test_docs_numbers.py.
 """
 
 from __future__ import annotations
