@@ -349,3 +349,18 @@ def test_verification_md_defaults_are_the_sets_and_the_searchs() -> None:
     )
     assert f"a payload up to {share} of the arm's moving mass, link masses within ±{spread}" in page
     assert f"then {random} on random points" in page
+
+
+def test_cli_md_matrix_times_are_the_matrixs() -> None:
+    """cli.md's `afsmc matrix` duration (the CLI's default) and the time after which the error is
+    measured are robot_matrix's."""
+    import argparse
+
+    from afsmc.cli import build_parser
+    from afsmc.experiments.robot_matrix import DURATION, SETTLE
+
+    commands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    assert commands.choices["matrix"].get_default("duration") == DURATION
+    page = _page("cli.md")
+    assert f"`--duration` {DURATION:g} s, which must exceed the {SETTLE:g} s after which the error" in page
+    assert f"the largest $|e|$ after {SETTLE:g} s" in page
