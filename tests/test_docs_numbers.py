@@ -364,3 +364,27 @@ def test_cli_md_matrix_times_are_the_matrixs() -> None:
     page = _page("cli.md")
     assert f"`--duration` {DURATION:g} s, which must exceed the {SETTLE:g} s after which the error" in page
     assert f"the largest $|e|$ after {SETTLE:g} s" in page
+
+
+def test_cli_md_option_defaults_resolved_in_the_library() -> None:
+    """The defaults cli.md's option tables state that the library resolves (not argparse): the
+    bandwidth, the grasp of pick-place-grasp, panda's controlled joints, the scenarios' durations,
+    the physics step."""
+    import inspect
+
+    from afsmc import run_scenario
+    from afsmc.design.paper import get_scenario
+    from afsmc.design.targets import DEFAULT_BANDWIDTH
+
+    page = (DOCS / "cli.md").read_text(encoding="utf-8")
+    grasp = get_scenario("pick-place-grasp").grasp
+    assert grasp is not None and get_scenario("pick-place").grasp is None
+    assert f"| `--bandwidth W` | {DEFAULT_BANDWIDTH:g}, lowered where" in page
+    assert f"| the scenario's ({grasp.share:g} for `pick-place-grasp`, none otherwise) |" in page
+    assert f"at {grasp.pick:g} s and puts it down at {grasp.place:g} s" in page
+    assert f"(panda: its {load_robot('panda').nv} arm joints)" in page
+    tracking, pick = (get_scenario(name).duration for name in ("tracking", "pick-place"))
+    assert f"| `--duration T` | the scenario's ({tracking:g} or {pick:g}) |" in page
+    assert f"t)$, {tracking:g} s, starts on the trajectory)" in page and f"t)))$, {pick:g} s, starts at" in page
+    step = inspect.signature(run_scenario).parameters["dt"].default
+    assert f"| `--dt DT` | `{step:.0e}`".replace("e-0", "e-") in page
