@@ -385,6 +385,7 @@ def test_cli_md_option_defaults_resolved_in_the_library() -> None:
     assert f"(panda: its {load_robot('panda').nv} arm joints)" in page
     tracking, pick = (get_scenario(name).duration for name in ("tracking", "pick-place"))
     assert f"| `--duration T` | the scenario's ({tracking:g} or {pick:g}) |" in page
-    assert f"t)$, {tracking:g} s, starts on the trajectory)" in page and f"t)))$, {pick:g} s, starts at" in page
+    assert f"t)$, {tracking:g} s, starts on the trajectory)" in page
+    assert f"t)))$, {pick:g} s, starts at" in page
     step = inspect.signature(run_scenario).parameters["dt"].default
     assert f"| `--dt DT` | `{step:.0e}`".replace("e-0", "e-") in page
