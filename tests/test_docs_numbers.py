@@ -389,3 +389,20 @@ def test_cli_md_option_defaults_resolved_in_the_library() -> None:
     assert f"t)))$, {pick:g} s, starts at" in page
     step = inspect.signature(run_scenario).parameters["dt"].default
     assert f"| `--dt DT` | `{step:.0e}`".replace("e-0", "e-") in page
+
+
+def test_simulation_md_typical_boards_are_the_models() -> None:
+    """simulation.md's three typical boards are afsmc.model.digital_loop's."""
+    import math
+
+    from afsmc.model.digital_loop import ESTIMATED_VELOCITY, OBSERVED_VELOCITY, TYPICAL
+
+    bits = math.log2(2 * math.pi / TYPICAL.quantization)
+    assert bits == pytest.approx(round(bits)) and TYPICAL.delay == 1 and TYPICAL.velocity == "measured"
+    claim = (
+        f"`TYPICAL` (σ_q {TYPICAL.noise_q:.0e} rad, a read $\\dot q$ with σ {TYPICAL.noise_dq:.0e} rad/s, "
+        f"a {round(bits)}-bit encoder, one-sample delay)"
+    ).replace("e-0", "e-")
+    assert claim in _page("simulation.md")
+    for loop, velocity in ((ESTIMATED_VELOCITY, "difference"), (OBSERVED_VELOCITY, "observer")):
+        assert loop.velocity == velocity and loop.noise_q == TYPICAL.noise_q and loop.delay == TYPICAL.delay
