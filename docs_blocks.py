@@ -13,6 +13,8 @@ the findings again from the table the page shows, so that neither a change of be
 sentence can leave a stale number. What depends on the machine or takes minutes (benchmarks, the
 held-out plants, the leaderboard) is a recording made by its command (docs_record.py); its blocks
 show it with its date, commit and load, and compute every number their sentences quote from it.
+A number a page writes by hand, outside the blocks, is compared with the code by
+tests/test_docs_numbers.py.
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ from typing import Any
 
 import docs_bench
 import docs_record
+import docs_reference
 import docs_results
 from afsmc.core.markdown import span
 
@@ -71,14 +74,15 @@ def _in_scratch() -> Iterator[Path]:
             os.chdir(here)
 
 
-def afsmc(*argv: str) -> str:
-    """What ``afsmc ARGV`` prints on standard output (run in this process, progress off)."""
+def afsmc(*argv: str, errors: bool = False) -> str:
+    """What ``afsmc ARGV`` prints on standard output (and after it, with ``errors``, on standard
+    error), run in this process, progress off."""
     from afsmc.cli import main
 
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         main(list(argv))
-    return out.getvalue().rstrip("\n")
+    return (out.getvalue() + (err.getvalue() if errors else "")).rstrip("\n")
 
 
 def console(command: str, text: str, fence: str = "console") -> str:
@@ -114,6 +118,28 @@ def design(robot: str, tail: int) -> Callable[[], str]:
         return console(command, excerpt(afsmc(*command.split()[1:]), 4, tail))
 
     return produce
+
+
+def shown(command: str, errors: bool = False) -> Callable[[], str]:
+    """``$ command`` and what it prints, run in the repository (its paths are the repository's)."""
+
+    def produce() -> str:
+        here = Path.cwd()
+        os.chdir(ROOT)
+        try:
+            return console(command, afsmc(*command.split()[1:], errors=errors), "text")
+        finally:
+            os.chdir(here)
+
+    return produce
+
+
+def design_failure() -> str:
+    """verification.md's failed certificate: the lines `design` prints from its verdict on."""
+    command = "afsmc design --robot ur5 --control-dt 1e-3 --noise-q 1e-3 --noise-dq 0.1 --delay 1"
+    lines = afsmc(*command.split()[1:]).splitlines()
+    verdict = next(i for i, line in enumerate(lines) if line.startswith("certificate:"))
+    return console(command, "\n".join(["...", *lines[verdict:]]), "text")
 
 
 def robots() -> str:
@@ -312,46 +338,9 @@ def wild() -> str:
     return wild_set.markdown([wild_set.evaluate(entry, duration) for entry in wild_set.entries()])
 
 
-def robot_magnitudes() -> str:
-    """robot.md's magnitudes of the planar arm: g(0), the relay's speed step, SMC on a lighter arm."""
-    import numpy as np
-
-    from afsmc import ModelMismatch, run_scenario
-    from afsmc.design.normalization import inverse_inertias, spectral_loop_gain
-    from afsmc.design.paper import get_scenario
-    from afsmc.design.sizing import design
-    from afsmc.model.robot import RobotModel
-    from afsmc.model.trajectories import sample
-
-    robot, home = RobotModel.planar_arm(), np.zeros(3)
-    scenario = get_scenario("tracking")
-    paper, period = scenario.paper, 1e-4
-    step = paper.k_r * np.diag(np.linalg.inv(robot.mass_matrix(home))) * period
-    gravity = robot.gravity_torque(home)
-    lighter = robot.perturbed(ModelMismatch(mass_scale=0.1))
-    plan = design(robot, scenario, control_dt=period)
-    postures = [*sample(plan.trajectory, np.linspace(0.0, scenario.duration, 201))[0], plan.start]
-    loop = [
-        spectral_loop_gain(
-            inverse_inertias(r, postures), plan.gains.kd, paper.k_f, plan.surface_scale, period
-        )
-        for r in (robot, lighter)
-    ]
-    short = scenario.with_changes(duration=1.0)
-    error = [float(np.abs(run_scenario(short, "smc", robot=r).e[:, 2]).max()) for r in (robot, lighter)]
-    gains = [k / gravity[0] for k in (*paper.kf_range, paper.k_r)]
-    return (
-        f"Here $g(0) = ({', '.join(f'{x:.0f}' for x in gravity)})$ N·m, and the paper's gains are "
-        f"{span(gains, '.2g')} times $g_1(0)$. At the {1 / period:g} Hz step SMC's relay ($K_r$ = "
-        f"{paper.k_r:g} N·m) changes the joint speeds by {', '.join(f'{x:.2g}' for x in step)} rad/s per "
-        "period at $q = 0$. Measured on the tracking task (1 s): SMC's largest $|e_3|$ is "
-        f"{error[0]:.2g} rad on this arm and {error[1]:.2g} rad with every link mass and inertia scaled by "
-        "0.1 (`robot.perturbed(afsmc.ModelMismatch(mass_scale=0.1))` passed as `robot=` to "
-        "`run_scenario`). With the tracking design's $S$ (sized for gains up to $K_{high}$ = "
-        f"{max(plan.kf_high):g} N·m), FSMC's sampled loop at $K_f$ = {paper.k_f:g} N·m has the gain "
-        f"{loop[0]:.2g} on this arm and {loop[1]:.2g} on the lighter one (the spectral radius of $M$ "
-        "over the motion: [decisions.md](decisions.md#normalization-of-the-fuzzy-inputs-and-the-loop-gain))."
-    )
+def robot_inertia() -> str:
+    """robot.md's inertia at q = 0: what its Python example prints, and the whole B(0)."""
+    return docs_reference.robot_inertia(_page_code("robot.md", "robot-inertia"))
 
 
 def options_table() -> str:
@@ -390,6 +379,7 @@ BLOCKS: dict[str, Block] = {
     "run-ur5": Block("cli.md", run_ur5),
     "compare-json": Block("cli.md", compare_json),
     "design-ur5": Block("cli.md", design("ur5", 3)),
+    "design-failure": Block("verification.md", design_failure),
     "robots": Block("byo_robot.md", robots),
     "design-panda": Block("byo_robot.md", design("panda", 1)),
     "compare-ur5": Block("byo_robot.md", compare_ur5),
@@ -397,7 +387,13 @@ BLOCKS: dict[str, Block] = {
     "matrix": Block("byo_robot.md", matrix, slow=True),
     "campaign": Block("campaigns.md", campaign, slow=True),
     "wild": Block("byo_robot.md", wild, slow=True),
-    "robot-magnitudes": Block("robot.md", robot_magnitudes),
+    "robot-inertia": Block("robot.md", robot_inertia),
+    "robot-magnitudes": Block("robot.md", docs_reference.robot_magnitudes),
+    "defuzzifiers": Block("fuzzy.md", docs_reference.defuzzifiers),
+    "explain-supervisor": Block("fuzzy.md", shown("afsmc fis explain supervisor --input 0.004 -0.002")),
+    "explain-gap": Block(
+        "fuzzy.md", shown("afsmc fis explain tests/data/layouts/gap_service.fis --input 5 2", errors=True)
+    ),
     "frontier-plants": Block("decisions.md", docs_record.frontier_plants),
     "bench-plants": Block("simulation.md", docs_bench.plant_speed),
     "bench-fuzzy": Block("fuzzy.md", docs_bench.fuzzy_speed),
@@ -406,6 +402,7 @@ BLOCKS: dict[str, Block] = {
     "bench-rivals": Block("performance.md", docs_bench.rivals_speed),
     "bench-campaign": Block("performance.md", docs_bench.campaign_speed),
     "bench-cli": Block("performance.md", docs_bench.cli_speed),
+    "falsify-ur5": Block("verification.md", lambda: docs_record.verbatim("falsify-ur5")),
     "leaderboard-run": Block("leaderboard.md", docs_record.leaderboard_run),
     "leaderboard-indices": Block("leaderboard.md", docs_record.leaderboard_indices),
     **_results_blocks(),

@@ -55,6 +55,14 @@ RECORDINGS: dict[str, Recording] = {
     "bench-rivals": Recording(("benchmarks/rivals.py",)),
     "bench-campaign": Recording(("benchmarks/campaign.py",)),
     "bench-cli": Recording(("benchmarks/cli.py",)),
+    "falsify-ur5": Recording(
+        (
+            *("afsmc", "falsify", "--robot", "ur5", "--control-dt", "1e-3", "--dt", "1e-3"),
+            *("--noise-q", "1e-5", "--quantization", "9.587379924285257e-05", "--delay", "1"),
+            *("--velocity", "observer"),
+            *("--runs", "200", "--out", "falsify-ur5"),
+        )
+    ),
     "leaderboard": Recording(
         ("afsmc", "leaderboard", "--out", "leaderboard"),
         output="leaderboard/leaderboard.md",

@@ -238,8 +238,8 @@ class RobotModel:
         return self.mass_matrices(np.asarray(q, dtype=float)[None, :])[0]
 
     def mass_matrices(self, q: np.ndarray) -> np.ndarray:
-        """B(q) at each configuration of ``q`` [configuration, joint], indexed [configuration, i, j]
-        [kg·m^2]: CRBA fills the upper triangle, mirrored below in one pass over the stack."""
+        """B(q) at each configuration (a row of ``q``) [kg·m^2], indexed (configuration, i, j): CRBA
+        fills the upper triangle, mirrored below in one pass over the stack."""
         upper = np.empty((len(q), self.nv, self.nv))
         for k, x in enumerate(q):
             upper[k] = pin.crba(self.model, self.data, x)
@@ -260,8 +260,8 @@ class RobotModel:
         return pin.rnea(self.model, self.data, q, v, a)
 
     def inverse_dynamics_along(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
-        """:meth:`inverse_dynamics` at each row of (q, v, a) [state, joint], in one call where
-        Pinocchio has ``rneaInParallel`` (its results are ``pin.rnea``'s bits) [N·m]."""
+        """:meth:`inverse_dynamics` at each row (a state) of q, v and a [N·m], in one call where
+        Pinocchio has ``rneaInParallel`` (its results are ``pin.rnea``'s bits)."""
         q, v, a = (np.ascontiguousarray(x, dtype=float) for x in (q, v, a))
         tau = np.empty((len(q), self.nv))
         if not hasattr(pin, "rneaInParallel"):
