@@ -13,7 +13,8 @@ the uncertainty set"); all but the noise are worst cases over the set:
 - ``transient``: what remains at the settling time of the start's error and the reaching;
 - ``model``: what the layer model leaves out (its own lag through the coupled B_p, the
   fuzzy law's slope in ṡ, Δ taken at the state instead of the motion, ΔB ë), each through
-  ‖g‖₁ and bounded with the bound itself (a fixed point);
+  ‖g‖₁ and bounded with the bound itself (a fixed point); the sampled loop's model has Δ's
+  first-order change with the state in it, so only the second-order rest stays here;
 - ``noise``: k σ_e of :mod:`afsmc.design.noise_error`, statistical (99.7 % over the run).
 
 A controller without a bound (its sliding condition or its reaching fails) gets none, with the
@@ -22,6 +23,7 @@ reason.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -31,6 +33,7 @@ from afsmc.core.types import Vector
 from afsmc.design.layer_model import SETTLE_FRACTION, LayerModel, torque_corners
 from afsmc.design.noise_error import noise_sigma, run_quantile
 from afsmc.design.sizing import Design
+from afsmc.design.state_slopes import curvature
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
 from afsmc.model.uncertainty import SHAPE_SINES, SHAPE_STEPS, paper_disturbance_shapes
@@ -95,6 +98,8 @@ class SetDynamics:
         self.knots = times
         self.q, self.dq, self.ddq = sample(plan.trajectory, times)
         self.configurations = [*self.q, plan.start]
+        #: The sampled loop's worst error per layer slope and state feedback (each run once).
+        self.loops: dict[tuple[bytes, bool], Callable[[int], Vector]] = {}
 
     @cached_property
     def plants(self) -> list[RobotModel]:
@@ -160,8 +165,23 @@ class SetDynamics:
                 dv = np.column_stack([(error(q, v + eps * e, a) - base) / eps for e in np.eye(n)])
                 position = np.maximum(position, np.abs(dq))
                 velocity = np.maximum(velocity, np.abs(dv))
-        viscous = self.plan.uncertainty_set.friction_scale[1] * self.layer.basis.viscous
-        return position, velocity + np.diag(viscous)
+        return position, velocity + np.diag(self.viscous_slope)
+
+    @cached_property
+    def curvature(self) -> np.ndarray:
+        """H: the largest |∂²Δ_j/∂x_a∂x_b| over the inertial corners and the motion, x = (q, q̇),
+        [joint, 2·joint, 2·joint] (:func:`afsmc.design.state_slopes.curvature`)."""
+        corners = list(
+            dict.fromkeys(
+                (c.mass_scale, c.inertia_scale, c.payload) for c in self.plan.uncertainty_set.corners()
+            )
+        )
+        return curvature(self.plan.robot, self.plan.trajectory, self.knots, corners)
+
+    @cached_property
+    def viscous_slope(self) -> Vector:
+        """The largest ∂(viscous friction)/∂q̇ per joint over the set [N·m·s/rad]."""
+        return np.asarray(self.plan.uncertainty_set.friction_scale[1] * self.layer.basis.viscous, dtype=float)
 
     @cached_property
     def noise(self) -> tuple[Vector, float]:

@@ -4,13 +4,16 @@ Around the desired motion each plant of the set gives, per control period (matri
 model and B_p of the plant at q_d(t), Δ the uncertainty torque of
 :mod:`afsmc.design.torque_set`):
 
-.. math:: \\ddot e = B_p^{-1}\\big[\\Delta - u_r - \\hat B K_d^{-1}(K_p \\dot{\\hat e} + K_i \\hat e)\\big],
+.. math:: \\ddot e = B_p^{-1}\\big[\\Delta - J_q e - J_{\\dot q} \\dot e - u_r
+          - \\hat B K_d^{-1}(K_p \\dot{\\hat e} + K_i \\hat e)\\big],
           \\qquad u_r = \\mathrm{diag}(K/S)\\,\\hat s
 
 with ê, ê̇ the controller's errors (the true ones, or the observer's: the observer's estimation
 error ε follows the change of the unmodelled acceleration d = −ë − K_d⁻¹(K_p ê̇ + K_i ê) − B̂⁻¹u_r,
 :func:`afsmc.model.observer.error_dynamics`). That keeps, beside the layer's equilibrium
-s* = (S/K) Δ, its own lag through the coupled B_p, the inertia error's feedback, the delay and
+s* = (S/K) Δ, its own lag through the coupled B_p, the inertia error's feedback, Δ's first-order
+change with the state (J = ∂Δ/∂(q, q̇) of the corner along the motion, signed, without the
+viscous friction's: :mod:`afsmc.design.state_slopes`), the delay and
 the observer's lag on the torque it predicts with the model's inertia: what matters when the
 layer is soft (a large S, at a slow control rate or with a noisy sensor).
 
@@ -28,6 +31,7 @@ import numpy as np
 from afsmc.core.types import Vector
 from afsmc.design.layer_model import sliding_extremes
 from afsmc.design.sizing import Design
+from afsmc.design.state_slopes import state_slopes
 from afsmc.design.torque_set import TorqueBasis, torque_basis
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.observer import error_dynamics, observer_matrices
@@ -49,10 +53,11 @@ class LoopModel:
         plan: The design.
         slope: K/S per joint [N·m per unit of s].
         settle: Time after which the error is bounded [s].
+        state: Whether Δ's first-order change with the state (J) is in the loop.
     """
 
-    def __init__(self, plan: Design, slope: Vector, settle: float) -> None:
-        self.plan, self.slope = plan, np.asarray(slope, dtype=float)
+    def __init__(self, plan: Design, slope: Vector, settle: float, state: bool = True) -> None:
+        self.plan, self.slope, self.state = plan, np.asarray(slope, dtype=float), state
         self.period = plan.control_dt
         count = round(plan.scenario.duration / self.period) + 1
         self.times: Vector = np.arange(count, dtype=float) * self.period
@@ -91,26 +96,42 @@ class LoopModel:
         torque = np.array([t for t, _ in inputs])  # [corner, lane, sample, joint]
         model, model_inverse = self._inertias([robot])
         _, inverse = self._inertias([robot.perturbed(_mismatch(case)) for case in plants])
+        knots, (low, high, w) = self._knots()
+        slopes = state_slopes(robot, self.plan.trajectory, knots)
+        jacobians = np.array([slopes.of(*case) for case in plants])[:, :, None]  # [corner, knot, 1, i, j]
+        jacobians *= float(self.state)
         corners, lanes, count, n = torque.shape
         step = LoopStep(self.plan, self.slope)
         state = step.zero((corners, lanes, n))
         out = np.empty((corners, lanes, count, n))
         for k in range(count):
             out[:, :, k] = state.e
+            jacobian = (1.0 - w[k]) * jacobians[:, low[k]] + w[k] * jacobians[:, high[k]]
             step.advance(
-                state, torque[:, :, k], model[0, k], model_inverse[0, k], inverse[:, k, None], k == 0
+                state,
+                torque[:, :, k],
+                model[0, k],
+                model_inverse[0, k],
+                inverse[:, k, None],
+                k == 0,
+                jacobian,
             )
         return [dict(zip(names, out[c], strict=True)) for c in range(corners)]
+
+    def _knots(self) -> tuple[Vector, tuple[np.ndarray, np.ndarray, Vector]]:
+        """The :data:`INERTIA_KNOTS` times of the motion [s], and each sample's knots below and
+        above it with the weight of the one above."""
+        knots = np.linspace(0.0, self.times[-1], min(self.times.size, INERTIA_KNOTS))
+        index = np.interp(self.times, knots, np.arange(knots.size))
+        low = np.floor(index).astype(int)
+        return knots, (low, np.minimum(low + 1, knots.size - 1), index - low)
 
     def _inertias(self, robots: list[RobotModel]) -> tuple[np.ndarray, np.ndarray]:
         """B and B⁻¹ of each robot at every sample, [robot, sample, i, j], interpolated between
         :data:`INERTIA_KNOTS` samples of the motion."""
-        knots = np.linspace(0.0, self.times[-1], min(self.times.size, INERTIA_KNOTS))
+        knots, (low, high, weight) = self._knots()
         q = sample(self.plan.trajectory, knots)[0]
-        index = np.interp(self.times, knots, np.arange(knots.size))
-        low = np.floor(index).astype(int)
-        high = np.minimum(low + 1, knots.size - 1)
-        w = (index - low)[:, None, None]
+        w = weight[:, None, None]
         inertia, inverse = [], []
         for robot in robots:
             b = np.array([robot.mass_matrix(x) for x in q])
@@ -251,9 +272,11 @@ class LoopStep:
         model_inverse: np.ndarray,
         inverse: np.ndarray,
         first: bool = False,
+        jacobian: np.ndarray | None = None,
     ) -> None:
         """One period in place: measure (the observer's estimate, predicted over the delay), control,
-        and the plant of inverse inertia ``inverse`` under ``torque``."""
+        and the plant of inverse inertia ``inverse`` under ``torque`` (less ``jacobian`` times the
+        error and its rate, [..., joint, 2·joint], when given)."""
         gains, h = self.plan.gains, self.period
         e_hat, v_hat = x.e, x.v
         if self.transition is not None:  # the state handed over was predicted d periods ago
@@ -269,6 +292,10 @@ class LoopStep:
             u = x.queue.pop(0)
         feedback = (gains.kp * v_hat + gains.ki * e_hat) / gains.kd
         force = torque - u - feedback @ model.T
+        if jacobian is not None:
+            n = self.n
+            force = force - np.einsum("...ij,...j->...i", jacobian[..., :n], x.e)
+            force = force - np.einsum("...ij,...j->...i", jacobian[..., n:], x.v)
         acceleration = np.einsum("...ij,...j->...i", inverse, force)
         if self.transition is not None:
             d = -acceleration - feedback - u @ model_inverse.T

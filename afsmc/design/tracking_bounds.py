@@ -93,19 +93,34 @@ def _noise(dyn: SetDynamics) -> tuple[Vector, float]:
 
 
 def _model_terms(
-    dyn: SetDynamics, ratio: Vector, bound: Vector, motion: tuple[Vector, Vector], slope: float, looped: bool
+    dyn: SetDynamics,
+    ratio: Vector,
+    bound: Vector,
+    motion: tuple[Vector, Vector],
+    slope: float,
+    looped: bool,
+    box: tuple[Vector, Vector] | None,
 ) -> Vector:
     """What the layer's model leaves out, through ‖g‖₁, with |e| ≤ ``bound`` and |ė|, |ë| within
-    ``motion`` [rad, rad/s, rad/s²] (module docstring of :mod:`afsmc.design.error_bounds`); the
-    loop's lag and the inertia error's feedback only when the model is not the sampled loop's
-    (``looped``), which has them."""
+    ``motion`` [rad, rad/s, rad/s²] (module docstring of :mod:`afsmc.design.error_bounds`).
+
+    The loop's lag and the inertia error's feedback only when the model is not the sampled
+    loop's (``looped``), which has them. Δ's change with the state: all of it (the largest
+    |∂Δ/∂q|, |∂Δ/∂q̇| times |e|, |ė|) unless the loop has its first order in it (``box`` given):
+    then the second-order rest, ½ Σ H_jab |δ_a| |δ_b| ≤ ½ (H δ̄)_ja |δ_a| for δ = (e, ė) within
+    the box δ̄ (:mod:`afsmc.design.state_slopes`), and the viscous friction's slope.
+    """
     plan, gains = dyn.plan, dyn.plan.gains
     l1 = surface_to_error_gain(gains.kp, gains.ki, gains.kd)
     rate, acceleration = motion
     plant, error = dyn.inertia
     swing = dyn.uncertain_swing
-    position, velocity = dyn.slopes
-    terms = l1 * ratio * (position @ bound + velocity @ rate)
+    if box is None:
+        position, velocity = dyn.slopes
+        terms = l1 * ratio * (position @ bound + velocity @ rate)
+    else:
+        change = 0.5 * dyn.curvature @ np.concatenate(box)  # [joint, 2·joint]: J's change within the box
+        terms = l1 * ratio * (change @ np.concatenate([bound, rate]) + dyn.viscous_slope * rate)
     fuzzy = slope * plan.surface_scale / plan.rate_scale * ratio
     terms += fuzzy * (l1 * (swing + dyn.disturbance_rate) + dyn.jump / gains.kd)
     if not looped:
@@ -115,8 +130,11 @@ def _model_terms(
     return np.asarray(terms, dtype=float)
 
 
-def _layer_error(dyn: SetDynamics, middle: Vector, high: Vector) -> tuple[Callable[[int], Vector], bool, str]:
-    """The worst layer error (or its derivatives) of a layer S/K of ``middle``; whether it is the
+def _layer_error(
+    dyn: SetDynamics, middle: Vector, high: Vector, state: bool = True
+) -> tuple[Callable[[int], Vector], bool, str]:
+    """The worst layer error (or its derivatives) of a layer S/K of ``middle`` (the sampled loop's
+    with Δ's first-order change with the state in it when ``state``); whether it is the
     sampled loop's model (for runs of at most :data:`LOOP_STEPS` control periods that read their
     velocity or observe it) or the quasi-static one of
     :class:`~afsmc.design.layer_model.LayerModel`; and why there is none (the sampled loop is
@@ -139,8 +157,11 @@ def _layer_error(dyn: SetDynamics, middle: Vector, high: Vector) -> tuple[Callab
                     f"{radius:.5g} per period): {why}"
                 )
                 return (lambda order: np.full(plan.robot.nv, np.inf)), True, reason
-        loop = LoopModel(plan, 1.0 / middle, SETTLE_FRACTION * plan.scenario.duration)
-        return loop.worst_error, True, ""
+        key = (np.asarray(middle, dtype=float).tobytes(), state)
+        if key not in dyn.loops:
+            loop = LoopModel(plan, 1.0 / middle, SETTLE_FRACTION * plan.scenario.duration, state)
+            dyn.loops[key] = loop.worst_error
+        return dyn.loops[key], True, ""
     model = dyn.layer
 
     def worst(order: int) -> Vector:
@@ -158,6 +179,59 @@ def fixed_point(base: Vector, remainder: Callable[[Vector], Vector]) -> Vector |
     if float(np.max(np.abs(np.linalg.eigvals(slope)))) >= FIXED_POINT_LIMIT:
         return int(np.argmax(slope.sum(axis=1)))
     return np.asarray(np.linalg.solve(np.eye(n) - slope, base + offset), dtype=float)
+
+
+class _ModelRest:
+    """The bound with what the layer's model leaves out (:func:`_model_terms`), as a fixed point."""
+
+    def __init__(self, dyn: SetDynamics, ratio: Vector, slope: float, noise: Vector, looped: bool) -> None:
+        self.dyn, self.ratio, self.slope, self.noise, self.looped = dyn, ratio, slope, noise, looped
+        self.terms: dict[str, Vector] = {}
+        self.derivatives: list[Vector] = []
+
+    def motion(self, bound: Vector) -> tuple[Vector, Vector]:
+        """|ė|, |ë| within the bound: the predicted ones, and the rest moving as fast as they do."""
+        layer = self.terms["layer"]
+        rest = np.maximum(bound - layer - self.noise, 0.0) / np.maximum(layer, 1e-300)
+        return self.derivatives[0] * (1.0 + rest), self.derivatives[1] * (1.0 + rest)
+
+    def _rest(self, bound: Vector, box: tuple[Vector, Vector] | None) -> Vector:
+        motion = self.motion(bound)
+        return _model_terms(self.dyn, self.ratio, bound, motion, self.slope, self.looped, box)
+
+    def bound(
+        self, worst: Callable[[int], Vector], others: dict[str, Vector], state: bool
+    ) -> tuple[Vector | int, dict[str, Vector]]:
+        """The bound and its terms (all but ``model``) for the layer error ``worst`` (the sampled
+        loop's with J in it when ``state``); the joint whose row of the slope is the largest when
+        there is none.
+
+        With J in the loop the second-order rest is affine only within a box of (|e|, |ė|): the
+        box grows from :data:`SUPERVISOR_SLACK` times the bound without that rest until the bound
+        stays within it (then the error stays in the box, so the rest within its slope there), at
+        most :data:`PASSES` times.
+        """
+        self.terms = {"layer": worst(0), **others}
+        self.derivatives = [worst(1), worst(2)]
+        base = sum(self.terms.values()) + self.noise
+        if not state:
+            return fixed_point(base, lambda b: self._rest(b, None)), self.terms
+        zero = (0.0 * base, 0.0 * base)
+        bound = fixed_point(base, lambda b: self._rest(b, zero))
+        for _ in range(PASSES):
+            if isinstance(bound, int):
+                return bound, self.terms
+            box = (SUPERVISOR_SLACK * bound, SUPERVISOR_SLACK * self.motion(bound)[0])
+            bound = fixed_point(base, lambda b, box=box: self._rest(b, box))  # type: ignore[misc]
+            if (
+                not isinstance(bound, int)
+                and np.all(bound <= box[0])
+                and np.all(self.motion(bound)[0] <= box[1])
+            ):
+                return bound, self.terms
+        if isinstance(bound, int):
+            return bound, self.terms
+        return int(np.argmax(bound / base)), self.terms
 
 
 def _lag(dyn: SetDynamics, ratio: Vector) -> Vector:
@@ -211,23 +285,16 @@ def layer_bound(
     worst, looped, unstable = _layer_error(dyn, middle, high)
     if unstable:
         return replace(failed, reason=unstable), np.full(plan.robot.nv, np.inf)
-    terms = {
-        "layer": worst(0),
+    others = {
         "gain": 0.5 * layer * (1.0 / low - 1.0 / high) * dyn.gain_swing if adaptive else 0.0 * low,
         "sampling": dyn.layer.worst_sampling_error(),
         "lag": _lag(dyn, layer / low),
         "transient": transient,
     }
-    base = sum(terms.values()) + noise
-    derivatives = [worst(1), worst(2)]
-    layer_error = np.maximum(terms["layer"], 1e-300)
-
-    def motion(bound: Vector) -> tuple[Vector, Vector]:
-        """|ė|, |ë| within the bound: the predicted ones, and the rest moving as fast as they do."""
-        rest = np.maximum(bound - terms["layer"] - noise, 0.0) / layer_error
-        return derivatives[0] * (1.0 + rest), derivatives[1] * (1.0 + rest)
-
-    bound = fixed_point(base, lambda b: _model_terms(dyn, layer / low, b, motion(b), slope, looped))
+    model = _ModelRest(dyn, layer / low, slope, noise, looped)
+    bound, terms = model.bound(worst, others, looped)
+    if isinstance(bound, int) and looped:  # no box holds the second-order rest: the loop without J
+        bound, terms = model.bound(_layer_error(dyn, middle, high, False)[0], others, False)
     if isinstance(bound, int):
         joint = plan.robot.joint_names[bound]
         reason = (
@@ -236,9 +303,9 @@ def layer_bound(
             "--velocity observer, a faster control rate or a lower bandwidth narrow it"
         )
         return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
-    terms["model"] = bound - base
+    terms["model"] = bound - (sum(terms.values()) + noise)
     settle = SETTLE_FRACTION * plan.scenario.duration
-    return ErrorBound(name, terms, noise, k, settle, gain_range=(low, high)), motion(bound)[0]
+    return ErrorBound(name, terms, noise, k, settle, gain_range=(low, high)), model.motion(bound)[0]
 
 
 def smooth_bound(dyn: SetDynamics, name: str, layer: Vector, gain: Vector, fuzzy: bool) -> ErrorBound:

@@ -250,6 +250,12 @@ class RobotModel:
         """Torques B(q)a + C(q, q̇)q̇ + g(q) by RNEA [N·m] (a new array, as Pinocchio returns)."""
         return pin.rnea(self.model, self.data, q, v, a)
 
+    def inverse_dynamics_slopes(self, q: Vector, v: Vector, a: Vector) -> tuple[Vector, Vector]:
+        """(∂τ/∂q, ∂τ/∂q̇) of the inverse dynamics, analytic (Pinocchio's RNEA derivatives)
+        [N·m/rad, N·m·s/rad]."""
+        dq, dv, _ = pin.computeRNEADerivatives(self.model, self.data, q, v, a)
+        return np.array(dq), np.array(dv)
+
     def forward_dynamics(self, q: Vector, v: Vector, tau: Vector) -> Vector:
         """Accelerations q̈ = B⁻¹(τ − C q̇ − g) by ABA [rad/s^2] (a new array)."""
         return pin.aba(self.model, self.data, q, v, tau)
