@@ -1,6 +1,10 @@
-"""Terms of the error bound over the set: the disturbance through |g| by its shape, the start's reaching."""
+"""Terms of the error bound over the set: the disturbance through |g| by its shape, the start's reaching,
+Δ's change with the state in the sampled loop and its rest."""
 
 from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 
@@ -8,7 +12,15 @@ from afsmc.design.bounds import surface_to_error_gain
 from afsmc.design.certificate import certify
 from afsmc.design.error_bounds import ErrorBound, SetDynamics
 from afsmc.design.layer_model import CausalFilter
+from afsmc.design.loop_model import LoopModel
+from afsmc.design.state_slopes import state_slopes
+from afsmc.experiments.campaign.settings import ExecutionSettings
+from afsmc.model.mismatch import ModelMismatch
+from afsmc.model.robot import RobotModel
+from afsmc.model.trajectories import sample
 from afsmc.model.uncertainty import PaperDisturbance
+from afsmc.verification.falsifier import falsify, plan_search
+from afsmc.verification.report import broken_runs
 from afsmc.verification.runs import FalsifySetup, late_error, nominal_design, simulate_trial
 from afsmc.verification.trials import Trial
 
@@ -53,3 +65,83 @@ def test_a_start_off_the_motion_stays_within_the_bound_its_reaching_term_allows(
         error = late_error(simulate_trial(setup, trial), setup.settle_time, len(setup.bound))
         assert np.all(error <= np.asarray(setup.bound)), (error, setup.bound)
         assert np.any(error > bound.total - bound.terms["transient"])
+
+
+def test_the_state_slopes_leave_a_rest_within_their_taylor_allowance_and_a_flipped_sign_would_not() -> None:
+    """Planar pick-and-place at the set's inertial corners, states up to 0.6 rad and 1.8 rad/s off the
+    motion: Δ(x) − Δ(x_d) + J δ stays within (½ H δ̄ + ⅙ T δ̄ δ̄)|δ| (the model term's rest for the
+    loop with J in it); with J's sign flipped the rest is many times that allowance."""
+    setup, _ = _setup("pick-place", 3.0)
+    plan = nominal_design(setup)
+    robot, n = plan.robot, plan.robot.nv
+    second, third = SetDynamics(plan).curvature
+    knots = np.linspace(0.0, plan.scenario.duration, 9)  # among SetDynamics' 41 knots
+    slopes = state_slopes(robot, plan.trajectory, knots)
+    q, v, a = sample(plan.trajectory, knots)
+    rng = np.random.default_rng(0)
+    within, flipped = 0.0, 0.0
+    for case in dict.fromkeys(
+        (c.mass_scale, c.inertia_scale, c.payload) for c in plan.uncertainty_set.corners()
+    ):
+        plant = robot.perturbed(ModelMismatch(case[0], case[2], inertia_scale=case[1]))
+        jacobian = slopes.of(*case)
+
+        def delta(x: np.ndarray, y: np.ndarray, z: np.ndarray, plant: RobotModel = plant) -> np.ndarray:
+            return plant.inverse_dynamics(x, y, z) - robot.inverse_dynamics(x, y, z)
+
+        for scale in (0.05, 0.3, 0.6):
+            box = np.r_[np.full(n, scale), np.full(n, 3.0 * scale)]
+            allowance = 0.5 * second @ box + third @ box @ box / 6.0
+            for k in range(knots.size):
+                for d in rng.uniform(-1.0, 1.0, (10, 2 * n)) * box:
+                    change = delta(q[k] - d[:n], v[k] - d[n:], a[k]) - delta(q[k], v[k], a[k])
+                    allowed = allowance @ np.abs(d)
+                    within = max(within, float(np.max(np.abs(change + jacobian[k] @ d) / allowed)))
+                    flipped = max(flipped, float(np.max(np.abs(change - jacobian[k] @ d) / allowed)))
+    assert within <= 1.0 < 5.0 < flipped, (within, flipped)
+
+
+REALISTIC = {"noise_q": 1e-5, "quantization": 9.587379924285257e-05, "delay": 1, "velocity": "observer"}
+
+
+def _realistic(controller: str, duration: float) -> FalsifySetup:
+    """Planar tracking on the realistic loop (1 kHz, noisy 16-bit encoder, one-sample delay, observer)
+    with ``controller``'s bound."""
+    draft = FalsifySetup(
+        {"base": "tracking", "duration": duration}, "planar_3dof", None, 1e-3, 1e-3, "euler", REALISTIC,
+        controller, (), 0.0,
+    )  # fmt: skip
+    bound = certify(nominal_design(draft), controller, only=True).bounds[controller]
+    assert bound.bounded, bound.reason
+    return replace(draft, bound=tuple(bound.total), settle_time=bound.settle_time)
+
+
+def test_the_loop_with_the_state_in_it_predicts_a_plant_of_the_set_and_without_it_does_not() -> None:
+    """FSMC (a fixed gain), planar tracking, realistic loop, no disturbance nor noise: at three inertial
+    corners the sampled loop's model with J in it gives each joint's late max |e| of the simulated
+    plant within 5 %; without J it is more than 5 % off on some joint (J's sign and place matter)."""
+    setup = _realistic("fsmc", 2.0)
+    plan = nominal_design(setup)
+    with_state = LoopModel(plan, plan.k_f / plan.surface_scale, setup.settle_time)
+    without = LoopModel(plan, plan.k_f / plan.surface_scale, setup.settle_time, state=False)
+    heaviest = plan.uncertainty_set.payload[1]
+    off = []
+    for mass, payload in ((1.1, heaviest), (0.9, 0.0), (1.1, 0.0)):
+        trial = Trial(0, "corner", mass, 1.0, payload, 1.0, 0.0, 0.0, 0.0, 0, 1, 0.0)
+        simulated = late_error(simulate_trial(setup, trial), setup.settle_time, len(setup.bound))
+        for model in (with_state, without):
+            r = model.responses[mass, 1.0, payload]
+            predicted = np.max(np.abs(r["inertia"] + r["friction"])[model.late], axis=0)
+            off.append(float(np.max(np.abs(predicted / simulated - 1.0))))
+    assert max(off[0::2]) <= 0.05 < max(off[1::2]), off
+
+
+def test_the_realistic_loop_whose_model_has_the_state_in_it_is_not_broken_by_a_small_search(
+    tmp_path: Path,
+) -> None:
+    """AFSMC, planar tracking, realistic loop: the bound from the loop with J in it and the rest of
+    Taylor's expansion holds on the set's corners, random points and the optimizer's proposals."""
+    setup = _realistic("afsmc", 1.0)
+    search = plan_search(setup, 8)
+    outcome = falsify(search, tmp_path, execution=ExecutionSettings(workers=1, batch_size=2), progress=None)
+    assert len(outcome.table) == 8 and broken_runs(outcome.table) == [], outcome.table["worst_ratio"]

@@ -168,9 +168,9 @@ class SetDynamics:
         return position, velocity + np.diag(self.viscous_slope)
 
     @cached_property
-    def curvature(self) -> np.ndarray:
-        """H: the largest |∂²Δ_j/∂x_a∂x_b| over the inertial corners and the motion, x = (q, q̇),
-        [joint, 2·joint, 2·joint] (:func:`afsmc.design.state_slopes.curvature`)."""
+    def curvature(self) -> tuple[np.ndarray, np.ndarray]:
+        """(H, T): the largest |∂²Δ| and |∂³Δ| over the inertial corners and the motion, with
+        respect to x = (q, q̇) (:func:`afsmc.design.state_slopes.curvature`)."""
         corners = list(
             dict.fromkeys(
                 (c.mass_scale, c.inertia_scale, c.payload) for c in self.plan.uncertainty_set.corners()
@@ -182,6 +182,13 @@ class SetDynamics:
     def viscous_slope(self) -> Vector:
         """The largest ∂(viscous friction)/∂q̇ per joint over the set [N·m·s/rad]."""
         return np.asarray(self.plan.uncertainty_set.friction_scale[1] * self.layer.basis.viscous, dtype=float)
+
+    @cached_property
+    def viscous_spread(self) -> Vector:
+        """How far ∂(viscous friction)/∂q̇ of the set's plants is from the one at the middle of its
+        friction scales (the sampled loop's, :mod:`afsmc.design.loop_model`) [N·m·s/rad]."""
+        low, high = self.plan.uncertainty_set.friction_scale
+        return np.asarray(0.5 * (high - low) * self.layer.basis.viscous, dtype=float)
 
     @cached_property
     def noise(self) -> tuple[Vector, float]:

@@ -12,8 +12,9 @@ with ê, ê̇ the controller's errors (the true ones, or the observer's: the obs
 error ε follows the change of the unmodelled acceleration d = −ë − K_d⁻¹(K_p ê̇ + K_i ê) − B̂⁻¹u_r,
 :func:`afsmc.model.observer.error_dynamics`). That keeps, beside the layer's equilibrium
 s* = (S/K) Δ, its own lag through the coupled B_p, the inertia error's feedback, Δ's first-order
-change with the state (J = ∂Δ/∂(q, q̇) of the corner along the motion, signed, without the
-viscous friction's: :mod:`afsmc.design.state_slopes`), the delay and
+change with the state (J = ∂Δ/∂(q, q̇) of the corner along the motion, signed, the viscous
+friction's at the middle of the set's friction scales: :mod:`afsmc.design.state_slopes`), the
+delay and
 the observer's lag on the torque it predicts with the model's inertia: what matters when the
 layer is soft (a large S, at a slow control rate or with a noisy sensor).
 
@@ -96,10 +97,8 @@ class LoopModel:
         torque = np.array([t for t, _ in inputs])  # [corner, lane, sample, joint]
         model, model_inverse = self._inertias([robot])
         _, inverse = self._inertias([robot.perturbed(_mismatch(case)) for case in plants])
-        knots, (low, high, w) = self._knots()
-        slopes = state_slopes(robot, self.plan.trajectory, knots)
-        jacobians = np.array([slopes.of(*case) for case in plants])[:, :, None]  # [corner, knot, 1, i, j]
-        jacobians *= float(self.state)
+        _, (low, high, w) = self._knots()
+        jacobians = self._jacobians(plants)
         corners, lanes, count, n = torque.shape
         step = LoopStep(self.plan, self.slope)
         state = step.zero((corners, lanes, n))
@@ -117,6 +116,17 @@ class LoopModel:
                 jacobian,
             )
         return [dict(zip(names, out[c], strict=True)) for c in range(corners)]
+
+    def _jacobians(self, plants: list[tuple[float, float, float]]) -> np.ndarray:
+        """J of each inertial corner at the knots, [corner, knot, 1, joint, 2·joint] (zero without
+        the state's feedback): its inertia error's, and the viscous friction's at the middle of the
+        set's friction scales."""
+        n, knots = self.plan.robot.nv, self._knots()[0]
+        slopes = state_slopes(self.plan.robot, self.plan.trajectory, knots)
+        jacobians = np.array([slopes.of(*case) for case in plants])[:, :, None]
+        low, high = self.plan.uncertainty_set.friction_scale
+        jacobians[..., n:] += np.diag(0.5 * (low + high) * self.basis.viscous)
+        return jacobians * float(self.state)
 
     def _knots(self) -> tuple[Vector, tuple[np.ndarray, np.ndarray, Vector]]:
         """The :data:`INERTIA_KNOTS` times of the motion [s], and each sample's knots below and

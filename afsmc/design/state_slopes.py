@@ -2,11 +2,13 @@
 
 Δ at the state x = (q, q̇) = x_d − (e, ė) differs from Δ along the motion by
 
-.. math:: \\Delta(x) - \\Delta(x_d) = -J(t)\\,(e, \\dot e) + R, \\qquad
-          |R_j| \\le \\tfrac12 \\textstyle\\sum_{a,b} H_{jab}\\,|\\delta_a|\\,|\\delta_b|
+.. math:: \\Delta(x) - \\Delta(x_d) = -J(t)\\,\\delta + R, \\qquad
+          |R_j| \\le \\textstyle\\sum_a \\big(\\tfrac12 \\sum_b H_{jab}\\bar\\delta_b
+          + \\tfrac16 \\sum_{b,c} T_{jabc}\\bar\\delta_b\\bar\\delta_c\\big)|\\delta_a|
 
-with J = (∂Δ/∂q, ∂Δ/∂q̇) the signed Jacobian at the motion and H the largest |∂²Δ_j/∂x_a∂x_b|
-over the set's corners and the motion. The inverse dynamics is linear in the set's inertial
+for δ = (e, ė) within a box δ̄, with J = (∂Δ/∂q, ∂Δ/∂q̇) the signed Jacobian at the motion and
+H, T the largest |∂²Δ| and |∂³Δ| over the set's corners and the motion (Taylor's remainder,
+the fourth order left out). The inverse dynamics is linear in the set's inertial
 factors (:mod:`afsmc.design.torque_set`), so J and H of a plant are the same combination of
 three parts: the model's own inverse dynamics, its rotational inertias' share and a 1 kg
 payload's. The loop's model (:mod:`afsmc.design.loop_model`) takes J in; the bound keeps R.
@@ -14,6 +16,7 @@ payload's. The loop's model (:mod:`afsmc.design.loop_model`) takes J in; the bou
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,6 +28,8 @@ from afsmc.model.trajectories import Trajectory, sample
 
 #: Step of the central differences of the analytic Jacobian that give H [rad, rad/s].
 CURVATURE_STEP = 1e-5
+#: Step of the central differences of H that give T [rad, rad/s].
+TORSION_STEP = 1e-3
 
 
 @dataclass(frozen=True)
@@ -67,28 +72,48 @@ def state_slopes(robot: RobotModel, trajectory: Trajectory, knots: Vector) -> St
     return StateSlopes(np.asarray(knots, dtype=float), _parts(_robots(robot), states))
 
 
+States = list[tuple[Vector, Vector, Vector]]
+
+
+def _differentiated(
+    robot: RobotModel, value: Callable[[States], np.ndarray], step: float
+) -> Callable[[States], np.ndarray]:
+    """∂/∂x of ``value`` (of states (q, q̇, q̈_d)) by central differences of ``step`` along each
+    entry of x = (q, q̇), as a new last axis."""
+    n = robot.nv
+
+    def derivative(states: States) -> np.ndarray:
+        columns = []
+        for b in range(2 * n):
+            shift = np.eye(n)[b % n] * step
+            if b < n:
+                up = [(robot.integrate(q, shift), v, a) for q, v, a in states]
+                down = [(robot.integrate(q, -shift), v, a) for q, v, a in states]
+            else:
+                up = [(q, v + shift, a) for q, v, a in states]
+                down = [(q, v - shift, a) for q, v, a in states]
+            columns.append((value(up) - value(down)) / (2.0 * step))
+        return np.stack(columns, axis=-1)
+
+    return derivative
+
+
 def curvature(
     robot: RobotModel, trajectory: Trajectory, knots: Vector, corners: list[tuple[float, float, float]]
-) -> np.ndarray:
-    """H: max over the inertial ``corners`` (mass scale, inertia scale, payload) and the ``knots``
-    of |∂²Δ_j/∂x_a∂x_b|, x = (q, q̇), [joint, 2·joint, 2·joint] (central differences of the
-    analytic J)."""
-    n, h, robots = robot.nv, CURVATURE_STEP, _robots(robot)
-    q, v, a = sample(trajectory, knots)
-    columns = []
-    for b in range(2 * n):
-        shift = np.eye(n)[b % n] * h
-        if b < n:
-            up = [(robot.integrate(x, shift), y, z) for x, y, z in zip(q, v, a, strict=True)]
-            down = [(robot.integrate(x, -shift), y, z) for x, y, z in zip(q, v, a, strict=True)]
-        else:
-            up = [(x, y + shift, z) for x, y, z in zip(q, v, a, strict=True)]
-            down = [(x, y - shift, z) for x, y, z in zip(q, v, a, strict=True)]
-        columns.append((_parts(robots, up) - _parts(robots, down)) / (2.0 * h))
-    second = np.stack(columns, axis=-1)  # [part, knot, joint, a, b]
-    worst = np.zeros((n, 2 * n, 2 * n))
-    for mass, inertia, payload in corners:
-        weights = (mass - 1.0, mass * (inertia - 1.0), payload)
-        combined = np.abs(np.tensordot(weights, second, axes=1))
-        worst = np.maximum(worst, np.max(combined, axis=0))
-    return worst
+) -> tuple[np.ndarray, np.ndarray]:
+    """(H, T): max over the inertial ``corners`` (mass scale, inertia scale, payload) and the
+    ``knots`` of |∂²Δ_j/∂x_a∂x_b| and |∂³Δ_j/∂x_a∂x_b∂x_c|, x = (q, q̇), [joint, 2·joint, ...]
+    (central differences of the analytic J: of :data:`CURVATURE_STEP`, then of
+    :data:`TORSION_STEP`)."""
+    robots = _robots(robot)
+    second = _differentiated(robot, lambda states: _parts(robots, states), CURVATURE_STEP)
+    third = _differentiated(robot, second, TORSION_STEP)
+    states = list(zip(*sample(trajectory, knots), strict=True))
+    out = []
+    for derivative in (second(states), third(states)):  # [part, knot, joint, a, b(, c)]
+        worst = np.zeros(derivative.shape[2:])
+        for mass, inertia, payload in corners:
+            weights = (mass - 1.0, mass * (inertia - 1.0), payload)
+            worst = np.maximum(worst, np.max(np.abs(np.tensordot(weights, derivative, axes=1)), axis=0))
+        out.append(worst)
+    return out[0], out[1]

@@ -107,8 +107,8 @@ def _model_terms(
     The loop's lag and the inertia error's feedback only when the model is not the sampled
     loop's (``looped``), which has them. Δ's change with the state: all of it (the largest
     |∂Δ/∂q|, |∂Δ/∂q̇| times |e|, |ė|) unless the loop has its first order in it (``box`` given):
-    then the second-order rest, ½ Σ H_jab |δ_a| |δ_b| ≤ ½ (H δ̄)_ja |δ_a| for δ = (e, ė) within
-    the box δ̄ (:mod:`afsmc.design.state_slopes`), and the viscous friction's slope.
+    then the rest, (½ H δ̄ + ⅙ T δ̄ δ̄)_ja |δ_a| for δ = (e, ė) within the box δ̄
+    (:mod:`afsmc.design.state_slopes`), and the viscous friction's spread about the loop's.
     """
     plan, gains = dyn.plan, dyn.plan.gains
     l1 = surface_to_error_gain(gains.kp, gains.ki, gains.kd)
@@ -119,8 +119,10 @@ def _model_terms(
         position, velocity = dyn.slopes
         terms = l1 * ratio * (position @ bound + velocity @ rate)
     else:
-        change = 0.5 * dyn.curvature @ np.concatenate(box)  # [joint, 2·joint]: J's change within the box
-        terms = l1 * ratio * (change @ np.concatenate([bound, rate]) + dyn.viscous_slope * rate)
+        second, third = dyn.curvature
+        edge = np.concatenate(box)
+        change = 0.5 * second @ edge + third @ edge @ edge / 6.0  # [joint, 2·joint]: J's change in the box
+        terms = l1 * ratio * (change @ np.concatenate([bound, rate]) + dyn.viscous_spread * rate)
     fuzzy = slope * plan.surface_scale / plan.rate_scale * ratio
     terms += fuzzy * (l1 * (swing + dyn.disturbance_rate) + dyn.jump / gains.kd)
     if not looped:
