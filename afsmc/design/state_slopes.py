@@ -9,7 +9,7 @@
 for δ = (e, ė) within a box δ̄, with J = (∂Δ/∂q, ∂Δ/∂q̇) the signed Jacobian at the motion and
 H, T the largest |∂²Δ| and |∂³Δ| over the set's corners and the motion (Taylor's remainder,
 the fourth order left out). The inverse dynamics is linear in the set's inertial
-factors (:mod:`afsmc.design.torque_set`), so J and H of a plant are the same combination of
+factors (:mod:`afsmc.design.torque_set`), so J, H and T of a plant are the same combination of
 three parts: the model's own inverse dynamics, its rotational inertias' share and a 1 kg
 payload's. The loop's model (:mod:`afsmc.design.loop_model`) takes J in; the bound keeps R.
 """
