@@ -16,7 +16,6 @@ payload's. The loop's model (:mod:`afsmc.design.loop_model`) takes J in; the bou
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,7 +27,7 @@ from afsmc.model.trajectories import Trajectory, sample
 
 #: Step of the central differences of the analytic Jacobian that give H [rad, rad/s].
 CURVATURE_STEP = 1e-5
-#: Step of the central differences of H that give T [rad, rad/s].
+#: Step of the forward differences of H that give T [rad, rad/s].
 TORSION_STEP = 1e-3
 
 
@@ -75,27 +74,13 @@ def state_slopes(robot: RobotModel, trajectory: Trajectory, knots: Vector) -> St
 States = list[tuple[Vector, Vector, Vector]]
 
 
-def _differentiated(
-    robot: RobotModel, value: Callable[[States], np.ndarray], step: float
-) -> Callable[[States], np.ndarray]:
-    """∂/∂x of ``value`` (of states (q, q̇, q̈_d)) by central differences of ``step`` along each
-    entry of x = (q, q̇), as a new last axis."""
+def _shifted(robot: RobotModel, states: States, b: int, step: float) -> States:
+    """``states`` (q, q̇, q̈_d) moved by ``step`` along entry b of x = (q, q̇)."""
     n = robot.nv
-
-    def derivative(states: States) -> np.ndarray:
-        columns = []
-        for b in range(2 * n):
-            shift = np.eye(n)[b % n] * step
-            if b < n:
-                up = [(robot.integrate(q, shift), v, a) for q, v, a in states]
-                down = [(robot.integrate(q, -shift), v, a) for q, v, a in states]
-            else:
-                up = [(q, v + shift, a) for q, v, a in states]
-                down = [(q, v - shift, a) for q, v, a in states]
-            columns.append((value(up) - value(down)) / (2.0 * step))
-        return np.stack(columns, axis=-1)
-
-    return derivative
+    shift = np.eye(n)[b % n] * step
+    if b < n:
+        return [(robot.integrate(q, shift), v, a) for q, v, a in states]
+    return [(q, v + shift, a) for q, v, a in states]
 
 
 def curvature(
@@ -103,14 +88,23 @@ def curvature(
 ) -> tuple[np.ndarray, np.ndarray]:
     """(H, T): max over the inertial ``corners`` (mass scale, inertia scale, payload) and the
     ``knots`` of |∂²Δ_j/∂x_a∂x_b| and |∂³Δ_j/∂x_a∂x_b∂x_c|, x = (q, q̇), [joint, 2·joint, ...]
-    (central differences of the analytic J: of :data:`CURVATURE_STEP`, then of
-    :data:`TORSION_STEP`)."""
-    robots = _robots(robot)
-    second = _differentiated(robot, lambda states: _parts(robots, states), CURVATURE_STEP)
-    third = _differentiated(robot, second, TORSION_STEP)
+    (central differences of :data:`CURVATURE_STEP` of the analytic J, then forward ones of
+    :data:`TORSION_STEP` of H)."""
+    robots, h, size = _robots(robot), CURVATURE_STEP, 2 * robot.nv
+
+    def second(states: States) -> np.ndarray:
+        """[part, knot, joint, a, b]."""
+        columns = [
+            _parts(robots, _shifted(robot, states, b, h)) - _parts(robots, _shifted(robot, states, b, -h))
+            for b in range(size)
+        ]
+        return np.stack(columns, axis=-1) / (2.0 * h)
+
     states = list(zip(*sample(trajectory, knots), strict=True))
+    at_motion = second(states)
+    moved = [second(_shifted(robot, states, c, TORSION_STEP)) - at_motion for c in range(size)]
     out = []
-    for derivative in (second(states), third(states)):  # [part, knot, joint, a, b(, c)]
+    for derivative in (at_motion, np.stack(moved, axis=-1) / TORSION_STEP):
         worst = np.zeros(derivative.shape[2:])
         for mass, inertia, payload in corners:
             weights = (mass - 1.0, mass * (inertia - 1.0), payload)
