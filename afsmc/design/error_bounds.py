@@ -23,7 +23,6 @@ reason.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -98,8 +97,8 @@ class SetDynamics:
         self.knots = times
         self.q, self.dq, self.ddq = sample(plan.trajectory, times)
         self.configurations = [*self.q, plan.start]
-        #: The sampled loop's worst error per layer slope and state feedback (each run once).
-        self.loops: dict[tuple[bytes, bool], Callable[[int], Vector]] = {}
+        #: The sampled loop's worst |e|, |ė|, |ë| per layer slope and state feedback (each run once).
+        self.loops: dict[tuple[bytes, bool], list[Vector]] = {}
 
     @cached_property
     def plants(self) -> list[RobotModel]:

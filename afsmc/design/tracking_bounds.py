@@ -160,10 +160,10 @@ def _layer_error(
                 )
                 return (lambda order: np.full(plan.robot.nv, np.inf)), True, reason
         key = (np.asarray(middle, dtype=float).tobytes(), state)
-        if key not in dyn.loops:
+        if key not in dyn.loops:  # its worst |e|, |ė|, |ë| (the model's responses are large: not kept)
             loop = LoopModel(plan, 1.0 / middle, SETTLE_FRACTION * plan.scenario.duration, state)
-            dyn.loops[key] = loop.worst_error
-        return dyn.loops[key], True, ""
+            dyn.loops[key] = [loop.worst_error(order) for order in range(3)]
+        return dyn.loops[key].__getitem__, True, ""
     model = dyn.layer
 
     def worst(order: int) -> Vector:
