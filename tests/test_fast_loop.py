@@ -13,6 +13,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from numba_blocked import BLOCK_NUMBA
 
 from afsmc import (
     ComputedTorque,
@@ -311,22 +312,15 @@ def test_the_loop_reads_the_control_kernels_signals_where_they_are() -> None:
     assert positions == (law.X_Q, law.X_DQ, law.X_COMMAND, law.X_S, law.X_GAIN, law.X_UR)
 
 
-NUMBA_BLOCKED = """
-import sys
-
-
-class Block:
-    def find_spec(self, name, path=None, target=None):
-        if name == "numba" or name.startswith("numba."):
-            raise ImportError("numba blocked")
-
-
-sys.meta_path.insert(0, Block())
+NUMBA_BLOCKED = (
+    BLOCK_NUMBA
+    + """
 import afsmc
 
 result = afsmc.run_scenario("tracking", "afsmc", duration=0.02)
 print(result.info["engine"], result.info["engine_fallback"], sep="|")
 """
+)
 
 
 def test_without_numba_the_run_falls_back_to_the_reference_and_says_why() -> None:

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from numba_blocked import BLOCK_NUMBA
 
 from afsmc import SimulationResult, compute_metrics
 from afsmc.analysis import metrics
@@ -80,14 +81,6 @@ def test_as_rows_is_the_transposed_concatenation() -> None:
 NUMBA_BLOCKED = """
 import json, sys
 
-
-class Block:
-    def find_spec(self, name, path=None, target=None):
-        if name == "numba" or name.startswith("numba."):
-            raise ImportError("numba blocked")
-
-
-sys.meta_path.insert(0, Block())
 sys.path.insert(0, {tests!r})
 from test_sums import random_result
 
@@ -99,7 +92,7 @@ print(json.dumps(compute_metrics(random_result(20001, 3)).to_dict()))
 
 def test_without_numba_compute_metrics_gives_the_same_indices() -> None:
     """A broken install without numba computes the indices with numpy: the compiled pass's values to 1e-12."""
-    script = NUMBA_BLOCKED.format(tests=str(Path(__file__).parent))
+    script = BLOCK_NUMBA + NUMBA_BLOCKED.format(tests=str(Path(__file__).parent))
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
     fallback, compiled = json.loads(done.stdout), compute_metrics(random_result(20001, 3)).to_dict()
     assert fallback.keys() == compiled.keys()
