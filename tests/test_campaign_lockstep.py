@@ -134,8 +134,7 @@ def test_a_rows_metrics_are_those_of_compute_metrics() -> None:
     scenario, robot, options = build_run(plan.setup, spec)
     result = run_scenario(scenario, spec.controller, robot, **options)
     row, metrics = result_row(spec, result), compute_metrics(result)
-    for name in ("iae", "itae", "ise", "chattering"):  # numpy's sums: compute_metrics' to rounding
-        assert row[name] == pytest.approx(float(np.sum(getattr(metrics, name))), rel=1e-12)
-    assert row["chattering_2"] == pytest.approx(float(metrics.chattering[1]), rel=1e-12)
-    assert row["iae_3"] == pytest.approx(float(metrics.iae[2]), rel=1e-12)
+    for name in ("iae", "itae", "ise", "chattering"):  # the same compiled pass: to the bit
+        assert row[name] == float(np.sum(getattr(metrics, name)))
+    assert row["chattering_2"] == float(metrics.chattering[1]) and row["iae_3"] == float(metrics.iae[2])
     assert row["max_abs_error"] == float(np.max(metrics.max_abs_error))

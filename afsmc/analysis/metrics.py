@@ -203,17 +203,14 @@ def compute_metrics(
         return Metrics(**{f.name: _kept(result, f.name) for f in fields(Metrics)})  # type: ignore[arg-type]
     cutoff = positive_float("cutoff", cutoff)
     t = result.t
+    totals = signal_totals(result, sample_time)
     try:
-        totals = sums.signal_sums(t, result.e, result.tau, result.u_r, _stride(result, sample_time))
         rows = sums.as_rows(result.tau, result.u_r)
-    except ImportError:  # no numba (a broken install, which the simulator also allows): numpy's sums
-        totals, rows = (
-            _numpy_sums(result, sample_time),
-            np.concatenate([_rows(result.tau), _rows(result.u_r)]),
-        )
+    except ImportError:  # no numba (a broken install, which the simulator also allows): numpy's rows
+        rows = np.concatenate([_rows(result.tau), _rows(result.u_r)])
     torque = result.tau.shape[1]  # both spectra at once: one kernel for τ and u_r
     fractions = _high_fraction(rows, result, cutoff)
-    duration = result.duration if t.size > 1 else math.inf  # one sample: no variation
+    duration = variation_time(result)
     return Metrics(
         iae=totals[sums.IAE],
         itae=totals[sums.ITAE],
@@ -228,6 +225,21 @@ def compute_metrics(
         reaching_high_frequency_fraction=fractions[torque:],
         energy=totals[sums.ENERGY],
     )
+
+
+def signal_totals(result: SimulationResult, sample_time: float = SAMPLE_TIME) -> Vector:
+    """Every sum of the time-domain indices, one row each (the rows of :mod:`afsmc.analysis.sums`)
+    per joint, in one compiled pass over the log (numpy's functions where numba cannot be imported).
+    """
+    try:
+        return sums.signal_sums(result.t, result.e, result.tau, result.u_r, _stride(result, sample_time))
+    except ImportError:  # no numba (a broken install, which the simulator also allows)
+        return _numpy_sums(result, sample_time)
+
+
+def variation_time(result: SimulationResult) -> float:
+    """What a total variation is divided by for a rate [s]: the run's duration (∞ for one sample)."""
+    return result.duration if result.t.size > 1 else math.inf
 
 
 def _numpy_sums(result: SimulationResult, sample_time: float) -> Vector:

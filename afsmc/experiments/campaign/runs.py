@@ -16,7 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from afsmc.analysis.metrics import iae, ise, itae, total_variation_rate
+from afsmc.analysis import sums
+from afsmc.analysis.metrics import signal_totals, variation_time
 from afsmc.design.scenario import Scenario
 from afsmc.design.sizing import Design
 from afsmc.experiments.campaign.loop_table import loop_from_table
@@ -195,19 +196,24 @@ def run_one(setup: RunSetup, spec: RunSpec, engine: Engine = "fast") -> dict[str
 def result_row(spec: RunSpec, result: SimulationResult) -> dict[str, Any]:
     """The row of a simulated run (its wall time left out): status, end time and metrics.
 
-    The metrics are those of :func:`~afsmc.analysis.metrics.compute_metrics`, by its own
-    functions; the indices the row does not keep (the spectra) are not computed.
+    The metrics are those of :func:`~afsmc.analysis.metrics.compute_metrics`, from the same
+    compiled pass; the indices the row does not keep (the spectra) are not computed.
     """
     row: dict[str, Any] = {"run": spec.run, "sample": spec.sample, "controller": spec.controller}
     row.update(dict(spec.values))
     row.update(status=result.status, message=result.message, t_end=float(result.t[-1]))
-    indices = {"iae": iae, "itae": itae, "ise": ise, "chattering": total_variation_rate}
-    for name, index in indices.items():
-        per_joint = index(result)
+    totals = signal_totals(result)
+    indices = {
+        "iae": totals[sums.IAE],
+        "itae": totals[sums.ITAE],
+        "ise": totals[sums.ISE],
+        "chattering": totals[sums.VARIATION] / variation_time(result),
+    }
+    for name, per_joint in indices.items():
         row[name] = float(np.sum(per_joint))
         if name in PER_JOINT:
             row.update({f"{name}_{j + 1}": float(x) for j, x in enumerate(per_joint)})
-    row["max_abs_error"] = float(np.max(np.abs(result.e)))
+    row["max_abs_error"] = float(np.max(totals[sums.MAX_ERROR]))
     return row
 
 
