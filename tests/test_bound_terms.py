@@ -7,7 +7,6 @@ import numpy as np
 from afsmc.design.bounds import surface_to_error_gain
 from afsmc.design.certificate import certify
 from afsmc.design.error_bounds import ErrorBound, SetDynamics
-from afsmc.design.layer_model import CausalFilter
 from afsmc.model.uncertainty import PaperDisturbance
 from afsmc.verification.runs import FalsifySetup, late_error, nominal_design, simulate_trial
 from afsmc.verification.trials import Trial
@@ -32,10 +31,9 @@ def test_the_disturbance_through_g_stays_within_its_swing_at_every_shift_and_bel
     dyn = SetDynamics(nominal_design(setup))
     layer, stated = dyn.layer, dyn.plan.uncertainty_set
     swing = dyn.disturbance_swing
-    kernel = np.abs(layer.kernel)
     for shift in np.linspace(*stated.disturbance_shift, 7):
         signal = PaperDisturbance(stated.disturbance_scale[1], delay=shift).sample(layer.times, 3)
-        through = CausalFilter(kernel, layer.step)(np.abs(signal * layer.basis.disturbance))[layer.late]
+        through = layer.magnitude_filter(np.abs(signal * layer.basis.disturbance))[layer.late]
         assert np.all(np.max(through, axis=0) <= swing * (1.0 + 1e-9))
     gains = dyn.plan.gains
     peak = stated.disturbance_scale[1] * layer.basis.disturbance * PaperDisturbance().bound()

@@ -45,6 +45,7 @@ BOUND_FIXES = {
     "lag": "a faster control rate, a faster actuator, or --velocity observer to predict the delay away",
     "transient": "start on the trajectory, or a longer run",
     "model": "a lower bandwidth or a narrower set",
+    "grid": "a lower bandwidth or a narrower set",
     "noise": "a quieter encoder, --velocity observer, or a lower bandwidth",
 }
 

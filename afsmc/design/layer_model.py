@@ -23,6 +23,7 @@ any shift.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from functools import cached_property
 
 import numpy as np
@@ -38,19 +39,52 @@ from afsmc.model.uncertainty import SHAPE_CONSTANT, SHAPE_SINES, SHAPE_STEPS
 from afsmc.model.uncertainty_set import PlantCase, StatedSet
 
 #: Coarsest step of the prediction's grid [s] (a whole number of control periods, at least one).
-PREDICTION_STEP = 1e-3
+PREDICTION_STEP = 5e-3
+#: Grid samples per radian of the fastest mode the prediction carries (the closed loop's fastest
+#: pole, the disturbance's fastest sine): the step is at most 1/(this · ω) [-].
+SAMPLES_PER_RADIAN = 10.0
+#: Sub-intervals per grid step the kernel's hold weights are integrated on (trapezoid) [-].
+KERNEL_SUBSTEPS = 16
 #: Fraction of the run after which the error is bounded (the tracking check's settling time).
 SETTLE_FRACTION = 0.5
 #: Samples of the motion the inverse inertia is taken at (held between them).
 INERTIA_SAMPLES = 201
 
 
+def fastest_mode(plan: Design) -> float:
+    """ω [rad/s]: the fastest pole of K_d p² + K_p p + K_i over the joints, or the disturbance's
+    fastest sine if faster."""
+    gains = plan.gains
+    poles = [np.max(np.abs(np.roots([c, a, b]))) for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)]
+    return float(max(*poles, *(frequency for _, frequency, _ in SHAPE_SINES)))
+
+
 def prediction_step(plan: Design) -> float:
-    """The grid step [s]: the control period where an observer runs, else about 1 ms of periods."""
+    """The grid step [s]: the control period where an observer runs, else the most whole control
+    periods within 1/(:data:`SAMPLES_PER_RADIAN` ω) and :data:`PREDICTION_STEP` (at least one)."""
     period = plan.control_dt
     if plan.loop.velocity == "observer":
         return period
-    return period * max(1, round(PREDICTION_STEP / period))
+    coarsest = min(PREDICTION_STEP, 1.0 / (SAMPLES_PER_RADIAN * fastest_mode(plan)))
+    return period * max(1, int(coarsest / period + 1e-9))
+
+
+def hold_weights(kernel: Callable[[Vector], np.ndarray], step: float, count: int) -> np.ndarray:
+    """W_m / step, m < ``count``: the weights of ∫ g(τ) x(t_k − τ) dτ = Σ_m W_m x_{k−m} for x linear
+    between the grid's samples (its hat functions against g, by the trapezoid on
+    :data:`KERNEL_SUBSTEPS` sub-intervals a step), for ``kernel``: g at given times [time, joint]."""
+    r = KERNEL_SUBSTEPS
+    u = np.arange(r + 1) / r  # where in a step, [0, 1]
+    trapezoid = np.full(r + 1, 1.0 / r)
+    trapezoid[[0, -1]] = 0.5 / r
+    fine = kernel(step * (np.arange(count * r + 1) / r))  # [fine sample, joint]
+    pieces = np.lib.stride_tricks.sliding_window_view(fine, r + 1, axis=0)[::r]  # [step, joint, sub]
+    falling = pieces @ (trapezoid * (1.0 - u))  # ∫ over step m of g times the hat of m
+    rising = pieces @ (trapezoid * u)  # times the hat of m + 1
+    weights = np.zeros((count, fine.shape[1]))
+    weights[: count - 1] += falling[: count - 1]
+    weights[1:] += rising[: count - 1]
+    return weights
 
 
 def torque_corners(stated: StatedSet) -> list[PlantCase]:
@@ -125,16 +159,11 @@ class LayerModel:
         self.step = h = prediction_step(plan)
         self.times: Vector = np.arange(round(duration / h) + 1, dtype=float) * h
         self.late = self.times >= SETTLE_FRACTION * duration - 1e-12
-        gains = plan.gains
-        self.kernel = np.column_stack(
-            [
-                impulse_response(1, a, b, c, self.times) / c
-                for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)
-            ]
-        )
-        self.filter = CausalFilter(self.kernel, h)
+        self.kernel = self._impulse(self.times)
+        count = self.times.size
+        self.filter = CausalFilter(hold_weights(self._impulse, h, count), h)
         #: |g| * signal per joint [sample, joint]: what bounds a signal known only by its size.
-        self.magnitude_filter = CausalFilter(np.abs(self.kernel), h)
+        self.magnitude_filter = CausalFilter(hold_weights(lambda t: np.abs(self._impulse(t)), h, count), h)
         self.basis: TorqueBasis = torque_basis(
             plan.robot, plan.trajectory, self.times, plan.stated_friction, plan.stated_disturbance
         )
@@ -155,6 +184,13 @@ class LayerModel:
         self.lag = {k: self._lag(inertia, v) for k, v in parts.items() if k != "coulomb"}
 
     # -- filters ---------------------------------------------------------------------
+
+    def _impulse(self, times: Vector) -> np.ndarray:
+        """g at ``times`` per joint [time, joint]."""
+        gains = self.plan.gains
+        return np.column_stack(
+            [impulse_response(1, a, b, c, times) / c for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)]
+        )
 
     def estimate(self, torque: np.ndarray) -> np.ndarray:
         """G * s̃: the error the observer's lag on d = −B⁻¹ torque adds (0 without an observer)."""

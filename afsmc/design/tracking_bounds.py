@@ -227,7 +227,10 @@ def layer_bound(
         rest = np.maximum(bound - terms["layer"] - noise, 0.0) / layer_error
         return derivatives[0] * (1.0 + rest), derivatives[1] * (1.0 + rest)
 
-    bound = fixed_point(base, lambda b: _model_terms(dyn, layer / low, b, motion(b), slope, looped))
+    between = 0.5 * dyn.layer.step  # every time is within half a grid step of a grid sample
+    bound = fixed_point(
+        base, lambda b: _model_terms(dyn, layer / low, b, motion(b), slope, looped) + between * motion(b)[0]
+    )
     if isinstance(bound, int):
         joint = plan.robot.joint_names[bound]
         reason = (
@@ -236,7 +239,8 @@ def layer_bound(
             "--velocity observer, a faster control rate or a lower bandwidth narrow it"
         )
         return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
-    terms["model"] = bound - base
+    terms["grid"] = between * motion(bound)[0]  # |e| between the grid's samples, at |ė| within its bound
+    terms["model"] = bound - base - terms["grid"]
     settle = SETTLE_FRACTION * plan.scenario.duration
     return ErrorBound(name, terms, noise, k, settle, gain_range=(low, high)), motion(bound)[0]
 
