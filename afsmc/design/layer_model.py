@@ -23,7 +23,6 @@ any shift.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from functools import cached_property
 
 import numpy as np
@@ -45,6 +44,8 @@ PREDICTION_STEP = 5e-3
 SAMPLES_PER_RADIAN = 10.0
 #: Sub-intervals per grid step the kernel's hold weights are integrated on (trapezoid) [-].
 KERNEL_SUBSTEPS = 16
+#: Time constants of the slowest pole after which g is dropped (its tail is below rounding) [-].
+MEMORY = 40.0
 #: Fraction of the run after which the error is bounded (the tracking check's settling time).
 SETTLE_FRACTION = 0.5
 #: Samples of the motion the inverse inertia is taken at (held between them).
@@ -69,22 +70,30 @@ def prediction_step(plan: Design) -> float:
     return period * max(1, int(coarsest / period + 1e-9))
 
 
-def hold_weights(kernel: Callable[[Vector], np.ndarray], step: float, count: int) -> np.ndarray:
-    """W_m / step, m < ``count``: the weights of ∫ g(τ) x(t_k − τ) dτ = Σ_m W_m x_{k−m} for x linear
-    between the grid's samples (its hat functions against g, by the trapezoid on
-    :data:`KERNEL_SUBSTEPS` sub-intervals a step), for ``kernel``: g at given times [time, joint]."""
+def hold_weights(fine: np.ndarray) -> np.ndarray:
+    """W_m / h: the weights of ∫ g(τ) x(t_k − τ) dτ = Σ_m W_m x_{k−m} for x linear between the
+    grid's samples (its hat functions against g, by the trapezoid), from ``fine``: g at
+    :data:`KERNEL_SUBSTEPS` sub-intervals of each grid step [fine sample, joint], m < the steps."""
     r = KERNEL_SUBSTEPS
+    count = (fine.shape[0] - 1) // r
     u = np.arange(r + 1) / r  # where in a step, [0, 1]
     trapezoid = np.full(r + 1, 1.0 / r)
     trapezoid[[0, -1]] = 0.5 / r
-    fine = kernel(step * (np.arange(count * r + 1) / r))  # [fine sample, joint]
     pieces = np.lib.stride_tricks.sliding_window_view(fine, r + 1, axis=0)[::r]  # [step, joint, sub]
-    falling = pieces @ (trapezoid * (1.0 - u))  # ∫ over step m of g times the hat of m
-    rising = pieces @ (trapezoid * u)  # times the hat of m + 1
+    falling = pieces @ (trapezoid * (1.0 - u))  # over step m: g times the hat of sample m
+    rising = pieces @ (trapezoid * u)  # times the hat of sample m + 1
     weights = np.zeros((count, fine.shape[1]))
     weights[: count - 1] += falling[: count - 1]
     weights[1:] += rising[: count - 1]
     return weights
+
+
+def memory(plan: Design) -> float:
+    """How long g lasts [s]: :data:`MEMORY` time constants of the slowest pole of
+    K_d p² + K_p p + K_i over the joints (what is left of g, relative to ‖g‖₁, is below 1e-15)."""
+    gains = plan.gains
+    slowest = min(np.min(-np.roots([c, a, b]).real) for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True))
+    return float(MEMORY / slowest)
 
 
 def torque_corners(stated: StatedSet) -> list[PlantCase]:
@@ -160,10 +169,11 @@ class LayerModel:
         self.times: Vector = np.arange(round(duration / h) + 1, dtype=float) * h
         self.late = self.times >= SETTLE_FRACTION * duration - 1e-12
         self.kernel = self._impulse(self.times)
-        count = self.times.size
-        self.filter = CausalFilter(hold_weights(self._impulse, h, count), h)
+        steps = min(self.times.size, int(np.ceil(memory(plan) / h)) + 1)
+        fine = self._impulse(h * np.arange(steps * KERNEL_SUBSTEPS + 1) / KERNEL_SUBSTEPS)
+        self.filter = CausalFilter(hold_weights(fine), h)
         #: |g| * signal per joint [sample, joint]: what bounds a signal known only by its size.
-        self.magnitude_filter = CausalFilter(hold_weights(lambda t: np.abs(self._impulse(t)), h, count), h)
+        self.magnitude_filter = CausalFilter(hold_weights(np.abs(fine)), h)
         self.basis: TorqueBasis = torque_basis(
             plan.robot, plan.trajectory, self.times, plan.stated_friction, plan.stated_disturbance
         )
