@@ -27,6 +27,7 @@ import numpy as np
 
 from afsmc.core.types import Vector
 from afsmc.design.layer_model import sliding_extremes
+from afsmc.design.loop_kernel import run_loop
 from afsmc.design.sizing import Design
 from afsmc.design.torque_set import TorqueBasis, torque_basis
 from afsmc.model.mismatch import ModelMismatch
@@ -91,16 +92,8 @@ class LoopModel:
         torque = np.array([t for t, _ in inputs])  # [corner, lane, sample, joint]
         model, model_inverse = self._inertias([robot])
         _, inverse = self._inertias([robot.perturbed(_mismatch(case)) for case in plants])
-        corners, lanes, count, n = torque.shape
-        step = LoopStep(self.plan, self.slope)
-        state = step.zero((corners, lanes, n))
-        out = np.empty((corners, lanes, count, n))
-        for k in range(count):
-            out[:, :, k] = state.e
-            step.advance(
-                state, torque[:, :, k], model[0, k], model_inverse[0, k], inverse[:, k, None], k == 0
-            )
-        return [dict(zip(names, out[c], strict=True)) for c in range(corners)]
+        out = LoopStep(self.plan, self.slope).run(torque, model[0], model_inverse[0], inverse)
+        return [dict(zip(names, out[c], strict=True)) for c in range(out.shape[0])]
 
     def _inertias(self, robots: list[RobotModel]) -> tuple[np.ndarray, np.ndarray]:
         """B and B⁻¹ of each robot at every sample, [robot, sample, i, j], interpolated between
@@ -279,6 +272,25 @@ class LoopStep:
             )
             x.last_d, x.last_change = d, change
         x.e, x.v = x.e + h * x.v + 0.5 * h * h * acceleration, x.v + h * acceleration
+
+    def run(self, torque: np.ndarray, model: np.ndarray, model_inverse: np.ndarray, inverse: np.ndarray) -> np.ndarray:
+        """e at every period from rest, [corner, lane, sample, joint], under ``torque`` [corner, lane,
+        sample, joint], with B̂, B̂⁻¹ [sample, i, j] and each corner's B_p⁻¹ [corner, sample, i, j]:
+        :meth:`advance` at every period, compiled (:func:`afsmc.design.loop_kernel.run_loop`)."""
+        gains, observer = self.plan.gains, self.transition is not None
+        table = np.array([self.slope, gains.kp, gains.ki, gains.kd], dtype=float)
+        return np.asarray(
+            run_loop(
+                *(np.ascontiguousarray(x, dtype=float) for x in (torque, model, model_inverse, inverse)),
+                table,
+                self.period,
+                self.delay,
+                self.transition if self.transition is not None else np.zeros((0, 4, 4)),
+                np.ascontiguousarray(self.ahead, dtype=float),
+                self.kick,
+                self.plan.delay if observer else 0,
+            )
+        )
 
     def radius(self, model: np.ndarray, inverse: np.ndarray) -> float:
         """Spectral radius of one period's map at a frozen configuration (model B, plant B_p⁻¹)."""

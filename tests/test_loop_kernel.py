@@ -1,0 +1,35 @@
+"""The compiled sampled loop of the certificate's short runs against LoopStep.advance, period by period."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from afsmc import design, get_scenario
+from afsmc.design.loop_model import LoopStep
+from afsmc.model.digital_loop import DigitalLoop
+from afsmc.model.registry import load_robot
+
+
+@pytest.mark.parametrize(
+    ("velocity", "delay"), [("measured", 0), ("measured", 2), ("observer", 0), ("observer", 1)]
+)
+def test_the_compiled_loop_is_the_python_step_at_every_period(velocity: str, delay: int) -> None:
+    """Random torques on three plants: the compiled run gives LoopStep.advance's e at every period
+    (within 1e-10 of its largest), with the delay's queue and the observer's handed estimates."""
+    robot = load_robot("planar_3dof")
+    plan = design(robot, get_scenario("tracking"), 1e-3, DigitalLoop(delay=delay, velocity=velocity))
+    step = LoopStep(plan, 0.5 * plan.kf_high / plan.surface_scale)
+    corners, lanes, count, n = 3, 2, 400, robot.nv
+    torque = np.random.default_rng(3).normal(size=(corners, lanes, count, n))
+    angles = np.linspace(0.0, 1.0, count)[:, None] * np.ones(n)
+    model = np.array([robot.mass_matrix(robot.home + q) for q in angles])
+    model_inverse = np.linalg.inv(model)
+    inverse = np.array([model_inverse * scale for scale in (0.9, 1.0, 1.1)])
+    compiled = step.run(torque, model, model_inverse, inverse)
+    state, expected = step.zero((corners, lanes, n)), np.empty_like(torque)
+    for k in range(count):
+        expected[:, :, k] = state.e
+        step.advance(state, torque[:, :, k], model[k], model_inverse[k], inverse[:, k, None], k == 0)
+    assert np.all(np.isfinite(expected)) and np.max(np.abs(expected)) > 0.0
+    assert np.max(np.abs(compiled - expected)) <= 1e-10 * np.max(np.abs(expected))
