@@ -23,6 +23,7 @@ any shift.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from functools import cached_property
 
 import numpy as np
@@ -177,6 +178,8 @@ class LayerModel:
         self.basis: TorqueBasis = torque_basis(
             plan.robot, plan.trajectory, self.times, plan.stated_friction, plan.stated_disturbance
         )
+        #: The last derivatives :meth:`_derived` computed, per name: (ratio, order, signals).
+        self._kept: dict[str, tuple[bytes, int, dict[str, np.ndarray]]] = {}
         self._observer = self._estimation_kernels() if plan.loop.velocity == "observer" else None
         inertia = self._held_inertia()
         self._inverse = np.linalg.inv(inertia) if self._observer is not None else None
@@ -248,11 +251,29 @@ class LayerModel:
     def part_errors(self, ratio: Vector, order: int = 0) -> dict[str, np.ndarray]:
         """The error of each part of Δ per unit of its weight (its ``order``-th derivative), for a
         layer S/K of ``ratio`` [sample, joint]."""
-        parts = {}
-        for k, layer in self.layer.items():
-            lag = np.einsum("sjk,k->sj", self.lag[k], ratio) if k in self.lag else 0.0
-            parts[k] = self.derivative(ratio * (layer - lag) - self.estimation[k], order)
-        return parts
+
+        def errors() -> dict[str, np.ndarray]:
+            parts = {}
+            for k, layer in self.layer.items():
+                lag = np.einsum("sjk,k->sj", self.lag[k], ratio) if k in self.lag else 0.0
+                parts[k] = ratio * (layer - lag) - self.estimation[k]
+            return parts
+
+        return self._derived("motion", ratio, order, errors)
+
+    def _derived(
+        self, name: str, ratio: Vector, order: int, signals: Callable[[], dict[str, np.ndarray]]
+    ) -> dict[str, np.ndarray]:
+        """The ``order``-th derivatives of ``signals()`` (:meth:`derivative`), each order taken from
+        the last one kept under ``name`` for the same ``ratio`` (the bounds ask for orders 0, 1, 2)."""
+        key = ratio.tobytes()
+        kept = self._kept.get(name)
+        if kept is None or kept[0] != key or kept[1] > order:
+            kept = (key, 0, signals())
+        while kept[1] < order:
+            kept = (key, kept[1] + 1, {k: self.derivative(v, 1) for k, v in kept[2].items()})
+        self._kept[name] = kept
+        return kept[2]
 
     @staticmethod
     def weights(case: PlantCase, jumps: bool = True) -> dict[str, float]:
@@ -293,17 +314,26 @@ class LayerModel:
         """
         n = self.plan.robot.nv
         parts = self._disturbance_parts
-        steady = self.derivative(SHAPE_CONSTANT * self._part(parts["step"], ratio), order)
+
+        def responses() -> dict[str, np.ndarray]:
+            out = {"steady": SHAPE_CONSTANT * self._part(parts["step"], ratio)}
+            for i in range(len(SHAPE_SINES)):
+                out[f"sin{i}"] = self._part(parts[f"sin{i}"], ratio)
+                out[f"cos{i}"] = self._part(parts[f"cos{i}"], ratio)
+            return out
+
+        shapes = self._derived("disturbance", ratio, order, responses)
         swing = np.zeros((self.times.size, n))
         for i, (amplitude, _, _) in enumerate(SHAPE_SINES):
-            sine = self.derivative(self._part(parts[f"sin{i}"], ratio), order)
-            cosine = self.derivative(self._part(parts[f"cos{i}"], ratio), order)
-            swing += amplitude * np.hypot(sine, cosine)
-        step = self.derivative(self._part(parts["step"], ratio), min(order, 1))
-        jumps = self._step_extremes(step if order < 2 else 0.0 * step)
+            swing += amplitude * np.hypot(shapes[f"sin{i}"], shapes[f"cos{i}"])
         late = self.late
-        high = np.max(np.abs(steady[late] + jumps[1][late]) + swing[late], axis=0)
-        low = np.max(np.abs(steady[late] + jumps[0][late]) + swing[late], axis=0)
+        steady = shapes["steady"][late]
+        if order >= 2:
+            return np.asarray(np.max(np.abs(steady) + swing[late], axis=0), dtype=float)
+        step = self._derived("steps", ratio, order, lambda: {"step": self._part(parts["step"], ratio)})
+        jumps = self._step_extremes(step["step"])
+        high = np.max(np.abs(steady + jumps[1][late]) + swing[late], axis=0)
+        low = np.max(np.abs(steady + jumps[0][late]) + swing[late], axis=0)
         return np.asarray(np.maximum(high, low), dtype=float)
 
     @cached_property
