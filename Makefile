@@ -60,6 +60,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/robots.py
 	$(BIN)/python benchmarks/campaign.py
 	$(BIN)/python benchmarks/cli.py
+	$(BIN)/python benchmarks/certificate.py
 	$(BIN)/python benchmarks/rivals.py
 	$(BIN)/python benchmarks/export.py
 

@@ -44,9 +44,9 @@ from afsmc.model.registry import load_robot
 ROBOTS = ("planar_3dof", "ur5")
 #: The short and long durations [s] of the timed runs (30 s apart: the per-second cost
 #: outweighs the jitter of a process's start and of the figure), and rounds. Not 2 s: a run of
-#: at most LOOP_STEPS control periods is certified on the sampled loop's model, a Python loop
-#: over every period (3.5-4.5 s of CPU against 0.2-0.4 s at 4 s), which made the CLI's marginal
-#: cost negative.
+#: at most LOOP_STEPS control periods is certified on the sampled loop's model, a loop over every
+#: period (about 1.3 s of CPU against 0.1 s at 4 s), which would make the CLI's marginal cost
+#: negative.
 DURATIONS, QUICK_DURATIONS, ROUNDS = (4.0, 34.0), (0.1, 0.5), 5
 #: The run whose files are weighed: the issue's 12 s ur5 run, with run's defaults [s].
 WEIGHED = 12.0

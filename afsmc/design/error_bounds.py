@@ -11,6 +11,7 @@ the uncertainty set"); all but the noise are worst cases over the set:
 - ``lag``: the applied torque behind the needed one by the hold, the uncompensated delay
   and the actuator's lag;
 - ``transient``: what remains at the settling time of the start's error and the reaching;
+- ``grid``: the smooth laws' |e| between the prediction grid's samples, half a step of |ė|;
 - ``model``: what the layer model leaves out (its own lag through the coupled B_p, the
   fuzzy law's slope in ṡ, Δ taken at the state instead of the motion, ΔB ë), each through
   ‖g‖₁ and bounded with the bound itself (a fixed point);
