@@ -57,8 +57,12 @@ def main(argv: list[str] | None = None) -> None:
     )
     short, long = QUICK_DURATIONS if settings is QUICK else DURATIONS
     rounds = 1 if settings is QUICK else ROUNDS
-    print(f"\nAFSMC tracking, dt = 1e-4 s, marginal {short:g} s -> {long:g} s, median of {rounds} rounds (CPU)")
-    print(f"   {'robot':<12} {'run ms/s':>9} {'certificate ms/s':>17} {'cert / run':>11} {'2 s / 4 s cert':>15}")
+    print(
+        f"\nAFSMC tracking, dt = 1e-4 s, marginal {short:g} s -> {long:g} s, median of {rounds} rounds (CPU)"
+    )
+    print(
+        f"   {'robot':<12} {'run ms/s':>9} {'certificate ms/s':>17} {'cert / run':>11} {'2 s / 4 s cert':>15}"
+    )
     for robot in ROBOTS:
         certificate_cpu(robot, short), run_cpu(robot, short)  # warm-up: imports, numba's cache
         cert: dict[float, list[float]] = {short: [], long: []}
@@ -69,7 +73,9 @@ def main(argv: list[str] | None = None) -> None:
                 run[duration].append(run_cpu(robot, duration))
         marginal_cert = [(b - a) / (long - short) for a, b in zip(cert[short], cert[long], strict=True)]
         marginal_run = [(b - a) / (long - short) for a, b in zip(run[short], run[long], strict=True)]
-        looped = [certificate_cpu(robot, LOOPED)[0] / certificate_cpu(robot, DURATIONS[0])[0] for _ in range(rounds)]
+        looped = [
+            certificate_cpu(robot, LOOPED)[0] / certificate_cpu(robot, DURATIONS[0])[0] for _ in range(rounds)
+        ]
         print(
             f"   {robot:<12} {1e3 * statistics.median(marginal_run):>9.2f} "
             f"{1e3 * statistics.median(marginal_cert):>17.2f} "

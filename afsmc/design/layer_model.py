@@ -57,7 +57,9 @@ def fastest_mode(plan: Design) -> float:
     """ω [rad/s]: the fastest pole of K_d p² + K_p p + K_i over the joints, or the disturbance's
     fastest sine if faster."""
     gains = plan.gains
-    poles = [np.max(np.abs(np.roots([c, a, b]))) for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)]
+    poles = [
+        np.max(np.abs(np.roots([c, a, b]))) for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)
+    ]
     return float(max(*poles, *(frequency for _, frequency, _ in SHAPE_SINES)))
 
 
@@ -93,7 +95,9 @@ def memory(plan: Design) -> float:
     """How long g lasts [s]: :data:`MEMORY` time constants of the slowest pole of
     K_d p² + K_p p + K_i over the joints (what is left of g, relative to ‖g‖₁, is below 1e-15)."""
     gains = plan.gains
-    slowest = min(np.min(-np.roots([c, a, b]).real) for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True))
+    slowest = min(
+        np.min(-np.roots([c, a, b]).real) for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)
+    )
     return float(MEMORY / slowest)
 
 
@@ -202,7 +206,10 @@ class LayerModel:
         """g at ``times`` per joint [time, joint]."""
         gains = self.plan.gains
         return np.column_stack(
-            [impulse_response(1, a, b, c, times) / c for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)]
+            [
+                impulse_response(1, a, b, c, times) / c
+                for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)
+            ]
         )
 
     def estimate(self, torque: np.ndarray) -> np.ndarray:

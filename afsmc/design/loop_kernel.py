@@ -49,7 +49,6 @@ def run_loop(
             eps[:] = 0.0
             queue[:] = 0.0
             estimates[:] = 0.0
-            head = 0  # the oldest entry of both rings
             for k in range(count):
                 out[c, lane, k] = e
                 e_hat[:] = e
@@ -63,7 +62,7 @@ def run_loop(
                                 + eps[j, 2] * ahead[a, 2]
                                 + eps[j, 3] * ahead[a, 3]
                             )
-                    slot = head % handover if handover else 0
+                    slot = k % handover if handover else 0  # the oldest entry of the ring
                     for j in range(n):
                         handed_e = estimates[slot, j, 0] if handover else predicted[j, 0]
                         handed_v = estimates[slot, j, 1] if handover else predicted[j, 1]
@@ -74,7 +73,7 @@ def run_loop(
                     integral[j] = integral[j] + h * e_hat[j]
                     u[j] = slope[j] * (kp[j] * e_hat[j] + ki[j] * integral[j] + kd[j] * v_hat[j])
                 if delay:
-                    slot = head % delay
+                    slot = k % delay
                     for j in range(n):
                         u[j], queue[slot, j] = queue[slot, j], u[j]
                 for j in range(n):
@@ -110,5 +109,4 @@ def run_loop(
                         last_d[j], last_change[j] = d[j], change[j]
                 for j in range(n):
                     e[j], v[j] = e[j] + h * v[j] + 0.5 * h * h * acceleration[j], v[j] + h * acceleration[j]
-                head += 1
     return out

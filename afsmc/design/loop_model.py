@@ -273,15 +273,21 @@ class LoopStep:
             x.last_d, x.last_change = d, change
         x.e, x.v = x.e + h * x.v + 0.5 * h * h * acceleration, x.v + h * acceleration
 
-    def run(self, torque: np.ndarray, model: np.ndarray, model_inverse: np.ndarray, inverse: np.ndarray) -> np.ndarray:
+    def run(
+        self, torque: np.ndarray, model: np.ndarray, model_inverse: np.ndarray, inverse: np.ndarray
+    ) -> np.ndarray:
         """e at every period from rest, [corner, lane, sample, joint], under ``torque`` [corner, lane,
         sample, joint], with B̂, B̂⁻¹ [sample, i, j] and each corner's B_p⁻¹ [corner, sample, i, j]:
         :meth:`advance` at every period, compiled (:func:`afsmc.design.loop_kernel.run_loop`)."""
         gains, observer = self.plan.gains, self.transition is not None
         table = np.array([self.slope, gains.kp, gains.ki, gains.kd], dtype=float)
+        arrays = [np.ascontiguousarray(x, dtype=float) for x in (torque, model, model_inverse, inverse)]
         return np.asarray(
             run_loop(
-                *(np.ascontiguousarray(x, dtype=float) for x in (torque, model, model_inverse, inverse)),
+                arrays[0],
+                arrays[1],
+                arrays[2],
+                arrays[3],
                 table,
                 self.period,
                 self.delay,
