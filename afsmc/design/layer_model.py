@@ -384,6 +384,13 @@ class LayerModel:
         high = np.where(valid[:, None], highest[index], 0.0)
         return low, high
 
+    def between_samples(self, ratio: Vector, acceleration: Vector, jump: Vector) -> Vector:
+        """How far |e| can exceed its larger value at the two grid samples around a time, with
+        |ë| ≤ ``acceleration`` but where Δ jumps by up to ``jump`` [N·m], which makes ė jump by
+        g(0) S/K ``jump`` (a layer S/K of ``ratio``): h²/8 |ë| + h/4 |ė's jump| [rad]."""
+        h, gains = self.step, self.plan.gains
+        return np.asarray(h * h / 8.0 * acceleration + h / 4.0 * ratio * jump / gains.kd, dtype=float)
+
     def worst_sampling_error(self) -> Vector:
         """max over the late samples of |G * K_d (T/2) q̈_d|: the half-period velocity lag [rad]."""
         return self._sampling_error

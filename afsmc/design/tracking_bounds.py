@@ -227,9 +227,13 @@ def layer_bound(
         rest = np.maximum(bound - terms["layer"] - noise, 0.0) / layer_error
         return derivatives[0] * (1.0 + rest), derivatives[1] * (1.0 + rest)
 
-    between = 0.5 * dyn.layer.step  # every time is within half a grid step of a grid sample
+    def between(b: Vector) -> Vector:
+        """|e| between the grid's samples (the sampled loop's model has the run's own samples)."""
+        acceleration = motion(b)[1] - (derivatives[1] if looped else 0.0)
+        return dyn.layer.between_samples(layer / low, acceleration, dyn.jump)
+
     bound = fixed_point(
-        base, lambda b: _model_terms(dyn, layer / low, b, motion(b), slope, looped) + between * motion(b)[0]
+        base, lambda b: _model_terms(dyn, layer / low, b, motion(b), slope, looped) + between(b)
     )
     if isinstance(bound, int):
         joint = plan.robot.joint_names[bound]
@@ -239,7 +243,7 @@ def layer_bound(
             "--velocity observer, a faster control rate or a lower bandwidth narrow it"
         )
         return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
-    terms["grid"] = between * motion(bound)[0]  # |e| between the grid's samples, at |ė| within its bound
+    terms["grid"] = between(bound)
     terms["model"] = bound - base - terms["grid"]
     settle = SETTLE_FRACTION * plan.scenario.duration
     return ErrorBound(name, terms, noise, k, settle, gain_range=(low, high)), motion(bound)[0]
