@@ -49,7 +49,7 @@ KERNEL_SUBSTEPS = 16
 MEMORY = 40.0
 #: Fraction of the run after which the error is bounded (the tracking check's settling time).
 SETTLE_FRACTION = 0.5
-#: Samples of the motion the inverse inertia is taken at (held between them).
+#: Samples of the motion the inertia is taken at (linear between them).
 INERTIA_SAMPLES = 201
 
 
@@ -185,7 +185,7 @@ class LayerModel:
         #: The last derivatives :meth:`_derived` computed, per name: (ratio, order, signals).
         self._kept: dict[str, tuple[bytes, int, dict[str, np.ndarray]]] = {}
         self._observer = self._estimation_kernels() if plan.loop.velocity == "observer" else None
-        inertia = self._held_inertia()
+        inertia = self._inertia()
         self._inverse = np.linalg.inv(inertia) if self._observer is not None else None
         parts = {
             "inverse_dynamics": self.basis.inverse_dynamics,
@@ -234,15 +234,15 @@ class LayerModel:
             columns.append(gains.kp[j] * response[:, 0] + gains.kd[j] * response[:, 1])
         return np.column_stack(columns)
 
-    def _held_inertia(self) -> np.ndarray:
-        """B of the model at each grid sample, held between :data:`INERTIA_SAMPLES` samples."""
+    def _inertia(self) -> np.ndarray:
+        """B of the model at each grid sample, linear between :data:`INERTIA_SAMPLES` samples of the
+        motion (held, its jumps made pulses of ë through the lag's rate, growing like 1/h)."""
         knots = np.linspace(0.0, self.times[-1], min(self.times.size, INERTIA_SAMPLES))
         q = sample(self.plan.trajectory, knots)[0]
-        inertia = np.array([self.plan.robot.mass_matrix(x) for x in q])
-        nearest = np.minimum(
-            np.round(self.times / self.times[-1] * (knots.size - 1)).astype(int), knots.size - 1
-        )
-        return np.asarray(inertia[nearest])
+        flat = np.array([self.plan.robot.mass_matrix(x) for x in q]).reshape(knots.size, -1)
+        columns = [np.interp(self.times, knots, flat[:, i]) for i in range(flat.shape[1])]
+        n = self.plan.robot.nv
+        return np.column_stack(columns).reshape(self.times.size, n, n)
 
     def _lag(self, inertia: np.ndarray, part: np.ndarray) -> np.ndarray:
         """G * (B_jk ∂part_k/∂t / K_d,k) for every j, k [sample, j, k]."""
@@ -383,6 +383,10 @@ class LayerModel:
         low = np.where(valid[:, None], lowest[index], 0.0)
         high = np.where(valid[:, None], highest[index], 0.0)
         return low, high
+
+    def worst_smooth_acceleration(self, ratio: Vector) -> Vector:
+        """The layer error's largest |ë| off the jumps of Δ (the motion's and the disturbance's) [rad/s²]."""
+        return self.worst_motion_error(ratio, 2) + self.worst_disturbance_error(ratio, 2)
 
     def between_samples(self, ratio: Vector, acceleration: Vector, jump: Vector) -> Vector:
         """How far |e| can exceed its larger value at the two grid samples around a time, with

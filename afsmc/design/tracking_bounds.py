@@ -227,9 +227,13 @@ def layer_bound(
         rest = np.maximum(bound - terms["layer"] - noise, 0.0) / layer_error
         return derivatives[0] * (1.0 + rest), derivatives[1] * (1.0 + rest)
 
+    # the sampled loop's model has the run's own samples: only the rest, at the grid's ë off the jumps
+    smooth = dyn.layer.worst_smooth_acceleration(middle) if looped else derivatives[1]
+
     def between(b: Vector) -> Vector:
-        """|e| between the grid's samples (the sampled loop's model has the run's own samples)."""
-        acceleration = motion(b)[1] - (derivatives[1] if looped else 0.0)
+        """|e| between the grid's samples, beyond the larger of the two around (:attr:`motion`'s ë)."""
+        rest = np.maximum(b - terms["layer"] - noise, 0.0) / layer_error
+        acceleration = smooth * (rest if looped else 1.0 + rest)
         return dyn.layer.between_samples(layer / low, acceleration, dyn.jump)
 
     bound = fixed_point(
