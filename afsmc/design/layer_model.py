@@ -391,7 +391,7 @@ class LayerModel:
     def between_samples(self, ratio: Vector, acceleration: Vector, jump: Vector) -> Vector:
         """How far |e| can exceed its larger value at the two grid samples around a time, with
         |ë| ≤ ``acceleration`` but where Δ jumps by up to ``jump`` [N·m], which makes ė jump by
-        g(0) S/K ``jump`` (a layer S/K of ``ratio``): h²/8 |ë| + h/4 |ė's jump| [rad]."""
+        g(0) ``ratio`` ``jump`` (``ratio``: the S/K it passes through): h²/8 |ë| + h/4 |ė's jump| [rad]."""
         h, gains = self.step, self.plan.gains
         return np.asarray(h * h / 8.0 * acceleration + h / 4.0 * ratio * jump / gains.kd, dtype=float)
 

@@ -227,14 +227,16 @@ def layer_bound(
         rest = np.maximum(bound - terms["layer"] - noise, 0.0) / layer_error
         return derivatives[0] * (1.0 + rest), derivatives[1] * (1.0 + rest)
 
-    # the sampled loop's model has the run's own samples: only the rest, at the grid's ë off the jumps
+    # the sampled loop's model has the run's own samples: only the rest, at the grid's ë off the
+    # jumps, whose ė jumps with Δ only through the gain term (|g| * |Δ| over half the range of S/K)
     smooth = dyn.layer.worst_smooth_acceleration(middle) if looped else derivatives[1]
+    jumping = 0.5 * layer * (1.0 / low - 1.0 / high) if looped else layer / low
 
     def between(b: Vector) -> Vector:
         """|e| between the grid's samples, beyond the larger of the two around (:attr:`motion`'s ë)."""
         rest = np.maximum(b - terms["layer"] - noise, 0.0) / layer_error
         acceleration = smooth * (rest if looped else 1.0 + rest)
-        return dyn.layer.between_samples(layer / low, acceleration, dyn.jump)
+        return dyn.layer.between_samples(jumping, acceleration, dyn.jump)
 
     bound = fixed_point(
         base, lambda b: _model_terms(dyn, layer / low, b, motion(b), slope, looped) + between(b)
