@@ -40,6 +40,9 @@ from afsmc.model.uncertainty_set import PlantCase, StatedSet
 
 #: Coarsest step of the prediction's grid [s] (a whole number of control periods, at least one).
 PREDICTION_STEP = 5e-3
+#: Step of a grid that rectangle sums run on, at most [s] (the prediction's was 1 ms before it
+#: was derived; computed torque's bound moves by 0.15 % at 1 ms from 0.1 ms, by 2 % at 5 ms).
+RECTANGLE_STEP = 1e-3
 #: Grid samples per radian of the fastest mode the prediction carries (the closed loop's fastest
 #: pole, the disturbance's fastest sine): the step is at most 1/(this · ω) [-].
 SAMPLES_PER_RADIAN = 10.0
@@ -154,6 +157,36 @@ def delayed(signal: np.ndarray, samples: int) -> np.ndarray:
     return out
 
 
+class PredictionGrid:
+    """A prediction's grid and the parts of Δ on it.
+
+    Args:
+        plan: The design.
+        step: The grid step [s].
+
+    Attributes:
+        times: The grid [s]; ``late`` marks the samples after the settling time.
+        basis: The parts of Δ on the grid.
+    """
+
+    def __init__(self, plan: Design, step: float) -> None:
+        duration = plan.scenario.duration
+        self.step = step
+        self.times: Vector = np.arange(round(duration / step) + 1, dtype=float) * step
+        self.late = self.times >= SETTLE_FRACTION * duration - 1e-12
+        self.basis: TorqueBasis = torque_basis(
+            plan.robot, plan.trajectory, self.times, plan.stated_friction, plan.stated_disturbance
+        )
+
+
+def rectangle_grid(plan: Design, model: PredictionGrid) -> PredictionGrid:
+    """The grid of a rectangle sum (computed torque's H * ε, its kernel exact at the samples only):
+    ``model``, or one of about :data:`RECTANGLE_STEP` of whole control periods where it is coarser."""
+    period = plan.control_dt
+    step = period * max(1, round(RECTANGLE_STEP / period))
+    return model if model.step <= step else PredictionGrid(plan, step)
+
+
 class LayerModel:
     """The parts of the error of a smooth sliding law, filtered once for a design.
 
@@ -169,19 +202,16 @@ class LayerModel:
 
     def __init__(self, plan: Design) -> None:
         self.plan = plan
-        duration = plan.scenario.duration
-        self.step = h = prediction_step(plan)
-        self.times: Vector = np.arange(round(duration / h) + 1, dtype=float) * h
-        self.late = self.times >= SETTLE_FRACTION * duration - 1e-12
+        #: The grid and the parts of Δ on it.
+        self.grid = grid = PredictionGrid(plan, prediction_step(plan))
+        self.step, self.times, self.late, self.basis = grid.step, grid.times, grid.late, grid.basis
+        h = self.step
         self.kernel = self._impulse(self.times)
         steps = min(self.times.size, int(np.ceil(memory(plan) / h)) + 1)
         fine = self._impulse(h * np.arange(steps * KERNEL_SUBSTEPS + 1) / KERNEL_SUBSTEPS)
         self.filter = CausalFilter(hold_weights(fine), h)
         #: |g| * signal per joint [sample, joint]: what bounds a signal known only by its size.
         self.magnitude_filter = CausalFilter(hold_weights(np.abs(fine)), h)
-        self.basis: TorqueBasis = torque_basis(
-            plan.robot, plan.trajectory, self.times, plan.stated_friction, plan.stated_disturbance
-        )
         #: The last derivatives :meth:`_derived` computed, per name: (ratio, order, signals).
         self._kept: dict[str, tuple[bytes, int, dict[str, np.ndarray]]] = {}
         self._observer = self._estimation_kernels() if plan.loop.velocity == "observer" else None

@@ -21,7 +21,7 @@ from scipy.linalg import expm
 from afsmc.core.types import Vector
 from afsmc.design.bounds import surface_to_error_gain
 from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
-from afsmc.design.layer_model import SETTLE_FRACTION, CausalFilter, torque_corners
+from afsmc.design.layer_model import SETTLE_FRACTION, CausalFilter, rectangle_grid, torque_corners
 from afsmc.design.loop_model import LoopModel, loop_radius
 from afsmc.design.sizing import Design
 from afsmc.design.super_twisting import super_twisting_gains
@@ -367,8 +367,8 @@ def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
     plan = dyn.plan
     gains = plan.ctc.surface
     noise, k = _noise(dyn)
-    layer, basis = dyn.layer, dyn.layer.basis
-    times = layer.times
+    layer = rectangle_grid(plan, dyn.layer.grid)
+    basis, times = layer.basis, layer.times
     every = max(1, times.size // 200)
     q = sample(plan.trajectory, times[::every])[0]
     index = np.minimum(np.arange(times.size) // every, q.shape[0] - 1)
