@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from afsmc.design.bounds import surface_to_error_gain
+from afsmc import design, get_scenario
+from afsmc.design.bounds import impulse_response, surface_to_error_gain
 from afsmc.design.certificate import certify
 from afsmc.design.error_bounds import ErrorBound, SetDynamics
+from afsmc.design.layer_model import CausalFilter, LayerModel
+from afsmc.model.registry import load_robot
 from afsmc.model.uncertainty import PaperDisturbance
 from afsmc.verification.runs import FalsifySetup, late_error, nominal_design, simulate_trial
 from afsmc.verification.trials import Trial
@@ -51,3 +54,30 @@ def test_a_start_off_the_motion_stays_within_the_bound_its_reaching_term_allows(
         error = late_error(simulate_trial(setup, trial), setup.settle_time, len(setup.bound))
         assert np.all(error <= np.asarray(setup.bound)), (error, setup.bound)
         assert np.any(error > bound.total - bound.terms["transient"])
+
+
+def test_the_layer_filter_is_the_convolution_integral_on_a_grid_five_times_coarser() -> None:
+    """G * x on the 5 ms prediction grid (hold weights) matches ∫ g(τ) x(t − τ) dτ by the trapezoid on
+    a 0.0625 ms grid within 1e-4 of its largest, where the rectangle sum over g's samples is 3e-3 off."""
+    plan = design(load_robot("planar_3dof"), get_scenario("tracking").with_changes(duration=2.0))
+    layer = LayerModel(plan)
+    assert layer.step == 5e-3
+
+    def signal(t: np.ndarray) -> np.ndarray:
+        return np.outer(np.sin(3.0 * t) + 0.5 * t, np.ones(3))
+
+    filtered = layer.filter(signal(layer.times))
+    rectangle = CausalFilter(layer.kernel, layer.step)(signal(layer.times))
+    gains = plan.gains
+    for k in (100, 250, 400):
+        tau = np.linspace(0.0, layer.times[k], 40 * 2 * k + 1)
+        g = np.column_stack(
+            [
+                impulse_response(1, a, b, c, tau) / c
+                for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)
+            ]
+        )
+        exact = np.trapezoid(g * signal(layer.times[k] - tau), tau, axis=0)
+        scale = np.max(np.abs(exact))
+        assert np.max(np.abs(filtered[k] - exact)) <= 1e-4 * scale
+        assert np.max(np.abs(rectangle[k] - exact)) >= 3e-3 * scale
