@@ -12,11 +12,13 @@ from afsmc.model.registry import load_robot
 
 
 @pytest.mark.parametrize(
-    ("velocity", "delay"), [("measured", 0), ("measured", 2), ("observer", 0), ("observer", 1)]
+    ("velocity", "delay", "state"),
+    [("measured", 0, False), ("measured", 2, False), ("observer", 0, False), ("observer", 1, True)],
 )
-def test_the_compiled_loop_is_the_python_step_at_every_period(velocity: str, delay: int) -> None:
+def test_the_compiled_loop_is_the_python_step_at_every_period(velocity: str, delay: int, state: bool) -> None:
     """Random torques on three plants: the compiled run gives LoopStep.advance's e at every period
-    (within 1e-10 of its largest), with the delay's queue and the observer's handed estimates."""
+    (within 1e-10 of its largest), with the delay's queue, the observer's handed estimates and Δ's
+    slopes J in the loop (linear between knots)."""
     robot = load_robot("planar_3dof")
     plan = design(robot, get_scenario("tracking"), 1e-3, DigitalLoop(delay=delay, velocity=velocity))
     step = LoopStep(plan, 0.5 * plan.kf_high / plan.surface_scale)
@@ -26,10 +28,16 @@ def test_the_compiled_loop_is_the_python_step_at_every_period(velocity: str, del
     model = np.array([robot.mass_matrix(robot.home + q) for q in angles])
     model_inverse = np.linalg.inv(model)
     inverse = np.array([model_inverse * scale for scale in (0.9, 1.0, 1.1)])
-    compiled = step.run(torque, model, model_inverse, inverse)
-    state, expected = step.zero((corners, lanes, n)), np.empty_like(torque)
+    knots = np.random.default_rng(4).normal(size=(corners, 5, 1, n, 2 * n)) * (0.5 if state else 0.0)
+    index = np.linspace(0.0, 4.0, count)
+    low = np.floor(index).astype(int)
+    between = (low, np.minimum(low + 1, 4), index - low)
+    compiled = step.run(torque, model, model_inverse, inverse, (knots, between) if state else None)
+    loop, expected = step.zero((corners, lanes, n)), np.empty_like(torque)
     for k in range(count):
-        expected[:, :, k] = state.e
-        step.advance(state, torque[:, :, k], model[k], model_inverse[k], inverse[:, k, None], k == 0)
+        expected[:, :, k] = loop.e
+        w = between[2][k]
+        jacobian = (1.0 - w) * knots[:, between[0][k]] + w * knots[:, between[1][k]] if state else None
+        step.advance(loop, torque[:, :, k], model[k], model_inverse[k], inverse[:, k, None], k == 0, jacobian)
     assert np.all(np.isfinite(expected)) and np.max(np.abs(expected)) > 0.0
     assert np.max(np.abs(compiled - expected)) <= 1e-10 * np.max(np.abs(expected))

@@ -25,14 +25,20 @@ def run_loop(
     ahead: np.ndarray,
     kick: np.ndarray,
     handover: int,
+    jacobians: np.ndarray,
+    low: np.ndarray,
+    high: np.ndarray,
+    weight: np.ndarray,
 ) -> np.ndarray:
     """e at every period, [corner, lane, sample, joint], from rest, under ``torque`` [corner, lane,
     sample, joint]; ``model``, ``model_inverse`` [sample, i, j] (B̂, B̂⁻¹), ``inverse`` [corner,
     sample, i, j] (B_p⁻¹); ``gains`` [slope, K_p, K_i, K_d] per joint; ``delay`` periods of the
     torque; an observer when ``transition`` [joint, 4, 4] is not empty, its estimates handed
-    ``handover`` periods late (``ahead`` [2, 4] predicts them, ``kick`` [4] its input)."""
+    ``handover`` periods late (``ahead`` [2, 4] predicts them, ``kick`` [4] its input); less J times
+    (e, ė) when ``jacobians`` [corner, knot, joint, 2·joint] is not empty, J linear between the
+    knots ``low`` and ``high`` of each sample with ``weight`` on the higher."""
     corners, lanes, count, n = torque.shape
-    observer = transition.shape[0] > 0
+    observer, coupled = transition.shape[0] > 0, jacobians.shape[1] > 0
     slope, kp, ki, kd = gains[0], gains[1], gains[2], gains[3]
     h = period
     out = np.empty(torque.shape)
@@ -83,6 +89,17 @@ def run_loop(
                     for j in range(n):
                         total -= feedback[j] * model[k, i, j]
                     force[i] = total
+                if coupled:
+                    below, above, w = low[k], high[k], weight[k]
+                    for i in range(n):
+                        pull = 0.0
+                        for j in range(n):
+                            slope_e = (1.0 - w) * jacobians[c, below, i, j] + w * jacobians[c, above, i, j]
+                            slope_v = (1.0 - w) * jacobians[c, below, i, n + j] + w * jacobians[
+                                c, above, i, n + j
+                            ]
+                            pull += slope_e * e[j] + slope_v * v[j]
+                        force[i] -= pull
                 for i in range(n):
                     total = 0.0
                     for j in range(n):

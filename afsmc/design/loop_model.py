@@ -244,9 +244,11 @@ class LoopStep:
         model_inverse: np.ndarray,
         inverse: np.ndarray,
         first: bool = False,
+        jacobian: np.ndarray | None = None,
     ) -> None:
         """One period in place: measure (the observer's estimate, predicted over the delay), control,
-        and the plant of inverse inertia ``inverse`` under ``torque``."""
+        and the plant of inverse inertia ``inverse`` under ``torque`` (less ``jacobian`` times the
+        error and its rate, [..., joint, 2·joint], when given)."""
         gains, h = self.plan.gains, self.period
         e_hat, v_hat = x.e, x.v
         if self.transition is not None:  # the state handed over was predicted d periods ago
@@ -262,6 +264,10 @@ class LoopStep:
             u = x.queue.pop(0)
         feedback = (gains.kp * v_hat + gains.ki * e_hat) / gains.kd
         force = torque - u - feedback @ model.T
+        if jacobian is not None:
+            n = self.n
+            force = force - np.einsum("...ij,...j->...i", jacobian[..., :n], x.e)
+            force = force - np.einsum("...ij,...j->...i", jacobian[..., n:], x.v)
         acceleration = np.einsum("...ij,...j->...i", inverse, force)
         if self.transition is not None:
             d = -acceleration - feedback - u @ model_inverse.T
@@ -274,14 +280,30 @@ class LoopStep:
         x.e, x.v = x.e + h * x.v + 0.5 * h * h * acceleration, x.v + h * acceleration
 
     def run(
-        self, torque: np.ndarray, model: np.ndarray, model_inverse: np.ndarray, inverse: np.ndarray
+        self,
+        torque: np.ndarray,
+        model: np.ndarray,
+        model_inverse: np.ndarray,
+        inverse: np.ndarray,
+        jacobians: tuple[np.ndarray, tuple[np.ndarray, np.ndarray, Vector]] | None = None,
     ) -> np.ndarray:
         """e at every period from rest, [corner, lane, sample, joint], under ``torque`` [corner, lane,
         sample, joint], with B̂, B̂⁻¹ [sample, i, j] and each corner's B_p⁻¹ [corner, sample, i, j]:
-        :meth:`advance` at every period, compiled (:func:`afsmc.design.loop_kernel.run_loop`)."""
+        :meth:`advance` at every period, compiled (:func:`afsmc.design.loop_kernel.run_loop`); with
+        ``jacobians``, J of each corner at knots [corner, knot, 1, joint, 2·joint] and each sample's
+        knots below and above with the weight of the one above (J linear between them)."""
         gains, observer = self.plan.gains, self.transition is not None
         table = np.array([self.slope, gains.kp, gains.ki, gains.kd], dtype=float)
         arrays = [np.ascontiguousarray(x, dtype=float) for x in (torque, model, model_inverse, inverse)]
+        count, n = torque.shape[2], self.n
+        knots, (low, high, weight) = (
+            (
+                np.zeros((torque.shape[0], 0, 1, n, 2 * n)),
+                (np.zeros(count, int), np.zeros(count, int), np.zeros(count)),
+            )
+            if jacobians is None
+            else jacobians
+        )
         return np.asarray(
             run_loop(
                 arrays[0],
@@ -295,6 +317,10 @@ class LoopStep:
                 np.ascontiguousarray(self.ahead, dtype=float),
                 self.kick,
                 self.plan.delay if observer else 0,
+                np.ascontiguousarray(knots[:, :, 0], dtype=float),
+                np.asarray(low, dtype=np.int64),
+                np.asarray(high, dtype=np.int64),
+                np.asarray(weight, dtype=float),
             )
         )
 
