@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
+from afsmc.analysis import sums
 from afsmc.analysis.spectrum import high_power_share
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
@@ -76,13 +77,26 @@ def _variation(rows: Vector, duration: float) -> Vector:
     return np.asarray(np.abs(np.diff(rows, axis=1)).sum(axis=1) / duration)
 
 
-def _high_fraction(rows: Vector, t: Vector, cutoff: float) -> Vector:
-    """Share of each row's power (mean removed) above ``cutoff`` [Hz]; 0 below four samples."""
+def _high_fraction(rows: Vector, result: SimulationResult, cutoff: float) -> Vector:
+    """Share of each row's power (mean removed) above ``cutoff`` [Hz]; 0 below four samples.
+
+    The rows are signals of ``result`` that the controller holds between its updates (τ, u_r):
+    when they are held, the spectrum comes from the held values (:func:`high_power_share`).
+    """
+    t = result.t
     if t.size < 4:
         return np.zeros(rows.shape[0])
-    return high_power_share(
-        rows, int(np.searchsorted(np.fft.rfftfreq(t.size, float(t[1] - t[0])), cutoff, side="right"))
-    )
+    dt, period = result.info.get("dt"), result.info.get("control_dt")
+    numbers = all(isinstance(x, int | float) and x > 0 for x in (dt, period))
+    hold = max(1, round(period / dt)) if numbers else 1  # type: ignore[operator]
+    bins = np.fft.rfftfreq(t.size, float(t[1] - t[0]))
+    return high_power_share(rows, int(np.searchsorted(bins, cutoff, side="right")), hold)
+
+
+def _stride(result: SimulationResult, sample_time: float) -> int:
+    """Steps between the samples of the per-sample sums: ``sample_time`` [s] over the first time step."""
+    dt = float(result.t[1] - result.t[0]) if result.t.size > 1 else sample_time
+    return max(1, round(positive_float("sample_time", sample_time) / dt))
 
 
 def iae(result: SimulationResult) -> Vector:
@@ -121,8 +135,7 @@ def per_sample_sums(result: SimulationResult, sample_time: float = SAMPLE_TIME) 
     kept = _kept(result, "iae_paper", sample_time=sample_time)
     if kept is not None:
         return kept, _kept(result, "itae_paper")  # type: ignore[return-value]
-    dt = float(result.t[1] - result.t[0]) if result.t.size > 1 else sample_time
-    stride = max(1, round(sample_time / dt))
+    stride = _stride(result, sample_time)
     t = result.t[::stride]
     err = np.abs(result.e[::stride])
     return err.sum(axis=0), (t[:, None] * err).sum(axis=0)
@@ -143,7 +156,7 @@ def high_frequency_fraction(result: SimulationResult, cutoff: float = CUTOFF, si
     cutoff = positive_float("cutoff", cutoff)
     name = _SIGNAL_INDEX.get(signal, ("", f"high-frequency fraction of {signal}"))[1]
     kept = _kept(result, name, cutoff=cutoff)
-    return _high_fraction(_rows(getattr(result, signal)), result.t, cutoff) if kept is None else kept
+    return _high_fraction(_rows(getattr(result, signal)), result, cutoff) if kept is None else kept
 
 
 @dataclass(frozen=True)
@@ -189,25 +202,61 @@ def compute_metrics(
         _kept(result, "high_frequency_fraction", cutoff=positive_float("cutoff", cutoff))
         return Metrics(**{f.name: _kept(result, f.name) for f in fields(Metrics)})  # type: ignore[arg-type]
     cutoff = positive_float("cutoff", cutoff)
-    iae_paper, itae_paper = per_sample_sums(result, sample_time)
-    t, error, torque, reaching = result.t, _rows(result.e), _rows(result.tau), _rows(result.u_r)
-    magnitude, squared = np.abs(error), torque * torque  # each computed once, as the functions above do
-    joints = torque.shape[0]  # both spectra at once: the fast path packs two rows in one transform
-    fractions = _high_fraction(np.concatenate([torque, reaching]), t, cutoff)
+    t = result.t
+    totals = signal_totals(result, sample_time)
+    try:
+        rows = sums.as_rows(result.tau, result.u_r)
+    except ImportError:  # no numba (a broken install, which the simulator also allows): numpy's rows
+        rows = np.concatenate([_rows(result.tau), _rows(result.u_r)])
+    torque = result.tau.shape[1]  # both spectra at once: one kernel for τ and u_r
+    fractions = _high_fraction(rows, result, cutoff)
+    duration = variation_time(result)
     return Metrics(
-        iae=_integral(magnitude, t),
-        itae=_integral(magnitude * t, t),
-        iae_paper=iae_paper,
-        itae_paper=itae_paper,
-        ise=_integral(error * error, t),
-        max_abs_error=magnitude.max(axis=1),
-        rms_torque=np.sqrt(squared.mean(axis=1)),
-        chattering=_variation(torque, result.duration),
-        high_frequency_fraction=fractions[:joints],
-        reaching_chattering=_variation(reaching, result.duration),
-        reaching_high_frequency_fraction=fractions[joints:],
-        energy=_integral(squared, t),
+        iae=totals[sums.IAE],
+        itae=totals[sums.ITAE],
+        iae_paper=totals[sums.IAE_PAPER],
+        itae_paper=totals[sums.ITAE_PAPER],
+        ise=totals[sums.ISE],
+        max_abs_error=totals[sums.MAX_ERROR],
+        rms_torque=np.sqrt(totals[sums.SQUARED_TORQUE] / t.size),
+        chattering=totals[sums.VARIATION] / duration,
+        high_frequency_fraction=fractions[:torque],
+        reaching_chattering=totals[sums.REACHING_VARIATION] / duration,
+        reaching_high_frequency_fraction=fractions[torque:],
+        energy=totals[sums.ENERGY],
     )
+
+
+def signal_totals(result: SimulationResult, sample_time: float = SAMPLE_TIME) -> Vector:
+    """Every sum of the time-domain indices, one row each (the rows of :mod:`afsmc.analysis.sums`)
+    per joint, in one compiled pass over the log (numpy's functions where numba cannot be imported).
+    """
+    try:
+        return sums.signal_sums(result.t, result.e, result.tau, result.u_r, _stride(result, sample_time))
+    except ImportError:  # no numba (a broken install, which the simulator also allows)
+        return _numpy_sums(result, sample_time)
+
+
+def variation_time(result: SimulationResult) -> float:
+    """What a total variation is divided by for a rate [s]: the run's duration (∞ for one sample)."""
+    return result.duration if result.t.size > 1 else math.inf
+
+
+def _numpy_sums(result: SimulationResult, sample_time: float) -> Vector:
+    """The rows of :func:`afsmc.analysis.sums.signal_sums` by this module's numpy functions."""
+    error, torque = np.abs(result.e), result.tau
+    totals = np.empty((sums.ROWS, result.joint_count))
+    totals[[sums.IAE, sums.ITAE, sums.ISE, sums.ENERGY]] = [
+        iae(result),
+        itae(result),
+        ise(result),
+        energy(result),
+    ]
+    totals[[sums.IAE_PAPER, sums.ITAE_PAPER]] = per_sample_sums(result, sample_time)
+    totals[sums.MAX_ERROR], totals[sums.SQUARED_TORQUE] = error.max(axis=0), (torque * torque).sum(axis=0)
+    variations = [total_variation_rate(result), total_variation_rate(result, "u_r")]
+    totals[[sums.VARIATION, sums.REACHING_VARIATION]] = np.multiply(variations, result.duration)
+    return totals
 
 
 def at_log_rate(

@@ -18,8 +18,11 @@ from them, x = Σ h ∗ n, then has σ_x = σ_m ‖h_x‖₂ and a sample-to-sam
 from __future__ import annotations
 
 import math
+import sys
+from collections.abc import Callable
 from dataclasses import dataclass, replace
-from functools import cached_property
+from functools import cache, cached_property
+from typing import cast
 
 import numpy as np
 
@@ -95,12 +98,30 @@ def low_pass(signal: Vector, period: float, filter_time: float) -> Vector:
     a = period / (filter_time + period)
     if a == 1.0:
         return signal
+    loop = _compiled_first_order() if "numba" in sys.modules else _first_order_loop
+    return loop(np.ascontiguousarray(signal, dtype=float), a)
+
+
+def _first_order_loop(signal: Vector, a: float) -> Vector:
+    """y_k = y_{k−1} + a (x_k − y_{k−1}) from y = 0, in this order of operations."""
     out = np.empty_like(signal)
     y = 0.0
-    for k, x in enumerate(signal):
-        y += a * (x - y)
+    for k in range(signal.size):
+        y += a * (signal[k] - y)
         out[k] = y
     return out
+
+
+@cache
+def _compiled_first_order() -> Callable[[Vector, float], Vector]:
+    """The loop compiled (no fast-math: the same bits). A design tries hundreds of filters; they are
+    compiled once numba is loaded (by a run or a campaign), so a lone design does not import it."""
+    from numba import njit
+
+    return cast(
+        Callable[[Vector, float], Vector],
+        njit(cache=True, error_model="numpy", nogil=True)(_first_order_loop),
+    )
 
 
 def difference(signal: Vector, period: float) -> Vector:
