@@ -61,6 +61,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/campaign.py
 	$(BIN)/python benchmarks/cli.py
 	$(BIN)/python benchmarks/metrics.py
+	$(BIN)/python benchmarks/certificate.py
 	$(BIN)/python benchmarks/rivals.py
 	$(BIN)/python benchmarks/export.py
 

@@ -23,6 +23,7 @@ any shift.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from functools import cached_property
 
 import numpy as np
@@ -38,19 +39,69 @@ from afsmc.model.uncertainty import SHAPE_CONSTANT, SHAPE_SINES, SHAPE_STEPS
 from afsmc.model.uncertainty_set import PlantCase, StatedSet
 
 #: Coarsest step of the prediction's grid [s] (a whole number of control periods, at least one).
-PREDICTION_STEP = 1e-3
+PREDICTION_STEP = 5e-3
+#: Step of a grid that rectangle sums run on, at most [s] (the prediction's was 1 ms before it
+#: was derived; computed torque's bound moves by 0.15 % at 1 ms from 0.1 ms, by 2 % at 5 ms).
+RECTANGLE_STEP = 1e-3
+#: Grid samples per radian of the fastest mode the prediction carries (the closed loop's fastest
+#: pole, the disturbance's fastest sine): the step is at most 1/(this · ω) [-].
+SAMPLES_PER_RADIAN = 10.0
+#: Sub-intervals per grid step the kernel's hold weights are integrated on (trapezoid) [-].
+KERNEL_SUBSTEPS = 16
+#: Time constants of the slowest pole after which g is dropped (its tail is below rounding) [-].
+MEMORY = 40.0
 #: Fraction of the run after which the error is bounded (the tracking check's settling time).
 SETTLE_FRACTION = 0.5
-#: Samples of the motion the inverse inertia is taken at (held between them).
+#: Samples of the motion the inertia is taken at (linear between them).
 INERTIA_SAMPLES = 201
 
 
+def fastest_mode(plan: Design) -> float:
+    """ω [rad/s]: the fastest pole of K_d p² + K_p p + K_i over the joints, or the disturbance's
+    fastest sine if faster."""
+    gains = plan.gains
+    poles = [
+        np.max(np.abs(np.roots([c, a, b]))) for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)
+    ]
+    return float(max(*poles, *(frequency for _, frequency, _ in SHAPE_SINES)))
+
+
 def prediction_step(plan: Design) -> float:
-    """The grid step [s]: the control period where an observer runs, else about 1 ms of periods."""
+    """The grid step [s]: the control period where an observer runs, else the most whole control
+    periods within 1/(:data:`SAMPLES_PER_RADIAN` ω) and :data:`PREDICTION_STEP` (at least one)."""
     period = plan.control_dt
     if plan.loop.velocity == "observer":
         return period
-    return period * max(1, round(PREDICTION_STEP / period))
+    coarsest = min(PREDICTION_STEP, 1.0 / (SAMPLES_PER_RADIAN * fastest_mode(plan)))
+    return period * max(1, int(coarsest / period + 1e-9))
+
+
+def hold_weights(fine: np.ndarray) -> np.ndarray:
+    """W_m / h: the weights of ∫ g(τ) x(t_k − τ) dτ = Σ_m W_m x_{k−m} for x linear between the
+    grid's samples (its hat functions against g, by the trapezoid), from ``fine``: g at
+    :data:`KERNEL_SUBSTEPS` sub-intervals of each grid step [fine sample, joint], m < the steps."""
+    r = KERNEL_SUBSTEPS
+    count = (fine.shape[0] - 1) // r
+    u = np.arange(r + 1) / r  # where in a step, [0, 1]
+    trapezoid = np.full(r + 1, 1.0 / r)
+    trapezoid[[0, -1]] = 0.5 / r
+    pieces = np.lib.stride_tricks.sliding_window_view(fine, r + 1, axis=0)[::r]  # [step, joint, sub]
+    falling = pieces @ (trapezoid * (1.0 - u))  # over step m: g times the hat of sample m
+    rising = pieces @ (trapezoid * u)  # times the hat of sample m + 1
+    weights = np.zeros((count, fine.shape[1]))
+    weights[: count - 1] += falling[: count - 1]
+    weights[1:] += rising[: count - 1]
+    return weights
+
+
+def memory(plan: Design) -> float:
+    """How long g lasts [s]: :data:`MEMORY` time constants of the slowest pole of
+    K_d p² + K_p p + K_i over the joints (what is left of g, relative to ‖g‖₁, is below 1e-15)."""
+    gains = plan.gains
+    slowest = min(
+        np.min(-np.roots([c, a, b]).real) for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)
+    )
+    return float(MEMORY / slowest)
 
 
 def torque_corners(stated: StatedSet) -> list[PlantCase]:
@@ -106,6 +157,36 @@ def delayed(signal: np.ndarray, samples: int) -> np.ndarray:
     return out
 
 
+class PredictionGrid:
+    """A prediction's grid and the parts of Δ on it.
+
+    Args:
+        plan: The design.
+        step: The grid step [s].
+
+    Attributes:
+        times: The grid [s]; ``late`` marks the samples after the settling time.
+        basis: The parts of Δ on the grid.
+    """
+
+    def __init__(self, plan: Design, step: float) -> None:
+        duration = plan.scenario.duration
+        self.step = step
+        self.times: Vector = np.arange(round(duration / step) + 1, dtype=float) * step
+        self.late = self.times >= SETTLE_FRACTION * duration - 1e-12
+        self.basis: TorqueBasis = torque_basis(
+            plan.robot, plan.trajectory, self.times, plan.stated_friction, plan.stated_disturbance
+        )
+
+
+def rectangle_grid(plan: Design, model: PredictionGrid) -> PredictionGrid:
+    """The grid of a rectangle sum (computed torque's H * ε, its kernel exact at the samples only):
+    ``model``, or one of about :data:`RECTANGLE_STEP` of whole control periods where it is coarser."""
+    period = plan.control_dt
+    step = period * max(1, round(RECTANGLE_STEP / period))
+    return model if model.step <= step else PredictionGrid(plan, step)
+
+
 class LayerModel:
     """The parts of the error of a smooth sliding law, filtered once for a design.
 
@@ -121,25 +202,20 @@ class LayerModel:
 
     def __init__(self, plan: Design) -> None:
         self.plan = plan
-        duration = plan.scenario.duration
-        self.step = h = prediction_step(plan)
-        self.times: Vector = np.arange(round(duration / h) + 1, dtype=float) * h
-        self.late = self.times >= SETTLE_FRACTION * duration - 1e-12
-        gains = plan.gains
-        self.kernel = np.column_stack(
-            [
-                impulse_response(1, a, b, c, self.times) / c
-                for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)
-            ]
-        )
-        self.filter = CausalFilter(self.kernel, h)
+        #: The grid and the parts of Δ on it.
+        self.grid = grid = PredictionGrid(plan, prediction_step(plan))
+        self.step, self.times, self.late, self.basis = grid.step, grid.times, grid.late, grid.basis
+        h = self.step
+        self.kernel = self._impulse(self.times)
+        steps = min(self.times.size, int(np.ceil(memory(plan) / h)) + 1)
+        fine = self._impulse(h * np.arange(steps * KERNEL_SUBSTEPS + 1) / KERNEL_SUBSTEPS)
+        self.filter = CausalFilter(hold_weights(fine), h)
         #: |g| * signal per joint [sample, joint]: what bounds a signal known only by its size.
-        self.magnitude_filter = CausalFilter(np.abs(self.kernel), h)
-        self.basis: TorqueBasis = torque_basis(
-            plan.robot, plan.trajectory, self.times, plan.stated_friction, plan.stated_disturbance
-        )
+        self.magnitude_filter = CausalFilter(hold_weights(np.abs(fine)), h)
+        #: The last derivatives :meth:`_derived` computed, per name: (ratio, order, signals).
+        self._kept: dict[str, tuple[bytes, int, dict[str, np.ndarray]]] = {}
         self._observer = self._estimation_kernels() if plan.loop.velocity == "observer" else None
-        inertia = self._held_inertia()
+        inertia = self._inertia()
         self._inverse = np.linalg.inv(inertia) if self._observer is not None else None
         parts = {
             "inverse_dynamics": self.basis.inverse_dynamics,
@@ -155,6 +231,16 @@ class LayerModel:
         self.lag = {k: self._lag(inertia, v) for k, v in parts.items() if k != "coulomb"}
 
     # -- filters ---------------------------------------------------------------------
+
+    def _impulse(self, times: Vector) -> np.ndarray:
+        """g at ``times`` per joint [time, joint]."""
+        gains = self.plan.gains
+        return np.column_stack(
+            [
+                impulse_response(1, a, b, c, times) / c
+                for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)
+            ]
+        )
 
     def estimate(self, torque: np.ndarray) -> np.ndarray:
         """G * s̃: the error the observer's lag on d = −B⁻¹ torque adds (0 without an observer)."""
@@ -178,15 +264,15 @@ class LayerModel:
             columns.append(gains.kp[j] * response[:, 0] + gains.kd[j] * response[:, 1])
         return np.column_stack(columns)
 
-    def _held_inertia(self) -> np.ndarray:
-        """B of the model at each grid sample, held between :data:`INERTIA_SAMPLES` samples."""
+    def _inertia(self) -> np.ndarray:
+        """B of the model at each grid sample, linear between :data:`INERTIA_SAMPLES` samples of the
+        motion (held, its jumps made pulses of ë through the lag's rate, growing like 1/h)."""
         knots = np.linspace(0.0, self.times[-1], min(self.times.size, INERTIA_SAMPLES))
         q = sample(self.plan.trajectory, knots)[0]
-        inertia = np.array([self.plan.robot.mass_matrix(x) for x in q])
-        nearest = np.minimum(
-            np.round(self.times / self.times[-1] * (knots.size - 1)).astype(int), knots.size - 1
-        )
-        return np.asarray(inertia[nearest])
+        flat = np.array([self.plan.robot.mass_matrix(x) for x in q]).reshape(knots.size, -1)
+        columns = [np.interp(self.times, knots, flat[:, i]) for i in range(flat.shape[1])]
+        n = self.plan.robot.nv
+        return np.column_stack(columns).reshape(self.times.size, n, n)
 
     def _lag(self, inertia: np.ndarray, part: np.ndarray) -> np.ndarray:
         """G * (B_jk ∂part_k/∂t / K_d,k) for every j, k [sample, j, k]."""
@@ -202,11 +288,29 @@ class LayerModel:
     def part_errors(self, ratio: Vector, order: int = 0) -> dict[str, np.ndarray]:
         """The error of each part of Δ per unit of its weight (its ``order``-th derivative), for a
         layer S/K of ``ratio`` [sample, joint]."""
-        parts = {}
-        for k, layer in self.layer.items():
-            lag = np.einsum("sjk,k->sj", self.lag[k], ratio) if k in self.lag else 0.0
-            parts[k] = self.derivative(ratio * (layer - lag) - self.estimation[k], order)
-        return parts
+
+        def errors() -> dict[str, np.ndarray]:
+            parts = {}
+            for k, layer in self.layer.items():
+                lag = np.einsum("sjk,k->sj", self.lag[k], ratio) if k in self.lag else 0.0
+                parts[k] = ratio * (layer - lag) - self.estimation[k]
+            return parts
+
+        return self._derived("motion", ratio, order, errors)
+
+    def _derived(
+        self, name: str, ratio: Vector, order: int, signals: Callable[[], dict[str, np.ndarray]]
+    ) -> dict[str, np.ndarray]:
+        """The ``order``-th derivatives of ``signals()`` (:meth:`derivative`), each order taken from
+        the last one kept under ``name`` for the same ``ratio`` (the bounds ask for orders 0, 1, 2)."""
+        key = ratio.tobytes()
+        kept = self._kept.get(name)
+        if kept is None or kept[0] != key or kept[1] > order:
+            kept = (key, 0, signals())
+        while kept[1] < order:
+            kept = (key, kept[1] + 1, {k: self.derivative(v, 1) for k, v in kept[2].items()})
+        self._kept[name] = kept
+        return kept[2]
 
     @staticmethod
     def weights(case: PlantCase, jumps: bool = True) -> dict[str, float]:
@@ -247,17 +351,26 @@ class LayerModel:
         """
         n = self.plan.robot.nv
         parts = self._disturbance_parts
-        steady = self.derivative(SHAPE_CONSTANT * self._part(parts["step"], ratio), order)
+
+        def responses() -> dict[str, np.ndarray]:
+            out = {"steady": SHAPE_CONSTANT * self._part(parts["step"], ratio)}
+            for i in range(len(SHAPE_SINES)):
+                out[f"sin{i}"] = self._part(parts[f"sin{i}"], ratio)
+                out[f"cos{i}"] = self._part(parts[f"cos{i}"], ratio)
+            return out
+
+        shapes = self._derived("disturbance", ratio, order, responses)
         swing = np.zeros((self.times.size, n))
         for i, (amplitude, _, _) in enumerate(SHAPE_SINES):
-            sine = self.derivative(self._part(parts[f"sin{i}"], ratio), order)
-            cosine = self.derivative(self._part(parts[f"cos{i}"], ratio), order)
-            swing += amplitude * np.hypot(sine, cosine)
-        step = self.derivative(self._part(parts["step"], ratio), min(order, 1))
-        jumps = self._step_extremes(step if order < 2 else 0.0 * step)
+            swing += amplitude * np.hypot(shapes[f"sin{i}"], shapes[f"cos{i}"])
         late = self.late
-        high = np.max(np.abs(steady[late] + jumps[1][late]) + swing[late], axis=0)
-        low = np.max(np.abs(steady[late] + jumps[0][late]) + swing[late], axis=0)
+        steady = shapes["steady"][late]
+        if order >= 2:
+            return np.asarray(np.max(np.abs(steady) + swing[late], axis=0), dtype=float)
+        step = self._derived("steps", ratio, order, lambda: {"step": self._part(parts["step"], ratio)})
+        jumps = self._step_extremes(step["step"])
+        high = np.max(np.abs(steady + jumps[1][late]) + swing[late], axis=0)
+        low = np.max(np.abs(steady + jumps[0][late]) + swing[late], axis=0)
         return np.asarray(np.maximum(high, low), dtype=float)
 
     @cached_property
@@ -300,6 +413,17 @@ class LayerModel:
         low = np.where(valid[:, None], lowest[index], 0.0)
         high = np.where(valid[:, None], highest[index], 0.0)
         return low, high
+
+    def worst_smooth_acceleration(self, ratio: Vector) -> Vector:
+        """The layer error's largest |ë| off the jumps of Δ (the motion's and the disturbance's) [rad/s²]."""
+        return self.worst_motion_error(ratio, 2) + self.worst_disturbance_error(ratio, 2)
+
+    def between_samples(self, ratio: Vector, acceleration: Vector, jump: Vector) -> Vector:
+        """How far |e| can exceed its larger value at the two grid samples around a time, with
+        |ë| ≤ ``acceleration`` but where Δ jumps by up to ``jump`` [N·m], which makes ė jump by
+        g(0) ``ratio`` ``jump`` (``ratio``: the S/K it passes through): h²/8 |ë| + h/4 |ė's jump| [rad]."""
+        h, gains = self.step, self.plan.gains
+        return np.asarray(h * h / 8.0 * acceleration + h / 4.0 * ratio * jump / gains.kd, dtype=float)
 
     def worst_sampling_error(self) -> Vector:
         """max over the late samples of |G * K_d (T/2) q̈_d|: the half-period velocity lag [rad]."""

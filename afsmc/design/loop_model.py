@@ -31,6 +31,7 @@ import numpy as np
 
 from afsmc.core.types import Vector
 from afsmc.design.layer_model import sliding_extremes
+from afsmc.design.loop_kernel import run_loop
 from afsmc.design.sizing import Design
 from afsmc.design.state_slopes import state_slopes
 from afsmc.design.torque_set import TorqueBasis, torque_basis
@@ -97,25 +98,11 @@ class LoopModel:
         torque = np.array([t for t, _ in inputs])  # [corner, lane, sample, joint]
         model, model_inverse = self._inertias([robot])
         _, inverse = self._inertias([robot.perturbed(_mismatch(case)) for case in plants])
-        _, (low, high, w) = self._knots()
-        jacobians = self._jacobians(plants)
-        corners, lanes, count, n = torque.shape
         step = LoopStep(self.plan, self.slope)
-        state = step.zero((corners, lanes, n))
-        out = np.empty((corners, lanes, count, n))
-        for k in range(count):
-            out[:, :, k] = state.e
-            jacobian = (1.0 - w[k]) * jacobians[:, low[k]] + w[k] * jacobians[:, high[k]]
-            step.advance(
-                state,
-                torque[:, :, k],
-                model[0, k],
-                model_inverse[0, k],
-                inverse[:, k, None],
-                k == 0,
-                jacobian,
-            )
-        return [dict(zip(names, out[c], strict=True)) for c in range(corners)]
+        out = step.run(
+            torque, model[0], model_inverse[0], inverse, (self._jacobians(plants), self._knots()[1])
+        )
+        return [dict(zip(names, out[c], strict=True)) for c in range(out.shape[0])]
 
     def _jacobians(self, plants: list[tuple[float, float, float]]) -> np.ndarray:
         """J of each inertial corner at the knots, [corner, knot, 1, joint, 2·joint] (zero without
@@ -316,6 +303,51 @@ class LoopStep:
             )
             x.last_d, x.last_change = d, change
         x.e, x.v = x.e + h * x.v + 0.5 * h * h * acceleration, x.v + h * acceleration
+
+    def run(
+        self,
+        torque: np.ndarray,
+        model: np.ndarray,
+        model_inverse: np.ndarray,
+        inverse: np.ndarray,
+        jacobians: tuple[np.ndarray, tuple[np.ndarray, np.ndarray, Vector]] | None = None,
+    ) -> np.ndarray:
+        """e at every period from rest, [corner, lane, sample, joint], under ``torque`` [corner, lane,
+        sample, joint], with B̂, B̂⁻¹ [sample, i, j] and each corner's B_p⁻¹ [corner, sample, i, j]:
+        :meth:`advance` at every period, compiled (:func:`afsmc.design.loop_kernel.run_loop`); with
+        ``jacobians``, J of each corner at knots [corner, knot, 1, joint, 2·joint] and each sample's
+        knots below and above with the weight of the one above (J linear between them)."""
+        gains, observer = self.plan.gains, self.transition is not None
+        table = np.array([self.slope, gains.kp, gains.ki, gains.kd], dtype=float)
+        arrays = [np.ascontiguousarray(x, dtype=float) for x in (torque, model, model_inverse, inverse)]
+        count, n = torque.shape[2], self.n
+        knots, (low, high, weight) = (
+            (
+                np.zeros((torque.shape[0], 0, 1, n, 2 * n)),
+                (np.zeros(count, int), np.zeros(count, int), np.zeros(count)),
+            )
+            if jacobians is None
+            else jacobians
+        )
+        return np.asarray(
+            run_loop(
+                arrays[0],
+                arrays[1],
+                arrays[2],
+                arrays[3],
+                table,
+                self.period,
+                self.delay,
+                self.transition if self.transition is not None else np.zeros((0, 4, 4)),
+                np.ascontiguousarray(self.ahead, dtype=float),
+                self.kick,
+                self.plan.delay if observer else 0,
+                np.ascontiguousarray(knots[:, :, 0], dtype=float),
+                np.asarray(low, dtype=np.int64),
+                np.asarray(high, dtype=np.int64),
+                np.asarray(weight, dtype=float),
+            )
+        )
 
     def radius(self, model: np.ndarray, inverse: np.ndarray) -> float:
         """Spectral radius of one period's map at a frozen configuration (model B, plant B_p⁻¹)."""

@@ -21,7 +21,7 @@ from scipy.linalg import expm
 from afsmc.core.types import Vector
 from afsmc.design.bounds import surface_to_error_gain
 from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
-from afsmc.design.layer_model import SETTLE_FRACTION, CausalFilter, torque_corners
+from afsmc.design.layer_model import SETTLE_FRACTION, CausalFilter, rectangle_grid, torque_corners
 from afsmc.design.loop_model import LoopModel, loop_radius
 from afsmc.design.sizing import Design
 from afsmc.design.super_twisting import super_twisting_gains
@@ -186,10 +186,31 @@ def fixed_point(base: Vector, remainder: Callable[[Vector], Vector]) -> Vector |
 class _ModelRest:
     """The bound with what the layer's model leaves out (:func:`_model_terms`), as a fixed point."""
 
-    def __init__(self, dyn: SetDynamics, ratio: Vector, slope: float, noise: Vector, looped: bool) -> None:
+    def __init__(
+        self,
+        dyn: SetDynamics,
+        ratio: Vector,
+        slope: float,
+        noise: Vector,
+        looped: bool,
+        spread: Vector,
+        middle: Vector,
+    ) -> None:
         self.dyn, self.ratio, self.slope, self.noise, self.looped = dyn, ratio, slope, noise, looped
+        self.spread, self.middle = spread, middle  # half the range of S/K, and its middle
         self.terms: dict[str, Vector] = {}
         self.derivatives: list[Vector] = []
+        self.smooth: Vector | None = None  # the layer model's ë off the jumps, when the loop's is used
+
+    def grid(self, bound: Vector) -> Vector:
+        """|e| between the grid's samples beyond the larger of the two around (h²/8 |ë| + h/4 |ė's
+        jump|); with the sampled loop's model (the run's own samples) only the rest's: at the layer
+        model's ë off the jumps, its ė jumping with Δ through the gain term alone."""
+        layer = self.terms["layer"]
+        rest = np.maximum(bound - layer - self.noise, 0.0) / np.maximum(layer, 1e-300)
+        if self.smooth is not None:
+            return self.dyn.layer.between_samples(self.spread, self.smooth * rest, self.dyn.jump)
+        return self.dyn.layer.between_samples(self.ratio, self.derivatives[1] * (1.0 + rest), self.dyn.jump)
 
     def motion(self, bound: Vector) -> tuple[Vector, Vector]:
         """|ė|, |ë| within the bound: the predicted ones, and the rest moving as fast as they do."""
@@ -199,7 +220,9 @@ class _ModelRest:
 
     def _rest(self, bound: Vector, box: tuple[Vector, Vector] | None) -> Vector:
         motion = self.motion(bound)
-        return _model_terms(self.dyn, self.ratio, bound, motion, self.slope, self.looped, box)
+        return _model_terms(self.dyn, self.ratio, bound, motion, self.slope, self.looped, box) + self.grid(
+            bound
+        )
 
     def bound(
         self, worst: Callable[[int], Vector], others: dict[str, Vector], state: bool
@@ -215,6 +238,7 @@ class _ModelRest:
         """
         self.terms = {"layer": worst(0), **others}
         self.derivatives = [worst(1), worst(2)]
+        self.smooth = self.dyn.layer.worst_smooth_acceleration(self.middle) if state else None
         base = sum(self.terms.values()) + self.noise
         if not state:
             return fixed_point(base, lambda b: self._rest(b, None)), self.terms
@@ -293,7 +317,7 @@ def layer_bound(
         "lag": _lag(dyn, layer / low),
         "transient": transient,
     }
-    model = _ModelRest(dyn, layer / low, slope, noise, looped)
+    model = _ModelRest(dyn, layer / low, slope, noise, looped, 0.5 * layer * (1.0 / low - 1.0 / high), middle)
     bound, terms = model.bound(worst, others, looped)
     if isinstance(bound, int) and looped:  # no box holds the second-order rest: the loop without J
         bound, terms = model.bound(_layer_error(dyn, middle, high, False)[0], others, False)
@@ -305,6 +329,7 @@ def layer_bound(
             "--velocity observer, a faster control rate or a lower bandwidth narrow it"
         )
         return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
+    terms["grid"] = model.grid(bound)
     terms["model"] = bound - (sum(terms.values()) + noise)
     settle = SETTLE_FRACTION * plan.scenario.duration
     return ErrorBound(name, terms, noise, k, settle, gain_range=(low, high)), model.motion(bound)[0]
@@ -422,8 +447,8 @@ def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
     plan = dyn.plan
     gains = plan.ctc.surface
     noise, k = _noise(dyn)
-    layer, basis = dyn.layer, dyn.layer.basis
-    times = layer.times
+    layer = rectangle_grid(plan, dyn.layer.grid)
+    basis, times = layer.basis, layer.times
     every = max(1, times.size // 200)
     q = sample(plan.trajectory, times[::every])[0]
     index = np.minimum(np.arange(times.size) // every, q.shape[0] - 1)
