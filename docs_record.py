@@ -55,6 +55,8 @@ RECORDINGS: dict[str, Recording] = {
     "bench-rivals": Recording(("benchmarks/rivals.py",)),
     "bench-campaign": Recording(("benchmarks/campaign.py",)),
     "bench-cli": Recording(("benchmarks/cli.py",)),
+    "bench-metrics": Recording(("benchmarks/metrics.py",)),
+    "bench-certificate": Recording(("benchmarks/certificate.py",)),
     "falsify-ur5": Recording(
         (
             *("afsmc", "falsify", "--robot", "ur5", "--control-dt", "1e-3", "--dt", "1e-3"),
