@@ -402,6 +402,8 @@ BLOCKS: dict[str, Block] = {
     "bench-rivals": Block("performance.md", docs_bench.rivals_speed),
     "bench-campaign": Block("performance.md", docs_bench.campaign_speed),
     "bench-cli": Block("performance.md", docs_bench.cli_speed),
+    "bench-metrics": Block("performance.md", lambda: docs_record.verbatim("bench-metrics")),
+    "bench-certificate": Block("performance.md", lambda: docs_record.verbatim("bench-certificate")),
     "falsify-ur5": Block("verification.md", lambda: docs_record.verbatim("falsify-ur5")),
     "leaderboard-run": Block("leaderboard.md", docs_record.leaderboard_run),
     "leaderboard-indices": Block("leaderboard.md", docs_record.leaderboard_indices),

@@ -194,11 +194,13 @@ def test_the_leaderboard_prose_quotes_the_recorded_scores() -> None:
 
 def test_decisions_design_magnitudes_are_what_the_code_gives() -> None:
     """decisions.md's coupling example (the spectral radius of B⁻¹(0) diag(1/m) on the planar arm, and
-    how much (B⁻¹)_jj differs between its joints), the fuzzy law's slope κ and the default grasp's
-    masses on the three robots are those the code computes."""
+    how much (B⁻¹)_jj differs between its joints), the fuzzy law's slope κ, the certificate's grid step
+    on planar_3dof and ur5 and the default grasp's masses on the three robots are those the code
+    computes."""
     from afsmc.design.normalization import inverse_inertias
     from afsmc.design.paper import get_scenario
     from afsmc.design.sizing import design
+    from afsmc.design.layer_model import prediction_step
     from afsmc.design.tracking_bounds import law_slope
     from afsmc.model.grasp import Grasp
     from afsmc.model.registry import load_robot
@@ -214,6 +216,9 @@ def test_decisions_design_magnitudes_are_what_the_code_gives() -> None:
     assert f"\\mathrm{{diag}}(1/\\max_q (B^{{-1}})_{{jj}})$ is {radius:.2f}." in text
     assert f"differs by a factor {mobility[2] / mobility[0]:.0f} between joints 1 and 3" in text
     assert f"(κ = {law_slope(plan):.2f} for Table 1)" in text
+    ur5 = design(load_robot("ur5"), scenario)
+    steps = {f"{1e3 * prediction_step(p):g} ms" for p in (plan, ur5)}
+    assert len(steps) == 1 and f"Ten samples a radian: {steps.pop()} on planar_3dof and ur5" in text
     masses = [Grasp().payload(load_robot(name)) for name in ("planar_3dof", "ur5", "panda")]
     assert "The default share is 0.15: {:.2f} kg on the planar arm, {:.2f} kg on ur5".format(*masses) in text
     assert f"{masses[2]:.2f} kg on panda" in text
