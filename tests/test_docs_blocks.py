@@ -197,11 +197,11 @@ def test_decisions_design_magnitudes_are_what_the_code_gives() -> None:
     how much (B⁻¹)_jj differs between its joints), the fuzzy law's slope κ, the certificate's grid step
     on planar_3dof and ur5 and the default grasp's masses on the three robots are those the code
     computes."""
+    from afsmc.design.layer_model import prediction_step
     from afsmc.design.normalization import inverse_inertias
     from afsmc.design.paper import get_scenario
     from afsmc.design.sizing import design
-    from afsmc.design.layer_model import prediction_step
-    from afsmc.design.tracking_bounds import law_slope
+    from afsmc.design.tracking_bounds import LOOP_STEPS, law_slope
     from afsmc.model.grasp import Grasp
     from afsmc.model.registry import load_robot
     from afsmc.model.robot import RobotModel
@@ -219,6 +219,9 @@ def test_decisions_design_magnitudes_are_what_the_code_gives() -> None:
     ur5 = design(load_robot("ur5"), scenario)
     steps = {f"{1e3 * prediction_step(p):g} ms" for p in (plan, ur5)}
     assert len(steps) == 1 and f"Ten samples a radian: {steps.pop()} on planar_3dof and ur5" in text
+    periods = f"at most {LOOP_STEPS:,} control periods".replace(",", " ")
+    performance = re.sub(r"\s+", " ", (ROOT / "docs" / "performance.md").read_text(encoding="utf-8"))
+    assert periods in text and periods in performance
     masses = [Grasp().payload(load_robot(name)) for name in ("planar_3dof", "ur5", "panda")]
     assert "The default share is 0.15: {:.2f} kg on the planar arm, {:.2f} kg on ur5".format(*masses) in text
     assert f"{masses[2]:.2f} kg on panda" in text

@@ -33,11 +33,6 @@ def test_the_compiled_loop_is_the_python_step_at_every_period(velocity: str, del
     low = np.floor(index).astype(int)
     between = (low, np.minimum(low + 1, 4), index - low)
     compiled = step.run(torque, model, model_inverse, inverse, (knots, between) if state else None)
-    loop, expected = step.zero((corners, lanes, n)), np.empty_like(torque)
-    for k in range(count):
-        expected[:, :, k] = loop.e
-        w = between[2][k]
-        jacobian = (1.0 - w) * knots[:, between[0][k]] + w * knots[:, between[1][k]] if state else None
-        step.advance(loop, torque[:, :, k], model[k], model_inverse[k], inverse[:, k, None], k == 0, jacobian)
+    expected = step.stepped(torque, model, model_inverse, inverse, (knots, between) if state else None)
     assert np.all(np.isfinite(expected)) and np.max(np.abs(expected)) > 0.0
     assert np.max(np.abs(compiled - expected)) <= 1e-10 * np.max(np.abs(expected))

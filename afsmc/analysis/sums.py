@@ -5,7 +5,7 @@ returns every sum of :func:`afsmc.analysis.metrics.compute_metrics` but the spec
 trapezoidal integrals of |e|, t|e|, e² and τ², max|e|, Σ τ², the total variations of τ and
 u_r and the paper's per-sample sums. The numpy functions of :mod:`afsmc.analysis.metrics` are
 the reference: the same terms, summed in step order here rather than pairwise, so the two
-agree to rounding (about N·1e-16 relative for N steps; ``tests/test_signal_sums.py``).
+agree to rounding (about N·1e-16 relative for N steps; ``tests/test_sums.py``).
 """
 
 from __future__ import annotations

@@ -41,7 +41,7 @@ from afsmc.model.uncertainty_set import PlantCase, StatedSet
 #: Coarsest step of the prediction's grid [s] (a whole number of control periods, at least one).
 PREDICTION_STEP = 5e-3
 #: Step of a grid that rectangle sums run on, at most [s] (the prediction's was 1 ms before it
-#: was derived; computed torque's bound moves by 0.15 % at 1 ms from 0.1 ms, by 2 % at 5 ms).
+#: was derived; a rectangle sum's bias grows with the step, decisions.md "The prediction's grid").
 RECTANGLE_STEP = 1e-3
 #: Grid samples per radian of the fastest mode the prediction carries (the closed loop's fastest
 #: pole, the disturbance's fastest sine): the step is at most 1/(this · ω) [-].
@@ -181,9 +181,9 @@ class PredictionGrid:
 
 def rectangle_grid(plan: Design, model: PredictionGrid) -> PredictionGrid:
     """The grid of a rectangle sum (computed torque's H * ε, its kernel exact at the samples only):
-    ``model``, or one of about :data:`RECTANGLE_STEP` of whole control periods where it is coarser."""
+    ``model``, or one of at most :data:`RECTANGLE_STEP` of whole control periods where it is coarser."""
     period = plan.control_dt
-    step = period * max(1, round(RECTANGLE_STEP / period))
+    step = period * max(1, int(RECTANGLE_STEP / period + 1e-9))
     return model if model.step <= step else PredictionGrid(plan, step)
 
 

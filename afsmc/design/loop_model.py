@@ -31,7 +31,6 @@ import numpy as np
 
 from afsmc.core.types import Vector
 from afsmc.design.layer_model import sliding_extremes
-from afsmc.design.loop_kernel import run_loop
 from afsmc.design.sizing import Design
 from afsmc.design.state_slopes import state_slopes
 from afsmc.design.torque_set import TorqueBasis, torque_basis
@@ -304,6 +303,27 @@ class LoopStep:
             x.last_d, x.last_change = d, change
         x.e, x.v = x.e + h * x.v + 0.5 * h * h * acceleration, x.v + h * acceleration
 
+    def stepped(
+        self,
+        torque: np.ndarray,
+        model: np.ndarray,
+        model_inverse: np.ndarray,
+        inverse: np.ndarray,
+        jacobians: tuple[np.ndarray, tuple[np.ndarray, np.ndarray, Vector]] | None = None,
+    ) -> np.ndarray:
+        """:meth:`run` by :meth:`advance` at every period, in Python (where numba cannot be imported)."""
+        loop, e = self.zero((*torque.shape[:2], self.n)), np.empty_like(torque)
+        for k in range(torque.shape[2]):
+            e[:, :, k] = loop.e
+            jacobian = None
+            if jacobians is not None:
+                knots, (low, high, weight) = jacobians
+                jacobian = (1.0 - weight[k]) * knots[:, low[k]] + weight[k] * knots[:, high[k]]
+            self.advance(
+                loop, torque[:, :, k], model[k], model_inverse[k], inverse[:, k, None], k == 0, jacobian
+            )
+        return e
+
     def run(
         self,
         torque: np.ndarray,
@@ -317,6 +337,10 @@ class LoopStep:
         :meth:`advance` at every period, compiled (:func:`afsmc.design.loop_kernel.run_loop`); with
         ``jacobians``, J of each corner at knots [corner, knot, 1, joint, 2·joint] and each sample's
         knots below and above with the weight of the one above (J linear between them)."""
+        try:
+            from afsmc.design.loop_kernel import run_loop
+        except ImportError:  # no numba (a broken install, which the simulator also allows)
+            return self.stepped(torque, model, model_inverse, inverse, jacobians)
         gains, observer = self.plan.gains, self.transition is not None
         table = np.array([self.slope, gains.kp, gains.ki, gains.kd], dtype=float)
         arrays = [np.ascontiguousarray(x, dtype=float) for x in (torque, model, model_inverse, inverse)]

@@ -7,7 +7,8 @@
   bound, found by a fixed point from the supervisor's whole range;
 - :func:`relay_bound`: the sampled relay SMC, whose s stays in the band one sample moves it;
 - :func:`super_twisting_bound`: the Lyapunov bound on |s| after the largest jump of Δ;
-- :func:`computed_torque_bound`: CTC, the acceleration error through its surface and its s-loop.
+- :func:`afsmc.design.ctc_bound.computed_torque_bound`: CTC, the acceleration error through its
+  surface and its s-loop.
 """
 
 from __future__ import annotations
@@ -16,16 +17,15 @@ from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
-from scipy.linalg import expm
 
 from afsmc.core.types import Vector
 from afsmc.design.bounds import surface_to_error_gain
+from afsmc.design.ctc_bound import computed_torque_bound
 from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
-from afsmc.design.layer_model import SETTLE_FRACTION, CausalFilter, rectangle_grid, torque_corners
+from afsmc.design.layer_model import SETTLE_FRACTION
 from afsmc.design.loop_model import LoopModel, loop_radius
 from afsmc.design.sizing import Design
 from afsmc.design.super_twisting import super_twisting_gains
-from afsmc.model.trajectories import sample
 
 #: Largest spectral radius of the remainder's slope a bound is taken with [-].
 FIXED_POINT_LIMIT = 0.9
@@ -206,17 +206,20 @@ class _ModelRest:
         """|e| between the grid's samples beyond the larger of the two around (h²/8 |ë| + h/4 |ė's
         jump|); with the sampled loop's model (the run's own samples) only the rest's: at the layer
         model's ë off the jumps, its ė jumping with Δ through the gain term alone."""
-        layer = self.terms["layer"]
-        rest = np.maximum(bound - layer - self.noise, 0.0) / np.maximum(layer, 1e-300)
+        rest = self._rest_share(bound)
         if self.smooth is not None:
             return self.dyn.layer.between_samples(self.spread, self.smooth * rest, self.dyn.jump)
         return self.dyn.layer.between_samples(self.ratio, self.derivatives[1] * (1.0 + rest), self.dyn.jump)
 
     def motion(self, bound: Vector) -> tuple[Vector, Vector]:
         """|ė|, |ë| within the bound: the predicted ones, and the rest moving as fast as they do."""
-        layer = self.terms["layer"]
-        rest = np.maximum(bound - layer - self.noise, 0.0) / np.maximum(layer, 1e-300)
+        rest = self._rest_share(bound)
         return self.derivatives[0] * (1.0 + rest), self.derivatives[1] * (1.0 + rest)
+
+    def _rest_share(self, bound: Vector) -> Vector:
+        """What of the bound is not the layer's prediction (nor the noise), per unit of the prediction."""
+        layer = self.terms["layer"]
+        return np.maximum(bound - layer - self.noise, 0.0) / np.maximum(layer, 1e-300)
 
     def _rest(self, bound: Vector, box: tuple[Vector, Vector] | None) -> Vector:
         motion = self.motion(bound)
@@ -311,13 +314,14 @@ def layer_bound(
     worst, looped, unstable = _layer_error(dyn, middle, high)
     if unstable:
         return replace(failed, reason=unstable), np.full(plan.robot.nv, np.inf)
+    spread = 0.5 * layer * (1.0 / low - 1.0 / high)  # half the range of S/K
     others = {
-        "gain": 0.5 * layer * (1.0 / low - 1.0 / high) * dyn.gain_swing if adaptive else 0.0 * low,
+        "gain": spread * dyn.gain_swing if adaptive else 0.0 * low,
         "sampling": dyn.layer.worst_sampling_error(),
         "lag": _lag(dyn, layer / low),
         "transient": transient,
     }
-    model = _ModelRest(dyn, layer / low, slope, noise, looped, 0.5 * layer * (1.0 / low - 1.0 / high), middle)
+    model = _ModelRest(dyn, layer / low, slope, noise, looped, spread, middle)
     bound, terms = model.bound(worst, others, looped)
     if isinstance(bound, int) and looped:  # no box holds the second-order rest: the loop without J
         bound, terms = model.bound(_layer_error(dyn, middle, high, False)[0], others, False)
@@ -405,86 +409,6 @@ def super_twisting_bound(dyn: SetDynamics) -> ErrorBound:
         "transient": transient,
     }
     return ErrorBound("smc-sta", terms, noise, k, SETTLE_FRACTION * plan.scenario.duration, reason=reason)
-
-
-def _ctc_kernels(plan: Design, times: Vector) -> tuple[np.ndarray, Vector, Vector]:
-    """Computed torque's filter from the acceleration error ε to e, and its ‖·‖₁ and its rate's.
-
-    With τ = B̂ (a_ref + (ω/K_d) s) + n̂, ṡ = −ω s − K_d ε, so e = −H ε with
-    H(p) = K_d p / ((K_d p² + K_p p + K_i)(p + ω)). Returns the impulse response of H at ``times``
-    [sample, joint] (exact at the samples: the matrix exponential of its companion form), ‖h‖₁
-    and the ‖·‖₁ of p H (ė from ε) per joint.
-    """
-    ctc = plan.ctc
-    kp, ki, kd, rate = ctc.surface.kp, ctc.surface.ki, ctc.surface.kd, ctc.rate
-    a2, a1, a0 = kp / kd + rate, ki / kd + rate * kp / kd, rate * ki / kd
-    matrices = np.zeros((plan.robot.nv, 3, 3))
-    matrices[:, 0, 1] = matrices[:, 1, 2] = 1.0
-    matrices[:, 2] = -np.column_stack([a0, a1, a2])
-    slowest = float(np.min(-np.linalg.eigvals(matrices).real))
-
-    def states(grid: Vector) -> np.ndarray:
-        """x(t) = e^{A t} (0, 0, 1) at the evenly spaced ``grid``, [sample, joint, state]."""
-        step = np.array([expm(m * (grid[1] - grid[0])) for m in matrices])
-        out = np.empty((grid.size, plan.robot.nv, 3))
-        out[0] = (0.0, 0.0, 1.0)
-        for k in range(1, grid.size):
-            out[k] = np.einsum("jab,jb->ja", step, out[k - 1])
-        return out
-
-    fine = np.linspace(0.0, 40.0 / slowest, 40001)
-    response = states(fine)
-    rate_response = np.einsum("jb,kjb->kj", matrices[:, 1], response)  # C A x: the output's rate
-    l1 = np.trapezoid(np.abs(response[:, :, 1]), fine, axis=0)
-    rate_l1 = np.trapezoid(np.abs(rate_response), fine, axis=0)
-    return states(times)[:, :, 1], l1, rate_l1
-
-
-def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
-    """CTC: e = −H ε with ε = B_p⁻¹(Δ − ΔB ë) the acceleration error at the set's corners, Δ taken
-    at the state (:func:`_ctc_kernels`); the state dependence and the inertia error's feedback as a
-    fixed point."""
-    plan = dyn.plan
-    gains = plan.ctc.surface
-    noise, k = _noise(dyn)
-    layer = rectangle_grid(plan, dyn.layer.grid)
-    basis, times = layer.basis, layer.times
-    every = max(1, times.size // 200)
-    q = sample(plan.trajectory, times[::every])[0]
-    index = np.minimum(np.arange(times.size) // every, q.shape[0] - 1)
-    kernel, l1, rate_l1 = _ctc_kernels(plan, times)
-    response = CausalFilter(kernel, layer.step)
-    worst = np.zeros(plan.robot.nv)
-    stated = plan.uncertainty_set
-    plants: dict[object, np.ndarray] = {}
-    for case in torque_corners(stated):
-        if case.mismatch not in plants:
-            model = plan.robot.perturbed(case.mismatch)
-            plants[case.mismatch] = np.array([np.linalg.inv(model.mass_matrix(x)) for x in q])
-        acceleration = np.einsum("kij,kj->ki", plants[case.mismatch][index], basis.model_torque(case))
-        worst = np.maximum(worst, np.max(np.abs(response(acceleration))[layer.late], axis=0))
-    reach = dyn.inverse  # max |B_p⁻¹| over the corners, the motion and the start
-    peak = stated.disturbance_scale[1] * basis.disturbance * 92.0
-    disturbance = l1 * (reach @ peak)
-    base = worst + disturbance + noise
-    error, omega = dyn.inertia[1], plan.ctc.rate
-    position, velocity = dyn.slopes
-    # ë = −(K_p ė + K_i e)/K_d − p/(p + ω) ε: the high-pass of ε is its rate over ω where it is
-    # smooth, and a jump J decaying at ω, which H turns into at most J max|h|/ω (two steps and a
-    # reversal may overlap: twice)
-    smooth = reach @ (dyn.uncertain_swing + dyn.disturbance_rate) / omega
-    jumps = 2.0 * np.max(np.abs(kernel), axis=0) / omega * (reach @ (error @ (reach @ dyn.jump)))
-    epsilon = reach @ plan.uncertainty.total
-    bound = base
-    for _ in range(PASSES):
-        rate = rate_l1 * (epsilon + np.maximum(bound - base, 0.0) / l1)  # ė = p H ε
-        state = reach @ (position @ bound + velocity @ rate)
-        acceleration_error = smooth + (gains.kp * rate + gains.ki * bound) / gains.kd
-        bound = base + jumps + l1 * (state + reach @ (error @ acceleration_error))
-    if not np.all(np.isfinite(bound)) or np.any(bound > 1e3):
-        return ErrorBound("ctc", noise=noise, quantile=k, reason="the computed-torque error does not settle")
-    terms = {"layer": worst + disturbance, "model": bound - base}
-    return ErrorBound("ctc", terms, noise, k, SETTLE_FRACTION * plan.scenario.duration)
 
 
 def error_bounds(plan: Design, controllers: tuple[str, ...] = BOUNDED) -> dict[str, ErrorBound]:

@@ -262,13 +262,11 @@ class RobotModel:
     def inverse_dynamics_along(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
         """:meth:`inverse_dynamics` at each row (a state) of q, v and a [N·m], in one call where
         Pinocchio has ``rneaInParallel`` (its results are ``pin.rnea``'s bits)."""
+        from afsmc.model.loop_dynamics import BatchInverseDynamics  # it builds on this module
+
         q, v, a = (np.ascontiguousarray(x, dtype=float) for x in (q, v, a))
         tau = np.empty((len(q), self.nv))
-        if not hasattr(pin, "rneaInParallel"):
-            for k in range(len(q)):
-                tau[k] = pin.rnea(self.model, self.data, q[k], v[k], a[k])
-            return tau
-        pin.rneaInParallel(1, pin.ModelPool(self.model, 1), q.T, v.T, a.T, tau.T)
+        BatchInverseDynamics(self)(q, v, a, tau)
         return tau
 
     def inverse_dynamics_slopes(self, q: Vector, v: Vector, a: Vector) -> tuple[Vector, Vector]:
