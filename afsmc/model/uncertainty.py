@@ -108,12 +108,22 @@ def paper_disturbance_shape(t: float) -> float:
     return value + steps
 
 
+#: Longest time grid whose shape is kept (a design's task grid: every design of a campaign samples
+#: the same 2001 times; longer grids would hold megabytes each) [-].
+CACHED_SAMPLES = 4096
+
+
 @functools.lru_cache(maxsize=64)  # every design of a campaign samples the same times
 def _shape_at(times: bytes) -> np.ndarray:
-    """:func:`paper_disturbance_shape` at each time of the float64 buffer ``times`` (read-only) [N·m]."""
-    shape = np.array([paper_disturbance_shape(t) for t in np.frombuffer(times).tolist()])
+    """:func:`_shapes` of the float64 buffer ``times``, kept (read-only) [N·m]."""
+    shape = _shapes(np.frombuffer(times))
     shape.flags.writeable = False
     return shape
+
+
+def _shapes(times: np.ndarray) -> np.ndarray:
+    """:func:`paper_disturbance_shape` at each of ``times``, one call each (its bits) [N·m]."""
+    return np.array([paper_disturbance_shape(t) for t in times.tolist()])
 
 
 def paper_disturbance_shapes(times: np.ndarray) -> np.ndarray:
@@ -174,7 +184,8 @@ class PaperDisturbance:
 
     def sample(self, times: ArrayLike, n: int) -> Vector:
         """What :meth:`value` gives at each time, on ``n`` joints: [time, joint], bit for bit [N·m]."""
-        shape = _shape_at((np.asarray(times, dtype=float) - self.delay).tobytes())
+        shifted = np.asarray(times, dtype=float) - self.delay
+        shape = _shape_at(shifted.tobytes()) if shifted.size <= CACHED_SAMPLES else _shapes(shifted)
         return np.broadcast_to(shape[:, None] * self._weight, (shape.size, n))
 
     def bound(self) -> float | Vector:
