@@ -33,7 +33,7 @@ from afsmc.core.types import Vector
 from afsmc.design.bounds import impulse_response
 from afsmc.design.estimation import estimation_response
 from afsmc.design.sizing import Design
-from afsmc.design.torque_set import TorqueBasis, torque_basis
+from afsmc.design.torque_set import TorqueBasis, inertial_weights, torque_basis
 from afsmc.model.trajectories import sample
 from afsmc.model.uncertainty import SHAPE_CONSTANT, SHAPE_SINES, SHAPE_STEPS
 from afsmc.model.uncertainty_set import PlantCase, StatedSet
@@ -187,6 +187,13 @@ def rectangle_grid(plan: Design, model: PredictionGrid) -> PredictionGrid:
     return model if model.step <= step else PredictionGrid(plan, step)
 
 
+def _frozen(signals: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """``signals`` with every array no longer writable (a cache that callers read)."""
+    for values in signals.values():
+        values.setflags(write=False)
+    return signals
+
+
 class LayerModel:
     """The parts of the error of a smooth sliding law, filtered once for a design.
 
@@ -306,20 +313,20 @@ class LayerModel:
         key = ratio.tobytes()
         kept = self._kept.get(name)
         if kept is None or kept[0] != key or kept[1] > order:
-            kept = (key, 0, signals())
+            kept = (key, 0, _frozen(signals()))
         while kept[1] < order:
-            kept = (key, kept[1] + 1, {k: self.derivative(v, 1) for k, v in kept[2].items()})
+            kept = (key, kept[1] + 1, _frozen({k: self.derivative(v, 1) for k, v in kept[2].items()}))
         self._kept[name] = kept
         return kept[2]
 
     @staticmethod
     def weights(case: PlantCase, jumps: bool = True) -> dict[str, float]:
         """The weight of each part of Δ in one plant's (without the Coulomb jumps unless ``jumps``)."""
-        a, b = case.mass_scale, case.inertia_scale
+        model, rotational, payload = inertial_weights(case.mass_scale, case.inertia_scale, case.payload)
         return {
-            "inverse_dynamics": a - 1.0,
-            "rotational": a * (b - 1.0),
-            "payload": case.payload,
+            "inverse_dynamics": model,
+            "rotational": rotational,
+            "payload": payload,
             "viscous": case.friction_scale,
             "coulomb": case.friction_scale if jumps else 0.0,
         }

@@ -98,21 +98,19 @@ class LoopModel:
         model, model_inverse = self._inertias([robot])
         _, inverse = self._inertias([robot.perturbed(_mismatch(case)) for case in plants])
         step = LoopStep(self.plan, self.slope)
-        out = step.run(
-            torque, model[0], model_inverse[0], inverse, (self._jacobians(plants), self._knots()[1])
-        )
+        slopes = (self._jacobians(plants), self._knots()[1]) if self.state else None
+        out = step.run(torque, model[0], model_inverse[0], inverse, slopes)
         return [dict(zip(names, out[c], strict=True)) for c in range(out.shape[0])]
 
     def _jacobians(self, plants: list[tuple[float, float, float]]) -> np.ndarray:
-        """J of each inertial corner at the knots, [corner, knot, 1, joint, 2·joint] (zero without
-        the state's feedback): its inertia error's, and the viscous friction's at the middle of the
-        set's friction scales."""
+        """J of each inertial corner at the knots, [corner, knot, 1, joint, 2·joint]: its inertia
+        error's, and the viscous friction's at the middle of the set's friction scales."""
         n, knots = self.plan.robot.nv, self._knots()[0]
         slopes = state_slopes(self.plan.robot, self.plan.trajectory, knots)
         jacobians = np.array([slopes.of(*case) for case in plants])[:, :, None]
         low, high = self.plan.uncertainty_set.friction_scale
         jacobians[..., n:] += np.diag(0.5 * (low + high) * self.basis.viscous)
-        return jacobians * float(self.state)
+        return jacobians
 
     def _knots(self) -> tuple[Vector, tuple[np.ndarray, np.ndarray, Vector]]:
         """The :data:`INERTIA_KNOTS` times of the motion [s], and each sample's knots below and

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from afsmc.core.types import Vector
+from afsmc.design.torque_set import inertial_weights
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import Trajectory, sample
@@ -46,7 +47,7 @@ class StateSlopes:
 
     def of(self, mass_scale: float, inertia_scale: float, payload: float) -> np.ndarray:
         """J of Δ of one inertial corner at the knots, [knot, joint, 2·joint]."""
-        weights = (mass_scale - 1.0, mass_scale * (inertia_scale - 1.0), payload)
+        weights = inertial_weights(mass_scale, inertia_scale, payload)
         return np.asarray(np.tensordot(weights, self.parts, axes=1), dtype=float)
 
 
@@ -106,8 +107,8 @@ def curvature(
     out = []
     for derivative in (at_motion, np.stack(moved, axis=-1) / TORSION_STEP):
         worst = np.zeros(derivative.shape[2:])
-        for mass, inertia, payload in corners:
-            weights = (mass - 1.0, mass * (inertia - 1.0), payload)
+        for corner in corners:
+            weights = inertial_weights(*corner)
             worst = np.maximum(worst, np.max(np.abs(np.tensordot(weights, derivative, axes=1)), axis=0))
         out.append(worst)
     return out[0], out[1]

@@ -37,6 +37,13 @@ REST_SPEED = 1e-3
 FRICTION_SPEED_MARGIN = 1.2
 
 
+def inertial_weights(mass_scale: float, inertia_scale: float, payload: float) -> tuple[float, float, float]:
+    """How much of the model's ID, of its rotational share and of a 1 kg payload's make up
+    ID_plant − ID_model for a plant of these masses, inertias and payload [-, -, kg]: the parts
+    every bound of the inertia error combines."""
+    return mass_scale - 1.0, mass_scale * (inertia_scale - 1.0), payload
+
+
 @dataclass(frozen=True)
 class TorqueBasis:
     """The parts the uncertainty torque Δ of any plant of the set is a combination of.
@@ -75,10 +82,8 @@ class TorqueBasis:
 
     def inertia_torque(self, case: PlantCase) -> Vector:
         """ID_plant − ID_model along the motion for one plant [N·m], [sample, joint]."""
-        a, b = case.mass_scale, case.inertia_scale
-        return (
-            (a - 1.0) * self.inverse_dynamics + a * (b - 1.0) * self.rotational + case.payload * self.payload
-        )
+        model, rotational, payload = inertial_weights(case.mass_scale, case.inertia_scale, case.payload)
+        return model * self.inverse_dynamics + rotational * self.rotational + payload * self.payload
 
     def plant_torque(self, case: PlantCase) -> Vector:
         """ID_plant along the motion: what the plant needs, friction and disturbance aside [N·m]."""

@@ -162,7 +162,7 @@ def _layer_error(
         key = (np.asarray(middle, dtype=float).tobytes(), state)
         if key not in dyn.loops:  # its worst |e|, |ė|, |ë| (the model's responses are large: not kept)
             loop = LoopModel(plan, 1.0 / middle, SETTLE_FRACTION * plan.scenario.duration, state)
-            dyn.loops[key] = [loop.worst_error(order) for order in range(3)]
+            dyn.loops[key] = [_read_only(loop.worst_error(order)) for order in range(3)]
         return dyn.loops[key].__getitem__, True, ""
     model = dyn.layer
 
@@ -170,6 +170,12 @@ def _layer_error(
         return model.worst_motion_error(middle, order) + model.worst_disturbance_error(middle, order)
 
     return worst, False, ""
+
+
+def _read_only(values: Vector) -> Vector:
+    """``values``, no longer writable: a cached array that a bound's terms hold too."""
+    values.setflags(write=False)
+    return values
 
 
 def fixed_point(base: Vector, remainder: Callable[[Vector], Vector]) -> Vector | int:
