@@ -67,7 +67,7 @@ def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
     for case in torque_corners(stated):
         if case.mismatch not in plants:
             model = plan.robot.perturbed(case.mismatch)
-            plants[case.mismatch] = np.array([np.linalg.inv(model.mass_matrix(x)) for x in q])
+            plants[case.mismatch] = np.linalg.inv(model.mass_matrices(q))
         acceleration = np.einsum("kij,kj->ki", plants[case.mismatch][index], basis.model_torque(case))
         worst = np.maximum(worst, np.max(np.abs(response(acceleration))[layer.late], axis=0))
     reach = dyn.inverse  # max |B_p⁻¹| over the corners, the motion and the start

@@ -108,9 +108,15 @@ class SetDynamics:
         return [self.plan.robot.perturbed(m) for m in mismatches]
 
     @cached_property
+    def inertias(self) -> np.ndarray:
+        """B_p of every corner at every configuration of the motion and the start, [k, i, j] [kg·m²]."""
+        configurations = np.array(self.configurations)
+        return np.concatenate([p.mass_matrices(configurations) for p in self.plants])
+
+    @cached_property
     def inverses(self) -> np.ndarray:
         """B_p⁻¹ of every corner at every configuration of the motion and the start, [k, i, j]."""
-        return np.array([np.linalg.inv(p.mass_matrix(q)) for p in self.plants for q in self.configurations])
+        return np.asarray(np.linalg.inv(self.inertias))
 
     @property
     def inverse(self) -> np.ndarray:
@@ -126,7 +132,7 @@ class SetDynamics:
     def largest_diagonal(self) -> float:
         """β: the largest diagonal entry of B_p over the corners, the motion and the start [kg·m²]
         (wᵀ B_p w ≤ β ‖w‖₁², B_p being positive definite)."""
-        return float(max(np.max(np.diag(p.mass_matrix(q))) for p in self.plants for q in self.configurations))
+        return float(np.max(np.diagonal(self.inertias, axis1=1, axis2=2)))
 
     def start_energy(self, w: Vector) -> float:
         """max over the set's inertial corners of ½ wᵀ B_p(q(0)) w [kg·m²/s²] (B_p is linear in the

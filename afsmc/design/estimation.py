@@ -33,7 +33,7 @@ from afsmc.model.trajectories import Trajectory, sample
 from afsmc.model.uncertainty import Friction, PaperDisturbance
 
 #: Samples of the motion its velocity is interpolated from, and of the inertia (held) [-].
-VELOCITY_KNOTS, INERTIA_KNOTS = 2001, 101
+VELOCITY_KNOTS, HELD_INERTIAS = 2001, 101
 
 
 def unmodelled_torque(
@@ -55,8 +55,8 @@ def unmodelled_torque(
         torque += friction.torque(speed)
     if disturbance is not None:
         torque += disturbance.sample(times, n)
-    held = np.linspace(0, knots.size - 1, min(knots.size, INERTIA_KNOTS)).round().astype(int)
-    inverse = np.array([np.linalg.inv(robot.mass_matrix(q[k])) for k in held])
+    held = np.linspace(0, knots.size - 1, min(knots.size, HELD_INERTIAS)).round().astype(int)
+    inverse = np.linalg.inv(robot.mass_matrices(q[held]))
     nearest = np.minimum(np.round(times / duration * (held.size - 1)).astype(int), held.size - 1)
     return torque, -np.einsum("kij,kj->ki", inverse[nearest], torque)
 

@@ -34,6 +34,7 @@ from afsmc.design.bounds import impulse_response
 from afsmc.design.estimation import estimation_response
 from afsmc.design.sizing import Design
 from afsmc.design.torque_set import TorqueBasis, inertial_weights, torque_basis
+from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
 from afsmc.model.uncertainty import SHAPE_CONSTANT, SHAPE_SINES, SHAPE_STEPS
 from afsmc.model.uncertainty_set import PlantCase, StatedSet
@@ -53,7 +54,7 @@ MEMORY = 40.0
 #: Fraction of the run after which the error is bounded (the tracking check's settling time).
 SETTLE_FRACTION = 0.5
 #: Samples of the motion the inertia is taken at (linear between them).
-INERTIA_SAMPLES = 201
+INERTIA_KNOTS = 201
 
 
 def fastest_mode(plan: Design) -> float:
@@ -64,6 +65,18 @@ def fastest_mode(plan: Design) -> float:
         np.max(np.abs(np.roots([c, a, b]))) for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)
     ]
     return float(max(*poles, *(frequency for _, frequency, _ in SHAPE_SINES)))
+
+
+def knot_inertias(plan: Design, robot: RobotModel, times: Vector) -> tuple[Vector, np.ndarray]:
+    """The knots a model takes B linear between (:func:`knot_times` over ``times``) [s], and
+    ``robot``'s B(q_d) at each [kg·m²]."""
+    knots = knot_times(times)
+    return knots, robot.mass_matrices(sample(plan.trajectory, knots)[0])
+
+
+def knot_times(times: Vector) -> Vector:
+    """:data:`INERTIA_KNOTS` times evenly over ``times`` (at most one a sample) [s]."""
+    return np.linspace(0.0, times[-1], min(times.size, INERTIA_KNOTS))
 
 
 def prediction_step(plan: Design) -> float:
@@ -272,11 +285,10 @@ class LayerModel:
         return np.column_stack(columns)
 
     def _inertia(self) -> np.ndarray:
-        """B of the model at each grid sample, linear between :data:`INERTIA_SAMPLES` samples of the
-        motion (held, its jumps made pulses of ë through the lag's rate, growing like 1/h)."""
-        knots = np.linspace(0.0, self.times[-1], min(self.times.size, INERTIA_SAMPLES))
-        q = sample(self.plan.trajectory, knots)[0]
-        flat = np.array([self.plan.robot.mass_matrix(x) for x in q]).reshape(knots.size, -1)
+        """B of the model at each grid sample, linear between the :func:`knot_inertias` (held, its
+        jumps made pulses of ë through the lag's rate, growing like 1/h)."""
+        knots, inertias = knot_inertias(self.plan, self.plan.robot, self.times)
+        flat = inertias.reshape(knots.size, -1)
         columns = [np.interp(self.times, knots, flat[:, i]) for i in range(flat.shape[1])]
         n = self.plan.robot.nv
         return np.column_stack(columns).reshape(self.times.size, n, n)

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from afsmc.core.types import Vector
-from afsmc.design.layer_model import sliding_extremes
+from afsmc.design.layer_model import knot_inertias, knot_times, sliding_extremes
 from afsmc.design.sizing import Design
 from afsmc.design.state_slopes import state_slopes
 from afsmc.design.torque_set import TorqueBasis, torque_basis
@@ -41,8 +41,9 @@ from afsmc.model.trajectories import sample
 from afsmc.model.uncertainty import SHAPE_CONSTANT, SHAPE_SINES, SHAPE_STEPS
 from afsmc.model.uncertainty_set import PlantCase
 
-#: Samples of the motion the inertias are taken at (interpolated between).
-INERTIA_KNOTS = 201
+#: J of each corner at the knots, and each sample's knots below and above with the weight of the
+#: one above (:meth:`LoopModel._knots`): what the loop takes Δ's slopes linear between.
+Slopes = tuple[np.ndarray, tuple[np.ndarray, np.ndarray, Vector]]
 #: Spacing of the times the response to a disturbance step is computed at [s].
 STEP_SPACING = 0.25
 
@@ -113,22 +114,21 @@ class LoopModel:
         return jacobians
 
     def _knots(self) -> tuple[Vector, tuple[np.ndarray, np.ndarray, Vector]]:
-        """The :data:`INERTIA_KNOTS` times of the motion [s], and each sample's knots below and
-        above it with the weight of the one above."""
-        knots = np.linspace(0.0, self.times[-1], min(self.times.size, INERTIA_KNOTS))
+        """The :data:`~afsmc.design.layer_model.INERTIA_KNOTS` times of the motion [s], and each
+        sample's knots below and above it with the weight of the one above."""
+        knots = knot_times(self.times)
         index = np.interp(self.times, knots, np.arange(knots.size))
         low = np.floor(index).astype(int)
         return knots, (low, np.minimum(low + 1, knots.size - 1), index - low)
 
     def _inertias(self, robots: list[RobotModel]) -> tuple[np.ndarray, np.ndarray]:
-        """B and B⁻¹ of each robot at every sample, [robot, sample, i, j], interpolated between
-        :data:`INERTIA_KNOTS` samples of the motion."""
-        knots, (low, high, weight) = self._knots()
-        q = sample(self.plan.trajectory, knots)[0]
+        """B and B⁻¹ of each robot at every sample, [robot, sample, i, j], interpolated between the
+        :func:`~afsmc.design.layer_model.knot_inertias`."""
+        _, (low, high, weight) = self._knots()
         w = weight[:, None, None]
         inertia, inverse = [], []
         for robot in robots:
-            b = np.array([robot.mass_matrix(x) for x in q])
+            b = knot_inertias(self.plan, robot, self.times)[1]
             b_inv = np.linalg.inv(b)
             inertia.append((1 - w) * b[low] + w * b[high])
             inverse.append((1 - w) * b_inv[low] + w * b_inv[high])
@@ -307,7 +307,7 @@ class LoopStep:
         model: np.ndarray,
         model_inverse: np.ndarray,
         inverse: np.ndarray,
-        jacobians: tuple[np.ndarray, tuple[np.ndarray, np.ndarray, Vector]] | None = None,
+        jacobians: Slopes | None = None,
     ) -> np.ndarray:
         """:meth:`run` by :meth:`advance` at every period, in Python (where numba cannot be imported)."""
         loop, e = self.zero((*torque.shape[:2], self.n)), np.empty_like(torque)
@@ -328,7 +328,7 @@ class LoopStep:
         model: np.ndarray,
         model_inverse: np.ndarray,
         inverse: np.ndarray,
-        jacobians: tuple[np.ndarray, tuple[np.ndarray, np.ndarray, Vector]] | None = None,
+        jacobians: Slopes | None = None,
     ) -> np.ndarray:
         """e at every period from rest, [corner, lane, sample, joint], under ``torque`` [corner, lane,
         sample, joint], with B̂, B̂⁻¹ [sample, i, j] and each corner's B_p⁻¹ [corner, sample, i, j]:

@@ -77,11 +77,13 @@ def sliding_dynamics(plan: Design) -> SlidingDynamics:
     q, dq, ddq = sample(plan.trajectory, times)
     diagonal, start = plan.inverse_diagonal[:-1], plan.inverse_diagonal[-1]
     plants = {c.mismatch for c in stated.corners()}
-    plant_diagonals = [
-        np.diag(np.linalg.inv(model.mass_matrix(x)))
-        for model in (robot.perturbed(m) for m in plants)
-        for x in [*q, plan.start]
-    ]
+    postures = np.array([*q, plan.start])
+    plant_diagonals = np.concatenate(
+        [
+            np.diagonal(np.linalg.inv(robot.perturbed(m).mass_matrices(postures)), axis1=1, axis2=2)
+            for m in plants
+        ]
+    )
     low = np.min(plant_diagonals, axis=0)
     high = np.max(plant_diagonals, axis=0)
     nominal_low = np.minimum(diagonal.min(axis=0), start)

@@ -7,7 +7,6 @@ limits (:func:`afsmc.design.sizing.design`).
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass, field
 
@@ -108,24 +107,6 @@ def paper_disturbance_shape(t: float) -> float:
     return value + steps
 
 
-#: Longest time grid whose shape is kept (a design's task grid: every design of a campaign samples
-#: the same 2001 times; longer grids would hold megabytes each) [-].
-CACHED_SAMPLES = 4096
-
-
-@functools.lru_cache(maxsize=64)  # every design of a campaign samples the same times
-def _shape_at(times: bytes) -> np.ndarray:
-    """:func:`_shapes` of the float64 buffer ``times``, kept (read-only) [N·m]."""
-    shape = _shapes(np.frombuffer(times))
-    shape.flags.writeable = False
-    return shape
-
-
-def _shapes(times: np.ndarray) -> np.ndarray:
-    """:func:`paper_disturbance_shape` at each of ``times``, one call each (its bits) [N·m]."""
-    return np.array([paper_disturbance_shape(t) for t in times.tolist()])
-
-
 def paper_disturbance_shapes(times: np.ndarray) -> np.ndarray:
     """:func:`paper_disturbance_shape` at every one of ``times`` [N·m], by the same operations in the
     same order (so to the same digits)."""
@@ -184,8 +165,7 @@ class PaperDisturbance:
 
     def sample(self, times: ArrayLike, n: int) -> Vector:
         """What :meth:`value` gives at each time, on ``n`` joints: [time, joint], bit for bit [N·m]."""
-        shifted = np.asarray(times, dtype=float) - self.delay
-        shape = _shape_at(shifted.tobytes()) if shifted.size <= CACHED_SAMPLES else _shapes(shifted)
+        shape = paper_disturbance_shapes(np.asarray(times, dtype=float) - self.delay)
         return np.broadcast_to(shape[:, None] * self._weight, (shape.size, n))
 
     def bound(self) -> float | Vector:
