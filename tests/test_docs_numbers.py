@@ -391,6 +391,58 @@ def test_cli_md_option_defaults_resolved_in_the_library() -> None:
     assert f"| `--dt DT` | `{step:.0e}`".replace("e-0", "e-") in page
 
 
+def _shape(line: str) -> str:
+    """A progress line with its numbers and its bar masked: what a run's own values cannot change."""
+    return re.sub(r"\d+(?:\.\d+)?", "N", re.sub(r"\[[#-]+\]", "[bar]", line))
+
+
+def test_cli_md_progress_lines_are_the_progress_writers() -> None:
+    """cli.md's example progress lines of run and compare are what RunProgress writes, with a
+    fallback reason the simulator gives (numbers and bar aside)."""
+    import time
+
+    import afsmc
+    from afsmc.cli.progress import RunProgress
+    from afsmc.simulation.watch import RunWatch
+
+    page = _page("cli.md")
+    robot = load_robot("planar_3dof")
+    mujoco = afsmc.run_scenario("tracking", "afsmc", robot, duration=0.01, plant_backend="mujoco")
+    watch = RunWatch()
+    watch.start(3.0, "reference", str(mujoco.info["engine_fallback"]))
+    watch.time, watch.started = 2.38, time.perf_counter() - 2.38 / 1.34  # 1.34 s/s, as on the page
+    run_line = RunProgress("run", 1, stream=None, every_run=False, watch=watch).line()
+    stream = io.StringIO()
+    smc = afsmc.run_scenario("tracking", "smc", robot, duration=0.01)
+    RunProgress("compare", 3, stream).finished("smc", smc)
+    compare_line = stream.getvalue().strip()
+    for start, line in (("run: ", run_line), ("compare [", compare_line)):
+        documented = re.search(rf"`({re.escape(start)}[^`]*)`", page)
+        assert documented, f"cli.md shows no progress line starting {start!r}"
+        assert _shape(documented.group(1)) == _shape(line), (documented.group(1), line)
+
+
+def test_cli_md_design_progress_line_is_the_designs() -> None:
+    """cli.md's example design progress line is what ``stages`` writes for a stage the design
+    names (numbers aside)."""
+    import time
+
+    from afsmc.cli.progress import stages
+    from afsmc.design.paper import get_scenario
+    from afsmc.design.sizing import design
+
+    named: list[str] = []
+    design(load_robot("planar_3dof"), get_scenario("tracking"), progress=named.append)
+    documented = re.search(r"`(design: [^`]*)`", _page("cli.md"))
+    assert documented, "cli.md shows no design progress line"
+    stage = next(n for n in named if _shape(n) in _shape(documented.group(1)))
+    stream = io.StringIO()
+    with stages("design", stream, start=0.0, every=0.02) as doing:
+        doing(stage)
+        time.sleep(0.1)
+    assert _shape(documented.group(1)) == _shape(stream.getvalue().splitlines()[-1])
+
+
 def test_simulation_md_typical_boards_are_the_models() -> None:
     """simulation.md's three typical boards are afsmc.model.digital_loop's."""
     import math
