@@ -25,6 +25,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from afsmc.model.digital_loop import OBSERVED_VELOCITY, DigitalLoop
+
 ROOT = Path(__file__).resolve().parent
 RECORDED = ROOT / "docs" / "data" / "recorded"
 #: The line between a recording's header and the command's output.
@@ -46,6 +48,11 @@ class Recording:
         return " ".join(self.argv if self.argv[0] == "afsmc" else ("python", *self.argv))
 
 
+def loop_flags(loop: DigitalLoop) -> tuple[str, ...]:
+    """The command-line flags that give ``loop``: those of its ``[loop]`` table."""
+    return tuple(x for key, value in loop.table().items() for x in (f"--{key.replace('_', '-')}", str(value)))
+
+
 RECORDINGS: dict[str, Recording] = {
     "frontier-plants": Recording(("examples/frontier_plants.py", "h1", "h2", "ur5", "panda")),
     "bench-plants": Recording(("benchmarks/plants.py",)),
@@ -60,8 +67,7 @@ RECORDINGS: dict[str, Recording] = {
     "falsify-ur5": Recording(
         (
             *("afsmc", "falsify", "--robot", "ur5", "--control-dt", "1e-3", "--dt", "1e-3"),
-            *("--noise-q", "1e-5", "--quantization", "9.587379924285257e-05", "--delay", "1"),
-            *("--velocity", "observer"),
+            *loop_flags(OBSERVED_VELOCITY),
             *("--runs", "200", "--out", "falsify-ur5"),
         )
     ),

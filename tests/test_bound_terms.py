@@ -16,6 +16,7 @@ from afsmc.design.layer_model import CausalFilter, LayerModel
 from afsmc.design.loop_model import LoopModel
 from afsmc.design.state_slopes import state_slopes
 from afsmc.experiments.campaign.settings import ExecutionSettings
+from afsmc.model.digital_loop import OBSERVED_VELOCITY
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
@@ -129,7 +130,7 @@ def test_the_state_slopes_leave_a_rest_within_their_taylor_allowance_and_a_flipp
     assert within <= 1.0 < 5.0 < flipped, (within, flipped)
 
 
-REALISTIC = {"noise_q": 1e-5, "quantization": 9.587379924285257e-05, "delay": 1, "velocity": "observer"}
+REALISTIC = OBSERVED_VELOCITY.table()
 
 
 def _realistic(controller: str, duration: float) -> FalsifySetup:

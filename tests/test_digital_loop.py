@@ -240,3 +240,11 @@ def test_a_setting_per_joint_is_kept_joint_by_joint_by_the_design() -> None:
         afsmc.design(
             arm, scenario, 1e-3, afsmc.DigitalLoop(velocity="observer", observer_bandwidth=(1.0, 2.0))
         )
+
+
+@pytest.mark.parametrize("loop", [TYPICAL, ESTIMATED_VELOCITY, OBSERVED_VELOCITY, DigitalLoop(seed=3)])
+def test_a_loops_table_gives_the_loop_back(loop: DigitalLoop) -> None:
+    """A loop's ``[loop]`` table holds only what differs from the ideal loop, and gives the loop back."""
+    table = loop.table()
+    assert DigitalLoop(**table) == loop  # type: ignore[arg-type]
+    assert all(value != getattr(DigitalLoop(), key) for key, value in table.items())

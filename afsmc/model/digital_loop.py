@@ -22,7 +22,7 @@ each control sample and holds the delayed torques; :func:`afsmc.simulate` builds
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import choice, integer, non_negative_float, one_or_per_joint
@@ -127,6 +127,12 @@ class DigitalLoop:
             and self.delay == 0
             and self.velocity == "measured"
         )
+
+    def table(self) -> dict[str, object]:
+        """The ``[loop]`` table that gives this loop: its fields that differ from the ideal loop's."""
+        ideal = DigitalLoop()
+        values = {f.name: getattr(self, f.name) for f in fields(self)}
+        return {name: value for name, value in values.items() if value != getattr(ideal, name)}
 
     def describe(self) -> str:
         """One-line description for reports."""
