@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import io
+import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from afsmc.experiments.campaign.plots import save_summary_plot
 from afsmc.experiments.campaign.progress import ProgressBar, format_duration
@@ -79,6 +81,22 @@ def test_progress_shows_done_failed_and_time_left() -> None:
     assert "5/10 runs" in line and "2 failed" in line and "left" in line
     bar.update(5, 0)
     assert bar.line().endswith("done") and stream.getvalue()
+
+
+def test_a_bar_of_work_estimates_the_time_left_from_the_work_done() -> None:
+    """With the runs' work given, the time left is the work left at the work rate so far, not the
+    runs left at the run rate: one run of a quarter of the work leaves three times its time."""
+    bar = ProgressBar(4, stream=None, work=100.0)
+    time.sleep(0.2)
+    bar.update(1, 0, work=25.0)
+    left = bar.eta()
+    assert 2.9 * bar.elapsed() < left <= 3.0 * bar.elapsed()
+    counted = ProgressBar(4, stream=None)
+    time.sleep(0.2)
+    counted.update(1, 0)
+    assert counted.eta() == pytest.approx(3.0 * counted.elapsed(), rel=0.05)
+    bar.update(3, 0, work=75.0)  # all the work done: nothing left
+    assert bar.eta() == 0.0
 
 
 def test_progress_names_what_is_not_a_failure() -> None:

@@ -18,7 +18,7 @@ from afsmc.cli import main
 from afsmc.cli.progress import RunProgress
 from afsmc.core.exceptions import AfsmcError, InvalidParameterError
 from afsmc.core.files import replaced_together
-from afsmc.experiments.reproduction import planned_runs, write_report
+from afsmc.experiments.reproduction import planned_work, result_work, write_report
 
 SHORT = ["--duration", "0.05"]
 
@@ -134,13 +134,18 @@ def test_reproduce_names_the_section_of_each_run_and_writes_no_nan(tmp_path: Pat
     has no nan or inf and opens with the summary of the paper's claims; the figures it counts are the
     ones on disk and in the report."""
     names: list[str] = []
+    works: list[float] = []
+
+    def progress(name: str, result: SimulationResult) -> None:
+        names.append(name)
+        works.append(result_work(result))
+
     with replaced_together():  # as the CLI runs it: the files land when the command succeeds
-        report = write_report(
-            tmp_path, duration_scale=0.01, progress=lambda name, _: names.append(name), realistic_loops=False
-        )
+        report = write_report(tmp_path, duration_scale=0.01, progress=progress, realistic_loops=False)
     assert report.figures == len(list(tmp_path.glob("*.png"))) == report.path.read_text().count("\n![") > 10
     assert len(names) == len(set(names)) and "tracking: smc" in names and "pick-place: smc" in names
-    assert len(names) == planned_runs(realistic_loops=False)
+    # the progress's plan is the runs, one by one, with the work of each (the ETA's weights)
+    assert works == pytest.approx(planned_work(realistic_loops=False, duration_scale=0.01), rel=1e-9)
     assert any(name.startswith("frontier: pick-and-place with the grasp: FSMC K_f = ") for name in names)
     text = report.path.read_text().lower()
     assert len(report.summary) == 2 and "afsmc < fsmc < smc holds for" in report.summary[0].lower()

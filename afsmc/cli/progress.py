@@ -70,6 +70,8 @@ class RunProgress:
         scenario: Put the result's scenario before the name of each finished run (the names
             of ``reproduce``'s runs already say which section, scenario and loop they are).
         watch: The single run's :class:`RunWatch`, whose heartbeat then says where it is.
+        work: The runs' whole work and how much each finished run did (``reproduce``'s
+            runs differ in cost): the time left is the work left at the rate so far.
     """
 
     def __init__(
@@ -80,12 +82,15 @@ class RunProgress:
         every_run: bool = True,
         scenario: bool = True,
         watch: RunWatch | None = None,
+        work: tuple[float, Callable[[SimulationResult], float]] | None = None,
     ) -> None:
         # here, not at the top: the campaign package would load the compiled engine at start-up
         from afsmc.experiments.campaign.progress import ProgressBar
 
         self.command = command
-        self.bar = ProgressBar(max(1, total), label=command, stream=None)
+        whole, weigh = (None, None) if work is None else work
+        self.weigh: Callable[[SimulationResult], float] | None = weigh
+        self.bar = ProgressBar(max(1, total), label=command, stream=None, work=whole)
         self.stream = stream
         self.every_run = every_run
         self.scenario = scenario
@@ -113,7 +118,8 @@ class RunProgress:
         """
         expected = str(result.info.get("expected_loss", ""))
         lost = not result.success
-        self.bar.update(1, int(lost and not expected), int(lost and bool(expected)))
+        work = 0.0 if self.weigh is None else self.weigh(result)
+        self.bar.update(1, int(lost and not expected), int(lost and bool(expected)), work)
         if self.watch is not None:
             if self.beats:
                 self._write(self.line(), final=True)

@@ -280,13 +280,15 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from afsmc.experiments.reproduction import check_report_inputs, planned_runs, write_report
+    from afsmc.experiments.reproduction import check_report_inputs, planned_work, result_work, write_report
 
     check_report_inputs(args.dt, args.control_dt)
     loop = digital_loop(args)
     out = check_folder(args.out, "--out")
-    total = planned_runs(loop=loop)
-    progress = RunProgress("reproduce", total, _stream(args), scenario=False)
+    work = planned_work(args.dt, args.control_dt, loop=loop)
+    progress = RunProgress(
+        "reproduce", len(work), _stream(args), scenario=False, work=(sum(work), result_work)
+    )
     # the report and its figures replace an earlier report together, once all are written
     with output_folder(out, "--out"), replaced_together(), progress.running(), np.errstate(all="ignore"):
         report = write_report(

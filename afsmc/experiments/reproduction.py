@@ -38,6 +38,7 @@ from afsmc.experiments.runner import COMPARED
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
+from afsmc.simulation.result import SimulationResult
 
 #: Robots of the realistic section besides the planar arm (tracking only).
 OTHER_ROBOTS = ("ur5", "panda")
@@ -59,14 +60,45 @@ class ReportOutcome:
     figures: int
 
 
-def planned_runs(realistic_loops: bool = True, loop: DigitalLoop | None = None) -> int:
-    """How many runs :func:`write_report` simulates with these arguments (for a progress total)."""
-    count = len(PAPER_SCENARIOS) * len(COMPARED)
-    count += len(FRONTIER_SETTINGS) * (SWEEP_POINTS + 2 * len(SUPERVISORS))  # as run_frontier runs them
+def planned_work(
+    dt: float = 1e-4,
+    control_dt: float | None = None,
+    realistic_loops: bool = True,
+    loop: DigitalLoop | None = None,
+    duration_scale: float = 1.0,
+) -> list[float]:
+    """The work of each run :func:`write_report` simulates with these arguments, in its order, for
+    a progress total and its time left: :func:`run_work` of the run's duration, step and period."""
+
+    def duration(name: str) -> float:
+        return SCENARIOS[name].duration * duration_scale
+
+    runs = [run_work(duration(name), dt, control_dt) for name in PAPER_SCENARIOS for _ in COMPARED]
+    for setting in FRONTIER_SETTINGS:  # as run_frontier runs them
+        runs += [run_work(duration(setting.scenario), dt, setting.control_dt)] * (
+            SWEEP_POINTS + 2 * len(SUPERVISORS)
+        )
     if realistic_loops:
-        cases = len(PAPER_SCENARIOS) + len(OTHER_ROBOTS)
-        count += cases * (1 + (len(realistic.LOOPS) if loop is None else 1)) * len(realistic.CONTROLLERS)
-    return count
+        durations = [duration(name) for name in PAPER_SCENARIOS] + [duration("tracking")] * len(OTHER_ROBOTS)
+        per_case = (1 + (len(realistic.LOOPS) if loop is None else 1)) * len(realistic.CONTROLLERS)
+        runs += [run_work(d, dt, realistic.CONTROL_DT) for d in durations for _ in range(per_case)]
+    return runs
+
+
+def run_work(duration: float, dt: float, control_dt: float | None) -> float:
+    """Physics steps plus control updates of a run [–]: what its time mostly scales with.
+
+    The report's runs range from 4 s at 1 kHz to 12 s at 10 kHz: weighted so, its time left is
+    far closer than by counting runs (``tests/test_cli_outputs.py`` compares the two).
+    """
+    return duration / dt + duration / (control_dt or dt)
+
+
+def result_work(result: SimulationResult) -> float:
+    """:func:`run_work` of a finished run."""
+    dt = float(result.info["dt"])  # type: ignore[arg-type]
+    period = result.info.get("control_dt")
+    return run_work(result.duration, dt, None if period is None else float(period))  # type: ignore[arg-type]
 
 
 def write_report(
@@ -192,12 +224,12 @@ def summary_lines(paper: list[Comparison], loops: list[realistic.LoopComparison]
         checks = comparison.orderings()
         missed = [f"{index.upper()} joint {j + 1}" for index, j, holds in checks if not holds]
         held = len(checks) - len(missed)
-        but = f" (not: {', '.join(missed)})" if missed else ""
+        but = f"; not: {', '.join(missed)}" if missed else ""
         ratios = comparison.chattering_ratios()
         smooth = all(max(ratios[c]) <= 0.05 for c in ("fsmc", "afsmc") if c in ratios)
         lines.append(
             f"{comparison.scenario.name}: the paper's ordering AFSMC < FSMC < SMC holds for {held} of "
-            f"{len(checks)} (IAE and ITAE, per joint){but}; FSMC's and AFSMC's chattering is "
+            f"{len(checks)} (IAE and ITAE, per joint{but}); FSMC's and AFSMC's chattering is "
             f"{'at most' if smooth else 'MORE than'} 5 % of SMC's."
         )
     verdicts = [realistic.requirement_holds(c, name) for c in loops for name in ("fsmc", "afsmc")]

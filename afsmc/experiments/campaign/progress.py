@@ -36,6 +36,9 @@ class ProgressBar:
         width: Characters of the bar itself.
         failure: What the count of runs not ``ok`` is called (``failed``; a leaderboard's runs
             that lose tracking are results: ``did not track``).
+        work: The whole work of the runs, when they differ in cost (``reproduce``: its runs'
+            steps): the time left is then the work left at the rate of the work done, each
+            :meth:`update` giving its runs' work; ``None``: every run counts the same.
     """
 
     def __init__(
@@ -48,8 +51,10 @@ class ProgressBar:
         stream: TextIO | None = sys.stderr,
         width: int = 28,
         failure: str = "failed",
+        work: float | None = None,
     ) -> None:
         self.total = total
+        self.work, self.work_done = work, 0.0
         self.done = done
         self.failed = failed
         self.failure = failure
@@ -72,6 +77,9 @@ class ProgressBar:
 
     def eta(self) -> float:
         """Estimated seconds left (inf before the first run of this session)."""
+        if self.work is not None:
+            rate = self.work_done / self.elapsed()
+            return max(0.0, self.work - self.work_done) / rate if rate > 0 else float("inf")
         rate = self.rate()
         return max(0, self.total - self.done) / rate if rate > 0 else float("inf")
 
@@ -92,9 +100,11 @@ class ProgressBar:
         """Seconds since the bar was made [s]."""
         return time.perf_counter() - self._start
 
-    def update(self, runs: int, failed: int, expected: int = 0) -> None:
-        """Count ``runs`` more finished runs: ``failed`` did not end ``ok``, ``expected`` lost as expected."""
+    def update(self, runs: int, failed: int, expected: int = 0, work: float = 0.0) -> None:
+        """Count ``runs`` more finished runs: ``failed`` did not end ``ok``, ``expected`` lost as
+        expected; ``work``: theirs, when the bar counts work."""
         self.done += runs
+        self.work_done += work
         self.failed += failed
         self.expected += expected
         self._draw()
