@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from docs_pages import page as _page
 
 from afsmc.cli import main
 from afsmc.core.validation import MAX_STEPS
@@ -19,11 +20,6 @@ from afsmc.model.robot import RobotModel
 
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
-
-
-def _page(name: str) -> str:
-    """A page of docs/ with its lines joined (a claim may wrap)."""
-    return re.sub(r"\s+", " ", (DOCS / name).read_text(encoding="utf-8"))
 
 
 def _table_row(page: str, label: str) -> list[str]:

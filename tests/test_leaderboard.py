@@ -14,9 +14,9 @@ from afsmc.experiments.leaderboard import PERTURBATIONS, parse_config, rankings,
 from afsmc.experiments.leaderboard.protocol import (
     NOMINAL,
     SATURATION_SHARE,
-    arm_mass,
     draw,
     nominal_conditions,
+    robot_mass,
 )
 from afsmc.experiments.leaderboard.runs import BoardSetup, PointSpec, run_point, run_points
 from afsmc.experiments.leaderboard.scores import Axes
@@ -101,7 +101,7 @@ def test_each_perturbation_changes_only_its_own_condition() -> None:
         differs = [f for f in vars(base) if getattr(after, f) != getattr(base, f)]
         assert differs == [field], name
     assert PERTURBATIONS["payload"].apply(base, 0.5, plan, 0).mismatch.payload == pytest.approx(
-        0.5 * arm_mass(plan)
+        0.5 * robot_mass(plan.robot)
     )
     assert PERTURBATIONS["control_period"].apply(base, 3.0, plan, 0).control_dt == pytest.approx(3e-3)
     np.testing.assert_array_equal(PERTURBATIONS["delay"].values(5), [0.0, 1.0, 2.0, 3.0])

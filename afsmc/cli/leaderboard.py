@@ -120,7 +120,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("config", nargs="?", help="leaderboard file (TOML; default: every controller on 3 robots)")
     p.add_argument("--out", help="folder of the results, tables and figures (default: the config's)")
     p.add_argument(
-        "--quick", action="store_true", help="2 points per range and 0.6 s runs (into <folder>-quick)"
+        "--quick",
+        action="store_true",
+        help="2 points per range, 2 seeds, 6 trials, 0.6 s runs (into <folder>-quick, or --out DIR itself)",
     )
     p.add_argument("--resume", action="store_true", help="continue an interrupted leaderboard")
     p.add_argument("--replay", type=int, metavar="RUN", help="simulate run RUN of the folder's results again")

@@ -22,6 +22,9 @@ from afsmc.simulation.result import SimulationResult
 #: Called after each run with (controller, result).
 Progress = Callable[[str, SimulationResult], None]
 
+#: Largest chattering index of FSMC and AFSMC, as a share of SMC's, for the paper's claim [-].
+SMOOTH_SHARE = 0.05
+
 
 def number_text(value: float, spec: str = ".4g", missing: str = "n/a") -> str:
     """``value`` formatted, or ``missing`` when it is not finite (a diverged run): tables never say
@@ -172,7 +175,8 @@ def format_orderings(comparison: Comparison) -> str:
             if not all(math.isfinite(r) for r in ratios[name]):
                 verdict = f"cannot tell: {name.upper()} or SMC did not finish"
             else:
-                verdict = "at most 5 %" if max(ratios[name]) <= 0.05 else "MORE than 5 %"
+                share = f"{100 * SMOOTH_SHARE:g} %"
+                verdict = f"at most {share}" if max(ratios[name]) <= SMOOTH_SHARE else f"MORE than {share}"
             lines.append(f"- chattering of {name.upper()} relative to SMC: {pct} ({verdict})")
     return "\n".join(lines)
 

@@ -25,6 +25,7 @@ from afsmc.design.scenario import SUPERVISORS, Scenario
 from afsmc.design.sizing import design
 from afsmc.experiments import realistic
 from afsmc.experiments.comparison import (
+    SMOOTH_SHARE,
     Comparison,
     Progress,
     compare,
@@ -226,11 +227,11 @@ def summary_lines(paper: list[Comparison], loops: list[realistic.LoopComparison]
         held = len(checks) - len(missed)
         but = f"; not: {', '.join(missed)}" if missed else ""
         ratios = comparison.chattering_ratios()
-        smooth = all(max(ratios[c]) <= 0.05 for c in ("fsmc", "afsmc") if c in ratios)
+        smooth = all(max(ratios[c]) <= SMOOTH_SHARE for c in ("fsmc", "afsmc") if c in ratios)
         lines.append(
             f"{comparison.scenario.name}: the paper's ordering AFSMC < FSMC < SMC holds for {held} of "
             f"{len(checks)} (IAE and ITAE, per joint{but}); FSMC's and AFSMC's chattering is "
-            f"{'at most' if smooth else 'MORE than'} 5 % of SMC's."
+            f"{'at most' if smooth else 'MORE than'} {100 * SMOOTH_SHARE:g} % of SMC's."
         )
     verdicts = [realistic.requirement_holds(c, name) for c in loops for name in ("fsmc", "afsmc")]
     if verdicts and None not in verdicts:

@@ -29,6 +29,7 @@ from typing import Any
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import integer, non_negative_float, number_range
 from afsmc.model.digital_loop import MAX_DELAY, DigitalLoop
+from afsmc.model.grasp import arm_mass
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
 
@@ -154,12 +155,6 @@ class UncertaintySet:
             actuator_lag=(0.0, self.actuator_lag),
             arm_mass=arm,
         )
-
-
-def arm_mass(robot: RobotModel) -> float:
-    """Mass of the arm's moving links [kg] (what a payload share is a share of)."""
-    model = robot.model
-    return float(sum(model.inertias[i].mass for i in range(1, model.njoints)))
 
 
 @dataclass(frozen=True)

@@ -198,7 +198,7 @@ def _simulation(
     source: str, values: dict[str, Any], loop: dict[str, Any], base_dir: Path
 ) -> SimulationSettings:
     check_keys(source, "simulation", values, SIMULATION_KEYS)
-    robot = robot_spec(source, "simulation.robot", values.get("robot", "planar_3dof"), base_dir)
+    robot = robot_spec(source, "simulation.robot", values.get("robot", SimulationSettings.robot), base_dir)
     joints = values.get("joints")
     if joints is not None and not isinstance(joints, list):
         raise ConfigError(source, "simulation.joints", f"must be a list of joint names; got {joints!r}")
@@ -206,9 +206,9 @@ def _simulation(
         return SimulationSettings(
             robot=robot,
             joints=None if joints is None else tuple(joints),
-            dt=values.get("dt", 1e-4),
+            dt=values.get("dt", SimulationSettings.dt),
             control_dt=values.get("control_dt"),
-            integrator=values.get("integrator", "euler"),
+            integrator=values.get("integrator", SimulationSettings.integrator),
             loop=loop if loop_from_table(loop, source) is not None else {},
         )
 

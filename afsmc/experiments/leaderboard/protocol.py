@@ -8,7 +8,7 @@ point. A perturbation changes one thing of the plant or of the loop at a time:
 perturbation              what changes                                           default range
 ========================  =====================================================  ===============
 ``mass_scale``            every link's mass and inertia, times the value          0.5 – 2
-``payload``               a point mass at the end effector, share of arm mass     0 – 0.5
+``payload``               a point mass at the end effector, share of robot_mass   0 – 0.5
 ``friction_scale``        the plant's friction, times the value                   0 – 4
 ``disturbance_scale``     the plant's disturbance τ_d(t), times the value         0 – 4
 ``noise``                 σ of q [rad], q̇ measured with σ 100/s times it          0 – 1e-3
@@ -50,6 +50,7 @@ from afsmc.design.sizing import Design
 from afsmc.model.actuators import Actuators
 from afsmc.model.digital_loop import MAX_DELAY, DigitalLoop
 from afsmc.model.mismatch import ModelMismatch
+from afsmc.model.robot import RobotModel
 from afsmc.model.uncertainty import Friction, PaperDisturbance
 
 #: σ of the velocity reading per unit of σ of the position [1/s] (the report's typical loop).
@@ -161,9 +162,10 @@ class Perturbation:
         return np.unique(np.round(values)) if self.integer else values
 
 
-def arm_mass(plan: Design) -> float:
-    """Total mass of the model's bodies [kg]."""
-    return float(sum(inertia.mass for inertia in plan.robot.model.inertias))
+def robot_mass(robot: RobotModel) -> float:
+    """Mass of all the robot's bodies, a fixed base included [kg] (what the payload axis is a share of;
+    the grasp's and the uncertainty set's ``arm_mass`` count only the moving bodies)."""
+    return float(sum(inertia.mass for inertia in robot.model.inertias))
 
 
 def _mass(c: Conditions, v: float, plan: Design, seed: int) -> Conditions:
@@ -171,7 +173,7 @@ def _mass(c: Conditions, v: float, plan: Design, seed: int) -> Conditions:
 
 
 def _payload(c: Conditions, v: float, plan: Design, seed: int) -> Conditions:
-    return replace(c, mismatch=replace(c.mismatch, payload=v * arm_mass(plan)))
+    return replace(c, mismatch=replace(c.mismatch, payload=v * robot_mass(plan.robot)))
 
 
 def _friction(c: Conditions, v: float, plan: Design, seed: int) -> Conditions:

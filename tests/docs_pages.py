@@ -1,0 +1,20 @@
+"""Reading docs/ for the tests that compare a page's numbers with the code's."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+DOCS = ROOT / "docs"
+
+
+def page(name: str) -> str:
+    """A page of docs/ (or README.md) with its lines joined (a claim may wrap)."""
+    path = ROOT / name if name == "README.md" else DOCS / name
+    return re.sub(r"\s+", " ", path.read_text(encoding="utf-8"))
+
+
+def percent(share: float) -> str:
+    """A share as the pages write it: 0.05 -> ``5 %``."""
+    return f"{100 * share:g} %"

@@ -1,0 +1,171 @@
+"""The numbers the how-to pages (robot.md, fuzzy.md, cli.md, campaigns.md, byo_robot.md) write by
+hand are the code's: each test reads a page's claim and takes the number from the code again."""
+
+from __future__ import annotations
+
+import argparse
+import inspect
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import tomllib
+from docs_pages import ROOT, page, percent
+
+from afsmc.cli import build_parser
+from afsmc.model.robot import RobotModel
+
+
+def _command(name: str) -> argparse.ArgumentParser:
+    """The parser of ``afsmc NAME``."""
+    commands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    return commands.choices[name]
+
+
+def test_robot_md_gravity_example_is_the_arms() -> None:
+    """robot.md's g₃ = m₃ · g · c₃ is the third link's mass, gravity and centre of mass, and the
+    gravity torque of joint 3 at q = 0."""
+    robot = RobotModel.planar_arm()
+    inertia, gravity = robot.model.inertias[3], float(np.linalg.norm(robot.gravity))
+    claim = f"$g_3 = {inertia.mass:g} \\cdot {gravity:g} \\cdot {inertia.lever[0]:g}$ N·m"
+    assert claim in page("robot.md")
+    assert robot.gravity_torque(np.zeros(3))[2] == pytest.approx(inertia.mass * gravity * inertia.lever[0])
+
+
+def test_fuzzy_md_systems_table_is_the_paper_systems() -> None:
+    """fuzzy.md's table of the two paper systems: their universes and rule counts."""
+    from afsmc.fuzzy.paper.systems import reaching_law, supervisor
+
+    law, paper = reaching_law(), supervisor()
+    assert {(p.low, p.high) for p in (law.x, law.y, law.output)} == {(-1.0, 1.0)}
+    assert (paper.x.low, paper.x.high) == (paper.y.low, paper.y.high)
+    rules = [int(np.prod(system.rules.shape)) for system in (law, paper)]
+    text = page("fuzzy.md")
+    assert f"$u_f \\in [-1, 1]$ (NB … PB) | Table 1, {rules[0]} |" in text
+    inputs = f"$e, \\dot e \\in [{paper.x.low:g}, {paper.x.high:g}]$ (NB … PB)"
+    row = f"{inputs} | $K_f \\in [{paper.output.low:g}, {paper.output.high:g}]$ N·m"
+    assert row in text and f"(VVS … VVB) | Table 2, {rules[1]} |" in text
+    assert (paper.x.terms[0], paper.x.terms[-1], paper.output.terms[0], paper.output.terms[-1]) == (
+        "NB",
+        "PB",
+        "VVS",
+        "VVB",
+    )
+
+
+def test_the_quick_leaderboard_is_what_cli_md_and_its_help_say(tmp_path: Path) -> None:
+    """--quick's points, seeds, trials and run length in cli.md, leaderboard.md and the help are
+    the QUICK_* constants, and it writes into the config's folder with -quick, or into --out DIR."""
+    from afsmc.cli.leaderboard import _config
+    from afsmc.experiments.leaderboard.config import (
+        QUICK_DURATION,
+        QUICK_POINTS,
+        QUICK_SEEDS,
+        QUICK_TRIALS,
+        load_config,
+    )
+
+    said = f"{QUICK_POINTS} points per range, {QUICK_SEEDS} seeds, {QUICK_TRIALS} trials, "
+    said += f"{QUICK_DURATION:g} s runs"
+    help_text = next(a.help for a in _command("leaderboard")._actions if "--quick" in a.option_strings)
+    assert help_text is not None and help_text.startswith(said)
+    assert f"afsmc leaderboard --quick # {said}" in page("leaderboard.md")
+    default = Path(load_config(None).folder).name
+    assert (
+        f"| {said}; into the config's folder with `-quick` appended (`{default}-quick`), "
+        "or into `--out DIR` itself |" in page("cli.md")
+    )
+    quick = _config(build_parser().parse_args(["leaderboard", "--quick"]))
+    assert (quick.points, quick.seeds, quick.trials) == (QUICK_POINTS, QUICK_SEEDS, QUICK_TRIALS)
+    assert quick.folder.endswith(f"{default}-quick")
+    out = _config(build_parser().parse_args(["leaderboard", "--quick", "--out", str(tmp_path / "lb")]))
+    assert out.folder == str((tmp_path / "lb").resolve())
+
+
+def test_cli_md_limits_are_the_validators() -> None:
+    """cli.md's step and run limits, the plot's value limit and the design's quiet start and
+    heartbeat are the constants the code checks and uses."""
+    from afsmc.analysis.plotting import PLOT_LIMIT
+    from afsmc.cli.progress import HEARTBEAT, QUIET_START
+    from afsmc.core.validation import MAX_RUNS, MAX_STEPS, step_count
+
+    text, fewest = page("cli.md"), inspect.signature(step_count).parameters["minimum"].default
+    assert (
+        f"every run at least {fewest} and at most {MAX_STEPS:.0e} steps of `dt`".replace("e+0", "e") in text
+    )
+    assert f"at most {MAX_RUNS:,} runs in all (`MAX_RUNS`".replace(",", " ") in text
+    assert f"fewer than {fewest} or more than {MAX_STEPS:.0e} steps".replace("e+0", "e") in text
+    assert f"Values of a diverged run beyond {PLOT_LIMIT:.0e} or non-finite".replace("e+", "e") in text
+    assert (
+        f"that takes longer than {QUIET_START:g} s (a robot of many joints) says on standard error, "
+        f"every {HEARTBEAT:g} s" in text
+    )
+
+
+def test_campaigns_md_simulation_defaults_are_a_configs(tmp_path: Path) -> None:
+    """campaigns.md's defaults of [campaign], [scenario] and [simulation] are what a file that gives
+    only the samples gets."""
+    from afsmc.experiments.campaign import load_config
+
+    (tmp_path / "c.toml").write_text("[campaign]\nsamples = 2\n", encoding="utf-8")
+    config = load_config(tmp_path / "c.toml")
+    controllers = ", ".join(f'"{c}"' for c in config.controllers)
+    text, simulation = page("campaigns.md"), config.simulation
+    assert f"`controllers` (default `[{controllers}]`)" in text and f"`seed` (default {config.seed})" in text
+    assert f"`base` (a paper scenario, default `{config.scenario.name}`)" in text
+    assert f"`robot` (a name of `afsmc robots` or a URDF path, default `{simulation.robot}`)" in text
+    assert f"`dt` [s] (default {simulation.dt:.0e})".replace("e-0", "e-") in text
+    assert f"`integrator` (`{simulation.integrator}`, `rk4`)" in text
+
+
+def test_byo_robot_md_design_rules_are_the_codes() -> None:
+    """byo_robot.md's home margin, the tracking amplitude's cap, the bandwidth, the plant's friction
+    and disturbance shares and their cap, the default set's payload and masses, and the share of
+    saturated time that makes a run `saturated` are the code's."""
+    from afsmc.design.targets import DEFAULT_BANDWIDTH, DesignTargets
+    from afsmc.model.fitted_motion import LIMIT_MARGIN, cosine_around_home
+    from afsmc.model.registry import HOME_MARGIN
+    from afsmc.model.uncertainty_set import UncertaintySet
+    from afsmc.simulation.outcome import TrackingCheck
+
+    text, targets = page("byo_robot.md"), DesignTargets()
+    assert (
+        f"to {percent(HOME_MARGIN)} of the range from either end (`afsmc.model.registry.HOME_MARGIN`)" in text
+    )
+    cap = inspect.signature(cosine_around_home).parameters["amplitude"].default
+    assert f"$A_j = \\min({cap:g}\\ \\mathrm{{rad}},\\ {LIMIT_MARGIN:g}\\min(r^-_j, r^+_j))$" in text
+    assert f"$K_d = 1$ with $\\lambda$ = {DEFAULT_BANDWIDTH:g} rad/s" in text
+    shares = f"{percent(targets.friction_fraction)} and {percent(targets.disturbance_fraction)}"
+    shares += " of each effort limit"
+    assert f"Friction and disturbance are {shares}" in text
+    assert f"lightest inertia by {targets.disturbance_acceleration:g} rad/s²" in text
+    default = UncertaintySet()
+    payload, spread = percent(default.payload_share[1]), percent(default.mass_scale[1] - 1)
+    assert text.count(f"(payload up to {payload} of the arm's mass, masses ±{spread}") == 2
+    assert f"a run saturated more than {percent(TrackingCheck().saturation_share)} of the time" in text
+
+
+def test_byo_robot_md_wild_set_is_its_sources() -> None:
+    """byo_robot.md's wild set: the count of URDFs, the packages with their versions and the
+    licences, and the run its test makes, are SOURCES.toml's and wild_set's."""
+    from wild_set import DURATION
+
+    entries = tomllib.loads((ROOT / "tests" / "data" / "wild" / "SOURCES.toml").read_text(encoding="utf-8"))[
+        "urdf"
+    ]
+    versions: dict[str, list[str]] = {}
+    for entry in entries:
+        versions.setdefault(entry["package"], [])
+        if entry["version"] not in versions[entry["package"]]:
+            versions[entry["package"]].append(entry["version"])
+    packages = ", ".join(f"{p} {' and '.join(sorted(v))}" for p, v in versions.items())
+    words = {3: "three", 4: "four", 5: "five"}
+    text = page("byo_robot.md")
+    assert (
+        f"holds {len(entries)} arm URDFs from {words[len(versions)]} published packages ({packages})" in text
+    )
+    licences = {e["license"].split()[0].removesuffix("-3-Clause").removesuffix("-2-Clause") for e in entries}
+    listed = re.search(r"\(all redistributable: ([^;]*);", text)
+    assert listed and set(listed.group(1).split(", ")) == licences
+    assert f"with the defaults (AFSMC, {DURATION:g} s)" in text
