@@ -1,0 +1,111 @@
+"""The numbers of the reference pages (README.md, simulation.md, deploy.md, results.md,
+verification.md, viewer.md) written by hand are the code's: each test reads the claim and takes
+the number from the code again."""
+
+from __future__ import annotations
+
+import argparse
+import inspect
+import math
+import re
+
+import pytest
+import tomllib
+from docs_pages import ROOT, page
+
+from afsmc.cli import build_parser
+
+
+def _default(command: str, option: str) -> object:
+    """The default of ``afsmc COMMAND``'s ``option``."""
+    commands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    (action,) = [a for a in commands.choices[command]._actions if option in a.option_strings]
+    return action.default
+
+
+def test_readme_numbers_are_the_projects() -> None:
+    """README's least Python is pyproject's, and a long run shows its progress after the quiet start."""
+    from afsmc.cli.progress import QUIET_START, RunProgress
+
+    least = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]["requires-python"]
+    text = page("README.md")
+    assert f"Requirements: Python ≥ {least.removeprefix('>=')} and" in text
+    assert inspect.signature(RunProgress.running).parameters["start"].default == QUIET_START
+    assert f"**A long `run`**: after {QUIET_START:g} s its progress shows on standard error" in text
+
+
+def test_simulation_md_gravity_and_plant_check_are_the_codes() -> None:
+    """simulation.md's gravity of the bundled arm and of the others, and validate-plant's states and
+    acceptance thresholds, are the models' and the command's."""
+    from afsmc.cli.validation import DYNAMICS_TOLERANCE, TRAJECTORY_TOLERANCE
+    from afsmc.model.registry import load_robot
+    from afsmc.model.robot import RobotModel
+
+    planar, ur5 = RobotModel.planar_arm().gravity, load_robot("ur5").gravity
+    text = page("simulation.md")
+    assert (
+        "$({:g}, {:g}, {:g})$ for the bundled planar arm, $({:g}, {:g}, {:g})$ otherwise".format(
+            *planar, *ur5
+        )
+        in text
+    )
+    assert f"over {_default('validate-plant', '--states')} seeded random states" in text
+    small, rms = (f"$10^{{{round(math.log10(x))}}}$" for x in (DYNAMICS_TOLERANCE, TRAJECTORY_TOLERANCE))
+    assert f"It exits with 0 when the differences are below {small} and the RMS below {rms} rad." in text
+
+
+def test_deploy_md_protocol_and_constants_are_the_codes() -> None:
+    """deploy.md's datagram magics (the four ASCII letters in host byte order), the kinds, the
+    return codes, the default priority and the snapping of placement literals are the code's."""
+    from afsmc.codegen.expressions import SNAP
+    from afsmc.export.robot_server import COMMAND_MAGIC, START, STATE_MAGIC, STOP, TORQUE
+
+    text = page("deploy.md")
+    for letters, magic in (("AFSC", COMMAND_MAGIC), ("AFSS", STATE_MAGIC)):
+        assert int.from_bytes(letters.encode(), "little") == magic
+        assert f"`uint32 '{letters}'` ({magic:#x})" in text
+    assert f"`uint32 kind` ({START} start, {TORQUE} torque, {STOP} stop)" in text
+    header = (ROOT / "afsmc" / "export" / "c" / "afsmc.h").read_text(encoding="utf-8")
+    ok = re.search(r"#define AFSMC_OK (\S+)", header)
+    assert ok and f"`AFSMC_OK` ({ok.group(1)}), or `AFSMC_ERROR_STATE`" in text
+    assert f"(`--priority`, default {_default('serve-robot', '--priority')})" in text
+    left = f"{math.cos(math.pi / 2):.0e}"
+    assert f"within {SNAP:.0e} of 0 or ±1 is taken exactly (URDF angles such as π/2 leave {left}" in text
+
+
+def test_results_md_setup_is_the_paper_scenarios() -> None:
+    """results.md's physics step and control period, the integrator and the paper's friction are
+    the defaults a paper scenario runs with."""
+    from afsmc import run_scenario
+    from afsmc.model.uncertainty import PAPER_FRICTION
+
+    parameters = inspect.signature(run_scenario).parameters
+    step, control = parameters["dt"].default, parameters["control_dt"].default
+    assert control is None  # every physics step
+    text = page("results.md")
+    assert f"physics step and control period {step * 1e3:g} ms, semi-implicit Euler" in text
+    friction = f"{PAPER_FRICTION:g}\\dot q + {PAPER_FRICTION:g}\\,\\mathrm{{sign}}(\\dot q)$ N·m"
+    assert f"friction ${friction}" in text
+
+
+def test_verification_md_tolerance_and_floor_are_the_codes() -> None:
+    """verification.md's tolerance, settling time (the bounds' SETTLE_FRACTION) and the floor below
+    which tightness is not judged are the design's and the report's."""
+    from afsmc.design.layer_model import SETTLE_FRACTION
+    from afsmc.design.targets import DesignTargets
+    from afsmc.verification.report import TIGHTNESS_FLOOR
+
+    text = page("verification.md")
+    assert pytest.approx(0.5) == SETTLE_FRACTION
+    tolerance = DesignTargets().tolerance
+    assert f"after the settling time (half the run) stays within `--tolerance` ({tolerance:g} rad)" in text
+    assert f"(shown where the worst error is above {TIGHTNESS_FLOOR:.0e} rad)".replace("e-0", "e-") in text
+
+
+def test_viewer_md_address_is_the_servers() -> None:
+    """viewer.md's address the server listens on is the loopback server's."""
+    from afsmc.visualization.loopback_server import LOOPBACK
+
+    text = page("viewer.md")
+    assert f"The server listens on {LOOPBACK} only" in text
+    assert f"binds its web port to {LOOPBACK}" in text
