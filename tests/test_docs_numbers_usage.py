@@ -169,3 +169,33 @@ def test_byo_robot_md_wild_set_is_its_sources() -> None:
     listed = re.search(r"\(all redistributable: ([^;]*);", text)
     assert listed and set(listed.group(1).split(", ")) == licences
     assert f"with the defaults (AFSMC, {DURATION:g} s)" in text
+
+
+def test_robot_md_why_these_values() -> None:
+    """robot.md's gravity with and without the planar default, the tool's offset, the paper's gains,
+    the links' masses and lengths, the physics rate and the paper's disturbance and friction are
+    the URDF's, the presets' and the code's."""
+    import afsmc
+    from afsmc.design.paper import get_scenario
+    from afsmc.model.uncertainty import PAPER_FRICTION, PAPER_PEAK
+
+    robot, text = RobotModel.planar_arm(), page("robot.md")
+    assert "in a vertical plane with gravity $({:g}, {:g}, {:g})$ [m/s²]".format(*robot.gravity) in text
+    default = RobotModel.from_urdf(afsmc.bundled_urdf()).gravity
+    assert "keeps Pinocchio's default $({:g}, {:g}, {:g})$".format(*default) in text
+    model = robot.model
+    tool = model.frames[robot.frame_id("tool")].placement.translation[0]
+    assert f"The tool frame is **`tool`**, {tool:g} m beyond joint 3" in text
+    tracking, pick = get_scenario("tracking").paper, get_scenario("pick-place").paper
+    low, high = tracking.kf_range
+    assert pick.kf_range == tracking.kf_range
+    assert f"$K_f = {low:g}$–${high:g}$ N·m and $K_r = {tracking.k_r:g}$–${pick.k_r:g}$ N·m" in text
+    assert f"SMC in pick-and-place: $K_r = {pick.k_r:g}$ N·m plus $u_{{eq}}$" in text
+    assert f"the paper's $K_f = {tracking.k_f:g}$ and $K_r = {tracking.k_r:g}$ N·m made the" in text
+    masses = [model.inertias[j].mass for j in range(1, model.njoints)]
+    lengths = [*(model.jointPlacements[j].translation[0] for j in range(2, model.njoints)), tool]
+    assert f"links of {min(masses):g}–{max(masses):g} kg and {min(lengths):g}–{max(lengths):g} m" in text
+    rate = 1e-3 / inspect.signature(afsmc.run_scenario).parameters["dt"].default
+    assert text.count(f"{rate:g} kHz") >= 2
+    friction = f"friction ({PAPER_FRICTION:g} N·m + {PAPER_FRICTION:g} N·m·s/rad)"
+    assert f"The paper's disturbance (up to {PAPER_PEAK:g} N·m) and {friction}" in text
