@@ -104,9 +104,12 @@ def test_cli_md_limits_are_the_validators() -> None:
 
 
 def test_campaigns_md_simulation_defaults_are_a_configs(tmp_path: Path) -> None:
-    """campaigns.md's defaults of [campaign], [scenario] and [simulation] are what a file that gives
-    only the samples gets."""
+    """campaigns.md's defaults of [campaign], [scenario], [simulation] and [execution] (and their
+    limits), and the grasp a sampled grasp_mass uses, are what a file that gives only the samples
+    gets."""
     from afsmc.experiments.campaign import load_config
+    from afsmc.experiments.campaign.settings import MAX_TIMEOUT, MAX_WORKERS
+    from afsmc.model.grasp import Grasp
 
     (tmp_path / "c.toml").write_text("[campaign]\nsamples = 2\n", encoding="utf-8")
     config = load_config(tmp_path / "c.toml")
@@ -117,6 +120,12 @@ def test_campaigns_md_simulation_defaults_are_a_configs(tmp_path: Path) -> None:
     assert f"`robot` (a name of `afsmc robots` or a URDF path, default `{simulation.robot}`)" in text
     assert f"`dt` [s] (default {simulation.dt:.0e})".replace("e-0", "e-") in text
     assert f"`integrator` (`{simulation.integrator}`, `rk4`)" in text
+    execution = config.execution
+    assert execution.workers is None and execution.batch_size is None and MAX_TIMEOUT == 24 * 3600
+    assert f"`workers` (default: one per core; at most {MAX_WORKERS})" in text
+    assert f"`timeout` [s] (default {execution.timeout:g}; at most a day)" in text
+    grasp = Grasp()
+    assert f"(the scenario's grasp, or one at {grasp.pick:g} s and {grasp.place:g} s)" in text
 
 
 def test_byo_robot_md_design_rules_are_the_codes() -> None:

@@ -231,7 +231,7 @@ def execution_settings(source: str, values: dict[str, Any]) -> ExecutionSettings
             scheduler=values.get("scheduler"),
             workers=values.get("workers"),
             batch_size=values.get("batch_size"),
-            timeout=values.get("timeout", 10.0),
+            timeout=values.get("timeout", ExecutionSettings.timeout),
         )
 
 
