@@ -1,0 +1,77 @@
+"""The numbers cli.md's prose writes by hand (outside its option tables, which
+test_cli_md_defaults.py checks) are the code's: limits, rates, thresholds and defaults."""
+
+from __future__ import annotations
+
+import argparse
+import inspect
+
+from docs_pages import page, percent
+
+import afsmc
+from afsmc.cli import build_parser
+
+
+def _default(command: str, option: str) -> object:
+    """The parser default of ``afsmc COMMAND``'s ``option``."""
+    commands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    (action,) = [a for a in commands.choices[command]._actions if option in a.option_strings]
+    return action.default
+
+
+def test_cli_md_run_limits_and_progress_rates() -> None:
+    """A run's step limits, when its progress starts and how often it is redrawn or logged, the
+    gravity of a URDF given by path, the joints drawn and the divergence speed are the code's."""
+    from afsmc.analysis.plotting import MAX_JOINT_PANELS
+    from afsmc.cli.progress import HEARTBEAT, QUIET_START, REDRAW
+    from afsmc.core.validation import MAX_STEPS, step_count
+    from afsmc.model.registry import load_robot
+    from afsmc.simulation.simulator import simulate
+
+    text, fewest = page("cli.md"), inspect.signature(step_count).parameters["minimum"].default
+    steps = f"{MAX_STEPS:,}".replace(",", " ")
+    assert (
+        f"A run must take between {fewest} and {steps} steps of `dt` (`afsmc.core.validation.MAX_STEPS`"
+        in text
+    )
+    assert REDRAW == 1.0
+    claim = (
+        f"A run longer than {QUIET_START:g} s shows where it is on standard error, redrawn every second "
+        f"on a terminal (a line every {HEARTBEAT:g} s in a log)"
+    )
+    assert claim in text
+    gravity = load_robot(str(afsmc.bundled_urdf())).gravity
+    assert "loaded with Pinocchio's default gravity $({:g}, {:g}, {:g})$ [m/s²]".format(*gravity) in text
+    assert f"(the first {MAX_JOINT_PANELS} joints of a larger robot, said in the title)" in text
+    speed = inspect.signature(simulate).parameters["max_speed"].default
+    assert f"(a joint faster than {speed:g} rad/s or a non-finite state)" in text
+
+
+def test_cli_md_metrics_and_report_numbers() -> None:
+    """The per-sample sums' period, the high-frequency cutoff, the realistic loops' rate and the
+    chattering share of reproduce's summary are the metrics', the report's and compare's."""
+    from afsmc.analysis.metrics import CUTOFF, SAMPLE_TIME
+    from afsmc.experiments.comparison import SMOOTH_SHARE
+    from afsmc.experiments.realistic import CONTROL_DT
+
+    text = page("cli.md")
+    assert f"the per-sample sums at {SAMPLE_TIME * 1e3:g} ms (`IAE Σ@1ms`" in text
+    assert f"| [–], power fraction above {CUTOFF:g} Hz |" in text
+    assert f"the controllers on realistic {1e-3 / CONTROL_DT:g} kHz loops on the planar arm" in text
+    assert f"must divide the realistic loops' {CONTROL_DT * 1e3:g} ms period" in text
+    assert f"whether FSMC's and AFSMC's chattering stayed within {percent(SMOOTH_SHARE)} of" in text
+
+
+def test_cli_md_design_falsify_and_matrix_numbers() -> None:
+    """design's tolerance, falsify's runs, and the matrix's step, least step count and tolerance are
+    the design's, the parser's and robot_matrix's."""
+    from afsmc.core.validation import step_count
+    from afsmc.design.targets import DesignTargets
+    from afsmc.experiments.robot_matrix import DT, DURATION, SETTLE, TOLERANCE
+
+    text, fewest = page("cli.md"), inspect.signature(step_count).parameters["minimum"].default
+    assert f"will track within `--tolerance` ({DesignTargets().tolerance:g} rad)" in text
+    assert f"with `--runs` ({_default('falsify', '--runs')})," in text
+    assert SETTLE < DURATION
+    assert f"after which the error is measured and give at least {fewest} steps of {DT * 1e3:g} ms)" in text
+    assert f"whether it tracks within {TOLERANCE:g} rad; a failed certificate" in text
