@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import re
 from pathlib import Path
 
@@ -18,3 +19,17 @@ def page(name: str) -> str:
 def percent(share: float) -> str:
     """A share as the pages write it: 0.05 -> ``5 %``."""
     return f"{100 * share:g} %"
+
+
+def command(name: str) -> argparse.ArgumentParser:
+    """The parser of ``afsmc NAME``."""
+    from afsmc.cli import build_parser
+
+    commands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    return commands.choices[name]
+
+
+def option_default(name: str, option: str) -> object:
+    """The parser default of ``afsmc NAME``'s ``option``."""
+    (action,) = [a for a in command(name)._actions if option in a.option_strings]
+    return action.default

@@ -3,20 +3,11 @@ test_cli_md_defaults.py checks) are the code's: limits, rates, thresholds and de
 
 from __future__ import annotations
 
-import argparse
 import inspect
 
-from docs_pages import page, percent
+from docs_pages import option_default, page, percent
 
 import afsmc
-from afsmc.cli import build_parser
-
-
-def _default(command: str, option: str) -> object:
-    """The parser default of ``afsmc COMMAND``'s ``option``."""
-    commands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
-    (action,) = [a for a in commands.choices[command]._actions if option in a.option_strings]
-    return action.default
 
 
 def test_cli_md_run_limits_and_progress_rates() -> None:
@@ -71,7 +62,7 @@ def test_cli_md_design_falsify_and_matrix_numbers() -> None:
 
     text, fewest = page("cli.md"), inspect.signature(step_count).parameters["minimum"].default
     assert f"will track within `--tolerance` ({DesignTargets().tolerance:g} rad)" in text
-    assert f"with `--runs` ({_default('falsify', '--runs')})," in text
+    assert f"with `--runs` ({option_default('falsify', '--runs')})," in text
     assert SETTLE < DURATION
     assert f"after which the error is measured and give at least {fewest} steps of {DT * 1e3:g} ms)" in text
     assert f"whether it tracks within {TOLERANCE:g} rad; a failed certificate" in text

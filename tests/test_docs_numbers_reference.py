@@ -4,30 +4,21 @@ the number from the code again."""
 
 from __future__ import annotations
 
-import argparse
 import inspect
 import math
 import re
 
 import pytest
-import tomllib
-from docs_pages import ROOT, page
+from docs_pages import ROOT, option_default, page
 
-from afsmc.cli import build_parser
-
-
-def _default(command: str, option: str) -> object:
-    """The default of ``afsmc COMMAND``'s ``option``."""
-    commands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
-    (action,) = [a for a in commands.choices[command]._actions if option in a.option_strings]
-    return action.default
+from afsmc.experiments.campaign.toml_files import read_toml
 
 
 def test_readme_numbers_are_the_projects() -> None:
     """README's least Python is pyproject's, and a long run shows its progress after the quiet start."""
     from afsmc.cli.progress import QUIET_START, RunProgress
 
-    least = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]["requires-python"]
+    least = read_toml(ROOT / "pyproject.toml")["project"]["requires-python"]
     text = page("README.md")
     assert f"Requirements: Python ≥ {least.removeprefix('>=')} and" in text
     assert inspect.signature(RunProgress.running).parameters["start"].default == QUIET_START
@@ -49,7 +40,7 @@ def test_simulation_md_gravity_and_plant_check_are_the_codes() -> None:
         )
         in text
     )
-    assert f"over {_default('validate-plant', '--states')} seeded random states" in text
+    assert f"over {option_default('validate-plant', '--states')} seeded random states" in text
     small, rms = (f"$10^{{{round(math.log10(x))}}}$" for x in (DYNAMICS_TOLERANCE, TRAJECTORY_TOLERANCE))
     assert f"It exits with 0 when the differences are below {small} and the RMS below {rms} rad." in text
 
@@ -68,7 +59,7 @@ def test_deploy_md_protocol_and_constants_are_the_codes() -> None:
     header = (ROOT / "afsmc" / "export" / "c" / "afsmc.h").read_text(encoding="utf-8")
     ok = re.search(r"#define AFSMC_OK (\S+)", header)
     assert ok and f"`AFSMC_OK` ({ok.group(1)}), or `AFSMC_ERROR_STATE`" in text
-    assert f"(`--priority`, default {_default('serve-robot', '--priority')})" in text
+    assert f"(`--priority`, default {option_default('serve-robot', '--priority')})" in text
     left = f"{math.cos(math.pi / 2):.0e}"
     assert f"within {SNAP:.0e} of 0 or ±1 is taken exactly (URDF angles such as π/2 leave {left}" in text
 

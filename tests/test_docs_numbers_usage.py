@@ -3,24 +3,18 @@ hand are the code's: each test reads a page's claim and takes the number from th
 
 from __future__ import annotations
 
-import argparse
 import inspect
 import re
 from pathlib import Path
 
 import numpy as np
 import pytest
-import tomllib
-from docs_pages import ROOT, page, percent
+from docs_pages import ROOT, command, page, percent
 
+from afsmc import run_scenario as afsmc_run
 from afsmc.cli import build_parser
+from afsmc.experiments.campaign.toml_files import read_toml
 from afsmc.model.robot import RobotModel
-
-
-def _command(name: str) -> argparse.ArgumentParser:
-    """The parser of ``afsmc NAME``."""
-    commands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
-    return commands.choices[name]
 
 
 def test_robot_md_gravity_example_is_the_arms() -> None:
@@ -68,7 +62,7 @@ def test_the_quick_leaderboard_is_what_cli_md_and_its_help_say(tmp_path: Path) -
 
     said = f"{QUICK_POINTS} points per range, {QUICK_SEEDS} seeds, {QUICK_TRIALS} trials, "
     said += f"{QUICK_DURATION:g} s runs"
-    help_text = next(a.help for a in _command("leaderboard")._actions if "--quick" in a.option_strings)
+    help_text = next(a.help for a in command("leaderboard")._actions if "--quick" in a.option_strings)
     assert help_text is not None and help_text.startswith(said)
     assert f"afsmc leaderboard --quick # {said}" in page("leaderboard.md")
     default = Path(load_config(None).folder).name
@@ -160,9 +154,7 @@ def test_byo_robot_md_wild_set_is_its_sources() -> None:
     licences, and the run its test makes, are SOURCES.toml's and wild_set's."""
     from wild_set import DURATION
 
-    entries = tomllib.loads((ROOT / "tests" / "data" / "wild" / "SOURCES.toml").read_text(encoding="utf-8"))[
-        "urdf"
-    ]
+    entries = read_toml(ROOT / "tests" / "data" / "wild" / "SOURCES.toml")["urdf"]
     versions: dict[str, list[str]] = {}
     for entry in entries:
         versions.setdefault(entry["package"], [])
@@ -208,3 +200,47 @@ def test_robot_md_why_these_values() -> None:
     assert text.count(f"{rate:g} kHz") >= 2
     friction = f"friction ({PAPER_FRICTION:g} N·m + {PAPER_FRICTION:g} N·m·s/rad)"
     assert f"The paper's disturbance (up to {PAPER_PEAK:g} N·m) and {friction}" in text
+
+
+def test_byo_robot_md_robots_and_joint_roles() -> None:
+    """byo_robot.md's gravity of a loaded robot, ur5's and panda's effort limits, what the paper's
+    gains and disturbance are on them, the gripper rules, and the settings of its compare and
+    matrix runs are the models', joint_roles' and the commands'."""
+    import sys
+
+    from afsmc.design.paper import get_scenario
+    from afsmc.experiments.robot_matrix import DT, DURATION, SETTLE, TOLERANCE
+    from afsmc.model.joint_roles import ARM_JOINTS, FINGER_JOINTS, FINGER_STROKE
+    from afsmc.model.registry import load_robot
+    from afsmc.model.uncertainty import PAPER_PEAK
+
+    text, ur5, panda = page("byo_robot.md"), load_robot("ur5"), load_robot("panda")
+    assert "and gravity is Pinocchio's $({:g}, {:g}, {:g})$ m/s²".format(*ur5.gravity) in text
+    big, wrist = sorted(set(ur5.effort_limit), reverse=True)
+    assert list(ur5.effort_limit) == [big] * 3 + [wrist] * 3
+    strong, weak = max(panda.effort_limit), min(panda.effort_limit)
+    limits = f"(ur5: {big:g} N·m on the first three joints, {wrist:g} N·m on the wrists; "
+    limits += f"panda's arm: {strong:g} and {weak:g} N·m)"
+    assert limits in text
+    tracking = get_scenario("tracking")
+    assert tracking.paper.k_f / weak > 100 and wrist < PAPER_PEAK
+    assert f"$K_f = {tracking.paper.k_f:g}$ N·m is hundreds of times what panda's wrist can give" in text
+    assert f"its {PAPER_PEAK:g} N·m disturbance would alone saturate ur5's wrists" in text
+    assert f"(at most {FINGER_JOINTS} moving joints each: fingers)" in text
+    assert (
+        f"prismatic joints of at most {FINGER_STROKE:g} m stroke at the end of the chain "
+        f"(an arm keeps at least {ARM_JOINTS}" in text
+    )
+    sys.path.insert(0, str(ROOT))
+    try:
+        import docs_blocks
+    finally:
+        sys.path.remove(str(ROOT))
+    assert "--payload 2 " in inspect.getsource(docs_blocks.compare_ur5)
+    rate = f"{1e-3 / inspect.signature(afsmc_run).parameters['dt'].default:g} kHz"
+    assert (
+        f"`afsmc compare` on ur5 with a 2 kg payload ({tracking.duration:g} s, {rate}, derived design" in text
+    )
+    matrix = f"tracking, {DURATION:g} s, {1e-3 / DT:g} kHz, the derived design, effort limits on"
+    assert matrix in text and f"$|e|$ after {SETTLE:g} s of at most {TOLERANCE:g} rad" in text
+    assert f"runs them for the scenario's own {tracking.duration:g} s" in text
