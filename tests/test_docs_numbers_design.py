@@ -1,0 +1,151 @@
+"""The design constants decisions.md quotes by hand (the arm, friction, the estimator, the caps and
+floors, the magnitude limits, the default uncertainty set, the bound's grids and passes) are the
+code's: each test reads the page's number and takes it from the constant or computes it."""
+
+from __future__ import annotations
+
+import math
+import re
+from fractions import Fraction
+
+import pytest
+from docs_pages import DOCS, page
+
+from afsmc.model.robot import RobotModel
+
+
+def test_decisions_md_arm_gravity_and_friction() -> None:
+    """The bundled arm's link masses and lengths, its gravity and Pinocchio's default, and the
+    paper's friction coefficients are the URDF's and the code's."""
+    import afsmc
+    from afsmc.model.uncertainty import PAPER_FRICTION
+
+    robot, text = RobotModel.planar_arm(), page("decisions.md")
+    model = robot.model
+    tool = model.frames[robot.frame_id("tool")].placement.translation[0]
+    lengths = [*(model.jointPlacements[j].translation[0] for j in range(2, model.njoints)), tool]
+    masses = ", ".join(f"{model.inertias[j].mass:g}" for j in range(1, model.njoints))
+    assert f"(links of {masses} kg and {', '.join(f'{x:.1f}' for x in lengths)} m)" in text
+    assert "`PLANAR_GRAVITY` $= ({:g}, {:g}, {:g})$ [m/s²]".format(*afsmc.PLANAR_GRAVITY) in text
+    default = RobotModel.from_urdf(afsmc.bundled_urdf()).gravity
+    assert "Pinocchio's default $({:g}, {:g}, {:g})$ would be perpendicular".format(*default) in text
+    assert f"$f_d = {PAPER_FRICTION:g}$ [N·m·s/rad], $f_s = {PAPER_FRICTION:g}$ [N·m]" in text
+
+
+def test_decisions_md_rate_filter_and_bandwidth_caps() -> None:
+    """The rate filter's default periods (and what they are at 10 kHz and 1 kHz, and the share of a
+    jump it passes at once), the time-scale separation, the bandwidth floor, the largest K_p on the
+    bundled arm and the longest filter time that keeps the floor are the design's."""
+    from afsmc.design.conditions import SLOWEST_BANDWIDTH, TIME_SCALE_SEPARATION
+    from afsmc.design.paper import get_scenario
+    from afsmc.design.sizing import RATE_FILTER_SAMPLES, design
+
+    text = page("decisions.md")
+    n = RATE_FILTER_SAMPLES
+    assert f"`rate_filter_time`, by default {n} control periods ({n * 1e-4 * 1e3:g} ms at 10 kHz" in text
+    assert f"{n * 1e-3 * 1e3:g} ms at 1 kHz)" in text and f"$h/(\\tau_f + h) = 1/{n + 1}$" in text
+    separation = f"{TIME_SCALE_SEPARATION:g}"
+    assert f"$\\lambda \\le {separation}\\,\\omega_j$ on every joint" in text
+    assert f"first against ${separation}\\,\\rho/T$" in text and f"against ${separation}\\,\\omega_j$" in text
+    floor = f"$10^{{{round(math.log10(SLOWEST_BANDWIDTH))}}}$ rad/s"
+    assert f"lies between {floor} (the floor of the" in text
+    plan = design(RobotModel.planar_arm(), get_scenario("tracking"))
+    cap = TIME_SCALE_SEPARATION * plan.loop_gain / plan.control_dt
+    assert f"(at most $2 K_d \\cdot {cap:.0f}$ = {2 * cap:.0f})" in text
+    longest = TIME_SCALE_SEPARATION / (4 * SLOWEST_BANDWIDTH)
+    assert f"so $\\tau \\le {longest:g}$ s keeps the floor of {floor}" in text
+
+
+def test_decisions_md_magnitude_limits() -> None:
+    """The largest magnitude a user may give, the encoder's largest noise and step and its finest
+    step, and the velocity noise's limit are afsmc.core.validation's and DigitalLoop's."""
+    import inspect
+
+    from afsmc.core.validation import MAX_MAGNITUDE
+    from afsmc.model.digital_loop import FINEST_STEP, MAX_POSITION_ERROR, MAX_VELOCITY_ERROR
+    from afsmc.simulation.simulator import simulate
+
+    text = page("decisions.md")
+    assert f"is at most $10^{{{round(math.log10(MAX_MAGNITUDE))}}}$ (`MAX_MAGNITUDE`)" in text
+    assert math.pi == MAX_POSITION_ERROR and "noise and step are at most $\\pi$ rad" in text
+    bits = round(math.log2(2 * math.pi / FINEST_STEP))
+    assert f"least $2\\pi/2^{{{bits}}}$ (finer, a double" in text and bits == 52
+    speed = inspect.signature(simulate).parameters["max_speed"].default
+    assert speed == MAX_VELOCITY_ERROR
+    assert (
+        f"noise is at most {MAX_VELOCITY_ERROR:g} rad/s, the speed at which a run counts as diverged" in text
+    )
+
+
+def test_decisions_md_default_set_table_is_the_sets() -> None:
+    """decisions.md's table of the default uncertainty set gives each range of UncertaintySet(), the
+    friction's speed margin, and the lightest plant's factor that the loop-gain rule uses."""
+    from afsmc.design.torque_set import FRICTION_SPEED_MARGIN
+    from afsmc.model.uncertainty_set import UncertaintySet
+
+    default, raw = UncertaintySet(), (DOCS / "decisions.md").read_text(encoding="utf-8")
+    rows = dict(re.findall(r"^\| `(\w+)`[^|]* \| ([0-9.]+(?: – [0-9.]+)?) \|", raw, flags=re.M))
+    assert {"payload_share", "mass_scale", "inertia_scale", "friction_scale", "actuator_lag"} <= set(rows)
+    for name, text in rows.items():
+        value = getattr(default, name)
+        expected = f"{value:g}" if isinstance(value, float) else " – ".join(f"{v:g}" for v in value)
+        assert text == expected, name
+    text = page("decisions.md")
+    assert f"friction at its largest scale and {FRICTION_SPEED_MARGIN:g} times the top speed" in text
+    lightest = default.mass_scale[0] * min(1.0, default.inertia_scale[0])
+    assert f"$a_{{\\min}}\\min(1, b_{{\\min}})$ ({lightest:g} by default, as before)" in text
+
+
+def test_decisions_md_loop_gain_and_estimator_grid() -> None:
+    """The non-overshooting loop gain d^d/(d+1)^(d+1) at 0, 1 and 2 samples of delay, the filter times
+    and the observer's bandwidth steps the design tries are the formula's and the design's."""
+    from afsmc.design.noise import FILTER_PERIODS, OBSERVER_STEP
+
+    gains = [Fraction(d**d, (d + 1) ** (d + 1)) for d in range(3)]
+    text = page("decisions.md")
+    assert (
+        f"$d^d/(d+1)^{{d+1}}$: {gains[0]} without delay, {gains[1]} with one sample, {gains[2]} with two"
+        in text
+    )
+    doubling = [0.0, *(2.0**k for k in range(9))]
+    assert list(FILTER_PERIODS) == doubling
+    assert f"(filter time over 0, 1, 2, 4, …, {FILTER_PERIODS[-1]:g} control periods" in text
+    assert pytest.approx(2**0.25) == OBSERVER_STEP and "in steps of $2^{1/4}$" in text
+
+
+def test_decisions_md_bound_grids_and_passes() -> None:
+    """The prediction step and its samples per radian, the disturbance's fastest sine, the kernel's
+    substeps and memory, the rectangle grid, the supervisor's slack, passes and grid are the
+    bound's constants."""
+    from afsmc.design.error_bounds import PASSES, SUPERVISOR_GRID
+    from afsmc.design.layer_model import (
+        KERNEL_SUBSTEPS,
+        MEMORY,
+        PREDICTION_STEP,
+        RECTANGLE_STEP,
+        SAMPLES_PER_RADIAN,
+    )
+    from afsmc.design.sliding_dynamics import DISTURBANCE_RATE_PER_PEAK
+    from afsmc.design.tracking_bounds import SUPERVISOR_SLACK
+    from afsmc.model.uncertainty import PAPER_PEAK, SHAPE_SINES
+
+    text = page("decisions.md")
+    step = f"{PREDICTION_STEP * 1e3:g}"
+    assert (
+        f"$h = \\lfloor\\min({step}\\text{{ ms}},\\ 1/({SAMPLES_PER_RADIAN:g}\\,\\omega))/T\\rfloor\\,T$"
+        in text
+    )
+    fastest = max(frequency for _, frequency, _ in SHAPE_SINES)
+    assert f"or the disturbance's fastest sine ({fastest:g} rad/s)" in text
+    assert f"(by the trapezoid on {KERNEL_SUBSTEPS}" in text
+    assert f"$g$ is dropped after {MEMORY:g} time constants of its slowest pole" in text
+    assert f"it stays on a grid of at most {RECTANGLE_STEP * 1e3:g} ms (`rectangle_grid`)" in text
+    slack = f"{SUPERVISOR_SLACK:g}"
+    assert f"for errors up to {slack} times the bound (and error rates up to {slack} times theirs)" in text
+    assert f"If it does not settle in {PASSES} passes" in text
+    assert (
+        f"$|e| \\le {slack}$ times the bound and every $c/C$ of its universe (steps of 1/{SUPERVISOR_GRID}"
+        in text
+    )
+    rate = sum(amplitude * frequency for amplitude, frequency, _ in SHAPE_SINES)
+    assert pytest.approx(rate / PAPER_PEAK) == DISTURBANCE_RATE_PER_PEAK
