@@ -1,5 +1,6 @@
-"""The numbers decisions.md and leaderboard.md write by hand (outside the generated blocks) are the
-code's, or what its inputs give: each test reads a claim and computes it again."""
+"""The numbers decisions.md writes by hand (outside the generated blocks) about the paper's
+scenarios, the grasp and the tables are the code's, or what its inputs give: each test reads a
+claim and computes it again."""
 
 from __future__ import annotations
 
@@ -8,7 +9,6 @@ import pytest
 from docs_pages import page, percent
 
 from afsmc.design.paper import get_scenario
-from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
 
 
@@ -139,30 +139,3 @@ def test_the_relay_chattering_example_and_the_five_percent() -> None:
     assert claim in text
     assert f"AFSMC is at most {percent(SMOOTH_SHARE)} of SMC's" in text
     assert f"(flagged when above {percent(SMOOTH_SHARE)})" in page("cli.md")
-
-
-def test_the_super_twisting_gain_factor_leaderboard_md_quotes() -> None:
-    """leaderboard.md's α = c√(D̄/b_min), β = (1 + μ)(3 + 2/c²) D̄ with c and μ stated are what
-    root_and_integral_gains gives."""
-    from afsmc.design.super_twisting import ROOT_GAIN_FACTOR, root_and_integral_gains
-    from afsmc.design.targets import DesignTargets
-
-    margin = DesignTargets().sliding_margin
-    alpha, beta = root_and_integral_gains(np.array([1.0]), np.array([1.0]), margin)
-    text = page("leaderboard.md")
-    assert f"k₁ = c√L with c = {ROOT_GAIN_FACTOR:g}" in text and f"sliding margin μ = {margin:g}" in text
-    assert f"So α = {alpha[0]:g}√(D̄/b_min) and β = {beta[0]:g} D̄" in text
-
-
-def test_the_payload_axis_is_a_share_of_the_robot_mass() -> None:
-    """leaderboard.md's masses the payload axis is a share of are robot_mass's (fixed base included),
-    and on ur5 and panda they differ from the moving mass the grasp and the uncertainty set use."""
-    from afsmc.experiments.leaderboard.protocol import robot_mass
-    from afsmc.model.grasp import arm_mass
-
-    robots = {name: load_robot(name) for name in ("planar_3dof", "ur5", "panda")}
-    masses = [f"{robot_mass(r):.3g} kg" for r in robots.values()]
-    claim = "(`robot_mass`: planar arm {}, ur5 {}, panda {};".format(*masses)
-    assert claim in page("leaderboard.md")
-    assert robot_mass(robots["planar_3dof"]) == arm_mass(robots["planar_3dof"])
-    assert all(robot_mass(robots[n]) > arm_mass(robots[n]) for n in ("ur5", "panda"))
