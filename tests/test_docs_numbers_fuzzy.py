@@ -73,3 +73,16 @@ def test_fuzzy_md_frontier_supervisor_and_resolution() -> None:
     )
     resolution = inspect.signature(MamdaniSystem.__init__).parameters["resolution"].default
     assert f"sampled on `resolution` points ({resolution} by default)" in text
+
+
+def test_the_paper_disturbance_formula_is_the_shapes() -> None:
+    """theory.md's and decisions.md's τ_d(t) formula is the one SHAPE_CONSTANT, SHAPE_SINES and
+    SHAPE_STEPS make, and its peak is PAPER_PEAK."""
+    from afsmc.model.uncertainty import PAPER_PEAK, SHAPE_CONSTANT, SHAPE_SINES, SHAPE_STEPS
+
+    sines = " + ".join(f"{a:g}\\sin({w:g}(t-{t0:g}))" for a, w, t0 in SHAPE_SINES)
+    steps = " + ".join(f"{h:g}\\,u(t-{t0:g})" for h, t0 in SHAPE_STEPS)
+    formula = f"= {SHAPE_CONSTANT:g} + {sines} + {steps}"
+    assert formula in page("theory.md") and formula in page("decisions.md")
+    peak = SHAPE_CONSTANT + sum(a for a, _, _ in SHAPE_SINES) + sum(h for h, _ in SHAPE_STEPS)
+    assert peak == PAPER_PEAK

@@ -9,7 +9,7 @@ import math
 import re
 
 import pytest
-from docs_pages import ROOT, option_default, page
+from docs_pages import ROOT, command, option_default, page
 
 from afsmc.experiments.campaign.toml_files import read_toml
 
@@ -100,3 +100,18 @@ def test_viewer_md_address_is_the_servers() -> None:
     text = page("viewer.md")
     assert f"The server listens on {LOOPBACK} only" in text
     assert f"binds its web port to {LOOPBACK}" in text
+
+
+def test_results_md_and_simulation_md_loop_settings() -> None:
+    """results.md's realistic loops (rate, delay) are the report's, and simulation.md's --delay
+    alone means one period, as the parser's constant says."""
+    from afsmc.experiments.realistic import CONTROL_DT
+    from afsmc.model.digital_loop import TYPICAL
+
+    words = {1: "one", 2: "two"}
+    loop = f"{1e-3 / CONTROL_DT:g} kHz, noisy encoder, {words[TYPICAL.delay]}-sample delay"
+    heading = f"## Realistic control loops ({loop})"
+    raw = (ROOT / "docs" / "results.md").read_text(encoding="utf-8")
+    assert heading in raw.splitlines()
+    (delay,) = [a for a in command("run")._actions if "--delay" in a.option_strings]
+    assert f"| `--delay [N]` (alone: {delay.const}) |" in page("simulation.md")
