@@ -8,8 +8,9 @@ import math
 import re
 from fractions import Fraction
 
+import numpy as np
 import pytest
-from docs_pages import DOCS, page
+from docs_pages import DOCS, option_default, page, percent
 
 from afsmc.model.robot import RobotModel
 
@@ -149,3 +150,62 @@ def test_decisions_md_bound_grids_and_passes() -> None:
     )
     rate = sum(amplitude * frequency for amplitude, frequency, _ in SHAPE_SINES)
     assert pytest.approx(rate / PAPER_PEAK) == DISTURBANCE_RATE_PER_PEAK
+
+
+def test_decisions_md_certificate_and_outcome_settings() -> None:
+    """The fixed point's radius limit, the knots of the set's slopes, the noise bound's confidence,
+    the certificate's tolerance, what `ok` asks of a run and the matrix's tighter column are the
+    code's."""
+    from afsmc.design.error_bounds import KNOTS
+    from afsmc.design.layer_model import INERTIA_KNOTS
+    from afsmc.design.noise_error import EXCEEDANCE
+    from afsmc.design.targets import DesignTargets
+    from afsmc.design.tracking_bounds import FIXED_POINT_LIMIT, PASSES, SUPERVISOR_SLACK
+    from afsmc.experiments.robot_matrix import TOLERANCE
+    from afsmc.simulation.outcome import TrackingCheck
+
+    text, check = page("decisions.md"), TrackingCheck()
+    assert f"when $J$'s spectral radius reaches {FIXED_POINT_LIMIT:g} there is no" in text
+    assert f"($J$ at {INERTIA_KNOTS} knots, interpolated;" in text and f"along the motion ({KNOTS}" in text
+    assert f"the box starts at {SUPERVISOR_SLACK:g} times the bound without $R$ and grows to" in text
+    assert "until the bound stays within the box (then" in text and f"at most {PASSES} times" in text
+    confidence = f"{100 * (1 - EXCEEDANCE):g} % confidence for the whole run"
+    assert f"quantile of ${100 * EXCEEDANCE:g}\\,\\%/N$: {confidence}" in text
+    assert f"within `targets.tolerance`, {DesignTargets().tolerance:g} rad, `--tolerance`" in text
+    assert f"(`settle_fraction` {check.settle_fraction:g}, the reaching phase" in text
+    assert f"most `tolerance` {check.tolerance:g} rad, no joint left its position limits" in text
+    assert f"more than `saturation_share` {percent(check.saturation_share)} of the time" in text
+    assert f"`afsmc matrix` applies a tighter {TOLERANCE:g} rad tracking column" in text
+
+
+def test_decisions_md_starts_spectrum_and_limits() -> None:
+    """The paper scenarios' starts on the planar arm, the spectrum's example length and its direct
+    path's size, the log rate against the physics rate, and the arm's stated limits are what the
+    trajectories, the metrics, the CLI and the URDF give."""
+    import inspect
+
+    from afsmc import run_scenario
+    from afsmc.analysis.spectrum import _DIRECT_BELOW
+    from afsmc.design.paper import get_scenario
+    from afsmc.model.trajectories import sample
+
+    robot, text = RobotModel.planar_arm(), page("decisions.md")
+    q, dq, ddq = sample(get_scenario("tracking").trajectory(robot), np.zeros(1))
+    assert np.allclose(q, 1.0) and np.allclose(dq, 0.0) and np.allclose(ddq, -(np.pi**2))
+    assert "$q(0) = q_d(0) = 1$ rad on each joint" in text and "$\\ddot q_d(0) = -\\pi^2$ rad/s²" in text
+    (pick,) = sample(get_scenario("pick-place").trajectory(robot), np.zeros(1))[0]
+    assert np.allclose(pick, 1 + np.tanh(10)) and round(float(pick[0])) == 2
+    assert "$q_d(0) = 1 + \\tanh(10) \\approx 2$ rad: a 2 rad initial error" in text
+    step = inspect.signature(run_scenario).parameters["dt"].default
+    samples = round(32 / step) + 1
+    assert samples == 3 * 11 * 9697 and f"({samples:,} = 3 · 11 · 9697 for 32 s at".replace(",", " ") in text
+    assert f"at least $2^{{{round(math.log2(_DIRECT_BELOW))}}}$ samples" in text
+    log_rate = float(str(option_default("run", "--log-rate")))
+    assert f"`.npz` at {log_rate / 1e3:g} kHz (`--log-rate`)" in text and log_rate * step == pytest.approx(
+        0.1
+    )
+    assert f"a tenth of the bytes at the default {1e-3 / step:g} kHz physics" in text
+    (high,), (speed,), (effort,) = (
+        set(np.abs(x)) for x in (robot.position_limits[1], robot.velocity_limit, robot.effort_limit)
+    )
+    assert high == pytest.approx(np.pi) and f"states ±π rad, {speed:g} rad/s and {effort:g} N·m" in text
