@@ -33,3 +33,9 @@ def option_default(name: str, option: str) -> object:
     """The parser default of ``afsmc NAME``'s ``option``."""
     (action,) = [a for a in command(name)._actions if option in a.option_strings]
     return action.default
+
+
+def unquoted(name: str, *claims: str) -> list[str]:
+    """The ``claims`` that page ``name`` does not contain (its lines joined), for one assert per page."""
+    text = page(name)
+    return [claim for claim in claims if claim not in text]

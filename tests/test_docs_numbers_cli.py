@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import inspect
 
-from docs_pages import option_default, page, percent
+from docs_pages import option_default, page, percent, unquoted
 
 import afsmc
 
@@ -45,12 +45,14 @@ def test_cli_md_metrics_and_report_numbers() -> None:
     from afsmc.experiments.comparison import SMOOTH_SHARE
     from afsmc.experiments.realistic import CONTROL_DT
 
-    text = page("cli.md")
-    assert f"the per-sample sums at {SAMPLE_TIME * 1e3:g} ms (`IAE Σ@1ms`" in text
-    assert f"| [–], power fraction above {CUTOFF:g} Hz |" in text
-    assert f"the controllers on realistic {1e-3 / CONTROL_DT:g} kHz loops on the planar arm" in text
-    assert f"must divide the realistic loops' {CONTROL_DT * 1e3:g} ms period" in text
-    assert f"whether FSMC's and AFSMC's chattering stayed within {percent(SMOOTH_SHARE)} of" in text
+    assert not unquoted(
+        "cli.md",
+        f"the per-sample sums at {SAMPLE_TIME * 1e3:g} ms (`IAE Σ@1ms`",
+        f"| [–], power fraction above {CUTOFF:g} Hz |",
+        f"the controllers on realistic {1e-3 / CONTROL_DT:g} kHz loops on the planar arm",
+        f"must divide the realistic loops' {CONTROL_DT * 1e3:g} ms period",
+        f"whether FSMC's and AFSMC's chattering stayed within {percent(SMOOTH_SHARE)} of",
+    )
 
 
 def test_cli_md_design_falsify_and_matrix_numbers() -> None:

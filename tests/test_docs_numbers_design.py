@@ -10,7 +10,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from docs_pages import DOCS, option_default, page, percent
+from docs_pages import DOCS, option_default, page, percent, unquoted
 
 from afsmc.model.robot import RobotModel
 
@@ -164,18 +164,23 @@ def test_decisions_md_certificate_and_outcome_settings() -> None:
     from afsmc.experiments.robot_matrix import TOLERANCE
     from afsmc.simulation.outcome import TrackingCheck
 
-    text, check = page("decisions.md"), TrackingCheck()
-    assert f"when $J$'s spectral radius reaches {FIXED_POINT_LIMIT:g} there is no" in text
-    assert f"($J$ at {INERTIA_KNOTS} knots, interpolated;" in text and f"along the motion ({KNOTS}" in text
-    assert f"the box starts at {SUPERVISOR_SLACK:g} times the bound without $R$ and grows to" in text
-    assert "until the bound stays within the box (then" in text and f"at most {PASSES} times" in text
+    check = TrackingCheck()
     confidence = f"{100 * (1 - EXCEEDANCE):g} % confidence for the whole run"
-    assert f"quantile of ${100 * EXCEEDANCE:g}\\,\\%/N$: {confidence}" in text
-    assert f"within `targets.tolerance`, {DesignTargets().tolerance:g} rad, `--tolerance`" in text
-    assert f"(`settle_fraction` {check.settle_fraction:g}, the reaching phase" in text
-    assert f"most `tolerance` {check.tolerance:g} rad, no joint left its position limits" in text
-    assert f"more than `saturation_share` {percent(check.saturation_share)} of the time" in text
-    assert f"`afsmc matrix` applies a tighter {TOLERANCE:g} rad tracking column" in text
+    assert not unquoted(
+        "decisions.md",
+        f"when $J$'s spectral radius reaches {FIXED_POINT_LIMIT:g} there is no",
+        f"($J$ at {INERTIA_KNOTS} knots, interpolated;",
+        f"along the motion ({KNOTS}",
+        f"the box starts at {SUPERVISOR_SLACK:g} times the bound without $R$ and grows to",
+        f"until the bound stays within the box (then the error stays in the box, so $R$ within its "
+        f"slope there), at most {PASSES} times",
+        f"quantile of ${100 * EXCEEDANCE:g}\\,\\%/N$: {confidence}",
+        f"within `targets.tolerance`, {DesignTargets().tolerance:g} rad, `--tolerance`",
+        f"(`settle_fraction` {check.settle_fraction:g}, the reaching phase",
+        f"most `tolerance` {check.tolerance:g} rad, no joint left its position limits",
+        f"more than `saturation_share` {percent(check.saturation_share)} of the time",
+        f"`afsmc matrix` applies a tighter {TOLERANCE:g} rad tracking column",
+    )
 
 
 def test_decisions_md_starts_spectrum_and_limits() -> None:

@@ -4,7 +4,7 @@ prose test_docs_blocks.py checks) are the protocol's constants and what they giv
 from __future__ import annotations
 
 import numpy as np
-from docs_pages import DOCS, page, percent
+from docs_pages import DOCS, page, percent, unquoted
 
 from afsmc.experiments.leaderboard.config import CONTROL_DT, DT, POINTS, SCENARIO, SEEDS, TRIALS
 from afsmc.experiments.leaderboard.protocol import PERTURBATIONS
@@ -76,11 +76,14 @@ def test_the_protocols_settings_leaderboard_md_states() -> None:
     steps = round(CONTROL_DT / DT)
     words = {2: "two", 4: "four", 5: "five", 10: "ten"}
     assert f"step is {DT * 1e3:g} ms (semi-implicit Euler), {words[steps]} steps per control period" in text
-    assert f"at {DT / 1e-4:g} times less work" in text
-    assert f"the same number of trials ({TRIALS} by default)" in text
-    assert f"+ {CHATTERING_WEIGHT:g} · mean over joints of Σ|Δτ_j| T / (2 K̄_j D)" in text
-    assert f"like a mean error of {percent(CHATTERING_WEIGHT)} of the amplitude" in text
-    assert f"within **{percent(TOLERANCE)} of that joint's amplitude**" in text
+    assert not unquoted(
+        "leaderboard.md",
+        f"at {DT / 1e-4:g} times less work",
+        f"the same number of trials ({TRIALS} by default)",
+        f"+ {CHATTERING_WEIGHT:g} · mean over joints of Σ|Δτ_j| T / (2 K̄_j D)",
+        f"like a mean error of {percent(CHATTERING_WEIGHT)} of the amplitude",
+        f"within **{percent(TOLERANCE)} of that joint's amplitude**",
+    )
     share = percent(SATURATION_SHARE)
     assert (
         f"**at most {share} of the time**" in text and f"max|u_eq| + K̄ more than {share} of the time" in text
