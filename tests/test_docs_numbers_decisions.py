@@ -139,3 +139,23 @@ def test_the_relay_chattering_example_and_the_five_percent() -> None:
     assert claim in text
     assert f"AFSMC is at most {percent(SMOOTH_SHARE)} of SMC's" in text
     assert f"(flagged when above {percent(SMOOTH_SHARE)})" in page("cli.md")
+
+
+def test_the_grasp_scenario_timeline() -> None:
+    """decisions.md's timeline of pick-place-grasp: the pick after the disturbance's last step, the
+    move (where the motion's speed is above a tenth of its peak) and the place 2 s after it."""
+    from afsmc.model.trajectories import sample
+    from afsmc.model.uncertainty import SHAPE_STEPS
+
+    scenario, robot = get_scenario("pick-place-grasp"), RobotModel.planar_arm()
+    grasp = scenario.grasp
+    assert grasp is not None and grasp.pick > max(t for _, t in SHAPE_STEPS)
+    t = np.linspace(0.0, scenario.duration, 120_001)
+    speed = np.abs(sample(scenario.trajectory(robot), t)[1]).max(axis=1)
+    moving = t[speed > 0.1 * speed.max()]
+    start, end = moving[0], moving[-1]
+    claim = (
+        f"carries it through the move ({start:.1f}–{end:.0f} s, where the motion's speed is above a "
+        f"tenth of its peak) to the place pose and puts it down {grasp.place - end:.0f} s after arriving"
+    )
+    assert claim in page("decisions.md")
