@@ -244,3 +244,26 @@ def test_byo_robot_md_robots_and_joint_roles() -> None:
     matrix = f"tracking, {DURATION:g} s, {1e-3 / DT:g} kHz, the derived design, effort limits on"
     assert matrix in text and f"$|e|$ after {SETTLE:g} s of at most {TOLERANCE:g} rad" in text
     assert f"runs them for the scenario's own {tracking.duration:g} s" in text
+
+
+def test_byo_robot_md_kinova_posture_is_outside_its_range() -> None:
+    """byo_robot.md's example of an SRDF posture outside the URDF's range: kinova's `arm_up` value of
+    j2s6s200_joint_3 and that joint's limits, from example-robot-data's files."""
+    import xml.etree.ElementTree as ET
+
+    from afsmc.model.registry import load_robot
+
+    robot = load_robot("kinova")
+    srdf = Path(str(robot.urdf)).parent.parent / "srdf" / "kinova.srdf"
+    (state,) = [s for s in ET.parse(srdf).getroot().iter("group_state") if s.get("name") == "arm_up"]
+    value = float(
+        next(j for j in state.iter("joint") if j.get("name") == "j2s6s200_joint_3").get("value", "")
+    )
+    index = robot.model.joints[robot.model.getJointId("j2s6s200_joint_3")].idx_q
+    low, high = (float(limit[index]) for limit in robot.position_limits)
+    assert not low <= value <= high
+    at = f"{value:g}".replace("-", "−")
+    claim = (
+        f"`arm_up` puts `j2s6s200_joint_3` at {at} rad, outside its URDF range [{low:.4f}, {high:.4f}] rad"
+    )
+    assert claim in page("byo_robot.md")
