@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import inspect
 
+import pytest
 from docs_pages import option_default, page, percent, unquoted
 
 import afsmc
@@ -68,3 +69,22 @@ def test_cli_md_design_falsify_and_matrix_numbers() -> None:
     assert SETTLE < DURATION
     assert f"after which the error is measured and give at least {fewest} steps of {DT * 1e3:g} ms)" in text
     assert f"whether it tracks within {TOLERANCE:g} rad; a failed certificate" in text
+
+
+def test_cli_md_exit_code_of_an_interrupt(monkeypatch: pytest.MonkeyPatch) -> None:
+    """cli.md's exit code 130 is what a Ctrl-C during a command returns, with one line."""
+    import contextlib
+    import io
+
+    import afsmc.cli.robots
+    from afsmc.cli import main
+
+    def interrupted(args: object) -> int:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(afsmc.cli.robots, "_cmd_robots", interrupted)
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        code = main(["robots"])
+    assert err.getvalue() == "afsmc: interrupted\n"
+    assert f"| {code} | interrupted (Ctrl-C) |" in page("cli.md")
