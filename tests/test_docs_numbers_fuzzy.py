@@ -86,3 +86,15 @@ def test_the_paper_disturbance_formula_is_the_shapes() -> None:
     assert formula in page("theory.md") and formula in page("decisions.md")
     peak = SHAPE_CONSTANT + sum(a for a, _, _ in SHAPE_SINES) + sum(h for h, _ in SHAPE_STEPS)
     assert peak == PAPER_PEAK
+
+
+def test_fuzzy_md_partitions_cross_at_half_and_automf_counts() -> None:
+    """fuzzy.md's uniform partitions cross at 0.5 and automf names 3, 5 or 7 sets in each style."""
+    from afsmc.fuzzy.partition import NAME_STYLES, uniform_partition
+
+    counts = {tuple(sorted(names)) for names in NAME_STYLES.values()}
+    (only,) = counts
+    assert set(NAME_STYLES) == {"signed", "quality", "quant"}
+    assert f"`automf` names {', '.join(map(str, only[:-1]))} or {only[-1]} of them" in page("fuzzy.md")
+    partition = uniform_partition("x", 0.0, 1.0, ("a", "b", "c"))
+    assert partition.membership_scalar(0.25)[:2] == [0.5, 0.5] and "crossing at 0.5" in page("fuzzy.md")
