@@ -267,3 +267,18 @@ def test_byo_robot_md_kinova_posture_is_outside_its_range() -> None:
         f"`arm_up` puts `j2s6s200_joint_3` at {at} rad, outside its URDF range [{low:.4f}, {high:.4f}] rad"
     )
     assert claim in page("byo_robot.md")
+
+
+def test_campaigns_md_default_search_space() -> None:
+    """campaigns.md's default search range of a tuned field, [value/2, 2·value] on a log scale, is
+    default_space's."""
+    from afsmc.experiments.campaign.tuning_space import DEFAULT_SPACE, default_space
+
+    fields = DEFAULT_SPACE["afsmc"]
+    space = default_space(dict.fromkeys(fields, 8.0), "afsmc")
+    assert {(r.low, r.high, r.log) for r in space.values()} == {(4.0, 16.0, True)} and set(space) == set(
+        fields
+    )
+    assert "each field the controller uses is searched over [value/2, 2·value] on a log scale" in page(
+        "campaigns.md"
+    )
