@@ -115,3 +115,15 @@ def test_results_md_and_simulation_md_loop_settings() -> None:
     assert heading in raw.splitlines()
     (delay,) = [a for a in command("run")._actions if "--delay" in a.option_strings]
     assert f"| `--delay [N]` (alone: {delay.const}) |" in page("simulation.md")
+
+
+def test_viewer_md_readout_is_the_playbacks() -> None:
+    """viewer.md's readout example is what time_labels writes for that time in a playback at speed 1
+    (one frame every 1/FPS s: two decimals)."""
+    import numpy as np
+
+    from afsmc.visualization.playback import FPS
+    from afsmc.visualization.readout import time_labels
+
+    (label,) = time_labels(np.array([1.23]), 1.0 / FPS)
+    assert f"the simulated time at the top of the view (`{label}`)" in page("viewer.md")
