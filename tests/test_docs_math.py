@@ -1,17 +1,29 @@
-"""The docs' Markdown keeps its TeX whole: no control character, and no macro whose backslash and
-first letter a string escape turned into a character (``\\rho`` written through a non-raw string
-becomes a carriage return or a line break followed by ``ho``)."""
+"""The docs' Markdown (pages, README, the notebooks' Markdown cells) keeps its TeX whole: no
+control character, and no macro whose backslash and first letter a string escape turned into a
+character (``\\rho`` written through a non-raw string becomes a carriage return or a line break
+followed by ``ho``)."""
 
 from __future__ import annotations
 
 import itertools
+import json
 import re
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-PAGES = sorted([*(ROOT / "docs").glob("*.md"), ROOT / "README.md"])
+
+
+def _markdown(path: Path) -> str:
+    """A page's text, or a notebook's Markdown cells one after another."""
+    if path.suffix != ".ipynb":
+        return path.read_text(encoding="utf-8")
+    cells = json.loads(path.read_text(encoding="utf-8"))["cells"]
+    return "\n\n".join("".join(c["source"]) for c in cells if c["cell_type"] == "markdown")
+
+
+PAGES = sorted([*(ROOT / "docs").glob("*.md"), ROOT / "README.md", *(ROOT / "notebooks").glob("*.ipynb")])
 #: The letters Python's string escapes eat with the backslash: \a \b \f \n \r \t \v.
 ESCAPES = "abfnrtv"
 
@@ -24,9 +36,7 @@ def _prose(text: str) -> str:
 
 def _macros() -> set[str]:
     """Every TeX macro name the pages use."""
-    return {
-        m for page in PAGES for m in re.findall(r"\\([a-zA-Z]+)", _prose(page.read_text(encoding="utf-8")))
-    }
+    return {m for page in PAGES for m in re.findall(r"\\([a-zA-Z]+)", _prose(_markdown(page)))}
 
 
 def broken_math(text: str, macros: set[str]) -> list[str]:
@@ -49,7 +59,7 @@ def broken_math(text: str, macros: set[str]) -> list[str]:
 def test_no_control_character_and_no_eaten_macro(page: Path) -> None:
     """A page holds no control character but the line break, and no math span broken where a
     macro's backslash was."""
-    text = page.read_text(encoding="utf-8")
+    text = _markdown(page)
     controls = sorted({f"{ord(c):#04x}" for c in text if (ord(c) < 32 and c != "\n") or ord(c) == 127})
     assert not controls, f"{page.name}: control characters {controls}"
     assert not broken_math(text, _macros()), page.name
