@@ -4,6 +4,7 @@ prose test_docs_blocks.py checks) are the protocol's constants and what they giv
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from docs_pages import DOCS, page, percent, unquoted
 
 from afsmc.experiments.leaderboard.config import CONTROL_DT, DT, POINTS, SCENARIO, SEEDS, TRIALS
@@ -116,3 +117,35 @@ def test_the_super_twisting_gain_factor_leaderboard_md_quotes() -> None:
     text = page("leaderboard.md")
     assert f"k₁ = c√L with c = {ROOT_GAIN_FACTOR:g}" in text and f"sliding margin μ = {margin:g}" in text
     assert f"So α = {alpha[0]:g}√(D̄/b_min) and β = {beta[0]:g} D̄" in text
+
+
+def test_the_boards_designs_give_the_quoted_rates() -> None:
+    """leaderboard.md's CTC rate ρ/T at 1 kHz, SMC-DOB's observer bandwidth (ten surface bandwidths)
+    on the three robots, and the paper's K_r against the K the layer is sized for on the planar arm
+    (with the loop gains that makes) are what the board's designs give."""
+    from afsmc.design.disturbance_observer import OBSERVER_BANDWIDTH_FACTOR, observer_design
+    from afsmc.design.paper import get_scenario
+    from afsmc.design.sizing import design
+    from afsmc.experiments.campaign.runs import base_scenario
+
+    scenario = base_scenario(dict(SCENARIO))
+    plans = {name: design(load_robot(name), scenario, CONTROL_DT) for name in ("planar_3dof", "ur5", "panda")}
+    planar = plans["planar_3dof"]
+
+    def one(values: np.ndarray) -> float:
+        assert np.allclose(values, values[0], rtol=1e-12)
+        return float(values[0])
+
+    rate = one(planar.loop_bandwidth)
+    assert rate == pytest.approx(planar.loop_gain / CONTROL_DT)
+    ell_planar, ell_ur5, ell_panda = (one(observer_design(p).bandwidth) for p in plans.values())
+    assert ell_ur5 == pytest.approx(ell_panda) and OBSERVER_BANDWIDTH_FACTOR == 10
+    k_high, k_r, rho = one(planar.kf_high), get_scenario("tracking").paper.k_r, planar.loop_gain
+    assert k_r == pytest.approx(2 * k_high)
+    assert not unquoted(
+        "leaderboard.md",
+        f"ρ/T = {rate:g} rad/s at {1e-3 / CONTROL_DT:g} kHz in an ideal loop",
+        f"ℓ is ten surface bandwidths ({ell_planar:g} rad/s on the planar arm, {ell_ur5:g} rad/s on ur5",
+        f"the paper's K_r = {k_r:g} N·m is twice the {k_high:g} N·m the layer S",
+        f"(per-period loop gain {k_r / k_high * rho:g} for SMC-BL and SMC-DOB, {rho:g} for the fuzzy laws)",
+    )
