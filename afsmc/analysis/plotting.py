@@ -34,6 +34,13 @@ MAX_JOINT_PANELS = 8
 PLOT_LIMIT = 1e100
 
 
+#: The overview's margins [in]: left (tick labels and the y label), right, top (the title and
+#: the joints' names), bottom (the t axis), and the gaps between columns and rows. Fixed, where
+#: ``tight_layout`` measured every tick label first (half the cost of the figure); they are its
+#: widest margins on the arms of ``afsmc robots`` (tick labels of up to eight characters).
+OVERVIEW_MARGINS = {"left": 1.1, "right": 0.2, "top": 0.7, "bottom": 0.6, "column_gap": 1.0, "row_gap": 0.35}
+
+
 #: Envelope columns per pixel column of the axes (2: still one per pixel when saved at up to 2x the dpi).
 COLUMNS_PER_PIXEL = 2
 
@@ -127,6 +134,7 @@ def plot_overview(result: SimulationResult) -> Figure:
     n, note = shown_joints(result)
     names = ["q", "e", "tau", "s", "gain"]
     fig, axes = plt.subplots(len(names), n, sharex=True, figsize=(3.6 * n, 9), squeeze=False)
+    _fixed_margins(fig, len(names), n)
     for row, name in enumerate(names):
         for j in range(n):
             ax = axes[row, j]
@@ -142,8 +150,23 @@ def plot_overview(result: SimulationResult) -> Figure:
         ax.set_xlabel("t [s]")
     what = f"{result.info.get('controller', '')} on {result.info.get('scenario', '')}"
     fig.suptitle(what + _status_note(result) + note)
-    fig.tight_layout()
     return fig
+
+
+def _fixed_margins(fig: Figure, rows: int, columns: int) -> None:
+    """Lay out a grid of axes by :data:`OVERVIEW_MARGINS` (inches), before any curve is drawn."""
+    m = OVERVIEW_MARGINS
+    width, height = fig.get_size_inches()
+    axes_width = (width - m["left"] - m["right"] - (columns - 1) * m["column_gap"]) / columns
+    axes_height = (height - m["top"] - m["bottom"] - (rows - 1) * m["row_gap"]) / rows
+    fig.subplots_adjust(
+        left=m["left"] / width,
+        right=1 - m["right"] / width,
+        top=1 - m["top"] / height,
+        bottom=m["bottom"] / height,
+        wspace=m["column_gap"] / axes_width,
+        hspace=m["row_gap"] / axes_height,
+    )
 
 
 def plot_error_log(results: Sequence[SimulationResult]) -> Figure:
