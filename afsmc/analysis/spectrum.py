@@ -23,6 +23,11 @@ from afsmc.core.types import Vector
 #: Integer lags [sample].
 Lags = NDArray[np.int64]
 
+#: Rows transformed together: numpy's FFT is faster on a few rows than on one, and a few rows'
+#: transform (16 bytes per padded bin and row) is memory that the next few reuse, where the
+#: transform of every row at once is fresh memory, whose first touch costs about as much CPU as
+#: the FFT itself on a machine like the one of docs/performance.md (a new process, the CLI's).
+_ROWS_AT_ONCE = 3
 #: Below this many samples the direct rfft costs about a millisecond on any length: it is kept.
 _DIRECT_BELOW = 2**14
 
@@ -69,11 +74,27 @@ def _form_weights(lags: Vector, size: int) -> Vector:
     return np.repeat(weights, 2)
 
 
-def _form(rows: Vector, lags: Vector) -> Vector:
-    """Σ_{a,b} y_a y_b c(a − b) of each row y, c the even kernel at lags 0 … m − 1 (:func:`_form_weights`)."""
-    size = fast_length(2 * rows.shape[1] - 1)
-    pairs = np.ascontiguousarray(np.fft.rfft(rows, size, axis=1)).view(float)  # (Re, Im) of each bin
-    return np.asarray(np.einsum("ij,ij,j->i", pairs, pairs, _form_weights(lags, size)))
+class _Form:
+    """Σ_{a,b} y_a y_b c(a − b) of each row y of m samples, c the even kernel at lags 0 … m − 1 (:func:`_form_weights`).
+
+    The rows are transformed :data:`_ROWS_AT_ONCE` at a time: the weights are computed once.
+    """
+
+    def __init__(self, lags: Vector) -> None:
+        self.size = fast_length(2 * lags.size - 1)
+        self.weights = _form_weights(lags, self.size)
+
+    def __call__(self, rows: Vector) -> Vector:
+        out = np.empty(rows.shape[0])
+        for part in _parts(rows.shape[0]):
+            pairs = np.fft.rfft(rows[part], self.size, axis=1).view(float)  # (Re, Im) of each bin
+            out[part] = np.einsum("ij,ij,j->i", pairs, pairs, self.weights)
+        return out
+
+
+def _parts(rows: int) -> list[slice]:
+    """The rows in runs of :data:`_ROWS_AT_ONCE`."""
+    return [slice(first, first + _ROWS_AT_ONCE) for first in range(0, rows, _ROWS_AT_ONCE)]
 
 
 def held_by(rows: Vector, hold: int) -> bool:
@@ -102,7 +123,7 @@ def _held_low_band(held: Vector, n: int, bins: int, hold: int) -> Vector:
     spread = np.arange(1 - hold, hold)
     lags = np.arange(blocks)[:, None] * hold + spread
     triangle = (hold - np.abs(spread)).astype(float)
-    low = _form(full, np.einsum("ij,j->i", dirichlet(lags), triangle)) if blocks else 0.0
+    low = _Form(np.einsum("ij,j->i", dirichlet(lags), triangle))(full) if blocks else 0.0
     pairs = np.convolve(np.ones(s), np.ones(hold))  # c_l at l = 1 − hold … s − 1
     offsets = np.arange(blocks, 0, -1)[:, None] * hold + np.arange(1 - hold, s)  # the last block after b
     cross = np.einsum("ij,j->i", dirichlet(offsets), pairs)  # (einsum: matmul is slow here)
@@ -137,12 +158,14 @@ def high_power_share(rows: Vector, above: int, hold: int = 1) -> Vector:
         signs = np.where(sizes % 2 == 1, 1.0 - 2.0 * (first % 2), 0.0)  # Σ (−1)^i over each run
         low = _held_low_band(held, n, above, hold)
         sums, alternating, squares = held @ sizes, held @ signs, (held * held) @ sizes
-    else:
-        rows = rows - rows.mean(axis=1, keepdims=True)
-        low = _form(rows, _Dirichlet(n, above).period())
-        sums = rows.sum(axis=1)
-        alternating = rows[:, ::2].sum(axis=1) - rows[:, 1::2].sum(axis=1)
-        squares = np.einsum("ij,ij->i", rows, rows)
+    else:  # a few rows at a time, the mean removed from them alone (no copy of every row)
+        mean, form = rows.mean(axis=1), _Form(_Dirichlet(n, above).period())
+        low, sums, alternating, squares = np.empty((4, rows.shape[0]))
+        for part in _parts(rows.shape[0]):
+            centred = rows[part] - mean[part, None]
+            low[part], sums[part] = form(centred), centred.sum(axis=1)
+            alternating[part] = centred[:, ::2].sum(axis=1) - centred[:, 1::2].sum(axis=1)
+            squares[part] = np.einsum("ij,ij->i", centred, centred)
     middle = alternating**2 * (n % 2 == 0)
     spread = n * squares
     total = (spread + sums**2 + middle) / 2
