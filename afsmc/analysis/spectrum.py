@@ -75,9 +75,10 @@ def _form_weights(lags: Vector, size: int) -> Vector:
 
 
 class _Form:
-    """Σ_{a,b} y_a y_b c(a − b) of each row y of m samples, c the even kernel at lags 0 … m − 1 (:func:`_form_weights`).
+    """Σ_{a,b} y_a y_b c(a − b) of each row y of m samples, c the even kernel at lags 0 … m − 1.
 
-    The rows are transformed :data:`_ROWS_AT_ONCE` at a time: the weights are computed once.
+    The weights (:func:`_form_weights`) are computed once, the rows transformed
+    :data:`_ROWS_AT_ONCE` at a time.
     """
 
     def __init__(self, lags: Vector) -> None:
