@@ -67,6 +67,17 @@ def test_a_signal_that_is_not_held_takes_the_sample_path() -> None:
     np.testing.assert_allclose(high_power_share(rows, above, hold), direct_share(rows, above), rtol=1e-9)
 
 
+def test_columns_of_logs_give_the_share_of_their_rows() -> None:
+    """Several [step, column] logs read as views, a few columns at a time, give the contiguous rows' share."""
+    n = 20001
+    rows = signals(n, 7)
+    above = int(np.searchsorted(np.fft.rfftfreq(n, 1e-4), 50.0, side="right"))
+    logs = [np.ascontiguousarray(rows[:4].T), np.ascontiguousarray(rows[4:].T)]  # [step, column]
+    share = high_power_share([log.T for log in logs], above)
+    np.testing.assert_allclose(share, high_power_share(rows, above), rtol=1e-11, atol=1e-15)
+    np.testing.assert_allclose(share, direct_share(rows, above), rtol=1e-9, atol=1e-12)
+
+
 def test_zero_rows_have_no_high_share() -> None:
     """Rows without power (constant) give 0 on the chirp-z path too, not a ratio of rounding."""
     rows = np.stack([np.zeros(20001), np.full(20001, 42.0), signals(20001, 1)[0]])

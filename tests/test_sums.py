@@ -13,7 +13,6 @@ from numba_blocked import BLOCK_NUMBA
 
 from afsmc import SimulationResult, compute_metrics
 from afsmc.analysis import metrics
-from afsmc.analysis.sums import as_rows
 
 
 def random_result(steps: int, joints: int, seed: int = 0) -> SimulationResult:
@@ -67,15 +66,6 @@ def test_one_sample_has_no_variation_and_non_finite_values_propagate() -> None:
     indices = compute_metrics(result)
     assert np.isnan(indices.max_abs_error[1]) and np.isnan(indices.iae[1])
     assert np.isfinite(indices.max_abs_error[0]) and indices.max_abs_error[0] == np.abs(result.e[:, 0]).max()
-
-
-def test_as_rows_is_the_transposed_concatenation() -> None:
-    """as_rows gives the columns of its signals as contiguous rows, in order."""
-    rng = np.random.default_rng(1)
-    a, b = rng.random((1001, 3)), rng.random((1001, 2))
-    rows = as_rows(a, b)
-    assert rows.flags["C_CONTIGUOUS"]
-    np.testing.assert_array_equal(rows, np.concatenate([a, b], axis=1).T)
 
 
 NUMBA_BLOCKED = """

@@ -77,19 +77,21 @@ def _variation(rows: Vector, duration: float) -> Vector:
     return np.asarray(np.abs(np.diff(rows, axis=1)).sum(axis=1) / duration)
 
 
-def _high_fraction(rows: Vector, result: SimulationResult, cutoff: float) -> Vector:
-    """Share of each row's power (mean removed) above ``cutoff`` [Hz]; 0 below four samples.
+def _high_fraction(signals: list[Vector], result: SimulationResult, cutoff: float) -> Vector:
+    """Share of the power (mean removed) above ``cutoff`` [Hz] of each column of ``signals`` [step, column].
 
-    The rows are signals of ``result`` that the controller holds between its updates (τ, u_r):
-    when they are held, the spectrum comes from the held values (:func:`high_power_share`).
+    0 below four samples. The signals are ones of ``result`` that the controller holds between
+    its updates (τ, u_r): when they are held, the spectrum comes from the held values
+    (:func:`high_power_share`), which reads their columns a few at a time.
     """
     t = result.t
     if t.size < 4:
-        return np.zeros(rows.shape[0])
+        return np.zeros(sum(s.shape[1] for s in signals))
     dt, period = result.info.get("dt"), result.info.get("control_dt")
     numbers = all(isinstance(x, int | float) and x > 0 for x in (dt, period))
     hold = max(1, round(period / dt)) if numbers else 1  # type: ignore[operator]
     bins = np.fft.rfftfreq(t.size, float(t[1] - t[0]))
+    rows = [np.asarray(s, dtype=float).T for s in signals]
     return high_power_share(rows, int(np.searchsorted(bins, cutoff, side="right")), hold)
 
 
@@ -156,7 +158,7 @@ def high_frequency_fraction(result: SimulationResult, cutoff: float = CUTOFF, si
     cutoff = positive_float("cutoff", cutoff)
     name = _SIGNAL_INDEX.get(signal, ("", f"high-frequency fraction of {signal}"))[1]
     kept = _kept(result, name, cutoff=cutoff)
-    return _high_fraction(_rows(getattr(result, signal)), result, cutoff) if kept is None else kept
+    return _high_fraction([getattr(result, signal)], result, cutoff) if kept is None else kept
 
 
 @dataclass(frozen=True)
@@ -204,12 +206,8 @@ def compute_metrics(
     cutoff = positive_float("cutoff", cutoff)
     t = result.t
     totals = signal_totals(result, sample_time)
-    try:
-        rows = sums.as_rows(result.tau, result.u_r)
-    except ImportError:  # no numba (a broken install, which the simulator also allows): numpy's rows
-        rows = np.concatenate([_rows(result.tau), _rows(result.u_r)])
     torque = result.tau.shape[1]  # both spectra at once: one kernel for τ and u_r
-    fractions = _high_fraction(rows, result, cutoff)
+    fractions = _high_fraction([result.tau, result.u_r], result, cutoff)
     duration = variation_time(result)
     return Metrics(
         iae=totals[sums.IAE],

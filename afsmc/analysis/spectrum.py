@@ -14,6 +14,8 @@ Short signals, round lengths, and a band over half the bins keep the direct rfft
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -88,7 +90,7 @@ class _Form:
     def __call__(self, rows: Vector) -> Vector:
         out = np.empty(rows.shape[0])
         for part in _parts(rows.shape[0]):
-            pairs = np.fft.rfft(rows[part], self.size, axis=1).view(float)  # (Re, Im) of each bin
+            pairs = np.ascontiguousarray(np.fft.rfft(rows[part], self.size, axis=1)).view(float)  # (Re, Im)
             out[part] = np.einsum("ij,ij,j->i", pairs, pairs, self.weights)
         return out
 
@@ -133,40 +135,68 @@ def _held_low_band(held: Vector, n: int, bins: int, hold: int) -> Vector:
     return np.asarray(low + 2.0 * last * (full @ cross) + last * last * itself)
 
 
-def high_power_share(rows: Vector, above: int, hold: int = 1) -> Vector:
+def high_power_share(rows: Vector | Sequence[Vector], above: int, hold: int = 1) -> Vector:
     """Σ_{k≥above} |X_k|² / Σ_k |X_k|² of each row (mean removed) over its rfft bins; 0 without power.
 
     Args:
-        rows: Signals [row, sample], at least four samples.
+        rows: Signals [row, sample], at least four samples, or several such arrays (their rows
+            one after another); a view (the columns of a log) is read a few rows at a time.
         above: The first bin counted as high (bin k is the frequency k / (N dt)).
         hold: Samples each value of the signals may be held (a zero-order hold at the control
             rate); when every row is, the sums come from the held values alone.
     """
-    n = rows.shape[1]
-    if n < _DIRECT_BELOW or is_fast(n) or 2 * above > n:
-        rows = rows - rows.mean(axis=1, keepdims=True)
-        spectrum = np.fft.rfft(rows, axis=1)
-        power = spectrum.real * spectrum.real + spectrum.imag * spectrum.imag
-        total, high = power.sum(axis=1), power[:, above:].sum(axis=1)
-        return np.divide(high, total, out=np.zeros_like(total), where=total > 0)
-    # Parseval: N Σ x² = Σ_{k<N} |X_k|², the bins k and N − k alike but 0 (and N/2), so the
-    # high bins k ≥ above are half of it less the band |k| < above, and with X_{N/2} once more
-    if held_by(rows, hold):
-        held = rows[:, ::hold]
-        first = hold * np.arange(held.shape[1])
-        sizes = np.minimum(hold, n - first).astype(float)  # samples of each held value
-        held = held - (held @ sizes / n)[:, None]  # the mean removed
-        signs = np.where(sizes % 2 == 1, 1.0 - 2.0 * (first % 2), 0.0)  # Σ (−1)^i over each run
-        low = _held_low_band(held, n, above, hold)
-        sums, alternating, squares = held @ sizes, held @ signs, (held * held) @ sizes
-    else:  # a few rows at a time, the mean removed from them alone (no copy of every row)
-        mean, form = rows.mean(axis=1), _Form(_Dirichlet(n, above).period())
-        low, sums, alternating, squares = np.empty((4, rows.shape[0]))
-        for part in _parts(rows.shape[0]):
-            centred = rows[part] - mean[part, None]
-            low[part], sums[part] = form(centred), centred.sum(axis=1)
-            alternating[part] = centred[:, ::2].sum(axis=1) - centred[:, 1::2].sum(axis=1)
-            squares[part] = np.einsum("ij,ij->i", centred, centred)
+    blocks = [rows] if isinstance(rows, np.ndarray) else list(rows)
+    n = blocks[0].shape[1]
+    direct = n < _DIRECT_BELOW or is_fast(n) or 2 * above > n
+    if direct or hold > 1:
+        every = np.asarray(blocks[0] if len(blocks) == 1 else np.concatenate(blocks), dtype=float)
+        if direct:
+            every = every - every.mean(axis=1, keepdims=True)
+            spectrum = np.fft.rfft(every, axis=1)
+            power = spectrum.real * spectrum.real + spectrum.imag * spectrum.imag
+            total, high = power.sum(axis=1), power[:, above:].sum(axis=1)
+            return np.divide(high, total, out=np.zeros_like(total), where=total > 0)
+        if held_by(every, hold):
+            return _share(n, *_held_sums(every, n, above, hold))
+    return _share(n, *_sampled_sums(blocks, n, above))
+
+
+def _held_sums(rows: Vector, n: int, above: int, hold: int) -> tuple[Vector, Vector, Vector, Vector]:
+    """The band |k| < above, Σ x, Σ (−1)^i x and Σ x² of held rows (mean removed), from their held values."""
+    held = rows[:, ::hold]
+    first = hold * np.arange(held.shape[1])
+    sizes = np.minimum(hold, n - first).astype(float)  # samples of each held value
+    held = held - (held @ sizes / n)[:, None]  # the mean removed
+    signs = np.where(sizes % 2 == 1, 1.0 - 2.0 * (first % 2), 0.0)  # Σ (−1)^i over each run
+    low = _held_low_band(held, n, above, hold)
+    return low, held @ sizes, held @ signs, (held * held) @ sizes
+
+
+def _sampled_sums(blocks: list[Vector], n: int, above: int) -> tuple[Vector, Vector, Vector, Vector]:
+    """The band |k| < above, Σ x, Σ (−1)^i x and Σ x² of each row (mean removed), a few rows at a time.
+
+    Each few rows are copied (from a view) and centred alone: no copy of every row is made.
+    """
+    form = _Form(_Dirichlet(n, above).period())
+    sums = []
+    for block in blocks:
+        for part in _parts(block.shape[0]):
+            rows = np.ascontiguousarray(block[part], dtype=float)
+            centred = rows - rows.mean(axis=1, keepdims=True)
+            alternating = centred[:, ::2].sum(axis=1) - centred[:, 1::2].sum(axis=1)
+            sums.append(
+                (form(centred), centred.sum(axis=1), alternating, np.einsum("ij,ij->i", centred, centred))
+            )
+    low, total, alternating, squares = (np.concatenate(column) for column in zip(*sums, strict=True))
+    return low, total, alternating, squares
+
+
+def _share(n: int, low: Vector, sums: Vector, alternating: Vector, squares: Vector) -> Vector:
+    """The high share from the band |k| < above and the sums of the rows (mean removed).
+
+    Parseval: N Σ x² = Σ_{k<N} |X_k|², the bins k and N − k alike but 0 (and N/2), so the high
+    bins k ≥ above are half of it less the band |k| < above, and with X_{N/2} once more.
+    """
     middle = alternating**2 * (n % 2 == 0)
     spread = n * squares
     total = (spread + sums**2 + middle) / 2

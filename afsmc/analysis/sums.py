@@ -56,43 +56,16 @@ def _sums(  # pragma: no cover (compiled)
                 out[ITAE_PAPER, j] += t[k] * magnitude
 
 
-def _transpose(columns: Vector, rows: Vector, first: int) -> None:  # pragma: no cover (compiled)
-    """rows[first + j, k] = columns[k, j]: step by step, so each row is written in order."""
-    for k in range(columns.shape[0]):
-        for j in range(columns.shape[1]):
-            rows[first + j, k] = columns[k, j]
-
-
 @cache
-def _compiled() -> tuple[Callable[..., Any], Callable[..., Any]]:
-    """The two loops compiled, numba imported on first use.
+def _compiled() -> Callable[..., Any]:
+    """The loop compiled, numba imported on first use.
 
     Raises:
         ImportError: numba cannot be imported (a broken install: the caller falls back to numpy).
     """
     from numba import njit
 
-    jit = njit(cache=True, error_model="numpy", nogil=True)
-    return jit(_sums), jit(_transpose)
-
-
-def as_rows(*signals: Vector) -> Vector:
-    """The columns of signals [step, column] as contiguous rows [column, step], one signal after another.
-
-    The same values as ``np.ascontiguousarray(np.concatenate(signals, axis=1).T)``, several
-    times faster on a long log (numpy's strided copy is slow there).
-
-    Raises:
-        ImportError: numba cannot be imported.
-    """
-    columns = [np.ascontiguousarray(s, dtype=float) for s in signals]
-    rows = np.empty((sum(c.shape[1] for c in columns), columns[0].shape[0]))
-    first = 0
-    transpose = _compiled()[1]
-    for c in columns:
-        transpose(c, rows, first)
-        first += c.shape[1]
-    return rows
+    return njit(cache=True, error_model="numpy", nogil=True)(_sums)  # type: ignore[no-any-return]
 
 
 def signal_sums(t: Vector, e: Vector, tau: Vector, u_r: Vector, stride: int) -> Vector:
@@ -111,5 +84,5 @@ def signal_sums(t: Vector, e: Vector, tau: Vector, u_r: Vector, stride: int) -> 
     out = np.zeros((ROWS, e.shape[1]))
     out[MAX_ERROR] = -np.inf
     t, e, tau, u_r = (np.ascontiguousarray(a, dtype=float) for a in (t, e, tau, u_r))
-    _compiled()[0](t, e, tau, u_r, stride, out)
+    _compiled()(t, e, tau, u_r, stride, out)
     return out
