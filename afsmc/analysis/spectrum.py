@@ -79,8 +79,7 @@ def _form_weights(lags: Vector, size: int) -> Vector:
 class _Form:
     """Σ_{a,b} y_a y_b c(a − b) of each row y of m samples, c the even kernel at lags 0 … m − 1.
 
-    The weights (:func:`_form_weights`) are computed once, the rows transformed
-    :data:`_ROWS_AT_ONCE` at a time.
+    The weights (:func:`_form_weights`) are computed once for every call.
     """
 
     def __init__(self, lags: Vector) -> None:
@@ -88,11 +87,8 @@ class _Form:
         self.weights = _form_weights(lags, self.size)
 
     def __call__(self, rows: Vector) -> Vector:
-        out = np.empty(rows.shape[0])
-        for part in _parts(rows.shape[0]):
-            pairs = np.ascontiguousarray(np.fft.rfft(rows[part], self.size, axis=1)).view(float)  # (Re, Im)
-            out[part] = np.einsum("ij,ij,j->i", pairs, pairs, self.weights)
-        return out
+        pairs = np.ascontiguousarray(np.fft.rfft(rows, self.size, axis=1)).view(float)  # (Re, Im) of each bin
+        return np.asarray(np.einsum("ij,ij,j->i", pairs, pairs, self.weights))
 
 
 def _parts(rows: int) -> list[slice]:
@@ -149,7 +145,7 @@ def high_power_share(rows: Vector | Sequence[Vector], above: int, hold: int = 1)
     n = blocks[0].shape[1]
     direct = n < _DIRECT_BELOW or is_fast(n) or 2 * above > n
     if direct or hold > 1:
-        every = np.asarray(blocks[0] if len(blocks) == 1 else np.concatenate(blocks), dtype=float)
+        every = np.ascontiguousarray(blocks[0] if len(blocks) == 1 else np.concatenate(blocks), dtype=float)
         if direct:
             every = every - every.mean(axis=1, keepdims=True)
             spectrum = np.fft.rfft(every, axis=1)
