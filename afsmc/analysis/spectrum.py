@@ -145,7 +145,7 @@ def high_power_share(rows: Vector | Sequence[Vector], above: int, hold: int = 1)
     n = blocks[0].shape[1]
     direct = n < _DIRECT_BELOW or is_fast(n) or 2 * above > n
     if direct or hold > 1:
-        every = np.ascontiguousarray(blocks[0] if len(blocks) == 1 else np.concatenate(blocks), dtype=float)
+        every = _stacked(blocks)
         if direct:
             every = every - every.mean(axis=1, keepdims=True)
             spectrum = np.fft.rfft(every, axis=1)
@@ -155,6 +155,22 @@ def high_power_share(rows: Vector | Sequence[Vector], above: int, hold: int = 1)
         if held_by(every, hold):
             return _share(n, *_held_sums(every, n, above, hold))
     return _share(n, *_sampled_sums(blocks, n, above))
+
+
+def _stacked(blocks: list[Vector]) -> Vector:
+    """The rows of the blocks one after another, contiguous (a contiguous single block as it is).
+
+    Each block is copied row-major on its own: numpy's concatenate of transposed views would
+    keep their column-major order.
+    """
+    if len(blocks) == 1 and blocks[0].flags["C_CONTIGUOUS"] and blocks[0].dtype == float:
+        return blocks[0]
+    out = np.empty((sum(b.shape[0] for b in blocks), blocks[0].shape[1]))
+    first = 0
+    for block in blocks:
+        out[first : first + block.shape[0]] = block
+        first += block.shape[0]
+    return out
 
 
 def _held_sums(rows: Vector, n: int, above: int, hold: int) -> tuple[Vector, Vector, Vector, Vector]:
