@@ -25,7 +25,6 @@ from afsmc import (
     load_robot,
     simulate,
 )
-from afsmc.analysis import sums
 from afsmc.experiments.runner import CONTROLLER_BUILDERS, build_controller
 from afsmc.model.actuators import Actuators
 from afsmc.simulation.fast import LockstepRun, generated, simulate_lockstep
@@ -49,18 +48,9 @@ def assert_close(fast: SimulationResult, reference: SimulationResult) -> None:
         np.testing.assert_allclose(
             getattr(fast, name), expected, rtol=0, atol=TOLERANCE * scale, err_msg=name
         )
-    assert_loop_sums(fast)
-    assert reference.sums is None
     expected = compute_metrics(reference)
     for name, value in compute_metrics(fast).to_dict().items():
         np.testing.assert_allclose(value, getattr(expected, name), rtol=TOLERANCE, atol=0, err_msg=name)
-
-
-def assert_loop_sums(result: SimulationResult) -> None:
-    """The sums the compiled loop accumulated are those of one pass over the result's signals, to the bit."""
-    assert result.sums is not None and result.sums.stride == round(1e-3 / result.info["dt"])
-    after = sums.signal_sums(result.t, result.e, result.tau, result.u_r, result.sums.stride)
-    np.testing.assert_array_equal(result.sums.values, after)
 
 
 @pytest.fixture(scope="module")
@@ -215,5 +205,4 @@ def test_a_run_that_diverges_in_a_batch_stops_alone(robots: dict[str, RobotModel
     kept, diverged = simulate_lockstep(runs, DURATION)
     assert (kept.status, diverged.status) == ("ok", "diverged")
     assert diverged.info["dynamics"] == "generated C" and diverged.t[-1] < DURATION
-    assert_loop_sums(diverged)  # its last sample is the one it diverged at
     assert_close(kept, both(plan, "afsmc")[1])

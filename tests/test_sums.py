@@ -88,36 +88,3 @@ def test_without_numba_compute_metrics_gives_the_same_indices() -> None:
     assert fallback.keys() == compiled.keys()
     for name, values in compiled.items():
         np.testing.assert_allclose(fallback[name], values, rtol=1e-12, atol=0, err_msg=name)
-
-
-def test_the_loop_sums_rows_and_log_fields_are_those_of_their_modules() -> None:
-    """The rows of afsmc.simulation.signal_sums are analysis.sums'; its log rows and run fields are step's."""
-    from afsmc.analysis import sums
-    from afsmc.simulation import signal_sums
-    from afsmc.simulation.fast import step
-
-    names = ("IAE", "ITAE", "ISE", "ENERGY", "MAX_ERROR", "SQUARED_TORQUE", "VARIATION",
-             "REACHING_VARIATION", "IAE_PAPER", "ITAE_PAPER", "ROWS")  # fmt: skip
-    assert [getattr(signal_sums, n) for n in names] == [getattr(sums, n) for n in names]
-    fields = ("L_Q", "L_TAU", "L_UR", "L_QD", "DT", "STEPS", "STATUS", "LAST", "RUNNING")
-    assert [getattr(signal_sums, f"_{f}") for f in fields] == [getattr(step, f) for f in fields]
-
-
-def test_compute_metrics_takes_the_sums_a_fast_run_arrived_with() -> None:
-    """A fast run's metrics are its loop sums (altered, they show); another sample time sums the log again."""
-    from dataclasses import replace
-
-    from afsmc import load_robot, run_scenario
-    from afsmc.simulation.result import RunSums
-
-    result = run_scenario("tracking", "afsmc", load_robot("planar_3dof"), duration=0.05)
-    assert result.sums is not None
-    before = compute_metrics(result)
-    values = result.sums.values.copy()
-    values[0] *= 2.0  # the IAE row
-    altered = replace(result, sums=RunSums(values, result.sums.stride))
-    np.testing.assert_array_equal(compute_metrics(altered).iae, 2.0 * before.iae)
-    np.testing.assert_array_equal(compute_metrics(altered).itae, before.itae)
-    again = compute_metrics(altered, sample_time=2e-3)  # a stride of 20 steps, not the loop's 10
-    np.testing.assert_allclose(again.iae, before.iae, rtol=1e-12)
-    assert not np.allclose(again.iae_paper, before.iae_paper)

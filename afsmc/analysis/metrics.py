@@ -17,9 +17,10 @@ from afsmc.analysis.spectrum import high_power_share
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.core.validation import positive_float
-from afsmc.simulation.result import SAMPLE_TIME as SAMPLE_TIME  # the per-sample sums' default [s]
 from afsmc.simulation.result import KeptMetrics, SimulationResult
 
+#: Default sample time of the paper-style per-sample sums [s].
+SAMPLE_TIME = 1e-3
 #: Default frequency above which torque power counts as chattering [Hz].
 CUTOFF = 50.0
 
@@ -226,14 +227,10 @@ def compute_metrics(
 
 def signal_totals(result: SimulationResult, sample_time: float = SAMPLE_TIME) -> Vector:
     """Every sum of the time-domain indices, one row each (the rows of :mod:`afsmc.analysis.sums`)
-    per joint: those the fast loop accumulated as it ran, else one compiled pass over the log
-    (numpy's functions where numba cannot be imported).
+    per joint, in one compiled pass over the log (numpy's functions where numba cannot be imported).
     """
-    stride = _stride(result, sample_time)
-    if result.sums is not None and result.sums.stride == stride:
-        return np.array(result.sums.values)
     try:
-        return sums.signal_sums(result.t, result.e, result.tau, result.u_r, stride)
+        return sums.signal_sums(result.t, result.e, result.tau, result.u_r, _stride(result, sample_time))
     except ImportError:  # no numba (a broken install, which the simulator also allows)
         return _numpy_sums(result, sample_time)
 

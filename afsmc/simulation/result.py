@@ -36,22 +36,6 @@ DEFLATED_SHARE, SAMPLE_BYTES = 0.9, 2**16
 DERIVED_ERROR = "q_d - q"
 #: Name prefix, in the .npz, of the full-rate metrics a thinned result keeps.
 METRIC_PREFIX = "metric_"
-#: Sample time of the paper's per-sample sums [s]: the metrics' default, and the one the fast
-#: loop's sums take (:class:`RunSums`).
-SAMPLE_TIME = 1e-3
-
-
-@dataclass(frozen=True)
-class RunSums:
-    """The sums of a run's time-domain metrics, accumulated by the fast loop from every step as it ran.
-
-    Attributes:
-        values: The rows of :mod:`afsmc.simulation.signal_sums` (IAE, ITAE, ...), [row, joint].
-        stride: Steps between the samples of the per-sample sums (:data:`SAMPLE_TIME` over dt).
-    """
-
-    values: Vector
-    stride: int
 
 
 @dataclass(frozen=True)
@@ -89,8 +73,6 @@ class SimulationResult:
         message: Why the run stopped early, empty when it did not.
         log_every: Physics steps between logged samples (the last sample is always logged).
         kept: The full-rate metrics, when the log is thinned (``None`` at full rate).
-        sums: The sums the fast loop accumulated (``None`` from the reference engine or a
-            file); they are those of the signals here, which are not to be changed.
     """
 
     t: Vector
@@ -108,7 +90,6 @@ class SimulationResult:
     message: str = ""
     log_every: int = 1
     kept: KeptMetrics | None = None
-    sums: RunSums | None = None
 
     @property
     def success(self) -> bool:
@@ -153,7 +134,6 @@ class SimulationResult:
             message=self.message,
             log_every=self.log_every * every,
             kept=kept,
-            sums=None,  # the kept metrics stand for them: these signals are not the ones summed
         )
 
     def save(self, path: str | Path) -> Path:
@@ -236,7 +216,6 @@ class SimulationResult:
             message=str(meta["message"]),
             log_every=_log_every(str(path), meta),  # files of before the log rate: every step
             kept=_kept(str(path), meta, metrics, arrays["e"].shape[1]),
-            sums=None,  # not saved: a full-rate file's are summed again from its signals
         )
 
 

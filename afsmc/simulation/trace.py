@@ -14,7 +14,7 @@ from afsmc.model.robot import RobotModel
 from afsmc.simulation.loop_settings import LoopSettings
 from afsmc.simulation.outcome import TrackingCheck, assess
 from afsmc.simulation.plants.plant import Plant
-from afsmc.simulation.result import RunSums, SimulationResult
+from afsmc.simulation.result import SimulationResult
 
 
 class Trace(NamedTuple):
@@ -50,7 +50,6 @@ def finish(
     status: str,
     check: TrackingCheck,
     info: dict[str, Any],
-    sums: RunSums | None = None,
 ) -> SimulationResult:
     """The result of a run: its outcome when it reached the end, its metadata, its signals.
 
@@ -62,7 +61,6 @@ def finish(
         status: ``"ok"`` when the run reached its final time, ``"diverged"`` otherwise.
         check: What an ``ok`` run must also satisfy.
         info: Metadata added after the simulator's own (the engine's, then the caller's).
-        sums: The sums the loop accumulated of the signals of ``trace``, if it did.
     """
     e = _tracking_error(plant.robot, trace.q, trace.q_d)
     message = "" if status == "ok" else divergence_message(settings)
@@ -93,7 +91,6 @@ def finish(
         },
         status=status,
         message=message,
-        sums=sums,
     )
 
 

@@ -109,20 +109,6 @@ def sample_reference(joint: Vector, run: Vector, r: int, dt: float, q_d: Vector,
 
 
 @_jit
-def sample_step(joint: Vector, run: Vector, k: int, dt: float, q_d: Vector, dq_d: Vector) -> None:
-    """q_d and q̇_d [run, step, joint] at step k (t = k·dt) of each active run, as :func:`sample_reference`.
-
-    Analytic motions only: a ``GIVEN`` one is left to the caller.
-    """
-    for r in range(joint.shape[0]):
-        if run[r, ACTIVE] == 0.0 or run[r, TRAJECTORY] == GIVEN:
-            continue
-        m = _motion(run, r, k * dt)
-        for j in range(q_d.shape[2]):
-            q_d[r, k, j], dq_d[r, k, j], _ = _desired(joint, run, r, j, m)
-
-
-@_jit
 def prepare(t: float, joint: Vector, run: Vector, signals: Vector) -> None:
     """Error, surface and a_ref of every active run from the measured (q, q̇) in ``signals``.
 

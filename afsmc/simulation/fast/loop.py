@@ -41,7 +41,6 @@ from afsmc.model.loop_dynamics import (
     acceleration_buffer,
     bound_forward_dynamics,
 )
-from afsmc.simulation import signal_sums
 from afsmc.simulation.fast import native, step
 from afsmc.simulation.fast.arrays import LoopArrays, loop_arrays
 from afsmc.simulation.fast.coverage import observer_delay
@@ -49,7 +48,7 @@ from afsmc.simulation.fast.generated import Addresses, addresses
 from afsmc.simulation.loop_settings import LoopSettings
 from afsmc.simulation.outcome import TrackingCheck
 from afsmc.simulation.plants.plant import Plant
-from afsmc.simulation.result import SAMPLE_TIME, RunSums, SimulationResult
+from afsmc.simulation.result import SimulationResult
 from afsmc.simulation.trace import Trace, check_divergence, finish
 from afsmc.simulation.watch import EVERY, RunWatch
 
@@ -86,9 +85,8 @@ def simulate_fast(
     kernel, arrays = _start([controller], [plant], [settings])
     found = addresses(controller.robot, [plant], bool(kernel.given))
     if isinstance(found, Addresses):
-        sums = _native(kernel, arrays, settings, found, watch)
-        infos = [{**_engine(found), **info}]
-        return _results(kernel, arrays, [plant], [settings], [check], infos, sums)[0]
+        _native(kernel, arrays, settings, found, watch)
+        return _results(kernel, arrays, [plant], [settings], [check], [{**_engine(found), **info}])[0]
     joint = arrays.joint
     plant_aba = plant_dynamics(plant, settings, joint[0, step.Q], joint[0, step.DQ], joint[0, step.LOAD])
     forward: Callable[[], object] = plant_aba
@@ -117,9 +115,10 @@ def simulate_batch(
     batch = {"lockstep": len(plants)}
     found = addresses(controllers[0].robot, plants, bool(kernel.given))
     if isinstance(found, Addresses):
-        sums = _native(kernel, arrays, settings[0], found)
-        engine = [{**_engine(found), **batch, **i} for i in infos]
-        return _results(kernel, arrays, plants, settings, checks, engine, sums)
+        _native(kernel, arrays, settings[0], found)
+        return _results(
+            kernel, arrays, plants, settings, checks, [{**_engine(found), **batch, **i} for i in infos]
+        )
     x, joint = kernel.signals, arrays.joint
     u_eq, ddq = np.zeros_like(x[law.X_Q]), np.zeros_like(x[law.X_Q])
     batch_rnea = BatchInverseDynamics(controllers[0].robot)
@@ -160,19 +159,13 @@ def _native(
     settings: LoopSettings,
     found: Addresses,
     watch: RunWatch | None = None,
-) -> RunSums:
-    """Every step of the runs in the compiled loop, which calls the generated dynamics; their sums.
-
-    The sums are ``values`` [run, row, joint] (each run's :class:`RunSums` is its row of them).
-    """
+) -> None:
+    """Every step of the runs in the compiled loop, which calls the generated dynamics."""
     x, (runs, _, n) = kernel.signals, arrays.joint.shape
     u_eq, ddq, predicted = np.zeros((runs, n)), np.zeros((runs, n)), np.zeros((runs, n))
     observer = found.observer if np.any(arrays.run[:, step.OBSERVER]) else 0
     end = settings.steps + 1
     chunk = end if watch is None else EVERY
-    sums = np.zeros((runs, signal_sums.ROWS, n))
-    sums[:, signal_sums.MAX_ERROR] = -np.inf
-    stride = max(1, round(SAMPLE_TIME / settings.dt))
     step.measure(arrays.joint, arrays.run, arrays.series, x)
     k = 0
     while k >= 0:
@@ -180,12 +173,10 @@ def _native(
         k = native.run_steps(
             k, last, kernel.joint, kernel.run, kernel.cells, x, arrays.joint, arrays.run, arrays.series,
             arrays.log, u_eq, ddq, predicted, found.rnea, found.aba, observer, found.nominal, found.plant,
-            observer_delay(settings), settings.control_dt, settings.integrator == "euler", sums, stride,
+            observer_delay(settings), settings.control_dt, settings.integrator == "euler",
         )  # fmt: skip
         if watch is not None:
             watch.time = (last - 1) * settings.dt
-    signal_sums.close(arrays.run, arrays.log, sums, stride)
-    return RunSums(sums, stride)
 
 
 def plant_dynamics(
@@ -304,13 +295,8 @@ def _results(
     settings: Sequence[LoopSettings],
     checks: Sequence[TrackingCheck],
     infos: Sequence[dict[str, Any]],
-    sums: RunSums | None = None,
 ) -> list[SimulationResult]:
-    """Each run's result from the log, its q_d and q̇_d sampled by the kernel as the reference does.
-
-    With ``sums`` (the compiled loop's), q_d and q̇_d were logged as it ran, and each result
-    gets its row of the sums.
-    """
+    """Each run's result from the log, its q_d and q̇_d sampled by the kernel as the reference does."""
     log, results = arrays.log, []
     for r, (controller, plant, s) in enumerate(zip(kernel.controllers, plants, settings, strict=True)):
         diverged = arrays.run[r, step.STATUS] == step.DIVERGED
@@ -318,10 +304,8 @@ def _results(
         check_divergence(s, status, last)
         keep = last + 1
         q_d, dq_d = log[step.L_QD, r, :keep], log[step.L_DQD, r, :keep]
-        if sums is None:
-            kernel.sample_reference(r, s.dt, q_d, dq_d)
+        kernel.sample_reference(r, s.dt, q_d, dq_d)
         signals = (log[field, r, :keep] for field in (step.L_S, step.L_TAU, step.L_GAIN, step.L_UR))
         trace = Trace(s.times[:keep], log[step.L_Q, r, :keep], log[step.L_DQ, r, :keep], q_d, dq_d, *signals)
-        run_sums = None if sums is None else RunSums(sums.values[r], sums.stride)
-        results.append(finish(controller, plant, s, trace, status, checks[r], infos[r], run_sums))
+        results.append(finish(controller, plant, s, trace, status, checks[r], infos[r]))
     return results

@@ -8,14 +8,11 @@ perturbed masses or a payload has its own dynamics), and the observers' ABA on t
 model. The generated functions take the inertias as parameters
 (``generate(..., inertias_given=True)``): one library serves every model of a robot. The
 caller runs it in chunks of :data:`~afsmc.simulation.watch.EVERY` steps, to report progress
-between them. As it goes it logs each step's q_d and adds each logged sample to the sums of
-the time-domain metrics (:mod:`afsmc.simulation.signal_sums`), which the Python loop and the
-reference engine leave to after the run.
+between them.
 
 numba keys a cached function on its own file and its closure: :func:`run_steps` inlines
-the kernels of :mod:`afsmc.control.kernels.law`, :mod:`afsmc.simulation.fast.step` and
-:mod:`afsmc.simulation.signal_sums`, so it closes over a digest of their sources and its
-cache follows them too.
+the kernels of :mod:`afsmc.control.kernels.law` and :mod:`afsmc.simulation.fast.step`, so
+it closes over a digest of their sources and its cache follows them too.
 """
 
 from __future__ import annotations
@@ -30,7 +27,6 @@ from numba import njit, types
 from numba.extending import intrinsic
 
 from afsmc.control.kernels import law
-from afsmc.simulation import signal_sums
 from afsmc.simulation.fast import step
 
 
@@ -68,7 +64,7 @@ _call: Any = intrinsic(_call_typing)
 
 def _digest() -> int:
     """A number that changes with the sources of the kernels :func:`run_steps` compiles in."""
-    text = "".join(inspect.getsource(module) for module in (law, step, signal_sums))
+    text = "".join(inspect.getsource(module) for module in (law, step))
     return int(hashlib.sha256(text.encode()).hexdigest()[:15], 16)
 
 
@@ -96,16 +92,12 @@ def _compile(sources: int) -> Callable[..., int]:
         delay: int,
         period: float,
         euler: bool,
-        sums: Any,
-        stride: int,
     ) -> int:
         """Steps ``first`` to ``last - 1`` (``last`` past the final step ends the runs).
 
         ``rnea`` and ``observer`` are the nominal model's functions (``observer`` 0 without
         one), ``aba`` [run] each plant's; ``nominal`` and ``plant`` [run] their inertial
-        parameters. Each step's q_d and q̇_d are logged, and each logged sample added to
-        ``sums`` [run, row, joint] (:func:`afsmc.simulation.signal_sums.accumulate`; the caller
-        closes them). Returns the next step, or -1 once every run has ended (diverged, or its
+        parameters. Returns the next step, or -1 once every run has ended (diverged, or its
         final step logged).
         """
         if sources < 0:  # never: binds the cache to the kernels' sources (module docstring)
@@ -135,9 +127,7 @@ def _compile(sources: int) -> Callable[..., int]:
                     if cr[r, law.ACTIVE] != 0.0:
                         _call(rnea, nominal, x[law.X_Q, r], x[law.X_DQ, r], x[law.X_AREF, r], u_eq[r])
                 law.react(t, cj, cr, cells, u_eq, x)
-            law.sample_step(cj, cr, k, dt, log[step.L_QD], log[step.L_DQD])
             step.act(k, pj, pr, series, x, log)
-            signal_sums.accumulate(k, pr, log, sums, stride)
             if k == steps:
                 return -1
             for r in range(runs):
