@@ -4,9 +4,9 @@ Run with ``python benchmarks/metrics.py``; ``--quick`` is a smoke test.
 
 AFSMC tracking (dt = 1e-4 s) on the planar arm and ur5, at the physics rate's control
 (``control_dt`` = dt, the default) and at a 1 kHz loop (τ held ten steps), 4 s and 34 s. Each
-result's indices are computed two ways, alternating, five rounds: ``compute_metrics`` (the
-sums the compiled loop accumulated as it ran, the spectra of τ and u_r in one call) and the
-reference, each index by its own numpy function of ``afsmc.analysis.metrics`` (``iae``, ``itae``, ``ise``,
+result's indices are computed two ways, alternating, five rounds: ``compute_metrics`` (one
+compiled pass for the sums, the spectra of τ and u_r in one call) and the reference, each index
+by its own numpy function of ``afsmc.analysis.metrics`` (``iae``, ``itae``, ``ise``,
 ``energy``, ``per_sample_sums``, ``total_variation_rate``, ``high_frequency_fraction`` of τ and
 of u_r, numpy's max and mean). Printed: the marginal CPU cost per simulated second of each,
 the simulation's own (``run_scenario``), and the metrics' share of it. Times are this
