@@ -14,6 +14,8 @@ Short signals, round lengths, and a band over half the bins keep the direct rfft
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -23,6 +25,11 @@ from afsmc.core.types import Vector
 #: Integer lags [sample].
 Lags = NDArray[np.int64]
 
+#: Rows transformed together: numpy's FFT is faster on a few rows than on one, and a few rows'
+#: transform (16 bytes per padded bin and row) is memory that the next few reuse, where the
+#: transform of every row at once is fresh memory, whose first touch costs about as much CPU as
+#: the FFT itself on a machine like the one of docs/performance.md (a new process, the CLI's).
+_ROWS_AT_ONCE = 3
 #: Below this many samples the direct rfft costs about a millisecond on any length: it is kept.
 _DIRECT_BELOW = 2**14
 
@@ -69,11 +76,24 @@ def _form_weights(lags: Vector, size: int) -> Vector:
     return np.repeat(weights, 2)
 
 
-def _form(rows: Vector, lags: Vector) -> Vector:
-    """Σ_{a,b} y_a y_b c(a − b) of each row y, c the even kernel at lags 0 … m − 1 (:func:`_form_weights`)."""
-    size = fast_length(2 * rows.shape[1] - 1)
-    pairs = np.ascontiguousarray(np.fft.rfft(rows, size, axis=1)).view(float)  # (Re, Im) of each bin
-    return np.asarray(np.einsum("ij,ij,j->i", pairs, pairs, _form_weights(lags, size)))
+class _Form:
+    """Σ_{a,b} y_a y_b c(a − b) of each row y of m samples, c the even kernel at lags 0 … m − 1.
+
+    The weights (:func:`_form_weights`) are computed once for every call.
+    """
+
+    def __init__(self, lags: Vector) -> None:
+        self.size = fast_length(2 * lags.size - 1)
+        self.weights = _form_weights(lags, self.size)
+
+    def __call__(self, rows: Vector) -> Vector:
+        pairs = np.ascontiguousarray(np.fft.rfft(rows, self.size, axis=1)).view(float)  # (Re, Im) of each bin
+        return np.asarray(np.einsum("ij,ij,j->i", pairs, pairs, self.weights))
+
+
+def _parts(rows: int) -> list[slice]:
+    """The rows in runs of :data:`_ROWS_AT_ONCE`."""
+    return [slice(first, first + _ROWS_AT_ONCE) for first in range(0, rows, _ROWS_AT_ONCE)]
 
 
 def held_by(rows: Vector, hold: int) -> bool:
@@ -102,7 +122,7 @@ def _held_low_band(held: Vector, n: int, bins: int, hold: int) -> Vector:
     spread = np.arange(1 - hold, hold)
     lags = np.arange(blocks)[:, None] * hold + spread
     triangle = (hold - np.abs(spread)).astype(float)
-    low = _form(full, np.einsum("ij,j->i", dirichlet(lags), triangle)) if blocks else 0.0
+    low = _Form(np.einsum("ij,j->i", dirichlet(lags), triangle))(full) if blocks else 0.0
     pairs = np.convolve(np.ones(s), np.ones(hold))  # c_l at l = 1 − hold … s − 1
     offsets = np.arange(blocks, 0, -1)[:, None] * hold + np.arange(1 - hold, s)  # the last block after b
     cross = np.einsum("ij,j->i", dirichlet(offsets), pairs)  # (einsum: matmul is slow here)
@@ -111,38 +131,84 @@ def _held_low_band(held: Vector, n: int, bins: int, hold: int) -> Vector:
     return np.asarray(low + 2.0 * last * (full @ cross) + last * last * itself)
 
 
-def high_power_share(rows: Vector, above: int, hold: int = 1) -> Vector:
+def high_power_share(rows: Vector | Sequence[Vector], above: int, hold: int = 1) -> Vector:
     """Σ_{k≥above} |X_k|² / Σ_k |X_k|² of each row (mean removed) over its rfft bins; 0 without power.
 
     Args:
-        rows: Signals [row, sample], at least four samples.
+        rows: Signals [row, sample], at least four samples, or several such arrays (their rows
+            one after another); a view (the columns of a log) is read a few rows at a time.
         above: The first bin counted as high (bin k is the frequency k / (N dt)).
         hold: Samples each value of the signals may be held (a zero-order hold at the control
             rate); when every row is, the sums come from the held values alone.
     """
-    n = rows.shape[1]
-    if n < _DIRECT_BELOW or is_fast(n) or 2 * above > n:
-        rows = rows - rows.mean(axis=1, keepdims=True)
-        spectrum = np.fft.rfft(rows, axis=1)
-        power = spectrum.real * spectrum.real + spectrum.imag * spectrum.imag
-        total, high = power.sum(axis=1), power[:, above:].sum(axis=1)
-        return np.divide(high, total, out=np.zeros_like(total), where=total > 0)
-    # Parseval: N Σ x² = Σ_{k<N} |X_k|², the bins k and N − k alike but 0 (and N/2), so the
-    # high bins k ≥ above are half of it less the band |k| < above, and with X_{N/2} once more
-    if held_by(rows, hold):
-        held = rows[:, ::hold]
-        first = hold * np.arange(held.shape[1])
-        sizes = np.minimum(hold, n - first).astype(float)  # samples of each held value
-        held = held - (held @ sizes / n)[:, None]  # the mean removed
-        signs = np.where(sizes % 2 == 1, 1.0 - 2.0 * (first % 2), 0.0)  # Σ (−1)^i over each run
-        low = _held_low_band(held, n, above, hold)
-        sums, alternating, squares = held @ sizes, held @ signs, (held * held) @ sizes
-    else:
-        rows = rows - rows.mean(axis=1, keepdims=True)
-        low = _form(rows, _Dirichlet(n, above).period())
-        sums = rows.sum(axis=1)
-        alternating = rows[:, ::2].sum(axis=1) - rows[:, 1::2].sum(axis=1)
-        squares = np.einsum("ij,ij->i", rows, rows)
+    blocks = [rows] if isinstance(rows, np.ndarray) else list(rows)
+    n = blocks[0].shape[1]
+    direct = n < _DIRECT_BELOW or is_fast(n) or 2 * above > n
+    if direct or hold > 1:
+        every = _stacked(blocks)
+        if direct:
+            every = every - every.mean(axis=1, keepdims=True)
+            spectrum = np.fft.rfft(every, axis=1)
+            power = spectrum.real * spectrum.real + spectrum.imag * spectrum.imag
+            total, high = power.sum(axis=1), power[:, above:].sum(axis=1)
+            return np.divide(high, total, out=np.zeros_like(total), where=total > 0)
+        if held_by(every, hold):
+            return _share(n, *_held_sums(every, n, above, hold))
+    return _share(n, *_sampled_sums(blocks, n, above))
+
+
+def _stacked(blocks: list[Vector]) -> Vector:
+    """The rows of the blocks one after another, contiguous (a contiguous single block as it is).
+
+    Each block is copied row-major on its own: numpy's concatenate of transposed views would
+    keep their column-major order.
+    """
+    if len(blocks) == 1 and blocks[0].flags["C_CONTIGUOUS"] and blocks[0].dtype == float:
+        return blocks[0]
+    out = np.empty((sum(b.shape[0] for b in blocks), blocks[0].shape[1]))
+    first = 0
+    for block in blocks:
+        out[first : first + block.shape[0]] = block
+        first += block.shape[0]
+    return out
+
+
+def _held_sums(rows: Vector, n: int, above: int, hold: int) -> tuple[Vector, Vector, Vector, Vector]:
+    """The band |k| < above, Σ x, Σ (−1)^i x and Σ x² of held rows (mean removed), from their held values."""
+    held = rows[:, ::hold]
+    first = hold * np.arange(held.shape[1])
+    sizes = np.minimum(hold, n - first).astype(float)  # samples of each held value
+    held = held - (held @ sizes / n)[:, None]  # the mean removed
+    signs = np.where(sizes % 2 == 1, 1.0 - 2.0 * (first % 2), 0.0)  # Σ (−1)^i over each run
+    low = _held_low_band(held, n, above, hold)
+    return low, held @ sizes, held @ signs, (held * held) @ sizes
+
+
+def _sampled_sums(blocks: list[Vector], n: int, above: int) -> tuple[Vector, Vector, Vector, Vector]:
+    """The band |k| < above, Σ x, Σ (−1)^i x and Σ x² of each row (mean removed), a few rows at a time.
+
+    Each few rows are copied (from a view) and centred alone: no copy of every row is made.
+    """
+    form = _Form(_Dirichlet(n, above).period())
+    sums = []
+    for block in blocks:
+        for part in _parts(block.shape[0]):
+            rows = np.ascontiguousarray(block[part], dtype=float)
+            centred = rows - rows.mean(axis=1, keepdims=True)
+            alternating = centred[:, ::2].sum(axis=1) - centred[:, 1::2].sum(axis=1)
+            sums.append(
+                (form(centred), centred.sum(axis=1), alternating, np.einsum("ij,ij->i", centred, centred))
+            )
+    low, total, alternating, squares = (np.concatenate(column) for column in zip(*sums, strict=True))
+    return low, total, alternating, squares
+
+
+def _share(n: int, low: Vector, sums: Vector, alternating: Vector, squares: Vector) -> Vector:
+    """The high share from the band |k| < above and the sums of the rows (mean removed).
+
+    Parseval: N Σ x² = Σ_{k<N} |X_k|², the bins k and N − k alike but 0 (and N/2), so the high
+    bins k ≥ above are half of it less the band |k| < above, and with X_{N/2} once more.
+    """
     middle = alternating**2 * (n % 2 == 0)
     spread = n * squares
     total = (spread + sums**2 + middle) / 2
