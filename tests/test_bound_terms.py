@@ -3,18 +3,22 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from afsmc import design, get_scenario
+from afsmc.design import tracking_bounds
 from afsmc.design.bounds import impulse_response, surface_to_error_gain
 from afsmc.design.certificate import certify
 from afsmc.design.error_bounds import ErrorBound, SetDynamics
 from afsmc.design.layer_model import CausalFilter, LayerModel
 from afsmc.design.loop_model import LoopModel
 from afsmc.design.state_slopes import state_slopes
+from afsmc.design.tracking_bounds import fixed_point
 from afsmc.experiments.campaign.settings import ExecutionSettings
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.registry import load_robot
@@ -173,3 +177,80 @@ def test_the_realistic_loop_whose_model_has_the_state_in_it_is_not_broken_by_a_s
     search = plan_search(setup, 8)
     outcome = falsify(search, tmp_path, execution=ExecutionSettings(workers=1, batch_size=2), progress=None)
     assert len(outcome.table) == 8 and broken_runs(outcome.table) == [], outcome.table["worst_ratio"]
+
+
+def test_the_bound_is_a_fixed_point_of_its_rest_where_the_rest_share_is_clamped_at_zero() -> None:
+    """A rest growing with max(B − c, 0), as the rest's share of the bound does: the bound returned
+    satisfies B = base + rest(B) exactly, for bounds below and above 1 rad (the chord from B = 0 by
+    steps of 1 rad was above the map below 1 rad and below it above)."""
+    slope = np.array([[0.3, 0.1], [0.05, 0.4]])
+    for base in (np.array([0.004, 0.02]), np.array([1.5, 3.0])):
+        clamp = 0.6 * base
+
+        def rest(b: np.ndarray, clamp: np.ndarray = clamp, base: np.ndarray = base) -> np.ndarray:
+            return 0.1 * base + slope @ np.maximum(b - clamp, 0.0)
+
+        bound = fixed_point(base, rest)
+        assert not isinstance(bound, int)
+        assert np.allclose(bound, base + rest(bound), rtol=1e-12, atol=0.0), (bound, base + rest(bound))
+
+
+def test_every_bound_the_certificate_solves_for_is_a_fixed_point_of_the_map_it_solves(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Planar tracking, realistic loop (the sampled loop's model and its box) and pick-and-place from
+    home (the quasi-static model): at every bound the fixed points return, base + rest(B) = B."""
+    solved: list[tuple[np.ndarray, np.ndarray]] = []
+
+    def recorded(base: np.ndarray, rest: Callable[[np.ndarray], np.ndarray]) -> np.ndarray | int:
+        bound = fixed_point(base, rest)
+        if not isinstance(bound, int):
+            solved.append((bound, base + rest(bound)))
+        return bound
+
+    monkeypatch.setattr(tracking_bounds, "fixed_point", recorded)
+    _realistic("afsmc", 1.0)
+    _setup("pick-place", 3.0)
+    assert len(solved) >= 4
+    for bound, mapped in solved:
+        assert np.allclose(mapped, bound, rtol=1e-9, atol=0.0), (bound, mapped)
+
+
+def test_the_terms_taken_together_bound_a_plant_at_every_late_sample_and_their_peaks_apart_are_credited() -> (
+    None
+):
+    """Pick-and-place from home, 3 s, the heaviest and the lightest corner: at every late grid sample
+    |e| stays within that sample's layer, gain, sampling and transient terms plus the others (their
+    sum at each sample is a bound, the timing term's premise); the transient peaks at the settling
+    time and the motion later, so the timing term takes a credit on every joint."""
+    setup, bound = _setup("pick-place", 3.0)
+    plan = nominal_design(setup)
+    dyn = SetDynamics(plan)
+    low, high = bound.gain_range or (plan.k_f, plan.k_f)
+    layer = plan.surface_scale
+    middle, spread = 0.5 * layer * (1.0 / low + 1.0 / high), 0.5 * layer * (1.0 / low - 1.0 / high)
+    transient = tracking_bounds._transient(dyn, layer, low, high)[0]
+    model = dyn.layer
+    per_sample = (
+        np.max(model.motion_errors(middle) + spread * dyn.swings, axis=0)
+        + model.disturbance_errors(middle)
+        + model.sampling_errors
+        + transient
+    )
+    constant = bound.total - np.max(
+        per_sample, axis=0
+    )  # the gain's disturbance part, lag, grid, model, noise
+    assert np.all(bound.terms["timing"] < 0.0)
+    others = (
+        spread * dyn.disturbance_swing + sum(bound.terms[k] for k in ("lag", "grid", "model")) + bound.noise
+    )
+    assert np.allclose(constant, others, rtol=1e-9)  # the timing term is max Σ − Σ max exactly
+    times = model.times[model.late]
+    heaviest = plan.uncertainty_set.payload[1]
+    for mass, payload in ((1.1, heaviest), (0.9, 0.0)):
+        trial = Trial(0, "corner", mass, 1.0, payload, 1.0, 1.0, 0.0, 1.0, 0, 0, 0.0)
+        result = simulate_trial(setup, trial)
+        error = np.column_stack(
+            [np.interp(times, result.t, np.abs(result.e[:, j])) for j in range(plan.robot.nv)]
+        )
+        assert np.all(error <= per_sample + constant), np.max(error / (per_sample + constant), axis=0)

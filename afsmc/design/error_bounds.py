@@ -246,20 +246,28 @@ class SetDynamics:
     @cached_property
     def gain_swing(self) -> Vector:
         """max over the corners and the late samples of ∫|g(τ)| |Δ(t − τ)| dτ [rad·N·m per unit of s]:
-        what a gain moving anywhere in its range can make of Δ.
+        what a gain moving anywhere in its range can make of Δ (:attr:`swings`, and the
+        disturbance's :attr:`disturbance_swing`)."""
+        return np.asarray(np.max(self.swings, axis=(0, 1)) + self.disturbance_swing, dtype=float)
 
-        At each corner, |Δ| ≤ |ID_p − ID + viscous| + Coulomb + |τ_d|: the inertia error and the
-        viscous friction with their signs (multilinear in the set's factors, so the largest of
-        this convex measure over the box is at a corner), the Coulomb friction and the
-        disturbance by their size (:attr:`disturbance_swing`).
+    @cached_property
+    def swings(self) -> np.ndarray:
+        """∫|g(τ)| |Δ(t − τ)| dτ without the disturbance at each of the set's :func:`torque_corners`
+        and late samples [corner, late sample, joint] (read-only) [rad·N·m per unit of s].
+
+        At each corner, |Δ| ≤ |ID_p − ID + viscous| + Coulomb: the inertia error and the viscous
+        friction with their signs (multilinear in the set's factors, so the largest of this convex
+        measure over the box is at a corner), the Coulomb friction by its size.
         """
-        layer, basis, stated = self.layer, self.layer.basis, self.plan.uncertainty_set
-        worst = np.zeros(self.plan.robot.nv)
-        for c in torque_corners(stated):
+        layer, basis = self.layer, self.layer.basis
+        swings = []
+        for c in torque_corners(self.plan.uncertainty_set):
             signed = basis.inertia_torque(c) + c.friction_scale * basis.viscous * basis.speed
             size = np.abs(signed) + c.friction_scale * basis.coulomb
-            worst = np.maximum(worst, np.max(layer.magnitude_filter(size)[layer.late], axis=0))
-        return np.asarray(worst + self.disturbance_swing, dtype=float)
+            swings.append(layer.magnitude_filter(size)[layer.late])
+        out = np.array(swings)
+        out.setflags(write=False)
+        return out
 
     @cached_property
     def disturbance_swing(self) -> Vector:

@@ -347,12 +347,17 @@ class LayerModel:
         """max over the set's corners and the late samples of |e| (or of its ``order``-th time
         derivative; the second leaves out the friction's brief pulses at reversals) without the
         disturbance [rad, rad/s, rad/s²]."""
+        return np.asarray(np.max(self.motion_errors(ratio, order), axis=(0, 1)), dtype=float)
+
+    def motion_errors(self, ratio: Vector, order: int = 0) -> np.ndarray:
+        """|e| (or its ``order``-th derivative) without the disturbance at each of the set's
+        :func:`torque_corners` and late samples [corner, late sample, joint]."""
         parts = {k: v[self.late] for k, v in self.part_errors(ratio, order).items()}
-        worst = np.zeros(self.plan.robot.nv)
-        for case in torque_corners(self.plan.uncertainty_set):
-            error = sum(w * parts[k] for k, w in self.weights(case, order < 2).items())
-            worst = np.maximum(worst, np.max(np.abs(error), axis=0))  # type: ignore[call-overload]
-        return worst
+        errors = [
+            np.abs(sum(w * parts[k] for k, w in self.weights(case, order < 2).items()))
+            for case in torque_corners(self.plan.uncertainty_set)
+        ]
+        return np.asarray(errors, dtype=float)
 
     def derivative(self, signal: np.ndarray, order: int) -> np.ndarray:
         """The ``order``-th time derivative of a signal on the grid, by central differences."""
@@ -362,7 +367,12 @@ class LayerModel:
 
     def worst_disturbance_error(self, ratio: Vector, order: int = 0) -> Vector:
         """max over the disturbance's shifts and scales and the late samples of its |e| (or of
-        its ``order``-th derivative; the second leaves out the steps' brief pulse) [rad, ...].
+        its ``order``-th derivative; the second leaves out the steps' brief pulse) [rad, ...]."""
+        return np.asarray(np.max(self.disturbance_errors(ratio, order), axis=0), dtype=float)
+
+    def disturbance_errors(self, ratio: Vector, order: int = 0) -> np.ndarray:
+        """max over the disturbance's shifts and scales of its |e| (or of its ``order``-th
+        derivative) at each late sample [late sample, joint].
 
         The response is that of its constant and sines (exact for any shift: a sine shifted by
         φ is a combination of sin ωt and cos ωt) plus its steps, each the response to a step at
@@ -385,12 +395,12 @@ class LayerModel:
         late = self.late
         steady = shapes["steady"][late]
         if order >= 2:
-            return np.asarray(np.max(np.abs(steady) + swing[late], axis=0), dtype=float)
+            return np.asarray(np.abs(steady) + swing[late], dtype=float)
         step = self._derived("steps", ratio, order, lambda: {"step": self._part(parts["step"], ratio)})
         jumps = self._step_extremes(step["step"])
-        high = np.max(np.abs(steady + jumps[1][late]) + swing[late], axis=0)
-        low = np.max(np.abs(steady + jumps[0][late]) + swing[late], axis=0)
-        return np.asarray(np.maximum(high, low), dtype=float)
+        high = np.abs(steady + jumps[1][late])
+        low = np.abs(steady + jumps[0][late])
+        return np.asarray(np.maximum(high, low) + swing[late], dtype=float)
 
     @cached_property
     def _disturbance_parts(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -446,9 +456,12 @@ class LayerModel:
 
     def worst_sampling_error(self) -> Vector:
         """max over the late samples of |G * K_d (T/2) q̈_d|: the half-period velocity lag [rad]."""
-        return self._sampling_error
+        return np.asarray(np.max(self.sampling_errors, axis=0), dtype=float)
 
     @cached_property
-    def _sampling_error(self) -> Vector:
+    def sampling_errors(self) -> np.ndarray:
+        """|G * K_d (T/2) q̈_d| at each late sample [late sample, joint] (read-only) [rad]."""
         bias = self.plan.gains.kd * 0.5 * self.plan.control_dt * self.basis.acceleration
-        return np.asarray(np.max(np.abs(self.filter(bias))[self.late], axis=0), dtype=float)
+        errors = np.abs(self.filter(bias))[self.late]
+        errors.setflags(write=False)
+        return errors

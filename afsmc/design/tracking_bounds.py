@@ -44,9 +44,10 @@ def law_slope(plan: Design) -> float:
     return float(np.max(np.abs(law.evaluate_each(s, rate) - law.evaluate_each(s, 0.0 * rate)) / np.abs(rate)))
 
 
-def _transient(dyn: SetDynamics, layer: Vector, low: Vector, high: Vector) -> tuple[Vector, str]:
-    """What the start leaves at the settling time: the error's own decay from e(0), and the
-    reaching of s from s(0) to the layer, bounded by its duration and the surface's memory.
+def _transient(dyn: SetDynamics, layer: Vector, low: Vector, high: Vector) -> tuple[np.ndarray, str]:
+    """What the start leaves at each late sample [late sample, joint]: the error's own decay from
+    e(0), and the reaching of s from s(0) to the layer, bounded by its duration and the surface's
+    memory.
 
     Outside the layer, w = K_d⁻¹ s obeys B_p ẇ = Δ − u_r, so V = ½ wᵀ B_p w falls at least as
     fast as Σ_j |w_j| (K_j − Δ̄_j) ≥ m ‖w‖₁ (the inertia's own rate left out, as the classical
@@ -56,7 +57,7 @@ def _transient(dyn: SetDynamics, layer: Vector, low: Vector, high: Vector) -> tu
     without overshooting the layer (|s_j| ≤ |s_j(0)|), and when every joint starts outside it,
     |s_j| ≤ K_d,j √(2 V (B_p⁻¹)_jj) too, with √V falling as above: the smaller of the two. Its
     difference from the layer's prediction, up to that plus S_j until t_r, reaches the settled
-    error through |g|: the largest over the late samples of that convolution.
+    error through |g|: that convolution at each late sample.
     """
     plan, n = dyn.plan, dyn.plan.robot.nv
     gains, t = plan.gains, dyn.layer.times
@@ -64,7 +65,7 @@ def _transient(dyn: SetDynamics, layer: Vector, low: Vector, high: Vector) -> tu
     e0 = q_d - plan.start if plan.robot.nq == plan.robot.nv else plan.robot.difference(plan.start, q_d)
     s0 = gains.kp * e0 + gains.kd * dq_d
     late = dyn.layer.late
-    decay = np.array([abs(e0[j]) * np.max(np.abs(dyn.layer.kernel[late, j] * gains.kd[j])) for j in range(n)])
+    decay = np.abs(e0) * np.abs(dyn.layer.kernel[late] * gains.kd)
     outside = np.abs(s0) > layer
     if not np.any(outside):
         return decay, ""
@@ -83,8 +84,7 @@ def _transient(dyn: SetDynamics, layer: Vector, low: Vector, high: Vector) -> tu
         envelope = np.outer(falling, gains.kd * np.sqrt(2.0 * np.diag(dyn.inverse)))
         size = np.minimum(size, envelope)
     deviation = np.where((t <= reach)[:, None], size + layer, 0.0)
-    reaching = dyn.layer.magnitude_filter(deviation)[late]
-    return decay + np.max(reaching, axis=0), ""
+    return decay + dyn.layer.magnitude_filter(deviation)[late], ""
 
 
 def _noise(dyn: SetDynamics) -> tuple[Vector, float]:
@@ -179,14 +179,24 @@ def _read_only(values: Vector) -> Vector:
 
 
 def fixed_point(base: Vector, remainder: Callable[[Vector], Vector]) -> Vector | int:
-    """The least B with B = base + remainder(B) for an affine, non-negative ``remainder``; when it
-    grows as fast as B (no finite bound), the joint whose row of its slope is the largest."""
+    """The least B with B = base + remainder(B) for a ``remainder`` that is non-negative,
+    non-decreasing and affine where B ≥ base (there the rest's share of the bound,
+    :meth:`_ModelRest.motion`, is past its clamp at zero); when it grows as fast as B (no finite
+    bound), the joint whose row of its slope is the largest.
+
+    The map is taken at ``base`` and its slope by steps of ``base`` itself, inside that region:
+    from B = 0 and steps of 1 rad it was the chord of the clamp, above the map where B < 1 rad
+    and below it beyond.
+    """
     n = base.size
-    offset = remainder(np.zeros(n))
-    slope = np.column_stack([remainder(np.eye(n)[j]) - offset for j in range(n)])
+    at_base = remainder(base)
+    steps = np.maximum(base, 1e-12)
+    slope = np.column_stack(
+        [(remainder(base + steps[j] * np.eye(n)[j]) - at_base) / steps[j] for j in range(n)]
+    )
     if float(np.max(np.abs(np.linalg.eigvals(slope)))) >= FIXED_POINT_LIMIT:
         return int(np.argmax(slope.sum(axis=1)))
-    return np.asarray(np.linalg.solve(np.eye(n) - slope, base + offset), dtype=float)
+    return np.asarray(base + np.linalg.solve(np.eye(n) - slope, at_base), dtype=float)
 
 
 class _ModelRest:
@@ -223,9 +233,11 @@ class _ModelRest:
         return self.derivatives[0] * (1.0 + rest), self.derivatives[1] * (1.0 + rest)
 
     def _rest_share(self, bound: Vector) -> Vector:
-        """What of the bound is not the layer's prediction (nor the noise), per unit of the prediction."""
+        """What of the bound is not the layer's prediction (nor the noise), per unit of the
+        prediction: the other terms at their largest (the timing's credit not taken)."""
         layer = self.terms["layer"]
-        return np.maximum(bound - layer - self.noise, 0.0) / np.maximum(layer, 1e-300)
+        rest = bound - layer - self.terms.get("timing", 0.0) - self.noise
+        return np.maximum(rest, 0.0) / np.maximum(layer, 1e-300)
 
     def _rest(self, bound: Vector, box: tuple[Vector, Vector] | None) -> Vector:
         motion = self.motion(bound)
@@ -300,6 +312,32 @@ def _supervisor_range(plan: Design, error: Vector, rate: Vector) -> tuple[Vector
     return low, high
 
 
+def _timing(dyn: SetDynamics, middle: Vector, spread: Vector, transient: np.ndarray, looped: bool) -> Vector:
+    """How much less than the sum of the largest layer, gain, sampling and transient terms their
+    largest sum over the late samples is [rad] (≤ 0: the four do not all peak at the same time).
+
+    Each term is a bound at every late sample, so their sum there is one too. At each corner of
+    :func:`~afsmc.design.layer_model.torque_corners` the layer's motion part and the gain's are
+    convex in the set's factors (|·| of multilinear ones), so their sum is largest at a corner;
+    the disturbance's worst over its shifts and scales, the sampling lag and the transient are
+    added at each sample. With the sampled loop's model (``looped``) the layer is its own
+    largest (on the loop's samples) and only the other three are taken together.
+    """
+    layer = dyn.layer
+    if looped:
+        motion = np.zeros((1, *transient.shape))
+        disturbance = np.zeros(transient.shape)
+    else:
+        motion, disturbance = layer.motion_errors(middle), layer.disturbance_errors(middle)
+    swings = spread * dyn.swings
+    sampling = layer.sampling_errors
+    together = np.max(motion + swings, axis=0) + disturbance + sampling + transient
+    apart = sum(
+        np.max(x, axis=tuple(range(x.ndim - 1))) for x in (motion, swings, disturbance, sampling, transient)
+    )
+    return np.asarray(np.minimum(np.max(together, axis=0) - apart, 0.0), dtype=float)
+
+
 def layer_bound(
     dyn: SetDynamics, name: str, layer: Vector, low: Vector, high: Vector, slope: float, adaptive: bool
 ) -> tuple[ErrorBound, Vector]:
@@ -325,7 +363,8 @@ def layer_bound(
         "gain": spread * dyn.gain_swing if adaptive else 0.0 * low,
         "sampling": dyn.layer.worst_sampling_error(),
         "lag": _lag(dyn, layer / low),
-        "transient": transient,
+        "transient": np.max(transient, axis=0),
+        "timing": _timing(dyn, middle, spread if adaptive else 0.0 * low, transient, looped),
     }
     model = _ModelRest(dyn, layer / low, slope, noise, looped, spread, middle)
     bound, terms = model.bound(worst, others, looped)
@@ -397,7 +436,7 @@ def relay_bound(dyn: SetDynamics) -> ErrorBound:
     terms = {
         "layer": surface_to_error_gain(gains.kp, gains.ki, gains.kd) * band,
         "sampling": dyn.layer.worst_sampling_error(),
-        "transient": transient,
+        "transient": np.max(transient, axis=0),
     }
     return ErrorBound("smc", terms, noise, k, SETTLE_FRACTION * plan.scenario.duration, gain_range=(k_r, k_r))
 
@@ -412,7 +451,7 @@ def super_twisting_bound(dyn: SetDynamics) -> ErrorBound:
     terms = {
         "layer": surface * (sta.peak_surface + sta.sampling_band),
         "sampling": dyn.layer.worst_sampling_error(),
-        "transient": transient,
+        "transient": np.max(transient, axis=0),
     }
     return ErrorBound("smc-sta", terms, noise, k, SETTLE_FRACTION * plan.scenario.duration, reason=reason)
 
