@@ -12,6 +12,8 @@ the uncertainty set"); all but the noise are worst cases over the set:
   and the actuator's lag;
 - ``transient``: what remains at the settling time of the start's error and the reaching;
 - ``grid``: the smooth laws' |e| between the prediction grid's samples, half a step of |ė|;
+- ``timing`` (≤ 0): the smooth laws' layer, gain, sampling and transient terms taken together at
+  each late sample, less the sum of their separate largest (they do not all peak at once);
 - ``model``: what the layer model leaves out (its own lag through the coupled B_p, the
   fuzzy law's slope in ṡ, Δ taken at the state instead of the motion, ΔB ë), each through
   ‖g‖₁ and bounded with the bound itself (a fixed point); the sampled loop's model has Δ's
