@@ -168,7 +168,7 @@ def test_decisions_md_certificate_and_outcome_settings() -> None:
     confidence = f"{100 * (1 - EXCEEDANCE):g} % confidence for the whole run"
     assert not unquoted(
         "decisions.md",
-        f"when $J$'s spectral radius reaches {FIXED_POINT_LIMIT:g} there is no",
+        f"When $M$'s spectral radius reaches {FIXED_POINT_LIMIT:g} there is no",
         f"($J$ at {INERTIA_KNOTS} knots, interpolated;",
         f"along the motion ({KNOTS}",
         f"the box starts at {SUPERVISOR_SLACK:g} times the bound without $R$ and grows to",
