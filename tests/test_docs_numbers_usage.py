@@ -282,3 +282,34 @@ def test_campaigns_md_default_search_space() -> None:
     assert "each field the controller uses is searched over [value/2, 2·value] on a log scale" in page(
         "campaigns.md"
     )
+
+
+def test_performance_md_what_a_run_writes_is_the_codes() -> None:
+    """performance.md's lockstep task size and log budget, the default log rate, the compression
+    rule, the sampled loop's run length and the overview figure's axes are the code's."""
+    from afsmc.analysis.plotting import MAX_JOINT_PANELS, SIGNALS, plot_overview, pyplot
+    from afsmc.design.tracking_bounds import LOOP_STEPS
+    from afsmc.experiments.campaign.execution import batch_size
+    from afsmc.simulation.fast.lockstep import LOG_BUDGET
+    from afsmc.simulation.result import COMPRESSION_LEVEL, DEFLATED_SHARE, SAMPLE_BYTES
+
+    largest = inspect.signature(batch_size).parameters["largest"].default
+    rate = float(str(command("run").get_default("log_rate")))
+    figure = plot_overview(afsmc_run("tracking", "afsmc", RobotModel.planar_arm(), duration=0.05))
+    rows = len(figure.axes) // 3
+    pyplot().close(figure)
+    assert rows <= len(SIGNALS)
+    missing = [
+        claim
+        for claim in (
+            f"**Lockstep tasks of up to {largest} runs.**",
+            f"a task's log stays under {LOG_BUDGET // 2**20} MB",
+            f"the `.npz` is logged at {rate / 1e3:g} kHz by default",
+            f"deflated (zlib level {COMPRESSION_LEVEL})",
+            f"(by less than {percent(1 - DEFLATED_SHARE)} on a {SAMPLE_BYTES // 2**10} KB sample)",
+            f"for a run of at most {LOOP_STEPS:,} control periods".replace(",", " "),
+            f"its {3 * rows} to {MAX_JOINT_PANELS * rows} axes laid out by fixed margins",
+        )
+        if claim not in page("performance.md")
+    ]
+    assert not missing
