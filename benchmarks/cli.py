@@ -95,6 +95,15 @@ def runner(path: str, robot: str, out: Path) -> Callable[[float], float]:
     return lambda duration: process([sys.executable, "-c", SCRIPT.format(robot=robot, duration=duration)])
 
 
+def verdict(low: float, high: float, target: float) -> str:
+    """``met`` when every round's ratio reaches ``target``, ``NOT met`` when none does, else
+    ``unsettled``: on a shared machine one round's load can move a subprocess's CPU time by tens of
+    per cent, and a median between the rounds would then decide by chance."""
+    if low >= target:
+        return "met"
+    return "NOT met" if high < target else "unsettled (its rounds straddle the target)"
+
+
 def written(folder: Path) -> int:
     """Bytes of the files in ``folder``."""
     return sum(f.stat().st_size for f in folder.iterdir() if f.is_file())
@@ -125,13 +134,14 @@ def main(argv: list[str] | None = None) -> None:
         )
         header = f"{'marginal RTF':>13} {'vs API':>7} {'whole-run RTF':>14} {'vs API':>7}"
         print(f"   {'robot':<12} {'path':<18} {header}")
-        ratios = {}
+        ratios, rounds_of = {}, {}
         for robot in ROBOTS:
             marginal, whole = {}, {}
             for path in PATHS:
                 pairs = zip(walls[robot, path, short], walls[robot, path, long], strict=True)
                 marginal[path] = [(b - a) / (long - short) for a, b in pairs]
                 whole[path] = [w / long for w in walls[robot, path, long]]
+            rounds_of[robot] = [a / b for a, b in zip(marginal["API"], marginal["CLI"], strict=True)]
             for path in PATHS:
                 ratios[robot, path] = median_ratio(marginal["API"], marginal[path])
                 rtf, whole_rtf = (1.0 / statistics.median(x[path]) for x in (marginal, whole))
@@ -151,9 +161,11 @@ def main(argv: list[str] | None = None) -> None:
         print("\nVerdicts" + (" (a --quick smoke test: none)" if settings is QUICK else ""))
         if settings is not QUICK:
             for robot in ROBOTS:
-                ratio = ratios[robot, "CLI"]
-                met = "met" if ratio >= RATIO_TARGET else "NOT met"
-                print(f"   {robot:<12} CLI marginal RTF / API's: {ratio:.2f} (>= {RATIO_TARGET:g}): {met}")
+                ratio, low, high = ratios[robot, "CLI"], min(rounds_of[robot]), max(rounds_of[robot])
+                print(
+                    f"   {robot:<12} CLI marginal RTF / API's: {ratio:.2f} (rounds {low:.2f}-{high:.2f}; "
+                    f">= {RATIO_TARGET:g}): {verdict(low, high, RATIO_TARGET)}"
+                )
                 same = ratio / ratios[robot, "API + metrics"]
                 print(f"   {robot:<12} CLI marginal RTF / API + metrics': {same:.2f} (no target: equal work)")
             met = "met" if size <= BYTES_TARGET else "NOT met"
