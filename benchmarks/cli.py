@@ -3,11 +3,14 @@
 Run with ``python benchmarks/cli.py``; ``--quick`` is a smoke test.
 
 The same run (AFSMC on the tracking scenario, dt = 1e-4 s, the robot's defaults) goes
-three ways, alternating in each round (order rotated):
+five ways, alternating in each round (order rotated):
 
 - ``API``: ``afsmc.run_scenario(...)`` in this process (imported, numba's cache loaded);
 - ``API + metrics``: the same, then ``compute_metrics`` of its result: the numbers the CLI
   prints and writes, so the work of the CLI but for its files;
+- ``CLI, this process``: ``afsmc.cli.main(["run", "--robot", R, ...])`` in this process: the
+  command's whole work (request, certificate, run, metrics, files, figure) under the API's
+  conditions;
 - ``CLI``: ``afsmc run --robot R --duration D --out DIR --quiet`` in a subprocess, the real
   command with its defaults (1 kHz log, compressed .npz, .json, the figure);
 - ``API, new process``: ``python -c "import afsmc; afsmc.run_scenario(...)"`` in a subprocess.
@@ -21,11 +24,15 @@ of the short one), is the one the other benchmarks report: what each simulated s
 costs, setup left out. The whole-run factor of the long run (long / its CPU time) includes
 the start of Python, the imports and the design. The verdicts are the issue's: the CLI
 reaches at least 0.8 of the API's real-time factor, and a 12 s ur5 run writes at most 5 MB
-by default.
+by default. The first is judged on the pairs of :data:`COMPARED`, each under one condition,
+and on the spread of its rounds (:func:`verdict`): a subprocess's CPU time moves by tenths of a
+second with the load, as much as 30 simulated seconds cost, so one round can decide a median.
 """
 
 from __future__ import annotations
 
+import contextlib
+import io
 import resource
 import shutil
 import statistics
@@ -39,6 +46,7 @@ from pathlib import Path
 from timing import QUICK, median_ratio, settings_from_command_line
 
 import afsmc
+from afsmc.cli import main as afsmc_main
 from afsmc.model.registry import load_robot
 
 ROBOTS = ("planar_3dof", "ur5")
@@ -50,7 +58,12 @@ ROBOTS = ("planar_3dof", "ur5")
 DURATIONS, QUICK_DURATIONS, ROUNDS = (4.0, 34.0), (0.1, 0.5), 5
 #: The run whose files are weighed: the issue's 12 s ur5 run, with run's defaults [s].
 WEIGHED = 12.0
-PATHS = ("API", "API + metrics", "CLI", "API, new process")
+PATHS = ("API", "API + metrics", "CLI, this process", "CLI", "API, new process")
+#: The verdicts' pairs, each measured under the same conditions: the command's main() beside the
+#: library call in this warm process, and the command beside the library call each in a new process.
+#: (The command in a new process against the library in this one would add the start of a process,
+#: its first touch of every page of the run's log, to one side only.)
+COMPARED = (("CLI, this process", "API"), ("CLI", "API, new process"))
 #: Targets: CLI real-time factor over the API's, and bytes a default 12 s ur5 run writes.
 RATIO_TARGET, BYTES_TARGET = 0.8, 5e6
 #: The library call of the ``API, new process`` path.
@@ -87,8 +100,20 @@ def runner(path: str, robot: str, out: Path) -> Callable[[float], float]:
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
+    def command(duration: float) -> float:
+        argv = ["run", "--robot", robot, "--out", str(out), "--quiet", "--duration", repr(duration)]
+        start = time.process_time()
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            code = afsmc_main(argv)
+        cpu = time.process_time() - start
+        if code != 0:
+            raise RuntimeError(f"afsmc {' '.join(argv)} exited {code}")
+        return cpu
+
     if path.startswith("API") and "process" not in path:
         return api
+    if path == "CLI, this process":
+        return command
     if path == "CLI":
         base = [*command_line(), "run", "--robot", robot, "--out", str(out), "--quiet"]
         return lambda duration: process([*base, "--duration", repr(duration)])
@@ -141,7 +166,9 @@ def main(argv: list[str] | None = None) -> None:
                 pairs = zip(walls[robot, path, short], walls[robot, path, long], strict=True)
                 marginal[path] = [(b - a) / (long - short) for a, b in pairs]
                 whole[path] = [w / long for w in walls[robot, path, long]]
-            rounds_of[robot] = [a / b for a, b in zip(marginal["API"], marginal["CLI"], strict=True)]
+            for cli, api in COMPARED:
+                rounds_of[robot, cli] = [a / b for a, b in zip(marginal[api], marginal[cli], strict=True)]
+                ratios[robot, cli, api] = median_ratio(marginal[api], marginal[cli])
             for path in PATHS:
                 ratios[robot, path] = median_ratio(marginal["API"], marginal[path])
                 rtf, whole_rtf = (1.0 / statistics.median(x[path]) for x in (marginal, whole))
@@ -161,13 +188,22 @@ def main(argv: list[str] | None = None) -> None:
         print("\nVerdicts" + (" (a --quick smoke test: none)" if settings is QUICK else ""))
         if settings is not QUICK:
             for robot in ROBOTS:
-                ratio, low, high = ratios[robot, "CLI"], min(rounds_of[robot]), max(rounds_of[robot])
+                for cli, api in COMPARED:
+                    ratio, low, high = (
+                        ratios[robot, cli, api],
+                        min(rounds_of[robot, cli]),
+                        max(rounds_of[robot, cli]),
+                    )
+                    judged = verdict(low, high, RATIO_TARGET)
+                    print(
+                        f"   {robot:<12} {cli} / {api}, marginal RTF: {ratio:.2f} "
+                        f"(rounds {low:.2f}-{high:.2f}; >= {RATIO_TARGET:g}): {judged}"
+                    )
+                same = ratios[robot, "CLI, this process"] / ratios[robot, "API + metrics"]
                 print(
-                    f"   {robot:<12} CLI marginal RTF / API's: {ratio:.2f} (rounds {low:.2f}-{high:.2f}; "
-                    f">= {RATIO_TARGET:g}): {verdict(low, high, RATIO_TARGET)}"
+                    f"   {robot:<12} CLI, this process / API + metrics, marginal RTF: {same:.2f} "
+                    "(no target: equal work but the files)"
                 )
-                same = ratio / ratios[robot, "API + metrics"]
-                print(f"   {robot:<12} CLI marginal RTF / API + metrics': {same:.2f} (no target: equal work)")
             met = "met" if size <= BYTES_TARGET else "NOT met"
             print(f"   a {WEIGHED:g} s ur5 run writes {size / 1e6:.2f} MB (<= {BYTES_TARGET / 1e6:g}): {met}")
     finally:
