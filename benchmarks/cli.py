@@ -1,4 +1,4 @@
-"""The command line beside the library: `afsmc run` (a subprocess) against `run_scenario`; what run writes.
+"""The command line beside the library: `afsmc run`, in this process and as a subprocess, and `run_scenario`.
 
 Run with ``python benchmarks/cli.py``; ``--quick`` is a smoke test.
 
@@ -168,7 +168,6 @@ def main(argv: list[str] | None = None) -> None:
                 whole[path] = [w / long for w in walls[robot, path, long]]
             for cli, api in COMPARED:
                 rounds_of[robot, cli] = [a / b for a, b in zip(marginal[api], marginal[cli], strict=True)]
-                ratios[robot, cli, api] = median_ratio(marginal[api], marginal[cli])
             for path in PATHS:
                 ratios[robot, path] = median_ratio(marginal["API"], marginal[path])
                 rtf, whole_rtf = (1.0 / statistics.median(x[path]) for x in (marginal, whole))
@@ -189,11 +188,8 @@ def main(argv: list[str] | None = None) -> None:
         if settings is not QUICK:
             for robot in ROBOTS:
                 for cli, api in COMPARED:
-                    ratio, low, high = (
-                        ratios[robot, cli, api],
-                        min(rounds_of[robot, cli]),
-                        max(rounds_of[robot, cli]),
-                    )
+                    spread = rounds_of[robot, cli]  # its median is median_ratio's
+                    ratio, low, high = statistics.median(spread), min(spread), max(spread)
                     judged = verdict(low, high, RATIO_TARGET)
                     print(
                         f"   {robot:<12} {cli} / {api}, marginal RTF: {ratio:.2f} "

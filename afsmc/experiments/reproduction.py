@@ -90,7 +90,8 @@ def run_work(duration: float, dt: float, control_dt: float | None) -> float:
     """Physics steps plus control updates of a run [–]: what its time mostly scales with.
 
     The report's runs range from 4 s at 1 kHz to 12 s at 10 kHz: weighted so, its time left is
-    far closer than by counting runs (``tests/test_cli_outputs.py`` compares the two).
+    far closer than by counting runs (``tests/test_cli_outputs.py`` checks the plan's work is the
+    runs' own, one by one).
     """
     return duration / dt + duration / (control_dt or dt)
 
