@@ -11,6 +11,7 @@ from afsmc.design.error_bounds import PASSES, ErrorBound, SetDynamics
 from afsmc.design.layer_model import SETTLE_FRACTION, CausalFilter, rectangle_grid, torque_corners
 from afsmc.design.sizing import Design
 from afsmc.model.trajectories import sample
+from afsmc.model.uncertainty import PAPER_PEAK
 
 
 def _ctc_kernels(plan: Design, times: Vector) -> tuple[np.ndarray, Vector, Vector]:
@@ -71,7 +72,7 @@ def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
         acceleration = np.einsum("kij,kj->ki", plants[case.mismatch][index], basis.model_torque(case))
         worst = np.maximum(worst, np.max(np.abs(response(acceleration))[layer.late], axis=0))
     reach = dyn.inverse  # max |B_p⁻¹| over the corners, the motion and the start
-    peak = stated.disturbance_scale[1] * basis.disturbance * 92.0
+    peak = stated.disturbance_scale[1] * basis.disturbance * PAPER_PEAK
     disturbance = l1 * (reach @ peak)
     base = worst + disturbance + noise
     error, omega = dyn.inertia[1], plan.ctc.rate

@@ -32,7 +32,7 @@ from functools import cached_property
 import numpy as np
 
 from afsmc.core.types import Vector
-from afsmc.design.layer_model import SETTLE_FRACTION, LayerModel, torque_corners
+from afsmc.design.layer_model import SETTLE_FRACTION, LayerModel, read_only, torque_corners
 from afsmc.design.noise_error import noise_sigma, run_quantile
 from afsmc.design.sizing import Design
 from afsmc.design.state_slopes import curvature
@@ -136,23 +136,22 @@ class SetDynamics:
         (wᵀ B_p w ≤ β ‖w‖₁², B_p being positive definite)."""
         return float(np.max(np.diagonal(self.inertias, axis1=1, axis2=2)))
 
+    @property
+    def _by_plant(self) -> np.ndarray:
+        """:attr:`inertias` as [corner, configuration, i, j] (the start last)."""
+        return self.inertias.reshape(len(self.plants), len(self.configurations), *self.inertias.shape[1:])
+
     def start_energy(self, w: Vector) -> float:
         """max over the set's inertial corners of ½ wᵀ B_p(q(0)) w [kg·m²/s²] (B_p is linear in the
         set's inertial factors, so its largest is at a corner)."""
-        return float(max(0.5 * w @ p.mass_matrix(self.plan.start) @ w for p in self.plants))
+        return float(max(0.5 * w @ b @ w for b in self._by_plant[:, -1]))
 
     @cached_property
     def inertia(self) -> tuple[Vector, Vector]:
         """(max |B_p|_jk, max |B_p − B|_jk) over the corners and the motion [kg·m²]."""
-        robot = self.plan.robot
-        plant, error = [], []
-        for q in self.q:
-            nominal = robot.mass_matrix(q)
-            for model in self.plants:
-                b = model.mass_matrix(q)
-                plant.append(np.abs(b))
-                error.append(np.abs(b - nominal))
-        return np.max(plant, axis=0), np.max(error, axis=0)
+        plants = self._by_plant[:, :-1]
+        error = plants - self.plan.robot.mass_matrices(np.asarray(self.q))
+        return np.max(np.abs(plants), axis=(0, 1)), np.max(np.abs(error), axis=(0, 1))
 
     @cached_property
     def slopes(self) -> tuple[Vector, Vector]:
@@ -267,9 +266,7 @@ class SetDynamics:
             signed = basis.inertia_torque(c) + c.friction_scale * basis.viscous * basis.speed
             size = np.abs(signed) + c.friction_scale * basis.coulomb
             swings.append(layer.magnitude_filter(size)[layer.late])
-        out = np.array(swings)
-        out.setflags(write=False)
-        return out
+        return read_only(np.array(swings))
 
     @cached_property
     def disturbance_swing(self) -> Vector:

@@ -200,10 +200,16 @@ def rectangle_grid(plan: Design, model: PredictionGrid) -> PredictionGrid:
     return model if model.step <= step else PredictionGrid(plan, step)
 
 
+def read_only(values: np.ndarray) -> np.ndarray:
+    """``values``, no longer writable: a cached array that callers (a bound's terms) hold too."""
+    values.setflags(write=False)
+    return values
+
+
 def _frozen(signals: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """``signals`` with every array no longer writable (a cache that callers read)."""
     for values in signals.values():
-        values.setflags(write=False)
+        read_only(values)
     return signals
 
 
@@ -462,6 +468,4 @@ class LayerModel:
     def sampling_errors(self) -> np.ndarray:
         """|G * K_d (T/2) q̈_d| at each late sample [late sample, joint] (read-only) [rad]."""
         bias = self.plan.gains.kd * 0.5 * self.plan.control_dt * self.basis.acceleration
-        errors = np.abs(self.filter(bias))[self.late]
-        errors.setflags(write=False)
-        return errors
+        return read_only(np.abs(self.filter(bias))[self.late])

@@ -22,7 +22,7 @@ from afsmc.core.types import Vector
 from afsmc.design.bounds import surface_to_error_gain
 from afsmc.design.ctc_bound import computed_torque_bound
 from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
-from afsmc.design.layer_model import SETTLE_FRACTION
+from afsmc.design.layer_model import SETTLE_FRACTION, read_only
 from afsmc.design.loop_model import LoopModel, loop_radius
 from afsmc.design.sizing import Design
 from afsmc.design.super_twisting import super_twisting_gains
@@ -162,7 +162,7 @@ def _layer_error(
         key = (np.asarray(middle, dtype=float).tobytes(), state)
         if key not in dyn.loops:  # its worst |e|, |ė|, |ë| (the model's responses are large: not kept)
             loop = LoopModel(plan, 1.0 / middle, SETTLE_FRACTION * plan.scenario.duration, state)
-            dyn.loops[key] = [_read_only(loop.worst_error(order)) for order in range(3)]
+            dyn.loops[key] = [read_only(loop.worst_error(order)) for order in range(3)]
         return dyn.loops[key].__getitem__, True, ""
     model = dyn.layer
 
@@ -172,16 +172,10 @@ def _layer_error(
     return worst, False, ""
 
 
-def _read_only(values: Vector) -> Vector:
-    """``values``, no longer writable: a cached array that a bound's terms hold too."""
-    values.setflags(write=False)
-    return values
-
-
 def fixed_point(base: Vector, remainder: Callable[[Vector], Vector]) -> Vector | int:
     """The least B with B = base + remainder(B) for a ``remainder`` that is non-negative,
     non-decreasing and affine where B ≥ base (there the rest's share of the bound,
-    :meth:`_ModelRest.motion`, is past its clamp at zero); when it grows as fast as B (no finite
+    :meth:`_ModelRest._rest_share`, is past its clamp at zero); when it grows as fast as B (no finite
     bound), the joint whose row of its slope is the largest.
 
     The map is taken at ``base`` and its slope by steps of ``base`` itself, inside that region:
@@ -190,10 +184,8 @@ def fixed_point(base: Vector, remainder: Callable[[Vector], Vector]) -> Vector |
     """
     n = base.size
     at_base = remainder(base)
-    steps = np.maximum(base, 1e-12)
-    slope = np.column_stack(
-        [(remainder(base + steps[j] * np.eye(n)[j]) - at_base) / steps[j] for j in range(n)]
-    )
+    steps, unit = np.maximum(base, 1e-12), np.eye(n)
+    slope = np.column_stack([(remainder(base + steps[j] * unit[j]) - at_base) / steps[j] for j in range(n)])
     if float(np.max(np.abs(np.linalg.eigvals(slope)))) >= FIXED_POINT_LIMIT:
         return int(np.argmax(slope.sum(axis=1)))
     return np.asarray(base + np.linalg.solve(np.eye(n) - slope, at_base), dtype=float)
@@ -236,7 +228,7 @@ class _ModelRest:
         """What of the bound is not the layer's prediction (nor the noise), per unit of the
         prediction: the other terms at their largest (the timing's credit not taken)."""
         layer = self.terms["layer"]
-        rest = bound - layer - self.terms.get("timing", 0.0) - self.noise
+        rest = bound - layer - self.terms["timing"] - self.noise
         return np.maximum(rest, 0.0) / np.maximum(layer, 1e-300)
 
     def _rest(self, bound: Vector, box: tuple[Vector, Vector] | None) -> Vector:
@@ -312,7 +304,9 @@ def _supervisor_range(plan: Design, error: Vector, rate: Vector) -> tuple[Vector
     return low, high
 
 
-def _timing(dyn: SetDynamics, middle: Vector, spread: Vector, transient: np.ndarray, looped: bool) -> Vector:
+def _timing(
+    dyn: SetDynamics, middle: Vector, swings: np.ndarray, transient: np.ndarray, looped: bool
+) -> Vector:
     """How much less than the sum of the largest layer, gain, sampling and transient terms their
     largest sum over the late samples is [rad] (≤ 0: the four do not all peak at the same time).
 
@@ -321,7 +315,8 @@ def _timing(dyn: SetDynamics, middle: Vector, spread: Vector, transient: np.ndar
     convex in the set's factors (|·| of multilinear ones), so their sum is largest at a corner;
     the disturbance's worst over its shifts and scales, the sampling lag and the transient are
     added at each sample. With the sampled loop's model (``looped``) the layer is its own
-    largest (on the loop's samples) and only the other three are taken together.
+    largest (on the loop's samples) and only the other three are taken together. ``swings``: the
+    gain's term at each corner and late sample [corner, late sample, joint] [rad].
     """
     layer = dyn.layer
     if looped:
@@ -329,7 +324,6 @@ def _timing(dyn: SetDynamics, middle: Vector, spread: Vector, transient: np.ndar
         disturbance = np.zeros(transient.shape)
     else:
         motion, disturbance = layer.motion_errors(middle), layer.disturbance_errors(middle)
-    swings = spread * dyn.swings
     sampling = layer.sampling_errors
     together = np.max(motion + swings, axis=0) + disturbance + sampling + transient
     apart = sum(
@@ -359,12 +353,14 @@ def layer_bound(
     if unstable:
         return replace(failed, reason=unstable), np.full(plan.robot.nv, np.inf)
     spread = 0.5 * layer * (1.0 / low - 1.0 / high)  # half the range of S/K
+    # a fixed gain does not swing: its swings are zeros, not |g| convolutions times 0
+    swings = spread * dyn.swings if adaptive else np.zeros((1, *transient.shape))
     others = {
         "gain": spread * dyn.gain_swing if adaptive else 0.0 * low,
         "sampling": dyn.layer.worst_sampling_error(),
         "lag": _lag(dyn, layer / low),
         "transient": np.max(transient, axis=0),
-        "timing": _timing(dyn, middle, spread if adaptive else 0.0 * low, transient, looped),
+        "timing": _timing(dyn, middle, swings, transient, looped),
     }
     model = _ModelRest(dyn, layer / low, slope, noise, looped, spread, middle)
     bound, terms = model.bound(worst, others, looped)
