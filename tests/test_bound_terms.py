@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from afsmc import design, get_scenario
-from afsmc.design import tracking_bounds
+from afsmc.design import one_shift, tracking_bounds
 from afsmc.design.bounds import impulse_response, surface_to_error_gain
 from afsmc.design.certificate import certify
 from afsmc.design.error_bounds import ErrorBound, SetDynamics
@@ -26,7 +26,7 @@ from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
-from afsmc.model.uncertainty import PaperDisturbance
+from afsmc.model.uncertainty import PaperDisturbance, paper_disturbance_shapes
 from afsmc.verification.falsifier import falsify, plan_search
 from afsmc.verification.report import broken_runs
 from afsmc.verification.runs import FalsifySetup, late_error, nominal_design, simulate_trial
@@ -232,8 +232,8 @@ def test_the_terms_taken_together_bound_a_plant_at_every_late_sample_and_their_p
 ):
     """Pick-and-place from home, 3 s, the heaviest and the lightest corner: at every late grid sample
     |e| stays within that sample's layer, gain, sampling and transient terms plus the others (their
-    sum at each sample is a bound, the timing term's premise, and the same sums reversed in time are
-    not); the transient peaks at the settling
+    sum at each sample, the disturbance at one shift in the layer and the gain terms, is a bound, the
+    timing term's premise, and the same sums reversed in time are not); the transient peaks at the settling
     time and the motion later, so the timing term takes a credit on every joint."""
     setup, bound = _setup("pick-place", 3.0)
     plan = nominal_design(setup)
@@ -243,19 +243,16 @@ def test_the_terms_taken_together_bound_a_plant_at_every_late_sample_and_their_p
     middle, spread = 0.5 * layer * (1.0 / low + 1.0 / high), 0.5 * layer * (1.0 / low - 1.0 / high)
     transient = tracking_bounds._transient(dyn, layer, low, high)[0]
     model = dyn.layer
-    per_sample = (
+    apart = (
         np.max(model.motion_errors(middle) + spread * dyn.swings, axis=0)
         + model.disturbance_errors(middle)
-        + model.sampling_errors
-        + transient
+        + spread * dyn.disturbance_swing
     )
-    constant = bound.total - np.max(
-        per_sample, axis=0
-    )  # the gain's disturbance part, lag, grid, model, noise
+    terms = one_shift.at_each_sample(dyn, middle, spread, spread * dyn.swings, apart)
+    per_sample = terms + model.sampling_errors + transient
+    constant = bound.total - np.max(per_sample, axis=0)  # lag, grid, model, noise
     assert np.all(bound.terms["timing"] < 0.0)
-    others = (
-        spread * dyn.disturbance_swing + sum(bound.terms[k] for k in ("lag", "grid", "model")) + bound.noise
-    )
+    others = sum(bound.terms[k] for k in ("lag", "grid", "model")) + bound.noise
     assert np.allclose(constant, others, rtol=1e-9)  # the timing term is max Σ − Σ max exactly
     times = model.times[model.late]
     heaviest = plan.uncertainty_set.payload[1]
@@ -269,3 +266,44 @@ def test_the_terms_taken_together_bound_a_plant_at_every_late_sample_and_their_p
         assert np.all(error <= per_sample + constant), np.max(error / (per_sample + constant), axis=0)
         reversed_ratio = max(reversed_ratio, float(np.max(error / (per_sample[::-1] + constant))))
     assert reversed_ratio > 1.0, reversed_ratio
+
+
+def test_the_terms_at_one_shift_are_the_largest_over_the_shifts_of_the_disturbance_filtered_at_each() -> None:
+    """Pick-and-place from home, 3 s: at each late sample, the layer and gain terms with the
+    disturbance at one shift (one_shift's sliding maximum over shape times) are at least those
+    with the disturbance shifted and filtered afresh at every shift of the grid, by no more than
+    what the sines owe to the start and half a step of |ḋ|, and below the terms with the
+    disturbance apart (what the coupling buys)."""
+    setup, bound = _setup("pick-place", 3.0)
+    plan = nominal_design(setup)
+    dyn = SetDynamics(plan)
+    low, high = bound.gain_range or (plan.k_f, plan.k_f)
+    layer = plan.surface_scale
+    middle, spread = 0.5 * layer * (1.0 / low + 1.0 / high), 0.5 * layer * (1.0 / low - 1.0 / high)
+    model = dyn.layer
+    signed = model.signed_motion_errors(middle)
+    swings = spread * dyn.swings
+    apart = (
+        np.max(np.abs(signed) + swings, axis=0)
+        + model.disturbance_errors(middle)
+        + spread * dyn.disturbance_swing
+    )
+    terms = one_shift.at_each_sample(dyn, middle, spread, swings, apart)
+    upper, lower = np.max(signed + swings, axis=0), np.max(swings - signed, axis=0)
+    weight = plan.uncertainty_set.disturbance_scale[1] * model.basis.disturbance
+    times, late = model.times, model.late
+    fresh = np.full(terms.shape, -np.inf)
+    for shift in model.shifts:
+        shape = weight * paper_disturbance_shapes(times - shift + 1e-9)[:, None]  # steps on the sample
+        d = (middle * model.filter(shape, 0) - model.estimate(shape, 0))[late]
+        swing = spread * dyn.disturbance_swing_at(times[late] - shift)
+        fresh = np.maximum(fresh, np.maximum(upper + d, lower - d) + swing)  # the largest scale
+    fresh = np.maximum(fresh, np.maximum(upper, lower))  # no disturbance (the set's scale from 0)
+    fresh = np.minimum(fresh, apart)
+    _, _, owed = model.disturbance_by_shape_time(middle)
+    slack = 0.5 * model.step * model.worst_disturbance_error(middle, 1)
+    assert np.all(terms >= fresh - 1e-12 * np.max(np.abs(fresh))), np.min(terms - fresh)
+    assert np.all(terms <= fresh + 2.0 * owed + slack + 1e-9 * np.max(fresh)), np.max(
+        terms - fresh - 2.0 * owed - slack
+    )
+    assert np.max(apart - terms) > 0.02 * np.max(apart)  # 4.6 % here; 0 without the coupling

@@ -274,7 +274,22 @@ class SetDynamics:
     @cached_property
     def disturbance_swing(self) -> Vector:
         """max over the set's shifts and the late samples of ∫|g(τ)| |τ_d(t − τ)| dτ at the largest
-        scale [rad·N·m per unit of s]: the disturbance's own shape through |g|, not its peak times ‖g‖₁.
+        scale [rad·N·m per unit of s]: the disturbance's own shape through |g|, not its peak times ‖g‖₁."""
+        return joint_max(self._disturbance_swings)
+
+    def disturbance_swing_at(self, times: Vector) -> np.ndarray:
+        """:attr:`disturbance_swing`'s integral at the shape times ``times`` (on the grid's step,
+        ones a late sample sees with a shift of the set) [time, joint]."""
+        layer, stated = self.layer, self.plan.uncertainty_set
+        first = SETTLE_FRACTION * self.plan.scenario.duration - stated.disturbance_shift[1]
+        return np.asarray(
+            self._disturbance_swings[np.rint((times - first) / layer.step).astype(int)], dtype=float
+        )
+
+    @cached_property
+    def _disturbance_swings(self) -> np.ndarray:
+        """∫|g(τ)| |τ_d(s − τ)| dτ at the largest scale for every shape time s a late sample sees
+        with a shift of the set, from the earliest on the grid's step [shape sample, joint].
 
         A late sample t ∈ [t_s, T] with a shift φ sees the shape at t − φ and the run's whole
         history before it (the shape before its first step included: more than the run has).
@@ -289,7 +304,7 @@ class SetDynamics:
         columns = np.repeat(shape[:, None], self.plan.robot.nv, axis=1)
         filtered = layer.magnitude_filter(columns, history - 1)[history - 1 :]
         weight = stated.disturbance_scale[1] * layer.basis.disturbance
-        return np.asarray(weight * joint_max(filtered), dtype=float)
+        return read_only(np.asarray(weight * filtered, dtype=float))
 
     def lag(self) -> float:
         """The largest time the applied torque can trail the needed one [s]: the hold (half a

@@ -314,16 +314,22 @@ class LayerModel:
     def motion_errors(self, ratio: Vector, order: int = 0) -> np.ndarray:
         """|e| (or its ``order``-th derivative) without the disturbance at each of the set's
         :func:`torque_corners` and late samples [corner, late sample, joint]."""
+        return self._late_errors(
+            "motion", ratio, order, lambda: np.abs(self.signed_motion_errors(ratio, order))
+        )
+
+    def signed_motion_errors(self, ratio: Vector, order: int = 0) -> np.ndarray:
+        """:meth:`motion_errors` with their signs (what a disturbance adds to or takes from)."""
 
         def errors() -> np.ndarray:
             parts = {k: v[self.late] for k, v in self.part_errors(ratio, order).items()}
             corners = [
-                np.abs(sum(w * parts[k] for k, w in self.weights(case, order < 2).items()))
+                sum(w * parts[k] for k, w in self.weights(case, order < 2).items())
                 for case in torque_corners(self.plan.uncertainty_set)
             ]
             return np.asarray(corners, dtype=float)
 
-        return self._late_errors("motion", ratio, order, errors)
+        return self._late_errors("signed motion", ratio, order, errors)
 
     def _late_errors(
         self, name: str, ratio: Vector, order: int, errors: Callable[[], np.ndarray]
@@ -363,15 +369,7 @@ class LayerModel:
     def _disturbance_errors(self, ratio: Vector, order: int) -> np.ndarray:
         """:meth:`disturbance_errors`, computed."""
         parts, late = self._disturbance_parts, self.late
-
-        def responses() -> dict[str, np.ndarray]:
-            out = {"steady": SHAPE_CONSTANT * self._part(parts["step"], ratio)}
-            for i in range(len(SHAPE_SINES)):
-                out[f"sin{i}"] = self._part(parts[f"sin{i}"], ratio)
-                out[f"cos{i}"] = self._part(parts[f"cos{i}"], ratio)
-            return out
-
-        shapes = self._derived("disturbance", ratio, order, responses)
+        shapes = self._disturbance_shapes(ratio, order)
         swing = np.zeros((int(np.count_nonzero(late)), self.plan.robot.nv))
         for i, (amplitude, _, _) in enumerate(SHAPE_SINES):
             swing += amplitude * np.hypot(shapes[f"sin{i}"][late], shapes[f"cos{i}"][late])
@@ -381,6 +379,74 @@ class LayerModel:
         step = self._derived("steps", ratio, order, lambda: {"step": self._part(parts["step"], ratio)})
         low, high = self._step_extremes(step["step"])
         return np.asarray(np.maximum(np.abs(steady + high), np.abs(steady + low)) + swing, dtype=float)
+
+    def _disturbance_shapes(self, ratio: Vector, order: int) -> dict[str, np.ndarray]:
+        """The error of the disturbance's constant and of sin ωt, cos ωt of each sine (or their
+        ``order``-th derivatives) at the set's largest scale [sample, joint]."""
+        parts = self._disturbance_parts
+
+        def responses() -> dict[str, np.ndarray]:
+            out = {"steady": SHAPE_CONSTANT * self._part(parts["step"], ratio)}
+            for i in range(len(SHAPE_SINES)):
+                out[f"sin{i}"] = self._part(parts[f"sin{i}"], ratio)
+                out[f"cos{i}"] = self._part(parts[f"cos{i}"], ratio)
+            return out
+
+        return self._derived("disturbance", ratio, order, responses)
+
+    @property
+    def shifts(self) -> Vector:
+        """The set's disturbance shifts on the grid's step, from its smallest [s]."""
+        low, high = self.plan.uncertainty_set.disturbance_shift
+        return np.asarray(low + self.step * np.arange(round((high - low) / self.step) + 1), dtype=float)
+
+    @property
+    def shape_times(self) -> Vector:
+        """The shape times t − φ the late samples see with the set's :attr:`shifts`, from the
+        earliest on the grid's step: late sample i with shift p sees entry i + W − p, W the
+        number of shifts less one [s]."""
+        shifts, count = self.shifts, int(np.count_nonzero(self.late))
+        start = self.times[self.settled] - shifts[-1]
+        return np.asarray(start + self.step * np.arange(count + shifts.size - 1), dtype=float)
+
+    def disturbance_by_shape_time(self, ratio: Vector) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The disturbance's e at the set's largest scale split by what its shift moves: at late
+        sample i with the shift p, e = steady[i] + moving[i + W − p] + ρ with |ρ| ≤ owed[i]
+        (:attr:`shape_times`) [sample, joint] [rad].
+
+        ``steady`` is the constant's response (no shift moves it); ``moving`` the sines'
+        steady response and the steps' train at the shape time t − φ (a sine shifted by φ is
+        M sin(ω(t − τ − φ) + θ) once its start has died out, M and θ of the grid's last sample);
+        ``owed`` what the sines' response at each late sample still differs from that.
+        """
+        shapes, late, h = self._disturbance_shapes(ratio, 0), self.late, self.step
+        shape_times, times, end = self.shape_times, self.times[late], self.times[-1]
+        moving = np.zeros((shape_times.size, self.plan.robot.nv))
+        owed = np.zeros((times.size, self.plan.robot.nv))
+        for i, (amplitude, frequency, time) in enumerate(SHAPE_SINES):
+            sine, cosine = shapes[f"sin{i}"], shapes[f"cos{i}"]
+            size, phase = np.hypot(sine[-1], cosine[-1]), np.arctan2(sine[-1], cosine[-1]) - frequency * end
+            moving += amplitude * size * np.sin(frequency * (shape_times[:, None] - time) + phase)
+            angle = frequency * times[:, None] + phase
+            owed += amplitude * np.hypot(
+                sine[late] - size * np.sin(angle), cosine[late] - size * np.cos(angle)
+            )
+        step = self._derived(
+            "steps", ratio, 0, lambda: {"step": self._part(self._disturbance_parts["step"], ratio)}
+        )
+        train = self._step_train(step["step"])
+        first = round((SHAPE_STEPS[0][1] + self.shifts[0]) / h)  # the first step's age at entry k
+        ages = self.settled - (self.shifts.size - 1) - first + np.arange(shape_times.size)
+        moving += np.where(ages[:, None] >= 0, train[np.clip(ages, 0, None)], 0.0)
+        return np.asarray(shapes["steady"][late]), moving, owed
+
+    def _step_train(self, response: np.ndarray) -> np.ndarray:
+        """What all of the shape's steps add, by the age of the first one [sample, ...]."""
+        first, h = SHAPE_STEPS[0][1], self.step
+        combined = np.zeros_like(response)
+        for height, time in SHAPE_STEPS:
+            combined += height * delayed(response, round((time - first) / h))
+        return combined
 
     @cached_property
     def _disturbance_parts(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -414,9 +480,7 @@ class LayerModel:
         low_shift, high_shift = self.plan.uncertainty_set.disturbance_shift
         h, count = self.step, self.times.size
         first = SHAPE_STEPS[0][1]
-        combined = np.zeros_like(response)  # every step's effect, by the age of the first one
-        for height, time in SHAPE_STEPS:
-            combined += height * delayed(response, round((time - first) / h))
+        combined = self._step_train(response)
         width = round((high_shift - low_shift) / h)
         padded = np.vstack([np.zeros((width, response.shape[1])), combined])  # ages below 0: no step
         offset = round((first + low_shift) / h)  # a sample k sees the windows that start at k − offset

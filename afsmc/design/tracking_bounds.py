@@ -19,6 +19,7 @@ from dataclasses import replace
 import numpy as np
 
 from afsmc.core.types import Vector
+from afsmc.design import one_shift
 from afsmc.design.bounds import surface_to_error_gain
 from afsmc.design.ctc_bound import computed_torque_bound
 from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
@@ -306,7 +307,7 @@ def _supervisor_range(plan: Design, error: Vector, rate: Vector) -> tuple[Vector
 
 
 def _timing(
-    dyn: SetDynamics, middle: Vector, swings: np.ndarray, transient: np.ndarray, looped: bool
+    dyn: SetDynamics, middle: Vector, spread: Vector, swings: np.ndarray, transient: np.ndarray, looped: bool
 ) -> Vector:
     """How much less than the sum of the largest layer, gain, sampling and transient terms their
     largest sum over the late samples is [rad] (≤ 0: the four do not all peak at the same time).
@@ -314,21 +315,26 @@ def _timing(
     Each term is a bound at every late sample, so their sum there is one too. At each corner of
     :func:`~afsmc.design.layer_model.torque_corners` the layer's motion part and the gain's are
     convex in the set's factors (|·| of multilinear ones), so their sum is largest at a corner;
-    the disturbance's worst over its shifts and scales, the sampling lag and the transient are
-    added at each sample. With the sampled loop's model (``looped``) the layer is its own
-    largest (on the loop's samples) and only the other three are taken together. ``swings``: the
-    gain's term at each corner and late sample [corner, late sample, joint] [rad].
+    the disturbance enters both at one shift (:mod:`afsmc.design.one_shift`), and the sampling
+    lag and the transient are added at each sample. With the sampled loop's model (``looped``)
+    the layer is its own largest (on the loop's samples) and only the gain's motion part, the
+    sampling and the transient are taken together. ``swings``: the gain's motion part at each
+    corner and late sample [corner, late sample, joint]; ``spread``: σ, half the range of S/K [rad].
     """
     layer = dyn.layer
-    if looped:
-        motion = np.zeros((1, *transient.shape))
-        disturbance = np.zeros(transient.shape)
-    else:
-        motion, disturbance = layer.motion_errors(middle), layer.disturbance_errors(middle)
     sampling = layer.sampling_errors
-    together = np.max(motion + swings, axis=0) + disturbance + sampling + transient
-    apart = sum(joint_max(x) for x in (motion, swings, disturbance, sampling, transient))
-    return np.asarray(np.minimum(joint_max(together) - apart, 0.0), dtype=float)
+    if looped:
+        together = joint_max(np.max(swings, axis=0) + sampling + transient)
+        apart = sum(joint_max(x) for x in (swings, sampling, transient))
+        return np.asarray(np.minimum(together - apart, 0.0), dtype=float)
+    motion, disturbance = layer.motion_errors(middle), layer.disturbance_errors(middle)
+    gained = spread * dyn.disturbance_swing  # the gain's disturbance part, at its worst shift
+    apart_at = np.max(motion + swings, axis=0) + disturbance + gained
+    together = joint_max(
+        one_shift.at_each_sample(dyn, middle, spread, swings, apart_at) + sampling + transient
+    )
+    apart = sum(joint_max(x) for x in (motion, swings, disturbance, sampling, transient)) + gained
+    return np.asarray(np.minimum(together - apart, 0.0), dtype=float)
 
 
 def layer_bound(
@@ -359,7 +365,7 @@ def layer_bound(
         "sampling": dyn.layer.worst_sampling_error(),
         "lag": _lag(dyn, layer / low),
         "transient": joint_max(transient),
-        "timing": _timing(dyn, middle, swings, transient, looped),
+        "timing": _timing(dyn, middle, spread, swings, transient, looped),
     }
     model = _ModelRest(dyn, layer / low, slope, noise, looped, spread, middle)
     bound, terms = model.bound(worst, others, looped)
