@@ -16,10 +16,11 @@ from afsmc.design.bounds import impulse_response, surface_to_error_gain
 from afsmc.design.certificate import certify
 from afsmc.design.error_bounds import ErrorBound, SetDynamics
 from afsmc.design.grid_filters import CausalFilter
-from afsmc.design.layer_model import LayerModel
+from afsmc.design.layer_model import LayerModel, torque_corners
 from afsmc.design.loop_model import LoopModel
 from afsmc.design.state_slopes import state_slopes
 from afsmc.design.tracking_bounds import fixed_point
+from afsmc.design.worst_cases import model_worst_cases
 from afsmc.experiments.campaign.settings import ExecutionSettings
 from afsmc.model.digital_loop import OBSERVED_VELOCITY
 from afsmc.model.mismatch import ModelMismatch
@@ -241,7 +242,7 @@ def test_the_terms_taken_together_bound_a_plant_at_every_late_sample_and_their_p
     low, high = bound.gain_range or (plan.k_f, plan.k_f)
     layer = plan.surface_scale
     middle, spread = 0.5 * layer * (1.0 / low + 1.0 / high), 0.5 * layer * (1.0 / low - 1.0 / high)
-    transient = tracking_bounds._transient(dyn, layer, low, high)[0]
+    transient = tracking_bounds.start_errors(dyn, layer, low, high)[0]
     model = dyn.layer
     apart = (
         np.max(model.motion_errors(middle) + spread * dyn.swings, axis=0)
@@ -290,13 +291,10 @@ def test_the_terms_at_one_shift_are_the_largest_over_the_shifts_of_the_disturban
     )
     terms = one_shift.at_each_sample(dyn, middle, spread, swings, apart)
     upper, lower = np.max(signed + swings, axis=0), np.max(swings - signed, axis=0)
-    weight = plan.uncertainty_set.disturbance_scale[1] * model.basis.disturbance
-    times, late = model.times, model.late
     fresh = np.full(terms.shape, -np.inf)
     for shift in model.shifts:
-        shape = weight * paper_disturbance_shapes(times - shift + 1e-9)[:, None]  # steps on the sample
-        d = (middle * model.filter(shape, 0) - model.estimate(shape, 0))[late]
-        swing = spread * dyn.disturbance_swing_at(times[late] - shift)
+        d = _filtered_afresh(dyn, middle, shift)
+        swing = spread * dyn.disturbance_swing_at(model.times[model.late] - shift)
         fresh = np.maximum(fresh, np.maximum(upper + d, lower - d) + swing)  # the largest scale
     fresh = np.maximum(fresh, np.maximum(upper, lower))  # no disturbance (the set's scale from 0)
     fresh = np.minimum(fresh, apart)
@@ -307,3 +305,59 @@ def test_the_terms_at_one_shift_are_the_largest_over_the_shifts_of_the_disturban
         terms - fresh - 2.0 * owed - slack
     )
     assert np.max(apart - terms) > 0.02 * np.max(apart)  # 4.6 % here; 0 without the coupling
+
+
+def _filtered_afresh(dyn: SetDynamics, middle: np.ndarray, shift: float) -> np.ndarray:
+    """The disturbance's e at the set's largest scale and ``shift``, its shape shifted and filtered
+    through the layer model's G (and observer) as a whole [late sample, joint] [rad]."""
+    model = dyn.layer
+    weight = dyn.plan.uncertainty_set.disturbance_scale[1] * model.basis.disturbance
+    shape = weight * paper_disturbance_shapes(model.times - shift + 1e-9)[:, None]  # steps on the sample
+    return np.asarray((middle * model.filter(shape, 0) - model.estimate(shape, 0))[model.late])
+
+
+def test_the_model_worst_cases_are_plants_of_the_set_where_the_bounds_terms_are_largest() -> None:
+    """Pick-and-place from home, 3 s: each joint's first model worst case carries the largest of
+    the bound's per-sample terms (with the constant ones, the bound itself); the plant, scale and
+    shift it names give that value when the disturbance is filtered afresh there (so it is where
+    the terms peak, not only when); the cases of a joint are a half period of the fastest sine
+    apart; and the search runs them after the corners."""
+    setup, bound = _setup("pick-place", 3.0)
+    plan = nominal_design(setup)
+    dyn = SetDynamics(plan)
+    cases = model_worst_cases(plan, "afsmc", bound, 3)
+    assert [c.joint for c in cases] == [0, 0, 0, 1, 1, 1, 2, 2, 2]
+    low, high = bound.gain_range or (plan.k_f, plan.k_f)
+    layer = plan.surface_scale
+    middle, spread = 0.5 * layer * (1.0 / low + 1.0 / high), 0.5 * layer * (1.0 / low - 1.0 / high)
+    model = dyn.layer
+    constant = sum(bound.terms[k] for k in ("lag", "grid", "model")) + bound.noise
+    transient = tracking_bounds.start_errors(dyn, layer, low, high)[0]
+    corners = torque_corners(plan.uncertainty_set)
+    _, _, owed = model.disturbance_by_shape_time(middle)
+    slack = 0.5 * model.step * model.worst_disturbance_error(middle, 1)
+    for joint in range(3):
+        mine = [c for c in cases if c.joint == joint]
+        assert np.isclose(mine[0].value + constant[joint], bound.total[joint], rtol=1e-9)
+        assert all(abs(a.shift - b.shift) >= np.pi / 20.0 for a in mine for b in mine if a is not b)
+        for case in mine:
+            sample = int(np.argmin(np.abs(model.times[model.late] - case.time)))
+            corner = corners.index(
+                replace(case.plant, disturbance_scale=plan.uncertainty_set.disturbance_scale[1])
+            )
+            scale = case.plant.disturbance_scale / plan.uncertainty_set.disturbance_scale[1]
+            motion = model.signed_motion_errors(middle)[corner, sample, joint]
+            d = scale * _filtered_afresh(dyn, middle, case.shift)[sample, joint]
+            swing = spread[joint] * dyn.swings[corner, sample, joint]
+            swing += (
+                scale * spread[joint] * dyn.disturbance_swing_at(np.array([case.time - case.shift]))[0, joint]
+            )
+            there = abs(motion + d) + swing + model.sampling_errors[sample, joint] + transient[sample, joint]
+            assert abs(there - case.value) <= 2.0 * owed[sample, joint] + slack[joint] + 1e-9 * case.value
+    search = plan_search(setup, 40, bound)
+    first = len(plan.uncertainty_set.corners())
+    assert {t.phase for t in search.trials[:first]} == {"corner"}
+    model_runs = search.trials[first : first + len(cases)]
+    assert [(t.phase, t.plant, t.disturbance_shift) for t in model_runs] == [
+        ("model", c.plant, c.shift) for c in cases
+    ]

@@ -126,7 +126,7 @@ def _cmd_falsify(args: argparse.Namespace) -> int:
         return 1
     verdict = "ok" if certificate.ok else "fails: " + certificate.failures()[0]
     print(f"certificate of {args.controller}: {verdict}")
-    plan = plan_search(setup, args.runs)
+    plan = plan_search(setup, args.runs, certificate.bounds[args.controller])
     execution = ExecutionSettings(args.scheduler, args.workers, args.batch_size, args.timeout or 10.0)
     with output_folder(folder, "--out"):
         outcome = falsify(

@@ -58,3 +58,31 @@ def at_each_sample(
         largest = np.maximum(largest, at_scale + scale * owed)
     slack = 0.5 * layer.step * layer.worst_disturbance_error(middle, 1)
     return np.asarray(np.minimum(largest + slack, apart), dtype=float)
+
+
+def worst_at(
+    dyn: SetDynamics, middle: Vector, spread: Vector, swings: np.ndarray, sample: int, joint: int
+) -> tuple[int, float, float]:
+    """Where :func:`at_each_sample` is largest at one late sample of one joint: the corner of
+    :func:`~afsmc.design.layer_model.torque_corners` (its index), the disturbance's scale and its
+    shift [-, -, s]."""
+    layer, j = dyn.layer, joint
+    low, high = dyn.plan.uncertainty_set.disturbance_scale
+    motion = layer.signed_motion_errors(middle)[:, sample, j]
+    corners = swings[:, sample, j] + motion, swings[:, sample, j] - motion
+    if high <= 0.0:
+        side = int(np.max(corners[1]) > np.max(corners[0]))
+        return int(np.argmax(corners[side])), 0.0, float(layer.shifts[0])
+    steady, moving, _ = layer.disturbance_by_shape_time(middle)
+    width = layer.shifts.size
+    entries = sample + width - 1 - np.arange(width)  # shift p reads entry i + W − p
+    swing = spread[j] * dyn.disturbance_swing_at(layer.shape_times[entries])[:, j]
+    disturbance = steady[sample, j] + moving[entries, j]
+    best = (-np.inf, 0, 0.0, 0)
+    for scale in (low / high, 1.0):
+        for side, sign in enumerate((1.0, -1.0)):
+            values = np.max(corners[side]) + sign * scale * disturbance + scale * swing
+            p = int(np.argmax(values))
+            if values[p] > best[0]:
+                best = (float(values[p]), int(np.argmax(corners[side])), scale * high, p)
+    return best[1], best[2], float(layer.shifts[best[3]])

@@ -46,7 +46,7 @@ def law_slope(plan: Design) -> float:
     return float(np.max(np.abs(law.evaluate_each(s, rate) - law.evaluate_each(s, 0.0 * rate)) / np.abs(rate)))
 
 
-def _transient(dyn: SetDynamics, layer: Vector, low: Vector, high: Vector) -> tuple[np.ndarray, str]:
+def start_errors(dyn: SetDynamics, layer: Vector, low: Vector, high: Vector) -> tuple[np.ndarray, str]:
     """What the start leaves at each late sample [late sample, joint]: the error's own decay from
     e(0), and the reaching of s from s(0) to the layer, bounded by its duration and the surface's
     memory.
@@ -351,7 +351,7 @@ def layer_bound(
         reason = f"sliding fails on joint {joint}: gain {low[j]:.4g} N·m ≤ Δ̄ {delta:.4g} N·m"
         return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
     middle = 0.5 * layer * (1.0 / low + 1.0 / high)
-    transient, reason = _transient(dyn, layer, low, high)
+    transient, reason = start_errors(dyn, layer, low, high)
     if reason:
         return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
     worst, looped, unstable = _layer_error(dyn, middle, high)
@@ -433,7 +433,7 @@ def relay_bound(dyn: SetDynamics) -> ErrorBound:
         return ErrorBound("smc", noise=noise, quantile=k, reason=reason, gain_range=(k_r, k_r))
     delay = plan.uncertainty_set.delay[1] + 1
     band = plan.control_dt * gains.kd * (dyn.inverse @ (k_r + delta)) * delay
-    transient, reason = _transient(dyn, band, k_r, k_r)
+    transient, reason = start_errors(dyn, band, k_r, k_r)
     if reason:
         return ErrorBound("smc", noise=noise, quantile=k, reason=reason, gain_range=(k_r, k_r))
     terms = {
@@ -450,7 +450,7 @@ def super_twisting_bound(dyn: SetDynamics) -> ErrorBound:
     noise, k = _noise(dyn)
     sta = super_twisting_gains(plan)
     surface = surface_to_error_gain(gains.kp, gains.ki, gains.kd)
-    transient, reason = _transient(dyn, sta.peak_surface, plan.k_r, plan.k_r)
+    transient, reason = start_errors(dyn, sta.peak_surface, plan.k_r, plan.k_r)
     terms = {
         "layer": surface * (sta.peak_surface + sta.sampling_band),
         "sampling": dyn.layer.worst_sampling_error(),

@@ -1,6 +1,7 @@
 """The falsifier end to end: search the uncertainty set for a run that breaks the certificate's bound.
 
-:func:`plan_search` lists the corners and random points (the inspectable intermediate);
+:func:`plan_search` lists the corners, the bound's own worst cases by its layer model and random
+points (the inspectable intermediate);
 :func:`falsify` runs them on Dask, then lets Optuna's TPE propose the rest of the budget in
 batches, one study per joint maximizing its ratio |e_j| / bound_j after the settling time, the
 joints in turn. Rows are
@@ -23,6 +24,8 @@ from typing import Any, TextIO
 import numpy as np
 
 from afsmc.core.dependencies import optional_import
+from afsmc.design.error_bounds import ErrorBound
+from afsmc.design.worst_cases import model_worst_cases
 from afsmc.experiments.campaign.config import inputs_fingerprint
 from afsmc.experiments.campaign.execution import dask_client, execute
 from afsmc.experiments.campaign.progress import ProgressBar
@@ -44,6 +47,7 @@ from afsmc.verification.trials import (
     CONTINUOUS,
     Trial,
     corner_trials,
+    model_trials,
     plan_budget,
     random_trials,
     ranges,
@@ -52,6 +56,8 @@ from afsmc.verification.trials import (
 
 #: The results inside a search's folder.
 RESULTS = "results.parquet"
+#: The layer model's worst cases run per joint (at shifts apart: :mod:`afsmc.design.worst_cases`).
+MODEL_CASES = 3
 #: Objective given to the optimizer for a run that did not finish [-].
 DIVERGED_RATIO = 1e6
 
@@ -80,12 +86,16 @@ class SearchPlan:
         return len(self.trials) + self.searched
 
 
-def plan_search(setup: FalsifySetup, runs: int) -> SearchPlan:
-    """Split a budget of ``runs`` into corners, random points and optimizer proposals."""
+def plan_search(setup: FalsifySetup, runs: int, bound: ErrorBound | None = None) -> SearchPlan:
+    """Split a budget of ``runs`` into corners, the layer model's worst cases of ``bound`` (the
+    certificate's bound of the controller searched; :data:`MODEL_CASES` per joint, none without
+    it), random points and optimizer proposals."""
     plan = nominal_design(setup)
     stated = plan.uncertainty_set
-    corners, random, searched = plan_budget(stated, runs)
+    cases = [] if bound is None else model_worst_cases(plan, setup.controller, bound, MODEL_CASES)
+    corners, model, random, searched = plan_budget(stated, runs, len(cases))
     trials = corner_trials(stated, setup.seed, corners)
+    trials += model_trials(stated, setup.seed, len(trials), cases[:model])
     trials += random_trials(stated, setup.seed, len(trials), random)
     return SearchPlan(setup, stated, trials, searched, tuple(plan.robot.joint_names))
 

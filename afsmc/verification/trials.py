@@ -3,7 +3,8 @@
 A :class:`Trial` is a plant of the set (its inertia, friction and disturbance), the disturbance's
 shift, the sensor's noise (a share of the set's largest, and a seed), the delay and the
 actuator lag. The search takes, in order, the corners of the plant's box (each with a random
-noise seed, and a shift and lag from strata of their ranges), random points of the whole set,
+noise seed, and a shift and lag from strata of their ranges), the plants and shifts where the
+bound's own layer model puts each joint's largest error, random points of the whole set,
 and then points an optimizer (Optuna's TPE, one study per joint) proposes to make each joint's
 ratio |e_j|/bound_j larger.
 """
@@ -11,15 +12,19 @@ ratio |e_j|/bound_j larger.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
 
+from afsmc.design.worst_cases import ModelWorst
 from afsmc.model.uncertainty_set import PlantCase, StatedSet
 
 #: Share of the budget spent on random points before the optimizer takes over [-].
 RANDOM_SHARE = 0.3
+#: The entries of a trial that make its plant.
+PLANT_ENTRIES = ("mass_scale", "inertia_scale", "payload", "friction_scale", "disturbance_scale")
 #: The continuous entries of a trial, each drawn within a range of the set.
 CONTINUOUS = (
     "mass_scale",
@@ -39,7 +44,7 @@ class Trial:
 
     Attributes:
         run: Run index.
-        phase: ``"corner"``, ``"random"`` or ``"search"``.
+        phase: ``"corner"``, ``"model"``, ``"random"`` or ``"search"``.
         mass_scale, inertia_scale: Factors on the links' masses and rotational inertias [-].
         payload: Payload at the end effector [kg].
         friction_scale, disturbance_scale: Factors on the stated friction and disturbance [-].
@@ -121,6 +126,22 @@ def corner_trials(stated: StatedSet, seed: int, budget: int) -> list[Trial]:
     return out
 
 
+def model_trials(stated: StatedSet, seed: int, start: int, cases: Sequence[ModelWorst]) -> list[Trial]:
+    """The layer model's worst cases (:mod:`afsmc.design.worst_cases`) as trials numbered from
+    ``start``: each plant and shift at the set's largest noise, delay and actuator lag."""
+    rng = np.random.default_rng([seed, 3])
+    out: list[Trial] = []
+    for case in cases:
+        values = {name: getattr(case.plant, name) for name in PLANT_ENTRIES}
+        values |= {
+            "disturbance_shift": case.shift,
+            "noise_share": 1.0,
+            "actuator_lag": stated.actuator_lag[1],
+        }
+        out.append(trial(start + len(out), "model", values, int(rng.integers(2**31)), stated.delay[1]))
+    return out
+
+
 def stratified(rng: np.random.Generator, bounds: tuple[float, float], count: int) -> np.ndarray:
     """``count`` points of ``bounds``, one in each of ``count`` equal strata, in random order (a Latin
     hypercube's column): the error depends on when the disturbance comes in no smooth way (its steps
@@ -142,8 +163,10 @@ def random_trials(stated: StatedSet, seed: int, start: int, count: int) -> list[
     return out
 
 
-def plan_budget(stated: StatedSet, runs: int) -> tuple[int, int, int]:
-    """(corners, random, search): how a budget of ``runs`` is split."""
+def plan_budget(stated: StatedSet, runs: int, model: int = 0) -> tuple[int, int, int, int]:
+    """(corners, model, random, search): how a budget of ``runs`` is split, with ``model`` of the
+    layer model's worst cases offered (they take from the random points' share)."""
     corners = min(len(stated.corners()), runs)
-    random = min(runs - corners, max(0, math.ceil(RANDOM_SHARE * runs)))
-    return corners, random, runs - corners - random
+    share = min(runs - corners, max(0, math.ceil(RANDOM_SHARE * runs)))
+    model = min(model, share)
+    return corners, model, share - model, runs - corners - share
