@@ -4,18 +4,20 @@ given where the old rule refused a design that tracks."""
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from afsmc.cli import main
-from afsmc.design.certificate import certify
+from afsmc.design.certificate import _verdict, certify
+from afsmc.design.error_bounds import ErrorBound
 from afsmc.design.loop_stability import delay_margin
 from afsmc.design.paper import get_scenario
 from afsmc.design.sizing import design
 from afsmc.experiments.runner import run_scenario
-from afsmc.model.digital_loop import DigitalLoop
+from afsmc.model.digital_loop import OBSERVED_VELOCITY, DigitalLoop
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
 
@@ -38,8 +40,38 @@ def test_the_noisy_ur5_is_refused_with_a_reason_and_its_run_does_not_track() -> 
     assert not certificate.ok
     line = certificate.failures()[0]
     assert any(name in line for name in robot.joint_names) and "observer" in line
+    assert "quieter sensor" in line and "faster control rate" not in line  # its S is the noise's
     result = run_scenario(SHORT, "afsmc", robot, control_dt=1e-3, digital_loop=NOISY)
     assert np.max(_late(result, 0.5)) > certificate.tolerance
+
+
+def test_a_layer_too_wide_on_the_observer_loop_names_only_the_fixes_that_apply() -> None:
+    """Planar pick-and-place on the realistic loop (observer, 1 kHz) has no AFSMC bound: the line
+    names a faster control rate (joint3's S is the loop gain's, ∝ T: half the period halves it) and a
+    narrower set, not the observer the loop already runs nor a quieter encoder (joint3's S does not
+    move with the noise)."""
+    arm, scenario = load_robot("planar_3dof"), get_scenario("pick-place")
+    plan = design(arm, scenario, 1e-3, OBSERVED_VELOCITY)
+    reason = certify(plan, only=True).bounds["afsmc"].reason
+    assert "too wide" in reason and "faster control rate" in reason and "narrower set" in reason
+    assert "observer" not in reason and "quieter" not in reason and "bandwidth" not in reason
+    faster = design(arm, scenario, 5e-4, OBSERVED_VELOCITY)
+    assert faster.surface_scale[2] == pytest.approx(0.5 * plan.surface_scale[2], rel=1e-6)  # joint3's
+    quieter = design(arm, scenario, 1e-3, replace(OBSERVED_VELOCITY, noise_q=1e-6))
+    assert quieter.surface_scale[2] == pytest.approx(plan.surface_scale[2], rel=1e-9)
+
+
+def test_the_advice_names_the_observer_only_to_a_loop_that_does_not_run_it() -> None:
+    """A bound over the tolerance whose largest term is the lag or the noise, and the noise torque's line,
+    are told --velocity observer on a loop that reads its velocity, not on one that observes it."""
+    arm, ones = RobotModel.planar_arm(), np.ones(3)
+    for loop, named in ((DigitalLoop(delay=1), True), (OBSERVED_VELOCITY, False)):
+        plan = design(arm, SHORT, 1e-3, loop)
+        noisy = replace(plan, noise_torque=1e3 * plan.budget)
+        for terms, noise in (({"lag": ones}, 0.0 * ones), ({"lag": 0.0 * ones}, ones)):
+            bound = ErrorBound("afsmc", terms, noise, 3.0, 0.5)
+            lines = _verdict(noisy, bound, plan.kf_low, plan.kf_high, 0.5, 0.01)
+            assert len(lines) == 6 and all(("--velocity observer" in line) == named for line in lines)
 
 
 def test_a_supervisor_range_the_old_rule_refused_is_certified_because_it_tracks() -> None:

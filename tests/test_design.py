@@ -22,6 +22,7 @@ from afsmc.design.normalization import (
     coupling_factor,
     inverse_inertias,
     spectral_loop_gain,
+    surface_limits,
 )
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import build_controller, build_plant, run_scenario
@@ -139,6 +140,18 @@ def test_the_supervisor_scale_is_the_error_bound_unless_the_paper_is_asked() -> 
     np.testing.assert_allclose(plan.error_rate_scale, bound * plan.gains.kp / plan.gains.kd, rtol=1e-12)
     paper = design(robot, TRACKING.with_changes(supervisor_scale="paper"))
     np.testing.assert_array_equal([paper.error_scale, paper.error_rate_scale], np.full((2, 7), 0.01))
+
+
+def test_what_set_each_surface_scale_is_read_from_its_loop_bandwidth() -> None:
+    """ω_j at ρ/T is the rate's S, at a filtered difference's 1/(4τ) below ρ/T the lag's, below both the
+    noise's; a design on the ideal loop is the rate's on every joint."""
+    difference = DigitalLoop(velocity="difference", velocity_filter_time=1e-3)
+    limits = surface_limits(np.array([250.0, 100.0]), difference, 0.9, 1e-3)
+    assert limits == ["lag", "noise"]
+    assert surface_limits(np.array([900.0, 899.0]), DigitalLoop(), 0.9, 1e-3) == ["rate", "noise"]
+    plan = design(RobotModel.planar_arm(), get_scenario("tracking"), 1e-3)
+    limits = surface_limits(plan.loop_bandwidth, plan.loop, plan.loop_gain_limit, plan.control_dt)
+    assert limits == ["rate"] * 3
 
 
 def test_a_delay_lowers_the_loop_gain_by_the_monotone_rule(arm: RobotModel) -> None:

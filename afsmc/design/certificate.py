@@ -42,12 +42,15 @@ BOUND_FIXES = {
     "layer": "narrow the set or give the reaching law more torque (a stronger actuator, a slower motion)",
     "gain": "narrow the supervisor's range (kf_range)",
     "sampling": "a faster control rate",
-    "lag": "a faster control rate, a faster actuator, or --velocity observer to predict the delay away",
+    "lag": "a faster control rate or a faster actuator",
     "transient": "start on the trajectory, or a longer run",
     "model": "a lower bandwidth or a narrower set",
     "grid": "a lower bandwidth or a narrower set",
-    "noise": "a quieter encoder, --velocity observer, or a lower bandwidth",
+    "noise": "a quieter encoder or a lower bandwidth",
 }
+#: The terms the observer also fixes on a loop that does not run it (it predicts the delay away and
+#: reads no noisy q̇): their advice names it only there.
+OBSERVER_FIXES = ("lag", "noise")
 
 
 @dataclass(frozen=True)
@@ -228,7 +231,7 @@ def _verdict(
         if plan.noise_torque[j] > noise_limit * (1.0 + 1e-6):
             lines.append(
                 f"joint {joint}: noise-induced torque {plan.noise_torque[j]:.3g} N·m RMS > {noise_limit:.3g} "
-                "N·m allowed: a quieter encoder or --velocity observer"
+                f"N·m allowed: {_with_observer(plan, 'a quieter encoder')}"
             )
     stated = plan.uncertainty_set
     delay = _uncompensated(plan)
@@ -236,8 +239,8 @@ def _verdict(
     if name in LAYERED and not is_stable(loop, delay, alpha):
         lines.append(
             f"loop unstable for {name}: loop gain {loop:.3g} with {delay} sample(s) of delay not predicted "
-            f"away and an actuator lag of {stated.actuator_lag[1]:g} s: --velocity observer, a lower loop "
-            "gain (loop_gain) or a slower surface (--bandwidth)"
+            f"away and an actuator lag of {stated.actuator_lag[1]:g} s: "
+            + _with_observer(plan, "a lower loop gain (loop_gain) or a slower surface (--bandwidth)")
         )
     if not bound.bounded:
         lines.append(f"no error bound for {name}: {bound.reason}")
@@ -247,11 +250,17 @@ def _verdict(
         if total[j] > tolerance:
             term = bound.largest_term(j)
             amount = bound.noise[j] if term == "noise" else bound.terms[term][j]
+            fix = _with_observer(plan, BOUND_FIXES[term]) if term in OBSERVER_FIXES else BOUND_FIXES[term]
             lines.append(
                 f"joint {joint}: error bound {total[j]:.3g} rad > tolerance {tolerance:g} rad for {name} "
-                f"(largest term: {term} {amount:.3g} rad): {BOUND_FIXES[term]}"
+                f"(largest term: {term} {amount:.3g} rad): {fix}"
             )
     return lines
+
+
+def _with_observer(plan: Design, fixes: str) -> str:
+    """``fixes``, and --velocity observer where the loop does not run it yet."""
+    return fixes if plan.loop.velocity == "observer" else f"{fixes}, or --velocity observer"
 
 
 def _uncompensated(plan: Design) -> int:

@@ -169,7 +169,7 @@ def observer_bandwidths(period: float, floor: float | None) -> list[float]:
     return tried if tried[-1] <= floor * (1.0 + 1e-9) else [*tried, floor]
 
 
-def _lag_limit(filter_time: float) -> float:
+def lag_limit(filter_time: float) -> float:
     """1/(4τ): the fastest loop a filtered difference keeps monotone [rad/s] (none without a filter)."""
     return math.inf if filter_time == 0.0 else 0.25 / filter_time
 
@@ -184,7 +184,7 @@ def sensing_options(loop: DigitalLoop, period: float, observer_floor: float | No
         return [Sensing(loop, period, 0.0, math.inf, False, 0.0)]
     if loop.velocity == "difference":
         return [
-            Sensing(replace(loop, velocity_filter_time=tau), period, tau, _lag_limit(tau), False, tau)
+            Sensing(replace(loop, velocity_filter_time=tau), period, tau, lag_limit(tau), False, tau)
             for tau in _tried(loop.velocity_filter_time, [k * period for k in FILTER_PERIODS])
         ]
     return [

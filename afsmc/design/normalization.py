@@ -25,7 +25,7 @@ from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint, positive_float
-from afsmc.design.noise import Sensing, sensing_options, surface_noise
+from afsmc.design.noise import Sensing, lag_limit, sensing_options, surface_noise
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
 
@@ -238,6 +238,23 @@ def size_reaching_law(
     if predicted_error is None or loop.velocity != "observer":
         return max(candidates, key=lambda c: float(np.min(c[1].bandwidth)))[1]
     return _per_joint(candidates, predicted_error, "observer_bandwidth")
+
+
+def surface_limits(
+    bandwidth: Vector, loop: DigitalLoop, loop_gain_limit: float, control_dt: float
+) -> list[str]:
+    """What set each joint's S in :func:`size_reaching_law`, from its loop bandwidth ω_j: ``"rate"``
+    where the loop gain per period did (ω_j = ρ/T, so S ∝ T), ``"lag"`` where a filtered
+    difference's lag did (ω_j = 1/(4τ) below ρ/T), ``"noise"`` where the noise allowance widened S
+    past both (ω_j below them)."""
+    n = np.size(bandwidth)
+    rate = loop_gain_limit / control_dt
+    times = loop.velocity_filter_time if loop.velocity == "difference" else 0.0
+    lags = [lag_limit(float(t)) for t in np.broadcast_to(np.asarray(times or 0.0, dtype=float), (n,))]
+    return [
+        "noise" if w < min(rate, lag) * (1.0 - 1e-6) else "rate" if rate <= lag else "lag"
+        for w, lag in zip(np.asarray(bandwidth, dtype=float), lags, strict=True)
+    ]
 
 
 def _per_joint(

@@ -25,6 +25,7 @@ from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBou
 from afsmc.design.grid_filters import joint_max, read_only
 from afsmc.design.layer_model import SETTLE_FRACTION
 from afsmc.design.loop_model import LoopModel, loop_radius
+from afsmc.design.normalization import surface_limits
 from afsmc.design.sizing import Design
 from afsmc.design.super_twisting import super_twisting_gains
 
@@ -369,14 +370,26 @@ def layer_bound(
         joint = plan.robot.joint_names[bound]
         reason = (
             f"the layer of joint {joint} is too wide for the bound (S = {layer[bound]:.3g}: the error it "
-            "lets through changes the torque faster than the layer takes it back); a quieter encoder, "
-            "--velocity observer, a faster control rate or a lower bandwidth narrow it"
+            "lets through changes the torque faster than the layer takes it back): "
+            + _layer_fixes(plan, bound)
         )
         return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
     terms["grid"] = model.grid(bound)
     terms["model"] = bound - (sum(terms.values()) + noise)
     settle = SETTLE_FRACTION * plan.scenario.duration
     return ErrorBound(name, terms, noise, k, settle, gain_range=(low, high)), model.motion(bound)[0]
+
+
+def _layer_fixes(plan: Design, j: int) -> str:
+    """What would give joint j a bound on this loop, and nothing else: by what set its S
+    (:func:`surface_limits`), a faster control rate (S ∝ T) or a quieter sensor; the observer where
+    the loop reads or differences q̇; and a narrower set (the rest's slope is Δ's change with the
+    state, which the set's spread of payload, masses and friction makes)."""
+    limit = surface_limits(plan.loop_bandwidth, plan.loop, plan.loop_gain_limit, plan.control_dt)[j]
+    fixes = {"rate": ["a faster control rate"], "noise": ["a quieter sensor"], "lag": []}[limit]
+    if plan.loop.velocity != "observer":
+        fixes.append("--velocity observer")
+    return ", ".join(fixes) + " or a narrower set (payload, masses, friction)"
 
 
 def smooth_bound(dyn: SetDynamics, name: str, layer: Vector, gain: Vector, fuzzy: bool) -> ErrorBound:
