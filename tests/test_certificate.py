@@ -47,14 +47,17 @@ def test_the_noisy_ur5_is_refused_with_a_reason_and_its_run_does_not_track() -> 
 
 def test_a_layer_too_wide_on_the_observer_loop_names_only_the_fixes_that_apply() -> None:
     """Planar pick-and-place on the realistic loop (observer, 1 kHz) has no AFSMC bound: the line
-    names a faster control rate (joint3's S is the loop gain's, ∝ T: half the period halves it) and a
-    narrower set, not the observer the loop already runs nor a quieter encoder (joint3's S does not
-    move with the noise)."""
+    names a faster control rate (joint3's S is the loop gain's, ∝ T: half the period halves it), a
+    narrower supervisor range (with (6500, 7500) it has one) and a narrower set; not the observer the
+    loop already runs, nor a quieter encoder (joint3's S does not move with the noise)."""
     arm, scenario = load_robot("planar_3dof"), get_scenario("pick-place")
     plan = design(arm, scenario, 1e-3, OBSERVED_VELOCITY)
     reason = certify(plan, only=True).bounds["afsmc"].reason
     assert "too wide" in reason and "faster control rate" in reason and "narrower set" in reason
     assert "observer" not in reason and "quieter" not in reason and "bandwidth" not in reason
+    assert "kf_range" in reason
+    narrower = certify(design(arm, scenario.with_changes(kf_range=(6500.0, 7500.0)), 1e-3, OBSERVED_VELOCITY))
+    assert narrower.bounds["afsmc"].bounded
     faster = design(arm, scenario, 5e-4, OBSERVED_VELOCITY)
     assert faster.surface_scale[2] == pytest.approx(0.5 * plan.surface_scale[2], rel=1e-6)  # joint3's
     quieter = design(arm, scenario, 1e-3, replace(OBSERVED_VELOCITY, noise_q=1e-6))

@@ -371,7 +371,7 @@ def layer_bound(
         reason = (
             f"the layer of joint {joint} is too wide for the bound (S = {layer[bound]:.3g}: the error it "
             "lets through changes the torque faster than the layer takes it back): "
-            + _layer_fixes(plan, bound)
+            + _layer_fixes(plan, bound, bool(np.any(low < high)))
         )
         return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
     terms["grid"] = model.grid(bound)
@@ -380,15 +380,18 @@ def layer_bound(
     return ErrorBound(name, terms, noise, k, settle, gain_range=(low, high)), model.motion(bound)[0]
 
 
-def _layer_fixes(plan: Design, j: int) -> str:
+def _layer_fixes(plan: Design, j: int, adaptive: bool) -> str:
     """What would give joint j a bound on this loop, and nothing else: by what set its S
     (:func:`surface_limits`), a faster control rate (S ∝ T) or a quieter sensor; the observer where
-    the loop reads or differences q̇; and a narrower set (the rest's slope is Δ's change with the
-    state, which the set's spread of payload, masses and friction makes)."""
+    the loop reads or differences q̇; a narrower supervisor range where the gain moves (the rest is
+    taken at the smallest gain, S/K_low); and a narrower set (the rest's slope is Δ's change with
+    the state, which the set's spread of payload, masses and friction makes)."""
     limit = surface_limits(plan.loop_bandwidth, plan.loop, plan.loop_gain_limit, plan.control_dt)[j]
     fixes = {"rate": ["a faster control rate"], "noise": ["a quieter sensor"], "lag": []}[limit]
     if plan.loop.velocity != "observer":
         fixes.append("--velocity observer")
+    if adaptive:
+        fixes.append("a narrower supervisor range (kf_range)")
     return ", ".join(fixes) + " or a narrower set (payload, masses, friction)"
 
 
