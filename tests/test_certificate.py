@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from docs_pages import page
 
 from afsmc.cli import main
 from afsmc.design.certificate import _verdict, certify
@@ -49,7 +50,8 @@ def test_a_layer_too_wide_on_the_observer_loop_names_only_the_fixes_that_apply()
     """Planar pick-and-place on the realistic loop (observer, 1 kHz) has no AFSMC bound: the line
     names a faster control rate (joint3's S is the loop gain's, ∝ T: half the period halves it), a
     narrower supervisor range (with (6500, 7500) it has one) and a narrower set; not the observer the
-    loop already runs, nor a quieter encoder (joint3's S does not move with the noise)."""
+    loop already runs, nor a quieter encoder (joint3's S does not move with the noise). decisions.md
+    quotes that S and that bound."""
     arm, scenario = load_robot("planar_3dof"), get_scenario("pick-place")
     plan = design(arm, scenario, 1e-3, OBSERVED_VELOCITY)
     reason = certify(plan, only=True).bounds["afsmc"].reason
@@ -58,6 +60,10 @@ def test_a_layer_too_wide_on_the_observer_loop_names_only_the_fixes_that_apply()
     assert "kf_range" in reason
     narrower = certify(design(arm, scenario.with_changes(kf_range=(6500.0, 7500.0)), 1e-3, OBSERVED_VELOCITY))
     assert narrower.bounds["afsmc"].bounded
+    quoted = ", ".join(f"{x:.3g}" for x in narrower.bounds["afsmc"].total)
+    text = " ".join(page("decisions.md").split())
+    assert f"$S$ = {plan.surface_scale[2]:.3g} is the loop gain's" in text  # decisions.md's figures
+    assert f"(6500, 7500): {quoted} rad" in text
     faster = design(arm, scenario, 5e-4, OBSERVED_VELOCITY)
     assert faster.surface_scale[2] == pytest.approx(0.5 * plan.surface_scale[2], rel=1e-6)  # joint3's
     quieter = design(arm, scenario, 1e-3, replace(OBSERVED_VELOCITY, noise_q=1e-6))
