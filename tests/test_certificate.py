@@ -19,6 +19,7 @@ from afsmc.design.paper import get_scenario
 from afsmc.design.sizing import design
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.digital_loop import OBSERVED_VELOCITY, DigitalLoop
+from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.registry import load_robot
 from afsmc.model.robot import RobotModel
 
@@ -68,6 +69,19 @@ def test_a_layer_too_wide_on_the_observer_loop_names_only_the_fixes_that_apply()
     assert faster.surface_scale[2] == pytest.approx(0.5 * plan.surface_scale[2], rel=1e-6)  # joint3's
     quieter = design(arm, scenario, 1e-3, replace(OBSERVED_VELOCITY, noise_q=1e-6))
     assert quieter.surface_scale[2] == pytest.approx(plan.surface_scale[2], rel=1e-9)
+
+
+def test_pick_and_place_on_the_observer_loop_is_refused_and_its_heaviest_plant_leaves_the_tolerance() -> None:
+    """That row's ok = False is right: on the set's heaviest plant (masses x1.1, the 4.5 kg payload,
+    where the falsifier's worst runs are) the run tracks (status ok, within 0.5 rad) but leaves the
+    0.01 rad tolerance the certificate promises."""
+    arm = load_robot("planar_3dof")
+    scenario = get_scenario("pick-place").with_changes(mismatch=ModelMismatch(mass_scale=1.1, payload=4.5))
+    certificate = certify(design(arm, get_scenario("pick-place"), 1e-3, OBSERVED_VELOCITY), only=True)
+    assert not certificate.ok
+    result = run_scenario(scenario, "afsmc", arm, dt=1e-3, control_dt=1e-3, digital_loop=OBSERVED_VELOCITY)
+    late = _late(result, 6.0)
+    assert result.status == "ok" and np.max(late) > certificate.tolerance
 
 
 def test_the_advice_names_the_observer_only_to_a_loop_that_does_not_run_it() -> None:
