@@ -12,11 +12,11 @@ import pytest
 from docs_pages import page
 
 from afsmc.cli import main
-from afsmc.design.certificate import _verdict, certify
+from afsmc.design.certificate import Certificate, _verdict, certify
 from afsmc.design.error_bounds import ErrorBound
 from afsmc.design.loop_stability import delay_margin
 from afsmc.design.paper import get_scenario
-from afsmc.design.sizing import design
+from afsmc.design.sizing import Design, design
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.digital_loop import OBSERVED_VELOCITY, DigitalLoop
 from afsmc.model.mismatch import ModelMismatch
@@ -47,15 +47,24 @@ def test_the_noisy_ur5_is_refused_with_a_reason_and_its_run_does_not_track() -> 
     assert np.max(_late(result, 0.5)) > certificate.tolerance
 
 
-def test_a_layer_too_wide_on_the_observer_loop_names_only_the_fixes_that_apply() -> None:
+@pytest.fixture(scope="module")
+def pick_place_observed() -> tuple[Design, Certificate]:
+    """Planar pick-and-place on the realistic loop (observer, 1 kHz), designed and certified for AFSMC."""
+    plan = design(load_robot("planar_3dof"), get_scenario("pick-place"), 1e-3, OBSERVED_VELOCITY)
+    return plan, certify(plan, only=True)
+
+
+def test_a_layer_too_wide_on_the_observer_loop_names_only_the_fixes_that_apply(
+    pick_place_observed: tuple[Design, Certificate],
+) -> None:
     """Planar pick-and-place on the realistic loop (observer, 1 kHz) has no AFSMC bound: the line
     names a faster control rate (joint3's S is the loop gain's, ∝ T: half the period halves it), a
     narrower supervisor range (with (6500, 7500) it has one) and a narrower set; not the observer the
     loop already runs, nor a quieter encoder (joint3's S does not move with the noise). decisions.md
     quotes that S and that bound."""
     arm, scenario = load_robot("planar_3dof"), get_scenario("pick-place")
-    plan = design(arm, scenario, 1e-3, OBSERVED_VELOCITY)
-    reason = certify(plan, only=True).bounds["afsmc"].reason
+    plan, certificate = pick_place_observed
+    reason = certificate.bounds["afsmc"].reason
     assert "too wide" in reason and "faster control rate" in reason and "narrower set" in reason
     assert "observer" not in reason and "quieter" not in reason and "bandwidth" not in reason
     assert "kf_range" in reason
@@ -71,13 +80,15 @@ def test_a_layer_too_wide_on_the_observer_loop_names_only_the_fixes_that_apply()
     assert quieter.surface_scale[2] == pytest.approx(plan.surface_scale[2], rel=1e-9)
 
 
-def test_pick_and_place_on_the_observer_loop_is_refused_and_its_heaviest_plant_leaves_the_tolerance() -> None:
+def test_pick_and_place_on_the_observer_loop_is_refused_and_its_heaviest_plant_leaves_the_tolerance(
+    pick_place_observed: tuple[Design, Certificate],
+) -> None:
     """That row's ok = False is right: on the set's heaviest plant (masses x1.1, the 4.5 kg payload,
     where the falsifier's worst runs are) the run tracks (status ok, within 0.5 rad) but leaves the
     0.01 rad tolerance the certificate promises."""
     arm = load_robot("planar_3dof")
     scenario = get_scenario("pick-place").with_changes(mismatch=ModelMismatch(mass_scale=1.1, payload=4.5))
-    certificate = certify(design(arm, get_scenario("pick-place"), 1e-3, OBSERVED_VELOCITY), only=True)
+    certificate = pick_place_observed[1]
     assert not certificate.ok
     result = run_scenario(scenario, "afsmc", arm, dt=1e-3, control_dt=1e-3, digital_loop=OBSERVED_VELOCITY)
     late = _late(result, 6.0)
