@@ -46,7 +46,7 @@ from pathlib import Path
 from timing import QUICK, median_ratio, settings_from_command_line
 
 import afsmc
-from afsmc.analysis.metrics import at_log_rate, compute_metrics
+from afsmc.analysis.metrics import CUTOFF, _high_fraction, at_log_rate, compute_metrics
 from afsmc.analysis.plotting import plot_overview
 from afsmc.cli import build_parser
 from afsmc.cli import main as afsmc_main
@@ -70,6 +70,9 @@ PATHS = ("API", "API + metrics", "CLI, this process", "CLI", "API, new process")
 #: with the figure, a fixed cost, after them): what each simulated second costs in each shows where
 #: the command's time goes beyond the library call's (``run``).
 PIECES = ("certificate", "run", "metrics and thinning", "save")
+#: The part of "metrics and thinning" timed again on its own (:func:`piece_times`): the spectra of
+#: the high-frequency fractions, whose FFTs of every full-rate sample are most of it.
+SPECTRA = "of it, spectra"
 #: The verdicts' pairs, each measured under the same conditions: the command's main() beside the
 #: library call in this warm process, and the command beside the library call each in a new process.
 #: (The command in a new process against the library in this one would add the start of a process,
@@ -133,7 +136,8 @@ def runner(path: str, robot: str, out: Path) -> Callable[[float], float]:
 
 def piece_times(robot: str, duration: float, out: Path) -> dict[str, float]:
     """CPU time [s] of each piece of ``afsmc run`` (:data:`PIECES` and ``figure``, in the command's
-    order) for one run of ``duration`` [s] with the command's defaults, in this process."""
+    order) for one run of ``duration`` [s] with the command's defaults, in this process, then of
+    the full-rate spectra again on their own (:data:`SPECTRA`)."""
     args = build_parser().parse_args(["run", "--robot", robot, "--duration", repr(duration)])
     request = request_from_arguments(args)
     log_rate = _log_rate(args.log_rate)
@@ -146,38 +150,43 @@ def piece_times(robot: str, duration: float, out: Path) -> dict[str, float]:
 
     _certificate(request, request.controller)
     lap("certificate")
-    result = request.run(None)
+    full = request.run(None)
     lap("run")
-    compute_metrics(result := at_log_rate(result, log_rate))
+    compute_metrics(result := at_log_rate(full, log_rate))
     lap("metrics and thinning")
     result.save(out / "pieces.npz")
     lap("save")
     write_figure(out / "pieces.png", plot_overview(result), close=True)
     lap("figure")
+    _high_fraction([full.tau, full.u_r], full, CUTOFF)  # what compute_metrics asks of the spectra
+    lap(SPECTRA)
     return times
 
 
 def print_pieces(short: float, long: float, rounds: int, out: Path) -> None:
     """The marginal cost of each piece of ``afsmc run`` per simulated second, the ratio to the library
-    call that they leave (``run`` over their sum), and the figure's time, which is almost all fixed."""
+    call that they leave (``run`` over their sum), the figure's time, which is almost all fixed, and
+    the spectra's part of the metrics."""
     print(
         f"\nWhere `afsmc run` spends each simulated second (this process, CPU ms, median of {rounds} rounds)"
     )
     print(
         f"   {'robot':<12} " + " ".join(f"{p:>{max(len(p), 7)}}" for p in PIECES) + "  run / all  figure [s]"
+        f"  {SPECTRA}"
     )
     for robot in ROBOTS:
-        costs: dict[str, list[float]] = {piece: [] for piece in (*PIECES, "figure")}
+        costs: dict[str, list[float]] = {piece: [] for piece in (*PIECES, SPECTRA, "figure")}
         piece_times(robot, short, out)  # warm-up
         for _ in range(rounds):
             first, second = piece_times(robot, short, out), piece_times(robot, long, out)
-            for piece in PIECES:
+            for piece in (*PIECES, SPECTRA):
                 costs[piece].append(1e3 * (second[piece] - first[piece]) / (long - short))
             costs["figure"].append(second["figure"])
         median = {piece: statistics.median(values) for piece, values in costs.items()}
         share = median["run"] / sum(median[p] for p in PIECES)
         cells = " ".join(f"{median[p]:>{max(len(p), 7)}.2f}" for p in PIECES)
-        print(f"   {robot:<12} {cells}  {share:>9.2f}  {median['figure']:>10.2f}")
+        spectra = f"{median[SPECTRA]:>{len(SPECTRA)}.2f}"
+        print(f"   {robot:<12} {cells}  {share:>9.2f}  {median['figure']:>10.2f}  {spectra}")
 
 
 def verdict(low: float, high: float, target: float) -> str:
