@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from docs_pages import cardinal
 from docs_pages import page as _page
 
 from afsmc.cli import main
@@ -331,9 +332,10 @@ def test_viewer_md_design_rules_are_the_viewers_constants() -> None:
 
 
 def test_verification_md_defaults_are_the_sets_and_the_searchs() -> None:
-    """verification.md's default uncertainty set (payload share, masses) and the falsifier's share of
-    random points are the code's."""
+    """verification.md's default uncertainty set (payload share, masses), the falsifier's share of
+    model cases and random points and its model cases per joint (also cli.md's) are the code's."""
     from afsmc.model.uncertainty_set import UncertaintySet
+    from afsmc.verification.falsifier import MODEL_CASES
     from afsmc.verification.trials import RANDOM_SHARE
 
     default = UncertaintySet()
@@ -344,7 +346,9 @@ def test_verification_md_defaults_are_the_sets_and_the_searchs() -> None:
         f"{x:.0%}".replace("%", " %") for x in (default.payload_share[1], high - 1, RANDOM_SHARE)
     )
     assert f"a payload up to {share} of the arm's moving mass, link masses within ±{spread}" in page
-    assert f"then {random} on random points" in page
+    assert f"then {random} on the bound's own worst cases and random points" in page
+    assert f"for each joint, the {cardinal(MODEL_CASES)} plants, disturbance scales and shifts" in page
+    assert f"the bound's own worst cases ({cardinal(MODEL_CASES)} per joint" in _page("cli.md")
 
 
 def test_cli_md_matrix_times_are_the_matrixs() -> None:
