@@ -55,6 +55,18 @@ def _setup(base: str, duration: float) -> tuple[FalsifySetup, ErrorBound]:
     return setup, bound
 
 
+def _afsmc_layer(
+    base: str, duration: float
+) -> tuple[FalsifySetup, ErrorBound, SetDynamics, np.ndarray, np.ndarray]:
+    """:func:`_setup`, the set's dynamics of its design, and the middle and half the range of S/K
+    that AFSMC's bound takes."""
+    setup, bound = _setup(base, duration)
+    dyn = SetDynamics(nominal_design(setup))
+    low, high = bound.gain_range or (dyn.plan.k_f, dyn.plan.k_f)
+    middle, spread = tracking_bounds.layer_ratios(dyn.plan.surface_scale, low, high)
+    return setup, bound, dyn, middle, spread
+
+
 def test_the_disturbance_through_g_stays_within_its_swing_at_every_shift_and_below_its_peak() -> None:
     """∫|g||τ_d(t − φ − τ)|dτ over the late samples, for shifts across the set, never exceeds the
     disturbance swing, which is below the old peak · ‖g‖₁."""
@@ -236,12 +248,9 @@ def test_the_terms_taken_together_bound_a_plant_at_every_late_sample_and_their_p
     sum at each sample, the disturbance at one shift in the layer and the gain terms, is a bound, the
     timing term's premise, and the same sums reversed in time are not); the transient peaks at the settling
     time and the motion later, so the timing term takes a credit on every joint."""
-    setup, bound = _setup("pick-place", 3.0)
-    plan = nominal_design(setup)
-    dyn = SetDynamics(plan)
+    setup, bound, dyn, middle, spread = _afsmc_layer("pick-place", 3.0)
+    plan, layer = dyn.plan, dyn.plan.surface_scale
     low, high = bound.gain_range or (plan.k_f, plan.k_f)
-    layer = plan.surface_scale
-    middle, spread = 0.5 * layer * (1.0 / low + 1.0 / high), 0.5 * layer * (1.0 / low - 1.0 / high)
     transient = tracking_bounds.start_errors(dyn, layer, low, high)[0]
     model = dyn.layer
     apart = (
@@ -273,14 +282,10 @@ def test_the_terms_at_one_shift_are_the_largest_over_the_shifts_of_the_disturban
     """Pick-and-place from home, 3 s: at each late sample, the layer and gain terms with the
     disturbance at one shift (one_shift's sliding maximum over shape times) are at least those
     with the disturbance shifted and filtered afresh at every shift of the grid, by no more than
-    what the sines owe to the start and half a step of |ḋ|, and below the terms with the
+    twice what the sines owe to the start (once in the sliding maximum, once added) and half a
+    step of |ḋ|, and below the terms with the
     disturbance apart (what the coupling buys)."""
-    setup, bound = _setup("pick-place", 3.0)
-    plan = nominal_design(setup)
-    dyn = SetDynamics(plan)
-    low, high = bound.gain_range or (plan.k_f, plan.k_f)
-    layer = plan.surface_scale
-    middle, spread = 0.5 * layer * (1.0 / low + 1.0 / high), 0.5 * layer * (1.0 / low - 1.0 / high)
+    _, _, dyn, middle, spread = _afsmc_layer("pick-place", 3.0)
     model = dyn.layer
     signed = model.signed_motion_errors(middle)
     swings = spread * dyn.swings
@@ -322,14 +327,11 @@ def test_the_model_worst_cases_are_plants_of_the_set_where_the_bounds_terms_are_
     shift it names give that value when the disturbance is filtered afresh there (so it is where
     the terms peak, not only when); the cases of a joint are a half period of the fastest sine
     apart; and the search runs them after the corners."""
-    setup, bound = _setup("pick-place", 3.0)
-    plan = nominal_design(setup)
-    dyn = SetDynamics(plan)
+    setup, bound, dyn, middle, spread = _afsmc_layer("pick-place", 3.0)
+    plan, layer = dyn.plan, dyn.plan.surface_scale
     cases = model_worst_cases(plan, "afsmc", bound, 3)
     assert [c.joint for c in cases] == [0, 0, 0, 1, 1, 1, 2, 2, 2]
     low, high = bound.gain_range or (plan.k_f, plan.k_f)
-    layer = plan.surface_scale
-    middle, spread = 0.5 * layer * (1.0 / low + 1.0 / high), 0.5 * layer * (1.0 / low - 1.0 / high)
     model = dyn.layer
     constant = sum(bound.terms[k] for k in ("lag", "grid", "model")) + bound.noise
     transient = tracking_bounds.start_errors(dyn, layer, low, high)[0]

@@ -338,6 +338,12 @@ def _timing(
     return np.asarray(np.minimum(together - apart, 0.0), dtype=float)
 
 
+def layer_ratios(layer: Vector, low: Vector, high: Vector) -> tuple[Vector, Vector]:
+    """The middle and half the range of S/K for a gain in [``low``, ``high``] and a layer S
+    [rad per N·m]."""
+    return 0.5 * layer * (1.0 / low + 1.0 / high), 0.5 * layer * (1.0 / low - 1.0 / high)
+
+
 def layer_bound(
     dyn: SetDynamics, name: str, layer: Vector, low: Vector, high: Vector, slope: float, adaptive: bool
 ) -> tuple[ErrorBound, Vector]:
@@ -351,14 +357,13 @@ def layer_bound(
         joint, delta = plan.robot.joint_names[j], plan.uncertainty.total[j]
         reason = f"sliding fails on joint {joint}: gain {low[j]:.4g} N·m ≤ Δ̄ {delta:.4g} N·m"
         return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
-    middle = 0.5 * layer * (1.0 / low + 1.0 / high)
+    middle, spread = layer_ratios(layer, low, high)
     transient, reason = start_errors(dyn, layer, low, high)
     if reason:
         return replace(failed, reason=reason), np.full(plan.robot.nv, np.inf)
     worst, looped, unstable = _layer_error(dyn, middle, high)
     if unstable:
         return replace(failed, reason=unstable), np.full(plan.robot.nv, np.inf)
-    spread = 0.5 * layer * (1.0 / low - 1.0 / high)  # half the range of S/K
     # a fixed gain does not swing: its swings are zeros, not |g| convolutions times 0
     swings = spread * dyn.swings if adaptive else np.zeros((1, *transient.shape))
     others = {

@@ -21,7 +21,7 @@ from afsmc.design.error_bounds import ErrorBound, SetDynamics
 from afsmc.design.layer_model import torque_corners
 from afsmc.design.one_shift import at_each_sample, worst_at
 from afsmc.design.sizing import Design
-from afsmc.design.tracking_bounds import start_errors
+from afsmc.design.tracking_bounds import layer_ratios, start_errors
 from afsmc.model.uncertainty import SHAPE_SINES
 from afsmc.model.uncertainty_set import PlantCase
 
@@ -56,7 +56,7 @@ def model_worst_cases(plan: Design, controller: str, bound: ErrorBound, count: i
     dyn = SetDynamics(plan)
     layer = plan.boundary_layer if controller == "smc-bl" else plan.surface_scale
     low, high = bound.gain_range
-    middle, spread = 0.5 * layer * (1.0 / low + 1.0 / high), 0.5 * layer * (1.0 / low - 1.0 / high)
+    middle, spread = layer_ratios(layer, low, high)
     model = dyn.layer
     swings = spread * dyn.swings if controller == "afsmc" else np.zeros((1, *model.sampling_errors.shape))
     apart = (
