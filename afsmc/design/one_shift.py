@@ -49,12 +49,14 @@ def at_each_sample(
     upper, lower = np.max(motion + swings, axis=0), np.max(swings - motion, axis=0)
     steady, moving, owed = layer.disturbance_by_shape_time(middle)
     swing = spread * dyn.disturbance_swing_at(layer.shape_times)
-    width = layer.shifts.size
+    n = apart.shape[1]  # the largest over the shifts, rising and falling (c ≥ 0 scales them both)
+    windows = sliding_extremes(np.hstack([moving + swing, swing - moving]), layer.shifts.size)[1]
+    rising, falling = windows[:, :n], windows[:, n:]
     largest = np.full(apart.shape, -np.inf)
     for scale in (low / high, 1.0):
-        rising = sliding_extremes(scale * (moving + swing), width)[1]
-        falling = sliding_extremes(scale * (swing - moving), width)[1]
-        at_scale = np.maximum(upper + scale * steady + rising, lower - scale * steady + falling)
+        at_scale = np.maximum(
+            upper + scale * steady + scale * rising, lower - scale * steady + scale * falling
+        )
         largest = np.maximum(largest, at_scale + scale * owed)
     slack = 0.5 * layer.step * layer.worst_disturbance_error(middle, 1)
     return np.asarray(np.minimum(largest + slack, apart), dtype=float)
