@@ -11,13 +11,14 @@ import numpy as np
 import pytest
 
 from afsmc import design, get_scenario
-from afsmc.design import one_shift, tracking_bounds
+from afsmc.design import tracking_bounds
 from afsmc.design.bounds import impulse_response, surface_to_error_gain
 from afsmc.design.certificate import certify
 from afsmc.design.error_bounds import ErrorBound, SetDynamics
 from afsmc.design.grid_filters import CausalFilter
 from afsmc.design.layer_model import LayerModel, torque_corners
 from afsmc.design.loop_model import LoopModel
+from afsmc.design.one_shift import OneShift
 from afsmc.design.state_slopes import state_slopes
 from afsmc.design.tracking_bounds import fixed_point
 from afsmc.design.worst_cases import model_worst_cases
@@ -253,12 +254,7 @@ def test_the_terms_taken_together_bound_a_plant_at_every_late_sample_and_their_p
     low, high = bound.gain_range or (plan.k_f, plan.k_f)
     transient = tracking_bounds.start_errors(dyn, layer, low, high)[0]
     model = dyn.layer
-    apart = (
-        np.max(model.motion_errors(middle) + spread * dyn.swings, axis=0)
-        + model.disturbance_errors(middle)
-        + spread * dyn.disturbance_swing
-    )
-    terms = one_shift.at_each_sample(dyn, middle, spread, spread * dyn.swings, apart)
+    terms = OneShift(dyn, middle, spread, spread * dyn.swings).terms()
     per_sample = terms + model.sampling_errors + transient
     constant = bound.total - np.max(per_sample, axis=0)  # lag, grid, model, noise
     assert np.all(bound.terms["timing"] < 0.0)
@@ -294,7 +290,7 @@ def test_the_terms_at_one_shift_are_the_largest_over_the_shifts_of_the_disturban
         + model.disturbance_errors(middle)
         + spread * dyn.disturbance_swing
     )
-    terms = one_shift.at_each_sample(dyn, middle, spread, swings, apart)
+    terms = OneShift(dyn, middle, spread, swings).terms()
     upper, lower = np.max(signed + swings, axis=0), np.max(swings - signed, axis=0)
     fresh = np.full(terms.shape, -np.inf)
     for shift in model.shifts:

@@ -368,7 +368,7 @@ class LayerModel:
 
     def _disturbance_errors(self, ratio: Vector, order: int) -> np.ndarray:
         """:meth:`disturbance_errors`, computed."""
-        parts, late = self._disturbance_parts, self.late
+        late = self.late
         shapes = self._disturbance_shapes(ratio, order)
         swing = np.zeros((int(np.count_nonzero(late)), self.plan.robot.nv))
         for i, (amplitude, _, _) in enumerate(SHAPE_SINES):
@@ -376,8 +376,7 @@ class LayerModel:
         steady = shapes["steady"][late]
         if order >= 2:
             return np.asarray(np.abs(steady) + swing, dtype=float)
-        step = self._derived("steps", ratio, order, lambda: {"step": self._part(parts["step"], ratio)})
-        low, high = self._step_extremes(step["step"])
+        low, high = self._step_extremes(self._step_response(ratio, order))
         return np.asarray(np.maximum(np.abs(steady + high), np.abs(steady + low)) + swing, dtype=float)
 
     def _disturbance_shapes(self, ratio: Vector, order: int) -> dict[str, np.ndarray]:
@@ -394,13 +393,13 @@ class LayerModel:
 
         return self._derived("disturbance", ratio, order, responses)
 
-    @property
+    @cached_property
     def shifts(self) -> Vector:
         """The set's disturbance shifts on the grid's step, from its smallest [s]."""
         low, high = self.plan.uncertainty_set.disturbance_shift
         return np.asarray(low + self.step * np.arange(round((high - low) / self.step) + 1), dtype=float)
 
-    @property
+    @cached_property
     def shape_times(self) -> Vector:
         """The shape times t − φ the late samples see with the set's :attr:`shifts`, from the
         earliest on the grid's step: late sample i with shift p sees entry i + W − p, W the
@@ -431,14 +430,19 @@ class LayerModel:
             owed += amplitude * np.hypot(
                 sine[late] - size * np.sin(angle), cosine[late] - size * np.cos(angle)
             )
-        step = self._derived(
-            "steps", ratio, 0, lambda: {"step": self._part(self._disturbance_parts["step"], ratio)}
-        )
-        train = self._step_train(step["step"])
+        train = self._step_train(self._step_response(ratio, 0))
         first = round((SHAPE_STEPS[0][1] + self.shifts[0]) / h)  # the first step's age at entry k
         ages = self.settled - (self.shifts.size - 1) - first + np.arange(shape_times.size)
         moving += np.where(ages[:, None] >= 0, train[np.clip(ages, 0, None)], 0.0)
         return np.asarray(shapes["steady"][late]), moving, owed
+
+    def _step_response(self, ratio: Vector, order: int) -> np.ndarray:
+        """The error of a unit step of the disturbance at the set's largest scale from sample 0 (or its
+        ``order``-th derivative) [sample, joint]."""
+        parts = self._disturbance_parts
+        return self._derived("steps", ratio, order, lambda: {"step": self._part(parts["step"], ratio)})[
+            "step"
+        ]
 
     def _step_train(self, response: np.ndarray) -> np.ndarray:
         """What all of the shape's steps add, by the age of the first one [sample, ...]."""

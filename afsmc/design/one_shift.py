@@ -27,64 +27,75 @@ from afsmc.design.error_bounds import SetDynamics
 from afsmc.design.grid_filters import sliding_extremes
 
 
-def at_each_sample(
-    dyn: SetDynamics, middle: Vector, spread: Vector, swings: np.ndarray, apart: np.ndarray
-) -> np.ndarray:
+class OneShift:
     """The layer and gain terms at each late sample with the disturbance at one shift (module
-    docstring), at most ``apart`` (the same with the disturbance at its worst shift)
-    [late sample, joint] [rad].
+    docstring), and where they are largest.
 
     Args:
         dyn: The set's dynamics.
         middle: The layer S/K the error is taken at [rad per N·m].
         spread: σ, half the range of S/K (0 for a fixed gain).
         swings: σΓ at each corner and late sample [corner, late sample, joint] [rad].
-        apart: The layer and gain terms with the disturbance apart [late sample, joint] [rad].
+
+    Attributes:
+        apart: The same terms with the disturbance at its worst shift and the gain's part of it
+            at its largest, which bound them too [late sample, joint] [rad].
     """
-    layer = dyn.layer
-    low, high = dyn.plan.uncertainty_set.disturbance_scale
-    if high <= 0.0:  # no disturbance: nothing to take together
-        return apart
-    motion = layer.signed_motion_errors(middle)
-    upper, lower = np.max(motion + swings, axis=0), np.max(swings - motion, axis=0)
-    steady, moving, owed = layer.disturbance_by_shape_time(middle)
-    swing = spread * dyn.disturbance_swing_at(layer.shape_times)
-    n = apart.shape[1]  # the largest over the shifts, rising and falling (c ≥ 0 scales them both)
-    windows = sliding_extremes(np.hstack([moving + swing, swing - moving]), layer.shifts.size)[1]
-    rising, falling = windows[:, :n], windows[:, n:]
-    largest = np.full(apart.shape, -np.inf)
-    for scale in (low / high, 1.0):
-        at_scale = np.maximum(
-            upper + scale * steady + scale * rising, lower - scale * steady + scale * falling
+
+    def __init__(self, dyn: SetDynamics, middle: Vector, spread: Vector, swings: np.ndarray) -> None:
+        layer = self.layer = dyn.layer
+        self.apart = (
+            np.max(layer.motion_errors(middle) + swings, axis=0)
+            + layer.disturbance_errors(middle)
+            + spread * dyn.disturbance_swing
         )
-        largest = np.maximum(largest, at_scale + scale * owed)
-    slack = 0.5 * layer.step * layer.worst_disturbance_error(middle, 1)
-    return np.asarray(np.minimum(largest + slack, apart), dtype=float)
+        low, high = dyn.plan.uncertainty_set.disturbance_scale
+        #: The disturbance's scales, on its largest (none without a disturbance).
+        self.scales = (low / high, 1.0) if high > 0.0 else ()
+        self.high = high
+        motion = layer.signed_motion_errors(middle)
+        #: e_m + σΓ and σΓ − e_m at each corner [corner, late sample, joint] [rad].
+        self.corners = (motion + swings, swings - motion)
+        self.upper, self.lower = np.max(self.corners[0], axis=0), np.max(self.corners[1], axis=0)
+        if self.scales:
+            self.steady, self.moving, self.owed = layer.disturbance_by_shape_time(middle)
+            self.swing = spread * dyn.disturbance_swing_at(layer.shape_times)
+            self.slack = 0.5 * layer.step * layer.worst_disturbance_error(middle, 1)
 
+    def terms(self) -> np.ndarray:
+        """The terms at each late sample, at most :attr:`apart` [late sample, joint] [rad]."""
+        if not self.scales:  # no disturbance: nothing to take together
+            return self.apart
+        n = self.apart.shape[1]  # the largest over the shifts, rising and falling (c ≥ 0 scales them both)
+        windows = sliding_extremes(
+            np.hstack([self.moving + self.swing, self.swing - self.moving]), self.layer.shifts.size
+        )[1]
+        rising, falling = windows[:, :n], windows[:, n:]
+        largest = np.full(self.apart.shape, -np.inf)
+        for scale in self.scales:
+            at_scale = np.maximum(
+                self.upper + scale * self.steady + scale * rising,
+                self.lower - scale * self.steady + scale * falling,
+            )
+            largest = np.maximum(largest, at_scale + scale * self.owed)
+        return np.asarray(np.minimum(largest + self.slack, self.apart), dtype=float)
 
-def worst_at(
-    dyn: SetDynamics, middle: Vector, spread: Vector, swings: np.ndarray, sample: int, joint: int
-) -> tuple[int, float, float]:
-    """Where :func:`at_each_sample` is largest at one late sample of one joint: the corner of
-    :func:`~afsmc.design.layer_model.torque_corners` (its index), the disturbance's scale and its
-    shift [-, -, s]."""
-    layer, j = dyn.layer, joint
-    low, high = dyn.plan.uncertainty_set.disturbance_scale
-    motion = layer.signed_motion_errors(middle)[:, sample, j]
-    corners = swings[:, sample, j] + motion, swings[:, sample, j] - motion
-    if high <= 0.0:
-        side = int(np.max(corners[1]) > np.max(corners[0]))
-        return int(np.argmax(corners[side])), 0.0, float(layer.shifts[0])
-    steady, moving, _ = layer.disturbance_by_shape_time(middle)
-    width = layer.shifts.size
-    entries = sample + width - 1 - np.arange(width)  # shift p reads entry i + W − p
-    swing = spread[j] * dyn.disturbance_swing_at(layer.shape_times[entries])[:, j]
-    disturbance = steady[sample, j] + moving[entries, j]
-    best = (-np.inf, 0, 0.0, 0)
-    for scale in (low / high, 1.0):
-        for side, sign in enumerate((1.0, -1.0)):
-            values = np.max(corners[side]) + sign * scale * disturbance + scale * swing
-            p = int(np.argmax(values))
-            if values[p] > best[0]:
-                best = (float(values[p]), int(np.argmax(corners[side])), scale * high, p)
-    return best[1], best[2], float(layer.shifts[best[3]])
+    def worst_at(self, sample: int, joint: int) -> tuple[int, float, float]:
+        """Where :meth:`terms` is largest at one late sample of one joint: the corner of
+        :func:`~afsmc.design.layer_model.torque_corners` (its index), the disturbance's scale and its
+        shift [-, -, s]."""
+        shifts, j = self.layer.shifts, joint
+        corners = [side[:, sample, j] for side in self.corners]
+        if not self.scales:
+            side = int(np.max(corners[1]) > np.max(corners[0]))
+            return int(np.argmax(corners[side])), 0.0, float(shifts[0])
+        entries = sample + shifts.size - 1 - np.arange(shifts.size)  # shift p reads entry i + W − p
+        disturbance = self.steady[sample, j] + self.moving[entries, j]
+        best = (-np.inf, 0, 0.0, 0)
+        for scale in self.scales:
+            for side, sign in enumerate((1.0, -1.0)):
+                values = np.max(corners[side]) + sign * scale * disturbance + scale * self.swing[entries, j]
+                p = int(np.argmax(values))
+                if values[p] > best[0]:
+                    best = (float(values[p]), int(np.argmax(corners[side])), scale * self.high, p)
+        return best[1], best[2], float(shifts[best[3]])

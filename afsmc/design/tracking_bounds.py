@@ -19,7 +19,6 @@ from dataclasses import replace
 import numpy as np
 
 from afsmc.core.types import Vector
-from afsmc.design import one_shift
 from afsmc.design.bounds import surface_to_error_gain
 from afsmc.design.ctc_bound import computed_torque_bound
 from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
@@ -27,6 +26,7 @@ from afsmc.design.grid_filters import joint_max, read_only
 from afsmc.design.layer_model import SETTLE_FRACTION
 from afsmc.design.loop_model import LoopModel, loop_radius
 from afsmc.design.normalization import surface_limits
+from afsmc.design.one_shift import OneShift
 from afsmc.design.sizing import Design
 from afsmc.design.super_twisting import super_twisting_gains
 
@@ -316,7 +316,7 @@ def _timing(
     Each term is a bound at every late sample, so their sum there is one too. At each corner of
     :func:`~afsmc.design.layer_model.torque_corners` the layer's motion part and the gain's are
     convex in the set's factors (|·| of multilinear ones), so their sum is largest at a corner;
-    the disturbance enters both at one shift (:mod:`afsmc.design.one_shift`), and the sampling
+    the disturbance enters both at one shift (:class:`~afsmc.design.one_shift.OneShift`), and the sampling
     lag and the transient are added at each sample. With the sampled loop's model (``looped``)
     the layer is its own largest (on the loop's samples) and only the gain's motion part, the
     sampling and the transient are taken together. ``swings``: the gain's motion part at each
@@ -329,13 +329,18 @@ def _timing(
         apart = sum(joint_max(x) for x in (swings, sampling, transient))
         return np.asarray(np.minimum(together - apart, 0.0), dtype=float)
     motion, disturbance = layer.motion_errors(middle), layer.disturbance_errors(middle)
+    together = joint_max(OneShift(dyn, middle, spread, swings).terms() + sampling + transient)
     gained = spread * dyn.disturbance_swing  # the gain's disturbance part, at its worst shift
-    apart_at = np.max(motion + swings, axis=0) + disturbance + gained
-    together = joint_max(
-        one_shift.at_each_sample(dyn, middle, spread, swings, apart_at) + sampling + transient
-    )
     apart = sum(joint_max(x) for x in (motion, swings, disturbance, sampling, transient)) + gained
     return np.asarray(np.minimum(together - apart, 0.0), dtype=float)
+
+
+def gain_swings(dyn: SetDynamics, spread: Vector, adaptive: bool) -> np.ndarray:
+    """σΓ, the gain term's motion part at each corner and late sample [corner, late sample, joint]
+    [rad]: a fixed gain does not swing (zeros, not |g| convolutions times 0)."""
+    if adaptive:
+        return np.asarray(spread * dyn.swings, dtype=float)
+    return np.zeros((1, *dyn.layer.sampling_errors.shape))
 
 
 def layer_ratios(layer: Vector, low: Vector, high: Vector) -> tuple[Vector, Vector]:
@@ -364,8 +369,7 @@ def layer_bound(
     worst, looped, unstable = _layer_error(dyn, middle, high)
     if unstable:
         return replace(failed, reason=unstable), np.full(plan.robot.nv, np.inf)
-    # a fixed gain does not swing: its swings are zeros, not |g| convolutions times 0
-    swings = spread * dyn.swings if adaptive else np.zeros((1, *transient.shape))
+    swings = gain_swings(dyn, spread, adaptive)
     others = {
         "gain": spread * dyn.gain_swing if adaptive else 0.0 * low,
         "sampling": dyn.layer.worst_sampling_error(),

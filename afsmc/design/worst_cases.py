@@ -2,7 +2,7 @@
 disturbance's scale and shift, and when.
 
 The bound of a smooth law is the largest over the late samples of its terms at each
-(:mod:`afsmc.design.one_shift`); the plant and disturbance that make those terms largest are
+(:class:`~afsmc.design.one_shift.OneShift`); the plant and disturbance that make those terms largest are
 where the bound is nearest to being met, so :func:`model_worst_cases` hands them to the
 falsifier to run first (the model is linear and quasi-static: the simulated worst lies near, not
 necessarily at, its own). Several per joint, at shifts at least half the fastest disturbance
@@ -19,9 +19,9 @@ import numpy as np
 
 from afsmc.design.error_bounds import ErrorBound, SetDynamics
 from afsmc.design.layer_model import torque_corners
-from afsmc.design.one_shift import at_each_sample, worst_at
+from afsmc.design.one_shift import OneShift
 from afsmc.design.sizing import Design
-from afsmc.design.tracking_bounds import layer_ratios, start_errors
+from afsmc.design.tracking_bounds import gain_swings, layer_ratios, start_errors
 from afsmc.model.uncertainty import SHAPE_SINES
 from afsmc.model.uncertainty_set import PlantCase
 
@@ -58,21 +58,15 @@ def model_worst_cases(plan: Design, controller: str, bound: ErrorBound, count: i
     low, high = bound.gain_range
     middle, spread = layer_ratios(layer, low, high)
     model = dyn.layer
-    swings = spread * dyn.swings if controller == "afsmc" else np.zeros((1, *model.sampling_errors.shape))
-    apart = (
-        np.max(model.motion_errors(middle) + swings, axis=0)
-        + model.disturbance_errors(middle)
-        + spread * dyn.disturbance_swing
-    )
-    totals = at_each_sample(dyn, middle, spread, swings, apart)
-    totals = totals + model.sampling_errors + start_errors(dyn, layer, low, high)[0]
+    shifted = OneShift(dyn, middle, spread, gain_swings(dyn, spread, controller == "afsmc"))
+    totals = shifted.terms() + model.sampling_errors + start_errors(dyn, layer, low, high)[0]
     gap = math.pi / max(frequency for _, frequency, _ in SHAPE_SINES)
     corners, times = torque_corners(plan.uncertainty_set), model.times[model.late]
     found: list[ModelWorst] = []
     for j in range(plan.robot.nv):
         mine: list[ModelWorst] = []
         for sample in np.argsort(-totals[:, j], kind="stable"):
-            corner, scale, shift = worst_at(dyn, middle, spread, swings, int(sample), j)
+            corner, scale, shift = shifted.worst_at(int(sample), j)
             if all(abs(shift - other.shift) >= gap for other in mine):
                 plant = replace(corners[corner], disturbance_scale=scale)
                 mine.append(ModelWorst(j, float(times[sample]), plant, shift, float(totals[sample, j])))

@@ -117,8 +117,7 @@ def corner_trials(stated: StatedSet, seed: int, budget: int) -> list[Trial]:
     times = {name: stratified(rng, box[name], len(cases)) for name in ("disturbance_shift", "actuator_lag")}
     out: list[Trial] = []
     for i, case in enumerate(cases):
-        values = {name: getattr(case, name) for name in ("mass_scale", "inertia_scale", "payload")}
-        values |= {"friction_scale": case.friction_scale, "disturbance_scale": case.disturbance_scale}
+        values = {name: getattr(case, name) for name in PLANT_ENTRIES}
         values |= {name: float(drawn[i]) for name, drawn in times.items()}
         values["noise_share"] = 1.0
         delay = int(rng.integers(stated.delay[0], stated.delay[1] + 1))
