@@ -184,13 +184,14 @@ def test_decisions_md_certificate_and_outcome_settings() -> None:
 
 
 def test_decisions_md_starts_spectrum_and_limits() -> None:
-    """The paper scenarios' starts on the planar arm, the spectrum's example length and its direct
-    path's size, the log rate against the physics rate, and the arm's stated limits are what the
-    trajectories, the metrics, the CLI and the URDF give."""
+    """The paper scenarios' starts on the planar arm, the spectrum's example length and its taper,
+    the log rate against the physics rate, and the arm's stated limits are what the trajectories,
+    the metrics, the CLI and the URDF give."""
     import inspect
 
     from afsmc import run_scenario
-    from afsmc.analysis.spectrum import _DIRECT_BELOW
+    from afsmc.analysis.metrics import CUTOFF
+    from afsmc.analysis.spectrum import TAPER_CYCLES
     from afsmc.design.paper import get_scenario
     from afsmc.model.trajectories import sample
 
@@ -204,7 +205,8 @@ def test_decisions_md_starts_spectrum_and_limits() -> None:
     step = inspect.signature(run_scenario).parameters["dt"].default
     samples = round(32 / step) + 1
     assert samples == 3 * 11 * 9697 and f"({samples:,} = 3 · 11 · 9697 for 32 s at".replace(",", " ") in text
-    assert f"at least $2^{{{round(math.log2(_DIRECT_BELOW))}}}$ samples" in text
+    ramp = f"$n_c$ = `TAPER_CYCLES` = {TAPER_CYCLES} periods of the cutoff $f_c$, {TAPER_CYCLES / CUTOFF:g} s"
+    assert ramp in text and f"`cutoff` = {CUTOFF:g} Hz" in text
     log_rate = float(str(option_default("run", "--log-rate")))
     assert f"`.npz` at {log_rate / 1e3:g} kHz (`--log-rate`)" in text and log_rate * step == pytest.approx(
         0.1

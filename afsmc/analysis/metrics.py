@@ -78,21 +78,12 @@ def _variation(rows: Vector, duration: float) -> Vector:
 
 
 def _high_fraction(signals: list[Vector], result: SimulationResult, cutoff: float) -> Vector:
-    """Share of the power (mean removed) above ``cutoff`` [Hz] of each column of ``signals`` [step, column].
-
-    0 below four samples. The signals are ones of ``result`` that the controller holds between
-    its updates (τ, u_r): when they are held, the spectrum comes from the held values
-    (:func:`high_power_share`), which reads their columns a few at a time.
-    """
+    """Share of the power above ``cutoff`` [Hz] of each column of ``signals`` [step, column] of
+    ``result``, tapered (:func:`afsmc.analysis.spectrum.high_power_share`); 0 below four samples."""
     t = result.t
     if t.size < 4:
         return np.zeros(sum(s.shape[1] for s in signals))
-    dt, period = result.info.get("dt"), result.info.get("control_dt")
-    numbers = all(isinstance(x, int | float) and x > 0 for x in (dt, period))
-    hold = max(1, round(period / dt)) if numbers else 1  # type: ignore[operator]
-    bins = np.fft.rfftfreq(t.size, float(t[1] - t[0]))
-    rows = [np.asarray(s, dtype=float).T for s in signals]
-    return high_power_share(rows, int(np.searchsorted(bins, cutoff, side="right")), hold)
+    return high_power_share([np.asarray(s, dtype=float).T for s in signals], float(t[1] - t[0]), cutoff)
 
 
 def _stride(result: SimulationResult, sample_time: float) -> int:
@@ -154,7 +145,7 @@ def total_variation_rate(result: SimulationResult, signal: str = "tau") -> Vecto
 
 
 def high_frequency_fraction(result: SimulationResult, cutoff: float = CUTOFF, signal: str = "tau") -> Vector:
-    """Fraction of the power (mean removed) of τ (or u_r) above ``cutoff`` [Hz], in [0, 1]."""
+    """Fraction of the power of τ (or u_r) above ``cutoff`` [Hz] over the tapered run, in [0, 1]."""
     cutoff = positive_float("cutoff", cutoff)
     name = _SIGNAL_INDEX.get(signal, ("", f"high-frequency fraction of {signal}"))[1]
     kept = _kept(result, name, cutoff=cutoff)

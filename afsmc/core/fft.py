@@ -1,17 +1,6 @@
-"""FFT lengths on which numpy's FFT runs at full speed."""
+"""FFT lengths on which numpy's FFT runs at full speed: products of 2, 3 and 5."""
 
 from __future__ import annotations
-
-#: The primes numpy's FFT takes directly at full speed (pocketfft's radices).
-FAST_PRIMES = (2, 3, 5, 7, 11)
-
-
-def is_fast(n: int) -> bool:
-    """True if ``n`` has no prime factor above 11: numpy's FFT is at full speed on it."""
-    for prime in FAST_PRIMES:
-        while n % prime == 0:
-            n //= prime
-    return n == 1
 
 
 def fast_length(n: int) -> int:
