@@ -218,6 +218,24 @@ def test_decisions_md_starts_spectrum_and_limits() -> None:
     assert high == pytest.approx(np.pi) and f"states ±π rad, {speed:g} rad/s and {effort:g} N·m" in text
 
 
+def test_decisions_md_tapered_shares_are_the_record() -> None:
+    """The tapered high-frequency shares of the paper's AFSMC runs that decisions.md quotes are
+    those of docs/data/results.json, to the three digits quoted."""
+    import json
+
+    text = page("decisions.md")
+    paper = json.loads((DOCS / "data" / "results.json").read_text(encoding="utf-8"))["paper"]
+    tracking, pick = (paper[name]["afsmc"]["high_frequency_fraction"] for name in ("tracking", "pick-place"))
+    quoted = re.search(r"tapered they are (.+?) and (.+?)\. ", text)
+    assert quoted is not None
+    for values, words in zip((tracking, pick), quoted.groups(), strict=True):
+        numbers = [
+            float(m[0]) * 10 ** int(m[1]) if m[1] else float(m[0])
+            for m in re.findall(r"([\d.]+)(?:\\cdot10\^\{(-?\d+)\})?", words)
+        ]
+        np.testing.assert_allclose(numbers, values, rtol=5e-3)
+
+
 def test_decisions_md_envelope_columns_are_the_run_figures() -> None:
     """The "about 500 envelope columns per axes" of `afsmc run`'s figure are COLUMNS_PER_PIXEL times
     its axes' width in pixels (3 and 7 joints alike), and a log at the default rate has more samples

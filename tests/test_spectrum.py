@@ -102,3 +102,18 @@ def _smooth(m: int) -> bool:
         while m % prime == 0:
             m //= prime
     return m == 1
+
+
+def test_a_runs_share_does_not_hang_on_where_the_run_ends() -> None:
+    """AFSMC on the planar arm's tracking, ended at the motion's start posture (12 s) and half a
+    period later (11.5 s, full speed), gives the same shares to 10 %, where the untapered run's
+    differ by over 4 times on every joint (its end-to-start jump; 160 on the first)."""
+    from afsmc import run_scenario
+    from afsmc.model.robot import RobotModel
+
+    robot = RobotModel.planar_arm()
+    ends = [run_scenario("tracking", "afsmc", robot, duration=d, dt=DT).tau.T for d in (11.5, 12.0)]
+    tapered = [high_power_share(rows, DT, CUTOFF) for rows in ends]
+    np.testing.assert_allclose(tapered[0], tapered[1], rtol=0.1)
+    raw = [np.array([raw_share(row) for row in rows]) for rows in ends]
+    assert np.all(raw[0] > 4 * raw[1])
