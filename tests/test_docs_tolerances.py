@@ -230,15 +230,22 @@ QUOTES = [
     ),
     Quote(
         "decisions.md",
-        "`tests/test_spectrum.py` checks it against the direct rfft to {RELATIVE:tex} relative",
+        "over 12 s (ended at the start's posture); tapered, the two agree to {END_AGREEMENT:pct}",
         "test_spectrum",
-        ("test_held_signals_give_the_rfft_share_from_their_held_values",),
+        ("test_a_runs_share_does_not_hang_on_where_the_run_ends",),
     ),
     Quote(
         "decisions.md",
-        "the share agrees with the direct FFT's to {ROUNDING:tex} absolute",
+        "leaks less than {LEAK:tex} of its power above the cutoff (`tests/test_spectrum.py`, where the raw "
+        "run's share of the same motion is above {RAW_LEAK:tex})",
         "test_spectrum",
-        ("test_awkward_lengths_give_the_rfft_share",),
+        ("test_slow_motion_leaks_nothing_above_the_cutoff",),
+    ),
+    Quote(
+        "decisions.md",
+        "twice as many cycles give the 12 s tracking run's shares within {END_AGREEMENT:pct} of ten's",
+        "test_spectrum",
+        ("test_ramps_of_half_and_twice_the_cycles_give_the_same_shares",),
     ),
     Quote(
         "decisions.md",

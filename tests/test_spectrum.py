@@ -9,6 +9,11 @@ from afsmc.analysis.spectrum import TAPER_CYCLES, high_power_share, taper
 from afsmc.core.fft import fast_length
 
 DT, CUTOFF = 1e-4, 50.0
+#: A slow motion's share above the cutoff, tapered (at most) and untapered (at least).
+LEAK, RAW_LEAK = 1e-9, 1e-7
+#: How closely a run's shares agree ended at two points of the motion (relative), and the least
+#: ratio of the untapered shares there.
+END_AGREEMENT, RAW_END_RATIO = 0.1, 4
 
 
 def motion(duration: float) -> np.ndarray:
@@ -28,8 +33,8 @@ def raw_share(row: np.ndarray) -> float:
 def test_slow_motion_leaks_nothing_above_the_cutoff(duration: float) -> None:
     """A motion of a few tenths of a hertz has a share below 1e-9, where the untapered run's is above 1e-7."""
     row = motion(duration)[None, :]
-    assert high_power_share(row, DT, CUTOFF)[0] < 1e-9
-    assert raw_share(row[0]) > 1e-7
+    assert high_power_share(row, DT, CUTOFF)[0] < LEAK
+    assert raw_share(row[0]) > RAW_LEAK
 
 
 @pytest.mark.parametrize("duration", [4.0, 12.0, 31.4159])
@@ -114,6 +119,22 @@ def test_a_runs_share_does_not_hang_on_where_the_run_ends() -> None:
     robot = RobotModel.planar_arm()
     ends = [run_scenario("tracking", "afsmc", robot, duration=d, dt=DT).tau.T for d in (11.5, 12.0)]
     tapered = [high_power_share(rows, DT, CUTOFF) for rows in ends]
-    np.testing.assert_allclose(tapered[0], tapered[1], rtol=0.1)
+    np.testing.assert_allclose(tapered[0], tapered[1], rtol=END_AGREEMENT)
     raw = [np.array([raw_share(row) for row in rows]) for rows in ends]
-    assert np.all(raw[0] > 4 * raw[1])
+    assert np.all(raw[0] > RAW_END_RATIO * raw[1])
+
+
+def test_ramps_of_half_and_twice_the_cycles_give_the_same_shares(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The 12 s planar AFSMC tracking run's shares with ramps of TAPER_CYCLES / 2 and 2 TAPER_CYCLES
+    cutoff periods are within END_AGREEMENT of TAPER_CYCLES': the leakage is gone by then."""
+    from afsmc import run_scenario
+    from afsmc.analysis import spectrum
+    from afsmc.model.robot import RobotModel
+
+    rows = run_scenario("tracking", "afsmc", RobotModel.planar_arm(), duration=12.0, dt=DT).tau.T
+    shares = {}
+    for cycles in (TAPER_CYCLES // 2, TAPER_CYCLES, 2 * TAPER_CYCLES):
+        monkeypatch.setattr(spectrum, "TAPER_CYCLES", cycles)
+        shares[cycles] = high_power_share(rows, DT, CUTOFF)
+    for cycles in (TAPER_CYCLES // 2, 2 * TAPER_CYCLES):
+        np.testing.assert_allclose(shares[cycles], shares[TAPER_CYCLES], rtol=END_AGREEMENT)
