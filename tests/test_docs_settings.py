@@ -17,6 +17,7 @@ def _defaults() -> dict[str, float]:
     """The defaults the pages may state, by the name they give them."""
     from afsmc import run_scenario
     from afsmc.analysis.metrics import compute_metrics
+    from afsmc.analysis.spectrum import TAPER_CYCLES
     from afsmc.design.sizing import RATE_LOOP_GAIN
     from afsmc.design.targets import DesignTargets
     from afsmc.model.fitted_motion import LIMIT_MARGIN
@@ -33,6 +34,7 @@ def _defaults() -> dict[str, float]:
         "LIMIT_MARGIN": LIMIT_MARGIN,
         "sample_time": metrics["sample_time"].default,
         "cutoff": metrics["cutoff"].default,
+        "TAPER_CYCLES": TAPER_CYCLES,
         "dt": inspect.signature(run_scenario).parameters["dt"].default,
         "max_speed": inspect.signature(simulate).parameters["max_speed"].default,
     }
