@@ -214,14 +214,13 @@ class LayerModel:
     # -- filters ---------------------------------------------------------------------
 
     def impulse(self, times: Vector) -> np.ndarray:
-        """g at ``times`` per joint [time, joint]."""
+        """g at ``times`` per joint [time, joint] (computed once for joints of the same gains)."""
         gains = self.plan.gains
-        return np.column_stack(
-            [
-                impulse_response(1, a, b, c, times) / c
-                for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)
-            ]
-        )
+        columns: dict[tuple[float, float, float], Vector] = {}
+        for joint in zip(gains.kp, gains.ki, gains.kd, strict=True):
+            if joint not in columns:
+                columns[joint] = impulse_response(1, *joint, times) / joint[2]
+        return np.column_stack([columns[joint] for joint in zip(gains.kp, gains.ki, gains.kd, strict=True)])
 
     def estimate(self, torque: np.ndarray, start: int = 0) -> np.ndarray:
         """G * s̃: the error the observer's lag on d = −B⁻¹ torque adds (0 without an observer),
