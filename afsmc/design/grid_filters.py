@@ -3,6 +3,8 @@ bound reads, sliding extremes, delays, and the maxima over the late samples per 
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from afsmc.core.fft import fast_length
@@ -20,6 +22,12 @@ class CausalFilter:
     of the circular convolution wraps onto index k − m + P ≥ N, past the signal, for every lag
     m < L once P ≥ N + L − 1 − k). The samples before ``start`` are NaN: not computed, never read.
 
+    Each column is transformed on its own (numpy's FFT gives a column the same digits whatever
+    its neighbours), so a column equal to an earlier one, to the byte (joints of the same gains,
+    the same signal on every joint), is transformed once and copied. The spectra are multiplied
+    as whole arrays, the copied one taking the product: numpy's complex product is not always
+    the same to the last digit on a single column, or with its output elsewhere.
+
     Args:
         kernel: The impulse response per joint [sample, joint].
         step: The grid step [s].
@@ -36,13 +44,25 @@ class CausalFilter:
         size = fast_length(count + length - 1 - start)
         if size not in self._spectra:
             self._spectra[size] = np.fft.rfft(self.kernel, size, axis=0)
-        spectrum = self._spectra[size] * np.fft.rfft(signal[first:], size, axis=0)
-        filtered = self.step * np.fft.irfft(spectrum, size, axis=0)[start - first : count - first]
+        spectrum = self._spectra[size] * _each_column(np.fft.rfft, signal[first:], size)
+        filtered = self.step * _each_column(np.fft.irfft, spectrum, size)[start - first : count - first]
         if not start:
             return np.asarray(filtered, dtype=float)
         out = np.full(signal.shape, np.nan)
         out[start:] = filtered
         return out
+
+
+def _each_column(transform: Callable[..., np.ndarray], values: np.ndarray, size: int) -> np.ndarray:
+    """``transform(values, size, axis=0)``, each distinct column (to the byte) transformed once: a
+    new array, C-ordered, as the whole transform gives it."""
+    seen: dict[bytes, int] = {}
+    first = [seen.setdefault(values[:, j].tobytes(), j) for j in range(values.shape[1])]
+    if len(seen) == len(first):
+        return transform(values, size, axis=0)
+    distinct = list(seen.values())
+    at = {column: i for i, column in enumerate(distinct)}
+    return np.take(transform(values[:, distinct], size, axis=0), [at[j] for j in first], axis=1)
 
 
 def sliding_extremes(signal: np.ndarray, width: int) -> tuple[np.ndarray, np.ndarray]:
