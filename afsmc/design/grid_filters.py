@@ -65,20 +65,27 @@ def _each_column(transform: Callable[..., np.ndarray], values: np.ndarray, size:
     return np.take(transform(values[:, distinct], size, axis=0), [at[j] for j in first], axis=1)
 
 
+def sliding_maxima(signal: np.ndarray, width: int) -> np.ndarray:
+    """max of each window signal[p : p + width] along axis 0, NaN left out (−inf where a window has
+    nothing else) (van Herk–Gil-Werman: the running maxima forwards and backwards in blocks of
+    ``width``, on rows of a transposed copy, where numpy runs along memory)."""
+    count, blocks = signal.shape[0] - width + 1, -(-signal.shape[0] // width)
+    flat = signal.reshape(signal.shape[0], -1)
+    padded = np.full((flat.shape[1], blocks * width), -np.inf)
+    padded[:, : signal.shape[0]] = flat.T
+    forward = np.fmax.accumulate(padded.reshape(-1, blocks, width), axis=2).reshape(padded.shape)
+    # the reversed rows cut into the same blocks: each one's running maximum from its end
+    backward = np.fmax.accumulate(padded[:, ::-1].reshape(-1, blocks, width), axis=2)
+    suffix = backward.reshape(padded.shape)[:, ::-1]
+    out = np.fmax(suffix[:, :count], forward[:, width - 1 : width - 1 + count])
+    out[np.isnan(out)] = -np.inf
+    return np.ascontiguousarray(out.T).reshape(count, *signal.shape[1:])
+
+
 def sliding_extremes(signal: np.ndarray, width: int) -> tuple[np.ndarray, np.ndarray]:
-    """(min, max) of each window signal[p : p + width] along axis 0 (van Herk–Gil-Werman)."""
-    count = signal.shape[0] - width + 1
-    blocks = -(-signal.shape[0] // width)
-    padded = np.full((blocks * width, *signal.shape[1:]), np.nan)
-    padded[: signal.shape[0]] = signal
-    shaped = padded.reshape(blocks, width, *signal.shape[1:])
-    out = []
-    for accumulate, fill in ((np.fmin, np.inf), (np.fmax, -np.inf)):
-        filled = np.where(np.isnan(shaped), fill, shaped)
-        prefix = accumulate.accumulate(filled, axis=1).reshape(padded.shape)
-        suffix = accumulate.accumulate(filled[:, ::-1], axis=1)[:, ::-1].reshape(padded.shape)
-        out.append(accumulate(suffix[:count], prefix[width - 1 : width - 1 + count]))
-    return out[0], out[1]
+    """(min, max) of each window signal[p : p + width] along axis 0 (:func:`sliding_maxima`; a
+    minimum is minus the maximum of the negated signal, exactly)."""
+    return -sliding_maxima(-signal, width), sliding_maxima(signal, width)
 
 
 def delayed(signal: np.ndarray, samples: int) -> np.ndarray:

@@ -24,7 +24,7 @@ import numpy as np
 
 from afsmc.core.types import Vector
 from afsmc.design.error_bounds import SetDynamics
-from afsmc.design.grid_filters import sliding_extremes
+from afsmc.design.grid_filters import sliding_maxima
 
 
 class OneShift:
@@ -67,9 +67,9 @@ class OneShift:
         if not self.scales:  # no disturbance: nothing to take together
             return self.apart
         n = self.apart.shape[1]  # the largest over the shifts, rising and falling (c ≥ 0 scales them both)
-        windows = sliding_extremes(
+        windows = sliding_maxima(
             np.hstack([self.moving + self.swing, self.swing - self.moving]), self.layer.shifts.size
-        )[1]
+        )
         rising, falling = windows[:, :n], windows[:, n:]
         largest = np.full(self.apart.shape, -np.inf)
         for scale in self.scales:

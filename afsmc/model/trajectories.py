@@ -48,8 +48,9 @@ class CosineTrajectory:
     def sample(self, times: Vector) -> Reference:
         """What ``__call__`` gives at each time, arrays [time, joint], bit for bit."""
         w = self.omega
-        c = np.array([math.cos(w * t) for t in times.tolist()])
-        rate = np.array([-w * math.sin(w * t) for t in times.tolist()])
+        phases = (w * times).tolist()  # w t as __call__ rounds it; math's cos and sin as it takes them
+        c = np.fromiter(map(math.cos, phases), float, len(phases))
+        rate = -w * np.fromiter(map(math.sin, phases), float, len(phases))
         return _outer(self.offset, self.amplitude, c, rate, -w * w * c)
 
 
