@@ -56,13 +56,26 @@ class CausalFilter:
 def _each_column(transform: Callable[..., np.ndarray], values: np.ndarray, size: int) -> np.ndarray:
     """``transform(values, size, axis=0)``, each distinct column (to the byte) transformed once: a
     new array, C-ordered, as the whole transform gives it."""
-    seen: dict[bytes, int] = {}
-    first = [seen.setdefault(values[:, j].tobytes(), j) for j in range(values.shape[1])]
-    if len(seen) == len(first):
+    first = _first_equal(values)
+    distinct = list(dict.fromkeys(first))
+    if len(distinct) == len(first):
         return transform(values, size, axis=0)
-    distinct = list(seen.values())
     at = {column: i for i, column in enumerate(distinct)}
     return np.take(transform(values[:, distinct], size, axis=0), [at[j] for j in first], axis=1)
+
+
+def _first_equal(columns: np.ndarray) -> list[int]:
+    """For each column of ``columns`` [row, column], the first one equal to it byte for byte (a few
+    rows compared first: columns that differ mostly differ there)."""
+    probe = columns[np.linspace(0, columns.shape[0] - 1, 9).astype(int)]
+
+    def same(i: int, j: int) -> bool:
+        return probe[:, i].tobytes() == probe[:, j].tobytes() and columns[:, i].tobytes() == columns[:, j].tobytes()
+
+    first: list[int] = []
+    for j in range(columns.shape[1]):
+        first.append(next((i for i in dict.fromkeys(first) if same(i, j)), j))
+    return first
 
 
 def sliding_maxima(signal: np.ndarray, width: int) -> np.ndarray:
