@@ -80,19 +80,36 @@ def _first_equal(columns: np.ndarray) -> list[int]:
 
 def sliding_maxima(signal: np.ndarray, width: int) -> np.ndarray:
     """max of each window signal[p : p + width] along axis 0, NaN left out (−inf where a window has
-    nothing else) (van Herk–Gil-Werman: the running maxima forwards and backwards in blocks of
-    ``width``, on rows of a transposed copy, where numpy runs along memory)."""
-    count, blocks = signal.shape[0] - width + 1, -(-signal.shape[0] // width)
-    flat = signal.reshape(signal.shape[0], -1)
-    padded = np.full((flat.shape[1], blocks * width), -np.inf)
-    padded[:, : signal.shape[0]] = flat.T
-    forward = np.fmax.accumulate(padded.reshape(-1, blocks, width), axis=2).reshape(padded.shape)
-    # the reversed rows cut into the same blocks: each one's running maximum from its end
-    backward = np.fmax.accumulate(padded[:, ::-1].reshape(-1, blocks, width), axis=2)
-    suffix = backward.reshape(padded.shape)[:, ::-1]
-    out = np.fmax(suffix[:, :count], forward[:, width - 1 : width - 1 + count])
+    nothing else).
+
+    van Herk–Gil-Werman: cut into blocks of ``width``, window p is the larger of the maximum from
+    p to its block's end and the one from the next block's start to p + width − 1. Each running
+    maximum is taken only over the rows a window reads it at, on rows of a transposed copy
+    (numpy runs along memory).
+    """
+    count = signal.shape[0] - width + 1
+    rows = signal.reshape(signal.shape[0], -1).T
+    reach = min(rows.shape[1], -(-count // width) * width)  # to the end of the last window's first block
+    ends = -(-reach // width) * width
+    backward = np.full((rows.shape[0], ends), -np.inf)
+    backward[:, ends - reach :] = rows[:, reach - 1 :: -1]
+    suffix = _running_maxima(backward, width)[:, ::-1]  # reversed, whole blocks: the same blocks
+    prefix = _running_maxima(rows[:, width:], width)  # from the second block's start
+    out = np.empty((rows.shape[0], count))
+    out[:, 0] = suffix[:, 0]  # the first window is the first block
+    np.fmax(suffix[:, 1:count], prefix[:, : count - 1], out=out[:, 1:])
     out[np.isnan(out)] = -np.inf
     return np.ascontiguousarray(out.T).reshape(count, *signal.shape[1:])
+
+
+def _running_maxima(rows: np.ndarray, width: int) -> np.ndarray:
+    """The running maximum along each row, started again every ``width`` entries, NaN left out."""
+    length = rows.shape[1]
+    blocks = -(-length // width)
+    padded = np.full((rows.shape[0], blocks * width), -np.inf)
+    padded[:, :length] = rows
+    shaped = padded.reshape(rows.shape[0], blocks, width)
+    return np.fmax.accumulate(shaped, axis=2).reshape(padded.shape)[:, :length]
 
 
 def sliding_extremes(signal: np.ndarray, width: int) -> tuple[np.ndarray, np.ndarray]:
