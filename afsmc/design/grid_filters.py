@@ -45,11 +45,10 @@ class CausalFilter:
         if size not in self._spectra:
             self._spectra[size] = np.fft.rfft(self.kernel, size, axis=0)
         spectrum = self._spectra[size] * _each_column(np.fft.rfft, signal[first:], size)
-        filtered = self.step * _each_column(np.fft.irfft, spectrum, size)[start - first : count - first]
-        if not start:
-            return np.asarray(filtered, dtype=float)
-        out = np.full(signal.shape, np.nan)
-        out[start:] = filtered
+        filtered = _each_column(np.fft.irfft, spectrum, size)[start - first : count - first]
+        out = np.empty(signal.shape)
+        out[:start] = np.nan
+        np.multiply(self.step, filtered, out=out[start:])
         return out
 
 
