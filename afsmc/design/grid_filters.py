@@ -66,10 +66,11 @@ def _each_column(transform: Callable[..., np.ndarray], values: np.ndarray, size:
 def _first_equal(columns: np.ndarray) -> list[int]:
     """For each column of ``columns`` [row, column], the first one equal to it byte for byte (a few
     rows compared first: columns that differ mostly differ there)."""
-    probe = columns[np.linspace(0, columns.shape[0] - 1, 9).astype(int)]
+    probe = columns[[(columns.shape[0] - 1) * i // 8 for i in range(9)]]
+    keys = [probe[:, j].tobytes() for j in range(columns.shape[1])]
 
     def same(i: int, j: int) -> bool:
-        return probe[:, i].tobytes() == probe[:, j].tobytes() and columns[:, i].tobytes() == columns[:, j].tobytes()
+        return keys[i] == keys[j] and columns[:, i].tobytes() == columns[:, j].tobytes()
 
     first: list[int] = []
     for j in range(columns.shape[1]):
