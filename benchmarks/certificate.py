@@ -64,8 +64,8 @@ def main(argv: list[str] | None = None) -> None:
         f"\nAFSMC tracking, dt = 1e-4 s, marginal {short:g} s -> {long:g} s, median of {rounds} rounds (CPU)"
     )
     print(
-        f"   {'robot':<12} {'run ms/s':>9} {'certificate ms/s':>17} {f'to {longer:g} s':>9} {'cert / run':>11} "
-        f"{'2 s / 4 s cert':>15}"
+        f"   {'robot':<12} {'run ms/s':>9} {'certificate ms/s':>17} {f'to {longer:g} s':>9} "
+        f"{'cert / run':>11} {'2 s / 4 s cert':>15}"
     )
     for robot in ROBOTS:
         certificate_cpu(robot, short), run_cpu(robot, short)  # warm-up: imports, numba's cache
