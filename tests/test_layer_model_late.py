@@ -43,6 +43,17 @@ def test_the_late_kernel_is_g_at_the_late_samples(model: LayerModel) -> None:
     assert model.late_kernel.shape[0] < model.times.size
 
 
+def test_g_of_joints_with_the_same_gains_is_each_joints_own_to_the_bit(model: LayerModel) -> None:
+    """impulse, which computes g once for joints of equal gains, gives every joint the bytes of its
+    own impulse_response (the planar arm's joints share their gains)."""
+    gains = model.plan.gains
+    assert len(set(zip(gains.kp, gains.ki, gains.kd, strict=True))) < gains.kp.size
+    g = model.impulse(model.times)
+    for j, (kp, ki, kd) in enumerate(zip(gains.kp, gains.ki, gains.kd, strict=True)):
+        own = impulse_response(1, kp, ki, kd, model.times) / kd
+        assert np.ascontiguousarray(g[:, j]).tobytes() == own.tobytes()
+
+
 def test_the_steps_at_the_late_samples_are_their_extremes_over_every_shift_of_the_grid(
     model: LayerModel,
 ) -> None:
