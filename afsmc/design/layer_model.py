@@ -205,7 +205,11 @@ class LayerModel:
             "viscous": self.basis.viscous * self.basis.speed,
             "coulomb": self.basis.friction - self.basis.viscous * self.basis.speed,
         }
-        #: G * part, and the observer's G * s̃[part], per part of Δ.
+        # a part no corner weighs (the rotational one while the set's inertia_scale is 1) adds 0·part,
+        # ±0, to each corner's sum, which leaves it as it is to the bit: it is not filtered
+        weighed = {k for case in torque_corners(plan.uncertainty_set) for k, w in self.weights(case).items() if w}
+        parts = {k: v for k, v in parts.items() if k in weighed}
+        #: G * part, and the observer's G * s̃[part], per part of Δ that a corner of the set weighs.
         self.layer = {k: self.filter(v, self.read) for k, v in parts.items()}
         self.estimation = {k: self.estimate(v, self.read) for k, v in parts.items()}
         #: G * (B_jk ∂part_k/∂t / K_d,k), [sample, j, k]: the layer's lag behind s* (module docstring).
@@ -322,8 +326,9 @@ class LayerModel:
 
         def errors() -> np.ndarray:
             parts = {k: v[self.late] for k, v in self.part_errors(ratio, order).items()}
+            zero = np.zeros((self.times.size - self.settled, self.plan.robot.nv))  # as sum()'s 0 adds
             corners = [
-                sum(w * parts[k] for k, w in self.weights(case, order < 2).items())
+                sum((w * parts[k] for k, w in self.weights(case, order < 2).items() if k in parts), zero)
                 for case in torque_corners(self.plan.uncertainty_set)
             ]
             return np.asarray(corners, dtype=float)
