@@ -207,7 +207,8 @@ class LayerModel:
         }
         # a part no corner weighs (the rotational one while the set's inertia_scale is 1) adds 0·part,
         # ±0, to each corner's sum, which leaves it as it is to the bit: it is not filtered
-        weighed = {k for case in torque_corners(plan.uncertainty_set) for k, w in self.weights(case).items() if w}
+        corners = torque_corners(plan.uncertainty_set)
+        weighed = {k for case in corners for k, w in self.weights(case).items() if w}
         parts = {k: v for k, v in parts.items() if k in weighed}
         #: G * part, and the observer's G * s̃[part], per part of Δ that a corner of the set weighs.
         self.layer = {k: self.filter(v, self.read) for k, v in parts.items()}
