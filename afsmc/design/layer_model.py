@@ -205,7 +205,12 @@ class LayerModel:
             "viscous": self.basis.viscous * self.basis.speed,
             "coulomb": self.basis.friction - self.basis.viscous * self.basis.speed,
         }
-        #: G * part, and the observer's G * s̃[part], per part of Δ.
+        # a part no corner weighs (the rotational one while the set's inertia_scale is 1) adds 0·part,
+        # ±0, to each corner's sum, which leaves it as it is to the bit: it is not filtered
+        corners = torque_corners(plan.uncertainty_set)
+        weighed = {k for case in corners for k, w in self.weights(case).items() if w}
+        parts = {k: v for k, v in parts.items() if k in weighed}
+        #: G * part, and the observer's G * s̃[part], per part of Δ that a corner of the set weighs.
         self.layer = {k: self.filter(v, self.read) for k, v in parts.items()}
         self.estimation = {k: self.estimate(v, self.read) for k, v in parts.items()}
         #: G * (B_jk ∂part_k/∂t / K_d,k), [sample, j, k]: the layer's lag behind s* (module docstring).
@@ -214,14 +219,13 @@ class LayerModel:
     # -- filters ---------------------------------------------------------------------
 
     def impulse(self, times: Vector) -> np.ndarray:
-        """g at ``times`` per joint [time, joint]."""
+        """g at ``times`` per joint [time, joint] (computed once for joints of the same gains)."""
         gains = self.plan.gains
-        return np.column_stack(
-            [
-                impulse_response(1, a, b, c, times) / c
-                for a, b, c in zip(gains.kp, gains.ki, gains.kd, strict=True)
-            ]
-        )
+        columns: dict[tuple[float, float, float], Vector] = {}
+        for joint in zip(gains.kp, gains.ki, gains.kd, strict=True):
+            if joint not in columns:
+                columns[joint] = impulse_response(1, *joint, times) / joint[2]
+        return np.column_stack([columns[joint] for joint in zip(gains.kp, gains.ki, gains.kd, strict=True)])
 
     def estimate(self, torque: np.ndarray, start: int = 0) -> np.ndarray:
         """G * s̃: the error the observer's lag on d = −B⁻¹ torque adds (0 without an observer),
@@ -323,8 +327,9 @@ class LayerModel:
 
         def errors() -> np.ndarray:
             parts = {k: v[self.late] for k, v in self.part_errors(ratio, order).items()}
+            zero = np.zeros((self.times.size - self.settled, self.plan.robot.nv))  # as sum()'s 0 adds
             corners = [
-                sum(w * parts[k] for k, w in self.weights(case, order < 2).items())
+                sum((w * parts[k] for k, w in self.weights(case, order < 2).items() if k in parts), zero)
                 for case in torque_corners(self.plan.uncertainty_set)
             ]
             return np.asarray(corners, dtype=float)
