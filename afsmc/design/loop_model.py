@@ -36,7 +36,7 @@ from afsmc.design.sizing import Design
 from afsmc.design.state_slopes import state_slopes
 from afsmc.design.torque_set import TorqueBasis, torque_basis
 from afsmc.model.mismatch import ModelMismatch
-from afsmc.model.observer import error_dynamics, observer_matrices
+from afsmc.model.observer import observer_gain, observer_matrices
 from afsmc.model.robot import RobotModel
 from afsmc.model.trajectories import sample
 from afsmc.model.uncertainty import SHAPE_CONSTANT, SHAPE_SINES, SHAPE_STEPS
@@ -205,52 +205,68 @@ def _mismatch(case: tuple[float, float, float]) -> ModelMismatch:
 
 @dataclass
 class LoopState:
-    """The sampled loop's state: errors, surface integral, observer error, what is delayed."""
+    """The sampled loop's state: errors, surface integral, the observer's estimate of (e, ė, d, ḋ) and
+    the nominal acceleration of the torque it saw applied last (none without an observer), what is
+    delayed."""
 
     e: np.ndarray
     v: np.ndarray
     integral: np.ndarray
-    last_d: np.ndarray
-    last_change: np.ndarray
-    eps: np.ndarray
+    estimate: np.ndarray
+    applied: np.ndarray
     queue: list[np.ndarray]
-    estimates: list[np.ndarray]
 
     def pack(self) -> np.ndarray:
         """Every state as one vector per lane, [lane, size]."""
-        parts = [self.e, self.v, self.integral, self.last_d, self.last_change, self.eps, *self.queue]
-        parts += self.estimates
+        parts = [self.e, self.v, self.integral, self.estimate, self.applied, *self.queue]
         lanes = self.e.shape[0]
         return np.concatenate([p.reshape(lanes, -1) for p in parts], axis=1)
 
 
 class LoopStep:
-    """One control period of the linearized loop (module docstring), for a law of slope K/S."""
+    """One control period of the linearized loop (module docstring), for a law of slope K/S.
+
+    With an observer it runs the simulator's (:class:`afsmc.simulation.sensor.Sensor`) in the error's
+    coordinates: at each sample it predicts (ê, ė̂, d̂, ḋ̂) over the last period with the nominal
+    acceleration of the torque applied, −(f + B̂⁻¹u) (f = K_d⁻¹(K_p ė̂ + K_i ê)), corrects it with the
+    measured e, and predicts it on over the torques sent but not yet applied; the torque (f and u)
+    then waits the set's delay. Without one, the controller reads (e, ė) and only u waits (where the
+    delay is not predicted away).
+    """
 
     def __init__(self, plan: Design, slope: Vector) -> None:
         n = plan.robot.nv
         self.plan, self.slope, self.n = plan, np.asarray(slope, dtype=float), n
         self.period = plan.control_dt
-        self.delay = 0 if plan.compensated else plan.uncertainty_set.delay[1]
-        self.transition = None
-        if plan.loop.velocity == "observer":
+        self.observed = plan.loop.velocity == "observer"
+        self.delay = plan.uncertainty_set.delay[1] if self.observed or not plan.compensated else 0
+        self.gain = np.zeros((n, 0))
+        if self.observed:
             widths = np.broadcast_to(np.asarray(plan.loop.observer_bandwidth, dtype=float), (n,))
-            self.transition = np.array([error_dynamics(self.period, float(w)) for w in widths])
-        self.ahead = np.linalg.matrix_power(observer_matrices(self.period)[0], plan.delay)[:2]
-        self.kick = np.array([0.0, 0.0, 1.0, 1.0 / self.period])
+            self.gain = np.array([observer_gain(self.period, float(w)) for w in widths])
+        self.transition = observer_matrices(self.period)[0]
+        self.kick = np.array([0.5 * self.period * self.period, self.period, 0.0, 0.0])
 
     def zero(self, shape: tuple[int, ...]) -> LoopState:
         """The state at rest on the motion, for lanes of ``shape`` (the last axis the joints)."""
-        z = np.zeros
-        estimates = [z((*shape, 2)) for _ in range(self.plan.delay if self.transition is not None else 0)]
+        z, states = np.zeros, self.gain.shape[1]
+        sent = (*shape[:-1], 2 * self.n) if self.observed else shape
         return LoopState(
-            z(shape), z(shape), z(shape), z(shape), z(shape), z((*shape, 4)),
-            [z(shape) for _ in range(self.delay)], estimates,
+            z(shape), z(shape), z(shape), z((*shape, states)), z(shape if states else (*shape[:-1], 0)),
+            [z(sent) for _ in range(self.delay)],
         )  # fmt: skip
 
     def size(self) -> int:
         """Entries of the state of one lane."""
         return int(self.zero((1, self.n)).pack().shape[1])
+
+    def _nominal(self, sent: np.ndarray, model_inverse: np.ndarray) -> np.ndarray:
+        """The nominal model's acceleration of the error under a torque sent (f, u), −(f + B̂⁻¹u)."""
+        return -(sent[..., : self.n] + sent[..., self.n :] @ model_inverse.T)
+
+    def _predict(self, estimate: np.ndarray, acceleration: np.ndarray) -> np.ndarray:
+        """The observer's estimate one period on, the nominal acceleration given (``Sensor._step``)."""
+        return estimate @ self.transition.T + acceleration[..., None] * self.kick
 
     def advance(
         self,
@@ -259,40 +275,36 @@ class LoopStep:
         model: np.ndarray,
         model_inverse: np.ndarray,
         inverse: np.ndarray,
-        first: bool = False,
         jacobian: np.ndarray | None = None,
     ) -> None:
         """One period in place: measure (the observer's estimate, predicted over the delay), control,
         and the plant of inverse inertia ``inverse`` under ``torque`` (less ``jacobian`` times the
         error and its rate, [..., joint, 2·joint], when given)."""
-        gains, h = self.plan.gains, self.period
+        gains, h, n = self.plan.gains, self.period, self.n
         e_hat, v_hat = x.e, x.v
-        if self.transition is not None:  # the state handed over was predicted d periods ago
-            predicted = x.eps @ self.ahead.T
-            handed = x.estimates.pop(0) if x.estimates else predicted
-            if self.plan.delay:
-                x.estimates.append(predicted)
-            e_hat, v_hat = x.e + handed[..., 0], x.v + handed[..., 1]
+        if self.observed:
+            estimate = self._predict(x.estimate, x.applied)
+            x.estimate = estimate = estimate + (x.e - estimate[..., 0])[..., None] * self.gain
+            for sent in x.queue:
+                estimate = self._predict(estimate, self._nominal(sent, model_inverse))
+            e_hat, v_hat = estimate[..., 0], estimate[..., 1]
         x.integral = x.integral + h * e_hat
         u = self.slope * (gains.kp * e_hat + gains.ki * x.integral + gains.kd * v_hat)
-        if self.delay:
+        feedback = (gains.kp * v_hat + gains.ki * e_hat) / gains.kd
+        if self.delay and self.observed:
+            x.queue.append(np.concatenate([feedback, u], axis=-1))
+            sent = x.queue.pop(0)
+            feedback, u = sent[..., :n], sent[..., n:]
+        elif self.delay:
             x.queue.append(u)
             u = x.queue.pop(0)
-        feedback = (gains.kp * v_hat + gains.ki * e_hat) / gains.kd
         force = torque - u - feedback @ model.T
         if jacobian is not None:
-            n = self.n
             force = force - np.einsum("...ij,...j->...i", jacobian[..., :n], x.e)
             force = force - np.einsum("...ij,...j->...i", jacobian[..., n:], x.v)
         acceleration = np.einsum("...ij,...j->...i", inverse, force)
-        if self.transition is not None:
-            d = -acceleration - feedback - u @ model_inverse.T
-            change = 0.0 * d if first else d - x.last_d
-            x.eps = (
-                np.einsum("jab,...jb->...ja", self.transition, x.eps)
-                + (change - x.last_change)[..., None] * self.kick
-            )
-            x.last_d, x.last_change = d, change
+        if self.observed:
+            x.applied = -(feedback + u @ model_inverse.T)
         x.e, x.v = x.e + h * x.v + 0.5 * h * h * acceleration, x.v + h * acceleration
 
     def stepped(
@@ -311,9 +323,7 @@ class LoopStep:
             if jacobians is not None:
                 knots, (low, high, weight) = jacobians
                 jacobian = (1.0 - weight[k]) * knots[:, low[k]] + weight[k] * knots[:, high[k]]
-            self.advance(
-                loop, torque[:, :, k], model[k], model_inverse[k], inverse[:, k, None], k == 0, jacobian
-            )
+            self.advance(loop, torque[:, :, k], model[k], model_inverse[k], inverse[:, k, None], jacobian)
         return e
 
     def run(
@@ -333,7 +343,7 @@ class LoopStep:
             from afsmc.design.loop_kernel import run_loop
         except ImportError:  # no numba (a broken install, which the simulator also allows)
             return self.stepped(torque, model, model_inverse, inverse, jacobians)
-        gains, observer = self.plan.gains, self.transition is not None
+        gains = self.plan.gains
         table = np.array([self.slope, gains.kp, gains.ki, gains.kd], dtype=float)
         arrays = [np.ascontiguousarray(x, dtype=float) for x in (torque, model, model_inverse, inverse)]
         count, n = torque.shape[2], self.n
@@ -354,10 +364,9 @@ class LoopStep:
                 table,
                 self.period,
                 self.delay,
-                self.transition if self.transition is not None else np.zeros((0, 4, 4)),
-                np.ascontiguousarray(self.ahead, dtype=float),
+                np.ascontiguousarray(self.gain, dtype=float),
+                self.transition,
                 self.kick,
-                self.plan.delay if observer else 0,
                 np.ascontiguousarray(knots[:, :, 0], dtype=float),
                 np.asarray(low, dtype=np.int64),
                 np.asarray(high, dtype=np.int64),
@@ -368,25 +377,19 @@ class LoopStep:
     def radius(self, model: np.ndarray, inverse: np.ndarray) -> float:
         """Spectral radius of one period's map at a frozen configuration (model B, plant B_p⁻¹)."""
         size = self.size()
-        basis = np.eye(size)
-        state = self.zero((size, self.n))
-        offset = 0
-        for name in ("e", "v", "integral", "last_d", "last_change"):
-            setattr(state, name, basis[:, offset : offset + self.n].copy())
-            offset += self.n
-        state.eps = basis[:, offset : offset + 4 * self.n].reshape(size, self.n, 4).copy()
-        offset += 4 * self.n
-        for i in range(len(state.queue)):
-            state.queue[i] = basis[:, offset : offset + self.n].copy()
-            offset += self.n
-        for i in range(len(state.estimates)):
-            state.estimates[i] = basis[:, offset : offset + 2 * self.n].reshape(size, self.n, 2).copy()
-            offset += 2 * self.n
+        basis, state, offset = np.eye(size), self.zero((size, self.n)), 0
+
+        def unit(part: np.ndarray) -> np.ndarray:  # the basis's columns of one part of the state
+            nonlocal offset
+            width = int(np.prod(part.shape[1:]))
+            offset += width
+            return basis[:, offset - width : offset].reshape(part.shape).copy()
+
+        state.e, state.v, state.integral = unit(state.e), unit(state.v), unit(state.integral)
+        state.estimate, state.applied = unit(state.estimate), unit(state.applied)
+        state.queue = [unit(sent) for sent in state.queue]
         self.advance(state, np.zeros((size, self.n)), model, np.linalg.inv(model), inverse)
-        used = np.ones(size, dtype=bool)
-        if self.transition is None:  # without an observer its states stay as they are: not the loop's
-            used[3 * self.n : 9 * self.n] = False
-        return float(np.max(np.abs(np.linalg.eigvals(state.pack().T[np.ix_(used, used)]))))
+        return float(np.max(np.abs(np.linalg.eigvals(state.pack().T))))
 
 
 def loop_radius(plan: Design, slope: Vector, configurations: int = 9) -> tuple[float, ModelMismatch]:
