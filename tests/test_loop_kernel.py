@@ -16,7 +16,13 @@ KERNEL_AGREEMENT = 1e-10
 
 @pytest.mark.parametrize(
     ("velocity", "delay", "state"),
-    [("measured", 0, False), ("measured", 2, False), ("observer", 0, False), ("observer", 1, True)],
+    [
+        ("measured", 0, False),
+        ("measured", 2, False),
+        ("observer", 0, False),
+        ("observer", 1, True),
+        ("observer", 3, False),
+    ],
 )
 def test_the_compiled_loop_is_the_python_step_at_every_period(velocity: str, delay: int, state: bool) -> None:
     """Random torques on three plants: the compiled run gives LoopStep.advance's e at every period

@@ -8,15 +8,15 @@ model and B_p of the plant at q_d(t), Δ the uncertainty torque of
           - \\hat B K_d^{-1}(K_p \\dot{\\hat e} + K_i \\hat e)\\big],
           \\qquad u_r = \\mathrm{diag}(K/S)\\,\\hat s
 
-with ê, ê̇ the controller's errors (the true ones, or the observer's: the observer's estimation
-error ε follows the change of the unmodelled acceleration d = −ë − K_d⁻¹(K_p ê̇ + K_i ê) − B̂⁻¹u_r,
-:func:`afsmc.model.observer.error_dynamics`). That keeps, beside the layer's equilibrium
-s* = (S/K) Δ, its own lag through the coupled B_p, the inertia error's feedback, Δ's first-order
-change with the state (J = ∂Δ/∂(q, q̇) of the corner along the motion, signed, the viscous
-friction's at the middle of the set's friction scales: :mod:`afsmc.design.state_slopes`), the
-delay and
-the observer's lag on the torque it predicts with the model's inertia: what matters when the
-layer is soft (a large S, at a slow control rate or with a noisy sensor).
+with ê, ê̇ the controller's errors: the true ones, or the observer's, which the loop runs as the
+simulator does (:class:`LoopStep`): the unmodelled acceleration d it estimates is the plant's ë less
+the nominal model's −K_d⁻¹(K_p ê̇ + K_i ê) − B̂⁻¹u_r under the torque applied. That keeps, beside
+the layer's equilibrium s* = (S/K) Δ, its own lag through the coupled B_p, the inertia error's
+feedback, Δ's first-order change with the state (J = ∂Δ/∂(q, q̇) of the corner along the motion,
+signed, the viscous friction's at the middle of the set's friction scales:
+:mod:`afsmc.design.state_slopes`), the delay and the observer's lag on the torque it predicts with
+the model's inertia: what matters when the layer is soft (a large S, at a slow control rate or with
+a noisy sensor).
 
 :class:`LoopModel` runs it per inertial corner of the set, explicitly at the control period,
 on the parts Δ is linear in (the inertia error, the friction, and the disturbance's constant,
