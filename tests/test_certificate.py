@@ -4,6 +4,7 @@ given where the old rule refused a design that tracks."""
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import replace
 from pathlib import Path
 
@@ -176,7 +177,8 @@ def test_a_run_prints_the_failed_certificate_and_records_it(
 def test_a_payload_that_destabilises_the_observer_loop_is_refused_and_its_run_loses_tracking() -> None:
     """User arm, realistic loop (observer, one-sample delay): the default set's payload makes the
     sampled loop unstable (the observer predicts the torque's effect with the model's inertia); the
-    certificate says so, naming the plant, and that plant's run leaves the tolerance."""
+    certificate says so, naming the plant, and that plant's run leaves the tolerance; the faster
+    observer it advises gives the loop a bound."""
     from afsmc.experiments.runner import run_scenario as run
     from afsmc.model.digital_loop import OBSERVED_VELOCITY
     from afsmc.model.mismatch import ModelMismatch
@@ -190,6 +192,11 @@ def test_a_payload_that_destabilises_the_observer_loop_is_refused_and_its_run_lo
     heavy = scenario.with_changes(mismatch=ModelMismatch(0.9, 0.75), disturbance=None)
     result = run(heavy, "afsmc", robot, dt=1e-3, control_dt=1e-3, digital_loop=OBSERVED_VELOCITY)
     assert np.max(_late(result, 1.0)) > certificate.tolerance
+    advised = re.search(r"--observer-bandwidth (\S+) keeps it stable", line)
+    assert advised is not None, line
+    faster = replace(OBSERVED_VELOCITY, observer_bandwidth=float(advised[1]))
+    bound = certify(design(robot, scenario, 1e-3, faster), only=True).bounds["afsmc"]
+    assert bound.bounded, f"the advised observer gives the loop no bound: {bound.reason}"
 
 
 @pytest.mark.parametrize("robot", ["planar_3dof", "ur5"])

@@ -25,6 +25,7 @@ from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBou
 from afsmc.design.grid_filters import joint_max, read_only
 from afsmc.design.layer_model import SETTLE_FRACTION
 from afsmc.design.loop_model import LoopModel, loop_radius
+from afsmc.design.noise import observer_bandwidths
 from afsmc.design.normalization import surface_limits
 from afsmc.design.one_shift import OneShift
 from afsmc.design.sizing import Design
@@ -147,12 +148,14 @@ def _layer_error(
     plan = dyn.plan
     short = round(plan.scenario.duration / plan.control_dt) <= LOOP_STEPS
     if short and plan.loop.velocity != "difference":
-        for slope in (1.0 / middle, high / plan.surface_scale):
+        slopes = (1.0 / middle, high / plan.surface_scale)
+        for slope in slopes:
             radius, plant = loop_radius(plan, slope)
             if radius >= 1.0:
                 why = (
-                    "the observer predicts the torque's effect with the model's inertia; narrow the set's "
-                    "payload and masses, or slow the reaching law"
+                    "the observer predicts the torque's effect with the model's inertia; "
+                    f"{_faster_observer(plan, slopes)}narrow the set's payload and masses, or slow the "
+                    "reaching law"
                     if plan.loop.velocity == "observer"
                     else "the reaching law's gain with the delay; --velocity observer, a lower loop gain "
                     "(loop_gain) or a narrower supervisor range"
@@ -173,6 +176,18 @@ def _layer_error(
         return model.worst_motion_error(middle, order) + model.worst_disturbance_error(middle, order)
 
     return worst, False, ""
+
+
+def _faster_observer(plan: Design, slopes: tuple[Vector, Vector]) -> str:
+    """``--observer-bandwidth W, `` for the slowest bandwidth W tried by the design, faster than its
+    slowest joint's, that makes this loop stable at both ``slopes`` on every plant of the set (the
+    layer kept: a design for W sizes its own); empty when none does."""
+    slowest = float(np.min(plan.loop.observer_bandwidth))
+    for width in sorted(w for w in observer_bandwidths(plan.control_dt, slowest) if w > slowest):
+        faster = replace(plan, loop=replace(plan.loop, observer_bandwidth=width))
+        if all(loop_radius(faster, slope)[0] < 1.0 for slope in slopes):
+            return f"a faster observer (--observer-bandwidth {width:.6g} keeps it stable on this layer), "
+    return ""
 
 
 def fixed_point(base: Vector, remainder: Callable[[Vector], Vector]) -> Vector | int:
