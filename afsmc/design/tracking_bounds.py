@@ -182,7 +182,7 @@ def _faster_observer(plan: Design, slopes: tuple[Vector, Vector]) -> str:
     """``--observer-bandwidth W, `` for the slowest bandwidth W tried by the design, faster than its
     slowest joint's, that makes this loop stable at both ``slopes`` on every plant of the set (the
     layer kept: a design for W sizes its own); empty when none does."""
-    slowest = float(np.min(plan.loop.observer_bandwidth))
+    slowest = float(np.min(np.asarray(plan.loop.observer_bandwidth, dtype=float)))
     for width in sorted(w for w in observer_bandwidths(plan.control_dt, slowest) if w > slowest):
         faster = replace(plan, loop=replace(plan.loop, observer_bandwidth=width))
         if all(loop_radius(faster, slope)[0] < 1.0 for slope in slopes):
