@@ -174,29 +174,31 @@ def test_a_run_prints_the_failed_certificate_and_records_it(
     assert record["failures"] and "settle_time" in record
 
 
-def test_a_payload_that_destabilises_the_observer_loop_is_refused_and_its_run_loses_tracking() -> None:
-    """User arm, realistic loop (observer, one-sample delay): the default set's payload makes the
-    sampled loop unstable (the observer predicts the torque's effect with the model's inertia); the
-    certificate says so, naming the plant, and that plant's run leaves the tolerance; the faster
-    observer it advises gives the loop a bound."""
+def test_a_payload_that_destabilises_a_slow_observer_loop_is_refused_and_the_design_avoids_it() -> None:
+    """User arm, realistic loop (observer, one-sample delay): with an observer of 26.3 rad/s the
+    default set's payload makes the sampled loop unstable (the observer predicts the torque's effect
+    with the model's inertia); the certificate says so, naming the plant and a faster observer, and
+    that plant's run leaves the tolerance. The design left to choose takes an observer whose loop is
+    stable, and gets a bound."""
     from afsmc.experiments.runner import run_scenario as run
-    from afsmc.model.digital_loop import OBSERVED_VELOCITY
     from afsmc.model.mismatch import ModelMismatch
 
     robot = load_robot(str(Path(__file__).parent / "data" / "user_arm.urdf"))
     scenario = SHORT.with_changes(duration=2.0)
-    certificate = certify(design(robot, scenario, 1e-3, OBSERVED_VELOCITY), only=True)
+    slow = replace(OBSERVED_VELOCITY, observer_bandwidth=26.278012976678596)
+    certificate = certify(design(robot, scenario, 1e-3, slow), only=True)
     assert not certificate.ok
     line = certificate.failures()[-1]
     assert "unstable on the plant with" in line and "payload" in line
     heavy = scenario.with_changes(mismatch=ModelMismatch(0.9, 0.75), disturbance=None)
-    result = run(heavy, "afsmc", robot, dt=1e-3, control_dt=1e-3, digital_loop=OBSERVED_VELOCITY)
+    result = run(heavy, "afsmc", robot, dt=1e-3, control_dt=1e-3, digital_loop=slow)
     assert np.max(_late(result, 1.0)) > certificate.tolerance
     advised = re.search(r"--observer-bandwidth (\S+) keeps it stable", line)
     assert advised is not None, line
-    faster = replace(OBSERVED_VELOCITY, observer_bandwidth=float(advised[1]))
-    bound = certify(design(robot, scenario, 1e-3, faster), only=True).bounds["afsmc"]
-    assert bound.bounded, f"the advised observer gives the loop no bound: {bound.reason}"
+    chosen = design(robot, scenario, 1e-3, OBSERVED_VELOCITY)
+    assert chosen.loop.observer_bandwidth == pytest.approx(float(advised[1]), rel=1e-5)
+    bound = certify(chosen, only=True).bounds["afsmc"]
+    assert bound.bounded, f"the design's own observer gives the loop no bound: {bound.reason}"
 
 
 @pytest.mark.parametrize("robot", ["planar_3dof", "ur5"])

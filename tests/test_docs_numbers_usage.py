@@ -323,7 +323,7 @@ def test_performance_md_what_a_run_writes_is_the_codes() -> None:
     """performance.md's lockstep task size and log budget, the default log rate, the compression
     rule, the sampled loop's run length and the overview figure's axes are the code's."""
     from afsmc.analysis.plotting import MAX_JOINT_PANELS, SIGNALS, plot_overview, pyplot
-    from afsmc.design.tracking_bounds import LOOP_STEPS
+    from afsmc.design.loop_model import LOOP_STEPS
     from afsmc.experiments.campaign.execution import batch_size
     from afsmc.simulation.fast.lockstep import LOG_BUDGET
     from afsmc.simulation.result import COMPRESSION_LEVEL, DEFLATED_SHARE, SAMPLE_BYTES

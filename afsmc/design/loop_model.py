@@ -203,6 +203,17 @@ def _mismatch(case: tuple[float, float, float]) -> ModelMismatch:
     return ModelMismatch(case[0], case[2], inertia_scale=case[1])
 
 
+#: Longest run [control periods] whose layer error is taken from the sampled loop's model.
+LOOP_STEPS = 20_000
+
+
+def runs_looped(plan: Design) -> bool:
+    """True when the certificate takes the design's loop on the sampled loop's model: a run of at
+    most :data:`LOOP_STEPS` control periods that reads its velocity or observes it."""
+    short = round(plan.scenario.duration / plan.control_dt) <= LOOP_STEPS
+    return short and plan.loop.velocity != "difference"
+
+
 @dataclass
 class LoopState:
     """The sampled loop's state: errors, surface integral, the observer's estimate of (e, ė, d, ḋ) and

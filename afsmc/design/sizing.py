@@ -10,7 +10,7 @@ not give them.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -307,7 +307,7 @@ def design(
             surface_to_error_gain(gains.kp, gains.ki, gains.kd), surface_scale, uncertainty.total, kf_low
         ),
     )
-    return Design(
+    plan = Design(
         mode=mode,
         scenario=scenario,
         robot=robot,
@@ -354,3 +354,16 @@ def design(
         inverse_bound=inverse_inertia_bound(inverses),
         warnings=conditions.warnings,
     )
+    if loop.velocity != "observer" or loop.observer_bandwidth is not None:
+        return plan
+    # the sampled loop's model is built on a Design: imported here, where this module is loaded
+    from afsmc.design.loop_model import runs_looped
+    from afsmc.design.stable_observer import is_stable, reaching_slopes, stable_observer
+
+    if not runs_looped(plan) or is_stable(plan, reaching_slopes(plan)):
+        return plan
+    stage("an observer fast enough for the sampled loop")
+    faster = stable_observer(
+        plan, lambda width: design(robot, scenario, control_dt, replace(loop, observer_bandwidth=width))
+    )
+    return faster or plan

@@ -24,17 +24,15 @@ from afsmc.design.ctc_bound import computed_torque_bound
 from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
 from afsmc.design.grid_filters import joint_max, read_only
 from afsmc.design.layer_model import SETTLE_FRACTION
-from afsmc.design.loop_model import LoopModel, loop_radius
-from afsmc.design.noise import observer_bandwidths
+from afsmc.design.loop_model import LoopModel, loop_radius, runs_looped
 from afsmc.design.normalization import surface_limits
 from afsmc.design.one_shift import OneShift
 from afsmc.design.sizing import Design
+from afsmc.design.stable_observer import stable_observer
 from afsmc.design.super_twisting import super_twisting_gains
 
 #: Largest spectral radius of the remainder's slope a bound is taken with [-].
 FIXED_POINT_LIMIT = 0.9
-#: Longest run [control periods] whose layer error is taken from the sampled loop's model.
-LOOP_STEPS = 20_000
 #: Factor on the bound the supervisor's range is taken at, so that the fixed point is reached in
 #: a few passes rather than approached [-].
 SUPERVISOR_SLACK = 1.05
@@ -141,13 +139,11 @@ def _layer_error(
 ) -> tuple[Callable[[int], Vector], bool, str]:
     """The worst layer error (or its derivatives) of a layer S/K of ``middle`` (the sampled loop's
     with Δ's first-order change with the state in it when ``state``); whether it is the
-    sampled loop's model (for runs of at most :data:`LOOP_STEPS` control periods that read their
-    velocity or observe it) or the quasi-static one of
+    sampled loop's model (:func:`~afsmc.design.loop_model.runs_looped`) or the quasi-static one of
     :class:`~afsmc.design.layer_model.LayerModel`; and why there is none (the sampled loop is
     unstable on a plant of the set, at the layer's slope or at the largest gain ``high``)."""
     plan = dyn.plan
-    short = round(plan.scenario.duration / plan.control_dt) <= LOOP_STEPS
-    if short and plan.loop.velocity != "difference":
+    if runs_looped(plan):
         slopes = (1.0 / middle, high / plan.surface_scale)
         for slope in slopes:
             radius, plant = loop_radius(plan, slope)
@@ -178,16 +174,15 @@ def _layer_error(
     return worst, False, ""
 
 
-def _faster_observer(plan: Design, slopes: tuple[Vector, Vector]) -> str:
-    """``--observer-bandwidth W, `` for the slowest bandwidth W tried by the design, faster than its
-    slowest joint's, that makes this loop stable at both ``slopes`` on every plant of the set (the
-    layer kept: a design for W sizes its own); empty when none does."""
-    slowest = float(np.min(np.asarray(plan.loop.observer_bandwidth, dtype=float)))
-    for width in sorted(w for w in observer_bandwidths(plan.control_dt, slowest) if w > slowest):
-        faster = replace(plan, loop=replace(plan.loop, observer_bandwidth=width))
-        if all(loop_radius(faster, slope)[0] < 1.0 for slope in slopes):
-            return f"a faster observer (--observer-bandwidth {width:.6g} keeps it stable on this layer), "
-    return ""
+def _faster_observer(plan: Design, slopes: tuple[Vector, ...]) -> str:
+    """``a faster observer (--observer-bandwidth W ...), `` for the slowest bandwidth W that keeps this
+    loop stable at ``slopes`` with its layer (:func:`~afsmc.design.stable_observer.stable_observer`);
+    empty when none does."""
+    faster = stable_observer(plan, slopes=slopes)
+    if faster is None:
+        return ""
+    width = float(np.max(np.asarray(faster.loop.observer_bandwidth, dtype=float)))
+    return f"a faster observer (--observer-bandwidth {width:.6g} keeps it stable on this layer), "
 
 
 def fixed_point(base: Vector, remainder: Callable[[Vector], Vector]) -> Vector | int:
