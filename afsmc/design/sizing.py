@@ -208,6 +208,10 @@ def design(
 ) -> Design:
     """Design the controllers and the plant conditions of ``scenario`` on ``robot``.
 
+    With an observer left to the design whose sampled loop would be unstable on a plant of the
+    set, the design is made again with the slowest observer that keeps it stable
+    (:mod:`afsmc.design.stable_observer`).
+
     Args:
         robot: The controller's nominal model.
         scenario: The task, its conditions, and any gains the user fixes.

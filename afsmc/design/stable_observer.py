@@ -25,7 +25,7 @@ from afsmc.design.sizing import Design
 
 def reaching_slopes(plan: Design) -> tuple[Vector, ...]:
     """K/S of the design's laws: FSMC's k_f, and AFSMC's largest gain and the middle of its layer
-    S/K over the supervisor's range (what the certificate takes the loop at) [1/(rad/s)·N·m]."""
+    S/K over the supervisor's range (what the certificate takes the loop at), per joint."""
     layer = plan.surface_scale
     middle = 0.5 * layer * (1.0 / plan.kf_low + 1.0 / plan.kf_high)
     return plan.k_f / layer, 1.0 / middle, plan.kf_high / layer
