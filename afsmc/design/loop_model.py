@@ -214,6 +214,12 @@ def runs_looped(plan: Design) -> bool:
     return short and plan.loop.velocity != "difference"
 
 
+def layer_ratios(layer: Vector, low: Vector, high: Vector) -> tuple[Vector, Vector]:
+    """The middle and half the range of S/K for a gain in [``low``, ``high``] and a layer S
+    [rad per N·m]."""
+    return 0.5 * layer * (1.0 / low + 1.0 / high), 0.5 * layer * (1.0 / low - 1.0 / high)
+
+
 @dataclass
 class LoopState:
     """The sampled loop's state: errors, surface integral, the observer's estimate of (e, ė, d, ḋ) and

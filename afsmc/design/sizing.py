@@ -362,9 +362,9 @@ def design(
         return plan
     # the sampled loop's model is built on a Design: imported here, where this module is loaded
     from afsmc.design.loop_model import runs_looped
-    from afsmc.design.stable_observer import is_stable, reaching_slopes, stable_observer
+    from afsmc.design.stable_observer import loop_is_stable, reaching_slopes, stable_observer
 
-    if not runs_looped(plan) or is_stable(plan, reaching_slopes(plan)):
+    if not runs_looped(plan) or loop_is_stable(plan, reaching_slopes(plan)):
         return plan
     stage("an observer fast enough for the sampled loop")
     faster = stable_observer(

@@ -18,7 +18,7 @@ from dataclasses import replace
 import numpy as np
 
 from afsmc.core.types import Vector
-from afsmc.design.loop_model import loop_radius
+from afsmc.design.loop_model import layer_ratios, loop_radius
 from afsmc.design.noise import observer_bandwidths
 from afsmc.design.sizing import Design
 
@@ -27,11 +27,11 @@ def reaching_slopes(plan: Design) -> tuple[Vector, ...]:
     """K/S of the design's laws: FSMC's k_f, and AFSMC's largest gain and the middle of its layer
     S/K over the supervisor's range (what the certificate takes the loop at), per joint."""
     layer = plan.surface_scale
-    middle = 0.5 * layer * (1.0 / plan.kf_low + 1.0 / plan.kf_high)
+    middle = layer_ratios(layer, plan.kf_low, plan.kf_high)[0]
     return plan.k_f / layer, 1.0 / middle, plan.kf_high / layer
 
 
-def is_stable(plan: Design, slopes: tuple[Vector, ...]) -> bool:
+def loop_is_stable(plan: Design, slopes: tuple[Vector, ...]) -> bool:
     """True when the sampled loop's one-period map has a spectral radius below 1 at every slope."""
     return all(loop_radius(plan, slope)[0] < 1.0 for slope in slopes)
 
@@ -42,7 +42,7 @@ def stable_observer(
     slopes: tuple[Vector, ...] | None = None,
 ) -> Design | None:
     """The design with the slowest uniform observer bandwidth, of those the design tries above its
-    slowest joint's, whose loop is stable (:func:`is_stable`); ``None`` if none is.
+    slowest joint's, whose loop is stable (:func:`loop_is_stable`); ``None`` if none is.
 
     Args:
         plan: A design whose loop runs an observer.
@@ -57,6 +57,6 @@ def stable_observer(
             faster = replace(plan, loop=replace(plan.loop, observer_bandwidth=width))
         else:
             faster = redesign(width)
-        if is_stable(faster, slopes or reaching_slopes(faster)):
+        if loop_is_stable(faster, slopes or reaching_slopes(faster)):
             return faster
     return None

@@ -24,7 +24,7 @@ from afsmc.design.ctc_bound import computed_torque_bound
 from afsmc.design.error_bounds import BOUNDED, PASSES, SUPERVISOR_GRID, ErrorBound, SetDynamics
 from afsmc.design.grid_filters import joint_max, read_only
 from afsmc.design.layer_model import SETTLE_FRACTION
-from afsmc.design.loop_model import LoopModel, loop_radius, runs_looped
+from afsmc.design.loop_model import LoopModel, layer_ratios, loop_radius, runs_looped
 from afsmc.design.normalization import surface_limits
 from afsmc.design.one_shift import OneShift
 from afsmc.design.sizing import Design
@@ -351,12 +351,6 @@ def gain_swings(dyn: SetDynamics, spread: Vector, adaptive: bool) -> np.ndarray:
     if adaptive:
         return np.asarray(spread * dyn.swings, dtype=float)
     return np.zeros((1, *dyn.layer.sampling_errors.shape))
-
-
-def layer_ratios(layer: Vector, low: Vector, high: Vector) -> tuple[Vector, Vector]:
-    """The middle and half the range of S/K for a gain in [``low``, ``high``] and a layer S
-    [rad per N·m]."""
-    return 0.5 * layer * (1.0 / low + 1.0 / high), 0.5 * layer * (1.0 / low - 1.0 / high)
 
 
 def layer_bound(
