@@ -1,11 +1,12 @@
 """Shared fixtures: the bundled arm, a Dask cluster, a short report (each made once per session), a busy
-loopback port."""
+loopback port; and commands' heartbeats held back for every test."""
 
 from __future__ import annotations
 
 import logging
+import math
 import socket
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING
 
 import pytest
@@ -14,6 +15,22 @@ from afsmc import RobotModel
 
 if TYPE_CHECKING:
     from afsmc.experiments.reproduction import ReportOutcome
+
+
+@pytest.fixture(autouse=True)
+def no_heartbeat_after_the_default_start(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A command's heartbeat waits forever instead of :data:`~afsmc.cli.progress.QUIET_START`: on a
+    loaded machine a run of a few hundredths of a second can outlast it, and a test reading the
+    command's standard error line by line would then read a heartbeat. Heartbeats asked with
+    another start (the tests of progress) come as asked."""
+    from afsmc.cli import progress
+
+    beating = progress.beating
+
+    def held(beat: Callable[[], None], on: bool, start: float, every: float) -> object:
+        return beating(beat, on, math.inf if start == progress.QUIET_START else start, every)
+
+    monkeypatch.setattr(progress, "beating", held)
 
 
 @pytest.fixture(scope="session")

@@ -108,11 +108,14 @@ def test_written_files_honour_the_umask(tmp_path: Path) -> None:
 
 def test_compare_prints_one_progress_line_per_run_unless_quiet(capsys: pytest.CaptureFixture[str]) -> None:
     """compare names each finished run on stderr with the count, like sweep's bar; --quiet prints none
-    (the certificate's warnings aside)."""
+    (the certificate's warnings aside). Heartbeats ("compare: certifying the design, …", "… |
+    simulating") may come between them when the machine is slow."""
     assert main(["compare", *SHORT]) == 0
     lines = [line for line in capsys.readouterr().err.splitlines() if not line.startswith("afsmc: warning:")]
-    assert [line.split(" | ")[1] for line in lines] == [f"tracking: {c} ok" for c in ("smc", "fsmc", "afsmc")]
-    assert lines[-1].startswith("compare [") and "3/3 runs" in lines[-1]
+    assert all(line.startswith("compare") for line in lines)
+    runs = [line for line in lines if " | tracking: " in line]
+    assert [line.split(" | ")[1] for line in runs] == [f"tracking: {c} ok" for c in ("smc", "fsmc", "afsmc")]
+    assert runs[-1].startswith("compare [") and "3/3 runs" in runs[-1]
     assert main(["compare", *SHORT, "--quiet"]) == 0
     assert all(line.startswith("afsmc: warning:") for line in capsys.readouterr().err.splitlines())
 
