@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from afsmc.core.types import Vector
-from afsmc.design.grid_filters import delayed, joint_max, sliding_extremes
+from afsmc.design.grid_filters import delayed, joint_max, sliding_maxima
 from afsmc.design.layer_model import knot_inertias, knot_times
 from afsmc.design.sizing import Design
 from afsmc.design.state_slopes import state_slopes
@@ -182,20 +182,22 @@ class LoopModel:
         """(min, max) at each sample of what the shape's steps add over the set's shifts.
 
         The steps of a shift come together (the second ``t₁ − t₀`` after the first); the first
-        one's response at a grid time stands for the shifts within half a grid spacing of it.
+        one's response at a grid time stands for the shifts within half a grid spacing of it. The
+        extremes over the grid times are taken first and the window's after them, once: a max of
+        maxima is the same in either order, to the byte.
         """
         h, count, n = self.period, self.times.size, self.plan.robot.nv
         first = SHAPE_STEPS[0][1]
         low_shift, high_shift = self.plan.uncertainty_set.disturbance_shift
         half = 0 if high_shift == low_shift else round(0.5 * STEP_SPACING / h)
-        low, high = np.zeros((count, n)), np.zeros((count, n))
+        low, high = np.zeros((count + 2 * half, n)), np.zeros((count + 2 * half, n))  # zero padded
         for k in range(self.step_times.size):
             base = self._derivative(r[f"step{k}"], order)
             pair = sum(height * delayed(base, round((time - first) / h)) for height, time in SHAPE_STEPS)
-            padded = np.vstack([np.zeros((half, n)), np.asarray(pair), np.zeros((half, n))])
-            window_low, window_high = sliding_extremes(padded, 2 * half + 1)
-            low, high = np.minimum(low, window_low[:count]), np.maximum(high, window_high[:count])
-        return low, high
+            np.fmin(low[half : half + count], pair, out=low[half : half + count])
+            np.fmax(high[half : half + count], pair, out=high[half : half + count])
+        width = 2 * half + 1  # a minimum is minus the maximum of the negated signal, exactly
+        return -sliding_maxima(-low, width)[:count], sliding_maxima(high, width)[:count]
 
 
 def _mismatch(case: tuple[float, float, float]) -> ModelMismatch:
