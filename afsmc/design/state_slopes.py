@@ -62,8 +62,18 @@ def _robots(robot: RobotModel) -> list[RobotModel]:
 
 def _parts(robots: list[RobotModel], states: list[tuple[Vector, Vector, Vector]]) -> np.ndarray:
     """J of the three parts at ``states``, [part, state, joint, 2·joint]."""
-    values = [np.array([np.hstack(r.inverse_dynamics_slopes(*x)) for x in states]) for r in robots]
+    values = [_slopes(r, states) for r in robots]
     return np.array([values[0], values[1] - values[0], values[2] - values[0]])
+
+
+def _slopes(robot: RobotModel, states: list[tuple[Vector, Vector, Vector]]) -> np.ndarray:
+    """(∂τ/∂q, ∂τ/∂q̇) of ``robot``'s inverse dynamics at each state side by side, [state, joint,
+    2·joint], written in place (the states are many: the curvature's differences take thousands)."""
+    n = robot.nv
+    out = np.empty((len(states), n, 2 * n))
+    for i, x in enumerate(states):
+        out[i, :, :n], out[i, :, n:] = robot.inverse_dynamics_slopes(*x)
+    return out
 
 
 def state_slopes(robot: RobotModel, trajectory: Trajectory, knots: Vector) -> StateSlopes:
