@@ -24,10 +24,6 @@ from afsmc.core.types import Vector
 #: window's own spectrum (falling as 1/f³ past the ramp's frequency) leaks nothing above it,
 #: short against a run, so every sample but the first and last 0.2 s (at 50 Hz) counts in full.
 TAPER_CYCLES = 10
-#: Rows transformed together: numpy's FFT is faster on a few rows than on one, and a few rows'
-#: transform is memory that the next few reuse, where the transform of every row at once is
-#: fresh memory, whose first touch costs about as much CPU as the FFT itself.
-_ROWS_AT_ONCE = 3
 
 
 def taper(samples: int, dt: float, cutoff: float) -> Vector:
@@ -47,10 +43,14 @@ def high_power_share(rows: Vector | Sequence[Vector], dt: float, cutoff: float) 
     """Share of each row's power above ``cutoff`` [Hz] once tapered (:func:`taper`), its weighted
     mean removed, in [0, 1]; 0 without power.
 
+    The rows are taken one at a time through three buffers of a row, written in place: a run's
+    rows are long (640 000 samples in 64 s at 0.1 ms), and three rows at a time with their
+    temporaries took 1.2–1.5 times the CPU time (ur5, τ and u_r of 64 s, alternating processes).
+
     Args:
         rows: Signals [row, sample] at least four samples long, ``dt`` [s] apart, or several such
-            arrays (their rows one after another); a view (the columns of a log) is read a few
-            rows at a time.
+            arrays (their rows one after another); a view (the columns of a log) is read a row at
+            a time.
         dt: Time between samples [s].
         cutoff: Frequency above which power counts as high [Hz].
     """
@@ -63,14 +63,15 @@ def high_power_share(rows: Vector | Sequence[Vector], dt: float, cutoff: float) 
     weights[:2] = 1.0
     if size % 2 == 0:
         weights[-2:] = 1.0
+    tapered, mean, spectrum = np.empty(samples), np.empty(samples), np.empty(size // 2 + 1, dtype=complex)
+    pairs, window_sum = spectrum.view(float), window.sum()
     shares = []
     for block in blocks:
-        for first in range(0, block.shape[0], _ROWS_AT_ONCE):
-            part = np.asarray(block[first : first + _ROWS_AT_ONCE], dtype=float)
-            tapered = np.multiply(part, window, out=np.empty(part.shape))  # rows contiguous
-            tapered -= (tapered.sum(axis=1) / window.sum())[:, None] * window
-            pairs = np.fft.rfft(tapered, size, axis=1).view(float)
-            total = np.einsum("ij,ij,j->i", pairs, pairs, weights)
-            high = np.einsum("ij,ij,j->i", pairs[:, first_high:], pairs[:, first_high:], weights[first_high:])
-            shares.append(np.divide(high, total, out=np.zeros_like(total), where=total > 0))
-    return np.concatenate(shares)
+        for row in block:
+            np.multiply(row, window, out=tapered)
+            tapered -= np.multiply(tapered.sum() / window_sum, window, out=mean)
+            np.fft.rfft(tapered, size, out=spectrum)
+            total = np.einsum("j,j,j->", pairs, pairs, weights)
+            high = np.einsum("j,j,j->", pairs[first_high:], pairs[first_high:], weights[first_high:])
+            shares.append(high / total if total > 0 else 0.0)
+    return np.array(shares, dtype=float)
