@@ -54,3 +54,25 @@ def test_zero_rate_is_the_equivalent_control_and_a_negative_one_is_refused() -> 
     assert np.all(ComputedTorque(tracking).feedback == 0.0)
     with pytest.raises(InvalidParameterError, match="rate"):
         ComputedTorque(tracking, -1.0)
+
+
+def test_the_bound_s_kernel_is_the_matrix_exponential_at_every_sample() -> None:
+    """The certificate's CTC kernel h(t_k) is e's entry of e^{A t_k} (0, 0, 1) at every sample, A the
+    companion form of H = K_d p / ((K_d p² + K_p p + K_i)(p + ω)): to 1e-12 of its largest, at 40
+    samples spread over a long grid (the doubling that fills it must not drift)."""
+    from scipy.linalg import expm
+
+    from afsmc.design.ctc_bound import _ctc_kernels
+
+    plan = design(RobotModel.planar_arm(), get_scenario("tracking"), 1e-3)
+    times = np.arange(12001) * 1e-3
+    kernel = _ctc_kernels(plan, times)[0]
+    surface, rate = plan.ctc.surface, plan.ctc.rate
+    for j in range(3):
+        kp, ki, kd, w = surface.kp[j], surface.ki[j], surface.kd[j], rate[j]
+        a = np.array(
+            [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-w * ki / kd, -(ki / kd + w * kp / kd), -(kp / kd + w)]]
+        )
+        for k in np.linspace(0, times.size - 1, 40).astype(int):
+            exact = (expm(a * times[k]) @ [0.0, 0.0, 1.0])[1]
+            assert abs(kernel[k, j] - exact) <= 1e-12 * np.max(np.abs(kernel[:, j]))

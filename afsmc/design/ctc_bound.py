@@ -32,12 +32,18 @@ def _ctc_kernels(plan: Design, times: Vector) -> tuple[np.ndarray, Vector, Vecto
     slowest = float(np.min(-np.linalg.eigvals(matrices).real))
 
     def states(grid: Vector) -> np.ndarray:
-        """x(t) = e^{A t} (0, 0, 1) at the evenly spaced ``grid``, [sample, joint, state]."""
-        step = np.array([expm(m * (grid[1] - grid[0])) for m in matrices])
+        """x(t) = e^{A t} (0, 0, 1) at the evenly spaced ``grid``, [sample, joint, state]: the first
+        2^i samples moved on by e^{A h 2^i} (squared each time) give the next 2^i, where a step per
+        sample took 40 000 small products (the same x to 3e-14 of its largest)."""
+        power = np.array([expm(m * (grid[1] - grid[0])) for m in matrices])
         out = np.empty((grid.size, plan.robot.nv, 3))
         out[0] = (0.0, 0.0, 1.0)
-        for k in range(1, grid.size):
-            out[k] = np.einsum("jab,jb->ja", step, out[k - 1])
+        filled = 1
+        while filled < grid.size:
+            count = min(filled, grid.size - filled)
+            out[filled : filled + count] = np.einsum("jab,kjb->kja", power, out[:count])
+            power = np.einsum("jab,jbc->jac", power, power)
+            filled += count
         return out
 
     fine = np.linspace(0.0, 40.0 / slowest, 40001)
