@@ -4,7 +4,6 @@ loopback port; and commands' heartbeats held back for every test."""
 from __future__ import annotations
 
 import logging
-import math
 import socket
 from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING
@@ -19,8 +18,8 @@ if TYPE_CHECKING:
 
 @pytest.fixture(autouse=True)
 def no_heartbeat_after_the_default_start(monkeypatch: pytest.MonkeyPatch) -> None:
-    """A command's heartbeat waits forever instead of :data:`~afsmc.cli.progress.QUIET_START`: on a
-    loaded machine a run of a few hundredths of a second can outlast it, and a test reading the
+    """No heartbeat where a command would start one after :data:`~afsmc.cli.progress.QUIET_START`: on
+    a loaded machine a run of a few hundredths of a second can outlast it, and a test reading the
     command's standard error line by line would then read a heartbeat. Heartbeats asked with
     another start (the tests of progress) come as asked."""
     from afsmc.cli import progress
@@ -28,7 +27,7 @@ def no_heartbeat_after_the_default_start(monkeypatch: pytest.MonkeyPatch) -> Non
     beating = progress.beating
 
     def held(beat: Callable[[], None], on: bool, start: float, every: float) -> object:
-        return beating(beat, on, math.inf if start == progress.QUIET_START else start, every)
+        return beating(beat, on and start != progress.QUIET_START, start, every)
 
     monkeypatch.setattr(progress, "beating", held)
 

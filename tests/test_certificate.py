@@ -81,6 +81,27 @@ def test_a_layer_too_wide_on_the_observer_loop_names_only_the_fixes_that_apply(
     assert quieter.surface_scale[2] == pytest.approx(plan.surface_scale[2], rel=1e-9)
 
 
+def test_the_advice_of_a_narrower_supervisor_range_is_followed_from_the_command_line(
+    pick_place_observed: tuple[Design, Certificate], tmp_path: Path
+) -> None:
+    """That row's advice is a flag away: `afsmc design --kf-range 6500,7500` on the same loop writes
+    a certificate whose AFSMC bound is the library's for that range."""
+    loop = pick_place_observed[0].loop
+    flags = ["--noise-q", repr(loop.noise_q), "--quantization", repr(loop.quantization), "--delay", "1"]
+    flags += ["--velocity", "observer", "--control-dt", "1e-3", "--dt", "1e-3"]
+    path = tmp_path / "certificate.json"
+    assert (
+        main(["design", "--scenario", "pick-place", *flags, "--kf-range", "6500,7500", "--json", str(path)])
+        == 1
+    )
+    bound = json.loads(path.read_text())["controllers"]["afsmc"]["bound"]
+    scenario = get_scenario("pick-place").with_changes(kf_range=(6500.0, 7500.0))
+    library = certify(
+        design(load_robot("planar_3dof"), scenario, 1e-3, OBSERVED_VELOCITY), "afsmc", only=True
+    )
+    np.testing.assert_allclose(bound, library.bounds["afsmc"].total, rtol=1e-12)
+
+
 def test_pick_and_place_on_the_observer_loop_is_refused_and_its_heaviest_plant_leaves_the_tolerance(
     pick_place_observed: tuple[Design, Certificate],
 ) -> None:

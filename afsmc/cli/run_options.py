@@ -35,6 +35,7 @@ SCENARIO_OPTIONS: tuple[str, ...] = (
     *("scenario", "duration", "design", "bandwidth", "supervisor_scale", "supervisor"),
     *("payload", "payload_frame", "mass_scale", "grasp", "torque_limits", "uncertainty"),
     *GAIN_FIELDS,
+    "kf_range",
 )
 #: Options a replayed sweep row fixes (a row is replayed exactly).
 REPLAYED_OPTIONS: tuple[str, ...] = (
@@ -70,6 +71,11 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
     for name in GAIN_FIELDS:
         what = f"{name}: a number or one per joint (a,b,...)"
         p.add_argument(flag(name), dest=name, help=f"{what} (default: the design's)")
+    p.add_argument(
+        "--kf-range",
+        metavar="LOW,HIGH",
+        help="AFSMC's supervisor output range [N·m], for every joint (default: the design's)",
+    )
     add_uncertainty_option(p)
 
 
@@ -114,6 +120,15 @@ def _gains(field: str, text: str) -> float | tuple[float, ...]:
     return values[0] if len(values) == 1 else values
 
 
+def _range(field: str, text: str) -> tuple[float, float]:
+    """A range given as two comma-separated numbers ``LOW,HIGH``."""
+    try:
+        low, high = (float(x) for x in text.split(","))
+    except ValueError:
+        raise InvalidParameterError(flag(field), text, "two numbers LOW,HIGH") from None
+    return low, high
+
+
 def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = None) -> Scenario:
     """``base`` (or the ``--scenario`` paper scenario) with the scenario flags that were given."""
     scenario = base or get_scenario(args.scenario or "tracking")
@@ -123,6 +138,8 @@ def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = No
     for name in ("duration", "design", "supervisor_scale", "supervisor"):
         if getattr(args, name, None) is not None:
             changes[name] = getattr(args, name)
+    if getattr(args, "kf_range", None) is not None:
+        changes["kf_range"] = _range("kf_range", args.kf_range)
     if getattr(args, "bandwidth", None) is not None:
         changes["targets"] = replace(scenario.targets, bandwidth=args.bandwidth)
     if getattr(args, "torque_limits", None) is not None:
