@@ -105,14 +105,20 @@ def test_the_command_prints_the_worst_run_per_joint_and_a_replay_command(
 
 
 def test_the_command_reads_every_scenario_option() -> None:
-    """`afsmc falsify --supervisor paper` searches Table 2's AFSMC: the option reaches the scenario (it
-    was dropped silently after the frontier supervisor became the default)."""
+    """The scenario the workers build from `afsmc falsify`'s table is the one `afsmc design` builds from
+    the same options, each given (`--supervisor paper` was once dropped silently, and `--kf-range`
+    when it came)."""
     from afsmc.cli import build_parser
     from afsmc.cli.falsify import scenario_table
+    from afsmc.cli.run_options import scenario_from_arguments
+    from afsmc.experiments.campaign.scenario_table import scenario_from_table
 
-    args = build_parser().parse_args(["falsify", "--supervisor", "paper", "--supervisor-scale", "paper"])
-    table = scenario_table(args)
-    assert table["supervisor"] == "paper" and table["supervisor_scale"] == "paper"
+    options = ["--scenario", "pick-place", "--duration", "3", "--design", "derived", "--bandwidth", "15"]
+    options += ["--supervisor", "paper", "--supervisor-scale", "paper", "--kf-range", "6500,7500"]
+    options += ["--kp", "300", "--ki", "200,250,300", "--kd", "20", "--k-r", "900", "--k-f", "800"]
+    options += ["--uncertainty", "payload_share=0,0.2", "--uncertainty", "mass_scale=0.8,1.2"]
+    falsify, design = (build_parser().parse_args([command, *options]) for command in ("falsify", "design"))
+    assert scenario_from_table(scenario_table(falsify), "the options") == scenario_from_arguments(design)
 
 
 def test_the_search_looks_for_every_joints_own_worst_case(tmp_path: Path) -> None:

@@ -11,7 +11,7 @@ from typing import Any
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
 from afsmc.cli.design import add_certificate_options
 from afsmc.cli.plant_options import add_loop_options, digital_loop
-from afsmc.cli.run_options import _gains, add_scenario_options, add_timing_options
+from afsmc.cli.run_options import _gains, _range, add_scenario_options, add_timing_options
 from afsmc.cli.uncertainty_options import uncertainty_entries
 from afsmc.design.scenario import GAIN_FIELDS
 
@@ -26,6 +26,8 @@ def scenario_table(args: argparse.Namespace) -> dict[str, Any]:
         if getattr(args, name) is not None:
             value = _gains(name, getattr(args, name))
             table[name] = list(value) if isinstance(value, tuple) else value
+    if args.kf_range is not None:
+        table["kf_range"] = list(_range("kf_range", args.kf_range))
     targets = {
         k: v for k, v in (("bandwidth", args.bandwidth), ("tolerance", args.tolerance)) if v is not None
     }
