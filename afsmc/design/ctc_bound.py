@@ -33,8 +33,9 @@ def _ctc_kernels(plan: Design, times: Vector) -> tuple[np.ndarray, Vector, Vecto
 
     def states(grid: Vector) -> np.ndarray:
         """x(t) = e^{A t} (0, 0, 1) at the evenly spaced ``grid``, [sample, joint, state]: the first
-        2^i samples moved on by e^{A h 2^i} (squared each time) give the next 2^i, where a step per
-        sample took 40 000 small products (the same x to 3e-14 of its largest)."""
+        2^i samples moved on by e^{A h 2^i} (squared each time) give the next 2^i, log₂ N array
+        products for N samples where a step per sample is N small ones (x the same to 3e-14 of its
+        largest)."""
         power = np.array([expm(m * (grid[1] - grid[0])) for m in matrices])
         out = np.empty((grid.size, plan.robot.nv, 3))
         out[0] = (0.0, 0.0, 1.0)
