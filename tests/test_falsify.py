@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -11,6 +12,7 @@ import pytest
 from afsmc.cli import main
 from afsmc.design.certificate import certify
 from afsmc.experiments.campaign.errors import ResultStoreError
+from afsmc.experiments.campaign.result_store import ResultStore
 from afsmc.experiments.campaign.settings import ExecutionSettings
 from afsmc.experiments.campaign.sweep import open_results
 from afsmc.verification.falsifier import _search, falsify, plan_search, replay, search_meta
@@ -131,7 +133,7 @@ def test_the_search_looks_for_every_joints_own_worst_case(tmp_path: Path) -> Non
     peaks, width = (low + 0.8 * (high - low), low + 0.2 * (high - low)), 0.05 * (high - low)
     store = open_results(tmp_path / "results.parquet", search_meta(plan), resume=False)
 
-    def run(trials: list[Trial]) -> None:
+    def run(trials: list[Trial]) -> list[dict[str, Any]]:
         rows = []
         for t in trials:
             bumps = [math.exp(-(((t.disturbance_shift - peak) / width) ** 2)) for peak in peaks]
@@ -139,6 +141,7 @@ def test_the_search_looks_for_every_joints_own_worst_case(tmp_path: Path) -> Non
             row = failed_trial(setup, t, "") | {"status": "ok", "worst_ratio": max(ratios)}
             rows.append(row | {f"ratio_{j + 1}": r for j, r in enumerate(ratios)})
         store.append(rows)
+        return rows
 
     run(plan.trials)
     _search(plan, store, {t.run for t in plan.trials}, run, width=2)
@@ -146,6 +149,37 @@ def test_the_search_looks_for_every_joints_own_worst_case(tmp_path: Path) -> Non
     searched = [r["ratio_2"] for r in rows if r["phase"] == "search"]
     before = [r["ratio_2"] for r in rows if r["phase"] != "search"]
     assert len(searched) == plan.searched and max(searched) > max(before) + 0.05, (max(searched), max(before))
+
+
+def test_the_search_proposes_the_same_whatever_order_its_first_rows_arrived_in(tmp_path: Path) -> None:
+    """The corners and random points stored in run order or in reverse (as a cluster may return
+    them) lead the optimizer to the same proposals: it is told them in run order."""
+    setup = _setup("planar_3dof", 0.6, SMALL_SET)
+    plan = plan_search(setup, 24)
+
+    def rows_of(trials: list[Trial]) -> list[dict[str, Any]]:
+        rows = []
+        for t in trials:
+            ratios = [0.5 + 0.4 * math.sin(7.0 * t.disturbance_shift + t.payload), 0.3, 0.1 * t.mass_scale]
+            row = failed_trial(setup, t, "") | {"status": "ok", "worst_ratio": max(ratios)}
+            rows.append(row | {f"ratio_{j + 1}": r for j, r in enumerate(ratios)})
+        return rows
+
+    proposals = []
+    for name, first in (("in order", plan.trials), ("reversed", plan.trials[::-1])):
+        store = open_results(tmp_path / name / "results.parquet", search_meta(plan), resume=False)
+        for row in rows_of(first):
+            store.append([row])  # one part per row, as they arrive
+
+        def run(trials: list[Trial], store: ResultStore = store) -> list[dict[str, Any]]:
+            rows = rows_of(trials)
+            store.append(rows)
+            return rows
+
+        _search(plan, store, {t.run for t in plan.trials}, run, width=2)
+        searched = [r for r in store.read().sorted().rows() if r["phase"] == "search"]
+        proposals.append([(r["payload"], r["disturbance_shift"], r["mass_scale"]) for r in searched])
+    assert len(proposals[0]) == plan.searched and proposals[0] == proposals[1]
 
 
 def test_the_corners_shifts_fall_one_in_each_stratum_of_the_range() -> None:

@@ -191,22 +191,39 @@ def _worker_count(client: Any) -> int:
 
 def _runner(
     client: Any, setup: FalsifySetup, record: Callable[[list[dict[str, Any]]], None], batch: int | None
-) -> Callable[[list[Trial]], None]:
-    def run(trials: list[Trial]) -> None:
-        execute(client, setup, trials, record, size=batch or 1, task=run_trials, failed_row=failed_trial)
+) -> Callable[[list[Trial]], list[dict[str, Any]]]:
+    """Run trials on the cluster, each row recorded as it arrives; the rows are returned too."""
+
+    def run(trials: list[Trial]) -> list[dict[str, Any]]:
+        arrived: list[dict[str, Any]] = []
+
+        def keep(rows: list[dict[str, Any]]) -> None:
+            record(rows)
+            arrived.extend(rows)
+
+        execute(client, setup, trials, keep, size=batch or 1, task=run_trials, failed_row=failed_trial)
+        return arrived
 
     return run
 
 
 def _search(
-    plan: SearchPlan, store: ResultStore, done: set[int], run: Callable[[list[Trial]], None], width: int
+    plan: SearchPlan,
+    store: ResultStore,
+    done: set[int],
+    run: Callable[[list[Trial]], list[dict[str, Any]]],
+    width: int,
 ) -> None:
     """The optimizer's part of the budget, in batches of ``width``: one TPE study per joint.
 
     Study j maximizes |e_j|/bound_j, and the runs take the joints in turn, so every joint's own
     worst case is searched for, not only that of the joint whose ratio leads (a joint whose
     worst lies elsewhere in the set would otherwise get only the corners and random points).
-    Every study is told every recorded run, its own and the others'.
+    Every study is told every recorded run, its own and the others', in run order (TPE weighs
+    its older trials less, so the order the cluster returned them in would move the proposals).
+    The store is read once, for the runs of an earlier call; each batch's rows come from ``run``
+    (reading every part of the store after each batch of a few runs grew as the square of the
+    runs: most of a 600-run search's time).
     """
     optuna = optional_import("optuna", "the falsifier's search", "'afsmc[campaign]'")
     optuna.logging.set_verbosity(optuna.logging.WARNING)
@@ -227,7 +244,7 @@ def _search(
                     optuna.trial.create_trial(params=params, distributions=distributions, value=value)
                 )
 
-    for row in store.read().rows():
+    for row in store.read().sorted().rows():  # in run order, not as they arrived: the same search
         tell(row)
     rng = np.random.default_rng([plan.setup.seed, 2])
     fixed = {k: v[0] for k, v in ranges(plan.stated).items() if k not in box}
@@ -243,8 +260,7 @@ def _search(
             trials.append(
                 trial(r, "search", values, int(rng.integers(2**31)), int(ask.params.get("delay", low_delay)))
             )
-        run(trials)
-        recorded = {int(row["run"]): row for row in store.read().rows() if int(row["run"]) in set(batch)}
+        recorded = {int(row["run"]): row for row in run(trials) if int(row["run"]) in set(batch)}
         for r, joint, ask in zip(batch, joints, asked, strict=True):
             row = recorded.get(r, {})
             value = _objective(row, joint)
