@@ -15,8 +15,10 @@ five ways, alternating in each round (order rotated):
   command with its defaults (1 kHz log, compressed .npz, .json, the figure);
 - ``API, new process``: ``python -c "import afsmc; afsmc.run_scenario(...)"`` in a subprocess.
 
-Each at a short and a long duration (4 s and 64 s, five rounds), then one default 12 s ur5
-run through the CLI whose files are weighed. Times are CPU seconds (of this process for the API,
+Each at a short and a long duration (4 s and 64 s, five rounds), then the pieces of the command
+per simulated second, the pieces of one 12 s run on the realistic loop (1 kHz, observer, where
+the certificate is the sampled loop's model over every period), and one default 12 s ur5 run
+through the CLI whose files are weighed. Times are CPU seconds (of this process for the API,
 of the child for a subprocess: ``resource.getrusage``), which the machine's other load moves
 far less than wall time (on a loaded 2-core machine the subprocesses' wall times scatter by
 seconds). The marginal real-time factor, (long − short) / (CPU time of the long run − that
@@ -33,6 +35,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import math
 import resource
 import shutil
 import statistics
@@ -73,6 +76,13 @@ PIECES = ("certificate", "run", "metrics and thinning", "save")
 #: The part of "metrics and thinning" timed again on its own (:func:`piece_times`): the spectra of
 #: the high-frequency fractions, whose FFTs of every full-rate sample are most of it.
 SPECTRA = "of it, spectra"
+#: The realistic loop of the design's docs (1 kHz, a 16-bit encoder, one period of delay, the
+#: observer) and the runs measured on it whole (:func:`print_realistic`).
+REALISTIC: tuple[str, ...] = (
+    *("--control-dt", "1e-3", "--dt", "1e-3", "--noise-q", "1e-5"),
+    *("--quantization", "9.587379924285257e-05", "--delay", "1", "--velocity", "observer"),
+)
+REALISTIC_RUNS = (("planar_3dof", "tracking"), ("planar_3dof", "pick-place"), ("ur5", "tracking"))
 #: The verdicts' pairs, each measured under the same conditions: the command's main() beside the
 #: library call in this warm process, and the command beside the library call each in a new process.
 #: (The command in a new process against the library in this one would add the start of a process,
@@ -134,11 +144,11 @@ def runner(path: str, robot: str, out: Path) -> Callable[[float], float]:
     return lambda duration: process([sys.executable, "-c", SCRIPT.format(robot=robot, duration=duration)])
 
 
-def piece_times(robot: str, duration: float, out: Path) -> dict[str, float]:
+def piece_times(robot: str, duration: float, out: Path, options: tuple[str, ...] = ()) -> dict[str, float]:
     """CPU time [s] of each piece of ``afsmc run`` (:data:`PIECES` and ``figure``, in the command's
-    order) for one run of ``duration`` [s] with the command's defaults, in this process, then of
-    the full-rate spectra again on their own (:data:`SPECTRA`)."""
-    args = build_parser().parse_args(["run", "--robot", robot, "--duration", repr(duration)])
+    order) for one run of ``duration`` [s] with the command's defaults and ``options``, in this
+    process, then of the full-rate spectra again on their own (:data:`SPECTRA`)."""
+    args = build_parser().parse_args(["run", "--robot", robot, "--duration", repr(duration), *options])
     request = request_from_arguments(args)
     log_rate = _log_rate(args.log_rate)
     times, start = {}, time.process_time()
@@ -187,6 +197,28 @@ def print_pieces(short: float, long: float, rounds: int, out: Path) -> None:
         cells = " ".join(f"{median[p]:>{max(len(p), 7)}.2f}" for p in PIECES)
         spectra = f"{median[SPECTRA]:>{len(SPECTRA)}.2f}"
         print(f"   {robot:<12} {cells}  {share:>9.2f}  {median['figure']:>10.2f}  {spectra}")
+
+
+def print_realistic(rounds: int, out: Path, duration: float) -> None:
+    """The pieces of one run on the realistic loop (:data:`REALISTIC`), whole: its certificate is the
+    sampled loop's model over every period, which does not cost per simulated second as the ideal
+    loop's does, and is most of the command there."""
+    print(f"\nOne {duration:g} s run on the realistic loop ({' '.join(REALISTIC)}), CPU s, best of {rounds}")
+    print(
+        f"   {'robot':<12} {'scenario':<11} "
+        + " ".join(f"{p:>{max(len(p), 7)}}" for p in PIECES)
+        + "  run / all"
+    )
+    for robot, scenario in REALISTIC_RUNS:
+        options = ("--scenario", scenario, *REALISTIC)
+        piece_times(robot, duration, out, options)  # warm-up
+        best: dict[str, float] = {}
+        for _ in range(rounds):
+            for piece, cpu in piece_times(robot, duration, out, options).items():
+                best[piece] = min(best.get(piece, math.inf), cpu)
+        cells = " ".join(f"{best[p]:>{max(len(p), 7)}.3f}" for p in PIECES)
+        share = best["run"] / sum(best[p] for p in PIECES)
+        print(f"   {robot:<12} {scenario:<11} {cells}  {share:>9.2f}")
 
 
 def verdict(low: float, high: float, target: float) -> str:
@@ -246,6 +278,7 @@ def main(argv: list[str] | None = None) -> None:
                     f"{whole_rtf:>13.1f}x {whole_ratio:>6.2f}x"
                 )
         print_pieces(short, long, rounds, out)
+        print_realistic(rounds if settings is not QUICK else 1, out, short if settings is QUICK else WEIGHED)
         weighed = out / "weighed"
         duration = short if settings is QUICK else WEIGHED
         base = [*command_line(), "run", "--robot", "ur5", "--out", str(weighed), "--quiet"]
