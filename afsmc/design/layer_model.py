@@ -221,11 +221,9 @@ class LayerModel:
     def impulse(self, times: Vector) -> np.ndarray:
         """g at ``times`` per joint [time, joint] (computed once for joints of the same gains)."""
         gains = self.plan.gains
-        columns: dict[tuple[float, float, float], Vector] = {}
-        for joint in zip(gains.kp, gains.ki, gains.kd, strict=True):
-            if joint not in columns:
-                columns[joint] = impulse_response(1, *joint, times) / joint[2]
-        return np.column_stack([columns[joint] for joint in zip(gains.kp, gains.ki, gains.kd, strict=True)])
+        joints = list(zip(gains.kp, gains.ki, gains.kd, strict=True))
+        columns = {joint: impulse_response(1, *joint, times) / joint[2] for joint in dict.fromkeys(joints)}
+        return np.column_stack([columns[joint] for joint in joints])
 
     def estimate(self, torque: np.ndarray, start: int = 0) -> np.ndarray:
         """G * s̃: the error the observer's lag on d = −B⁻¹ torque adds (0 without an observer),

@@ -418,11 +418,12 @@ def loop_radius(plan: Design, slope: Vector, configurations: int = 9) -> tuple[f
     robot, stated = plan.robot, plan.uncertainty_set
     plants = dict.fromkeys(c.mismatch for c in stated.corners())
     q = sample(plan.trajectory, np.linspace(0.0, plan.scenario.duration, configurations))[0]
+    models = [robot.mass_matrix(x) for x in q]  # B̂ at each configuration, the same for every plant
     worst, where = 0.0, ModelMismatch()
     for mismatch in plants:
         plant = robot.perturbed(mismatch)
-        for x in q:
-            radius = step.radius(robot.mass_matrix(x), np.linalg.inv(plant.mass_matrix(x)))
+        for x, model in zip(q, models, strict=True):
+            radius = step.radius(model, np.linalg.inv(plant.mass_matrix(x)))
             if radius > worst:
                 worst, where = radius, mismatch
     return worst, where

@@ -260,7 +260,8 @@ def _search(
             trials.append(
                 trial(r, "search", values, int(rng.integers(2**31)), int(ask.params.get("delay", low_delay)))
             )
-        recorded = {int(row["run"]): row for row in run(trials) if int(row["run"]) in set(batch)}
+        wanted = set(batch)
+        recorded = {int(row["run"]): row for row in run(trials) if int(row["run"]) in wanted}
         for r, joint, ask in zip(batch, joints, asked, strict=True):
             row = recorded.get(r, {})
             value = _objective(row, joint)
