@@ -11,31 +11,15 @@ from typing import Any
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
 from afsmc.cli.design import add_certificate_options
 from afsmc.cli.plant_options import add_loop_options, digital_loop
-from afsmc.cli.run_options import _gains, _range, add_scenario_options, add_timing_options
-from afsmc.cli.uncertainty_options import uncertainty_entries
-from afsmc.design.scenario import GAIN_FIELDS
+from afsmc.cli.run_options import add_scenario_options, add_timing_options, scenario_entries
 
 
 def scenario_table(args: argparse.Namespace) -> dict[str, Any]:
-    """The ``[scenario]`` table the scenario options describe (what the workers build it from)."""
-    table: dict[str, Any] = {"base": args.scenario or "tracking"}
-    for name in ("duration", "design", "supervisor_scale", "supervisor"):
-        if getattr(args, name) is not None:
-            table[name] = getattr(args, name)
-    for name in GAIN_FIELDS:
-        if getattr(args, name) is not None:
-            value = _gains(name, getattr(args, name))
-            table[name] = list(value) if isinstance(value, tuple) else value
-    if args.kf_range is not None:
-        table["kf_range"] = list(_range("kf_range", args.kf_range))
-    targets = {
-        k: v for k, v in (("bandwidth", args.bandwidth), ("tolerance", args.tolerance)) if v is not None
-    }
-    if targets:
-        table["targets"] = targets
-    entries = uncertainty_entries(args.uncertainty)
-    if entries:
-        table["uncertainty"] = {k: list(v) if isinstance(v, tuple) else v for k, v in entries.items()}
+    """The ``[scenario]`` table the scenario options describe (what the workers build it from), with
+    the certificate's ``--tolerance`` among its targets."""
+    table: dict[str, Any] = {"base": args.scenario or "tracking", **scenario_entries(args)}
+    if args.tolerance is not None:
+        table["targets"] = {**table.get("targets", {}), "tolerance": args.tolerance}
     return table
 
 

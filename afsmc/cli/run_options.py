@@ -20,7 +20,7 @@ from typing import Any
 from afsmc.cli.option_table import check_needs, check_scenario, field_namer, flag
 from afsmc.cli.plant_options import LOOP_OPTIONS, add_plant_options, digital_loop
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
-from afsmc.cli.uncertainty_options import add_uncertainty_option, uncertainty_from_options
+from afsmc.cli.uncertainty_options import add_uncertainty_option, uncertainty_entries
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import number
 from afsmc.design.paper import SCENARIOS, get_scenario
@@ -129,23 +129,42 @@ def _range(field: str, text: str) -> tuple[float, float]:
     return low, high
 
 
+def scenario_entries(args: argparse.Namespace) -> dict[str, Any]:
+    """The scenario options that were given, as the entries of a ``[scenario]`` table would give
+    them (lists for per-joint values, ``targets`` and ``uncertainty`` as tables): what ``falsify``
+    hands its workers and what the other commands apply to their scenario, one reading for both.
+    """
+    entries: dict[str, Any] = {}
+    for name in (*GAIN_FIELDS, "kf_range"):
+        if getattr(args, name, None) is not None:
+            value = (_range if name == "kf_range" else _gains)(name, getattr(args, name))
+            entries[name] = list(value) if isinstance(value, tuple) else value
+    for name in ("duration", "design", "supervisor_scale", "supervisor", "torque_limits"):
+        if getattr(args, name, None) is not None:
+            entries[name] = getattr(args, name)
+    if getattr(args, "bandwidth", None) is not None:
+        entries["targets"] = {"bandwidth": args.bandwidth}
+    uncertainty = uncertainty_entries(getattr(args, "uncertainty", None))
+    if uncertainty:
+        entries["uncertainty"] = {k: list(v) if isinstance(v, tuple) else v for k, v in uncertainty.items()}
+    return entries
+
+
 def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = None) -> Scenario:
     """``base`` (or the ``--scenario`` paper scenario) with the scenario flags that were given."""
     scenario = base or get_scenario(args.scenario or "tracking")
+    entries = scenario_entries(args)
     changes: dict[str, Any] = {
-        f: _gains(f, getattr(args, f)) for f in GAIN_FIELDS if getattr(args, f) is not None
+        k: tuple(v) if isinstance(v, list) else v
+        for k, v in entries.items()
+        if k not in ("targets", "uncertainty")
     }
-    for name in ("duration", "design", "supervisor_scale", "supervisor"):
-        if getattr(args, name, None) is not None:
-            changes[name] = getattr(args, name)
-    if getattr(args, "kf_range", None) is not None:
-        changes["kf_range"] = _range("kf_range", args.kf_range)
-    if getattr(args, "bandwidth", None) is not None:
-        changes["targets"] = replace(scenario.targets, bandwidth=args.bandwidth)
-    if getattr(args, "torque_limits", None) is not None:
-        changes["torque_limits"] = args.torque_limits
-    if getattr(args, "uncertainty", None):
-        changes["uncertainty"] = uncertainty_from_options(args.uncertainty, scenario.uncertainty)
+    if "targets" in entries:
+        changes["targets"] = replace(scenario.targets, **entries["targets"])
+    if "uncertainty" in entries:
+        changes["uncertainty"] = scenario.uncertainty.with_changes(
+            **{k: tuple(v) if isinstance(v, list) else v for k, v in entries["uncertainty"].items()}
+        )
     mismatch = scenario.mismatch
     if not hasattr(args, "payload"):  # design: no plant options
         return scenario.with_changes(**changes)
