@@ -57,6 +57,7 @@ from afsmc.cli.run_options import request_from_arguments
 from afsmc.cli.simulation import _certificate, _log_rate  # the command's own steps, timed one by one
 from afsmc.core.files import write_figure
 from afsmc.model.registry import load_robot
+from afsmc.simulation.result import SimulationResult
 
 ROBOTS = ("planar_3dof", "ur5")
 #: The short and long durations [s] of the timed runs (60 s apart: the figure's time, almost all
@@ -144,10 +145,12 @@ def runner(path: str, robot: str, out: Path) -> Callable[[float], float]:
     return lambda duration: process([sys.executable, "-c", SCRIPT.format(robot=robot, duration=duration)])
 
 
-def piece_times(robot: str, duration: float, out: Path, options: tuple[str, ...] = ()) -> dict[str, float]:
-    """CPU time [s] of each piece of ``afsmc run`` (:data:`PIECES` and ``figure``, in the command's
-    order) for one run of ``duration`` [s] with the command's defaults and ``options``, in this
-    process, then of the full-rate spectra again on their own (:data:`SPECTRA`)."""
+def piece_times(
+    robot: str, duration: float, out: Path, options: tuple[str, ...] = ()
+) -> tuple[dict[str, float], SimulationResult, SimulationResult]:
+    """CPU time [s] of each piece of ``afsmc run`` (:data:`PIECES`, in the command's order) for one
+    run of ``duration`` [s] with the command's defaults and ``options``, in this process; and the
+    run's full-rate and logged results."""
     args = build_parser().parse_args(["run", "--robot", robot, "--duration", repr(duration), *options])
     request = request_from_arguments(args)
     log_rate = _log_rate(args.log_rate)
@@ -166,11 +169,23 @@ def piece_times(robot: str, duration: float, out: Path, options: tuple[str, ...]
     lap("metrics and thinning")
     result.save(out / "pieces.npz")
     lap("save")
+    return times, full, result
+
+
+def figure_and_spectra(full: SimulationResult, result: SimulationResult, out: Path) -> dict[str, float]:
+    """CPU time [s] of the command's figure of the logged ``result``, then of the full-rate spectra
+    of ``full`` again on their own (:data:`SPECTRA`)."""
+    start = time.process_time()
     write_figure(out / "pieces.png", plot_overview(result), close=True)
-    lap("figure")
+    figure = time.process_time() - start
     _high_fraction([full.tau, full.u_r], full, CUTOFF)  # what compute_metrics asks of the spectra
-    lap(SPECTRA)
-    return times
+    return {"figure": figure, SPECTRA: time.process_time() - start - figure}
+
+
+def _all_pieces(robot: str, duration: float, out: Path) -> dict[str, float]:
+    """:func:`piece_times` of one run, with its figure's and spectra's (:func:`figure_and_spectra`)."""
+    times, full, result = piece_times(robot, duration, out)
+    return {**times, **figure_and_spectra(full, result, out)}
 
 
 def print_pieces(short: float, long: float, rounds: int, out: Path) -> None:
@@ -188,7 +203,7 @@ def print_pieces(short: float, long: float, rounds: int, out: Path) -> None:
         costs: dict[str, list[float]] = {piece: [] for piece in (*PIECES, SPECTRA, "figure")}
         piece_times(robot, short, out)  # warm-up
         for _ in range(rounds):
-            first, second = piece_times(robot, short, out), piece_times(robot, long, out)
+            first, second = (_all_pieces(robot, d, out) for d in (short, long))
             for piece in (*PIECES, SPECTRA):
                 costs[piece].append(1e3 * (second[piece] - first[piece]) / (long - short))
             costs["figure"].append(second["figure"])
@@ -214,7 +229,7 @@ def print_realistic(rounds: int, out: Path, duration: float) -> None:
         piece_times(robot, duration, out, options)  # warm-up
         best: dict[str, float] = {}
         for _ in range(rounds):
-            for piece, cpu in piece_times(robot, duration, out, options).items():
+            for piece, cpu in piece_times(robot, duration, out, options)[0].items():
                 best[piece] = min(best.get(piece, math.inf), cpu)
         cells = " ".join(f"{best[p]:>{max(len(p), 7)}.3f}" for p in PIECES)
         share = best["run"] / sum(best[p] for p in PIECES)
