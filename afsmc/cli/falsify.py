@@ -20,7 +20,14 @@ def scenario_table(args: argparse.Namespace) -> dict[str, Any]:
     table: dict[str, Any] = {"base": args.scenario or "tracking", **scenario_entries(args)}
     if args.tolerance is not None:
         table["targets"] = {**table.get("targets", {}), "tolerance": args.tolerance}
-    return table
+    return _as_data(table)
+
+
+def _as_data(value: Any) -> Any:
+    """``value`` with its tuples as lists, in its tables too: a table as a file holds it."""
+    if isinstance(value, dict):
+        return {k: _as_data(v) for k, v in value.items()}
+    return list(value) if isinstance(value, tuple) else value
 
 
 def _setup(args: argparse.Namespace) -> Any:

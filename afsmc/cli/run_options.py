@@ -130,15 +130,13 @@ def _range(field: str, text: str) -> tuple[float, float]:
 
 
 def scenario_entries(args: argparse.Namespace) -> dict[str, Any]:
-    """The scenario options that were given, as the entries of a ``[scenario]`` table would give
-    them (lists for per-joint values, ``targets`` and ``uncertainty`` as tables): what ``falsify``
-    hands its workers and what the other commands apply to their scenario, one reading for both.
-    """
+    """The scenario options that were given, parsed, by the names of a ``[scenario]`` table's entries
+    (``targets`` and ``uncertainty`` as tables): what ``falsify`` hands its workers and what the
+    other commands apply to their scenario, one reading for both."""
     entries: dict[str, Any] = {}
     for name in (*GAIN_FIELDS, "kf_range"):
         if getattr(args, name, None) is not None:
-            value = (_range if name == "kf_range" else _gains)(name, getattr(args, name))
-            entries[name] = list(value) if isinstance(value, tuple) else value
+            entries[name] = (_range if name == "kf_range" else _gains)(name, getattr(args, name))
     for name in ("duration", "design", "supervisor_scale", "supervisor", "torque_limits"):
         if getattr(args, name, None) is not None:
             entries[name] = getattr(args, name)
@@ -146,7 +144,7 @@ def scenario_entries(args: argparse.Namespace) -> dict[str, Any]:
         entries["targets"] = {"bandwidth": args.bandwidth}
     uncertainty = uncertainty_entries(getattr(args, "uncertainty", None))
     if uncertainty:
-        entries["uncertainty"] = {k: list(v) if isinstance(v, tuple) else v for k, v in uncertainty.items()}
+        entries["uncertainty"] = uncertainty
     return entries
 
 
@@ -154,17 +152,11 @@ def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = No
     """``base`` (or the ``--scenario`` paper scenario) with the scenario flags that were given."""
     scenario = base or get_scenario(args.scenario or "tracking")
     entries = scenario_entries(args)
-    changes: dict[str, Any] = {
-        k: tuple(v) if isinstance(v, list) else v
-        for k, v in entries.items()
-        if k not in ("targets", "uncertainty")
-    }
+    changes = {k: v for k, v in entries.items() if k not in ("targets", "uncertainty")}
     if "targets" in entries:
         changes["targets"] = replace(scenario.targets, **entries["targets"])
     if "uncertainty" in entries:
-        changes["uncertainty"] = scenario.uncertainty.with_changes(
-            **{k: tuple(v) if isinstance(v, list) else v for k, v in entries["uncertainty"].items()}
-        )
+        changes["uncertainty"] = scenario.uncertainty.with_changes(**entries["uncertainty"])
     mismatch = scenario.mismatch
     if not hasattr(args, "payload"):  # design: no plant options
         return scenario.with_changes(**changes)
