@@ -173,25 +173,27 @@ _PATHS = {
 
 
 def cli_speed() -> str:
-    """performance.md's command line: the recorded CLI against the API, and what a run writes."""
+    """performance.md's command line: the recorded CLI against the API, on wall and on CPU time, and
+    what a run writes."""
     _, text = docs_record.load("bench-cli")
     ratios = _rows(
-        r"^ {3}(\S+) +(CLI(?:, this process)? / API(?:, new process)?), marginal RTF: ([0-9.]+) "
-        r"\(rounds (-?[0-9.]+)-([0-9.]+); >= ([0-9.]+)\): (met|NOT met|unsettled) ?.*$",
+        r"^ {3}(\S+) +(CLI(?:, this process)? / API(?:, new process)?), marginal RTF on (wall|CPU) time: "
+        r"([0-9.]+) \(rounds (-?[0-9.]+)-([0-9.]+); >= ([0-9.]+)\): (met|NOT met|unsettled) ?.*$",
         text,
         "bench-cli",
     )
     (size, met) = _find(r"a 12 s ur5 run writes ([0-9.]+) MB \(<= 5\): (met|NOT met)", text, "bench-cli")
-    said = "; ".join(
-        f"{ratio} on {robot} ({pair}, rounds {low} to {high})" for robot, pair, ratio, low, high, *_ in ratios
-    )
-    target = ratios[0][5]
+    target = ratios[0][6]
     words = {"met": "met", "NOT met": "not met", "unsettled": "unsettled, its rounds on both sides"}
-    verdicts = {word: [f"{r[0]} ({r[1]})" for r in ratios if r[6] == key] for key, word in words.items()}
-    judged = "; ".join(f"{word} on {', '.join(pairs)}" for word, pairs in verdicts.items() if pairs)
+    clocks = []
+    for clock in ("wall", "CPU"):
+        rows = [r for r in ratios if r[2] == clock]
+        said = "; ".join(f"{r[3]} on {r[0]} ({r[1]}, rounds {r[4]} to {r[5]})" for r in rows)
+        verdicts = {word: [f"{r[0]} ({r[1]})" for r in rows if r[7] == key] for key, word in words.items()}
+        judged = "; ".join(f"{word} on {', '.join(pairs)}" for word, pairs in verdicts.items() if pairs)
+        clocks.append(f"on {clock} time {said} (issue 28's target ≥ {target}: {judged})")
     return (
         f"{docs_record.verbatim('bench-cli')}\n\n"
-        f"In this recording `afsmc run`'s marginal real-time factor is, as a share of the API's: "
-        f"{said} (issue 28's target ≥ {target}: {judged}); "
-        f"a default 12 s ur5 run writes {size} MB (≤ 5 MB: {met.lower()})."
+        f"In this recording `afsmc run`'s marginal real-time factor is, as a share of the API's, "
+        f"{'; and '.join(clocks)}; a default 12 s ur5 run writes {size} MB (≤ 5 MB: {met.lower()})."
     )

@@ -15,20 +15,24 @@ five ways, alternating in each round (order rotated):
   command with its defaults (1 kHz log, compressed .npz, .json, the figure);
 - ``API, new process``: ``python -c "import afsmc; afsmc.run_scenario(...)"`` in a subprocess.
 
-Each at a short and a long duration (4 s and 64 s, five rounds), then the pieces of the command
+Each at a short and a long duration (4 s and 124 s, five rounds), then the pieces of the command
 per simulated second, the pieces of one 12 s run on the realistic loop (1 kHz, observer, where
 the certificate is the sampled loop's model over every period), and one default 12 s ur5 run
-through the CLI whose files are weighed. Times are CPU seconds (of this process for the API,
-of the child for a subprocess: ``resource.getrusage``), which the machine's other load moves
-far less than wall time (on a loaded 2-core machine the subprocesses' wall times scatter by
-seconds). The marginal real-time factor, (long − short) / (CPU time of the long run − that
-of the short one), is the one the other benchmarks report: what each simulated second
-costs, setup left out. The whole-run factor of the long run (long / its CPU time) includes
-the start of Python, the imports and the design. The verdicts are the issue's: the CLI
-reaches at least 0.8 of the API's real-time factor, and a 12 s ur5 run writes at most 5 MB
-by default. The first is judged on the pairs of :data:`COMPARED`, each under one condition,
-and on the spread of its rounds (:func:`verdict`): a subprocess's CPU time moves by tenths of a
-second with the load, as much as 30 simulated seconds cost, so one round can decide a median.
+through the CLI whose files are weighed. Each path is timed twice over: wall seconds, the
+real-time factor a user sees, and CPU seconds (of this process's threads for the API and the
+command in it, of the child for a subprocess: ``resource.getrusage``), the work done. They part
+where the command works in two threads: it certifies its design beside the run and shares the
+spectra's rows among the cores, so its wall time is below its CPU time on a machine of two cores
+or more. CPU time is what the machine's other load moves least (on a loaded 2-core machine the
+subprocesses' wall times scatter by seconds). The marginal real-time factor, (long − short) /
+(time of the long run − that of the short one), is the one the other benchmarks report: what
+each simulated second costs, setup left out. The whole-run factor of the long run (long / its
+time) includes the start of Python, the imports and the design. The verdicts are the issue's:
+the CLI reaches at least 0.8 of the API's real-time factor (on wall time, and on CPU time), and
+a 12 s ur5 run writes at most 5 MB by default. The first is judged on the pairs of
+:data:`COMPARED`, each under one condition, and on the spread of its rounds (:func:`verdict`): a
+subprocess's time moves by tenths of a second with the load, as much as 30 simulated seconds
+cost, so one round can decide a median.
 """
 
 from __future__ import annotations
@@ -60,13 +64,14 @@ from afsmc.model.registry import load_robot
 from afsmc.simulation.result import SimulationResult
 
 ROBOTS = ("planar_3dof", "ur5")
-#: The short and long durations [s] of the timed runs (60 s apart: the figure's time, almost all
-#: fixed, scatters by a tenth of a second from one run to the next, as much as 10 simulated
-#: seconds of planar_3dof cost, and 30 s apart left most verdicts unsettled), and rounds. Not 2 s: a run of
-#: at most LOOP_STEPS control periods is certified on the sampled loop's model, a loop over every
-#: period (about 1.3 s of CPU against 0.1 s at 4 s), which would make the CLI's marginal cost
-#: negative.
-DURATIONS, QUICK_DURATIONS, ROUNDS = (4.0, 64.0), (0.1, 0.5), 5
+#: The short and long durations [s] of the timed runs, and rounds. 120 s apart: the figure's time,
+#: almost all fixed, scatters by a tenth of a second from one run to the next, as much as 10
+#: simulated seconds of planar_3dof cost, and the machine's speed moves by half over a second or
+#: two (60 s apart, a planar_3dof round's ratio ranged over 0.5-1.4; 30 s apart left most verdicts
+#: unsettled). Not 2 s: a run of at most LOOP_STEPS control periods is certified on the sampled
+#: loop's model, a loop over every period (about 1.3 s of CPU against 0.1 s at 4 s), which would
+#: make the CLI's marginal cost negative.
+DURATIONS, QUICK_DURATIONS, ROUNDS = (4.0, 124.0), (0.1, 0.5), 5
 #: The run whose files are weighed: the issue's 12 s ur5 run, with run's defaults [s].
 WEIGHED = 12.0
 PATHS = ("API", "API + metrics", "CLI, this process", "CLI", "API, new process")
@@ -105,35 +110,39 @@ def command_line() -> list[str]:
     return [str(script)]
 
 
-def runner(path: str, robot: str, out: Path) -> Callable[[float], float]:
-    """A function that runs ``path`` for a duration [s] and returns its CPU time [s]."""
+#: The clocks each path is timed on: wall (the real-time factor a user sees) and CPU (the work).
+CLOCKS = ("wall", "CPU")
+
+
+def runner(path: str, robot: str, out: Path) -> Callable[[float], tuple[float, float]]:
+    """A function that runs ``path`` for a duration [s] and returns its wall and CPU times [s]."""
     model = load_robot(robot)
 
-    def api(duration: float) -> float:
-        start = time.process_time()
+    def api(duration: float) -> tuple[float, float]:
+        start, cpu = time.perf_counter(), time.process_time()
         result = afsmc.run_scenario("tracking", "afsmc", model, duration=duration)
         if path == "API + metrics":
             afsmc.compute_metrics(result)
-        cpu = time.process_time() - start
+        times = time.perf_counter() - start, time.process_time() - cpu
         if result.status != "ok" or result.info["engine"] != "fast":
             raise RuntimeError(f"the API run ended {result.status} on the {result.info['engine']} engine")
-        return cpu
+        return times
 
-    def process(argv: list[str]) -> float:
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    def process(argv: list[str]) -> tuple[float, float]:
+        before, start = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
         subprocess.run(argv, check=True, stdout=subprocess.DEVNULL)
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        wall, after = time.perf_counter() - start, resource.getrusage(resource.RUSAGE_CHILDREN)
+        return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
-    def command(duration: float) -> float:
+    def command(duration: float) -> tuple[float, float]:
         argv = ["run", "--robot", robot, "--out", str(out), "--quiet", "--duration", repr(duration)]
-        start = time.process_time()
+        start, cpu = time.perf_counter(), time.process_time()
         with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
             code = afsmc_main(argv)
-        cpu = time.process_time() - start
+        times = time.perf_counter() - start, time.process_time() - cpu
         if code != 0:
             raise RuntimeError(f"afsmc {' '.join(argv)} exited {code}")
-        return cpu
+        return times
 
     if path.startswith("API") and "process" not in path:
         return api
@@ -143,6 +152,42 @@ def runner(path: str, robot: str, out: Path) -> Callable[[float], float]:
         base = [*command_line(), "run", "--robot", robot, "--out", str(out), "--quiet"]
         return lambda duration: process([*base, "--duration", repr(duration)])
     return lambda duration: process([sys.executable, "-c", SCRIPT.format(robot=robot, duration=duration)])
+
+
+def print_rates(
+    timed: dict[tuple[str, str, float], list[tuple[float, float]]],
+    clock: str,
+    short: float,
+    long: float,
+    rounds: int,
+) -> tuple[dict[tuple[str, str], list[float]], dict[tuple[str, str], float]]:
+    """The table of every robot and path on ``clock``'s time (one of :data:`CLOCKS`); returns each
+    compared pair's ratio per round (:data:`COMPARED`) and each path's median ratio to the API."""
+    at = CLOCKS.index(clock)
+    print(
+        f"\nAFSMC tracking, dt = 1e-4 s, {short:g} s and {long:g} s runs, "
+        f"median of {rounds} rounds ({clock} time)"
+    )
+    header = f"{'marginal RTF':>13} {'vs API':>7} {'whole-run RTF':>14} {'vs API':>7}"
+    print(f"   {'robot':<12} {'path':<18} {header}")
+    ratios, rounds_of = {}, {}
+    for robot in ROBOTS:
+        marginal, whole = {}, {}
+        for path in PATHS:
+            pairs = zip(timed[robot, path, short], timed[robot, path, long], strict=True)
+            marginal[path] = [(b[at] - a[at]) / (long - short) for a, b in pairs]
+            whole[path] = [w[at] / long for w in timed[robot, path, long]]
+        for cli, api in COMPARED:
+            rounds_of[robot, cli] = [a / b for a, b in zip(marginal[api], marginal[cli], strict=True)]
+        for path in PATHS:
+            ratios[robot, path] = median_ratio(marginal["API"], marginal[path])
+            rtf, whole_rtf = (1.0 / statistics.median(x[path]) for x in (marginal, whole))
+            whole_ratio = median_ratio(whole["API"], whole[path])
+            print(
+                f"   {robot:<12} {path:<18} {rtf:>12.1f}x {ratios[robot, path]:>6.2f}x "
+                f"{whole_rtf:>13.1f}x {whole_ratio:>6.2f}x"
+            )
+    return rounds_of, ratios
 
 
 def piece_times(
@@ -258,7 +303,7 @@ def main(argv: list[str] | None = None) -> None:
     short, long = QUICK_DURATIONS if settings is QUICK else DURATIONS
     out = Path(tempfile.mkdtemp(prefix="afsmc-bench-cli-"))
     try:
-        walls: dict[tuple[str, str, float], list[float]] = {}
+        timed: dict[tuple[str, str, float], list[tuple[float, float]]] = {}
         runs = {(robot, path): runner(path, robot, out / robot) for robot in ROBOTS for path in PATHS}
         for run in runs.values():
             run(short)  # warm-up: numba's cache, the design's first calls
@@ -268,30 +313,8 @@ def main(argv: list[str] | None = None) -> None:
             shift = round_ % len(keys)
             for key in keys[shift:] + keys[:shift]:
                 for duration in (short, long):
-                    walls.setdefault((*key, duration), []).append(runs[key](duration))
-        print(
-            f"\nAFSMC tracking, dt = 1e-4 s, {short:g} s and {long:g} s runs, median of {rounds} "
-            "rounds (CPU time)"
-        )
-        header = f"{'marginal RTF':>13} {'vs API':>7} {'whole-run RTF':>14} {'vs API':>7}"
-        print(f"   {'robot':<12} {'path':<18} {header}")
-        ratios, rounds_of = {}, {}
-        for robot in ROBOTS:
-            marginal, whole = {}, {}
-            for path in PATHS:
-                pairs = zip(walls[robot, path, short], walls[robot, path, long], strict=True)
-                marginal[path] = [(b - a) / (long - short) for a, b in pairs]
-                whole[path] = [w / long for w in walls[robot, path, long]]
-            for cli, api in COMPARED:
-                rounds_of[robot, cli] = [a / b for a, b in zip(marginal[api], marginal[cli], strict=True)]
-            for path in PATHS:
-                ratios[robot, path] = median_ratio(marginal["API"], marginal[path])
-                rtf, whole_rtf = (1.0 / statistics.median(x[path]) for x in (marginal, whole))
-                whole_ratio = median_ratio(whole["API"], whole[path])
-                print(
-                    f"   {robot:<12} {path:<18} {rtf:>12.1f}x {ratios[robot, path]:>6.2f}x "
-                    f"{whole_rtf:>13.1f}x {whole_ratio:>6.2f}x"
-                )
+                    timed.setdefault((*key, duration), []).append(runs[key](duration))
+        spreads = {clock: print_rates(timed, clock, short, long, rounds) for clock in CLOCKS}
         print_pieces(short, long, rounds, out)
         print_realistic(rounds if settings is not QUICK else 1, out, short if settings is QUICK else WEIGHED)
         weighed = out / "weighed"
@@ -304,20 +327,21 @@ def main(argv: list[str] | None = None) -> None:
             print(f"   {f.name:<28} {f.stat().st_size / 1e6:>6.2f} MB")
         print("\nVerdicts" + (" (a --quick smoke test: none)" if settings is QUICK else ""))
         if settings is not QUICK:
-            for robot in ROBOTS:
-                for cli, api in COMPARED:
-                    spread = rounds_of[robot, cli]  # its median is median_ratio's
-                    ratio, low, high = statistics.median(spread), min(spread), max(spread)
-                    judged = verdict(low, high, RATIO_TARGET)
+            for clock, (rounds_of, ratios) in spreads.items():
+                for robot in ROBOTS:
+                    for cli, api in COMPARED:
+                        spread = rounds_of[robot, cli]  # its median is median_ratio's
+                        ratio, low, high = statistics.median(spread), min(spread), max(spread)
+                        judged = verdict(low, high, RATIO_TARGET)
+                        print(
+                            f"   {robot:<12} {cli} / {api}, marginal RTF on {clock} time: {ratio:.2f} "
+                            f"(rounds {low:.2f}-{high:.2f}; >= {RATIO_TARGET:g}): {judged}"
+                        )
+                    same = ratios[robot, "CLI, this process"] / ratios[robot, "API + metrics"]
                     print(
-                        f"   {robot:<12} {cli} / {api}, marginal RTF: {ratio:.2f} "
-                        f"(rounds {low:.2f}-{high:.2f}; >= {RATIO_TARGET:g}): {judged}"
+                        f"   {robot:<12} CLI, this process / API + metrics, on {clock} time: {same:.2f} "
+                        "(no target: equal work but the files)"
                     )
-                same = ratios[robot, "CLI, this process"] / ratios[robot, "API + metrics"]
-                print(
-                    f"   {robot:<12} CLI, this process / API + metrics, marginal RTF: {same:.2f} "
-                    "(no target: equal work but the files)"
-                )
             met = "met" if size <= BYTES_TARGET else "NOT met"
             print(f"   a {WEIGHED:g} s ur5 run writes {size / 1e6:.2f} MB (<= {BYTES_TARGET / 1e6:g}): {met}")
     finally:

@@ -12,12 +12,15 @@ import numpy as np
 import pytest
 from docs_pages import page
 
-from afsmc.cli import main
+from afsmc.cli import build_parser, main
+from afsmc.cli.run_options import request_from_arguments
+from afsmc.core.files import json_text
 from afsmc.design.certificate import Certificate, _verdict, certify
 from afsmc.design.error_bounds import ErrorBound
 from afsmc.design.loop_stability import delay_margin
 from afsmc.design.paper import get_scenario
 from afsmc.design.sizing import Design, design
+from afsmc.experiments.run_certificate import certificate_record, run_certificate
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.digital_loop import OBSERVED_VELOCITY, DigitalLoop
 from afsmc.model.mismatch import ModelMismatch
@@ -193,6 +196,23 @@ def test_a_run_prints_the_failed_certificate_and_records_it(
     record = json.loads((tmp_path / "planar_3dof_tracking_afsmc.json").read_text())["certificate"]
     assert record["ok"] is False and record["uncertainty"]["payload_share"] == [0.0, 1.0]
     assert record["failures"] and "settle_time" in record
+
+
+@pytest.mark.parametrize("loop", [(), ("--control-dt", "1e-3", "--dt", "1e-3", "--velocity", "observer")])
+def test_a_run_records_the_certificate_of_its_design_computed_beside_it(
+    tmp_path: Path, loop: tuple[str, ...]
+) -> None:
+    """`afsmc run` certifies its design in a thread while it runs, on Pinocchio data of its own: the
+    JSON's certificate is the one computed alone, to the digit (ideal loop, and the sampled loop whose
+    model is most of the command's time)."""
+    argv = ["run", "--duration", "0.6", "--out", str(tmp_path), "--quiet", "--no-plot", *loop]
+    assert main(argv) == 0
+    record = json.loads((tmp_path / "planar_3dof_tracking_afsmc.json").read_text())["certificate"]
+    request = request_from_arguments(build_parser().parse_args(argv))
+    alone = run_certificate(
+        request.scenario, "afsmc", request.robot, request.control_dt or request.dt, request.digital_loop
+    )
+    assert alone is not None and record == json.loads(json_text(certificate_record(alone[0])))
 
 
 def test_a_payload_that_destabilises_a_slow_observer_loop_is_refused_and_the_design_avoids_it() -> None:

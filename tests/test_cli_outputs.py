@@ -6,6 +6,7 @@ import io
 import json
 import os
 import stat
+import threading
 import time
 from pathlib import Path
 
@@ -79,6 +80,35 @@ def test_a_run_that_fails_after_starting_leaves_no_empty_folder(
     assert main(["run", *SHORT, "--out", str(tmp_path / "new" / "out")]) == 2
     assert capsys.readouterr().err.splitlines() == ["afsmc: error: the plant refused"]
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_figure_that_fails_beside_the_files_leaves_the_earlier_result_and_no_temporary(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The .npz and .json are written in a thread beside the figure: when the figure fails at once,
+    the command waits for them before it gives up, so the earlier result stays byte for byte and no
+    temporary is left behind."""
+    from afsmc.analysis import plotting
+
+    out = tmp_path / "out"
+    assert main(["run", *SHORT, "--out", str(out), "--quiet"]) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+
+    def fail(*args: object, **kwargs: object) -> None:
+        raise AfsmcError("the figure refused")
+
+    def slow_save(result: SimulationResult, path: Path) -> Path:
+        time.sleep(0.5)  # the figure fails first
+        return save(result, path)
+
+    save = SimulationResult.save
+    monkeypatch.setattr(plotting, "plot_overview", fail)
+    monkeypatch.setattr(SimulationResult, "save", slow_save)
+    capsys.readouterr()
+    assert main(["run", *SHORT, "--kp", "500", "--out", str(out), "--quiet"]) == 2
+    assert not [t for t in threading.enumerate() if t.name.startswith("afsmc-files")]
+    assert capsys.readouterr().err.splitlines()[-1] == "afsmc: error: the figure refused"
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
 
 def test_compare_json_creates_its_folder_and_writes_nothing_without_it(

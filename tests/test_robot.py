@@ -213,6 +213,18 @@ def test_the_dynamics_buffers_follow_each_call(arm: RobotModel) -> None:
         np.testing.assert_array_equal(ddq_view[0], arm.forward_dynamics(q, v, a))
 
 
+def test_a_twin_shares_the_model_and_has_data_of_its_own(arm: RobotModel) -> None:
+    """A twin computes what its robot computes, into buffers of its own: a call of one leaves the
+    other's results as they were (what a thread working beside the robot's needs)."""
+    twin = arm.twin()
+    assert twin.model is arm.model and twin.data is not arm.data and twin.name == arm.name
+    q, v, a = random_states(1)[0]
+    expected = arm.inverse_dynamics(q, v, a).copy()
+    np.testing.assert_array_equal(twin.inverse_dynamics(q, v, a), expected)
+    twin.inverse_dynamics(q, 2 * v, a)
+    np.testing.assert_array_equal(torque_buffer(arm), expected)  # the robot's buffer holds its own call
+
+
 @pytest.mark.parametrize("name", ["planar_3dof", "panda"])
 def test_batch_inverse_dynamics_gives_the_bits_of_one_call_per_state(name: str) -> None:
     """RNEA of 16 random states in one batched call equals 16 inverse_dynamics calls bit for bit."""

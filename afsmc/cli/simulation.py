@@ -12,6 +12,7 @@ import re
 import sys
 import time
 from collections.abc import Iterable
+from concurrent.futures import Future, wait
 from contextlib import ExitStack
 from pathlib import Path
 from typing import TextIO
@@ -22,6 +23,7 @@ from afsmc.cli.plant_options import add_loop_options, digital_loop
 from afsmc.cli.progress import RunProgress, engine_text, stages, status_text
 from afsmc.cli.run_options import add_controller_option, add_run_options, request_from_arguments
 from afsmc.cli.viewer import add_viewer_options, show_live, start_live
+from afsmc.core.background import in_thread
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.files import (
     check_folder,
@@ -117,7 +119,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     # the plant file and the result replace the earlier ones together, once all are written
     with output_folder(out, "--out"), replaced_together():
         plant_model = None if plant_file is None else _plant_model(request, plant_file)
-        checked = _certified("run", request, (request.controller,), _stream(args))[request.controller]
+        certifying = _certifying(request, (request.controller,))
         live = start_live(request.robot, args.meshcat) if args.meshcat else None
         watch = RunWatch()
         progress = RunProgress("run", 1, _stream(args), every_run=False, watch=watch)
@@ -126,27 +128,36 @@ def _cmd_run(args: argparse.Namespace) -> int:
             result = request.run(plant_model, watch=watch)
         elapsed = time.perf_counter() - start
         progress.finished(request.controller, result)
+        checked = _certified("run", certifying, _stream(args))[request.controller]
         with np.errstate(all="ignore"):  # a diverged run: its non-finite metrics are written as null
             result = at_log_rate(result, log_rate)  # the metrics of every step are kept
             metrics = compute_metrics(result)
         record = {} if checked is None else {"certificate": certificate_record(checked[0])}
-        result.save(paths["npz"])
-        write_json(
-            paths["json"],
-            {
-                **result.info,
-                **record,
-                "status": result.status,
-                "message": result.message,
-                "log_rate": result.log_rate,
-                **metrics.to_dict(),
-            },
-        )
-        if "png" in paths:
-            from afsmc.analysis.plotting import plot_overview
 
-            # closed once written: main() may run in a long-lived process (tests, notebooks)
-            write_figure(paths["png"], plot_overview(result), close=True)
+        def write_result() -> None:
+            result.save(paths["npz"])
+            write_json(
+                paths["json"],
+                {
+                    **result.info,
+                    **record,
+                    "status": result.status,
+                    "message": result.message,
+                    "log_rate": result.log_rate,
+                    **metrics.to_dict(),
+                },
+            )
+
+        written = in_thread(write_result, "files")  # beside the figure: zlib and the disk hold no GIL
+        try:
+            if "png" in paths:
+                from afsmc.analysis.plotting import plot_overview
+
+                # closed once written: main() may run in a long-lived process (tests, notebooks)
+                write_figure(paths["png"], plot_overview(result), close=True)
+        finally:
+            wait([written])  # the files join the block before it ends, whatever the figure did
+        written.result()
     engine = result.info.get("engine")
     summary = f"{result.duration:g} s simulated in {elapsed:.2f} s"
     if engine:
@@ -222,14 +233,28 @@ def _certificate(request: RunRequest, controller: str) -> tuple[Certificate, Des
     )
 
 
-def _certified(
-    command: str, request: RunRequest, controllers: tuple[str, ...], stream: TextIO | None
-) -> dict[str, tuple[Certificate, Design] | None]:
-    """:func:`_certificate` of each of ``controllers``, saying so while it takes long (a first run
-    compiles the sampled loop's model)."""
+#: The certificates of a command's controllers, by name (``None`` where it bounds none).
+Certified = dict[str, tuple[Certificate, Design] | None]
+
+
+def _certifying(request: RunRequest, controllers: tuple[str, ...]) -> Future[Certified]:
+    """:func:`_certificate` of each of ``controllers``, computed in a thread while the command runs.
+
+    The certificate is the design's, not the run's, so it needs nothing of the run, and its work
+    (numpy's FFTs for the most part) goes on beside the fast engine's compiled loop, which holds
+    no GIL: on a machine of two cores or more the command takes about the run's time. The thread
+    has Pinocchio data of its own (:meth:`~afsmc.model.robot.RobotModel.twin`).
+    """
+    alone = request.with_changes(robot=request.robot.twin())
+    return in_thread(lambda: {name: _certificate(alone, name) for name in controllers}, "certificate")
+
+
+def _certified(command: str, certifying: Future[Certified], stream: TextIO | None) -> Certified:
+    """What :func:`_certifying` computes, saying so while the command waits long for it (a first run
+    compiles the sampled loop's model); its error, if it raised one."""
     with stages(command, stream) as doing:
         doing("certifying the design")
-        return {name: _certificate(request, name) for name in controllers}
+        return certifying.result()
 
 
 def _warn_certificate(request: RunRequest, checked: tuple[Certificate, Design] | None) -> None:
@@ -268,7 +293,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
             if folder is not None:
                 folders.enter_context(output_folder(folder, flag))
         plant_model = None if plant_file is None else _plant_model(request, plant_file)
-        checked = _certified("compare", request, COMPARED, _stream(args))
+        certifying = _certifying(request, COMPARED)
         progress = RunProgress("compare", len(COMPARED), _stream(args))
         with progress.running(), np.errstate(all="ignore"):
             comparison = compare(
@@ -281,6 +306,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
                 plant_backend=request.plant_backend,
                 digital_loop=request.digital_loop,
             )
+        checked = _certified("compare", certifying, _stream(args))
         if json_path is not None:
             certificates = {k: certificate_record(v[0]) for k, v in checked.items() if v is not None}
             write_json(json_path, {**comparison.to_json(), "certificates": certificates})

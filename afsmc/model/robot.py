@@ -8,6 +8,7 @@ the manipulator equation (eq. 1 of the paper) in the project's notation:
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Sequence
 from pathlib import Path
 from xml.etree import ElementTree
@@ -365,6 +366,13 @@ class RobotModel:
         robot.reduction = (tuple(joints), q_locked)
         robot.home = np.concatenate([self._joint_slice(self.home, n) for n in robot.joint_names])
         return robot
+
+    def twin(self) -> RobotModel:
+        """This robot with Pinocchio data of its own, the model shared: for work in another thread
+        (Pinocchio's algorithms write their results into the data they are given)."""
+        twin = copy.copy(self)
+        twin.data = self.model.createData()
+        return twin
 
     def _joint_slice(self, q: Vector, joint: str) -> Vector:
         joint_model = self.model.joints[self.model.getJointId(joint)]
