@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from afsmc import InvalidParameterError, SimulationResult, compute_metrics, run_scenario
-from afsmc.analysis.metrics import at_log_rate, iae, total_variation_rate
+from afsmc.analysis.metrics import at_log_rate, iae, log_samples, total_variation_rate
 from afsmc.analysis.plotting import envelope
 from afsmc.cli import main
 from afsmc.simulation.result import ARRAYS
@@ -87,6 +87,22 @@ def test_kept_metrics_are_exactly_those_of_compute_metrics(chattering: Simulatio
     kept = at_log_rate(chattering, 1000.0).kept
     assert kept is not None
     assert set(kept.values) == set(asdict(compute_metrics(chattering)))
+
+
+def test_the_samples_to_draw_are_the_logged_ones_and_answer_for_no_metric(
+    chattering: SimulationResult,
+) -> None:
+    """log_samples gives at_log_rate's samples to the bit, before any metric is computed, and refuses
+    a metric rather than give one of its own samples; at full rate it is the result itself."""
+    drawn, logged = log_samples(chattering, 1000.0), at_log_rate(chattering, 1000.0)
+    for name in ARRAYS:
+        np.testing.assert_array_equal(getattr(drawn, name), getattr(logged, name), err_msg=name)
+    assert (drawn.log_every, drawn.status) == (logged.log_every, logged.status)
+    with pytest.raises(InvalidParameterError, match="metric"):
+        compute_metrics(drawn)
+    with pytest.raises(InvalidParameterError, match="metric"):
+        iae(drawn)
+    assert log_samples(chattering, None) is chattering and log_samples(chattering, 1e9) is chattering
 
 
 def test_an_envelope_keeps_each_columns_extremes() -> None:

@@ -270,12 +270,7 @@ def at_log_rate(
     Raises:
         InvalidParameterError: A rate that is not positive, or a result of one sample without ``info["dt"]``.
     """
-    if log_rate is None:
-        return result
-    log_rate = positive_float("log_rate", log_rate)
-    if not math.isfinite(result.log_rate):
-        raise InvalidParameterError("result", result.t.size, "a result whose info or times give its dt")
-    every = math.floor(result.log_rate / log_rate * (1.0 + 1e-9))
+    every = _log_stride(result, log_rate)
     if every <= 1:
         return result
     if result.kept is None:
@@ -284,3 +279,24 @@ def at_log_rate(
     else:
         kept = result.kept
     return result.thinned(every, kept)
+
+
+def log_samples(result: SimulationResult, log_rate: float | None) -> SimulationResult:
+    """The samples :func:`at_log_rate` keeps, and none of the metrics: what a figure draws while
+    they are computed (a metric asked of it is refused, as of any thinned result that lacks it).
+
+    Raises:
+        InvalidParameterError: As :func:`at_log_rate`.
+    """
+    every = _log_stride(result, log_rate)
+    return result if every <= 1 else result.thinned(every, KeptMetrics({}, SAMPLE_TIME, CUTOFF))
+
+
+def _log_stride(result: SimulationResult, log_rate: float | None) -> int:
+    """The physics steps between the samples logged at ``log_rate`` or a little above (1: every one)."""
+    if log_rate is None:
+        return 1
+    log_rate = positive_float("log_rate", log_rate)
+    if not math.isfinite(result.log_rate):
+        raise InvalidParameterError("result", result.t.size, "a result whose info or times give its dt")
+    return max(1, math.floor(result.log_rate / log_rate * (1.0 + 1e-9)))

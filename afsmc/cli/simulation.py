@@ -15,7 +15,7 @@ from collections.abc import Iterable
 from concurrent.futures import Future, wait
 from contextlib import ExitStack
 from pathlib import Path
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 import numpy as np
 
@@ -40,6 +40,9 @@ from afsmc.experiments.run_certificate import certificate_record
 from afsmc.experiments.run_request import RunRequest
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.result import SimulationResult
+
+if TYPE_CHECKING:
+    from afsmc.analysis.metrics import Metrics
 
 #: A run's preparation (its compiled loop made ready) is named in its summary from this long on [s].
 PREPARED_NOTED = 1.0
@@ -100,7 +103,7 @@ def _log_rate(text: str) -> float | None:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from afsmc.analysis.metrics import at_log_rate, compute_metrics
+    from afsmc.analysis.metrics import at_log_rate, compute_metrics, log_samples
     from afsmc.simulation.watch import RunWatch
 
     log_rate = _log_rate(args.log_rate)
@@ -125,39 +128,42 @@ def _cmd_run(args: argparse.Namespace) -> int:
         progress = RunProgress("run", 1, _stream(args), every_run=False, watch=watch)
         start = time.perf_counter()
         with progress.running(), np.errstate(all="ignore"):  # divergence is the result's status
-            result = request.run(plant_model, watch=watch)
+            full = request.run(plant_model, watch=watch)
         elapsed = time.perf_counter() - start
-        progress.finished(request.controller, result)
+        progress.finished(request.controller, full)
         checked = _certified("run", certifying, _stream(args))[request.controller]
-        with np.errstate(all="ignore"):  # a diverged run: its non-finite metrics are written as null
-            result = at_log_rate(result, log_rate)  # the metrics of every step are kept
-            metrics = compute_metrics(result)
         record = {} if checked is None else {"certificate": certificate_record(checked[0])}
 
-        def write_result() -> None:
-            result.save(paths["npz"])
+        def write_result() -> tuple[SimulationResult, Metrics]:
+            """The result logged at the log rate, with the metrics of every step, written."""
+            with np.errstate(all="ignore"):  # a diverged run: its non-finite metrics are written as null
+                logged = at_log_rate(full, log_rate)
+                metrics = compute_metrics(logged)
+            logged.save(paths["npz"])
             write_json(
                 paths["json"],
                 {
-                    **result.info,
+                    **logged.info,
                     **record,
-                    "status": result.status,
-                    "message": result.message,
-                    "log_rate": result.log_rate,
+                    "status": logged.status,
+                    "message": logged.message,
+                    "log_rate": logged.log_rate,
                     **metrics.to_dict(),
                 },
             )
+            return logged, metrics
 
-        written = in_thread(write_result, "files")  # beside the figure: zlib and the disk hold no GIL
+        # beside the figure: the spectra's FFTs, zlib and the disk hold no GIL
+        written = in_thread(write_result, "files")
         try:
             if "png" in paths:
                 from afsmc.analysis.plotting import plot_overview
 
                 # closed once written: main() may run in a long-lived process (tests, notebooks)
-                write_figure(paths["png"], plot_overview(result), close=True)
+                write_figure(paths["png"], plot_overview(log_samples(full, log_rate)), close=True)
         finally:
             wait([written])  # the files join the block before it ends, whatever the figure did
-        written.result()
+        result, metrics = written.result()
     engine = result.info.get("engine")
     summary = f"{result.duration:g} s simulated in {elapsed:.2f} s"
     if engine:
