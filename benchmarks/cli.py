@@ -22,10 +22,9 @@ through the CLI whose files are weighed. Each path is timed twice over: wall sec
 real-time factor a user sees, and CPU seconds (of this process's threads for the API and the
 command in it, of the child for a subprocess: ``resource.getrusage``), the work done. They part
 where the command works in threads: it certifies its design beside the run, computes its metrics
-and writes its files beside the figure, and shares the spectra's rows among the cores, so its
-wall time is below its CPU time on a machine of two cores or more. CPU time is what the
-machine's other load moves least (on a loaded 2-core machine the subprocesses' wall times
-scatter by seconds). The marginal real-time factor, (long − short) /
+and writes its files beside the figure, so its wall time is below its CPU time on a machine of
+two cores or more. CPU time is what the machine's other load moves least (on a loaded 2-core
+machine the subprocesses' wall times scatter by seconds). The marginal real-time factor, (long − short) /
 (time of the long run − that of the short one), is the one the other benchmarks report: what
 each simulated second costs, setup left out. The whole-run factor of the long run (long / its
 time) includes the start of Python, the imports and the design. The verdicts are the issue's:

@@ -138,32 +138,3 @@ def test_ramps_of_half_and_twice_the_cycles_give_the_same_shares(monkeypatch: py
         shares[cycles] = high_power_share(rows, DT, CUTOFF)
     for cycles in (TAPER_CYCLES // 2, 2 * TAPER_CYCLES):
         np.testing.assert_allclose(shares[cycles], shares[TAPER_CYCLES], rtol=END_AGREEMENT)
-
-
-@pytest.mark.parametrize("threads", [2, 3])
-def test_rows_dealt_among_threads_give_each_rows_share_to_the_bit(
-    monkeypatch: pytest.MonkeyPatch, threads: int
-) -> None:
-    """Long rows dealt among threads (two logs of τ and u_r, read as views) give each row the share it
-    has computed in one thread, to the bit and in the rows' order: every row a share of its own."""
-    from afsmc.analysis import spectrum
-
-    rng = np.random.default_rng(8)
-    rows = motion(12.0) + np.logspace(-3, 0, 5)[:, None] * rng.standard_normal((5, 120001))
-    logs = [np.ascontiguousarray(rows[:3].T).T, np.ascontiguousarray(rows[3:].T).T]
-    monkeypatch.setattr(spectrum, "workers", lambda rows, samples: 1)
-    alone = high_power_share(logs, DT, CUTOFF)
-    monkeypatch.setattr(spectrum, "workers", lambda rows, samples: threads)
-    dealt = high_power_share(logs, DT, CUTOFF)
-    assert np.unique(alone).size == 5 and np.array_equal(dealt, alone)
-
-
-def test_rows_of_a_long_run_are_dealt_to_every_core_and_a_short_runs_to_one() -> None:
-    """A long run's rows go to as many threads as there are cores (at most one per row); a row
-    shorter than THREADED_SAMPLES is not worth a thread."""
-    import os
-
-    from afsmc.analysis.spectrum import THREADED_SAMPLES, workers
-
-    assert workers(6, THREADED_SAMPLES) == min(6, os.cpu_count() or 1)
-    assert workers(1, 10 * THREADED_SAMPLES) == 1 and workers(6, THREADED_SAMPLES - 1) == 1

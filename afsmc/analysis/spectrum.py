@@ -13,9 +13,7 @@ runs at full speed; padding only samples the same spectrum more finely.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Sequence
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -26,9 +24,6 @@ from afsmc.core.types import Vector
 #: window's own spectrum (falling as 1/f³ past the ramp's frequency) leaks nothing above it,
 #: short against a run, so every sample but the first and last 0.2 s (at 50 Hz) counts in full.
 TAPER_CYCLES = 10
-#: Rows of at least this many samples are shared among threads (:func:`workers`): 10 s at 0.1 ms,
-#: whose FFT takes milliseconds.
-THREADED_SAMPLES = 100_000
 
 
 def taper(samples: int, dt: float, cutoff: float) -> Vector:
@@ -48,11 +43,9 @@ def high_power_share(rows: Vector | Sequence[Vector], dt: float, cutoff: float) 
     """Share of each row's power above ``cutoff`` [Hz] once tapered (:func:`taper`), its weighted
     mean removed, in [0, 1]; 0 without power.
 
-    Each row goes through three buffers of a row, written in place: a run's rows are long
-    (640 000 samples in 64 s at 0.1 ms), and three rows at a time with their temporaries took
-    1.2–1.5 times the CPU time (ur5, τ and u_r of 64 s, alternating processes). Long rows are
-    shared among threads (:func:`workers`), each with buffers of its own: numpy's FFT, most
-    of the time, holds no GIL. A row's share is the same to the bit in any thread.
+    The rows are taken one at a time through three buffers of a row, written in place: a run's
+    rows are long (640 000 samples in 64 s at 0.1 ms), and three rows at a time with their
+    temporaries took 1.2–1.5 times the CPU time (ur5, τ and u_r of 64 s, alternating processes).
 
     Args:
         rows: Signals [row, sample] at least four samples long, ``dt`` [s] apart, or several such
@@ -61,8 +54,8 @@ def high_power_share(rows: Vector | Sequence[Vector], dt: float, cutoff: float) 
         dt: Time between samples [s].
         cutoff: Frequency above which power counts as high [Hz].
     """
-    every_row = [row for block in ([rows] if isinstance(rows, np.ndarray) else rows) for row in block]
-    samples = every_row[0].shape[0]
+    blocks = [rows] if isinstance(rows, np.ndarray) else list(rows)
+    samples = blocks[0].shape[1]
     window = taper(samples, dt, cutoff)
     size = fast_length(samples)
     first_high = 2 * int(np.searchsorted(np.fft.rfftfreq(size, dt), cutoff, side="right"))
@@ -70,33 +63,15 @@ def high_power_share(rows: Vector | Sequence[Vector], dt: float, cutoff: float) 
     weights[:2] = 1.0
     if size % 2 == 0:
         weights[-2:] = 1.0
-    window_sum = window.sum()
-
-    def shares(some: list[Vector]) -> list[float]:
-        tapered, mean, spectrum = np.empty(samples), np.empty(samples), np.empty(size // 2 + 1, dtype=complex)
-        pairs, found = spectrum.view(float), []
-        for row in some:
+    tapered, mean, spectrum = np.empty(samples), np.empty(samples), np.empty(size // 2 + 1, dtype=complex)
+    pairs, window_sum = spectrum.view(float), window.sum()
+    shares = []
+    for block in blocks:
+        for row in block:
             np.multiply(row, window, out=tapered)
             tapered -= np.multiply(tapered.sum() / window_sum, window, out=mean)
             np.fft.rfft(tapered, size, out=spectrum)
             total = np.einsum("j,j,j->", pairs, pairs, weights)
             high = np.einsum("j,j,j->", pairs[first_high:], pairs[first_high:], weights[first_high:])
-            found.append(high / total if total > 0 else 0.0)
-        return found
-
-    count = workers(len(every_row), samples)
-    if count == 1:
-        return np.array(shares(every_row), dtype=float)
-    with ThreadPoolExecutor(count, thread_name_prefix="afsmc-spectra") as pool:
-        dealt = list(pool.map(shares, [every_row[i::count] for i in range(count)]))
-    found = np.empty(len(every_row))
-    for i, part in enumerate(dealt):
-        found[i::count] = part
-    return found
-
-
-def workers(rows: int, samples: int) -> int:
-    """Threads for :func:`high_power_share`: one per core (``os.cpu_count``), at most one per row,
-    and one alone for rows shorter than :data:`THREADED_SAMPLES` (a thread would cost more than
-    it saves)."""
-    return 1 if samples < THREADED_SAMPLES else max(1, min(rows, os.cpu_count() or 1))
+            shares.append(high / total if total > 0 else 0.0)
+    return np.array(shares, dtype=float)
