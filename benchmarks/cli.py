@@ -114,6 +114,13 @@ def command_line() -> list[str]:
 CLOCKS = ("wall", "CPU")
 
 
+def quietly(argv: list[str]) -> None:
+    """Run ``argv``; its output is shown only if it fails (each run's warnings would fill the tables)."""
+    done = subprocess.run(argv, capture_output=True, text=True, check=False)
+    if done.returncode != 0:
+        raise RuntimeError(f"{' '.join(argv)} exited {done.returncode}:\n{done.stderr}")
+
+
 def runner(path: str, robot: str, out: Path) -> Callable[[float], tuple[float, float]]:
     """A function that runs ``path`` for a duration [s] and returns its wall and CPU times [s]."""
     model = load_robot(robot)
@@ -130,7 +137,7 @@ def runner(path: str, robot: str, out: Path) -> Callable[[float], tuple[float, f
 
     def process(argv: list[str]) -> tuple[float, float]:
         before, start = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
-        subprocess.run(argv, check=True, stdout=subprocess.DEVNULL)
+        quietly(argv)
         wall, after = time.perf_counter() - start, resource.getrusage(resource.RUSAGE_CHILDREN)
         return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
@@ -320,7 +327,7 @@ def main(argv: list[str] | None = None) -> None:
         weighed = out / "weighed"
         duration = short if settings is QUICK else WEIGHED
         base = [*command_line(), "run", "--robot", "ur5", "--out", str(weighed), "--quiet"]
-        subprocess.run([*base, "--duration", repr(duration)], check=True, stdout=subprocess.DEVNULL)
+        quietly([*base, "--duration", repr(duration)])
         size = written(weighed)
         print(f"\nFiles of `afsmc run --robot ur5 --duration {duration:g}` (defaults): {size / 1e6:.2f} MB")
         for f in sorted(weighed.iterdir()):
