@@ -24,12 +24,12 @@ command in it, of the child for a subprocess: ``resource.getrusage``), the work 
 where the command works in threads: it certifies its design beside the run, computes its metrics
 and writes its files beside the figure, so its wall time is below its CPU time on a machine of
 two cores or more. CPU time is what the machine's other load moves least (on a loaded 2-core
-machine the subprocesses' wall times scatter by seconds). The marginal real-time factor, (long − short) /
-(time of the long run − that of the short one), is the one the other benchmarks report: what
-each simulated second costs, setup left out. The whole-run factor of the long run (long / its
-time) includes the start of Python, the imports and the design. The verdicts are the issue's:
-the CLI reaches at least 0.8 of the API's real-time factor (on wall time, and on CPU time), and
-a 12 s ur5 run writes at most 5 MB by default. The first is judged on the pairs of
+machine the subprocesses' wall times scatter by seconds). The marginal real-time factor,
+(long − short) / (time of the long run − that of the short one), is the one the other
+benchmarks report: what each simulated second costs, setup left out. The whole-run factor of
+the long run (long / its time) includes the start of Python, the imports and the design. The
+verdicts are the issue's: the CLI reaches at least 0.8 of the API's real-time factor (on wall
+time, and on CPU time), and a 12 s ur5 run writes at most 5 MB by default. The first is judged on the pairs of
 :data:`COMPARED`, each under one condition, and on the spread of its rounds (:func:`verdict`): a
 subprocess's time moves by tenths of a second with the load, as much as 30 simulated seconds
 cost, so one round can decide a median.
@@ -200,7 +200,8 @@ def print_rates(
 def piece_times(
     robot: str, duration: float, out: Path, options: tuple[str, ...] = ()
 ) -> tuple[dict[str, float], SimulationResult, SimulationResult]:
-    """CPU time [s] of each piece of ``afsmc run`` (:data:`PIECES`, in the command's order) for one
+    """CPU time [s] of each piece of ``afsmc run`` (:data:`PIECES`, one after another: the command
+    does the certificate beside the run, and the metrics and save beside the figure) for one
     run of ``duration`` [s] with the command's defaults and ``options``, in this process; and the
     run's full-rate and logged results."""
     args = build_parser().parse_args(["run", "--robot", robot, "--duration", repr(duration), *options])

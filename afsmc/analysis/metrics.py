@@ -8,7 +8,7 @@ returns those (a setting other than the kept one is refused: it would need the f
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, fields, replace
 
 import numpy as np
 
@@ -270,15 +270,7 @@ def at_log_rate(
     Raises:
         InvalidParameterError: A rate that is not positive, or a result of one sample without ``info["dt"]``.
     """
-    every = _log_stride(result, log_rate)
-    if every <= 1:
-        return result
-    if result.kept is None:
-        metrics = compute_metrics(result, sample_time, cutoff)
-        kept = KeptMetrics(asdict(metrics), sample_time, cutoff)
-    else:
-        kept = result.kept
-    return result.thinned(every, kept)
+    return keeping_metrics(log_samples(result, log_rate), result, sample_time, cutoff)
 
 
 def log_samples(result: SimulationResult, log_rate: float | None) -> SimulationResult:
@@ -290,6 +282,22 @@ def log_samples(result: SimulationResult, log_rate: float | None) -> SimulationR
     """
     every = _log_stride(result, log_rate)
     return result if every <= 1 else result.thinned(every, KeptMetrics({}, SAMPLE_TIME, CUTOFF))
+
+
+def keeping_metrics(
+    samples: SimulationResult,
+    result: SimulationResult,
+    sample_time: float = SAMPLE_TIME,
+    cutoff: float = CUTOFF,
+) -> SimulationResult:
+    """``samples`` (:func:`log_samples` of ``result``) keeping the metrics of every step of ``result``:
+    the second half of :func:`at_log_rate`, apart so that a figure can draw the samples meanwhile."""
+    if samples is result:
+        return result
+    kept = result.kept
+    if kept is None:
+        kept = KeptMetrics(asdict(compute_metrics(result, sample_time, cutoff)), sample_time, cutoff)
+    return replace(samples, kept=kept)
 
 
 def _log_stride(result: SimulationResult, log_rate: float | None) -> int:

@@ -103,7 +103,7 @@ def _log_rate(text: str) -> float | None:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from afsmc.analysis.metrics import at_log_rate, compute_metrics, log_samples
+    from afsmc.analysis.metrics import compute_metrics, keeping_metrics, log_samples
     from afsmc.simulation.watch import RunWatch
 
     log_rate = _log_rate(args.log_rate)
@@ -134,10 +134,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
         checked = _certified("run", certifying, _stream(args))[request.controller]
         record = {} if checked is None else {"certificate": certificate_record(checked[0])}
 
+        samples = log_samples(full, log_rate)  # what the figure draws and the .npz holds
+
         def write_result() -> tuple[SimulationResult, Metrics]:
-            """The result logged at the log rate, with the metrics of every step, written."""
+            """The samples with the metrics of every step (at_log_rate's result), written."""
             with np.errstate(all="ignore"):  # a diverged run: its non-finite metrics are written as null
-                logged = at_log_rate(full, log_rate)
+                logged = keeping_metrics(samples, full)
                 metrics = compute_metrics(logged)
             logged.save(paths["npz"])
             write_json(
@@ -160,7 +162,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
                 from afsmc.analysis.plotting import plot_overview
 
                 # closed once written: main() may run in a long-lived process (tests, notebooks)
-                write_figure(paths["png"], plot_overview(log_samples(full, log_rate)), close=True)
+                write_figure(paths["png"], plot_overview(samples), close=True)
         finally:
             wait([written])  # the files join the block before it ends, whatever the figure did
         result, metrics = written.result()
