@@ -13,7 +13,9 @@ five ways, alternating in each round (order rotated):
   conditions;
 - ``CLI``: ``afsmc run --robot R --duration D --out DIR --quiet`` in a subprocess, the real
   command with its defaults (1 kHz log, compressed .npz, .json, the figure);
-- ``API, new process``: ``python -c "import afsmc; afsmc.run_scenario(...)"`` in a subprocess.
+- ``API, new process``: ``python -c "import afsmc; afsmc.run_scenario(...)"`` in a subprocess;
+- ``API, new process, huge pages``: the same with ``NUMPY_MADVISE_HUGEPAGE=1``, numpy's huge pages
+  for the run's arrays as before afsmc asked for small ones (:mod:`afsmc.core.memory`).
 
 Each at a short and a long duration (4 s and 124 s, five rounds), then the pieces of the command
 per simulated second, the pieces of one 12 s run on the realistic loop (1 kHz, observer, where
@@ -40,6 +42,7 @@ from __future__ import annotations
 import contextlib
 import io
 import math
+import os
 import resource
 import shutil
 import statistics
@@ -60,6 +63,7 @@ from afsmc.cli import main as afsmc_main
 from afsmc.cli.run_options import request_from_arguments
 from afsmc.cli.simulation import _certificate, _log_rate  # the command's own steps, timed one by one
 from afsmc.core.files import write_figure
+from afsmc.core.memory import NUMPY_SWITCH
 from afsmc.model.registry import load_robot
 from afsmc.simulation.result import SimulationResult
 
@@ -74,7 +78,9 @@ ROBOTS = ("planar_3dof", "ur5")
 DURATIONS, QUICK_DURATIONS, ROUNDS = (4.0, 124.0), (0.1, 0.5), 5
 #: The run whose files are weighed: the issue's 12 s ur5 run, with run's defaults [s].
 WEIGHED = 12.0
-PATHS = ("API", "API + metrics", "CLI, this process", "CLI", "API, new process")
+#: The library call in a new process with numpy's huge pages (``NUMPY_MADVISE_HUGEPAGE=1``).
+HUGE_PAGES = "API, new process, huge pages"
+PATHS = ("API", "API + metrics", "CLI, this process", "CLI", "API, new process", HUGE_PAGES)
 #: The pieces of ``afsmc run`` whose cost grows with the run, timed one by one (:func:`piece_times`,
 #: with the figure, a fixed cost, after them): what each simulated second costs in each shows where
 #: the command's time goes beyond the library call's (``run``).
@@ -114,9 +120,11 @@ def command_line() -> list[str]:
 CLOCKS = ("wall", "CPU")
 
 
-def quietly(argv: list[str]) -> None:
-    """Run ``argv``; its output is shown only if it fails (each run's warnings would fill the tables)."""
-    done = subprocess.run(argv, capture_output=True, text=True, check=False)
+def quietly(argv: list[str], env: dict[str, str] | None = None) -> None:
+    """Run ``argv`` (in this environment updated with ``env``); its output is shown only if it
+    fails (each run's warnings would fill the tables)."""
+    environment = None if env is None else {**os.environ, **env}
+    done = subprocess.run(argv, capture_output=True, text=True, check=False, env=environment)
     if done.returncode != 0:
         raise RuntimeError(f"{' '.join(argv)} exited {done.returncode}:\n{done.stderr}")
 
@@ -135,9 +143,9 @@ def runner(path: str, robot: str, out: Path) -> Callable[[float], tuple[float, f
             raise RuntimeError(f"the API run ended {result.status} on the {result.info['engine']} engine")
         return times
 
-    def process(argv: list[str]) -> tuple[float, float]:
+    def process(argv: list[str], env: dict[str, str] | None = None) -> tuple[float, float]:
         before, start = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
-        quietly(argv)
+        quietly(argv, env)
         wall, after = time.perf_counter() - start, resource.getrusage(resource.RUSAGE_CHILDREN)
         return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
@@ -158,7 +166,10 @@ def runner(path: str, robot: str, out: Path) -> Callable[[float], tuple[float, f
     if path == "CLI":
         base = [*command_line(), "run", "--robot", robot, "--out", str(out), "--quiet"]
         return lambda duration: process([*base, "--duration", repr(duration)])
-    return lambda duration: process([sys.executable, "-c", SCRIPT.format(robot=robot, duration=duration)])
+    env = {NUMPY_SWITCH: "1"} if path == HUGE_PAGES else None
+    return lambda duration: process(
+        [sys.executable, "-c", SCRIPT.format(robot=robot, duration=duration)], env
+    )
 
 
 def print_rates(
@@ -176,7 +187,7 @@ def print_rates(
         f"median of {rounds} rounds ({clock} time)"
     )
     header = f"{'marginal RTF':>13} {'vs API':>7} {'whole-run RTF':>14} {'vs API':>7}"
-    print(f"   {'robot':<12} {'path':<18} {header}")
+    print(f"   {'robot':<12} {'path':<29} {header}")
     ratios, rounds_of = {}, {}
     for robot in ROBOTS:
         marginal, whole = {}, {}
@@ -191,7 +202,7 @@ def print_rates(
             rtf, whole_rtf = (1.0 / statistics.median(x[path]) for x in (marginal, whole))
             whole_ratio = median_ratio(whole["API"], whole[path])
             print(
-                f"   {robot:<12} {path:<18} {rtf:>12.1f}x {ratios[robot, path]:>6.2f}x "
+                f"   {robot:<12} {path:<29} {rtf:>12.1f}x {ratios[robot, path]:>6.2f}x "
                 f"{whole_rtf:>13.1f}x {whole_ratio:>6.2f}x"
             )
     return rounds_of, ratios

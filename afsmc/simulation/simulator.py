@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike
 
 from afsmc.control.controllers.controller import Controller
 from afsmc.core.exceptions import UnknownNameError
+from afsmc.core.memory import small_pages
 from afsmc.core.types import Vector
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.model.robot import RobotModel
@@ -107,6 +108,7 @@ def simulate(
     return simulate_settings(controller, plant, settings, check, info, engine, watch)
 
 
+@small_pages()
 def simulate_settings(
     controller: Controller,
     plant: Plant,
@@ -116,7 +118,8 @@ def simulate_settings(
     engine: Engine,
     watch: RunWatch | None = None,
 ) -> SimulationResult:
-    """:func:`simulate` once its arguments are validated into ``settings``."""
+    """:func:`simulate` once its arguments are validated into ``settings``, its arrays on small
+    pages (:func:`~afsmc.core.memory.small_pages`)."""
     extra: dict[str, Any] = {"engine": "reference"}
     if engine == "fast":
         try:

@@ -1,0 +1,53 @@
+"""A run's large arrays on the kernel's small pages.
+
+numpy asks the kernel for transparent huge pages (``madvise(MADV_HUGEPAGE)``) for every array
+of 4 MiB or more. Where the kernel grants them, the first touch of each 2 MiB page zeroes it
+whole, and on a virtual machine whose guest memory has not been touched since boot that first
+touch also waits for the host: a 124 s planar_3dof run's log (320 MB) took 0.5-0.8 s of system
+time in a new process with huge pages, 0.1-0.2 s without (docs/performance.md). A run writes
+its log once, in order, so the pages' fewer TLB misses do not pay that back.
+
+:func:`small_pages` turns numpy's request off for the arrays made inside it, and leaves it
+alone when the user set ``NUMPY_MADVISE_HUGEPAGE``, numpy's own switch.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+
+from numpy._core import multiarray
+
+#: The environment variable with which numpy's user chooses huge pages or not (numpy's own).
+NUMPY_SWITCH = "NUMPY_MADVISE_HUGEPAGE"
+
+#: numpy's switch of the huge-page request; returns the setting it replaces (private, in numpy ≥ 1.20).
+_set_huge_pages: Callable[[bool], bool] = multiarray._set_madvise_hugepage  # type: ignore[attr-defined]
+_lock = threading.Lock()
+_inside = 0  # blocks open, in every thread
+_before = True  # numpy's setting when the first of them opened
+
+
+@contextmanager
+def small_pages() -> Iterator[None]:
+    """Within the block, numpy asks no huge pages for the arrays it makes; numpy's setting is
+    restored when the last block open in any thread closes (blocks nest, and overlap across
+    threads: a run beside its certificate). Nothing changes when ``NUMPY_MADVISE_HUGEPAGE`` is set.
+    """
+    global _inside, _before
+    if NUMPY_SWITCH in os.environ:
+        yield
+        return
+    with _lock:
+        if _inside == 0:
+            _before = _set_huge_pages(False)
+        _inside += 1
+    try:
+        yield
+    finally:
+        with _lock:
+            _inside -= 1
+            if _inside == 0:
+                _set_huge_pages(_before)
