@@ -24,7 +24,6 @@ from afsmc.cli import (
 )
 from afsmc.cli.progress import process_started
 from afsmc.core.exceptions import AfsmcError
-from afsmc.core.memory import small_pages
 
 #: Modules that register subcommands, in the order of ``afsmc --help``.
 COMMAND_GROUPS = (simulation, design, export, falsify, robots, viewer, validation, fis, campaign, leaderboard)
@@ -74,8 +73,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     args.started = started
     try:
-        with small_pages():  # the command's arrays: its run's log, the metrics' spectra, the certificate's
-            return int(args.handler(args))
+        return int(args.handler(args))
     except AfsmcError as exc:
         print(f"afsmc: error: {exc}", file=sys.stderr)
         return 2

@@ -33,6 +33,7 @@ from afsmc.core.files import (
     write_figure,
     write_json,
 )
+from afsmc.core.memory import small_pages
 from afsmc.core.validation import positive_float
 from afsmc.design.certificate import Certificate
 from afsmc.design.sizing import Design
@@ -102,6 +103,7 @@ def _log_rate(text: str) -> float | None:
     return positive_float("--log-rate", value)
 
 
+@small_pages()  # its arrays, beside the run's: the certificate's, the metrics' spectra, the files'
 def _cmd_run(args: argparse.Namespace) -> int:
     from afsmc.analysis.metrics import compute_metrics, keeping_metrics, log_samples
     from afsmc.simulation.watch import RunWatch
@@ -281,6 +283,7 @@ def _engine_note(results: Iterable[SimulationResult]) -> None:
         print(f"afsmc: note: ran on the {engine_text('reference', reason)}", file=sys.stderr)
 
 
+@small_pages()
 def _cmd_compare(args: argparse.Namespace) -> int:
     from afsmc.experiments.comparison import FIGURES, compare, format_orderings, format_table, save_figures
     from afsmc.experiments.runner import COMPARED

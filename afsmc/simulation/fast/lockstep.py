@@ -15,7 +15,6 @@ from numpy.typing import ArrayLike
 
 from afsmc.control.controllers.controller import Controller
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.memory import small_pages
 from afsmc.model.digital_loop import DigitalLoop
 from afsmc.simulation.fast import step
 from afsmc.simulation.fast.coverage import observer_delay, unavailable
@@ -49,7 +48,6 @@ class LockstepRun(NamedTuple):
     dq0: ArrayLike | None = None
 
 
-@small_pages()
 def simulate_lockstep(
     runs: Sequence[LockstepRun],
     duration: float,
@@ -59,8 +57,7 @@ def simulate_lockstep(
     max_speed: float = 1e3,
     check: TrackingCheck = TrackingCheck(),
 ) -> list[SimulationResult]:
-    """Simulate the runs, those on one nominal model together; diverged runs stop alone (their
-    arrays on small pages: :func:`~afsmc.core.memory.small_pages`).
+    """Simulate the runs, those on one nominal model together; diverged runs stop alone.
 
     Every result is what ``simulate(run.controller, run.plant, run.q0, duration, dt,
     control_dt, run.dq0, integrator, max_speed, "return", run.info, run.digital_loop,
