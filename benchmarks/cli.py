@@ -63,7 +63,7 @@ from afsmc.cli import main as afsmc_main
 from afsmc.cli.run_options import request_from_arguments
 from afsmc.cli.simulation import _certificate, _log_rate  # the command's own steps, timed one by one
 from afsmc.core.files import write_figure
-from afsmc.core.memory import NUMPY_SWITCH
+from afsmc.core.memory import NUMPY_SWITCH, small_pages
 from afsmc.model.registry import load_robot
 from afsmc.simulation.result import SimulationResult
 
@@ -208,6 +208,7 @@ def print_rates(
     return rounds_of, ratios
 
 
+@small_pages()  # as the command makes its arrays
 def piece_times(
     robot: str, duration: float, out: Path, options: tuple[str, ...] = ()
 ) -> tuple[dict[str, float], SimulationResult, SimulationResult]:
@@ -236,6 +237,7 @@ def piece_times(
     return times, full, result
 
 
+@small_pages()
 def figure_and_spectra(full: SimulationResult, result: SimulationResult, out: Path) -> dict[str, float]:
     """CPU time [s] of the command's figure of the logged ``result``, then of the full-rate spectra
     of ``full`` again on their own (:data:`SPECTRA`)."""

@@ -2,14 +2,15 @@
 
 numpy asks the kernel for transparent huge pages (``madvise(MADV_HUGEPAGE)``) for every array
 of 4 MiB or more. Where the kernel grants them, the first touch of each 2 MiB page zeroes it
-whole, and on a virtual machine whose guest memory has not been touched since boot that first
-touch also waits for the host: a 124 s planar_3dof run's log (320 MB) took 0.5-0.8 s of system
-time in a new process with huge pages, 0.1-0.2 s without (docs/performance.md). A run writes
-its log once, in order, so the pages' fewer TLB misses do not pay that back. A lockstep batch
-writes across its runs' logs at every step, and there they do: it keeps numpy's huge pages.
+whole, and on the 2-core VMs this project is measured on that cost far more than 512 touches of
+4 KiB pages: a 124 s planar_3dof run's log (320 MB) took 0.5-0.8 s of system time in a new
+process with huge pages, 0.1-0.2 s without (docs/performance.md). A run writes its log once, in
+order, so the pages' fewer TLB misses do not pay that back. A lockstep batch writes across its
+runs' logs at every step, and there they do: it keeps numpy's huge pages.
 
-:func:`small_pages` turns numpy's request off for the arrays made inside it, and leaves it
-alone when the user set ``NUMPY_MADVISE_HUGEPAGE``, numpy's own switch.
+:func:`small_pages` turns numpy's request off while it is open, and leaves it alone when the user
+set ``NUMPY_MADVISE_HUGEPAGE``, numpy's own switch. numpy's setting is the process's: arrays that
+other threads make meanwhile get small pages too (it changes no number, only where they lie).
 """
 
 from __future__ import annotations
