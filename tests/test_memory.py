@@ -1,4 +1,4 @@
-"""A run's arrays on small pages: numpy's huge-page request off inside, restored after, the user's choice kept."""
+"""A run's arrays on small pages: numpy's huge-page request off inside, restored after, a choice kept."""
 
 from __future__ import annotations
 
