@@ -30,10 +30,12 @@ ARRAYS = ("t", "q", "dq", "q_d", "dq_d", "e", "s", "tau", "gain", "u_r")
 #: for 1 % more bytes.
 COMPRESSION_LEVEL = 1
 #: An array is deflated when a sample of its bytes (:data:`SAMPLE_BYTES`) shrinks below this
-#: share; one that shrinks by less is stored as it is: a noisy float signal (5-10 % smaller
-#: deflated), AFSMC's adaptive gain (13 % on planar_3dof, where deflating it took 0.65 of the
-#: 1.15 ms per simulated second of writing the .npz, for 2 % of its bytes).
-DEFLATED_SHARE, SAMPLE_BYTES = 0.8, 2**16
+#: share, to where deflating saves a byte for little CPU; one that shrinks by less is stored as it
+#: is: a noisy float signal (5-10 % smaller deflated), AFSMC's adaptive gain (13 % on planar_3dof,
+#: where deflating it took 0.65 of the 1.15 ms per simulated second of writing the .npz, for 2 % of
+#: its bytes), and q_d (41 % on ur5's tracking, where deflating it took 38 of the 83 ms of writing
+#: a 64 s run's .npz: 30 ms per MB saved, where t and q̇_d cost 7 ms).
+DEFLATED_SHARE, SAMPLE_BYTES = 0.5, 2**16
 #: What ``meta["e"]`` says when ``e`` was left out of the file, being q_d - q exactly.
 DERIVED_ERROR = "q_d - q"
 #: Name prefix, in the .npz, of the full-rate metrics a thinned result keeps.
