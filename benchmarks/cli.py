@@ -3,9 +3,11 @@
 Run with ``python benchmarks/cli.py``; ``--quick`` is a smoke test.
 
 The same run (AFSMC on the tracking scenario, dt = 1e-4 s, the robot's defaults) goes
-five ways, alternating in each round (order rotated):
+seven ways, alternating in each round (order rotated):
 
 - ``API``: ``afsmc.run_scenario(...)`` in this process (imported, numba's cache loaded);
+- ``API, again``: the same call again, a path of its own, so that the pair of the same work shows
+  how far the machine alone spreads a ratio's rounds;
 - ``API + metrics``: the same, then ``compute_metrics`` of its result: the numbers the CLI
   prints and writes, so the work of the CLI but for its files;
 - ``CLI, this process``: ``afsmc.cli.main(["run", "--robot", R, ...])`` in this process: the
@@ -80,7 +82,9 @@ DURATIONS, QUICK_DURATIONS, ROUNDS = (4.0, 124.0), (0.1, 0.5), 5
 WEIGHED = 12.0
 #: The library call in a new process with numpy's huge pages (``NUMPY_MADVISE_HUGEPAGE=1``).
 HUGE_PAGES = "API, new process, huge pages"
-PATHS = ("API", "API + metrics", "CLI, this process", "CLI", "API, new process", HUGE_PAGES)
+#: The library call again, timed as a path of its own: the same work twice.
+AGAIN = "API, again"
+PATHS = ("API", AGAIN, "API + metrics", "CLI, this process", "CLI", "API, new process", HUGE_PAGES)
 #: The pieces of ``afsmc run`` whose cost grows with the run, timed one by one (:func:`piece_times`,
 #: with the figure, a fixed cost, after them): what each simulated second costs in each shows where
 #: the command's time goes beyond the library call's (``run``).
@@ -100,6 +104,8 @@ REALISTIC_RUNS = (("planar_3dof", "tracking"), ("planar_3dof", "pick-place"), ("
 #: (The command in a new process against the library in this one would add the start of a process,
 #: its first touch of every page of the run's log, to one side only.)
 COMPARED = (("CLI, this process", "API"), ("CLI", "API, new process"))
+#: The pair of the same work (:data:`AGAIN`): how far the machine alone spreads a ratio's rounds.
+SAME_WORK = (AGAIN, "API")
 #: Targets: CLI real-time factor over the API's, and bytes a default 12 s ur5 run writes.
 RATIO_TARGET, BYTES_TARGET = 0.8, 5e6
 #: The library call of the ``API, new process`` path.
@@ -195,7 +201,7 @@ def print_rates(
             pairs = zip(timed[robot, path, short], timed[robot, path, long], strict=True)
             marginal[path] = [(b[at] - a[at]) / (long - short) for a, b in pairs]
             whole[path] = [w[at] / long for w in timed[robot, path, long]]
-        for cli, api in COMPARED:
+        for cli, api in (*COMPARED, SAME_WORK):
             rounds_of[robot, cli] = [a / b for a, b in zip(marginal[api], marginal[cli], strict=True)]
         for path in PATHS:
             ratios[robot, path] = median_ratio(marginal["API"], marginal[path])
@@ -358,6 +364,11 @@ def main(argv: list[str] | None = None) -> None:
                             f"   {robot:<12} {cli} / {api}, marginal RTF on {clock} time: {ratio:.2f} "
                             f"(rounds {low:.2f}-{high:.2f}; >= {RATIO_TARGET:g}): {judged}"
                         )
+                    spread = rounds_of[robot, AGAIN]
+                    print(
+                        f"   {robot:<12} {AGAIN} / API, on {clock} time: {statistics.median(spread):.2f} "
+                        f"(rounds {min(spread):.2f}-{max(spread):.2f}; the same work: the machine's spread)"
+                    )
                     same = ratios[robot, "CLI, this process"] / ratios[robot, "API + metrics"]
                     print(
                         f"   {robot:<12} CLI, this process / API + metrics, on {clock} time: {same:.2f} "
