@@ -18,21 +18,27 @@ from afsmc.core.memory import NUMPY_SWITCH, small_pages
 LONG_ENOUGH = 20.0
 
 
+SWITCH = memory._set_huge_pages
+pytestmark = pytest.mark.skipif(SWITCH is None, reason="this numpy has no switch of its huge-page request")
+
+
 def huge_pages_asked() -> bool:
     """numpy's setting: does it ask for huge pages for its large arrays?"""
-    before = memory._set_huge_pages(True)
-    memory._set_huge_pages(before)
+    assert SWITCH is not None
+    before = SWITCH(True)
+    SWITCH(before)
     return before
 
 
 @pytest.fixture
 def numpy_asks() -> object:
     """numpy's request on, as numpy sets it by default, and no user's choice in the environment."""
-    before = memory._set_huge_pages(True)
+    assert SWITCH is not None
+    before = SWITCH(True)
     with pytest.MonkeyPatch.context() as patch:
         patch.delenv(NUMPY_SWITCH, raising=False)
         yield
-    memory._set_huge_pages(before)
+    SWITCH(before)
 
 
 def mapping_flags(array: np.ndarray) -> list[str]:
@@ -54,7 +60,8 @@ def test_the_request_is_off_inside_and_as_it_was_after(numpy_asks: object) -> No
     with small_pages():
         assert not huge_pages_asked()
     assert huge_pages_asked()
-    memory._set_huge_pages(False)
+    assert SWITCH is not None
+    SWITCH(False)
     with small_pages():
         assert not huge_pages_asked()
     assert not huge_pages_asked()

@@ -25,8 +25,9 @@ from numpy._core import multiarray
 #: The environment variable with which numpy's user chooses huge pages or not (numpy's own).
 NUMPY_SWITCH = "NUMPY_MADVISE_HUGEPAGE"
 
-#: numpy's switch of the huge-page request; returns the setting it replaces (private, in numpy ≥ 1.20).
-_set_huge_pages: Callable[[bool], bool] = multiarray._set_madvise_hugepage  # type: ignore[attr-defined]
+#: numpy's switch of the huge-page request, which returns the setting it replaces: private (numpy
+#: ≥ 1.20), so a numpy without it leaves the blocks below without effect rather than afsmc unusable.
+_set_huge_pages: Callable[[bool], bool] | None = getattr(multiarray, "_set_madvise_hugepage", None)
 _lock = threading.Lock()
 _inside = 0  # blocks open, in every thread
 _before = True  # numpy's setting when the first of them opened
@@ -36,15 +37,17 @@ _before = True  # numpy's setting when the first of them opened
 def small_pages() -> Iterator[None]:
     """Within the block, numpy asks no huge pages for the arrays it makes; numpy's setting is
     restored when the last block open in any thread closes (blocks nest, and overlap across
-    threads: a run beside its certificate). Nothing changes when ``NUMPY_MADVISE_HUGEPAGE`` is set.
+    threads: a run beside its certificate). Nothing changes when ``NUMPY_MADVISE_HUGEPAGE`` is set,
+    or on a numpy without the switch.
     """
     global _inside, _before
-    if NUMPY_SWITCH in os.environ:
+    switch = _set_huge_pages
+    if switch is None or NUMPY_SWITCH in os.environ:
         yield
         return
     with _lock:
         if _inside == 0:
-            _before = _set_huge_pages(False)
+            _before = switch(False)
         _inside += 1
     try:
         yield
@@ -52,4 +55,4 @@ def small_pages() -> Iterator[None]:
         with _lock:
             _inside -= 1
             if _inside == 0:
-                _set_huge_pages(_before)
+                switch(_before)
