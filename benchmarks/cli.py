@@ -186,7 +186,8 @@ def print_rates(
     rounds: int,
 ) -> tuple[dict[tuple[str, str], list[float]], dict[tuple[str, str], float]]:
     """The table of every robot and path on ``clock``'s time (one of :data:`CLOCKS`); returns each
-    compared pair's ratio per round (:data:`COMPARED`) and each path's median ratio to the API."""
+    compared pair's ratio per round (:data:`COMPARED` and :data:`SAME_WORK`, by the first path of
+    the pair) and each path's median ratio to the API."""
     at = CLOCKS.index(clock)
     print(
         f"\nAFSMC tracking, dt = 1e-4 s, {short:g} s and {long:g} s runs, "
@@ -356,19 +357,20 @@ def main(argv: list[str] | None = None) -> None:
         if settings is not QUICK:
             for clock, (rounds_of, ratios) in spreads.items():
                 for robot in ROBOTS:
-                    for cli, api in COMPARED:
+                    for cli, api in (*COMPARED, SAME_WORK):
                         spread = rounds_of[robot, cli]  # its median is median_ratio's
                         ratio, low, high = statistics.median(spread), min(spread), max(spread)
-                        judged = verdict(low, high, RATIO_TARGET)
+                        rounds_text = f"{ratio:.2f} (rounds {low:.2f}-{high:.2f}"
+                        if (cli, api) == SAME_WORK:
+                            print(
+                                f"   {robot:<12} {cli} / {api}, on {clock} time: {rounds_text}; "
+                                "the same work: the machine's spread)"
+                            )
+                            continue
                         print(
-                            f"   {robot:<12} {cli} / {api}, marginal RTF on {clock} time: {ratio:.2f} "
-                            f"(rounds {low:.2f}-{high:.2f}; >= {RATIO_TARGET:g}): {judged}"
+                            f"   {robot:<12} {cli} / {api}, marginal RTF on {clock} time: {rounds_text}; "
+                            f">= {RATIO_TARGET:g}): {verdict(low, high, RATIO_TARGET)}"
                         )
-                    spread = rounds_of[robot, AGAIN]
-                    print(
-                        f"   {robot:<12} {AGAIN} / API, on {clock} time: {statistics.median(spread):.2f} "
-                        f"(rounds {min(spread):.2f}-{max(spread):.2f}; the same work: the machine's spread)"
-                    )
                     same = ratios[robot, "CLI, this process"] / ratios[robot, "API + metrics"]
                     print(
                         f"   {robot:<12} CLI, this process / API + metrics, on {clock} time: {same:.2f} "
