@@ -84,6 +84,25 @@ def test_a_layer_too_wide_on_the_observer_loop_names_only_the_fixes_that_apply(
     assert quieter.surface_scale[2] == pytest.approx(plan.surface_scale[2], rel=1e-9)
 
 
+def test_a_range_without_a_bound_names_the_widest_top_part_with_one(
+    pick_place_observed: tuple[Design, Certificate],
+) -> None:
+    """The refusal names the widest top part of the supervisor's range that has a bound, and a
+    design with that range (`kf_range`) has one, no larger than the line says."""
+    plan, certificate = pick_place_observed
+    reason = certificate.bounds["afsmc"].reason
+    found = re.search(r"with kf_range \(([\d.]+), ([\d.]+)\) it has one: ([\d., ]+) rad", reason)
+    assert found is not None, reason
+    low, high = float(found[1]), float(found[2])
+    assert plan.kf_low[0] < low < high == plan.kf_high[0]
+    narrowed = design(plan.robot, plan.scenario.with_changes(kf_range=(low, high)), 1e-3, OBSERVED_VELOCITY)
+    bound = certify(narrowed, only=True).bounds["afsmc"]
+    assert bound.bounded
+    said = np.array([float(x) for x in found[3].split(",")])
+    assert np.all(bound.total <= said * (1.0 + 5e-3))  # the line's three digits
+    assert found[0] in " ".join(page("verification.md").split())  # the line verification.md quotes
+
+
 def test_the_advice_of_a_narrower_supervisor_range_is_followed_from_the_command_line(
     pick_place_observed: tuple[Design, Certificate], tmp_path: Path
 ) -> None:

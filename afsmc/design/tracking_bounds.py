@@ -33,6 +33,10 @@ from afsmc.design.super_twisting import super_twisting_gains
 
 #: Largest spectral radius of the remainder's slope a bound is taken with [-].
 FIXED_POINT_LIMIT = 0.9
+#: Steps of the bisection that looks for the widest top part of a supervisor's range with a bound,
+#: where the whole has none: 3 tell the top 1/8, 2/8, ..., 7/8 apart (about a second each on the
+#: planar arm's realistic loop) [-].
+NARROWING_STEPS = 3
 #: Factor on the bound the supervisor's range is taken at, so that the fixed point is reached in
 #: a few passes rather than approached [-].
 SUPERVISOR_SLACK = 1.05
@@ -445,7 +449,38 @@ def adaptive_bound(dyn: SetDynamics) -> ErrorBound:
             bound, rate = layer_bound(dyn, "afsmc", plan.surface_scale, low, high, slope, True)
         if bound.bounded and np.all(bound.total <= box) and np.all(rate <= box_rate):
             return bound
-    return layer_bound(dyn, "afsmc", plan.surface_scale, plan.kf_low, plan.kf_high, slope, True)[0]
+    whole = layer_bound(dyn, "afsmc", plan.surface_scale, plan.kf_low, plan.kf_high, slope, True)[0]
+    if whole.bounded or not np.any(plan.kf_low < plan.kf_high):
+        return whole
+    return replace(whole, reason=whole.reason + _narrower_range(dyn, slope))
+
+
+def _narrower_range(dyn: SetDynamics, slope: float) -> str:
+    """Where the supervisor's whole range has no bound: the widest top part of it that has one, of
+    those a bisection of :data:`NARROWING_STEPS` steps tries (the top half, then the top quarter
+    or three quarters, ...), as the words that name it and its bound, or that say none has.
+
+    The design with that range (``kf_range``) has S and the rest of its certificate as before: its
+    bound is this one, or below where the supervisor's reach narrows it further.
+    """
+    plan = dyn.plan
+    low, high = plan.kf_low, plan.kf_high
+    found, share, step = None, 0.5, 0.25
+    for _ in range(NARROWING_STEPS):
+        raised = high - share * (high - low)
+        bound = layer_bound(dyn, "afsmc", plan.surface_scale, raised, high, slope, True)[0]
+        if bound.bounded:
+            found = raised, bound.total
+        share += step if bound.bounded else -step
+        step /= 2
+    if found is None:
+        return f"; the supervisor's range cut to its top 1/{2**NARROWING_STEPS} has none either"
+    raised, total = found
+    errors = ", ".join(f"{x:.3g}" for x in total)
+    if np.all(raised == raised[0]) and np.all(high == high[0]):
+        return f"; with kf_range ({raised[0]:.4g}, {high[0]:.4g}) it has one: {errors} rad"
+    lows = ", ".join(f"{x:.4g}" for x in raised)
+    return f"; with K_low raised to {lows} N·m it has one: {errors} rad"
 
 
 def relay_bound(dyn: SetDynamics) -> ErrorBound:
