@@ -78,6 +78,9 @@ def test_a_layer_too_wide_on_the_observer_loop_names_only_the_fixes_that_apply(
     text = " ".join(page("decisions.md").split())
     assert f"$S$ = {plan.surface_scale[2]:.3g} is the loop gain's" in text  # decisions.md's figures
     assert f"(6500, 7500): {quoted} rad" in text
+    lowest = certify(design(arm, scenario.with_changes(kf_range=(6100.0, 7500.0)), 1e-3, OBSERVED_VELOCITY))
+    quoted = ", ".join(f"{x:.3g}" for x in lowest.bounds["afsmc"].total)
+    assert f"(6100, 7500), the bound is {quoted} rad" in text
     faster = design(arm, scenario, 5e-4, OBSERVED_VELOCITY)
     assert faster.surface_scale[2] == pytest.approx(0.5 * plan.surface_scale[2], rel=1e-6)  # joint3's
     quieter = design(arm, scenario, 1e-3, replace(OBSERVED_VELOCITY, noise_q=1e-6))

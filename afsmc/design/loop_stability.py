@@ -28,7 +28,7 @@ def lag_fraction(period: float, lag: float) -> float:
     return 1.0 if lag <= 0.0 else 1.0 - math.exp(-period / lag)
 
 
-def loop_radius(loop_gain: float, delay: int, alpha: float = 1.0) -> float:
+def mode_radius(loop_gain: float, delay: int, alpha: float = 1.0) -> float:
     """Spectral radius of the loop above for a mode of gain μ, d periods of delay and lag α."""
     polynomial = np.polymul(np.polymul([1.0] + [0.0] * delay, [1.0, -1.0]), [1.0, alpha - 1.0])
     polynomial = np.polyadd(polynomial, [loop_gain * alpha, 0.0])
@@ -39,7 +39,7 @@ def is_stable(loop_gain: float, delay: int, alpha: float = 1.0) -> bool:
     """True when the loop of a mode of gain μ is stable (its roots inside the unit circle)."""
     if alpha >= 1.0:
         return loop_gain < stability_limit(delay)
-    return loop_radius(loop_gain, delay, alpha) < 1.0 - 1e-12
+    return mode_radius(loop_gain, delay, alpha) < 1.0 - 1e-12
 
 
 def stability_limit(delay: int) -> float:
