@@ -476,11 +476,18 @@ def _narrower_range(dyn: SetDynamics, slope: float) -> str:
     if found is None:
         return f"; the supervisor's range cut to its top 1/{2**NARROWING_STEPS} has none either"
     raised, total = found
+    raised = _four_digits_up(raised)  # the range named is never wider than the one bounded
     errors = ", ".join(f"{x:.3g}" for x in total)
     if np.all(raised == raised[0]) and np.all(high == high[0]):
-        return f"; with kf_range ({raised[0]:.4g}, {high[0]:.4g}) it has one: {errors} rad"
-    lows = ", ".join(f"{x:.4g}" for x in raised)
+        return f"; with kf_range ({raised[0]:.6g}, {high[0]:.6g}) it has one: {errors} rad"
+    lows = ", ".join(f"{x:.6g}" for x in raised)
     return f"; with K_low raised to {lows} N·m it has one: {errors} rad"
+
+
+def _four_digits_up(values: Vector) -> Vector:
+    """Each positive value rounded up to four significant digits."""
+    unit = 10.0 ** (np.floor(np.log10(values)) - 3.0)
+    return np.asarray(np.ceil(values / unit - 1e-9) * unit, dtype=float)
 
 
 def relay_bound(dyn: SetDynamics) -> ErrorBound:
