@@ -186,14 +186,15 @@ def compare_ur5() -> str:
     relay_chattering = [s / f for s, f in zip(chattering["smc"], chattering["fsmc"], strict=True)]
     below = sum(g > 0 for g in gain)
     where = "every joint" if below == n else f"{below} of {n} joints"
-    smc_wins = sum(b > 1 for b in better)
+    fuzzy_iae = zip(iae["fsmc"], iae["afsmc"], iae["smc"], strict=True)
+    smc_wins = sum(min(f, a) > s for f, a, s in fuzzy_iae)  # better than both fuzzy laws
     relay = "every joint" if smc_wins == n else f"{smc_wins} of {n} joints"
     return (
         console(command, text)
         + "\n\n"
         + f"AFSMC's IAE is {span(gain, '.2g')} % below FSMC's on {where}. SMC's relay tracks better "
         f"than the fuzzy laws on {relay} (FSMC's IAE is {span(better, '.2g')} times SMC's) and pays "
-        f"with {span(relay_chattering, factor)} times their chattering."
+        f"with {span(relay_chattering, factor)} times FSMC's chattering."
     )
 
 

@@ -49,6 +49,20 @@ def test_the_noisy_ur5_is_refused_with_a_reason_and_its_run_does_not_track() -> 
     assert "quieter sensor" in line and "faster control rate" not in line  # its S is the noise's
     result = run_scenario(SHORT, "afsmc", robot, control_dt=1e-3, digital_loop=NOISY)
     assert np.max(_late(result, 0.5)) > certificate.tolerance
+    assert certificate.settle_time is None and certificate.to_json()["settle_time"] is None  # no bound
+
+
+def test_the_bounds_hold_from_the_settling_time_even_beside_a_refused_one(
+    pick_place_observed: tuple[Design, Certificate],
+) -> None:
+    """AFSMC's bound is refused on that loop; the others' still hold from half the run, and the table
+    says so (it said "after 0 s", the refused bound's time)."""
+    plan = pick_place_observed[0]
+    every = certify(plan)
+    assert not every.bounds["afsmc"].bounded and every.bounds["fsmc"].bounded
+    settle = 0.5 * plan.scenario.duration
+    assert every.settle_time == pytest.approx(settle)
+    assert f"error bound of each controller after {settle:g} s" in every.format()
 
 
 @pytest.fixture(scope="module")

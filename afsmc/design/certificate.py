@@ -135,6 +135,13 @@ class Certificate:
         """True when the certified controller will track: every condition and bound holds."""
         return not self.failures()
 
+    @property
+    def settle_time(self) -> float | None:
+        """When the bounds hold from [s]: the settling time of those there are (``None`` without any;
+        a refused bound holds from no time)."""
+        times = [bound.settle_time for bound in self.bounds.values() if bound.bounded]
+        return max(times) if times else None
+
     def verdict(self, controller: str) -> bool:
         """True when ``controller`` will track on every plant of the set."""
         return controller in self.verdicts and not self.verdicts[controller]
@@ -160,9 +167,7 @@ class Certificate:
             "ok": self.ok,
             "failures": self.failures(),
             "tolerance": self.tolerance,
-            "settle_time": self.bounds[self.controller].settle_time
-            if self.controller in self.bounds
-            else None,
+            "settle_time": self.settle_time,
             "noise_quantile": self.bounds[self.controller].quantile
             if self.controller in self.bounds
             else None,

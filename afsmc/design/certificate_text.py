@@ -53,5 +53,4 @@ def format_certificate(c: Certificate) -> str:
 
 
 def _settle(c: Certificate) -> str:
-    bound = c.bounds.get(c.controller)
-    return "the settling time" if bound is None else f"{bound.settle_time:g} s"
+    return "the settling time" if c.settle_time is None else f"{c.settle_time:g} s"

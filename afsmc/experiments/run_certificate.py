@@ -42,7 +42,7 @@ def certificate_record(certificate: Certificate) -> dict[str, Any]:
         "ok": certificate.ok,
         "failures": certificate.failures(),
         "tolerance": certificate.tolerance,
-        "settle_time": bound.settle_time,
+        "settle_time": certificate.settle_time,
         "uncertainty": certificate.uncertainty.record(),
     }
     if bound.bounded:
