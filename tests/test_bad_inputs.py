@@ -247,6 +247,23 @@ OVERFLOW = [
     ("run --payload 1e20", "payload", "1e+20"),
     ("run --mass-scale 1e-300", "mass_scale", "1e-300"),
 ]
+# The uncertainty set, the certificate's tolerance and the control period, found by a review of
+# design, run, compare and falsify: each was a traceback, a kill for memory, or accepted.
+CERTIFIED = [
+    ("design --duration 0.5 --uncertainty payload=0,1e20", "uncertainty.payload", "1e+20"),
+    ("compare --duration 0.5 --uncertainty payload=0,1e300", "uncertainty.payload", "1e+300"),
+    ("design --duration 0.5 --uncertainty disturbance_shift=0,1e6", "disturbance_shift", "1000000.0"),
+    ("run --duration 0.5 --uncertainty disturbance_shift=5,10", "disturbance_shift", "10.0"),
+    ("design --duration 0.5 --uncertainty actuator_lag=1e300", "actuator_lag", "1e+300"),
+    ("design --duration 0.5 --uncertainty noise_q=1e300", "uncertainty.noise_q", "1e+300"),
+    ("run --duration 0.5 --control-dt 1", "control_dt = 1 s", "0.5"),
+    ("design --duration 0.5 --control-dt 0.1", "control_dt = 0.1 s", "0.5"),
+    ("falsify --duration 0.5 --control-dt 1 --out {fx}/f", "control_dt = 1 s", "0.5"),
+    ("design --duration 0.5 --kf-range -100,5000", "kf_range", "-100.0"),
+    ("design --duration 0.5 --tolerance 1e300", "--tolerance", "1e+300"),
+    ("falsify --duration 0.5 --runs 10000000 --out {fx}/f", "--runs", "10000000"),
+    ("run --out {fx}/old --no-plot --duration 0.5 --kf-range 30000,40000", "kf_range", "30000.0"),
+]
 # Every command on the contract: outputs that cannot be written are found before anything runs
 # and named as given; the leaderboard, matrix and stores hold what run holds.
 CONTRACT = [
@@ -286,6 +303,7 @@ CASES = (
     + DESIGN
     + OPTIONS
     + OVERFLOW
+    + CERTIFIED
     + CONTRACT
 )
 

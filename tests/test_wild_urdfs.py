@@ -100,3 +100,24 @@ def test_the_docs_table_lists_every_file_with_the_verdict_its_entry_expects() ->
     tracks = sum(e.expect == "tracks" for e in ENTRIES)
     assert f"{sum(e.expect != 'refused' for e in ENTRIES)} of {len(ENTRIES)} files" in block
     assert f"; {tracks} track within {TOLERANCE:g} rad" in block
+
+
+def test_the_docs_table_gives_the_bound_the_certificate_gives_now() -> None:
+    """The "largest bound" column of docs/byo_robot.md's wild block is AFSMC's largest bound at the
+    block's run length (the tracking scenario's), as the certificate computes it today: the block is
+    a slow one, which `docs_blocks.py --check` does not run, and its bounds once went stale."""
+    from afsmc.design.certificate import certify
+    from afsmc.design.paper import get_scenario
+    from afsmc.design.sizing import design
+
+    page = (WILD.parents[2] / "docs" / "byo_robot.md").read_text(encoding="utf-8")
+    block = page.split("<!-- generated: wild -->")[1].split("<!-- end generated: wild -->")[0]
+    rows = {
+        cells[0]: cells for cells in ([c.strip() for c in line.split(" | ")] for line in block.splitlines())
+    }
+    scenario = get_scenario("tracking")
+    for entry in (e for e in ENTRIES if e.expect != "refused"):
+        robot = load_robot(entry.urdf, balance_inertia=entry.balance)
+        bound = certify(design(robot, scenario), "afsmc", only=True).bounds["afsmc"]
+        shown = rows[f"| {Path(entry.file).name}"][7]
+        assert shown == (f"{max(bound.total):.3g}" if bound.bounded else "none"), entry.file

@@ -29,9 +29,12 @@ from afsmc.core.exceptions import AfsmcError
 COMMAND_GROUPS = (simulation, design, export, falsify, robots, viewer, validation, fis, campaign, leaderboard)
 
 
+#: One number as a user types it: ``2``, ``.5``, ``2e-3``, ``inf``, ``nan``.
+_NUMBER = r"((\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|inf|infinity|nan)"
 #: What argparse should take for a negative number, not an option: ``-2``, ``-.5``, ``-2e-3``,
-#: ``-inf`` (its own pattern misses exponents, so ``--dt -1e-4`` said "expected one argument").
-NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
+#: ``-inf``, and a list that starts with one, ``-100,5000`` (its own pattern misses exponents and
+#: lists, so ``--dt -1e-4`` and ``--kf-range -100,5000`` said "expected one argument").
+NEGATIVE_NUMBER = re.compile(rf"^-{_NUMBER}(\s*,\s*[-+]?{_NUMBER})*$", re.IGNORECASE)
 
 
 class _Parser(argparse.ArgumentParser):

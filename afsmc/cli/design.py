@@ -17,6 +17,7 @@ def _cmd_design(args: argparse.Namespace) -> int:
     from afsmc.core.validation import positive_float, step_count, steps_per_period
     from afsmc.design.certificate import certify
     from afsmc.design.sizing import design
+    from afsmc.design.targets import tolerance as tolerance_within
     from afsmc.experiments.runner import CONTROLLERS
 
     check_command("design", given_options(args))
@@ -24,8 +25,8 @@ def _cmd_design(args: argparse.Namespace) -> int:
     scenario = scenario_from_arguments(args)
     dt = positive_float("dt", 1e-4 if args.dt is None else args.dt)
     control_dt = dt if args.control_dt is None else positive_float("control_dt", args.control_dt)
-    tolerance = None if args.tolerance is None else positive_float("--tolerance", args.tolerance)
-    step_count(scenario.duration, steps_per_period(control_dt, dt) * dt)  # the runs it designs for
+    tolerance = None if args.tolerance is None else tolerance_within("--tolerance", args.tolerance)
+    step_count(scenario.duration, steps_per_period(control_dt, dt) * dt, name="control_dt")  # its runs
     loop = digital_loop(args)
     with stages("design", None if args.quiet else sys.stderr) as stage:  # many joints take a while
         stage("loading the robot")

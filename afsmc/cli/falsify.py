@@ -31,13 +31,13 @@ def _as_data(value: Any) -> Any:
 
 
 def _setup(args: argparse.Namespace) -> Any:
-    from afsmc.core.validation import count, integer, positive_float, steps_per_period
+    from afsmc.core.validation import MAX_RUNS, integer, positive_float, steps_per_period
     from afsmc.design.certificate import certify
     from afsmc.experiments.campaign.scenario_table import scenario_from_table
     from afsmc.model.registry import BUNDLED
     from afsmc.verification.runs import FalsifySetup, nominal_design
 
-    count("--runs", args.runs)
+    integer("--runs", args.runs, minimum=1, maximum=MAX_RUNS)  # as a campaign's trials
     integer("--search-seed", args.search_seed, minimum=0)
     table = scenario_table(args)
     scenario_from_table(table, "the options")  # a mistake is one line, before anything runs

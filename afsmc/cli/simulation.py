@@ -81,7 +81,8 @@ def output_stem(request: RunRequest) -> str:
 
 
 def _replacing_notice(paths: dict[str, Path]) -> None:
-    """Say on stderr that an earlier result of the same stem is replaced (the rule: same stem, replaced)."""
+    """Say on stderr that an earlier result of the same stem is about to be replaced (the rule: same
+    stem, replaced)."""
     earlier = [path for path in paths.values() if path.exists()]
     if earlier:
         names = ", ".join(p.suffix for p in earlier)
@@ -120,7 +121,6 @@ def _cmd_run(args: argparse.Namespace) -> int:
     plant_file = (
         None if replayed or not _writes_plant(request) else check_output_path(out / "plant.urdf", "--out")
     )
-    _replacing_notice(paths)
     # the plant file and the result replace the earlier ones together, once all are written
     with output_folder(out, "--out"), replaced_together():
         plant_model = None if plant_file is None else _plant_model(request, plant_file)
@@ -133,6 +133,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             full = request.run(plant_model, watch=watch)
         elapsed = time.perf_counter() - start
         progress.finished(request.controller, full)
+        _replacing_notice(paths)  # once the run has a result: a refused one replaces nothing
         checked = _certified("run", certifying, _stream(args))[request.controller]
         record = {} if checked is None else {"certificate": certificate_record(checked[0])}
 

@@ -172,20 +172,25 @@ def steps_per_period(period: float, dt: float) -> int:
     return k
 
 
-def step_count(duration: float, dt: float, *, minimum: int = 10) -> int:
+def step_count(duration: float, dt: float, *, minimum: int = 10, name: str = "dt") -> int:
     """Number of steps of ``dt`` in ``duration``, between ``minimum`` and :data:`MAX_STEPS`.
+
+    Args:
+        duration: The run's length [s].
+        dt: The step [s], called ``name`` in the messages (``control_dt`` for control periods).
+        minimum: Fewest steps a run may have.
 
     Raises:
         InvalidParameterError: The run would be degenerate (too few steps to measure
             anything) or too long to log in memory; the message gives the numbers.
     """
-    duration, dt = positive_float("duration", duration), positive_float("dt", dt)
+    duration, dt = positive_float("duration", duration), positive_float(name, dt)
     ratio = duration / dt
     if not math.isfinite(ratio) or ratio > MAX_STEPS + 0.5:
         raise InvalidParameterError(
             "duration",
             duration,
-            f"at most {MAX_STEPS:.3g} steps of dt = {dt:g} s, that is {MAX_STEPS * dt:.3g} s "
+            f"at most {MAX_STEPS:.3g} steps of {name} = {dt:g} s, that is {MAX_STEPS * dt:.3g} s "
             f"({duration:g} s makes {ratio:.3g} steps)",
         )
     steps = round(ratio)
@@ -193,7 +198,7 @@ def step_count(duration: float, dt: float, *, minimum: int = 10) -> int:
         raise InvalidParameterError(
             "duration",
             duration,
-            f"at least {minimum} steps of dt = {dt:g} s, that is {minimum * dt:.3g} s "
+            f"at least {minimum} steps of {name} = {dt:g} s, that is {minimum * dt:.3g} s "
             f"({duration:g} s makes {steps} step{'' if steps == 1 else 's'})",
         )
     return steps

@@ -99,4 +99,5 @@ def sliding_error_bound(error_gain: Vector, layer: Vector, uncertainty: Vector, 
 
     Infinite where Δ̄ ≥ K: the reaching gain cannot hold s inside the layer.
     """
-    return np.where(uncertainty < gain, error_gain * layer * uncertainty / gain, np.inf)
+    with np.errstate(divide="ignore", invalid="ignore"):  # a gain of 0 is the infinite case
+        return np.where(uncertainty < gain, error_gain * layer * uncertainty / gain, np.inf)

@@ -19,7 +19,7 @@ from afsmc.control.reaching_law import FuzzyReachingLaw
 from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.control.supervisor import GainSupervisor
 from afsmc.core.types import Mask, Vector
-from afsmc.core.validation import positive_float
+from afsmc.core.validation import positive_float, step_count
 from afsmc.design.applicability import check_design
 from afsmc.design.bounds import (
     inverse_inertia_bound,
@@ -222,11 +222,13 @@ def design(
 
     Raises:
         InvalidParameterError: A requested bandwidth the control rate or the actuators
-            cannot give, or effort limits that cannot hold the arm at its start.
+            cannot give, effort limits that cannot hold the arm at its start, or a run of
+            fewer than 10 control periods.
         ModelLoadError: A joint has several degrees of freedom (planar, floating).
     """
     robot.check_one_dof()
     control_dt = positive_float("control_dt", control_dt)
+    step_count(scenario.duration, control_dt, name="control_dt")  # a motion sampled by the loop
     stage = progress or (lambda _: None)
     stage("the motion and the surface")
     mode = design_mode(scenario, robot)

@@ -11,10 +11,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from afsmc.core.validation import number, positive_float
+from afsmc.model.digital_loop import MAX_POSITION_ERROR
 
 #: Surface bandwidth asked for when none is given [rad/s]: about 3 Hz, the position-loop
 #: bandwidth of industrial arms, well below their structural modes.
 DEFAULT_BANDWIDTH = 20.0
+
+
+def tolerance(field: str, value: float) -> float:
+    """A tracking tolerance [rad]: positive and at most half a turn (:data:`MAX_POSITION_ERROR`)."""
+    return number(field, value, positive=True, maximum=MAX_POSITION_ERROR)
 
 
 @dataclass(frozen=True)
@@ -62,7 +68,7 @@ class DesignTargets:
         if self.bandwidth is not None:
             positive_float("targets.bandwidth", self.bandwidth)
         positive_float("targets.noise_variation_fraction", self.noise_variation_fraction)
-        positive_float("targets.tolerance", self.tolerance)
+        tolerance("targets.tolerance", self.tolerance)
         positive_float("targets.disturbance_acceleration", self.disturbance_acceleration)
         for name in ("disturbance_fraction", "friction_fraction", "sliding_margin"):
             number(f"targets.{name}", getattr(self, name), minimum=0.0, maximum=1.0)

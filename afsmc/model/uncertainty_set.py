@@ -27,8 +27,8 @@ from dataclasses import dataclass, fields, replace
 from typing import Any
 
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.validation import integer, non_negative_float, number_range
-from afsmc.model.digital_loop import MAX_DELAY, DigitalLoop
+from afsmc.core.validation import integer, non_negative_float, number, number_range
+from afsmc.model.digital_loop import MAX_DELAY, MAX_POSITION_ERROR, MAX_VELOCITY_ERROR, DigitalLoop
 from afsmc.model.grasp import arm_mass
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
@@ -116,9 +116,14 @@ class UncertaintySet:
         object.__setattr__(
             self, "actuator_lag", non_negative_float("uncertainty.actuator_lag", self.actuator_lag)
         )
-        for name in ("noise_q", "noise_dq", "quantization"):
+        for name, largest in (
+            ("noise_q", MAX_POSITION_ERROR),
+            ("noise_dq", MAX_VELOCITY_ERROR),
+            ("quantization", MAX_POSITION_ERROR),
+        ):  # the loop's own limits [rad, rad/s]
             if getattr(self, name) is not None:
-                object.__setattr__(self, name, non_negative_float(f"uncertainty.{name}", getattr(self, name)))
+                level = number(f"uncertainty.{name}", getattr(self, name), minimum=0.0, maximum=largest)
+                object.__setattr__(self, name, level)
         if self.delay is not None:
             integer("uncertainty.delay", self.delay, minimum=0, maximum=MAX_DELAY)
 
@@ -131,7 +136,8 @@ class UncertaintySet:
 
         Raises:
             InvalidParameterError: A delay below the loop's (the design compensates the
-                loop's delay; a set cannot promise less).
+                loop's delay; a set cannot promise less); a payload above :data:`MAX_SCALE` times
+                the arm's mass; a disturbance shift or an actuator lag longer than the run.
         """
         loop = loop or DigitalLoop()
         if self.delay is not None and self.delay < loop.delay:
@@ -140,7 +146,18 @@ class UncertaintySet:
             )
         arm = arm_mass(robot)
         payload = self.payload or (arm * self.payload_share[0], arm * self.payload_share[1])
+        if payload[1] > MAX_SCALE * arm:
+            raise InvalidParameterError(
+                "uncertainty.payload",
+                payload,
+                f"at most {MAX_SCALE:g} times the arm's mass, {MAX_SCALE * arm:.4g} kg",
+            )
         shift = self.disturbance_shift or (0.0, float(duration))
+        for name, value in (("disturbance_shift", shift), ("actuator_lag", (0.0, self.actuator_lag))):
+            if value[1] > duration:
+                raise InvalidParameterError(
+                    f"uncertainty.{name}", value[1], f"at most the run's duration, {duration:g} s"
+                )
         return StatedSet(
             payload=payload,
             mass_scale=self.mass_scale,
