@@ -35,7 +35,7 @@ def _table() -> ResultTable:
 
 
 def test_statistics_match_an_independent_computation() -> None:
-    """Mean, median, p95 and worst equal numpy's over the ok runs of each controller."""
+    """Mean, median, p95 and worst equal numpy's over the finished runs of each controller."""
     table = _table()
     summaries = summarize(table)
     for s in summaries:
@@ -53,6 +53,20 @@ def test_divergence_rate_and_counts() -> None:
     assert (smc.runs, smc.ok, smc.diverged, smc.errors) == (20, 18, 2, 0)
     assert smc.divergence_rate == 0.1 and smc.diverged_runs == (0, 6)
     assert (afsmc.ok, afsmc.errors, afsmc.divergence_rate) == (19, 1, 0.0)
+
+
+def test_a_run_that_ended_without_tracking_is_counted_and_in_the_statistics() -> None:
+    """A row that reached its final time but lost tracking is counted apart, shown in the table, and
+    its indices are in the statistics: here it is SMC's worst IAE (it was left out of both)."""
+    table = _table()
+    table["status"][4] = "lost tracking"  # an SMC run, with the largest IAE of all
+    table["iae"][4] = 10.0
+    smc = summarize(table)[0]
+    assert (smc.ok, smc.untracked, smc.diverged) == (17, 1, 2)
+    assert smc.stats["iae"].worst == 10.0 and smc.stats["iae"].worst_run == 4
+    assert worst_runs([smc])["smc"] == 4
+    header, _, first = format_summary([smc]).splitlines()[:3]
+    assert "did not track" in header and first.split()[:6] == ["SMC", "20", "10.0", "%", "0", "1"]
 
 
 def test_table_lists_each_controller_and_index() -> None:

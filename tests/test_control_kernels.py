@@ -151,7 +151,7 @@ def test_what_has_no_kernel_says_why(arm: RobotModel) -> None:
         name = "tweaked"
 
     assert unsupported(build_controller("afsmc", plan)) is None
-    assert "no kernel for controller 'tweaked' (Tweaked)" in str(unsupported(Tweaked(plan.tracking())))
+    assert "controller 'tweaked' (Tweaked), which has no kernel" in str(unsupported(Tweaked(plan.tracking())))
     mamdani = FuzzyReachingLaw(1.0, 1.0, 3, plan.reaching_law().system.to_mamdani())  # type: ignore[attr-defined]
     law_ = FuzzySlidingModeControl(plan.tracking(), mamdani, 100.0)
     assert "MamdaniSystem" in str(unsupported(law_))

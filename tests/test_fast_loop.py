@@ -222,7 +222,7 @@ def test_what_the_fast_loop_does_not_cover_runs_on_the_reference_and_says_why(ar
         pass
 
     cases = {
-        "no kernel for controller 'tweaked' (Tweaked)": (
+        "controller 'tweaked' (Tweaked), which has no kernel": (
             Tweaked(plan.tracking()),
             build_plant(plan.scenario, plan),
         ),

@@ -98,7 +98,7 @@ def unsupported(controller: Controller) -> str | None:
     """Why the compiled step cannot run ``controller``, or ``None`` when it can."""
     name = type(controller).__name__
     if type(controller) not in KINDS:
-        return f"no kernel for controller {controller.name!r} ({name})"
+        return f"controller {controller.name!r} ({name}), which has no kernel"
     if controller.robot.nq != controller.robot.nv:
         return f"controller {controller.name!r} on continuous joints (nq > nv)"
     for system in _systems(controller):

@@ -17,7 +17,7 @@ SUMMARY_METRICS = {"iae": "IAE [rad·s]", "itae": "ITAE [rad·s²]", "chattering
 
 @dataclass(frozen=True)
 class Statistics:
-    """One index of one controller over its runs that finished ``ok``.
+    """One index of one controller over its runs that reached their final time (tracking or not).
 
     Attributes:
         mean, median, p95: Of the index over those runs (p95: 95th percentile, linear).
@@ -40,7 +40,10 @@ class ControllerSummary:
         controller: Its name.
         runs: Rows recorded.
         ok, diverged, errors: Rows by status.
-        stats: Index name → statistics over the ``ok`` runs.
+        untracked: Rows that reached their final time without tracking (``lost tracking``,
+            ``joint limits``, ``saturated``): counted apart, and in the statistics, whose worst
+            they may be.
+        stats: Index name → statistics over the runs that reached their final time.
         diverged_runs: Run indices that diverged (at most the first 20).
     """
 
@@ -49,6 +52,7 @@ class ControllerSummary:
     ok: int
     diverged: int
     errors: int
+    untracked: int
     stats: dict[str, Statistics]
     diverged_runs: tuple[int, ...]
 
@@ -89,16 +93,17 @@ def summarize(
     for name in controllers:
         rows = table.select(names == name)
         status = rows["status"]
-        ok = rows.select(status == "ok")
+        ended = rows.select((status != "diverged") & (status != "error"))  # every index is finite
         diverged = rows["run"][status == "diverged"]
         summaries.append(
             ControllerSummary(
                 controller=name,
                 runs=len(rows),
-                ok=len(ok),
+                ok=int((status == "ok").sum()),
                 diverged=int(diverged.size),
                 errors=int((status == "error").sum()),
-                stats={m: _statistics(ok[m].astype(float), ok["run"]) for m in metrics},
+                untracked=len(ended) - int((status == "ok").sum()),
+                stats={m: _statistics(ended[m].astype(float), ended["run"]) for m in metrics},
                 diverged_runs=tuple(int(r) for r in np.sort(diverged)[:20]),
             )
         )
@@ -113,6 +118,7 @@ def summary_json(summaries: list[ControllerSummary]) -> dict[str, Any]:
             "ok": s.ok,
             "diverged": s.diverged,
             "errors": s.errors,
+            "untracked": s.untracked,
             "divergence_rate": s.divergence_rate,
             "stats": {m: asdict(v) for m, v in s.stats.items()},
         }
@@ -127,6 +133,7 @@ def format_summary(summaries: list[ControllerSummary], markdown: bool = False) -
         "runs",
         "diverged",
         "errors",
+        "did not track",
         "index",
         "mean",
         "median",
@@ -143,9 +150,10 @@ def format_summary(summaries: list[ControllerSummary], markdown: bool = False) -
                 str(s.runs),
                 f"{number_text(100 * s.divergence_rate, '.1f', '-')} %",
                 str(s.errors),
+                str(s.untracked),
             ]
             rows.append(
-                (counts if first else [""] * 4)
+                (counts if first else [""] * len(counts))
                 + [SUMMARY_METRICS.get(metric, metric)]
                 + [number_text(v, missing="-") for v in (st.mean, st.median, st.p95, st.worst)]
                 + [str(st.worst_run) if st.worst_run >= 0 else "-"]
@@ -154,12 +162,12 @@ def format_summary(summaries: list[ControllerSummary], markdown: bool = False) -
     if markdown:
         return "\n".join(markdown_table(head, rows))
     widths = [max(len(r[i]) for r in [head, *rows]) for i in range(len(head))]
-    left = {0, 4}
+    left = {0, 5}
     fmt = "  ".join(f"{{:<{w}}}" if i in left else f"{{:>{w}}}" for i, w in enumerate(widths))
     rule = "-" * (sum(widths) + 2 * (len(widths) - 1))
     return "\n".join([fmt.format(*head), rule, *(fmt.format(*r) for r in rows)])
 
 
 def worst_runs(summaries: list[ControllerSummary], metric: str = "iae") -> dict[str, int]:
-    """Controller → run index of its worst ``ok`` run by ``metric`` (for ``afsmc run --from-sweep``)."""
+    """Controller → run index of its worst finished run by ``metric`` (for ``afsmc run --from-sweep``)."""
     return {s.controller: s.stats[metric].worst_run for s in summaries if s.stats[metric].worst_run >= 0}
