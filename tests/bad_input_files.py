@@ -74,12 +74,14 @@ CAMPAIGNS = {
     "norobot": ('robot = "planar_3dof"', 'robot = "nope.urdf"'),
     "syntax": ("seed = 1", "seed = = 1"),
     "campaign_kf": ("duration = 0.05", "duration = 0.05\nk_f = 100.0"),
+    "seedhuge": ("seed = 1", "seed = 9223372036854775807"),
 }
 TUNING = '\n[tuning]\ncontroller = "afsmc"\ntrials = 2\n'
 #: Campaign files with a [tuning] table, by stem: the table's extra lines.
 TUNINGS = {
     "tuning": "",
     "tuning_kf": "[tuning.space.k_f]\nlow = 1.0\nhigh = 2.0\n",
+    "tuning_seed": "seed = -1\n",
 }
 PRESET = '[preset]\ncontroller = "smc"\n\n[scenario]\nbase = "tracking"\nduration = 0.05\n'
 PRESETS = {
@@ -88,6 +90,7 @@ PRESETS = {
     "preset_kp": ("duration = 0.05", "duration = 0.05\nkp = -1.0"),
     "preset_syntax": ("[scenario]", "[scenario"),
     "preset_kf": ("duration = 0.05", "duration = 0.05\nk_f = 100.0"),
+    "preset_headless": ('\n\n[scenario]\nbase = "tracking"\nduration = 0.05\n', "\n"),
 }
 BOARD = """\
 [leaderboard]
@@ -106,6 +109,7 @@ BOARDS = {
     "board_points": ("points = 2", "points = 1000000000"),
     "board_long": ("duration = 0.05", "duration = 1e9"),
     "board_kf": ("duration = 0.05", "duration = 0.05\nk_f = 100.0"),
+    "board_nan": ("trials = 0", "trials = 0\n\n[ranges.mass_scale]\nlow = nan"),
 }
 
 

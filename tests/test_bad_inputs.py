@@ -264,6 +264,18 @@ CERTIFIED = [
     ("falsify --duration 0.5 --runs 10000000 --out {fx}/f", "--runs", "10000000"),
     ("run --out {fx}/old --no-plot --duration 0.5 --kf-range 30000,40000", "kf_range", "30000.0"),
 ]
+# Found by a review of the other commands: a traceback (a seed Optuna cannot take), defaults run
+# from a preset without its scenario, repeated rows, an option export ignored, a NaN range run.
+OTHERS = [
+    ("tune {fx}/seedhuge.toml", "campaign.seed", "9223372036854775807"),
+    ("tune {fx}/tuning_seed.toml", "tuning.seed", "-1"),
+    ("run --preset {fx}/preset_headless.toml", "scenario", "[scenario]"),
+    ("matrix --robots planar_3dof,planar_3dof --duration 0.6", "--robots", "planar_3dof,planar_3dof"),
+    ("matrix --controllers afsmc,AFSMC --duration 0.6", "--controllers", "afsmc,afsmc"),
+    ("export --out {fx}/exported --grasp 2", "--grasp", "2.0"),
+    ("leaderboard {fx}/board_nan.toml", "ranges.mass_scale", "nan"),
+    ("reproduce --control-dt 0.5", "control_dt = 0.5 s", "4.0"),
+]
 # Every command on the contract: outputs that cannot be written are found before anything runs
 # and named as given; the leaderboard, matrix and stores hold what run holds.
 CONTRACT = [
@@ -304,6 +316,7 @@ CASES = (
     + OPTIONS
     + OVERFLOW
     + CERTIFIED
+    + OTHERS
     + CONTRACT
 )
 

@@ -20,7 +20,7 @@ from afsmc.experiments.run_request import RunRequest
 from afsmc.experiments.runner import PreparedRun
 
 #: Options of ``run`` that change the plant only: ``export`` refuses them.
-PLANT_ONLY = ("payload", "payload_frame", "mass_scale", "plant")
+PLANT_ONLY = ("payload", "payload_frame", "mass_scale", "grasp", "plant")
 
 
 def _prepared(request: RunRequest) -> tuple[PreparedRun, Design]:

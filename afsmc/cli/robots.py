@@ -26,12 +26,21 @@ def _cmd_robots(args: argparse.Namespace) -> int:
 
 
 def _names(field: str, text: str | None, known: tuple[str, ...] | list[str]) -> list[str] | None:
-    """A comma-separated list of names, each one of ``known``."""
+    """A comma-separated list of names, each one of ``known``, none twice."""
     from afsmc.core.validation import choice
 
     if text is None:
         return None
-    return [choice(field, name.strip().lower(), known) for name in text.split(",")]
+    return _once(field, [choice(field, name.strip().lower(), known) for name in text.split(",")])
+
+
+def _once(field: str, names: list[str]) -> list[str]:
+    """``names``, refused when one comes twice (its runs and rows would be repeated)."""
+    from afsmc.core.exceptions import InvalidParameterError
+
+    if len(set(names)) != len(names):
+        raise InvalidParameterError(field, ",".join(names), "a list without repeats")
+    return names
 
 
 def _robot_spec(text: str) -> str:
@@ -59,7 +68,9 @@ def _cmd_matrix(args: argparse.Namespace) -> int:
     from afsmc.experiments import robot_matrix
     from afsmc.model.registry import load_robot
 
-    controllers = _names("controller", args.controllers, robot_matrix.CONTROLLERS) or robot_matrix.CONTROLLERS
+    controllers = (
+        _names("--controllers", args.controllers, robot_matrix.CONTROLLERS) or robot_matrix.CONTROLLERS
+    )
     with _option("--duration"):
         step_count(args.duration, robot_matrix.DT)  # as run: at least 10 steps, at most MAX_STEPS
     if not args.duration > robot_matrix.SETTLE:
@@ -71,7 +82,7 @@ def _cmd_matrix(args: argparse.Namespace) -> int:
     markdown = None if args.markdown is None else check_output_path(args.markdown, "--markdown")
     robots = robot_names()
     if args.robots is not None:  # names or URDF files, each loaded now: a bad one is refused before any run
-        robots = [_robot_spec(n.strip()) for n in args.robots.split(",")]
+        robots = _once("--robots", [_robot_spec(n.strip()) for n in args.robots.split(",")])
         for robot in robots:
             load_robot(robot)
     duration = float(args.duration)

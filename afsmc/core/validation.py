@@ -21,6 +21,8 @@ from afsmc.core.types import Vector
 MAX_STEPS = 50_000_000
 #: Largest number of runs one campaign or leaderboard may plan (each is a row held in memory).
 MAX_RUNS = 1_000_000
+#: Largest seed of a campaign or a tuning (Optuna's sampler takes 32 bits).
+MAX_SEED = 2**32 - 1
 #: Largest gain, scale, torque or time a user may give: far beyond any physical one, and small
 #: enough that the products the design squares (gain times noise times 1/T) stay finite.
 MAX_MAGNITUDE = 1e100

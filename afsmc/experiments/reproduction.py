@@ -146,7 +146,7 @@ def check_report_inputs(
     steps_per_period(period, dt)
     scale = positive_float("duration_scale", duration_scale)
     for scenario in SCENARIOS.values():
-        step_count(scenario.duration * scale, period)
+        step_count(scenario.duration * scale, period, name="dt" if control_dt is None else "control_dt")
     if realistic_loops:
         ratio = realistic.CONTROL_DT / dt
         if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * ratio:
@@ -154,7 +154,9 @@ def check_report_inputs(
                 "dt", dt, f"a divisor of the realistic loops' control period {realistic.CONTROL_DT:g} s"
             )
         for scenario in SCENARIOS.values():
-            step_count(scenario.duration * scale, realistic.CONTROL_DT)
+            step_count(
+                scenario.duration * scale, realistic.CONTROL_DT, name="the realistic loops' control_dt"
+            )
 
 
 def _write_report(

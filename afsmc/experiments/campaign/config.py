@@ -27,7 +27,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from afsmc.core.validation import integer, step_count
+from afsmc.core.validation import MAX_SEED, integer, step_count
 from afsmc.design.applicability import check_controllers, check_fields
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.errors import ConfigError
@@ -86,9 +86,10 @@ class CampaignConfig:
     def __post_init__(self) -> None:
         with reading(self.source, "campaign"):
             integer("samples", self.samples, minimum=1, maximum=MAX_SAMPLES)
-            integer("seed", self.seed, minimum=0)
+            integer("seed", self.seed, minimum=0, maximum=MAX_SEED)
         with reading(self.source, "scenario"):  # every run: at least 10 steps, at most MAX_STEPS
-            step_count(self.scenario.duration, self.simulation.control_dt or self.simulation.dt)
+            if self.simulation.control_dt is not None:
+                step_count(self.scenario.duration, self.simulation.control_dt, name="control_dt")
             step_count(self.scenario.duration, self.simulation.dt)
 
     def result_inputs(self) -> dict[str, Any]:

@@ -61,11 +61,14 @@ def read_preset(path: str | Path) -> Preset:
     """Read a preset file written by :func:`write_preset` (or by hand).
 
     Raises:
-        ConfigError: Missing file, bad TOML, unknown keys or invalid values.
+        ConfigError: Missing file, bad TOML, unknown keys or invalid values, or a file without a
+            ``[scenario]`` table (an empty or truncated file is not the defaults).
     """
     source = str(path)
     data = read_toml(path)
     check_keys(source, "", data, ("preset", "scenario", "uncertainty", "loop"))
+    if "scenario" not in data:
+        raise ConfigError(source, "scenario", "a [scenario] table (a preset names at least its base)")
     info = dict(data.get("preset", {}))
     check_keys(source, "preset", info, PRESET_KEYS)
     controller = info.pop("controller", "afsmc")

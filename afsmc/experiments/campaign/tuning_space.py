@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.validation import MAX_RUNS, choice, count, flag, integer, number, positive_float
+from afsmc.core.validation import MAX_RUNS, MAX_SEED, choice, count, flag, integer, number, positive_float
 from afsmc.design.sizing import Design
 from afsmc.experiments.runner import CONTROLLERS
 
@@ -74,7 +74,7 @@ class TuningSettings:
             count("parallel", self.parallel)
         number("chattering_weight", self.chattering_weight, minimum=0.0)
         integer("worst_case_samples", self.worst_case_samples, minimum=0)
-        integer("seed", self.seed)
+        integer("seed", self.seed, minimum=0, maximum=MAX_SEED)
         for name in self.space:
             choice("space field", name, TUNABLE)
 

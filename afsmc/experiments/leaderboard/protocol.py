@@ -39,6 +39,7 @@ the scores and the page take it from there.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
@@ -143,9 +144,10 @@ class Perturbation:
     maximum: float = float("inf")
 
     def check_range(self, low: float, high: float) -> None:
-        """Raise unless low < high are both admissible (whole numbers for an integer one)."""
+        """Raise unless low < high are both admissible: finite, within the bounds (whole numbers
+        for an integer one)."""
         for field, value in (("low", low), ("high", high)):
-            bad = value <= self.minimum if self.strict else value < self.minimum
+            bad = not math.isfinite(value) or (value <= self.minimum if self.strict else value < self.minimum)
             if bad or value > self.maximum or (self.integer and value != round(value)):
                 relation = ">" if self.strict else ">="
                 what = "a whole number" if self.integer else "a number"
