@@ -275,6 +275,27 @@ OTHERS = [
     ("export --out {fx}/exported --grasp 2", "--grasp", "2.0"),
     ("leaderboard {fx}/board_nan.toml", "ranges.mass_scale", "nan"),
     ("reproduce --control-dt 0.5", "control_dt = 0.5 s", "4.0"),
+    # a scheduler that does not answer: the store made for it is removed (a rerun was refused)
+    (
+        "sweep {fx}/campaign.toml --out {fx}/dead.parquet --scheduler tcp://127.0.0.1:1 --timeout 1 --quiet",
+        "127.0.0.1:1",
+        "1 s",
+    ),
+    (
+        "sweep {fx}/campaign.toml --out {fx}/dead.csv --scheduler tcp://127.0.0.1:1 --timeout 1 --quiet",
+        "127.0.0.1:1",
+        "1 s",
+    ),
+    (
+        "leaderboard {fx}/board.toml --out {fx}/deadboard --scheduler tcp://127.0.0.1:1 --timeout 1 --quiet",
+        "127.0.0.1:1",
+        "1 s",
+    ),
+    (
+        "falsify --duration 0.5 --runs 4 --out {fx}/deadf --scheduler tcp://127.0.0.1:1 --timeout 1 --quiet",
+        "127.0.0.1:1",
+        "1 s",
+    ),
 ]
 # Every command on the contract: outputs that cannot be written are found before anything runs
 # and named as given; the leaderboard, matrix and stores hold what run holds.

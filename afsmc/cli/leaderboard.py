@@ -74,6 +74,7 @@ def _replay(args: argparse.Namespace, folder: str) -> int:
 
 
 def _cmd_leaderboard(args: argparse.Namespace) -> int:
+    from afsmc.core.files import output_folder
     from afsmc.experiments.leaderboard import run_leaderboard, summarize, write_board
     from afsmc.experiments.leaderboard.board import RESULTS
     from afsmc.experiments.leaderboard.report import replay_command
@@ -83,7 +84,8 @@ def _cmd_leaderboard(args: argparse.Namespace) -> int:
     if args.replay is not None:
         return _replay(args, config.folder)
     try:
-        outcome = run_leaderboard(config, resume=args.resume, progress=None if args.quiet else sys.stderr)
+        with output_folder(config.folder, "--out"):  # a folder it made is removed if left empty
+            outcome = run_leaderboard(config, resume=args.resume, progress=None if args.quiet else sys.stderr)
     except KeyboardInterrupt:
         print(f"afsmc: rows so far are in {Path(shown) / RESULTS}; continue with --resume", file=sys.stderr)
         raise

@@ -32,7 +32,7 @@ from afsmc.experiments.campaign.progress import ProgressBar
 from afsmc.experiments.campaign.result_store import ResultStore, ResultTable
 from afsmc.experiments.campaign.settings import ExecutionSettings
 from afsmc.experiments.campaign.storage import recorded_run
-from afsmc.experiments.campaign.sweep import open_results
+from afsmc.experiments.campaign.sweep import discarded_on_failure, open_results
 from afsmc.model.uncertainty_set import StatedSet
 from afsmc.simulation.result import SimulationResult
 from afsmc.verification.runs import (
@@ -171,7 +171,10 @@ def falsify(
     if todo or len(done) < plan.runs:
         bar.start()
         try:
-            with dask_client(execution.scheduler, execution.workers, execution.timeout) as client:
+            with (
+                discarded_on_failure(store),
+                dask_client(execution.scheduler, execution.workers, execution.timeout) as client,
+            ):
                 run = _runner(client, plan.setup, record, execution.batch_size)
                 if todo:
                     run(todo)

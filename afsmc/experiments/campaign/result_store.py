@@ -7,6 +7,7 @@ Backends: :class:`~afsmc.experiments.campaign.csv_store.CsvStore` and
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 from abc import ABC, abstractmethod
@@ -71,6 +72,7 @@ class ResultStore(ABC):
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
         self._meta: dict[str, Any] | None = None
+        self.created = False  # by this object's create(): what discard_if_empty may remove
 
     @property
     @abstractmethod
@@ -110,6 +112,20 @@ class ResultStore(ABC):
             )
         self._create_files(meta)
         write_json(self.meta_path, {"format": FORMAT, **meta})
+        self.created = True
+
+    def discard_if_empty(self) -> None:
+        """Remove the campaign this object started if it holds no row yet: a command that fails
+        before its first row (a scheduler that does not answer) leaves nothing a rerun would refuse
+        as "already exists"."""
+        if not self.created or len(self.read()):
+            return
+        self.meta_path.unlink(missing_ok=True)
+        if self.path.is_dir():
+            with contextlib.suppress(OSError):  # something else in it: left as it is
+                self.path.rmdir()
+        else:
+            self.path.unlink(missing_ok=True)
 
     @abstractmethod
     def _create_files(self, meta: dict[str, Any]) -> None: ...

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from datetime import datetime, timezone
 from pathlib import Path
@@ -144,6 +145,18 @@ def open_results(path: str | Path, meta: dict[str, Any], resume: bool) -> Result
     return store
 
 
+@contextmanager
+def discarded_on_failure(*stores: ResultStore) -> Iterator[None]:
+    """The body writes into ``stores``; if it fails, those it started and left without a row are
+    removed (:meth:`~afsmc.experiments.campaign.result_store.ResultStore.discard_if_empty`)."""
+    try:
+        yield
+    except BaseException:
+        for store in stores:
+            store.discard_if_empty()
+        raise
+
+
 def prepare_store(plan: CampaignPlan, path: str | Path, resume: bool) -> ResultStore:
     """A store for the plan: new, or (with ``resume``) the same campaign's existing one.
 
@@ -269,6 +282,7 @@ def run_campaign(
     path = Path(output or config.output_path)
     store = prepare_store(plan, path, resume)
     cluster = config.execution.overridden(scheduler, workers, batch, timeout)
-    ran = record_runs(store, plan.setup, plan.specs, cluster, progress=progress, on_rows=on_rows)
+    with discarded_on_failure(store):
+        ran = record_runs(store, plan.setup, plan.specs, cluster, progress=progress, on_rows=on_rows)
     table = store.read().sorted()
     return CampaignOutcome(path, table, ran, plan.runs - ran, time.perf_counter() - start)

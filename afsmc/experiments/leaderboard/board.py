@@ -23,7 +23,7 @@ from afsmc.core.files import write_json, write_text
 from afsmc.experiments.campaign.config import inputs_fingerprint
 from afsmc.experiments.campaign.settings import ExecutionSettings
 from afsmc.experiments.campaign.storage import ResultTable, recorded_run
-from afsmc.experiments.campaign.sweep import CampaignOutcome, open_results, record_runs
+from afsmc.experiments.campaign.sweep import CampaignOutcome, discarded_on_failure, open_results, record_runs
 from afsmc.experiments.leaderboard.config import LeaderboardConfig
 from afsmc.experiments.leaderboard.contenders import build_contender
 from afsmc.experiments.leaderboard.protocol import PERTURBATIONS
@@ -175,21 +175,23 @@ def run_leaderboard(
         meta = _meta(config, "leaderboard-tuning", config.tuning_inputs(), TRIAL_COLUMNS)
         store = open_results(folder / TRIALS, meta, resume)
         tuner = Tuner(plan.studies, config.trials, config.seed)
-        tried = tune_board(tuner, store, plan.setup, cluster, progress)
+        with discarded_on_failure(store):
+            tried = tune_board(tuner, store, plan.setup, cluster, progress)
         tuned, trials = tuner.best(), store.read().sorted()
     specs = plan.specs(tuned)
     results = open_results(folder / RESULTS, board_meta(plan, tuned), resume)
-    ran = record_runs(
-        results,
-        plan.setup,
-        specs,
-        cluster,
-        label="leaderboard",
-        progress=progress,
-        task=run_points,
-        failed_row=failed_point,
-        failure="did not track",  # a point lost is a result of the protocol, not a failure
-    )
+    with discarded_on_failure(results):
+        ran = record_runs(
+            results,
+            plan.setup,
+            specs,
+            cluster,
+            label="leaderboard",
+            progress=progress,
+            task=run_points,
+            failed_row=failed_point,
+            failure="did not track",  # a point lost is a result of the protocol, not a failure
+        )
     table = results.read().sorted()
     done = ran + tried
     total = len(specs) + len(plan.studies) * config.trials
