@@ -22,6 +22,10 @@ from afsmc.model.digital_loop import TYPICAL, DigitalLoop
 from afsmc.simulation.simulator import simulate
 
 DT, CONTROL_DT = 1e-4, 1e-3
+#: Share of a loopback run's cycles that may miss their deadline or step on a late state for the
+#: certificate's bound (which takes the loop on time) to be held to: on a quiet machine 0-3 in 1000,
+#: and a run with 29 misses still tracked within it.
+ON_TIME_SLACK = 0.05
 
 
 @pytest.mark.parametrize("loop", [None, TYPICAL], ids=["ideal", "noise-quantization-delay"])
@@ -87,6 +91,13 @@ def test_loopback_run_of_the_fixed_rate_loop(tmp_path: Path) -> None:
     assert session.startswith("session: 1000 commands, 0 ignored"), session
     errors = re.search(r"\[rad\]: ([^(]*)\(", session)
     assert errors, session
+    if max(report["misses"], report["late_states"]) > ON_TIME_SLACK * report["cycles"]:
+        # the bound is the loop's on time; a shared machine that stalled the loop (40 % of its
+        # deadlines missed in 1 run of 10 here, wake-ups late by 10 ms) voids it, not the code
+        pytest.skip(
+            f"the machine stalled the loop: {report['misses']} deadline misses, "
+            f"{report['late_states']} late states in {report['cycles']} cycles"
+        )
     plan = checked_design(load_robot("ur5"), get_scenario("tracking"), CONTROL_DT, None)
     bound = np.array([j.error_bounds["afsmc"] for j in certify(plan).joints])
     assert np.all(np.array([float(x) for x in errors.group(1).split()]) <= bound), session
