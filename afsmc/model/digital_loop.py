@@ -34,6 +34,12 @@ MAX_DELAY = 100
 MAX_POSITION_ERROR = math.pi
 #: Largest velocity noise σ [rad/s]: the speed beyond which the simulator calls a run diverged.
 MAX_VELOCITY_ERROR = 1e3
+#: The sensor's noise levels and encoder step with their largest values and units.
+SENSOR_LIMITS = {
+    "noise_q": (MAX_POSITION_ERROR, "rad"),
+    "noise_dq": (MAX_VELOCITY_ERROR, "rad/s"),
+    "quantization": (MAX_POSITION_ERROR, "rad"),
+}
 #: Finest encoder step [rad]: 2π/2^52, where a double no longer resolves a position within a turn.
 FINEST_STEP = 2.0 * math.pi / 2**52
 
@@ -79,11 +85,7 @@ class DigitalLoop:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        for name, largest, unit in (
-            ("noise_q", MAX_POSITION_ERROR, "rad"),
-            ("noise_dq", MAX_VELOCITY_ERROR, "rad/s"),
-            ("quantization", MAX_POSITION_ERROR, "rad"),
-        ):
+        for name, (largest, unit) in SENSOR_LIMITS.items():
             value = non_negative_float(name, getattr(self, name))
             if value > largest:
                 raise InvalidParameterError(name, getattr(self, name), f"at most {largest:.4g} {unit}")

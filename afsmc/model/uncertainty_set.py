@@ -28,7 +28,7 @@ from typing import Any
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import integer, non_negative_float, number, number_range
-from afsmc.model.digital_loop import MAX_DELAY, MAX_POSITION_ERROR, MAX_VELOCITY_ERROR, DigitalLoop
+from afsmc.model.digital_loop import MAX_DELAY, SENSOR_LIMITS, DigitalLoop
 from afsmc.model.grasp import arm_mass
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
@@ -116,11 +116,7 @@ class UncertaintySet:
         object.__setattr__(
             self, "actuator_lag", non_negative_float("uncertainty.actuator_lag", self.actuator_lag)
         )
-        for name, largest in (
-            ("noise_q", MAX_POSITION_ERROR),
-            ("noise_dq", MAX_VELOCITY_ERROR),
-            ("quantization", MAX_POSITION_ERROR),
-        ):  # the loop's own limits [rad, rad/s]
+        for name, (largest, _) in SENSOR_LIMITS.items():  # the loop's own limits
             if getattr(self, name) is not None:
                 level = number(f"uncertainty.{name}", getattr(self, name), minimum=0.0, maximum=largest)
                 object.__setattr__(self, name, level)

@@ -94,15 +94,16 @@ def summarize(
         rows = table.select(names == name)
         status = rows["status"]
         ended = rows.select((status != "diverged") & (status != "error"))  # every index is finite
+        ok = int((status == "ok").sum())
         diverged = rows["run"][status == "diverged"]
         summaries.append(
             ControllerSummary(
                 controller=name,
                 runs=len(rows),
-                ok=int((status == "ok").sum()),
+                ok=ok,
                 diverged=int(diverged.size),
                 errors=int((status == "error").sum()),
-                untracked=len(ended) - int((status == "ok").sum()),
+                untracked=len(ended) - ok,
                 stats={m: _statistics(ended[m].astype(float), ended["run"]) for m in metrics},
                 diverged_runs=tuple(int(r) for r in np.sort(diverged)[:20]),
             )
