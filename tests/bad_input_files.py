@@ -147,6 +147,7 @@ def make_inputs(folder: Path) -> Path:
     (old / "plant.urdf").write_text("<robot/>\n", encoding="utf-8")
     (folder / "plantdir" / "plant.urdf").mkdir(parents=True)
     (folder / "emptydir").mkdir()
+    (folder / "reportdir" / "report.md").mkdir(parents=True)
     _campaign_store(folder)
     _truncated_stores(folder)
     _result(folder / "result.npz")

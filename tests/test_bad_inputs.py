@@ -275,6 +275,17 @@ OTHERS = [
     ("export --out {fx}/exported --grasp 2", "--grasp", "2.0"),
     ("leaderboard {fx}/board_nan.toml", "ranges.mass_scale", "nan"),
     ("reproduce --control-dt 0.5", "control_dt = 0.5 s", "4.0"),
+    # a second review: a wrong field named, an empty folder left, a missing folder accepted
+    ("sweep {fx}/campaign.toml --out {fx}/emptydir --resume", "emptydir", "no _campaign.json"),
+    ("fis plot reaching --out {fx}/afile", "--out", "afile"),
+    ("fis plot reaching --input 0.1 --out {fx}/fisout", "inputs", "0.1"),
+    ("run --package-dir {fx}/nope --duration 0.05", "package_dirs", "nope"),
+    ("export --package-dir {fx}/nope --out {fx}/exported", "package_dirs", "nope"),
+    ("validate-plant --package-dir {fx}/nope", "package_dirs", "nope"),
+    ("reproduce --out {fx}/reportdir", "--out", "report.md"),
+    ("validate-plant --skip-closed-loop --native", "--native", "--skip-closed-loop"),
+    ("validate-plant --skip-closed-loop --duration 2", "--duration", "2.0"),
+    ("validate-plant --skip-closed-loop --controller smc", "--controller", "smc"),
     # a scheduler that does not answer: the store made for it is removed (a rerun was refused)
     (
         "sweep {fx}/campaign.toml --out {fx}/dead.parquet --scheduler tcp://127.0.0.1:1 --timeout 1 --quiet",

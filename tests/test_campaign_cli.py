@@ -98,6 +98,22 @@ def test_sweep_resume_after_completion_runs_nothing(
     assert first.splitlines()[1:] == second.splitlines()[1:]
 
 
+def test_sweep_plot_draws_the_figure_the_file_turns_off(
+    scheduler: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """With ``plot = false`` a sweep draws no figure, unless ``--plot FILE`` asks for one."""
+    config = tmp_path / "camp.toml"
+    config.write_text(CONFIG.replace("samples = 4", "samples = 2") + "\n[output]\nplot = false\n")
+    argv = ["sweep", str(config), "--scheduler", scheduler, "--out", str(tmp_path / "r.csv"), "--quiet"]
+    assert main(argv) == 0
+    assert not (tmp_path / "r_summary.png").exists()
+    figure = tmp_path / "asked.png"
+    assert main([*argv, "--resume", "--plot", str(figure)]) == 0
+    assert f"wrote {figure}" in capsys.readouterr().out and figure.stat().st_size > 1000
+    assert main([*argv, "--resume", "--plot", str(figure), "--no-plot"]) == 2
+    assert "--plot" in _one_line_error(capsys)
+
+
 @pytest.mark.parametrize(
     "extra, words",
     [

@@ -238,7 +238,9 @@ def test_matrix_writes_a_row_per_robot_and_controller(
         ["| ur3", "afsmc"],
     ]
     assert all(r.endswith("| ✓ | ✓ | ✓ |") for r in rows if "afsmc" in r)
-    assert capsys.readouterr().out.startswith("| robot | controller | status |")
+    printed = capsys.readouterr().out
+    assert printed.startswith("| robot | controller | status |")
+    assert "\n- AFSMC tracks on all 2 robots (" in printed  # FSMC, not run, is not named
 
 
 def test_output_piped_into_a_reader_that_leaves_is_not_an_error() -> None:

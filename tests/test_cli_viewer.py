@@ -44,6 +44,23 @@ def test_animate_writes_a_self_contained_html_file(
     assert "MeshCat.Viewer" in page.read_text() and not re.search(r"<script[^>]*\ssrc=", page.read_text())
 
 
+def test_animate_on_another_robot_of_the_same_size_warns_in_one_line(
+    saved: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A result shown on a robot other than its own (here a copy of its URDF) says so on one line;
+    on its own robot, given by name, it does not."""
+    from afsmc.model.robot import bundled_urdf
+
+    other = tmp_path / "other_arm.urdf"
+    other.write_text(bundled_urdf().read_text())
+    page = tmp_path / "run.html"
+    assert main(["animate", str(saved), "--robot", str(other), "--html", str(page)]) == 0
+    warned = capsys.readouterr().err.strip().splitlines()
+    assert warned == ["afsmc: warning: the result is a run of planar_3dof, shown on other_arm.urdf"]
+    assert main(["animate", str(saved), "--robot", "planar_3dof", "--html", str(page)]) == 0
+    assert capsys.readouterr().err == ""
+
+
 def test_animate_live_prints_a_loopback_url(saved: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """``animate RESULT`` without --html plays in a server on 127.0.0.1 whose URL it prints."""
     assert main(["animate", str(saved), "--hold", "0"]) == 0

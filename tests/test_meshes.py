@@ -53,6 +53,7 @@ def test_a_missing_mesh_is_one_warning_and_loading_goes_on(tmp_path: Path) -> No
     """A package:// mesh found nowhere: the robot loads; one line names it and the folders, in order."""
     path = ur5_copy(tmp_path, {UR5_BASE_MESH: "package://nowhere/base.dae"})
     extra = tmp_path / "extra"
+    extra.mkdir()
     erd = describe_robot("ur5").package_dirs[-1]
     robot = load_robot(path, package_dirs=[extra])
     assert robot.nv == 6

@@ -31,7 +31,7 @@ def test_a_saved_result_loads_back_equal(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("name", "shape", "message"),
     [
-        ("q", (49, 3), r"q has shape \(49, 3\); t has shape \(50,\)"),
+        ("q", (49, 3), r"q has shape \(49, 3\) of float64; t has shape \(50,\)"),
         ("tau", (50, 2), "tau has 2 columns, e has 3"),
         ("t", (50, 1), "t must be a non-empty 1-D array"),
         ("q_d", (50, 4), "q and q_d have 3 and 4 columns"),
@@ -47,4 +47,18 @@ def test_arrays_that_disagree_are_refused_on_loading(
     arrays[name] = np.zeros(shape)
     np.savez(path, **arrays)  # type: ignore[arg-type]
     with pytest.raises(ResultFileError, match=message):
+        SimulationResult.load(path)
+
+
+@pytest.mark.parametrize("change", ["nan", "back"])
+def test_times_that_are_not_finite_or_go_back_are_refused_on_loading(change: str, tmp_path: Path) -> None:
+    """An .npz whose t holds a NaN, or goes back once, is not taken for a result."""
+    path = synthetic().save(tmp_path / "r.npz")
+    with np.load(path) as npz:
+        arrays = {k: npz[k] for k in npz.files}
+    t = arrays["t"].copy()
+    t[10] = np.nan if change == "nan" else t[9] - 1e-3
+    arrays["t"] = t
+    np.savez(path, **arrays)  # type: ignore[arg-type]
+    with pytest.raises(ResultFileError, match="t must be finite times that do not go back"):
         SimulationResult.load(path)

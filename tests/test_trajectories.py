@@ -110,7 +110,9 @@ def test_callable_trajectory_passes_values_through() -> None:
 
 def test_callable_trajectory_rejects_wrong_length() -> None:
     """A user function whose outputs have the wrong length raises InvalidParameterError naming the output."""
-    with pytest.raises(InvalidParameterError, match=r"^trajectory q_d must be an array of 3 values") as info:
+    with pytest.raises(
+        InvalidParameterError, match=r"^trajectory q_d must be 3 finite values at t = 0 s"
+    ) as info:
         CallableTrajectory(lambda t: (np.zeros(2), np.zeros(2), np.zeros(2)), 3)
     assert info.value.field == "trajectory q_d"
     with pytest.raises(InvalidParameterError, match=r"^trajectory ddq_d must be"):

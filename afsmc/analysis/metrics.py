@@ -188,8 +188,13 @@ def compute_metrics(
         cutoff: Frequency above which torque power counts as chattering [Hz].
 
     Raises:
-        InvalidParameterError: A thinned result, and settings other than the kept metrics'.
+        InvalidParameterError: A result without samples, or whose times do not increase; a thinned
+            result, and settings other than the kept metrics'.
     """
+    if result.t.size == 0:
+        raise InvalidParameterError("result", "0 samples", "a run of at least one sample")
+    if result.t.size > 1 and not np.all(np.diff(result.t) > 0.0):
+        raise InvalidParameterError("result.t", result.t[:3].tolist(), "increasing times")
     if result.kept is not None:
         _kept(result, "iae_paper", sample_time=positive_float("sample_time", sample_time))
         _kept(result, "high_frequency_fraction", cutoff=positive_float("cutoff", cutoff))

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.files import check_folder, check_output_path, write_json
 
 if TYPE_CHECKING:
@@ -61,8 +62,10 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         check_output_path(path, where)
     else:
         check_folder(path, where)
+    if args.plot is not None and args.no_plot:
+        raise InvalidParameterError("--plot", args.plot, "left out with --no-plot")
     plot_path = None
-    if config.plot and not args.no_plot:
+    if args.plot is not None or (config.plot and not args.no_plot):  # --plot draws it whatever the file says
         plot_path = check_output_path(args.plot or path.with_name(path.stem + "_summary.png"), "--plot")
     json_path = None if args.json is None else check_output_path(args.json, "--json")
     try:
@@ -126,7 +129,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     sweep.add_argument("--samples", type=int, help="number of samples N (default: the config's)")
     sweep.add_argument("--seed", type=int, help="sample seed (default: the config's)")
     add_cluster_options(sweep, "--batch-size")
-    sweep.add_argument("--plot", help="summary figure (default: <results>_summary.png)")
+    sweep.add_argument(
+        "--plot", help="summary figure, drawn even with output.plot = false (default: <results>_summary.png)"
+    )
     sweep.add_argument("--plot-kind", choices=["box", "violin"], default="box")
     sweep.add_argument("--no-plot", action="store_true", help="do not draw the summary figure")
     sweep.add_argument("--json", help="write the summary statistics as JSON to this file")

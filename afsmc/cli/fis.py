@@ -95,20 +95,21 @@ def _output_names(system: MamdaniSystem | SugenoSystem) -> list[str]:
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
+    from afsmc.core.files import check_folder, output_folder
     from afsmc.fuzzy.plotting import plot_explanation, save_figure, save_system_figures
 
     system = _system(args.system, args.defuzz)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_folder(args.out, "--out")
     stem = args.system if args.system in PAPER_SYSTEMS else Path(args.system).stem
-    if args.input is None:
-        paths = save_system_figures(system, out, stem)
-    else:
-        explanation = system.explain(args.input)
-        paths = [
-            save_figure(plot_explanation(explanation, o), out / f"{stem}_decision_{name}.png")
-            for o, name in enumerate(_output_names(system))
-        ]
+    explanation = None if args.input is None else system.explain(args.input)  # a bad --input before any file
+    with output_folder(out, "--out"):
+        if explanation is None:
+            paths = save_system_figures(system, out, stem)
+        else:
+            paths = [
+                save_figure(plot_explanation(explanation, o), out / f"{stem}_decision_{name}.png")
+                for o, name in enumerate(_output_names(system))
+            ]
     for path in paths:
         print(f"wrote {path}")
     return 0

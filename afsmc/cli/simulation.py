@@ -338,11 +338,18 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from afsmc.experiments.reproduction import check_report_inputs, planned_work, result_work, write_report
+    from afsmc.experiments.reproduction import (
+        REPORT,
+        check_report_inputs,
+        planned_work,
+        result_work,
+        write_report,
+    )
 
     check_report_inputs(args.dt, args.control_dt)
     loop = digital_loop(args)
     out = check_folder(args.out, "--out")
+    check_output_path(out / REPORT, "--out")  # before the runs: a folder named report.md in it
     work = planned_work(args.dt, args.control_dt, loop=loop)
     progress = RunProgress(
         "reproduce", len(work), _stream(args), scenario=False, work=(sum(work), result_work)

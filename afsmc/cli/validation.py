@@ -5,12 +5,15 @@ from __future__ import annotations
 import argparse
 
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.design.paper import SCENARIOS
 from afsmc.experiments.runner import CONTROLLERS
 
 #: Acceptance thresholds: relative difference of B(q) and the bias forces [-], RMS Δq [rad].
 DYNAMICS_TOLERANCE = 1e-8
 TRAJECTORY_TOLERANCE = 1e-3
+#: The closed loop's controller and scenario unless given.
+DEFAULT_CONTROLLER, DEFAULT_SCENARIO = "afsmc", "tracking"
 
 
 def _cmd_validate_plant(args: argparse.Namespace) -> int:
@@ -22,7 +25,15 @@ def _cmd_validate_plant(args: argparse.Namespace) -> int:
         format_validation,
     )
 
-    check_agreement_inputs(args.states, args.seed, args.dt, args.duration, args.scenario)
+    closed_loop = {"--controller": args.controller, "--scenario": args.scenario, "--duration": args.duration}
+    if args.skip_closed_loop:
+        for option, value in {**closed_loop, "--native": args.native or None}.items():
+            if value is not None:
+                raise InvalidParameterError(
+                    option, value, "left out with --skip-closed-loop (no closed loop runs)"
+                )
+    scenario, controller = args.scenario or DEFAULT_SCENARIO, args.controller or DEFAULT_CONTROLLER
+    check_agreement_inputs(args.states, args.seed, args.dt, args.duration, scenario)
     robot = robot_from_arguments(args)
     dynamics = compare_dynamics(robot, states=args.states, seed=args.seed)
     runs = [compare_free_motion(robot, dt=args.dt, seed=args.seed)]
@@ -31,8 +42,8 @@ def _cmd_validate_plant(args: argparse.Namespace) -> int:
             runs.append(
                 compare_trajectories(
                     robot,
-                    args.controller,
-                    args.scenario,
+                    controller,
+                    scenario,
                     dt=args.dt,
                     duration=args.duration,
                     integrator=integrator,
@@ -58,8 +69,12 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     add_robot_arguments(p)
     p.add_argument("--states", type=int, default=20, help="random states for B(q) and the bias (default 20)")
     p.add_argument("--seed", type=int, default=0, help="seed of the random states (default 0)")
-    p.add_argument("--controller", choices=list(CONTROLLERS), default="afsmc")
-    p.add_argument("--scenario", choices=list(SCENARIOS), default="tracking")
+    p.add_argument(
+        "--controller", choices=list(CONTROLLERS), help=f"the closed loop's (default {DEFAULT_CONTROLLER})"
+    )
+    p.add_argument(
+        "--scenario", choices=list(SCENARIOS), help=f"the closed loop's (default {DEFAULT_SCENARIO})"
+    )
     p.add_argument("--duration", type=float, help="simulated time [s] (default: the scenario's)")
     p.add_argument(
         "--dt", type=float, default=1e-4, help="physics step and control period [s] (default 1e-4)"

@@ -114,6 +114,7 @@ def _robot(args: argparse.Namespace, result: SimulationResult) -> RobotModel:
 
 def _cmd_animate(args: argparse.Namespace) -> int:
     from afsmc.visualization import check_result, frame_samples
+    from afsmc.visualization.playback import other_robot
 
     check_needs("animate", given_options(args), given_options(args))
     html = None if args.html is None else check_output_path(args.html, "--html")
@@ -121,6 +122,8 @@ def _cmd_animate(args: argparse.Namespace) -> int:
     frame_samples(result.t, speed=args.speed)  # --speed against the run's length (frame limit)
     robot = _robot(args, result)
     check_result(robot, result)  # all before any server starts or any file is written
+    if mismatch := other_robot(robot, result):
+        print(f"afsmc: warning: {mismatch}", file=sys.stderr)
     if html is not None:
         from afsmc.visualization import write_html
 

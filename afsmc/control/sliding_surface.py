@@ -25,6 +25,16 @@ class SurfaceGains:
     ki: Vector
     kd: Vector
 
+    def __post_init__(self) -> None:
+        """Each gain as a float vector of positive values, as long as ``kp``.
+
+        Raises:
+            InvalidParameterError: A gain of another length, not finite or not positive.
+        """
+        n = int(np.size(self.kp))
+        for name in ("kp", "ki", "kd"):
+            object.__setattr__(self, name, per_joint(name, getattr(self, name), n))
+
     @classmethod
     def create(cls, kp: ArrayLike, ki: ArrayLike, kd: ArrayLike, n: int) -> SurfaceGains:
         """Validate and broadcast scalar or per-joint gains to ``n`` joints."""

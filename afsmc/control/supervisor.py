@@ -49,6 +49,8 @@ class GainSupervisor:
     ) -> None:
         self.error_scale = per_joint("error_scale", error_scale, n)
         self.error_rate_scale = per_joint("error_rate_scale", error_rate_scale, n)
+        if isinstance(gain_range, str | bytes) or not hasattr(gain_range, "__len__") or len(gain_range) != 2:
+            raise InvalidParameterError("gain_range", gain_range, "(low, high)")
         low = per_joint("gain_range low", gain_range[0], n, positive=False)
         high = per_joint("gain_range high", gain_range[1], n)
         if np.any(low < 0.0) or np.any(high <= low):

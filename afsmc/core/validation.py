@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
+from dataclasses import fields, replace
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -28,6 +29,18 @@ MAX_SEED = 2**32 - 1
 MAX_MAGNITUDE = 1e100
 #: How far from a whole number of steps a control period may be, relative to their number.
 MULTIPLE_TOLERANCE = 1e-9
+
+Changed = TypeVar("Changed")
+
+
+def replaced(instance: Changed, what: str, changes: dict[str, Any]) -> Changed:
+    """``dataclasses.replace(instance, **changes)``, validated again by the dataclass; a name that is
+    none of its fields is an :class:`UnknownNameError` of ``what`` (not a TypeError)."""
+    known = [f.name for f in fields(instance)]  # type: ignore[arg-type]
+    unknown = sorted(set(changes) - set(known))
+    if unknown:
+        raise UnknownNameError(what, unknown[0], known)
+    return replace(instance, **changes)  # type: ignore[type-var]
 
 
 def number(
@@ -126,6 +139,16 @@ def flag(field: str, value: Any) -> bool:
     return bool(value)
 
 
+def instance(field: str, value: Any, kind: type, *, optional: bool = False, hint: str = "") -> Any:
+    """``value`` if it is a ``kind`` (or, when ``optional``, ``None``); ``hint`` follows the type's
+    name in the message (how to make one)."""
+    if not (isinstance(value, kind) or (optional and value is None)):
+        raise InvalidParameterError(
+            field, value, f"a {kind.__name__}{hint}" + (" or None" if optional else "")
+        )
+    return value
+
+
 def choice(field: str, value: Any, known: Sequence[str]) -> str:
     """``value`` if it is one of ``known``."""
     if not isinstance(value, str) or value not in known:
@@ -142,8 +165,11 @@ def per_joint(field: str, value: ArrayLike, n: int, *, positive: bool = True) ->
     """
     count("n", n)  # the joint count: numpy would say "negative dimensions" or return nothing
     try:
-        arr = np.asarray(value, dtype=float)
+        given = np.asarray(value)
+        arr = given.astype(float)
     except (TypeError, ValueError):
+        given = np.asarray(None)
+    if given.dtype.kind not in "iuf":  # true/false would be 1/0, text and objects no numbers
         raise InvalidParameterError(field, value, f"a number or {n} numbers (one per joint)") from None
     if arr.ndim == 0:
         arr = np.full(n, float(arr))

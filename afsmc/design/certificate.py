@@ -25,6 +25,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from afsmc.core.types import Vector
+from afsmc.core.validation import choice
+from afsmc.design import targets
+from afsmc.design.applicability import CONTROLLERS
 from afsmc.design.error_bounds import BOUNDED, ErrorBound
 from afsmc.design.loop_stability import delay_margin, is_stable, lag_fraction
 from afsmc.design.normalization import inverse_inertias, spectral_loop_gain
@@ -292,8 +295,15 @@ def certify(
         controller: The controller ``ok`` speaks for.
         tolerance: The tracking ``ok`` promises [rad]; ``None``: the scenario's ``targets.tolerance``.
         only: Bound ``controller`` alone (a run's certificate); else every bounded controller.
+
+    Raises:
+        UnknownNameError: ``controller`` is none of :data:`~afsmc.design.applicability.CONTROLLERS`.
+        InvalidParameterError: ``tolerance`` is not in (0, π] rad.
     """
-    tolerance = plan.scenario.targets.tolerance if tolerance is None else tolerance
+    choice("controller", controller, CONTROLLERS)
+    tolerance = (
+        plan.scenario.targets.tolerance if tolerance is None else targets.tolerance("tolerance", tolerance)
+    )
     bounds = error_bounds(plan, (controller,) if only else BOUNDED)
     times = np.linspace(0.0, plan.scenario.duration, MOTION_SAMPLES)
     inverses = inverse_inertias(plan.robot, [*sample(plan.trajectory, times)[0], plan.start])

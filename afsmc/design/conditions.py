@@ -93,7 +93,7 @@ def design_mode(scenario: Scenario, robot: RobotModel) -> str:
 def paper_conditions(robot: RobotModel, scenario: Scenario) -> Conditions:
     """The paper's motion, surface gains, friction and disturbance (with the scenario's overrides)."""
     paper = paper_values(scenario)
-    trajectory = scenario.trajectory(robot)
+    trajectory = scenario.motion(robot)
     gains = SurfaceGains.create(
         paper.kp if scenario.kp is None else scenario.kp,
         paper.ki if scenario.ki is None else scenario.ki,
@@ -124,7 +124,7 @@ def derived_conditions(robot: RobotModel, scenario: Scenario, loop_rate: float) 
     """
     targets = scenario.targets
     effort, stated = stated_effort(robot)
-    motion = scenario.trajectory(robot)
+    motion = scenario.motion(robot)
     amplitude = np.ones(robot.nv)
     if isinstance(motion, AroundHome):
         motion, amplitude = fit_to_actuators(

@@ -10,19 +10,28 @@ validates like the constructor.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
-from afsmc.core.validation import bounded, choice, flag, number, one_or_per_joint, positive_float
+from afsmc.core.validation import (
+    bounded,
+    choice,
+    flag,
+    instance,
+    number,
+    one_or_per_joint,
+    positive_float,
+    replaced,
+)
 from afsmc.design.targets import DesignTargets
 from afsmc.model.actuators import Actuators
 from afsmc.model.grasp import Grasp
 from afsmc.model.mismatch import ModelMismatch
 from afsmc.model.robot import RobotModel
-from afsmc.model.trajectories import Trajectory
+from afsmc.model.trajectories import Trajectory, check_trajectory
 from afsmc.model.uncertainty import Friction, PaperDisturbance
 from afsmc.model.uncertainty_set import UncertaintySet
 
@@ -153,13 +162,23 @@ class Scenario:
         choice("supervisor", self.supervisor, SUPERVISORS)
         if self.torque_limits is not None:
             flag("torque_limits", self.torque_limits)
-        _instance("friction", self.friction, Friction, optional=True)
-        _instance("disturbance", self.disturbance, PaperDisturbance, optional=True)
-        _instance("mismatch", self.mismatch, ModelMismatch)
-        _instance("grasp", self.grasp, Grasp, optional=True)
-        _instance("actuators", self.actuators, Actuators)
-        _instance("targets", self.targets, DesignTargets)
-        _instance("uncertainty", self.uncertainty, UncertaintySet)
+        instance("friction", self.friction, Friction, optional=True)
+        instance("disturbance", self.disturbance, PaperDisturbance, optional=True)
+        instance("mismatch", self.mismatch, ModelMismatch)
+        instance("grasp", self.grasp, Grasp, optional=True)
+        instance("actuators", self.actuators, Actuators)
+        instance("targets", self.targets, DesignTargets)
+        instance("uncertainty", self.uncertainty, UncertaintySet)
+
+    def motion(self, robot: RobotModel) -> Trajectory:
+        """The trajectory the factory makes for ``robot``, checked at t = 0 (its sizes).
+
+        Raises:
+            InvalidParameterError: The factory's answer is no trajectory of ``robot``'s size.
+        """
+        trajectory = self.trajectory(robot)
+        check_trajectory(trajectory, robot.nq, robot.nv, robot.name)
+        return trajectory
 
     def initial_state(self, robot: RobotModel, trajectory: Trajectory) -> Vector:
         """q(0) of the start rule (the robot starts at rest) [rad]."""
@@ -169,10 +188,7 @@ class Scenario:
 
     def with_changes(self, **changes: object) -> Scenario:
         """A copy with some fields replaced, validated like a new scenario."""
-        unknown = sorted(set(changes) - {f.name for f in fields(self)})
-        if unknown:
-            raise UnknownNameError("scenario field", unknown[0], [f.name for f in fields(self)])
-        return replace(self, **changes)  # type: ignore[arg-type]
+        return replaced(self, "scenario field", changes)
 
 
 def paper_values(scenario: Scenario) -> PaperValues:
@@ -192,9 +208,3 @@ def _gain_range(field_name: str, value: object) -> tuple[float, float]:
     if high <= low:
         raise InvalidParameterError(field_name, value, "[low, high] with low < high")
     return low, high
-
-
-def _instance(field_name: str, value: object, kind: type, *, optional: bool = False) -> None:
-    if not (isinstance(value, kind) or (optional and value is None)):
-        expected = f"a {kind.__name__}" + (" or None" if optional else "")
-        raise InvalidParameterError(field_name, value, expected)

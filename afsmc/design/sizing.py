@@ -18,8 +18,9 @@ from afsmc.control.controllers.controller import Tracking
 from afsmc.control.reaching_law import FuzzyReachingLaw
 from afsmc.control.sliding_surface import SurfaceGains
 from afsmc.control.supervisor import GainSupervisor
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Mask, Vector
-from afsmc.core.validation import positive_float, step_count
+from afsmc.core.validation import instance, positive_float, step_count
 from afsmc.design.applicability import check_design
 from afsmc.design.bounds import (
     inverse_inertia_bound,
@@ -226,6 +227,11 @@ def design(
             fewer than 10 control periods.
         ModelLoadError: A joint has several degrees of freedom (planar, floating).
     """
+    instance("robot", robot, RobotModel, hint=" (afsmc.load_robot(name))")
+    instance("scenario", scenario, Scenario, hint=" (afsmc.get_scenario(name))")
+    instance("loop", loop, DigitalLoop, optional=True)
+    if progress is not None and not callable(progress):
+        raise InvalidParameterError("progress", progress, "a function of the stage's name, or None")
     robot.check_one_dof()
     control_dt = positive_float("control_dt", control_dt)
     step_count(scenario.duration, control_dt, name="control_dt")  # a motion sampled by the loop

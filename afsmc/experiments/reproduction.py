@@ -43,6 +43,8 @@ from afsmc.simulation.result import SimulationResult
 
 #: Robots of the realistic section besides the planar arm (tracking only).
 OTHER_ROBOTS = ("ur5", "panda")
+#: The report's file in its folder.
+REPORT = "report.md"
 
 
 @dataclass(frozen=True)
@@ -215,7 +217,7 @@ def _write_report(
         sections += realistic.section(comparisons, dt, loops)
     summary = summary_lines(paper, comparisons)
     head = [*sections[:1], "", "## Summary", "", *(f"- {line}" for line in summary)]
-    path = write_text(out / "report.md", "\n".join([*head, *sections[1:]]))
+    path = write_text(out / REPORT, "\n".join([*head, *sections[1:]]))
     figures = sum(line.startswith("![") for line in sections)  # written now or, under
     # replaced_together (the CLI), when the command succeeds: counted from the report
     return ReportOutcome(path, tuple(summary), figures)

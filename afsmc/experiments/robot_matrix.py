@@ -194,19 +194,15 @@ def findings(rows: Sequence[MatrixRow]) -> list[str]:
     by = {(r.robot, r.controller): r for r in rows}
     robots = list(dict.fromkeys(r.robot for r in rows if r.controller != "-"))
     lines = []
-    fuzzy = [by[(name, c)] for name in robots for c in ("fsmc", "afsmc") if (name, c) in by]
+    laws = [c for c in ("fsmc", "afsmc") if any((name, c) in by for name in robots)]
+    fuzzy = [by[(name, c)] for name in robots for c in laws if (name, c) in by]
     if fuzzy:
         tracked = {r.robot for r in fuzzy if r.tracks}
-        both = [
-            name
-            for name in robots
-            if all(by.get((name, c)) and by[(name, c)].tracks for c in ("fsmc", "afsmc"))
-        ]
-        errors = {
-            name: max(float(np.max(by[(name, c)].late_error)) for c in ("fsmc", "afsmc")) for name in both
-        }
+        both = [name for name in robots if all(by.get((name, c)) and by[(name, c)].tracks for c in laws)]
+        errors = {name: max(float(np.max(by[(name, c)].late_error)) for c in laws) for name in both}
         ratios = [r.torque_ratio for r in fuzzy if np.isfinite(r.torque_ratio)]
-        line = f"FSMC and AFSMC both track on {_count(len(both), len(robots), 'robots')}"
+        named = " and ".join(c.upper() for c in laws) + (" both track" if len(laws) == 2 else " tracks")
+        line = f"{named} on {_count(len(both), len(robots), 'robots')}"
         if errors:
             best, worst = min(errors, key=errors.__getitem__), max(errors, key=errors.__getitem__)
             line += (

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.validation import choice, positive_float, step_count, steps_per_period
+from afsmc.core.validation import choice, positive_float, replaced, step_count, steps_per_period
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import CONTROLLERS, run_scenario
 from afsmc.model.digital_loop import DigitalLoop
@@ -79,7 +79,7 @@ class RunRequest:
 
     def with_changes(self, **changes: object) -> RunRequest:
         """A copy with some fields replaced, validated again."""
-        return replace(self, **changes)  # type: ignore[arg-type]
+        return replaced(self, "run request field", changes)
 
     def run(
         self,

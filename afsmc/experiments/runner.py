@@ -24,7 +24,7 @@ from afsmc.control.controllers import (
     SuperTwistingControl,
 )
 from afsmc.core.exceptions import UnknownNameError
-from afsmc.core.validation import per_joint, positive_float, steps_per_period
+from afsmc.core.validation import instance, per_joint, positive_float, step_count, steps_per_period
 from afsmc.design.disturbance_observer import observer_design
 from afsmc.design.paper import get_scenario
 from afsmc.design.scenario import Scenario
@@ -254,10 +254,14 @@ def prepare_run(
     campaign passes one that remembers the designs of its worker.
     """
     scenario = get_scenario(scenario) if isinstance(scenario, str) else scenario
+    instance("scenario", scenario, Scenario, hint=" or the name of one")
+    instance("robot", robot, RobotModel, optional=True, hint=" (afsmc.load_robot(name))")
+    instance("digital_loop", digital_loop, DigitalLoop, optional=True)
     if duration is not None:
         scenario = scenario.with_changes(duration=duration)
     robot = robot or RobotModel.planar_arm()
     dt = positive_float("dt", dt)
+    step_count(scenario.duration, dt)  # the run's own steps, before the design's control periods
     control_dt = dt if control_dt is None else positive_float("control_dt", control_dt)
     steps_per_period(control_dt, dt)
     if controller not in CONTROLLER_BUILDERS:

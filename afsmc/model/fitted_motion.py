@@ -7,9 +7,16 @@ from numpy.typing import ArrayLike
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
-from afsmc.core.validation import per_joint, positive_float
+from afsmc.core.validation import count, per_joint, positive_float
 from afsmc.model.robot import RobotModel
-from afsmc.model.trajectories import CosineTrajectory, Reference, TanhPickPlace, Trajectory, sample
+from afsmc.model.trajectories import (
+    CosineTrajectory,
+    Reference,
+    TanhPickPlace,
+    Trajectory,
+    check_trajectory,
+    sample,
+)
 
 #: Fraction of the room between home and a joint limit that a fitted motion may use.
 LIMIT_MARGIN = 0.9
@@ -27,6 +34,7 @@ class AroundHome:
     def __init__(self, robot: RobotModel, offsets: Trajectory, home: ArrayLike | None = None) -> None:
         self.robot = robot
         self.offsets = offsets
+        check_trajectory(offsets, robot.nv, robot.nv, robot.name)  # offsets δ are velocities' size
         self.home = robot.home if home is None else robot.check_configuration("home", home)
         self._flat = robot.nq == robot.nv
 
@@ -135,7 +143,7 @@ def check_within_limits(
         InvalidParameterError: Names the first joint that leaves its range, when, and the range.
     """
     duration = positive_float("duration", duration)
-    times = np.linspace(0.0, duration, samples)
+    times = np.linspace(0.0, duration, count("samples", samples))
     q = sample(trajectory, times)[0]
     low, high = robot.position_limits
     if q.shape[1] != robot.nq:

@@ -55,7 +55,8 @@ def robot_from_record(record: dict[str, Any], visuals: bool = True) -> RobotMode
         spec = str(record["spec"])
         joints = record.get("joints")
         locked = record.get("locked")
-        dirs = [str(d) for d in record.get("package_dirs") or ()]
+        # the folders still there: a result moved to another machine replays without the others' meshes
+        dirs = [str(d) for d in record.get("package_dirs") or () if Path(d).is_dir()]
         balance = bool(record.get("balance_inertia", False))
     except (KeyError, TypeError, AttributeError) as exc:
         raise ModelLoadError(str(record), "not a robot record (needs 'spec')") from exc

@@ -177,12 +177,18 @@ def load_robot(
         UnknownNameError: An unknown robot name or joint name (the known ones are listed).
         ModelLoadError: The URDF is missing, does not parse, is not physical, has no movable
             joints, or a joint to control cannot be controlled (planar, mimic, immobile).
+        InvalidParameterError: A joint is repeated, or a package folder does not exist.
     """
     if joints is not None:
-        if isinstance(joints, str) or not all(isinstance(j, str) and j for j in joints):
-            raise InvalidParameterError("joints", joints, "a list of joint names")
+        if isinstance(joints, str) or not joints or not all(isinstance(j, str) and j for j in joints):
+            raise InvalidParameterError("joints", joints, "a list of joint names (at least one)")
         if len(set(joints)) != len(joints):
             raise InvalidParameterError("joints", list(joints), "joint names without repeats")
+    if isinstance(package_dirs, str | Path):
+        raise InvalidParameterError("package_dirs", str(package_dirs), "a list of folders")
+    for folder in package_dirs:
+        if not Path(folder).is_dir():
+            raise InvalidParameterError("package_dirs", str(folder), "an existing folder")
     desc = describe_robot(spec, package_dirs)
     robot = RobotModel.from_urdf(desc.urdf, desc.gravity if gravity is None else gravity, balance_inertia)
     robot.name = desc.name

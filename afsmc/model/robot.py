@@ -30,6 +30,9 @@ from afsmc.model.urdf_text import read_urdf
 LOCK_HINT = "lock it by naming the others in --joints"
 #: Gravity of the bundled planar arm: its joints turn about z, so "down" is -y [m/s^2].
 PLANAR_GRAVITY = (0.0, -9.81, 0.0)
+#: How far from 1 the norm of a continuous joint's (cos, sin) in a given configuration may be [-]:
+#: a pair typed to four digits (bravo7's home, 0.0388 and 0.9992: 0.99995) is one.
+UNIT_PAIR_TOLERANCE = 1e-3
 
 
 def bundled_urdf(name: str = "planar_3dof") -> Path:
@@ -411,5 +414,11 @@ class RobotModel:
         return frame or self.end_effector or self.frame_names[-1]
 
     def check_configuration(self, field: str, q: ArrayLike) -> Vector:
-        """Return q as a vector of length nq, raising if it has the wrong size."""
-        return per_joint(field, q, self.nq, positive=False)
+        """Return q as a vector of length nq, raising if it has the wrong size, or (on a model with
+        continuous joints) if a joint's (cos, sin) pair is not of norm 1."""
+        q = per_joint(field, q, self.nq, positive=False)
+        if self.nq != self.nv and not pin.isNormalized(self.model, q, UNIT_PAIR_TOLERANCE):
+            raise InvalidParameterError(
+                field, q.tolist(), "a configuration whose (cos, sin) pairs have norm 1"
+            )
+        return q

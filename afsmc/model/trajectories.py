@@ -11,7 +11,7 @@ from numpy.typing import ArrayLike
 
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
-from afsmc.core.validation import per_joint, positive_float
+from afsmc.core.validation import count, number, per_joint, positive_float
 
 Reference = tuple[Vector, Vector, Vector]
 
@@ -119,7 +119,7 @@ class QuinticTrajectory:
         self.start = per_joint("start", start, n, positive=False)
         self.goal = per_joint("goal", goal, n, positive=False)
         self.duration = positive_float("duration", duration)
-        self.t0 = float(t0)
+        self.t0 = number("t0", t0)
 
     def __call__(self, t: float) -> Reference:
         T = self.duration
@@ -132,21 +132,52 @@ class QuinticTrajectory:
 
 
 class CallableTrajectory:
-    """Wrap a user function ``t -> (q_d, q̇_d, q̈_d)``, checked once at t = 0 for shape."""
+    """Wrap a user function ``t -> (q_d, q̇_d, q̈_d)``, whose every answer is checked: three arrays
+    of ``n`` finite values (a wrong one is named with its time, not met later as a broadcast error
+    or a run that diverges)."""
 
     def __init__(self, function: Callable[[float], tuple[ArrayLike, ArrayLike, ArrayLike]], n: int) -> None:
-        out = function(0.0)
-        if not (isinstance(out, tuple) and len(out) == 3):
-            raise InvalidParameterError("trajectory", out, "a function returning (q_d, dq_d, ddq_d)")
-        for name, value in zip(("q_d", "dq_d", "ddq_d"), out, strict=True):
-            if np.shape(value) != (n,):
-                raise InvalidParameterError(f"trajectory {name}", value, f"an array of {n} values")
-            per_joint(f"trajectory {name}", value, n, positive=False)
+        if not callable(function):
+            raise InvalidParameterError("function", function, "a function t -> (q_d, dq_d, ddq_d)")
+        self.n = count("n", n)
         self.function = function
+        self(0.0)
 
     def __call__(self, t: float) -> Reference:
-        q, dq, ddq = self.function(t)
-        return np.asarray(q, dtype=float), np.asarray(dq, dtype=float), np.asarray(ddq, dtype=float)
+        out = self.function(t)
+        if not (isinstance(out, tuple) and len(out) == 3):
+            raise InvalidParameterError("trajectory", out, "a function returning (q_d, dq_d, ddq_d)")
+        arrays = []
+        for name, value in zip(("q_d", "dq_d", "ddq_d"), out, strict=True):
+            try:
+                array = np.asarray(value, dtype=float)
+            except (TypeError, ValueError):
+                array = np.full(0, np.nan)  # not numbers: refused below
+            if array.shape != (self.n,) or not np.all(np.isfinite(array)):
+                raise InvalidParameterError(
+                    f"trajectory {name}", value, f"{self.n} finite values at t = {t:g} s"
+                )
+            arrays.append(array)
+        return arrays[0], arrays[1], arrays[2]
+
+
+def check_trajectory(trajectory: object, nq: int, nv: int, robot: str) -> None:
+    """Raise unless ``trajectory`` is a function of t whose (q_d, q̇_d, q̈_d) at t = 0 have ``nq``,
+    ``nv`` and ``nv`` values (those of the robot named ``robot``).
+
+    Raises:
+        InvalidParameterError: Naming the first that is not (``trajectory q_d``, ...) and its shape.
+    """
+    if not callable(trajectory):
+        raise InvalidParameterError("trajectory", trajectory, "a function t -> (q_d, dq_d, ddq_d)")
+    start = trajectory(0.0)
+    if not (isinstance(start, tuple) and len(start) == 3):
+        raise InvalidParameterError("trajectory", start, "a function returning (q_d, dq_d, ddq_d)")
+    for name, value, size in zip(("q_d", "dq_d", "ddq_d"), start, (nq, nv, nv), strict=True):
+        if np.shape(value) != (size,):
+            raise InvalidParameterError(
+                f"trajectory {name}", np.shape(value), f"of shape ({size},) on {robot}"
+            )
 
 
 def _outer(offset: Vector, amplitude: Vector, m: Vector, dm: Vector, ddm: Vector) -> Reference:

@@ -23,11 +23,11 @@ torque along a motion is multilinear in them and its extremes over the box are a
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, fields
 from typing import Any
 
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.validation import integer, non_negative_float, number, number_range
+from afsmc.core.validation import integer, non_negative_float, number, number_range, positive_float, replaced
 from afsmc.model.digital_loop import MAX_DELAY, SENSOR_LIMITS, DigitalLoop
 from afsmc.model.grasp import arm_mass
 from afsmc.model.mismatch import ModelMismatch
@@ -125,7 +125,7 @@ class UncertaintySet:
 
     def with_changes(self, **changes: Any) -> UncertaintySet:
         """A copy with some entries replaced, validated again."""
-        return replace(self, **changes)
+        return replaced(self, "uncertainty field", changes)
 
     def resolve(self, robot: RobotModel, duration: float, loop: DigitalLoop | None) -> StatedSet:
         """The set in numbers for one robot, run length [s] and loop.
@@ -135,6 +135,7 @@ class UncertaintySet:
                 loop's delay; a set cannot promise less); a payload above :data:`MAX_SCALE` times
                 the arm's mass; a disturbance shift or an actuator lag longer than the run.
         """
+        duration = positive_float("duration", duration)
         loop = loop or DigitalLoop()
         if self.delay is not None and self.delay < loop.delay:
             raise InvalidParameterError(

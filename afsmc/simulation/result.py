@@ -181,8 +181,8 @@ class SimulationResult:
         """Read a result written by :meth:`save`.
 
         Raises:
-            ResultFileError: The file is missing, is not an afsmc result, or its arrays
-                disagree in length or in joint count.
+            ResultFileError: The file is missing, is not an afsmc result, its times are not finite
+                or go back, or its arrays disagree in length or in joint count.
         """
         path = Path(path)
         if not path.is_file():
@@ -255,10 +255,16 @@ def _check_shapes(path: str, arrays: dict[str, np.ndarray]) -> None:
     t = arrays["t"]
     if t.ndim != 1 or t.size == 0 or not np.issubdtype(t.dtype, np.number):
         raise ResultFileError(path, f"t must be a non-empty 1-D array of times; its shape is {t.shape}")
+    broken = ~np.isfinite(t)
+    broken[1:] |= np.diff(t) < 0.0
+    if broken.any():
+        k = int(np.argmax(broken))
+        where = f"sample {k} is {float(t[k])!r}"
+        raise ResultFileError(path, f"t must be finite times that do not go back ({where})")
     for name in (name for name in ARRAYS[1:] if name in arrays):
         a = arrays[name]
         if a.ndim != 2 or a.shape[0] != t.size or not np.issubdtype(a.dtype, np.number):
-            raise ResultFileError(path, f"{name} has shape {a.shape}; t has shape {t.shape}")
+            raise ResultFileError(path, f"{name} has shape {a.shape} of {a.dtype}; t has shape {t.shape}")
     first = "e" if "e" in arrays else "dq"
     joints = arrays[first].shape[1]
     for name in ("dq", "dq_d", "s", "tau", "gain"):

@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from afsmc.core.exceptions import InvalidParameterError, ViewerError
 from afsmc.core.files import check_output_path, write_text
 from afsmc.core.validation import positive_float
-from afsmc.model.provenance import INFO_KEY, robot_from_record
+from afsmc.model.provenance import INFO_KEY, robot_from_record, robot_record
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.result import SimulationResult
 from afsmc.visualization.payload import payload_view
@@ -74,6 +74,21 @@ def result_robot(result: SimulationResult) -> RobotModel:
     if not isinstance(record, dict):
         raise ViewerError("the result does not record its robot; pass the robot (CLI: --robot)")
     return robot_from_record(record)
+
+
+def other_robot(robot: RobotModel, result: SimulationResult) -> str:
+    """What tells that ``result`` is not a run of ``robot``: the URDF or joints it records are others
+    ("" when they are the same, or when the result or the robot records none)."""
+    recorded, shown = result.info.get(INFO_KEY), robot_record(robot)
+    if not isinstance(recorded, dict) or shown is None:
+        return ""
+    joints = [str(j) for j in recorded.get("joints") or ()]
+    if recorded.get("spec") != shown["spec"]:
+        run, on = Path(str(recorded.get("spec"))).name, Path(shown["spec"]).name
+        return f"the result is a run of {run}, shown on {on}"
+    if joints != shown["joints"]:
+        return f"the result is a run of joints {', '.join(joints)}, shown on {', '.join(shown['joints'])}"
+    return ""
 
 
 def check_result(robot: RobotModel, result: SimulationResult) -> None:

@@ -12,7 +12,7 @@ from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.core.validation import positive_float
 from afsmc.model.robot import RobotModel
-from afsmc.model.trajectories import Trajectory
+from afsmc.model.trajectories import Trajectory, check_trajectory
 
 
 class ControlOutput(NamedTuple):
@@ -48,9 +48,11 @@ class Tracking:
     rate_filter_time: float = 2e-3
 
     def __post_init__(self) -> None:
+        """Raises InvalidParameterError for gains, or a motion at t = 0, of another size than the robot's."""
         if self.gains.n != self.robot.nv:
             raise InvalidParameterError("gains", self.gains.n, f"sized for {self.robot.nv} joints")
         positive_float("rate_filter_time", self.rate_filter_time)
+        check_trajectory(self.trajectory, self.robot.nq, self.robot.nv, self.robot.name)
 
 
 class Controller(ABC):

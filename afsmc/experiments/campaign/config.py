@@ -27,7 +27,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from afsmc.core.validation import MAX_SEED, integer, step_count
+from afsmc.core.validation import MAX_SEED, integer, replaced, step_count
 from afsmc.design.applicability import check_controllers, check_fields
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.errors import ConfigError
@@ -116,7 +116,7 @@ class CampaignConfig:
 
     def with_changes(self, **changes: Any) -> CampaignConfig:
         """A copy with some fields replaced (``samples``, ``seed``, ``execution``, ...), revalidated."""
-        return replace(self, **changes)
+        return replaced(self, "campaign field", changes)
 
 
 def inputs_fingerprint(inputs: Mapping[str, Any]) -> str:

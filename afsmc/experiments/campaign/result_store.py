@@ -106,9 +106,14 @@ class ResultStore(ABC):
 
     def create(self, meta: dict[str, Any]) -> None:
         """Start a new campaign here; ``meta`` must hold ``columns`` as (name, type) pairs."""
-        if self.exists() or self.path.exists():
+        if self.exists():
             raise ResultStoreError(
                 str(self.path), "already exists; pass --resume to continue it or choose another output"
+            )
+        if self.path.exists():
+            raise ResultStoreError(
+                str(self.path),
+                f"exists and holds no campaign (no {self.meta_path.name}); choose another output",
             )
         self._create_files(meta)
         write_json(self.meta_path, {"format": FORMAT, **meta})
