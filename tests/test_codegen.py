@@ -112,9 +112,12 @@ def test_joint_type_without_generator_is_refused() -> None:
 
 
 def test_functions_are_plain_and_reentrant(cache: Path) -> None:
-    """The header declares double-array functions only, and the source keeps no state between calls."""
+    """The header declares double-array functions only (C linkage, no restrict: C++ includes it), the
+    source defines them with restrict, and keeps no state between calls."""
     generated = generate(_robot("ur5"))
-    assert "void ur5_rnea(const double *restrict q" in generated.header
+    assert "void ur5_rnea(const double *q" in generated.header and "restrict" not in generated.header
+    assert 'extern "C"' in generated.header
+    assert "void ur5_rnea(const double *restrict q" in generated.source
     assert "#define UR5_NV 6" in generated.header
     assert "static" not in generated.source and "struct" not in generated.source
     dynamics = CompiledDynamics(generated, cache)

@@ -80,8 +80,10 @@ def test_deploy_md_protocol_and_constants_are_the_codes() -> None:
         assert f"`uint32 '{letters}'` ({magic:#x})" in text
     assert f"`uint32 kind` ({START} start, {TORQUE} torque, {STOP} stop)" in text
     header = (ROOT / "afsmc" / "export" / "c" / "afsmc.h").read_text(encoding="utf-8")
-    ok = re.search(r"#define AFSMC_OK (\S+)", header)
-    assert ok and f"`AFSMC_OK` ({ok.group(1)}), or `AFSMC_ERROR_STATE`" in text
+    codes = dict(re.findall(r"#define (AFSMC_OK|AFSMC_ERROR_\w+) \(?(-?\d+)\)?", header))
+    assert f"`AFSMC_OK` ({codes['AFSMC_OK']})" in text
+    for name in ("AFSMC_ERROR_STATE", "AFSMC_ERROR_INPUT"):
+        assert f"`{name}` ({codes[name].replace('-', '−')})" in text
     assert f"(`--priority`, default {option_default('serve-robot', '--priority')})" in text
     left = f"{math.cos(math.pi / 2):.0e}"
     assert f"within {SNAP:.0e} of 0 or ±1 is taken exactly (URDF angles such as π/2 leave {left}" in text

@@ -444,7 +444,12 @@ def test_header_carries_design_certificate_and_version(exported: Exporter) -> No
     """afsmc.h names the afsmc version, the state layout, the design's gains and its certificate's verdict."""
     case = exported("panda", "afsmc")
     header = (case.folder / "afsmc.h").read_text()
-    assert '#define AFSMC_VERSION "' in header and "#define AFSMC_STATE_VERSION 2u" in header
+    assert '#define AFSMC_VERSION "' in header and "#define AFSMC_STATE_VERSION 3u" in header
+    tags = [
+        re.findall(r"#define AFSMC_LIBRARY (\d+)u", (exported("panda", c).folder / "afsmc.h").read_text())
+        for c in ("afsmc", "fsmc")
+    ]
+    assert len(tags[0]) == len(tags[1]) == 1 and tags[0] != tags[1]  # each design its own tag
     manifest = json.loads((case.folder / MANIFEST).read_text())
     assert manifest["nv"] == 7 and "K_p 40" in header
     # At 1 kHz panda's bounds over the default set exceed the 0.01 rad tolerance: the header says so.
@@ -478,6 +483,76 @@ def test_make_and_cmake_build_static_and_shared_libraries_and_the_loop(
         assert {p.name for p in build.iterdir()} >= {"libafsmc.a", "libafsmc.so", "afsmc_loop"}
 
 
+#: A program of the header's users, valid C99 and C++: a NaN position, a NULL velocity that the
+#: design reads and another library's state are refused, and leave the state and output as they were.
+GUARDS = r"""
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "afsmc.h"
+
+int main(void)
+{
+    static afsmc_state state, copy, other;
+    afsmc_output out, before;
+    double q[AFSMC_NV], dq[AFSMC_NV], ddq[AFSMC_NV];
+    int refused, unread, foreign, kept;
+    afsmc_init(&state);
+    afsmc_init(&other);
+    other.library ^= 1u;
+    afsmc_reference(0.0, q, dq, ddq);
+    afsmc_reset(&state, q, dq);
+    afsmc_step(&state, 0.0, q, dq, &out);
+    memcpy(&copy, &state, sizeof state);
+    memcpy(&before, &out, sizeof out);
+    q[0] = NAN;
+    refused = afsmc_step(&state, 1e-3, q, dq, &out);
+    q[0] = 0.0;
+    unread = afsmc_step(&state, 1e-3, q, NULL, &out);
+    foreign = afsmc_step(&other, 1e-3, q, dq, &out);
+    kept = memcmp(&state, &copy, sizeof state) == 0 && memcmp(&out, &before, sizeof out) == 0;
+    printf("%d %d %d %d\n", refused, unread, foreign, kept);
+    return 0;
+}
+"""
+
+
+def test_c_and_cxx_programs_include_the_header_and_bad_inputs_change_nothing(
+    exported: Exporter, tmp_path: Path
+) -> None:
+    """The same program builds as C99 and as C++ (the headers' C linkage, no restrict in their
+    prototypes) and sees AFSMC_ERROR_INPUT for a NaN q or a NULL dq the design reads and
+    AFSMC_ERROR_STATE for another library's state, with its state and output unchanged; the
+    Python binding raises on the NaN."""
+    case = exported("planar_3dof", "afsmc")
+    folder = tmp_path / "lib"
+    subprocess.run(["cp", "-r", str(case.folder), str(folder)], check=True)
+    subprocess.run(["make", "-s", "-C", str(folder), "libafsmc.a"], check=True, capture_output=True)
+    (tmp_path / "guards.c").write_text(GUARDS)
+    compilers = [("cc", "-std=c99")] + ([("c++", "-std=c++11")] if _found("c++") else [])
+    for compiler, standard in compilers:
+        program = tmp_path / f"guards_{compiler.replace('+', 'x')}"
+        language = ["-x", "c++"] if compiler == "c++" else []
+        source, archive = str(tmp_path / "guards.c"), str(folder / "libafsmc.a")
+        flags = [standard, "-Wall", "-Wextra", "-Werror", *language, f"-I{folder}"]
+        built = subprocess.run(
+            [compiler, *flags, source, "-x", "none", archive, "-lm", "-o", str(program)],
+            capture_output=True,
+            text=True,
+        )
+        assert built.returncode == 0, built.stderr
+        printed = subprocess.run([str(program)], check=True, capture_output=True, text=True).stdout
+        assert printed.split() == ["-2", "-2", "-1", "1"], (compiler, printed)
+    library = ControllerLibrary(case.folder)
+    q_d, dq_d, _ = sample(case.run.controller.trajectory, [0.0])
+    with pytest.raises(InvalidParameterError, match="afsmc_step refused them"):
+        library.step(0.0, np.where(np.arange(q_d.shape[1]) == 0, np.nan, q_d[0]), dq_d[0])
+
+
+def _found(program: str) -> bool:
+    return bool(subprocess.run(["which", program], capture_output=True, text=True).stdout.strip())
+
+
 def test_prefix_renames_symbols_and_files(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """--prefix left_arm gives left_arm.h and left_arm_step, and no afsmc_ symbol."""
     out = tmp_path / "left"
@@ -506,6 +581,11 @@ def test_prefix_renames_symbols_and_files(tmp_path: Path, capsys: pytest.Capture
         ["nm", "-D", "--defined-only", str(library.path)], capture_output=True, text=True
     ).stdout
     assert "left_arm_step" in symbols and "afsmc" not in symbols
+    if _found("cmake"):  # its libraries are named by the prefix too
+        build = tmp_path / "build"
+        subprocess.run(["cmake", "-S", str(out), "-B", str(build)], check=True, capture_output=True)
+        subprocess.run(["cmake", "--build", str(build)], check=True, capture_output=True)
+        assert {p.name for p in build.iterdir()} >= {"libleft_arm.a", "libleft_arm.so", "left_arm_loop"}
 
 
 def test_export_refuses_plant_options_and_controllers_without_kernel(

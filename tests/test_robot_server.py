@@ -6,6 +6,8 @@ import json
 import re
 import subprocess
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -50,16 +52,20 @@ def test_robot_steps_as_the_simulator(loop: DigitalLoop | None, monkeypatch: pyt
     np.testing.assert_array_equal(np.array(states), result.q[:: round(CONTROL_DT / DT)])
 
 
-def test_loopback_run_of_the_fixed_rate_loop(tmp_path: Path) -> None:
-    """The exported ur5 loop runs 1 s at 1 kHz against serve-robot on loopback and tracks within the bound."""
+def _built_loop(flags: list[str], out: Path) -> Path:
+    """The exported loop program of ``flags`` (``export``'s options), built in ``out``."""
     try:
         find_compiler()
     except CompilerError as exc:
         pytest.skip(f"no C compiler to build the loop: {exc}")
-    flags = ["--robot", "ur5", "--control-dt", str(CONTROL_DT)]
-    out = tmp_path / "ur5"
     assert main(["export", *flags, "--out", str(out)]) == 0
     subprocess.run(["make", "-s", "-C", str(out)], check=True, capture_output=True)
+    return out / "afsmc_loop"
+
+
+@contextmanager
+def _robot_server(flags: list[str]) -> Iterator[tuple[subprocess.Popen[str], str]]:
+    """``afsmc serve-robot`` with ``flags`` on a free port: the process and its port."""
     server = subprocess.Popen(
         [str(Path(sys.executable).parent / "afsmc"), "serve-robot", *flags, "--port", "0"],
         stdout=subprocess.PIPE,
@@ -71,17 +77,23 @@ def test_loopback_run_of_the_fixed_rate_loop(tmp_path: Path) -> None:
         banner = server.stdout.readline()
         found = re.search(r"udp 127\.0\.0\.1:(\d+)", banner)
         assert found, banner + (server.stderr.read() if server.stderr else "")
-        loop = subprocess.run(
-            [str(out / "afsmc_loop"), "--port", found.group(1), "--duration", "1"],
-            capture_output=True,
-            text=True,
-            timeout=60,
-        )
-        assert loop.returncode == 0, loop.stderr
-        session = server.stdout.readline()
-        assert server.wait(timeout=30) == 0
+        yield server, found.group(1)
     finally:
         server.kill()
+
+
+def test_loopback_run_of_the_fixed_rate_loop(tmp_path: Path) -> None:
+    """The exported ur5 loop runs 1 s at 1 kHz against serve-robot on loopback and tracks within the bound."""
+    flags = ["--robot", "ur5", "--control-dt", str(CONTROL_DT)]
+    program = _built_loop(flags, tmp_path / "ur5")
+    with _robot_server(flags) as (server, port):
+        loop = subprocess.run(
+            [str(program), "--port", port, "--duration", "1"], capture_output=True, text=True, timeout=60
+        )
+        assert loop.returncode == 0, loop.stderr
+        assert server.stdout is not None
+        session = server.stdout.readline()
+        assert server.wait(timeout=30) == 0
     report = json.loads(loop.stdout.splitlines()[-1])
     assert report["cycles"] == 1000 and report["period_ns"] == 1_000_000
     for name in ("wake_ns", "wait_ns", "step_ns", "cycle_ns"):
@@ -101,6 +113,30 @@ def test_loopback_run_of_the_fixed_rate_loop(tmp_path: Path) -> None:
     plan = checked_design(load_robot("ur5"), get_scenario("tracking"), CONTROL_DT, None)
     bound = np.array([j.error_bounds["afsmc"] for j in certify(plan).joints])
     assert np.all(np.array([float(x) for x in errors.group(1).split()]) <= bound), session
+
+
+@pytest.mark.parametrize(
+    ("robot", "period", "words"),
+    [
+        ("ur5", CONTROL_DT, "the robot at 127.0.0.1:{port} has 6 joints; this controller has 3"),
+        ("planar_3dof", 1e-4, "the robot steps 0.0001 s per command; this controller's period is 0.001 s"),
+    ],
+    ids=["other joint count", "other period"],
+)
+def test_the_loop_stops_on_a_robot_it_was_not_exported_for(
+    robot: str, period: float, words: str, tmp_path: Path
+) -> None:
+    """The planar arm's 1 kHz loop against a robot of another joint count, or of another period,
+    exits 1 naming both (it took the first for a robot that did not answer, and ran the second)."""
+    program = _built_loop(["--control-dt", str(CONTROL_DT)], tmp_path / "planar")
+    with _robot_server(["--robot", robot, "--control-dt", str(period)]) as (_, port):
+        loop = subprocess.run(
+            [str(program), "--port", port, "--duration", "0.5", "--priority", "0"],
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+    assert loop.returncode == 1 and words.format(port=port) in loop.stderr, loop.stderr
 
 
 @pytest.mark.parametrize(

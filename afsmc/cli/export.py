@@ -8,7 +8,9 @@ expect. ``export`` refuses the options that change only the plant.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -71,6 +73,7 @@ def _cmd_export(args: argparse.Namespace) -> int:
         run.controller, plan, run.digital_loop, np.asarray(run.q0, dtype=float), args.prefix, _options(args)
     )
     paths = {name: check_output_path(out / name, "--out") for name in [*exported.files, MANIFEST]}
+    earlier = _earlier_prefix(out / MANIFEST)
     with output_folder(out, "--out"):
         for name, text in exported.files.items():
             write_text(paths[name], text)
@@ -88,7 +91,21 @@ def _cmd_export(args: argparse.Namespace) -> int:
     print(f"{what}: {compiled}")
     print(f"certificate: {verdict}")
     print(f"wrote {len(paths)} files to {out}; build with `make -C {out}` or `cmake -S {out} -B {out}/build`")
+    if earlier not in (None, args.prefix):
+        print(
+            f"afsmc: warning: {out} held an export of prefix {earlier!r}; its files are still there",
+            file=sys.stderr,
+        )
     return 0
+
+
+def _earlier_prefix(manifest: Path) -> str | None:
+    """The prefix of the export a folder's manifest records (``None``: none, or not readable)."""
+    try:
+        prefix = json.loads(manifest.read_text(encoding="utf-8")).get("prefix")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return prefix if isinstance(prefix, str) else None
 
 
 def _cmd_serve_robot(args: argparse.Namespace) -> int:
@@ -144,6 +161,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     add_controller_option(p)
     add_run_options(p, replay=True)
+    for action in p._actions:  # the plant's options are refused (not shown); the run's length is the design's
+        if action.dest in PLANT_ONLY:
+            action.help = argparse.SUPPRESS
+        elif action.dest == "duration":
+            action.help = "length of the run the design is for [s] (default: the scenario's)"
     p.set_defaults(integrator=None)
     p.add_argument("--out", default="afsmc-export", help="output folder (default afsmc-export)")
     p.add_argument("--prefix", default="afsmc", help="prefix of the C symbols and files (default afsmc)")

@@ -38,7 +38,9 @@ def find_compiler() -> str:
     name = os.environ.get("CC") or "cc"
     path = shutil.which(name)
     if path is None:
-        raise CompilerError([], f"{name!r} is not on the PATH (install gcc or clang, or set CC)")
+        raise CompilerError(
+            [], f"no C compiler: {name!r} is not on the PATH (install gcc or clang, or set CC)"
+        )
     return path
 
 
@@ -107,18 +109,25 @@ def shared_library(name: str, files: Mapping[str, str], folder: Path | None = No
         folder: The cache folder; ``None``: :func:`cache_folder`.
 
     Raises:
-        CompilerError: No compiler, or it failed (its output is in the message).
+        CompilerError: No compiler, or it failed (its output is in the message), or the cache
+            folder cannot be written (the message names it and ``AFSMC_CACHE_DIR``).
     """
     compiler = find_compiler()
     folder = cache_folder() if folder is None else folder
-    objects = [_object(compiler, source, files, folder) for source in sorted(files) if source.endswith(".c")]
-    target = folder / f"lib{name}-{_digest(compiler, *(o.name for o in objects))}{_SUFFIX}"
-    if target.is_file():
-        return target
-    with tempfile.TemporaryDirectory(dir=folder, prefix=f".{name}-") as work:
-        output = Path(work) / target.name
-        _run([compiler, "-shared", "-o", str(output), *(str(o) for o in objects), "-lm"], work)
-        os.replace(output, target)
+    try:
+        objects = [
+            _object(compiler, source, files, folder) for source in sorted(files) if source.endswith(".c")
+        ]
+        target = folder / f"lib{name}-{_digest(compiler, *(o.name for o in objects))}{_SUFFIX}"
+        if target.is_file():
+            return target
+        with tempfile.TemporaryDirectory(dir=folder, prefix=f".{name}-") as work:
+            output = Path(work) / target.name
+            _run([compiler, "-shared", "-o", str(output), *(str(o) for o in objects), "-lm"], work)
+            os.replace(output, target)
+    except OSError as exc:
+        reason = f"the cache folder {folder} cannot be written ({exc.strerror or exc}); set AFSMC_CACHE_DIR"
+        raise CompilerError([], reason) from exc
     return target
 
 

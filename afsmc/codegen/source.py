@@ -51,6 +51,13 @@ def c_name(text: str) -> str:
     return name if _IDENTIFIER.fullmatch(name) else f"m_{name}"
 
 
+def _declared(signature: str) -> str:
+    """The prototype of a definition's ``signature`` without its ``restrict``s: C++, which has no
+    ``restrict``, includes the header, and C takes a definition's qualified parameters as the
+    prototype's unqualified ones (C99 6.7.5.3)."""
+    return signature.replace("*restrict ", "*")
+
+
 def _function(signature: str, code: Code) -> str:
     body = "\n".join(f"    {line}" for line in code.used_lines())
     return f"{signature}\n{{\n{body}\n}}\n"
@@ -128,10 +135,12 @@ def generate(
     header = (
         f"{about}#ifndef {guard}\n#define {guard}\n\n"
         f"#define {name.upper()}_NQ {model.nq}\n#define {name.upper()}_NV {model.nv}\n\n"
+        '#ifdef __cplusplus\nextern "C" {\n#endif\n\n'
         f"/* tau = B(q) a + C(q, v) v + g(q) [N m]: {given}q [nq], v and a [nv], tau [nv]. */\n"
-        f"{rnea_signature};\n\n"
+        f"{_declared(rnea_signature)};\n\n"
         f"/* ddq = B(q)^-1 (tau - C(q, v) v - g(q)) [rad/s^2]: {given}q [nq], v and tau [nv], ddq [nv]. */\n"
-        f"{aba_signature};\n\n#endif\n"
+        f"{_declared(aba_signature)};\n\n"
+        "#ifdef __cplusplus\n}\n#endif\n\n#endif\n"
     )
     source = (
         f'{about}#include <math.h>\n\n#include "{name}_dynamics.h"\n\n'

@@ -149,17 +149,18 @@ class ViewerError(AfsmcError):
 
 
 class CompilerError(AfsmcError):
-    """Generated C could not be compiled: no C compiler, or the compiler refused the code.
+    """Generated C could not be compiled: no C compiler, a cache it cannot write, or the compiler
+    refused the code.
 
     Attributes:
-        command: The command that was run (empty when no compiler was found).
-        output: What the compiler printed, or why there is none.
+        command: The command that was run (empty when none could be: no compiler, no cache).
+        output: What the compiler printed, or why nothing was compiled.
     """
 
     def __init__(self, command: list[str], output: str) -> None:
         self.command = tuple(command)
         self.output = output
         if not command:
-            super().__init__(f"no C compiler: {output}")
+            super().__init__(output)
         else:
             super().__init__(f"C compilation failed ({' '.join(command)}):\n{output.strip()}")

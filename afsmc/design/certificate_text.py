@@ -16,7 +16,7 @@ def format_certificate(c: Certificate) -> str:
     head = f"{'joint':<{width}} {'effort':>9} {'budget':>9} {'K_low':>9} {'Δ̄':>9} {'margin':>8}  "
     head += f"{'noise':>8}  {'e bound [rad]':>13}"
     lines = [
-        f"design of {c.scenario} on {c.robot} ({c.mode}), certified for {c.controller}",
+        f"design of {c.scenario} on {c.robot} ({c.mode}), verdict for {c.controller}",
         f"uncertainty set: {c.uncertainty.describe()}",
         head,
     ]

@@ -30,6 +30,8 @@ from afsmc.model.digital_loop import DigitalLoop
 
 #: The names of the vectors a step takes, in order (for the messages).
 _SIGNALS = ("q", "dq", "q_d", "dq_d", "ddq_d")
+#: AFSMC_ERROR_INPUT: a step given values that are not finite (it did nothing).
+INPUT_ERROR = -2
 _DOUBLES = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
 
 
@@ -119,7 +121,9 @@ class ControllerLibrary:
 
     def _call(self, name: str, t: float, *vectors: ArrayLike) -> ControlOutput:
         arrays = [self._vector(field, v) for field, v in zip(_SIGNALS, vectors, strict=False)]
-        self._functions[name](self._state, t, *arrays, self._output)
+        if self._functions[name](self._state, t, *arrays, self._output) == INPUT_ERROR:
+            given = ", ".join(_SIGNALS[: len(arrays)])
+            raise InvalidParameterError(f"t, {given}", t, f"finite values (afsmc_{name} refused them)")
         tau, s, gain, u_r = self._output.copy()
         return ControlOutput(tau, s, gain, u_r)
 

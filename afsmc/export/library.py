@@ -11,6 +11,7 @@ numbers are :func:`~afsmc.export.design_data.design_header` and the robot's dyna
 from __future__ import annotations
 
 import re
+import zlib
 from dataclasses import asdict, dataclass
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -29,7 +30,7 @@ from afsmc.model.digital_loop import DigitalLoop
 
 TEMPLATES = Path(__file__).parent / "c"
 #: Layout of ``afsmc_state``: raised whenever its fields change.
-STATE_VERSION = 2
+STATE_VERSION = 3
 #: The library's own sources (the loop program has a ``main`` and is not part of it).
 LIBRARY_SOURCES = ("afsmc.c", "afsmc_dynamics.c")
 #: The manifest's file name.
@@ -135,12 +136,15 @@ def export_controller(
     limits = plan.robot.effort_limit if plan.torque_limits else None
     start = np.asarray(start, dtype=float)
     certificate = certify(plan)
+    design = design_header(controller, sensing, start, limits)
+    dynamics = generate(plan.robot, "afsmc", origin=_origin(plan))
     fields = {
         "title": f"{controller.name} controller for {plan.robot.name}: {plan.scenario.name}, "
         f"T = {plan.control_dt:g} s",
         "about": _comment(design_lines(plan, controller, loop)),
         "version": afsmc_version(),
         "state_version": str(STATE_VERSION),
+        "library": str(zlib.crc32("\n".join([prefix, design, *dynamics.files.values()]).encode())),
         "robot": plan.robot.name,
         "controller": controller.name,
         "scenario": plan.scenario.name,
@@ -149,10 +153,9 @@ def export_controller(
         "slots": str(sensing.delay + 1),
         "certified": str(int(certificate.ok)),
     }
-    dynamics = generate(plan.robot, "afsmc", origin=_origin(plan))
     files = {
         "afsmc.h": Template((TEMPLATES / "afsmc.h").read_text(encoding="utf-8")).substitute(fields),
-        "afsmc_design.h": design_header(controller, sensing, start, limits),
+        "afsmc_design.h": design,
         **dynamics.files,
         **{name: (TEMPLATES / name).read_text(encoding="utf-8") for name in ("afsmc.c", "afsmc_loop.c")},
         **{name: (TEMPLATES / name).read_text(encoding="utf-8") for name in ("CMakeLists.txt", "Makefile")},

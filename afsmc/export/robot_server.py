@@ -2,10 +2,12 @@
 
 The robot speaks the two datagrams of ``afsmc_loop.c``: "start" is answered with its state of
 sequence 0 at the run's start, the torque of sequence k with its state of sequence k + 1 one
-control period later. In between it steps exactly as :func:`afsmc.simulate` does (the same
-actuators, semi-implicit Euler at the physics step, the torque held over the period), and it
-measures itself as the run's digital loop would: encoder noise and quantization, the delay
-of the torque; the velocity estimate is left to the controller, as on a robot.
+control period later; a command for another joint count is answered with a state header alone
+(its magic and this robot's joint count), which the loop reports. In between it steps exactly
+as :func:`afsmc.simulate` does (the same actuators, semi-implicit Euler at the physics step, the
+torque held over the period), and it measures itself as the run's digital loop would: encoder
+noise and quantization, the delay of the torque; the velocity estimate is left to the
+controller, as on a robot.
 """
 
 from __future__ import annotations
@@ -170,6 +172,7 @@ class RobotServer:
         self.port = int(self.socket.getsockname()[1])
         self._command = struct.Struct(f"=IIQ{self.n}d")
         self._state = struct.Struct(f"=IIQd{2 * self.n}d")
+        self._magic = struct.pack("=I", COMMAND_MAGIC)
 
     def close(self) -> None:
         """Stop listening."""
@@ -194,6 +197,8 @@ class RobotServer:
             packet, address = self.socket.recvfrom(65536)
             if len(packet) != self._command.size:
                 ignored += 1
+                if packet[:4] == self._magic:  # a loop for another joint count: tell it this robot's
+                    self.socket.sendto(struct.pack("=IIQ", STATE_MAGIC, self.n, 0), address)
                 continue
             magic, kind, sequence, *tau = self._command.unpack(packet)
             if magic != COMMAND_MAGIC:

@@ -345,12 +345,47 @@ static void step(afsmc_state *state, double t, const double *q, const double *dq
 
 /* ---- the API ------------------------------------------------------------------------------- */
 
+/* 1 when the NV values at x are finite (NULL: when they are not read). */
+static int finite_or_unread(const double *x, int read)
+{
+    int j;
+    if (!read) {
+        return 1;
+    }
+    if (x == NULL) {
+        return 0;
+    }
+    for (j = 0; j < NV; ++j) {
+        if (!isfinite(x[j])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* The error of a call: a state of another layout or library, or an input that is not finite
+ * (dq where `velocity` says it is read, the reference where it is given). */
+static int checked(const afsmc_state *state, double t, const double *q, const double *dq, int velocity,
+                   const double *q_d, const double *dq_d, const double *ddq_d)
+{
+    const int given = q_d != NULL || dq_d != NULL || ddq_d != NULL;
+    if (state == NULL || state->version != AFSMC_STATE_VERSION || state->library != AFSMC_LIBRARY) {
+        return AFSMC_ERROR_STATE;
+    }
+    if (!isfinite(t) || !finite_or_unread(q, 1) || !finite_or_unread(dq, velocity) ||
+        !finite_or_unread(q_d, given) || !finite_or_unread(dq_d, given) || !finite_or_unread(ddq_d, given)) {
+        return AFSMC_ERROR_INPUT;
+    }
+    return AFSMC_OK;
+}
+
 int afsmc_init(afsmc_state *state)
 {
     if (state == NULL) {
         return AFSMC_ERROR_STATE;
     }
     state->version = AFSMC_STATE_VERSION;
+    state->library = AFSMC_LIBRARY;
     afsmc_reset(state, NULL, NULL);
     return AFSMC_OK;
 }
@@ -398,8 +433,9 @@ double afsmc_lead(const afsmc_state *state)
 int afsmc_control(afsmc_state *state, double t, const double *q, const double *dq, afsmc_output *out)
 {
     double reference[3][NV];
-    if (state->version != AFSMC_STATE_VERSION) {
-        return AFSMC_ERROR_STATE;
+    const int error = checked(state, t, q, dq, 1, NULL, NULL, NULL);
+    if (error != AFSMC_OK) {
+        return error;
     }
     afsmc_reference(t, reference[0], reference[1], reference[2]);
     control(state, t, q, dq, reference[0], reference[1], reference[2], out);
@@ -409,8 +445,9 @@ int afsmc_control(afsmc_state *state, double t, const double *q, const double *d
 int afsmc_control_reference(afsmc_state *state, double t, const double *q, const double *dq,
                             const double *q_d, const double *dq_d, const double *ddq_d, afsmc_output *out)
 {
-    if (state->version != AFSMC_STATE_VERSION) {
-        return AFSMC_ERROR_STATE;
+    const int error = checked(state, t, q, dq, 1, q_d, dq_d, ddq_d);
+    if (error != AFSMC_OK) {
+        return error;
     }
     control(state, t, q, dq, q_d, dq_d, ddq_d, out);
     return AFSMC_OK;
@@ -418,8 +455,9 @@ int afsmc_control_reference(afsmc_state *state, double t, const double *q, const
 
 int afsmc_step(afsmc_state *state, double t, const double *q, const double *dq, afsmc_output *out)
 {
-    if (state->version != AFSMC_STATE_VERSION) {
-        return AFSMC_ERROR_STATE;
+    const int error = checked(state, t, q, dq, VELOCITY == VELOCITY_MEASURED, NULL, NULL, NULL);
+    if (error != AFSMC_OK) {
+        return error;
     }
     step(state, t, q, dq, NULL, NULL, NULL, out);
     return AFSMC_OK;
@@ -428,8 +466,9 @@ int afsmc_step(afsmc_state *state, double t, const double *q, const double *dq, 
 int afsmc_step_reference(afsmc_state *state, double t, const double *q, const double *dq, const double *q_d,
                          const double *dq_d, const double *ddq_d, afsmc_output *out)
 {
-    if (state->version != AFSMC_STATE_VERSION) {
-        return AFSMC_ERROR_STATE;
+    const int error = checked(state, t, q, dq, VELOCITY == VELOCITY_MEASURED, q_d, dq_d, ddq_d);
+    if (error != AFSMC_OK) {
+        return error;
     }
     step(state, t, q, dq, q_d, dq_d, ddq_d, out);
     return AFSMC_OK;

@@ -14,8 +14,13 @@ $about
 
 #include "afsmc_dynamics.h" /* AFSMC_NQ, AFSMC_NV; afsmc_rnea and afsmc_aba of the robot */
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define AFSMC_VERSION "$version"      /* afsmc that generated this library */
 #define AFSMC_STATE_VERSION ${state_version}u /* layout of afsmc_state; afsmc_init sets it */
+#define AFSMC_LIBRARY ${library}u /* this export's own tag (its design and prefix); afsmc_init sets it */
 #define AFSMC_ROBOT "$robot"
 #define AFSMC_CONTROLLER "$controller"
 #define AFSMC_SCENARIO "$scenario"
@@ -26,6 +31,8 @@ $about
 
 #define AFSMC_OK 0
 #define AFSMC_ERROR_STATE (-1) /* the state was not set up by afsmc_init of this library */
+#define AFSMC_ERROR_INPUT (-2) /* t, q, dq or the reference not finite, or dq NULL where it is read:
+                                * the step did nothing (state and output as they were) */
 
 /* What a step gives, per joint: the torque and the sliding-mode quantities behind it. */
 typedef struct afsmc_output {
@@ -38,6 +45,7 @@ typedef struct afsmc_output {
 /* Everything the controller remembers between steps; the caller owns it (static or on a stack). */
 typedef struct afsmc_state {
     uint32_t version;                  /* AFSMC_STATE_VERSION once afsmc_init has run */
+    uint32_t library;                  /* AFSMC_LIBRARY once afsmc_init has run */
     int started;                       /* sliding surface: a step has run */
     double last_t;                     /* time of the last step [s] */
     double integral[AFSMC_NV];         /* integral of the error [rad s] */
@@ -77,7 +85,8 @@ int afsmc_step(afsmc_state *state, double t, const double *q, const double *dq, 
 int afsmc_step_reference(afsmc_state *state, double t, const double *q, const double *dq, const double *q_d,
                          const double *dq_d, const double *ddq_d, afsmc_output *out);
 
-/* The control law alone (no estimator, no saturation): the Python controller's step(t, q, dq). */
+/* The control law alone (no estimator, no saturation): the Python controller's step(t, q, dq);
+ * it reads dq whatever the design estimates. */
 int afsmc_control(afsmc_state *state, double t, const double *q, const double *dq, afsmc_output *out);
 /* The control law alone with the caller's reference. */
 int afsmc_control_reference(afsmc_state *state, double t, const double *q, const double *dq,
@@ -90,5 +99,9 @@ size_t afsmc_state_size(void);
 void afsmc_reference(double t, double *q_d, double *dq_d, double *ddq_d);
 /* How far ahead of the sample the next step's state and reference are taken [s]. */
 double afsmc_lead(const afsmc_state *state);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -17,11 +17,15 @@
  *   from the robot: uint32 magic 'AFSS' (0x53534641), uint32 nv, uint64 sequence, double t [s],
  *                   double q[AFSMC_NV] [rad], double dq[AFSMC_NV] [rad/s]
  * The robot answers "start" with its state of sequence 0 and the torque of sequence k with its
- * state of sequence k + 1, one period later.
+ * state of sequence k + 1, one period later; a robot of another joint count may answer with the
+ * first 16 bytes of a state alone (its nv), which the loop reports.
  *
  * Usage: afsmc_loop [--host 127.0.0.1] [--port 5005] [--duration 10] [--priority 80]
  *                   [--wait 0.9] [--settle S] [--bench N]
- * --priority 0 keeps the default scheduler; --bench N only times N steps (no robot).
+ * --host is an IPv4 address; --settle defaults to half the duration; --priority 0 keeps the
+ * default scheduler; --bench N only times N steps (no robot). The loop stops (exit 1) when the
+ * robot has another joint count or steps at another period than AFSMC_CONTROL_DT, and when
+ * afsmc_step refuses a state (AFSMC_ERROR_INPUT: not finite).
  */
 #include <arpa/inet.h>
 #include <errno.h>
@@ -98,8 +102,14 @@ static int64_t percentile(const int64_t *sorted, long n, double p)
     return n == 0 ? 0 : sorted[rank - 1];
 }
 
+#define USAGE                                                                                            \
+    "usage: afsmc_loop [--host 127.0.0.1] [--port 5005] [--duration 10] [--priority 80] [--wait 0.9]\n"   \
+    "                  [--settle DURATION/2] [--bench N]\n"
+
+/* 0 to run, 1 after --help, -1 on a bad option (its message printed). */
 static int parse(int argc, char **argv, options *o)
 {
+    struct in_addr host;
     int i;
     o->host = "127.0.0.1";
     o->port = 5005;
@@ -111,6 +121,10 @@ static int parse(int argc, char **argv, options *o)
     for (i = 1; i < argc; ++i) {
         const char *flag = argv[i];
         const char *value = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(flag, "--help") == 0 || strcmp(flag, "-h") == 0) {
+            fputs(USAGE, stdout);
+            return 1;
+        }
         if (value == NULL) {
             fprintf(stderr, "afsmc_loop: %s needs a value\n", flag);
             return -1;
@@ -138,6 +152,10 @@ static int parse(int argc, char **argv, options *o)
     if (o->port <= 0 || o->port > 65535 || !(o->duration > 0.0) || o->bench < 0 || !(o->wait >= 0.0) ||
         o->wait >= 1.0) {
         fprintf(stderr, "afsmc_loop: --port must be 1-65535, --duration > 0, --wait in [0, 1), --bench >= 0\n");
+        return -1;
+    }
+    if (inet_pton(AF_INET, o->host, &host) != 1) {
+        fprintf(stderr, "afsmc_loop: --host must be an IPv4 address such as 127.0.0.1; got %s\n", o->host);
         return -1;
     }
     if (o->settle < 0.0) {
@@ -181,6 +199,9 @@ static void send_command(int sock, uint32_t kind, uint64_t sequence, const doubl
     }
 }
 
+/* The joint count of the last robot state that had another than AFSMC_NV (0: none came). */
+static uint32_t foreign_nv = 0;
+
 /* Take every datagram waiting (until the monotonic time `until` [ns] for a fresh one), keeping the
  * newest valid state. Returns 1 if a state of sequence >= wanted is in *state. */
 static int receive(int sock, robot_state *state, uint64_t wanted, int64_t until)
@@ -209,13 +230,19 @@ static int receive(int sock, robot_state *state, uint64_t wanted, int64_t until)
             continue;
         }
         got = recv(sock, packet, sizeof packet, 0);
-        if (got != (ssize_t)sizeof packet) {
+        if (got < 8) {
             continue;
         }
         memcpy(&magic, packet, 4);
         memcpy(&nv, packet + 4, 4);
+        if (magic == STATE_MAGIC && nv != NV) {
+            foreign_nv = nv;
+        }
+        if (got != (ssize_t)sizeof packet || magic != STATE_MAGIC || nv != NV) {
+            continue;
+        }
         memcpy(&sequence, packet + 8, 8);
-        if (magic != STATE_MAGIC || nv != NV || sequence < state->sequence) {
+        if (sequence < state->sequence) {
             continue;
         }
         state->sequence = sequence;
@@ -224,6 +251,14 @@ static int receive(int sock, robot_state *state, uint64_t wanted, int64_t until)
         memcpy(state->dq, packet + 24 + 8 * NV, 8 * NV);
         fresh = fresh || sequence >= wanted;
     }
+}
+
+/* 1 when the robot's state is at the time its sequence number gives at AFSMC_CONTROL_DT per command
+ * from `start` [s] (to 1e-6 of a period: the robot's own clock is a sum of its steps). */
+static int on_period(double start, const robot_state *state)
+{
+    const double expected = start + (double)state->sequence * AFSMC_CONTROL_DT;
+    return fabs(state->t - expected) <= 1e-6 * AFSMC_CONTROL_DT * (double)state->sequence;
 }
 
 static void print_times(const char *name, int64_t *values, long n, FILE *out)
@@ -279,10 +314,15 @@ int main(int argc, char **argv)
     const int64_t period = (int64_t)llround(AFSMC_CONTROL_DT * 1e9);
     long cycles, k, misses = 0, late = 0, settled = 0;
     int64_t *wake, *wait, *step, *cycle;
-    double worst[NV], squares[NV], t;
+    double worst[NV], squares[NV], t, start;
     int sock, j;
 
-    if (parse(argc, argv, &o) != 0) {
+    switch (parse(argc, argv, &o)) {
+    case 0:
+        break;
+    case 1:
+        return 0;
+    default:
         return 2;
     }
     if (o.bench > 0) {
@@ -301,17 +341,23 @@ int main(int argc, char **argv)
     memset(&address, 0, sizeof address);
     address.sin_family = AF_INET;
     address.sin_port = htons((uint16_t)o.port);
-    if (sock < 0 || inet_pton(AF_INET, o.host, &address.sin_addr) != 1 ||
-        connect(sock, (struct sockaddr *)&address, sizeof address) != 0) {
+    inet_pton(AF_INET, o.host, &address.sin_addr); /* parse checked it */
+    if (sock < 0 || connect(sock, (struct sockaddr *)&address, sizeof address) != 0) {
         fprintf(stderr, "afsmc_loop: cannot reach %s:%d (%s)\n", o.host, o.port, strerror(errno));
         return 1;
     }
     memset(&robot, 0, sizeof robot);
     send_command(sock, KIND_START, 0, NULL);
     if (!receive(sock, &robot, 0, now_ns() + 2000000000)) {
-        fprintf(stderr, "afsmc_loop: no state from the robot at %s:%d within 2 s\n", o.host, o.port);
+        if (foreign_nv != 0) {
+            fprintf(stderr, "afsmc_loop: the robot at %s:%d has %u joints; this controller has %d\n", o.host,
+                    o.port, (unsigned)foreign_nv, NV);
+        } else {
+            fprintf(stderr, "afsmc_loop: no state from the robot at %s:%d within 2 s\n", o.host, o.port);
+        }
         return 1;
     }
+    start = robot.t;
     real_time(o.priority, scheduler, sizeof scheduler);
     afsmc_init(&controller);
     afsmc_reset(&controller, robot.q, robot.dq);
@@ -334,7 +380,17 @@ int main(int argc, char **argv)
         received = now_ns();
         t = fresh ? robot.t : t + AFSMC_CONTROL_DT; /* on a stale state the clock still moves on */
         late += !fresh;
-        afsmc_step(&controller, t, robot.q, robot.dq, &out);
+        if (fresh && robot.sequence > 0 && !on_period(start, &robot)) {
+            send_command(sock, KIND_STOP, (uint64_t)k, NULL);
+            fprintf(stderr, "afsmc_loop: the robot steps %.6g s per command; this controller's period is %.6g s\n",
+                    (robot.t - start) / (double)robot.sequence, AFSMC_CONTROL_DT);
+            return 1;
+        }
+        if (afsmc_step(&controller, t, robot.q, robot.dq, &out) != AFSMC_OK) {
+            send_command(sock, KIND_STOP, (uint64_t)k, NULL);
+            fprintf(stderr, "afsmc_loop: afsmc_step refused the robot's state of cycle %ld (not finite)\n", k);
+            return 1;
+        }
         stepped = now_ns();
         send_command(sock, KIND_TORQUE, (uint64_t)k, out.tau);
         sent = now_ns();
@@ -370,15 +426,20 @@ int main(int argc, char **argv)
     json_times("wait_ns", wait, cycles);
     json_times("step_ns", step, cycles);
     json_times("cycle_ns", cycle, cycles);
-    printf("\"settle\": %.17g, \"max_error\": [", o.settle);
-    for (j = 0; j < NV; ++j) {
-        printf("%s%.17g", j ? ", " : "", worst[j]);
+    printf("\"settle\": %.17g, \"settled_states\": %ld, ", o.settle, settled);
+    if (settled == 0) { /* no fresh state after --settle: nothing measured */
+        printf("\"max_error\": null, \"rms_error\": null}\n");
+    } else {
+        printf("\"max_error\": [");
+        for (j = 0; j < NV; ++j) {
+            printf("%s%.17g", j ? ", " : "", worst[j]);
+        }
+        printf("], \"rms_error\": [");
+        for (j = 0; j < NV; ++j) {
+            printf("%s%.17g", j ? ", " : "", sqrt(squares[j] / (double)settled));
+        }
+        printf("]}\n");
     }
-    printf("], \"rms_error\": [");
-    for (j = 0; j < NV; ++j) {
-        printf("%s%.17g", j ? ", " : "", settled ? sqrt(squares[j] / (double)settled) : 0.0);
-    }
-    printf("]}\n");
     free(wake);
     free(wait);
     free(step);
