@@ -11,16 +11,16 @@ import numpy as np
 import pytest
 
 from afsmc import design, get_scenario
-from afsmc.design import tracking_bounds
+from afsmc.design import layer_bounds
 from afsmc.design.bounds import impulse_response, surface_to_error_gain
 from afsmc.design.certificate import certify
 from afsmc.design.error_bounds import ErrorBound, SetDynamics
 from afsmc.design.grid_filters import CausalFilter
+from afsmc.design.layer_bounds import fixed_point
 from afsmc.design.layer_model import LayerModel, torque_corners
 from afsmc.design.loop_model import LoopModel
 from afsmc.design.one_shift import OneShift
 from afsmc.design.state_slopes import state_slopes
-from afsmc.design.tracking_bounds import fixed_point
 from afsmc.design.worst_cases import model_worst_cases
 from afsmc.experiments.campaign.settings import ExecutionSettings
 from afsmc.model.digital_loop import OBSERVED_VELOCITY
@@ -64,7 +64,7 @@ def _afsmc_layer(
     setup, bound = _setup(base, duration)
     dyn = SetDynamics(nominal_design(setup))
     low, high = bound.gain_range or (dyn.plan.k_f, dyn.plan.k_f)
-    middle, spread = tracking_bounds.layer_ratios(dyn.plan.surface_scale, low, high)
+    middle, spread = layer_bounds.layer_ratios(dyn.plan.surface_scale, low, high)
     return setup, bound, dyn, middle, spread
 
 
@@ -233,7 +233,7 @@ def test_every_bound_the_certificate_solves_for_is_a_fixed_point_of_the_map_it_s
             solved.append((bound, base + rest(bound)))
         return bound
 
-    monkeypatch.setattr(tracking_bounds, "fixed_point", recorded)
+    monkeypatch.setattr(layer_bounds, "fixed_point", recorded)
     _realistic("afsmc", 1.0)
     _setup("pick-place", 3.0)
     assert len(solved) >= 4
@@ -252,7 +252,7 @@ def test_the_terms_taken_together_bound_a_plant_at_every_late_sample_and_their_p
     setup, bound, dyn, middle, spread = _afsmc_layer("pick-place", 3.0)
     plan, layer = dyn.plan, dyn.plan.surface_scale
     low, high = bound.gain_range or (plan.k_f, plan.k_f)
-    transient = tracking_bounds.start_errors(dyn, layer, low, high)[0]
+    transient = layer_bounds.start_errors(dyn, layer, low, high)[0]
     model = dyn.layer
     terms = OneShift(dyn, middle, spread, spread * dyn.swings).terms()
     per_sample = terms + model.sampling_errors + transient
@@ -330,7 +330,7 @@ def test_the_model_worst_cases_are_plants_of_the_set_where_the_bounds_terms_are_
     low, high = bound.gain_range or (plan.k_f, plan.k_f)
     model = dyn.layer
     constant = sum(bound.terms[k] for k in ("lag", "grid", "model")) + bound.noise
-    transient = tracking_bounds.start_errors(dyn, layer, low, high)[0]
+    transient = layer_bounds.start_errors(dyn, layer, low, high)[0]
     corners = torque_corners(plan.uncertainty_set)
     _, _, owed = model.disturbance_by_shape_time(middle)
     slack = 0.5 * model.step * model.worst_disturbance_error(middle, 1)

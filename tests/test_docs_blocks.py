@@ -197,12 +197,12 @@ def test_decisions_design_magnitudes_are_what_the_code_gives() -> None:
     how much (B⁻¹)_jj differs between its joints), the fuzzy law's slope κ, the certificate's grid step
     on planar_3dof and ur5 and the default grasp's masses on the three robots are those the code
     computes."""
+    from afsmc.design.layer_bounds import law_slope
     from afsmc.design.layer_model import prediction_step
     from afsmc.design.loop_model import LOOP_STEPS
     from afsmc.design.normalization import inverse_inertias
     from afsmc.design.paper import get_scenario
     from afsmc.design.sizing import design
-    from afsmc.design.tracking_bounds import law_slope
     from afsmc.model.grasp import Grasp
     from afsmc.model.registry import load_robot
     from afsmc.model.robot import RobotModel

@@ -119,6 +119,7 @@ def test_decisions_md_bound_grids_and_passes() -> None:
     substeps and memory, the rectangle grid, the supervisor's slack, passes and grid are the
     bound's constants."""
     from afsmc.design.error_bounds import PASSES, SUPERVISOR_GRID
+    from afsmc.design.layer_bounds import SUPERVISOR_SLACK
     from afsmc.design.layer_model import (
         KERNEL_SUBSTEPS,
         MEMORY,
@@ -127,7 +128,6 @@ def test_decisions_md_bound_grids_and_passes() -> None:
         SAMPLES_PER_RADIAN,
     )
     from afsmc.design.sliding_dynamics import DISTURBANCE_RATE_PER_PEAK
-    from afsmc.design.tracking_bounds import SUPERVISOR_SLACK
     from afsmc.model.uncertainty import PAPER_PEAK, SHAPE_SINES
 
     text = page("decisions.md")
@@ -156,11 +156,11 @@ def test_decisions_md_certificate_and_outcome_settings() -> None:
     """The fixed point's radius limit, the knots of the set's slopes, the noise bound's confidence,
     the certificate's tolerance, what `ok` asks of a run and the matrix's tighter column are the
     code's."""
-    from afsmc.design.error_bounds import KNOTS
+    from afsmc.design.error_bounds import KNOTS, PASSES
+    from afsmc.design.layer_bounds import FIXED_POINT_LIMIT, SUPERVISOR_SLACK
     from afsmc.design.layer_model import INERTIA_KNOTS
     from afsmc.design.noise_error import EXCEEDANCE
     from afsmc.design.targets import DesignTargets
-    from afsmc.design.tracking_bounds import FIXED_POINT_LIMIT, PASSES, SUPERVISOR_SLACK
     from afsmc.experiments.robot_matrix import TOLERANCE
     from afsmc.simulation.outcome import TrackingCheck
 

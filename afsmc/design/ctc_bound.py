@@ -61,8 +61,7 @@ def computed_torque_bound(dyn: SetDynamics) -> ErrorBound:
     fixed point."""
     plan = dyn.plan
     gains = plan.ctc.surface
-    sigma, k = dyn.noise
-    noise = k * sigma
+    noise, k = dyn.noise_term
     layer = rectangle_grid(plan, dyn.layer.grid)
     basis, times = layer.basis, layer.times
     every = max(1, times.size // 200)

@@ -204,6 +204,12 @@ class SetDynamics:
         late = self.plan.scenario.duration * (1.0 - SETTLE_FRACTION)
         return noise_sigma(self.plan), run_quantile(round(late / self.plan.control_dt))
 
+    @property
+    def noise_term(self) -> tuple[Vector, float]:
+        """(k σ_e per joint [rad], k): every bound's statistical noise term, and its quantile."""
+        sigma, k = self.noise
+        return k * sigma, k
+
     @cached_property
     def rates(self) -> tuple[np.ndarray, np.ndarray]:
         """(needed, uncertain): at each of :func:`torque_corners` [corner, sample, joint], the rate

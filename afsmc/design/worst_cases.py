@@ -18,11 +18,11 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from afsmc.design.error_bounds import ErrorBound, SetDynamics
+from afsmc.design.layer_bounds import gain_swings, start_errors
 from afsmc.design.layer_model import torque_corners
 from afsmc.design.loop_model import layer_ratios
 from afsmc.design.one_shift import OneShift
 from afsmc.design.sizing import Design
-from afsmc.design.tracking_bounds import gain_swings, start_errors
 from afsmc.model.uncertainty import SHAPE_SINES
 from afsmc.model.uncertainty_set import PlantCase
 
