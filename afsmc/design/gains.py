@@ -23,12 +23,13 @@ PAPER_SUPERVISOR_SCALE = 0.01
 
 
 def loop_gain_rule(delay: int, inertia_uncertainty: float) -> float:
-    """ρ = (1 − δ) d^d/(d + 1)^(d+1): the largest per-period loop gain that stays monotone.
+    """ρ = (1 − δ) d^d/(d + 1)^(d+1): the largest per-period loop gain whose slowest mode does not
+    oscillate.
 
-    With a delay of d samples the loop is s_{k+1} = s_k − ρ s_{k−d}, whose roots stay real
-    and positive (no oscillation, no overshoot) up to ρ = d^d/(d+1)^(d+1): 1 without delay,
-    1/4 with one sample, 4/27 with two. The factor 1 − δ keeps that on a plant lighter than
-    the model by the stated inertia error δ.
+    With a delay of d samples the loop is s_{k+1} = s_k − ρ s_{k−d}, whose dominant root stays
+    real and positive up to ρ = d^d/(d+1)^(d+1), a double root there: 1 without delay, 1/4
+    with one sample, 4/27 with two (the other roots are smaller; for even d one is negative).
+    The factor 1 − δ keeps that on a plant lighter than the model by the stated inertia error δ.
     """
     return (1.0 - inertia_uncertainty) * delay**delay / (delay + 1) ** (delay + 1)
 

@@ -19,7 +19,8 @@ from afsmc.core.validation import non_negative_float, one_or_per_joint
 
 #: The paper's viscous and Coulomb friction coefficients [N·m·s/rad, N·m].
 PAPER_FRICTION = 5.0
-#: Peak of the paper's disturbance, 20 + 2 + 30 + 20 + 20 [N·m].
+#: Peak of the paper's disturbance: the sum of its amplitudes, 20 + 2 + 30 + 20 + 20 [N·m] (an upper
+#: bound; the two sines never crest together, and the signal reaches 89.1 N·m).
 PAPER_PEAK = 92.0
 
 Amount = float | tuple[float, ...] | None
