@@ -98,8 +98,9 @@ def test_decisions_md_default_set_table_is_the_sets() -> None:
 
 
 def test_decisions_md_loop_gain_and_estimator_grid() -> None:
-    """The non-overshooting loop gain d^d/(d+1)^(d+1) at 0, 1 and 2 samples of delay, the filter times
-    and the observer's bandwidth steps the design tries are the formula's and the design's."""
+    """The loop gain d^d/(d+1)^(d+1) whose slowest mode does not oscillate, at 0, 1 and 2 samples of
+    delay, the filter times and the observer's bandwidth steps the design tries are the formula's and
+    the design's."""
     from afsmc.design.noise import FILTER_PERIODS, OBSERVER_STEP
 
     gains = [Fraction(d**d, (d + 1) ** (d + 1)) for d in range(3)]
