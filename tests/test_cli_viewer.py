@@ -47,8 +47,8 @@ def test_animate_writes_a_self_contained_html_file(
 def test_animate_on_another_robot_of_the_same_size_warns_in_one_line(
     saved: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """A result shown on a robot other than its own (here a copy of its URDF) says so on one line;
-    on its own robot, given by name, it does not."""
+    """A result shown on a robot other than its own (here its URDF under another name) says so on
+    one line; on its own robot, by name or as a copy of its file elsewhere, it does not."""
     from afsmc.model.robot import bundled_urdf
 
     other = tmp_path / "other_arm.urdf"
@@ -56,9 +56,13 @@ def test_animate_on_another_robot_of_the_same_size_warns_in_one_line(
     page = tmp_path / "run.html"
     assert main(["animate", str(saved), "--robot", str(other), "--html", str(page)]) == 0
     warned = capsys.readouterr().err.strip().splitlines()
-    assert warned == ["afsmc: warning: the result is a run of planar_3dof, shown on other_arm.urdf"]
-    assert main(["animate", str(saved), "--robot", "planar_3dof", "--html", str(page)]) == 0
-    assert capsys.readouterr().err == ""
+    assert warned == ["afsmc: warning: the result is a run of planar_3dof, shown on other_arm"]
+    copy = tmp_path / "elsewhere" / "planar_3dof.urdf"  # the same file in another place: no warning
+    copy.parent.mkdir()
+    copy.write_text(bundled_urdf().read_text())
+    for robot in ("planar_3dof", str(copy)):
+        assert main(["animate", str(saved), "--robot", robot, "--html", str(page)]) == 0
+        assert capsys.readouterr().err == ""
 
 
 def test_animate_live_prints_a_loopback_url(saved: Path, capsys: pytest.CaptureFixture[str]) -> None:

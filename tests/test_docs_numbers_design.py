@@ -291,3 +291,33 @@ def test_the_papers_gains_the_pages_quote_are_the_presets() -> None:
     )
     assert f"(`design()` is unchanged: K_r = {k_r}, K_f = {k_f} on the paper's arm)" in page("leaderboard.md")
     assert f"The paper's numbers were hand-set for one arm: $K_f = {k_f}$ N·m" in page("byo_robot.md")
+
+
+def test_the_disturbance_peak_supervisor_universes_and_super_twisting_range_are_the_codes() -> None:
+    """decisions.md's largest value of the paper's disturbance after 1 s (89.1 N·m, 3 % below the sum
+    of its amplitudes, the "peak"), theory.md's derived supervisor universes E on the paper's
+    tracking design, and leaderboard.md's super-twisting b_min of joint 3 (on the set's plants,
+    on the nominal model, and with the inertia error alone) are what the code computes."""
+    from afsmc import get_scenario
+    from afsmc.design.sizing import design
+    from afsmc.design.sliding_dynamics import sliding_dynamics
+    from afsmc.model.uncertainty import PAPER_PEAK, PaperDisturbance
+
+    disturbance = PaperDisturbance()
+    largest = max(float(disturbance.value(t)) for t in np.arange(1.0, 40.0, 1e-4))
+    decisions = re.sub(r"\s+", " ", page("decisions.md"))
+    assert (
+        f"the signal itself reaches {largest:.1f} N·m" in decisions
+        and f"{PAPER_PEAK:g} being the sum" in decisions
+    )
+    assert f"is {100 * (1.0 - largest / PAPER_PEAK):.0f} % on the safe side" in decisions
+    plan = design(RobotModel.planar_arm(), get_scenario("tracking"), 1e-4)
+    universes = ", ".join(f"{e:.2g}" for e in plan.error_scale)
+    assert f"$E$ = {universes} rad" in re.sub(r"\s+", " ", page("theory.md"))
+    low = sliding_dynamics(plan).coefficient_low[2]
+    nominal = float(plan.gains.kd[2] * np.min(plan.inverse_diagonal[:, 2]))
+    widened = nominal / (1.0 + 0.1)  # the default set's masses, ±10 %
+    board = re.sub(r"\s+", " ", page("leaderboard.md"))
+    assert (
+        f"joint 3's b_min is {low:.1f}, against {nominal:.1f} on the nominal model and {widened:.1f}" in board
+    )

@@ -484,7 +484,8 @@ def test_make_and_cmake_build_static_and_shared_libraries_and_the_loop(
 
 
 #: A program of the header's users, valid C99 and C++: a NaN position, a NULL velocity that the
-#: design reads and another library's state are refused, and leave the state and output as they were.
+#: design reads and another library's state are refused, and leave the state and output as they
+#: were; the law's NULL reference is refused, a step's NULL q_d takes the scenario's.
 GUARDS = r"""
 #include <math.h>
 #include <stdio.h>
@@ -496,7 +497,7 @@ int main(void)
     static afsmc_state state, copy, other;
     afsmc_output out, before;
     double q[AFSMC_NV], dq[AFSMC_NV], ddq[AFSMC_NV];
-    int refused, unread, foreign, kept;
+    int refused, unread, foreign, kept, unset, scenario;
     afsmc_init(&state);
     afsmc_init(&other);
     other.library ^= 1u;
@@ -511,7 +512,9 @@ int main(void)
     unread = afsmc_step(&state, 1e-3, q, NULL, &out);
     foreign = afsmc_step(&other, 1e-3, q, dq, &out);
     kept = memcmp(&state, &copy, sizeof state) == 0 && memcmp(&out, &before, sizeof out) == 0;
-    printf("%d %d %d %d\n", refused, unread, foreign, kept);
+    unset = afsmc_control_reference(&state, 1e-3, q, dq, NULL, NULL, NULL, &out);
+    scenario = afsmc_step_reference(&state, 1e-3, q, dq, NULL, dq, ddq, &out);
+    printf("%d %d %d %d %d %d\n", refused, unread, foreign, kept, unset, scenario);
     return 0;
 }
 """
@@ -522,8 +525,8 @@ def test_c_and_cxx_programs_include_the_header_and_bad_inputs_change_nothing(
 ) -> None:
     """The same program builds as C99 and as C++ (the headers' C linkage, no restrict in their
     prototypes) and sees AFSMC_ERROR_INPUT for a NaN q or a NULL dq the design reads and
-    AFSMC_ERROR_STATE for another library's state, with its state and output unchanged; the
-    Python binding raises on the NaN."""
+    AFSMC_ERROR_STATE for another library's state, with its state and output unchanged, and a
+    NULL reference where the law reads it; the Python binding raises on the NaN."""
     case = exported("planar_3dof", "afsmc")
     folder = tmp_path / "lib"
     subprocess.run(["cp", "-r", str(case.folder), str(folder)], check=True)
@@ -542,7 +545,7 @@ def test_c_and_cxx_programs_include_the_header_and_bad_inputs_change_nothing(
         )
         assert built.returncode == 0, built.stderr
         printed = subprocess.run([str(program)], check=True, capture_output=True, text=True).stdout
-        assert printed.split() == ["-2", "-2", "-1", "1"], (compiler, printed)
+        assert printed.split() == ["-2", "-2", "-1", "1", "-2", "0"], (compiler, printed)
     library = ControllerLibrary(case.folder)
     q_d, dq_d, _ = sample(case.run.controller.trajectory, [0.0])
     with pytest.raises(InvalidParameterError, match="afsmc_step refused them"):

@@ -139,6 +139,33 @@ def test_the_loop_stops_on_a_robot_it_was_not_exported_for(
     assert loop.returncode == 1 and words.format(port=port) in loop.stderr, loop.stderr
 
 
+def test_the_robot_answers_a_start_of_another_joint_count_with_less_than_it_got() -> None:
+    """A "start" for 6 joints gets this 3-joint robot's 16-byte header; a 4-byte packet with the
+    command's magic, or a torque of another size, gets nothing (no amplifier on an open port)."""
+    import socket
+    import struct
+
+    from afsmc.export.robot_server import COMMAND_MAGIC, START, STATE_MAGIC, TORQUE
+
+    with (
+        _robot_server(["--control-dt", str(CONTROL_DT)]) as (_, port),
+        socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as udp,
+    ):
+        udp.settimeout(0.5)
+        udp.connect(("127.0.0.1", int(port)))
+        for packet in (
+            struct.pack("=I", COMMAND_MAGIC),
+            struct.pack("=IIQ6d", COMMAND_MAGIC, TORQUE, 0, *[0.0] * 6),
+        ):
+            udp.send(packet)
+            with pytest.raises(TimeoutError):
+                udp.recv(64)
+        start = struct.pack("=IIQ6d", COMMAND_MAGIC, START, 0, *[0.0] * 6)
+        udp.send(start)
+        answer = udp.recv(64)
+    assert len(answer) == 16 < len(start) and struct.unpack("=IIQ", answer) == (STATE_MAGIC, 3, 0)
+
+
 @pytest.mark.parametrize(
     ("option", "value"), [("--port", "70000"), ("--sessions", "-1"), ("--priority", "100")]
 )

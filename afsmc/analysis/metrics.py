@@ -17,7 +17,7 @@ from afsmc.analysis.spectrum import high_power_share
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.core.validation import positive_float
-from afsmc.simulation.result import KeptMetrics, SimulationResult
+from afsmc.simulation.result import KeptMetrics, SimulationResult, first_bad_time
 
 #: Default sample time of the paper-style per-sample sums [s].
 SAMPLE_TIME = 1e-3
@@ -193,8 +193,12 @@ def compute_metrics(
     """
     if result.t.size == 0:
         raise InvalidParameterError("result", "0 samples", "a run of at least one sample")
-    if result.t.size > 1 and not np.all(np.diff(result.t) > 0.0):
-        raise InvalidParameterError("result.t", result.t[:3].tolist(), "increasing times")
+    k = first_bad_time(result.t, strict=True)
+    if k is not None:
+        expected = (
+            f"finite increasing times (sample {k} is not; the one before is {float(result.t[k - 1])!r})"
+        )
+        raise InvalidParameterError("result.t", float(result.t[k]), expected if k else "finite times")
     if result.kept is not None:
         _kept(result, "iae_paper", sample_time=positive_float("sample_time", sample_time))
         _kept(result, "high_frequency_fraction", cutoff=positive_float("cutoff", cutoff))

@@ -37,8 +37,8 @@ class SurfaceGains:
 
     @classmethod
     def create(cls, kp: ArrayLike, ki: ArrayLike, kd: ArrayLike, n: int) -> SurfaceGains:
-        """Validate and broadcast scalar or per-joint gains to ``n`` joints."""
-        return cls(per_joint("kp", kp, n), per_joint("ki", ki, n), per_joint("kd", kd, n))
+        """Scalar or per-joint gains for ``n`` joints (validated by the constructor)."""
+        return cls(per_joint("kp", kp, n), ki, kd)  # type: ignore[arg-type]
 
     @property
     def n(self) -> int:

@@ -164,13 +164,19 @@ def per_joint(field: str, value: ArrayLike, n: int, *, positive: bool = True) ->
             entries that are not strictly positive.
     """
     count("n", n)  # the joint count: numpy would say "negative dimensions" or return nothing
+    numbers = InvalidParameterError(field, value, f"a number or {n} numbers (one per joint)")
     try:
         given = np.asarray(value)
+    except (TypeError, ValueError):
+        raise numbers from None
+    if given.dtype.kind in "bcUSV" or (
+        given.dtype.kind == "O" and any(isinstance(x, bool) for x in given.flat)
+    ):
+        raise numbers  # true/false would be 1/0, a complex number its real part, text the number it spells
+    try:
         arr = given.astype(float)
     except (TypeError, ValueError):
-        given = np.asarray(None)
-    if given.dtype.kind not in "iuf":  # true/false would be 1/0, text and objects no numbers
-        raise InvalidParameterError(field, value, f"a number or {n} numbers (one per joint)") from None
+        raise numbers from None
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
     if arr.shape != (n,):

@@ -2,12 +2,12 @@
 
 The robot speaks the two datagrams of ``afsmc_loop.c``: "start" is answered with its state of
 sequence 0 at the run's start, the torque of sequence k with its state of sequence k + 1 one
-control period later; a command for another joint count is answered with a state header alone
-(its magic and this robot's joint count), which the loop reports. In between it steps exactly
-as :func:`afsmc.simulate` does (the same actuators, semi-implicit Euler at the physics step, the
-torque held over the period), and it measures itself as the run's digital loop would: encoder
-noise and quantization, the delay of the torque; the velocity estimate is left to the
-controller, as on a robot.
+control period later; the "start" of a loop for another joint count is answered with a state's
+16-byte header alone (its magic and this robot's joint count), which the loop reports. In
+between it steps exactly as :func:`afsmc.simulate` does (the same actuators, semi-implicit
+Euler at the physics step, the torque held over the period), and it measures itself as the
+run's digital loop would: encoder noise and quantization, the delay of the torque; the
+velocity estimate is left to the controller, as on a robot.
 """
 
 from __future__ import annotations
@@ -172,11 +172,17 @@ class RobotServer:
         self.port = int(self.socket.getsockname()[1])
         self._command = struct.Struct(f"=IIQ{self.n}d")
         self._state = struct.Struct(f"=IIQd{2 * self.n}d")
-        self._magic = struct.pack("=I", COMMAND_MAGIC)
+        self._start = struct.pack("=II", COMMAND_MAGIC, START)
 
     def close(self) -> None:
         """Stop listening."""
         self.socket.close()
+
+    def _foreign_start(self, packet: bytes) -> bool:
+        """A "start" command of a loop for another joint count (16 + 8 nv bytes, nv ≥ 1), which gets
+        a 16-byte header in answer: smaller than what asked for it, so no amplifier."""
+        size = len(packet) - 16
+        return size > 0 and size % 8 == 0 and packet[:8] == self._start
 
     def _send(self, address: tuple[str, int], sequence: int, state: tuple[float, Vector, Vector]) -> None:
         t, q, dq = state
@@ -197,7 +203,7 @@ class RobotServer:
             packet, address = self.socket.recvfrom(65536)
             if len(packet) != self._command.size:
                 ignored += 1
-                if packet[:4] == self._magic:  # a loop for another joint count: tell it this robot's
+                if self._foreign_start(packet):  # a loop for another joint count: tell it this robot's
                     self.socket.sendto(struct.pack("=IIQ", STATE_MAGIC, self.n, 0), address)
                 continue
             magic, kind, sequence, *tau = self._command.unpack(packet)

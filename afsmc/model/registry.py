@@ -180,7 +180,7 @@ def load_robot(
         InvalidParameterError: A joint is repeated, or a package folder does not exist.
     """
     if joints is not None:
-        if isinstance(joints, str) or not joints or not all(isinstance(j, str) and j for j in joints):
+        if isinstance(joints, str) or len(joints) == 0 or not all(isinstance(j, str) and j for j in joints):
             raise InvalidParameterError("joints", joints, "a list of joint names (at least one)")
         if len(set(joints)) != len(joints):
             raise InvalidParameterError("joints", list(joints), "joint names without repeats")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import Protocol
+from typing import NoReturn, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -134,31 +134,47 @@ class QuinticTrajectory:
 class CallableTrajectory:
     """Wrap a user function ``t -> (q_d, q̇_d, q̈_d)``, whose every answer is checked: three arrays
     of ``n`` finite values (a wrong one is named with its time, not met later as a broadcast error
-    or a run that diverges)."""
+    or a run that diverges). The check costs a few µs a call, beside the function's own."""
 
     def __init__(self, function: Callable[[float], tuple[ArrayLike, ArrayLike, ArrayLike]], n: int) -> None:
         if not callable(function):
             raise InvalidParameterError("function", function, "a function t -> (q_d, dq_d, ddq_d)")
         self.n = count("n", n)
         self.function = function
+        self._shape = (self.n,)
         self(0.0)
 
     def __call__(self, t: float) -> Reference:
         out = self.function(t)
         if not (isinstance(out, tuple) and len(out) == 3):
             raise InvalidParameterError("trajectory", out, "a function returning (q_d, dq_d, ddq_d)")
-        arrays = []
+        try:
+            q, dq, ddq = (np.asarray(v, dtype=float) for v in out)
+        except (TypeError, ValueError):
+            self._refuse(out, t)
+        shape = self._shape
+        # a sum is finite when its terms are (or overflows: values beyond 1e300 are refused too)
+        if (
+            q.shape != shape
+            or dq.shape != shape
+            or ddq.shape != shape
+            or not math.isfinite(q.sum() + dq.sum() + ddq.sum())
+        ):
+            self._refuse(out, t)
+        return q, dq, ddq
+
+    def _refuse(self, out: tuple[ArrayLike, ArrayLike, ArrayLike], t: float) -> NoReturn:
+        """Raise for the first of ``out`` that is not ``n`` finite values."""
         for name, value in zip(("q_d", "dq_d", "ddq_d"), out, strict=True):
             try:
                 array = np.asarray(value, dtype=float)
             except (TypeError, ValueError):
-                array = np.full(0, np.nan)  # not numbers: refused below
-            if array.shape != (self.n,) or not np.all(np.isfinite(array)):
+                array = np.full(0, np.nan)  # not numbers
+            if array.shape != self._shape or not np.all(np.isfinite(array)):
                 raise InvalidParameterError(
                     f"trajectory {name}", value, f"{self.n} finite values at t = {t:g} s"
                 )
-            arrays.append(array)
-        return arrays[0], arrays[1], arrays[2]
+        raise InvalidParameterError("trajectory", out, f"values whose sum is finite at t = {t:g} s")  # 1e308s
 
 
 def check_trajectory(trajectory: object, nq: int, nv: int, robot: str) -> None:

@@ -247,6 +247,16 @@ def _kept(path: str, meta: dict[str, Any], metrics: dict[str, Vector], joints: i
         raise ResultFileError(path, "its kept metrics lack sample_time or cutoff") from exc
 
 
+def first_bad_time(t: Vector, *, strict: bool = False) -> int | None:
+    """The first sample of ``t`` that is not finite or goes back (with ``strict``, or repeats the one
+    before); ``None`` when there is none. What a result's readers (its file, the viewer, the
+    metrics) check its times with."""
+    broken = ~np.isfinite(t)
+    steps = np.diff(t)
+    broken[1:] |= steps <= 0.0 if strict else steps < 0.0
+    return int(np.argmax(broken)) if broken.any() else None
+
+
 def _check_shapes(path: str, arrays: dict[str, np.ndarray]) -> None:
     """Raise unless ``t`` is (steps,) and every signal is (steps, columns) with consistent columns.
 
@@ -255,10 +265,8 @@ def _check_shapes(path: str, arrays: dict[str, np.ndarray]) -> None:
     t = arrays["t"]
     if t.ndim != 1 or t.size == 0 or not np.issubdtype(t.dtype, np.number):
         raise ResultFileError(path, f"t must be a non-empty 1-D array of times; its shape is {t.shape}")
-    broken = ~np.isfinite(t)
-    broken[1:] |= np.diff(t) < 0.0
-    if broken.any():
-        k = int(np.argmax(broken))
+    k = first_bad_time(t)
+    if k is not None:
         where = f"sample {k} is {float(t[k])!r}"
         raise ResultFileError(path, f"t must be finite times that do not go back ({where})")
     for name in (name for name in ARRAYS[1:] if name in arrays):

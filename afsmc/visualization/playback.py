@@ -26,7 +26,7 @@ from afsmc.core.files import check_output_path, write_text
 from afsmc.core.validation import positive_float
 from afsmc.model.provenance import INFO_KEY, robot_from_record, robot_record
 from afsmc.model.robot import RobotModel
-from afsmc.simulation.result import SimulationResult
+from afsmc.simulation.result import SimulationResult, first_bad_time
 from afsmc.visualization.payload import payload_view
 from afsmc.visualization.readout import time_labels
 from afsmc.visualization.scene import ROOT, ArmScene, end_effector_path
@@ -77,14 +77,15 @@ def result_robot(result: SimulationResult) -> RobotModel:
 
 
 def other_robot(robot: RobotModel, result: SimulationResult) -> str:
-    """What tells that ``result`` is not a run of ``robot``: the URDF or joints it records are others
-    ("" when they are the same, or when the result or the robot records none)."""
+    """What tells that ``result`` is not a run of ``robot``: the URDF file's stem or the joints it
+    records are others ("" when they are the same, or when the result or the robot records none).
+    Stems, not paths: a result made on another machine names its own copy of the URDF."""
     recorded, shown = result.info.get(INFO_KEY), robot_record(robot)
     if not isinstance(recorded, dict) or shown is None:
         return ""
     joints = [str(j) for j in recorded.get("joints") or ()]
-    if recorded.get("spec") != shown["spec"]:
-        run, on = Path(str(recorded.get("spec"))).name, Path(shown["spec"]).name
+    run, on = Path(str(recorded.get("spec"))).stem, Path(shown["spec"]).stem  # the bundled arm's is its name
+    if run != on:
         return f"the result is a run of {run}, shown on {on}"
     if joints != shown["joints"]:
         return f"the result is a run of joints {', '.join(joints)}, shown on {', '.join(shown['joints'])}"
@@ -115,10 +116,9 @@ def check_result(robot: RobotModel, result: SimulationResult) -> None:
             row = np.atleast_1d(values[bad[0]])
             value = float(row[~np.isfinite(row)][0])
             raise InvalidParameterError(name, value, f"finite at every sample (sample {bad[0]} is not)")
-    steps = np.flatnonzero(np.diff(result.t) < 0.0)
-    if steps.size:
-        value = float(result.t[steps[0] + 1])
-        raise InvalidParameterError("t", value, f"non-decreasing (sample {steps[0] + 1} goes back)")
+    k = first_bad_time(result.t)  # finite by now: a time that goes back
+    if k is not None:
+        raise InvalidParameterError("t", float(result.t[k]), f"non-decreasing (sample {k} goes back)")
 
 
 def show_result(scene: ArmScene, result: SimulationResult) -> ArmScene:

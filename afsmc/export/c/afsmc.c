@@ -364,11 +364,10 @@ static int finite_or_unread(const double *x, int read)
 }
 
 /* The error of a call: a state of another layout or library, or an input that is not finite
- * (dq where `velocity` says it is read, the reference where it is given). */
+ * (dq where `velocity` says it is read, the reference where `given` says it is read). */
 static int checked(const afsmc_state *state, double t, const double *q, const double *dq, int velocity,
-                   const double *q_d, const double *dq_d, const double *ddq_d)
+                   int given, const double *q_d, const double *dq_d, const double *ddq_d)
 {
-    const int given = q_d != NULL || dq_d != NULL || ddq_d != NULL;
     if (state == NULL || state->version != AFSMC_STATE_VERSION || state->library != AFSMC_LIBRARY) {
         return AFSMC_ERROR_STATE;
     }
@@ -433,7 +432,7 @@ double afsmc_lead(const afsmc_state *state)
 int afsmc_control(afsmc_state *state, double t, const double *q, const double *dq, afsmc_output *out)
 {
     double reference[3][NV];
-    const int error = checked(state, t, q, dq, 1, NULL, NULL, NULL);
+    const int error = checked(state, t, q, dq, 1, 0, NULL, NULL, NULL);
     if (error != AFSMC_OK) {
         return error;
     }
@@ -445,7 +444,7 @@ int afsmc_control(afsmc_state *state, double t, const double *q, const double *d
 int afsmc_control_reference(afsmc_state *state, double t, const double *q, const double *dq,
                             const double *q_d, const double *dq_d, const double *ddq_d, afsmc_output *out)
 {
-    const int error = checked(state, t, q, dq, 1, q_d, dq_d, ddq_d);
+    const int error = checked(state, t, q, dq, 1, 1, q_d, dq_d, ddq_d); /* the law reads them */
     if (error != AFSMC_OK) {
         return error;
     }
@@ -455,7 +454,7 @@ int afsmc_control_reference(afsmc_state *state, double t, const double *q, const
 
 int afsmc_step(afsmc_state *state, double t, const double *q, const double *dq, afsmc_output *out)
 {
-    const int error = checked(state, t, q, dq, VELOCITY == VELOCITY_MEASURED, NULL, NULL, NULL);
+    const int error = checked(state, t, q, dq, VELOCITY == VELOCITY_MEASURED, 0, NULL, NULL, NULL);
     if (error != AFSMC_OK) {
         return error;
     }
@@ -466,7 +465,8 @@ int afsmc_step(afsmc_state *state, double t, const double *q, const double *dq, 
 int afsmc_step_reference(afsmc_state *state, double t, const double *q, const double *dq, const double *q_d,
                          const double *dq_d, const double *ddq_d, afsmc_output *out)
 {
-    const int error = checked(state, t, q, dq, VELOCITY == VELOCITY_MEASURED, q_d, dq_d, ddq_d);
+    /* q_d NULL: the scenario's reference (step's rule) */
+    const int error = checked(state, t, q, dq, VELOCITY == VELOCITY_MEASURED, q_d != NULL, q_d, dq_d, ddq_d);
     if (error != AFSMC_OK) {
         return error;
     }

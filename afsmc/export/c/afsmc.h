@@ -81,14 +81,15 @@ void afsmc_reset(afsmc_state *state, const double *q0, const double *dq0);
  * effort limits and remembered for the prediction. t [s] is the time of the sample. */
 int afsmc_step(afsmc_state *state, double t, const double *q, const double *dq, afsmc_output *out);
 /* The same with the caller's reference q_d [rad], dq_d [rad/s], ddq_d [rad/s^2] (taken at
- * t + afsmc_lead(state) when the design predicts a delay away) instead of the scenario's. */
+ * t + afsmc_lead(state) when the design predicts a delay away) instead of the scenario's; with
+ * q_d NULL, the scenario's (dq_d and ddq_d are then not read). */
 int afsmc_step_reference(afsmc_state *state, double t, const double *q, const double *dq, const double *q_d,
                          const double *dq_d, const double *ddq_d, afsmc_output *out);
 
 /* The control law alone (no estimator, no saturation): the Python controller's step(t, q, dq);
  * it reads dq whatever the design estimates. */
 int afsmc_control(afsmc_state *state, double t, const double *q, const double *dq, afsmc_output *out);
-/* The control law alone with the caller's reference. */
+/* The control law alone with the caller's reference (all three read: none may be NULL). */
 int afsmc_control_reference(afsmc_state *state, double t, const double *q, const double *dq,
                             const double *q_d, const double *dq_d, const double *ddq_d, afsmc_output *out);
 

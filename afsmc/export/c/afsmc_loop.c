@@ -253,12 +253,17 @@ static int receive(int sock, robot_state *state, uint64_t wanted, int64_t until)
     }
 }
 
-/* 1 when the robot's state is at the time its sequence number gives at AFSMC_CONTROL_DT per command
- * from `start` [s] (to 1e-6 of a period: the robot's own clock is a sum of its steps). */
+/* Commands after which the robot's clock is held to the period, and how far from it it may be, of
+ * the time elapsed: a robot stepping at another rate (a factor of 2 or 10) is stopped within a few
+ * periods, one whose clock drifts (ppm) or stamps measured times with jitter is not. */
+#define PERIOD_CHECK_AFTER 10
+#define PERIOD_TOLERANCE 0.1
+
+/* 1 when the robot's clock has moved by about AFSMC_CONTROL_DT per command since `start` [s]. */
 static int on_period(double start, const robot_state *state)
 {
-    const double expected = start + (double)state->sequence * AFSMC_CONTROL_DT;
-    return fabs(state->t - expected) <= 1e-6 * AFSMC_CONTROL_DT * (double)state->sequence;
+    const double elapsed = (double)state->sequence * AFSMC_CONTROL_DT;
+    return state->sequence < PERIOD_CHECK_AFTER || fabs(state->t - start - elapsed) <= PERIOD_TOLERANCE * elapsed;
 }
 
 static void print_times(const char *name, int64_t *values, long n, FILE *out)
@@ -315,7 +320,7 @@ int main(int argc, char **argv)
     long cycles, k, misses = 0, late = 0, settled = 0;
     int64_t *wake, *wait, *step, *cycle;
     double worst[NV], squares[NV], t, start;
-    int sock, j;
+    int sock = -1, status = 1, j;
 
     switch (parse(argc, argv, &o)) {
     case 0:
@@ -335,7 +340,7 @@ int main(int argc, char **argv)
     cycle = malloc(sizeof *cycle * (size_t)cycles);
     if (wake == NULL || wait == NULL || step == NULL || cycle == NULL) {
         fprintf(stderr, "afsmc_loop: no memory for %ld cycles\n", cycles);
-        return 1;
+        goto done;
     }
     sock = socket(AF_INET, SOCK_DGRAM, 0);
     memset(&address, 0, sizeof address);
@@ -344,7 +349,7 @@ int main(int argc, char **argv)
     inet_pton(AF_INET, o.host, &address.sin_addr); /* parse checked it */
     if (sock < 0 || connect(sock, (struct sockaddr *)&address, sizeof address) != 0) {
         fprintf(stderr, "afsmc_loop: cannot reach %s:%d (%s)\n", o.host, o.port, strerror(errno));
-        return 1;
+        goto done;
     }
     memset(&robot, 0, sizeof robot);
     send_command(sock, KIND_START, 0, NULL);
@@ -355,7 +360,7 @@ int main(int argc, char **argv)
         } else {
             fprintf(stderr, "afsmc_loop: no state from the robot at %s:%d within 2 s\n", o.host, o.port);
         }
-        return 1;
+        goto done;
     }
     start = robot.t;
     real_time(o.priority, scheduler, sizeof scheduler);
@@ -380,16 +385,16 @@ int main(int argc, char **argv)
         received = now_ns();
         t = fresh ? robot.t : t + AFSMC_CONTROL_DT; /* on a stale state the clock still moves on */
         late += !fresh;
-        if (fresh && robot.sequence > 0 && !on_period(start, &robot)) {
+        if (fresh && !on_period(start, &robot)) {
             send_command(sock, KIND_STOP, (uint64_t)k, NULL);
             fprintf(stderr, "afsmc_loop: the robot steps %.6g s per command; this controller's period is %.6g s\n",
                     (robot.t - start) / (double)robot.sequence, AFSMC_CONTROL_DT);
-            return 1;
+            goto done;
         }
         if (afsmc_step(&controller, t, robot.q, robot.dq, &out) != AFSMC_OK) {
             send_command(sock, KIND_STOP, (uint64_t)k, NULL);
             fprintf(stderr, "afsmc_loop: afsmc_step refused the robot's state of cycle %ld (not finite)\n", k);
-            return 1;
+            goto done;
         }
         stepped = now_ns();
         send_command(sock, KIND_TORQUE, (uint64_t)k, out.tau);
@@ -410,7 +415,6 @@ int main(int argc, char **argv)
         }
     }
     send_command(sock, KIND_STOP, (uint64_t)cycles, NULL);
-    close(sock);
 
     fprintf(stderr, "afsmc_loop: %ld cycles of %.6g s, %s\n", cycles, AFSMC_CONTROL_DT, scheduler);
     fprintf(stderr, "deadline misses %ld (%.3f %%), late robot states %ld\n", misses, 100.0 * misses / cycles,
@@ -440,9 +444,14 @@ int main(int argc, char **argv)
         }
         printf("]}\n");
     }
+    status = 0;
+done:
+    if (sock >= 0) {
+        close(sock);
+    }
     free(wake);
     free(wait);
     free(step);
     free(cycle);
-    return 0;
+    return status;
 }
