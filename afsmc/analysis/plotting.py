@@ -138,14 +138,15 @@ def plot_overview(result: SimulationResult) -> Figure:
     for row, name in enumerate(names):
         for j in range(n):
             ax = axes[row, j]
-            if name == "q":
-                _curve(ax, result.t, result.q_d[:, j], "k--", lw=1.0)
-            _curve(ax, result.t, getattr(result, name)[:, j], lw=0.9)
+            _curve(ax, result.t, getattr(result, name)[:, j], lw=0.9, label=name)
+            if name == "q":  # over q, so that it shows where the run tracks
+                _curve(ax, result.t, result.q_d[:, j], "k--", lw=1.0, label="q_d (desired)")
             ax.grid(True, alpha=0.3)
             if j == 0:
                 ax.set_ylabel(SIGNALS[name])
             if row == 0:
                 ax.set_title(f"joint {j + 1}")
+    axes[0, 0].legend(loc="best", fontsize=7)  # which of the two curves of q is the motion asked for
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
     what = f"{result.info.get('controller', '')} on {result.info.get('scenario', '')}"
