@@ -283,6 +283,8 @@ OTHERS = [
     ("export --package-dir {fx}/nope --out {fx}/exported", "package_dirs", "nope"),
     ("validate-plant --package-dir {fx}/nope", "package_dirs", "nope"),
     ("reproduce --out {fx}/reportdir", "--out", "report.md"),
+    ("robots nope", "robot", "nope"),
+    ("robots {fx}/negmass.urdf", "link2", "-15"),
     ("validate-plant --skip-closed-loop --native", "--native", "--skip-closed-loop"),
     ("validate-plant --skip-closed-loop --duration 2", "--duration", "2.0"),
     ("validate-plant --skip-closed-loop --controller smc", "--controller", "smc"),

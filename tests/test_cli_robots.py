@@ -47,6 +47,27 @@ def test_robots_lists_every_registry_name(capsys: pytest.CaptureFixture[str]) ->
     assert list(robots_table(capsys)) == robot_names()
 
 
+def test_robots_of_one_robot_lists_its_controlled_joints_in_order_with_their_limits(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """`afsmc robots ur5` gives its six joints in the model's order with the URDF's limits (the
+    order of every per-joint array); panda's seven (its fingers locked); a joint without limits
+    shows `-`; docs/cli.md shows the ur5 table as printed."""
+    assert main(["robots", "ur5"]) == 0
+    printed = capsys.readouterr().out
+    lines = printed.strip().splitlines()
+    robot = load_robot("ur5")
+    assert lines[0] == "ur5: 6 controlled joints, end effector tool0"
+    assert [line.split()[0] for line in lines[2:]] == robot.joint_names
+    assert lines[2].split()[1:] == ["rad", "-6.283", "6.283", "3.15", "rad/s", "150", "N·m"]
+    text = (Path(__file__).parents[1] / "docs" / "cli.md").read_text(encoding="utf-8")
+    assert "$ afsmc robots ur5\n" + printed in text
+    assert main(["robots", "panda"]) == 0
+    assert len(capsys.readouterr().out.strip().splitlines()) == 2 + 7
+    assert main(["robots", "double_pendulum_continuous"]) == 0
+    assert capsys.readouterr().out.strip().splitlines()[-1].split() == ["joint2", "rad", "-", "-", "-", "-"]
+
+
 def fixed_urdf(folder: Path) -> Path:
     """A URDF with two links and only a fixed joint."""
     path = folder / "fixed.urdf"

@@ -6,12 +6,16 @@ import argparse
 from collections.abc import Iterator
 from contextlib import contextmanager
 
+import numpy as np
+
 from afsmc.core.exceptions import AfsmcError
 from afsmc.model.registry import describe_robot, robot_names
 from afsmc.model.robot import RobotModel
 
 
 def _cmd_robots(args: argparse.Namespace) -> int:
+    if args.robot is not None:
+        return _joints_of(args.robot)
     print(f"{'name':28s} {'DOF':>4s} {'controlled':>10s}  end effector")
     for name in robot_names():
         try:
@@ -23,6 +27,34 @@ def _cmd_robots(args: argparse.Namespace) -> int:
         controlled = len(desc.defaults.joints) if desc.defaults.joints else dof
         print(f"{name:28s} {dof:>4d} {controlled:>10d}  {desc.defaults.end_effector or '-'}")
     return 0
+
+
+def _joints_of(spec: str) -> int:
+    """One robot's controlled joints in the order of every per-joint array (a run's JSON, the
+    exported C API), with their limits; what loading locked is on the warning lines."""
+    from afsmc.cli.robot_options import print_warnings
+    from afsmc.model.registry import load_robot
+
+    robot = load_robot(spec)
+    print_warnings(robot)
+    low, high = robot.position_limits
+    velocity, effort = robot.velocity_limit, robot.effort_limit
+    print(f"{robot.name}: {robot.nv} controlled joints, end effector {robot.end_effector or '-'}")
+    print(f"{'joint':28s} {'unit':>4s} {'lower':>10s} {'upper':>10s} {'velocity':>12s} {'effort':>10s}")
+    for name, joint, unit in zip(robot.joint_names, robot.model.joints[1:], robot.joint_units, strict=True):
+        i, v = joint.idx_q, joint.idx_v
+        ranged = joint.nq == 1 and np.isfinite(low[i]) and np.isfinite(high[i]) and low[i] < high[i]
+        lower, upper = (_limit(x[i]) if ranged else "-" for x in (low, high))
+        rate, torque = _limit(velocity[v], f"{unit}/s"), _limit(effort[v], "N" if unit == "m" else "N·m")
+        print(f"{name:28s} {unit:>4s} {lower:>10s} {upper:>10s} {rate:>12s} {torque:>10s}")
+    return 0
+
+
+def _limit(value: float, unit: str = "") -> str:
+    """A limit as the table gives it, with its unit: ``-`` where the URDF sets none (not finite, or 0)."""
+    if not (np.isfinite(value) and value != 0.0):
+        return "-"
+    return f"{value:.4g} {unit}".rstrip()
 
 
 def _names(field: str, text: str | None, known: tuple[str, ...] | list[str]) -> list[str] | None:
@@ -112,7 +144,12 @@ def _cmd_matrix(args: argparse.Namespace) -> int:
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``robots`` and ``matrix`` to the ``afsmc`` parser."""
-    robots = sub.add_parser("robots", help="list the robots that --robot accepts by name")
+    robots = sub.add_parser(
+        "robots", help="list the robots that --robot accepts by name, or one robot's joints and limits"
+    )
+    robots.add_argument(
+        "robot", nargs="?", help="a name or URDF file: its controlled joints, in the order of every array"
+    )
     robots.set_defaults(handler=_cmd_robots)
     matrix = sub.add_parser(
         "matrix", help="run each controller on every robot with the defaults; exit 1 if AFSMC fails one"
