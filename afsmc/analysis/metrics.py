@@ -194,11 +194,12 @@ def compute_metrics(
     if result.t.size == 0:
         raise InvalidParameterError("result", "0 samples", "a run of at least one sample")
     k = first_bad_time(result.t, strict=True)
+    if k == 0:
+        raise InvalidParameterError("result.t", float(result.t[0]), "finite times")
     if k is not None:
-        expected = (
-            f"finite increasing times (sample {k} is not; the one before is {float(result.t[k - 1])!r})"
-        )
-        raise InvalidParameterError("result.t", float(result.t[k]), expected if k else "finite times")
+        before = float(result.t[k - 1])
+        expected = f"finite increasing times (sample {k} is not; the one before is {before!r})"
+        raise InvalidParameterError("result.t", float(result.t[k]), expected)
     if result.kept is not None:
         _kept(result, "iae_paper", sample_time=positive_float("sample_time", sample_time))
         _kept(result, "high_frequency_fraction", cutoff=positive_float("cutoff", cutoff))

@@ -164,19 +164,17 @@ def per_joint(field: str, value: ArrayLike, n: int, *, positive: bool = True) ->
             entries that are not strictly positive.
     """
     count("n", n)  # the joint count: numpy would say "negative dimensions" or return nothing
-    numbers = InvalidParameterError(field, value, f"a number or {n} numbers (one per joint)")
     try:
         given = np.asarray(value)
+        # true/false would be 1/0, a complex number its real part, text the number it spells
+        numeric = given.dtype.kind not in "bcUSV" and not (
+            given.dtype.kind == "O" and any(isinstance(x, bool) for x in given.flat)
+        )
+        arr = given.astype(float) if numeric else None
     except (TypeError, ValueError):
-        raise numbers from None
-    if given.dtype.kind in "bcUSV" or (
-        given.dtype.kind == "O" and any(isinstance(x, bool) for x in given.flat)
-    ):
-        raise numbers  # true/false would be 1/0, a complex number its real part, text the number it spells
-    try:
-        arr = given.astype(float)
-    except (TypeError, ValueError):
-        raise numbers from None
+        arr = None
+    if arr is None:
+        raise InvalidParameterError(field, value, f"a number or {n} numbers (one per joint)")
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
     if arr.shape != (n,):

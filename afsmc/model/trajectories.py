@@ -145,9 +145,7 @@ class CallableTrajectory:
         self(0.0)
 
     def __call__(self, t: float) -> Reference:
-        out = self.function(t)
-        if not (isinstance(out, tuple) and len(out) == 3):
-            raise InvalidParameterError("trajectory", out, "a function returning (q_d, dq_d, ddq_d)")
+        out = _triple(self.function(t))
         try:
             q, dq, ddq = (np.asarray(v, dtype=float) for v in out)
         except (TypeError, ValueError):
@@ -177,6 +175,13 @@ class CallableTrajectory:
         raise InvalidParameterError("trajectory", out, f"values whose sum is finite at t = {t:g} s")  # 1e308s
 
 
+def _triple(out: object) -> tuple[ArrayLike, ArrayLike, ArrayLike]:
+    """A trajectory's answer, refused unless it is the triple (q_d, q̇_d, q̈_d)."""
+    if not (isinstance(out, tuple) and len(out) == 3):
+        raise InvalidParameterError("trajectory", out, "a function returning (q_d, dq_d, ddq_d)")
+    return out
+
+
 def check_trajectory(trajectory: object, nq: int, nv: int, robot: str) -> None:
     """Raise unless ``trajectory`` is a function of t whose (q_d, q̇_d, q̈_d) at t = 0 have ``nq``,
     ``nv`` and ``nv`` values (those of the robot named ``robot``).
@@ -186,9 +191,7 @@ def check_trajectory(trajectory: object, nq: int, nv: int, robot: str) -> None:
     """
     if not callable(trajectory):
         raise InvalidParameterError("trajectory", trajectory, "a function t -> (q_d, dq_d, ddq_d)")
-    start = trajectory(0.0)
-    if not (isinstance(start, tuple) and len(start) == 3):
-        raise InvalidParameterError("trajectory", start, "a function returning (q_d, dq_d, ddq_d)")
+    start = _triple(trajectory(0.0))
     for name, value, size in zip(("q_d", "dq_d", "ddq_d"), start, (nq, nv, nv), strict=True):
         if np.shape(value) != (size,):
             raise InvalidParameterError(
