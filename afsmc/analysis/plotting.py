@@ -23,7 +23,7 @@ SIGNALS = {
     "q": "q [rad]",
     "e": "e = q_d - q [rad]",
     "tau": "τ [N·m]",
-    "s": "s",
+    "s": "s [rad]",
     "gain": "reaching gain [N·m]",
 }
 

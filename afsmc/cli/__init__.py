@@ -24,6 +24,7 @@ from afsmc.cli import (
 )
 from afsmc.cli.progress import process_started
 from afsmc.core.exceptions import AfsmcError
+from afsmc.core.memory import collecting_new_only
 
 #: Modules that register subcommands, in the order of ``afsmc --help``.
 COMMAND_GROUPS = (simulation, design, export, falsify, robots, viewer, validation, fis, campaign, leaderboard)
@@ -76,7 +77,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     args.started = started
     try:
-        return int(args.handler(args))
+        with collecting_new_only():  # the imports' objects left alone by the collector
+            return int(args.handler(args))
     except AfsmcError as exc:
         print(f"afsmc: error: {exc}", file=sys.stderr)
         return 2

@@ -33,7 +33,7 @@ from afsmc.core.files import (
     write_figure,
     write_json,
 )
-from afsmc.core.memory import small_pages
+from afsmc.core.memory import collecting_new_only, small_pages
 from afsmc.core.validation import positive_float
 from afsmc.design.certificate import Certificate
 from afsmc.design.sizing import Design
@@ -165,7 +165,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
                 from afsmc.analysis.plotting import plot_overview
 
                 # closed once written: main() may run in a long-lived process (tests, notebooks)
-                write_figure(paths["png"], plot_overview(samples), close=True)
+                with collecting_new_only():  # matplotlib's and the run's objects left alone too
+                    write_figure(paths["png"], plot_overview(samples), close=True)
         finally:
             wait([written])  # the files join the block before it ends, whatever the figure did
         result, metrics = written.result()

@@ -1,4 +1,4 @@
-"""A run's large arrays on the kernel's small pages.
+"""A run's large arrays on the kernel's small pages, and the cycle collector kept to new objects.
 
 numpy asks the kernel for transparent huge pages (``madvise(MADV_HUGEPAGE)``) for every array
 of 4 MiB or more. Where the kernel grants them, the first touch of each 2 MiB page zeroes it
@@ -15,6 +15,7 @@ other threads make meanwhile get small pages too (it changes no number, only whe
 
 from __future__ import annotations
 
+import gc
 import os
 import threading
 from collections.abc import Callable, Iterator
@@ -56,3 +57,31 @@ def small_pages() -> Iterator[None]:
             _inside -= 1
             if _inside == 0:
                 switch(_before)
+
+
+_freezing = threading.Lock()
+_frozen = 0  # blocks of collecting_new_only open, in every thread
+
+
+@contextmanager
+def collecting_new_only() -> Iterator[None]:
+    """Within the block, Python's cycle collector leaves alone every object made before it (and
+    before any block open within it): they are frozen (``gc.freeze``) until the last block closes.
+
+    The collector scans every tracked object each time the objects made since its last full pass
+    reach a quarter of them: afsmc's imports (Pinocchio, scipy, numba) leave about 230 000, and a
+    figure of 30 axes makes as many again, so that ``afsmc run`` spent 0.34 s of a 3.2 s ur5 command
+    in full collections, and drawing its overview 0.2 s of 0.9 s (docs/performance.md). Objects
+    made inside the block are collected as usual; a cycle of older ones waits for its end.
+    """
+    global _frozen
+    with _freezing:
+        gc.freeze()
+        _frozen += 1
+    try:
+        yield
+    finally:
+        with _freezing:
+            _frozen -= 1
+            if _frozen == 0:
+                gc.unfreeze()
