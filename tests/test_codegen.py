@@ -147,6 +147,24 @@ def test_missing_compiler_is_reported(monkeypatch: pytest.MonkeyPatch, tmp_path:
         shared_library("none", {"none.c": "void f(void) {}\n"}, tmp_path)
 
 
+@pytest.mark.parametrize(
+    ("name", "cxx"),
+    [
+        *[("g++", True), ("/usr/bin/clang++", True), ("x86_64-linux-gnu-g++-12", True), ("cxx", True)],
+        *[("gcc", False), ("cc", False), ("clang-17", False), ("/opt/cross/bin/arm-none-eabi-gcc", False)],
+    ],
+)
+def test_a_cxx_compiler_as_cc_is_named(monkeypatch: pytest.MonkeyPatch, name: str, cxx: bool) -> None:
+    """CC naming a C++ driver is refused with the reason (it rejects -std=c99); a C compiler is taken."""
+    monkeypatch.setenv("CC", name)
+    monkeypatch.setattr("shutil.which", lambda command: f"/usr/bin/{Path(command).name}")
+    if cxx:
+        with pytest.raises(CompilerError, match="is a C\\+\\+ compiler; the generated code is C99"):
+            find_compiler()
+    else:
+        assert find_compiler() == f"/usr/bin/{Path(name).name}"
+
+
 def test_wrong_sizes_are_refused(cache: Path) -> None:
     """A state of the wrong size is refused before the C code reads past its end."""
     dynamics = CompiledDynamics(generate(_robot("planar_3dof")), cache)

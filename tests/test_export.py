@@ -604,6 +604,23 @@ def test_export_refuses_plant_options_and_controllers_without_kernel(
     assert not out.exists()
 
 
+def test_a_compiler_that_refuses_leaves_out_as_it_was_and_a_cxx_compiler_is_named(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A compiler that fails (``false``: no output) is exit 2 saying so, before any file is written;
+    a C++ compiler as CC is named as such: the sources are written, not compiled here."""
+    out = tmp_path / "export"
+    monkeypatch.setenv("CC", "false")
+    assert main(["export", "--out", str(out)]) == 2
+    assert "it printed nothing; exit status 1" in capsys.readouterr().err
+    assert not out.exists()
+    monkeypatch.setenv("CC", "g++")
+    assert main(["export", "--out", str(out)]) == 0
+    said = capsys.readouterr().out
+    assert "not compiled here (CC='g++' is a C++ compiler; the generated code is C99" in said
+    assert (out / "afsmc.c").is_file() and (out / MANIFEST).is_file()
+
+
 def test_run_with_controller_library_writes_the_libraries_run(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -27,6 +27,9 @@ from afsmc.core.exceptions import CompilerError
 FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-O2")
 _SUFFIX = ".dylib" if sys.platform == "darwin" else ".so"
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.MULTILINE)
+#: The name of a C++ compiler driver (g++, clang++, c++, x86_64-linux-gnu-g++-12, cxx), which refuses
+#: ``-std=c99`` and the C the generator writes.
+_CPP_DRIVER = re.compile(r"(\+\+|^cxx)(-[\d.]+)?$")
 
 
 def find_compiler() -> str:
@@ -40,6 +43,11 @@ def find_compiler() -> str:
     if path is None:
         raise CompilerError(
             [], f"no C compiler: {name!r} is not on the PATH (install gcc or clang, or set CC)"
+        )
+    if _CPP_DRIVER.search(Path(name).name):
+        raise CompilerError(
+            [],
+            f"CC={name!r} is a C++ compiler; the generated code is C99: set CC to a C compiler (gcc, clang)",
         )
     return path
 
@@ -76,7 +84,9 @@ def _run(command: list[str], work: str) -> None:
     except OSError as exc:
         raise CompilerError(command, str(exc)) from exc
     if done.returncode != 0:
-        raise CompilerError(command, done.stderr or done.stdout)
+        raise CompilerError(
+            command, done.stderr or done.stdout or f"it printed nothing; exit status {done.returncode}"
+        )
 
 
 def _object(compiler: str, source: str, files: Mapping[str, str], folder: Path) -> Path:

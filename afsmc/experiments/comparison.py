@@ -142,7 +142,7 @@ def format_table(comparison: Comparison, markdown: bool = False) -> str:
         rows.append([name.upper(), "chattering [N·m/s]", *[number_text(x, ".3g") for x in m.chattering]])
         ratio = np.asarray(comparison.results[name].info.get("peak_torque_ratio", []), dtype=float)
         if np.any(np.isfinite(ratio)):
-            rows.append([name.upper(), "peak |τ|/effort", *[number_text(x, ".2f") for x in ratio]])
+            rows.append([name.upper(), "peak |τ|/effort", *[number_text(x, ".3g") for x in ratio]])
         if comparison.results[name].status != "ok":
             rows.append([name.upper(), "status", comparison.results[name].status, *[""] * (n - 1)])
     return _render(head, rows, markdown)
