@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import gc
-import threading
 import weakref
 from pathlib import Path
+
+from overlapping import probed_after_the_first_closed
 
 from afsmc.cli import main
 from afsmc.core.memory import collecting_new_only
@@ -43,22 +44,12 @@ def test_blocks_that_overlap_across_threads_keep_the_old_objects_until_the_last_
     """The figure's block inside the command's, or another thread's: the first to close leaves the
     older objects frozen while another is open; the last one to close unfreezes them."""
     older = cycle()
-    opened, first_closed, alive = threading.Event(), threading.Event(), []
 
-    def beside() -> None:
-        with collecting_new_only():
-            opened.set()
-            first_closed.wait(10.0)
-            gc.collect()
-            alive.append(older() is not None)
+    def alive() -> bool:
+        gc.collect()
+        return older() is not None
 
-    with collecting_new_only():
-        thread = threading.Thread(target=beside)
-        thread.start()
-        assert opened.wait(10.0)
-    first_closed.set()
-    thread.join(10.0)
-    assert alive == [True]
+    assert probed_after_the_first_closed(collecting_new_only, alive)
     gc.collect()
     assert older() is None
 

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import threading
 from pathlib import Path
 
 import numpy as np
 import pytest
+from overlapping import probed_after_the_first_closed
 
 from afsmc import run_scenario
 from afsmc.cli import main
@@ -70,21 +70,7 @@ def test_the_request_is_off_inside_and_as_it_was_after(numpy_asks: object) -> No
 def test_blocks_that_overlap_across_threads_restore_it_when_the_last_closes(numpy_asks: object) -> None:
     """A run beside its certificate: the block the first opened closes while the other's is still
     open, and the request stays off until that one closes too."""
-    opened, first_closed, states = threading.Event(), threading.Event(), []
-
-    def beside() -> None:
-        with small_pages():
-            opened.set()
-            first_closed.wait(10.0)
-            states.append(huge_pages_asked())
-
-    with small_pages():
-        thread = threading.Thread(target=beside)
-        thread.start()
-        assert opened.wait(10.0)
-    first_closed.set()
-    thread.join(10.0)
-    assert states == [False]
+    assert not probed_after_the_first_closed(small_pages, huge_pages_asked)
     assert huge_pages_asked()
 
 
