@@ -130,6 +130,28 @@ def test_joints_without_an_effort_limit_get_a_warning_and_no_saturation() -> Non
     assert np.all(np.isfinite(plan.effort)) and np.all(plan.effort > 0.0)
 
 
+def test_a_saturating_plant_leaves_a_joint_without_an_effort_limit_unsaturated(tmp_path: Path) -> None:
+    """The user arm with its elbow's effort="0": the plant saturates the two stated joints only, the
+    run gives the elbow its torque and tracks (it was held at 0 N·m and lost tracking), and the
+    exported C clips the elbow at HUGE_VAL (it clipped it to ±0)."""
+    from afsmc.experiments.runner import prepare_run
+    from afsmc.export import export_controller
+
+    source = Path(__file__).with_name("data") / "user_arm.urdf"
+    urdf = tmp_path / "no_elbow_limit.urdf"
+    urdf.write_text(source.read_text().replace('effort="30"', 'effort="0"'))
+    robot = load_robot(str(urdf))
+    assert robot.effort_limit[2] == 0.0 and list(robot.saturation_limit) == [60.0, 80.0, math.inf]
+    scenario = TRACKING.with_changes(torque_limits=True)
+    plan = design(robot, scenario)
+    result = run_scenario(scenario, "afsmc", robot)
+    assert result.success, result.message
+    assert np.max(np.abs(result.tau[:, 2])) > 0.1
+    run = prepare_run(scenario, "afsmc", robot)
+    exported = export_controller(run.controller, plan, run.digital_loop, np.asarray(run.q0), "afsmc")
+    assert "static const double EFFORT[3] = {60.0, 80.0, HUGE_VAL};" in exported.files["afsmc_design.h"]
+
+
 def test_the_supervisor_scale_is_the_error_bound_unless_the_paper_is_asked() -> None:
     """E is the layer's error estimate ‖g‖₁ S Δ̄/K_low and Ė = (K_p/K_d) E by default; "paper" gives ±0.01."""
     robot = load_robot("panda")

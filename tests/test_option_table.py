@@ -3,9 +3,11 @@ shows it as a generated block, tests/test_docs_blocks.py keeps it current)."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
-from afsmc.cli import build_parser
+from afsmc.cli import build_parser, main
 from afsmc.cli.option_table import NEEDS, check_command, check_needs
 from afsmc.core.exceptions import InvalidParameterError
 
@@ -51,7 +53,22 @@ def test_an_option_with_what_it_needs_or_on_another_command_passes() -> None:
 
 
 def test_an_option_a_command_does_not_use_is_refused_there_only() -> None:
-    """--seed is refused on design (it draws no noise) and accepted elsewhere."""
-    with pytest.raises(InvalidParameterError, match=r"^--seed must be left out with design"):
-        check_command("design", {"seed": 3})
+    """--seed is refused on design and export (they draw no noise) and falsify (its search draws the
+    seeds), and accepted elsewhere."""
+    for command in ("design", "export", "falsify"):
+        with pytest.raises(InvalidParameterError, match=rf"^--seed must be left out with {command}"):
+            check_command(command, {"seed": 3})
     check_command("run", {"seed": 3})
+
+
+@pytest.mark.parametrize("command", ["export", "falsify", "serve-robot"])
+def test_the_commands_that_ignored_seed_refuse_it(
+    command: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`export`, `falsify` and `serve-robot` (without noise) took --seed and did nothing with it:
+    one line naming it, exit 2, nothing written."""
+    out = tmp_path / "out"
+    argv = [command, "--seed", "4"] + ([] if command == "serve-robot" else ["--out", str(out)])
+    assert main(argv) == 2
+    assert capsys.readouterr().err.startswith("afsmc: error: --seed must be ")
+    assert not out.exists()

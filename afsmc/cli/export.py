@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from afsmc.cli.option_table import check_command, given_options
 from afsmc.cli.run_options import add_controller_option, add_run_options, request_from_arguments
 from afsmc.core.exceptions import CompilerError, InvalidParameterError
 from afsmc.design.sizing import Design
@@ -66,6 +67,7 @@ def _cmd_export(args: argparse.Namespace) -> int:
             raise InvalidParameterError(
                 flag, getattr(args, name), "left out of export (it changes the plant only)"
             )
+    check_command("export", given_options(args))
     request = request_from_arguments(args)
     out = check_folder(args.out, "--out")
     run, plan = _prepared(request)

@@ -10,6 +10,7 @@ from typing import Any
 
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
 from afsmc.cli.design import add_certificate_options
+from afsmc.cli.option_table import check_command, given_options
 from afsmc.cli.plant_options import add_loop_options, digital_loop
 from afsmc.cli.run_options import add_scenario_options, add_timing_options, scenario_entries
 
@@ -39,6 +40,7 @@ def _setup(args: argparse.Namespace) -> Any:
 
     integer("--runs", args.runs, minimum=1, maximum=MAX_RUNS)  # as a campaign's trials
     integer("--search-seed", args.search_seed, minimum=0)
+    check_command("falsify", given_options(args))
     table = scenario_table(args)
     scenario_from_table(table, "the options")  # a mistake is one line, before anything runs
     dt = positive_float("--dt", 1e-4 if args.dt is None else args.dt)

@@ -57,7 +57,11 @@ NEEDS: dict[str, Needs] = {
     "payload_frame": Needs(("payload",), why="the link that carries the payload"),
     "velocity_filter_time": Needs(("velocity",), ("difference",), why="the filter of the difference of q"),
     "observer_bandwidth": Needs(("velocity",), ("observer",), why="the bandwidth of the model observer"),
-    "seed": Needs(("noise_q", "noise_dq"), commands=("run", "compare", "reproduce"), why="the noise's seed"),
+    "seed": Needs(
+        ("noise_q", "noise_dq"),
+        commands=("run", "compare", "reproduce", "serve-robot"),
+        why="the noise's seed",
+    ),
     "joints": Needs(("robot",), commands=("animate",), why="without --robot the result's own robot is shown"),
     "package_dirs": Needs(
         ("robot",), commands=("animate",), why="the mesh folders of the robot --robot names"
@@ -66,6 +70,8 @@ NEEDS: dict[str, Needs] = {
 #: Options a command takes with their group but does not use: (command, destination) → why.
 NOT_ON: dict[tuple[str, str], str] = {
     ("design", "seed"): "the design sizes for the noise's level and draws no noise",
+    ("export", "seed"): "the design sizes for the noise's level; the exported controller draws no noise",
+    ("falsify", "seed"): "the search draws each run's noise seed; --search-seed seeds the search",
 }
 
 

@@ -64,9 +64,7 @@ class Conditions:
 
 def stated_effort(robot: RobotModel) -> tuple[Vector, Mask]:
     """The URDF's effort limits and a mask of the joints that state one (> 0 and finite)."""
-    effort = robot.effort_limit
-    stated = (effort > 0.0) & np.isfinite(effort)
-    return effort, stated
+    return robot.effort_limit, np.isfinite(robot.saturation_limit)
 
 
 def start_torque(robot: RobotModel, trajectory: Trajectory, start: Vector, gains: SurfaceGains) -> Vector:

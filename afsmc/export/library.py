@@ -133,7 +133,7 @@ def export_controller(
     if not _PREFIX.fullmatch(prefix):
         raise InvalidParameterError("prefix", prefix, "a lower-case C identifier (a-z, 0-9, _)")
     sensing = Sensing.of(loop, controller, plan.control_dt)
-    limits = plan.robot.effort_limit if plan.torque_limits else None
+    limits = plan.robot.saturation_limit if plan.torque_limits else None
     start = np.asarray(start, dtype=float)
     certificate = certify(plan)
     design = design_header(controller, sensing, start, limits)

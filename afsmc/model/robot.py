@@ -228,8 +228,15 @@ class RobotModel:
 
     @property
     def effort_limit(self) -> Vector:
-        """Joint effort limits [N·m or N]."""
+        """Joint effort limits [N·m or N], as the URDF gives them (0 where it states none)."""
         return np.array(self.model.effortLimit, dtype=float)
+
+    @property
+    def saturation_limit(self) -> Vector:
+        """The effort each actuator saturates at [N·m or N]: the URDF's limit where it states one
+        (> 0 and finite), else inf: a joint that states no limit does not saturate."""
+        effort = self.effort_limit
+        return np.where((effort > 0.0) & np.isfinite(effort), effort, np.inf)
 
     def neutral(self) -> Vector:
         """The neutral configuration (zero angles for revolute joints)."""

@@ -61,8 +61,9 @@ class Plant(ABC):
                 "model", model.nv, f"a plant model with {robot.nv} degrees of freedom"
             )
         self.robot = model or (robot if mismatch.is_nominal else robot.perturbed(mismatch))
-        #: Torque bounds applied to every command [N·m], from the URDF's effort limits.
-        self.torque_limit = robot.effort_limit if torque_limits else None
+        #: Torque bounds applied to every command [N·m], from the URDF's effort limits (inf on a
+        #: joint that states none).
+        self.torque_limit = robot.saturation_limit if torque_limits else None
         self.friction = friction
         self.disturbance = disturbance
         self.mismatch = mismatch
