@@ -234,6 +234,22 @@ def test_a_run_prints_the_failed_certificate_and_records_it(
     assert record["failures"] and "settle_time" in record
 
 
+@pytest.mark.parametrize("command", ["run", "compare"])
+def test_a_plant_outside_the_set_is_said_once(
+    command: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A payload beyond the set's 10 % of the arm's mass gets one line naming it and the set, on `run`
+    and on `compare` (which said it once per controller); a payload inside the set gets none."""
+    files = ["--out", str(tmp_path), "--no-plot"] if command == "run" else []  # compare writes none
+    for payload, lines in (("20", 1), ("1", 0)):
+        main([command, "--duration", "0.2", "--payload", payload, "--quiet", *files])
+        err = capsys.readouterr().err
+        said = [line for line in err.splitlines() if "lies outside the certified set" in line]
+        assert len(said) == lines, err
+        if lines:
+            assert said[0].startswith("afsmc: warning: ") and "payload 20 kg (set: 0 to 4.5)" in said[0]
+
+
 @pytest.mark.parametrize("loop", [(), ("--control-dt", "1e-3", "--dt", "1e-3", "--velocity", "observer")])
 def test_a_run_records_the_certificate_of_its_design_computed_beside_it(
     tmp_path: Path, loop: tuple[str, ...]

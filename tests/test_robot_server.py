@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import re
+import socket
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -174,3 +175,24 @@ def test_serve_robot_refuses_bad_options(option: str, value: str, capsys: pytest
     assert main(["serve-robot", option, value]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and option in err and value in err
+
+
+def test_serve_robot_names_the_host_or_the_port_it_cannot_listen_on(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """A host that is no address of this machine, or a port another server holds, is one line naming
+    the option and the value, exit 2 (it was the system's message alone: "Address already in use")."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as taken:
+        taken.bind(("127.0.0.1", 0))
+        port = str(taken.getsockname()[1])
+        for option, value, why in (
+            ("--host", "999.1.1.1", "an IPv4 address"),
+            ("--port", port, "a UDP port free"),
+        ):
+            assert main(["serve-robot", option, value, "--sessions", "1"]) == 2
+            err = capsys.readouterr().err
+            assert (
+                err.count("\n") == 1
+                and err.startswith(f"afsmc: error: {option} must be {why}")
+                and value in err
+            )

@@ -124,7 +124,10 @@ def _cmd_serve_robot(args: argparse.Namespace) -> int:
     robot = SimulatedRobot(
         run.plant, run.q0, request.dt, run.control_dt, run.digital_loop, run.controller.trajectory
     )
-    server = RobotServer(robot, port, args.host)
+    try:
+        server = RobotServer(robot, port, args.host)
+    except InvalidParameterError as error:  # named by the option the user typed
+        raise InvalidParameterError(f"--{error.field}", error.value, error.expected) from None
     scheduler = real_time(priority)
     print(
         f"robot {plan.robot.name} on udp {args.host}:{server.port} ({scheduler}): control period "

@@ -181,7 +181,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     print("ITAE [rad·s²] " + _per_joint(metrics.itae))
     print(_actuator_line(result.info))
     _warn(result.info)
-    _warn_certificate(request, checked)
+    _warn_certificate(request, [checked])
     print(f"wrote {out / stem}." + ", .".join(paths) + f" ({_command_time(args)})")
     if live is not None:
         show_live(live, result, args.speed)
@@ -269,13 +269,13 @@ def _certified(command: str, certifying: Future[Certified], stream: TextIO | Non
         return certifying.result()
 
 
-def _warn_certificate(request: RunRequest, checked: tuple[Certificate, Design] | None) -> None:
-    """One line when the certificate fails, one when the run's plant is outside its set."""
+def _warn_certificate(request: RunRequest, certified: Iterable[tuple[Certificate, Design] | None]) -> None:
+    """For each certificate, one line when it fails, and once one when the run's plant is outside the set."""
     from afsmc.experiments.run_certificate import certificate_warnings
 
-    if checked is not None:
-        for line in certificate_warnings(*checked, request.scenario):
-            print(f"afsmc: warning: {line}", file=sys.stderr)
+    lines = [line for c in certified if c is not None for line in certificate_warnings(*c, request.scenario)]
+    for line in dict.fromkeys(lines):  # the plant's line is every controller's: said once
+        print(f"afsmc: warning: {line}", file=sys.stderr)
 
 
 def _engine_note(results: Iterable[SimulationResult]) -> None:
@@ -328,8 +328,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     print(format_table(comparison))
     print(format_orderings(comparison))
     _warn(next(iter(comparison.results.values())).info)
-    for name in COMPARED:
-        _warn_certificate(request, checked[name])
+    _warn_certificate(request, [checked[name] for name in COMPARED])
     _engine_note(comparison.results.values())
     if json_path is not None:
         print(f"wrote {json_path}")

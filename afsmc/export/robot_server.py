@@ -12,6 +12,7 @@ velocity estimate is left to the controller, as on a robot.
 
 from __future__ import annotations
 
+import errno
 import gc
 import os
 import socket
@@ -22,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.core.validation import steps_per_period
 from afsmc.export.binding import library_loop
@@ -154,6 +156,14 @@ class SimulatedRobot:
         return settle, np.max(np.abs(q_d - q[late]), axis=0)
 
 
+def _bind_error(host: str, port: int, error: OSError) -> InvalidParameterError:
+    """The option a failed bind names: the port when it is taken or reserved, else the host."""
+    why = error.strerror or str(error)
+    if error.errno in (errno.EADDRINUSE, errno.EACCES):
+        return InvalidParameterError("port", port, f"a UDP port free to listen on at {host} ({why})")
+    return InvalidParameterError("host", host, f"an IPv4 address of this machine ({why})")
+
+
 class RobotServer:
     """A :class:`SimulatedRobot` on a UDP port of 127.0.0.1 (or ``host``).
 
@@ -167,7 +177,11 @@ class RobotServer:
         self.robot = robot
         self.n = robot.plant.nv
         self.socket = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.socket.bind((host, port))
+        try:
+            self.socket.bind((host, port))
+        except OSError as error:
+            self.socket.close()
+            raise _bind_error(host, port, error) from None
         #: The port it listens on.
         self.port = int(self.socket.getsockname()[1])
         self._command = struct.Struct(f"=IIQ{self.n}d")
