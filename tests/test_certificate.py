@@ -250,6 +250,21 @@ def test_a_plant_outside_the_set_is_said_once(
             assert said[0].startswith("afsmc: warning: ") and "payload 20 kg (set: 0 to 4.5)" in said[0]
 
 
+def test_a_grasped_payload_beyond_the_set_is_said_when_it_is_picked_in_the_run(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A cube of half the arm's mass (22.5 kg) picked at 3 s is outside the set's 0-4.5 kg in a 4 s run
+    (it went unsaid, where --payload 22.5 was said); in a 2 s run it is never picked: nothing to say."""
+    for duration, lines in (("4", 1), ("2", 0)):
+        main(
+            ["run", "--grasp", "0.5", "--duration", duration, "--out", str(tmp_path), "--quiet", "--no-plot"]
+        )
+        said = [line for line in capsys.readouterr().err.splitlines() if "outside the certified set" in line]
+        assert len(said) == lines
+        if lines:
+            assert "payload 22.5 kg (set: 0 to 4.5)" in said[0]
+
+
 @pytest.mark.parametrize("loop", [(), ("--control-dt", "1e-3", "--dt", "1e-3", "--velocity", "observer")])
 def test_a_run_records_the_certificate_of_its_design_computed_beside_it(
     tmp_path: Path, loop: tuple[str, ...]

@@ -68,6 +68,21 @@ def test_robots_of_one_robot_lists_its_controlled_joints_in_order_with_their_lim
     assert capsys.readouterr().out.strip().splitlines()[-1].split() == ["joint2", "rad", "-", "-", "-", "-"]
 
 
+def test_robots_of_one_robot_loads_it_as_the_other_commands_do(capsys: pytest.CaptureFixture[str]) -> None:
+    """`afsmc robots FILE` refuses an unbalanced inertia and names --balance-inertia, which it takes
+    (it refused the flag it named); --joints gives the subset; the list of every robot takes none."""
+    xarm = str(Path(__file__).parent / "data" / "wild" / "pybullet" / "xarm6_robot.urdf")
+    assert main(["robots", xarm]) == 2
+    assert "pass --balance-inertia" in capsys.readouterr().err
+    assert main(["robots", xarm, "--balance-inertia"]) == 0
+    captured = capsys.readouterr()
+    assert "balanced to" in captured.err and captured.out.startswith("xarm6_robot: 6 controlled joints")
+    assert main(["robots", "ur5", "--joints", "elbow_joint"]) == 0
+    assert [line.split()[0] for line in capsys.readouterr().out.splitlines()[2:]] == ["elbow_joint"]
+    assert main(["robots", "--balance-inertia"]) == 2
+    assert "--balance-inertia must be given with a robot" in capsys.readouterr().err
+
+
 def fixed_urdf(folder: Path) -> Path:
     """A URDF with two links and only a fixed joint."""
     path = folder / "fixed.urdf"

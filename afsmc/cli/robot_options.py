@@ -15,6 +15,11 @@ def add_robot_arguments(p: argparse.ArgumentParser, default: str | None = "plana
     """Add the options; with ``default=None`` the robot is optional (e.g. taken from a result)."""
     where = "default: the one recorded in the result" if default is None else f"default {default}"
     p.add_argument("--robot", default=default, help=f"robot name (see `afsmc robots`) or URDF file ({where})")
+    add_loading_arguments(p)
+
+
+def add_loading_arguments(p: argparse.ArgumentParser) -> None:
+    """Add how the robot is loaded: ``--joints``, ``--package-dir`` and ``--balance-inertia``."""
     p.add_argument(
         "--joints",
         help="comma-separated joints to control; the others are locked at home "

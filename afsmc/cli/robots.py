@@ -8,14 +8,23 @@ from contextlib import contextmanager
 
 import numpy as np
 
-from afsmc.core.exceptions import AfsmcError
+from afsmc.core.exceptions import AfsmcError, InvalidParameterError
 from afsmc.model.registry import describe_robot, robot_names
 from afsmc.model.robot import RobotModel
 
 
 def _cmd_robots(args: argparse.Namespace) -> int:
     if args.robot is not None:
-        return _joints_of(args.robot)
+        return _joints_of(args)
+    for flag, given in (("--joints", args.joints), ("--package-dir", args.package_dirs)):
+        if given:
+            raise InvalidParameterError(
+                flag, given, "given with a robot (the list loads each robot as it is)"
+            )
+    if args.balance_inertia:
+        raise InvalidParameterError(
+            "--balance-inertia", True, "given with a robot (the list loads each as it is)"
+        )
     print(f"{'name':28s} {'DOF':>4s} {'controlled':>10s}  end effector")
     for name in robot_names():
         try:
@@ -29,14 +38,13 @@ def _cmd_robots(args: argparse.Namespace) -> int:
     return 0
 
 
-def _joints_of(spec: str) -> int:
+def _joints_of(args: argparse.Namespace) -> int:
     """One robot's controlled joints in the order of every per-joint array (a run's JSON, the
-    exported C API), with their limits; what loading locked is on the warning lines."""
-    from afsmc.cli.robot_options import print_warnings
-    from afsmc.model.registry import load_robot
+    exported C API), with their limits, loaded as ``--joints``, ``--package-dir`` and
+    ``--balance-inertia`` say; what loading locked is on the warning lines."""
+    from afsmc.cli.robot_options import robot_from_arguments
 
-    robot = load_robot(spec)
-    print_warnings(robot)
+    robot = robot_from_arguments(args)
     low, high = robot.position_limits
     velocity, effort = robot.velocity_limit, robot.effort_limit
     print(f"{robot.name}: {robot.nv} controlled joints, end effector {robot.end_effector or '-'}")
@@ -150,6 +158,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     robots.add_argument(
         "robot", nargs="?", help="a name or URDF file: its controlled joints, in the order of every array"
     )
+    from afsmc.cli.robot_options import add_loading_arguments
+
+    add_loading_arguments(robots)
     robots.set_defaults(handler=_cmd_robots)
     matrix = sub.add_parser(
         "matrix", help="run each controller on every robot with the defaults; exit 1 if AFSMC fails one"

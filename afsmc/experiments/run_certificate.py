@@ -8,6 +8,7 @@ one warning line when it fails or when the run's own plant lies outside the cert
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -73,9 +74,12 @@ def _scale(given: Friction | PaperDisturbance | None, stated: Friction | PaperDi
 
 
 def outside_set(plan: Design, scenario: Scenario) -> list[str]:
-    """The entries of a run's plant (mismatch, friction, disturbance) that lie outside the certified set."""
+    """The entries of a run's plant (mismatch, friction, disturbance) that lie outside the certified set;
+    its payload is the mismatch's and, while carried, a grasp's (picked before the run ends)."""
+    grasp = scenario.grasp
+    held = grasp.payload(plan.robot) if grasp is not None and grasp.pick < scenario.duration else 0.0
     case = plant_case(
-        scenario.mismatch,
+        replace(scenario.mismatch, payload=scenario.mismatch.payload + held),
         _scale(plan.friction, plan.stated_friction),
         _scale(plan.disturbance, plan.stated_disturbance),
     )
