@@ -209,19 +209,13 @@ def test_runs_of_two_robots_keep_both_results_and_a_rerun_says_it_replaces(
 
 
 def test_names_of_choices_are_case_insensitive(tmp_path: Path) -> None:
-    """--controller AFSMC and --scenario TRACKING are accepted, as --robot UR5 is."""
-    argv = [
-        "run",
-        "--controller",
-        "AFSMC",
-        "--scenario",
-        "TRACKING",
-        *SHORT,
-        "--out",
-        str(tmp_path),
-        "--quiet",
-    ]
-    assert main(argv) == 0 and (tmp_path / "planar_3dof_tracking_afsmc.json").is_file()
+    """--controller AFSMC, --scenario TRACKING and the digital loop's --velocity OBSERVER (an option
+    of a group, which was refused) are accepted, as --robot UR5 is."""
+    argv = ["run", "--controller", "AFSMC", "--scenario", "TRACKING", "--velocity", "OBSERVER"]
+    argv += ["--control-dt", "1e-3", *SHORT, "--out", str(tmp_path), "--quiet", "--no-plot"]
+    assert main(argv) == 0
+    record = json.loads((tmp_path / "planar_3dof_tracking_afsmc.json").read_text())
+    assert record["digital_loop"].startswith("q̇ by model observer")
 
 
 def test_run_prints_its_engine_and_the_command_time(

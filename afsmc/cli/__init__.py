@@ -38,6 +38,27 @@ _NUMBER = r"((\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|inf|infinity|nan)"
 NEGATIVE_NUMBER = re.compile(rf"^-{_NUMBER}(\s*,\s*[-+]?{_NUMBER})*$", re.IGNORECASE)
 
 
+def _any_case(kwargs: dict[str, Any]) -> dict[str, Any]:
+    """An option's settings, a choice of lower-case names made case-insensitive (``--controller
+    AFSMC``), as ``--robot UR5`` is."""
+    names = kwargs.get("choices")
+    if (
+        names is not None
+        and "type" not in kwargs
+        and all(isinstance(c, str) and c == c.lower() for c in names)
+    ):
+        return {**kwargs, "type": str.lower}
+    return kwargs
+
+
+class _Group(argparse._ArgumentGroup):
+    """A group of options (the digital loop's) whose choices take any case, as the parser's do."""
+
+    def add_argument(self, *args: Any, **kwargs: Any) -> argparse.Action:
+        """As argparse's, through :func:`_any_case`."""
+        return super().add_argument(*args, **_any_case(kwargs))
+
+
 class _Parser(argparse.ArgumentParser):
     """An argument parser whose errors are one line on stderr and exit code 2."""
 
@@ -46,16 +67,14 @@ class _Parser(argparse.ArgumentParser):
         self._negative_number_matcher = NEGATIVE_NUMBER
 
     def add_argument(self, *args: Any, **kwargs: Any) -> argparse.Action:
-        """As argparse's; a choice of lower-case names is case-insensitive (``--controller AFSMC``), as
-        ``--robot UR5`` is."""
-        names = kwargs.get("choices")
-        if (
-            names is not None
-            and "type" not in kwargs
-            and all(isinstance(c, str) and c == c.lower() for c in names)
-        ):
-            kwargs["type"] = str.lower
-        return super().add_argument(*args, **kwargs)
+        """As argparse's, through :func:`_any_case`."""
+        return super().add_argument(*args, **_any_case(kwargs))
+
+    def add_argument_group(self, *args: Any, **kwargs: Any) -> argparse._ArgumentGroup:
+        """As argparse's, a :class:`_Group`."""
+        group = _Group(self, *args, **kwargs)
+        self._action_groups.append(group)
+        return group
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message}\n")

@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.model.registry import BUNDLED, load_robot
 from afsmc.model.robot import RobotModel
 
@@ -45,13 +46,18 @@ def robot_from_arguments(args: argparse.Namespace, visuals: bool = False) -> Rob
     """The robot the options name (the bundled arm when ``args.robot`` is ``None``), its warnings printed."""
     joints = None if args.joints is None else [j.strip() for j in args.joints.split(",")]
     spec = BUNDLED if args.robot is None else args.robot  # an empty --robot '' is refused, not defaulted
-    robot = load_robot(
-        spec,
-        joints=joints,
-        package_dirs=args.package_dirs,
-        visuals=visuals,
-        balance_inertia=args.balance_inertia,
-    )
+    try:
+        robot = load_robot(
+            spec,
+            joints=joints,
+            package_dirs=args.package_dirs,
+            visuals=visuals,
+            balance_inertia=args.balance_inertia,
+        )
+    except InvalidParameterError as error:
+        if error.field != "package_dirs":
+            raise
+        raise InvalidParameterError("--package-dir", error.value, error.expected) from None
     print_warnings(robot)
     return robot
 

@@ -188,7 +188,7 @@ def request_from_arguments(args: argparse.Namespace) -> RunRequest:
     from_sweep, row, preset = (getattr(args, k, None) for k in ("from_sweep", "row", "preset"))
     if row is not None and from_sweep is None:
         raise InvalidParameterError(
-            "--from-sweep", from_sweep, "given with --row (the campaign's results file)"
+            "--row", row, "given with --from-sweep FILE (the campaign's results file it is a row of)"
         )
     if from_sweep is not None:
         if row is None:

@@ -404,7 +404,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     cmp_.add_argument("--json", help="write the metrics as JSON (and a perturbed plant.urdf) here")
     cmp_.add_argument(
         "--out",
-        help="write the figures here (<robot>_<scenario>_tracking.png, _error.png, ...; default: none)",
+        help="write the figures here (<robot>_<scenario>_tracking.png, _error.png, ...; default: none), "
+        "and a perturbed plant.urdf without --json",
     )
     _quiet_option(cmp_)
     cmp_.set_defaults(handler=_cmd_compare)
