@@ -99,7 +99,10 @@ def test_a_folder_is_never_replaced(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize(
     ("path", "message"),
-    [("", "output must be a file name \\(not empty\\); got ''"), ("afile/x.json", "afile is a file")],
+    [
+        ("", "output must be a file name \\(not empty\\); got ''"),
+        ("afile/x.json", "output must be a path under folders \\(afile is a file\\); got 'afile/x.json'"),
+    ],
 )
 def test_check_output_path_refuses_without_creating(
     path: str, message: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch

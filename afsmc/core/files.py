@@ -66,12 +66,18 @@ def check_folder(folder: str | Path, field: str = "output") -> Path:
 
 
 def _file_path(path: str | Path, field: str) -> Path:
+    """``path`` where a file can be written: not empty, not a folder, under folders only. The message
+    names the path in the way (a folder where a command's file goes, or a file above it)."""
     if str(path).strip() == "":
         raise InvalidParameterError(field, str(path), "a file name (not empty)")
     path = Path(path)
     if path.is_dir():
-        raise InvalidParameterError(field, str(path), "a file name, not an existing folder")
-    _folder_path(path.parent, field)
+        raise InvalidParameterError(
+            field, str(path), "a path a file can be written at, not an existing folder"
+        )
+    blocking = _blocking_file(path.parent)
+    if blocking is not None:
+        raise InvalidParameterError(field, str(path), f"a path under folders ({blocking} is a file)")
     return path
 
 
@@ -79,10 +85,15 @@ def _folder_path(folder: str | Path, field: str) -> Path:
     if str(folder).strip() == "":
         raise InvalidParameterError(field, str(folder), "a folder name (not empty)")
     folder = Path(folder)
-    for p in [folder, *folder.parents]:
-        if p.exists() and not p.is_dir():
-            raise InvalidParameterError(field, str(folder), f"a folder ({p} is a file)")
+    blocking = _blocking_file(folder)
+    if blocking is not None:
+        raise InvalidParameterError(field, str(folder), f"a folder ({blocking} is a file)")
     return folder
+
+
+def _blocking_file(folder: Path) -> Path | None:
+    """The first of ``folder`` and its parents that exists and is not a folder (``None``: none is)."""
+    return next((p for p in [folder, *folder.parents] if p.exists() and not p.is_dir()), None)
 
 
 def _probe(folder: Path, field: str, shown: str) -> None:
