@@ -638,3 +638,9 @@ def test_run_with_controller_library_writes_the_libraries_run(
     capsys.readouterr()
     assert main(["run", "--controller-library", str(tmp_path), "--out", str(runs)]) == 2
     assert f"no {MANIFEST}" in capsys.readouterr().err
+    longer = [*flags[:-1], "0.6"]  # another run length: another design (its supervisor's scales)
+    assert main(["run", *longer, "--controller-library", str(out), "--out", str(runs), "--quiet"]) == 2
+    said = capsys.readouterr().err
+    assert "afsmc_design.h differs first at " in said
+    exported = "--control-dt 0.001 --controller smc-bl --duration 0.5 --robot planar_3dof"
+    assert f"it was exported with {exported}: run with those options" in said

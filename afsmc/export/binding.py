@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import ctypes
 import json
+import re
 from dataclasses import replace
+from itertools import zip_longest
 from pathlib import Path
 from typing import Any
 
@@ -248,9 +250,36 @@ def library_controller(
         what = f"{manifest['controller']} on {manifest['robot']} ({manifest['nv']} joints)"
         raise InvalidParameterError("controller library", str(folder), f"exported for this run, not {what}")
     if found != expected:
+        where, given = _first_difference(found, expected), _exported_with(manifest)
         raise InvalidParameterError(
             "controller library",
             str(folder),
-            "exported for this run's design (afsmc_design.h differs: export again with the run's options)",
+            f"exported for this run's design (afsmc_design.h differs first at {where}; it was exported "
+            f"with {given}: run with those options, or export again with the run's)",
         )
     return LibraryController(library, like, q0, loop), library_loop(loop)
+
+
+#: Options an export's manifest records that are not its design's: where and when it wrote.
+_NOT_DESIGN = ("command", "out", "prefix", "started")
+_ENTRY = re.compile(r"^\s*(?:#define|static const double)\s+(\w+)")
+
+
+def _first_difference(found: str, expected: str) -> str:
+    """The name of the first entry (``#define`` or array) where two design headers differ."""
+    for a, b in zip_longest(found.splitlines(), expected.splitlines(), fillvalue=""):
+        if a != b:
+            named = _ENTRY.match(a) or _ENTRY.match(b)
+            return named.group(1) if named else repr(a or b)
+    return "its end"
+
+
+def _exported_with(manifest: dict[str, Any]) -> str:
+    """The design's options the export was given, as flags (``the defaults`` for none)."""
+    request = manifest.get("request", {})
+    flags = [
+        f"--{name.replace('_', '-')}" + ("" if value is True else f" {value}")
+        for name, value in sorted(request.items() if isinstance(request, dict) else [])
+        if name not in _NOT_DESIGN and value not in (False, None, [], "")
+    ]
+    return " ".join(flags) or "the defaults"
