@@ -151,7 +151,9 @@ def test_missing_compiler_is_reported(monkeypatch: pytest.MonkeyPatch, tmp_path:
     ("name", "cxx"),
     [
         *[("g++", True), ("/usr/bin/clang++", True), ("x86_64-linux-gnu-g++-12", True), ("cxx", True)],
+        *[("g++-mp-13", True), ("x86_64-w64-mingw32-g++-posix", True), ("icpx", True), ("CC", True)],
         *[("gcc", False), ("cc", False), ("clang-17", False), ("/opt/cross/bin/arm-none-eabi-gcc", False)],
+        *[("x86_64-w64-mingw32-gcc-posix", False), ("icx", False), ("tcc", False), ("musl-gcc", False)],
     ],
 )
 def test_a_cxx_compiler_as_cc_is_named(monkeypatch: pytest.MonkeyPatch, name: str, cxx: bool) -> None:

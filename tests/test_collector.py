@@ -60,3 +60,16 @@ def test_a_command_leaves_nothing_frozen(tmp_path: Path) -> None:
     assert gc.get_freeze_count() == 0
     assert main(["run", "--duration", "-1"]) == 2
     assert gc.get_freeze_count() == 0
+
+
+def test_a_process_that_froze_its_objects_keeps_them_frozen() -> None:
+    """A host that froze its heap (before forking workers) finds it frozen after a block: the block
+    does not unfreeze what it did not freeze (it thawed the host's whole heap)."""
+    gc.freeze()
+    try:
+        frozen = gc.get_freeze_count()
+        with collecting_new_only():
+            pass
+        assert gc.get_freeze_count() >= frozen > 0
+    finally:
+        gc.unfreeze()

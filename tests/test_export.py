@@ -604,16 +604,18 @@ def test_export_refuses_plant_options_and_controllers_without_kernel(
     assert not out.exists()
 
 
-def test_a_compiler_that_refuses_leaves_out_as_it_was_and_a_cxx_compiler_is_named(
+def test_a_compiler_that_refuses_says_so_and_where_the_sources_are_and_a_cxx_compiler_is_named(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """A compiler that fails (``false``: no output) is exit 2 saying so, before any file is written;
-    a C++ compiler as CC is named as such: the sources are written, not compiled here."""
+    """A compiler that fails (``false``: no output) is exit 2 saying so and where the sources are
+    written (for the target's own toolchain); a C++ compiler as CC is named as such: the sources
+    are written, not compiled here."""
     out = tmp_path / "export"
     monkeypatch.setenv("CC", "false")
     assert main(["export", "--out", str(out)]) == 2
-    assert "it printed nothing; exit status 1" in capsys.readouterr().err
-    assert not out.exists()
+    said = capsys.readouterr().err
+    assert "it printed nothing; exit status 1" in said and f"the sources are written in {out}" in said
+    assert (out / "afsmc.c").is_file()
     monkeypatch.setenv("CC", "g++")
     assert main(["export", "--out", str(out)]) == 0
     said = capsys.readouterr().out

@@ -3,9 +3,11 @@ shows it as a generated block, tests/test_docs_blocks.py keeps it current)."""
 
 from __future__ import annotations
 
+from functools import partial
 from pathlib import Path
 
 import pytest
+from bounded import returned_within
 
 from afsmc.cli import build_parser, main
 from afsmc.cli.option_table import NEEDS, check_command, check_needs
@@ -69,6 +71,6 @@ def test_the_commands_that_ignored_seed_refuse_it(
     one line naming it, exit 2, nothing written."""
     out = tmp_path / "out"
     argv = [command, "--seed", "4"] + ([] if command == "serve-robot" else ["--out", str(out)])
-    assert main(argv) == 2
+    assert returned_within(60.0, partial(main, argv)) == 2
     assert capsys.readouterr().err.startswith("afsmc: error: --seed must be ")
     assert not out.exists()

@@ -9,10 +9,12 @@ import subprocess
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 import pytest
+from bounded import returned_within
 
 from afsmc import get_scenario, load_robot
 from afsmc.cli import main
@@ -189,7 +191,9 @@ def test_serve_robot_names_the_host_or_the_port_it_cannot_listen_on(
             ("--host", "999.1.1.1", "an IPv4 address"),
             ("--port", port, "a UDP port free"),
         ):
-            assert main(["serve-robot", option, value, "--sessions", "1"]) == 2
+            assert (
+                returned_within(60.0, partial(main, ["serve-robot", option, value, "--sessions", "1"])) == 2
+            )
             err = capsys.readouterr().err
             assert (
                 err.count("\n") == 1

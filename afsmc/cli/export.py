@@ -76,17 +76,18 @@ def _cmd_export(args: argparse.Namespace) -> int:
     )
     paths = {name: check_output_path(out / name, "--out") for name in [*exported.files, MANIFEST]}
     earlier = _earlier_prefix(out / MANIFEST)
-    try:  # before the files are written: code the compiler refuses leaves --out as it was
-        shared_library(args.prefix, exported.library_files())
-        compiled = f"compiles warning-free with cc {' '.join(FLAGS)}"
-    except CompilerError as exc:
-        if exc.command:
-            raise
-        compiled = f"not compiled here ({exc})"
     with output_folder(out, "--out"):
         for name, text in exported.files.items():
             write_text(paths[name], text)
         write_json(paths[MANIFEST], exported.manifest)
+    try:
+        shared_library(args.prefix, exported.library_files())
+        compiled = f"compiles warning-free with cc {' '.join(FLAGS)}"
+    except CompilerError as exc:
+        if exc.command:  # the sources stay: the target's toolchain is not the host's
+            where = f"the sources are written in {out}, where the files it names are"
+            raise CompilerError(list(exc.command), f"{exc.output.strip()}\n{where}") from None
+        compiled = f"not compiled here ({exc})"
     certificate = exported.manifest["certificate"]
     verdict = "ok" if certificate["ok"] else f"{len(certificate['failures'])} condition(s) fail"
     what = f"{run.controller.name} for {plan.robot.name} ({plan.scenario.name}, T = {plan.control_dt:g} s)"

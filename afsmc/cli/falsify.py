@@ -40,7 +40,6 @@ def _setup(args: argparse.Namespace) -> Any:
 
     integer("--runs", args.runs, minimum=1, maximum=MAX_RUNS)  # as a campaign's trials
     integer("--search-seed", args.search_seed, minimum=0)
-    check_command("falsify", given_options(args))
     table = scenario_table(args)
     scenario_from_table(table, "the options")  # a mistake is one line, before anything runs
     dt = positive_float("--dt", 1e-4 if args.dt is None else args.dt)
@@ -113,6 +112,7 @@ def _cmd_falsify(args: argparse.Namespace) -> int:
     from afsmc.verification.report import broken_runs, findings, findings_json, format_findings, statuses
 
     check_cluster_options(args, "--workers", "--batch-size", "--timeout")
+    check_command("falsify", given_options(args))  # a replay too: it runs the search's own seed
     folder = _folder(args)
     if args.replay is not None:
         return _replay(folder, args.replay)

@@ -54,10 +54,11 @@ def robot_from_arguments(args: argparse.Namespace, visuals: bool = False) -> Rob
             visuals=visuals,
             balance_inertia=args.balance_inertia,
         )
-    except InvalidParameterError as error:
-        if error.field != "package_dirs":
+    except InvalidParameterError as error:  # named by the option the user typed
+        flag = {"package_dirs": "--package-dir", "joints": "--joints"}.get(error.field)
+        if flag is None:
             raise
-        raise InvalidParameterError("--package-dir", error.value, error.expected) from None
+        raise InvalidParameterError(flag, error.value, error.expected) from None
     print_warnings(robot)
     return robot
 

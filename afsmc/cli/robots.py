@@ -16,15 +16,10 @@ from afsmc.model.robot import RobotModel
 def _cmd_robots(args: argparse.Namespace) -> int:
     if args.robot is not None:
         return _joints_of(args)
-    for flag, given in (("--joints", args.joints), ("--package-dir", args.package_dirs)):
-        if given:
-            raise InvalidParameterError(
-                flag, given, "given with a robot (the list loads each robot as it is)"
-            )
-    if args.balance_inertia:
-        raise InvalidParameterError(
-            "--balance-inertia", True, "given with a robot (the list loads each as it is)"
-        )
+    loading = (("--joints", args.joints), ("--package-dir", args.package_dirs or None))
+    for flag, given in (*loading, ("--balance-inertia", args.balance_inertia or None)):
+        if given is not None:  # an empty --joints '' too
+            raise InvalidParameterError(flag, given, "given with a robot (the list loads each as it is)")
     print(f"{'name':28s} {'DOF':>4s} {'controlled':>10s}  end effector")
     for name in robot_names():
         try:

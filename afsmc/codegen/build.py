@@ -27,9 +27,10 @@ from afsmc.core.exceptions import CompilerError
 FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-O2")
 _SUFFIX = ".dylib" if sys.platform == "darwin" else ".so"
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.MULTILINE)
-#: The name of a C++ compiler driver (g++, clang++, c++, x86_64-linux-gnu-g++-12, cxx), which refuses
-#: ``-std=c99`` and the C the generator writes.
-_CPP_DRIVER = re.compile(r"(\+\+|^cxx)(-[\d.]+)?$")
+#: The name of a C++ compiler driver (g++, clang++, c++, x86_64-linux-gnu-g++-12, g++-mp-13,
+#: x86_64-w64-mingw32-g++-posix, cxx, Intel's icpx, Cray's and Sun's CC), which refuses ``-std=c99``
+#: and the C the generator writes.
+_CPP_DRIVER = re.compile(r"(\+\+|^cxx|^icpx|^CC)(-[\w.]+)*$")
 
 
 def find_compiler() -> str:

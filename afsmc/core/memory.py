@@ -61,21 +61,28 @@ def small_pages() -> Iterator[None]:
 
 _freezing = threading.Lock()
 _frozen = 0  # blocks of collecting_new_only open, in every thread
+_thaw = True  # whether the last block to close unfreezes (not when the process had frozen objects)
 
 
 @contextmanager
 def collecting_new_only() -> Iterator[None]:
     """Within the block, Python's cycle collector leaves alone every object made before it (and
-    before any block open within it): they are frozen (``gc.freeze``) until the last block closes.
+    before any block open within it): they are frozen (``gc.freeze``) until the last block closes,
+    which unfreezes them, unless the process had frozen objects of its own when the first opened
+    (a host's ``gc.freeze`` before a fork): those, and the block's, then stay frozen.
 
-    The collector scans every tracked object each time the objects made since its last full pass
-    reach a quarter of them: afsmc's imports (Pinocchio, scipy, numba) leave about 230 000, and a
-    figure of 30 axes makes as many again, so that ``afsmc run`` spent 0.34 s of a 3.2 s ur5 command
-    in full collections, and drawing its overview 0.2 s of 0.9 s (docs/performance.md). Objects
-    made inside the block are collected as usual; a cycle of older ones waits for its end.
+    The collector scans every tracked object each time those that reached its oldest generation
+    since its last full pass are a quarter of the ones there. A command starts with about 45 000
+    (afsmc, Pinocchio, numpy); numba's and matplotlib's imports within it and a figure of 30 axes
+    make several times as many, so that a default 12 s ur5 ``afsmc run`` spent 0.32-0.37 s in full
+    passes, and its overview took 0.99 s to draw against 0.65 s with the objects before it frozen
+    (docs/performance.md). Objects made inside the block are collected as usual; a cycle of older
+    ones waits for its end.
     """
-    global _frozen
+    global _frozen, _thaw
     with _freezing:
+        if _frozen == 0:
+            _thaw = gc.get_freeze_count() == 0
         gc.freeze()
         _frozen += 1
     try:
@@ -83,5 +90,5 @@ def collecting_new_only() -> Iterator[None]:
     finally:
         with _freezing:
             _frozen -= 1
-            if _frozen == 0:
+            if _frozen == 0 and _thaw:
                 gc.unfreeze()

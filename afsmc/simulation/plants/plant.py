@@ -154,7 +154,7 @@ class Plant(ABC):
         if self.grasp is not None:
             parts.append(f"grasp of a {self.grasp.describe(self.robot)}")
         parts.append("no friction" if self.friction is None else self.friction.describe())
-        if self.torque_limit is not None:
+        if self.torque_limit is not None and np.any(np.isfinite(self.torque_limit)):
             parts.append("torque saturation at the effort limits")
         if not self.actuators.is_ideal:
             parts.append(self.actuators.describe())
