@@ -165,7 +165,8 @@ def test_missing_folders_are_created_and_a_file_in_the_way_is_refused(tmp_path: 
     target = write_fis(reaching_law().to_sugeno(), tmp_path / "new" / "x.fis")
     assert target.is_file() and (target.stat().st_mode & 0o777) == 0o666 & ~_umask()
     (tmp_path / "blocker").write_text("")
-    with pytest.raises(InvalidParameterError, match=r"^output must be a folder \(.*blocker is a file\)"):
+    under_a_file = r"^output must be a path under folders \(.*blocker is a file\)"
+    with pytest.raises(InvalidParameterError, match=under_a_file):
         write_fis(reaching_law().to_sugeno(), tmp_path / "blocker" / "x.fis")
 
 
