@@ -66,3 +66,14 @@ def test_compare_json_has_the_documented_shape(tmp_path: Path) -> None:
     for entry in data["controllers"].values():
         for key in ("iae", "itae", "iae_paper", "itae_paper", "max_abs_error", "rms_torque", "chattering"):
             assert len(entry[key]) == 3
+        assert entry["engine"] == "fast" and "engine_fallback" not in entry
+
+
+def test_compare_json_says_which_engine_ran_and_why(tmp_path: Path) -> None:
+    """On the MuJoCo plant every controller ran on the reference engine, and its entry says why, as
+    `run`'s JSON does (compare's had neither key)."""
+    out = tmp_path / "cmp.json"
+    argv = ["compare", "--plant", "mujoco", "--duration", "0.1", "--json", str(out)]
+    assert main(argv) == 0
+    for entry in json.loads(out.read_text())["controllers"].values():
+        assert entry["engine"] == "reference" and "mujoco" in entry["engine_fallback"]

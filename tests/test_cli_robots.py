@@ -295,3 +295,13 @@ def test_output_piped_into_a_reader_that_leaves_is_not_an_error() -> None:
         timeout=120,
     )
     assert proc.stdout.startswith("name") and proc.stderr == ""
+
+
+def test_a_matrix_of_one_robot_speaks_of_the_robot(capsys: pytest.CaptureFixture[str]) -> None:
+    """`afsmc matrix --robots ur5` says "on the robot" and gives its one error, where it said "on all
+    1 robots" and "from 0.31 mrad on ur5 to 0.31 mrad on ur5"."""
+    main(["matrix", "--robots", "ur5", "--duration", "0.8"])
+    findings = [line for line in capsys.readouterr().out.splitlines() if line.startswith("- ")]
+    assert findings and findings[0].startswith("- FSMC and AFSMC both track on the robot (largest error")
+    assert " mrad on ur5 to " not in findings[0]
+    assert all(" 1 robots" not in line for line in findings)

@@ -53,8 +53,12 @@ class Comparison:
         controllers = {}
         for name, m in self.metrics.items():
             entry: dict[str, Any] = m.to_dict()  # non-finite values are written as null
+            info = self.results[name].info
             entry["status"] = self.results[name].status
             entry["message"] = self.results[name].message
+            entry["engine"] = info.get("engine")  # and why not the fast one, as run's JSON says
+            if info.get("engine_fallback"):
+                entry["engine_fallback"] = info["engine_fallback"]
             controllers[name] = entry
         return {
             "scenario": self.scenario.name,

@@ -183,7 +183,10 @@ def _cells(r: MatrixRow) -> list[str]:
 
 
 def _count(n: int, of: int, what: str) -> str:
-    """``all 20 robots``, ``none of the 20 robots`` or ``9 of 20 robots``."""
+    """``all 20 robots``, ``none of the 20 robots`` or ``9 of 20 robots`` (``the robot`` or ``no
+    robot`` of one: ``what`` is a plural in s)."""
+    if of == 1:
+        return f"the {what[:-1]}" if n else f"no {what[:-1]}"
     if n == of:
         return f"all {of} {what}"
     return f"none of the {of} {what}" if n == 0 else f"{n} of {of} {what}"
@@ -203,7 +206,10 @@ def findings(rows: Sequence[MatrixRow]) -> list[str]:
         ratios = [r.torque_ratio for r in fuzzy if np.isfinite(r.torque_ratio)]
         named = " and ".join(c.upper() for c in laws) + (" both track" if len(laws) == 2 else " tracks")
         line = f"{named} on {_count(len(both), len(robots), 'robots')}"
-        if errors:
+        if len(errors) == 1:
+            ((name, error),) = errors.items()
+            line += f" (largest error after {SETTLE:g} s {1e3 * error:.2g} mrad on {name})"
+        elif errors:
             best, worst = min(errors, key=errors.__getitem__), max(errors, key=errors.__getitem__)
             line += (
                 f" (largest error after {SETTLE:g} s from {1e3 * errors[best]:.2g} mrad on {best} to "
