@@ -116,6 +116,8 @@ REPLAY = [
     ("run --preset {fx}/preset.toml --kp nan", "kp", "nan"),
     ("run --preset {fx}/campaign.toml", "campaign.toml", "campaign"),
     ("run --row 3", "--row must be given with --from-sweep", "3"),
+    ("design --bandwidth -3", "--bandwidth must be a positive number", "-3"),
+    ("run --bandwidth -3 --duration 0.1", "--bandwidth must be a positive number", "-3"),
     ("falsify --replay 1 --seed 4 --out {fx}/nofalsify", "--seed must be left out with falsify", "4"),
     ("robots --joints ''", "--joints must be given with a robot", "''"),
     ("robots ur5 --joints elbow_joint,elbow_joint", "--joints must be joint names without repeats", "elbow"),

@@ -154,7 +154,12 @@ def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = No
     entries = scenario_entries(args)
     changes = {k: v for k, v in entries.items() if k not in ("targets", "uncertainty")}
     if "targets" in entries:
-        changes["targets"] = replace(scenario.targets, **entries["targets"])
+        try:
+            changes["targets"] = replace(scenario.targets, **entries["targets"])
+        except InvalidParameterError as error:  # named by the flag the user typed (--bandwidth)
+            raise InvalidParameterError(
+                field_namer(args, None)(error.field), error.value, error.expected
+            ) from None
     if "uncertainty" in entries:
         changes["uncertainty"] = scenario.uncertainty.with_changes(**entries["uncertainty"])
     mismatch = scenario.mismatch
