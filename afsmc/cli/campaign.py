@@ -46,13 +46,16 @@ def report_errors(table: ResultTable) -> bool:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from afsmc.core.validation import text
+    from afsmc.core.validation import integer, text
     from afsmc.experiments.campaign import format_summary, load_config, run_campaign, summarize
     from afsmc.experiments.campaign.summary import summary_json, worst_runs
 
     config = load_config(args.config)
     cluster = _cluster(args)
     check_cluster_options(args, "--batch-size")
+    for name, least in (("samples", 1), ("seed", 0)):  # named as typed, not as the file's field
+        if getattr(args, name) is not None:
+            integer(f"--{name}", getattr(args, name), minimum=least)
     changes = {k: getattr(args, k) for k in ("samples", "seed") if getattr(args, k) is not None}
     if changes:
         config = config.with_changes(**changes)
