@@ -117,7 +117,7 @@ def test_sweep_plot_draws_the_figure_the_file_turns_off(
 @pytest.mark.parametrize(
     "extra, words",
     [
-        (["--samples", "0"], "campaign.samples: must be a positive whole number"),
+        (["--samples", "0"], "--samples must be a positive whole number; got 0"),
         (["--scheduler", "tcp://127.0.0.1:9", "--timeout", "1"], "did not answer within 1 s"),
         (["--workers", "0"], "--workers must be a positive whole number"),
         (["--timeout", "0"], "--timeout must be a positive number"),
