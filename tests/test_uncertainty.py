@@ -96,6 +96,7 @@ def test_a_late_disturbance_is_the_same_signal_shifted() -> None:
 )
 def test_bad_parameters_raise(build, field: str) -> None:  # type: ignore[no-untyped-def]
     """A negative or non-finite parameter raises InvalidParameterError naming the field."""
-    with pytest.raises(InvalidParameterError, match=rf"^{field} must be a non-negative number") as info:
+    refused = rf"^{field} must be a (finite )?non-negative number"  # finite: said of nan and inf
+    with pytest.raises(InvalidParameterError, match=refused) as info:
         build()
     assert info.value.field == field

@@ -20,8 +20,8 @@ from afsmc.model.trajectories import CosineTrajectory
         (1.0, 1e-300, "at most 5e\\+07 steps"),
         (1e-9, 1e-4, "at least 10 steps"),
         (4.0, 1e308, "at least 10 steps of dt = 1e\\+308 s"),
-        (math.nan, 1e-4, "duration must be a positive number"),
-        (1.0, math.inf, "dt must be a positive number"),
+        (math.nan, 1e-4, "duration must be a finite positive number"),
+        (1.0, math.inf, "dt must be a finite positive number"),
     ],
 )
 def test_step_count_refuses_degenerate_and_huge_runs(duration: float, dt: float, message: str) -> None:

@@ -68,9 +68,12 @@ def number(
     if isinstance(value, bool | str | bytes) or not isinstance(value, int | float | np.integer | np.floating):
         raise InvalidParameterError(field, value, expected)
     x = float(value)
+    if not math.isfinite(x):  # inf is positive: the message says what it is not
+        raise InvalidParameterError(
+            field, value, expected.replace("a ", "a finite ", 1).replace("finite finite", "finite")
+        )
     if (
-        not math.isfinite(x)
-        or (positive and x <= 0.0)
+        (positive and x <= 0.0)
         or (minimum is not None and x < minimum)
         or (maximum is not None and x > maximum)
     ):

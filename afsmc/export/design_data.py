@@ -100,6 +100,12 @@ def design_header(
         InvalidParameterError: A controller without a kernel (the reason is given), or one
             whose trajectory is not an analytic motion of the kernel (a ``GIVEN`` one).
     """
+    if controller.robot.nq != controller.robot.nv:  # the robot's doing, not the controller's
+        raise InvalidParameterError(
+            "robot",
+            controller.robot.name,
+            "a robot without continuous joints (nq = nv): the kernels' joints are angles",
+        )
     reason = unsupported(controller)
     if reason is not None:
         raise InvalidParameterError("controller", controller.name, f"a controller with a kernel ({reason})")
