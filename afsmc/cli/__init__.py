@@ -22,6 +22,7 @@ from afsmc.cli import (
     validation,
     viewer,
 )
+from afsmc.cli.option_table import check_command, given_options
 from afsmc.cli.progress import process_started
 from afsmc.core.exceptions import AfsmcError
 from afsmc.core.memory import collecting_new_only
@@ -96,6 +97,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     args.started = started
     try:
+        check_command(args.command, given_options(args))  # an option its command takes but does not use
         with collecting_new_only():  # the imports' objects left alone by the collector
             return int(args.handler(args))
     except AfsmcError as exc:

@@ -53,10 +53,11 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     config = load_config(args.config)
     cluster = _cluster(args)
     check_cluster_options(args, "--batch-size")
-    for name, least in (("samples", 1), ("seed", 0)):  # named as typed, not as the file's field
-        if getattr(args, name) is not None:
-            integer(f"--{name}", getattr(args, name), minimum=least)
-    changes = {k: getattr(args, k) for k in ("samples", "seed") if getattr(args, k) is not None}
+    changes = {  # named as typed, not as the file's field
+        name: integer(f"--{name}", value, minimum=least)
+        for name, least in (("samples", 1), ("seed", 0))
+        if (value := getattr(args, name)) is not None
+    }
     if changes:
         config = config.with_changes(**changes)
     path = Path(config.output_path if args.out is None else text("--out", args.out))  # a CSV or a folder

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from afsmc.cli.option_table import check_command, check_scenario, field_namer, given_options
+from afsmc.cli.option_table import check_scenario, field_namer
 from afsmc.cli.plant_options import add_loop_options, digital_loop
 from afsmc.cli.progress import stages
 from afsmc.cli.robot_options import robot_from_arguments
@@ -20,7 +20,6 @@ def _cmd_design(args: argparse.Namespace) -> int:
     from afsmc.design.targets import tolerance as tolerance_within
     from afsmc.experiments.runner import CONTROLLERS
 
-    check_command("design", given_options(args))
     json_path = None if args.json is None else check_output_path(args.json, "--json")
     scenario = scenario_from_arguments(args)
     dt = positive_float("dt", 1e-4 if args.dt is None else args.dt)

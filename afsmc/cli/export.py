@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from afsmc.cli.option_table import check_command, given_options
+from afsmc.cli.option_table import flag, flag_names
 from afsmc.cli.run_options import add_controller_option, add_run_options, request_from_arguments
 from afsmc.core.exceptions import CompilerError, InvalidParameterError
 from afsmc.design.sizing import Design
@@ -67,7 +67,6 @@ def _cmd_export(args: argparse.Namespace) -> int:
             raise InvalidParameterError(
                 flag, getattr(args, name), "left out of export (it changes the plant only)"
             )
-    check_command("export", given_options(args))
     request = request_from_arguments(args)
     out = check_folder(args.out, "--out")
     run, plan = _prepared(request)
@@ -125,10 +124,8 @@ def _cmd_serve_robot(args: argparse.Namespace) -> int:
     robot = SimulatedRobot(
         run.plant, run.q0, request.dt, run.control_dt, run.digital_loop, run.controller.trajectory
     )
-    try:
+    with flag_names(flag):  # --host, --port
         server = RobotServer(robot, port, args.host)
-    except InvalidParameterError as error:  # named by the option the user typed
-        raise InvalidParameterError(f"--{error.field}", error.value, error.expected) from None
     scheduler = real_time(priority)
     print(
         f"robot {plan.robot.name} on udp {args.host}:{server.port} ({scheduler}): control period "

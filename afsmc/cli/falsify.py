@@ -10,7 +10,6 @@ from typing import Any
 
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
 from afsmc.cli.design import add_certificate_options
-from afsmc.cli.option_table import check_command, given_options
 from afsmc.cli.plant_options import add_loop_options, digital_loop
 from afsmc.cli.run_options import add_scenario_options, add_timing_options, scenario_entries
 
@@ -112,7 +111,6 @@ def _cmd_falsify(args: argparse.Namespace) -> int:
     from afsmc.verification.report import broken_runs, findings, findings_json, format_findings, statuses
 
     check_cluster_options(args, "--workers", "--batch-size", "--timeout")
-    check_command("falsify", given_options(args))  # a replay too: it runs the search's own seed
     folder = _folder(args)
     if args.replay is not None:
         return _replay(folder, args.replay)

@@ -17,7 +17,8 @@ the tables as :func:`markdown` writes them (a generated block of ``docs_blocks.p
 from __future__ import annotations
 
 import argparse
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 from afsmc.core.exceptions import InvalidParameterError
@@ -78,6 +79,19 @@ NOT_ON: dict[tuple[str, str], str] = {
 def flag(dest: str) -> str:
     """The option of an argparse destination (``package_dirs`` is ``--package-dir``)."""
     return {"package_dirs": "--package-dir"}.get(dest, "--" + dest.replace("_", "-"))
+
+
+@contextmanager
+def flag_names(name: Callable[[str], str | None]) -> Iterator[None]:
+    """A refusal raised within the block names the flag the user typed: ``name(field)``, where it
+    gives one (the library names its own fields: ``package_dirs``, ``targets.bandwidth``, ``port``)."""
+    try:
+        yield
+    except InvalidParameterError as error:
+        typed = name(error.field)
+        if typed is None:
+            raise
+        raise InvalidParameterError(typed, error.value, error.expected) from None
 
 
 def given_options(args: argparse.Namespace) -> dict[str, object]:

@@ -7,7 +7,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from afsmc.core.exceptions import InvalidParameterError
+from afsmc.cli.option_table import flag, flag_names
 from afsmc.model.registry import BUNDLED, load_robot
 from afsmc.model.robot import RobotModel
 
@@ -46,7 +46,7 @@ def robot_from_arguments(args: argparse.Namespace, visuals: bool = False) -> Rob
     """The robot the options name (the bundled arm when ``args.robot`` is ``None``), its warnings printed."""
     joints = None if args.joints is None else [j.strip() for j in args.joints.split(",")]
     spec = BUNDLED if args.robot is None else args.robot  # an empty --robot '' is refused, not defaulted
-    try:
+    with flag_names(lambda field: flag(field) if field in ("joints", "package_dirs") else None):
         robot = load_robot(
             spec,
             joints=joints,
@@ -54,11 +54,6 @@ def robot_from_arguments(args: argparse.Namespace, visuals: bool = False) -> Rob
             visuals=visuals,
             balance_inertia=args.balance_inertia,
         )
-    except InvalidParameterError as error:  # named by the option the user typed
-        flag = {"package_dirs": "--package-dir", "joints": "--joints"}.get(error.field)
-        if flag is None:
-            raise
-        raise InvalidParameterError(flag, error.value, error.expected) from None
     print_warnings(robot)
     return robot
 

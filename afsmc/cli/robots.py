@@ -8,6 +8,7 @@ from contextlib import contextmanager
 
 import numpy as np
 
+from afsmc.cli.option_table import flag, given_options
 from afsmc.core.exceptions import AfsmcError, InvalidParameterError
 from afsmc.model.registry import describe_robot, robot_names
 from afsmc.model.robot import RobotModel
@@ -16,10 +17,12 @@ from afsmc.model.robot import RobotModel
 def _cmd_robots(args: argparse.Namespace) -> int:
     if args.robot is not None:
         return _joints_of(args)
-    loading = (("--joints", args.joints), ("--package-dir", args.package_dirs or None))
-    for flag, given in (*loading, ("--balance-inertia", args.balance_inertia or None)):
-        if given is not None:  # an empty --joints '' too
-            raise InvalidParameterError(flag, given, "given with a robot (the list loads each as it is)")
+    given = given_options(args)  # an empty --joints '' too
+    for dest in ("joints", "package_dirs", "balance_inertia"):
+        if dest in given:
+            raise InvalidParameterError(
+                flag(dest), given[dest], "given with a robot (the list loads each as it is)"
+            )
     print(f"{'name':28s} {'DOF':>4s} {'controlled':>10s}  end effector")
     for name in robot_names():
         try:

@@ -17,7 +17,7 @@ import argparse
 from dataclasses import replace
 from typing import Any
 
-from afsmc.cli.option_table import check_needs, check_scenario, field_namer, flag
+from afsmc.cli.option_table import check_needs, check_scenario, field_namer, flag, flag_names
 from afsmc.cli.plant_options import LOOP_OPTIONS, add_plant_options, digital_loop
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.cli.uncertainty_options import add_uncertainty_option, uncertainty_entries
@@ -154,12 +154,8 @@ def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = No
     entries = scenario_entries(args)
     changes = {k: v for k, v in entries.items() if k not in ("targets", "uncertainty")}
     if "targets" in entries:
-        try:
+        with flag_names(field_namer(args, None)):  # --bandwidth, not targets.bandwidth
             changes["targets"] = replace(scenario.targets, **entries["targets"])
-        except InvalidParameterError as error:  # named by the flag the user typed (--bandwidth)
-            raise InvalidParameterError(
-                field_namer(args, None)(error.field), error.value, error.expected
-            ) from None
     if "uncertainty" in entries:
         changes["uncertainty"] = scenario.uncertainty.with_changes(**entries["uncertainty"])
     mismatch = scenario.mismatch

@@ -69,9 +69,8 @@ def number(
         raise InvalidParameterError(field, value, expected)
     x = float(value)
     if not math.isfinite(x):  # inf is positive: the message says what it is not
-        raise InvalidParameterError(
-            field, value, expected.replace("a ", "a finite ", 1).replace("finite finite", "finite")
-        )
+        finite = expected if "finite" in expected else expected.replace("a ", "a finite ", 1)
+        raise InvalidParameterError(field, value, finite)
     if (
         (positive and x <= 0.0)
         or (minimum is not None and x < minimum)
