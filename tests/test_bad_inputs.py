@@ -106,7 +106,7 @@ ROBOTS = [
     ("validate-plant --robot {fx}/lastzero.urdf", "joint3", "moves no mass"),
 ]
 REPLAY = [
-    ("run --preset missing.toml", "missing.toml", "no such file"),
+    ("run --preset missing.toml", "--preset", "an existing preset file"),
     ("run --preset {fx}/preset_latin1.toml", "preset_latin1.toml", "not UTF-8"),
     ("run --preset {fx}/preset_key.toml", "preset_key.toml", "speed"),
     ("run --preset {fx}/preset_pid.toml", "preset.controller", "pid"),
@@ -119,13 +119,17 @@ REPLAY = [
     ("design --bandwidth -3", "--bandwidth must be a positive number", "-3"),
     ("run --bandwidth -3 --duration 0.1", "--bandwidth must be a positive number", "-3"),
     ("falsify --replay 1 --seed 4 --out {fx}/nofalsify", "--seed must be left out with falsify", "4"),
+    ("falsify --replay 1 --out {fx}/nofalsify", "--out must be the folder of an earlier search", "nofalsify"),
+    ("falsify --replay 1 --out {fx}/old", "old/results.parquet", "no such file"),
+    ("sweep {fx}/old", "old: a folder", "not a TOML file"),
+    ("run --preset {fx}/old", "--preset must be an existing preset file", "old'"),
     ("robots --joints ''", "--joints must be given with a robot", "''"),
     ("robots ur5 --joints elbow_joint,elbow_joint", "--joints must be joint names without repeats", "elbow"),
     ("run --from-sweep {fx}/sweep.csv", "--row", "None"),
     ("run --from-sweep {fx}/sweep.csv --row 99", "--row", "99"),
     ("run --from-sweep {fx}/sweep.csv --row 0 --payload 1", "--payload", "1.0"),
     ("run --from-sweep {fx}/sweep.csv --row 0 --kp 500", "--kp", "500"),
-    ("run --from-sweep {fx}/missing.csv --row 0", "missing.csv", "campaign"),
+    ("run --from-sweep {fx}/missing.csv --row 0", "missing.csv", "no such file"),
     ("run --from-sweep {fx}/junk.csv --row 0", "junk.csv", "line 2"),
 ]
 COMPARE = [

@@ -145,8 +145,8 @@ def test_unknown_config_key_is_one_line(tmp_path: Path, capsys: pytest.CaptureFi
     [
         (["run", "--row", "3"], "--from-sweep"),
         (["run", "--from-sweep", "nowhere.parquet"], "--row"),
-        (["run", "--from-sweep", "nowhere.parquet", "--row", "1"], "not an afsmc campaign"),
-        (["run", "--preset", "missing.toml"], "missing.toml: no such file"),
+        (["run", "--from-sweep", "nowhere.parquet", "--row", "1"], "nowhere.parquet: no such file"),
+        (["run", "--preset", "missing.toml"], "--preset must be an existing preset file"),
     ],
 )
 def test_run_replay_options_fail_in_one_line(

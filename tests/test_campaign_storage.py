@@ -111,6 +111,12 @@ def test_reading_a_non_campaign_path_is_a_clear_error(tmp_path: Path) -> None:
         open_store(tmp_path / "x.parquet").read()
 
 
+def test_reading_a_missing_path_says_so(tmp_path: Path) -> None:
+    """A path with nothing there is not called a non-campaign: it says there is no such file."""
+    with pytest.raises(ResultStoreError, match=r"gone\.parquet: no such file"):
+        open_store(tmp_path / "gone.parquet").read_meta()
+
+
 @pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
 def test_non_finite_metrics_are_stored_as_missing(value: float, store_path: Path) -> None:
     """A diverged run's NaN or infinite metric is stored as a missing value (Parquet null, empty CSV cell)."""

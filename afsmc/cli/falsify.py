@@ -12,6 +12,7 @@ from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
 from afsmc.cli.design import add_certificate_options
 from afsmc.cli.plant_options import add_loop_options, digital_loop
 from afsmc.cli.run_options import add_scenario_options, add_timing_options, scenario_entries
+from afsmc.core.exceptions import InvalidParameterError
 
 
 def scenario_table(args: argparse.Namespace) -> dict[str, Any]:
@@ -89,6 +90,8 @@ def _replay(folder: Path, run: int) -> int:
     from afsmc.verification.runs import late_error
 
     run = integer("--replay", run, minimum=0)
+    if not folder.is_dir():
+        raise InvalidParameterError("--out", str(folder), "the folder of an earlier search")
     result, trial, setup = replay(folder, run)
     out = folder / "replay"
     stem = f"run{run}_{setup.controller}"

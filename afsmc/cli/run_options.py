@@ -217,6 +217,10 @@ def request_from_arguments(args: argparse.Namespace) -> RunRequest:
 
         from afsmc.experiments.campaign.preset_files import read_preset
 
+        if not Path(preset).is_file():
+            raise InvalidParameterError(
+                "--preset", preset, "an existing preset file (`afsmc tune` writes them)"
+            )
         loaded = read_preset(preset)
         base, label, controller, loop = loaded.scenario, Path(preset).stem, loaded.controller, loaded.loop
     scenario = scenario_from_arguments(args, base)

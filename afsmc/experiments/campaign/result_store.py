@@ -88,7 +88,8 @@ class ResultStore(ABC):
         if self._meta is not None:
             return self._meta
         if not self.meta_path.is_file():
-            raise ResultStoreError(str(self.path), "is not an afsmc campaign (no metadata file)")
+            reason = "is not an afsmc campaign (no metadata file)" if self.path.exists() else "no such file"
+            raise ResultStoreError(str(self.path), reason)
         try:
             meta = json.loads(self.meta_path.read_text())
         except (OSError, json.JSONDecodeError) as exc:

@@ -36,7 +36,7 @@ def read_toml(path: str | Path) -> dict[str, Any]:
     """
     path = Path(path)
     if not path.is_file():
-        raise ConfigError(str(path), "", "no such file")
+        raise ConfigError(str(path), "", "a folder, not a TOML file" if path.is_dir() else "no such file")
     try:
         with path.open("rb") as f:
             return tomllib.load(f)
