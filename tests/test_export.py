@@ -483,6 +483,31 @@ def test_make_and_cmake_build_static_and_shared_libraries_and_the_loop(
         assert {p.name for p in build.iterdir()} >= {"libafsmc.a", "libafsmc.so", "afsmc_loop"}
 
 
+#: Bad options of the loop and the words of its one line about each.
+LOOP_REFUSALS = [
+    (["--bogus", "3"], "unknown option --bogus"),
+    (["--port"], "--port needs a value"),
+    (["--port", "5oo5"], "--port must be a port in 1-65535; got 5oo5"),
+    (["--port", "70000"], "--port must be a port in 1-65535; got 70000"),
+    (["--duration", "-1"], "--duration must be a positive number of seconds; got -1"),
+    (["--wait", "1"], "--wait must be a share of the period in [0, 1); got 1"),
+    (["--priority", "0.5"], "--priority must be a whole number in 0-99"),
+    (["--host", "localhost"], "--host must be an IPv4 address"),
+]
+
+
+def test_the_loop_refuses_a_bad_option_naming_it(exported: Exporter, tmp_path: Path) -> None:
+    """afsmc_loop exits 2 with one line naming the flag and the value (``--port 5oo5`` was port 5)."""
+    case = exported("planar_3dof", "afsmc")
+    folder = tmp_path / "lib"
+    subprocess.run(["cp", "-r", str(case.folder), str(folder)], check=True)
+    subprocess.run(["make", "-s", "-C", str(folder), "afsmc_loop"], check=True, capture_output=True)
+    for argv, words in LOOP_REFUSALS:
+        done = subprocess.run([str(folder / "afsmc_loop"), *argv], capture_output=True, text=True, timeout=10)
+        assert done.returncode == 2 and done.stdout == "", (argv, done)
+        assert done.stderr.splitlines() == [done.stderr.strip()] and words in done.stderr, done.stderr
+
+
 #: A program of the header's users, valid C99 and C++: a NaN position, a NULL velocity that the
 #: design reads and another library's state are refused, and leave the state and output as they
 #: were; the law's NULL reference is refused, a step's NULL q_d takes the scenario's.

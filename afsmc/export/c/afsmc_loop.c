@@ -29,6 +29,7 @@
  */
 #include <arpa/inet.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <netinet/in.h>
 #include <sched.h>
@@ -106,11 +107,28 @@ static int64_t percentile(const int64_t *sorted, long n, double p)
     "usage: afsmc_loop [--host 127.0.0.1] [--port 5005] [--duration 10] [--priority 80] [--wait 0.9]\n"   \
     "                  [--settle DURATION/2] [--bench N]\n"
 
-/* 0 to run, 1 after --help, -1 on a bad option (its message printed). */
+/* The number a flag's value spells, if it is ``what`` (low <= x < high, whole if asked); 0 with a
+   message naming the flag, what it must be and the value if it is not. */
+static int number(const char *flag, const char *value, double low, double high, int whole, const char *what,
+                  double *out)
+{
+    char *end;
+    errno = 0;
+    *out = strtod(value, &end);
+    if (end == value || *end != '\0' || errno != 0 || !(*out >= low && *out < high) ||
+        (whole && *out != floor(*out))) {
+        fprintf(stderr, "afsmc_loop: %s must be %s; got %s\n", flag, what, value);
+        return 0;
+    }
+    return 1;
+}
+
+/* 0 to run, 1 after --help, -1 on a bad option (its message printed, naming the flag). */
 static int parse(int argc, char **argv, options *o)
 {
     struct in_addr host;
-    int i;
+    double x;
+    int i, ok;
     o->host = "127.0.0.1";
     o->port = 5005;
     o->duration = 10.0;
@@ -125,38 +143,44 @@ static int parse(int argc, char **argv, options *o)
             fputs(USAGE, stdout);
             return 1;
         }
+        if (strcmp(flag, "--host") != 0 && strcmp(flag, "--port") != 0 && strcmp(flag, "--duration") != 0 &&
+            strcmp(flag, "--settle") != 0 && strcmp(flag, "--wait") != 0 && strcmp(flag, "--priority") != 0 &&
+            strcmp(flag, "--bench") != 0) {
+            fprintf(stderr, "afsmc_loop: unknown option %s (--help lists them)\n", flag);
+            return -1;
+        }
         if (value == NULL) {
             fprintf(stderr, "afsmc_loop: %s needs a value\n", flag);
             return -1;
         }
+        ok = 1;
         if (strcmp(flag, "--host") == 0) {
             o->host = value;
+            if (inet_pton(AF_INET, value, &host) != 1) {
+                fprintf(stderr, "afsmc_loop: --host must be an IPv4 address such as 127.0.0.1; got %s\n",
+                        value);
+                ok = 0;
+            }
         } else if (strcmp(flag, "--port") == 0) {
-            o->port = atoi(value);
+            ok = number(flag, value, 1, 65536, 1, "a port in 1-65535", &x);
+            o->port = (int)x;
         } else if (strcmp(flag, "--duration") == 0) {
-            o->duration = atof(value);
+            ok = number(flag, value, DBL_MIN, HUGE_VAL, 0, "a positive number of seconds", &o->duration);
         } else if (strcmp(flag, "--settle") == 0) {
-            o->settle = atof(value);
+            ok = number(flag, value, 0, HUGE_VAL, 0, "a number of seconds >= 0", &o->settle);
         } else if (strcmp(flag, "--wait") == 0) {
-            o->wait = atof(value);
+            ok = number(flag, value, 0, 1, 0, "a share of the period in [0, 1)", &o->wait);
         } else if (strcmp(flag, "--priority") == 0) {
-            o->priority = atoi(value);
-        } else if (strcmp(flag, "--bench") == 0) {
-            o->bench = atol(value);
+            ok = number(flag, value, 0, 100, 1, "a whole number in 0-99 (0: the normal scheduler)", &x);
+            o->priority = (int)x;
         } else {
-            fprintf(stderr, "afsmc_loop: unknown option %s\n", flag);
+            ok = number(flag, value, 0, 1e15, 1, "a whole number of steps >= 0", &x);
+            o->bench = (long)x;
+        }
+        if (!ok) {
             return -1;
         }
         ++i;
-    }
-    if (o->port <= 0 || o->port > 65535 || !(o->duration > 0.0) || o->bench < 0 || !(o->wait >= 0.0) ||
-        o->wait >= 1.0) {
-        fprintf(stderr, "afsmc_loop: --port must be 1-65535, --duration > 0, --wait in [0, 1), --bench >= 0\n");
-        return -1;
-    }
-    if (inet_pton(AF_INET, o->host, &host) != 1) {
-        fprintf(stderr, "afsmc_loop: --host must be an IPv4 address such as 127.0.0.1; got %s\n", o->host);
-        return -1;
     }
     if (o->settle < 0.0) {
         o->settle = 0.5 * o->duration;
