@@ -243,3 +243,12 @@ def test_every_name_loads_a_urdf_that_bears_its_name() -> None:
     assert describe_robot("ur3").urdf.name == "ur3_robot.urdf"
     ur3, ur5 = load_robot("ur3"), load_robot("ur5")
     assert sum(i.mass for i in ur3.model.inertias) < 0.6 * sum(i.mass for i in ur5.model.inertias)
+
+
+def test_a_named_robots_paths_are_plain() -> None:
+    """A named robot's URDF and package folders have no '..' (example-robot-data's path had
+    '../../..', printed as it was by validate-plant and animate) and exist."""
+    for name in ("ur5", "panda"):
+        desc = describe_robot(name)
+        for path in (desc.urdf, *desc.package_dirs):
+            assert ".." not in path.parts and path.exists(), path

@@ -270,12 +270,12 @@ def _erd_description(name: str, extra: tuple[Path, ...]) -> RobotDescription:
     loader = _erd_loaders()[name]
     filename = ROBOT_DEFAULTS[name].urdf or loader.urdf_filename
     relative = Path(loader.path) / loader.urdf_subpath / filename
-    root = Path(robots_loader.getModelPath(str(relative)))
+    root = Path(robots_loader.getModelPath(str(relative))).resolve()  # its path holds "../../.."
     srdf = root / loader.path / loader.srdf_subpath / loader.srdf_filename if loader.srdf_filename else None
     return RobotDescription(
         name=name,
         urdf=root / relative,
-        package_dirs=(*extra, root.resolve().parent.parent),
+        package_dirs=(*extra, root.parent.parent),
         srdf=srdf,
         posture=loader.ref_posture,
     )
