@@ -279,6 +279,21 @@ def test_matrix_writes_a_row_per_robot_and_controller(
     assert "\n- AFSMC tracks on all 2 robots (" in printed  # FSMC, not run, is not named
 
 
+def test_matrix_takes_every_controller_and_says_which_get_no_bound(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Any controller of afsmc has a row (smc-sta and smc-dob were 'unknown'); one without a
+    certificate (smc-dob) has no bound, said as such, not a number."""
+    out = tmp_path / "matrix.md"
+    argv = ["matrix", "--robots", "ur5", "--controllers", "smc-sta,smc-dob", "--duration", "0.6"]
+    main([*argv, "--markdown", str(out), "--quiet"])
+    rows = {r.split(" | ")[1]: r for r in out.read_text().splitlines() if r.startswith("| ur5")}
+    assert set(rows) == {"smc-sta", "smc-dob"}
+    bound = {name: row.split(" | ")[7] for name, row in rows.items()}
+    assert bound["smc-dob"] == "none" and float(bound["smc-sta"]) > 0
+    assert "certificate of smc-dob fails: no certificate for this controller" in capsys.readouterr().err
+
+
 def test_output_piped_into_a_reader_that_leaves_is_not_an_error() -> None:
     """`afsmc robots | head -1`: the closed pipe ends afsmc quietly, exit 0 and nothing on stderr."""
     import subprocess

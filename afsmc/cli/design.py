@@ -51,7 +51,8 @@ def add_certificate_options(p: argparse.ArgumentParser) -> None:
         "--controller",
         choices=list(BOUNDED),
         default=CERTIFIED,
-        help=f"the controller the verdict is for (default {CERTIFIED}; every bounded one gets its bound)",
+        help=f"the controller the verdict is for (default {CERTIFIED}; every bounded one gets its bound; "
+        "smc-dob gets none)",
     )
     p.add_argument(
         "--tolerance",

@@ -104,11 +104,10 @@ def _cmd_matrix(args: argparse.Namespace) -> int:
     from afsmc.core.files import check_output_path, write_text
     from afsmc.core.validation import step_count
     from afsmc.experiments import robot_matrix
+    from afsmc.experiments.runner import CONTROLLERS
     from afsmc.model.registry import load_robot
 
-    controllers = (
-        _names("--controllers", args.controllers, robot_matrix.CONTROLLERS) or robot_matrix.CONTROLLERS
-    )
+    controllers = _names("--controllers", args.controllers, CONTROLLERS) or robot_matrix.CONTROLLERS
     with _option("--duration"):
         step_count(args.duration, robot_matrix.DT)  # as run: at least 10 steps, at most MAX_STEPS
     if not args.duration > robot_matrix.SETTLE:
@@ -166,7 +165,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     matrix.add_argument(
         "--robots", help="comma-separated robot names or URDF files (default: all of `afsmc robots`)"
     )
-    matrix.add_argument("--controllers", help="comma-separated controllers (default ctc,smc,fsmc,afsmc)")
+    matrix.add_argument(
+        "--controllers",
+        help="comma-separated controllers, any of afsmc's (default ctc,smc,fsmc,afsmc; one without a "
+        "certificate, smc-dob, gets no bound)",
+    )
     matrix.add_argument(
         "--duration", type=float, default=1.5, help="simulated time of each run [s] (default 1.5)"
     )
