@@ -113,7 +113,19 @@ def test_an_envelope_keeps_each_columns_extremes() -> None:
     assert te.size == ye.size == 200
     assert ye.max() == y.max() and ye.min() == y.min()
     starts = np.searchsorted(t, te[::2])
-    np.testing.assert_array_equal(ye[1::2], np.maximum.reduceat(y, starts))
+    pairs = ye.reshape(-1, 2)
+    np.testing.assert_array_equal(pairs.max(axis=1), np.maximum.reduceat(y, starts))
+    np.testing.assert_array_equal(pairs.min(axis=1), np.minimum.reduceat(y, starts))
+    assert np.all(pairs[::2, 0] <= pairs[::2, 1]) and np.all(pairs[1::2, 0] >= pairs[1::2, 1])
+
+
+def test_an_envelope_joins_columns_at_their_near_ends() -> None:
+    """The line through a chattering band goes down one column and up the next: its strokes are
+    about the band once (the zigzag of min then max in every column drew it twice)."""
+    t = np.linspace(0.0, 1.0, 100_001)
+    y = np.where(np.arange(t.size) % 2, 1.0, -1.0)  # a ±1 relay: every column spans [-1, 1]
+    _, ye = envelope(t, y, 100)
+    assert np.abs(np.diff(ye)).sum() == pytest.approx(2.0 * 100, abs=2.0)
     short = np.arange(150.0)
     assert envelope(short, short, 100)[1] is short
 
@@ -123,7 +135,7 @@ def test_an_envelope_leaves_a_gap_where_a_column_is_all_nan() -> None:
     y = np.arange(1000.0)
     y[100:300] = np.nan
     _, ye = envelope(np.arange(1000.0), y, 10)
-    assert np.isnan(ye[2:6]).all() and np.isfinite(ye[:2]).all() and ye[-1] == 999.0
+    assert np.isnan(ye[2:6]).all() and np.isfinite(ye[:2]).all() and np.nanmax(ye[-2:]) == 999.0
 
 
 def test_the_command_line_logs_at_1_khz_and_writes_the_full_rate_metrics(tmp_path: Path) -> None:

@@ -48,16 +48,21 @@ COLUMNS_PER_PIXEL = 2
 def envelope(t: np.ndarray, values: np.ndarray, columns: int) -> tuple[np.ndarray, np.ndarray]:
     """(t, values) reduced to the minimum and maximum of each of ``columns`` runs of samples.
 
-    Each run gives two points at its first time, its minimum then its maximum (NaN are
-    ignored; a run of NaN only gives NaN, a gap). A curve of at most ``2 * columns``
-    samples is returned as it is.
+    Each run gives two points at its first time, its minimum and its maximum, the minimum
+    first in every other run: the line goes down one column and up the next, joining them at
+    their near ends, where min then max everywhere drew each column's band twice (down again
+    to the next minimum), twice the strokes to render on a chattering or long run (NaN are
+    ignored; a run of NaN only gives NaN, a gap). A curve of at most ``2 * columns`` samples
+    is returned as it is.
     """
     if values.size <= 2 * columns:
         return t, values
     starts = np.unique(np.linspace(0, values.size, columns, endpoint=False).astype(int))
     with np.errstate(invalid="ignore"):
         low, high = np.fmin.reduceat(values, starts), np.fmax.reduceat(values, starts)
-    return np.repeat(t[starts], 2), np.column_stack([low, high]).ravel()
+    extremes = np.column_stack([low, high])
+    extremes[1::2] = extremes[1::2, ::-1]
+    return np.repeat(t[starts], 2), extremes.ravel()
 
 
 def _curve(ax: Any, t: np.ndarray, values: np.ndarray, *style: str, **options: Any) -> None:
