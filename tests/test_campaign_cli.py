@@ -177,6 +177,20 @@ def test_tune_writes_a_preset_that_run_accepts(
     assert (out / "planar_3dof_best_afsmc.json").is_file()
 
 
+def test_tune_says_when_the_configs_own_fields_are_not_tried(
+    scheduler: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A search space that leaves out the config's own K_p: the line says they were not tried
+    (it printed 'the config's own fields: nan')."""
+    config = tmp_path / "c.toml"
+    config.write_text(CONFIG.replace("low = 150.0\nhigh = 600.0", "low = 500.0\nhigh = 900.0"))
+    argv = ["tune", str(config), "--scheduler", scheduler, "--trials", "1", "--out", str(tmp_path / "p.toml")]
+    assert main([*argv, "--quiet"]) == 0
+    line = capsys.readouterr().out.splitlines()[0]
+    assert line.endswith("(the config's own fields lie outside the search space: not tried)"), line
+    assert "nan" not in line
+
+
 def test_tuning_with_one_trial_at_a_time_is_reproducible(
     scheduler: str, config: Path, tmp_path: Path
 ) -> None:
@@ -192,3 +206,38 @@ def test_tuning_with_one_trial_at_a_time_is_reproducible(
     b = tune(serial, preset=tmp_path / "b.toml", scheduler=scheduler, progress=None)
     assert a.best_params == b.best_params and a.best_objective == b.best_objective
     assert [t["objective"] for t in a.trials] == [t["objective"] for t in b.trials]
+
+
+def test_ctrl_c_stops_a_sweep_in_one_line_with_its_workers(tmp_path: Path) -> None:
+    """A Ctrl-C (SIGINT to the terminal's process group) mid-sweep: exit 130, the resume hint and
+    no worker's traceback (each worker printed one), and no worker process left behind."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    config = tmp_path / "c.toml"
+    config.write_text(CONFIG.replace("samples = 4", "samples = 2000"))
+    command = [str(Path(sys.executable).parent / "afsmc"), "sweep", str(config), "--out", "r.parquet"]
+    proc = subprocess.Popen(  # SIGINT at its default: an xdist worker ignores it, which a child inherits
+        [*command, "--workers", "1"],
+        cwd=tmp_path,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    assert proc.stderr is not None
+    started = time.monotonic()
+    for line in proc.stderr:  # the progress bar's first rows: the workers run
+        if ("/4000 runs" in line and not line.startswith("sweep [-")) or time.monotonic() - started > 60:
+            break
+    os.killpg(proc.pid, signal.SIGINT)
+    err = proc.stderr.read()
+    assert proc.wait(timeout=60) == 130, err
+    assert "Traceback" not in err and "continue with --resume" in err, err
+    time.sleep(1.0)
+    group = subprocess.run(["pgrep", "-a", "-g", str(proc.pid)], capture_output=True, text=True).stdout
+    left = [line for line in group.splitlines() if "<defunct>" not in line]  # ended, not yet reaped
+    assert left == [], left

@@ -111,11 +111,14 @@ def test_resume_runs_only_what_is_missing(scheduler: str, tmp_path: Path, name: 
 
 
 def test_resume_refuses_a_changed_config(scheduler: str, tmp_path: Path) -> None:
-    """Resuming with another config (here another seed) is refused instead of mixing campaigns."""
+    """Resuming with another config (here another seed) is refused instead of mixing campaigns, and
+    the refusal says which input changed and how."""
     path = tmp_path / "r.parquet"
     run_campaign(_config(samples=1), output=path, scheduler=scheduler, progress=None)
-    with pytest.raises(Exception, match="holds another campaign"):
+    seed = _config(samples=1).seed
+    with pytest.raises(Exception, match="holds another campaign") as info:
         run_campaign(_config(samples=1).with_changes(seed=12), output=path, resume=True, scheduler=scheduler)
+    assert f"inputs.seed was {seed} when it was started, now 12" in str(info.value)
     with pytest.raises(Exception, match="already exists; pass --resume"):
         run_campaign(_config(samples=1), output=path, scheduler=scheduler)
 

@@ -17,7 +17,7 @@ from afsmc.cli import main
         (["run", "--scenario", "bogus"], "bogus"),
         (["run", "--controller", "pid"], "pid"),
         (["run", "--dt", "-1"], "dt"),
-        (["run", "--dt", "1e-4", "--control-dt", "1.5e-4"], "control_dt"),
+        (["run", "--dt", "1e-4", "--control-dt", "1.5e-4"], "--control-dt"),
         (["run", "--duration", "0"], "duration"),
         (["compare", "--scenario", "nope"], "nope"),
     ],

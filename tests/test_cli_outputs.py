@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import json
 import os
+import re
 import stat
 import threading
 import time
@@ -168,10 +169,13 @@ def test_reproduce_names_the_section_of_each_run_and_writes_no_nan(tmp_path: Pat
     ones on disk and in the report."""
     names: list[str] = []
     works: list[float] = []
+    failed: list[str] = []
 
     def progress(name: str, result: SimulationResult) -> None:
         names.append(name)
         works.append(result_work(result))
+        if not result.success and not result.info.get("expected_loss"):
+            failed.append(name)
 
     with replaced_together():  # as the CLI runs it: the files land when the command succeeds
         report = write_report(tmp_path, duration_scale=0.01, progress=progress, realistic_loops=False)
@@ -183,6 +187,14 @@ def test_reproduce_names_the_section_of_each_run_and_writes_no_nan(tmp_path: Pat
     text = report.path.read_text().lower()
     assert len(report.summary) == 2 and "afsmc < fsmc < smc holds for" in report.summary[0].lower()
     assert text.index("## summary") < text.index("## tracking")
+    # the summary counts the runs as the command's last line does, and names any that failed
+    counts = re.search(
+        r"- (\d+) runs: (\d+) ok, (\d+) lost tracking as expected \(comparison runs\), (\d+) failed", text
+    )
+    assert counts is not None, text[:800]
+    runs, ok, expected, lost = map(int, counts.groups())
+    assert (runs, lost) == (len(names), len(failed)) and ok + expected + lost == runs
+    assert all(name.lower() in text.split("## tracking")[0] for name in failed)
     assert " nan" not in text and " inf" not in text and "nan %" not in text
 
 

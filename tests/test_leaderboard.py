@@ -69,6 +69,10 @@ def test_example_file_spells_out_the_defaults() -> None:
         ({"ranges": {"payload": {"low": 0.3, "high": 0.2}}}, "ranges.payload.high: must be greater than low"),
         ({"ranges": {"payload": {"low": "none"}}}, "ranges.payload.low: must be a number; got 'none'"),
         ({"ranges": {"lag": {}}}, "unknown key 'lag' in [ranges]"),
+        (
+            {"leaderboard": {"perturbations": ["payload"]}, "ranges": {"delay": {"high": 2}}},
+            "ranges.delay: is the range of a perturbation the board does not apply",
+        ),
         ({"simulation": {"control_dt": 1.5e-4}}, "simulation.control_dt"),
         ({"scenario": {"duration": -1.0}}, "scenario.duration: must be"),
         ({"leaderboard": {"robots": ["arms/none.urdf"]}}, "leaderboard.robots: no such URDF file"),

@@ -58,7 +58,8 @@ def test_leaderboard_end_to_end(
     args = ["leaderboard", str(config), "--out", str(out), "--scheduler", scheduler, "--quiet"]
     assert main(args) == 0
     printed = capsys.readouterr().out
-    assert "tiny: 16 runs" in printed and "--replay" in printed
+    assert "tiny: 16 runs in " in printed and "--replay" in printed
+    assert " and 4 tuning trials (20 of them now, 0 already there, " in printed  # not "20 run now"
     page = (out / "leaderboard.md").read_text()
     assert "| SMC-STA |" in page and "planar_3dof_scores.png" in page
     for section in (
@@ -79,7 +80,7 @@ def test_leaderboard_end_to_end(
     assert main(args) == 2
     assert "already exists; pass --resume" in capsys.readouterr().err
     assert main([*args, "--resume", "--no-plot"]) == 0
-    assert "(0 run now, 20 already there" in capsys.readouterr().out
+    assert "and 4 tuning trials (0 of them now, 20 already there" in capsys.readouterr().out
 
     for run in (5, 13):  # one of each track
         code = main(["leaderboard", "--out", str(out), "--replay", str(run)])

@@ -10,7 +10,7 @@ import pytest
 from bounded import returned_within
 
 from afsmc.cli import build_parser, main
-from afsmc.cli.option_table import NEEDS, check_command, check_needs
+from afsmc.cli.option_table import NEEDS, check_command, check_needs, flag
 from afsmc.core.exceptions import InvalidParameterError
 
 
@@ -74,3 +74,16 @@ def test_the_commands_that_ignored_seed_refuse_it(
     assert returned_within(60.0, partial(main, argv)) == 2
     assert capsys.readouterr().err.startswith("afsmc: error: --seed must be ")
     assert not out.exists()
+
+
+def test_an_option_a_command_refuses_is_not_in_its_help(capsys: pytest.CaptureFixture[str]) -> None:
+    """Each option NOT_ON refuses on a command is out of that command's --help (falsify showed
+    --seed, 'seed of the measurement noise (default 0)', then refused it), and still in the others'."""
+    from afsmc.cli.option_table import NOT_ON
+
+    for command in {on for on, _ in NOT_ON} | {"run"}:
+        with pytest.raises(SystemExit):
+            main([command, "--help"])
+        shown = capsys.readouterr().out.split()
+        for dest in {dest for _, dest in NOT_ON}:
+            assert (flag(dest) in shown) == ((command, dest) not in NOT_ON), (command, dest)

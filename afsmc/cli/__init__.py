@@ -22,7 +22,7 @@ from afsmc.cli import (
     validation,
     viewer,
 )
-from afsmc.cli.option_table import check_command, given_options
+from afsmc.cli.option_table import check_command, given_options, hide_unused
 from afsmc.cli.progress import process_started
 from afsmc.core.exceptions import AfsmcError
 from afsmc.core.memory import collecting_new_only
@@ -87,6 +87,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for group in COMMAND_GROUPS:
         group.register(sub)
+    hide_unused(parser)
     return parser
 
 

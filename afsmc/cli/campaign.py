@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
+from afsmc.cli.option_table import flag_names
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.files import check_folder, check_output_path, write_json
+from afsmc.core.files import check_folder, check_not_input, check_output_path, write_json
 
 if TYPE_CHECKING:
     from afsmc.experiments.campaign.storage import ResultTable
@@ -70,8 +72,13 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         raise InvalidParameterError("--plot", args.plot, "left out with --no-plot")
     plot_path = None
     if args.plot is not None or (config.plot and not args.no_plot):  # --plot draws it whatever the file says
-        plot_path = check_output_path(args.plot or path.with_name(path.stem + "_summary.png"), "--plot")
+        from afsmc.experiments.campaign.plots import check_figure_path
+
+        plot_path = check_figure_path(args.plot or path.with_name(path.stem + "_summary.png"), "--plot")
     json_path = None if args.json is None else check_output_path(args.json, "--json")
+    for given, field in ((path, where), (plot_path, "--plot"), (json_path, "--json")):
+        if given is not None:
+            check_not_input(given, field, (args.config,))
     try:
         outcome = run_campaign(
             config,
@@ -108,12 +115,19 @@ def _cmd_tune(args: argparse.Namespace) -> int:
     cluster = _cluster(args)
     if args.trials is not None:
         integer("--trials", args.trials, minimum=1, maximum=MAX_RUNS)
-    preset = None if args.out is None else check_output_path(args.out, "--out")
-    outcome = tune(config, trials=args.trials, preset=preset, **cluster)
-    print(
-        f"best objective {outcome.best_objective:.6g} "
-        f"(the config's own fields: {outcome.baseline_objective:.6g})"
+    preset = (
+        None
+        if args.out is None
+        else check_not_input(check_output_path(args.out, "--out"), "--out", (args.config,))
     )
+    with flag_names(lambda field: "--out" if field == "preset" else None):
+        outcome = tune(config, trials=args.trials, preset=preset, **cluster)
+    own = (
+        f"the config's own fields: {outcome.baseline_objective:.6g}"
+        if math.isfinite(outcome.baseline_objective)
+        else "the config's own fields lie outside the search space: not tried"
+    )
+    print(f"best objective {outcome.best_objective:.6g} ({own})")
     for name, value in outcome.best_params.items():
         print(f"  {name} = {value:.6g}")
     print(f"wrote {outcome.preset} and {outcome.trials_file}")

@@ -33,6 +33,7 @@ def check_cluster_options(args: argparse.Namespace, *flags: str) -> None:
     Raises:
         InvalidParameterError: The first bad value, named by its flag.
     """
+    from afsmc.core.exceptions import InvalidParameterError
     from afsmc.core.validation import MAX_RUNS, integer
     from afsmc.experiments.campaign.settings import MAX_WORKERS, timeout
 
@@ -45,3 +46,7 @@ def check_cluster_options(args: argparse.Namespace, *flags: str) -> None:
         value = getattr(args, flag[2:].replace("-", "_"))
         if value is not None:
             checks[flag](flag, value)
+    if "--workers" in flags and args.workers is not None and getattr(args, "scheduler", None) is not None:
+        raise InvalidParameterError(
+            "--workers", args.workers, "left out with --scheduler (the scheduler's workers run the tasks)"
+        )

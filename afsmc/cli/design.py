@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from afsmc.cli.option_table import check_scenario, field_namer
+from afsmc.cli.option_table import check_scenario, field_namer, flag_names, typed_flag
 from afsmc.cli.plant_options import add_loop_options, digital_loop
 from afsmc.cli.progress import stages
 from afsmc.cli.robot_options import robot_from_arguments
@@ -22,10 +22,11 @@ def _cmd_design(args: argparse.Namespace) -> int:
 
     json_path = None if args.json is None else check_output_path(args.json, "--json")
     scenario = scenario_from_arguments(args)
-    dt = positive_float("dt", 1e-4 if args.dt is None else args.dt)
-    control_dt = dt if args.control_dt is None else positive_float("control_dt", args.control_dt)
+    dt = positive_float("--dt", 1e-4 if args.dt is None else args.dt)
+    control_dt = dt if args.control_dt is None else positive_float("--control-dt", args.control_dt)
     tolerance = None if args.tolerance is None else tolerance_within("--tolerance", args.tolerance)
-    step_count(scenario.duration, steps_per_period(control_dt, dt) * dt, name="control_dt")  # its runs
+    with flag_names(typed_flag(args)):  # its runs: --duration, not duration
+        step_count(scenario.duration, steps_per_period(control_dt, dt) * dt, name="control_dt")
     loop = digital_loop(args)
     with stages("design", None if args.quiet else sys.stderr) as stage:  # many joints take a while
         stage("loading the robot")

@@ -10,8 +10,14 @@ from typing import Any
 
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
 from afsmc.cli.design import add_certificate_options
+from afsmc.cli.option_table import check_alone
 from afsmc.cli.plant_options import add_loop_options, digital_loop
-from afsmc.cli.run_options import add_scenario_options, add_timing_options, scenario_entries
+from afsmc.cli.run_options import (
+    add_scenario_options,
+    add_timing_options,
+    scenario_entries,
+    scenario_from_arguments,
+)
 from afsmc.core.exceptions import InvalidParameterError
 
 
@@ -40,8 +46,9 @@ def _setup(args: argparse.Namespace) -> Any:
 
     integer("--runs", args.runs, minimum=1, maximum=MAX_RUNS)  # as a campaign's trials
     integer("--search-seed", args.search_seed, minimum=0)
+    scenario_from_arguments(args)  # a mistake is one line naming its flag, before anything runs
     table = scenario_table(args)
-    scenario_from_table(table, "the options")  # a mistake is one line, before anything runs
+    scenario_from_table(table, "the options")  # and the workers' reading of it
     dt = positive_float("--dt", 1e-4 if args.dt is None else args.dt)
     control_dt = dt if args.control_dt is None else positive_float("--control-dt", args.control_dt)
     steps_per_period(control_dt, dt)
@@ -116,6 +123,7 @@ def _cmd_falsify(args: argparse.Namespace) -> int:
     check_cluster_options(args, "--workers", "--batch-size", "--timeout")
     folder = _folder(args)
     if args.replay is not None:
+        check_alone(args, "replay", ("out", "quiet"))
         return _replay(folder, args.replay)
     setup, certificate = _setup(args)
     if setup is None:
@@ -125,9 +133,17 @@ def _cmd_falsify(args: argparse.Namespace) -> int:
     plan = plan_search(setup, args.runs, certificate.bounds[args.controller])
     execution = ExecutionSettings(args.scheduler, args.workers, args.batch_size, args.timeout or 10.0)
     with output_folder(folder, "--out"):
-        outcome = falsify(
-            plan, folder, resume=args.resume, execution=execution, progress=None if args.quiet else sys.stderr
-        )
+        try:
+            outcome = falsify(
+                plan,
+                folder,
+                resume=args.resume,
+                execution=execution,
+                progress=None if args.quiet else sys.stderr,
+            )
+        except KeyboardInterrupt:
+            print(f"afsmc: runs so far are in {folder}; continue with --resume", file=sys.stderr)
+            raise
         rows = findings(outcome.table, plan.joints, setup.bound)
         broken = broken_runs(outcome.table)
         write_json(

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 
 from afsmc.cli.campaign import report_errors
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
+from afsmc.cli.option_table import check_alone
 
 if TYPE_CHECKING:
     from afsmc.experiments.leaderboard import LeaderboardConfig
@@ -82,6 +83,7 @@ def _cmd_leaderboard(args: argparse.Namespace) -> int:
     config = _config(args)
     shown = _shown(config.folder)
     if args.replay is not None:
+        check_alone(args, "replay", ("config", "out", "quick", "quiet"))  # these find the folder
         return _replay(args, config.folder)
     try:
         with output_folder(config.folder, "--out"):  # a folder it made is removed if left empty
@@ -90,8 +92,9 @@ def _cmd_leaderboard(args: argparse.Namespace) -> int:
         print(f"afsmc: rows so far are in {Path(shown) / RESULTS}; continue with --resume", file=sys.stderr)
         raise
     table = outcome.table
+    trials = f" and {len(outcome.trials)} tuning trials" if len(outcome.trials) else ""
     print(
-        f"{config.name}: {len(table)} runs in {outcome.path} ({outcome.ran} run now, "
+        f"{config.name}: {len(table)} runs in {outcome.path}{trials} ({outcome.ran} of them now, "
         f"{outcome.skipped} already there, {outcome.elapsed:.0f} s)"
     )
     summary = summarize(outcome, config)
@@ -124,7 +127,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument(
         "--quick",
         action="store_true",
-        help="2 points per range, 2 seeds, 6 trials, 0.6 s runs (into <folder>-quick, or --out DIR itself)",
+        help="at most 2 points per range, 2 seeds and 6 trials, 0.6 s runs (into <folder>-quick, or "
+        "--out DIR itself)",
     )
     p.add_argument("--resume", action="store_true", help="continue an interrupted leaderboard")
     p.add_argument("--replay", type=int, metavar="RUN", help="simulate run RUN of the folder's results again")

@@ -94,6 +94,25 @@ def flag_names(name: Callable[[str], str | None]) -> Iterator[None]:
         raise InvalidParameterError(typed, error.value, error.expected) from None
 
 
+def check_alone(args: argparse.Namespace, option: str, kept: Sequence[str]) -> None:
+    """Refuse every option typed beside ``option`` (``replay``) but those of ``kept``: ``option``
+    reads the rest from what it replays, so any other would be ignored. An option is typed where
+    its value differs from the one the command line ``COMMAND --OPTION VALUE`` gives it.
+
+    Raises:
+        InvalidParameterError: Naming the first such option and its value.
+    """
+    from afsmc.cli import build_parser
+
+    value = getattr(args, option)
+    alone = vars(build_parser().parse_args([args.command, flag(option), str(value)]))
+    for dest, given in vars(args).items():
+        if dest in alone and dest not in (option, *kept) and given != alone[dest]:
+            raise InvalidParameterError(
+                flag(dest), given, f"left out with {flag(option)} (the run is replayed as it ran)"
+            )
+
+
 def given_options(args: argparse.Namespace) -> dict[str, object]:
     """The options the user typed: every destination whose value is not ``None`` or empty."""
     return {k: v for k, v in vars(args).items() if v is not None and v != [] and v is not False}
@@ -134,6 +153,17 @@ def check_command(command: str, given: Mapping[str, object]) -> None:
     for (on, dest), why in NOT_ON.items():
         if on == command and dest in given:
             raise InvalidParameterError(flag(dest), given[dest], f"left out with {command} ({why})")
+
+
+def typed_flag(args: argparse.Namespace) -> Callable[[str], str | None]:
+    """A field's flag where the user typed its option (``kf_range`` is ``--kf-range``), else
+    ``None``: for :func:`flag_names`, so that the library's refusal of a value names what was typed."""
+
+    def name(field: str) -> str | None:
+        dest = field.removeprefix("targets.")
+        return flag(dest) if getattr(args, dest, None) is not None else None
+
+    return name
 
 
 def field_namer(args: argparse.Namespace, preset: str | None) -> Callable[[str], str]:
@@ -214,13 +244,27 @@ def _shown(field: str, commands: dict[str, list[str]]) -> str:
     return f"`{field}` (`{flag(dest)}`)" if dest in commands else f"`{field}`"
 
 
+def _subcommands(parser: argparse.ArgumentParser) -> Iterator[tuple[str, argparse.ArgumentParser]]:
+    """Each subcommand's name and parser, in the order of ``afsmc --help``."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            yield from action.choices.items()
+
+
 def _commands(parser: argparse.ArgumentParser) -> dict[str, list[str]]:
     """Destination → the subcommands that take that option, in the order of ``afsmc --help``."""
     found: dict[str, list[str]] = {}
-    for action in parser._actions:
-        if isinstance(action, argparse._SubParsersAction):
-            for command, sub in action.choices.items():
-                for option in sub._actions:
-                    if option.option_strings:
-                        found.setdefault(option.dest, []).append(command)
+    for command, sub in _subcommands(parser):
+        for option in sub._actions:
+            if option.option_strings:
+                found.setdefault(option.dest, []).append(command)
     return found
+
+
+def hide_unused(parser: argparse.ArgumentParser) -> None:
+    """Leave out of a command's help each option :data:`NOT_ON` says it does not use (``falsify
+    --help`` showed ``--seed``); it still parses, to be refused by name (:func:`check_command`)."""
+    for command, sub in _subcommands(parser):
+        for option in sub._actions:
+            if (command, option.dest) in NOT_ON:
+                option.help = argparse.SUPPRESS

@@ -17,7 +17,7 @@ import argparse
 from dataclasses import replace
 from typing import Any
 
-from afsmc.cli.option_table import check_needs, check_scenario, field_namer, flag, flag_names
+from afsmc.cli.option_table import check_needs, check_scenario, field_namer, flag, flag_names, typed_flag
 from afsmc.cli.plant_options import LOOP_OPTIONS, add_plant_options, digital_loop
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.cli.uncertainty_options import add_uncertainty_option, uncertainty_entries
@@ -149,7 +149,13 @@ def scenario_entries(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def scenario_from_arguments(args: argparse.Namespace, base: Scenario | None = None) -> Scenario:
-    """``base`` (or the ``--scenario`` paper scenario) with the scenario flags that were given."""
+    """``base`` (or the ``--scenario`` paper scenario) with the scenario flags that were given; a
+    refused value names its flag (``--kf-range``, not ``kf_range``)."""
+    with flag_names(typed_flag(args)):
+        return _scenario(args, base)
+
+
+def _scenario(args: argparse.Namespace, base: Scenario | None) -> Scenario:
     scenario = base or get_scenario(args.scenario or "tracking")
     entries = scenario_entries(args)
     changes = {k: v for k, v in entries.items() if k not in ("targets", "uncertainty")}
@@ -223,21 +229,22 @@ def request_from_arguments(args: argparse.Namespace) -> RunRequest:
             )
         loaded = read_preset(preset)
         base, label, controller, loop = loaded.scenario, Path(preset).stem, loaded.controller, loaded.loop
-    scenario = scenario_from_arguments(args, base)
-    controller = args.controller or controller
-    controllers = COMPARED if args.command == "compare" else (controller,)
-    check_scenario(scenario, controllers, robot, field_namer(args, preset))
-    return RunRequest(
-        scenario,
-        controller,
-        robot,
-        dt=1e-4 if args.dt is None else args.dt,
-        control_dt=args.control_dt,
-        integrator=args.integrator or "euler",
-        plant_backend=args.plant or "pinocchio",
-        digital_loop=digital_loop(args, loop),
-        label=label or "",
-    )
+    with flag_names(typed_flag(args)):  # --kf-range, not kf_range
+        scenario = scenario_from_arguments(args, base)
+        controller = args.controller or controller
+        controllers = COMPARED if args.command == "compare" else (controller,)
+        check_scenario(scenario, controllers, robot, field_namer(args, preset))
+        return RunRequest(
+            scenario,
+            controller,
+            robot,
+            dt=1e-4 if args.dt is None else args.dt,
+            control_dt=args.control_dt,
+            integrator=args.integrator or "euler",
+            plant_backend=args.plant or "pinocchio",
+            digital_loop=digital_loop(args, loop),
+            label=label or "",
+        )
 
 
 def add_controller_option(p: argparse.ArgumentParser) -> None:

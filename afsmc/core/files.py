@@ -19,7 +19,7 @@ import math
 import os
 import secrets
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from contextvars import ContextVar
 from pathlib import Path
@@ -49,6 +49,18 @@ def check_output_path(path: str | Path, field: str = "output") -> Path:
     """
     path = _file_path(path, field)
     _probe(path.parent, field, str(path))
+    return path
+
+
+def check_not_input(path: Path, field: str, inputs: Iterable[str | Path]) -> Path:
+    """``path``, refused when it is one of the command's input files: writing it would lose the input.
+
+    Raises:
+        InvalidParameterError: ``path`` is the same file as one of ``inputs``.
+    """
+    for given in inputs:
+        if path.exists() and Path(given).exists() and path.samefile(given):
+            raise InvalidParameterError(field, str(path), f"another file than the command's input {given}")
     return path
 
 

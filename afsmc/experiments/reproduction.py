@@ -14,7 +14,7 @@ Sections of ``report.md``:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from afsmc.core.exceptions import InvalidParameterError
@@ -161,6 +161,36 @@ def check_report_inputs(
             )
 
 
+@dataclass
+class _Tally:
+    """The report's runs by how they ended, counted as they finish and passed on to ``progress``:
+    a run whose ``info["expected_loss"]`` says why it may lose tracking is lost as expected."""
+
+    progress: Progress | None
+    ok: int = 0
+    expected: int = 0
+    failed: list[str] = field(default_factory=list)
+
+    def __call__(self, label: str, result: SimulationResult) -> None:
+        if result.success:
+            self.ok += 1
+        elif result.info.get("expected_loss"):
+            self.expected += 1
+        else:
+            self.failed.append(f"{label} ({result.status})")
+        if self.progress is not None:
+            self.progress(label, result)
+
+    def line(self) -> str:
+        """``N runs: K ok, E lost tracking as expected (comparison runs), F failed: which``."""
+        runs = self.ok + self.expected + len(self.failed)
+        failed = f": {', '.join(self.failed)}" if self.failed else ""
+        return (
+            f"{runs} runs: {self.ok} ok, {self.expected} lost tracking as expected (comparison runs), "
+            f"{len(self.failed)} failed{failed}."
+        )
+
+
 def _write_report(
     out: Path,
     dt: float,
@@ -171,6 +201,7 @@ def _write_report(
     loop: DigitalLoop | None,
 ) -> ReportOutcome:
     robot = RobotModel.planar_arm()
+    progress = tally = _Tally(progress)
     sections = [
         "# afsmc: reproduction of the paper's Tables 3 and 4",
         "",
@@ -216,7 +247,7 @@ def _write_report(
         ]
         sections += realistic.section(comparisons, dt, loops)
     summary = summary_lines(paper, comparisons)
-    head = [*sections[:1], "", "## Summary", "", *(f"- {line}" for line in summary)]
+    head = [*sections[:1], "", "## Summary", "", f"- {tally.line()}", *(f"- {line}" for line in summary)]
     path = write_text(out / REPORT, "\n".join([*head, *sections[1:]]))
     figures = sum(line.startswith("![") for line in sections)  # written now or, under
     # replaced_together (the CLI), when the command succeeds: counted from the report

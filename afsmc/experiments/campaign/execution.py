@@ -12,6 +12,8 @@ from __future__ import annotations
 import asyncio
 import logging
 import os
+import signal
+import threading
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any
@@ -67,19 +69,41 @@ def check_scheduler(address: str, timeout: float) -> dict[str, Any]:
     return info
 
 
+@contextmanager
+def _interrupts_ignored() -> Iterator[None]:
+    """SIGINT ignored while worker processes start (in the main thread; elsewhere nothing changes).
+
+    A Ctrl-C goes to the terminal's whole process group: each worker printed a traceback of its
+    KeyboardInterrupt beside the command's one line. A process started while SIGINT is ignored
+    keeps it ignored (Python installs its handler only where the parent left the default), so
+    a Ctrl-C stops the command alone, which closes the cluster. One pressed while the workers
+    start (about a second) is lost.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def local_cluster(workers: int | None = None) -> Any:
-    """A LocalCluster of single-threaded worker processes (runs are pure Python and hold the GIL).
+    """A LocalCluster of single-threaded worker processes (runs are pure Python and hold the GIL),
+    which leave a Ctrl-C to this process (:func:`_interrupts_ignored`).
 
     Args:
         workers: Worker processes; ``None`` means one per core.
     """
-    return distributed_module().LocalCluster(
-        n_workers=workers or os.cpu_count() or 1,
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=":0",
-        silence_logs=logging.ERROR,
-    )
+    with _interrupts_ignored():
+        return distributed_module().LocalCluster(
+            n_workers=workers or os.cpu_count() or 1,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=":0",
+            silence_logs=logging.ERROR,
+        )
 
 
 @contextmanager

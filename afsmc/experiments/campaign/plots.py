@@ -1,6 +1,6 @@
 """Figures of a campaign: the distribution of each index per controller, as box or violin plots.
 
-Functions return figures and never show them; ``save_summary_plot`` writes a PNG.
+Functions return figures and never show them; ``save_summary_plot`` writes one (PNG by default).
 """
 
 from __future__ import annotations
@@ -11,8 +11,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from afsmc.analysis.plotting import pyplot
+from afsmc.core.dependencies import optional_import
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.files import write_figure
+from afsmc.core.files import check_output_path, write_figure
 from afsmc.experiments.campaign.storage import ResultTable
 from afsmc.experiments.campaign.summary import SUMMARY_METRICS
 
@@ -69,7 +70,25 @@ def plot_summary(
     return fig
 
 
+def check_figure_path(path: str | Path, field: str = "path") -> Path:
+    """``path`` as a figure file matplotlib can write: its suffix one of matplotlib's formats (none:
+    PNG), checked before a campaign runs rather than after it.
+
+    Raises:
+        InvalidParameterError: Another suffix (the formats are listed), or a path that cannot be
+            written (:func:`~afsmc.core.files.check_output_path`).
+    """
+    path = check_output_path(path, field)
+    formats = optional_import("matplotlib.backend_bases", "figures", "'afsmc[plot]'").FigureCanvasBase
+    kinds = sorted(formats.get_supported_filetypes())
+    if path.suffix and path.suffix[1:].lower() not in kinds:
+        raise InvalidParameterError(field, str(path), "a figure file: " + ", ".join(f".{k}" for k in kinds))
+    return path
+
+
 def save_summary_plot(table: ResultTable, path: str | Path, kind: str = "box", title: str = "") -> Path:
-    """Write :func:`plot_summary` as a PNG and return its path."""
+    """Write :func:`plot_summary` in the format of the path's suffix (PNG without one) and return
+    its path."""
+    path = check_figure_path(path)
     fig = plot_summary(table, kind=kind, title=title)
     return write_figure(path, fig, close=True)

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.files import write_text
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.campaign.errors import ConfigError
@@ -103,6 +104,25 @@ def format_preset(
     if loop:
         lines += ["", "[loop]", *(f"{k} = {toml_literal(v)}" for k, v in loop.items())]
     return "\n".join(lines) + "\n"
+
+
+def check_replaceable(path: Path, field: str) -> Path:
+    """``path``, refused when a file other than a preset is there: an earlier preset is replaced,
+    any other file (a campaign's config, notes) is kept.
+
+    Raises:
+        InvalidParameterError: The file there is not TOML with a ``[preset]`` table.
+    """
+    if path.is_file():
+        try:
+            earlier = read_toml(path)
+        except ConfigError:
+            earlier = {}
+        if "preset" not in earlier:
+            raise InvalidParameterError(
+                field, str(path), "a new file or an earlier preset (the file there has no [preset] table)"
+            )
+    return path
 
 
 def write_preset(

@@ -7,6 +7,7 @@ it arrives.
 
 from __future__ import annotations
 
+import json
 import sys
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -134,15 +135,41 @@ def open_results(path: str | Path, meta: dict[str, Any], resume: bool) -> Result
         raise ResultStoreError(
             str(path), "already exists; pass --resume to continue it or choose another output"
         )
-    recorded = store.read_meta().get("fingerprint")
-    expected = meta["fingerprint"]
+    earlier = store.read_meta()
+    recorded, expected = earlier.get("fingerprint"), meta["fingerprint"]
     if recorded != expected:
         raise ResultStoreError(
             str(path),
             f"holds another campaign (fingerprint {recorded}, this config gives {expected}): "
-            "the config changed since it was started; choose another output",
+            f"{_changed(earlier, meta)}; choose another output or start it as before",
         )
     return store
+
+
+#: The metadata entries that say what the runs are (a campaign's and a leaderboard's ``inputs``,
+#: a search's ``setup`` and ``runs``).
+_RUN_INPUTS = ("inputs", "setup", "runs")
+
+
+def _changed(earlier: dict[str, Any], now: dict[str, Any]) -> str:
+    """What differs first between the runs' inputs of two metadata, as ``x.y was A, now B``."""
+    as_stored = json.loads(json.dumps({k: now[k] for k in _RUN_INPUTS if k in now}, default=str))
+    found = _difference({k: earlier.get(k) for k in as_stored}, as_stored, "")
+    if found is None:
+        return "the config changed since it was started"
+    where, before, after = found
+    return f"{where} was {before!r} when it was started, now {after!r}"
+
+
+def _difference(before: Any, after: Any, where: str) -> tuple[str, Any, Any] | None:
+    """The first path (``a.b``) at which two JSON values differ, with the values there."""
+    if isinstance(before, dict) and isinstance(after, dict):
+        for key in sorted(set(before) | set(after)):
+            found = _difference(before.get(key), after.get(key), f"{where}.{key}" if where else key)
+            if found is not None:
+                return found
+        return None
+    return None if before == after else (where, before, after)
 
 
 @contextmanager

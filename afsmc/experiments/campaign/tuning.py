@@ -28,7 +28,7 @@ from afsmc.experiments.campaign.errors import ConfigError
 from afsmc.experiments.campaign.execution import dask_client, distributed_module, worker_count
 from afsmc.experiments.campaign.lockstep import run_lockstep
 from afsmc.experiments.campaign.loop_table import loop_from_table
-from afsmc.experiments.campaign.preset_files import write_preset
+from afsmc.experiments.campaign.preset_files import check_replaceable, write_preset
 from afsmc.experiments.campaign.progress import ProgressBar
 from afsmc.experiments.campaign.runs import RunSetup, RunSpec, cached_robot
 from afsmc.experiments.campaign.sweep import plan_campaign
@@ -149,8 +149,11 @@ def tune(
             "tuning.worst_case_samples",
             f"must be at most campaign.samples = {config.samples}; got {settings.worst_case_samples}",
         )
-    preset_path = check_output_path(preset or settings.preset, "preset")  # before any trial runs
-    check_output_path(preset_path.with_suffix(".trials.csv"), "preset")
+    field = "preset" if preset is not None else "tuning.preset"
+    preset_path = check_replaceable(
+        check_output_path(preset or settings.preset, field), field
+    )  # before any trial
+    check_output_path(preset_path.with_suffix(".trials.csv"), field)
     optuna = _optuna()
     plan = plan_campaign(replace(config, controllers=(settings.controller,)))
     sim = config.simulation

@@ -190,7 +190,8 @@ def run_leaderboard(
             progress=progress,
             task=run_points,
             failed_row=failed_point,
-            failure="did not track",  # a point lost is a result of the protocol, not a failure
+            failure="did not end ok",  # by its status (a point lost is a result, not a failure); the
+            # board scores each run by its own tolerance, tighter than the status's
         )
     table = results.read().sorted()
     done = ran + tried

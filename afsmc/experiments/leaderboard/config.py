@@ -231,6 +231,14 @@ def _names(source: str, key: str, value: Any, known: tuple[str, ...] | None) -> 
 
 def _ranges(source: str, tables: dict[str, Any], used: tuple[str, ...]) -> dict[str, tuple[float, float]]:
     check_keys(source, "ranges", tables, tuple(PERTURBATIONS))
+    unused = [name for name in tables if name not in used]
+    if unused:  # a range of a perturbation the board does not apply would be ignored
+        raise ConfigError(
+            source,
+            f"ranges.{unused[0]}",
+            f"is the range of a perturbation the board does not apply (leaderboard.perturbations: "
+            f"{', '.join(used)}); add it there or leave the range out",
+        )
     ranges = {}
     for name in used:
         p = PERTURBATIONS[name]
