@@ -60,7 +60,7 @@ def test_the_quick_leaderboard_is_what_cli_md_and_its_help_say(tmp_path: Path) -
         load_config,
     )
 
-    said = f"{QUICK_POINTS} points per range, {QUICK_SEEDS} seeds, {QUICK_TRIALS} trials, "
+    said = f"at most {QUICK_POINTS} points per range, {QUICK_SEEDS} seeds and {QUICK_TRIALS} trials, "
     said += f"{QUICK_DURATION:g} s runs"
     help_text = next(a.help for a in command("leaderboard")._actions if "--quick" in a.option_strings)
     assert help_text is not None and help_text.startswith(said)
