@@ -241,3 +241,34 @@ def test_ctrl_c_stops_a_sweep_in_one_line_with_its_workers(tmp_path: Path) -> No
     group = subprocess.run(["pgrep", "-a", "-g", str(proc.pid)], capture_output=True, text=True).stdout
     left = [line for line in group.splitlines() if "<defunct>" not in line]  # ended, not yet reaped
     assert left == [], left
+
+
+#: A campaign file of one run, with lines to add to its [scenario] and [simulation] and after them.
+SMALL = (
+    '[campaign]\ncontrollers = ["afsmc"]\nsamples = 1\n\n[scenario]\nduration = 0.05\n{scenario}\n'
+    "[simulation]\ndt = 1e-3\n{simulation}\n{rest}"
+)
+
+
+@pytest.mark.parametrize(
+    ("parts", "words"),
+    [
+        ({"rest": "[uncertainty]\npayload = [2, 1]\n"}, "c.toml: uncertainty.payload: must be [low, high]"),
+        ({"scenario": "kp = [1, 2]"}, "c.toml: scenario.kp: must be a scalar or 3 values (one per joint)"),
+        (
+            {"simulation": 'joints = ["nope"]'},
+            "c.toml: simulation.joints: unknown joint 'nope'; known: joint1",
+        ),
+    ],
+)
+def test_a_campaign_files_value_refused_with_the_robot_names_file_and_key(
+    parts: dict[str, str], words: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A value checked once the robot is loaded (a gain per joint, a joint name) or a top-level
+    [uncertainty] table is named by the file and its key as written ('kp must be ...' named
+    neither; the [uncertainty] table was 'scenario.uncertainty')."""
+    config = tmp_path / "c.toml"
+    config.write_text(SMALL.format(**{"scenario": "", "simulation": "", "rest": "", **parts}))
+    assert main(["sweep", str(config), "--out", str(tmp_path / "r.parquet"), "--workers", "1"]) == 2
+    assert words in _one_line_error(capsys)
+    assert not (tmp_path / "r.parquet").exists()

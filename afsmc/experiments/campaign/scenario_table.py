@@ -84,6 +84,7 @@ def with_uncertainty(source: str, scenario: Mapping[str, Any], uncertainty: Any)
         raise ConfigError(
             source, "uncertainty", "is given twice: as [uncertainty] and as scenario.uncertainty"
         )
+    _subtable(source, "uncertainty", uncertainty, *SUBTABLES["uncertainty"])  # named as the file has it
     table["uncertainty"] = uncertainty
     return table
 
