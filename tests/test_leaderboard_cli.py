@@ -92,6 +92,9 @@ def test_leaderboard_end_to_end(
         row = _rows(out)[run]
         metrics = json.loads(npz.with_suffix(".json").read_text())
         assert np.sum(metrics["iae"]) == pytest.approx(row["iae"], rel=1e-12)  # the same run, again
+    assert main(["leaderboard", "--out", str(out), "--replay", "7", "--no-plot"]) in (0, 1)
+    assert capsys.readouterr().out.rstrip().endswith(".npz, .json")  # --no-plot holds on a replay too
+    assert list((out / "replay").glob("run7_*.npz")) and not list((out / "replay").glob("run7_*.png"))
     assert main(["leaderboard", "--out", str(out), "--replay", "99"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--replay must be a run recorded in" in err[0] and "99" in err[0]

@@ -64,13 +64,14 @@ def _replay(args: argparse.Namespace, folder: str) -> int:
     with replaced_together():  # the three files of the replay replace an earlier replay whole
         result.save(out / f"{stem}.npz")
         write_json(out / f"{stem}.json", {**result.info, "status": result.status, **metrics.to_dict()})
-        write_figure(out / f"{stem}.png", plot_overview(result), close=True)
+        if not args.no_plot:
+            write_figure(out / f"{stem}.png", plot_overview(result), close=True)
     print(
         f"run {run}: {spec.controller} on {spec.robot}, {spec.perturbation} = {spec.value:g}: "
         f"{result.status}{': ' + result.message if result.message else ''}"
     )
     print(f"max |e| {float(metrics.max_abs_error.max()):.4g} rad, IAE {float(metrics.iae.sum()):.4g} rad·s")
-    print(f"wrote {out / stem}.npz, .json, .png")
+    print(f"wrote {out / stem}.npz, .json" + ("" if args.no_plot else ", .png"))
     return 0 if result.success else 1
 
 
@@ -83,7 +84,7 @@ def _cmd_leaderboard(args: argparse.Namespace) -> int:
     config = _config(args)
     shown = _shown(config.folder)
     if args.replay is not None:
-        check_alone(args, "replay", ("config", "out", "quick", "quiet"))  # these find the folder
+        check_alone(args, "replay", ("config", "out", "quick", "quiet", "no_plot"))  # these find the folder
         return _replay(args, config.folder)
     try:
         with output_folder(config.folder, "--out"):  # a folder it made is removed if left empty
