@@ -84,7 +84,7 @@ def _cmd_leaderboard(args: argparse.Namespace) -> int:
     config = _config(args)
     shown = _shown(config.folder)
     if args.replay is not None:
-        check_alone(args, "replay", ("config", "out", "quick", "quiet", "no_plot"))  # these find the folder
+        check_alone(args, "replay", ("config", "out", "quick", "quiet", "no_plot"))  # 3 find the folder
         return _replay(args, config.folder)
     try:
         with output_folder(config.folder, "--out"):  # a folder it made is removed if left empty

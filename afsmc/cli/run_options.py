@@ -159,9 +159,8 @@ def _scenario(args: argparse.Namespace, base: Scenario | None) -> Scenario:
     scenario = base or get_scenario(args.scenario or "tracking")
     entries = scenario_entries(args)
     changes = {k: v for k, v in entries.items() if k not in ("targets", "uncertainty")}
-    if "targets" in entries:
-        with flag_names(field_namer(args, None)):  # --bandwidth, not targets.bandwidth
-            changes["targets"] = replace(scenario.targets, **entries["targets"])
+    if "targets" in entries:  # typed, so a refusal names the flag (scenario_from_arguments)
+        changes["targets"] = replace(scenario.targets, **entries["targets"])
     if "uncertainty" in entries:
         changes["uncertainty"] = scenario.uncertainty.with_changes(**entries["uncertainty"])
     mismatch = scenario.mismatch

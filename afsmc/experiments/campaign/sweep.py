@@ -17,10 +17,9 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, TextIO
 
-from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
 from afsmc.design.sizing import design
 from afsmc.experiments.campaign.config import CampaignConfig
-from afsmc.experiments.campaign.errors import ConfigError, ResultStoreError
+from afsmc.experiments.campaign.errors import ResultStoreError
 from afsmc.experiments.campaign.execution import FailedRow, Task, dask_client, execute
 from afsmc.experiments.campaign.lockstep import run_lockstep
 from afsmc.experiments.campaign.parameters import PARAMETERS, apply_sample
@@ -38,6 +37,7 @@ from afsmc.experiments.campaign.sampling import SampleTable, draw_samples
 from afsmc.experiments.campaign.scenario_table import FIELDS
 from afsmc.experiments.campaign.settings import ExecutionSettings
 from afsmc.experiments.campaign.storage import ResultStore, ResultTable, open_store
+from afsmc.experiments.campaign.toml_files import reading
 from afsmc.experiments.runner import build_controller, build_plant
 
 
@@ -69,7 +69,7 @@ def plan_campaign(config: CampaignConfig) -> CampaignPlan:
     Raises:
         AfsmcError: The robot does not load, or a controller or plant cannot be built.
     """
-    with _named_in_file(config.source):
+    with reading(config.source, "", _CHECKED_WITH_ROBOT):
         robot = cached_robot(config.simulation.robot, config.simulation.joints)
     joints = robot.nv
     widths = {name: joints if PARAMETERS[name].per_joint else 1 for name in config.uncertain}
@@ -88,7 +88,7 @@ def plan_campaign(config: CampaignConfig) -> CampaignPlan:
         sim.loop or None,
     )
     inputs = apply_sample(base_scenario(config.scenario_table), samples.row(0), joints)
-    with _named_in_file(config.source):  # a gain per joint is checked against the robot here
+    with reading(config.source, "", _CHECKED_WITH_ROBOT):  # a gain per joint is checked against it here
         plan = design(robot, inputs.scenario, sim.control_dt or sim.dt, campaign_loop(setup, inputs))
     build_plant(inputs.scenario, plan)
     for name in config.controllers:
@@ -103,26 +103,9 @@ def plan_campaign(config: CampaignConfig) -> CampaignPlan:
     return CampaignPlan(config, setup, samples, specs)
 
 
-@contextmanager
-def _named_in_file(source: str) -> Iterator[None]:
-    """A refusal of a value the file gave, found once the robot is loaded, names the file and its
-    key (``c.toml: scenario.kp: must be a scalar or 3 values``, ``simulation.joints: unknown
-    joint``); it named the field alone."""
-    try:
-        yield
-    except InvalidParameterError as exc:
-        if exc.field not in FIELDS:
-            raise
-        raise ConfigError(
-            source, f"scenario.{exc.field}", f"must be {exc.expected}; got {exc.value!r}"
-        ) from exc
-    except UnknownNameError as exc:
-        if exc.field != "joint":
-            raise
-        known = ", ".join(exc.known)
-        raise ConfigError(
-            source, "simulation.joints", f"unknown joint {exc.value!r}; known: {known}"
-        ) from exc
+#: The keys of a campaign file that a value refused once the robot is loaded is named by: a
+#: scenario field (a gain per joint) and a joint name.
+_CHECKED_WITH_ROBOT = {**{field: f"scenario.{field}" for field in FIELDS}, "joint": "simulation.joints"}
 
 
 def campaign_meta(plan: CampaignPlan) -> dict[str, Any]:

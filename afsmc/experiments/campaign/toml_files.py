@@ -91,19 +91,20 @@ def name_list(
 
 
 @contextmanager
-def reading(source: str, prefix: str) -> Iterator[None]:
-    """Turn a field error raised inside into a :class:`ConfigError` naming ``prefix.field``."""
+def reading(source: str, prefix: str, keys: Mapping[str, str] | None = None) -> Iterator[None]:
+    """Turn a field error raised inside into a :class:`ConfigError` naming ``prefix.field``; with
+    ``keys``, only a field it names, as the key it maps it to (the others pass unchanged)."""
     try:
         yield
-    except InvalidParameterError as exc:
-        raise ConfigError(
-            source, _key(prefix, exc.field), f"must be {exc.expected}; got {exc.value!r}"
-        ) from exc
-    except UnknownNameError as exc:
-        known = ", ".join(exc.known)
-        raise ConfigError(
-            source, _key(prefix, exc.field), f"unknown {exc.field} {exc.value!r}; known: {known}"
-        ) from exc
+    except (InvalidParameterError, UnknownNameError) as exc:
+        if keys is not None and exc.field not in keys:
+            raise
+        key = _key(prefix, exc.field) if keys is None else keys[exc.field]
+        if isinstance(exc, UnknownNameError):
+            message = f"unknown {exc.field} {exc.value!r}; known: {', '.join(exc.known)}"
+        else:
+            message = f"must be {exc.expected}; got {exc.value!r}"
+        raise ConfigError(source, key, message) from exc
 
 
 def _key(prefix: str, field: str) -> str:

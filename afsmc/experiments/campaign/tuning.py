@@ -150,9 +150,8 @@ def tune(
             f"must be at most campaign.samples = {config.samples}; got {settings.worst_case_samples}",
         )
     field = "preset" if preset is not None else "tuning.preset"
-    preset_path = check_replaceable(
-        check_output_path(preset or settings.preset, field), field
-    )  # before any trial
+    written = check_output_path(preset or settings.preset, field)  # before any trial runs
+    preset_path = check_replaceable(written, field)
     check_output_path(preset_path.with_suffix(".trials.csv"), field)
     optuna = _optuna()
     plan = plan_campaign(replace(config, controllers=(settings.controller,)))
