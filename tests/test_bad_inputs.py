@@ -200,6 +200,7 @@ CAMPAIGNS = [
     ("sweep {fx}/lowhigh.toml", "uncertain.payload", "-1.0"),
     ("sweep {fx}/norobot.toml", "simulation.robot", "nope.urdf"),
     ("sweep {fx}/campaign.toml --samples 0", "--samples must be", "0"),
+    ("sweep {fx}/campaign.toml --out {fx}/x.csv/", "--out must be a .csv file, or a folder", "x.csv/"),
     ("sweep {fx}/campaign.toml --workers 2 --scheduler tcp://127.0.0.1:1", "--workers must be left out", "2"),
     ("falsify --workers 2 --scheduler tcp://127.0.0.1:1 --out {fx}/f", "--workers must be left out", "2"),
     (

@@ -90,6 +90,35 @@ def test_a_search_resumes_and_replays(tmp_path: Path) -> None:
     np.testing.assert_allclose(error, [row[f"error_{j + 1}"] for j in range(3)], rtol=1e-12)
 
 
+def test_a_finished_search_extends_to_a_larger_budget(tmp_path: Path) -> None:
+    """Resumed with 7 runs, a search of 5 keeps its 5 rows and its first budget's split, and adds 2
+    optimizer proposals; a budget below the stored one is refused naming it, before any run."""
+    from afsmc.core.exceptions import InvalidParameterError
+    from afsmc.verification.falsifier import started_budget
+
+    setup = _setup("planar_3dof", 0.4, SMALL_SET)
+    first = falsify(plan_search(setup, 5), tmp_path, execution=ONE_WORKER, progress=None)
+    assert started_budget(tmp_path, 7) == 5
+    longer = plan_search(setup, 7, started=5)
+    assert [t.run for t in longer.trials] == [t.run for t in plan_search(setup, 5).trials]
+    assert len(longer.trials) < len(plan_search(setup, 7).trials)  # a new 7 spends more on random points
+    extended = falsify(longer, tmp_path, resume=True, execution=ONE_WORKER, progress=None)
+    assert extended.ran == 2 and len(extended.table) == 7
+    assert list(extended.table["phase"][5:]) == ["search", "search"]
+    for run in range(5):
+        assert extended.table.row_of_run(run) == first.table.row_of_run(run)
+    with pytest.raises(InvalidParameterError, match="at least 7, the budget of the search"):
+        started_budget(tmp_path, 6)
+    again = falsify(
+        plan_search(setup, 7, started=started_budget(tmp_path, 7)),
+        tmp_path,
+        resume=True,
+        execution=ONE_WORKER,
+        progress=None,
+    )
+    assert again.ran == 0 and len(again.table) == 7
+
+
 def test_the_command_prints_the_worst_run_per_joint_and_a_replay_command(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -104,6 +133,22 @@ def test_the_command_prints_the_worst_run_per_joint_and_a_replay_command(
     assert all(f"joint{j}" in text for j in (1, 2, 3))
     assert main(["falsify", "--out", str(out), "--replay", "0"]) == 0
     assert (out / "replay" / "run0_afsmc.npz").exists() and (out / "falsify.json").exists()
+    capsys.readouterr()
+    assert main([*argv[:4], "2", *argv[5:], "--resume"]) == 2  # --runs 2 below the 3 stored
+    assert capsys.readouterr().err.startswith(
+        "afsmc: error: --runs must be at least 3, the budget of the search"
+    )
+
+
+def test_resume_with_nothing_stored_says_it_starts_anew(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`--resume` at a folder that holds no search (a typo in --out) says so, then runs the search."""
+    out = tmp_path / "typo"
+    argv = ["falsify", "--duration", "0.4", "--runs", "2", "--workers", "1", "--out", str(out), "--quiet"]
+    argv += [f"--uncertainty={k}={v[0]},{v[1]}" for k, v in SMALL_SET.items()]
+    assert main([*argv, "--resume"]) == 0
+    assert f"afsmc: note: --resume: nothing stored at {out} yet; starting anew" in capsys.readouterr().err
 
 
 def test_the_command_reads_every_scenario_option() -> None:

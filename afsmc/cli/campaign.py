@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
 from afsmc.cli.option_table import flag_names
+from afsmc.cli.resuming import resumable
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.files import check_folder, check_not_input, check_output_path, write_json
 
@@ -62,9 +64,12 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     }
     if changes:
         config = config.with_changes(**changes)
-    path = Path(config.output_path if args.out is None else text("--out", args.out))  # a CSV or a folder
+    spelled = str(config.output_path if args.out is None else text("--out", args.out))
+    path = Path(spelled)  # a CSV or a folder
     where = "--out" if args.out is not None else "output.path"
     if path.suffix.lower() == ".csv":
+        if spelled.endswith(("/", os.sep)):  # Path drops the slash that asked for a folder
+            raise InvalidParameterError(where, spelled, "a .csv file, or a folder whose name is not *.csv")
         check_output_path(path, where)
     else:
         check_folder(path, where)
@@ -79,17 +84,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     for given, field in ((path, where), (plot_path, "--plot"), (json_path, "--json")):
         if given is not None:
             check_not_input(given, field, (args.config,))
-    try:
-        outcome = run_campaign(
-            config,
-            output=path,
-            resume=args.resume,
-            batch=args.batch_size,
-            **cluster,
-        )
-    except KeyboardInterrupt:
-        print(f"afsmc: rows so far are in {path}; continue with --resume", file=sys.stderr)
-        raise
+    with resumable(path, args.resume):
+        outcome = run_campaign(config, output=path, resume=args.resume, batch=args.batch_size, **cluster)
     table = outcome.table
     summaries = summarize(table, controllers=config.controllers)
     print(

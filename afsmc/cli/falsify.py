@@ -10,8 +10,9 @@ from typing import Any
 
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
 from afsmc.cli.design import add_certificate_options
-from afsmc.cli.option_table import check_alone
+from afsmc.cli.option_table import check_alone, flag_names
 from afsmc.cli.plant_options import add_loop_options, digital_loop
+from afsmc.cli.resuming import resumable
 from afsmc.cli.run_options import (
     add_scenario_options,
     add_timing_options,
@@ -117,7 +118,7 @@ def _replay(folder: Path, run: int) -> int:
 def _cmd_falsify(args: argparse.Namespace) -> int:
     from afsmc.core.files import output_folder, write_json
     from afsmc.experiments.campaign.settings import ExecutionSettings
-    from afsmc.verification.falsifier import falsify, plan_search
+    from afsmc.verification.falsifier import RESULTS, falsify, plan_search, started_budget
     from afsmc.verification.report import broken_runs, findings, findings_json, format_findings, statuses
 
     check_cluster_options(args, "--workers", "--batch-size", "--timeout")
@@ -125,15 +126,17 @@ def _cmd_falsify(args: argparse.Namespace) -> int:
     if args.replay is not None:
         check_alone(args, "replay", ("out", "quiet"))
         return _replay(folder, args.replay)
+    with flag_names(lambda field: "--runs" if field == "runs" else None):
+        started = started_budget(folder, args.runs) if args.resume else None  # before the certificate
     setup, certificate = _setup(args)
     if setup is None:
         return 1
     verdict = "ok" if certificate.ok else "fails: " + certificate.failures()[0]
     print(f"certificate of {args.controller}: {verdict}")
-    plan = plan_search(setup, args.runs, certificate.bounds[args.controller])
+    plan = plan_search(setup, args.runs, certificate.bounds[args.controller], started)
     execution = ExecutionSettings(args.scheduler, args.workers, args.batch_size, args.timeout or 10.0)
     with output_folder(folder, "--out"):
-        try:
+        with resumable(folder / RESULTS, args.resume, folder):
             outcome = falsify(
                 plan,
                 folder,
@@ -141,9 +144,6 @@ def _cmd_falsify(args: argparse.Namespace) -> int:
                 execution=execution,
                 progress=None if args.quiet else sys.stderr,
             )
-        except KeyboardInterrupt:
-            print(f"afsmc: runs so far are in {folder}; continue with --resume", file=sys.stderr)
-            raise
         rows = findings(outcome.table, plan.joints, setup.bound)
         broken = broken_runs(outcome.table)
         write_json(
@@ -179,7 +179,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--runs", type=int, default=200, help="runs to search (default 200)")
     p.add_argument("--search-seed", type=int, default=0, help="seed of the search (default 0)")
     p.add_argument("--out", help="folder of the results (default falsify-ROBOT-CONTROLLER)")
-    p.add_argument("--resume", action="store_true", help="continue an interrupted search")
+    p.add_argument(
+        "--resume", action="store_true", help="continue an interrupted search or extend it to a larger --runs"
+    )
     p.add_argument("--replay", type=int, metavar="RUN", help="simulate run RUN of the folder's results again")
     add_cluster_options(p, "--scheduler", "--workers", "--batch-size", "--timeout", "--quiet")
     p.set_defaults(handler=_cmd_falsify)

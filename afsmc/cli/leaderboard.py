@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 from afsmc.cli.campaign import report_errors
 from afsmc.cli.cluster_options import add_cluster_options, check_cluster_options
 from afsmc.cli.option_table import check_alone
+from afsmc.cli.resuming import resumable
 
 if TYPE_CHECKING:
     from afsmc.experiments.leaderboard import LeaderboardConfig
@@ -86,12 +87,11 @@ def _cmd_leaderboard(args: argparse.Namespace) -> int:
     if args.replay is not None:
         check_alone(args, "replay", ("config", "out", "quick", "quiet", "no_plot"))  # 3 find the folder
         return _replay(args, config.folder)
-    try:
-        with output_folder(config.folder, "--out"):  # a folder it made is removed if left empty
-            outcome = run_leaderboard(config, resume=args.resume, progress=None if args.quiet else sys.stderr)
-    except KeyboardInterrupt:
-        print(f"afsmc: rows so far are in {Path(shown) / RESULTS}; continue with --resume", file=sys.stderr)
-        raise
+    with (
+        resumable(Path(config.folder) / RESULTS, args.resume, Path(shown) / RESULTS),
+        output_folder(config.folder, "--out"),  # a folder it made is removed if left empty
+    ):
+        outcome = run_leaderboard(config, resume=args.resume, progress=None if args.quiet else sys.stderr)
     table = outcome.table
     trials = f" and {len(outcome.trials)} tuning trials" if len(outcome.trials) else ""
     print(

@@ -24,14 +24,16 @@ from typing import Any, TextIO
 import numpy as np
 
 from afsmc.core.dependencies import optional_import
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.design.error_bounds import ErrorBound
 from afsmc.design.worst_cases import model_worst_cases
 from afsmc.experiments.campaign.config import inputs_fingerprint
+from afsmc.experiments.campaign.errors import ResultStoreError
 from afsmc.experiments.campaign.execution import dask_client, execute
 from afsmc.experiments.campaign.progress import ProgressBar
 from afsmc.experiments.campaign.result_store import ResultStore, ResultTable
 from afsmc.experiments.campaign.settings import ExecutionSettings
-from afsmc.experiments.campaign.storage import recorded_run
+from afsmc.experiments.campaign.storage import open_store, recorded_run
 from afsmc.experiments.campaign.sweep import discarded_on_failure, open_results
 from afsmc.model.uncertainty_set import StatedSet
 from afsmc.simulation.result import SimulationResult
@@ -72,6 +74,8 @@ class SearchPlan:
         trials: The corners and random points, in run order.
         searched: Runs the optimizer proposes after them.
         joints: Joint names.
+        started: The budget the trials were split from: the search's first, which a larger
+            budget extends with optimizer proposals.
     """
 
     setup: FalsifySetup
@@ -79,6 +83,7 @@ class SearchPlan:
     trials: list[Trial]
     searched: int
     joints: tuple[str, ...]
+    started: int
 
     @property
     def runs(self) -> int:
@@ -86,25 +91,59 @@ class SearchPlan:
         return len(self.trials) + self.searched
 
 
-def plan_search(setup: FalsifySetup, runs: int, bound: ErrorBound | None = None) -> SearchPlan:
+def plan_search(
+    setup: FalsifySetup, runs: int, bound: ErrorBound | None = None, started: int | None = None
+) -> SearchPlan:
     """Split a budget of ``runs`` into corners, the layer model's worst cases of ``bound`` (the
     certificate's bound of the controller searched; :data:`MODEL_CASES` per joint, none without
-    it), random points and optimizer proposals."""
+    it), random points and optimizer proposals.
+
+    A search started with a budget of ``started`` runs (:func:`started_budget`) keeps that
+    budget's split, and the runs beyond it are optimizer proposals: told every run before them,
+    they extend the search where it left off.
+
+    Raises:
+        InvalidParameterError: ``runs`` is below ``started``.
+    """
+    started = runs if started is None else started
+    if runs < started:
+        raise InvalidParameterError("runs", runs, f"at least {started}, the budget it was started with")
     plan = nominal_design(setup)
     stated = plan.uncertainty_set
     cases = [] if bound is None else model_worst_cases(plan, setup.controller, bound, MODEL_CASES)
-    corners, model, random, searched = plan_budget(stated, runs, len(cases))
+    corners, model, random, searched = plan_budget(stated, started, len(cases))
     trials = corner_trials(stated, setup.seed, corners)
     trials += model_trials(stated, setup.seed, len(trials), cases[:model])
     trials += random_trials(stated, setup.seed, len(trials), random)
-    return SearchPlan(setup, stated, trials, searched, tuple(plan.robot.joint_names))
+    extra = runs - started
+    return SearchPlan(setup, stated, trials, searched + extra, tuple(plan.robot.joint_names), started)
+
+
+def started_budget(folder: str | Path, runs: int) -> int | None:
+    """The budget the search stored in ``folder`` was started with, ``None`` when none is stored,
+    once a budget of ``runs`` is checked against the stored one (it may extend it, not cut it).
+
+    Raises:
+        ResultStoreError: The folder's results are unreadable or not a search's.
+        InvalidParameterError: ``runs`` is below the stored search's budget.
+    """
+    store = open_store(Path(folder) / RESULTS)
+    if not store.exists():
+        return None
+    meta = store.read_meta()
+    if meta.get("kind") != "falsify":
+        raise ResultStoreError(str(store.path), "holds no falsify results")
+    held = int(meta["runs"])
+    if runs < held:
+        raise InvalidParameterError("runs", runs, f"at least {held}, the budget of the search in {folder}")
+    return int(meta.get("started_with", held))  # a search stored before it could be extended
 
 
 def search_meta(plan: SearchPlan) -> dict[str, Any]:
     """What is stored beside the rows: enough to check a resume and to replay any run."""
     from afsmc import __version__
 
-    inputs = {"setup": asdict(plan.setup), "runs": plan.runs}
+    inputs = {"setup": asdict(plan.setup), "runs": plan.started}  # the same runs however far extended
     return {
         "kind": "falsify",
         "fingerprint": inputs_fingerprint(inputs),
@@ -112,6 +151,7 @@ def search_meta(plan: SearchPlan) -> dict[str, Any]:
         "afsmc": __version__,
         "setup": asdict(plan.setup),
         "runs": plan.runs,
+        "started_with": plan.started,
         "joints": list(plan.joints),
         "uncertainty": plan.stated.record(),
         "columns": [list(c) for c in columns(len(plan.joints))],
@@ -145,14 +185,19 @@ def falsify(
 ) -> SearchOutcome:
     """Run a search on Dask (a LocalCluster unless ``execution`` names a scheduler).
 
+    A ``plan`` of a larger budget than the stored search's, with its ``started``, extends it.
+
     Raises:
         ResultStoreError: The results exist without ``resume``, or belong to another search.
+        InvalidParameterError: The plan's budget is below the stored search's.
         SchedulerUnavailableError: The scheduler did not answer in time.
         CampaignError: The cluster failed; the rows stored so far are kept.
     """
     start = time.perf_counter()
     path = Path(folder) / RESULTS
     store = open_results(path, search_meta(plan), resume)
+    if started_budget(folder, plan.runs) is not None and store.read_meta()["runs"] != plan.runs:
+        store.amend_meta({"runs": plan.runs, "started_with": plan.started})
     recorded = store.read()
     done = {int(r) for r in recorded["run"]}
     bar = ProgressBar(plan.runs, len(done), _broken(recorded), label="falsify", stream=progress)

@@ -120,6 +120,12 @@ class ResultStore(ABC):
         write_json(self.meta_path, {"format": FORMAT, **meta})
         self.created = True
 
+    def amend_meta(self, changes: dict[str, Any]) -> None:
+        """Rewrite the metadata with ``changes`` (a search whose budget grew)."""
+        meta = {**self.read_meta(), **changes}
+        write_json(self.meta_path, meta)
+        self._meta = meta
+
     def discard_if_empty(self) -> None:
         """Remove the campaign this object started if it holds no row yet: a command that fails
         before its first row (a scheduler that does not answer) leaves nothing a rerun would refuse

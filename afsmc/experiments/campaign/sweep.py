@@ -156,8 +156,8 @@ def open_results(path: str | Path, meta: dict[str, Any], resume: bool) -> Result
 
 
 #: The metadata entries that say what the runs are (a campaign's and a leaderboard's ``inputs``,
-#: a search's ``setup`` and ``runs``).
-_RUN_INPUTS = ("inputs", "setup", "runs")
+#: a search's ``setup`` and the budget it was started with).
+_RUN_INPUTS = ("inputs", "setup", "started_with")
 
 
 def _changed(earlier: dict[str, Any], now: dict[str, Any]) -> str:

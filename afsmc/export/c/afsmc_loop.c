@@ -107,6 +107,21 @@ static int64_t percentile(const int64_t *sorted, long n, double p)
     "usage: afsmc_loop [--host 127.0.0.1] [--port 5005] [--duration 10] [--priority 80] [--wait 0.9]\n"   \
     "                  [--settle DURATION/2] [--bench N]\n"
 
+/* The flags that take a value, as USAGE lists them. */
+static const char *const FLAGS[] = {"--host", "--port", "--duration", "--priority", "--wait", "--settle", "--bench"};
+
+/* 1 when ``flag`` is one of FLAGS. */
+static int known(const char *flag)
+{
+    size_t k;
+    for (k = 0; k < sizeof FLAGS / sizeof FLAGS[0]; ++k) {
+        if (strcmp(flag, FLAGS[k]) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* The number a flag's value spells, if it is ``what`` (low <= x < high, whole if asked); 0 with a
    message naming the flag, what it must be and the value if it is not. */
 static int number(const char *flag, const char *value, double low, double high, int whole, const char *what,
@@ -143,9 +158,7 @@ static int parse(int argc, char **argv, options *o)
             fputs(USAGE, stdout);
             return 1;
         }
-        if (strcmp(flag, "--host") != 0 && strcmp(flag, "--port") != 0 && strcmp(flag, "--duration") != 0 &&
-            strcmp(flag, "--settle") != 0 && strcmp(flag, "--wait") != 0 && strcmp(flag, "--priority") != 0 &&
-            strcmp(flag, "--bench") != 0) {
+        if (!known(flag)) {
             fprintf(stderr, "afsmc_loop: unknown option %s (--help lists them)\n", flag);
             return -1;
         }
@@ -173,7 +186,7 @@ static int parse(int argc, char **argv, options *o)
         } else if (strcmp(flag, "--priority") == 0) {
             ok = number(flag, value, 0, 100, 1, "a whole number in 0-99 (0: the normal scheduler)", &x);
             o->priority = (int)x;
-        } else {
+        } else { /* --bench, the last of FLAGS */
             ok = number(flag, value, 0, 1e15, 1, "a whole number of steps >= 0", &x);
             o->bench = (long)x;
         }
