@@ -219,12 +219,12 @@ def test_cli_md_error_lines_are_the_clis() -> None:
 
 
 def test_viewer_md_speed_error_is_the_viewers() -> None:
-    """viewer.md's error for a speed too slow for a 4 s run is what frame_samples raises for one."""
+    """viewer.md's error for a speed too slow for a 4 s run is what the commands raise for one."""
+    from afsmc.cli.viewer import check_speed_option
     from afsmc.core.exceptions import InvalidParameterError
-    from afsmc.visualization import frame_samples
 
     with pytest.raises(InvalidParameterError) as raised:
-        frame_samples(np.arange(4001) * 1e-3, speed=1e-7)
+        check_speed_option(4.0, 1e-7)
     assert f"afsmc: error: {raised.value}\n" in (DOCS / "viewer.md").read_text(encoding="utf-8")
 
 

@@ -670,4 +670,21 @@ def test_run_with_controller_library_writes_the_libraries_run(
     said = capsys.readouterr().err
     assert "afsmc_design.h differs first at " in said
     exported = "--control-dt 0.001 --controller smc-bl --duration 0.5 --robot planar_3dof"
-    assert f"it was exported with {exported}: run with those options" in said
+    assert (
+        f"it was exported with {exported} and every other option at its default: run with just those" in said
+    )
+    shorter = [
+        "--robot",
+        "planar_3dof",
+        "--controller",
+        "smc-bl",
+        "--control-dt",
+        "1e-3",
+        "--duration",
+        "0.4",
+    ]
+    default = tmp_path / "default"
+    assert main(["export", *shorter[:-2], "--out", str(default)]) == 0  # the scenario's own 4 s
+    capsys.readouterr()
+    assert main(["run", *shorter, "--controller-library", str(default), "--out", str(runs), "--quiet"]) == 2
+    assert "every other option at its default, --duration included: run with" in capsys.readouterr().err

@@ -81,6 +81,23 @@ def test_package_dirs_resolve_relative_paths_and_another_case(tmp_path: Path) ->
     assert any("another case" in w for w in robot.warnings)
 
 
+def test_a_urdf_and_package_folder_given_relative_to_the_working_folder_show_their_meshes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """`--robot arm/ur5.urdf --package-dir pkgs` from the folder above them: every mesh is found and
+    the viewer's geometry builds (Pinocchio read the relative paths from its own folders: 'could not
+    be found', exit 2, for an arm whose meshes were all there)."""
+    (tmp_path / "pkgs" / "my_ur").mkdir(parents=True)
+    (tmp_path / "arm").mkdir()
+    shutil.copy(_erd_file(UR5_BASE_MESH), tmp_path / "pkgs" / "my_ur" / "base.dae")
+    ur5_copy(tmp_path / "arm", {UR5_BASE_MESH: "package://my_ur/base.dae"}, "ur5.urdf")
+    monkeypatch.chdir(tmp_path)
+    robot = load_robot("arm/ur5.urdf", package_dirs=["pkgs"], visuals=True)
+    paths = [Path(str(g.meshPath)) for g in robot.visual_model.geometryObjects]  # type: ignore[union-attr]
+    assert tmp_path / "pkgs" / "my_ur" / "base.dae" in paths and all(p.is_absolute() for p in paths)
+    assert not [w for w in robot.warnings if w.startswith("mesh ")]
+
+
 def test_a_package_folder_given_itself_is_searched(tmp_path: Path) -> None:
     """--package-dir naming the package itself (…/ur_description) finds package://ur_description/rel."""
     folder = tmp_path / "ur_description" / "meshes"

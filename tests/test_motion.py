@@ -80,7 +80,8 @@ def test_leaving_the_limits_names_the_joint_and_the_time() -> None:
     """A motion past ur5's elbow limit (π rad) raises InvalidParameterError naming the joint and when.
 
     q_elbow = π/2 − 2 cos(π t) first exceeds π at t = arccos(−0.7854)/π ≈ 0.7875 s; the first
-    of 400 samples on [0, 2] s beyond it is sample 158, t = 0.792 s, q = 3.1587 rad.
+    of 400 samples on [0, 2] s beyond it is sample 158, t = 0.792 s; the farthest sample, 3.5707 rad, is
+    beside t = 1 s where q = π/2 + 2 (the first sample past, 3.1587 rad, read as inside the rounded limit).
     """
     robot = load_robot("ur5")
     amplitude = np.zeros(6)
@@ -91,7 +92,7 @@ def test_leaving_the_limits_names_the_joint_and_the_time() -> None:
     assert exc.value.field == "trajectory of joint elbow_joint"
     assert str(exc.value) == (
         "trajectory of joint elbow_joint must be within its limits [-3.142, 3.142] "
-        "(left them at t = 0.792 s); got 3.1587"
+        "(it leaves them at t = 0.792 s and goes as far as the value given); got 3.5707"
     )
 
 

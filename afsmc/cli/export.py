@@ -60,13 +60,15 @@ def _cmd_export(args: argparse.Namespace) -> int:
     from afsmc.codegen import FLAGS, shared_library
     from afsmc.core.files import check_folder, check_output_path, output_folder, write_json, write_text
     from afsmc.export import MANIFEST, export_controller
+    from afsmc.export.library import check_prefix
 
     for name in PLANT_ONLY:
         if getattr(args, name, None) is not None:
-            flag = "--" + name.replace("_", "-")
             raise InvalidParameterError(
-                flag, getattr(args, name), "left out of export (it changes the plant only)"
+                flag(name), getattr(args, name), "left out of export (it changes the plant only)"
             )
+    with flag_names(flag):  # --prefix, before the design
+        check_prefix(args.prefix)
     request = request_from_arguments(args)
     out = check_folder(args.out, "--out")
     run, plan = _prepared(request)

@@ -199,7 +199,7 @@ def request_from_arguments(args: argparse.Namespace) -> RunRequest:
     if from_sweep is not None:
         if row is None:
             raise InvalidParameterError(
-                "--row", row, "given with --from-sweep (the run to replay, as in the summary)"
+                "--from-sweep", from_sweep, "given with --row N (the run to replay, as in the summary)"
             )
         given = [k for k in REPLAYED_OPTIONS if getattr(args, k, None) not in (None, [])]
         if given:

@@ -22,7 +22,7 @@ import numpy as np
 from afsmc.cli.plant_options import add_loop_options, digital_loop
 from afsmc.cli.progress import RunProgress, engine_text, stages, status_text
 from afsmc.cli.run_options import add_controller_option, add_run_options, request_from_arguments
-from afsmc.cli.viewer import add_viewer_options, show_live, start_live
+from afsmc.cli.viewer import add_viewer_options, check_speed_option, show_live, start_live
 from afsmc.core.background import in_thread
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.files import (
@@ -111,6 +111,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     log_rate = _log_rate(args.log_rate)
     request = request_from_arguments(args)
+    if args.meshcat:
+        check_speed_option(request.scenario.duration, args.speed)  # before a server starts or the run goes
     if args.controller_library is not None:
         request = _with_library(request, args)
     out = check_folder(args.out, "--out")

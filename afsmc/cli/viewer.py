@@ -9,7 +9,7 @@ import sys
 import time
 from typing import Any
 
-from afsmc.cli.option_table import check_needs, given_options
+from afsmc.cli.option_table import check_needs, flag_names, given_options
 from afsmc.cli.robot_options import add_robot_arguments, print_warnings, robot_from_arguments
 from afsmc.core.exceptions import AfsmcError
 from afsmc.core.files import check_output_path
@@ -43,12 +43,24 @@ def hold_option(text: str) -> float:
     return value
 
 
+def zmq_url_option(text: str) -> str:
+    """``--meshcat ZMQ_URL``: ``tcp://HOST:PORT`` with a port in 1-65535 (a port in use is the
+    server's to find: the run then goes on without a viewer)."""
+    if text == "auto":  # what --meshcat alone gives
+        return text
+    host, _, port = text.removeprefix("tcp://").rpartition(":")
+    if not (text.startswith("tcp://") and host and port.isdigit() and 1 <= int(port) <= 65535):
+        raise argparse.ArgumentTypeError(f"must be tcp://HOST:PORT with a port in 1-65535; got {text!r}")
+    return text
+
+
 def add_viewer_options(p: argparse.ArgumentParser) -> None:
     """Add ``--meshcat [ZMQ_URL]`` and ``--speed`` to a subcommand that makes a result."""
     p.add_argument(
         "--meshcat",
         nargs="?",
         const="auto",
+        type=zmq_url_option,
         metavar="ZMQ_URL",
         help="animate the run in a Meshcat server on 127.0.0.1 (optionally bound at ZMQ_URL)",
     )
@@ -59,6 +71,14 @@ def _add_speed(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--speed", type=speed_option, default=1.0, help="playback speed, 1 = real time (default: 1)"
     )
+
+
+def check_speed_option(span: float, speed: float) -> None:
+    """``--speed`` against a run of ``span`` [s]: slow enough to fit the viewer's frame limit."""
+    from afsmc.visualization.playback import check_speed
+
+    with flag_names(lambda field: "--speed" if field == "speed" else None):
+        check_speed(span, speed)
 
 
 def _hold(seconds: float | None) -> None:
@@ -113,13 +133,13 @@ def _robot(args: argparse.Namespace, result: SimulationResult) -> RobotModel:
 
 
 def _cmd_animate(args: argparse.Namespace) -> int:
-    from afsmc.visualization import check_result, frame_samples
+    from afsmc.visualization import check_result
     from afsmc.visualization.playback import other_robot
 
     check_needs("animate", given_options(args), given_options(args))
     html = None if args.html is None else check_output_path(args.html, "--html")
     result = SimulationResult.load(args.result)
-    frame_samples(result.t, speed=args.speed)  # --speed against the run's length (frame limit)
+    check_speed_option(float(result.t[-1] - result.t[0]) if result.t.size else 0.0, args.speed)
     robot = _robot(args, result)
     check_result(robot, result)  # all before any server starts or any file is written
     if mismatch := other_robot(robot, result):
@@ -147,7 +167,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     _add_speed(anim)
     add_robot_arguments(anim, default=None)
     anim.add_argument("--no-ghost", action="store_true", help="hide the translucent arm on q_d")
-    anim.add_argument("--meshcat", metavar="ZMQ_URL", help="bind the live server's ZeroMQ socket here")
+    anim.add_argument(
+        "--meshcat", type=zmq_url_option, metavar="ZMQ_URL", help="bind the live server's ZeroMQ socket here"
+    )
     anim.add_argument(
         "--hold",
         type=hold_option,

@@ -251,11 +251,13 @@ def library_controller(
         raise InvalidParameterError("controller library", str(folder), f"exported for this run, not {what}")
     if found != expected:
         where, given = _first_difference(found, expected), _exported_with(manifest)
+        duration = "" if "--duration" in given else ", --duration included"  # the motion's length designs too
         raise InvalidParameterError(
             "controller library",
             str(folder),
             f"exported for this run's design (afsmc_design.h differs first at {where}; it was exported "
-            f"with {given}: run with those options, or export again with the run's)",
+            f"with {given} and every other option at its default{duration}: run with just those, or "
+            "export again with the run's options)",
         )
     return LibraryController(library, like, q0, loop), library_loop(loop)
 

@@ -108,6 +108,17 @@ def design_lines(plan: Design, controller: Controller, loop: DigitalLoop | None)
     return lines
 
 
+def check_prefix(prefix: str) -> str:
+    """``prefix``, once it is a lower-case C identifier: what every symbol and file name starts with.
+
+    Raises:
+        InvalidParameterError: It is not.
+    """
+    if not _PREFIX.fullmatch(prefix):
+        raise InvalidParameterError("prefix", prefix, "a lower-case C identifier (a-z, 0-9, _)")
+    return prefix
+
+
 def export_controller(
     controller: Controller,
     plan: Design,
@@ -130,8 +141,7 @@ def export_controller(
     Raises:
         InvalidParameterError: A controller without a kernel, or a bad prefix.
     """
-    if not _PREFIX.fullmatch(prefix):
-        raise InvalidParameterError("prefix", prefix, "a lower-case C identifier (a-z, 0-9, _)")
+    check_prefix(prefix)
     sensing = Sensing.of(loop, controller, plan.control_dt)
     limits = plan.robot.saturation_limit if plan.torque_limits else None
     start = np.asarray(start, dtype=float)

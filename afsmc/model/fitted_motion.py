@@ -152,10 +152,12 @@ def check_within_limits(
     if outside.any():
         k, i = (int(x[0]) for x in np.nonzero(outside))
         joint = _joint_of_coordinate(robot, i)
+        farthest = np.max(q[:, i]) if q[k, i] > high[i] else np.min(q[:, i])  # the sample at k is just past
         raise InvalidParameterError(
             f"trajectory of joint {joint}",
-            round(float(q[k, i]), 4),
-            f"within its limits [{low[i]:.4g}, {high[i]:.4g}] (left them at t = {times[k]:.3g} s)",
+            round(float(farthest), 4),
+            f"within its limits [{low[i]:.4g}, {high[i]:.4g}] (it leaves them at t = {times[k]:.3g} s "
+            "and goes as far as the value given)",
         )
 
 

@@ -64,13 +64,13 @@ def find_mesh(uri: str, urdf: Path, package_dirs: Sequence[Path]) -> MeshLookup:
         candidates = (
             [path] if path.is_absolute() else [urdf.parent / path, *(base / path for base in package_dirs)]
         )
-    for candidate in candidates:
+    for candidate in candidates:  # absolute: Pinocchio reads a relative path from its own folders
         if candidate.is_file():
-            return MeshLookup(uri, candidate)
+            return MeshLookup(uri, candidate.absolute())
     for candidate in candidates:
         other = _other_case(candidate)
         if other is not None:
-            return MeshLookup(uri, other, f"found as {other.name!r} (another case)")
+            return MeshLookup(uri, other.absolute(), f"found as {other.name!r} (another case)")
     return MeshLookup(uri, None, "not found")
 
 

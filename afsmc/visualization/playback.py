@@ -41,6 +41,23 @@ MAX_FRAMES = 18_000
 ANIMATION_PATH = "/afsmc_animation"
 
 
+def check_speed(span: float, speed: float, fps: float = FPS) -> float:
+    """``speed``, once checked for playing a run of ``span`` [s] at ``fps``: a command checks it
+    before the run, so that a speed too slow is refused before any server starts.
+
+    Raises:
+        InvalidParameterError: ``fps`` or ``speed`` is not a positive number, or the run would take
+            more than :data:`MAX_FRAMES` frames (the message gives the slowest speed).
+    """
+    fps = positive_float("fps", fps)
+    speed = positive_float("speed", speed)
+    if not span * fps / speed < MAX_FRAMES:
+        slowest = f"{span * fps / (MAX_FRAMES - 1):.3g}"
+        expected = f"at least {slowest} for this {span:g} s run (at most {MAX_FRAMES} frames at {fps:g} fps)"
+        raise InvalidParameterError("speed", speed, expected)
+    return speed
+
+
 def frame_samples(t: NDArray[np.float64], fps: float = FPS, speed: float = 1.0) -> NDArray[np.intp]:
     """Index of the sample shown at each frame, for playback at ``speed`` x real time.
 
@@ -48,16 +65,11 @@ def frame_samples(t: NDArray[np.float64], fps: float = FPS, speed: float = 1.0) 
         InvalidParameterError: ``fps`` or ``speed`` is not a positive number, or the run would
             take more than :data:`MAX_FRAMES` frames (the message gives the slowest speed).
     """
-    fps = positive_float("fps", fps)
-    speed = positive_float("speed", speed)
     if t.size == 0:
+        positive_float("fps", fps), positive_float("speed", speed)
         return np.zeros(0, dtype=np.intp)
     span = float(t[-1] - t[0])
-    count = span * fps / speed
-    if not count < MAX_FRAMES:
-        slowest = f"{span * fps / (MAX_FRAMES - 1):.3g}"
-        expected = f"at least {slowest} for this {span:g} s run (at most {MAX_FRAMES} frames at {fps:g} fps)"
-        raise InvalidParameterError("speed", speed, expected)
+    count = span * fps / check_speed(span, speed, fps)
     times = t[0] + np.arange(int(np.floor(count + 1e-9)) + 1) * speed / fps
     index = np.clip(np.searchsorted(t, times), 0, t.size - 1)
     left = np.clip(index - 1, 0, t.size - 1)
