@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 
+from afsmc.cli import main
 from afsmc.control.reaching_law import FuzzyReachingLaw
 from afsmc.control.sliding_surface import SurfaceGains
+from afsmc.core import memory
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.validation import MAX_STEPS, step_count, steps_per_period
 from afsmc.model.trajectories import CosineTrajectory
@@ -57,3 +60,24 @@ def test_a_joint_count_below_one_is_refused_by_name(build: object) -> None:
     """Per-joint values for 0, -1 or 2.5 joints raise naming n, not numpy's 'negative dimensions'."""
     with pytest.raises(InvalidParameterError, match=r"^n must be"):
         build()  # type: ignore[operator]
+
+
+def test_a_run_that_cannot_fit_in_memory_is_refused_before_it_starts(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """With 100 MB available, a 64 s ur5 run (640 001 samples of 6 joints, about 0.49 GB at 16 doubles
+    each) is refused on --duration at once, and nothing is written; a 4 s one runs (as the library's
+    simulate does: it checks the same). Where the system does not say, nothing is refused."""
+    assert memory.available_memory() is not None  # Linux: /proc/meminfo says
+    monkeypatch.setattr(memory, "available_memory", lambda: 100_000_000)
+    out = tmp_path / "runs"
+    assert main(["run", "--robot", "ur5", "--duration", "64", "--out", str(out), "--quiet"]) == 2
+    said = capsys.readouterr().err
+    assert said.startswith("afsmc: error: --duration must be a run whose signals fit in memory: ")
+    assert "6.4e+05 samples of 6 joints take about 0.492 GB and 0.1 GB is available" in said
+    assert not out.exists()
+    memory.check_run_fits(4.0, 40_000, 6)  # 0.031 GB
+    with pytest.raises(InvalidParameterError, match="fit in memory"):
+        memory.check_run_fits(64.0, 640_000, 6)
+    monkeypatch.setattr(memory, "available_memory", lambda: None)
+    memory.check_run_fits(1e4, 10**8, 6)

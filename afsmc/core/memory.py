@@ -1,4 +1,5 @@
-"""A run's large arrays on the kernel's small pages, and the cycle collector kept to new objects.
+"""A run's large arrays: whether they fit in memory (:func:`check_run_fits`), on the kernel's small
+pages, and the cycle collector kept to new objects.
 
 numpy asks the kernel for transparent huge pages (``madvise(MADV_HUGEPAGE)``) for every array
 of 4 MiB or more. Where the kernel grants them, the first touch of each 2 MiB page zeroes it
@@ -22,6 +23,13 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
 from numpy._core import multiarray
+
+from afsmc.core.exceptions import InvalidParameterError
+
+#: Doubles a run holds per joint and physics step at its peak: the log's eight signals, the error
+#: and the result's derived arrays. `afsmc run` grew by 11-15 per joint-step on planar_3dof and
+#: ur5 (maximum resident set of 64 s against 16 s runs, --log-rate full the most), rounded up [-].
+PEAK_DOUBLES = 16
 
 #: The environment variable with which numpy's user chooses huge pages or not (numpy's own).
 NUMPY_SWITCH = "NUMPY_MADVISE_HUGEPAGE"
@@ -92,3 +100,35 @@ def collecting_new_only() -> Iterator[None]:
             _frozen -= 1
             if _frozen == 0 and _thaw:
                 gc.unfreeze()
+
+
+def available_memory() -> int | None:
+    """Bytes the system can give a new allocation without swapping (Linux's ``MemAvailable``);
+    ``None`` where it does not say."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as info:
+            for line in info:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        return None
+    return None
+
+
+def check_run_fits(duration: float, steps: int, joints: int) -> None:
+    """Refuse a run whose signals cannot fit in memory: :data:`PEAK_DOUBLES` per joint and step
+    against what the system has available now, so that it fails at once rather than when the
+    kernel stops it, minutes into the run.
+
+    Raises:
+        InvalidParameterError: On ``duration``, with the sizes.
+    """
+    need = (steps + 1) * joints * PEAK_DOUBLES * 8
+    available = available_memory()
+    if available is not None and need > available:
+        raise InvalidParameterError(
+            "duration",
+            duration,
+            f"a run whose signals fit in memory: {steps + 1:.3g} samples of {joints} joints take about "
+            f"{need / 1e9:.3g} GB and {available / 1e9:.3g} GB is available (a shorter run, or a larger dt)",
+        )

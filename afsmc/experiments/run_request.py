@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from afsmc.core.exceptions import InvalidParameterError
+from afsmc.core.memory import check_run_fits
 from afsmc.core.validation import choice, positive_float, replaced, step_count, steps_per_period
 from afsmc.design.scenario import Scenario
 from afsmc.experiments.runner import CONTROLLERS, run_scenario
@@ -65,7 +66,7 @@ class RunRequest:
         dt = positive_float("dt", self.dt)
         if self.control_dt is not None:
             steps_per_period(positive_float("control_dt", self.control_dt), dt)
-        step_count(self.scenario.duration, dt)
+        check_run_fits(self.scenario.duration, step_count(self.scenario.duration, dt), self.robot.nv)
         if not self.scenario.mismatch.is_nominal:
             check_mismatch(self.robot, self.scenario.mismatch)
         if self.q0 is not None:

@@ -9,6 +9,7 @@ from numpy.typing import ArrayLike
 
 from afsmc.control.controllers.controller import Controller
 from afsmc.core.exceptions import InvalidParameterError, UnknownNameError
+from afsmc.core.memory import check_run_fits
 from afsmc.core.types import Vector
 from afsmc.core.validation import per_joint, positive_float, step_count, steps_per_period
 from afsmc.model.digital_loop import DigitalLoop
@@ -105,6 +106,7 @@ def loop_settings(
         raise InvalidParameterError(
             "digital_loop", digital_loop, "used on a robot whose q are its joint angles (nq == nv)"
         )
-    steps = step_count(duration, dt, minimum=1)  # at most MAX_STEPS: the log must fit in memory
+    steps = step_count(duration, dt, minimum=1)  # at most MAX_STEPS, and within the memory free now
+    check_run_fits(duration, steps, n)
     settings = (duration, dt, control_dt, hold, steps, integrator, max_speed, on_divergence, q, dq)
     return LoopSettings(*settings, digital_loop)
