@@ -57,7 +57,8 @@ def robot_magnitudes() -> str:
     error = [float(np.abs(run_scenario(short, "smc", robot=r).e[:, 2]).max()) for r in (robot, lighter)]
     gains = [k / gravity[0] for k in (*paper.kf_range, paper.k_r)]
     return (
-        f"Here $g(0) = ({', '.join(f'{x:.0f}' for x in gravity)})$ N·m, and the paper's gains are "
+        f"Here $g(0) = ({', '.join(f'{x:.0f}' for x in gravity)})$ N·m, and the paper's tracking gains "
+        f"($K_f$ {paper.kf_range[0]:g}–{paper.kf_range[1]:g}, $K_r$ {paper.k_r:g} N·m) are "
         f"{span(gains, '.2g')} times $g_1(0)$. At the {1 / period:g} Hz step SMC's relay ($K_r$ = "
         f"{paper.k_r:g} N·m) changes the joint speeds by {', '.join(f'{x:.2g}' for x in step)} rad/s per "
         "period at $q = 0$. Measured on the tracking task (1 s): SMC's largest $|e_3|$ is "

@@ -175,17 +175,18 @@ REPRODUCE = [
     ("reproduce --out {fx}/afile", "--out", "afile"),
 ]
 VALIDATE = [
-    ("validate-plant --states 0", "states", "0"),
-    ("validate-plant --states -1", "states", "-1"),
-    ("validate-plant --states 10000000", "states", "10000000"),
+    ("validate-plant --states 0", "--states", "0"),
+    ("validate-plant --states -1", "--states", "-1"),
+    ("validate-plant --states 10000000", "--states", "10000000"),
     ("validate-plant --states 1.5", "--states", "1.5"),
-    ("validate-plant --seed -1", "seed", "-1"),
-    ("validate-plant --dt nan", "dt", "nan"),
-    ("validate-plant --dt 0", "dt", "0.0"),
-    ("validate-plant --dt 1e308", "dt = 1e+308", "1.0"),
-    ("validate-plant --duration 1e-9", "duration", "1e-09"),
-    ("validate-plant --duration 1e308", "duration", "1e+308"),
-    ("validate-plant --duration nan", "duration", "nan"),
+    ("validate-plant --seed -1", "--seed", "-1"),
+    ("validate-plant --dt nan", "--dt", "nan"),
+    ("validate-plant --dt 0", "--dt", "0.0"),
+    ("validate-plant --dt 1e308", "--dt must be between 2e-08 and 0.1 s", "1e+308"),
+    ("validate-plant --dt 0.5 --skip-closed-loop", "--dt must be between", "0.5"),
+    ("validate-plant --duration 1e-9", "--duration", "1e-09"),
+    ("validate-plant --duration 1e308", "--duration", "1e+308"),
+    ("validate-plant --duration nan", "--duration", "nan"),
     ("validate-plant --robot nope", "robot", "nope"),
 ]
 CAMPAIGNS = [

@@ -319,3 +319,14 @@ def test_computed_torque_has_a_bound_its_run_stays_within(robot: str) -> None:
     assert bound.bounded, bound.reason
     late = _late(run_scenario(SHORT, "ctc", arm), bound.settle_time)
     assert np.all(late <= bound.total)
+
+
+def test_certify_of_what_is_not_a_design_names_the_argument() -> None:
+    """certify(robot), the design step left out: one InvalidParameterError naming ``plan`` and how to
+    make one (an AttributeError on ``scenario`` before)."""
+    from afsmc import InvalidParameterError, RobotModel
+
+    with pytest.raises(
+        InvalidParameterError, match=r"plan must be a Design: afsmc.design\(robot, scenario\)"
+    ):
+        certify(RobotModel.planar_arm())  # type: ignore[arg-type]

@@ -44,6 +44,32 @@ def test_unparsable_urdf_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert len(err) == 1 and "bad.urdf" in err[0]
 
 
+@pytest.mark.parametrize(
+    ("argv", "said"),
+    [
+        (
+            ["run", "--noise-q", "1e-5", "--out", "{out}"],
+            "--noise-q must be left out on double_pendulum_continuous: ",
+        ),
+        (
+            ["design", "--delay", "--json", "{out}/d.json"],
+            "--delay must be left out on double_pendulum_continuous: ",
+        ),
+    ],
+)
+def test_a_digital_loop_on_continuous_joints_names_the_option_typed(
+    argv: list[str], said: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The sensor reads joint angles: a loop option on a robot with continuous joints is refused
+    naming that option (it named the library's digital_loop and printed its repr), before any run."""
+    out = tmp_path / "out"
+    typed = [a.replace("{out}", str(out)) for a in argv]
+    assert main([*typed, "--robot", "double_pendulum_continuous"]) == 2
+    last = capsys.readouterr().err.splitlines()[-1]
+    assert last.startswith(f"afsmc: error: {said}") and "DigitalLoop(" not in last
+    assert not out.exists()
+
+
 def test_run_writes_result_metrics_and_plot(tmp_path: Path) -> None:
     """`afsmc run` writes the .npz result, the .json metrics and the .png figure."""
     code = main(

@@ -122,3 +122,12 @@ def test_compute_metrics_bundles_the_indices() -> None:
     np.testing.assert_allclose(metrics.max_abs_error, np.abs(e).max(axis=0))
     np.testing.assert_allclose(metrics.rms_torque, np.sqrt(np.mean(tau**2, axis=0)))
     assert set(metrics.to_dict()) >= {"iae", "itae", "chattering", "high_frequency_fraction"}
+
+
+def test_metrics_of_what_is_not_a_result_name_the_argument() -> None:
+    """compute_metrics(plan), a mistake of order: one InvalidParameterError naming ``result`` and what
+    it was given (an AttributeError on ``t`` before)."""
+    from afsmc import RobotModel
+
+    with pytest.raises(InvalidParameterError, match=r"result must be a SimulationResult .*'RobotModel'"):
+        compute_metrics(RobotModel.planar_arm())  # type: ignore[arg-type]

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -11,6 +13,7 @@ import yourdfpy
 
 from afsmc import (
     PLANAR_GRAVITY,
+    InvalidParameterError,
     ModelLoadError,
     ModelMismatch,
     RobotModel,
@@ -235,3 +238,21 @@ def test_batch_inverse_dynamics_gives_the_bits_of_one_call_per_state(name: str) 
     BatchInverseDynamics(robot)(q, v, a, tau)
     for r in range(16):
         np.testing.assert_array_equal(tau[r], robot.inverse_dynamics(q[r], v[r], a[r]))
+
+
+@pytest.mark.parametrize(
+    ("call", "named"),
+    [
+        (lambda r: r.mass_matrix(np.zeros(2)), "q must be a vector of nq = 3 values, not 2"),
+        (lambda r: r.gravity_torque(np.zeros(4)), "q must be a vector of nq = 3 values, not 4"),
+        (lambda r: r.frame_position(np.zeros(2), "tool"), "q must be a vector of nq = 3 values, not 2"),
+        (lambda r: r.nonlinear_effects(np.zeros(3), np.zeros(2)), "v must be a vector of nv = 3 values"),
+        (lambda r: r.inverse_dynamics(np.zeros(3), np.zeros(3), np.zeros(1)), "a must be a vector of nv"),
+        (lambda r: r.forward_dynamics(np.zeros(3), np.zeros(3), np.zeros(2)), "tau must be a vector of nv"),
+    ],
+)
+def test_a_vector_of_the_wrong_size_is_named(call: Any, named: str) -> None:
+    """A q, v, a or τ of the wrong length names itself and the size it must have (Pinocchio's own
+    refusal named its source file and neither)."""
+    with pytest.raises(InvalidParameterError, match=re.escape(named)):
+        call(RobotModel.planar_arm())

@@ -188,9 +188,13 @@ def compute_metrics(
         cutoff: Frequency above which torque power counts as chattering [Hz].
 
     Raises:
-        InvalidParameterError: A result without samples, or whose times do not increase; a thinned
-            result, and settings other than the kept metrics'.
+        InvalidParameterError: Not a result, a result without samples, or whose times do not
+            increase; a thinned result, and settings other than the kept metrics'.
     """
+    if not isinstance(result, SimulationResult):
+        raise InvalidParameterError(
+            "result", type(result).__name__, "a SimulationResult (of simulate or run_scenario)"
+        )
     if result.t.size == 0:
         raise InvalidParameterError("result", "0 samples", "a run of at least one sample")
     k = first_bad_time(result.t, strict=True)

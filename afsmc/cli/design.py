@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from afsmc.cli.option_table import check_scenario, field_namer, flag_names, typed_flag
-from afsmc.cli.plant_options import add_loop_options, digital_loop
+from afsmc.cli.plant_options import add_loop_options, check_loop_robot, digital_loop
 from afsmc.cli.progress import stages
 from afsmc.cli.robot_options import robot_from_arguments
 from afsmc.cli.run_options import add_scenario_options, add_timing_options, scenario_from_arguments
@@ -32,6 +32,7 @@ def _cmd_design(args: argparse.Namespace) -> int:
         stage("loading the robot")
         robot = robot_from_arguments(args)
         check_scenario(scenario, CONTROLLERS, robot, field_namer(args, None))  # it designs every one
+        check_loop_robot(args, loop, robot)
         plan = design(robot, scenario, control_dt, loop, progress=stage)
         stage("the certificate and the error bounds")
         certificate = certify(plan, args.controller, tolerance)

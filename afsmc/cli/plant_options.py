@@ -6,8 +6,10 @@ import argparse
 from dataclasses import asdict, fields
 from typing import Any
 
-from afsmc.cli.option_table import NEEDS, check_needs
+from afsmc.cli.option_table import NEEDS, check_needs, flag
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.model.digital_loop import VELOCITY_SOURCES, DigitalLoop
+from afsmc.model.robot import RobotModel
 from afsmc.simulation.plants import PLANT_BACKENDS
 
 #: Digital-loop options, named like the fields of :class:`~afsmc.model.digital_loop.DigitalLoop`.
@@ -70,3 +72,22 @@ def digital_loop(args: argparse.Namespace, base: DigitalLoop | None = None) -> D
     check_needs(getattr(args, "command", ""), given, {"velocity": "measured", **merged})
     loop = DigitalLoop(**merged)
     return None if loop.is_ideal else loop
+
+
+def check_loop_robot(args: argparse.Namespace, loop: DigitalLoop | None, robot: RobotModel) -> None:
+    """Refuse a digital loop on a robot with continuous joints, naming the first loop option typed
+    (the sensor reads joint angles; such a joint's q is a (cos θ, sin θ) pair).
+
+    Raises:
+        InvalidParameterError: The loop is not ideal and the robot's nq differs from its nv.
+    """
+    if loop is None or robot.nq == robot.nv:
+        return
+    typed = [k for k in LOOP_OPTIONS if getattr(args, k, None) is not None]
+    field, value = (flag(typed[0]), getattr(args, typed[0])) if typed else ("the preset's [loop]", loop)
+    raise InvalidParameterError(
+        field,
+        value,
+        f"left out on {robot.name}: the digital loop reads joint angles, and its continuous joints have "
+        "(cos θ, sin θ) pairs as their q (an ideal loop runs)",
+    )

@@ -18,7 +18,7 @@ from dataclasses import replace
 from typing import Any
 
 from afsmc.cli.option_table import check_needs, check_scenario, field_namer, flag, flag_names, typed_flag
-from afsmc.cli.plant_options import LOOP_OPTIONS, add_plant_options, digital_loop
+from afsmc.cli.plant_options import LOOP_OPTIONS, add_plant_options, check_loop_robot, digital_loop
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.cli.uncertainty_options import add_uncertainty_option, uncertainty_entries
 from afsmc.core.exceptions import InvalidParameterError
@@ -233,6 +233,8 @@ def request_from_arguments(args: argparse.Namespace) -> RunRequest:
         controller = args.controller or controller
         controllers = COMPARED if args.command == "compare" else (controller,)
         check_scenario(scenario, controllers, robot, field_namer(args, preset))
+        loop = digital_loop(args, loop)
+        check_loop_robot(args, loop, robot)
         return RunRequest(
             scenario,
             controller,
@@ -241,7 +243,7 @@ def request_from_arguments(args: argparse.Namespace) -> RunRequest:
             control_dt=args.control_dt,
             integrator=args.integrator or "euler",
             plant_backend=args.plant or "pinocchio",
-            digital_loop=digital_loop(args, loop),
+            digital_loop=loop,
             label=label or "",
         )
 

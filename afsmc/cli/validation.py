@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from afsmc.cli.option_table import flag_names, typed_flag
 from afsmc.cli.robot_options import add_robot_arguments, robot_from_arguments
 from afsmc.core.exceptions import InvalidParameterError
 from afsmc.design.paper import SCENARIOS
@@ -33,7 +34,8 @@ def _cmd_validate_plant(args: argparse.Namespace) -> int:
                     option, value, "left out with --skip-closed-loop (no closed loop runs)"
                 )
     scenario, controller = args.scenario or DEFAULT_SCENARIO, args.controller or DEFAULT_CONTROLLER
-    check_agreement_inputs(args.states, args.seed, args.dt, args.duration, scenario)
+    with flag_names(typed_flag(args)):  # --states, --dt; the scenario's duration unless --duration
+        check_agreement_inputs(args.states, args.seed, args.dt, args.duration, scenario)
     robot = robot_from_arguments(args)
     dynamics = compare_dynamics(robot, states=args.states, seed=args.seed)
     runs = [compare_free_motion(robot, dt=args.dt, seed=args.seed)]

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from afsmc.core.exceptions import InvalidParameterError
 from afsmc.core.types import Vector
 from afsmc.core.validation import choice
 from afsmc.design import targets
@@ -298,8 +299,10 @@ def certify(
 
     Raises:
         UnknownNameError: ``controller`` is none of :data:`~afsmc.design.applicability.CONTROLLERS`.
-        InvalidParameterError: ``tolerance`` is not in (0, π] rad.
+        InvalidParameterError: ``plan`` is not a design, or ``tolerance`` is not in (0, π] rad.
     """
+    if not isinstance(plan, Design):
+        raise InvalidParameterError("plan", type(plan).__name__, "a Design: afsmc.design(robot, scenario)")
     choice("controller", controller, CONTROLLERS)
     tolerance = (
         plan.scenario.targets.tolerance if tolerance is None else targets.tolerance("tolerance", tolerance)

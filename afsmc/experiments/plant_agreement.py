@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from afsmc.core.exceptions import InvalidParameterError
-from afsmc.core.validation import integer, step_count
+from afsmc.core.validation import MAX_STEPS, integer, step_count
 from afsmc.design.paper import get_scenario
 from afsmc.experiments.runner import run_scenario
 from afsmc.model.robot import RobotModel
@@ -45,7 +45,16 @@ def check_agreement_inputs(
     """
     integer("states", states, minimum=1, maximum=MAX_STATES)
     integer("seed", seed, minimum=0)
-    step_count(FREE_MOTION_DURATION, dt)
+    try:
+        step_count(FREE_MOTION_DURATION, dt)
+    except InvalidParameterError:  # the free motion's length is not the user's: the step is
+        shortest, longest = FREE_MOTION_DURATION / MAX_STEPS, FREE_MOTION_DURATION / 10
+        raise InvalidParameterError(
+            "dt",
+            dt,
+            f"between {shortest:g} and {longest:g} s (the {FREE_MOTION_DURATION:g} s free motion "
+            f"takes 10 to {MAX_STEPS:.3g} steps)",
+        ) from None
     step_count(get_scenario(scenario).duration if duration is None else duration, dt)
 
 

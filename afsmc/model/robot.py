@@ -253,22 +253,34 @@ class RobotModel:
         fills the upper triangle, mirrored below in one pass over the stack."""
         upper = np.empty((len(q), self.nv, self.nv))
         for k, x in enumerate(q):
-            upper[k] = pin.crba(self.model, self.data, x)
+            try:
+                upper[k] = pin.crba(self.model, self.data, x)
+            except ValueError as error:
+                raise self._size_error(error, q=x) from None
         below = np.tril(np.ones((self.nv, self.nv), dtype=bool), -1)
         # + 0.0 makes -0 into 0, as the sum triu(U) + triu(U, 1)ᵀ of the single matrix does
         return np.where(below, upper.swapaxes(1, 2), upper) + 0.0
 
     def nonlinear_effects(self, q: Vector, v: Vector) -> Vector:
         """Coriolis, centrifugal and gravity torques C(q, q̇)q̇ + g(q) [N·m]."""
-        return np.array(pin.nonLinearEffects(self.model, self.data, q, v))
+        try:
+            return np.array(pin.nonLinearEffects(self.model, self.data, q, v))
+        except ValueError as error:
+            raise self._size_error(error, q=q, v=v) from None
 
     def gravity_torque(self, q: Vector) -> Vector:
         """Gravity torques g(q) [N·m]."""
-        return np.array(pin.computeGeneralizedGravity(self.model, self.data, q))
+        try:
+            return np.array(pin.computeGeneralizedGravity(self.model, self.data, q))
+        except ValueError as error:
+            raise self._size_error(error, q=q) from None
 
     def inverse_dynamics(self, q: Vector, v: Vector, a: Vector) -> Vector:
         """Torques B(q)a + C(q, q̇)q̇ + g(q) by RNEA [N·m] (a new array, as Pinocchio returns)."""
-        return pin.rnea(self.model, self.data, q, v, a)
+        try:
+            return pin.rnea(self.model, self.data, q, v, a)
+        except ValueError as error:
+            raise self._size_error(error, q=q, v=v, a=a) from None
 
     def inverse_dynamics_along(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
         """:meth:`inverse_dynamics` at each row (a state) of q, v and a [N·m], in one call where
@@ -288,7 +300,10 @@ class RobotModel:
 
     def forward_dynamics(self, q: Vector, v: Vector, tau: Vector) -> Vector:
         """Accelerations q̈ = B⁻¹(τ − C q̇ − g) by ABA [rad/s^2] (a new array)."""
-        return pin.aba(self.model, self.data, q, v, tau)
+        try:
+            return pin.aba(self.model, self.data, q, v, tau)
+        except ValueError as error:
+            raise self._size_error(error, q=q, v=v, tau=tau) from None
 
     def integrate(self, q: Vector, v: Vector) -> Vector:
         """Configuration reached from q after moving with velocity v for unit time."""
@@ -297,8 +312,23 @@ class RobotModel:
     def frame_position(self, q: Vector, frame: str) -> Vector:
         """Position of a frame in the world [m]."""
         fid = self.frame_id(frame)
-        pin.framesForwardKinematics(self.model, self.data, q)
+        try:
+            pin.framesForwardKinematics(self.model, self.data, q)
+        except ValueError as error:
+            raise self._size_error(error, q=q) from None
         return np.array(self.data.oMf[fid].translation, dtype=float)
+
+    def _size_error(self, error: ValueError, **vectors: ArrayLike) -> Exception:
+        """What a Pinocchio call's refusal means: the first of ``vectors`` (q of nq values, the
+        others of nv) of another size, as :class:`InvalidParameterError`; else the error itself."""
+        for name, value in vectors.items():
+            size, expected = np.size(value), self.nq if name == "q" else self.nv
+            if size != expected:
+                what = "nq" if name == "q" else "nv"
+                return InvalidParameterError(
+                    name, value, f"a vector of {what} = {expected} values, not {size}"
+                )
+        return error
 
     def frame_id(self, frame: str) -> int:
         """Index of a frame, with the known names in the error if it does not exist."""

@@ -130,7 +130,7 @@ class Ranking:
         track, robot: Whose.
         controllers: In the config's order.
         score: Each controller's mean score over the perturbations [-].
-        samples: The bootstrap's scores, [resample, controller] [-].
+        samples: The bootstrap's scores [-], indexed (resample, controller).
     """
 
     track: str
