@@ -110,11 +110,11 @@ def fixed_urdf(folder: Path) -> Path:
         ),
         (
             ["--robot", "ur5", "--joints", "shoulder_pan_joint,elbow_joint", "--kp", "1,2,3"],
-            "kp must be a scalar or 2 values (one per joint); got (1.0, 2.0, 3.0)",
+            "--kp must be a scalar or 2 values (one per joint); got (1.0, 2.0, 3.0)",
         ),
         (
             ["--robot", "ur5", "--kd", "1,2"],
-            "kd must be a scalar or 6 values (one per joint); got (1.0, 2.0)",
+            "--kd must be a scalar or 6 values (one per joint); got (1.0, 2.0)",
         ),
         (
             ["--robot", "ur5", "--payload", "1", "--payload-frame", "hand"],
@@ -150,7 +150,7 @@ def test_unused_gain_of_the_wrong_length_is_rejected(
     ]
     assert main([*argv, "--controller", "smc"]) == 2
     assert capsys.readouterr().err.splitlines() == [
-        "afsmc: error: k_r must be a scalar or 6 values (one per joint); got (1.0, 2.0)"
+        "afsmc: error: --k-r must be a scalar or 6 values (one per joint); got (1.0, 2.0)"
     ]
 
 

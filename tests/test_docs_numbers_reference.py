@@ -64,7 +64,7 @@ def test_simulation_md_gravity_and_plant_check_are_the_codes() -> None:
     )
     assert f"over {option_default('validate-plant', '--states')} seeded random states" in text
     small, rms = (f"$10^{{{round(math.log10(x))}}}$" for x in (DYNAMICS_TOLERANCE, TRAJECTORY_TOLERANCE))
-    assert f"It exits with 0 when the differences are below {small} and the RMS below {rms} rad." in text
+    assert f"It exits with 0 when the differences are below {small} and the RMS below {rms} rad," in text
     assert f"and free motion over {FREE_MOTION_DURATION:g} s within" in text
 
 

@@ -179,6 +179,15 @@ def test_missing_mujoco_gives_the_install_hint() -> None:
 
 
 @needs_mujoco
+def test_plants_that_agree_agree_however_the_closed_loop_ends(capsys: pytest.CaptureFixture[str]) -> None:
+    """pick-and-place cut to 0.2 s loses tracking on both plants (its error is checked after half
+    the run): the plants still agree, exit 0 (it said DISAGREE with an RMS Δq of 1e-16 rad)."""
+    assert main(["validate-plant", "--states", "2", "--duration", "0.2", "--scenario", "pick-place"]) == 0
+    out = capsys.readouterr().out
+    assert "(status lost tracking/lost tracking)" in out and "plants agree" in out
+
+
+@needs_mujoco
 def test_validate_plant_prints_the_comparison(capsys: pytest.CaptureFixture[str]) -> None:
     """`afsmc validate-plant` prints both relative differences and its verdict, exit code 0."""
     assert main(["validate-plant", "--states", "5", "--duration", "0.2"]) == 0

@@ -97,7 +97,7 @@ def test_a_bad_flag_is_one_line_and_exit_code_two(capsys: pytest.CaptureFixture[
     """`afsmc design --uncertainty mass_scale=2,1` says which entry and exits 2, no traceback."""
     assert main(["design", "--duration", "0.5", "--uncertainty", "mass_scale=2,1"]) == 2
     err = capsys.readouterr().err
-    assert "uncertainty.mass_scale" in err and "Traceback" not in err
+    assert "--uncertainty mass_scale must be" in err and "Traceback" not in err
 
 
 def test_a_preset_files_uncertainty_table_reaches_the_scenario(tmp_path: object) -> None:

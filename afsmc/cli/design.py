@@ -33,6 +33,8 @@ def _cmd_design(args: argparse.Namespace) -> int:
         robot = robot_from_arguments(args)
         check_scenario(scenario, CONTROLLERS, robot, field_namer(args, None))  # it designs every one
         check_loop_robot(args, loop, robot)
+        with flag_names(typed_flag(args)):  # --kp 1,2 on three joints, before the design
+            scenario.check_joints(robot.nv)
         plan = design(robot, scenario, control_dt, loop, progress=stage)
         stage("the certificate and the error bounds")
         certificate = certify(plan, args.controller, tolerance)
@@ -53,8 +55,8 @@ def add_certificate_options(p: argparse.ArgumentParser) -> None:
         "--controller",
         choices=list(BOUNDED),
         default=CERTIFIED,
-        help=f"the controller the verdict is for (default {CERTIFIED}; every bounded one gets its bound; "
-        "smc-dob gets none)",
+        help=f"the controller the verdict is for (default {CERTIFIED}; each of these gets its bound; "
+        "smc-dob, which has none, is not one of them)",
     )
     p.add_argument(
         "--tolerance",

@@ -183,5 +183,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "--resume", action="store_true", help="continue an interrupted search or extend it to a larger --runs"
     )
     p.add_argument("--replay", type=int, metavar="RUN", help="simulate run RUN of the folder's results again")
-    add_cluster_options(p, "--scheduler", "--workers", "--batch-size", "--timeout", "--quiet")
+    add_cluster_options(
+        p,
+        *("--scheduler", "--workers", "--batch-size", "--timeout", "--quiet"),
+        timeout_help="seconds to wait for the scheduler (default 10)",
+    )
     p.set_defaults(handler=_cmd_falsify)

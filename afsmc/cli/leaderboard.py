@@ -139,7 +139,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "--workers",
         "--batch-size",
         "--timeout",
-        timeout_help="seconds to wait for the scheduler (default 10)",
+        timeout_help="seconds to wait for the scheduler (default: the file's [execution] timeout, else 10)",
     )
     p.add_argument("--no-plot", action="store_true", help="do not draw the figures")
     add_cluster_options(p, "--quiet")

@@ -67,6 +67,7 @@ NEEDS: dict[str, Needs] = {
     "package_dirs": Needs(
         ("robot",), commands=("animate",), why="the mesh folders of the robot --robot names"
     ),
+    "speed": Needs(("meshcat",), commands=("run",), why="the live viewer's playback speed"),
 }
 #: Options a command takes with their group but does not use: (command, destination) → why.
 NOT_ON: dict[tuple[str, str], str] = {
@@ -160,6 +161,8 @@ def typed_flag(args: argparse.Namespace) -> Callable[[str], str | None]:
     ``None``: for :func:`flag_names`, so that the library's refusal of a value names what was typed."""
 
     def name(field: str) -> str | None:
+        if field.startswith("uncertainty.") and getattr(args, "uncertainty", None):
+            return f"--uncertainty {field.removeprefix('uncertainty.')}"
         dest = field.removeprefix("targets.")
         return flag(dest) if getattr(args, dest, None) is not None else None
 

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, TextIO
 
 import numpy as np
 
+from afsmc.cli.option_table import check_needs, flag_names, given_options, typed_flag
 from afsmc.cli.plant_options import add_loop_options, digital_loop
 from afsmc.cli.progress import RunProgress, engine_text, stages, status_text
 from afsmc.cli.run_options import add_controller_option, add_run_options, request_from_arguments
@@ -110,9 +111,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from afsmc.simulation.watch import RunWatch
 
     log_rate = _log_rate(args.log_rate)
+    given = given_options(args)
+    if "speed" in given:
+        check_needs("run", {"speed": given["speed"]}, given)
     request = request_from_arguments(args)
-    if args.meshcat:
-        check_speed_option(request.scenario.duration, args.speed)  # before a server starts or the run goes
+    # checked before a server starts or the run goes
+    speed = check_speed_option(request.scenario.duration, args.speed) if args.meshcat else 1.0
     if args.controller_library is not None:
         request = _with_library(request, args)
     out = check_folder(args.out, "--out")
@@ -186,7 +190,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     _warn_certificate(request, [checked])
     print(f"wrote {out / stem}." + ", .".join(paths) + f" ({_command_time(args)})")
     if live is not None:
-        show_live(live, result, args.speed)
+        show_live(live, result, speed)
     return 0 if result.success else 1
 
 
@@ -225,6 +229,8 @@ def _actuator_line(info: dict[str, object]) -> str:
     """How much of each actuator the run used, and how long it was saturated."""
     ratio = np.asarray(info.get("peak_torque_ratio", []), dtype=float)
     if not np.any(np.isfinite(ratio)):
+        if info.get("torque_limits") is False:
+            return "peak |τ|/effort: not measured, the effort limits are off (--no-torque-limits)"
         return "peak |τ|/effort: the URDF gives no effort limits"
     share = float(np.max(np.asarray(info.get("saturation_share", [0.0]), dtype=float)))
     line = "peak |τ|/effort " + _per_joint(ratio)
@@ -348,8 +354,9 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         write_report,
     )
 
-    check_report_inputs(args.dt, args.control_dt)
-    loop = digital_loop(args)
+    with flag_names(typed_flag(args)):  # --dt, --noise-q, not dt, noise_q
+        check_report_inputs(args.dt, args.control_dt)
+        loop = digital_loop(args)
     out = check_folder(args.out, "--out")
     check_output_path(out / REPORT, "--out")  # before the runs: a folder named report.md in it
     work = planned_work(args.dt, args.control_dt, loop=loop)

@@ -52,8 +52,9 @@ def _cmd_validate_plant(args: argparse.Namespace) -> int:
                 )
             )
     print(format_validation(robot, dynamics, runs))
+    # the plants agree when their runs do, however the closed loop ended (the same on both)
     agree = max(dynamics.mass_matrix, dynamics.bias) < DYNAMICS_TOLERANCE and all(
-        r.rms < TRAJECTORY_TOLERANCE and r.status == ("ok", "ok") for r in runs
+        r.rms < TRAJECTORY_TOLERANCE and r.status[0] == r.status[1] for r in runs
     )
     verdict = "agree" if agree else "DISAGREE"
     print(

@@ -9,9 +9,9 @@ import sys
 import time
 from typing import Any
 
-from afsmc.cli.option_table import check_needs, flag_names, given_options
+from afsmc.cli.option_table import check_needs, flag, flag_names, given_options
 from afsmc.cli.robot_options import add_robot_arguments, print_warnings, robot_from_arguments
-from afsmc.core.exceptions import AfsmcError
+from afsmc.core.exceptions import AfsmcError, InvalidParameterError
 from afsmc.core.files import check_output_path
 from afsmc.model.robot import RobotModel
 from afsmc.simulation.result import SimulationResult
@@ -68,17 +68,16 @@ def add_viewer_options(p: argparse.ArgumentParser) -> None:
 
 
 def _add_speed(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--speed", type=speed_option, default=1.0, help="playback speed, 1 = real time (default: 1)"
-    )
+    p.add_argument("--speed", type=speed_option, help="playback speed, 1 = real time (default: 1)")
 
 
-def check_speed_option(span: float, speed: float) -> None:
-    """``--speed`` against a run of ``span`` [s]: slow enough to fit the viewer's frame limit."""
+def check_speed_option(span: float, speed: float | None) -> float:
+    """``--speed`` (1 when not typed: real time), once checked against a run of ``span`` [s]: slow
+    enough to fit the viewer's frame limit."""
     from afsmc.visualization.playback import check_speed
 
     with flag_names(lambda field: "--speed" if field == "speed" else None):
-        check_speed(span, speed)
+        return check_speed(span, 1.0 if speed is None else speed)
 
 
 def _hold(seconds: float | None) -> None:
@@ -138,8 +137,15 @@ def _cmd_animate(args: argparse.Namespace) -> int:
 
     check_needs("animate", given_options(args), given_options(args))
     html = None if args.html is None else check_output_path(args.html, "--html")
+    for option in ("hold", "meshcat"):
+        if html is not None and getattr(args, option) is not None:
+            raise InvalidParameterError(
+                flag(option),
+                getattr(args, option),
+                "left out with --html (the page plays alone: no server starts)",
+            )
     result = SimulationResult.load(args.result)
-    check_speed_option(float(result.t[-1] - result.t[0]) if result.t.size else 0.0, args.speed)
+    speed = check_speed_option(float(result.t[-1] - result.t[0]) if result.t.size else 0.0, args.speed)
     robot = _robot(args, result)
     check_result(robot, result)  # all before any server starts or any file is written
     if mismatch := other_robot(robot, result):
@@ -147,14 +153,14 @@ def _cmd_animate(args: argparse.Namespace) -> int:
     if html is not None:
         from afsmc.visualization import write_html
 
-        path = write_html(result, html, robot=robot, speed=args.speed, ghost=not args.no_ghost)
+        path = write_html(result, html, robot=robot, speed=speed, ghost=not args.no_ghost)
         print(f"wrote {path}")
         return 0
     from afsmc.visualization import LiveViewer
 
     with LiveViewer(robot, None if args.meshcat in (None, "auto") else args.meshcat) as live:
         print(f"meshcat: {live.url}", flush=True)
-        live.play(result, speed=args.speed)
+        live.play(result, speed=speed)
         _hold(args.hold)
     return 0
 

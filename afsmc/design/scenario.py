@@ -23,6 +23,7 @@ from afsmc.core.validation import (
     instance,
     number,
     one_or_per_joint,
+    per_joint,
     positive_float,
     replaced,
 )
@@ -169,6 +170,17 @@ class Scenario:
         instance("actuators", self.actuators, Actuators)
         instance("targets", self.targets, DesignTargets)
         instance("uncertainty", self.uncertainty, UncertaintySet)
+
+    def check_joints(self, n: int) -> None:
+        """Refuse a gain given per joint for another number of joints than ``n`` (before a design).
+
+        Raises:
+            InvalidParameterError: Naming the field.
+        """
+        for name in (*GAIN_FIELDS, "error_scale", "error_rate_scale"):
+            value = getattr(self, name)
+            if value is not None and np.ndim(value) > 0:
+                per_joint(name, value, n, positive=False)
 
     def motion(self, robot: RobotModel) -> Trajectory:
         """The trajectory the factory makes for ``robot``, checked at t = 0 (its sizes).

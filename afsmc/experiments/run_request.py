@@ -67,6 +67,7 @@ class RunRequest:
         if self.control_dt is not None:
             steps_per_period(positive_float("control_dt", self.control_dt), dt)
         check_run_fits(self.scenario.duration, step_count(self.scenario.duration, dt), self.robot.nv)
+        self.scenario.check_joints(self.robot.nv)
         if not self.scenario.mismatch.is_nominal:
             check_mismatch(self.robot, self.scenario.mismatch)
         if self.q0 is not None:
