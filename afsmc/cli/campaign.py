@@ -146,7 +146,12 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     sweep.add_argument(
         "--plot", help="summary figure, drawn even with output.plot = false (default: <results>_summary.png)"
     )
-    sweep.add_argument("--plot-kind", choices=["box", "violin"], default="box")
+    sweep.add_argument(
+        "--plot-kind",
+        choices=["box", "violin"],
+        default="box",
+        help="summary figure (default box)",
+    )
     sweep.add_argument("--no-plot", action="store_true", help="do not draw the summary figure")
     sweep.add_argument("--json", help="write the summary statistics as JSON to this file")
     sweep.set_defaults(handler=_cmd_sweep)

@@ -9,7 +9,12 @@ from afsmc.cli.option_table import check_scenario, field_namer, flag_names, type
 from afsmc.cli.plant_options import add_loop_options, check_loop_robot, digital_loop
 from afsmc.cli.progress import stages
 from afsmc.cli.robot_options import robot_from_arguments
-from afsmc.cli.run_options import add_scenario_options, add_timing_options, scenario_from_arguments
+from afsmc.cli.run_options import (
+    DESIGNED_DURATION,
+    add_scenario_options,
+    add_timing_options,
+    scenario_from_arguments,
+)
 
 
 def _cmd_design(args: argparse.Namespace) -> int:
@@ -72,7 +77,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="derive every gain from the robot and certify it over the uncertainty set "
         "(exit 1 unless it will track within the tolerance)",
     )
-    add_scenario_options(p)
+    add_scenario_options(p, DESIGNED_DURATION)
     add_timing_options(p)
     add_loop_options(p)
     add_certificate_options(p)

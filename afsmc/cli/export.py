@@ -165,12 +165,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "export", help="the designed controller as a dependency-free C99 library (docs/deploy.md)"
     )
     add_controller_option(p)
-    add_run_options(p, replay=True)
-    for action in p._actions:  # the plant's options are refused (not shown); the run's length is the design's
+    add_run_options(p, replay=True, designs=True)
+    for action in p._actions:  # the plant's options are refused (not shown)
         if action.dest in PLANT_ONLY:
             action.help = argparse.SUPPRESS
-        elif action.dest == "duration":
-            action.help = "length of the run the design is for [s] (default: the scenario's)"
     p.set_defaults(integrator=None)
     p.add_argument("--out", default="afsmc-export", help="output folder (default afsmc-export)")
     p.add_argument("--prefix", default="afsmc", help="prefix of the C symbols and files (default afsmc)")
@@ -178,7 +176,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
     s = sub.add_parser("serve-robot", help="a run's simulated plant as a robot on UDP, for the exported loop")
     add_controller_option(s)
-    add_run_options(s, replay=True)
+    add_run_options(s, replay=True, designs=True)
     s.set_defaults(integrator=None)
     s.add_argument("--port", type=int, default=5005, help="UDP port (default 5005; 0: any free one)")
     s.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")

@@ -171,7 +171,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "certificate, smc-dob, gets no bound)",
     )
     matrix.add_argument(
-        "--duration", type=float, default=1.5, help="simulated time of each run [s] (default 1.5)"
+        "--duration",
+        type=float,
+        default=1.5,
+        help="simulated time of each run [s], over 0.5 (default 1.5)",
     )
     matrix.add_argument("--markdown", metavar="FILE", help="also write the table and its findings here")
     from afsmc.cli.uncertainty_options import add_uncertainty_option

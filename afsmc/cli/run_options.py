@@ -45,12 +45,17 @@ REPLAYED_OPTIONS: tuple[str, ...] = (
 )
 
 
-def add_scenario_options(p: argparse.ArgumentParser) -> None:
+#: ``--duration``'s help: what is simulated for that long, or (no run that long) what the design is for.
+SIMULATED_DURATION = "simulated time [s] (default: the scenario's)"
+DESIGNED_DURATION = "length of the run the design is for [s] (default: the scenario's)"
+
+
+def add_scenario_options(p: argparse.ArgumentParser, duration_help: str = SIMULATED_DURATION) -> None:
     """``--scenario``, the robot, the duration, the design choices and any fixed gains."""
     p.add_argument("--scenario", choices=list(SCENARIOS), help="paper scenario (default tracking)")
     add_robot_arguments(p)
     p.set_defaults(robot=None)  # "not given": the bundled arm, or what a replayed row names
-    p.add_argument("--duration", type=float, help="simulated time [s] (default: the scenario's)")
+    p.add_argument("--duration", type=float, help=duration_help)
     p.add_argument(
         "--design",
         choices=list(DESIGN_MODES),
@@ -85,9 +90,10 @@ def add_timing_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--control-dt", type=float, help="control period [s] (default: dt)")
 
 
-def add_run_options(p: argparse.ArgumentParser, *, replay: bool) -> None:
-    """Add the scenario, robot, plant, timing and loop options (and ``--preset``/``--from-sweep``)."""
-    add_scenario_options(p)
+def add_run_options(p: argparse.ArgumentParser, *, replay: bool, designs: bool = False) -> None:
+    """Add the scenario, robot, plant, timing and loop options (and ``--preset``/``--from-sweep``);
+    ``designs``: the command designs for the run's length rather than simulating it."""
+    add_scenario_options(p, DESIGNED_DURATION if designs else SIMULATED_DURATION)
     p.add_argument("--payload", type=float, help="plant payload at the end effector [kg] (default 0)")
     p.add_argument("--payload-frame", help="link carrying the payload (default: the end effector)")
     p.add_argument("--mass-scale", type=float, help="plant link masses x this factor (default 1)")
