@@ -122,6 +122,8 @@ REPLAY = [
     ("reproduce --noise-q -1", "--noise-q must be", "-1.0"),
     ("run --meshcat tcp://127.0.0.1:99999", "argument --meshcat: must be tcp://HOST:PORT", "99999"),
     ("run --speed 2 --duration 0.1", "--speed must be given with --meshcat", "2.0"),
+    ("matrix --robots planar_3dof, --duration 0.6", "--robots must be robot names", "planar_3dof,"),
+    ("animate {fx}/emptydir", "is not an afsmc result: a folder", "emptydir"),
     ("animate {fx}/result.npz --html {fx}/x.html --hold 5", "--hold must be left out with --html", "5.0"),
     ("animate {fx}/result.npz --meshcat notaurl", "argument --meshcat", "notaurl"),
     ("design --bandwidth -3", "--bandwidth must be a positive number", "-3"),

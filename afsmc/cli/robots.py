@@ -119,7 +119,10 @@ def _cmd_matrix(args: argparse.Namespace) -> int:
     markdown = None if args.markdown is None else check_output_path(args.markdown, "--markdown")
     robots = robot_names()
     if args.robots is not None:  # names or URDF files, each loaded now: a bad one is refused before any run
-        robots = _once("--robots", [_robot_spec(n.strip()) for n in args.robots.split(",")])
+        names = [n.strip() for n in args.robots.split(",")]
+        if not all(names):  # "planar_3dof," or ",,": an empty entry, not a robot named ''
+            raise InvalidParameterError("--robots", args.robots, "robot names or URDF files, comma-separated")
+        robots = _once("--robots", [_robot_spec(n) for n in names])
         for robot in robots:
             load_robot(robot)
     duration = float(args.duration)

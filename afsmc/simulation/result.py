@@ -186,7 +186,9 @@ class SimulationResult:
         """
         path = Path(path)
         if not path.is_file():
-            raise ResultFileError(str(path), "no such file")
+            raise ResultFileError(
+                str(path), "a folder, not a result's .npz" if path.is_dir() else "no such file"
+            )
         try:
             npz = np.load(path, allow_pickle=False)
             if not isinstance(npz, np.lib.npyio.NpzFile):
