@@ -196,7 +196,8 @@ def falsify(
     start = time.perf_counter()
     path = Path(folder) / RESULTS
     store = open_results(path, search_meta(plan), resume)
-    if started_budget(folder, plan.runs) is not None and store.read_meta()["runs"] != plan.runs:
+    started_budget(folder, plan.runs)  # a stored search is extended, never cut
+    if store.read_meta()["runs"] != plan.runs:
         store.amend_meta({"runs": plan.runs, "started_with": plan.started})
     recorded = store.read()
     done = {int(r) for r in recorded["run"]}
